@@ -1,0 +1,5 @@
+/** @file gyrokit.h  Umbrella header: includes every public gyrokit header. */
+#ifndef GYROKIT_GYROKIT_H
+#define GYROKIT_GYROKIT_H
+#include "gyrokit/gk_common.h"
+#endif

@@ -1,0 +1,45 @@
+"""``python -m gyrosim <command> [options]`` - dispatch to the registered subcommands."""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+from gyrosim.commands import COMMANDS
+from gyrosim.errors import UserError
+
+
+def _usage(stream) -> None:
+    print("usage: python -m gyrosim [--help] <command> [options]\n", file=stream)
+    print("gyrokit's reference harness: models, simulators, CAN bridge, plots.\n", file=stream)
+    print("commands:", file=stream)
+    for name in sorted(COMMANDS):
+        print(f"  {name:<18} {COMMANDS[name][1]}", file=stream)
+    print("\n'python -m gyrosim <command> --help' describes a command.", file=stream)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv:
+        _usage(sys.stderr)
+        return 2
+    if argv[0] in ("-h", "--help"):
+        _usage(sys.stdout)
+        return 0
+    name = argv[0]
+    if name not in COMMANDS:
+        print(f"gyrosim: unknown command '{name}' (try 'python -m gyrosim --help')", file=sys.stderr)
+        return 2
+    module = importlib.import_module(COMMANDS[name][0])
+    try:
+        return int(module.main(argv[1:]) or 0)
+    except UserError as exc:
+        print(f"gyrosim {name}: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"gyrosim {name}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

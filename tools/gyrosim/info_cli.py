@@ -1,0 +1,22 @@
+"""``python -m gyrosim info``: what is installed and which C libraries the binding finds."""
+
+from __future__ import annotations
+
+import argparse
+
+import gyrosim
+from gyrosim import binding
+
+
+def main(argv: list[str]) -> int:
+    argparse.ArgumentParser(prog="python -m gyrosim info", description=__doc__).parse_args(argv)
+    print(f"gyrosim {gyrosim.__version__}")
+    for real in binding.REALS:
+        path = binding.library_path(real)
+        if path.exists():
+            lib = binding.load(real)
+            print(f"{real}: {path} (gyrokit {lib.gk_version().decode()}, "
+                  f"gk_real={lib.gk_real_name().decode()})")
+        else:
+            print(f"{real}: {path} (not built)")
+    return 0
