@@ -1,0 +1,150 @@
+/**
+ * @file fm.h
+ * @brief Frequency-modulated (FM) gyroscope: closed-form forward model of the
+ *        two natural frequencies of a two-mode gyroscopic reduced-order model
+ *        and a closed-form (non-iterative) rate estimator from the measured
+ *        frequency split.
+ *
+ * Model (linear reduced-order model, 2 DOF, modal coordinates p (drive), q (sense)):
+ *
+ *     p'' + c1*W*q' + (omega1^2 + c2*W^2) p = 0
+ *     q'' - c3*W*p' + (omega2^2 + c4*W^2) q = 0
+ *
+ * where W is the input angular rate (rad/s). Its natural frequencies are
+ * wn1 <= wn2 with wn1^2 * wn2^2 = k1*k2 and wn1^2 + wn2^2 = k1 + k2 + c1*c3*W^2,
+ * k1 = omega1^2 + c2*W^2, k2 = omega2^2 + c4*W^2.
+ *
+ * Optional weak nonlinearity of the drive coordinate, c21*p^2 + c31*p^3 (and of
+ * the sense coordinate, c22*q^2 + c32*q^3), shifts both frequencies by the same
+ * relative amount  lambda*Gamma^2,  lambda = (9*c31*k1 - 10*c21^2) / (24*k1^2),
+ * where Gamma is the amplitude of p (second-order multiple-scales result on the
+ * mode decoupled with p as master coordinate; see tools/docs/fm.md for the
+ * derivation and for why c22, c32 do not enter it).
+ *
+ * Signed split convention: split = w_ccw - w_cw, where the "ccw" mode is the
+ * one whose (p, q) trajectory turns from +p towards +q (q lags p by 90 deg).
+ * With c1, c3 > 0 the ccw mode is the upper one for W > 0, so
+ * split = sign(W) * (wn2 - wn1).
+ *
+ * Configuration field names (also the JSON keys exported by the beam model):
+ *   omega1, omega2  rad/s   natural frequencies of drive/sense mode at rest (> 0)
+ *   c1, c3          1       gyroscopic coupling coefficients (> 0)
+ *   c2, c4          1       rate-squared stiffness coefficients (any sign;
+ *                           negative values give a critical rate)
+ *   c21, c31        rad^2/s^2 per unit of p^(n-1): drive nonlinearity (optional, 0)
+ *   c22, c32        same for the sense coordinate (optional, 0; stored, unused
+ *                   by the eq.-76 correction)
+ *   dead_zone_ratio 1       eta in (0,1): the estimate is flagged GK_W_DEAD_ZONE
+ *                           when d(split)/dW < eta * sqrt(c1*c3) (default 0.5)
+ *   freq_tol        rad/s   >= 0: measurement tolerance for the consistency test
+ *                           of two measured frequencies (default 0: rounding only)
+ *
+ * All functions are reentrant; the instance is read-only after gk_fm_init().
+ * No heap, no iteration except the fixed GK_FM_NL_STEPS correction steps.
+ */
+#ifndef GYROKIT_FM_H
+#define GYROKIT_FM_H
+
+#include <stdint.h>
+#include "gyrokit/gk_common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Number of fixed-point steps of the amplitude (nonlinear-shift) correction. */
+#define GK_FM_NL_STEPS 4
+
+/** Default dead-zone ratio eta. */
+#define GK_FM_DEFAULT_DEAD_ZONE_RATIO GK_R(0.5)
+
+/** Reduced-order model coefficients (see the file comment for units). */
+typedef struct gk_fm_config {
+    gk_real omega1;          /**< rad/s, drive mode at rest, > 0 */
+    gk_real omega2;          /**< rad/s, sense mode at rest, > 0 */
+    gk_real c1;              /**< gyroscopic coupling in the drive equation, > 0 */
+    gk_real c2;              /**< W^2 stiffness coefficient, drive */
+    gk_real c3;              /**< gyroscopic coupling in the sense equation, > 0 */
+    gk_real c4;              /**< W^2 stiffness coefficient, sense */
+    gk_real c21;             /**< quadratic drive nonlinearity (optional, 0) */
+    gk_real c31;             /**< cubic drive nonlinearity (optional, 0) */
+    gk_real c22;             /**< quadratic sense nonlinearity (optional, 0) */
+    gk_real c32;             /**< cubic sense nonlinearity (optional, 0) */
+    gk_real dead_zone_ratio; /**< eta in (0,1), default 0.5 */
+    gk_real freq_tol;        /**< rad/s, >= 0, default 0 */
+} gk_fm_config;
+
+/** Estimator instance (caller-owned; fill with gk_fm_init()). */
+typedef struct gk_fm {
+    uint32_t magic;
+    gk_real scale;      /* power of two ~ max(omega1, omega2), rad/s */
+    gk_real inv_scale;  /* 1/scale (exact) */
+    /* scaled (by 1/scale) quantities */
+    gk_real w1, w2;     /* omega1, omega2 */
+    gk_real dw;         /* w1 - w2 */
+    gk_real sw;         /* w1 + w2 */
+    gk_real sum0;       /* w1^2 + w2^2 */
+    gk_real c2, c4, g;  /* g = c1*c3 */
+    gk_real sqrt_g;
+    gk_real sigma;      /* c2 + c4 + g */
+    gk_real qa;         /* quadratic coefficient of the split inversion */
+    gk_real qb0;        /* its linear coefficient at split 0 */
+    gk_real x_crit;     /* critical rate^2 (scaled), or -1 if none */
+    gk_real s_crit;     /* split at the critical rate (scaled), or -1 */
+    gk_real c21s, c31s; /* c21/scale^2, c31/scale^2 */
+    gk_real c22s, c32s;
+    gk_real eta;
+    gk_real tol;        /* freq_tol / scale */
+} gk_fm;
+
+/** Fill @p cfg with zeros and the default dead_zone_ratio; the caller then
+ *  sets omega1, omega2, c1..c4 (and optionally c21..c32). */
+gk_status gk_fm_config_default(gk_fm_config *cfg);
+
+/** Validate @p cfg and precompute. Errors: GK_E_NULL, GK_E_INVALID (NaN/Inf),
+ *  GK_E_CONFIG (omega <= 0, c1 <= 0, c3 <= 0, eta outside (0,1), freq_tol < 0,
+ *  or a scale that would overflow/underflow the real type). */
+gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg);
+
+/** Forward model, eq. (43): natural frequencies wn1 <= wn2 (rad/s) at rate
+ *  @p rate (rad/s). GK_E_CRITICAL (outputs NaN) when |rate| >= critical rate. */
+gk_status gk_fm_forward(const gk_fm *fm, gk_real rate, gk_real *wn1, gk_real *wn2);
+
+/** Signed split sign(rate)*(wn2 - wn1) (rad/s), computed without cancellation,
+ *  and optionally (sens may be NULL) the sensitivity d split / d rate (1). */
+gk_status gk_fm_split(const gk_fm *fm, gk_real rate, gk_real *split, gk_real *sens);
+
+/** Forward model with the nonlinear shift (eq. 76, corrected): drive
+ *  amplitude @p gamma (>= 0, modal units of p). GK_E_RANGE if the shifted
+ *  frequency would not be positive. */
+gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, gk_real gamma,
+                           gk_real *wn1, gk_real *wn2);
+
+/** |rate| (rad/s) from two measured natural frequencies in either order (rad/s),
+ *  and the sensitivity d split / d rate at the estimate (sens may be NULL).
+ *  Returns GK_OK, GK_W_DEAD_ZONE (estimate written, sensitivity below
+ *  eta*sqrt(c1*c3)), GK_E_CRITICAL (at or beyond the critical point),
+ *  GK_E_NO_SOLUTION (no rate explains both frequencies within
+ *  freq_tol + rounding), GK_E_RANGE (negative frequency). */
+gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb,
+                                gk_real *abs_rate, gk_real *sens);
+
+/** Signed rate (rad/s) from a signed split (rad/s). Statuses as above
+ *  (a split alone cannot be tested for common-mode consistency; it is
+ *  GK_E_NO_SOLUTION when smaller than the smallest possible split). */
+gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split,
+                                gk_real *rate, gk_real *sens);
+
+/** As gk_fm_rate_from_freqs() after removing the nonlinear frequency shift of
+ *  eq. (76) for drive amplitude @p gamma (GK_FM_NL_STEPS fixed steps). */
+gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
+                                   gk_real gamma, gk_real *abs_rate, gk_real *sens);
+
+/** Critical rate (rad/s) where wn1 reaches 0; GK_REAL_MAX if c2, c4 >= 0. */
+gk_status gk_fm_critical_rate(const gk_fm *fm, gk_real *rate_crit);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GYROKIT_FM_H */
