@@ -2,4 +2,5 @@
 #ifndef GYROKIT_GYROKIT_H
 #define GYROKIT_GYROKIT_H
 #include "gyrokit/gk_common.h"
+#include "gyrokit/frame.h"
 #endif

@@ -1,0 +1,515 @@
+/* test_frame.c - CAN frame codec: CRC-8/SAE-J1850, layout, scaling, saturation,
+ * end-to-end checks (ID, DLC, CRC, counter) and bit-flip detection. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "gyrokit/frame.h"
+#include "unity.h"
+
+void setUp(void) {}
+void tearDown(void) {}
+
+/* Tolerance of a decoded value: half an LSB from rounding, plus in the float
+ * build the float error of value/scale and raw*scale (|raw| < 2^24, so one
+ * float ulp of the quotient can move the rounding by one LSB): 1.5 LSB. */
+#if GK_REAL_IS_FLOAT
+#define LSB_TOL 1.5
+#else
+#define LSB_TOL 0.5000001
+#endif
+
+static gk_can_frame make_frame(gk_frame_type type, double a, double b)
+{
+    gk_frame_tx tx;
+    gk_can_frame f;
+    memset(&f, 0, sizeof f);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
+    TEST_ASSERT_TRUE(gk_frame_pack(&tx, type, (gk_real)a, (gk_real)b, 0u, &f) >= 0);
+    return f;
+}
+
+static void test_crc_published_check_value(void)
+{
+    /* CRC-8/SAE-J1850 catalogue check value: "123456789" -> 0x4B. */
+    const uint8_t msg[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+    TEST_ASSERT_EQUAL_HEX8(0x4B, gk_crc8_j1850(msg, 9u));
+}
+
+static void test_crc_autosar_vectors(void)
+{
+    /* Test vectors of the AUTOSAR CRC library specification for the SAE J1850
+     * 8-bit CRC (start 0xFF, final xor 0xFF); also recomputed independently in
+     * host_tests/py/test_frame_cantools.py. */
+    const uint8_t v1[] = {0x00, 0x00, 0x00, 0x00};
+    const uint8_t v2[] = {0xF2, 0x01, 0x83};
+    const uint8_t v3[] = {0x0F, 0xAA, 0x00, 0x55};
+    const uint8_t v4[] = {0x00, 0xFF, 0x55, 0x11};
+    const uint8_t v5[] = {0x33, 0x22, 0x55, 0xAA, 0xBB, 0xCC, 0xDD, 0xEE, 0xFF};
+    const uint8_t v6[] = {0x92, 0x6B, 0x55};
+    const uint8_t v7[] = {0xFF, 0xFF, 0xFF, 0xFF};
+    TEST_ASSERT_EQUAL_HEX8(0x59, gk_crc8_j1850(v1, 4u));
+    TEST_ASSERT_EQUAL_HEX8(0x37, gk_crc8_j1850(v2, 3u));
+    TEST_ASSERT_EQUAL_HEX8(0x79, gk_crc8_j1850(v3, 4u));
+    TEST_ASSERT_EQUAL_HEX8(0xB8, gk_crc8_j1850(v4, 4u));
+    TEST_ASSERT_EQUAL_HEX8(0xCB, gk_crc8_j1850(v5, 9u));
+    TEST_ASSERT_EQUAL_HEX8(0x8C, gk_crc8_j1850(v6, 3u));
+    TEST_ASSERT_EQUAL_HEX8(0x74, gk_crc8_j1850(v7, 4u));
+    /* empty message: init 0xFF xor 0xFF */
+    TEST_ASSERT_EQUAL_HEX8(0x00, gk_crc8_j1850(v1, 0u));
+}
+
+static void test_frame_crc_covers_id_and_payload(void)
+{
+    /* gk_frame_crc == crc8 over id_lo, id_hi, data[1..7] */
+    uint8_t d[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+    uint8_t seq[9] = {0x10, 0x01, 1, 2, 3, 4, 5, 6, 7};
+    TEST_ASSERT_EQUAL_HEX8(gk_crc8_j1850(seq, 9u), gk_frame_crc(0x110u, d));
+    d[0] = 0xAB; /* byte 0 (the CRC itself) is not covered */
+    TEST_ASSERT_EQUAL_HEX8(gk_crc8_j1850(seq, 9u), gk_frame_crc(0x110u, d));
+}
+
+static void test_ids_and_types(void)
+{
+    gk_frame_type t;
+    TEST_ASSERT_EQUAL_HEX32(0x110u, gk_frame_id(GK_FRAME_TFG_RATE));
+    TEST_ASSERT_EQUAL_HEX32(0x120u, gk_frame_id(GK_FRAME_FM_FREQ));
+    TEST_ASSERT_EQUAL_HEX32(0x121u, gk_frame_id(GK_FRAME_FM_RATE));
+    TEST_ASSERT_EQUAL_HEX32(0x130u, gk_frame_id(GK_FRAME_CVG_WAVE));
+    TEST_ASSERT_EQUAL_HEX32(0x131u, gk_frame_id(GK_FRAME_CVG_AMP));
+    TEST_ASSERT_EQUAL_HEX32(0x1F0u, gk_frame_id(GK_FRAME_STATUS));
+    TEST_ASSERT_EQUAL_HEX32(0u, gk_frame_id(GK_FRAME_TYPE_COUNT));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_type_of(0x131u, &t));
+    TEST_ASSERT_EQUAL_INT(GK_FRAME_CVG_AMP, t);
+    TEST_ASSERT_EQUAL_INT(GK_E_ID, gk_frame_type_of(0x111u, &t));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_type_of(0x110u, NULL));
+}
+
+static void test_layout_known_bits(void)
+{
+    /* TFG rate 1.0 deg/s -> raw 10000 = 0x002710 little-endian in bytes 2..4;
+     * quadrature -0.0001 deg/s -> raw -1 = 0xFFFFFF in bytes 5..7. */
+    gk_frame_tx tx;
+    gk_can_frame f;
+    const uint8_t expect[7] = {0x00, 0x10, 0x27, 0x00, 0xFF, 0xFF, 0xFF};
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(1.0), GK_R(-0.0001),
+                                               0u, &f));
+    TEST_ASSERT_EQUAL_HEX32(0x110u, f.id);
+    TEST_ASSERT_EQUAL_UINT(8u, f.dlc);
+    TEST_ASSERT_EQUAL_UINT(0u, f.extended);
+    TEST_ASSERT_EQUAL_HEX8_ARRAY(expect, &f.data[1], 7);
+    TEST_ASSERT_EQUAL_HEX8(gk_frame_crc(0x110u, f.data), f.data[0]);
+    /* second frame: counter 1 in the low nibble of byte 1, WARN flag (bit 14) in the high one */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(1.0), GK_R(-0.0001),
+                                               GK_FRAME_FLAG_WARN, &f));
+    TEST_ASSERT_EQUAL_HEX8(0x41, f.data[1]);
+}
+
+static void test_status_layout_and_roundtrip(void)
+{
+    gk_frame_tx tx;
+    gk_frame_rx rx;
+    gk_can_frame f;
+    gk_frame_status st, got;
+    memset(&st, 0, sizeof st);
+    st.source = GK_FRAME_SRC_FM;
+    st.last_status = (int8_t)GK_E_CRITICAL;
+    st.cond = GK_FRAME_COND_CRITICAL | GK_FRAME_COND_DEAD_ZONE;
+    st.err_count = 0x1234u;
+    st.warn_count = 0xFFFFu;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx, 7u));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack_status(&tx, &st, &f));
+    TEST_ASSERT_EQUAL_HEX32(0x1F0u, f.id);
+    TEST_ASSERT_EQUAL_HEX8(0x20, f.data[1]);        /* source 2, counter 0 */
+    TEST_ASSERT_EQUAL_HEX8(0xF7, f.data[2]);        /* -9 as int8 */
+    TEST_ASSERT_EQUAL_HEX8(0x06, f.data[3]);
+    TEST_ASSERT_EQUAL_HEX8(0x34, f.data[4]);
+    TEST_ASSERT_EQUAL_HEX8(0x12, f.data[5]);
+    TEST_ASSERT_EQUAL_HEX8(0xFF, f.data[6]);
+    TEST_ASSERT_EQUAL_HEX8(0xFF, f.data[7]);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack_status(&rx, &f, &got));
+    TEST_ASSERT_EQUAL_UINT(GK_FRAME_SRC_FM, got.source);
+    TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL, got.last_status);
+    TEST_ASSERT_EQUAL_HEX8(st.cond, got.cond);
+    TEST_ASSERT_EQUAL_UINT(0x1234u, got.err_count);
+    TEST_ASSERT_EQUAL_UINT(0xFFFFu, got.warn_count);
+    /* a status frame is not a data frame and vice versa */
+    {
+        gk_frame_data d;
+        gk_can_frame g = make_frame(GK_FRAME_TFG_RATE, 1.0, 2.0);
+        TEST_ASSERT_EQUAL_INT(GK_E_ID, gk_frame_unpack(NULL, &f, &d));
+        TEST_ASSERT_EQUAL_INT(GK_E_ID, gk_frame_unpack_status(NULL, &g, &got));
+    }
+    /* reserved condition bit and source > 15 are rejected by pack */
+    st.cond = GK_FRAME_COND_RESERVED;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack_status(&tx, &st, &f));
+    st.cond = 0u;
+    st.source = 16u;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack_status(&tx, &st, &f));
+}
+
+static void roundtrip_one(gk_frame_type type, double a, double b)
+{
+    gk_frame_tx tx;
+    gk_can_frame f;
+    gk_frame_data d;
+    gk_real mn, mx, sc;
+    char msg[96];
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, type, (gk_real)a, (gk_real)b, 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
+    TEST_ASSERT_EQUAL_INT(type, d.type);
+    TEST_ASSERT_EQUAL_UINT(0u, d.flags);
+    snprintf(msg, sizeof msg, "type %d a=%.9g b=%.9g", (int)type, a, b);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range(type, 0, &mn, &mx, &sc));
+    TEST_ASSERT_DOUBLE_WITHIN_MESSAGE(LSB_TOL * (double)sc, a, (double)d.a, msg);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range(type, 1, &mn, &mx, &sc));
+    TEST_ASSERT_DOUBLE_WITHIN_MESSAGE(LSB_TOL * (double)sc, b, (double)d.b, msg);
+}
+
+static void test_roundtrip_every_type(void)
+{
+    roundtrip_one(GK_FRAME_TFG_RATE, 100.0, -3.25);
+    roundtrip_one(GK_FRAME_TFG_RATE, -800.12345, 0.00004);
+    roundtrip_one(GK_FRAME_FM_FREQ, 10000.123, 9990.0005);
+    roundtrip_one(GK_FRAME_FM_FREQ, 0.0, 16000.0);
+    roundtrip_one(GK_FRAME_FM_RATE, -2500.5, 40.123456);
+    roundtrip_one(GK_FRAME_CVG_WAVE, 179.9999, -45.5);
+    roundtrip_one(GK_FRAME_CVG_AMP, 1.0, -0.000123);
+}
+
+static void test_ranges_documented(void)
+{
+    gk_real mn, mx, sc;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range(GK_FRAME_TFG_RATE, 0, &mn, &mx, &sc));
+    TEST_ASSERT_DOUBLE_WITHIN(1e-3, -838.8608, (double)mn);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-3, 838.8607, (double)mx);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range(GK_FRAME_FM_FREQ, 1, &mn, &mx, &sc));
+    TEST_ASSERT_DOUBLE_WITHIN(1e-9, 0.0, (double)mn);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-2, 16777.215, (double)mx);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range(GK_FRAME_FM_RATE, 1, &mn, &mx, &sc));
+    TEST_ASSERT_DOUBLE_WITHIN(1e-6, 83.88607, (double)mx);
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_signal_range(GK_FRAME_STATUS, 0, &mn, &mx, &sc));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_signal_range(GK_FRAME_TFG_RATE, 2, &mn, &mx, &sc));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_signal_range(GK_FRAME_TFG_RATE, 0, NULL, &mx, &sc));
+}
+
+static void test_saturation_clamps_and_flags(void)
+{
+    gk_frame_tx tx;
+    gk_can_frame f;
+    gk_frame_data d;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
+    /* 1000 deg/s is above the +838.8607 deg/s range: clamped to raw 0x7FFFFF, SAT_A set */
+    TEST_ASSERT_EQUAL_INT(GK_W_SATURATED,
+                          gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(1000.0), GK_R(5.0), 0u, &f));
+    TEST_ASSERT_EQUAL_HEX8(0xFF, f.data[2]);
+    TEST_ASSERT_EQUAL_HEX8(0xFF, f.data[3]);
+    TEST_ASSERT_EQUAL_HEX8(0x7F, f.data[4]);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_FLAG_SAT_A, d.flags);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-3, 838.8607, (double)d.a);
+    /* huge negative quadrature: raw 0x800000, SAT_B, and the caller's ERR flag kept */
+    TEST_ASSERT_EQUAL_INT(GK_W_SATURATED, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(0.0),
+                                                        GK_R(-1e30), GK_FRAME_FLAG_ERR, &f));
+    TEST_ASSERT_EQUAL_HEX8(0x00, f.data[5]);
+    TEST_ASSERT_EQUAL_HEX8(0x00, f.data[6]);
+    TEST_ASSERT_EQUAL_HEX8(0x80, f.data[7]);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_FLAG_SAT_B | GK_FRAME_FLAG_ERR, d.flags);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-3, -838.8608, (double)d.b);
+    /* unsigned FM frequency below 0 clamps to 0 */
+    TEST_ASSERT_EQUAL_INT(GK_W_SATURATED,
+                          gk_frame_pack(&tx, GK_FRAME_FM_FREQ, GK_R(-1.0), GK_R(20000.0), 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_FLAG_SAT_A | GK_FRAME_FLAG_SAT_B, d.flags);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-9, 0.0, (double)d.a);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-2, 16777.215, (double)d.b);
+#if !GK_REAL_IS_FLOAT
+    /* exact limits in double: in range, not saturated (838.8607/1e-4 rounds to 8388607) */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 838.8607, -838.8608, 0u,
+                                               &f));
+    /* half an LSB beyond the top rounds to 8388608 -> clamped */
+    TEST_ASSERT_EQUAL_INT(GK_W_SATURATED,
+                          gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 838.86076, 0.0, 0u, &f));
+#endif
+}
+
+static void test_pack_rejects_bad_input(void)
+{
+    gk_frame_tx tx;
+    gk_can_frame f;
+    gk_frame_tx bad;
+    memset(&bad, 0, sizeof bad);
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_tx_init(NULL));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_pack(NULL, GK_FRAME_TFG_RATE, 0, 0, 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 0, 0, 0u, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_pack(&bad, GK_FRAME_TFG_RATE, 0, 0, 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID,
+                          gk_frame_pack(&tx, GK_FRAME_TFG_RATE, (gk_real)NAN, 0, 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID,
+                          gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 0, (gk_real)INFINITY, 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_frame_pack(&tx, GK_FRAME_STATUS, 0, 0, 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_frame_pack(&tx, GK_FRAME_TYPE_COUNT, 0, 0, 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE,
+                          gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 0, 0, GK_FRAME_FLAG_SAT_A, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 0, 0, 0x10u, &f));
+    /* the rejected calls did not advance the counter: the next frame has counter 0 */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 0, 0, 0u, &f));
+    TEST_ASSERT_EQUAL_HEX8(0x00, f.data[1] & 0x0F);
+}
+
+static void test_unpack_distinct_codes(void)
+{
+    gk_can_frame good = make_frame(GK_FRAME_CVG_WAVE, 12.5, -1.0);
+    gk_can_frame f;
+    gk_frame_data d;
+    gk_frame_rx rx, bad;
+    memset(&bad, 0, sizeof bad);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx, 7u));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_rx_init(&rx, 1u));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_rx_init(&rx, 16u));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx, 7u));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_unpack(&rx, NULL, &d));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_unpack(&rx, &good, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_unpack(&bad, &good, &d));
+    f = good;
+    f.id = 0x111u;
+    TEST_ASSERT_EQUAL_INT(GK_E_ID, gk_frame_unpack(&rx, &f, &d));
+    f = good;
+    f.extended = 1u;
+    TEST_ASSERT_EQUAL_INT(GK_E_ID, gk_frame_unpack(&rx, &f, &d));
+    f = good;
+    f.dlc = 7u;
+    TEST_ASSERT_EQUAL_INT(GK_E_DLC, gk_frame_unpack(&rx, &f, &d));
+    f.dlc = 0u;
+    TEST_ASSERT_EQUAL_INT(GK_E_DLC, gk_frame_unpack(&rx, &f, &d));
+    f = good;
+    f.data[0] ^= 0x01u;
+    TEST_ASSERT_EQUAL_INT(GK_E_CRC, gk_frame_unpack(&rx, &f, &d));
+    /* a valid frame copied onto another known ID fails the CRC (data ID = CAN ID) */
+    f = good;
+    f.id = 0x131u;
+    TEST_ASSERT_EQUAL_INT(GK_E_CRC, gk_frame_unpack(&rx, &f, &d));
+    /* the rejections left rx untouched: the good frame is still the first one */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(&rx, &good, &d));
+    TEST_ASSERT_EQUAL_INT(GK_SEQ_FIRST, rx.seq);
+    TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, gk_frame_unpack(&rx, &good, &d));
+    TEST_ASSERT_EQUAL_INT(GK_SEQ_REPEATED, rx.seq);
+    /* on a counter error the intact frame is still decoded */
+    TEST_ASSERT_DOUBLE_WITHIN(1e-3, 12.5, (double)d.a);
+}
+
+/* Send 40 frames through the sequence `order` (indices of transmitted frames)
+ * and count the receiver's verdicts. */
+static void run_sequence(const int *order, int n, int *ok, int *lost, int *rep, int *reord)
+{
+    gk_frame_tx tx;
+    gk_frame_rx rx;
+    gk_can_frame frames[40];
+    gk_frame_data d;
+    int i;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx, 7u));
+    for (i = 0; i < 40; ++i) {
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_FM_RATE, (gk_real)i, 0, 0u,
+                                                   &frames[i]));
+    }
+    *ok = *lost = *rep = *reord = 0;
+    for (i = 0; i < n; ++i) {
+        gk_status s = gk_frame_unpack(&rx, &frames[order[i]], &d);
+        TEST_ASSERT_TRUE(s == GK_OK || s == GK_E_COUNTER);
+        switch (rx.seq) {
+        case GK_SEQ_FIRST:
+        case GK_SEQ_OK: (*ok)++; TEST_ASSERT_EQUAL_INT(GK_OK, s); break;
+        case GK_SEQ_LOST: *lost += rx.lost; TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s); break;
+        case GK_SEQ_REPEATED: (*rep)++; TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s); break;
+        case GK_SEQ_REORDERED: (*reord)++; TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s); break;
+        default: TEST_FAIL();
+        }
+    }
+}
+
+static void test_counter_in_sequence_with_wrap(void)
+{
+    int order[40], i, ok, lost, rep, reord;
+    for (i = 0; i < 40; ++i) order[i] = i; /* counter wraps 15 -> 0 twice */
+    run_sequence(order, 40, &ok, &lost, &rep, &reord);
+    TEST_ASSERT_EQUAL_INT(40, ok);
+    TEST_ASSERT_EQUAL_INT(0, lost + rep + reord);
+}
+
+static void test_counter_lost_repeated_reordered(void)
+{
+    int ok, lost, rep, reord;
+    /* 3 lost (4,5,6), 0..3 fine */
+    const int lost3[] = {0, 1, 2, 3, 7, 8};
+    /* 2 repeated */
+    const int repeated[] = {0, 1, 1, 2, 2, 3};
+    /* swap of 2 and 3: 3 arrives early (1 lost at that moment), 2 is then older */
+    const int swapped[] = {0, 1, 3, 2, 4, 5};
+    /* a loss across the wrap: 14 -> 17 (counters 14 -> 1) */
+    const int wraplost[] = {13, 14, 17, 18};
+    run_sequence(lost3, 6, &ok, &lost, &rep, &reord);
+    TEST_ASSERT_EQUAL_INT(5, ok);
+    TEST_ASSERT_EQUAL_INT(3, lost);
+    TEST_ASSERT_EQUAL_INT(0, rep + reord);
+    run_sequence(repeated, 6, &ok, &lost, &rep, &reord);
+    TEST_ASSERT_EQUAL_INT(4, ok);
+    TEST_ASSERT_EQUAL_INT(2, rep);
+    TEST_ASSERT_EQUAL_INT(0, lost + reord);
+    run_sequence(swapped, 6, &ok, &lost, &rep, &reord);
+    TEST_ASSERT_EQUAL_INT(1, lost);
+    TEST_ASSERT_EQUAL_INT(1, reord);
+    TEST_ASSERT_EQUAL_INT(0, rep);
+    TEST_ASSERT_EQUAL_INT(4, ok);
+    run_sequence(wraplost, 4, &ok, &lost, &rep, &reord);
+    TEST_ASSERT_EQUAL_INT(2, lost);
+    TEST_ASSERT_EQUAL_INT(3, ok);
+}
+
+static void test_counter_independent_per_id_and_reset(void)
+{
+    gk_frame_rx rx;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx, 7u));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_check(&rx, GK_FRAME_TFG_RATE, 5u));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_check(&rx, GK_FRAME_STATUS, 9u));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_check(&rx, GK_FRAME_TFG_RATE, 6u));
+    /* max_delta 7: a jump of 8 is read as an older frame, not as 7 lost */
+    TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, gk_frame_rx_check(&rx, GK_FRAME_TFG_RATE, 14u));
+    TEST_ASSERT_EQUAL_INT(GK_SEQ_REORDERED, rx.seq);
+    TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, gk_frame_rx_check(&rx, GK_FRAME_TFG_RATE, 13u));
+    TEST_ASSERT_EQUAL_INT(GK_SEQ_LOST, rx.seq);
+    TEST_ASSERT_EQUAL_UINT(6u, rx.lost);
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_rx_check(&rx, GK_FRAME_TFG_RATE, 16u));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_reset(&rx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_check(&rx, GK_FRAME_TFG_RATE, 2u));
+    TEST_ASSERT_EQUAL_INT(GK_SEQ_FIRST, rx.seq);
+}
+
+static gk_can_frame sample_frame(int type)
+{
+    gk_frame_tx tx;
+    gk_can_frame f;
+    gk_frame_status st = {0u, GK_FRAME_SRC_CVG, -3, GK_FRAME_COND_SATURATED, 17u, 4242u};
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
+    if (type == (int)GK_FRAME_STATUS) {
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack_status(&tx, &st, &f));
+    } else {
+        TEST_ASSERT_TRUE(gk_frame_pack(&tx, (gk_frame_type)type, GK_R(12.34), GK_R(56.78),
+                                       GK_FRAME_FLAG_WARN, &f) >= 0);
+    }
+    return f;
+}
+
+static gk_status unpack_any(const gk_can_frame *f)
+{
+    gk_frame_data d;
+    gk_frame_status st;
+    if (f->id == GK_FRAME_ID_STATUS) return gk_frame_unpack_status(NULL, f, &st);
+    return gk_frame_unpack(NULL, f, &d);
+}
+
+static void flip(gk_can_frame *f, int bit)
+{
+    f->data[bit / 8] = (uint8_t)(f->data[bit / 8] ^ (1u << (bit % 8)));
+}
+
+static void test_all_1_and_2_bit_flips_detected(void)
+{
+    /* CRC-8 0x1D is primitive (period 255), so every 1- and 2-bit error in a
+     * 72-bit codeword is detected: exhaustive over all 64 payload bits. */
+    int type, i, j, checked = 0;
+    for (type = 0; type < (int)GK_FRAME_TYPE_COUNT; ++type) {
+        gk_can_frame good = sample_frame(type);
+        TEST_ASSERT_EQUAL_INT(GK_OK, unpack_any(&good));
+        for (i = 0; i < 64; ++i) {
+            gk_can_frame f = good;
+            flip(&f, i);
+            TEST_ASSERT_EQUAL_INT(GK_E_CRC, unpack_any(&f));
+            checked++;
+            for (j = i + 1; j < 64; ++j) {
+                gk_can_frame g = f;
+                flip(&g, j);
+                TEST_ASSERT_EQUAL_INT(GK_E_CRC, unpack_any(&g));
+                checked++;
+            }
+        }
+    }
+    TEST_ASSERT_EQUAL_INT(6 * (64 + 2016), checked);
+}
+
+static void test_3_bit_flips(void)
+{
+    /* All C(64,3) = 41664 3-bit patterns per frame type (exhaustive, cheap). The
+     * polynomial has no (x+1) factor, so some odd-weight errors escape; the
+     * escape set depends only on the positions (linear code), hence is the same
+     * count for every type. Require >= 99% detected (a random 8-bit check
+     * would let 1/256 = 0.39% through). */
+    int type, i, j, k;
+    long undetected_first = -1;
+    char msg[128];
+    for (type = 0; type < (int)GK_FRAME_TYPE_COUNT; ++type) {
+        gk_can_frame good = sample_frame(type);
+        long undetected = 0, total = 0;
+        for (i = 0; i < 64; ++i) {
+            for (j = i + 1; j < 64; ++j) {
+                for (k = j + 1; k < 64; ++k) {
+                    gk_can_frame f = good;
+                    gk_status s;
+                    flip(&f, i);
+                    flip(&f, j);
+                    flip(&f, k);
+                    s = unpack_any(&f);
+                    total++;
+                    if (s == GK_OK) undetected++;
+                }
+            }
+        }
+        TEST_ASSERT_EQUAL_INT(41664, total);
+        TEST_ASSERT_TRUE(undetected * 100 <= total);
+        if (undetected_first < 0) undetected_first = undetected;
+        TEST_ASSERT_EQUAL_INT(undetected_first, undetected);
+    }
+    snprintf(msg, sizeof msg, "3-bit flips undetected per frame type: %ld of 41664",
+             undetected_first);
+    TEST_MESSAGE(msg);
+}
+
+static void test_cond_mapping(void)
+{
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_SATURATED, gk_frame_cond_of(GK_W_SATURATED));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_DEAD_ZONE, gk_frame_cond_of(GK_W_DEAD_ZONE));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_CRITICAL, gk_frame_cond_of(GK_E_CRITICAL));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_NOT_SETTLED, gk_frame_cond_of(GK_W_NOT_SETTLED));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_INACCURATE, gk_frame_cond_of(GK_W_INACCURATE));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_FAILED, gk_frame_cond_of(GK_E_NOT_INIT));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_INPUT, gk_frame_cond_of(GK_E_INVALID));
+    TEST_ASSERT_EQUAL_HEX8(0x00, gk_frame_cond_of(GK_OK));
+}
+
+int main(void)
+{
+    UNITY_BEGIN();
+    RUN_TEST(test_crc_published_check_value);
+    RUN_TEST(test_crc_autosar_vectors);
+    RUN_TEST(test_frame_crc_covers_id_and_payload);
+    RUN_TEST(test_ids_and_types);
+    RUN_TEST(test_layout_known_bits);
+    RUN_TEST(test_status_layout_and_roundtrip);
+    RUN_TEST(test_roundtrip_every_type);
+    RUN_TEST(test_ranges_documented);
+    RUN_TEST(test_saturation_clamps_and_flags);
+    RUN_TEST(test_pack_rejects_bad_input);
+    RUN_TEST(test_unpack_distinct_codes);
+    RUN_TEST(test_counter_in_sequence_with_wrap);
+    RUN_TEST(test_counter_lost_repeated_reordered);
+    RUN_TEST(test_counter_independent_per_id_and_reset);
+    RUN_TEST(test_all_1_and_2_bit_flips_detected);
+    RUN_TEST(test_3_bit_flips);
+    RUN_TEST(test_cond_mapping);
+    return UNITY_END();
+}
