@@ -198,4 +198,5 @@ help:
 	@sed -n '2,12p' Makefile
 
 -include port/cortex-m/target.mk
+-include host_tests/fuzz/fuzz.mk
 -include $(LIB_OBJS:.o=.d) $(CLI_OBJS:.o=.d) $(wildcard $(BUILD)/tests/*.d) $(wildcard $(BUILD)/bench/*.d)
