@@ -1,0 +1,176 @@
+"""C frame codec vs cantools with the DBC: identical bits both ways.
+
+For every frame type, seeded random physical values (inside the range, at the
+limits, negative, zero, and beyond the range) are packed by the C library; the
+same values, clamped to the DBC range, are encoded by cantools with the counter
+the C transmitter must have used and the CRC computed in Python
+(gyrosim.can.e2e, an independent table-driven implementation). The bytes must
+be identical, and cantools' decode of the C bytes must equal the C decode exactly
+(double build) or within one LSB (float build: value/scale in float can move the
+rounding by one LSB).
+"""
+
+import random
+
+import pytest
+
+from gyrosim import binding, cbind_frame as cf
+from gyrosim.can import e2e, load_dbc
+
+DB = load_dbc()
+DATA_TYPES = [t for t in cf.TYPES if t != "status"]
+N_RANDOM = 400
+
+
+def crc8_polydiv(data: bytes) -> int:
+    """Reference CRC-8/SAE-J1850 by polynomial division (no table, no shift loop)."""
+    if not data:
+        return 0xFF ^ 0xFF
+    n = len(data)
+    m = int.from_bytes(data, "big") ^ (0xFF << (8 * n - 8))
+    v = m << 8
+    while v.bit_length() > 8:
+        v ^= 0x11D << (v.bit_length() - 9)
+    return v ^ 0xFF
+
+
+def test_python_crc_check_values():
+    assert e2e.crc8_j1850(b"123456789") == 0x4B
+    assert crc8_polydiv(b"123456789") == 0x4B
+    rng = random.Random(7)
+    for _ in range(300):
+        d = bytes(rng.randrange(256) for _ in range(rng.randrange(0, 12)))
+        assert e2e.crc8_j1850(d) == crc8_polydiv(d)
+
+
+@pytest.mark.parametrize("real", binding.REALS)
+def test_c_crc_matches_python(real):
+    rng = random.Random(11)
+    for _ in range(300):
+        d = bytes(rng.randrange(256) for _ in range(rng.randrange(0, 12)))
+        assert cf.crc8_j1850(d, real) == crc8_polydiv(d)
+
+
+def _signals(msg):
+    """(crc, counter, [sat_a, sat_b, warn, err], a, b) signal objects of a data message."""
+    s = msg.signals
+    return s[0], s[1], s[2:6], s[6], s[7]
+
+
+def _values(sig, rng):
+    lo, hi, sc = sig.minimum, sig.maximum, sig.scale
+    span = hi - lo
+    vals = [lo, hi, 0.0, sc, -sc if lo < 0 else 0.0, lo + sc, hi - sc, hi + 0.4 * sc,
+            hi + 0.5 * sc, hi + 0.6 * sc, lo - 0.4 * sc, lo - 0.6 * sc, hi * 1.5, lo - span,
+            1e30, -1e30, 2.5 * sc, 3.5 * sc, -2.5 * sc]
+    for _ in range(N_RANDOM):
+        r = rng.random()
+        if r < 0.7:
+            vals.append(rng.uniform(lo, hi))
+        elif r < 0.85:
+            vals.append(rng.uniform(lo - 0.3 * span, hi + 0.3 * span))
+        else:  # small values, many negative
+            vals.append(rng.uniform(-1000, 1000) * sc)
+    rng.shuffle(vals)
+    return vals
+
+
+def _expected(sig, v):
+    """Physical value cantools must be given and the saturation flag, from the DBC alone."""
+    raw = round(v / sig.scale)
+    rmin = -(1 << (sig.length - 1)) if sig.is_signed else 0
+    rmax = (1 << (sig.length - 1)) - 1 if sig.is_signed else (1 << sig.length) - 1
+    sat = raw < rmin or raw > rmax
+    return min(max(v, sig.minimum), sig.maximum), sat
+
+
+@pytest.mark.parametrize("type_", DATA_TYPES)
+def test_pack_bit_identical_to_cantools_double(type_):
+    msg = DB.get_message_by_name(cf.MESSAGE[type_])
+    assert msg.frame_id == cf.IDS[type_] and msg.length == 8
+    crc_s, ctr_s, flag_s, sa, sb = _signals(msg)
+    rng = random.Random(hash(type_) & 0xFFFF)
+    codec = cf.FrameCodec("double")
+    va, vb = _values(sa, rng), _values(sb, rng)
+    n_sat = 0
+    for i, (a, b) in enumerate(zip(va, vb)):
+        user_flags = rng.choice([0, cf.FLAG_WARN, cf.FLAG_ERR, cf.FLAG_WARN | cf.FLAG_ERR])
+        st, fr = codec.pack(type_, a, b, user_flags)
+        ea, sat_a = _expected(sa, a)
+        eb, sat_b = _expected(sb, b)
+        n_sat += sat_a or sat_b
+        assert st == (cf.STATUS["W_SATURATED"] if (sat_a or sat_b) else 0), (a, b)
+        values = {crc_s.name: 0, ctr_s.name: i % 16, sa.name: ea, sb.name: eb,
+                  flag_s[0].name: int(sat_a), flag_s[1].name: int(sat_b),
+                  flag_s[2].name: int(bool(user_flags & cf.FLAG_WARN)),
+                  flag_s[3].name: int(bool(user_flags & cf.FLAG_ERR))}
+        ref = e2e.seal(msg.frame_id, DB.encode_message(msg.frame_id, values, strict=True))
+        assert fr.data == ref, f"{type_} a={a!r} b={b!r}: C {fr.data.hex()} cantools {ref.hex()}"
+        # decode both ways: cantools on the C bytes equals the C decode, bit for bit
+        dec = DB.decode_message(msg.frame_id, fr.data, decode_choices=False)
+        st2, cdec = codec.unpack(fr.id, fr.data)
+        assert st2 == 0 and cdec["seq"] in ("first", "ok")
+        assert dec[sa.name] == cdec["a"] and dec[sb.name] == cdec["b"], (a, b)
+        assert dec[crc_s.name] == e2e.frame_crc(fr.id, fr.data)
+        assert dec[ctr_s.name] == cdec["counter"] == i % 16
+        assert cdec["flags"] == (dec[flag_s[0].name] | dec[flag_s[1].name] << 1
+                                 | dec[flag_s[2].name] << 2 | dec[flag_s[3].name] << 3)
+    assert n_sat > 20  # the saturation path was exercised
+
+
+@pytest.mark.parametrize("type_", DATA_TYPES)
+def test_pack_within_one_lsb_float(type_):
+    msg = DB.get_message_by_name(cf.MESSAGE[type_])
+    crc_s, ctr_s, flag_s, sa, sb = _signals(msg)
+    rng = random.Random(5)
+    codec = cf.FrameCodec("float")
+    import numpy as np
+
+    for a, b in zip(_values(sa, rng), _values(sb, rng)):
+        a32, b32 = float(np.float32(a)), float(np.float32(b))
+        st, fr = codec.pack(type_, a32, b32)
+        assert st in (0, cf.STATUS["W_SATURATED"])
+        dec = DB.decode_message(msg.frame_id, fr.data, decode_choices=False, scaling=False)
+        assert dec[crc_s.name] == e2e.frame_crc(fr.id, fr.data)
+        for sig, v in ((sa, a32), (sb, b32)):
+            ev, _ = _expected(sig, v)
+            assert abs(dec[sig.name] - round(ev / sig.scale)) <= 1, (sig.name, v)
+
+
+def test_status_bit_identical_to_cantools():
+    msg = DB.get_message_by_name("GK_STATUS")
+    rng = random.Random(3)
+    codec = cf.FrameCodec("double")
+    names = ["ST_Saturated", "ST_DeadZone", "ST_Critical", "ST_NotSettled", "ST_Inaccurate",
+             "ST_Failed", "ST_Input"]
+    for i in range(300):
+        src, last = rng.randrange(16), rng.randrange(-128, 128)
+        cond, ec, wc = rng.randrange(128), rng.choice([0, 65535, rng.randrange(65536)]), \
+            rng.randrange(65536)
+        st, fr = codec.pack_status(src, last, cond, ec, wc)
+        assert st == 0
+        values = {"ST_Crc": 0, "ST_Counter": i % 16, "ST_Source": src, "ST_LastStatus": last,
+                  "ST_Reserved": 0, "ST_ErrCount": ec, "ST_WarnCount": wc}
+        values.update({n: (cond >> k) & 1 for k, n in enumerate(names)})
+        ref = e2e.seal(msg.frame_id, DB.encode_message("GK_STATUS", values, strict=True))
+        assert fr.data == ref
+        st2, d = codec.unpack(fr.id, fr.data)
+        assert st2 == 0 and (d["source"], d["last_status"], d["cond"], d["err_count"],
+                             d["warn_count"]) == (src, last, cond, ec, wc)
+
+
+def test_unpack_error_codes_through_binding():
+    codec = cf.FrameCodec("double")
+    st, fr = codec.pack("tfg_rate", 100.0, 1.0)
+    bad_crc = bytes([fr.data[0] ^ 0x80]) + fr.data[1:]
+    assert codec.unpack(fr.id, bad_crc)[0] == cf.STATUS["E_CRC"]
+    assert codec.unpack(fr.id, fr.data[:7])[0] == cf.STATUS["E_DLC"]
+    assert codec.unpack(0x7FF, fr.data)[0] == cf.STATUS["E_ID"]
+    assert codec.unpack(fr.id, fr.data, extended=True)[0] == cf.STATUS["E_ID"]
+    assert codec.unpack(fr.id, fr.data)[0] == 0
+    st, d = codec.unpack(fr.id, fr.data)
+    assert st == cf.STATUS["E_COUNTER"] and d["seq"] == "repeated" and d["a"] == 100.0
+    # a frame sealed by the Python CRC is accepted by C: the two agree on the definition
+    forged = e2e.seal(fr.id, bytes([0, 0x01]) + fr.data[2:])
+    st, d = codec.unpack(fr.id, forged)
+    assert st == 0 and d["seq"] == "ok" and d["counter"] == 1
