@@ -1,0 +1,548 @@
+#!/usr/bin/env python3
+"""Firmware reports for the Cortex-M builds of libgyrokit (standard library only).
+
+  fw_report.py check --target NAME:DIR ...   mechanical library rules (exit 1 on violation)
+  fw_report.py size  --target NAME:DIR ...   text/data/bss per module, linked flash, sizeof
+  fw_report.py stack --target NAME:DIR ...   frame per function, worst case per public call
+
+DIR is build/target/<name>: lib/*.o with GCC's -fstack-usage (.su) and -fcallgraph-info=su (.ci)
+files next to them, probe.elf/probe.map (every library function kept, libm/libgcc linked in).
+
+Stack model. The frame of a library function is GCC's own figure (.ci label = .su value: the
+bytes the function's prologue reserves, including saved registers). Functions outside the
+library (libm, libgcc, libc) come without .su files, so their frames and calls are recovered
+from the disassembly of probe.elf: every push/stmdb/vpush/`str ..., [sp, #-n]!`/sub sp in the
+function body is summed (an upper bound when several paths push differently), every bl/blx
+to a symbol and every b/b.w to another function's entry (a tail call, counted conservatively as
+a nested call) is an edge; `blx rN`/`bx rN` other than returns is an indirect call and is
+reported. The same disassembly is run on the library functions to cross-check it against GCC.
+Worst-case depth of f = frame(f) + max over callees g of depth(g); a cycle (recursion) makes it
+unbounded and is an error inside lib/.
+"""
+import argparse
+import glob
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+FORBIDDEN = {
+    # heap
+    "malloc", "calloc", "realloc", "free", "aligned_alloc", "posix_memalign", "memalign",
+    "valloc", "_malloc_r", "_free_r", "_calloc_r", "_realloc_r", "sbrk", "_sbrk", "_sbrk_r",
+    "alloca", "__builtin_alloca",
+    # stdio
+    "printf", "fprintf", "sprintf", "snprintf", "vprintf", "vfprintf", "vsprintf", "vsnprintf",
+    "puts", "fputs", "putchar", "fputc", "putc", "fwrite", "fread", "fopen", "fclose", "fflush",
+    "perror", "scanf", "sscanf", "fscanf", "getchar", "_printf_r", "_vfprintf_r", "_puts_r",
+    "_impure_ptr", "stdout", "stderr", "stdin", "__sf",
+    # process control, non-local jumps, assertions
+    "exit", "_exit", "_Exit", "abort", "atexit", "__assert_func", "__assert_fail",
+    "setjmp", "longjmp", "signal", "raise",
+}
+
+
+def sh(cmd):
+    return subprocess.run(cmd, check=True, stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE).stdout.decode("utf-8", "replace")
+
+
+def targets(args):
+    out = []
+    for spec in args.target:
+        name, d = spec.split(":", 1)
+        objs = sorted(glob.glob(os.path.join(d, "lib", "*.o")))
+        out.append((name, d, objs))
+    return out
+
+
+# ---------------------------------------------------------------- call graph from .ci files
+CI_NODE = re.compile(r'node: \{ title: "([^"]+)" label: "([^"]*)"(.*?)\}')
+CI_EDGE = re.compile(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"')
+CI_BYTES = re.compile(r"\\n(\d+) bytes \(([^)]*)\)")
+
+
+def read_ci(objs):
+    """Returns (frames{title: (bytes, qualifier, label_location)}, edges{title: set}, externals)."""
+    frames, edges, ext = {}, {}, set()
+    for o in objs:
+        ci = o[:-2] + ".ci"
+        if not os.path.exists(ci):
+            raise SystemExit("fw_report: %s missing (compile with -fcallgraph-info=su)" % ci)
+        text = open(ci).read()
+        for m in CI_NODE.finditer(text):
+            title, label, rest = m.group(1), m.group(2), m.group(3)
+            b = CI_BYTES.search(label)
+            if b:
+                loc = label.split("\\n")[1] if "\\n" in label else ""
+                frames[title] = (int(b.group(1)), b.group(2), loc)
+            elif "ellipse" in rest:
+                ext.add(title)
+        for m in CI_EDGE.finditer(text):
+            edges.setdefault(m.group(1), set()).add(m.group(2))
+    ext -= set(frames)
+    return frames, edges, ext
+
+
+# ---------------------------------------------------------------- disassembly of probe.elf
+FUNC_HDR = re.compile(r"^([0-9a-f]+) <([^>]+)>:\s*$")
+INSN = re.compile(r"^\s*([0-9a-f]+):\s+(?:[0-9a-f]{4}(?: [0-9a-f]{4})?\s+)?([a-z][\w.]*)\s*(.*)$")
+REGLIST = re.compile(r"\{([^}]*)\}")
+
+
+def count_regs(lst):
+    n = 0
+    for part in lst.split(","):
+        part = part.strip()
+        if not part:
+            continue
+        if "-" in part:
+            a, b = part.split("-")
+            n += int(b.strip()[1:]) - int(a.strip()[1:]) + 1
+        else:
+            n += 1
+    return n
+
+
+def disasm(prefix, elf):
+    """Returns {func: {"frame": bytes, "calls": set, "indirect": bool, "dynamic": bool}}."""
+    text = sh([prefix + "objdump", "-d", "--no-show-raw-insn", elf])
+    funcs, cur = {}, None
+    for line in text.splitlines():
+        h = FUNC_HDR.match(line)
+        if h:
+            cur = h.group(2)
+            funcs.setdefault(cur, {"frame": 0, "calls": set(), "indirect": False,
+                                   "dynamic": False})
+            continue
+        if cur is None:
+            continue
+        m = INSN.match(line)
+        if not m:
+            continue
+        mn, ops = m.group(2), m.group(3)
+        f = funcs[cur]
+        base = mn.split(".")[0]
+        if base in ("push", "vpush") or (base in ("stmdb", "stmfd") and ops.startswith("sp!")):
+            r = REGLIST.search(ops)
+            if r:
+                regs = count_regs(r.group(1))
+                wide = 8 if "d" in r.group(1).split(",")[0].strip()[:1] else 4
+                f["frame"] += regs * wide
+        elif base in ("sub", "subw") and re.match(r"sp,\s*(sp,\s*)?#", ops):
+            f["frame"] += int(re.search(r"#(\d+)", ops).group(1))
+        elif base in ("sub", "subw") and re.match(r"sp,\s*(sp,\s*)?r", ops):
+            f["dynamic"] = True
+        elif base.startswith("str") and re.search(r"\[sp, #-(\d+)\]!", ops):
+            f["frame"] += int(re.search(r"\[sp, #-(\d+)\]!", ops).group(1))
+        elif base in ("bl", "blx"):
+            t = re.search(r"<([^>+]+)>", ops)
+            if t:
+                f["calls"].add(t.group(1))
+            elif base == "blx":
+                f["indirect"] = True
+        elif base in ("b", "bx") or re.match(r"b(eq|ne|cs|cc|hs|lo|mi|pl|vs|vc|hi|ls|ge|lt|gt|le)$",
+                                             base):
+            t = re.search(r"<([^>]+)>", ops)
+            if t and "+" not in t.group(1) and t.group(1) != cur:
+                f["calls"].add(t.group(1))  # tail call to another function's entry
+            elif base == "bx" and not ops.startswith("lr"):
+                f["indirect"] = True
+    return funcs
+
+
+# ---------------------------------------------------------------- graph evaluation
+def find_cycles(nodes, succ):
+    """Tarjan's SCC without recursion: returns the list of cycles (SCCs with a loop)."""
+    index, low, onstack, stack, sccs = {}, {}, set(), [], []
+    counter = [0]
+    for root in nodes:
+        if root in index:
+            continue
+        work = [(root, iter(sorted(succ.get(root, ()))))]
+        index[root] = low[root] = counter[0]
+        counter[0] += 1
+        stack.append(root)
+        onstack.add(root)
+        while work:
+            v, it = work[-1]
+            advanced = False
+            for w in it:
+                if w not in index:
+                    index[w] = low[w] = counter[0]
+                    counter[0] += 1
+                    stack.append(w)
+                    onstack.add(w)
+                    work.append((w, iter(sorted(succ.get(w, ())))))
+                    advanced = True
+                    break
+                if w in onstack:
+                    low[v] = min(low[v], index[w])
+            if advanced:
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[v])
+            if low[v] == index[v]:
+                comp = []
+                while True:
+                    w = stack.pop()
+                    onstack.discard(w)
+                    comp.append(w)
+                    if w == v:
+                        break
+                if len(comp) > 1 or v in succ.get(v, ()):
+                    sccs.append(sorted(comp))
+    return sccs
+
+
+def worst_depth(start, frame, succ, cyclic):
+    """Longest weighted path from start (iterative DFS with memo); None if a cycle is reachable."""
+    memo = {}
+    stack = [(start, False)]
+    while stack:
+        v, done = stack.pop()
+        if v in memo:
+            continue
+        if v in cyclic:
+            memo[v] = (None, [v])
+            continue
+        kids = sorted(succ.get(v, ()))
+        if not done:
+            stack.append((v, True))
+            stack.extend((k, False) for k in kids if k not in memo)
+            continue
+        best, path = 0, []
+        for k in kids:
+            d, p = memo.get(k, (0, [k]))
+            if d is None:
+                best, path = None, p
+                break
+            if d > best:
+                best, path = d, p
+        memo[v] = (None, [v] + path) if best is None else (frame.get(v, 0) + best, [v] + path)
+    return memo[start]
+
+
+def build_graph(prefix, d, objs):
+    frames, edges, ext = read_ci(objs)
+    dis = disasm(prefix, os.path.join(d, "probe.elf"))
+    # map .ci titles "lib/x.c:static_fn" to the bare symbol for the disassembly cross-check
+    bare = {t: t.split(":")[-1] for t in frames}
+    frame = {t: v[0] for t, v in frames.items()}
+    succ = {t: set(s) for t, s in edges.items()}
+    notes = {"indirect": set(), "dynamic": set(), "unknown": set()}
+    for t, v in frames.items():
+        if "dynamic" in v[1]:
+            notes["dynamic"].add(t)
+    for t, s in edges.items():
+        if "__indirect_call" in s:
+            notes["indirect"].add(t)
+    # external closure from the disassembly
+    todo = sorted(ext)
+    seen = set(frames)
+    while todo:
+        e = todo.pop()
+        if e in seen:
+            continue
+        seen.add(e)
+        if e == "__indirect_call":
+            frame[e] = 0
+            continue
+        info = dis.get(e)
+        if info is None:
+            notes["unknown"].add(e)
+            frame[e] = 0
+            continue
+        frame[e] = info["frame"]
+        succ[e] = set(info["calls"])
+        if info["indirect"]:
+            notes["indirect"].add(e)
+        if info["dynamic"]:
+            notes["dynamic"].add(e)
+        todo.extend(info["calls"])
+    # cross-check: disassembly frame vs GCC frame for library functions present in probe.elf
+    mism = []
+    for t, v in frames.items():
+        info = dis.get(bare[t])
+        if info is not None and info["frame"] != v[0]:
+            mism.append((t, v[0], info["frame"]))
+    return frames, frame, succ, ext, notes, mism
+
+
+def public_functions(prefix, objs):
+    out = []
+    for line in sh([prefix + "nm", "-g", "--defined-only"] + objs).splitlines():
+        p = line.split()
+        if len(p) == 3 and p[1] == "T":
+            out.append(p[2])
+    return sorted(set(out))
+
+
+# ---------------------------------------------------------------- commands
+def cmd_check(args):
+    bad = False
+    for name, d, objs in targets(args):
+        if not objs:
+            print("check %s: no library objects in %s" % (name, d))
+            return 1
+        problems = []
+        for o in objs:
+            und = {l.split()[-1] for l in sh([args.prefix + "nm", "-u", o]).splitlines() if l.strip()}
+            hit = sorted(und & FORBIDDEN)
+            if hit:
+                problems.append("%s references %s" % (os.path.basename(o), ", ".join(hit)))
+            soft_d = sorted(s for s in und if re.match(r"__aeabi_(d|l2d|ul2d|i2d|ui2d|f2d)", s))
+            if name == "m4f" and soft_d:
+                print("  note %s: %s calls software double-precision helpers %s" %
+                      (name, os.path.basename(o), ", ".join(soft_d)))
+        sz = sh([args.prefix + "size", "-A"] + objs)
+        cur = None
+        for line in sz.splitlines():
+            if line.endswith(":") or " :" in line:
+                cur = os.path.basename(line.split(" ")[0].rstrip(":"))
+                continue
+            p = line.split()
+            if len(p) >= 2 and p[1].isdigit() and int(p[1]) > 0 and (
+                    p[0].startswith(".data") or p[0].startswith(".bss") or p[0] == "COMMON"):
+                problems.append("%s has mutable global state: %s %s bytes" % (cur, p[0], p[1]))
+        frames, frame, succ, ext, notes, mism = build_graph(args.prefix, d, objs)
+        lib_nodes = set(frames)
+        lib_succ = {k: {x for x in v if x in lib_nodes} for k, v in succ.items() if k in lib_nodes}
+        for c in find_cycles(sorted(lib_nodes), lib_succ):
+            problems.append("recursion in lib/: " + " -> ".join(c))
+        for t in sorted(notes["dynamic"] & lib_nodes):
+            problems.append("dynamic stack (VLA/alloca) in %s" % t)
+        status = "clean" if not problems else "VIOLATIONS"
+        print("check %s: %d objects, %d functions: %s (forbidden symbols, .data/.bss, "
+              "dynamic frames, recursion)" % (name, len(objs), len(lib_nodes), status))
+        for p in problems:
+            print("  ERROR " + p)
+        for t in sorted(notes["indirect"] & lib_nodes):
+            print("  note: indirect call in %s (stack bound does not cover the callee)" % t)
+        bad = bad or bool(problems)
+    return 1 if bad else 0
+
+
+def parse_map(path):
+    """Sizes of allocated input sections in probe.map, grouped by origin."""
+    groups = {}
+    sect_re = re.compile(r"^\s*(\.[\w.]+)?\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)\s+(\S+)$")
+    out_sec = None
+    pending = None
+    for line in open(path):
+        line = line.rstrip("\n")
+        if re.match(r"^\.(text|data|bss|init_array|ARM\.exidx|ARM\.extab)\b", line):
+            out_sec = line.split()[0]
+        elif re.match(r"^\.\S+", line) or line.startswith("/DISCARD/"):
+            out_sec = None
+        if out_sec is None:
+            continue
+        if re.match(r"^ \.[\w.]+$", line):
+            pending = line.strip()
+            continue
+        m = sect_re.match(line if pending is None else " " + pending + line)
+        pending = None
+        if not m or m.group(1) is None:
+            continue
+        size = int(m.group(3), 16)
+        origin = m.group(4)
+        if "libgyrokit.a" in origin:
+            g = "libgyrokit"
+        elif "libm.a" in origin:
+            g = "libm"
+        elif "libgcc.a" in origin:
+            g = "libgcc"
+        elif "libc.a" in origin or "libg.a" in origin or "rdimon" in origin:
+            g = "libc"
+        else:
+            g = "startup/probe"
+        key = "flash" if out_sec in (".text", ".ARM.exidx", ".ARM.extab", ".init_array") else (
+            "data" if out_sec == ".data" else "bss")
+        groups.setdefault(g, {"flash": 0, "data": 0, "bss": 0})[key] += size
+    return groups
+
+
+STRUCT_RE = re.compile(r"\b(typedef\s+)?struct\s+(\w+)?\s*\{")
+INIT_RE = re.compile(r"\b\w+\s+(gk_\w+_init\w*)\s*\(\s*(?:struct\s+)?(\w+)\s*\*")
+
+
+def public_structs(incdir):
+    """(type expressions, instance type names) defined in the public headers."""
+    types, inst = [], set()
+    for h in sorted(glob.glob(os.path.join(incdir, "gyrokit", "*.h"))):
+        text = open(h).read()
+        text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+        text = re.sub(r"//[^\n]*", "", text)
+        for m in STRUCT_RE.finditer(text):
+            depth, i = 0, m.end() - 1
+            while i < len(text):
+                if text[i] == "{":
+                    depth += 1
+                elif text[i] == "}":
+                    depth -= 1
+                    if depth == 0:
+                        break
+                i += 1
+            tail = re.match(r"\s*(\w+)\s*;", text[i + 1:])
+            if m.group(1) and tail:
+                types.append((tail.group(1), tail.group(1), os.path.basename(h)))
+            elif m.group(2):
+                types.append(("struct " + m.group(2), m.group(2), os.path.basename(h)))
+        for m in INIT_RE.finditer(text):
+            inst.add(m.group(2))
+    # a type declared twice (typedef + tag) appears once
+    uniq, seen = [], set()
+    for t in types:
+        if t[1] not in seen:
+            seen.add(t[1])
+            uniq.append(t)
+    return uniq, inst
+
+
+def sizeofs(prefix, cpu, types):
+    """sizeof of each type, measured by the cross compiler: one object per header holding a
+    char array of sizeof(T) per type; nm -S prints the array sizes. Nothing is run."""
+    res = {}
+    by_header = {}
+    for i, (expr, _n, h) in enumerate(types):
+        by_header.setdefault(h, []).append(i)
+    with tempfile.TemporaryDirectory() as tmp:
+        for h, idx in sorted(by_header.items()):
+            src = ['#include "gyrokit/%s"' % h]
+            for i in idx:
+                src.append("const unsigned char gk_sizeof_%d[sizeof(%s)] = {0};" % (i, types[i][0]))
+            c = os.path.join(tmp, "sz.c")
+            o = os.path.join(tmp, "sz.o")
+            open(c, "w").write("\n".join(src) + "\n")
+            p = subprocess.run([prefix + "gcc"] + cpu.split() +
+                               ["-std=c99", "-Iinclude", "-c", c, "-o", o],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+            if p.returncode != 0:
+                print("  note: include/gyrokit/%s does not compile on its own; its structs "
+                      "are not measured" % h)
+                continue
+            for line in sh([prefix + "nm", "-S", o]).splitlines():
+                q = line.split()
+                if len(q) == 4 and q[3].startswith("gk_sizeof_"):
+                    res[types[int(q[3][10:])][1]] = int(q[1], 16)
+    return res
+
+
+def cmd_size(args):
+    bad = False
+    rows = {}
+    for name, d, objs in targets(args):
+        print("== size %s (-Os): per module (bytes; flash = text + data)" % name)
+        out = sh([args.prefix + "size"] + objs)
+        tot = [0, 0, 0]
+        print("  %-22s %8s %6s %6s %8s" % ("module", "text", "data", "bss", "flash"))
+        for line in out.splitlines()[1:]:
+            p = line.split()
+            t, da, b = int(p[0]), int(p[1]), int(p[2])
+            tot = [tot[0] + t, tot[1] + da, tot[2] + b]
+            print("  %-22s %8d %6d %6d %8d" % (os.path.basename(p[5]), t, da, b, t + da))
+        print("  %-22s %8d %6d %6d %8d" % ("TOTAL libgyrokit", tot[0], tot[1], tot[2],
+                                           tot[0] + tot[1]))
+        groups = parse_map(os.path.join(d, "probe.map"))
+        print("  linked, every public function kept (--gc-sections), by origin:")
+        for g in ("libgyrokit", "libm", "libgcc", "libc", "startup/probe"):
+            if g in groups:
+                v = groups[g]
+                print("    %-14s flash %7d  data %5d  bss %5d" % (g, v["flash"], v["data"], v["bss"]))
+        lib_flash = tot[0] + tot[1]
+        deps = sum(groups.get(g, {}).get("flash", 0) for g in ("libgyrokit", "libm", "libgcc"))
+        rows[name] = (lib_flash, deps)
+        if name == "m4f":
+            verdict = "PASS" if lib_flash <= args.flash_limit else "FAIL"
+            print("  flash budget (M4F): libgyrokit %d B <= %d B: %s; with the libm/libgcc "
+                  "code it pulls in: %d B%s" % (lib_flash, args.flash_limit, verdict, deps,
+                                               "" if deps <= args.flash_limit else " (over)"))
+            bad = bad or verdict == "FAIL"
+    types, inst = public_structs("include")
+    cpus = {"m4f": args.cpu_m4f, "m7": args.cpu_m7}
+    res = {n: sizeofs(args.prefix, cpus[n], types) for n in cpus if cpus[n]}
+    print("== sizeof of the public structs (bytes; instance = first argument of a *_init)")
+    print("  %-28s %-12s %6s %6s  %s" % ("type", "header", "m4f", "m7", "check"))
+    for expr, n, h in types:
+        a = res.get("m4f", {}).get(n)
+        b = res.get("m7", {}).get(n)
+        if n in inst:
+            # The budget is the M4F float build's (the MCU class it is meant for); the M7
+            # double build is reported against the same figure for information.
+            ok4 = a is None or a <= args.struct_limit
+            ok7 = b is None or b <= args.struct_limit
+            chk = "instance <= %d: m4f %s, m7 %s" % (args.struct_limit, "PASS" if ok4 else "FAIL",
+                                                     "ok" if ok7 else "over (double build)")
+            bad = bad or not ok4
+        else:
+            chk = "-"
+        print("  %-28s %-12s %6s %6s  %s" % (n, h, a, b, chk))
+    return 1 if bad else 0
+
+
+def cmd_stack(args):
+    bad = False
+    for name, d, objs in targets(args):
+        frames, frame, succ, ext, notes, mism = build_graph(args.prefix, d, objs)
+        print("== stack %s: GCC -fstack-usage, bytes per function (static frame)" % name)
+        for t in sorted(frames, key=lambda x: (frames[x][2], x)):
+            print("  %-44s %5d  %-8s %s" % (t.split(":")[-1], frames[t][0], frames[t][1],
+                                           frames[t][2]))
+        cyc = set()
+        for c in find_cycles(sorted(frame), succ):
+            cyc.update(c)
+            where = "lib/" if any(x in frames for x in c) else "external code"
+            print("  RECURSION (%s): %s" % (where, " -> ".join(c)))
+            if where == "lib/":
+                bad = True
+        if mism:
+            print("  disassembly cross-check: %d frame(s) differ from GCC's: %s" % (
+                len(mism), ", ".join("%s gcc=%d dis=%d" % m for m in mism[:8])))
+        else:
+            print("  disassembly cross-check: frame of every library function in probe.elf "
+                  "equals GCC's .su figure")
+        ext_used = sorted(e for e in frame if e not in frames)
+        if ext_used:
+            print("  external callees (frame from disassembly): " + ", ".join(
+                "%s %d" % (e, frame[e]) for e in ext_used))
+        if notes["unknown"]:
+            print("  WARNING: no code found for %s (counted as 0)" % ", ".join(sorted(notes["unknown"])))
+        print("== stack %s: worst-case depth of each public function (bytes, limit %d)"
+              % (name, args.stack_limit))
+        for f in public_functions(args.prefix, objs):
+            dep, path = worst_depth(f, frame, succ, cyc)
+            flags = []
+            if any(p in notes["indirect"] for p in path):
+                flags.append("indirect call")
+            if dep is None:
+                verdict = "FAIL (unbounded: recursion)"
+                bad = True
+            elif dep > args.stack_limit:
+                verdict = "FAIL"
+                bad = True
+            else:
+                verdict = "ok"
+            print("  %-34s %6s  %-5s %s%s" % (f, "inf" if dep is None else dep, verdict,
+                                             " > ".join(p.split(":")[-1] for p in path),
+                                             (" [" + ", ".join(flags) + "]") if flags else ""))
+    return 1 if bad else 0
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("command", choices=["check", "size", "stack"])
+    ap.add_argument("--prefix", default="arm-none-eabi-")
+    ap.add_argument("--target", action="append", required=True)
+    ap.add_argument("--flash-limit", type=int, default=24576)
+    ap.add_argument("--struct-limit", type=int, default=256)
+    ap.add_argument("--stack-limit", type=int, default=512)
+    ap.add_argument("--cpu-m4f", default="")
+    ap.add_argument("--cpu-m7", default="")
+    args = ap.parse_args(argv)
+    return {"check": cmd_check, "size": cmd_size, "stack": cmd_stack}[args.command](args)
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
