@@ -548,10 +548,12 @@ class RomCoefficients:
         """Coefficients for physical time: omegas in rad/s, c21..c32 in 1/s^2 (per unit
         tip-deflection/gap), c1..c4 are invariant under the time scaling."""
         t2 = self.tau ** 2
+        z = 0.0  # "+ z" turns a signed zero (no DC voltage) into +0.0
         return {
             "omega1": self.omega1 * self.tau, "omega2": self.omega2 * self.tau,
             "c1": self.c1, "c2": self.c2, "c3": self.c3, "c4": self.c4,
-            "c21": self.c21 * t2, "c31": self.c31 * t2, "c22": self.c22 * t2, "c32": self.c32 * t2,
+            "c21": self.c21 * t2 + z, "c31": self.c31 * t2 + z, "c22": self.c22 * t2 + z,
+            "c32": self.c32 * t2 + z,
         }
 
 
