@@ -53,7 +53,7 @@ extern "C" {
 #endif
 
 /** Number of fixed-point steps of the amplitude (nonlinear-shift) correction. */
-#define GK_FM_NL_STEPS 4
+#define GK_FM_NL_STEPS 8
 
 /** Default dead-zone ratio eta. */
 #define GK_FM_DEFAULT_DEAD_ZONE_RATIO GK_R(0.5)

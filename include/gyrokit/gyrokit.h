@@ -2,5 +2,6 @@
 #ifndef GYROKIT_GYROKIT_H
 #define GYROKIT_GYROKIT_H
 #include "gyrokit/gk_common.h"
+#include "gyrokit/fm.h"
 #include "gyrokit/frame.h"
 #endif

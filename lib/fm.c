@@ -1,0 +1,621 @@
+/*
+ * fm.c - FM gyroscope: forward model of the two natural frequencies of the
+ * gyroscopic 2-DOF reduced-order model and closed-form rate estimator.
+ *
+ * All internal arithmetic is done on frequencies divided by a power of two
+ * close to max(omega1, omega2) ("scaled" units, exact scaling), so that the
+ * fourth powers of frequencies that appear in the inversion stay far from
+ * overflow and underflow in the float build.
+ *
+ * Forward (eq. 43 rewritten, see tools/docs/fm.md):
+ *   k1 = w1^2 + c2 x, k2 = w2^2 + c4 x, x = W^2, g = c1 c3
+ *   S  = k1 + k2 + g x
+ *   D  = S^2 - 4 k1 k2 = (k1 - k2)^2 + g x (2 (k1 + k2) + g x)   (no cancellation)
+ *   k1 - k2 = (w1 - w2)(w1 + w2) + (c2 - c4) x                    (no cancellation)
+ *   wn2^2 = (S + sqrt D)/2,  wn1^2 = 2 k1 k2 / (S + sqrt D)      (Vieta)
+ *   split = wn2 - wn1 = sqrt(D) / (wn1 + wn2)
+ *
+ * Inverse: split^2 = S - 2 sqrt(k1 k2); squaring gives a quadratic in x
+ *   qa x^2 + (qb0 - 2 sigma s^2) x + (|dw| - s)(|dw| + s)(sw - s)(sw + s) = 0
+ * solved with the cancellation-free pair of root formulas.
+ */
+#include <stddef.h>
+
+#include "gyrokit/fm.h"
+#include "gk_internal.h"
+
+#ifdef GK_REAL_FLOAT
+#define FM_FREXP(x, e) frexpf((x), (e))
+#else
+#define FM_FREXP(x, e) frexp((x), (e))
+#endif
+
+/* Rounding allowance (in units of the real type's epsilon) for the
+ * consistency tests; the forward model and the inversion each carry a few
+ * ulps, the measured frequencies one more. */
+#define FM_ROUND_ULPS GK_R(32.0)
+
+static gk_real fm_nan(void)
+{
+    return (gk_real)NAN;
+}
+
+static gk_real fm_fabs(gk_real x)
+{
+    return GK_FABS(x);
+}
+
+gk_status gk_fm_config_default(gk_fm_config *cfg)
+{
+    if (cfg == NULL) {
+        return GK_E_NULL;
+    }
+    cfg->omega1 = GK_R(0.0);
+    cfg->omega2 = GK_R(0.0);
+    cfg->c1 = GK_R(0.0);
+    cfg->c2 = GK_R(0.0);
+    cfg->c3 = GK_R(0.0);
+    cfg->c4 = GK_R(0.0);
+    cfg->c21 = GK_R(0.0);
+    cfg->c31 = GK_R(0.0);
+    cfg->c22 = GK_R(0.0);
+    cfg->c32 = GK_R(0.0);
+    cfg->dead_zone_ratio = GK_FM_DEFAULT_DEAD_ZONE_RATIO;
+    cfg->freq_tol = GK_R(0.0);
+    return GK_OK;
+}
+
+gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
+{
+    gk_fm t;
+    int e = 0;
+    gk_real wmax, eta, dc, w1sq, w2sq, xc1, xc2;
+
+    if (fm == NULL || cfg == NULL) {
+        return GK_E_NULL;
+    }
+    if (!gk_finite(cfg->omega1) || !gk_finite(cfg->omega2) || !gk_finite(cfg->c1) ||
+        !gk_finite(cfg->c2) || !gk_finite(cfg->c3) || !gk_finite(cfg->c4) ||
+        !gk_finite(cfg->c21) || !gk_finite(cfg->c31) || !gk_finite(cfg->c22) ||
+        !gk_finite(cfg->c32) || !gk_finite(cfg->dead_zone_ratio) ||
+        !gk_finite(cfg->freq_tol)) {
+        return GK_E_INVALID;
+    }
+    if (!(cfg->omega1 > GK_R(0.0)) || !(cfg->omega2 > GK_R(0.0)) ||
+        !(cfg->c1 > GK_R(0.0)) || !(cfg->c3 > GK_R(0.0)) || cfg->freq_tol < GK_R(0.0)) {
+        return GK_E_CONFIG;
+    }
+    eta = cfg->dead_zone_ratio;
+    if (eta == GK_R(0.0)) {
+        eta = GK_FM_DEFAULT_DEAD_ZONE_RATIO; /* 0 selects the default */
+    }
+    if (!(eta > GK_R(0.0)) || !(eta < GK_R(1.0))) {
+        return GK_E_CONFIG;
+    }
+
+    wmax = cfg->omega1 > cfg->omega2 ? cfg->omega1 : cfg->omega2;
+    (void)FM_FREXP(wmax, &e); /* wmax = m * 2^e, m in [0.5, 1) */
+    t.scale = GK_LDEXP(GK_R(1.0), e);
+    t.inv_scale = GK_LDEXP(GK_R(1.0), -e);
+    if (!gk_finite(t.scale) || !gk_finite(t.inv_scale) || !(t.inv_scale > GK_R(0.0))) {
+        return GK_E_CONFIG;
+    }
+    t.w1 = cfg->omega1 * t.inv_scale;
+    t.w2 = cfg->omega2 * t.inv_scale;
+    /* the smaller frequency must not underflow to a loss of precision */
+    if (t.w1 < GK_R(1e-15) || t.w2 < GK_R(1e-15)) {
+        return GK_E_CONFIG;
+    }
+    t.dw = t.w1 - t.w2;
+    t.sw = t.w1 + t.w2;
+    w1sq = t.w1 * t.w1;
+    w2sq = t.w2 * t.w2;
+    t.sum0 = w1sq + w2sq;
+    t.c2 = cfg->c2;
+    t.c4 = cfg->c4;
+    t.g = cfg->c1 * cfg->c3;
+    t.sqrt_g = GK_SQRT(t.g);
+    t.sigma = t.c2 + t.c4 + t.g;
+    dc = t.c2 - t.c4;
+    t.qa = dc * dc + t.g * (GK_R(2.0) * (t.c2 + t.c4) + t.g);
+    t.qb0 = GK_R(2.0) * (t.dw * t.sw * dc + t.g * t.sum0);
+
+    /* critical rate^2: the smallest x with k1 = 0 or k2 = 0 */
+    xc1 = (t.c2 < GK_R(0.0)) ? w1sq / (-t.c2) : GK_R(-1.0);
+    xc2 = (t.c4 < GK_R(0.0)) ? w2sq / (-t.c4) : GK_R(-1.0);
+    if (xc1 >= GK_R(0.0) && (xc2 < GK_R(0.0) || xc1 <= xc2)) {
+        t.x_crit = xc1; /* k1 = 0 there, wn1 = 0, wn2^2 = S = k2 + g x */
+        t.s_crit = GK_SQRT(w2sq + t.c4 * xc1 + t.g * xc1);
+    } else if (xc2 >= GK_R(0.0)) {
+        t.x_crit = xc2;
+        t.s_crit = GK_SQRT(w1sq + t.c2 * xc2 + t.g * xc2);
+    } else {
+        t.x_crit = GK_R(-1.0);
+        t.s_crit = GK_R(-1.0);
+    }
+    t.c21s = cfg->c21 * t.inv_scale * t.inv_scale;
+    t.c31s = cfg->c31 * t.inv_scale * t.inv_scale;
+    t.c22s = cfg->c22 * t.inv_scale * t.inv_scale;
+    t.c32s = cfg->c32 * t.inv_scale * t.inv_scale;
+    t.eta = eta;
+    t.tol = cfg->freq_tol * t.inv_scale;
+    if (!gk_finite(t.g) || !gk_finite(t.qa) || !gk_finite(t.qb0) || !gk_finite(t.sigma) ||
+        !gk_finite(t.x_crit) || !gk_finite(t.s_crit) || !gk_finite(t.c21s) ||
+        !gk_finite(t.c31s) || !gk_finite(t.c22s) || !gk_finite(t.c32s) || !gk_finite(t.tol) ||
+        !(t.g > GK_R(0.0))) {
+        return GK_E_CONFIG;
+    }
+    t.magic = GK_MAGIC_FM;
+    *fm = t;
+    return GK_OK;
+}
+
+static gk_status fm_check(const gk_fm *fm)
+{
+    if (fm == NULL) {
+        return GK_E_NULL;
+    }
+    if (fm->magic != GK_MAGIC_FM) {
+        return GK_E_NOT_INIT;
+    }
+    return GK_OK;
+}
+
+/* Forward model at scaled rate^2 x >= 0. Writes the scaled frequencies and
+ * the split, plus sqrt(k1), sqrt(k2) on request (for the sensitivity). */
+static gk_status fm_eval(const gk_fm *fm, gk_real x, gk_real *lo, gk_real *hi, gk_real *split)
+{
+    gk_real k1, k2, gx, dk, d, s, rd, hi2, lo2, l, h;
+
+    if (fm->x_crit >= GK_R(0.0) && x >= fm->x_crit) {
+        return GK_E_CRITICAL;
+    }
+    k1 = fm->w1 * fm->w1 + fm->c2 * x;
+    k2 = fm->w2 * fm->w2 + fm->c4 * x;
+    if (!(k1 > GK_R(0.0)) || !(k2 > GK_R(0.0))) {
+        return GK_E_CRITICAL; /* rounding at the critical point */
+    }
+    gx = fm->g * x;
+    dk = fm->dw * fm->sw + (fm->c2 - fm->c4) * x;
+    d = dk * dk + gx * (GK_R(2.0) * (k1 + k2) + gx);
+    s = k1 + k2 + gx;
+    rd = GK_SQRT(d);
+    hi2 = GK_R(0.5) * (s + rd);
+    lo2 = (GK_R(2.0) * k1) * k2 / (s + rd);
+    l = GK_SQRT(lo2);
+    h = GK_SQRT(hi2);
+    if (!gk_finite(h) || !gk_finite(l) || !gk_finite(rd) || !(h > GK_R(0.0))) {
+        return GK_E_OVERFLOW;
+    }
+    *lo = l;
+    *hi = h;
+    *split = rd / (l + h);
+    return GK_OK;
+}
+
+/* d split / d W at scaled rate^2 x (dimensionless). Requires k1, k2 > 0. */
+static gk_real fm_sens(const gk_fm *fm, gk_real x)
+{
+    gk_real k1 = fm->w1 * fm->w1 + fm->c2 * x;
+    gk_real k2 = fm->w2 * fm->w2 + fm->c4 * x;
+    gk_real sk1 = GK_SQRT(k1);
+    gk_real sk2 = GK_SQRT(k2);
+    gk_real dk = fm->dw * fm->sw + (fm->c2 - fm->c4) * x;
+    gk_real d0 = dk / (sk1 + sk2);                       /* sqrt(k1) - sqrt(k2) */
+    gk_real fp = fm->g + d0 * (fm->c2 / sk1 - fm->c4 / sk2); /* dF/dx, F = split^2 */
+    gk_real t;
+
+    if (x > GK_R(0.0)) {
+        /* split = sqrt(d0^2 + g x); d split/dW = sqrt(x) F'(x) / split */
+        t = d0 / GK_SQRT(x);
+        return fp / GK_SQRT(t * t + fm->g);
+    }
+    return (d0 == GK_R(0.0)) ? fp / fm->sqrt_g : GK_R(0.0);
+}
+
+gk_status gk_fm_forward(const gk_fm *fm, gk_real rate, gk_real *wn1, gk_real *wn2)
+{
+    gk_real r, lo = GK_R(0.0), hi = GK_R(0.0), sp = GK_R(0.0);
+    gk_status st = fm_check(fm);
+
+    if (st != GK_OK) {
+        return st;
+    }
+    if (wn1 == NULL || wn2 == NULL) {
+        return GK_E_NULL;
+    }
+    if (!gk_finite(rate)) {
+        return GK_E_INVALID;
+    }
+    r = rate * fm->inv_scale;
+    st = fm_eval(fm, r * r, &lo, &hi, &sp);
+    if (st != GK_OK) {
+        *wn1 = fm_nan();
+        *wn2 = fm_nan();
+        return st;
+    }
+    *wn1 = lo * fm->scale;
+    *wn2 = hi * fm->scale;
+    return GK_OK;
+}
+
+gk_status gk_fm_split(const gk_fm *fm, gk_real rate, gk_real *split, gk_real *sens)
+{
+    gk_real r, x, lo = GK_R(0.0), hi = GK_R(0.0), sp = GK_R(0.0);
+    gk_status st = fm_check(fm);
+
+    if (st != GK_OK) {
+        return st;
+    }
+    if (split == NULL) {
+        return GK_E_NULL;
+    }
+    if (!gk_finite(rate)) {
+        return GK_E_INVALID;
+    }
+    r = rate * fm->inv_scale;
+    x = r * r;
+    st = fm_eval(fm, x, &lo, &hi, &sp);
+    if (st != GK_OK) {
+        return st;
+    }
+    *split = (rate < GK_R(0.0) ? -sp : sp) * fm->scale;
+    if (sens != NULL) {
+        *sens = fm_sens(fm, x);
+    }
+    return GK_OK;
+}
+
+/* relative nonlinear shift coefficient lambda (per unit amplitude^2) at x */
+static gk_status fm_lambda(const gk_fm *fm, gk_real x, gk_real *lam)
+{
+    gk_real k1 = fm->w1 * fm->w1 + fm->c2 * x;
+
+    if (!(k1 > GK_R(0.0))) {
+        return GK_E_CRITICAL;
+    }
+    *lam = (GK_R(9.0) * fm->c31s * k1 - GK_R(10.0) * fm->c21s * fm->c21s) /
+           (GK_R(24.0) * k1 * k1);
+    return GK_OK;
+}
+
+gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, gk_real gamma,
+                           gk_real *wn1, gk_real *wn2)
+{
+    gk_real r, x, lo = GK_R(0.0), hi = GK_R(0.0), sp = GK_R(0.0), lam = GK_R(0.0), f;
+    gk_status st = fm_check(fm);
+
+    if (st != GK_OK) {
+        return st;
+    }
+    if (wn1 == NULL || wn2 == NULL) {
+        return GK_E_NULL;
+    }
+    if (!gk_finite(rate) || !gk_finite(gamma)) {
+        return GK_E_INVALID;
+    }
+    if (gamma < GK_R(0.0)) {
+        return GK_E_RANGE;
+    }
+    r = rate * fm->inv_scale;
+    x = r * r;
+    st = fm_eval(fm, x, &lo, &hi, &sp);
+    if (st == GK_OK) {
+        st = fm_lambda(fm, x, &lam);
+    }
+    if (st != GK_OK) {
+        *wn1 = fm_nan();
+        *wn2 = fm_nan();
+        return st;
+    }
+    f = GK_R(1.0) + lam * gamma * gamma;
+    if (!(f > GK_R(0.0)) || !gk_finite(f)) {
+        return GK_E_RANGE;
+    }
+    *wn1 = lo * f * fm->scale;
+    *wn2 = hi * f * fm->scale;
+    return GK_OK;
+}
+
+gk_status gk_fm_critical_rate(const gk_fm *fm, gk_real *rate_crit)
+{
+    gk_status st = fm_check(fm);
+
+    if (st != GK_OK) {
+        return st;
+    }
+    if (rate_crit == NULL) {
+        return GK_E_NULL;
+    }
+    *rate_crit = (fm->x_crit >= GK_R(0.0)) ? GK_SQRT(fm->x_crit) * fm->scale : GK_REAL_MAX;
+    return GK_OK;
+}
+
+/* ---- inversion ---------------------------------------------------------- */
+
+/* Roots of qa x^2 + b x + c0 = 0 for the scaled split s >= 0. Returns the
+ * number of real roots written to xr[0..1]. */
+static int fm_roots(const gk_fm *fm, gk_real s, gk_real xr[2])
+{
+    gk_real s2 = s * s;
+    gk_real adw = fm_fabs(fm->dw);
+    gk_real b = fm->qb0 - GK_R(2.0) * fm->sigma * s2;
+    gk_real c0 = ((adw - s) * (adw + s)) * ((fm->sw - s) * (fm->sw + s));
+    gk_real disc, rq, q, tiny;
+
+    if (fm->qa == GK_R(0.0)) {
+        if (b == GK_R(0.0)) {
+            return 0;
+        }
+        xr[0] = -c0 / b;
+        return 1;
+    }
+    disc = b * b - GK_R(4.0) * fm->qa * c0;
+    if (disc < GK_R(0.0)) {
+        tiny = FM_ROUND_ULPS * GK_REAL_EPSILON * (b * b + fm_fabs(GK_R(4.0) * fm->qa * c0));
+        if (disc < -tiny) {
+            return 0;
+        }
+        disc = GK_R(0.0);
+    }
+    rq = GK_SQRT(disc);
+    q = GK_R(-0.5) * (b + GK_COPYSIGN(rq, b));
+    if (q == GK_R(0.0)) {
+        xr[0] = GK_R(0.0); /* b = 0 and disc = 0: c0 = 0, double root 0 */
+        return 1;
+    }
+    xr[0] = c0 / q;
+    xr[1] = q / fm->qa;
+    return 2;
+}
+
+/* Candidate classification for a root x of the squared equation. */
+#define FM_CAND_BAD 0   /* negative x or spurious root of the squaring */
+#define FM_CAND_OK 1    /* below the critical point */
+#define FM_CAND_CRIT 2  /* at or beyond the critical point (k1, k2 <= 0) */
+
+static int fm_classify(const gk_fm *fm, gk_real s, gk_real x)
+{
+    gk_real s2 = s * s, k1, k2, a, tola;
+
+    if (!(x >= GK_R(0.0)) || !gk_finite(x)) {
+        return FM_CAND_BAD;
+    }
+    /* A = sum0 - s^2 + sigma x must equal +2 sqrt(k1 k2) (not -) */
+    a = fm->sum0 - s2 + fm->sigma * x;
+    tola = FM_ROUND_ULPS * GK_REAL_EPSILON * (fm->sum0 + s2 + fm_fabs(fm->sigma * x));
+    if (a < -tola) {
+        return FM_CAND_BAD;
+    }
+    k1 = fm->w1 * fm->w1 + fm->c2 * x;
+    k2 = fm->w2 * fm->w2 + fm->c4 * x;
+    if (k1 > GK_R(0.0) && k2 > GK_R(0.0) && (fm->x_crit < GK_R(0.0) || x < fm->x_crit)) {
+        return FM_CAND_OK;
+    }
+    if (k1 <= GK_R(0.0) && k2 <= GK_R(0.0)) {
+        return FM_CAND_CRIT; /* gyroscopically stabilised branch */
+    }
+    /* one k within rounding of zero counts as the critical point itself */
+    return (fm_fabs(a) <= tola) ? FM_CAND_CRIT : FM_CAND_BAD;
+}
+
+/* Absolute tolerance (scaled) on a split. */
+static gk_real fm_split_tol(const gk_fm *fm, gk_real s)
+{
+    return GK_R(2.0) * fm->tol + FM_ROUND_ULPS * GK_REAL_EPSILON * (fm->sw + s);
+}
+
+static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real *rate_abs, gk_real *sens)
+{
+    gk_real sv = fm_sens(fm, x);
+
+    *rate_abs = GK_SQRT(x) * fm->scale;
+    if (sens != NULL) {
+        *sens = sv;
+    }
+    return (sv < fm->eta * fm->sqrt_g) ? GK_W_DEAD_ZONE : GK_OK;
+}
+
+/* Smallest below-critical x explaining scaled split s (split only). */
+static gk_status fm_solve_split(const gk_fm *fm, gk_real s, gk_real *xout)
+{
+    gk_real xr[2] = {GK_R(0.0), GK_R(0.0)};
+    int n = fm_roots(fm, s, xr), i, crit = 0, found = 0, c;
+    gk_real best = GK_R(0.0);
+
+    for (i = 0; i < n; ++i) {
+        c = fm_classify(fm, s, xr[i]);
+        if (c == FM_CAND_OK && (!found || xr[i] < best)) {
+            best = xr[i];
+            found = 1;
+        } else if (c == FM_CAND_CRIT) {
+            crit = 1;
+        }
+    }
+    if (!found && fm_fabs(s - fm_fabs(fm->dw)) <= fm_split_tol(fm, s)) {
+        best = GK_R(0.0); /* at rest inside the mismatch dead zone */
+        found = 1;
+    }
+    if (found) {
+        *xout = best;
+        return GK_OK;
+    }
+    if (crit || (fm->s_crit >= GK_R(0.0) && s >= fm->s_crit)) {
+        return GK_E_CRITICAL;
+    }
+    return GK_E_NO_SOLUTION;
+}
+
+gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, gk_real *sens)
+{
+    gk_real x = GK_R(0.0), ra = GK_R(0.0), sv = GK_R(0.0), s;
+    gk_status st = fm_check(fm);
+
+    if (st != GK_OK) {
+        return st;
+    }
+    if (rate == NULL) {
+        return GK_E_NULL;
+    }
+    if (!gk_finite(split)) {
+        return GK_E_INVALID;
+    }
+    s = fm_fabs(split) * fm->inv_scale;
+    st = fm_solve_split(fm, s, &x);
+    if (st != GK_OK) {
+        return st;
+    }
+    st = fm_finish(fm, x, &ra, &sv);
+    *rate = (split < GK_R(0.0)) ? -ra : ra;
+    if (sens != NULL) {
+        *sens = sv;
+    }
+    return st;
+}
+
+/* Freqs inversion on scaled, ordered lo <= hi. */
+static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout)
+{
+    gk_real s = hi - lo;
+    gk_real cm = lo * lo + hi * hi; /* measured wn1^2 + wn2^2 */
+    gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    int cls[3] = {0, 0, 0};
+    int n = fm_roots(fm, s, cand), i, best = -1;
+    gk_real res, allowed, bres = GK_R(0.0);
+
+    for (i = 0; i < n; ++i) {
+        cls[i] = fm_classify(fm, s, cand[i]);
+    }
+    /* at rest in the mismatch dead zone (split within tolerance of |dw|) */
+    if (fm_fabs(s - fm_fabs(fm->dw)) <= fm_split_tol(fm, s)) {
+        cand[n] = GK_R(0.0);
+        cls[n] = FM_CAND_OK;
+        ++n;
+    }
+    for (i = 0; i < n; ++i) {
+        if (cls[i] == FM_CAND_BAD) {
+            continue;
+        }
+        /* common-mode test: wn1^2 + wn2^2 = sum0 + sigma x */
+        res = fm_fabs(cm - (fm->sum0 + fm->sigma * cand[i]));
+        allowed = GK_R(2.0) * (lo + hi) * fm->tol +
+                  FM_ROUND_ULPS * GK_REAL_EPSILON *
+                      (cm + fm->sum0 + fm_fabs(fm->sigma * cand[i]));
+        if (res <= allowed && (best < 0 || res < bres)) {
+            best = i;
+            bres = res;
+        }
+    }
+    if (best < 0) {
+        /* wn1 measured at 0: the critical point itself, where the two roots
+         * of the quadratic merge and are only resolved to sqrt(eps) */
+        if (fm->x_crit >= GK_R(0.0) && lo <= fm_split_tol(fm, s) &&
+            fm_fabs(hi - fm->s_crit) <= fm_split_tol(fm, s) + GK_SQRT(GK_REAL_EPSILON) * hi) {
+            return GK_E_CRITICAL;
+        }
+        return GK_E_NO_SOLUTION;
+    }
+    if (cls[best] == FM_CAND_CRIT) {
+        return GK_E_CRITICAL;
+    }
+    *xout = cand[best];
+    return GK_OK;
+}
+
+static gk_status fm_freqs_prep(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *lo, gk_real *hi)
+{
+    gk_status st = fm_check(fm);
+
+    if (st != GK_OK) {
+        return st;
+    }
+    if (!gk_finite(wa) || !gk_finite(wb)) {
+        return GK_E_INVALID;
+    }
+    if (wa < GK_R(0.0) || wb < GK_R(0.0)) {
+        return GK_E_RANGE;
+    }
+    if (wa <= wb) {
+        *lo = wa * fm->inv_scale;
+        *hi = wb * fm->inv_scale;
+    } else {
+        *lo = wb * fm->inv_scale;
+        *hi = wa * fm->inv_scale;
+    }
+    if (!gk_finite(*hi * *hi)) {
+        return GK_E_RANGE;
+    }
+    return GK_OK;
+}
+
+gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb,
+                                gk_real *abs_rate, gk_real *sens)
+{
+    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0);
+    gk_status st;
+
+    if (abs_rate == NULL) {
+        return GK_E_NULL;
+    }
+    st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
+    if (st != GK_OK) {
+        return st;
+    }
+    st = fm_solve_freqs(fm, lo, hi, &x);
+    if (st != GK_OK) {
+        return st;
+    }
+    return fm_finish(fm, x, abs_rate, sens);
+}
+
+gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
+                                   gk_real gamma, gk_real *abs_rate, gk_real *sens)
+{
+    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), lam = GK_R(0.0), f = GK_R(1.0);
+    gk_real g2;
+    gk_status st;
+    int i;
+
+    if (abs_rate == NULL) {
+        return GK_E_NULL;
+    }
+    st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
+    if (st != GK_OK) {
+        return st;
+    }
+    if (!gk_finite(gamma)) {
+        return GK_E_INVALID;
+    }
+    if (gamma < GK_R(0.0)) {
+        return GK_E_RANGE;
+    }
+    g2 = gamma * gamma;
+    /* start: rate from the uncorrected split (split only: the common mode is
+     * shifted by the nonlinearity); fall back to rest if that fails */
+    if (fm_solve_split(fm, hi - lo, &x) != GK_OK) {
+        x = GK_R(0.0);
+    }
+    /* fixed-point steps: both frequencies carry the same relative shift
+     * f = 1 + lambda(x) Gamma^2, so the linear split is split / f */
+    for (i = 0; i < GK_FM_NL_STEPS; ++i) {
+        st = fm_lambda(fm, x, &lam);
+        if (st != GK_OK) {
+            return st;
+        }
+        f = GK_R(1.0) + lam * g2;
+        if (!(f > GK_R(0.0)) || !gk_finite(f)) {
+            return GK_E_RANGE;
+        }
+        if (i + 1 < GK_FM_NL_STEPS) {
+            st = fm_solve_split(fm, (hi - lo) / f, &x);
+            if (st != GK_OK) {
+                return st;
+            }
+        }
+    }
+    st = fm_solve_freqs(fm, lo / f, hi / f, &x);
+    if (st != GK_OK) {
+        return st;
+    }
+    return fm_finish(fm, x, abs_rate, sens);
+}
