@@ -1,0 +1,307 @@
+/*
+ * bench_main.c - instructions per call of the library's hot paths on Cortex-M, measured under
+ * `qemu-system-arm -icount shift=0` (see tools/docs/firmware.md, "Instruction counts").
+ *
+ * Clock: with -icount shift=0, QEMU's virtual clock advances exactly 1 ns per executed guest
+ * instruction (and does not depend on the host). The CMSDK APB timer 0 of the mps2 boards
+ * counts down at the 25 MHz system clock, i.e. one tick per 40 ns = per 40 instructions.
+ * A device register read ends QEMU's translation block in icount mode, so the value read is
+ * exact at that instruction.
+ *
+ * Method: a loop of N calls is timed for N = N1 and N = N2; the per-call figure is the slope
+ * (I(N2) - I(N1)) / (N2 - N1), which cancels the timer reads and loop set-up. Quantisation of
+ * each reading is one tick (40 instructions), so the slope is exact to 80/(N2-N1) instructions.
+ * "gross" counts everything one loop iteration executes (loop control, argument set-up, call,
+ * the function, return); "net" subtracts the gross figure of the same loop calling an empty
+ * non-inlined function, so it is the function's own instructions plus its argument set-up.
+ *
+ * Validation (run first, the image exits 1 if it fails): an assembly loop of exactly two
+ * instructions per iteration (subs; bne) must measure 2.000 instructions per iteration.
+ * This also catches a run without -icount.
+ *
+ * Modules are included when their header exists (__has_include); missing ones are reported.
+ */
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+#include <math.h>
+
+#include "gyrokit/gk_common.h"
+
+#if defined(__has_include)
+#if __has_include("gyrokit/frame.h")
+#include "gyrokit/frame.h"
+#define BENCH_HAVE_FRAME 1
+#endif
+#if __has_include("gyrokit/fm.h")
+#include "gyrokit/fm.h"
+#define BENCH_HAVE_FM 1
+#endif
+#if __has_include("gyrokit/tfg.h")
+#include "gyrokit/tfg.h"
+#define BENCH_HAVE_TFG 1
+#endif
+#if __has_include("gyrokit/cvg.h")
+#include "gyrokit/cvg.h"
+#define BENCH_HAVE_CVG 1
+#endif
+#endif
+
+#define T0_CTRL (*(volatile uint32_t *)0x40000000u)
+#define T0_VALUE (*(volatile uint32_t *)0x40000004u)
+#define T0_RELOAD (*(volatile uint32_t *)0x40000008u)
+#define INSN_PER_TICK 40u /* 1 ns per instruction (icount shift=0) / 25 MHz timer */
+
+#define N1 320u /* multiples of 320 = lcm(16 frames, 20 decimation, 64 samples) */
+#define N2 6720u
+
+typedef void (*bench_fn)(uint32_t n);
+
+static volatile int sink_i;
+static volatile gk_real sink_r;
+static int bench_failed;
+
+static uint32_t ticks(void) { return T0_VALUE; }
+
+/* Instructions executed by fn(n) (timer reads included; they cancel in the slope). */
+static uint64_t measure(bench_fn fn, uint32_t n)
+{
+    uint32_t a, b;
+    a = ticks();
+    fn(n);
+    b = ticks();
+    return (uint64_t)(uint32_t)(a - b) * INSN_PER_TICK;
+}
+
+static double slope_n(bench_fn fn, uint32_t n1, uint32_t n2)
+{
+    uint64_t i1 = measure(fn, n1);
+    uint64_t i2 = measure(fn, n2);
+    return (double)(int64_t)(i2 - i1) / (double)(n2 - n1);
+}
+
+static double slope(bench_fn fn) { return slope_n(fn, N1, N2); }
+
+/* ---- calibration ---- */
+static void __attribute__((noinline)) cal_loop(uint32_t n)
+{
+    __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+}
+
+/* ---- baseline: the loop with a call of an empty function ---- */
+static void __attribute__((noinline)) nop_fn(void) { __asm__ volatile(""); }
+static void __attribute__((noinline)) base_loop(uint32_t n)
+{
+    uint32_t i;
+    for (i = 0; i < n; ++i) {
+        nop_fn();
+    }
+}
+
+static double base_per_iter;
+
+static void report(const char *what, bench_fn fn, const char *note)
+{
+    double g = slope(fn);
+    printf("  %-44s gross %8.1f  net %8.1f  %s\n", what, g, g - base_per_iter, note);
+}
+
+/* ---- frame ---- */
+#ifdef BENCH_HAVE_FRAME
+static gk_frame_tx b_tx;
+static gk_frame_rx b_rx;
+static gk_can_frame b_frames[16];
+static gk_frame_data b_data;
+
+static void __attribute__((noinline)) frame_pack_loop(uint32_t n)
+{
+    uint32_t i;
+    for (i = 0; i < n; ++i) {
+        sink_i = (int)gk_frame_pack(&b_tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u,
+                                    &b_frames[i & 15u]);
+    }
+}
+
+static void __attribute__((noinline)) frame_unpack_loop(uint32_t n)
+{
+    uint32_t i;
+    for (i = 0; i < n; ++i) {
+        /* The 16 stored frames carry consecutive alive counters 0..15: every unpack is an
+         * in-sequence frame (GK_SEQ_OK), the normal receive path. */
+        sink_i = (int)gk_frame_unpack(&b_rx, &b_frames[i & 15u], &b_data);
+    }
+}
+
+static void bench_frame(void)
+{
+    uint32_t i;
+    int st = 0;
+    (void)gk_frame_tx_init(&b_tx);
+    (void)gk_frame_rx_init(&b_rx, 3u);
+    for (i = 0; i < 16u; ++i) {
+        st |= (int)gk_frame_pack(&b_tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u,
+                                 &b_frames[i]);
+    }
+    report("frame pack (TFG rate frame, CRC-8)", frame_pack_loop, "");
+    (void)gk_frame_rx_init(&b_rx, 3u);
+    st |= (int)gk_frame_unpack(&b_rx, &b_frames[15], &b_data); /* prime: next expected is 0 */
+    report("frame unpack (checks ID, DLC, CRC, counter)", frame_unpack_loop, "");
+    sink_i = (int)b_rx.seq;
+    if (st != 0 || b_rx.seq != GK_SEQ_OK) {
+        printf("  frame: unexpected status %d / seq %d\n", st, (int)b_rx.seq);
+        bench_failed = 1;
+    }
+}
+#endif
+
+/* ---- FM estimate ---- */
+#ifdef BENCH_HAVE_FM
+static gk_fm b_fm;
+static gk_real b_wa, b_wb;
+
+static void __attribute__((noinline)) fm_freqs_loop(uint32_t n)
+{
+    uint32_t i;
+    gk_real r = 0, s = 0;
+    for (i = 0; i < n; ++i) {
+        sink_i = (int)gk_fm_rate_from_freqs(&b_fm, b_wa, b_wb, &r, &s);
+    }
+    sink_r = r + s;
+}
+
+static void __attribute__((noinline)) fm_split_loop(uint32_t n)
+{
+    uint32_t i;
+    gk_real r = 0, s = 0;
+    for (i = 0; i < n; ++i) {
+        sink_i = (int)gk_fm_rate_from_split(&b_fm, b_wb - b_wa, &r, &s);
+    }
+    sink_r = r + s;
+}
+
+static void bench_fm(void)
+{
+    gk_fm_config c;
+    gk_real r = 0, s = 0;
+    int st;
+    (void)gk_fm_config_default(&c);
+    /* A mode-split device: 10.45 kHz drive, 10.14 kHz sense (rad/s), couplings ~2. */
+    c.omega1 = GK_R(65650.0);
+    c.omega2 = GK_R(63700.0);
+    c.c1 = GK_R(1.99);
+    c.c3 = GK_R(1.97);
+    c.c2 = GK_R(-0.98);
+    c.c4 = GK_R(-1.01);
+    st = (int)gk_fm_init(&b_fm, &c);
+    /* Frequencies of the model at 1000 rad/s: outside the dead zone of this mismatched device
+     * (sensitivity ~1 there), so the estimate takes its normal GK_OK path. */
+    st |= (int)gk_fm_forward(&b_fm, GK_R(1000.0), &b_wa, &b_wb);
+    st |= (int)gk_fm_rate_from_freqs(&b_fm, b_wa, b_wb, &r, &s);
+    if (st != 0) {
+        printf("  fm: set-up status %d\n", st);
+        bench_failed = 1;
+        return;
+    }
+    report("FM estimate: gk_fm_rate_from_freqs (1000 rad/s)", fm_freqs_loop, "");
+    report("FM estimate: gk_fm_rate_from_split", fm_split_loop, "");
+}
+#endif
+
+/* ---- TFG demodulator ---- */
+#ifdef BENCH_HAVE_TFG
+static gk_tfg_demod b_dm;
+static gk_real b_x[64];
+
+static void __attribute__((noinline)) tfg_sample_loop(uint32_t n)
+{
+    uint32_t i;
+    gk_real r = 0, q = 0;
+    int ready = 0;
+    for (i = 0; i < n; ++i) {
+        sink_i = (int)gk_tfg_demod_sample(&b_dm, b_x[i & 63u], &r, &q, &ready);
+    }
+    sink_r = r + q + (gk_real)ready;
+}
+
+static int tfg_setup(uint32_t decim)
+{
+    gk_tfg_demod_config c;
+    uint32_t i;
+    (void)gk_tfg_demod_config_default(&c);
+    c.fs_hz = GK_R(200000.0);
+    c.f0_hz = GK_R(12500.0); /* 16 samples per period: b_x holds 4 whole periods */
+    c.cutoff_hz = GK_R(100.0);
+    c.order = 4;
+    c.decim = decim;
+    for (i = 0; i < 64u; ++i) {
+        b_x[i] = (gk_real)(0.5 * sin(2.0 * 3.14159265358979323846 * (double)i / 16.0));
+    }
+    return (int)gk_tfg_demod_init(&b_dm, &c);
+}
+
+static void bench_tfg(void)
+{
+    if (tfg_setup(1u) != 0) {
+        printf("  tfg: set-up failed for decim 1\n");
+        bench_failed = 1;
+        return;
+    }
+    report("demod input sample (order 4, decim 1)", tfg_sample_loop, "output every sample");
+    if (tfg_setup(20u) != 0) {
+        printf("  tfg: set-up failed for decim 20\n");
+        bench_failed = 1;
+        return;
+    }
+    report("demod input sample (order 4, decim 20)", tfg_sample_loop, "mean; output 1 in 20");
+}
+#endif
+
+int main(void)
+{
+    double cal;
+    T0_CTRL = 0u;
+    T0_RELOAD = 0xFFFFFFFFu;
+    T0_VALUE = 0xFFFFFFFFu;
+    T0_CTRL = 1u; /* enable, no interrupt */
+
+    printf("gyrokit instruction counts (%s, gk_real = %s, library -Os)\n",
+#if defined(__ARM_FP) && (__ARM_FP & 8)
+           "FPU with double precision",
+#else
+           "FPU single precision only",
+#endif
+           GK_REAL_NAME);
+    /* 2 x 10^6 iterations: one tick of quantisation is 2e-5 instructions per iteration. */
+    cal = slope_n(cal_loop, 10000u, 1010000u);
+    printf("  calibration: 2-instruction loop measures %.5f instructions/iteration %s\n", cal,
+           (cal > 1.9999 && cal < 2.0001) ? "(ok)" : "(WRONG: run under -icount shift=0)");
+    if (!(cal > 1.9999 && cal < 2.0001)) {
+        return 1;
+    }
+    base_per_iter = slope(base_loop);
+    printf("  baseline: loop + call/return of an empty function = %.2f instructions\n",
+           base_per_iter);
+    printf("  per call (slope over %u calls; exact to +-%.2f instructions):\n",
+           (unsigned)(N2 - N1), 80.0 / (double)(N2 - N1));
+#ifdef BENCH_HAVE_CVG
+    printf("  CVG: cvg.h present but no benchmark written for its API yet\n");
+#else
+    printf("  CVG B0/B1 segment: not measured (include/gyrokit/cvg.h absent)\n");
+#endif
+#ifdef BENCH_HAVE_TFG
+    bench_tfg();
+#else
+    printf("  demodulator: not measured (include/gyrokit/tfg.h absent)\n");
+#endif
+#ifdef BENCH_HAVE_FM
+    bench_fm();
+#else
+    printf("  FM estimate: not measured (include/gyrokit/fm.h absent)\n");
+#endif
+#ifdef BENCH_HAVE_FRAME
+    bench_frame();
+#else
+    printf("  frame pack/unpack: not measured (include/gyrokit/frame.h absent)\n");
+#endif
+    return bench_failed;
+}
