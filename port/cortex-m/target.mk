@@ -56,7 +56,8 @@ TGT_TEST_FLAGS = -std=c99 -Wall -Wextra -Werror -D_POSIX_C_SOURCE=200809L -Iincl
 TGT_LINK = --specs=rdimon.specs -nostartfiles -L$(TGT_DIR) -Wl,--gc-sections
 QEMU_FLAGS = -nographic -monitor none -serial none -semihosting-config enable=on,target=native
 
-.PHONY: target-test target-build target-check size stack target-bench target-clean
+.PHONY: target-test target-build target-check size stack target-bench target-bench-trace \
+        target-clean tgt-host-tests
 
 define TGT_RULES
 TGT_$(1)_OBJS = $$(patsubst lib/%.c,$(TGT_OUT)/$(1)/lib/%.o,$$(TGT_LIB_SRCS))
@@ -176,6 +177,19 @@ target-bench: $(TGT_OUT)/m4f/bench.elf $(TGT_OUT)/m7/bench.elf
 	  timeout $(TGT_TIMEOUT) $(QEMU_ARM) -M $$m -icount shift=0 $(QEMU_FLAGS) \
 	    -kernel $(TGT_OUT)/$$n/bench.elf || { echo "target-bench: $$n failed (status $$?)"; exit 1; }; \
 	done
+
+# Independent check of the counts: one gk_frame_pack call, single-stepped and logged.
+$(TGT_OUT)/m4f/trace.elf: $(TGT_DIR)/trace_main.c $(TGT_m4f_RT) $(TGT_m4f_LIB)
+	@mkdir -p $(@D)
+	$(TGT_CC) $(TGT_CPU_m4f) -DGK_REAL_FLOAT $(TGT_TEST_FLAGS) $(TGT_LINK) -T$(TGT_LD_m4f) -o $@ \
+	  $< $(TGT_m4f_RT) $(TGT_m4f_LIB) -lm
+
+target-bench-trace: $(TGT_OUT)/m4f/trace.elf
+	@echo "== cross-check (m4f): gk_frame_pack counted by single-stepping (qemu -singlestep -d exec)"
+	@rm -f $(TGT_OUT)/m4f/trace.log
+	@timeout $(TGT_TIMEOUT) $(QEMU_ARM) -M $(TGT_MACHINE_m4f) -singlestep -d exec,nochain \
+	  -D $(TGT_OUT)/m4f/trace.log $(QEMU_FLAGS) -kernel $<
+	@$(TGT_PY) $(TGT_DIR)/trace_count.py $< $(TGT_OUT)/m4f/trace.log $(TGT_PREFIX)nm
 
 target-clean:
 	rm -rf $(TGT_OUT)
