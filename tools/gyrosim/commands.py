@@ -6,6 +6,8 @@ Each entry maps a command name to (module, one-line help). The module defines
 
 COMMANDS: dict[str, tuple[str, str]] = {
     "info": ("gyrosim.info_cli", "show the package, the C library it binds and their real types"),
+    "tfg-table": ("gyrosim.tfg_cli", "reproduce TFG paper Table 3/4/5 as CSV type,cell,paper,ours,diff"),
+    "tfg-plots": ("gyrosim.tfg_plots_cli", "TFG Figure 5/7-like output traces and vibration sweeps (PNG)"),
     "fm-table": ("gyrosim.fm_table_cli", "tapered-beam FM paper: Table 1/2 and pull-in voltages as CSV"),
     "fm-config": ("gyrosim.fm_config_cli", "tapered-beam ROM coefficients as JSON or gyrokit fm arguments"),
     "fm-beam-plots": ("gyrosim.fm_beam_plots_cli", "tapered-beam PNG plots: split vs rate, convergence, pull-in"),
