@@ -1,0 +1,247 @@
+/* cmd_fm.c - `gyrokit fm`: FM gyroscope forward model and rate estimator.
+ *
+ *   gyrokit fm --omega1 W1 --omega2 W2 --c1 C1 --c2 C2 --c3 C3 --c4 C4
+ *              (--rate OMEGA | --freqs WA,WB | --split S) [--batch] [options]
+ *
+ * --rate  prints "wn1,wn2"                       (rad/s)
+ * --freqs prints "omega,sensitivity,status"      (|Omega| in rad/s)
+ * --split prints "omega,sensitivity,status"      (signed Omega)
+ * With --batch the mode option takes no value (or "-"): one input per stdin
+ * line ("OMEGA", "WA,WB" or "S"), one output line each. A line that cannot be
+ * parsed or inverted prints "nan,nan" / "nan,nan,<status>", is named on stderr,
+ * and makes the exit status 3.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli_util.h"
+#include "gyrokit/fm.h"
+
+#define CMD "fm"
+
+enum fm_mode { MODE_NONE, MODE_RATE, MODE_FREQS, MODE_SPLIT };
+
+static void fm_help(void)
+{
+    printf("usage: gyrokit fm --omega1 W1 --omega2 W2 --c1 C1 --c2 C2 --c3 C3 --c4 C4\n"
+           "                  (--rate OMEGA | --freqs WA,WB | --split S) [--batch]\n"
+           "                  [--c21 X --c31 X --c22 X --c32 X --gamma G]\n"
+           "                  [--freq-tol TOL] [--dead-zone-ratio ETA]\n"
+           "\n"
+           "FM gyroscope reduced-order model p'' + c1 W q' + (omega1^2 + c2 W^2) p = 0,\n"
+           "q'' - c3 W p' + (omega2^2 + c4 W^2) q = 0. Frequencies and rates in rad/s.\n"
+           "  --rate OMEGA   print wn1,wn2 (natural frequencies, wn1 <= wn2)\n"
+           "  --freqs WA,WB  print omega,sensitivity,status: |Omega| from two measured\n"
+           "                 frequencies (either order); with --gamma G the nonlinear\n"
+           "                 shift for drive amplitude G is removed first (eq. 76)\n"
+           "  --split S      print omega,sensitivity,status: signed Omega from the\n"
+           "                 signed split S = w_ccw - w_cw\n"
+           "  --batch        read one input per stdin line instead (mode option without\n"
+           "                 value), one output line each\n"
+           "status: ok, dead_zone (estimate valid but insensitive), critical,\n"
+           "no_solution, range. Exit: 0 ok, 2 usage error, 3 input/numerical error.\n");
+}
+
+static const char *status_word(gk_status st)
+{
+    switch (st) {
+    case GK_OK: return "ok";
+    case GK_W_DEAD_ZONE: return "dead_zone";
+    case GK_E_CRITICAL: return "critical";
+    case GK_E_NO_SOLUTION: return "no_solution";
+    case GK_E_RANGE: return "range";
+    case GK_E_INVALID: return "invalid";
+    case GK_E_OVERFLOW: return "overflow";
+    default: return "error";
+    }
+}
+
+/* Process one input; returns 0 if OK/warning, 3 otherwise. */
+static int fm_one(const gk_fm *fm, enum fm_mode mode, const char *in, int have_gamma, double gamma,
+                  long line)
+{
+    double v[2];
+    gk_real a = 0, b = 0;
+    gk_status st;
+    char where[64];
+
+    if (line > 0) {
+        snprintf(where, sizeof where, "line %ld", line);
+    } else {
+        snprintf(where, sizeof where, "input");
+    }
+    if (mode == MODE_RATE) {
+        if (gk_cli_parse_real(in, &v[0]) != 0) {
+            printf("nan,nan\n");
+            fprintf(stderr, "gyrokit fm: %s: not a finite rate: '%s'\n", where, in);
+            return GK_EXIT_INPUT;
+        }
+        st = gk_fm_forward(fm, (gk_real)v[0], &a, &b);
+        if (st != GK_OK) {
+            printf("nan,nan\n");
+            fprintf(stderr, "gyrokit fm: %s: rate '%s': %s\n", where, in, gk_status_str(st));
+            return GK_EXIT_INPUT;
+        }
+        printf("%.17g,%.17g\n", (double)a, (double)b);
+        return GK_EXIT_OK;
+    }
+    if (mode == MODE_FREQS) {
+        if (gk_cli_parse_list(in, v, 2) != 0) {
+            printf("nan,nan,invalid\n");
+            fprintf(stderr, "gyrokit fm: %s: expected two frequencies WA,WB: '%s'\n", where, in);
+            return GK_EXIT_INPUT;
+        }
+        if (have_gamma) {
+            st = gk_fm_rate_from_freqs_nl(fm, (gk_real)v[0], (gk_real)v[1], (gk_real)gamma, &a, &b);
+        } else {
+            st = gk_fm_rate_from_freqs(fm, (gk_real)v[0], (gk_real)v[1], &a, &b);
+        }
+    } else {
+        if (gk_cli_parse_real(in, &v[0]) != 0) {
+            printf("nan,nan,invalid\n");
+            fprintf(stderr, "gyrokit fm: %s: not a finite split: '%s'\n", where, in);
+            return GK_EXIT_INPUT;
+        }
+        st = gk_fm_rate_from_split(fm, (gk_real)v[0], &a, &b);
+    }
+    if (st < 0) {
+        printf("nan,nan,%s\n", status_word(st));
+        fprintf(stderr, "gyrokit fm: %s: '%s': %s\n", where, in, gk_status_str(st));
+        return GK_EXIT_INPUT;
+    }
+    printf("%.17g,%.17g,%s\n", (double)a, (double)b, status_word(st));
+    return GK_EXIT_OK;
+}
+
+struct fm_real_opt {
+    const char *name;
+    gk_real *dst;
+    int required;
+    int seen;
+};
+
+int gk_cmd_fm(int argc, char **argv)
+{
+    gk_fm_config cfg;
+    gk_fm fm;
+    enum fm_mode mode = MODE_NONE;
+    const char *value = NULL;
+    int batch = 0, have_gamma = 0, i, rc = GK_EXIT_OK;
+    double gamma = 0.0;
+    size_t k;
+    gk_status st;
+    struct fm_real_opt opts[12];
+
+    (void)gk_fm_config_default(&cfg);
+    {
+        struct fm_real_opt init[12] = {
+            {"--omega1", &cfg.omega1, 1, 0}, {"--omega2", &cfg.omega2, 1, 0},
+            {"--c1", &cfg.c1, 1, 0},         {"--c2", &cfg.c2, 1, 0},
+            {"--c3", &cfg.c3, 1, 0},         {"--c4", &cfg.c4, 1, 0},
+            {"--c21", &cfg.c21, 0, 0},       {"--c31", &cfg.c31, 0, 0},
+            {"--c22", &cfg.c22, 0, 0},       {"--c32", &cfg.c32, 0, 0},
+            {"--freq-tol", &cfg.freq_tol, 0, 0},
+            {"--dead-zone-ratio", &cfg.dead_zone_ratio, 0, 0},
+        };
+        memcpy(opts, init, sizeof opts);
+    }
+
+    for (i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        int matched = 0;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            fm_help();
+            return GK_EXIT_OK;
+        }
+        if (strcmp(a, "--batch") == 0) {
+            batch = 1;
+            continue;
+        }
+        if (strcmp(a, "--rate") == 0 || strcmp(a, "--freqs") == 0 || strcmp(a, "--split") == 0) {
+            if (mode != MODE_NONE) {
+                return gk_cli_usage_error(CMD, "give only one of --rate, --freqs, --split", a);
+            }
+            mode = (a[2] == 'r') ? MODE_RATE : (a[2] == 'f') ? MODE_FREQS : MODE_SPLIT;
+            /* the value is optional here (absent with --batch) */
+            if (i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0) {
+                value = argv[++i];
+            }
+            continue;
+        }
+        if (strcmp(a, "--gamma") == 0) {
+            const char *v = gk_cli_option_value(CMD, argc, argv, &i);
+            if (v == NULL) {
+                return GK_EXIT_USAGE;
+            }
+            if (gk_cli_parse_real(v, &gamma) != 0 || gamma < 0.0) {
+                return gk_cli_usage_error(CMD, "--gamma needs a finite amplitude >= 0", v);
+            }
+            have_gamma = 1;
+            continue;
+        }
+        for (k = 0; k < sizeof opts / sizeof opts[0]; ++k) {
+            if (strcmp(a, opts[k].name) == 0) {
+                double d;
+                const char *v = gk_cli_option_value(CMD, argc, argv, &i);
+                if (v == NULL) {
+                    return GK_EXIT_USAGE;
+                }
+                if (gk_cli_parse_real(v, &d) != 0) {
+                    return gk_cli_usage_error(CMD, "not a finite number", v);
+                }
+                *opts[k].dst = (gk_real)d;
+                opts[k].seen = 1;
+                matched = 1;
+                break;
+            }
+        }
+        if (!matched) {
+            return gk_cli_usage_error(CMD, "unknown option", a);
+        }
+    }
+    for (k = 0; k < sizeof opts / sizeof opts[0]; ++k) {
+        if (opts[k].required && !opts[k].seen) {
+            return gk_cli_usage_error(CMD, "missing required option", opts[k].name);
+        }
+    }
+    if (mode == MODE_NONE) {
+        return gk_cli_usage_error(CMD, "give one of --rate OMEGA, --freqs WA,WB, --split S", NULL);
+    }
+    if (batch && value != NULL && strcmp(value, "-") != 0) {
+        return gk_cli_usage_error(CMD, "with --batch the inputs come from stdin, not", value);
+    }
+    if (!batch && (value == NULL || strcmp(value, "-") == 0)) {
+        return gk_cli_usage_error(CMD, "the mode option needs a value (or use --batch)", NULL);
+    }
+    if (have_gamma && mode != MODE_FREQS) {
+        return gk_cli_usage_error(CMD, "--gamma applies to --freqs only", NULL);
+    }
+    st = gk_fm_init(&fm, &cfg);
+    if (st != GK_OK) {
+        fprintf(stderr, "gyrokit fm: invalid model coefficients: %s\n", gk_status_str(st));
+        return GK_EXIT_INPUT;
+    }
+    if (!batch) {
+        return fm_one(&fm, mode, value, have_gamma, gamma, 0);
+    }
+    {
+        char buf[1024];
+        long line = 0;
+        int r;
+        while ((r = gk_cli_read_line(stdin, buf, sizeof buf)) != 0) {
+            ++line;
+            if (r < 0) {
+                printf(mode == MODE_RATE ? "nan,nan\n" : "nan,nan,invalid\n");
+                fprintf(stderr, "gyrokit fm: line %ld: too long\n", line);
+                rc = GK_EXIT_INPUT;
+                continue;
+            }
+            if (fm_one(&fm, mode, buf, have_gamma, gamma, line) != GK_EXIT_OK) {
+                rc = GK_EXIT_INPUT;
+            }
+        }
+    }
+    fflush(stdout);
+    return rc;
+}
