@@ -17,8 +17,8 @@
  * | type               | ID    | signal A                         | signal B                          |
  * |--------------------|-------|----------------------------------|-----------------------------------|
  * | GK_FRAME_TFG_RATE  | 0x110 | rate, int24, 1e-4 deg/s          | quadrature, int24, 1e-4 deg/s      |
- * | GK_FRAME_FM_FREQ   | 0x120 | f1 (upper mode), uint24, 1e-3 Hz | f2 (lower mode), uint24, 1e-3 Hz   |
- * | GK_FRAME_FM_RATE   | 0x121 | rate, int24, 1e-3 deg/s          | split f1-f2, int24, 1e-5 Hz        |
+ * | GK_FRAME_FM_FREQ   | 0x120 | f1 (ccw mode), uint24, 1e-3 Hz   | f2 (cw mode), uint24, 1e-3 Hz      |
+ * | GK_FRAME_FM_RATE   | 0x121 | rate, int24, 1e-3 deg/s          | signed split f1-f2, int24, 1e-5 Hz |
  * | GK_FRAME_CVG_WAVE  | 0x130 | pattern angle, int24, 1e-4 deg   | rate, int24, 1e-4 deg/s            |
  * | GK_FRAME_CVG_AMP   | 0x131 | amplitude, int24, 1e-6 (model u.)| quadrature, int24, 1e-6 (model u.) |
  * | GK_FRAME_STATUS    | 0x1F0 | see ::gk_frame_status                                                |

@@ -1,0 +1,386 @@
+"""The firmware path of the bridge: simulated gyro -> C library -> C frame codec.
+
+Each source simulates one gyro with a gyrosim reference plant, runs its samples through
+the C library (the code a gyro's firmware would run) and yields, per output tick, the
+data frames built by the C frame codec (include/gyrokit/frame.h) plus a status frame at
+``status_hz``. When a module's C part is missing from the loaded library, a documented
+Python stand-in takes its place and ``Source.stand_in`` says which (the bridge prints it).
+
+Sources
+-------
+* ``tfg``: tuning-fork gyro plant of :mod:`gyrosim.tfg` (UU type, 0.1 % sense stiffness
+  imbalance, input 100 deg/s, optional sense-axis vibration burst), sampled at 50 kHz,
+  demodulated by the C demodulator (gk_tfg_demod_*; 100 Hz 4th-order low-pass, decimated
+  to the frame rate) with the reference calibration of the ideal twin (phase, scale).
+  Frames: GK_TFG_RATE (rate, quadrature).
+* ``fm``: FM gyro, reduced-order model of :mod:`gyrosim.fm_beam` (default beam), input
+  rate 100 deg/s + 50 deg/s * sin(2 pi 0.5 Hz t), both tracked frequencies with 1 mHz rms
+  white measurement noise (seeded); rate by the C estimator gk_fm_rate_from_split().
+  Frames: GK_FM_FREQ (f_ccw, f_cw in Hz), GK_FM_RATE (rate, signed split).
+* ``cvg``: STAND-IN (no C propagator in the library yet): ideal rate-integrating ring
+  (n = 2) whose pattern angle precesses relative to the case at -K*Omega, K = 2/(n^2+1)
+  = 0.4, input 100 deg/s; the firmware "estimate" is rate = -(d theta/dt)/K by first
+  differences of theta (1e-4 deg rms angle noise), amplitude 1, quadrature 1e-3.
+  Frames: GK_CVG_WAVE (theta wrapped to [-180, 180) deg, rate), GK_CVG_AMP.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import dataclasses
+import math
+from typing import Iterator
+
+import numpy as np
+
+from .. import binding
+from .. import cbind_frame as cf
+
+SRC = {"tfg": 1, "fm": 2, "cvg": 3}
+
+
+@dataclasses.dataclass
+class Tick:
+    """Frames of one output instant: list of (can_id, data bytes)."""
+    t: float
+    frames: list
+    values: dict
+
+
+class StatusAgg:
+    """Library-status bookkeeping behind the status frame."""
+
+    def __init__(self, source: str, codec: cf.FrameCodec):
+        self.src = SRC[source]
+        self.codec = codec
+        self.err = 0
+        self.warn = 0
+        self.last = 0
+        self.cond = 0
+
+    def note(self, st: int) -> None:
+        st = int(st)
+        if st < 0:
+            self.err = min(self.err + 1, 65535)
+        elif st > 0:
+            self.warn = min(self.warn + 1, 65535)
+        self.last = st
+        self.cond |= cf.cond_of(st)
+
+    def frame(self):
+        st, fr = self.codec.pack_status(self.src, max(-128, min(127, self.last)), self.cond,
+                                        self.err, self.warn)
+        self.cond = 0
+        return fr
+
+
+def _lib():
+    return binding.load("double")
+
+
+def has_c(*symbols: str) -> bool:
+    L = _lib()
+    return all(hasattr(L, s) for s in symbols)
+
+
+# ---------------------------------------------------------------------------------------------
+# TFG: C demodulator (local prototypes; instance kept in an opaque, generously sized buffer)
+# ---------------------------------------------------------------------------------------------
+
+class _TfgCfg(ctypes.Structure):
+    _fields_ = [("fs_hz", ctypes.c_double), ("f0_hz", ctypes.c_double),
+                ("phase_rad", ctypes.c_double), ("cutoff_hz", ctypes.c_double),
+                ("order", ctypes.c_int), ("decim", ctypes.c_uint32), ("scale", ctypes.c_double)]
+
+
+class CTfgDemod:
+    """gk_tfg_demod_* of the double library."""
+
+    def __init__(self, fs, f0, phase, cutoff, order, decim, scale):
+        L = _lib()
+        P = ctypes.POINTER
+        L.gk_tfg_demod_init.argtypes = [ctypes.c_void_p, P(_TfgCfg)]
+        L.gk_tfg_demod_init.restype = ctypes.c_int
+        L.gk_tfg_demod_process.argtypes = [ctypes.c_void_p, P(ctypes.c_double), ctypes.c_size_t,
+                                           P(ctypes.c_double), P(ctypes.c_double),
+                                           ctypes.c_size_t, P(ctypes.c_size_t),
+                                           P(ctypes.c_size_t)]
+        L.gk_tfg_demod_process.restype = ctypes.c_int
+        self.L = L
+        self.buf = (ctypes.c_double * 2048)()  # >> sizeof(gk_tfg_demod), 8-byte aligned
+        cfg = _TfgCfg(fs, f0, phase, cutoff, order, decim, scale)
+        st = L.gk_tfg_demod_init(self.buf, ctypes.byref(cfg))
+        if st != 0:
+            raise ValueError(f"gk_tfg_demod_init: {binding.status_str(st)}")
+        self.decim = decim
+
+    def process(self, x: np.ndarray):
+        x = np.ascontiguousarray(x, dtype=np.float64)
+        cap = x.size // self.decim + 1
+        rate = np.empty(cap)
+        quad = np.empty(cap)
+        n_out = ctypes.c_size_t(0)
+        n_used = ctypes.c_size_t(0)
+        dp = ctypes.POINTER(ctypes.c_double)
+        st = self.L.gk_tfg_demod_process(self.buf, x.ctypes.data_as(dp), x.size,
+                                         rate.ctypes.data_as(dp), quad.ctypes.data_as(dp), cap,
+                                         ctypes.byref(n_out), ctypes.byref(n_used))
+        k = n_out.value
+        return st, rate[:k], quad[:k]
+
+
+class PyTfgDemod:
+    """Stand-in with the reference definition (tfg.reference_demod), streamed: NCO phase from
+    the global sample index, Butterworth sections with carried state, same decimation."""
+
+    def __init__(self, fs, f0, phase, cutoff, order, decim, scale):
+        import scipy.signal
+        from .. import tfg
+        self.sos = tfg.demod_sos(fs, cutoff, order)
+        self.zi = np.zeros((2, self.sos.shape[0], 2))
+        self.fs, self.f0, self.phase, self.decim, self.scale = fs, f0, phase, decim, scale
+        self.n = 0
+        self._sig = scipy.signal
+        self._tfg = tfg
+
+    def process(self, x):
+        n = self.n + np.arange(x.size)
+        th = self._tfg.reference_phase(n, self.fs, self.f0, self.phase)
+        p, self.zi[0] = self._sig.sosfilt(self.sos, 2 * x * np.cos(th), zi=self.zi[0])
+        q, self.zi[1] = self._sig.sosfilt(self.sos, 2 * x * np.sin(th), zi=self.zi[1])
+        keep = (n + 1) % self.decim == 0
+        self.n += x.size
+        return 0, p[keep] * self.scale, q[keep] * self.scale
+
+
+class TfgPlantStream:
+    """Chunked exact simulation of the tfg plant: each chunk is simulated from
+    ``pre`` seconds before its start (steady state of the then-active forcing), so the
+    transients of switching vibrations (time constant ~ Q/(pi f0) = 1.6 ms) are carried
+    into the chunk; pre and chunk are whole numbers of drive periods, so the drive phase is
+    continuous."""
+
+    def __init__(self, p, vibs, fs, pre=0.02):
+        from .. import tfg
+        self.tfg, self.p, self.vibs, self.fs, self.pre = tfg, p, list(vibs), fs, pre
+
+    def chunk(self, t0: float, n: int) -> np.ndarray:
+        shift = max(0.0, t0 - self.pre)
+        vibs = []
+        for v in self.vibs:
+            if v.t_off - shift <= 0:
+                continue
+            vibs.append(dataclasses.replace(
+                v, phase=v.phase + 2 * math.pi * math.fmod(v.freq * shift, 1.0),
+                t_on=max(0.0, v.t_on - shift), t_off=v.t_off - shift))
+        lead = int(round((t0 - shift) * self.fs))
+        res = self.tfg.simulate(self.p, vibs, fs=self.fs, duration=(lead + n) / self.fs,
+                                start="steady")
+        return res.C_o[lead:lead + n]
+
+
+class TfgSource:
+    name = "tfg"
+
+    def __init__(self, rate_hz=1000.0, duration=5.0, burst=None, vib_g=0.2, vib_hz=10004.0,
+                 fs=50e3, seed=1, force_stand_in=False):
+        from .. import tfg
+        self.fs = fs
+        self.decim = max(1, int(round(fs / rate_hz)))
+        self.rate_hz = fs / self.decim
+        self.duration = duration
+        self.p = tfg.TFGParams(tfg_type="UU", ak_s=1.001, rate_dps=100.0)
+        if burst is None:
+            burst = (0.4 * duration, 0.6 * duration)
+        self.burst = burst
+        vibs = []
+        if burst and vib_g > 0:
+            vibs.append(tfg.Vibration("sense", vib_g * tfg.G0, vib_hz, 0.0, burst[0], burst[1]))
+        self.plant = TfgPlantStream(self.p, vibs, fs)
+        cal = tfg.calibrate(self.p, fs)
+        cutoff = min(100.0, 0.2 * self.rate_hz)
+        args = (fs, self.p.f0, cal.phase_rad, cutoff, 4, self.decim, cal.scale)
+        if has_c("gk_tfg_demod_init", "gk_tfg_demod_process") and not force_stand_in:
+            self.demod = CTfgDemod(*args)
+            self.stand_in = None
+        else:
+            self.demod = PyTfgDemod(*args)
+            self.stand_in = "TFG demodulator: Python stand-in (C gk_tfg_demod_* not in the library)"
+        self.chunk_s = 0.1
+
+    def ticks(self, codec: cf.FrameCodec, status: StatusAgg, status_every: int) -> Iterator[Tick]:
+        n_chunk = int(round(self.chunk_s * self.fs))
+        k = 0
+        t0 = 0.0
+        chunk_i = 0
+        while t0 < self.duration - 1e-12:
+            x = self.plant.chunk(t0, n_chunk)
+            st, rate, quad = self.demod.process(x)
+            status.note(st)
+            flags = cf.FLAG_ERR if st < 0 else (cf.FLAG_WARN if st > 0 else 0)
+            for r, q in zip(rate, quad):
+                t = (k + 1) * self.decim / self.fs
+                if t > self.duration + 1e-12:
+                    return
+                sp, fr = codec.pack("tfg_rate", float(r), float(q), flags)
+                if sp != 0:
+                    status.note(sp)
+                frames = [(fr.id, fr.data)]
+                if k % status_every == status_every - 1:
+                    sf = status.frame()
+                    frames.append((sf.id, sf.data))
+                yield Tick(t, frames, {"rate": float(r), "quad": float(q)})
+                k += 1
+            chunk_i += 1
+            t0 = chunk_i * self.chunk_s
+
+
+# ---------------------------------------------------------------------------------------------
+# FM: C estimator
+# ---------------------------------------------------------------------------------------------
+
+class _FmCfg(ctypes.Structure):
+    _fields_ = [(n, ctypes.c_double) for n in ("omega1", "omega2", "c1", "c2", "c3", "c4", "c21",
+                                               "c31", "c22", "c32", "dead_zone_ratio",
+                                               "freq_tol")]
+
+
+class CFmEstimator:
+    def __init__(self, cfg: dict):
+        L = _lib()
+        P = ctypes.POINTER
+        L.gk_fm_config_default.argtypes = [P(_FmCfg)]
+        L.gk_fm_init.argtypes = [ctypes.c_void_p, P(_FmCfg)]
+        L.gk_fm_rate_from_split.argtypes = [ctypes.c_void_p, ctypes.c_double,
+                                            P(ctypes.c_double), P(ctypes.c_double)]
+        for f in (L.gk_fm_config_default, L.gk_fm_init, L.gk_fm_rate_from_split):
+            f.restype = ctypes.c_int
+        self.L = L
+        c = _FmCfg()
+        L.gk_fm_config_default(ctypes.byref(c))
+        for k in ("omega1", "omega2", "c1", "c2", "c3", "c4", "c21", "c31", "c22", "c32"):
+            setattr(c, k, float(cfg[k]))
+        self.buf = (ctypes.c_double * 512)()  # >> sizeof(gk_fm)
+        st = L.gk_fm_init(self.buf, ctypes.byref(c))
+        if st != 0:
+            raise ValueError(f"gk_fm_init: {binding.status_str(st)}")
+
+    def rate_from_split(self, split_rad_s: float):
+        r = ctypes.c_double()
+        s = ctypes.c_double()
+        st = self.L.gk_fm_rate_from_split(self.buf, split_rad_s, ctypes.byref(r), ctypes.byref(s))
+        return st, r.value
+
+
+class PyFmEstimator:
+    """Stand-in: linear split inversion rate = split / sqrt(c1*c3) (small-rate limit)."""
+
+    def __init__(self, cfg):
+        self.g = math.sqrt(float(cfg["c1"]) * float(cfg["c3"]))
+
+    def rate_from_split(self, split):
+        return 0, split / self.g
+
+
+class FmSource:
+    name = "fm"
+
+    def __init__(self, rate_hz=1000.0, duration=5.0, noise_hz=1e-3, seed=1,
+                 force_stand_in=False):
+        from .. import fm_beam
+        self.rate_hz = rate_hz
+        self.duration = duration
+        bp = fm_beam.BeamParams()
+        self.rom = fm_beam.rom_coefficients(bp, n=16)
+        self.tau = bp.tau
+        cfg = self.rom.dimensional()
+        self.noise = noise_hz
+        self.rng = np.random.default_rng(seed)
+        if has_c("gk_fm_init", "gk_fm_rate_from_split") and not force_stand_in:
+            self.est = CFmEstimator(cfg)
+            self.stand_in = None
+        else:
+            self.est = PyFmEstimator(cfg)
+            self.stand_in = "FM estimator: Python stand-in (C gk_fm_* not in the library)"
+
+    def rate_dps(self, t):
+        return 100.0 + 50.0 * np.sin(2 * np.pi * 0.5 * t)
+
+    def ticks(self, codec, status, status_every):
+        from .. import fm_beam
+        n = int(round(self.duration * self.rate_hz))
+        block = 1000
+        for b0 in range(0, n, block):
+            k = np.arange(b0, min(n, b0 + block))
+            t = (k + 1) / self.rate_hz
+            W = np.radians(self.rate_dps(t))
+            lo, hi = fm_beam.rom_frequencies(self.rom, W / self.tau)
+            lo, hi = lo * self.tau, hi * self.tau        # rad/s
+            ccw = np.where(W >= 0, hi, lo)
+            cw = np.where(W >= 0, lo, hi)
+            f1 = ccw / (2 * np.pi) + self.rng.normal(0, self.noise, k.size)
+            f2 = cw / (2 * np.pi) + self.rng.normal(0, self.noise, k.size)
+            for i in range(k.size):
+                split_hz = f1[i] - f2[i]
+                st, rate = self.est.rate_from_split(2 * np.pi * split_hz)
+                status.note(st)
+                flags = cf.FLAG_ERR if st < 0 else (cf.FLAG_WARN if st > 0 else 0)
+                rate_dps = math.degrees(rate) if st >= 0 else 0.0
+                s1, fa = codec.pack("fm_freq", float(f1[i]), float(f2[i]), 0)
+                s2, fb = codec.pack("fm_rate", rate_dps, float(split_hz), flags)
+                for s in (s1, s2):
+                    if s != 0:
+                        status.note(s)
+                frames = [(fa.id, fa.data), (fb.id, fb.data)]
+                if k[i] % status_every == status_every - 1:
+                    sf = status.frame()
+                    frames.append((sf.id, sf.data))
+                yield Tick(float(t[i]), frames, {"rate": rate_dps, "f1": float(f1[i]),
+                                                 "f2": float(f2[i])})
+
+
+# ---------------------------------------------------------------------------------------------
+# CVG: stand-in
+# ---------------------------------------------------------------------------------------------
+
+class CvgSource:
+    name = "cvg"
+    K = 0.4  # 2/(n^2+1), n = 2
+
+    def __init__(self, rate_hz=1000.0, duration=5.0, seed=1, force_stand_in=True):
+        self.rate_hz = rate_hz
+        self.duration = duration
+        self.rng = np.random.default_rng(seed)
+        self.stand_in = ("CVG: Python stand-in (ideal rate-integrating ring, K = 0.4; the C "
+                         "propagator is not wired into the bridge)")
+
+    def ticks(self, codec, status, status_every):
+        n = int(round(self.duration * self.rate_hz))
+        dt = 1.0 / self.rate_hz
+        theta_prev = None
+        for k in range(n):
+            t = (k + 1) * dt
+            theta_true = -self.K * 100.0 * t
+            theta = theta_true + self.rng.normal(0, 1e-4)
+            wrapped = (theta + 180.0) % 360.0 - 180.0
+            rate = 100.0 if theta_prev is None else -(theta - theta_prev) / dt / self.K
+            theta_prev = theta
+            s1, fa = codec.pack("cvg_wave", wrapped, rate, 0)
+            s2, fb = codec.pack("cvg_amp", 1.0, 1e-3, 0)
+            for s in (s1, s2):
+                status.note(s)
+            frames = [(fa.id, fa.data), (fb.id, fb.data)]
+            if k % status_every == status_every - 1:
+                sf = status.frame()
+                frames.append((sf.id, sf.data))
+            yield Tick(t, frames, {"rate": rate, "theta": wrapped})
+
+
+def make_source(model: str, rate_hz: float, duration: float, seed: int = 1, **kw):
+    if model == "tfg":
+        return TfgSource(rate_hz=rate_hz, duration=duration, seed=seed, **kw)
+    if model == "fm":
+        return FmSource(rate_hz=rate_hz, duration=duration, seed=seed, **kw)
+    if model == "cvg":
+        return CvgSource(rate_hz=rate_hz, duration=duration, seed=seed, **kw)
+    raise ValueError(f"unknown model {model!r}")
