@@ -310,6 +310,7 @@ def static_deflection(p: BeamParams, direction: str, V: float, n: int = 12, Om: 
     alpha = p.alpha_e(direction)
     c = p.fringe(direction)
     u = np.zeros(q.n) if u0 is None else np.array(u0, dtype=float)
+    step_prev = math.inf
     for it in range(1, maxit + 1):
         ut = u[-1]
         if not ut < 1.0:
@@ -324,8 +325,12 @@ def static_deflection(p: BeamParams, direction: str, V: float, n: int = 12, Om: 
         while u[-1] + lam * du[-1] >= 1.0 and lam > 1e-6:
             lam *= 0.5
         u = u + lam * du
-        if np.max(np.abs(du)) * lam < tol * (1.0 + np.max(np.abs(u))):
+        step = float(np.max(np.abs(du))) * lam
+        # converged: the step is below tol, or it stagnates at the rounding floor of the
+        # DQM operator (cond ~ n^8; ~1e-9 at n = 24) instead of shrinking quadratically
+        if step < tol * (1.0 + np.max(np.abs(u))) or (step < 1e-7 and step > 0.5 * step_prev):
             return u, bool(u[-1] < 1.0), it
+        step_prev = step
     return u, False, maxit
 
 

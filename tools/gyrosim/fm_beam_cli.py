@@ -102,12 +102,12 @@ def pullin_rows(progress: bool = False) -> list[str]:
     jobs += [(a4, "sense", v) for a4, v in PULLIN_SENSE.items()]
     rows = []
     for a4, d, v in _progress(jobs, len(jobs), "pull-in", progress):
-        V, _ = fb.pull_in_voltage(p0.replace(alpha4=a4), d, N_PAPER)
+        V, _ = fb.pull_in_voltage(p0.replace(alpha4=a4), d, N_DQM)
         rows.append(_row(_case(a4, 0.0, d), v, V))
     # eq. (17) taken literally (A = 3.92e-12 m^2, drive fringing with b_M)
     p17 = fb.BeamParams()
     for d in ("drive", "sense"):
-        V, _ = fb.pull_in_voltage(p17, d, N_PAPER)
+        V, _ = fb.pull_in_voltage(p17, d, N_DQM)
         rows.append(_row(_case(0.0, 0.0, d, "eq17-literal"), 4.95, V))
     return rows
 
