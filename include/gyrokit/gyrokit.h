@@ -4,4 +4,5 @@
 #include "gyrokit/gk_common.h"
 #include "gyrokit/fm.h"
 #include "gyrokit/frame.h"
+#include "gyrokit/tfg.h"
 #endif

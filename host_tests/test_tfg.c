@@ -1,0 +1,640 @@
+/* test_tfg.c - TFG sense demodulator and capacitance linearisation (include/gyrokit/tfg.h).
+ *
+ * Expected values come from the definition (A cos + B sin -> scale*A, scale*B), from the
+ * analog Butterworth promise 1/sqrt(1 + (f/fc)^(2N)) and from textbook step-response facts,
+ * never from the code under test. */
+#include <math.h>
+#include <string.h>
+
+#include "gyrokit/tfg.h"
+#include "unity.h"
+
+void setUp(void) {}
+void tearDown(void) {}
+
+#ifndef M_SQRT1_2
+#define M_SQRT1_2 0.70710678118654752440
+#endif
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#define NMAX 400000
+static gk_real xin[NMAX];
+static gk_real rin[NMAX], qin[NMAX];
+static gk_real orate[NMAX], oquad[NMAX];
+static gk_real orate2[NMAX], oquad2[NMAX];
+
+/* Arithmetic noise floor of the demodulator relative to the input amplitude: the float NCO
+ * rotator accumulates at most ~GK_TFG_NCO_RESEED * few eps of phase/amplitude error between
+ * re-seeds (64 * 3 * 1.2e-7 = 2.3e-5) and the filter adds eps-level rounding; double is
+ * ~1e-13. Tolerances below are built on this floor with a 2-4x margin. */
+#if GK_REAL_IS_FLOAT
+#define FLOOR_REL 5e-5
+#else
+#define FLOOR_REL 1e-10
+#endif
+
+static gk_tfg_demod_config cfg_make(double fs, double f0, double phase, double fc, int order,
+                                    unsigned decim, double scale)
+{
+    gk_tfg_demod_config c;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_config_default(&c));
+    c.fs_hz = (gk_real)fs;
+    c.f0_hz = (gk_real)f0;
+    c.phase_rad = (gk_real)phase;
+    c.cutoff_hz = (gk_real)fc;
+    c.order = order;
+    c.decim = decim;
+    c.scale = (gk_real)scale;
+    return c;
+}
+
+/* x[n] = A cos(th) + B sin(th), th = 2 pi f n/fs + phase, computed in double with exact
+ * phase reduction so the input itself is as accurate as the real type allows. */
+static void make_tone(size_t n, double fs, double f, double phase, double A, double B)
+{
+    size_t i;
+    for (i = 0; i < n; i++) {
+        double cyc = fmod((double)i * (f / fs), 1.0);
+        double th = 2.0 * M_PI * cyc + phase;
+        xin[i] = (gk_real)(A * cos(th) + B * sin(th));
+    }
+}
+
+static size_t run_all(gk_tfg_demod *d, size_t n)
+{
+    size_t no = 0, used = 0;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(d, xin, n, orate, oquad, NMAX, &no, &used));
+    TEST_ASSERT_EQUAL_UINT((unsigned)n, (unsigned)used);
+    return no;
+}
+
+static double promise(double f, double fc, int order)
+{
+    return 1.0 / sqrt(1.0 + pow(f / fc, 2.0 * order));
+}
+
+static void test_defaults(void)
+{
+    gk_tfg_demod_config c;
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_config_default(NULL));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_config_default(&c));
+    TEST_ASSERT_EQUAL_INT(4, c.order);
+    TEST_ASSERT_EQUAL_UINT(1u, c.decim);
+    TEST_ASSERT_DOUBLE_WITHIN(0.0, 100.0, (double)c.cutoff_hz);
+    TEST_ASSERT_DOUBLE_WITHIN(0.0, 1.0, (double)c.scale);
+}
+
+static void test_bad_configs_rejected(void)
+{
+    gk_tfg_demod d, keep;
+    gk_tfg_demod_config good = cfg_make(1e6, 10e3, 0.0, 100.0, 4, 10, 1.0), c;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &good));
+    keep = d;
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_init(NULL, &good));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_init(&d, NULL));
+    c = good; c.fs_hz = (gk_real)NAN;
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_init(&d, &c));
+    c = good; c.f0_hz = (gk_real)INFINITY;
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_init(&d, &c));
+    c = good; c.phase_rad = (gk_real)NAN;
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_init(&d, &c));
+    c = good; c.scale = (gk_real)-INFINITY;
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_init(&d, &c));
+    c = good; c.cutoff_hz = (gk_real)NAN;
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_init(&d, &c));
+    c = good; c.fs_hz = 0;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    c = good; c.fs_hz = -1;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    c = good; c.f0_hz = 0;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    c = good; c.f0_hz = 500e3; /* exactly Nyquist */
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    c = good; c.f0_hz = 600e3;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    c = good; c.cutoff_hz = 0;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    c = good; c.order = 0;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    c = good; c.order = 9;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    c = good; c.decim = 0;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    c = good; c.decim = GK_TFG_DECIM_MAX + 1u;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    c = good; c.scale = 0;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    /* cutoff not below f0 */
+    c = cfg_make(1e6, 100.0, 0.0, 100.0, 4, 1, 1.0);
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+    /* image band 2 f0 + fc = 20.1 kHz must lie below fs/(2D): D = 24 (20.83 kHz) is fine,
+     * D = 25 (20 kHz) is not, nor the "synchronous" D = 10 at fs = 200 kHz (10 kHz) */
+    c = cfg_make(1e6, 10e3, 0.0, 100.0, 4, 24, 1.0);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+    c = cfg_make(1e6, 10e3, 0.0, 100.0, 4, 25, 1.0);
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+    c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 10, 1.0);
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+    c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 4, 1.0);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+    /* D = 1: image band must lie below fs/2 */
+    c = cfg_make(40e3, 9.96e3, 0.0, 100.0, 4, 1, 1.0);
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+    d = keep;
+    c = good; c.fs_hz = -5;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_MEMORY(&keep, &d, sizeof d); /* failed init leaves d untouched */
+}
+
+static void test_not_init_and_nulls(void)
+{
+    gk_tfg_demod d;
+    gk_real r, q;
+    int ready;
+    size_t no;
+    memset(&d, 0, sizeof d);
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_demod_process(&d, xin, 1, orate, oquad, 1, &no, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_demod_sample(&d, 0, &r, &q, &ready));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_demod_reset(&d));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_process(NULL, xin, 1, orate, oquad, 1, &no, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_sample(&d, 0, NULL, &q, &ready));
+}
+
+/* A/B recovery with phase, scale and decimation; synchronous (image on a boxcar null) and
+ * asynchronous (image below the output Nyquist) configurations. */
+static void check_ab(double fs, double f0, unsigned D, double phase, double A, double B, double sc)
+{
+    gk_tfg_demod d;
+    gk_tfg_demod_config c = cfg_make(fs, f0, phase, 100.0, 4, D, sc);
+    size_t n = (size_t)(0.12 * fs), no, k;
+    double amp = sqrt(A * A + B * B) * fabs(sc);
+    /* settled after 0.1 s: the 4th-order 100 Hz Butterworth envelope decays like
+     * exp(-2 pi 100 cos(3pi/8) t) = exp(-240 t) -> 4e-11 of the step at 0.1 s */
+    size_t k0 = (size_t)(0.1 * fs) / D;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+    make_tone(n, fs, f0, phase, A, B);
+    no = run_all(&d, n);
+    TEST_ASSERT_EQUAL_UINT((unsigned)(n / D), (unsigned)no);
+    for (k = k0; k < no; k++) {
+        /* image residual <= (100/20000)^4 = 6e-10 of amp plus the arithmetic floor */
+        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL * amp + 1e-9 * amp, sc * A, (double)orate[k]);
+        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL * amp + 1e-9 * amp, sc * B, (double)oquad[k]);
+    }
+}
+
+static void test_ab_recovery_with_phase(void)
+{
+    check_ab(1e6, 10e3, 10, 0.7, 0.3, -1.2, 2.5);
+    check_ab(200e3, 10e3, 1, -2.9, 1.0, 0.0, 1.0);
+    check_ab(1e6, 10e3, 16, 1.234, -0.5, 0.25, -3.0);
+    check_ab(1e6, 12345.678, 7, 4.0, 0.0, 1.0, 1e3);
+}
+
+/* Amplitude of a tone at f0 + df after demodulation: z = rate - j quad = A H(df) e^{j 2 pi df t}
+ * in steady state (both channels pass the same real filter); projected onto e^{j 2 pi df t_k}
+ * over tmeas so that what is left of the mixing image (another frequency) averages out. */
+static double envelope(double fs, double f0, unsigned D, int order, double fc, double df,
+                       double tsettle, double tmeas)
+{
+    gk_tfg_demod d;
+    gk_tfg_demod_config c = cfg_make(fs, f0, 0.3, fc, order, D, 1.0);
+    size_t n = (size_t)((tsettle + tmeas) * fs), no, k, k0, cnt = 0;
+    double sr = 0, si = 0;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+    make_tone(n, fs, f0 + df, 0.3, 1.0, 0.0);
+    no = run_all(&d, n);
+    k0 = (size_t)(tsettle * fs) / D;
+    for (k = k0; k < no; k++) {
+        double tk = ((double)(k + 1) * D - 1) / fs;
+        double ph = 2 * M_PI * df * tk;
+        double zr = (double)orate[k], zi = -(double)oquad[k];
+        sr += zr * cos(ph) + zi * sin(ph);
+        si += zi * cos(ph) - zr * sin(ph);
+        cnt++;
+    }
+    return sqrt(sr * sr + si * si) / (double)cnt;
+}
+
+static void test_cutoff_is_minus_3db(void)
+{
+    static const unsigned Ds[] = {1, 10, 24};
+    static const int orders[] = {1, 2, 4, 8};
+    size_t i, j;
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 4; j++) {
+            /* settle 0.15 s: the slowest pole (order 8) decays like exp(-2 pi 100 * 0.195 t),
+             * e^-18 after 0.15 s. The image residue (20 kHz, <= 5e-3 for N = 1) is another
+             * frequency and projects out to < 1e-5 over 0.05 s. Tolerance 5e-4 relative
+             * (0.004 dB) covers that and the float floor. */
+            double e = envelope(1e6, 10e3, Ds[i], orders[j], 100.0, 100.0, 0.15, 0.05);
+            TEST_ASSERT_DOUBLE_WITHIN(5e-4 * M_SQRT1_2, M_SQRT1_2, e);
+        }
+    }
+    /* cutoff at 0.12 fout (fs 200 kHz, D 10, fout 20 kHz, fc 2.4 kHz, f0 3.5 kHz): the boxcar
+     * alone droops to 0.977 at fc, so this checks the droop-compensated corner */
+    for (j = 0; j < 4; j++) {
+        double e = envelope(200e3, 3.5e3, 10, orders[j], 2400.0, 2400.0, 0.02, 0.02);
+        TEST_ASSERT_DOUBLE_WITHIN(5e-4 * M_SQRT1_2, M_SQRT1_2, e);
+    }
+}
+
+static void test_response_function(void)
+{
+    gk_tfg_demod d;
+    gk_tfg_demod_config c = cfg_make(1e6, 10e3, 0.0, 100.0, 4, 16, 1.0);
+    gk_real m;
+    double f;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+    /* exact design points: |H(0)| = 1, |H(fc)| = 1/sqrt(2) (to rounding: 1e-5 float, 1e-12) */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_response(&d, 0, &m));
+    TEST_ASSERT_DOUBLE_WITHIN(GK_REAL_IS_FLOAT ? 1e-5 : 1e-12, 1.0, (double)m);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_response(&d, 100, &m));
+    TEST_ASSERT_DOUBLE_WITHIN(GK_REAL_IS_FLOAT ? 1e-5 : 1e-12, M_SQRT1_2, (double)m);
+    /* never above the analog Butterworth promise below the output Nyquist frequency
+     * (1e-4 relative slack for float rounding of the tan/pow evaluation) */
+    for (f = 110; f < 31250; f *= 1.1) {
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_response(&d, (gk_real)f, &m));
+        TEST_ASSERT_TRUE((double)m <= promise(f, 100, 4) * (1 + 1e-4));
+    }
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_response(&d, -1, &m));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_response(&d, (gk_real)NAN, &m));
+}
+
+/* Ripple of the rate output at the image frequency for a pure carrier. */
+static double image_ripple(double fs, double f0, unsigned D, int order)
+{
+    gk_tfg_demod d;
+    gk_tfg_demod_config c = cfg_make(fs, f0, 0.0, 100.0, order, D, 1.0);
+    size_t n = (size_t)(0.2 * fs), no, k, k0;
+    double lo = 1e300, hi = -1e300;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+    make_tone(n, fs, f0, 0.0, 1.0, 0.0);
+    no = run_all(&d, n);
+    k0 = (size_t)(0.15 * fs) / D;
+    for (k = k0; k < no; k++) {
+        double v = (double)orate[k];
+        if (v < lo) lo = v;
+        if (v > hi) hi = v;
+    }
+    return 0.5 * (hi - lo);
+}
+
+static void test_image_rejected(void)
+{
+    /* asynchronous config, image 20 kHz below fout/2 = 31.25 kHz: ripple amplitude = the
+     * designed |H(2 f0)| and at most the promise 1/sqrt(1+(2f0/fc)^2N). Order 1 and 2 give a
+     * measurable ripple (5e-3, 2.5e-5); the sampled peak of a 20 kHz ripple at 62.5 kHz can
+     * sit below the true peak by up to 1 - cos(pi*20/62.5) = 48 %, so the lower bound is 0.5. */
+    gk_tfg_demod d;
+    gk_tfg_demod_config c;
+    gk_real m;
+    int order;
+    for (order = 1; order <= 2; order++) {
+        double r = image_ripple(1e6, 10e3, 16, order);
+        c = cfg_make(1e6, 10e3, 0.0, 100.0, order, 16, 1.0);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_response(&d, 20e3, &m));
+        TEST_ASSERT_TRUE(r <= promise(20e3, 100, order) * 1.01 + FLOOR_REL);
+        TEST_ASSERT_TRUE(r >= 0.5 * (double)m);
+    }
+    /* order 4: promise 6e-10 -> ripple at the arithmetic floor; also without decimation */
+    TEST_ASSERT_TRUE(image_ripple(1e6, 10e3, 16, 4) <= promise(20e3, 100, 4) + FLOOR_REL);
+    TEST_ASSERT_TRUE(image_ripple(200e3, 10e3, 1, 4) <= promise(20e3, 100, 4) + FLOOR_REL);
+    {
+        double r = image_ripple(200e3, 10e3, 1, 1);
+        TEST_ASSERT_TRUE(r <= promise(20e3, 100, 1) * 1.01 + FLOOR_REL);
+        TEST_ASSERT_TRUE(r >= 0.5 * promise(20e3, 100, 1));
+    }
+}
+
+static void test_out_of_band_tones_rejected(void)
+{
+    /* tone at f0 + df: envelope = |H(df)| <= promise(df); orders 1, 2, 4 at 300 Hz, 1 kHz, 3 kHz
+     * (order 4 at 3 kHz is 1.2e-6, measurable in double only, so float skips it). */
+    static const double dfs[] = {300.0, 1000.0, 3000.0};
+    static const int orders[] = {1, 2, 4};
+    size_t i, j;
+    gk_tfg_demod d;
+    gk_real m;
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) {
+            double p = promise(dfs[i], 100.0, orders[j]);
+            double e;
+            gk_tfg_demod_config c = cfg_make(1e6, 10e3, 0.3, 100.0, orders[j], 10, 1.0);
+            if (p < 100 * FLOOR_REL) continue;
+            e = envelope(1e6, 10e3, 10, orders[j], 100.0, dfs[i], 0.1, 0.02);
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_response(&d, (gk_real)dfs[i], &m));
+            /* measured = designed within 1 % (+floor), and designed <= promise */
+            TEST_ASSERT_DOUBLE_WITHIN(0.01 * (double)m + 2 * FLOOR_REL, (double)m, e);
+            TEST_ASSERT_TRUE((double)m <= p * (1 + 1e-4));
+        }
+    }
+}
+
+static void test_step_response(void)
+{
+    /* Carrier switched on at n = 0 (filter at rest): the rate output is the low-pass step
+     * response. Order 1: 1 - exp(-t/tau), tau = 1/(2 pi fc); at t = tau it is 0.632; the
+     * box delay (D-1)/2/fs = 4.5 us = 0.3 % of tau shifts it by ~0.1 %, bilinear warping
+     * at fc/fout = 0.5 % is negligible -> tolerance 1 %. Order 4: Butterworth overshoot is
+     * 10.8 % for the analog prototype -> [10 %, 11.7 %]; final value exact. */
+    gk_tfg_demod d;
+    gk_tfg_demod_config c = cfg_make(1e6, 10e3, 0.0, 100.0, 1, 10, 1.0);
+    size_t n = 200000, no, k, kt;
+    double tau = 1.0 / (2 * M_PI * 100.0), peak = 0;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+    make_tone(n, 1e6, 10e3, 0.0, 1.0, 0.0);
+    no = run_all(&d, n);
+    kt = (size_t)(tau * 100e3); /* output k at t = ((k+1)*10-1)/fs */
+    TEST_ASSERT_DOUBLE_WITHIN(0.01, 1 - exp(-(((double)kt + 1) * 10 - 1) / 1e6 / tau),
+                              (double)orate[kt]);
+    /* monotone up to the 20 kHz image ripple, which order 1 only attenuates to 5e-3 (its
+     * peak-to-peak is 2 x that) */
+    for (k = 1; k < no; k++)
+        TEST_ASSERT_TRUE(orate[k] >= orate[k - 1] - 2 * promise(20e3, 100, 1) - FLOOR_REL);
+    TEST_ASSERT_DOUBLE_WITHIN(promise(20e3, 100, 1) + 4 * FLOOR_REL, 1.0, (double)orate[no - 1]);
+
+    c.order = 4;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+    no = run_all(&d, n);
+    for (k = 0; k < no; k++)
+        if ((double)orate[k] > peak) peak = (double)orate[k];
+    TEST_ASSERT_TRUE(peak > 1.100 && peak < 1.117);
+    TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL, 1.0, (double)orate[no - 1]);
+}
+
+static void test_block_split_equals_single_block(void)
+{
+    gk_tfg_demod a, b;
+    gk_tfg_demod_config c = cfg_make(1e6, 12345.678, 0.5, 100.0, 5, 13, 2.0);
+    size_t n = 50000, no = 0, used, i = 0, tot = 0, step = 1;
+    make_tone(n, 1e6, 12345.678, 0.1, 1.0, 0.4);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&a, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&b, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&a, xin, n, orate, oquad, NMAX, &no, &used));
+    while (i < n) {
+        size_t m = step < n - i ? step : n - i, k;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&b, xin + i, m, orate2 + tot,
+                                                          oquad2 + tot, NMAX - tot, &k, &used));
+        tot += k;
+        i += m;
+        step = (step * 7 + 3) % 200 + 1;
+    }
+    TEST_ASSERT_EQUAL_UINT((unsigned)no, (unsigned)tot);
+    TEST_ASSERT_EQUAL_MEMORY(orate, orate2, no * sizeof(gk_real));
+    TEST_ASSERT_EQUAL_MEMORY(oquad, oquad2, no * sizeof(gk_real));
+    /* the single-sample API gives the same sequence */
+    {
+        int ready;
+        gk_real r, q;
+        tot = 0;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&b));
+        for (i = 0; i < n; i++) {
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_sample(&b, xin[i], &r, &q, &ready));
+            if (ready) {
+                orate2[tot] = r;
+                oquad2[tot] = q;
+                tot++;
+            }
+        }
+        TEST_ASSERT_EQUAL_UINT((unsigned)no, (unsigned)tot);
+        TEST_ASSERT_EQUAL_MEMORY(orate, orate2, no * sizeof(gk_real));
+    }
+}
+
+static void test_buffer_too_small(void)
+{
+    gk_tfg_demod d;
+    gk_tfg_demod_config c = cfg_make(1e6, 10e3, 0.0, 100.0, 4, 10, 1.0);
+    size_t no = 99, used = 99;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+    make_tone(100, 1e6, 10e3, 0.0, 1.0, 0.0);
+    TEST_ASSERT_EQUAL_INT(GK_E_BUFFER, gk_tfg_demod_process(&d, xin, 100, orate, oquad, 9, &no, &used));
+    TEST_ASSERT_EQUAL_UINT(0u, (unsigned)no);
+    TEST_ASSERT_EQUAL_UINT(0u, (unsigned)used);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&d, xin, 100, orate, oquad, 10, &no, &used));
+    TEST_ASSERT_EQUAL_UINT(10u, (unsigned)no);
+    /* NULL output arrays discard the outputs */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&d, xin, 100, NULL, NULL, 10, &no, &used));
+    TEST_ASSERT_EQUAL_UINT(10u, (unsigned)no);
+}
+
+static void test_nan_rejected_and_state_kept(void)
+{
+    /* Run B meets a NaN at index bad: it must stop there with GK_E_INVALID, n_used = bad, and
+     * continuing after the bad sample must give exactly the outputs of run A, which never saw
+     * the sample (x with x[bad] deleted). */
+    gk_tfg_demod a, b;
+    gk_tfg_demod_config c = cfg_make(1e6, 10e3, 0.4, 100.0, 4, 10, 1.0);
+    size_t n = 20000, bad = 12345, noa1, noa2, nob1, nob2, used;
+    gk_real keep, r, q;
+    int ready, kind;
+    for (kind = 0; kind < 3; kind++) {
+        make_tone(n, 1e6, 10e3, 0.4, 1.0, 0.5);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&a, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&b, &c));
+        keep = xin[bad];
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&a, xin, bad, orate, oquad, NMAX, &noa1, &used));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&a, xin + bad + 1, n - bad - 1, orate + noa1,
+                                                          oquad + noa1, NMAX, &noa2, &used));
+        xin[bad] = kind == 0 ? (gk_real)NAN : kind == 1 ? (gk_real)INFINITY : (gk_real)-INFINITY;
+        TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_process(&b, xin, n, orate2, oquad2, NMAX, &nob1, &used));
+        TEST_ASSERT_EQUAL_UINT((unsigned)bad, (unsigned)used);
+        TEST_ASSERT_EQUAL_UINT((unsigned)noa1, (unsigned)nob1);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&b, xin + bad + 1, n - bad - 1, orate2 + nob1,
+                                                          oquad2 + nob1, NMAX, &nob2, &used));
+        TEST_ASSERT_EQUAL_UINT((unsigned)(noa1 + noa2), (unsigned)(nob1 + nob2));
+        TEST_ASSERT_EQUAL_MEMORY(orate, orate2, (noa1 + noa2) * sizeof(gk_real));
+        TEST_ASSERT_EQUAL_MEMORY(oquad, oquad2, (noa1 + noa2) * sizeof(gk_real));
+        xin[bad] = keep;
+    }
+    /* single-sample API */
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_sample(&b, (gk_real)NAN, &r, &q, &ready));
+    TEST_ASSERT_EQUAL_INT(0, ready);
+    /* a NaN as the very first sample of a block */
+    xin[0] = (gk_real)NAN;
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_process(&b, xin, 10, orate2, oquad2, NMAX, &nob1, &used));
+    TEST_ASSERT_EQUAL_UINT(0u, (unsigned)used);
+    TEST_ASSERT_EQUAL_UINT(0u, (unsigned)nob1);
+}
+
+static void test_external_reference(void)
+{
+    gk_tfg_demod a, b;
+    gk_tfg_demod_config c = cfg_make(1e6, 10e3, 0.9, 100.0, 4, 10, 1.5);
+    size_t n = 150000, i, noa, nob, used;
+    make_tone(n, 1e6, 10e3, 0.9, 0.8, -0.6);
+    for (i = 0; i < n; i++) {
+        double th = 2.0 * M_PI * fmod((double)i * 0.01, 1.0) + 0.9;
+        rin[i] = (gk_real)(2.0 * cos(th)); /* amplitude 2: outputs double */
+        qin[i] = (gk_real)(2.0 * sin(th));
+    }
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&a, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&b, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&a, xin, n, orate, oquad, NMAX, &noa, &used));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process_ext(&b, xin, rin, qin, n, orate2, oquad2, NMAX, &nob, &used));
+    TEST_ASSERT_EQUAL_UINT((unsigned)noa, (unsigned)nob);
+    for (i = 0; i < noa; i++) {
+        /* same mixing up to the NCO floor: |ext - 2*int| <= 4 floor * amplitude (1.5*2) */
+        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL * 3.0 + 1e-12, 2.0 * (double)orate[i], (double)orate2[i]);
+        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL * 3.0 + 1e-12, 2.0 * (double)oquad[i], (double)oquad2[i]);
+    }
+    TEST_ASSERT_DOUBLE_WITHIN(8 * FLOOR_REL * 3.0, 2 * 1.5 * 0.8, (double)orate2[noa - 1]);
+    /* without rq: quad is NaN, rate unchanged */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&b));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process_ext(&b, xin, rin, NULL, n, orate2, oquad2, NMAX, &nob, &used));
+    TEST_ASSERT_TRUE(isnan((double)oquad2[nob - 1]));
+    TEST_ASSERT_DOUBLE_WITHIN(8 * FLOOR_REL * 3.0, 2 * 1.5 * 0.8, (double)orate2[nob - 1]);
+    /* NULL ri rejected; non-finite reference stops like a non-finite sample */
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_process_ext(&b, xin, NULL, qin, n, orate2, oquad2, NMAX, &nob, &used));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&b));
+    qin[777] = (gk_real)NAN;
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_process_ext(&b, xin, rin, qin, n, orate2, oquad2, NMAX, &nob, &used));
+    TEST_ASSERT_EQUAL_UINT(777u, (unsigned)used);
+    TEST_ASSERT_EQUAL_UINT(77u, (unsigned)nob);
+}
+
+static void test_no_phase_drift_long_run(void)
+{
+    /* 4e6 samples at an incommensurate f0/fs. A free-running float rotator drifts by ~3e-8 rad
+     * per sample (cos/sin of the increment rounded) -> ~0.1 rad here, i.e. a rate->quad leak
+     * of 10 %; the re-seeded NCO keeps rate/quad at A/B within the arithmetic floor. */
+    gk_tfg_demod d;
+    gk_tfg_demod_config c = cfg_make(1e6, 10007.3, 0.2, 100.0, 4, 20, 1.0);
+    size_t chunk = 200000, i, no, used, t;
+    const double A = 1.0, B = 0.0;
+    /* the NCO runs at exactly the configured f0 as stored in gk_real (10007.2998046875 Hz in
+     * float); the input must use the same value or the test measures its own mismatch */
+    const double f0 = (double)c.f0_hz;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+    for (t = 0; t < 20; t++) {
+        for (i = 0; i < chunk; i++) {
+            double n = (double)(t * chunk + i);
+            double th = 2.0 * M_PI * fmod(n * (f0 / 1e6), 1.0) + 0.2;
+            xin[i] = (gk_real)(A * cos(th) + B * sin(th));
+        }
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&d, xin, chunk, orate, oquad, NMAX, &no, &used));
+    }
+    /* float: the input phase itself is rounded to float (|th| <= 2 pi -> 2.4e-7 rad) */
+    TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL, A, (double)orate[no - 1]);
+    TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL, B, (double)oquad[no - 1]);
+}
+
+/* ---------------- capacitance linearisation ---------------- */
+
+static gk_tfg_cap_config cap_paper(void)
+{
+    gk_tfg_cap_config c;
+    c.eps_as = (gk_real)(8.8541878128e-12 * 1e-9); /* eps0 * 1e-9 m^2 */
+    c.d1_m = (gk_real)1e-6;
+    c.d2_m = (gk_real)2e-6;
+    return c;
+}
+
+static double dc_exact(double v, double e, double d1, double d2)
+{
+    /* 1/(d1^2-v^2) - 1/(d2^2-v^2) written without cancellation (matters for d2 ~ d1) */
+    return 4 * e * v * ((d2 - d1) * (d2 + d1)) / (((d1 - v) * (d1 + v)) * ((d2 - v) * (d2 + v)));
+}
+
+static void test_cap_roundtrip(void)
+{
+    /* v -> dC (computed here in double) -> v: relative error <= 16 eps (forward rounding ~4
+     * eps, inverse measured <= 2.1 eps, conversion of dC to the real type 1 eps; margin). */
+    static const double ratios[] = {1.05, 2.0, 10.0, 100.0};
+    size_t i, j;
+    for (i = 0; i < 4; i++) {
+        gk_tfg_cap_config c = cap_paper();
+        c.d2_m = (gk_real)(1e-6 * ratios[i]);
+        for (j = 0; j <= 400; j++) {
+            double v = (double)c.d1_m * (-0.9999 + 1.9998 * (double)j / 400.0);
+            gk_real vr = (gk_real)v, out;
+            double dc = dc_exact((double)vr, (double)c.eps_as, (double)c.d1_m, (double)c.d2_m);
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_invert(&c, (gk_real)dc, &out));
+            TEST_ASSERT_DOUBLE_WITHIN(16 * GK_REAL_EPSILON * fabs((double)vr) + 1e-30, (double)vr, (double)out);
+        }
+    }
+    {
+        gk_tfg_cap_config c = cap_paper();
+        gk_real v, dc;
+        /* tiny and huge readouts */
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_invert(&c, (gk_real)1e-30, &v));
+        TEST_ASSERT_DOUBLE_WITHIN(1e-6 * 1e-30 / 2.6562e-8, 1e-30 / (4 * 8.8541878128e-21 * 0.75e12), (double)v);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_invert(&c, (gk_real)1e20, &v));
+        TEST_ASSERT_TRUE((double)v < 1e-6 && (double)v > 0.999999 * 1e-6);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_invert(&c, 0, &v));
+        TEST_ASSERT_TRUE(v == 0);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_forward(&c, (gk_real)0.3e-6, &dc));
+        TEST_ASSERT_DOUBLE_WITHIN(1e-6 * fabs((double)dc), dc_exact(0.3e-6, (double)c.eps_as, 1e-6, 2e-6), (double)dc);
+    }
+}
+
+static void test_cap_linearize_removes_cubic(void)
+{
+    /* v_L = V0 + V, v_R = -V0 + V (anti-phase signal V0 and in-phase vibration V, eq. 10).
+     * Linearised output is exactly G*2*V0; the raw difference dC_L - dC_R carries the
+     * 3rd-order term (3/2) V^2 (1/d1^2 + 1/d2^2) relative to the signal. */
+    gk_tfg_cap_config c = cap_paper();
+    gk_real g, out;
+    double V0 = 2e-9, V = 0.2e-6;
+    double e = (double)c.eps_as;
+    double dcl = dc_exact(V0 + V, e, 1e-6, 2e-6), dcr = dc_exact(-V0 + V, e, 1e-6, 2e-6);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_gain(&c, &g));
+    TEST_ASSERT_DOUBLE_WITHIN(1e-6 * (double)g, 4 * e * (1e12 - 0.25e12), (double)g);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_linearize(&c, (gk_real)dcl, (gk_real)dcr, &out));
+    /* cancellation in v_L - v_R: relative error ~ eps * |V|/|V0| = 100 eps -> 400 eps */
+    TEST_ASSERT_DOUBLE_WITHIN(400 * GK_REAL_EPSILON * 2 * V0 * (double)g, 2 * V0 * (double)g, (double)out);
+    /* raw differential is off by far more than that (about 3/2 V^2 (1/d1^2+1/d2^2) = 7.5 %
+     * at the instantaneous level) */
+    TEST_ASSERT_TRUE(fabs((dcl - dcr) - 2 * V0 * (double)g) > 0.05 * 2 * V0 * (double)g);
+}
+
+static void test_cap_bad_inputs(void)
+{
+    gk_tfg_cap_config c = cap_paper(), b;
+    gk_real v;
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_cap_invert(NULL, 0, &v));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_cap_invert(&c, 0, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_cap_invert(&c, (gk_real)NAN, &v));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_cap_invert(&c, (gk_real)INFINITY, &v));
+    b = c; b.d2_m = b.d1_m;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_cap_check(&b));
+    b = c; b.d2_m = (gk_real)0.5e-6;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_cap_check(&b));
+    b = c; b.d2_m = (gk_real)101e-6;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_cap_check(&b));
+    b = c; b.eps_as = 0;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_cap_check(&b));
+    b = c; b.d1_m = -1e-6f;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_cap_check(&b));
+    b = c; b.d1_m = (gk_real)NAN;
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_cap_check(&b));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_cap_forward(&c, (gk_real)1e-6, &v));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_cap_linearize(&c, 0, (gk_real)NAN, &v));
+}
+
+int main(void)
+{
+    UNITY_BEGIN();
+    RUN_TEST(test_defaults);
+    RUN_TEST(test_bad_configs_rejected);
+    RUN_TEST(test_not_init_and_nulls);
+    RUN_TEST(test_ab_recovery_with_phase);
+    RUN_TEST(test_cutoff_is_minus_3db);
+    RUN_TEST(test_response_function);
+    RUN_TEST(test_image_rejected);
+    RUN_TEST(test_out_of_band_tones_rejected);
+    RUN_TEST(test_step_response);
+    RUN_TEST(test_block_split_equals_single_block);
+    RUN_TEST(test_buffer_too_small);
+    RUN_TEST(test_nan_rejected_and_state_kept);
+    RUN_TEST(test_external_reference);
+    RUN_TEST(test_no_phase_drift_long_run);
+    RUN_TEST(test_cap_roundtrip);
+    RUN_TEST(test_cap_linearize_removes_cubic);
+    RUN_TEST(test_cap_bad_inputs);
+    return UNITY_END();
+}
