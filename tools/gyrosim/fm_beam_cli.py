@@ -122,9 +122,14 @@ def _table_main(argv: list[str]) -> int:
     a = ap.parse_args(argv)
     prog = not a.no_progress
     rows = {"1": table1_rows, "2": table2_rows, "pullin": pullin_rows}[a.which](prog)
-    print("case,paper,ours,diff")
-    for r in rows:
-        print(r)
+    try:
+        print("case,paper,ours,diff")
+        for r in rows:
+            print(r)
+        sys.stdout.flush()
+    except BrokenPipeError:  # e.g. piped into head: not an error of ours
+        import os
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     return 0
 
 

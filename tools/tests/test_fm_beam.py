@@ -432,3 +432,19 @@ def test_rom_vs_dqm_sweep_symmetric_and_asymmetric():
             lo, hi = fb.rom_frequencies(r, Om)
             assert abs(hi / dq[1] - 1) < 3e-3
             assert abs(lo - dq[0]) < 3e-3 * r.omega1
+
+
+def test_weak_form_tracks_dqm_split_better_than_strong_form():
+    # the frequency split of the asymmetric beam a4 = 0.5, a5 = 0 at Omega = 0.6 omega2:
+    # measured relative errors vs coupled DQM: weak 7.7e-6, paper's strong form -9.5e-4
+    # (its modal mass and Coriolis term miss the tip mass)
+    p = fb.BeamParams(alpha4=0.5, alpha5=0.0)
+    rw = fb.rom_coefficients(p, form="weak", n=18)
+    rp = fb.rom_coefficients(p, form="paper", n=18)
+    Om = 0.6 * rw.omega2
+    dq = fb.coupled_frequencies(p, Om, 18)
+    split = dq[1] - dq[0]
+    ew = np.subtract(*fb.rom_frequencies(rw, Om)[::-1]) / split - 1
+    ep = np.subtract(*fb.rom_frequencies(rp, Om)[::-1]) / split - 1
+    assert abs(ew) < 5e-5
+    assert abs(ep) > 10 * abs(ew)
