@@ -274,6 +274,7 @@ class TFGParams:
     C0: float = 5.31e-13
     coriolis_backaction: bool = True
     f_drive: float | None = None   # drive-force frequency (Hz); None = f0 (the paper's operation)
+    retune: bool = False           # tested assumption: rescale K of an imbalanced coupled axis so its w2 = w0
 
     def __post_init__(self):
         if self.tfg_type not in TFG_TYPES:
@@ -322,6 +323,9 @@ class TFGParams:
         M = np.diag([m, am * m])
         C = np.diag([c, ac * c])
         K = np.array([[k + kc, -kc], [-kc, ak * k + kc]])
+        if self.retune and self.coupled(axis):
+            w2sq = np.max(scipy.linalg.eigvals(K, M).real)
+            K = K * (self.w0 ** 2 / w2sq)
         return M, C, K
 
     def matrices(self):
@@ -737,3 +741,47 @@ def eta_corrected(V: float, d1: float, d2: float, same_freq: bool = False, rel_p
     if same_freq:
         e *= 1.0 + 0.5 * math.cos(2.0 * rel_phase)
     return e
+
+
+def ideal_sensitivity(p: TFGParams) -> tuple[float, float]:
+    """Closed-form rate sensitivity of the ideal design (imbalance ratios ignored, 'tuned'
+    stiffness, Coriolis back-action and the cubic capacitance term neglected): returns
+    (amplitude of C_o per rad/s of input rate in F*s/rad, reference phase in rad).
+
+    Drive at its anti-phase resonance w0: velocity amplitude F_d/c_d in phase with the drive force
+    sin(w0 t); Coriolis force on the left sense mass -2 m_s Omega F_d/c_d sin(w0 t) (right:
+    opposite); the sense anti-phase resonance at w0 turns it into y_L = +2 m_s Omega F_d/(c_d c_s w0)
+    cos(w0 t) = -y_R; C_o = G (y_L - y_R), G = 4 eps_as (1/d1^2 - 1/d2^2). So C_o = S*Omega*cos(w0 t)
+    with S = 4 G m_s F_d/(c_d c_s w0) and reference phase 0."""
+    if p.stiffness != "tuned":
+        raise ValueError("ideal_sensitivity needs stiffness='tuned' (both anti-phase modes at f0)")
+    G = 4.0 * p.eps_as * (1.0 / p.d1 ** 2 - 1.0 / p.d2 ** 2)
+    return 4.0 * G * p.m_s * p.F_d / (p.c_d * p.c_s * p.w0), 0.0
+
+
+def analytic_calibration(p: TFGParams, fs: float = 200e3) -> Calibration:
+    """Calibration from :func:`ideal_sensitivity` (independent of the simulation):
+    phase 0, scale = (180/pi)/S deg/s per F."""
+    S, ph = ideal_sensitivity(p)
+    return Calibration(phase_rad=ph, scale=math.degrees(1.0) / S, fs=fs)
+
+
+def eta_exact(V: float, d1: float, d2: float, same_freq: bool = False, rel_phase: float = 0.0,
+              npts: int = 4096) -> float:
+    """All-orders vibration/rotation ratio of the rate channel for a small Coriolis motion
+    +-V0 cos(theta) on top of a common vibration displacement u of amplitude V (|V| < d1):
+    C_o = f(V0 c + u) - f(-V0 c + u) -> 2 V0 cos(theta) f'(u) with f the per-gyro map (A1), so
+    eta = <f'(u)>/f'(0) - 1 for a vibration at a frequency other than w0 (u = V cos(phi) averaged
+    over phi) and eta = 2 <cos^2(theta) f'(V cos(theta + rel_phase))>/f'(0) - 1 at w0. Evaluated
+    with the trapezoidal rule over one period (spectrally accurate). Its V^2 term is
+    :func:`eta_corrected`."""
+    a, c = d1 * d1, d2 * d2
+    th = 2 * np.pi * np.arange(npts) / npts
+
+    def fp(v):
+        return (a + v * v) / (a - v * v) ** 2 - (c + v * v) / (c - v * v) ** 2
+
+    f0 = fp(0.0)
+    if same_freq:
+        return float(2.0 * np.mean(np.cos(th) ** 2 * fp(V * np.cos(th + rel_phase))) / f0 - 1.0)
+    return float(np.mean(fp(V * np.cos(th))) / f0 - 1.0)

@@ -42,7 +42,8 @@ IR = 1.05
 
 
 def base_params(tfg_type: str, args) -> tfg.TFGParams:
-    return tfg.TFGParams(tfg_type, stiffness=args.stiffness, b_d=args.b_drive, b_s=args.b_sense)
+    return tfg.TFGParams(tfg_type, stiffness=args.stiffness, b_d=args.b_drive, b_s=args.b_sense,
+                         retune=args.retune)
 
 
 def table4_amplitude_g(tfg_type: str, cell: str) -> float:
@@ -84,6 +85,8 @@ def cmd_table(argv: list[str]) -> int:
     ap.add_argument("--b-drive", type=float, default=0.5, help="drive coupling ratio (default 0.5)")
     ap.add_argument("--b-sense", type=float, default=0.5, help="sense coupling ratio (default 0.5)")
     ap.add_argument("--linearize", action="store_true", help="invert eqs. A1-A2 per gyro before differencing")
+    ap.add_argument("--retune", action="store_true",
+                    help="tested assumption: rescale an imbalanced coupled axis so its anti-phase mode stays at 10 kHz")
     args = ap.parse_args(argv)
     if args.table not in ("3", "4", "5"):
         raise UserError(f"table must be 3, 4 or 5, got {args.table!r}")
@@ -187,7 +190,8 @@ def fig7(outdir: pathlib.Path, npts: int = 41):
                 q = dataclasses.replace(p, ak_s=sir)
                 f1 = tfg.omega_stiffness(sir, b, p.k_nominal("sense"), p.m_s)[0] / (2 * math.pi)
                 r = tfg.read_rate(q, (tfg.Vibration("sense", tfg.G0, f1, 0.0),), cal, duration=0.08, window=0.04)
-                row.append(r.mean)
+                r0 = tfg.read_rate(q, (), cal, duration=0.08, window=0.04)
+                row.append(r.mean - r0.mean)  # vibration-induced part
                 bar.update(1)
             c_out[sir] = np.array(row)
     fig, axs = plt.subplots(1, 3, figsize=(15, 4.5))
@@ -204,9 +208,9 @@ def fig7(outdir: pathlib.Path, npts: int = 41):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
     for sir, row in c_out.items():
-        axs[2].plot(cr, row - 100.0, "o-", label=f"SIR {sir:g}")
+        axs[2].plot(cr, row, "o-", label=f"SIR {sir:g}")
     axs[2].set_xlabel("sense coupling ratio CR")
-    axs[2].set_ylabel("output error (deg/s)")
+    axs[2].set_ylabel("vibration-induced output error (deg/s)")
     axs[2].set_title("CC, 1 g sense vibration at the in-phase resonance")
     axs[2].grid(True, alpha=0.3)
     axs[2].legend(fontsize=8)
@@ -231,9 +235,10 @@ def cmd_plots(argv: list[str]) -> int:
     print(fig5(out))
     path, c_out = fig7(out, args.points)
     print(path)
-    print("fig7c CC in-phase-resonance error (deg/s), CR=" + ",".join(f"{c:g}" for c in (0.2, 0.5, 0.8, 1.1, 1.4)))
+    print("fig7c CC vibration-induced error at the sense in-phase resonance, 1 g (deg/s), CR="
+          + ",".join(f"{c:g}" for c in (0.2, 0.5, 0.8, 1.1, 1.4)))
     for sir, row in c_out.items():
-        print(f"  SIR {sir:g}: " + ", ".join(f"{v - 100:.3f}" for v in row))
+        print(f"  SIR {sir:g}: " + ", ".join(f"{v:.3f}" for v in row))
     return 0
 
 
