@@ -201,10 +201,24 @@ class TfgSource:
         cutoff = min(100.0, 0.2 * self.rate_hz)
         args = (fs, self.p.f0, cal.phase_rad, cutoff, 4, self.decim, cal.scale)
         if has_c("gk_tfg_demod_init", "gk_tfg_demod_process") and not force_stand_in:
-            self.demod = CTfgDemod(*args)
+            # The C demodulator limits its own decimation (the 2 f0 image band must stay
+            # below its output Nyquist frequency): use the largest divisor of the total
+            # decimation it accepts and keep every sub-th of its outputs (the frame rate).
+            self.demod = None
+            for dc in sorted((d for d in range(1, self.decim + 1) if self.decim % d == 0),
+                             reverse=True):
+                try:
+                    self.demod = CTfgDemod(*args[:5], dc, args[6])
+                    self.sub = self.decim // dc
+                    break
+                except ValueError as e:
+                    err = e
+            if self.demod is None:
+                raise err
             self.stand_in = None
         else:
             self.demod = PyTfgDemod(*args)
+            self.sub = 1
             self.stand_in = "TFG demodulator: Python stand-in (C gk_tfg_demod_* not in the library)"
         self.chunk_s = 0.1
 
@@ -216,6 +230,9 @@ class TfgSource:
         while t0 < self.duration - 1e-12:
             x = self.plant.chunk(t0, n_chunk)
             st, rate, quad = self.demod.process(x)
+            if self.sub > 1:
+                # outputs at global indices sub-1, 2 sub-1, ... (n_in = chunk multiple of decim)
+                rate, quad = rate[self.sub - 1::self.sub], quad[self.sub - 1::self.sub]
             status.note(st)
             flags = cf.FLAG_ERR if st < 0 else (cf.FLAG_WARN if st > 0 else 0)
             for r, q in zip(rate, quad):
