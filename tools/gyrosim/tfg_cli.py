@@ -75,11 +75,40 @@ def table_rows(n: int, args):
             yield ty, cell, pv, r.mean
 
 
+def linearization_rows():
+    """Yield (type, case, error_plain, error_linearized) in deg/s: vibration-induced rate error
+    with and without per-gyro inversion of eqs. A1-A2 (ideal and imbalanced designs)."""
+    cases = []
+    for g in (0.5, 1.0, 2.0, 3.0):
+        cases.append(("UU", f"ideal;sense {g:g}g @ f0", {}, g, None))
+    cases.append(("UU", "SSIM1.05;sense 2g @ f0", {"ak_s": IR}, 2.0, None))
+    for g in (1.0, 3.0):
+        cases.append(("CC", f"ideal;sense {g:g}g @ f1(in-phase)", {}, g, "f1"))
+    cases.append(("CC", "SSIM1.05;sense 3g @ f1(in-phase)", {"ak_s": IR}, 3.0, "f1"))
+    cases.append(("CC", "SSIM1.05;sense 10g @ f0", {"ak_s": IR}, 10.0, None))
+    for ty, case, kw, g, fsel in cases:
+        p = tfg.TFGParams(ty)
+        q = dataclasses.replace(p, **kw)
+        if fsel == "f1":
+            f = tfg.omega_stiffness(q.ak_s, p.b_s, p.k_nominal("sense"), p.m_s)[0] / (2 * math.pi)
+        else:
+            f = p.f0
+        vib = (tfg.Vibration("sense", g * tfg.G0, f, 0.0),)
+        errs = []
+        for lin in (False, True):
+            cal = tfg.calibrate(p, linearize=lin)
+            r = tfg.read_rate(q, vib, cal, linearize=lin, duration=0.08, window=0.04)
+            r0 = tfg.read_rate(q, (), cal, linearize=lin, duration=0.08, window=0.04)
+            errs.append(r.mean - r0.mean)
+        yield ty, case, errs[0], errs[1]
+
+
 def cmd_table(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(prog="python -m gyrosim tfg-table",
                                  description="Reproduce Table 3, 4 or 5 of the TFG paper; CSV type,cell,paper,ours,diff "
                                              "(diff = ours - paper; deg/s for 3/4, Hz for 5).")
-    ap.add_argument("table", help="3, 4 or 5")
+    ap.add_argument("table", help="3, 4 or 5; or 'lin' for the capacitance-linearisation gain "
+                                  "(CSV type,case,plain,linearized,gain: vibration-induced error in deg/s)")
     ap.add_argument("--stiffness", default="tuned", choices=("tuned", "table2"),
                     help="stiffness rule (default tuned: every ideal anti-phase mode at 10 kHz)")
     ap.add_argument("--b-drive", type=float, default=0.5, help="drive coupling ratio (default 0.5)")
@@ -88,8 +117,14 @@ def cmd_table(argv: list[str]) -> int:
     ap.add_argument("--retune", action="store_true",
                     help="tested assumption: rescale an imbalanced coupled axis so its anti-phase mode stays at 10 kHz")
     args = ap.parse_args(argv)
+    if args.table == "lin":
+        print("type,case,plain,linearized,gain")
+        for ty, case, e0, e1 in linearization_rows():
+            gain = abs(e0) / abs(e1) if e1 != 0 else math.inf
+            print(f"{ty},{case},{e0:.6g},{e1:.6g},{gain:.6g}")
+        return 0
     if args.table not in ("3", "4", "5"):
-        raise UserError(f"table must be 3, 4 or 5, got {args.table!r}")
+        raise UserError(f"table must be 3, 4, 5 or lin, got {args.table!r}")
     for b in (args.b_drive, args.b_sense):
         if not (math.isfinite(b) and b > 0):
             raise UserError("coupling ratios must be finite and > 0")
