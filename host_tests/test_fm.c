@@ -434,6 +434,17 @@ static void test_nonlinear_correction(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs_nl(&fm, a, b, (gk_real)gam, &est, &sens));
     assert_rel(w, est, GK_REAL_IS_FLOAT ? 2e-5 : 1e-11, "rate after amplitude correction");
     assert_rel((double)c.c1, sens, GK_REAL_IS_FLOAT ? 1e-5 : 1e-11, "linear sensitivity recovered");
+    /* higher rates (the fixed-point map contracts more slowly there) */
+    {
+        double ws[] = {40000.0, 55000.0};
+        size_t i;
+        for (i = 0; i < 2; ++i) {
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)ws[i], (gk_real)gam, &a, &b));
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs_nl(&fm, a, b, (gk_real)gam, &est, &sens));
+            assert_rel(ws[i], est, GK_REAL_IS_FLOAT ? 5e-5 : 1e-11, "rate after correction, high rate");
+        }
+    }
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)w, &la, &lb));
     /* Gamma = 0: identical to the linear inversion */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs_nl(&fm, la, lb, 0, &est, &sens));
     assert_rel(w, est, REL_RT, "nl path with Gamma = 0");

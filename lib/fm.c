@@ -333,40 +333,63 @@ gk_status gk_fm_critical_rate(const gk_fm *fm, gk_real *rate_crit)
 
 /* ---- inversion ---------------------------------------------------------- */
 
-/* Roots of qa x^2 + b x + c0 = 0 for the scaled split s >= 0. Returns the
- * number of real roots written to xr[0..1]. */
-static int fm_roots(const gk_fm *fm, gk_real s, gk_real xr[2])
+/* Absolute tolerance (scaled) on a split. */
+static gk_real fm_split_tol(const gk_fm *fm, gk_real s)
+{
+    return GK_R(2.0) * fm->tol + FM_ROUND_ULPS * GK_REAL_EPSILON * (fm->sw + s);
+}
+
+/* Roots of P(x) = qa x^2 + b x + c0 = 0 for the scaled split s >= 0. Returns
+ * the number of real roots written to xr[0..1], and in dx[] an error bound of
+ * each root: the split tolerance and the rounding of P propagated through
+ * dP/dx (which vanishes where the two roots merge, at the critical point). */
+static int fm_roots(const gk_fm *fm, gk_real s, gk_real xr[2], gk_real dx[2])
 {
     gk_real s2 = s * s;
     gk_real adw = fm_fabs(fm->dw);
     gk_real b = fm->qb0 - GK_R(2.0) * fm->sigma * s2;
     gk_real c0 = ((adw - s) * (adw + s)) * ((fm->sw - s) * (fm->sw + s));
-    gk_real disc, rq, q, tiny;
+    gk_real disc, rq, q, tiny, dpdx, ds = fm_split_tol(fm, s);
+    gk_real dcds = fm_fabs(GK_R(2.0) * s * (fm->sw * fm->sw + adw * adw - GK_R(2.0) * s2));
+    int n, i;
 
     if (fm->qa == GK_R(0.0)) {
         if (b == GK_R(0.0)) {
             return 0;
         }
         xr[0] = -c0 / b;
-        return 1;
-    }
-    disc = b * b - GK_R(4.0) * fm->qa * c0;
-    if (disc < GK_R(0.0)) {
+        dpdx = fm_fabs(b);
+        n = 1;
+    } else {
+        disc = b * b - GK_R(4.0) * fm->qa * c0;
         tiny = FM_ROUND_ULPS * GK_REAL_EPSILON * (b * b + fm_fabs(GK_R(4.0) * fm->qa * c0));
-        if (disc < -tiny) {
-            return 0;
+        if (disc < GK_R(0.0)) {
+            if (disc < -tiny) {
+                return 0;
+            }
+            disc = GK_R(0.0);
         }
-        disc = GK_R(0.0);
+        rq = GK_SQRT(disc);
+        q = GK_R(-0.5) * (b + GK_COPYSIGN(rq, b));
+        if (q == GK_R(0.0)) {
+            xr[0] = GK_R(0.0); /* b = 0 and disc = 0: c0 = 0, double root 0 */
+            n = 1;
+        } else {
+            xr[0] = c0 / q;
+            xr[1] = q / fm->qa;
+            n = 2;
+        }
+        /* |P'(root)| = sqrt(disc) for both roots; floor: rounding of disc */
+        dpdx = rq > GK_SQRT(tiny) ? rq : GK_SQRT(tiny);
     }
-    rq = GK_SQRT(disc);
-    q = GK_R(-0.5) * (b + GK_COPYSIGN(rq, b));
-    if (q == GK_R(0.0)) {
-        xr[0] = GK_R(0.0); /* b = 0 and disc = 0: c0 = 0, double root 0 */
-        return 1;
+    for (i = 0; i < n; ++i) {
+        gk_real x = fm_fabs(xr[i]);
+        gk_real dpds = fm_fabs(GK_R(4.0) * fm->sigma * s * x) + dcds;
+        gk_real perr = FM_ROUND_ULPS * GK_REAL_EPSILON *
+                       (fm_fabs(fm->qa) * x * x + fm_fabs(b) * x + fm_fabs(c0));
+        dx[i] = (dpds * ds + perr) / dpdx;
     }
-    xr[0] = c0 / q;
-    xr[1] = q / fm->qa;
-    return 2;
+    return n;
 }
 
 /* Candidate classification for a root x of the squared equation. */
@@ -374,21 +397,28 @@ static int fm_roots(const gk_fm *fm, gk_real s, gk_real xr[2])
 #define FM_CAND_OK 1    /* below the critical point */
 #define FM_CAND_CRIT 2  /* at or beyond the critical point (k1, k2 <= 0) */
 
-static int fm_classify(const gk_fm *fm, gk_real s, gk_real x)
+static int fm_classify(const gk_fm *fm, gk_real s, gk_real x, gk_real dx)
 {
     gk_real s2 = s * s, k1, k2, a, tola;
 
-    if (!(x >= GK_R(0.0)) || !gk_finite(x)) {
+    if (!gk_finite(x) || !(x >= -dx)) {
         return FM_CAND_BAD;
+    }
+    if (x < GK_R(0.0)) {
+        x = GK_R(0.0); /* within its error bound of rest */
     }
     /* A = sum0 - s^2 + sigma x must equal +2 sqrt(k1 k2) (not -) */
     a = fm->sum0 - s2 + fm->sigma * x;
-    tola = FM_ROUND_ULPS * GK_REAL_EPSILON * (fm->sum0 + s2 + fm_fabs(fm->sigma * x));
+    tola = FM_ROUND_ULPS * GK_REAL_EPSILON * (fm->sum0 + s2 + fm_fabs(fm->sigma * x)) +
+           fm_fabs(fm->sigma) * dx;
     if (a < -tola) {
         return FM_CAND_BAD;
     }
     k1 = fm->w1 * fm->w1 + fm->c2 * x;
     k2 = fm->w2 * fm->w2 + fm->c4 * x;
+    if (fm->x_crit >= GK_R(0.0) && x + dx >= fm->x_crit && x - dx <= fm->x_crit) {
+        return FM_CAND_CRIT; /* not resolved from the critical point */
+    }
     if (k1 > GK_R(0.0) && k2 > GK_R(0.0) && (fm->x_crit < GK_R(0.0) || x < fm->x_crit)) {
         return FM_CAND_OK;
     }
@@ -397,12 +427,6 @@ static int fm_classify(const gk_fm *fm, gk_real s, gk_real x)
     }
     /* one k within rounding of zero counts as the critical point itself */
     return (fm_fabs(a) <= tola) ? FM_CAND_CRIT : FM_CAND_BAD;
-}
-
-/* Absolute tolerance (scaled) on a split. */
-static gk_real fm_split_tol(const gk_fm *fm, gk_real s)
-{
-    return GK_R(2.0) * fm->tol + FM_ROUND_ULPS * GK_REAL_EPSILON * (fm->sw + s);
 }
 
 static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real *rate_abs, gk_real *sens)
@@ -419,12 +443,15 @@ static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real *rate_abs, gk_rea
 /* Smallest below-critical x explaining scaled split s (split only). */
 static gk_status fm_solve_split(const gk_fm *fm, gk_real s, gk_real *xout)
 {
-    gk_real xr[2] = {GK_R(0.0), GK_R(0.0)};
-    int n = fm_roots(fm, s, xr), i, crit = 0, found = 0, c;
+    gk_real xr[2] = {GK_R(0.0), GK_R(0.0)}, dx[2] = {GK_R(0.0), GK_R(0.0)};
+    int n = fm_roots(fm, s, xr, dx), i, crit = 0, found = 0, c;
     gk_real best = GK_R(0.0);
 
     for (i = 0; i < n; ++i) {
-        c = fm_classify(fm, s, xr[i]);
+        c = fm_classify(fm, s, xr[i], dx[i]);
+        if (xr[i] < GK_R(0.0)) {
+            xr[i] = GK_R(0.0);
+        }
         if (c == FM_CAND_OK && (!found || xr[i] < best)) {
             best = xr[i];
             found = 1;
@@ -479,12 +506,16 @@ static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real
     gk_real s = hi - lo;
     gk_real cm = lo * lo + hi * hi; /* measured wn1^2 + wn2^2 */
     gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    gk_real dx[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
     int cls[3] = {0, 0, 0};
-    int n = fm_roots(fm, s, cand), i, best = -1;
+    int n = fm_roots(fm, s, cand, dx), i, best = -1;
     gk_real res, allowed, bres = GK_R(0.0);
 
     for (i = 0; i < n; ++i) {
-        cls[i] = fm_classify(fm, s, cand[i]);
+        cls[i] = fm_classify(fm, s, cand[i], dx[i]);
+        if (cand[i] < GK_R(0.0)) {
+            cand[i] = GK_R(0.0);
+        }
     }
     /* at rest in the mismatch dead zone (split within tolerance of |dw|) */
     if (fm_fabs(s - fm_fabs(fm->dw)) <= fm_split_tol(fm, s)) {
@@ -500,7 +531,8 @@ static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real
         res = fm_fabs(cm - (fm->sum0 + fm->sigma * cand[i]));
         allowed = GK_R(2.0) * (lo + hi) * fm->tol +
                   FM_ROUND_ULPS * GK_REAL_EPSILON *
-                      (cm + fm->sum0 + fm_fabs(fm->sigma * cand[i]));
+                      (cm + fm->sum0 + fm_fabs(fm->sigma * cand[i])) +
+                  fm_fabs(fm->sigma) * dx[i];
         if (res <= allowed && (best < 0 || res < bres)) {
             best = i;
             bres = res;
@@ -568,11 +600,31 @@ gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb,
     return fm_finish(fm, x, abs_rate, sens);
 }
 
+/* One fixed-point map of the amplitude correction: the relative shift
+ * f' = 1 + lambda(x(s/f)) Gamma^2 implied by assuming the shift f. */
+static gk_status fm_nl_map(const gk_fm *fm, gk_real s, gk_real f, gk_real g2, gk_real *fout)
+{
+    gk_real x = GK_R(0.0), lam = GK_R(0.0);
+    gk_status st = fm_solve_split(fm, s / f, &x);
+
+    if (st == GK_OK) {
+        st = fm_lambda(fm, x, &lam);
+    }
+    if (st != GK_OK) {
+        return st;
+    }
+    *fout = GK_R(1.0) + lam * g2;
+    if (!(*fout > GK_R(0.0)) || !gk_finite(*fout)) {
+        return GK_E_RANGE;
+    }
+    return GK_OK;
+}
+
 gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
                                    gk_real gamma, gk_real *abs_rate, gk_real *sens)
 {
-    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), lam = GK_R(0.0), f = GK_R(1.0);
-    gk_real g2;
+    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), lam = GK_R(0.0);
+    gk_real g2, s, fa, ga = GK_R(1.0), fb, gb = GK_R(1.0), ra, rb, den, fn;
     gk_status st;
     int i;
 
@@ -590,30 +642,52 @@ gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
         return GK_E_RANGE;
     }
     g2 = gamma * gamma;
+    s = hi - lo;
     /* start: rate from the uncorrected split (split only: the common mode is
      * shifted by the nonlinearity); fall back to rest if that fails */
-    if (fm_solve_split(fm, hi - lo, &x) != GK_OK) {
+    if (fm_solve_split(fm, s, &x) != GK_OK) {
         x = GK_R(0.0);
     }
-    /* fixed-point steps: both frequencies carry the same relative shift
-     * f = 1 + lambda(x) Gamma^2, so the linear split is split / f */
-    for (i = 0; i < GK_FM_NL_STEPS; ++i) {
-        st = fm_lambda(fm, x, &lam);
+    st = fm_lambda(fm, x, &lam);
+    if (st != GK_OK) {
+        return st;
+    }
+    /* Both frequencies carry the same relative shift f = 1 + lambda(x) Gamma^2
+     * (eq. 76), so the linear split is s / f. Solve f = G(f) with a fixed
+     * number of secant steps started from two fixed-point steps. */
+    fa = GK_R(1.0) + lam * g2;
+    if (!(fa > GK_R(0.0))) {
+        return GK_E_RANGE;
+    }
+    st = fm_nl_map(fm, s, fa, g2, &ga);
+    if (st != GK_OK) {
+        return st;
+    }
+    fb = ga;
+    st = fm_nl_map(fm, s, fb, g2, &gb);
+    if (st != GK_OK) {
+        return st;
+    }
+    for (i = 2; i < GK_FM_NL_STEPS; ++i) {
+        ra = ga - fa;
+        rb = gb - fb;
+        if (rb == GK_R(0.0)) {
+            break; /* converged to rounding */
+        }
+        den = rb - ra;
+        fn = (den != GK_R(0.0)) ? fb - rb * (fb - fa) / den : gb;
+        if (!(fn > GK_R(0.0)) || !gk_finite(fn)) {
+            fn = gb;
+        }
+        fa = fb;
+        ga = gb;
+        fb = fn;
+        st = fm_nl_map(fm, s, fb, g2, &gb);
         if (st != GK_OK) {
             return st;
         }
-        f = GK_R(1.0) + lam * g2;
-        if (!(f > GK_R(0.0)) || !gk_finite(f)) {
-            return GK_E_RANGE;
-        }
-        if (i + 1 < GK_FM_NL_STEPS) {
-            st = fm_solve_split(fm, (hi - lo) / f, &x);
-            if (st != GK_OK) {
-                return st;
-            }
-        }
     }
-    st = fm_solve_freqs(fm, lo / f, hi / f, &x);
+    st = fm_solve_freqs(fm, lo / gb, hi / gb, &x);
     if (st != GK_OK) {
         return st;
     }

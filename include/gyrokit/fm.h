@@ -40,7 +40,7 @@
  *                           of two measured frequencies (default 0: rounding only)
  *
  * All functions are reentrant; the instance is read-only after gk_fm_init().
- * No heap, no iteration except the fixed GK_FM_NL_STEPS correction steps.
+ * No heap, no iteration except the at most GK_FM_NL_STEPS correction steps.
  */
 #ifndef GYROKIT_FM_H
 #define GYROKIT_FM_H
@@ -52,7 +52,8 @@
 extern "C" {
 #endif
 
-/** Number of fixed-point steps of the amplitude (nonlinear-shift) correction. */
+/** Maximum number of correction steps of the amplitude (nonlinear-shift)
+ *  correction: two fixed-point steps, then secant steps on the shift factor. */
 #define GK_FM_NL_STEPS 8
 
 /** Default dead-zone ratio eta. */
@@ -136,7 +137,7 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split,
                                 gk_real *rate, gk_real *sens);
 
 /** As gk_fm_rate_from_freqs() after removing the nonlinear frequency shift of
- *  eq. (76) for drive amplitude @p gamma (GK_FM_NL_STEPS fixed steps). */
+ *  eq. (76) for drive amplitude @p gamma (at most GK_FM_NL_STEPS steps). */
 gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
                                    gk_real gamma, gk_real *abs_rate, gk_real *sens);
 

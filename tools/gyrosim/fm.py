@@ -125,9 +125,12 @@ class FMModel:
         return min(cands) if cands else math.inf
 
     def sensitivity_mp(self, W, dps: int = 60):
-        """d(wn2 - wn1)/dW by mpmath numerical differentiation of eq. (43)."""
+        """d(wn2 - wn1)/dW: central difference of the mpmath eq. (43) with h = 1e-20 W
+        (truncation ~1e-40, rounding ~1e-(dps-20-ulps lost to the cancellation))."""
         with mpmath.workdps(dps):
-            return mpmath.diff(lambda w: self.split_mp(w, dps), mpmath.mpf(W))
+            W = mpmath.mpf(W)
+            h = W * mpmath.mpf("1e-20") if W != 0 else mpmath.mpf("1e-20")
+            return (self.split_mp(W + h, dps) - self.split_mp(W - h, dps)) / (2 * h)
 
     # ---- invariant-manifold decoupling, eqs. (56)-(60) -------------------------------------
     def imm(self, W: float, mode: int, dps: int = 40) -> dict:
