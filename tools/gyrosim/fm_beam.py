@@ -672,6 +672,15 @@ def rom_frequencies(r: RomCoefficients, Om: np.ndarray | float) -> tuple[np.ndar
     return np.sqrt(np.maximum(0.5 * (s - disc), 0.0)), np.sqrt(0.5 * (s + disc))
 
 
+def half_split_slope(r: RomCoefficients, Om: float, h: float = 1e-6) -> float:
+    """(1/2) d(omega_n2 - omega_n1)/dOmega of eq. (43) at the dimensionless rate Om (central
+    difference). Tends to kappa_sym = sqrt(c1 c3)/2 for rates well above the mismatch
+    |omega1 - omega2| and below the critical rate."""
+    lo1, hi1 = rom_frequencies(r, Om + h)
+    lo0, hi0 = rom_frequencies(r, Om - h)
+    return float(((hi1 - lo1) - (hi0 - lo0)) / (4.0 * h))
+
+
 def estimator_config(p: BeamParams, V_w: float = 0.0, V_v: float = 0.0, n: int = 16,
                      form: str = "weak") -> dict:
     """Config for the C FM estimator: omegas [rad/s], c1..c4 [-], c21..c32 [1/s^2]."""

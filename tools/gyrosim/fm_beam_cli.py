@@ -33,6 +33,9 @@ TABLE1 = {
 # Table 2: (alpha4, alpha5) -> kappa
 TABLE2 = {(0.5, 0.5): 0.99999, (0.3, 0.3): 0.99999, (0.4, 0.2): 0.99427, (0.5, 0.2): 0.98555,
           (0.5, 0.1): 0.97667, (0.5, 0.0): 0.96686}
+# Rate [rad/s] at which half the slope of the split of the weak ROM best matches the
+# asymmetric Table-2 entries (max deviation 1.7e-4; found by scanning 15000..20000 rad/s)
+TABLE2_RATE = 17230.0
 # Figure 5 (alpha5 = 0): pull-in voltages [V]. The sense list is given for alpha4 = 0.5 ... -0.2
 # ("from left to right"); the four drive values match alpha4 = 0.5, 0.3, 0, -0.2.
 PULLIN_SENSE = {0.5: 3.86, 0.4: 4.11, 0.3: 4.34, 0.2: 4.54, 0.1: 4.75, 0.0: 4.95, -0.1: 5.12,
@@ -93,6 +96,10 @@ def table2_rows(progress: bool = False) -> list[str]:
         rows.append(_row(_case(a4, a5, "eq45"), k, r.kappa))
         rows.append(_row(_case(a4, a5, "sym"), k, r.kappa_sym))
         rows.append(_row(_case(a4, a5, "weak-sym"), k, w.kappa_sym))
+        # half the local slope of the split at the rate that best matches the paper's
+        # asymmetric entries (a fitted rate, see the docs)
+        rows.append(_row(_case(a4, a5, f"slope@{TABLE2_RATE:g}rad/s"), k,
+                         fb.half_split_slope(w, TABLE2_RATE / p.tau)))
     return rows
 
 

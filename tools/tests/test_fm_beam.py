@@ -448,3 +448,15 @@ def test_weak_form_tracks_dqm_split_better_than_strong_form():
     ep = np.subtract(*fb.rom_frequencies(rp, Om)[::-1]) / split - 1
     assert abs(ew) < 5e-5
     assert abs(ep) > 10 * abs(ew)
+
+
+def test_table2_asymmetric_entries_match_half_split_slope():
+    from gyrosim.fm_beam_cli import TABLE2, TABLE2_RATE
+    for (a4, a5), k in TABLE2.items():
+        p = fb.BeamParams(alpha4=a4, alpha5=a5)
+        r = fb.rom_coefficients(p, form="weak", n=16)
+        s = fb.half_split_slope(r, TABLE2_RATE / p.tau)
+        # measured max deviation 1.7e-4 (a fitted rate, see the docs); 3e-4 bound
+        assert abs(s - k) < 3e-4, (a4, a5, s, k)
+        # and the slope never exceeds the asymptotic gain sqrt(c1 c3)/2
+        assert s <= r.kappa_sym + 1e-9
