@@ -1,0 +1,272 @@
+/* cmd_can_stream.c - `gyrokit can-stream`: the C-only firmware path onto Linux SocketCAN.
+ *
+ *   gyrokit can-stream --channel IF [--model tfg|load] [--rate-hz R] [--duration S] [--fast]
+ *                      [--rate-dps X]
+ *   gyrokit can-stream --channel IF --receive [--count N] [--timeout S]
+ *
+ * tfg: a synthetic TFG sense signal x[n] = X cos(2 pi f0 n/fs) + Q sin(2 pi f0 n/fs)
+ *      (fs = 50 kHz, f0 = 10 kHz, X = --rate-dps, Q = 2.5) goes through the C demodulator
+ *      (100 Hz 4th order, scale 1, so rate = X deg/s, quad = Q deg/s once settled); every
+ *      fs/R samples the latest output is packed as GK_TFG_RATE, a status frame at 10 Hz.
+ * load: R frames/s of every frame type (values from a fixed LCG), sent in 1 ms batches.
+ * --receive: counts frames with the C receiver (gk_frame_unpack*: ID, DLC, CRC, counter).
+ * Exit: 0 ok, 2 usage, 3 socket error or (receive) a lost/repeated/reordered/corrupt frame
+ * or fewer than N frames.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "cli_util.h"
+#include "gyrokit/frame.h"
+#include "gyrokit/tfg.h"
+
+/* The SocketCAN port is compiled as part of this subcommand (no separate build rule). */
+#include "../linux/gk_socketcan.c"
+
+#define CMD "can-stream"
+#define FS_HZ 50000L
+#define F0_HZ 10000.0
+
+static void help(FILE *f)
+{
+    fprintf(f,
+            "usage: gyrokit can-stream --channel IF [--model tfg|load] [--rate-hz R]\n"
+            "                          [--duration S] [--fast] [--rate-dps X]\n"
+            "       gyrokit can-stream --channel IF --receive [--count N] [--timeout S]\n"
+            "\n"
+            "Sends gyrokit frames (C frame codec) on a SocketCAN interface, or receives and\n"
+            "checks them (ID, DLC, CRC-8, alive counter) with the C receiver.\n"
+            "  --model tfg   synthetic sense signal through the C TFG demodulator (default)\n"
+            "  --model load  R frames/s of every frame type\n"
+            "  --rate-hz R   frame rate (tfg: must divide 50000; default 1000; load: 1..20000)\n"
+            "  --duration S  seconds (default 1)      --fast  do not pace in real time\n"
+            "  --rate-dps X  tfg input rate amplitude (default 100)\n"
+            "  --count N     receive: stop after N frames   --timeout S  idle timeout (2 s)\n");
+}
+
+static void sleep_until(double t)
+{
+    double now = gk_socketcan_now();
+    if (t > now) {
+        struct timespec ts;
+        double d = t - now;
+        ts.tv_sec = (time_t)d;
+        ts.tv_nsec = (long)((d - (double)ts.tv_sec) * 1e9);
+        nanosleep(&ts, NULL);
+    }
+}
+
+static int send_frame(gk_socketcan *s, const gk_can_frame *f, unsigned long *sent)
+{
+    int r = gk_socketcan_send(s, f, 2000);
+    if (r != 0) {
+        fprintf(stderr, "gyrokit %s: send failed: %s\n", CMD, strerror(-r));
+        return GK_EXIT_INPUT;
+    }
+    (*sent)++;
+    return 0;
+}
+
+static gk_real g_x[FS_HZ];
+static gk_real g_rate[FS_HZ];
+static gk_real g_quad[FS_HZ];
+
+static int run_tfg(gk_socketcan *s, long rate_hz, double duration, int fast, double x_amp,
+                   unsigned long *sent)
+{
+    gk_tfg_demod d;
+    gk_tfg_demod_config cfg;
+    gk_frame_tx tx;
+    gk_frame_status st;
+    gk_can_frame f;
+    long block = FS_HZ / rate_hz, k, n_ticks = (long)(duration * (double)rate_hz + 0.5);
+    long status_every = rate_hz >= 10 ? rate_hz / 10 : 1;
+    unsigned long long n = 0;
+    double t0 = gk_socketcan_now();
+    gk_tfg_demod_config_default(&cfg);
+    cfg.fs_hz = (gk_real)FS_HZ;
+    cfg.f0_hz = (gk_real)F0_HZ;
+    if (gk_tfg_demod_init(&d, &cfg) != GK_OK || gk_frame_tx_init(&tx) != GK_OK) {
+        fprintf(stderr, "gyrokit %s: demodulator init failed\n", CMD);
+        return GK_EXIT_INPUT;
+    }
+    memset(&st, 0, sizeof st);
+    st.source = GK_FRAME_SRC_TFG;
+    for (k = 0; k < n_ticks; ++k) {
+        size_t n_out = 0, n_used = 0, i;
+        gk_status ds, ps;
+        uint8_t flags;
+        for (i = 0; i < (size_t)block; ++i, ++n) {
+            /* phase from the exact fraction (n * f0 / fs) mod 1, f0/fs = 1/5 */
+            double ph = 6.283185307179586 * (double)(n % 5u) / 5.0;
+            g_x[i] = (gk_real)(x_amp * cos(ph) + 2.5 * sin(ph));
+        }
+        ds = gk_tfg_demod_process(&d, g_x, (size_t)block, g_rate, g_quad, (size_t)block, &n_out,
+                                  &n_used);
+        flags = ds < 0 ? GK_FRAME_FLAG_ERR : (ds > 0 ? GK_FRAME_FLAG_WARN : 0u);
+        st.last_status = (int8_t)ds;
+        st.cond = (uint8_t)(st.cond | gk_frame_cond_of(ds));
+        if (ds < 0 && st.err_count < 65535u) st.err_count++;
+        if (ds > 0 && st.warn_count < 65535u) st.warn_count++;
+        ps = gk_frame_pack(&tx, GK_FRAME_TFG_RATE, n_out ? g_rate[n_out - 1] : GK_R(0.0),
+                           n_out ? g_quad[n_out - 1] : GK_R(0.0), flags, &f);
+        if (ps < 0) {
+            fprintf(stderr, "gyrokit %s: pack failed (%s)\n", CMD, gk_status_str(ps));
+            return GK_EXIT_INPUT;
+        }
+        if (ps > 0) {
+            st.cond = (uint8_t)(st.cond | gk_frame_cond_of(ps));
+            if (st.warn_count < 65535u) st.warn_count++;
+        }
+        if (!fast) sleep_until(t0 + (double)(k + 1) / (double)rate_hz);
+        if (send_frame(s, &f, sent)) return GK_EXIT_INPUT;
+        if (k % status_every == status_every - 1) {
+            if (gk_frame_pack_status(&tx, &st, &f) != GK_OK) return GK_EXIT_INPUT;
+            st.cond = 0u;
+            if (send_frame(s, &f, sent)) return GK_EXIT_INPUT;
+        }
+    }
+    return 0;
+}
+
+static int run_load(gk_socketcan *s, long rate_hz, double duration, int fast,
+                    unsigned long *sent)
+{
+    gk_frame_tx tx;
+    gk_can_frame f;
+    gk_frame_status st = {0u, GK_FRAME_SRC_NONE, 0, 0u, 0u, 0u};
+    unsigned long total = (unsigned long)(duration * (double)rate_hz + 0.5), i;
+    unsigned long per_batch = rate_hz >= 1000 ? (unsigned long)(rate_hz / 1000) : 1ul;
+    double dt = (double)per_batch / (double)rate_hz, t0 = gk_socketcan_now();
+    unsigned int lcg = 12345u;
+    gk_frame_tx_init(&tx);
+    for (i = 0; i < total; ++i) {
+        int type = (int)(i % 6u);
+        if (!fast && i % per_batch == 0) sleep_until(t0 + (double)(i / per_batch) * dt);
+        if (type == (int)GK_FRAME_STATUS) {
+            st.err_count = (uint16_t)(i & 0xFFFFu);
+            gk_frame_pack_status(&tx, &st, &f);
+        } else {
+            gk_real mn, mx, sc, a;
+            lcg = lcg * 1103515245u + 12345u;
+            gk_frame_signal_range((gk_frame_type)type, 0, &mn, &mx, &sc);
+            a = mn + (mx - mn) * (gk_real)((lcg >> 8) & 0xFFFFu) / (gk_real)65536.0;
+            gk_frame_pack(&tx, (gk_frame_type)type, a, (gk_real)(type)*GK_R(0.5), 0u, &f);
+        }
+        if (send_frame(s, &f, sent)) return GK_EXIT_INPUT;
+    }
+    return 0;
+}
+
+static int run_receive(gk_socketcan *s, long count, double timeout)
+{
+    gk_frame_rx rx;
+    unsigned long n = 0, ok = 0, lost = 0, rep = 0, reord = 0, crc = 0, dlc = 0, idn = 0;
+    int started = 0;
+    gk_frame_rx_init(&rx, 7u);
+    while (count <= 0 || (long)n < count) {
+        gk_can_frame f;
+        gk_frame_data dd;
+        gk_frame_status ss;
+        gk_status r;
+        int got = gk_socketcan_recv(s, &f, (int)(timeout * 1000.0));
+        if (got < 0) {
+            fprintf(stderr, "gyrokit %s: receive failed: %s\n", CMD, strerror(-got));
+            return GK_EXIT_INPUT;
+        }
+        if (got == 0) break; /* idle timeout */
+        started = 1;
+        n++;
+        r = (f.id == GK_FRAME_ID_STATUS) ? gk_frame_unpack_status(&rx, &f, &ss)
+                                          : gk_frame_unpack(&rx, &f, &dd);
+        if (r == GK_OK) {
+            ok++;
+        } else if (r == GK_E_COUNTER) {
+            if (rx.seq == GK_SEQ_LOST) lost += rx.lost;
+            else if (rx.seq == GK_SEQ_REPEATED) rep++;
+            else reord++;
+        } else if (r == GK_E_CRC) {
+            crc++;
+        } else if (r == GK_E_DLC) {
+            dlc++;
+        } else {
+            idn++;
+        }
+    }
+    printf("received %lu ok %lu lost %lu repeated %lu reordered %lu crc %lu dlc %lu id %lu\n", n,
+           ok, lost, rep, reord, crc, dlc, idn);
+    if (!started || (count > 0 && (long)n < count) || lost || rep || reord || crc || dlc || idn)
+        return GK_EXIT_INPUT;
+    return GK_EXIT_OK;
+}
+
+int gk_cmd_can_stream(int argc, char **argv)
+{
+    const char *chan = NULL, *model = "tfg";
+    long rate_hz = 1000, count = 0;
+    double duration = 1.0, x_amp = 100.0, timeout = 2.0, v;
+    int fast = 0, receive = 0, i, r;
+    unsigned long sent = 0;
+    gk_socketcan s;
+    double t0;
+    for (i = 1; i < argc; ++i) {
+        const char *a = argv[i], *val;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            help(stdout);
+            return GK_EXIT_OK;
+        } else if (strcmp(a, "--fast") == 0) {
+            fast = 1;
+        } else if (strcmp(a, "--receive") == 0) {
+            receive = 1;
+        } else if (strcmp(a, "--channel") == 0 || strcmp(a, "--model") == 0) {
+            if (!(val = gk_cli_option_value(CMD, argc, argv, &i))) return GK_EXIT_USAGE;
+            if (a[2] == 'c') chan = val; else model = val;
+        } else if (strcmp(a, "--rate-hz") == 0 || strcmp(a, "--count") == 0) {
+            long lv;
+            if (!(val = gk_cli_option_value(CMD, argc, argv, &i))) return GK_EXIT_USAGE;
+            if (gk_cli_parse_long(val, 1, 1000000000L, &lv))
+                return gk_cli_usage_error(CMD, "expected a positive integer", val);
+            if (a[2] == 'r') rate_hz = lv; else count = lv;
+        } else if (strcmp(a, "--duration") == 0 || strcmp(a, "--rate-dps") == 0 ||
+                   strcmp(a, "--timeout") == 0) {
+            if (!(val = gk_cli_option_value(CMD, argc, argv, &i))) return GK_EXIT_USAGE;
+            if (gk_cli_parse_real(val, &v)) return gk_cli_usage_error(CMD, "not a number", val);
+            if (a[2] == 'd') duration = v; else if (a[2] == 'r') x_amp = v; else timeout = v;
+        } else {
+            return gk_cli_usage_error(CMD, "unknown option", a);
+        }
+    }
+    if (!chan) return gk_cli_usage_error(CMD, "--channel is required", NULL);
+    if (!(duration > 0.0 && duration <= 3600.0))
+        return gk_cli_usage_error(CMD, "--duration must be in (0, 3600]", NULL);
+    if (!(timeout > 0.0 && timeout <= 3600.0))
+        return gk_cli_usage_error(CMD, "--timeout must be in (0, 3600]", NULL);
+    if (strcmp(model, "tfg") != 0 && strcmp(model, "load") != 0)
+        return gk_cli_usage_error(CMD, "--model must be tfg or load", model);
+    if (strcmp(model, "tfg") == 0 && (FS_HZ % rate_hz != 0))
+        return gk_cli_usage_error(CMD, "tfg: --rate-hz must divide 50000", NULL);
+    if (rate_hz > 20000) return gk_cli_usage_error(CMD, "--rate-hz must be <= 20000", NULL);
+    if (!(x_amp > -838.0 && x_amp < 838.0))
+        return gk_cli_usage_error(CMD, "--rate-dps must be in (-838, 838)", NULL);
+    r = gk_socketcan_open(&s, chan);
+    if (r != 0) {
+        fprintf(stderr, "gyrokit %s: cannot open %s: %s\n", CMD, chan, strerror(-r));
+        return GK_EXIT_INPUT;
+    }
+    if (receive) {
+        r = run_receive(&s, count, timeout);
+        gk_socketcan_close(&s);
+        return r;
+    }
+    t0 = gk_socketcan_now();
+    r = strcmp(model, "tfg") == 0 ? run_tfg(&s, rate_hz, duration, fast, x_amp, &sent)
+                                  : run_load(&s, rate_hz, duration, fast, &sent);
+    t0 = gk_socketcan_now() - t0;
+    printf("sent %lu frames in %.3f s (%.0f frames/s), queue-full retries %lu\n", sent, t0,
+           t0 > 0 ? (double)sent / t0 : 0.0, s.retries);
+    gk_socketcan_close(&s);
+    return r;
+}

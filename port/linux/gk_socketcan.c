@@ -1,0 +1,127 @@
+/* gk_socketcan.c - Linux SocketCAN port (see gk_socketcan.h). On other systems every call
+ * returns -ENOSYS. Compiled into the gyrokit CLI through port/cli/cmd_can_stream.c. */
+#include "gk_socketcan.h"
+
+#include <errno.h>
+#include <string.h>
+#include <time.h>
+
+#ifdef __linux__
+#include <linux/can.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+#endif
+
+double gk_socketcan_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+#ifdef __linux__
+
+int gk_socketcan_open(gk_socketcan *s, const char *ifname)
+{
+    struct sockaddr_can addr;
+    unsigned int idx;
+    int fd;
+    if (!s || !ifname) return -EINVAL;
+    s->fd = -1;
+    s->retries = 0;
+    idx = if_nametoindex(ifname);
+    if (idx == 0) return -errno;
+    fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+    if (fd < 0) return -errno;
+    memset(&addr, 0, sizeof addr);
+    addr.can_family = AF_CAN;
+    addr.can_ifindex = (int)idx;
+    if (bind(fd, (struct sockaddr *)&addr, sizeof addr) < 0) {
+        int e = errno;
+        close(fd);
+        return -e;
+    }
+    s->fd = fd;
+    return 0;
+}
+
+int gk_socketcan_send(gk_socketcan *s, const gk_can_frame *f, int timeout_ms)
+{
+    struct can_frame cf;
+    double t_end;
+    if (!s || s->fd < 0 || !f || f->dlc > 8) return -EINVAL;
+    memset(&cf, 0, sizeof cf);
+    cf.can_id = f->extended ? ((f->id & CAN_EFF_MASK) | CAN_EFF_FLAG) : (f->id & CAN_SFF_MASK);
+    cf.can_dlc = f->dlc;
+    memcpy(cf.data, f->data, f->dlc);
+    t_end = gk_socketcan_now() + 1e-3 * timeout_ms;
+    for (;;) {
+        ssize_t n = write(s->fd, &cf, sizeof cf);
+        if (n == (ssize_t)sizeof cf) return 0;
+        if (n < 0 && (errno == ENOBUFS || errno == EAGAIN || errno == EINTR)) {
+            struct timespec ts = {0, 200000L}; /* 0.2 ms: let the queue drain */
+            s->retries++;
+            if (gk_socketcan_now() > t_end) return -ETIMEDOUT;
+            nanosleep(&ts, NULL);
+            continue;
+        }
+        return n < 0 ? -errno : -EIO;
+    }
+}
+
+int gk_socketcan_recv(gk_socketcan *s, gk_can_frame *f, int timeout_ms)
+{
+    struct pollfd p;
+    struct can_frame cf;
+    ssize_t n;
+    int r;
+    if (!s || s->fd < 0 || !f) return -EINVAL;
+    p.fd = s->fd;
+    p.events = POLLIN;
+    p.revents = 0;
+    r = poll(&p, 1, timeout_ms);
+    if (r < 0) return errno == EINTR ? 0 : -errno;
+    if (r == 0) return 0;
+    n = read(s->fd, &cf, sizeof cf);
+    if (n < 0) return -errno;
+    if (n != (ssize_t)sizeof cf) return -EIO;
+    f->extended = (cf.can_id & CAN_EFF_FLAG) ? 1u : 0u;
+    f->id = f->extended ? (cf.can_id & CAN_EFF_MASK) : (cf.can_id & CAN_SFF_MASK);
+    f->dlc = cf.can_dlc > 8 ? 8 : cf.can_dlc;
+    memset(f->data, 0, sizeof f->data);
+    memcpy(f->data, cf.data, f->dlc);
+    return 1;
+}
+
+void gk_socketcan_close(gk_socketcan *s)
+{
+    if (s && s->fd >= 0) {
+        close(s->fd);
+        s->fd = -1;
+    }
+}
+
+#else /* not Linux */
+
+int gk_socketcan_open(gk_socketcan *s, const char *ifname)
+{
+    (void)ifname;
+    if (s) s->fd = -1;
+    return -ENOSYS;
+}
+int gk_socketcan_send(gk_socketcan *s, const gk_can_frame *f, int timeout_ms)
+{
+    (void)s; (void)f; (void)timeout_ms;
+    return -ENOSYS;
+}
+int gk_socketcan_recv(gk_socketcan *s, gk_can_frame *f, int timeout_ms)
+{
+    (void)s; (void)f; (void)timeout_ms;
+    return -ENOSYS;
+}
+void gk_socketcan_close(gk_socketcan *s) { (void)s; }
+
+#endif

@@ -1,0 +1,28 @@
+/* gk_socketcan.h - Linux SocketCAN port of the gyrokit frame codec (host/Linux code, not
+ * firmware): a CAN_RAW socket bound to one interface, sending and receiving gk_can_frame. */
+#ifndef GYROKIT_PORT_SOCKETCAN_H
+#define GYROKIT_PORT_SOCKETCAN_H
+
+#include "gyrokit/frame.h"
+
+typedef struct gk_socketcan {
+    int fd;                  /* -1 when closed */
+    unsigned long retries;   /* ENOBUFS/EAGAIN retries of gk_socketcan_send */
+} gk_socketcan;
+
+/* Open a CAN_RAW socket on interface ifname (e.g. "vcan0"). 0 or -errno. */
+int gk_socketcan_open(gk_socketcan *s, const char *ifname);
+
+/* Send one classic frame; retries on a full TX queue (ENOBUFS/EAGAIN) for up to
+ * timeout_ms. 0 or -errno (-ETIMEDOUT when the queue stayed full). */
+int gk_socketcan_send(gk_socketcan *s, const gk_can_frame *f, int timeout_ms);
+
+/* Receive one frame within timeout_ms: 1 got one, 0 timeout, -errno on error. */
+int gk_socketcan_recv(gk_socketcan *s, gk_can_frame *f, int timeout_ms);
+
+void gk_socketcan_close(gk_socketcan *s);
+
+/* Monotonic clock in seconds. */
+double gk_socketcan_now(void);
+
+#endif
