@@ -52,13 +52,15 @@
 #define T0_RELOAD (*(volatile uint32_t *)0x40000008u)
 #define INSN_PER_TICK 40u /* 1 ns per instruction (icount shift=0) / 25 MHz timer */
 
-#define N1 320u /* multiples of 320 = lcm(16 frames, 20 decimation, 64 samples) */
+#define N1 320u /* multiples of 320 = lcm(16 frames, 10 decimation, 64 samples) */
 #define N2 6720u
 
 typedef void (*bench_fn)(uint32_t n);
 
 static volatile int sink_i;
 static volatile gk_real sink_r;
+static gk_real b_r, b_s, b_q; /* outputs of the single calls */
+static int b_ready;
 static int bench_failed;
 
 static uint32_t ticks(void) { return T0_VALUE; }
@@ -106,6 +108,45 @@ static void report(const char *what, bench_fn fn, const char *note)
     printf("  %-44s gross %8.1f  net %8.1f  %s\n", what, g, g - base_per_iter, note);
 }
 
+/* ---- measured stack depth (cross-check of `make stack`) ----
+ * The 4 KiB below the current stack pointer are painted, fn() makes one call of the hot path
+ * after recording its own stack pointer (g_call_sp, its frame complete) just before the call,
+ * and the lowest overwritten word gives the library's depth: g_call_sp - lowest address.
+ * Nothing else runs (no interrupts are enabled), so the painted area is otherwise untouched. */
+#define PAINT_WORDS 1024u
+#define PAINT 0xA5C3E1F7u
+static volatile uint32_t g_call_sp;
+#define RECORD_SP()                                     \
+    do {                                                \
+        uint32_t sp_;                                   \
+        __asm__ volatile("mov %0, sp" : "=r"(sp_));     \
+        g_call_sp = sp_;                                \
+    } while (0)
+static uint32_t __attribute__((noinline)) stack_used(void (*fn)(void))
+{
+    uint32_t sp, i, used = 0;
+    volatile uint32_t *lo;
+    __asm__ volatile("mov %0, sp" : "=r"(sp));
+    lo = (volatile uint32_t *)(uintptr_t)(sp - 4u * PAINT_WORDS);
+    for (i = 0; i < PAINT_WORDS; ++i) {
+        lo[i] = PAINT;
+    }
+    fn();
+    for (i = 0; i < PAINT_WORDS; ++i) {
+        if (lo[i] != PAINT) {
+            used = g_call_sp - (uint32_t)(uintptr_t)&lo[i];
+            break;
+        }
+    }
+    return used;
+}
+
+static void report_stack(const char *what, void (*fn)(void))
+{
+    printf("  %-44s stack used %4u bytes (measured below the call)\n", what,
+           (unsigned)stack_used(fn));
+}
+
 /* ---- frame ---- */
 #ifdef BENCH_HAVE_FRAME
 static gk_frame_tx b_tx;
@@ -132,6 +173,17 @@ static void __attribute__((noinline)) frame_unpack_loop(uint32_t n)
     }
 }
 
+static void __attribute__((noinline)) frame_pack_once(void)
+{
+    RECORD_SP();
+    sink_i = (int)gk_frame_pack(&b_tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u, &b_frames[0]);
+}
+static void __attribute__((noinline)) frame_unpack_once(void)
+{
+    RECORD_SP();
+    sink_i = (int)gk_frame_unpack(NULL, &b_frames[0], &b_data);
+}
+
 static void bench_frame(void)
 {
     uint32_t i;
@@ -143,9 +195,11 @@ static void bench_frame(void)
                                  &b_frames[i]);
     }
     report("frame pack (TFG rate frame, CRC-8)", frame_pack_loop, "");
+    report_stack("frame pack", frame_pack_once);
     (void)gk_frame_rx_init(&b_rx, 3u);
     st |= (int)gk_frame_unpack(&b_rx, &b_frames[15], &b_data); /* prime: next expected is 0 */
     report("frame unpack (checks ID, DLC, CRC, counter)", frame_unpack_loop, "");
+    report_stack("frame unpack", frame_unpack_once);
     sink_i = (int)b_rx.seq;
     if (st != 0 || b_rx.seq != GK_SEQ_OK) {
         printf("  frame: unexpected status %d / seq %d\n", st, (int)b_rx.seq);
@@ -179,6 +233,17 @@ static void __attribute__((noinline)) fm_split_loop(uint32_t n)
     sink_r = r + s;
 }
 
+static void __attribute__((noinline)) fm_freqs_once(void)
+{
+    RECORD_SP();
+    sink_i = (int)gk_fm_rate_from_freqs(&b_fm, b_wa, b_wb, &b_r, &b_s);
+}
+static void __attribute__((noinline)) fm_split_once(void)
+{
+    RECORD_SP();
+    sink_i = (int)gk_fm_rate_from_split(&b_fm, b_wb - b_wa, &b_r, &b_s);
+}
+
 static void bench_fm(void)
 {
     gk_fm_config c;
@@ -204,6 +269,8 @@ static void bench_fm(void)
     }
     report("FM estimate: gk_fm_rate_from_freqs (1000 rad/s)", fm_freqs_loop, "");
     report("FM estimate: gk_fm_rate_from_split", fm_split_loop, "");
+    report_stack("gk_fm_rate_from_freqs", fm_freqs_once);
+    report_stack("gk_fm_rate_from_split", fm_split_once);
 }
 #endif
 
@@ -229,30 +296,39 @@ static int tfg_setup(uint32_t decim)
     uint32_t i;
     (void)gk_tfg_demod_config_default(&c);
     c.fs_hz = GK_R(200000.0);
-    c.f0_hz = GK_R(12500.0); /* 16 samples per period: b_x holds 4 whole periods */
+    c.f0_hz = GK_R(3125.0); /* 64 samples per period: b_x holds one whole period */
     c.cutoff_hz = GK_R(100.0);
     c.order = 4;
     c.decim = decim;
     for (i = 0; i < 64u; ++i) {
-        b_x[i] = (gk_real)(0.5 * sin(2.0 * 3.14159265358979323846 * (double)i / 16.0));
+        b_x[i] = (gk_real)(0.5 * sin(2.0 * 3.14159265358979323846 * (double)i / 64.0));
     }
     return (int)gk_tfg_demod_init(&b_dm, &c);
 }
 
+static void __attribute__((noinline)) tfg_sample_once(void)
+{
+    RECORD_SP();
+    sink_i = (int)gk_tfg_demod_sample(&b_dm, b_x[0], &b_r, &b_q, &b_ready);
+}
+
 static void bench_tfg(void)
 {
-    if (tfg_setup(1u) != 0) {
-        printf("  tfg: set-up failed for decim 1\n");
+    int st = tfg_setup(1u);
+    if (st != 0) {
+        printf("  tfg: set-up failed for decim 1 (status %d)\n", st);
         bench_failed = 1;
         return;
     }
     report("demod input sample (order 4, decim 1)", tfg_sample_loop, "output every sample");
-    if (tfg_setup(20u) != 0) {
-        printf("  tfg: set-up failed for decim 20\n");
+    report_stack("gk_tfg_demod_sample", tfg_sample_once);
+    st = tfg_setup(10u);
+    if (st != 0) {
+        printf("  tfg: set-up failed for decim 10 (status %d)\n", st);
         bench_failed = 1;
         return;
     }
-    report("demod input sample (order 4, decim 20)", tfg_sample_loop, "mean; output 1 in 20");
+    report("demod input sample (order 4, decim 10)", tfg_sample_loop, "mean; output 1 in 10");
 }
 #endif
 

@@ -509,24 +509,41 @@ def cmd_stack(args):
                 "%s %d" % (e, frame[e]) for e in ext_used))
         if notes["unknown"]:
             print("  WARNING: no code found for %s (counted as 0)" % ", ".join(sorted(notes["unknown"])))
+        # Callees that are unreachable for the argument ranges the library passes (see
+        # tools/docs/firmware.md): their edges are cut for the second figure only.
+        cut = set(args.unreachable.split(",")) if args.unreachable else set()
+        succ_cut = {k: {x for x in v if x not in cut} for k, v in succ.items()}
         print("== stack %s: worst-case depth of each public function (bytes, limit %d)"
               % (name, args.stack_limit))
+        print("  %-34s %6s %6s  %-5s %s" % ("function", "all", "ranged", "", "deepest path (all paths)"))
         for f in public_functions(args.prefix, objs):
             dep, path = worst_depth(f, frame, succ, cyc)
+            dep2, _path2 = worst_depth(f, frame, succ_cut, cyc)
             flags = []
             if any(p in notes["indirect"] for p in path):
                 flags.append("indirect call")
-            if dep is None:
+            if dep is None or dep2 is None:
                 verdict = "FAIL (unbounded: recursion)"
                 bad = True
-            elif dep > args.stack_limit:
+            elif dep2 > args.stack_limit:
                 verdict = "FAIL"
                 bad = True
+            elif dep > args.stack_limit:
+                verdict = "ok*"
             else:
                 verdict = "ok"
-            print("  %-34s %6s  %-5s %s%s" % (f, "inf" if dep is None else dep, verdict,
-                                             " > ".join(p.split(":")[-1] for p in path),
-                                             (" [" + ", ".join(flags) + "]") if flags else ""))
+            print("  %-34s %6s %6s  %-5s %s%s" % (f, "inf" if dep is None else dep,
+                                                  "inf" if dep2 is None else dep2, verdict,
+                                                  " > ".join(p.split(":")[-1] for p in path),
+                                                  (" [" + ", ".join(flags) + "]") if flags else ""))
+            if dep2 is not None and dep2 != dep:
+                print("  %-34s %6s %6s  %-5s ranged: %s" % ("", "", "", "",
+                                                           " > ".join(p.split(":")[-1] for p in _path2)))
+        if cut:
+            print("  all = every path of the call graph; ranged = without %s (the huge-argument\n"
+                  "  reduction of newlib's sin/cos/tan, entered only for |x| >= 2^7*pi/2 (float) or\n"
+                  "  2^20*pi/2 (double)). ok* = within the limit only with that range assumption."
+                  % ", ".join(sorted(cut)))
     return 1 if bad else 0
 
 
@@ -538,6 +555,8 @@ def main(argv):
     ap.add_argument("--flash-limit", type=int, default=24576)
     ap.add_argument("--struct-limit", type=int, default=256)
     ap.add_argument("--stack-limit", type=int, default=512)
+    ap.add_argument("--unreachable", default="",
+                    help="comma-separated callees cut for the 'ranged' stack figure")
     ap.add_argument("--cpu-m4f", default="")
     ap.add_argument("--cpu-m7", default="")
     args = ap.parse_args(argv)

@@ -81,13 +81,18 @@ def main(argv):
     ap.add_argument("--qemu", default="qemu-system-arm")
     ap.add_argument("--timeout", type=int, default=60)
     ap.add_argument("--target", action="append", required=True)
-    ap.add_argument("--tests", default="")
-    ap.add_argument("--excluded", default="")
+    ap.add_argument("--tests", action="append", default=[],
+                    help="test names of the preceding --target (one per --target)")
+    ap.add_argument("--excluded", action="append", default=[],
+                    help="tests left out on the preceding --target")
     args = ap.parse_args(argv)
-    tests = args.tests.split()
+    if len(args.tests) != len(args.target):
+        ap.error("give one --tests per --target")
     all_ok = True
     table = []
-    for spec in args.target:
+    for ti, spec in enumerate(args.target):
+        tests = args.tests[ti].split()
+        excluded = args.excluded[ti].split() if ti < len(args.excluded) else []
         name, machine, elf_dir, host_dir, label = spec.split(":", 4)
         print("== target-test %s (%s) on qemu %s" % (name, label, machine))
         if not selftests(args.qemu, name, machine, elf_dir):
@@ -126,9 +131,9 @@ def main(argv):
             if not ok:
                 all_ok = False
             table.append((name, t, summary, status, ok))
-    if args.excluded.strip():
-        print("excluded on target (see TGT_EXCLUDE_TESTS in port/cortex-m/target.mk): "
-              + args.excluded.strip())
+        for t in excluded:
+            print("  %-28s excluded on %s: data does not fit (TGT_EXCLUDE_%s in target.mk)"
+                  % (t, name, name))
     n_ok = sum(1 for r in table if r[4])
     print("target-test: %d/%d suites passed on target%s" % (n_ok, len(table),
                                                             "" if all_ok else " -- FAILED"))

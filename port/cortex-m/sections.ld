@@ -53,6 +53,17 @@ SECTIONS
     } > RAM AT > FLASH
     __data_load = LOADADDR(.data);
 
+    /* Zero-initialised data of the test programs (test_*.c, selftest_*) in the 16 MiB PSRAM,
+     * so large test buffers do not compete with the library, newlib and the stack. */
+    .xbss (NOLOAD) :
+    {
+        . = ALIGN(8);
+        __xbss_start__ = .;
+        *test_*.o(.bss .bss.* COMMON)
+        . = ALIGN(8);
+        __xbss_end__ = .;
+    } > XRAM
+
     .bss (NOLOAD) :
     {
         . = ALIGN(4);

@@ -17,6 +17,8 @@ extern uint32_t __data_start;
 extern uint32_t __data_end;
 extern uint32_t __bss_start__;
 extern uint32_t __bss_end__;
+extern uint32_t __xbss_start__;
+extern uint32_t __xbss_end__;
 
 int main(void);
 void Reset_Handler(void);
@@ -57,6 +59,9 @@ void Reset_Handler(void)
         *dst++ = *src++;
     }
     for (dst = &__bss_start__; dst < &__bss_end__; ++dst) {
+        *dst = 0u;
+    }
+    for (dst = &__xbss_start__; dst < &__xbss_end__; ++dst) {
         *dst = 0u;
     }
 

@@ -26,12 +26,16 @@ TGT_ALL_TESTS = $(if $(TEST_SRCS),$(TEST_SRCS),$(sort $(wildcard host_tests/test
 TGT_UNITY = $(if $(UNITY_SRC),$(UNITY_SRC),host_tests/unity/unity.c)
 TGT_UNITY_DIR = $(dir $(TGT_UNITY))
 
-# Tests left out on target, each with its reason (none so far: every suite fits 4 MiB RAM).
-# Format: test_<mod> (the file host_tests/test_<mod>.c).
-TGT_EXCLUDE_TESTS :=
+# Tests left out on a target because their data does not fit its memory (explicit lists).
+# Test programs get 4 MiB SSRAM (.data, heap, stack) plus 16 MiB PSRAM (their .bss).
+#  m7: test_tfg - seven static arrays of 400000 gk_real = 22.4 MB in the double build
+#      (> 16 MiB PSRAM + 4 MiB SSRAM of mps2-an500); its float build (11.2 MB) runs on m4f.
+TGT_EXCLUDE_m4f :=
+TGT_EXCLUDE_m7 := test_tfg
 
-TGT_TEST_SRCS = $(filter-out $(patsubst %,host_tests/%.c,$(TGT_EXCLUDE_TESTS)),$(TGT_ALL_TESTS))
-TGT_TEST_NAMES = $(patsubst host_tests/%.c,%,$(TGT_TEST_SRCS))
+TGT_TEST_NAMES = $(patsubst host_tests/%.c,%,$(TGT_ALL_TESTS))
+TGT_TESTS_m4f = $(filter-out $(TGT_EXCLUDE_m4f),$(TGT_TEST_NAMES))
+TGT_TESTS_m7 = $(filter-out $(TGT_EXCLUDE_m7),$(TGT_TEST_NAMES))
 
 TGT_CPU_m4f := -mthumb -mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard
 TGT_CPU_m7 := -mthumb -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard
@@ -62,7 +66,7 @@ QEMU_FLAGS = -nographic -monitor none -serial none -semihosting-config enable=on
 define TGT_RULES
 TGT_$(1)_OBJS = $$(patsubst lib/%.c,$(TGT_OUT)/$(1)/lib/%.o,$$(TGT_LIB_SRCS))
 TGT_$(1)_LIB := $(TGT_OUT)/$(1)/libgyrokit.a
-TGT_$(1)_ELFS = $$(patsubst %,$(TGT_OUT)/$(1)/tests/%.elf,$$(TGT_TEST_NAMES))
+TGT_$(1)_ELFS = $$(patsubst %,$(TGT_OUT)/$(1)/tests/%.elf,$$(TGT_TESTS_$(1)))
 TGT_$(1)_RT := $(TGT_OUT)/$(1)/rt/startup.o $(TGT_OUT)/$(1)/rt/semihost.o
 
 $(TGT_OUT)/$(1)/lib/%.o: lib/%.c
@@ -130,10 +134,10 @@ tgt-host-tests:
 
 target-test: target-build tgt-host-tests target-check
 	@$(TGT_PY) $(TGT_DIR)/run_target_tests.py --qemu $(QEMU_ARM) --timeout $(TGT_TIMEOUT) \
-	  --excluded "$(TGT_EXCLUDE_TESTS)" \
 	  --target "m4f:$(TGT_MACHINE_m4f):$(TGT_OUT)/m4f/tests:$(TGT_HOST_m4f):Cortex-M4F float" \
+	  --tests "$(TGT_TESTS_m4f)" --excluded "$(TGT_EXCLUDE_m4f)" \
 	  --target "m7:$(TGT_MACHINE_m7):$(TGT_OUT)/m7/tests:$(TGT_HOST_m7):Cortex-M7 double" \
-	  --tests "$(TGT_TEST_NAMES)"
+	  --tests "$(TGT_TESTS_m7)" --excluded "$(TGT_EXCLUDE_m7)"
 
 # The checker must be able to fail: run it on a deliberately bad object first (check_bad.c)
 # and require a failure naming every planted violation.
@@ -169,7 +173,8 @@ size: $(TGT_m4f_LIB) $(TGT_m7_LIB) $(TGT_OUT)/m4f/probe.elf $(TGT_OUT)/m7/probe.
 
 stack: $(TGT_m4f_LIB) $(TGT_m7_LIB) $(TGT_OUT)/m4f/probe.elf $(TGT_OUT)/m7/probe.elf
 	@$(TGT_PY) $(TGT_DIR)/fw_report.py stack --prefix $(TGT_PREFIX) \
-	  --target m4f:$(TGT_OUT)/m4f --target m7:$(TGT_OUT)/m7 --stack-limit 512
+	  --target m4f:$(TGT_OUT)/m4f --target m7:$(TGT_OUT)/m7 --stack-limit 512 \
+	  --unreachable __kernel_rem_pio2f,__kernel_rem_pio2
 
 target-bench: $(TGT_OUT)/m4f/bench.elf $(TGT_OUT)/m7/bench.elf
 	@for t in m4f:$(TGT_MACHINE_m4f) m7:$(TGT_MACHINE_m7); do \
