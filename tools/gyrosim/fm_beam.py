@@ -638,8 +638,9 @@ def rom_coefficients(p: BeamParams, V_w: float = 0.0, V_v: float = 0.0, n: int =
         else:
             s_mass = _integ(m * phi0 * phi0 + Jo(xg) * ev(ph, 1) ** 2, wg) + Mr * ph(1.0) ** 2
             s_stiff = _integ(I(xg) * ev(ph, 2) ** 2, wg)
+            # kinetic terms 1/2 Om^2 (m w^2 + Jx w'^2) + tip: all act as negative stiffness
             s_om2 = (-_integ(m * phi0 * phi0, wg) - Mr * ph(1.0) ** 2
-                     + _integ(Jx(xg) * ev(ph, 1) ** 2, wg))
+                     - _integ(Jx(xg) * ev(ph, 1) ** 2, wg))
             s_gyro = (2.0 * (cross + Mr * ph(1.0) * oth(1.0))
                       + _integ(Jsum(xg) * ev(ph, 1) * ev(oth, 1), wg))
             ke = F1 * ph(1.0) ** 2

@@ -460,3 +460,16 @@ def test_table2_asymmetric_entries_match_half_split_slope():
         assert abs(s - k) < 3e-4, (a4, a5, s, k)
         # and the slope never exceeds the asymptotic gain sqrt(c1 c3)/2
         assert s <= r.kappa_sym + 1e-9
+
+
+def test_rate_squared_coefficients_vs_dqm_thick_beam():
+    # a short, thick beam (L = 40 um: rotary inertia b0^2/(12 L^2) = 4e-4) makes the J terms
+    # of c2, c4 visible; without Coriolis coupling, omega(Om)^2 = omega1^2 + c2 Om^2 exactly
+    # for the single-mode projection of the exact shape. Measured: weak 4e-9, paper form 9e-5
+    p = fb.BeamParams(L=40e-6, M=7.2128e-13, alpha4=0.3, alpha5=0.1)
+    r = fb.rom_coefficients(p, form="weak", n=18)
+    for Om in (0.3, 0.6):
+        w = fb.direction_modes(p, "drive", 18, Om=Om, nmodes=1)[0][0]
+        v = fb.direction_modes(p, "sense", 18, Om=Om, nmodes=1)[0][0]
+        assert abs((r.omega1 ** 2 + r.c2 * Om ** 2) / w ** 2 - 1) < 1e-7
+        assert abs((r.omega2 ** 2 + r.c4 * Om ** 2) / v ** 2 - 1) < 1e-7
