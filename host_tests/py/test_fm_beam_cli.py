@@ -35,8 +35,8 @@ def test_gyrokit_fm_with_beam_config_matches_dqm(real, a4, a5):
         assert r.returncode == 0, r.stderr
         lo, hi = (float(v) for v in r.stdout.strip().split(","))
         ref = fb.coupled_frequencies(p, rate / p.tau, 18, dqm=q) * p.tau
-        # single-mode ROM vs full DQM (higher modes neglected): measured 1e-8 relative at
-        # 1000 rad/s and 1.6e-6 at 20000 rad/s (a4=0.5, a5=0.1); the float build adds
+        # single-mode ROM vs full DQM (higher modes neglected): measured 7e-8 relative at
+        # 1000 rad/s and 1.5e-6 at 20000 rad/s (a4=0.5, a5=0.1); the float build adds
         # ~1e-7 (24-bit mantissa); 2e-5 leaves a decade of margin
         tol = 2e-5
         assert abs(lo / ref[0] - 1) < tol and abs(hi / ref[1] - 1) < tol, (rate, lo, hi, ref)

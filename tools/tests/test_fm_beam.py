@@ -436,7 +436,7 @@ def test_rom_vs_dqm_sweep_symmetric_and_asymmetric():
 
 def test_weak_form_tracks_dqm_split_better_than_strong_form():
     # the frequency split of the asymmetric beam a4 = 0.5, a5 = 0 at Omega = 0.6 omega2:
-    # measured relative errors vs coupled DQM: weak 7.7e-6, paper's strong form -9.5e-4
+    # measured relative errors vs coupled DQM: weak 7.9e-6, paper's strong form -9.5e-4
     # (its modal mass and Coriolis term miss the tip mass)
     p = fb.BeamParams(alpha4=0.5, alpha5=0.0)
     rw = fb.rom_coefficients(p, form="weak", n=18)
