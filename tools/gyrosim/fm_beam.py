@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg
-from numpy.polynomial import Polynomial
+from numpy.polynomial import Chebyshev, Polynomial
 
 __all__ = [
     "BeamParams", "Profiles", "cgl_points", "dqm_weights", "DQM",
@@ -504,14 +504,14 @@ def cantilever_tip_mass_beta(mu: float, k: int = 1) -> float:
 # --------------------------------------------------------------------------------------------
 # Reduced-order model (eqs. 37-47, Appendices C/D)
 # --------------------------------------------------------------------------------------------
-def fit_mode(x: np.ndarray, phi: np.ndarray, degree: int) -> Polynomial:
-    """Least-squares polynomial fit of a mode shape, eq. (40) (power basis on [0, 1],
-    a0..a_n2 all free). Returned as a Polynomial in x (unscaled domain)."""
+def fit_mode(x: np.ndarray, phi: np.ndarray, degree: int) -> Chebyshev:
+    """Least-squares polynomial fit of a mode shape, eq. (40): all coefficients a0..a_n2
+    free. The polynomial space is that of eq. (40); it is represented in the Chebyshev basis
+    on [0, 1] for conditioning (the power basis loses ~1e-6 at degree 30). Derivatives of the
+    returned series are taken with respect to x (numpy applies the chain rule)."""
     if degree < 1 or degree >= len(x):
         raise ValueError(f"fit degree must be in 1..{len(x) - 1} for {len(x)} samples")
-    # domain [0, 1] mapped to the window [-1, 1] for conditioning; derivatives of the
-    # returned series are taken with respect to x (numpy applies the chain rule)
-    return Polynomial.fit(x, phi, degree, domain=[0.0, 1.0], window=[-1.0, 1.0])
+    return Chebyshev.fit(x, phi, degree, domain=[0.0, 1.0], window=[-1.0, 1.0])
 
 
 def _gauss(nq: int = 64):
@@ -593,11 +593,8 @@ def rom_coefficients(p: BeamParams, V_w: float = 0.0, V_v: float = 0.0, n: int =
         q = DQM(p, nd)
         om, ph, us = direction_modes(p, d, nd, V=V, nmodes=1, dqm=q)
         phi_nodes = ph[:, 0]
-        if deg is None:
-            poly = Polynomial.fit(q.x, phi_nodes, nd - 1, domain=[0.0, 1.0],
-                                  window=[-1.0, 1.0])
-        else:
-            poly = fit_mode(q.x, phi_nodes, deg)
+        # deg None: the DQM interpolant itself (degree n-1 through the n nodes)
+        poly = fit_mode(q.x, phi_nodes, nd - 1 if deg is None else deg)
         # rescale the fitted shape to phi(1) = 1 exactly
         poly = poly / poly(1.0)
         shapes[d] = poly

@@ -408,7 +408,7 @@ def test_cli_table_and_config(tmp_path):
     toks = r.stdout.split()
     args = dict(zip(toks[::2], toks[1::2]))
     assert float(args["--omega1"]) == cfg["omega1"]   # %.17g round-trips exactly
-    for bad in (["--alpha4", "1.2"], ["--alpha5", "inf"], ["--vdc1", "80"], ["--n", "2"]):
+    for bad in (["--alpha4", "1.2"], ["--alpha5", "inf"], ["--vdc1", "80"], ["--n", "2"], ["--n", "31"]):
         r = _run("fm-config", *bad)
         assert r.returncode == 2 and "Traceback" not in r.stderr, bad
 
