@@ -227,7 +227,8 @@ class DQM:
     w''(1) = 0 and row n-1 the tip shear condition (the layout of eq. 27).
     For each direction ``K0`` (elastic), ``K2`` (coefficient of Omega^2), ``Mm`` (mass) and
     ``G`` (Coriolis coupling to the *other* direction, coefficient of Omega * d/dt) are kept,
-    all in the sign convention ``Mm q.. + Om G q_other. + (K0 + Om^2 K2 + ke e e^T) q = f``.
+    all in the sign convention ``Mm q.. + Om G q_other. + (K0 + Om^2 K2 - F'(u_s) e e^T) q = f``
+    (e = tip unit vector; the electrostatic spring F' is added by the callers).
     """
 
     def __init__(self, p: BeamParams, n: int = 12):
