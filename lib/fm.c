@@ -34,6 +34,12 @@
  * consistency tests; the forward model and the inversion each carry a few
  * ulps, the measured frequencies one more. */
 #define FM_ROUND_ULPS GK_R(32.0)
+/* sqrt(FM_ROUND_ULPS * epsilon) of the real type */
+#ifdef GK_REAL_FLOAT
+#define FM_SQRT_ROUND GK_R(1.953e-3)
+#else
+#define FM_SQRT_ROUND GK_R(8.43e-8)
+#endif
 
 static gk_real fm_nan(void)
 {
@@ -138,10 +144,15 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     t.c22s = cfg->c22 * t.inv_scale * t.inv_scale;
     t.c32s = cfg->c32 * t.inv_scale * t.inv_scale;
     t.eta = eta;
+    t.eta_sg = eta * t.sqrt_g;
+    t.w1sq = w1sq;
+    t.w2sq = w2sq;
+    t.inv_qa = (t.qa != GK_R(0.0)) ? GK_R(1.0) / t.qa : GK_R(0.0);
     t.tol = cfg->freq_tol * t.inv_scale;
     if (!gk_finite(t.g) || !gk_finite(t.qa) || !gk_finite(t.qb0) || !gk_finite(t.sigma) ||
         !gk_finite(t.x_crit) || !gk_finite(t.s_crit) || !gk_finite(t.c21s) ||
         !gk_finite(t.c31s) || !gk_finite(t.c22s) || !gk_finite(t.c32s) || !gk_finite(t.tol) ||
+        !gk_finite(t.inv_qa) ||
         !(t.g > GK_R(0.0))) {
         return GK_E_CONFIG;
     }
@@ -170,8 +181,8 @@ static gk_status fm_eval(const gk_fm *fm, gk_real x, gk_real *lo, gk_real *hi, g
     if (fm->x_crit >= GK_R(0.0) && x >= fm->x_crit) {
         return GK_E_CRITICAL;
     }
-    k1 = fm->w1 * fm->w1 + fm->c2 * x;
-    k2 = fm->w2 * fm->w2 + fm->c4 * x;
+    k1 = fm->w1sq + fm->c2 * x;
+    k2 = fm->w2sq + fm->c4 * x;
     if (!(k1 > GK_R(0.0)) || !(k2 > GK_R(0.0))) {
         return GK_E_CRITICAL; /* rounding at the critical point */
     }
@@ -193,24 +204,29 @@ static gk_status fm_eval(const gk_fm *fm, gk_real x, gk_real *lo, gk_real *hi, g
     return GK_OK;
 }
 
-/* d split / d W at scaled rate^2 x (dimensionless). Requires k1, k2 > 0. */
-static gk_real fm_sens(const gk_fm *fm, gk_real x)
+/* d split / d W (dimensionless) at scaled rate^2 x >= 0, r = sqrt(x), where
+ * the split is s and A = 2 sqrt(k1 k2) = 2 wn1 wn2 (caller supplies both).
+ * F(x) = split^2 = (sqrt k1 - sqrt k2)^2 + g x, and with u2 = (sqrt k1 +
+ * sqrt k2)^2 = k1 + k2 + A, dk = k1 - k2, dc = c2 - c4:
+ *   F'(x) = g + dk (dc u2 - (c2 + c4) dk) / (u2 A)        (no square root;
+ * exactly g for a matched pair), and d split / dW = r F'(x) / s. */
+static gk_real fm_sens(const gk_fm *fm, gk_real x, gk_real r, gk_real s, gk_real a)
 {
-    gk_real k1 = fm->w1 * fm->w1 + fm->c2 * x;
-    gk_real k2 = fm->w2 * fm->w2 + fm->c4 * x;
-    gk_real sk1 = GK_SQRT(k1);
-    gk_real sk2 = GK_SQRT(k2);
-    gk_real dk = fm->dw * fm->sw + (fm->c2 - fm->c4) * x;
-    gk_real d0 = dk / (sk1 + sk2);                       /* sqrt(k1) - sqrt(k2) */
-    gk_real fp = fm->g + d0 * (fm->c2 / sk1 - fm->c4 / sk2); /* dF/dx, F = split^2 */
-    gk_real t;
+    gk_real k1, k2, dk, u2, dc;
 
-    if (x > GK_R(0.0)) {
-        /* split = sqrt(d0^2 + g x); d split/dW = sqrt(x) F'(x) / split */
-        t = d0 / GK_SQRT(x);
-        return fp / GK_SQRT(t * t + fm->g);
+    if (s == GK_R(0.0)) {
+        /* only at rest on a matched pair: limit F'(0)/sqrt(g) with F'(0) = g */
+        return fm->sqrt_g;
     }
-    return (d0 == GK_R(0.0)) ? fp / fm->sqrt_g : GK_R(0.0);
+    if (!(x > GK_R(0.0)) || !(a > GK_R(0.0))) {
+        return GK_R(0.0); /* at rest with a mismatch: the split is stationary */
+    }
+    k1 = fm->w1sq + fm->c2 * x;
+    k2 = fm->w2sq + fm->c4 * x;
+    dc = fm->c2 - fm->c4;
+    dk = fm->dw * fm->sw + dc * x;
+    u2 = k1 + k2 + a;
+    return r * (fm->g * u2 * a + dk * (dc * u2 - (fm->c2 + fm->c4) * dk)) / (u2 * a * s);
 }
 
 gk_status gk_fm_forward(const gk_fm *fm, gk_real rate, gk_real *wn1, gk_real *wn2)
@@ -261,7 +277,7 @@ gk_status gk_fm_split(const gk_fm *fm, gk_real rate, gk_real *split, gk_real *se
     }
     *split = (rate < GK_R(0.0) ? -sp : sp) * fm->scale;
     if (sens != NULL) {
-        *sens = fm_sens(fm, x);
+        *sens = fm_sens(fm, x, fm_fabs(r), sp, GK_R(2.0) * lo * hi);
     }
     return GK_OK;
 }
@@ -269,7 +285,7 @@ gk_status gk_fm_split(const gk_fm *fm, gk_real rate, gk_real *split, gk_real *se
 /* relative nonlinear shift coefficient lambda (per unit amplitude^2) at x */
 static gk_status fm_lambda(const gk_fm *fm, gk_real x, gk_real *lam)
 {
-    gk_real k1 = fm->w1 * fm->w1 + fm->c2 * x;
+    gk_real k1 = fm->w1sq + fm->c2 * x;
 
     if (!(k1 > GK_R(0.0))) {
         return GK_E_CRITICAL;
@@ -376,18 +392,28 @@ static int fm_roots(const gk_fm *fm, gk_real s, gk_real xr[2], gk_real dx[2])
             n = 1;
         } else {
             xr[0] = c0 / q;
-            xr[1] = q / fm->qa;
+            xr[1] = q * fm->inv_qa;
             n = 2;
         }
-        /* |P'(root)| = sqrt(disc) for both roots; floor: rounding of disc */
-        dpdx = rq > GK_SQRT(tiny) ? rq : GK_SQRT(tiny);
+        /* |P'(root)| = sqrt(disc) for both roots; floor ~ sqrt of the rounding
+         * of disc, sqrt(32 eps) (|b| + 2 sqrt|qa c0|) <= that, bounded below by
+         * sqrt(32 eps) |b| (no extra square root) */
+        tiny = FM_SQRT_ROUND * fm_fabs(b);
+        dpdx = rq > tiny ? rq : tiny;
     }
+    if (!(dpdx > GK_R(0.0))) {
+        for (i = 0; i < n; ++i) {
+            dx[i] = GK_REAL_MAX; /* degenerate: unresolved */
+        }
+        return n;
+    }
+    dpdx = GK_R(1.0) / dpdx;
     for (i = 0; i < n; ++i) {
         gk_real x = fm_fabs(xr[i]);
         gk_real dpds = fm_fabs(GK_R(4.0) * fm->sigma * s * x) + dcds;
         gk_real perr = FM_ROUND_ULPS * GK_REAL_EPSILON *
                        (fm_fabs(fm->qa) * x * x + fm_fabs(b) * x + fm_fabs(c0));
-        dx[i] = (dpds * ds + perr) / dpdx;
+        dx[i] = (dpds * ds + perr) * dpdx;
     }
     return n;
 }
@@ -414,8 +440,8 @@ static int fm_classify(const gk_fm *fm, gk_real s, gk_real x, gk_real dx)
     if (a < -tola) {
         return FM_CAND_BAD;
     }
-    k1 = fm->w1 * fm->w1 + fm->c2 * x;
-    k2 = fm->w2 * fm->w2 + fm->c4 * x;
+    k1 = fm->w1sq + fm->c2 * x;
+    k2 = fm->w2sq + fm->c4 * x;
     if (fm->x_crit >= GK_R(0.0) && x + dx >= fm->x_crit && x - dx <= fm->x_crit) {
         return FM_CAND_CRIT; /* not resolved from the critical point */
     }
@@ -429,15 +455,17 @@ static int fm_classify(const gk_fm *fm, gk_real s, gk_real x, gk_real dx)
     return (fm_fabs(a) <= tola) ? FM_CAND_CRIT : FM_CAND_BAD;
 }
 
-static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real *rate_abs, gk_real *sens)
+static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, gk_real *rate_abs,
+                           gk_real *sens)
 {
-    gk_real sv = fm_sens(fm, x);
+    gk_real r = GK_SQRT(x);
+    gk_real sv = fm_sens(fm, x, r, s, fm->sum0 - s * s + fm->sigma * x);
 
-    *rate_abs = GK_SQRT(x) * fm->scale;
+    *rate_abs = r * fm->scale;
     if (sens != NULL) {
         *sens = sv;
     }
-    return (sv < fm->eta * fm->sqrt_g) ? GK_W_DEAD_ZONE : GK_OK;
+    return (sv < fm->eta_sg) ? GK_W_DEAD_ZONE : GK_OK;
 }
 
 /* Smallest below-critical x explaining scaled split s (split only). */
@@ -492,7 +520,7 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
     if (st != GK_OK) {
         return st;
     }
-    st = fm_finish(fm, x, &ra, &sv);
+    st = fm_finish(fm, x, s, &ra, &sv);
     *rate = (split < GK_R(0.0)) ? -ra : ra;
     if (sens != NULL) {
         *sens = sv;
@@ -597,7 +625,7 @@ gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb,
     if (st != GK_OK) {
         return st;
     }
-    return fm_finish(fm, x, abs_rate, sens);
+    return fm_finish(fm, x, hi - lo, abs_rate, sens);
 }
 
 /* One fixed-point map of the amplitude correction: the relative shift
@@ -691,5 +719,5 @@ gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
     if (st != GK_OK) {
         return st;
     }
-    return fm_finish(fm, x, abs_rate, sens);
+    return fm_finish(fm, x, hi / gb - lo / gb, abs_rate, sens);
 }

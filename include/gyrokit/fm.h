@@ -95,6 +95,9 @@ typedef struct gk_fm {
     gk_real c21s, c31s; /* c21/scale^2, c31/scale^2 */
     gk_real c22s, c32s;
     gk_real eta;
+    gk_real eta_sg;     /* eta * sqrt(g) */
+    gk_real w1sq, w2sq; /* w1^2, w2^2 */
+    gk_real inv_qa;     /* 1/qa, or 0 */
     gk_real tol;        /* freq_tol / scale */
 } gk_fm;
 
