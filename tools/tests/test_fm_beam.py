@@ -473,3 +473,17 @@ def test_rate_squared_coefficients_vs_dqm_thick_beam():
         v = fb.direction_modes(p, "sense", 18, Om=Om, nmodes=1)[0][0]
         assert abs((r.omega1 ** 2 + r.c2 * Om ** 2) / w ** 2 - 1) < 1e-7
         assert abs((r.omega2 ** 2 + r.c4 * Om ** 2) / v ** 2 - 1) < 1e-7
+
+
+def test_force_taylor_coefficients_vs_finite_differences():
+    # Appendix B coefficients against central differences of the force itself
+    a, V, c, u = 1.7e-2, 3.0, 0.108, 0.21
+    F = lambda x: fb.force(x, a, V, c, 0)  # noqa: E731
+    h = 1e-3
+    d1 = (F(u + h) - F(u - h)) / (2 * h)
+    d2 = (F(u + h) - 2 * F(u) + F(u - h)) / h ** 2
+    d3 = (F(u + 2 * h) - 2 * F(u + h) + 2 * F(u - h) - F(u - 2 * h)) / (2 * h ** 3)
+    # truncation errors O(h^2) ~ 1e-6 relative for these smooth functions
+    assert fb.force(u, a, V, c, 1) == pytest.approx(d1, rel=1e-5)
+    assert fb.force(u, a, V, c, 2) == pytest.approx(d2 / 2, rel=1e-5)
+    assert fb.force(u, a, V, c, 3) == pytest.approx(d3 / 6, rel=1e-4)
