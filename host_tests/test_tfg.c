@@ -220,10 +220,10 @@ static double envelope(double fs, double f0, unsigned D, int order, double fc, d
 static void test_cutoff_is_minus_3db(void)
 {
     static const unsigned Ds[] = {1, 10, 24};
-    static const int orders[] = {1, 2, 4, 8};
+    static const int orders[] = {1, 2, 3, 4, 5, 8};
     size_t i, j;
     for (i = 0; i < 3; i++) {
-        for (j = 0; j < 4; j++) {
+        for (j = 0; j < 6; j++) {
             /* settle 0.15 s: the slowest pole (order 8) decays like exp(-2 pi 100 * 0.195 t),
              * e^-18 after 0.15 s. The image residue (20 kHz, <= 5e-3 for N = 1) is another
              * frequency and projects out to < 1e-5 over 0.05 s. Tolerance 5e-4 relative
@@ -234,7 +234,7 @@ static void test_cutoff_is_minus_3db(void)
     }
     /* cutoff at 0.12 fout (fs 200 kHz, D 10, fout 20 kHz, fc 2.4 kHz, f0 3.5 kHz): the boxcar
      * alone droops to 0.977 at fc, so this checks the droop-compensated corner */
-    for (j = 0; j < 4; j++) {
+    for (j = 0; j < 6; j++) {
         double e = envelope(200e3, 3.5e3, 10, orders[j], 2400.0, 2400.0, 0.02, 0.02);
         TEST_ASSERT_DOUBLE_WITHIN(5e-4 * M_SQRT1_2, M_SQRT1_2, e);
     }

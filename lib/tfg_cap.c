@@ -11,8 +11,9 @@
  * Its largest root A > (r+1)^2 (solved in trigonometric/hyperbolic form) gives
  *     b = (A + p - q/a)/2 > r  (no cancellation),  c = r^2/b,
  * and the wanted root is the smaller root of x^2 - a x + c:  x = 2c / (a + sqrt(A - 4c)).
- * One Newton step on s (1-x^2)(r^2-x^2) - x = 0 removes the rounding of the closed form
- * (measured: <= 470 eps before, <= 2.1 eps after, over r in [1.05, 100], s in [1e-12, 1e8]).
+ * Two to eight Newton steps on s (1-x^2)(r^2-x^2) - x = 0 (evaluated without cancellation) remove the
+ * rounding of the closed form (measured against a 60-digit bisection: <= 3.5 eps in both real
+ * types for d2/d1 in [1.05, 100] and |v| in [1e-9, 0.9999] d1; see tools/docs/tfg-demod.md).
  * For s^2 r^2 (1 + r^2) < eps the series x = s r^2 (relative error < eps) is used instead.
  */
 #include "gyrokit/tfg.h"
@@ -27,9 +28,11 @@ gk_status gk_tfg_cap_check(const gk_tfg_cap_config *cfg)
     if (!(cfg->eps_as > GK_R(0.0)) || !(cfg->d1_m > GK_R(0.0)) || !(cfg->d2_m > GK_R(0.0)))
         return GK_E_RANGE;
     if (!(cfg->d2_m > cfg->d1_m)) return GK_E_CONFIG;
-    if (cfg->d2_m > (gk_real)GK_TFG_GAP_RATIO_MAX * cfg->d1_m) return GK_E_CONFIG;
-    /* r^2 - 1 must be resolvable: r >= 1 + 64 eps */
-    if (cfg->d2_m / cfg->d1_m - GK_R(1.0) < GK_R(64.0) * GK_REAL_EPSILON) return GK_E_CONFIG;
+    /* ratio limit with a few ulps of slack so that d2 = 100 d1 as typed is accepted */
+    if (cfg->d2_m > (gk_real)GK_TFG_GAP_RATIO_MAX * cfg->d1_m * (GK_R(1.0) + GK_R(4.0) * GK_REAL_EPSILON))
+        return GK_E_CONFIG;
+    /* the gaps must differ resolvably: (d2 - d1) >= 64 eps d1 */
+    if (cfg->d2_m - cfg->d1_m < GK_R(64.0) * GK_REAL_EPSILON * cfg->d1_m) return GK_E_CONFIG;
     return GK_OK;
 }
 
@@ -52,21 +55,23 @@ gk_status gk_tfg_cap_forward(const gk_tfg_cap_config *cfg, gk_real v_m, gk_real 
     return GK_OK;
 }
 
-/* Root x in [0, 1) of s = x/((1-x^2)(r^2-x^2)) for s >= 0. */
-static gk_real solve_unit(gk_real s, gk_real r)
+/* Root x in [0, 1) of s = x/((1-x^2)(r^2-x^2)) for s >= 0, r = 1 + rm1 (rm1 = (d2-d1)/d1
+ * passed separately so that r - 1 and r - x carry no cancellation error when d2 ~ d1). */
+static gk_real solve_unit(gk_real s, gk_real rm1)
 {
     const gk_real one = GK_R(1.0);
-    gk_real r2 = r * r, x;
+    gk_real r = one + rm1, r2 = r * r, x;
     gk_real a, b, ab, m2, m, r0, K, C, A, al, be, ga, disc;
+    int it;
     if (s == GK_R(0.0)) return GK_R(0.0);
     if (s * s * r2 * (one + r2) < GK_REAL_EPSILON) return s * r2;
-    if (s * (r2 - one) > one / GK_REAL_EPSILON) {
+    if (s * rm1 * (rm1 + GK_R(2.0)) > one / GK_REAL_EPSILON) {
         /* asymptote 1 - x = 1/(2 s (r^2 - 1)) (next term is relatively O(1/s)) */
-        x = one - GK_R(0.5) / (s * (r2 - one));
+        x = one - GK_R(0.5) / (s * rm1 * (rm1 + GK_R(2.0)));
         return x < one ? x : one - GK_REAL_EPSILON * GK_R(0.5);
     }
     a = (r + one) * (r + one);
-    b = (r - one) * (r - one);
+    b = rm1 * rm1;
     ab = a + b;
     /* A^3 - (a+b) A^2 + a b A - 1/s^2 = 0; A = t + (a+b)/3, t^3 + P t + R = 0,
      * m^2 = -P/3 = ((a+b)^2/3 - a b)/3, R = R0 - 1/s^2, t = 2 m C with 4C^3 - 3C = -R/(2 m^3). */
@@ -88,12 +93,17 @@ static gk_real solve_unit(gk_real s, gk_real r)
     disc = A - GK_R(4.0) * ga;
     if (disc < GK_R(0.0)) disc = GK_R(0.0);
     x = GK_R(2.0) * ga / (al + GK_SQRT(disc));
-    /* one Newton polish step */
-    {
-        gk_real x2 = x * x;
-        gk_real F = s * ((one - x) * (one + x)) * (r2 - x2) - x;
-        gk_real dF = -GK_R(2.0) * s * x * (one + r2 - GK_R(2.0) * x2) - one;
-        x = x - F / dF;
+    /* Newton polish: at least two steps, at most eight (more than two only for d2 very close
+     * to d1 with |v| near d1, where the closed form's sqrt(A - 4c) cancels) */
+    for (it = 0; it < 8; it++) {
+        gk_real x2 = x * x, omx = one - x, dx;
+        gk_real F = s * (omx * (one + x)) * ((rm1 + omx) * (r + x)) - x;
+        gk_real dF = -GK_R(2.0) * s * x * ((one - x2) + (rm1 + omx) * (r + x)) - one;
+        dx = F / dF;
+        x = x - dx;
+        if (x < GK_R(0.0)) x = GK_R(0.0);
+        if (x >= one) x = one - GK_REAL_EPSILON * GK_R(0.5);
+        if (it >= 1 && GK_FABS(dx) <= GK_REAL_EPSILON * x) break;
     }
     if (x < GK_R(0.0)) x = GK_R(0.0);
     if (x >= one) x = one - GK_REAL_EPSILON * GK_R(0.5);
@@ -103,15 +113,21 @@ static gk_real solve_unit(gk_real s, gk_real r)
 gk_status gk_tfg_cap_invert(const gk_tfg_cap_config *cfg, gk_real dc_f, gk_real *v_m)
 {
     gk_status st;
-    gk_real r, s, x;
+    gk_real d1, d2, rm1, q, s, x;
     if (!v_m) return GK_E_NULL;
     st = gk_tfg_cap_check(cfg);
     if (st != GK_OK) return st;
     if (!gk_finite(dc_f)) return GK_E_INVALID;
-    r = cfg->d2_m / cfg->d1_m;
-    s = dc_f * cfg->d1_m / (GK_R(4.0) * cfg->eps_as * (r * r - GK_R(1.0)));
-    if (!gk_finite(s)) return GK_E_OVERFLOW;
-    x = solve_unit(GK_FABS(s), r);
+    d1 = cfg->d1_m;
+    d2 = cfg->d2_m;
+    rm1 = (d2 - d1) / d1;
+    /* s = dC d1 / (4 e (r^2 - 1)), r^2 - 1 = (d2 - d1)(d2 + d1)/d1^2 */
+    q = (d1 / (d2 - d1)) * (d1 / (d2 + d1));
+    q = d1 * q / (GK_R(4.0) * cfg->eps_as);
+    if (!gk_finite(q)) return GK_E_OVERFLOW;
+    s = dc_f * q;
+    /* |s| overflowing means |v| is d1 to within the resolution of the real type */
+    x = gk_finite(s) ? solve_unit(GK_FABS(s), rm1) : GK_R(1.0) - GK_REAL_EPSILON * GK_R(0.5);
     *v_m = (s < GK_R(0.0) ? -x : x) * cfg->d1_m;
     return GK_OK;
 }

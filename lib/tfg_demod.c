@@ -123,7 +123,7 @@ static void design(gk_tfg_demod *d)
     if (cfg->decim > 1u)
         g = g * GK_POW(GK_R(2.0) * b * b - GK_R(1.0), GK_R(-1.0) / (gk_real)(2 * n));
     for (k = 1; k <= n / 2; k++) {
-        gk_real r = GK_COS((gk_real)(2 * k - 1) * GK_PI / (gk_real)(2 * n));
+        gk_real r = GK_SIN((gk_real)(2 * k - 1) * GK_PI / (gk_real)(2 * n)); /* damping */
         gk_tfg_section *s = &d->sec[ns++];
         s->second = 1;
         s->g = g;
