@@ -562,9 +562,8 @@ class Reading:
 
     @property
     def extreme(self) -> float:
-        """The rate value farthest from the mean of (lo, hi) ... i.e. the extreme of the window
-        that deviates most from the ideal reading (used for time-varying outputs, as the paper
-        marks 'the outputs farthest away from an ideal output')."""
+        """Whichever of lo, hi lies farther from the ideal reading of 100 deg/s (for time-varying
+        outputs: the paper marks 'the outputs farthest away from an ideal output')."""
         return self.lo if abs(self.lo - 100.0) > abs(self.hi - 100.0) else self.hi
 
 
