@@ -1,0 +1,201 @@
+"""``python -m gyrosim fm-plots``: Figures 9-11 and 14 of the FM tapered-beam paper from the
+reference model (gyrosim.fm), with the C estimator's output drawn over them.
+
+Device coefficients come from the tapered-beam reduced-order model (gyrosim.fm_beam,
+weak form). Curves: reference (numerical eigenvalues of eq. 41 / eq. 76). Markers: the C
+library (lib/fm.c through ctypes) - the estimate Omega_hat of the C inverse applied to the
+reference frequencies, drawn at (Omega_hat, reference value): on the curve when the inverse is
+right; hollow markers flag GK_W_DEAD_ZONE, no marker means an error status (critical point).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+DEFAULT_OUT = Path(__file__).resolve().parents[1] / "docs" / "img"
+AREA_X100 = 3.92e-10  # electrode area giving the paper's ~5 V pull-in (see fm_beam docs)
+
+
+def _config(alpha4, alpha5, V_w=0.0, V_v=0.0, area=None):
+    from gyrosim.fm_beam import BeamParams, estimator_config
+    kw = dict(alpha4=alpha4, alpha5=alpha5)
+    if area is not None:
+        kw.update(A_w=area, A_v=area)
+    cfg = estimator_config(BeamParams(**kw), V_w, V_v)
+    cfg.pop("meta", None)
+    return cfg
+
+
+def _ref_freqs(m, W):
+    out = np.array([m.eig_freqs(w) for w in W])
+    return out[:, 0], out[:, 1]
+
+
+def _c_estimates(c, lo, hi, gamma=None):
+    est, ok, dz = [], [], []
+    for a, b in zip(lo, hi):
+        if gamma is None:
+            st, w, _ = c.rate_from_freqs(a, b)
+        else:
+            st, w, _ = c.rate_from_freqs_nl(a, b, gamma)
+        est.append(w)
+        ok.append(st == 0)
+        dz.append(st == 1)
+    return np.array(est), np.array(ok), np.array(dz)
+
+
+def _overlay(ax, x, y, ok, dz, color):
+    ax.plot(x[ok], y[ok], "o", ms=4, color=color, zorder=3)
+    ax.plot(x[dz], y[dz], "o", ms=4, mfc="none", color=color, zorder=3)
+
+
+def fig9(out: Path, real: str) -> Path:
+    import matplotlib.pyplot as plt
+    from gyrosim.cbind_fm import CFm
+    from gyrosim.fm import FMModel
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for alpha, col in zip((-0.3, 0.0, 0.3, 0.5), ("C0", "C1", "C2", "C3")):
+        cfg = _config(alpha, alpha)
+        m, c = FMModel.from_dict(cfg), CFm(cfg, real)
+        wc = m.critical_rate()
+        W = np.linspace(0.0, 1.6 * wc, 400)
+        lo, hi = _ref_freqs(m, W)
+        a1.plot(W / 1e3, lo / (2e3 * np.pi), "-", color=col, label=f"alpha4=alpha5={alpha}")
+        a1.plot(W / 1e3, hi / (2e3 * np.pi), "--", color=col)
+        a2.plot(W / 1e3, (hi - lo) / (2e3 * np.pi), "-", color=col, label=f"alpha={alpha}")
+        Wm = np.linspace(0.04, 1.5, 18) * wc
+        lo_m, hi_m = _ref_freqs(m, Wm)
+        est, ok, dz = _c_estimates(c, lo_m, hi_m)
+        _overlay(a1, est / 1e3, lo_m / (2e3 * np.pi), ok, dz, col)
+        _overlay(a2, est / 1e3, (hi_m - lo_m) / (2e3 * np.pi), ok, dz, col)
+    a1.set(xlabel="angular rate Omega [krad/s]", ylabel="natural frequency [kHz]",
+           title="Fig. 9a: wn1 (solid), wn2 (dashed)")
+    a2.set(xlabel="angular rate Omega [krad/s]", ylabel="split wn2 - wn1 [kHz]",
+           title="Fig. 9b: split; markers = C estimate (none beyond critical)")
+    a1.legend(fontsize=7)
+    a2.legend(fontsize=7)
+    return _save(fig, out / "fm_fig9.png")
+
+
+def fig10(out: Path, real: str) -> Path:
+    import matplotlib.pyplot as plt
+    from gyrosim.cbind_fm import CFm
+    from gyrosim.fm import FMModel
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    cases = ((0.5, 0.5), (0.4, 0.2), (0.5, 0.2), (0.5, 0.1), (0.5, 0.0))
+    for (a4, a5), col in zip(cases, ("k", "C0", "C1", "C2", "C3")):
+        cfg = _config(a4, a5)
+        m, c = FMModel.from_dict(cfg), CFm(cfg, real)
+        W = np.linspace(0.0, 6000.0, 300)
+        lo, hi = _ref_freqs(m, W)
+        lab = f"alpha4={a4}, alpha5={a5}"
+        a1.plot(W, lo / (2e3 * np.pi), "-", color=col, label=lab)
+        a1.plot(W, hi / (2e3 * np.pi), "--", color=col)
+        a2.plot(W, (hi - lo) / (2 * np.pi), "-", color=col, label=lab)
+        Wm = np.linspace(100.0, 5900.0, 16)
+        lo_m, hi_m = _ref_freqs(m, Wm)
+        est, ok, dz = _c_estimates(c, lo_m, hi_m)
+        _overlay(a2, est, (hi_m - lo_m) / (2 * np.pi), ok, dz, col)
+    a1.set(xlabel="Omega [rad/s]", ylabel="natural frequency [kHz]",
+           title="Fig. 10a: unequal shape factors")
+    a2.set(xlabel="Omega [rad/s]", ylabel="split [Hz]",
+           title="Fig. 10b: split; hollow = C dead-zone flag")
+    a2.legend(fontsize=7)
+    return _save(fig, out / "fm_fig10.png")
+
+
+def fig11(out: Path, real: str) -> Path:
+    import matplotlib.pyplot as plt
+    from gyrosim.cbind_fm import CFm
+    from gyrosim.fm import FMModel
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for (v1, v2), col in zip(((2.5, 2.5), (3.0, 2.0), (3.5, 1.5)), ("k", "C3", "C0")):
+        cfg = _config(0.0, 0.0, v1, v2, area=AREA_X100)
+        m, c = FMModel.from_dict(cfg), CFm(cfg, real)
+        W = np.linspace(0.0, 5000.0, 300)
+        lo, hi = _ref_freqs(m, W)
+        lab = f"V_DC1={v1} V, V_DC2={v2} V"
+        a1.plot(W, lo / (2e3 * np.pi), "-", color=col, label=lab)
+        a1.plot(W, hi / (2e3 * np.pi), "--", color=col)
+        a2.plot(W, (hi - lo) / (2 * np.pi), "-", color=col, label=lab)
+        Wm = np.linspace(50.0, 4900.0, 18)
+        lo_m, hi_m = _ref_freqs(m, Wm)
+        est, ok, dz = _c_estimates(c, lo_m, hi_m)
+        _overlay(a2, est, (hi_m - lo_m) / (2 * np.pi), ok, dz, col)
+    a1.set(xlabel="Omega [rad/s]", ylabel="natural frequency [kHz]",
+           title="Fig. 11a: DC-voltage asymmetry (alpha = 0)")
+    a2.set(xlabel="Omega [rad/s]", ylabel="split [Hz]",
+           title="Fig. 11b: split; hollow = C dead-zone flag")
+    a2.legend(fontsize=7)
+    return _save(fig, out / "fm_fig11.png")
+
+
+def fig14(out: Path, real: str, gamma: float = 1.0) -> Path:
+    import matplotlib.pyplot as plt
+    from gyrosim.cbind_fm import CFm
+    from gyrosim.fm import FMModel
+    fig, axs = plt.subplots(2, 3, figsize=(14, 7.5))
+    for j, alpha in enumerate((0.3, 0.0, -0.3)):
+        cfg = _config(alpha, alpha, 1.0, 1.0, area=AREA_X100)
+        m, c = FMModel.from_dict(cfg), CFm(cfg, real)
+        W = np.linspace(50.0, 0.9 * m.critical_rate(), 120)
+        lo, hi = _ref_freqs(m, W)
+        nl = np.array([m.freqs_nl(w, gamma, "corrected") for w in W])
+        pp = np.array([m.freqs_nl(w, gamma, "paper") for w in W])
+        ax = axs[0, j]
+        ax.plot(W / 1e3, lo / (2e3 * np.pi), "k--", lw=1, label="linear (eq. 43)")
+        ax.plot(W / 1e3, hi / (2e3 * np.pi), "k--", lw=1)
+        ax.plot(W / 1e3, nl[:, 0] / (2e3 * np.pi), "C3-", label=f"eq. 76 corrected, Gamma={gamma}")
+        ax.plot(W / 1e3, nl[:, 1] / (2e3 * np.pi), "C3-")
+        ax.plot(W / 1e3, pp[:, 0] / (2e3 * np.pi), "C0:", label="eq. 76 as printed")
+        ax.plot(W / 1e3, pp[:, 1] / (2e3 * np.pi), "C0:")
+        ax.set(title=f"Fig. 14: alpha4=alpha5={alpha}", xlabel="Omega [krad/s]",
+               ylabel="frequency [kHz]")
+        ax.legend(fontsize=7)
+        ax = axs[1, j]
+        ax.plot(W / 1e3, (hi - lo) / (2e3 * np.pi), "k--", lw=1, label="linear split")
+        ax.plot(W / 1e3, (nl[:, 1] - nl[:, 0]) / (2e3 * np.pi), "C3-", label="nonlinear split")
+        Wm = np.linspace(0.05, 0.85, 14) * m.critical_rate()
+        lo_m, hi_m = _ref_freqs(m, Wm)
+        nl_m = np.array([m.freqs_nl(w, gamma, "corrected") for w in Wm])
+        est, ok, dz = _c_estimates(c, nl_m[:, 0], nl_m[:, 1], gamma)
+        _overlay(ax, est / 1e3, (hi_m - lo_m) / (2e3 * np.pi), ok, dz, "C2")
+        ax.plot([], [], "o", color="C2", ms=4, label="C: amplitude-corrected estimate")
+        ax.set(xlabel="Omega [krad/s]", ylabel="split [kHz]",
+               title="C: corrected estimate at linear split")
+        ax.legend(fontsize=7)
+    return _save(fig, out / "fm_fig14.png")
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+    return path
+
+
+def main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog="gyrosim fm-plots", description=__doc__.split("\n")[0])
+    ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (PNG files)")
+    ap.add_argument("--real", choices=("double", "float"), default="double",
+                    help="C build drawn over the reference")
+    ap.add_argument("--only", choices=("9", "10", "11", "14"), help="draw one figure only")
+    args = ap.parse_args(argv)
+    from gyrosim import binding
+    if not binding.available(args.real):
+        print(f"gyrosim fm-plots: C library ({args.real}) not built: run make", file=sys.stderr)
+        return 2
+    import matplotlib
+    matplotlib.use("Agg")
+    args.out.mkdir(parents=True, exist_ok=True)
+    figs = {"9": fig9, "10": fig10, "11": fig11, "14": fig14}
+    for k, f in figs.items():
+        if args.only and k != args.only:
+            continue
+        print(f(args.out, args.real))
+    return 0
