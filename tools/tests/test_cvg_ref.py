@@ -255,3 +255,41 @@ def test_convergence_orders_dense():
     assert 1.95 < o1 < 2.05
     em = [_eps("step-mid", n, t, ref, ic="true") for n in Ns]
     assert 1.9 < -np.polyfit(np.log(Ns), np.log(em), 1)[0] < 2.1
+
+
+def _cli(*args):
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-m", "gyrosim", *args], capture_output=True,
+                          text=True, timeout=300)
+
+
+def test_cvg_table_cli():
+    p = _cli("cvg-table", "--N", "5,10", "--points", "1001")
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.splitlines()
+    assert lines[1] == "N,h,step,step-mid,linear"
+    row5 = lines[2].split(",")
+    assert row5[0] == "5"
+    assert float(row5[2]) == pytest.approx(0.3194, abs=2e-3)     # paper: 0.316
+    assert float(row5[4]) == pytest.approx(0.0249, abs=5e-4)     # paper: 0.013 (see cvg.md)
+    assert any(line.startswith("paper N=5,,0.316,,0.013") for line in lines)
+    bad = _cli("cvg-table", "--N", "five")
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr
+
+
+def test_cvg_regime_map_quick():
+    from gyrosim import cvg_regime_cli as rc
+
+    rows, names = rc.run(quick=True, budget=120.0)
+    ok = [r for r in rows if r["status"] == "ok"]
+    assert len(ok) >= 80
+    # the reference segment propagator holds over the whole (quick) map
+    assert max(r["err"]["taylor (ref)"] for r in ok) < 1e-12
+    # the power series fails somewhere and the Darwin expansion refuses the turning point
+    assert max(r["err"]["series (25), 40 terms"] for r in ok
+               if not math.isnan(r["err"]["series (25), 40 terms"])) > 1.0
+    assert all(math.isnan(r["err"]["Darwin (26), 4 terms"]) for r in ok
+               if r["regime"] in ("across", "above") and r["c"] != 0.0
+               and abs(r["c"]) * r["h"] > 1e-9)

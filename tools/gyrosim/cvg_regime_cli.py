@@ -1,0 +1,267 @@
+"""``python -m gyrosim cvg-regime-map``: where each segment method holds, against mpmath.
+
+One segment of length h with the rate linear from W0 to W1 (c = (W1 - W0)/h, c = 0 included),
+K = -0.8, w = 6/sqrt(5) (critical rate Wc = w/sqrt(1-K^2) = 4.472). For every cell
+(sign of c, |c|, h*w, rate regime) the 2x2 transition matrix of (y, y') of eq. (11) from each
+method is compared with the mpmath Taylor oracle (40 digits); the error is
+max|D(M - M_ref)D^-1| / max|D M_ref D^-1|, D = diag(1, 1/w), i.e. relative to the solution
+size. Rate regimes by the segment's mid rate: below (Wc/2), near (0.99 Wc), across (Wc, the
+segment straddles the turning point), above (2 Wc). Cells whose solution growth exceeds e^650
+(not representable in double) or whose oracle cost exceeds the cap are reported as such.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+
+import numpy as np
+
+from gyrosim import cvg
+from gyrosim.errors import UserError
+
+K = cvg.DEFAULT_K
+OM = cvg.DEFAULT_OMEGA
+WC = cvg.critical_rate(K, OM)
+REGIMES = {"below": 0.5, "near": 0.99, "across": 1.0, "above": 2.0}
+ABS_C = (1e-12, 1e-9, 1e-6, 1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0)
+HW = (1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0)
+QUICK_ABS_C = (1e-12, 1e-3, 1.0)
+QUICK_HW = (1e-3, 1.0, 10.0)
+HOLD = 1e-12
+
+
+def growth_log(W0, W1, h, n=2001):
+    """ln of the largest possible growth: int sqrt(max(0, -q)) over the segment."""
+    tau = np.linspace(0.0, h, n)
+    q = cvg.q_of(W0 + (W1 - W0) * tau / h, K, OM)
+    from scipy.integrate import trapezoid
+
+    return float(trapezoid(np.sqrt(np.maximum(0.0, -q)), tau))
+
+
+def _c_methods():
+    """Segment propagators of the C library through the ctypes binding, if built."""
+    out = {}
+    try:
+        from gyrosim import cbind_cvg  # noqa: F401
+    except Exception:
+        return out
+    for real in ("double", "float"):
+        try:
+            if cbind_cvg.available(real):
+                out[f"C {real}"] = (lambda real: lambda W0, W1, h:
+                                    cbind_cvg.segment_matrix(K, OM, W0, W1, h, real=real))(real)
+        except Exception:
+            pass
+    return out
+
+
+def _weber_only(f):
+    """The Weber-function methods do not exist for c = 0 (the closed form is used there)."""
+    def g(W0, W1, h):
+        if W0 == W1:
+            raise ValueError("c = 0: no Weber form")
+        return f(W0, W1, h)
+    return g
+
+
+def methods():
+    m = {
+        "taylor (ref)": lambda W0, W1, h: cvg.seg_matrix(K, OM, W0, W1, h, method="taylor"),
+        "series (25), 40 terms": _weber_only(lambda W0, W1, h: cvg.seg_series(K, OM, W0, W1, h)),
+        "Darwin (26), 4 terms": _weber_only(lambda W0, W1, h: cvg.seg_darwin(K, OM, W0, W1, h,
+                                                                             nterms=4)),
+        "Darwin, 6 terms": _weber_only(lambda W0, W1, h: cvg.seg_darwin(K, OM, W0, W1, h,
+                                                                        nterms=6)),
+    }
+    m.update(_c_methods())
+    return m
+
+
+def cells(quick=False):
+    acs = QUICK_ABS_C if quick else ABS_C
+    hws = QUICK_HW if quick else HW
+    out = []
+    for reg, f in REGIMES.items():
+        for hw in hws:
+            h = hw / OM
+            out.append((reg, 0.0, hw, f * WC, f * WC, h))
+            for ac in acs:
+                for sgn in (1.0, -1.0):
+                    c = sgn * ac
+                    mid = f * WC
+                    out.append((reg, c, hw, mid - 0.5 * c * h, mid + 0.5 * c * h, h))
+    return out
+
+
+def run(quick=False, budget=600.0, max_substeps=3000, progress=None):
+    """Evaluate every method on every cell. Returns (rows, method names); a row is a dict with
+    regime, c, hw, W0, W1, h, status ("ok", "overflow", "cost", "time") and errors per method
+    (nan where a method refuses the cell)."""
+    meths = methods()
+    rows = []
+    t0 = time.time()
+    for reg, c, hw, W0, W1, h in cells(quick):
+        row = dict(regime=reg, c=c, hw=hw, W0=W0, W1=W1, h=h, err={})
+        if time.time() - t0 > budget:
+            row["status"] = "time"
+            rows.append(row)
+            continue
+        g = growth_log(W0, W1, h)
+        if g > 650.0:
+            row["status"] = "overflow"
+            rows.append(row)
+            continue
+        nsub = cvg.taylor_substeps(K, OM, W0, W1, h, target=1.0) if c != 0.0 else 1
+        if nsub > max_substeps:
+            row["status"] = "cost"
+            rows.append(row)
+            continue
+        Mref = cvg.seg_mp(K, OM, W0, W1, h, dps=40) if c != 0.0 else \
+            _const_mp(cvg.q_of(W0, K, OM), h)
+        row["status"] = "ok"
+        for name, f in meths.items():
+            try:
+                with np.errstate(all="ignore"):
+                    M = np.asarray(f(W0, W1, h), float)
+                e = cvg.scaled_error(M, Mref, OM)
+                row["err"][name] = e if math.isfinite(e) else math.inf
+            except (ValueError, ZeroDivisionError, OverflowError, FloatingPointError):
+                row["err"][name] = math.nan
+        rows.append(row)
+        if progress:
+            progress(len(rows))
+    return rows, list(meths)
+
+
+def _const_mp(q, h):
+    import mpmath as mp
+
+    with mp.workdps(40):
+        q = mp.mpf(q)
+        h = mp.mpf(h)
+        if q > 0:
+            nu = mp.sqrt(q)
+            M = [[mp.cos(nu * h), mp.sin(nu * h) / nu], [-nu * mp.sin(nu * h), mp.cos(nu * h)]]
+        elif q < 0:
+            nu = mp.sqrt(-q)
+            M = [[mp.cosh(nu * h), mp.sinh(nu * h) / nu], [nu * mp.sinh(nu * h), mp.cosh(nu * h)]]
+        else:
+            M = [[1, h], [0, 1]]
+        return np.array([[float(v) for v in r] for r in M])
+
+
+def csign(c):
+    return "c=0" if c == 0.0 else ("c>0" if c > 0 else "c<0")
+
+
+def summary_markdown(rows, names):
+    """Markdown: per regime and sign class, per method: worst error and cells that hold."""
+    lines = ["| regime | c | cells | " + " | ".join(names) + " |",
+             "|---|---|---|" + "---|" * len(names)]
+    for reg in REGIMES:
+        for sc in ("c>0", "c<0", "c=0"):
+            sel = [r for r in rows if r["regime"] == reg and csign(r["c"]) == sc]
+            ok = [r for r in sel if r["status"] == "ok"]
+            skipped = len(sel) - len(ok)
+            cells_txt = f"{len(ok)}" + (f" (+{skipped} n/r)" if skipped else "")
+            parts = []
+            for n in names:
+                es = [r["err"].get(n, math.nan) for r in ok]
+                fin = [e for e in es if not math.isnan(e)]
+                hold = sum(1 for e in fin if e <= HOLD)
+                if not fin:
+                    parts.append("n/a")
+                    continue
+                worst = max(fin)
+                ws = "inf" if math.isinf(worst) else f"{worst:.1e}"
+                refused = len(es) - len(fin)
+                parts.append(f"{hold}/{len(es)} hold, worst {ws}"
+                             + (f", {refused} refused" if refused else ""))
+            lines.append(f"| {reg} | {sc} | {cells_txt} | " + " | ".join(parts) + " |")
+    return "\n".join(lines)
+
+
+def plot_map(rows, names, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    acs = sorted({abs(r["c"]) for r in rows if r["c"] != 0.0})
+    hws = sorted({r["hw"] for r in rows})
+    xs = [0.0] + acs
+    fig, axes = plt.subplots(len(names), len(REGIMES), figsize=(3.2 * len(REGIMES),
+                                                                 2.5 * len(names)),
+                             squeeze=False, sharex=True, sharey=True)
+    cmap = plt.get_cmap("viridis_r").copy()
+    cmap.set_bad("lightgrey")
+    im = None
+    for i, n in enumerate(names):
+        for j, reg in enumerate(REGIMES):
+            A = np.full((len(hws), len(xs)), np.nan)
+            for r in rows:
+                if r["regime"] != reg:
+                    continue
+                iy = hws.index(r["hw"])
+                ix = 0 if r["c"] == 0.0 else xs.index(abs(r["c"]))
+                if r["status"] != "ok":
+                    v = np.nan
+                else:
+                    e = r["err"].get(n, math.nan)
+                    v = math.nan if math.isnan(e) else math.log10(max(min(e, 1.0), 1e-17))
+                A[iy, ix] = v if math.isnan(A[iy, ix]) else np.nanmax([A[iy, ix], v])
+            ax = axes[i][j]
+            im = ax.imshow(np.ma.masked_invalid(A), origin="lower", aspect="auto", cmap=cmap,
+                           vmin=-17, vmax=0)
+            for iy in range(len(hws)):
+                for ix in range(len(xs)):
+                    if not math.isnan(A[iy, ix]) and A[iy, ix] <= math.log10(HOLD):
+                        ax.text(ix, iy, "+", ha="center", va="center", color="w", fontsize=7)
+            if i == 0:
+                ax.set_title(f"{reg} (mid rate {REGIMES[reg]:g} Wc)", fontsize=9)
+            if j == 0:
+                ax.set_ylabel(f"{n}\nlog10 h*w", fontsize=8)
+            ax.set_yticks(range(len(hws)))
+            ax.set_yticklabels([f"{math.log10(v):g}" for v in hws], fontsize=7)
+            ax.set_xticks(range(len(xs)))
+            ax.set_xticklabels(["0"] + [f"{math.log10(v):g}" for v in acs], fontsize=7)
+            if i == len(names) - 1:
+                ax.set_xlabel("log10 |c| (0: c = 0)", fontsize=8)
+    fig.colorbar(im, ax=axes, shrink=0.6, label="log10 error / solution size (worst of c>0, c<0)")
+    fig.suptitle("CVG segment methods vs mpmath; '+': error <= 1e-12; grey: refused / "
+                 "not representable", fontsize=10)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog="python -m gyrosim cvg-regime-map", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="small grid (for tests)")
+    ap.add_argument("--budget", type=float, default=600.0,
+                    help="wall-time cap in seconds; later cells are reported as 'time'")
+    ap.add_argument("--png", default=None, help="write the PNG map to this path")
+    ap.add_argument("--csv", action="store_true", help="also print every cell as CSV")
+    a = ap.parse_args(argv)
+    if not (a.budget > 0.0):
+        raise UserError("--budget must be positive")
+    rows, names = run(a.quick, a.budget)
+    w = sys.stdout
+    w.write(summary_markdown(rows, names) + "\n")
+    n_ok = sum(1 for r in rows if r["status"] == "ok")
+    w.write(f"\n{n_ok} cells evaluated; n/r = not representable in double (growth > e^650), "
+            f"oracle too costly or over the time budget; 'hold' = error <= {HOLD:g}\n")
+    if a.csv:
+        w.write("\nregime,c,hw,W0,W1,status," + ",".join(names) + "\n")
+        for r in rows:
+            w.write(f"{r['regime']},{r['c']:.3g},{r['hw']:.3g},{r['W0']:.17g},{r['W1']:.17g},"
+                    f"{r['status']}," + ",".join(f"{r['err'].get(n, math.nan):.3e}" for n in names)
+                    + "\n")
+    if a.png:
+        plot_map(rows, names, a.png)
+        w.write(f"wrote {a.png}\n")
+    return 0
