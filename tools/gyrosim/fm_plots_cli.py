@@ -185,11 +185,16 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--real", choices=("double", "float"), default="double",
                     help="C build drawn over the reference")
     ap.add_argument("--only", choices=("9", "10", "11", "14"), help="draw one figure only")
+    ap.add_argument("--report", action="store_true",
+                    help="print the measured accuracy and errata figures instead of plotting")
     args = ap.parse_args(argv)
     from gyrosim import binding
     if not binding.available(args.real):
         print(f"gyrosim fm-plots: C library ({args.real}) not built: run make", file=sys.stderr)
         return 2
+    if args.report:
+        report(args.real)
+        return 0
     import matplotlib
     matplotlib.use("Agg")
     args.out.mkdir(parents=True, exist_ok=True)
@@ -199,3 +204,88 @@ def main(argv: list[str]) -> int:
             continue
         print(f(args.out, args.real))
     return 0
+
+
+# ---- figures for the documentation (printed by --report) ------------------------------------
+
+def report(real: str = "double") -> None:
+    """Print the measured figures quoted in tools/docs/fm.md."""
+    import math
+
+    from gyrosim.cbind_fm import CFm
+    from gyrosim.fm import FMModel, measure_frequency
+
+    eps = 2.220446049250313e-16 if real == "double" else 1.1920929e-07
+    r32 = (lambda x: float(np.float32(x))) if real == "float" else float
+    cfgs = {
+        "matched": dict(omega1=65650.0, omega2=65650.0, c1=1.99998, c2=-0.99, c3=1.99998, c4=-0.99),
+        "mismatched": dict(omega1=65650.0, omega2=63700.0, c1=1.99, c2=-0.98, c3=1.97, c4=-1.01),
+    }
+    print(f"== C ({real}) vs reference (mpmath eq. 43, 60 digits)")
+    for name, cfg in cfgs.items():
+        cfg = {k: r32(v) for k, v in cfg.items()}
+        m, c = FMModel.from_dict(cfg), CFm(cfg, real)
+        wc = m.critical_rate()
+        fwd = spl = rt = 0.0
+        rt_lo = 2e-3 if real == "double" else 3e-2
+        for W in wc * np.geomspace(1e-6, 0.95, 80):
+            W = r32(W)
+            st, lo, hi = c.forward(W)
+            rlo, rhi = (float(v) for v in m.freqs_mp(W))
+            fwd = max(fwd, abs(lo / rlo - 1) / eps, abs(hi / rhi - 1) / eps)
+            st, s, _ = c.split(W)
+            spl = max(spl, abs(s / float(m.split_mp(W)) - 1) / eps)
+            if W >= rt_lo * wc:
+                st, est, _ = c.rate_from_freqs(r32(rlo), r32(rhi))
+                if st == 0:
+                    rt = max(rt, abs(est / W - 1))
+        print(f"  {name:10s} forward max {fwd:5.1f} ulp, split max {spl:5.1f} ulp (1e-6..0.95 Wc), "
+              f"round trip max rel {rt:.2e} ({rt_lo:g}..0.95 Wc)")
+    print("== eq. (76): multiple-scales coefficient vs time simulation (nearly uncoupled p)")
+    m = FMModel(1.0, 1.7, 1e-3, 0.0, 1e-3, 0.0, c21=0.3, c31=0.0)
+    c = m.imm(1.0, 2)
+    t, y = m.simulate(1.0, [0.1, 0.0, 0.0, c["b1"] * 0.1], periods=200, points_per_period=48)
+    f = measure_frequency(t, y[0])
+    Gm = 0.5 * (y[0].max() - y[0].min())
+    lin = float(m.freqs_mp(1.0)[0])
+    print(f"  e2=0.3, Gamma={Gm:.5f}: simulated shift {f / lin - 1:+.4e}, "
+          f"eq.76 printed {m.freqs_nl(1.0, Gm, 'paper')[0] / lin - 1:+.4e}, "
+          f"corrected {m.freqs_nl(1.0, Gm, 'corrected')[0] / lin - 1:+.4e}")
+    print("== eq. (76) vs simulation, matched gyro (W = 5000 rad/s, Gamma = 0.2)")
+    W = 5000.0
+    k1 = 65650.0 ** 2 - 0.99 * W * W
+    base = dict(omega1=65650.0, omega2=65650.0, c1=2.0, c2=-0.99, c3=2.0, c4=-0.99)
+    for lab, extra in (("c31=-0.05 k1", dict(c31=-0.05 * k1)), ("c21=0.2 k1", dict(c21=0.2 * k1)),
+                       ("c32=-0.05 k1", dict(c32=-0.05 * k1)), ("c22=0.2 k1", dict(c22=0.2 * k1))):
+        mm = FMModel(**base, **extra)
+        row = []
+        for which, i in (("lo", 0), ("hi", 1)):
+            cc = mm.imm(W, 2 if which == "lo" else 1)
+            y0 = [0.2, 0, 0, cc["b1"] * 0.2 + cc["b3"] * 0.04 + cc["b5"] * 0.008]
+            t, y = mm.simulate(W, y0, periods=150, points_per_period=48)
+            f = measure_frequency(t, y[0])
+            Gm = 0.5 * (y[0].max() - y[0].min())
+            l0 = float(mm.freqs_mp(W)[i])
+            row.append(f"{which}: sim {f / l0 - 1:+.3e} eq76 {mm.freqs_nl(W, Gm)[i] / l0 - 1:+.3e}")
+        print(f"  {lab:13s} " + "; ".join(row))
+    print("== Appendix D sign of s8 (c12 = -c3 W in eq. 47): eigenvalues of eq. 41 at W = 1000")
+    mm = FMModel(**cfgs["matched"])
+    M, G, K = mm.matrices(1000.0)
+    G[1, 0] = -G[1, 0]
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-K, -G]])
+    lam = np.linalg.eigvals(A)
+    print("  max Re(lambda) = %.4g 1/s (divergent), correct sign: %.1e" % (
+        lam.real.max(), np.linalg.eigvals(np.block([[np.zeros((2, 2)), np.eye(2)],
+                                                     [-K, -mm.matrices(1000.0)[1]]])).real.max()))
+    print("== Appendix C labels (c2 gyroscopic, c3 stiffness) inserted literally into eq. 43")
+    mm = FMModel(65650.0, 65650.0, 2.0, 2.0, -1.0, -1.0)
+    lo, hi = mm.freqs_eq43(1000.0)
+    print(f"  W = 1000 rad/s: wn1 = {lo:.6g}, wn2 = {hi:.6g} rad/s (correct: split 2000 rad/s)")
+    print("== labels of eqs. 56/57 (mismatched, W = 5000 rad/s)")
+    mm = FMModel(**cfgs["mismatched"])
+    lo, hi = mm.freqs_mp(5000.0)
+    print(f"  eq.56 'mode 1' wn = {mm.imm(5000.0, 1)['omega_n']:.10g} (= upper {float(hi):.10g}), "
+          f"eq.57 'mode 2' wn = {mm.imm(5000.0, 2)['omega_n']:.10g} (= lower {float(lo):.10g})")
+    g = 1.99 * 1.97
+    print(f"== dead zone (mismatched, eta = 0.5): small-rate estimate |w1-w2|/sqrt(3 c1 c3) = "
+          f"{1950.0 / math.sqrt(3 * g):.2f} rad/s")

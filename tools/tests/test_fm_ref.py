@@ -135,3 +135,14 @@ def test_matched_nonlinear_simulation_vs_eq76():
         lin = float(m.freqs_mp(W)[idx])
         ratio = (f / lin - 1) / (m.freqs_nl(W, Gm)[idx] / lin - 1)
         assert 0.35 < ratio < 0.65
+
+
+def test_fm_plots_cli_registered_and_usage_error():
+    import subprocess
+    import sys
+    p = subprocess.run([sys.executable, "-m", "gyrosim", "fm-plots", "--bogus"],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    p = subprocess.run([sys.executable, "-m", "gyrosim", "fm-plots", "--help"],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0 and "--report" in p.stdout
