@@ -173,16 +173,18 @@ def fig5(outdir: pathlib.Path) -> pathlib.Path:
 
 
 def sweep(tfg_type: str, axis: str, freqs, amp_g_of_f, ir: float = IR, progress=None):
-    """Vibration-frequency sweep: (mean, lo, hi) rate reading at each frequency with stiffness
-    imbalance ``ir`` and the vibration on the same ``axis``."""
+    """Vibration-frequency sweep: vibration-induced rate error (mean, lo, hi over the window,
+    deg/s, relative to the same imbalanced device without vibration) at each frequency, with
+    stiffness imbalance ``ir`` and the vibration on the same ``axis``."""
     p = tfg.TFGParams(tfg_type)
     cal = tfg.calibrate(p)
     q = dataclasses.replace(p, **({"ak_d": ir} if axis == "drive" else {"ak_s": ir}))
+    r0 = tfg.read_rate(q, (), cal, duration=0.08, window=0.04).mean
     out = []
     for f in freqs:
         r = tfg.read_rate(q, (tfg.Vibration(axis, amp_g_of_f(f) * tfg.G0, f, 0.0),), cal,
                           duration=0.08, window=0.04)
-        out.append((r.mean, r.lo, r.hi))
+        out.append((r.mean - r0, r.lo - r0, r.hi - r0))
         if progress is not None:
             progress.update(1)
     return np.array(out)
@@ -236,9 +238,12 @@ def fig7(outdir: pathlib.Path, npts: int = 41):
             f = freqs[ty] / 1e3
             ax.plot(f, d[:, 0], "o-", color=col, ms=3, label=f"{axis}-axis vib. (mean)")
             ax.fill_between(f, d[:, 1], d[:, 2], color=col, alpha=0.2, label=f"{axis}: min..max")
-        ax.set_yscale("symlog", linthresh=200)
+        if ty == "CC":
+            ax.annotate("3 g at the sense in-phase\nresonance (10 g elsewhere)", (f1_cc / 1e3, res["CC", "sense"][
+                list(freqs["CC"]).index(f1_cc), 0]), xytext=(12.5, 30), fontsize=7, arrowprops=dict(arrowstyle="->"))
+        ax.set_yscale("symlog", linthresh=0.1)
         ax.set_xlabel("vibration frequency (kHz)")
-        ax.set_ylabel("rate output (deg/s)")
+        ax.set_ylabel("vibration-induced error (deg/s)")
         ax.set_title(f"{ty}-type, stiffness IR 1.05 on the vibration axis")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
