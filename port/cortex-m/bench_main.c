@@ -332,6 +332,93 @@ static void bench_tfg(void)
 }
 #endif
 
+/* ---- CVG propagator ---- */
+#ifdef BENCH_HAVE_CVG
+static gk_cvg b_cvg;
+static gk_real b_h;
+
+static void __attribute__((noinline)) cvg_b0_loop(uint32_t n)
+{
+    uint32_t i;
+    for (i = 0; i < n; ++i) {
+        sink_i = (int)gk_cvg_step(&b_cvg, b_h, GK_R(0.01));
+    }
+}
+
+static void __attribute__((noinline)) cvg_b1_loop(uint32_t n)
+{
+    uint32_t i;
+    /* Alternating up/down ramps, each starting at the current rate (no rate step). */
+    for (i = 0; i < n; ++i) {
+        if (i & 1u) {
+            sink_i = (int)gk_cvg_step_linear(&b_cvg, b_h, GK_R(0.011), GK_R(0.01));
+        } else {
+            sink_i = (int)gk_cvg_step_linear(&b_cvg, b_h, GK_R(0.01), GK_R(0.011));
+        }
+    }
+}
+
+static void __attribute__((noinline)) cvg_b0_once(void)
+{
+    RECORD_SP();
+    sink_i = (int)gk_cvg_step(&b_cvg, b_h, GK_R(0.01));
+}
+
+static void __attribute__((noinline)) cvg_b1_once(void)
+{
+    RECORD_SP();
+    sink_i = (int)gk_cvg_step_linear(&b_cvg, b_h, GK_R(0.01), GK_R(0.011));
+}
+
+static int cvg_setup(void)
+{
+    gk_cvg_config c;
+    /* standing wave of unit amplitude along x1, rate 0.01 (dimensionless, omega = 2.68) */
+    static const gk_real x0[4] = {GK_R(1.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    int st = (int)gk_cvg_config_default(&c);
+    st |= (int)gk_cvg_init(&b_cvg, &c, GK_R(0.0), x0, GK_R(0.01));
+    return st;
+}
+
+static void cvg_case(const char *what, bench_fn fn, void (*once)(void), gk_real h)
+{
+    gk_cvg_info info;
+    char line[96];
+    int st;
+    b_h = h;
+    if (cvg_setup() != 0) {
+        printf("  cvg: set-up failed\n");
+        bench_failed = 1;
+        return;
+    }
+    fn(2u);
+    st = sink_i;
+    (void)gk_cvg_last_info(&b_cvg, &info);
+    snprintf(line, sizeof line, "%s h=%.2f", what, (double)h);
+    report(line, fn, "");
+    printf("      method %u (%s), %u Taylor sub-steps, status %d\n", info.method,
+           info.method == GK_CVG_M_TRIG     ? "cos/sin"
+           : info.method == GK_CVG_M_HYP    ? "cosh/sinh"
+           : info.method == GK_CVG_M_SERIES ? "even series"
+           : info.method == GK_CVG_M_TAYLOR ? "Taylor"
+           : info.method == GK_CVG_M_WKB    ? "WKB"
+                                            : "?",
+           info.substeps, st);
+    if (st < 0) {
+        bench_failed = 1;
+    }
+    report_stack(line, once);
+}
+
+static void bench_cvg(void)
+{
+    cvg_case("CVG B0 segment (constant rate)", cvg_b0_loop, cvg_b0_once, GK_R(0.1));
+    cvg_case("CVG B0 segment (constant rate)", cvg_b0_loop, cvg_b0_once, GK_R(0.05));
+    cvg_case("CVG B1 segment (linear rate)", cvg_b1_loop, cvg_b1_once, GK_R(0.1));
+    cvg_case("CVG B1 segment (linear rate)", cvg_b1_loop, cvg_b1_once, GK_R(1.0));
+}
+#endif
+
 int main(void)
 {
     double cal;
@@ -360,7 +447,7 @@ int main(void)
     printf("  per call (slope over %u calls; exact to +-%.2f instructions):\n",
            (unsigned)(N2 - N1), 80.0 / (double)(N2 - N1));
 #ifdef BENCH_HAVE_CVG
-    printf("  CVG: cvg.h present but no benchmark written for its API yet\n");
+    bench_cvg();
 #else
     printf("  CVG B0/B1 segment: not measured (include/gyrokit/cvg.h absent)\n");
 #endif

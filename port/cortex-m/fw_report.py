@@ -361,6 +361,10 @@ def parse_map(path):
         key = "flash" if out_sec in (".text", ".ARM.exidx", ".ARM.extab", ".init_array") else (
             "data" if out_sec == ".data" else "bss")
         groups.setdefault(g, {"flash": 0, "data": 0, "bss": 0})[key] += size
+        if g in ("libm", "libgcc", "libc") and key == "flash":
+            member = origin.rsplit("(", 1)[-1].rstrip(")")
+            members = groups.setdefault("_members", {})
+            members[(g, member)] = members.get((g, member), 0) + size
     return groups
 
 
@@ -447,10 +451,14 @@ def cmd_size(args):
                                            tot[0] + tot[1]))
         groups = parse_map(os.path.join(d, "probe.map"))
         print("  linked, every public function kept (--gc-sections), by origin:")
-        for g in ("libgyrokit", "libm", "libgcc", "libc", "startup/probe"):
+        for g in ("libgyrokit", "libm", "libgcc", "libc", "startup/probe"):  # not "_members"
             if g in groups:
                 v = groups[g]
                 print("    %-14s flash %7d  data %5d  bss %5d" % (g, v["flash"], v["data"], v["bss"]))
+        top = sorted(groups.get("_members", {}).items(), key=lambda kv: -kv[1])[:10]
+        if top:
+            print("    largest pulled-in members: " + ", ".join(
+                "%s %d" % (m.replace("lib_a-", "").replace(".o", ""), v) for (g, m), v in top))
         lib_flash = tot[0] + tot[1]
         deps = sum(groups.get(g, {}).get("flash", 0) for g in ("libgyrokit", "libm", "libgcc"))
         rows[name] = (lib_flash, deps)
@@ -511,8 +519,21 @@ def cmd_stack(args):
             print("  WARNING: no code found for %s (counted as 0)" % ", ".join(sorted(notes["unknown"])))
         # Callees that are unreachable for the argument ranges the library passes (see
         # tools/docs/firmware.md): their edges are cut for the second figure only.
+        # Context-sensitive: only calls made from the reviewed files (--bounded-files) go to
+        # "~r" copies of the trigonometric functions whose argument reduction cannot reach them.
         cut = set(args.unreachable.split(",")) if args.unreachable else set()
-        succ_cut = {k: {x for x in v if x not in cut} for k, v in succ.items()}
+        bfiles = set(args.bounded_files.split(",")) if args.bounded_files else set()
+        trig = {"sinf", "cosf", "tanf", "sincosf", "sin", "cos", "tan", "sincos",
+                "__ieee754_rem_pio2f", "__ieee754_rem_pio2"}
+        succ_cut = {k: set(v) for k, v in succ.items()}
+        for t in list(frame):
+            if t in trig:
+                frame[t + "~r"] = frame[t]
+                succ_cut[t + "~r"] = {(x + "~r" if x in trig else x) for x in succ.get(t, ())
+                                      if x not in cut}
+        for t, v in frames.items():
+            if v[2].split(":")[0] in bfiles:
+                succ_cut[t] = {(x + "~r" if x in trig else x) for x in succ.get(t, ())}
         print("== stack %s: worst-case depth of each public function (bytes, limit %d)"
               % (name, args.stack_limit))
         print("  %-34s %6s %6s  %-5s %s" % ("function", "all", "ranged", "", "deepest path (all paths)"))
@@ -538,12 +559,15 @@ def cmd_stack(args):
                                                   (" [" + ", ".join(flags) + "]") if flags else ""))
             if dep2 is not None and dep2 != dep:
                 print("  %-34s %6s %6s  %-5s ranged: %s" % ("", "", "", "",
-                                                           " > ".join(p.split(":")[-1] for p in _path2)))
+                                                           " > ".join(p.split(":")[-1].replace("~r", "")
+                                                                      for p in _path2)))
         if cut:
-            print("  all = every path of the call graph; ranged = without %s (the huge-argument\n"
-                  "  reduction of newlib's sin/cos/tan, entered only for |x| >= 2^7*pi/2 (float) or\n"
-                  "  2^20*pi/2 (double)). ok* = within the limit only with that range assumption."
-                  % ", ".join(sorted(cut)))
+            print("  all = every path of the call graph; ranged = calls of sin/cos/tan made from\n"
+                  "  %s cannot enter %s (newlib's huge-argument\n"
+                  "  reduction, entered only for |x| >= 2^7*pi/2 (float) / 2^20*pi/2 (double); the\n"
+                  "  arguments there are bounded by |x| <= pi, see firmware.md). ok* = within the\n"
+                  "  limit only with that argument range; other call sites keep every path."
+                  % (", ".join(sorted(bfiles)) or "(none)", ", ".join(sorted(cut))))
     return 1 if bad else 0
 
 
@@ -557,6 +581,8 @@ def main(argv):
     ap.add_argument("--stack-limit", type=int, default=512)
     ap.add_argument("--unreachable", default="",
                     help="comma-separated callees cut for the 'ranged' stack figure")
+    ap.add_argument("--bounded-files", default="",
+                    help="comma-separated lib/ files whose sin/cos/tan arguments are |x| <= pi")
     ap.add_argument("--cpu-m4f", default="")
     ap.add_argument("--cpu-m7", default="")
     args = ap.parse_args(argv)

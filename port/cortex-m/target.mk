@@ -174,14 +174,16 @@ size: $(TGT_m4f_LIB) $(TGT_m7_LIB) $(TGT_OUT)/m4f/probe.elf $(TGT_OUT)/m7/probe.
 stack: $(TGT_m4f_LIB) $(TGT_m7_LIB) $(TGT_OUT)/m4f/probe.elf $(TGT_OUT)/m7/probe.elf
 	@$(TGT_PY) $(TGT_DIR)/fw_report.py stack --prefix $(TGT_PREFIX) \
 	  --target m4f:$(TGT_OUT)/m4f --target m7:$(TGT_OUT)/m7 --stack-limit 512 \
-	  --unreachable __kernel_rem_pio2f,__kernel_rem_pio2
+	  --unreachable __kernel_rem_pio2f,__kernel_rem_pio2 \
+	  --bounded-files lib/tfg_demod.c,lib/tfg_cap.c,lib/cvg.c
 
-target-bench: $(TGT_OUT)/m4f/bench.elf $(TGT_OUT)/m7/bench.elf
+target-bench: $(TGT_OUT)/m4f/bench.elf $(TGT_OUT)/m7/bench.elf $(TGT_OUT)/m4f/trace.elf
 	@for t in m4f:$(TGT_MACHINE_m4f) m7:$(TGT_MACHINE_m7); do \
 	  n=$${t%%:*}; m=$${t#*:}; echo "== instruction counts: $$n on $$m (qemu -icount shift=0)"; \
 	  timeout $(TGT_TIMEOUT) $(QEMU_ARM) -M $$m -icount shift=0 $(QEMU_FLAGS) \
 	    -kernel $(TGT_OUT)/$$n/bench.elf || { echo "target-bench: $$n failed (status $$?)"; exit 1; }; \
 	done
+	@$(MAKE) --no-print-directory target-bench-trace
 
 # Independent check of the counts: one gk_frame_pack call, single-stepped and logged.
 $(TGT_OUT)/m4f/trace.elf: $(TGT_DIR)/trace_main.c $(TGT_m4f_RT) $(TGT_m4f_LIB)
