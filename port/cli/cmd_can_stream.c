@@ -13,6 +13,7 @@
  * Exit: 0 ok, 2 usage, 3 socket error or (receive) a lost/repeated/reordered/corrupt frame
  * or fewer than N frames.
  */
+#define _DEFAULT_SOURCE 1 /* SO_RCVBUFFORCE and friends in the SocketCAN port */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -257,6 +258,8 @@ int gk_cmd_can_stream(int argc, char **argv)
         return GK_EXIT_INPUT;
     }
     if (receive) {
+        if (gk_socketcan_set_rcvbuf(&s, 8 << 20) != 0)
+            fprintf(stderr, "gyrokit %s: note: could not enlarge the receive buffer\n", CMD);
         r = run_receive(&s, count, timeout);
         gk_socketcan_close(&s);
         return r;

@@ -1,5 +1,8 @@
 /* gk_socketcan.c - Linux SocketCAN port (see gk_socketcan.h). On other systems every call
  * returns -ENOSYS. Compiled into the gyrokit CLI through port/cli/cmd_can_stream.c. */
+#ifndef _DEFAULT_SOURCE
+#define _DEFAULT_SOURCE 1
+#endif
 #include "gk_socketcan.h"
 
 #include <errno.h>
@@ -13,6 +16,9 @@
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
+#ifndef SO_RCVBUFFORCE
+#define SO_RCVBUFFORCE 33 /* asm-generic/socket.h */
+#endif
 #endif
 
 double gk_socketcan_now(void)
@@ -46,6 +52,15 @@ int gk_socketcan_open(gk_socketcan *s, const char *ifname)
     }
     s->fd = fd;
     return 0;
+}
+
+int gk_socketcan_set_rcvbuf(gk_socketcan *s, int bytes)
+{
+    if (!s || s->fd < 0 || bytes <= 0) return -EINVAL;
+    /* SO_RCVBUFFORCE (root) passes rmem_max; fall back to SO_RCVBUF */
+    if (setsockopt(s->fd, SOL_SOCKET, SO_RCVBUFFORCE, &bytes, sizeof bytes) == 0) return 0;
+    if (setsockopt(s->fd, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes) == 0) return 0;
+    return -errno;
 }
 
 int gk_socketcan_send(gk_socketcan *s, const gk_can_frame *f, int timeout_ms)
@@ -120,6 +135,11 @@ int gk_socketcan_send(gk_socketcan *s, const gk_can_frame *f, int timeout_ms)
 int gk_socketcan_recv(gk_socketcan *s, gk_can_frame *f, int timeout_ms)
 {
     (void)s; (void)f; (void)timeout_ms;
+    return -ENOSYS;
+}
+int gk_socketcan_set_rcvbuf(gk_socketcan *s, int bytes)
+{
+    (void)s; (void)bytes;
     return -ENOSYS;
 }
 void gk_socketcan_close(gk_socketcan *s) { (void)s; }

@@ -20,6 +20,10 @@ int gk_socketcan_send(gk_socketcan *s, const gk_can_frame *f, int timeout_ms);
 /* Receive one frame within timeout_ms: 1 got one, 0 timeout, -errno on error. */
 int gk_socketcan_recv(gk_socketcan *s, gk_can_frame *f, int timeout_ms);
 
+/* Enlarge the socket receive buffer (SO_RCVBUFFORCE when permitted, else SO_RCVBUF), so a
+ * slow reader does not drop frames in bursts. 0 or -errno. */
+int gk_socketcan_set_rcvbuf(gk_socketcan *s, int bytes);
+
 void gk_socketcan_close(gk_socketcan *s);
 
 /* Monotonic clock in seconds. */

@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""Host-side checks of the records the guest wrote (see run_guest_test.sh).
+
+[1] candump_bridge.log (candump -L on vcan0 while the python bridge streamed) decodes with
+    the DBC, CRCs and counters are clean, and its frames are exactly the frames the bridge
+    logged itself (bridge.log), in order.
+[2] candump_c.log: frames of the C-only sender, clean; the C receiver saw all of them.
+[3] candump_load.log: 8000 frames/s x LOAD_S s, nothing lost or reordered (candump record
+    and C receiver).
+"""
+
+import re
+import sys
+from pathlib import Path
+
+from gyrosim.can import bridge
+
+OUT = Path(sys.argv[1])
+LOAD_S = int(sys.argv[2])
+fails = []
+checks = []
+
+
+def decode(name):
+    lst = bridge.Listener()
+    for ts, cid, data, ext in bridge.read_log(str(OUT / name)):
+        lst.on_frame(cid, data, ext, ts)
+    return lst
+
+
+def frames(name):
+    return [ln.split()[2] for ln in (OUT / name).read_text().splitlines() if ln.strip()]
+
+
+def check(cond, msg):
+    checks.append(cond)
+    print(("ok   " if cond else "FAIL ") + msg)
+    if not cond:
+        fails.append(msg)
+
+
+# [1]
+lst = decode("candump_bridge.log")
+print("-- [1] python bridge over socketcan, candump -L record decoded on the host")
+lst.summary()
+own = frames("bridge.log")
+rec = frames("candump_bridge.log")
+check(len(own) == 2 * 2000 + 20, f"bridge sent {len(own)} frames (2 s x 1 kHz x 2 + 20 status)")
+check(rec == own, f"candump record ({len(rec)} frames) identical to the bridge's own log")
+check(lst.ok(), "no lost / repeated / reordered / CRC / DLC errors")
+lo, hi = lst.summary_dict()["ranges"].get("FMR_Rate", (None, None))
+check(lo is not None and 48 < lo < 52 and 148 < hi < 152,
+      f"decoded FM rate range {lo} .. {hi} deg/s (input 100 + 50 sin)")
+print("candump excerpt:")
+for ln in (OUT / "candump_bridge.log").read_text().splitlines()[:6]:
+    print("   ", ln)
+
+# [2]
+print("-- [2] C-only gyrokit can-stream")
+lst = decode("candump_c.log")
+lst.summary()
+check(lst.received == 2020 and lst.ok(), f"candump saw {lst.received} clean frames (2020 expected)")
+rx = (OUT / "c_receive.txt").read_text()
+check(re.search(r"received 2020 ok 2020 lost 0 repeated 0 reordered 0 crc 0", rx) is not None,
+      f"C receiver: {rx.strip()}")
+last = lst.latest.get("TFG_Rate")
+check(last is not None and abs(last - 100.0) < 0.01,
+      f"C demodulated rate settles at 100 deg/s (last frame {last})")
+
+# [3]
+print("-- [3] load 8000 frames/s")
+n = 8000 * LOAD_S
+lst = bridge.Listener(decode=False)
+for ts, cid, data, ext in bridge.read_log(str(OUT / "candump_load.log")):
+    lst.on_frame(cid, data, ext, ts)
+s = lst.summary_dict()
+print(f"candump record: {s['received']} frames over {s['span_s']:.2f} s "
+      f"({s['received'] / max(s['span_s'], 1e-9):.0f} frames/s), lost {s['lost']}, "
+      f"out of order {s['out_of_order']}, CRC errors {s['crc_errors']}")
+print((OUT / "load_send.txt").read_text().strip())
+rx = (OUT / "load_receive.txt").read_text().strip()
+print(rx)
+check(s["received"] == n and lst.ok(), f"candump: {n} frames, nothing lost or reordered")
+check(rx.startswith(f"received {n} ok {n} lost 0 repeated 0 reordered 0 crc 0"),
+      "C receiver: all frames in sequence")
+
+print(f"guest test: {len(fails)} failed" if fails else "guest test: all checks passed")
+print(f"{len(checks) - len(fails)} passed, {len(fails)} failed")
+sys.exit(1 if fails else 0)

@@ -1,0 +1,60 @@
+#!/bin/sh
+# Runs in the guest, chrooted into the (read-only) host tree, with /tmp = the output share.
+# 1. python bridge over socketcan while candump -L records;
+# 2. C-only path: gyrokit can-stream sender -> gyrokit can-stream --receive (C receiver);
+# 3. load: 8000 frames/s of every type for $GK_LOAD_S s (C sender, C receiver, candump).
+ROOT="$1"
+OUT=/tmp
+PY="$ROOT/.venv/bin/python"
+GK="$ROOT/build/bin/gyrokit"
+LOAD_S="${GK_LOAD_S:-10}"
+export PYTHONDONTWRITEBYTECODE=1 HOME=/tmp
+[ -f /tmp/load_s ] && LOAD_S=$(cat /tmp/load_s)
+# candump records into RAM (tmpfs) with a large socket buffer: writing each line through 9p
+# under emulation is slower than the bus; the records are copied to the share at the end.
+REC=/run/gk_rec
+mount -t tmpfs tmpfs /run 2>/dev/null
+mkdir -p "$REC"
+CANDUMP="candump -r 16777216 -L"
+cd "$OUT"
+t0=$(date +%s)
+
+echo "GUEST: [1] python bridge (fm, socketcan vcan0, 2 s paced) + candump -L"
+$CANDUMP vcan0 > "$REC/candump_bridge.log" &
+cd_pid=$!
+sleep 0.3
+timeout 100 "$PY" -m gyrosim stream --model fm --interface socketcan --channel vcan0 \
+  --duration 2 --log "$OUT/bridge.log" > "$OUT/stream.txt" 2>&1
+echo "GUEST: stream exit $? after $(( $(date +%s) - t0 )) s"
+cat "$OUT/stream.txt"
+sleep 0.5
+kill $cd_pid; wait $cd_pid 2>/dev/null
+
+echo "GUEST: [2] C can-stream tfg 1000 Hz 2 s -> C receiver + candump -L"
+$CANDUMP vcan0 > "$REC/candump_c.log" &
+cd_pid=$!
+timeout 30 "$GK" can-stream --channel vcan0 --receive --count 2020 --timeout 5 > "$OUT/c_receive.txt" 2>&1 &
+rx_pid=$!
+sleep 0.3
+timeout 30 "$GK" can-stream --channel vcan0 --model tfg --rate-hz 1000 --duration 2 > "$OUT/c_send.txt" 2>&1
+echo "GUEST: can-stream send exit $?"
+wait $rx_pid; echo "GUEST: can-stream receive exit $?"
+cat "$OUT/c_send.txt" "$OUT/c_receive.txt"
+sleep 0.3
+kill $cd_pid; wait $cd_pid 2>/dev/null
+
+echo "GUEST: [3] load 8000 frames/s for $LOAD_S s"
+n=$((8000 * LOAD_S))
+$CANDUMP vcan0 > "$REC/candump_load.log" &
+cd_pid=$!
+timeout $((LOAD_S + 30)) "$GK" can-stream --channel vcan0 --receive --count $n --timeout 5 > "$OUT/load_receive.txt" 2>&1 &
+rx_pid=$!
+sleep 0.3
+timeout $((LOAD_S + 30)) "$GK" can-stream --channel vcan0 --model load --rate-hz 8000 --duration "$LOAD_S" > "$OUT/load_send.txt" 2>&1
+echo "GUEST: load send exit $?"
+wait $rx_pid; echo "GUEST: load receive exit $?"
+cat "$OUT/load_send.txt" "$OUT/load_receive.txt"
+sleep 0.5
+kill $cd_pid; wait $cd_pid 2>/dev/null
+cp "$REC"/*.log "$OUT"/
+echo "GUEST: tests took $(( $(date +%s) - t0 )) s"
