@@ -27,6 +27,7 @@ t0=$(date +%s)
 VMLINUZ="$(python3 "$ROOT/host_tests/vcan/build_initramfs.py" "$WORK")"
 echo "== guest: kernel $VMLINUZ, initramfs $(du -h "$WORK/initramfs.cpio.gz" | cut -f1)"
 budget=$(( LOAD_S + 150 ))
+[ "$budget" -gt 175 ] && budget=175   # the whole guest run stays under 3 minutes
 set +e
 timeout --kill-after=5 "$budget" qemu-system-x86_64 \
   -accel tcg,thread=multi -smp 2 -m 1536 -nographic -no-reboot \
