@@ -61,7 +61,7 @@ TGT_LINK = --specs=rdimon.specs -nostartfiles -L$(TGT_DIR) -Wl,--gc-sections
 QEMU_FLAGS = -nographic -monitor none -serial none -semihosting-config enable=on,target=native
 
 .PHONY: target-test target-build target-check size stack target-bench target-bench-trace \
-        target-clean tgt-host-tests
+        target-parity target-clean tgt-host-tests
 
 define TGT_RULES
 TGT_$(1)_OBJS = $$(patsubst lib/%.c,$(TGT_OUT)/$(1)/lib/%.o,$$(TGT_LIB_SRCS))
@@ -197,6 +197,35 @@ target-bench-trace: $(TGT_OUT)/m4f/trace.elf
 	@timeout $(TGT_TIMEOUT) $(QEMU_ARM) -M $(TGT_MACHINE_m4f) -singlestep -d exec,nochain \
 	  -D $(TGT_OUT)/m4f/trace.log $(QEMU_FLAGS) -kernel $<
 	@$(TGT_PY) $(TGT_DIR)/trace_count.py $< $(TGT_OUT)/m4f/trace.log $(TGT_PREFIX)nm
+
+# Float parity: the same calls on host and target, results compared bit for bit.
+$(TGT_OUT)/m4f/parity.elf: $(TGT_DIR)/parity_main.c $(TGT_m4f_RT) $(TGT_m4f_LIB)
+	@mkdir -p $(@D)
+	$(TGT_CC) $(TGT_CPU_m4f) -DGK_REAL_FLOAT $(TGT_TEST_FLAGS) $(TGT_LINK) -T$(TGT_LD_m4f) -o $@ \
+	  $< $(TGT_m4f_RT) $(TGT_m4f_LIB) -lm
+$(TGT_OUT)/m7/parity.elf: $(TGT_DIR)/parity_main.c $(TGT_m7_RT) $(TGT_m7_LIB)
+	@mkdir -p $(@D)
+	$(TGT_CC) $(TGT_CPU_m7) $(TGT_TEST_FLAGS) $(TGT_LINK) -T$(TGT_LD_m7) -o $@ \
+	  $< $(TGT_m7_RT) $(TGT_m7_LIB) -lm
+
+target-parity: $(TGT_OUT)/m4f/parity.elf $(TGT_OUT)/m7/parity.elf
+	@$(MAKE) --no-print-directory lib GK_REAL=float
+	@$(MAKE) --no-print-directory lib GK_REAL=double
+	@mkdir -p $(TGT_OUT)/host
+	gcc -std=c99 -O2 -DGK_REAL_FLOAT -Iinclude -Ilib -o $(TGT_OUT)/host/parity_float \
+	  $(TGT_DIR)/parity_main.c build/float/lib/libgyrokit.a -lm
+	gcc -std=c99 -O2 -Iinclude -Ilib -o $(TGT_OUT)/host/parity_double \
+	  $(TGT_DIR)/parity_main.c build/lib/libgyrokit.a -lm
+	@$(TGT_OUT)/host/parity_float > $(TGT_OUT)/host/parity_float.txt
+	@$(TGT_OUT)/host/parity_double > $(TGT_OUT)/host/parity_double.txt
+	@timeout $(TGT_TIMEOUT) $(QEMU_ARM) -M $(TGT_MACHINE_m4f) $(QEMU_FLAGS) \
+	  -kernel $(TGT_OUT)/m4f/parity.elf > $(TGT_OUT)/m4f/parity.txt
+	@timeout $(TGT_TIMEOUT) $(QEMU_ARM) -M $(TGT_MACHINE_m7) $(QEMU_FLAGS) \
+	  -kernel $(TGT_OUT)/m7/parity.elf > $(TGT_OUT)/m7/parity.txt
+	@st=0; $(TGT_PY) $(TGT_DIR)/parity_compare.py $(TGT_OUT)/host/parity_float.txt \
+	  $(TGT_OUT)/m4f/parity.txt "m4f float" || st=1; \
+	$(TGT_PY) $(TGT_DIR)/parity_compare.py $(TGT_OUT)/host/parity_double.txt \
+	  $(TGT_OUT)/m7/parity.txt "m7 double" || st=1; exit $$st
 
 target-clean:
 	rm -rf $(TGT_OUT)
