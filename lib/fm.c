@@ -195,6 +195,9 @@ static gk_status fm_eval(const gk_fm *fm, gk_real x, gk_real *lo, gk_real *hi, g
     lo2 = (GK_R(2.0) * k1) * k2 / (s + rd);
     l = GK_SQRT(lo2);
     h = GK_SQRT(hi2);
+    if (l > h) {
+        l = h; /* lo2 <= hi2 exactly; equal modes can round the other way */
+    }
     if (!gk_finite(h) || !gk_finite(l) || !gk_finite(rd) || !(h > GK_R(0.0))) {
         return GK_E_OVERFLOW;
     }
@@ -473,9 +476,18 @@ static gk_status fm_solve_split(const gk_fm *fm, gk_real s, gk_real *xout)
 {
     gk_real xr[2] = {GK_R(0.0), GK_R(0.0)}, dx[2] = {GK_R(0.0), GK_R(0.0)};
     int n = fm_roots(fm, s, xr, dx), i, crit = 0, found = 0, c;
-    gk_real best = GK_R(0.0);
+    gk_real best = GK_R(0.0), t;
 
-    for (i = 0; i < n; ++i) {
+    /* ascending order: the first below-critical root is the answer */
+    if (n == 2 && xr[1] < xr[0]) {
+        t = xr[0];
+        xr[0] = xr[1];
+        xr[1] = t;
+        t = dx[0];
+        dx[0] = dx[1];
+        dx[1] = t;
+    }
+    for (i = 0; i < n && !found; ++i) {
         c = fm_classify(fm, s, xr[i], dx[i]);
         if (xr[i] < GK_R(0.0)) {
             xr[i] = GK_R(0.0);
@@ -535,36 +547,32 @@ static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real
     gk_real cm = lo * lo + hi * hi; /* measured wn1^2 + wn2^2 */
     gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
     gk_real dx[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
-    int cls[3] = {0, 0, 0};
-    int n = fm_roots(fm, s, cand, dx), i, best = -1;
-    gk_real res, allowed, bres = GK_R(0.0);
+    int n = fm_roots(fm, s, cand, dx), i, best = -1, bcls = FM_CAND_BAD, c;
+    gk_real res, allowed, bres = GK_R(0.0), x;
+    gk_real base = GK_R(2.0) * (lo + hi) * fm->tol +
+                   FM_ROUND_ULPS * GK_REAL_EPSILON * (cm + fm->sum0);
 
-    for (i = 0; i < n; ++i) {
-        cls[i] = fm_classify(fm, s, cand[i], dx[i]);
-        if (cand[i] < GK_R(0.0)) {
-            cand[i] = GK_R(0.0);
-        }
-    }
     /* at rest in the mismatch dead zone (split within tolerance of |dw|) */
     if (fm_fabs(s - fm_fabs(fm->dw)) <= fm_split_tol(fm, s)) {
         cand[n] = GK_R(0.0);
-        cls[n] = FM_CAND_OK;
+        dx[n] = GK_R(0.0);
         ++n;
     }
     for (i = 0; i < n; ++i) {
-        if (cls[i] == FM_CAND_BAD) {
+        x = cand[i] < GK_R(0.0) ? GK_R(0.0) : cand[i];
+        /* common-mode test first (cheap): wn1^2 + wn2^2 = sum0 + sigma x */
+        res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
+        allowed = base + fm_fabs(fm->sigma) * (FM_ROUND_ULPS * GK_REAL_EPSILON * x + dx[i]);
+        if (!(res <= allowed) || (best >= 0 && res >= bres)) {
             continue;
         }
-        /* common-mode test: wn1^2 + wn2^2 = sum0 + sigma x */
-        res = fm_fabs(cm - (fm->sum0 + fm->sigma * cand[i]));
-        allowed = GK_R(2.0) * (lo + hi) * fm->tol +
-                  FM_ROUND_ULPS * GK_REAL_EPSILON *
-                      (cm + fm->sum0 + fm_fabs(fm->sigma * cand[i])) +
-                  fm_fabs(fm->sigma) * dx[i];
-        if (res <= allowed && (best < 0 || res < bres)) {
-            best = i;
-            bres = res;
+        c = fm_classify(fm, s, cand[i], dx[i]);
+        if (c == FM_CAND_BAD) {
+            continue;
         }
+        best = i;
+        bres = res;
+        bcls = c;
     }
     if (best < 0) {
         /* wn1 measured at 0: the critical point itself, where the two roots
@@ -575,10 +583,10 @@ static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real
         }
         return GK_E_NO_SOLUTION;
     }
-    if (cls[best] == FM_CAND_CRIT) {
+    if (bcls == FM_CAND_CRIT) {
         return GK_E_CRITICAL;
     }
-    *xout = cand[best];
+    *xout = cand[best] < GK_R(0.0) ? GK_R(0.0) : cand[best];
     return GK_OK;
 }
 
