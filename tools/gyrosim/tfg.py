@@ -523,6 +523,21 @@ class Calibration:
     scale: float
     fs: float
     linearized: bool = False
+    reference: str = "nco"          # 'nco' (internal reference) or 'pickoff' (left drive pickoff)
+    pickoff_offset_rad: float = 0.0  # 'pickoff': phase of the sense signal minus that of x_L
+
+
+def _pickoff_reference(res: "SimResult", f0: float, fs: float, offset: float) -> np.ndarray:
+    """External reference (N, 2) from the left drive pickoff: x_L and x_L'/w0, normalised to unit
+    amplitude (as an amplitude control would) and rotated by ``offset``:
+    r_i = cos(theta_L + offset), r_q = sin(theta_L + offset), theta_L the phase of x_L."""
+    x = res.q[0]
+    xq = res.qd[0] / (2.0 * math.pi * f0)          # = -X sin(theta_L) for x = X cos(theta_L)
+    X = abs(fourier_phasor(x, fs, f0))
+    c, s_ = math.cos(offset), math.sin(offset)
+    ri = (x * c + xq * s_) / X
+    rq = (x * s_ - xq * c) / X
+    return np.column_stack([ri, rq])
 
 
 def _sense_signal(res: SimResult, linearize: bool) -> np.ndarray:
@@ -538,16 +553,22 @@ def _sense_signal(res: SimResult, linearize: bool) -> np.ndarray:
     return 4.0 * ea * (1.0 / p.d1 ** 2 - 1.0 / p.d2 ** 2) * (vL - vR)
 
 
-def calibrate(p: TFGParams, fs: float = 200e3, linearize: bool = False) -> Calibration:
+def calibrate(p: TFGParams, fs: float = 200e3, linearize: bool = False,
+              reference: str = "nco") -> Calibration:
     """Calibrate the read-out of design ``p`` on its ideal twin (all imbalance ratios 1, no
     vibration): steady-state phasor P of the sense signal at f0 over 100 whole periods;
-    phase = arg P (so the signal is |P| cos(w0 t + phase)), scale = rate_dps / |P|."""
+    phase = arg P (so the signal is |P| cos(w0 t + phase)), scale = rate_dps / |P|.
+    reference='pickoff' (tested alternative): the demodulator mixes with the unit-amplitude left
+    drive pickoff rotated by arg P - arg X_L (see :func:`_pickoff_reference`)."""
+    if reference not in ("nco", "pickoff"):
+        raise ValueError("reference must be 'nco' or 'pickoff'")
     ideal = dataclasses.replace(p, ak_d=1.0, am_d=1.0, ac_d=1.0, ak_s=1.0, am_s=1.0, ac_s=1.0)
     per = 100.0 / p.f0
     res = simulate(ideal, (), fs=fs, duration=per, start="steady")
     P = fourier_phasor(_sense_signal(res, linearize), fs, p.f0)
+    off = float(np.angle(P) - np.angle(fourier_phasor(res.q[0], fs, p.f0)))
     return Calibration(phase_rad=float(np.angle(P)), scale=float(p.rate_dps / abs(P)), fs=fs,
-                       linearized=linearize)
+                       linearized=linearize, reference=reference, pickoff_offset_rad=off)
 
 
 @dataclasses.dataclass
@@ -576,7 +597,8 @@ def read_rate(p: TFGParams, vibs: Sequence[Vibration] = (), cal: Calibration | N
         cal = calibrate(p, fs, linearize)
     res = simulate(p, vibs, fs=fs, duration=duration, start=start)
     x = _sense_signal(res, linearize)
-    rate, quad = reference_demod(x, fs, p.f0, cal.phase_rad, 100.0, 4, decim, cal.scale)
+    ref = None if cal.reference == "nco" else _pickoff_reference(res, p.f0, fs, cal.pickoff_offset_rad)
+    rate, quad = reference_demod(x, fs, p.f0, cal.phase_rad, 100.0, 4, decim, cal.scale, reference=ref)
     t = demod_output_times(x.size, fs, decim)
     w = t >= duration - window
     return Reading(t=t, rate=rate, quad=quad, mean=float(rate[w].mean()), lo=float(rate[w].min()),

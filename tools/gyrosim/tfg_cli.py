@@ -64,7 +64,7 @@ def table_rows(n: int, args):
     paper = PAPER_T3 if n == 3 else PAPER_T4
     for ty in tfg.TFG_TYPES:
         p = base_params(ty, args)
-        cal = tfg.calibrate(p, linearize=args.linearize)
+        cal = tfg.calibrate(p, linearize=args.linearize, reference=args.reference)
         for cell, pv in zip(CELLS, paper[ty]):
             q = dataclasses.replace(p, **{CELL_FIELD[cell]: IR})
             vibs = ()
@@ -114,6 +114,8 @@ def cmd_table(argv: list[str]) -> int:
     ap.add_argument("--b-drive", type=float, default=0.5, help="drive coupling ratio (default 0.5)")
     ap.add_argument("--b-sense", type=float, default=0.5, help="sense coupling ratio (default 0.5)")
     ap.add_argument("--linearize", action="store_true", help="invert eqs. A1-A2 per gyro before differencing")
+    ap.add_argument("--reference", default="nco", choices=("nco", "pickoff"),
+                    help="demodulator reference: internal NCO (default) or the left drive pickoff")
     ap.add_argument("--retune", action="store_true",
                     help="tested assumption: rescale an imbalanced coupled axis so its anti-phase mode stays at 10 kHz")
     args = ap.parse_args(argv)

@@ -395,3 +395,17 @@ def test_cli_plots_write_pngs(tmp_path):
     for name in ("tfg_fig5_traces.png", "tfg_fig7_sweeps.png"):
         data = (tmp_path / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10000
+
+
+def test_pickoff_reference_mode():
+    """Drive-pickoff reference: the ideal design reads 100 deg/s; an uncoupled drive imbalance
+    (left pickoff unaffected) reads as with the NCO; an unknown reference name is rejected."""
+    p = tfg.TFGParams("CU")
+    cal = tfg.calibrate(p, reference="pickoff")
+    assert tfg.read_rate(p, (), cal).mean == pytest.approx(100.0, abs=1e-3)
+    q = tfg.TFGParams("UU", ak_d=1.05)
+    a = tfg.read_rate(q, (), tfg.calibrate(tfg.TFGParams("UU"), reference="pickoff")).mean
+    b = tfg.read_rate(q, (), tfg.calibrate(tfg.TFGParams("UU"))).mean
+    assert a == pytest.approx(b, abs=1e-3)
+    with pytest.raises(ValueError):
+        tfg.calibrate(p, reference="drive")
