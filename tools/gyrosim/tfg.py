@@ -281,6 +281,18 @@ class TFGParams:
             raise ValueError(f"tfg_type must be one of {TFG_TYPES}, got {self.tfg_type!r}")
         if self.stiffness not in ("tuned", "table2"):
             raise ValueError("stiffness must be 'tuned' or 'table2'")
+        pos = ("f0", "m_d", "m_s", "c_d", "c_s", "F_d", "b_d", "b_s", "k_d_table", "k_s_table",
+               "ak_d", "am_d", "ac_d", "ak_s", "am_s", "ac_s", "d1", "d2", "C0")
+        for name in pos:
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be finite and > 0, got {v!r}")
+        if not np.isfinite(self.rate_dps):
+            raise ValueError("rate_dps must be finite")
+        if self.d2 <= self.d1:
+            raise ValueError("need d1 < d2")
+        if self.f_drive is not None and not (np.isfinite(self.f_drive) and self.f_drive > 0):
+            raise ValueError("f_drive must be None or finite and > 0")
 
     # -- derived quantities --
     @property

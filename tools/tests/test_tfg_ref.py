@@ -409,3 +409,12 @@ def test_pickoff_reference_mode():
     assert a == pytest.approx(b, abs=1e-3)
     with pytest.raises(ValueError):
         tfg.calibrate(p, reference="drive")
+
+
+@pytest.mark.parametrize("kw", [dict(tfg_type="XX"), dict(m_s=0.0), dict(ak_d=-1.0), dict(d2=0.5e-6),
+                                dict(rate_dps=float("nan")), dict(stiffness="soft"), dict(f_drive=0.0)])
+def test_params_validation(kw):
+    with pytest.raises(ValueError):
+        tfg.TFGParams(**kw)
+    with pytest.raises(ValueError):
+        tfg.Vibration("roll", 1.0, 1e3)
