@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SocketCAN integration test in a qemu guest (this host kernel has no CAN).
 #
-#   bash host_tests/vcan/run_guest_test.sh [LOAD_SECONDS]     (default 10; 60 for the full run)
+#   bash host_tests/vcan/run_guest_test.sh [LOAD_SECONDS]     (default 10; CI 20; 60 for the full run)
 #
 # Needs: qemu-system-x86, linux-image-amd64, busybox-static, can-utils (apt), the project
 # built (make) and its venv (make venv). Boots Debian's kernel under TCG with a busybox
@@ -26,8 +26,9 @@ echo "$LOAD_S" > "$OUT/load_s"
 t0=$(date +%s)
 VMLINUZ="$(python3 "$ROOT/host_tests/vcan/build_initramfs.py" "$WORK")"
 echo "== guest: kernel $VMLINUZ, initramfs $(du -h "$WORK/initramfs.cpio.gz" | cut -f1)"
+# boot ~20 s, python bridge ~50 s under TCG, C path ~5 s, load LOAD_S s: LOAD_S <= 25 keeps
+# the whole guest run under 3 minutes (CI uses 20; the 60 s load run needs ~4 minutes)
 budget=$(( LOAD_S + 150 ))
-[ "$budget" -gt 175 ] && budget=175   # the whole guest run stays under 3 minutes
 set +e
 timeout --kill-after=5 "$budget" qemu-system-x86_64 \
   -accel tcg,thread=multi -smp 2 -m 1536 -nographic -no-reboot \
