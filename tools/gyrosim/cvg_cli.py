@@ -29,8 +29,11 @@ def eps_of(model, N, t, ref, ic="model", quadrature="dense", variant="carry"):
     tk = np.linspace(0.0, 5.0, N + 1)
     wk = cvg.paper_rate(tk)
     tt = tk if quadrature == "knots" else t
-    if variant == "carry":
-        x1 = cvg.propagate(tk, wk, [1, 0], [0, 0], model=model, t_eval=tt, ic=ic).x[0]
+    if variant in ("carry", "darwin", "series"):
+        meth = "taylor" if variant == "carry" else variant
+        with np.errstate(all="ignore"):
+            x1 = cvg.propagate(tk, wk, [1, 0], [0, 0], model=model, t_eval=tt, ic=ic,
+                               method=meth).x[0]
     elif variant == "gamma-true":
         x1 = cvg.propagate(tk, wk, [1, 0], [0, 0], model=model, t_eval=tt, ic=ic,
                            gamma_mode="true", W_true=cvg.paper_rate_integral).x[0]
@@ -69,6 +72,8 @@ VARIANTS = [
     ("B0/B1 y with the exact phase (K/2)int W", "model", "dense", "gamma-true"),
     ("restart in x at knots, derived eq. (13) (drops impulse)", "model", "dense", "restart"),
     ("restart in x at knots, printed eq. (13)", "model", "dense", "restart-printed"),
+    ("segments by the corrected Darwin expansion, 4 terms", "model", "dense", "darwin"),
+    ("segments by the paper's 40-term power series", "model", "dense", "series"),
 ]
 
 
@@ -113,6 +118,8 @@ def main(argv: list[str]) -> int:
         w.write(f"ours/paper N=5,,{res['step'][i] / PAPER['step']:.3f},,"
                 f"{res['linear'][i] / PAPER['linear']:.3f}\n")
     if a.variants:
+        w.write("\n# (B0 segments are closed-form in every variant; Darwin/series differ for B1 "
+                "only)\n")
         w.write("\n# error-budget variants (orders fitted over the N above)\n")
         w.write("variant," + ",".join(f"{m} N={N}" for m in cvg.MODELS for N in Ns)
                 + ",order step,order step-mid,order linear\n")
