@@ -153,7 +153,7 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
         !gk_finite(t.x_crit) || !gk_finite(t.s_crit) || !gk_finite(t.c21s) ||
         !gk_finite(t.c31s) || !gk_finite(t.c22s) || !gk_finite(t.c32s) || !gk_finite(t.tol) ||
         !gk_finite(t.inv_qa) ||
-        !(t.g > GK_R(0.0))) {
+        !(t.g >= GK_REAL_EPSILON * GK_REAL_EPSILON)) { /* sqrt(c1 c3) >= eps: resolvable split */
         return GK_E_CONFIG;
     }
     t.magic = GK_MAGIC_FM;
