@@ -263,6 +263,61 @@ def fig7(outdir: pathlib.Path, npts: int = 41):
     return path, c_out
 
 
+def fig6(outdir: pathlib.Path) -> pathlib.Path:
+    """Figure 6b-d-like, drive axis of a UC-type TFG (uncoupled drive, so the corrected eq. (18)
+    applies): rate reading versus vibration amplitude, phase and stiffness IR at 10 kHz, with the
+    closed form (corrected, quadrature part kept) and the paper's printed form overlaid."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from tqdm import tqdm
+    p = tfg.TFGParams("UC")
+    cal = tfg.calibrate(p)
+    xi = p.c_d / (2 * p.m_d * p.w0)
+    amps = np.linspace(0.0, 10.0, 11)
+    phis = np.linspace(0.0, 2 * np.pi, 25)
+    irs = np.linspace(0.9, 1.1, 21)
+    fig, axs = plt.subplots(1, 3, figsize=(15, 4.2))
+    with tqdm(total=amps.size + phis.size + irs.size, desc="tfg fig6 sweeps", unit="sim", file=sys.stderr) as bar:
+        def rd(ak, g, ph):
+            q = dataclasses.replace(p, ak_d=ak)
+            vib = (tfg.Vibration("drive", g * tfg.G0, p.f0, ph),) if g > 0 else ()
+            bar.update(1)
+            return tfg.read_rate(q, vib, cal).mean
+        sim_a = [rd(IR, g, 0.0) for g in amps]
+        sim_p = [rd(IR, 10.0, ph) for ph in phis]
+        sim_i = [rd(ak, 10.0, 0.0) for ak in irs]
+
+    def cf(ak, g, ph, paper=False):
+        if abs(ak - 1.0) < 1e-12:
+            return 100.0
+        return 100 * (1 + tfg.rho_k_uncoupled(ak, xi, p.m_d * g * tfg.G0 / p.F_d, ph, paper=paper))
+    fine_p = np.linspace(0, 2 * np.pi, 361)
+    fine_i = np.linspace(0.9, 1.1, 401)
+    axs[0].plot(amps, sim_a, "o", label="simulation")
+    axs[0].plot(amps, [cf(IR, g, 0.0) for g in amps], "-", label="eq. 18 corrected")
+    axs[0].set_xlabel("vibration amplitude (g)")
+    axs[1].plot(np.degrees(phis), sim_p, "o", label="simulation")
+    axs[1].plot(np.degrees(fine_p), [cf(IR, 10.0, ph) for ph in fine_p], "-", label="eq. 18 corrected")
+    axs[1].plot(np.degrees(fine_p), [cf(IR, 10.0, ph, True) for ph in fine_p], "--", label="eq. 18 as printed")
+    axs[1].set_xlabel("vibration phase (deg)")
+    axs[2].plot(irs, sim_i, "o", label="simulation")
+    axs[2].plot(fine_i, [cf(ak, 10.0, 0.0) for ak in fine_i], "-", label="eq. 18 corrected")
+    axs[2].set_xlabel("drive stiffness IR")
+    for ax in axs:
+        ax.set_ylabel("rate output (deg/s)")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    axs[0].set_title("UC, drive SIM 1.05, 10 kHz, phase 0")
+    axs[1].set_title("UC, drive SIM 1.05, 10 g, 10 kHz")
+    axs[2].set_title("UC, 10 g drive vibration, 10 kHz, phase 0")
+    fig.tight_layout()
+    path = outdir / "tfg_fig6_drive_sweeps.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def cmd_plots(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(prog="python -m gyrosim tfg-plots",
                                  description="Figure 5/7-like TFG plots (PNG).")
@@ -275,6 +330,7 @@ def cmd_plots(argv: list[str]) -> int:
     out = pathlib.Path(args.outdir)
     out.mkdir(parents=True, exist_ok=True)
     print(fig5(out))
+    print(fig6(out))
     path, c_out = fig7(out, args.points)
     print(path)
     print("fig7c CC vibration-induced error at the sense in-phase resonance, 1 g (deg/s), CR="

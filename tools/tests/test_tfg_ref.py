@@ -392,7 +392,7 @@ def test_cli_table4_runs():
 def test_cli_plots_write_pngs(tmp_path):
     r = run_cli("tfg-plots", "--outdir", str(tmp_path), "--points", "5")
     assert r.returncode == 0, r.stderr
-    for name in ("tfg_fig5_traces.png", "tfg_fig7_sweeps.png"):
+    for name in ("tfg_fig5_traces.png", "tfg_fig6_drive_sweeps.png", "tfg_fig7_sweeps.png"):
         data = (tmp_path / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10000
 
