@@ -719,3 +719,78 @@ def propagate_restart(t_knots, W_knots, x0, v0, K=DEFAULT_K, omega=DEFAULT_OMEGA
         g = 0.5 * K * (tb - ta) * 0.5 * (wa + wb)
         x, v = from_y(Yb[0], Yb[1], wb, g)
     return t_eval, xs
+
+
+# Darwin (WKB) expansion in the exponential region |z| > 2 sqrt(m) (above the critical rate):
+# y_+- = exp(+-U + V), U = theta~ + sum_{odd n} s_n R_n / Zt^{3n}, V = -ln(Zt)/2 +
+# sum_{even n} s_n R_n / Zt^{3n}, Zt = sqrt(z^2 - 4m), theta~ = z Zt/4 - m ln(z + Zt); the same
+# polynomials R_n as in the oscillatory region (analytic continuation Z = -i Zt: odd terms
+# i R_n/Z^{3n} -> i^{3n+1} R_n/Zt^{3n}, even terms R_n/Z^{3n} -> i^{3n} R_n/Zt^{3n}), i.e. the signs
+# s_n = (-1)^{floor(n/2)} (n = 1..6: +, -, -, +, +, -).
+_DARWIN_EXP_SIGN = {1: 1.0, 2: -1.0, 3: -1.0, 4: 1.0, 5: 1.0, 6: -1.0}
+
+
+def darwin_exp_terms(m, z, nterms=4):
+    """(V, U - theta~, V', U') at z > 2 sqrt(m)."""
+    Zt2 = z * z - 4.0 * m
+    Zt = math.sqrt(Zt2)
+    V = -0.5 * math.log(Zt)
+    dV = -0.5 * z / Zt2
+    U = 0.0
+    dU = 0.5 * Zt
+    for n in range(1, nterms + 1):
+        R = 0.0
+        dR = 0.0
+        for j, r in _DARWIN_R[n].items():
+            f = r * m ** ((n - j) / 2.0)
+            R += f * z ** j
+            if j > 0:
+                dR += f * j * z ** (j - 1)
+        Zn = Zt ** (3 * n)
+        sgn = _DARWIN_EXP_SIGN[n]
+        val = sgn * R / Zn
+        dval = sgn * (dR / Zn - 3 * n * z * R / (Zn * Zt2))
+        if n % 2:
+            U += val
+            dU += dval
+        else:
+            V += val
+            dV += dval
+    return V, U, dV, dU, Zt
+
+
+def seg_darwin_exp(K, omega, W0, W1, h, nterms=4, tau=None):
+    """Darwin expansion above the critical rate (exponential region), same structure as
+    seg_darwin with cosh/sinh. Raises ValueError unless the whole segment has kappa|W| > w."""
+    c = (W1 - W0) / h
+    L = h if tau is None else tau
+    if c == 0.0:
+        return seg_const(q_of(W0, K, omega), L)
+    alpha, mu, z0 = weber_params(K, omega, W0, c)
+    m = -mu
+    dz = alpha * L
+    z1 = z0 + dz
+    lim = 2.0 * math.sqrt(m)
+    sg = 1.0
+    if z0 < 0.0 and z1 < 0.0:
+        # the equation is even in z: work with zeta = -z (d/dtau = -alpha d/dzeta)
+        z0, z1, dz, sg = -z0, -z1, -dz, -1.0
+    if not (z0 > lim and z1 > lim):
+        raise ValueError("exponential-region Darwin expansion needs kappa|W| > w on the segment")
+    V0, U0, dV0, dU0, Zt0 = darwin_exp_terms(m, z0, nterms)
+    V1, U1, dV1, dU1, Zt1 = darwin_exp_terms(m, z1, nterms)
+    # theta~(z1) - theta~(z0) without cancellation
+    d2 = dz * (z1 + z0)                       # z1^2 - z0^2
+    dzZ = d2 * (z1 * z1 + z0 * z0 - 4.0 * m) / (z1 * Zt1 + z0 * Zt0)
+    dZt = d2 / (Zt1 + Zt0)
+    dln = math.log1p((dz + dZt) / (z0 + Zt0))
+    delta = 0.25 * dzZ - m * dln + (U1 - U0)
+    amp = math.exp(V1 - V0)
+    p, r, a, b = dU0, dV0, dU1, dV1
+    ch, sh = math.cosh(delta), math.sinh(delta)
+    M11 = amp * (ch - r / p * sh)
+    M12 = amp * sh / p
+    M21 = amp / p * ((b * p - a * r) * ch + (a * p - b * r) * sh)
+    M22 = amp / p * (a * ch + b * sh)
+    al = sg * alpha
+    return np.array([[M11, M12 / al], [al * M21, M22]])

@@ -76,6 +76,8 @@ def methods():
                                                                              nterms=4)),
         "Darwin, 6 terms": _weber_only(lambda W0, W1, h: cvg.seg_darwin(K, OM, W0, W1, h,
                                                                         nterms=6)),
+        "Darwin above Wc, 6 terms": _weber_only(lambda W0, W1, h: cvg.seg_darwin_exp(
+            K, OM, W0, W1, h, nterms=6)),
     }
     m.update(_c_methods())
     return m

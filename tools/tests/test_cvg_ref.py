@@ -178,6 +178,21 @@ def test_darwin_in_oscillatory_region(W0, c):
     assert np.linalg.det(M) == pytest.approx(1.0, abs=1e-11)
 
 
+@pytest.mark.parametrize("W0,c,h", [(6.0, 0.01, 1.0), (6.0, -0.01, 1.0), (9.0, 0.1, 1.0),
+                                    (-7.0, 0.05, 2.0), (5.0, 0.001, 3.0), (20.0, 1.0, 0.5)])
+def test_darwin_above_critical_rate(W0, c, h):
+    """Exponential-region continuation of the Darwin series (signs (-1)^floor(n/2))."""
+    Mm = cvg.seg_mp(K, OM, W0, W0 + c * h, h)
+    errs = [cvg.scaled_error(cvg.seg_darwin_exp(K, OM, W0, W0 + c * h, h, nterms=n), Mm, OM)
+            for n in range(7)]
+    # measured 5e-15 worst with 6 terms on these cells; 1e-13 is the bound
+    assert errs[6] < 1e-13
+    for a, b in zip(errs[:4], errs[1:5]):      # each of the first terms helps by >= 10x
+        assert b < 0.1 * a
+    with pytest.raises(ValueError):
+        cvg.seg_darwin_exp(K, OM, 1.0, 2.0, 1.0)
+
+
 def test_darwin_refuses_exponential_region():
     with pytest.raises(ValueError):
         cvg.seg_darwin(K, OM, 4.0, 5.0, 1.0)
