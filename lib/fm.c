@@ -471,13 +471,71 @@ static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, gk_real *rate_
     return (sv < fm->eta_sg) ? GK_W_DEAD_ZONE : GK_OK;
 }
 
+/* Fast path of the inversion for the well-conditioned common case: returns 1
+ * and the root when the small root c0/q is unambiguous (roots well separated,
+ * A clearly positive, clearly below the critical point and, with cm >= 0,
+ * the common mode matching within the rounding allowance alone and better
+ * than the other root); 0 hands over to the general path, which would select
+ * the same root in the accepted cases. */
+#define FM_FAST_MARGIN GK_R(0.00390625) /* 2^-8 */
+static int fm_fast(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real *xout)
+{
+    gk_real s2 = s * s;
+    gk_real adw = fm_fabs(fm->dw);
+    gk_real b = fm->qb0 - GK_R(2.0) * fm->sigma * s2;
+    gk_real c0 = ((adw - s) * (adw + s)) * ((fm->sw - s) * (fm->sw + s));
+    gk_real disc, rq, q, x, x2, a, res;
+
+    disc = b * b - GK_R(4.0) * fm->qa * c0;
+    if (!(disc > GK_R(0.0))) {
+        return 0;
+    }
+    rq = GK_SQRT(disc);
+    if (rq < GK_R(16.0) * FM_FAST_MARGIN * fm_fabs(b)) {
+        return 0; /* nearly double root: let the error bounds decide */
+    }
+    q = GK_R(-0.5) * (b + GK_COPYSIGN(rq, b));
+    x = c0 / q;
+    if (!(x >= GK_R(0.0))) {
+        return 0;
+    }
+    if (fm->x_crit >= GK_R(0.0) && !(x < fm->x_crit * (GK_R(1.0) - FM_FAST_MARGIN))) {
+        return 0;
+    }
+    if (!(fm->w1sq + fm->c2 * x > GK_R(0.0)) || !(fm->w2sq + fm->c4 * x > GK_R(0.0))) {
+        return 0;
+    }
+    a = fm->sum0 - s2 + fm->sigma * x;
+    if (!(a > FM_FAST_MARGIN * fm->sum0)) {
+        return 0;
+    }
+    x2 = q * fm->inv_qa; /* 0 when qa = 0 (linear case: single root) */
+    if (cm >= GK_R(0.0)) {
+        res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
+        if (!(res <= base)) {
+            return 0;
+        }
+        if (fm->qa != GK_R(0.0) && fm_fabs(cm - (fm->sum0 + fm->sigma * x2)) <= res) {
+            return 0;
+        }
+    } else if (fm->qa != GK_R(0.0) && x2 >= GK_R(0.0) && x2 <= x) {
+        return 0; /* split only: the smaller root would be preferred */
+    }
+    *xout = x;
+    return 1;
+}
+
 /* Smallest below-critical x explaining scaled split s (split only). */
 static gk_status fm_solve_split(const gk_fm *fm, gk_real s, gk_real *xout)
 {
     gk_real xr[2] = {GK_R(0.0), GK_R(0.0)}, dx[2] = {GK_R(0.0), GK_R(0.0)};
-    int n = fm_roots(fm, s, xr, dx), i, crit = 0, found = 0, c;
+    int n, i, crit = 0, found = 0, c;
     gk_real best = GK_R(0.0), t;
 
+    if (fm_fast(fm, s, GK_R(-1.0), GK_R(0.0), xout)) {
+        return GK_OK;
+    }
+    n = fm_roots(fm, s, xr, dx);
     /* ascending order: the first below-critical root is the answer */
     if (n == 2 && xr[1] < xr[0]) {
         t = xr[0];
@@ -547,10 +605,15 @@ static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real
     gk_real cm = lo * lo + hi * hi; /* measured wn1^2 + wn2^2 */
     gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
     gk_real dx[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
-    int n = fm_roots(fm, s, cand, dx), i, best = -1, bcls = FM_CAND_BAD, c;
+    int n, i, best = -1, bcls = FM_CAND_BAD, c;
     gk_real res, allowed, bres = GK_R(0.0), x;
     gk_real base = GK_R(2.0) * (lo + hi) * fm->tol +
                    FM_ROUND_ULPS * GK_REAL_EPSILON * (cm + fm->sum0);
+
+    if (fm_fast(fm, s, cm, base, xout)) {
+        return GK_OK;
+    }
+    n = fm_roots(fm, s, cand, dx);
 
     /* at rest in the mismatch dead zone (split within tolerance of |dw|) */
     if (fm_fabs(s - fm_fabs(fm->dw)) <= fm_split_tol(fm, s)) {

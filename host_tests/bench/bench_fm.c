@@ -16,10 +16,13 @@
 static gk_real in_a[NIN], in_b[NIN], in_s[NIN], in_w[NIN];
 static volatile gk_real sink;
 
-static double now_ns(void)
+/* CPU time of this process: on a shared machine the wall clock also counts the
+ * time the process waits for a core; the CPU time does not (cache and SMT
+ * contention still show). Both are printed. */
+static double now_ns(clockid_t id)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(id, &ts);
     return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
 }
 
@@ -89,18 +92,23 @@ int main(int argc, char **argv)
         }
         return 0;
     }
-    printf("FM estimator, %s build, ns per call (best of 5 x %d calls)\n", GK_REAL_NAME, 64 * NIN);
+    printf("FM estimator, %s build, ns per call, best of 7 x %d calls (cpu time / wall clock)\n",
+           GK_REAL_NAME, 64 * NIN);
     for (f = 0; f < F_N; ++f) {
-        double best = 1e300;
-        for (rep = 0; rep < 5; ++rep) {
-            double t0 = now_ns(), dt;
+        double best = 1e300, bestw = 1e300;
+        for (rep = 0; rep < 7; ++rep) {
+            double t0 = now_ns(CLOCK_PROCESS_CPUTIME_ID), w0 = now_ns(CLOCK_MONOTONIC), dt, dw;
             run(&fm, (enum which)f, 64L * NIN);
-            dt = (now_ns() - t0) / (64.0 * NIN);
+            dt = (now_ns(CLOCK_PROCESS_CPUTIME_ID) - t0) / (64.0 * NIN);
+            dw = (now_ns(CLOCK_MONOTONIC) - w0) / (64.0 * NIN);
             if (dt < best) {
                 best = dt;
             }
+            if (dw < bestw) {
+                bestw = dw;
+            }
         }
-        printf("  %-26s %8.1f ns\n", names[f], best);
+        printf("  %-26s %8.1f ns cpu %8.1f ns wall\n", names[f], best, bestw);
     }
     return 0;
 }
