@@ -281,6 +281,9 @@ gk_status gk_fm_split(const gk_fm *fm, gk_real rate, gk_real *split, gk_real *se
     *split = (rate < GK_R(0.0) ? -sp : sp) * fm->scale;
     if (sens != NULL) {
         *sens = fm_sens(fm, x, fm_fabs(r), sp, GK_R(2.0) * lo * hi);
+        if (!gk_finite(*sens)) {
+            return GK_E_OVERFLOW; /* *sens is NaN/Inf: extreme rate */
+        }
     }
     return GK_OK;
 }
@@ -464,6 +467,9 @@ static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, gk_real *rate_
     gk_real r = GK_SQRT(x);
     gk_real sv = fm_sens(fm, x, r, s, fm->sum0 - s * s + fm->sigma * x);
 
+    if (!gk_finite(sv) || !gk_finite(r * fm->scale)) {
+        return GK_E_OVERFLOW; /* the sensitivity overflows at extreme rates */
+    }
     *rate_abs = r * fm->scale;
     if (sens != NULL) {
         *sens = sv;

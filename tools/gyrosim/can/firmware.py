@@ -17,11 +17,11 @@ Sources
   rate 100 deg/s + 50 deg/s * sin(2 pi 0.5 Hz t), both tracked frequencies with 1 mHz rms
   white measurement noise (seeded); rate by the C estimator gk_fm_rate_from_split().
   Frames: GK_FM_FREQ (f_ccw, f_cw in Hz), GK_FM_RATE (rate, signed split).
-* ``cvg``: STAND-IN (no C propagator in the library yet): ideal rate-integrating ring
-  (n = 2) whose pattern angle precesses relative to the case at -K*Omega, K = 2/(n^2+1)
-  = 0.4, input 100 deg/s; the firmware "estimate" is rate = -(d theta/dt)/K by first
-  differences of theta (1e-4 deg rms angle noise), amplitude 1, quadrature 1e-3.
-  Frames: GK_CVG_WAVE (theta wrapped to [-180, 180) deg, rate), GK_CVG_AMP.
+* ``cvg``: the C propagator gk_cvg_* (see :class:`CvgSource`) when the library has it;
+  otherwise a STAND-IN: ideal rate-integrating ring (n = 2) whose pattern angle precesses
+  relative to the case at -K*Omega, K = 2/(n^2+1) = 0.4, input 100 deg/s; rate =
+  -(d theta/dt)/K by first differences (1e-4 deg rms angle noise), amplitude 1, quadrature
+  1e-3. Frames: GK_CVG_WAVE (theta, rate), GK_CVG_AMP (amplitude, quadrature).
 """
 
 from __future__ import annotations
@@ -360,36 +360,124 @@ class FmSource:
 # CVG: stand-in
 # ---------------------------------------------------------------------------------------------
 
-class CvgSource:
-    name = "cvg"
-    K = 0.4  # 2/(n^2+1), n = 2
+class _CvgCfg(ctypes.Structure):
+    _fields_ = [("K", ctypes.c_double), ("omega", ctypes.c_double)]
 
-    def __init__(self, rate_hz=1000.0, duration=5.0, seed=1, force_stand_in=True):
+
+class _CvgWave(ctypes.Structure):
+    _fields_ = [(n, ctypes.c_double) for n in ("E", "Q", "R", "S", "theta", "amp", "quad")]
+
+
+class CCvgPropagator:
+    """gk_cvg_* of the double library (default ring: K = -0.8, omega = 6/sqrt(5))."""
+
+    def __init__(self):
+        L = _lib()
+        P = ctypes.POINTER
+        L.gk_cvg_config_default.argtypes = [P(_CvgCfg)]
+        L.gk_cvg_init.argtypes = [ctypes.c_void_p, P(_CvgCfg), ctypes.c_double,
+                                  P(ctypes.c_double), ctypes.c_double]
+        L.gk_cvg_step.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double]
+        L.gk_cvg_wave_params.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double,
+                                         P(_CvgWave)]
+        for f in (L.gk_cvg_config_default, L.gk_cvg_init, L.gk_cvg_step, L.gk_cvg_wave_params):
+            f.restype = ctypes.c_int
+        self.L = L
+        self.cfg = _CvgCfg()
+        L.gk_cvg_config_default(ctypes.byref(self.cfg))
+        self.buf = (ctypes.c_double * 1024)()  # >> sizeof(gk_cvg)
+        x0 = (ctypes.c_double * 4)(1.0, 0.0, 0.0, 0.0)
+        st = L.gk_cvg_init(self.buf, ctypes.byref(self.cfg), 0.0, x0, 0.0)
+        if st != 0:
+            raise ValueError(f"gk_cvg_init: {binding.status_str(st)}")
+
+    def step(self, h, w):
+        st = self.L.gk_cvg_step(self.buf, h, w)
+        wv = _CvgWave()
+        st2 = self.L.gk_cvg_wave_params(self.buf, 0, 0.0, ctypes.byref(wv))  # pick-off frame
+        return (st if st != 0 else st2), wv.theta, wv.amp, wv.quad
+
+
+class CvgSource:
+    """CVG: the C propagator (gk_cvg_*) when the library has it, else the stand-in.
+
+    C path: the default ring (K = -0.8, omega = 6/sqrt(5) in its time unit T) with T chosen so
+    that omega is a 5 kHz mode (T = omega/(2 pi 5000 Hz)); input 100 deg/s; started as a
+    standing wave of amplitude 1 at theta = 0. Every frame period the state is propagated
+    exactly (gk_cvg_step, constant rate) and Lynch's parameters are taken from the pick-off
+    velocities: theta (on the ring, (-45, 45] deg), amplitude, quadrature. The firmware rate
+    estimate is 2*dtheta/(K dt) (theta unwrapped over its 90 deg period).
+    """
+
+    name = "cvg"
+    F_MODE = 5000.0
+
+    def __init__(self, rate_hz=1000.0, duration=5.0, seed=1, force_stand_in=False):
         self.rate_hz = rate_hz
         self.duration = duration
         self.rng = np.random.default_rng(seed)
-        self.stand_in = ("CVG: Python stand-in (ideal rate-integrating ring, K = 0.4; the C "
-                         "propagator is not wired into the bridge)")
+        self.prop = None
+        if has_c("gk_cvg_init", "gk_cvg_step", "gk_cvg_wave_params") and not force_stand_in:
+            self.prop = CCvgPropagator()
+            self.stand_in = None
+        else:
+            self.stand_in = ("CVG: Python stand-in (ideal rate-integrating ring, K = 0.4; "
+                             "C gk_cvg_* not in the library)")
 
     def ticks(self, codec, status, status_every):
+        if self.prop is not None:
+            yield from self._ticks_c(codec, status, status_every)
+        else:
+            yield from self._ticks_stand_in(codec, status, status_every)
+
+    def _emit(self, codec, status, k, status_every, theta_deg, rate, amp, quad, flags):
+        s1, fa = codec.pack("cvg_wave", theta_deg, rate, flags)
+        s2, fb = codec.pack("cvg_amp", amp, quad, flags)
+        for s in (s1, s2):
+            if s != 0:
+                status.note(s)
+        frames = [(fa.id, fa.data), (fb.id, fb.data)]
+        if k % status_every == status_every - 1:
+            sf = status.frame()
+            frames.append((sf.id, sf.data))
+        return frames
+
+    def _ticks_c(self, codec, status, status_every):
+        n = int(round(self.duration * self.rate_hz))
+        K, omega = self.prop.cfg.K, self.prop.cfg.omega
+        T = omega / (2 * math.pi * self.F_MODE)          # s per model time unit
+        W = math.radians(100.0) * T                       # model rate
+        h = (1.0 / self.rate_hz) / T
+        prev = 0.0
+        unwrapped = 0.0
+        for k in range(n):
+            st, theta, amp, quad = self.prop.step(h, W)
+            status.note(st)
+            d = theta - prev
+            d -= (math.pi / 2) * round(d / (math.pi / 2))
+            prev = theta
+            unwrapped += d
+            rate = math.degrees(2 * d / (K * h) / T) if st >= 0 else 0.0
+            flags = cf.FLAG_ERR if st < 0 else (cf.FLAG_WARN if st > 0 else 0)
+            t = (k + 1) / self.rate_hz
+            frames = self._emit(codec, status, k, status_every,
+                                math.degrees(theta) if st >= 0 else 0.0, rate,
+                                amp if st >= 0 else 0.0, quad if st >= 0 else 0.0, flags)
+            yield Tick(t, frames, {"rate": rate, "theta": math.degrees(theta)})
+
+    def _ticks_stand_in(self, codec, status, status_every):
+        K = 0.4  # 2/(n^2+1), n = 2
         n = int(round(self.duration * self.rate_hz))
         dt = 1.0 / self.rate_hz
         theta_prev = None
         for k in range(n):
             t = (k + 1) * dt
-            theta_true = -self.K * 100.0 * t
-            theta = theta_true + self.rng.normal(0, 1e-4)
+            theta = -K * 100.0 * t + self.rng.normal(0, 1e-4)
             wrapped = (theta + 180.0) % 360.0 - 180.0
-            rate = 100.0 if theta_prev is None else -(theta - theta_prev) / dt / self.K
+            rate = 100.0 if theta_prev is None else -(theta - theta_prev) / dt / K
             theta_prev = theta
-            s1, fa = codec.pack("cvg_wave", wrapped, rate, 0)
-            s2, fb = codec.pack("cvg_amp", 1.0, 1e-3, 0)
-            for s in (s1, s2):
-                status.note(s)
-            frames = [(fa.id, fa.data), (fb.id, fb.data)]
-            if k % status_every == status_every - 1:
-                sf = status.frame()
-                frames.append((sf.id, sf.data))
+            status.note(0)
+            frames = self._emit(codec, status, k, status_every, wrapped, rate, 1.0, 1e-3, 0)
             yield Tick(t, frames, {"rate": rate, "theta": wrapped})
 
 
