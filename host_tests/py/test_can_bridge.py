@@ -182,3 +182,17 @@ def test_usage_errors_exit_2(tmp_path):
     assert r.returncode == 2 and "Traceback" not in r.stderr
     r = gyrosim("stream", "--model", "tfg", "--interface", "nosuchbus", "--channel", "x")
     assert r.returncode == 2 and "Traceback" not in r.stderr
+
+
+def test_c_can_stream_usage_and_missing_interface():
+    from gkpaths import CLI
+
+    exe = str(CLI["double"])
+    r = subprocess.run([exe, "can-stream"], capture_output=True, text=True, timeout=30)
+    assert r.returncode == 2 and "--channel" in r.stderr
+    r = subprocess.run([exe, "can-stream", "--channel", "vcan0", "--rate-hz", "7"],
+                       capture_output=True, text=True, timeout=30)
+    assert r.returncode == 2 and "divide" in r.stderr
+    r = subprocess.run([exe, "can-stream", "--channel", "gk_no_such_if"], capture_output=True,
+                       text=True, timeout=30)
+    assert r.returncode == 3 and "gk_no_such_if" in r.stderr
