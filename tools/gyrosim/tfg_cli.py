@@ -340,6 +340,17 @@ def cmd_plots(argv: list[str]) -> int:
     return 0
 
 
+def quiet_broken_pipe(fn, argv: list[str]) -> int:
+    """Run fn(argv); if the reader of stdout went away (``... | head``), stop quietly."""
+    import os
+    try:
+        return fn(argv)
+    except BrokenPipeError:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
+
+
 def main(argv: list[str]) -> int:
     """Entry of ``tfg-table`` (``tfg-plots`` enters through gyrosim.tfg_plots_cli)."""
-    return cmd_table(argv)
+    return quiet_broken_pipe(cmd_table, argv)

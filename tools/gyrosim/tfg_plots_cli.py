@@ -6,4 +6,4 @@ from gyrosim import tfg_cli
 
 
 def main(argv: list[str]) -> int:
-    return tfg_cli.cmd_plots(argv)
+    return tfg_cli.quiet_broken_pipe(tfg_cli.cmd_plots, argv)
