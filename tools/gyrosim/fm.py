@@ -209,6 +209,26 @@ class FMModel:
         hi = num / ((S - r) ** 2 * (S + r) ** 1.5)
         return lo, hi
 
+    def freqs_nl_cubic_pair(self, W: float, gamma: float) -> tuple[float, float]:
+        """First-order backbone of the COUPLED pair for the cubic terms c31, c32 (not from the
+        paper): each linear mode mu = (1, mu_q) (p amplitude gamma) sees the averaged cubic
+        stiffness (3/4) c31 gamma^2 on p and (3/4) c32 |mu_q|^2 gamma^2 on q, and the
+        eigenvalue perturbation of the gyroscopic system gives
+            dw = (3/4) gamma^2 (c31 + c32 |mu_q|^4) / Re(mu^H (2 w I - i G) mu).
+        Unlike eq. (76) it splits the shift between p and q (factor ~1/2 on circular modes) and
+        includes c32. Quadratic terms (c21, c22) act at second order and are not included."""
+        if self.c21 != 0.0 or self.c22 != 0.0:
+            raise ValueError("freqs_nl_cubic_pair covers the cubic terms only (c21 = c22 = 0)")
+        M, G, K = self.matrices(W)
+        out = []
+        for w in (float(v) for v in self.freqs_mp(W)):
+            muq = -(K[0, 0] - w * w) / (1j * w * G[0, 1]) if W != 0 else 0.0
+            mu = np.array([1.0, muq])
+            den = float((mu.conj() @ ((2.0 * w) * np.eye(2) - 1j * G) @ mu).real)
+            num = 0.75 * gamma ** 2 * (self.c31 + self.c32 * abs(muq) ** 4)
+            out.append(w + num / den)
+        return out[0], out[1]
+
     # ---- time simulation of eqs. (46)-(47) -------------------------------------------------
     def rhs(self, W: float):
         k1 = self.omega1 ** 2 + self.c2 * W ** 2

@@ -266,7 +266,10 @@ def report(real: str = "double") -> None:
             f = measure_frequency(t, y[0])
             Gm = 0.5 * (y[0].max() - y[0].min())
             l0 = float(mm.freqs_mp(W)[i])
-            row.append(f"{which}: sim {f / l0 - 1:+.3e} eq76 {mm.freqs_nl(W, Gm)[i] / l0 - 1:+.3e}")
+            txt = f"{which}: sim {f / l0 - 1:+.3e} eq76 {mm.freqs_nl(W, Gm)[i] / l0 - 1:+.3e}"
+            if mm.c21 == 0.0 and mm.c22 == 0.0:
+                txt += f" pair {mm.freqs_nl_cubic_pair(W, Gm)[i] / l0 - 1:+.3e}"
+            row.append(txt)
         print(f"  {lab:13s} " + "; ".join(row))
     print("== Appendix D sign of s8 (c12 = -c3 W in eq. 47): eigenvalues of eq. 41 at W = 1000")
     mm = FMModel(**cfgs["matched"])

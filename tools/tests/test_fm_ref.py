@@ -146,3 +146,23 @@ def test_fm_plots_cli_registered_and_usage_error():
     p = subprocess.run([sys.executable, "-m", "gyrosim", "fm-plots", "--help"],
                        capture_output=True, text=True, timeout=60)
     assert p.returncode == 0 and "--report" in p.stdout
+
+
+@pytest.mark.slow
+def test_cubic_pair_backbone_matches_simulation():
+    # the coupled-pair perturbation result (not in the paper) reproduces the simulated shifts
+    # that eq. (76) overestimates by ~2x, including a sense-side cubic term
+    W = 5000.0
+    k1 = 65650.0 ** 2 - 0.99 * W * W
+    for extra in (dict(c31=-0.05 * k1), dict(c32=-0.05 * k1)):
+        m = FMModel(65650.0, 65650.0, 2.0, -0.99, 2.0, -0.99, **extra)
+        for which, idx in (("lo", 0), ("hi", 1)):
+            c = m.imm(W, 2 if which == "lo" else 1)
+            t, y = m.simulate(W, [0.2, 0, 0, c["b1"] * 0.2], periods=150, points_per_period=48)
+            f = measure_frequency(t, y[0])
+            Gm = 0.5 * (y[0].max() - y[0].min())
+            lin = float(m.freqs_mp(W)[idx])
+            pred = m.freqs_nl_cubic_pair(W, Gm)[idx] / lin - 1
+            # first order in Gamma^2 ~ 4e-4: the O(Gamma^4) remainder is ~1e-7, plus the
+            # amplitude read from the peak-to-peak value: 3 % of the shift
+            assert (f / lin - 1) == pytest.approx(pred, rel=0.03)
