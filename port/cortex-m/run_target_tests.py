@@ -114,7 +114,12 @@ def main(argv):
                 houtcomes, _ = parse(htext)
                 diff = sorted(k for k in set(outcomes) | set(houtcomes)
                               if outcomes.get(k) != houtcomes.get(k))
-                if diff:
+                real_diff = [k for k in diff if k in outcomes]
+                if diff and not real_diff and status == 124:
+                    ok = False
+                    parity = ("stopped after %d of %d tests; those have the same outcomes as "
+                              "host" % (len(outcomes), len(houtcomes)))
+                elif diff:
                     ok = False
                     parity = "host DIFFERS: " + ", ".join(
                         "%s target=%s host=%s" % (k, outcomes.get(k, "-"), houtcomes.get(k, "-"))
