@@ -2,8 +2,8 @@
  * tfg_demod.c - synchronous sense demodulator of a tuning-fork gyroscope.
  *
  * Structure (see include/gyrokit/tfg.h and tools/docs/tfg-demod.md):
- *   exact 64-bit phase accumulator + recursive rotator re-seeded every GK_TFG_NCO_RESEED samples
- *   -> mixing by 2cos/2sin -> integrate-and-dump over D samples -> order-N Butterworth at fs/D
+ *   exact 64-bit phase accumulator, segment phasors from libm every GK_TFG_NCO_RESEED samples,
+ *   Horner mixing sums inside a segment -> mixing by 2cos/2sin -> integrate-and-dump over D samples -> order-N Butterworth at fs/D
  *   (trapezoidal state-variable sections, corner raised to cancel the boxcar droop at cutoff).
  */
 #include "gyrokit/tfg.h"
@@ -107,9 +107,9 @@ static gk_real log_response(const gk_tfg_demod *d, gk_real frac_u, gk_real f_ove
 
 static void reseed(gk_tfg_demod *d)
 {
-    gk_real a = GK_TWO_PI * turns_signed(d->ph);
-    d->c = GK_COS(a);
-    d->s = GK_SIN(a);
+    gk_real a = GK_TWO_PI * turns_signed(d->ph_seg);
+    d->c0 = GK_COS(a);
+    d->s0 = GK_SIN(a);
 }
 
 static void design(gk_tfg_demod *d)
@@ -130,6 +130,7 @@ static void design(gk_tfg_demod *d)
         s->k = GK_R(2.0) * r + g;
         s->h = GK_R(1.0) / (GK_R(1.0) + GK_R(2.0) * r * g + g * g);
     }
+    d->nsec2 = ns;
     if (n % 2) {
         gk_tfg_section *s = &d->sec[ns++];
         s->second = 0;
@@ -143,12 +144,14 @@ static void design(gk_tfg_demod *d)
 static void clear_state(gk_tfg_demod *d)
 {
     int k;
-    d->ph = d->ph0;
+    d->ph_seg = d->ph0;
     reseed(d);
+    d->tr = GK_R(0.0);
+    d->ti = GK_R(0.0);
     d->acc_i = GK_R(0.0);
     d->acc_q = GK_R(0.0);
     d->blk_left = d->cfg.decim;
-    d->nco_left = GK_TFG_NCO_RESEED;
+    d->seg_off = 0u;
     for (k = 0; k < d->nsec; k++) {
         d->sec[k].s1[0] = d->sec[k].s1[1] = GK_R(0.0);
         d->sec[k].s2[0] = d->sec[k].s2[1] = GK_R(0.0);
@@ -172,6 +175,7 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
 {
     gk_tfg_demod t;
     gk_real fout;
+    uint32_t k;
     if (!d || !cfg) return GK_E_NULL;
     if (!gk_finite(cfg->fs_hz) || !gk_finite(cfg->f0_hz) || !gk_finite(cfg->phase_rad) ||
         !gk_finite(cfg->cutoff_hz) || !gk_finite(cfg->scale))
@@ -192,7 +196,17 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     t.ph0 = phase_offset(cfg->phase_rad);
     t.cr = GK_COS(GK_TWO_PI * turns_signed(t.inc));
     t.sr = GK_SIN(GK_TWO_PI * turns_signed(t.inc));
+    for (k = 0; k < GK_TFG_NCO_RESEED; k++) {
+        gk_real a = GK_TWO_PI * turns_signed(t.inc * (uint64_t)k);
+        t.wc[k] = GK_COS(a);
+        t.ws[k] = GK_SIN(a);
+    }
     t.gain = GK_R(2.0) * cfg->scale / (gk_real)cfg->decim;
+    /* NCO segment: a whole number of output blocks when D <= 64, so that segment ends never
+     * split a block (one mixing chunk per output) */
+    t.seg_len = cfg->decim <= GK_TFG_NCO_RESEED
+                    ? cfg->decim * (GK_TFG_NCO_RESEED / cfg->decim)
+                    : GK_TFG_NCO_RESEED;
     t.nsec = 0;
     design(&t);
     if (!gk_finite(t.sec[0].g) || !(t.sec[0].g > GK_R(0.0)) || !gk_finite(t.gain))
@@ -240,65 +254,57 @@ gk_status gk_tfg_demod_response(const gk_tfg_demod *d, gk_real f_hz, gk_real *ma
     return GK_OK;
 }
 
-/* Butterworth cascade on one decimated (rate, quad) pair. */
+/* Butterworth cascade on one decimated (rate, quad) pair: second-order TPT state-variable
+ * sections, then the first-order one when the order is odd. */
 static void lowpass(gk_tfg_demod *d, gk_real ui, gk_real uq, gk_real *yi, gk_real *yq)
 {
-    int k;
-    for (k = 0; k < d->nsec; k++) {
-        gk_tfg_section *s = &d->sec[k];
-        if (s->second) {
-            gk_real hi = (ui - s->k * s->s1[0] - s->s2[0]) * s->h;
-            gk_real hq = (uq - s->k * s->s1[1] - s->s2[1]) * s->h;
-            gk_real vi = s->g * hi, vq = s->g * hq;
-            gk_real bi = vi + s->s1[0], bq = vq + s->s1[1];
-            gk_real wi = s->g * bi, wq = s->g * bq;
-            s->s1[0] = bi + vi;
-            s->s1[1] = bq + vq;
-            ui = wi + s->s2[0];
-            uq = wq + s->s2[1];
-            s->s2[0] = ui + wi;
-            s->s2[1] = uq + wq;
-        } else {
-            gk_real vi = (ui - s->s1[0]) * s->h, vq = (uq - s->s1[1]) * s->h;
-            ui = vi + s->s1[0];
-            uq = vq + s->s1[1];
-            s->s1[0] = ui + vi;
-            s->s1[1] = uq + vq;
-        }
+    gk_tfg_section *s = d->sec;
+    gk_tfg_section *const end2 = d->sec + d->nsec2;
+    for (; s < end2; s++) {
+        const gk_real g = s->g, kk = s->k, h = s->h;
+        const gk_real a1 = s->s1[0], a2 = s->s2[0], b1 = s->s1[1], b2 = s->s2[1];
+        const gk_real hi = (ui - kk * a1 - a2) * h, hq = (uq - kk * b1 - b2) * h;
+        const gk_real vi = g * hi, vq = g * hq;
+        const gk_real pi = vi + a1, pq = vq + b1;
+        const gk_real wi = g * pi, wq = g * pq;
+        ui = wi + a2;
+        uq = wq + b2;
+        s->s1[0] = pi + vi;
+        s->s1[1] = pq + vq;
+        s->s2[0] = ui + wi;
+        s->s2[1] = uq + wq;
+    }
+    if (d->nsec > d->nsec2) {
+        const gk_real h = s->h, a1 = s->s1[0], b1 = s->s1[1];
+        const gk_real vi = (ui - a1) * h, vq = (uq - b1) * h;
+        ui = vi + a1;
+        uq = vq + b1;
+        s->s1[0] = ui + vi;
+        s->s1[1] = uq + vq;
     }
     *yi = ui;
     *yq = uq;
 }
 
-/* Accumulate m samples starting at the current phasor (internal or external reference). */
-static void accumulate(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const gk_real *rq,
-                       uint32_t m)
+/* One Horner step of the mixing sum: T <- T exp(-j w) + x (w = 2 pi f0/fs). */
+#define TFG_HORNER_STEP(xv)                                                                        \
+    do {                                                                                           \
+        const gk_real nr_ = tr * cr + ti * sr + (xv);                                              \
+        ti = ti * cr - tr * sr;                                                                    \
+        tr = nr_;                                                                                  \
+    } while (0)
+
+/* Add the Horner sum (tr, ti) to the accumulators: sum x exp(j theta) = exp(j theta_last) T,
+ * exp(j theta_last) = exp(j theta_seg) exp(j w (seg_off - 1)). */
+static void flush(gk_tfg_demod *d)
 {
-    gk_real ai = d->acc_i, aq = d->acc_q, c = d->c, s = d->s;
-    const gk_real cr = d->cr, sr = d->sr;
-    uint32_t j;
-    if (!ri) {
-        for (j = 0; j < m; j++) {
-            gk_real xv = x[j];
-            gk_real cn = c * cr - s * sr;
-            ai += xv * c;
-            aq += xv * s;
-            s = s * cr + c * sr;
-            c = cn;
-        }
-    } else {
-        for (j = 0; j < m; j++) {
-            gk_real cn = c * cr - s * sr;
-            ai += x[j] * ri[j];
-            if (rq) aq += x[j] * rq[j];
-            s = s * cr + c * sr;
-            c = cn;
-        }
-    }
-    d->acc_i = ai;
-    d->acc_q = aq;
-    d->c = c;
-    d->s = s;
+    const uint32_t e = d->seg_off - 1u;
+    const gk_real c0 = d->c0, s0 = d->s0, we = d->wc[e], wf = d->ws[e];
+    const gk_real er = c0 * we - s0 * wf, ei = s0 * we + c0 * wf;
+    d->acc_i += er * d->tr - ei * d->ti;
+    d->acc_q += er * d->ti + ei * d->tr;
+    d->tr = GK_R(0.0);
+    d->ti = GK_R(0.0);
 }
 
 static int sample_ok(const gk_real *x, const gk_real *ri, const gk_real *rq, uint32_t j)
@@ -309,13 +315,59 @@ static int sample_ok(const gk_real *x, const gk_real *ri, const gk_real *rq, uin
     return 1;
 }
 
+/* External-reference mixing of m samples straight into the accumulators. */
+static void mix_ext(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const gk_real *rq,
+                    uint32_t m)
+{
+    gk_real ai = d->acc_i, aq = d->acc_q;
+    uint32_t j;
+    for (j = 0; j < m; j++) ai += x[j] * ri[j];
+    if (rq)
+        for (j = 0; j < m; j++) aq += x[j] * rq[j];
+    d->acc_i = ai;
+    d->acc_q = aq;
+}
+
+/* Produce one output from the accumulators. */
+static void emit(gk_tfg_demod *d, int no_quad, gk_real *rate, gk_real *quad, size_t k)
+{
+    gk_real yi, yq;
+    lowpass(d, d->acc_i * d->gain, d->acc_q * d->gain, &yi, &yq);
+    if (no_quad) yq = (gk_real)NAN;
+    if (rate) rate[k] = yi;
+    if (quad) quad[k] = yq;
+    d->acc_i = GK_R(0.0);
+    d->acc_q = GK_R(0.0);
+}
+
+/* Horner-mix m samples into (*ptr, *pti); returns 0 if the sum became non-finite. The
+ * operation sequence per sample is fixed, so results never depend on block splitting. */
+static int horner(const gk_real *x, uint32_t m, gk_real cr, gk_real sr, gk_real *ptr,
+                  gk_real *pti)
+{
+    gk_real tr = *ptr, ti = *pti;
+    const gk_real *xp = x;
+    const gk_real *const xe = x + (m & ~1u);
+    while (xp < xe) {
+        TFG_HORNER_STEP(xp[0]);
+        TFG_HORNER_STEP(xp[1]);
+        xp += 2;
+    }
+    if (m & 1u) TFG_HORNER_STEP(xp[0]);
+    *ptr = tr;
+    *pti = ti;
+    /* (a - a) + (b - b) is 0 for finite a, b and NaN otherwise (never overflows) */
+    return (tr - tr) + (ti - ti) == GK_R(0.0);
+}
+
 static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const gk_real *rq,
                      size_t n, gk_real *rate, gk_real *quad, size_t cap, size_t *n_out,
                      size_t *n_used)
 {
     size_t i = 0, nout = 0, want;
     gk_status st = GK_OK;
-    const uint32_t D = d->cfg.decim;
+    const uint32_t D = d->cfg.decim, L = d->seg_len;
+    const gk_real cr = d->cr, sr = d->sr;
     /* outputs this block completes */
     want = (n >= d->blk_left) ? 1u + (n - d->blk_left) / D : 0u;
     if (want > cap) {
@@ -323,41 +375,54 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
         if (n_used) *n_used = 0;
         return GK_E_BUFFER;
     }
+    /* the Horner sum is anchored at the last sample it consumed: flush it before mixing
+     * externally referenced samples in between */
+    if (ri && (d->tr != GK_R(0.0) || d->ti != GK_R(0.0))) flush(d);
     while (i < n) {
-        uint32_t m = d->blk_left < d->nco_left ? d->blk_left : d->nco_left;
-        gk_real si = d->acc_i, sq = d->acc_q, sc = d->c, ss = d->s;
+        uint32_t m = L - d->seg_off;
+        if (d->blk_left < m) m = d->blk_left;
         if ((size_t)m > n - i) m = (uint32_t)(n - i);
-        accumulate(d, x + i, ri ? ri + i : NULL, rq ? rq + i : NULL, m);
-        if (!gk_finite(d->acc_i) || !gk_finite(d->acc_q)) {
-            uint32_t j = 0;
-            d->acc_i = si;
-            d->acc_q = sq;
-            d->c = sc;
-            d->s = ss;
-            while (j < m && sample_ok(x + i, ri ? ri + i : NULL, rq ? rq + i : NULL, j)) j++;
-            st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
-            if (st == GK_E_OVERFLOW) j = 0;
-            m = j; /* consume the good prefix (if any), then stop */
-            if (m > 0u) accumulate(d, x + i, ri ? ri + i : NULL, rq ? rq + i : NULL, m);
+        if (!ri) {
+            gk_real tr = d->tr, ti = d->ti;
+            if (!horner(x + i, m, cr, sr, &tr, &ti)) {
+                uint32_t j = 0;
+                tr = d->tr;
+                ti = d->ti;
+                while (j < m && gk_finite(x[i + j])) j++;
+                st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
+                m = (st == GK_E_OVERFLOW) ? 0u : j; /* consume the good prefix, then stop */
+                (void)horner(x + i, m, cr, sr, &tr, &ti);
+            }
+            d->tr = tr;
+            d->ti = ti;
+        } else {
+            const gk_real si = d->acc_i, sq = d->acc_q;
+            mix_ext(d, x + i, ri + i, rq ? rq + i : NULL, m);
+            if (!gk_finite(d->acc_i) || !gk_finite(d->acc_q)) {
+                uint32_t j = 0;
+                d->acc_i = si;
+                d->acc_q = sq;
+                while (j < m && sample_ok(x + i, ri + i, rq ? rq + i : NULL, j)) j++;
+                st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
+                m = (st == GK_E_OVERFLOW) ? 0u : j;
+                if (m > 0u) mix_ext(d, x + i, ri + i, rq ? rq + i : NULL, m);
+            }
         }
         i += m;
         d->blk_left -= m;
-        d->nco_left -= m;
-        d->ph += d->inc * (uint64_t)m;
-        if (d->nco_left == 0u) {
-            reseed(d);
-            d->nco_left = GK_TFG_NCO_RESEED;
-        }
-        if (d->blk_left == 0u) {
-            gk_real yi, yq;
-            lowpass(d, d->acc_i * d->gain, d->acc_q * d->gain, &yi, &yq);
-            if (ri && !rq) yq = (gk_real)NAN;
-            if (rate) rate[nout] = yi;
-            if (quad) quad[nout] = yq;
-            nout++;
-            d->acc_i = GK_R(0.0);
-            d->acc_q = GK_R(0.0);
-            d->blk_left = D;
+        d->seg_off += m;
+        if (m > 0u && (d->blk_left == 0u || d->seg_off == L)) {
+            if (!ri) flush(d);
+            if (d->seg_off == L) {
+                d->ph_seg += d->inc * (uint64_t)L;
+                d->seg_off = 0u;
+                reseed(d);
+            }
+            if (d->blk_left == 0u) {
+                emit(d, ri && !rq, rate, quad, nout);
+                nout++;
+                d->blk_left = D;
+            }
         }
         if (st != GK_OK) break;
     }

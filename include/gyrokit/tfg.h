@@ -10,10 +10,14 @@
  *
  *  1. Sample n is taken at t_n = n/fs, n = 0, 1, ... counted from init/reset.
  *  2. Reference (internal NCO): theta[n] = 2*pi*f0*n/fs + phase, r_i = cos(theta),
- *     r_q = sin(theta). The phase is an exact 64-bit fixed-point accumulator (turns); a
- *     recursive rotator produces cos/sin between re-seeds from the accumulator every
- *     GK_TFG_NCO_RESEED samples, so the phase never drifts (the accumulator's frequency error
- *     is below 2^-64 turns per sample, 3e-11 turns over 1e9 samples).
+ *     r_q = sin(theta). The phase is an exact 64-bit fixed-point accumulator (turns), so it
+ *     never drifts (frequency error below 2^-64 turns per sample: 3e-11 turns over 1e9
+ *     samples). Samples are mixed in segments of at most GK_TFG_NCO_RESEED samples (a whole
+ *     number of output blocks when D <= 64): the segment's start phasor comes from libm
+ *     cos/sin of the accumulator, and inside a segment the mixing sum is a complex Horner
+ *     recursion T <- T e^{-jw} + x[n], rotated at each output/segment end by the segment
+ *     phasor times e^{jkw} (init-time libm table). No rounding error is carried from one
+ *     segment to the next, and results do not depend on how the caller splits its blocks.
  *  3. Mixing: p[n] = 2*x[n]*r_i[n], q[n] = 2*x[n]*r_q[n].
  *  4. Low-pass, two stages (see tools/docs/tfg-demod.md for the exact response):
  *     a. integrate-and-dump over D input samples (boxcar mean of samples kD .. kD+D-1);
@@ -100,16 +104,20 @@ typedef struct gk_tfg_section {
 typedef struct gk_tfg_demod {
     uint32_t magic;
     gk_tfg_demod_config cfg;
-    uint64_t ph;       /**< phase of the next sample, turns * 2^64 */
-    uint64_t ph0;      /**< phase at n = 0 */
+    uint64_t ph0;      /**< phase at n = 0, turns * 2^64 */
+    uint64_t ph_seg;   /**< phase of the first sample of the current NCO segment */
     uint64_t inc;      /**< phase increment per sample, turns * 2^64 */
-    gk_real c, s;      /**< rotator: cos/sin of the next sample's phase */
-    gk_real cr, sr;    /**< rotator increment cos/sin(2*pi*f0/fs) */
+    gk_real c0, s0;    /**< cos/sin of ph_seg (libm, re-computed every segment) */
+    gk_real cr, sr;    /**< cos/sin(2*pi*f0/fs) */
+    gk_real wc[GK_TFG_NCO_RESEED], ws[GK_TFG_NCO_RESEED]; /**< cos/sin(k*2*pi*f0/fs) */
+    gk_real tr, ti;    /**< Horner mixing sum since the last flush, anchored at its last sample */
     gk_real acc_i, acc_q; /**< integrate-and-dump accumulators */
     gk_real gain;      /**< 2*scale/D */
     uint32_t blk_left; /**< samples missing to the next output */
-    uint32_t nco_left; /**< samples until the next rotator re-seed */
-    int nsec;
+    uint32_t seg_off;  /**< offset of the next sample in the current NCO segment */
+    uint32_t seg_len;  /**< NCO segment length: D*floor(64/D) for D <= 64, else 64 */
+    int nsec;          /**< number of sections (second-order ones first) */
+    int nsec2;         /**< number of second-order sections */
     gk_tfg_section sec[(GK_TFG_ORDER_MAX + 1) / 2];
 } gk_tfg_demod;
 
