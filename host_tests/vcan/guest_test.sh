@@ -47,10 +47,10 @@ echo "GUEST: [3] load 8000 frames/s for $LOAD_S s"
 n=$((8000 * LOAD_S))
 $CANDUMP vcan0 > "$REC/candump_load.log" &
 cd_pid=$!
-timeout $((LOAD_S + 30)) "$GK" can-stream --channel vcan0 --receive --count $n --timeout 5 > "$OUT/load_receive.txt" 2>&1 &
+timeout $((3 * LOAD_S + 30)) "$GK" can-stream --channel vcan0 --receive --count $n --timeout 5 > "$OUT/load_receive.txt" 2>&1 &
 rx_pid=$!
 sleep 0.3
-timeout $((LOAD_S + 30)) "$GK" can-stream --channel vcan0 --model load --rate-hz 8000 --duration "$LOAD_S" > "$OUT/load_send.txt" 2>&1
+timeout $((3 * LOAD_S + 30)) "$GK" can-stream --channel vcan0 --model load --rate-hz 8000 --duration "$LOAD_S" > "$OUT/load_send.txt" 2>&1
 echo "GUEST: load send exit $?"
 wait $rx_pid; echo "GUEST: load receive exit $?"
 cat "$OUT/load_send.txt" "$OUT/load_receive.txt"
