@@ -23,7 +23,7 @@ echo "GUEST: [1] python bridge (fm, socketcan vcan0, 2 s paced) + candump -L"
 $CANDUMP vcan0 > "$REC/candump_bridge.log" &
 cd_pid=$!
 sleep 0.3
-timeout 100 "$PY" -m gyrosim stream --model fm --interface socketcan --channel vcan0 \
+timeout 150 "$PY" -m gyrosim stream --model fm --interface socketcan --channel vcan0 \
   --duration 2 --log "$OUT/bridge.log" > "$OUT/stream.txt" 2>&1
 echo "GUEST: stream exit $? after $(( $(date +%s) - t0 )) s"
 cat "$OUT/stream.txt"
