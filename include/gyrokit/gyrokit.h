@@ -5,4 +5,5 @@
 #include "gyrokit/fm.h"
 #include "gyrokit/frame.h"
 #include "gyrokit/tfg.h"
+#include "gyrokit/cvg.h"
 #endif

@@ -1,0 +1,441 @@
+/* test_cvg.c - CVG ring propagator: closed forms, Bryan precession, regimes, rate steps, bad input.
+ *
+ * Independent checks used here (none of them calls the code under test for expected values):
+ *  - a plain RK4 on the component form eq. (1) in double with small steps (reference for the
+ *    sign of the Coriolis terms and for the impulse at rate steps);
+ *  - closed forms written out in the test (cos/cosh/linear for constant q);
+ *  - a plain RK4 on y'' + q(t) y = 0 in double (reference for the linear-rate segments).
+ * Tolerances: double build ~1e-9 where RK4 (global error ~ (w dt)^4 w T / 120 < 1e-11 for the
+ * steps below) is the reference; float build ~ 1e3 float eps, for segments with h*w <= 10. */
+#include <math.h>
+#include <string.h>
+
+#include "gyrokit/cvg.h"
+#include "unity.h"
+
+void setUp(void) {}
+void tearDown(void) {}
+
+#if GK_REAL_IS_FLOAT
+#define TOL_RK 2e-4    /* float: ~1e3 eps over a few segments, + rounding of inputs */
+#define TOL_CLOSED 2e-5
+#else
+#define TOL_RK 1e-9    /* RK4 reference error < 1e-11; margin for the reference itself */
+#define TOL_CLOSED 1e-12
+#endif
+
+#define TEST_PI 3.14159265358979323846
+static const double K0 = -0.8;
+static double om0(void) { return 6.0 / sqrt(5.0); }
+
+/* ---- reference: RK4 on eq. (1) with a rate function W(t), W'(t) ---- */
+typedef struct {
+    double K, om;
+    double t0, t1, w0, w1; /* W linear from w0 at t0 to w1 at t1, constant outside */
+} rate_lin;
+
+/* on one piece the rate is the formula w0 + wd (t - t0) (no clamping: each RK4 run covers one
+ * smooth piece, so the kinks of W fall on step boundaries with one-sided derivatives) */
+static void rate_eval(const rate_lin *r, double t, double *w, double *wd)
+{
+    *wd = (r->w1 - r->w0) / (r->t1 - r->t0);
+    *w = r->w0 + *wd * (t - r->t0);
+}
+
+static void set_piece(rate_lin *r, double t0, double t1, double w0, double w1)
+{
+    r->K = K0;
+    r->om = 6.0 / sqrt(5.0);
+    r->t0 = t0;
+    r->t1 = t1;
+    r->w0 = w0;
+    r->w1 = w1;
+}
+
+static void rhs1(const rate_lin *r, double t, const double s[4], double d[4])
+{
+    double W, Wd;
+    rate_eval(r, t, &W, &Wd);
+    d[0] = s[2];
+    d[1] = s[3];
+    d[2] = -(r->om * r->om - W * W) * s[0] - 2.0 * r->K * W * s[3] - r->K * Wd * s[1];
+    d[3] = -(r->om * r->om - W * W) * s[1] + 2.0 * r->K * W * s[2] + r->K * Wd * s[0];
+}
+
+/* integrate eq. (1) from ta to tb with n RK4 steps */
+static void rk4_eq1(const rate_lin *r, double ta, double tb, int n, double s[4])
+{
+    double dt = (tb - ta) / n, k1[4], k2[4], k3[4], k4[4], tmp[4];
+    int i, j;
+    for (i = 0; i < n; i++) {
+        double t = ta + i * dt;
+        rhs1(r, t, s, k1);
+        for (j = 0; j < 4; j++) tmp[j] = s[j] + 0.5 * dt * k1[j];
+        rhs1(r, t + 0.5 * dt, tmp, k2);
+        for (j = 0; j < 4; j++) tmp[j] = s[j] + 0.5 * dt * k2[j];
+        rhs1(r, t + 0.5 * dt, tmp, k3);
+        for (j = 0; j < 4; j++) tmp[j] = s[j] + dt * k3[j];
+        rhs1(r, t + dt, tmp, k4);
+        for (j = 0; j < 4; j++) s[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+    }
+}
+
+/* RK4 on y'' + q y = 0, q = om^2 - (1-K^2) W^2, W linear w0->w1 on [0,h]; returns Phi */
+static void rk4_phi(double K, double om, double h, double w0, double w1, int n, double P[4])
+{
+    double kap = 1.0 - K * K, dt = h / n;
+    int col, i;
+    for (col = 0; col < 2; col++) {
+        double y = col == 0 ? 1.0 : 0.0, v = col == 0 ? 0.0 : 1.0;
+        for (i = 0; i < n; i++) {
+            double t = i * dt, W;
+            double qa, qm, qb, k1y, k1v, k2y, k2v, k3y, k3v, k4y, k4v;
+            W = w0 + (w1 - w0) * t / h;
+            qa = om * om - kap * W * W;
+            W = w0 + (w1 - w0) * (t + 0.5 * dt) / h;
+            qm = om * om - kap * W * W;
+            W = w0 + (w1 - w0) * (t + dt) / h;
+            qb = om * om - kap * W * W;
+            k1y = v;
+            k1v = -qa * y;
+            k2y = v + 0.5 * dt * k1v;
+            k2v = -qm * (y + 0.5 * dt * k1y);
+            k3y = v + 0.5 * dt * k2v;
+            k3v = -qm * (y + 0.5 * dt * k2y);
+            k4y = v + dt * k3v;
+            k4v = -qb * (y + dt * k3y);
+            y += dt / 6.0 * (k1y + 2 * k2y + 2 * k3y + k4y);
+            v += dt / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
+        }
+        P[col] = y;
+        P[2 + col] = v;
+    }
+}
+
+static gk_cvg make(double w0, const double x0d[4])
+{
+    gk_cvg s;
+    gk_cvg_config cfg;
+    gk_real x0[4];
+    int i;
+    memset(&s, 0, sizeof s);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_config_default(&cfg));
+    for (i = 0; i < 4; i++) x0[i] = (gk_real)x0d[i];
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s, &cfg, (gk_real)0.0, x0, (gk_real)w0));
+    return s;
+}
+
+/* Constant rate: the closed form of eq. (1), x = A(KWt/2) y, y_i = cos/sin, derived by hand:
+ * y(0) = x(0), y'(0) = x'(0) - K W J x(0). */
+static void test_constant_rate_closed_form(void)
+{
+    const double x0[4] = {0.7, -0.2, 0.3, 0.1};
+    const double W = 0.9, hs[5] = {0.05, 0.4, 1.3, 2.9, 0.01};
+    gk_cvg s = make(W, x0);
+    double kap = 1.0 - K0 * K0, nu = sqrt(om0() * om0() - kap * W * W), t = 0.0;
+    double y0[2], yd0[2];
+    int k;
+    y0[0] = x0[0];
+    y0[1] = x0[1];
+    yd0[0] = x0[2] + K0 * W * x0[1];
+    yd0[1] = x0[3] - K0 * W * x0[0];
+    for (k = 0; k < 25; k++) {
+        gk_real x[4];
+        double g, y[2], yd[2], e[4], v1, v2;
+        int i;
+        t += hs[k % 5];
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, (gk_real)hs[k % 5], (gk_real)W));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get(&s, x));
+        for (i = 0; i < 2; i++) {
+            y[i] = cos(nu * t) * y0[i] + sin(nu * t) / nu * yd0[i];
+            yd[i] = -nu * sin(nu * t) * y0[i] + cos(nu * t) * yd0[i];
+        }
+        g = 0.5 * K0 * W * t;
+        v1 = yd[0] - K0 * W * y[1];
+        v2 = yd[1] + K0 * W * y[0];
+        e[0] = cos(2 * g) * y[0] - sin(2 * g) * y[1];
+        e[1] = sin(2 * g) * y[0] + cos(2 * g) * y[1];
+        e[2] = cos(2 * g) * v1 - sin(2 * g) * v2;
+        e[3] = sin(2 * g) * v1 + cos(2 * g) * v2;
+        /* relative to the state size (~1 here) */
+        for (i = 0; i < 4; i++) TEST_ASSERT_DOUBLE_WITHIN(TOL_CLOSED * 50, e[i], (double)x[i]);
+    }
+}
+
+/* The closed form above is itself checked against a direct RK4 of the component form eq. (1)
+ * (this is what pins the sign of the Coriolis terms: with J of eq. (4) the error is O(1)). */
+static void test_constant_and_linear_rate_vs_rk4_eq1(void)
+{
+    const double x0[4] = {1.0, 0.0, 0.0, 0.0};
+    rate_lin r;
+    double s4[4];
+    gk_cvg s = make(0.4, x0);
+    gk_real x[4];
+    int i;
+    /* W = 0.4 on [0,2], linear 0.4 -> 2.5 on [2,5], constant 2.5 on [5,6] (no jumps) */
+    memcpy(s4, x0, sizeof s4);
+    set_piece(&r, 0.0, 2.0, 0.4, 0.4);
+    rk4_eq1(&r, 0.0, 2.0, 20000, s4);
+    set_piece(&r, 2.0, 5.0, 0.4, 2.5);
+    rk4_eq1(&r, 2.0, 5.0, 30000, s4);
+    set_piece(&r, 5.0, 6.0, 2.5, 2.5);
+    rk4_eq1(&r, 5.0, 6.0, 10000, s4);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, (gk_real)2.0, (gk_real)0.4));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step_linear(&s, (gk_real)1.0, (gk_real)0.4, (gk_real)1.1));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step_linear(&s, (gk_real)2.0, (gk_real)1.1, (gk_real)2.5));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, (gk_real)1.0, (gk_real)2.5));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get(&s, x));
+    for (i = 0; i < 4; i++) TEST_ASSERT_DOUBLE_WITHIN(TOL_RK, s4[i], (double)x[i]);
+}
+
+/* Bryan precession: for constant W the pattern angle on the ring (comoving velocity) is
+ * gamma = (K/2) W t exactly, for a release from rest: y = (cos nu t, -K W sin(nu t)/nu) has
+ * S_y = 0, so theta = gamma (mod pi/2). Quadrature Q = -2 K W / nu, E = 1 + (K W/nu)^2. */
+static void test_bryan_precession(void)
+{
+    const double x0[4] = {1.0, 0.0, 0.0, 0.0};
+    const double W = 0.37;
+    gk_cvg s = make(W, x0);
+    double nu = sqrt(om0() * om0() - (1.0 - K0 * K0) * W * W), t = 0.0;
+    int k;
+    for (k = 1; k <= 40; k++) {
+        gk_cvg_wave wv;
+        double th, d, h = 0.25 + 0.05 * (k % 3);
+        t += h;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, (gk_real)h, (gk_real)W));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_wave_params(&s, GK_CVG_WAVE_COMOVING, 0, &wv));
+        th = 0.5 * K0 * W * t;
+        d = (double)wv.theta - th;
+        d -= (TEST_PI / 2) * floor(d / (TEST_PI / 2) + 0.5); /* pattern period on the ring: pi/2 */
+        TEST_ASSERT_DOUBLE_WITHIN(GK_REAL_IS_FLOAT ? 2e-5 : 1e-12, 0.0, d);
+        TEST_ASSERT_DOUBLE_WITHIN(GK_REAL_IS_FLOAT ? 2e-5 : 1e-12, -2.0 * K0 * W / nu, (double)wv.Q);
+        TEST_ASSERT_DOUBLE_WITHIN(GK_REAL_IS_FLOAT ? 2e-5 : 1e-12,
+                                  1.0 + (K0 * W / nu) * (K0 * W / nu), (double)wv.E);
+    }
+    /* the precession rate: 10 rad of integrated rate turn the pattern by K/2*10 = -4 rad,
+     * against the ring rotation (K < 0): the Bryan factor of the n = 2 ring is 0.4 */
+}
+
+/* B0 in the three regimes against the closed forms (and det Phi = 1). */
+static void test_b0_regimes(void)
+{
+    gk_cvg_config cfg;
+    const double om = om0(), kap = 1.0 - K0 * K0, wc = om / sqrt(kap);
+    const double Ws[3] = {1.0, 6.0, 0.0};
+    const double hs[4] = {1e-3, 0.3, 3.0, 20.0};
+    int i, j, k;
+    gk_cvg_config_default(&cfg);
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 4; j++) {
+            double W = i < 2 ? Ws[i] : wc, h = hs[j] / om, q = om * om - kap * W * W;
+            double e[4], nrm;
+            gk_real P[4];
+            gk_cvg_info info;
+            if (i == 2) q = 0.0; /* wc rounded: q is ~1e-16 w^2; the test uses the limit */
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_phi(&cfg, (gk_real)h, (gk_real)W, (gk_real)W, P,
+                                                    &info));
+            if (q > 0) {
+                double nu = sqrt(q);
+                e[0] = cos(nu * h); e[1] = sin(nu * h) / nu; e[2] = -nu * sin(nu * h); e[3] = e[0];
+            } else if (q < 0) {
+                double la = sqrt(-q);
+                e[0] = cosh(la * h); e[1] = sinh(la * h) / la; e[2] = la * sinh(la * h); e[3] = e[0];
+            } else {
+                e[0] = 1.0; e[1] = h; e[2] = 0.0; e[3] = 1.0;
+            }
+            /* size of the solution: scale velocities by 1/om */
+            nrm = fabs(e[0]) + fabs(e[1]) * om + fabs(e[2]) / om + fabs(e[3]);
+            {
+                double tol = (GK_REAL_IS_FLOAT ? 2e-5 : 1e-12) * nrm;
+                if (i == 2) tol += (GK_REAL_IS_FLOAT ? 1e-6 : 1e-14) * (om * h) * (om * h) * nrm;
+                TEST_ASSERT_DOUBLE_WITHIN(tol, e[0], (double)P[0]);
+                TEST_ASSERT_DOUBLE_WITHIN(tol / om, e[1], (double)P[1]);
+                TEST_ASSERT_DOUBLE_WITHIN(tol * om, e[2], (double)P[2]);
+                TEST_ASSERT_DOUBLE_WITHIN(tol, e[3], (double)P[3]);
+            }
+            for (k = 0; k < 1; k++) {
+                double det = (double)P[0] * P[3] - (double)P[1] * P[2];
+                TEST_ASSERT_DOUBLE_WITHIN((GK_REAL_IS_FLOAT ? 1e-5 : 1e-13) * nrm * nrm, 1.0, det);
+            }
+        }
+    }
+}
+
+/* B1 below, across and above the critical rate against RK4 on y'' + q y = 0 (dt*w ~ 1e-3). */
+static void test_b1_regimes(void)
+{
+    gk_cvg_config cfg;
+    const double om = om0();
+    const double cases[][3] = {
+        /* h*w, W0, W1 */
+        {1.0, 0.5, 0.7},   {10.0, 0.0, 2.0}, {10.0, 4.0, 5.0}, {5.0, 5.0, 6.0},
+        {10.0, -3.0, 3.0}, {3.0, 4.47, 4.48}, {20.0, 0.2, 0.25}, {1e-2, 1.0, 30.0},
+    };
+    unsigned i;
+    gk_cvg_config_default(&cfg);
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        double h = cases[i][0] / om, E[4], nrm;
+        gk_real P[4];
+        int n = (int)(cases[i][0] * 2000.0) + 100;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_phi(&cfg, (gk_real)h, (gk_real)cases[i][1],
+                                                (gk_real)cases[i][2], P, NULL));
+        rk4_phi(K0, om, h, cases[i][1], cases[i][2], n, E);
+        nrm = fabs(E[0]) + fabs(E[1]) * om + fabs(E[2]) / om + fabs(E[3]);
+        {
+            double tol = (GK_REAL_IS_FLOAT ? 2e-5 : 1e-10) * nrm;
+            TEST_ASSERT_DOUBLE_WITHIN(tol, E[0], (double)P[0]);
+            TEST_ASSERT_DOUBLE_WITHIN(tol / om, E[1], (double)P[1]);
+            TEST_ASSERT_DOUBLE_WITHIN(tol * om, E[2], (double)P[2]);
+            TEST_ASSERT_DOUBLE_WITHIN(tol, E[3], (double)P[3]);
+        }
+    }
+}
+
+/* Rate step: the x-velocity jumps by K dW J x; a steep smooth ramp (RK4 on eq. 1) converges to
+ * the stepwise solution (difference O(ramp width)); without the impulse it would be O(K dW). */
+static void test_rate_step_impulse(void)
+{
+    const double x0[4] = {1.0, 0.0, 0.0, 0.0};
+    const double Wa = 0.5, Wb = 1.5, eps = 1e-4;
+    gk_cvg s = make(Wa, x0);
+    gk_real xb[4], xa[4];
+    rate_lin r;
+    double s4[4];
+    int i;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, (gk_real)1.0, (gk_real)Wa));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get(&s, xb));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get_after(&s, (gk_real)Wb, xa));
+    /* jump: v += K (Wb - Wa) J x, J x = (-x2, x1) */
+    TEST_ASSERT_DOUBLE_WITHIN(TOL_CLOSED * 10, (double)xb[2] - K0 * (Wb - Wa) * (double)xb[1],
+                              (double)xa[2]);
+    TEST_ASSERT_DOUBLE_WITHIN(TOL_CLOSED * 10, (double)xb[3] + K0 * (Wb - Wa) * (double)xb[0],
+                              (double)xa[3]);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, (gk_real)1.0, (gk_real)Wb));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get(&s, xa));
+    /* ramp of width eps centred on the step time 1 */
+    memcpy(s4, x0, sizeof s4);
+    set_piece(&r, 0.0, 1.0, Wa, Wa);
+    rk4_eq1(&r, 0.0, 1.0 - 0.5 * eps, 20000, s4);
+    set_piece(&r, 1.0 - 0.5 * eps, 1.0 + 0.5 * eps, Wa, Wb);
+    rk4_eq1(&r, 1.0 - 0.5 * eps, 1.0 + 0.5 * eps, 200, s4);
+    set_piece(&r, 1.0, 2.0, Wb, Wb);
+    rk4_eq1(&r, 1.0 + 0.5 * eps, 2.0, 20000, s4);
+    /* a centred ramp differs from the step by O(eps^2) in timing; the residual is dominated by
+     * O(eps * |dW| * |x|) inside the ramp ~ 1e-4 at most; without the impulse the error is
+     * K dW |x| ~ 0.8 */
+    for (i = 0; i < 4; i++) TEST_ASSERT_DOUBLE_WITHIN(2e-4, s4[i], (double)xa[i]);
+}
+
+/* eval inside the last segment equals a propagation over the shorter segment */
+static void test_eval_inside_segment(void)
+{
+    const double x0[4] = {0.3, 0.8, -0.5, 0.2};
+    gk_cvg s = make(0.2, x0), s2;
+    gk_real xe[4], xs[4];
+    int i;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step_linear(&s, (gk_real)1.5, (gk_real)0.2, (gk_real)1.0));
+    s2 = s;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step_linear(&s, (gk_real)2.0, (gk_real)1.0, (gk_real)3.0));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_eval(&s, (gk_real)0.8, xe));
+    /* same segment, cut at 0.8: rate there 1.0 + 2.0*0.8/2.0 = 1.8 */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step_linear(&s2, (gk_real)0.8, (gk_real)1.0, (gk_real)1.8));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get(&s2, xs));
+    for (i = 0; i < 4; i++) TEST_ASSERT_DOUBLE_WITHIN(TOL_CLOSED * 100, (double)xs[i], (double)xe[i]);
+    /* ends of the segment */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_eval(&s, (gk_real)2.0, xe));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get(&s, xs));
+    for (i = 0; i < 4; i++) TEST_ASSERT_EQUAL_MEMORY(&xs[i], &xe[i], sizeof xs[i]);
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_eval(&s, (gk_real)2.5, xe));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_eval(&s, (gk_real)-0.1, xe));
+}
+
+static void test_bad_input(void)
+{
+    const double x0[4] = {1.0, 0.0, 0.0, 0.0};
+    gk_cvg s = make(0.0, x0), copy, un;
+    gk_cvg_config cfg;
+    gk_real x[4], nanv = (gk_real)NAN, inf = (gk_real)INFINITY, P[4];
+    gk_real x0r[4] = {1, 0, 0, 0};
+    gk_cvg_wave wv;
+    gk_cvg_config_default(&cfg);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, (gk_real)0.5, (gk_real)0.3));
+    copy = s;
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_step(NULL, (gk_real)1, (gk_real)0));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_step(&s, nanv, (gk_real)0));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_step(&s, (gk_real)1, inf));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_step_linear(&s, (gk_real)1, (gk_real)0, nanv));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_step(&s, (gk_real)0, (gk_real)0));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_step(&s, (gk_real)-1, (gk_real)0));
+    /* exact solution overflows: rate far above critical over a long segment */
+    TEST_ASSERT_EQUAL_INT(GK_E_OVERFLOW, gk_cvg_step(&s, (gk_real)100, (gk_real)50));
+    TEST_ASSERT_EQUAL_INT(GK_E_OVERFLOW, gk_cvg_step_linear(&s, (gk_real)100, (gk_real)30, (gk_real)50));
+    /* needs more than GK_CVG_MAX_SUBSTEPS Taylor sub-steps (turning point, very long) */
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_step_linear(&s, (gk_real)1e5, (gk_real)4.3, (gk_real)4.472));
+    TEST_ASSERT_EQUAL_MEMORY(&copy, &s, sizeof s); /* state unchanged by every error */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, (gk_real)0.5, (gk_real)0.3)); /* still usable */
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_get(&s, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_get_after(&s, nanv, x));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_eval(&s, nanv, x));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_wave_params(&s, 7, 0, &wv));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_wave_params(&s, GK_CVG_WAVE_PICKOFF, (gk_real)-1, &wv));
+    /* uninitialised instance */
+    memset(&un, 0xA5, sizeof un);
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_step(&un, (gk_real)1, (gk_real)0));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_get(&un, x));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_eval(&un, (gk_real)0, x));
+    /* init: bad config and bad initial state */
+    cfg.K = (gk_real)1.5;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_cvg_init(&un, &cfg, 0, x0r, 0));
+    cfg.K = (gk_real)-0.8;
+    cfg.omega = 0;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_cvg_init(&un, &cfg, 0, x0r, 0));
+    cfg.omega = nanv;
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_init(&un, &cfg, 0, x0r, 0));
+    gk_cvg_config_default(&cfg);
+    x0r[2] = inf;
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_init(&un, &cfg, 0, x0r, 0));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_init(&un, NULL, 0, x0r, 0));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_step(&un, (gk_real)1, (gk_real)0));
+    /* a fresh instance has no segment for eval */
+    x0r[2] = 0;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&un, &cfg, 0, x0r, 0));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_eval(&un, (gk_real)0, x));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_phi(&cfg, (gk_real)0, 0, 0, P, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_phi(&cfg, (gk_real)1, 0, 0, NULL, NULL));
+}
+
+/* gamma stays reduced and compensated: 1e5 segments with a constant rate give the pattern
+ * angle K W t / 2 mod pi/2 to rounding of the accumulated time (comoving, release from rest) */
+static void test_gamma_long_run(void)
+{
+    const double x0[4] = {1.0, 0.0, 0.0, 0.0};
+    const double W = 1.25, h = 0.0625; /* h exact in binary: t = k*h exactly */
+    gk_cvg s = make(W, x0);
+    gk_cvg_wave wv;
+    double t, th, d;
+    int k;
+    for (k = 0; k < 100000; k++) TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, (gk_real)h, (gk_real)W));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_wave_params(&s, GK_CVG_WAVE_COMOVING, 0, &wv));
+    t = 100000 * h;
+    th = 0.5 * (double)(gk_real)K0 * W * t; /* K as stored (float build: K rounded) */
+    d = (double)wv.theta - th;
+    d -= (TEST_PI / 2) * floor(d / (TEST_PI / 2) + 0.5);
+    /* per-segment rounding of gamma's increment (~eps * 0.04) and of the reduction, compensated:
+     * the error stays at a few eps * |gamma| ~ 1e-12 (double) */
+    TEST_ASSERT_DOUBLE_WITHIN(GK_REAL_IS_FLOAT ? 5e-3 : 1e-10, 0.0, d);
+}
+
+int main(void)
+{
+    UNITY_BEGIN();
+    RUN_TEST(test_constant_rate_closed_form);
+    RUN_TEST(test_constant_and_linear_rate_vs_rk4_eq1);
+    RUN_TEST(test_bryan_precession);
+    RUN_TEST(test_b0_regimes);
+    RUN_TEST(test_b1_regimes);
+    RUN_TEST(test_rate_step_impulse);
+    RUN_TEST(test_eval_inside_segment);
+    RUN_TEST(test_bad_input);
+    RUN_TEST(test_gamma_long_run);
+    return UNITY_END();
+}

@@ -1,0 +1,325 @@
+/*
+ * cvg.c - CVG ring propagator state: initial conditions, segment steps, read-outs.
+ *
+ * State: y, y' (rotating frame x = A(gamma) y) and gamma = (K/2) * integral of W, reduced mod
+ * pi and kept as an unevaluated sum g_hi + g_lo. Initial conditions from x = A y at gamma = 0:
+ *   y = x,  y' = x' - K W J x,  i.e. y1' = x1' + K W x2,  y2' = x2' - K W x1.
+ * Read-out: x = A y,  x' = A (y' + K W J y).
+ */
+#include "cvg_int.h"
+
+/* pi split for exact reduction (Cody-Waite): PI1 has few significant bits so k*PI1 is exact. */
+#ifdef GK_REAL_FLOAT
+#define CVG_PI1 GK_R(3.140625)
+#define CVG_PI2 GK_R(9.67502593994140625e-4)
+#define CVG_PI3 GK_R(1.509958e-07)
+#else
+#define CVG_PI1 GK_R(3.141592651605606)
+#define CVG_PI2 GK_R(1.9841871583270443e-09)
+#define CVG_PI3 GK_R(1.034036596358821e-18)
+#endif
+
+static gk_status par_of(const gk_cvg *s, cvg_par *p)
+{
+    p->K = s->K;
+    p->omega = s->omega;
+    p->kappa = s->kappa;
+    p->skappa = s->skappa;
+    p->o2h = s->o2h;
+    p->o2l = s->o2l;
+    p->kh = s->kh;
+    p->kl = s->kl;
+    return GK_OK;
+}
+
+static gk_status check(const gk_cvg *s)
+{
+    if (s == NULL) return GK_E_NULL;
+    if (s->magic != GK_MAGIC_CVG) return GK_E_NOT_INIT;
+    return GK_OK;
+}
+
+/* (hi, lo) += d, then renormalise and reduce hi to [-pi/2, pi/2]. */
+static void comp_add(gk_real *hi, gk_real *lo, gk_real d)
+{
+    gk_real s = *hi + d;
+    gk_real bp = s - *hi;
+    gk_real err = (*hi - (s - bp)) + (d - bp);
+    gk_real l = *lo + err;
+    *hi = s + l;
+    *lo = l - (*hi - s);
+}
+
+static void gamma_add(gk_real *hi, gk_real *lo, gk_real d)
+{
+    comp_add(hi, lo, d);
+    if (GK_FABS(*hi) > GK_R(0.5) * GK_PI) {
+        gk_real k = GK_FLOOR(*hi / GK_PI + GK_R(0.5));
+        gk_real r = *hi - k * CVG_PI1; /* exact: k*PI1 exact and r small against hi */
+        gk_real l = *lo - k * CVG_PI2 - k * CVG_PI3;
+        *hi = r;
+        *lo = GK_R(0.0);
+        comp_add(hi, lo, l);
+    }
+}
+
+gk_status gk_cvg_config_default(gk_cvg_config *cfg)
+{
+    if (cfg == NULL) return GK_E_NULL;
+    cfg->K = GK_CVG_K_DEFAULT;
+    cfg->omega = GK_CVG_OMEGA_DEFAULT;
+    return GK_OK;
+}
+
+gk_status gk_cvg_init(gk_cvg *s, const gk_cvg_config *cfg, gk_real t0, const gk_real x0[4],
+                      gk_real w0)
+{
+    cvg_par p;
+    gk_status st;
+    int i;
+    if (s == NULL || cfg == NULL || x0 == NULL) return GK_E_NULL;
+    if (!gk_finite(t0) || !gk_finite(w0)) return GK_E_INVALID;
+    for (i = 0; i < 4; i++)
+        if (!gk_finite(x0[i])) return GK_E_INVALID;
+    st = gk_cvg_par_make(&p, cfg->K, cfg->omega);
+    if (st != GK_OK) return st;
+    s->K = p.K;
+    s->omega = p.omega;
+    s->kappa = p.kappa;
+    s->skappa = p.skappa;
+    s->o2h = p.o2h;
+    s->o2l = p.o2l;
+    s->kh = p.kh;
+    s->kl = p.kl;
+    s->t_hi = t0;
+    s->t_lo = GK_R(0.0);
+    s->y[0] = x0[0];
+    s->y[1] = x0[1];
+    s->yd[0] = x0[2] + p.K * w0 * x0[1];
+    s->yd[1] = x0[3] - p.K * w0 * x0[0];
+    s->g_hi = GK_R(0.0);
+    s->g_lo = GK_R(0.0);
+    s->w = w0;
+    for (i = 0; i < 2; i++) {
+        s->s_y[i] = s->y[i];
+        s->s_yd[i] = s->yd[i];
+    }
+    s->s_ghi = GK_R(0.0);
+    s->s_glo = GK_R(0.0);
+    s->s_w0 = w0;
+    s->s_w1 = w0;
+    s->s_h = GK_R(0.0);
+    s->has_seg = 0;
+    s->info.method = GK_CVG_M_NONE;
+    s->info.substeps = 0u;
+    if (!gk_finite(s->yd[0]) || !gk_finite(s->yd[1])) return GK_E_OVERFLOW;
+    s->magic = GK_MAGIC_CVG;
+    return GK_OK;
+}
+
+static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
+{
+    cvg_par p;
+    gk_real phi[4], ny[2], nyd[2], dg;
+    gk_cvg_info info;
+    gk_status st = check(s);
+    int i;
+    if (st != GK_OK) return st;
+    if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
+    if (!(h > GK_R(0.0))) return GK_E_RANGE;
+    par_of(s, &p);
+    st = gk_cvg_phi_par(&p, h, w0, w1, phi, &info);
+    if (st != GK_OK) return st;
+    for (i = 0; i < 2; i++) {
+        ny[i] = phi[0] * s->y[i] + phi[1] * s->yd[i];
+        nyd[i] = phi[2] * s->y[i] + phi[3] * s->yd[i];
+        if (!gk_finite(ny[i]) || !gk_finite(nyd[i])) return GK_E_OVERFLOW;
+    }
+    dg = GK_R(0.25) * s->K * h * (w0 + w1);
+    if (!gk_finite(dg)) return GK_E_OVERFLOW;
+    /* commit */
+    for (i = 0; i < 2; i++) {
+        s->s_y[i] = s->y[i];
+        s->s_yd[i] = s->yd[i];
+        s->y[i] = ny[i];
+        s->yd[i] = nyd[i];
+    }
+    s->s_ghi = s->g_hi;
+    s->s_glo = s->g_lo;
+    s->s_w0 = w0;
+    s->s_w1 = w1;
+    s->s_h = h;
+    s->has_seg = 1;
+    gamma_add(&s->g_hi, &s->g_lo, dg);
+    comp_add(&s->t_hi, &s->t_lo, h);
+    s->w = w1;
+    s->info = info;
+    return GK_OK;
+}
+
+gk_status gk_cvg_step(gk_cvg *s, gk_real h, gk_real w) { return do_step(s, h, w, w); }
+
+gk_status gk_cvg_step_linear(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
+{
+    return do_step(s, h, w0, w1);
+}
+
+/* x = A(g) y, x' = A(g) (y' + K w J y) */
+static void readout(gk_real K, gk_real ghi, gk_real glo, const gk_real y[2], const gk_real yd[2],
+                    gk_real w, gk_real x[4])
+{
+    gk_real y0 = y[0], y1 = y[1], yd0 = yd[0], yd1 = yd[1];
+    gk_real c = GK_COS(GK_R(2.0) * ghi), sn = GK_SIN(GK_R(2.0) * ghi);
+    gk_real d = GK_R(2.0) * glo;
+    gk_real cc = c - d * sn, ss = sn + d * c; /* first-order correction for the low part */
+    gk_real v1 = yd0 - K * w * y1;
+    gk_real v2 = yd1 + K * w * y0;
+    x[0] = cc * y0 - ss * y1;
+    x[1] = ss * y0 + cc * y1;
+    x[2] = cc * v1 - ss * v2;
+    x[3] = ss * v1 + cc * v2;
+}
+
+gk_status gk_cvg_get(const gk_cvg *s, gk_real x[4])
+{
+    gk_status st = check(s);
+    if (st != GK_OK) return st;
+    if (x == NULL) return GK_E_NULL;
+    readout(s->K, s->g_hi, s->g_lo, s->y, s->yd, s->w, x);
+    return GK_OK;
+}
+
+gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
+{
+    gk_status st = check(s);
+    if (st != GK_OK) return st;
+    if (x == NULL) return GK_E_NULL;
+    if (!gk_finite(w_next)) return GK_E_INVALID;
+    readout(s->K, s->g_hi, s->g_lo, s->y, s->yd, w_next, x);
+    return GK_OK;
+}
+
+gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
+{
+    cvg_par p;
+    gk_real phi[4], y[2], yd[2], ghi, glo, wt;
+    gk_status st = check(s);
+    int i;
+    if (st != GK_OK) return st;
+    if (x == NULL) return GK_E_NULL;
+    if (!gk_finite(tau)) return GK_E_INVALID;
+    if (!s->has_seg) return GK_E_NOT_INIT;
+    if (!(tau >= GK_R(0.0)) || !(tau <= s->s_h)) return GK_E_RANGE;
+    if (tau == s->s_h) return gk_cvg_get(s, x);
+    wt = s->s_w0 + (s->s_w1 - s->s_w0) * (tau / s->s_h);
+    if (tau == GK_R(0.0)) {
+        phi[0] = GK_R(1.0);
+        phi[1] = GK_R(0.0);
+        phi[2] = GK_R(0.0);
+        phi[3] = GK_R(1.0);
+    } else {
+        par_of(s, &p);
+        st = gk_cvg_phi_par(&p, tau, s->s_w0, wt, phi, NULL);
+        if (st != GK_OK) return st;
+    }
+    for (i = 0; i < 2; i++) {
+        y[i] = phi[0] * s->s_y[i] + phi[1] * s->s_yd[i];
+        yd[i] = phi[2] * s->s_y[i] + phi[3] * s->s_yd[i];
+    }
+    ghi = s->s_ghi;
+    glo = s->s_glo;
+    gamma_add(&ghi, &glo, GK_R(0.25) * s->K * tau * (s->s_w0 + wt));
+    readout(s->K, ghi, glo, y, yd, wt, x);
+    for (i = 0; i < 4; i++)
+        if (!gk_finite(x[i])) return GK_E_OVERFLOW;
+    return GK_OK;
+}
+
+gk_status gk_cvg_get_rotating(const gk_cvg *s, gk_real yy[4], gk_real *gamma)
+{
+    gk_status st = check(s);
+    if (st != GK_OK) return st;
+    if (yy == NULL || gamma == NULL) return GK_E_NULL;
+    yy[0] = s->y[0];
+    yy[1] = s->y[1];
+    yy[2] = s->yd[0];
+    yy[3] = s->yd[1];
+    *gamma = s->g_hi + s->g_lo;
+    return GK_OK;
+}
+
+gk_status gk_cvg_time(const gk_cvg *s, gk_real *t)
+{
+    gk_status st = check(s);
+    if (st != GK_OK) return st;
+    if (t == NULL) return GK_E_NULL;
+    *t = s->t_hi + s->t_lo;
+    return GK_OK;
+}
+
+gk_status gk_cvg_wave_of(const gk_real x[4], gk_real nu, gk_cvg_wave *out)
+{
+    gk_real a1, a2, b1, b2, rs, E;
+    int i;
+    if (x == NULL || out == NULL) return GK_E_NULL;
+    for (i = 0; i < 4; i++)
+        if (!gk_finite(x[i])) return GK_E_INVALID;
+    if (!gk_finite(nu)) return GK_E_INVALID;
+    if (!(nu > GK_R(0.0))) return GK_E_RANGE;
+    a1 = x[0];
+    a2 = x[1];
+    b1 = x[2] / nu;
+    b2 = x[3] / nu;
+    E = a1 * a1 + a2 * a2 + b1 * b1 + b2 * b2;
+    out->E = E;
+    out->Q = GK_R(2.0) * (a1 * b2 - a2 * b1);
+    out->R = a1 * a1 - a2 * a2 + b1 * b1 - b2 * b2;
+    out->S = GK_R(2.0) * (a1 * a2 + b1 * b2);
+    out->theta = GK_R(0.25) * GK_ATAN2(out->S, out->R);
+    rs = GK_HYPOT(out->R, out->S);
+    out->amp = GK_SQRT(GK_R(0.5) * (E + rs));
+    out->quad = out->amp > GK_R(0.0) ? out->Q / (GK_R(2.0) * out->amp) : GK_R(0.0);
+    return GK_OK;
+}
+
+gk_status gk_cvg_wave_params(const gk_cvg *s, int frame, gk_real nu, gk_cvg_wave *out)
+{
+    gk_real x[4];
+    gk_status st = check(s);
+    if (st != GK_OK) return st;
+    if (out == NULL) return GK_E_NULL;
+    if (frame != GK_CVG_WAVE_PICKOFF && frame != GK_CVG_WAVE_COMOVING) return GK_E_RANGE;
+    if (!gk_finite(nu)) return GK_E_INVALID;
+    if (nu < GK_R(0.0)) return GK_E_RANGE;
+    if (nu == GK_R(0.0)) {
+        gk_real a = s->skappa * s->w;
+        gk_real q = (s->omega - a) * (s->omega + a);
+        nu = q > GK_R(0.0) ? GK_SQRT(q) : s->omega;
+    }
+    /* comoving: v = A y' = x' - K W J x, i.e. readout with W = 0 for the velocity */
+    readout(s->K, s->g_hi, s->g_lo, s->y, s->yd,
+            frame == GK_CVG_WAVE_COMOVING ? GK_R(0.0) : s->w, x);
+    return gk_cvg_wave_of(x, nu, out);
+}
+
+gk_status gk_cvg_phi(const gk_cvg_config *cfg, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
+                     gk_cvg_info *info)
+{
+    cvg_par p;
+    gk_status st;
+    if (cfg == NULL || phi == NULL) return GK_E_NULL;
+    if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
+    st = gk_cvg_par_make(&p, cfg->K, cfg->omega);
+    if (st != GK_OK) return st;
+    if (!(h > GK_R(0.0))) return GK_E_RANGE;
+    return gk_cvg_phi_par(&p, h, w0, w1, phi, info);
+}
+
+gk_status gk_cvg_last_info(const gk_cvg *s, gk_cvg_info *info)
+{
+    gk_status st = check(s);
+    if (st != GK_OK) return st;
+    if (info == NULL) return GK_E_NULL;
+    *info = s->info;
+    return GK_OK;
+}
