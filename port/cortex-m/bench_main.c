@@ -416,6 +416,7 @@ static void bench_cvg(void)
     cvg_case("CVG B0 segment (constant rate)", cvg_b0_loop, cvg_b0_once, GK_R(0.05));
     cvg_case("CVG B1 segment (linear rate)", cvg_b1_loop, cvg_b1_once, GK_R(0.1));
     cvg_case("CVG B1 segment (linear rate)", cvg_b1_loop, cvg_b1_once, GK_R(1.0));
+    cvg_case("CVG B1 segment (linear rate)", cvg_b1_loop, cvg_b1_once, GK_R(10.0));
 }
 #endif
 
