@@ -470,6 +470,82 @@ static void test_scale_invariance(void)
     }
 }
 
+static void test_beam_model_exact_coefficients(void)
+{
+    /* the tapered-beam ROM gives exactly c1 = c3 = 2, c2 = c4 = -1 for a square
+     * section: the inversion quadratic degenerates to a linear equation */
+    gk_fm fm;
+    gk_fm_config c;
+    gk_real sp = 0, est = 0, a = 0, b = 0, wc = 0;
+    int k;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_config_default(&c));
+    c.omega1 = c.omega2 = (gk_real)65228.9;
+    c.c1 = c.c3 = 2;
+    c.c2 = c.c4 = -1;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_critical_rate(&fm, &wc));
+    assert_rel(65228.9, wc, REL_FWD, "Wc = omega1");
+    for (k = 0; k <= 30; ++k) {
+        double w = 65228.9 * W_LO_RT * pow(0.99 / W_LO_RT, k / 30.0);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_split(&fm, (gk_real)w, &sp, NULL));
+        assert_rel(2.0 * (gk_real)w, sp, REL_SPLIT, "split = 2 W");
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_split(&fm, sp, &est, NULL));
+        assert_rel((gk_real)w, est, REL_RT, "split round trip");
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)w, &a, &b));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs(&fm, a, b, &est, NULL));
+        assert_rel((gk_real)w, est, REL_RT, "freqs round trip");
+    }
+    /* beyond Wc the split stays 2 omega1 (Fig. 9b): no admissible rate below Wc */
+    TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL, gk_fm_rate_from_split(&fm, (gk_real)(2.0 * 65228.9 * 1.001), &est, NULL));
+}
+
+static void test_near_critical_general_path(void)
+{
+    /* within 2^-8 of Wc the fast path hands over to the general path with
+     * error bounds: OK with an accurate rate, or GK_E_CRITICAL when the two
+     * roots are not resolved; never a wrong OK */
+    gk_fm fm;
+    gk_fm_config c;
+    double wc;
+    int k;
+    cfg_matched(&c);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
+    wc = crit_rate(&c);
+    for (k = 2; k <= 7; ++k) {
+        double w = wc * (1.0 - pow(10.0, -k));
+        gk_real a = 0, b = 0, est = 0;
+        gk_status st;
+        if (gk_fm_forward(&fm, (gk_real)w, &a, &b) != GK_OK) {
+            continue; /* float: w rounds onto Wc */
+        }
+        st = gk_fm_rate_from_freqs(&fm, a, b, &est, NULL);
+        TEST_ASSERT_TRUE(st == GK_OK || st == GK_E_CRITICAL);
+        if (st == GK_OK) {
+            /* conditioning: roots separated by ~2 (1 - W/Wc) x: error ~eps/(1 - W/Wc) */
+            TEST_ASSERT_DOUBLE_WITHIN(1e3 * (GK_REAL_IS_FLOAT ? 1.2e-7 : 2.2e-16) / pow(10.0, -k) * w + 1e-9 * w,
+                                      (double)(gk_real)w, (double)est);
+        }
+    }
+}
+
+static void test_nonlinear_bad_inputs(void)
+{
+    gk_fm fm;
+    gk_fm_config c;
+    gk_real a = 0, b = 0, est = 7, sens = 0;
+    cfg_matched(&c);
+    c.c31 = (gk_real)-2.0e9;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
+    /* a shift factor 1 + lambda G^2 <= 0 is outside the model */
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_forward_nl(&fm, 1000, 100, &a, &b));
+    /* inconsistent pair stays inconsistent after the correction */
+    TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION, gk_fm_rate_from_freqs_nl(&fm, 70000, 70010, (gk_real)0.1, &est, &sens));
+    TEST_ASSERT_EQUAL_DOUBLE(7.0, (double)est);
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_rate_from_freqs_nl(&fm, 6e4, 7e4, (gk_real)INFINITY, &est, &sens));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_rate_from_freqs_nl(&fm, 6e4, 7e4, 0, NULL, &sens));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_forward_nl(&fm, 1, 0, &a, NULL));
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -486,5 +562,8 @@ int main(void)
     RUN_TEST(test_sensitivity_vs_difference);
     RUN_TEST(test_nonlinear_correction);
     RUN_TEST(test_scale_invariance);
+    RUN_TEST(test_beam_model_exact_coefficients);
+    RUN_TEST(test_near_critical_general_path);
+    RUN_TEST(test_nonlinear_bad_inputs);
     return UNITY_END();
 }

@@ -419,6 +419,16 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
                 reseed(d);
             }
             if (d->blk_left == 0u) {
+                if (!(GK_FABS(d->acc_i * d->gain) <= GK_REAL_MAX / GK_R(1048576.0) &&
+                      GK_FABS(d->acc_q * d->gain) <= GK_REAL_MAX / GK_R(1048576.0))) {
+                    /* the filter input would overflow (saturated input or huge scale): drop
+                     * this block's sum, keep the filter state, report GK_E_OVERFLOW */
+                    d->acc_i = GK_R(0.0);
+                    d->acc_q = GK_R(0.0);
+                    d->blk_left = D;
+                    st = GK_E_OVERFLOW;
+                    break;
+                }
                 emit(d, ri && !rq, rate, quad, nout);
                 nout++;
                 d->blk_left = D;

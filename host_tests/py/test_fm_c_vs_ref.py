@@ -264,3 +264,17 @@ def test_cli_errors():
     p = subprocess.run([str(CLI["double"]), "fm", "--omega1", "1"], capture_output=True,
                        text=True, timeout=30)
     assert p.returncode == 2 and "--omega2" in p.stderr
+
+
+def test_cli_amplitude_correction():
+    cfg = dict(MISMATCHED, c21=-1.2e9, c31=-2.0e9)
+    m = model(cfg, "double")
+    wl, wh = m.freqs_nl(8000.0, 0.3, "corrected")
+    p = cli("double", "--c21", "-1.2e9", "--c31", "-2.0e9", "--gamma", "0.3", "--freqs",
+            f"{wl!r},{wh!r}")
+    assert p.returncode == 0, p.stderr
+    w, sens, status = p.stdout.strip().split(",")
+    assert status == "ok" and float(w) == pytest.approx(8000.0, rel=1e-9)
+    assert float(sens) == pytest.approx(float(m.sensitivity_mp(8000.0)), rel=1e-9)
+    assert cli("double", "--gamma", "-1", "--freqs", "1,2").returncode == 2
+    assert cli("double", "--gamma", "0.3", "--rate", "1").returncode == 2
