@@ -82,6 +82,24 @@ def read_ci(objs):
         for m in CI_EDGE.finditer(text):
             edges.setdefault(m.group(1), set()).add(m.group(2))
     ext -= set(frames)
+    # The .su files (GCC's -fstack-usage output) must say the same as the .ci labels.
+    su_count = 0
+    for o in objs:
+        su = o[:-2] + ".su"
+        if not os.path.exists(su):
+            raise SystemExit("fw_report: %s missing (compile with -fstack-usage)" % su)
+        for line in open(su):
+            p = line.rstrip("\n").split("\t")
+            if len(p) < 3:
+                continue
+            loc, fn = p[0].rsplit(":", 1)
+            hits = [t for t, v in frames.items()
+                    if v[2] == loc and t.split(":")[-1].split(".")[0] == fn.split(".")[0]]
+            if not hits or any(frames[t][0] != int(p[1]) for t in hits):
+                raise SystemExit("fw_report: %s: %s %s bytes disagrees with the call graph"
+                                 % (su, p[0], p[1]))
+            su_count += 1
+    read_ci.su_count = su_count
     return frames, edges, ext
 
 
@@ -494,7 +512,8 @@ def cmd_stack(args):
     bad = False
     for name, d, objs in targets(args):
         frames, frame, succ, ext, notes, mism = build_graph(args.prefix, d, objs)
-        print("== stack %s: GCC -fstack-usage, bytes per function (static frame)" % name)
+        print("== stack %s: GCC -fstack-usage, bytes per function (static frame; %d .su "
+              "entries, all equal to the -fcallgraph-info labels)" % (name, read_ci.su_count))
         for t in sorted(frames, key=lambda x: (frames[x][2], x)):
             print("  %-44s %5d  %-8s %s" % (t.split(":")[-1], frames[t][0], frames[t][1],
                                            frames[t][2]))
