@@ -260,30 +260,34 @@ static void lowpass(gk_tfg_demod *d, gk_real ui, gk_real uq, gk_real *yi, gk_rea
 {
     gk_tfg_section *s = d->sec;
     gk_tfg_section *const end2 = d->sec + d->nsec2;
+    gk_real u[2];
+    int c;
+    u[0] = ui;
+    u[1] = uq;
     for (; s < end2; s++) {
         const gk_real g = s->g, kk = s->k, h = s->h;
-        const gk_real a1 = s->s1[0], a2 = s->s2[0], b1 = s->s1[1], b2 = s->s2[1];
-        const gk_real hi = (ui - kk * a1 - a2) * h, hq = (uq - kk * b1 - b2) * h;
-        const gk_real vi = g * hi, vq = g * hq;
-        const gk_real pi = vi + a1, pq = vq + b1;
-        const gk_real wi = g * pi, wq = g * pq;
-        ui = wi + a2;
-        uq = wq + b2;
-        s->s1[0] = pi + vi;
-        s->s1[1] = pq + vq;
-        s->s2[0] = ui + wi;
-        s->s2[1] = uq + wq;
+        for (c = 0; c < 2; c++) {
+            const gk_real a1 = s->s1[c], a2 = s->s2[c];
+            const gk_real hp = (u[c] - kk * a1 - a2) * h;
+            const gk_real v = g * hp;
+            const gk_real bp = v + a1;
+            const gk_real w = g * bp;
+            u[c] = w + a2;
+            s->s1[c] = bp + v;
+            s->s2[c] = u[c] + w;
+        }
     }
     if (d->nsec > d->nsec2) {
-        const gk_real h = s->h, a1 = s->s1[0], b1 = s->s1[1];
-        const gk_real vi = (ui - a1) * h, vq = (uq - b1) * h;
-        ui = vi + a1;
-        uq = vq + b1;
-        s->s1[0] = ui + vi;
-        s->s1[1] = uq + vq;
+        const gk_real h = s->h;
+        for (c = 0; c < 2; c++) {
+            const gk_real a1 = s->s1[c];
+            const gk_real v = (u[c] - a1) * h;
+            u[c] = v + a1;
+            s->s1[c] = u[c] + v;
+        }
     }
-    *yi = ui;
-    *yq = uq;
+    *yi = u[0];
+    *yq = u[1];
 }
 
 /* One Horner step of the mixing sum: T <- T exp(-j w) + x (w = 2 pi f0/fs). */
@@ -340,26 +344,6 @@ static void emit(gk_tfg_demod *d, int no_quad, gk_real *rate, gk_real *quad, siz
     d->acc_q = GK_R(0.0);
 }
 
-/* Horner-mix m samples into (*ptr, *pti); returns 0 if the sum became non-finite. The
- * operation sequence per sample is fixed, so results never depend on block splitting. */
-static int horner(const gk_real *x, uint32_t m, gk_real cr, gk_real sr, gk_real *ptr,
-                  gk_real *pti)
-{
-    gk_real tr = *ptr, ti = *pti;
-    const gk_real *xp = x;
-    const gk_real *const xe = x + (m & ~1u);
-    while (xp < xe) {
-        TFG_HORNER_STEP(xp[0]);
-        TFG_HORNER_STEP(xp[1]);
-        xp += 2;
-    }
-    if (m & 1u) TFG_HORNER_STEP(xp[0]);
-    *ptr = tr;
-    *pti = ti;
-    /* (a - a) + (b - b) is 0 for finite a, b and NaN otherwise (never overflows) */
-    return (tr - tr) + (ti - ti) == GK_R(0.0);
-}
-
 static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const gk_real *rq,
                      size_t n, gk_real *rate, gk_real *quad, size_t cap, size_t *n_out,
                      size_t *n_used)
@@ -383,15 +367,35 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
         if (d->blk_left < m) m = d->blk_left;
         if ((size_t)m > n - i) m = (uint32_t)(n - i);
         if (!ri) {
-            gk_real tr = d->tr, ti = d->ti;
-            if (!horner(x + i, m, cr, sr, &tr, &ti)) {
-                uint32_t j = 0;
+            gk_real tr, ti;
+            int pass;
+            /* second pass only after a non-finite sample: mix the good prefix, then stop */
+            for (pass = 0; pass < 2; pass++) {
+                const gk_real *xp = x + i;
+                const gk_real *const xe = xp + (m & ~3u);
                 tr = d->tr;
                 ti = d->ti;
-                while (j < m && gk_finite(x[i + j])) j++;
-                st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
-                m = (st == GK_E_OVERFLOW) ? 0u : j; /* consume the good prefix, then stop */
-                (void)horner(x + i, m, cr, sr, &tr, &ti);
+                while (xp < xe) {
+                    TFG_HORNER_STEP(xp[0]);
+                    TFG_HORNER_STEP(xp[1]);
+                    TFG_HORNER_STEP(xp[2]);
+                    TFG_HORNER_STEP(xp[3]);
+                    xp += 4;
+                }
+                if (m & 2u) {
+                    TFG_HORNER_STEP(xp[0]);
+                    TFG_HORNER_STEP(xp[1]);
+                    xp += 2;
+                }
+                if (m & 1u) TFG_HORNER_STEP(xp[0]);
+                /* (a - a) + (b - b) is 0 for finite a, b and NaN otherwise (never overflows) */
+                if (pass == 1 || (tr - tr) + (ti - ti) == GK_R(0.0)) break;
+                {
+                    uint32_t j = 0;
+                    while (j < m && gk_finite(x[i + j])) j++;
+                    st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
+                    m = (st == GK_E_OVERFLOW) ? 0u : j;
+                }
             }
             d->tr = tr;
             d->ti = ti;
@@ -412,7 +416,17 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
         d->blk_left -= m;
         d->seg_off += m;
         if (m > 0u && (d->blk_left == 0u || d->seg_off == L)) {
-            if (!ri) flush(d);
+            if (!ri) {
+                /* sum x exp(j theta) = exp(j theta_last) T (see flush) */
+                const uint32_t e = d->seg_off - 1u;
+                const gk_real c0 = d->c0, s0 = d->s0, we = d->wc[e], wf = d->ws[e];
+                const gk_real er = c0 * we - s0 * wf, ei = s0 * we + c0 * wf;
+                const gk_real tr = d->tr, ti = d->ti;
+                d->acc_i += er * tr - ei * ti;
+                d->acc_q += er * ti + ei * tr;
+                d->tr = GK_R(0.0);
+                d->ti = GK_R(0.0);
+            }
             if (d->seg_off == L) {
                 d->ph_seg += d->inc * (uint64_t)L;
                 d->seg_off = 0u;
