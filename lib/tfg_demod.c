@@ -389,7 +389,15 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
                 }
                 if (m & 1u) TFG_HORNER_STEP(xp[0]);
                 /* (a - a) + (b - b) is 0 for finite a, b and NaN otherwise (never overflows) */
-                if (pass == 1 || (tr - tr) + (ti - ti) == GK_R(0.0)) break;
+                if ((tr - tr) + (ti - ti) == GK_R(0.0)) break;
+                if (pass == 1) {
+                    /* the finite prefix itself overflows: consume nothing */
+                    st = GK_E_OVERFLOW;
+                    m = 0u;
+                    tr = d->tr;
+                    ti = d->ti;
+                    break;
+                }
                 {
                     uint32_t j = 0;
                     while (j < m && gk_finite(x[i + j])) j++;
@@ -410,6 +418,12 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
                 st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
                 m = (st == GK_E_OVERFLOW) ? 0u : j;
                 if (m > 0u) mix_ext(d, x + i, ri + i, rq ? rq + i : NULL, m);
+                if (!gk_finite(d->acc_i) || !gk_finite(d->acc_q)) {
+                    d->acc_i = si; /* the finite prefix itself overflows: consume nothing */
+                    d->acc_q = sq;
+                    st = GK_E_OVERFLOW;
+                    m = 0u;
+                }
             }
         }
         i += m;
