@@ -70,17 +70,20 @@ check(last is not None and abs(last - 100.0) < 0.01,
 # [3]
 print("-- [3] load 8000 frames/s")
 n = 8000 * LOAD_S
-lst = bridge.Listener(decode=False)
-for ts, cid, data, ext in bridge.read_log(str(OUT / "candump_load.log")):
-    lst.on_frame(cid, data, ext, ts)
-s = lst.summary_dict()
-print(f"candump record: {s['received']} frames over {s['span_s']:.2f} s "
-      f"({s['received'] / max(s['span_s'], 1e-9):.0f} frames/s), lost {s['lost']}, "
-      f"out of order {s['out_of_order']}, CRC errors {s['crc_errors']}")
+if (OUT / "candump_load.log").exists():
+    lst = bridge.Listener(decode=False)
+    for ts, cid, data, ext in bridge.read_log(str(OUT / "candump_load.log")):
+        lst.on_frame(cid, data, ext, ts)
+    s = lst.summary_dict()
+    print(f"candump record: {s['received']} frames over {s['span_s']:.2f} s "
+          f"({s['received'] / max(s['span_s'], 1e-9):.0f} frames/s), lost {s['lost']}, "
+          f"out of order {s['out_of_order']}, CRC errors {s['crc_errors']}")
+    check(s["received"] == n and lst.ok(), f"candump: {n} frames, nothing lost or reordered")
+else:
+    print("candump not run during the load phase (GK_LOAD_CANDUMP=0)")
 print((OUT / "load_send.txt").read_text().strip())
 rx = (OUT / "load_receive.txt").read_text().strip()
 print(rx)
-check(s["received"] == n and lst.ok(), f"candump: {n} frames, nothing lost or reordered")
 check(rx.startswith(f"received {n} ok {n} lost 0 repeated 0 reordered 0 crc 0"),
       "C receiver: all frames in sequence")
 

@@ -10,6 +10,7 @@ GK="$ROOT/build/bin/gyrokit"
 LOAD_S="${GK_LOAD_S:-10}"
 export PYTHONDONTWRITEBYTECODE=1 HOME=/tmp
 [ -f /tmp/load_s ] && LOAD_S=$(cat /tmp/load_s)
+[ -f /tmp/load_candump ] && GK_LOAD_CANDUMP=$(cat /tmp/load_candump)
 # candump records into RAM (tmpfs) with a large socket buffer: writing each line through 9p
 # under emulation is slower than the bus; the records are copied to the share at the end.
 REC=/run/gk_rec
@@ -45,8 +46,12 @@ kill $cd_pid; wait $cd_pid 2>/dev/null
 
 echo "GUEST: [3] load 8000 frames/s for $LOAD_S s"
 n=$((8000 * LOAD_S))
-$CANDUMP vcan0 > "$REC/candump_load.log" &
-cd_pid=$!
+if [ "${GK_LOAD_CANDUMP:-0}" = 1 ]; then
+  $CANDUMP vcan0 > "$REC/candump_load.log" &
+  cd_pid=$!
+else
+  cd_pid=""
+fi
 timeout $((3 * LOAD_S + 30)) "$GK" can-stream --channel vcan0 --receive --count $n --timeout 5 > "$OUT/load_receive.txt" 2>&1 &
 rx_pid=$!
 sleep 0.3
@@ -55,6 +60,6 @@ echo "GUEST: load send exit $?"
 wait $rx_pid; echo "GUEST: load receive exit $?"
 cat "$OUT/load_send.txt" "$OUT/load_receive.txt"
 sleep 0.5
-kill $cd_pid; wait $cd_pid 2>/dev/null
+[ -n "$cd_pid" ] && { kill $cd_pid; wait $cd_pid 2>/dev/null; }
 cp "$REC"/*.log "$OUT"/
 echo "GUEST: tests took $(( $(date +%s) - t0 )) s"

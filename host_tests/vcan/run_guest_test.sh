@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SocketCAN integration test in a qemu guest (this host kernel has no CAN).
 #
-#   bash host_tests/vcan/run_guest_test.sh [LOAD_SECONDS]     (default 10; CI 20; 60 for the full run)
+#   [GK_LOAD_CANDUMP=1] bash host_tests/vcan/run_guest_test.sh [LOAD_SECONDS]   (default 10; CI 20)
 #
 # Needs: qemu-system-x86, linux-image-amd64, busybox-static, can-utils (apt), the project
 # built (make) and its venv (make venv). Boots Debian's kernel under TCG with a busybox
@@ -22,6 +22,7 @@ done
 [ -x "$ROOT/build/bin/gyrokit" ] || { echo "guest test: build/bin/gyrokit missing (make)"; exit 2; }
 [ -x "$PY" ] || { echo "guest test: $PY missing (make venv)"; exit 2; }
 echo "$LOAD_S" > "$OUT/load_s"
+echo "${GK_LOAD_CANDUMP:-0}" > "$OUT/load_candump"   # 1: candump also records the load phase (slower under TCG)
 
 t0=$(date +%s)
 VMLINUZ="$(python3 "$ROOT/host_tests/vcan/build_initramfs.py" "$WORK")"

@@ -13,7 +13,7 @@
  * Exit: 0 ok, 2 usage, 3 socket error or (receive) a lost/repeated/reordered/corrupt frame
  * or fewer than N frames.
  */
-#define _DEFAULT_SOURCE 1 /* SO_RCVBUFFORCE and friends in the SocketCAN port */
+#define _GNU_SOURCE 1 /* SO_RCVBUFFORCE, sendmmsg/recvmmsg in the SocketCAN port */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -137,11 +137,13 @@ static int run_load(gk_socketcan *s, long rate_hz, double duration, int fast,
                     unsigned long *sent)
 {
     gk_frame_tx tx;
-    gk_can_frame f;
+    gk_can_frame batch[GK_SOCKETCAN_BATCH];
+    unsigned nb = 0;
     gk_frame_status st = {0u, GK_FRAME_SRC_NONE, 0, 0u, 0u, 0u};
     unsigned long total = (unsigned long)(duration * (double)rate_hz + 0.5), i;
-    unsigned long per_batch = rate_hz >= 1000 ? (unsigned long)(rate_hz / 1000) : 1ul;
+    unsigned per_batch = rate_hz >= 1000 ? (unsigned)(rate_hz / 1000) : 1u;
     double dt = (double)per_batch / (double)rate_hz, t0 = gk_socketcan_now();
+    if (per_batch > GK_SOCKETCAN_BATCH) per_batch = GK_SOCKETCAN_BATCH;
     unsigned int lcg = 12345u;
     gk_frame_tx_init(&tx);
     for (i = 0; i < total; ++i) {
@@ -149,15 +151,24 @@ static int run_load(gk_socketcan *s, long rate_hz, double duration, int fast,
         if (!fast && i % per_batch == 0) sleep_until(t0 + (double)(i / per_batch) * dt);
         if (type == (int)GK_FRAME_STATUS) {
             st.err_count = (uint16_t)(i & 0xFFFFu);
-            gk_frame_pack_status(&tx, &st, &f);
+            gk_frame_pack_status(&tx, &st, &batch[nb]);
         } else {
             gk_real mn, mx, sc, a;
             lcg = lcg * 1103515245u + 12345u;
             gk_frame_signal_range((gk_frame_type)type, 0, &mn, &mx, &sc);
             a = mn + (mx - mn) * (gk_real)((lcg >> 8) & 0xFFFFu) / (gk_real)65536.0;
-            gk_frame_pack(&tx, (gk_frame_type)type, a, (gk_real)(type)*GK_R(0.5), 0u, &f);
+            gk_frame_pack(&tx, (gk_frame_type)type, a, (gk_real)(type)*GK_R(0.5), 0u, &batch[nb]);
         }
-        if (send_frame(s, &f, sent)) return GK_EXIT_INPUT;
+        if (++nb == per_batch || i + 1 == total) {
+            /* one system call per batch (sendmmsg) */
+            int r = gk_socketcan_send_batch(s, batch, nb, 2000);
+            if (r != 0) {
+                fprintf(stderr, "gyrokit %s: send failed: %s\n", CMD, strerror(-r));
+                return GK_EXIT_INPUT;
+            }
+            *sent += nb;
+            nb = 0;
+        }
     }
     return 0;
 }
@@ -169,32 +180,35 @@ static int run_receive(gk_socketcan *s, long count, double timeout)
     int started = 0;
     gk_frame_rx_init(&rx, 7u);
     while (count <= 0 || (long)n < count) {
-        gk_can_frame f;
-        gk_frame_data dd;
-        gk_frame_status ss;
-        gk_status r;
-        int got = gk_socketcan_recv(s, &f, (int)(timeout * 1000.0));
+        gk_can_frame fr[GK_SOCKETCAN_BATCH];
+        int got = gk_socketcan_recv_batch(s, fr, GK_SOCKETCAN_BATCH, (int)(timeout * 1000.0)), j;
         if (got < 0) {
             fprintf(stderr, "gyrokit %s: receive failed: %s\n", CMD, strerror(-got));
             return GK_EXIT_INPUT;
         }
         if (got == 0) break; /* idle timeout */
         started = 1;
-        n++;
-        r = (f.id == GK_FRAME_ID_STATUS) ? gk_frame_unpack_status(&rx, &f, &ss)
-                                          : gk_frame_unpack(&rx, &f, &dd);
-        if (r == GK_OK) {
-            ok++;
-        } else if (r == GK_E_COUNTER) {
-            if (rx.seq == GK_SEQ_LOST) lost += rx.lost;
-            else if (rx.seq == GK_SEQ_REPEATED) rep++;
-            else reord++;
-        } else if (r == GK_E_CRC) {
-            crc++;
-        } else if (r == GK_E_DLC) {
-            dlc++;
-        } else {
-            idn++;
+        for (j = 0; j < got; ++j) {
+            gk_frame_data dd;
+            gk_frame_status ss;
+            const gk_can_frame *f = &fr[j];
+            gk_status r;
+            n++;
+            r = (f->id == GK_FRAME_ID_STATUS) ? gk_frame_unpack_status(&rx, f, &ss)
+                                               : gk_frame_unpack(&rx, f, &dd);
+            if (r == GK_OK) {
+                ok++;
+            } else if (r == GK_E_COUNTER) {
+                if (rx.seq == GK_SEQ_LOST) lost += rx.lost;
+                else if (rx.seq == GK_SEQ_REPEATED) rep++;
+                else reord++;
+            } else if (r == GK_E_CRC) {
+                crc++;
+            } else if (r == GK_E_DLC) {
+                dlc++;
+            } else {
+                idn++;
+            }
         }
     }
     printf("received %lu ok %lu lost %lu repeated %lu reordered %lu crc %lu dlc %lu id %lu\n", n,

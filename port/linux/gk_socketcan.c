@@ -1,7 +1,7 @@
 /* gk_socketcan.c - Linux SocketCAN port (see gk_socketcan.h). On other systems every call
  * returns -ENOSYS. Compiled into the gyrokit CLI through port/cli/cmd_can_stream.c. */
-#ifndef _DEFAULT_SOURCE
-#define _DEFAULT_SOURCE 1
+#ifndef _GNU_SOURCE
+#define _GNU_SOURCE 1 /* sendmmsg, recvmmsg */
 #endif
 #include "gk_socketcan.h"
 
@@ -87,6 +87,89 @@ int gk_socketcan_send(gk_socketcan *s, const gk_can_frame *f, int timeout_ms)
     }
 }
 
+static void to_can(const gk_can_frame *f, struct can_frame *cf)
+{
+    memset(cf, 0, sizeof *cf);
+    cf->can_id = f->extended ? ((f->id & CAN_EFF_MASK) | CAN_EFF_FLAG) : (f->id & CAN_SFF_MASK);
+    cf->can_dlc = f->dlc;
+    memcpy(cf->data, f->data, f->dlc);
+}
+
+static void from_can(const struct can_frame *cf, gk_can_frame *f)
+{
+    f->extended = (cf->can_id & CAN_EFF_FLAG) ? 1u : 0u;
+    f->id = f->extended ? (cf->can_id & CAN_EFF_MASK) : (cf->can_id & CAN_SFF_MASK);
+    f->dlc = cf->can_dlc > 8 ? 8 : cf->can_dlc;
+    memset(f->data, 0, sizeof f->data);
+    memcpy(f->data, cf->data, f->dlc);
+}
+
+int gk_socketcan_send_batch(gk_socketcan *s, const gk_can_frame *f, unsigned n, int timeout_ms)
+{
+    struct can_frame cf[GK_SOCKETCAN_BATCH];
+    struct mmsghdr mh[GK_SOCKETCAN_BATCH];
+    struct iovec iov[GK_SOCKETCAN_BATCH];
+    unsigned i, done = 0;
+    double t_end;
+    if (!s || s->fd < 0 || !f || n > GK_SOCKETCAN_BATCH) return -EINVAL;
+    memset(mh, 0, sizeof mh);
+    for (i = 0; i < n; ++i) {
+        if (f[i].dlc > 8) return -EINVAL;
+        to_can(&f[i], &cf[i]);
+        iov[i].iov_base = &cf[i];
+        iov[i].iov_len = sizeof cf[i];
+        mh[i].msg_hdr.msg_iov = &iov[i];
+        mh[i].msg_hdr.msg_iovlen = 1;
+    }
+    t_end = gk_socketcan_now() + 1e-3 * timeout_ms;
+    while (done < n) {
+        int r = sendmmsg(s->fd, &mh[done], n - done, 0);
+        if (r > 0) {
+            done += (unsigned)r;
+            continue;
+        }
+        if (r < 0 && (errno == ENOBUFS || errno == EAGAIN || errno == EINTR)) {
+            struct timespec ts = {0, 200000L};
+            s->retries++;
+            if (gk_socketcan_now() > t_end) return -ETIMEDOUT;
+            nanosleep(&ts, NULL);
+            continue;
+        }
+        return r < 0 ? -errno : -EIO;
+    }
+    return 0;
+}
+
+int gk_socketcan_recv_batch(gk_socketcan *s, gk_can_frame *f, int max, int timeout_ms)
+{
+    struct can_frame cf[GK_SOCKETCAN_BATCH];
+    struct mmsghdr mh[GK_SOCKETCAN_BATCH];
+    struct iovec iov[GK_SOCKETCAN_BATCH];
+    struct pollfd p;
+    int i, r;
+    if (!s || s->fd < 0 || !f || max <= 0 || max > GK_SOCKETCAN_BATCH) return -EINVAL;
+    p.fd = s->fd;
+    p.events = POLLIN;
+    p.revents = 0;
+    r = poll(&p, 1, timeout_ms);
+    if (r < 0) return errno == EINTR ? 0 : -errno;
+    if (r == 0) return 0;
+    memset(mh, 0, sizeof mh);
+    for (i = 0; i < max; ++i) {
+        iov[i].iov_base = &cf[i];
+        iov[i].iov_len = sizeof cf[i];
+        mh[i].msg_hdr.msg_iov = &iov[i];
+        mh[i].msg_hdr.msg_iovlen = 1;
+    }
+    r = recvmmsg(s->fd, mh, (unsigned)max, MSG_DONTWAIT, NULL);
+    if (r < 0) return (errno == EAGAIN || errno == EINTR) ? 0 : -errno;
+    for (i = 0; i < r; ++i) {
+        if (mh[i].msg_len != sizeof cf[i]) return -EIO;
+        from_can(&cf[i], &f[i]);
+    }
+    return r;
+}
+
 int gk_socketcan_recv(gk_socketcan *s, gk_can_frame *f, int timeout_ms)
 {
     struct pollfd p;
@@ -140,6 +223,16 @@ int gk_socketcan_recv(gk_socketcan *s, gk_can_frame *f, int timeout_ms)
 int gk_socketcan_set_rcvbuf(gk_socketcan *s, int bytes)
 {
     (void)s; (void)bytes;
+    return -ENOSYS;
+}
+int gk_socketcan_send_batch(gk_socketcan *s, const gk_can_frame *f, unsigned n, int timeout_ms)
+{
+    (void)s; (void)f; (void)n; (void)timeout_ms;
+    return -ENOSYS;
+}
+int gk_socketcan_recv_batch(gk_socketcan *s, gk_can_frame *f, int max, int timeout_ms)
+{
+    (void)s; (void)f; (void)max; (void)timeout_ms;
     return -ENOSYS;
 }
 void gk_socketcan_close(gk_socketcan *s) { (void)s; }

@@ -17,6 +17,17 @@ int gk_socketcan_open(gk_socketcan *s, const char *ifname);
  * timeout_ms. 0 or -errno (-ETIMEDOUT when the queue stayed full). */
 int gk_socketcan_send(gk_socketcan *s, const gk_can_frame *f, int timeout_ms);
 
+/* Largest batch of the batch calls. */
+#define GK_SOCKETCAN_BATCH 64
+
+/* Send n <= GK_SOCKETCAN_BATCH frames with as few system calls as possible (sendmmsg),
+ * retrying a full TX queue for up to timeout_ms. 0 or -errno. */
+int gk_socketcan_send_batch(gk_socketcan *s, const gk_can_frame *f, unsigned n, int timeout_ms);
+
+/* Wait up to timeout_ms for frames, then read all that are queued (recvmmsg, at most max
+ * <= GK_SOCKETCAN_BATCH). Returns the number read, 0 on timeout, -errno on error. */
+int gk_socketcan_recv_batch(gk_socketcan *s, gk_can_frame *f, int max, int timeout_ms);
+
 /* Receive one frame within timeout_ms: 1 got one, 0 timeout, -errno on error. */
 int gk_socketcan_recv(gk_socketcan *s, gk_can_frame *f, int timeout_ms);
 
