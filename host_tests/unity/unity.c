@@ -236,7 +236,7 @@ void UnityAssertFloatArray(const float *expected, const float *actual, size_t n,
     for (i = 0; i < n; i++) {
         double e = (double)expected[i], a = (double)actual[i];
         if (!reals_within(e * (double)UNITY_FLOAT_PRECISION, e, a)) {
-            snprintf(buf, sizeof buf, "Element %zu Expected %.9g Was %.9g", i, e, a);
+            snprintf(buf, sizeof buf, "Element %lu Expected %.9g Was %.9g", (unsigned long)i, e, a);
             end_test_fail(line, buf, msg);
         }
     }
@@ -250,7 +250,7 @@ void UnityAssertDoubleArray(const double *expected, const double *actual, size_t
     if (!expected || !actual) end_test_fail(line, "Array pointer is NULL", msg);
     for (i = 0; i < n; i++) {
         if (!reals_within(expected[i] * UNITY_DOUBLE_PRECISION, expected[i], actual[i])) {
-            snprintf(buf, sizeof buf, "Element %zu Expected %.17g Was %.17g", i, expected[i],
+            snprintf(buf, sizeof buf, "Element %lu Expected %.17g Was %.17g", (unsigned long)i, expected[i],
                      actual[i]);
             end_test_fail(line, buf, msg);
         }
@@ -265,7 +265,7 @@ void UnityAssertIntArray(const int *expected, const int *actual, size_t n, const
     if (!expected || !actual) end_test_fail(line, "Array pointer is NULL", msg);
     for (i = 0; i < n; i++) {
         if (expected[i] != actual[i]) {
-            snprintf(buf, sizeof buf, "Element %zu Expected %d Was %d", i, expected[i],
+            snprintf(buf, sizeof buf, "Element %lu Expected %d Was %d", (unsigned long)i, expected[i],
                      actual[i]);
             end_test_fail(line, buf, msg);
         }
@@ -283,9 +283,9 @@ void UnityAssertBytes(const void *expected, const void *actual, size_t n, int he
     for (i = 0; i < n; i++) {
         if (e[i] != a[i]) {
             if (hex)
-                snprintf(buf, sizeof buf, "Byte %zu Expected 0x%02X Was 0x%02X", i, e[i], a[i]);
+                snprintf(buf, sizeof buf, "Byte %lu Expected 0x%02X Was 0x%02X", (unsigned long)i, e[i], a[i]);
             else
-                snprintf(buf, sizeof buf, "Element %zu Expected %u Was %u", i, e[i], a[i]);
+                snprintf(buf, sizeof buf, "Element %lu Expected %u Was %u", (unsigned long)i, e[i], a[i]);
             end_test_fail(line, buf, msg);
         }
     }
