@@ -4,6 +4,7 @@
  * the reduced-order model) in long double with the textbook formula, or are
  * exact identities (matched split = c1 * W, round trips, symmetries), never
  * values printed by the code under test. */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -166,15 +167,19 @@ static void test_forward_matches_eq43(void)
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
         wc = crit_rate(&c);
         /* rates where the textbook formula is itself accurate in long double
-         * (W >= 1e-3 Wc: its cancellation costs < 1e6 ulps of long double) */
+         * (W >= 1e-3 Wc: its cancellation costs < 1e6 ulps of long double).
+         * Where long double is no wider than double (ARM EABI), that cancellation
+         * costs up to 1e6 ulps of double, ~2e-10: the reference, not the library,
+         * then limits the comparison, so the tolerance is that bound (x5). */
+        const double ref_tol = (LDBL_MANT_DIG > DBL_MANT_DIG || GK_REAL_IS_FLOAT) ? REL_FWD : 1e-9;
         for (k = 0; k <= 30; ++k) {
             double w = wc * 1e-3 * pow(950.0, k / 30.0);
             long double lo, hi;
             gk_real a = 0, b = 0;
             TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)w, &a, &b));
             eq43(&c, (gk_real)w, &lo, &hi);
-            assert_rel((double)lo, a, REL_FWD, "wn1 vs eq. 43");
-            assert_rel((double)hi, b, REL_FWD, "wn2 vs eq. 43");
+            assert_rel((double)lo, a, ref_tol, "wn1 vs eq. 43");
+            assert_rel((double)hi, b, ref_tol, "wn2 vs eq. 43");
         }
     }
 }
