@@ -271,6 +271,7 @@ gk_status gk_cvg_wave_of(const gk_real x[4], gk_real nu, gk_cvg_wave *out)
     b1 = x[2] / nu;
     b2 = x[3] / nu;
     E = a1 * a1 + a2 * a2 + b1 * b1 + b2 * b2;
+    if (!gk_finite(E)) return GK_E_OVERFLOW; /* |R|, |S|, |Q| <= E: all finite otherwise */
     out->E = E;
     out->Q = GK_R(2.0) * (a1 * b2 - a2 * b1);
     out->R = a1 * a1 - a2 * a2 + b1 * b1 - b2 * b2;
