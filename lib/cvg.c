@@ -83,6 +83,8 @@ gk_status gk_cvg_init(gk_cvg *s, const gk_cvg_config *cfg, gk_real t0, const gk_
         if (!gk_finite(x0[i])) return GK_E_INVALID;
     st = gk_cvg_par_make(&p, cfg->K, cfg->omega);
     if (st != GK_OK) return st;
+    if (!gk_finite(x0[2] + p.K * w0 * x0[1]) || !gk_finite(x0[3] - p.K * w0 * x0[0]))
+        return GK_E_OVERFLOW; /* before anything is written: a failed init leaves s as it was */
     s->K = p.K;
     s->omega = p.omega;
     s->kappa = p.kappa;
