@@ -19,6 +19,8 @@ typedef struct cvg_par {
 
 /* q(W) = omega^2 - kappa W^2 with a relative (not only absolute) error of a few ulp. */
 gk_real gk_cvg_q(const cvg_par *par, gk_real w);
+/* the same for the rate w + wlo (unevaluated sum) */
+gk_real gk_cvg_q2(const cvg_par *par, gk_real w, gk_real wlo);
 
 /* Fills par from (K, omega); GK_E_INVALID / GK_E_CONFIG on bad values. */
 gk_status gk_cvg_par_make(cvg_par *par, gk_real K, gk_real omega);

@@ -81,12 +81,16 @@ static void two_sum(gk_real a, gk_real b, gk_real *s, gk_real *e)
 /* q(W) = w^2 - kappa W^2. Where |q| < w^2/2 the fast value has lost bits to cancellation and
  * q is recomputed from the double-length omega^2 and kappa: near the critical rate the segment
  * solution is sensitive to the ABSOLUTE error of q times h^2. */
-gk_real gk_cvg_q(const cvg_par *par, gk_real w)
+gk_real gk_cvg_q(const cvg_par *par, gk_real w) { return gk_cvg_q2(par, w, GK_R(0.0)); }
+
+/* the same for the rate w + wlo given as an unevaluated sum (|wlo| <~ ulp(w)) */
+gk_real gk_cvg_q2(const cvg_par *par, gk_real w, gk_real wlo)
 {
     gk_real q = par->o2h - par->kh * (w * w);
     if (GK_FABS(q) < GK_R(0.5) * par->o2h && GK_FABS(w) < CVG_SPLIT_MAX) {
         gk_real w2, w2e, p, e;
         two_prod(w, w, &w2, &w2e);
+        w2e += GK_R(2.0) * w * wlo;
         two_prod(par->kh, w2, &p, &e);
         e += par->kh * w2e + par->kl * w2;
         q = (par->o2h - p) + (par->o2l - e);
@@ -269,8 +273,8 @@ static gk_status phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real
                             unsigned *nsub)
 {
     gk_real wb = wa + c * len;
-    gk_real qa0 = cvg_q(par, wa);
-    gk_real qa = GK_FABS(qa0), qb = GK_FABS(cvg_q(par, wb));
+    gk_real qas = cvg_q(par, wa), qbs = cvg_q(par, wb);
+    gk_real qa = GK_FABS(qas), qb = GK_FABS(qbs);
     gk_real maxq = qa > qb ? qa : qb;
     gk_real wmax = GK_FABS(wa) > GK_FABS(wb) ? GK_FABS(wa) : GK_FABS(wb);
     gk_real G1 = GK_R(2.0) * par->kappa * wmax * GK_FABS(c);
@@ -282,7 +286,9 @@ static gk_status phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real
         if (o2 > maxq) maxq = o2;
     }
     /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow */
-    if (growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0)) return GK_E_OVERFLOW;
+    if ((qas < GK_R(0.0) || qbs < GK_R(0.0)) &&
+        growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0))
+        return GK_E_OVERFLOW;
     /* sub-step count: first from the q term alone, then check the majorant */
     nr = GK_R(0.5) * len * GK_SQRT(GK_R(3.0) * maxq) / CVG_RHO;
     if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return GK_E_RANGE;
@@ -306,9 +312,15 @@ static gk_status phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real
     for (j = 0u; j < n; j++) {
         /* q at the sub-step centre from q(wa) and the rate increment d: rounding of wm itself
          * (eps*|W|) would perturb q by 2 kappa W eps |W|, too much near the critical rate */
-        gk_real d = c * (x * (gk_real)(2u * j + 1u));
-        gk_real wm = wa + d;
-        gk_real qm = qa0 - par->kappa * d * (wa + wa + d);
+        gk_real tm = x * (gk_real)(2u * j + 1u), d = c * tm, wm = wa + d;
+        gk_real qm = par->o2h - par->kh * (wm * wm);
+        if (GK_FABS(qm) < GK_R(0.5) * par->o2h) {
+            /* near the critical rate: rate at the centre as an unevaluated sum, q from it */
+            gk_real de, wl;
+            two_prod(c, tm, &d, &de);
+            two_sum(wa, d, &wm, &wl);
+            qm = gk_cvg_q2(par, wm, wl + de);
+        }
         gk_real q1 = GK_R(-2.0) * par->kappa * wm * c;
         gk_real x2 = x * x;
         gk_real P[4], t0, t1, t2, t3;
