@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SocketCAN integration test in a qemu guest (this host kernel has no CAN).
 #
-#   [GK_LOAD_CANDUMP=1] bash host_tests/vcan/run_guest_test.sh [LOAD_SECONDS]   (default 10; CI 20)
+#   [GK_LOAD_CANDUMP=1] bash host_tests/vcan/run_guest_test.sh [LOAD_SECONDS]   (default 10; CI 60)
 #
 # Needs: qemu-system-x86, linux-image-amd64, busybox-static, can-utils (apt), the project
 # built (make) and its venv (make venv). Boots Debian's kernel under TCG with a busybox
