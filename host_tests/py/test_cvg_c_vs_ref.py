@@ -163,9 +163,9 @@ def _random_knots(rng, n):
 @pytest.mark.parametrize("model", ["step", "step-mid", "linear"])
 def test_trajectory_against_reference(model):
     """Whole B0/B1 trajectories (x, x' at the knots, value after a jump) on random non-uniform
-    knots through both regimes. Per segment both sides err <= ~3e-13 of the solution size; over
-    20 segments the difference may grow by the product of the segment norms relative to the
-    final size, so the bound is 1e-12 times the largest state norm seen on the way, times 20."""
+    knots through both regimes (rates up to 1.2 Wc, segments 0.05..1.5 long, so the reference's
+    own error is ~1e-15 per segment). Bound: the required 1e-12 of the solution size
+    (measured 8e-15 worst)."""
     need("double")
     rng = np.random.default_rng({"step": 1, "step-mid": 2, "linear": 3}[model])
     for _ in range(5):
@@ -175,13 +175,14 @@ def test_trajectory_against_reference(model):
         r = cvg.propagate(t, w, x0[:2], x0[2:], K, OM, model=model)
         ref = np.vstack([r.x, r.v]).T
         size = np.abs(ref).max()
-        assert np.abs(c - ref).max() <= 20 * 1e-12 * size
+        assert np.abs(c - ref).max() <= 1e-12 * size
 
 
 @pytest.mark.parametrize("model", ["step", "linear"])
 def test_trajectory_inside_segments_against_eq1_dop853(model):
     """Evaluation inside segments (no extra propagation) vs DOP853 on eq. (1) with the knot
-    impulses (oracle accuracy ~1e-11 at rtol 1e-13; bound 1e-9 of the solution size)."""
+    impulses (DOP853 at rtol 1e-13; measured 1.7e-13 of the solution size; bound 1e-10 leaves
+    room for the oracle's own error)."""
     need("double")
     rng = np.random.default_rng(11)
     t, w = _random_knots(rng, 8)
@@ -189,7 +190,7 @@ def test_trajectory_inside_segments_against_eq1_dop853(model):
     x0 = [1.0, 0.0, 0.0, 0.0]
     c = cb.propagate(t, w, x0, K, OM, method=model, t_out=t_out)
     _, s = cvg.solve_eq1_piecewise(t, w, x0, K, OM, model=model, t_eval=t_out)
-    assert np.abs(c - s.T).max() <= 1e-9 * np.abs(s).max()
+    assert np.abs(c - s.T).max() <= 1e-10 * np.abs(s).max()
 
 
 def test_paper_table_through_c():

@@ -30,7 +30,12 @@ ABS_C = (1e-12, 1e-9, 1e-6, 1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0)
 HW = (1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0)
 QUICK_ABS_C = (1e-12, 1e-3, 1.0)
 QUICK_HW = (1e-3, 1.0, 10.0)
-HOLD = 1e-12
+HOLD = 1e-12          # double methods
+HOLD_FLOAT = 1e-5     # the C float build
+
+
+def hold_tol(name):
+    return HOLD_FLOAT if "float" in name else HOLD
 
 
 def growth_log(W0, W1, h, n=2001):
@@ -43,19 +48,22 @@ def growth_log(W0, W1, h, n=2001):
 
 
 def _c_methods():
-    """Segment propagators of the C library through the ctypes binding, if built."""
+    """Segment propagators of the C library (gk_cvg_phi through the ctypes binding), if built.
+    The float build is judged against the oracle evaluated at its binary32-rounded inputs."""
     out = {}
     try:
-        from gyrosim import cbind_cvg  # noqa: F401
+        from gyrosim import binding, cbind_cvg
     except Exception:
         return out
     for real in ("double", "float"):
-        try:
-            if cbind_cvg.available(real):
-                out[f"C {real}"] = (lambda real: lambda W0, W1, h:
-                                    cbind_cvg.segment_matrix(K, OM, W0, W1, h, real=real))(real)
-        except Exception:
-            pass
+        if binding.available(real):
+            def f(W0, W1, h, real=real):
+                try:
+                    return cbind_cvg.phi(h, W0, W1, K, OM, real=real)[0]
+                except cbind_cvg.GkError as exc:
+                    raise ValueError(str(exc)) from None
+            f.real = real
+            out[f"C {real}"] = f
     return out
 
 
@@ -125,11 +133,19 @@ def run(quick=False, budget=600.0, max_substeps=3000, progress=None):
         Mref = cvg.seg_mp(K, OM, W0, W1, h, dps=40) if c != 0.0 else \
             _const_mp(cvg.q_of(W0, K, OM), h)
         row["status"] = "ok"
+        Mref32 = None
         for name, f in meths.items():
+            ref, om = Mref, OM
+            if getattr(f, "real", "double") == "float":
+                if Mref32 is None:
+                    r32 = [float(np.float32(v)) for v in (K, OM, W0, W1, h)]
+                    Mref32 = cvg.seg_mp(*r32, dps=40) if r32[2] != r32[3] else \
+                        _const_mp(cvg.q_of(r32[2], r32[0], r32[1]), r32[4])
+                ref, om = Mref32, float(np.float32(OM))
             try:
                 with np.errstate(all="ignore"):
                     M = np.asarray(f(W0, W1, h), float)
-                e = cvg.scaled_error(M, Mref, OM)
+                e = cvg.scaled_error(M, ref, om)
                 row["err"][name] = e if math.isfinite(e) else math.inf
             except (ValueError, ZeroDivisionError, OverflowError, FloatingPointError):
                 row["err"][name] = math.nan
@@ -174,7 +190,7 @@ def summary_markdown(rows, names):
             for n in names:
                 es = [r["err"].get(n, math.nan) for r in ok]
                 fin = [e for e in es if not math.isnan(e)]
-                hold = sum(1 for e in fin if e <= HOLD)
+                hold = sum(1 for e in fin if e <= hold_tol(n))
                 if not fin:
                     parts.append("n/a")
                     continue
@@ -221,7 +237,7 @@ def plot_map(rows, names, path):
                            vmin=-17, vmax=0)
             for iy in range(len(hws)):
                 for ix in range(len(xs)):
-                    if not math.isnan(A[iy, ix]) and A[iy, ix] <= math.log10(HOLD):
+                    if not math.isnan(A[iy, ix]) and A[iy, ix] <= math.log10(hold_tol(n)):
                         ax.text(ix, iy, "+", ha="center", va="center", color="w", fontsize=7)
             if i == 0:
                 ax.set_title(f"{reg} (mid rate {REGIMES[reg]:g} Wc)", fontsize=9)
@@ -234,8 +250,8 @@ def plot_map(rows, names, path):
             if i == len(names) - 1:
                 ax.set_xlabel("log10 |c| (0: c = 0)", fontsize=8)
     fig.colorbar(im, ax=axes, shrink=0.6, label="log10 error / solution size (worst of c>0, c<0)")
-    fig.suptitle("CVG segment methods vs mpmath; '+': error <= 1e-12; grey: refused / "
-                 "not representable", fontsize=10)
+    fig.suptitle("CVG segment methods vs mpmath; '+': error <= 1e-12 (float: 1e-5); grey: "
+                 "refused / not representable", fontsize=10)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -256,7 +272,8 @@ def main(argv: list[str]) -> int:
     w.write(summary_markdown(rows, names) + "\n")
     n_ok = sum(1 for r in rows if r["status"] == "ok")
     w.write(f"\n{n_ok} cells evaluated; n/r = not representable in double (growth > e^650), "
-            f"oracle too costly or over the time budget; 'hold' = error <= {HOLD:g}\n")
+            f"oracle too costly or over the time budget; 'hold' = error <= {HOLD:g} "
+            f"({HOLD_FLOAT:g} for the C float build)\n")
     if a.csv:
         w.write("\nregime,c,hw,W0,W1,status," + ",".join(names) + "\n")
         for r in rows:
