@@ -52,9 +52,10 @@ static void comp_add(gk_real *hi, gk_real *lo, gk_real d)
 
 static void gamma_add(gk_real *hi, gk_real *lo, gk_real d)
 {
+    /* beyond k*PI1 exact (|k| < 2^15) and a small lo: reduce the increment first by fmod
+     * (exact w.r.t. the rounded pi; the increment's own rounding is larger at that size) */
+    if (GK_FABS(d) > GK_R(65536.0)) d = GK_FMOD(d, GK_PI);
     comp_add(hi, lo, d);
-    /* beyond k*PI1 exact (|k| < 2^15): reduce by fmod first (exact w.r.t. the rounded pi) */
-    if (GK_FABS(*hi) > GK_R(65536.0)) *hi = GK_FMOD(*hi, GK_PI);
     if (GK_FABS(*hi) > GK_R(0.5) * GK_PI) {
         gk_real k = GK_FLOOR(*hi / GK_PI + GK_R(0.5));
         gk_real r = *hi - k * CVG_PI1; /* exact: k*PI1 exact and r small against hi */
