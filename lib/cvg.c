@@ -191,7 +191,9 @@ gk_status gk_cvg_get(const gk_cvg *s, gk_real x[4])
     if (st != GK_OK) return st;
     if (x == NULL) return GK_E_NULL;
     readout(s->K, s->g_hi, s->g_lo, s->y, s->yd, s->w, x);
-    return GK_OK;
+    /* y, y' are finite; the velocity y' + K W J y can still overflow */
+    return (gk_finite(x[0]) && gk_finite(x[1]) && gk_finite(x[2]) && gk_finite(x[3])) ? GK_OK
+                                                                                   : GK_E_OVERFLOW;
 }
 
 gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
@@ -201,7 +203,9 @@ gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
     if (x == NULL) return GK_E_NULL;
     if (!gk_finite(w_next)) return GK_E_INVALID;
     readout(s->K, s->g_hi, s->g_lo, s->y, s->yd, w_next, x);
-    return GK_OK;
+    /* y, y' are finite; the velocity y' + K W J y can still overflow */
+    return (gk_finite(x[0]) && gk_finite(x[1]) && gk_finite(x[2]) && gk_finite(x[3])) ? GK_OK
+                                                                                   : GK_E_OVERFLOW;
 }
 
 gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
