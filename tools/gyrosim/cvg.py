@@ -87,8 +87,8 @@ def solve_eq1_piecewise(t_knots, W_knots, s0, K=DEFAULT_K, omega=DEFAULT_OMEGA,
     """Oracle: eq. (1) itself, integrated with DOP853 segment by segment for the B0/B1 rate.
 
     On each segment the rate is the model's (constant or linear); at a knot where the model
-    rate jumps by dW the impulse K*dW*J*x of the K W' x term is applied to the x-velocity:
-    v -> v - K*dW*J^T... (eq. (1): x1'' gets -K W' x2, x2'' gets +K W' x1, so
+    rate jumps by dW the impulse of the K W' x term is applied to the x-velocity:
+    v -> v + K*dW*J*x (eq. (1): x1'' gets -K W' x2, x2'' gets +K W' x1, so
     dv1 = -K*dW*x2, dv2 = +K*dW*x1). ``ic="model"``: s0 is the state just after t0 (in the
     model); ``ic="true"``: s0 holds at rate W_knots[0] (the true rate), i.e. a jump from W_knots[0]
     to the model's first value is applied at t0.
