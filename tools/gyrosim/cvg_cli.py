@@ -55,8 +55,17 @@ def order(Ns, eps):
     return float(-np.polyfit(np.log(np.asarray(Ns, float)), np.log(np.asarray(eps)), 1)[0])
 
 
+def _reference_no_wdot(t):
+    """eq. (1) with the smooth W but without its K W' x term (a common simplification)."""
+    return cvg.solve_eq1(lambda s: 1.0 - math.exp(-0.5 * s), lambda s: 0.0, 0.0, 5.0,
+                         [1.0, 0.0, 0.0, 0.0], t_eval=t)[1][0]
+
+
 def table(Ns=DEFAULT_N, npts=5001, ic="model", quadrature="dense", variant="carry"):
     t = np.linspace(0.0, 5.0, npts)
+    if variant == "ref-no-wdot":
+        ref = _reference_no_wdot(t)
+        return {m: [eps_of(m, N, t, ref, ic, "dense", "carry") for N in Ns] for m in cvg.MODELS}
     ref = cvg.paper_reference(t)[0]
     out = {}
     for model in cvg.MODELS:
@@ -74,6 +83,7 @@ VARIANTS = [
     ("restart in x at knots, printed eq. (13)", "model", "dense", "restart-printed"),
     ("segments by the corrected Darwin expansion, 4 terms", "model", "dense", "darwin"),
     ("segments by the paper's 40-term power series", "model", "dense", "series"),
+    ("reference without the K W' x term of eq. (1)", "model", "dense", "ref-no-wdot"),
 ]
 
 
