@@ -206,6 +206,11 @@ int gk_cmd_cvg(int argc, char **argv)
     } else {
         /* first output time t0 */
         nout = 0;
+        if (!((k.t[k.n - 1] - k.t[0]) / dt <= 1e7)) {
+            fprintf(stderr, "gyrokit cvg: --dt %.17g: more than 1e7 output rows\n", dt);
+            rc = GK_EXIT_USAGE;
+            goto done;
+        }
     }
     for (j = 0; j + 1 < k.n; j++) {
         double h = k.t[j + 1] - k.t[j], wa, wb;
