@@ -3,7 +3,8 @@
 
 [1] candump_bridge.log (candump -L on vcan0 while the python bridge streamed) decodes with
     the DBC, CRCs and counters are clean, and its frames are exactly the frames the bridge
-    logged itself (bridge.log), in order.
+    logged itself (bridge.log), in order; the python listener (`gyrosim listen` over
+    socketcan, another process in the guest) received all of them cleanly.
 [2] candump_c.log: frames of the C-only sender, clean; the C receiver saw all of them.
 [3] candump_load.log: 8000 frames/s x LOAD_S s, nothing lost or reordered (candump record
     and C receiver).
@@ -51,6 +52,14 @@ check(lst.ok(), "no lost / repeated / reordered / CRC / DLC errors")
 lo, hi = lst.summary_dict()["ranges"].get("FMR_Rate", (None, None))
 check(lo is not None and 48 < lo < 52 and 148 < hi < 152,
       f"decoded FM rate range {lo} .. {hi} deg/s (input 100 + 50 sin)")
+import json  # noqa: E402
+
+ls = json.loads((OUT / "listen.json").read_text()) if (OUT / "listen.json").exists() else None
+check(ls is not None and ls["received"] == len(own) and ls["lost"] == 0 and ls["repeated"] == 0
+      and ls["out_of_order"] == 0 and ls["crc_errors"] == 0,
+      "python listener in the guest (socketcan, separate process): "
+      + (f"{ls['received']} frames, lost {ls['lost']}, CRC errors {ls['crc_errors']}" if ls
+         else "no summary"))
 print("candump excerpt:")
 for ln in (OUT / "candump_bridge.log").read_text().splitlines()[:6]:
     print("   ", ln)

@@ -20,15 +20,23 @@ CANDUMP="candump -r 16777216 -L"
 cd "$OUT"
 t0=$(date +%s)
 
-echo "GUEST: [1] python bridge (fm, socketcan vcan0, 2 s paced) + candump -L"
+echo "GUEST: [1] python bridge (fm, socketcan vcan0, 2 s paced) + python listener + candump -L"
 $CANDUMP vcan0 > "$REC/candump_bridge.log" &
 cd_pid=$!
+# the python listener in its own process, over socketcan (waits for the bus to be open)
+rm -f "$OUT/listen_ready"
+timeout 240 "$PY" -m gyrosim listen --interface socketcan --channel vcan0 --idle-timeout 5 \
+  --quiet --strict --json "$OUT/listen.json" --ready-file "$OUT/listen_ready" > "$OUT/listen.txt" 2>&1 &
+ls_pid=$!
+i=0; while [ ! -f "$OUT/listen_ready" ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i + 1)); done
+echo "GUEST: listener ready after $(( $(date +%s) - t0 )) s"
 sleep 0.3
 timeout 150 "$PY" -m gyrosim stream --model fm --interface socketcan --channel vcan0 \
   --duration 2 --log "$OUT/bridge.log" > "$OUT/stream.txt" 2>&1
 echo "GUEST: stream exit $? after $(( $(date +%s) - t0 )) s"
 cat "$OUT/stream.txt"
-sleep 0.5
+wait $ls_pid; echo "GUEST: listen exit $?"
+cat "$OUT/listen.txt"
 kill $cd_pid; wait $cd_pid 2>/dev/null
 
 echo "GUEST: [2] C can-stream tfg 1000 Hz 2 s -> C receiver + candump -L"

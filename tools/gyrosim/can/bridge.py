@@ -26,9 +26,28 @@ def open_bus(interface: str | None, channel: str | None, **kw):
         args["channel"] = channel
     args.update(kw)
     try:
-        return can.Bus(**args)
+        bus = can.Bus(**args)
     except (can.CanError, OSError, ValueError, ImportError, NotImplementedError) as e:
         raise UsageError(f"cannot open CAN bus {args}: {e}") from None
+    enlarge_rcvbuf(bus)
+    return bus
+
+
+def enlarge_rcvbuf(bus, size: int = 8 << 20) -> bool:
+    """Give a socketcan bus an 8 MiB receive buffer (SO_RCVBUFFORCE as root, else SO_RCVBUF
+    up to rmem_max) so a slow Python reader does not lose frames in bursts."""
+    import socket
+
+    sock = getattr(bus, "socket", None)
+    if not isinstance(sock, socket.socket):
+        return False
+    for opt in (getattr(socket, "SO_RCVBUFFORCE", 33), socket.SO_RCVBUF):
+        try:
+            sock.setsockopt(socket.SOL_SOCKET, opt, size)
+            return True
+        except OSError:
+            continue
+    return False
 
 
 class CandumpLog:

@@ -26,6 +26,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--strict", action="store_true",
                     help="exit 1 if anything was lost, repeated, reordered, or failed a check")
     ap.add_argument("--json", default=None, metavar="FILE", help="write the summary as JSON")
+    ap.add_argument("--ready-file", default=None, metavar="FILE",
+                    help="create FILE once the bus is open (lets a script start the sender)")
     return ap
 
 
@@ -63,6 +65,9 @@ def main(argv: list[str]) -> int:
     except bridge.UsageError as e:
         print(f"gyrosim listen: {e}", file=sys.stderr)
         return 2
+    if a.ready_file:
+        with open(a.ready_file, "w", encoding="ascii") as f:
+            f.write("ready\n")
     t0 = time.monotonic()
     last_rx = None
     next_print = t0 + a.interval
