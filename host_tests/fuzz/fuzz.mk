@@ -11,7 +11,8 @@ FUZZ_SECONDS ?= 60
 FUZZ_SAN := -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
 FUZZ_SRCS := $(sort $(wildcard host_tests/fuzz/fuzz_*.c))
 FUZZ_BINS := $(patsubst host_tests/fuzz/%.c,build/fuzz/%,$(FUZZ_SRCS))
-FUZZ_CLI_SRCS := $(filter-out port/cli/main.c,$(CLI_SRCS)) $(sort $(wildcard port/linux/*.c))
+# port/linux/*.c is compiled into cmd_can_stream.c (#include), so it is not listed again.
+FUZZ_CLI_SRCS := $(filter-out port/cli/main.c,$(CLI_SRCS))
 
 .PHONY: fuzz fuzz-build
 fuzz-build: $(FUZZ_BINS)
@@ -23,3 +24,31 @@ build/fuzz/%: host_tests/fuzz/%.c $(LIB_SRCS) $(FUZZ_CLI_SRCS)
 
 fuzz: fuzz-build
 	@$(PYTHON) host_tests/fuzz/run_fuzz.py --runs $(FUZZ_RUNS) --seconds $(FUZZ_SECONDS) $(FUZZ_BINS)
+
+# Plain replay of the corpora (gcc + ASan/UBSan, no libFuzzer): build/fuzz-replay/fuzz_<name>
+# runs LLVMFuzzerTestOneInput over files or directories given as arguments (replay_main.c).
+# `make fuzz-replay` replays every committed corpus; host_tests/py/test_fuzz_regressions.py
+# does the same in the fast test suite.
+REPLAY_CC ?= gcc
+REPLAY_DIR := build/fuzz-replay
+REPLAY_CFLAGS := -std=c99 -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all \
+  -fno-omit-frame-pointer -D_POSIX_C_SOURCE=200809L -Iinclude -Ilib -Iport/cli -MMD -MP
+REPLAY_OBJS := $(patsubst %.c,$(REPLAY_DIR)/obj/%.o,$(LIB_SRCS) $(FUZZ_CLI_SRCS))
+REPLAY_BINS := $(patsubst host_tests/fuzz/%.c,$(REPLAY_DIR)/%,$(FUZZ_SRCS))
+
+.PHONY: fuzz-replay fuzz-replay-build
+$(REPLAY_DIR)/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(REPLAY_CC) $(REPLAY_CFLAGS) -c $< -o $@
+
+$(REPLAY_DIR)/fuzz_%: host_tests/fuzz/fuzz_%.c host_tests/fuzz/replay_main.c $(REPLAY_OBJS)
+	@mkdir -p $(@D)
+	$(REPLAY_CC) $(REPLAY_CFLAGS) -o $@ $< host_tests/fuzz/replay_main.c $(REPLAY_OBJS) -lm
+
+fuzz-replay-build: $(REPLAY_BINS)
+
+fuzz-replay: fuzz-replay-build
+	@for b in $(REPLAY_BINS); do n=$${b##*/fuzz_}; echo "== $$n"; \
+	  $$b host_tests/fuzz/corpus/$$n >/dev/null || exit 1; done
+
+-include $(wildcard $(REPLAY_DIR)/obj/*/*.d $(REPLAY_DIR)/obj/*/*/*.d $(REPLAY_DIR)/*.d)

@@ -1,0 +1,181 @@
+/* fuzz_frame.c - libFuzzer target: the CAN frame codec.
+ * Input: a sequence of records. Record = op byte + fields.
+ *  op & 3 == 0/1: an arbitrary received frame (id, extended, dlc, 8 data bytes); with op & 4 the
+ *     CRC byte is recomputed so the frame gets past the CRC check (reaches counter and decode).
+ *     Properties: GK_OK from unpack -> values finite and inside the signal range, and re-packing
+ *     the decoded values (same counter, same WARN/ERR flags) gives the same bytes; every error
+ *     is one of the documented codes; an error other than GK_E_COUNTER leaves rx unchanged.
+ *  op & 3 == 2: pack of arbitrary reals and flags; GK_OK/GK_W_SATURATED -> unpack gives GK_OK
+ *     (fresh receiver), values within half a step of the (clamped) input.
+ *  op & 3 == 3: status frame pack/unpack round trip with arbitrary fields.
+ * The receiver state is shared by all records (counter logic on arbitrary sequences). */
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "fuzz_input.h"
+#include "gyrokit/frame.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static int is_unpack_status(gk_status s)
+{
+    return s == GK_OK || s == GK_E_ID || s == GK_E_DLC || s == GK_E_CRC || s == GK_E_COUNTER;
+}
+
+static void check_rx_sane(const gk_frame_rx *rx)
+{
+    int k;
+    FZ_CHECK(rx->seq <= GK_SEQ_REORDERED);
+    FZ_CHECK(rx->lost <= 14u);
+    for (k = 0; k < GK_FRAME_TYPE_COUNT; k++) FZ_CHECK(rx->last[k] <= 15u);
+}
+
+static void one_rx(fz_in *in, gk_frame_rx *rx, uint8_t op)
+{
+    gk_can_frame f;
+    gk_frame_data d;
+    gk_frame_status st;
+    gk_frame_rx before = *rx;
+    gk_status s;
+    int k;
+    uint32_t ids[7] = {0x110u, 0x120u, 0x121u, 0x130u, 0x131u, 0x1F0u, 0u};
+    uint8_t idsel = fz_u8(in);
+    f.id = (idsel < 7u * 32u) ? ids[idsel % 7u] : fz_u32(in);
+    f.extended = (uint8_t)(fz_u8(in) & 1u);
+    f.dlc = fz_u8(in);
+    if (f.dlc >= 16u) f.dlc = 8u; /* mostly valid DLCs */
+    for (k = 0; k < 8; k++) f.data[k] = fz_u8(in);
+    if (op & 4u) f.data[0] = gk_frame_crc(f.id, f.data);
+    memset(&d, 0xA5, sizeof d);
+    s = gk_frame_unpack((op & 8u) ? NULL : rx, &f, &d);
+    FZ_CHECK(is_unpack_status(s));
+    if (s != GK_OK && s != GK_E_COUNTER) FZ_CHECK(memcmp(&before, rx, sizeof before) == 0);
+    check_rx_sane(rx);
+    if (s == GK_OK || s == GK_E_COUNTER) {
+        gk_real mn, mx, sc;
+        gk_frame_tx tx;
+        gk_can_frame g;
+        gk_status ps;
+        FZ_CHECK(gk_frame_signal_range(d.type, 0, &mn, &mx, &sc) == GK_OK);
+        FZ_CHECK(isfinite(d.a) && d.a >= mn && d.a <= mx);
+        FZ_CHECK(gk_frame_signal_range(d.type, 1, &mn, &mx, &sc) == GK_OK);
+        FZ_CHECK(isfinite(d.b) && d.b >= mn && d.b <= mx);
+        FZ_CHECK(d.counter <= 15u && d.flags <= 15u);
+        FZ_CHECK(gk_frame_id(d.type) == f.id);
+        /* re-pack with the same counter */
+        FZ_CHECK(gk_frame_tx_init(&tx) == GK_OK);
+        tx.counter[d.type] = d.counter;
+        ps = gk_frame_pack(&tx, d.type, d.a, d.b,
+                           (uint8_t)(d.flags & (GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)), &g);
+        FZ_CHECK(ps == GK_OK);
+        FZ_CHECK(g.id == f.id && g.dlc == 8u && g.extended == 0u);
+        FZ_CHECK(memcmp(&g.data[2], &f.data[2], 6) == 0);
+        FZ_CHECK((g.data[1] & 0xCFu) == (f.data[1] & 0xCFu));
+        if ((d.flags & (GK_FRAME_FLAG_SAT_A | GK_FRAME_FLAG_SAT_B)) == 0u)
+            FZ_CHECK(memcmp(g.data, f.data, 8) == 0);
+    }
+    before = *rx;
+    memset(&st, 0xA5, sizeof st);
+    s = gk_frame_unpack_status((op & 8u) ? NULL : rx, &f, &st);
+    FZ_CHECK(is_unpack_status(s));
+    if (s != GK_OK && s != GK_E_COUNTER) FZ_CHECK(memcmp(&before, rx, sizeof before) == 0);
+    check_rx_sane(rx);
+    if ((s == GK_OK || s == GK_E_COUNTER) && (st.cond & GK_FRAME_COND_RESERVED) == 0u) {
+        gk_frame_tx tx;
+        gk_can_frame g;
+        FZ_CHECK(gk_frame_tx_init(&tx) == GK_OK);
+        tx.counter[GK_FRAME_STATUS] = st.counter;
+        FZ_CHECK(gk_frame_pack_status(&tx, &st, &g) == GK_OK);
+        FZ_CHECK(g.id == f.id && memcmp(g.data, f.data, 8) == 0);
+    }
+}
+
+static void one_pack(fz_in *in)
+{
+    gk_frame_tx tx;
+    gk_frame_rx rx;
+    gk_can_frame f;
+    gk_frame_data d;
+    gk_frame_type type = (gk_frame_type)(fz_u8(in) % 8u);
+    double a = fz_real(in), b = fz_real(in);
+    uint8_t flags = fz_u8(in);
+    gk_status s;
+    if (flags >= 0x40u) flags &= (uint8_t)(GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR);
+    FZ_CHECK(gk_frame_tx_init(&tx) == GK_OK);
+    FZ_CHECK(gk_frame_rx_init(&rx, 7u) == GK_OK);
+    memset(&f, 0x5A, sizeof f);
+    s = gk_frame_pack(&tx, type, (gk_real)a, (gk_real)b, flags, &f);
+    if (s == GK_OK || s == GK_W_SATURATED) {
+        gk_real mn, mx, sc, ca;
+        FZ_CHECK(gk_frame_unpack(&rx, &f, &d) == GK_OK);
+        FZ_CHECK(d.type == type && d.counter == 0u && tx.counter[type] == 1u);
+        FZ_CHECK(gk_frame_signal_range(type, 0, &mn, &mx, &sc) == GK_OK);
+        ca = (gk_real)a < mn ? mn : ((gk_real)a > mx ? mx : (gk_real)a);
+        FZ_CHECK(fabs((double)(d.a - ca)) <= 0.5000001 * (double)sc);
+        /* a value more than one step beyond the range is flagged */
+        if ((gk_real)a > mx + sc || (gk_real)a < mn - sc) FZ_CHECK((d.flags & GK_FRAME_FLAG_SAT_A) != 0u);
+        if ((gk_real)a <= mx && (gk_real)a >= mn) FZ_CHECK((d.flags & GK_FRAME_FLAG_SAT_A) == 0u);
+        FZ_CHECK(gk_frame_signal_range(type, 1, &mn, &mx, &sc) == GK_OK);
+        ca = (gk_real)b < mn ? mn : ((gk_real)b > mx ? mx : (gk_real)b);
+        FZ_CHECK(fabs((double)(d.b - ca)) <= 0.5000001 * (double)sc);
+        FZ_CHECK((s == GK_W_SATURATED) == ((d.flags & 3u) != 0u));
+    } else {
+        uint8_t z[sizeof f];
+        memset(z, 0x5A, sizeof z);
+        FZ_CHECK(s == GK_E_INVALID || s == GK_E_RANGE);
+        FZ_CHECK(memcmp(&f, z, sizeof f) == 0);
+        FZ_CHECK(tx.counter[type < GK_FRAME_TYPE_COUNT ? type : 0] == 0u);
+    }
+}
+
+static void one_status(fz_in *in)
+{
+    gk_frame_tx tx;
+    gk_can_frame f;
+    gk_frame_status st, back;
+    gk_status s;
+    st.counter = fz_u8(in);
+    st.source = fz_u8(in);
+    st.last_status = (int8_t)fz_u8(in);
+    st.cond = fz_u8(in);
+    st.err_count = (uint16_t)(fz_u8(in) | (fz_u8(in) << 8));
+    st.warn_count = (uint16_t)(fz_u8(in) | (fz_u8(in) << 8));
+    FZ_CHECK(gk_frame_tx_init(&tx) == GK_OK);
+    s = gk_frame_pack_status(&tx, &st, &f);
+    if (st.source > 15u || (st.cond & 0x80u) != 0u) {
+        FZ_CHECK(s == GK_E_RANGE);
+        return;
+    }
+    FZ_CHECK(s == GK_OK);
+    FZ_CHECK(gk_frame_unpack_status(NULL, &f, &back) == GK_OK);
+    FZ_CHECK(back.source == st.source && back.last_status == st.last_status &&
+             back.cond == st.cond && back.err_count == st.err_count &&
+             back.warn_count == st.warn_count && back.counter == 0u);
+    (void)gk_frame_cond_of((gk_status)st.last_status);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    fz_in in = {data, size};
+    gk_frame_rx rx;
+    int guard = 0;
+    uint8_t md = (uint8_t)(fz_u8(&in) % 20u);
+    gk_status s = gk_frame_rx_init(&rx, md);
+    if (md < 2u || md > 15u) {
+        FZ_CHECK(s == GK_E_RANGE);
+        FZ_CHECK(gk_frame_rx_init(&rx, 7u) == GK_OK);
+    } else {
+        FZ_CHECK(s == GK_OK);
+    }
+    while (in.n > 0 && guard++ < 64) {
+        uint8_t op = fz_u8(&in);
+        switch (op & 3u) {
+        case 0:
+        case 1: one_rx(&in, &rx, op); break;
+        case 2: one_pack(&in); break;
+        default: one_status(&in); break;
+        }
+    }
+    return 0;
+}
