@@ -1,0 +1,264 @@
+/* test_robust_frame.c - adversarial inputs for every public function of the frame codec
+ * (frame.h): NULL pointers, uninitialised (zero and garbage) states, non-finite / zero /
+ * negative / denormal / huge signal values, wrong IDs, DLCs, CRCs and counters. Each returns
+ * its documented status, leaves the caller's structs usable, and writes nothing outside them
+ * (guard bytes). The matrix is in tools/docs/robustness.md. */
+#include <string.h>
+
+#include "gyrokit/frame.h"
+#include "robust_common.h"
+#include "unity.h"
+
+void setUp(void) {}
+void tearDown(void) {}
+
+static void test_crc_and_lookup_null_and_range(void)
+{
+    gk_frame_type t = GK_FRAME_CVG_AMP;
+    gk_real mn = 0, mx = 0, sc = 0;
+    TEST_ASSERT_EQUAL_HEX8(0x00, gk_crc8_j1850(NULL, 9));
+    TEST_ASSERT_EQUAL_HEX8(0x4B, gk_crc8_j1850((const uint8_t *)"123456789", 9));
+    TEST_ASSERT_EQUAL_HEX8(0x00, gk_frame_crc(0x110u, NULL));
+    TEST_ASSERT_EQUAL_UINT(0u, gk_frame_id((gk_frame_type)-1));
+    TEST_ASSERT_EQUAL_UINT(0u, gk_frame_id(GK_FRAME_TYPE_COUNT));
+    expect_status(gk_frame_type_of(0x110u, NULL), GK_E_NULL, "gk_frame_type_of", "NULL");
+    expect_status(gk_frame_type_of(0x7FFu, &t), GK_E_ID, "gk_frame_type_of", "0x7FF");
+    expect_status(gk_frame_type_of(0xFFFFFFFFu, &t), GK_E_ID, "gk_frame_type_of", "0xFFFFFFFF");
+    TEST_ASSERT_EQUAL_INT(GK_FRAME_CVG_AMP, t); /* not written on error */
+    expect_status(gk_frame_signal_range(GK_FRAME_TFG_RATE, 0, NULL, &mx, &sc), GK_E_NULL,
+                  "gk_frame_signal_range", "NULL min");
+    expect_status(gk_frame_signal_range(GK_FRAME_STATUS, 0, &mn, &mx, &sc), GK_E_RANGE,
+                  "gk_frame_signal_range", "status type");
+    expect_status(gk_frame_signal_range((gk_frame_type)99, 0, &mn, &mx, &sc), GK_E_RANGE,
+                  "gk_frame_signal_range", "type 99");
+    expect_status(gk_frame_signal_range(GK_FRAME_TFG_RATE, 2, &mn, &mx, &sc), GK_E_RANGE,
+                  "gk_frame_signal_range", "sig 2");
+    expect_status(gk_frame_signal_range(GK_FRAME_TFG_RATE, -1, &mn, &mx, &sc), GK_E_RANGE,
+                  "gk_frame_signal_range", "sig -1");
+}
+
+static void test_init_null_and_range(void)
+{
+    GUARDED(gk_frame_rx) rx;
+    int d;
+    expect_status(gk_frame_tx_init(NULL), GK_E_NULL, "gk_frame_tx_init", "NULL");
+    expect_status(gk_frame_rx_init(NULL, 7), GK_E_NULL, "gk_frame_rx_init", "NULL");
+    expect_status(gk_frame_rx_reset(NULL), GK_E_NULL, "gk_frame_rx_reset", "NULL");
+    GUARD_SET(rx);
+    for (d = 0; d < 256; d++) {
+        memset(&rx.v, 0, sizeof rx.v);
+        expect_status(gk_frame_rx_init(&rx.v, (uint8_t)d), (d >= 2 && d <= 15) ? GK_OK : GK_E_RANGE,
+                      "gk_frame_rx_init", "max_delta 0..255");
+    }
+    GUARD_CHECK(rx);
+}
+
+static void test_uninitialised_states(void)
+{
+    GUARDED(gk_frame_tx) tx;
+    GUARDED(gk_frame_rx) rx;
+    GUARDED(gk_can_frame) f;
+    gk_frame_data d;
+    gk_frame_status st;
+    int fill;
+    memset(&st, 0, sizeof st);
+    for (fill = 0; fill < 2; fill++) {
+        const int b = fill ? 0xA5 : 0x00;
+        GUARD_SET(tx);
+        GUARD_SET(rx);
+        GUARD_SET(f);
+        memset(&tx.v, b, sizeof tx.v);
+        memset(&rx.v, b, sizeof rx.v);
+        memset(&f.v, 0x3C, sizeof f.v);
+        expect_status(gk_frame_pack(&tx.v, GK_FRAME_TFG_RATE, 1, 2, 0, &f.v), GK_E_NOT_INIT,
+                      "gk_frame_pack", fill ? "garbage tx" : "zero tx");
+        expect_status(gk_frame_pack_status(&tx.v, &st, &f.v), GK_E_NOT_INIT, "gk_frame_pack_status",
+                      "uninitialised tx");
+        expect_status(gk_frame_rx_reset(&rx.v), GK_E_NOT_INIT, "gk_frame_rx_reset", "uninitialised");
+        expect_status(gk_frame_rx_check(&rx.v, GK_FRAME_TFG_RATE, 1), GK_E_NOT_INIT,
+                      "gk_frame_rx_check", "uninitialised");
+        expect_status(gk_frame_unpack(&rx.v, &f.v, &d), GK_E_NOT_INIT, "gk_frame_unpack",
+                      "uninitialised rx");
+        expect_status(gk_frame_unpack_status(&rx.v, &f.v, &st), GK_E_NOT_INIT,
+                      "gk_frame_unpack_status", "uninitialised rx");
+        GUARD_CHECK(tx);
+        GUARD_CHECK(rx);
+        GUARD_CHECK(f);
+    }
+    /* a magic that matches with a corrupted max_delta is still rejected */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx.v, 7));
+    rx.v.max_delta = 200;
+    expect_status(gk_frame_rx_check(&rx.v, GK_FRAME_TFG_RATE, 1), GK_E_NOT_INIT,
+                  "gk_frame_rx_check", "corrupted max_delta");
+}
+
+/* Signal values of every input class through pack: documented status, nothing written and
+ * the counter not advanced on error, round trip through unpack otherwise. */
+static void test_pack_value_classes(void)
+{
+    static const gk_status want[RC_COUNT] = {GK_E_INVALID, GK_E_INVALID, GK_E_INVALID, GK_OK,
+                                             GK_OK, GK_OK, GK_W_SATURATED};
+    int type, c, sig;
+    for (type = 0; type < GK_FRAME_STATUS; type++) {
+        for (sig = 0; sig < 2; sig++) {
+            for (c = 0; c < RC_COUNT; c++) {
+                GUARDED(gk_frame_tx) tx;
+                GUARDED(gk_can_frame) f;
+                gk_can_frame before;
+                gk_frame_data d;
+                gk_real v = rc_value(c);
+                gk_status s, w = want[c];
+                gk_real mn, mx, sc;
+                GUARD_SET(tx);
+                GUARD_SET(f);
+                TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx.v));
+                memset(&f.v, 0x5A, sizeof f.v);
+                before = f.v;
+                TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range((gk_frame_type)type, sig, &mn, &mx, &sc));
+                /* unsigned signals (FM frequencies): a negative value is clamped to 0 */
+                if (c == RC_NEG && mn == GK_R(0.0)) w = GK_W_SATURATED;
+                s = sig ? gk_frame_pack(&tx.v, (gk_frame_type)type, 0, v, 0, &f.v)
+                        : gk_frame_pack(&tx.v, (gk_frame_type)type, v, 0, 0, &f.v);
+                expect_status(s, w, "gk_frame_pack", rc_name[c]);
+                GUARD_CHECK(tx);
+                GUARD_CHECK(f);
+                if (s < 0) {
+                    TEST_ASSERT_EQUAL_MEMORY(&before, &f.v, sizeof before);
+                    TEST_ASSERT_EQUAL_HEX8(0u, tx.v.counter[type]);
+                    continue;
+                }
+                TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f.v, &d));
+                TEST_ASSERT_EQUAL_INT(s == GK_W_SATURATED, (d.flags & (sig ? 2u : 1u)) != 0u);
+            }
+        }
+    }
+}
+
+static void test_pack_bad_arguments(void)
+{
+    GUARDED(gk_frame_tx) tx;
+    GUARDED(gk_can_frame) f;
+    gk_frame_status st;
+    int fl;
+    GUARD_SET(tx);
+    GUARD_SET(f);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx.v));
+    expect_status(gk_frame_pack(NULL, GK_FRAME_TFG_RATE, 1, 1, 0, &f.v), GK_E_NULL, "gk_frame_pack", "NULL tx");
+    expect_status(gk_frame_pack(&tx.v, GK_FRAME_TFG_RATE, 1, 1, 0, NULL), GK_E_NULL, "gk_frame_pack", "NULL out");
+    expect_status(gk_frame_pack(&tx.v, GK_FRAME_STATUS, 1, 1, 0, &f.v), GK_E_INVALID, "gk_frame_pack", "status type");
+    expect_status(gk_frame_pack(&tx.v, (gk_frame_type)77, 1, 1, 0, &f.v), GK_E_INVALID, "gk_frame_pack", "type 77");
+    expect_status(gk_frame_pack(&tx.v, (gk_frame_type)-3, 1, 1, 0, &f.v), GK_E_INVALID, "gk_frame_pack", "type -3");
+    for (fl = 0; fl < 256; fl++) {
+        const int ok = (fl & ~(int)(GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)) == 0;
+        expect_status(gk_frame_pack(&tx.v, GK_FRAME_TFG_RATE, 1, 1, (uint8_t)fl, &f.v),
+                      ok ? GK_OK : GK_E_RANGE, "gk_frame_pack", "flags 0..255");
+    }
+    memset(&st, 0, sizeof st);
+    expect_status(gk_frame_pack_status(NULL, &st, &f.v), GK_E_NULL, "gk_frame_pack_status", "NULL tx");
+    expect_status(gk_frame_pack_status(&tx.v, NULL, &f.v), GK_E_NULL, "gk_frame_pack_status", "NULL st");
+    expect_status(gk_frame_pack_status(&tx.v, &st, NULL), GK_E_NULL, "gk_frame_pack_status", "NULL out");
+    st.source = 16;
+    expect_status(gk_frame_pack_status(&tx.v, &st, &f.v), GK_E_RANGE, "gk_frame_pack_status", "source 16");
+    st.source = 15;
+    st.cond = GK_FRAME_COND_RESERVED;
+    expect_status(gk_frame_pack_status(&tx.v, &st, &f.v), GK_E_RANGE, "gk_frame_pack_status", "reserved cond");
+    st.cond = 0x7F;
+    st.last_status = -128;
+    st.err_count = 65535;
+    st.warn_count = 65535;
+    expect_status(gk_frame_pack_status(&tx.v, &st, &f.v), GK_OK, "gk_frame_pack_status", "extremes");
+    GUARD_CHECK(tx);
+    GUARD_CHECK(f);
+}
+
+/* Unpack: every DLC, extended IDs, every ID class, CRC flips; the rx state is unchanged by
+ * every error except GK_E_COUNTER, and a following valid frame is accepted. */
+static void test_unpack_bad_frames(void)
+{
+    GUARDED(gk_frame_tx) tx;
+    GUARDED(gk_frame_rx) rx;
+    GUARDED(gk_frame_data) d;
+    GUARDED(gk_frame_status) st;
+    gk_can_frame good, f;
+    gk_frame_rx snap;
+    int k, bit;
+    GUARD_SET(tx);
+    GUARD_SET(rx);
+    GUARD_SET(d);
+    GUARD_SET(st);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx.v));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx.v, 7));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx.v, GK_FRAME_TFG_RATE, 12.5, -3, 0, &good));
+    expect_status(gk_frame_unpack(&rx.v, NULL, &d.v), GK_E_NULL, "gk_frame_unpack", "NULL in");
+    expect_status(gk_frame_unpack(&rx.v, &good, NULL), GK_E_NULL, "gk_frame_unpack", "NULL out");
+    expect_status(gk_frame_unpack_status(&rx.v, NULL, &st.v), GK_E_NULL, "gk_frame_unpack_status", "NULL in");
+    expect_status(gk_frame_unpack_status(&rx.v, &good, NULL), GK_E_NULL, "gk_frame_unpack_status", "NULL out");
+    snap = rx.v;
+    for (k = 0; k < 256; k++) {
+        f = good;
+        f.dlc = (uint8_t)k;
+        if (k == 8) continue;
+        expect_status(gk_frame_unpack(&rx.v, &f, &d.v), GK_E_DLC, "gk_frame_unpack", "dlc != 8");
+    }
+    f = good;
+    f.extended = 1;
+    expect_status(gk_frame_unpack(&rx.v, &f, &d.v), GK_E_ID, "gk_frame_unpack", "extended");
+    for (k = 0; k < 0x800; k++) {
+        gk_frame_type t;
+        f = good;
+        f.id = (uint32_t)k;
+        f.data[0] = gk_frame_crc(f.id, f.data);
+        if (gk_frame_type_of(f.id, &t) == GK_OK) continue;
+        expect_status(gk_frame_unpack(&rx.v, &f, &d.v), GK_E_ID, "gk_frame_unpack", "unknown id");
+        expect_status(gk_frame_unpack_status(&rx.v, &f, &st.v), GK_E_ID, "gk_frame_unpack_status", "unknown id");
+    }
+    expect_status(gk_frame_unpack_status(&rx.v, &good, &st.v), GK_E_ID, "gk_frame_unpack_status", "data id");
+    for (bit = 0; bit < 64; bit++) {
+        f = good;
+        f.data[bit / 8] = (uint8_t)(f.data[bit / 8] ^ (1u << (bit % 8)));
+        expect_status(gk_frame_unpack(&rx.v, &f, &d.v), GK_E_CRC, "gk_frame_unpack", "1-bit flip");
+    }
+    TEST_ASSERT_EQUAL_MEMORY(&snap, &rx.v, sizeof snap);
+    /* still usable: the good frame is accepted, its repeat is a counter error with out written */
+    expect_status(gk_frame_unpack(&rx.v, &good, &d.v), GK_OK, "gk_frame_unpack", "valid after errors");
+    TEST_ASSERT_EQUAL_DOUBLE(12.5, (double)d.v.a);
+    memset(&d.v, 0, sizeof d.v);
+    expect_status(gk_frame_unpack(&rx.v, &good, &d.v), GK_E_COUNTER, "gk_frame_unpack", "repeat");
+    TEST_ASSERT_EQUAL_INT(GK_SEQ_REPEATED, rx.v.seq);
+    TEST_ASSERT_EQUAL_DOUBLE(12.5, (double)d.v.a);
+    expect_status(gk_frame_rx_check(NULL, GK_FRAME_TFG_RATE, 1), GK_E_NULL, "gk_frame_rx_check", "NULL");
+    expect_status(gk_frame_rx_check(&rx.v, GK_FRAME_TYPE_COUNT, 1), GK_E_RANGE, "gk_frame_rx_check", "type 6");
+    expect_status(gk_frame_rx_check(&rx.v, GK_FRAME_TFG_RATE, 16), GK_E_RANGE, "gk_frame_rx_check", "counter 16");
+    /* rx may be NULL: no counter check */
+    expect_status(gk_frame_unpack(NULL, &good, &d.v), GK_OK, "gk_frame_unpack", "NULL rx");
+    GUARD_CHECK(tx);
+    GUARD_CHECK(rx);
+    GUARD_CHECK(d);
+    GUARD_CHECK(st);
+}
+
+static void test_cond_of_every_status(void)
+{
+    int s;
+    for (s = -128; s < 128; s++) {
+        uint8_t c = gk_frame_cond_of((gk_status)s);
+        TEST_ASSERT_EQUAL_HEX8(0u, c & GK_FRAME_COND_RESERVED);
+    }
+    TEST_ASSERT_EQUAL_HEX8(0u, gk_frame_cond_of(GK_OK));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_INPUT, gk_frame_cond_of(GK_E_INVALID));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_FAILED, gk_frame_cond_of(GK_E_FAILED));
+    TEST_ASSERT_EQUAL_HEX8(0u, gk_frame_cond_of((gk_status)-100));
+}
+
+int main(void)
+{
+    UNITY_BEGIN();
+    RUN_TEST(test_crc_and_lookup_null_and_range);
+    RUN_TEST(test_init_null_and_range);
+    RUN_TEST(test_uninitialised_states);
+    RUN_TEST(test_pack_value_classes);
+    RUN_TEST(test_pack_bad_arguments);
+    RUN_TEST(test_unpack_bad_frames);
+    RUN_TEST(test_cond_of_every_status);
+    return UNITY_END();
+}
