@@ -64,6 +64,11 @@ print("candump excerpt:")
 for ln in (OUT / "candump_bridge.log").read_text().splitlines()[:6]:
     print("   ", ln)
 
+# [1b]
+rep = frames("candump_replay.log")
+check(rep == own, f"canplayer read the bridge's candump -L log: replayed {len(rep)} frames, "
+      "identical")
+
 # [2]
 print("-- [2] C-only gyrokit can-stream")
 lst = decode("candump_c.log")

@@ -39,6 +39,15 @@ wait $ls_pid; echo "GUEST: listen exit $?"
 cat "$OUT/listen.txt"
 kill $cd_pid; wait $cd_pid 2>/dev/null
 
+echo "GUEST: [1b] canplayer replays the bridge's own --log file onto vcan0"
+$CANDUMP vcan0 > "$REC/candump_replay.log" &
+cd_pid=$!
+sleep 0.3
+timeout 60 canplayer -t -I "$OUT/bridge.log"
+echo "GUEST: canplayer exit $?"
+sleep 0.5
+kill $cd_pid; wait $cd_pid 2>/dev/null
+
 echo "GUEST: [2] C can-stream tfg 1000 Hz 2 s -> C receiver + candump -L"
 $CANDUMP vcan0 > "$REC/candump_c.log" &
 cd_pid=$!
