@@ -121,6 +121,15 @@ static void test_bad_configs_rejected(void)
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
     c = good; c.order = 9;
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    /* orders above the compile-time maximum of this build are a configuration error */
+    c = good; c.order = GK_TFG_MAX_ORDER;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+    if (GK_TFG_MAX_ORDER < GK_TFG_ORDER_MAX) {
+        c = good; c.order = GK_TFG_MAX_ORDER + 1;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+    }
+    /* the default configuration fits the 256 B per-instance RAM budget in both real types */
+    if (GK_TFG_MAX_ORDER == GK_TFG_ORDER_DEFAULT) TEST_ASSERT_TRUE(sizeof(gk_tfg_demod) <= 256);
     c = good; c.decim = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
     c = good; c.decim = GK_TFG_DECIM_MAX + 1u;
@@ -225,6 +234,7 @@ static void test_cutoff_is_minus_3db(void)
     size_t i, j;
     for (i = 0; i < 3; i++) {
         for (j = 0; j < 6; j++) {
+            if (orders[j] > GK_TFG_MAX_ORDER) continue; /* not compiled in (-DGK_TFG_MAX_ORDER) */
             /* settle 0.15 s: the slowest pole (order 8) decays like exp(-2 pi 100 * 0.195 t),
              * e^-18 after 0.15 s. The image residue (20 kHz, <= 5e-3 for N = 1) is another
              * frequency and projects out to < 1e-5 over 0.05 s. Tolerance 5e-4 relative
@@ -236,7 +246,9 @@ static void test_cutoff_is_minus_3db(void)
     /* cutoff at 0.12 fout (fs 200 kHz, D 10, fout 20 kHz, fc 2.4 kHz, f0 3.5 kHz): the boxcar
      * alone droops to 0.977 at fc, so this checks the droop-compensated corner */
     for (j = 0; j < 6; j++) {
-        double e = envelope(200e3, 3.5e3, 10, orders[j], 2400.0, 2400.0, 0.02, 0.02);
+        double e;
+        if (orders[j] > GK_TFG_MAX_ORDER) continue;
+        e = envelope(200e3, 3.5e3, 10, orders[j], 2400.0, 2400.0, 0.02, 0.02);
         TEST_ASSERT_DOUBLE_WITHIN(5e-4 * M_SQRT1_2, M_SQRT1_2, e);
     }
 }
@@ -370,7 +382,9 @@ static void test_step_response(void)
 static void test_block_split_equals_single_block(void)
 {
     gk_tfg_demod a, b;
-    gk_tfg_demod_config c = cfg_make(1e6, 12345.678, 0.5, 100.0, 5, 13, 2.0);
+    /* an odd order (second- and first-order sections): 5 when compiled in, else 3 */
+    gk_tfg_demod_config c = cfg_make(1e6, 12345.678, 0.5, 100.0, GK_TFG_MAX_ORDER >= 5 ? 5 : 3,
+                                     13, 2.0);
     size_t n = 50000, no = 0, used, i = 0, tot = 0, step = 1;
     make_tone(n, 1e6, 12345.678, 0.1, 1.0, 0.4);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&a, &c));

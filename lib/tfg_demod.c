@@ -96,63 +96,74 @@ static gk_real log_bw(gk_real w, int order)
  * f/fs. Returns a very negative number on a boxcar null. */
 static gk_real log_response(const gk_tfg_demod *d, gk_real frac_u, gk_real f_over_fs)
 {
-    gk_real b = box_mag(frac_u, f_over_fs, d->cfg.decim);
+    gk_real b = box_mag(frac_u, f_over_fs, d->decim);
     gk_real om, w;
     if (!(b > GK_R(0.0))) return -GK_REAL_MAX;
     om = GK_TAN(GK_PI * frac_u);
-    w = GK_FABS(om) / d->sec[0].g;
+    w = GK_FABS(om) / d->g;
     if (!gk_finite(w)) return -GK_REAL_MAX;
-    return GK_LOG(b) + log_bw(w, d->cfg.order);
+    return GK_LOG(b) + log_bw(w, (int)d->order);
 }
 
-static void reseed(gk_tfg_demod *d)
+/* cos/sin of the phase of in-segment offset e, from the exact accumulator (libm). */
+static void phasor_at(const gk_tfg_demod *d, uint32_t e, gk_real *c, gk_real *s)
 {
-    gk_real a = GK_TWO_PI * turns_signed(d->ph_seg);
-    d->c0 = GK_COS(a);
-    d->s0 = GK_SIN(a);
+    gk_real a = GK_TWO_PI * turns_signed(d->ph_seg + d->inc * (uint64_t)e);
+    *c = GK_COS(a);
+    *s = GK_SIN(a);
 }
 
-static void design(gk_tfg_demod *d)
+/* In-segment offset of the next flush point: the next block end or the segment end. */
+static uint32_t next_flush(const gk_tfg_demod *d)
 {
-    const gk_tfg_demod_config *cfg = &d->cfg;
-    gk_real fout = cfg->fs_hz / (gk_real)cfg->decim;
-    gk_real g = GK_TAN(GK_PI * cfg->cutoff_hz / fout);
-    gk_real b = box_mag(cfg->cutoff_hz / fout, cfg->cutoff_hz / cfg->fs_hz, cfg->decim);
-    int k, n = cfg->order, ns = 0;
-    /* |B(fc)|^2 / (1 + (g/g')^(2N)) = 1/2  =>  g' = g * (2 b^2 - 1)^(-1/(2N)). */
-    if (cfg->decim > 1u)
+    uint32_t e = d->seg_off + d->blk_left;
+    return (e < d->seg_len ? e : d->seg_len) - 1u;
+}
+
+/* Pre-warped integrator gain of the droop-compensated Butterworth (all sections share it):
+ * |B(fc)|^2 / (1 + (g/g')^(2N)) = 1/2  =>  g' = g * (2 b^2 - 1)^(-1/(2N)). */
+static gk_real corner_gain(gk_real fs, gk_real fc, uint32_t D, int n)
+{
+    gk_real fout = fs / (gk_real)D;
+    gk_real g = GK_TAN(GK_PI * fc / fout);
+    if (D > 1u) {
+        gk_real b = box_mag(fc / fout, fc / fs, D);
         g = g * GK_POW(GK_R(2.0) * b * b - GK_R(1.0), GK_R(-1.0) / (gk_real)(2 * n));
+    }
+    return g;
+}
+
+/* Section coefficients for order n and gain g (validated by the caller). */
+static void design(gk_tfg_demod *d, int n, gk_real g)
+{
+    int k, ns = 0;
     for (k = 1; k <= n / 2; k++) {
         gk_real r = GK_SIN((gk_real)(2 * k - 1) * GK_PI / (gk_real)(2 * n)); /* damping */
         gk_tfg_section *s = &d->sec[ns++];
-        s->second = 1;
-        s->g = g;
         s->k = GK_R(2.0) * r + g;
         s->h = GK_R(1.0) / (GK_R(1.0) + GK_R(2.0) * r * g + g * g);
     }
-    d->nsec2 = ns;
+    d->nsec2 = (uint8_t)ns;
     if (n % 2) {
         gk_tfg_section *s = &d->sec[ns++];
-        s->second = 0;
-        s->g = g;
         s->k = GK_R(0.0);
         s->h = g / (GK_R(1.0) + g);
     }
-    d->nsec = ns;
+    d->nsec = (uint8_t)ns;
 }
 
 static void clear_state(gk_tfg_demod *d)
 {
     int k;
     d->ph_seg = d->ph0;
-    reseed(d);
     d->tr = GK_R(0.0);
     d->ti = GK_R(0.0);
     d->acc_i = GK_R(0.0);
     d->acc_q = GK_R(0.0);
-    d->blk_left = d->cfg.decim;
+    d->blk_left = d->decim;
     d->seg_off = 0u;
-    for (k = 0; k < d->nsec; k++) {
+    phasor_at(d, next_flush(d), &d->pr, &d->pi);
+    for (k = 0; k < (int)d->nsec; k++) {
         d->sec[k].s1[0] = d->sec[k].s1[1] = GK_R(0.0);
         d->sec[k].s2[0] = d->sec[k].s2[1] = GK_R(0.0);
     }
@@ -173,9 +184,9 @@ gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg)
 
 gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
 {
-    gk_tfg_demod t;
-    gk_real fout;
-    uint32_t k;
+    gk_real fout, g, gain;
+    uint64_t inc;
+    uint32_t D;
     if (!d || !cfg) return GK_E_NULL;
     if (!gk_finite(cfg->fs_hz) || !gk_finite(cfg->f0_hz) || !gk_finite(cfg->phase_rad) ||
         !gk_finite(cfg->cutoff_hz) || !gk_finite(cfg->scale))
@@ -186,38 +197,47 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     if (cfg->order < GK_TFG_ORDER_MIN || cfg->order > GK_TFG_ORDER_MAX) return GK_E_RANGE;
     if (cfg->decim < 1u || cfg->decim > GK_TFG_DECIM_MAX) return GK_E_RANGE;
     if (cfg->scale == GK_R(0.0)) return GK_E_RANGE;
-    fout = cfg->fs_hz / (gk_real)cfg->decim;
+    if (cfg->order > GK_TFG_MAX_ORDER) return GK_E_CONFIG; /* not compiled in */
+    D = cfg->decim;
+    fout = cfg->fs_hz / (gk_real)D;
     if (!(cfg->cutoff_hz < cfg->f0_hz)) return GK_E_CONFIG;
-
-    t.magic = GK_MAGIC_TFG;
-    t.cfg = *cfg;
-    t.inc = phase_increment(cfg->f0_hz, cfg->fs_hz);
-    if (t.inc == 0u) return GK_E_RANGE;
-    t.ph0 = phase_offset(cfg->phase_rad);
-    t.cr = GK_COS(GK_TWO_PI * turns_signed(t.inc));
-    t.sr = GK_SIN(GK_TWO_PI * turns_signed(t.inc));
-    for (k = 0; k < GK_TFG_NCO_RESEED; k++) {
-        gk_real a = GK_TWO_PI * turns_signed(t.inc * (uint64_t)k);
-        t.wc[k] = GK_COS(a);
-        t.ws[k] = GK_SIN(a);
-    }
-    t.gain = GK_R(2.0) * cfg->scale / (gk_real)cfg->decim;
-    /* NCO segment: a whole number of output blocks when D <= 64, so that segment ends never
-     * split a block (one mixing chunk per output) */
-    t.seg_len = cfg->decim <= GK_TFG_NCO_RESEED
-                    ? cfg->decim * (GK_TFG_NCO_RESEED / cfg->decim)
-                    : GK_TFG_NCO_RESEED;
-    t.nsec = 0;
-    design(&t);
-    if (!gk_finite(t.sec[0].g) || !(t.sec[0].g > GK_R(0.0)) || !gk_finite(t.gain))
-        return GK_E_NUMERIC;
-
+    inc = phase_increment(cfg->f0_hz, cfg->fs_hz);
+    if (inc == 0u) return GK_E_RANGE;
     /* The image band 2 f0 +- cutoff must lie below the output Nyquist frequency, where the
      * designed response never exceeds the analog Butterworth promise. Above it, the image of
      * in-band content would fold back into the passband (it then meets only the boxcar). */
     if (!(GK_R(2.0) * cfg->f0_hz + cfg->cutoff_hz < GK_R(0.5) * fout)) return GK_E_CONFIG;
-    clear_state(&t);
-    *d = t;
+    g = corner_gain(cfg->fs_hz, cfg->cutoff_hz, D, cfg->order);
+    gain = GK_R(2.0) * cfg->scale / (gk_real)D;
+    if (!gk_finite(g) || !(g > GK_R(0.0)) || !gk_finite(gain)) return GK_E_NUMERIC;
+
+    /* everything validated: build the instance in place */
+    d->magic = GK_MAGIC_TFG;
+    d->fs_hz = cfg->fs_hz;
+    d->decim = D;
+    d->order = (uint8_t)cfg->order;
+    d->pad_ = 0u;
+    d->inc = inc;
+    d->ph0 = phase_offset(cfg->phase_rad);
+    d->cr = GK_COS(GK_TWO_PI * turns_signed(inc));
+    d->sr = GK_SIN(GK_TWO_PI * turns_signed(inc));
+    d->g = g;
+    d->gain = gain;
+    /* NCO segment: a whole number of output blocks when D <= 64, so that segment ends never
+     * split a block (one mixing chunk per output); flush points are then the block ends and
+     * the phasor advances by e^{j w D} from one to the next (at most 63 times per segment) */
+    if (D <= GK_TFG_NCO_RESEED) {
+        gk_real a = GK_TWO_PI * turns_signed(inc * (uint64_t)D);
+        d->seg_len = D * (GK_TFG_NCO_RESEED / D);
+        d->er = GK_COS(a);
+        d->ei = GK_SIN(a);
+    } else {
+        d->seg_len = GK_TFG_NCO_RESEED;
+        d->er = GK_R(1.0);
+        d->ei = GK_R(0.0);
+    }
+    design(d, cfg->order, g);
+    clear_state(d);
     return GK_OK;
 }
 
@@ -235,7 +255,7 @@ gk_status gk_tfg_demod_output_rate(const gk_tfg_demod *d, gk_real *fout_hz)
 {
     if (!d || !fout_hz) return GK_E_NULL;
     if (!valid(d)) return GK_E_NOT_INIT;
-    *fout_hz = d->cfg.fs_hz / (gk_real)d->cfg.decim;
+    *fout_hz = d->fs_hz / (gk_real)d->decim;
     return GK_OK;
 }
 
@@ -245,49 +265,47 @@ gk_status gk_tfg_demod_response(const gk_tfg_demod *d, gk_real f_hz, gk_real *ma
     if (!d || !mag) return GK_E_NULL;
     if (!valid(d)) return GK_E_NOT_INIT;
     if (!gk_finite(f_hz)) return GK_E_INVALID;
-    if (f_hz < GK_R(0.0) || f_hz > GK_R(0.5) * d->cfg.fs_hz) return GK_E_RANGE;
-    u = f_hz * (gk_real)d->cfg.decim / d->cfg.fs_hz;
+    if (f_hz < GK_R(0.0) || f_hz > GK_R(0.5) * d->fs_hz) return GK_E_RANGE;
+    u = f_hz * (gk_real)d->decim / d->fs_hz;
     u -= GK_FLOOR(u);
     if (u > GK_R(0.5)) u = GK_R(1.0) - u;
-    l = log_response(d, u, f_hz / d->cfg.fs_hz);
+    l = log_response(d, u, f_hz / d->fs_hz);
     *mag = (l <= -GK_REAL_MAX) ? GK_R(0.0) : GK_EXP(l);
     return GK_OK;
 }
 
-/* Butterworth cascade on one decimated (rate, quad) pair: second-order TPT state-variable
- * sections, then the first-order one when the order is odd. */
-static void lowpass(gk_tfg_demod *d, gk_real ui, gk_real uq, gk_real *yi, gk_real *yq)
+/* Butterworth cascade on one decimated (rate, quad) pair, both channels per section in
+ * registers: second-order TPT state-variable sections, then the first-order one when the
+ * order is odd. */
+static inline void lowpass(gk_tfg_demod *d, gk_real ui, gk_real uq, gk_real *yi, gk_real *yq)
 {
     gk_tfg_section *s = d->sec;
     gk_tfg_section *const end2 = d->sec + d->nsec2;
-    gk_real u[2];
-    int c;
-    u[0] = ui;
-    u[1] = uq;
+    const gk_real g = d->g;
     for (; s < end2; s++) {
-        const gk_real g = s->g, kk = s->k, h = s->h;
-        for (c = 0; c < 2; c++) {
-            const gk_real a1 = s->s1[c], a2 = s->s2[c];
-            const gk_real hp = (u[c] - kk * a1 - a2) * h;
-            const gk_real v = g * hp;
-            const gk_real bp = v + a1;
-            const gk_real w = g * bp;
-            u[c] = w + a2;
-            s->s1[c] = bp + v;
-            s->s2[c] = u[c] + w;
-        }
+        const gk_real kk = s->k, h = s->h;
+        const gk_real a1 = s->s1[0], a2 = s->s2[0], b1 = s->s1[1], b2 = s->s2[1];
+        const gk_real hp = (ui - kk * a1 - a2) * h, hq = (uq - kk * b1 - b2) * h;
+        const gk_real vp = g * hp, vq = g * hq;
+        const gk_real bp = vp + a1, bq = vq + b1;
+        const gk_real wp = g * bp, wq = g * bq;
+        ui = wp + a2;
+        uq = wq + b2;
+        s->s1[0] = bp + vp;
+        s->s1[1] = bq + vq;
+        s->s2[0] = ui + wp;
+        s->s2[1] = uq + wq;
     }
     if (d->nsec > d->nsec2) {
-        const gk_real h = s->h;
-        for (c = 0; c < 2; c++) {
-            const gk_real a1 = s->s1[c];
-            const gk_real v = (u[c] - a1) * h;
-            u[c] = v + a1;
-            s->s1[c] = u[c] + v;
-        }
+        const gk_real h = s->h, a1 = s->s1[0], b1 = s->s1[1];
+        const gk_real vp = (ui - a1) * h, vq = (uq - b1) * h;
+        ui = vp + a1;
+        uq = vq + b1;
+        s->s1[0] = ui + vp;
+        s->s1[1] = uq + vq;
     }
-    *yi = u[0];
-    *yq = u[1];
+    *yi = ui;
+    *yq = uq;
 }
 
 /* One Horner step of the mixing sum: T <- T exp(-j w) + x (w = 2 pi f0/fs). */
@@ -298,15 +316,37 @@ static void lowpass(gk_tfg_demod *d, gk_real ui, gk_real uq, gk_real *yi, gk_rea
         tr = nr_;                                                                                  \
     } while (0)
 
-/* Add the Horner sum (tr, ti) to the accumulators: sum x exp(j theta) = exp(j theta_last) T,
- * exp(j theta_last) = exp(j theta_seg) exp(j w (seg_off - 1)). */
-static void flush(gk_tfg_demod *d)
+/* Horner mixing of m samples into (*ptr, *pti). */
+static inline void horner(const gk_real *xp, uint32_t m, gk_real cr, gk_real sr, gk_real *ptr,
+                   gk_real *pti)
 {
-    const uint32_t e = d->seg_off - 1u;
-    const gk_real c0 = d->c0, s0 = d->s0, we = d->wc[e], wf = d->ws[e];
-    const gk_real er = c0 * we - s0 * wf, ei = s0 * we + c0 * wf;
-    d->acc_i += er * d->tr - ei * d->ti;
-    d->acc_q += er * d->ti + ei * d->tr;
+    gk_real tr = *ptr, ti = *pti;
+    const gk_real *const xe = xp + (m & ~3u);
+    while (xp < xe) {
+        TFG_HORNER_STEP(xp[0]);
+        TFG_HORNER_STEP(xp[1]);
+        TFG_HORNER_STEP(xp[2]);
+        TFG_HORNER_STEP(xp[3]);
+        xp += 4;
+    }
+    if (m & 2u) {
+        TFG_HORNER_STEP(xp[0]);
+        TFG_HORNER_STEP(xp[1]);
+        xp += 2;
+    }
+    if (m & 1u) TFG_HORNER_STEP(xp[0]);
+    *ptr = tr;
+    *pti = ti;
+}
+
+/* Add a pending Horner sum anchored at in-segment offset seg_off - 1 to the accumulators
+ * (before externally referenced samples are mixed; phasor from libm). */
+static void flush_partial(gk_tfg_demod *d)
+{
+    gk_real c, s;
+    phasor_at(d, d->seg_off - 1u, &c, &s);
+    d->acc_i += c * d->tr - s * d->ti;
+    d->acc_q += c * d->ti + s * d->tr;
     d->tr = GK_R(0.0);
     d->ti = GK_R(0.0);
 }
@@ -332,16 +372,69 @@ static void mix_ext(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const 
     d->acc_q = aq;
 }
 
-/* Produce one output from the accumulators. */
-static void emit(gk_tfg_demod *d, int no_quad, gk_real *rate, gk_real *quad, size_t k)
+/* Start of the next NCO segment (D <= 64: at a block boundary). */
+static void next_segment(gk_tfg_demod *d)
 {
-    gk_real yi, yq;
-    lowpass(d, d->acc_i * d->gain, d->acc_q * d->gain, &yi, &yq);
-    if (no_quad) yq = (gk_real)NAN;
-    if (rate) rate[k] = yi;
-    if (quad) quad[k] = yq;
-    d->acc_i = GK_R(0.0);
-    d->acc_q = GK_R(0.0);
+    d->ph_seg += d->inc * (uint64_t)d->seg_len;
+    d->seg_off = 0u;
+    phasor_at(d, next_flush(d), &d->pr, &d->pi);
+}
+
+/* Move the flush phasor to the next flush point after one was reached (seg_off/blk_left
+ * already advanced, blk_left reloaded when an output was due). Depends only on positions. */
+static void advance_anchor(gk_tfg_demod *d)
+{
+    if (d->seg_off == d->seg_len) {
+        next_segment(d);
+    } else if (d->decim <= GK_TFG_NCO_RESEED) {
+        /* next block end, D samples on: rotate by e^{j w D} */
+        const gk_real c = d->pr, s = d->pi;
+        d->pr = c * d->er - s * d->ei;
+        d->pi = s * d->er + c * d->ei;
+    } else {
+        phasor_at(d, next_flush(d), &d->pr, &d->pi);
+    }
+}
+
+/* Filter-input limit: keeps the Butterworth states far from overflow. */
+#define TFG_U_MAX (GK_REAL_MAX / GK_R(1048576.0))
+
+/* Hot path, internal NCO, D <= 64, called at a block start (blk_left = D, so the Horner sum
+ * and the accumulators are 0): up to nblk complete blocks, one mixing run per block straight
+ * to the flush point, no per-sample branch. One test on the filter input catches a non-finite
+ * sample (NaN/Inf propagate through the sums), a Horner overflow and a filter-input overflow
+ * at once; at the first block that fails it, it stops before consuming that block (the caller
+ * redoes it the careful way). Returns the number of blocks done. Same operations, in the same
+ * order, as the general path of run(), so results do not depend on which path ran. */
+static size_t run_blocks(gk_tfg_demod *d, const gk_real *x, size_t nblk, gk_real *rate,
+                         gk_real *quad)
+{
+    const uint32_t D = d->decim, L = d->seg_len;
+    const gk_real cr = d->cr, sr = d->sr, gain = d->gain;
+    size_t k;
+    for (k = 0; k < nblk; k++) {
+        gk_real tr = GK_R(0.0), ti = GK_R(0.0), yi, yq;
+        const gk_real c = d->pr, s = d->pi;
+        gk_real ui, uq;
+        horner(x, D, cr, sr, &tr, &ti);
+        /* acc (= 0) + exp(j theta_last) T, times 2 scale/D */
+        ui = (GK_R(0.0) + (c * tr - s * ti)) * gain;
+        uq = (GK_R(0.0) + (c * ti + s * tr)) * gain;
+        if (!(GK_FABS(ui) <= TFG_U_MAX && GK_FABS(uq) <= TFG_U_MAX)) break;
+        x += D;
+        d->seg_off += D;
+        if (d->seg_off == L) {
+            next_segment(d);
+        } else {
+            /* next block end, D samples on: rotate by e^{j w D} */
+            d->pr = c * d->er - s * d->ei;
+            d->pi = s * d->er + c * d->ei;
+        }
+        lowpass(d, ui, uq, &yi, &yq);
+        if (rate) rate[k] = yi;
+        if (quad) quad[k] = yq;
+    }
+    return k;
 }
 
 static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const gk_real *rq,
@@ -350,8 +443,10 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
 {
     size_t i = 0, nout = 0, want;
     gk_status st = GK_OK;
-    const uint32_t D = d->cfg.decim, L = d->seg_len;
-    const gk_real cr = d->cr, sr = d->sr;
+    const uint32_t D = d->decim, L = d->seg_len;
+    const gk_real cr = d->cr, sr = d->sr, gain = d->gain;
+    const int no_quad = ri && !rq;
+    int fast = D <= GK_TFG_NCO_RESEED;
     /* outputs this block completes */
     want = (n >= d->blk_left) ? 1u + (n - d->blk_left) / D : 0u;
     if (want > cap) {
@@ -361,52 +456,55 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
     }
     /* the Horner sum is anchored at the last sample it consumed: flush it before mixing
      * externally referenced samples in between */
-    if (ri && (d->tr != GK_R(0.0) || d->ti != GK_R(0.0))) flush(d);
+    if (ri && (d->tr != GK_R(0.0) || d->ti != GK_R(0.0))) flush_partial(d);
     while (i < n) {
+        if (!ri && fast && d->blk_left == D && n - i >= D) {
+            const size_t nb = (n - i) / D;
+            const size_t k = run_blocks(d, x + i, nb, rate ? rate + nout : NULL,
+                                        quad ? quad + nout : NULL);
+            i += k * D;
+            nout += k;
+            if (k < nb) fast = 0; /* that block goes through the checks below */
+            if (i == n) break;
+        }
+        /* run up to the next flush point (block end or segment end), or the end of the data */
         uint32_t m = L - d->seg_off;
+        int full;
         if (d->blk_left < m) m = d->blk_left;
-        if ((size_t)m > n - i) m = (uint32_t)(n - i);
+        full = (size_t)m <= n - i;
+        if (!full) m = (uint32_t)(n - i);
         if (!ri) {
-            gk_real tr, ti;
-            int pass;
-            /* second pass only after a non-finite sample: mix the good prefix, then stop */
-            for (pass = 0; pass < 2; pass++) {
-                const gk_real *xp = x + i;
-                const gk_real *const xe = xp + (m & ~3u);
+            gk_real tr = d->tr, ti = d->ti;
+            horner(x + i, m, cr, sr, &tr, &ti);
+            /* (a - a) + (b - b) is 0 for finite a, b and NaN otherwise (never overflows) */
+            if (!((tr - tr) + (ti - ti) == GK_R(0.0))) {
+                uint32_t j = 0;
+                while (j < m && gk_finite(x[i + j])) j++;
+                st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
+                m = (st == GK_E_OVERFLOW) ? 0u : j;
                 tr = d->tr;
                 ti = d->ti;
-                while (xp < xe) {
-                    TFG_HORNER_STEP(xp[0]);
-                    TFG_HORNER_STEP(xp[1]);
-                    TFG_HORNER_STEP(xp[2]);
-                    TFG_HORNER_STEP(xp[3]);
-                    xp += 4;
-                }
-                if (m & 2u) {
-                    TFG_HORNER_STEP(xp[0]);
-                    TFG_HORNER_STEP(xp[1]);
-                    xp += 2;
-                }
-                if (m & 1u) TFG_HORNER_STEP(xp[0]);
-                /* (a - a) + (b - b) is 0 for finite a, b and NaN otherwise (never overflows) */
-                if ((tr - tr) + (ti - ti) == GK_R(0.0)) break;
-                if (pass == 1) {
+                horner(x + i, m, cr, sr, &tr, &ti);
+                if (!((tr - tr) + (ti - ti) == GK_R(0.0))) {
                     /* the finite prefix itself overflows: consume nothing */
                     st = GK_E_OVERFLOW;
                     m = 0u;
                     tr = d->tr;
                     ti = d->ti;
-                    break;
                 }
-                {
-                    uint32_t j = 0;
-                    while (j < m && gk_finite(x[i + j])) j++;
-                    st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
-                    m = (st == GK_E_OVERFLOW) ? 0u : j;
-                }
+                full = 0; /* m < distance to the flush point */
             }
-            d->tr = tr;
-            d->ti = ti;
+            if (full) {
+                /* sum x exp(j theta) = exp(j theta_last) T */
+                const gk_real c = d->pr, s = d->pi;
+                d->acc_i += c * tr - s * ti;
+                d->acc_q += c * ti + s * tr;
+                d->tr = GK_R(0.0);
+                d->ti = GK_R(0.0);
+            } else {
+                d->tr = tr;
+                d->ti = ti;
+            }
         } else {
             const gk_real si = d->acc_i, sq = d->acc_q;
             mix_ext(d, x + i, ri + i, rq ? rq + i : NULL, m);
@@ -424,45 +522,36 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
                     st = GK_E_OVERFLOW;
                     m = 0u;
                 }
+                full = 0;
             }
         }
         i += m;
         d->blk_left -= m;
         d->seg_off += m;
-        if (m > 0u && (d->blk_left == 0u || d->seg_off == L)) {
-            if (!ri) {
-                /* sum x exp(j theta) = exp(j theta_last) T (see flush) */
-                const uint32_t e = d->seg_off - 1u;
-                const gk_real c0 = d->c0, s0 = d->s0, we = d->wc[e], wf = d->ws[e];
-                const gk_real er = c0 * we - s0 * wf, ei = s0 * we + c0 * wf;
-                const gk_real tr = d->tr, ti = d->ti;
-                d->acc_i += er * tr - ei * ti;
-                d->acc_q += er * ti + ei * tr;
-                d->tr = GK_R(0.0);
-                d->ti = GK_R(0.0);
+        if (!full) break; /* end of the data, or an error stopped it */
+        if (d->blk_left == 0u) {
+            const gk_real ui = d->acc_i * gain, uq = d->acc_q * gain;
+            d->acc_i = GK_R(0.0);
+            d->acc_q = GK_R(0.0);
+            d->blk_left = D;
+            advance_anchor(d);
+            if (!(GK_FABS(ui) <= TFG_U_MAX && GK_FABS(uq) <= TFG_U_MAX)) {
+                /* the filter input would overflow (saturated input or huge scale): drop
+                 * this block's sum, keep the filter state, report GK_E_OVERFLOW */
+                st = GK_E_OVERFLOW;
+                break;
             }
-            if (d->seg_off == L) {
-                d->ph_seg += d->inc * (uint64_t)L;
-                d->seg_off = 0u;
-                reseed(d);
-            }
-            if (d->blk_left == 0u) {
-                if (!(GK_FABS(d->acc_i * d->gain) <= GK_REAL_MAX / GK_R(1048576.0) &&
-                      GK_FABS(d->acc_q * d->gain) <= GK_REAL_MAX / GK_R(1048576.0))) {
-                    /* the filter input would overflow (saturated input or huge scale): drop
-                     * this block's sum, keep the filter state, report GK_E_OVERFLOW */
-                    d->acc_i = GK_R(0.0);
-                    d->acc_q = GK_R(0.0);
-                    d->blk_left = D;
-                    st = GK_E_OVERFLOW;
-                    break;
-                }
-                emit(d, ri && !rq, rate, quad, nout);
+            {
+                gk_real yi, yq;
+                lowpass(d, ui, uq, &yi, &yq);
+                if (no_quad) yq = (gk_real)NAN;
+                if (rate) rate[nout] = yi;
+                if (quad) quad[nout] = yq;
                 nout++;
-                d->blk_left = D;
             }
+        } else {
+            advance_anchor(d); /* segment end inside a block (D > 64) */
         }
-        if (st != GK_OK) break;
     }
     if (n_out) *n_out = nout;
     if (n_used) *n_used = i;

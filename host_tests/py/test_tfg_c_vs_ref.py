@@ -15,13 +15,14 @@ and runs the Butterworth at fs/D with the corner raised to cancel the boxcar dro
 """
 
 import math
+import shutil
 import subprocess
 
 import numpy as np
 import pytest
 import scipy.signal
 
-from gkpaths import CLI
+from gkpaths import CLI, ROOT
 from gyrosim import binding
 from gyrosim import tfg
 from gyrosim.cbind_tfg import (GK_E_CONFIG, GK_E_INVALID, GK_E_RANGE, GK_OK, CDemod, GkError,
@@ -36,6 +37,43 @@ pytestmark = pytest.mark.skipif(not REALS, reason="C library not built")
 # float ~2e-5 (NCO rotator error between re-seeds, 64 samples x ~3 eps, plus rounding of the
 # input to float). Tolerances below are 5x these.
 FLOOR = {"double": 1e-10, "float": 1e-4}
+
+# The library is built with the default GK_TFG_MAX_ORDER = 4 (instance size budget); orders 5..8
+# need -DGK_TFG_MAX_ORDER=8. For those cases the tests build the demodulator sources into a
+# private shared library with that option and point the binding at it (GYROKIT_LIB[_FLOAT]).
+DEFAULT_MAX_ORDER = 4
+
+
+@pytest.fixture(scope="module")
+def wide_libs(tmp_path_factory):
+    cc = shutil.which("gcc") or shutil.which("cc")
+    if cc is None:
+        pytest.skip("no C compiler for the GK_TFG_MAX_ORDER=8 build")
+    out = {}
+    d = tmp_path_factory.mktemp("tfg_max8")
+    for real in REALS:
+        so = d / f"libgyrokit_tfg8_{real}.so"
+        flags = ["-DGK_REAL_FLOAT"] if real == "float" else []
+        subprocess.run([cc, "-std=c99", "-O2", "-shared", "-fPIC", "-DGK_TFG_MAX_ORDER=8", *flags,
+                        "-I", str(ROOT / "include"), "-I", str(ROOT / "lib"),
+                        str(ROOT / "lib/tfg_demod.c"), str(ROOT / "lib/tfg_cap.c"),
+                        str(ROOT / "lib/gk_common.c"), "-lm", "-o", str(so)],
+                       check=True, capture_output=True, timeout=120)
+        out[real] = so
+    return out
+
+
+@pytest.fixture
+def order_lib(wide_libs):
+    """order_lib(real, order): the library path to use (None: the default build)."""
+    return lambda real, order: wide_libs[real] if order > DEFAULT_MAX_ORDER else None
+
+
+@pytest.mark.parametrize("real", REALS)
+def test_orders_above_compiled_maximum_rejected(real):
+    for order in range(DEFAULT_MAX_ORDER + 1, 9):
+        assert CDemod(1e6, 10e3, 0.0, 100.0, order, 10, 1.0, real).init_status == GK_E_CONFIG
+    assert CDemod(1e6, 10e3, 0.0, 100.0, 9, 10, 1.0, real).init_status == GK_E_RANGE
 
 
 def box_bw_model(x, fs, f0, phase_rad, cutoff_hz, order, decim, scale):
@@ -75,11 +113,12 @@ def to_real(x, real):
 
 @pytest.mark.parametrize("real", REALS)
 @pytest.mark.parametrize("order", [1, 4, 7])
-def test_decim1_equals_reference(real, order):
+def test_decim1_equals_reference(real, order, order_lib):
+    lib_path = order_lib(real, order)
     fs, f0 = 200e3, 10e3
     fs_r, f0_r = float(to_real(fs, real)), float(to_real(f0, real))
     x = to_real(make_signal(fs, f0, 60000), real)
-    r_c, q_c = c_demod(x, fs, f0, 0.4, 100.0, order, 1, 2.0, real=real)
+    r_c, q_c = c_demod(x, fs, f0, 0.4, 100.0, order, 1, 2.0, real=real, lib_path=lib_path)
     r_r, q_r = tfg.reference_demod(x, fs_r, f0_r, float(to_real(0.4, real)), 100.0, order, 1, 2.0)
     assert r_c.shape == r_r.shape
     amp = 2.0 * 1.3
@@ -89,11 +128,13 @@ def test_decim1_equals_reference(real, order):
 
 @pytest.mark.parametrize("real", REALS)
 @pytest.mark.parametrize("order,decim", [(1, 10), (4, 10), (4, 24), (8, 7), (3, 16)])
-def test_decimating_equals_definition(real, order, decim):
+def test_decimating_equals_definition(real, order, decim, order_lib):
+    lib_path = order_lib(real, order)
     fs, f0 = 1e6, 10e3
     x = to_real(make_signal(fs, f0, 200000, seed=order), real)
     f0_r = float(to_real(f0, real))
-    r_c, q_c = c_demod(x, fs, f0, 0.4, 100.0, order, decim, -1.5, real=real)
+    r_c, q_c = c_demod(x, fs, f0, 0.4, 100.0, order, decim, -1.5, real=real,
+                       lib_path=lib_path)
     r_m, q_m = box_bw_model(x, fs, f0_r, float(to_real(0.4, real)), 100.0, order, decim, -1.5)
     assert r_c.size == x.size // decim
     amp = 1.5 * 1.3

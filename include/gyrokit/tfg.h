@@ -69,8 +69,23 @@ extern "C" {
 #endif
 
 #define GK_TFG_ORDER_MIN 1
+/** Largest order the filter code supports; GK_TFG_MAX_ORDER may be raised up to this. */
 #define GK_TFG_ORDER_MAX 8
+/** Compile-time maximum Butterworth order of this build (default 4). The instance holds
+ *  (GK_TFG_MAX_ORDER + 1)/2 filter sections, so this sets sizeof(gk_tfg_demod): with the
+ *  default 4, 148 B (float) / 248 B (double); with 8, 196 B / 344 B. Override for the whole
+ *  build (library and every user of this header) with -DGK_TFG_MAX_ORDER=N, 1 <= N <= 8.
+ *  Orders above it are rejected by gk_tfg_demod_init() with GK_E_CONFIG. */
+#ifndef GK_TFG_MAX_ORDER
+#define GK_TFG_MAX_ORDER 4
+#endif
+#if GK_TFG_MAX_ORDER < GK_TFG_ORDER_MIN || GK_TFG_MAX_ORDER > GK_TFG_ORDER_MAX
+#error "GK_TFG_MAX_ORDER must be in 1..8"
+#endif
 #define GK_TFG_ORDER_DEFAULT 4
+#if GK_TFG_MAX_ORDER < GK_TFG_ORDER_DEFAULT
+#error "GK_TFG_MAX_ORDER below the default order 4"
+#endif
 #define GK_TFG_CUTOFF_DEFAULT_HZ 100
 /** Largest decimation factor accepted. */
 #define GK_TFG_DECIM_MAX 1000000u
@@ -90,35 +105,40 @@ typedef struct gk_tfg_demod_config {
     gk_real scale;     /**< output scale factor (output units per input unit), finite, != 0 */
 } gk_tfg_demod_config;
 
-/** One filter section state/coefficients (private layout, do not touch). */
+/** One filter section (private layout, do not touch). The integrator gain g is common to
+ *  all sections and held once in gk_tfg_demod. */
 typedef struct gk_tfg_section {
-    gk_real g;  /**< pre-warped integrator gain tan(pi*fc'/fout) */
-    gk_real k;  /**< 2R + g (second order) */
-    gk_real h;  /**< 1/(1 + 2Rg + g^2) (second order) or g/(1+g) (first order) */
+    gk_real k;     /**< 2R + g (second order); 0 for the first-order section */
+    gk_real h;     /**< 1/(1 + 2Rg + g^2) (second order) or g/(1+g) (first order) */
     gk_real s1[2]; /**< first integrator state, [rate, quad] */
     gk_real s2[2]; /**< second integrator state, [rate, quad] (second order only) */
-    int second;    /**< 1: second-order section, 0: first-order */
 } gk_tfg_section;
 
-/** Demodulator instance (caller-owned; contents private). */
+/** Demodulator instance (caller-owned; contents private). Holds only what processing,
+ *  reset, gk_tfg_demod_response() and gk_tfg_demod_output_rate() need; the configuration
+ *  itself is not kept (phase is in ph0, f0 in inc, scale in gain). */
 typedef struct gk_tfg_demod {
-    uint32_t magic;
-    gk_tfg_demod_config cfg;
     uint64_t ph0;      /**< phase at n = 0, turns * 2^64 */
     uint64_t ph_seg;   /**< phase of the first sample of the current NCO segment */
     uint64_t inc;      /**< phase increment per sample, turns * 2^64 */
-    gk_real c0, s0;    /**< cos/sin of ph_seg (libm, re-computed every segment) */
-    gk_real cr, sr;    /**< cos/sin(2*pi*f0/fs) */
-    gk_real wc[GK_TFG_NCO_RESEED], ws[GK_TFG_NCO_RESEED]; /**< cos/sin(k*2*pi*f0/fs) */
+    gk_real fs_hz;     /**< input sample rate (Hz) */
+    gk_real g;         /**< pre-warped Butterworth integrator gain tan(pi fc'/fout) */
+    gk_real gain;      /**< 2*scale/D */
+    gk_real cr, sr;    /**< cos/sin(2*pi*f0/fs): Horner step */
+    gk_real pr, pi;    /**< cos/sin of the phase of the next flush point (block or segment end) */
+    gk_real er, ei;    /**< cos/sin(2*pi*f0*D/fs): advance of pr/pi by one block (D <= 64) */
     gk_real tr, ti;    /**< Horner mixing sum since the last flush, anchored at its last sample */
     gk_real acc_i, acc_q; /**< integrate-and-dump accumulators */
-    gk_real gain;      /**< 2*scale/D */
+    uint32_t magic;
+    uint32_t decim;    /**< D */
     uint32_t blk_left; /**< samples missing to the next output */
     uint32_t seg_off;  /**< offset of the next sample in the current NCO segment */
     uint32_t seg_len;  /**< NCO segment length: D*floor(64/D) for D <= 64, else 64 */
-    int nsec;          /**< number of sections (second-order ones first) */
-    int nsec2;         /**< number of second-order sections */
-    gk_tfg_section sec[(GK_TFG_ORDER_MAX + 1) / 2];
+    uint8_t order;     /**< Butterworth order N */
+    uint8_t nsec;      /**< number of sections (second-order ones first) */
+    uint8_t nsec2;     /**< number of second-order sections */
+    uint8_t pad_;
+    gk_tfg_section sec[(GK_TFG_MAX_ORDER + 1) / 2];
 } gk_tfg_demod;
 
 /** Defaults: cutoff 100 Hz, order 4, decim 1, scale 1, phase 0; fs and f0 set to 0 (must be
@@ -129,13 +149,16 @@ gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg);
  * Validate cfg and initialise d (phase n = 0, filter at rest).
  * Returns GK_E_NULL; GK_E_INVALID for a non-finite value; GK_E_RANGE for fs <= 0, f0 <= 0,
  * f0 >= fs/2, cutoff <= 0, order outside 1..8, decim 0 or > GK_TFG_DECIM_MAX, scale == 0;
- * GK_E_CONFIG when cutoff >= f0 or when the mixing image band does not lie below the output
+ * GK_E_CONFIG when the order exceeds GK_TFG_MAX_ORDER of this build, when cutoff >= f0 or when the mixing image band does not lie below the output
  * Nyquist frequency: 2*f0 + cutoff >= fs/(2D) (output-rate aliasing guard; together they
  * imply cutoff < fs/(6D), so the boxcar droop at the cutoff stays above 0.95). Below the
  * output Nyquist frequency the designed response never exceeds the analog Butterworth promise
  * 1/sqrt(1 + (f/cutoff)^(2N)); above it the image of in-band content would fold back into
- * the passband attenuated only by the boxcar (about |f - 2 f0|/(2 f0)). On error d is
- * left untouched.
+ * the passband attenuated only by the boxcar (about |f - 2 f0|/(2 f0)).
+ * In place, no copy of the instance: every check (including the filter design, which is
+ * computed into locals) is done before the first byte of *d is written, so on any error *d
+ * is left exactly as it was (bytes unchanged; an instance that was usable stays usable with
+ * its state, a never-initialised one stays uninitialised). On GK_OK *d is fully rewritten.
  */
 gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg);
 

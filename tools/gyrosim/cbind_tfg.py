@@ -24,7 +24,8 @@ GK_E_NOT_INIT = -5
 GK_E_OVERFLOW = -7
 GK_E_BUFFER = -14
 
-# Upper bound of sizeof(gk_tfg_demod) (the exact size is ~ 300 bytes in double); the storage
+# Upper bound of sizeof(gk_tfg_demod) (the exact size is 248 B in double, 344 B with
+# -DGK_TFG_MAX_ORDER=8); the storage
 # is a uint64 array, so it is 8-byte aligned like the C struct.
 _INSTANCE_BYTES = 2048
 
@@ -50,14 +51,26 @@ def _config_type(real: str):
 _CONFIG = {}
 
 
-def _lib(real: str):
-    lib = binding.load(real)
+_OTHER_LIBS = {}
+
+
+def _lib(real: str, lib_path=None):
+    """The library of ``real`` (default build), or the one at ``lib_path`` (e.g. a build with
+    another -DGK_TFG_MAX_ORDER)."""
+    if lib_path is None:
+        lib = binding.load(real)
+    else:
+        key = (real, str(lib_path))
+        if key not in _OTHER_LIBS:
+            _OTHER_LIBS[key] = ctypes.CDLL(str(lib_path))
+        lib = _OTHER_LIBS[key]
     if getattr(lib, "_tfg_ready", False):
         return lib
     R = binding.real_ctype(real)
     PR = ctypes.POINTER(R)
-    Cfg = _config_type(real)
-    _CONFIG[real] = Cfg
+    if real not in _CONFIG:  # one ctypes type per real type, shared by every loaded build
+        _CONFIG[real] = _config_type(real)
+    Cfg = _CONFIG[real]
     vp = ctypes.c_void_p
     sz = ctypes.c_size_t
     psz = ctypes.POINTER(ctypes.c_size_t)
@@ -76,10 +89,12 @@ def _lib(real: str):
               "gk_tfg_cap_linearize"):
         getattr(lib, f).restype = ctypes.c_int
 
-    class Cap(ctypes.Structure):
-        _fields_ = [("eps_as", R), ("d1_m", R), ("d2_m", R)]
+    if real + "_cap" not in _CONFIG:
+        class Cap(ctypes.Structure):
+            _fields_ = [("eps_as", R), ("d1_m", R), ("d2_m", R)]
 
-    _CONFIG[real + "_cap"] = Cap
+        _CONFIG[real + "_cap"] = Cap
+    Cap = _CONFIG[real + "_cap"]
     lib.gk_tfg_cap_check.argtypes = [ctypes.POINTER(Cap)]
     lib.gk_tfg_cap_forward.argtypes = [ctypes.POINTER(Cap), R, PR]
     lib.gk_tfg_cap_invert.argtypes = [ctypes.POINTER(Cap), R, PR]
@@ -104,9 +119,9 @@ class CDemod:
     :class:`GkError` on any other error unless documented otherwise."""
 
     def __init__(self, fs, f0, phase_rad=0.0, cutoff_hz=100.0, order=4, decim=1, scale=1.0,
-                 real="double"):
+                 real="double", lib_path=None):
         self.real = real
-        self.lib = _lib(real)
+        self.lib = _lib(real, lib_path)
         cfg = _CONFIG[real]()
         self.lib.gk_tfg_demod_config_default(ctypes.byref(cfg))
         cfg.fs_hz, cfg.f0_hz, cfg.phase_rad = fs, f0, phase_rad
@@ -175,10 +190,11 @@ class CDemod:
 
 
 def c_demod(samples, fs, f0, phase_rad=0.0, cutoff_hz=100.0, order=4, decim=1, scale=1.0,
-            reference=None, real="double"):
+            reference=None, real="double", lib_path=None):
     """The C demodulator with the call shape of :func:`gyrosim.tfg.reference_demod`
-    (``reference``: None, shape (N,) for r_i only, or (N, 2) for r_i, r_q)."""
-    d = CDemod(fs, f0, phase_rad, cutoff_hz, order, decim, scale, real).ok()
+    (``reference``: None, shape (N,) for r_i only, or (N, 2) for r_i, r_q). ``lib_path``: use
+    that build of the library instead of the default one."""
+    d = CDemod(fs, f0, phase_rad, cutoff_hz, order, decim, scale, real, lib_path).ok()
     if reference is None:
         return d.process(samples)
     r = np.asarray(reference, dtype=np.float64)
