@@ -28,7 +28,9 @@ def open_bus(interface: str | None, channel: str | None, **kw):
     try:
         bus = can.Bus(**args)
     except (can.CanError, OSError, ValueError, ImportError, NotImplementedError) as e:
-        raise UsageError(f"cannot open CAN bus {args}: {e}") from None
+        where = args if args else "from python-can's configuration (none found?)"
+        raise UsageError(f"cannot open CAN bus {where}: {e}; give --interface/--channel, "
+                         "a python-can config file or CAN_INTERFACE/CAN_CHANNEL") from None
     enlarge_rcvbuf(bus)
     return bus
 
