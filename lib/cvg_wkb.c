@@ -179,7 +179,8 @@ gk_status gk_cvg_wkb_phi(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, 
     Dd = s0 * s1 + r0 * r1;
     x = GK_ATAN2(Nn, Dd);
     B = x_minus_sin(x, Nn) + (GK_R(0.5) * (p0 + p1 + dr * dr) + s0 * s1) * Nn;
-    dphi = ht * B / (GK_R(2.0) * dr);
+    /* dr == 0 (rate change below the underflow threshold): the mean of sqrt(p) */
+    dphi = dr != GK_R(0.0) ? ht * B / (GK_R(2.0) * dr) : ht * GK_R(0.5) * (s0 + s1);
     wkb_eval(kap, V0, p0, C, z0, N, &e0);
     wkb_eval(kap, V1, p1, C, z1, N, &e1);
     dphi += e1.F - e0.F;
@@ -193,5 +194,7 @@ gk_status gk_cvg_wkb_phi(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, 
     phi[1] = A1 * A0 * sn / om;
     phi[2] = om * (-A1d * A0d * sn + (A1d / A0 - A0d / A1) * cs - sn / (A1 * A0));
     phi[3] = A1d * A0 * sn + A0 / A1 * cs;
+    if (!gk_finite(phi[0]) || !gk_finite(phi[1]) || !gk_finite(phi[2]) || !gk_finite(phi[3]))
+        return GK_E_RANGE; /* caller falls back to Taylor */
     return GK_OK;
 }
