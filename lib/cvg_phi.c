@@ -287,7 +287,9 @@ static gk_status phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real
     }
     /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow */
     if ((qas < GK_R(0.0) || qbs < GK_R(0.0)) &&
-        growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0))
+        growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0) &&
+        /* upper bound len*sqrt(-min q), free of the cancellation of G(wb) - G(wa) at wa ~ wb */
+        len * GK_SQRT(-(qas < qbs ? qas : qbs)) > GK_LOG(CVG_BIG) + GK_R(2.0))
         return GK_E_OVERFLOW;
     /* sub-step count: first from the q term alone, then check the majorant */
     nr = GK_R(0.5) * len * GK_SQRT(GK_R(3.0) * maxq) / CVG_RHO;
