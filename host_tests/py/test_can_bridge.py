@@ -168,11 +168,38 @@ def test_load_8000_fps_60_s():
     assert stats["sent"] == 480000 and lst.received == 480000 and lst.ok()
 
 
-def test_demo_runs():
-    r = gyrosim("demo", "--duration", "1.5", "--interval", "0.5", timeout=120)
+def test_demo_runs_and_shows_the_burst():
+    r = gyrosim("demo", "--duration", "2", "--interval", "0.5", timeout=120)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "lost              0" in r.stdout
     assert "OK" in r.stdout.splitlines()[-1]
+    m = re.search(r"outside the burst: ([-\d.]+) \.\. ([-\d.]+) deg/s; during it: ([-\d.]+) \.\. "
+                  r"([-\d.]+) deg/s", r.stdout)
+    assert m, r.stdout
+    lo_o, hi_o, lo_i, hi_i = map(float, m.groups())
+    # steady reading of the imbalanced device, and a visibly disturbed one in the burst
+    # (0.2 g at f0 + 4 Hz gives a +-17 deg/s beat; require at least +-5)
+    assert hi_o - lo_o < 0.01 and abs(lo_o - 99.874) < 0.01
+    assert hi_i - lo_i > 10.0
+
+
+def test_tfg_stream_matches_the_reference_reading():
+    """End to end: the steady rate the bridge puts on the bus (plant -> C demodulator -> C
+    codec -> DBC decode) equals the reference read-out of the same plant
+    (gyrosim.tfg.read_rate: reference demodulator) within 2 LSB of the frame (2e-4 deg/s)."""
+    from gyrosim import tfg
+
+    src = firmware.TfgSource(rate_hz=1000.0, duration=0.6, vib_g=0.0)
+    codec = cf.FrameCodec("double")
+    st = firmware.StatusAgg("tfg", codec)
+    lst = bridge.Listener()
+    for tk in src.ticks(codec, st, 100):
+        for cid, data in tk.frames:
+            lst.on_frame(cid, data)
+    ref = tfg.read_rate(src.p, [], fs=src.fs, duration=0.25, window=0.1, decim=50)
+    assert lst.ok() and st.err == 0
+    assert abs(lst.latest["TFG_Rate"] - ref.mean) < 2e-4, (lst.latest["TFG_Rate"], ref.mean)
+    assert abs(lst.latest["TFG_Quad"] - ref.quad_mean) < 2e-4
 
 
 def test_usage_errors_exit_2(tmp_path):
