@@ -19,11 +19,18 @@ void tearDown(void) {}
 #define M_PI 3.14159265358979323846
 #endif
 
-#define NMAX 400000
+/* Buffers sized to what the tests need, so that the suite also fits a Cortex-M target
+ * (7.5 MB double, 3.8 MB float): NMAX input samples / outputs per run (the longest runs are
+ * 0.2 s at 1 MHz; D = 1 runs need as many outputs as inputs), RMAX reference samples (the
+ * external-reference test: 0.15 s at 1 MHz), NOUT2 outputs of the second instance in the
+ * comparison tests (at most 15000: 0.15 s at 1 MHz with D = 10). */
+#define NMAX 200000
+#define RMAX 150000
+#define NOUT2 20000
 static gk_real xin[NMAX];
-static gk_real rin[NMAX], qin[NMAX];
+static gk_real rin[RMAX], qin[RMAX];
 static gk_real orate[NMAX], oquad[NMAX];
-static gk_real orate2[NMAX], oquad2[NMAX];
+static gk_real orate2[NOUT2], oquad2[NOUT2];
 
 /* Arithmetic noise floor of the demodulator relative to the input amplitude: inside an NCO
  * segment (<= GK_TFG_NCO_RESEED = 64 samples) the float Horner mixing sum accumulates at most
@@ -51,16 +58,49 @@ static gk_tfg_demod_config cfg_make(double fs, double f0, double phase, double f
     return c;
 }
 
-/* x[n] = A cos(th) + B sin(th), th = 2 pi f n/fs + phase, computed in double with exact
- * phase reduction so the input itself is as accurate as the real type allows. */
-static void make_tone(size_t n, double fs, double f, double phase, double A, double B)
+/* Cycles of a tone of ratio r = f/fs at sample i, reduced to [0, 1): in double (one multiply
+ * and a floor, exact to i r 1.1e-16 cycles: 4e-12 after 4e6 samples at r = 0.01). */
+static double cycles(double i, double r)
+{
+    double c = i * r;
+    return c - floor(c);
+}
+
+/* cos/sin(2 pi cyc + phase), evaluated in the real type under test: in the float build the
+ * angle is rounded to float (|angle| < 2 pi + 4.1 -> error <= 4.8e-7 rad, i.e. 4.8e-7 of the
+ * amplitude, 100x below the float floor FLOOR_REL), which also keeps the test fast on an FPU
+ * without double precision (Cortex-M4F: double trigonometry is emulated); double build: all
+ * double, as accurate as double allows. */
+static void cis(double cyc, double phase, double *c, double *s)
+{
+#if GK_REAL_IS_FLOAT
+    float th = 6.28318531f * (float)cyc + (float)phase;
+    *c = (double)cosf(th);
+    *s = (double)sinf(th);
+#else
+    double th = 2.0 * M_PI * cyc + phase;
+    *c = cos(th);
+    *s = sin(th);
+#endif
+}
+
+/* x[i] = A cos(th) + B sin(th), th = 2 pi f (i0 + i)/fs + phase, with exact phase reduction
+ * (see cycles and cis) so the input itself is as accurate as the real type allows. */
+static void make_tone_at(gk_real *x, size_t i0, size_t n, double fs, double f, double phase,
+                         double A, double B)
 {
     size_t i;
     for (i = 0; i < n; i++) {
-        double cyc = fmod((double)i * (f / fs), 1.0);
-        double th = 2.0 * M_PI * cyc + phase;
-        xin[i] = (gk_real)(A * cos(th) + B * sin(th));
+        double c, s;
+        cis(cycles((double)(i0 + i), f / fs), phase, &c, &s);
+        x[i] = (gk_real)(A * c + B * s);
     }
+}
+
+static void make_tone(size_t n, double fs, double f, double phase, double A, double B)
+{
+    TEST_ASSERT_TRUE(n <= NMAX);
+    make_tone_at(xin, 0, n, fs, f, phase, A, B);
 }
 
 static size_t run_all(gk_tfg_demod *d, size_t n)
@@ -217,11 +257,12 @@ static double envelope(double fs, double f0, unsigned D, int order, double fc, d
     no = run_all(&d, n);
     k0 = (size_t)(tsettle * fs) / D;
     for (k = k0; k < no; k++) {
-        double tk = ((double)(k + 1) * D - 1) / fs;
-        double ph = 2 * M_PI * df * tk;
+        /* phase 2 pi df t_k, t_k = ((k+1) D - 1)/fs */
+        double cph, sph;
         double zr = (double)orate[k], zi = -(double)oquad[k];
-        sr += zr * cos(ph) + zi * sin(ph);
-        si += zi * cos(ph) - zr * sin(ph);
+        cis(cycles((double)(k + 1) * D - 1, df / fs), 0.0, &cph, &sph);
+        sr += zr * cph + zi * sph;
+        si += zi * cph - zr * sph;
         cnt++;
     }
     return sqrt(sr * sr + si * si) / (double)cnt;
@@ -393,7 +434,7 @@ static void test_block_split_equals_single_block(void)
     while (i < n) {
         size_t m = step < n - i ? step : n - i, k;
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&b, xin + i, m, orate2 + tot,
-                                                          oquad2 + tot, NMAX - tot, &k, &used));
+                                                          oquad2 + tot, NOUT2 - tot, &k, &used));
         tot += k;
         i += m;
         step = (step * 7 + 3) % 200 + 1;
@@ -454,13 +495,13 @@ static void test_nan_rejected_and_state_kept(void)
         keep = xin[bad];
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&a, xin, bad, orate, oquad, NMAX, &noa1, &used));
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&a, xin + bad + 1, n - bad - 1, orate + noa1,
-                                                          oquad + noa1, NMAX, &noa2, &used));
+                                                          oquad + noa1, NMAX - noa1, &noa2, &used));
         xin[bad] = kind == 0 ? (gk_real)NAN : kind == 1 ? (gk_real)INFINITY : (gk_real)-INFINITY;
-        TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_process(&b, xin, n, orate2, oquad2, NMAX, &nob1, &used));
+        TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_process(&b, xin, n, orate2, oquad2, NOUT2, &nob1, &used));
         TEST_ASSERT_EQUAL_UINT((unsigned)bad, (unsigned)used);
         TEST_ASSERT_EQUAL_UINT((unsigned)noa1, (unsigned)nob1);
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&b, xin + bad + 1, n - bad - 1, orate2 + nob1,
-                                                          oquad2 + nob1, NMAX, &nob2, &used));
+                                                          oquad2 + nob1, NOUT2 - nob1, &nob2, &used));
         TEST_ASSERT_EQUAL_UINT((unsigned)(noa1 + noa2), (unsigned)(nob1 + nob2));
         TEST_ASSERT_EQUAL_MEMORY(orate, orate2, (noa1 + noa2) * sizeof(gk_real));
         TEST_ASSERT_EQUAL_MEMORY(oquad, oquad2, (noa1 + noa2) * sizeof(gk_real));
@@ -471,7 +512,7 @@ static void test_nan_rejected_and_state_kept(void)
     TEST_ASSERT_EQUAL_INT(0, ready);
     /* a NaN as the very first sample of a block */
     xin[0] = (gk_real)NAN;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_process(&b, xin, 10, orate2, oquad2, NMAX, &nob1, &used));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_process(&b, xin, 10, orate2, oquad2, NOUT2, &nob1, &used));
     TEST_ASSERT_EQUAL_UINT(0u, (unsigned)used);
     TEST_ASSERT_EQUAL_UINT(0u, (unsigned)nob1);
 }
@@ -483,14 +524,15 @@ static void test_external_reference(void)
     size_t n = 150000, i, noa, nob, used;
     make_tone(n, 1e6, 10e3, 0.9, 0.8, -0.6);
     for (i = 0; i < n; i++) {
-        double th = 2.0 * M_PI * fmod((double)i * 0.01, 1.0) + 0.9;
-        rin[i] = (gk_real)(2.0 * cos(th)); /* amplitude 2: outputs double */
-        qin[i] = (gk_real)(2.0 * sin(th));
+        double cr, sr;
+        cis(cycles((double)i, 0.01), 0.9, &cr, &sr);
+        rin[i] = (gk_real)(2.0 * cr); /* amplitude 2: outputs double */
+        qin[i] = (gk_real)(2.0 * sr);
     }
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&a, &c));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&b, &c));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&a, xin, n, orate, oquad, NMAX, &noa, &used));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process_ext(&b, xin, rin, qin, n, orate2, oquad2, NMAX, &nob, &used));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process_ext(&b, xin, rin, qin, n, orate2, oquad2, NOUT2, &nob, &used));
     TEST_ASSERT_EQUAL_UINT((unsigned)noa, (unsigned)nob);
     for (i = 0; i < noa; i++) {
         /* same mixing up to the NCO floor: |ext - 2*int| <= 4 floor * amplitude (1.5*2) */
@@ -500,14 +542,14 @@ static void test_external_reference(void)
     TEST_ASSERT_DOUBLE_WITHIN(8 * FLOOR_REL * 3.0, 2 * 1.5 * 0.8, (double)orate2[noa - 1]);
     /* without rq: quad is NaN, rate unchanged */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&b));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process_ext(&b, xin, rin, NULL, n, orate2, oquad2, NMAX, &nob, &used));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process_ext(&b, xin, rin, NULL, n, orate2, oquad2, NOUT2, &nob, &used));
     TEST_ASSERT_TRUE(isnan((double)oquad2[nob - 1]));
     TEST_ASSERT_DOUBLE_WITHIN(8 * FLOOR_REL * 3.0, 2 * 1.5 * 0.8, (double)orate2[nob - 1]);
     /* NULL ri rejected; non-finite reference stops like a non-finite sample */
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_process_ext(&b, xin, NULL, qin, n, orate2, oquad2, NMAX, &nob, &used));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_process_ext(&b, xin, NULL, qin, n, orate2, oquad2, NOUT2, &nob, &used));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&b));
     qin[777] = (gk_real)NAN;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_process_ext(&b, xin, rin, qin, n, orate2, oquad2, NMAX, &nob, &used));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_process_ext(&b, xin, rin, qin, n, orate2, oquad2, NOUT2, &nob, &used));
     TEST_ASSERT_EQUAL_UINT(777u, (unsigned)used);
     TEST_ASSERT_EQUAL_UINT(77u, (unsigned)nob);
 }
@@ -519,18 +561,14 @@ static void test_no_phase_drift_long_run(void)
      * of 10 %; the re-seeded NCO keeps rate/quad at A/B within the arithmetic floor. */
     gk_tfg_demod d;
     gk_tfg_demod_config c = cfg_make(1e6, 10007.3, 0.2, 100.0, 4, 20, 1.0);
-    size_t chunk = 200000, i, no, used, t;
+    size_t chunk = 200000, no, used, t;
     const double A = 1.0, B = 0.0;
     /* the NCO runs at exactly the configured f0 as stored in gk_real (10007.2998046875 Hz in
      * float); the input must use the same value or the test measures its own mismatch */
     const double f0 = (double)c.f0_hz;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
     for (t = 0; t < 20; t++) {
-        for (i = 0; i < chunk; i++) {
-            double n = (double)(t * chunk + i);
-            double th = 2.0 * M_PI * fmod(n * (f0 / 1e6), 1.0) + 0.2;
-            xin[i] = (gk_real)(A * cos(th) + B * sin(th));
-        }
+        make_tone_at(xin, t * chunk, chunk, 1e6, f0, 0.2, A, B);
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&d, xin, chunk, orate, oquad, NMAX, &no, &used));
     }
     /* float: the input phase itself is rounded to float (|th| <= 2 pi -> 2.4e-7 rad) */

@@ -28,10 +28,9 @@ TGT_UNITY_DIR = $(dir $(TGT_UNITY))
 
 # Tests left out on a target because their data does not fit its memory (explicit lists).
 # Test programs get 4 MiB SSRAM (.data, heap, stack) plus 16 MiB PSRAM (their .bss).
-#  m7: test_tfg - seven static arrays of 400000 gk_real = 22.4 MB in the double build
-#      (> 16 MiB PSRAM + 4 MiB SSRAM of mps2-an500); its float build (11.2 MB) runs on m4f.
+# (None at present: test_tfg's buffers are 7.5 MB double / 3.8 MB float.)
 TGT_EXCLUDE_m4f :=
-TGT_EXCLUDE_m7 := test_tfg
+TGT_EXCLUDE_m7 :=
 
 TGT_TEST_NAMES = $(patsubst host_tests/%.c,%,$(TGT_ALL_TESTS))
 TGT_TESTS_m4f = $(filter-out $(TGT_EXCLUDE_m4f),$(TGT_TEST_NAMES))
