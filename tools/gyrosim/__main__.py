@@ -36,6 +36,11 @@ def main(argv: list[str] | None = None) -> int:
     except UserError as exc:
         print(f"gyrosim {name}: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:
+        # a file or folder named by the user cannot be read or written: a user error
+        where = f": {exc.filename}" if getattr(exc, "filename", None) else ""
+        print(f"gyrosim {name}: {exc.strerror or exc}{where}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print(f"gyrosim {name}: interrupted", file=sys.stderr)
         return 130

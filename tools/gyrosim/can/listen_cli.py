@@ -43,7 +43,7 @@ def finish(lst: bridge.Listener, a) -> int:
 
 def main(argv: list[str]) -> int:
     a = build_parser().parse_args(argv)
-    for name in ("duration", "idle_timeout", "interval"):
+    for name in ("duration", "idle_timeout", "interval", "count"):
         v = getattr(a, name)
         if v is not None and not v > 0:
             print(f"gyrosim listen: --{name.replace('_', '-')} must be > 0", file=sys.stderr)
