@@ -334,6 +334,9 @@ gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, gk_real gamma,
     if (!(f > GK_R(0.0)) || !gk_finite(f)) {
         return GK_E_RANGE;
     }
+    if (!gk_finite(hi * f * fm->scale)) {
+        return GK_E_OVERFLOW; /* lo <= hi: both shifted frequencies finite otherwise */
+    }
     *wn1 = lo * f * fm->scale;
     *wn2 = hi * f * fm->scale;
     return GK_OK;
