@@ -14,6 +14,9 @@
 #include "gyrokit/tfg.h"
 
 #define CMD "tfg-demod"
+/* GK_TFG_MAX_ORDER (compile-time maximum order of this build) as a string */
+#define TFG_STR_(x) #x
+#define TFG_STR(x) TFG_STR_(x)
 
 static void help(FILE *f)
 {
@@ -30,7 +33,7 @@ static void help(FILE *f)
             "  --f0 F0       reference frequency (Hz), required, 0 < F0 < FS/2\n"
             "  --phase DEG   reference phase (degrees), default 0\n"
             "  --cutoff HZ   low-pass -3 dB corner (Hz), default 100 (HZ < F0)\n"
-            "  --order N     Butterworth order 1..8, default 4\n"
+            "  --order N     Butterworth order 1.." TFG_STR(GK_TFG_MAX_ORDER) " (this build), default 4\n"
             "  --decim D     decimation factor >= 1, default 1 (2*F0 + HZ < FS/(2*D))\n"
             "  --scale S     output scale factor, default 1\n"
             "\n"
@@ -63,8 +66,9 @@ int gk_cmd_tfg_demod(int argc, char **argv)
         v = gk_cli_option_value(CMD, argc, argv, &i);
         if (!v) return GK_EXIT_USAGE;
         if (strcmp(o, "--order") == 0) {
-            if (gk_cli_parse_long(v, GK_TFG_ORDER_MIN, GK_TFG_ORDER_MAX, &order))
-                return gk_cli_usage_error(CMD, "--order must be an integer in 1..8", v);
+            if (gk_cli_parse_long(v, GK_TFG_ORDER_MIN, GK_TFG_MAX_ORDER, &order))
+                return gk_cli_usage_error(
+                    CMD, "--order must be an integer in 1.." TFG_STR(GK_TFG_MAX_ORDER), v);
         } else if (strcmp(o, "--decim") == 0) {
             if (gk_cli_parse_long(v, 1, (long)GK_TFG_DECIM_MAX, &decim))
                 return gk_cli_usage_error(CMD, "--decim must be an integer in 1..1000000", v);
