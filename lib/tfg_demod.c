@@ -590,6 +590,20 @@ gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real
     if (!valid(d)) return GK_E_NOT_INIT;
     *ready = 0;
     if (!gk_finite(x)) return GK_E_INVALID;
+    if (d->blk_left > 1u && d->seg_off + 1u < d->seg_len) {
+        /* not a flush point: one Horner step (the same operation run() does), no output */
+        const gk_real cr = d->cr, sr = d->sr;
+        gk_real tr = d->tr, ti = d->ti;
+        TFG_HORNER_STEP(x);
+        if ((tr - tr) + (ti - ti) == GK_R(0.0)) {
+            d->tr = tr;
+            d->ti = ti;
+            d->blk_left--;
+            d->seg_off++;
+            return GK_OK;
+        }
+        /* the sum overflows: run() reports it with the state kept */
+    }
     st = run(d, &x, NULL, NULL, 1u, &r, &q, 1u, &no, NULL);
     if (st == GK_OK && no == 1u) {
         *rate = r;
