@@ -95,7 +95,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             }
             if (gk_cvg_eval(&s, hh * (gk_real)0.5, xe) == GK_OK)
                 for (k = 0; k < 4; k++) FZ_CHECK(isfinite(xe[k]));
-            FZ_CHECK(gk_cvg_eval(&s, hh * (gk_real)2 + 1, xe) == GK_E_RANGE);
+            if (isfinite(hh * (gk_real)2 + 1)) /* beyond the segment */
+                FZ_CHECK(gk_cvg_eval(&s, hh * (gk_real)2 + 1, xe) == GK_E_RANGE);
             FZ_CHECK(gk_cvg_eval(&s, -1, xe) == GK_E_RANGE);
         }
     }
