@@ -33,9 +33,10 @@ static gk_real orate[NMAX], oquad[NMAX];
 static gk_real orate2[NOUT2], oquad2[NOUT2];
 
 /* Arithmetic noise floor of the demodulator relative to the input amplitude: inside an NCO
- * segment (<= GK_TFG_NCO_RESEED = 64 samples) the float Horner mixing sum accumulates at most
- * ~64 * 3 eps of phase/amplitude error (64 * 3 * 1.2e-7 = 2.3e-5, nothing is carried over to
- * the next segment) and the filter adds eps-level rounding; double is ~1e-13. Tolerances below
+ * segment (<= GK_TFG_NCO_RESEED = 64 samples) the float Horner mixing sum (D steps) and the
+ * chained flush phasor (at most 64/D advances) accumulate at most ~(D + 64/D) * 3 eps <=
+ * 65 * 3 eps of phase/amplitude error (2.3e-5, nothing is carried over to the next segment)
+ * and the filter adds eps-level rounding; double is ~1e-13. Tolerances below
  * are built on this floor with a 2-4x margin. */
 #if GK_REAL_IS_FLOAT
 #define FLOOR_REL 5e-5

@@ -13,11 +13,13 @@
  *     r_q = sin(theta). The phase is an exact 64-bit fixed-point accumulator (turns), so it
  *     never drifts (frequency error below 2^-64 turns per sample: 3e-11 turns over 1e9
  *     samples). Samples are mixed in segments of at most GK_TFG_NCO_RESEED samples (a whole
- *     number of output blocks when D <= 64): the segment's start phasor comes from libm
- *     cos/sin of the accumulator, and inside a segment the mixing sum is a complex Horner
- *     recursion T <- T e^{-jw} + x[n], rotated at each output/segment end by the segment
- *     phasor times e^{jkw} (init-time libm table). No rounding error is carried from one
- *     segment to the next, and results do not depend on how the caller splits its blocks.
+ *     number of output blocks when D <= 64). Inside a segment the mixing sum is a complex
+ *     Horner recursion T <- T e^{-jw} + x[n], rotated at each output/segment end by the
+ *     phasor of that sample: libm cos/sin of the accumulator at the segment's first flush
+ *     point, then (D <= 64) advanced from block end to block end by e^{jwD} (at most 63
+ *     times before the next re-seed; D > 64: libm at every flush point). No rounding error
+ *     is carried from one segment to the next, and results do not depend on how the caller
+ *     splits its blocks.
  *  3. Mixing: p[n] = 2*x[n]*r_i[n], q[n] = 2*x[n]*r_q[n].
  *  4. Low-pass, two stages (see tools/docs/tfg-demod.md for the exact response):
  *     a. integrate-and-dump over D input samples (boxcar mean of samples kD .. kD+D-1);
@@ -73,7 +75,7 @@ extern "C" {
 #define GK_TFG_ORDER_MAX 8
 /** Compile-time maximum Butterworth order of this build (default 4). The instance holds
  *  (GK_TFG_MAX_ORDER + 1)/2 filter sections, so this sets sizeof(gk_tfg_demod): with the
- *  default 4, 148 B (float) / 248 B (double); with 8, 196 B / 344 B. Override for the whole
+ *  default 4, 152 B (float) / 248 B (double); with 8, 200 B / 344 B. Override for the whole
  *  build (library and every user of this header) with -DGK_TFG_MAX_ORDER=N, 1 <= N <= 8.
  *  Orders above it are rejected by gk_tfg_demod_init() with GK_E_CONFIG. */
 #ifndef GK_TFG_MAX_ORDER
