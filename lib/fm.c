@@ -253,6 +253,11 @@ gk_status gk_fm_forward(const gk_fm *fm, gk_real rate, gk_real *wn1, gk_real *wn
         *wn2 = fm_nan();
         return st;
     }
+    if (!gk_finite(hi * fm->scale)) {
+        *wn1 = fm_nan(); /* finite in scaled units, not in rad/s */
+        *wn2 = fm_nan();
+        return GK_E_OVERFLOW;
+    }
     *wn1 = lo * fm->scale;
     *wn2 = hi * fm->scale;
     return GK_OK;
@@ -277,6 +282,9 @@ gk_status gk_fm_split(const gk_fm *fm, gk_real rate, gk_real *split, gk_real *se
     st = fm_eval(fm, x, &lo, &hi, &sp);
     if (st != GK_OK) {
         return st;
+    }
+    if (!gk_finite(sp * fm->scale)) {
+        return GK_E_OVERFLOW; /* finite in scaled units, not in rad/s */
     }
     *split = (rate < GK_R(0.0) ? -sp : sp) * fm->scale;
     if (sens != NULL) {
