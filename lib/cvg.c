@@ -141,7 +141,7 @@ static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
         if (!gk_finite(ny[i]) || !gk_finite(nyd[i])) return GK_E_OVERFLOW;
     }
     dg = GK_R(0.25) * s->K * h * (w0 + w1);
-    if (!gk_finite(dg)) return GK_E_OVERFLOW;
+    if (!gk_finite(dg) || !gk_finite(s->t_hi + h)) return GK_E_OVERFLOW; /* rotation or time */
     /* commit */
     for (i = 0; i < 2; i++) {
         s->s_y[i] = s->y[i];
