@@ -19,19 +19,6 @@
 #define CVG_PI3 GK_R(1.034036596358821e-18)
 #endif
 
-static gk_status par_of(const gk_cvg *s, cvg_par *p)
-{
-    p->K = s->K;
-    p->omega = s->omega;
-    p->kappa = s->kappa;
-    p->skappa = s->skappa;
-    p->o2h = s->o2h;
-    p->o2l = s->o2l;
-    p->kh = s->kh;
-    p->kl = s->kl;
-    return GK_OK;
-}
-
 static gk_status check(const gk_cvg *s)
 {
     if (s == NULL) return GK_E_NULL;
@@ -88,14 +75,7 @@ gk_status gk_cvg_init(gk_cvg *s, const gk_cvg_config *cfg, gk_real t0, const gk_
     if (st != GK_OK) return st;
     if (!gk_finite(x0[2] + p.K * w0 * x0[1]) || !gk_finite(x0[3] - p.K * w0 * x0[0]))
         return GK_E_OVERFLOW; /* before anything is written: a failed init leaves s as it was */
-    s->K = p.K;
-    s->omega = p.omega;
-    s->kappa = p.kappa;
-    s->skappa = p.skappa;
-    s->o2h = p.o2h;
-    s->o2l = p.o2l;
-    s->kh = p.kh;
-    s->kl = p.kl;
+    s->par = p;
     s->t_hi = t0;
     s->t_lo = GK_R(0.0);
     s->y[0] = x0[0];
@@ -124,31 +104,32 @@ gk_status gk_cvg_init(gk_cvg *s, const gk_cvg_config *cfg, gk_real t0, const gk_
 
 static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
 {
-    cvg_par p;
-    gk_real phi[4], ny[2], nyd[2], dg;
+    gk_real phi[4], ny0, ny1, nyd0, nyd1, dg;
     gk_cvg_info info;
     gk_status st = check(s);
-    int i;
     if (st != GK_OK) return st;
     if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
     if (!(h > GK_R(0.0))) return GK_E_RANGE;
-    par_of(s, &p);
-    st = gk_cvg_phi_par(&p, h, w0, w1, phi, &info);
+    st = gk_cvg_phi_par(&s->par, h, w0, w1, phi, &info);
     if (st != GK_OK) return st;
-    for (i = 0; i < 2; i++) {
-        ny[i] = phi[0] * s->y[i] + phi[1] * s->yd[i];
-        nyd[i] = phi[2] * s->y[i] + phi[3] * s->yd[i];
-        if (!gk_finite(ny[i]) || !gk_finite(nyd[i])) return GK_E_OVERFLOW;
-    }
-    dg = GK_R(0.25) * s->K * h * (w0 + w1);
+    /* scalars, not arrays: the frame of this function adds to the worst-case stack */
+    ny0 = phi[0] * s->y[0] + phi[1] * s->yd[0];
+    nyd0 = phi[2] * s->y[0] + phi[3] * s->yd[0];
+    ny1 = phi[0] * s->y[1] + phi[1] * s->yd[1];
+    nyd1 = phi[2] * s->y[1] + phi[3] * s->yd[1];
+    if (!gk_finite(ny0) || !gk_finite(nyd0) || !gk_finite(ny1) || !gk_finite(nyd1))
+        return GK_E_OVERFLOW;
+    dg = GK_R(0.25) * s->par.K * h * (w0 + w1);
     if (!gk_finite(dg) || !gk_finite(s->t_hi + h)) return GK_E_OVERFLOW; /* rotation or time */
     /* commit */
-    for (i = 0; i < 2; i++) {
-        s->s_y[i] = s->y[i];
-        s->s_yd[i] = s->yd[i];
-        s->y[i] = ny[i];
-        s->yd[i] = nyd[i];
-    }
+    s->s_y[0] = s->y[0];
+    s->s_y[1] = s->y[1];
+    s->s_yd[0] = s->yd[0];
+    s->s_yd[1] = s->yd[1];
+    s->y[0] = ny0;
+    s->y[1] = ny1;
+    s->yd[0] = nyd0;
+    s->yd[1] = nyd1;
     s->s_ghi = s->g_hi;
     s->s_glo = s->g_lo;
     s->s_w0 = w0;
@@ -174,11 +155,14 @@ static void readout(gk_real K, gk_real ghi, gk_real glo, const gk_real y[2], con
                     gk_real w, gk_real x[4])
 {
     gk_real y0 = y[0], y1 = y[1], yd0 = yd[0], yd1 = yd[1];
-    gk_real c = GK_COS(GK_R(2.0) * ghi), sn = GK_SIN(GK_R(2.0) * ghi);
+    gk_real c, sn;
     gk_real d = GK_R(2.0) * glo;
-    gk_real cc = c - d * sn, ss = sn + d * c; /* first-order correction for the low part */
-    gk_real v1 = yd0 - K * w * y1;
-    gk_real v2 = yd1 + K * w * y0;
+    gk_real v1, v2, cc, ss;
+    gk_cvg_sincos(GK_R(2.0) * ghi, &sn, &c); /* |2 ghi| <= pi */
+    cc = c - d * sn;
+    ss = sn + d * c; /* first-order correction for the low part */
+    v1 = yd0 - K * w * y1;
+    v2 = yd1 + K * w * y0;
     x[0] = cc * y0 - ss * y1;
     x[1] = ss * y0 + cc * y1;
     x[2] = cc * v1 - ss * v2;
@@ -190,7 +174,7 @@ gk_status gk_cvg_get(const gk_cvg *s, gk_real x[4])
     gk_status st = check(s);
     if (st != GK_OK) return st;
     if (x == NULL) return GK_E_NULL;
-    readout(s->K, s->g_hi, s->g_lo, s->y, s->yd, s->w, x);
+    readout(s->par.K, s->g_hi, s->g_lo, s->y, s->yd, s->w, x);
     /* y, y' are finite; the velocity y' + K W J y can still overflow */
     return (gk_finite(x[0]) && gk_finite(x[1]) && gk_finite(x[2]) && gk_finite(x[3])) ? GK_OK
                                                                                    : GK_E_OVERFLOW;
@@ -202,7 +186,7 @@ gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
     if (st != GK_OK) return st;
     if (x == NULL) return GK_E_NULL;
     if (!gk_finite(w_next)) return GK_E_INVALID;
-    readout(s->K, s->g_hi, s->g_lo, s->y, s->yd, w_next, x);
+    readout(s->par.K, s->g_hi, s->g_lo, s->y, s->yd, w_next, x);
     /* y, y' are finite; the velocity y' + K W J y can still overflow */
     return (gk_finite(x[0]) && gk_finite(x[1]) && gk_finite(x[2]) && gk_finite(x[3])) ? GK_OK
                                                                                    : GK_E_OVERFLOW;
@@ -210,8 +194,7 @@ gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
 
 gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
 {
-    cvg_par p;
-    gk_real phi[4], y[2], yd[2], ghi, glo, wt;
+    gk_real ghi, glo, wt, a0, a1, b0, b1;
     gk_status st = check(s);
     int i;
     if (st != GK_OK) return st;
@@ -221,24 +204,28 @@ gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
     if (!(tau >= GK_R(0.0)) || !(tau <= s->s_h)) return GK_E_RANGE;
     if (tau == s->s_h) return gk_cvg_get(s, x);
     wt = s->s_w0 + (s->s_w1 - s->s_w0) * (tau / s->s_h);
+    /* the output x[] holds Phi, then (y, y'): no local arrays (worst-case stack) */
     if (tau == GK_R(0.0)) {
-        phi[0] = GK_R(1.0);
-        phi[1] = GK_R(0.0);
-        phi[2] = GK_R(0.0);
-        phi[3] = GK_R(1.0);
+        x[0] = GK_R(1.0);
+        x[1] = GK_R(0.0);
+        x[2] = GK_R(0.0);
+        x[3] = GK_R(1.0);
     } else {
-        par_of(s, &p);
-        st = gk_cvg_phi_par(&p, tau, s->s_w0, wt, phi, NULL);
+        st = gk_cvg_phi_par(&s->par, tau, s->s_w0, wt, x, NULL);
         if (st != GK_OK) return st;
     }
-    for (i = 0; i < 2; i++) {
-        y[i] = phi[0] * s->s_y[i] + phi[1] * s->s_yd[i];
-        yd[i] = phi[2] * s->s_y[i] + phi[3] * s->s_yd[i];
-    }
+    a0 = x[0] * s->s_y[0] + x[1] * s->s_yd[0];
+    a1 = x[0] * s->s_y[1] + x[1] * s->s_yd[1];
+    b0 = x[2] * s->s_y[0] + x[3] * s->s_yd[0];
+    b1 = x[2] * s->s_y[1] + x[3] * s->s_yd[1];
+    x[0] = a0;
+    x[1] = a1;
+    x[2] = b0;
+    x[3] = b1;
     ghi = s->s_ghi;
     glo = s->s_glo;
-    gamma_add(&ghi, &glo, GK_R(0.25) * s->K * tau * (s->s_w0 + wt));
-    readout(s->K, ghi, glo, y, yd, wt, x);
+    gamma_add(&ghi, &glo, GK_R(0.25) * s->par.K * tau * (s->s_w0 + wt));
+    readout(s->par.K, ghi, glo, x, x + 2, wt, x); /* readout loads y, y' before writing x */
     for (i = 0; i < 4; i++)
         if (!gk_finite(x[i])) return GK_E_OVERFLOW;
     return GK_OK;
@@ -302,12 +289,12 @@ gk_status gk_cvg_wave_params(const gk_cvg *s, int frame, gk_real nu, gk_cvg_wave
     if (!gk_finite(nu)) return GK_E_INVALID;
     if (nu < GK_R(0.0)) return GK_E_RANGE;
     if (nu == GK_R(0.0)) {
-        gk_real a = s->skappa * s->w;
-        gk_real q = (s->omega - a) * (s->omega + a);
-        nu = q > GK_R(0.0) ? GK_SQRT(q) : s->omega;
+        gk_real a = s->par.skappa * s->w;
+        gk_real q = (s->par.omega - a) * (s->par.omega + a);
+        nu = q > GK_R(0.0) ? GK_SQRT(q) : s->par.omega;
     }
     /* comoving: v = A y' = x' - K W J x, i.e. readout with W = 0 for the velocity */
-    readout(s->K, s->g_hi, s->g_lo, s->y, s->yd,
+    readout(s->par.K, s->g_hi, s->g_lo, s->y, s->yd,
             frame == GK_CVG_WAVE_COMOVING ? GK_R(0.0) : s->w, x);
     return gk_cvg_wave_of(x, nu, out);
 }

@@ -17,66 +17,9 @@
  */
 #include "cvg_int.h"
 
-#ifdef GK_REAL_FLOAT
-#define CVG_CBRT(x) cbrtf(x)
-#define CVG_TAYLOR_TOL GK_R(3e-8)
-#else
-#define CVG_CBRT(x) cbrt(x)
-#define CVG_TAYLOR_TOL GK_R(5e-17)
-#endif
-
-/* Majorant bound of one Taylor sub-step: M <= RHO2 (RHO = 1.25). */
-#define CVG_RHO2 GK_R(1.5625)
-#define CVG_RHO GK_R(1.25)
-/* Largest series index (the stop test ends far earlier: M <= 1.5625 needs m <= 26 for 1e-17). */
-#define CVG_MMAX 48
 /* |entries| above this count as overflow of the transition matrix. */
 #define CVG_BIG (GK_REAL_MAX / GK_R(16.0))
 
-/* 1/(m(m-1)) for m = 2..49 */
-static const gk_real inv_mm1[48] = {
-    GK_R(0.5), GK_R(0.16666666666666666), GK_R(0.083333333333333329), GK_R(0.050000000000000003),
-    GK_R(0.033333333333333333), GK_R(0.023809523809523808), GK_R(0.017857142857142856),
-    GK_R(0.013888888888888888), GK_R(0.011111111111111112), GK_R(0.0090909090909090905),
-    GK_R(0.007575757575757576), GK_R(0.00641025641025641), GK_R(0.0054945054945054949),
-    GK_R(0.0047619047619047623), GK_R(0.0041666666666666666), GK_R(0.0036764705882352941),
-    GK_R(0.0032679738562091504), GK_R(0.0029239766081871343), GK_R(0.002631578947368421),
-    GK_R(0.0023809523809523812), GK_R(0.0021645021645021645), GK_R(0.001976284584980237),
-    GK_R(0.0018115942028985507), GK_R(0.0016666666666666668), GK_R(0.0015384615384615385),
-    GK_R(0.0014245014245014246), GK_R(0.0013227513227513227), GK_R(0.0012315270935960591),
-    GK_R(0.0011494252873563218), GK_R(0.0010752688172043011), GK_R(0.0010080645161290322),
-    GK_R(0.000946969696969697), GK_R(0.00089126559714795004), GK_R(0.00084033613445378156),
-    GK_R(0.00079365079365079365), GK_R(0.00075075075075075074), GK_R(0.00071123755334281653),
-    GK_R(0.00067476383265856947), GK_R(0.00064102564102564103), GK_R(0.00060975609756097561),
-    GK_R(0.00058072009291521487), GK_R(0.00055370985603543741), GK_R(0.00052854122621564484),
-    GK_R(0.00050505050505050505), GK_R(0.00048309178743961351), GK_R(0.00046253469010175765),
-    GK_R(0.00044326241134751772), GK_R(0.00042517006802721087),
-};
-
-/* Veltkamp split / Dekker product: a*b = p + e exactly (no fma needed). */
-#ifdef GK_REAL_FLOAT
-#define CVG_SPLIT GK_R(4097.0)
-#define CVG_SPLIT_MAX GK_R(1e15)
-#else
-#define CVG_SPLIT GK_R(134217729.0)
-#define CVG_SPLIT_MAX GK_R(1e140)
-#endif
-static void two_prod(gk_real a, gk_real b, gk_real *p, gk_real *e)
-{
-    gk_real t = CVG_SPLIT * a, ah = t - (t - a), al = a - ah;
-    gk_real u = CVG_SPLIT * b, bh = u - (u - b), bl = b - bh;
-    *p = a * b;
-    *e = ((ah * bh - *p) + ah * bl + al * bh) + al * bl;
-}
-
-static void two_sum(gk_real a, gk_real b, gk_real *s, gk_real *e)
-{
-    gk_real z, bp;
-    z = a + b;
-    bp = z - a;
-    *e = (a - (z - bp)) + (b - bp);
-    *s = z;
-}
 
 /* q(W) = w^2 - kappa W^2. Where |q| < w^2/2 the fast value has lost bits to cancellation and
  * q is recomputed from the double-length omega^2 and kappa: near the critical rate the segment
@@ -89,9 +32,9 @@ gk_real gk_cvg_q2(const cvg_par *par, gk_real w, gk_real wlo)
     gk_real q = par->o2h - par->kh * (w * w);
     if (GK_FABS(q) < GK_R(0.5) * par->o2h && GK_FABS(w) < CVG_SPLIT_MAX) {
         gk_real w2, w2e, p, e;
-        two_prod(w, w, &w2, &w2e);
+        cvg_two_prod(w, w, &w2, &w2e);
         w2e += GK_R(2.0) * w * wlo;
-        two_prod(par->kh, w2, &p, &e);
+        cvg_two_prod(par->kh, w2, &p, &e);
         e += par->kh * w2e + par->kl * w2;
         q = (par->o2h - p) + (par->o2l - e);
     }
@@ -111,17 +54,91 @@ gk_status gk_cvg_par_make(cvg_par *par, gk_real K, gk_real omega)
     par->kappa = (GK_R(1.0) - K) * (GK_R(1.0) + K);
     if (par->kappa < GK_R(0.0)) par->kappa = GK_R(0.0);
     par->skappa = GK_SQRT(par->kappa);
-    two_prod(omega, omega, &par->o2h, &par->o2l);
+    cvg_two_prod(omega, omega, &par->o2h, &par->o2l);
     {
         gk_real k2, k2e, s1, s1e;
-        two_prod(K, K, &k2, &k2e);
-        two_sum(GK_R(1.0), -k2, &s1, &s1e);
+        cvg_two_prod(K, K, &k2, &k2e);
+        cvg_two_sum(GK_R(1.0), -k2, &s1, &s1e);
         s1e -= k2e;
-        two_sum(s1, s1e, &par->kh, &par->kl);
+        cvg_two_sum(s1, s1e, &par->kh, &par->kl);
     }
     return GK_OK;
 }
 
+
+/* sin and cos of x together, without libm: Cody-Waite reduction r = x - k pi/2 with a
+ * three-part pi/2 (P1, P2 short so that k P1 and k P2 are exact for |k| < 2^20 (double) /
+ * 2^12 (float); x - k P1 is then exact by Sterbenz), |r| <= pi/4 (+ rounding of k), then the
+ * Taylor polynomials of sin r (to r^17; float r^9) and cos r (to r^16; float r^10), whose first
+ * omitted terms are below 8e-20 / 2e-18 (float 2e-9 / 1e-10) at |r| = pi/4, and the quadrant
+ * from k mod 4. Absolute error of r: below 2^-52 |r| + |k| 1e-37 (double) / 2^-23 |r| +
+ * |k| 6e-18 (float). Arguments beyond the exact range are first reduced by fmod with the
+ * rounded 2 pi: exact except for the representation error of 2 pi, an absolute error below
+ * 4e-17 |x| (float 3e-8 |x|), less than the rounding already carried by such an argument
+ * (eps |x|). No call can enter the huge-argument reduction of libm (and its 0.4-0.7 KB
+ * stack frame); see tools/docs/cvg-c.md. */
+#ifdef GK_REAL_FLOAT
+#define CVG_PIO2_1 GK_R(1.57080078125)
+#define CVG_PIO2_2 GK_R(-4.45358455181121826171875e-06)
+#define CVG_PIO2_3 GK_R(-8.70551575e-10)
+#define CVG_RED_MAX GK_R(6000.0)
+#else
+#define CVG_PIO2_1 GK_R(1.5707963267341256)
+#define CVG_PIO2_2 GK_R(6.077100506303966e-11)
+#define CVG_PIO2_3 GK_R(2.0222662487959506e-21)
+#define CVG_RED_MAX GK_R(1e6)
+#endif
+#define CVG_2OPI GK_R(0.63661977236758134308)
+#define CVG_2PI GK_R(6.2831853071795864769)
+
+void gk_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
+{
+    gk_real k, r, r2, s, c;
+    long q;
+    if (!(GK_FABS(x) <= CVG_RED_MAX)) x = GK_FMOD(x, CVG_2PI);
+    k = GK_FLOOR(x * CVG_2OPI + GK_R(0.5));
+    r = ((x - k * CVG_PIO2_1) - k * CVG_PIO2_2) - k * CVG_PIO2_3;
+    q = (long)k % 4L;
+    if (q < 0L) q += 4L;
+    r2 = r * r;
+#ifdef GK_REAL_FLOAT
+    s = r + r * r2 *
+                (GK_R(-1.0) / GK_R(6.0) +
+                 r2 * (GK_R(1.0) / GK_R(120.0) +
+                       r2 * (GK_R(-1.0) / GK_R(5040.0) + r2 * (GK_R(1.0) / GK_R(362880.0)))));
+    c = GK_R(1.0) - GK_R(0.5) * r2 +
+        r2 * r2 *
+            (GK_R(1.0) / GK_R(24.0) +
+             r2 * (GK_R(-1.0) / GK_R(720.0) +
+                   r2 * (GK_R(1.0) / GK_R(40320.0) + r2 * (GK_R(-1.0) / GK_R(3628800.0)))));
+#else
+    s = r + r * r2 *
+                (GK_R(-1.0) / GK_R(6.0) +
+                 r2 * (GK_R(1.0) / GK_R(120.0) +
+                       r2 * (GK_R(-1.0) / GK_R(5040.0) +
+                             r2 * (GK_R(1.0) / GK_R(362880.0) +
+                                   r2 * (GK_R(-1.0) / GK_R(39916800.0) +
+                                         r2 * (GK_R(1.0) / GK_R(6227020800.0) +
+                                               r2 * (GK_R(-1.0) / GK_R(1307674368000.0) +
+                                                     r2 * (GK_R(1.0) /
+                                                           GK_R(355687428096000.0)))))))));
+    c = GK_R(1.0) - GK_R(0.5) * r2 +
+        r2 * r2 *
+            (GK_R(1.0) / GK_R(24.0) +
+             r2 * (GK_R(-1.0) / GK_R(720.0) +
+                   r2 * (GK_R(1.0) / GK_R(40320.0) +
+                         r2 * (GK_R(-1.0) / GK_R(3628800.0) +
+                               r2 * (GK_R(1.0) / GK_R(479001600.0) +
+                                     r2 * (GK_R(-1.0) / GK_R(87178291200.0) +
+                                           r2 * (GK_R(1.0) / GK_R(20922789888000.0))))))));
+#endif
+    switch (q) {
+    case 0: *sn = s; *cs = c; break;
+    case 1: *sn = c; *cs = -s; break;
+    case 2: *sn = -s; *cs = -c; break;
+    default: *sn = -c; *cs = s; break;
+    }
+}
 
 static int phi_ok(const gk_real p[4])
 {
@@ -168,7 +185,8 @@ static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *in
     } else if (q > GK_R(0.0)) {
         gk_real nu = GK_SQRT(q);
         gk_real th = nu * h;
-        gk_real sn = GK_SIN(th), cs = GK_COS(th);
+        gk_real sn, cs;
+        gk_cvg_sincos(th, &sn, &cs);
         phi[0] = cs;
         phi[1] = sn / nu;
         phi[2] = -nu * sn;
@@ -193,155 +211,6 @@ static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *in
     return phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
 }
 
-/* One centred Taylor sub-step in the scaled variable s: P = Phi_s(-1 -> +1). */
-static void taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
-{
-    /* history a_{m-1..m-4} of u (a) and v (b) */
-    gk_real a1 = GK_R(0.0), a2 = GK_R(1.0), a3 = GK_R(0.0), a4 = GK_R(0.0);
-    gk_real b1 = GK_R(1.0), b2 = GK_R(0.0), b3 = GK_R(0.0), b4 = GK_R(0.0);
-    /* even/odd sums of a_m and of m*a_m */
-    gk_real ue = GK_R(1.0), uo = GK_R(0.0), ude = GK_R(0.0), udo = GK_R(0.0);
-    gk_real ve = GK_R(0.0), vo = GK_R(1.0), vde = GK_R(0.0), vdo = GK_R(1.0);
-    gk_real me = GK_R(2.0);
-    int m;
-    for (m = 2; m < CVG_MMAX; m += 2) {
-        gk_real ae, be, ao, bo, mo = me + GK_R(1.0);
-        /* even index m */
-        ae = -(Q0 * a2 + Q1 * a3 + Q2 * a4) * inv_mm1[m - 2];
-        be = -(Q0 * b2 + Q1 * b3 + Q2 * b4) * inv_mm1[m - 2];
-        ue += ae;
-        ude += me * ae;
-        ve += be;
-        vde += me * be;
-        /* odd index m+1: history shifted by one (a_{m-1}, a_{m-2}, a_{m-3}) */
-        ao = -(Q0 * a1 + Q1 * a2 + Q2 * a3) * inv_mm1[m - 1];
-        bo = -(Q0 * b1 + Q1 * b2 + Q2 * b3) * inv_mm1[m - 1];
-        uo += ao;
-        udo += mo * ao;
-        vo += bo;
-        vdo += mo * bo;
-        /* shift by two */
-        a4 = a2;
-        a3 = a1;
-        a2 = ae;
-        a1 = ao;
-        b4 = b2;
-        b3 = b1;
-        b2 = be;
-        b1 = bo;
-        me += GK_R(2.0);
-        /* the next three coefficients depend on a_{m+1}, a_m, a_{m-1}; all small => done
-         * (M <= RHO^2 makes the remaining terms decrease at least by a factor M/((m+2)(m+1))) */
-        if (m >= 4 &&
-            mo * (GK_FABS(a1) + GK_FABS(a2) + GK_FABS(a3) + GK_FABS(b1) + GK_FABS(b2) +
-                  GK_FABS(b3)) < CVG_TAYLOR_TOL)
-            break;
-    }
-    {
-        gk_real up = ue + uo, um = ue - uo, usp = udo + ude, usm = udo - ude;
-        gk_real vp = ve + vo, vm = ve - vo, vsp = vdo + vde, vsm = vdo - vde;
-        P[0] = up * vsm - vp * usm;
-        P[1] = vp * um - up * vm;
-        P[2] = usp * vsm - vsp * usm;
-        P[3] = vsp * um - usp * vm;
-    }
-}
-
-/* G(u) = integral of sqrt(kappa u^2 - w^2) du for u >= wc = w/sqrt(kappa) (G(wc) = 0) */
-static gk_real grow_G(const cvg_par *par, gk_real u)
-{
-    gk_real su = par->skappa * u, sq, o = par->omega;
-    if (!(su > o)) return GK_R(0.0);
-    sq = GK_SQRT((su - o) * (su + o));
-    return GK_R(0.5) * (u * sq - o * o / par->skappa * GK_LOG((su + sq) / o));
-}
-
-/* integral over the segment of sqrt(max(0, -q(t))) for W linear wa -> wb over len */
-static gk_real growth_exponent(const cvg_par *par, gk_real wa, gk_real wb, gk_real len)
-{
-    gk_real aa = GK_FABS(wa), ab = GK_FABS(wb), dw = GK_FABS(wb - wa), g;
-    if (par->kappa <= GK_R(0.0) || dw == GK_R(0.0)) return GK_R(0.0);
-    if ((wa < GK_R(0.0) && wb > GK_R(0.0)) || (wa > GK_R(0.0) && wb < GK_R(0.0)))
-        g = grow_G(par, aa) + grow_G(par, ab); /* |W| runs down to 0 and up again */
-    else
-        g = GK_FABS(grow_G(par, ab) - grow_G(par, aa));
-    return g * (len / dw);
-}
-
-/* Taylor transition over [0, len], rate wa at 0 with slope c. */
-static gk_status phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
-                            unsigned *nsub)
-{
-    gk_real wb = wa + c * len;
-    gk_real qas = cvg_q(par, wa), qbs = cvg_q(par, wb);
-    gk_real qa = GK_FABS(qas), qb = GK_FABS(qbs);
-    gk_real maxq = qa > qb ? qa : qb;
-    gk_real wmax = GK_FABS(wa) > GK_FABS(wb) ? GK_FABS(wa) : GK_FABS(wb);
-    gk_real G1 = GK_R(2.0) * par->kappa * wmax * GK_FABS(c);
-    gk_real G2 = par->kappa * c * c;
-    gk_real nr, x, M, q2;
-    unsigned n, j;
-    if ((wa < GK_R(0.0) && wb > GK_R(0.0)) || (wa > GK_R(0.0) && wb < GK_R(0.0))) {
-        gk_real o2 = par->omega * par->omega;
-        if (o2 > maxq) maxq = o2;
-    }
-    /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow */
-    if ((qas < GK_R(0.0) || qbs < GK_R(0.0)) &&
-        growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0) &&
-        /* upper bound len*sqrt(-min q), free of the cancellation of G(wb) - G(wa) at wa ~ wb */
-        len * GK_SQRT(-(qas < qbs ? qas : qbs)) > GK_LOG(CVG_BIG) + GK_R(2.0))
-        return GK_E_OVERFLOW;
-    /* sub-step count: first from the q term alone, then check the majorant */
-    nr = GK_R(0.5) * len * GK_SQRT(GK_R(3.0) * maxq) / CVG_RHO;
-    if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return GK_E_RANGE;
-    n = (unsigned)nr + 1u;
-    x = GK_R(0.5) * len / (gk_real)n;
-    M = x * x * (maxq + x * (G1 + x * G2));
-    if (M > CVG_RHO2) {
-        gk_real n2 = GK_R(0.5) * len * CVG_CBRT(GK_R(3.0) * G1 / CVG_RHO2);
-        gk_real n3 = GK_R(0.5) * len * GK_SQRT(GK_SQRT(GK_R(3.0) * G2) / CVG_RHO);
-        if (n2 > nr) nr = n2;
-        if (n3 > nr) nr = n3;
-        if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return GK_E_RANGE;
-        n = (unsigned)nr + 1u;
-        x = GK_R(0.5) * len / (gk_real)n;
-    }
-    q2 = -par->kappa * c * c;
-    phi[0] = GK_R(1.0);
-    phi[1] = GK_R(0.0);
-    phi[2] = GK_R(0.0);
-    phi[3] = GK_R(1.0);
-    for (j = 0u; j < n; j++) {
-        /* q at the sub-step centre from q(wa) and the rate increment d: rounding of wm itself
-         * (eps*|W|) would perturb q by 2 kappa W eps |W|, too much near the critical rate */
-        gk_real tm = x * (gk_real)(2u * j + 1u), d = c * tm, wm = wa + d;
-        gk_real qm = par->o2h - par->kh * (wm * wm);
-        if (GK_FABS(qm) < GK_R(0.5) * par->o2h) {
-            /* near the critical rate: rate at the centre as an unevaluated sum, q from it */
-            gk_real de, wl;
-            two_prod(c, tm, &d, &de);
-            two_sum(wa, d, &wm, &wl);
-            qm = gk_cvg_q2(par, wm, wl + de);
-        }
-        gk_real q1 = GK_R(-2.0) * par->kappa * wm * c;
-        gk_real x2 = x * x;
-        gk_real P[4], t0, t1, t2, t3;
-        taylor_sub(x2 * qm, x2 * x * q1, x2 * x2 * q2, P);
-        P[1] *= x;
-        P[2] /= x;
-        t0 = P[0] * phi[0] + P[1] * phi[2];
-        t1 = P[0] * phi[1] + P[1] * phi[3];
-        t2 = P[2] * phi[0] + P[3] * phi[2];
-        t3 = P[2] * phi[1] + P[3] * phi[3];
-        phi[0] = t0;
-        phi[1] = t1;
-        phi[2] = t2;
-        phi[3] = t3;
-        if (!phi_ok(phi)) return GK_E_OVERFLOW;
-    }
-    *nsub = n;
-    return GK_OK;
-}
 
 gk_status gk_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
                          gk_cvg_info *info)
@@ -359,7 +228,7 @@ gk_status gk_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, 
         info->substeps = 0u;
         return GK_OK;
     }
-    st = phi_taylor(par, h, w0, c, phi, &n);
+    st = gk_cvg_phi_taylor(par, h, w0, c, phi, &n);
     if (st != GK_OK) return st;
     info->method = GK_CVG_M_TAYLOR;
     info->substeps = n;

@@ -105,26 +105,34 @@ static gk_real poly(const gk_real *c, unsigned n, gk_real p)
     return r;
 }
 
-typedef struct {
-    gk_real A, Ad, F; /* amplitude, its tau derivative, phase correction */
-} wkb_end;
-
-static void wkb_eval(gk_real kappa, gk_real V, gk_real p, gk_real C, gk_real zeta, unsigned N,
-                     wkb_end *e)
+/* The series sums at one end (a leaf: no calls, so its frame does not stack on libm's):
+ * o[0] = 1 + sum zeta^n P_n(p), o[1] = sum zeta^n D_n(p), o[2] = sum zeta^(n-1) T_n(p). */
+static void wkb_sums(gk_real p, gk_real zeta, unsigned N, gk_real o[3])
 {
-    gk_real f = GK_R(0.0), g = GK_R(0.0), T = GK_R(0.0), sp = GK_SQRT(p), wt;
+    gk_real f = GK_R(0.0), g = GK_R(0.0), T = GK_R(0.0);
     unsigned n;
     for (n = N; n >= 1u; n--) {
         f = zeta * (f + poly(wkb_P + wkb_P_off[n - 1], (unsigned)(wkb_P_off[n] - wkb_P_off[n - 1]), p));
         g = zeta * (g + poly(wkb_D + wkb_D_off[n - 1], (unsigned)(wkb_D_off[n] - wkb_D_off[n - 1]), p));
         T = zeta * T + poly(wkb_T + wkb_T_off[n - 1], (unsigned)(wkb_T_off[n] - wkb_T_off[n - 1]), p);
     }
-    f += GK_R(1.0);
-    wt = sp * f;
-    e->A = GK_R(1.0) / GK_SQRT(wt);
-    /* dA/dtau = -1/2 wt^-3/2 dwt/dtau, dwt/dtau = (dp/dV)(dV/dtau) dwt/dp = -2 kappa V C dwt/dp */
-    e->Ad = kappa * V * C * (f + GK_R(2.0) * g) / (GK_R(2.0) * sp) * e->A * e->A * e->A;
-    e->F = N > 0u ? kappa * C * V / (p * sp) * T : GK_R(0.0);
+    o[0] = f + GK_R(1.0);
+    o[1] = g;
+    o[2] = T;
+}
+
+/* Amplitude A = wt^-1/2 (wt = sqrt(p) f), its tau derivative
+ * dA/dtau = -1/2 wt^-3/2 dwt/dtau, dwt/dtau = (dp/dV)(dV/dtau) dwt/dp = -2 kappa V C dwt/dp,
+ * and the phase correction F, from the sums o[] at one end (sp = sqrt(p)). Overwrites o[]
+ * with {A, A', F}. */
+static void wkb_end(gk_real kappa, gk_real V, gk_real p, gk_real sp, gk_real C, unsigned N,
+                    gk_real o[3])
+{
+    gk_real A = GK_R(1.0) / GK_SQRT(sp * o[0]);
+    gk_real Ad = kappa * V * C * (o[0] + GK_R(2.0) * o[1]) / (GK_R(2.0) * sp) * A * A * A;
+    o[2] = N > 0u ? kappa * C * V / (p * sp) * o[2] : GK_R(0.0);
+    o[0] = A;
+    o[1] = Ad;
 }
 
 /* x - sin x without cancellation */
@@ -144,7 +152,7 @@ gk_status gk_cvg_wkb_phi(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, 
     gk_real om = par->omega, kap = par->kappa, sk = par->skappa;
     gk_real V0, V1, C, z, p0, p1, s0, s1, r0, r1, dr, Nn, Dd, x, B, ht, dphi, z0, z1, zm;
     gk_real cs, sn, A0, A1, A0d, A1d;
-    wkb_end e0, e1;
+    gk_real e0[3], e1[3];
     unsigned N;
     if (!(kap > GK_R(0.0))) return GK_E_RANGE;
     ht = om * h;
@@ -181,15 +189,16 @@ gk_status gk_cvg_wkb_phi(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, 
     B = x_minus_sin(x, Nn) + (GK_R(0.5) * (p0 + p1 + dr * dr) + s0 * s1) * Nn;
     /* dr == 0 (rate change below the underflow threshold): the mean of sqrt(p) */
     dphi = dr != GK_R(0.0) ? ht * B / (GK_R(2.0) * dr) : ht * GK_R(0.5) * (s0 + s1);
-    wkb_eval(kap, V0, p0, C, z0, N, &e0);
-    wkb_eval(kap, V1, p1, C, z1, N, &e1);
-    dphi += e1.F - e0.F;
-    cs = GK_COS(dphi);
-    sn = GK_SIN(dphi);
-    A0 = e0.A;
-    A1 = e1.A;
-    A0d = e0.Ad;
-    A1d = e1.Ad;
+    wkb_sums(p0, z0, N, e0);
+    wkb_end(kap, V0, p0, s0, C, N, e0);
+    wkb_sums(p1, z1, N, e1);
+    wkb_end(kap, V1, p1, s1, C, N, e1);
+    dphi += e1[2] - e0[2];
+    gk_cvg_sincos(dphi, &sn, &cs);
+    A0 = e0[0];
+    A1 = e1[0];
+    A0d = e0[1];
+    A1d = e1[1];
     phi[0] = A1 / A0 * cs - A1 * A0d * sn;
     phi[1] = A1 * A0 * sn / om;
     phi[2] = om * (-A1d * A0d * sn + (A1d / A0 - A0d / A1) * cs - sn / (A1 * A0));

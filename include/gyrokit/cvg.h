@@ -81,10 +81,16 @@ typedef struct gk_cvg_wave {
                                     standing wave then has theta = gamma + const exactly */
 
 /** Propagator state. Caller-owned; initialise with gk_cvg_init(). */
-typedef struct gk_cvg {
-    uint32_t magic;
+/** Derived model constants (private: read by the library only; set by gk_cvg_init()). Held in
+ *  the state so that a step passes a pointer instead of copying them (stack). */
+typedef struct gk_cvg_par {
     gk_real K, omega, kappa, skappa; /* kappa = 1 - K^2, skappa = sqrt(kappa) */
     gk_real o2h, o2l, kh, kl;        /* omega^2 and kappa as double-length sums */
+} gk_cvg_par;
+
+typedef struct gk_cvg {
+    uint32_t magic;
+    gk_cvg_par par;
     gk_real t_hi, t_lo;             /* time (compensated sum) */
     gk_real y[2], yd[2];            /* rotating-frame coordinates and their time derivatives */
     gk_real g_hi, g_lo;             /* gamma mod pi, compensated (g_hi in [-pi/2, pi/2]) */

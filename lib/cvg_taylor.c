@@ -1,0 +1,209 @@
+/*
+ * cvg_taylor.c - centred Taylor series transition matrix of y'' + q(t) y = 0 for a linear
+ * rate (the robust fallback of gk_cvg_phi_par; see cvg_phi.c for the method). In its own
+ * translation unit so that its frame is not merged into, and nested below, the frames of
+ * the WKB and closed-form paths (worst-case stack per public call).
+ *
+ * Taylor sub-step: with x the half length and s in [-1, 1] the scaled time from the sub-step
+ * centre, d^2y/ds^2 = -(Q0 + Q1 s + Q2 s^2) y, Q0 = x^2 q_m, Q1 = x^3 q'_m, Q2 = x^4 q''/2.
+ * The coefficients obey m(m-1) a_m = -(Q0 a_{m-2} + Q1 a_{m-3} + Q2 a_{m-4}) (a rolling
+ * recurrence: only the last four coefficients are kept). The sub-step is chosen so that
+ * M = |Q0| + |Q1| + |Q2| <= RHO^2; then |a_m| is majorised by the series of cosh(RHO s) and
+ * the sums at s = +-1 lose at most a factor cosh(RHO) to cancellation.
+ * Phi(sub-step) = Y(+1) Y(-1)^-1 with Y = [[u, v], [u', v']] (det Y = 1, so the inverse is the
+ * adjugate).
+ */
+#include "cvg_int.h"
+
+#ifdef GK_REAL_FLOAT
+#define CVG_CBRT(x) cbrtf(x)
+#define CVG_TAYLOR_TOL GK_R(3e-8)
+#else
+#define CVG_CBRT(x) cbrt(x)
+#define CVG_TAYLOR_TOL GK_R(5e-17)
+#endif
+
+/* Majorant bound of one Taylor sub-step: M <= RHO2 (RHO = 1.25). */
+#define CVG_RHO2 GK_R(1.5625)
+#define CVG_RHO GK_R(1.25)
+/* Largest series index (the stop test ends far earlier: M <= 1.5625 needs m <= 26 for 1e-17). */
+#define CVG_MMAX 48
+/* |entries| above this count as overflow of the transition matrix. */
+#define CVG_BIG (GK_REAL_MAX / GK_R(16.0))
+
+/* 1/(m(m-1)) for m = 2..49 */
+static const gk_real inv_mm1[48] = {
+    GK_R(0.5), GK_R(0.16666666666666666), GK_R(0.083333333333333329), GK_R(0.050000000000000003),
+    GK_R(0.033333333333333333), GK_R(0.023809523809523808), GK_R(0.017857142857142856),
+    GK_R(0.013888888888888888), GK_R(0.011111111111111112), GK_R(0.0090909090909090905),
+    GK_R(0.007575757575757576), GK_R(0.00641025641025641), GK_R(0.0054945054945054949),
+    GK_R(0.0047619047619047623), GK_R(0.0041666666666666666), GK_R(0.0036764705882352941),
+    GK_R(0.0032679738562091504), GK_R(0.0029239766081871343), GK_R(0.002631578947368421),
+    GK_R(0.0023809523809523812), GK_R(0.0021645021645021645), GK_R(0.001976284584980237),
+    GK_R(0.0018115942028985507), GK_R(0.0016666666666666668), GK_R(0.0015384615384615385),
+    GK_R(0.0014245014245014246), GK_R(0.0013227513227513227), GK_R(0.0012315270935960591),
+    GK_R(0.0011494252873563218), GK_R(0.0010752688172043011), GK_R(0.0010080645161290322),
+    GK_R(0.000946969696969697), GK_R(0.00089126559714795004), GK_R(0.00084033613445378156),
+    GK_R(0.00079365079365079365), GK_R(0.00075075075075075074), GK_R(0.00071123755334281653),
+    GK_R(0.00067476383265856947), GK_R(0.00064102564102564103), GK_R(0.00060975609756097561),
+    GK_R(0.00058072009291521487), GK_R(0.00055370985603543741), GK_R(0.00052854122621564484),
+    GK_R(0.00050505050505050505), GK_R(0.00048309178743961351), GK_R(0.00046253469010175765),
+    GK_R(0.00044326241134751772), GK_R(0.00042517006802721087),
+};
+
+static int phi_ok(const gk_real p[4])
+{
+    return gk_finite(p[0]) && gk_finite(p[1]) && gk_finite(p[2]) && gk_finite(p[3]) &&
+           GK_FABS(p[0]) < CVG_BIG && GK_FABS(p[1]) < CVG_BIG && GK_FABS(p[2]) < CVG_BIG &&
+           GK_FABS(p[3]) < CVG_BIG;
+}
+
+/* One centred Taylor sub-step in the scaled variable s: P = Phi_s(-1 -> +1). */
+static void taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
+{
+    /* history a_{m-1..m-4} of u (a) and v (b) */
+    gk_real a1 = GK_R(0.0), a2 = GK_R(1.0), a3 = GK_R(0.0), a4 = GK_R(0.0);
+    gk_real b1 = GK_R(1.0), b2 = GK_R(0.0), b3 = GK_R(0.0), b4 = GK_R(0.0);
+    /* even/odd sums of a_m and of m*a_m */
+    gk_real ue = GK_R(1.0), uo = GK_R(0.0), ude = GK_R(0.0), udo = GK_R(0.0);
+    gk_real ve = GK_R(0.0), vo = GK_R(1.0), vde = GK_R(0.0), vdo = GK_R(1.0);
+    gk_real me = GK_R(2.0);
+    int m;
+    for (m = 2; m < CVG_MMAX; m += 2) {
+        gk_real ae, be, ao, bo, mo = me + GK_R(1.0);
+        /* even index m */
+        ae = -(Q0 * a2 + Q1 * a3 + Q2 * a4) * inv_mm1[m - 2];
+        be = -(Q0 * b2 + Q1 * b3 + Q2 * b4) * inv_mm1[m - 2];
+        ue += ae;
+        ude += me * ae;
+        ve += be;
+        vde += me * be;
+        /* odd index m+1: history shifted by one (a_{m-1}, a_{m-2}, a_{m-3}) */
+        ao = -(Q0 * a1 + Q1 * a2 + Q2 * a3) * inv_mm1[m - 1];
+        bo = -(Q0 * b1 + Q1 * b2 + Q2 * b3) * inv_mm1[m - 1];
+        uo += ao;
+        udo += mo * ao;
+        vo += bo;
+        vdo += mo * bo;
+        /* shift by two */
+        a4 = a2;
+        a3 = a1;
+        a2 = ae;
+        a1 = ao;
+        b4 = b2;
+        b3 = b1;
+        b2 = be;
+        b1 = bo;
+        me += GK_R(2.0);
+        /* the next three coefficients depend on a_{m+1}, a_m, a_{m-1}; all small => done
+         * (M <= RHO^2 makes the remaining terms decrease at least by a factor M/((m+2)(m+1))) */
+        if (m >= 4 &&
+            mo * (GK_FABS(a1) + GK_FABS(a2) + GK_FABS(a3) + GK_FABS(b1) + GK_FABS(b2) +
+                  GK_FABS(b3)) < CVG_TAYLOR_TOL)
+            break;
+    }
+    {
+        gk_real up = ue + uo, um = ue - uo, usp = udo + ude, usm = udo - ude;
+        gk_real vp = ve + vo, vm = ve - vo, vsp = vdo + vde, vsm = vdo - vde;
+        P[0] = up * vsm - vp * usm;
+        P[1] = vp * um - up * vm;
+        P[2] = usp * vsm - vsp * usm;
+        P[3] = vsp * um - usp * vm;
+    }
+}
+
+/* G(u) = integral of sqrt(kappa u^2 - w^2) du for u >= wc = w/sqrt(kappa) (G(wc) = 0) */
+static gk_real grow_G(const cvg_par *par, gk_real u)
+{
+    gk_real su = par->skappa * u, sq, o = par->omega;
+    if (!(su > o)) return GK_R(0.0);
+    sq = GK_SQRT((su - o) * (su + o));
+    return GK_R(0.5) * (u * sq - o * o / par->skappa * GK_LOG((su + sq) / o));
+}
+
+/* integral over the segment of sqrt(max(0, -q(t))) for W linear wa -> wb over len */
+static gk_real growth_exponent(const cvg_par *par, gk_real wa, gk_real wb, gk_real len)
+{
+    gk_real aa = GK_FABS(wa), ab = GK_FABS(wb), dw = GK_FABS(wb - wa), g;
+    if (par->kappa <= GK_R(0.0) || dw == GK_R(0.0)) return GK_R(0.0);
+    if ((wa < GK_R(0.0) && wb > GK_R(0.0)) || (wa > GK_R(0.0) && wb < GK_R(0.0)))
+        g = grow_G(par, aa) + grow_G(par, ab); /* |W| runs down to 0 and up again */
+    else
+        g = GK_FABS(grow_G(par, ab) - grow_G(par, aa));
+    return g * (len / dw);
+}
+
+/* Taylor transition over [0, len], rate wa at 0 with slope c. */
+gk_status gk_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
+                            unsigned *nsub)
+{
+    gk_real wb = wa + c * len;
+    gk_real qas = gk_cvg_q(par, wa), qbs = gk_cvg_q(par, wb);
+    gk_real qa = GK_FABS(qas), qb = GK_FABS(qbs);
+    gk_real maxq = qa > qb ? qa : qb;
+    gk_real wmax = GK_FABS(wa) > GK_FABS(wb) ? GK_FABS(wa) : GK_FABS(wb);
+    gk_real G1 = GK_R(2.0) * par->kappa * wmax * GK_FABS(c);
+    gk_real G2 = par->kappa * c * c;
+    gk_real nr, x, M, q2;
+    unsigned n, j;
+    if ((wa < GK_R(0.0) && wb > GK_R(0.0)) || (wa > GK_R(0.0) && wb < GK_R(0.0))) {
+        gk_real o2 = par->omega * par->omega;
+        if (o2 > maxq) maxq = o2;
+    }
+    /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow */
+    if ((qas < GK_R(0.0) || qbs < GK_R(0.0)) &&
+        growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0) &&
+        /* upper bound len*sqrt(-min q), free of the cancellation of G(wb) - G(wa) at wa ~ wb */
+        len * GK_SQRT(-(qas < qbs ? qas : qbs)) > GK_LOG(CVG_BIG) + GK_R(2.0))
+        return GK_E_OVERFLOW;
+    /* sub-step count: first from the q term alone, then check the majorant */
+    nr = GK_R(0.5) * len * GK_SQRT(GK_R(3.0) * maxq) / CVG_RHO;
+    if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return GK_E_RANGE;
+    n = (unsigned)nr + 1u;
+    x = GK_R(0.5) * len / (gk_real)n;
+    M = x * x * (maxq + x * (G1 + x * G2));
+    if (M > CVG_RHO2) {
+        gk_real n2 = GK_R(0.5) * len * CVG_CBRT(GK_R(3.0) * G1 / CVG_RHO2);
+        gk_real n3 = GK_R(0.5) * len * GK_SQRT(GK_SQRT(GK_R(3.0) * G2) / CVG_RHO);
+        if (n2 > nr) nr = n2;
+        if (n3 > nr) nr = n3;
+        if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return GK_E_RANGE;
+        n = (unsigned)nr + 1u;
+        x = GK_R(0.5) * len / (gk_real)n;
+    }
+    q2 = -par->kappa * c * c;
+    phi[0] = GK_R(1.0);
+    phi[1] = GK_R(0.0);
+    phi[2] = GK_R(0.0);
+    phi[3] = GK_R(1.0);
+    for (j = 0u; j < n; j++) {
+        /* q at the sub-step centre from q(wa) and the rate increment d: rounding of wm itself
+         * (eps*|W|) would perturb q by 2 kappa W eps |W|, too much near the critical rate */
+        gk_real tm = x * (gk_real)(2u * j + 1u), d = c * tm, wm = wa + d;
+        gk_real qm = par->o2h - par->kh * (wm * wm);
+        if (GK_FABS(qm) < GK_R(0.5) * par->o2h) {
+            /* near the critical rate: rate at the centre as an unevaluated sum, q from it */
+            gk_real de, wl;
+            cvg_two_prod(c, tm, &d, &de);
+            cvg_two_sum(wa, d, &wm, &wl);
+            qm = gk_cvg_q2(par, wm, wl + de);
+        }
+        gk_real q1 = GK_R(-2.0) * par->kappa * wm * c;
+        gk_real x2 = x * x;
+        gk_real P[4], t0, t1, t2, t3;
+        taylor_sub(x2 * qm, x2 * x * q1, x2 * x2 * q2, P);
+        P[1] *= x;
+        P[2] /= x;
+        t0 = P[0] * phi[0] + P[1] * phi[2];
+        t1 = P[0] * phi[1] + P[1] * phi[3];
+        t2 = P[2] * phi[0] + P[3] * phi[2];
+        t3 = P[2] * phi[1] + P[3] * phi[3];
+        phi[0] = t0;
+        phi[1] = t1;
+        phi[2] = t2;
+        phi[3] = t3;
+        if (!phi_ok(phi)) return GK_E_OVERFLOW;
+    }
+    *nsub = n;
+    return GK_OK;
+}
