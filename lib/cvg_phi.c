@@ -95,6 +95,11 @@ void gk_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
 {
     gk_real k, r, r2, s, c;
     long q;
+    if (!gk_finite(x)) { /* NaN out (the caller's finiteness check reports it); no (long)NaN */
+        *sn = x - x;
+        *cs = x - x;
+        return;
+    }
     if (!(GK_FABS(x) <= CVG_RED_MAX)) x = GK_FMOD(x, CVG_2PI);
     k = GK_FLOOR(x * CVG_2OPI + GK_R(0.5));
     r = ((x - k * CVG_PIO2_1) - k * CVG_PIO2_2) - k * CVG_PIO2_3;
