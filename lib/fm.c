@@ -643,7 +643,7 @@ static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real
         /* common-mode test first (cheap): wn1^2 + wn2^2 = sum0 + sigma x */
         res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
         allowed = base + fm_fabs(fm->sigma) * (FM_ROUND_ULPS * GK_REAL_EPSILON * x + dx[i]);
-        if (!(res <= allowed) || (best >= 0 && res >= bres)) {
+        if (!(res <= allowed) || !gk_finite(allowed) || (best >= 0 && res >= bres)) {
             continue;
         }
         c = fm_classify(fm, s, cand[i], dx[i]);
@@ -690,7 +690,8 @@ static gk_status fm_freqs_prep(const gk_fm *fm, gk_real wa, gk_real wb, gk_real 
         *lo = wb * fm->inv_scale;
         *hi = wa * fm->inv_scale;
     }
-    if (!gk_finite(*hi * *hi)) {
+    /* the inversion forms split^4 and sigma^2 split^4: keep them finite */
+    if (!gk_finite((*hi * *hi) * (*hi * *hi) * (GK_R(64.0) + fm->sigma * fm->sigma))) {
         return GK_E_RANGE;
     }
     return GK_OK;
