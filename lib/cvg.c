@@ -117,10 +117,10 @@ static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
     nyd0 = phi[2] * s->y[0] + phi[3] * s->yd[0];
     ny1 = phi[0] * s->y[1] + phi[1] * s->yd[1];
     nyd1 = phi[2] * s->y[1] + phi[3] * s->yd[1];
-    if (!gk_finite(ny0) || !gk_finite(nyd0) || !gk_finite(ny1) || !gk_finite(nyd1))
+    if (!CVG_FIN(ny0) || !CVG_FIN(nyd0) || !CVG_FIN(ny1) || !CVG_FIN(nyd1))
         return GK_E_OVERFLOW;
     dg = GK_R(0.25) * s->par.K * h * (w0 + w1);
-    if (!gk_finite(dg) || !gk_finite(s->t_hi + h)) return GK_E_OVERFLOW; /* rotation or time */
+    if (!CVG_FIN(dg) || !CVG_FIN(s->t_hi + h)) return GK_E_OVERFLOW; /* rotation or time */
     /* commit */
     s->s_y[0] = s->y[0];
     s->s_y[1] = s->y[1];

@@ -10,6 +10,9 @@
 /* Derived model constants (validated by the caller); the struct is in cvg.h (gk_cvg.par). */
 typedef gk_cvg_par cvg_par;
 
+/* One Taylor sub-step of d^2y/ds^2 = -(Q0 + Q1 s + Q2 s^2) y from s = -1 to +1 (internal). */
+void gk_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4]);
+
 /* Taylor fallback for a linear rate: rate wa at 0 with slope c over [0, len] (cvg_taylor.c).
  * GK_E_RANGE beyond GK_CVG_MAX_SUBSTEPS sub-steps, GK_E_OVERFLOW; *nsub = sub-steps used. */
 gk_status gk_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
@@ -45,6 +48,14 @@ gk_real gk_cvg_q(const cvg_par *par, gk_real w);
 /* the same for the rate w + wlo (unevaluated sum) */
 gk_real gk_cvg_q2(const cvg_par *par, gk_real w, gk_real wlo);
 
+/* gk_cvg_q() with its common branch inline (same value): the precise recomputation is
+ * called only near the critical rate. */
+static inline gk_real cvg_q(const cvg_par *par, gk_real w)
+{
+    gk_real q = par->o2h - par->kh * (w * w);
+    return GK_FABS(q) < GK_R(0.5) * par->o2h ? gk_cvg_q2(par, w, GK_R(0.0)) : q;
+}
+
 /* Fills par from (K, omega); GK_E_INVALID / GK_E_CONFIG on bad values. */
 gk_status gk_cvg_par_make(cvg_par *par, gk_real K, gk_real omega);
 
@@ -53,9 +64,17 @@ gk_status gk_cvg_par_make(cvg_par *par, gk_real K, gk_real omega);
 gk_status gk_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
                          gk_cvg_info *info);
 
+/* x finite (not NaN, not +-Inf): one compare (both false for NaN), cheaper than gk_finite()
+ * on the hot paths. */
+#define CVG_FIN(x) (GK_FABS(x) <= GK_REAL_MAX)
+
 /* sin and cos of x (any finite x) without libm's large-argument path: own Cody-Waite
  * reduction to |r| <= pi/4 and polynomials (cvg_phi.c). */
 void gk_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs);
+
+/* WKB amplitude, its derivative and the phase correction at one end (cvg_wkb.c, internal). */
+void gk_cvg_wkb_end(gk_real kappa, gk_real V, gk_real p, gk_real sp, gk_real C, unsigned N,
+                    gk_real o[3]);
 
 /* Liouville-Green transition matrix for a linear rate (w0 != w1). Returns GK_OK when the
  * expansion's error estimate is below the threshold and phi was written, else a negative

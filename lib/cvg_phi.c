@@ -41,7 +41,6 @@ gk_real gk_cvg_q2(const cvg_par *par, gk_real w, gk_real wlo)
     return q;
 }
 
-#define cvg_q gk_cvg_q
 
 gk_status gk_cvg_par_make(cvg_par *par, gk_real K, gk_real omega)
 {
@@ -95,7 +94,7 @@ void gk_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
 {
     gk_real k, r, r2, s, c;
     long q;
-    if (!gk_finite(x)) { /* NaN out (the caller's finiteness check reports it); no (long)NaN */
+    if (!CVG_FIN(x)) { /* NaN out (the caller's finiteness check reports it); no (long)NaN */
         *sn = x - x;
         *cs = x - x;
         return;
@@ -147,8 +146,8 @@ void gk_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
 
 static int phi_ok(const gk_real p[4])
 {
-    return gk_finite(p[0]) && gk_finite(p[1]) && gk_finite(p[2]) && gk_finite(p[3]) &&
-           GK_FABS(p[0]) < CVG_BIG && GK_FABS(p[1]) < CVG_BIG && GK_FABS(p[2]) < CVG_BIG &&
+    /* false for NaN and Inf too */
+    return GK_FABS(p[0]) < CVG_BIG && GK_FABS(p[1]) < CVG_BIG && GK_FABS(p[2]) < CVG_BIG &&
            GK_FABS(p[3]) < CVG_BIG;
 }
 

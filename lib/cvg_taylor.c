@@ -53,13 +53,15 @@ static const gk_real inv_mm1[48] = {
 
 static int phi_ok(const gk_real p[4])
 {
-    return gk_finite(p[0]) && gk_finite(p[1]) && gk_finite(p[2]) && gk_finite(p[3]) &&
-           GK_FABS(p[0]) < CVG_BIG && GK_FABS(p[1]) < CVG_BIG && GK_FABS(p[2]) < CVG_BIG &&
+    /* false for NaN and Inf too */
+    return GK_FABS(p[0]) < CVG_BIG && GK_FABS(p[1]) < CVG_BIG && GK_FABS(p[2]) < CVG_BIG &&
            GK_FABS(p[3]) < CVG_BIG;
 }
 
-/* One centred Taylor sub-step in the scaled variable s: P = Phi_s(-1 -> +1). */
-static void taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
+/* One centred Taylor sub-step in the scaled variable s: P = Phi_s(-1 -> +1). External
+ * linkage so that it is not inlined: its 20 live reals then do not share a frame with the
+ * set-up code that calls log/cbrt (worst-case stack). */
+void gk_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
 {
     /* history a_{m-1..m-4} of u (a) and v (b) */
     gk_real a1 = GK_R(0.0), a2 = GK_R(1.0), a3 = GK_R(0.0), a4 = GK_R(0.0);
@@ -138,7 +140,7 @@ gk_status gk_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real
                             unsigned *nsub)
 {
     gk_real wb = wa + c * len;
-    gk_real qas = gk_cvg_q(par, wa), qbs = gk_cvg_q(par, wb);
+    gk_real qas = cvg_q(par, wa), qbs = cvg_q(par, wb);
     gk_real qa = GK_FABS(qas), qb = GK_FABS(qbs);
     gk_real maxq = qa > qb ? qa : qb;
     gk_real wmax = GK_FABS(wa) > GK_FABS(wb) ? GK_FABS(wa) : GK_FABS(wb);
@@ -191,13 +193,20 @@ gk_status gk_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real
         gk_real q1 = GK_R(-2.0) * par->kappa * wm * c;
         gk_real x2 = x * x;
         gk_real P[4], t0, t1, t2, t3;
-        taylor_sub(x2 * qm, x2 * x * q1, x2 * x2 * q2, P);
+        gk_cvg_taylor_sub(x2 * qm, x2 * x * q1, x2 * x2 * q2, P);
         P[1] *= x;
         P[2] /= x;
-        t0 = P[0] * phi[0] + P[1] * phi[2];
-        t1 = P[0] * phi[1] + P[1] * phi[3];
-        t2 = P[2] * phi[0] + P[3] * phi[2];
-        t3 = P[2] * phi[1] + P[3] * phi[3];
+        if (j == 0u) { /* P times the identity, exactly */
+            t0 = P[0];
+            t1 = P[1];
+            t2 = P[2];
+            t3 = P[3];
+        } else {
+            t0 = P[0] * phi[0] + P[1] * phi[2];
+            t1 = P[0] * phi[1] + P[1] * phi[3];
+            t2 = P[2] * phi[0] + P[3] * phi[2];
+            t3 = P[2] * phi[1] + P[3] * phi[3];
+        }
         phi[0] = t0;
         phi[1] = t1;
         phi[2] = t2;

@@ -124,8 +124,9 @@ static void wkb_sums(gk_real p, gk_real zeta, unsigned N, gk_real o[3])
 /* Amplitude A = wt^-1/2 (wt = sqrt(p) f), its tau derivative
  * dA/dtau = -1/2 wt^-3/2 dwt/dtau, dwt/dtau = (dp/dV)(dV/dtau) dwt/dp = -2 kappa V C dwt/dp,
  * and the phase correction F, from the sums o[] at one end (sp = sqrt(p)). Overwrites o[]
- * with {A, A', F}. */
-static void wkb_end(gk_real kappa, gk_real V, gk_real p, gk_real sp, gk_real C, unsigned N,
+ * with {A, A', F}. External linkage so that it is not inlined: its temporaries (and its sqrt
+ * call) then do not enlarge the frame of gk_cvg_wkb_phi, which also calls atan2 and sin/cos. */
+void gk_cvg_wkb_end(gk_real kappa, gk_real V, gk_real p, gk_real sp, gk_real C, unsigned N,
                     gk_real o[3])
 {
     gk_real A = GK_R(1.0) / GK_SQRT(sp * o[0]);
@@ -159,8 +160,8 @@ gk_status gk_cvg_wkb_phi(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, 
     C = (w1 - w0) / (om * ht);
     z = kap * C * C;
     if (!(z <= CVG_WKB_ZMAX) || !(ht <= CVG_WKB_HTMAX)) return GK_E_RANGE;
-    p0 = gk_cvg_q(par, w0) / par->o2h;
-    p1 = gk_cvg_q(par, w1) / par->o2h;
+    p0 = cvg_q(par, w0) / par->o2h;
+    p1 = cvg_q(par, w1) / par->o2h;
     if (!(p0 >= CVG_WKB_PMIN) || !(p1 >= CVG_WKB_PMIN)) return GK_E_RANGE;
     V0 = w0 / om;
     V1 = w1 / om;
@@ -190,9 +191,9 @@ gk_status gk_cvg_wkb_phi(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, 
     /* dr == 0 (rate change below the underflow threshold): the mean of sqrt(p) */
     dphi = dr != GK_R(0.0) ? ht * B / (GK_R(2.0) * dr) : ht * GK_R(0.5) * (s0 + s1);
     wkb_sums(p0, z0, N, e0);
-    wkb_end(kap, V0, p0, s0, C, N, e0);
+    gk_cvg_wkb_end(kap, V0, p0, s0, C, N, e0);
     wkb_sums(p1, z1, N, e1);
-    wkb_end(kap, V1, p1, s1, C, N, e1);
+    gk_cvg_wkb_end(kap, V1, p1, s1, C, N, e1);
     dphi += e1[2] - e0[2];
     gk_cvg_sincos(dphi, &sn, &cs);
     A0 = e0[0];
@@ -203,7 +204,7 @@ gk_status gk_cvg_wkb_phi(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, 
     phi[1] = A1 * A0 * sn / om;
     phi[2] = om * (-A1d * A0d * sn + (A1d / A0 - A0d / A1) * cs - sn / (A1 * A0));
     phi[3] = A1d * A0 * sn + A0 / A1 * cs;
-    if (!gk_finite(phi[0]) || !gk_finite(phi[1]) || !gk_finite(phi[2]) || !gk_finite(phi[3]))
+    if (!CVG_FIN(phi[0]) || !CVG_FIN(phi[1]) || !CVG_FIN(phi[2]) || !CVG_FIN(phi[3]))
         return GK_E_RANGE; /* caller falls back to Taylor */
     return GK_OK;
 }

@@ -174,7 +174,7 @@ stack: $(TGT_m4f_LIB) $(TGT_m7_LIB) $(TGT_OUT)/m4f/probe.elf $(TGT_OUT)/m7/probe
 	@$(TGT_PY) $(TGT_DIR)/fw_report.py stack --prefix $(TGT_PREFIX) \
 	  --target m4f:$(TGT_OUT)/m4f --target m7:$(TGT_OUT)/m7 --stack-limit 512 \
 	  --unreachable __kernel_rem_pio2f,__kernel_rem_pio2 \
-	  --bounded-files lib/tfg_demod.c,lib/tfg_cap.c,lib/cvg.c
+	  --bounded-files lib/tfg_demod.c,lib/tfg_cap.c
 
 target-bench: $(TGT_OUT)/m4f/bench.elf $(TGT_OUT)/m7/bench.elf $(TGT_OUT)/m4f/trace.elf
 	@for t in m4f:$(TGT_MACHINE_m4f) m7:$(TGT_MACHINE_m7); do \
