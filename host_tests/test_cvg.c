@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "gyrokit/cvg.h"
+#include "cvg_int.h" /* gk_cvg_sincos (internal) */
 #include "unity.h"
 
 void setUp(void) {}
@@ -425,6 +426,53 @@ static void test_gamma_long_run(void)
     TEST_ASSERT_DOUBLE_WITHIN(GK_REAL_IS_FLOAT ? 5e-3 : 1e-10, 0.0, d);
 }
 
+/* The library's own sin/cos (Cody-Waite reduction + polynomials) against the host libm in
+ * double. Arguments: log-uniform |x| in [1e-6, 1e9] (double) / [1e-6, 1e5] (float) from a fixed
+ * LCG, and the neighbours of k pi/2 (cancellation in the reduction). Tolerances: in the exact
+ * reduction range (|x| <= 1e6 double / 6000 float) 4 eps absolute = reduction rounding (~1 ulp
+ * of r) + polynomial rounding (~1 ulp) + the reference's own rounding, with margin (measured
+ * against 40-digit arithmetic: 0.5 eps double, 0.64 eps float); beyond it the fmod by the
+ * rounded 2 pi adds |x| |2pi~ - 2pi| / (2 pi) = 3.9e-17 |x| (float 2.8e-8 |x|), bounded here
+ * by 5e-17 |x| (float 3e-8 |x|). Dropping P2 of the three-part pi/2 makes errors of
+ * k * 6e-11 (double) and fails this test. */
+static void test_sincos_reduction(void)
+{
+    const double eps = GK_REAL_IS_FLOAT ? 1.1920929e-7 : 2.220446049250313e-16;
+    const double xmax_exact = GK_REAL_IS_FLOAT ? 6000.0 : 1e6;
+    const double lgmax = GK_REAL_IS_FLOAT ? 5.0 : 9.0;
+    const double fm = GK_REAL_IS_FLOAT ? 3e-8 : 5e-17;
+    unsigned long long st = 88172645463325252ull;
+    double worst = 0.0;
+    int i;
+    for (i = 0; i < 4000; i++) {
+        double u, xd, tol, es, ec;
+        gk_real x, sn, cs;
+        st = st * 6364136223846793005ull + 1442695040888963407ull;
+        u = (double)(st >> 11) / 9007199254740992.0;
+        if (i < 3000)
+            xd = pow(10.0, -6.0 + (lgmax + 6.0) * u) * ((i & 1) ? -1.0 : 1.0);
+        else /* next to k pi/2, k up to ~6e5 (double) / 3800 (float) */
+            xd = floor(u * (GK_REAL_IS_FLOAT ? 3800.0 : 6e5)) * 1.5707963267948966 +
+                 (double)((i % 7) - 3) * 1e-9;
+        x = (gk_real)xd;
+        xd = (double)x; /* the argument actually passed */
+        gk_cvg_sincos(x, &sn, &cs);
+        tol = 4.0 * eps + (fabs(xd) > xmax_exact ? fm * fabs(xd) : 0.0);
+        es = fabs((double)sn - sin(xd));
+        ec = fabs((double)cs - cos(xd));
+        if (es / tol > worst) worst = es / tol;
+        if (ec / tol > worst) worst = ec / tol;
+        TEST_ASSERT_DOUBLE_WITHIN(tol, sin(xd), (double)sn);
+        TEST_ASSERT_DOUBLE_WITHIN(tol, cos(xd), (double)cs);
+    }
+    TEST_ASSERT_TRUE(worst <= 1.0);
+    {
+        gk_real sn, cs;
+        gk_cvg_sincos(GK_R(0.0), &sn, &cs);
+        TEST_ASSERT_TRUE(sn == GK_R(0.0) && cs == GK_R(1.0));
+    }
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -437,5 +485,6 @@ int main(void)
     RUN_TEST(test_eval_inside_segment);
     RUN_TEST(test_bad_input);
     RUN_TEST(test_gamma_long_run);
+    RUN_TEST(test_sincos_reduction);
     return UNITY_END();
 }
