@@ -20,7 +20,9 @@ extern uint32_t __bss_end__;
 extern uint32_t __xbss_start__;
 extern uint32_t __xbss_end__;
 
-int main(void);
+/* Called as a hosted main with argc = 1 and a NULL-terminated argv, so that test programs
+ * declared either as main(void) or main(int, char **) see defined arguments. */
+int main(int argc, char **argv);
 void Reset_Handler(void);
 void Default_Handler(void);
 void HardFault_Handler(void);
@@ -66,7 +68,11 @@ void Reset_Handler(void)
     }
 
     initialise_monitor_handles();
-    exit(main()); /* flushes stdio, then _exit() -> SYS_EXIT_EXTENDED */
+    {
+        static char prog[] = "gyrokit-target-test";
+        static char *args[] = {prog, (char *)0};
+        exit(main(1, args)); /* flushes stdio, then _exit() -> SYS_EXIT_EXTENDED */
+    }
 }
 
 static void put_hex(const char *name, uint32_t v)
