@@ -43,3 +43,17 @@ def test_missing_library_is_reported(monkeypatch, tmp_path):
     finally:
         monkeypatch.delenv("GYROKIT_LIB")
         binding.load.cache_clear()
+
+
+@pytest.mark.parametrize("real", binding.REALS)
+def test_python_status_codes_match_the_library(real):
+    # Every code the binding names is a code the library names, and the first codes beyond
+    # both ends are unknown to the library: a code added in C without its Python twin fails here.
+    for code, name in binding.STATUS_NAMES.items():
+        s = binding.status_str(code, real)
+        assert "unknown" not in s, name
+        assert s.startswith("ok" if code == 0 else ("warning" if code > 0 else "error")), name
+    lo, hi = min(binding.STATUS_NAMES), max(binding.STATUS_NAMES)
+    assert "unknown" in binding.status_str(lo - 1, real)
+    assert "unknown" in binding.status_str(hi + 1, real)
+    assert sorted(binding.STATUS_NAMES) == list(range(lo, hi + 1))

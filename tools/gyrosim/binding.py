@@ -18,6 +18,30 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 REALS = ("double", "float")
 
+# gk_status codes, as in include/gyrokit/gk_common.h (test_binding checks them against the
+# library's gk_status_str, so a renumbering in C cannot go unnoticed here).
+GK_OK = 0
+GK_W_DEAD_ZONE = 1
+GK_W_SATURATED = 2
+GK_W_NOT_SETTLED = 3
+GK_W_INACCURATE = 4
+GK_E_NULL = -1
+GK_E_INVALID = -2
+GK_E_RANGE = -3
+GK_E_CONFIG = -4
+GK_E_NOT_INIT = -5
+GK_E_NUMERIC = -6
+GK_E_OVERFLOW = -7
+GK_E_NO_SOLUTION = -8
+GK_E_CRITICAL = -9
+GK_E_DLC = -10
+GK_E_CRC = -11
+GK_E_COUNTER = -12
+GK_E_ID = -13
+GK_E_BUFFER = -14
+GK_E_FAILED = -15
+STATUS_NAMES = {v: k for k, v in list(globals().items()) if k.startswith(('GK_OK', 'GK_E_', 'GK_W_'))}
+
 
 class LibraryNotBuilt(RuntimeError):
     """The shared library for the requested real type does not exist (run make)."""

@@ -42,14 +42,10 @@ import math
 import numpy as np
 
 from gyrosim import binding
+from gyrosim.binding import (  # noqa: F401  (re-exported status codes)
+    GK_OK, GK_E_NULL, GK_E_INVALID, GK_E_RANGE, GK_E_CONFIG, GK_E_NOT_INIT, GK_E_OVERFLOW,
+)
 
-GK_OK = 0
-GK_E_NULL = -1
-GK_E_INVALID = -2
-GK_E_RANGE = -3
-GK_E_CONFIG = -4
-GK_E_NOT_INIT = -5
-GK_E_OVERFLOW = -7
 
 DEFAULT_K = -0.8
 DEFAULT_OMEGA = 6.0 / math.sqrt(5.0)

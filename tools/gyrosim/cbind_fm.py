@@ -12,6 +12,9 @@ from __future__ import annotations
 import ctypes
 
 from gyrosim import binding
+from gyrosim.binding import (  # noqa: F401  (re-exported status codes)
+    GK_OK, GK_W_DEAD_ZONE, GK_E_NULL, GK_E_INVALID, GK_E_RANGE, GK_E_CONFIG, GK_E_NOT_INIT, GK_E_OVERFLOW, GK_E_NO_SOLUTION, GK_E_CRITICAL,
+)
 
 CFG_FIELDS = ("omega1", "omega2", "c1", "c2", "c3", "c4", "c21", "c31", "c22", "c32",
               "dead_zone_ratio", "freq_tol")
@@ -19,16 +22,6 @@ CFG_FIELDS = ("omega1", "omega2", "c1", "c2", "c3", "c4", "c21", "c31", "c22", "
 # gk_fm is opaque here: a generously sized, malloc-aligned buffer holds it.
 _FM_BUF = 1024
 
-GK_OK = 0
-GK_W_DEAD_ZONE = 1
-GK_E_NULL = -1
-GK_E_INVALID = -2
-GK_E_RANGE = -3
-GK_E_CONFIG = -4
-GK_E_NOT_INIT = -5
-GK_E_OVERFLOW = -7
-GK_E_NO_SOLUTION = -8
-GK_E_CRITICAL = -9
 
 _CFG_TYPES: dict = {}
 _SETUP: set = set()

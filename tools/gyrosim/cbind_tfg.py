@@ -14,15 +14,10 @@ import ctypes
 import numpy as np
 
 from gyrosim import binding
+from gyrosim.binding import (  # noqa: F401  (re-exported status codes)
+    GK_OK, GK_E_NULL, GK_E_INVALID, GK_E_RANGE, GK_E_CONFIG, GK_E_NOT_INIT, GK_E_OVERFLOW, GK_E_BUFFER,
+)
 
-GK_OK = 0
-GK_E_NULL = -1
-GK_E_INVALID = -2
-GK_E_RANGE = -3
-GK_E_CONFIG = -4
-GK_E_NOT_INIT = -5
-GK_E_OVERFLOW = -7
-GK_E_BUFFER = -14
 
 # Upper bound of sizeof(gk_tfg_demod) (the exact size is 248 B in double, 344 B with
 # -DGK_TFG_MAX_ORDER=8); the storage
