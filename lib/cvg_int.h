@@ -76,6 +76,14 @@ void gk_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs);
 void gk_cvg_wkb_end(gk_real kappa, gk_real V, gk_real p, gk_real sp, gk_real C, unsigned N,
                     gk_real o[3]);
 
+/* WKB: zeta >= z = kappa C^2 (C = c/w^2); above this z even order N = 6 cannot meet the
+ * tolerance (z^7 CB_7 > TOL), so gk_cvg_wkb_phi rejects the segment. */
+#ifdef GK_REAL_FLOAT
+#define CVG_WKB_ZMAX GK_R(2e-3)
+#else
+#define CVG_WKB_ZMAX GK_R(6e-5)
+#endif
+
 /* Liouville-Green transition matrix for a linear rate (w0 != w1). Returns GK_OK when the
  * expansion's error estimate is below the threshold and phi was written, else a negative
  * status and phi is untouched (the caller falls back to Taylor). */

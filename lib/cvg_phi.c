@@ -227,7 +227,12 @@ gk_status gk_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, 
     if (w0 == w1 || par->kappa == GK_R(0.0)) return phi_const(h, cvg_q(par, w0), phi, info);
     c = (w1 - w0) / h;
     if (!gk_finite(c)) return GK_E_RANGE;
-    if (gk_cvg_wkb_phi(par, h, w0, w1, phi) == GK_OK) {
+    /* cheap pre-test of the WKB admission z = kappa (c/w^2)^2 <= CVG_WKB_ZMAX (the usual
+     * rejection at small h w): with a factor 2 margin for the few ulp by which this z and
+     * gk_cvg_wkb_phi's own differ, so that the WKB function alone decides (c is finite,
+     * w^2 > 0: an overflow of C gives z = Inf, rejected there too) */
+    if (par->kappa * ((c / par->o2h) * (c / par->o2h)) <= GK_R(2.0) * CVG_WKB_ZMAX &&
+        gk_cvg_wkb_phi(par, h, w0, w1, phi) == GK_OK) {
         info->method = GK_CVG_M_WKB;
         info->substeps = 0u;
         return GK_OK;

@@ -31,24 +31,24 @@
 /* |entries| above this count as overflow of the transition matrix. */
 #define CVG_BIG (GK_REAL_MAX / GK_R(16.0))
 
-/* 1/(m(m-1)) for m = 2..49 */
-static const gk_real inv_mm1[48] = {
-    GK_R(0.5), GK_R(0.16666666666666666), GK_R(0.083333333333333329), GK_R(0.050000000000000003),
-    GK_R(0.033333333333333333), GK_R(0.023809523809523808), GK_R(0.017857142857142856),
-    GK_R(0.013888888888888888), GK_R(0.011111111111111112), GK_R(0.0090909090909090905),
-    GK_R(0.007575757575757576), GK_R(0.00641025641025641), GK_R(0.0054945054945054949),
-    GK_R(0.0047619047619047623), GK_R(0.0041666666666666666), GK_R(0.0036764705882352941),
-    GK_R(0.0032679738562091504), GK_R(0.0029239766081871343), GK_R(0.002631578947368421),
-    GK_R(0.0023809523809523812), GK_R(0.0021645021645021645), GK_R(0.001976284584980237),
-    GK_R(0.0018115942028985507), GK_R(0.0016666666666666668), GK_R(0.0015384615384615385),
-    GK_R(0.0014245014245014246), GK_R(0.0013227513227513227), GK_R(0.0012315270935960591),
-    GK_R(0.0011494252873563218), GK_R(0.0010752688172043011), GK_R(0.0010080645161290322),
-    GK_R(0.000946969696969697), GK_R(0.00089126559714795004), GK_R(0.00084033613445378156),
-    GK_R(0.00079365079365079365), GK_R(0.00075075075075075074), GK_R(0.00071123755334281653),
-    GK_R(0.00067476383265856947), GK_R(0.00064102564102564103), GK_R(0.00060975609756097561),
-    GK_R(0.00058072009291521487), GK_R(0.00055370985603543741), GK_R(0.00052854122621564484),
-    GK_R(0.00050505050505050505), GK_R(0.00048309178743961351), GK_R(0.00046253469010175765),
-    GK_R(0.00044326241134751772), GK_R(0.00042517006802721087),
+/* -1/(m(m-1)) for m = 2..49 (negated: the recurrence needs no separate negation) */
+static const gk_real ninv_mm1[48] = {
+    GK_R(-0.5), GK_R(-0.16666666666666666), GK_R(-0.083333333333333329),
+    GK_R(-0.050000000000000003), GK_R(-0.033333333333333333), GK_R(-0.023809523809523808),
+    GK_R(-0.017857142857142856), GK_R(-0.013888888888888888), GK_R(-0.011111111111111112),
+    GK_R(-0.0090909090909090905), GK_R(-0.007575757575757576), GK_R(-0.00641025641025641),
+    GK_R(-0.0054945054945054949), GK_R(-0.0047619047619047623), GK_R(-0.0041666666666666666),
+    GK_R(-0.0036764705882352941), GK_R(-0.0032679738562091504), GK_R(-0.0029239766081871343),
+    GK_R(-0.002631578947368421), GK_R(-0.0023809523809523812), GK_R(-0.0021645021645021645),
+    GK_R(-0.001976284584980237), GK_R(-0.0018115942028985507), GK_R(-0.0016666666666666668),
+    GK_R(-0.0015384615384615385), GK_R(-0.0014245014245014246), GK_R(-0.0013227513227513227),
+    GK_R(-0.0012315270935960591), GK_R(-0.0011494252873563218), GK_R(-0.0010752688172043011),
+    GK_R(-0.0010080645161290322), GK_R(-0.000946969696969697), GK_R(-0.00089126559714795004),
+    GK_R(-0.00084033613445378156), GK_R(-0.00079365079365079365), GK_R(-0.00075075075075075074),
+    GK_R(-0.00071123755334281653), GK_R(-0.00067476383265856947), GK_R(-0.00064102564102564103),
+    GK_R(-0.00060975609756097561), GK_R(-0.00058072009291521487), GK_R(-0.00055370985603543741),
+    GK_R(-0.00052854122621564484), GK_R(-0.00050505050505050505), GK_R(-0.00048309178743961351),
+    GK_R(-0.00046253469010175765), GK_R(-0.00044326241134751772), GK_R(-0.00042517006802721087),
 };
 
 static int phi_ok(const gk_real p[4])
@@ -63,26 +63,40 @@ static int phi_ok(const gk_real p[4])
  * set-up code that calls log/cbrt (worst-case stack). */
 void gk_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
 {
-    /* history a_{m-1..m-4} of u (a) and v (b) */
-    gk_real a1 = GK_R(0.0), a2 = GK_R(1.0), a3 = GK_R(0.0), a4 = GK_R(0.0);
-    gk_real b1 = GK_R(1.0), b2 = GK_R(0.0), b3 = GK_R(0.0), b4 = GK_R(0.0);
+    /* m = 2..5 written out: u starts (a_0, a_1) = (1, 0) and v (0, 1), so the products with
+     * those zeros and ones drop out. Same values and the same order of the sums as the loop
+     * would give (the result is unchanged; only the multiplications by 0 and 1 are saved). */
+    gk_real u2 = Q0 * ninv_mm1[0], u3 = Q1 * ninv_mm1[1];
+    gk_real u4 = (Q0 * u2 + Q2) * ninv_mm1[2], u5 = (Q0 * u3 + Q1 * u2) * ninv_mm1[3];
+    gk_real v3 = Q0 * ninv_mm1[1], v4 = Q1 * ninv_mm1[2]; /* v_2 = 0 */
+    gk_real v5 = (Q0 * v3 + Q2) * ninv_mm1[3];
     /* even/odd sums of a_m and of m*a_m */
-    gk_real ue = GK_R(1.0), uo = GK_R(0.0), ude = GK_R(0.0), udo = GK_R(0.0);
-    gk_real ve = GK_R(0.0), vo = GK_R(1.0), vde = GK_R(0.0), vdo = GK_R(1.0);
-    gk_real me = GK_R(2.0);
+    gk_real ue = (GK_R(1.0) + u2) + u4, uo = u3 + u5;
+    gk_real ude = GK_R(2.0) * u2 + GK_R(4.0) * u4, udo = GK_R(3.0) * u3 + GK_R(5.0) * u5;
+    gk_real ve = v4, vo = (GK_R(1.0) + v3) + v5;
+    gk_real vde = GK_R(4.0) * v4, vdo = (GK_R(1.0) + GK_R(3.0) * v3) + GK_R(5.0) * v5;
+    /* history a_{m-1..m-4} of u (a) and v (b) before m = 6 */
+    gk_real a1 = u5, a2 = u4, a3 = u3, a4 = u2;
+    gk_real b1 = v5, b2 = v4, b3 = v3, b4 = GK_R(0.0);
+    gk_real me = GK_R(6.0);
     int m;
-    for (m = 2; m < CVG_MMAX; m += 2) {
+    if (GK_R(5.0) * (GK_FABS(a1) + GK_FABS(a2) + GK_FABS(a3) + GK_FABS(b1) + GK_FABS(b2) +
+                     GK_FABS(b3)) < CVG_TAYLOR_TOL)
+        m = CVG_MMAX; /* the test of the loop at m = 4: done */
+    else
+        m = 6;
+    for (; m < CVG_MMAX; m += 2) {
         gk_real ae, be, ao, bo, mo = me + GK_R(1.0);
         /* even index m */
-        ae = -(Q0 * a2 + Q1 * a3 + Q2 * a4) * inv_mm1[m - 2];
-        be = -(Q0 * b2 + Q1 * b3 + Q2 * b4) * inv_mm1[m - 2];
+        ae = (Q0 * a2 + Q1 * a3 + Q2 * a4) * ninv_mm1[m - 2];
+        be = (Q0 * b2 + Q1 * b3 + Q2 * b4) * ninv_mm1[m - 2];
         ue += ae;
         ude += me * ae;
         ve += be;
         vde += me * be;
         /* odd index m+1: history shifted by one (a_{m-1}, a_{m-2}, a_{m-3}) */
-        ao = -(Q0 * a1 + Q1 * a2 + Q2 * a3) * inv_mm1[m - 1];
-        bo = -(Q0 * b1 + Q1 * b2 + Q2 * b3) * inv_mm1[m - 1];
+        ao = (Q0 * a1 + Q1 * a2 + Q2 * a3) * ninv_mm1[m - 1];
+        bo = (Q0 * b1 + Q1 * b2 + Q2 * b3) * ninv_mm1[m - 1];
         uo += ao;
         udo += mo * ao;
         vo += bo;
@@ -99,8 +113,7 @@ void gk_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
         me += GK_R(2.0);
         /* the next three coefficients depend on a_{m+1}, a_m, a_{m-1}; all small => done
          * (M <= RHO^2 makes the remaining terms decrease at least by a factor M/((m+2)(m+1))) */
-        if (m >= 4 &&
-            mo * (GK_FABS(a1) + GK_FABS(a2) + GK_FABS(a3) + GK_FABS(b1) + GK_FABS(b2) +
+        if (mo * (GK_FABS(a1) + GK_FABS(a2) + GK_FABS(a3) + GK_FABS(b1) + GK_FABS(b2) +
                   GK_FABS(b3)) < CVG_TAYLOR_TOL)
             break;
     }
@@ -162,7 +175,7 @@ gk_status gk_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real
     nr = GK_R(0.5) * len * GK_SQRT(GK_R(3.0) * maxq) / CVG_RHO;
     if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return GK_E_RANGE;
     n = (unsigned)nr + 1u;
-    x = GK_R(0.5) * len / (gk_real)n;
+    x = n == 1u ? GK_R(0.5) * len : GK_R(0.5) * len / (gk_real)n;
     M = x * x * (maxq + x * (G1 + x * G2));
     if (M > CVG_RHO2) {
         gk_real n2 = GK_R(0.5) * len * CVG_CBRT(GK_R(3.0) * G1 / CVG_RHO2);
@@ -174,15 +187,15 @@ gk_status gk_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real
         x = GK_R(0.5) * len / (gk_real)n;
     }
     q2 = -par->kappa * c * c;
-    phi[0] = GK_R(1.0);
-    phi[1] = GK_R(0.0);
-    phi[2] = GK_R(0.0);
-    phi[3] = GK_R(1.0);
+    *nsub = n;
     for (j = 0u; j < n; j++) {
         /* q at the sub-step centre from q(wa) and the rate increment d: rounding of wm itself
          * (eps*|W|) would perturb q by 2 kappa W eps |W|, too much near the critical rate */
-        gk_real tm = x * (gk_real)(2u * j + 1u), d = c * tm, wm = wa + d;
+        gk_real tm = n == 1u ? x : x * (gk_real)(2u * j + 1u), d = c * tm, wm = wa + d;
         gk_real qm = par->o2h - par->kh * (wm * wm);
+        gk_real x2 = x * x, q1, P[4], t0, t1, t2, t3;
+        /* a single sub-step (the usual case at h w <= 1) is Phi itself: written in place */
+        gk_real *o = n == 1u ? phi : P;
         if (GK_FABS(qm) < GK_R(0.5) * par->o2h) {
             /* near the critical rate: rate at the centre as an unevaluated sum, q from it */
             gk_real de, wl;
@@ -190,22 +203,21 @@ gk_status gk_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real
             cvg_two_sum(wa, d, &wm, &wl);
             qm = gk_cvg_q2(par, wm, wl + de);
         }
-        gk_real q1 = GK_R(-2.0) * par->kappa * wm * c;
-        gk_real x2 = x * x;
-        gk_real P[4], t0, t1, t2, t3;
-        gk_cvg_taylor_sub(x2 * qm, x2 * x * q1, x2 * x2 * q2, P);
-        P[1] *= x;
-        P[2] /= x;
-        if (j == 0u) { /* P times the identity, exactly */
-            t0 = P[0];
-            t1 = P[1];
-            t2 = P[2];
-            t3 = P[3];
+        q1 = GK_R(-2.0) * par->kappa * wm * c;
+        gk_cvg_taylor_sub(x2 * qm, x2 * x * q1, x2 * x2 * q2, o);
+        o[1] *= x;
+        o[2] /= x;
+        if (n == 1u) return phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
+        if (j == 0u) { /* o = P here; P times the identity, exactly */
+            t0 = o[0];
+            t1 = o[1];
+            t2 = o[2];
+            t3 = o[3];
         } else {
-            t0 = P[0] * phi[0] + P[1] * phi[2];
-            t1 = P[0] * phi[1] + P[1] * phi[3];
-            t2 = P[2] * phi[0] + P[3] * phi[2];
-            t3 = P[2] * phi[1] + P[3] * phi[3];
+            t0 = o[0] * phi[0] + o[1] * phi[2];
+            t1 = o[0] * phi[1] + o[1] * phi[3];
+            t2 = o[2] * phi[0] + o[3] * phi[2];
+            t3 = o[2] * phi[1] + o[3] * phi[3];
         }
         phi[0] = t0;
         phi[1] = t1;
@@ -213,6 +225,5 @@ gk_status gk_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real
         phi[3] = t3;
         if (!phi_ok(phi)) return GK_E_OVERFLOW;
     }
-    *nsub = n;
     return GK_OK;
 }

@@ -33,14 +33,12 @@
 /* below this p the closed-form phase is still exact, but zeta grows like p^-3 anyway */
 #define CVG_WKB_PMIN GK_R(0.01)
 #define CVG_WKB_NMAX 6
-/* zeta >= z: above this z even N = 6 cannot meet the tolerance (z^7 CB_7 > TOL) */
+/* CVG_WKB_ZMAX (zeta >= z: above it even N = 6 cannot meet the tolerance) is in cvg_int.h */
 #ifdef GK_REAL_FLOAT
-#define CVG_WKB_ZMAX GK_R(2e-3)
 /* float: the phase h*w carries a relative rounding of a few eps; above ~25 rad the Taylor
  * product (errors add like a random walk) is the more accurate choice */
 #define CVG_WKB_HTMAX GK_R(25.0)
 #else
-#define CVG_WKB_ZMAX GK_R(6e-5)
 #define CVG_WKB_HTMAX GK_R(1e30)
 #endif
 
