@@ -48,9 +48,13 @@ gk_status gk_tfg_cap_forward(const gk_tfg_cap_config *cfg, gk_real v_m, gk_real 
     v2 = v_m * v_m;
     a = cfg->d1_m * cfg->d1_m;
     c = cfg->d2_m * cfg->d2_m;
-    /* 1/(a-v2) - 1/(c-v2) = (c - a)/((a - v2)(c - v2)) */
+    /* 1/(a-v2) - 1/(c-v2) = (c - a)/((a - v2)(c - v2)), with c - a formed as
+     * (d2 - d1)(d2 + d1): d2 - d1 is exact for d2 <= 2 d1 (Sterbenz), whereas d2^2 - d1^2
+     * loses eps/((d2-d1)/d1) relative when the gaps nearly agree (found by fuzz_tfg:
+     * d2/d1 = 1 + 1.3e-11 gave a 7e-7 relative error) */
     den = (a - v2) * (c - v2);
-    *dc_f = GK_R(4.0) * cfg->eps_as * v_m * ((c - a) / den);
+    *dc_f = GK_R(4.0) * cfg->eps_as * v_m *
+            (((cfg->d2_m - cfg->d1_m) * (cfg->d2_m + cfg->d1_m)) / den);
     if (!gk_finite(*dc_f)) return GK_E_OVERFLOW;
     return GK_OK;
 }
