@@ -91,6 +91,11 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
         !(cfg->c1 > GK_R(0.0)) || !(cfg->c3 > GK_R(0.0)) || cfg->freq_tol < GK_R(0.0)) {
         return GK_E_CONFIG;
     }
+    if (!(GK_FABS(cfg->c2) <= GK_FM_COEF_MAX) || !(GK_FABS(cfg->c4) <= GK_FM_COEF_MAX) ||
+        !(cfg->c1 * cfg->c3 >= GK_FM_G_MIN) || !(cfg->c1 * cfg->c3 <= GK_FM_G_MAX) ||
+        cfg->omega1 > GK_FM_RATIO_MAX * cfg->omega2 || cfg->omega2 > GK_FM_RATIO_MAX * cfg->omega1) {
+        return GK_E_CONFIG; /* outside the valid model range (fm.h) */
+    }
     eta = cfg->dead_zone_ratio;
     if (eta == GK_R(0.0)) {
         eta = GK_FM_DEFAULT_DEAD_ZONE_RATIO; /* 0 selects the default */

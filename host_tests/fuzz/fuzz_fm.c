@@ -42,14 +42,10 @@ static void check_consistent(const gk_fm *fm, double lo, double hi, double tol, 
     /* with freq_tol > 0 the estimator accepts a split off by 2 freq_tol, so the returned rate
      * need not reproduce the pair itself; the strict check is for freq_tol = 0 */
     if (tol != 0.0) return;
-    /* the guarantee is checked for omega2/omega1 within 1e3 (FM gyroscopes are nearly matched);
-     * beyond, near the critical point, the estimator accepted a pair 5 % off (open finding,
-     * host_tests/fuzz/findings/fm/, omega2/omega1 = 1.8e13) */
-    if (fm->w1 > GK_R(1e3) * fm->w2 || fm->w2 > GK_R(1e3) * fm->w1) return;
-    /* and for a gyroscopic coupling sqrt(c1 c3) >= 1e-3 (FM gyroscopes: about 2 kappa ~ 1);
-     * with sqrt(c1 c3) = 5e-10 and c2 = c4 = 8e6 the squared split equation is so ill-
-     * conditioned that a pair 1e-4 off was accepted (open finding, host_tests/fuzz/findings/fm/) */
-    if (fm->g < GK_R(1e-6)) return;
+    /* gk_fm_init accepts only the valid model range of fm.h (omega ratio <= 1e3,
+     * 1e-6 <= c1 c3 <= 1e6, |c2|, |c4| <= 1e3): the configurations that broke this property
+     * before (omega2/omega1 = 1.8e13; sqrt(c1 c3) = 5e-10; c2 = c4 = -6e37, now regression
+     * seeds) are refused there, so the property is checked for everything init accepts */
     err = hypot((double)a - lo, (double)b - hi);
     {
         /* within 1e-3 of the critical rate the two roots of the squared equation merge and

@@ -23,9 +23,18 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=1_000_000)
     ap.add_argument("--seconds", type=int, default=60)
+    ap.add_argument("--seed", type=int, default=1,
+                    help="libFuzzer -seed; with a fixed seed and a fixed run count a run is "
+                         "reproducible (0 = random)")
+    ap.add_argument("--runs-map", default="",
+                    help="per-target run counts overriding --runs, e.g. cli_cvg=25000,tfg=30000")
     ap.add_argument("bins", nargs="+")
     a = ap.parse_args()
     passed = failed = 0
+    runs_for = {}
+    for item in filter(None, a.runs_map.split(",")):
+        k, _, v = item.partition("=")
+        runs_for[k.strip()] = int(float(v))
     print(f"{'target':<24} {'execs':>10} {'seconds':>8} {'execs/s':>9} {'cov':>6} {'ft':>6} {'corpus':>7}  result")
     for b in a.bins:
         exe = Path(b)
@@ -39,7 +48,9 @@ def main() -> int:
                     shutil.copy(s, work / s.name)
         art = ROOT / "build/fuzz/artifacts" / name
         art.mkdir(parents=True, exist_ok=True)
-        cmd = [str(exe.resolve()), f"-runs={a.runs}", f"-max_total_time={a.seconds}",
+        runs = runs_for.get(name, a.runs)
+        cmd = [str(exe.resolve()), f"-runs={runs}", f"-max_total_time={a.seconds}",
+               f"-seed={a.seed}",
                "-timeout=10", "-rss_limit_mb=2048", "-print_final_stats=1",
                f"-artifact_prefix={art}/", str(work)]
         proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True,

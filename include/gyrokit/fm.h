@@ -59,6 +59,18 @@ extern "C" {
 /** Default dead-zone ratio eta. */
 #define GK_FM_DEFAULT_DEAD_ZONE_RATIO GK_R(0.5)
 
+/** Valid model range, checked by gk_fm_init (GK_E_CONFIG outside it). The estimator's accuracy
+ * and consistency guarantees are established inside this range; FM gyroscopes have
+ * |c2|, |c4| ~ 1 (centrifugal stiffness), c1 c3 ~ (2 kappa)^2 ~ 4 and nearly matched modes.
+ * Outside it (e.g. |c2| = 6e37 or sqrt(c1 c3) = 5e-10, found by fuzzing) the squared split
+ * equation is so ill-conditioned that inconsistent frequency pairs could be accepted.
+ *   |c2|, |c4| <= GK_FM_COEF_MAX;  GK_FM_G_MIN <= c1 c3 <= GK_FM_G_MAX;
+ *   max(omega1, omega2) <= GK_FM_RATIO_MAX * min(omega1, omega2). */
+#define GK_FM_COEF_MAX GK_R(1e3)
+#define GK_FM_G_MIN GK_R(1e-6)
+#define GK_FM_G_MAX GK_R(1e6)
+#define GK_FM_RATIO_MAX GK_R(1e3)
+
 /** Reduced-order model coefficients (see the file comment for units). */
 typedef struct gk_fm_config {
     gk_real omega1;          /**< rad/s, drive mode at rest, > 0 */
