@@ -1,16 +1,16 @@
 #!/bin/sh
-# Runs in the guest, chrooted into the (read-only) host tree, with /tmp = the output share.
+# Runs in the guest, chrooted into the (read-only) host tree; $2 = the writable output share.
 # 1. python bridge over socketcan while candump -L records;
 # 2. C-only path: gyrokit can-stream sender -> gyrokit can-stream --receive (C receiver);
 # 3. load: 8000 frames/s of every type for $GK_LOAD_S s (C sender, C receiver, candump).
 ROOT="$1"
-OUT=/tmp
+OUT="${2:-/tmp}"
 PY="$ROOT/.venv/bin/python"
 GK="$ROOT/build/bin/gyrokit"
 LOAD_S="${GK_LOAD_S:-10}"
-export PYTHONDONTWRITEBYTECODE=1 HOME=/tmp
-[ -f /tmp/load_s ] && LOAD_S=$(cat /tmp/load_s)
-[ -f /tmp/load_candump ] && GK_LOAD_CANDUMP=$(cat /tmp/load_candump)
+export PYTHONDONTWRITEBYTECODE=1 HOME="$OUT" TMPDIR="$OUT"
+[ -f "$OUT/load_s" ] && LOAD_S=$(cat "$OUT/load_s")
+[ -f "$OUT/load_candump" ] && GK_LOAD_CANDUMP=$(cat "$OUT/load_candump")
 # candump records into RAM (tmpfs) with a large socket buffer: writing each line through 9p
 # under emulation is slower than the bus; the records are copied to the share at the end.
 REC=/run/gk_rec

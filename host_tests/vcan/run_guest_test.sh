@@ -35,7 +35,7 @@ set +e
 timeout --kill-after=5 "$budget" qemu-system-x86_64 \
   -accel tcg,thread=multi -smp 2 -m 1536 -nographic -no-reboot \
   -kernel "$VMLINUZ" -initrd "$WORK/initramfs.cpio.gz" \
-  -append "console=ttyS0 quiet loglevel=3 panic=-1 gk_root=$ROOT" \
+  -append "console=ttyS0 quiet loglevel=3 panic=-1 gk_root=$ROOT gk_out=$OUT" \
   -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap,id=hostroot \
   -virtfs local,path="$OUT",mount_tag=gkout,security_model=none,id=gkout \
   -nic none < /dev/null 2>&1 | tee "$WORK/console.txt" | grep --line-buffered -E "GUEST|sent|received|streaming|note:"
