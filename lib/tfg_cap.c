@@ -31,8 +31,11 @@ gk_status gk_tfg_cap_check(const gk_tfg_cap_config *cfg)
     /* ratio limit with a few ulps of slack so that d2 = 100 d1 as typed is accepted */
     if (cfg->d2_m > (gk_real)GK_TFG_GAP_RATIO_MAX * cfg->d1_m * (GK_R(1.0) + GK_R(4.0) * GK_REAL_EPSILON))
         return GK_E_CONFIG;
-    /* the gaps must differ resolvably: (d2 - d1) >= 64 eps d1 */
-    if (cfg->d2_m - cfg->d1_m < GK_R(64.0) * GK_REAL_EPSILON * cfg->d1_m) return GK_E_CONFIG;
+    /* the gaps must differ: d2 >= GK_TFG_GAP_RATIO_MIN d1, with a few ulps of slack so that
+     * d2 = 1.0001 d1 as typed is accepted */
+    if (cfg->d2_m - cfg->d1_m <
+        ((gk_real)GK_TFG_GAP_RATIO_MIN - GK_R(1.0)) * cfg->d1_m * (GK_R(1.0) - GK_R(1e-3)))
+        return GK_E_CONFIG;
     return GK_OK;
 }
 

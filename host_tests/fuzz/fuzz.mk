@@ -12,7 +12,7 @@ FUZZ_SECONDS ?= 60
 # 2-core machine), so that a CI run replays exactly a run that passed here: reproducible, not
 # at the mercy of machine speed. FUZZ_SEED=0 picks a random seed for exploratory runs.
 FUZZ_SEED ?= 1
-FUZZ_RUNS_MAP ?= cli_cvg=25000,tfg=30000,fm=300000,cli_fm=500000,cvg=500000
+FUZZ_RUNS_MAP ?= cli_cvg=40000,tfg=150000
 FUZZ_SAN := -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
 FUZZ_SRCS := $(sort $(wildcard host_tests/fuzz/fuzz_*.c))
 FUZZ_BINS := $(patsubst host_tests/fuzz/%.c,build/fuzz/%,$(FUZZ_SRCS))

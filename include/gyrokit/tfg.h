@@ -95,6 +95,11 @@ extern "C" {
 #define GK_TFG_NCO_RESEED 64u
 /** Largest accepted gap ratio d2/d1 of the capacitance model. */
 #define GK_TFG_GAP_RATIO_MAX 100
+/** Smallest accepted gap ratio d2/d1 of the capacitance model (GK_E_CONFIG below it): the
+ * inverse's accuracy (a few eps) is established for d2/d1 in [1.0001, 100]; with nearly equal
+ * gaps (found by fuzzing: d2/d1 = 1 + 1e-12) the differential signal of an offset-free sensor
+ * degenerates and the quartic root near the electrode was lost. */
+#define GK_TFG_GAP_RATIO_MIN 1.0001
 
 /** Demodulator configuration. Fill with gk_tfg_demod_config_default() and override. */
 typedef struct gk_tfg_demod_config {
