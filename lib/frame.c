@@ -376,29 +376,43 @@ static gk_status check_rx(gk_frame_rx *rx)
     return GK_OK;
 }
 
-gk_status gk_frame_unpack(gk_frame_rx *rx, const gk_can_frame *in, gk_frame_data *out)
+/* The receive path shared by both unpack functions: receiver state, ID, DLC and CRC, the frame
+ * kind (data or status, as wanted), then the alive counter. Returns an error before any output is
+ * due; otherwise GK_OK or the counter verdict (GK_E_COUNTER), with *type and *ctr set: the payload
+ * is decoded in both cases. */
+static gk_status receive(gk_frame_rx *rx, const gk_can_frame *in, int want_status,
+                         gk_frame_type *type, uint8_t *ctr, int *deliver)
 {
-    gk_frame_type type = GK_FRAME_TFG_RATE;
     gk_status s;
-    gk_status cs = GK_OK;
-    uint8_t ctr;
-    if (in == NULL || out == NULL) {
-        return GK_E_NULL;
-    }
+    *deliver = 0;
     s = check_rx(rx);
     if (s != GK_OK) {
         return s;
     }
-    s = check_frame(in, &type);
+    s = check_frame(in, type);
     if (s != GK_OK) {
         return s;
     }
-    if (!is_data_type(type)) {
+    if (want_status ? (*type != GK_FRAME_STATUS) : !is_data_type(*type)) {
         return GK_E_ID;
     }
-    ctr = (uint8_t)(in->data[1] & 0x0Fu);
-    if (rx != NULL) {
-        cs = gk_frame_rx_check(rx, type, ctr);
+    *ctr = (uint8_t)(in->data[1] & 0x0Fu);
+    *deliver = 1;
+    return (rx != NULL) ? gk_frame_rx_check(rx, *type, *ctr) : GK_OK;
+}
+
+gk_status gk_frame_unpack(gk_frame_rx *rx, const gk_can_frame *in, gk_frame_data *out)
+{
+    gk_frame_type type = GK_FRAME_TFG_RATE;
+    uint8_t ctr = 0u;
+    int deliver;
+    gk_status cs;
+    if (in == NULL || out == NULL) {
+        return GK_E_NULL;
+    }
+    cs = receive(rx, in, 0, &type, &ctr, &deliver);
+    if (!deliver) {
+        return cs;
     }
     out->type = type;
     out->counter = ctr;
@@ -411,26 +425,15 @@ gk_status gk_frame_unpack(gk_frame_rx *rx, const gk_can_frame *in, gk_frame_data
 gk_status gk_frame_unpack_status(gk_frame_rx *rx, const gk_can_frame *in, gk_frame_status *out)
 {
     gk_frame_type type = GK_FRAME_TFG_RATE;
-    gk_status s;
-    gk_status cs = GK_OK;
-    uint8_t ctr;
+    uint8_t ctr = 0u;
+    int deliver;
+    gk_status cs;
     if (in == NULL || out == NULL) {
         return GK_E_NULL;
     }
-    s = check_rx(rx);
-    if (s != GK_OK) {
-        return s;
-    }
-    s = check_frame(in, &type);
-    if (s != GK_OK) {
-        return s;
-    }
-    if (type != GK_FRAME_STATUS) {
-        return GK_E_ID;
-    }
-    ctr = (uint8_t)(in->data[1] & 0x0Fu);
-    if (rx != NULL) {
-        cs = gk_frame_rx_check(rx, type, ctr);
+    cs = receive(rx, in, 1, &type, &ctr, &deliver);
+    if (!deliver) {
+        return cs;
     }
     out->counter = ctr;
     out->source = (uint8_t)((in->data[1] >> 4) & 0x0Fu);
