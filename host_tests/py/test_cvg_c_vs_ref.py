@@ -80,16 +80,7 @@ def _const_mp(k, om, w, h):
 
     with mp.workdps(40):
         q = mp.mpf(om) ** 2 - (1 - mp.mpf(k) ** 2) * mp.mpf(w) ** 2
-        h = mp.mpf(h)
-        if q > 0:
-            nu = mp.sqrt(q)
-            M = [[mp.cos(nu * h), mp.sin(nu * h) / nu], [-nu * mp.sin(nu * h), mp.cos(nu * h)]]
-        elif q < 0:
-            nu = mp.sqrt(-q)
-            M = [[mp.cosh(nu * h), mp.sinh(nu * h) / nu], [nu * mp.sinh(nu * h), mp.cosh(nu * h)]]
-        else:
-            M = [[1, h], [0, 1]]
-        return np.array([[float(v) for v in r] for r in M])
+    return cvg.phi_const_mp(q, h, dps=40)
 
 
 def _check_draws(real, cells):

@@ -430,6 +430,25 @@ def seg_darwin(K, omega, W0, W1, h, nterms=4, tau=None):
 # ---------------------------------------------------------------------------------------------
 # mpmath oracles
 # ---------------------------------------------------------------------------------------------
+def phi_const_mp(q, h, dps=40):
+    """Exact transition matrix of y'' + q y = 0 over a step h (constant q), in mpmath at `dps`
+    digits, returned as floats: the constant-rate oracle (cos/sin, cosh/sinh, or q = 0)."""
+    import mpmath as mp
+
+    with mp.workdps(dps):
+        q = mp.mpf(q)
+        h = mp.mpf(h)
+        if q > 0:
+            nu = mp.sqrt(q)
+            M = [[mp.cos(nu * h), mp.sin(nu * h) / nu], [-nu * mp.sin(nu * h), mp.cos(nu * h)]]
+        elif q < 0:
+            nu = mp.sqrt(-q)
+            M = [[mp.cosh(nu * h), mp.sinh(nu * h) / nu], [nu * mp.sinh(nu * h), mp.cosh(nu * h)]]
+        else:
+            M = [[1, h], [0, 1]]
+        return np.array([[float(v) for v in r] for r in M])
+
+
 def seg_mp(K, omega, W0, W1, h, dps=40, tau=None):
     """Oracle: the Taylor recurrence in mpmath arithmetic (dps digits), sub-stepped so that
     every series converges without cancellation at that precision. Returns mpmath matrix as a

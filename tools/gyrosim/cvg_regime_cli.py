@@ -156,20 +156,7 @@ def run(quick=False, budget=600.0, max_substeps=3000, progress=None):
 
 
 def _const_mp(q, h):
-    import mpmath as mp
-
-    with mp.workdps(40):
-        q = mp.mpf(q)
-        h = mp.mpf(h)
-        if q > 0:
-            nu = mp.sqrt(q)
-            M = [[mp.cos(nu * h), mp.sin(nu * h) / nu], [-nu * mp.sin(nu * h), mp.cos(nu * h)]]
-        elif q < 0:
-            nu = mp.sqrt(-q)
-            M = [[mp.cosh(nu * h), mp.sinh(nu * h) / nu], [nu * mp.sinh(nu * h), mp.cosh(nu * h)]]
-        else:
-            M = [[1, h], [0, 1]]
-        return np.array([[float(v) for v in r] for r in M])
+    return cvg.phi_const_mp(q, h, dps=40)
 
 
 def csign(c):
