@@ -77,8 +77,9 @@ HEADERS := $(sort $(wildcard include/gyrokit/*.h))
         target target-one install venv bench demo clean help
 .DEFAULT_GOAL := all
 
+CDEF := $(LIBDIR)/gyrokit.cdef
 ifeq ($(CROSS_COMPILE),)
-all: $(LIB_A) $(LIB_SO) $(CLI)
+all: $(LIB_A) $(LIB_SO) $(CDEF) $(CLI)
 else
 all: $(LIB_A)
 endif
@@ -96,6 +97,15 @@ $(LIB_A): $(LIB_OBJS)
 $(LIB_SO): $(LIB_OBJS)
 	@mkdir -p $(@D)
 	$(CC) -shared $(LDFLAGS) -o $@ $^ -lm
+
+# The public headers preprocessed for the library's real type: the only description of the ABI
+# the Python binding (cffi, tools/gyrosim/binding.py) reads. System headers are replaced by empty
+# ones (cffi knows the <stdint.h>/<stddef.h> types); -dD keeps the GK_ constants.
+$(CDEF): $(HEADERS)
+	@mkdir -p $(@D) $(BUILD)/cdef-sys
+	@touch $(BUILD)/cdef-sys/stdint.h $(BUILD)/cdef-sys/stddef.h
+	gcc -E -P -dD -nostdinc -I$(BUILD)/cdef-sys -Iinclude $(filter -DGK_REAL_FLOAT,$(REAL_FLAGS)) \
+	  include/gyrokit/gyrokit.h > $@.tmp && mv $@.tmp $@
 
 $(BUILD)/obj/cli/%.o: port/cli/%.c
 	@mkdir -p $(@D)

@@ -18,14 +18,14 @@ static void test_every_code_has_a_distinct_string(void)
      * codes share a string: a user printing gk_status_str() must be able to tell them apart. */
     const char *seen[64];
     int n = 0, code, i;
-    for (code = (int)GK_E_FAILED; code <= (int)GK_W_INACCURATE; code++) {
+    for (code = (int)GK_E_ALIAS; code <= (int)GK_W_NOT_SETTLED; code++) {
         const char *s = gk_status_str((gk_status)code);
         TEST_ASSERT_NOT_NULL(s);
         TEST_ASSERT_TRUE_MESSAGE(strstr(s, "unknown") == NULL, s);
         for (i = 0; i < n; i++) TEST_ASSERT_TRUE_MESSAGE(strcmp(seen[i], s) != 0, s);
         seen[n++] = s;
     }
-    TEST_ASSERT_EQUAL_INT((int)GK_W_INACCURATE - (int)GK_E_FAILED + 1, n);
+    TEST_ASSERT_EQUAL_INT((int)GK_W_NOT_SETTLED - (int)GK_E_ALIAS + 1, n);
 }
 
 static void test_errors_are_negative_warnings_positive(void)

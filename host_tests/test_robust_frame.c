@@ -246,7 +246,7 @@ static void test_cond_of_every_status(void)
     }
     TEST_ASSERT_EQUAL_HEX8(0u, gk_frame_cond_of(GK_OK));
     TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_INPUT, gk_frame_cond_of(GK_E_INVALID));
-    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_FAILED, gk_frame_cond_of(GK_E_FAILED));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_INPUT, gk_frame_cond_of(GK_E_ALIAS));
     TEST_ASSERT_EQUAL_HEX8(0u, gk_frame_cond_of((gk_status)-100));
 }
 

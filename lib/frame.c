@@ -457,15 +457,13 @@ uint8_t gk_frame_cond_of(gk_status st)
         return GK_FRAME_COND_CRITICAL;
     case GK_W_NOT_SETTLED:
         return GK_FRAME_COND_NOT_SETTLED;
-    case GK_W_INACCURATE:
-        return GK_FRAME_COND_INACCURATE;
-    case GK_E_FAILED:
     case GK_E_NOT_INIT:
         return GK_FRAME_COND_FAILED;
     case GK_E_NULL:
     case GK_E_INVALID:
     case GK_E_RANGE:
     case GK_E_CONFIG:
+    case GK_E_ALIAS:
         return GK_FRAME_COND_INPUT;
     case GK_OK:
     case GK_E_NUMERIC:

@@ -8,7 +8,6 @@ const char *gk_status_str(gk_status status)
     case GK_W_DEAD_ZONE: return "warning: inside the sensitivity dead zone";
     case GK_W_SATURATED: return "warning: output saturated";
     case GK_W_NOT_SETTLED: return "warning: filter not settled";
-    case GK_W_INACCURATE: return "warning: accuracy below the documented bound";
     case GK_E_NULL: return "error: NULL pointer argument";
     case GK_E_INVALID: return "error: invalid argument (NaN, Inf or malformed)";
     case GK_E_RANGE: return "error: argument out of range";
@@ -23,7 +22,7 @@ const char *gk_status_str(gk_status status)
     case GK_E_COUNTER: return "error: alive counter out of sequence";
     case GK_E_ID: return "error: unexpected frame identifier";
     case GK_E_BUFFER: return "error: output buffer too small";
-    case GK_E_FAILED: return "error: instance failed, re-initialise it";
+    case GK_E_ALIAS: return "error: argument overlaps storage it must not";
     default: return "error: unknown status code";
     }
 }

@@ -15,7 +15,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static int documented(gk_status s)
 {
-    return s == GK_OK || s == GK_W_INACCURATE || s == GK_E_NULL || s == GK_E_INVALID ||
+    return s == GK_OK || s == GK_E_NULL || s == GK_E_INVALID ||
            s == GK_E_RANGE || s == GK_E_OVERFLOW || s == GK_E_NOT_INIT || s == GK_E_CONFIG ||
            s == GK_E_NUMERIC;
 }

@@ -40,19 +40,31 @@ typedef double gk_real;
 #define GK_REAL_NAME "double"
 #endif
 
-/** Status codes. 0 is success, negative is an error, positive a warning. */
+/** Status codes. 0 is success, negative is an error, positive a warning.
+ *
+ *  One contract in every module:
+ *  - GK_E_NULL: a required pointer is NULL.
+ *  - GK_E_ALIAS: an input or output overlaps storage it must not (e.g. a config inside the
+ *    instance being initialised, an output array overlapping the instance).
+ *  - GK_E_CONFIG: only from an init call (or a configuration query): the configuration was
+ *    rejected (any field NaN/Inf, out of range or inconsistent). The instance is unchanged.
+ *  - GK_E_NOT_INIT: the instance was never initialised, or its fields no longer pass the
+ *    checks init made (corruption).
+ *  - GK_E_INVALID: a run-time real argument (or sample) is NaN or Inf.
+ *  - GK_E_RANGE: a run-time argument is finite but outside its documented range, or an
+ *    integer/enum argument is not one of its documented values.
+ *  Errors leave the instance as it was (a documented partial consumption aside). */
 typedef enum gk_status {
     GK_OK = 0,
     /* warnings: outputs written, but the caller should look at them */
     GK_W_DEAD_ZONE = 1,     /**< estimate inside a sensitivity dead zone */
     GK_W_SATURATED = 2,     /**< an output was clamped to its range */
-    GK_W_NOT_SETTLED = 3,   /**< a filter has not yet settled */
-    GK_W_INACCURATE = 4,    /**< result valid, but accuracy below the documented bound */
+    GK_W_NOT_SETTLED = 3,   /**< a filter has not yet settled after init/reset */
     /* errors: outputs not written (or set to NaN where documented) */
     GK_E_NULL = -1,         /**< a required pointer argument is NULL */
-    GK_E_INVALID = -2,      /**< an argument is NaN/Inf or otherwise invalid */
-    GK_E_RANGE = -3,        /**< an argument is finite but outside the valid range */
-    GK_E_CONFIG = -4,       /**< the configuration is impossible or inconsistent */
+    GK_E_INVALID = -2,      /**< a run-time argument is NaN or Inf */
+    GK_E_RANGE = -3,        /**< a run-time argument is outside its valid range or set */
+    GK_E_CONFIG = -4,       /**< init: the configuration is impossible or inconsistent */
     GK_E_NOT_INIT = -5,     /**< the instance was not initialised (or was corrupted) */
     GK_E_NUMERIC = -6,      /**< numerical failure (no convergence, loss of accuracy) */
     GK_E_OVERFLOW = -7,     /**< the exact result overflows the real type */
@@ -63,7 +75,7 @@ typedef enum gk_status {
     GK_E_COUNTER = -12,     /**< a frame's alive counter is out of sequence */
     GK_E_ID = -13,          /**< a frame has an unexpected identifier */
     GK_E_BUFFER = -14,      /**< an output buffer is too small */
-    GK_E_FAILED = -15       /**< the instance is in a failed state until re-initialised */
+    GK_E_ALIAS = -15        /**< an argument overlaps storage it must not overlap */
 } gk_status;
 
 /** Human-readable, static, never-NULL description of a status code. */

@@ -81,7 +81,7 @@ def _types(real: str):
     class Wave(ctypes.Structure):
         _fields_ = [(n, R) for n in ("E", "Q", "R", "S", "theta", "amp", "quad")]
 
-    lib = binding.load(real)
+    lib = binding.load_ctypes(real)
     P = ctypes.c_void_p
     PR = ctypes.POINTER(R)
     lib.gk_cvg_config_default.argtypes = [ctypes.POINTER(Config)]

@@ -36,7 +36,7 @@ def config_type(real: str = "double"):
 
 
 def lib(real: str = "double"):
-    L = binding.load(real)
+    L = binding.load_ctypes(real)
     if real not in _SETUP:
         R = binding.real_ctype(real)
         P = ctypes.POINTER(R)

@@ -69,7 +69,7 @@ _PROTO: dict[str, tuple] = {}
 
 def lib(real: str = "double"):
     """The C library with the frame prototypes set."""
-    L = binding.load(real)
+    L = binding.load_ctypes(real)
     if real not in _PROTO:
         rt = binding.real_ctype(real)
         D = _data_struct(real)

@@ -53,7 +53,7 @@ def _lib(real: str, lib_path=None):
     """The library of ``real`` (default build), or the one at ``lib_path`` (e.g. a build with
     another -DGK_TFG_MAX_ORDER)."""
     if lib_path is None:
-        lib = binding.load(real)
+        lib = binding.load_ctypes(real)
     else:
         key = (real, str(lib_path))
         if key not in _OTHER_LIBS:

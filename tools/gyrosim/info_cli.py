@@ -13,10 +13,10 @@ def main(argv: list[str]) -> int:
     print(f"gyrosim {gyrosim.__version__}")
     for real in binding.REALS:
         path = binding.library_path(real)
-        if path.exists():
-            lib = binding.load(real)
-            print(f"{real}: {path} (gyrokit {lib.gk_version().decode()}, "
-                  f"gk_real={lib.gk_real_name().decode()})")
+        if binding.available(real):
+            ffi, lib = binding.load(real)
+            print(f"{real}: {path} (gyrokit {ffi.string(lib.gk_version()).decode()}, "
+                  f"gk_real={ffi.string(lib.gk_real_name()).decode()})")
         else:
             print(f"{real}: {path} (not built)")
     return 0

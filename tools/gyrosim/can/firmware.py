@@ -75,7 +75,7 @@ class StatusAgg:
 
 
 def _lib():
-    return binding.load("double")
+    return binding.load_ctypes("double")
 
 
 def has_c(*symbols: str) -> bool:
