@@ -1,5 +1,6 @@
 """``make install`` gives a prefix a firmware build can use: headers, static library, pkg-config."""
 
+import os
 import re
 import subprocess
 
@@ -56,9 +57,13 @@ def test_installed_prefix_builds_and_links_a_program(tmp_path, real):
     src = tmp_path / "app.c"
     src.write_text(PROGRAM)
     exe = tmp_path / "app"
-    cmd = ["cc", "-std=c99", *pc["Cflags"].split(), str(src), "-o", str(exe),
-           *pc["Libs"].split(), *pc["Libs.private"].split()]
-    subprocess.run(cmd, check=True, capture_output=True, timeout=120)
+    # Exactly what a user types: the flags come from pkg-config alone (no --static, no -lm).
+    env = {**os.environ, "PKG_CONFIG_PATH": str(prefix / "lib/pkgconfig")}
+    flags = subprocess.run(["pkg-config", "--cflags", "--libs", "gyrokit"], env=env, check=True,
+                           capture_output=True, text=True, timeout=30).stdout.split()
+    cmd = ["cc", "-std=c99", str(src), "-o", str(exe), *flags]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
     out = subprocess.run([str(exe)], capture_output=True, text=True, timeout=30)
     assert out.returncode == 0
     assert out.stdout.strip() == f"0.1.0 {real}"
