@@ -10,6 +10,23 @@
 void setUp(void) {}
 void tearDown(void) {}
 
+/* Transmitter with the default configuration. */
+static gk_status tx_init(gk_frame_tx *tx)
+{
+    gk_frame_tx_config c;
+    (void)gk_frame_tx_config_default(&c);
+    return gk_frame_tx_init(tx, &c);
+}
+
+/* Receiver with the default configuration but max_delta. */
+static gk_status rx_init(gk_frame_rx *rx, uint8_t max_delta)
+{
+    gk_frame_rx_config c;
+    (void)gk_frame_rx_config_default(&c);
+    c.max_delta = max_delta;
+    return gk_frame_rx_init(rx, &c);
+}
+
 /* Tolerance of a decoded value: half an LSB from rounding, plus in the float
  * build the float error of value/scale and raw*scale (|raw| < 2^24, so one
  * float ulp of the quotient can move the rounding by one LSB): 1.5 LSB. */
@@ -24,7 +41,7 @@ static gk_can_frame make_frame(gk_frame_type type, double a, double b)
     gk_frame_tx tx;
     gk_can_frame f;
     memset(&f, 0, sizeof f);
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
     TEST_ASSERT_TRUE(gk_frame_pack(&tx, type, (gk_real)a, (gk_real)b, 0u, &f) >= 0);
     return f;
 }
@@ -92,7 +109,7 @@ static void test_layout_known_bits(void)
     gk_frame_tx tx;
     gk_can_frame f;
     const uint8_t expect[7] = {0x00, 0x10, 0x27, 0x00, 0xFF, 0xFF, 0xFF};
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(1.0), GK_R(-0.0001),
                                                0u, &f));
     TEST_ASSERT_EQUAL_HEX32(0x110u, f.id);
@@ -118,8 +135,8 @@ static void test_status_layout_and_roundtrip(void)
     st.cond = GK_FRAME_COND_CRITICAL | GK_FRAME_COND_DEAD_ZONE;
     st.err_count = 0x1234u;
     st.warn_count = 0xFFFFu;
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx, 7u));
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, rx_init(&rx, 7u));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack_status(&tx, &st, &f));
     TEST_ASSERT_EQUAL_HEX32(0x1F0u, f.id);
     TEST_ASSERT_EQUAL_HEX8(0x20, f.data[1]);        /* source 2, counter 0 */
@@ -143,8 +160,12 @@ static void test_status_layout_and_roundtrip(void)
         TEST_ASSERT_EQUAL_INT(GK_E_ID, gk_frame_unpack_status(NULL, &g, &got));
     }
     /* reserved condition bit and source > 15 are rejected by pack */
-    st.cond = GK_FRAME_COND_RESERVED;
+    st.cond = 0x80u; /* bit 31 */
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack_status(&tx, &st, &f));
+    st.cond = 0x10u; /* bit 28 (no status maps to it) */
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack_status(&tx, &st, &f));
+    st.cond = 0x6Fu; /* every defined bit */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack_status(&tx, &st, &f));
     st.cond = 0u;
     st.source = 16u;
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack_status(&tx, &st, &f));
@@ -157,7 +178,7 @@ static void roundtrip_one(gk_frame_type type, double a, double b)
     gk_frame_data d;
     gk_real mn, mx, sc;
     char msg[96];
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, type, (gk_real)a, (gk_real)b, 0u, &f));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
     TEST_ASSERT_EQUAL_INT(type, d.type);
@@ -192,7 +213,7 @@ static void test_ranges_documented(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range(GK_FRAME_FM_RATE, 1, &mn, &mx, &sc));
     TEST_ASSERT_DOUBLE_WITHIN(1e-6, 83.88607, (double)mx);
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_signal_range(GK_FRAME_STATUS, 0, &mn, &mx, &sc));
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_signal_range(GK_FRAME_TFG_RATE, 2, &mn, &mx, &sc));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_signal_range(GK_FRAME_TFG_RATE, (gk_frame_signal)2, &mn, &mx, &sc));
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_signal_range(GK_FRAME_TFG_RATE, 0, NULL, &mx, &sc));
 }
 
@@ -201,7 +222,7 @@ static void test_saturation_clamps_and_flags(void)
     gk_frame_tx tx;
     gk_can_frame f;
     gk_frame_data d;
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
     /* 1000 deg/s is above the +838.8607 deg/s range: clamped to raw 0x7FFFFF, SAT_A set */
     TEST_ASSERT_EQUAL_INT(GK_W_SATURATED,
                           gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(1000.0), GK_R(5.0), 0u, &f));
@@ -243,8 +264,8 @@ static void test_pack_rejects_bad_input(void)
     gk_can_frame f;
     gk_frame_tx bad;
     memset(&bad, 0, sizeof bad);
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_tx_init(NULL));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, tx_init(NULL));
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_pack(NULL, GK_FRAME_TFG_RATE, 0, 0, 0u, &f));
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 0, 0, 0u, NULL));
     TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_pack(&bad, GK_FRAME_TFG_RATE, 0, 0, 0u, &f));
@@ -252,8 +273,13 @@ static void test_pack_rejects_bad_input(void)
                           gk_frame_pack(&tx, GK_FRAME_TFG_RATE, (gk_real)NAN, 0, 0u, &f));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID,
                           gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 0, (gk_real)INFINITY, 0u, &f));
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_frame_pack(&tx, GK_FRAME_STATUS, 0, 0, 0u, &f));
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_frame_pack(&tx, GK_FRAME_TYPE_COUNT, 0, 0, 0u, &f));
+    /* an enum argument that is not one of the data types is a range error, not an invalid real */
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack(&tx, GK_FRAME_STATUS, 0, 0, 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack(&tx, GK_FRAME_TYPE_COUNT, 0, 0, 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack(&tx, (gk_frame_type)-1, 0, 0, 0u, &f));
+    /* range is checked before the values: a bad type with a NaN value is GK_E_RANGE */
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE,
+                          gk_frame_pack(&tx, GK_FRAME_STATUS, (gk_real)NAN, 0, 0u, &f));
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE,
                           gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 0, 0, GK_FRAME_FLAG_SAT_A, &f));
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 0, 0, 0x10u, &f));
@@ -269,10 +295,10 @@ static void test_unpack_distinct_codes(void)
     gk_frame_data d;
     gk_frame_rx rx, bad;
     memset(&bad, 0, sizeof bad);
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx, 7u));
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_rx_init(&rx, 1u));
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_rx_init(&rx, 16u));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx, 7u));
+    TEST_ASSERT_EQUAL_INT(GK_OK, rx_init(&rx, 7u));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, rx_init(&rx, 1u));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, rx_init(&rx, 16u));
+    TEST_ASSERT_EQUAL_INT(GK_OK, rx_init(&rx, 7u));
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_unpack(&rx, NULL, &d));
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_unpack(&rx, &good, NULL));
     TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_unpack(&bad, &good, &d));
@@ -312,8 +338,8 @@ static void run_sequence(const int *order, int n, int *ok, int *lost, int *rep, 
     gk_can_frame frames[40];
     gk_frame_data d;
     int i;
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx, 7u));
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, rx_init(&rx, 7u));
     for (i = 0; i < 40; ++i) {
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_FM_RATE, (gk_real)i, 0, 0u,
                                                    &frames[i]));
@@ -374,7 +400,7 @@ static void test_counter_lost_repeated_reordered(void)
 static void test_counter_independent_per_id_and_reset(void)
 {
     gk_frame_rx rx;
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx, 7u));
+    TEST_ASSERT_EQUAL_INT(GK_OK, rx_init(&rx, 7u));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_check(&rx, GK_FRAME_TFG_RATE, 5u));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_check(&rx, GK_FRAME_STATUS, 9u));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_check(&rx, GK_FRAME_TFG_RATE, 6u));
@@ -395,7 +421,7 @@ static gk_can_frame sample_frame(int type)
     gk_frame_tx tx;
     gk_can_frame f;
     gk_frame_status st = {0u, GK_FRAME_SRC_CVG, -3, GK_FRAME_COND_SATURATED, 17u, 4242u};
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
     if (type == (int)GK_FRAME_STATUS) {
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack_status(&tx, &st, &f));
     } else {
@@ -479,15 +505,257 @@ static void test_3_bit_flips(void)
     TEST_MESSAGE(msg);
 }
 
+static void test_config_defaults(void)
+{
+    gk_frame_tx_config tc;
+    gk_frame_rx_config rc;
+    memset(&tc, 0xA5, sizeof tc);
+    memset(&rc, 0xA5, sizeof rc);
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_tx_config_default(NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_rx_config_default(NULL));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_config_default(&tc));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_config_default(&rc));
+    TEST_ASSERT_EQUAL_INT(GK_FRAME_PROFILE_NATIVE, tc.profile);
+    TEST_ASSERT_EQUAL_UINT(0u, tc.counter_start);
+    TEST_ASSERT_EQUAL_INT(GK_FRAME_PROFILE_NATIVE, rc.profile);
+    TEST_ASSERT_EQUAL_UINT(7u, rc.max_delta);
+}
+
+/* A rejected init leaves every byte of the instance as it was. */
+static void test_tx_init_all_or_nothing(void)
+{
+    gk_frame_tx tx, ref;
+    gk_frame_tx_config c;
+    gk_can_frame f;
+    union {
+        gk_frame_tx tx;
+        gk_frame_tx_config cfg;
+    } u;
+    memset(&tx, 0x5A, sizeof tx);
+    ref = tx;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_config_default(&c));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_tx_init(NULL, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_tx_init(&tx, NULL));
+    c.counter_start = 16u;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_frame_tx_init(&tx, &c));
+    TEST_ASSERT_EQUAL_MEMORY(&ref, &tx, sizeof tx);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_config_default(&c));
+    c.profile = (gk_frame_profile)1;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_frame_tx_init(&tx, &c));
+    TEST_ASSERT_EQUAL_MEMORY(&ref, &tx, sizeof tx);
+    /* never initialised: processing and reset refuse */
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_tx_reset(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_tx_reset(NULL));
+    /* a config stored in the instance's own storage (a reused pool) is refused untouched */
+    memset(&u, 0, sizeof u);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_config_default(&u.cfg));
+    {
+        unsigned char before[sizeof u];
+        memcpy(before, &u, sizeof u);
+        TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_frame_tx_init(&u.tx, &u.cfg));
+        TEST_ASSERT_EQUAL_MEMORY(before, &u, sizeof u);
+    }
+    /* counter_start: the first frame of every type carries it, and reset returns to it */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_config_default(&c));
+    c.counter_start = 14u;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 1, 2, 0u, &f));
+    TEST_ASSERT_EQUAL_HEX8(0x0E, f.data[1] & 0x0Fu);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 1, 2, 0u, &f));
+    TEST_ASSERT_EQUAL_HEX8(0x0F, f.data[1] & 0x0Fu);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 1, 2, 0u, &f));
+    TEST_ASSERT_EQUAL_HEX8(0x00, f.data[1] & 0x0Fu);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_CVG_AMP, 1, 2, 0u, &f));
+    TEST_ASSERT_EQUAL_HEX8(0x0E, f.data[1] & 0x0Fu);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_reset(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 1, 2, 0u, &f));
+    TEST_ASSERT_EQUAL_HEX8(0x0E, f.data[1] & 0x0Fu);
+    /* a corrupted field init validated is caught by processing */
+    ref = tx;
+    tx.counter_start = 200u;
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 1, 2, 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_tx_reset(&tx));
+    tx = ref;
+    tx.profile = 7u;
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 1, 2, 0u, &f));
+}
+
+static void test_rx_init_all_or_nothing(void)
+{
+    gk_frame_rx rx, ref;
+    gk_frame_rx_config c;
+    gk_can_frame good = make_frame(GK_FRAME_TFG_RATE, 1.0, 2.0);
+    gk_frame_data d;
+    union {
+        gk_frame_rx rx;
+        gk_frame_rx_config cfg;
+    } u;
+    memset(&rx, 0x5A, sizeof rx);
+    ref = rx;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_config_default(&c));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_rx_init(NULL, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_rx_init(&rx, NULL));
+    c.max_delta = 1u;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_frame_rx_init(&rx, &c));
+    c.max_delta = 16u;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_frame_rx_init(&rx, &c));
+    c.max_delta = 7u;
+    c.profile = (gk_frame_profile)3;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_frame_rx_init(&rx, &c));
+    TEST_ASSERT_EQUAL_MEMORY(&ref, &rx, sizeof rx);
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_rx_reset(&rx));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_unpack(&rx, &good, &d));
+    memset(&u, 0, sizeof u);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_config_default(&u.cfg));
+    {
+        unsigned char before[sizeof u];
+        memcpy(before, &u, sizeof u);
+        TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_frame_rx_init(&u.rx, &u.cfg));
+        TEST_ASSERT_EQUAL_MEMORY(before, &u, sizeof u);
+    }
+    /* re-init of a used receiver forgets its history */
+    TEST_ASSERT_EQUAL_INT(GK_OK, rx_init(&rx, 7u));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(&rx, &good, &d));
+    TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, gk_frame_unpack(&rx, &good, &d));
+    TEST_ASSERT_EQUAL_INT(GK_OK, rx_init(&rx, 3u));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(&rx, &good, &d));
+    TEST_ASSERT_EQUAL_INT(GK_SEQ_FIRST, rx.seq);
+    /* corrupted max_delta: processing refuses rather than misjudging counters */
+    rx.max_delta = 0u;
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_unpack(&rx, &good, &d));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_rx_check(&rx, GK_FRAME_TFG_RATE, 1u));
+}
+
+/* Outputs overlapping the instance (or the input) are refused before anything is written. */
+static void test_output_alias_refused(void)
+{
+    union {
+        gk_frame_tx tx;
+        gk_can_frame f;
+    } ut;
+    union {
+        gk_frame_rx rx;
+        gk_frame_data d;
+        gk_frame_status s;
+    } ur;
+    union {
+        gk_can_frame f;
+        gk_frame_data d;
+    } uf;
+    gk_frame_status st = {0u, GK_FRAME_SRC_TFG, 0, 0u, 0u, 0u};
+    gk_can_frame good = make_frame(GK_FRAME_TFG_RATE, 1.0, 2.0);
+    gk_can_frame gs;
+    gk_frame_tx tx;
+    unsigned char before[64];
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&ut.tx));
+    memcpy(before, &ut, sizeof ut);
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_frame_pack(&ut.tx, GK_FRAME_TFG_RATE, 1, 2, 0u, &ut.f));
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_frame_pack_status(&ut.tx, &st, &ut.f));
+    TEST_ASSERT_EQUAL_MEMORY(before, &ut, sizeof ut);
+    TEST_ASSERT_EQUAL_INT(GK_OK, rx_init(&ur.rx, 7u));
+    memcpy(before, &ur, sizeof ur);
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_frame_unpack(&ur.rx, &good, &ur.d));
+    TEST_ASSERT_EQUAL_MEMORY(before, &ur, sizeof ur);
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack_status(&tx, &st, &gs));
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_frame_unpack_status(&ur.rx, &gs, &ur.s));
+    TEST_ASSERT_EQUAL_MEMORY(before, &ur, sizeof ur);
+    uf.f = good;
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_frame_unpack(NULL, &uf.f, &uf.d));
+    TEST_ASSERT_EQUAL_MEMORY(&good, &uf.f, sizeof good);
+}
+
+/* The documented check order: NULL, receiver state, ID (incl. the frame kind), DLC, CRC,
+ * counter. Each frame below fails two or more checks; the first documented one wins. */
+static void test_check_order_as_documented(void)
+{
+    gk_frame_tx tx;
+    gk_frame_rx rx, bad, ref;
+    gk_frame_data d;
+    gk_frame_status so;
+    gk_frame_status st = {0u, GK_FRAME_SRC_FM, 0, 0u, 1u, 2u};
+    gk_can_frame sf, df, f;
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack_status(&tx, &st, &sf));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_FM_RATE, 1, 2, 0u, &df));
+    TEST_ASSERT_EQUAL_INT(GK_OK, rx_init(&rx, 7u));
+    ref = rx;
+    /* a status frame (0x1F0) with DLC 7 given to the data unpack: wrong kind -> ID */
+    f = sf;
+    f.dlc = 7u;
+    TEST_ASSERT_EQUAL_INT(GK_E_ID, gk_frame_unpack(&rx, &f, &d));
+    TEST_ASSERT_EQUAL_INT(GK_E_ID, gk_frame_unpack(NULL, &f, &d));
+    /* ... and with a broken CRC too */
+    f.data[0] ^= 0xFFu;
+    TEST_ASSERT_EQUAL_INT(GK_E_ID, gk_frame_unpack(&rx, &f, &d));
+    /* a data frame with DLC 0 and a broken CRC given to the status unpack -> ID */
+    f = df;
+    f.dlc = 0u;
+    f.data[3] ^= 0x10u;
+    TEST_ASSERT_EQUAL_INT(GK_E_ID, gk_frame_unpack_status(&rx, &f, &so));
+    /* unknown and extended IDs with a wrong DLC -> ID */
+    f = df;
+    f.id = 0x7FFu;
+    f.dlc = 3u;
+    TEST_ASSERT_EQUAL_INT(GK_E_ID, gk_frame_unpack(&rx, &f, &d));
+    TEST_ASSERT_EQUAL_INT(GK_E_ID, gk_frame_unpack_status(&rx, &f, &so));
+    f = sf;
+    f.extended = 1u;
+    f.dlc = 9u;
+    TEST_ASSERT_EQUAL_INT(GK_E_ID, gk_frame_unpack_status(&rx, &f, &so));
+    /* right kind, wrong DLC and wrong CRC -> DLC */
+    f = df;
+    f.dlc = 7u;
+    f.data[0] ^= 0x01u;
+    TEST_ASSERT_EQUAL_INT(GK_E_DLC, gk_frame_unpack(&rx, &f, &d));
+    f = sf;
+    f.dlc = 7u;
+    f.data[0] ^= 0x01u;
+    TEST_ASSERT_EQUAL_INT(GK_E_DLC, gk_frame_unpack_status(&rx, &f, &so));
+    /* none of these touched the receiver */
+    TEST_ASSERT_EQUAL_MEMORY(&ref, &rx, sizeof rx);
+    /* receiver state comes before any frame check, NULL before the receiver state */
+    memset(&bad, 0, sizeof bad);
+    f = sf;
+    f.dlc = 7u;
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_unpack(&bad, &f, &d));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_unpack_status(&bad, &df, &so));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_unpack(&bad, NULL, &d));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_unpack_status(&bad, &sf, NULL));
+    /* the good frames still go through, then the counter check runs last */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack_status(&rx, &sf, &so));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(&rx, &df, &d));
+    f = df;
+    f.dlc = 5u; /* a repeated frame with a bad DLC is a DLC error, not a counter error */
+    TEST_ASSERT_EQUAL_INT(GK_E_DLC, gk_frame_unpack(&rx, &f, &d));
+    TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, gk_frame_unpack(&rx, &df, &d));
+    TEST_ASSERT_EQUAL_INT(GK_SEQ_REPEATED, rx.seq);
+}
+
 static void test_cond_mapping(void)
 {
     TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_SATURATED, gk_frame_cond_of(GK_W_SATURATED));
     TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_DEAD_ZONE, gk_frame_cond_of(GK_W_DEAD_ZONE));
     TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_CRITICAL, gk_frame_cond_of(GK_E_CRITICAL));
     TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_NOT_SETTLED, gk_frame_cond_of(GK_W_NOT_SETTLED));
-    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_FAILED, gk_frame_cond_of(GK_E_NOT_INIT));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_NOT_INIT, gk_frame_cond_of(GK_E_NOT_INIT));
     TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_INPUT, gk_frame_cond_of(GK_E_INVALID));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_INPUT, gk_frame_cond_of(GK_E_ALIAS));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_INPUT, gk_frame_cond_of(GK_E_CONFIG));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_INPUT, gk_frame_cond_of(GK_E_RANGE));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_SATURATED, gk_frame_cond_of(GK_E_OVERFLOW));
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_COND_CRITICAL, gk_frame_cond_of(GK_E_NO_SOLUTION));
     TEST_ASSERT_EQUAL_HEX8(0x00, gk_frame_cond_of(GK_OK));
+    TEST_ASSERT_EQUAL_HEX8(0x00, gk_frame_cond_of(GK_E_CRC));
+    TEST_ASSERT_EQUAL_HEX8(0x20, GK_FRAME_COND_NOT_INIT); /* bit 29 of the frame (DBC ST_NotInit) */
+    TEST_ASSERT_EQUAL_HEX8(0x90, GK_FRAME_COND_RESERVED); /* bits 28 and 31 */
+    {
+        /* no status value, known or not, maps to a reserved bit (pack would reject it) */
+        int v;
+        for (v = -40; v <= 40; ++v) {
+            TEST_ASSERT_EQUAL_HEX8(0x00, gk_frame_cond_of((gk_status)v) & GK_FRAME_COND_RESERVED);
+        }
+    }
 }
 
 int main(void)
@@ -509,6 +777,11 @@ int main(void)
     RUN_TEST(test_counter_independent_per_id_and_reset);
     RUN_TEST(test_all_1_and_2_bit_flips_detected);
     RUN_TEST(test_3_bit_flips);
+    RUN_TEST(test_config_defaults);
+    RUN_TEST(test_tx_init_all_or_nothing);
+    RUN_TEST(test_rx_init_all_or_nothing);
+    RUN_TEST(test_output_alias_refused);
+    RUN_TEST(test_check_order_as_documented);
     RUN_TEST(test_cond_mapping);
     return UNITY_END();
 }

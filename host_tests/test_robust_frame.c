@@ -12,6 +12,21 @@
 void setUp(void) {}
 void tearDown(void) {}
 
+static gk_status tx_init(gk_frame_tx *tx)
+{
+    gk_frame_tx_config c;
+    (void)gk_frame_tx_config_default(&c);
+    return gk_frame_tx_init(tx, &c);
+}
+
+static gk_status rx_init(gk_frame_rx *rx, int max_delta)
+{
+    gk_frame_rx_config c;
+    (void)gk_frame_rx_config_default(&c);
+    c.max_delta = (uint8_t)max_delta;
+    return gk_frame_rx_init(rx, &c);
+}
+
 static void test_crc_and_lookup_null_and_range(void)
 {
     gk_frame_type t = GK_FRAME_CVG_AMP;
@@ -31,26 +46,57 @@ static void test_crc_and_lookup_null_and_range(void)
                   "gk_frame_signal_range", "status type");
     expect_status(gk_frame_signal_range((gk_frame_type)99, 0, &mn, &mx, &sc), GK_E_RANGE,
                   "gk_frame_signal_range", "type 99");
-    expect_status(gk_frame_signal_range(GK_FRAME_TFG_RATE, 2, &mn, &mx, &sc), GK_E_RANGE,
+    expect_status(gk_frame_signal_range(GK_FRAME_TFG_RATE, (gk_frame_signal)2, &mn, &mx, &sc), GK_E_RANGE,
                   "gk_frame_signal_range", "sig 2");
-    expect_status(gk_frame_signal_range(GK_FRAME_TFG_RATE, -1, &mn, &mx, &sc), GK_E_RANGE,
+    expect_status(gk_frame_signal_range(GK_FRAME_TFG_RATE, (gk_frame_signal)-1, &mn, &mx, &sc), GK_E_RANGE,
                   "gk_frame_signal_range", "sig -1");
 }
 
-static void test_init_null_and_range(void)
+static void test_init_null_and_config(void)
 {
     GUARDED(gk_frame_rx) rx;
+    GUARDED(gk_frame_tx) tx;
+    gk_frame_tx_config tc;
+    gk_frame_rx_config rc;
     int d;
-    expect_status(gk_frame_tx_init(NULL), GK_E_NULL, "gk_frame_tx_init", "NULL");
-    expect_status(gk_frame_rx_init(NULL, 7), GK_E_NULL, "gk_frame_rx_init", "NULL");
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_config_default(&tc));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_config_default(&rc));
+    expect_status(gk_frame_tx_config_default(NULL), GK_E_NULL, "gk_frame_tx_config_default", "NULL");
+    expect_status(gk_frame_rx_config_default(NULL), GK_E_NULL, "gk_frame_rx_config_default", "NULL");
+    expect_status(gk_frame_tx_init(NULL, &tc), GK_E_NULL, "gk_frame_tx_init", "NULL tx");
+    expect_status(gk_frame_tx_init(&tx.v, NULL), GK_E_NULL, "gk_frame_tx_init", "NULL cfg");
+    expect_status(gk_frame_rx_init(NULL, &rc), GK_E_NULL, "gk_frame_rx_init", "NULL rx");
+    expect_status(gk_frame_rx_init(&rx.v, NULL), GK_E_NULL, "gk_frame_rx_init", "NULL cfg");
     expect_status(gk_frame_rx_reset(NULL), GK_E_NULL, "gk_frame_rx_reset", "NULL");
+    expect_status(gk_frame_tx_reset(NULL), GK_E_NULL, "gk_frame_tx_reset", "NULL");
     GUARD_SET(rx);
+    GUARD_SET(tx);
     for (d = 0; d < 256; d++) {
-        memset(&rx.v, 0, sizeof rx.v);
-        expect_status(gk_frame_rx_init(&rx.v, (uint8_t)d), (d >= 2 && d <= 15) ? GK_OK : GK_E_RANGE,
-                      "gk_frame_rx_init", "max_delta 0..255");
+        gk_frame_rx before;
+        gk_frame_tx tbefore;
+        gk_status want = (d >= 2 && d <= 15) ? GK_OK : GK_E_CONFIG;
+        memset(&rx.v, 0xC3, sizeof rx.v);
+        before = rx.v;
+        expect_status(rx_init(&rx.v, d), want, "gk_frame_rx_init", "max_delta 0..255");
+        if (want != GK_OK) TEST_ASSERT_EQUAL_MEMORY(&before, &rx.v, sizeof before);
+        memset(&tx.v, 0xC3, sizeof tx.v);
+        tbefore = tx.v;
+        tc.counter_start = (uint8_t)d;
+        want = d <= 15 ? GK_OK : GK_E_CONFIG;
+        expect_status(gk_frame_tx_init(&tx.v, &tc), want, "gk_frame_tx_init", "counter_start 0..255");
+        if (want != GK_OK) TEST_ASSERT_EQUAL_MEMORY(&tbefore, &tx.v, sizeof tbefore);
+    }
+    for (d = -2; d < 8; d++) {
+        gk_status want = d == (int)GK_FRAME_PROFILE_NATIVE ? GK_OK : GK_E_CONFIG;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_config_default(&tc));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_config_default(&rc));
+        tc.profile = (gk_frame_profile)d;
+        rc.profile = (gk_frame_profile)d;
+        expect_status(gk_frame_tx_init(&tx.v, &tc), want, "gk_frame_tx_init", "profile");
+        expect_status(gk_frame_rx_init(&rx.v, &rc), want, "gk_frame_rx_init", "profile");
     }
     GUARD_CHECK(rx);
+    GUARD_CHECK(tx);
 }
 
 static void test_uninitialised_states(void)
@@ -75,6 +121,7 @@ static void test_uninitialised_states(void)
         expect_status(gk_frame_pack_status(&tx.v, &st, &f.v), GK_E_NOT_INIT, "gk_frame_pack_status",
                       "uninitialised tx");
         expect_status(gk_frame_rx_reset(&rx.v), GK_E_NOT_INIT, "gk_frame_rx_reset", "uninitialised");
+        expect_status(gk_frame_tx_reset(&tx.v), GK_E_NOT_INIT, "gk_frame_tx_reset", "uninitialised");
         expect_status(gk_frame_rx_check(&rx.v, GK_FRAME_TFG_RATE, 1), GK_E_NOT_INIT,
                       "gk_frame_rx_check", "uninitialised");
         expect_status(gk_frame_unpack(&rx.v, &f.v, &d), GK_E_NOT_INIT, "gk_frame_unpack",
@@ -86,7 +133,7 @@ static void test_uninitialised_states(void)
         GUARD_CHECK(f);
     }
     /* a magic that matches with a corrupted max_delta is still rejected */
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx.v, 7));
+    TEST_ASSERT_EQUAL_INT(GK_OK, rx_init(&rx.v, 7));
     rx.v.max_delta = 200;
     expect_status(gk_frame_rx_check(&rx.v, GK_FRAME_TFG_RATE, 1), GK_E_NOT_INIT,
                   "gk_frame_rx_check", "corrupted max_delta");
@@ -111,10 +158,10 @@ static void test_pack_value_classes(void)
                 gk_real mn, mx, sc;
                 GUARD_SET(tx);
                 GUARD_SET(f);
-                TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx.v));
+                TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx.v));
                 memset(&f.v, 0x5A, sizeof f.v);
                 before = f.v;
-                TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range((gk_frame_type)type, sig, &mn, &mx, &sc));
+                TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range((gk_frame_type)type, (gk_frame_signal)sig, &mn, &mx, &sc));
                 /* unsigned signals (FM frequencies): a negative value is clamped to 0 */
                 if (c == RC_NEG && mn == GK_R(0.0)) w = GK_W_SATURATED;
                 s = sig ? gk_frame_pack(&tx.v, (gk_frame_type)type, 0, v, 0, &f.v)
@@ -142,12 +189,12 @@ static void test_pack_bad_arguments(void)
     int fl;
     GUARD_SET(tx);
     GUARD_SET(f);
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx.v));
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx.v));
     expect_status(gk_frame_pack(NULL, GK_FRAME_TFG_RATE, 1, 1, 0, &f.v), GK_E_NULL, "gk_frame_pack", "NULL tx");
     expect_status(gk_frame_pack(&tx.v, GK_FRAME_TFG_RATE, 1, 1, 0, NULL), GK_E_NULL, "gk_frame_pack", "NULL out");
-    expect_status(gk_frame_pack(&tx.v, GK_FRAME_STATUS, 1, 1, 0, &f.v), GK_E_INVALID, "gk_frame_pack", "status type");
-    expect_status(gk_frame_pack(&tx.v, (gk_frame_type)77, 1, 1, 0, &f.v), GK_E_INVALID, "gk_frame_pack", "type 77");
-    expect_status(gk_frame_pack(&tx.v, (gk_frame_type)-3, 1, 1, 0, &f.v), GK_E_INVALID, "gk_frame_pack", "type -3");
+    expect_status(gk_frame_pack(&tx.v, GK_FRAME_STATUS, 1, 1, 0, &f.v), GK_E_RANGE, "gk_frame_pack", "status type");
+    expect_status(gk_frame_pack(&tx.v, (gk_frame_type)77, 1, 1, 0, &f.v), GK_E_RANGE, "gk_frame_pack", "type 77");
+    expect_status(gk_frame_pack(&tx.v, (gk_frame_type)-3, 1, 1, 0, &f.v), GK_E_RANGE, "gk_frame_pack", "type -3");
     for (fl = 0; fl < 256; fl++) {
         const int ok = (fl & ~(int)(GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)) == 0;
         expect_status(gk_frame_pack(&tx.v, GK_FRAME_TFG_RATE, 1, 1, (uint8_t)fl, &f.v),
@@ -160,9 +207,13 @@ static void test_pack_bad_arguments(void)
     st.source = 16;
     expect_status(gk_frame_pack_status(&tx.v, &st, &f.v), GK_E_RANGE, "gk_frame_pack_status", "source 16");
     st.source = 15;
-    st.cond = GK_FRAME_COND_RESERVED;
-    expect_status(gk_frame_pack_status(&tx.v, &st, &f.v), GK_E_RANGE, "gk_frame_pack_status", "reserved cond");
-    st.cond = 0x7F;
+    for (fl = 0; fl < 256; fl++) {
+        st.cond = (uint8_t)fl;
+        expect_status(gk_frame_pack_status(&tx.v, &st, &f.v),
+                      (fl & (int)GK_FRAME_COND_RESERVED) ? GK_E_RANGE : GK_OK,
+                      "gk_frame_pack_status", "cond 0..255");
+    }
+    st.cond = 0x6F;
     st.last_status = -128;
     st.err_count = 65535;
     st.warn_count = 65535;
@@ -186,8 +237,8 @@ static void test_unpack_bad_frames(void)
     GUARD_SET(rx);
     GUARD_SET(d);
     GUARD_SET(st);
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx.v));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx.v, 7));
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx.v));
+    TEST_ASSERT_EQUAL_INT(GK_OK, rx_init(&rx.v, 7));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx.v, GK_FRAME_TFG_RATE, 12.5, -3, 0, &good));
     expect_status(gk_frame_unpack(&rx.v, NULL, &d.v), GK_E_NULL, "gk_frame_unpack", "NULL in");
     expect_status(gk_frame_unpack(&rx.v, &good, NULL), GK_E_NULL, "gk_frame_unpack", "NULL out");
@@ -254,7 +305,7 @@ int main(void)
 {
     UNITY_BEGIN();
     RUN_TEST(test_crc_and_lookup_null_and_range);
-    RUN_TEST(test_init_null_and_range);
+    RUN_TEST(test_init_null_and_config);
     RUN_TEST(test_uninitialised_states);
     RUN_TEST(test_pack_value_classes);
     RUN_TEST(test_pack_bad_arguments);

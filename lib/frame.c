@@ -4,14 +4,9 @@
  * tools/docs/can.md; the DBC tools/gyrosim/can/gyrokit.dbc describes the same bits.
  */
 #include <stddef.h>
+#include <stdint.h>
 #include "gyrokit/frame.h"
 #include "gk_internal.h"
-
-#ifdef GK_REAL_FLOAT
-#define GK_FRAME_RINT(x) rintf(x)
-#else
-#define GK_FRAME_RINT(x) rint(x)
-#endif
 
 #define GK_MAGIC_FRAME_TX 0x47465458u /* "GFTX" */
 #define GK_MAGIC_FRAME_RX 0x47465258u /* "GFRX" */
@@ -110,6 +105,15 @@ static int is_data_type(gk_frame_type type)
     return (unsigned)type < (unsigned)GK_FRAME_STATUS;
 }
 
+/* Nonzero when the n_a bytes at a and the n_b bytes at b share storage (compared as
+ * addresses: relational operators on pointers to different objects are undefined). */
+static int overlaps(const void *a, size_t n_a, const void *b, size_t n_b)
+{
+    uintptr_t pa = (uintptr_t)a;
+    uintptr_t pb = (uintptr_t)b;
+    return (pa < pb + n_b) && (pb < pa + n_a);
+}
+
 static void raw_limits(const sig_def *s, long *rmin, long *rmax)
 {
     if (s->is_signed != 0u) {
@@ -121,8 +125,8 @@ static void raw_limits(const sig_def *s, long *rmin, long *rmax)
     }
 }
 
-gk_status gk_frame_signal_range(gk_frame_type type, int sig, gk_real *min, gk_real *max,
-                                gk_real *scale)
+gk_status gk_frame_signal_range(gk_frame_type type, gk_frame_signal sig, gk_real *min,
+                                gk_real *max, gk_real *scale)
 {
     long rmin;
     long rmax;
@@ -130,10 +134,11 @@ gk_status gk_frame_signal_range(gk_frame_type type, int sig, gk_real *min, gk_re
     if (min == NULL || max == NULL || scale == NULL) {
         return GK_E_NULL;
     }
-    if (!is_data_type(type) || sig < 0 || sig > 1) {
+    if (!is_data_type(type) || ((unsigned)sig != (unsigned)GK_FRAME_SIG_A &&
+                                (unsigned)sig != (unsigned)GK_FRAME_SIG_B)) {
         return GK_E_RANGE;
     }
-    s = &k_frames[type].sig[sig];
+    s = &k_frames[type].sig[(unsigned)sig];
     raw_limits(s, &rmin, &rmax);
     *min = (gk_real)rmin * s->scale;
     *max = (gk_real)rmax * s->scale;
@@ -141,48 +146,124 @@ gk_status gk_frame_signal_range(gk_frame_type type, int sig, gk_real *min, gk_re
     return GK_OK;
 }
 
-gk_status gk_frame_tx_init(gk_frame_tx *tx)
+static int profile_ok(unsigned profile)
 {
-    int i;
-    if (tx == NULL) {
+    return profile == (unsigned)GK_FRAME_PROFILE_NATIVE;
+}
+
+/* The instance checks processing relies on (cheap; catch corruption). */
+static int tx_ok(const gk_frame_tx *tx)
+{
+    return tx->magic == GK_MAGIC_FRAME_TX && profile_ok(tx->profile) && tx->counter_start <= 15u;
+}
+
+static int rx_ok(const gk_frame_rx *rx)
+{
+    return rx->magic == GK_MAGIC_FRAME_RX && profile_ok(rx->profile) && rx->max_delta >= 2u &&
+           rx->max_delta <= 15u;
+}
+
+gk_status gk_frame_tx_config_default(gk_frame_tx_config *cfg)
+{
+    if (cfg == NULL) {
         return GK_E_NULL;
     }
-    for (i = 0; i < (int)GK_FRAME_TYPE_COUNT; ++i) {
-        tx->counter[i] = 0u;
-    }
-    tx->magic = GK_MAGIC_FRAME_TX;
+    cfg->profile = GK_FRAME_PROFILE_NATIVE;
+    cfg->counter_start = 0u;
     return GK_OK;
 }
 
-gk_status gk_frame_rx_reset(gk_frame_rx *rx)
+static void tx_restart(gk_frame_tx *tx)
 {
     int i;
-    if (rx == NULL) {
+    for (i = 0; i < (int)GK_FRAME_TYPE_COUNT; ++i) {
+        tx->counter[i] = (uint8_t)(tx->counter_start & 0x0Fu);
+    }
+}
+
+gk_status gk_frame_tx_init(gk_frame_tx *tx, const gk_frame_tx_config *cfg)
+{
+    uint8_t start;
+    if (tx == NULL || cfg == NULL) {
         return GK_E_NULL;
     }
-    if (rx->magic != GK_MAGIC_FRAME_RX) {
+    if (overlaps(cfg, sizeof *cfg, tx, sizeof *tx)) {
+        return GK_E_ALIAS;
+    }
+    if (!profile_ok((unsigned)cfg->profile) || cfg->counter_start > 15u) {
+        return GK_E_CONFIG;
+    }
+    start = cfg->counter_start;
+    tx->magic = GK_MAGIC_FRAME_TX;
+    tx->profile = (uint8_t)GK_FRAME_PROFILE_NATIVE;
+    tx->counter_start = start;
+    tx_restart(tx);
+    return GK_OK;
+}
+
+gk_status gk_frame_tx_reset(gk_frame_tx *tx)
+{
+    if (tx == NULL) {
+        return GK_E_NULL;
+    }
+    if (!tx_ok(tx)) {
         return GK_E_NOT_INIT;
     }
+    tx_restart(tx);
+    return GK_OK;
+}
+
+gk_status gk_frame_rx_config_default(gk_frame_rx_config *cfg)
+{
+    if (cfg == NULL) {
+        return GK_E_NULL;
+    }
+    cfg->profile = GK_FRAME_PROFILE_NATIVE;
+    cfg->max_delta = 7u;
+    return GK_OK;
+}
+
+static void rx_restart(gk_frame_rx *rx)
+{
+    int i;
     for (i = 0; i < (int)GK_FRAME_TYPE_COUNT; ++i) {
         rx->seen[i] = 0u;
         rx->last[i] = 0u;
     }
     rx->seq = GK_SEQ_FIRST;
     rx->lost = 0u;
+}
+
+gk_status gk_frame_rx_init(gk_frame_rx *rx, const gk_frame_rx_config *cfg)
+{
+    uint8_t max_delta;
+    if (rx == NULL || cfg == NULL) {
+        return GK_E_NULL;
+    }
+    if (overlaps(cfg, sizeof *cfg, rx, sizeof *rx)) {
+        return GK_E_ALIAS;
+    }
+    if (!profile_ok((unsigned)cfg->profile) || cfg->max_delta < 2u || cfg->max_delta > 15u) {
+        return GK_E_CONFIG;
+    }
+    max_delta = cfg->max_delta;
+    rx->magic = GK_MAGIC_FRAME_RX;
+    rx->profile = (uint8_t)GK_FRAME_PROFILE_NATIVE;
+    rx->max_delta = max_delta;
+    rx_restart(rx);
     return GK_OK;
 }
 
-gk_status gk_frame_rx_init(gk_frame_rx *rx, uint8_t max_delta)
+gk_status gk_frame_rx_reset(gk_frame_rx *rx)
 {
     if (rx == NULL) {
         return GK_E_NULL;
     }
-    if (max_delta < 2u || max_delta > 15u) {
-        return GK_E_RANGE;
+    if (!rx_ok(rx)) {
+        return GK_E_NOT_INIT;
     }
-    rx->magic = GK_MAGIC_FRAME_RX;
-    rx->max_delta = max_delta;
-    return gk_frame_rx_reset(rx);
+    rx_restart(rx);
+    return GK_OK;
 }
 
 gk_status gk_frame_rx_check(gk_frame_rx *rx, gk_frame_type type, uint8_t counter)
@@ -191,7 +272,7 @@ gk_status gk_frame_rx_check(gk_frame_rx *rx, gk_frame_type type, uint8_t counter
     if (rx == NULL) {
         return GK_E_NULL;
     }
-    if (rx->magic != GK_MAGIC_FRAME_RX || rx->max_delta < 2u || rx->max_delta > 15u) {
+    if (!rx_ok(rx)) {
         return GK_E_NOT_INIT;
     }
     if ((unsigned)type >= (unsigned)GK_FRAME_TYPE_COUNT || counter > 15u) {
@@ -241,7 +322,7 @@ static uint32_t encode24(gk_real v, const sig_def *s, int *sat)
         *sat = 1;
     } else {
         /* rint rounds half to even in the default mode, as Python's round() */
-        r = (long)GK_FRAME_RINT(q);
+        r = (long)GK_RINT(q);
         if (r > rmax) {
             r = rmax;
             *sat = 1;
@@ -302,14 +383,18 @@ gk_status gk_frame_pack(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real 
     if (tx == NULL || out == NULL) {
         return GK_E_NULL;
     }
-    if (tx->magic != GK_MAGIC_FRAME_TX) {
+    if (!tx_ok(tx)) {
         return GK_E_NOT_INIT;
     }
-    if (!is_data_type(type) || !gk_finite(a) || !gk_finite(b)) {
-        return GK_E_INVALID;
+    if (overlaps(out, sizeof *out, tx, sizeof *tx)) {
+        return GK_E_ALIAS;
     }
-    if ((flags & (uint8_t)~(GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)) != 0u) {
+    if (!is_data_type(type) ||
+        (flags & (uint8_t)~(unsigned)(GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)) != 0u) {
         return GK_E_RANGE;
+    }
+    if (!gk_finite(a) || !gk_finite(b)) {
+        return GK_E_INVALID;
     }
     ua = encode24(a, &k_frames[type].sig[0], &sat_a);
     ub = encode24(b, &k_frames[type].sig[1], &sat_b);
@@ -331,10 +416,13 @@ gk_status gk_frame_pack_status(gk_frame_tx *tx, const gk_frame_status *st, gk_ca
     if (tx == NULL || st == NULL || out == NULL) {
         return GK_E_NULL;
     }
-    if (tx->magic != GK_MAGIC_FRAME_TX) {
+    if (!tx_ok(tx)) {
         return GK_E_NOT_INIT;
     }
-    if (st->source > 15u || (st->cond & GK_FRAME_COND_RESERVED) != 0u) {
+    if (overlaps(out, sizeof *out, tx, sizeof *tx)) {
+        return GK_E_ALIAS;
+    }
+    if (st->source > 15u || (st->cond & (unsigned)GK_FRAME_COND_RESERVED) != 0u) {
         return GK_E_RANGE;
     }
     buf[2] = (uint8_t)st->last_status;
@@ -347,10 +435,24 @@ gk_status gk_frame_pack_status(gk_frame_tx *tx, const gk_frame_status *st, gk_ca
     return GK_OK;
 }
 
-/* ID, DLC and CRC checks shared by both unpack functions. */
-static gk_status check_frame(const gk_can_frame *in, gk_frame_type *type)
+/* The receive path shared by both unpack functions, in the documented order: receiver state
+ * (and output aliasing), ID and frame kind (data or status, as wanted), DLC, CRC, then the
+ * alive counter. Returns an error before any output is due; otherwise GK_OK or the counter
+ * verdict (GK_E_COUNTER), with *type and *ctr set and *deliver = 1: the payload is decoded in
+ * both cases. */
+static gk_status receive(gk_frame_rx *rx, const gk_can_frame *in, const void *out,
+                         size_t out_size, int want_status, gk_frame_type *type, uint8_t *ctr,
+                         int *deliver)
 {
     gk_status s;
+    *deliver = 0;
+    if (rx != NULL && !rx_ok(rx)) {
+        return GK_E_NOT_INIT;
+    }
+    if ((rx != NULL && overlaps(out, out_size, rx, sizeof *rx)) ||
+        overlaps(out, out_size, in, sizeof *in)) {
+        return GK_E_ALIAS;
+    }
     if (in->extended != 0u) {
         return GK_E_ID;
     }
@@ -358,43 +460,14 @@ static gk_status check_frame(const gk_can_frame *in, gk_frame_type *type)
     if (s != GK_OK) {
         return s;
     }
+    if (want_status ? (*type != GK_FRAME_STATUS) : !is_data_type(*type)) {
+        return GK_E_ID;
+    }
     if (in->dlc != GK_FRAME_DLC) {
         return GK_E_DLC;
     }
     if (gk_frame_crc(in->id, in->data) != in->data[0]) {
         return GK_E_CRC;
-    }
-    return GK_OK;
-}
-
-static gk_status check_rx(gk_frame_rx *rx)
-{
-    if (rx != NULL && (rx->magic != GK_MAGIC_FRAME_RX || rx->max_delta < 2u ||
-                       rx->max_delta > 15u)) {
-        return GK_E_NOT_INIT;
-    }
-    return GK_OK;
-}
-
-/* The receive path shared by both unpack functions: receiver state, ID, DLC and CRC, the frame
- * kind (data or status, as wanted), then the alive counter. Returns an error before any output is
- * due; otherwise GK_OK or the counter verdict (GK_E_COUNTER), with *type and *ctr set: the payload
- * is decoded in both cases. */
-static gk_status receive(gk_frame_rx *rx, const gk_can_frame *in, int want_status,
-                         gk_frame_type *type, uint8_t *ctr, int *deliver)
-{
-    gk_status s;
-    *deliver = 0;
-    s = check_rx(rx);
-    if (s != GK_OK) {
-        return s;
-    }
-    s = check_frame(in, type);
-    if (s != GK_OK) {
-        return s;
-    }
-    if (want_status ? (*type != GK_FRAME_STATUS) : !is_data_type(*type)) {
-        return GK_E_ID;
     }
     *ctr = (uint8_t)(in->data[1] & 0x0Fu);
     *deliver = 1;
@@ -410,7 +483,7 @@ gk_status gk_frame_unpack(gk_frame_rx *rx, const gk_can_frame *in, gk_frame_data
     if (in == NULL || out == NULL) {
         return GK_E_NULL;
     }
-    cs = receive(rx, in, 0, &type, &ctr, &deliver);
+    cs = receive(rx, in, out, sizeof *out, 0, &type, &ctr, &deliver);
     if (!deliver) {
         return cs;
     }
@@ -431,7 +504,7 @@ gk_status gk_frame_unpack_status(gk_frame_rx *rx, const gk_can_frame *in, gk_fra
     if (in == NULL || out == NULL) {
         return GK_E_NULL;
     }
-    cs = receive(rx, in, 1, &type, &ctr, &deliver);
+    cs = receive(rx, in, out, sizeof *out, 1, &type, &ctr, &deliver);
     if (!deliver) {
         return cs;
     }
@@ -449,22 +522,22 @@ uint8_t gk_frame_cond_of(gk_status st)
     switch (st) {
     case GK_W_SATURATED:
     case GK_E_OVERFLOW:
-        return GK_FRAME_COND_SATURATED;
+        return (uint8_t)GK_FRAME_COND_SATURATED;
     case GK_W_DEAD_ZONE:
-        return GK_FRAME_COND_DEAD_ZONE;
+        return (uint8_t)GK_FRAME_COND_DEAD_ZONE;
     case GK_E_CRITICAL:
     case GK_E_NO_SOLUTION:
-        return GK_FRAME_COND_CRITICAL;
+        return (uint8_t)GK_FRAME_COND_CRITICAL;
     case GK_W_NOT_SETTLED:
-        return GK_FRAME_COND_NOT_SETTLED;
+        return (uint8_t)GK_FRAME_COND_NOT_SETTLED;
     case GK_E_NOT_INIT:
-        return GK_FRAME_COND_FAILED;
+        return (uint8_t)GK_FRAME_COND_NOT_INIT;
     case GK_E_NULL:
     case GK_E_INVALID:
     case GK_E_RANGE:
     case GK_E_CONFIG:
     case GK_E_ALIAS:
-        return GK_FRAME_COND_INPUT;
+        return (uint8_t)GK_FRAME_COND_INPUT;
     case GK_OK:
     case GK_E_NUMERIC:
     case GK_E_DLC:

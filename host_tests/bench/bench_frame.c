@@ -22,15 +22,18 @@ int main(void)
     volatile unsigned sink = 0;
     double t0, t_pack, t_unpack, t_crc;
     long i;
-    gk_frame_tx_init(&tx);
-    gk_frame_rx_init(&rx, 7u);
+    gk_frame_tx_config tc;
+    gk_frame_rx_config rc;
+    gk_frame_tx_config_default(&tc);
+    gk_frame_rx_config_default(&rc);
+    if (gk_frame_tx_init(&tx, &tc) != GK_OK || gk_frame_rx_init(&rx, &rc) != GK_OK) return 1;
     t0 = now();
     for (i = 0; i < N; ++i) {
         gk_frame_pack(&tx, GK_FRAME_TFG_RATE, (gk_real)(i % 8000) * GK_R(0.1), GK_R(-2.5), 0u, &f);
         sink += f.data[0];
     }
     t_pack = (now() - t0) / N;
-    gk_frame_tx_init(&tx);
+    gk_frame_tx_reset(&tx);
     t0 = now();
     for (i = 0; i < N; ++i) {
         gk_frame_pack(&tx, GK_FRAME_TFG_RATE, (gk_real)(i % 8000) * GK_R(0.1), GK_R(-2.5), 0u, &f);

@@ -2,11 +2,13 @@
  * Input: a sequence of records. Record = op byte + fields.
  *  op & 3 == 0/1: an arbitrary received frame (id, extended, dlc, 8 data bytes); with op & 4 the
  *     CRC byte is recomputed so the frame gets past the CRC check (reaches counter and decode).
- *     Properties: GK_OK from unpack -> values finite and inside the signal range, and re-packing
- *     the decoded values (same counter, same WARN/ERR flags) gives the same bytes; every error
- *     is one of the documented codes; an error other than GK_E_COUNTER leaves rx unchanged.
- *  op & 3 == 2: pack of arbitrary reals and flags; GK_OK/GK_W_SATURATED -> unpack gives GK_OK
- *     (fresh receiver), values within half a step of the (clamped) input.
+ *     Properties: the status is the one the documented check order (ID and kind, DLC, CRC,
+ *     counter) predicts from the frame alone; GK_OK from unpack -> values finite and inside
+ *     the signal range, and re-packing the decoded values (same counter, same WARN/ERR flags)
+ *     gives the same bytes; an error other than GK_E_COUNTER leaves rx unchanged.
+ *  op & 3 == 2: pack of arbitrary reals, types and flags; GK_OK/GK_W_SATURATED -> unpack gives
+ *     GK_OK (fresh receiver), values within half a step of the (clamped) input; otherwise
+ *     GK_E_RANGE for a bad type or flag (before the values), GK_E_INVALID for NaN/Inf.
  *  op & 3 == 3: status frame pack/unpack round trip with arbitrary fields.
  * The receiver state is shared by all records (counter logic on arbitrary sequences). */
 #include <math.h>
@@ -18,9 +20,46 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-static int is_unpack_status(gk_status s)
+static gk_status tx_init(gk_frame_tx *tx, uint8_t counter_start)
 {
-    return s == GK_OK || s == GK_E_ID || s == GK_E_DLC || s == GK_E_CRC || s == GK_E_COUNTER;
+    gk_frame_tx_config c;
+    (void)gk_frame_tx_config_default(&c);
+    c.counter_start = counter_start;
+    return gk_frame_tx_init(tx, &c);
+}
+
+static gk_status rx_init(gk_frame_rx *rx, uint8_t max_delta)
+{
+    gk_frame_rx_config c;
+    (void)gk_frame_rx_config_default(&c);
+    c.max_delta = max_delta;
+    return gk_frame_rx_init(rx, &c);
+}
+
+/* The frame checks of the documented order, without the counter (which needs history):
+ * GK_E_ID (extended, unknown, or the other kind), GK_E_DLC, GK_E_CRC, else GK_OK. The ID
+ * table is written here again on purpose (frame.h's table, not the codec's). */
+static gk_status predicted(const gk_can_frame *f, int want_status)
+{
+    int known = f->id == 0x110u || f->id == 0x120u || f->id == 0x121u || f->id == 0x130u ||
+                f->id == 0x131u || f->id == 0x1F0u;
+    int is_status = f->id == 0x1F0u;
+    if (f->extended != 0u || !known || is_status != want_status) return GK_E_ID;
+    if (f->dlc != 8u) return GK_E_DLC;
+    if (gk_crc8_j1850((const uint8_t[]){(uint8_t)(f->id & 0xFFu), (uint8_t)(f->id >> 8),
+                                        f->data[1], f->data[2], f->data[3], f->data[4],
+                                        f->data[5], f->data[6], f->data[7]},
+                      9u) != f->data[0])
+        return GK_E_CRC;
+    return GK_OK;
+}
+
+static void check_status(gk_status s, gk_status want, int with_rx)
+{
+    if (want != GK_OK || !with_rx)
+        FZ_CHECK(s == want);
+    else
+        FZ_CHECK(s == GK_OK || s == GK_E_COUNTER);
 }
 
 static void check_rx_sane(const gk_frame_rx *rx)
@@ -49,7 +88,7 @@ static void one_rx(fz_in *in, gk_frame_rx *rx, uint8_t op)
     if (op & 4u) f.data[0] = gk_frame_crc(f.id, f.data);
     memset(&d, 0xA5, sizeof d);
     s = gk_frame_unpack((op & 8u) ? NULL : rx, &f, &d);
-    FZ_CHECK(is_unpack_status(s));
+    check_status(s, predicted(&f, 0), (op & 8u) == 0u);
     if (s != GK_OK && s != GK_E_COUNTER) FZ_CHECK(memcmp(&before, rx, sizeof before) == 0);
     check_rx_sane(rx);
     if (s == GK_OK || s == GK_E_COUNTER) {
@@ -57,15 +96,14 @@ static void one_rx(fz_in *in, gk_frame_rx *rx, uint8_t op)
         gk_frame_tx tx;
         gk_can_frame g;
         gk_status ps;
-        FZ_CHECK(gk_frame_signal_range(d.type, 0, &mn, &mx, &sc) == GK_OK);
+        FZ_CHECK(gk_frame_signal_range(d.type, GK_FRAME_SIG_A, &mn, &mx, &sc) == GK_OK);
         FZ_CHECK(isfinite(d.a) && d.a >= mn && d.a <= mx);
-        FZ_CHECK(gk_frame_signal_range(d.type, 1, &mn, &mx, &sc) == GK_OK);
+        FZ_CHECK(gk_frame_signal_range(d.type, GK_FRAME_SIG_B, &mn, &mx, &sc) == GK_OK);
         FZ_CHECK(isfinite(d.b) && d.b >= mn && d.b <= mx);
         FZ_CHECK(d.counter <= 15u && d.flags <= 15u);
         FZ_CHECK(gk_frame_id(d.type) == f.id);
         /* re-pack with the same counter */
-        FZ_CHECK(gk_frame_tx_init(&tx) == GK_OK);
-        tx.counter[d.type] = d.counter;
+        FZ_CHECK(tx_init(&tx, d.counter) == GK_OK);
         ps = gk_frame_pack(&tx, d.type, d.a, d.b,
                            (uint8_t)(d.flags & (GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)), &g);
         FZ_CHECK(ps == GK_OK);
@@ -78,14 +116,13 @@ static void one_rx(fz_in *in, gk_frame_rx *rx, uint8_t op)
     before = *rx;
     memset(&st, 0xA5, sizeof st);
     s = gk_frame_unpack_status((op & 8u) ? NULL : rx, &f, &st);
-    FZ_CHECK(is_unpack_status(s));
+    check_status(s, predicted(&f, 1), (op & 8u) == 0u);
     if (s != GK_OK && s != GK_E_COUNTER) FZ_CHECK(memcmp(&before, rx, sizeof before) == 0);
     check_rx_sane(rx);
     if ((s == GK_OK || s == GK_E_COUNTER) && (st.cond & GK_FRAME_COND_RESERVED) == 0u) {
         gk_frame_tx tx;
         gk_can_frame g;
-        FZ_CHECK(gk_frame_tx_init(&tx) == GK_OK);
-        tx.counter[GK_FRAME_STATUS] = st.counter;
+        FZ_CHECK(tx_init(&tx, st.counter) == GK_OK);
         FZ_CHECK(gk_frame_pack_status(&tx, &st, &g) == GK_OK);
         FZ_CHECK(g.id == f.id && memcmp(g.data, f.data, 8) == 0);
     }
@@ -102,28 +139,30 @@ static void one_pack(fz_in *in)
     uint8_t flags = fz_u8(in);
     gk_status s;
     if (flags >= 0x40u) flags &= (uint8_t)(GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR);
-    FZ_CHECK(gk_frame_tx_init(&tx) == GK_OK);
-    FZ_CHECK(gk_frame_rx_init(&rx, 7u) == GK_OK);
+    FZ_CHECK(tx_init(&tx, 0u) == GK_OK);
+    FZ_CHECK(rx_init(&rx, 7u) == GK_OK);
     memset(&f, 0x5A, sizeof f);
     s = gk_frame_pack(&tx, type, (gk_real)a, (gk_real)b, flags, &f);
     if (s == GK_OK || s == GK_W_SATURATED) {
         gk_real mn, mx, sc, ca;
         FZ_CHECK(gk_frame_unpack(&rx, &f, &d) == GK_OK);
         FZ_CHECK(d.type == type && d.counter == 0u && tx.counter[type] == 1u);
-        FZ_CHECK(gk_frame_signal_range(type, 0, &mn, &mx, &sc) == GK_OK);
+        FZ_CHECK(gk_frame_signal_range(type, GK_FRAME_SIG_A, &mn, &mx, &sc) == GK_OK);
         ca = (gk_real)a < mn ? mn : ((gk_real)a > mx ? mx : (gk_real)a);
         FZ_CHECK(fabs((double)(d.a - ca)) <= 0.5000001 * (double)sc);
         /* a value more than one step beyond the range is flagged */
         if ((gk_real)a > mx + sc || (gk_real)a < mn - sc) FZ_CHECK((d.flags & GK_FRAME_FLAG_SAT_A) != 0u);
         if ((gk_real)a <= mx && (gk_real)a >= mn) FZ_CHECK((d.flags & GK_FRAME_FLAG_SAT_A) == 0u);
-        FZ_CHECK(gk_frame_signal_range(type, 1, &mn, &mx, &sc) == GK_OK);
+        FZ_CHECK(gk_frame_signal_range(type, GK_FRAME_SIG_B, &mn, &mx, &sc) == GK_OK);
         ca = (gk_real)b < mn ? mn : ((gk_real)b > mx ? mx : (gk_real)b);
         FZ_CHECK(fabs((double)(d.b - ca)) <= 0.5000001 * (double)sc);
         FZ_CHECK((s == GK_W_SATURATED) == ((d.flags & 3u) != 0u));
     } else {
         uint8_t z[sizeof f];
         memset(z, 0x5A, sizeof z);
-        FZ_CHECK(s == GK_E_INVALID || s == GK_E_RANGE);
+        int bad_arg = type >= GK_FRAME_STATUS || (flags & ~(GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)) != 0;
+        FZ_CHECK(s == (bad_arg ? GK_E_RANGE : GK_E_INVALID));
+        if (!bad_arg) FZ_CHECK(!isfinite((gk_real)a) || !isfinite((gk_real)b));
         FZ_CHECK(memcmp(&f, z, sizeof f) == 0);
         FZ_CHECK(tx.counter[type < GK_FRAME_TYPE_COUNT ? type : 0] == 0u);
     }
@@ -141,9 +180,9 @@ static void one_status(fz_in *in)
     st.cond = fz_u8(in);
     st.err_count = (uint16_t)(fz_u8(in) | (fz_u8(in) << 8));
     st.warn_count = (uint16_t)(fz_u8(in) | (fz_u8(in) << 8));
-    FZ_CHECK(gk_frame_tx_init(&tx) == GK_OK);
+    FZ_CHECK(tx_init(&tx, 0u) == GK_OK);
     s = gk_frame_pack_status(&tx, &st, &f);
-    if (st.source > 15u || (st.cond & 0x80u) != 0u) {
+    if (st.source > 15u || (st.cond & 0x90u) != 0u) { /* bits 28 and 31 reserved */
         FZ_CHECK(s == GK_E_RANGE);
         return;
     }
@@ -161,10 +200,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     gk_frame_rx rx;
     int guard = 0;
     uint8_t md = (uint8_t)(fz_u8(&in) % 20u);
-    gk_status s = gk_frame_rx_init(&rx, md);
+    gk_status s = rx_init(&rx, md);
     if (md < 2u || md > 15u) {
-        FZ_CHECK(s == GK_E_RANGE);
-        FZ_CHECK(gk_frame_rx_init(&rx, 7u) == GK_OK);
+        FZ_CHECK(s == GK_E_CONFIG);
+        FZ_CHECK(rx_init(&rx, 7u) == GK_OK);
     } else {
         FZ_CHECK(s == GK_OK);
     }

@@ -81,6 +81,7 @@ static int run_tfg(gk_socketcan *s, long rate_hz, double duration, int fast, dou
     gk_tfg_demod d;
     gk_tfg_demod_config cfg;
     gk_frame_tx tx;
+    gk_frame_tx_config tc;
     gk_frame_status st;
     gk_can_frame f;
     long block = FS_HZ / rate_hz, k, n_ticks = (long)(duration * (double)rate_hz + 0.5);
@@ -90,8 +91,9 @@ static int run_tfg(gk_socketcan *s, long rate_hz, double duration, int fast, dou
     gk_tfg_demod_config_default(&cfg);
     cfg.fs_hz = (gk_real)FS_HZ;
     cfg.f0_hz = (gk_real)F0_HZ;
-    if (gk_tfg_demod_init(&d, &cfg) != GK_OK || gk_frame_tx_init(&tx) != GK_OK) {
-        fprintf(stderr, "gyrokit %s: demodulator init failed\n", CMD);
+    gk_frame_tx_config_default(&tc);
+    if (gk_tfg_demod_init(&d, &cfg) != GK_OK || gk_frame_tx_init(&tx, &tc) != GK_OK) {
+        fprintf(stderr, "gyrokit %s: demodulator or transmitter init failed\n", CMD);
         return GK_EXIT_INPUT;
     }
     memset(&st, 0, sizeof st);
@@ -137,6 +139,7 @@ static int run_load(gk_socketcan *s, long rate_hz, double duration, int fast,
                     unsigned long *sent)
 {
     gk_frame_tx tx;
+    gk_frame_tx_config tc;
     gk_can_frame batch[GK_SOCKETCAN_BATCH];
     unsigned nb = 0;
     gk_frame_status st = {0u, GK_FRAME_SRC_NONE, 0, 0u, 0u, 0u};
@@ -145,19 +148,23 @@ static int run_load(gk_socketcan *s, long rate_hz, double duration, int fast,
     double dt = (double)per_batch / (double)rate_hz, t0 = gk_socketcan_now();
     if (per_batch > GK_SOCKETCAN_BATCH) per_batch = GK_SOCKETCAN_BATCH;
     unsigned int lcg = 12345u;
-    gk_frame_tx_init(&tx);
+    gk_frame_tx_config_default(&tc);
+    if (gk_frame_tx_init(&tx, &tc) != GK_OK) return GK_EXIT_INPUT;
     for (i = 0; i < total; ++i) {
         int type = (int)(i % 6u);
         if (!fast && i % per_batch == 0) sleep_until(t0 + (double)(i / per_batch) * dt);
         if (type == (int)GK_FRAME_STATUS) {
             st.err_count = (uint16_t)(i & 0xFFFFu);
-            gk_frame_pack_status(&tx, &st, &batch[nb]);
+            if (gk_frame_pack_status(&tx, &st, &batch[nb]) != GK_OK) return GK_EXIT_INPUT;
         } else {
             gk_real mn, mx, sc, a;
             lcg = lcg * 1103515245u + 12345u;
-            gk_frame_signal_range((gk_frame_type)type, 0, &mn, &mx, &sc);
+            if (gk_frame_signal_range((gk_frame_type)type, GK_FRAME_SIG_A, &mn, &mx, &sc) != GK_OK)
+                return GK_EXIT_INPUT;
             a = mn + (mx - mn) * (gk_real)((lcg >> 8) & 0xFFFFu) / (gk_real)65536.0;
-            gk_frame_pack(&tx, (gk_frame_type)type, a, (gk_real)(type)*GK_R(0.5), 0u, &batch[nb]);
+            if (gk_frame_pack(&tx, (gk_frame_type)type, a, (gk_real)(type)*GK_R(0.5), 0u,
+                              &batch[nb]) < 0)
+                return GK_EXIT_INPUT;
         }
         if (++nb == per_batch || i + 1 == total) {
             /* one system call per batch (sendmmsg) */
@@ -176,9 +183,11 @@ static int run_load(gk_socketcan *s, long rate_hz, double duration, int fast,
 static int run_receive(gk_socketcan *s, long count, double timeout)
 {
     gk_frame_rx rx;
+    gk_frame_rx_config rc;
     unsigned long n = 0, ok = 0, lost = 0, rep = 0, reord = 0, crc = 0, dlc = 0, idn = 0;
     int started = 0;
-    gk_frame_rx_init(&rx, 7u);
+    gk_frame_rx_config_default(&rc); /* max_delta 7 */
+    if (gk_frame_rx_init(&rx, &rc) != GK_OK) return GK_EXIT_INPUT;
     while (count <= 0 || (long)n < count) {
         gk_can_frame fr[GK_SOCKETCAN_BATCH];
         int got = gk_socketcan_recv_batch(s, fr, GK_SOCKETCAN_BATCH, (int)(timeout * 1000.0)), j;

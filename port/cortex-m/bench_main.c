@@ -188,15 +188,20 @@ static void bench_frame(void)
 {
     uint32_t i;
     int st = 0;
-    (void)gk_frame_tx_init(&b_tx);
-    (void)gk_frame_rx_init(&b_rx, 3u);
+    gk_frame_tx_config tc;
+    gk_frame_rx_config rc;
+    st |= (int)gk_frame_tx_config_default(&tc);
+    st |= (int)gk_frame_rx_config_default(&rc);
+    rc.max_delta = 3u;
+    st |= (int)gk_frame_tx_init(&b_tx, &tc);
+    st |= (int)gk_frame_rx_init(&b_rx, &rc);
     for (i = 0; i < 16u; ++i) {
         st |= (int)gk_frame_pack(&b_tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u,
                                  &b_frames[i]);
     }
     report("frame pack (TFG rate frame, CRC-8)", frame_pack_loop, "");
     report_stack("frame pack", frame_pack_once);
-    (void)gk_frame_rx_init(&b_rx, 3u);
+    st |= (int)gk_frame_rx_reset(&b_rx);
     st |= (int)gk_frame_unpack(&b_rx, &b_frames[15], &b_data); /* prime: next expected is 0 */
     report("frame unpack (checks ID, DLC, CRC, counter)", frame_unpack_loop, "");
     report_stack("frame unpack", frame_unpack_once);

@@ -21,9 +21,11 @@ int main(void)
 #ifdef TRACE_HAVE_FRAME
     static gk_frame_tx tx;
     static gk_can_frame f;
+    gk_frame_tx_config tc;
     int st;
-    (void)gk_frame_tx_init(&tx);
-    st = (int)gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u, &f);
+    st = (int)gk_frame_tx_config_default(&tc);
+    st |= (int)gk_frame_tx_init(&tx, &tc);
+    st |= (int)gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u, &f);
     trace_mark();
     st |= (int)gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u, &f);
     trace_mark();
