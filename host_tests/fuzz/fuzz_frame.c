@@ -20,6 +20,14 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
+/* Decoded-minus-input bound in LSB: half a step from rounding; in the float build value/scale
+ * is a float quotient and can round to the neighbouring raw value (frame.h). */
+#if GK_REAL_IS_FLOAT
+#define FZ_LSB_TOL 1.5
+#else
+#define FZ_LSB_TOL 0.5000001
+#endif
+
 static gk_status tx_init(gk_frame_tx *tx, uint8_t counter_start)
 {
     gk_frame_tx_config c;
@@ -53,6 +61,18 @@ static gk_status predicted(const gk_can_frame *f, int want_status)
         return GK_E_CRC;
     return GK_OK;
 }
+
+#if GK_REAL_IS_FLOAT
+/* |a - b| of two 24-bit raw fields (little-endian), modulo 2^24 taken symmetric. */
+static long raw_diff(const uint8_t *a, const uint8_t *b)
+{
+    long ra = (long)a[0] | ((long)a[1] << 8) | ((long)a[2] << 16);
+    long rb = (long)b[0] | ((long)b[1] << 8) | ((long)b[2] << 16);
+    long d = (ra - rb) & 0xFFFFFFL;
+    if (d >= 0x800000L) d -= 0x1000000L;
+    return d < 0 ? -d : d;
+}
+#endif
 
 static void check_status(gk_status s, gk_status want, int with_rx)
 {
@@ -106,12 +126,20 @@ static void one_rx(fz_in *in, gk_frame_rx *rx, uint8_t op)
         FZ_CHECK(tx_init(&tx, d.counter) == GK_OK);
         ps = gk_frame_pack(&tx, d.type, d.a, d.b,
                            (uint8_t)(d.flags & (GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)), &g);
-        FZ_CHECK(ps == GK_OK);
         FZ_CHECK(g.id == f.id && g.dlc == 8u && g.extended == 0u);
+#if GK_REAL_IS_FLOAT
+        /* float: raw * scale and back can land one LSB off (frame.h), and an end value can
+         * then clamp: each raw value within one LSB, the counter and caller flags kept */
+        FZ_CHECK(ps == GK_OK || ps == GK_W_SATURATED);
+        FZ_CHECK(raw_diff(&g.data[2], &f.data[2]) <= 1 && raw_diff(&g.data[5], &f.data[5]) <= 1);
+        FZ_CHECK((g.data[1] & 0xCFu) == (f.data[1] & 0xCFu));
+#else
+        FZ_CHECK(ps == GK_OK);
         FZ_CHECK(memcmp(&g.data[2], &f.data[2], 6) == 0);
         FZ_CHECK((g.data[1] & 0xCFu) == (f.data[1] & 0xCFu));
         if ((d.flags & (GK_FRAME_FLAG_SAT_A | GK_FRAME_FLAG_SAT_B)) == 0u)
             FZ_CHECK(memcmp(g.data, f.data, 8) == 0);
+#endif
     }
     before = *rx;
     memset(&st, 0xA5, sizeof st);
@@ -149,13 +177,13 @@ static void one_pack(fz_in *in)
         FZ_CHECK(d.type == type && d.counter == 0u && tx.counter[type] == 1u);
         FZ_CHECK(gk_frame_signal_range(type, GK_FRAME_SIG_A, &mn, &mx, &sc) == GK_OK);
         ca = (gk_real)a < mn ? mn : ((gk_real)a > mx ? mx : (gk_real)a);
-        FZ_CHECK(fabs((double)(d.a - ca)) <= 0.5000001 * (double)sc);
+        FZ_CHECK(fabs((double)(d.a - ca)) <= FZ_LSB_TOL * (double)sc);
         /* a value more than one step beyond the range is flagged */
         if ((gk_real)a > mx + sc || (gk_real)a < mn - sc) FZ_CHECK((d.flags & GK_FRAME_FLAG_SAT_A) != 0u);
         if ((gk_real)a <= mx && (gk_real)a >= mn) FZ_CHECK((d.flags & GK_FRAME_FLAG_SAT_A) == 0u);
         FZ_CHECK(gk_frame_signal_range(type, GK_FRAME_SIG_B, &mn, &mx, &sc) == GK_OK);
         ca = (gk_real)b < mn ? mn : ((gk_real)b > mx ? mx : (gk_real)b);
-        FZ_CHECK(fabs((double)(d.b - ca)) <= 0.5000001 * (double)sc);
+        FZ_CHECK(fabs((double)(d.b - ca)) <= FZ_LSB_TOL * (double)sc);
         FZ_CHECK((s == GK_W_SATURATED) == ((d.flags & 3u) != 0u));
     } else {
         uint8_t z[sizeof f];
