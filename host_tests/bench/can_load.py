@@ -10,7 +10,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
 
 import can  # noqa: E402
 
-from gyrosim import cbind_frame as cf  # noqa: E402
+from gyrosim.can import c as cf  # noqa: E402
 from gyrosim.can import bridge, e2e, load_dbc  # noqa: E402
 
 N = 20000

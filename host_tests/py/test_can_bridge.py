@@ -12,7 +12,7 @@ import pytest
 
 can = pytest.importorskip("can")
 
-from gyrosim import cbind_frame as cf  # noqa: E402
+from gyrosim.can import c as cf  # noqa: E402
 from gyrosim.can import bridge, e2e, firmware  # noqa: E402
 
 LINE = re.compile(r"^\((\d+\.\d{6})\) (\S+) ([0-9A-F]{3})#([0-9A-F]{16})$")

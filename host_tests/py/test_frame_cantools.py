@@ -14,10 +14,11 @@ import random
 
 import pytest
 
-from gyrosim import binding, cbind_frame as cf
-from gyrosim.can import e2e, load_dbc
+from gyrosim import binding
+from gyrosim.can import c as cf, e2e, load_dbc
 
 DB = load_dbc()
+S = binding.status_codes("double")
 DATA_TYPES = [t for t in cf.TYPES if t != "status"]
 N_RANDOM = 400
 
@@ -99,7 +100,7 @@ def test_pack_bit_identical_to_cantools_double(type_):
         ea, sat_a = _expected(sa, a)
         eb, sat_b = _expected(sb, b)
         n_sat += sat_a or sat_b
-        assert st == (cf.STATUS["W_SATURATED"] if (sat_a or sat_b) else 0), (a, b)
+        assert st == (S["GK_W_SATURATED"] if (sat_a or sat_b) else 0), (a, b)
         values = {crc_s.name: 0, ctr_s.name: i % 16, sa.name: ea, sb.name: eb,
                   flag_s[0].name: int(sat_a), flag_s[1].name: int(sat_b),
                   flag_s[2].name: int(bool(user_flags & cf.FLAG_WARN)),
@@ -129,7 +130,7 @@ def test_pack_within_one_lsb_float(type_):
     for a, b in zip(_values(sa, rng), _values(sb, rng)):
         a32, b32 = float(np.float32(a)), float(np.float32(b))
         st, fr = codec.pack(type_, a32, b32)
-        assert st in (0, cf.STATUS["W_SATURATED"])
+        assert st in (0, S["GK_W_SATURATED"])
         dec = DB.decode_message(msg.frame_id, fr.data, decode_choices=False, scaling=False)
         assert dec[crc_s.name] == e2e.frame_crc(fr.id, fr.data)
         for sig, v in ((sa, a32), (sb, b32)):
@@ -141,16 +142,16 @@ def test_status_bit_identical_to_cantools():
     msg = DB.get_message_by_name("GK_STATUS")
     rng = random.Random(3)
     codec = cf.FrameCodec("double")
-    names = ["ST_Saturated", "ST_DeadZone", "ST_Critical", "ST_NotSettled", "ST_Inaccurate",
-             "ST_Failed", "ST_Input"]
+    names = ["ST_Saturated", "ST_DeadZone", "ST_Critical", "ST_NotSettled", "ST_Reserved4",
+             "ST_NotInit", "ST_Input"]
     for i in range(300):
         src, last = rng.randrange(16), rng.randrange(-128, 128)
-        cond, ec, wc = rng.randrange(128), rng.choice([0, 65535, rng.randrange(65536)]), \
+        cond, ec, wc = rng.randrange(128) & ~0x10, rng.choice([0, 65535, rng.randrange(65536)]), \
             rng.randrange(65536)
         st, fr = codec.pack_status(src, last, cond, ec, wc)
         assert st == 0
         values = {"ST_Crc": 0, "ST_Counter": i % 16, "ST_Source": src, "ST_LastStatus": last,
-                  "ST_Reserved": 0, "ST_ErrCount": ec, "ST_WarnCount": wc}
+                  "ST_Reserved7": 0, "ST_ErrCount": ec, "ST_WarnCount": wc}
         values.update({n: (cond >> k) & 1 for k, n in enumerate(names)})
         ref = e2e.seal(msg.frame_id, DB.encode_message("GK_STATUS", values, strict=True))
         assert fr.data == ref
@@ -163,14 +164,65 @@ def test_unpack_error_codes_through_binding():
     codec = cf.FrameCodec("double")
     st, fr = codec.pack("tfg_rate", 100.0, 1.0)
     bad_crc = bytes([fr.data[0] ^ 0x80]) + fr.data[1:]
-    assert codec.unpack(fr.id, bad_crc)[0] == cf.STATUS["E_CRC"]
-    assert codec.unpack(fr.id, fr.data[:7])[0] == cf.STATUS["E_DLC"]
-    assert codec.unpack(0x7FF, fr.data)[0] == cf.STATUS["E_ID"]
-    assert codec.unpack(fr.id, fr.data, extended=True)[0] == cf.STATUS["E_ID"]
+    assert codec.unpack(fr.id, bad_crc)[0] == S["GK_E_CRC"]
+    assert codec.unpack(fr.id, fr.data[:7])[0] == S["GK_E_DLC"]
+    assert codec.unpack(0x7FF, fr.data)[0] == S["GK_E_ID"]
+    assert codec.unpack(fr.id, fr.data, extended=True)[0] == S["GK_E_ID"]
     assert codec.unpack(fr.id, fr.data)[0] == 0
     st, d = codec.unpack(fr.id, fr.data)
-    assert st == cf.STATUS["E_COUNTER"] and d["seq"] == "repeated" and d["a"] == 100.0
+    assert st == S["GK_E_COUNTER"] and d["seq"] == "repeated" and d["a"] == 100.0
     # a frame sealed by the Python CRC is accepted by C: the two agree on the definition
     forged = e2e.seal(fr.id, bytes([0, 0x01]) + fr.data[2:])
     st, d = codec.unpack(fr.id, forged)
     assert st == 0 and d["seq"] == "ok" and d["counter"] == 1
+
+
+def test_dbc_status_names_are_the_headers():
+    """The DBC's ST_LastStatus value table is exactly the header's gk_status enum."""
+    msg = DB.get_message_by_name("GK_STATUS")
+    table = {int(k): str(v) for k, v in msg.get_signal_by_name("ST_LastStatus").choices.items()}
+    assert table == {v: k[len("GK_"):] for k, v in S.items()}
+
+
+def test_dbc_condition_bits_are_the_headers():
+    """Each gk_frame_cond bit is the DBC signal of that name at bit 24 + its position; the
+    reserved bits are reserved in the DBC and rejected by pack; gk_frame_cond_of never sets
+    them and maps GK_E_NOT_INIT to the not-initialised bit."""
+    ffi, lib = binding.load("double")
+    msg = DB.get_message_by_name("GK_STATUS")
+    by_start = {sg.start: sg.name for sg in msg.signals if sg.length == 1}
+    want = {"SATURATED": "ST_Saturated", "DEAD_ZONE": "ST_DeadZone", "CRITICAL": "ST_Critical",
+            "NOT_SETTLED": "ST_NotSettled", "NOT_INIT": "ST_NotInit", "INPUT": "ST_Input"}
+    conds = {k[len("GK_FRAME_COND_"):]: v for k, v in ffi.typeof("gk_frame_cond").relements.items()}
+    assert set(conds) == set(want) | {"RESERVED"}
+    for name, sig in want.items():
+        bit = conds[name].bit_length() - 1
+        assert conds[name] == 1 << bit and by_start[24 + bit] == sig
+    reserved = [b for b in range(8) if conds["RESERVED"] >> b & 1]
+    assert reserved == [4, 7]
+    assert [by_start[24 + b] for b in reserved] == ["ST_Reserved4", "ST_Reserved7"]
+    codec = cf.FrameCodec("double")
+    for b in reserved:
+        assert codec.pack_status(1, 0, 1 << b, 0, 0)[0] == S["GK_E_RANGE"]
+    for code in range(-40, 41):
+        assert cf.cond_of(code) & conds["RESERVED"] == 0
+    assert cf.cond_of(S["GK_E_NOT_INIT"]) == conds["NOT_INIT"]
+
+
+def test_check_order_kind_before_dlc_through_binding():
+    """A status frame with DLC 7 handed to the data unpack is an ID error (wrong kind), not a
+    DLC error; a data frame with DLC 7 and a broken CRC is a DLC error."""
+    ffi, lib = binding.load("double")
+    codec = cf.FrameCodec("double")
+    _, sf = codec.pack_status(2, 0, 0, 0, 0)
+    _, df = codec.pack("fm_rate", 1.0, 0.5)
+    f = ffi.new("gk_can_frame *")
+    d = ffi.new("gk_frame_data *")
+    s = ffi.new("gk_frame_status *")
+    f.id, f.dlc = sf.id, 7
+    ffi.memmove(f.data, sf.data, 8)
+    assert lib.gk_frame_unpack(ffi.NULL, f, d) == lib.GK_E_ID
+    f.id = df.id
+    ffi.memmove(f.data, bytes([df.data[0] ^ 1]) + df.data[1:], 8)
+    assert lib.gk_frame_unpack(ffi.NULL, f, d) == lib.GK_E_DLC
+    assert lib.gk_frame_unpack_status(ffi.NULL, f, s) == lib.GK_E_ID

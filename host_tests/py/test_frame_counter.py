@@ -5,8 +5,10 @@ import random
 
 import pytest
 
-from gyrosim import cbind_frame as cf
-from gyrosim.can import e2e
+from gyrosim import binding
+from gyrosim.can import c as cf, e2e
+
+S = binding.status_codes("double")
 
 
 def faulty_stream(rng, n=600):
@@ -52,12 +54,12 @@ def test_c_and_python_counter_verdicts_agree(seed):
         st, d = codec.unpack(fr.id, fr.data)
         crc_ok = e2e.frame_crc(fr.id, fr.data) == fr.data[0]
         if not crc_ok:
-            assert st == cf.STATUS["E_CRC"]
+            assert st == S["GK_E_CRC"]
             continue
         verdict = py.check(fr.id, fr.data[1] & 0x0F)
         kinds.add(verdict)
         assert d is not None and d["seq"] == verdict, (fr, d, verdict)
-        assert st == (0 if verdict in ("first", "ok") else cf.STATUS["E_COUNTER"])
+        assert st == (0 if verdict in ("first", "ok") else S["GK_E_COUNTER"])
         if verdict == "lost":
             assert d["lost"] >= 1
     # every verdict kind occurred, so the comparison covered them all

@@ -1,7 +1,7 @@
 """Registry of ``python -m gyrosim`` subcommands.
 
-Each entry maps a command name to (module, one-line help). The module defines
-``main(argv: list[str]) -> int``.
+Each entry maps a command name to (entry point, one-line help). The entry point is a module
+that defines ``main(argv: list[str]) -> int``, or ``module:function`` naming such a function.
 """
 
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -15,7 +15,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "fm-table": ("gyrosim.fm_table_cli", "tapered-beam FM paper: Table 1/2 and pull-in voltages as CSV"),
     "fm-config": ("gyrosim.fm_config_cli", "tapered-beam ROM coefficients as JSON or gyrokit fm arguments"),
     "fm-beam-plots": ("gyrosim.fm_beam_plots_cli", "tapered-beam PNG plots: split vs rate, convergence, pull-in"),
-    "stream": ("gyrosim.can.stream_cli", "stream a simulated gyro through the C library onto a CAN bus"),
-    "listen": ("gyrosim.can.listen_cli", "decode gyrokit CAN frames (bus or log), check CRC/counters, summary"),
-    "demo": ("gyrosim.can.demo_cli", "TFG at 100 deg/s with a vibration burst over CAN, decoded live"),
+    "stream": ("gyrosim.can.cli:stream_main", "stream a simulated gyro through the C library onto a CAN bus"),
+    "listen": ("gyrosim.can.cli:listen_main", "decode gyrokit CAN frames (bus or log), check CRC/counters, summary"),
+    "demo": ("gyrosim.can.cli:demo_main", "TFG at 100 deg/s with a vibration burst over CAN, decoded live"),
 }

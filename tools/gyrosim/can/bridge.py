@@ -119,7 +119,8 @@ def _is_meta(name: str) -> bool:
     if name.startswith("ST_"):
         return name not in _ST_VALUES
     tail = name.split("_", 1)[1]
-    return tail in ("Crc", "Counter", "Warn", "Err", "Reserved") or tail.endswith("Sat")
+    return tail in ("Crc", "Counter", "Warn", "Err") or tail.startswith("Reserved") or \
+        tail.endswith("Sat")
 
 
 def load_ticks(frames_per_s: int, duration: float, seed: int = 1, per_tick: int = 8):
@@ -127,7 +128,7 @@ def load_ticks(frames_per_s: int, duration: float, seed: int = 1, per_tick: int 
     ``per_tick`` frames per tick, ticks spaced so that the frame rate is frames_per_s."""
     import random
 
-    from .. import cbind_frame as cf
+    from . import c as cf
     from .firmware import Tick
 
     codec = cf.FrameCodec("double")
@@ -156,6 +157,7 @@ class Listener:
     def __init__(self, decode: bool = True, max_delta: int = 7):
         self.db = load_dbc()
         self.ids = {m.frame_id: m for m in self.db.messages}
+        self.status_id = self.db.get_message_by_name("GK_STATUS").frame_id
         self.decode = decode
         self.counters = e2e.CounterStats(max_delta=max_delta)
         self.received = 0
@@ -191,7 +193,7 @@ class Listener:
         self.per_id[can_id] = self.per_id.get(can_id, 0) + 1
         verdict = self.counters.check(can_id, data[1] & 0x0F)
         flags = data[1] >> 4
-        if can_id != 0x1F0:
+        if can_id != self.status_id:
             self.sat += bool(flags & 3)
             self.warn += bool(flags & 4)
             self.err += bool(flags & 8)

@@ -34,9 +34,15 @@ from typing import Iterator
 import numpy as np
 
 from .. import binding
-from .. import cbind_frame as cf
+from . import c as cf
 
-SRC = {"tfg": 1, "fm": 2, "cvg": 3}
+MODELS = ("tfg", "fm", "cvg")
+
+
+def source_id(model: str) -> int:
+    """Status-frame source of a model (gk_frame_source: GK_FRAME_SRC_TFG, ...)."""
+    _, lib = binding.load("double")
+    return int(getattr(lib, "GK_FRAME_SRC_" + model.upper()))
 
 
 @dataclasses.dataclass
@@ -51,7 +57,7 @@ class StatusAgg:
     """Library-status bookkeeping behind the status frame."""
 
     def __init__(self, source: str, codec: cf.FrameCodec):
-        self.src = SRC[source]
+        self.src = source_id(source)
         self.codec = codec
         self.err = 0
         self.warn = 0
@@ -74,6 +80,8 @@ class StatusAgg:
         return fr
 
 
+# TRANSITIONAL, used only by the per-module sources below until each is ported to its
+# gyrosim.<module>.c binding (then _lib, has_c and the stand-ins go).
 def _lib():
     return binding.load_ctypes("double")
 
@@ -482,6 +490,7 @@ class CvgSource:
 
 
 def make_source(model: str, rate_hz: float, duration: float, seed: int = 1, **kw):
+    """The simulated gyro of a model ("tfg", "fm", "cvg"); kw go to its source class."""
     if model == "tfg":
         return TfgSource(rate_hz=rate_hz, duration=duration, seed=seed, **kw)
     if model == "fm":

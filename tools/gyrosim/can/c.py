@@ -1,0 +1,212 @@
+"""The one binding of the C frame codec (include/gyrokit/frame.h), on cffi.
+
+Layouts, prototypes, enum values and status codes come from the public headers through
+:func:`gyrosim.binding.load`; nothing here restates them. ``FrameCodec(real)`` owns one C
+transmitter (alive counters) and one C receiver (counter check)::
+
+    codec = FrameCodec("double")
+    st, frame = codec.pack("tfg_rate", 100.0, 0.5)      # frame: CanFrame(id, data, dlc)
+    st, dec = codec.unpack(frame.id, frame.data)          # dec: dict(type, counter, flags, a, b)
+
+Statuses are the library's gk_status integers (compare with ``status("GK_E_CRC")`` or
+``lib.GK_E_CRC``). Frame type names are the ``gk_frame_type`` enumerators without their prefix,
+lower case ("tfg_rate", ..., "status"); ``TYPES``, ``IDS``, ``TYPE_OF_ID``, ``MESSAGE`` (DBC
+message names), ``SEQ`` and ``FLAG_SAT_A`` .. ``FLAG_ERR`` are read from the double library's
+headers on first use.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+from .. import binding
+
+
+def _lib(real: str = "double") -> tuple[Any, Any]:
+    return binding.load(real)
+
+
+def _enum_names(real: str, ctype: str, prefix: str) -> tuple[str, ...]:
+    """Enumerator names of ``ctype`` in value order, prefix stripped, lower case."""
+    ffi, _ = _lib(real)
+    elems = ffi.typeof(ctype).elements  # value -> name
+    return tuple(elems[v][len(prefix):].lower() for v in sorted(elems)
+                 if elems[v].startswith(prefix) and not elems[v].endswith("_COUNT"))
+
+
+@lru_cache(maxsize=None)
+def types(real: str = "double") -> tuple[str, ...]:
+    """Frame type names indexed by gk_frame_type ("tfg_rate", ..., "status")."""
+    return _enum_names(real, "gk_frame_type", "GK_FRAME_")
+
+
+@lru_cache(maxsize=None)
+def ids(real: str = "double") -> dict[str, int]:
+    """Frame type name -> 11-bit CAN ID (gk_frame_id)."""
+    _, lib = _lib(real)
+    return {t: int(lib.gk_frame_id(i)) for i, t in enumerate(types(real))}
+
+
+def type_index(type_: str, real: str = "double") -> int:
+    """gk_frame_type value of a type name (ValueError for an unknown name)."""
+    try:
+        return types(real).index(type_)
+    except ValueError:
+        raise ValueError(f"unknown frame type {type_!r}; one of {types(real)}") from None
+
+
+def status(name: str, real: str = "double") -> int:
+    """Value of a gk_status enumerator, e.g. status("GK_E_CRC")."""
+    return binding.status_codes(real)[name]
+
+
+def __getattr__(name: str):
+    if name == "TYPES":
+        return types()
+    if name == "IDS":
+        return ids()
+    if name == "TYPE_OF_ID":
+        return {v: k for k, v in ids().items()}
+    if name == "MESSAGE":
+        return {t: "GK_" + t.upper() for t in types()}
+    if name == "SEQ":
+        return _enum_names("double", "gk_frame_seq", "GK_SEQ_")
+    if name.startswith("FLAG_") or name.startswith("COND_") or name.startswith("SRC_"):
+        _, lib = _lib("double")
+        try:
+            return int(getattr(lib, "GK_FRAME_" + name))
+        except AttributeError:
+            pass
+    raise AttributeError(name)
+
+
+@dataclass
+class CanFrame:
+    id: int
+    data: bytes
+    dlc: int = 8
+    extended: bool = False
+
+
+def crc8_j1850(data: bytes, real: str = "double") -> int:
+    """gk_crc8_j1850 of the bytes."""
+    ffi, lib = _lib(real)
+    raw = bytes(data)
+    buf = ffi.new("uint8_t[]", raw) if raw else ffi.new("uint8_t[1]")
+    return int(lib.gk_crc8_j1850(buf, len(raw)))
+
+
+def frame_crc(can_id: int, data: bytes, real: str = "double") -> int:
+    """The C frame CRC of an 8-byte payload (byte 0 not covered)."""
+    ffi, lib = _lib(real)
+    buf = ffi.new("uint8_t[8]", bytes(data)[:8].ljust(8, b"\0"))
+    return int(lib.gk_frame_crc(can_id, buf))
+
+
+def signal_range(type_: str, sig: int, real: str = "double") -> tuple[float, float, float]:
+    """(min, max, scale) of signal sig (0 = A, 1 = B) in physical units."""
+    ffi, lib = _lib(real)
+    mn, mx, sc = ffi.new("gk_real *"), ffi.new("gk_real *"), ffi.new("gk_real *")
+    st = lib.gk_frame_signal_range(type_index(type_, real), sig, mn, mx, sc)
+    if st != lib.GK_OK:
+        raise binding.GkError(st, f"gk_frame_signal_range({type_}, {sig})", real)
+    return float(mn[0]), float(mx[0]), float(sc[0])
+
+
+def cond_of(st: int, real: str = "double") -> int:
+    """Status-frame condition bits of a library status (gk_frame_cond_of)."""
+    _, lib = _lib(real)
+    return int(lib.gk_frame_cond_of(int(st)))
+
+
+class FrameCodec:
+    """One C transmitter (alive counters) and one C receiver (counter check).
+
+    Init errors (a rejected max_delta or counter_start) raise :class:`binding.GkError`
+    (status GK_E_CONFIG)."""
+
+    def __init__(self, real: str = "double", max_delta: int = 7, counter_start: int = 0):
+        self.real = real
+        self.ffi, self.lib = _lib(real)
+        ffi, lib = self.ffi, self.lib
+        self._types = types(real)
+        self._status_id = int(lib.GK_FRAME_ID_STATUS)
+        self._seq = _enum_names(real, "gk_frame_seq", "GK_SEQ_")
+        self._ok_or_counter = (int(lib.GK_OK), int(lib.GK_E_COUNTER))
+        tc = ffi.new("gk_frame_tx_config *")
+        rc = ffi.new("gk_frame_rx_config *")
+        binding.check(lib.gk_frame_tx_config_default(tc), "gk_frame_tx_config_default", real)
+        binding.check(lib.gk_frame_rx_config_default(rc), "gk_frame_rx_config_default", real)
+        if not (0 <= int(counter_start) <= 255 and 0 <= int(max_delta) <= 255):
+            raise binding.GkError(lib.GK_E_CONFIG, "frame codec config", real)
+        tc.counter_start = int(counter_start)
+        rc.max_delta = int(max_delta)
+        self._tx = ffi.new("gk_frame_tx *")
+        self._rx = ffi.new("gk_frame_rx *")
+        binding.check(lib.gk_frame_tx_init(self._tx, tc), "gk_frame_tx_init", real)
+        binding.check(lib.gk_frame_rx_init(self._rx, rc), "gk_frame_rx_init", real)
+        self._f = ffi.new("gk_can_frame *")
+        self._d = ffi.new("gk_frame_data *")
+        self._s = ffi.new("gk_frame_status *")
+
+    def reset_tx(self) -> None:
+        binding.check(self.lib.gk_frame_tx_reset(self._tx), "gk_frame_tx_reset", self.real)
+
+    def reset_rx(self) -> None:
+        binding.check(self.lib.gk_frame_rx_reset(self._rx), "gk_frame_rx_reset", self.real)
+
+    def _frame(self) -> CanFrame:
+        f = self._f
+        return CanFrame(int(f.id), bytes(self.ffi.buffer(f.data, 8)), int(f.dlc), bool(f.extended))
+
+    def pack(self, type_: str, a: float, b: float, flags: int = 0) -> tuple[int, CanFrame | None]:
+        """gk_frame_pack; flags an int 0..255 (WARN/ERR). (status, frame or None on error)."""
+        if not 0 <= int(flags) <= 255:
+            return int(self.lib.GK_E_RANGE), None
+        st = int(self.lib.gk_frame_pack(self._tx, type_index(type_, self.real), a, b,
+                                        int(flags), self._f))
+        return st, (self._frame() if st >= 0 else None)
+
+    def pack_status(self, source: int, last_status: int, cond: int, err_count: int,
+                    warn_count: int) -> tuple[int, CanFrame | None]:
+        s = self._s
+        s.counter = 0
+        s.source = int(source)
+        s.last_status = int(last_status)
+        s.cond = int(cond)
+        s.err_count = int(err_count)
+        s.warn_count = int(warn_count)
+        st = int(self.lib.gk_frame_pack_status(self._tx, s, self._f))
+        return st, (self._frame() if st >= 0 else None)
+
+    def unpack(self, can_id: int, data: bytes, extended: bool = False,
+               check_counter: bool = True) -> tuple[int, dict | None]:
+        """Decode a frame of any type; returns (gk_status, dict or None)."""
+        f = self._f
+        raw = bytes(data)
+        f.id = int(can_id) & 0xFFFFFFFF
+        f.extended = 1 if extended else 0
+        f.dlc = min(len(raw), 255)
+        self.ffi.memmove(f.data, raw[:8].ljust(8, b"\0"), 8)
+        rx = self._rx if check_counter else self.ffi.NULL
+        if can_id == self._status_id and not extended:
+            s = self._s
+            st = int(self.lib.gk_frame_unpack_status(rx, f, s))
+            if st not in self._ok_or_counter:
+                return st, None
+            out = {"type": "status", "counter": int(s.counter), "source": int(s.source),
+                   "last_status": int(s.last_status), "cond": int(s.cond),
+                   "err_count": int(s.err_count), "warn_count": int(s.warn_count)}
+        else:
+            d = self._d
+            st = int(self.lib.gk_frame_unpack(rx, f, d))
+            if st not in self._ok_or_counter:
+                return st, None
+            out = {"type": self._types[int(d.type)], "counter": int(d.counter),
+                   "flags": int(d.flags), "a": float(d.a), "b": float(d.b)}
+        if check_counter:
+            out["seq"] = self._seq[int(self._rx.seq)]
+            out["lost"] = int(self._rx.lost)
+        return st, out
