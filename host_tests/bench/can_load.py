@@ -1,4 +1,4 @@
-"""CAN figures: C codec (through ctypes) vs cantools per frame, side by side, and a 10 s
+"""CAN figures: C codec (through cffi) vs cantools per frame, side by side, and a 10 s
 8000 frames/s load run on the python-can virtual bus (nothing may be lost or reordered)."""
 
 import sys
@@ -40,9 +40,9 @@ for i in range(N):
     e2e.frame_crc(fr.id, fr.data)
     msg.decode(fr.data, decode_choices=False)
 t_pu = (time.perf_counter() - t0) / N
-print(f"pack   : C codec via ctypes {1e6 * t_c:.2f} us/frame, cantools encode + Python CRC "
+print(f"pack   : C codec via cffi {1e6 * t_c:.2f} us/frame, cantools encode + Python CRC "
       f"{1e6 * t_py:.2f} us/frame (ratio {t_py / t_c:.1f})")
-print(f"unpack : C codec via ctypes {1e6 * t_cu:.2f} us/frame, Python CRC + cantools decode "
+print(f"unpack : C codec via cffi {1e6 * t_cu:.2f} us/frame, Python CRC + cantools decode "
       f"{1e6 * t_pu:.2f} us/frame (ratio {t_pu / t_cu:.1f})")
 
 tx = can.Bus(interface="virtual", channel="bench-load")
