@@ -1,9 +1,12 @@
-/* symcheck_bad.c - negative control for host_tests/symcheck.sh: an object that calls the heap
- * and stdio, which the symbol check must reject. Never linked into anything. */
+/* symcheck_bad.c - negative control for the symbol checks of `make test`: an object that
+ * calls the heap and stdio (host_tests/symcheck.sh must reject it) and exports a gk_ function
+ * no public header declares plus an unprefixed one (host_tests/exportcheck.py must reject
+ * both). Never linked into anything. */
 #include <stdio.h>
 #include <stdlib.h>
 
 int symcheck_bad(int n);
+int gk_not_declared(int n);
 
 int symcheck_bad(int n)
 {
@@ -12,4 +15,9 @@ int symcheck_bad(int n)
     printf("%d\n", n);
     free(p);
     return 0;
+}
+
+int gk_not_declared(int n)
+{
+    return n + 1;
 }

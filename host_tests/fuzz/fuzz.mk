@@ -13,7 +13,8 @@ FUZZ_SECONDS ?= 60
 # at the mercy of machine speed. FUZZ_SEED=0 picks a random seed for exploratory runs.
 FUZZ_SEED ?= 1
 FUZZ_RUNS_MAP ?= cli_cvg=40000,tfg=150000
-FUZZ_SAN := -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+# The project's sanitizer set (SAN_FLAGS, top Makefile) plus libFuzzer.
+FUZZ_SAN := -fsanitize=fuzzer $(SAN_FLAGS)
 FUZZ_SRCS := $(sort $(wildcard host_tests/fuzz/fuzz_*.c))
 FUZZ_BINS := $(patsubst host_tests/fuzz/%.c,build/fuzz/%,$(FUZZ_SRCS))
 # port/linux/*.c is compiled into cmd_can_stream.c (#include), so it is not listed again.
@@ -37,7 +38,7 @@ fuzz: fuzz-build
 # does the same in the fast test suite.
 REPLAY_CC ?= gcc
 REPLAY_DIR := build/fuzz-replay
-REPLAY_CFLAGS := -std=c99 -O1 -g -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all \
+REPLAY_CFLAGS := -std=c99 -O1 -g $(SAN_FLAGS) -fsanitize=float-cast-overflow \
   -fno-omit-frame-pointer -D_POSIX_C_SOURCE=200809L -Iinclude -Ilib -Iport/cli -MMD -MP
 REPLAY_OBJS := $(patsubst %.c,$(REPLAY_DIR)/obj/%.o,$(LIB_SRCS) $(FUZZ_CLI_SRCS))
 REPLAY_BINS := $(patsubst host_tests/fuzz/%.c,$(REPLAY_DIR)/%,$(FUZZ_SRCS))

@@ -4,8 +4,11 @@
   fw_report.py check --target NAME:DIR ...   mechanical library rules (exit 1 on violation)
   fw_report.py size  --target NAME:DIR ...   text/data/bss per module, linked flash, sizeof
   fw_report.py stack --target NAME:DIR ...   frame per function, worst case per public call
+  fw_report.py budgets --target NAME:DIR --bench NAME:FILE ...
+                                             target-bench figures and library flash against
+                                             budgets.txt (exit 1 when one is exceeded)
 
-DIR is build/target/<name>: lib/*.o with GCC's -fstack-usage (.su) and -fcallgraph-info=su (.ci)
+DIR is build/cortex-m4f or build/cortex-m7: lib/*.o with GCC's -fstack-usage (.su) and -fcallgraph-info=su (.ci)
 files next to them, probe.elf/probe.map (every library function kept, libm/libgcc linked in).
 
 Stack model. The frame of a library function is GCC's own figure (.ci label = .su value: the
@@ -27,20 +30,36 @@ import subprocess
 import sys
 import tempfile
 
-FORBIDDEN = {
-    # heap
-    "malloc", "calloc", "realloc", "free", "aligned_alloc", "posix_memalign", "memalign",
-    "valloc", "_malloc_r", "_free_r", "_calloc_r", "_realloc_r", "sbrk", "_sbrk", "_sbrk_r",
-    "alloca", "__builtin_alloca",
-    # stdio
-    "printf", "fprintf", "sprintf", "snprintf", "vprintf", "vfprintf", "vsprintf", "vsnprintf",
-    "puts", "fputs", "putchar", "fputc", "putc", "fwrite", "fread", "fopen", "fclose", "fflush",
-    "perror", "scanf", "sscanf", "fscanf", "getchar", "_printf_r", "_vfprintf_r", "_puts_r",
-    "_impure_ptr", "stdout", "stderr", "stdin", "__sf",
-    # process control, non-local jumps, assertions
-    "exit", "_exit", "_Exit", "abort", "atexit", "__assert_func", "__assert_fail",
-    "setjmp", "longjmp", "signal", "raise",
-}
+def read_forbidden(path):
+    """The forbidden-symbol list (host_tests/forbidden_symbols.txt, shared with symcheck.sh)."""
+    out = set()
+    with open(path) as f:
+        for line in f:
+            line = line.split("#", 1)[0].strip()
+            if line:
+                out.add(line)
+    if not out:
+        raise SystemExit("fw_report: %s lists no symbols" % path)
+    return out
+
+
+def read_budgets(path):
+    """budgets.txt: `insns BOARD MAX NAME...` and `flash BOARD MAX_BYTES libgyrokit` lines."""
+    insns, flash = [], {}
+    with open(path) as f:
+        for n, line in enumerate(f, 1):
+            line = line.split("#", 1)[0].strip()
+            if not line:
+                continue
+            p = line.split(None, 3)
+            if len(p) != 4 or p[0] not in ("insns", "flash"):
+                raise SystemExit("fw_report: %s:%d: want 'insns|flash BOARD MAX NAME'" % (path, n))
+            kind, board, limit, name = p[0], p[1], int(p[2]), p[3].strip()
+            if kind == "insns":
+                insns.append((board, name, limit))
+            else:
+                flash[board] = limit
+    return insns, flash
 
 
 def sh(cmd):
@@ -308,7 +327,7 @@ def cmd_check(args):
         problems = []
         for o in objs:
             und = {l.split()[-1] for l in sh([args.prefix + "nm", "-u", o]).splitlines() if l.strip()}
-            hit = sorted(und & FORBIDDEN)
+            hit = sorted(und & read_forbidden(args.forbidden))
             if hit:
                 problems.append("%s references %s" % (os.path.basename(o), ", ".join(hit)))
             soft_d = sorted(s for s in und if re.match(r"__aeabi_(d|l2d|ul2d|i2d|ui2d|f2d)", s))
@@ -480,11 +499,13 @@ def cmd_size(args):
         lib_flash = tot[0] + tot[1]
         deps = sum(groups.get(g, {}).get("flash", 0) for g in ("libgyrokit", "libm", "libgcc"))
         rows[name] = (lib_flash, deps)
-        if name == "m4f":
-            verdict = "PASS" if lib_flash <= args.flash_limit else "FAIL"
-            print("  flash budget (M4F): libgyrokit %d B <= %d B: %s; with the libm/libgcc "
-                  "code it pulls in: %d B%s" % (lib_flash, args.flash_limit, verdict, deps,
-                                               "" if deps <= args.flash_limit else " (over)"))
+        limit = read_budgets(args.budgets)[1].get(name)
+        if limit is not None:
+            verdict = "PASS" if lib_flash <= limit else "FAIL"
+            print("  flash budget (%s, %s): libgyrokit %d B <= %d B: %s; with the libm/libgcc "
+                  "code it pulls in: %d B%s" % (name, os.path.basename(args.budgets), lib_flash,
+                                               limit, verdict, deps,
+                                               "" if deps <= limit else " (over)"))
             bad = bad or verdict == "FAIL"
     types, inst = public_structs("include")
     cpus = {"m4f": args.cpu_m4f, "m7": args.cpu_m7}
@@ -590,12 +611,76 @@ def cmd_stack(args):
     return 1 if bad else 0
 
 
+BENCH_LINE = re.compile(r"^  (?P<name>\S.*?)\s+gross\s+(?P<gross>[-\d.]+)\s+net\s+(?P<net>[-\d.]+)")
+
+
+def lib_flash(prefix, objs):
+    tot = 0
+    for line in sh([prefix + "size"] + objs).splitlines()[1:]:
+        p = line.split()
+        tot += int(p[0]) + int(p[1])
+    return tot
+
+
+def cmd_budgets(args):
+    """Checks target-bench's output against budgets.txt: every budgeted hot path measured
+    and within its budget (net instructions per call), every budgeted library within its flash."""
+    insns, flash = read_budgets(args.budgets)
+    measured = {}
+    for spec in args.bench:
+        board, path = spec.split(":", 1)
+        with open(path) as f:
+            for line in f:
+                m = BENCH_LINE.match(line.rstrip("\n"))
+                if m:
+                    measured[(board, m.group("name").strip())] = float(m.group("net"))
+    bad = []
+    print("== budgets (%s): net instructions per call under qemu -icount shift=0" % args.budgets)
+    print("  %-4s %-52s %10s %8s %8s  %s" % ("board", "hot path", "measured", "budget",
+                                                "headroom", "check"))
+    for board, name, limit in insns:
+        got = measured.get((board, name))
+        if got is None:
+            print("  %-4s %-52s %10s %8d %8s  %s" % (board, name, "-", limit, "-", "NOT MEASURED"))
+            bad.append("%s %s: not measured (renamed or removed? update budgets.txt)" % (board, name))
+            continue
+        ok = got <= limit
+        print("  %-4s %-52s %10.1f %8d %7.1f%%  %s" % (board, name, got, limit,
+                                                      100.0 * (limit - got) / limit,
+                                                      "ok" if ok else "OVER BUDGET"))
+        if not ok:
+            bad.append("%s %s: %.1f instructions > budget %d" % (board, name, got, limit))
+    budgeted = {(b, n) for b, n, _ in insns}
+    for key in sorted(set(measured) - budgeted):
+        print("  note: %s %s has no budget (%.1f instructions)" % (key[0], key[1], measured[key]))
+    for name, d, objs in targets(args):
+        if name not in flash:
+            continue
+        got = lib_flash(args.prefix, objs)
+        ok = got <= flash[name]
+        print("  %-4s %-52s %10d %8d %7.1f%%  %s" % (name, "flash: libgyrokit (text + data, -Os)", got,
+                                                      flash[name], 100.0 * (flash[name] - got) / flash[name],
+                                                      "ok" if ok else "OVER BUDGET"))
+        if not ok:
+            bad.append("%s libgyrokit flash %d B > budget %d B" % (name, got, flash[name]))
+    for b in bad:
+        print("  FAILED: " + b)
+    print("budgets: %d hot-path and %d flash budgets, %s" % (
+        len(insns), len(flash), "all met" if not bad else "%d FAILED" % len(bad)))
+    return 1 if bad else 0
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("command", choices=["check", "size", "stack"])
+    ap.add_argument("command", choices=["check", "size", "stack", "budgets"])
     ap.add_argument("--prefix", default="arm-none-eabi-")
     ap.add_argument("--target", action="append", required=True)
-    ap.add_argument("--flash-limit", type=int, default=24576)
+    ap.add_argument("--forbidden", default="host_tests/forbidden_symbols.txt",
+                    help="forbidden-symbol list, one name a line")
+    ap.add_argument("--budgets", default="port/cortex-m/budgets.txt",
+                    help="instruction and flash budgets")
+    ap.add_argument("--bench", action="append", default=[],
+                    help="BOARD:FILE, target-bench output of a board (budgets command)")
     ap.add_argument("--struct-limit", type=int, default=256)
     ap.add_argument("--stack-limit", type=int, default=512)
     ap.add_argument("--unreachable", default="",
@@ -605,7 +690,8 @@ def main(argv):
     ap.add_argument("--cpu-m4f", default="")
     ap.add_argument("--cpu-m7", default="")
     args = ap.parse_args(argv)
-    return {"check": cmd_check, "size": cmd_size, "stack": cmd_stack}[args.command](args)
+    return {"check": cmd_check, "size": cmd_size, "stack": cmd_stack,
+            "budgets": cmd_budgets}[args.command](args)
 
 
 if __name__ == "__main__":

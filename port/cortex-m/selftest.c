@@ -1,6 +1,9 @@
 /*
  * selftest.c - proves that the target test harness can tell a pass from a failure, a CPU
- * fault and a hang (built four times: -DGK_SELFTEST_PASS / _FAIL / _FAULT / _HANG).
+ * fault and a hang (built five times: -DGK_SELFTEST_PASS / _FAIL / _FAULT / _HANG / _STUCK).
+ * HANG loops forever: the instruction-count watchdog must stop it (exit 123, naming the test).
+ * STUCK loops with interrupts masked, so the watchdog cannot run: the harness's wall-clock
+ * backstop must stop it (exit 124).
  * The PASS variant also checks the target's arithmetic environment: the FPU is enabled,
  * gk_real has the size of the build, float/double printing through newlib works.
  */
@@ -64,6 +67,16 @@ static void test_must_hang(void)
 }
 #endif
 
+#ifdef GK_SELFTEST_STUCK
+static void test_must_stick(void)
+{
+    volatile int forever = 1;
+    __asm__ volatile("cpsid i" ::: "memory");
+    while (forever) {
+    }
+}
+#endif
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -77,6 +90,9 @@ int main(void)
 #endif
 #ifdef GK_SELFTEST_HANG
     RUN_TEST(test_must_hang);
+#endif
+#ifdef GK_SELFTEST_STUCK
+    RUN_TEST(test_must_stick);
 #endif
     return UNITY_END();
 }

@@ -2,7 +2,8 @@
  * startup.c - minimal Cortex-M startup for the QEMU mps2 boards (AN386: Cortex-M4F,
  * AN500: Cortex-M7). Vector table, reset handler (.data copy, .bss clear, FPU
  * enable through CPACR), fault handlers that report through semihosting and exit
- * with a non-zero status so that a crash can never look like a passing test.
+ * with a non-zero status so that a crash can never look like a passing test. Test images
+ * also link watchdog.c (instruction-count watchdog on SysTick, started before main).
  *
  * Target-only file: not part of libgyrokit.
  */
@@ -27,6 +28,10 @@ void Reset_Handler(void);
 void Default_Handler(void);
 void HardFault_Handler(void);
 void gk_fault_report(const uint32_t *frame, uint32_t exc_return);
+void SysTick_Handler(void) __attribute__((weak, alias("Default_Handler")));
+/* Test images link watchdog.c, which starts the instruction-count watchdog here. */
+void gk_watchdog_start(void) __attribute__((weak));
+void gk_watchdog_start(void) {}
 
 /* newlib/rdimon: opens the semihosting stdin/stdout/stderr handles. */
 extern void initialise_monitor_handles(void);
@@ -68,6 +73,7 @@ void Reset_Handler(void)
     }
 
     initialise_monitor_handles();
+    gk_watchdog_start();
     {
         static char prog[] = "gyrokit-target-test";
         static char *args[] = {prog, (char *)0};
@@ -147,7 +153,7 @@ __attribute__((section(".isr_vector"), used)) const gk_vector gk_vector_table[16
     Default_Handler,   /* DebugMon */
     0,
     Default_Handler,   /* PendSV */
-    Default_Handler,   /* SysTick */
+    SysTick_Handler,   /* SysTick (watchdog.c in test images) */
     Default_Handler, Default_Handler, Default_Handler, Default_Handler,
     Default_Handler, Default_Handler, Default_Handler, Default_Handler,
     Default_Handler, Default_Handler, Default_Handler, Default_Handler,
