@@ -28,7 +28,7 @@ QEMU_ARM ?= qemu-system-arm
 # Wall-clock limit of one emulator run. It is only the backstop for a guest that cannot stop
 # itself: the test images stop on their instruction budgets (watchdog.c, test_budgets.txt) and
 # the bench images are deterministic under -icount, so this never has to fit a loaded machine.
-TGT_TIMEOUT ?= 1800
+TGT_TIMEOUT ?= 600
 TGT_BUDGETS := $(TGT_DIR)/budgets.txt
 TGT_TEST_BUDGETS := $(TGT_DIR)/test_budgets.txt
 
@@ -247,4 +247,4 @@ target-clean:
 
 # Keep the test objects (otherwise removed as intermediates of the .elf rules).
 .SECONDARY: $(foreach t,$(TGT_NAMES),$(patsubst %,$(TGT_OUT_$(t))/obj/%.o,$(TEST_NAMES) \
-              $(addprefix selftest_,$(TGT_SELFTEST_KINDS))))
+              $(addprefix selftest_,$(TGT_SELFTEST_KINDS))) $(TGT_OUT_$(t))/rt/watchdog.o)

@@ -152,6 +152,9 @@ static void finish_test(void)
 {
     if (g_test_name != NULL) {
         uint64_t used = gk_wd_icount() - g_test_start;
+        /* One line per test case (run_target_tests.py keeps them in <suite>.icount). */
+        printf("watchdog: test %s: %llu instructions (budget %llu)\n", g_test_name,
+               (unsigned long long)used, (unsigned long long)g_test_budget);
         if (used > g_worst) {
             g_worst = used;
             g_worst_name = g_test_name;
