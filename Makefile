@@ -260,6 +260,25 @@ cppcheck:
 symcheck: $(LIB_OBJS)
 	sh host_tests/symcheck.sh $(NM) $(LIB_OBJS)
 
+# ---- C style and API reference ----
+CLANG_FORMAT ?= clang-format
+DOXYGEN ?= doxygen
+# The project's C sources and headers; the bundled Unity (host_tests/unity/) keeps its own style.
+FORMAT_SRCS := $(filter-out host_tests/unity/%,$(sort $(wildcard lib/*.[ch] include/gyrokit/*.h \
+                 port/*/*.[ch] host_tests/*.[ch] host_tests/*/*.[ch])))
+.PHONY: format-check format docs
+format-check:
+	$(CLANG_FORMAT) --style=file --dry-run -Werror $(FORMAT_SRCS)
+	@echo "format-check: $(words $(FORMAT_SRCS)) files follow .clang-format"
+format:
+	$(CLANG_FORMAT) --style=file -i $(FORMAT_SRCS)
+
+# API reference from the public headers into build/docs/html (warnings are errors).
+docs: $(HEADERS) tools/docs/Doxyfile
+	@mkdir -p build/docs
+	$(DOXYGEN) tools/docs/Doxyfile
+	@echo "docs: build/docs/html/index.html"
+
 # ---- install ----
 install: $(LIB_A)
 	install -d $(DESTDIR)$(PREFIX)/include/gyrokit $(DESTDIR)$(PREFIX)/lib/pkgconfig

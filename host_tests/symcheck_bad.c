@@ -17,7 +17,4 @@ int symcheck_bad(int n)
     return 0;
 }
 
-int gk_not_declared(int n)
-{
-    return n + 1;
-}
+int gk_not_declared(int n) { return n + 1; }

@@ -1,13 +1,21 @@
 # fuzz.mk - libFuzzer targets (clang, ASan + UBSan). Included by the top Makefile.
 #   make fuzz                 build every host_tests/fuzz/fuzz_*.c and run each one for
 #                             FUZZ_RUNS executions or FUZZ_SECONDS seconds, whichever comes first
+#   make fuzz FUZZ_TOTAL_SECONDS=T   the same with the time cap shared: each of the N targets
+#                             gets T/N seconds at most (CI: the stage stays within T however
+#                             many targets there are)
 #   make fuzz-build           only build them (build/fuzz/fuzz_<name>)
 # Seed corpora: host_tests/fuzz/corpus/<name>/ (copied to build/fuzz/corpus/<name>/ before a run,
 # so the committed seeds stay unchanged). Crashes land in build/fuzz/ and fail the run; each one
 # found becomes a regression test.
 FUZZ_CC ?= clang
 FUZZ_RUNS ?= 1000000
+FUZZ_TOTAL_SECONDS ?=
+ifneq ($(FUZZ_TOTAL_SECONDS),)
+FUZZ_SECONDS := $(shell expr $(FUZZ_TOTAL_SECONDS) / $(words $(sort $(wildcard host_tests/fuzz/fuzz_*.c))))
+else
 FUZZ_SECONDS ?= 60
+endif
 # Fixed seed and, for the slower targets, fixed run counts (about what 60 s gives on a loaded
 # 2-core machine), so that a CI run replays exactly a run that passed here: reproducible, not
 # at the mercy of machine speed. FUZZ_SEED=0 picks a random seed for exploratory runs.

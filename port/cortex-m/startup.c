@@ -120,13 +120,12 @@ void gk_fault_report(const uint32_t *frame, uint32_t exc_return)
 
 __attribute__((naked)) void HardFault_Handler(void)
 {
-    __asm__ volatile(
-        "tst lr, #4\n\t"
-        "ite eq\n\t"
-        "mrseq r0, msp\n\t"
-        "mrsne r0, psp\n\t"
-        "mov r1, lr\n\t"
-        "b gk_fault_report\n\t");
+    __asm__ volatile("tst lr, #4\n\t"
+                     "ite eq\n\t"
+                     "mrseq r0, msp\n\t"
+                     "mrsne r0, psp\n\t"
+                     "mov r1, lr\n\t"
+                     "b gk_fault_report\n\t");
 }
 
 void Default_Handler(void)
@@ -140,6 +139,7 @@ void Default_Handler(void)
 typedef void (*gk_vector)(void);
 
 /* 16 system vectors + 32 device interrupts (none is enabled by the tests). */
+/* clang-format off */
 __attribute__((section(".isr_vector"), used)) const gk_vector gk_vector_table[16 + 32] = {
     (gk_vector)(uintptr_t)&__stack_top,
     Reset_Handler,
@@ -163,3 +163,4 @@ __attribute__((section(".isr_vector"), used)) const gk_vector gk_vector_table[16
     Default_Handler, Default_Handler, Default_Handler, Default_Handler,
     Default_Handler, Default_Handler, Default_Handler, Default_Handler,
 };
+/* clang-format on */

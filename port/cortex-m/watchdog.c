@@ -111,10 +111,7 @@ uint64_t gk_wd_icount(void)
     return periods * GK_WD_PERIOD_INSNS + (uint64_t)(RELOAD_TICKS - 1u - cvr) * INSN_PER_TICK;
 }
 
-void gk_wd_set_budget(uint64_t instructions)
-{
-    g_test_budget = instructions;
-}
+void gk_wd_set_budget(uint64_t instructions) { g_test_budget = instructions; }
 
 static void put_u64(uint64_t v)
 {

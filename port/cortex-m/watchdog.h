@@ -19,9 +19,9 @@
 
 #include <stdint.h>
 
-#define GK_WD_EXIT 123                        /* exit status of a test over its budget */
-#define GK_WD_PERIOD_INSNS 10000000u          /* watchdog check interval, instructions */
-#define GK_WD_DEFAULT_BUDGET 20000000000ull   /* per test case when no wd= is given */
+#define GK_WD_EXIT 123                      /* exit status of a test over its budget */
+#define GK_WD_PERIOD_INSNS 10000000u        /* watchdog check interval, instructions */
+#define GK_WD_DEFAULT_BUDGET 20000000000ull /* per test case when no wd= is given */
 
 /* Instructions executed since the watchdog started (exact under -icount shift=0). */
 uint64_t gk_wd_icount(void);
