@@ -190,10 +190,11 @@ def main(argv):
                 if w:
                     wd = w
             over = BUDGET_RE.search(text)
-            if over:
-                parity = "%s ran past its instruction budget; %s" % (over.group(1), parity)
-            elif status == 124:
-                parity = "stopped by the %d s wall-clock backstop; %s" % (args.timeout, parity)
+            if over or status == 124:
+                ok = False
+                why = ("%s ran past its instruction budget" % over.group(1) if over else
+                       "stopped by the %d s wall-clock backstop" % args.timeout)
+                parity = "%s (%d test cases reported before)" % (why, len(outcomes))
             icount = ("%.3g insns, longest %s %.3g" % (int(wd.group(1)), wd.group(2),
                                                        int(wd.group(3)))) if wd else "icount n/a"
             print("  %-20s %-32s %-9s %s; %s" % (t, sumtxt, describe(status) if status else

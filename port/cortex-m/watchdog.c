@@ -125,6 +125,20 @@ static void put_u64(uint64_t v)
     gk_sh_write0(&buf[i]);
 }
 
+static void over_budget(uint64_t used)
+{
+    gk_sh_write0("\n*** INSTRUCTION BUDGET EXCEEDED: ");
+    gk_sh_write0(g_test_name);
+    gk_sh_write0(" ran ");
+    put_u64(used);
+    gk_sh_write0(" instructions, budget ");
+    put_u64(g_test_budget);
+    gk_sh_write0(" (port/cortex-m/test_budgets.txt)\n");
+    gk_sh_exit(GK_WD_EXIT);
+}
+
+/* Every GK_WD_PERIOD_INSNS instructions: stops a test case that is still running past its
+ * budget (a hang included). */
 void SysTick_Handler(void)
 {
     uint64_t used;
@@ -134,21 +148,19 @@ void SysTick_Handler(void)
     }
     used = gk_wd_icount() - g_test_start;
     if (used > g_test_budget) {
-        gk_sh_write0("\n*** INSTRUCTION BUDGET EXCEEDED: ");
-        gk_sh_write0(g_test_name);
-        gk_sh_write0(" ran ");
-        put_u64(used);
-        gk_sh_write0(" instructions, budget ");
-        put_u64(g_test_budget);
-        gk_sh_write0(" (port/cortex-m/test_budgets.txt)\n");
-        gk_sh_exit(GK_WD_EXIT);
+        over_budget(used);
     }
 }
 
+/* At the end of a test case: the exact count against the budget (a case shorter than one
+ * watchdog period is checked here). */
 static void finish_test(void)
 {
     if (g_test_name != NULL) {
         uint64_t used = gk_wd_icount() - g_test_start;
+        if (used > g_test_budget) {
+            over_budget(used);
+        }
         /* One line per test case (run_target_tests.py keeps them in <suite>.icount). */
         printf("watchdog: test %s: %llu instructions (budget %llu)\n", g_test_name,
                (unsigned long long)used, (unsigned long long)g_test_budget);

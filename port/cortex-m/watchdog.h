@@ -10,9 +10,9 @@
  *
  * Budgets come from the semihosting command line (run_target_tests.py passes them from
  * port/cortex-m/test_budgets.txt): "wd=<N>" is the default budget of every test case in
- * instructions, "wd.<test>=<N>" the budget of one test case. The check runs every
- * GK_WD_PERIOD_INSNS instructions, so a budget is enforced to within that granularity; use
- * gk_wd_icount() for exact counts.
+ * instructions, "wd.<test>=<N>" the budget of one test case. A running test case is checked
+ * every GK_WD_PERIOD_INSNS instructions (so a hang stops within that of its budget), and a
+ * finished one exactly, against its instruction count.
  */
 #ifndef GK_PORT_WATCHDOG_H
 #define GK_PORT_WATCHDOG_H
