@@ -103,9 +103,11 @@ $(TGT_OUT_$(1))/obj/unity.o: $$(UNITY_SRC)
 	@mkdir -p $$(@D)
 	$$(filter-out -Werror,$$(TGT_$(1)_TESTC)) -c $$< -o $$@
 
+# GK_TARGET_WATCHDOG: a test may include "watchdog.h" (exact instruction counts, its own
+# budget) when built for a target; the host build of the same file has no such define.
 $(TGT_OUT_$(1))/obj/%.o: host_tests/%.c
 	@mkdir -p $$(@D)
-	$$(TGT_$(1)_TESTC) -MMD -MP -c $$< -o $$@
+	$$(TGT_$(1)_TESTC) -DGK_TARGET_WATCHDOG -MMD -MP -c $$< -o $$@
 
 $(TGT_OUT_$(1))/obj/selftest_%.o: $(TGT_DIR)/selftest.c
 	@mkdir -p $$(@D)

@@ -13,6 +13,11 @@
  * instructions, "wd.<test>=<N>" the budget of one test case. A running test case is checked
  * every GK_WD_PERIOD_INSNS instructions (so a hang stops within that of its budget), and a
  * finished one exactly, against its instruction count.
+ *
+ * Test files shared with the host include this header under #ifdef GK_TARGET_WATCHDOG (defined
+ * for the target builds of host_tests/test_*.c only). A count taken around a call includes the
+ * SysTick handler when its interrupt falls inside (some tens of instructions, at most once per
+ * GK_WD_PERIOD_INSNS): a WCET check allows for it.
  */
 #ifndef GK_PORT_WATCHDOG_H
 #define GK_PORT_WATCHDOG_H
