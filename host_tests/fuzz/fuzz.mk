@@ -1,19 +1,28 @@
 # fuzz.mk - libFuzzer targets (clang, ASan + UBSan). Included by the top Makefile.
 #   make fuzz                 build every host_tests/fuzz/fuzz_*.c and run each one for
 #                             FUZZ_RUNS executions or FUZZ_SECONDS seconds, whichever comes first
+#   make fuzz FUZZ_TOTAL_SECONDS=T   the same with the time cap shared: each of the N targets
+#                             gets T/N seconds at most (CI: the stage stays within T however
+#                             many targets there are)
 #   make fuzz-build           only build them (build/fuzz/fuzz_<name>)
 # Seed corpora: host_tests/fuzz/corpus/<name>/ (copied to build/fuzz/corpus/<name>/ before a run,
 # so the committed seeds stay unchanged). Crashes land in build/fuzz/ and fail the run; each one
 # found becomes a regression test.
 FUZZ_CC ?= clang
 FUZZ_RUNS ?= 1000000
+FUZZ_TOTAL_SECONDS ?=
+ifneq ($(FUZZ_TOTAL_SECONDS),)
+FUZZ_SECONDS := $(shell expr $(FUZZ_TOTAL_SECONDS) / $(words $(sort $(wildcard host_tests/fuzz/fuzz_*.c))))
+else
 FUZZ_SECONDS ?= 60
+endif
 # Fixed seed and, for the slower targets, fixed run counts (about what 60 s gives on a loaded
 # 2-core machine), so that a CI run replays exactly a run that passed here: reproducible, not
 # at the mercy of machine speed. FUZZ_SEED=0 picks a random seed for exploratory runs.
 FUZZ_SEED ?= 1
 FUZZ_RUNS_MAP ?= cli_cvg=40000,tfg=150000
-FUZZ_SAN := -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+# The project's sanitizer set (SAN_FLAGS, top Makefile) plus libFuzzer.
+FUZZ_SAN := -fsanitize=fuzzer $(SAN_FLAGS)
 FUZZ_SRCS := $(sort $(wildcard host_tests/fuzz/fuzz_*.c))
 FUZZ_BINS := $(patsubst host_tests/fuzz/%.c,build/fuzz/%,$(FUZZ_SRCS))
 # port/linux/*.c is compiled into cmd_can_stream.c (#include), so it is not listed again.
@@ -37,7 +46,7 @@ fuzz: fuzz-build
 # does the same in the fast test suite.
 REPLAY_CC ?= gcc
 REPLAY_DIR := build/fuzz-replay
-REPLAY_CFLAGS := -std=c99 -O1 -g -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all \
+REPLAY_CFLAGS := -std=c99 -O1 -g $(SAN_FLAGS) -fsanitize=float-cast-overflow \
   -fno-omit-frame-pointer -D_POSIX_C_SOURCE=200809L -Iinclude -Ilib -Iport/cli -MMD -MP
 REPLAY_OBJS := $(patsubst %.c,$(REPLAY_DIR)/obj/%.o,$(LIB_SRCS) $(FUZZ_CLI_SRCS))
 REPLAY_BINS := $(patsubst host_tests/fuzz/%.c,$(REPLAY_DIR)/%,$(FUZZ_SRCS))

@@ -2,7 +2,8 @@
  * startup.c - minimal Cortex-M startup for the QEMU mps2 boards (AN386: Cortex-M4F,
  * AN500: Cortex-M7). Vector table, reset handler (.data copy, .bss clear, FPU
  * enable through CPACR), fault handlers that report through semihosting and exit
- * with a non-zero status so that a crash can never look like a passing test.
+ * with a non-zero status so that a crash can never look like a passing test. Test images
+ * also link watchdog.c (instruction-count watchdog on SysTick, started before main).
  *
  * Target-only file: not part of libgyrokit.
  */
@@ -27,6 +28,10 @@ void Reset_Handler(void);
 void Default_Handler(void);
 void HardFault_Handler(void);
 void gk_fault_report(const uint32_t *frame, uint32_t exc_return);
+void SysTick_Handler(void) __attribute__((weak, alias("Default_Handler")));
+/* Test images link watchdog.c, which starts the instruction-count watchdog here. */
+void gk_watchdog_start(void) __attribute__((weak));
+void gk_watchdog_start(void) {}
 
 /* newlib/rdimon: opens the semihosting stdin/stdout/stderr handles. */
 extern void initialise_monitor_handles(void);
@@ -68,6 +73,7 @@ void Reset_Handler(void)
     }
 
     initialise_monitor_handles();
+    gk_watchdog_start();
     {
         static char prog[] = "gyrokit-target-test";
         static char *args[] = {prog, (char *)0};
@@ -114,13 +120,12 @@ void gk_fault_report(const uint32_t *frame, uint32_t exc_return)
 
 __attribute__((naked)) void HardFault_Handler(void)
 {
-    __asm__ volatile(
-        "tst lr, #4\n\t"
-        "ite eq\n\t"
-        "mrseq r0, msp\n\t"
-        "mrsne r0, psp\n\t"
-        "mov r1, lr\n\t"
-        "b gk_fault_report\n\t");
+    __asm__ volatile("tst lr, #4\n\t"
+                     "ite eq\n\t"
+                     "mrseq r0, msp\n\t"
+                     "mrsne r0, psp\n\t"
+                     "mov r1, lr\n\t"
+                     "b gk_fault_report\n\t");
 }
 
 void Default_Handler(void)
@@ -134,6 +139,7 @@ void Default_Handler(void)
 typedef void (*gk_vector)(void);
 
 /* 16 system vectors + 32 device interrupts (none is enabled by the tests). */
+/* clang-format off */
 __attribute__((section(".isr_vector"), used)) const gk_vector gk_vector_table[16 + 32] = {
     (gk_vector)(uintptr_t)&__stack_top,
     Reset_Handler,
@@ -147,7 +153,7 @@ __attribute__((section(".isr_vector"), used)) const gk_vector gk_vector_table[16
     Default_Handler,   /* DebugMon */
     0,
     Default_Handler,   /* PendSV */
-    Default_Handler,   /* SysTick */
+    SysTick_Handler,   /* SysTick (watchdog.c in test images) */
     Default_Handler, Default_Handler, Default_Handler, Default_Handler,
     Default_Handler, Default_Handler, Default_Handler, Default_Handler,
     Default_Handler, Default_Handler, Default_Handler, Default_Handler,
@@ -157,3 +163,4 @@ __attribute__((section(".isr_vector"), used)) const gk_vector gk_vector_table[16
     Default_Handler, Default_Handler, Default_Handler, Default_Handler,
     Default_Handler, Default_Handler, Default_Handler, Default_Handler,
 };
+/* clang-format on */
