@@ -185,9 +185,12 @@ test-asan: tests-asan
 
 # ---- the full host test (the README's test command) ----
 $(VENV)/.stamp: tools/requirements.txt tools/pyproject.toml
-	$(PYTHON) -m venv $(VENV)
-	$(VPY) -m pip install --disable-pip-version-check -q -r tools/requirements.txt
+	@echo "== first run: creating the Python environment $(VENV) from tools/requirements.txt" \
+	  "(pinned; downloads about 150 MB, takes a few minutes; needs python3-venv on Debian)"
+	$(PYTHON) -m venv $(VENV) || { echo "python3 -m venv failed: on Debian install python3-venv"; exit 1; }
+	$(VPY) -m pip install --disable-pip-version-check --progress-bar off -r tools/requirements.txt
 	$(VPY) -m pip install --disable-pip-version-check -q --no-deps --no-build-isolation -e tools
+	@echo "== Python environment ready"
 	touch $@
 
 venv: $(VENV)/.stamp
