@@ -11,7 +11,8 @@
  * Its largest root A > (r+1)^2 (solved in trigonometric/hyperbolic form) gives
  *     b = (A + p - q/a)/2 > r  (no cancellation),  c = r^2/b,
  * and the wanted root is the smaller root of x^2 - a x + c:  x = 2c / (a + sqrt(A - 4c)).
- * Two to eight Newton steps on s (1-x^2)(r^2-x^2) - x = 0 (evaluated without cancellation) remove the
+ * Newton steps on s (1-x^2)(r^2-x^2) - x = 0 (at least two, at most eight, stopping after the
+ * second once a step is below one ulp; evaluated without cancellation) remove the
  * rounding of the closed form (measured against a 60-digit bisection: <= 3.5 eps in both real
  * types for d2/d1 in [1.05, 100] and |v| in [1e-9, 0.9999] d1; see tools/docs/tfg-demod.md).
  * For s^2 r^2 (1 + r^2) < eps the series x = s r^2 (relative error < eps) is used instead.
@@ -19,46 +20,82 @@
 #include "gyrokit/tfg.h"
 
 #include "gk_internal.h"
+#include "tfg_int.h"
 
-gk_status gk_tfg_cap_check(const gk_tfg_cap_config *cfg)
+#define GK_MAGIC_TFG_CAP 0x47544643u /* "GTFC" */
+
+gk_status gk_tfg_cap_config_default(gk_tfg_cap_config *cfg)
 {
     if (!cfg) return GK_E_NULL;
-    if (!gk_finite(cfg->eps_as) || !gk_finite(cfg->d1_m) || !gk_finite(cfg->d2_m))
-        return GK_E_INVALID;
-    if (!(cfg->eps_as > GK_R(0.0)) || !(cfg->d1_m > GK_R(0.0)) || !(cfg->d2_m > GK_R(0.0)))
-        return GK_E_RANGE;
-    if (!(cfg->d2_m > cfg->d1_m)) return GK_E_CONFIG;
-    /* ratio limit with a few ulps of slack so that d2 = 100 d1 as typed is accepted */
-    if (cfg->d2_m > (gk_real)GK_TFG_GAP_RATIO_MAX * cfg->d1_m * (GK_R(1.0) + GK_R(4.0) * GK_REAL_EPSILON))
-        return GK_E_CONFIG;
-    /* the gaps must differ: d2 >= GK_TFG_GAP_RATIO_MIN d1, with a few ulps of slack so that
-     * d2 = 1.0001 d1 as typed is accepted */
-    if (cfg->d2_m - cfg->d1_m <
-        ((gk_real)GK_TFG_GAP_RATIO_MIN - GK_R(1.0)) * cfg->d1_m * (GK_R(1.0) - GK_R(1e-3)))
-        return GK_E_CONFIG;
+    cfg->eps_as = GK_R(8.8541878128e-20);
+    cfg->d1_m = GK_R(1e-6);
+    cfg->d2_m = GK_R(2e-6);
     return GK_OK;
 }
 
-gk_status gk_tfg_cap_forward(const gk_tfg_cap_config *cfg, gk_real v_m, gk_real *dc_f)
+gk_status gk_tfg_cap_init(gk_tfg_cap *c, const gk_tfg_cap_config *cfg)
 {
-    gk_status st;
-    gk_real v2, a, c, den;
-    if (!dc_f) return GK_E_NULL;
-    st = gk_tfg_cap_check(cfg);
-    if (st != GK_OK) return st;
-    if (!gk_finite(v_m)) return GK_E_INVALID;
-    if (!(GK_FABS(v_m) < cfg->d1_m)) return GK_E_RANGE;
-    v2 = v_m * v_m;
-    a = cfg->d1_m * cfg->d1_m;
-    c = cfg->d2_m * cfg->d2_m;
+    gk_real e, d1, d2, fwd_k, inv_q, rm1, gain, r;
+    if (!c || !cfg) return GK_E_NULL;
+    if (gki_tfg_overlap(c, sizeof *c, cfg, sizeof *cfg)) return GK_E_ALIAS;
+    e = cfg->eps_as;
+    d1 = cfg->d1_m;
+    d2 = cfg->d2_m;
+    if (!gk_finite(e) || !gk_finite(d1) || !gk_finite(d2)) return GK_E_CONFIG;
+    if (!(e > GK_R(0.0)) || !(d1 > GK_R(0.0)) || !(d2 > d1)) return GK_E_CONFIG;
+    /* ratio limit with a few ulps of slack so that d2 = 100 d1 as typed is accepted */
+    if (d2 > (gk_real)GK_TFG_GAP_RATIO_MAX * d1 * (GK_R(1.0) + GK_R(4.0) * GK_REAL_EPSILON))
+        return GK_E_CONFIG;
+    /* the gaps must differ: d2 >= GK_TFG_GAP_RATIO_MIN d1, with a few ulps of slack so that
+     * d2 = 1.0001 d1 as typed is accepted */
+    if (d2 - d1 < ((gk_real)GK_TFG_GAP_RATIO_MIN - GK_R(1.0)) * d1 * (GK_R(1.0) - GK_R(1e-3)))
+        return GK_E_CONFIG;
     /* 1/(a-v2) - 1/(c-v2) = (c - a)/((a - v2)(c - v2)), with c - a formed as
      * (d2 - d1)(d2 + d1): d2 - d1 is exact for d2 <= 2 d1 (Sterbenz), whereas d2^2 - d1^2
      * loses eps/((d2-d1)/d1) relative when the gaps nearly agree (found by fuzz_tfg:
      * d2/d1 = 1 + 1.3e-11 gave a 7e-7 relative error) */
-    den = (a - v2) * (c - v2);
-    *dc_f = GK_R(4.0) * cfg->eps_as * v_m *
-            (((cfg->d2_m - cfg->d1_m) * (cfg->d2_m + cfg->d1_m)) / den);
-    if (!gk_finite(*dc_f)) return GK_E_OVERFLOW;
+    fwd_k = GK_R(4.0) * e * ((d2 - d1) * (d2 + d1));
+    rm1 = (d2 - d1) / d1;
+    /* s = dC d1 / (4 e (r^2 - 1)), r^2 - 1 = (d2 - d1)(d2 + d1)/d1^2 */
+    inv_q = (d1 / (d2 - d1)) * (d1 / (d2 + d1));
+    inv_q = d1 * inv_q / (GK_R(4.0) * e);
+    /* 4 e (1/d1^2 - 1/d2^2) = 4 e (1 - (d1/d2)^2) / d1^2 */
+    r = d1 / d2;
+    gain = GK_R(4.0) * e * ((GK_R(1.0) - r * r) / (d1 * d1));
+    if (!gk_finite(fwd_k) || !gk_finite(inv_q) || !gk_finite(gain) || !(inv_q > GK_R(0.0)) ||
+        !(gain > GK_R(0.0)))
+        return GK_E_CONFIG;
+    c->magic = GK_MAGIC_TFG_CAP;
+    c->pad_ = 0u;
+    c->d1_m = d1;
+    c->d2_m = d2;
+    c->fwd_k = fwd_k;
+    c->inv_q = inv_q;
+    c->rm1 = rm1;
+    c->gain = gain;
+    return GK_OK;
+}
+
+static int cap_valid(const gk_tfg_cap *c) { return c->magic == GK_MAGIC_TFG_CAP; }
+
+gk_status gk_tfg_cap_reset(gk_tfg_cap *c)
+{
+    if (!c) return GK_E_NULL;
+    if (!cap_valid(c)) return GK_E_NOT_INIT;
+    return GK_OK;
+}
+
+gk_status gk_tfg_cap_forward(const gk_tfg_cap *c, gk_real v_m, gk_real *dc_f)
+{
+    gk_real v2, out;
+    if (!c || !dc_f) return GK_E_NULL;
+    if (!cap_valid(c)) return GK_E_NOT_INIT;
+    if (!gk_finite(v_m)) return GK_E_INVALID;
+    if (!(GK_FABS(v_m) < c->d1_m)) return GK_E_RANGE;
+    v2 = v_m * v_m;
+    out = c->fwd_k * v_m / ((c->d1_m * c->d1_m - v2) * (c->d2_m * c->d2_m - v2));
+    if (!gk_finite(out)) return GK_E_OVERFLOW;
+    *dc_f = out;
     return GK_OK;
 }
 
@@ -117,55 +154,41 @@ static gk_real solve_unit(gk_real s, gk_real rm1)
     return x;
 }
 
-gk_status gk_tfg_cap_invert(const gk_tfg_cap_config *cfg, gk_real dc_f, gk_real *v_m)
+/* The inverse for a validated instance and a finite readout. */
+static gk_real invert(const gk_tfg_cap *c, gk_real dc_f)
 {
-    gk_status st;
-    gk_real d1, d2, rm1, q, s, x;
-    if (!v_m) return GK_E_NULL;
-    st = gk_tfg_cap_check(cfg);
-    if (st != GK_OK) return st;
-    if (!gk_finite(dc_f)) return GK_E_INVALID;
-    d1 = cfg->d1_m;
-    d2 = cfg->d2_m;
-    rm1 = (d2 - d1) / d1;
-    /* s = dC d1 / (4 e (r^2 - 1)), r^2 - 1 = (d2 - d1)(d2 + d1)/d1^2 */
-    q = (d1 / (d2 - d1)) * (d1 / (d2 + d1));
-    q = d1 * q / (GK_R(4.0) * cfg->eps_as);
-    if (!gk_finite(q)) return GK_E_OVERFLOW;
-    s = dc_f * q;
+    const gk_real s = dc_f * c->inv_q;
     /* |s| overflowing means |v| is d1 to within the resolution of the real type */
-    x = gk_finite(s) ? solve_unit(GK_FABS(s), rm1) : GK_R(1.0) - GK_REAL_EPSILON * GK_R(0.5);
-    *v_m = (s < GK_R(0.0) ? -x : x) * cfg->d1_m;
-    return GK_OK;
+    const gk_real x =
+        gk_finite(s) ? solve_unit(GK_FABS(s), c->rm1) : GK_R(1.0) - GK_REAL_EPSILON * GK_R(0.5);
+    return (s < GK_R(0.0) ? -x : x) * c->d1_m;
 }
 
-gk_status gk_tfg_cap_gain(const gk_tfg_cap_config *cfg, gk_real *g_f_per_m)
+gk_status gk_tfg_cap_invert(const gk_tfg_cap *c, gk_real dc_f, gk_real *v_m)
 {
-    gk_status st;
-    gk_real r;
-    if (!g_f_per_m) return GK_E_NULL;
-    st = gk_tfg_cap_check(cfg);
-    if (st != GK_OK) return st;
-    r = cfg->d1_m / cfg->d2_m;
-    /* 4 e (1/d1^2 - 1/d2^2) = 4 e (1 - (d1/d2)^2) / d1^2 */
-    *g_f_per_m = GK_R(4.0) * cfg->eps_as * ((GK_R(1.0) - r * r) / (cfg->d1_m * cfg->d1_m));
-    if (!gk_finite(*g_f_per_m)) return GK_E_OVERFLOW;
+    if (!c || !v_m) return GK_E_NULL;
+    if (!cap_valid(c)) return GK_E_NOT_INIT;
+    if (!gk_finite(dc_f)) return GK_E_INVALID;
+    *v_m = invert(c, dc_f);
     return GK_OK;
 }
 
-gk_status gk_tfg_cap_linearize(const gk_tfg_cap_config *cfg, gk_real dcl_f, gk_real dcr_f,
+gk_status gk_tfg_cap_gain(const gk_tfg_cap *c, gk_real *g_f_per_m)
+{
+    if (!c || !g_f_per_m) return GK_E_NULL;
+    if (!cap_valid(c)) return GK_E_NOT_INIT;
+    *g_f_per_m = c->gain;
+    return GK_OK;
+}
+
+gk_status gk_tfg_cap_linearize(const gk_tfg_cap *c, gk_real dcl_f, gk_real dcr_f,
                                gk_real *c_lin_f)
 {
-    gk_status st;
-    gk_real vl, vr, g, out;
-    if (!c_lin_f) return GK_E_NULL;
-    st = gk_tfg_cap_invert(cfg, dcl_f, &vl);
-    if (st != GK_OK) return st;
-    st = gk_tfg_cap_invert(cfg, dcr_f, &vr);
-    if (st != GK_OK) return st;
-    st = gk_tfg_cap_gain(cfg, &g);
-    if (st != GK_OK) return st;
-    out = g * (vl - vr);
+    gk_real out;
+    if (!c || !c_lin_f) return GK_E_NULL;
+    if (!cap_valid(c)) return GK_E_NOT_INIT;
+    if (!gk_finite(dcl_f) || !gk_finite(dcr_f)) return GK_E_INVALID;
+    out = c->gain * (invert(c, dcl_f) - invert(c, dcr_f));
     if (!gk_finite(out)) return GK_E_OVERFLOW;
     *c_lin_f = out;
     return GK_OK;

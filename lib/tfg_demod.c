@@ -9,14 +9,19 @@
 #include "gyrokit/tfg.h"
 
 #include "gk_internal.h"
+#include "tfg_int.h"
 
 #ifdef GK_REAL_FLOAT
-#define TFG_FREXP(x, e) frexpf((x), (e))
 #define TFG_MANT_BITS 24
 #else
-#define TFG_FREXP(x, e) frexp((x), (e))
 #define TFG_MANT_BITS 53
 #endif
+
+#define TFG_NSEC_MAX ((GK_TFG_MAX_ORDER + 1) / 2)
+/* outputs evaluated one by one (or grid points) by the settling search */
+#define TFG_SETTLE_SCAN 4096u
+/* grid points between two closed-form re-seeds of the settling recursion */
+#define TFG_SETTLE_RESEED 64u
 
 #define TFG_TWO64 GK_R(18446744073709551616.0)
 #define TFG_TWO32 GK_R(4294967296.0)
@@ -35,8 +40,8 @@ static gk_real turns_signed(uint64_t u)
 static uint64_t phase_increment(gk_real f0, gk_real fs)
 {
     int e0 = 0, es = 0, k, nbits;
-    gk_real m0 = TFG_FREXP(f0, &e0);
-    gk_real ms = TFG_FREXP(fs, &es);
+    gk_real m0 = GK_FREXP(f0, &e0);
+    gk_real ms = GK_FREXP(fs, &es);
     uint64_t M0 = (uint64_t)GK_LDEXP(m0, TFG_MANT_BITS);
     uint64_t Ms = (uint64_t)GK_LDEXP(ms, TFG_MANT_BITS);
     uint64_t q, rem;
@@ -74,12 +79,27 @@ static uint64_t phase_offset(gk_real phi)
     return ((uint64_t)h << 32) | (uint64_t)l;
 }
 
-/* Boxcar (integrate-and-dump) magnitude at frac = frac(f D/fs) folded, and f/fs. */
-static gk_real box_mag(gk_real frac_u, gk_real f_over_fs, uint32_t D)
+/* sin(x)/x, by its series where x is so small that sin(x) and x round alike (and where x is
+ * subnormal, so that the ratio of two tiny quotients does not carry their rounding). */
+static gk_real sinc(gk_real x)
+{
+    if (GK_FABS(x) < GK_R(1e-3)) {
+        const gk_real x2 = x * x;
+        return GK_R(1.0) - x2 / GK_R(6.0) * (GK_R(1.0) - x2 / GK_R(20.0));
+    }
+    return GK_SIN(x) / x;
+}
+
+/* Boxcar (integrate-and-dump) magnitude |sin(pi f D/fs) / (D sin(pi f/fs))| at frac_u =
+ * frac(f D/fs) folded to [0, 0.5], and r = f/fs in [0, 0.5]. Below the first null (r D <=
+ * 0.5, no folding) it is formed as sinc(pi r D)/sinc(pi r): no quotient of two tiny numbers
+ * (at subnormal f/fs the plain form loses most of its digits). */
+static gk_real box_mag(gk_real frac_u, gk_real r, uint32_t D)
 {
     gk_real den;
     if (D == 1u) return GK_R(1.0);
-    den = (gk_real)D * GK_SIN(GK_PI * f_over_fs);
+    if (r * (gk_real)D <= GK_R(0.5)) return sinc(GK_PI * r * (gk_real)D) / sinc(GK_PI * r);
+    den = (gk_real)D * GK_SIN(GK_PI * r);
     if (den == GK_R(0.0)) return GK_R(1.0);
     return GK_FABS(GK_SIN(GK_PI * frac_u)) / GK_FABS(den);
 }
@@ -152,6 +172,141 @@ static void design(gk_tfg_demod *d, int n, gk_real g)
     d->nsec = (uint8_t)ns;
 }
 
+/* Settling search (see tfg.h). One pole per conjugate pair (imaginary part >= 0), its
+ * residue times its multiplicity, log of the z-plane pole. */
+typedef struct tfg_settle {
+    gk_real lr[TFG_NSEC_MAX], li[TFG_NSEC_MAX]; /* log p_i */
+    gk_real rr[TFG_NSEC_MAX], ri[TFG_NSEC_MAX]; /* m_i R_i */
+    int np;
+} tfg_settle;
+
+/* y[k] - 1 = sum_i Re(m_i R_i exp(k log p_i)) in closed form. */
+static gk_real settle_err(const tfg_settle *t, gk_real k)
+{
+    gk_real e = GK_R(0.0);
+    int i;
+    for (i = 0; i < t->np; i++) {
+        const gk_real m = GK_EXP(k * t->lr[i]), a = k * t->li[i];
+        e += m * (t->rr[i] * GK_COS(a) - t->ri[i] * GK_SIN(a));
+    }
+    return e;
+}
+
+/* Number of outputs K after which the designed step response stays within tol of 1 (see
+ * tfg.h). Returns 0 when the search bound exceeds GK_TFG_SETTLE_MAX (or is not finite). */
+static int settle_count(gk_real g, int n, gk_real tol, uint32_t *k_out)
+{
+    gk_real ar[GK_TFG_ORDER_MAX], ai[GK_TFG_ORDER_MAX];
+    gk_real wr[TFG_NSEC_MAX], wi[TFG_NSEC_MAX], qr[TFG_NSEC_MAX], qi[TFG_NSEC_MAX];
+    gk_real env = GK_R(0.0), lam = -GK_REAL_MAX, kup_r;
+    tfg_settle t;
+    uint32_t kup, stride, npts, m, last = 0u;
+    int i, j, found = 0, na = 0;
+    /* normalised analog Butterworth poles: -sin(th) +- j cos(th), th = (2k-1) pi/(2n) */
+    for (i = 1; i <= n / 2; i++) {
+        const gk_real th = (gk_real)(2 * i - 1) * GK_PI / (gk_real)(2 * n);
+        ar[na] = -GK_SIN(th);
+        ai[na++] = GK_COS(th);
+        ar[na] = -GK_SIN(th);
+        ai[na++] = -GK_COS(th);
+    }
+    if (n % 2) {
+        ar[na] = GK_R(-1.0);
+        ai[na++] = GK_R(0.0);
+    }
+    t.np = 0;
+    for (i = 0; i < na; i++) {
+        gk_real pr, pim, nr, den, mult, x1, x2;
+        if (ai[i] < GK_R(0.0)) continue; /* the conjugate of the previous pole */
+        /* P = s (1 - g s) prod_{j != i} (s - s_j) */
+        pr = ar[i] * (GK_R(1.0) - g * ar[i]) + g * ai[i] * ai[i];
+        pim = ai[i] * (GK_R(1.0) - g * ar[i]) - g * ar[i] * ai[i];
+        for (j = 0; j < na; j++) {
+            gk_real dr, di;
+            if (j == i) continue;
+            dr = ar[i] - ar[j];
+            di = ai[i] - ai[j];
+            nr = pr * dr - pim * di;
+            pim = pr * di + pim * dr;
+            pr = nr;
+        }
+        den = pr * pr + pim * pim;
+        if (!(den > GK_R(0.0)) || !gk_finite(den)) return 0;
+        mult = ai[i] > GK_R(0.0) ? GK_R(2.0) : GK_R(1.0);
+        t.rr[t.np] = mult * pr / den;
+        t.ri[t.np] = -mult * pim / den;
+        /* log p = log(1 + g s) - log(1 - g s) */
+        x1 = GK_R(2.0) * g * ar[i] + g * g * (ar[i] * ar[i] + ai[i] * ai[i]);
+        x2 = GK_R(-2.0) * g * ar[i] + g * g * (ar[i] * ar[i] + ai[i] * ai[i]);
+        t.lr[t.np] = x1 > GK_R(-1.0) ? GK_R(0.5) * (GK_LOG1P(x1) - GK_LOG1P(x2)) : GK_R(-80.0);
+        t.li[t.np] = GK_ATAN2(g * ai[i], GK_R(1.0) + g * ar[i]) +
+                     GK_ATAN2(g * ai[i], GK_R(1.0) - g * ar[i]);
+        if (!gk_finite(t.rr[t.np]) || !gk_finite(t.ri[t.np]) || !(t.lr[t.np] < GK_R(0.0)))
+            return 0;
+        env += GK_HYPOT(t.rr[t.np], t.ri[t.np]);
+        if (t.lr[t.np] > lam) lam = t.lr[t.np];
+        t.np++;
+    }
+    /* |y[k] - 1| <= env exp(k lam) <= tol for k >= kup */
+    if (env <= tol) {
+        *k_out = 0u;
+        return 1;
+    }
+    kup_r = GK_CEIL(GK_LOG(env / tol) / -lam);
+    if (!(kup_r <= (gk_real)GK_TFG_SETTLE_MAX)) return 0;
+    kup = (uint32_t)kup_r;
+    if (kup < 1u) kup = 1u;
+    stride = kup <= TFG_SETTLE_SCAN ? 1u : (kup + TFG_SETTLE_SCAN - 1u) / TFG_SETTLE_SCAN;
+    npts = (kup + stride - 1u) / stride; /* grid points 0, stride, .. below kup */
+    for (i = 0; i < t.np; i++) {
+        const gk_real ms = GK_EXP((gk_real)stride * t.lr[i]), as = (gk_real)stride * t.li[i];
+        qr[i] = ms * GK_COS(as);
+        qi[i] = ms * GK_SIN(as);
+    }
+    for (m = 0u; m < npts; m++) {
+        gk_real e = GK_R(0.0);
+        if (m % TFG_SETTLE_RESEED == 0u) {
+            const gk_real k = (gk_real)m * (gk_real)stride;
+            for (i = 0; i < t.np; i++) {
+                const gk_real mg = GK_EXP(k * t.lr[i]), a = k * t.li[i];
+                wr[i] = mg * GK_COS(a);
+                wi[i] = mg * GK_SIN(a);
+            }
+        }
+        for (i = 0; i < t.np; i++) {
+            const gk_real nr = wr[i] * qr[i] - wi[i] * qi[i];
+            e += t.rr[i] * wr[i] - t.ri[i] * wi[i];
+            wi[i] = wr[i] * qi[i] + wi[i] * qr[i];
+            wr[i] = nr;
+        }
+        if (GK_FABS(e) > tol) {
+            last = m;
+            found = 1;
+        }
+    }
+    if (!found) {
+        *k_out = 0u;
+        return 1;
+    }
+    if (stride == 1u) {
+        *k_out = last + 1u;
+        return 1;
+    }
+    {
+        /* |e| > tol at lo, <= tol at hi (hi = kup is within the envelope bound) */
+        uint32_t lo = last * stride, hi = lo + stride < kup ? lo + stride : kup;
+        while (hi - lo > 1u) {
+            const uint32_t mid = lo + (hi - lo) / 2u;
+            if (GK_FABS(settle_err(&t, (gk_real)mid)) > tol)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        *k_out = hi;
+    }
+    return 1;
+}
+
 static void clear_state(gk_tfg_demod *d)
 {
     int k;
@@ -162,6 +317,7 @@ static void clear_state(gk_tfg_demod *d)
     d->acc_q = GK_R(0.0);
     d->blk_left = d->decim;
     d->seg_off = 0u;
+    d->n_done = 0u;
     phasor_at(d, next_flush(d), &d->pr, &d->pi);
     for (k = 0; k < (int)d->nsec; k++) {
         d->sec[k].s1[0] = d->sec[k].s1[1] = GK_R(0.0);
@@ -179,6 +335,7 @@ gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg)
     cfg->order = GK_TFG_ORDER_DEFAULT;
     cfg->decim = 1u;
     cfg->scale = GK_R(1.0);
+    cfg->settle_tol = (gk_real)GK_TFG_SETTLE_TOL_DEFAULT;
     return GK_OK;
 }
 
@@ -186,30 +343,34 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
 {
     gk_real fout, g, gain;
     uint64_t inc;
-    uint32_t D;
+    uint32_t D, nset = 0u;
     if (!d || !cfg) return GK_E_NULL;
+    if (gki_tfg_overlap(d, sizeof *d, cfg, sizeof *cfg)) return GK_E_ALIAS;
     if (!gk_finite(cfg->fs_hz) || !gk_finite(cfg->f0_hz) || !gk_finite(cfg->phase_rad) ||
-        !gk_finite(cfg->cutoff_hz) || !gk_finite(cfg->scale))
-        return GK_E_INVALID;
+        !gk_finite(cfg->cutoff_hz) || !gk_finite(cfg->scale) || !gk_finite(cfg->settle_tol))
+        return GK_E_CONFIG;
     if (!(cfg->fs_hz > GK_R(0.0)) || !(cfg->f0_hz > GK_R(0.0)) ||
         !(cfg->f0_hz < GK_R(0.5) * cfg->fs_hz) || !(cfg->cutoff_hz > GK_R(0.0)))
-        return GK_E_RANGE;
-    if (cfg->order < GK_TFG_ORDER_MIN || cfg->order > GK_TFG_ORDER_MAX) return GK_E_RANGE;
-    if (cfg->decim < 1u || cfg->decim > GK_TFG_DECIM_MAX) return GK_E_RANGE;
-    if (cfg->scale == GK_R(0.0)) return GK_E_RANGE;
-    if (cfg->order > GK_TFG_MAX_ORDER) return GK_E_CONFIG; /* not compiled in */
+        return GK_E_CONFIG;
+    if (cfg->order < GK_TFG_ORDER_MIN || cfg->order > GK_TFG_MAX_ORDER) return GK_E_CONFIG;
+    if (cfg->decim < 1u || cfg->decim > GK_TFG_DECIM_MAX) return GK_E_CONFIG;
+    if (cfg->scale == GK_R(0.0)) return GK_E_CONFIG;
+    if (!(cfg->settle_tol > GK_R(0.0)) || !(cfg->settle_tol <= (gk_real)GK_TFG_SETTLE_TOL_MAX))
+        return GK_E_CONFIG;
     D = cfg->decim;
     fout = cfg->fs_hz / (gk_real)D;
     if (!(cfg->cutoff_hz < cfg->f0_hz)) return GK_E_CONFIG;
     inc = phase_increment(cfg->f0_hz, cfg->fs_hz);
-    if (inc == 0u) return GK_E_RANGE;
+    if (inc == 0u) return GK_E_CONFIG;
     /* The image band 2 f0 +- cutoff must lie below the output Nyquist frequency, where the
      * designed response never exceeds the analog Butterworth promise. Above it, the image of
      * in-band content would fold back into the passband (it then meets only the boxcar). */
     if (!(GK_R(2.0) * cfg->f0_hz + cfg->cutoff_hz < GK_R(0.5) * fout)) return GK_E_CONFIG;
     g = corner_gain(cfg->fs_hz, cfg->cutoff_hz, D, cfg->order);
     gain = GK_R(2.0) * cfg->scale / (gk_real)D;
-    if (!gk_finite(g) || !(g > GK_R(0.0)) || !gk_finite(gain)) return GK_E_NUMERIC;
+    if (!gk_finite(g) || !(g > GK_R(0.0)) || !gk_finite(gain) || !(gain != GK_R(0.0)))
+        return GK_E_CONFIG;
+    if (!settle_count(g, cfg->order, cfg->settle_tol, &nset)) return GK_E_CONFIG;
 
     /* everything validated: build the instance in place */
     d->magic = GK_MAGIC_TFG;
@@ -217,6 +378,7 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     d->decim = D;
     d->order = (uint8_t)cfg->order;
     d->pad_ = 0u;
+    d->settle_n = nset;
     d->inc = inc;
     d->ph0 = phase_offset(cfg->phase_rad);
     d->cr = GK_COS(GK_TWO_PI * turns_signed(inc));
@@ -243,18 +405,38 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
 
 static int valid(const gk_tfg_demod *d) { return d->magic == GK_MAGIC_TFG; }
 
+/* valid() plus what processing divides by and indexes with, as init left it. */
+static int intact(const gk_tfg_demod *d)
+{
+    const uint32_t D = d->decim;
+    if (!valid(d) || D < 1u || D > GK_TFG_DECIM_MAX) return 0;
+    if (d->blk_left < 1u || d->blk_left > D || d->seg_off >= d->seg_len) return 0;
+    if (d->nsec > TFG_NSEC_MAX || d->nsec2 > d->nsec || d->n_done > d->settle_n) return 0;
+    if (D <= GK_TFG_NCO_RESEED)
+        return d->seg_len == D * (GK_TFG_NCO_RESEED / D) && d->seg_off % D == D - d->blk_left;
+    return d->seg_len == GK_TFG_NCO_RESEED;
+}
+
 gk_status gk_tfg_demod_reset(gk_tfg_demod *d)
 {
     if (!d) return GK_E_NULL;
-    if (!valid(d)) return GK_E_NOT_INIT;
+    if (!intact(d)) return GK_E_NOT_INIT;
     clear_state(d);
+    return GK_OK;
+}
+
+gk_status gk_tfg_demod_settling(const gk_tfg_demod *d, uint32_t *n_outputs)
+{
+    if (!d || !n_outputs) return GK_E_NULL;
+    if (!valid(d)) return GK_E_NOT_INIT;
+    *n_outputs = d->settle_n;
     return GK_OK;
 }
 
 gk_status gk_tfg_demod_output_rate(const gk_tfg_demod *d, gk_real *fout_hz)
 {
     if (!d || !fout_hz) return GK_E_NULL;
-    if (!valid(d)) return GK_E_NOT_INIT;
+    if (!valid(d) || d->decim < 1u) return GK_E_NOT_INIT;
     *fout_hz = d->fs_hz / (gk_real)d->decim;
     return GK_OK;
 }
@@ -263,7 +445,9 @@ gk_status gk_tfg_demod_response(const gk_tfg_demod *d, gk_real f_hz, gk_real *ma
 {
     gk_real u, l;
     if (!d || !mag) return GK_E_NULL;
-    if (!valid(d)) return GK_E_NOT_INIT;
+    if (!valid(d) || d->decim < 1u || d->order < GK_TFG_ORDER_MIN ||
+        d->order > GK_TFG_MAX_ORDER || !(d->fs_hz > GK_R(0.0)))
+        return GK_E_NOT_INIT;
     if (!gk_finite(f_hz)) return GK_E_INVALID;
     if (f_hz < GK_R(0.0) || f_hz > GK_R(0.5) * d->fs_hz) return GK_E_RANGE;
     u = f_hz * (gk_real)d->decim / d->fs_hz;
@@ -558,26 +742,57 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
     return st;
 }
 
-gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n, gk_real *rate,
-                               gk_real *quad, size_t cap, size_t *n_out, size_t *n_used)
+/* Outputs this call would complete, for the buffer and alias checks. */
+static size_t outputs_due(const gk_tfg_demod *d, size_t n)
 {
-    if (!d || !n_out || (!x && n > 0u)) return GK_E_NULL;
-    if (!valid(d)) return GK_E_NOT_INIT;
-    return run(d, x, NULL, NULL, n, rate, quad, cap, n_out, n_used);
+    return (n >= d->blk_left) ? 1u + (n - d->blk_left) / d->decim : 0u;
+}
+
+/* Bytes of `cnt` reals, saturated. */
+static size_t real_bytes(size_t cnt)
+{
+    return cnt > (size_t)-1 / sizeof(gk_real) ? (size_t)-1 : cnt * sizeof(gk_real);
+}
+
+/* Common entry of the block calls: checks, run, settling bookkeeping. */
+static gk_status process(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
+                         const gk_real *rq, size_t n, gk_tfg_demod_out *out)
+{
+    size_t due, nout = 0, used = 0, unsettled;
+    gk_status st;
+    if (!intact(d)) return GK_E_NOT_INIT;
+    due = outputs_due(d, n);
+    if (gki_tfg_overlap(d, sizeof *d, out, sizeof *out) ||
+        (out->rate && gki_tfg_overlap(d, sizeof *d, out->rate, real_bytes(due))) ||
+        (out->quad && gki_tfg_overlap(d, sizeof *d, out->quad, real_bytes(due))))
+        return GK_E_ALIAS;
+    out->n_out = 0;
+    out->n_used = 0;
+    out->settled_from = 0;
+    if (n == 0u) return GK_OK;
+    st = run(d, x, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used);
+    unsettled = d->settle_n - d->n_done;
+    if (unsettled > nout) unsettled = nout;
+    d->n_done += (uint32_t)unsettled;
+    out->n_out = nout;
+    out->n_used = used;
+    out->settled_from = unsettled;
+    if (st == GK_OK && unsettled > 0u) st = GK_W_NOT_SETTLED;
+    return st;
+}
+
+gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n,
+                               gk_tfg_demod_out *out)
+{
+    if (!d || !out || (!x && n > 0u)) return GK_E_NULL;
+    return process(d, x, NULL, NULL, n, out);
 }
 
 gk_status gk_tfg_demod_process_ext(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
-                                   const gk_real *rq, size_t n, gk_real *rate, gk_real *quad,
-                                   size_t cap, size_t *n_out, size_t *n_used)
+                                   const gk_real *rq, size_t n, gk_tfg_demod_out *out)
 {
-    if (!d || !n_out || ((!x || !ri) && n > 0u)) return GK_E_NULL;
-    if (!valid(d)) return GK_E_NOT_INIT;
-    if (n == 0u) {
-        *n_out = 0;
-        if (n_used) *n_used = 0;
-        return GK_OK;
-    }
-    return run(d, x, ri, rq, n, rate, quad, cap, n_out, n_used);
+    if (!d || !out || ((!x || !ri) && n > 0u)) return GK_E_NULL;
+    return process(d, x, ri, rq, n, out);
 }
 
 gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
@@ -604,11 +819,16 @@ gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real
         }
         /* the sum overflows: run() reports it with the state kept */
     }
+    if (!intact(d)) return GK_E_NOT_INIT;
     st = run(d, &x, NULL, NULL, 1u, &r, &q, 1u, &no, NULL);
     if (st == GK_OK && no == 1u) {
         *rate = r;
         *quad = q;
         *ready = 1;
+        if (d->n_done < d->settle_n) {
+            d->n_done++;
+            st = GK_W_NOT_SETTLED;
+        }
     }
     return st;
 }

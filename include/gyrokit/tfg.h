@@ -41,20 +41,38 @@
  * outputs by a. Without r_q the quadrature output is NaN. The NCO keeps running (so the
  * internal and external modes can be mixed call by call without a phase jump).
  *
- * Validation (init): see gk_tfg_demod_init().
+ * Call order: gk_tfg_demod_config_default(), set fs_hz, f0_hz (and any other field),
+ * gk_tfg_demod_init() (validates everything: GK_E_CONFIG), then any sequence of
+ * gk_tfg_demod_process(), gk_tfg_demod_process_ext() and gk_tfg_demod_sample();
+ * gk_tfg_demod_reset() restarts at n = 0. Instances are independent (no shared state).
  *
- * Non-finite input samples: processing stops at the first non-finite sample; the samples
- * before it are consumed normally (their outputs are valid and counted in *n_out), the bad
- * sample is NOT consumed, *n_used is its index and GK_E_INVALID is returned. The state is
- * exactly as if the block had ended just before the bad sample, so the caller can drop or
- * replace the sample and continue (no re-initialisation needed).
+ * Settling: the first K outputs after init/reset are flagged GK_W_NOT_SETTLED, K from
+ * gk_tfg_demod_settling(). K is computed at init from the designed filter: a unit step
+ * entering the mixer output at input sample 0 (i.e. a carrier of constant amplitude present
+ * from init on) gives the boxcar output 1 at every output and the Butterworth step response
+ * y[k] = 1 + sum_i R_i p_i^k (p_i the bilinear-transformed poles s_i of the normalised
+ * analog Butterworth, R_i = 1/(s_i (1 - g s_i) prod_{j != i} (s_i - s_j))); K is the smallest
+ * index with |y[k] - 1| <= settle_tol for every k >= K. The envelope sum |R_i| |p_i|^k bounds
+ * the search; up to 4096 outputs it is scanned output by output, beyond that on 4096 evenly
+ * spaced outputs and the last crossing refined by bisection (exact unless |y - 1| crosses
+ * settle_tol twice within one grid step, i.e. in less than 1/4096 of the settling time).
+ * Block calls report the first settled output of the call in out->settled_from.
+ *
+ * Corruption: the process calls re-check what they divide by and index with (decim, the
+ * block and segment counters, the section counts) and return GK_E_NOT_INIT when a field no
+ * longer passes init's checks.
  *
  * Capacitance linearisation (gk_tfg_cap_*)
  * ----------------------------------------
  * Eqs. (A1)-(A2) of Fang et al. (2018): dC = 4*eps_as*v*(1/(d1^2 - v^2) - 1/(d2^2 - v^2))
  * with 0 < d1 < d2 the two initial gaps and eps_as = permittivity x overlap area of one
- * capacitor group (F*m). gk_tfg_cap_invert() returns the unique v in (-d1, d1) in closed form
- * (quartic solved by a resolvent cubic, one Newton polish); gk_tfg_cap_linearize() inverts both
+ * capacitor group (F*m). Call order: gk_tfg_cap_config_default(), override, gk_tfg_cap_init()
+ * (validates once: GK_E_CONFIG; derives the constants), then forward/invert/gain/linearize on
+ * the const instance (they check only the instance's magic, never the configuration again).
+ * gk_tfg_cap_invert() returns the unique v in (-d1, d1): closed form (quartic solved by a
+ * resolvent cubic), then Newton steps that remove its rounding: at least two, at most eight,
+ * stopping after the second once a step is below one ulp (more than two only for d2 close to
+ * d1 with |v| near d1, where the closed form cancels); gk_tfg_cap_linearize() inverts both
  * gyros and returns G*(v_L - v_R), G = 4*eps_as*(1/d1^2 - 1/d2^2): the differential capacitance
  * a perfectly linear sensor of the same small-signal gain would give (no cubic term, eq. 10).
  */
@@ -101,15 +119,24 @@ extern "C" {
  * degenerates and the quartic root near the electrode was lost. */
 #define GK_TFG_GAP_RATIO_MIN 1.0001
 
+/** Default settling tolerance of gk_tfg_demod_config.settle_tol (relative to the step). */
+#define GK_TFG_SETTLE_TOL_DEFAULT 1e-3
+/** Largest settling tolerance accepted. */
+#define GK_TFG_SETTLE_TOL_MAX 0.5
+/** Settling counts above this are refused by init (GK_E_CONFIG). */
+#define GK_TFG_SETTLE_MAX 4000000000u
+
 /** Demodulator configuration. Fill with gk_tfg_demod_config_default() and override. */
 typedef struct gk_tfg_demod_config {
-    gk_real fs_hz;     /**< input sample rate (Hz), > 0 */
-    gk_real f0_hz;     /**< operating (reference) frequency (Hz), 0 < f0 < fs/2 */
-    gk_real phase_rad; /**< reference phase phi (rad), finite */
-    gk_real cutoff_hz; /**< low-pass -3 dB corner (Hz); default 100 */
-    int order;         /**< Butterworth order 1..8; default 4 */
-    uint32_t decim;    /**< decimation factor D >= 1; default 1 */
-    gk_real scale;     /**< output scale factor (output units per input unit), finite, != 0 */
+    gk_real fs_hz;      /**< input sample rate (Hz), > 0 */
+    gk_real f0_hz;      /**< operating (reference) frequency (Hz), 0 < f0 < fs/2 */
+    gk_real phase_rad;  /**< reference phase phi (rad), finite */
+    gk_real cutoff_hz;  /**< low-pass -3 dB corner (Hz), 0 < cutoff < f0; default 100 */
+    int order;          /**< Butterworth order 1..GK_TFG_MAX_ORDER; default 4 */
+    uint32_t decim;     /**< decimation factor D, 1..GK_TFG_DECIM_MAX; default 1 */
+    gk_real scale;      /**< output scale factor (output units per input unit), finite, != 0 */
+    gk_real settle_tol; /**< settling tolerance (relative, dimensionless) in
+                             (0, GK_TFG_SETTLE_TOL_MAX]; default GK_TFG_SETTLE_TOL_DEFAULT */
 } gk_tfg_demod_config;
 
 /** One filter section (private layout, do not touch). The integrator gain g is common to
@@ -122,104 +149,166 @@ typedef struct gk_tfg_section {
 } gk_tfg_section;
 
 /** Demodulator instance (caller-owned; contents private). Holds only what processing,
- *  reset, gk_tfg_demod_response() and gk_tfg_demod_output_rate() need; the configuration
- *  itself is not kept (phase is in ph0, f0 in inc, scale in gain). */
+ *  reset and the query calls need; the configuration itself is not kept (phase is in ph0,
+ *  f0 in inc, scale in gain). */
 typedef struct gk_tfg_demod {
-    uint64_t ph0;      /**< phase at n = 0, turns * 2^64 */
-    uint64_t ph_seg;   /**< phase of the first sample of the current NCO segment */
-    uint64_t inc;      /**< phase increment per sample, turns * 2^64 */
-    gk_real fs_hz;     /**< input sample rate (Hz) */
-    gk_real g;         /**< pre-warped Butterworth integrator gain tan(pi fc'/fout) */
-    gk_real gain;      /**< 2*scale/D */
-    gk_real cr, sr;    /**< cos/sin(2*pi*f0/fs): Horner step */
-    gk_real pr, pi;    /**< cos/sin of the phase of the next flush point (block or segment end) */
-    gk_real er, ei;    /**< cos/sin(2*pi*f0*D/fs): advance of pr/pi by one block (D <= 64) */
-    gk_real tr, ti;    /**< Horner mixing sum since the last flush, anchored at its last sample */
-    gk_real acc_i, acc_q; /**< integrate-and-dump accumulators */
     uint32_t magic;
-    uint32_t decim;    /**< D */
-    uint32_t blk_left; /**< samples missing to the next output */
-    uint32_t seg_off;  /**< offset of the next sample in the current NCO segment */
-    uint32_t seg_len;  /**< NCO segment length: D*floor(64/D) for D <= 64, else 64 */
-    uint8_t order;     /**< Butterworth order N */
-    uint8_t nsec;      /**< number of sections (second-order ones first) */
-    uint8_t nsec2;     /**< number of second-order sections */
+    uint32_t decim;     /**< D */
+    uint32_t blk_left;  /**< samples missing to the next output, 1..D */
+    uint32_t seg_off;   /**< offset of the next sample in the current NCO segment */
+    uint32_t seg_len;   /**< NCO segment length: D*floor(64/D) for D <= 64, else 64 */
+    uint32_t settle_n;  /**< outputs flagged not settled after init/reset */
+    uint32_t n_done;    /**< outputs produced since init/reset, saturated at settle_n */
+    uint8_t order;      /**< Butterworth order N */
+    uint8_t nsec;       /**< number of sections (second-order ones first) */
+    uint8_t nsec2;      /**< number of second-order sections */
     uint8_t pad_;
+    uint64_t ph0;       /**< phase at n = 0, turns * 2^64 */
+    uint64_t ph_seg;    /**< phase of the first sample of the current NCO segment */
+    uint64_t inc;       /**< phase increment per sample, turns * 2^64 */
+    gk_real fs_hz;      /**< input sample rate (Hz) */
+    gk_real g;          /**< pre-warped Butterworth integrator gain tan(pi fc'/fout) */
+    gk_real gain;       /**< 2*scale/D */
+    gk_real cr, sr;     /**< cos/sin(2*pi*f0/fs): Horner step */
+    gk_real pr, pi;     /**< cos/sin of the phase of the next flush point (block or segment end) */
+    gk_real er, ei;     /**< cos/sin(2*pi*f0*D/fs): advance of pr/pi by one block (D <= 64) */
+    gk_real tr, ti;     /**< Horner mixing sum since the last flush, anchored at its last sample */
+    gk_real acc_i, acc_q; /**< integrate-and-dump accumulators */
     gk_tfg_section sec[(GK_TFG_MAX_ORDER + 1) / 2];
 } gk_tfg_demod;
 
-/** Defaults: cutoff 100 Hz, order 4, decim 1, scale 1, phase 0; fs and f0 set to 0 (must be
- *  filled in by the caller). */
+/** Output descriptor of the block calls. The caller sets rate, quad and cap; the call sets
+ *  n_out, n_used and settled_from (also when it returns an error). */
+typedef struct gk_tfg_demod_out {
+    gk_real *rate;       /**< in: room for cap rate outputs, or NULL to discard them */
+    gk_real *quad;       /**< in: room for cap quadrature outputs, or NULL to discard them */
+    size_t cap;          /**< in: capacity of rate[] and quad[] (outputs) */
+    size_t n_out;        /**< out: outputs written */
+    size_t n_used;       /**< out: input samples consumed */
+    size_t settled_from; /**< out: index (in this call's outputs) of the first settled output;
+                              n_out when none of them is settled, 0 when all are */
+} gk_tfg_demod_out;
+
+/** Defaults: cutoff 100 Hz, order 4, decim 1, scale 1, phase 0, settle_tol 1e-3; fs and f0
+ *  set to 0 (must be filled in by the caller). Returns GK_OK or GK_E_NULL. */
 gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg);
 
 /**
- * Validate cfg and initialise d (phase n = 0, filter at rest).
- * Returns GK_E_NULL; GK_E_INVALID for a non-finite value; GK_E_RANGE for fs <= 0, f0 <= 0,
- * f0 >= fs/2, cutoff <= 0, order outside 1..8, decim 0 or > GK_TFG_DECIM_MAX, scale == 0;
- * GK_E_CONFIG when the order exceeds GK_TFG_MAX_ORDER of this build, when cutoff >= f0 or when the mixing image band does not lie below the output
- * Nyquist frequency: 2*f0 + cutoff >= fs/(2D) (output-rate aliasing guard; together they
- * imply cutoff < fs/(6D), so the boxcar droop at the cutoff stays above 0.95). Below the
- * output Nyquist frequency the designed response never exceeds the analog Butterworth promise
- * 1/sqrt(1 + (f/cutoff)^(2N)); above it the image of in-band content would fold back into
- * the passband attenuated only by the boxcar (about |f - 2 f0|/(2 f0)).
- * In place, no copy of the instance: every check (including the filter design, which is
- * computed into locals) is done before the first byte of *d is written, so on any error *d
- * is left exactly as it was (bytes unchanged; an instance that was usable stays usable with
- * its state, a never-initialised one stays uninitialised). On GK_OK *d is fully rewritten.
+ * Validate cfg and initialise d (phase n = 0, filter at rest, settling count restarted).
+ * Returns GK_OK; GK_E_NULL; GK_E_ALIAS when *cfg overlaps *d; GK_E_CONFIG for every rejected
+ * configuration: a non-finite field, fs <= 0, f0 <= 0, f0 >= fs/2, cutoff <= 0,
+ * cutoff >= f0, order outside 1..GK_TFG_MAX_ORDER (of this build), decim 0 or
+ * > GK_TFG_DECIM_MAX, scale == 0, settle_tol outside (0, GK_TFG_SETTLE_TOL_MAX], an f0/fs
+ * too small for the 64-bit phase increment, a filter design that under- or overflows, a
+ * settling count above GK_TFG_SETTLE_MAX, and when the mixing image band does not lie below
+ * the output Nyquist frequency: 2*f0 + cutoff >= fs/(2D) (output-rate aliasing guard;
+ * together with cutoff < f0 it implies cutoff < fs/(6D), so the boxcar droop at the cutoff
+ * stays above 0.95). Below the output Nyquist frequency the designed response never exceeds
+ * the analog Butterworth promise 1/sqrt(1 + (f/cutoff)^(2N)); above it the image of in-band
+ * content would fold back into the passband attenuated only by the boxcar.
+ * All-or-nothing: every check (including the filter design and the settling count, computed
+ * into locals) is done before the first byte of *d is written, so on any error *d is left
+ * exactly as it was. On GK_OK *d is fully rewritten.
  */
 gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg);
 
-/** Back to the state right after init (n = 0, filter at rest). */
+/** Back to the state right after init (n = 0, filter at rest, not settled again).
+ *  Returns GK_OK, GK_E_NULL or GK_E_NOT_INIT. */
 gk_status gk_tfg_demod_reset(gk_tfg_demod *d);
 
 /**
  * Process n input samples x[0..n-1] with the internal NCO. Writes one (rate, quad) pair per
- * completed output into rate[]/quad[] (capacity cap each; either may be NULL to discard that
- * output), *n_out = number written. n_used (may be NULL) receives the number of input samples
- * consumed (n, unless an error stopped early). GK_E_BUFFER (nothing consumed) when the block
- * would produce more than cap outputs. Non-finite sample: see the file comment (GK_E_INVALID).
+ * completed output into out->rate[]/out->quad[] and sets out->n_out, out->n_used and
+ * out->settled_from.
+ * Returns GK_OK (every output written is settled, or none was written);
+ * GK_W_NOT_SETTLED (at least one output written is not settled: outputs
+ * 0 .. settled_from-1 of this call); GK_E_NULL (d or out NULL, x NULL with n > 0);
+ * GK_E_NOT_INIT (never initialised or corrupted); GK_E_ALIAS (out, rate[] or quad[] overlap
+ * *d); GK_E_BUFFER (nothing consumed: the block would produce more than cap outputs);
+ * GK_E_INVALID (a non-finite sample: see the file comment); GK_E_OVERFLOW (the mixing sum or
+ * the filter input overflows; the samples before the block in question are consumed).
  */
-gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n, gk_real *rate,
-                               gk_real *quad, size_t cap, size_t *n_out, size_t *n_used);
+gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n,
+                               gk_tfg_demod_out *out);
 
-/** As gk_tfg_demod_process() with supplied references ri[] (required) and rq[] (NULL: quad is
- *  NaN). Non-finite x, ri or rq samples are treated like non-finite x. */
+/** As gk_tfg_demod_process() with supplied references ri[] (required when n > 0) and rq[]
+ *  (NULL: quad is NaN). Non-finite x, ri or rq samples are treated like non-finite x.
+ *  Same statuses as gk_tfg_demod_process(). */
 gk_status gk_tfg_demod_process_ext(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
-                                   const gk_real *rq, size_t n, gk_real *rate, gk_real *quad,
-                                   size_t cap, size_t *n_out, size_t *n_used);
+                                   const gk_real *rq, size_t n, gk_tfg_demod_out *out);
 
-/** One sample. *ready = 1 and *rate and *quad written when an output completed, else 0. */
+/** One sample. *ready = 1 and *rate and *quad written when an output completed, else 0.
+ *  Returns GK_OK; GK_W_NOT_SETTLED (an output completed and is not settled); GK_E_NULL;
+ *  GK_E_NOT_INIT; GK_E_INVALID (x non-finite, not consumed); GK_E_OVERFLOW (not consumed). */
 gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
                               int *ready);
 
+/** Number of outputs after init/reset that are flagged GK_W_NOT_SETTLED: the smallest K such
+ *  that the designed step response (unit step at input sample 0, see the file comment) stays
+ *  within settle_tol of 1 at every output k >= K. Returns GK_OK, GK_E_NULL, GK_E_NOT_INIT. */
+gk_status gk_tfg_demod_settling(const gk_tfg_demod *d, uint32_t *n_outputs);
+
 /** Designed low-pass magnitude |H(f)| (overall: boxcar x Butterworth, see the file comment)
- *  for a baseband (post-mixing) frequency f_hz in [0, fs/2]. */
+ *  for a baseband (post-mixing) frequency f_hz in [0, fs/2]. Returns GK_OK, GK_E_NULL,
+ *  GK_E_NOT_INIT, GK_E_INVALID (f_hz non-finite), GK_E_RANGE (f_hz outside [0, fs/2]). */
 gk_status gk_tfg_demod_response(const gk_tfg_demod *d, gk_real f_hz, gk_real *mag);
 
-/** Output rate fs/D (Hz). */
+/** Output rate fs/D (Hz). Returns GK_OK, GK_E_NULL, GK_E_NOT_INIT. */
 gk_status gk_tfg_demod_output_rate(const gk_tfg_demod *d, gk_real *fout_hz);
 
 /** Parallel-plate differential capacitance model of one gyro (eqs. A1-A2). */
 typedef struct gk_tfg_cap_config {
     gk_real eps_as; /**< permittivity x overlap area of one capacitor group (F*m), > 0 */
     gk_real d1_m;   /**< smaller initial gap (m), > 0 */
-    gk_real d2_m;   /**< larger initial gap (m), d1 < d2 <= 100*d1 */
+    gk_real d2_m;   /**< larger initial gap (m), GK_TFG_GAP_RATIO_MIN*d1 <= d2 <=
+                         GK_TFG_GAP_RATIO_MAX*d1 */
 } gk_tfg_cap_config;
 
-/** Validate a capacitance configuration (GK_E_NULL, GK_E_INVALID, GK_E_RANGE, GK_E_CONFIG). */
-gk_status gk_tfg_cap_check(const gk_tfg_cap_config *cfg);
+/** Capacitance model instance (caller-owned; contents private): the validated configuration
+ *  and the constants derived from it at init. No run-time state. */
+typedef struct gk_tfg_cap {
+    uint32_t magic;
+    uint32_t pad_;
+    gk_real d1_m;   /**< smaller gap (m) */
+    gk_real d2_m;   /**< larger gap (m) */
+    gk_real fwd_k;  /**< 4*eps_as*(d2 - d1)*(d2 + d1) (F*m^3): dC = fwd_k v/((d1^2-v^2)(d2^2-v^2)) */
+    gk_real inv_q;  /**< d1^3/(4*eps_as*(d2^2 - d1^2)) (1/F): s = dC*inv_q */
+    gk_real rm1;    /**< (d2 - d1)/d1 */
+    gk_real gain;   /**< G = 4*eps_as*(1/d1^2 - 1/d2^2) (F/m) */
+} gk_tfg_cap;
 
-/** Forward model dC(v) (F) for |v| < d1 (GK_E_RANGE otherwise). */
-gk_status gk_tfg_cap_forward(const gk_tfg_cap_config *cfg, gk_real v_m, gk_real *dc_f);
+/** Defaults: the sensor of the paper's model (tools/docs/tfg.md): d1 = 1 um, d2 = 2 um,
+ *  eps_as = 8.8541878128e-20 F*m (10 plates of 1e-9 m^2 per capacitor group).
+ *  Returns GK_OK or GK_E_NULL. */
+gk_status gk_tfg_cap_config_default(gk_tfg_cap_config *cfg);
 
-/** Exact inverse: the v (m) in (-d1, d1) with dC(v) = dc_f. Any finite dc_f has a solution. */
-gk_status gk_tfg_cap_invert(const gk_tfg_cap_config *cfg, gk_real dc_f, gk_real *v_m);
+/** Validate cfg and initialise c (all-or-nothing, like gk_tfg_demod_init()).
+ *  Returns GK_OK; GK_E_NULL; GK_E_ALIAS (*cfg overlaps *c); GK_E_CONFIG for a non-finite
+ *  field, eps_as <= 0, d1 <= 0, d2/d1 outside [GK_TFG_GAP_RATIO_MIN, GK_TFG_GAP_RATIO_MAX]
+ *  (a few ulps of slack so that the limits as typed are accepted), or derived constants that
+ *  overflow. */
+gk_status gk_tfg_cap_init(gk_tfg_cap *c, const gk_tfg_cap_config *cfg);
 
-/** Small-signal gain G = 4*eps_as*(1/d1^2 - 1/d2^2) (F/m). */
-gk_status gk_tfg_cap_gain(const gk_tfg_cap_config *cfg, gk_real *g_f_per_m);
+/** Back to the state right after init (the model has no run-time state: checks only).
+ *  Returns GK_OK, GK_E_NULL, GK_E_NOT_INIT. */
+gk_status gk_tfg_cap_reset(gk_tfg_cap *c);
 
-/** Linearised TFG output G*(v_L - v_R) (F) from the two per-gyro readouts dC_L, dC_R (F). */
-gk_status gk_tfg_cap_linearize(const gk_tfg_cap_config *cfg, gk_real dcl_f, gk_real dcr_f,
+/** Forward model dC(v) (F) for |v| < d1. Returns GK_OK; GK_E_NULL; GK_E_NOT_INIT;
+ *  GK_E_INVALID (v non-finite); GK_E_RANGE (|v| >= d1); GK_E_OVERFLOW. */
+gk_status gk_tfg_cap_forward(const gk_tfg_cap *c, gk_real v_m, gk_real *dc_f);
+
+/** Exact inverse: the v (m) in (-d1, d1) with dC(v) = dc_f. Any finite dc_f has a solution.
+ *  Returns GK_OK; GK_E_NULL; GK_E_NOT_INIT; GK_E_INVALID (dc_f non-finite). */
+gk_status gk_tfg_cap_invert(const gk_tfg_cap *c, gk_real dc_f, gk_real *v_m);
+
+/** Small-signal gain G = 4*eps_as*(1/d1^2 - 1/d2^2) (F/m). Returns GK_OK, GK_E_NULL,
+ *  GK_E_NOT_INIT. */
+gk_status gk_tfg_cap_gain(const gk_tfg_cap *c, gk_real *g_f_per_m);
+
+/** Linearised TFG output G*(v_L - v_R) (F) from the two per-gyro readouts dC_L, dC_R (F).
+ *  Returns GK_OK; GK_E_NULL; GK_E_NOT_INIT; GK_E_INVALID (a readout non-finite);
+ *  GK_E_OVERFLOW. */
+gk_status gk_tfg_cap_linearize(const gk_tfg_cap *c, gk_real dcl_f, gk_real dcr_f,
                                gk_real *c_lin_f);
 
 #ifdef __cplusplus

@@ -97,7 +97,8 @@ static int run_tfg(gk_socketcan *s, long rate_hz, double duration, int fast, dou
     memset(&st, 0, sizeof st);
     st.source = GK_FRAME_SRC_TFG;
     for (k = 0; k < n_ticks; ++k) {
-        size_t n_out = 0, n_used = 0, i;
+        gk_tfg_demod_out out;
+        size_t n_out, i;
         gk_status ds, ps;
         uint8_t flags;
         for (i = 0; i < (size_t)block; ++i, ++n) {
@@ -105,8 +106,13 @@ static int run_tfg(gk_socketcan *s, long rate_hz, double duration, int fast, dou
             double ph = 6.283185307179586 * (double)(n % 5u) / 5.0;
             g_x[i] = (gk_real)(x_amp * cos(ph) + 2.5 * sin(ph));
         }
-        ds = gk_tfg_demod_process(&d, g_x, (size_t)block, g_rate, g_quad, (size_t)block, &n_out,
-                                  &n_used);
+        out.rate = g_rate;
+        out.quad = g_quad;
+        out.cap = (size_t)block;
+        ds = gk_tfg_demod_process(&d, g_x, (size_t)block, &out);
+        n_out = out.n_out;
+        /* the frame carries the block's last output: settled when settled_from < n_out */
+        if (ds == GK_W_NOT_SETTLED && out.settled_from < n_out) ds = GK_OK;
         flags = ds < 0 ? GK_FRAME_FLAG_ERR : (ds > 0 ? GK_FRAME_FLAG_WARN : 0u);
         st.last_status = (int8_t)ds;
         st.cond = (uint8_t)(st.cond | gk_frame_cond_of(ds));

@@ -1,11 +1,12 @@
 /* cmd_tfg_demod.c - `gyrokit tfg-demod`: synchronous demodulation of a TFG sense signal.
  *
  *   gyrokit tfg-demod --fs FS --f0 F0 [--phase DEG] [--cutoff HZ] [--order N] [--decim D]
- *                     [--scale S]  < in.csv  > out.csv
+ *                     [--scale S] [--settle-tol TOL]  < in.csv  > out.csv
  *
  * Input CSV: header `t,sense`, one row per input sample (t in s, sense in any unit).
- * Output CSV: header `t,rate,quad`, one row per output sample; t is the t column of the input
- * row whose sample completed the output (input index (k+1)*D - 1). Reals printed with %.17g.
+ * Output CSV: header `t,rate,quad,settled`, one row per output sample; t is the t column of the
+ * input row whose sample completed the output (input index (k+1)*D - 1); settled is 0 while
+ * the demodulator flags the output GK_W_NOT_SETTLED, then 1. Reals printed with %.17g.
  */
 #include <stdio.h>
 #include <string.h>
@@ -22,7 +23,8 @@ static void help(FILE *f)
 {
     fprintf(f,
             "usage: gyrokit tfg-demod --fs FS --f0 F0 [--phase DEG] [--cutoff HZ] [--order N]\n"
-            "                         [--decim D] [--scale S]  < in.csv > out.csv\n"
+            "                         [--decim D] [--scale S] [--settle-tol TOL]\n"
+            "                         < in.csv > out.csv\n"
             "\n"
             "Demodulates a tuning-fork gyroscope sense signal: mixes with 2cos/2sin of\n"
             "2*pi*F0*t + DEG (t = n/FS), integrate-and-dump over D samples, order-N Butterworth\n"
@@ -36,9 +38,11 @@ static void help(FILE *f)
             "  --order N     Butterworth order 1.." TFG_STR(GK_TFG_MAX_ORDER) " (this build), default 4\n"
             "  --decim D     decimation factor >= 1, default 1 (2*F0 + HZ < FS/(2*D))\n"
             "  --scale S     output scale factor, default 1\n"
+            "  --settle-tol TOL  settling tolerance (relative step error), default 0.001\n"
             "\n"
-            "stdin: CSV with header 't,sense'; stdout: CSV with header 't,rate,quad'\n"
-            "(one row per output sample, %%.17g). Exit: 0 ok, 2 usage, 3 bad input line.\n");
+            "stdin: CSV with header 't,sense'; stdout: CSV with header 't,rate,quad,settled'\n"
+            "(one row per output sample, %%.17g; settled 0 until the filter's start-up step\n"
+            "response is within TOL of its final value). Exit: 0 ok, 2 usage, 3 bad input line.\n");
 }
 
 int gk_cmd_tfg_demod(int argc, char **argv)
@@ -47,7 +51,7 @@ int gk_cmd_tfg_demod(int argc, char **argv)
     gk_tfg_demod d;
     gk_status st;
     char line[512];
-    double fs = 0, f0 = 0, phase_deg = 0, cutoff = 100, scale = 1;
+    double fs = 0, f0 = 0, phase_deg = 0, cutoff = 100, scale = 1, settle_tol = 1e-3;
     long order = 4, decim = 1;
     int have_fs = 0, have_f0 = 0, i, r;
     unsigned long lineno = 1;
@@ -61,7 +65,7 @@ int gk_cmd_tfg_demod(int argc, char **argv)
         }
         if (strcmp(o, "--fs") && strcmp(o, "--f0") && strcmp(o, "--phase") &&
             strcmp(o, "--cutoff") && strcmp(o, "--order") && strcmp(o, "--decim") &&
-            strcmp(o, "--scale"))
+            strcmp(o, "--scale") && strcmp(o, "--settle-tol"))
             return gk_cli_usage_error(CMD, "unknown option", o);
         v = gk_cli_option_value(CMD, argc, argv, &i);
         if (!v) return GK_EXIT_USAGE;
@@ -85,6 +89,8 @@ int gk_cmd_tfg_demod(int argc, char **argv)
                 phase_deg = x;
             } else if (strcmp(o, "--cutoff") == 0) {
                 cutoff = x;
+            } else if (strcmp(o, "--settle-tol") == 0) {
+                settle_tol = x;
             } else {
                 scale = x;
             }
@@ -100,13 +106,14 @@ int gk_cmd_tfg_demod(int argc, char **argv)
     cfg.order = (int)order;
     cfg.decim = (uint32_t)decim;
     cfg.scale = (gk_real)scale;
+    cfg.settle_tol = (gk_real)settle_tol;
     st = gk_tfg_demod_init(&d, &cfg);
     if (st != GK_OK) {
-        const char *why = st == GK_E_CONFIG
-                              ? "need --cutoff < --f0 and 2*f0 + cutoff < fs/(2*decim)"
-                              : "need fs > 0, 0 < f0 < fs/2, cutoff > 0, scale != 0";
-        fprintf(stderr, "gyrokit %s: invalid configuration (%s): %s\n", CMD, gk_status_str(st),
-                why);
+        fprintf(stderr,
+                "gyrokit %s: invalid configuration (%s): need fs > 0, 0 < f0 < fs/2, "
+                "0 < cutoff < f0, 2*f0 + cutoff < fs/(2*decim), scale != 0, "
+                "0 < settle-tol <= 0.5\n",
+                CMD, gk_status_str(st));
         return GK_EXIT_USAGE;
     }
 
@@ -115,7 +122,7 @@ int gk_cmd_tfg_demod(int argc, char **argv)
         fprintf(stderr, "gyrokit %s: line 1: expected the header 't,sense'\n", CMD);
         return GK_EXIT_INPUT;
     }
-    printf("t,rate,quad\n");
+    printf("t,rate,quad,settled\n");
     for (;;) {
         char *comma;
         double t, x;
@@ -142,12 +149,14 @@ int gk_cmd_tfg_demod(int argc, char **argv)
             return GK_EXIT_INPUT;
         }
         st = gk_tfg_demod_sample(&d, (gk_real)x, &rate, &quad, &ready);
-        if (st != GK_OK) {
+        if (st < 0) {
             fprintf(stderr, "gyrokit %s: line %lu: sample %s rejected: %s\n", CMD, lineno,
                     comma + 1, gk_status_str(st));
             return GK_EXIT_INPUT;
         }
-        if (ready) printf("%.17g,%.17g,%.17g\n", t, (double)rate, (double)quad);
+        if (ready)
+            printf("%.17g,%.17g,%.17g,%d\n", t, (double)rate, (double)quad,
+                   st == GK_W_NOT_SETTLED ? 0 : 1);
     }
     if (fflush(stdout) != 0) return GK_EXIT_INPUT;
     return GK_EXIT_OK;
