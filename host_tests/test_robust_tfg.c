@@ -19,6 +19,83 @@ void tearDown(void) {}
 #define RNG GK_E_RANGE
 #define NUM GK_E_NUMERIC
 
+/* The block calls with the outputs passed separately (as most tests here need them).
+ * GK_W_NOT_SETTLED is reported as GK_OK: these tests are about the steady state, settling
+ * has its own tests (test_settling_*). no == NULL passes a NULL descriptor. */
+static gk_status settled_ok(gk_status st) { return st == GK_W_NOT_SETTLED ? GK_OK : st; }
+
+static gk_status proc8(gk_tfg_demod *d, const gk_real *x, size_t n, gk_real *r, gk_real *q,
+                       size_t cap, size_t *no, size_t *nu)
+{
+    gk_tfg_demod_out o;
+    gk_status st;
+    if (!no) return gk_tfg_demod_process(d, x, n, NULL);
+    o.rate = r;
+    o.quad = q;
+    o.cap = cap;
+    st = gk_tfg_demod_process(d, x, n, &o);
+    *no = o.n_out;
+    if (nu) *nu = o.n_used;
+    return settled_ok(st);
+}
+
+static gk_status proc10(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
+                        const gk_real *rq, size_t n, gk_real *r, gk_real *q, size_t cap,
+                        size_t *no, size_t *nu)
+{
+    gk_tfg_demod_out o;
+    gk_status st;
+    if (!no) return gk_tfg_demod_process_ext(d, x, ri, rq, n, NULL);
+    o.rate = r;
+    o.quad = q;
+    o.cap = cap;
+    st = gk_tfg_demod_process_ext(d, x, ri, rq, n, &o);
+    *no = o.n_out;
+    if (nu) *nu = o.n_used;
+    return settled_ok(st);
+}
+
+static gk_status samp(gk_tfg_demod *d, gk_real x, gk_real *r, gk_real *q, int *ready)
+{
+    return settled_ok(gk_tfg_demod_sample(d, x, r, q, ready));
+}
+
+/* The capacitance calls on a configuration (an instance initialised for each call). */
+static gk_status cap_init_status(const gk_tfg_cap_config *cfg)
+{
+    gk_tfg_cap c;
+    return gk_tfg_cap_init(&c, cfg);
+}
+
+static gk_status capx_invert(const gk_tfg_cap_config *cfg, gk_real dc, gk_real *v)
+{
+    gk_tfg_cap c;
+    gk_status st = gk_tfg_cap_init(&c, cfg);
+    return st != GK_OK ? st : gk_tfg_cap_invert(&c, dc, v);
+}
+
+static gk_status capx_forward(const gk_tfg_cap_config *cfg, gk_real v, gk_real *dc)
+{
+    gk_tfg_cap c;
+    gk_status st = gk_tfg_cap_init(&c, cfg);
+    return st != GK_OK ? st : gk_tfg_cap_forward(&c, v, dc);
+}
+
+static gk_status capx_gain(const gk_tfg_cap_config *cfg, gk_real *g)
+{
+    gk_tfg_cap c;
+    gk_status st = gk_tfg_cap_init(&c, cfg);
+    return st != GK_OK ? st : gk_tfg_cap_gain(&c, g);
+}
+
+static gk_status capx_linearize(const gk_tfg_cap_config *cfg, gk_real a, gk_real b, gk_real *o)
+{
+    gk_tfg_cap c;
+    gk_status st = gk_tfg_cap_init(&c, cfg);
+    return st != GK_OK ? st : gk_tfg_cap_linearize(&c, a, b, o);
+}
+
+
 static gk_tfg_demod_config base_cfg(void)
 {
     gk_tfg_demod_config c;
@@ -34,11 +111,12 @@ static void test_init_matrix(void)
 {
     /* columns: NaN +Inf -Inf 0 -1 denormal huge */
     static const gk_status want[5][RC_COUNT] = {
-        {INV, INV, INV, RNG, RNG, RNG, RNG}, /* fs (denormal/huge: f0 outside (0, fs/2)) */
-        {INV, INV, INV, RNG, RNG, CFG, RNG}, /* f0 (denormal: cutoff >= f0) */
-        {INV, INV, INV, OK, OK, OK, OK},     /* phase (any finite angle) */
-        {INV, INV, INV, RNG, RNG, NUM, CFG}, /* cutoff (denormal: filter design underflows) */
-        {INV, INV, INV, RNG, OK, OK, OK},    /* scale (huge: float -> NUM, see below) */
+        {CFG, CFG, CFG, CFG, CFG, CFG, CFG}, /* fs (denormal/huge: f0 outside (0, fs/2)) */
+        {CFG, CFG, CFG, CFG, CFG, CFG, CFG}, /* f0 (denormal: cutoff >= f0) */
+        {CFG, CFG, CFG, OK, OK, OK, OK},     /* phase (any finite angle) */
+        {CFG, CFG, CFG, CFG, CFG, CFG, CFG}, /* cutoff (denormal: filter design underflows) */
+        {CFG, CFG, CFG, CFG, OK, CFG, OK},   /* scale (denormal: 2*scale/D underflows to 0;
+                                                huge: float -> 2*scale overflows) */
     };
     gk_tfg_demod_config c = base_cfg();
     GUARDED(gk_tfg_demod) d;
@@ -59,8 +137,8 @@ static void test_init_matrix(void)
             p = f == 0 ? &cg.v.fs_hz : f == 1 ? &cg.v.f0_hz : f == 2 ? &cg.v.phase_rad
                 : f == 3 ? &cg.v.cutoff_hz : &cg.v.scale;
             *p = rc_value(v);
-            /* float: 2*scale overflows for scale = 3e38 -> gain not finite (GK_E_NUMERIC) */
-            if (GK_REAL_IS_FLOAT && f == 4 && v == RC_HUGE) w = NUM;
+            /* float: 2*scale overflows for scale = 3e38 -> gain not finite */
+            if (GK_REAL_IS_FLOAT && f == 4 && v == RC_HUGE) w = CFG;
             memset(&d.v, 0x5A, sizeof d.v);
             before = d.v;
             s = gk_tfg_demod_init(&d.v, &cg.v);
@@ -73,9 +151,9 @@ static void test_init_matrix(void)
     }
     {
         static const int orders[6] = {-1, 0, 1, 4, 9, 1000};
-        static const gk_status wo[6] = {RNG, RNG, OK, OK, RNG, RNG};
+        static const gk_status wo[6] = {CFG, CFG, OK, OK, CFG, CFG};
         static const uint32_t decims[6] = {0u, 1u, 8u, 1000000u, 1000001u, 0xFFFFFFFFu};
-        static const gk_status wd[6] = {RNG, OK, OK, CFG, RNG, RNG};
+        static const gk_status wd[6] = {CFG, OK, OK, CFG, CFG, CFG};
         int k;
         for (k = 0; k < 6; k++) {
             cg.v = c;
@@ -102,14 +180,14 @@ static void test_uninitialised_and_null(void)
             gk_tfg_demod_config bad = base_cfg();
             bad.f0_hz = GK_R(30000.0);
             memset(&d, 0, sizeof d);
-            TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &bad)); /* failed init */
+            TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &bad)); /* failed init */
         } else {
             memset(&d, fill ? 0xA5 : 0x00, sizeof d);
         }
         expect_status(gk_tfg_demod_reset(&d), GK_E_NOT_INIT, "gk_tfg_demod_reset", "uninit");
-        expect_status(gk_tfg_demod_sample(&d, 1, &a, &b, &ready), GK_E_NOT_INIT, "gk_tfg_demod_sample", "uninit");
-        expect_status(gk_tfg_demod_process(&d, x, 4, r, q, 4, &no, &nu), GK_E_NOT_INIT, "gk_tfg_demod_process", "uninit");
-        expect_status(gk_tfg_demod_process_ext(&d, x, x, x, 4, r, q, 4, &no, &nu), GK_E_NOT_INIT, "gk_tfg_demod_process_ext", "uninit");
+        expect_status(samp(&d, 1, &a, &b, &ready), GK_E_NOT_INIT, "gk_tfg_demod_sample", "uninit");
+        expect_status(proc8(&d, x, 4, r, q, 4, &no, &nu), GK_E_NOT_INIT, "gk_tfg_demod_process", "uninit");
+        expect_status(proc10(&d, x, x, x, 4, r, q, 4, &no, &nu), GK_E_NOT_INIT, "gk_tfg_demod_process_ext", "uninit");
         expect_status(gk_tfg_demod_response(&d, 1, &a), GK_E_NOT_INIT, "gk_tfg_demod_response", "uninit");
         expect_status(gk_tfg_demod_output_rate(&d, &a), GK_E_NOT_INIT, "gk_tfg_demod_output_rate", "uninit");
         TEST_ASSERT_TRUE(a == 7 && b == 7 && ready == 5);
@@ -121,18 +199,18 @@ static void test_uninitialised_and_null(void)
         int ready;
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
         expect_status(gk_tfg_demod_reset(NULL), GK_E_NULL, "gk_tfg_demod_reset", "NULL");
-        expect_status(gk_tfg_demod_sample(NULL, 1, &a, &a, &ready), GK_E_NULL, "gk_tfg_demod_sample", "NULL d");
-        expect_status(gk_tfg_demod_sample(&d, 1, NULL, &a, &ready), GK_E_NULL, "gk_tfg_demod_sample", "NULL rate");
-        expect_status(gk_tfg_demod_sample(&d, 1, &a, NULL, &ready), GK_E_NULL, "gk_tfg_demod_sample", "NULL quad");
-        expect_status(gk_tfg_demod_sample(&d, 1, &a, &a, NULL), GK_E_NULL, "gk_tfg_demod_sample", "NULL ready");
-        expect_status(gk_tfg_demod_process(&d, NULL, 4, r, q, 4, &no, &nu), GK_E_NULL, "gk_tfg_demod_process", "NULL x");
-        expect_status(gk_tfg_demod_process(&d, x, 4, r, q, 4, NULL, &nu), GK_E_NULL, "gk_tfg_demod_process", "NULL n_out");
-        expect_status(gk_tfg_demod_process(&d, NULL, 0, NULL, NULL, 0, &no, NULL), GK_OK, "gk_tfg_demod_process", "n = 0");
-        expect_status(gk_tfg_demod_process_ext(&d, x, NULL, NULL, 4, r, q, 4, &no, &nu), GK_E_NULL, "gk_tfg_demod_process_ext", "NULL ri");
-        expect_status(gk_tfg_demod_process(&d, x, 4, r, q, 0, &no, &nu), GK_OK, "gk_tfg_demod_process", "cap 0, no output due");
+        expect_status(samp(NULL, 1, &a, &a, &ready), GK_E_NULL, "gk_tfg_demod_sample", "NULL d");
+        expect_status(samp(&d, 1, NULL, &a, &ready), GK_E_NULL, "gk_tfg_demod_sample", "NULL rate");
+        expect_status(samp(&d, 1, &a, NULL, &ready), GK_E_NULL, "gk_tfg_demod_sample", "NULL quad");
+        expect_status(samp(&d, 1, &a, &a, NULL), GK_E_NULL, "gk_tfg_demod_sample", "NULL ready");
+        expect_status(proc8(&d, NULL, 4, r, q, 4, &no, &nu), GK_E_NULL, "gk_tfg_demod_process", "NULL x");
+        expect_status(proc8(&d, x, 4, r, q, 4, NULL, &nu), GK_E_NULL, "gk_tfg_demod_process", "NULL n_out");
+        expect_status(proc8(&d, NULL, 0, NULL, NULL, 0, &no, NULL), GK_OK, "gk_tfg_demod_process", "n = 0");
+        expect_status(proc10(&d, x, NULL, NULL, 4, r, q, 4, &no, &nu), GK_E_NULL, "gk_tfg_demod_process_ext", "NULL ri");
+        expect_status(proc8(&d, x, 4, r, q, 0, &no, &nu), GK_OK, "gk_tfg_demod_process", "cap 0, no output due");
         {
             gk_real big[16] = {0};
-            expect_status(gk_tfg_demod_process(&d, big, 16, r, q, 1, &no, &nu), GK_E_BUFFER, "gk_tfg_demod_process", "cap too small");
+            expect_status(proc8(&d, big, 16, r, q, 1, &no, &nu), GK_E_BUFFER, "gk_tfg_demod_process", "cap too small");
             TEST_ASSERT_TRUE(no == 0 && nu == 0);
         }
         expect_status(gk_tfg_demod_response(&d, 1, NULL), GK_E_NULL, "gk_tfg_demod_response", "NULL mag");
@@ -158,7 +236,7 @@ static void test_sample_and_response_classes(void)
         gk_status s;
         GUARD_SET(a);
         GUARD_SET(b);
-        s = gk_tfg_demod_sample(&d.v, rc_value(v), &a.v, &b.v, &ready);
+        s = samp(&d.v, rc_value(v), &a.v, &b.v, &ready);
         expect_status(s, w_sample[v], "gk_tfg_demod_sample", rc_name[v]);
         if (s != GK_OK) TEST_ASSERT_EQUAL_MEMORY(&snap, &d.v, sizeof snap); /* not consumed */
         s = gk_tfg_demod_response(&d.v, rc_value(v), &a.v);
@@ -191,10 +269,10 @@ static gk_real run_with_stretch(gk_tfg_demod *d, long n, long n0, long n1, int m
              * filter's decay rate, ln(1e300 / 1e-7) / 240 s = 3 s) */
             if (mode == 2) x = (k & 1) ? GK_REAL_MAX / 4 : -GK_REAL_MAX / 4;
         }
-        s = gk_tfg_demod_sample(d, x, &rate, &quad, &ready);
+        s = samp(d, x, &rate, &quad, &ready);
         if (s == GK_E_INVALID) {
             /* documented: the sample is not consumed; replace it (keeps the time base) */
-            TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_sample(d, 0, &rate, &quad, &ready));
+            TEST_ASSERT_EQUAL_INT(GK_OK, samp(d, 0, &rate, &quad, &ready));
         } else if (s == GK_E_OVERFLOW) {
             (*n_overflow)++;
         } else {
@@ -231,9 +309,10 @@ static void test_recovery_after_bad_stretch(void)
 static void test_cap_matrix(void)
 {
     static const gk_status w_chk[3][RC_COUNT] = {
-        {INV, INV, INV, RNG, RNG, OK, OK},   /* eps_as */
-        {INV, INV, INV, RNG, RNG, CFG, CFG}, /* d1 (denormal: ratio > 100; huge: d2 <= d1) */
-        {INV, INV, INV, RNG, RNG, CFG, CFG}, /* d2 */
+        /* eps_as (denormal, double: d1^3/(4 eps_as) overflows; huge: the gain overflows) */
+        {CFG, CFG, CFG, CFG, CFG, GK_REAL_IS_FLOAT ? OK : CFG, CFG},
+        {CFG, CFG, CFG, CFG, CFG, CFG, CFG}, /* d1 (denormal: ratio > 100; huge: d2 <= d1) */
+        {CFG, CFG, CFG, CFG, CFG, CFG, CFG}, /* d2 */
     };
     static const gk_status w_fwd[RC_COUNT] = {INV, INV, INV, OK, RNG, OK, RNG};
     static const gk_status w_inv[RC_COUNT] = {INV, INV, INV, OK, OK, OK, OK};
@@ -242,20 +321,18 @@ static void test_cap_matrix(void)
     int f, v;
     gk_real out;
     GUARD_SET(cg);
-    expect_status(gk_tfg_cap_check(NULL), GK_E_NULL, "gk_tfg_cap_check", "NULL");
-    expect_status(gk_tfg_cap_forward(&c, 0, NULL), GK_E_NULL, "gk_tfg_cap_forward", "NULL out");
-    expect_status(gk_tfg_cap_invert(NULL, 0, &out), GK_E_NULL, "gk_tfg_cap_invert", "NULL cfg");
-    expect_status(gk_tfg_cap_gain(&c, NULL), GK_E_NULL, "gk_tfg_cap_gain", "NULL out");
-    expect_status(gk_tfg_cap_linearize(&c, 0, 0, NULL), GK_E_NULL, "gk_tfg_cap_linearize", "NULL out");
+    expect_status(cap_init_status(NULL), GK_E_NULL, "gk_tfg_cap_check", "NULL");
+    expect_status(capx_forward(&c, 0, NULL), GK_E_NULL, "gk_tfg_cap_forward", "NULL out");
+    expect_status(capx_invert(NULL, 0, &out), GK_E_NULL, "gk_tfg_cap_invert", "NULL cfg");
+    expect_status(capx_gain(&c, NULL), GK_E_NULL, "gk_tfg_cap_gain", "NULL out");
+    expect_status(capx_linearize(&c, 0, 0, NULL), GK_E_NULL, "gk_tfg_cap_linearize", "NULL out");
     for (f = 0; f < 3; f++) {
         for (v = 0; v < RC_COUNT; v++) {
             cg.v = c;
             ((gk_real *)&cg.v)[f] = rc_value(v);
-            expect_status(gk_tfg_cap_check(&cg.v), w_chk[f][v], "gk_tfg_cap_check", rc_name[v]);
-            /* denormal eps_as (double): dC / (4 eps_as) overflows before the asymptote is taken */
-            expect_status(gk_tfg_cap_invert(&cg.v, GK_R(1e-12), &out),
-                          (f == 0 && v == RC_DENORM && !GK_REAL_IS_FLOAT) ? GK_E_OVERFLOW : w_chk[f][v],
-                          "gk_tfg_cap_invert(cfg)", rc_name[v]);
+            expect_status(cap_init_status(&cg.v), w_chk[f][v], "gk_tfg_cap_check", rc_name[v]);
+            expect_status(capx_invert(&cg.v, GK_R(1e-12), &out), w_chk[f][v],
+                          "capx_invert(cfg)", rc_name[v]);
             GUARD_CHECK(cg);
         }
     }
@@ -263,13 +340,13 @@ static void test_cap_matrix(void)
         GUARDED(gk_real) o;
         gk_status s;
         GUARD_SET(o);
-        s = gk_tfg_cap_forward(&c, rc_value(v), &o.v);
+        s = capx_forward(&c, rc_value(v), &o.v);
         expect_status(s, w_fwd[v], "gk_tfg_cap_forward", rc_name[v]);
         if (s == GK_OK) TEST_ASSERT_TRUE(all_finite(&o.v, 1));
-        s = gk_tfg_cap_invert(&c, rc_value(v), &o.v);
+        s = capx_invert(&c, rc_value(v), &o.v);
         expect_status(s, w_inv[v], "gk_tfg_cap_invert", rc_name[v]);
         if (s == GK_OK) TEST_ASSERT_TRUE(all_finite(&o.v, 1) && fabs((double)o.v) < (double)c.d1_m);
-        s = gk_tfg_cap_linearize(&c, rc_value(v), 0, &o.v);
+        s = capx_linearize(&c, rc_value(v), 0, &o.v);
         expect_status(s, w_inv[v], "gk_tfg_cap_linearize", rc_name[v]);
         if (s == GK_OK) TEST_ASSERT_TRUE(all_finite(&o.v, 1));
         GUARD_CHECK(o);

@@ -44,6 +44,82 @@ static gk_real orate2[NOUT2], oquad2[NOUT2];
 #define FLOOR_REL 1e-10
 #endif
 
+/* The block calls with the outputs passed separately (as most tests here need them).
+ * GK_W_NOT_SETTLED is reported as GK_OK: these tests are about the steady state, settling
+ * has its own tests (test_settling_*). no == NULL passes a NULL descriptor. */
+static gk_status settled_ok(gk_status st) { return st == GK_W_NOT_SETTLED ? GK_OK : st; }
+
+static gk_status proc8(gk_tfg_demod *d, const gk_real *x, size_t n, gk_real *r, gk_real *q,
+                       size_t cap, size_t *no, size_t *nu)
+{
+    gk_tfg_demod_out o;
+    gk_status st;
+    if (!no) return gk_tfg_demod_process(d, x, n, NULL);
+    o.rate = r;
+    o.quad = q;
+    o.cap = cap;
+    st = gk_tfg_demod_process(d, x, n, &o);
+    *no = o.n_out;
+    if (nu) *nu = o.n_used;
+    return settled_ok(st);
+}
+
+static gk_status proc10(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
+                        const gk_real *rq, size_t n, gk_real *r, gk_real *q, size_t cap,
+                        size_t *no, size_t *nu)
+{
+    gk_tfg_demod_out o;
+    gk_status st;
+    if (!no) return gk_tfg_demod_process_ext(d, x, ri, rq, n, NULL);
+    o.rate = r;
+    o.quad = q;
+    o.cap = cap;
+    st = gk_tfg_demod_process_ext(d, x, ri, rq, n, &o);
+    *no = o.n_out;
+    if (nu) *nu = o.n_used;
+    return settled_ok(st);
+}
+
+static gk_status samp(gk_tfg_demod *d, gk_real x, gk_real *r, gk_real *q, int *ready)
+{
+    return settled_ok(gk_tfg_demod_sample(d, x, r, q, ready));
+}
+
+/* The capacitance calls on a configuration (an instance initialised for each call). */
+static gk_status cap_init_status(const gk_tfg_cap_config *cfg)
+{
+    gk_tfg_cap c;
+    return gk_tfg_cap_init(&c, cfg);
+}
+
+static gk_status capx_invert(const gk_tfg_cap_config *cfg, gk_real dc, gk_real *v)
+{
+    gk_tfg_cap c;
+    gk_status st = gk_tfg_cap_init(&c, cfg);
+    return st != GK_OK ? st : gk_tfg_cap_invert(&c, dc, v);
+}
+
+static gk_status capx_forward(const gk_tfg_cap_config *cfg, gk_real v, gk_real *dc)
+{
+    gk_tfg_cap c;
+    gk_status st = gk_tfg_cap_init(&c, cfg);
+    return st != GK_OK ? st : gk_tfg_cap_forward(&c, v, dc);
+}
+
+static gk_status capx_gain(const gk_tfg_cap_config *cfg, gk_real *g)
+{
+    gk_tfg_cap c;
+    gk_status st = gk_tfg_cap_init(&c, cfg);
+    return st != GK_OK ? st : gk_tfg_cap_gain(&c, g);
+}
+
+static gk_status capx_linearize(const gk_tfg_cap_config *cfg, gk_real a, gk_real b, gk_real *o)
+{
+    gk_tfg_cap c;
+    gk_status st = gk_tfg_cap_init(&c, cfg);
+    return st != GK_OK ? st : gk_tfg_cap_linearize(&c, a, b, o);
+}
+
 static gk_tfg_demod_config cfg_make(double fs, double f0, double phase, double fc, int order,
                                     unsigned decim, double scale)
 {
@@ -107,7 +183,7 @@ static void make_tone(size_t n, double fs, double f, double phase, double A, dou
 static size_t run_all(gk_tfg_demod *d, size_t n)
 {
     size_t no = 0, used = 0;
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(d, xin, n, orate, oquad, NMAX, &no, &used));
+    TEST_ASSERT_EQUAL_INT(GK_OK, proc8(d, xin, n, orate, oquad, NMAX, &no, &used));
     TEST_ASSERT_EQUAL_UINT((unsigned)n, (unsigned)used);
     return no;
 }
@@ -126,6 +202,7 @@ static void test_defaults(void)
     TEST_ASSERT_EQUAL_UINT(1u, c.decim);
     TEST_ASSERT_DOUBLE_WITHIN(0.0, 100.0, (double)c.cutoff_hz);
     TEST_ASSERT_DOUBLE_WITHIN(0.0, 1.0, (double)c.scale);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-9, 1e-3, (double)c.settle_tol);
 }
 
 static void test_bad_configs_rejected(void)
@@ -137,31 +214,31 @@ static void test_bad_configs_rejected(void)
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_init(NULL, &good));
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_init(&d, NULL));
     c = good; c.fs_hz = (gk_real)NAN;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     c = good; c.f0_hz = (gk_real)INFINITY;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     c = good; c.phase_rad = (gk_real)NAN;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     c = good; c.scale = (gk_real)-INFINITY;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     c = good; c.cutoff_hz = (gk_real)NAN;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     c = good; c.fs_hz = 0;
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     c = good; c.fs_hz = -1;
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     c = good; c.f0_hz = 0;
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     c = good; c.f0_hz = 500e3; /* exactly Nyquist */
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     c = good; c.f0_hz = 600e3;
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     c = good; c.cutoff_hz = 0;
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     c = good; c.order = 0;
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     c = good; c.order = 9;
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     /* orders above the compile-time maximum of this build are a configuration error */
     c = good; c.order = GK_TFG_MAX_ORDER;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
@@ -172,11 +249,11 @@ static void test_bad_configs_rejected(void)
     /* the default configuration fits the 256 B per-instance RAM budget in both real types */
     if (GK_TFG_MAX_ORDER == GK_TFG_ORDER_DEFAULT) TEST_ASSERT_TRUE(sizeof(gk_tfg_demod) <= 256);
     c = good; c.decim = 0;
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     c = good; c.decim = GK_TFG_DECIM_MAX + 1u;
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     c = good; c.scale = 0;
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     /* cutoff not below f0 */
     c = cfg_make(1e6, 100.0, 0.0, 100.0, 4, 1, 1.0);
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
@@ -195,7 +272,7 @@ static void test_bad_configs_rejected(void)
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     d = keep;
     c = good; c.fs_hz = -5;
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     TEST_ASSERT_EQUAL_MEMORY(&keep, &d, sizeof d); /* failed init leaves d untouched */
 }
 
@@ -206,11 +283,11 @@ static void test_not_init_and_nulls(void)
     int ready;
     size_t no;
     memset(&d, 0, sizeof d);
-    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_demod_process(&d, xin, 1, orate, oquad, 1, &no, NULL));
-    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_demod_sample(&d, 0, &r, &q, &ready));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, proc8(&d, xin, 1, orate, oquad, 1, &no, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, samp(&d, 0, &r, &q, &ready));
     TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_demod_reset(&d));
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_process(NULL, xin, 1, orate, oquad, 1, &no, NULL));
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_sample(&d, 0, NULL, &q, &ready));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, proc8(NULL, xin, 1, orate, oquad, 1, &no, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, samp(&d, 0, NULL, &q, &ready));
 }
 
 /* A/B recovery with phase, scale and decimation; synchronous (image on a boxcar null) and
@@ -431,10 +508,10 @@ static void test_block_split_equals_single_block(void)
     make_tone(n, 1e6, 12345.678, 0.1, 1.0, 0.4);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&a, &c));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&b, &c));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&a, xin, n, orate, oquad, NMAX, &no, &used));
+    TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&a, xin, n, orate, oquad, NMAX, &no, &used));
     while (i < n) {
         size_t m = step < n - i ? step : n - i, k;
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&b, xin + i, m, orate2 + tot,
+        TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&b, xin + i, m, orate2 + tot,
                                                           oquad2 + tot, NOUT2 - tot, &k, &used));
         tot += k;
         i += m;
@@ -450,7 +527,7 @@ static void test_block_split_equals_single_block(void)
         tot = 0;
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&b));
         for (i = 0; i < n; i++) {
-            TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_sample(&b, xin[i], &r, &q, &ready));
+            TEST_ASSERT_EQUAL_INT(GK_OK, samp(&b, xin[i], &r, &q, &ready));
             if (ready) {
                 orate2[tot] = r;
                 oquad2[tot] = q;
@@ -469,13 +546,13 @@ static void test_buffer_too_small(void)
     size_t no = 99, used = 99;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
     make_tone(100, 1e6, 10e3, 0.0, 1.0, 0.0);
-    TEST_ASSERT_EQUAL_INT(GK_E_BUFFER, gk_tfg_demod_process(&d, xin, 100, orate, oquad, 9, &no, &used));
+    TEST_ASSERT_EQUAL_INT(GK_E_BUFFER, proc8(&d, xin, 100, orate, oquad, 9, &no, &used));
     TEST_ASSERT_EQUAL_UINT(0u, (unsigned)no);
     TEST_ASSERT_EQUAL_UINT(0u, (unsigned)used);
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&d, xin, 100, orate, oquad, 10, &no, &used));
+    TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&d, xin, 100, orate, oquad, 10, &no, &used));
     TEST_ASSERT_EQUAL_UINT(10u, (unsigned)no);
     /* NULL output arrays discard the outputs */
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&d, xin, 100, NULL, NULL, 10, &no, &used));
+    TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&d, xin, 100, NULL, NULL, 10, &no, &used));
     TEST_ASSERT_EQUAL_UINT(10u, (unsigned)no);
 }
 
@@ -494,14 +571,14 @@ static void test_nan_rejected_and_state_kept(void)
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&a, &c));
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&b, &c));
         keep = xin[bad];
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&a, xin, bad, orate, oquad, NMAX, &noa1, &used));
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&a, xin + bad + 1, n - bad - 1, orate + noa1,
+        TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&a, xin, bad, orate, oquad, NMAX, &noa1, &used));
+        TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&a, xin + bad + 1, n - bad - 1, orate + noa1,
                                                           oquad + noa1, NMAX - noa1, &noa2, &used));
         xin[bad] = kind == 0 ? (gk_real)NAN : kind == 1 ? (gk_real)INFINITY : (gk_real)-INFINITY;
-        TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_process(&b, xin, n, orate2, oquad2, NOUT2, &nob1, &used));
+        TEST_ASSERT_EQUAL_INT(GK_E_INVALID, proc8(&b, xin, n, orate2, oquad2, NOUT2, &nob1, &used));
         TEST_ASSERT_EQUAL_UINT((unsigned)bad, (unsigned)used);
         TEST_ASSERT_EQUAL_UINT((unsigned)noa1, (unsigned)nob1);
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&b, xin + bad + 1, n - bad - 1, orate2 + nob1,
+        TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&b, xin + bad + 1, n - bad - 1, orate2 + nob1,
                                                           oquad2 + nob1, NOUT2 - nob1, &nob2, &used));
         TEST_ASSERT_EQUAL_UINT((unsigned)(noa1 + noa2), (unsigned)(nob1 + nob2));
         TEST_ASSERT_EQUAL_MEMORY(orate, orate2, (noa1 + noa2) * sizeof(gk_real));
@@ -509,11 +586,11 @@ static void test_nan_rejected_and_state_kept(void)
         xin[bad] = keep;
     }
     /* single-sample API */
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_sample(&b, (gk_real)NAN, &r, &q, &ready));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, samp(&b, (gk_real)NAN, &r, &q, &ready));
     TEST_ASSERT_EQUAL_INT(0, ready);
     /* a NaN as the very first sample of a block */
     xin[0] = (gk_real)NAN;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_process(&b, xin, 10, orate2, oquad2, NOUT2, &nob1, &used));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, proc8(&b, xin, 10, orate2, oquad2, NOUT2, &nob1, &used));
     TEST_ASSERT_EQUAL_UINT(0u, (unsigned)used);
     TEST_ASSERT_EQUAL_UINT(0u, (unsigned)nob1);
 }
@@ -532,8 +609,8 @@ static void test_external_reference(void)
     }
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&a, &c));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&b, &c));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&a, xin, n, orate, oquad, NMAX, &noa, &used));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process_ext(&b, xin, rin, qin, n, orate2, oquad2, NOUT2, &nob, &used));
+    TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&a, xin, n, orate, oquad, NMAX, &noa, &used));
+    TEST_ASSERT_EQUAL_INT(GK_OK, proc10(&b, xin, rin, qin, n, orate2, oquad2, NOUT2, &nob, &used));
     TEST_ASSERT_EQUAL_UINT((unsigned)noa, (unsigned)nob);
     for (i = 0; i < noa; i++) {
         /* same mixing up to the NCO floor: |ext - 2*int| <= 4 floor * amplitude (1.5*2) */
@@ -543,14 +620,14 @@ static void test_external_reference(void)
     TEST_ASSERT_DOUBLE_WITHIN(8 * FLOOR_REL * 3.0, 2 * 1.5 * 0.8, (double)orate2[noa - 1]);
     /* without rq: quad is NaN, rate unchanged */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&b));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process_ext(&b, xin, rin, NULL, n, orate2, oquad2, NOUT2, &nob, &used));
+    TEST_ASSERT_EQUAL_INT(GK_OK, proc10(&b, xin, rin, NULL, n, orate2, oquad2, NOUT2, &nob, &used));
     TEST_ASSERT_TRUE(isnan((double)oquad2[nob - 1]));
     TEST_ASSERT_DOUBLE_WITHIN(8 * FLOOR_REL * 3.0, 2 * 1.5 * 0.8, (double)orate2[nob - 1]);
     /* NULL ri rejected; non-finite reference stops like a non-finite sample */
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_process_ext(&b, xin, NULL, qin, n, orate2, oquad2, NOUT2, &nob, &used));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, proc10(&b, xin, NULL, qin, n, orate2, oquad2, NOUT2, &nob, &used));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&b));
     qin[777] = (gk_real)NAN;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_process_ext(&b, xin, rin, qin, n, orate2, oquad2, NOUT2, &nob, &used));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, proc10(&b, xin, rin, qin, n, orate2, oquad2, NOUT2, &nob, &used));
     TEST_ASSERT_EQUAL_UINT(777u, (unsigned)used);
     TEST_ASSERT_EQUAL_UINT(77u, (unsigned)nob);
 }
@@ -570,7 +647,7 @@ static void test_no_phase_drift_long_run(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
     for (t = 0; t < 20; t++) {
         make_tone_at(xin, t * chunk, chunk, 1e6, f0, 0.2, A, B);
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_process(&d, xin, chunk, orate, oquad, NMAX, &no, &used));
+        TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&d, xin, chunk, orate, oquad, NMAX, &no, &used));
     }
     /* float: the input phase itself is rounded to float (|th| <= 2 pi -> 2.4e-7 rad) */
     TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL, A, (double)orate[no - 1]);
@@ -607,7 +684,7 @@ static void test_cap_roundtrip(void)
             double v = (double)c.d1_m * (-0.9999 + 1.9998 * (double)j / 400.0);
             gk_real vr = (gk_real)v, out;
             double dc = dc_exact((double)vr, (double)c.eps_as, (double)c.d1_m, (double)c.d2_m);
-            TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_invert(&c, (gk_real)dc, &out));
+            TEST_ASSERT_EQUAL_INT(GK_OK, capx_invert(&c, (gk_real)dc, &out));
             TEST_ASSERT_DOUBLE_WITHIN(16 * GK_REAL_EPSILON * fabs((double)vr) + 1e-30, (double)vr, (double)out);
         }
     }
@@ -615,13 +692,13 @@ static void test_cap_roundtrip(void)
         gk_tfg_cap_config c = cap_paper();
         gk_real v, dc;
         /* tiny and huge readouts */
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_invert(&c, (gk_real)1e-30, &v));
+        TEST_ASSERT_EQUAL_INT(GK_OK, capx_invert(&c, (gk_real)1e-30, &v));
         TEST_ASSERT_DOUBLE_WITHIN(1e-6 * 1e-30 / 2.6562e-8, 1e-30 / (4 * 8.8541878128e-21 * 0.75e12), (double)v);
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_invert(&c, (gk_real)1e20, &v));
+        TEST_ASSERT_EQUAL_INT(GK_OK, capx_invert(&c, (gk_real)1e20, &v));
         TEST_ASSERT_TRUE((double)v < 1e-6 && (double)v > 0.999999 * 1e-6);
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_invert(&c, 0, &v));
+        TEST_ASSERT_EQUAL_INT(GK_OK, capx_invert(&c, 0, &v));
         TEST_ASSERT_TRUE(v == 0);
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_forward(&c, (gk_real)0.3e-6, &dc));
+        TEST_ASSERT_EQUAL_INT(GK_OK, capx_forward(&c, (gk_real)0.3e-6, &dc));
         TEST_ASSERT_DOUBLE_WITHIN(1e-6 * fabs((double)dc), dc_exact(0.3e-6, (double)c.eps_as, 1e-6, 2e-6), (double)dc);
     }
 }
@@ -636,9 +713,9 @@ static void test_cap_linearize_removes_cubic(void)
     double V0 = 2e-9, V = 0.2e-6;
     double e = (double)c.eps_as;
     double dcl = dc_exact(V0 + V, e, 1e-6, 2e-6), dcr = dc_exact(-V0 + V, e, 1e-6, 2e-6);
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_gain(&c, &g));
+    TEST_ASSERT_EQUAL_INT(GK_OK, capx_gain(&c, &g));
     TEST_ASSERT_DOUBLE_WITHIN(1e-6 * (double)g, 4 * e * (1e12 - 0.25e12), (double)g);
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_linearize(&c, (gk_real)dcl, (gk_real)dcr, &out));
+    TEST_ASSERT_EQUAL_INT(GK_OK, capx_linearize(&c, (gk_real)dcl, (gk_real)dcr, &out));
     /* cancellation in v_L - v_R: relative error ~ eps * |V|/|V0| = 100 eps -> 400 eps */
     TEST_ASSERT_DOUBLE_WITHIN(400 * GK_REAL_EPSILON * 2 * V0 * (double)g, 2 * V0 * (double)g, (double)out);
     /* raw differential is off by far more than that (about 3/2 V^2 (1/d1^2+1/d2^2) = 7.5 %
@@ -650,24 +727,309 @@ static void test_cap_bad_inputs(void)
 {
     gk_tfg_cap_config c = cap_paper(), b;
     gk_real v;
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_cap_invert(NULL, 0, &v));
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_cap_invert(&c, 0, NULL));
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_cap_invert(&c, (gk_real)NAN, &v));
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_cap_invert(&c, (gk_real)INFINITY, &v));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, capx_invert(NULL, 0, &v));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, capx_invert(&c, 0, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, capx_invert(&c, (gk_real)NAN, &v));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, capx_invert(&c, (gk_real)INFINITY, &v));
     b = c; b.d2_m = b.d1_m;
-    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_cap_check(&b));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
     b = c; b.d2_m = (gk_real)0.5e-6;
-    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_cap_check(&b));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
     b = c; b.d2_m = (gk_real)101e-6;
-    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_cap_check(&b));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
     b = c; b.eps_as = 0;
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_cap_check(&b));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
     b = c; b.d1_m = -1e-6f;
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_cap_check(&b));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
     b = c; b.d1_m = (gk_real)NAN;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_cap_check(&b));
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_cap_forward(&c, (gk_real)1e-6, &v));
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_cap_linearize(&c, 0, (gk_real)NAN, &v));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, capx_forward(&c, (gk_real)1e-6, &v));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, capx_linearize(&c, 0, (gk_real)NAN, &v));
+}
+
+/* ---------------- settling (GK_W_NOT_SETTLED) ---------------- */
+
+/* A unit step at the mixer output from n = 0: external reference mode with x = 1 and
+ * r_i = r_q = 1/2, so 2 x r = 1 exactly and there is no mixing image. Runs n samples in
+ * blocks of `blk` (1: the single-sample call), stores the rate outputs in orate[] and the
+ * first settled output index (from the flags) in *first; checks that within every call the
+ * flags are one contiguous not-settled prefix. Returns the number of outputs. */
+static size_t step_run(gk_tfg_demod *d, size_t n, size_t blk, size_t *first)
+{
+    size_t i, tot = 0;
+    int seen_settled = 0;
+    *first = (size_t)-1;
+    TEST_ASSERT_TRUE(n <= RMAX);
+    for (i = 0; i < n; i++) {
+        xin[i] = GK_R(1.0);
+        rin[i] = GK_R(0.5);
+        qin[i] = GK_R(0.5);
+    }
+    for (i = 0; i < n; i += blk) {
+        size_t m = n - i < blk ? n - i : blk, k;
+        gk_tfg_demod_out o;
+        gk_status st;
+        o.rate = orate + tot;
+        o.quad = oquad + tot;
+        o.cap = NMAX - tot;
+        st = gk_tfg_demod_process_ext(d, xin + i, rin + i, qin + i, m, &o);
+        TEST_ASSERT_TRUE(st == GK_OK || st == GK_W_NOT_SETTLED);
+        TEST_ASSERT_EQUAL_UINT((unsigned)m, (unsigned)o.n_used);
+        TEST_ASSERT_TRUE(o.settled_from <= o.n_out);
+        /* GK_W_NOT_SETTLED exactly when an output of this call is not settled */
+        TEST_ASSERT_EQUAL_INT(o.settled_from > 0u ? GK_W_NOT_SETTLED : GK_OK, st);
+        if (o.settled_from > 0u) TEST_ASSERT_FALSE(seen_settled); /* never back */
+        for (k = 0; k < o.n_out; k++) {
+            if (k >= o.settled_from && *first == (size_t)-1) *first = tot + k;
+        }
+        if (o.settled_from < o.n_out) seen_settled = 1;
+        tot += o.n_out;
+    }
+    return tot;
+}
+
+/* Index after the last output with |y - 1| > tol (the observed settling count). */
+static size_t observed_settling(size_t no, double tol)
+{
+    size_t k, last = 0;
+    for (k = 0; k < no; k++)
+        if (fabs((double)orate[k] - 1.0) > tol) last = k + 1;
+    return last;
+}
+
+static void test_settling_flags_follow_step_response(void)
+{
+    /* (fs, f0, fc, order, D, tol) */
+    static const double cf[][6] = {
+        {48000, 1000, 100, 4, 8, 1e-3}, {1e6, 10e3, 100, 4, 10, 1e-3},
+        {48000, 1000, 100, 1, 1, 1e-3}, {48000, 1000, 50, 3, 2, 1e-4},
+        {200e3, 10e3, 100, 2, 4, 1e-2}, {200e3, 3.5e3, 2400, 4, 10, 1e-3},
+    };
+    size_t i;
+    for (i = 0; i < sizeof cf / sizeof cf[0]; i++) {
+        gk_tfg_demod d;
+        gk_tfg_demod_config c = cfg_make(cf[i][0], cf[i][1], 0.0, cf[i][2], (int)cf[i][3],
+                                         (unsigned)cf[i][4], 1.0);
+        uint32_t K = 0;
+        size_t n, no, first, obs;
+        c.settle_tol = (gk_real)cf[i][5];
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_settling(&d, &K));
+        TEST_ASSERT_TRUE(K > 0u);
+        n = (size_t)(2 * K + 50) * (size_t)cf[i][4];
+        if (n > RMAX) n = RMAX;
+        TEST_ASSERT_TRUE(n / (size_t)cf[i][4] > (size_t)K + 10u);
+        no = step_run(&d, n, 4096, &first);
+        /* the flags flip at K */
+        TEST_ASSERT_EQUAL_UINT((unsigned)K, (unsigned)first);
+        /* K is where |y - 1| falls below tol for good, as the filter runs it (double: the
+         * same index; float: rounding of y (~1e-7) may move a crossing by one output) */
+        obs = observed_settling(no, cf[i][5]);
+        if (GK_REAL_IS_FLOAT)
+            TEST_ASSERT_TRUE(obs + 1u >= (size_t)K && obs <= (size_t)K + 1u);
+        else
+            TEST_ASSERT_EQUAL_UINT((unsigned)K, (unsigned)obs);
+        /* after reset the same, whatever the block size (7 samples per call, single samples) */
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&d));
+        (void)step_run(&d, n, 7, &first);
+        TEST_ASSERT_EQUAL_UINT((unsigned)K, (unsigned)first);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&d));
+        (void)step_run(&d, n, 1, &first);
+        TEST_ASSERT_EQUAL_UINT((unsigned)K, (unsigned)first);
+    }
+}
+
+static void test_settling_single_sample_call(void)
+{
+    gk_tfg_demod d;
+    gk_tfg_demod_config c = cfg_make(48000, 1000, 0.0, 100.0, 4, 8, 1.0);
+    uint32_t K = 0;
+    size_t k = 0, i;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_settling(&d, &K));
+    for (i = 0; k < (size_t)K + 20u; i++) {
+        gk_real r, q;
+        int ready = 0;
+        gk_status st = gk_tfg_demod_sample(&d, GK_R(1.0), &r, &q, &ready);
+        if (!ready) {
+            TEST_ASSERT_EQUAL_INT(GK_OK, st);
+            continue;
+        }
+        TEST_ASSERT_EQUAL_INT(k < (size_t)K ? GK_W_NOT_SETTLED : GK_OK, st);
+        k++;
+    }
+    /* the tolerance enters K: a looser one settles earlier; outside (0, 0.5] it is refused */
+    {
+        uint32_t K2 = 0;
+        c.settle_tol = GK_R(0.05);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_settling(&d, &K2));
+        TEST_ASSERT_TRUE(K2 < K);
+        c.settle_tol = 0;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+        c.settle_tol = GK_R(0.6);
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+        c.settle_tol = (gk_real)NAN;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+    }
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_settling(&d, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_settling(NULL, &K));
+}
+
+/* ---------------- aliasing, corruption, edge cases (regressions) ---------------- */
+
+static void test_init_with_aliased_config(void)
+{
+    /* a configuration stored inside the instance being initialised (a union or a reused
+     * pool): refused with GK_E_ALIAS before any byte is written (it used to write out of
+     * bounds: the order was read back after the instance had overwritten it) */
+    union {
+        gk_tfg_demod d;
+        gk_tfg_demod_config c;
+        unsigned char raw[sizeof(gk_tfg_demod) + sizeof(gk_tfg_demod_config)];
+    } u, before;
+    gk_tfg_demod_config good = cfg_make(48000, 1000, 0.0, 100.0, 4, 8, 1.0);
+    gk_tfg_demod_config *tail;
+    memset(&u, 0x3C, sizeof u);
+    u.c = good;
+    before = u;
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_tfg_demod_init(&u.d, &u.c));
+    TEST_ASSERT_EQUAL_MEMORY(&before, &u, sizeof u);
+    /* overlapping only the last bytes of the instance */
+    tail = (gk_tfg_demod_config *)(void *)(u.raw + sizeof(gk_tfg_demod) - sizeof(gk_real));
+    memcpy(tail, &good, sizeof good);
+    before = u;
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_tfg_demod_init(&u.d, tail));
+    TEST_ASSERT_EQUAL_MEMORY(&before, &u, sizeof u);
+    /* adjacent, not overlapping: accepted */
+    tail = (gk_tfg_demod_config *)(void *)(u.raw + sizeof(gk_tfg_demod));
+    memcpy(tail, &good, sizeof good);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&u.d, tail));
+    {
+        /* output arrays overlapping the instance */
+        gk_tfg_demod_out o;
+        size_t i;
+        for (i = 0; i < 16; i++) xin[i] = GK_R(1.0);
+        o.rate = &u.d.g;
+        o.quad = NULL;
+        o.cap = 2;
+        TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_tfg_demod_process(&u.d, xin, 16, &o));
+        o.rate = orate;
+        o.quad = &u.d.sec[0].s1[0];
+        TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_tfg_demod_process(&u.d, xin, 16, &o));
+        o.quad = oquad;
+        TEST_ASSERT_EQUAL_INT(GK_W_NOT_SETTLED, gk_tfg_demod_process(&u.d, xin, 16, &o));
+        TEST_ASSERT_EQUAL_UINT(2u, (unsigned)o.n_out);
+    }
+}
+
+static void test_corrupted_fields_not_trusted(void)
+{
+    /* a valid magic with decim = 0 used to crash processing with SIGFPE */
+    gk_tfg_demod d, keep;
+    gk_tfg_demod_config c = cfg_make(48000, 1000, 0.0, 100.0, 4, 8, 1.0);
+    gk_tfg_demod_out o;
+    gk_real r, q;
+    int ready, t, i;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+    keep = d;
+    for (i = 0; i < 64; i++) xin[i] = GK_R(0.5);
+    for (t = 0; t < 6; t++) {
+        d = keep;
+        if (t == 0) d.decim = 0u;
+        if (t == 1) d.blk_left = 0u;
+        if (t == 2) d.nsec = 200u;
+        if (t == 3) d.seg_off = 1000u;
+        if (t == 4) d.seg_len = 0u;
+        if (t == 5) d.decim = 7u; /* inconsistent with seg_len = 64 */
+        o.rate = orate;
+        o.quad = oquad;
+        o.cap = 64;
+        TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_demod_process(&d, xin, 64, &o));
+        TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_demod_process_ext(&d, xin, xin, xin, 64, &o));
+        TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_demod_reset(&d));
+        {
+            /* the single-sample call reaches a flush point within D samples and refuses */
+            gk_status st = GK_OK;
+            for (i = 0; i < 16 && st == GK_OK; i++) st = gk_tfg_demod_sample(&d, GK_R(0.5), &r, &q, &ready);
+            TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, st);
+        }
+    }
+    d = keep;
+    d.decim = 0u;
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_demod_output_rate(&d, &r));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_demod_response(&d, 1, &r));
+}
+
+static void test_response_at_subnormal_frequency(void)
+{
+    /* f/fs subnormal in the real type: |H| is 1 to rounding (boxcar and Butterworth are 1 at
+     * DC); the plain quotient sin(pi f D/fs)/(D sin(pi f/fs)) of two subnormals was 58 % off
+     * in float */
+    gk_tfg_demod d;
+    gk_tfg_demod_config c = cfg_make(1000, 50, 0.0, 10.0, 4, 3, 1.0);
+    gk_real m, f = GK_R(400.0);
+    int k, n = 0;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+    for (k = 0; k < 1100 && f > 0; k++) {
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_response(&d, f, &m));
+        if (f < GK_R(1e-6)) { /* boxcar 1 - (pi f/fs)^2 (D^2 - 1)/6 > 1 - 2e-17 */
+            TEST_ASSERT_DOUBLE_WITHIN(4 * GK_REAL_EPSILON, 1.0, (double)m);
+            n++;
+        }
+        f = f * GK_R(0.5);
+    }
+    TEST_ASSERT_TRUE(n > 100); /* down through the subnormal range */
+}
+
+/* ---------------- capacitance instance ---------------- */
+
+static void test_cap_instance_shape(void)
+{
+    gk_tfg_cap_config c, moved;
+    gk_tfg_cap cap, zero, before;
+    gk_real v1, v2, g;
+    union {
+        gk_tfg_cap c;
+        gk_tfg_cap_config cfg;
+    } u;
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_cap_config_default(NULL));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_config_default(&c));
+    TEST_ASSERT_DOUBLE_WITHIN(1e-6 * 8.8541878128e-20, 8.8541878128e-20, (double)c.eps_as);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-12, 1e-6, (double)c.d1_m);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-12, 2e-6, (double)c.d2_m);
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_cap_init(NULL, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_cap_init(&cap, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_init(&cap, &c));
+    /* validated once: the configuration struct is not consulted again */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_invert(&cap, (gk_real)1e-16, &v1));
+    moved = c;
+    c.d1_m = (gk_real)NAN;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_invert(&cap, (gk_real)1e-16, &v2));
+    TEST_ASSERT_TRUE(v1 == v2);
+    /* G = 4 eps (1/d1^2 - 1/d2^2) = 4 * 8.854e-20 * 0.75e12 */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_gain(&cap, &g));
+    TEST_ASSERT_DOUBLE_WITHIN(1e-6 * 2.6563e-7, 4 * 8.8541878128e-20 * 0.75e12, (double)g);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_reset(&cap));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_invert(&cap, (gk_real)1e-16, &v2));
+    TEST_ASSERT_TRUE(v1 == v2);
+    /* failed init: instance unchanged */
+    before = cap;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_cap_init(&cap, &c));
+    TEST_ASSERT_EQUAL_MEMORY(&before, &cap, sizeof cap);
+    /* never initialised */
+    memset(&zero, 0, sizeof zero);
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_cap_invert(&zero, 0, &v1));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_cap_forward(&zero, 0, &v1));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_cap_gain(&zero, &v1));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_cap_linearize(&zero, 0, 0, &v1));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_cap_reset(&zero));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_cap_reset(NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_cap_gain(NULL, &v1));
+    /* a configuration inside the instance's storage */
+    u.cfg = moved;
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_tfg_cap_init(&u.c, &u.cfg));
+    TEST_ASSERT_EQUAL_MEMORY(&moved, &u.cfg, sizeof moved);
 }
 
 int main(void)
@@ -690,5 +1052,11 @@ int main(void)
     RUN_TEST(test_cap_roundtrip);
     RUN_TEST(test_cap_linearize_removes_cubic);
     RUN_TEST(test_cap_bad_inputs);
+    RUN_TEST(test_settling_flags_follow_step_response);
+    RUN_TEST(test_settling_single_sample_call);
+    RUN_TEST(test_init_with_aliased_config);
+    RUN_TEST(test_corrupted_fields_not_trusted);
+    RUN_TEST(test_response_at_subnormal_frequency);
+    RUN_TEST(test_cap_instance_shape);
     return UNITY_END();
 }

@@ -198,7 +198,8 @@ gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg);
  * Returns GK_OK; GK_E_NULL; GK_E_ALIAS when *cfg overlaps *d; GK_E_CONFIG for every rejected
  * configuration: a non-finite field, fs <= 0, f0 <= 0, f0 >= fs/2, cutoff <= 0,
  * cutoff >= f0, order outside 1..GK_TFG_MAX_ORDER (of this build), decim 0 or
- * > GK_TFG_DECIM_MAX, scale == 0, settle_tol outside (0, GK_TFG_SETTLE_TOL_MAX], an f0/fs
+ * > GK_TFG_DECIM_MAX, scale == 0 (or so small or large that 2*scale/D is 0 or not finite),
+ * settle_tol outside (0, GK_TFG_SETTLE_TOL_MAX], an f0/fs
  * too small for the 64-bit phase increment, a filter design that under- or overflows, a
  * settling count above GK_TFG_SETTLE_MAX, and when the mixing image band does not lie below
  * the output Nyquist frequency: 2*f0 + cutoff >= fs/(2D) (output-rate aliasing guard;
