@@ -24,7 +24,7 @@ int main(int argc, char **argv)
 {
     FILE *f;
     long sz;
-    size_t n, i, no = 0, used = 0;
+    size_t n, i, no = 0;
     double *xd, best = 1e300;
     gk_real *x, *rate, *quad;
     gk_tfg_demod d;
@@ -66,10 +66,17 @@ int main(int argc, char **argv)
             fprintf(stderr, "init: %s\n", gk_status_str(st));
             return 2;
         }
-        t0 = now_s();
-        st = gk_tfg_demod_process(&d, x, n, rate, quad, n, &no, &used);
-        t1 = now_s();
-        if (st != GK_OK) {
+        {
+            gk_tfg_demod_out o;
+            o.rate = rate;
+            o.quad = quad;
+            o.cap = n;
+            t0 = now_s();
+            st = gk_tfg_demod_process(&d, x, n, &o);
+            t1 = now_s();
+            no = o.n_out;
+        }
+        if (st < 0) {
             fprintf(stderr, "process: %s\n", gk_status_str(st));
             return 3;
         }

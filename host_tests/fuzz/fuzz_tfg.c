@@ -6,7 +6,12 @@
  * bit-identical outputs (so an error leaves the instance exactly usable); reset gives a fresh
  * instance. GK_E_OVERFLOW either rejects the samples (their sum overflowed; not consumed) or
  * drops a completed block whose filter input would overflow (consumed, no output); n_used of
- * gk_tfg_demod_process tells which. Capacitance: OK -> finite, |v| < d1, and forward(invert(dc)) ~ dc. */
+ * gk_tfg_demod_process tells which. Settling: exactly the first K outputs after init/reset
+ * (K from gk_tfg_demod_settling) are flagged GK_W_NOT_SETTLED, whatever the mix of calls, and
+ * a block call's settled_from says which. A configuration inside the instance's storage is
+ * refused with GK_E_ALIAS, bytes unchanged. Capacitance: init validates once (GK_OK or
+ * GK_E_CONFIG, instance unchanged on error); OK -> finite, |v| < d1, and
+ * forward(invert(dc)) ~ dc. */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -22,33 +27,45 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 static void fuzz_cap(fz_in *in)
 {
     gk_tfg_cap_config c;
+    static gk_tfg_cap cap, snap;
     gk_real v = 0, dc = 0, back = 0, lin = 0;
     gk_status s;
     c.eps_as = (gk_real)fz_real(in);
     c.d1_m = (gk_real)fz_real(in);
     c.d2_m = (gk_real)fz_real(in);
-    s = gk_tfg_cap_check(&c);
-    FZ_CHECK(s == GK_OK || s == GK_E_INVALID || s == GK_E_RANGE || s == GK_E_CONFIG);
+    memset(&cap, 0x5C, sizeof cap);
+    snap = cap;
+    s = gk_tfg_cap_init(&cap, &c);
+    FZ_CHECK(s == GK_OK || s == GK_E_CONFIG);
     if (s != GK_OK) {
-        FZ_CHECK(gk_tfg_cap_invert(&c, 1, &v) == s);
+        FZ_CHECK(memcmp(&cap, &snap, sizeof cap) == 0);
+        FZ_CHECK(gk_tfg_cap_invert(&cap, 1, &v) == GK_E_NOT_INIT);
         return;
     }
     dc = (gk_real)fz_real(in);
-    s = gk_tfg_cap_invert(&c, dc, &v);
-    FZ_CHECK(s == GK_OK || s == GK_E_INVALID || s == GK_E_RANGE || s == GK_E_OVERFLOW ||
-             s == GK_E_NUMERIC);
+    s = gk_tfg_cap_invert(&cap, dc, &v);
+    FZ_CHECK(s == GK_OK || s == GK_E_INVALID);
     if (s == GK_OK) {
         FZ_CHECK(isfinite(v) && fabs((double)v) < (double)c.d1_m);
-        if (gk_tfg_cap_forward(&c, v, &back) == GK_OK && fabs((double)v) > 1e-290 * (double)c.d1_m && fabs((double)dc) > 1e-290 && /* no denormals */
+        if (gk_tfg_cap_forward(&cap, v, &back) == GK_OK && fabs((double)v) > 1e-290 * (double)c.d1_m &&
+            fabs((double)dc) > 1e-290 && /* no denormals */
             fabs((double)v) < 0.999 * (double)c.d1_m)
-            { if (!(fabs((double)(back - dc)) <= 1e-9 * fabs((double)dc))) fprintf(stderr, "e %.17g d1 %.17g d2 %.17g dc %.17g v %.17g back %.17g\n", (double)c.eps_as, (double)c.d1_m, (double)c.d2_m, (double)dc, (double)v, (double)back);
-              FZ_CHECK(fabs((double)(back - dc)) <= 1e-9 * fabs((double)dc)); }
+            FZ_CHECK(fabs((double)(back - dc)) <= 1e-9 * fabs((double)dc));
     }
-    s = gk_tfg_cap_linearize(&c, dc, (gk_real)fz_real(in), &lin);
+    s = gk_tfg_cap_linearize(&cap, dc, (gk_real)fz_real(in), &lin);
+    FZ_CHECK(s == GK_OK || s == GK_E_INVALID || s == GK_E_OVERFLOW);
     if (s == GK_OK) FZ_CHECK(isfinite(lin));
-    s = gk_tfg_cap_gain(&c, &lin);
-    FZ_CHECK(s == GK_OK || s == GK_E_OVERFLOW);
-    if (s == GK_OK) FZ_CHECK(isfinite(lin) && lin >= 0); /* 0: a denormal eps_as underflows */
+    s = gk_tfg_cap_gain(&cap, &lin);
+    FZ_CHECK(s == GK_OK);
+    FZ_CHECK(isfinite(lin) && lin > 0);
+}
+
+/* Flags of `no` outputs produced when `before` had been produced since init/reset: the
+ * index of the first settled one. */
+static size_t settled_from(uint32_t K, size_t before, size_t no)
+{
+    size_t left = before < (size_t)K ? (size_t)K - before : 0u;
+    return left < no ? left : no;
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -58,6 +75,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static gk_tfg_demod d, fresh, snap;
     static gk_real acc[NMAX], out_r[NMAX], out_q[NMAX], ref_r[NMAX], ref_q[NMAX];
     size_t nacc = 0, nout = 0, k;
+    size_t ntot = 0; /* outputs produced since init */
+    uint32_t K = 0;
     int ambiguous = 0;
     gk_status s;
     uint8_t mode = fz_u8(&in);
@@ -83,31 +102,53 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     cfg.order = (int)(fz_u8(&in) % 11u) - 1;
     cfg.decim = (mode & 4u) ? fz_u32(&in) : (uint32_t)(1u + fz_u8(&in) % 16u);
+    {
+        /* the same configuration inside the instance's storage */
+        static union {
+            gk_tfg_demod d;
+            gk_tfg_demod_config c;
+        } u, ub;
+        memset(&u, 0x77, sizeof u);
+        u.c = cfg;
+        ub = u;
+        FZ_CHECK(gk_tfg_demod_init(&u.d, &u.c) == GK_E_ALIAS);
+        FZ_CHECK(memcmp(&u, &ub, sizeof u) == 0);
+    }
     memset(&d, 0x77, sizeof d);
     snap = d;
     s = gk_tfg_demod_init(&d, &cfg);
     if (s != GK_OK) {
         int ready;
         gk_real r, q;
-        FZ_CHECK(s == GK_E_INVALID || s == GK_E_RANGE || s == GK_E_CONFIG || s == GK_E_NUMERIC);
+        FZ_CHECK(s == GK_E_CONFIG);
         FZ_CHECK(memcmp(&d, &snap, sizeof d) == 0);
         FZ_CHECK(gk_tfg_demod_sample(&d, 1, &r, &q, &ready) == GK_E_NOT_INIT);
         return 0;
     }
+    FZ_CHECK(gk_tfg_demod_settling(&d, &K) == GK_OK);
     fresh = d;
     while (in.n > 0 && guard++ < 400 && nacc + 8 <= NMAX && nout + 8 <= NMAX) {
         uint8_t op = fz_u8(&in);
         if ((op & 7u) == 7u) {
             /* a block through gk_tfg_demod_process */
             gk_real x[8], r[8], q[8];
-            size_t m = (size_t)(op >> 5), no = 99, nu = 99;
+            gk_tfg_demod_out o;
+            size_t m = (size_t)(op >> 5), no, nu;
             for (k = 0; k < m; k++) x[k] = (gk_real)fz_real(&in);
-            s = gk_tfg_demod_process(&d, x, m, r, q, 8, &no, &nu);
-            FZ_CHECK(s == GK_OK || s == GK_E_INVALID || s == GK_E_OVERFLOW);
+            o.rate = r;
+            o.quad = q;
+            o.cap = 8;
+            s = gk_tfg_demod_process(&d, x, m, &o);
+            no = o.n_out;
+            nu = o.n_used;
+            FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID || s == GK_E_OVERFLOW);
             FZ_CHECK(nu <= m && no <= m);
+            FZ_CHECK(o.settled_from == settled_from(K, ntot, no));
+            if (s >= 0) FZ_CHECK((s == GK_W_NOT_SETTLED) == (o.settled_from > 0u));
+            ntot += no;
             for (k = 0; k < nu && nacc < NMAX; k++) acc[nacc++] = x[k];
             for (k = 0; k < no && nout < NMAX; k++) {
-                if (s == GK_OK) FZ_CHECK(isfinite(r[k]) && isfinite(q[k]));
+                if (s >= 0) FZ_CHECK(isfinite(r[k]) && isfinite(q[k]));
                 out_r[nout] = r[k];
                 out_q[nout++] = q[k];
             }
@@ -117,22 +158,32 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             if (op & 8u) x = (gk_real)((op & 16u) ? 1e307 : -1e307); /* saturated stretch */
             if (op & 32u) {
                 /* through the block API (n_used says whether it was consumed) */
-                size_t no = 0, nu = 0;
-                s = gk_tfg_demod_process(&d, &x, 1, &r, &q, 1, &no, &nu);
-                FZ_CHECK(s == GK_OK || s == GK_E_INVALID || s == GK_E_OVERFLOW);
+                gk_tfg_demod_out o;
+                size_t no, nu;
+                o.rate = &r;
+                o.quad = &q;
+                o.cap = 1;
+                s = gk_tfg_demod_process(&d, &x, 1, &o);
+                no = o.n_out;
+                nu = o.n_used;
+                FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID || s == GK_E_OVERFLOW);
                 FZ_CHECK(nu <= 1 && no <= nu);
+                FZ_CHECK(o.settled_from == settled_from(K, ntot, no));
+                ntot += no;
                 if (nu == 1) acc[nacc++] = x;
                 if (no == 1 && nout < NMAX) {
-                    FZ_CHECK(s == GK_OK && isfinite(r) && isfinite(q));
+                    FZ_CHECK(s >= 0 && isfinite(r) && isfinite(q));
                     out_r[nout] = r;
                     out_q[nout++] = q;
                 }
                 continue;
             }
             s = gk_tfg_demod_sample(&d, x, &r, &q, &ready);
-            FZ_CHECK(s == GK_OK || s == GK_E_INVALID || s == GK_E_OVERFLOW);
+            FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID || s == GK_E_OVERFLOW);
             if (s == GK_E_OVERFLOW) ambiguous = 1;
-            if (s == GK_OK) {
+            if (s >= 0) {
+                FZ_CHECK((s == GK_W_NOT_SETTLED) == (ready && ntot < (size_t)K));
+                if (ready) ntot++;
                 acc[nacc++] = x;
                 if (ready && nout < NMAX) {
                     FZ_CHECK(isfinite(r) && isfinite(q));
@@ -150,9 +201,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         int rounds = 0;
         snap = fresh;
         while (pos < nacc && rounds++ < NMAX + 1) {
-            s = gk_tfg_demod_process(&snap, acc + pos, nacc - pos, ref_r + got, ref_q + got,
-                                     NMAX - got, &no, &nu);
-            FZ_CHECK(s == GK_OK || s == GK_E_OVERFLOW);
+            gk_tfg_demod_out o;
+            o.rate = ref_r + got;
+            o.quad = ref_q + got;
+            o.cap = NMAX - got;
+            s = gk_tfg_demod_process(&snap, acc + pos, nacc - pos, &o);
+            no = o.n_out;
+            nu = o.n_used;
+            FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_OVERFLOW);
             got += no;
             pos += nu;
             if (s == GK_E_OVERFLOW && nu == 0) { fprintf(stderr, "replay stopped at %zu of %zu\n", pos, nacc); break; } /* a sum that overflowed: not consumed */
@@ -178,7 +234,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             gk_real x = (gk_real)cos(0.3 * (double)k);
             gk_status s1 = gk_tfg_demod_sample(&d, x, &r1, &q1, &ready);
             gk_status s2 = gk_tfg_demod_sample(&snap, x, &r2, &q2, &ready2);
-            FZ_CHECK(s1 == s2 && (s1 == GK_OK || s1 == GK_E_OVERFLOW)); /* huge scale */
+            FZ_CHECK(s1 == s2 && (s1 == GK_OK || s1 == GK_W_NOT_SETTLED || s1 == GK_E_OVERFLOW)); /* huge scale */
             FZ_CHECK(ready == ready2);
             if (ready) FZ_CHECK(r1 == r2 && q1 == q2 && isfinite(r1));
         }

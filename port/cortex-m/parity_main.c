@@ -77,7 +77,7 @@ int main(void)
     {
         static gk_tfg_demod d;
         gk_tfg_demod_config c;
-        int n = 0;
+        int n = 0, settled = 0;
         (void)gk_tfg_demod_config_default(&c);
         c.fs_hz = GK_R(200000.0);
         c.f0_hz = GK_R(3125.0);
@@ -92,7 +92,12 @@ int main(void)
             gk_real r = 0, q = 0;
             int ready = 0;
             int st = (int)gk_tfg_demod_sample(&d, x, &r, &q, &ready);
-            if (st != 0) out_status("gk_tfg_demod_sample", i, st);
+            /* the first output that is not flagged GK_W_NOT_SETTLED, and any error */
+            if (st < 0) out_status("gk_tfg_demod_sample", i, st);
+            if (ready && st == 0 && !settled) {
+                out_status("gk_tfg_demod_sample.settled", i, st);
+                settled = 1;
+            }
             if (ready && (n++ % 50) == 0) {
                 out("gk_tfg_demod_sample.rate", i, r);
                 out("gk_tfg_demod_sample.quad", i, q);
