@@ -25,9 +25,12 @@ import scipy.signal
 from gkpaths import CLI, ROOT
 from gyrosim import binding
 from gyrosim import tfg
-from gyrosim.cbind_tfg import (GK_E_CONFIG, GK_E_INVALID, GK_E_RANGE, GK_OK, CDemod, GkError,
-                               c_cap_forward, c_cap_gain, c_cap_invert, c_cap_linearize,
-                               c_cap_status, c_demod)
+from gyrosim.tfg.c import (CDemod, GkError, c_cap_forward, c_cap_gain, c_cap_invert,
+                           c_cap_linearize, c_cap_status, c_demod)
+
+_ST = binding.status_codes("double")  # the header's values (the same in both real types)
+GK_OK, GK_E_CONFIG, GK_E_INVALID = _ST["GK_OK"], _ST["GK_E_CONFIG"], _ST["GK_E_INVALID"]
+GK_W_NOT_SETTLED = _ST["GK_W_NOT_SETTLED"]
 
 REALS = [r for r in ("double", "float") if binding.available(r)]
 pytestmark = pytest.mark.skipif(not REALS, reason="C library not built")
@@ -40,7 +43,8 @@ FLOOR = {"double": 1e-10, "float": 1e-4}
 
 # The library is built with the default GK_TFG_MAX_ORDER = 4 (instance size budget); orders 5..8
 # need -DGK_TFG_MAX_ORDER=8. For those cases the tests build the demodulator sources into a
-# private shared library with that option and point the binding at it (GYROKIT_LIB[_FLOAT]).
+# private shared library with that option, with its headers preprocessed beside it, and pass
+# its path to the binding (lib_path).
 DEFAULT_MAX_ORDER = 4
 
 
@@ -52,13 +56,26 @@ def wide_libs(tmp_path_factory):
     out = {}
     d = tmp_path_factory.mktemp("tfg_max8")
     for real in REALS:
-        so = d / f"libgyrokit_tfg8_{real}.so"
+        sub = d / real
+        sub.mkdir()
+        so = sub / "libgyrokit_tfg8.so"
         flags = ["-DGK_REAL_FLOAT"] if real == "float" else []
         subprocess.run([cc, "-std=c99", "-O2", "-shared", "-fPIC", "-DGK_TFG_MAX_ORDER=8", *flags,
                         "-I", str(ROOT / "include"), "-I", str(ROOT / "lib"),
                         str(ROOT / "lib/tfg_demod.c"), str(ROOT / "lib/tfg_cap.c"),
                         str(ROOT / "lib/gk_common.c"), "-lm", "-o", str(so)],
                        check=True, capture_output=True, timeout=120)
+        # the headers of that build, preprocessed as make does for the default one (the
+        # binding reads the layout of gk_tfg_demod, which depends on GK_TFG_MAX_ORDER, there)
+        sysinc = sub / "sys"
+        sysinc.mkdir()
+        (sysinc / "stdint.h").write_text("")
+        (sysinc / "stddef.h").write_text("")
+        cdef = subprocess.run([cc, "-E", "-P", "-dD", "-nostdinc", "-I", str(sysinc), "-I",
+                               str(ROOT / "include"), "-DGK_TFG_MAX_ORDER=8", *flags,
+                               str(ROOT / "include/gyrokit/gyrokit.h")],
+                              check=True, capture_output=True, text=True, timeout=60).stdout
+        (sub / "gyrokit.cdef").write_text(cdef)
         out[real] = so
     return out
 
@@ -73,7 +90,7 @@ def order_lib(wide_libs):
 def test_orders_above_compiled_maximum_rejected(real):
     for order in range(DEFAULT_MAX_ORDER + 1, 9):
         assert CDemod(1e6, 10e3, 0.0, 100.0, order, 10, 1.0, real).init_status == GK_E_CONFIG
-    assert CDemod(1e6, 10e3, 0.0, 100.0, 9, 10, 1.0, real).init_status == GK_E_RANGE
+    assert CDemod(1e6, 10e3, 0.0, 100.0, 9, 10, 1.0, real).init_status == GK_E_CONFIG
 
 
 def box_bw_model(x, fs, f0, phase_rad, cutoff_hz, order, decim, scale):
@@ -225,7 +242,7 @@ def test_config_validation_is_at_least_as_strict(real, cfg):
     own = fc < f0 and 2 * f0 + fc < fs / (2 * max(decim, 1))
     assert c_ok == (ref_ok and own)
     if not c_ok:
-        assert d.init_status in (GK_E_RANGE, GK_E_CONFIG)
+        assert d.init_status == GK_E_CONFIG  # every rejected configuration
 
 
 @pytest.mark.parametrize("real", REALS)
@@ -281,7 +298,7 @@ def test_cap_invert_vs_reference(real, d2):
 def test_cap_bad_configs(real):
     assert c_cap_status(EPS_AS, 1e-6, 1e-6, real) == GK_E_CONFIG
     assert c_cap_status(EPS_AS, 2e-6, 1e-6, real) == GK_E_CONFIG
-    assert c_cap_status(-EPS_AS, 1e-6, 2e-6, real) == GK_E_RANGE
+    assert c_cap_status(-EPS_AS, 1e-6, 2e-6, real) == GK_E_CONFIG
     assert c_cap_status(EPS_AS, 1e-6, 2e-6, real) == GK_OK
     with pytest.raises(GkError):
         c_cap_invert(np.array([np.inf]), EPS_AS, 1e-6, 2e-6, real=real)
@@ -341,9 +358,12 @@ def test_cli_matches_library_and_reference(real):
                        "--decim", str(D), "--scale", "2"], csv_in(t, x))
     assert p.returncode == 0, p.stderr
     lines = p.stdout.splitlines()
-    assert lines[0] == "t,rate,quad"
+    assert lines[0] == "t,rate,quad,settled"
     out = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
-    assert out.shape == (n // D, 3)
+    assert out.shape == (n // D, 4)
+    # the settled column flips once, at the library's settling count
+    k_set = CDemod(fs, f0, 0.0, 100.0, 4, D, 2.0, real).ok().settling()
+    np.testing.assert_array_equal(out[:, 3], (np.arange(n // D) >= k_set).astype(float))
     np.testing.assert_array_equal(out[:, 0], t[D - 1::D][: n // D])
     r_c, q_c = c_demod(x, fs, f0, math.radians(22.918311805232928), 100.0, 4, D, 2.0, real=real)
     np.testing.assert_array_equal(out[:, 1], r_c)
@@ -370,6 +390,6 @@ def test_cli_errors(real):
     p = run_cli(real, ["--fs", "1e6", "--f0", "1e4"], "t,sense\n0,1\n1e-6\n")
     assert p.returncode == 3 and "line 3" in p.stderr
     p = run_cli(real, ["--fs", "1e6", "--f0", "1e4"], "t,sense\n")
-    assert p.returncode == 0 and p.stdout == "t,rate,quad\n"
+    assert p.returncode == 0 and p.stdout == "t,rate,quad,settled\n"
     p = run_cli(real, ["--help"], "")
     assert p.returncode == 0 and "tfg-demod" in p.stdout

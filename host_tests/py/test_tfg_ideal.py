@@ -1,5 +1,5 @@
 """End-to-end: an ideal TFG of each coupling type, simulated by the reference plant
-(gyrosim.tfg), read through the C demodulator (gk_tfg_demod via cbind_tfg) with the closed-form
+(gyrosim.tfg), read through the C demodulator (gk_tfg_demod via gyrosim.tfg.c) with the closed-form
 scale factor of the ideal design, reads the 100 deg/s input rate within 0.1 %.
 
 The expected value is the input rate itself and the scale factor comes from the closed form
@@ -13,7 +13,8 @@ import math
 import numpy as np
 import pytest
 
-from gyrosim import binding, cbind_tfg, tfg
+from gyrosim import binding, tfg
+from gyrosim.tfg import c as cbind_tfg
 
 FS = 200e3
 DURATION = 0.06       # 4th-order 100 Hz Butterworth: settled to < 1e-6 after 40 ms

@@ -1,7 +1,8 @@
 """Registry of ``python -m gyrosim`` subcommands.
 
-Each entry maps a command name to (module, one-line help). The module defines
-``main(argv: list[str]) -> int``.
+Each entry maps a command name to (entry, one-line help). The entry is a module that defines
+``main(argv: list[str]) -> int``, or ``module:function`` naming another such function of it
+(several commands of one module).
 """
 
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -10,8 +11,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "cvg-table": ("gyrosim.cvg_cli", "CVG paper Section 5: eps of stepwise/linear rate models, orders, paper figures"),
     "cvg-plots": ("gyrosim.cvg_plots_cli", "CVG PNG plots: rate approximations, x1 dynamics, convergence"),
     "cvg-regime-map": ("gyrosim.cvg_regime_cli", "CVG segment methods vs mpmath over the (c, h*w, rate) regime map"),
-    "tfg-table": ("gyrosim.tfg_cli", "reproduce TFG paper Table 3/4/5 as CSV type,cell,paper,ours,diff"),
-    "tfg-plots": ("gyrosim.tfg_plots_cli", "TFG Figure 5/7-like output traces and vibration sweeps (PNG)"),
+    "tfg-table": ("gyrosim.tfg.cli", "reproduce TFG paper Table 3/4/5 as CSV type,cell,paper,ours,diff"),
+    "tfg-plots": ("gyrosim.tfg.cli:plots_main", "TFG Figure 5/7-like output traces and vibration sweeps (PNG)"),
     "fm-table": ("gyrosim.fm_table_cli", "tapered-beam FM paper: Table 1/2 and pull-in voltages as CSV"),
     "fm-config": ("gyrosim.fm_config_cli", "tapered-beam ROM coefficients as JSON or gyrokit fm arguments"),
     "fm-beam-plots": ("gyrosim.fm_beam_plots_cli", "tapered-beam PNG plots: split vs rate, convergence, pull-in"),

@@ -10,9 +10,10 @@ Sources
 -------
 * ``tfg``: tuning-fork gyro plant of :mod:`gyrosim.tfg` (UU type, 0.1 % sense stiffness
   imbalance, input 100 deg/s, optional sense-axis vibration burst), sampled at 50 kHz,
-  demodulated by the C demodulator (gk_tfg_demod_*; 100 Hz 4th-order low-pass, decimated
-  to the frame rate) with the reference calibration of the ideal twin (phase, scale).
-  Frames: GK_TFG_RATE (rate, quadrature).
+  demodulated by the C demodulator (:class:`gyrosim.tfg.c.CDemod`; 100 Hz 4th-order
+  low-pass, decimated to the frame rate) with the reference calibration of the ideal twin
+  (phase, scale). Frames: GK_TFG_RATE (rate, quadrature); the frames of outputs the
+  demodulator flags GK_W_NOT_SETTLED carry the warning flag.
 * ``fm``: FM gyro, reduced-order model of :mod:`gyrosim.fm_beam` (default beam), input
   rate 100 deg/s + 50 deg/s * sin(2 pi 0.5 Hz t), both tracked frequencies with 1 mHz rms
   white measurement noise (seeded); rate by the C estimator gk_fm_rate_from_split().
@@ -84,74 +85,8 @@ def has_c(*symbols: str) -> bool:
 
 
 # ---------------------------------------------------------------------------------------------
-# TFG: C demodulator (local prototypes; instance kept in an opaque, generously sized buffer)
+# TFG: C demodulator (gyrosim.tfg.c)
 # ---------------------------------------------------------------------------------------------
-
-class _TfgCfg(ctypes.Structure):
-    _fields_ = [("fs_hz", ctypes.c_double), ("f0_hz", ctypes.c_double),
-                ("phase_rad", ctypes.c_double), ("cutoff_hz", ctypes.c_double),
-                ("order", ctypes.c_int), ("decim", ctypes.c_uint32), ("scale", ctypes.c_double)]
-
-
-class CTfgDemod:
-    """gk_tfg_demod_* of the double library."""
-
-    def __init__(self, fs, f0, phase, cutoff, order, decim, scale):
-        L = _lib()
-        P = ctypes.POINTER
-        L.gk_tfg_demod_init.argtypes = [ctypes.c_void_p, P(_TfgCfg)]
-        L.gk_tfg_demod_init.restype = ctypes.c_int
-        L.gk_tfg_demod_process.argtypes = [ctypes.c_void_p, P(ctypes.c_double), ctypes.c_size_t,
-                                           P(ctypes.c_double), P(ctypes.c_double),
-                                           ctypes.c_size_t, P(ctypes.c_size_t),
-                                           P(ctypes.c_size_t)]
-        L.gk_tfg_demod_process.restype = ctypes.c_int
-        self.L = L
-        self.buf = (ctypes.c_double * 2048)()  # >> sizeof(gk_tfg_demod), 8-byte aligned
-        cfg = _TfgCfg(fs, f0, phase, cutoff, order, decim, scale)
-        st = L.gk_tfg_demod_init(self.buf, ctypes.byref(cfg))
-        if st != 0:
-            raise ValueError(f"gk_tfg_demod_init: {binding.status_str(st)}")
-        self.decim = decim
-
-    def process(self, x: np.ndarray):
-        x = np.ascontiguousarray(x, dtype=np.float64)
-        cap = x.size // self.decim + 1
-        rate = np.empty(cap)
-        quad = np.empty(cap)
-        n_out = ctypes.c_size_t(0)
-        n_used = ctypes.c_size_t(0)
-        dp = ctypes.POINTER(ctypes.c_double)
-        st = self.L.gk_tfg_demod_process(self.buf, x.ctypes.data_as(dp), x.size,
-                                         rate.ctypes.data_as(dp), quad.ctypes.data_as(dp), cap,
-                                         ctypes.byref(n_out), ctypes.byref(n_used))
-        k = n_out.value
-        return st, rate[:k], quad[:k]
-
-
-class PyTfgDemod:
-    """Stand-in with the reference definition (tfg.reference_demod), streamed: NCO phase from
-    the global sample index, Butterworth sections with carried state, same decimation."""
-
-    def __init__(self, fs, f0, phase, cutoff, order, decim, scale):
-        import scipy.signal
-        from .. import tfg
-        self.sos = tfg.demod_sos(fs, cutoff, order)
-        self.zi = np.zeros((2, self.sos.shape[0], 2))
-        self.fs, self.f0, self.phase, self.decim, self.scale = fs, f0, phase, decim, scale
-        self.n = 0
-        self._sig = scipy.signal
-        self._tfg = tfg
-
-    def process(self, x):
-        n = self.n + np.arange(x.size)
-        th = self._tfg.reference_phase(n, self.fs, self.f0, self.phase)
-        p, self.zi[0] = self._sig.sosfilt(self.sos, 2 * x * np.cos(th), zi=self.zi[0])
-        q, self.zi[1] = self._sig.sosfilt(self.sos, 2 * x * np.sin(th), zi=self.zi[1])
-        keep = (n + 1) % self.decim == 0
-        self.n += x.size
-        return 0, p[keep] * self.scale, q[keep] * self.scale
-
 
 class TfgPlantStream:
     """Chunked exact simulation of the tfg plant: each chunk is simulated from
@@ -185,6 +120,7 @@ class TfgSource:
     def __init__(self, rate_hz=1000.0, duration=5.0, burst=None, vib_g=0.2, vib_hz=10004.0,
                  fs=50e3, seed=1, force_stand_in=False):
         from .. import tfg
+        from ..tfg import c as tfg_c
         self.fs = fs
         self.decim = max(1, int(round(fs / rate_hz)))
         self.rate_hz = fs / self.decim
@@ -199,27 +135,21 @@ class TfgSource:
         self.plant = TfgPlantStream(self.p, vibs, fs)
         cal = tfg.calibrate(self.p, fs)
         cutoff = min(100.0, 0.2 * self.rate_hz)
-        args = (fs, self.p.f0, cal.phase_rad, cutoff, 4, self.decim, cal.scale)
-        if has_c("gk_tfg_demod_init", "gk_tfg_demod_process") and not force_stand_in:
-            # The C demodulator limits its own decimation (the 2 f0 image band must stay
-            # below its output Nyquist frequency): use the largest divisor of the total
-            # decimation it accepts and keep every sub-th of its outputs (the frame rate).
-            self.demod = None
-            for dc in sorted((d for d in range(1, self.decim + 1) if self.decim % d == 0),
-                             reverse=True):
-                try:
-                    self.demod = CTfgDemod(*args[:5], dc, args[6])
-                    self.sub = self.decim // dc
-                    break
-                except ValueError as e:
-                    err = e
-            if self.demod is None:
-                raise err
-            self.stand_in = None
-        else:
-            self.demod = PyTfgDemod(*args)
-            self.sub = 1
-            self.stand_in = "TFG demodulator: Python stand-in (C gk_tfg_demod_* not in the library)"
+        # The C demodulator limits its own decimation (the 2 f0 image band must stay below its
+        # output Nyquist frequency): use the largest divisor of the total decimation it
+        # accepts and keep every sub-th of its outputs (the frame rate).
+        self.demod = None
+        for dc in sorted((d for d in range(1, self.decim + 1) if self.decim % d == 0),
+                         reverse=True):
+            d = tfg_c.CDemod(fs, self.p.f0, cal.phase_rad, cutoff, 4, dc, cal.scale, "double")
+            if d.init_status == 0:
+                self.demod, self.sub = d, self.decim // dc
+                break
+        if self.demod is None:
+            raise ValueError(f"gk_tfg_demod_init: no decimation dividing {self.decim} accepted")
+        # there is no Python stand-in of the demodulator: the C library always has it
+        self.stand_in = ("TFG: the C demodulator runs (it has no Python stand-in)"
+                         if force_stand_in else None)
         self.chunk_s = 0.1
 
     def ticks(self, codec: cf.FrameCodec, status: StatusAgg, status_every: int) -> Iterator[Tick]:
@@ -229,13 +159,16 @@ class TfgSource:
         chunk_i = 0
         while t0 < self.duration - 1e-12:
             x = self.plant.chunk(t0, n_chunk)
-            st, rate, quad = self.demod.process(x)
+            st, rate, quad, _, settled_from = self.demod.process_out(x)
+            # per output: not settled (GK_W_NOT_SETTLED) for indices below settled_from
+            warn = np.arange(rate.size) < settled_from
             if self.sub > 1:
                 # outputs at global indices sub-1, 2 sub-1, ... (n_in = chunk multiple of decim)
-                rate, quad = rate[self.sub - 1::self.sub], quad[self.sub - 1::self.sub]
+                sl = slice(self.sub - 1, None, self.sub)
+                rate, quad, warn = rate[sl], quad[sl], warn[sl]
             status.note(st)
-            flags = cf.FLAG_ERR if st < 0 else (cf.FLAG_WARN if st > 0 else 0)
-            for r, q in zip(rate, quad):
+            for r, q, w in zip(rate, quad, warn):
+                flags = cf.FLAG_ERR if st < 0 else (cf.FLAG_WARN if w else 0)
                 t = (k + 1) * self.decim / self.fs
                 if t > self.duration + 1e-12:
                     return

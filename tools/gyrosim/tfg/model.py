@@ -3,7 +3,8 @@ nonlinear parallel-plate sensing, and the reference sense demodulator.
 
 Written from Fang, Dong, Zhao, Yan, Teh, Wang, "Vibration-Induced Errors in MEMS Tuning Fork
 Gyroscopes with Imbalance", Sensors 18 (2018) 1755 (equation numbers below refer to it).
-The derivations, corrected formulas and the measured tables are in tools/docs/tfg.md.
+The derivations, corrected formulas and the measured tables are in tools/docs/tfg.md; the
+paper's printed tables are data in :mod:`gyrosim.tfg.paper`.
 
 Public API (stable; the C demodulator of include/gyrokit/tfg.h is compared against it):
 
@@ -24,6 +25,19 @@ from typing import Iterable, Sequence
 import numpy as np
 import scipy.linalg
 import scipy.signal
+
+__all__ = [
+    "G0", "EPS0", "DEMOD_ORDER_MIN", "DEMOD_ORDER_MAX", "demod_check", "demod_sos",
+    "reference_phase", "reference_demod", "demod_output_times", "diff_capacitance",
+    "linearize_capacitance", "TFG_TYPES", "AXES", "Vibration", "TFGParams", "StateSpace",
+    "SimResult", "simulate", "forcing_samples", "foh_matrices", "simulate_foh",
+    "fourier_phasor", "Calibration", "calibrate", "Reading", "read_rate", "omega_coupled",
+    "omega_uncoupled", "omega_stiffness", "mode_factors_stiffness", "omega_mass",
+    "mode_factors_mass", "rho_k_coupled_novib", "rho_k_coupled_vib", "J_k", "phi_k",
+    "rho_uncoupled_complex", "rho_k_uncoupled", "rho_m_coupled_drive", "rho_m_coupled_coriolis",
+    "rho_m_coupled_vib", "rho_m_uncoupled", "rho_c_uncoupled", "eta_paper", "eta_corrected",
+    "ideal_sensitivity", "analytic_calibration", "eta_exact",
+]
 
 G0 = 9.80665          # m/s^2 per g
 EPS0 = 8.8541878128e-12  # F/m
