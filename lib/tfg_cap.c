@@ -35,7 +35,7 @@ gk_status gk_tfg_cap_config_default(gk_tfg_cap_config *cfg)
 
 gk_status gk_tfg_cap_init(gk_tfg_cap *c, const gk_tfg_cap_config *cfg)
 {
-    gk_real e, d1, d2, fwd_k, inv_q, rm1, gain, r;
+    gk_real e, d1, d2, e4, dd, inv_q, rm1, gain, r;
     if (!c || !cfg) return GK_E_NULL;
     if (gki_tfg_overlap(c, sizeof *c, cfg, sizeof *cfg)) return GK_E_ALIAS;
     e = cfg->eps_as;
@@ -54,7 +54,8 @@ gk_status gk_tfg_cap_init(gk_tfg_cap *c, const gk_tfg_cap_config *cfg)
      * (d2 - d1)(d2 + d1): d2 - d1 is exact for d2 <= 2 d1 (Sterbenz), whereas d2^2 - d1^2
      * loses eps/((d2-d1)/d1) relative when the gaps nearly agree (found by fuzz_tfg:
      * d2/d1 = 1 + 1.3e-11 gave a 7e-7 relative error) */
-    fwd_k = GK_R(4.0) * e * ((d2 - d1) * (d2 + d1));
+    e4 = GK_R(4.0) * e;
+    dd = (d2 - d1) * (d2 + d1);
     rm1 = (d2 - d1) / d1;
     /* s = dC d1 / (4 e (r^2 - 1)), r^2 - 1 = (d2 - d1)(d2 + d1)/d1^2 */
     inv_q = (d1 / (d2 - d1)) * (d1 / (d2 + d1));
@@ -62,14 +63,15 @@ gk_status gk_tfg_cap_init(gk_tfg_cap *c, const gk_tfg_cap_config *cfg)
     /* 4 e (1/d1^2 - 1/d2^2) = 4 e (1 - (d1/d2)^2) / d1^2 */
     r = d1 / d2;
     gain = GK_R(4.0) * e * ((GK_R(1.0) - r * r) / (d1 * d1));
-    if (!gk_finite(fwd_k) || !gk_finite(inv_q) || !gk_finite(gain) || !(inv_q > GK_R(0.0)) ||
+    if (!gk_finite(e4) || !gk_finite(inv_q) || !gk_finite(gain) || !(inv_q > GK_R(0.0)) ||
         !(gain > GK_R(0.0)))
         return GK_E_CONFIG;
     c->magic = GK_MAGIC_TFG_CAP;
     c->pad_ = 0u;
     c->d1_m = d1;
     c->d2_m = d2;
-    c->fwd_k = fwd_k;
+    c->e4 = e4;
+    c->dd = dd;
     c->inv_q = inv_q;
     c->rm1 = rm1;
     c->gain = gain;
@@ -93,7 +95,8 @@ gk_status gk_tfg_cap_forward(const gk_tfg_cap *c, gk_real v_m, gk_real *dc_f)
     if (!gk_finite(v_m)) return GK_E_INVALID;
     if (!(GK_FABS(v_m) < c->d1_m)) return GK_E_RANGE;
     v2 = v_m * v_m;
-    out = c->fwd_k * v_m / ((c->d1_m * c->d1_m - v2) * (c->d2_m * c->d2_m - v2));
+    /* the quotient first: e4 * dd alone can underflow (float, small eps_as and gap difference) */
+    out = c->e4 * v_m * (c->dd / ((c->d1_m * c->d1_m - v2) * (c->d2_m * c->d2_m - v2)));
     if (!gk_finite(out)) return GK_E_OVERFLOW;
     *dc_f = out;
     return GK_OK;

@@ -272,7 +272,8 @@ typedef struct gk_tfg_cap {
     uint32_t pad_;
     gk_real d1_m;   /**< smaller gap (m) */
     gk_real d2_m;   /**< larger gap (m) */
-    gk_real fwd_k;  /**< 4*eps_as*(d2 - d1)*(d2 + d1) (F*m^3): dC = fwd_k v/((d1^2-v^2)(d2^2-v^2)) */
+    gk_real e4;     /**< 4*eps_as (F*m) */
+    gk_real dd;     /**< (d2 - d1)*(d2 + d1) (m^2): dC = e4 v (dd/((d1^2-v^2)(d2^2-v^2))) */
     gk_real inv_q;  /**< d1^3/(4*eps_as*(d2^2 - d1^2)) (1/F): s = dC*inv_q */
     gk_real rm1;    /**< (d2 - d1)/d1 */
     gk_real gain;   /**< G = 4*eps_as*(1/d1^2 - 1/d2^2) (F/m) */
