@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from gyrosim import binding, tfg
-from gyrosim.tfg import c as cbind_tfg
+from gyrosim.tfg import c as tfg_c
 
 FS = 200e3
 DURATION = 0.06       # 4th-order 100 Hz Butterworth: settled to < 1e-6 after 40 ms
@@ -32,7 +32,7 @@ def test_ideal_tfg_reads_input_rate_through_c_demod(tfg_type, real):
     p = tfg.TFGParams(tfg_type, rate_dps=100.0)
     cal = tfg.analytic_calibration(p, FS)
     x = _sense(p)
-    rate, quad = cbind_tfg.c_demod(x, FS, p.f0, cal.phase_rad, 100.0, 4, DECIM, cal.scale, real=real)
+    rate, quad = tfg_c.c_demod(x, FS, p.f0, cal.phase_rad, 100.0, 4, DECIM, cal.scale, real=real)
     t = tfg.demod_output_times(x.size, FS, DECIM)
     assert rate.size == t.size
     tail = rate[t >= DURATION - WINDOW]
@@ -50,7 +50,7 @@ def test_c_demod_follows_rate_sign_and_zero(real):
         p = tfg.TFGParams("CC", rate_dps=rate_in)
         cal = tfg.analytic_calibration(dataclass_with_rate(p, 100.0), FS)
         x = _sense(p)
-        rate, _ = cbind_tfg.c_demod(x, FS, p.f0, cal.phase_rad, 100.0, 4, DECIM, cal.scale, real=real)
+        rate, _ = tfg_c.c_demod(x, FS, p.f0, cal.phase_rad, 100.0, 4, DECIM, cal.scale, real=real)
         t = tfg.demod_output_times(x.size, FS, DECIM)
         tail = rate[t >= DURATION - WINDOW]
         assert np.all(np.abs(tail - rate_in) < 0.1), (rate_in, tail.min(), tail.max())
@@ -72,9 +72,9 @@ def test_c_linearisation_removes_cc_inphase_resonance_error():
     cal = tfg.analytic_calibration(p, FS)
     t = tfg.demod_output_times(res.t.size, FS, DECIM)
     w = t >= DURATION - WINDOW
-    plain, _ = cbind_tfg.c_demod(res.C_o, FS, p.f0, cal.phase_rad, 100.0, 4, DECIM, cal.scale)
-    lin_x = cbind_tfg.c_cap_linearize(res.dC_L, res.dC_R, p.eps_as, p.d1, p.d2)
-    lin, _ = cbind_tfg.c_demod(lin_x, FS, p.f0, cal.phase_rad, 100.0, 4, DECIM, cal.scale)
+    plain, _ = tfg_c.c_demod(res.C_o, FS, p.f0, cal.phase_rad, 100.0, 4, DECIM, cal.scale)
+    lin_x = tfg_c.c_cap_linearize(res.dC_L, res.dC_R, p.eps_as, p.d1, p.d2)
+    lin, _ = tfg_c.c_demod(lin_x, FS, p.f0, cal.phase_rad, 100.0, 4, DECIM, cal.scale)
     # closed form of the error (all orders of eq. A1): eta ~ 0.81 at V = 0.53 um
     V = 3 * tfg.G0 * p.m_s / (p.c_s * w1)
     eta = tfg.eta_exact(V, p.d1, p.d2)

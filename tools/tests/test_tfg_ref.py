@@ -418,3 +418,19 @@ def test_params_validation(kw):
         tfg.TFGParams(**kw)
     with pytest.raises(ValueError):
         tfg.Vibration("roll", 1.0, 1e3)
+
+
+def test_paper_tables_are_data_and_match_the_model_defaults():
+    """Table 2 (gyrosim.tfg.paper.TABLE2) is what TFGParams defaults to; Tables 3-5 have one
+    printed value per type and cell."""
+    from gyrosim.tfg import paper
+
+    p = tfg.TFGParams()
+    for name in ("f0", "m_d", "m_s", "c_d", "c_s", "F_d", "d1", "d2", "C0"):
+        assert getattr(p, name) == paper.TABLE2[name], name
+    assert (p.k_d_table, p.k_s_table) == (paper.TABLE2["k_d"], paper.TABLE2["k_s"])
+    for table in (paper.PAPER_T3, paper.PAPER_T4):
+        assert set(table) == set(tfg.TFG_TYPES)
+        assert all(len(row) == len(paper.CELLS) for row in table.values())
+    assert all(len(row) == len(paper.T5_CR) for row in paper.PAPER_T5.values())
+    assert set(paper.CELL_FIELD) == set(paper.CELLS)

@@ -20,9 +20,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Iterable, Sequence
+from typing import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 import scipy.linalg
 import scipy.signal
 
@@ -87,8 +88,9 @@ def reference_phase(n: np.ndarray, fs: float, f0: float, phase_rad: float) -> np
     return 2.0 * np.pi * cyc + phase_rad
 
 
-def reference_demod(samples, fs: float, f0: float, phase_rad: float = 0.0, cutoff_hz: float = 100.0,
-                    order: int = 4, decim: int = 1, scale: float = 1.0, reference=None):
+def reference_demod(samples: ArrayLike, fs: float, f0: float, phase_rad: float = 0.0,
+                    cutoff_hz: float = 100.0, order: int = 4, decim: int = 1, scale: float = 1.0,
+                    reference: ArrayLike | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Reference synchronous demodulator of the sense signal. Returns ``(rate, quad)``.
 
     Exact definition (the C demodulator matches it sample for sample up to rounding):
@@ -158,7 +160,7 @@ def demod_output_times(n_samples: int, fs: float, decim: int = 1) -> np.ndarray:
 # Differential parallel-plate sense capacitance (Appendix A) and its exact inverse
 # ---------------------------------------------------------------------------------------------
 
-def diff_capacitance(v, eps_as: float, d1: float, d2: float):
+def diff_capacitance(v: ArrayLike, eps_as: float, d1: float, d2: float) -> np.ndarray:
     """Differential readout of one gyro, eqs. (A1)/(A2):
     dC = C1 - C2 = 4*eps_as*v*(1/(d1^2 - v^2) - 1/(d2^2 - v^2)).
 
@@ -170,8 +172,8 @@ def diff_capacitance(v, eps_as: float, d1: float, d2: float):
     return 4.0 * eps_as * v * (1.0 / (d1 * d1 - v2) - 1.0 / (d2 * d2 - v2))
 
 
-def linearize_capacitance(dC, eps_as: float, d1: float, d2: float, tol: float = 1e-15,
-                          max_iter: int = 60):
+def linearize_capacitance(dC: ArrayLike, eps_as: float, d1: float, d2: float, tol: float = 1e-15,
+                          max_iter: int = 60) -> np.ndarray:
     """Exact inverse of :func:`diff_capacitance`: the displacement v (m) with |v| < d1 that
     produces the differential readout dC (F).
 
@@ -338,7 +340,7 @@ class TFGParams:
     def omega_rad(self) -> float:
         return math.radians(self.rate_dps)
 
-    def axis_matrices(self, axis: str):
+    def axis_matrices(self, axis: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(M, C, K) 2x2 of one axis, DOF order (left, right)."""
         d = axis == "drive"
         m = self.m_d if d else self.m_s
@@ -354,7 +356,7 @@ class TFGParams:
             K = K * (self.w0 ** 2 / w2sq)
         return M, C, K
 
-    def matrices(self):
+    def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(M, D, K) 4x4 with DOF order q = (x_L, x_R, y_L, y_R): drive then sense, left then right.
         D = damping + gyroscopic (Coriolis) matrix; M q'' + D q' + K q = f(t)."""
         Md, Cd, Kd = self.axis_matrices("drive")
@@ -489,7 +491,7 @@ def forcing_samples(p: TFGParams, vibs: Sequence[Vibration], t: np.ndarray) -> n
     return f
 
 
-def foh_matrices(A: np.ndarray, B: np.ndarray, h: float):
+def foh_matrices(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """First-order-hold discretisation of z' = A z + B u with step h, via one matrix exponential:
     expm([[A h, B h, 0], [0, 0, I], [0, 0, 0]]) = [[Phi, G1, G2], ...]; then for u linear between
     samples z[k+1] = Phi z[k] + G1 u[k] + G2 (u[k+1] - u[k]) exactly."""
@@ -503,7 +505,7 @@ def foh_matrices(A: np.ndarray, B: np.ndarray, h: float):
 
 
 def simulate_foh(p: TFGParams, vibs: Sequence[Vibration] = (), fs: float = 200e3, duration: float = 0.01,
-                 oversample: int = 8, z0: np.ndarray | None = None):
+                 oversample: int = 8, z0: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Independent check of :func:`simulate`: first-order-hold exact discretisation of the linear
     part with the forcing sampled at fs*oversample (the only approximation is the linear
     interpolation of the forcing between internal steps, error O(h^2)). Returns (t, q) at fs.
@@ -635,7 +637,7 @@ def read_rate(p: TFGParams, vibs: Sequence[Vibration] = (), cal: Calibration | N
 # Closed forms of section 4 (corrected where the paper has typos; see tools/docs/tfg.md)
 # ---------------------------------------------------------------------------------------------
 
-def omega_coupled(kL: float, kR: float, kc: float, mL: float, mR: float):
+def omega_coupled(kL: float, kR: float, kc: float, mL: float, mR: float) -> tuple[float, float]:
     """Eq. (13) (with the paper's m_1, m_2 read as m_L, m_R): (w1, w2) rad/s, w1 < w2, of
     M = diag(mL, mR), K = [[kL+kc, -kc], [-kc, kR+kc]]."""
     p, q = (kL + kc) / mL, (kR + kc) / mR
@@ -643,26 +645,26 @@ def omega_coupled(kL: float, kR: float, kc: float, mL: float, mR: float):
     return math.sqrt(0.5 * (p + q - r)), math.sqrt(0.5 * (p + q + r))
 
 
-def omega_uncoupled(kL: float, kR: float, mL: float, mR: float):
+def omega_uncoupled(kL: float, kR: float, mL: float, mR: float) -> tuple[float, float]:
     """Eq. (14): (w_L, w_R) = (sqrt(kL/mL), sqrt(kR/mR)) rad/s."""
     return math.sqrt(kL / mL), math.sqrt(kR / mR)
 
 
-def omega_stiffness(a_k: float, b: float, k: float, m: float):
+def omega_stiffness(a_k: float, b: float, k: float, m: float) -> tuple[float, float]:
     """Eq. (15): coupled gyros with right stiffness a_k*k, coupling b*k, equal masses m."""
     r = math.sqrt((1.0 - a_k) ** 2 + 4.0 * b * b)
     s = 1.0 + a_k + 2.0 * b
     return math.sqrt((s - r) * k / (2.0 * m)), math.sqrt((s + r) * k / (2.0 * m))
 
 
-def mode_factors_stiffness(a_k: float, b: float):
+def mode_factors_stiffness(a_k: float, b: float) -> tuple[float, float]:
     """Eqs. (A11)-(A12): modal shape factors I = v_R/v_L of the in-phase (I_k1 > 0) and
     anti-phase (I_k2 < 0) modes with stiffness imbalance; I_k1*I_k2 = -1."""
     r = math.sqrt((1.0 - a_k) ** 2 + 4.0 * b * b)
     return (1.0 - a_k + r) / (2.0 * b), (1.0 - a_k - r) / (2.0 * b)
 
 
-def omega_mass(a_m: float, b: float, k: float, m: float):
+def omega_mass(a_m: float, b: float, k: float, m: float) -> tuple[float, float]:
     """Eq. (19): coupled gyros with right mass a_m*m (a'_m = 1/a_m), stiffness k, coupling b*k."""
     ap = 1.0 / a_m
     r = math.sqrt((1.0 - ap) ** 2 * (1.0 + b) ** 2 + 4.0 * ap * b * b)
@@ -670,7 +672,7 @@ def omega_mass(a_m: float, b: float, k: float, m: float):
     return math.sqrt((s - r) * k / (2.0 * m)), math.sqrt((s + r) * k / (2.0 * m))
 
 
-def mode_factors_mass(a_m: float, b: float):
+def mode_factors_mass(a_m: float, b: float) -> tuple[float, float]:
     """Eqs. (A32)-(A33): modal shape factors with mass imbalance (I_m1 > 0, I_m2 < 0);
     I_m1*I_m2 = -a'_m = -1/a_m (the paper writes I_k1*I_k2 there: typo)."""
     ap = 1.0 / a_m
