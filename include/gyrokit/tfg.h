@@ -93,7 +93,7 @@ extern "C" {
 #define GK_TFG_ORDER_MAX 8
 /** Compile-time maximum Butterworth order of this build (default 4). The instance holds
  *  (GK_TFG_MAX_ORDER + 1)/2 filter sections, so this sets sizeof(gk_tfg_demod): with the
- *  default 4, 152 B (float) / 248 B (double); with 8, 200 B / 344 B. Override for the whole
+ *  default 4, 160 B (float) / 256 B (double); with 8, 208 B / 352 B. Override for the whole
  *  build (library and every user of this header) with -DGK_TFG_MAX_ORDER=N, 1 <= N <= 8.
  *  Orders above it are rejected by gk_tfg_demod_init() with GK_E_CONFIG. */
 #ifndef GK_TFG_MAX_ORDER
