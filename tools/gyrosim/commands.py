@@ -17,5 +17,6 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "fm-beam-plots": ("gyrosim.fm_beam_plots_cli", "tapered-beam PNG plots: split vs rate, convergence, pull-in"),
     "stream": ("gyrosim.can.stream_cli", "stream a simulated gyro through the C library onto a CAN bus"),
     "listen": ("gyrosim.can.listen_cli", "decode gyrokit CAN frames (bus or log), check CRC/counters, summary"),
+    "report": ("gyrosim.report.build", "validation report: build/report/index.html from live runs (--quick: reduced)"),
     "demo": ("gyrosim.can.demo_cli", "TFG at 100 deg/s with a vibration burst over CAN, decoded live"),
 }
