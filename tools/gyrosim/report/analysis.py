@@ -60,8 +60,10 @@ def fm_natural_freqs(W: float, omega1: float, omega2: float, c1: float, c2: floa
     w^4 - (a + b + c1 c3 W^2) w^2 + a b = 0, a = omega1^2 + c2 W^2, b = omega2^2 + c4 W^2."""
     a = omega1 ** 2 + c2 * W * W
     b = omega2 ** 2 + c4 * W * W
-    s = a + b + c1 * c3 * W * W
-    d = math.sqrt(max(s * s - 4.0 * a * b, 0.0))
+    g = c1 * c3 * W * W
+    s = a + b + g
+    # s^2 - 4ab written without cancellation (a, b > 0 below the critical rate)
+    d = math.sqrt(max((a - b) ** 2 + 2.0 * (a + b) * g + g * g, 0.0))
     hi = 0.5 * (s + d)
     lo = a * b / hi
     return math.sqrt(lo), math.sqrt(hi)
@@ -125,3 +127,20 @@ def read_off(taus: np.ndarray, adev: np.ndarray) -> dict:
 def predicted_adev(taus: np.ndarray, N: float, B: float) -> np.ndarray:
     """White + flicker model: sqrt(N^2/tau + (0.664 B)^2)."""
     return np.sqrt(N * N / taus + (FLICKER_FLOOR * B) ** 2)
+
+
+def rate_noise(n: int, fs: float, N: float, B: float, fmax: float,
+               rng: np.random.Generator) -> np.ndarray:
+    """Band-limited rate noise sampled at fs: white of ARW N (two-sided PSD N^2, one-sided
+    2 N^2) plus flicker of bias instability B (one-sided B^2 / (pi f)), both only for
+    fs/n <= f <= fmax. A physical rate input has no content near the carrier; a white sequence
+    at the carrier's sample rate would also reach the demodulator through the 2 f0 mixing
+    product and raise the baseband noise by sqrt(1.5)."""
+    m = n // 2 + 1
+    f = np.fft.rfftfreq(n, 1.0 / fs)
+    psd = np.zeros(m)
+    band = (f > 0) & (f <= fmax)
+    psd[band] = 2.0 * N * N + B * B / (np.pi * f[band])
+    sd = np.sqrt(psd * fs * n / 4.0)
+    spec = sd * (rng.standard_normal(m) + 1j * rng.standard_normal(m))
+    return np.fft.irfft(spec, n)

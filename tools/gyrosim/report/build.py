@@ -578,7 +578,7 @@ def sec_accuracy(ctx: Ctx) -> list[dict]:
     # --- TFG demodulator response vs design
     blocks.append({"kind": "h3", "text": "TFG demodulator: magnitude response against the "
                                          "design"})
-    fs, f0, decim, cutoff, order = 100e3, 10e3, 10, 100.0, 4
+    fs, f0, decim, cutoff, order = 200e3, 10e3, 4, 100.0, 4
     freqs = [2, 5, 10, 20, 40, 60, 80, 100, 120, 150, 200, 300, 500] if ctx.quick else \
         [1, 2, 3, 5, 7, 10, 15, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110, 120, 140, 160, 200,
          250, 300, 400, 500, 700, 1000]
@@ -637,10 +637,10 @@ def sec_accuracy(ctx: Ctx) -> list[dict]:
         if not exe.exists():
             continue
         rf = need(ctx.run([exe, "fm", *args, "--rate", "--batch"],
-                          input="".join(f"{w!r}\n" for w in rates)))
+                          input="".join(f"{float(w):.17g}\n" for w in rates)))
         fr = np.array([[float(v) for v in ln.split(",")[:2]] for ln in rf.out.split()])
         rb = need(ctx.run([exe, "fm", *args, "--freqs", "--batch"],
-                          input="".join(f"{a!r},{b!r}\n" for a, b in fr)))
+                          input="".join(f"{float(a):.17g},{float(b):.17g}\n" for a, b in fr)))
         est = []
         stat = []
         for ln in rb.out.split():
@@ -651,8 +651,12 @@ def sec_accuracy(ctx: Ctx) -> list[dict]:
         rel = np.abs(est - rates) / rates
         fwd = np.max(np.abs(fr - ref) / ref)
         okn = sum(1 for s in stat if s == "ok")
+        eps = 2.0 ** (-52 if real == "double" else -23)
+        floor = 2.0 * eps * max(coef["omega1"], coef["omega2"]) / (
+            math.sqrt(coef["c1"] * coef["c3"]) * rates)
         rows.append([real, len(rates), okn, f"{rates[0]:.3g}..{rates[-1]:.3g}",
-                     float(np.max(rel)), float(np.median(rel)), float(fwd)])
+                     float(np.max(rel)), float(np.median(rel)), float(np.max(rel / floor)),
+                     float(fwd)])
         ax.loglog(rates, np.maximum(rel, 1e-18), ".-", label=f"C {real}")
     ax.set_xlabel("rate W (rad/s)")
     ax.set_ylabel("|W_est - W| / W")
@@ -664,7 +668,11 @@ def sec_accuracy(ctx: Ctx) -> list[dict]:
     blocks.append(table("Rate -> natural frequencies (gyrokit fm --rate) -> rate (gyrokit fm "
                         "--freqs), the tapered-beam reduced-order model of fm-config",
                         ["build", "rates", "status ok", "range (rad/s)", "max rel. error",
-                         "median rel. error", "forward vs numpy model (max rel.)"], rows,
+                         "median rel. error", "max error / rounding floor",
+                         "forward vs numpy model (max rel.)"], rows,
+                        "Rounding floor: frequencies rounded to the real type carry eps w0 each, "
+                        "so any inverse has |dW|/W ~ 2 eps w0 / (sqrt(c1 c3) W) "
+                        "(tools/docs/fm.md section 3); a ratio of order 1 is the best possible. "
                         "The forward check compares the C natural frequencies with the "
                         "quadratic in w^2 solved in numpy (gyrosim.report.analysis).",
                         tid="fm-roundtrip"))
@@ -690,15 +698,28 @@ def _fit_wn_bi(taus, adev, tmin, tmax):
     return math.sqrt(n2), math.sqrt(f2) / analysis.FLICKER_FLOOR
 
 
-def _noise_rows(name, taus, adev, N_pred, B_pred, fit_range):
+def _noise_rows(name, taus, adev, rec_len, N_pred, B_pred, fit_range):
     ro = analysis.read_off(taus, adev)
     n_fit, b_fit = _fit_wn_bi(taus, adev, *fit_range)
+    # 1-sigma statistical uncertainty of an Allan deviation at tau from a record of length T:
+    # about 1/sqrt(2 (T/tau - 1)) (T/tau independent averages); read at tau = 1 s for the ARW
+    # and at the minimum for the bias instability
+    def unc(tau):
+        return 1.0 / math.sqrt(2.0 * max(rec_len / tau - 1.0, 1.0))
+    u_arw = unc(1.0)
+    u_bi = unc(float(taus[int(np.argmin(adev))]))
+
+    def verdict(fit, pred, u):
+        dev = fit / pred - 1.0
+        ok = abs(dev) <= 3.0 * u
+        return {"text": f"{100 * dev:+.1f} % ({'consistent' if ok else 'outside'} 3 sigma)",
+                "cls": "ok" if ok else "warn"}
     # deg/s/sqrt(Hz) -> deg/sqrt(h): x 60; deg/s -> deg/h: x 3600
     return [
         [name, "ARW (deg/sqrt(h))", N_pred * 60, ro["arw"] * 60, n_fit * 60,
-         f"{100 * (n_fit / N_pred - 1):+.1f} %"],
+         f"{100 * u_arw:.1f} %", verdict(n_fit, N_pred, u_arw)],
         [name, "bias instability (deg/h)", B_pred * 3600, ro["bi"] * 3600, b_fit * 3600,
-         f"{100 * (b_fit / B_pred - 1):+.1f} %"],
+         f"{100 * u_bi:.1f} %", verdict(b_fit, B_pred, u_bi)],
     ]
 
 
@@ -713,17 +734,17 @@ def sec_noise(ctx: Ctx) -> list[dict]:
         "B^2/(2 pi f) gives the Allan floor 0.664 B (B = bias instability). 'read off': "
         "ARW from the -1/2 slope line at tau = 1 s, BI = minimum / 0.664; 'fitted': least "
         "squares of sigma^2 = N^2/tau + (0.664 B)^2 over the tau range shown.")]
-    dur = 60.0 if ctx.quick else 400.0
+    dur = 120.0 if ctx.quick else 600.0
     rows = []
     curves = []
     # --- TFG: sense = (Omega/S) cos + q sin + e, demodulated
-    fs, f0, decim, cutoff, order, S = 10e3, 1e3, 10, 100.0, 4, 100.0
+    fs, f0, decim, cutoff, order, S = 5e3, 500.0, 2, 100.0, 4, 100.0
     fout = fs / decim
     N_r, B, N_e = 0.004, 0.01, 0.003           # deg/s/sqrt(Hz), deg/s, deg/s/sqrt(Hz)
     sig_e = N_e * math.sqrt(fs / 2.0) / S        # N_e^2 = 2 S^2 sig_e^2 / fs
     n = int(dur * fs)
     t = np.arange(n) / fs
-    omega = 10.0 + N_r * math.sqrt(fs) * rng.standard_normal(n) + analysis.flicker(n, fs, B, rng)
+    omega = 10.0 + analysis.rate_noise(n, fs, N_r, B, 200.0, rng)
     th = 2 * np.pi * np.mod(t * f0, 1.0)
     x = omega / S * np.cos(th) + 0.05 * np.sin(th) + sig_e * rng.standard_normal(n)
     buf = io.StringIO()
@@ -741,9 +762,9 @@ def sec_noise(ctx: Ctx) -> list[dict]:
                           "--scale", repr(S)], input=text, timeout=900))
         y = np.loadtxt(io.StringIO(r.out), delimiter=",", skiprows=1, usecols=1)
         y = y[int(0.5 * fout):]
-        taus, ad, _ = analysis.allan(y, fout)
+        taus, ad, ae = analysis.allan(y, fout)
         curves.append((f"TFG demodulator, C {real}", taus, ad, N_tfg, B))
-        rows += _noise_rows(f"TFG demod, C {real}", taus, ad, N_tfg, B, (0.02, taus[-1]))
+        rows += _noise_rows(f"TFG demod, C {real}", taus, ad, len(y) / fout, N_tfg, B, (0.02, taus[-1]))
     del text
     # --- FM: rate -> natural frequencies (numpy model) + frequency noise -> gyrokit fm --freqs
     coef, args = _fm_coef(ctx)
@@ -760,36 +781,44 @@ def sec_noise(ctx: Ctx) -> list[dict]:
     cargs = [coef[k] for k in ("omega1", "omega2", "c1", "c2", "c3", "c4")]
     lohi = np.array([analysis.fm_natural_freqs(float(v), *cargs) for v in w])
     lohi += sig_f * rng.standard_normal(lohi.shape)
-    inp = "".join(f"{a!r},{b!r}\n" for a, b in lohi)
+    inp = "".join(f"{float(a):.17g},{float(b):.17g}\n" for a, b in lohi)
     for real in ("double", "float"):
         exe = ctx.cli(real)
         if not exe.exists():
             continue
-        r = need(ctx.run([exe, "fm", *args, "--freqs", "--batch"], input=inp, timeout=900))
-        est = np.array([float(ln.split(",")[0]) for ln in r.out.split()]) / d2r
         N_pred = math.hypot(N_rf, N_ff)
         note = ""
+        q = 2.0 ** (math.floor(math.log2(max(coef["omega1"], coef["omega2"]))) - 23)
+        # the common-mode consistency test must admit the injected frequency noise
+        tol = 6.0 * sig_f + (q if real == "float" else 0.0)
+        r = need(ctx.run([exe, "fm", *args, "--freq-tol", f"{tol:.6g}", "--freqs", "--batch"],
+                         input=inp, timeout=900))
+        est = np.array([float(ln.split(",")[0]) for ln in r.out.split()]) / d2r
         if real == "float":
             # inputs rounded to binary32: uniform error of one ulp width per frequency
-            q = 2.0 ** (math.floor(math.log2(coef["omega1"])) - 23)
             N_q = math.sqrt(2.0 * q * q / 12.0) / slope / d2r / math.sqrt(fe)
             N_pred = math.sqrt(N_pred ** 2 + N_q ** 2)
             note = " (+ input rounding)"
-        taus, ad, _ = analysis.allan(est, fe)
+        taus, ad, ae = analysis.allan(est, fe)
         curves.append((f"FM estimator, C {real}", taus, ad, N_pred, B_f))
-        rows += _noise_rows(f"FM estimator, C {real}{note}", taus, ad, N_pred, B_f,
+        rows += _noise_rows(f"FM estimator, C {real}{note}", taus, ad, len(est) / fe, N_pred, B_f,
                             (taus[0], taus[-1]))
     blocks.append(table(f"Angle random walk and bias instability, {dur:g} s records",
                         ["channel", "figure", "predicted", "read off", "fitted",
-                         "fitted vs predicted"], rows,
+                         "stat. uncertainty (1 sigma)", "fitted vs predicted"], rows,
                         f"TFG: fs = {fs:g} Hz, f0 = {f0:g} Hz, D = {decim}, order {order}, "
-                        f"cutoff {cutoff:g} Hz, scale {S:g} deg/s per unit; rate noise N = "
-                        f"{N_r} deg/s/sqrt(Hz), pick-off noise {sig_e:.3g} rms (ARW {N_e}: "
+                        f"cutoff {cutoff:g} Hz, scale {S:g} deg/s per unit; rate noise (band-limited to "
+                        f"200 Hz) N = {N_r} deg/s/sqrt(Hz), pick-off noise {sig_e:.3g} rms (ARW {N_e}: "
                         f"N_e^2 = 2 S^2 s_e^2/fs after mixing with 2 cos), B = {B} deg/s. FM: "
                         f"estimates at {fe:g} Hz, W = {W0} rad/s, rate noise N = {N_rf}, "
                         f"frequency noise {sig_f:.3g} rad/s rms on each frequency (ARW {N_ff} "
                         f"through d split/dW = {slope:.4g}), B = {B_f} deg/s; float: plus the "
-                        "rounding of the frequencies to binary32 (q^2/12 per frequency).",
+                        "rounding of the frequencies to binary32 (q^2/12 per frequency). In float the "
+                        f"frequency step at {coef['omega1']:.0f} rad/s (q = {2.0 ** (math.floor(math.log2(max(coef['omega1'], coef['omega2']))) - 23):.3g} "
+                        "rad/s) exceeds the injected frequency noise, so the float estimate's error "
+                        "is quantisation that follows the slowly varying rate, not white noise: "
+                        "its Allan curve sits above the white-noise model (a resolution limit of "
+                        "binary32 frequencies at this carrier, not of the estimator's algebra).",
                         tid="noise"))
     fig, axes = _subplots(1, 2, figsize=(11, 4.2))
     for ax, key in zip(axes, ("TFG", "FM")):
@@ -1103,9 +1132,15 @@ def main(argv: list[str]) -> int:
             bar.write(f"  {sid}: {status} ({secs:.0f} s)", file=sys.stderr)
             return sid, title, blocks, status, secs, ctx
 
-        # performance measures wall-clock ratios: run it alone, after the others
-        par = [s for s in chosen if s[0] != "performance"]
-        seq = [s for s in chosen if s[0] == "performance"]
+        # performance measures wall-clock ratios: in the full report it runs alone, after the
+        # others; the quick one runs it first, beside the others (instruction counts do not
+        # depend on the load, the wall-clock ratios are then rougher)
+        if a.quick:
+            par = sorted(chosen, key=lambda s: s[0] != "performance")
+            seq = []
+        else:
+            par = [s for s in chosen if s[0] != "performance"]
+            seq = [s for s in chosen if s[0] == "performance"]
         ctxs = []
         with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
             for sid, title, blocks, status, secs, ctx in pool.map(one, par):
