@@ -9,3 +9,5 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "slow: long-running test, run by make test-long")
+    config.addinivalue_line("markers", "report: builds/opens the validation report in headless "
+                            "Chromium (GK_REPORT_BROWSER=1)")
