@@ -18,4 +18,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "stream": ("gyrosim.can.cli:stream_main", "stream a simulated gyro through the C library onto a CAN bus"),
     "listen": ("gyrosim.can.cli:listen_main", "decode gyrokit CAN frames (bus or log), check CRC/counters, summary"),
     "demo": ("gyrosim.can.cli:demo_main", "TFG at 100 deg/s with a vibration burst over CAN, decoded live"),
+    "stream": ("gyrosim.can.stream_cli", "stream a simulated gyro through the C library onto a CAN bus"),
+    "listen": ("gyrosim.can.listen_cli", "decode gyrokit CAN frames (bus or log), check CRC/counters, summary"),
+    "report": ("gyrosim.report.build", "validation report: build/report/index.html from live runs (--quick: reduced)"),
+    "demo": ("gyrosim.can.demo_cli", "TFG at 100 deg/s with a vibration burst over CAN, decoded live"),
 }
