@@ -7,11 +7,13 @@
  *  - a plain RK4 on y'' + q(t) y = 0 in double (reference for the linear-rate segments).
  * Tolerances: double build ~1e-9 where RK4 (global error ~ (w dt)^4 w T / 120 < 1e-11 for the
  * steps below) is the reference; float build ~ 1e3 float eps, for segments with h*w <= 10. */
+#include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "gyrokit/cvg.h"
-#include "cvg_int.h" /* gk_cvg_sincos (internal) */
+#include "cvg_int.h" /* gki_cvg_sincos (internal) */
 #include "unity.h"
 
 void setUp(void) {}
@@ -122,7 +124,17 @@ static gk_cvg make(double w0, const double x0d[4])
     memset(&s, 0, sizeof s);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_config_default(&cfg));
     for (i = 0; i < 4; i++) x0[i] = (gk_real)x0d[i];
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s, &cfg, (gk_real)0.0, x0, (gk_real)w0));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s, &cfg));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&s, (gk_real)0.0, x0, (gk_real)w0));
+    return s;
+}
+
+/* An instance with the default configuration and the post-init state (for gk_cvg_phi). */
+static gk_cvg make_cfg(const gk_cvg_config *cfg)
+{
+    gk_cvg s;
+    memset(&s, 0, sizeof s);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s, cfg));
     return s;
 }
 
@@ -233,7 +245,8 @@ static void test_b0_regimes(void)
             gk_real P[4];
             gk_cvg_info info;
             if (i == 2) q = 0.0; /* wc rounded: q is ~1e-16 w^2; the test uses the limit */
-            TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_phi(&cfg, (gk_real)h, (gk_real)W, (gk_real)W, P,
+            gk_cvg ps = make_cfg(&cfg);
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_phi(&ps, (gk_real)h, (gk_real)W, (gk_real)W, P,
                                                     &info));
             if (q > 0) {
                 double nu = sqrt(q);
@@ -278,7 +291,8 @@ static void test_b1_regimes(void)
         double h = cases[i][0] / om, E[4], nrm;
         gk_real P[4];
         int n = (int)(cases[i][0] * 2000.0) + 100;
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_phi(&cfg, (gk_real)h, (gk_real)cases[i][1],
+        gk_cvg ps = make_cfg(&cfg);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_phi(&ps, (gk_real)h, (gk_real)cases[i][1],
                                                 (gk_real)cases[i][2], P, NULL));
         rk4_phi(K0, om, h, cases[i][1], cases[i][2], n, E);
         nrm = fabs(E[0]) + fabs(E[1]) * om + fabs(E[2]) / om + fabs(E[3]);
@@ -377,32 +391,303 @@ static void test_bad_input(void)
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_get(&s, NULL));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_get_after(&s, nanv, x));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_eval(&s, nanv, x));
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_wave_params(&s, 7, 0, &wv));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_wave_params(&s, (gk_cvg_wave_frame)7, 0, &wv));
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_wave_params(&s, GK_CVG_WAVE_PICKOFF, (gk_real)-1, &wv));
     /* uninitialised instance */
     memset(&un, 0xA5, sizeof un);
     TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_step(&un, (gk_real)1, (gk_real)0));
     TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_get(&un, x));
     TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_eval(&un, (gk_real)0, x));
-    /* init: bad config and bad initial state */
+    /* init: bad config (GK_E_CONFIG for every rejected field, NaN/Inf included), the
+     * instance untouched */
+    memset(&un, 0xA5, sizeof un);
+    copy = un;
     cfg.K = (gk_real)1.5;
-    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_cvg_init(&un, &cfg, 0, x0r, 0));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_cvg_init(&un, &cfg));
     cfg.K = (gk_real)-0.8;
     cfg.omega = 0;
-    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_cvg_init(&un, &cfg, 0, x0r, 0));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_cvg_init(&un, &cfg));
     cfg.omega = nanv;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_init(&un, &cfg, 0, x0r, 0));
-    gk_cvg_config_default(&cfg);
-    x0r[2] = inf;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_init(&un, &cfg, 0, x0r, 0));
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_init(&un, NULL, 0, x0r, 0));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_cvg_init(&un, &cfg));
+    cfg.omega = inf;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_cvg_init(&un, &cfg));
+    cfg.omega = (gk_real)1;
+    cfg.K = nanv;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_cvg_init(&un, &cfg));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_init(&un, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_init(NULL, &cfg));
+    TEST_ASSERT_EQUAL_MEMORY(&copy, &un, sizeof un);
     TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_step(&un, (gk_real)1, (gk_real)0));
-    /* a fresh instance has no segment for eval */
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_set_state(&un, 0, x0r, 0));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_reset(&un));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_phi(&un, (gk_real)1, 0, 0, P, NULL));
+    /* set_state: bad initial state, state unchanged */
+    gk_cvg_config_default(&cfg);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&un, &cfg));
+    copy = un;
+    x0r[2] = inf;
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_set_state(&un, 0, x0r, 0));
     x0r[2] = 0;
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&un, &cfg, 0, x0r, 0));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_set_state(&un, nanv, x0r, 0));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_set_state(&un, 0, x0r, inf));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_set_state(&un, 0, NULL, 0));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_set_state(NULL, 0, x0r, 0));
+    {
+        /* y' = x' - K W J x overflows */
+        gk_real big[4] = {0, GK_REAL_MAX, GK_REAL_MAX, 0};
+        TEST_ASSERT_EQUAL_INT(GK_E_OVERFLOW, gk_cvg_set_state(&un, 0, big, (gk_real)-4));
+    }
+    TEST_ASSERT_EQUAL_MEMORY(&copy, &un, sizeof un);
+    /* a fresh instance has no segment for eval */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&un, 0, x0r, 0));
     TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_eval(&un, (gk_real)0, x));
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_phi(&cfg, (gk_real)0, 0, 0, P, NULL));
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_phi(&cfg, (gk_real)1, 0, 0, NULL, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_phi(&un, (gk_real)0, 0, 0, P, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_phi(&un, nanv, 0, 0, P, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_phi(&un, (gk_real)1, 0, 0, NULL, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_phi(NULL, (gk_real)1, 0, 0, P, NULL));
+    /* a corrupted derived constant (valid magic) is GK_E_NOT_INIT, not a fault */
+    copy = un;
+    copy.par.o2h = 0;
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_step(&copy, (gk_real)1, (gk_real)0));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_phi(&copy, (gk_real)1, 0, 0, P, NULL));
+    copy = un;
+    copy.par.kappa = (gk_real)-1;
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_step_linear(&copy, (gk_real)1, 0, (gk_real)1));
+}
+
+/* Module shape: init sets the configuration only (x = 0, t = 0, rate 0, gamma 0, no segment);
+ * set_state sets the initial condition; reset returns to the post-init state. */
+static void test_init_set_state_reset(void)
+{
+    gk_cvg_config cfg;
+    gk_cvg s, fresh;
+    gk_real x[4], yy[4], g, t;
+    const gk_real x0[4] = {GK_R(1.0), GK_R(0.5), GK_R(-0.25), GK_R(2.0)};
+    gk_cvg_info info;
+    int i;
+    gk_cvg_config_default(&cfg);
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_config_default(NULL));
+    TEST_ASSERT_DOUBLE_WITHIN(1e-7, -0.8, (double)cfg.K);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-6, 6.0 / sqrt(5.0), (double)cfg.omega);
+    memset(&s, 0x5A, sizeof s);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s, &cfg));
+    TEST_ASSERT_EQUAL_UINT32(GK_MAGIC_CVG, s.magic); /* first member */
+    TEST_ASSERT_TRUE((void *)&s == (void *)&s.magic);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get(&s, x));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get_rotating(&s, yy, &g));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_time(&s, &t));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_last_info(&s, &info));
+    for (i = 0; i < 4; i++) {
+        TEST_ASSERT_TRUE(x[i] == GK_R(0.0));
+        TEST_ASSERT_TRUE(yy[i] == GK_R(0.0));
+    }
+    TEST_ASSERT_TRUE(g == GK_R(0.0) && t == GK_R(0.0));
+    TEST_ASSERT_EQUAL_INT(GK_CVG_M_NONE, info.method);
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_eval(&s, 0, x));
+    fresh = s;
+    /* the initial condition: read back through get (gamma = 0: x = y, x' as given) */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&s, GK_R(2.5), x0, GK_R(0.75)));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get(&s, x));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_time(&s, &t));
+    TEST_ASSERT_TRUE(t == GK_R(2.5));
+    for (i = 0; i < 4; i++) TEST_ASSERT_DOUBLE_WITHIN(1e-6, (double)x0[i], (double)x[i]);
+    /* y' = x' - K W J x: y1' = v1 + K W x2, y2' = v2 - K W x1 (written out) */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get_rotating(&s, yy, &g));
+    TEST_ASSERT_DOUBLE_WITHIN(1e-6, -0.25 + (-0.8) * 0.75 * 0.5, (double)yy[2]);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-6, 2.0 - (-0.8) * 0.75 * 1.0, (double)yy[3]);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, GK_R(0.5), GK_R(0.75)));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_eval(&s, GK_R(0.25), x));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_reset(&s));
+    TEST_ASSERT_EQUAL_MEMORY(&fresh, &s, sizeof s);
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_reset(NULL));
+    /* set_state after steps forgets the segment */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&s, 0, x0, 0));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, GK_R(0.5), GK_R(0.75)));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&s, 0, x0, 0));
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_eval(&s, 0, x));
+}
+
+/* Inputs and outputs aliasing the instance (a pool or union reused): init with cfg inside the
+ * instance is GK_E_ALIAS with the instance byte-identical (it used to return GK_OK with a wrong
+ * state); set_state with x0 inside the instance gives the same state as from a copy; outputs
+ * inside the instance are GK_E_ALIAS and the instance is unchanged. */
+static void test_alias(void)
+{
+    union {
+        gk_cvg s;
+        gk_cvg_config c;
+        gk_real r[8];
+    } u;
+    gk_cvg ref, before;
+    gk_cvg_config cfg;
+    gk_real x0[4], out[4];
+    gk_cvg_wave wv;
+    gk_cvg_info info;
+    int i;
+    memset(&u, 0, sizeof u);
+    cfg.K = GK_R(-0.5);
+    cfg.omega = GK_R(3.0);
+    u.c = cfg;
+    before = u.s;
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_init(&u.s, &u.c));
+    TEST_ASSERT_EQUAL_MEMORY(&before, &u.s, sizeof u.s);
+    /* a config at the end of the instance's storage overlaps too */
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS,
+                          gk_cvg_init(&u.s, (const gk_cvg_config *)(const void *)((const char *)&u.s +
+                                                                   sizeof u.s - sizeof cfg)));
+    /* the same configuration from separate storage */
+    memset(&ref, 0, sizeof ref);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&ref, &cfg));
+    memset(&u, 0, sizeof u); /* same padding bytes as ref */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&u.s, &cfg));
+    /* x0 inside the instance: its current bytes are the input */
+    for (i = 0; i < 4; i++) x0[i] = u.r[4 + i];
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&ref, GK_R(1.0), x0, GK_R(0.5)));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&u.s, GK_R(1.0), &u.r[4], GK_R(0.5)));
+    TEST_ASSERT_EQUAL_MEMORY(&ref, &u.s, sizeof ref);
+    {
+        const gk_real x1[4] = {GK_R(1.0), GK_R(-2.0), GK_R(0.5), GK_R(0.25)};
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&ref, GK_R(0.0), x1, GK_R(0.5)));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&u.s, GK_R(0.0), x1, GK_R(0.5)));
+    }
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&ref, GK_R(0.5), GK_R(0.5)));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&u.s, GK_R(0.5), GK_R(0.5)));
+    TEST_ASSERT_EQUAL_MEMORY(&ref, &u.s, sizeof ref);
+    /* outputs overlapping the instance */
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_get(&u.s, &u.r[2]));
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_get_after(&u.s, 0, &u.r[2]));
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_eval(&u.s, GK_R(0.25), &u.r[2]));
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_get_rotating(&u.s, &u.r[2], out));
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_get_rotating(&u.s, out, &u.r[3]));
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_time(&u.s, &u.r[1]));
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_phi(&u.s, GK_R(1.0), 0, 0, &u.r[1], NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_wave_params(&u.s, GK_CVG_WAVE_PICKOFF, 0,
+                                                         (gk_cvg_wave *)(void *)&u.r[0]));
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS,
+                          gk_cvg_last_info(&u.s, (gk_cvg_info *)(void *)&u.r[0]));
+    TEST_ASSERT_EQUAL_MEMORY(&ref, &u.s, sizeof ref);
+    /* and not overlapping: fine */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get(&u.s, out));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_wave_params(&u.s, GK_CVG_WAVE_PICKOFF, 0, &wv));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_last_info(&u.s, &info));
+}
+
+/* Lynch's parameters of large and tiny finite states: computed without intermediate overflow
+ * or underflow. Before the fix, x1 = sqrt(0.75 * max) gave GK_OK with amp = +Inf (E + sqrt(R^2 +
+ * S^2) overflowed); 1e-200 states gave theta = 0 and amp = 0. Reference: the same formulas in
+ * long double (double build: x86 extended range) / double (float build). */
+static void check_wave(const gk_real x[4], gk_real nu, const gk_cvg_wave *w)
+{
+    long double a1 = x[0], a2 = x[1], b1 = (long double)x[2] / nu, b2 = (long double)x[3] / nu;
+    long double E = a1 * a1 + a2 * a2 + b1 * b1 + b2 * b2;
+    long double R = a1 * a1 - a2 * a2 + b1 * b1 - b2 * b2, S = 2 * (a1 * a2 + b1 * b2);
+    long double Q = 2 * (a1 * b2 - a2 * b1);
+    long double amp = sqrtl(0.5L * (E + sqrtl(R * R + S * S)));
+    double rel = GK_REAL_IS_FLOAT ? 1e-5 : 1e-12;
+    /* E, Q, R, S are quadratic: for tiny states they underflow (truly); amp, quad, theta not */
+    double qabs = GK_REAL_IS_FLOAT ? (double)FLT_MIN : DBL_MIN;
+    TEST_ASSERT_TRUE(gk_finite(w->amp) && gk_finite(w->E));
+    TEST_ASSERT_DOUBLE_WITHIN(rel * (double)amp, (double)amp, (double)w->amp);
+    TEST_ASSERT_DOUBLE_WITHIN(rel * (double)E + qabs, (double)E, (double)w->E);
+    TEST_ASSERT_DOUBLE_WITHIN(rel * (double)E + qabs, (double)Q, (double)w->Q);
+    TEST_ASSERT_DOUBLE_WITHIN(rel * (double)E + qabs, (double)R, (double)w->R);
+    TEST_ASSERT_DOUBLE_WITHIN(rel * (double)E + qabs, (double)S, (double)w->S);
+    TEST_ASSERT_DOUBLE_WITHIN(rel * (double)amp, (double)(Q / (2 * amp)), (double)w->quad);
+    TEST_ASSERT_DOUBLE_WITHIN(rel * 10, (double)(0.25L * atan2l(S, R)), (double)w->theta);
+}
+
+static void test_wave_no_intermediate_overflow(void)
+{
+    const gk_real big = GK_SQRT(GK_R(0.75) * GK_REAL_MAX);
+#ifdef GK_REAL_FLOAT
+    const gk_real tiny = GK_R(1e-30), small_nu = GK_R(1e-30);
+#else
+    const gk_real tiny = GK_R(1e-200), small_nu = GK_R(1e-300);
+#endif
+    gk_real xs[4][4] = {{big, 0, 0, 0},
+                        {GK_R(0.5) * big, GK_R(0.5) * big, GK_R(0.25) * big, GK_R(-0.5) * big},
+                        {tiny, tiny, 0, 0},
+                        {GK_R(3.0) * tiny, -tiny, GK_R(2.0) * tiny, tiny}};
+    gk_cvg_wave w;
+    gk_cvg s;
+    gk_cvg_config cfg;
+    int i;
+    for (i = 0; i < 4; i++) {
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_wave_of(xs[i], GK_R(1.0), &w));
+        check_wave(xs[i], GK_R(1.0), &w);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_wave_of(xs[i], GK_R(2.5), &w));
+        check_wave(xs[i], GK_R(2.5), &w);
+    }
+    /* pure x1 displacement: amp = |x1| exactly, theta = 0; x1 = x2: theta = pi/8 */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_wave_of(xs[0], GK_R(1.0), &w));
+    TEST_ASSERT_DOUBLE_WITHIN(1e-6 * (double)big, (double)big, (double)w.amp);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_wave_of(xs[2], GK_R(1.0), &w));
+    TEST_ASSERT_DOUBLE_WITHIN(1e-6, TEST_PI / 8, (double)w.theta);
+    /* true overflow of E stays GK_E_OVERFLOW, out unchanged */
+    {
+        gk_real ov[4] = {GK_REAL_MAX, 0, 0, 0};
+        gk_cvg_wave keep = w;
+        TEST_ASSERT_EQUAL_INT(GK_E_OVERFLOW, gk_cvg_wave_of(ov, GK_R(1.0), &w));
+        TEST_ASSERT_EQUAL_MEMORY(&keep, &w, sizeof w);
+        ov[0] = 0;
+        ov[2] = GK_R(1.0);
+        TEST_ASSERT_EQUAL_INT(GK_E_OVERFLOW, gk_cvg_wave_of(ov, small_nu, &w));
+    }
+    /* reached from a propagated state: the instance's wave parameters */
+    gk_cvg_config_default(&cfg);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s, &cfg));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&s, 0, xs[0], 0));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, GK_R(0.25), 0));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_wave_params(&s, GK_CVG_WAVE_PICKOFF, 0, &w));
+    TEST_ASSERT_TRUE(gk_finite(w.amp));
+    /* free oscillation at nu = omega keeps amp = |x1(0)| */
+    TEST_ASSERT_DOUBLE_WITHIN((GK_REAL_IS_FLOAT ? 1e-5 : 1e-12) * (double)big, (double)big,
+                              (double)w.amp);
+}
+
+/* gamma stays in [-pi/2, pi/2] (as rounded: |gamma| <= GK_PI/2) after long steps: 2e5 random
+ * segments with |K h (w0 + w1)/4| up to ~2e5 rad. Before the fix the float build left the
+ * interval by up to 2.3e-3 rad (the quotient hi/pi rounded to the wrong integer near the
+ * boundary, no second pass). */
+static void test_gamma_reduced_after_long_steps(void)
+{
+    gk_cvg_config cfg;
+    gk_cvg s;
+    const gk_real x0[4] = {GK_R(1.0), 0, 0, 0};
+    unsigned long long st = 0x9E3779B97F4A7C15ull;
+    double worst = 0.0;
+    int i, bad = 0;
+    gk_cvg_config_default(&cfg);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s, &cfg));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&s, 0, x0, 0));
+    for (i = 0; i < 200000; i++) {
+        double u1, u2, u3, h, w0, w1;
+        gk_real yy[4], g;
+        gk_status r;
+        st = st * 6364136223846793005ull + 1442695040888963407ull;
+        u1 = (double)(st >> 11) / 9007199254740992.0;
+        st = st * 6364136223846793005ull + 1442695040888963407ull;
+        u2 = (double)(st >> 11) / 9007199254740992.0;
+        st = st * 6364136223846793005ull + 1442695040888963407ull;
+        u3 = (double)(st >> 11) / 9007199254740992.0;
+        h = pow(10.0, -1.0 + 6.0 * u1); /* 0.1 .. 1e5 */
+        w0 = -4.0 + 8.0 * u2;           /* below the critical rate 4.47: bounded solution */
+        w1 = (i & 3) ? w0 : -4.0 + 8.0 * u3;
+        r = gk_cvg_step_linear(&s, (gk_real)h, (gk_real)w0, (gk_real)w1);
+        if (r != GK_OK) { /* a linear segment too long for the sub-step bound */
+            TEST_ASSERT_EQUAL_INT(GK_E_RANGE, r);
+            r = gk_cvg_step(&s, (gk_real)h, (gk_real)w0);
+            TEST_ASSERT_EQUAL_INT(GK_OK, r);
+        }
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get_rotating(&s, yy, &g));
+        if (!(GK_FABS(g) <= GK_R(0.5) * GK_PI)) bad++;
+        if (fabs((double)g) - 0.5 * (double)GK_PI > worst)
+            worst = fabs((double)g) - 0.5 * (double)GK_PI;
+        if ((i & 1023) == 0) /* keep the amplitude near 1 (energy drifts over many segments) */
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&s, 0, x0, (gk_real)w1));
+    }
+    if (bad) printf("gamma outside [-pi/2, pi/2]: %d of 200000, worst excess %.3g rad\n", bad, worst);
+    TEST_ASSERT_EQUAL_INT(0, bad);
 }
 
 /* gamma stays reduced and compensated: 1e5 segments with a constant rate give the pattern
@@ -456,7 +741,7 @@ static void test_sincos_reduction(void)
                  (double)((i % 7) - 3) * 1e-9;
         x = (gk_real)xd;
         xd = (double)x; /* the argument actually passed */
-        gk_cvg_sincos(x, &sn, &cs);
+        gki_cvg_sincos(x, &sn, &cs);
         tol = 4.0 * eps + (fabs(xd) > xmax_exact ? fm * fabs(xd) : 0.0);
         es = fabs((double)sn - sin(xd));
         ec = fabs((double)cs - cos(xd));
@@ -468,7 +753,7 @@ static void test_sincos_reduction(void)
     TEST_ASSERT_TRUE(worst <= 1.0);
     {
         gk_real sn, cs;
-        gk_cvg_sincos(GK_R(0.0), &sn, &cs);
+        gki_cvg_sincos(GK_R(0.0), &sn, &cs);
         TEST_ASSERT_TRUE(sn == GK_R(0.0) && cs == GK_R(1.0));
     }
 }
@@ -485,6 +770,10 @@ int main(void)
     RUN_TEST(test_eval_inside_segment);
     RUN_TEST(test_bad_input);
     RUN_TEST(test_gamma_long_run);
+    RUN_TEST(test_init_set_state_reset);
+    RUN_TEST(test_alias);
+    RUN_TEST(test_wave_no_intermediate_overflow);
+    RUN_TEST(test_gamma_reduced_after_long_steps);
     RUN_TEST(test_sincos_reduction);
     return UNITY_END();
 }

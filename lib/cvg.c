@@ -26,7 +26,22 @@ static gk_status check(const gk_cvg *s)
     return GK_OK;
 }
 
-/* (hi, lo) += d, then renormalise and reduce hi to [-pi/2, pi/2]. */
+/* For processing: also re-checks (cheaply) the derived constants the transition code divides
+ * by or takes square roots of; a corrupted instance is GK_E_NOT_INIT, never a fault. */
+static gk_status check_proc(const gk_cvg *s)
+{
+    gk_status st = check(s);
+    if (st != GK_OK) return st;
+    if (!(s->par.o2h >= GK_R(1e-30)) || !(s->par.o2h <= GK_R(1e30)) ||
+        !(s->par.kappa >= GK_R(0.0)) || !(s->par.kappa <= GK_R(1.0)) ||
+        !(s->par.omega > GK_R(0.0)) || !(GK_FABS(s->par.K) <= GK_R(1.0)))
+        return GK_E_NOT_INIT;
+    return GK_OK;
+}
+
+#define CVG_OVL(s, p, n) cvg_overlaps((s), sizeof(gk_cvg), (p), (n))
+
+/* (hi, lo) += d with renormalisation (hi = fl(hi + lo)). */
 static void comp_add(gk_real *hi, gk_real *lo, gk_real d)
 {
     gk_real s = *hi + d;
@@ -37,20 +52,52 @@ static void comp_add(gk_real *hi, gk_real *lo, gk_real d)
     *lo = l - (*hi - s);
 }
 
+/* (hi, lo) += d, then reduce mod pi so that |hi| <= GK_PI/2 (the rounded pi/2). */
 static void gamma_add(gk_real *hi, gk_real *lo, gk_real d)
 {
+    int i;
     /* beyond k*PI1 exact (|k| < 2^15) and a small lo: reduce the increment first by fmod
      * (exact w.r.t. the rounded pi; the increment's own rounding is larger at that size) */
     if (GK_FABS(d) > GK_R(65536.0)) d = GK_FMOD(d, GK_PI);
     comp_add(hi, lo, d);
-    if (GK_FABS(*hi) > GK_R(0.5) * GK_PI) {
+    /* k from the rounded quotient can be one off near the boundary (its rounding error grows
+     * with |hi|): repeat on the small remainder, which needs k = +-1 at most. Two passes
+     * suffice (|hi| <= 65536 + 2 pi after the add); the third is a margin. */
+    for (i = 0; i < 3 && !(GK_FABS(*hi) <= GK_R(0.5) * GK_PI); i++) {
         gk_real k = GK_FLOOR(*hi / GK_PI + GK_R(0.5));
-        gk_real r = *hi - k * CVG_PI1; /* exact: k*PI1 exact and r small against hi */
-        gk_real l = *lo - k * CVG_PI2 - k * CVG_PI3;
+        gk_real r, l;
+        if (k == GK_R(0.0)) k = *hi > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);
+        r = *hi - k * CVG_PI1; /* exact: k*PI1 exact and r small against hi */
+        l = (*lo - k * CVG_PI2) - k * CVG_PI3;
         *hi = r;
         *lo = GK_R(0.0);
         comp_add(hi, lo, l);
     }
+}
+
+/* The state right after init: x = 0 at t = 0, rate 0, gamma 0, no segment. */
+static void clear_state(gk_cvg *s)
+{
+    int i;
+    s->t_hi = GK_R(0.0);
+    s->t_lo = GK_R(0.0);
+    for (i = 0; i < 2; i++) {
+        s->y[i] = GK_R(0.0);
+        s->yd[i] = GK_R(0.0);
+        s->s_y[i] = GK_R(0.0);
+        s->s_yd[i] = GK_R(0.0);
+    }
+    s->g_hi = GK_R(0.0);
+    s->g_lo = GK_R(0.0);
+    s->w = GK_R(0.0);
+    s->s_ghi = GK_R(0.0);
+    s->s_glo = GK_R(0.0);
+    s->s_w0 = GK_R(0.0);
+    s->s_w1 = GK_R(0.0);
+    s->s_h = GK_R(0.0);
+    s->has_seg = 0;
+    s->info.method = GK_CVG_M_NONE;
+    s->info.substeps = 0u;
 }
 
 gk_status gk_cvg_config_default(gk_cvg_config *cfg)
@@ -61,44 +108,60 @@ gk_status gk_cvg_config_default(gk_cvg_config *cfg)
     return GK_OK;
 }
 
-gk_status gk_cvg_init(gk_cvg *s, const gk_cvg_config *cfg, gk_real t0, const gk_real x0[4],
-                      gk_real w0)
+gk_status gk_cvg_init(gk_cvg *s, const gk_cvg_config *cfg)
 {
     cvg_par p;
     gk_status st;
-    int i;
-    if (s == NULL || cfg == NULL || x0 == NULL) return GK_E_NULL;
-    if (!gk_finite(t0) || !gk_finite(w0)) return GK_E_INVALID;
-    for (i = 0; i < 4; i++)
-        if (!gk_finite(x0[i])) return GK_E_INVALID;
-    st = gk_cvg_par_make(&p, cfg->K, cfg->omega);
+    if (s == NULL || cfg == NULL) return GK_E_NULL;
+    if (CVG_OVL(s, cfg, sizeof(*cfg))) return GK_E_ALIAS;
+    st = gki_cvg_par_make(&p, cfg->K, cfg->omega);
     if (st != GK_OK) return st;
-    if (!gk_finite(x0[2] + p.K * w0 * x0[1]) || !gk_finite(x0[3] - p.K * w0 * x0[0]))
-        return GK_E_OVERFLOW; /* before anything is written: a failed init leaves s as it was */
+    /* every check passed: first write to *s */
     s->par = p;
+    clear_state(s);
+    s->magic = GK_MAGIC_CVG;
+    return GK_OK;
+}
+
+gk_status gk_cvg_set_state(gk_cvg *s, gk_real t0, const gk_real x0[4], gk_real w0)
+{
+    gk_real x1, x2, v1, v2, yd0, yd1, K;
+    gk_status st = check_proc(s);
+    if (st != GK_OK) return st;
+    if (x0 == NULL) return GK_E_NULL;
+    /* read x0 completely before *s is written (x0 may lie inside *s) */
+    x1 = x0[0];
+    x2 = x0[1];
+    v1 = x0[2];
+    v2 = x0[3];
+    if (!gk_finite(t0) || !gk_finite(w0) || !gk_finite(x1) || !gk_finite(x2) ||
+        !gk_finite(v1) || !gk_finite(v2))
+        return GK_E_INVALID;
+    K = s->par.K;
+    yd0 = v1 + K * w0 * x2;
+    yd1 = v2 - K * w0 * x1;
+    if (!gk_finite(yd0) || !gk_finite(yd1)) return GK_E_OVERFLOW;
+    clear_state(s);
     s->t_hi = t0;
-    s->t_lo = GK_R(0.0);
-    s->y[0] = x0[0];
-    s->y[1] = x0[1];
-    s->yd[0] = x0[2] + p.K * w0 * x0[1];
-    s->yd[1] = x0[3] - p.K * w0 * x0[0];
-    s->g_hi = GK_R(0.0);
-    s->g_lo = GK_R(0.0);
+    s->y[0] = x1;
+    s->y[1] = x2;
+    s->yd[0] = yd0;
+    s->yd[1] = yd1;
     s->w = w0;
-    for (i = 0; i < 2; i++) {
-        s->s_y[i] = s->y[i];
-        s->s_yd[i] = s->yd[i];
-    }
-    s->s_ghi = GK_R(0.0);
-    s->s_glo = GK_R(0.0);
+    s->s_y[0] = x1;
+    s->s_y[1] = x2;
+    s->s_yd[0] = yd0;
+    s->s_yd[1] = yd1;
     s->s_w0 = w0;
     s->s_w1 = w0;
-    s->s_h = GK_R(0.0);
-    s->has_seg = 0;
-    s->info.method = GK_CVG_M_NONE;
-    s->info.substeps = 0u;
-    if (!gk_finite(s->yd[0]) || !gk_finite(s->yd[1])) return GK_E_OVERFLOW;
-    s->magic = GK_MAGIC_CVG;
+    return GK_OK;
+}
+
+gk_status gk_cvg_reset(gk_cvg *s)
+{
+    gk_status st = check(s);
+    if (st != GK_OK) return st;
+    clear_state(s);
     return GK_OK;
 }
 
@@ -106,11 +169,11 @@ static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
 {
     gk_real phi[4], ny0, ny1, nyd0, nyd1, dg;
     gk_cvg_info info;
-    gk_status st = check(s);
+    gk_status st = check_proc(s);
     if (st != GK_OK) return st;
     if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
     if (!(h > GK_R(0.0))) return GK_E_RANGE;
-    st = gk_cvg_phi_par(&s->par, h, w0, w1, phi, &info);
+    st = gki_cvg_phi_par(&s->par, h, w0, w1, phi, &info);
     if (st != GK_OK) return st;
     /* scalars, not arrays: the frame of this function adds to the worst-case stack */
     ny0 = phi[0] * s->y[0] + phi[1] * s->yd[0];
@@ -158,7 +221,7 @@ static void readout(gk_real K, gk_real ghi, gk_real glo, const gk_real y[2], con
     gk_real c, sn;
     gk_real d = GK_R(2.0) * glo;
     gk_real v1, v2, cc, ss;
-    gk_cvg_sincos(GK_R(2.0) * ghi, &sn, &c); /* |2 ghi| <= pi */
+    gki_cvg_sincos(GK_R(2.0) * ghi, &sn, &c); /* |2 ghi| <= pi */
     cc = c - d * sn;
     ss = sn + d * c; /* first-order correction for the low part */
     v1 = yd0 - K * w * y1;
@@ -174,6 +237,7 @@ gk_status gk_cvg_get(const gk_cvg *s, gk_real x[4])
     gk_status st = check(s);
     if (st != GK_OK) return st;
     if (x == NULL) return GK_E_NULL;
+    if (CVG_OVL(s, x, 4u * sizeof(gk_real))) return GK_E_ALIAS;
     readout(s->par.K, s->g_hi, s->g_lo, s->y, s->yd, s->w, x);
     /* y, y' are finite; the velocity y' + K W J y can still overflow */
     return (gk_finite(x[0]) && gk_finite(x[1]) && gk_finite(x[2]) && gk_finite(x[3])) ? GK_OK
@@ -185,6 +249,7 @@ gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
     gk_status st = check(s);
     if (st != GK_OK) return st;
     if (x == NULL) return GK_E_NULL;
+    if (CVG_OVL(s, x, 4u * sizeof(gk_real))) return GK_E_ALIAS;
     if (!gk_finite(w_next)) return GK_E_INVALID;
     readout(s->par.K, s->g_hi, s->g_lo, s->y, s->yd, w_next, x);
     /* y, y' are finite; the velocity y' + K W J y can still overflow */
@@ -195,10 +260,11 @@ gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
 gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
 {
     gk_real ghi, glo, wt, a0, a1, b0, b1;
-    gk_status st = check(s);
+    gk_status st = check_proc(s);
     int i;
     if (st != GK_OK) return st;
     if (x == NULL) return GK_E_NULL;
+    if (CVG_OVL(s, x, 4u * sizeof(gk_real))) return GK_E_ALIAS;
     if (!gk_finite(tau)) return GK_E_INVALID;
     if (!s->has_seg) return GK_E_NOT_INIT;
     if (!(tau >= GK_R(0.0)) || !(tau <= s->s_h)) return GK_E_RANGE;
@@ -211,7 +277,7 @@ gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
         x[2] = GK_R(0.0);
         x[3] = GK_R(1.0);
     } else {
-        st = gk_cvg_phi_par(&s->par, tau, s->s_w0, wt, x, NULL);
+        st = gki_cvg_phi_par(&s->par, tau, s->s_w0, wt, x, NULL);
         if (st != GK_OK) return st;
     }
     a0 = x[0] * s->s_y[0] + x[1] * s->s_yd[0];
@@ -236,6 +302,8 @@ gk_status gk_cvg_get_rotating(const gk_cvg *s, gk_real yy[4], gk_real *gamma)
     gk_status st = check(s);
     if (st != GK_OK) return st;
     if (yy == NULL || gamma == NULL) return GK_E_NULL;
+    if (CVG_OVL(s, yy, 4u * sizeof(gk_real)) || CVG_OVL(s, gamma, sizeof(gk_real)))
+        return GK_E_ALIAS;
     yy[0] = s->y[0];
     yy[1] = s->y[1];
     yy[2] = s->yd[0];
@@ -249,14 +317,15 @@ gk_status gk_cvg_time(const gk_cvg *s, gk_real *t)
     gk_status st = check(s);
     if (st != GK_OK) return st;
     if (t == NULL) return GK_E_NULL;
+    if (CVG_OVL(s, t, sizeof(gk_real))) return GK_E_ALIAS;
     *t = s->t_hi + s->t_lo;
     return GK_OK;
 }
 
 gk_status gk_cvg_wave_of(const gk_real x[4], gk_real nu, gk_cvg_wave *out)
 {
-    gk_real a1, a2, b1, b2, rs, E;
-    int i;
+    gk_real a1, a2, b1, b2, m, E, Q, R, S, rs, amp;
+    int i, e;
     if (x == NULL || out == NULL) return GK_E_NULL;
     for (i = 0; i < 4; i++)
         if (!gk_finite(x[i])) return GK_E_INVALID;
@@ -266,25 +335,50 @@ gk_status gk_cvg_wave_of(const gk_real x[4], gk_real nu, gk_cvg_wave *out)
     a2 = x[1];
     b1 = x[2] / nu;
     b2 = x[3] / nu;
-    E = a1 * a1 + a2 * a2 + b1 * b1 + b2 * b2;
-    if (!gk_finite(E)) return GK_E_OVERFLOW; /* |R|, |S|, |Q| <= E: all finite otherwise */
-    out->E = E;
-    out->Q = GK_R(2.0) * (a1 * b2 - a2 * b1);
-    out->R = a1 * a1 - a2 * a2 + b1 * b1 - b2 * b2;
-    out->S = GK_R(2.0) * (a1 * a2 + b1 * b2);
-    out->theta = GK_R(0.25) * GK_ATAN2(out->S, out->R);
-    rs = GK_HYPOT(out->R, out->S);
-    out->amp = GK_SQRT(GK_R(0.5) * (E + rs));
-    out->quad = out->amp > GK_R(0.0) ? out->Q / (GK_R(2.0) * out->amp) : GK_R(0.0);
+    /* v/nu itself overflowing: E >= (v/nu)^2 overflows as well */
+    if (!CVG_FIN(b1) || !CVG_FIN(b2)) return GK_E_OVERFLOW;
+    m = GK_FABS(a1);
+    if (GK_FABS(a2) > m) m = GK_FABS(a2);
+    if (GK_FABS(b1) > m) m = GK_FABS(b1);
+    if (GK_FABS(b2) > m) m = GK_FABS(b2);
+    if (m == GK_R(0.0)) {
+        out->E = out->Q = out->R = out->S = GK_R(0.0);
+        out->theta = out->amp = out->quad = GK_R(0.0);
+        return GK_OK;
+    }
+    /* scale by 2^-e (exact) so that the largest component is in [0.5, 1): the quadratic
+     * sums below then neither overflow nor underflow; scale back at the end */
+    (void)GK_FREXP(m, &e);
+    a1 = GK_LDEXP(a1, -e);
+    a2 = GK_LDEXP(a2, -e);
+    b1 = GK_LDEXP(b1, -e);
+    b2 = GK_LDEXP(b2, -e);
+    E = a1 * a1 + a2 * a2 + b1 * b1 + b2 * b2; /* in [0.25, 4) */
+    Q = GK_R(2.0) * (a1 * b2 - a2 * b1);
+    R = a1 * a1 - a2 * a2 + b1 * b1 - b2 * b2;
+    S = GK_R(2.0) * (a1 * a2 + b1 * b2);
+    rs = GK_HYPOT(R, S);
+    amp = GK_SQRT(GK_R(0.5) * (E + rs)); /* >= sqrt(E/2) > 0.35 */
+    /* |R|, |S|, |Q| <= E: only E decides whether the true result overflows */
+    if (!CVG_FIN(GK_LDEXP(E, 2 * e))) return GK_E_OVERFLOW;
+    out->E = GK_LDEXP(E, 2 * e);
+    out->Q = GK_LDEXP(Q, 2 * e);
+    out->R = GK_LDEXP(R, 2 * e);
+    out->S = GK_LDEXP(S, 2 * e);
+    out->theta = GK_R(0.25) * GK_ATAN2(S, R);
+    out->amp = GK_LDEXP(amp, e);
+    out->quad = GK_LDEXP(Q / (GK_R(2.0) * amp), e);
     return GK_OK;
 }
 
-gk_status gk_cvg_wave_params(const gk_cvg *s, int frame, gk_real nu, gk_cvg_wave *out)
+gk_status gk_cvg_wave_params(const gk_cvg *s, gk_cvg_wave_frame frame, gk_real nu,
+                             gk_cvg_wave *out)
 {
     gk_real x[4];
     gk_status st = check(s);
     if (st != GK_OK) return st;
     if (out == NULL) return GK_E_NULL;
+    if (CVG_OVL(s, out, sizeof(*out))) return GK_E_ALIAS;
     if (frame != GK_CVG_WAVE_PICKOFF && frame != GK_CVG_WAVE_COMOVING) return GK_E_RANGE;
     if (!gk_finite(nu)) return GK_E_INVALID;
     if (nu < GK_R(0.0)) return GK_E_RANGE;
@@ -292,24 +386,28 @@ gk_status gk_cvg_wave_params(const gk_cvg *s, int frame, gk_real nu, gk_cvg_wave
         gk_real a = s->par.skappa * s->w;
         gk_real q = (s->par.omega - a) * (s->par.omega + a);
         nu = q > GK_R(0.0) ? GK_SQRT(q) : s->par.omega;
+        if (!(nu > GK_R(0.0))) return GK_E_NOT_INIT; /* corrupted omega */
     }
     /* comoving: v = A y' = x' - K W J x, i.e. readout with W = 0 for the velocity */
     readout(s->par.K, s->g_hi, s->g_lo, s->y, s->yd,
             frame == GK_CVG_WAVE_COMOVING ? GK_R(0.0) : s->w, x);
+    if (!CVG_FIN(x[0]) || !CVG_FIN(x[1]) || !CVG_FIN(x[2]) || !CVG_FIN(x[3]))
+        return GK_E_OVERFLOW;
     return gk_cvg_wave_of(x, nu, out);
 }
 
-gk_status gk_cvg_phi(const gk_cvg_config *cfg, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
+gk_status gk_cvg_phi(const gk_cvg *s, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
                      gk_cvg_info *info)
 {
-    cvg_par p;
-    gk_status st;
-    if (cfg == NULL || phi == NULL) return GK_E_NULL;
-    if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
-    st = gk_cvg_par_make(&p, cfg->K, cfg->omega);
+    gk_status st = check_proc(s);
     if (st != GK_OK) return st;
+    if (phi == NULL) return GK_E_NULL;
+    if (CVG_OVL(s, phi, 4u * sizeof(gk_real)) ||
+        (info != NULL && CVG_OVL(s, info, sizeof(*info))))
+        return GK_E_ALIAS;
+    if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
     if (!(h > GK_R(0.0))) return GK_E_RANGE;
-    return gk_cvg_phi_par(&p, h, w0, w1, phi, info);
+    return gki_cvg_phi_par(&s->par, h, w0, w1, phi, info);
 }
 
 gk_status gk_cvg_last_info(const gk_cvg *s, gk_cvg_info *info)
@@ -317,6 +415,7 @@ gk_status gk_cvg_last_info(const gk_cvg *s, gk_cvg_info *info)
     gk_status st = check(s);
     if (st != GK_OK) return st;
     if (info == NULL) return GK_E_NULL;
+    if (CVG_OVL(s, info, sizeof(*info))) return GK_E_ALIAS;
     *info = s->info;
     return GK_OK;
 }

@@ -7,15 +7,25 @@
 #include "gk_internal.h"
 #include "gyrokit/cvg.h"
 
-/* Derived model constants (validated by the caller); the struct is in cvg.h (gk_cvg.par). */
-typedef gk_cvg_par cvg_par;
+#include <stdint.h>
+
+/* Derived model constants (validated by init); the struct is in cvg.h (gk_cvg.par). */
+typedef gk_cvg_private_par cvg_par;
+
+/* Non-zero when the byte ranges [a, a+na) and [b, b+nb) overlap (addresses compared as
+ * integers: the objects need not be parts of one array). */
+static inline int cvg_overlaps(const void *a, size_t na, const void *b, size_t nb)
+{
+    uintptr_t pa = (uintptr_t)a, pb = (uintptr_t)b;
+    return pa < pb + nb && pb < pa + na;
+}
 
 /* One Taylor sub-step of d^2y/ds^2 = -(Q0 + Q1 s + Q2 s^2) y from s = -1 to +1 (internal). */
-void gk_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4]);
+void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4]);
 
 /* Taylor fallback for a linear rate: rate wa at 0 with slope c over [0, len] (cvg_taylor.c).
  * GK_E_RANGE beyond GK_CVG_MAX_SUBSTEPS sub-steps, GK_E_OVERFLOW; *nsub = sub-steps used. */
-gk_status gk_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
+gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
                             unsigned *nsub);
 
 /* Veltkamp split / Dekker product: a*b = p + e exactly (no fma needed). */
@@ -43,25 +53,24 @@ static inline void cvg_two_sum(gk_real a, gk_real b, gk_real *s, gk_real *e)
     *s = z;
 }
 
-/* q(W) = omega^2 - kappa W^2 with a relative (not only absolute) error of a few ulp. */
-gk_real gk_cvg_q(const cvg_par *par, gk_real w);
-/* the same for the rate w + wlo (unevaluated sum) */
-gk_real gk_cvg_q2(const cvg_par *par, gk_real w, gk_real wlo);
+/* q(W) = omega^2 - kappa W^2 for W = w + wlo (unevaluated sum) with a relative (not only
+ * absolute) error of a few ulp. */
+gk_real gki_cvg_q2(const cvg_par *par, gk_real w, gk_real wlo);
 
-/* gk_cvg_q() with its common branch inline (same value): the precise recomputation is
+/* gki_cvg_q2(par, w, 0) with its common branch inline (same value): the precise recomputation is
  * called only near the critical rate. */
 static inline gk_real cvg_q(const cvg_par *par, gk_real w)
 {
     gk_real q = par->o2h - par->kh * (w * w);
-    return GK_FABS(q) < GK_R(0.5) * par->o2h ? gk_cvg_q2(par, w, GK_R(0.0)) : q;
+    return GK_FABS(q) < GK_R(0.5) * par->o2h ? gki_cvg_q2(par, w, GK_R(0.0)) : q;
 }
 
-/* Fills par from (K, omega); GK_E_INVALID / GK_E_CONFIG on bad values. */
-gk_status gk_cvg_par_make(cvg_par *par, gk_real K, gk_real omega);
+/* Fills par from (K, omega); GK_E_CONFIG on bad values (NaN/Inf included), par untouched. */
+gk_status gki_cvg_par_make(cvg_par *par, gk_real K, gk_real omega);
 
 /* Transition matrix of y'' + q y = 0 on [0, h], rate linear w0 -> w1 (inputs validated:
  * finite, h > 0). phi = {P11, P12, P21, P22}. */
-gk_status gk_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
+gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
                          gk_cvg_info *info);
 
 /* x finite (not NaN, not +-Inf): one compare (both false for NaN), cheaper than gk_finite()
@@ -70,14 +79,14 @@ gk_status gk_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, 
 
 /* sin and cos of x (any finite x) without libm's large-argument path: own Cody-Waite
  * reduction to |r| <= pi/4 and polynomials (cvg_phi.c). */
-void gk_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs);
+void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs);
 
 /* WKB amplitude, its derivative and the phase correction at one end (cvg_wkb.c, internal). */
-void gk_cvg_wkb_end(gk_real kappa, gk_real V, gk_real p, gk_real sp, gk_real C, unsigned N,
+void gki_cvg_wkb_end(gk_real kappa, gk_real V, gk_real p, gk_real sp, gk_real C, unsigned N,
                     gk_real o[3]);
 
 /* WKB: zeta >= z = kappa C^2 (C = c/w^2); above this z even order N = 6 cannot meet the
- * tolerance (z^7 CB_7 > TOL), so gk_cvg_wkb_phi rejects the segment. */
+ * tolerance (z^7 CB_7 > TOL), so gki_cvg_wkb_phi rejects the segment. */
 #ifdef GK_REAL_FLOAT
 #define CVG_WKB_ZMAX GK_R(2e-3)
 #else
@@ -87,6 +96,6 @@ void gk_cvg_wkb_end(gk_real kappa, gk_real V, gk_real p, gk_real sp, gk_real C, 
 /* Liouville-Green transition matrix for a linear rate (w0 != w1). Returns GK_OK when the
  * expansion's error estimate is below the threshold and phi was written, else a negative
  * status and phi is untouched (the caller falls back to Taylor). */
-gk_status gk_cvg_wkb_phi(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4]);
+gk_status gki_cvg_wkb_phi(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4]);
 
 #endif

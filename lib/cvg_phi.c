@@ -21,13 +21,11 @@
 #define CVG_BIG (GK_REAL_MAX / GK_R(16.0))
 
 
-/* q(W) = w^2 - kappa W^2. Where |q| < w^2/2 the fast value has lost bits to cancellation and
- * q is recomputed from the double-length omega^2 and kappa: near the critical rate the segment
- * solution is sensitive to the ABSOLUTE error of q times h^2. */
-gk_real gk_cvg_q(const cvg_par *par, gk_real w) { return gk_cvg_q2(par, w, GK_R(0.0)); }
-
-/* the same for the rate w + wlo given as an unevaluated sum (|wlo| <~ ulp(w)) */
-gk_real gk_cvg_q2(const cvg_par *par, gk_real w, gk_real wlo)
+/* q(W) = w^2 - kappa W^2 for the rate W = w + wlo given as an unevaluated sum (|wlo| <~
+ * ulp(w)). Where |q| < w^2/2 the fast value has lost bits to cancellation and q is recomputed
+ * from the double-length omega^2 and kappa: near the critical rate the segment solution is
+ * sensitive to the ABSOLUTE error of q times h^2. */
+gk_real gki_cvg_q2(const cvg_par *par, gk_real w, gk_real wlo)
 {
     gk_real q = par->o2h - par->kh * (w * w);
     if (GK_FABS(q) < GK_R(0.5) * par->o2h && GK_FABS(w) < CVG_SPLIT_MAX) {
@@ -42,10 +40,9 @@ gk_real gk_cvg_q2(const cvg_par *par, gk_real w, gk_real wlo)
 }
 
 
-gk_status gk_cvg_par_make(cvg_par *par, gk_real K, gk_real omega)
+gk_status gki_cvg_par_make(cvg_par *par, gk_real K, gk_real omega)
 {
-    if (!gk_finite(K) || !gk_finite(omega)) return GK_E_INVALID;
-    if (!(GK_FABS(K) <= GK_R(1.0)) || !(omega > GK_R(0.0))) return GK_E_CONFIG;
+    if (!(GK_FABS(K) <= GK_R(1.0)) || !(omega > GK_R(0.0))) return GK_E_CONFIG; /* NaN too */
     /* omega^2 must not overflow, and not underflow to 0 */
     if (omega > GK_R(1e15) || omega < GK_R(1e-15)) return GK_E_CONFIG;
     par->K = K;
@@ -90,7 +87,7 @@ gk_status gk_cvg_par_make(cvg_par *par, gk_real K, gk_real omega)
 #define CVG_2OPI GK_R(0.63661977236758134308)
 #define CVG_2PI GK_R(6.2831853071795864769)
 
-void gk_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
+void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
 {
     gk_real k, r, r2, s, c;
     long q;
@@ -190,7 +187,7 @@ static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *in
         gk_real nu = GK_SQRT(q);
         gk_real th = nu * h;
         gk_real sn, cs;
-        gk_cvg_sincos(th, &sn, &cs);
+        gki_cvg_sincos(th, &sn, &cs);
         phi[0] = cs;
         phi[1] = sn / nu;
         phi[2] = -nu * sn;
@@ -216,7 +213,7 @@ static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *in
 }
 
 
-gk_status gk_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
+gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
                          gk_cvg_info *info)
 {
     gk_cvg_info dummy;
@@ -229,15 +226,15 @@ gk_status gk_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, 
     if (!gk_finite(c)) return GK_E_RANGE;
     /* cheap pre-test of the WKB admission z = kappa (c/w^2)^2 <= CVG_WKB_ZMAX (the usual
      * rejection at small h w): with a factor 2 margin for the few ulp by which this z and
-     * gk_cvg_wkb_phi's own differ, so that the WKB function alone decides (c is finite,
+     * gki_cvg_wkb_phi's own differ, so that the WKB function alone decides (c is finite,
      * w^2 > 0: an overflow of C gives z = Inf, rejected there too) */
     if (par->kappa * ((c / par->o2h) * (c / par->o2h)) <= GK_R(2.0) * CVG_WKB_ZMAX &&
-        gk_cvg_wkb_phi(par, h, w0, w1, phi) == GK_OK) {
+        gki_cvg_wkb_phi(par, h, w0, w1, phi) == GK_OK) {
         info->method = GK_CVG_M_WKB;
         info->substeps = 0u;
         return GK_OK;
     }
-    st = gk_cvg_phi_taylor(par, h, w0, c, phi, &n);
+    st = gki_cvg_phi_taylor(par, h, w0, c, phi, &n);
     if (st != GK_OK) return st;
     info->method = GK_CVG_M_TAYLOR;
     info->substeps = n;

@@ -1,6 +1,6 @@
 /*
  * cvg_taylor.c - centred Taylor series transition matrix of y'' + q(t) y = 0 for a linear
- * rate (the robust fallback of gk_cvg_phi_par; see cvg_phi.c for the method). In its own
+ * rate (the robust fallback of gki_cvg_phi_par; see cvg_phi.c for the method). In its own
  * translation unit so that its frame is not merged into, and nested below, the frames of
  * the WKB and closed-form paths (worst-case stack per public call).
  *
@@ -16,10 +16,8 @@
 #include "cvg_int.h"
 
 #ifdef GK_REAL_FLOAT
-#define CVG_CBRT(x) cbrtf(x)
 #define CVG_TAYLOR_TOL GK_R(3e-8)
 #else
-#define CVG_CBRT(x) cbrt(x)
 #define CVG_TAYLOR_TOL GK_R(5e-17)
 #endif
 
@@ -61,7 +59,7 @@ static int phi_ok(const gk_real p[4])
 /* One centred Taylor sub-step in the scaled variable s: P = Phi_s(-1 -> +1). External
  * linkage so that it is not inlined: its 20 live reals then do not share a frame with the
  * set-up code that calls log/cbrt (worst-case stack). */
-void gk_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
+void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
 {
     /* m = 2..5 written out: u starts (a_0, a_1) = (1, 0) and v (0, 1), so the products with
      * those zeros and ones drop out. Same values and the same order of the sums as the loop
@@ -149,7 +147,7 @@ static gk_real growth_exponent(const cvg_par *par, gk_real wa, gk_real wb, gk_re
 }
 
 /* Taylor transition over [0, len], rate wa at 0 with slope c. */
-gk_status gk_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
+gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
                             unsigned *nsub)
 {
     gk_real wb = wa + c * len;
@@ -178,7 +176,7 @@ gk_status gk_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real
     x = n == 1u ? GK_R(0.5) * len : GK_R(0.5) * len / (gk_real)n;
     M = x * x * (maxq + x * (G1 + x * G2));
     if (M > CVG_RHO2) {
-        gk_real n2 = GK_R(0.5) * len * CVG_CBRT(GK_R(3.0) * G1 / CVG_RHO2);
+        gk_real n2 = GK_R(0.5) * len * GK_CBRT(GK_R(3.0) * G1 / CVG_RHO2);
         gk_real n3 = GK_R(0.5) * len * GK_SQRT(GK_SQRT(GK_R(3.0) * G2) / CVG_RHO);
         if (n2 > nr) nr = n2;
         if (n3 > nr) nr = n3;
@@ -201,10 +199,10 @@ gk_status gk_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real
             gk_real de, wl;
             cvg_two_prod(c, tm, &d, &de);
             cvg_two_sum(wa, d, &wm, &wl);
-            qm = gk_cvg_q2(par, wm, wl + de);
+            qm = gki_cvg_q2(par, wm, wl + de);
         }
         q1 = GK_R(-2.0) * par->kappa * wm * c;
-        gk_cvg_taylor_sub(x2 * qm, x2 * x * q1, x2 * x2 * q2, o);
+        gki_cvg_taylor_sub(x2 * qm, x2 * x * q1, x2 * x2 * q2, o);
         o[1] *= x;
         o[2] /= x;
         if (n == 1u) return phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;

@@ -123,8 +123,8 @@ static void wkb_sums(gk_real p, gk_real zeta, unsigned N, gk_real o[3])
  * dA/dtau = -1/2 wt^-3/2 dwt/dtau, dwt/dtau = (dp/dV)(dV/dtau) dwt/dp = -2 kappa V C dwt/dp,
  * and the phase correction F, from the sums o[] at one end (sp = sqrt(p)). Overwrites o[]
  * with {A, A', F}. External linkage so that it is not inlined: its temporaries (and its sqrt
- * call) then do not enlarge the frame of gk_cvg_wkb_phi, which also calls atan2 and sin/cos. */
-void gk_cvg_wkb_end(gk_real kappa, gk_real V, gk_real p, gk_real sp, gk_real C, unsigned N,
+ * call) then do not enlarge the frame of gki_cvg_wkb_phi, which also calls atan2 and sin/cos. */
+void gki_cvg_wkb_end(gk_real kappa, gk_real V, gk_real p, gk_real sp, gk_real C, unsigned N,
                     gk_real o[3])
 {
     gk_real A = GK_R(1.0) / GK_SQRT(sp * o[0]);
@@ -146,7 +146,7 @@ static gk_real x_minus_sin(gk_real x, gk_real sinx)
     return x * x2 / GK_R(6.0) * r;
 }
 
-gk_status gk_cvg_wkb_phi(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4])
+gk_status gki_cvg_wkb_phi(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4])
 {
     gk_real om = par->omega, kap = par->kappa, sk = par->skappa;
     gk_real V0, V1, C, z, p0, p1, s0, s1, r0, r1, dr, Nn, Dd, x, B, ht, dphi, z0, z1, zm;
@@ -189,11 +189,11 @@ gk_status gk_cvg_wkb_phi(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, 
     /* dr == 0 (rate change below the underflow threshold): the mean of sqrt(p) */
     dphi = dr != GK_R(0.0) ? ht * B / (GK_R(2.0) * dr) : ht * GK_R(0.5) * (s0 + s1);
     wkb_sums(p0, z0, N, e0);
-    gk_cvg_wkb_end(kap, V0, p0, s0, C, N, e0);
+    gki_cvg_wkb_end(kap, V0, p0, s0, C, N, e0);
     wkb_sums(p1, z1, N, e1);
-    gk_cvg_wkb_end(kap, V1, p1, s1, C, N, e1);
+    gki_cvg_wkb_end(kap, V1, p1, s1, C, N, e1);
     dphi += e1[2] - e0[2];
-    gk_cvg_sincos(dphi, &sn, &cs);
+    gki_cvg_sincos(dphi, &sn, &cs);
     A0 = e0[0];
     A1 = e1[0];
     A0d = e0[1];

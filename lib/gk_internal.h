@@ -33,6 +33,9 @@
 #define GK_POW(x, y) powf((x), (y))
 #define GK_LDEXP(x, e) ldexpf((x), (e))
 #define GK_COPYSIGN(x, y) copysignf((x), (y))
+#define GK_FREXP(x, e) frexpf((x), (e))
+#define GK_RINT(x) rintf(x)
+#define GK_CBRT(x) cbrtf(x)
 #else
 #define GK_SQRT(x) sqrt(x)
 #define GK_SIN(x) sin(x)
@@ -57,6 +60,9 @@
 #define GK_POW(x, y) pow((x), (y))
 #define GK_LDEXP(x, e) ldexp((x), (e))
 #define GK_COPYSIGN(x, y) copysign((x), (y))
+#define GK_FREXP(x, e) frexp((x), (e))
+#define GK_RINT(x) rint(x)
+#define GK_CBRT(x) cbrt(x)
 #endif
 
 #define GK_PI GK_R(3.14159265358979323846)

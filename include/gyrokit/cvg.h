@@ -20,6 +20,10 @@
  *    where its a-priori error estimate is below the threshold, otherwise a centred Taylor series
  *    on at most GK_CVG_MAX_SUBSTEPS sub-steps (beyond that GK_E_RANGE, state unchanged).
  * No heap, bounded loops, float and double builds. See tools/docs/cvg-c.md.
+ *
+ * Call order: gk_cvg_config_default() -> gk_cvg_init() -> gk_cvg_set_state() ->
+ * gk_cvg_step() / gk_cvg_step_linear() -> gk_cvg_get(), gk_cvg_eval(), gk_cvg_wave_params() ...;
+ * gk_cvg_reset() returns to the state right after init.
  */
 #ifndef GYROKIT_CVG_H
 #define GYROKIT_CVG_H
@@ -40,23 +44,32 @@ extern "C" {
 #define GK_CVG_MAX_SUBSTEPS 2048u
 
 /** Method used for a segment (gk_cvg_info.method). */
-#define GK_CVG_M_NONE 0u    /**< no segment yet */
-#define GK_CVG_M_TRIG 1u    /**< constant q > 0: cos/sin */
-#define GK_CVG_M_HYP 2u     /**< constant q < 0: cosh/sinh */
-#define GK_CVG_M_SERIES 3u  /**< constant q with |q| h^2 < 1/16: even power series */
-#define GK_CVG_M_TAYLOR 4u  /**< linear rate: centred Taylor series on sub-steps */
-#define GK_CVG_M_WKB 5u     /**< linear rate: Liouville-Green phase-amplitude expansion */
+typedef enum gk_cvg_method {
+    GK_CVG_M_NONE = 0,   /**< no segment yet */
+    GK_CVG_M_TRIG = 1,   /**< constant q > 0: cos/sin */
+    GK_CVG_M_HYP = 2,    /**< constant q < 0: cosh/sinh */
+    GK_CVG_M_SERIES = 3, /**< constant q with |q| h^2 < 1/16: even power series */
+    GK_CVG_M_TAYLOR = 4, /**< linear rate: centred Taylor series on sub-steps */
+    GK_CVG_M_WKB = 5     /**< linear rate: Liouville-Green phase-amplitude expansion */
+} gk_cvg_method;
 
-/** Configuration: K with |K| <= 1, omega > 0 (rad per time unit). */
+/** Velocity used by gk_cvg_wave_params(). */
+typedef enum gk_cvg_wave_frame {
+    GK_CVG_WAVE_PICKOFF = 0, /**< v = x' (what the pick-offs see) */
+    GK_CVG_WAVE_COMOVING = 1 /**< v = x' - K W J x = A y' (Coriolis velocity removed); a
+                                  standing wave then has theta = gamma + const exactly */
+} gk_cvg_wave_frame;
+
+/** Configuration: K with |K| <= 1, 1e-15 <= omega <= 1e15 (rad per time unit). */
 typedef struct gk_cvg_config {
-    gk_real K;     /**< coupling (Bryan) factor, |K| <= 1 */
-    gk_real omega; /**< natural frequency w > 0, rad per time unit */
+    gk_real K;     /**< coupling (Bryan) factor, |K| <= 1 (dimensionless) */
+    gk_real omega; /**< natural frequency w, rad per time unit */
 } gk_cvg_config;
 
 /** What the last transition computation did. */
 typedef struct gk_cvg_info {
-    unsigned method;   /**< GK_CVG_M_* */
-    unsigned substeps; /**< Taylor sub-steps (0 for closed forms and WKB) */
+    gk_cvg_method method; /**< how the segment's transition matrix was computed */
+    unsigned substeps;    /**< Taylor sub-steps (0 for closed forms and WKB) */
 } gk_cvg_info;
 
 /** Lynch's standing-wave parameters of the n = 2 mode from displacement x and velocity v.
@@ -69,45 +82,54 @@ typedef struct gk_cvg_info {
  *           (x1, x2) mode plane is 2*theta. For x = a*(cos 2th, sin 2th)*cos(nu t) it is th.
  *   a = sqrt((E + sqrt(R^2+S^2))/2) principal amplitude, quad = Q/(2a) quadrature amplitude. */
 typedef struct gk_cvg_wave {
-    gk_real E, Q, R, S;
-    gk_real theta; /**< rad, pattern angle on the ring */
-    gk_real amp;   /**< principal amplitude a */
-    gk_real quad;  /**< quadrature amplitude (signed) */
+    gk_real E, Q, R, S; /**< Lynch's quadratic parameters (units of x squared) */
+    gk_real theta;      /**< rad, pattern angle on the ring */
+    gk_real amp;        /**< principal amplitude a (units of x) */
+    gk_real quad;       /**< quadrature amplitude (signed, units of x) */
 } gk_cvg_wave;
 
-/** Velocity used by gk_cvg_wave(). */
-#define GK_CVG_WAVE_PICKOFF 0  /**< v = x' (what the pick-offs see) */
-#define GK_CVG_WAVE_COMOVING 1 /**< v = x' - K W J x = A y' (Coriolis velocity removed); a
-                                    standing wave then has theta = gamma + const exactly */
-
-/** Propagator state. Caller-owned; initialise with gk_cvg_init(). */
-/** Derived model constants (private: read by the library only; set by gk_cvg_init()). Held in
- *  the state so that a step passes a pointer instead of copying them (stack). */
-typedef struct gk_cvg_par {
+/** Private: derived model constants, set by gk_cvg_init() and read by the library only.
+ *  Kept inside the instance so that a step passes a pointer instead of copying them. */
+typedef struct gk_cvg_private_par {
     gk_real K, omega, kappa, skappa; /* kappa = 1 - K^2, skappa = sqrt(kappa) */
     gk_real o2h, o2l, kh, kl;        /* omega^2 and kappa as double-length sums */
-} gk_cvg_par;
+} gk_cvg_private_par;
 
+/** Propagator instance. Caller-owned storage; every member is private (use the functions).
+ *  Call order: gk_cvg_config_default() -> gk_cvg_init() -> gk_cvg_set_state() ->
+ *  gk_cvg_step() / gk_cvg_step_linear() -> gk_cvg_get() and the other read-outs. */
 typedef struct gk_cvg {
     uint32_t magic;
-    gk_cvg_par par;
-    gk_real t_hi, t_lo;             /* time (compensated sum) */
-    gk_real y[2], yd[2];            /* rotating-frame coordinates and their time derivatives */
-    gk_real g_hi, g_lo;             /* gamma mod pi, compensated (g_hi in [-pi/2, pi/2]) */
-    gk_real w;                      /* rate at the current time (end of the last segment) */
+    gk_cvg_private_par par;
+    gk_real t_hi, t_lo;  /* time (compensated sum) */
+    gk_real y[2], yd[2]; /* rotating-frame coordinates and their time derivatives */
+    gk_real g_hi, g_lo;  /* gamma mod pi, compensated (g_hi in [-pi/2, pi/2]) */
+    gk_real w;           /* rate at the current time (end of the last segment) */
     /* start of the last segment, for gk_cvg_eval() */
     gk_real s_y[2], s_yd[2], s_ghi, s_glo, s_w0, s_w1, s_h;
     int has_seg;
     gk_cvg_info info;
 } gk_cvg;
 
-/** Fill cfg with K = -0.8, omega = 6/sqrt(5). */
+/** Fill cfg with K = -0.8, omega = 6/sqrt(5). Errors: GK_E_NULL. */
 gk_status gk_cvg_config_default(gk_cvg_config *cfg);
 
-/** Initialise from x0 = {x1, x2, v1, v2} at time t0 with the rate w0 (rad/time) at t0.
- *  gamma(t0) = 0. Errors: GK_E_NULL, GK_E_INVALID (NaN/Inf), GK_E_CONFIG (|K| > 1, omega <= 0). */
-gk_status gk_cvg_init(gk_cvg *s, const gk_cvg_config *cfg, gk_real t0, const gk_real x0[4],
-                      gk_real w0);
+/** Initialise from the configuration only (validated all-or-nothing: on error *s is unchanged).
+ *  State after init: x = {0, 0, 0, 0}, t = 0, rate 0, gamma 0, no segment.
+ *  Errors: GK_E_NULL, GK_E_ALIAS (cfg overlaps *s), GK_E_CONFIG (K or omega NaN/Inf, |K| > 1,
+ *  omega outside [1e-15, 1e15]). */
+gk_status gk_cvg_init(gk_cvg *s, const gk_cvg_config *cfg);
+
+/** Set the initial condition: x0 = {x1, x2, v1, v2} (v = x', pick-off velocity) at time t0 with
+ *  the rate w0 (rad per time unit) at t0; gamma(t0) = 0 and the last segment is forgotten.
+ *  x0 may lie anywhere, also inside *s (it is read completely before *s is written).
+ *  Errors: GK_E_NULL, GK_E_NOT_INIT, GK_E_INVALID (NaN/Inf), GK_E_OVERFLOW (the rotating-frame
+ *  velocity x' + K W J x overflows). On error the state is unchanged. */
+gk_status gk_cvg_set_state(gk_cvg *s, gk_real t0, const gk_real x0[4], gk_real w0);
+
+/** Back to the state right after gk_cvg_init() (configuration kept).
+ *  Errors: GK_E_NULL, GK_E_NOT_INIT. */
+gk_status gk_cvg_reset(gk_cvg *s);
 
 /** Propagate one segment of length h > 0 with the constant rate w (B0) on [t, t+h). */
 gk_status gk_cvg_step(gk_cvg *s, gk_real h, gk_real w);
@@ -120,38 +142,54 @@ gk_status gk_cvg_step_linear(gk_cvg *s, gk_real h, gk_real w0, gk_real w1);
  * solution overflows gk_real). On any error the state is unchanged. */
 
 /** x = {x1, x2, v1, v2} at the current time; the velocity uses the rate of the segment just
- *  finished (its end value), i.e. the left limit before any rate step at this time. */
+ *  finished (its end value), i.e. the left limit before any rate step at this time.
+ *  Errors: GK_E_NULL, GK_E_NOT_INIT, GK_E_ALIAS (x overlaps *s), GK_E_OVERFLOW (the velocity
+ *  overflows; x is then written but not usable). */
 gk_status gk_cvg_get(const gk_cvg *s, gk_real x[4]);
 
-/** As gk_cvg_get(), but the velocity after a rate step to w_next at the current time. */
+/** As gk_cvg_get(), but the velocity after a rate step to w_next at the current time.
+ *  Errors: those of gk_cvg_get() and GK_E_INVALID (w_next NaN/Inf). */
 gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4]);
 
 /** x = {x1, x2, v1, v2} at time tau after the START of the last segment, 0 <= tau <= h_last
- *  (rate inside the segment). Does not change the state. GK_E_RANGE outside, GK_E_NOT_INIT if
- *  no segment was propagated yet. */
+ *  (rate inside the segment). Does not change the state.
+ *  Errors: GK_E_NULL, GK_E_NOT_INIT (also: no segment propagated since init/set_state/reset),
+ *  GK_E_ALIAS (x overlaps *s), GK_E_INVALID (tau NaN/Inf), GK_E_RANGE (tau outside
+ *  [0, h_last], or the sub-step bound of gk_cvg_step_linear()), GK_E_OVERFLOW. */
 gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4]);
 
-/** Rotating-frame state {y1, y2, y1', y2'} and gamma (rad, reduced to [-pi/2, pi/2]). */
+/** Rotating-frame state {y1, y2, y1', y2'} and gamma (rad, reduced to [-pi/2, pi/2]).
+ *  Errors: GK_E_NULL, GK_E_NOT_INIT, GK_E_ALIAS (yy or gamma overlaps *s). */
 gk_status gk_cvg_get_rotating(const gk_cvg *s, gk_real yy[4], gk_real *gamma);
 
-/** Current time (t0 + sum of h). */
+/** Current time (t0 + sum of h). Errors: GK_E_NULL, GK_E_NOT_INIT, GK_E_ALIAS. */
 gk_status gk_cvg_time(const gk_cvg *s, gk_real *t);
 
-/** Lynch's parameters at the current time (velocity per frame = GK_CVG_WAVE_*).
+/** Lynch's parameters (gk_cvg_wave) at the current time, the velocity per frame.
  *  nu > 0 is the normalising angular frequency; nu == 0 selects sqrt(q(W)) at the current
- *  rate if q > 0, else omega. */
-gk_status gk_cvg_wave_params(const gk_cvg *s, int frame, gk_real nu, gk_cvg_wave *out);
+ *  rate if q > 0, else omega.
+ *  Errors: GK_E_NULL, GK_E_NOT_INIT, GK_E_ALIAS (out overlaps *s), GK_E_RANGE (frame not a
+ *  gk_cvg_wave_frame value, nu < 0), GK_E_INVALID (nu NaN/Inf), GK_E_OVERFLOW (as for
+ *  gk_cvg_wave_of(), or the velocity overflows). */
+gk_status gk_cvg_wave_params(const gk_cvg *s, gk_cvg_wave_frame frame, gk_real nu,
+                             gk_cvg_wave *out);
 
-/** Lynch's parameters of a given x = {x1,x2,v1,v2} with normalising frequency nu > 0. */
+/** Lynch's parameters of a given x = {x1,x2,v1,v2} with normalising frequency nu > 0.
+ *  Computed on a power-of-two scaled copy: no intermediate overflows or underflows.
+ *  Errors: GK_E_NULL, GK_E_INVALID (NaN/Inf), GK_E_RANGE (nu <= 0), GK_E_OVERFLOW (the exact
+ *  E overflows gk_real; then *out is unchanged). */
 gk_status gk_cvg_wave_of(const gk_real x[4], gk_real nu, gk_cvg_wave *out);
 
 /** Transition matrix phi = {P11, P12, P21, P22} of y'' + q(t) y = 0 on [0, h] with
- *  q = omega^2 - (1-K^2) W(t)^2, W linear from w0 to w1 (w0 == w1: constant rate).
- *  info may be NULL. Errors as for gk_cvg_step_linear(). */
-gk_status gk_cvg_phi(const gk_cvg_config *cfg, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
+ *  q = omega^2 - (1-K^2) W(t)^2 for the configuration of s, W linear from w0 to w1 (w0 == w1:
+ *  constant rate). Does not change the state. info may be NULL.
+ *  Errors: GK_E_NULL, GK_E_NOT_INIT, GK_E_ALIAS (phi or info overlaps *s), GK_E_INVALID
+ *  (NaN/Inf), GK_E_RANGE (h <= 0, or the sub-step bound), GK_E_OVERFLOW. */
+gk_status gk_cvg_phi(const gk_cvg *s, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
                      gk_cvg_info *info);
 
-/** Information on the last segment propagated. */
+/** Information on the last segment propagated (method GK_CVG_M_NONE before the first).
+ *  Errors: GK_E_NULL, GK_E_NOT_INIT, GK_E_ALIAS (info overlaps *s). */
 gk_status gk_cvg_last_info(const gk_cvg *s, gk_cvg_info *info);
 
 #ifdef __cplusplus

@@ -192,7 +192,13 @@ int gk_cmd_cvg(int argc, char **argv)
     for (i = 0; i < 4; i++) x0[i] = (gk_real)x0d[i];
     {
         double wa = mode == 2 ? 0.5 * (k.w[0] + k.w[1]) : k.w[0];
-        st = gk_cvg_init(&s, &cfg, (gk_real)k.t[0], x0, (gk_real)wa);
+        st = gk_cvg_init(&s, &cfg);
+        if (st != GK_OK) {
+            fprintf(stderr, "gyrokit cvg: configuration: %s\n", gk_status_str(st));
+            rc = GK_EXIT_USAGE;
+            goto done;
+        }
+        st = gk_cvg_set_state(&s, (gk_real)k.t[0], x0, (gk_real)wa);
         if (st != GK_OK) {
             fprintf(stderr, "gyrokit cvg: initial state: %s\n", gk_status_str(st));
             rc = GK_EXIT_INPUT;
