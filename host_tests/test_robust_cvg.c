@@ -33,10 +33,18 @@ typedef struct vec4 {
 
 static const gk_real x0_unit[4] = {GK_R(1.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
 
+/* init + set_state; the status of the first call that fails */
+static gk_status start(gk_cvg *s, const gk_cvg_config *c, gk_real t0, const gk_real x0[4],
+                       gk_real w0)
+{
+    gk_status st = gk_cvg_init(s, c);
+    return st != GK_OK ? st : gk_cvg_set_state(s, t0, x0, w0);
+}
+
 static void test_init_matrix(void)
 {
-    static const gk_status w_K[RC_COUNT] = {INV, INV, INV, OK, OK, OK, CFG};
-    static const gk_status w_om[RC_COUNT] = {INV, INV, INV, CFG, CFG, CFG, CFG};
+    static const gk_status w_K[RC_COUNT] = {CFG, CFG, CFG, OK, OK, OK, CFG};
+    static const gk_status w_om[RC_COUNT] = {CFG, CFG, CFG, CFG, CFG, CFG, CFG};
     static const gk_status w_any[RC_COUNT] = {INV, INV, INV, OK, OK, OK, OK};
     gk_cvg_config c;
     GUARDED(gk_cvg) s;
@@ -46,9 +54,11 @@ static void test_init_matrix(void)
     GUARD_SET(cg);
     expect_status(gk_cvg_config_default(NULL), GK_E_NULL, "gk_cvg_config_default", "NULL");
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_config_default(&c));
-    expect_status(gk_cvg_init(NULL, &c, 0, x0_unit, 0), GK_E_NULL, "gk_cvg_init", "NULL s");
-    expect_status(gk_cvg_init(&s.v, NULL, 0, x0_unit, 0), GK_E_NULL, "gk_cvg_init", "NULL cfg");
-    expect_status(gk_cvg_init(&s.v, &c, 0, NULL, 0), GK_E_NULL, "gk_cvg_init", "NULL x0");
+    expect_status(gk_cvg_init(NULL, &c), GK_E_NULL, "gk_cvg_init", "NULL s");
+    expect_status(gk_cvg_init(&s.v, NULL), GK_E_NULL, "gk_cvg_init", "NULL cfg");
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s.v, &c));
+    expect_status(gk_cvg_set_state(&s.v, 0, NULL, 0), GK_E_NULL, "gk_cvg_set_state", "NULL x0");
+    expect_status(gk_cvg_set_state(NULL, 0, x0_unit, 0), GK_E_NULL, "gk_cvg_set_state", "NULL s");
     for (v = 0; v < RC_COUNT; v++) {
         gk_cvg before;
         gk_real x[4];
@@ -56,19 +66,22 @@ static void test_init_matrix(void)
         before = s.v;
         cg.v = c;
         cg.v.K = rc_value(v);
-        expect_status(gk_cvg_init(&s.v, &cg.v, 0, x0_unit, 0), w_K[v], "gk_cvg_init(K)", rc_name[v]);
+        expect_status(gk_cvg_init(&s.v, &cg.v), w_K[v], "gk_cvg_init(K)", rc_name[v]);
         if (w_K[v] != OK) TEST_ASSERT_EQUAL_MEMORY(&before, &s.v, sizeof before);
         memset(&s.v, 0x5A, sizeof s.v);
         cg.v = c;
         cg.v.omega = rc_value(v);
-        expect_status(gk_cvg_init(&s.v, &cg.v, 0, x0_unit, 0), w_om[v], "gk_cvg_init(omega)", rc_name[v]);
+        expect_status(gk_cvg_init(&s.v, &cg.v), w_om[v], "gk_cvg_init(omega)", rc_name[v]);
         TEST_ASSERT_EQUAL_MEMORY(&before, &s.v, sizeof before);
-        expect_status(gk_cvg_init(&s.v, &c, rc_value(v), x0_unit, 0), w_any[v], "gk_cvg_init(t0)", rc_name[v]);
-        expect_status(gk_cvg_init(&s.v, &c, 0, x0_unit, rc_value(v)), w_any[v], "gk_cvg_init(w0)", rc_name[v]);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s.v, &c));
+        before = s.v;
+        expect_status(gk_cvg_set_state(&s.v, rc_value(v), x0_unit, 0), w_any[v], "gk_cvg_set_state(t0)", rc_name[v]);
+        if (w_any[v] != OK) TEST_ASSERT_EQUAL_MEMORY(&before, &s.v, sizeof before);
+        expect_status(start(&s.v, &c, 0, x0_unit, rc_value(v)), w_any[v], "gk_cvg_set_state(w0)", rc_name[v]);
         for (i = 0; i < 4; i++) {
             gk_real y[4] = {GK_R(1.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
             y[i] = rc_value(v);
-            expect_status(gk_cvg_init(&s.v, &c, 0, y, 1), w_any[v], "gk_cvg_init(x0)", rc_name[v]);
+            expect_status(start(&s.v, &c, 0, y, 1), w_any[v], "gk_cvg_set_state(x0)", rc_name[v]);
             if (w_any[v] == OK) {
                 gk_status g = gk_cvg_get(&s.v, x);
                 TEST_ASSERT_TRUE(g == GK_OK || g == GK_E_OVERFLOW);
@@ -82,9 +95,9 @@ static void test_init_matrix(void)
     {
         gk_real y[4] = {GK_R(1.0), rc_value(RC_HUGE), rc_value(RC_HUGE), GK_R(0.0)};
         gk_cvg before;
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s.v, &c, 0, x0_unit, 0));
+        TEST_ASSERT_EQUAL_INT(GK_OK, start(&s.v, &c, 0, x0_unit, 0));
         before = s.v;
-        expect_status(gk_cvg_init(&s.v, &c, 0, y, rc_value(RC_HUGE)), OVF, "gk_cvg_init", "K w0 x1 overflows");
+        expect_status(gk_cvg_set_state(&s.v, 0, y, rc_value(RC_HUGE)), OVF, "gk_cvg_set_state", "K w0 x1 overflows");
         TEST_ASSERT_EQUAL_MEMORY(&before, &s.v, sizeof before);
     }
 }
@@ -102,7 +115,7 @@ static void test_uninitialised_and_null(void)
             TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_config_default(&bad));
             bad.K = GK_R(2.0);
             memset(&s, 0, sizeof s);
-            TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_cvg_init(&s, &bad, 0, x0_unit, 0));
+            TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_cvg_init(&s, &bad));
         } else {
             memset(&s, fill ? 0xA5 : 0x00, sizeof s);
         }
@@ -115,6 +128,9 @@ static void test_uninitialised_and_null(void)
         expect_status(gk_cvg_time(&s, &g), GK_E_NOT_INIT, "gk_cvg_time", "uninit");
         expect_status(gk_cvg_wave_params(&s, GK_CVG_WAVE_PICKOFF, 0, &w), GK_E_NOT_INIT, "gk_cvg_wave_params", "uninit");
         expect_status(gk_cvg_last_info(&s, &info), GK_E_NOT_INIT, "gk_cvg_last_info", "uninit");
+        expect_status(gk_cvg_set_state(&s, 0, x0_unit, 0), GK_E_NOT_INIT, "gk_cvg_set_state", "uninit");
+        expect_status(gk_cvg_reset(&s), GK_E_NOT_INIT, "gk_cvg_reset", "uninit");
+        expect_status(gk_cvg_phi(&s, 1, 0, 0, x, NULL), GK_E_NOT_INIT, "gk_cvg_phi", "uninit");
         TEST_ASSERT_TRUE(x[0] == 7 && g == 7);
     }
     {
@@ -123,7 +139,7 @@ static void test_uninitialised_and_null(void)
         gk_real x[4], g, phi[4];
         gk_cvg_wave w;
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_config_default(&c));
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s, &c, 0, x0_unit, 0));
+        TEST_ASSERT_EQUAL_INT(GK_OK, start(&s, &c, 0, x0_unit, 0));
         expect_status(gk_cvg_eval(&s, 0, x), GK_E_NOT_INIT, "gk_cvg_eval", "no segment yet");
         expect_status(gk_cvg_step(NULL, 1, 0), GK_E_NULL, "gk_cvg_step", "NULL");
         expect_status(gk_cvg_get(&s, NULL), GK_E_NULL, "gk_cvg_get", "NULL x");
@@ -131,13 +147,14 @@ static void test_uninitialised_and_null(void)
         expect_status(gk_cvg_get_rotating(&s, NULL, &g), GK_E_NULL, "gk_cvg_get_rotating", "NULL yy");
         expect_status(gk_cvg_get_rotating(&s, x, NULL), GK_E_NULL, "gk_cvg_get_rotating", "NULL gamma");
         expect_status(gk_cvg_time(&s, NULL), GK_E_NULL, "gk_cvg_time", "NULL");
-        expect_status(gk_cvg_wave_params(&s, 0, 0, NULL), GK_E_NULL, "gk_cvg_wave_params", "NULL");
-        expect_status(gk_cvg_wave_params(&s, 2, 0, &w), RNG, "gk_cvg_wave_params", "frame 2");
-        expect_status(gk_cvg_wave_params(&s, -1, 0, &w), RNG, "gk_cvg_wave_params", "frame -1");
+        expect_status(gk_cvg_wave_params(&s, GK_CVG_WAVE_PICKOFF, 0, NULL), GK_E_NULL, "gk_cvg_wave_params", "NULL");
+        expect_status(gk_cvg_wave_params(&s, (gk_cvg_wave_frame)2, 0, &w), RNG, "gk_cvg_wave_params", "frame 2");
+        expect_status(gk_cvg_wave_params(&s, (gk_cvg_wave_frame)-1, 0, &w), RNG, "gk_cvg_wave_params", "frame -1");
         expect_status(gk_cvg_wave_of(NULL, 1, &w), GK_E_NULL, "gk_cvg_wave_of", "NULL x");
         expect_status(gk_cvg_wave_of(x0_unit, 1, NULL), GK_E_NULL, "gk_cvg_wave_of", "NULL out");
-        expect_status(gk_cvg_phi(NULL, 1, 0, 0, phi, NULL), GK_E_NULL, "gk_cvg_phi", "NULL cfg");
-        expect_status(gk_cvg_phi(&c, 1, 0, 0, NULL, NULL), GK_E_NULL, "gk_cvg_phi", "NULL phi");
+        expect_status(gk_cvg_phi(NULL, 1, 0, 0, phi, NULL), GK_E_NULL, "gk_cvg_phi", "NULL s");
+        expect_status(gk_cvg_phi(&s, 1, 0, 0, NULL, NULL), GK_E_NULL, "gk_cvg_phi", "NULL phi");
+        expect_status(gk_cvg_reset(NULL), GK_E_NULL, "gk_cvg_reset", "NULL");
         expect_status(gk_cvg_last_info(&s, NULL), GK_E_NULL, "gk_cvg_last_info", "NULL");
     }
 }
@@ -172,7 +189,7 @@ static void test_argument_matrix(void)
         if (GK_REAL_IS_FLOAT && v == RC_HUGE) wh = OVF;
         GUARD_SET(w);
         GUARD_SET(xo);
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s.v, &c, 0, x0_unit, 0));
+        TEST_ASSERT_EQUAL_INT(GK_OK, start(&s.v, &c, 0, x0_unit, 0));
         ref = s.v;
         snap = s.v;
 #define STEP_CASE(call, want, name)                                                          \
@@ -180,7 +197,7 @@ static void test_argument_matrix(void)
         st = (call);                                                                         \
         expect_status(st, (want), name, rc_name[v]);                                         \
         if (st < 0) TEST_ASSERT_EQUAL_MEMORY(&snap, &s.v, sizeof snap);                     \
-        else TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s.v, &c, 0, x0_unit, 0));             \
+        else TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&s.v, 0, x0_unit, 0));            \
     } while (0)
         STEP_CASE(gk_cvg_step(&s.v, x, 1), wh, "gk_cvg_step(h)");
         STEP_CASE(gk_cvg_step(&s.v, GK_R(0.1), x), w_w[v], "gk_cvg_step(w)");
@@ -203,7 +220,8 @@ static void test_argument_matrix(void)
             expect_status(gk_cvg_wave_of(y, 1, &w.v), w_v_of[v], "gk_cvg_wave_of(v2)", rc_name[v]);
         }
         TEST_ASSERT_EQUAL_MEMORY(&snap, &s.v, sizeof snap); /* read-outs do not change the state */
-        expect_status(gk_cvg_phi(&c, x, 1, 2, phi, NULL), w_phi_h[v], "gk_cvg_phi(h)", rc_name[v]);
+        expect_status(gk_cvg_phi(&s.v, x, 1, 2, phi, NULL), w_phi_h[v], "gk_cvg_phi(h)", rc_name[v]);
+        TEST_ASSERT_EQUAL_MEMORY(&snap, &s.v, sizeof snap);
         GUARD_CHECK(s);
         GUARD_CHECK(w);
         GUARD_CHECK(xo);
@@ -271,9 +289,9 @@ static void run_random_segments(long n)
         c.omega = (gk_real)om;
         L = growth_exponent((double)(gk_real)om, 1.0 - (double)(gk_real)K * (double)(gk_real)K,
                             (double)(gk_real)h, (double)(gk_real)w0, (double)(gk_real)w1);
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s, &c, 0, x0_unit, (gk_real)w0));
+        TEST_ASSERT_EQUAL_INT(GK_OK, start(&s, &c, 0, x0_unit, (gk_real)w0));
+        sp = gk_cvg_phi(&s, (gk_real)h, (gk_real)w0, (gk_real)w1, phi, NULL);
         st = gk_cvg_step_linear(&s, (gk_real)h, (gk_real)w0, (gk_real)w1);
-        sp = gk_cvg_phi(&c, (gk_real)h, (gk_real)w0, (gk_real)w1, phi, NULL);
         if (st == GK_OK) {
             gk_real yy[4], g;
             TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get_rotating(&s, yy, &g));

@@ -76,7 +76,7 @@ static int init(gk_cvg *s, double w0)
     gk_cvg_config cfg;
     gk_real x0[4] = {1, 0, 0, 0};
     gk_cvg_config_default(&cfg);
-    return gk_cvg_init(s, &cfg, 0, x0, (gk_real)w0) != GK_OK;
+    return gk_cvg_init(s, &cfg) != GK_OK || gk_cvg_set_state(s, 0, x0, (gk_real)w0) != GK_OK;
 }
 
 int main(int argc, char **argv)

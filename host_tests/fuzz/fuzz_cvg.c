@@ -1,5 +1,8 @@
 /* fuzz_cvg.c - libFuzzer target: CVG propagator configuration and per-segment entry points.
  * Properties: init fails with a documented code and leaves the state untouched, or succeeds;
+ * set_state likewise (on failure the post-init state is unchanged); reset gives the
+ * post-init state byte for byte; gamma stays in [-pi/2, pi/2]; a cfg inside the instance is
+ * GK_E_ALIAS with the instance unchanged;
  * every step returns a documented status; on any error the state is byte-for-byte unchanged
  * (documented in cvg.h), so the next valid step behaves as if the bad one never happened;
  * after GK_OK the state read-outs (x, x', rotating state, wave parameters, time) are finite;
@@ -16,8 +19,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 static int documented(gk_status s)
 {
     return s == GK_OK || s == GK_E_NULL || s == GK_E_INVALID ||
-           s == GK_E_RANGE || s == GK_E_OVERFLOW || s == GK_E_NOT_INIT || s == GK_E_CONFIG ||
-           s == GK_E_NUMERIC;
+           s == GK_E_RANGE || s == GK_E_OVERFLOW || s == GK_E_NOT_INIT || s == GK_E_CONFIG;
 }
 
 static void check_readouts(const gk_cvg *s)
@@ -43,7 +45,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     fz_in in = {data, size};
     gk_cvg_config cfg;
-    gk_cvg s, snap;
+    gk_cvg s, snap, post_init;
     gk_real x0[4];
     gk_status st;
     double t0, w0;
@@ -59,14 +61,29 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     w0 = (mode & 4u) ? fz_real(&in) : 0.0;
     for (k = 0; k < 4; k++) x0[k] = (mode & 8u) ? (gk_real)fz_real(&in) : (gk_real)(k == 0);
     memset(&s, 0x6B, sizeof s);
-    snap = s;
-    st = gk_cvg_init(&s, &cfg, (gk_real)t0, x0, (gk_real)w0);
-    FZ_CHECK(documented(st));
+    {
+        /* a config inside the instance (its last bytes): rejected, nothing written */
+        unsigned char *end = (unsigned char *)&s + sizeof s - sizeof cfg;
+        memcpy(end, &cfg, sizeof cfg);
+        snap = s;
+        FZ_CHECK(gk_cvg_init(&s, (const gk_cvg_config *)(const void *)end) == GK_E_ALIAS);
+    }
+    FZ_CHECK(memcmp(&s, &snap, sizeof s) == 0);
+    st = gk_cvg_init(&s, &cfg);
+    FZ_CHECK(st == GK_OK || st == GK_E_CONFIG || st == GK_E_NULL);
     if (st != GK_OK) {
         gk_real x[4];
         FZ_CHECK(memcmp(&s, &snap, sizeof s) == 0);
         FZ_CHECK(gk_cvg_step(&s, 1, 0) == GK_E_NOT_INIT);
         FZ_CHECK(gk_cvg_get(&s, x) == GK_E_NOT_INIT);
+        return 0;
+    }
+    post_init = s;
+    check_readouts(&s);
+    st = gk_cvg_set_state(&s, (gk_real)t0, x0, (gk_real)w0);
+    FZ_CHECK(st == GK_OK || st == GK_E_INVALID || st == GK_E_OVERFLOW);
+    if (st != GK_OK) {
+        FZ_CHECK(memcmp(&s, &post_init, sizeof s) == 0);
         return 0;
     }
     check_readouts(&s);
@@ -103,10 +120,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     {
         gk_real phi[4];
         double h = fz_real(&in), a = fz_real(&in), b = fz_real(&in);
-        st = gk_cvg_phi(&cfg, (gk_real)h, (gk_real)a, (gk_real)b, phi, NULL);
+        st = gk_cvg_phi(&s, (gk_real)h, (gk_real)a, (gk_real)b, phi, NULL);
         FZ_CHECK(documented(st));
         if (st >= 0)
             for (k = 0; k < 4; k++) FZ_CHECK(isfinite(phi[k]));
     }
+    FZ_CHECK(gk_cvg_reset(&s) == GK_OK);
+    FZ_CHECK(memcmp(&s, &post_init, sizeof s) == 0);
     return 0;
 }

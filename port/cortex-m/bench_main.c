@@ -376,7 +376,8 @@ static int cvg_setup(void)
     /* standing wave of unit amplitude along x1, rate 0.01 (dimensionless, omega = 2.68) */
     static const gk_real x0[4] = {GK_R(1.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
     int st = (int)gk_cvg_config_default(&c);
-    st |= (int)gk_cvg_init(&b_cvg, &c, GK_R(0.0), x0, GK_R(0.01));
+    st |= (int)gk_cvg_init(&b_cvg, &c);
+    st |= (int)gk_cvg_set_state(&b_cvg, GK_R(0.0), x0, GK_R(0.01));
     return st;
 }
 
@@ -396,7 +397,7 @@ static void cvg_case(const char *what, bench_fn fn, void (*once)(void), gk_real 
     (void)gk_cvg_last_info(&b_cvg, &info);
     snprintf(line, sizeof line, "%s h=%.2f", what, (double)h);
     report(line, fn, "");
-    printf("      method %u (%s), %u Taylor sub-steps, status %d\n", info.method,
+    printf("      method %u (%s), %u Taylor sub-steps, status %d\n", (unsigned)info.method,
            info.method == GK_CVG_M_TRIG     ? "cos/sin"
            : info.method == GK_CVG_M_HYP    ? "cosh/sinh"
            : info.method == GK_CVG_M_SERIES ? "even series"

@@ -107,7 +107,8 @@ int main(void)
         static const gk_real x0[4] = {GK_R(1.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
         gk_real x[4];
         (void)gk_cvg_config_default(&c);
-        out_status("gk_cvg_init", 0, (int)gk_cvg_init(&s, &c, GK_R(0.0), x0, GK_R(0.01)));
+        out_status("gk_cvg_init", 0, (int)gk_cvg_init(&s, &c));
+        out_status("gk_cvg_set_state", 0, (int)gk_cvg_set_state(&s, GK_R(0.0), x0, GK_R(0.01)));
         for (i = 0; i < 400; ++i) {
             int st = (i & 1) ? (int)gk_cvg_step(&s, GK_R(0.1), GK_R(0.01))
                              : (int)gk_cvg_step_linear(&s, GK_R(0.1), GK_R(0.01), GK_R(0.01));
