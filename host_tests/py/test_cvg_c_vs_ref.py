@@ -1,4 +1,4 @@
-"""C CVG propagator (through gyrosim.cbind_cvg) against the independent reference gyrosim.cvg
+"""C CVG propagator (through gyrosim.cvg.c) against the independent reference gyrosim.cvg.model
 and the mpmath oracle, over seeded random draws across the regime map.
 
 Error measure: the reference's ``scaled_error`` (error of (y, y'/w) relative to the size of the
@@ -13,7 +13,7 @@ import pytest
 
 from gyrosim import binding, cvg
 
-cb = pytest.importorskip("gyrosim.cbind_cvg", reason="C CVG binding not written yet")
+from gyrosim.cvg import c as cb
 
 K = cvg.DEFAULT_K
 OM = cvg.DEFAULT_OMEGA
@@ -205,7 +205,7 @@ def test_rotating_state_and_bryan_phase():
     rng = np.random.default_rng(5)
     t, w = _random_knots(rng, 10)
     x0 = np.array([0.7, -0.2, 0.3, 0.1])
-    inst = cb.Cvg(K, OM, t[0], x0, w[0])
+    inst = cb.Cvg(K, OM).set_state(t[0], x0, w[0])
     for j in range(10):
         inst.step_linear(t[j + 1] - t[j], w[j], w[j + 1])
     y1, y2, y1p, y2p, g = inst.rotating()

@@ -22,7 +22,7 @@ import pytest
 
 from gyrosim import binding
 
-cb = pytest.importorskip("gyrosim.cbind_cvg")
+from gyrosim.cvg import c as cb
 
 K = -0.8
 OM = 6.0 / math.sqrt(5.0)
@@ -90,7 +90,7 @@ def test_one_million_segments_against_extended_precision():
     if not binding.available("double"):
         pytest.skip("library not built")
     h, w = profile(NSEG)
-    c = cb.Cvg(K, OM, 0.0, (1.0, 0.0, 0.0, 0.0), w[0])
+    c = cb.Cvg(K, OM).set_state(0.0, (1.0, 0.0, 0.0, 0.0), w[0])
     step = c.step_linear
     for j in range(NSEG):
         step(h[j], w[j], w[j + 1])

@@ -30,9 +30,10 @@ def main(argv: list[str] | None = None) -> int:
     if name not in COMMANDS:
         print(f"gyrosim: unknown command '{name}' (try 'python -m gyrosim --help')", file=sys.stderr)
         return 2
-    module = importlib.import_module(COMMANDS[name][0])
+    mod_name, _, func = COMMANDS[name][0].partition(":")
+    entry = getattr(importlib.import_module(mod_name), func or "main")
     try:
-        return int(module.main(argv[1:]) or 0)
+        return int(entry(argv[1:]) or 0)
     except UserError as exc:
         print(f"gyrosim {name}: {exc}", file=sys.stderr)
         return 2

@@ -1,15 +1,16 @@
 """Registry of ``python -m gyrosim`` subcommands.
 
-Each entry maps a command name to (module, one-line help). The module defines
-``main(argv: list[str]) -> int``.
+Each entry maps a command name to (entry point, one-line help). The entry point is
+``"package.module"`` (its ``main``) or ``"package.module:function"``; either takes
+``argv: list[str]`` and returns the exit code.
 """
 
 COMMANDS: dict[str, tuple[str, str]] = {
     "info": ("gyrosim.info_cli", "show the package, the C library it binds and their real types"),
     "fm-plots": ("gyrosim.fm_plots_cli", "FM gyroscope: Figures 9-11 and 14 (reference + C estimator)"),
-    "cvg-table": ("gyrosim.cvg_cli", "CVG paper Section 5: eps of stepwise/linear rate models, orders, paper figures"),
-    "cvg-plots": ("gyrosim.cvg_plots_cli", "CVG PNG plots: rate approximations, x1 dynamics, convergence"),
-    "cvg-regime-map": ("gyrosim.cvg_regime_cli", "CVG segment methods vs mpmath over the (c, h*w, rate) regime map"),
+    "cvg-table": ("gyrosim.cvg.cli:table_main", "CVG paper Section 5: eps of stepwise/linear rate models, orders, paper figures"),
+    "cvg-plots": ("gyrosim.cvg.cli:plots_main", "CVG PNG plots: rate approximations, x1 dynamics, convergence"),
+    "cvg-regime-map": ("gyrosim.cvg.cli:regime_main", "CVG segment methods vs mpmath over the (c, h*w, rate) regime map"),
     "tfg-table": ("gyrosim.tfg_cli", "reproduce TFG paper Table 3/4/5 as CSV type,cell,paper,ours,diff"),
     "tfg-plots": ("gyrosim.tfg_plots_cli", "TFG Figure 5/7-like output traces and vibration sweeps (PNG)"),
     "fm-table": ("gyrosim.fm_table_cli", "tapered-beam FM paper: Table 1/2 and pull-in voltages as CSV"),

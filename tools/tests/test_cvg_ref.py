@@ -1,4 +1,4 @@
-"""Reference model of the ring CVG (gyrosim.cvg) against independent oracles.
+"""Reference model of the ring CVG (gyrosim.cvg.model) against independent oracles.
 
 Oracles: closed forms, scipy DOP853 on eq. (1) itself (rtol 1e-13), mpmath Taylor recurrence at
 40 digits, mpmath.odefun and mpmath's parabolic cylinder functions.
@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from gyrosim import cvg
+from gyrosim.cvg import paper
 
 K = cvg.DEFAULT_K
 OM = cvg.DEFAULT_OMEGA
@@ -289,13 +290,14 @@ def test_cvg_table_cli():
     assert row5[0] == "5"
     assert float(row5[2]) == pytest.approx(0.3194, abs=2e-3)     # paper: 0.316
     assert float(row5[4]) == pytest.approx(0.0249, abs=5e-4)     # paper: 0.013 (see cvg.md)
-    assert any(line.startswith("paper N=5,,0.316,,0.013") for line in lines)
+    assert any(line.startswith(f"paper N=5,,{paper.EPS_N5['step']},,{paper.EPS_N5['linear']}")
+               for line in lines)
     bad = _cli("cvg-table", "--N", "five")
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
 
 
 def test_cvg_regime_map_quick():
-    from gyrosim import cvg_regime_cli as rc
+    from gyrosim.cvg import regime as rc
 
     rows, names = rc.run(quick=True, budget=120.0)
     ok = [r for r in rows if r["status"] == "ok"]

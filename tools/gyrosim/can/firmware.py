@@ -17,11 +17,8 @@ Sources
   rate 100 deg/s + 50 deg/s * sin(2 pi 0.5 Hz t), both tracked frequencies with 1 mHz rms
   white measurement noise (seeded); rate by the C estimator gk_fm_rate_from_split().
   Frames: GK_FM_FREQ (f_ccw, f_cw in Hz), GK_FM_RATE (rate, signed split).
-* ``cvg``: the C propagator gk_cvg_* (see :class:`CvgSource`) when the library has it;
-  otherwise a STAND-IN: ideal rate-integrating ring (n = 2) whose pattern angle precesses
-  relative to the case at -K*Omega, K = 2/(n^2+1) = 0.4, input 100 deg/s; rate =
-  -(d theta/dt)/K by first differences (1e-4 deg rms angle noise), amplitude 1, quadrature
-  1e-3. Frames: GK_CVG_WAVE (theta, rate), GK_CVG_AMP (amplitude, quadrature).
+* ``cvg``: the C propagator gk_cvg_* through :mod:`gyrosim.cvg.c` (see :class:`CvgSource`).
+  Frames: GK_CVG_WAVE (theta, rate), GK_CVG_AMP (amplitude, quadrature).
 """
 
 from __future__ import annotations
@@ -357,54 +354,16 @@ class FmSource:
 
 
 # ---------------------------------------------------------------------------------------------
-# CVG: stand-in
+# CVG: the C propagator through gyrosim.cvg.c
 # ---------------------------------------------------------------------------------------------
 
-class _CvgCfg(ctypes.Structure):
-    _fields_ = [("K", ctypes.c_double), ("omega", ctypes.c_double)]
-
-
-class _CvgWave(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_double) for n in ("E", "Q", "R", "S", "theta", "amp", "quad")]
-
-
-class CCvgPropagator:
-    """gk_cvg_* of the double library (default ring: K = -0.8, omega = 6/sqrt(5))."""
-
-    def __init__(self):
-        L = _lib()
-        P = ctypes.POINTER
-        L.gk_cvg_config_default.argtypes = [P(_CvgCfg)]
-        L.gk_cvg_init.argtypes = [ctypes.c_void_p, P(_CvgCfg), ctypes.c_double,
-                                  P(ctypes.c_double), ctypes.c_double]
-        L.gk_cvg_step.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double]
-        L.gk_cvg_wave_params.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double,
-                                         P(_CvgWave)]
-        for f in (L.gk_cvg_config_default, L.gk_cvg_init, L.gk_cvg_step, L.gk_cvg_wave_params):
-            f.restype = ctypes.c_int
-        self.L = L
-        self.cfg = _CvgCfg()
-        L.gk_cvg_config_default(ctypes.byref(self.cfg))
-        self.buf = (ctypes.c_double * 1024)()  # >> sizeof(gk_cvg)
-        x0 = (ctypes.c_double * 4)(1.0, 0.0, 0.0, 0.0)
-        st = L.gk_cvg_init(self.buf, ctypes.byref(self.cfg), 0.0, x0, 0.0)
-        if st != 0:
-            raise ValueError(f"gk_cvg_init: {binding.status_str(st)}")
-
-    def step(self, h, w):
-        st = self.L.gk_cvg_step(self.buf, h, w)
-        wv = _CvgWave()
-        st2 = self.L.gk_cvg_wave_params(self.buf, 0, 0.0, ctypes.byref(wv))  # pick-off frame
-        return (st if st != 0 else st2), wv.theta, wv.amp, wv.quad
-
-
 class CvgSource:
-    """CVG: the C propagator (gk_cvg_*) when the library has it, else the stand-in.
+    """CVG: the C propagator (gk_cvg_* through :mod:`gyrosim.cvg.c`, double build).
 
-    C path: the default ring (K = -0.8, omega = 6/sqrt(5) in its time unit T) with T chosen so
-    that omega is a 5 kHz mode (T = omega/(2 pi 5000 Hz)); input 100 deg/s; started as a
-    standing wave of amplitude 1 at theta = 0. Every frame period the state is propagated
-    exactly (gk_cvg_step, constant rate) and Lynch's parameters are taken from the pick-off
+    The default ring (K = -0.8, omega = 6/sqrt(5) in its time unit T) with T chosen so that
+    omega is a 5 kHz mode (T = omega/(2 pi 5000 Hz)); input 100 deg/s; started as a standing
+    wave of amplitude 1 at theta = 0. Every frame period the state is propagated exactly
+    (gk_cvg_step, constant rate) and Lynch's parameters are taken from the pick-off
     velocities: theta (on the ring, (-45, 45] deg), amplitude, quadrature. The firmware rate
     estimate is 2*dtheta/(K dt) (theta unwrapped over its 90 deg period).
     """
@@ -412,23 +371,26 @@ class CvgSource:
     name = "cvg"
     F_MODE = 5000.0
 
-    def __init__(self, rate_hz=1000.0, duration=5.0, seed=1, force_stand_in=False):
+    def __init__(self, rate_hz=1000.0, duration=5.0, seed=1):
+        from ..cvg import c as cvg_c
+
         self.rate_hz = rate_hz
         self.duration = duration
-        self.rng = np.random.default_rng(seed)
-        self.prop = None
-        if has_c("gk_cvg_init", "gk_cvg_step", "gk_cvg_wave_params") and not force_stand_in:
-            self.prop = CCvgPropagator()
-            self.stand_in = None
-        else:
-            self.stand_in = ("CVG: Python stand-in (ideal rate-integrating ring, K = 0.4; "
-                             "C gk_cvg_* not in the library)")
+        self.seed = seed  # the propagation is deterministic (no noise drawn)
+        self.prop = cvg_c.Cvg(real="double").set_state(0.0, (1.0, 0.0, 0.0, 0.0), 0.0)
+        self.stand_in = None
+
+    def _step(self, h, w):
+        """One frame period: (status, theta, amp, quad) from the pick-off frame."""
+        try:
+            self.prop.step(h, w)
+            wv = self.prop.wave("pickoff", 0.0)
+        except binding.GkError as exc:
+            return exc.status, 0.0, 0.0, 0.0
+        return 0, wv["theta"], wv["amp"], wv["quad"]
 
     def ticks(self, codec, status, status_every):
-        if self.prop is not None:
-            yield from self._ticks_c(codec, status, status_every)
-        else:
-            yield from self._ticks_stand_in(codec, status, status_every)
+        yield from self._ticks_c(codec, status, status_every)
 
     def _emit(self, codec, status, k, status_every, theta_deg, rate, amp, quad, flags):
         s1, fa = codec.pack("cvg_wave", theta_deg, rate, flags)
@@ -444,14 +406,14 @@ class CvgSource:
 
     def _ticks_c(self, codec, status, status_every):
         n = int(round(self.duration * self.rate_hz))
-        K, omega = self.prop.cfg.K, self.prop.cfg.omega
+        K, omega = self.prop.config
         T = omega / (2 * math.pi * self.F_MODE)          # s per model time unit
         W = math.radians(100.0) * T                       # model rate
         h = (1.0 / self.rate_hz) / T
         prev = 0.0
         unwrapped = 0.0
         for k in range(n):
-            st, theta, amp, quad = self.prop.step(h, W)
+            st, theta, amp, quad = self._step(h, W)
             status.note(st)
             d = theta - prev
             d -= (math.pi / 2) * round(d / (math.pi / 2))
@@ -464,21 +426,6 @@ class CvgSource:
                                 math.degrees(theta) if st >= 0 else 0.0, rate,
                                 amp if st >= 0 else 0.0, quad if st >= 0 else 0.0, flags)
             yield Tick(t, frames, {"rate": rate, "theta": math.degrees(theta)})
-
-    def _ticks_stand_in(self, codec, status, status_every):
-        K = 0.4  # 2/(n^2+1), n = 2
-        n = int(round(self.duration * self.rate_hz))
-        dt = 1.0 / self.rate_hz
-        theta_prev = None
-        for k in range(n):
-            t = (k + 1) * dt
-            theta = -K * 100.0 * t + self.rng.normal(0, 1e-4)
-            wrapped = (theta + 180.0) % 360.0 - 180.0
-            rate = 100.0 if theta_prev is None else -(theta - theta_prev) / dt / K
-            theta_prev = theta
-            status.note(0)
-            frames = self._emit(codec, status, k, status_every, wrapped, rate, 1.0, 1e-3, 0)
-            yield Tick(t, frames, {"rate": rate, "theta": wrapped})
 
 
 def make_source(model: str, rate_hz: float, duration: float, seed: int = 1, **kw):

@@ -45,8 +45,56 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any, Callable, TypeVar
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+RateFn = Callable[[float], float]
+Real = TypeVar("Real", float, np.ndarray)
+
+__all__ = [
+    "DEFAULT_K",
+    "DEFAULT_OMEGA",
+    "J",
+    "METHODS",
+    "MODELS",
+    "Trajectory",
+    "RateFn",
+    "eq1_rhs",
+    "solve_eq1",
+    "solve_eq1_piecewise",
+    "rot",
+    "x_to_y",
+    "y_to_x",
+    "kappa2",
+    "q_of",
+    "critical_rate",
+    "seg_const",
+    "taylor_substeps",
+    "seg_taylor",
+    "weber_params",
+    "series_fundamental",
+    "seg_series",
+    "darwin_terms",
+    "seg_darwin",
+    "phi_const_mp",
+    "seg_mp",
+    "seg_odefun",
+    "seg_pcf",
+    "seg_matrix",
+    "scaled_error",
+    "segment_rates",
+    "propagate",
+    "paper_rate",
+    "paper_drate",
+    "paper_rate_integral",
+    "l2_rel",
+    "paper_reference",
+    "propagate_restart",
+    "darwin_exp_terms",
+    "seg_darwin_exp",
+]
 
 DEFAULT_K = -0.8
 DEFAULT_OMEGA = 6.0 / math.sqrt(5.0)
@@ -57,7 +105,7 @@ J = np.array([[0.0, -1.0], [1.0, 0.0]])
 # ---------------------------------------------------------------------------------------------
 # eq. (1) directly
 # ---------------------------------------------------------------------------------------------
-def eq1_rhs(t, s, K, omega, W, dW):
+def eq1_rhs(t: float, s: ArrayLike, K: float, omega: float, W: RateFn, dW: RateFn) -> np.ndarray:
     """Right-hand side of eq. (1) for the state s = (x1, x2, v1, v2); W, dW callables of t."""
     x1, x2, v1, v2 = s
     w = W(t)
@@ -68,8 +116,9 @@ def eq1_rhs(t, s, K, omega, W, dW):
     return np.array([v1, v2, a1, a2])
 
 
-def solve_eq1(W, dW, t0, t1, s0, K=DEFAULT_K, omega=DEFAULT_OMEGA, t_eval=None,
-              rtol=1e-13, atol=1e-15):
+def solve_eq1(W: RateFn, dW: RateFn, t0: float, t1: float, s0: ArrayLike, K: float = DEFAULT_K,
+              omega: float = DEFAULT_OMEGA, t_eval: ArrayLike | None = None,
+              rtol: float = 1e-13, atol: float = 1e-15) -> tuple[np.ndarray, np.ndarray]:
     """Oracle: integrate eq. (1) with scipy's DOP853 for a smooth rate W(t) (derivative dW).
 
     Returns (t, states[4, n]) at t_eval (or the solver's own points)."""
@@ -82,8 +131,11 @@ def solve_eq1(W, dW, t0, t1, s0, K=DEFAULT_K, omega=DEFAULT_OMEGA, t_eval=None,
     return sol.t, sol.y
 
 
-def solve_eq1_piecewise(t_knots, W_knots, s0, K=DEFAULT_K, omega=DEFAULT_OMEGA,
-                        model="linear", t_eval=None, rtol=1e-13, atol=1e-15, ic="model"):
+def solve_eq1_piecewise(t_knots: ArrayLike, W_knots: ArrayLike, s0: ArrayLike,
+                        K: float = DEFAULT_K, omega: float = DEFAULT_OMEGA,
+                        model: str = "linear", t_eval: ArrayLike | None = None,
+                        rtol: float = 1e-13, atol: float = 1e-15,
+                        ic: str = "model") -> tuple[np.ndarray, np.ndarray]:
     """Oracle: eq. (1) itself, integrated with DOP853 segment by segment for the B0/B1 rate.
 
     On each segment the rate is the model's (constant or linear); at a knot where the model
@@ -150,13 +202,14 @@ def _endpoint(sol, ta, tb, s, K, omega, W, dW, rtol, atol):
 # ---------------------------------------------------------------------------------------------
 # change of variables
 # ---------------------------------------------------------------------------------------------
-def rot(gamma):
+def rot(gamma: float) -> np.ndarray:
     """A(gamma): rotation by 2*gamma (eq. (5))."""
     c, s = math.cos(2.0 * gamma), math.sin(2.0 * gamma)
     return np.array([[c, -s], [s, c]])
 
 
-def x_to_y(x, v, W, K=DEFAULT_K, gamma=0.0):
+def x_to_y(x: ArrayLike, v: ArrayLike, W: float, K: float = DEFAULT_K,
+           gamma: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """(x, x') at rate W and phase gamma -> (y, y'). y = A^T x, y' = A^T x' - K W J y."""
     At = rot(gamma).T
     y = At @ np.asarray(x, float)
@@ -164,23 +217,24 @@ def x_to_y(x, v, W, K=DEFAULT_K, gamma=0.0):
     return y, yp
 
 
-def y_to_x(y, yp, W, K=DEFAULT_K, gamma=0.0):
+def y_to_x(y: ArrayLike, yp: ArrayLike, W: float, K: float = DEFAULT_K,
+           gamma: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """(y, y') -> (x, x') at rate W and phase gamma: x = A y, x' = A (y' + K W J y)."""
     A = rot(gamma)
     y = np.asarray(y, float)
     return A @ y, A @ (np.asarray(yp, float) + K * W * (J @ y))
 
 
-def kappa2(K):
+def kappa2(K: float) -> float:
     return 1.0 - K * K
 
 
-def q_of(W, K=DEFAULT_K, omega=DEFAULT_OMEGA):
+def q_of(W: Real, K: float = DEFAULT_K, omega: float = DEFAULT_OMEGA) -> Real:
     """q = w^2 - (1 - K^2) W^2 of eq. (11)."""
     return omega * omega - kappa2(K) * W * W
 
 
-def critical_rate(K=DEFAULT_K, omega=DEFAULT_OMEGA):
+def critical_rate(K: float = DEFAULT_K, omega: float = DEFAULT_OMEGA) -> float:
     """Rate where q = 0 (turning point): w / sqrt(1 - K^2)."""
     return omega / math.sqrt(kappa2(K))
 
@@ -188,7 +242,7 @@ def critical_rate(K=DEFAULT_K, omega=DEFAULT_OMEGA):
 # ---------------------------------------------------------------------------------------------
 # segment transition matrices: M @ (y(0), y'(0)) = (y(h), y'(h))
 # ---------------------------------------------------------------------------------------------
-def seg_const(q, h):
+def seg_const(q: float, h: float) -> np.ndarray:
     """Closed form for constant q (c = 0)."""
     if q > 0.0:
         nu = math.sqrt(q)
@@ -247,7 +301,8 @@ def _shift_q(q0, q1, q2, t):
     return q0 + q1 * t + q2 * t * t, q1 + 2.0 * q2 * t, q2
 
 
-def taylor_substeps(K, omega, W0, W1, h, target=0.5):
+def taylor_substeps(K: float, omega: float, W0: float, W1: float, h: float,
+                    target: float = 0.5) -> int:
     """Number of Taylor sub-steps: each sub-step has sqrt(max|q|)*d <= target and
     (|q'| max)^(1/3) d <= target (so every series is dominated by its first terms)."""
     c = (W1 - W0) / h
@@ -259,7 +314,8 @@ def taylor_substeps(K, omega, W0, W1, h, target=0.5):
     return max(1, int(math.ceil(lam * h / target)))
 
 
-def seg_taylor(K, omega, W0, W1, h, nsub=None, tau=None):
+def seg_taylor(K: float, omega: float, W0: float, W1: float, h: float,
+               nsub: int | None = None, tau: float | None = None) -> np.ndarray:
     """Transition matrix over [0, h] (or [0, tau]) by sub-stepped Taylor series (double)."""
     c = (W1 - W0) / h
     q0, q1, q2 = _qpoly(K, omega, W0, c)
@@ -280,7 +336,7 @@ def seg_taylor(K, omega, W0, W1, h, nsub=None, tau=None):
     return np.array([Y, YP])
 
 
-def weber_params(K, omega, W0, c):
+def weber_params(K: float, omega: float, W0: float, c: float) -> tuple[float, float, float]:
     """z = alpha*(tau + W0/c), alpha = sqrt(2 kappa |c|), mu = -w^2/(2 kappa |c|) with kappa =
     sqrt(1-K^2): y_zz = (z^2/4 + mu) y. Valid for c != 0 and |K| < 1 (any sign of c)."""
     k2 = kappa2(K)
@@ -292,7 +348,8 @@ def weber_params(K, omega, W0, c):
     return alpha, mu, alpha * W0 / c
 
 
-def series_fundamental(mu, z, nterms=40):
+def series_fundamental(mu: float, z: float,
+                       nterms: int = 40) -> tuple[float, float, float, float]:
     """Even/odd solutions of y'' = (z^2/4 + mu) y by the power series (25) and their
     z-derivatives: (Y1, Y1', Y2, Y2'). Coefficients a_0 = a_1 = 1 (per parity), a_{n+2} = mu a_n
     + n(n-1)/4 a_{n-2} for n >= 0 (a_{-1} = a_{-2} = 0); nterms terms per solution."""
@@ -317,7 +374,8 @@ def series_fundamental(mu, z, nterms=40):
     return y1, y1p, y2, y2p
 
 
-def seg_series(K, omega, W0, W1, h, nterms=40, tau=None):
+def seg_series(K: float, omega: float, W0: float, W1: float, h: float, nterms: int = 40,
+               tau: float | None = None) -> np.ndarray:
     """Paper's method: power series (25) of the Weber functions at both ends of the segment."""
     c = (W1 - W0) / h
     if c == 0.0:
@@ -350,7 +408,8 @@ _DARWIN_R = {
 }
 
 
-def darwin_terms(m, z, nterms=4):
+def darwin_terms(m: float, z: float,
+                 nterms: int = 4) -> tuple[float, float, float, float, float]:
     """(v_r + ln(Z)/2 correction sum, v_i, d v_r/dz, d v_i/dz) for the first nterms terms,
     plus Z. Each term is R_n(z)/Z^{3n}; d/dz = R_n'/Z^{3n} + 3n z R_n/Z^{3n+2}."""
     Z2 = 4.0 * m - z * z
@@ -389,7 +448,8 @@ def _dasin(a, b, amb):
     return math.atan2(num, sa * sb + a * b)
 
 
-def seg_darwin(K, omega, W0, W1, h, nterms=4, tau=None):
+def seg_darwin(K: float, omega: float, W0: float, W1: float, h: float, nterms: int = 4,
+               tau: float | None = None) -> np.ndarray:
     """Corrected Darwin expansion (26) at both ends; the phase difference is formed without
     cancellation; no Gamma-function normalisation (it cancels in M = F(z1) F(z0)^-1).
     Raises ValueError outside the oscillatory region (|z| >= 2 sqrt(|mu|) somewhere)."""
@@ -430,7 +490,7 @@ def seg_darwin(K, omega, W0, W1, h, nterms=4, tau=None):
 # ---------------------------------------------------------------------------------------------
 # mpmath oracles
 # ---------------------------------------------------------------------------------------------
-def phi_const_mp(q, h, dps=40):
+def phi_const_mp(q: float, h: float, dps: int = 40) -> np.ndarray:
     """Exact transition matrix of y'' + q y = 0 over a step h (constant q), in mpmath at `dps`
     digits, returned as floats: the constant-rate oracle (cos/sin, cosh/sinh, or q = 0)."""
     import mpmath as mp
@@ -449,7 +509,8 @@ def phi_const_mp(q, h, dps=40):
         return np.array([[float(v) for v in r] for r in M])
 
 
-def seg_mp(K, omega, W0, W1, h, dps=40, tau=None):
+def seg_mp(K: float, omega: float, W0: float, W1: float, h: float, dps: int = 40,
+           tau: float | None = None) -> np.ndarray:
     """Oracle: the Taylor recurrence in mpmath arithmetic (dps digits), sub-stepped so that
     every series converges without cancellation at that precision. Returns mpmath matrix as a
     float numpy array and keeps all intermediate work in mp."""
@@ -503,7 +564,8 @@ def seg_mp(K, omega, W0, W1, h, dps=40, tau=None):
         return np.array([[float(Y[0]), float(Y[1])], [float(YP[0]), float(YP[1])]])
 
 
-def seg_odefun(K, omega, W0, W1, h, dps=30):
+def seg_odefun(K: float, omega: float, W0: float, W1: float, h: float,
+               dps: int = 30) -> np.ndarray:
     """Oracle: mpmath.odefun (Taylor-series ODE solver) on y'' + q(tau) y = 0."""
     import mpmath as mp
 
@@ -524,7 +586,8 @@ def seg_odefun(K, omega, W0, W1, h, dps=30):
                          [float(cols[0][1]), float(cols[1][1])]])
 
 
-def seg_pcf(K, omega, W0, W1, h, dps=40):
+def seg_pcf(K: float, omega: float, W0: float, W1: float, h: float,
+            dps: int = 40) -> np.ndarray:
     """Oracle: Weber functions U(mu, z), V(mu, z) of mpmath (y_zz = (z^2/4 + mu) y), derivatives
     by high-precision numerical differentiation; M = F(z1) F(z0)^-1. c != 0, |K| < 1."""
     import mpmath as mp
@@ -551,7 +614,8 @@ def seg_pcf(K, omega, W0, W1, h, dps=40):
 METHODS = ("taylor", "series", "darwin", "mp", "odefun", "pcf")
 
 
-def seg_matrix(K, omega, W0, W1, h, method="taylor", **kw):
+def seg_matrix(K: float, omega: float, W0: float, W1: float, h: float,
+               method: str = "taylor", **kw: Any) -> np.ndarray:
     """Transition matrix of one segment [0, h] with the rate W0 -> W1 linear (B1), or constant
     when W0 == W1 (B0). method in METHODS; c == 0 always uses the closed form except for the
     mpmath oracles."""
@@ -564,7 +628,7 @@ def seg_matrix(K, omega, W0, W1, h, method="taylor", **kw):
     return f(K, omega, W0, W1, h, **kw)
 
 
-def scaled_error(M, Mref, omega):
+def scaled_error(M: ArrayLike, Mref: ArrayLike, omega: float) -> float:
     """Error of a transition matrix relative to the solution size: max|D (M - Mref) D^-1| /
     max|D Mref D^-1| with D = diag(1, 1/omega) (state (y, y'/omega))."""
     D = np.diag([1.0, 1.0 / omega])
@@ -580,7 +644,7 @@ def scaled_error(M, Mref, omega):
 MODELS = ("step", "step-mid", "linear")
 
 
-def segment_rates(W_knots, model):
+def segment_rates(W_knots: ArrayLike, model: str) -> list[tuple[float, float]]:
     """(W at segment start, W at segment end) of the model rate on every segment."""
     W = np.asarray(W_knots, float)
     if model == "step":
@@ -602,8 +666,10 @@ class Trajectory:
     knots: np.ndarray    # (5, N+1) y1, y2, y1', y2', gamma at the knots
 
 
-def propagate(t_knots, W_knots, x0, v0, K=DEFAULT_K, omega=DEFAULT_OMEGA, model="linear",
-              t_eval=None, method="taylor", ic="model", gamma_mode="model", W_true=None):
+def propagate(t_knots: ArrayLike, W_knots: ArrayLike, x0: ArrayLike, v0: ArrayLike,
+              K: float = DEFAULT_K, omega: float = DEFAULT_OMEGA, model: str = "linear",
+              t_eval: ArrayLike | None = None, method: str = "taylor", ic: str = "model",
+              gamma_mode: str = "model", W_true: RateFn | None = None) -> Trajectory:
     """Exact solution of eq. (1) for the B0 (model "step": left value, "step-mid": mean of the
     two knots) or B1 ("linear") rate on the knots, from (x0, v0) at t_knots[0].
 
@@ -664,35 +730,38 @@ def propagate(t_knots, W_knots, x0, v0, K=DEFAULT_K, omega=DEFAULT_OMEGA, model=
 # ---------------------------------------------------------------------------------------------
 # the paper's experiment (Section 5)
 # ---------------------------------------------------------------------------------------------
-def paper_rate(t):
+def paper_rate(t: ArrayLike) -> np.ndarray:
     return 1.0 - np.exp(-0.5 * np.asarray(t))
 
 
-def paper_drate(t):
+def paper_drate(t: ArrayLike) -> np.ndarray:
     return 0.5 * np.exp(-0.5 * np.asarray(t))
 
 
-def paper_rate_integral(t):
+def paper_rate_integral(t: ArrayLike) -> np.ndarray:
     t = np.asarray(t, float)
     return t - 2.0 * (1.0 - np.exp(-0.5 * t))
 
 
-def l2_rel(x, xref, t):
+def l2_rel(x: ArrayLike, xref: ArrayLike, t: ArrayLike) -> float:
     """sqrt(int (x - xref)^2 / int xref^2) by the composite Simpson rule on the grid t."""
     from scipy.integrate import simpson
 
     return math.sqrt(simpson((x - xref) ** 2, x=t) / simpson(xref ** 2, x=t))
 
 
-def paper_reference(t_eval, K=DEFAULT_K, omega=DEFAULT_OMEGA):
+def paper_reference(t_eval: ArrayLike, K: float = DEFAULT_K,
+                    omega: float = DEFAULT_OMEGA) -> np.ndarray:
     """High-accuracy x1 of eq. (1) with the smooth rate 1 - exp(-t/2), x1(0) = 1, rest 0."""
     _, s = solve_eq1(lambda t: 1.0 - math.exp(-0.5 * t), lambda t: 0.5 * math.exp(-0.5 * t),
                      0.0, 5.0, [1.0, 0.0, 0.0, 0.0], K, omega, t_eval=t_eval)
     return s
 
 
-def propagate_restart(t_knots, W_knots, x0, v0, K=DEFAULT_K, omega=DEFAULT_OMEGA,
-                      model="step", t_eval=None, ic13="correct"):
+def propagate_restart(t_knots: ArrayLike, W_knots: ArrayLike, x0: ArrayLike, v0: ArrayLike,
+                      K: float = DEFAULT_K, omega: float = DEFAULT_OMEGA, model: str = "step",
+                      t_eval: ArrayLike | None = None,
+                      ic13: str = "correct") -> tuple[np.ndarray, np.ndarray]:
     """Variant for the error study only: restart the y-solution in x-coordinates at every knot
     (x and x' taken continuous, gamma reset), as a literal reading of "recurrent redefinition
     of the initial conditions (13)". ``ic13="correct"``: y' = x' - K W J x (derived);
@@ -749,7 +818,8 @@ def propagate_restart(t_knots, W_knots, x0, v0, K=DEFAULT_K, omega=DEFAULT_OMEGA
 _DARWIN_EXP_SIGN = {1: 1.0, 2: -1.0, 3: -1.0, 4: 1.0, 5: 1.0, 6: -1.0}
 
 
-def darwin_exp_terms(m, z, nterms=4):
+def darwin_exp_terms(m: float, z: float,
+                     nterms: int = 4) -> tuple[float, float, float, float, float]:
     """(V, U - theta~, V', U') at z > 2 sqrt(m)."""
     Zt2 = z * z - 4.0 * m
     Zt = math.sqrt(Zt2)
@@ -778,7 +848,8 @@ def darwin_exp_terms(m, z, nterms=4):
     return V, U, dV, dU, Zt
 
 
-def seg_darwin_exp(K, omega, W0, W1, h, nterms=4, tau=None):
+def seg_darwin_exp(K: float, omega: float, W0: float, W1: float, h: float,
+                   nterms: int = 4, tau: float | None = None) -> np.ndarray:
     """Darwin expansion above the critical rate (exponential region), same structure as
     seg_darwin with cosh/sinh. Raises ValueError unless the whole segment has kappa|W| > w."""
     c = (W1 - W0) / h

@@ -1,22 +1,20 @@
-"""``python -m gyrosim cvg-plots``: PNG plots of the CVG paper's Section 5 experiment.
+"""PNG plots of the CVG paper's Section 5 experiment and of the regime map.
 
 cvg_fig2_rate.png        stepwise (left, mid) and piecewise-linear rate approximations, N = 5
 cvg_fig3_x1.png          x1(t): reference (eq. (1), smooth rate) vs stepwise and vs piecewise
                          linear (exact segments, Darwin expansion, the paper's 40-term series)
 cvg_convergence.png      eps against N for the three models (log-log) with slopes 1 and 2
-cvg_regime_map.png       is written by 'python -m gyrosim cvg-regime-map --png'.
+cvg_regime_map.png       (plot_map) the regime map, written by 'cvg-regime-map --png'.
 """
 
 from __future__ import annotations
 
-import argparse
-import os
-import sys
+import math
 
 import numpy as np
 
-from gyrosim import cvg
-from gyrosim.errors import UserError
+from gyrosim.cvg import model as cvg
+from gyrosim.cvg import paper
 
 
 def _plt():
@@ -28,7 +26,7 @@ def _plt():
     return plt
 
 
-def fig2(path, N=5):
+def fig2(path: str, N: int = 5) -> None:
     plt = _plt()
     t = np.linspace(0, 5, 1001)
     tk = np.linspace(0, 5, N + 1)
@@ -53,7 +51,7 @@ def fig2(path, N=5):
     plt.close(fig)
 
 
-def fig3(path, N=5):
+def fig3(path: str, N: int = 5) -> None:
     plt = _plt()
     t = np.linspace(0, 5, 2001)
     ref = cvg.paper_reference(t)[0]
@@ -91,8 +89,8 @@ def fig3(path, N=5):
     plt.close(fig)
 
 
-def convergence(path):
-    from gyrosim.cvg_cli import table
+def convergence(path: str) -> None:
+    from gyrosim.cvg.experiment import table
 
     plt = _plt()
     Ns = [5, 10, 20, 50, 100, 200]
@@ -106,8 +104,8 @@ def convergence(path):
     n = np.array(Ns, float)
     ax.loglog(n, 1.6 / n, "k:", lw=0.8, label="slope -1")
     ax.loglog(n, 0.62 / n ** 2, "k-.", lw=0.8, label="slope -2")
-    ax.plot([5], [0.316], "kx", ms=9, label="paper, stepwise N=5")
-    ax.plot([5], [0.013], "k+", ms=11, label="paper, linear N=5")
+    ax.plot([paper.N_PRINTED], [paper.EPS_N5["step"]], "kx", ms=9, label="paper, stepwise N=5")
+    ax.plot([paper.N_PRINTED], [paper.EPS_N5["linear"]], "k+", ms=11, label="paper, linear N=5")
     ax.set_xlabel("N (segments on [0, 5])")
     ax.set_ylabel("eps (relative L2 error of x1)")
     ax.grid(alpha=0.3, which="both")
@@ -117,21 +115,53 @@ def convergence(path):
     plt.close(fig)
 
 
-def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="python -m gyrosim cvg-plots", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    here = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "docs",
-                        "img")
-    ap.add_argument("--out", default=here, help=f"output folder (default {here})")
-    ap.add_argument("--N", type=int, default=5, help="segments for Figures 2 and 3 (default 5)")
-    a = ap.parse_args(argv)
-    if a.N < 1 or a.N > 1000:
-        raise UserError("--N must be in 1..1000")
-    if not os.path.isdir(a.out):
-        raise UserError(f"output folder {a.out} does not exist")
-    fig2(os.path.join(a.out, "cvg_fig2_rate.png"), a.N)
-    fig3(os.path.join(a.out, "cvg_fig3_x1.png"), a.N)
-    convergence(os.path.join(a.out, "cvg_convergence.png"))
-    for f in ("cvg_fig2_rate.png", "cvg_fig3_x1.png", "cvg_convergence.png"):
-        sys.stdout.write(os.path.join(a.out, f) + "\n")
-    return 0
+def plot_map(rows: list[dict], names: list[str], path: str) -> None:
+    from gyrosim.cvg.regime import REGIMES, hold_tol
+
+    plt = _plt()
+
+    acs = sorted({abs(r["c"]) for r in rows if r["c"] != 0.0})
+    hws = sorted({r["hw"] for r in rows})
+    xs = [0.0] + acs
+    fig, axes = plt.subplots(len(names), len(REGIMES), figsize=(3.2 * len(REGIMES),
+                                                                 2.5 * len(names)),
+                             squeeze=False, sharex=True, sharey=True)
+    cmap = plt.get_cmap("viridis_r").copy()
+    cmap.set_bad("lightgrey")
+    im = None
+    for i, n in enumerate(names):
+        for j, reg in enumerate(REGIMES):
+            A = np.full((len(hws), len(xs)), np.nan)
+            for r in rows:
+                if r["regime"] != reg:
+                    continue
+                iy = hws.index(r["hw"])
+                ix = 0 if r["c"] == 0.0 else xs.index(abs(r["c"]))
+                if r["status"] != "ok":
+                    v = np.nan
+                else:
+                    e = r["err"].get(n, math.nan)
+                    v = math.nan if math.isnan(e) else math.log10(max(min(e, 1.0), 1e-17))
+                A[iy, ix] = v if math.isnan(A[iy, ix]) else np.nanmax([A[iy, ix], v])
+            ax = axes[i][j]
+            im = ax.imshow(np.ma.masked_invalid(A), origin="lower", aspect="auto", cmap=cmap,
+                           vmin=-17, vmax=0)
+            for iy in range(len(hws)):
+                for ix in range(len(xs)):
+                    if not math.isnan(A[iy, ix]) and A[iy, ix] <= math.log10(hold_tol(n)):
+                        ax.text(ix, iy, "+", ha="center", va="center", color="w", fontsize=7)
+            if i == 0:
+                ax.set_title(f"{reg} (mid rate {REGIMES[reg]:g} Wc)", fontsize=9)
+            if j == 0:
+                ax.set_ylabel(f"{n}\nlog10 h*w", fontsize=8)
+            ax.set_yticks(range(len(hws)))
+            ax.set_yticklabels([f"{math.log10(v):g}" for v in hws], fontsize=7)
+            ax.set_xticks(range(len(xs)))
+            ax.set_xticklabels(["0"] + [f"{math.log10(v):g}" for v in acs], fontsize=7)
+            if i == len(names) - 1:
+                ax.set_xlabel("log10 |c| (0: c = 0)", fontsize=8)
+    fig.colorbar(im, ax=axes, shrink=0.6, label="log10 error / solution size (worst of c>0, c<0)")
+    fig.suptitle("CVG segment methods vs mpmath; '+': error <= 1e-12 (float: 1e-5); grey: "
+                 "refused / not representable", fontsize=10)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

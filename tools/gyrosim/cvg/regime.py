@@ -1,4 +1,4 @@
-"""``python -m gyrosim cvg-regime-map``: where each segment method holds, against mpmath.
+"""The CVG regime map: where each segment method holds, against mpmath (``cvg-regime-map``).
 
 One segment of length h with the rate linear from W0 to W1 (c = (W1 - W0)/h, c = 0 included),
 K = -0.8, w = 6/sqrt(5) (critical rate Wc = w/sqrt(1-K^2) = 4.472). For every cell
@@ -12,15 +12,13 @@ segment straddles the turning point), above (2 Wc). Cells whose solution growth 
 
 from __future__ import annotations
 
-import argparse
 import math
-import sys
 import time
+from typing import Any, Callable
 
 import numpy as np
 
-from gyrosim import cvg
-from gyrosim.errors import UserError
+from gyrosim.cvg import model as cvg
 
 K = cvg.DEFAULT_K
 OM = cvg.DEFAULT_OMEGA
@@ -48,19 +46,19 @@ def growth_log(W0, W1, h, n=2001):
 
 
 def _c_methods():
-    """Segment propagators of the C library (gk_cvg_phi through the ctypes binding), if built.
+    """Segment propagators of the C library (gk_cvg_phi through gyrosim.cvg.c), if built.
     The float build is judged against the oracle evaluated at its binary32-rounded inputs."""
-    out = {}
-    try:
-        from gyrosim import binding, cbind_cvg
-    except Exception:
-        return out
+    out: dict[str, Callable[..., Any]] = {}
+    from gyrosim import binding
+
     for real in ("double", "float"):
         if binding.available(real):
+            from gyrosim.cvg import c as cvg_c
+
             def f(W0, W1, h, real=real):
                 try:
-                    return cbind_cvg.phi(h, W0, W1, K, OM, real=real)[0]
-                except cbind_cvg.GkError as exc:
+                    return cvg_c.phi(h, W0, W1, K, OM, real=real)[0]
+                except binding.GkError as exc:
                     raise ValueError(str(exc)) from None
             f.real = real
             out[f"C {real}"] = f
@@ -188,86 +186,3 @@ def summary_markdown(rows, names):
                              + (f", {refused} refused" if refused else ""))
             lines.append(f"| {reg} | {sc} | {cells_txt} | " + " | ".join(parts) + " |")
     return "\n".join(lines)
-
-
-def plot_map(rows, names, path):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    acs = sorted({abs(r["c"]) for r in rows if r["c"] != 0.0})
-    hws = sorted({r["hw"] for r in rows})
-    xs = [0.0] + acs
-    fig, axes = plt.subplots(len(names), len(REGIMES), figsize=(3.2 * len(REGIMES),
-                                                                 2.5 * len(names)),
-                             squeeze=False, sharex=True, sharey=True)
-    cmap = plt.get_cmap("viridis_r").copy()
-    cmap.set_bad("lightgrey")
-    im = None
-    for i, n in enumerate(names):
-        for j, reg in enumerate(REGIMES):
-            A = np.full((len(hws), len(xs)), np.nan)
-            for r in rows:
-                if r["regime"] != reg:
-                    continue
-                iy = hws.index(r["hw"])
-                ix = 0 if r["c"] == 0.0 else xs.index(abs(r["c"]))
-                if r["status"] != "ok":
-                    v = np.nan
-                else:
-                    e = r["err"].get(n, math.nan)
-                    v = math.nan if math.isnan(e) else math.log10(max(min(e, 1.0), 1e-17))
-                A[iy, ix] = v if math.isnan(A[iy, ix]) else np.nanmax([A[iy, ix], v])
-            ax = axes[i][j]
-            im = ax.imshow(np.ma.masked_invalid(A), origin="lower", aspect="auto", cmap=cmap,
-                           vmin=-17, vmax=0)
-            for iy in range(len(hws)):
-                for ix in range(len(xs)):
-                    if not math.isnan(A[iy, ix]) and A[iy, ix] <= math.log10(hold_tol(n)):
-                        ax.text(ix, iy, "+", ha="center", va="center", color="w", fontsize=7)
-            if i == 0:
-                ax.set_title(f"{reg} (mid rate {REGIMES[reg]:g} Wc)", fontsize=9)
-            if j == 0:
-                ax.set_ylabel(f"{n}\nlog10 h*w", fontsize=8)
-            ax.set_yticks(range(len(hws)))
-            ax.set_yticklabels([f"{math.log10(v):g}" for v in hws], fontsize=7)
-            ax.set_xticks(range(len(xs)))
-            ax.set_xticklabels(["0"] + [f"{math.log10(v):g}" for v in acs], fontsize=7)
-            if i == len(names) - 1:
-                ax.set_xlabel("log10 |c| (0: c = 0)", fontsize=8)
-    fig.colorbar(im, ax=axes, shrink=0.6, label="log10 error / solution size (worst of c>0, c<0)")
-    fig.suptitle("CVG segment methods vs mpmath; '+': error <= 1e-12 (float: 1e-5); grey: "
-                 "refused / not representable", fontsize=10)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
-def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="python -m gyrosim cvg-regime-map", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--quick", action="store_true", help="small grid (for tests)")
-    ap.add_argument("--budget", type=float, default=600.0,
-                    help="wall-time cap in seconds; later cells are reported as 'time'")
-    ap.add_argument("--png", default=None, help="write the PNG map to this path")
-    ap.add_argument("--csv", action="store_true", help="also print every cell as CSV")
-    a = ap.parse_args(argv)
-    if not (a.budget > 0.0):
-        raise UserError("--budget must be positive")
-    rows, names = run(a.quick, a.budget)
-    w = sys.stdout
-    w.write(summary_markdown(rows, names) + "\n")
-    n_ok = sum(1 for r in rows if r["status"] == "ok")
-    w.write(f"\n{n_ok} cells evaluated; n/r = not representable in double (growth > e^650), "
-            f"oracle too costly or over the time budget; 'hold' = error <= {HOLD:g} "
-            f"({HOLD_FLOAT:g} for the C float build)\n")
-    if a.csv:
-        w.write("\nregime,c,hw,W0,W1,status," + ",".join(names) + "\n")
-        for r in rows:
-            w.write(f"{r['regime']},{r['c']:.3g},{r['hw']:.3g},{r['W0']:.17g},{r['W1']:.17g},"
-                    f"{r['status']}," + ",".join(f"{r['err'].get(n, math.nan):.3e}" for n in names)
-                    + "\n")
-    if a.png:
-        plot_map(rows, names, a.png)
-        w.write(f"wrote {a.png}\n")
-    return 0
