@@ -229,3 +229,48 @@ def test_c_float_double_trajectory_paper(real):
     ref = np.vstack([r.x, r.v]).T
     tol = 1e-12 if real == "double" else 1e-5
     assert np.abs(c - ref).max() <= tol * np.abs(ref).max()
+
+
+@pytest.mark.parametrize("real", ["double", "float"])
+def test_config_only_init_set_state_reset(real):
+    """gk_cvg_init takes the configuration only (x = 0, t = 0); the initial condition is
+    gk_cvg_set_state; gk_cvg_reset returns to the post-init state; a bad configuration is
+    GK_E_CONFIG, a NaN initial state GK_E_INVALID (statuses from the header's enum)."""
+    need(real)
+    ffi, lib = binding.load(real)
+    c = cb.Cvg(K, OM, real=real)
+    assert list(c.get()) == [0.0, 0.0, 0.0, 0.0] and c.time() == 0.0
+    assert c.rotating()[4] == 0.0
+    x0 = (0.7, -0.2, 0.3, 0.1)
+    c.set_state(2.0, x0, 0.5)
+    assert c.time() == 2.0
+    assert np.allclose(c.get(), x0, rtol=0, atol=1e-7)
+    c.step(0.25, 0.5)
+    c.reset()
+    assert list(c.get()) == [0.0, 0.0, 0.0, 0.0] and c.time() == 0.0
+    with pytest.raises(binding.GkError) as e:
+        cb.Cvg(1.5, OM, real=real)
+    assert e.value.status == lib.GK_E_CONFIG
+    with pytest.raises(binding.GkError) as e:
+        cb.Cvg(K, float("nan"), real=real)
+    assert e.value.status == lib.GK_E_CONFIG
+    with pytest.raises(binding.GkError) as e:
+        c.set_state(0.0, (float("nan"), 0, 0, 0), 0.0)
+    assert e.value.status == lib.GK_E_INVALID
+
+
+@pytest.mark.parametrize("real", ["double", "float"])
+def test_wave_of_large_state_finite(real):
+    """Lynch's parameters of a large finite state: amp = |x1| (pure displacement), not +Inf;
+    a state whose E truly overflows is GK_E_OVERFLOW."""
+    need(real)
+    _, lib = binding.load(real)
+    big = math.sqrt(0.75 * (1.7976931348623157e308 if real == "double" else 3.4028234e38))
+    big = as_real(big, real)
+    w = cb.wave_of((big, 0.0, 0.0, 0.0), 1.0, real=real)
+    assert math.isfinite(w["amp"]) and w["amp"] == pytest.approx(big, rel=1e-6)
+    assert w["theta"] == 0.0
+    huge = 1.7976931348623157e308 if real == "double" else 3.4e38
+    with pytest.raises(binding.GkError) as e:
+        cb.wave_of((huge, 0.0, 0.0, 0.0), 1.0, real=real)
+    assert e.value.status == lib.GK_E_OVERFLOW
