@@ -455,6 +455,25 @@ static void test_bad_input(void)
     TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_step_linear(&copy, (gk_real)1, 0, (gk_real)1));
 }
 
+/* Every member of two instances equal (padding excluded: a struct assignment such as the
+ * info record need not copy padding bytes, e.g. after a short enum on the Arm EABI). */
+static void assert_same_state(const gk_cvg *a, const gk_cvg *b)
+{
+    TEST_ASSERT_EQUAL_UINT32(a->magic, b->magic);
+    TEST_ASSERT_EQUAL_MEMORY(&a->par, &b->par, sizeof a->par); /* reals only: no padding */
+    TEST_ASSERT_TRUE(a->t_hi == b->t_hi && a->t_lo == b->t_lo);
+    TEST_ASSERT_EQUAL_MEMORY(a->y, b->y, sizeof a->y);
+    TEST_ASSERT_EQUAL_MEMORY(a->yd, b->yd, sizeof a->yd);
+    TEST_ASSERT_TRUE(a->g_hi == b->g_hi && a->g_lo == b->g_lo && a->w == b->w);
+    TEST_ASSERT_EQUAL_MEMORY(a->s_y, b->s_y, sizeof a->s_y);
+    TEST_ASSERT_EQUAL_MEMORY(a->s_yd, b->s_yd, sizeof a->s_yd);
+    TEST_ASSERT_TRUE(a->s_ghi == b->s_ghi && a->s_glo == b->s_glo && a->s_w0 == b->s_w0 &&
+                     a->s_w1 == b->s_w1 && a->s_h == b->s_h);
+    TEST_ASSERT_EQUAL_INT(a->has_seg, b->has_seg);
+    TEST_ASSERT_EQUAL_INT(a->info.method, b->info.method);
+    TEST_ASSERT_EQUAL_UINT(a->info.substeps, b->info.substeps);
+}
+
 /* Module shape: init sets the configuration only (x = 0, t = 0, rate 0, gamma 0, no segment);
  * set_state sets the initial condition; reset returns to the post-init state. */
 static void test_init_set_state_reset(void)
@@ -498,7 +517,7 @@ static void test_init_set_state_reset(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, GK_R(0.5), GK_R(0.75)));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_eval(&s, GK_R(0.25), x));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_reset(&s));
-    TEST_ASSERT_EQUAL_MEMORY(&fresh, &s, sizeof s);
+    assert_same_state(&fresh, &s);
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_reset(NULL));
     /* set_state after steps forgets the segment */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&s, 0, x0, 0));
@@ -544,7 +563,7 @@ static void test_alias(void)
     for (i = 0; i < 4; i++) x0[i] = u.r[4 + i];
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&ref, GK_R(1.0), x0, GK_R(0.5)));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&u.s, GK_R(1.0), &u.r[4], GK_R(0.5)));
-    TEST_ASSERT_EQUAL_MEMORY(&ref, &u.s, sizeof ref);
+    assert_same_state(&ref, &u.s);
     {
         const gk_real x1[4] = {GK_R(1.0), GK_R(-2.0), GK_R(0.5), GK_R(0.25)};
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&ref, GK_R(0.0), x1, GK_R(0.5)));
@@ -552,7 +571,7 @@ static void test_alias(void)
     }
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&ref, GK_R(0.5), GK_R(0.5)));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&u.s, GK_R(0.5), GK_R(0.5)));
-    TEST_ASSERT_EQUAL_MEMORY(&ref, &u.s, sizeof ref);
+    assert_same_state(&ref, &u.s);
     /* outputs overlapping the instance */
     TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_get(&u.s, &u.r[2]));
     TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_get_after(&u.s, 0, &u.r[2]));
@@ -565,7 +584,7 @@ static void test_alias(void)
                                                          (gk_cvg_wave *)(void *)&u.r[0]));
     TEST_ASSERT_EQUAL_INT(GK_E_ALIAS,
                           gk_cvg_last_info(&u.s, (gk_cvg_info *)(void *)&u.r[0]));
-    TEST_ASSERT_EQUAL_MEMORY(&ref, &u.s, sizeof ref);
+    assert_same_state(&ref, &u.s);
     /* and not overlapping: fine */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get(&u.s, out));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_wave_params(&u.s, GK_CVG_WAVE_PICKOFF, 0, &wv));
@@ -574,26 +593,31 @@ static void test_alias(void)
 
 /* Lynch's parameters of large and tiny finite states: computed without intermediate overflow
  * or underflow. Before the fix, x1 = sqrt(0.75 * max) gave GK_OK with amp = +Inf (E + sqrt(R^2 +
- * S^2) overflowed); 1e-200 states gave theta = 0 and amp = 0. Reference: the same formulas in
- * long double (double build: x86 extended range) / double (float build). */
-static void check_wave(const gk_real x[4], gk_real nu, const gk_cvg_wave *w)
+ * S^2) overflowed); 1e-200 states gave theta = 0 and amp = 0. Reference: the formulas in long
+ * double on the state divided by its scale (components of order 1, so no range problem even
+ * where long double is double), then amp, quad times the scale and E, Q, R, S times its
+ * square. */
+static void check_wave(const gk_real x[4], gk_real scale, gk_real nu, const gk_cvg_wave *w)
 {
-    long double a1 = x[0], a2 = x[1], b1 = (long double)x[2] / nu, b2 = (long double)x[3] / nu;
+    long double sc = (long double)scale;
+    long double a1 = x[0] / sc, a2 = x[1] / sc, b1 = x[2] / sc / nu, b2 = x[3] / sc / nu;
     long double E = a1 * a1 + a2 * a2 + b1 * b1 + b2 * b2;
     long double R = a1 * a1 - a2 * a2 + b1 * b1 - b2 * b2, S = 2 * (a1 * a2 + b1 * b2);
     long double Q = 2 * (a1 * b2 - a2 * b1);
     long double amp = sqrtl(0.5L * (E + sqrtl(R * R + S * S)));
+    double th = (double)(0.25L * atan2l(S, R)), qd = (double)(sc * (Q / (2 * amp)));
     double rel = GK_REAL_IS_FLOAT ? 1e-5 : 1e-12;
     /* E, Q, R, S are quadratic: for tiny states they underflow (truly); amp, quad, theta not */
     double qabs = GK_REAL_IS_FLOAT ? (double)FLT_MIN : DBL_MIN;
+    double Es = (double)(sc * (sc * E)), ampd = (double)(sc * amp);
     TEST_ASSERT_TRUE(gk_finite(w->amp) && gk_finite(w->E));
-    TEST_ASSERT_DOUBLE_WITHIN(rel * (double)amp, (double)amp, (double)w->amp);
-    TEST_ASSERT_DOUBLE_WITHIN(rel * (double)E + qabs, (double)E, (double)w->E);
-    TEST_ASSERT_DOUBLE_WITHIN(rel * (double)E + qabs, (double)Q, (double)w->Q);
-    TEST_ASSERT_DOUBLE_WITHIN(rel * (double)E + qabs, (double)R, (double)w->R);
-    TEST_ASSERT_DOUBLE_WITHIN(rel * (double)E + qabs, (double)S, (double)w->S);
-    TEST_ASSERT_DOUBLE_WITHIN(rel * (double)amp, (double)(Q / (2 * amp)), (double)w->quad);
-    TEST_ASSERT_DOUBLE_WITHIN(rel * 10, (double)(0.25L * atan2l(S, R)), (double)w->theta);
+    TEST_ASSERT_DOUBLE_WITHIN(rel * ampd, ampd, (double)w->amp);
+    TEST_ASSERT_DOUBLE_WITHIN(rel * Es + qabs, Es, (double)w->E);
+    TEST_ASSERT_DOUBLE_WITHIN(rel * Es + qabs, (double)(sc * (sc * Q)), (double)w->Q);
+    TEST_ASSERT_DOUBLE_WITHIN(rel * Es + qabs, (double)(sc * (sc * R)), (double)w->R);
+    TEST_ASSERT_DOUBLE_WITHIN(rel * Es + qabs, (double)(sc * (sc * S)), (double)w->S);
+    TEST_ASSERT_DOUBLE_WITHIN(rel * ampd, qd, (double)w->quad);
+    TEST_ASSERT_DOUBLE_WITHIN(rel * 10, th, (double)w->theta);
 }
 
 static void test_wave_no_intermediate_overflow(void)
@@ -614,9 +638,9 @@ static void test_wave_no_intermediate_overflow(void)
     int i;
     for (i = 0; i < 4; i++) {
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_wave_of(xs[i], GK_R(1.0), &w));
-        check_wave(xs[i], GK_R(1.0), &w);
+        check_wave(xs[i], i < 2 ? big : tiny, GK_R(1.0), &w);
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_wave_of(xs[i], GK_R(2.5), &w));
-        check_wave(xs[i], GK_R(2.5), &w);
+        check_wave(xs[i], i < 2 ? big : tiny, GK_R(2.5), &w);
     }
     /* pure x1 displacement: amp = |x1| exactly, theta = 0; x1 = x2: theta = pi/8 */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_wave_of(xs[0], GK_R(1.0), &w));
