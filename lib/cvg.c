@@ -27,14 +27,14 @@ static gk_status check(const gk_cvg *s)
 }
 
 /* For processing: also re-checks (cheaply) the derived constants the transition code divides
- * by or takes square roots of; a corrupted instance is GK_E_NOT_INIT, never a fault. */
+ * by (omega^2) or takes square roots of (kappa); a corrupted instance is GK_E_NOT_INIT, never a
+ * fault. */
 static gk_status check_proc(const gk_cvg *s)
 {
     gk_status st = check(s);
     if (st != GK_OK) return st;
-    if (!(s->par.o2h >= GK_R(1e-30)) || !(s->par.o2h <= GK_R(1e30)) ||
-        !(s->par.kappa >= GK_R(0.0)) || !(s->par.kappa <= GK_R(1.0)) ||
-        !(s->par.omega > GK_R(0.0)) || !(GK_FABS(s->par.K) <= GK_R(1.0)))
+    if (!(s->par.o2h >= GK_R(1e-30) && s->par.o2h <= GK_R(1e30) &&
+          s->par.kappa >= GK_R(0.0) && s->par.kappa <= GK_R(1.0)))
         return GK_E_NOT_INIT;
     return GK_OK;
 }
