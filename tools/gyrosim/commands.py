@@ -7,9 +7,9 @@ that defines ``main(argv: list[str]) -> int``, or ``module:function`` naming suc
 COMMANDS: dict[str, tuple[str, str]] = {
     "info": ("gyrosim.info_cli", "show the package, the C library it binds and their real types"),
     "fm-plots": ("gyrosim.fm_plots_cli", "FM gyroscope: Figures 9-11 and 14 (reference + C estimator)"),
-    "cvg-table": ("gyrosim.cvg_cli", "CVG paper Section 5: eps of stepwise/linear rate models, orders, paper figures"),
-    "cvg-plots": ("gyrosim.cvg_plots_cli", "CVG PNG plots: rate approximations, x1 dynamics, convergence"),
-    "cvg-regime-map": ("gyrosim.cvg_regime_cli", "CVG segment methods vs mpmath over the (c, h*w, rate) regime map"),
+    "cvg-table": ("gyrosim.cvg.cli:table_main", "CVG paper Section 5: eps of stepwise/linear rate models, orders, paper figures"),
+    "cvg-plots": ("gyrosim.cvg.cli:plots_main", "CVG PNG plots: rate approximations, x1 dynamics, convergence"),
+    "cvg-regime-map": ("gyrosim.cvg.cli:regime_main", "CVG segment methods vs mpmath over the (c, h*w, rate) regime map"),
     "tfg-table": ("gyrosim.tfg.cli", "reproduce TFG paper Table 3/4/5 as CSV type,cell,paper,ours,diff"),
     "tfg-plots": ("gyrosim.tfg.cli:plots_main", "TFG Figure 5/7-like output traces and vibration sweeps (PNG)"),
     "fm-table": ("gyrosim.fm_table_cli", "tapered-beam FM paper: Table 1/2 and pull-in voltages as CSV"),
@@ -18,8 +18,5 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "stream": ("gyrosim.can.cli:stream_main", "stream a simulated gyro through the C library onto a CAN bus"),
     "listen": ("gyrosim.can.cli:listen_main", "decode gyrokit CAN frames (bus or log), check CRC/counters, summary"),
     "demo": ("gyrosim.can.cli:demo_main", "TFG at 100 deg/s with a vibration burst over CAN, decoded live"),
-    "stream": ("gyrosim.can.stream_cli", "stream a simulated gyro through the C library onto a CAN bus"),
-    "listen": ("gyrosim.can.listen_cli", "decode gyrokit CAN frames (bus or log), check CRC/counters, summary"),
     "report": ("gyrosim.report.build", "validation report: build/report/index.html from live runs (--quick: reduced)"),
-    "demo": ("gyrosim.can.demo_cli", "TFG at 100 deg/s with a vibration burst over CAN, decoded live"),
 }
