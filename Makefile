@@ -8,6 +8,7 @@
 #   make target-test | target-bench | size | stack   (port/cortex-m/target.mk)
 #   make format-check | docs     clang-format check, Doxygen API reference (build/docs/)
 #   make install PREFIX=...  headers, static library, gyrokit.pc
+#   make report [QUICK=1]    validation report build/report/index.html (+ report-check: browser)
 #   make bench | demo | venv | clean
 #
 # Variables honoured: CC, CFLAGS, LDFLAGS, CROSS_COMPILE, PREFIX, DESTDIR, GK_REAL, UNITY_DIR.
@@ -300,11 +301,20 @@ bench-host: $(VENV)/.stamp all-dbl all-flt $(dbl_BENCHES) $(flt_BENCHES)
 demo: $(VENV)/.stamp all-dbl
 	$(VPY) -m gyrosim demo
 
+# Validation report (build/report/index.html) from live runs; QUICK=1 for the reduced one.
+.PHONY: report report-check
+report: $(VENV)/.stamp all-dbl all-flt $(dbl_TESTS) $(flt_TESTS)
+	$(VPY) -m gyrosim report $(if $(QUICK),--quick)
+
+# The report opened in headless Chromium: every section, table and image rendered.
+report-check: report
+	GK_REPORT_BROWSER=1 $(VPY) -m pytest -q -p no:cacheprovider host_tests/py/test_report_browser.py
+
 clean:
 	rm -rf build
 
 help:
-	@sed -n '2,14p' Makefile
+	@sed -n '2,15p' Makefile
 
 include port/cortex-m/target.mk
 include host_tests/fuzz/fuzz.mk

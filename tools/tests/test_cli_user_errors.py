@@ -52,6 +52,8 @@ CASES = [
     (["stream", "--model", "tfg", "--interface", "bogus", "--channel", "x", "--duration", "0.1", "--fast"], "bogus"),
     (["stream", "--model", "tfg", "--interface", "virtual", "--channel", "x", "--duration", "0.1",
       "--fast", "--log", BAD_DIR + "/x.log"], "/proc/nonexistent"),
+    (["report", "--jobs", "0"], "--jobs"),
+    (["report", "--only", "bogus"], "bogus"),
     (["tfg-plots", "--points", "1"], "--points"),
     (["tfg-table", "9"], "table"),
     (["tfg-table", "3", "--b-drive", "nan"], "coupling"),
