@@ -83,10 +83,11 @@ def _split_cdef(text: str) -> tuple[str, dict[str, float]]:
 
 
 @lru_cache(maxsize=None)
-def _open(real: str):
+def _open(real: str, lib_path: str | None = None):
     import cffi  # imported here: the reference models never need it
 
-    path, cdef = library_path(real), cdef_path(real)
+    path = Path(lib_path) if lib_path else library_path(real)
+    cdef = path.with_name("gyrokit.cdef")
     if not path.exists() or not cdef.exists():
         what = "" if real == "double" else " GK_REAL=float"
         raise LibraryNotBuilt(f"{path} or {cdef.name} not found: run 'make{what}'")
@@ -101,10 +102,12 @@ def _open(real: str):
     return ffi, lib, reals
 
 
-def load(real: str = "double") -> tuple[Any, Any]:
-    """``(ffi, lib)`` of the library of the given real type (opened once)."""
+def load(real: str = "double", lib_path: str | Path | None = None) -> tuple[Any, Any]:
+    """``(ffi, lib)`` of the library of the given real type (opened once). ``lib_path`` opens
+    another build (e.g. one made with -DGK_TFG_MAX_ORDER=8); its headers must be preprocessed
+    into ``gyrokit.cdef`` beside it, as ``make`` does for the default builds."""
     _check_real(real)
-    ffi, lib, _ = _open(real)
+    ffi, lib, _ = _open(real, str(lib_path) if lib_path else None)
     return ffi, lib
 
 

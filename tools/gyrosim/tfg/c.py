@@ -13,7 +13,6 @@ the reference model :mod:`gyrosim.tfg.model` never calls it.
 
 from __future__ import annotations
 
-from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -26,32 +25,9 @@ __all__ = ["CDemod", "CCap", "GkError", "c_demod", "c_cap_invert", "c_cap_forwar
            "c_cap_linearize", "c_cap_status", "status", "load"]
 
 
-@lru_cache(maxsize=None)
-def _open_path(real: str, lib_path: str) -> tuple[Any, Any]:
-    """``(ffi, lib)`` of another build of the library (e.g. -DGK_TFG_MAX_ORDER=8): its headers
-    must be preprocessed into ``gyrokit.cdef`` beside it, like ``make`` does for the default
-    build."""
-    import cffi
-
-    path = Path(lib_path)
-    cdef = path.with_name("gyrokit.cdef")
-    if not path.exists() or not cdef.exists():
-        raise binding.LibraryNotBuilt(f"{path} or {cdef} not found")
-    decls, _ = binding._split_cdef(cdef.read_text())
-    ffi = cffi.FFI()
-    ffi.cdef(decls)
-    lib = ffi.dlopen(str(path))
-    want = 8 if real == "double" else 4
-    if ffi.sizeof("gk_real") != want:
-        raise RuntimeError(f"{cdef} describes gk_real of {ffi.sizeof('gk_real')} bytes, {real} requested")
-    return ffi, lib
-
-
 def load(real: str = "double", lib_path: str | Path | None = None) -> tuple[Any, Any]:
     """``(ffi, lib)`` of the default build of ``real``, or of the build at ``lib_path``."""
-    if lib_path is None:
-        return binding.load(real)
-    return _open_path(real, str(lib_path))
+    return binding.load(real, lib_path)
 
 
 def status(name: str, real: str = "double") -> int:
