@@ -46,18 +46,30 @@ static gk_can_frame make_frame(gk_frame_type type, double a, double b)
     return f;
 }
 
+/* Bitwise CRC-8H2F register update (MSB first, poly 0x2F): the definition, independent of
+ * the library's table. */
+static uint8_t ref_update(uint8_t crc, uint8_t byte)
+{
+    int i;
+    crc = (uint8_t)(crc ^ byte);
+    for (i = 0; i < 8; ++i) {
+        crc = (crc & 0x80u) ? (uint8_t)((uint8_t)(crc << 1) ^ 0x2Fu) : (uint8_t)(crc << 1);
+    }
+    return crc;
+}
+
 static void test_crc_published_check_value(void)
 {
-    /* CRC-8/SAE-J1850 catalogue check value: "123456789" -> 0x4B. */
+    /* CRC-8/AUTOSAR (8H2F) catalogue check value: "123456789" -> 0xDF. */
     const uint8_t msg[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
-    TEST_ASSERT_EQUAL_HEX8(0x4B, gk_crc8_j1850(msg, 9u));
+    TEST_ASSERT_EQUAL_HEX8(0xDF, gk_crc8_h2f(msg, 9u));
+    TEST_ASSERT_EQUAL_HEX8(0x00, gk_crc8_h2f(NULL, 3u));
 }
 
 static void test_crc_autosar_vectors(void)
 {
-    /* Test vectors of the AUTOSAR CRC library specification for the SAE J1850
-     * 8-bit CRC (start 0xFF, final xor 0xFF); also recomputed independently in
-     * host_tests/py/test_frame_cantools.py. */
+    /* Test vectors of the AUTOSAR CRC library specification for CRC8H2F (start 0xFF,
+     * final xor 0xFF); also given by the autosar-e2e package in host_tests/py. */
     const uint8_t v1[] = {0x00, 0x00, 0x00, 0x00};
     const uint8_t v2[] = {0xF2, 0x01, 0x83};
     const uint8_t v3[] = {0x0F, 0xAA, 0x00, 0x55};
@@ -65,25 +77,56 @@ static void test_crc_autosar_vectors(void)
     const uint8_t v5[] = {0x33, 0x22, 0x55, 0xAA, 0xBB, 0xCC, 0xDD, 0xEE, 0xFF};
     const uint8_t v6[] = {0x92, 0x6B, 0x55};
     const uint8_t v7[] = {0xFF, 0xFF, 0xFF, 0xFF};
-    TEST_ASSERT_EQUAL_HEX8(0x59, gk_crc8_j1850(v1, 4u));
-    TEST_ASSERT_EQUAL_HEX8(0x37, gk_crc8_j1850(v2, 3u));
-    TEST_ASSERT_EQUAL_HEX8(0x79, gk_crc8_j1850(v3, 4u));
-    TEST_ASSERT_EQUAL_HEX8(0xB8, gk_crc8_j1850(v4, 4u));
-    TEST_ASSERT_EQUAL_HEX8(0xCB, gk_crc8_j1850(v5, 9u));
-    TEST_ASSERT_EQUAL_HEX8(0x8C, gk_crc8_j1850(v6, 3u));
-    TEST_ASSERT_EQUAL_HEX8(0x74, gk_crc8_j1850(v7, 4u));
+    TEST_ASSERT_EQUAL_HEX8(0x12, gk_crc8_h2f(v1, 4u));
+    TEST_ASSERT_EQUAL_HEX8(0xC2, gk_crc8_h2f(v2, 3u));
+    TEST_ASSERT_EQUAL_HEX8(0xC6, gk_crc8_h2f(v3, 4u));
+    TEST_ASSERT_EQUAL_HEX8(0x77, gk_crc8_h2f(v4, 4u));
+    TEST_ASSERT_EQUAL_HEX8(0x11, gk_crc8_h2f(v5, 9u));
+    TEST_ASSERT_EQUAL_HEX8(0x33, gk_crc8_h2f(v6, 3u));
+    TEST_ASSERT_EQUAL_HEX8(0x6C, gk_crc8_h2f(v7, 4u));
     /* empty message: init 0xFF xor 0xFF */
-    TEST_ASSERT_EQUAL_HEX8(0x00, gk_crc8_j1850(v1, 0u));
+    TEST_ASSERT_EQUAL_HEX8(0x00, gk_crc8_h2f(v1, 0u));
 }
 
-static void test_frame_crc_covers_id_and_payload(void)
+static void test_crc_table_exhaustive(void)
 {
-    /* gk_frame_crc == crc8 over id_lo, id_hi, data[1..7] */
+    /* The table-driven CRC against the bitwise definition for every register state and
+     * every byte: a first byte p brings the register from 0xFF to state s (one byte maps the
+     * 256 states one-to-one), the second byte b is the one under test. 65536 cases. */
+    int s, b, hit = 0;
+    uint8_t prefix_of[256];
+    int p;
+    for (p = 0; p < 256; ++p) {
+        prefix_of[ref_update(0xFFu, (uint8_t)p)] = (uint8_t)p;
+    }
+    for (s = 0; s < 256; ++s) {
+        TEST_ASSERT_EQUAL_HEX8(s, ref_update(0xFFu, prefix_of[s]));
+        for (b = 0; b < 256; ++b) {
+            uint8_t m[2];
+            m[0] = prefix_of[s];
+            m[1] = (uint8_t)b;
+            TEST_ASSERT_EQUAL_HEX8((uint8_t)(ref_update((uint8_t)s, (uint8_t)b) ^ 0xFFu),
+                                   gk_crc8_h2f(m, 2u));
+            hit++;
+        }
+    }
+    TEST_ASSERT_EQUAL_INT(65536, hit);
+}
+
+static void test_frame_crc_covers_payload_and_data_id(void)
+{
+    /* gk_frame_crc == CRC-8H2F over data[1..7] followed by the data ID byte */
     uint8_t d[8] = {0, 1, 2, 3, 4, 5, 6, 7};
-    uint8_t seq[9] = {0x10, 0x01, 1, 2, 3, 4, 5, 6, 7};
-    TEST_ASSERT_EQUAL_HEX8(gk_crc8_j1850(seq, 9u), gk_frame_crc(0x110u, d));
+    uint8_t seq[8] = {1, 2, 3, 4, 5, 6, 7, 0x13};
+    TEST_ASSERT_EQUAL_HEX8(gk_crc8_h2f(seq, 8u), gk_frame_crc(d, 0x13u));
     d[0] = 0xAB; /* byte 0 (the CRC itself) is not covered */
-    TEST_ASSERT_EQUAL_HEX8(gk_crc8_j1850(seq, 9u), gk_frame_crc(0x110u, d));
+    TEST_ASSERT_EQUAL_HEX8(gk_crc8_h2f(seq, 8u), gk_frame_crc(d, 0x13u));
+    TEST_ASSERT_TRUE(gk_frame_crc(d, 0x13u) != gk_frame_crc(d, 0x14u));
+    TEST_ASSERT_EQUAL_HEX8(0x20, gk_frame_default_data_id(GK_FRAME_TFG_RATE, 0u));
+    TEST_ASSERT_EQUAL_HEX8(0x26, gk_frame_default_data_id(GK_FRAME_TFG_RATE, 1u));
+    TEST_ASSERT_EQUAL_HEX8(0xDE, gk_frame_default_data_id(GK_FRAME_STATUS, 15u)); /* C0^1E */
+    TEST_ASSERT_EQUAL_HEX8(0x00, gk_frame_default_data_id(GK_FRAME_TYPE_COUNT, 0u));
+    TEST_ASSERT_EQUAL_HEX8(0x00, gk_frame_default_data_id(GK_FRAME_TFG_RATE, 16u));
 }
 
 static void test_ids_and_types(void)
@@ -116,7 +159,7 @@ static void test_layout_known_bits(void)
     TEST_ASSERT_EQUAL_UINT(8u, f.dlc);
     TEST_ASSERT_EQUAL_UINT(0u, f.extended);
     TEST_ASSERT_EQUAL_HEX8_ARRAY(expect, &f.data[1], 7);
-    TEST_ASSERT_EQUAL_HEX8(gk_frame_crc(0x110u, f.data), f.data[0]);
+    TEST_ASSERT_EQUAL_HEX8(gk_frame_crc(f.data, 0x20u), f.data[0]); /* counter 0 -> ID 0x20 */
     /* second frame: counter 1 in the low nibble of byte 1, WARN flag (bit 14) in the high one */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(1.0), GK_R(-0.0001),
                                                GK_FRAME_FLAG_WARN, &f));
@@ -194,9 +237,9 @@ static void test_roundtrip_every_type(void)
 {
     roundtrip_one(GK_FRAME_TFG_RATE, 100.0, -3.25);
     roundtrip_one(GK_FRAME_TFG_RATE, -800.12345, 0.00004);
-    roundtrip_one(GK_FRAME_FM_FREQ, 10000.123, 9990.0005);
-    roundtrip_one(GK_FRAME_FM_FREQ, 0.0, 16000.0);
-    roundtrip_one(GK_FRAME_FM_RATE, -2500.5, 40.123456);
+    roundtrip_one(GK_FRAME_FM_FREQ, 10000.123, 0.55555);
+    roundtrip_one(GK_FRAME_FM_FREQ, 0.0, -10.0);
+    roundtrip_one(GK_FRAME_FM_RATE, -2500.5, 4.123456);
     roundtrip_one(GK_FRAME_CVG_WAVE, 179.9999, -45.5);
     roundtrip_one(GK_FRAME_CVG_AMP, 1.0, -0.000123);
 }
@@ -207,11 +250,19 @@ static void test_ranges_documented(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range(GK_FRAME_TFG_RATE, 0, &mn, &mx, &sc));
     TEST_ASSERT_DOUBLE_WITHIN(1e-3, -838.8608, (double)mn);
     TEST_ASSERT_DOUBLE_WITHIN(1e-3, 838.8607, (double)mx);
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range(GK_FRAME_FM_FREQ, 1, &mn, &mx, &sc));
+    /* FM f1: uint27 at 1 mHz, 0 .. 134217.727 Hz (covers 1 kHz .. 100 kHz devices) */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range(GK_FRAME_FM_FREQ, 0, &mn, &mx, &sc));
     TEST_ASSERT_DOUBLE_WITHIN(1e-9, 0.0, (double)mn);
-    TEST_ASSERT_DOUBLE_WITHIN(1e-2, 16777.215, (double)mx);
+    TEST_ASSERT_DOUBLE_WITHIN(2e-2, 134217.727, (double)mx);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-9, 0.001, (double)sc);
+    /* split in both FM frames: int21 at 1e-5 Hz, -10.48576 .. 10.48575 Hz */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range(GK_FRAME_FM_FREQ, 1, &mn, &mx, &sc));
+    TEST_ASSERT_DOUBLE_WITHIN(1e-6, -10.48576, (double)mn);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-6, 10.48575, (double)mx);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range(GK_FRAME_FM_RATE, 1, &mn, &mx, &sc));
-    TEST_ASSERT_DOUBLE_WITHIN(1e-6, 83.88607, (double)mx);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-6, 10.48575, (double)mx);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range(GK_FRAME_FM_RATE, 0, &mn, &mx, &sc));
+    TEST_ASSERT_DOUBLE_WITHIN(1e-3, 8388.607, (double)mx);
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_signal_range(GK_FRAME_STATUS, 0, &mn, &mx, &sc));
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_signal_range(GK_FRAME_TFG_RATE, (gk_frame_signal)2, &mn, &mx, &sc));
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_signal_range(GK_FRAME_TFG_RATE, 0, NULL, &mx, &sc));
@@ -241,13 +292,13 @@ static void test_saturation_clamps_and_flags(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
     TEST_ASSERT_EQUAL_HEX8(GK_FRAME_FLAG_SAT_B | GK_FRAME_FLAG_ERR, d.flags);
     TEST_ASSERT_DOUBLE_WITHIN(1e-3, -838.8608, (double)d.b);
-    /* unsigned FM frequency below 0 clamps to 0 */
+    /* unsigned FM frequency below 0 clamps to 0; a split above 10.48575 Hz clamps */
     TEST_ASSERT_EQUAL_INT(GK_W_SATURATED,
-                          gk_frame_pack(&tx, GK_FRAME_FM_FREQ, GK_R(-1.0), GK_R(20000.0), 0u, &f));
+                          gk_frame_pack(&tx, GK_FRAME_FM_FREQ, GK_R(-1.0), GK_R(20.0), 0u, &f));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
     TEST_ASSERT_EQUAL_HEX8(GK_FRAME_FLAG_SAT_A | GK_FRAME_FLAG_SAT_B, d.flags);
     TEST_ASSERT_DOUBLE_WITHIN(1e-9, 0.0, (double)d.a);
-    TEST_ASSERT_DOUBLE_WITHIN(1e-2, 16777.215, (double)d.b);
+    TEST_ASSERT_EQUAL_INT(1048575, d.raw_b);
 #if !GK_REAL_IS_FLOAT
     /* exact limits in double: in range, not saturated (838.8607/1e-4 rounds to 8388607) */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 838.8607, -838.8608, 0u,
@@ -322,9 +373,9 @@ static void test_unpack_distinct_codes(void)
     TEST_ASSERT_EQUAL_INT(GK_E_CRC, gk_frame_unpack(&rx, &f, &d));
     /* the rejections left rx untouched: the good frame is still the first one */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(&rx, &good, &d));
-    TEST_ASSERT_EQUAL_INT(GK_SEQ_FIRST, rx.seq);
+    TEST_ASSERT_EQUAL_INT(GK_E2E_INITIAL, rx.e2e);
     TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, gk_frame_unpack(&rx, &good, &d));
-    TEST_ASSERT_EQUAL_INT(GK_SEQ_REPEATED, rx.seq);
+    TEST_ASSERT_EQUAL_INT(GK_E2E_REPEATED, rx.e2e);
     /* on a counter error the intact frame is still decoded */
     TEST_ASSERT_DOUBLE_WITHIN(1e-3, 12.5, (double)d.a);
 }
@@ -348,12 +399,12 @@ static void run_sequence(const int *order, int n, int *ok, int *lost, int *rep, 
     for (i = 0; i < n; ++i) {
         gk_status s = gk_frame_unpack(&rx, &frames[order[i]], &d);
         TEST_ASSERT_TRUE(s == GK_OK || s == GK_E_COUNTER);
-        switch (rx.seq) {
-        case GK_SEQ_FIRST:
-        case GK_SEQ_OK: (*ok)++; TEST_ASSERT_EQUAL_INT(GK_OK, s); break;
-        case GK_SEQ_LOST: *lost += rx.lost; TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s); break;
-        case GK_SEQ_REPEATED: (*rep)++; TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s); break;
-        case GK_SEQ_REORDERED: (*reord)++; TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s); break;
+        switch (rx.e2e) {
+        case GK_E2E_INITIAL:
+        case GK_E2E_OK: (*ok)++; TEST_ASSERT_EQUAL_INT(GK_OK, s); break;
+        case GK_E2E_OKSOMELOST: *lost += rx.lost; TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s); break;
+        case GK_E2E_REPEATED: (*rep)++; TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s); break;
+        case GK_E2E_WRONGSEQUENCE: (*reord)++; TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s); break;
         default: TEST_FAIL();
         }
     }
@@ -406,14 +457,14 @@ static void test_counter_independent_per_id_and_reset(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_check(&rx, GK_FRAME_TFG_RATE, 6u));
     /* max_delta 7: a jump of 8 is read as an older frame, not as 7 lost */
     TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, gk_frame_rx_check(&rx, GK_FRAME_TFG_RATE, 14u));
-    TEST_ASSERT_EQUAL_INT(GK_SEQ_REORDERED, rx.seq);
+    TEST_ASSERT_EQUAL_INT(GK_E2E_WRONGSEQUENCE, rx.e2e);
     TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, gk_frame_rx_check(&rx, GK_FRAME_TFG_RATE, 13u));
-    TEST_ASSERT_EQUAL_INT(GK_SEQ_LOST, rx.seq);
+    TEST_ASSERT_EQUAL_INT(GK_E2E_OKSOMELOST, rx.e2e);
     TEST_ASSERT_EQUAL_UINT(6u, rx.lost);
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_rx_check(&rx, GK_FRAME_TFG_RATE, 16u));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_reset(&rx));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_check(&rx, GK_FRAME_TFG_RATE, 2u));
-    TEST_ASSERT_EQUAL_INT(GK_SEQ_FIRST, rx.seq);
+    TEST_ASSERT_EQUAL_INT(GK_E2E_INITIAL, rx.e2e);
 }
 
 static gk_can_frame sample_frame(int type)
@@ -446,8 +497,8 @@ static void flip(gk_can_frame *f, int bit)
 
 static void test_all_1_and_2_bit_flips_detected(void)
 {
-    /* CRC-8 0x1D is primitive (period 255), so every 1- and 2-bit error in a
-     * 72-bit codeword is detected: exhaustive over all 64 payload bits. */
+    /* Every 1- and 2-bit error over the 64 bits on the wire (7 data bytes and the CRC;
+     * the data ID is implicit) is detected: exhaustive. */
     int type, i, j, checked = 0;
     for (type = 0; type < (int)GK_FRAME_TYPE_COUNT; ++type) {
         gk_can_frame good = sample_frame(type);
@@ -470,14 +521,9 @@ static void test_all_1_and_2_bit_flips_detected(void)
 
 static void test_3_bit_flips(void)
 {
-    /* All C(64,3) = 41664 3-bit patterns per frame type (exhaustive, cheap). The
-     * polynomial has no (x+1) factor, so some odd-weight errors escape; the
-     * escape set depends only on the positions (linear code), hence is the same
-     * count for every type. Require >= 99% detected (a random 8-bit check
-     * would let 1/256 = 0.39% through). */
+    /* All C(64,3) = 41664 3-bit patterns per frame type (exhaustive): CRC-8H2F has Hamming
+     * distance 4 at this length, so none may pass (CRC-8/SAE-J1850 would let some through). */
     int type, i, j, k;
-    long undetected_first = -1;
-    char msg[128];
     for (type = 0; type < (int)GK_FRAME_TYPE_COUNT; ++type) {
         gk_can_frame good = sample_frame(type);
         long undetected = 0, total = 0;
@@ -485,24 +531,148 @@ static void test_3_bit_flips(void)
             for (j = i + 1; j < 64; ++j) {
                 for (k = j + 1; k < 64; ++k) {
                     gk_can_frame f = good;
-                    gk_status s;
                     flip(&f, i);
                     flip(&f, j);
                     flip(&f, k);
-                    s = unpack_any(&f);
                     total++;
-                    if (s == GK_OK) undetected++;
+                    if (unpack_any(&f) == GK_OK) undetected++;
                 }
             }
         }
         TEST_ASSERT_EQUAL_INT(41664, total);
-        TEST_ASSERT_TRUE(undetected * 100 <= total);
-        if (undetected_first < 0) undetected_first = undetected;
-        TEST_ASSERT_EQUAL_INT(undetected_first, undetected);
+        TEST_ASSERT_EQUAL_INT(0, undetected);
     }
-    snprintf(msg, sizeof msg, "3-bit flips undetected per frame type: %ld of 41664",
-             undetected_first);
-    TEST_MESSAGE(msg);
+}
+
+static void test_fm_freq_integer_path_100khz(void)
+{
+    /* 100 kHz at 1 mHz and a 1e-5 Hz split, exact in both real types (no gk_real on the way):
+     * f1 = 99999.999 Hz -> raw 99999999 = 0x05F5E0FF in bits 16..42, split -0.00001 Hz ->
+     * raw -1 = 0x1FFFFF (21 bits) in bits 43..63. */
+    gk_frame_tx tx;
+    gk_can_frame f;
+    gk_frame_data d;
+    uint64_t p = 0u;
+    int i;
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack_fm_freq(&tx, 99999999u, -1, 0u, &f));
+    TEST_ASSERT_EQUAL_HEX32(0x120u, f.id);
+    for (i = 7; i >= 2; --i) p = (p << 8) | f.data[i];
+    TEST_ASSERT_EQUAL_HEX32(99999999u, (uint32_t)(p & 0x7FFFFFFu));
+    TEST_ASSERT_EQUAL_HEX32(0x1FFFFFu, (uint32_t)(p >> 27));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
+    TEST_ASSERT_EQUAL_INT(99999999, d.raw_a);
+    TEST_ASSERT_EQUAL_INT(-1, d.raw_b);
+    TEST_ASSERT_EQUAL_HEX8(0u, d.flags);
+    /* 1 kHz, the smallest device frequency, and a large positive split */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack_fm_freq(&tx, 1000000u, 1048575, 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
+    TEST_ASSERT_EQUAL_INT(1000000, d.raw_a);
+    TEST_ASSERT_EQUAL_INT(1048575, d.raw_b);
+    /* beyond the ranges: clamped with the SAT flags */
+    TEST_ASSERT_EQUAL_INT(GK_W_SATURATED, gk_frame_pack_fm_freq(&tx, 0xFFFFFFFFu, -2000000,
+                                                                GK_FRAME_FLAG_WARN, &f));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
+    TEST_ASSERT_EQUAL_INT(134217727, d.raw_a);
+    TEST_ASSERT_EQUAL_INT(-1048576, d.raw_b);
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_FLAG_SAT_A | GK_FRAME_FLAG_SAT_B | GK_FRAME_FLAG_WARN, d.flags);
+    /* argument checks; on error no counter advance */
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_pack_fm_freq(NULL, 1u, 0, 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_pack_fm_freq(&tx, 1u, 0, 0u, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack_fm_freq(&tx, 1u, 0, GK_FRAME_FLAG_SAT_A, &f));
+    TEST_ASSERT_EQUAL_UINT(3u, tx.counter[GK_FRAME_FM_FREQ]);
+    /* FM_RATE bits 61..63 (FM lock field) are delivered in ext */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_FM_RATE, GK_R(1.0), GK_R(0.5), 0u, &f));
+    f.data[7] = (uint8_t)(f.data[7] | 0xA0u); /* ext = 5 */
+    f.data[0] = gk_frame_crc(f.data, gk_frame_default_data_id(GK_FRAME_FM_RATE, 0u));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
+    TEST_ASSERT_EQUAL_UINT(5u, d.ext);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-5, 0.5, (double)d.b);
+}
+
+/* Receiver with deadline monitoring of the TFG rate frame (period 1000 us). */
+static void rx_init_timed(gk_frame_rx *rx)
+{
+    gk_frame_rx_config c;
+    (void)gk_frame_rx_config_default(&c);
+    c.period_us[GK_FRAME_TFG_RATE] = 1000u;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(rx, &c));
+}
+
+static gk_status rx_at(gk_frame_rx *rx, uint32_t t_us, const gk_can_frame *f, uint32_t *late)
+{
+    gk_frame_data d;
+    (void)gk_frame_rx_tick(rx, t_us, late);
+    return gk_frame_unpack(rx, f, &d);
+}
+
+static void test_deadline_sees_16_lost_frames(void)
+{
+    /* 1 kHz frames; frames 1..16 lost: the counter of frame 17 is again "next" (delta 1),
+     * which a counter alone reads as OK; the deadline monitor reports the gap and the lost
+     * count 16 from time and counter together. The clock starts near the uint32 wrap. */
+    gk_frame_tx tx;
+    gk_frame_rx rx;
+    gk_can_frame f[40];
+    uint32_t late = 0u, t0 = 0xFFFFF000u;
+    int k;
+    TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
+    rx_init_timed(&rx);
+    for (k = 0; k < 40; ++k) {
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(1.0), GK_R(0.0),
+                                                   0u, &f[k]));
+    }
+    TEST_ASSERT_EQUAL_INT(GK_OK, rx_at(&rx, t0, &f[0], &late));
+    TEST_ASSERT_EQUAL_INT(GK_E2E_INITIAL, rx.e2e);
+    /* in between: the deadline (1500 us) passes at 1501 us, then one per period */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_tick(&rx, t0 + 1500u, &late));
+    TEST_ASSERT_EQUAL_HEX32(0u, late);
+    TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, gk_frame_rx_tick(&rx, t0 + 1501u, &late));
+    TEST_ASSERT_EQUAL_HEX32(1u << GK_FRAME_TFG_RATE, late);
+    TEST_ASSERT_EQUAL_INT(GK_E2E_NONEWDATA, rx.status[GK_FRAME_TFG_RATE]);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_tick(&rx, t0 + 2000u, &late)); /* reported once */
+    TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, gk_frame_rx_tick(&rx, t0 + 2600u, &late));
+    TEST_ASSERT_EQUAL_UINT(2u, rx.missed[GK_FRAME_TFG_RATE]);
+    /* frame 17 at 17 ms (+40 us jitter): OKSOMELOST, 16 lost */
+    TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, rx_at(&rx, t0 + 17040u, &f[17], &late));
+    TEST_ASSERT_EQUAL_INT(GK_E2E_OKSOMELOST, rx.e2e);
+    TEST_ASSERT_EQUAL_UINT(16u, rx.lost);
+    TEST_ASSERT_EQUAL_UINT(0u, rx.missed[GK_FRAME_TFG_RATE]);
+    /* in time again */
+    TEST_ASSERT_EQUAL_INT(GK_OK, rx_at(&rx, t0 + 18000u, &f[18], &late));
+    TEST_ASSERT_EQUAL_HEX32(0u, late);
+    /* 3 lost (delta 4) and 19 lost (delta 4 + one turn): told apart by the time */
+    TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, rx_at(&rx, t0 + 22000u, &f[22], &late));
+    TEST_ASSERT_EQUAL_UINT(3u, rx.lost);
+    /* a late but not lost frame (1.6 periods, delta 1) is OK */
+    TEST_ASSERT_EQUAL_INT(GK_OK, rx_at(&rx, t0 + 23600u, &f[23], &late));
+    TEST_ASSERT_EQUAL_INT(GK_E2E_OK, rx.e2e);
+    /* without a period (status frame) nothing is monitored */
+    TEST_ASSERT_EQUAL_INT(0u, rx.period_us[GK_FRAME_STATUS]);
+}
+
+static void test_deadline_config_checks(void)
+{
+    gk_frame_rx_config c;
+    gk_frame_rx rx;
+    uint32_t late = 7u;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_config_default(&c));
+    TEST_ASSERT_EQUAL_UINT(50u, c.late_pct);
+    c.late_pct = 0u;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_frame_rx_init(&rx, &c));
+    c.late_pct = 101u;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_frame_rx_init(&rx, &c));
+    c.late_pct = 100u;
+    c.period_us[GK_FRAME_STATUS] = GK_FRAME_PERIOD_MAX_US + 1u;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_frame_rx_init(&rx, &c));
+    c.period_us[GK_FRAME_STATUS] = GK_FRAME_PERIOD_MAX_US;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rx, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_rx_tick(NULL, 0u, &late));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_rx_tick(&rx, 0u, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_tick(&rx, 0u, &late));
+    TEST_ASSERT_EQUAL_HEX32(0u, late);
+    rx.magic = 0u;
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_rx_tick(&rx, 0u, &late));
 }
 
 static void test_config_defaults(void)
@@ -619,7 +789,7 @@ static void test_rx_init_all_or_nothing(void)
     TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, gk_frame_unpack(&rx, &good, &d));
     TEST_ASSERT_EQUAL_INT(GK_OK, rx_init(&rx, 3u));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(&rx, &good, &d));
-    TEST_ASSERT_EQUAL_INT(GK_SEQ_FIRST, rx.seq);
+    TEST_ASSERT_EQUAL_INT(GK_E2E_INITIAL, rx.e2e);
     /* corrupted max_delta: processing refuses rather than misjudging counters */
     rx.max_delta = 0u;
     TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_frame_unpack(&rx, &good, &d));
@@ -646,7 +816,7 @@ static void test_output_alias_refused(void)
     gk_can_frame good = make_frame(GK_FRAME_TFG_RATE, 1.0, 2.0);
     gk_can_frame gs;
     gk_frame_tx tx;
-    unsigned char before[64];
+    unsigned char before[256];
     TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&ut.tx));
     memcpy(before, &ut, sizeof ut);
     TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_frame_pack(&ut.tx, GK_FRAME_TFG_RATE, 1, 2, 0u, &ut.f));
@@ -729,7 +899,7 @@ static void test_check_order_as_documented(void)
     f.dlc = 5u; /* a repeated frame with a bad DLC is a DLC error, not a counter error */
     TEST_ASSERT_EQUAL_INT(GK_E_DLC, gk_frame_unpack(&rx, &f, &d));
     TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, gk_frame_unpack(&rx, &df, &d));
-    TEST_ASSERT_EQUAL_INT(GK_SEQ_REPEATED, rx.seq);
+    TEST_ASSERT_EQUAL_INT(GK_E2E_REPEATED, rx.e2e);
 }
 
 static void test_cond_mapping(void)
@@ -763,7 +933,8 @@ int main(void)
     UNITY_BEGIN();
     RUN_TEST(test_crc_published_check_value);
     RUN_TEST(test_crc_autosar_vectors);
-    RUN_TEST(test_frame_crc_covers_id_and_payload);
+    RUN_TEST(test_crc_table_exhaustive);
+    RUN_TEST(test_frame_crc_covers_payload_and_data_id);
     RUN_TEST(test_ids_and_types);
     RUN_TEST(test_layout_known_bits);
     RUN_TEST(test_status_layout_and_roundtrip);
@@ -777,6 +948,9 @@ int main(void)
     RUN_TEST(test_counter_independent_per_id_and_reset);
     RUN_TEST(test_all_1_and_2_bit_flips_detected);
     RUN_TEST(test_3_bit_flips);
+    RUN_TEST(test_fm_freq_integer_path_100khz);
+    RUN_TEST(test_deadline_sees_16_lost_frames);
+    RUN_TEST(test_deadline_config_checks);
     RUN_TEST(test_config_defaults);
     RUN_TEST(test_tx_init_all_or_nothing);
     RUN_TEST(test_rx_init_all_or_nothing);

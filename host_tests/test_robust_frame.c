@@ -31,9 +31,9 @@ static void test_crc_and_lookup_null_and_range(void)
 {
     gk_frame_type t = GK_FRAME_CVG_AMP;
     gk_real mn = 0, mx = 0, sc = 0;
-    TEST_ASSERT_EQUAL_HEX8(0x00, gk_crc8_j1850(NULL, 9));
-    TEST_ASSERT_EQUAL_HEX8(0x4B, gk_crc8_j1850((const uint8_t *)"123456789", 9));
-    TEST_ASSERT_EQUAL_HEX8(0x00, gk_frame_crc(0x110u, NULL));
+    TEST_ASSERT_EQUAL_HEX8(0x00, gk_crc8_h2f(NULL, 9));
+    TEST_ASSERT_EQUAL_HEX8(0xDF, gk_crc8_h2f((const uint8_t *)"123456789", 9));
+    TEST_ASSERT_EQUAL_HEX8(0x00, gk_frame_crc(NULL, 0x20u));
     TEST_ASSERT_EQUAL_UINT(0u, gk_frame_id((gk_frame_type)-1));
     TEST_ASSERT_EQUAL_UINT(0u, gk_frame_id(GK_FRAME_TYPE_COUNT));
     expect_status(gk_frame_type_of(0x110u, NULL), GK_E_NULL, "gk_frame_type_of", "NULL");
@@ -258,7 +258,7 @@ static void test_unpack_bad_frames(void)
         gk_frame_type t;
         f = good;
         f.id = (uint32_t)k;
-        f.data[0] = gk_frame_crc(f.id, f.data);
+        f.data[0] = gk_frame_crc(f.data, gk_frame_default_data_id(GK_FRAME_TFG_RATE, f.data[1] & 15u));
         if (gk_frame_type_of(f.id, &t) == GK_OK) continue;
         expect_status(gk_frame_unpack(&rx.v, &f, &d.v), GK_E_ID, "gk_frame_unpack", "unknown id");
         expect_status(gk_frame_unpack_status(&rx.v, &f, &st.v), GK_E_ID, "gk_frame_unpack_status", "unknown id");
@@ -275,7 +275,7 @@ static void test_unpack_bad_frames(void)
     TEST_ASSERT_EQUAL_DOUBLE(12.5, (double)d.v.a);
     memset(&d.v, 0, sizeof d.v);
     expect_status(gk_frame_unpack(&rx.v, &good, &d.v), GK_E_COUNTER, "gk_frame_unpack", "repeat");
-    TEST_ASSERT_EQUAL_INT(GK_SEQ_REPEATED, rx.v.seq);
+    TEST_ASSERT_EQUAL_INT(GK_E2E_REPEATED, rx.v.e2e);
     TEST_ASSERT_EQUAL_DOUBLE(12.5, (double)d.v.a);
     expect_status(gk_frame_rx_check(NULL, GK_FRAME_TFG_RATE, 1), GK_E_NULL, "gk_frame_rx_check", "NULL");
     expect_status(gk_frame_rx_check(&rx.v, GK_FRAME_TYPE_COUNT, 1), GK_E_RANGE, "gk_frame_rx_check", "type 6");

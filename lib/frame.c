@@ -1,6 +1,7 @@
 /*
- * frame.c - classic-CAN sensor frame codec with alive counter and CRC-8/SAE-J1850.
- * Layout, scaling and check order are documented in include/gyrokit/frame.h and
+ * frame.c - classic-CAN sensor frame codec: AUTOSAR E2E profile 2 header (CRC-8H2F over the
+ * data and a data ID chosen by the counter), signals, receiver checks with deadline
+ * monitoring. Layout, scaling and check order are documented in include/gyrokit/frame.h and
  * tools/docs/can.md; the DBC tools/gyrosim/can/gyrokit.dbc describes the same bits.
  */
 #include <stddef.h>
@@ -11,13 +12,11 @@
 #define GK_MAGIC_FRAME_TX 0x47465458u /* "GFTX" */
 #define GK_MAGIC_FRAME_RX 0x47465258u /* "GFRX" */
 
-#define GK_I24_MIN (-8388608L)
-#define GK_I24_MAX 8388607L
-#define GK_U24_MAX 16777215L
-
 typedef struct sig_def {
-    uint8_t is_signed;
-    gk_real scale; /* physical units per LSB */
+    uint8_t pos;       /* first bit in the frame (16..63) */
+    uint8_t width;     /* bits, 1..31 */
+    uint8_t is_signed; /* two's complement */
+    gk_real scale;     /* physical units per LSB */
 } sig_def;
 
 typedef struct frame_def {
@@ -27,54 +26,108 @@ typedef struct frame_def {
 
 /* Scales must equal the DBC factors exactly (same decimal literal). */
 static const frame_def k_frames[GK_FRAME_TYPE_COUNT] = {
-    {GK_FRAME_ID_TFG_RATE, {{1u, GK_R(0.0001)}, {1u, GK_R(0.0001)}}},
-    {GK_FRAME_ID_FM_FREQ, {{0u, GK_R(0.001)}, {0u, GK_R(0.001)}}},
-    {GK_FRAME_ID_FM_RATE, {{1u, GK_R(0.001)}, {1u, GK_R(0.00001)}}},
-    {GK_FRAME_ID_CVG_WAVE, {{1u, GK_R(0.0001)}, {1u, GK_R(0.0001)}}},
-    {GK_FRAME_ID_CVG_AMP, {{1u, GK_R(0.000001)}, {1u, GK_R(0.000001)}}},
-    {GK_FRAME_ID_STATUS, {{0u, GK_R(1.0)}, {0u, GK_R(1.0)}}},
+    {GK_FRAME_ID_TFG_RATE, {{16u, 24u, 1u, GK_R(0.0001)}, {40u, 24u, 1u, GK_R(0.0001)}}},
+    {GK_FRAME_ID_FM_FREQ, {{16u, 27u, 0u, GK_R(0.001)}, {43u, 21u, 1u, GK_R(0.00001)}}},
+    {GK_FRAME_ID_FM_RATE, {{16u, 24u, 1u, GK_R(0.001)}, {40u, 21u, 1u, GK_R(0.00001)}}},
+    {GK_FRAME_ID_CVG_WAVE, {{16u, 24u, 1u, GK_R(0.0001)}, {40u, 24u, 1u, GK_R(0.0001)}}},
+    {GK_FRAME_ID_CVG_AMP, {{16u, 24u, 1u, GK_R(0.000001)}, {40u, 24u, 1u, GK_R(0.000001)}}},
+    {GK_FRAME_ID_STATUS, {{16u, 8u, 0u, GK_R(1.0)}, {24u, 8u, 0u, GK_R(1.0)}}},
 };
 
-static uint8_t crc8_update(uint8_t crc, uint8_t byte)
+/* CRC-8H2F (poly 0x2F, MSB first): table[i] = the CRC register after shifting the byte i
+ * through it from a zero register. Generated from the bitwise definition; host_tests/
+ * test_frame.c checks every entry against a bitwise form for every register state. */
+static const uint8_t k_crc8h2f[256] = {
+    0x00u, 0x2Fu, 0x5Eu, 0x71u, 0xBCu, 0x93u, 0xE2u, 0xCDu, 0x57u, 0x78u, 0x09u, 0x26u,
+    0xEBu, 0xC4u, 0xB5u, 0x9Au, 0xAEu, 0x81u, 0xF0u, 0xDFu, 0x12u, 0x3Du, 0x4Cu, 0x63u,
+    0xF9u, 0xD6u, 0xA7u, 0x88u, 0x45u, 0x6Au, 0x1Bu, 0x34u, 0x73u, 0x5Cu, 0x2Du, 0x02u,
+    0xCFu, 0xE0u, 0x91u, 0xBEu, 0x24u, 0x0Bu, 0x7Au, 0x55u, 0x98u, 0xB7u, 0xC6u, 0xE9u,
+    0xDDu, 0xF2u, 0x83u, 0xACu, 0x61u, 0x4Eu, 0x3Fu, 0x10u, 0x8Au, 0xA5u, 0xD4u, 0xFBu,
+    0x36u, 0x19u, 0x68u, 0x47u, 0xE6u, 0xC9u, 0xB8u, 0x97u, 0x5Au, 0x75u, 0x04u, 0x2Bu,
+    0xB1u, 0x9Eu, 0xEFu, 0xC0u, 0x0Du, 0x22u, 0x53u, 0x7Cu, 0x48u, 0x67u, 0x16u, 0x39u,
+    0xF4u, 0xDBu, 0xAAu, 0x85u, 0x1Fu, 0x30u, 0x41u, 0x6Eu, 0xA3u, 0x8Cu, 0xFDu, 0xD2u,
+    0x95u, 0xBAu, 0xCBu, 0xE4u, 0x29u, 0x06u, 0x77u, 0x58u, 0xC2u, 0xEDu, 0x9Cu, 0xB3u,
+    0x7Eu, 0x51u, 0x20u, 0x0Fu, 0x3Bu, 0x14u, 0x65u, 0x4Au, 0x87u, 0xA8u, 0xD9u, 0xF6u,
+    0x6Cu, 0x43u, 0x32u, 0x1Du, 0xD0u, 0xFFu, 0x8Eu, 0xA1u, 0xE3u, 0xCCu, 0xBDu, 0x92u,
+    0x5Fu, 0x70u, 0x01u, 0x2Eu, 0xB4u, 0x9Bu, 0xEAu, 0xC5u, 0x08u, 0x27u, 0x56u, 0x79u,
+    0x4Du, 0x62u, 0x13u, 0x3Cu, 0xF1u, 0xDEu, 0xAFu, 0x80u, 0x1Au, 0x35u, 0x44u, 0x6Bu,
+    0xA6u, 0x89u, 0xF8u, 0xD7u, 0x90u, 0xBFu, 0xCEu, 0xE1u, 0x2Cu, 0x03u, 0x72u, 0x5Du,
+    0xC7u, 0xE8u, 0x99u, 0xB6u, 0x7Bu, 0x54u, 0x25u, 0x0Au, 0x3Eu, 0x11u, 0x60u, 0x4Fu,
+    0x82u, 0xADu, 0xDCu, 0xF3u, 0x69u, 0x46u, 0x37u, 0x18u, 0xD5u, 0xFAu, 0x8Bu, 0xA4u,
+    0x05u, 0x2Au, 0x5Bu, 0x74u, 0xB9u, 0x96u, 0xE7u, 0xC8u, 0x52u, 0x7Du, 0x0Cu, 0x23u,
+    0xEEu, 0xC1u, 0xB0u, 0x9Fu, 0xABu, 0x84u, 0xF5u, 0xDAu, 0x17u, 0x38u, 0x49u, 0x66u,
+    0xFCu, 0xD3u, 0xA2u, 0x8Du, 0x40u, 0x6Fu, 0x1Eu, 0x31u, 0x76u, 0x59u, 0x28u, 0x07u,
+    0xCAu, 0xE5u, 0x94u, 0xBBu, 0x21u, 0x0Eu, 0x7Fu, 0x50u, 0x9Du, 0xB2u, 0xC3u, 0xECu,
+    0xD8u, 0xF7u, 0x86u, 0xA9u, 0x64u, 0x4Bu, 0x3Au, 0x15u, 0x8Fu, 0xA0u, 0xD1u, 0xFEu,
+    0x33u, 0x1Cu, 0x6Du, 0x42u
+};
+
+/* Counter part of the default data IDs: linear in the counter bits (c -> XOR of 0x06, 0x03,
+ * 0x0A, 0x11 for bits 0..3), each an even-weight pattern. A corrupted counter then changes
+ * the implied data ID by an even-weight pattern; with the (x+1) factor of 0x2F every odd-weight
+ * error on the wire stays detected, and these four were chosen (exhaustive search) so that no
+ * 2-bit error escapes either: Hamming distance 4 over the 64 bits on the wire, checked
+ * exhaustively in host_tests/test_frame.c. */
+static const uint8_t k_ctr_id[16] = {0x00u, 0x06u, 0x03u, 0x05u, 0x0Au, 0x0Cu, 0x09u, 0x0Fu,
+                                     0x11u, 0x17u, 0x12u, 0x14u, 0x1Bu, 0x1Du, 0x18u, 0x1Eu};
+
+static uint8_t crc_run(uint8_t crc, const uint8_t *p, uint32_t n)
 {
-    int i;
-    crc = (uint8_t)(crc ^ byte);
-    for (i = 0; i < 8; ++i) {
-        if ((crc & 0x80u) != 0u) {
-            crc = (uint8_t)((uint8_t)(crc << 1) ^ 0x1Du);
-        } else {
-            crc = (uint8_t)(crc << 1);
-        }
+    uint32_t i;
+    for (i = 0; i < n; ++i) {
+        crc = k_crc8h2f[(uint8_t)(crc ^ p[i])];
     }
     return crc;
 }
 
-uint8_t gk_crc8_j1850(const uint8_t *data, uint32_t n)
+uint8_t gk_crc8_h2f(const uint8_t *data, uint32_t n)
 {
-    uint8_t crc = 0xFFu;
-    uint32_t i;
     if (data == NULL) {
         return 0u;
     }
-    for (i = 0; i < n; ++i) {
-        crc = crc8_update(crc, data[i]);
+    return (uint8_t)(crc_run(0xFFu, data, n) ^ 0xFFu);
+}
+
+uint8_t gk_frame_crc(const uint8_t *data, uint8_t data_id)
+{
+    uint8_t crc;
+    if (data == NULL) {
+        return 0u;
     }
+    crc = crc_run(0xFFu, &data[1], 7u);
+    crc = k_crc8h2f[(uint8_t)(crc ^ data_id)];
     return (uint8_t)(crc ^ 0xFFu);
 }
 
-uint8_t gk_frame_crc(uint32_t id, const uint8_t *data)
+uint8_t gk_frame_default_data_id(gk_frame_type type, uint8_t counter)
 {
-    uint8_t crc = 0xFFu;
-    int i;
-    if (data == NULL) {
+    if ((unsigned)type >= (unsigned)GK_FRAME_TYPE_COUNT || counter > 15u) {
         return 0u;
     }
-    crc = crc8_update(crc, (uint8_t)(id & 0xFFu));
-    crc = crc8_update(crc, (uint8_t)((id >> 8) & 0xFFu));
-    for (i = 1; i < 8; ++i) {
-        crc = crc8_update(crc, data[i]);
+    return (uint8_t)((0x20u * ((unsigned)type + 1u)) ^ k_ctr_id[counter]);
+}
+
+static void default_ids(uint8_t ids[GK_FRAME_TYPE_COUNT][GK_FRAME_DATA_IDS])
+{
+    unsigned t;
+    unsigned c;
+    for (t = 0; t < (unsigned)GK_FRAME_TYPE_COUNT; ++t) {
+        for (c = 0; c < GK_FRAME_DATA_IDS; ++c) {
+            ids[t][c] = gk_frame_default_data_id((gk_frame_type)t, (uint8_t)c);
+        }
     }
-    return (uint8_t)(crc ^ 0xFFu);
+}
+
+static void copy_ids(uint8_t dst[GK_FRAME_TYPE_COUNT][GK_FRAME_DATA_IDS],
+                     const uint8_t src[GK_FRAME_TYPE_COUNT][GK_FRAME_DATA_IDS])
+{
+    unsigned t;
+    unsigned c;
+    for (t = 0; t < (unsigned)GK_FRAME_TYPE_COUNT; ++t) {
+        for (c = 0; c < GK_FRAME_DATA_IDS; ++c) {
+            dst[t][c] = src[t][c];
+        }
+    }
 }
 
 uint32_t gk_frame_id(gk_frame_type type)
@@ -114,22 +167,22 @@ static int overlaps(const void *a, size_t n_a, const void *b, size_t n_b)
     return (pa < pb + n_b) && (pb < pa + n_a);
 }
 
-static void raw_limits(const sig_def *s, long *rmin, long *rmax)
+static void raw_limits(const sig_def *s, int32_t *rmin, int32_t *rmax)
 {
     if (s->is_signed != 0u) {
-        *rmin = GK_I24_MIN;
-        *rmax = GK_I24_MAX;
+        *rmin = -(int32_t)(1L << (s->width - 1u));
+        *rmax = (int32_t)((1L << (s->width - 1u)) - 1L);
     } else {
-        *rmin = 0L;
-        *rmax = GK_U24_MAX;
+        *rmin = 0;
+        *rmax = (int32_t)((1L << s->width) - 1L);
     }
 }
 
 gk_status gk_frame_signal_range(gk_frame_type type, gk_frame_signal sig, gk_real *min,
                                 gk_real *max, gk_real *scale)
 {
-    long rmin;
-    long rmax;
+    int32_t rmin;
+    int32_t rmax;
     const sig_def *s;
     if (min == NULL || max == NULL || scale == NULL) {
         return GK_E_NULL;
@@ -160,7 +213,7 @@ static int tx_ok(const gk_frame_tx *tx)
 static int rx_ok(const gk_frame_rx *rx)
 {
     return rx->magic == GK_MAGIC_FRAME_RX && profile_ok(rx->profile) && rx->max_delta >= 2u &&
-           rx->max_delta <= 15u;
+           rx->max_delta <= 15u && rx->late_pct >= 1u && rx->late_pct <= 100u;
 }
 
 gk_status gk_frame_tx_config_default(gk_frame_tx_config *cfg)
@@ -170,6 +223,7 @@ gk_status gk_frame_tx_config_default(gk_frame_tx_config *cfg)
     }
     cfg->profile = GK_FRAME_PROFILE_NATIVE;
     cfg->counter_start = 0u;
+    default_ids(cfg->data_id_list);
     return GK_OK;
 }
 
@@ -183,7 +237,6 @@ static void tx_restart(gk_frame_tx *tx)
 
 gk_status gk_frame_tx_init(gk_frame_tx *tx, const gk_frame_tx_config *cfg)
 {
-    uint8_t start;
     if (tx == NULL || cfg == NULL) {
         return GK_E_NULL;
     }
@@ -193,10 +246,10 @@ gk_status gk_frame_tx_init(gk_frame_tx *tx, const gk_frame_tx_config *cfg)
     if (!profile_ok((unsigned)cfg->profile) || cfg->counter_start > 15u) {
         return GK_E_CONFIG;
     }
-    start = cfg->counter_start;
     tx->magic = GK_MAGIC_FRAME_TX;
     tx->profile = (uint8_t)GK_FRAME_PROFILE_NATIVE;
-    tx->counter_start = start;
+    tx->counter_start = cfg->counter_start;
+    copy_ids(tx->data_id_list, cfg->data_id_list);
     tx_restart(tx);
     return GK_OK;
 }
@@ -215,11 +268,17 @@ gk_status gk_frame_tx_reset(gk_frame_tx *tx)
 
 gk_status gk_frame_rx_config_default(gk_frame_rx_config *cfg)
 {
+    int i;
     if (cfg == NULL) {
         return GK_E_NULL;
     }
     cfg->profile = GK_FRAME_PROFILE_NATIVE;
     cfg->max_delta = 7u;
+    cfg->late_pct = 50u;
+    for (i = 0; i < (int)GK_FRAME_TYPE_COUNT; ++i) {
+        cfg->period_us[i] = 0u;
+    }
+    default_ids(cfg->data_id_list);
     return GK_OK;
 }
 
@@ -229,27 +288,42 @@ static void rx_restart(gk_frame_rx *rx)
     for (i = 0; i < (int)GK_FRAME_TYPE_COUNT; ++i) {
         rx->seen[i] = 0u;
         rx->last[i] = 0u;
+        rx->last_us[i] = 0u;
+        rx->missed[i] = 0u;
+        rx->status[i] = (uint8_t)GK_E2E_INITIAL;
     }
-    rx->seq = GK_SEQ_FIRST;
+    rx->clock_set = 0u;
+    rx->now_us = 0u;
+    rx->e2e = GK_E2E_INITIAL;
     rx->lost = 0u;
 }
 
 gk_status gk_frame_rx_init(gk_frame_rx *rx, const gk_frame_rx_config *cfg)
 {
-    uint8_t max_delta;
+    int i;
     if (rx == NULL || cfg == NULL) {
         return GK_E_NULL;
     }
     if (overlaps(cfg, sizeof *cfg, rx, sizeof *rx)) {
         return GK_E_ALIAS;
     }
-    if (!profile_ok((unsigned)cfg->profile) || cfg->max_delta < 2u || cfg->max_delta > 15u) {
+    if (!profile_ok((unsigned)cfg->profile) || cfg->max_delta < 2u || cfg->max_delta > 15u ||
+        cfg->late_pct < 1u || cfg->late_pct > 100u) {
         return GK_E_CONFIG;
     }
-    max_delta = cfg->max_delta;
+    for (i = 0; i < (int)GK_FRAME_TYPE_COUNT; ++i) {
+        if (cfg->period_us[i] > GK_FRAME_PERIOD_MAX_US) {
+            return GK_E_CONFIG;
+        }
+    }
     rx->magic = GK_MAGIC_FRAME_RX;
     rx->profile = (uint8_t)GK_FRAME_PROFILE_NATIVE;
-    rx->max_delta = max_delta;
+    rx->max_delta = cfg->max_delta;
+    rx->late_pct = cfg->late_pct;
+    for (i = 0; i < (int)GK_FRAME_TYPE_COUNT; ++i) {
+        rx->period_us[i] = cfg->period_us[i];
+    }
+    copy_ids(rx->data_id_list, cfg->data_id_list);
     rx_restart(rx);
     return GK_OK;
 }
@@ -266,120 +340,223 @@ gk_status gk_frame_rx_reset(gk_frame_rx *rx)
     return GK_OK;
 }
 
+/* Deadline of a type, us (period <= GK_FRAME_PERIOD_MAX_US, so no overflow); 0 = none.
+ * The period is re-checked here: a corrupted field must not overflow the arithmetic. */
+static uint32_t deadline_us(const gk_frame_rx *rx, unsigned t)
+{
+    uint32_t p = rx->period_us[t];
+    if (p == 0u || p > GK_FRAME_PERIOD_MAX_US) {
+        return 0u;
+    }
+    return p + (uint32_t)(((uint64_t)p * rx->late_pct) / 100u);
+}
+
+/* Deadlines passed after a gap (the first one at the deadline, then one per period). */
+static uint32_t deadlines_passed(const gk_frame_rx *rx, unsigned t, uint32_t gap)
+{
+    uint32_t d = deadline_us(rx, t);
+    if (d == 0u || gap <= d) {
+        return 0u;
+    }
+    return 1u + (gap - d) / rx->period_us[t];
+}
+
+gk_status gk_frame_rx_tick(gk_frame_rx *rx, uint32_t now_us, uint32_t *late)
+{
+    unsigned t;
+    uint32_t mask = 0u;
+    if (rx == NULL || late == NULL) {
+        return GK_E_NULL;
+    }
+    if (!rx_ok(rx)) {
+        return GK_E_NOT_INIT;
+    }
+    rx->now_us = now_us;
+    rx->clock_set = 1u;
+    for (t = 0; t < (unsigned)GK_FRAME_TYPE_COUNT; ++t) {
+        uint32_t n;
+        if (rx->seen[t] == 0u) {
+            continue;
+        }
+        n = deadlines_passed(rx, t, (uint32_t)(now_us - rx->last_us[t]));
+        if (n > 0xFFFFu) {
+            n = 0xFFFFu;
+        }
+        if (n > rx->missed[t]) {
+            rx->missed[t] = (uint16_t)n;
+            rx->status[t] = (uint8_t)GK_E2E_NONEWDATA;
+            mask |= 1u << t;
+        }
+    }
+    *late = mask;
+    return mask != 0u ? GK_E_COUNTER : GK_OK;
+}
+
+/* Frames lost between two accepted frames when a deadline was missed: the count that the
+ * counter allows ((delta - 1) mod 16, plus whole turns of 16) closest to the count the
+ * elapsed time gives (round(gap / period) - 1). */
+static uint32_t lost_by_time(uint32_t gap, uint32_t period, uint8_t delta)
+{
+    uint32_t by_time = (gap + period / 2u) / period;
+    uint32_t base = (uint32_t)((delta + 15u) & 0x0Fu);
+    uint32_t turns;
+    by_time = by_time > 0u ? by_time - 1u : 0u;
+    if (by_time <= base) {
+        return base;
+    }
+    turns = (by_time - base + 8u) / 16u;
+    return base + 16u * turns;
+}
+
 gk_status gk_frame_rx_check(gk_frame_rx *rx, gk_frame_type type, uint8_t counter)
 {
     uint8_t delta;
+    unsigned t = (unsigned)type;
+    uint32_t gap = 0u;
+    uint32_t passed = 0u;
+    gk_frame_e2e v;
     if (rx == NULL) {
         return GK_E_NULL;
     }
     if (!rx_ok(rx)) {
         return GK_E_NOT_INIT;
     }
-    if ((unsigned)type >= (unsigned)GK_FRAME_TYPE_COUNT || counter > 15u) {
+    if (t >= (unsigned)GK_FRAME_TYPE_COUNT || counter > 15u) {
         return GK_E_RANGE;
     }
     rx->lost = 0u;
-    if (rx->seen[type] == 0u) {
-        rx->seen[type] = 1u;
-        rx->last[type] = counter;
-        rx->seq = GK_SEQ_FIRST;
+    if (rx->seen[t] == 0u) {
+        rx->seen[t] = 1u;
+        rx->last[t] = counter;
+        rx->last_us[t] = rx->now_us;
+        rx->missed[t] = 0u;
+        rx->status[t] = (uint8_t)GK_E2E_INITIAL;
+        rx->e2e = GK_E2E_INITIAL;
         return GK_OK;
     }
-    delta = (uint8_t)((unsigned)(counter - rx->last[type]) & 0x0Fu);
-    if (delta == 1u) {
-        rx->last[type] = counter;
-        rx->seq = GK_SEQ_OK;
-        return GK_OK;
+    delta = (uint8_t)((unsigned)(counter - rx->last[t]) & 0x0Fu);
+    if (rx->clock_set != 0u) {
+        gap = (uint32_t)(rx->now_us - rx->last_us[t]);
+        passed = deadlines_passed(rx, t, gap);
     }
-    if (delta == 0u) {
-        rx->seq = GK_SEQ_REPEATED;
-        return GK_E_COUNTER;
+    if (passed > 0u) {
+        /* a deadline was missed: frames were lost whatever the counter says */
+        rx->lost = lost_by_time(gap, rx->period_us[t], delta);
+        v = rx->lost > 0u ? GK_E2E_OKSOMELOST : GK_E2E_OK;
+    } else if (delta == 1u) {
+        v = GK_E2E_OK;
+    } else if (delta == 0u) {
+        v = GK_E2E_REPEATED;
+    } else if (delta <= rx->max_delta) {
+        rx->lost = (uint32_t)delta - 1u;
+        v = GK_E2E_OKSOMELOST;
+    } else {
+        v = GK_E2E_WRONGSEQUENCE;
     }
-    if (delta <= rx->max_delta) {
-        rx->last[type] = counter;
-        rx->lost = (uint8_t)(delta - 1u);
-        rx->seq = GK_SEQ_LOST;
-        return GK_E_COUNTER;
+    rx->e2e = v;
+    rx->status[t] = (uint8_t)v;
+    if (v == GK_E2E_OK || v == GK_E2E_OKSOMELOST) {
+        rx->last[t] = counter;
+        rx->last_us[t] = rx->now_us;
+        rx->missed[t] = 0u;
+        return v == GK_E2E_OK ? GK_OK : GK_E_COUNTER;
     }
-    rx->seq = GK_SEQ_REORDERED;
     return GK_E_COUNTER;
 }
 
-/* value -> raw24 (two's complement in the low 24 bits); *sat set when clamped. */
-static uint32_t encode24(gk_real v, const sig_def *s, int *sat)
+/* value -> raw (two's complement in the low width bits); *sat set when clamped. */
+static uint32_t encode(gk_real v, const sig_def *s, int *sat)
 {
-    long rmin;
-    long rmax;
-    long r;
+    int32_t rmin;
+    int32_t rmax;
+    int32_t r;
     gk_real q = v / s->scale;
     raw_limits(s, &rmin, &rmax);
     *sat = 0;
-    if (q > (gk_real)(rmax + 1L)) {
+    if (q > (gk_real)rmax + GK_R(1.0)) {
         r = rmax;
         *sat = 1;
-    } else if (q < (gk_real)(rmin - 1L)) {
+    } else if (q < (gk_real)rmin - GK_R(1.0)) {
         r = rmin;
         *sat = 1;
     } else {
         /* rint rounds half to even in the default mode, as Python's round() */
-        r = (long)GK_RINT(q);
-        if (r > rmax) {
+        gk_real rq = GK_RINT(q);
+        if (rq > (gk_real)rmax) {
             r = rmax;
             *sat = 1;
-        } else if (r < rmin) {
+        } else if (rq < (gk_real)rmin) {
             r = rmin;
             *sat = 1;
+        } else {
+            r = (int32_t)rq;
         }
     }
-    return (uint32_t)r & 0x00FFFFFFu;
+    return (uint32_t)r & (uint32_t)((1UL << s->width) - 1UL);
 }
 
-static gk_real decode24(uint32_t u, const sig_def *s)
+static int32_t raw_of(uint32_t u, const sig_def *s)
 {
-    long r = (long)(u & 0x00FFFFFFu);
-    if (s->is_signed != 0u && (u & 0x00800000u) != 0u) {
-        r -= 16777216L;
+    uint32_t m = (uint32_t)((1UL << s->width) - 1UL);
+    int32_t r = (int32_t)(u & m);
+    if (s->is_signed != 0u && (u & (1UL << (s->width - 1u))) != 0u) {
+        r -= (int32_t)(1UL << (s->width - 1u));
+        r -= (int32_t)(1UL << (s->width - 1u));
     }
+    return r;
+}
+
+static gk_real decode(int32_t r, const sig_def *s)
+{
     /* same operation order as cantools: raw * scale + offset (offset 0) */
     return (gk_real)r * s->scale + GK_R(0.0);
 }
 
-static void put24(uint8_t *p, uint32_t u)
+/* Payload bits 16..63 as a 48-bit integer (bit 0 = frame bit 16). */
+static void put_payload(uint8_t *d, uint64_t p)
 {
-    p[0] = (uint8_t)(u & 0xFFu);
-    p[1] = (uint8_t)((u >> 8) & 0xFFu);
-    p[2] = (uint8_t)((u >> 16) & 0xFFu);
+    int i;
+    for (i = 2; i < 8; ++i) {
+        d[i] = (uint8_t)(p & 0xFFu);
+        p >>= 8;
+    }
 }
 
-static uint32_t get24(const uint8_t *p)
+static uint64_t get_payload(const uint8_t *d)
 {
-    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16);
+    uint64_t p = 0u;
+    int i;
+    for (i = 7; i >= 2; --i) {
+        p = (p << 8) | d[i];
+    }
+    return p;
+}
+
+static uint64_t place(uint32_t raw, const sig_def *s)
+{
+    return (uint64_t)raw << (s->pos - 16u);
+}
+
+static uint32_t field(uint64_t p, const sig_def *s)
+{
+    return (uint32_t)(p >> (s->pos - 16u)) & (uint32_t)((1UL << s->width) - 1UL);
 }
 
 static void seal(gk_frame_tx *tx, gk_frame_type type, uint8_t nibble_hi, gk_can_frame *out,
-                 const uint8_t *payload)
+                 uint64_t payload)
 {
-    int i;
     uint8_t ctr = (uint8_t)(tx->counter[type] & 0x0Fu);
     out->id = k_frames[type].id;
     out->extended = 0u;
     out->dlc = (uint8_t)GK_FRAME_DLC;
     out->data[1] = (uint8_t)(ctr | (uint8_t)((nibble_hi & 0x0Fu) << 4));
-    for (i = 2; i < 8; ++i) {
-        out->data[i] = payload[i];
-    }
-    out->data[0] = gk_frame_crc(out->id, out->data);
+    put_payload(out->data, payload);
+    out->data[0] = gk_frame_crc(out->data, tx->data_id_list[type][ctr]);
     tx->counter[type] = (uint8_t)((ctr + 1u) & 0x0Fu);
 }
 
-gk_status gk_frame_pack(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real b,
-                        uint8_t flags, gk_can_frame *out)
+static gk_status pack_checks(const gk_frame_tx *tx, const gk_can_frame *out, uint8_t flags)
 {
-    uint8_t buf[8] = {0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u};
-    int sat_a;
-    int sat_b;
-    uint32_t ua;
-    uint32_t ub;
     if (tx == NULL || out == NULL) {
         return GK_E_NULL;
     }
@@ -389,30 +566,77 @@ gk_status gk_frame_pack(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real 
     if (overlaps(out, sizeof *out, tx, sizeof *tx)) {
         return GK_E_ALIAS;
     }
-    if (!is_data_type(type) ||
-        (flags & (uint8_t)~(unsigned)(GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)) != 0u) {
+    if ((flags & (uint8_t)~(unsigned)(GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)) != 0u) {
+        return GK_E_RANGE;
+    }
+    return GK_OK;
+}
+
+gk_status gk_frame_pack(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real b,
+                        uint8_t flags, gk_can_frame *out)
+{
+    int sat_a;
+    int sat_b;
+    uint32_t ua;
+    uint32_t ub;
+    const frame_def *fd;
+    gk_status s = pack_checks(tx, out, flags);
+    if (s != GK_OK) {
+        return s;
+    }
+    if (!is_data_type(type)) {
         return GK_E_RANGE;
     }
     if (!gk_finite(a) || !gk_finite(b)) {
         return GK_E_INVALID;
     }
-    ua = encode24(a, &k_frames[type].sig[0], &sat_a);
-    ub = encode24(b, &k_frames[type].sig[1], &sat_b);
+    fd = &k_frames[type];
+    ua = encode(a, &fd->sig[0], &sat_a);
+    ub = encode(b, &fd->sig[1], &sat_b);
     if (sat_a != 0) {
         flags = (uint8_t)(flags | GK_FRAME_FLAG_SAT_A);
     }
     if (sat_b != 0) {
         flags = (uint8_t)(flags | GK_FRAME_FLAG_SAT_B);
     }
-    put24(&buf[2], ua);
-    put24(&buf[5], ub);
-    seal(tx, type, flags, out, buf);
+    seal(tx, type, flags, out, place(ua, &fd->sig[0]) | place(ub, &fd->sig[1]));
     return (sat_a != 0 || sat_b != 0) ? GK_W_SATURATED : GK_OK;
+}
+
+gk_status gk_frame_pack_fm_freq(gk_frame_tx *tx, uint32_t f1_mhz, int32_t split_1e5hz,
+                                uint8_t flags, gk_can_frame *out)
+{
+    const frame_def *fd = &k_frames[GK_FRAME_FM_FREQ];
+    int32_t rmin;
+    int32_t rmax;
+    int32_t sp = split_1e5hz;
+    uint32_t f1 = f1_mhz;
+    gk_status s = pack_checks(tx, out, flags);
+    if (s != GK_OK) {
+        return s;
+    }
+    raw_limits(&fd->sig[0], &rmin, &rmax);
+    if (f1 > (uint32_t)rmax) {
+        f1 = (uint32_t)rmax;
+        flags = (uint8_t)(flags | GK_FRAME_FLAG_SAT_A);
+    }
+    raw_limits(&fd->sig[1], &rmin, &rmax);
+    if (sp > rmax) {
+        sp = rmax;
+        flags = (uint8_t)(flags | GK_FRAME_FLAG_SAT_B);
+    } else if (sp < rmin) {
+        sp = rmin;
+        flags = (uint8_t)(flags | GK_FRAME_FLAG_SAT_B);
+    }
+    seal(tx, GK_FRAME_FM_FREQ, flags, out,
+         place(f1, &fd->sig[0]) |
+             place((uint32_t)sp & (uint32_t)((1UL << fd->sig[1].width) - 1UL), &fd->sig[1]));
+    return (flags & (GK_FRAME_FLAG_SAT_A | GK_FRAME_FLAG_SAT_B)) != 0u ? GK_W_SATURATED : GK_OK;
 }
 
 gk_status gk_frame_pack_status(gk_frame_tx *tx, const gk_frame_status *st, gk_can_frame *out)
 {
-    uint8_t buf[8] = {0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u};
+    uint64_t p;
     if (tx == NULL || st == NULL || out == NULL) {
         return GK_E_NULL;
     }
@@ -425,26 +649,24 @@ gk_status gk_frame_pack_status(gk_frame_tx *tx, const gk_frame_status *st, gk_ca
     if (st->source > 15u || (st->cond & (unsigned)GK_FRAME_COND_RESERVED) != 0u) {
         return GK_E_RANGE;
     }
-    buf[2] = (uint8_t)st->last_status;
-    buf[3] = st->cond;
-    buf[4] = (uint8_t)(st->err_count & 0xFFu);
-    buf[5] = (uint8_t)((st->err_count >> 8) & 0xFFu);
-    buf[6] = (uint8_t)(st->warn_count & 0xFFu);
-    buf[7] = (uint8_t)((st->warn_count >> 8) & 0xFFu);
-    seal(tx, GK_FRAME_STATUS, st->source, out, buf);
+    p = (uint64_t)(uint8_t)st->last_status | ((uint64_t)st->cond << 8) |
+        ((uint64_t)st->err_count << 16) | ((uint64_t)st->warn_count << 32);
+    seal(tx, GK_FRAME_STATUS, st->source, out, p);
     return GK_OK;
 }
 
 /* The receive path shared by both unpack functions, in the documented order: receiver state
  * (and output aliasing), ID and frame kind (data or status, as wanted), DLC, CRC, then the
- * alive counter. Returns an error before any output is due; otherwise GK_OK or the counter
- * verdict (GK_E_COUNTER), with *type and *ctr set and *deliver = 1: the payload is decoded in
- * both cases. */
+ * counter and time. Returns an error before any output is due; otherwise GK_OK or the
+ * counter verdict (GK_E_COUNTER), with *type and *ctr set and *deliver = 1: the payload is
+ * decoded in both cases. */
 static gk_status receive(gk_frame_rx *rx, const gk_can_frame *in, const void *out,
                          size_t out_size, int want_status, gk_frame_type *type, uint8_t *ctr,
                          int *deliver)
 {
     gk_status s;
+    uint8_t c;
+    uint8_t id_byte;
     *deliver = 0;
     if (rx != NULL && !rx_ok(rx)) {
         return GK_E_NOT_INIT;
@@ -466,12 +688,14 @@ static gk_status receive(gk_frame_rx *rx, const gk_can_frame *in, const void *ou
     if (in->dlc != GK_FRAME_DLC) {
         return GK_E_DLC;
     }
-    if (gk_frame_crc(in->id, in->data) != in->data[0]) {
-        return GK_E_CRC;
+    c = (uint8_t)(in->data[1] & 0x0Fu);
+    id_byte = (rx != NULL) ? rx->data_id_list[*type][c] : gk_frame_default_data_id(*type, c);
+    if (gk_frame_crc(in->data, id_byte) != in->data[0]) {
+        return GK_E_CRC; /* E2E WRONGCRC; rx unchanged */
     }
-    *ctr = (uint8_t)(in->data[1] & 0x0Fu);
+    *ctr = c;
     *deliver = 1;
-    return (rx != NULL) ? gk_frame_rx_check(rx, *type, *ctr) : GK_OK;
+    return (rx != NULL) ? gk_frame_rx_check(rx, *type, c) : GK_OK;
 }
 
 gk_status gk_frame_unpack(gk_frame_rx *rx, const gk_can_frame *in, gk_frame_data *out)
@@ -480,6 +704,8 @@ gk_status gk_frame_unpack(gk_frame_rx *rx, const gk_can_frame *in, gk_frame_data
     uint8_t ctr = 0u;
     int deliver;
     gk_status cs;
+    uint64_t p;
+    const frame_def *fd;
     if (in == NULL || out == NULL) {
         return GK_E_NULL;
     }
@@ -487,11 +713,16 @@ gk_status gk_frame_unpack(gk_frame_rx *rx, const gk_can_frame *in, gk_frame_data
     if (!deliver) {
         return cs;
     }
+    fd = &k_frames[type];
+    p = get_payload(in->data);
     out->type = type;
     out->counter = ctr;
     out->flags = (uint8_t)((in->data[1] >> 4) & 0x0Fu);
-    out->a = decode24(get24(&in->data[2]), &k_frames[type].sig[0]);
-    out->b = decode24(get24(&in->data[5]), &k_frames[type].sig[1]);
+    out->raw_a = raw_of(field(p, &fd->sig[0]), &fd->sig[0]);
+    out->raw_b = raw_of(field(p, &fd->sig[1]), &fd->sig[1]);
+    out->a = decode(out->raw_a, &fd->sig[0]);
+    out->b = decode(out->raw_b, &fd->sig[1]);
+    out->ext = (type == GK_FRAME_FM_RATE) ? (uint8_t)((in->data[7] >> 5) & 0x07u) : 0u;
     return cs;
 }
 

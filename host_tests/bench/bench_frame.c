@@ -43,7 +43,7 @@ int main(void)
     t0 = now();
     for (i = 0; i < N; ++i) {
         f.data[3] = (uint8_t)i;
-        sink += gk_frame_crc(0x110u, f.data);
+        sink += gk_frame_crc(f.data, 0x20u);
     }
     t_crc = (now() - t0) / N;
     printf("frame codec (%s build, host): pack %.1f ns, unpack+checks %.1f ns, frame CRC %.1f ns "

@@ -12,6 +12,7 @@
  *  op & 3 == 3: status frame pack/unpack round trip with arbitrary fields.
  * The receiver state is shared by all records (counter logic on arbitrary sequences). */
 #include <math.h>
+#include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -44,6 +45,45 @@ static gk_status rx_init(gk_frame_rx *rx, uint8_t max_delta)
     return gk_frame_rx_init(rx, &c);
 }
 
+/* CRC-8H2F bitwise (poly 0x2F, init/xorout 0xFF) over data[1..7] then the data ID, and the
+ * default data ID list of frame.h, written again here on purpose (not the codec's table). */
+static uint8_t ref_crc(const uint8_t *d, uint8_t data_id)
+{
+    uint8_t crc = 0xFFu, m[8];
+    int i, b;
+    for (i = 0; i < 7; i++) m[i] = d[i + 1];
+    m[7] = data_id;
+    for (i = 0; i < 8; i++) {
+        crc = (uint8_t)(crc ^ m[i]);
+        for (b = 0; b < 8; b++) crc = (crc & 0x80u) ? (uint8_t)((crc << 1) ^ 0x2Fu) : (uint8_t)(crc << 1);
+    }
+    return (uint8_t)(crc ^ 0xFFu);
+}
+
+static uint8_t ref_data_id(uint32_t id, uint8_t c)
+{
+    static const uint32_t ids[6] = {0x110u, 0x120u, 0x121u, 0x130u, 0x131u, 0x1F0u};
+    static const uint8_t part[4] = {0x06u, 0x03u, 0x0Au, 0x11u};
+    unsigned t, k, v = 0u;
+    for (t = 0; t < 6u && ids[t] != id; t++) {
+    }
+    for (k = 0; k < 4u; k++)
+        if ((c >> k) & 1u) v ^= part[k];
+    return (uint8_t)((0x20u * (t + 1u)) ^ v);
+}
+
+/* Decoded-value tolerance: FZ_LSB_TOL steps, plus in the float build the float rounding of a
+ * value of that size (FM frequencies above 2^24 LSB: frame.h, use gk_frame_pack_fm_freq). */
+static double tol(double sc, double v)
+{
+#if GK_REAL_IS_FLOAT
+    return FZ_LSB_TOL * sc + 3.0 * fabs(v) * 1.1920929e-7;
+#else
+    (void)v;
+    return FZ_LSB_TOL * sc;
+#endif
+}
+
 /* The frame checks of the documented order, without the counter (which needs history):
  * GK_E_ID (extended, unknown, or the other kind), GK_E_DLC, GK_E_CRC, else GK_OK. The ID
  * table is written here again on purpose (frame.h's table, not the codec's). */
@@ -54,25 +94,11 @@ static gk_status predicted(const gk_can_frame *f, int want_status)
     int is_status = f->id == 0x1F0u;
     if (f->extended != 0u || !known || is_status != want_status) return GK_E_ID;
     if (f->dlc != 8u) return GK_E_DLC;
-    if (gk_crc8_j1850((const uint8_t[]){(uint8_t)(f->id & 0xFFu), (uint8_t)(f->id >> 8),
-                                        f->data[1], f->data[2], f->data[3], f->data[4],
-                                        f->data[5], f->data[6], f->data[7]},
-                      9u) != f->data[0])
+    if (ref_crc(f->data, ref_data_id(f->id, (uint8_t)(f->data[1] & 15u))) != f->data[0])
         return GK_E_CRC;
     return GK_OK;
 }
 
-#if GK_REAL_IS_FLOAT
-/* |a - b| of two 24-bit raw fields (little-endian), modulo 2^24 taken symmetric. */
-static long raw_diff(const uint8_t *a, const uint8_t *b)
-{
-    long ra = (long)a[0] | ((long)a[1] << 8) | ((long)a[2] << 16);
-    long rb = (long)b[0] | ((long)b[1] << 8) | ((long)b[2] << 16);
-    long d = (ra - rb) & 0xFFFFFFL;
-    if (d >= 0x800000L) d -= 0x1000000L;
-    return d < 0 ? -d : d;
-}
-#endif
 
 static void check_status(gk_status s, gk_status want, int with_rx)
 {
@@ -85,7 +111,7 @@ static void check_status(gk_status s, gk_status want, int with_rx)
 static void check_rx_sane(const gk_frame_rx *rx)
 {
     int k;
-    FZ_CHECK(rx->seq <= GK_SEQ_REORDERED);
+    FZ_CHECK(rx->e2e <= GK_E2E_WRONGSEQUENCE);
     FZ_CHECK(rx->lost <= 14u);
     for (k = 0; k < GK_FRAME_TYPE_COUNT; k++) FZ_CHECK(rx->last[k] <= 15u);
 }
@@ -105,7 +131,7 @@ static void one_rx(fz_in *in, gk_frame_rx *rx, uint8_t op)
     f.dlc = fz_u8(in);
     if (f.dlc >= 16u) f.dlc = 8u; /* mostly valid DLCs */
     for (k = 0; k < 8; k++) f.data[k] = fz_u8(in);
-    if (op & 4u) f.data[0] = gk_frame_crc(f.id, f.data);
+    if (op & 4u) f.data[0] = gk_frame_crc(f.data, ref_data_id(f.id, (uint8_t)(f.data[1] & 15u)));
     memset(&d, 0xA5, sizeof d);
     s = gk_frame_unpack((op & 8u) ? NULL : rx, &f, &d);
     check_status(s, predicted(&f, 0), (op & 8u) == 0u);
@@ -131,13 +157,21 @@ static void one_rx(fz_in *in, gk_frame_rx *rx, uint8_t op)
         /* float: raw * scale and back can land one LSB off (frame.h), and an end value can
          * then clamp: each raw value within one LSB, the counter and caller flags kept */
         FZ_CHECK(ps == GK_OK || ps == GK_W_SATURATED);
-        FZ_CHECK(raw_diff(&g.data[2], &f.data[2]) <= 1 && raw_diff(&g.data[5], &f.data[5]) <= 1);
+        {
+            gk_frame_data dg;
+            long ta = 1L + labs((long)d.raw_a) / (1L << 21), tb = 1L + labs((long)d.raw_b) / (1L << 21);
+            FZ_CHECK(gk_frame_unpack(NULL, &g, &dg) == GK_OK);
+            FZ_CHECK(labs((long)dg.raw_a - (long)d.raw_a) <= ta);
+            FZ_CHECK(labs((long)dg.raw_b - (long)d.raw_b) <= tb);
+        }
         FZ_CHECK((g.data[1] & 0xCFu) == (f.data[1] & 0xCFu));
 #else
         FZ_CHECK(ps == GK_OK);
-        FZ_CHECK(memcmp(&g.data[2], &f.data[2], 6) == 0);
+        /* the FM lock field (FM_RATE bits 61..63, d.ext) is not re-packed: sent as 0 */
+        FZ_CHECK(memcmp(&g.data[2], &f.data[2], 5) == 0);
+        FZ_CHECK(g.data[7] == (uint8_t)(f.data[7] & (d.type == GK_FRAME_FM_RATE ? 0x1Fu : 0xFFu)));
         FZ_CHECK((g.data[1] & 0xCFu) == (f.data[1] & 0xCFu));
-        if ((d.flags & (GK_FRAME_FLAG_SAT_A | GK_FRAME_FLAG_SAT_B)) == 0u)
+        if ((d.flags & (GK_FRAME_FLAG_SAT_A | GK_FRAME_FLAG_SAT_B)) == 0u && d.ext == 0u)
             FZ_CHECK(memcmp(g.data, f.data, 8) == 0);
 #endif
     }
@@ -177,13 +211,13 @@ static void one_pack(fz_in *in)
         FZ_CHECK(d.type == type && d.counter == 0u && tx.counter[type] == 1u);
         FZ_CHECK(gk_frame_signal_range(type, GK_FRAME_SIG_A, &mn, &mx, &sc) == GK_OK);
         ca = (gk_real)a < mn ? mn : ((gk_real)a > mx ? mx : (gk_real)a);
-        FZ_CHECK(fabs((double)(d.a - ca)) <= FZ_LSB_TOL * (double)sc);
+        FZ_CHECK(fabs((double)(d.a - ca)) <= tol((double)sc, (double)ca));
         /* a value more than one step beyond the range is flagged */
         if ((gk_real)a > mx + sc || (gk_real)a < mn - sc) FZ_CHECK((d.flags & GK_FRAME_FLAG_SAT_A) != 0u);
         if ((gk_real)a <= mx && (gk_real)a >= mn) FZ_CHECK((d.flags & GK_FRAME_FLAG_SAT_A) == 0u);
         FZ_CHECK(gk_frame_signal_range(type, GK_FRAME_SIG_B, &mn, &mx, &sc) == GK_OK);
         ca = (gk_real)b < mn ? mn : ((gk_real)b > mx ? mx : (gk_real)b);
-        FZ_CHECK(fabs((double)(d.b - ca)) <= FZ_LSB_TOL * (double)sc);
+        FZ_CHECK(fabs((double)(d.b - ca)) <= tol((double)sc, (double)ca));
         FZ_CHECK((s == GK_W_SATURATED) == ((d.flags & 3u) != 0u));
     } else {
         uint8_t z[sizeof f];

@@ -9,12 +9,14 @@
  *      (100 Hz 4th order, scale 1, so rate = X deg/s, quad = Q deg/s once settled); every
  *      fs/R samples the latest output is packed as GK_TFG_RATE, a status frame at 10 Hz.
  * load: R frames/s of every frame type (values from a fixed LCG), sent in 1 ms batches.
- * --receive: counts frames with the C receiver (gk_frame_unpack*: ID, DLC, CRC, counter).
+ * --receive: counts frames with the C receiver (gk_frame_unpack*: ID, DLC, CRC, counter;
+ *      with --period ID=MS also the deadlines, gk_frame_rx_tick, at the batch arrival time).
  * Exit: 0 ok, 2 usage, 3 socket error or (receive) a lost/repeated/reordered/corrupt frame
  * or fewer than N frames.
  */
 #define _GNU_SOURCE 1 /* SO_RCVBUFFORCE, sendmmsg/recvmmsg in the SocketCAN port */
 #include <errno.h>
+#include <stdlib.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -37,15 +39,18 @@ static void help(FILE *f)
             "usage: gyrokit can-stream --channel IF [--model tfg|load] [--rate-hz R]\n"
             "                          [--duration S] [--fast] [--rate-dps X]\n"
             "       gyrokit can-stream --channel IF --receive [--count N] [--timeout S]\n"
+            "                          [--period ID=MS]...\n"
             "\n"
             "Sends gyrokit frames (C frame codec) on a SocketCAN interface, or receives and\n"
-            "checks them (ID, DLC, CRC-8, alive counter) with the C receiver.\n"
+            "checks them (ID, DLC, E2E profile 2 CRC and counter, deadlines) with the C receiver.\n"
             "  --model tfg   synthetic sense signal through the C TFG demodulator (default)\n"
             "  --model load  R frames/s of every frame type\n"
             "  --rate-hz R   frame rate (tfg: must divide 50000; default 1000; load: 1..20000)\n"
             "  --duration S  seconds (default 1)      --fast  do not pace in real time\n"
             "  --rate-dps X  tfg input rate amplitude (default 100)\n"
-            "  --count N     receive: stop after N frames   --timeout S  idle timeout (2 s)\n");
+            "  --count N     receive: stop after N frames   --timeout S  idle timeout (2 s)\n"
+            "  --period ID=MS  receive: expected period of frame ID (e.g. 0x110=1); a missed\n"
+            "                deadline (1.5 periods without a new frame) is reported and fails\n");
 }
 
 static void sleep_until(double t)
@@ -180,20 +185,34 @@ static int run_load(gk_socketcan *s, long rate_hz, double duration, int fast,
     return 0;
 }
 
-static int run_receive(gk_socketcan *s, long count, double timeout)
+static int run_receive(gk_socketcan *s, long count, double timeout,
+                       const uint32_t period_us[GK_FRAME_TYPE_COUNT])
 {
     gk_frame_rx rx;
     gk_frame_rx_config rc;
     unsigned long n = 0, ok = 0, lost = 0, rep = 0, reord = 0, crc = 0, dlc = 0, idn = 0;
-    int started = 0;
-    gk_frame_rx_config_default(&rc); /* max_delta 7 */
-    if (gk_frame_rx_init(&rx, &rc) != GK_OK) return GK_EXIT_INPUT;
+    unsigned long late = 0;
+    int started = 0, t;
+    double t0 = gk_socketcan_now();
+    gk_frame_rx_config_default(&rc); /* max_delta 7, late_pct 50 */
+    for (t = 0; t < (int)GK_FRAME_TYPE_COUNT; ++t) rc.period_us[t] = period_us[t];
+    if (gk_frame_rx_init(&rx, &rc) != GK_OK) {
+        fprintf(stderr, "gyrokit %s: receiver configuration rejected\n", CMD);
+        return GK_EXIT_USAGE;
+    }
     while (count <= 0 || (long)n < count) {
         gk_can_frame fr[GK_SOCKETCAN_BATCH];
+        uint32_t lm = 0u;
         int got = gk_socketcan_recv_batch(s, fr, GK_SOCKETCAN_BATCH, (int)(timeout * 1000.0)), j;
+        /* arrival time of the batch, us since start (wraps after 71 min; the receiver
+         * takes differences modulo 2^32) */
+        uint32_t now_us = (uint32_t)(unsigned long long)((gk_socketcan_now() - t0) * 1e6);
         if (got < 0) {
             fprintf(stderr, "gyrokit %s: receive failed: %s\n", CMD, strerror(-got));
             return GK_EXIT_INPUT;
+        }
+        if (gk_frame_rx_tick(&rx, now_us, &lm) == GK_E_COUNTER) {
+            for (t = 0; t < (int)GK_FRAME_TYPE_COUNT; ++t) late += (lm >> t) & 1u;
         }
         if (got == 0) break; /* idle timeout */
         started = 1;
@@ -208,8 +227,8 @@ static int run_receive(gk_socketcan *s, long count, double timeout)
             if (r == GK_OK) {
                 ok++;
             } else if (r == GK_E_COUNTER) {
-                if (rx.seq == GK_SEQ_LOST) lost += rx.lost;
-                else if (rx.seq == GK_SEQ_REPEATED) rep++;
+                if (rx.e2e == GK_E2E_OKSOMELOST) lost += rx.lost;
+                else if (rx.e2e == GK_E2E_REPEATED) rep++;
                 else reord++;
             } else if (r == GK_E_CRC) {
                 crc++;
@@ -220,11 +239,28 @@ static int run_receive(gk_socketcan *s, long count, double timeout)
             }
         }
     }
-    printf("received %lu ok %lu lost %lu repeated %lu reordered %lu crc %lu dlc %lu id %lu\n", n,
-           ok, lost, rep, reord, crc, dlc, idn);
-    if (!started || (count > 0 && (long)n < count) || lost || rep || reord || crc || dlc || idn)
+    printf("received %lu ok %lu lost %lu repeated %lu wrongsequence %lu crc %lu dlc %lu id %lu "
+           "deadlines-missed %lu\n",
+           n, ok, lost, rep, reord, crc, dlc, idn, late);
+    if (!started || (count > 0 && (long)n < count) || lost || rep || reord || crc || dlc || idn ||
+        late)
         return GK_EXIT_INPUT;
     return GK_EXIT_OK;
+}
+
+/* --period ID=MS: expected period of a frame ID for the receiver's deadline monitoring. */
+static int parse_period(const char *val, uint32_t period_us[GK_FRAME_TYPE_COUNT])
+{
+    char *end = NULL;
+    unsigned long id = strtoul(val, &end, 0);
+    double ms;
+    gk_frame_type t;
+    if (end == val || *end != '=') return -1;
+    if (gk_frame_type_of((uint32_t)id, &t) != GK_OK) return -1;
+    if (gk_cli_parse_real(end + 1, &ms) || !(ms > 0.0 && ms * 1000.0 <= 1e9)) return -1;
+    period_us[t] = (uint32_t)(ms * 1000.0 + 0.5);
+    if (period_us[t] == 0u) period_us[t] = 1u;
+    return 0;
 }
 
 int gk_cmd_can_stream(int argc, char **argv)
@@ -234,6 +270,7 @@ int gk_cmd_can_stream(int argc, char **argv)
     double duration = 1.0, x_amp = 100.0, timeout = 2.0, v;
     int fast = 0, receive = 0, i, r;
     unsigned long sent = 0;
+    uint32_t period_us[GK_FRAME_TYPE_COUNT] = {0u, 0u, 0u, 0u, 0u, 0u};
     gk_socketcan s;
     double t0;
     for (i = 1; i < argc; ++i) {
@@ -245,6 +282,10 @@ int gk_cmd_can_stream(int argc, char **argv)
             fast = 1;
         } else if (strcmp(a, "--receive") == 0) {
             receive = 1;
+        } else if (strcmp(a, "--period") == 0) {
+            if (!(val = gk_cli_option_value(CMD, argc, argv, &i))) return GK_EXIT_USAGE;
+            if (parse_period(val, period_us))
+                return gk_cli_usage_error(CMD, "--period wants ID=MS with a gyrokit frame ID", val);
         } else if (strcmp(a, "--channel") == 0 || strcmp(a, "--model") == 0) {
             if (!(val = gk_cli_option_value(CMD, argc, argv, &i))) return GK_EXIT_USAGE;
             if (a[2] == 'c') chan = val; else model = val;
@@ -283,7 +324,7 @@ int gk_cmd_can_stream(int argc, char **argv)
     if (receive) {
         if (gk_socketcan_set_rcvbuf(&s, 8 << 20) != 0)
             fprintf(stderr, "gyrokit %s: note: could not enlarge the receive buffer\n", CMD);
-        r = run_receive(&s, count, timeout);
+        r = run_receive(&s, count, timeout, period_us);
         gk_socketcan_close(&s);
         return r;
     }

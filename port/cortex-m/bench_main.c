@@ -168,7 +168,7 @@ static void __attribute__((noinline)) frame_unpack_loop(uint32_t n)
     uint32_t i;
     for (i = 0; i < n; ++i) {
         /* The 16 stored frames carry consecutive alive counters 0..15: every unpack is an
-         * in-sequence frame (GK_SEQ_OK), the normal receive path. */
+         * in-sequence frame (GK_E2E_OK), the normal receive path. */
         sink_i = (int)gk_frame_unpack(&b_rx, &b_frames[i & 15u], &b_data);
     }
 }
@@ -205,9 +205,9 @@ static void bench_frame(void)
     st |= (int)gk_frame_unpack(&b_rx, &b_frames[15], &b_data); /* prime: next expected is 0 */
     report("frame unpack (checks ID, DLC, CRC, counter)", frame_unpack_loop, "");
     report_stack("frame unpack", frame_unpack_once);
-    sink_i = (int)b_rx.seq;
-    if (st != 0 || b_rx.seq != GK_SEQ_OK) {
-        printf("  frame: unexpected status %d / seq %d\n", st, (int)b_rx.seq);
+    sink_i = (int)b_rx.e2e;
+    if (st != 0 || b_rx.e2e != GK_E2E_OK) {
+        printf("  frame: unexpected status %d / seq %d\n", st, (int)b_rx.e2e);
         bench_failed = 1;
     }
 }
