@@ -23,25 +23,27 @@ DATA_TYPES = [t for t in cf.TYPES if t != "status"]
 N_RANDOM = 400
 
 
-def crc8_polydiv(data: bytes) -> int:
-    """Reference CRC-8/SAE-J1850 by polynomial division (no table, no shift loop)."""
+def crc8_polydiv(data: bytes, poly: int = 0x12F) -> int:
+    """Reference CRC-8 (init 0xFF, xorout 0xFF) by polynomial division (no table, no loop
+    over shifts); poly with its x^8 term: 0x12F CRC-8H2F, 0x11D SAE-J1850."""
     if not data:
         return 0xFF ^ 0xFF
     n = len(data)
     m = int.from_bytes(data, "big") ^ (0xFF << (8 * n - 8))
     v = m << 8
     while v.bit_length() > 8:
-        v ^= 0x11D << (v.bit_length() - 9)
+        v ^= poly << (v.bit_length() - 9)
     return v ^ 0xFF
 
 
 def test_python_crc_check_values():
-    assert e2e.crc8_j1850(b"123456789") == 0x4B
-    assert crc8_polydiv(b"123456789") == 0x4B
+    assert e2e.crc8_h2f(b"123456789") == 0xDF
+    assert crc8_polydiv(b"123456789") == 0xDF
+    assert e2e.crc8_j1850(b"123456789") == 0x4B == crc8_polydiv(b"123456789", 0x11D)
     rng = random.Random(7)
     for _ in range(300):
         d = bytes(rng.randrange(256) for _ in range(rng.randrange(0, 12)))
-        assert e2e.crc8_j1850(d) == crc8_polydiv(d)
+        assert e2e.crc8_h2f(d) == crc8_polydiv(d)
 
 
 @pytest.mark.parametrize("real", binding.REALS)
@@ -49,7 +51,9 @@ def test_c_crc_matches_python(real):
     rng = random.Random(11)
     for _ in range(300):
         d = bytes(rng.randrange(256) for _ in range(rng.randrange(0, 12)))
-        assert cf.crc8_j1850(d, real) == crc8_polydiv(d)
+        assert cf.crc8_h2f(d, real) == crc8_polydiv(d)
+    for t in cf.TYPES:
+        assert cf.data_id_list(t, real) == e2e.data_id_list(cf.IDS[t])
 
 
 def _signals(msg):
@@ -96,21 +100,28 @@ def test_pack_bit_identical_to_cantools_double(type_):
     n_sat = 0
     for i, (a, b) in enumerate(zip(va, vb)):
         user_flags = rng.choice([0, cf.FLAG_WARN, cf.FLAG_ERR, cf.FLAG_WARN | cf.FLAG_ERR])
-        st, fr = codec.pack(type_, a, b, user_flags)
+        if type_ == "fm_freq":
+            a = abs(a)           # f1 is an unsigned integer of mHz in the API
         ea, sat_a = _expected(sa, a)
         eb, sat_b = _expected(sb, b)
+        if type_ == "fm_freq":   # integer path: f1 in mHz, split in 1e-5 Hz
+            st, fr = codec.pack_fm_freq_raw(min(round(a / sa.scale), 0xFFFFFFFF), max(min(round(b / sb.scale), 2**31 - 1), -2**31), user_flags)
+        else:
+            st, fr = codec.pack(type_, a, b, user_flags)
         n_sat += sat_a or sat_b
         assert st == (S["GK_W_SATURATED"] if (sat_a or sat_b) else 0), (a, b)
         values = {crc_s.name: 0, ctr_s.name: i % 16, sa.name: ea, sb.name: eb,
                   flag_s[0].name: int(sat_a), flag_s[1].name: int(sat_b),
                   flag_s[2].name: int(bool(user_flags & cf.FLAG_WARN)),
                   flag_s[3].name: int(bool(user_flags & cf.FLAG_ERR))}
+        for extra in msg.signals[8:]:
+            values[extra.name] = 0
         ref = e2e.seal(msg.frame_id, DB.encode_message(msg.frame_id, values, strict=True))
         assert fr.data == ref, f"{type_} a={a!r} b={b!r}: C {fr.data.hex()} cantools {ref.hex()}"
         # decode both ways: cantools on the C bytes equals the C decode, bit for bit
         dec = DB.decode_message(msg.frame_id, fr.data, decode_choices=False)
         st2, cdec = codec.unpack(fr.id, fr.data)
-        assert st2 == 0 and cdec["seq"] in ("first", "ok")
+        assert st2 == 0 and cdec["e2e"] in ("initial", "ok")
         assert dec[sa.name] == cdec["a"] and dec[sb.name] == cdec["b"], (a, b)
         assert dec[crc_s.name] == e2e.frame_crc(fr.id, fr.data)
         assert dec[ctr_s.name] == cdec["counter"] == i % 16
@@ -129,6 +140,8 @@ def test_pack_within_one_lsb_float(type_):
 
     for a, b in zip(_values(sa, rng), _values(sb, rng)):
         a32, b32 = float(np.float32(a)), float(np.float32(b))
+        if type_ == "fm_freq":
+            continue   # packed from integers (exact in both builds): test_fm_freq_*
         st, fr = codec.pack(type_, a32, b32)
         assert st in (0, S["GK_W_SATURATED"])
         dec = DB.decode_message(msg.frame_id, fr.data, decode_choices=False, scaling=False)
@@ -170,11 +183,11 @@ def test_unpack_error_codes_through_binding():
     assert codec.unpack(fr.id, fr.data, extended=True)[0] == S["GK_E_ID"]
     assert codec.unpack(fr.id, fr.data)[0] == 0
     st, d = codec.unpack(fr.id, fr.data)
-    assert st == S["GK_E_COUNTER"] and d["seq"] == "repeated" and d["a"] == 100.0
+    assert st == S["GK_E_COUNTER"] and d["e2e"] == "repeated" and d["a"] == 100.0
     # a frame sealed by the Python CRC is accepted by C: the two agree on the definition
     forged = e2e.seal(fr.id, bytes([0, 0x01]) + fr.data[2:])
     st, d = codec.unpack(fr.id, forged)
-    assert st == 0 and d["seq"] == "ok" and d["counter"] == 1
+    assert st == 0 and d["e2e"] == "ok" and d["counter"] == 1
 
 
 def test_dbc_status_names_are_the_headers():

@@ -11,12 +11,13 @@ transmitter (alive counters) and one C receiver (counter check)::
 Statuses are the library's gk_status integers (compare with ``status("GK_E_CRC")`` or
 ``lib.GK_E_CRC``). Frame type names are the ``gk_frame_type`` enumerators without their prefix,
 lower case ("tfg_rate", ..., "status"); ``TYPES``, ``IDS``, ``TYPE_OF_ID``, ``MESSAGE`` (DBC
-message names), ``SEQ`` and ``FLAG_SAT_A`` .. ``FLAG_ERR`` are read from the double library's
-headers on first use.
+message names), ``E2E`` (the check status names, lower case: "ok", "nonewdata", ...) and
+``FLAG_SAT_A`` .. ``FLAG_ERR`` are read from the double library's headers on first use.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
@@ -71,8 +72,8 @@ def __getattr__(name: str):
         return {v: k for k, v in ids().items()}
     if name == "MESSAGE":
         return {t: "GK_" + t.upper() for t in types()}
-    if name == "SEQ":
-        return _enum_names("double", "gk_frame_seq", "GK_SEQ_")
+    if name == "E2E":
+        return _enum_names("double", "gk_frame_e2e", "GK_E2E_")
     if name.startswith("FLAG_") or name.startswith("COND_") or name.startswith("SRC_"):
         _, lib = _lib("double")
         try:
@@ -90,19 +91,30 @@ class CanFrame:
     extended: bool = False
 
 
-def crc8_j1850(data: bytes, real: str = "double") -> int:
-    """gk_crc8_j1850 of the bytes."""
+def crc8_h2f(data: bytes, real: str = "double") -> int:
+    """gk_crc8_h2f of the bytes."""
     ffi, lib = _lib(real)
     raw = bytes(data)
     buf = ffi.new("uint8_t[]", raw) if raw else ffi.new("uint8_t[1]")
-    return int(lib.gk_crc8_j1850(buf, len(raw)))
+    return int(lib.gk_crc8_h2f(buf, len(raw)))
 
 
-def frame_crc(can_id: int, data: bytes, real: str = "double") -> int:
-    """The C frame CRC of an 8-byte payload (byte 0 not covered)."""
+def default_data_id(type_: str, counter: int, real: str = "double") -> int:
+    """gk_frame_default_data_id of a frame type name and counter."""
+    _, lib = _lib(real)
+    return int(lib.gk_frame_default_data_id(type_index(type_, real), int(counter)))
+
+
+def data_id_list(type_: str, real: str = "double") -> bytes:
+    """The default 16-entry E2E DataIDList of a frame type."""
+    return bytes(default_data_id(type_, c, real) for c in range(16))
+
+
+def frame_crc(data: bytes, data_id: int, real: str = "double") -> int:
+    """The C frame CRC of an 8-byte payload (byte 0 not covered) with the given data ID."""
     ffi, lib = _lib(real)
     buf = ffi.new("uint8_t[8]", bytes(data)[:8].ljust(8, b"\0"))
-    return int(lib.gk_frame_crc(can_id, buf))
+    return int(lib.gk_frame_crc(buf, int(data_id)))
 
 
 def signal_range(type_: str, sig: int, real: str = "double") -> tuple[float, float, float]:
@@ -124,16 +136,18 @@ def cond_of(st: int, real: str = "double") -> int:
 class FrameCodec:
     """One C transmitter (alive counters) and one C receiver (counter check).
 
-    Init errors (a rejected max_delta or counter_start) raise :class:`binding.GkError`
-    (status GK_E_CONFIG)."""
+    Init errors (a rejected max_delta, counter_start or period) raise :class:`binding.GkError`
+    (status GK_E_CONFIG). ``periods_us`` maps frame type names to the expected period in us
+    (deadline monitoring: call :meth:`tick` with each frame's arrival time)."""
 
-    def __init__(self, real: str = "double", max_delta: int = 7, counter_start: int = 0):
+    def __init__(self, real: str = "double", max_delta: int = 7, counter_start: int = 0,
+                 periods_us: dict[str, int] | None = None, late_pct: int = 50):
         self.real = real
         self.ffi, self.lib = _lib(real)
         ffi, lib = self.ffi, self.lib
         self._types = types(real)
         self._status_id = int(lib.GK_FRAME_ID_STATUS)
-        self._seq = _enum_names(real, "gk_frame_seq", "GK_SEQ_")
+        self._seq = _enum_names(real, "gk_frame_e2e", "GK_E2E_")
         self._ok_or_counter = (int(lib.GK_OK), int(lib.GK_E_COUNTER))
         tc = ffi.new("gk_frame_tx_config *")
         rc = ffi.new("gk_frame_rx_config *")
@@ -143,6 +157,13 @@ class FrameCodec:
             raise binding.GkError(lib.GK_E_CONFIG, "frame codec config", real)
         tc.counter_start = int(counter_start)
         rc.max_delta = int(max_delta)
+        if not 0 <= int(late_pct) <= 255:
+            raise binding.GkError(lib.GK_E_CONFIG, "frame codec config", real)
+        rc.late_pct = int(late_pct)
+        for name, p in (periods_us or {}).items():
+            if not 0 <= int(p) <= 0xFFFFFFFF:
+                raise binding.GkError(lib.GK_E_CONFIG, "frame codec period", real)
+            rc.period_us[type_index(name, real)] = int(p)
         self._tx = ffi.new("gk_frame_tx *")
         self._rx = ffi.new("gk_frame_rx *")
         binding.check(lib.gk_frame_tx_init(self._tx, tc), "gk_frame_tx_init", real)
@@ -150,6 +171,7 @@ class FrameCodec:
         self._f = ffi.new("gk_can_frame *")
         self._d = ffi.new("gk_frame_data *")
         self._s = ffi.new("gk_frame_status *")
+        self._late = ffi.new("uint32_t *")
 
     def reset_tx(self) -> None:
         binding.check(self.lib.gk_frame_tx_reset(self._tx), "gk_frame_tx_reset", self.real)
@@ -161,10 +183,42 @@ class FrameCodec:
         f = self._f
         return CanFrame(int(f.id), bytes(self.ffi.buffer(f.data, 8)), int(f.dlc), bool(f.extended))
 
+    def tick(self, now_us: int) -> tuple[int, list[str]]:
+        """gk_frame_rx_tick: (status, names of the frame types whose deadline passed)."""
+        st = int(self.lib.gk_frame_rx_tick(self._rx, int(now_us) & 0xFFFFFFFF, self._late))
+        m = int(self._late[0])
+        return st, [t for i, t in enumerate(self._types) if (m >> i) & 1]
+
+    def pack_fm_freq(self, f1_hz: float, f2_hz: float, flags: int = 0
+                     ) -> tuple[int, CanFrame | None]:
+        """gk_frame_pack_fm_freq from the two mode frequencies in Hz: f1 rounded to integer
+        mHz, the split f1 - f2 to integer 1e-5 Hz (Python floats: exact at 100 kHz)."""
+        if not (0 <= int(flags) <= 255 and math.isfinite(f1_hz) and math.isfinite(f2_hz)):
+            return int(self.lib.GK_E_RANGE if math.isfinite(f1_hz) and math.isfinite(f2_hz)
+                       else self.lib.GK_E_INVALID), None
+        f1 = min(max(round(f1_hz * 1000.0), 0), 0xFFFFFFFF)
+        sp = min(max(round((f1_hz - f2_hz) * 1e5), -(1 << 31)), (1 << 31) - 1)
+        st = int(self.lib.gk_frame_pack_fm_freq(self._tx, f1, sp, int(flags), self._f))
+        return st, (self._frame() if st >= 0 else None)
+
+    def pack_fm_freq_raw(self, f1_mhz: int, split_1e5hz: int, flags: int = 0
+                         ) -> tuple[int, CanFrame | None]:
+        """gk_frame_pack_fm_freq with the integers themselves."""
+        if not (0 <= int(flags) <= 255 and 0 <= int(f1_mhz) <= 0xFFFFFFFF
+                and -(1 << 31) <= int(split_1e5hz) < (1 << 31)):
+            return int(self.lib.GK_E_RANGE), None
+        st = int(self.lib.gk_frame_pack_fm_freq(self._tx, int(f1_mhz), int(split_1e5hz),
+                                                int(flags), self._f))
+        return st, (self._frame() if st >= 0 else None)
+
     def pack(self, type_: str, a: float, b: float, flags: int = 0) -> tuple[int, CanFrame | None]:
-        """gk_frame_pack; flags an int 0..255 (WARN/ERR). (status, frame or None on error)."""
+        """gk_frame_pack; flags an int 0..255 (WARN/ERR). (status, frame or None on error).
+        For "fm_freq", a and b are the two mode frequencies f1, f2 in Hz (the frame carries
+        f1 and the split f1 - f2, packed from integers by :meth:`pack_fm_freq`)."""
         if not 0 <= int(flags) <= 255:
             return int(self.lib.GK_E_RANGE), None
+        if type_ == "fm_freq":
+            return self.pack_fm_freq(a, b, flags)
         st = int(self.lib.gk_frame_pack(self._tx, type_index(type_, self.real), a, b,
                                         int(flags), self._f))
         return st, (self._frame() if st >= 0 else None)
@@ -205,8 +259,13 @@ class FrameCodec:
             if st not in self._ok_or_counter:
                 return st, None
             out = {"type": self._types[int(d.type)], "counter": int(d.counter),
-                   "flags": int(d.flags), "a": float(d.a), "b": float(d.b)}
+                   "flags": int(d.flags), "a": float(d.a), "b": float(d.b),
+                   "raw_a": int(d.raw_a), "raw_b": int(d.raw_b), "ext": int(d.ext)}
+            if out["type"] == "fm_freq":
+                out["f1"] = out["raw_a"] / 1000.0
+                out["split"] = out["raw_b"] / 1e5
+                out["f2"] = out["f1"] - out["split"]
         if check_counter:
-            out["seq"] = self._seq[int(self._rx.seq)]
+            out["e2e"] = self._seq[int(self._rx.e2e)]
             out["lost"] = int(self._rx.lost)
         return st, out
