@@ -58,9 +58,9 @@ def test_c_and_python_counter_verdicts_agree(seed):
             continue
         verdict = py.check(fr.id, fr.data[1] & 0x0F)
         kinds.add(verdict)
-        assert d is not None and d["seq"] == verdict, (fr, d, verdict)
-        assert st == (0 if verdict in ("first", "ok") else S["GK_E_COUNTER"])
-        if verdict == "lost":
+        assert d is not None and d["e2e"] == verdict, (fr, d, verdict)
+        assert st == (0 if verdict in ("initial", "ok") else S["GK_E_COUNTER"])
+        if verdict == "oksomelost":
             assert d["lost"] >= 1
     # every verdict kind occurred, so the comparison covered them all
-    assert {"ok", "lost", "repeated", "reordered"} <= kinds
+    assert {"ok", "oksomelost", "repeated", "wrongsequence"} <= kinds

@@ -154,12 +154,14 @@ class Listener:
 
     ``decode`` False checks CRC/counter only (fast path for load runs)."""
 
-    def __init__(self, decode: bool = True, max_delta: int = 7):
+    def __init__(self, decode: bool = True, max_delta: int = 7,
+                 periods: dict[int, float] | None = None):
         self.db = load_dbc()
         self.ids = {m.frame_id: m for m in self.db.messages}
         self.status_id = self.db.get_message_by_name("GK_STATUS").frame_id
         self.decode = decode
-        self.counters = e2e.CounterStats(max_delta=max_delta)
+        # E2E profile 2 checks and deadline monitoring (periods: CAN ID -> expected period, s)
+        self.counters = e2e.ReceiverModel(max_delta=max_delta, periods=dict(periods or {}))
         self.received = 0
         self.crc_errors = 0
         self.dlc_errors = 0
@@ -191,7 +193,10 @@ class Listener:
             self.crc_errors += 1
             return "crc"
         self.per_id[can_id] = self.per_id.get(can_id, 0) + 1
-        verdict = self.counters.check(can_id, data[1] & 0x0F)
+        if self.counters.periods:
+            self.counters.tick(now)
+        verdict = self.counters.check(can_id, data[1] & 0x0F,
+                                      now if self.counters.periods else None)
         flags = data[1] >> 4
         if can_id != self.status_id:
             self.sat += bool(flags & 3)
@@ -231,13 +236,14 @@ class Listener:
         vals = "  ".join(f"{k}={self.latest[k]:+.4f}" for k in keys if k in self.latest)
         c = self.counters
         return (f"{vals}  | frames {self.received} lost {c.lost} rep {c.repeated} "
-                f"ooo {c.reordered} crc {self.crc_errors}")
+                f"ooo {c.reordered} late {c.deadlines_missed} crc {self.crc_errors}")
 
     def summary_dict(self) -> dict:
         c = self.counters
         dur = (self.t_last - self.t_first) if self.received > 1 else 0.0
         return {"received": self.received, "lost": c.lost, "repeated": c.repeated,
-                "out_of_order": c.reordered, "crc_errors": self.crc_errors,
+                "out_of_order": c.reordered, "deadlines_missed": c.deadlines_missed,
+                "crc_errors": self.crc_errors,
                 "dlc_errors": self.dlc_errors, "unknown_id": self.unknown_id,
                 "saturated_frames": self.sat, "warn_frames": self.warn, "err_frames": self.err,
                 "per_id": dict(sorted(self.per_id.items())), "span_s": dur,
@@ -252,7 +258,8 @@ class Listener:
         per = ", ".join(f"0x{k:03X}:{v}" for k, v in s["per_id"].items())
         print(f"per ID            {per}", file=out)
         for key, label in (("lost", "lost"), ("repeated", "repeated"),
-                           ("out_of_order", "out of order"), ("crc_errors", "CRC errors"),
+                           ("out_of_order", "out of order"),
+                           ("deadlines_missed", "deadlines missed"), ("crc_errors", "CRC errors"),
                            ("dlc_errors", "DLC errors"), ("unknown_id", "unknown IDs"),
                            ("saturated_frames", "saturated frames"),
                            ("warn_frames", "warning frames"), ("err_frames", "error frames")):
@@ -270,7 +277,7 @@ class Listener:
     def ok(self) -> bool:
         c = self.counters
         return (self.received > 0 and c.lost == 0 and c.repeated == 0 and c.reordered == 0
-                and self.crc_errors == 0 and self.dlc_errors == 0)
+                and c.deadlines_missed == 0 and self.crc_errors == 0 and self.dlc_errors == 0)
 
 
 def read_log(path: str):

@@ -106,6 +106,10 @@ def listen_parser() -> argparse.ArgumentParser:
     ap.add_argument("--strict", action="store_true",
                     help="exit 1 if anything was lost, repeated, reordered, or failed a check")
     ap.add_argument("--json", default=None, metavar="FILE", help="write the summary as JSON")
+    ap.add_argument("--period", action="append", default=[], metavar="ID=MS",
+                    help="expected period of a frame ID (e.g. 0x110=1): deadline monitoring, "
+                         "a missed deadline (1.5 periods without a new frame) is reported and "
+                         "counts the lost frames by time (repeatable)")
     ap.add_argument("--ready-file", default=None, metavar="FILE",
                     help="create FILE once the bus is open (lets a script start the sender)")
     return ap
@@ -129,7 +133,19 @@ def listen_main(argv: list[str]) -> int:
         if v is not None and not v > 0:
             print(f"gyrosim listen: --{name.replace('_', '-')} must be > 0", file=sys.stderr)
             return 2
-    lst = bridge.Listener()
+    periods = {}
+    for spec in a.period:
+        try:
+            cid, ms = spec.split("=", 1)
+            cid, ms = int(cid, 0), float(ms)
+        except ValueError:
+            cid, ms = None, 0.0
+        if cid not in cf.TYPE_OF_ID or not 0 < ms <= 1e6:
+            print(f"gyrosim listen: --period {spec!r}: want ID=MS with a gyrokit frame ID",
+                  file=sys.stderr)
+            return 2
+        periods[cid] = ms * 1e-3
+    lst = bridge.Listener(periods=periods)
     if a.file:
         try:
             for ts, cid, data, ext in bridge.read_log(a.file):
