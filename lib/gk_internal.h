@@ -33,6 +33,7 @@
 #define GK_POW(x, y) powf((x), (y))
 #define GK_LDEXP(x, e) ldexpf((x), (e))
 #define GK_COPYSIGN(x, y) copysignf((x), (y))
+#define GK_FREXP(x, e) frexpf((x), (e))
 #else
 #define GK_SQRT(x) sqrt(x)
 #define GK_SIN(x) sin(x)
@@ -57,6 +58,7 @@
 #define GK_POW(x, y) pow((x), (y))
 #define GK_LDEXP(x, e) ldexp((x), (e))
 #define GK_COPYSIGN(x, y) copysign((x), (y))
+#define GK_FREXP(x, e) frexp((x), (e))
 #endif
 
 #define GK_PI GK_R(3.14159265358979323846)
@@ -72,5 +74,6 @@ static inline int gk_finite(gk_real x)
 #define GK_MAGIC_CVG 0x47435647u /* "GCVG" */
 #define GK_MAGIC_TFG 0x47544647u /* "GTFG" */
 #define GK_MAGIC_FM 0x47464d30u  /* "GFM0" */
+#define GK_MAGIC_FM_TRACK 0x47465452u /* "GFTR" */
 
 #endif /* GYROKIT_GK_INTERNAL_H */

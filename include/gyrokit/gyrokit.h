@@ -3,6 +3,7 @@
 #define GYROKIT_GYROKIT_H
 #include "gyrokit/gk_common.h"
 #include "gyrokit/fm.h"
+#include "gyrokit/fm_track.h"
 #include "gyrokit/frame.h"
 #include "gyrokit/tfg.h"
 #include "gyrokit/cvg.h"

@@ -1,0 +1,592 @@
+/*
+ * fm_track.c - mode-frequency tracker: one type-2 phase-locked loop per mode.
+ *
+ * Per sample and mode: one Goertzel step at the fixed guess frequency (s = x + 2cos(w) s1 - s2).
+ * Per block of D samples and mode: the block's mixing sum from the two Goertzel states, one
+ * complex product with the reference phasor (polynomial cos/sin of the upper 32 bits of the
+ * exact 64-bit phase accumulator), an atan2 approximation as phase detector, the loop update,
+ * the lock indicator. No libm call on the sample or block path. See include/gyrokit/fm_track.h
+ * and tools/docs/fm-track-design.md.
+ */
+#include "gyrokit/fm_track.h"
+
+#include "gk_internal.h"
+
+#define FT_TWO64 GK_R(18446744073709551616.0)
+#define FT_TWO32 GK_R(4294967296.0)
+/* rad -> turns * 2^32, and back */
+#define FT_K32 GK_R(683565275.57643158978229477) /* 2^32/(2 pi) */
+#define FT_R32 GK_R(1.4629180792671596811e-9)    /* 2 pi/2^32 */
+/* tracking range: |nu| <= pi/2 rad per output interval = fout/4 */
+#define FT_NU_MAX GK_R(1.5707963267948966192)
+/* Goertzel-state limit: beyond it GK_E_OVERFLOW (keeps every later product finite) */
+#define FT_S_MAX (GK_REAL_MAX / GK_R(1048576.0))
+
+/* round(f/fs * 2^64) for 0 < f < fs/2, exactly from the binary mantissas (f/fs < 1/2). */
+static uint64_t phase_increment(gk_real f, gk_real fs)
+{
+    int ef = 0, es = 0, k, nbits;
+    const int mant = GK_REAL_IS_FLOAT ? 24 : 53;
+    gk_real mf = GK_FREXP(f, &ef), ms = GK_FREXP(fs, &es);
+    uint64_t M0 = (uint64_t)GK_LDEXP(mf, mant);
+    uint64_t Ms = (uint64_t)GK_LDEXP(ms, mant);
+    uint64_t q, rem;
+    nbits = 64 + ef - es + 1;
+    if (nbits < 0) return 0u;
+    q = M0 / Ms;
+    rem = M0 % Ms;
+    for (k = 0; k < nbits && k < 66; k++) {
+        rem <<= 1;
+        q <<= 1;
+        if (rem >= Ms) {
+            rem -= Ms;
+            q |= 1u;
+        }
+    }
+    return (q >> 1) + (q & 1u);
+}
+
+/* Signed value of a 64-bit turn count in [-0.5, 0.5) turns. */
+static gk_real turns_signed(uint64_t u)
+{
+    if (u & ((uint64_t)1 << 63)) return -((gk_real)((~u) + 1u) / FT_TWO64);
+    return (gk_real)u / FT_TWO64;
+}
+
+/* cos and sin of 2 pi ph/2^32: nearest quadrant, Taylor polynomials on [-pi/4, pi/4]
+ * (truncation <= 2e-9 in float's terms; double adds two terms: <= 1e-13). */
+static inline void sincos_u32(uint32_t ph, gk_real *c, gk_real *s)
+{
+    const uint32_t qd = (ph + 0x20000000u) >> 30;
+    const int32_t r = (int32_t)(ph - (qd << 30));
+    const gk_real x = (gk_real)r * FT_R32;
+    const gk_real x2 = x * x;
+    gk_real sn, cs;
+#ifdef GK_REAL_FLOAT
+    sn = x * (GK_R(1.0) +
+              x2 * (GK_R(-1.6666666666666666e-1) +
+                    x2 * (GK_R(8.3333333333333333e-3) +
+                          x2 * (GK_R(-1.9841269841269841e-4) + x2 * GK_R(2.7557319223985891e-6)))));
+    cs = GK_R(1.0) +
+         x2 * (GK_R(-0.5) +
+               x2 * (GK_R(4.1666666666666667e-2) +
+                     x2 * (GK_R(-1.3888888888888889e-3) + x2 * GK_R(2.4801587301587302e-5))));
+#else
+    sn = x * (1.0 +
+              x2 * (-1.6666666666666666e-1 +
+                    x2 * (8.3333333333333333e-3 +
+                          x2 * (-1.9841269841269841e-4 +
+                                x2 * (2.7557319223985891e-6 +
+                                      x2 * (-2.5052108385441719e-8 +
+                                            x2 * 1.6059043836821615e-10))))));
+    cs = 1.0 + x2 * (-0.5 +
+                     x2 * (4.1666666666666667e-2 +
+                           x2 * (-1.3888888888888889e-3 +
+                                 x2 * (2.4801587301587302e-5 +
+                                       x2 * (-2.7557319223985891e-7 +
+                                             x2 * 2.0876756987868099e-9)))));
+#endif
+    switch (qd & 3u) {
+    case 0u: *c = cs; *s = sn; break;
+    case 1u: *c = -sn; *s = cs; break;
+    case 2u: *c = -cs; *s = -sn; break;
+    default: *c = sn; *s = -cs; break;
+    }
+}
+
+/* Boxcar (integrate-and-dump) gain at a frequency offset f (Hz) from the mixing frequency. */
+static gk_real box_gain(gk_real f, gk_real fs, uint32_t D)
+{
+    gk_real den = (gk_real)D * GK_SIN(GK_PI * f / fs);
+    if (D == 1u || den == GK_R(0.0)) return GK_R(1.0);
+    return GK_FABS(GK_SIN(GK_PI * f * (gk_real)D / fs) / den);
+}
+
+/* wn / (2 pi bw): the analog frequency response wn^2/(s^2 + 2 zeta wn s + wn^2) is -3.01 dB at
+ * x = w/wn with x^2 = 1 - 2 zeta^2 + sqrt((1 - 2 zeta^2)^2 + 1). */
+static gk_real corner_ratio(gk_real zeta)
+{
+    gk_real b = GK_R(1.0) - GK_R(2.0) * zeta * zeta;
+    return GK_SQRT(b + GK_SQRT(b * b + GK_R(1.0)));
+}
+
+typedef struct ft_design {
+    gk_real wn, kp, ki, alpha;
+} ft_design;
+
+static void loop_design(gk_real fs, uint32_t D, gk_real bw, gk_real zeta, ft_design *d)
+{
+    const gk_real T = (gk_real)D / fs;
+    const gk_real wn = GK_TWO_PI * bw / corner_ratio(zeta);
+    const gk_real a = GK_EXP(-zeta * wn * T);
+    const gk_real wd = wn * GK_SQRT(GK_R(1.0) - zeta * zeta);
+    d->wn = wn;
+    d->kp = -GK_EXPM1(GK_R(-2.0) * zeta * wn * T);
+    d->ki = GK_R(1.0) + a * a - GK_R(2.0) * a * GK_COS(wd * T);
+    d->alpha = -GK_EXPM1(-zeta * wn * T);
+}
+
+static void clear_mode(gk_fm_track_mode *m, uint32_t D)
+{
+    m->acc = m->inc * (uint64_t)(D - 1u);
+    m->p = GK_R(0.0);
+    m->q = GK_R(0.0);
+    m->nu = GK_R(0.0);
+    m->lm = GK_R(1.5707963267948966192);
+    m->amp = GK_R(0.0);
+    m->lock = (uint8_t)GK_FM_TRACK_ACQUIRING;
+}
+
+static void clear_state(gk_fm_track *t)
+{
+    uint32_t i;
+    t->blk_left = t->decim;
+    t->settled = 0u;
+    for (i = 0; i < (uint32_t)t->modes; i++) clear_mode(&t->m[i], t->decim);
+}
+
+gk_status gk_fm_track_config_default(gk_fm_track_config *cfg)
+{
+    if (!cfg) return GK_E_NULL;
+    cfg->fs_hz = GK_R(0.0);
+    cfg->f_hz[0] = GK_R(0.0);
+    cfg->f_hz[1] = GK_R(0.0);
+    cfg->bw_hz = GK_R(10.0);
+    cfg->damping = GK_FM_TRACK_DAMPING_DEFAULT;
+    cfg->amp_min = GK_R(0.0);
+    cfg->decim = 10u;
+    cfg->modes = 2u;
+    return GK_OK;
+}
+
+static int overlaps(const void *a, size_t na, const void *b, size_t nb)
+{
+    const uintptr_t pa = (uintptr_t)a, pb = (uintptr_t)b;
+    return pa < pb + nb && pb < pa + na;
+}
+
+gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
+{
+    uint64_t inc[GK_FM_TRACK_MODES_MAX] = {0u, 0u};
+    gk_real fout, img = GK_R(0.0);
+    ft_design d;
+    uint32_t i, D, M;
+    if (!t || !cfg) return GK_E_NULL;
+    if (overlaps(t, sizeof *t, cfg, sizeof *cfg)) return GK_E_ALIAS;
+    M = cfg->modes;
+    D = cfg->decim;
+    if (M < 1u || M > GK_FM_TRACK_MODES_MAX) return GK_E_CONFIG;
+    if (D < 1u || D > GK_FM_TRACK_DECIM_MAX) return GK_E_CONFIG;
+    if (!gk_finite(cfg->fs_hz) || !gk_finite(cfg->bw_hz) || !gk_finite(cfg->damping) ||
+        !gk_finite(cfg->amp_min))
+        return GK_E_CONFIG;
+    if (!(cfg->fs_hz > GK_R(0.0)) || !(cfg->bw_hz > GK_R(0.0)) || !(cfg->amp_min >= GK_R(0.0)))
+        return GK_E_CONFIG;
+    if (!(cfg->damping >= GK_FM_TRACK_DAMPING_MIN && cfg->damping <= GK_FM_TRACK_DAMPING_MAX))
+        return GK_E_CONFIG;
+    fout = cfg->fs_hz / (gk_real)D;
+    if (!(cfg->bw_hz * (gk_real)GK_FM_TRACK_BW_RATIO_MIN <= fout)) return GK_E_CONFIG;
+    for (i = 0; i < M; i++) {
+        const gk_real f = cfg->f_hz[i];
+        gk_real g;
+        if (!gk_finite(f) || !(f > GK_R(0.0)) || !(f < GK_R(0.5) * cfg->fs_hz))
+            return GK_E_CONFIG;
+        /* tracking range f +- fout/4 inside (0, fs/2) */
+        if (!(f - GK_R(0.25) * fout > GK_R(0.0)) ||
+            !(f + GK_R(0.25) * fout < GK_R(0.5) * cfg->fs_hz))
+            return GK_E_CONFIG;
+        inc[i] = phase_increment(f, cfg->fs_hz);
+        if (inc[i] == 0u) return GK_E_CONFIG;
+        g = box_gain(GK_R(2.0) * f, cfg->fs_hz, D);
+        if (!(g <= GK_FM_TRACK_IMAGE_MAX)) return GK_E_CONFIG;
+        if (g > img) img = g;
+    }
+    loop_design(cfg->fs_hz, D, cfg->bw_hz, cfg->damping, &d);
+    /* |nu + Kp e| < pi keeps the per-block phase step inside an int32 of turns*2^32 */
+    if (!gk_finite(d.kp) || !gk_finite(d.ki) || !(d.kp > GK_R(0.0)) || !(d.ki > GK_R(0.0)) ||
+        !(FT_NU_MAX + d.kp * GK_PI < GK_R(0.99) * GK_PI) || !(d.alpha > GK_R(0.0)))
+        return GK_E_CONFIG;
+
+    /* everything validated: build the instance */
+    t->magic = GK_MAGIC_FM_TRACK;
+    t->decim = D;
+    t->modes = (uint8_t)M;
+    t->pad_[0] = t->pad_[1] = 0u;
+    t->fs_hz = cfg->fs_hz;
+    t->bw_hz = cfg->bw_hz;
+    t->zeta = cfg->damping;
+    t->kp = d.kp;
+    t->ki = d.ki;
+    t->alpha = d.alpha;
+    t->hzpr = fout / GK_TWO_PI;
+    t->droop = (GK_R(1.0) - GK_R(1.0) / ((gk_real)D * (gk_real)D)) / GK_R(24.0);
+    t->amp_min = cfg->amp_min;
+    for (i = 0; i < GK_FM_TRACK_MODES_MAX; i++) {
+        gk_fm_track_mode *m = &t->m[i];
+        const gk_real w = (i < M) ? GK_TWO_PI * turns_signed(inc[i]) : GK_R(0.0);
+        m->inc = inc[i];
+        m->dinc = inc[i] * (uint64_t)D;
+        m->f0 = (i < M) ? cfg->f_hz[i] : GK_R(0.0);
+        m->c = GK_COS(w);
+        m->s = GK_SIN(w);
+        m->kc = GK_R(2.0) * m->c;
+        m->pad_[0] = m->pad_[1] = m->pad_[2] = 0u;
+        clear_mode(m, D);
+    }
+    clear_state(t);
+    return GK_OK;
+}
+
+/* Cheap re-check of what processing relies on. */
+static int valid(const gk_fm_track *t)
+{
+    return t->magic == GK_MAGIC_FM_TRACK && (t->modes == 1u || t->modes == 2u) &&
+           t->decim >= 1u && t->decim <= GK_FM_TRACK_DECIM_MAX && t->blk_left >= 1u &&
+           t->blk_left <= t->decim;
+}
+
+gk_status gk_fm_track_reset(gk_fm_track *t)
+{
+    if (!t) return GK_E_NULL;
+    if (!valid(t)) return GK_E_NOT_INIT;
+    clear_state(t);
+    return GK_OK;
+}
+
+/* Goertzel steps over m samples: s_n = x_n + kc s_{n-1} - s_{n-2}; (p, q) = (s_{n-1}, s_{n-2}). */
+static inline void goertzel1(const gk_real *x, uint32_t m, gk_real kc, gk_real *pp, gk_real *pq)
+{
+    gk_real p = *pp, q = *pq;
+    const gk_real *const xe = x + (m & ~1u);
+    while (x < xe) {
+        q = (x[0] + kc * p) - q;
+        p = (x[1] + kc * q) - p;
+        x += 2;
+    }
+    if (m & 1u) {
+        const gk_real n = (x[0] + kc * p) - q;
+        q = p;
+        p = n;
+    }
+    *pp = p;
+    *pq = q;
+}
+
+/* Both modes in one pass (x -> mode 0, y -> mode 1). */
+static inline void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_real k0,
+                             gk_real k1, gk_real *st)
+{
+    gk_real p0 = st[0], q0 = st[1], p1 = st[2], q1 = st[3];
+    const gk_real *const xe = x + (m & ~1u);
+    while (x < xe) {
+        q0 = (x[0] + k0 * p0) - q0;
+        q1 = (y[0] + k1 * p1) - q1;
+        p0 = (x[1] + k0 * q0) - p0;
+        p1 = (y[1] + k1 * q1) - p1;
+        x += 2;
+        y += 2;
+    }
+    if (m & 1u) {
+        const gk_real n0 = (x[0] + k0 * p0) - q0;
+        const gk_real n1 = (y[0] + k1 * p1) - q1;
+        q0 = p0;
+        p0 = n0;
+        q1 = p1;
+        p1 = n1;
+    }
+    st[0] = p0;
+    st[1] = q0;
+    st[2] = p1;
+    st[3] = q1;
+}
+
+static int state_ok(gk_real p, gk_real q)
+{
+    return GK_FABS(p) <= FT_S_MAX && GK_FABS(q) <= FT_S_MAX; /* false for NaN */
+}
+
+/* atan2(q, i) with slope exactly 1 at 0 (|error| <= 0.005 rad); also returns |(i, q)|. */
+static inline gk_real phase_det(gk_real i, gk_real q, gk_real *mag)
+{
+    const gk_real ax = GK_FABS(i), ay = GK_FABS(q);
+    gk_real r, a;
+    if (ax >= ay) {
+        if (ax == GK_R(0.0)) {
+            *mag = GK_R(0.0);
+            return GK_R(0.0);
+        }
+        r = ay / ax;
+        a = r / (GK_R(1.0) + GK_R(0.28125) * r * r);
+        *mag = ax * GK_SQRT(GK_R(1.0) + r * r);
+    } else {
+        r = ax / ay;
+        a = GK_R(1.5707963267948966192) - r / (GK_R(1.0) + GK_R(0.28125) * r * r);
+        *mag = ay * GK_SQRT(GK_R(1.0) + r * r);
+    }
+    if (i < GK_R(0.0)) a = GK_PI - a;
+    return (q < GK_R(0.0)) ? -a : a;
+}
+
+/* End of a block for one mode: mixing sum, detector, loop, lock. Writes f and amp. */
+static void block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real *f_hz, gk_real *amp)
+{
+    const uint32_t D = t->decim;
+    /* T = sum x_n exp(j w (N-1-n)) = s_{N-1} - exp(-j w) s_{N-2} */
+    const gk_real tr = m->p - m->c * m->q, ti = m->s * m->q;
+    gk_real c, s, zi, zq, e, mag, nu, dphi, a;
+    int clamped = 0;
+    sincos_u32((uint32_t)(m->acc >> 32), &c, &s);
+    /* z = exp(-j theta_last) T (the factor 2/D only in the amplitude) */
+    zi = c * tr + s * ti;
+    zq = c * ti - s * tr;
+    e = phase_det(zi, zq, &mag);
+    nu = m->nu + t->ki * e;
+    if (nu > FT_NU_MAX) {
+        nu = FT_NU_MAX;
+        clamped = 1;
+    } else if (nu < -FT_NU_MAX) {
+        nu = -FT_NU_MAX;
+        clamped = 1;
+    }
+    dphi = nu + t->kp * e;
+    m->nu = nu;
+    m->acc += m->dinc + ((uint64_t)(uint32_t)(int32_t)(dphi * FT_K32) << 32);
+    m->p = GK_R(0.0);
+    m->q = GK_R(0.0);
+    a = mag * (GK_R(2.0) / (gk_real)D) * (GK_R(1.0) + t->droop * nu * nu);
+    m->amp = a;
+    m->lm += t->alpha * (GK_FABS(e) - m->lm);
+    if (m->lock == (uint8_t)GK_FM_TRACK_LOCKED) {
+        if (m->lm > GK_FM_TRACK_UNLOCK_RAD || a < t->amp_min || clamped)
+            m->lock = (uint8_t)GK_FM_TRACK_LOST;
+    } else if (m->lm < GK_FM_TRACK_LOCK_RAD && a >= t->amp_min && !clamped) {
+        m->lock = (uint8_t)GK_FM_TRACK_LOCKED;
+    }
+    *f_hz = m->f0 + nu * t->hzpr;
+    *amp = a;
+}
+
+/* Completes the current block: every mode, one output. Returns 1 when all modes locked. */
+static int emit(gk_fm_track *t, gk_fm_track_out *o)
+{
+    uint32_t i;
+    int all = 1;
+    for (i = 0; i < (uint32_t)t->modes; i++) {
+        block_end(t, &t->m[i], &o->f_hz[i], &o->amp[i]);
+        o->lock[i] = (gk_fm_track_lock)t->m[i].lock;
+        if (t->m[i].lock != (uint8_t)GK_FM_TRACK_LOCKED) all = 0;
+    }
+    for (; i < GK_FM_TRACK_MODES_MAX; i++) {
+        o->f_hz[i] = GK_R(0.0);
+        o->amp[i] = GK_R(0.0);
+        o->lock[i] = GK_FM_TRACK_ACQUIRING;
+    }
+    o->locked = all;
+    t->blk_left = t->decim;
+    t->settled = (uint8_t)all;
+    return all;
+}
+
+/* Run m samples (not beyond the block end) into the Goertzel states with the error checks.
+ * Returns the status; *used = samples consumed. */
+static gk_status feed(gk_fm_track *t, const gk_real *x, const gk_real *y, uint32_t m,
+                      uint32_t *used)
+{
+    gk_fm_track_mode *m0 = &t->m[0], *m1 = &t->m[1];
+    if (t->modes == 1u) {
+        gk_real p = m0->p, q = m0->q;
+        goertzel1(x, m, m0->kc, &p, &q);
+        if (!state_ok(p, q)) {
+            uint32_t j = 0;
+            while (j < m && gk_finite(x[j])) j++;
+            if (j < m) {
+                p = m0->p;
+                q = m0->q;
+                goertzel1(x, j, m0->kc, &p, &q);
+            }
+            if (j == m || !state_ok(p, q)) {
+                *used = 0u;
+                return GK_E_OVERFLOW;
+            }
+            m0->p = p;
+            m0->q = q;
+            *used = j;
+            return GK_E_INVALID;
+        }
+        m0->p = p;
+        m0->q = q;
+    } else {
+        gk_real st[4];
+        st[0] = m0->p;
+        st[1] = m0->q;
+        st[2] = m1->p;
+        st[3] = m1->q;
+        goertzel2(x, y, m, m0->kc, m1->kc, st);
+        if (!state_ok(st[0], st[1]) || !state_ok(st[2], st[3])) {
+            uint32_t j = 0;
+            while (j < m && gk_finite(x[j]) && gk_finite(y[j])) j++;
+            if (j < m) {
+                st[0] = m0->p;
+                st[1] = m0->q;
+                st[2] = m1->p;
+                st[3] = m1->q;
+                goertzel2(x, y, j, m0->kc, m1->kc, st);
+            }
+            if (j == m || !state_ok(st[0], st[1]) || !state_ok(st[2], st[3])) {
+                *used = 0u;
+                return GK_E_OVERFLOW;
+            }
+            m0->p = st[0];
+            m0->q = st[1];
+            m1->p = st[2];
+            m1->q = st[3];
+            *used = j;
+            return GK_E_INVALID;
+        }
+        m0->p = st[0];
+        m0->q = st[1];
+        m1->p = st[2];
+        m1->q = st[3];
+    }
+    *used = m;
+    return GK_OK;
+}
+
+gk_status gk_fm_track_process(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t n,
+                              gk_fm_track_buf *buf)
+{
+    size_t i = 0, nout = 0, want;
+    gk_status st = GK_OK;
+    int all = 1;
+    if (!t || !buf) return GK_E_NULL;
+    buf->n_out = 0u;
+    buf->n_used = 0u;
+    if (!valid(t)) return GK_E_NOT_INIT;
+    if (n > 0u && (!x || (t->modes == 2u && !y))) return GK_E_NULL;
+    if (buf->cap > 0u && !buf->out) return GK_E_NULL;
+    if (overlaps(buf, sizeof *buf, t, sizeof *t)) return GK_E_ALIAS;
+    if (buf->cap > 0u) {
+        const size_t ob = (buf->cap <= SIZE_MAX / sizeof(gk_fm_track_out))
+                              ? buf->cap * sizeof(gk_fm_track_out)
+                              : SIZE_MAX;
+        if (overlaps(buf->out, ob, t, sizeof *t) || overlaps(buf->out, ob, buf, sizeof *buf))
+            return GK_E_ALIAS;
+        if (n > 0u) {
+            const size_t xb = (n <= SIZE_MAX / sizeof(gk_real)) ? n * sizeof(gk_real) : SIZE_MAX;
+            if (overlaps(buf->out, ob, x, xb) ||
+                (t->modes == 2u && overlaps(buf->out, ob, y, xb)))
+                return GK_E_ALIAS;
+        }
+    }
+    if (n > 0u) {
+        const size_t xb = (n <= SIZE_MAX / sizeof(gk_real)) ? n * sizeof(gk_real) : SIZE_MAX;
+        if (overlaps(x, xb, t, sizeof *t) || (t->modes == 2u && overlaps(y, xb, t, sizeof *t)))
+            return GK_E_ALIAS;
+    }
+    want = (n >= t->blk_left) ? 1u + (n - t->blk_left) / t->decim : 0u;
+    if (want > buf->cap) return GK_E_BUFFER;
+    while (i < n) {
+        uint32_t m = t->blk_left, used = 0u;
+        if ((size_t)m > n - i) m = (uint32_t)(n - i);
+        st = feed(t, x + i, t->modes == 2u ? y + i : NULL, m, &used);
+        i += used;
+        t->blk_left -= used;
+        if (st != GK_OK) break;
+        if (t->blk_left == 0u) {
+            if (!emit(t, &buf->out[nout])) all = 0;
+            nout++;
+        }
+    }
+    buf->n_out = nout;
+    buf->n_used = i;
+    if (st != GK_OK) return st;
+    if (nout == 0u) return t->settled ? GK_OK : GK_W_NOT_SETTLED;
+    return all ? GK_OK : GK_W_NOT_SETTLED;
+}
+
+gk_status gk_fm_track_sample(gk_fm_track *t, gk_real x, gk_real y, gk_fm_track_out *out,
+                             int *ready)
+{
+    gk_fm_track_out o;
+    gk_fm_track_buf b;
+    gk_status st;
+    if (!t || !out || !ready) return GK_E_NULL;
+    if (overlaps(out, sizeof *out, t, sizeof *t) || overlaps(ready, sizeof *ready, t, sizeof *t))
+        return GK_E_ALIAS;
+    b.out = &o;
+    b.cap = 1u;
+    st = gk_fm_track_process(t, &x, &y, 1u, &b);
+    *ready = (b.n_out == 1u);
+    if (*ready) *out = o;
+    return st;
+}
+
+gk_status gk_fm_track_design(const gk_fm_track *t, gk_fm_track_info *info)
+{
+    ft_design d;
+    gk_real fout, fn, z, wn, g, b;
+    uint32_t i;
+    if (!t || !info) return GK_E_NULL;
+    if (!valid(t)) return GK_E_NOT_INIT;
+    fout = t->fs_hz / (gk_real)t->decim;
+    z = t->zeta;
+    loop_design(t->fs_hz, t->decim, t->bw_hz, z, &d);
+    wn = d.wn;
+    fn = wn / GK_TWO_PI;
+    info->fout_hz = fout;
+    info->bw_hz = t->bw_hz;
+    info->fn_hz = fn;
+    info->zeta = z;
+    /* phase transfer (2 z wn s + wn^2)/(s^2 + 2 z wn s + wn^2): -3 dB at
+     * x^2 = 1 + 2 z^2 + sqrt((1 + 2 z^2)^2 + 1) */
+    b = GK_R(1.0) + GK_R(2.0) * z * z;
+    info->phase_bw_hz = fn * GK_SQRT(b + GK_SQRT(b * b + GK_R(1.0)));
+    info->noise_bw_hz = GK_R(0.5) * wn * (z + GK_R(1.0) / (GK_R(4.0) * z));
+    info->lock_in_hz = GK_R(2.0) * z * fn;
+    info->hold_hz = GK_R(0.25) * fout;
+    info->settle_s =
+        GK_LOG(GK_R(1000.0) / GK_SQRT(GK_R(1.0) - z * z)) / (z * wn);
+    info->lock_s = GK_LOG(GK_R(1.5707963267948966192) / GK_FM_TRACK_LOCK_RAD) / (z * wn);
+    info->min_split_hz = GK_R(4.0) * t->bw_hz;
+    g = GK_R(0.0);
+    for (i = 0; i < (uint32_t)t->modes; i++) {
+        gk_real gi = box_gain(GK_R(2.0) * t->m[i].f0, t->fs_hz, t->decim);
+        if (gi > g) g = gi;
+    }
+    info->image_gain = g;
+    info->kp = t->kp;
+    info->ki = t->ki;
+    return GK_OK;
+}
+
+gk_status gk_fm_track_get(const gk_fm_track *t, uint32_t mode, gk_real *f_hz, gk_real *amp,
+                          gk_fm_track_lock *lock)
+{
+    const gk_fm_track_mode *m;
+    if (!t) return GK_E_NULL;
+    if (!valid(t)) return GK_E_NOT_INIT;
+    if (mode >= (uint32_t)t->modes) return GK_E_RANGE;
+    m = &t->m[mode];
+    if (f_hz) *f_hz = m->f0 + m->nu * t->fs_hz / ((gk_real)t->decim * GK_TWO_PI);
+    if (amp) *amp = m->amp;
+    if (lock) *lock = (gk_fm_track_lock)m->lock;
+    return GK_OK;
+}
+
+gk_status gk_fm_track_phase(const gk_fm_track *t, uint32_t mode, gk_real *turns, gk_real *f_hz)
+{
+    const gk_fm_track_mode *m;
+    if (!t) return GK_E_NULL;
+    if (!valid(t)) return GK_E_NOT_INIT;
+    if (mode >= (uint32_t)t->modes) return GK_E_RANGE;
+    m = &t->m[mode];
+    if (turns) {
+        /* acc is the phase of the block's last sample; the next sample is D - blk_left in */
+        const uint64_t ph = m->acc - m->inc * (uint64_t)(t->blk_left - 1u);
+        gk_real v = (gk_real)(ph >> 11) / GK_R(9007199254740992.0); /* 2^53 */
+        if (v >= GK_R(1.0)) v = GK_R(0.0);
+        *turns = v;
+    }
+    if (f_hz) *f_hz = m->f0 + m->nu * t->fs_hz / ((gk_real)t->decim * GK_TWO_PI);
+    return GK_OK;
+}
