@@ -19,7 +19,14 @@
 #define FT_R32 GK_R(1.4629180792671596811e-9)    /* 2 pi/2^32 */
 /* tracking range: |nu| <= pi/2 rad per output interval = fout/4 */
 #define FT_NU_MAX GK_R(1.5707963267948966192)
-/* Goertzel-state limit: beyond it GK_E_OVERFLOW (keeps every later product finite) */
+/* Hot helpers are inlined even at -Os (one block's work stays in registers). */
+#if defined(__GNUC__)
+#define FT_HOT static inline __attribute__((always_inline))
+#else
+#define FT_HOT static inline
+#endif
+/* Limit of |p| + |q| summed over the modes (the test is false for NaN): beyond it
+ * GK_E_OVERFLOW (keeps every later product finite) */
 #define FT_S_MAX (GK_REAL_MAX / GK_R(1048576.0))
 
 /* round(f/fs * 2^64) for 0 < f < fs/2, exactly from the binary mantissas (f/fs < 1/2). */
@@ -55,7 +62,7 @@ static gk_real turns_signed(uint64_t u)
 
 /* cos and sin of 2 pi ph/2^32: nearest quadrant, Taylor polynomials on [-pi/4, pi/4]
  * (truncation <= 2e-9 in float's terms; double adds two terms: <= 1e-13). */
-static inline void sincos_u32(uint32_t ph, gk_real *c, gk_real *s)
+FT_HOT void sincos_u32(uint32_t ph, gk_real *c, gk_real *s)
 {
     const uint32_t qd = (ph + 0x20000000u) >> 30;
     const int32_t r = (int32_t)(ph - (qd << 30));
@@ -108,6 +115,16 @@ static gk_real corner_ratio(gk_real zeta)
 {
     gk_real b = GK_R(1.0) - GK_R(2.0) * zeta * zeta;
     return GK_SQRT(b + GK_SQRT(b * b + GK_R(1.0)));
+}
+
+/* Tracking range about a guess f (Hz): fout/4, or less so that f +- range stays inside
+ * [f/2, (f + fs/2)/2] (half-way to either band edge). */
+static gk_real hold_range(gk_real fs, uint32_t D, gk_real f)
+{
+    gk_real h = GK_R(0.25) * fs / (gk_real)D;
+    if (GK_R(0.5) * f < h) h = GK_R(0.5) * f;
+    if (GK_R(0.5) * (GK_R(0.5) * fs - f) < h) h = GK_R(0.5) * (GK_R(0.5) * fs - f);
+    return h;
 }
 
 typedef struct ft_design {
@@ -191,10 +208,6 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
         gk_real g;
         if (!gk_finite(f) || !(f > GK_R(0.0)) || !(f < GK_R(0.5) * cfg->fs_hz))
             return GK_E_CONFIG;
-        /* tracking range f +- fout/4 inside (0, fs/2) */
-        if (!(f - GK_R(0.25) * fout > GK_R(0.0)) ||
-            !(f + GK_R(0.25) * fout < GK_R(0.5) * cfg->fs_hz))
-            return GK_E_CONFIG;
         inc[i] = phase_increment(f, cfg->fs_hz);
         if (inc[i] == 0u) return GK_E_CONFIG;
         g = box_gain(GK_R(2.0) * f, cfg->fs_hz, D);
@@ -230,6 +243,16 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
         m->c = GK_COS(w);
         m->s = GK_SIN(w);
         m->kc = GK_R(2.0) * m->c;
+        m->numax = (i < M) ? hold_range(cfg->fs_hz, D, cfg->f_hz[i]) / t->hzpr : GK_R(0.0);
+        {
+            /* C = (1/D) sum_{m<D} exp(j 2 w m) = exp(j w (D-1)) sin(D w) / (D sin w) */
+            const gk_real den = (gk_real)D * GK_SIN(w);
+            const gk_real g = (i < M && den != GK_R(0.0)) ? GK_SIN((gk_real)D * w) / den : GK_R(0.0);
+            const gk_real ang = w * (gk_real)(D - 1u);
+            m->gr = g * GK_COS(ang);
+            m->gi = g * GK_SIN(ang);
+            m->ginv = GK_R(2.0) / ((gk_real)D * (GK_R(1.0) - g * g)); /* with the 2/D */
+        }
         m->pad_[0] = m->pad_[1] = m->pad_[2] = 0u;
         clear_mode(m, D);
     }
@@ -254,7 +277,7 @@ gk_status gk_fm_track_reset(gk_fm_track *t)
 }
 
 /* Goertzel steps over m samples: s_n = x_n + kc s_{n-1} - s_{n-2}; (p, q) = (s_{n-1}, s_{n-2}). */
-static inline void goertzel1(const gk_real *x, uint32_t m, gk_real kc, gk_real *pp, gk_real *pq)
+FT_HOT void goertzel1(const gk_real *x, uint32_t m, gk_real kc, gk_real *pp, gk_real *pq)
 {
     gk_real p = *pp, q = *pq;
     const gk_real *const xe = x + (m & ~1u);
@@ -273,7 +296,7 @@ static inline void goertzel1(const gk_real *x, uint32_t m, gk_real kc, gk_real *
 }
 
 /* Both modes in one pass (x -> mode 0, y -> mode 1). */
-static inline void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_real k0,
+FT_HOT void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_real k0,
                              gk_real k1, gk_real *st)
 {
     gk_real p0 = st[0], q0 = st[1], p1 = st[2], q1 = st[3];
@@ -300,13 +323,24 @@ static inline void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_
     st[3] = q1;
 }
 
-static int state_ok(gk_real p, gk_real q)
+
+/* sqrt(1 + u) for u in [0, 1] without libm: a quadratic first guess (|error| <= 4e-3) and
+ * Newton steps s <- (s + (1 + u)/s)/2 (error squared each step: 2 steps reach float rounding,
+ * 3 double rounding). */
+FT_HOT gk_real sqrt1p(gk_real u)
 {
-    return GK_FABS(p) <= FT_S_MAX && GK_FABS(q) <= FT_S_MAX; /* false for NaN */
+    const gk_real v = GK_R(1.0) + u;
+    gk_real s = GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.0857864376269) * u);
+    s = GK_R(0.5) * (s + v / s);
+    s = GK_R(0.5) * (s + v / s);
+#ifndef GK_REAL_FLOAT
+    s = 0.5 * (s + v / s);
+#endif
+    return s;
 }
 
 /* atan2(q, i) with slope exactly 1 at 0 (|error| <= 0.005 rad); also returns |(i, q)|. */
-static inline gk_real phase_det(gk_real i, gk_real q, gk_real *mag)
+FT_HOT gk_real phase_det(gk_real i, gk_real q, gk_real *mag)
 {
     const gk_real ax = GK_FABS(i), ay = GK_FABS(q);
     gk_real r, a;
@@ -317,35 +351,43 @@ static inline gk_real phase_det(gk_real i, gk_real q, gk_real *mag)
         }
         r = ay / ax;
         a = r / (GK_R(1.0) + GK_R(0.28125) * r * r);
-        *mag = ax * GK_SQRT(GK_R(1.0) + r * r);
+        *mag = ax * sqrt1p(r * r);
     } else {
         r = ax / ay;
         a = GK_R(1.5707963267948966192) - r / (GK_R(1.0) + GK_R(0.28125) * r * r);
-        *mag = ay * GK_SQRT(GK_R(1.0) + r * r);
+        *mag = ay * sqrt1p(r * r);
     }
     if (i < GK_R(0.0)) a = GK_PI - a;
     return (q < GK_R(0.0)) ? -a : a;
 }
 
 /* End of a block for one mode: mixing sum, detector, loop, lock. Writes f and amp. */
-static void block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real *f_hz, gk_real *amp)
+FT_HOT void block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real *f_hz, gk_real *amp)
 {
-    const uint32_t D = t->decim;
     /* T = sum x_n exp(j w (N-1-n)) = s_{N-1} - exp(-j w) s_{N-2} */
     const gk_real tr = m->p - m->c * m->q, ti = m->s * m->q;
     gk_real c, s, zi, zq, e, mag, nu, dphi, a;
     int clamped = 0;
     sincos_u32((uint32_t)(m->acc >> 32), &c, &s);
-    /* z = exp(-j theta_last) T (the factor 2/D only in the amplitude) */
+    /* z = exp(-j theta_last) T (the factor 2/D is in ginv) */
     zi = c * tr + s * ti;
     zq = c * ti - s * tr;
+    {
+        /* image removal: a = (z - g conj(z)) / (1 - |C|^2), g = C exp(-j 2 theta_last) */
+        const gk_real e2r = c * c - s * s, e2i = GK_R(-2.0) * c * s;
+        const gk_real g_r = m->gr * e2r - m->gi * e2i, g_i = m->gr * e2i + m->gi * e2r;
+        const gk_real ar = (zi - (g_r * zi + g_i * zq)) * m->ginv;
+        const gk_real aq = (zq - (g_i * zi - g_r * zq)) * m->ginv;
+        zi = ar;
+        zq = aq;
+    }
     e = phase_det(zi, zq, &mag);
     nu = m->nu + t->ki * e;
-    if (nu > FT_NU_MAX) {
-        nu = FT_NU_MAX;
+    if (nu > m->numax) {
+        nu = m->numax;
         clamped = 1;
-    } else if (nu < -FT_NU_MAX) {
-        nu = -FT_NU_MAX;
+    } else if (nu < -m->numax) {
+        nu = -m->numax;
         clamped = 1;
     }
     dphi = nu + t->kp * e;
@@ -353,7 +395,7 @@ static void block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real *f_hz, 
     m->acc += m->dinc + ((uint64_t)(uint32_t)(int32_t)(dphi * FT_K32) << 32);
     m->p = GK_R(0.0);
     m->q = GK_R(0.0);
-    a = mag * (GK_R(2.0) / (gk_real)D) * (GK_R(1.0) + t->droop * nu * nu);
+    a = mag * (GK_R(1.0) + t->droop * nu * nu);
     m->amp = a;
     m->lm += t->alpha * (GK_FABS(e) - m->lm);
     if (m->lock == (uint8_t)GK_FM_TRACK_LOCKED) {
@@ -376,10 +418,10 @@ static int emit(gk_fm_track *t, gk_fm_track_out *o)
         o->lock[i] = (gk_fm_track_lock)t->m[i].lock;
         if (t->m[i].lock != (uint8_t)GK_FM_TRACK_LOCKED) all = 0;
     }
-    for (; i < GK_FM_TRACK_MODES_MAX; i++) {
-        o->f_hz[i] = GK_R(0.0);
-        o->amp[i] = GK_R(0.0);
-        o->lock[i] = GK_FM_TRACK_ACQUIRING;
+    if (i == 1u) {
+        o->f_hz[1] = GK_R(0.0);
+        o->amp[1] = GK_R(0.0);
+        o->lock[1] = GK_FM_TRACK_ACQUIRING;
     }
     o->locked = all;
     t->blk_left = t->decim;
@@ -396,7 +438,7 @@ static gk_status feed(gk_fm_track *t, const gk_real *x, const gk_real *y, uint32
     if (t->modes == 1u) {
         gk_real p = m0->p, q = m0->q;
         goertzel1(x, m, m0->kc, &p, &q);
-        if (!state_ok(p, q)) {
+        if (!(GK_FABS(p) + GK_FABS(q) <= FT_S_MAX)) {
             uint32_t j = 0;
             while (j < m && gk_finite(x[j])) j++;
             if (j < m) {
@@ -404,7 +446,7 @@ static gk_status feed(gk_fm_track *t, const gk_real *x, const gk_real *y, uint32
                 q = m0->q;
                 goertzel1(x, j, m0->kc, &p, &q);
             }
-            if (j == m || !state_ok(p, q)) {
+            if (j == m || !(GK_FABS(p) + GK_FABS(q) <= FT_S_MAX)) {
                 *used = 0u;
                 return GK_E_OVERFLOW;
             }
@@ -422,7 +464,7 @@ static gk_status feed(gk_fm_track *t, const gk_real *x, const gk_real *y, uint32
         st[2] = m1->p;
         st[3] = m1->q;
         goertzel2(x, y, m, m0->kc, m1->kc, st);
-        if (!state_ok(st[0], st[1]) || !state_ok(st[2], st[3])) {
+        if (!(GK_FABS(st[0]) + GK_FABS(st[1]) + GK_FABS(st[2]) + GK_FABS(st[3]) <= FT_S_MAX)) {
             uint32_t j = 0;
             while (j < m && gk_finite(x[j]) && gk_finite(y[j])) j++;
             if (j < m) {
@@ -432,7 +474,8 @@ static gk_status feed(gk_fm_track *t, const gk_real *x, const gk_real *y, uint32
                 st[3] = m1->q;
                 goertzel2(x, y, j, m0->kc, m1->kc, st);
             }
-            if (j == m || !state_ok(st[0], st[1]) || !state_ok(st[2], st[3])) {
+            if (j == m ||
+                !(GK_FABS(st[0]) + GK_FABS(st[1]) + GK_FABS(st[2]) + GK_FABS(st[3]) <= FT_S_MAX)) {
                 *used = 0u;
                 return GK_E_OVERFLOW;
             }
@@ -544,6 +587,10 @@ gk_status gk_fm_track_design(const gk_fm_track *t, gk_fm_track_info *info)
     info->noise_bw_hz = GK_R(0.5) * wn * (z + GK_R(1.0) / (GK_R(4.0) * z));
     info->lock_in_hz = GK_R(2.0) * z * fn;
     info->hold_hz = GK_R(0.25) * fout;
+    for (i = 0; i < (uint32_t)t->modes; i++) {
+        const gk_real h = hold_range(t->fs_hz, t->decim, t->m[i].f0);
+        if (h < info->hold_hz) info->hold_hz = h;
+    }
     info->settle_s =
         GK_LOG(GK_R(1000.0) / GK_SQRT(GK_R(1.0) - z * z)) / (z * wn);
     info->lock_s = GK_LOG(GK_R(1.5707963267948966192) / GK_FM_TRACK_LOCK_RAD) / (z * wn);

@@ -14,9 +14,14 @@
  *     computed by a Goertzel recursion at the fixed guess frequency (3 operations per sample)
  *     and one complex product per block with the reference phasor of the block's last sample
  *     (a polynomial cos/sin of the 32-bit phase, no libm). A tone A cos(2 pi f n/fs + psi)
- *     gives |z_k| = A * B(f - f_i) (boxcar droop B, see below) and arg z_k advancing by
+ *     gives |z_k| = A * B(f - f_i) (boxcar droop B, see below) and arg a_k advancing by
  *     2 pi (f - f_i) D/fs - (phi_{k+1} - phi_k) per block.
- *  3. Phase detector e_k = arg z_k (an atan2 approximation, exact slope 1 at 0, |error| <=
+ *     Image removal: for a real input the block sum also holds the mixing image,
+ *     z_k = a_k + g_k conj(a_k) with g_k = exp(-j 2 theta_last) C, C = (1/D) sum_{m<D}
+ *     exp(j 2 w m), w = 2 pi f_i/fs, |C| = B(2 f_i) <= GK_FM_TRACK_IMAGE_MAX; the wanted
+ *     component is recovered exactly as a_k = (z_k - g_k conj(z_k))/(1 - |C|^2) (exact for a
+ *     tone whose phase relative to the reference is constant over the block).
+ *  3. Phase detector e_k = arg a_k (an atan2 approximation, exact slope 1 at 0, |error| <=
  *     0.005 rad), independent of the amplitude.
  *  4. Type-2 loop filter at fout = fs/D (nu = loop frequency, rad per output interval):
  *     nu_{k+1} = nu_k + Ki e_k,   phi_{k+1} = phi_k + nu_{k+1} + Kp e_k.
@@ -28,13 +33,13 @@
  *     response is -3.01 dB at bw_hz (the loop bandwidth: the -3 dB corner of frequency
  *     tracking; with zeta = 1/sqrt(2), wn = 2 pi bw_hz exactly).
  *  5. Outputs of block k (after the update): f = f_i + nu_{k+1} fout/(2 pi) (Hz); amplitude
- *     |z_k| / B(nu fout/(2 pi)) (peak, input units; B to second order); lock state.
+ *     |a_k| / B(nu fout/(2 pi)) (peak, input units; B to second order); lock state.
  *
  * Lock criterion (per mode): L_k = L_{k-1} + alpha (|e_k| - L_{k-1}), alpha = 1 - exp(-zeta wn T),
  * L = pi/2 (the value of a signal-free input) after init/reset. A mode becomes LOCKED when
  * L_k < GK_FM_TRACK_LOCK_RAD and its amplitude >= amp_min; a LOCKED mode becomes LOST when
  * L_k > GK_FM_TRACK_UNLOCK_RAD, its amplitude < amp_min or its frequency reaches the edge of the
- * tracking range (f_i +- fout/4, where nu is clamped). A LOST mode relocks by the same rule.
+ * tracking range (f_i +- h_i, h_i = min(fout/4, f_i/2, (fs/2 - f_i)/2), where nu is clamped). A LOST mode relocks by the same rule.
  *
  * Statuses of the process calls: GK_OK when every output written by the call has every mode
  * LOCKED; GK_W_NOT_SETTLED when an output was written with a mode ACQUIRING (not yet locked
@@ -106,8 +111,11 @@ typedef struct gk_fm_track_mode {
     gk_real f0;       /**< guess frequency (Hz) */
     gk_real kc;       /**< Goertzel coefficient 2 cos(w), w = 2 pi f0/fs */
     gk_real c, s;     /**< cos(w), sin(w) */
+    gk_real gr, gi;   /**< image coefficient C = (1/D) sum_{m<D} exp(j 2 w m) */
+    gk_real ginv;     /**< (2/D)/(1 - |C|^2) */
     gk_real p, q;     /**< Goertzel states s[n-1], s[n-2] of the current block */
     gk_real nu;       /**< loop frequency (rad per output interval) */
+    gk_real numax;    /**< tracking range (rad per output interval) */
     gk_real lm;       /**< smoothed |phase error| (rad) */
     gk_real amp;      /**< last amplitude output */
     uint8_t lock;     /**< gk_fm_track_lock */
@@ -159,7 +167,8 @@ typedef struct gk_fm_track_info {
     gk_real phase_bw_hz; /**< -3 dB corner of the phase transfer (2 zeta wn s + wn^2)/(...) */
     gk_real noise_bw_hz; /**< one-sided noise bandwidth of the phase transfer, wn(zeta + 1/(4 zeta))/2 /(2 pi) * 2 pi */
     gk_real lock_in_hz;  /**< offset acquired without cycle slip, 2 zeta fn */
-    gk_real hold_hz;     /**< tracking range about each guess, fout/4 */
+    gk_real hold_hz;     /**< tracking range about the guesses: min over the modes of
+                              min(fout/4, f_i/2, (fs/2 - f_i)/2) */
     gk_real settle_s;    /**< step settling to 1e-3 of the step, ln(1e3/sqrt(1-zeta^2))/(zeta wn) */
     gk_real lock_s;      /**< time for the lock indicator to cross the lock threshold from
                               pi/2 with zero phase error, ln(pi/(2*0.5))/(zeta wn) */
@@ -177,8 +186,7 @@ gk_status gk_fm_track_config_default(gk_fm_track_config *cfg);
  * Returns GK_OK; GK_E_NULL; GK_E_ALIAS when cfg overlaps *t; GK_E_CONFIG for any rejected
  * field: non-finite value, fs <= 0, a guess outside (0, fs/2) or below fs/2^64, modes not 1..2,
  * decim 0 or > GK_FM_TRACK_DECIM_MAX, bw <= 0 or bw > fout/20, damping outside 0.3..0.95,
- * amp_min < 0, a guess whose mixing image gets boxcar gain > GK_FM_TRACK_IMAGE_MAX, or
- * f_i - fout/4 <= 0 or f_i + fout/4 >= fs/2 (tracking range outside the band). All checks are
+ * amp_min < 0, or a guess whose mixing image gets boxcar gain > GK_FM_TRACK_IMAGE_MAX. All checks are
  * done before the first byte of *t is written: on error *t is byte-identical.
  */
 gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg);

@@ -41,6 +41,10 @@
 #include "gyrokit/tfg.h"
 #define BENCH_HAVE_TFG 1
 #endif
+#if __has_include("gyrokit/fm_track.h")
+#include "gyrokit/fm_track.h"
+#define BENCH_HAVE_FM_TRACK 1
+#endif
 #if __has_include("gyrokit/cvg.h")
 #include "gyrokit/cvg.h"
 #define BENCH_HAVE_CVG 1
@@ -332,6 +336,107 @@ static void bench_tfg(void)
 }
 #endif
 
+/* ---- FM mode-frequency tracker ---- */
+#ifdef BENCH_HAVE_FM_TRACK
+/* Both pickoffs carry a 6250 Hz tone at 200 kHz (two whole periods in 64 samples), so the
+ * loops run locked at their guesses; each loop iteration processes one block of BT_BLK input
+ * sample pairs (a multiple of D = 10 and 20): the per-sample figure is the gross per-call slope
+ * divided by BT_BLK (call and status handling included). */
+#define BT_BLK 160u
+static gk_fm_track b_ft;
+static gk_real b_ftx[BT_BLK + 64u], b_fty[BT_BLK + 64u];
+static gk_fm_track_out b_fto[BT_BLK];
+static gk_fm_track_buf b_ftb;
+
+static void __attribute__((noinline)) ft_block_loop(uint32_t n)
+{
+    uint32_t i;
+    for (i = 0; i < n; ++i) {
+        b_ftb.out = b_fto;
+        b_ftb.cap = BT_BLK;
+        sink_i = (int)gk_fm_track_process(&b_ft, b_ftx + ((i * BT_BLK) & 63u), b_fty + ((i * BT_BLK) & 63u), BT_BLK,
+                                          &b_ftb);
+    }
+}
+
+static void __attribute__((noinline)) ft_sample_loop(uint32_t n)
+{
+    uint32_t i;
+    gk_fm_track_out o;
+    int ready = 0;
+    for (i = 0; i < n; ++i) {
+        sink_i = (int)gk_fm_track_sample(&b_ft, b_ftx[i & 63u], b_fty[i & 63u], &o, &ready);
+    }
+    sink_r = o.f_hz[0] + (gk_real)ready;
+}
+
+static void __attribute__((noinline)) ft_block_once(void)
+{
+    RECORD_SP();
+    b_ftb.out = b_fto;
+    b_ftb.cap = BT_BLK;
+    sink_i = (int)gk_fm_track_process(&b_ft, b_ftx, b_fty, BT_BLK, &b_ftb);
+}
+
+static int ft_setup(uint32_t decim)
+{
+    gk_fm_track_config c;
+    uint32_t i;
+    int st;
+    (void)gk_fm_track_config_default(&c);
+    c.fs_hz = GK_R(200000.0);
+    c.f_hz[0] = GK_R(6250.0);
+    c.f_hz[1] = GK_R(6250.0);
+    c.bw_hz = GK_R(20.0);
+    c.decim = decim;
+    c.modes = 2u;
+    for (i = 0; i < BT_BLK + 64u; ++i) {
+        b_ftx[i] = (gk_real)(0.5 * sin(2.0 * 3.14159265358979323846 * (double)i / 32.0));
+        b_fty[i] = (gk_real)(0.3 * cos(2.0 * 3.14159265358979323846 * (double)i / 32.0));
+    }
+    st = (int)gk_fm_track_init(&b_ft, &c);
+    b_ftb.out = b_fto;
+    b_ftb.cap = BT_BLK;
+    /* settle: 0.5 s of input (lock is reached in ~0.02 s at 20 Hz) */
+    for (i = 0; i < 625u && st >= 0; ++i) {
+        b_ftb.out = b_fto;
+        b_ftb.cap = BT_BLK;
+        st = (int)gk_fm_track_process(&b_ft, b_ftx + ((i * BT_BLK) & 63u), b_fty + ((i * BT_BLK) & 63u), BT_BLK,
+                                      &b_ftb);
+    }
+    return st;
+}
+
+static void bench_fm_track(void)
+{
+    static const uint32_t decims[2] = {10u, 20u};
+    char line[96];
+    uint32_t k;
+    for (k = 0; k < 2u; ++k) {
+        const uint32_t D = decims[k];
+        double g;
+        int st = ft_setup(D);
+        if (st != 0) {
+            printf("  fm_track: set-up failed for decim %u (status %d, 0 = locked)\n",
+                   (unsigned)D, st);
+            bench_failed = 1;
+            return;
+        }
+        g = slope(ft_block_loop);
+        snprintf(line, sizeof line, "FM tracker, 2 modes, decim %u, %u-sample block", (unsigned)D,
+                 (unsigned)BT_BLK);
+        printf("  %-44s gross %8.1f  per input sample %6.2f  (target <= 30)\n", line, g,
+               g / (double)BT_BLK);
+        if (k == 0u) {
+            report("FM tracker, 2 modes, decim 10, sample call", ft_sample_loop,
+                   "mean per sample");
+            report_stack("gk_fm_track_process", ft_block_once);
+        }
+    }
+    printf("  FM tracker: sizeof(gk_fm_track) = %u bytes\n", (unsigned)sizeof(gk_fm_track));
+}
+#endif
+
 /* ---- CVG propagator ---- */
 #ifdef BENCH_HAVE_CVG
 static gk_cvg b_cvg;
@@ -461,6 +566,11 @@ int main(void)
     bench_fm();
 #else
     printf("  FM estimate: not measured (include/gyrokit/fm.h absent)\n");
+#endif
+#ifdef BENCH_HAVE_FM_TRACK
+    bench_fm_track();
+#else
+    printf("  FM tracker: not measured (include/gyrokit/fm_track.h absent)\n");
 #endif
 #ifdef BENCH_HAVE_FRAME
     bench_frame();
