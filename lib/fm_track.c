@@ -300,8 +300,20 @@ FT_HOT void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_real k0
                              gk_real k1, gk_real *st)
 {
     gk_real p0 = st[0], q0 = st[1], p1 = st[2], q1 = st[3];
-    const gk_real *const xe = x + (m & ~1u);
+    const gk_real *const xe = x + (m & ~3u);
     while (x < xe) {
+        q0 = (x[0] + k0 * p0) - q0;
+        q1 = (y[0] + k1 * p1) - q1;
+        p0 = (x[1] + k0 * q0) - p0;
+        p1 = (y[1] + k1 * q1) - p1;
+        q0 = (x[2] + k0 * p0) - q0;
+        q1 = (y[2] + k1 * p1) - q1;
+        p0 = (x[3] + k0 * q0) - p0;
+        p1 = (y[3] + k1 * q1) - p1;
+        x += 4;
+        y += 4;
+    }
+    if (m & 2u) {
         q0 = (x[0] + k0 * p0) - q0;
         q1 = (y[0] + k1 * p1) - q1;
         p0 = (x[1] + k0 * q0) - p0;
@@ -330,7 +342,9 @@ FT_HOT void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_real k0
 FT_HOT gk_real sqrt1p(gk_real u)
 {
     const gk_real v = GK_R(1.0) + u;
-    gk_real s = GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.0857864376269) * u);
+    gk_real s;
+    if (u < GK_R(1e-4)) return GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u); /* err u^3/16 */
+    s = GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.0857864376269) * u);
     s = GK_R(0.5) * (s + v / s);
     s = GK_R(0.5) * (s + v / s);
 #ifndef GK_REAL_FLOAT
@@ -383,11 +397,8 @@ FT_HOT void block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real *f_hz, 
     }
     e = phase_det(zi, zq, &mag);
     nu = m->nu + t->ki * e;
-    if (nu > m->numax) {
-        nu = m->numax;
-        clamped = 1;
-    } else if (nu < -m->numax) {
-        nu = -m->numax;
+    if (GK_FABS(nu) > m->numax) {
+        nu = GK_COPYSIGN(m->numax, nu);
         clamped = 1;
     }
     dphi = nu + t->kp * e;
@@ -427,6 +438,40 @@ static int emit(gk_fm_track *t, gk_fm_track_out *o)
     t->blk_left = t->decim;
     t->settled = (uint8_t)all;
     return all;
+}
+
+/* Hot path: nb whole blocks of both modes from a block start. Same operations in the same
+ * order as feed() + emit(), so results do not depend on the path. Returns the blocks done. */
+static size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t nb,
+                          gk_fm_track_out *o, int *all)
+{
+    const uint32_t D = t->decim;
+    const gk_real k0 = t->m[0].kc, k1 = t->m[1].kc;
+    size_t b;
+    for (b = 0; b < nb; b++) {
+        gk_real st[4] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+        int lk;
+        goertzel2(x, y, D, k0, k1, st);
+        if (!(GK_FABS(st[0]) + GK_FABS(st[1]) + GK_FABS(st[2]) + GK_FABS(st[3]) <= FT_S_MAX))
+            break;
+        x += D;
+        y += D;
+        t->m[0].p = st[0];
+        t->m[0].q = st[1];
+        t->m[1].p = st[2];
+        t->m[1].q = st[3];
+        block_end(t, &t->m[0], &o->f_hz[0], &o->amp[0]);
+        block_end(t, &t->m[1], &o->f_hz[1], &o->amp[1]);
+        o->lock[0] = (gk_fm_track_lock)t->m[0].lock;
+        o->lock[1] = (gk_fm_track_lock)t->m[1].lock;
+        lk = (t->m[0].lock == (uint8_t)GK_FM_TRACK_LOCKED) &&
+             (t->m[1].lock == (uint8_t)GK_FM_TRACK_LOCKED);
+        o->locked = lk;
+        t->settled = (uint8_t)lk;
+        if (!lk) *all = 0;
+        o++;
+    }
+    return b;
 }
 
 /* Run m samples (not beyond the block end) into the Goertzel states with the error checks.
@@ -530,6 +575,15 @@ gk_status gk_fm_track_process(gk_fm_track *t, const gk_real *x, const gk_real *y
     if (want > buf->cap) return GK_E_BUFFER;
     while (i < n) {
         uint32_t m = t->blk_left, used = 0u;
+        if (t->modes == 2u && m == t->decim && n - i >= (size_t)m) {
+            /* whole blocks, both modes: the hot path (stops before a block that fails the
+             * state check; the general path below redoes that block with the scan) */
+            const size_t nb = (n - i) / m;
+            const size_t k = run_blocks2(t, x + i, y + i, nb, buf->out + nout, &all);
+            i += k * m;
+            nout += k;
+            if (k == nb) continue;
+        }
         if ((size_t)m > n - i) m = (uint32_t)(n - i);
         st = feed(t, x + i, t->modes == 2u ? y + i : NULL, m, &used);
         i += used;
