@@ -135,11 +135,13 @@ static void loop_design(gk_real fs, uint32_t D, gk_real bw, gk_real zeta, ft_des
 {
     const gk_real T = (gk_real)D / fs;
     const gk_real wn = GK_TWO_PI * bw / corner_ratio(zeta);
-    const gk_real a = GK_EXP(-zeta * wn * T);
-    const gk_real wd = wn * GK_SQRT(GK_R(1.0) - zeta * zeta);
+    const gk_real oma = -GK_EXPM1(-zeta * wn * T); /* 1 - a, a = exp(-zeta wn T) */
+    const gk_real a = GK_R(1.0) - oma;
+    const gk_real sh = GK_SIN(GK_R(0.5) * wn * GK_SQRT(GK_R(1.0) - zeta * zeta) * T);
     d->wn = wn;
     d->kp = -GK_EXPM1(GK_R(-2.0) * zeta * wn * T);
-    d->ki = GK_R(1.0) + a * a - GK_R(2.0) * a * GK_COS(wd * T);
+    /* Ki = 1 + a^2 - 2 a cos(wd T), written without cancellation */
+    d->ki = oma * oma + GK_R(4.0) * a * sh * sh;
     d->alpha = -GK_EXPM1(-zeta * wn * T);
 }
 
