@@ -110,6 +110,7 @@ static void assert_same_outputs(const gk_fm_track_out *a, const gk_fm_track_out 
     size_t k;
     for (k = 0; k < n; k++) {
         TEST_ASSERT_EQUAL_MEMORY(a[k].f_hz, b[k].f_hz, sizeof a[k].f_hz);
+        TEST_ASSERT_EQUAL_MEMORY(a[k].df_hz, b[k].df_hz, sizeof a[k].df_hz);
         TEST_ASSERT_EQUAL_MEMORY(a[k].amp, b[k].amp, sizeof a[k].amp);
         TEST_ASSERT_EQUAL_INT(a[k].lock[0], b[k].lock[0]);
         TEST_ASSERT_EQUAL_INT(a[k].lock[1], b[k].lock[1]);
@@ -268,7 +269,13 @@ static void test_steady_state_accuracy(void)
     k0 = nout / 2; /* 0.6 s after start: > 3 settling times */
     e1 = (mean_f(outs, k0, nout, 0) - F1) / F1;
     e2 = (mean_f(outs, k0, nout, 1) - F2) / F2;
-    es = (mean_f(outs, k0, nout, 1) - mean_f(outs, k0, nout, 0)) - (F2 - F1);
+    {
+        /* split from the offsets (full precision in float) and the guesses */
+        double sd = 0;
+        for (k = k0; k < nout; k++) sd += (double)outs[k].df_hz[1] - (double)outs[k].df_hz[0];
+        sd /= (double)(nout - k0);
+        es = (sd + ((double)c.f_hz[1] - (double)c.f_hz[0])) - (F2 - F1);
+    }
     TEST_ASSERT_DOUBLE_WITHIN(REL_ACC, 0.0, e1);
     TEST_ASSERT_DOUBLE_WITHIN(REL_ACC, 0.0, e2);
     TEST_ASSERT_DOUBLE_WITHIN(REL_ACC * F1, 0.0, es); /* split, same absolute budget */

@@ -151,6 +151,7 @@ static void clear_mode(gk_fm_track_mode *m, uint32_t D)
     m->p = GK_R(0.0);
     m->q = GK_R(0.0);
     m->nu = GK_R(0.0);
+    m->res = GK_R(0.0);
     m->lm = GK_R(1.5707963267948966192);
     m->amp = GK_R(0.0);
     m->lock = (uint8_t)GK_FM_TRACK_ACQUIRING;
@@ -378,7 +379,8 @@ FT_HOT gk_real phase_det(gk_real i, gk_real q, gk_real *mag)
 }
 
 /* End of a block for one mode: mixing sum, detector, loop, lock. Writes f and amp. */
-FT_HOT void block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real *f_hz, gk_real *amp)
+FT_HOT void block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real *f_hz, gk_real *df_hz,
+                      gk_real *amp)
 {
     /* T = sum x_n exp(j w (N-1-n)) = s_{N-1} - exp(-j w) s_{N-2} */
     const gk_real tr = m->p - m->c * m->q, ti = m->s * m->q;
@@ -405,7 +407,14 @@ FT_HOT void block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real *f_hz, 
     }
     dphi = nu + t->kp * e;
     m->nu = nu;
-    m->acc += m->dinc + ((uint64_t)(uint32_t)(int32_t)(dphi * FT_K32) << 32);
+    {
+        /* phase step in turns * 2^32, the truncation residual carried to the next block, so
+         * the applied phase equals the sum of the loop's steps to within 2^-32 turn */
+        const gk_real v = dphi * FT_K32 + m->res;
+        const int32_t iv = (int32_t)v;
+        m->res = v - (gk_real)iv;
+        m->acc += m->dinc + ((uint64_t)(uint32_t)iv << 32);
+    }
     m->p = GK_R(0.0);
     m->q = GK_R(0.0);
     a = mag * (GK_R(1.0) + t->droop * nu * nu);
@@ -417,7 +426,11 @@ FT_HOT void block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real *f_hz, 
     } else if (m->lm < GK_FM_TRACK_LOCK_RAD && a >= t->amp_min && !clamped) {
         m->lock = (uint8_t)GK_FM_TRACK_LOCKED;
     }
-    *f_hz = m->f0 + nu * t->hzpr;
+    {
+        const gk_real df = nu * t->hzpr;
+        *df_hz = df;
+        *f_hz = m->f0 + df;
+    }
     *amp = a;
 }
 
@@ -427,12 +440,13 @@ static int emit(gk_fm_track *t, gk_fm_track_out *o)
     uint32_t i;
     int all = 1;
     for (i = 0; i < (uint32_t)t->modes; i++) {
-        block_end(t, &t->m[i], &o->f_hz[i], &o->amp[i]);
+        block_end(t, &t->m[i], &o->f_hz[i], &o->df_hz[i], &o->amp[i]);
         o->lock[i] = (gk_fm_track_lock)t->m[i].lock;
         if (t->m[i].lock != (uint8_t)GK_FM_TRACK_LOCKED) all = 0;
     }
     if (i == 1u) {
         o->f_hz[1] = GK_R(0.0);
+        o->df_hz[1] = GK_R(0.0);
         o->amp[1] = GK_R(0.0);
         o->lock[1] = GK_FM_TRACK_ACQUIRING;
     }
@@ -462,8 +476,8 @@ static size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, si
         t->m[0].q = st[1];
         t->m[1].p = st[2];
         t->m[1].q = st[3];
-        block_end(t, &t->m[0], &o->f_hz[0], &o->amp[0]);
-        block_end(t, &t->m[1], &o->f_hz[1], &o->amp[1]);
+        block_end(t, &t->m[0], &o->f_hz[0], &o->df_hz[0], &o->amp[0]);
+        block_end(t, &t->m[1], &o->f_hz[1], &o->df_hz[1], &o->amp[1]);
         o->lock[0] = (gk_fm_track_lock)t->m[0].lock;
         o->lock[1] = (gk_fm_track_lock)t->m[1].lock;
         lk = (t->m[0].lock == (uint8_t)GK_FM_TRACK_LOCKED) &&

@@ -32,7 +32,7 @@
  *     counterpart of wn^2/(s^2 + 2 zeta wn s + wn^2); wn is chosen at init so that the analog
  *     response is -3.01 dB at bw_hz (the loop bandwidth: the -3 dB corner of frequency
  *     tracking; with zeta = 1/sqrt(2), wn = 2 pi bw_hz exactly).
- *  5. Outputs of block k (after the update): f = f_i + nu_{k+1} fout/(2 pi) (Hz); amplitude
+ *  5. Outputs of block k (after the update): f = f_i + df, df = nu_{k+1} fout/(2 pi) (Hz); amplitude
  *     |a_k| / B(nu fout/(2 pi)) (peak, input units; B to second order); lock state.
  *
  * Lock criterion (per mode): L_k = L_{k-1} + alpha (|e_k| - L_{k-1}), alpha = 1 - exp(-zeta wn T),
@@ -116,6 +116,7 @@ typedef struct gk_fm_track_mode {
     gk_real p, q;     /**< Goertzel states s[n-1], s[n-2] of the current block */
     gk_real nu;       /**< loop frequency (rad per output interval) */
     gk_real numax;    /**< tracking range (rad per output interval) */
+    gk_real res;      /**< phase-step rounding residual (turns * 2^32) */
     gk_real lm;       /**< smoothed |phase error| (rad) */
     gk_real amp;      /**< last amplitude output */
     uint8_t lock;     /**< gk_fm_track_lock */
@@ -144,6 +145,9 @@ typedef struct gk_fm_track {
 /** One output (one per D input samples). */
 typedef struct gk_fm_track_out {
     gk_real f_hz[GK_FM_TRACK_MODES_MAX];        /**< tracked frequency of mode i (Hz) */
+    gk_real df_hz[GK_FM_TRACK_MODES_MAX];       /**< f_hz minus the configured guess f_i (Hz),
+                                                     not rounded to the resolution of f_hz:
+                                                     use it for splits in the float build */
     gk_real amp[GK_FM_TRACK_MODES_MAX];         /**< amplitude of mode i in its pickoff (peak) */
     gk_fm_track_lock lock[GK_FM_TRACK_MODES_MAX]; /**< lock state of mode i */
     int locked;                                 /**< 1 when every configured mode is LOCKED */

@@ -19,6 +19,7 @@ class TrackOutput:
     """Outputs of one process run, one row per output (every D input samples)."""
 
     f_hz: np.ndarray      # (n_out, modes) tracked frequencies (Hz)
+    df_hz: np.ndarray     # (n_out, modes) frequency minus the guess (Hz), full precision
     amp: np.ndarray       # (n_out, modes) amplitudes (peak, input units)
     lock: np.ndarray      # (n_out, modes) gk_fm_track_lock values
     locked: np.ndarray    # (n_out,) 1 when every mode is locked
@@ -117,10 +118,11 @@ class CTracker:
         M = self.modes
         buf = self.ffi.buffer(out, nout * self.ffi.sizeof("gk_fm_track_out"))
         dt = np.dtype({
-            "names": ["f_hz", "amp", "lock", "locked"],
+            "names": ["f_hz", "df_hz", "amp", "lock", "locked"],
             "formats": [(binding.real_dtype(self.real), 2), (binding.real_dtype(self.real), 2),
-                        (np.int32, 2), np.int32],
+                        (binding.real_dtype(self.real), 2), (np.int32, 2), np.int32],
             "offsets": [self.ffi.offsetof("gk_fm_track_out", "f_hz"),
+                        self.ffi.offsetof("gk_fm_track_out", "df_hz"),
                         self.ffi.offsetof("gk_fm_track_out", "amp"),
                         self.ffi.offsetof("gk_fm_track_out", "lock"),
                         self.ffi.offsetof("gk_fm_track_out", "locked")],
@@ -128,7 +130,8 @@ class CTracker:
         if self.ffi.sizeof("gk_fm_track_lock") != 4 or self.ffi.sizeof("int") != 4:
             raise RuntimeError("unexpected enum/int size")
         rec = np.frombuffer(buf, dtype=dt, count=nout)
-        return TrackOutput(f_hz=rec["f_hz"][:, :M].astype(float), amp=rec["amp"][:, :M].astype(float),
+        return TrackOutput(f_hz=rec["f_hz"][:, :M].astype(float),
+                           df_hz=rec["df_hz"][:, :M].astype(float), amp=rec["amp"][:, :M].astype(float),
                            lock=rec["lock"][:, :M].copy(), locked=rec["locked"].copy(),
                            status=status, n_used=used)
 

@@ -100,20 +100,26 @@ def noise_bw_hz(d: LoopDesign) -> float:
 def simulate(x: np.ndarray, fs: float, f0: float, decim: int, bw_hz: float,
              zeta: float = 1 / np.sqrt(2)) -> tuple[np.ndarray, np.ndarray]:
     """Reference tracker on one pickoff: exact mixing exp(-j theta_n) with theta_n = 2 pi f0
-    n/fs + phi_k, block mean times 2, exact arg, the loop above. Returns (f_hz, amp) per
-    output (amplitude without droop correction)."""
+    n/fs + phi_k, block mean times 2, removal of the mixing image (z = a + g conj(a),
+    g = exp(-j 2 theta_last) (1/D) sum_{m<D} exp(j 2 w m)), exact arg, the loop above.
+    Returns (f_hz, amp) per output (amplitude without droop correction)."""
     d = design(fs, decim, bw_hz, zeta)
     D = decim
     m = len(x) // D
     n = np.arange(m * D)
     base = np.exp(-2j * np.pi * ((f0 / fs * n) % 1.0))
     blocks = (2.0 / D) * (x[: m * D] * base).reshape(m, D).sum(axis=1)
+    w = 2 * np.pi * f0 / fs
+    C = np.exp(2j * w * np.arange(D)).mean()
+    last = 2 * np.pi * ((f0 / fs * (np.arange(m) * D + D - 1)) % 1.0)
     phi = 0.0
     nu = 0.0
     fo = np.empty(m)
     am = np.empty(m)
     for k in range(m):
         z = blocks[k] * np.exp(-1j * phi)
+        g = C * np.exp(-2j * (last[k] + phi))
+        z = (z - g * np.conj(z)) / (1 - abs(C) ** 2)
         e = float(np.angle(z))
         nu = nu + d.ki * e
         phi = phi + nu + d.kp * e
