@@ -169,7 +169,8 @@ typedef struct gk_fm_track_info {
     gk_real fn_hz;       /**< natural frequency wn/(2 pi) */
     gk_real zeta;        /**< damping */
     gk_real phase_bw_hz; /**< -3 dB corner of the phase transfer (2 zeta wn s + wn^2)/(...) */
-    gk_real noise_bw_hz; /**< one-sided noise bandwidth of the phase transfer, wn(zeta + 1/(4 zeta))/2 /(2 pi) * 2 pi */
+    gk_real noise_bw_hz; /**< one-sided noise bandwidth of the phase transfer (Hz),
+                              (wn/2)(zeta + 1/(4 zeta)) with wn in rad/s */
     gk_real lock_in_hz;  /**< offset acquired without cycle slip, 2 zeta fn */
     gk_real hold_hz;     /**< tracking range about the guesses: min over the modes of
                               min(fout/4, f_i/2, (fs/2 - f_i)/2) */
