@@ -243,18 +243,22 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
         m->inc = inc[i];
         m->dinc = inc[i] * (uint64_t)D;
         m->f0 = (i < M) ? cfg->f_hz[i] : GK_R(0.0);
-        m->c = GK_COS(w);
-        m->s = GK_SIN(w);
-        m->kc = GK_R(2.0) * m->c;
+        m->kc = GK_R(2.0) * GK_COS(w);
         m->numax = (i < M) ? hold_range(cfg->fs_hz, D, cfg->f_hz[i]) / t->hzpr : GK_R(0.0);
         {
-            /* C = (1/D) sum_{m<D} exp(j 2 w m) = exp(j w (D-1)) sin(D w) / (D sin w) */
+            /* Image C = (1/D) sum_{m<D} exp(j 2 w m) = exp(j w (D-1)) sin(D w) / (D sin w).
+             * The block sum T = p - exp(-j w) q (Goertzel) and the image-free
+             * (T - C conj(T)) (2/D)/(1 - |C|^2) are linear in (p, q): store that map. */
             const gk_real den = (gk_real)D * GK_SIN(w);
             const gk_real g = (i < M && den != GK_R(0.0)) ? GK_SIN((gk_real)D * w) / den : GK_R(0.0);
             const gk_real ang = w * (gk_real)(D - 1u);
-            m->gr = g * GK_COS(ang);
-            m->gi = g * GK_SIN(ang);
-            m->ginv = GK_R(2.0) / ((gk_real)D * (GK_R(1.0) - g * g)); /* with the 2/D */
+            const gk_real cr = g * GK_COS(ang), ci = g * GK_SIN(ang);
+            const gk_real cw = GK_COS(w), sw = GK_SIN(w);
+            const gk_real G = GK_R(2.0) / ((gk_real)D * (GK_R(1.0) - g * g));
+            m->ka = (GK_R(1.0) - cr) * G;
+            m->kb = -((GK_R(1.0) - cr) * cw + ci * sw) * G;
+            m->kg = -ci * G;
+            m->kd = ((GK_R(1.0) + cr) * sw + ci * cw) * G;
         }
         m->pad_[0] = m->pad_[1] = m->pad_[2] = 0u;
         clear_mode(m, D);
@@ -361,6 +365,12 @@ FT_HOT gk_real phase_det(gk_real i, gk_real q, gk_real *mag)
 {
     const gk_real ax = GK_FABS(i), ay = GK_FABS(q);
     gk_real r, a;
+    if (i > ay) {
+        /* the locked case: |arg| < pi/4, r signed */
+        r = q / i;
+        *mag = i * sqrt1p(r * r);
+        return r / (GK_R(1.0) + GK_R(0.28125) * r * r);
+    }
     if (ax >= ay) {
         if (ax == GK_R(0.0)) {
             *mag = GK_R(0.0);
@@ -378,32 +388,25 @@ FT_HOT gk_real phase_det(gk_real i, gk_real q, gk_real *mag)
     return (q < GK_R(0.0)) ? -a : a;
 }
 
-/* End of a block for one mode: mixing sum, detector, loop, lock. Writes f and amp. */
-FT_HOT void block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real *f_hz, gk_real *df_hz,
-                      gk_real *amp)
+/* End of a block for one mode, Goertzel states (p, q): image-free mixing sum, detector, loop,
+ * lock. Writes f, df and amp. */
+FT_HOT void block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_real q,
+                      gk_real *f_hz, gk_real *df_hz, gk_real *amp)
 {
-    /* T = sum x_n exp(j w (N-1-n)) = s_{N-1} - exp(-j w) s_{N-2} */
-    const gk_real tr = m->p - m->c * m->q, ti = m->s * m->q;
+    /* T' = (T - C conj(T)) (2/D)/(1 - |C|^2), T = sum x_n exp(j w (N-1-n)) = p - exp(-j w) q */
+    const gk_real tr = m->ka * p + m->kb * q, ti = m->kg * p + m->kd * q;
     gk_real c, s, zi, zq, e, mag, nu, dphi, a;
-    int clamped = 0;
     sincos_u32((uint32_t)(m->acc >> 32), &c, &s);
-    /* z = exp(-j theta_last) T (the factor 2/D is in ginv) */
+    /* a = exp(-j theta_last) T' */
     zi = c * tr + s * ti;
     zq = c * ti - s * tr;
-    {
-        /* image removal: a = (z - g conj(z)) / (1 - |C|^2), g = C exp(-j 2 theta_last) */
-        const gk_real e2r = c * c - s * s, e2i = GK_R(-2.0) * c * s;
-        const gk_real g_r = m->gr * e2r - m->gi * e2i, g_i = m->gr * e2i + m->gi * e2r;
-        const gk_real ar = (zi - (g_r * zi + g_i * zq)) * m->ginv;
-        const gk_real aq = (zq - (g_i * zi - g_r * zq)) * m->ginv;
-        zi = ar;
-        zq = aq;
-    }
     e = phase_det(zi, zq, &mag);
     nu = m->nu + t->ki * e;
+    m->lm += t->alpha * (GK_FABS(e) - m->lm);
     if (GK_FABS(nu) > m->numax) {
+        /* edge of the tracking range: clamp, indicator back to its no-signal value */
         nu = GK_COPYSIGN(m->numax, nu);
-        clamped = 1;
+        m->lm = GK_R(1.5707963267948966192);
     }
     dphi = nu + t->kp * e;
     m->nu = nu;
@@ -415,15 +418,11 @@ FT_HOT void block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real *f_hz, 
         m->res = v - (gk_real)iv;
         m->acc += m->dinc + ((uint64_t)(uint32_t)iv << 32);
     }
-    m->p = GK_R(0.0);
-    m->q = GK_R(0.0);
     a = mag * (GK_R(1.0) + t->droop * nu * nu);
     m->amp = a;
-    m->lm += t->alpha * (GK_FABS(e) - m->lm);
     if (m->lock == (uint8_t)GK_FM_TRACK_LOCKED) {
-        if (m->lm > GK_FM_TRACK_UNLOCK_RAD || a < t->amp_min || clamped)
-            m->lock = (uint8_t)GK_FM_TRACK_LOST;
-    } else if (m->lm < GK_FM_TRACK_LOCK_RAD && a >= t->amp_min && !clamped) {
+        if (m->lm > GK_FM_TRACK_UNLOCK_RAD || a < t->amp_min) m->lock = (uint8_t)GK_FM_TRACK_LOST;
+    } else if (m->lm < GK_FM_TRACK_LOCK_RAD && a >= t->amp_min) {
         m->lock = (uint8_t)GK_FM_TRACK_LOCKED;
     }
     {
@@ -440,7 +439,10 @@ static int emit(gk_fm_track *t, gk_fm_track_out *o)
     uint32_t i;
     int all = 1;
     for (i = 0; i < (uint32_t)t->modes; i++) {
-        block_end(t, &t->m[i], &o->f_hz[i], &o->df_hz[i], &o->amp[i]);
+        gk_fm_track_mode *m = &t->m[i];
+        block_end(t, m, m->p, m->q, &o->f_hz[i], &o->df_hz[i], &o->amp[i]);
+        m->p = GK_R(0.0);
+        m->q = GK_R(0.0);
         o->lock[i] = (gk_fm_track_lock)t->m[i].lock;
         if (t->m[i].lock != (uint8_t)GK_FM_TRACK_LOCKED) all = 0;
     }
@@ -472,12 +474,8 @@ static size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, si
             break;
         x += D;
         y += D;
-        t->m[0].p = st[0];
-        t->m[0].q = st[1];
-        t->m[1].p = st[2];
-        t->m[1].q = st[3];
-        block_end(t, &t->m[0], &o->f_hz[0], &o->df_hz[0], &o->amp[0]);
-        block_end(t, &t->m[1], &o->f_hz[1], &o->df_hz[1], &o->amp[1]);
+        block_end(t, &t->m[0], st[0], st[1], &o->f_hz[0], &o->df_hz[0], &o->amp[0]);
+        block_end(t, &t->m[1], st[2], st[3], &o->f_hz[1], &o->df_hz[1], &o->amp[1]);
         o->lock[0] = (gk_fm_track_lock)t->m[0].lock;
         o->lock[1] = (gk_fm_track_lock)t->m[1].lock;
         lk = (t->m[0].lock == (uint8_t)GK_FM_TRACK_LOCKED) &&

@@ -38,8 +38,9 @@
  * Lock criterion (per mode): L_k = L_{k-1} + alpha (|e_k| - L_{k-1}), alpha = 1 - exp(-zeta wn T),
  * L = pi/2 (the value of a signal-free input) after init/reset. A mode becomes LOCKED when
  * L_k < GK_FM_TRACK_LOCK_RAD and its amplitude >= amp_min; a LOCKED mode becomes LOST when
- * L_k > GK_FM_TRACK_UNLOCK_RAD, its amplitude < amp_min or its frequency reaches the edge of the
- * tracking range (f_i +- h_i, h_i = min(fout/4, f_i/2, (fs/2 - f_i)/2), where nu is clamped). A LOST mode relocks by the same rule.
+ * L_k > GK_FM_TRACK_UNLOCK_RAD or its amplitude < amp_min. At the edge of the tracking range
+ * (f_i +- h_i, h_i = min(fout/4, f_i/2, (fs/2 - f_i)/2)) nu is clamped and L is set back to
+ * pi/2 (so a LOCKED mode becomes LOST). A LOST mode relocks by the same rule.
  *
  * Statuses of the process calls: GK_OK when every output written by the call has every mode
  * LOCKED; GK_W_NOT_SETTLED when an output was written with a mode ACQUIRING (not yet locked
@@ -110,9 +111,7 @@ typedef struct gk_fm_track_mode {
     uint64_t inc;     /**< phase increment of the guess per sample, turns * 2^64 */
     gk_real f0;       /**< guess frequency (Hz) */
     gk_real kc;       /**< Goertzel coefficient 2 cos(w), w = 2 pi f0/fs */
-    gk_real c, s;     /**< cos(w), sin(w) */
-    gk_real gr, gi;   /**< image coefficient C = (1/D) sum_{m<D} exp(j 2 w m) */
-    gk_real ginv;     /**< (2/D)/(1 - |C|^2) */
+    gk_real ka, kb, kg, kd; /**< Goertzel states -> image-free block sum (linear map) */
     gk_real p, q;     /**< Goertzel states s[n-1], s[n-2] of the current block */
     gk_real nu;       /**< loop frequency (rad per output interval) */
     gk_real numax;    /**< tracking range (rad per output interval) */
