@@ -25,8 +25,8 @@
 #else
 #define FT_HOT static inline
 #endif
-/* Limit of |p| + |q| summed over the modes (the test is false for NaN): beyond it
- * GK_E_OVERFLOW (keeps every later product finite) */
+/* Limit of |p| + |q| summed over the modes: beyond it GK_E_OVERFLOW (keeps every later
+ * product finite) */
 #define FT_S_MAX (GK_REAL_MAX / GK_R(1048576.0))
 
 /* round(f/fs * 2^64) for 0 < f < fs/2, exactly from the binary mantissas (f/fs < 1/2). */
@@ -101,12 +101,18 @@ FT_HOT void sincos_u32(uint32_t ph, gk_real *c, gk_real *s)
     }
 }
 
-/* Boxcar (integrate-and-dump) gain at a frequency offset f (Hz) from the mixing frequency. */
-static gk_real box_gain(gk_real f, gk_real fs, uint32_t D)
+/* Boxcar gain at the mixing image 2 f of a guess with phase increment inc (turns * 2^64):
+ * C = (1/D) sum_{m<D} exp(j 2 w m) = exp(j w (D-1)) sin(D w)/(D sin w), w = 2 pi inc/2^64.
+ * Every trigonometric argument is reduced to [-pi, pi) through the exact integer phase. */
+static void image_coef(uint64_t inc, uint32_t D, gk_real *cr, gk_real *ci)
 {
-    gk_real den = (gk_real)D * GK_SIN(GK_PI * f / fs);
-    if (D == 1u || den == GK_R(0.0)) return GK_R(1.0);
-    return GK_FABS(GK_SIN(GK_PI * f * (gk_real)D / fs) / den);
+    const gk_real w = GK_TWO_PI * turns_signed(inc);
+    const gk_real den = (gk_real)D * GK_SIN(w);
+    const gk_real g = (den != GK_R(0.0)) ? GK_SIN(GK_TWO_PI * turns_signed(inc * (uint64_t)D)) / den
+                                         : GK_R(0.0);
+    const gk_real ang = GK_TWO_PI * turns_signed(inc * (uint64_t)(D - 1u));
+    *cr = g * GK_COS(ang);
+    *ci = g * GK_SIN(ang);
 }
 
 /* wn / (2 pi bw): the analog frequency response wn^2/(s^2 + 2 zeta wn s + wn^2) is -3.01 dB at
@@ -213,7 +219,11 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
             return GK_E_CONFIG;
         inc[i] = phase_increment(f, cfg->fs_hz);
         if (inc[i] == 0u) return GK_E_CONFIG;
-        g = box_gain(GK_R(2.0) * f, cfg->fs_hz, D);
+        {
+            gk_real cr, ci;
+            image_coef(inc[i], D, &cr, &ci);
+            g = GK_SQRT(cr * cr + ci * ci);
+        }
         if (!(g <= GK_FM_TRACK_IMAGE_MAX)) return GK_E_CONFIG;
         if (g > img) img = g;
     }
@@ -246,15 +256,12 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
         m->kc = GK_R(2.0) * GK_COS(w);
         m->numax = (i < M) ? hold_range(cfg->fs_hz, D, cfg->f_hz[i]) / t->hzpr : GK_R(0.0);
         {
-            /* Image C = (1/D) sum_{m<D} exp(j 2 w m) = exp(j w (D-1)) sin(D w) / (D sin w).
-             * The block sum T = p - exp(-j w) q (Goertzel) and the image-free
+            /* The block sum T = p - exp(-j w) q (Goertzel) and the image-free
              * (T - C conj(T)) (2/D)/(1 - |C|^2) are linear in (p, q): store that map. */
-            const gk_real den = (gk_real)D * GK_SIN(w);
-            const gk_real g = (i < M && den != GK_R(0.0)) ? GK_SIN((gk_real)D * w) / den : GK_R(0.0);
-            const gk_real ang = w * (gk_real)(D - 1u);
-            const gk_real cr = g * GK_COS(ang), ci = g * GK_SIN(ang);
+            gk_real cr = GK_R(0.0), ci = GK_R(0.0), G;
             const gk_real cw = GK_COS(w), sw = GK_SIN(w);
-            const gk_real G = GK_R(2.0) / ((gk_real)D * (GK_R(1.0) - g * g));
+            if (i < M) image_coef(inc[i], D, &cr, &ci);
+            G = GK_R(2.0) / ((gk_real)D * (GK_R(1.0) - (cr * cr + ci * ci)));
             m->ka = (GK_R(1.0) - cr) * G;
             m->kb = -((GK_R(1.0) - cr) * cw + ci * sw) * G;
             m->kg = -ci * G;
@@ -283,30 +290,28 @@ gk_status gk_fm_track_reset(gk_fm_track *t)
     return GK_OK;
 }
 
-/* Goertzel steps over m samples: s_n = x_n + kc s_{n-1} - s_{n-2}; (p, q) = (s_{n-1}, s_{n-2}). */
-FT_HOT void goertzel1(const gk_real *x, uint32_t m, gk_real kc, gk_real *pp, gk_real *pq)
+/* Goertzel steps over m samples of one mode: s_n = x_n + kc s_{n-1} - s_{n-2};
+ * (p, q) = (s_{n-1}, s_{n-2}). The compact loop of the general path (partial blocks, error
+ * re-runs); the same operations in the same order as goertzel2(). */
+static void goertzel_n(const gk_real *x, uint32_t m, gk_real kc, gk_real *pp, gk_real *pq)
 {
     gk_real p = *pp, q = *pq;
-    const gk_real *const xe = x + (m & ~1u);
-    while (x < xe) {
-        q = (x[0] + kc * p) - q;
-        p = (x[1] + kc * q) - p;
-        x += 2;
-    }
-    if (m & 1u) {
-        const gk_real n = (x[0] + kc * p) - q;
+    uint32_t j;
+    for (j = 0; j < m; j++) {
+        const gk_real nv = (x[j] + kc * p) - q;
         q = p;
-        p = n;
+        p = nv;
     }
     *pp = p;
     *pq = q;
 }
 
-/* Both modes in one pass (x -> mode 0, y -> mode 1). */
+/* Both modes over one whole block from rest (x -> mode 0, y -> mode 1), unrolled: the hot
+ * path. st = {p0, q0, p1, q1}. */
 FT_HOT void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_real k0,
-                             gk_real k1, gk_real *st)
+                      gk_real k1, gk_real *st)
 {
-    gk_real p0 = st[0], q0 = st[1], p1 = st[2], q1 = st[3];
+    gk_real p0 = GK_R(0.0), q0 = GK_R(0.0), p1 = GK_R(0.0), q1 = GK_R(0.0);
     const gk_real *const xe = x + (m & ~3u);
     while (x < xe) {
         q0 = (x[0] + k0 * p0) - q0;
@@ -341,7 +346,6 @@ FT_HOT void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_real k0
     st[2] = p1;
     st[3] = q1;
 }
-
 
 /* sqrt(1 + u) for u in [0, 1] without libm: a quadratic first guess (|error| <= 4e-3) and
  * Newton steps s <- (s + (1 + u)/s)/2 (error squared each step: 2 steps reach float rounding,
@@ -433,18 +437,19 @@ FT_HOT void block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_r
     *amp = a;
 }
 
-/* Completes the current block: every mode, one output. Returns 1 when all modes locked. */
-static int emit(gk_fm_track *t, gk_fm_track_out *o)
+/* Completes the current block from the Goertzel states st = {p0, q0, p1, q1}: every mode,
+ * one output; the instance's (p, q) back to rest. Returns 1 when all modes are locked. */
+static int emit(gk_fm_track *t, const gk_real *st, gk_fm_track_out *o)
 {
     uint32_t i;
     int all = 1;
     for (i = 0; i < (uint32_t)t->modes; i++) {
         gk_fm_track_mode *m = &t->m[i];
-        block_end(t, m, m->p, m->q, &o->f_hz[i], &o->df_hz[i], &o->amp[i]);
+        block_end(t, m, st[2u * i], st[2u * i + 1u], &o->f_hz[i], &o->df_hz[i], &o->amp[i]);
         m->p = GK_R(0.0);
         m->q = GK_R(0.0);
-        o->lock[i] = (gk_fm_track_lock)t->m[i].lock;
-        if (t->m[i].lock != (uint8_t)GK_FM_TRACK_LOCKED) all = 0;
+        o->lock[i] = (gk_fm_track_lock)m->lock;
+        if (m->lock != (uint8_t)GK_FM_TRACK_LOCKED) all = 0;
     }
     if (i == 1u) {
         o->f_hz[1] = GK_R(0.0);
@@ -458,8 +463,17 @@ static int emit(gk_fm_track *t, gk_fm_track_out *o)
     return all;
 }
 
+/* |p| + |q| summed over the states within the limit (false for NaN/Inf) */
+static int states_ok(const gk_real *st, uint32_t modes)
+{
+    gk_real a = GK_FABS(st[0]) + GK_FABS(st[1]);
+    if (modes == 2u) a += GK_FABS(st[2]) + GK_FABS(st[3]);
+    return a <= FT_S_MAX;
+}
+
 /* Hot path: nb whole blocks of both modes from a block start. Same operations in the same
- * order as feed() + emit(), so results do not depend on the path. Returns the blocks done. */
+ * order as feed() + emit(), so results do not depend on the path. Stops before a block whose
+ * states fail the check (the general path redoes it). Returns the blocks done. */
 static size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t nb,
                           gk_fm_track_out *o, int *all)
 {
@@ -467,13 +481,13 @@ static size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, si
     const gk_real k0 = t->m[0].kc, k1 = t->m[1].kc;
     size_t b;
     for (b = 0; b < nb; b++) {
-        gk_real st[4] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+        gk_real st[4];
         int lk;
         goertzel2(x, y, D, k0, k1, st);
-        if (!(GK_FABS(st[0]) + GK_FABS(st[1]) + GK_FABS(st[2]) + GK_FABS(st[3]) <= FT_S_MAX))
-            break;
+        if (!states_ok(st, 2u)) break;
         x += D;
         y += D;
+        /* as emit() for two modes, both block ends inlined (the instance's p, q stay 0) */
         block_end(t, &t->m[0], st[0], st[1], &o->f_hz[0], &o->df_hz[0], &o->amp[0]);
         block_end(t, &t->m[1], st[2], st[3], &o->f_hz[1], &o->df_hz[1], &o->amp[1]);
         o->lock[0] = (gk_fm_track_lock)t->m[0].lock;
@@ -493,65 +507,38 @@ static size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, si
 static gk_status feed(gk_fm_track *t, const gk_real *x, const gk_real *y, uint32_t m,
                       uint32_t *used)
 {
-    gk_fm_track_mode *m0 = &t->m[0], *m1 = &t->m[1];
-    if (t->modes == 1u) {
-        gk_real p = m0->p, q = m0->q;
-        goertzel1(x, m, m0->kc, &p, &q);
-        if (!(GK_FABS(p) + GK_FABS(q) <= FT_S_MAX)) {
-            uint32_t j = 0;
-            while (j < m && gk_finite(x[j])) j++;
-            if (j < m) {
-                p = m0->p;
-                q = m0->q;
-                goertzel1(x, j, m0->kc, &p, &q);
-            }
-            if (j == m || !(GK_FABS(p) + GK_FABS(q) <= FT_S_MAX)) {
-                *used = 0u;
-                return GK_E_OVERFLOW;
-            }
-            m0->p = p;
-            m0->q = q;
-            *used = j;
-            return GK_E_INVALID;
-        }
-        m0->p = p;
-        m0->q = q;
-    } else {
-        gk_real st[4];
-        st[0] = m0->p;
-        st[1] = m0->q;
-        st[2] = m1->p;
-        st[3] = m1->q;
-        goertzel2(x, y, m, m0->kc, m1->kc, st);
-        if (!(GK_FABS(st[0]) + GK_FABS(st[1]) + GK_FABS(st[2]) + GK_FABS(st[3]) <= FT_S_MAX)) {
-            uint32_t j = 0;
-            while (j < m && gk_finite(x[j]) && gk_finite(y[j])) j++;
-            if (j < m) {
-                st[0] = m0->p;
-                st[1] = m0->q;
-                st[2] = m1->p;
-                st[3] = m1->q;
-                goertzel2(x, y, j, m0->kc, m1->kc, st);
-            }
-            if (j == m ||
-                !(GK_FABS(st[0]) + GK_FABS(st[1]) + GK_FABS(st[2]) + GK_FABS(st[3]) <= FT_S_MAX)) {
-                *used = 0u;
-                return GK_E_OVERFLOW;
-            }
-            m0->p = st[0];
-            m0->q = st[1];
-            m1->p = st[2];
-            m1->q = st[3];
-            *used = j;
-            return GK_E_INVALID;
-        }
-        m0->p = st[0];
-        m0->q = st[1];
-        m1->p = st[2];
-        m1->q = st[3];
+    const uint32_t M = t->modes;
+    gk_real st[4] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    uint32_t i, j = m;
+    gk_status status = GK_OK;
+    for (i = 0; i < M; i++) {
+        st[2u * i] = t->m[i].p;
+        st[2u * i + 1u] = t->m[i].q;
+        goertzel_n(i ? y : x, m, t->m[i].kc, &st[2u * i], &st[2u * i + 1u]);
     }
-    *used = m;
-    return GK_OK;
+    if (!states_ok(st, M)) {
+        /* first non-finite sample; redo the prefix before it */
+        j = 0;
+        while (j < m && gk_finite(x[j]) && (M == 1u || gk_finite(y[j]))) j++;
+        status = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
+        if (j == m) j = 0;
+        for (i = 0; i < M; i++) {
+            st[2u * i] = t->m[i].p;
+            st[2u * i + 1u] = t->m[i].q;
+            goertzel_n(i ? y : x, j, t->m[i].kc, &st[2u * i], &st[2u * i + 1u]);
+        }
+        if (!states_ok(st, M)) {
+            /* the finite prefix itself overflows: consume nothing */
+            *used = 0u;
+            return GK_E_OVERFLOW;
+        }
+    }
+    for (i = 0; i < M; i++) {
+        t->m[i].p = st[2u * i];
+        t->m[i].q = st[2u * i + 1u];
+    }
+    *used = j;
+    return status;
 }
 
 gk_status gk_fm_track_process(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t n,
@@ -604,7 +591,12 @@ gk_status gk_fm_track_process(gk_fm_track *t, const gk_real *x, const gk_real *y
         t->blk_left -= used;
         if (st != GK_OK) break;
         if (t->blk_left == 0u) {
-            if (!emit(t, &buf->out[nout])) all = 0;
+            gk_real st4[4];
+            st4[0] = t->m[0].p;
+            st4[1] = t->m[0].q;
+            st4[2] = t->m[1].p;
+            st4[3] = t->m[1].q;
+            if (!emit(t, st4, &buf->out[nout])) all = 0;
             nout++;
         }
     }
@@ -665,7 +657,9 @@ gk_status gk_fm_track_design(const gk_fm_track *t, gk_fm_track_info *info)
     info->min_split_hz = GK_R(4.0) * t->bw_hz;
     g = GK_R(0.0);
     for (i = 0; i < (uint32_t)t->modes; i++) {
-        gk_real gi = box_gain(GK_R(2.0) * t->m[i].f0, t->fs_hz, t->decim);
+        gk_real cr, ci, gi;
+        image_coef(t->m[i].inc, t->decim, &cr, &ci);
+        gi = GK_SQRT(cr * cr + ci * ci);
         if (gi > g) g = gi;
     }
     info->image_gain = g;
