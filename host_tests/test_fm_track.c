@@ -31,8 +31,18 @@ static gk_fm_track_out outs[OMAX], outs2[OMAX];
 
 #if GK_REAL_IS_FLOAT
 #define REL_ACC 2e-6
+/* Signal generation: the phase is formed in double, cos/sin/log of the float build's
+ * precision (the samples are floats; this keeps the suite fast on a float-only FPU). */
+#define RCOS(x) ((double)cosf((float)(x)))
+#define RSIN(x) ((double)sinf((float)(x)))
+#define RLOG(x) ((double)logf((float)(x)))
+#define RSQRT(x) ((double)sqrtf((float)(x)))
 #else
 #define REL_ACC 1e-7
+#define RCOS(x) cos(x)
+#define RSIN(x) sin(x)
+#define RLOG(x) log(x)
+#define RSQRT(x) sqrt(x)
 #endif
 
 /* ---- deterministic white Gaussian noise (xorshift64* + Box-Muller) ---- */
@@ -47,7 +57,7 @@ static double urand(void)
 static double grand(void)
 {
     double u = urand(), v = urand();
-    return sqrt(-2.0 * log(u)) * cos(2.0 * M_PI * v);
+    return RSQRT(-2.0 * RLOG(u)) * RCOS(2.0 * M_PI * v);
 }
 /* sigma of white noise giving snr_db for a tone of amplitude a (power a^2/2) */
 static double sigma_for(double a, double snr_db) { return sqrt(a * a / 2.0 / pow(10.0, snr_db / 10.0)); }
@@ -78,7 +88,7 @@ static void gen_pair(long n, double a1, double a2, double leak, double snr_db)
     long k;
     double s1 = snr_db > 0 ? sigma_for(a1, snr_db) : 0.0, s2 = snr_db > 0 ? sigma_for(a2, snr_db) : 0.0;
     for (k = 0; k < n; k++) {
-        double m1 = a1 * cos(tone_phase(F1, k) + 0.3), m2 = a2 * cos(tone_phase(F2, k) + 1.1);
+        double m1 = a1 * RCOS(tone_phase(F1, k) + 0.3), m2 = a2 * RCOS(tone_phase(F2, k) + 1.1);
         xs[k] = (gk_real)(m1 + leak * m2 + s1 * grand());
         ys[k] = (gk_real)(m2 + leak * m1 + s2 * grand());
     }
@@ -302,9 +312,9 @@ static void test_fm_response_at_bandwidth(void)
         double sc = 0, ss = 0, mean = 0, mag, want, x2;
         long n;
         for (n = 0; n < NMAX; n++) {
-            double ph = tone_phase(F1, n) + dev / fm * sin(2 * M_PI * fm * (double)n / FS);
-            xs[n] = (gk_real)cos(ph);
-            ys[n] = (gk_real)(0.8 * cos(tone_phase(F2, n)));
+            double ph = tone_phase(F1, n) + dev / fm * RSIN(2 * M_PI * fm * (double)n / FS);
+            xs[n] = (gk_real)RCOS(ph);
+            ys[n] = (gk_real)(0.8 * RCOS(tone_phase(F2, n)));
         }
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_track_init(&t, &c));
         (void)run(&t, NMAX, outs, &nout);
@@ -316,8 +326,8 @@ static void test_fm_response_at_bandwidth(void)
         for (k = k0; k < k0 + nk; k++) {
             /* output k averages the frequency over samples up to (k+1) D - 1 */
             double tk = (double)((k + 1) * 10) / FS;
-            sc += ((double)outs[k].f_hz[0] - mean) * cos(2 * M_PI * fm * tk);
-            ss += ((double)outs[k].f_hz[0] - mean) * sin(2 * M_PI * fm * tk);
+            sc += ((double)outs[k].f_hz[0] - mean) * RCOS(2 * M_PI * fm * tk);
+            ss += ((double)outs[k].f_hz[0] - mean) * RSIN(2 * M_PI * fm * tk);
         }
         mag = 2.0 * sqrt(sc * sc + ss * ss) / (double)nk / dev;
         /* analog design |wn^2/(s^2 + sqrt2 wn s + wn^2)| = 1/sqrt(1 + (f/bw)^4) */
@@ -343,7 +353,7 @@ static void test_frequency_step(void)
     c.f_hz[0] = (gk_real)F1;
     for (n = 0; n < NMAX; n++) {
         double f = F1 + (n >= nstep ? step : 0.0);
-        xs[n] = (gk_real)cos(ph);
+        xs[n] = (gk_real)RCOS(ph);
         ph += 2 * M_PI * f / FS;
         if (ph > 2 * M_PI) ph -= 2 * M_PI;
     }
@@ -381,7 +391,7 @@ static void test_amplitude_and_signal_loss(void)
     rng_s = 1234567u;
     for (n = 0; n < NMAX; n++) {
         double a = n < n1 ? 1.0 : n < n2 ? 0.1 : n < n3 ? 0.0 : 0.5;
-        xs[n] = (gk_real)(a * cos(tone_phase(F1, n)) + sig * grand());
+        xs[n] = (gk_real)(a * RCOS(tone_phase(F1, n)) + sig * grand());
     }
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_track_init(&t, &c));
     (void)run(&t, NMAX, outs, &nout);
@@ -487,7 +497,7 @@ static void test_nan_consumption(void)
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_track_process(&b, xs + bad, ys + bad, 30000 - bad, &bf));
     TEST_ASSERT_EQUAL_UINT(5u, (unsigned)bf.n_used);
     nb += bf.n_out;
-    xs[bad + 5] = (gk_real)cos(tone_phase(F1, (long)bad + 5) + 0.3); /* stand-in value */
+    xs[bad + 5] = (gk_real)RCOS(tone_phase(F1, (long)bad + 5) + 0.3); /* stand-in value */
     /* reference: one clean run over the same (repaired) input */
     {
         gk_fm_track ref;
@@ -511,7 +521,7 @@ static void test_overflow(void)
     gk_fm_track_config c = make_cfg(10u, 1u);
     gk_fm_track_buf bf;
     long n;
-    for (n = 0; n < 100; n++) xs[n] = (gk_real)cos(tone_phase(F1, n));
+    for (n = 0; n < 100; n++) xs[n] = (gk_real)RCOS(tone_phase(F1, n));
     xs[57] = GK_REAL_MAX;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_track_init(&t, &c));
     bf.out = outs;
@@ -533,7 +543,7 @@ static void test_leakage_separation(void)
     double mean_a = 0, mean_b = 0, lo = 1e30, hi = -1e30, want, x2;
     long n;
     for (n = 0; n < NMAX; n++) {
-        double m1 = cos(2 * M_PI * fa * (double)n / FS), m2 = 0.9 * cos(2 * M_PI * fb * (double)n / FS + 1.0);
+        double m1 = RCOS(tone_phase(fa, n)), m2 = 0.9 * RCOS(tone_phase(fb, n) + 1.0);
         xs[n] = (gk_real)(m1 + r * m2);
         ys[n] = (gk_real)(m2 + r * m1);
     }
@@ -574,7 +584,7 @@ static void test_single_mode_drive_phase(void)
     double want, d;
     c.f_hz[0] = (gk_real)(fd + 3.0);
     c.bw_hz = (gk_real)20.0;
-    for (n = 0; n < total; n++) xs[n] = (gk_real)(0.2 * cos(2 * M_PI * fd * (double)n / FS + ph0));
+    for (n = 0; n < total; n++) xs[n] = (gk_real)(0.2 * RCOS(tone_phase(fd, n) + ph0));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_track_init(&t, &c));
     bf.out = outs;
     bf.cap = OMAX;
