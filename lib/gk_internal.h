@@ -78,5 +78,6 @@ static inline int gk_finite(gk_real x)
 #define GK_MAGIC_CVG 0x47435647u /* "GCVG" */
 #define GK_MAGIC_TFG 0x47544647u /* "GTFG" */
 #define GK_MAGIC_FM 0x47464d30u  /* "GFM0" */
+#define GK_MAGIC_FM_TRACK 0x47465452u /* "GFTR" */
 
 #endif /* GYROKIT_GK_INTERNAL_H */

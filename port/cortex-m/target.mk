@@ -202,7 +202,7 @@ size: $(FW_PROBES)
 stack: $(FW_PROBES)
 	@$(FW_REPORT) stack $(FW_TARGETS) --stack-limit 512 \
 	  --unreachable __kernel_rem_pio2f,__kernel_rem_pio2 \
-	  --bounded-files lib/tfg_demod.c,lib/tfg_cap.c
+	  --bounded-files lib/tfg_demod.c,lib/tfg_cap.c,lib/fm_track.c
 
 # Instruction counts of the hot paths on both boards, then the budgets (budgets.txt): every
 # budgeted hot path must be measured and within its budget, the M4F library within its flash.
