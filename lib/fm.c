@@ -24,12 +24,6 @@
 #include "gyrokit/fm.h"
 #include "gk_internal.h"
 
-#ifdef GK_REAL_FLOAT
-#define FM_FREXP(x, e) frexpf((x), (e))
-#else
-#define FM_FREXP(x, e) frexp((x), (e))
-#endif
-
 /* Rounding allowance (in units of the real type's epsilon) for the
  * consistency tests; the forward model and the inversion each carry a few
  * ulps, the measured frequencies one more. */
@@ -49,6 +43,14 @@ static gk_real fm_nan(void)
 static gk_real fm_fabs(gk_real x)
 {
     return GK_FABS(x);
+}
+
+/* 1 when the byte ranges [a, a + na) and [b, b + nb) overlap */
+static int fm_overlap(const void *a, size_t na, const void *b, size_t nb)
+{
+    uintptr_t pa = (uintptr_t)a, pb = (uintptr_t)b;
+
+    return pa < pb + nb && pb < pa + na;
 }
 
 gk_status gk_fm_config_default(gk_fm_config *cfg)
@@ -80,12 +82,15 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     if (fm == NULL || cfg == NULL) {
         return GK_E_NULL;
     }
+    if (fm_overlap(fm, sizeof *fm, cfg, sizeof *cfg)) {
+        return GK_E_ALIAS; /* the configuration lives inside the instance */
+    }
     if (!gk_finite(cfg->omega1) || !gk_finite(cfg->omega2) || !gk_finite(cfg->c1) ||
         !gk_finite(cfg->c2) || !gk_finite(cfg->c3) || !gk_finite(cfg->c4) ||
         !gk_finite(cfg->c21) || !gk_finite(cfg->c31) || !gk_finite(cfg->c22) ||
         !gk_finite(cfg->c32) || !gk_finite(cfg->dead_zone_ratio) ||
         !gk_finite(cfg->freq_tol)) {
-        return GK_E_INVALID;
+        return GK_E_CONFIG;
     }
     if (!(cfg->omega1 > GK_R(0.0)) || !(cfg->omega2 > GK_R(0.0)) ||
         !(cfg->c1 > GK_R(0.0)) || !(cfg->c3 > GK_R(0.0)) || cfg->freq_tol < GK_R(0.0)) {
@@ -105,7 +110,7 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     }
 
     wmax = cfg->omega1 > cfg->omega2 ? cfg->omega1 : cfg->omega2;
-    (void)FM_FREXP(wmax, &e); /* wmax = m * 2^e, m in [0.5, 1) */
+    (void)GK_FREXP(wmax, &e); /* wmax = m * 2^e, m in [0.5, 1) */
     t.scale = GK_LDEXP(GK_R(1.0), e);
     t.inv_scale = GK_LDEXP(GK_R(1.0), -e);
     if (!gk_finite(t.scale) || !gk_finite(t.inv_scale) || !(t.inv_scale > GK_R(0.0))) {
@@ -166,6 +171,9 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     return GK_OK;
 }
 
+/* Instance check before every processing call: the magic, and cheaply the
+ * invariants the processing relies on (init proved them; a corrupted field
+ * must give GK_E_NOT_INIT, never a division by zero or a NaN result). */
 static gk_status fm_check(const gk_fm *fm)
 {
     if (fm == NULL) {
@@ -174,7 +182,24 @@ static gk_status fm_check(const gk_fm *fm)
     if (fm->magic != GK_MAGIC_FM) {
         return GK_E_NOT_INIT;
     }
+    if (!(fm->scale > GK_R(0.0)) || !gk_finite(fm->scale) ||
+        fm->scale * fm->inv_scale != GK_R(1.0) || !(fm->w1 > GK_R(0.0)) ||
+        !(fm->w1 <= GK_R(1.0)) || !(fm->w2 > GK_R(0.0)) || !(fm->w2 <= GK_R(1.0)) ||
+        !(fm->g >= GK_FM_G_MIN * GK_R(0.5)) || !(fm->g <= GK_FM_G_MAX * GK_R(2.0)) ||
+        !(fm->sqrt_g > GK_R(0.0)) || !gk_finite(fm->sigma) || !gk_finite(fm->qa) ||
+        !gk_finite(fm->qb0) || !gk_finite(fm->inv_qa) || !(fm->tol >= GK_R(0.0)) ||
+        !gk_finite(fm->tol) || !(fm->eta > GK_R(0.0)) || !(fm->eta < GK_R(1.0)) ||
+        !gk_finite(fm->x_crit) || !gk_finite(fm->s_crit) || !gk_finite(fm->c21s) ||
+        !gk_finite(fm->c31s)) {
+        return GK_E_NOT_INIT; /* fields no longer pass init's checks */
+    }
     return GK_OK;
+}
+
+gk_status gk_fm_reset(gk_fm *fm)
+{
+    /* the estimator keeps no run-time state: reset only re-checks the instance */
+    return fm_check(fm);
 }
 
 /* Forward model at scaled rate^2 x >= 0. Writes the scaled frequencies and
@@ -620,6 +645,69 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
     return st;
 }
 
+/* Backward check of a root x (error bound dx) of the squared split equation
+ * against the measured scaled split s and common mode cm (allowance base).
+ * The squared equation loses the split where its two roots nearly merge (its
+ * rounding is then amplified to sqrt(eps) in x, and in float that admitted
+ * pairs 10 % away from every model pair), so the root is only a bracket: the
+ * rates left are those within dx of x AND within the common-mode allowance of
+ * the rate that cm alone gives, xcm = (cm - sum0) / sigma. Accepted when the
+ * cancellation-free forward split (fm_eval) meets s within the split tolerance
+ * on that interval (at an end point or the middle, or s lies between their
+ * values). */
+static int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real x,
+                          gk_real dx, gk_real *xref)
+{
+    gk_real xl = x - dx, xh = x + dx, xcm, ecm, pts[3], smin = GK_REAL_MAX, smax = -GK_REAL_MAX;
+    gk_real tol = fm_split_tol(fm, s), l = GK_R(0.0), h = GK_R(0.0), sm = GK_R(0.0);
+    gk_real ebest = GK_REAL_MAX;
+    int i, n = 0;
+
+    *xref = x;
+
+    if (fm->sigma != GK_R(0.0)) {
+        xcm = (cm - fm->sum0) / fm->sigma;
+        ecm = (base + FM_ROUND_ULPS * GK_REAL_EPSILON * fm_fabs(fm->sigma * x)) / fm_fabs(fm->sigma);
+        if (!gk_finite(xcm) || !gk_finite(ecm)) {
+            return 1; /* common mode uninformative: the split root stands */
+        }
+        if (xcm - ecm > xl) {
+            xl = xcm - ecm;
+        }
+        if (xcm + ecm < xh) {
+            xh = xcm + ecm;
+        }
+        if (xl > xh) { /* the intervals touch only within rounding */
+            xl = (xcm < x - dx) ? x - dx : (xcm > x + dx) ? x + dx : xcm;
+            xh = xl;
+        }
+    } else if (!(dx < GK_REAL_MAX)) {
+        return 1; /* degenerate root and no common mode: nothing to bracket */
+    }
+    if (xl < GK_R(0.0)) {
+        xl = GK_R(0.0);
+    }
+    if (xh < xl) {
+        xh = xl;
+    }
+    pts[0] = xl;
+    pts[1] = GK_R(0.5) * (xl + xh);
+    pts[2] = xh;
+    for (i = 0; i < 3; ++i) {
+        if (fm_eval(fm, pts[i], &l, &h, &sm) != GK_OK) {
+            continue; /* at or beyond the critical point */
+        }
+        ++n;
+        if (fm_fabs(sm - s) < ebest) {
+            ebest = fm_fabs(sm - s);
+            *xref = pts[i]; /* the rate of the interval closest to the split */
+        }
+        smin = sm < smin ? sm : smin;
+        smax = sm > smax ? sm : smax;
+    }
+    return n == 0 || ebest <= tol || (smin <= s && s <= smax);
+}
+
 /* Freqs inversion on scaled, ordered lo <= hi. */
 static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout)
 {
@@ -628,7 +716,7 @@ static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real
     gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
     gk_real dx[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
     int n, i, best = -1, bcls = FM_CAND_BAD, c;
-    gk_real res, allowed, bres = GK_R(0.0), x;
+    gk_real res, allowed, bres = GK_R(0.0), x, xr = GK_R(0.0);
     gk_real base = GK_R(2.0) * (lo + hi) * fm->tol +
                    FM_ROUND_ULPS * GK_REAL_EPSILON * (cm + fm->sum0);
 
@@ -652,8 +740,12 @@ static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real
             continue;
         }
         c = fm_classify(fm, s, cand[i], dx[i]);
-        if (c == FM_CAND_BAD) {
+        if (c == FM_CAND_BAD ||
+            (c == FM_CAND_OK && !fm_backward_ok(fm, s, cm, base, x, dx[i], &xr))) {
             continue;
+        }
+        if (c == FM_CAND_OK) {
+            cand[i] = xr; /* refined inside the bracket */
         }
         best = i;
         bres = res;
@@ -685,8 +777,8 @@ static gk_status fm_freqs_prep(const gk_fm *fm, gk_real wa, gk_real wb, gk_real 
     if (!gk_finite(wa) || !gk_finite(wb)) {
         return GK_E_INVALID;
     }
-    if (wa < GK_R(0.0) || wb < GK_R(0.0)) {
-        return GK_E_RANGE;
+    if (!(wa > GK_R(0.0)) || !(wb > GK_R(0.0))) {
+        return GK_E_RANGE; /* a natural frequency is positive */
     }
     if (wa <= wb) {
         *lo = wa * fm->inv_scale;

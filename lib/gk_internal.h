@@ -33,6 +33,8 @@
 #define GK_POW(x, y) powf((x), (y))
 #define GK_LDEXP(x, e) ldexpf((x), (e))
 #define GK_COPYSIGN(x, y) copysignf((x), (y))
+/* fm */
+#define GK_FREXP(x, e) frexpf((x), (e))
 #else
 #define GK_SQRT(x) sqrt(x)
 #define GK_SIN(x) sin(x)
@@ -57,6 +59,8 @@
 #define GK_POW(x, y) pow((x), (y))
 #define GK_LDEXP(x, e) ldexp((x), (e))
 #define GK_COPYSIGN(x, y) copysign((x), (y))
+/* fm */
+#define GK_FREXP(x, e) frexp((x), (e))
 #endif
 
 #define GK_PI GK_R(3.14159265358979323846)

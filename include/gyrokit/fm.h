@@ -87,9 +87,10 @@ typedef struct gk_fm_config {
     gk_real freq_tol;        /**< rad/s, >= 0, default 0 */
 } gk_fm_config;
 
-/** Estimator instance (caller-owned; fill with gk_fm_init()). */
+/** Estimator instance (caller-owned; fill with gk_fm_init()). The fields are
+ *  private: read them only through the calls below. */
 typedef struct gk_fm {
-    uint32_t magic;
+    uint32_t magic;     /* first member: set by gk_fm_init() */
     gk_real scale;      /* power of two ~ max(omega1, omega2), rad/s */
     gk_real inv_scale;  /* 1/scale (exact) */
     /* scaled (by 1/scale) quantities */
@@ -114,49 +115,89 @@ typedef struct gk_fm {
 } gk_fm;
 
 /** Fill @p cfg with zeros and the default dead_zone_ratio; the caller then
- *  sets omega1, omega2, c1..c4 (and optionally c21..c32). */
+ *  sets omega1, omega2, c1..c4 (and optionally c21..c32).
+ *  Returns GK_OK, GK_E_NULL. */
 gk_status gk_fm_config_default(gk_fm_config *cfg);
 
-/** Validate @p cfg and precompute. Errors: GK_E_NULL, GK_E_INVALID (NaN/Inf),
- *  GK_E_CONFIG (omega <= 0, c1 <= 0, c3 <= 0, eta outside (0,1), freq_tol < 0,
- *  or a scale that would overflow/underflow the real type). */
+/** Validate @p cfg and precompute, all-or-nothing: on any error @p fm is left
+ *  byte-identical.
+ *  Returns GK_OK; GK_E_NULL (@p fm or @p cfg NULL); GK_E_ALIAS (@p cfg overlaps
+ *  the instance @p fm); GK_E_CONFIG (any rejected field: NaN/Inf, omega <= 0,
+ *  c1 <= 0, c3 <= 0, eta outside (0,1) (0 selects the default), freq_tol < 0,
+ *  outside the valid model range above, or a scale that would overflow or
+ *  underflow the real type). */
 gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg);
 
+/** Back to the state right after gk_fm_init(). The estimator keeps no run-time
+ *  state (every call is read-only on the instance), so this only checks it.
+ *  Returns GK_OK, GK_E_NULL, GK_E_NOT_INIT. */
+gk_status gk_fm_reset(gk_fm *fm);
+
+/* Every processing call below returns GK_E_NULL for a NULL instance or required
+ * output pointer, and GK_E_NOT_INIT for an instance never initialised or whose
+ * fields no longer pass gk_fm_init()'s checks (corruption); the instance is never
+ * written. */
+
 /** Forward model, eq. (43): natural frequencies wn1 <= wn2 (rad/s) at rate
- *  @p rate (rad/s). GK_E_CRITICAL (outputs NaN) when |rate| >= critical rate. */
+ *  @p rate (rad/s, any sign).
+ *  Returns GK_OK; GK_E_INVALID (rate NaN/Inf); GK_E_CRITICAL (outputs NaN)
+ *  when |rate| >= critical rate; GK_E_OVERFLOW (outputs NaN) when a frequency
+ *  overflows the real type; GK_E_NULL, GK_E_NOT_INIT. */
 gk_status gk_fm_forward(const gk_fm *fm, gk_real rate, gk_real *wn1, gk_real *wn2);
 
 /** Signed split sign(rate)*(wn2 - wn1) (rad/s), computed without cancellation,
- *  and optionally (sens may be NULL) the sensitivity d split / d rate (1). */
+ *  and optionally (sens may be NULL) the sensitivity d split / d rate (1).
+ *  Returns GK_OK; GK_E_INVALID (rate NaN/Inf); GK_E_CRITICAL (|rate| >=
+ *  critical rate); GK_E_OVERFLOW (split or sensitivity overflows);
+ *  GK_E_NULL, GK_E_NOT_INIT. */
 gk_status gk_fm_split(const gk_fm *fm, gk_real rate, gk_real *split, gk_real *sens);
 
 /** Forward model with the nonlinear shift (eq. 76, corrected): drive
- *  amplitude @p gamma (>= 0, modal units of p). GK_E_RANGE if the shifted
- *  frequency would not be positive. */
+ *  amplitude @p gamma (>= 0, modal units of p).
+ *  Returns GK_OK; GK_E_INVALID (rate or gamma NaN/Inf); GK_E_RANGE (gamma < 0,
+ *  or the shifted frequency would not be positive); GK_E_CRITICAL (outputs NaN);
+ *  GK_E_OVERFLOW; GK_E_NULL, GK_E_NOT_INIT. */
 gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, gk_real gamma,
                            gk_real *wn1, gk_real *wn2);
 
 /** |rate| (rad/s) from two measured natural frequencies in either order (rad/s),
  *  and the sensitivity d split / d rate at the estimate (sens may be NULL).
- *  Returns GK_OK, GK_W_DEAD_ZONE (estimate written, sensitivity below
- *  eta*sqrt(c1*c3)), GK_E_CRITICAL (at or beyond the critical point),
- *  GK_E_NO_SOLUTION (no rate explains both frequencies within
- *  freq_tol + rounding), GK_E_RANGE (negative frequency). */
+ *
+ *  Consistency: GK_OK / GK_W_DEAD_ZONE only when one rate explains both
+ *  frequencies: the cancellation-free forward model meets the measured split
+ *  wb - wa within 2 freq_tol + 32 eps (omega1 + omega2 + split) at a rate whose
+ *  common mode wn1^2 + wn2^2 meets the measured one within
+ *  2 (wa + wb) freq_tol + 32 eps (wa^2 + wb^2 + omega1^2 + omega2^2) (eps of
+ *  the real type; rounding only when freq_tol = 0). Pairs no rate explains,
+ *  e.g. two equal frequencies (two trackers locked on one peak) away from a
+ *  matched pair at rest, give GK_E_NO_SOLUTION.
+ *
+ *  Returns GK_OK; GK_W_DEAD_ZONE (estimate written, sensitivity below
+ *  eta*sqrt(c1*c3)); GK_E_INVALID (wa or wb NaN/Inf); GK_E_RANGE (wa or wb
+ *  <= 0, or so large that the inversion's fourth powers overflow);
+ *  GK_E_CRITICAL (at or beyond the critical point); GK_E_NO_SOLUTION (no rate
+ *  explains both frequencies, see above); GK_E_OVERFLOW (the rate or the
+ *  sensitivity overflows); GK_E_NULL, GK_E_NOT_INIT. */
 gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb,
                                 gk_real *abs_rate, gk_real *sens);
 
-/** Signed rate (rad/s) from a signed split (rad/s). Statuses as above
- *  (a split alone cannot be tested for common-mode consistency; it is
- *  GK_E_NO_SOLUTION when smaller than the smallest possible split). */
+/** Signed rate (rad/s) from a signed split (rad/s), sens as above (may be NULL).
+ *  A split alone cannot be tested for common-mode consistency; it is
+ *  GK_E_NO_SOLUTION when smaller than the smallest possible split.
+ *  Returns GK_OK, GK_W_DEAD_ZONE; GK_E_INVALID (split NaN/Inf); GK_E_CRITICAL;
+ *  GK_E_NO_SOLUTION; GK_E_OVERFLOW; GK_E_NULL, GK_E_NOT_INIT. */
 gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split,
                                 gk_real *rate, gk_real *sens);
 
 /** As gk_fm_rate_from_freqs() after removing the nonlinear frequency shift of
- *  eq. (76) for drive amplitude @p gamma (at most GK_FM_NL_STEPS steps). */
+ *  eq. (76) for drive amplitude @p gamma (at most GK_FM_NL_STEPS steps).
+ *  Returns the statuses of gk_fm_rate_from_freqs(), and GK_E_INVALID (gamma
+ *  NaN/Inf), GK_E_RANGE (gamma < 0, or a shift factor that is not positive). */
 gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
                                    gk_real gamma, gk_real *abs_rate, gk_real *sens);
 
-/** Critical rate (rad/s) where wn1 reaches 0; GK_REAL_MAX if c2, c4 >= 0. */
+/** Critical rate (rad/s) where wn1 reaches 0; GK_REAL_MAX if c2, c4 >= 0.
+ *  Returns GK_OK, GK_E_NULL, GK_E_NOT_INIT. */
 gk_status gk_fm_critical_rate(const gk_fm *fm, gk_real *rate_crit);
 
 #ifdef __cplusplus
