@@ -96,10 +96,10 @@ static void test_init_validation(void)
 
     /* each bad field is rejected and the initialised instance stays usable */
     c.omega1 = (gk_real)NAN;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_init(&fm, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_fm_init(&fm, &c));
     cfg_matched(&c);
     c.c31 = (gk_real)INFINITY;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_init(&fm, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_fm_init(&fm, &c));
     cfg_matched(&c);
     c.omega2 = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_fm_init(&fm, &c));
@@ -289,7 +289,8 @@ static void test_critical_point(void)
     TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL, gk_fm_split(&fm, (gk_real)(-1.5 * wcd), &sp, NULL));
     /* measured wn1 = 0, wn2 = sqrt(k2 + g x) at Wc: the critical point itself */
     b = (gk_real)sqrt((double)c.omega2 * c.omega2 + (c.c4 + (double)c.c1 * c.c3) * wcd * wcd);
-    TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL, gk_fm_rate_from_freqs(&fm, 0, b, &est, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_rate_from_freqs(&fm, 0, b, &est, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL, gk_fm_rate_from_freqs(&fm, b * (gk_real)1e-7, b, &est, NULL));
     /* beyond: matched model wn1,2 = |sqrt(k + g W^2/4) -/+ sqrt(g) W/2| with k < 0 */
     {
         double w = 1.3 * wcd, k = (double)c.omega1 * c.omega1 + c.c2 * w * w;
@@ -551,6 +552,137 @@ static void test_nonlinear_bad_inputs(void)
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_forward_nl(&fm, 1, 0, &a, NULL));
 }
 
+/* A configuration stored inside the instance it initialises (a union or pool reused as the
+ * instance) is refused before any byte of the instance is written. */
+static void test_init_alias(void)
+{
+    union {
+        gk_fm fm;
+        gk_fm_config cfg;
+    } u;
+    gk_fm fm, ref;
+    gk_fm_config c;
+    unsigned char before[sizeof(gk_fm)];
+    gk_real w1 = 0, w2 = 0;
+
+    cfg_matched(&c);
+    memset(&u, 0, sizeof u);
+    u.cfg = c;
+    memcpy(before, &u.fm, sizeof before);
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_fm_init(&u.fm, &u.cfg));
+    TEST_ASSERT_EQUAL_MEMORY(before, &u.fm, sizeof before);
+    /* also a live instance whose tail holds the configuration */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
+    ref = fm;
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS,
+                          gk_fm_init(&fm, (const gk_fm_config *)(const void *)((unsigned char *)&fm + 8)));
+    TEST_ASSERT_EQUAL_MEMORY(&ref, &fm, sizeof fm);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)1000.0, &w1, &w2));
+    /* the same configuration copied out of the instance is accepted */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&ref, &c));
+    TEST_ASSERT_EQUAL_MEMORY(&ref, &fm, sizeof fm);
+}
+
+/* reset: back to the state right after init (the estimator has no run-time state) */
+static void test_reset(void)
+{
+    gk_fm fm, ref;
+    gk_fm_config c;
+
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_reset(NULL));
+    memset(&fm, 0, sizeof fm);
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_fm_reset(&fm));
+    cfg_mismatched(&c);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
+    ref = fm;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_reset(&fm));
+    TEST_ASSERT_EQUAL_MEMORY(&ref, &fm, sizeof fm);
+}
+
+/* A valid magic with a corrupted field: every call says GK_E_NOT_INIT, none crashes or
+ * returns a value computed from the corrupted field. */
+static void test_corrupted_instance(void)
+{
+    gk_fm fm, good;
+    gk_fm_config c;
+    gk_real a = 0, b = 0, r = 0;
+    size_t off;
+
+    cfg_mismatched(&c);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&good, &c));
+    {
+        gk_real *fields[] = {&fm.scale, &fm.inv_scale, &fm.w1, &fm.w2, &fm.g, &fm.sqrt_g,
+                             &fm.sigma, &fm.tol, &fm.eta};
+        const char *names[] = {"scale", "inv_scale", "w1", "w2", "g", "sqrt_g", "sigma", "tol", "eta"};
+        gk_real bad[] = {0, (gk_real)NAN, -1};
+        size_t i, j;
+        for (i = 0; i < sizeof fields / sizeof fields[0]; ++i) {
+            for (j = 0; j < sizeof bad / sizeof bad[0]; ++j) {
+                fm = good;
+                off = (size_t)((unsigned char *)fields[i] - (unsigned char *)&fm);
+                *fields[i] = bad[j];
+                if ((bad[j] == bad[j] && fields[i] == &fm.sigma) || (bad[j] == 0 && fields[i] == &fm.tol)) {
+                    continue; /* valid values: any finite sigma, tol = 0 */
+                }
+                TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT, gk_fm_forward(&fm, 100, &a, &b), names[i]);
+                TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT, gk_fm_rate_from_freqs(&fm, 6e4, 6.1e4, &r, NULL),
+                                              "freqs");
+                TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT, gk_fm_rate_from_split(&fm, 100, &r, NULL), "split");
+                TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT, gk_fm_reset(&fm), "reset");
+                (void)off;
+            }
+        }
+    }
+}
+
+/* Two equal frequencies (two trackers locked on one peak) that no rate explains: the float
+ * build accepted this pair with a rate whose model pair is 11-18 % away, because the
+ * squared split equation has a near-double root there whose rounding (sqrt(eps) in the
+ * rate) widened the common-mode test. The expected answer follows from the model alone:
+ * the smallest split of this model below its critical rate is far above 0 (checked here in
+ * long double on a fine grid), so no rate gives wn1 = wn2. */
+static void test_equal_pair_no_solution(void)
+{
+    gk_fm fm;
+    gk_fm_config c;
+    gk_real r = 0, sens = 0;
+    gk_status st;
+    long double smin = 1e30L, wc;
+    int i;
+
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_config_default(&c));
+    c.omega1 = (gk_real)53247.6367;
+    c.omega2 = (gk_real)3320.7373;
+    c.c1 = (gk_real)0.0100637656;
+    c.c2 = (gk_real)-53.4887657;
+    c.c3 = (gk_real)0.140315667;
+    c.c4 = (gk_real)0.215829596;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
+    wc = (long double)c.omega1 / sqrtl(-(long double)c.c2);
+    for (i = 0; i < 20000; ++i) {
+        long double w = wc * (long double)i / 20000.0L, x = w * w;
+        long double k1 = (long double)c.omega1 * c.omega1 + c.c2 * x;
+        long double k2 = (long double)c.omega2 * c.omega2 + c.c4 * x;
+        long double gx = (long double)c.c1 * c.c3 * x, dk = k1 - k2;
+        long double d = dk * dk + gx * (2.0L * (k1 + k2) + gx), sum = k1 + k2 + gx;
+        long double sp = sqrtl(d) / (sqrtl(0.5L * (sum + sqrtl(d))) + sqrtl(2.0L * k1 * k2 / (sum + sqrtl(d))));
+        if (sp < smin) {
+            smin = sp;
+        }
+    }
+    TEST_ASSERT_TRUE(smin > 100.0L); /* rad/s: no rate gives an equal pair */
+    st = gk_fm_rate_from_freqs(&fm, (gk_real)4129.97314, (gk_real)4129.97314, &r, &sens);
+    TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION, st);
+    /* the consistent pair at 7000 rad/s is still accepted */
+    {
+        gk_real a = 0, b = 0;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)7000.0, &a, &b));
+        st = gk_fm_rate_from_freqs(&fm, a, b, &r, &sens);
+        TEST_ASSERT_TRUE(st == GK_OK || st == GK_W_DEAD_ZONE);
+        assert_rel(7000.0, (double)r, 1e-3, "rate of a consistent pair near the veering");
+    }
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -570,5 +702,9 @@ int main(void)
     RUN_TEST(test_beam_model_exact_coefficients);
     RUN_TEST(test_near_critical_general_path);
     RUN_TEST(test_nonlinear_bad_inputs);
+    RUN_TEST(test_init_alias);
+    RUN_TEST(test_reset);
+    RUN_TEST(test_corrupted_instance);
+    RUN_TEST(test_equal_pair_no_solution);
     return UNITY_END();
 }

@@ -36,18 +36,18 @@ static gk_fm_config base_cfg(void)
 
 /* columns: NaN +Inf -Inf 0 -1 denormal huge */
 static const gk_status want_init[12][RC_COUNT] = {
-    {INV, INV, INV, CFG, CFG, CFG, CFG}, /* omega1 (huge: 1e300 / 3e38 leaves no room) */
-    {INV, INV, INV, CFG, CFG, CFG, CFG}, /* omega2 */
-    {INV, INV, INV, CFG, CFG, CFG, CFG}, /* c1 (denormal: sqrt(c1 c3) below eps) */
-    {INV, INV, INV, OK, OK, OK, CFG},    /* c2 (huge: critical rate^2 underflows) */
-    {INV, INV, INV, CFG, CFG, CFG, CFG}, /* c3 */
-    {INV, INV, INV, OK, OK, OK, CFG},    /* c4 (huge: qa overflows) */
-    {INV, INV, INV, OK, OK, OK, OK},     /* c21 */
-    {INV, INV, INV, OK, OK, OK, OK},     /* c31 */
-    {INV, INV, INV, OK, OK, OK, OK},     /* c22 */
-    {INV, INV, INV, OK, OK, OK, OK},     /* c32 */
-    {INV, INV, INV, OK, CFG, OK, CFG},   /* dead_zone_ratio (0 selects the default) */
-    {INV, INV, INV, OK, CFG, OK, OK},    /* freq_tol */
+    {CFG, CFG, CFG, CFG, CFG, CFG, CFG}, /* omega1 (huge: 1e300 / 3e38 leaves no room) */
+    {CFG, CFG, CFG, CFG, CFG, CFG, CFG}, /* omega2 */
+    {CFG, CFG, CFG, CFG, CFG, CFG, CFG}, /* c1 (denormal: sqrt(c1 c3) below eps) */
+    {CFG, CFG, CFG, OK, OK, OK, CFG},    /* c2 (huge: critical rate^2 underflows) */
+    {CFG, CFG, CFG, CFG, CFG, CFG, CFG}, /* c3 */
+    {CFG, CFG, CFG, OK, OK, OK, CFG},    /* c4 (huge: qa overflows) */
+    {CFG, CFG, CFG, OK, OK, OK, OK},     /* c21 */
+    {CFG, CFG, CFG, OK, OK, OK, OK},     /* c31 */
+    {CFG, CFG, CFG, OK, OK, OK, OK},     /* c22 */
+    {CFG, CFG, CFG, OK, OK, OK, OK},     /* c32 */
+    {CFG, CFG, CFG, OK, CFG, OK, CFG},   /* dead_zone_ratio (0 selects the default) */
+    {CFG, CFG, CFG, OK, CFG, OK, OK},    /* freq_tol */
 };
 
 static void test_init_matrix(void)
@@ -91,7 +91,7 @@ static void test_failed_reinit_keeps_instance(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
     snap = fm;
     bad.c1 = rc_value(RC_NAN);
-    expect_status(gk_fm_init(&fm, &bad), GK_E_INVALID, "gk_fm_init", "NaN c1 on a live instance");
+    expect_status(gk_fm_init(&fm, &bad), GK_E_CONFIG, "gk_fm_init", "NaN c1 on a live instance");
     TEST_ASSERT_EQUAL_MEMORY(&snap, &fm, sizeof fm);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, 20, &a, &b));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&snap, 20, &a2, &b2));
@@ -119,6 +119,7 @@ static void test_uninitialised_instances(void)
         expect_status(gk_fm_rate_from_split(&fm, 1, &a, &b), GK_E_NOT_INIT, "gk_fm_rate_from_split", "uninit");
         expect_status(gk_fm_rate_from_freqs_nl(&fm, 1, 2, 0, &a, &b), GK_E_NOT_INIT, "gk_fm_rate_from_freqs_nl", "uninit");
         expect_status(gk_fm_critical_rate(&fm, &a), GK_E_NOT_INIT, "gk_fm_critical_rate", "uninit");
+        expect_status(gk_fm_reset(&fm), GK_E_NOT_INIT, "gk_fm_reset", "uninit");
         TEST_ASSERT_TRUE(a == 7 && b == 7); /* outputs untouched */
     }
 }
@@ -147,7 +148,7 @@ static void test_argument_matrix(void)
 {
     static const gk_status w_fwd[RC_COUNT] = {INV, INV, INV, OK, OK, OK, CRT};
     static const gk_status w_nl_gamma[RC_COUNT] = {INV, INV, INV, OK, RNG, OK, OK};
-    static const gk_status w_freq[RC_COUNT] = {INV, INV, INV, NOS, RNG, NOS, RNG};
+    static const gk_status w_freq[RC_COUNT] = {INV, INV, INV, RNG, RNG, NOS, RNG};
     static const gk_status w_split[RC_COUNT] = {INV, INV, INV, NOS, NOS, NOS, CRT};
     gk_fm_config c = base_cfg();
     GUARDED(gk_fm) fm;
