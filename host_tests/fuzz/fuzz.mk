@@ -58,3 +58,17 @@ fuzz-replay: fuzz-replay-build
 	  $$b host_tests/fuzz/corpus/$$n >/dev/null || exit 1; done
 
 -include $(wildcard $(REPLAY_DIR)/obj/*/*.d $(REPLAY_DIR)/obj/*/*/*.d $(REPLAY_DIR)/*.d)
+
+# ---- float variants (GK_REAL_FLOAT) of the numerical targets -------------------------------
+# build/fuzz/float/fuzz_<name>: the same target compiled with the float real type; `make
+# fuzz-float` runs them like `make fuzz` (same seed, runs and corpora).
+FUZZ_FLOAT_BINS := build/fuzz/float/fuzz_fm
+.PHONY: fuzz-float
+build/fuzz/float/fuzz_%: host_tests/fuzz/fuzz_%.c $(LIB_SRCS) $(FUZZ_CLI_SRCS)
+	@mkdir -p $(@D)
+	$(FUZZ_CC) -g -O1 $(FUZZ_SAN) -std=c99 -DGK_REAL_FLOAT -D_POSIX_C_SOURCE=200809L -Iinclude -Ilib \
+	  -Iport/cli -o $@ $< $(LIB_SRCS) $(FUZZ_CLI_SRCS) -lm
+
+fuzz-float: $(FUZZ_FLOAT_BINS)
+	@$(PYTHON) host_tests/fuzz/run_fuzz.py --runs $(FUZZ_RUNS) --seconds $(FUZZ_SECONDS) \
+	  --seed $(FUZZ_SEED) --runs-map "$(FUZZ_RUNS_MAP)" $(FUZZ_FLOAT_BINS)

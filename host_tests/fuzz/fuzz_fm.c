@@ -1,6 +1,7 @@
 /* fuzz_fm.c - libFuzzer target: FM estimator configuration and per-estimate entry points.
  * Input: 12 config reals (fuzz_input.h encoding), then records of (op, reals).
- * Properties: init either fails with a documented code and leaves the instance untouched, or
+ * Built in both real types (build/fuzz/fuzz_fm, build/fuzz/float/fuzz_fm).
+ * Properties: init either fails with GK_E_CONFIG and leaves the instance untouched, or
  * succeeds; every call returns a documented status; OK/warning -> finite outputs (|rate| >= 0
  * for the freqs inversion); the instance is never modified (read-only after init); an estimate
  * with status OK / dead zone is consistent with the measurements: the forward model at the
@@ -22,21 +23,27 @@ static int documented(gk_status s)
            s == GK_E_OVERFLOW || s == GK_E_NOT_INIT;
 }
 
-/* Backward error of an accepted estimate: the forward model at the estimated rate must
- * reproduce the two measured frequencies. The estimator tests the common mode
- * wn1^2 + wn2^2 with freq_tol plus 32 ulps of the squared frequencies, which resolves the
- * measured pair (lo, hi) to about sqrt(64 eps) * hi in the Euclidean norm (the lower frequency
- * enters squared: when wn1 << wn2 an error of dlo moves the common mode by only 2 lo dlo; see
- * tools/docs/robustness.md); for a matched pair the squared split equation has a double root,
- * whose error bound (sqrt(32 eps) relative) widens the test to the same order. Allowed here:
- * 2 freq_tol + 1e-4 hi (double). Measured worst accepted pair: 7e-6 hi (see robustness.md).
+/* Backward error of an accepted estimate (the FM consistency property, both real types): the
+ * forward model at the estimated rate must reproduce the two measured frequencies. The
+ * estimator accepts a pair only when its cancellation-free forward split meets the measured
+ * split within 2 freq_tol + 32 eps (omega1 + omega2 + split) on the rates the common mode
+ * allows (fm.h); the lower frequency enters the common mode squared and the split equation
+ * has near-double roots at veering points, so the pair is resolved to about sqrt(eps) hi.
+ * Allowed here: 2 freq_tol + FZ_BACK_REL hi, FZ_BACK_REL = 1e-4 (double), 1e-3 (float).
+ * Measured worst accepted pair over 2e6 random perturbed pairs of random valid models:
+ * 3.8e-4 hi (float; before the bracket check 0.25 hi, 633 pairs above 1e-3), 7e-6 hi (double).
  * A rate that does not explain the frequencies to that level was returned for measurements
  * no rate explains. */
+#if GK_REAL_IS_FLOAT
+#define FZ_BACK_REL 1e-3
+#else
+#define FZ_BACK_REL 1e-4
+#endif
 static void check_consistent(const gk_fm *fm, double lo, double hi, double tol, double rate)
 {
     gk_real a = 0, b = 0;
     gk_status s = gk_fm_forward(fm, (gk_real)rate, &a, &b);
-    double allow = 2.0 * tol + 1e-4 * hi + 1e-300;
+    double allow = 2.0 * tol + FZ_BACK_REL * hi + 1e-300;
     double err;
     if (s != GK_OK) return; /* an estimate at the critical point rounded across it */
     /* with freq_tol > 0 the estimator accepts a split off by 2 freq_tol, so the returned rate
@@ -96,7 +103,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     snap = fm;
     s = gk_fm_init(&fm, &cfg);
     if (s != GK_OK) {
-        FZ_CHECK(s == GK_E_INVALID || s == GK_E_CONFIG);
+        FZ_CHECK(s == GK_E_CONFIG); /* every rejected configuration */
         FZ_CHECK(memcmp(&fm, &snap, sizeof fm) == 0);
         /* uninitialised instance: every call says so */
         {
@@ -154,7 +161,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             if (s == GK_OK || s == GK_W_DEAD_ZONE) {
                 FZ_CHECK(isfinite(a) && a >= 0);
                 FZ_CHECK((op & 8u) || isfinite(sens));
-                check_consistent(&fm, x < y ? x : y, x < y ? y : x, (double)cfg.freq_tol, (double)a);
+                {
+                    double xr = (double)(gk_real)x, yr = (double)(gk_real)y; /* as measured */
+                    check_consistent(&fm, xr < yr ? xr : yr, xr < yr ? yr : xr, (double)cfg.freq_tol,
+                                     (double)a);
+                }
             }
             break;
         }

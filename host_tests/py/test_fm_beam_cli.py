@@ -9,7 +9,7 @@ import sys
 import pytest
 
 from gkpaths import CLI, ROOT
-from gyrosim import fm_beam as fb
+from gyrosim.fm import beam as fb
 
 
 def _config_args(a4: float, a5: float) -> list[str]:

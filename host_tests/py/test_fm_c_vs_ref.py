@@ -1,4 +1,4 @@
-"""C FM estimator (lib/fm.c through ctypes) against the reference model gyrosim.fm, and the
+"""C FM estimator (lib/fm.c through gyrosim.fm.c) against the reference model gyrosim.fm, and the
 `gyrokit fm` CLI."""
 
 import math
@@ -9,12 +9,18 @@ import pytest
 
 from gkpaths import CLI
 from gyrosim import binding
-from gyrosim.cbind_fm import (CFm, GK_E_CONFIG, GK_E_CRITICAL, GK_E_NO_SOLUTION, GK_OK,
-                              GK_W_DEAD_ZONE)
 from gyrosim.fm import FMModel, rate_from_freqs_ref
+from gyrosim.fm.c import Fm
 
 REALS = [r for r in ("double", "float") if binding.available(r)]
 pytestmark = pytest.mark.skipif(not REALS, reason="C library not built")
+
+# status values from the header (gk_common.h), never written here
+_ST = binding.status_codes(REALS[0]) if REALS else {}
+GK_OK, GK_W_DEAD_ZONE = _ST.get("GK_OK"), _ST.get("GK_W_DEAD_ZONE")
+GK_E_CONFIG, GK_E_CRITICAL = _ST.get("GK_E_CONFIG"), _ST.get("GK_E_CRITICAL")
+GK_E_NO_SOLUTION, GK_E_RANGE = _ST.get("GK_E_NO_SOLUTION"), _ST.get("GK_E_RANGE")
+GK_E_NOT_INIT, GK_E_ALIAS = _ST.get("GK_E_NOT_INIT"), _ST.get("GK_E_ALIAS")
 
 MATCHED = dict(omega1=65650.0, omega2=65650.0, c1=1.99998, c2=-0.99, c3=1.99998, c4=-0.99)
 MISMATCHED = dict(omega1=65650.0, omega2=63700.0, c1=1.99, c2=-0.98, c3=1.97, c4=-1.01)
@@ -33,7 +39,7 @@ def model(cfg, real):
 @pytest.mark.parametrize("real", REALS)
 @pytest.mark.parametrize("cfg", [MATCHED, MISMATCHED], ids=["matched", "mismatched"])
 def test_forward_vs_reference_and_eigenvalues(real, cfg):
-    c = CFm(cfg, real)
+    c = Fm(cfg, real)
     assert c.init_status == GK_OK
     m = model(cfg, real)
     wc = m.critical_rate()
@@ -56,7 +62,7 @@ def test_forward_vs_reference_and_eigenvalues(real, cfg):
 @pytest.mark.parametrize("real", REALS)
 @pytest.mark.parametrize("cfg", [MATCHED, MISMATCHED], ids=["matched", "mismatched"])
 def test_split_and_sensitivity_vs_reference(real, cfg):
-    c = CFm(cfg, real)
+    c = Fm(cfg, real)
     m = model(cfg, real)
     wc = m.critical_rate()
     for W in wc * np.geomspace(1e-9, 0.99, 30):
@@ -71,7 +77,7 @@ def test_split_and_sensitivity_vs_reference(real, cfg):
 
 @pytest.mark.parametrize("real", REALS)
 def test_matched_split_is_c1_rate(real):
-    c = CFm(MATCHED, real)
+    c = Fm(MATCHED, real)
     c1 = to_real(MATCHED["c1"], real)
     for W in np.geomspace(1e-6, 6.5e4, 25):
         W = to_real(W, real)
@@ -87,7 +93,7 @@ def test_round_trip_over_dynamic_range(real, cfg):
     # reference frequencies (60 digits, rounded to the real type) -> C inverse. Error floor:
     # the rounding of the two frequencies, ~2 ulp(w0)/(c1 W): <= 1e-12 (double) from
     # W = 2e-3 Wc and <= 1e-5 (float) from 3e-2 Wc.
-    c = CFm(cfg, real)
+    c = Fm(cfg, real)
     m = model(cfg, real)
     wc = m.critical_rate()
     w_lo, tol = (2e-3, 1e-12) if real == "double" else (3e-2, 1e-5)
@@ -103,7 +109,7 @@ def test_round_trip_over_dynamic_range(real, cfg):
 
 def test_inverse_vs_reference_root_finding():
     # an independent inverse (mpmath root of split(W) = s) agrees with the closed form
-    c = CFm(MISMATCHED, "double")
+    c = Fm(MISMATCHED, "double")
     m = model(MISMATCHED, "double")
     for W in [800.0, 3000.0, 20000.0, 55000.0]:
         lo, hi = (float(v) for v in m.freqs_mp(W))
@@ -116,7 +122,7 @@ def test_inverse_vs_reference_root_finding():
 
 @pytest.mark.parametrize("real", REALS)
 def test_dead_zone_status_follows_reference_sensitivity(real):
-    c = CFm(MISMATCHED, real)
+    c = Fm(MISMATCHED, real)
     m = model(MISMATCHED, real)
     thr = 0.5 * math.sqrt(m.c1 * m.c3)
     n_dz = n_ok = 0
@@ -137,7 +143,7 @@ def test_dead_zone_status_follows_reference_sensitivity(real):
 
 @pytest.mark.parametrize("real", REALS)
 def test_critical_point(real):
-    c = CFm(MATCHED, real)
+    c = Fm(MATCHED, real)
     m = model(MATCHED, real)
     st, wc = c.critical_rate()
     assert st == GK_OK and wc == pytest.approx(m.critical_rate(), rel=4 * EPS[real])
@@ -155,7 +161,7 @@ def test_never_ok_for_inconsistent_measurements(real):
     # random pairs of frequencies: an OK/dead-zone answer must reproduce both measured
     # frequencies through the reference forward model; anything else must be an error
     rng = np.random.default_rng(5)
-    c = CFm(MISMATCHED, real)
+    c = Fm(MISMATCHED, real)
     m = model(MISMATCHED, real)
     n_ok = 0
     pairs = list(rng.uniform(3e4, 1.2e5, size=(300, 2)))
@@ -182,7 +188,7 @@ def test_amplitude_correction_recovers_linear_sensitivity(real):
     # reference nonlinear frequencies (eq. 76 corrected) for a softening device
     cfg = dict(MATCHED, c21=-1.2e9, c31=-2.0e9)
     m = model(cfg, real)
-    c = CFm(cfg, real)
+    c = Fm(cfg, real)
     gam = 0.3
     tol = 1e-9 if real == "double" else 3e-5
     for W in [2000.0, 8000.0, 20000.0, 40000.0]:
@@ -198,10 +204,88 @@ def test_amplitude_correction_recovers_linear_sensitivity(real):
         assert sens == pytest.approx(m.c1, rel=tol)  # matched: c1
 
 
-def test_bad_config_rejected():
-    for bad in (dict(MATCHED, omega1=0.0), dict(MATCHED, c3=-1.0), dict(MATCHED, c2=float("nan"))):
-        assert CFm(bad, "double").init_status < 0
-    assert CFm(dict(MATCHED, c1=0.0), "double").init_status == GK_E_CONFIG
+@pytest.mark.parametrize("real", REALS)
+def test_bad_config_rejected_with_config(real):
+    # every rejected configuration field is GK_E_CONFIG, NaN/Inf included
+    for bad in (dict(MATCHED, omega1=0.0), dict(MATCHED, c3=-1.0), dict(MATCHED, c2=float("nan")),
+                dict(MATCHED, c31=float("inf")), dict(MATCHED, c1=0.0),
+                dict(MATCHED, dead_zone_ratio=1.5), dict(MATCHED, freq_tol=-1.0)):
+        assert Fm(bad, real).init_status == GK_E_CONFIG, bad
+
+
+@pytest.mark.parametrize("real", REALS)
+def test_runtime_statuses_and_reset(real):
+    c = Fm(MISMATCHED, real, check=True)
+    assert c.reset() == GK_OK
+    for wa, wb in ((0.0, 65650.0), (-1.0, 65650.0), (65650.0, 0.0)):
+        assert c.rate_from_freqs(wa, wb)[0] == GK_E_RANGE
+    assert c.rate_from_freqs_nl(63000.0, 66000.0, -1.0)[0] == GK_E_RANGE
+    # a corrupted instance: valid magic, a field that failed init's checks
+    c.inst.scale = 0.0
+    assert c.forward(10.0)[0] == GK_E_NOT_INIT
+    assert c.reset() == GK_E_NOT_INIT
+
+
+@pytest.mark.parametrize("real", REALS)
+def test_init_config_inside_instance_is_alias(real):
+    from gyrosim import binding as b
+    ffi, lib = b.load(real)
+    inst = ffi.new("gk_fm *")
+    before = bytes(ffi.buffer(inst))
+    inside = ffi.cast("gk_fm_config *", inst)
+    assert lib.gk_fm_init(inst, inside) == GK_E_ALIAS
+    assert bytes(ffi.buffer(inst)) == before
+
+
+# the float estimator accepted this equal pair with a rate whose model pair is 11-18 % away
+ISSUE_EQUAL_PAIR = dict(omega1=53247.6367, omega2=3320.7373, c1=0.0100637656, c2=-53.4887657,
+                        c3=0.140315667, c4=0.215829596)
+
+
+@pytest.mark.parametrize("real", REALS)
+def test_equal_pair_without_model_rate_is_no_solution(real):
+    c = Fm(ISSUE_EQUAL_PAIR, real, check=True)
+    m = model(ISSUE_EQUAL_PAIR, real)
+    # reference: the smallest split below the critical rate is far from 0
+    W = np.linspace(0.0, m.critical_rate() * (1 - 1e-9), 4001)
+    smin = min(float(m.split_mp(w, dps=30)) for w in W[::10])
+    assert smin > 100.0
+    assert c.rate_from_freqs(4129.97314, 4129.97314)[0] == GK_E_NO_SOLUTION
+
+
+@pytest.mark.parametrize("real", REALS)
+def test_perturbed_pairs_accepted_only_near_the_model(real):
+    # random valid models near veering and critical points, perturbed model pairs: an accepted
+    # pair lies within 2 freq_tol + 1e-3 hi (float) / 1e-6 hi (double) of the reference model
+    # pair at the returned rate (fm.h consistency contract; measured worst 3.8e-4 in float)
+    rng = np.random.default_rng(17)
+    allow = 1e-3 if real == "float" else 1e-6
+    n_acc = 0
+    for _ in range(150):
+        w1 = 10 ** rng.uniform(2, 5)
+        cfg = dict(omega1=w1, omega2=w1 * 10 ** rng.uniform(-1.2, 1.2), c1=10 ** rng.uniform(-2, 1),
+                   c3=10 ** rng.uniform(-2, 1), c2=rng.uniform(-60, 60), c4=rng.uniform(-2, 2))
+        c = Fm(cfg, real)
+        if c.init_status != GK_OK:
+            continue
+        m = model(cfg, real)
+        wc = m.critical_rate()
+        wmax = 0.999 * wc if math.isfinite(wc) else 3 * max(cfg["omega1"], cfg["omega2"])
+        for _ in range(20):
+            lo, hi = (float(v) for v in m.freqs_mp(rng.uniform(0, wmax), dps=30))
+            if rng.uniform() < 0.3:
+                lo = hi = (lo if rng.uniform() < 0.5 else hi) * (1 + 0.1 * (rng.uniform() - 0.5))
+            else:
+                lo *= 1 + 10 ** rng.uniform(-6, -1) * rng.choice((-1, 1))
+                hi *= 1 + 10 ** rng.uniform(-6, -1) * rng.choice((-1, 1))
+            wa, wb = to_real(lo, real), to_real(hi, real)
+            st, est, _ = c.rate_from_freqs(wa, wb)
+            if st >= 0:
+                n_acc += 1
+                ml, mh = (float(v) for v in m.freqs_mp(est, dps=30))
+                err = max(abs(ml - min(wa, wb)), abs(mh - max(wa, wb))) / max(wa, wb)
+                assert err <= allow, (cfg, wa, wb, est, err)
+    assert n_acc > 0 or real == "double"
 
 
 # ---- CLI -----------------------------------------------------------------------------------

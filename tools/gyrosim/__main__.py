@@ -30,9 +30,11 @@ def main(argv: list[str] | None = None) -> int:
     if name not in COMMANDS:
         print(f"gyrosim: unknown command '{name}' (try 'python -m gyrosim --help')", file=sys.stderr)
         return 2
-    module = importlib.import_module(COMMANDS[name][0])
+    # "package.module" runs its main(argv); "package.module:function" runs that function
+    modname, _, func = COMMANDS[name][0].partition(":")
+    entry = getattr(importlib.import_module(modname), func or "main")
     try:
-        return int(module.main(argv[1:]) or 0)
+        return int(entry(argv[1:]) or 0)
     except UserError as exc:
         print(f"gyrosim {name}: {exc}", file=sys.stderr)
         return 2

@@ -1,4 +1,4 @@
-"""Tests of the tapered-beam FM model (gyrosim.fm_beam) against independent checks.
+"""Tests of the tapered-beam FM model (gyrosim.fm.beam) against independent checks.
 
 Independent references used here (none of them calls the DQM code under test):
 - exact derivatives of polynomials (DQM weights);
@@ -29,7 +29,7 @@ import scipy.linalg
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from gyrosim import fm_beam as fb
+from gyrosim.fm import beam as fb
 
 TOOLS = Path(__file__).resolve().parents[1]
 ROOT = TOOLS.parent
@@ -315,7 +315,7 @@ def test_rom_eq43_follows_coupled_dqm(a4, a5):
 # Paper reproduction
 # --------------------------------------------------------------------------------------------
 def test_table1_dqm_column_within_point_one_percent():
-    from gyrosim.fm_beam_cli import TABLE1
+    from gyrosim.fm.paper import TABLE1
     p0 = fb.BeamParams()
     hz = p0.tau / (2 * math.pi)
     for (a4, a5, d), (paper, _) in TABLE1.items():
@@ -327,7 +327,7 @@ def test_table1_dqm_column_within_point_one_percent():
 
 
 def test_table1_low_degree_fits_reproduce_paper_trend():
-    from gyrosim.fm_beam_cli import TABLE1
+    from gyrosim.fm.paper import TABLE1
     p0 = fb.BeamParams()
     hz = p0.tau / (2 * math.pi)
     for (a4, a5, d), (_, fits) in TABLE1.items():
@@ -340,7 +340,7 @@ def test_table1_low_degree_fits_reproduce_paper_trend():
 
 
 def test_figure5_pull_in_voltages():
-    from gyrosim.fm_beam_cli import FIG5_PARAMS, PULLIN_DRIVE, PULLIN_SENSE
+    from gyrosim.fm.paper import FIG5_PARAMS, PULLIN_DRIVE, PULLIN_SENSE
     p = fb.BeamParams(**FIG5_PARAMS)
     for table, d in ((PULLIN_DRIVE, "drive"), (PULLIN_SENSE, "sense")):
         for a4, v in table.items():
@@ -451,7 +451,7 @@ def test_weak_form_tracks_dqm_split_better_than_strong_form():
 
 
 def test_table2_asymmetric_entries_match_half_split_slope():
-    from gyrosim.fm_beam_cli import TABLE2, TABLE2_RATE
+    from gyrosim.fm.paper import TABLE2, TABLE2_RATE
     for (a4, a5), k in TABLE2.items():
         p = fb.BeamParams(alpha4=a4, alpha5=a5)
         r = fb.rom_coefficients(p, form="weak", n=16)

@@ -13,9 +13,10 @@ Sources
   demodulated by the C demodulator (gk_tfg_demod_*; 100 Hz 4th-order low-pass, decimated
   to the frame rate) with the reference calibration of the ideal twin (phase, scale).
   Frames: GK_TFG_RATE (rate, quadrature).
-* ``fm``: FM gyro, reduced-order model of :mod:`gyrosim.fm_beam` (default beam), input
+* ``fm``: FM gyro, reduced-order model of :mod:`gyrosim.fm.beam` (default beam), input
   rate 100 deg/s + 50 deg/s * sin(2 pi 0.5 Hz t), both tracked frequencies with 1 mHz rms
-  white measurement noise (seeded); rate by the C estimator gk_fm_rate_from_split().
+  white measurement noise (seeded); rate by the C estimator gk_fm_rate_from_split()
+  (through :mod:`gyrosim.fm.c`).
   Frames: GK_FM_FREQ (f_ccw, f_cw in Hz), GK_FM_RATE (rate, signed split).
 * ``cvg``: the C propagator gk_cvg_* (see :class:`CvgSource`) when the library has it;
   otherwise a STAND-IN: ideal rate-integrating ring (n = 2) whose pattern angle precesses
@@ -256,55 +257,16 @@ class TfgSource:
 # FM: C estimator
 # ---------------------------------------------------------------------------------------------
 
-class _FmCfg(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_double) for n in ("omega1", "omega2", "c1", "c2", "c3", "c4", "c21",
-                                               "c31", "c22", "c32", "dead_zone_ratio",
-                                               "freq_tol")]
-
-
-class CFmEstimator:
-    def __init__(self, cfg: dict):
-        L = _lib()
-        P = ctypes.POINTER
-        L.gk_fm_config_default.argtypes = [P(_FmCfg)]
-        L.gk_fm_init.argtypes = [ctypes.c_void_p, P(_FmCfg)]
-        L.gk_fm_rate_from_split.argtypes = [ctypes.c_void_p, ctypes.c_double,
-                                            P(ctypes.c_double), P(ctypes.c_double)]
-        for f in (L.gk_fm_config_default, L.gk_fm_init, L.gk_fm_rate_from_split):
-            f.restype = ctypes.c_int
-        self.L = L
-        c = _FmCfg()
-        L.gk_fm_config_default(ctypes.byref(c))
-        for k in ("omega1", "omega2", "c1", "c2", "c3", "c4", "c21", "c31", "c22", "c32"):
-            setattr(c, k, float(cfg[k]))
-        self.buf = (ctypes.c_double * 512)()  # >> sizeof(gk_fm)
-        st = L.gk_fm_init(self.buf, ctypes.byref(c))
-        if st != 0:
-            raise ValueError(f"gk_fm_init: {binding.status_str(st)}")
-
-    def rate_from_split(self, split_rad_s: float):
-        r = ctypes.c_double()
-        s = ctypes.c_double()
-        st = self.L.gk_fm_rate_from_split(self.buf, split_rad_s, ctypes.byref(r), ctypes.byref(s))
-        return st, r.value
-
-
-class PyFmEstimator:
-    """Stand-in: linear split inversion rate = split / sqrt(c1*c3) (small-rate limit)."""
-
-    def __init__(self, cfg):
-        self.g = math.sqrt(float(cfg["c1"]) * float(cfg["c3"]))
-
-    def rate_from_split(self, split):
-        return 0, split / self.g
-
-
 class FmSource:
     name = "fm"
 
     def __init__(self, rate_hz=1000.0, duration=5.0, noise_hz=1e-3, seed=1,
                  force_stand_in=False):
-        from .. import fm_beam
+        from ..fm import beam as fm_beam
+        from ..fm.c import Fm
+        if force_stand_in:
+            raise ValueError("the FM source has no Python stand-in: it always runs the C "
+                             "estimator (gk_fm_*)")
         self.rate_hz = rate_hz
         self.duration = duration
         bp = fm_beam.BeamParams()
@@ -313,18 +275,14 @@ class FmSource:
         cfg = self.rom.dimensional()
         self.noise = noise_hz
         self.rng = np.random.default_rng(seed)
-        if has_c("gk_fm_init", "gk_fm_rate_from_split") and not force_stand_in:
-            self.est = CFmEstimator(cfg)
-            self.stand_in = None
-        else:
-            self.est = PyFmEstimator(cfg)
-            self.stand_in = "FM estimator: Python stand-in (C gk_fm_* not in the library)"
+        self.est = Fm(cfg, "double", check=True)  # binding.GkError if gk_fm_init refuses cfg
+        self.stand_in = None
 
     def rate_dps(self, t):
         return 100.0 + 50.0 * np.sin(2 * np.pi * 0.5 * t)
 
     def ticks(self, codec, status, status_every):
-        from .. import fm_beam
+        from ..fm import beam as fm_beam
         n = int(round(self.duration * self.rate_hz))
         block = 1000
         for b0 in range(0, n, block):
@@ -339,7 +297,7 @@ class FmSource:
             f2 = cw / (2 * np.pi) + self.rng.normal(0, self.noise, k.size)
             for i in range(k.size):
                 split_hz = f1[i] - f2[i]
-                st, rate = self.est.rate_from_split(2 * np.pi * split_hz)
+                st, rate, _ = self.est.rate_from_split(2 * np.pi * split_hz)
                 status.note(st)
                 flags = cf.FLAG_ERR if st < 0 else (cf.FLAG_WARN if st > 0 else 0)
                 rate_dps = math.degrees(rate) if st >= 0 else 0.0

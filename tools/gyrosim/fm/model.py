@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, asdict
+from typing import Any, Callable, Sequence
 
 import mpmath
 import numpy as np
@@ -46,28 +47,28 @@ class FMModel:
     c32: float = 0.0
 
     @classmethod
-    def from_dict(cls, d: dict) -> "FMModel":
+    def from_dict(cls, d: dict[str, Any]) -> "FMModel":
         """Build from a config dict with the C field names (extra keys are ignored)."""
         return cls(**{k: float(d[k]) for k in FIELDS if k in d})
 
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, float]:
         return asdict(self)
 
     # ---- linear model, eqs. (41)-(45) ------------------------------------------------------
-    def k1(self, W):
+    def k1(self, W: float | np.ndarray) -> np.ndarray:
         return self.omega1 ** 2 + self.c2 * np.asarray(W, dtype=float) ** 2
 
-    def k2(self, W):
+    def k2(self, W: float | np.ndarray) -> np.ndarray:
         return self.omega2 ** 2 + self.c4 * np.asarray(W, dtype=float) ** 2
 
-    def matrices(self, W: float):
+    def matrices(self, W: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """M, G, K of eq. (42)."""
         M = np.eye(2)
         G = np.array([[0.0, self.c1 * W], [-self.c3 * W, 0.0]])
         K = np.diag([self.omega1 ** 2 + self.c2 * W ** 2, self.omega2 ** 2 + self.c4 * W ** 2])
         return M, G, K
 
-    def freqs_eq43(self, W):
+    def freqs_eq43(self, W: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Eq. (43) exactly as printed (float64; vectorised). Returns (wn1, wn2).
 
         Suffers from cancellation for small W (the inner square root); use freqs_mp() as the
@@ -81,7 +82,7 @@ class FMModel:
         wn2 = np.sqrt(s + inner + 0j) / math.sqrt(2.0)
         return wn1, wn2
 
-    def freqs_mp(self, W, dps: int = 60):
+    def freqs_mp(self, W: float, dps: int = 60) -> tuple[mpmath.mpf, mpmath.mpf]:
         """Eq. (43) in mpmath with ``dps`` digits (the accurate reference). Scalar W.
         Returns (wn1, wn2) as mpf (complex parts dropped only if they vanish)."""
         with mpmath.workdps(dps):
@@ -95,7 +96,7 @@ class FMModel:
             hi = mpmath.sqrt((s + inner) / 2)
             return lo, hi
 
-    def split_mp(self, W, dps: int = 60):
+    def split_mp(self, W: float, dps: int = 60) -> mpmath.mpf:
         lo, hi = self.freqs_mp(W, dps)
         with mpmath.workdps(dps):
             return hi - lo
@@ -124,7 +125,7 @@ class FMModel:
             cands.append(self.omega2 / math.sqrt(-self.c4))
         return min(cands) if cands else math.inf
 
-    def sensitivity_mp(self, W, dps: int = 60):
+    def sensitivity_mp(self, W: float, dps: int = 60) -> mpmath.mpf:
         """d(wn2 - wn1)/dW: central difference of the mpmath eq. (43) with h = 1e-20 W
         (truncation ~1e-40, rounding ~1e-(dps-20-ulps lost to the cancellation))."""
         with mpmath.workdps(dps):
@@ -133,7 +134,7 @@ class FMModel:
             return (self.split_mp(W + h, dps) - self.split_mp(W - h, dps)) / (2 * h)
 
     # ---- invariant-manifold decoupling, eqs. (56)-(60) -------------------------------------
-    def imm(self, W: float, mode: int, dps: int = 40) -> dict:
+    def imm(self, W: float, mode: int, dps: int = 40) -> dict[str, float]:
         """Coefficients of eqs. (56) (mode=1) / (57) (mode=2) and eq. (60), evaluated with
         c11 = c1 W, c12 = c3 W and omega_i^2 -> k_i. Note: the paper's "mode 1" (eq. 56) is
         the UPPER frequency wn2 of eq. (43), "mode 2" the lower one. W must be non-zero.
@@ -230,7 +231,7 @@ class FMModel:
         return out[0], out[1]
 
     # ---- time simulation of eqs. (46)-(47) -------------------------------------------------
-    def rhs(self, W: float):
+    def rhs(self, W: float) -> Callable[[float, Sequence[float]], list[float]]:
         k1 = self.omega1 ** 2 + self.c2 * W ** 2
         k2 = self.omega2 ** 2 + self.c4 * W ** 2
         c11, c12 = self.c1 * W, self.c3 * W
@@ -242,8 +243,9 @@ class FMModel:
                     dq, -k2 * q + c12 * dp - c22 * q * q - c32 * q ** 3]
         return f
 
-    def simulate(self, W: float, y0, periods: float = 200.0, points_per_period: int = 64,
-                 rtol: float = 1e-11):
+    def simulate(self, W: float, y0: Sequence[float] | np.ndarray, periods: float = 200.0,
+                 points_per_period: int = 64,
+                 rtol: float = 1e-11) -> tuple[np.ndarray, np.ndarray]:
         """Integrate eqs. (46)-(47) (scipy solve_ivp, DOP853). Returns (t, y[4, n])."""
         from scipy.integrate import solve_ivp
         wref = max(self.omega1, self.omega2)

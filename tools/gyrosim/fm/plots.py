@@ -1,27 +1,28 @@
-"""``python -m gyrosim fm-plots``: Figures 9-11 and 14 of the FM tapered-beam paper from the
-reference model (gyrosim.fm), with the C estimator's output drawn over them.
+"""Figures 9-11 and 14 of the FM tapered-beam paper from the reference model (gyrosim.fm), with
+the C estimator's output drawn over them (``python -m gyrosim fm-plots``), and the tapered-beam
+figures (``python -m gyrosim fm-beam-plots``).
 
-Device coefficients come from the tapered-beam reduced-order model (gyrosim.fm_beam,
+Device coefficients come from the tapered-beam reduced-order model (gyrosim.fm.beam,
 weak form). Curves: reference (numerical eigenvalues of eq. 41 / eq. 76). Markers: the C
-library (lib/fm.c through ctypes) - the estimate Omega_hat of the C inverse applied to the
+library (lib/fm.c through gyrosim.fm.c) - the estimate Omega_hat of the C inverse applied to the
 reference frequencies, drawn at (Omega_hat, reference value): on the curve when the inverse is
 right; hollow markers flag GK_W_DEAD_ZONE, no marker means an error status (critical point).
 """
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
 import numpy as np
 
-DEFAULT_OUT = Path(__file__).resolve().parents[1] / "docs" / "img"
-AREA_X100 = 3.92e-10  # electrode area giving the paper's ~5 V pull-in (see fm_beam docs)
+from gyrosim.fm.paper import AREA_X100  # electrode area of the paper's ~5 V pull-in
+
+DEFAULT_OUT = Path(__file__).resolve().parents[2] / "docs" / "img"
 
 
 def _config(alpha4, alpha5, V_w=0.0, V_v=0.0, area=None):
-    from gyrosim.fm_beam import BeamParams, estimator_config
+    from gyrosim.fm.beam import BeamParams, estimator_config
     kw = dict(alpha4=alpha4, alpha5=alpha5)
     if area is not None:
         kw.update(A_w=area, A_v=area)
@@ -55,12 +56,12 @@ def _overlay(ax, x, y, ok, dz, color):
 
 def fig9(out: Path, real: str) -> Path:
     import matplotlib.pyplot as plt
-    from gyrosim.cbind_fm import CFm
-    from gyrosim.fm import FMModel
+    from gyrosim.fm.c import Fm
+    from gyrosim.fm.model import FMModel
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
     for alpha, col in zip((-0.3, 0.0, 0.3, 0.5), ("C0", "C1", "C2", "C3")):
         cfg = _config(alpha, alpha)
-        m, c = FMModel.from_dict(cfg), CFm(cfg, real)
+        m, c = FMModel.from_dict(cfg), Fm(cfg, real)
         wc = m.critical_rate()
         W = np.linspace(0.0, 1.6 * wc, 400)
         lo, hi = _ref_freqs(m, W)
@@ -83,13 +84,13 @@ def fig9(out: Path, real: str) -> Path:
 
 def fig10(out: Path, real: str) -> Path:
     import matplotlib.pyplot as plt
-    from gyrosim.cbind_fm import CFm
-    from gyrosim.fm import FMModel
+    from gyrosim.fm.c import Fm
+    from gyrosim.fm.model import FMModel
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
     cases = ((0.5, 0.5), (0.4, 0.2), (0.5, 0.2), (0.5, 0.1), (0.5, 0.0))
     for (a4, a5), col in zip(cases, ("k", "C0", "C1", "C2", "C3")):
         cfg = _config(a4, a5)
-        m, c = FMModel.from_dict(cfg), CFm(cfg, real)
+        m, c = FMModel.from_dict(cfg), Fm(cfg, real)
         W = np.linspace(0.0, 6000.0, 300)
         lo, hi = _ref_freqs(m, W)
         lab = f"alpha4={a4}, alpha5={a5}"
@@ -110,12 +111,12 @@ def fig10(out: Path, real: str) -> Path:
 
 def fig11(out: Path, real: str) -> Path:
     import matplotlib.pyplot as plt
-    from gyrosim.cbind_fm import CFm
-    from gyrosim.fm import FMModel
+    from gyrosim.fm.c import Fm
+    from gyrosim.fm.model import FMModel
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
     for (v1, v2), col in zip(((2.5, 2.5), (3.0, 2.0), (3.5, 1.5)), ("k", "C3", "C0")):
         cfg = _config(0.0, 0.0, v1, v2, area=AREA_X100)
-        m, c = FMModel.from_dict(cfg), CFm(cfg, real)
+        m, c = FMModel.from_dict(cfg), Fm(cfg, real)
         W = np.linspace(0.0, 5000.0, 300)
         lo, hi = _ref_freqs(m, W)
         lab = f"V_DC1={v1} V, V_DC2={v2} V"
@@ -136,12 +137,12 @@ def fig11(out: Path, real: str) -> Path:
 
 def fig14(out: Path, real: str, gamma: float = 1.0) -> Path:
     import matplotlib.pyplot as plt
-    from gyrosim.cbind_fm import CFm
-    from gyrosim.fm import FMModel
+    from gyrosim.fm.c import Fm
+    from gyrosim.fm.model import FMModel
     fig, axs = plt.subplots(2, 3, figsize=(14, 7.5))
     for j, alpha in enumerate((0.3, 0.0, -0.3)):
         cfg = _config(alpha, alpha, 1.0, 1.0, area=AREA_X100)
-        m, c = FMModel.from_dict(cfg), CFm(cfg, real)
+        m, c = FMModel.from_dict(cfg), Fm(cfg, real)
         W = np.linspace(50.0, 0.9 * m.critical_rate(), 120)
         lo, hi = _ref_freqs(m, W)
         nl = np.array([m.freqs_nl(w, gamma, "corrected") for w in W])
@@ -179,31 +180,90 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
-def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="gyrosim fm-plots", description=__doc__.split("\n")[0])
-    ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (PNG files)")
-    ap.add_argument("--real", choices=("double", "float"), default="double",
-                    help="C build drawn over the reference")
-    ap.add_argument("--only", choices=("9", "10", "11", "14"), help="draw one figure only")
-    ap.add_argument("--report", action="store_true",
-                    help="print the measured accuracy and errata figures instead of plotting")
-    args = ap.parse_args(argv)
-    from gyrosim import binding
-    if not binding.available(args.real):
-        print(f"gyrosim fm-plots: C library ({args.real}) not built: run make", file=sys.stderr)
-        return 2
-    if args.report:
-        report(args.real)
-        return 0
+def beam_figures(outdir: Path, points: int = 41, n_paper: int = 12, n_dqm: int = 20) -> list[Path]:
+    """Tapered-beam figures: split vs rate (paper Fig. 8), DQM convergence (Fig. 6a), pull-in
+    curves (Fig. 5). Returns the PNG paths."""
+    from gyrosim.fm import beam as fb
+    from gyrosim.fm.paper import FIG5_PARAMS
     import matplotlib
     matplotlib.use("Agg")
-    args.out.mkdir(parents=True, exist_ok=True)
-    figs = {"9": fig9, "10": fig10, "11": fig11, "14": fig14}
-    for k, f in figs.items():
-        if args.only and k != args.only:
-            continue
-        print(f(args.out, args.real))
-    return 0
+    import matplotlib.pyplot as plt
+    from tqdm import tqdm
+
+    outdir.mkdir(parents=True, exist_ok=True)
+    p0 = fb.BeamParams()
+    tau = p0.tau
+
+    # Figure 8: coupled DQM frequencies vs rate, alpha4 = alpha5 = 0 and 0.5
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for ax, al in zip(axes, (0.0, 0.5)):
+        p = p0.replace(alpha4=al, alpha5=al)
+        q = fb.DQM(p, n_paper)
+        r = fb.rom_coefficients(p, form="weak", n=n_dqm)
+        om_max = 1.2 * r.omega1
+        Om = np.linspace(0.0, om_max, points)
+        dq = np.array([fb.coupled_frequencies(p, o, n_paper, dqm=q)
+                       for o in tqdm(Om, desc=f"fig 8 a={al:g}", file=sys.stderr, leave=False)])
+        lo, hi = fb.rom_frequencies(r, Om)
+        ax.plot(Om * tau, dq[:, 0] * tau, "o", ms=3, label="DQM $\\omega_{n1}$")
+        ax.plot(Om * tau, dq[:, 1] * tau, "s", ms=3, label="DQM $\\omega_{n2}$")
+        ax.plot(Om * tau, lo * tau, "-", lw=1, label="ROM eq. 43")
+        ax.plot(Om * tau, hi * tau, "-", lw=1)
+        ax.set_title(f"$\\alpha_4=\\alpha_5={al:g}$")
+        ax.set_xlabel("angular rate $\\Omega$ [rad/s]")
+        ax.set_ylabel("natural frequency [rad/s]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    f8 = outdir / "fm-beam-fig8-split.png"
+    fig.savefig(f8, dpi=110)
+    plt.close(fig)
+
+    # Figure 6a analogue: convergence of the first frequency in the grid size
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    ns = np.arange(6, 25)
+    for al in (0.0, 0.3, 0.5):
+        p = p0.replace(alpha4=al, alpha5=al)
+        ref = fb.direction_modes(p, "drive", 30, nmodes=1)[0][0]
+        err = [abs(fb.direction_modes(p, "drive", int(n), nmodes=1)[0][0] / ref - 1) + 1e-16
+               for n in ns]
+        ax.semilogy(ns, err, "o-", ms=3, label=f"$\\alpha_4=\\alpha_5={al:g}$")
+    ax.set_xlabel("DQM grid points n")
+    ax.set_ylabel("|omega1(n)/omega1(30) - 1|")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    f6 = outdir / "fm-beam-convergence.png"
+    fig.savefig(f6, dpi=110)
+    plt.close(fig)
+
+    # Figure 5 analogue: tip deflection vs DC voltage up to pull-in (Fig.-5 parameters)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    pf = fb.BeamParams(**FIG5_PARAMS)
+    for ax, d in zip(axes, ("drive", "sense")):
+        for a4 in (-0.2, 0.0, 0.2, 0.5):
+            p = pf.replace(alpha4=a4)
+            q = fb.DQM(p, n_paper)
+            Vpi, _ = fb.pull_in_voltage(p, d, n_paper)
+            Vs = np.linspace(0.0, Vpi * 0.9999, 60)
+            u = None
+            tips = []
+            for V in Vs:
+                u, ok, _ = fb.static_deflection(p, d, V, n_paper, u0=u, dqm=q)
+                tips.append(u[-1] if ok else np.nan)
+            ax.plot(Vs, tips, label=f"$\\alpha_4={a4:g}$: {Vpi:.2f} V")
+        ax.set_title(f"{d} direction ($\\alpha_5=0$)")
+        ax.set_xlabel("DC voltage [V]")
+        ax.set_ylabel("tip deflection / gap")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    f5 = outdir / "fm-beam-pullin.png"
+    fig.savefig(f5, dpi=110)
+    plt.close(fig)
+    return [f8, f6, f5]
+
+
 
 
 # ---- figures for the documentation (printed by --report) ------------------------------------
@@ -212,8 +272,8 @@ def report(real: str = "double") -> None:
     """Print the measured figures quoted in tools/docs/fm.md."""
     import math
 
-    from gyrosim.cbind_fm import CFm
-    from gyrosim.fm import FMModel, measure_frequency
+    from gyrosim.fm.c import Fm
+    from gyrosim.fm.model import FMModel, measure_frequency
 
     eps = 2.220446049250313e-16 if real == "double" else 1.1920929e-07
     r32 = (lambda x: float(np.float32(x))) if real == "float" else float
@@ -224,7 +284,7 @@ def report(real: str = "double") -> None:
     print(f"== C ({real}) vs reference (mpmath eq. 43, 60 digits)")
     for name, cfg in cfgs.items():
         cfg = {k: r32(v) for k, v in cfg.items()}
-        m, c = FMModel.from_dict(cfg), CFm(cfg, real)
+        m, c = FMModel.from_dict(cfg), Fm(cfg, real)
         wc = m.critical_rate()
         fwd = spl = rt = 0.0
         rt_lo = 2e-3 if real == "double" else 3e-2

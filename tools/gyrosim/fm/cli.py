@@ -1,9 +1,13 @@
-"""Command-line front ends of the tapered-beam FM model (gyrosim.fm_beam).
+"""The FM commands of ``python -m gyrosim`` (registered in gyrosim/commands.py).
 
-``python -m gyrosim fm-table 1|2|pullin``  CSV ``case,paper,ours,diff`` reproducing the paper.
-``python -m gyrosim fm-config ...``         ROM coefficients for the C estimator (JSON / CLI args).
-``python -m gyrosim fm-beam-plots``         PNG figures (frequency split vs rate, convergence,
-                                            pull-in curves).
+``fm-plots``                  Figures 9-11 and 14: reference model with the C estimator over it
+                              (``plots_main``).
+``fm-table 1|2|pullin``       CSV ``case,paper,ours,diff`` reproducing the tapered-beam paper
+                              (``table_main``).
+``fm-config ...``             tapered-beam ROM coefficients for the C estimator (JSON / CLI args)
+                              (``config_main``).
+``fm-beam-plots``             PNG figures of the beam model: split vs rate, convergence, pull-in
+                              (``beam_plots_main``).
 """
 
 from __future__ import annotations
@@ -16,34 +20,9 @@ from pathlib import Path
 
 import numpy as np
 
-from gyrosim import fm_beam as fb
 from gyrosim.errors import UserError
-
-# --------------------------------------------------------------------------------------------
-# Paper values (Zhang et al., Micromachines 2023, 14, 211)
-# --------------------------------------------------------------------------------------------
-# Table 1: (alpha4, alpha5, direction) -> (DQM omega, {n2: ROM omega}); printed "rad/s" in
-# the paper but numerically equal to our frequencies in Hz (see tools/docs/fm-beam.md).
-TABLE1 = {
-    (0.0, 0.0, "drive"): (10448, {6: 10532, 8: 10448, 10: 10448}),
-    (0.0, 0.5, "drive"): (8587, {6: 11905, 8: 9178, 10: 8658, 12: 8609, 14: 8600, 16: 8589}),
-    (0.0, 0.5, "sense"): (10137, {6: 10739, 8: 10185, 10: 10141, 12: 10138, 14: 10136}),
-    (0.5, 0.5, "drive"): (7963, {6: 15755, 8: 10076, 10: 8296, 12: 8070, 14: 8020, 16: 7964}),
-}
-# Table 2: (alpha4, alpha5) -> kappa
-TABLE2 = {(0.5, 0.5): 0.99999, (0.3, 0.3): 0.99999, (0.4, 0.2): 0.99427, (0.5, 0.2): 0.98555,
-          (0.5, 0.1): 0.97667, (0.5, 0.0): 0.96686}
-# Rate [rad/s] at which half the slope of the split of the weak ROM best matches the
-# asymmetric Table-2 entries (max deviation 1.7e-4; found by scanning 15000..20000 rad/s)
-TABLE2_RATE = 17230.0
-# Figure 5 (alpha5 = 0): pull-in voltages [V]. The sense list is given for alpha4 = 0.5 ... -0.2
-# ("from left to right"); the four drive values match alpha4 = 0.5, 0.3, 0, -0.2.
-PULLIN_SENSE = {0.5: 3.86, 0.4: 4.11, 0.3: 4.34, 0.2: 4.54, 0.1: 4.75, 0.0: 4.95, -0.1: 5.12,
-                -0.2: 5.3}
-PULLIN_DRIVE = {0.5: 4.59, 0.3: 4.74, 0.0: 4.95, -0.2: 5.06}
-# Parameters that reproduce Figure 5: electrode area 100x eq. (17) and the fringing length
-# h_M in both directions (eq. 36). See the docs.
-FIG5_PARAMS = dict(A_w=3.92e-10, A_v=3.92e-10, drive_fringe="h_M")
+from gyrosim.fm import beam as fb
+from gyrosim.fm.paper import FIG5_PARAMS, PULLIN_DRIVE, PULLIN_SENSE, TABLE1, TABLE2, TABLE2_RATE
 
 N_DQM = 20        # converged grid for reference values
 N_PAPER = 12      # the paper's grid
@@ -213,103 +192,51 @@ def _config_main(argv: list[str]) -> int:
 
 
 # --------------------------------------------------------------------------------------------
-# fm-beam-plots
+# fm-beam-plots, fm-plots (figures in gyrosim.fm.plots)
 # --------------------------------------------------------------------------------------------
-def _plots_main(argv: list[str]) -> int:
+def beam_plots_main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(
         prog="python -m gyrosim fm-beam-plots",
         description="PNG figures of the tapered-beam model: frequency split vs angular rate "
                     "(paper Fig. 8), DQM convergence (Fig. 6a), pull-in curves (Fig. 5).")
-    ap.add_argument("--outdir", default=str(Path(__file__).resolve().parents[1] / "docs" / "img"))
+    ap.add_argument("--outdir", default=str(Path(__file__).resolve().parents[2] / "docs" / "img"))
     ap.add_argument("--points", type=int, default=41, help="rate samples per curve")
     a = ap.parse_args(argv)
     if a.points < 3 or a.points > 400:
         raise UserError("--points must be in 3..400")
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from tqdm import tqdm
-
-    outdir = Path(a.outdir)
-    outdir.mkdir(parents=True, exist_ok=True)
-    p0 = fb.BeamParams()
-    tau = p0.tau
-
-    # Figure 8: coupled DQM frequencies vs rate, alpha4 = alpha5 = 0 and 0.5
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-    for ax, al in zip(axes, (0.0, 0.5)):
-        p = p0.replace(alpha4=al, alpha5=al)
-        q = fb.DQM(p, N_PAPER)
-        r = fb.rom_coefficients(p, form="weak", n=N_DQM)
-        om_max = 1.2 * r.omega1
-        Om = np.linspace(0.0, om_max, a.points)
-        dq = np.array([fb.coupled_frequencies(p, o, N_PAPER, dqm=q)
-                       for o in tqdm(Om, desc=f"fig 8 a={al:g}", file=sys.stderr, leave=False)])
-        lo, hi = fb.rom_frequencies(r, Om)
-        ax.plot(Om * tau, dq[:, 0] * tau, "o", ms=3, label="DQM $\\omega_{n1}$")
-        ax.plot(Om * tau, dq[:, 1] * tau, "s", ms=3, label="DQM $\\omega_{n2}$")
-        ax.plot(Om * tau, lo * tau, "-", lw=1, label="ROM eq. 43")
-        ax.plot(Om * tau, hi * tau, "-", lw=1)
-        ax.set_title(f"$\\alpha_4=\\alpha_5={al:g}$")
-        ax.set_xlabel("angular rate $\\Omega$ [rad/s]")
-        ax.set_ylabel("natural frequency [rad/s]")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.tight_layout()
-    f8 = outdir / "fm-beam-fig8-split.png"
-    fig.savefig(f8, dpi=110)
-    plt.close(fig)
-
-    # Figure 6a analogue: convergence of the first frequency in the grid size
-    fig, ax = plt.subplots(figsize=(5, 3.5))
-    ns = np.arange(6, 25)
-    for al in (0.0, 0.3, 0.5):
-        p = p0.replace(alpha4=al, alpha5=al)
-        ref = fb.direction_modes(p, "drive", 30, nmodes=1)[0][0]
-        err = [abs(fb.direction_modes(p, "drive", int(n), nmodes=1)[0][0] / ref - 1) + 1e-16
-               for n in ns]
-        ax.semilogy(ns, err, "o-", ms=3, label=f"$\\alpha_4=\\alpha_5={al:g}$")
-    ax.set_xlabel("DQM grid points n")
-    ax.set_ylabel("|omega1(n)/omega1(30) - 1|")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    f6 = outdir / "fm-beam-convergence.png"
-    fig.savefig(f6, dpi=110)
-    plt.close(fig)
-
-    # Figure 5 analogue: tip deflection vs DC voltage up to pull-in (Fig.-5 parameters)
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-    pf = fb.BeamParams(**FIG5_PARAMS)
-    for ax, d in zip(axes, ("drive", "sense")):
-        for a4 in (-0.2, 0.0, 0.2, 0.5):
-            p = pf.replace(alpha4=a4)
-            q = fb.DQM(p, N_PAPER)
-            Vpi, _ = fb.pull_in_voltage(p, d, N_PAPER)
-            Vs = np.linspace(0.0, Vpi * 0.9999, 60)
-            u = None
-            tips = []
-            for V in Vs:
-                u, ok, _ = fb.static_deflection(p, d, V, N_PAPER, u0=u, dqm=q)
-                tips.append(u[-1] if ok else np.nan)
-            ax.plot(Vs, tips, label=f"$\\alpha_4={a4:g}$: {Vpi:.2f} V")
-        ax.set_title(f"{d} direction ($\\alpha_5=0$)")
-        ax.set_xlabel("DC voltage [V]")
-        ax.set_ylabel("tip deflection / gap")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.tight_layout()
-    f5 = outdir / "fm-beam-pullin.png"
-    fig.savefig(f5, dpi=110)
-    plt.close(fig)
-    for f in (f8, f6, f5):
+    from gyrosim.fm import plots
+    for f in plots.beam_figures(Path(a.outdir), a.points, N_PAPER, N_DQM):
         print(f)
     return 0
 
 
-# The dispatcher calls <module>.main(argv) without the command name, so each registered
-# command has a two-line module (fm_table_cli, fm_config_cli, fm_beam_plots_cli) that binds
-# one of these entry points.
+def plots_main(argv: list[str]) -> int:
+    from gyrosim.fm import plots
+    ap = argparse.ArgumentParser(prog="gyrosim fm-plots", description=plots.__doc__.split("\n")[0])
+    ap.add_argument("--out", type=Path, default=plots.DEFAULT_OUT, help="output folder (PNG files)")
+    ap.add_argument("--real", choices=("double", "float"), default="double",
+                    help="C build drawn over the reference")
+    ap.add_argument("--only", choices=("9", "10", "11", "14"), help="draw one figure only")
+    ap.add_argument("--report", action="store_true",
+                    help="print the measured accuracy and errata figures instead of plotting")
+    args = ap.parse_args(argv)
+    from gyrosim import binding
+    if not binding.available(args.real):
+        print(f"gyrosim fm-plots: C library ({args.real}) not built: run make", file=sys.stderr)
+        return 2
+    if args.report:
+        plots.report(args.real)
+        return 0
+    import matplotlib
+    matplotlib.use("Agg")
+    args.out.mkdir(parents=True, exist_ok=True)
+    figs = {"9": plots.fig9, "10": plots.fig10, "11": plots.fig11, "14": plots.fig14}
+    for k, f in figs.items():
+        if args.only and k != args.only:
+            continue
+        print(f(args.out, args.real))
+    return 0
+
+
 table_main = _table_main
 config_main = _config_main
-plots_main = _plots_main
