@@ -611,9 +611,9 @@ static void test_corrupted_instance(void)
     cfg_mismatched(&c);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&good, &c));
     {
-        gk_real *fields[] = {&fm.scale, &fm.inv_scale, &fm.w1, &fm.w2, &fm.g, &fm.sqrt_g,
-                             &fm.sigma, &fm.tol, &fm.eta};
-        const char *names[] = {"scale", "inv_scale", "w1", "w2", "g", "sqrt_g", "sigma", "tol", "eta"};
+        /* the fields fm_check re-checks (scale pair, rest frequencies, coupling, tolerance) */
+        gk_real *fields[] = {&fm.scale, &fm.inv_scale, &fm.w1, &fm.w2, &fm.g, &fm.tol};
+        const char *names[] = {"scale", "inv_scale", "w1", "w2", "g", "tol"};
         gk_real bad[] = {0, (gk_real)NAN, -1};
         size_t i, j;
         for (i = 0; i < sizeof fields / sizeof fields[0]; ++i) {
@@ -621,8 +621,8 @@ static void test_corrupted_instance(void)
                 fm = good;
                 off = (size_t)((unsigned char *)fields[i] - (unsigned char *)&fm);
                 *fields[i] = bad[j];
-                if ((bad[j] == bad[j] && fields[i] == &fm.sigma) || (bad[j] == 0 && fields[i] == &fm.tol)) {
-                    continue; /* valid values: any finite sigma, tol = 0 */
+                if (bad[j] == 0 && fields[i] == &fm.tol) {
+                    continue; /* tol = 0 is valid */
                 }
                 TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT, gk_fm_forward(&fm, 100, &a, &b), names[i]);
                 TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT, gk_fm_rate_from_freqs(&fm, 6e4, 6.1e4, &r, NULL),

@@ -172,26 +172,22 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
 }
 
 /* Instance check before every processing call: the magic, and cheaply the
- * invariants the processing relies on (init proved them; a corrupted field
- * must give GK_E_NOT_INIT, never a division by zero or a NaN result). */
+ * invariants init proved that every result depends on (the exact power-of-two
+ * scale pair, the scaled rest frequencies in (0, 1], the coupling c1 c3 inside
+ * the valid model range, a non-negative tolerance): a corrupted field there
+ * gives GK_E_NOT_INIT instead of a result in wrong units. Eight comparisons:
+ * the hot paths' instruction budgets allow no more. */
 static gk_status fm_check(const gk_fm *fm)
 {
     if (fm == NULL) {
         return GK_E_NULL;
     }
-    if (fm->magic != GK_MAGIC_FM) {
-        return GK_E_NOT_INIT;
-    }
-    if (!(fm->scale > GK_R(0.0)) || !gk_finite(fm->scale) ||
-        fm->scale * fm->inv_scale != GK_R(1.0) || !(fm->w1 > GK_R(0.0)) ||
-        !(fm->w1 <= GK_R(1.0)) || !(fm->w2 > GK_R(0.0)) || !(fm->w2 <= GK_R(1.0)) ||
-        !(fm->g >= GK_FM_G_MIN * GK_R(0.5)) || !(fm->g <= GK_FM_G_MAX * GK_R(2.0)) ||
-        !(fm->sqrt_g > GK_R(0.0)) || !gk_finite(fm->sigma) || !gk_finite(fm->qa) ||
-        !gk_finite(fm->qb0) || !gk_finite(fm->inv_qa) || !(fm->tol >= GK_R(0.0)) ||
-        !gk_finite(fm->tol) || !(fm->eta > GK_R(0.0)) || !(fm->eta < GK_R(1.0)) ||
-        !gk_finite(fm->x_crit) || !gk_finite(fm->s_crit) || !gk_finite(fm->c21s) ||
-        !gk_finite(fm->c31s)) {
-        return GK_E_NOT_INIT; /* fields no longer pass init's checks */
+    if (fm->magic != GK_MAGIC_FM || !(fm->scale * fm->inv_scale == GK_R(1.0)) ||
+        !(fm->w1 > GK_R(0.0) && fm->w1 <= GK_R(1.0)) ||
+        !(fm->w2 > GK_R(0.0) && fm->w2 <= GK_R(1.0)) ||
+        !(fm->g >= GK_FM_G_MIN * GK_R(0.5) && fm->g <= GK_FM_G_MAX * GK_R(2.0)) ||
+        !(fm->tol >= GK_R(0.0))) {
+        return GK_E_NOT_INIT; /* never initialised, or fields no longer pass init's checks */
     }
     return GK_OK;
 }
