@@ -174,7 +174,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             FZ_CHECK(documented(s));
             if (s == GK_OK || s == GK_W_DEAD_ZONE) {
                 FZ_CHECK(isfinite(a) && ((op & 8u) || isfinite(b)));
-                FZ_CHECK(!(x > 0 && a < 0) && !(x < 0 && a > 0));
+                /* the sign of the split as the estimator received it (float: a tiny
+                 * double rounds to +-0, whose rate is >= 0) */
+                double xr = (double)(gk_real)x;
+                FZ_CHECK(!(xr > 0 && a < 0) && !(xr < 0 && a > 0));
             }
             break;
         default: {
