@@ -651,12 +651,16 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
  * cancellation-free forward split (fm_eval) meets s within the split tolerance
  * on that interval (at an end point or the middle, or s lies between their
  * values). */
-static int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real x,
-                          gk_real dx, gk_real *xref)
+#if defined(__GNUC__)
+#define FM_NOINLINE __attribute__((noinline)) /* keeps its frame off fm_solve_freqs' */
+#else
+#define FM_NOINLINE
+#endif
+static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk_real base,
+                                      gk_real x, gk_real dx, gk_real *xref)
 {
-    gk_real xl = x - dx, xh = x + dx, xcm, ecm, pts[3], smin = GK_REAL_MAX, smax = -GK_REAL_MAX;
-    gk_real tol = fm_split_tol(fm, s), l = GK_R(0.0), h = GK_R(0.0), sm = GK_R(0.0);
-    gk_real ebest = GK_REAL_MAX;
+    gk_real xl = x - dx, xh = x + dx, xcm, ecm, xi, smin = GK_REAL_MAX, smax = -GK_REAL_MAX;
+    gk_real tol = fm_split_tol(fm, s), w = GK_R(0.0), sm = GK_R(0.0), ebest = GK_REAL_MAX;
     int i, n = 0;
 
     *xref = x;
@@ -686,17 +690,15 @@ static int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, 
     if (xh < xl) {
         xh = xl;
     }
-    pts[0] = xl;
-    pts[1] = GK_R(0.5) * (xl + xh);
-    pts[2] = xh;
-    for (i = 0; i < 3; ++i) {
-        if (fm_eval(fm, pts[i], &l, &h, &sm) != GK_OK) {
+    for (i = 0; i < 3; ++i) { /* the ends and the middle of the interval */
+        xi = (i == 0) ? xl : (i == 1) ? GK_R(0.5) * (xl + xh) : xh;
+        if (fm_eval(fm, xi, &w, &w, &sm) != GK_OK) {
             continue; /* at or beyond the critical point */
         }
         ++n;
         if (fm_fabs(sm - s) < ebest) {
             ebest = fm_fabs(sm - s);
-            *xref = pts[i]; /* the rate of the interval closest to the split */
+            *xref = xi; /* the rate of the interval closest to the split */
         }
         smin = sm < smin ? sm : smin;
         smax = sm > smax ? sm : smax;
@@ -830,29 +832,16 @@ static gk_status fm_nl_map(const gk_fm *fm, gk_real s, gk_real f, gk_real g2, gk
     return GK_OK;
 }
 
-gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
-                                   gk_real gamma, gk_real *abs_rate, gk_real *sens)
+/* The common relative shift factor f of the amplitude correction for the
+ * scaled split s and squared amplitude g2 (kept out of the caller's frame: the
+ * final two-frequency inversion then runs on a small stack). */
+static FM_NOINLINE gk_status fm_nl_factor(const gk_fm *fm, gk_real s, gk_real g2, gk_real *fout)
 {
-    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), lam = GK_R(0.0);
-    gk_real g2, s, fa, ga = GK_R(1.0), fb, gb = GK_R(1.0), ra, rb, den, fn;
+    gk_real x = GK_R(0.0), lam = GK_R(0.0);
+    gk_real fa, ga = GK_R(1.0), fb, gb = GK_R(1.0), ra, rb, den, fn;
     gk_status st;
     int i;
 
-    if (abs_rate == NULL) {
-        return GK_E_NULL;
-    }
-    st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
-    if (st != GK_OK) {
-        return st;
-    }
-    if (!gk_finite(gamma)) {
-        return GK_E_INVALID;
-    }
-    if (gamma < GK_R(0.0)) {
-        return GK_E_RANGE;
-    }
-    g2 = gamma * gamma;
-    s = hi - lo;
     /* start: rate from the uncorrected split (split only: the common mode is
      * shifted by the nonlinearity); fall back to rest if that fails */
     if (fm_solve_split(fm, s, &x) != GK_OK) {
@@ -897,9 +886,36 @@ gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
             return st;
         }
     }
-    st = fm_solve_freqs(fm, lo / gb, hi / gb, &x);
+    *fout = gb;
+    return GK_OK;
+}
+
+gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
+                                   gk_real gamma, gk_real *abs_rate, gk_real *sens)
+{
+    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), f = GK_R(1.0);
+    gk_status st;
+
+    if (abs_rate == NULL) {
+        return GK_E_NULL;
+    }
+    st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
     if (st != GK_OK) {
         return st;
     }
-    return fm_finish(fm, x, hi / gb - lo / gb, abs_rate, sens);
+    if (!gk_finite(gamma)) {
+        return GK_E_INVALID;
+    }
+    if (gamma < GK_R(0.0)) {
+        return GK_E_RANGE;
+    }
+    st = fm_nl_factor(fm, hi - lo, gamma * gamma, &f);
+    if (st != GK_OK) {
+        return st;
+    }
+    st = fm_solve_freqs(fm, lo / f, hi / f, &x);
+    if (st != GK_OK) {
+        return st;
+    }
+    return fm_finish(fm, x, hi / f - lo / f, abs_rate, sens);
 }
