@@ -160,28 +160,3 @@ def as_real_array(ffi: Any, real: str, values) -> tuple[Any, Any]:
     arr = np.ascontiguousarray(values, dtype=real_dtype(real))
     return arr, ffi.cast("gk_real *", ffi.from_buffer(arr))
 
-
-# ---- TRANSITIONAL (deleted once every module is ported to cffi; nothing new may use it) ----
-@lru_cache(maxsize=None)
-def load_ctypes(real: str = "double"):  # pragma: no cover - transitional
-    import ctypes
-
-    lib = ctypes.CDLL(str(library_path(real)))
-    lib.gk_status_str.restype = ctypes.c_char_p
-    lib.gk_status_str.argtypes = [ctypes.c_int]
-    return lib
-
-
-def real_ctype(real: str = "double"):  # pragma: no cover - transitional
-    import ctypes
-
-    _check_real(real)
-    return ctypes.c_double if real == "double" else ctypes.c_float
-
-
-def __getattr__(name: str):  # pragma: no cover - transitional: GK_* status names
-    if name.startswith(("GK_OK", "GK_E_", "GK_W_")):
-        return status_codes("double")[name]
-    if name == "STATUS_NAMES":
-        return {v: k for k, v in status_codes("double").items()}
-    raise AttributeError(name)
