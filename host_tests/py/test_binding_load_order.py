@@ -30,16 +30,26 @@ EXERCISE = {
         assert abs(cap.gain() - g) <= 1e-6 * g, cap.gain()
     """,
     "gyrosim.can.c": """
-        assert mod.crc8_j1850(b"123456789", real=REAL) == 0x4B   # CRC-8/SAE-J1850 check value
+        assert mod.crc8_h2f(b"123456789", real=REAL) == 0xDF   # CRC-8H2F (AUTOSAR) check value
     """,
 }
+try:
+    import gyrosim.fm_track.c  # noqa: F401
+    EXERCISE["gyrosim.fm_track.c"] = """
+        tr = mod.CTracker(REAL, fs_hz=200e3, f_hz=(10e3, 10.1e3))
+        f, amp, lock = tr.get(0)   # before any sample: the configured guess
+        assert abs(f - 10e3) < 1e-2, f
+    """
+except ImportError:
+    pass
 try:
     import gyrosim.fm.c  # noqa: F401
     EXERCISE["gyrosim.fm.c"] = """
         import math
-        fm = mod.Fm(omega1=1000.0, omega2=1000.0, c1=2.0, c2=0.0, c3=2.0, c4=0.0, real=REAL)
-        wn1, wn2 = fm.forward(0.0)
-        assert abs(wn1 - 1000.0) < 1e-3 and abs(wn2 - 1000.0) < 1e-3, (wn1, wn2)
+        fm = mod.Fm(dict(omega1=1000.0, omega2=1000.0, c1=2.0, c2=0.0, c3=2.0, c4=0.0), REAL,
+                    check=True)
+        st, wn1, wn2 = fm.forward(0.0)   # at rest the natural frequencies are omega1, omega2
+        assert st == 0 and abs(wn1 - 1000.0) < 1e-3 and abs(wn2 - 1000.0) < 1e-3, (wn1, wn2)
     """
 except ImportError:  # the FM binding is not a module of this tree
     pass
