@@ -82,7 +82,10 @@ typedef struct gk_cvg_info {
  *           (x1, x2) mode plane is 2*theta. For x = a*(cos 2th, sin 2th)*cos(nu t) it is th.
  *   a = sqrt((E + sqrt(R^2+S^2))/2) principal amplitude, quad = Q/(2a) quadrature amplitude. */
 typedef struct gk_cvg_wave {
-    gk_real E, Q, R, S; /**< Lynch's quadratic parameters (units of x squared) */
+    gk_real E;          /**< energy-like parameter (units of x squared) */
+    gk_real Q;          /**< quadrature parameter (units of x squared) */
+    gk_real R;          /**< R (units of x squared) */
+    gk_real S;          /**< S (units of x squared) */
     gk_real theta;      /**< rad, pattern angle on the ring */
     gk_real amp;        /**< principal amplitude a (units of x) */
     gk_real quad;       /**< quadrature amplitude (signed, units of x) */
@@ -91,14 +94,17 @@ typedef struct gk_cvg_wave {
 /** Private: derived model constants, set by gk_cvg_init() and read by the library only.
  *  Kept inside the instance so that a step passes a pointer instead of copying them. */
 typedef struct gk_cvg_private_par {
+    /** @cond GK_PRIVATE */
     gk_real K, omega, kappa, skappa; /* kappa = 1 - K^2, skappa = sqrt(kappa) */
     gk_real o2h, o2l, kh, kl;        /* omega^2 and kappa as double-length sums */
+    /** @endcond */
 } gk_cvg_private_par;
 
 /** Propagator instance. Caller-owned storage; every member is private (use the functions).
  *  Call order: gk_cvg_config_default() -> gk_cvg_init() -> gk_cvg_set_state() ->
  *  gk_cvg_step() / gk_cvg_step_linear() -> gk_cvg_get() and the other read-outs. */
 typedef struct gk_cvg {
+    /** @cond GK_PRIVATE */
     uint32_t magic;
     gk_cvg_private_par par;
     gk_real t_hi, t_lo;  /* time (compensated sum) */
@@ -109,6 +115,7 @@ typedef struct gk_cvg {
     gk_real s_y[2], s_yd[2], s_ghi, s_glo, s_w0, s_w1, s_h;
     int has_seg;
     gk_cvg_info info;
+    /** @endcond */
 } gk_cvg;
 
 /** Fill cfg with K = -0.8, omega = 6/sqrt(5). Errors: GK_E_NULL. */

@@ -18,26 +18,29 @@
 extern "C" {
 #endif
 
-#define GK_VERSION_MAJOR 0
-#define GK_VERSION_MINOR 1
-#define GK_VERSION_PATCH 0
-#define GK_VERSION_STRING "0.1.0"
+#define GK_VERSION_MAJOR 0        /**< major version of the headers */
+#define GK_VERSION_MINOR 1        /**< minor version of the headers */
+#define GK_VERSION_PATCH 0        /**< patch version of the headers */
+#define GK_VERSION_STRING "0.1.0" /**< version of the headers as a string (gk_version()) */
 
 #ifdef GK_REAL_FLOAT
+/** The library's real type: float (built with GK_REAL_FLOAT) or double. */
 typedef float gk_real;
 /** Literal of type gk_real: GK_R(1.5) is 1.5f in the float build. */
 #define GK_R(x) (x##f)
-#define GK_REAL_IS_FLOAT 1
-#define GK_REAL_EPSILON 1.19209290e-7f
-#define GK_REAL_MAX 3.40282347e+38f
-#define GK_REAL_NAME "float"
+#define GK_REAL_IS_FLOAT 1                /**< 1 in the float build, 0 in the double build */
+#define GK_REAL_EPSILON 1.19209290e-7f    /**< machine epsilon of gk_real */
+#define GK_REAL_MAX 3.40282347e+38f       /**< largest finite gk_real */
+#define GK_REAL_NAME "float"              /**< name of gk_real (gk_real_name()) */
 #else
+/** The library's real type: float (built with GK_REAL_FLOAT) or double. */
 typedef double gk_real;
+/** Literal of type gk_real: GK_R(1.5) is 1.5f in the float build. */
 #define GK_R(x) (x)
-#define GK_REAL_IS_FLOAT 0
-#define GK_REAL_EPSILON 2.2204460492503131e-16
-#define GK_REAL_MAX 1.7976931348623157e+308
-#define GK_REAL_NAME "double"
+#define GK_REAL_IS_FLOAT 0                     /**< 1 in the float build, 0 in the double build */
+#define GK_REAL_EPSILON 2.2204460492503131e-16 /**< machine epsilon of gk_real */
+#define GK_REAL_MAX 1.7976931348623157e+308    /**< largest finite gk_real */
+#define GK_REAL_NAME "double"                  /**< name of gk_real (gk_real_name()) */
 #endif
 
 /** Status codes. 0 is success, negative is an error, positive a warning.
