@@ -31,9 +31,9 @@
 #define FS_HZ 50000L
 #define F0_HZ 10000.0
 
-static void help(FILE *f)
+static void help(void)
 {
-    fprintf(f,
+    gk_cli_printf(
             "usage: gyrokit can-stream --channel IF [--model tfg|load] [--rate-hz R]\n"
             "                          [--duration S] [--fast] [--rate-dps X]\n"
             "       gyrokit can-stream --channel IF --receive [--count N] [--timeout S]\n"
@@ -45,7 +45,11 @@ static void help(FILE *f)
             "  --rate-hz R   frame rate (tfg: must divide 50000; default 1000; load: 1..20000)\n"
             "  --duration S  seconds (default 1)      --fast  do not pace in real time\n"
             "  --rate-dps X  tfg input rate amplitude (default 100)\n"
-            "  --count N     receive: stop after N frames   --timeout S  idle timeout (2 s)\n");
+            "  --count N     receive: stop after N frames   --timeout S  idle timeout (2 s)\n"
+            "  -h, --help    this text                      --version  version and real type\n"
+            "Options also take the form --opt=value. Exit: 0 ok, 2 usage, 3 socket error,\n"
+            "(receive) a lost/repeated/reordered/corrupt frame or fewer than N frames, or\n"
+            "output that could not be written.\n");
 }
 
 static void sleep_until(double t)
@@ -226,49 +230,71 @@ static int run_receive(gk_socketcan *s, long count, double timeout)
             }
         }
     }
-    printf("received %lu ok %lu lost %lu repeated %lu reordered %lu crc %lu dlc %lu id %lu\n", n,
+    gk_cli_printf("received %lu ok %lu lost %lu repeated %lu reordered %lu crc %lu dlc %lu id %lu\n", n,
            ok, lost, rep, reord, crc, dlc, idn);
     if (!started || (count > 0 && (long)n < count) || lost || rep || reord || crc || dlc || idn)
         return GK_EXIT_INPUT;
     return GK_EXIT_OK;
 }
 
+enum {
+    OPT_FAST = GK_CLI_OPT_FIRST,
+    OPT_RECEIVE,
+    OPT_CHANNEL,
+    OPT_MODEL,
+    OPT_RATE_HZ,
+    OPT_COUNT,
+    OPT_DURATION,
+    OPT_RATE_DPS,
+    OPT_TIMEOUT
+};
+
+static const struct option long_opts[] = {
+    {"fast", no_argument, NULL, OPT_FAST},
+    {"receive", no_argument, NULL, OPT_RECEIVE},
+    {"channel", required_argument, NULL, OPT_CHANNEL},
+    {"model", required_argument, NULL, OPT_MODEL},
+    {"rate-hz", required_argument, NULL, OPT_RATE_HZ},
+    {"count", required_argument, NULL, OPT_COUNT},
+    {"duration", required_argument, NULL, OPT_DURATION},
+    {"rate-dps", required_argument, NULL, OPT_RATE_DPS},
+    {"timeout", required_argument, NULL, OPT_TIMEOUT},
+    GK_CLI_STD_OPTIONS,
+};
+
 int gk_cmd_can_stream(int argc, char **argv)
 {
     const char *chan = NULL, *model = "tfg";
     long rate_hz = 1000, count = 0;
     double duration = 1.0, x_amp = 100.0, timeout = 2.0, v;
-    int fast = 0, receive = 0, i, r;
+    int fast = 0, receive = 0, c, r;
     unsigned long sent = 0;
     gk_socketcan s;
     double t0;
-    for (i = 1; i < argc; ++i) {
-        const char *a = argv[i], *val;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            help(stdout);
-            return GK_EXIT_OK;
-        } else if (strcmp(a, "--fast") == 0) {
-            fast = 1;
-        } else if (strcmp(a, "--receive") == 0) {
-            receive = 1;
-        } else if (strcmp(a, "--channel") == 0 || strcmp(a, "--model") == 0) {
-            if (!(val = gk_cli_option_value(CMD, argc, argv, &i))) return GK_EXIT_USAGE;
-            if (a[2] == 'c') chan = val; else model = val;
-        } else if (strcmp(a, "--rate-hz") == 0 || strcmp(a, "--count") == 0) {
-            long lv;
-            if (!(val = gk_cli_option_value(CMD, argc, argv, &i))) return GK_EXIT_USAGE;
-            if (gk_cli_parse_long(val, 1, 1000000000L, &lv))
-                return gk_cli_usage_error(CMD, "expected a positive integer", val);
-            if (a[2] == 'r') rate_hz = lv; else count = lv;
-        } else if (strcmp(a, "--duration") == 0 || strcmp(a, "--rate-dps") == 0 ||
-                   strcmp(a, "--timeout") == 0) {
-            if (!(val = gk_cli_option_value(CMD, argc, argv, &i))) return GK_EXIT_USAGE;
-            if (gk_cli_parse_real(val, &v)) return gk_cli_usage_error(CMD, "not a number", val);
-            if (a[2] == 'd') duration = v; else if (a[2] == 'r') x_amp = v; else timeout = v;
-        } else {
-            return gk_cli_usage_error(CMD, "unknown option", a);
+    gk_cli_getopt_begin();
+    while ((c = gk_cli_getopt(CMD, argc, argv, "", long_opts)) != -1) {
+        long lv;
+        switch (c) {
+        case GK_CLI_OPT_ERROR: return GK_EXIT_USAGE;
+        case GK_CLI_OPT_HELP: help(); return gk_cli_finish(CMD, GK_EXIT_OK);
+        case GK_CLI_OPT_VERSION: return gk_cli_version(CMD);
+        case OPT_FAST: fast = 1; break;
+        case OPT_RECEIVE: receive = 1; break;
+        case OPT_CHANNEL: chan = optarg; break;
+        case OPT_MODEL: model = optarg; break;
+        case OPT_RATE_HZ:
+        case OPT_COUNT:
+            if (gk_cli_parse_long(optarg, 1, 1000000000L, &lv))
+                return gk_cli_usage_error(CMD, "expected a positive integer", optarg);
+            if (c == OPT_RATE_HZ) rate_hz = lv; else count = lv;
+            break;
+        default:
+            if (gk_cli_parse_real(optarg, &v)) return gk_cli_usage_error(CMD, "not a number", optarg);
+            if (c == OPT_DURATION) duration = v; else if (c == OPT_RATE_DPS) x_amp = v; else timeout = v;
+            break;
         }
     }
+    if (optind < argc) return gk_cli_usage_error(CMD, "unexpected argument", argv[optind]);
     if (!chan) return gk_cli_usage_error(CMD, "--channel is required", NULL);
     if (!(duration > 0.0 && duration <= 3600.0))
         return gk_cli_usage_error(CMD, "--duration must be in (0, 3600]", NULL);
@@ -291,14 +317,14 @@ int gk_cmd_can_stream(int argc, char **argv)
             fprintf(stderr, "gyrokit %s: note: could not enlarge the receive buffer\n", CMD);
         r = run_receive(&s, count, timeout);
         gk_socketcan_close(&s);
-        return r;
+        return gk_cli_finish(CMD, r);
     }
     t0 = gk_socketcan_now();
     r = strcmp(model, "tfg") == 0 ? run_tfg(&s, rate_hz, duration, fast, x_amp, &sent)
                                   : run_load(&s, rate_hz, duration, fast, &sent);
     t0 = gk_socketcan_now() - t0;
-    printf("sent %lu frames in %.3f s (%.0f frames/s), queue-full retries %lu\n", sent, t0,
+    gk_cli_printf("sent %lu frames in %.3f s (%.0f frames/s), queue-full retries %lu\n", sent, t0,
            t0 > 0 ? (double)sent / t0 : 0.0, s.retries);
     gk_socketcan_close(&s);
-    return r;
+    return gk_cli_finish(CMD, r);
 }

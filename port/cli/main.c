@@ -20,8 +20,8 @@ static int cmd_version(int argc, char **argv)
 {
     (void)argc;
     (void)argv;
-    printf("gyrokit %s (real type %s)\n", gk_version(), gk_real_name());
-    return GK_EXIT_OK;
+    gk_cli_printf("gyrokit %s (real type %s)\n", gk_version(), gk_real_name());
+    return gk_cli_finish(NULL, GK_EXIT_OK);
 }
 
 static const command commands[] = {
@@ -38,7 +38,8 @@ static void usage(FILE *f)
             "usage: gyrokit [--help] [--version] <command> [options]\n"
             "\n"
             "Host front end of the gyrokit gyroscope firmware library.\n"
-            "Exit status: 0 ok, 2 usage error, 3 input or numerical error.\n"
+            "Exit status: 0 ok, 2 usage error, 3 input, numerical or output error.\n"
+            "Every command: -h/--help, --version, --opt value or --opt=value, '-' for stdin.\n"
             "\ncommands:\n");
     for (i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(f, "  %-14s %s\n", commands[i].name, commands[i].help);
@@ -54,7 +55,7 @@ int main(int argc, char **argv)
     }
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
         usage(stdout);
-        return GK_EXIT_OK;
+        return gk_cli_finish(NULL, GK_EXIT_OK);
     }
     if (strcmp(argv[1], "--version") == 0) return cmd_version(0, NULL);
     for (i = 0; i < sizeof commands / sizeof commands[0]; i++) {
