@@ -384,11 +384,11 @@ def test_cli_errors(real):
     p = run_cli(real, ["--fs", "2e5", "--f0", "1e4", "--decim", "10"], ok_in)
     assert p.returncode == 2 and "2*f0 + cutoff" in p.stderr
     p = run_cli(real, ["--fs", "1e6", "--f0", "1e4"], "time,x\n0,1\n")
-    assert p.returncode == 3 and "line 1" in p.stderr
+    assert p.returncode == 3 and "<stdin>:1:" in p.stderr
     p = run_cli(real, ["--fs", "1e6", "--f0", "1e4"], "t,sense\n0,1\n1e-6,nan\n")
-    assert p.returncode == 3 and "line 3" in p.stderr
+    assert p.returncode == 3 and "<stdin>:3:" in p.stderr
     p = run_cli(real, ["--fs", "1e6", "--f0", "1e4"], "t,sense\n0,1\n1e-6\n")
-    assert p.returncode == 3 and "line 3" in p.stderr
+    assert p.returncode == 3 and "<stdin>:3:" in p.stderr
     p = run_cli(real, ["--fs", "1e6", "--f0", "1e4"], "t,sense\n")
     assert p.returncode == 0 and p.stdout == "t,rate,quad,settled\n"
     p = run_cli(real, ["--help"], "")

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 import threading
@@ -189,19 +190,150 @@ def pick_bus(pref: str):
     return "virtual", "gyrokit-demo"
 
 
+def rate_frame_id(db) -> int:
+    """CAN ID of the frame that carries the TFG rate (signal TFG_Rate) in the DBC."""
+    for m in db.messages:
+        if any(sig.name == "TFG_Rate" for sig in m.signals):
+            return m.frame_id
+    raise ValueError("the DBC has no TFG_Rate signal")
+
+
+class DemoMonitor:
+    """Receiver side of the demo: every decoded TFG rate reading gets the simulated time its
+    frame carries, and the wall-clock time it arrived.
+
+    The source emits one rate frame per output sample, in order, at simulated times
+    t_n = (n + 1) / rate_hz (n = 0, 1, ...): the n-th rate frame of the stream IS the reading
+    at t_n. Frames the listener reports as lost (alive-counter gaps) advance n as well, so a
+    lost frame does not shift the readings after it. ``clock`` is the wall clock (monotonic
+    seconds), replaceable by a fake one in tests."""
+
+    def __init__(self, listener: bridge.Listener, rate_hz: float, clock=time.monotonic):
+        self.lst = listener
+        self.rate_hz = float(rate_hz)
+        self.clock = clock
+        self.rate_id = rate_frame_id(listener.db)
+        self.n = 0                   # index of the next rate frame of the stream
+        self.readings: list[tuple[float, float, float, float]] = []  # (t_sim, rate, quad, wall)
+        self.wall0: float | None = None  # wall time of simulated t = 0 (set by start())
+
+    def start(self) -> None:
+        self.wall0 = self.clock()
+
+    def on_frame(self, can_id: int, data: bytes, extended: bool = False, ts=None) -> None:
+        lost_before = self.lst.counters.lost
+        verdict = self.lst.on_frame(can_id, data, extended, ts)
+        if can_id != self.rate_id or extended or verdict in ("id", "dlc", "crc"):
+            return
+        if verdict in ("repeated", "reordered"):
+            return  # not the next reading of the stream: the transport check fails anyway
+        self.n += self.lst.counters.lost - lost_before  # frames missing before this one
+        t_sim = (self.n + 1) / self.rate_hz
+        self.n += 1
+        self.readings.append((t_sim, self.lst.latest.get("TFG_Rate", math.nan),
+                              self.lst.latest.get("TFG_Quad", math.nan), self.clock()))
+
+
+def demo_verdict(readings, burst: tuple[float, float], duration: float, wall0: float | None,
+                 wall_end: float | None = None, input_dps: float = 100.0,
+                 steady_tol_dps: float = 1.0, settle_s: float = 0.5,
+                 edge_s: tuple[float, float] = (0.1, 0.3)) -> dict:
+    """The demo's criteria, on readings (t_sim, rate, quad, wall) classified by t_sim.
+
+    outside the burst: t_sim in [settle_s, burst start) or [burst end + edge_s[1], duration]
+      (the filter's start-up and the burst's decay excluded): every reading within
+      steady_tol_dps of the input rate;
+    during the burst: t_sim in [burst start + edge_s[0], burst end): the vibration must show,
+      i.e. some reading deviates from the input rate by more than steady_tol_dps;
+    both windows must hold readings. Slippage (informational): how far behind the wall clock
+    each reading arrived, lag = wall - (wall0 + t_sim)."""
+    b0, b1 = burst
+    outside = [r for t, r, _, _ in readings
+               if settle_s <= t < b0 or b1 + edge_s[1] <= t <= duration + 1e-9]
+    during = [r for t, r, _, _ in readings if b0 + edge_s[0] <= t < b1]
+    dev_out = max((abs(r - input_dps) for r in outside), default=math.nan)
+    dev_in = max((abs(r - input_dps) for r in during), default=math.nan)
+    res = {"outside": outside, "during": during, "dev_outside": dev_out, "dev_during": dev_in,
+           "steady_ok": bool(outside) and dev_out <= steady_tol_dps,
+           "burst_ok": bool(during) and dev_in > steady_tol_dps,
+           "windows": ((settle_s, b0), (b1 + edge_s[1], duration), (b0 + edge_s[0], b1)),
+           "lag_max": math.nan, "lag_end": math.nan, "wall_s": math.nan}
+    if wall0 is not None and readings:
+        lags = [w - (wall0 + t) for t, _, _, w in readings]
+        res["lag_max"] = max(lags)
+        res["lag_end"] = lags[-1]
+        res["wall_s"] = (wall_end if wall_end is not None else readings[-1][3]) - wall0
+    return res
+
+
+def print_demo_verdict(v: dict, transport_ok: bool, sent: int, received: int, lst,
+                       sender_late_s: float, duration: float, steady_tol_dps: float = 1.0,
+                       out=None) -> bool:
+    """Print the result lines; returns True (and prints OK last) only if every criterion holds."""
+    out = out or sys.stdout
+    (o0, o1), (o2, o3), (d0, d1) = v["windows"]
+
+    def rng(xs):
+        return f"{min(xs):.4f} .. {max(xs):.4f} deg/s" if xs else "no readings"
+
+    def pf(ok):
+        return "pass" if ok else "FAIL"
+
+    c = lst.counters
+    print("== demo result (readings classified by the simulated time their frame carries: the "
+          "n-th rate frame is the reading at t = (n + 1) / frame rate)", file=out)
+    print(f"decoded rate outside the burst: {rng(v['outside'])}; during it: {rng(v['during'])}",
+          file=out)
+    win = " and ".join(w for w in ((f"[{o0:g}, {o1:g})" if o0 < o1 else ""),
+                                   (f"[{o2:g}, {o3:g}]" if o2 <= o3 else "")) if w)
+    print(f"outside the burst  t in {win or 'nothing'} s: "
+          f"{len(v['outside'])} readings, max |rate - 100| = {v['dev_outside']:.4f} deg/s "
+          f"(limit {steady_tol_dps:g}): {pf(v['steady_ok'])}", file=out)
+    print(f"during the burst   t in [{d0:g}, {d1:g}) s: {len(v['during'])} readings, "
+          f"max |rate - 100| = {v['dev_during']:.4f} deg/s (must exceed {steady_tol_dps:g}: "
+          f"the vibration shows): {pf(v['burst_ok'])}", file=out)
+    print(f"transport          sent {sent} frames, received {received}, lost {c.lost}, "
+          f"repeated {c.repeated}, out of order {c.reordered}, CRC errors {lst.crc_errors}: "
+          f"{pf(transport_ok)}", file=out)
+    lag = v["lag_max"]
+    print(f"real time          {duration:g} s simulated, {v['wall_s']:.2f} s wall; sender up to "
+          f"{sender_late_s:.3f} s late; readings decoded up to {lag:.3f} s behind the wall "
+          f"clock ({v['lag_end']:.3f} s at the end)"
+          + ("  [the stream fell behind real time: the machine is loaded; the classification "
+             "uses simulated time and is not affected]" if lag > 0.25 else ""), file=out)
+    ok = transport_ok and v["steady_ok"] and v["burst_ok"]
+    failed = [n for n, k in (("steady rate outside the burst", v["steady_ok"]),
+                             ("vibration visible during the burst", v["burst_ok"]),
+                             ("transport", transport_ok)) if not k]
+    print(f"sent {sent} frames, received {received}: "
+          + ("OK" if ok else "PROBLEM (" + ", ".join(failed) + ")"), file=out)
+    return ok
+
+
 def demo_main(argv: list[str]) -> int:
     """``gyrosim demo``: a simulated tuning-fork gyro (100 deg/s input, sense-axis vibration
     burst from 2 s to 3 s) demodulated by the C library, framed by the C codec, sent over CAN
     (vcan0 when this machine has it, else a python-can virtual bus) and decoded by an
-    in-process listener; prints the decoded rate live for 5 s, then the summary."""
+    in-process listener; prints the decoded rate live for 5 s, then the result: readings
+    inside and outside the burst (by the simulated time each frame carries), transport
+    checks, real-time slippage, and OK (exit 0) only when every criterion holds (else exit 1)."""
     ap = argparse.ArgumentParser(prog="gyrosim demo", description=demo_main.__doc__)
     ap.add_argument("--bus", choices=("auto", "socketcan", "virtual"), default="auto")
-    ap.add_argument("--duration", type=float, default=5.0)
+    ap.add_argument("--duration", type=float, default=5.0, help="simulated seconds, 1..600")
     ap.add_argument("--interval", type=float, default=0.25, help="live print period, s")
     ap.add_argument("--log", default=None, metavar="FILE.log")
+    ap.add_argument("--consumer-delay", type=float, default=0.0, metavar="S",
+                    help="testing aid: the listener sleeps S seconds per frame (a slow or "
+                         "loaded consumer)")
     a = ap.parse_args(argv)
     if not 1.0 <= a.duration <= 600:
         print("gyrosim demo: --duration must be in [1, 600] s", file=sys.stderr)
+        return 2
+    if not 0.01 <= a.interval <= 60:
+        print("gyrosim demo: --interval must be in [0.01, 60] s", file=sys.stderr)
+        return 2
+    if not 0.0 <= a.consumer_delay <= 0.1:
+        print("gyrosim demo: --consumer-delay must be in [0, 0.1] s", file=sys.stderr)
         return 2
     try:
         iface, chan = pick_bus(a.bus)
@@ -217,14 +349,16 @@ def demo_main(argv: list[str]) -> int:
     import can
 
     lst = bridge.Listener()
-    series = []
+    mon = DemoMonitor(lst, src.rate_hz)
     lock = threading.Lock()
 
     def on_msg(msg):
+        if msg.is_error_frame or msg.is_remote_frame:
+            return
+        if a.consumer_delay:
+            time.sleep(a.consumer_delay)
         with lock:
-            lst.on_message_received(msg)
-            if msg.arbitration_id == 0x110 and "TFG_Rate" in lst.latest:
-                series.append((time.monotonic(), lst.latest["TFG_Rate"]))
+            mon.on_frame(msg.arbitration_id, bytes(msg.data), msg.is_extended_id, msg.timestamp)
 
     notifier = can.Notifier(rx, [on_msg], timeout=0.05)
     print(f"gyrokit demo: TFG, 100 deg/s input, sense vibration 0.2 g at 10004 Hz from "
@@ -232,31 +366,44 @@ def demo_main(argv: list[str]) -> int:
           f"{iface}:{chan} -> listener (DBC decode, CRC, counters)")
     if src.stand_in:
         print(f"note: {src.stand_in}")
-    t0 = time.monotonic()
-    state = {"next": t0 + a.interval}
+    state = {"next": 0.0}
 
     def on_tick(tk):
         now = time.monotonic()
         if now >= state["next"]:
             state["next"] = now + a.interval
             with lock:
-                r = lst.latest.get("TFG_Rate", float("nan"))
-                q = lst.latest.get("TFG_Quad", float("nan"))
+                last = mon.readings[-1] if mon.readings else None
                 n = lst.received
-            vib = "  <- vibration" if burst[0] <= tk.t < burst[1] else ""
-            print(f"t={tk.t:5.2f} s  rate {r:+9.4f} deg/s  quad {q:+8.4f} deg/s  "
-                  f"frames {n}{vib}", flush=True)
+            if last is None:
+                return
+            t_r, r, q, _ = last
+            vib = "  <- vibration" if burst[0] <= t_r < burst[1] else ""
+            behind = tk.t - t_r
+            print(f"t={t_r:5.2f} s  rate {r:+9.4f} deg/s  quad {q:+8.4f} deg/s  frames {n}"
+                  + (f"  (decoder {behind:.2f} s behind the sender)" if behind > 0.1 else "")
+                  + vib, flush=True)
 
     log = bridge.CandumpLog(a.log, chan) if a.log else None
     every = max(1, int(round(src.rate_hz / 10.0)))
     try:
+        with lock:
+            mon.start()
         stats = bridge.send_ticks(tx, src.ticks(codec, status, every), log=log, on_tick=on_tick)
-        deadline = time.monotonic() + 2.0
-        while time.monotonic() < deadline:
+        # drain: wait while frames keep arriving (a slow consumer may lag far behind), stop
+        # when everything arrived or nothing arrived for 2 s
+        last_n, last_change = -1, time.monotonic()
+        while True:
             with lock:
-                if lst.received >= stats["sent"]:
-                    break
+                n = lst.received
+            if n >= stats["sent"]:
+                break
+            if n != last_n:
+                last_n, last_change = n, time.monotonic()
+            elif time.monotonic() - last_change > 2.0:
+                break
             time.sleep(0.02)
+        wall_end = time.monotonic()
     finally:
         notifier.stop()
         tx.shutdown()
@@ -264,14 +411,9 @@ def demo_main(argv: list[str]) -> int:
         if log is not None:
             log.close()
     lst.summary()
-    # rate inside vs outside the burst, as decoded from the bus
-    t_rel = [(t - t0, r) for t, r in series]
-    inside = [r for t, r in t_rel if burst[0] + 0.1 <= t < burst[1]]
-    outside = [r for t, r in t_rel if 0.5 <= t < burst[0] or t >= burst[1] + 0.3]
-    if inside and outside:
-        print(f"decoded rate outside the burst: {min(outside):.4f} .. {max(outside):.4f} deg/s;"
-              f" during it: {min(inside):.4f} .. {max(inside):.4f} deg/s")
-    ok = lst.ok() and lst.received == stats["sent"]
-    print(f"sent {stats['sent']} frames, received {lst.received}: "
-          f"{'OK' if ok else 'PROBLEM'}")
+    with lock:
+        v = demo_verdict(list(mon.readings), burst, a.duration, mon.wall0, wall_end)
+    transport_ok = lst.ok() and lst.received == stats["sent"] and stats["send_errors"] == 0
+    ok = print_demo_verdict(v, transport_ok, stats["sent"], lst.received, lst,
+                            stats.get("late_max_s", 0.0), a.duration)
     return 0 if ok else 1
