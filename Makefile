@@ -185,11 +185,11 @@ test-asan: tests-asan
 	@fail=0; for t in $(asan_TESTS); do echo "== $$t"; $$t || fail=1; done; exit $$fail
 
 # ---- the full host test (the README's test command) ----
-$(VENV)/.stamp: tools/requirements.txt tools/pyproject.toml
+$(VENV)/.stamp: tools/requirements.txt tools/constraints.txt tools/pyproject.toml
 	@echo "== first run: creating the Python environment $(VENV) from tools/requirements.txt" \
 	  "(pinned; downloads about 150 MB, takes a few minutes; needs python3-venv on Debian)"
 	$(PYTHON) -m venv $(VENV) || { echo "python3 -m venv failed: on Debian install python3-venv"; exit 1; }
-	$(VPY) -m pip install --disable-pip-version-check --progress-bar off -r tools/requirements.txt
+	$(VPY) -m pip install --disable-pip-version-check --progress-bar off -r tools/requirements.txt -c tools/constraints.txt
 	$(VPY) -m pip install --disable-pip-version-check -q --no-deps --no-build-isolation -e tools
 	@echo "== Python environment ready"
 	touch $@

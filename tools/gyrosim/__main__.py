@@ -1,4 +1,5 @@
-"""``python -m gyrosim <command> [options]`` - dispatch to the registered subcommands."""
+"""``gyrosim <command> [options]`` (also ``python -m gyrosim``) - dispatch to the registered
+subcommands."""
 
 from __future__ import annotations
 
@@ -10,12 +11,13 @@ from gyrosim.errors import UserError
 
 
 def _usage(stream) -> None:
-    print("usage: python -m gyrosim [--help] <command> [options]\n", file=stream)
+    print("usage: gyrosim [--help] <command> [options]\n", file=stream)
     print("gyrokit's reference harness: models, simulators, CAN bridge, plots.\n", file=stream)
     print("commands:", file=stream)
     for name in sorted(COMMANDS):
         print(f"  {name:<18} {COMMANDS[name][1]}", file=stream)
-    print("\n'python -m gyrosim <command> --help' describes a command.", file=stream)
+    print("\n'gyrosim <command> --help' describes a command. Commands that run longer than a\n"
+          "few seconds show a progress bar on stderr (--no-progress turns it off).", file=stream)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -28,7 +30,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     name = argv[0]
     if name not in COMMANDS:
-        print(f"gyrosim: unknown command '{name}' (try 'python -m gyrosim --help')", file=sys.stderr)
+        print(f"gyrosim: unknown command '{name}' (try 'gyrosim --help')", file=sys.stderr)
         return 2
     mod_name, _, func = COMMANDS[name][0].partition(":")
     entry = getattr(importlib.import_module(mod_name), func or "main")

@@ -1,4 +1,4 @@
-"""Registry of ``python -m gyrosim`` subcommands.
+"""Registry of ``gyrosim`` subcommands.
 
 Each entry maps a command name to (entry point, one-line help). The entry point is a module
 that defines ``main(argv: list[str]) -> int``, or ``module:function`` naming such a function.

@@ -1,4 +1,4 @@
-"""``python -m gyrosim info``: what is installed and which C libraries the binding finds."""
+"""``gyrosim info``: what is installed and which C libraries the binding finds."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from gyrosim import binding
 
 
 def main(argv: list[str]) -> int:
-    argparse.ArgumentParser(prog="python -m gyrosim info", description=__doc__).parse_args(argv)
+    argparse.ArgumentParser(prog="gyrosim info", description=__doc__).parse_args(argv)
     print(f"gyrosim {gyrosim.__version__}")
     for real in binding.REALS:
         path = binding.library_path(real)

@@ -44,8 +44,9 @@ def check_stream_args(a) -> None:
         raise bridge.UsageError("--rate-hz must be in (0, 20000]")
     if not (a.duration > 0 and a.duration <= 3600):
         raise bridge.UsageError("--duration must be in (0, 3600] s")
-    if not (a.status_hz > 0 and a.status_hz <= a.rate_hz):
-        raise bridge.UsageError("--status-hz must be in (0, rate-hz]")
+    if not (a.status_hz >= 0.01 and a.status_hz <= a.rate_hz):
+        raise bridge.UsageError(f"--status-hz must be in [0.01, rate-hz = {a.rate_hz:g}] Hz, "
+                                f"not {a.status_hz:g}")
 
 
 def stream_main(argv: list[str]) -> int:
@@ -117,6 +118,10 @@ def _listen_finish(lst: bridge.Listener, a) -> int:
     if a.json:
         with open(a.json, "w", encoding="utf-8") as f:
             json.dump(lst.summary_dict(), f, indent=1, default=str)
+    if a.strict and not lst.per_id:
+        print(f"gyrosim listen: --strict: no gyrokit frame seen ({lst.received} frames, none "
+              f"with a gyrokit ID, 8 bytes and a valid CRC)", file=sys.stderr)
+        return 1
     if a.strict and not lst.ok():
         return 1
     return 0
@@ -127,8 +132,9 @@ def listen_main(argv: list[str]) -> int:
     a = listen_parser().parse_args(argv)
     for name in ("duration", "idle_timeout", "interval", "count"):
         v = getattr(a, name)
-        if v is not None and not v > 0:
-            print(f"gyrosim listen: --{name.replace('_', '-')} must be > 0", file=sys.stderr)
+        if v is not None and not (v > 0 and math.isfinite(v)):
+            print(f"gyrosim listen: --{name.replace('_', '-')} must be finite and > 0, not {v}",
+                  file=sys.stderr)
             return 2
     lst = bridge.Listener()
     if a.file:
@@ -140,6 +146,13 @@ def listen_main(argv: list[str]) -> int:
             return 2
         except (ValueError, IndexError) as e:
             print(f"gyrosim listen: {a.file}: unreadable log line ({e})", file=sys.stderr)
+            return 2
+        except OSError:
+            raise  # the dispatcher names the file and the system's reason
+        except Exception as e:  # noqa: BLE001 - python-can's format readers raise their own
+            # types (BLFParseError, struct.error, zlib.error, ...): an unreadable file
+            print(f"gyrosim listen: cannot read {a.file}: {type(e).__name__}: {e}",
+                  file=sys.stderr)
             return 2
         return _listen_finish(lst, a)
     try:
@@ -341,8 +354,14 @@ def demo_main(argv: list[str]) -> int:
         src = firmware.TfgSource(rate_hz=1000.0, duration=a.duration, burst=burst)
         codec = cf.FrameCodec("double")
         status = firmware.StatusAgg("tfg", codec)
-        tx = bridge.open_bus(iface, chan)
-        rx = bridge.open_bus(iface, chan)
+        log = bridge.CandumpLog(a.log, chan) if a.log else None  # OSError: named, exit 2
+        try:
+            tx = bridge.open_bus(iface, chan)
+            rx = bridge.open_bus(iface, chan)
+        except Exception:
+            if log is not None:
+                log.close()
+            raise
     except (bridge.UsageError, LibraryNotBuilt, GkError, ValueError) as e:
         print(f"gyrosim demo: {e}", file=sys.stderr)
         return 2
@@ -384,7 +403,6 @@ def demo_main(argv: list[str]) -> int:
                   + (f"  (decoder {behind:.2f} s behind the sender)" if behind > 0.1 else "")
                   + vib, flush=True)
 
-    log = bridge.CandumpLog(a.log, chan) if a.log else None
     every = max(1, int(round(src.rate_hz / 10.0)))
     try:
         with lock:

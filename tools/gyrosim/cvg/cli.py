@@ -1,4 +1,4 @@
-"""The CVG commands of ``python -m gyrosim``.
+"""The CVG commands of ``gyrosim``.
 
 - ``cvg-table``       the paper's Section 5 experiment as CSV (:mod:`gyrosim.cvg.experiment`)
 - ``cvg-plots``       PNG plots of that experiment (:mod:`gyrosim.cvg.plots`)
@@ -14,6 +14,7 @@ import sys
 
 from gyrosim.cvg import experiment, paper, plots, regime
 from gyrosim.cvg import model as cvg
+from gyrosim import progress
 from gyrosim.errors import UserError
 
 
@@ -22,7 +23,7 @@ def _fmt(v):
 
 
 def table_main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="python -m gyrosim cvg-table",
+    ap = argparse.ArgumentParser(prog="gyrosim cvg-table",
                                  description=experiment.__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--N", default=",".join(str(n) for n in experiment.DEFAULT_N),
@@ -34,7 +35,9 @@ def table_main(argv: list[str]) -> int:
     ap.add_argument("--quadrature", choices=("dense", "knots"), default="dense")
     ap.add_argument("--variants", action="store_true",
                     help="also print the error-budget variants (explains the paper's figures)")
+    progress.add_flag(ap)
     a = ap.parse_args(argv)
+    progress.configure(a)
     try:
         Ns = [int(s) for s in a.N.split(",") if s.strip()]
     except ValueError:
@@ -44,7 +47,10 @@ def table_main(argv: list[str]) -> int:
     if a.points < 11 or a.points > 200001:
         raise UserError("--points must be in 11..200001")
     w = sys.stdout
-    res = experiment.table(Ns, a.points, a.ic, a.quadrature)
+    n_tables = 1 + (len(experiment.VARIANTS) if a.variants else 0)
+    bar = progress.bar(total=n_tables * len(cvg.MODELS) * len(Ns), desc="cvg-table",
+                       unit="eps")
+    res = experiment.table(Ns, a.points, a.ic, a.quadrature, progress=bar.update)
     w.write(f"# eps of x1 (relative L2 on [0,5]); ic={a.ic}, quadrature={a.quadrature}, "
             f"points={a.points}\n")
     w.write("N,h,step,step-mid,linear\n")
@@ -66,36 +72,44 @@ def table_main(argv: list[str]) -> int:
         w.write("variant," + ",".join(f"{m} N={N}" for m in cvg.MODELS for N in Ns)
                 + ",order step,order step-mid,order linear\n")
         for label, ic, quad, var in experiment.VARIANTS:
-            r = experiment.table(Ns, a.points, ic, quad, var)
+            r = experiment.table(Ns, a.points, ic, quad, var, progress=bar.update)
             vals = ",".join(_fmt(r[m][i]) for m in cvg.MODELS for i in range(len(Ns)))
             ords = ",".join(f"{experiment.order(Ns, r[m]):.3f}" if len(Ns) >= 2 else ""
                             for m in cvg.MODELS)
             w.write(f"\"{label}\",{vals},{ords}\n")
+    bar.close()
     return 0
 
 
 def plots_main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="python -m gyrosim cvg-plots", description=plots.__doc__,
+    ap = argparse.ArgumentParser(prog="gyrosim cvg-plots", description=plots.__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     here = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
         os.path.abspath(__file__)))), "docs", "img")
     ap.add_argument("--out", default=here, help=f"output folder (default {here})")
     ap.add_argument("--N", type=int, default=5, help="segments for Figures 2 and 3 (default 5)")
+    progress.add_flag(ap)
     a = ap.parse_args(argv)
+    progress.configure(a)
     if a.N < 1 or a.N > 1000:
         raise UserError("--N must be in 1..1000")
     if not os.path.isdir(a.out):
         raise UserError(f"output folder {a.out} does not exist")
-    plots.fig2(os.path.join(a.out, "cvg_fig2_rate.png"), a.N)
-    plots.fig3(os.path.join(a.out, "cvg_fig3_x1.png"), a.N)
-    plots.convergence(os.path.join(a.out, "cvg_convergence.png"))
+    steps = (("fig2", lambda: plots.fig2(os.path.join(a.out, "cvg_fig2_rate.png"), a.N)),
+             ("fig3", lambda: plots.fig3(os.path.join(a.out, "cvg_fig3_x1.png"), a.N)),
+             ("convergence", lambda: plots.convergence(os.path.join(a.out, "cvg_convergence.png"))))
+    with progress.bar(total=len(steps), desc="cvg-plots", unit="figure") as bar:
+        for name, fn in steps:
+            bar.set_postfix_str(name)
+            fn()
+            bar.update(1)
     for f in ("cvg_fig2_rate.png", "cvg_fig3_x1.png", "cvg_convergence.png"):
         sys.stdout.write(os.path.join(a.out, f) + "\n")
     return 0
 
 
 def regime_main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="python -m gyrosim cvg-regime-map",
+    ap = argparse.ArgumentParser(prog="gyrosim cvg-regime-map",
                                  description=regime.__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="small grid (for tests)")
@@ -103,10 +117,15 @@ def regime_main(argv: list[str]) -> int:
                     help="wall-time cap in seconds; later cells are reported as 'time'")
     ap.add_argument("--png", default=None, help="write the PNG map to this path")
     ap.add_argument("--csv", action="store_true", help="also print every cell as CSV")
+    progress.add_flag(ap)
     a = ap.parse_args(argv)
+    progress.configure(a)
     if not (a.budget > 0.0):
         raise UserError("--budget must be positive")
-    rows, names = regime.run(a.quick, a.budget)
+    n_cells = sum(1 for _ in regime.cells(a.quick))
+    with progress.bar(total=n_cells, desc="cvg-regime-map", unit="cell") as bar:
+        rows, names = regime.run(a.quick, a.budget,
+                                 progress=lambda k: bar.update(k - bar.n))
     w = sys.stdout
     w.write(regime.summary_markdown(rows, names) + "\n")
     n_ok = sum(1 for r in rows if r["status"] == "ok")

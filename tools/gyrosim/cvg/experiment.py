@@ -60,15 +60,25 @@ def _reference_no_wdot(t: np.ndarray) -> np.ndarray:
 
 
 def table(Ns: Sequence[int] = DEFAULT_N, npts: int = 5001, ic: str = "model",
-          quadrature: str = "dense", variant: str = "carry") -> dict[str, list[float]]:
+          quadrature: str = "dense", variant: str = "carry",
+          progress=None) -> dict[str, list[float]]:
+    """eps of every model for every N; ``progress`` (optional) is called once per (model, N)
+    computed."""
+    tick = progress if progress is not None else (lambda: None)
+
+    def eps(*args):
+        e = eps_of(*args)
+        tick()
+        return e
+
     t = np.linspace(0.0, 5.0, npts)
     if variant == "ref-no-wdot":
         ref = _reference_no_wdot(t)
-        return {m: [eps_of(m, N, t, ref, ic, "dense", "carry") for N in Ns] for m in cvg.MODELS}
+        return {m: [eps(m, N, t, ref, ic, "dense", "carry") for N in Ns] for m in cvg.MODELS}
     ref = cvg.paper_reference(t)[0]
     out = {}
     for model in cvg.MODELS:
-        out[model] = [eps_of(model, N, t, ref, ic, quadrature, variant) for N in Ns]
+        out[model] = [eps(model, N, t, ref, ic, quadrature, variant) for N in Ns]
     return out
 
 

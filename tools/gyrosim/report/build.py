@@ -1071,7 +1071,7 @@ def render(sections: list[dict], ctx: Ctx, wall: float) -> str:
 
 
 def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="python -m gyrosim report", description=__doc__,
+    ap = argparse.ArgumentParser(prog="gyrosim report", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true",
                     help="same sections at reduced resolution (a few minutes)")

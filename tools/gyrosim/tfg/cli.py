@@ -1,5 +1,5 @@
-"""The TFG subcommands: ``python -m gyrosim tfg-table N`` (N = 3, 4, 5, lin; :func:`main`) and
-``python -m gyrosim tfg-plots`` (:func:`plots_main`): Tables 3-5 (printed values from
+"""The TFG subcommands: ``gyrosim tfg-table N`` (N = 3, 4, 5, lin; :func:`main`) and
+``gyrosim tfg-plots`` (:func:`plots_main`): Tables 3-5 (printed values from
 :mod:`gyrosim.tfg.paper`) and Figures 5/7-like plots (:mod:`gyrosim.tfg.plots`) of the TFG
 vibration/imbalance paper with the reference model (fixed from the paper's description, no
 per-cell tuning)."""
@@ -13,6 +13,7 @@ import pathlib
 import sys
 
 
+from gyrosim import progress
 from gyrosim.errors import UserError
 from gyrosim.tfg import model as tfg
 from gyrosim.tfg.paper import CELL_FIELD, CELLS, IR, PAPER_T3, PAPER_T4, PAPER_T5, T5_CR
@@ -80,7 +81,7 @@ def linearization_rows():
 
 
 def cmd_table(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="python -m gyrosim tfg-table",
+    ap = argparse.ArgumentParser(prog="gyrosim tfg-table",
                                  description="Reproduce Table 3, 4 or 5 of the TFG paper; CSV type,cell,paper,ours,diff "
                                              "(diff = ours - paper; deg/s for 3/4, Hz for 5).")
     ap.add_argument("table", help="3, 4 or 5; or 'lin' for the capacitance-linearisation gain "
@@ -94,10 +95,13 @@ def cmd_table(argv: list[str]) -> int:
                     help="demodulator reference: internal NCO (default) or the left drive pickoff")
     ap.add_argument("--retune", action="store_true",
                     help="tested assumption: rescale an imbalanced coupled axis so its anti-phase mode stays at 10 kHz")
+    progress.add_flag(ap)
     args = ap.parse_args(argv)
+    progress.configure(args)
     if args.table == "lin":
         print("type,case,plain,linearized,gain")
-        for ty, case, e0, e1 in linearization_rows():
+        for ty, case, e0, e1 in progress.bar(linearization_rows(), desc="tfg-table lin",
+                                             unit="case"):
             gain = abs(e0) / abs(e1) if e1 != 0 else math.inf
             print(f"{ty},{case},{e0:.6g},{e1:.6g},{gain:.6g}")
         return 0
@@ -107,18 +111,21 @@ def cmd_table(argv: list[str]) -> int:
         if not (math.isfinite(b) and b > 0):
             raise UserError("coupling ratios must be finite and > 0")
     print("type,cell,paper,ours,diff")
-    for ty, cell, paper, ours in table_rows(int(args.table), args):
+    for ty, cell, paper, ours in progress.bar(table_rows(int(args.table), args),
+                                              desc=f"tfg-table {args.table}", unit="cell"):
         print(f"{ty},{cell},{paper:.6g},{ours:.6g},{ours - paper:.6g}")
     return 0
 
 
 def cmd_plots(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="python -m gyrosim tfg-plots",
+    ap = argparse.ArgumentParser(prog="gyrosim tfg-plots",
                                  description="Figure 5/7-like TFG plots (PNG).")
     ap.add_argument("--outdir", default=str(pathlib.Path(__file__).resolve().parents[2] / "docs" / "img"),
                     help="output directory (default tools/docs/img)")
     ap.add_argument("--points", type=int, default=41, help="sweep points 2..20 kHz (default 41)")
+    progress.add_flag(ap)
     args = ap.parse_args(argv)
+    progress.configure(args)
     if args.points < 3:
         raise UserError("--points must be >= 3")
     out = pathlib.Path(args.outdir)

@@ -1,6 +1,6 @@
 """TFG plots: Figure 5/7-like output traces, vibration sweeps and the Figure 6-like response
 (PNG, matplotlib), from the reference model :mod:`gyrosim.tfg.model`. Entered through
-``python -m gyrosim tfg-plots`` (:mod:`gyrosim.tfg.cli`)."""
+``gyrosim tfg-plots`` (:mod:`gyrosim.tfg.cli`)."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ import sys
 
 import numpy as np
 
+from gyrosim import progress
 from gyrosim.tfg import model as tfg
 from gyrosim.tfg.paper import IR
 
@@ -74,7 +75,6 @@ def fig7(outdir: pathlib.Path, npts: int = 41):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from tqdm import tqdm
     base = np.linspace(2e3, 20e3, npts)
     p_cc = tfg.TFGParams("CC")
     f1_cc = tfg.omega_stiffness(IR, p_cc.b_s, p_cc.k_nominal("sense"), p_cc.m_s)[0] / (2 * math.pi)
@@ -85,7 +85,7 @@ def fig7(outdir: pathlib.Path, npts: int = 41):
     cr = np.array([0.2, 0.5, 0.8, 1.1, 1.4])
     total = 2 * (len(freqs["UU"]) + len(freqs["CC"])) + 3 * len(cr)
     res = {}
-    with tqdm(total=total, desc="tfg vibration sweeps", unit="sim", file=sys.stderr) as bar:
+    with progress.bar(total=total, desc="tfg vibration sweeps", unit="sim") as bar:
         for ty in ("UU", "CC"):
             for axis in ("drive", "sense"):
                 def amp(f, ty=ty, axis=axis):
@@ -145,7 +145,6 @@ def fig6(outdir: pathlib.Path) -> pathlib.Path:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from tqdm import tqdm
     p = tfg.TFGParams("UC")
     cal = tfg.calibrate(p)
     xi = p.c_d / (2 * p.m_d * p.w0)
@@ -153,7 +152,8 @@ def fig6(outdir: pathlib.Path) -> pathlib.Path:
     phis = np.linspace(0.0, 2 * np.pi, 25)
     irs = np.linspace(0.9, 1.1, 21)
     fig, axs = plt.subplots(1, 3, figsize=(15, 4.2))
-    with tqdm(total=amps.size + phis.size + irs.size, desc="tfg fig6 sweeps", unit="sim", file=sys.stderr) as bar:
+    with progress.bar(total=amps.size + phis.size + irs.size, desc="tfg fig6 sweeps",
+                      unit="sim") as bar:
         def rd(ak, g, ph):
             q = dataclasses.replace(p, ak_d=ak)
             vib = (tfg.Vibration("drive", g * tfg.G0, p.f0, ph),) if g > 0 else ()
