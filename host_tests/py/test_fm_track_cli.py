@@ -75,12 +75,18 @@ def test_cli_matches_library_and_truth(real, signal, tmp_path):
     ["--fs", "1e5", "--f1", "5000", "--f2", "5100", "--decim", "0"],
     ["--fs", "1e5", "--f1", "5000", "--f2", "5100", "--bw", "1000"],  # bw > fout/20
     ["--fs", "1e5", "--f1", "5000", "--f2", "5100", "--wrong", "1"],
-    ["--fs", "1e5", "--f1", "5000", "--f2", "5100", "/nonexistent/in.csv"],
 ])
 def test_usage_errors(args):
     r = run(REALS[0], args, "t,x,y\n")
     assert r.returncode == 2
     assert "fm-track" in r.stderr
+
+
+def test_missing_file_names_it_and_the_reason():
+    r = run(REALS[0], ["--fs", "1e5", "--f1", "5000", "--f2", "5100", "/nonexistent/in.csv"],
+            "t,x,y\n")
+    assert r.returncode == 3
+    assert "'/nonexistent/in.csv': No such file or directory" in r.stderr
 
 
 def test_help():
@@ -97,4 +103,4 @@ def test_help():
 def test_input_errors_name_the_line(bad, line):
     r = run(REALS[0], ["--fs", "1e5", "--f1", "5000", "--f2", "5100"], bad)
     assert r.returncode == 3
-    assert f"line {line}" in r.stderr
+    assert f"<stdin>:{line}:" in r.stderr
