@@ -57,6 +57,36 @@ CASES = [
     (["tfg-plots", "--points", "1"], "--points"),
     (["tfg-table", "9"], "table"),
     (["tfg-table", "3", "--b-drive", "nan"], "coupling"),
+    (["stream", "--model", "tfg", "--status-hz", "1e-300", "--interface", "virtual",
+      "--channel", "x"], "--status-hz"),
+    (["stream", "--model", "tfg", "--status-hz", "nan", "--interface", "virtual",
+      "--channel", "x"], "--status-hz"),
+    (["listen", "--idle-timeout", "inf", "--interface", "virtual", "--channel", "x"],
+     "--idle-timeout"),
+    (["listen", "--interval", "nan", "--interface", "virtual", "--channel", "x"], "--interval"),
+    (["listen", "--file", "/tmp"], "cannot read"),
+    (["demo", "--interval", "0"], "--interval"),
+    (["demo", "--consumer-delay", "5"], "--consumer-delay"),
+    (["demo", "--duration", "1", "--log", BAD_DIR + "/x.log"], "/proc/nonexistent"),
+    (["cvg-table", "--no-progress", "--N", "0"], "--N"),
+    (["cvg-plots", "--no-progress", "--N", "0"], "--N"),
+    (["cvg-regime-map", "--no-progress", "--budget", "0"], "--budget"),
+    (["tfg-table", "9", "--no-progress"], "table"),
+    (["tfg-plots", "--no-progress", "--points", "1"], "--points"),
+    (["fm-table", "3", "--no-progress"], "invalid choice"),
+    (["fm-beam-plots", "--no-progress", "--points", "0"], "--points"),
+    (["fm-plots", "--no-progress", "--real", "quad"], "--real"),
+    (["stream", "--no-progress", "--model", "tfg", "--rate-hz", "0"], "--rate-hz"),
+]
+
+# unreadable log files of every format python-can reads: (name, bytes)
+JUNK_LOGS = [
+    ("junk.blf", bytes(range(256)) * 2),
+    ("empty.blf", b""),
+    ("junk.csv", b"\xf6\xff\x00garbage\n"),
+    ("junk.log", b"garbage line\n"),
+    ("junk.asc", b"\x00\x01\x02\xff\xfe"),
+    ("noext", b"(0.0) can0 123#00\n"),
 ]
 
 
@@ -99,3 +129,87 @@ def test_real_entry_point_one_line(tmp_path):
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+
+
+@pytest.mark.parametrize("name,data", JUNK_LOGS, ids=[j[0] for j in JUNK_LOGS])
+def test_unreadable_log_is_one_line_exit_2(name, data, tmp_path):
+    f = tmp_path / name
+    f.write_bytes(data)
+    p = subprocess.run([sys.executable, "-m", "gyrosim", "listen", "--file", str(f), "--strict"],
+                       cwd=ROOT / "tools", capture_output=True, text=True, timeout=120)
+    rc, err = p.returncode, p.stderr
+    assert "Traceback" not in err
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    # either unreadable (exit 2, the file named) or read without a single gyrokit frame
+    # (--strict: exit 1, said so)
+    if rc == 2:
+        assert len(lines) == 1 and lines[0].startswith("gyrosim listen:") and str(f) in lines[0]
+    else:
+        assert rc == 1 and "no gyrokit frame seen" in lines[-1], err
+
+
+def test_strict_listen_fails_without_gyrokit_frames(tmp_path):
+    # a subprocess: the listener's summary writes to the process's stdout
+    f = tmp_path / "foreign.log"
+    f.write_text("(1.000000) can0 7FF#0011223344556677\n(1.001000) can0 18FEF100#00\n")
+    args = [sys.executable, "-m", "gyrosim", "listen", "--file", str(f)]
+    p = subprocess.run(args + ["--strict"], cwd=ROOT / "tools", capture_output=True, text=True,
+                       timeout=120)
+    assert p.returncode == 1
+    assert "gyrosim listen: --strict: no gyrokit frame seen (2 frames" in p.stderr
+    p = subprocess.run(args, cwd=ROOT / "tools", capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0  # without --strict a log of foreign frames is not an error
+
+
+def test_one_program_name_in_every_help(capsys):
+    for name in sorted(COMMANDS):
+        try:
+            rc = main([name, "--help"])
+        except SystemExit as exc:
+            rc = exc.code
+        out = capsys.readouterr().out
+        assert rc == 0, name
+        assert out.startswith(f"usage: gyrosim {name}"), (name, out[:80])
+        assert "python -m gyrosim" not in out, name
+    rc = main(["--help"])
+    out = capsys.readouterr().out
+    assert rc == 0 and out.startswith("usage: gyrosim ") and "python -m" not in out
+
+
+LONG = ["cvg-table", "cvg-plots", "cvg-regime-map", "tfg-table", "tfg-plots", "fm-plots",
+        "fm-table", "fm-beam-plots", "report", "stream"]
+
+
+def test_long_commands_have_a_progress_switch(capsys):
+    for name in LONG:
+        try:
+            main([name, "--help"])
+        except SystemExit:
+            pass
+        assert "--no-progress" in capsys.readouterr().out, name
+
+
+def test_progress_bar_on_stderr_and_off_with_the_flag():
+    env = {k: v for k, v in __import__("os").environ.items() if k != "GYROSIM_NO_PROGRESS"}
+    args = [sys.executable, "-m", "gyrosim", "cvg-table", "--N", "5,10", "--points", "201"]
+    on = subprocess.run(args, cwd=ROOT / "tools", capture_output=True, text=True, timeout=300,
+                        env=env)
+    off = subprocess.run(args + ["--no-progress"], cwd=ROOT / "tools", capture_output=True,
+                         text=True, timeout=300, env=env)
+    assert on.returncode == 0 and off.returncode == 0, on.stderr + off.stderr
+    assert "cvg-table" in on.stderr and "eps" in on.stderr  # tqdm: "cvg-table: ...eps/s"
+    assert off.stderr == ""
+    assert on.stdout == off.stdout  # progress never touches the data on stdout
+
+
+def test_console_script_is_installed():
+    exe = Path(sys.executable).with_name("gyrosim")
+    if not exe.exists():
+        pytest.skip("gyrosim console script not installed in this environment")
+    p = subprocess.run([str(exe), "--help"], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0 and p.stdout.startswith("usage: gyrosim ")
+    p = subprocess.run([str(exe), "stream", "--model", "tfg", "--status-hz", "1e-300",
+                        "--interface", "virtual", "--channel", "x"], capture_output=True,
+                       text=True, timeout=120)
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert p.stderr.strip().splitlines()[-1].startswith("gyrosim stream: --status-hz")

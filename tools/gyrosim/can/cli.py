@@ -12,6 +12,7 @@ import sys
 import threading
 import time
 
+from .. import progress
 from ..binding import GkError, LibraryNotBuilt
 from . import bridge, c as cf, firmware
 
@@ -35,7 +36,8 @@ def stream_parser() -> argparse.ArgumentParser:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--stand-in", action="store_true",
                     help="use the Python stand-ins instead of the C modules")
-    ap.add_argument("--quiet", action="store_true")
+    ap.add_argument("--quiet", action="store_true", help="no messages and no progress bar")
+    progress.add_flag(ap)
     return ap
 
 
@@ -74,7 +76,11 @@ def stream_main(argv: list[str]) -> int:
         if src.stand_in:
             print(f"note: {src.stand_in}", file=sys.stderr)
     try:
-        stats = bridge.send_ticks(bus, src.ticks(codec, status, every), fast=a.fast, log=log)
+        progress.configure(a)
+        ticks = progress.bar(src.ticks(codec, status, every), desc="stream", unit="tick",
+                             total=int(round(a.duration * src.rate_hz))) \
+            if not a.quiet else src.ticks(codec, status, every)
+        stats = bridge.send_ticks(bus, ticks, fast=a.fast, log=log)
     except KeyboardInterrupt:
         stats = None
     finally:

@@ -1,4 +1,4 @@
-"""The FM commands of ``python -m gyrosim`` (registered in gyrosim/commands.py).
+"""The FM commands of ``gyrosim`` (registered in gyrosim/commands.py).
 
 ``fm-plots``                  Figures 9-11 and 14: reference model with the C estimator over it
                               (``plots_main``).
@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from gyrosim import progress
 from gyrosim.errors import UserError
 from gyrosim.fm import beam as fb
 from gyrosim.fm.paper import FIG5_PARAMS, PULLIN_DRIVE, PULLIN_SENSE, TABLE1, TABLE2, TABLE2_RATE
@@ -44,8 +45,7 @@ def _row(case: str, paper: float, ours: float) -> str:
 def _progress(iterable, total: int, desc: str, enable: bool):
     if not enable:
         return iterable
-    from tqdm import tqdm
-    return tqdm(iterable, total=total, desc=desc, file=sys.stderr, leave=False)
+    return progress.bar(iterable, total=total, desc=desc)
 
 
 def table1_rows(progress: bool = False) -> list[str]:
@@ -100,13 +100,14 @@ def pullin_rows(progress: bool = False) -> list[str]:
 
 def _table_main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(
-        prog="python -m gyrosim fm-table",
+        prog="gyrosim fm-table",
         description="Reproduce Table 1, Table 2 or the Figure-5 pull-in voltages of the "
                     "tapered-beam FM gyroscope paper as CSV rows case,paper,ours,diff.")
     ap.add_argument("which", choices=["1", "2", "pullin"])
-    ap.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    progress.add_flag(ap)
     a = ap.parse_args(argv)
-    prog = not a.no_progress
+    progress.configure(a)
+    prog = progress.enabled()
     rows = {"1": table1_rows, "2": table2_rows, "pullin": pullin_rows}[a.which](prog)
     try:
         print("case,paper,ours,diff")
@@ -139,7 +140,7 @@ def _finite(name: str):
 
 def _config_main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(
-        prog="python -m gyrosim fm-config",
+        prog="gyrosim fm-config",
         description="Reduced-order FM coefficients of a tapered cantilever with tip mass "
                     "(parameters of eq. 17 unless overridden), as JSON for the C estimator "
                     "or as arguments for 'gyrokit fm'.")
@@ -196,12 +197,14 @@ def _config_main(argv: list[str]) -> int:
 # --------------------------------------------------------------------------------------------
 def beam_plots_main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(
-        prog="python -m gyrosim fm-beam-plots",
+        prog="gyrosim fm-beam-plots",
         description="PNG figures of the tapered-beam model: frequency split vs angular rate "
                     "(paper Fig. 8), DQM convergence (Fig. 6a), pull-in curves (Fig. 5).")
     ap.add_argument("--outdir", default=str(Path(__file__).resolve().parents[2] / "docs" / "img"))
     ap.add_argument("--points", type=int, default=41, help="rate samples per curve")
+    progress.add_flag(ap)
     a = ap.parse_args(argv)
+    progress.configure(a)
     if a.points < 3 or a.points > 400:
         raise UserError("--points must be in 3..400")
     from gyrosim.fm import plots
@@ -219,7 +222,9 @@ def plots_main(argv: list[str]) -> int:
     ap.add_argument("--only", choices=("9", "10", "11", "14"), help="draw one figure only")
     ap.add_argument("--report", action="store_true",
                     help="print the measured accuracy and errata figures instead of plotting")
+    progress.add_flag(ap)
     args = ap.parse_args(argv)
+    progress.configure(args)
     from gyrosim import binding
     if not binding.available(args.real):
         print(f"gyrosim fm-plots: C library ({args.real}) not built: run make", file=sys.stderr)
@@ -231,10 +236,13 @@ def plots_main(argv: list[str]) -> int:
     matplotlib.use("Agg")
     args.out.mkdir(parents=True, exist_ok=True)
     figs = {"9": plots.fig9, "10": plots.fig10, "11": plots.fig11, "14": plots.fig14}
-    for k, f in figs.items():
-        if args.only and k != args.only:
-            continue
-        print(f(args.out, args.real))
+    chosen = [(k, f) for k, f in figs.items() if not args.only or k == args.only]
+    with progress.bar(total=len(chosen), desc="fm-plots", unit="figure") as bar:
+        for k, f in chosen:
+            bar.set_postfix_str(f"figure {k}")
+            path = f(args.out, args.real)
+            bar.update(1)
+            print(path)
     return 0
 
 

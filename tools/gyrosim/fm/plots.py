@@ -1,6 +1,6 @@
 """Figures 9-11 and 14 of the FM tapered-beam paper from the reference model (gyrosim.fm), with
-the C estimator's output drawn over them (``python -m gyrosim fm-plots``), and the tapered-beam
-figures (``python -m gyrosim fm-beam-plots``).
+the C estimator's output drawn over them (``gyrosim fm-plots``), and the tapered-beam
+figures (``gyrosim fm-beam-plots``).
 
 Device coefficients come from the tapered-beam reduced-order model (gyrosim.fm.beam,
 weak form). Curves: reference (numerical eigenvalues of eq. 41 / eq. 76). Markers: the C
@@ -188,7 +188,7 @@ def beam_figures(outdir: Path, points: int = 41, n_paper: int = 12, n_dqm: int =
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from tqdm import tqdm
+    from gyrosim import progress
 
     outdir.mkdir(parents=True, exist_ok=True)
     p0 = fb.BeamParams()
@@ -203,7 +203,7 @@ def beam_figures(outdir: Path, points: int = 41, n_paper: int = 12, n_dqm: int =
         om_max = 1.2 * r.omega1
         Om = np.linspace(0.0, om_max, points)
         dq = np.array([fb.coupled_frequencies(p, o, n_paper, dqm=q)
-                       for o in tqdm(Om, desc=f"fig 8 a={al:g}", file=sys.stderr, leave=False)])
+                       for o in progress.bar(Om, desc=f"fig 8 a={al:g}")])
         lo, hi = fb.rom_frequencies(r, Om)
         ax.plot(Om * tau, dq[:, 0] * tau, "o", ms=3, label="DQM $\\omega_{n1}$")
         ax.plot(Om * tau, dq[:, 1] * tau, "s", ms=3, label="DQM $\\omega_{n2}$")

@@ -1,7 +1,7 @@
-"""``python -m gyrosim report [--quick]``: the validation report, one self-contained web page.
+"""``gyrosim report [--quick]``: the validation report, one self-contained web page.
 
 Every number on the page comes from a run made while the page is built: the harness's own
-subcommands (``python -m gyrosim cvg-table`` ...), the C command-line tool ``build/bin/gyrokit``
+subcommands (``gyrosim cvg-table`` ...), the C command-line tool ``build/bin/gyrokit``
 (and ``build/float/bin/gyrokit``), the benchmark scripts ``host_tests/bench/*.py``, the
 Cortex-M reports (``make size``, ``make stack``, ``make target-bench``, when the cross toolchain
 is installed), a short libFuzzer run and the adversarial Unity tests. Nothing is imported from
@@ -679,7 +679,7 @@ def sec_accuracy(ctx: Ctx) -> list[dict]:
     blocks.append(figure(p, "FM round-trip relative error against the rate"))
     for real in ("double", "float"):
         rr = ctx.gyrosim("fm-plots", "--report", "--real", real)
-        blocks.append(pre(f"python -m gyrosim fm-plots --report --real {real} (C vs mpmath "
+        blocks.append(pre(f"gyrosim fm-plots --report --real {real} (C vs mpmath "
                           f"and the paper's errata figures)", rr.out + (
                               "" if rr.ok else "\n" + rr.err[-2000:]), open_=(real == "double")))
     return blocks
