@@ -4,6 +4,7 @@
 #include "gyrokit/gk_common.h"
 #include "gyrokit/fm.h"
 #include "gyrokit/frame.h"
+#include "gyrokit/j1939.h"
 #include "gyrokit/tfg.h"
 #include "gyrokit/cvg.h"
 #endif

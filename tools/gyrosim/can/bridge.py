@@ -8,7 +8,7 @@ import sys
 import time
 from typing import Iterable, TextIO
 
-from . import e2e, load_dbc
+from . import e2e, load_dbc, load_j1939_dbc
 
 
 class UsageError(Exception):
@@ -87,8 +87,10 @@ def send_ticks(bus, ticks: Iterable, fast: bool = False, log: CandumpLog | None 
                 time.sleep(due - now)
             else:
                 late_max = max(late_max, now - due)
-        for can_id, data in tk.frames:
-            msg = can.Message(arbitration_id=can_id, data=data, is_extended_id=False,
+        for fr in tk.frames:
+            can_id, data = fr[0], fr[1]
+            ext = bool(fr[2]) if len(fr) > 2 else False
+            msg = can.Message(arbitration_id=can_id, data=data, is_extended_id=ext,
                               timestamp=time.time())
             for attempt in range(50):
                 try:
@@ -102,13 +104,39 @@ def send_ticks(bus, ticks: Iterable, fast: bool = False, log: CandumpLog | None 
                 continue
             sent += 1
             if log is not None:
-                log.write(msg.timestamp if msg.timestamp else wall0 + tk.t, can_id, data)
+                log.write(msg.timestamp if msg.timestamp else wall0 + tk.t, can_id, data, ext)
         if on_tick is not None:
             on_tick(tk)
         if max_frames is not None and sent >= max_frames:
             break
     elapsed = time.monotonic() - t_start
     return {"sent": sent, "elapsed_s": elapsed, "send_errors": errors, "late_max_s": late_max}
+
+
+def j1939_ticks(ticks: Iterable, codec) -> Iterable:
+    """The J1939 profile of a stream: each tick's rate (``tick.info["rate"]``, deg/s, the
+    value the native rate frame carries) packed by the C J1939 codec into one PGN 61482
+    frame (input 0; the codec's configuration says which field it feeds). The figure of
+    merit follows the native frame's flags: ERR -> error, WARN or a saturated signal ->
+    degraded, else functional. Ticks without a rate (none in the shipped sources) are
+    skipped."""
+    from . import c as cf
+    from .firmware import Tick
+
+    status_id = cf.IDS["status"]
+    for tk in ticks:
+        rate = tk.values.get("rate") if isinstance(tk.values, dict) else None
+        if rate is None:
+            continue
+        flags = 0
+        for fr in tk.frames:
+            if fr[0] != status_id and len(fr[1]) == 8:
+                flags |= fr[1][1] >> 4
+        fom = 2 if flags & 8 else (1 if flags & 7 else 0)
+        st, fr = codec.pack([float(rate)], [fom])
+        if fr is None:
+            continue
+        yield Tick(tk.t, [(fr.id, fr.data, True)], tk.values)
 
 
 # Signals that are not physical values (kept out of the value-range table).
@@ -118,6 +146,8 @@ _ST_VALUES = ("ST_Source", "ST_LastStatus", "ST_ErrCount", "ST_WarnCount")
 def _is_meta(name: str) -> bool:
     if name.startswith("ST_"):
         return name not in _ST_VALUES
+    if name.startswith("ARI_"):
+        return not name.endswith("Rate")
     tail = name.split("_", 1)[1]
     return tail in ("Crc", "Counter", "Warn", "Err") or tail.startswith("Reserved") or \
         tail.endswith("Sat")
@@ -159,6 +189,12 @@ class Listener:
         self.db = load_dbc()
         self.ids = {m.frame_id: m for m in self.db.messages}
         self.status_id = self.db.get_message_by_name("GK_STATUS").frame_id
+        # J1939 profile: PGN -> message of gyrokit_j1939.dbc (any priority / source address)
+        self.j1939 = {}
+        for m in load_j1939_dbc().messages:
+            self.j1939[(m.frame_id >> 8) & 0x3FFFF] = m
+        self.j1939_frames = 0
+        self.j1939_na = 0
         self.decode = decode
         # E2E profile 2 checks and deadline monitoring (periods: CAN ID -> expected period, s)
         self.counters = e2e.ReceiverModel(max_delta=max_delta, periods=dict(periods or {}))
@@ -182,8 +218,10 @@ class Listener:
         if self.t_first is None:
             self.t_first = now
         self.t_last = now
+        if extended:
+            return self._on_j1939(can_id, data)
         m = self.ids.get(can_id)
-        if m is None or extended:
+        if m is None:
             self.unknown_id += 1
             return "id"
         if len(data) != 8:
@@ -218,6 +256,41 @@ class Listener:
                         r[1] = v
         return verdict
 
+    def _on_j1939(self, can_id: int, data: bytes) -> str:
+        """A 29-bit frame: PGN 61482 decoded with the J1939 DBC (no counter or CRC in this
+        group); fields sent as not available (raw above 0xFAFF) are counted, not decoded."""
+        m = self.j1939.get((can_id >> 8) & 0x3FFFF)
+        if m is None or can_id >> 29:
+            self.unknown_id += 1
+            return "id"
+        if len(data) != 8:
+            self.dlc_errors += 1
+            return "dlc"
+        self.j1939_frames += 1
+        self.per_id[can_id] = self.per_id.get(can_id, 0) + 1
+        fom = data[6]
+        self.warn += any(((fom >> (2 * i)) & 3) == 1 for i in range(3))
+        self.err += any(((fom >> (2 * i)) & 3) == 2 for i in range(3))
+        if self.decode:
+            dec = m.decode(bytes(data), decode_choices=False)
+            for i, name in enumerate(("ARI_PitchRate", "ARI_RollRate", "ARI_YawRate")):
+                if data[2 * i] | (data[2 * i + 1] << 8) > 0xFAFF:
+                    self.j1939_na += 1
+                    continue
+                self._note_value(name, dec[name])
+        return "ok"
+
+    def _note_value(self, k: str, v: float) -> None:
+        self.latest[k] = v
+        r = self.ranges.get(k)
+        if r is None:
+            self.ranges[k] = [v, v]
+        else:
+            if v < r[0]:
+                r[0] = v
+            if v > r[1]:
+                r[1] = v
+
     def on_message_received(self, msg) -> None:  # python-can Listener protocol
         if msg.is_error_frame or msg.is_remote_frame:
             return
@@ -246,6 +319,7 @@ class Listener:
                 "crc_errors": self.crc_errors,
                 "dlc_errors": self.dlc_errors, "unknown_id": self.unknown_id,
                 "saturated_frames": self.sat, "warn_frames": self.warn, "err_frames": self.err,
+                "j1939_frames": self.j1939_frames, "j1939_not_available": self.j1939_na,
                 "per_id": dict(sorted(self.per_id.items())), "span_s": dur,
                 "ranges": {k: tuple(v) for k, v in sorted(self.ranges.items())}}
 
@@ -262,7 +336,8 @@ class Listener:
                            ("deadlines_missed", "deadlines missed"), ("crc_errors", "CRC errors"),
                            ("dlc_errors", "DLC errors"), ("unknown_id", "unknown IDs"),
                            ("saturated_frames", "saturated frames"),
-                           ("warn_frames", "warning frames"), ("err_frames", "error frames")):
+                           ("warn_frames", "warning frames"), ("err_frames", "error frames"),
+                           ("j1939_frames", "J1939 ARI frames")):
             print(f"{label:<18}{s[key]}", file=out)
         if s["ranges"]:
             print("decoded value ranges:", file=out)

@@ -269,3 +269,82 @@ class FrameCodec:
             out["e2e"] = self._seq[int(self._rx.e2e)]
             out["lost"] = int(self._rx.lost)
         return st, out
+
+
+# ---------------------------------------------------------------------------------------------
+# SAE J1939 profile (include/gyrokit/j1939.h): PGN 61482 Angular Rate Information
+# ---------------------------------------------------------------------------------------------
+
+J1939_FIELDS = ("pitch", "roll", "yaw")
+
+
+class J1939Codec:
+    """One C J1939 ARI transmitter. ``fields`` maps gyro input i to an ARI field name
+    ("pitch", "roll", "yaw" or None); default: input 0 -> yaw. Init errors raise
+    :class:`binding.GkError` (GK_E_CONFIG)."""
+
+    def __init__(self, real: str = "double", priority: int = 3, source_address: int = 0x80,
+                 latency: int = 0xFF, fields: tuple | list = ("yaw",)):
+        self.real = real
+        self.ffi, self.lib = _lib(real)
+        ffi, lib = self.ffi, self.lib
+        cfg = ffi.new("gk_j1939_tx_config *")
+        binding.check(lib.gk_j1939_tx_config_default(cfg), "gk_j1939_tx_config_default", real)
+        n_in = int(lib.GK_J1939_INPUTS)
+        fl = list(fields) + [None] * (n_in - len(fields))
+        if len(fl) > n_in or not all(0 <= int(v) <= 255 for v in (priority, source_address,
+                                                                      latency)):
+            raise binding.GkError(lib.GK_E_CONFIG, "j1939 codec config", real)
+        for i, f in enumerate(fl):
+            if f is not None and f not in J1939_FIELDS:
+                raise ValueError(f"unknown J1939 field {f!r}; one of {J1939_FIELDS}")
+            cfg.field[i] = (int(lib.GK_J1939_FIELD_NONE) if f is None
+                            else int(getattr(lib, "GK_J1939_FIELD_" + f.upper())))
+        cfg.priority = int(priority)
+        cfg.source_address = int(source_address)
+        cfg.latency = int(latency)
+        self.n_inputs = n_in
+        self._tx = ffi.new("gk_j1939_tx *")
+        binding.check(lib.gk_j1939_tx_init(self._tx, cfg), "gk_j1939_tx_init", real)
+        self._in = ffi.new("gk_j1939_input *")
+        self._f = ffi.new("gk_can_frame *")
+        self._d = ffi.new("gk_j1939_ari *")
+        idp = ffi.new("uint32_t *")
+        binding.check(lib.gk_j1939_tx_id(self._tx, idp), "gk_j1939_tx_id", real)
+        self.can_id = int(idp[0])
+
+    def pack(self, rates_dps, foms=()) -> tuple[int, CanFrame | None]:
+        """gk_j1939_pack_ari: rates per gyro input (deg/s), figures of merit (0..3, default 0)."""
+        rates = list(rates_dps) + [0.0] * (self.n_inputs - len(rates_dps))
+        fo = list(foms) + [0] * (self.n_inputs - len(foms))
+        for i in range(self.n_inputs):
+            self._in.rate_dps[i] = float(rates[i])
+            if not 0 <= int(fo[i]) <= 255:
+                return int(self.lib.GK_E_RANGE), None
+            self._in.fom[i] = int(fo[i])
+        st = int(self.lib.gk_j1939_pack_ari(self._tx, self._in, self._f))
+        if st < 0:
+            return st, None
+        f = self._f
+        return st, CanFrame(int(f.id), bytes(self.ffi.buffer(f.data, 8)), int(f.dlc),
+                            bool(f.extended))
+
+    def unpack(self, can_id: int, data: bytes, extended: bool = True) -> tuple[int, dict | None]:
+        """gk_j1939_unpack_ari: (status, dict(priority, source_address, pitch/roll/yaw
+        (deg/s or None when not available), raw, fom, latency))."""
+        f = self._f
+        raw = bytes(data)
+        f.id = int(can_id) & 0xFFFFFFFF
+        f.extended = 1 if extended else 0
+        f.dlc = min(len(raw), 255)
+        self.ffi.memmove(f.data, raw[:8].ljust(8, b"\0"), 8)
+        st = int(self.lib.gk_j1939_unpack_ari(f, self._d))
+        if st != int(self.lib.GK_OK):
+            return st, None
+        d = self._d
+        out = {"priority": int(d.priority), "source_address": int(d.source_address),
+               "latency": int(d.latency), "raw": [int(d.raw[i]) for i in range(3)],
+               "fom": [int(d.fom[i]) for i in range(3)]}
+        for i, name in enumerate(J1939_FIELDS):
+            out[name] = float(d.rate_dps[i]) if d.valid[i] else None
+        return st, out

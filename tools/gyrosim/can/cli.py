@@ -35,7 +35,27 @@ def stream_parser() -> argparse.ArgumentParser:
     ap.add_argument("--stand-in", action="store_true",
                     help="use the Python stand-ins instead of the C modules")
     ap.add_argument("--quiet", action="store_true")
+    ap.add_argument("--profile", choices=("native", "j1939"), default="native",
+                    help="native: gyrokit's 11-bit E2E frames; j1939: one SAE J1939 PGN 61482 "
+                         "Angular Rate Information frame per output (29-bit ID, no address "
+                         "claiming)")
+    ap.add_argument("--j1939-priority", type=int, default=3, metavar="P",
+                    help="J1939 priority 0..7 (default 3)")
+    ap.add_argument("--j1939-sa", type=lambda v: int(v, 0), default=0x80, metavar="SA",
+                    help="J1939 source address 0..253 (default 0x80)")
+    ap.add_argument("--j1939-field", choices=("pitch", "roll", "yaw"), default="yaw",
+                    help="ARI field the gyro's rate feeds (default yaw; the others are sent as "
+                         "not available)")
     return ap
+
+
+def make_j1939(a):
+    """The C J1939 codec of a stream's --j1939-* options (UsageError when rejected)."""
+    if not (0 <= a.j1939_priority <= 7 and 0 <= a.j1939_sa <= 253):
+        raise bridge.UsageError("--j1939-priority must be in 0..7 and --j1939-sa in 0..253")
+    lat = min(250, max(0, int(round(2000.0 / a.rate_hz))))  # one output period, 0.5 ms/bit
+    return cf.J1939Codec("double", priority=a.j1939_priority, source_address=a.j1939_sa,
+                         latency=lat, fields=(a.j1939_field,))
 
 
 def check_stream_args(a) -> None:
@@ -57,6 +77,7 @@ def stream_main(argv: list[str]) -> int:
         codec = cf.FrameCodec("double")
         status = firmware.StatusAgg(a.model, codec)
         every = max(1, int(round(src.rate_hz / a.status_hz)))
+        jcodec = make_j1939(a) if a.profile == "j1939" else None
         bus = bridge.open_bus(a.interface, a.channel)
         log = bridge.CandumpLog(a.log, a.channel or "can0") if a.log else None
     except bridge.UsageError as e:
@@ -69,10 +90,17 @@ def stream_main(argv: list[str]) -> int:
         print(f"streaming {a.model} at {src.rate_hz:g} Hz for {a.duration:g} s on "
               f"{a.interface or 'default'}:{a.channel or ''}"
               f"{' (fast)' if a.fast else ''}", file=sys.stderr)
+        if jcodec is not None:
+            print(f"profile j1939: PGN 61482 ID 0x{jcodec.can_id:08X} (priority "
+                  f"{a.j1939_priority}, source address 0x{a.j1939_sa:02X}), rate -> "
+                  f"{a.j1939_field}; address claiming is not implemented", file=sys.stderr)
         if src.stand_in:
             print(f"note: {src.stand_in}", file=sys.stderr)
     try:
-        stats = bridge.send_ticks(bus, src.ticks(codec, status, every), fast=a.fast, log=log)
+        ticks = src.ticks(codec, status, every)
+        if jcodec is not None:
+            ticks = bridge.j1939_ticks(ticks, jcodec)
+        stats = bridge.send_ticks(bus, ticks, fast=a.fast, log=log)
     except KeyboardInterrupt:
         stats = None
     finally:
