@@ -15,7 +15,9 @@ can = pytest.importorskip("can")
 from gyrosim.can import c as cf  # noqa: E402
 from gyrosim.can import bridge, e2e, firmware  # noqa: E402
 
-LINE = re.compile(r"^\((\d+\.\d{6})\) (\S+) ([0-9A-F]{3})#([0-9A-F]{16})$")
+# candump -L line as python-can's CanutilsLogWriter writes it (direction T: sent frames;
+# candump -x writes the same suffix)
+LINE = re.compile(r"^\((\d+\.\d{6})\) (\S+) ([0-9A-F]{3})#([0-9A-F]{16}) T$")
 
 
 def gyrosim(*args, timeout=120):

@@ -1,5 +1,5 @@
-"""Bus side of the bridge: open a python-can bus, send ticks (paced or fast), write
-candump -L logs, and the listener that decodes with the DBC and checks CRC + counters."""
+"""Bus side of the bridge: open a python-can bus, send ticks (paced or fast), write and read
+logs with python-can's writers/readers (format by extension), and the listener that decodes with the DBC and checks CRC + counters."""
 
 from __future__ import annotations
 
@@ -52,23 +52,56 @@ def enlarge_rcvbuf(bus, size: int = 8 << 20) -> bool:
     return False
 
 
-class CandumpLog:
-    """candump -L format: '(sec.usec) channel ID#HEXDATA' (3 hex digits for 11-bit IDs,
-    8 for 29-bit), one frame per line; read by canplayer and python-can's log reader."""
+# Log formats by file extension (python-can's writers and readers); .mf4 needs asammdf.
+LOG_FORMATS = {".log": "candump -L (python-can CanutilsLogWriter/Reader)",
+               ".asc": "Vector ASCII (ASCWriter/ASCReader)",
+               ".blf": "Vector binary logging format (BLFWriter/BLFReader)",
+               ".csv": "python-can CSV (CSVWriter/CSVReader)",
+               ".trc": "PEAK trace (TRCWriter/TRCReader)",
+               ".mf4": "ASAM MDF 4 (MF4Writer/MF4Reader; needs the asammdf package)"}
 
-    def __init__(self, path: str, channel: str = "vcan0"):
-        self.f = open(path, "w", encoding="ascii")
+
+def _log_ext(path: str) -> str:
+    import os
+
+    ext = os.path.splitext(str(path))[1].lower()
+    if ext not in LOG_FORMATS:
+        raise UsageError(f"{path}: unknown log format {ext or '(no extension)'!r}; one of "
+                         + ", ".join(LOG_FORMATS))
+    return ext
+
+
+class LogWriter:
+    """A CAN log written by python-can's writer for the file's extension (``can.Logger``):
+    .log (candump -L lines, '(sec.usec) channel ID#HEX T'), .asc, .blf, .csv, .trc, and .mf4
+    when asammdf is installed. Frames are logged as transmitted (direction T)."""
+
+    def __init__(self, path: str, channel: str = "can0"):
+        import can
+
+        _log_ext(path)
         self.channel = channel
+        try:
+            self._w = can.Logger(str(path))
+        except (NotImplementedError, ImportError) as e:
+            raise UsageError(f"cannot write {path}: {e}") from None
+        except (OSError, ValueError) as e:
+            raise UsageError(f"cannot write {path}: {e}") from None
+
+    def log(self, msg) -> None:
+        self._w.on_message_received(msg)
 
     def write(self, ts: float, can_id: int, data: bytes, extended: bool = False) -> None:
-        ident = f"{can_id:08X}" if extended else f"{can_id:03X}"
-        self.f.write(f"({ts:.6f}) {self.channel} {ident}#{bytes(data).hex().upper()}\n")
+        import can
+
+        self.log(can.Message(timestamp=ts, arbitration_id=can_id, data=bytes(data),
+                             is_extended_id=extended, is_rx=False, channel=self.channel))
 
     def close(self) -> None:
-        self.f.close()
+        self._w.stop()
 
 
-def send_ticks(bus, ticks: Iterable, fast: bool = False, log: CandumpLog | None = None,
+def send_ticks(bus, ticks: Iterable, fast: bool = False, log: LogWriter | None = None,
                on_tick=None, max_frames: int | None = None) -> dict:
     """Send every frame of every tick. Paced: tick k goes out at start + tick.t (wall clock),
     sleeping when ahead; fast: back to back. Returns send statistics."""
@@ -105,6 +138,7 @@ def send_ticks(bus, ticks: Iterable, fast: bool = False, log: CandumpLog | None 
             sent += 1
             if log is not None:
                 log.write(msg.timestamp if msg.timestamp else wall0 + tk.t, can_id, data, ext)
+
         if on_tick is not None:
             on_tick(tk)
         if max_frames is not None and sent >= max_frames:
@@ -356,17 +390,30 @@ class Listener:
 
 
 def read_log(path: str):
-    """Frames of a candump -L log via python-can's reader: (ts, id, data, extended)."""
+    """Frames of a log via python-can's reader for the file's extension (see LOG_FORMATS):
+    (ts, id, data, extended). An unreadable or malformed file raises UsageError."""
     import can
 
+    _log_ext(path)
     try:
-        reader = can.LogReader(path)
-    except (OSError, ValueError) as e:
+        reader = can.LogReader(str(path))
+    except (NotImplementedError, ImportError) as e:
         raise UsageError(f"cannot read {path}: {e}") from None
-    for msg in reader:
-        if msg.is_error_frame or msg.is_remote_frame:
-            continue
-        yield msg.timestamp, msg.arbitration_id, bytes(msg.data), msg.is_extended_id
+    except Exception as e:  # noqa: BLE001 - python-can's readers raise many kinds
+        raise UsageError(f"cannot read {path}: {e}") from None
+    try:
+        for msg in reader:
+            if msg.is_error_frame or msg.is_remote_frame:
+                continue
+            yield msg.timestamp, msg.arbitration_id, bytes(msg.data), msg.is_extended_id
+    except UsageError:
+        raise
+    except Exception as e:  # noqa: BLE001 - e.g. a truncated .blf, a bad line in .log
+        raise UsageError(f"{path}: unreadable log ({type(e).__name__}: {e})") from None
+    finally:
+        stop = getattr(reader, "stop", None)
+        if stop is not None:
+            stop()
 
 
 def finite(x: float) -> bool:

@@ -29,7 +29,9 @@ def stream_parser() -> argparse.ArgumentParser:
     ap.add_argument("--rate-hz", type=float, default=1000.0, help="output (frame) rate, Hz")
     ap.add_argument("--duration", type=float, default=5.0, help="simulated seconds")
     ap.add_argument("--fast", action="store_true", help="do not pace in real time")
-    ap.add_argument("--log", default=None, metavar="FILE.log", help="also write candump -L log")
+    ap.add_argument("--log", default=None, metavar="FILE",
+                    help="also write a log, format by extension (python-can): .log candump -L, "
+                         ".asc, .blf, .csv, .trc, .mf4 (with asammdf)")
     ap.add_argument("--status-hz", type=float, default=10.0, help="status frame rate, Hz")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--stand-in", action="store_true",
@@ -79,7 +81,7 @@ def stream_main(argv: list[str]) -> int:
         every = max(1, int(round(src.rate_hz / a.status_hz)))
         jcodec = make_j1939(a) if a.profile == "j1939" else None
         bus = bridge.open_bus(a.interface, a.channel)
-        log = bridge.CandumpLog(a.log, a.channel or "can0") if a.log else None
+        log = bridge.LogWriter(a.log, a.channel or "can0") if a.log else None
     except bridge.UsageError as e:
         print(f"gyrosim stream: {e}", file=sys.stderr)
         return 2
@@ -123,7 +125,8 @@ def listen_parser() -> argparse.ArgumentParser:
     ap.add_argument("--interface", default=None, help="python-can interface (default: config)")
     ap.add_argument("--channel", default=None)
     ap.add_argument("--file", default=None, metavar="LOG",
-                    help="decode a recorded log (candump -L .log, or any python-can format) "
+                    help="decode a recorded log, format by extension (python-can): .log "
+                         "candump -L, .asc, .blf, .csv, .trc, .mf4 (with asammdf) "
                          "instead of a bus")
     ap.add_argument("--duration", type=float, default=None, help="stop after S seconds")
     ap.add_argument("--idle-timeout", type=float, default=None,
@@ -291,7 +294,14 @@ def demo_main(argv: list[str]) -> int:
             print(f"t={tk.t:5.2f} s  rate {r:+9.4f} deg/s  quad {q:+8.4f} deg/s  "
                   f"frames {n}{vib}", flush=True)
 
-    log = bridge.CandumpLog(a.log, chan) if a.log else None
+    try:
+        log = bridge.LogWriter(a.log, chan) if a.log else None
+    except bridge.UsageError as e:
+        print(f"gyrosim demo: {e}", file=sys.stderr)
+        notifier.stop()
+        tx.shutdown()
+        rx.shutdown()
+        return 2
     every = max(1, int(round(src.rate_hz / 10.0)))
     try:
         stats = bridge.send_ticks(tx, src.ticks(codec, status, every), log=log, on_tick=on_tick)
