@@ -147,7 +147,7 @@ def send_ticks(bus, ticks: Iterable, fast: bool = False, log: LogWriter | None =
     return {"sent": sent, "elapsed_s": elapsed, "send_errors": errors, "late_max_s": late_max}
 
 
-def j1939_ticks(ticks: Iterable, codec) -> Iterable:
+def j1939_ticks(ticks: Iterable, codec, sat: "SaturationWatch | None" = None) -> Iterable:
     """The J1939 profile of a stream: each tick's rate (``tick.info["rate"]``, deg/s, the
     value the native rate frame carries) packed by the C J1939 codec into one PGN 61482
     frame (input 0; the codec's configuration says which field it feeds). The figure of
@@ -170,7 +170,67 @@ def j1939_ticks(ticks: Iterable, codec) -> Iterable:
         st, fr = codec.pack([float(rate)], [fom])
         if fr is None:
             continue
+        if sat is not None and st == codec.lib.GK_W_SATURATED:
+            sat.note(codec.field_signal, "J1939 PGN 61482, range -250 .. 251.992 deg/s",
+                     tk.t)
         yield Tick(tk.t, [(fr.id, fr.data, True)], tk.values)
+
+
+class SaturationWatch:
+    """Warns (once per signal, on ``out``) when a stream saturates a frame signal, and counts
+    the saturated frames per signal. Native frames: the codec's SAT_A / SAT_B flag bits
+    (signal names from the DBC's ``...Sat`` flag signals); J1939 frames: reported by
+    :func:`j1939_ticks` (the C codec returned GK_W_SATURATED)."""
+
+    def __init__(self, out: TextIO | None = None):
+        from . import c as cf
+
+        self.out = out if out is not None else sys.stderr
+        self.counts: dict[str, int] = {}
+        self._sig: dict[tuple[int, int], tuple[str, str]] = {}
+        db = load_dbc()
+        for t, cid in cf.IDS.items():
+            if t == "status":
+                continue
+            m = db.get_message_by_frame_id(cid)
+            flag = {sg.start: sg.name for sg in m.signals}
+            for bit, idx in ((12, 0), (13, 1)):
+                # the DBC names the flag after the signal, e.g. TFG_RateSat -> TFG_Rate
+                name = flag.get(bit, f"0x{cid:03X}/{'AB'[idx]}").removesuffix("Sat")
+                sig = next((sg for sg in m.signals if sg.name == name), None)
+                lo, hi, _ = cf.signal_range(t, idx)
+                unit = (sig.unit or "") if sig is not None else ""
+                self._sig[(cid, idx)] = (name, f"{lo:.10g} .. {hi:.10g} {unit}".strip())
+
+    def note(self, name: str, where: str, t: float) -> None:
+        n = self.counts.get(name, 0)
+        if n == 0:
+            print(f"warning: the stream saturates {name} ({where}) at t = {t:.4f} s; the "
+                  "frame carries the clamped value with its saturation flag", file=self.out)
+        self.counts[name] = n + 1
+
+    def frames(self, t: float, frames) -> None:
+        for fr in frames:
+            if len(fr) > 2 and fr[2]:
+                continue  # J1939: noted by j1939_ticks
+            cid, data = fr[0], fr[1]
+            if len(data) != 8:
+                continue
+            fl = data[1] >> 4
+            for idx in (0, 1):
+                if fl & (1 << idx) and (cid, idx) in self._sig:
+                    name, rng = self._sig[(cid, idx)]
+                    self.note(name, f"frame 0x{cid:03X}, range {rng}", t)
+
+    def watch(self, ticks: Iterable) -> Iterable:
+        for tk in ticks:
+            self.frames(tk.t, tk.frames)
+            yield tk
+
+    def summary(self) -> None:
+        if self.counts:
+            parts = ", ".join(f"{k} in {v} frames" for k, v in sorted(self.counts.items()))
+            print(f"warning: saturated signals: {parts}", file=self.out)
 
 
 # Signals that are not physical values (kept out of the value-range table).

@@ -304,6 +304,8 @@ class J1939Codec:
         cfg.source_address = int(source_address)
         cfg.latency = int(latency)
         self.n_inputs = n_in
+        first = fl[0] if fl and fl[0] is not None else "yaw"
+        self.field_signal = "ARI_" + first.capitalize() + "Rate"  # DBC signal of input 0
         self._tx = ffi.new("gk_j1939_tx *")
         binding.check(lib.gk_j1939_tx_init(self._tx, cfg), "gk_j1939_tx_init", real)
         self._in = ffi.new("gk_j1939_input *")

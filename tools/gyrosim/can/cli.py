@@ -80,6 +80,7 @@ def stream_main(argv: list[str]) -> int:
         status = firmware.StatusAgg(a.model, codec)
         every = max(1, int(round(src.rate_hz / a.status_hz)))
         jcodec = make_j1939(a) if a.profile == "j1939" else None
+        sat = bridge.SaturationWatch()
         bus = bridge.open_bus(a.interface, a.channel)
         log = bridge.LogWriter(a.log, a.channel or "can0") if a.log else None
     except bridge.UsageError as e:
@@ -99,9 +100,9 @@ def stream_main(argv: list[str]) -> int:
         if src.stand_in:
             print(f"note: {src.stand_in}", file=sys.stderr)
     try:
-        ticks = src.ticks(codec, status, every)
+        ticks = sat.watch(src.ticks(codec, status, every))  # native flags
         if jcodec is not None:
-            ticks = bridge.j1939_ticks(ticks, jcodec)
+            ticks = bridge.j1939_ticks(ticks, jcodec, sat)
         stats = bridge.send_ticks(bus, ticks, fast=a.fast, log=log)
     except KeyboardInterrupt:
         stats = None
@@ -109,6 +110,7 @@ def stream_main(argv: list[str]) -> int:
         if log is not None:
             log.close()
         bus.shutdown()
+        sat.summary()
     if stats is not None and not a.quiet:
         print(f"sent {stats['sent']} frames in {stats['elapsed_s']:.2f} s, send errors "
               f"{stats['send_errors']}, library errors {status.err}, warnings {status.warn}",
