@@ -16,8 +16,18 @@ typedef struct sig_def {
     uint8_t pos;       /* first bit in the frame (16..63) */
     uint8_t width;     /* bits, 1..31 */
     uint8_t is_signed; /* two's complement */
+    int32_t rmin;      /* raw range (from width and signedness, see SIG) */
+    int32_t rmax;
+    uint32_t mask;     /* (1 << width) - 1 */
+    uint32_t half;     /* 1 << (width - 1) for a signed signal, else 0 */
     gk_real scale;     /* physical units per LSB */
 } sig_def;
+
+/* A signal of w bits at bit pos; sg 1 for two's complement. */
+#define SIG(pos, w, sg, scale)                                                                \
+    {(pos), (w), (sg), (sg) ? -(int32_t)(1L << ((w)-1)) : 0,                                 \
+     (sg) ? (int32_t)((1L << ((w)-1)) - 1L) : (int32_t)((1L << (w)) - 1L),                   \
+     (uint32_t)((1UL << (w)) - 1UL), (sg) ? (uint32_t)(1UL << ((w)-1)) : 0u, (scale)}
 
 typedef struct frame_def {
     uint32_t id;
@@ -26,12 +36,13 @@ typedef struct frame_def {
 
 /* Scales must equal the DBC factors exactly (same decimal literal). */
 static const frame_def k_frames[GK_FRAME_TYPE_COUNT] = {
-    {GK_FRAME_ID_TFG_RATE, {{16u, 24u, 1u, GK_R(0.0001)}, {40u, 24u, 1u, GK_R(0.0001)}}},
-    {GK_FRAME_ID_FM_FREQ, {{16u, 27u, 0u, GK_R(0.001)}, {43u, 21u, 1u, GK_R(0.00001)}}},
-    {GK_FRAME_ID_FM_RATE, {{16u, 24u, 1u, GK_R(0.001)}, {40u, 21u, 1u, GK_R(0.00001)}}},
-    {GK_FRAME_ID_CVG_WAVE, {{16u, 24u, 1u, GK_R(0.0001)}, {40u, 24u, 1u, GK_R(0.0001)}}},
-    {GK_FRAME_ID_CVG_AMP, {{16u, 24u, 1u, GK_R(0.000001)}, {40u, 24u, 1u, GK_R(0.000001)}}},
-    {GK_FRAME_ID_STATUS, {{16u, 8u, 0u, GK_R(1.0)}, {24u, 8u, 0u, GK_R(1.0)}}},
+    {GK_FRAME_ID_TFG_RATE, {SIG(16u, 24u, 1u, GK_R(0.0001)), SIG(40u, 24u, 1u, GK_R(0.0001))}},
+    {GK_FRAME_ID_FM_FREQ, {SIG(16u, 27u, 0u, GK_R(0.001)), SIG(43u, 21u, 1u, GK_R(0.00001))}},
+    {GK_FRAME_ID_FM_RATE, {SIG(16u, 24u, 1u, GK_R(0.001)), SIG(40u, 21u, 1u, GK_R(0.00001))}},
+    {GK_FRAME_ID_CVG_WAVE, {SIG(16u, 24u, 1u, GK_R(0.0001)), SIG(40u, 24u, 1u, GK_R(0.0001))}},
+    {GK_FRAME_ID_CVG_AMP,
+     {SIG(16u, 24u, 1u, GK_R(0.000001)), SIG(40u, 24u, 1u, GK_R(0.000001))}},
+    {GK_FRAME_ID_STATUS, {SIG(16u, 8u, 0u, GK_R(1.0)), SIG(24u, 8u, 0u, GK_R(1.0))}},
 };
 
 /* CRC-8H2F (poly 0x2F, MSB first): table[i] = the CRC register after shifting the byte i
@@ -88,15 +99,26 @@ uint8_t gk_crc8_h2f(const uint8_t *data, uint32_t n)
     return (uint8_t)(crc_run(0xFFu, data, n) ^ 0xFFu);
 }
 
+/* The frame CRC, unrolled (the hot path of pack and unpack): data[1..7], then the data ID. */
+static uint8_t frame_crc(const uint8_t *d, uint8_t data_id)
+{
+    uint8_t c = k_crc8h2f[(uint8_t)(0xFFu ^ d[1])];
+    c = k_crc8h2f[(uint8_t)(c ^ d[2])];
+    c = k_crc8h2f[(uint8_t)(c ^ d[3])];
+    c = k_crc8h2f[(uint8_t)(c ^ d[4])];
+    c = k_crc8h2f[(uint8_t)(c ^ d[5])];
+    c = k_crc8h2f[(uint8_t)(c ^ d[6])];
+    c = k_crc8h2f[(uint8_t)(c ^ d[7])];
+    c = k_crc8h2f[(uint8_t)(c ^ data_id)];
+    return (uint8_t)(c ^ 0xFFu);
+}
+
 uint8_t gk_frame_crc(const uint8_t *data, uint8_t data_id)
 {
-    uint8_t crc;
     if (data == NULL) {
         return 0u;
     }
-    crc = crc_run(0xFFu, &data[1], 7u);
-    crc = k_crc8h2f[(uint8_t)(crc ^ data_id)];
-    return (uint8_t)(crc ^ 0xFFu);
+    return frame_crc(data, data_id);
 }
 
 uint8_t gk_frame_default_data_id(gk_frame_type type, uint8_t counter)
@@ -138,19 +160,39 @@ uint32_t gk_frame_id(gk_frame_type type)
     return k_frames[type].id;
 }
 
+/* Frame type of an 11-bit ID, or GK_FRAME_TYPE_COUNT for any other value. */
+static unsigned type_of_id(uint32_t id)
+{
+    switch (id) {
+    case GK_FRAME_ID_TFG_RATE:
+        return (unsigned)GK_FRAME_TFG_RATE;
+    case GK_FRAME_ID_FM_FREQ:
+        return (unsigned)GK_FRAME_FM_FREQ;
+    case GK_FRAME_ID_FM_RATE:
+        return (unsigned)GK_FRAME_FM_RATE;
+    case GK_FRAME_ID_CVG_WAVE:
+        return (unsigned)GK_FRAME_CVG_WAVE;
+    case GK_FRAME_ID_CVG_AMP:
+        return (unsigned)GK_FRAME_CVG_AMP;
+    case GK_FRAME_ID_STATUS:
+        return (unsigned)GK_FRAME_STATUS;
+    default:
+        return (unsigned)GK_FRAME_TYPE_COUNT;
+    }
+}
+
 gk_status gk_frame_type_of(uint32_t id, gk_frame_type *type)
 {
-    int i;
+    unsigned t;
     if (type == NULL) {
         return GK_E_NULL;
     }
-    for (i = 0; i < (int)GK_FRAME_TYPE_COUNT; ++i) {
-        if (k_frames[i].id == id) {
-            *type = (gk_frame_type)i;
-            return GK_OK;
-        }
+    t = type_of_id(id);
+    if (t >= (unsigned)GK_FRAME_TYPE_COUNT) {
+        return GK_E_ID;
     }
-    return GK_E_ID;
+    *type = (gk_frame_type)t;
+    return GK_OK;
 }
 
 static int is_data_type(gk_frame_type type)
@@ -169,13 +211,8 @@ static int overlaps(const void *a, size_t n_a, const void *b, size_t n_b)
 
 static void raw_limits(const sig_def *s, int32_t *rmin, int32_t *rmax)
 {
-    if (s->is_signed != 0u) {
-        *rmin = -(int32_t)(1L << (s->width - 1u));
-        *rmax = (int32_t)((1L << (s->width - 1u)) - 1L);
-    } else {
-        *rmin = 0;
-        *rmax = (int32_t)((1L << s->width) - 1L);
-    }
+    *rmin = s->rmin;
+    *rmax = s->rmax;
 }
 
 gk_status gk_frame_signal_range(gk_frame_type type, gk_frame_signal sig, gk_real *min,
@@ -408,22 +445,13 @@ static uint32_t lost_by_time(uint32_t gap, uint32_t period, uint8_t delta)
     return base + 16u * turns;
 }
 
-gk_status gk_frame_rx_check(gk_frame_rx *rx, gk_frame_type type, uint8_t counter)
+/* The counter and time check on a receiver that passed rx_ok(), type and counter in range. */
+static gk_status rx_check(gk_frame_rx *rx, unsigned t, uint8_t counter)
 {
     uint8_t delta;
-    unsigned t = (unsigned)type;
     uint32_t gap = 0u;
     uint32_t passed = 0u;
     gk_frame_e2e v;
-    if (rx == NULL) {
-        return GK_E_NULL;
-    }
-    if (!rx_ok(rx)) {
-        return GK_E_NOT_INIT;
-    }
-    if (t >= (unsigned)GK_FRAME_TYPE_COUNT || counter > 15u) {
-        return GK_E_RANGE;
-    }
     rx->lost = 0u;
     if (rx->seen[t] == 0u) {
         rx->seen[t] = 1u;
@@ -464,55 +492,74 @@ gk_status gk_frame_rx_check(gk_frame_rx *rx, gk_frame_type type, uint8_t counter
     return GK_E_COUNTER;
 }
 
-/* value -> raw (two's complement in the low width bits); *sat set when clamped. */
-static uint32_t encode(gk_real v, const sig_def *s, int *sat)
+gk_status gk_frame_rx_check(gk_frame_rx *rx, gk_frame_type type, uint8_t counter)
 {
-    int32_t rmin;
-    int32_t rmax;
-    int32_t r;
-    gk_real q = v / s->scale;
-    raw_limits(s, &rmin, &rmax);
-    *sat = 0;
-    if (q > (gk_real)rmax + GK_R(1.0)) {
-        r = rmax;
-        *sat = 1;
-    } else if (q < (gk_real)rmin - GK_R(1.0)) {
-        r = rmin;
-        *sat = 1;
-    } else {
-        /* rint rounds half to even in the default mode, as Python's round() */
-        gk_real rq = GK_RINT(q);
-        if (rq > (gk_real)rmax) {
-            r = rmax;
-            *sat = 1;
-        } else if (rq < (gk_real)rmin) {
-            r = rmin;
-            *sat = 1;
-        } else {
-            r = (int32_t)rq;
-        }
+    if (rx == NULL) {
+        return GK_E_NULL;
     }
-    return (uint32_t)r & (uint32_t)((1UL << s->width) - 1UL);
+    if (!rx_ok(rx)) {
+        return GK_E_NOT_INIT;
+    }
+    if ((unsigned)type >= (unsigned)GK_FRAME_TYPE_COUNT || counter > 15u) {
+        return GK_E_RANGE;
+    }
+    return rx_check(rx, (unsigned)type, counter);
 }
 
-static int32_t raw_of(uint32_t u, const sig_def *s)
+/* Round half to even of q, |q| < 2^31 (what rint does in the default mode, as Python's
+ * round()), without a libm call: truncate, then the fraction q - trunc(q), which is exact. */
+static int32_t round_even(gk_real q)
 {
-    uint32_t m = (uint32_t)((1UL << s->width) - 1UL);
-    int32_t r = (int32_t)(u & m);
-    if (s->is_signed != 0u && (u & (1UL << (s->width - 1u))) != 0u) {
-        r -= (int32_t)(1UL << (s->width - 1u));
-        r -= (int32_t)(1UL << (s->width - 1u));
+    int32_t r = (int32_t)q;
+    gk_real f = q - (gk_real)r;
+    uint32_t odd = (uint32_t)r & 1u;
+    if (f > GK_R(0.5) || (f == GK_R(0.5) && odd != 0u)) {
+        r += 1;
+    } else if (f < GK_R(-0.5) || (f == GK_R(-0.5) && odd != 0u)) {
+        r -= 1;
     }
     return r;
 }
 
-static gk_real decode(int32_t r, const sig_def *s)
+/* value -> raw (two's complement in the low width bits); *sat set when clamped. */
+static uint32_t encode(gk_real v, const sig_def *s, int *sat)
 {
-    /* same operation order as cantools: raw * scale + offset (offset 0) */
-    return (gk_real)r * s->scale + GK_R(0.0);
+    int32_t r;
+    gk_real q = v / s->scale;
+    *sat = 0;
+    if (q > (gk_real)s->rmax + GK_R(1.0)) {
+        r = s->rmax;
+        *sat = 1;
+    } else if (q < (gk_real)s->rmin - GK_R(1.0)) {
+        r = s->rmin;
+        *sat = 1;
+    } else {
+        r = round_even(q); /* |q| <= 2^27 + 1 here */
+        if (r > s->rmax) {
+            r = s->rmax;
+            *sat = 1;
+        } else if (r < s->rmin) {
+            r = s->rmin;
+            *sat = 1;
+        }
+    }
+    return (uint32_t)r & s->mask;
 }
 
-/* Payload bits 16..63 as a 48-bit integer (bit 0 = frame bit 16). */
+/* raw field -> signed value (u holds at least the width bits; higher bits are ignored) */
+static int32_t raw_of(uint32_t u, const sig_def *s)
+{
+    return (int32_t)((u & s->mask) ^ s->half) - (int32_t)s->half;
+}
+
+static gk_real decode(int32_t r, const sig_def *s)
+{
+    /* as cantools: raw * scale + offset; the offset is 0 and raw * scale is never -0 */
+    return (gk_real)r * s->scale;
+}
+
+/* Payload bits 16..63 as a 48-bit integer (bit 0 = frame bit 16), for the layouts whose
+ * signal B does not start at bit 40 (FM_FREQ). */
 static void put_payload(uint8_t *d, uint64_t p)
 {
     int i;
@@ -532,26 +579,31 @@ static uint64_t get_payload(const uint8_t *d)
     return p;
 }
 
-static uint64_t place(uint32_t raw, const sig_def *s)
+/* Write the two signals: the common layout (A in bytes 2..4, B from bit 40 in bytes 5..7)
+ * byte by byte, any other through a 64-bit payload. */
+static void put_signals(uint8_t *d, const frame_def *fd, uint32_t ua, uint32_t ub)
 {
-    return (uint64_t)raw << (s->pos - 16u);
+    if (fd->sig[1].pos == 40u) {
+        d[2] = (uint8_t)ua;
+        d[3] = (uint8_t)(ua >> 8);
+        d[4] = (uint8_t)(ua >> 16);
+        d[5] = (uint8_t)ub;
+        d[6] = (uint8_t)(ub >> 8);
+        d[7] = (uint8_t)(ub >> 16);
+    } else {
+        put_payload(d, (uint64_t)ua | ((uint64_t)ub << (fd->sig[1].pos - 16u)));
+    }
 }
 
-static uint32_t field(uint64_t p, const sig_def *s)
-{
-    return (uint32_t)(p >> (s->pos - 16u)) & (uint32_t)((1UL << s->width) - 1UL);
-}
-
-static void seal(gk_frame_tx *tx, gk_frame_type type, uint8_t nibble_hi, gk_can_frame *out,
-                 uint64_t payload)
+/* Header, CRC, counter advance; the signals are already in out->data[2..7]. */
+static void seal(gk_frame_tx *tx, unsigned type, uint8_t nibble_hi, gk_can_frame *out)
 {
     uint8_t ctr = (uint8_t)(tx->counter[type] & 0x0Fu);
     out->id = k_frames[type].id;
     out->extended = 0u;
     out->dlc = (uint8_t)GK_FRAME_DLC;
     out->data[1] = (uint8_t)(ctr | (uint8_t)((nibble_hi & 0x0Fu) << 4));
-    put_payload(out->data, payload);
-    out->data[0] = gk_frame_crc(out->data, tx->data_id_list[type][ctr]);
+    out->data[0] = frame_crc(out->data, tx->data_id_list[type][ctr]);
     tx->counter[type] = (uint8_t)((ctr + 1u) & 0x0Fu);
 }
 
@@ -599,7 +651,8 @@ gk_status gk_frame_pack(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real 
     if (sat_b != 0) {
         flags = (uint8_t)(flags | GK_FRAME_FLAG_SAT_B);
     }
-    seal(tx, type, flags, out, place(ua, &fd->sig[0]) | place(ub, &fd->sig[1]));
+    put_signals(out->data, fd, ua, ub);
+    seal(tx, (unsigned)type, flags, out);
     return (sat_a != 0 || sat_b != 0) ? GK_W_SATURATED : GK_OK;
 }
 
@@ -607,36 +660,30 @@ gk_status gk_frame_pack_fm_freq(gk_frame_tx *tx, uint32_t f1_mhz, int32_t split_
                                 uint8_t flags, gk_can_frame *out)
 {
     const frame_def *fd = &k_frames[GK_FRAME_FM_FREQ];
-    int32_t rmin;
-    int32_t rmax;
     int32_t sp = split_1e5hz;
     uint32_t f1 = f1_mhz;
     gk_status s = pack_checks(tx, out, flags);
     if (s != GK_OK) {
         return s;
     }
-    raw_limits(&fd->sig[0], &rmin, &rmax);
-    if (f1 > (uint32_t)rmax) {
-        f1 = (uint32_t)rmax;
+    if (f1 > (uint32_t)fd->sig[0].rmax) {
+        f1 = (uint32_t)fd->sig[0].rmax;
         flags = (uint8_t)(flags | GK_FRAME_FLAG_SAT_A);
     }
-    raw_limits(&fd->sig[1], &rmin, &rmax);
-    if (sp > rmax) {
-        sp = rmax;
+    if (sp > fd->sig[1].rmax) {
+        sp = fd->sig[1].rmax;
         flags = (uint8_t)(flags | GK_FRAME_FLAG_SAT_B);
-    } else if (sp < rmin) {
-        sp = rmin;
+    } else if (sp < fd->sig[1].rmin) {
+        sp = fd->sig[1].rmin;
         flags = (uint8_t)(flags | GK_FRAME_FLAG_SAT_B);
     }
-    seal(tx, GK_FRAME_FM_FREQ, flags, out,
-         place(f1, &fd->sig[0]) |
-             place((uint32_t)sp & (uint32_t)((1UL << fd->sig[1].width) - 1UL), &fd->sig[1]));
+    put_signals(out->data, fd, f1, (uint32_t)sp & fd->sig[1].mask);
+    seal(tx, (unsigned)GK_FRAME_FM_FREQ, flags, out);
     return (flags & (GK_FRAME_FLAG_SAT_A | GK_FRAME_FLAG_SAT_B)) != 0u ? GK_W_SATURATED : GK_OK;
 }
 
 gk_status gk_frame_pack_status(gk_frame_tx *tx, const gk_frame_status *st, gk_can_frame *out)
 {
-    uint64_t p;
     if (tx == NULL || st == NULL || out == NULL) {
         return GK_E_NULL;
     }
@@ -649,22 +696,25 @@ gk_status gk_frame_pack_status(gk_frame_tx *tx, const gk_frame_status *st, gk_ca
     if (st->source > 15u || (st->cond & (unsigned)GK_FRAME_COND_RESERVED) != 0u) {
         return GK_E_RANGE;
     }
-    p = (uint64_t)(uint8_t)st->last_status | ((uint64_t)st->cond << 8) |
-        ((uint64_t)st->err_count << 16) | ((uint64_t)st->warn_count << 32);
-    seal(tx, GK_FRAME_STATUS, st->source, out, p);
+    out->data[2] = (uint8_t)st->last_status;
+    out->data[3] = st->cond;
+    out->data[4] = (uint8_t)(st->err_count & 0xFFu);
+    out->data[5] = (uint8_t)(st->err_count >> 8);
+    out->data[6] = (uint8_t)(st->warn_count & 0xFFu);
+    out->data[7] = (uint8_t)(st->warn_count >> 8);
+    seal(tx, (unsigned)GK_FRAME_STATUS, st->source, out);
     return GK_OK;
 }
 
 /* The receive path shared by both unpack functions, in the documented order: receiver state
  * (and output aliasing), ID and frame kind (data or status, as wanted), DLC, CRC, then the
  * counter and time. Returns an error before any output is due; otherwise GK_OK or the
- * counter verdict (GK_E_COUNTER), with *type and *ctr set and *deliver = 1: the payload is
- * decoded in both cases. */
+ * counter verdict (GK_E_COUNTER), with *type set and *deliver = 1: the payload is decoded in
+ * both cases. */
 static gk_status receive(gk_frame_rx *rx, const gk_can_frame *in, const void *out,
-                         size_t out_size, int want_status, gk_frame_type *type, uint8_t *ctr,
-                         int *deliver)
+                         size_t out_size, int want_status, unsigned *type, int *deliver)
 {
-    gk_status s;
+    unsigned t;
     uint8_t c;
     uint8_t id_byte;
     *deliver = 0;
@@ -675,71 +725,74 @@ static gk_status receive(gk_frame_rx *rx, const gk_can_frame *in, const void *ou
         overlaps(out, out_size, in, sizeof *in)) {
         return GK_E_ALIAS;
     }
-    if (in->extended != 0u) {
-        return GK_E_ID;
-    }
-    s = gk_frame_type_of(in->id, type);
-    if (s != GK_OK) {
-        return s;
-    }
-    if (want_status ? (*type != GK_FRAME_STATUS) : !is_data_type(*type)) {
+    t = type_of_id(in->id);
+    if (in->extended != 0u || t >= (unsigned)GK_FRAME_TYPE_COUNT ||
+        (want_status ? (t != (unsigned)GK_FRAME_STATUS) : (t == (unsigned)GK_FRAME_STATUS))) {
         return GK_E_ID;
     }
     if (in->dlc != GK_FRAME_DLC) {
         return GK_E_DLC;
     }
     c = (uint8_t)(in->data[1] & 0x0Fu);
-    id_byte = (rx != NULL) ? rx->data_id_list[*type][c] : gk_frame_default_data_id(*type, c);
-    if (gk_frame_crc(in->data, id_byte) != in->data[0]) {
+    id_byte = (rx != NULL) ? rx->data_id_list[t][c] : gk_frame_default_data_id((gk_frame_type)t, c);
+    if (frame_crc(in->data, id_byte) != in->data[0]) {
         return GK_E_CRC; /* E2E WRONGCRC; rx unchanged */
     }
-    *ctr = c;
+    *type = t;
     *deliver = 1;
-    return (rx != NULL) ? gk_frame_rx_check(rx, *type, c) : GK_OK;
+    return (rx != NULL) ? rx_check(rx, t, c) : GK_OK;
 }
 
 gk_status gk_frame_unpack(gk_frame_rx *rx, const gk_can_frame *in, gk_frame_data *out)
 {
-    gk_frame_type type = GK_FRAME_TFG_RATE;
-    uint8_t ctr = 0u;
+    unsigned type = 0u;
     int deliver;
     gk_status cs;
-    uint64_t p;
+    uint32_t ua;
+    uint32_t ub;
+    const uint8_t *d;
     const frame_def *fd;
     if (in == NULL || out == NULL) {
         return GK_E_NULL;
     }
-    cs = receive(rx, in, out, sizeof *out, 0, &type, &ctr, &deliver);
+    cs = receive(rx, in, out, sizeof *out, 0, &type, &deliver);
     if (!deliver) {
         return cs;
     }
     fd = &k_frames[type];
-    p = get_payload(in->data);
-    out->type = type;
-    out->counter = ctr;
-    out->flags = (uint8_t)((in->data[1] >> 4) & 0x0Fu);
-    out->raw_a = raw_of(field(p, &fd->sig[0]), &fd->sig[0]);
-    out->raw_b = raw_of(field(p, &fd->sig[1]), &fd->sig[1]);
+    d = in->data;
+    if (fd->sig[1].pos == 40u) {
+        ua = (uint32_t)d[2] | ((uint32_t)d[3] << 8) | ((uint32_t)d[4] << 16);
+        ub = (uint32_t)d[5] | ((uint32_t)d[6] << 8) | ((uint32_t)d[7] << 16);
+    } else {
+        uint64_t p = get_payload(d);
+        ua = (uint32_t)p;
+        ub = (uint32_t)(p >> (fd->sig[1].pos - 16u));
+    }
+    out->type = (gk_frame_type)type;
+    out->counter = (uint8_t)(d[1] & 0x0Fu);
+    out->flags = (uint8_t)(d[1] >> 4);
+    out->raw_a = raw_of(ua, &fd->sig[0]);
+    out->raw_b = raw_of(ub, &fd->sig[1]);
     out->a = decode(out->raw_a, &fd->sig[0]);
     out->b = decode(out->raw_b, &fd->sig[1]);
-    out->ext = (type == GK_FRAME_FM_RATE) ? (uint8_t)((in->data[7] >> 5) & 0x07u) : 0u;
+    out->ext = (type == (unsigned)GK_FRAME_FM_RATE) ? (uint8_t)(d[7] >> 5) : 0u;
     return cs;
 }
 
 gk_status gk_frame_unpack_status(gk_frame_rx *rx, const gk_can_frame *in, gk_frame_status *out)
 {
-    gk_frame_type type = GK_FRAME_TFG_RATE;
-    uint8_t ctr = 0u;
+    unsigned type = 0u;
     int deliver;
     gk_status cs;
     if (in == NULL || out == NULL) {
         return GK_E_NULL;
     }
-    cs = receive(rx, in, out, sizeof *out, 1, &type, &ctr, &deliver);
+    cs = receive(rx, in, out, sizeof *out, 1, &type, &deliver);
     if (!deliver) {
         return cs;
     }
-    out->counter = ctr;
+    out->counter = (uint8_t)(in->data[1] & 0x0Fu);
     out->source = (uint8_t)((in->data[1] >> 4) & 0x0Fu);
     out->last_status = (int8_t)((int)in->data[2] - ((in->data[2] & 0x80u) != 0u ? 256 : 0));
     out->cond = in->data[3];
