@@ -8,6 +8,10 @@
 [2] candump_c.log: frames of the C-only sender, clean; the C receiver saw all of them.
 [3] candump_load.log: 8000 frames/s x LOAD_S s, nothing lost or reordered (candump record
     and C receiver).
+[4] a slow C receiver (4 KiB receive buffer, 20 ms sleep per read) against 20000 frames:
+    the kernel's drops are reported (SO_RXQ_OVFL), received + dropped = sent, exit 3.
+[5] the python listener with a 4 KiB receive buffer against 20000 frames: its kernel drops
+    (SO_MEMINFO on python-can's socket) are reported, received + dropped = sent.
 """
 
 import re
@@ -75,7 +79,8 @@ lst = decode("candump_c.log")
 lst.summary()
 check(lst.received == 2020 and lst.ok(), f"candump saw {lst.received} clean frames (2020 expected)")
 rx = (OUT / "c_receive.txt").read_text()
-check(re.search(r"received 2020 ok 2020 lost 0 repeated 0 reordered 0 crc 0", rx) is not None,
+check(re.search(r"received 2020 ok 2020 lost 0 repeated 0 wrongsequence 0 crc 0 .*"
+                r"kernel-drops 0", rx) is not None,
       f"C receiver: {rx.strip()}")
 last = lst.latest.get("TFG_Rate")
 check(last is not None and abs(last - 100.0) < 0.01,
@@ -98,8 +103,36 @@ else:
 print((OUT / "load_send.txt").read_text().strip())
 rx = (OUT / "load_receive.txt").read_text().strip()
 print(rx)
-check(rx.startswith(f"received {n} ok {n} lost 0 repeated 0 reordered 0 crc 0"),
-      "C receiver: all frames in sequence")
+check(rx.startswith(f"received {n} ok {n} lost 0 repeated 0 wrongsequence 0 crc 0")
+      and "kernel-drops 0" in rx, "C receiver: all frames in sequence, no kernel drops")
+check(ls is not None and ls.get("kernel_drops") == 0,
+      f"python listener [1]: kernel drops {ls.get('kernel_drops') if ls else None}")
+
+print("-- [4] slow C receiver: kernel receive-queue drops")
+n_slow = 20000
+rx = (OUT / "slow_c_receive.txt").read_text().strip()
+err = (OUT / "slow_c_receive.err").read_text().strip()
+print(rx)
+print(err)
+m = re.search(r"received (\d+) .* kernel-drops (\d+)", rx)
+rc = (OUT / "slow_c_rc.txt").read_text().strip()
+check(m is not None and int(m.group(2)) > 0,
+      f"C receiver reports kernel drops ({m.group(2) if m else '?'})")
+check(m is not None and int(m.group(1)) + int(m.group(2)) == n_slow,
+      f"received + dropped = sent ({m.group(1) if m else '?'} + {m.group(2) if m else '?'} "
+      f"= {n_slow})")
+check(rc == "3" and "kernel dropped" in err, f"the drops fail the receiver (exit {rc}) with a "
+      "message")
+
+print("-- [5] python listener: kernel receive-queue drops")
+sl = (json.loads((OUT / "slow_listen.json").read_text())
+      if (OUT / "slow_listen.json").exists() else None)
+print((OUT / "slow_listen.txt").read_text().strip().splitlines()[-3:] if sl else "no summary")
+check(sl is not None and (sl.get("kernel_drops") or 0) > 0,
+      f"python listener reports kernel drops ({sl.get('kernel_drops') if sl else None})")
+check(sl is not None and sl["received"] + (sl.get("kernel_drops") or 0) == n_slow,
+      f"python: received + dropped = sent ({sl['received'] if sl else '?'} + "
+      f"{sl.get('kernel_drops') if sl else '?'} = {n_slow})")
 
 print(f"guest test: {len(fails)} failed" if fails else "guest test: all checks passed")
 print(f"{len(checks) - len(fails)} passed, {len(fails)} failed")

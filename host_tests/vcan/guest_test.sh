@@ -2,7 +2,9 @@
 # Runs in the guest, chrooted into the (read-only) host tree; $2 = the writable output share.
 # 1. python bridge over socketcan while candump -L records;
 # 2. C-only path: gyrokit can-stream sender -> gyrokit can-stream --receive (C receiver);
-# 3. load: 8000 frames/s of every type for $GK_LOAD_S s (C sender, C receiver, candump).
+# 3. load: 8000 frames/s of every type for $GK_LOAD_S s (C sender, C receiver, candump);
+# 4. a slow C receiver (small receive buffer, sleeps) whose kernel drops must be reported;
+# 5. the same for the python listener (drop counter read with SO_MEMINFO).
 ROOT="$1"
 OUT="${2:-/tmp}"
 PY="$ROOT/.venv/bin/python"
@@ -78,5 +80,29 @@ wait $rx_pid; echo "GUEST: load receive exit $?"
 cat "$OUT/load_send.txt" "$OUT/load_receive.txt"
 sleep 0.5
 [ -n "$cd_pid" ] && { kill $cd_pid; wait $cd_pid 2>/dev/null; }
+
+echo "GUEST: [4] slow C receiver (4 KiB receive buffer, sleeps 20 ms per read) vs 20000 frames/s for 1 s"
+timeout 60 "$GK" can-stream --channel vcan0 --receive --timeout 3 --rcvbuf 4096 --slow-us 20000 \
+  > "$OUT/slow_c_receive.txt" 2> "$OUT/slow_c_receive.err" &
+rx_pid=$!
+sleep 0.3
+timeout 60 "$GK" can-stream --channel vcan0 --model load --rate-hz 20000 --duration 1 > "$OUT/slow_send.txt" 2>&1
+echo "GUEST: slow send exit $?"
+wait $rx_pid; echo "$?" > "$OUT/slow_c_rc.txt"; echo "GUEST: slow C receive exit $(cat "$OUT/slow_c_rc.txt")"
+cat "$OUT/slow_send.txt" "$OUT/slow_c_receive.txt" "$OUT/slow_c_receive.err"
+
+echo "GUEST: [5] python listener with a 4 KiB receive buffer vs 20000 frames/s for 1 s"
+rm -f "$OUT/slow_listen_ready"
+timeout 240 "$PY" -m gyrosim listen --interface socketcan --channel vcan0 --idle-timeout 5 \
+  --quiet --rcvbuf 4096 --json "$OUT/slow_listen.json" --ready-file "$OUT/slow_listen_ready" \
+  > "$OUT/slow_listen.txt" 2>&1 &
+ls_pid=$!
+i=0; while [ ! -f "$OUT/slow_listen_ready" ] && [ $i -lt 1200 ]; do sleep 0.1; i=$((i + 1)); done
+sleep 0.3
+timeout 60 "$GK" can-stream --channel vcan0 --model load --rate-hz 20000 --duration 1 > "$OUT/slow_send_py.txt" 2>&1
+echo "GUEST: slow send (python case) exit $?"
+wait $ls_pid; echo "GUEST: slow listen exit $?"
+cat "$OUT/slow_send_py.txt"; tail -4 "$OUT/slow_listen.txt"
+
 cp "$REC"/*.log "$OUT"/
 echo "GUEST: tests took $(( $(date +%s) - t0 )) s"

@@ -30,7 +30,7 @@ echo "== guest: kernel $VMLINUZ, initramfs $(du -h "$WORK/initramfs.cpio.gz" | c
 # boot ~20 s, python bridge ~50 s under TCG, C path ~5 s, load LOAD_S s on an idle host: the
 # 20 s CI run takes ~110 s. Emulation slows down when the host is busy (the paced sender then
 # falls behind but still sends every frame), so the bound allows 3x the load time.
-budget=$(( 3 * LOAD_S + 220 ))
+budget=$(( 3 * LOAD_S + 300 ))
 set +e
 timeout --kill-after=5 "$budget" qemu-system-x86_64 \
   -accel tcg,thread=multi -smp 2 -m 1536 -nographic -no-reboot \

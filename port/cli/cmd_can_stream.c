@@ -10,7 +10,10 @@
  *      fs/R samples the latest output is packed as GK_TFG_RATE, a status frame at 10 Hz.
  * load: R frames/s of every frame type (values from a fixed LCG), sent in 1 ms batches.
  * --receive: counts frames with the C receiver (gk_frame_unpack*: ID, DLC, CRC, counter;
- *      with --period ID=MS also the deadlines, gk_frame_rx_tick, at the batch arrival time).
+ *      with --period ID=MS also the deadlines, gk_frame_rx_tick, at each frame's kernel
+ *      receive time, SO_TIMESTAMP) and reports the kernel's receive-queue drops (SO_RXQ_OVFL;
+ *      any drop fails). --rcvbuf BYTES and --slow-us US (sleep after each read) make a slow
+ *      receiver for tests.
  * Exit: 0 ok, 2 usage, 3 socket error or (receive) a lost/repeated/reordered/corrupt frame
  * or fewer than N frames.
  */
@@ -50,7 +53,11 @@ static void help(FILE *f)
             "  --rate-dps X  tfg input rate amplitude (default 100)\n"
             "  --count N     receive: stop after N frames   --timeout S  idle timeout (2 s)\n"
             "  --period ID=MS  receive: expected period of frame ID (e.g. 0x110=1); a missed\n"
-            "                deadline (1.5 periods without a new frame) is reported and fails\n");
+            "                deadline (1.5 periods without a new frame) is reported and fails\n"
+            "  --rcvbuf B    receive: socket receive buffer, bytes (default 8 MiB)\n"
+            "  --slow-us US  receive: sleep US microseconds after each read (a slow receiver)\n"
+            "Receive reports the frames the kernel dropped from a full receive queue\n"
+            "(SO_RXQ_OVFL, 'kernel-drops'); any drop fails.\n");
 }
 
 static void sleep_until(double t)
@@ -191,15 +198,34 @@ static int run_load(gk_socketcan *s, long rate_hz, double duration, int fast,
     return 0;
 }
 
+/* Receive clock of the port: the kernel's frame timestamps are CLOCK_REALTIME
+ * (SO_TIMESTAMP); without them the read time on the monotonic clock. */
+static double rx_clock(const gk_socketcan *s)
+{
+    if (s->have_ts) {
+        struct timespec ts;
+        clock_gettime(CLOCK_REALTIME, &ts);
+        return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    }
+    return gk_socketcan_now();
+}
+
+static uint32_t rx_us(double t, double t0)
+{
+    /* us since start (wraps after 71 min; the receiver takes differences modulo 2^32) */
+    double d = t > t0 ? (t - t0) * 1e6 : 0.0;
+    return (uint32_t)(unsigned long long)d;
+}
+
 static int run_receive(gk_socketcan *s, long count, double timeout,
-                       const uint32_t period_us[GK_FRAME_TYPE_COUNT])
+                       const uint32_t period_us[GK_FRAME_TYPE_COUNT], long slow_us)
 {
     gk_frame_rx rx;
     gk_frame_rx_config rc;
     unsigned long n = 0, ok = 0, lost = 0, rep = 0, reord = 0, crc = 0, dlc = 0, idn = 0;
-    unsigned long late = 0;
+    unsigned long late = 0, drops;
     int started = 0, t;
-    double t0 = gk_socketcan_now();
+    double t0 = rx_clock(s);
     gk_frame_rx_config_default(&rc); /* max_delta 7, late_pct 50 */
     for (t = 0; t < (int)GK_FRAME_TYPE_COUNT; ++t) rc.period_us[t] = period_us[t];
     if (gk_frame_rx_init(&rx, &rc) != GK_OK) {
@@ -208,19 +234,21 @@ static int run_receive(gk_socketcan *s, long count, double timeout,
     }
     while (count <= 0 || (long)n < count) {
         gk_can_frame fr[GK_SOCKETCAN_BATCH];
+        double ts[GK_SOCKETCAN_BATCH];
         uint32_t lm = 0u;
-        int got = gk_socketcan_recv_batch(s, fr, GK_SOCKETCAN_BATCH, (int)(timeout * 1000.0)), j;
-        /* arrival time of the batch, us since start (wraps after 71 min; the receiver
-         * takes differences modulo 2^32) */
-        uint32_t now_us = (uint32_t)(unsigned long long)((gk_socketcan_now() - t0) * 1e6);
+        int got = gk_socketcan_recv_batch_ts(s, fr, ts, GK_SOCKETCAN_BATCH,
+                                             (int)(timeout * 1000.0)), j;
         if (got < 0) {
             fprintf(stderr, "gyrokit %s: receive failed: %s\n", CMD, strerror(-got));
             return GK_EXIT_INPUT;
         }
-        if (gk_frame_rx_tick(&rx, now_us, &lm) == GK_E_COUNTER) {
-            for (t = 0; t < (int)GK_FRAME_TYPE_COUNT; ++t) late += (lm >> t) & 1u;
+        if (got == 0) {
+            /* idle timeout: the deadlines that passed meanwhile, then stop */
+            if (gk_frame_rx_tick(&rx, rx_us(rx_clock(s), t0), &lm) == GK_E_COUNTER) {
+                for (t = 0; t < (int)GK_FRAME_TYPE_COUNT; ++t) late += (lm >> t) & 1u;
+            }
+            break;
         }
-        if (got == 0) break; /* idle timeout */
         started = 1;
         for (j = 0; j < got; ++j) {
             gk_frame_data dd;
@@ -228,6 +256,10 @@ static int run_receive(gk_socketcan *s, long count, double timeout,
             const gk_can_frame *f = &fr[j];
             gk_status r;
             n++;
+            /* deadline monitoring at this frame's own receive time */
+            if (gk_frame_rx_tick(&rx, rx_us(ts[j], t0), &lm) == GK_E_COUNTER) {
+                for (t = 0; t < (int)GK_FRAME_TYPE_COUNT; ++t) late += (lm >> t) & 1u;
+            }
             r = (f->id == GK_FRAME_ID_STATUS) ? gk_frame_unpack_status(&rx, f, &ss)
                                                : gk_frame_unpack(&rx, f, &dd);
             if (r == GK_OK) {
@@ -244,12 +276,23 @@ static int run_receive(gk_socketcan *s, long count, double timeout,
                 idn++;
             }
         }
+        if (slow_us > 0) {
+            struct timespec sl;
+            sl.tv_sec = (time_t)(slow_us / 1000000L);
+            sl.tv_nsec = (slow_us % 1000000L) * 1000L;
+            nanosleep(&sl, NULL);
+        }
     }
+    drops = (unsigned long)gk_socketcan_drops(s);
     printf("received %lu ok %lu lost %lu repeated %lu wrongsequence %lu crc %lu dlc %lu id %lu "
-           "deadlines-missed %lu\n",
-           n, ok, lost, rep, reord, crc, dlc, idn, late);
+           "deadlines-missed %lu kernel-drops %lu%s\n",
+           n, ok, lost, rep, reord, crc, dlc, idn, late, drops,
+           s->have_ovfl ? "" : " (SO_RXQ_OVFL not available: drops read from SO_MEMINFO)");
+    if (drops > 0)
+        fprintf(stderr, "gyrokit %s: the kernel dropped %lu frames (receive queue full: the "
+                "receiver was slower than the bus)\n", CMD, drops);
     if (!started || (count > 0 && (long)n < count) || lost || rep || reord || crc || dlc || idn ||
-        late)
+        late || drops)
         return GK_EXIT_INPUT;
     return GK_EXIT_OK;
 }
@@ -272,7 +315,7 @@ static int parse_period(const char *val, uint32_t period_us[GK_FRAME_TYPE_COUNT]
 int gk_cmd_can_stream(int argc, char **argv)
 {
     const char *chan = NULL, *model = "tfg";
-    long rate_hz = 1000, count = 0;
+    long rate_hz = 1000, count = 0, rcvbuf = 8L << 20, slow_us = 0;
     double duration = 1.0, x_amp = 100.0, timeout = 2.0, v;
     int fast = 0, receive = 0, i, r;
     unsigned long sent = 0;
@@ -292,6 +335,12 @@ int gk_cmd_can_stream(int argc, char **argv)
             if (!(val = gk_cli_option_value(CMD, argc, argv, &i))) return GK_EXIT_USAGE;
             if (parse_period(val, period_us))
                 return gk_cli_usage_error(CMD, "--period wants ID=MS with a gyrokit frame ID", val);
+        } else if (strcmp(a, "--rcvbuf") == 0 || strcmp(a, "--slow-us") == 0) {
+            long lv;
+            if (!(val = gk_cli_option_value(CMD, argc, argv, &i))) return GK_EXIT_USAGE;
+            if (gk_cli_parse_long(val, a[2] == 'r' ? 1 : 0, 1000000000L, &lv))
+                return gk_cli_usage_error(CMD, "expected a non-negative integer", val);
+            if (a[2] == 'r') rcvbuf = lv; else slow_us = lv;
         } else if (strcmp(a, "--channel") == 0 || strcmp(a, "--model") == 0) {
             if (!(val = gk_cli_option_value(CMD, argc, argv, &i))) return GK_EXIT_USAGE;
             if (a[2] == 'c') chan = val; else model = val;
@@ -328,9 +377,11 @@ int gk_cmd_can_stream(int argc, char **argv)
         return GK_EXIT_INPUT;
     }
     if (receive) {
-        if (gk_socketcan_set_rcvbuf(&s, 8 << 20) != 0)
-            fprintf(stderr, "gyrokit %s: note: could not enlarge the receive buffer\n", CMD);
-        r = run_receive(&s, count, timeout, period_us);
+        if (gk_socketcan_set_rcvbuf(&s, (int)rcvbuf) != 0)
+            fprintf(stderr, "gyrokit %s: note: could not set the receive buffer\n", CMD);
+        if (!s.have_ovfl)
+            fprintf(stderr, "gyrokit %s: note: SO_RXQ_OVFL not available\n", CMD);
+        r = run_receive(&s, count, timeout, period_us, slow_us);
         gk_socketcan_close(&s);
         return r;
     }

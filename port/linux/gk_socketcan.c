@@ -16,9 +16,18 @@
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
+#include <sys/time.h>
 #ifndef SO_RCVBUFFORCE
 #define SO_RCVBUFFORCE 33 /* asm-generic/socket.h */
 #endif
+#ifndef SO_RXQ_OVFL
+#define SO_RXQ_OVFL 40 /* asm-generic/socket.h */
+#endif
+#ifndef SO_MEMINFO
+#define SO_MEMINFO 55 /* asm-generic/socket.h; Linux >= 4.12 */
+#endif
+#define GK_SK_MEMINFO_DROPS 8 /* linux/sock_diag.h: index of the drop counter */
+#define GK_SK_MEMINFO_VARS 9
 #endif
 
 double gk_socketcan_now(void)
@@ -38,6 +47,9 @@ int gk_socketcan_open(gk_socketcan *s, const char *ifname)
     if (!s || !ifname) return -EINVAL;
     s->fd = -1;
     s->retries = 0;
+    s->have_ovfl = 0;
+    s->have_ts = 0;
+    s->drops = 0;
     idx = if_nametoindex(ifname);
     if (idx == 0) return -errno;
     fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
@@ -51,7 +63,25 @@ int gk_socketcan_open(gk_socketcan *s, const char *ifname)
         return -e;
     }
     s->fd = fd;
+    {
+        int on = 1;
+        s->have_ovfl = setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) == 0;
+        s->have_ts = setsockopt(fd, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) == 0;
+    }
     return 0;
+}
+
+uint32_t gk_socketcan_drops(gk_socketcan *s)
+{
+    uint32_t mi[GK_SK_MEMINFO_VARS];
+    socklen_t len = sizeof mi;
+    if (!s || s->fd < 0) return 0;
+    memset(mi, 0, sizeof mi);
+    if (getsockopt(s->fd, SOL_SOCKET, SO_MEMINFO, mi, &len) == 0 &&
+        len >= (socklen_t)((GK_SK_MEMINFO_DROPS + 1) * sizeof(uint32_t)) &&
+        mi[GK_SK_MEMINFO_DROPS] > s->drops)
+        s->drops = mi[GK_SK_MEMINFO_DROPS];
+    return s->drops;
 }
 
 int gk_socketcan_set_rcvbuf(gk_socketcan *s, int bytes)
@@ -140,12 +170,21 @@ int gk_socketcan_send_batch(gk_socketcan *s, const gk_can_frame *f, unsigned n, 
     return 0;
 }
 
-int gk_socketcan_recv_batch(gk_socketcan *s, gk_can_frame *f, int max, int timeout_ms)
+/* Ancillary data of one received frame: receive time and drop counter. */
+#define GK_CTRL_LEN (CMSG_SPACE(sizeof(struct timeval)) + CMSG_SPACE(sizeof(uint32_t)))
+
+int gk_socketcan_recv_batch_ts(gk_socketcan *s, gk_can_frame *f, double *t_s, int max,
+                               int timeout_ms)
 {
     struct can_frame cf[GK_SOCKETCAN_BATCH];
     struct mmsghdr mh[GK_SOCKETCAN_BATCH];
     struct iovec iov[GK_SOCKETCAN_BATCH];
+    union {
+        char buf[GK_CTRL_LEN];
+        struct cmsghdr align;
+    } ctrl[GK_SOCKETCAN_BATCH];
     struct pollfd p;
+    double t_read;
     int i, r;
     if (!s || s->fd < 0 || !f || max <= 0 || max > GK_SOCKETCAN_BATCH) return -EINVAL;
     p.fd = s->fd;
@@ -160,14 +199,37 @@ int gk_socketcan_recv_batch(gk_socketcan *s, gk_can_frame *f, int max, int timeo
         iov[i].iov_len = sizeof cf[i];
         mh[i].msg_hdr.msg_iov = &iov[i];
         mh[i].msg_hdr.msg_iovlen = 1;
+        mh[i].msg_hdr.msg_control = ctrl[i].buf;
+        mh[i].msg_hdr.msg_controllen = sizeof ctrl[i].buf;
     }
     r = recvmmsg(s->fd, mh, (unsigned)max, MSG_DONTWAIT, NULL);
     if (r < 0) return (errno == EAGAIN || errno == EINTR) ? 0 : -errno;
+    t_read = gk_socketcan_now();
     for (i = 0; i < r; ++i) {
+        struct cmsghdr *c;
         if (mh[i].msg_len != sizeof cf[i]) return -EIO;
         from_can(&cf[i], &f[i]);
+        if (t_s) t_s[i] = t_read;
+        for (c = CMSG_FIRSTHDR(&mh[i].msg_hdr); c != NULL; c = CMSG_NXTHDR(&mh[i].msg_hdr, c)) {
+            if (c->cmsg_level != SOL_SOCKET) continue;
+            if (c->cmsg_type == SO_TIMESTAMP && t_s &&
+                c->cmsg_len >= CMSG_LEN(sizeof(struct timeval))) {
+                struct timeval tv;
+                memcpy(&tv, CMSG_DATA(c), sizeof tv);
+                t_s[i] = (double)tv.tv_sec + 1e-6 * (double)tv.tv_usec;
+            } else if (c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(uint32_t))) {
+                uint32_t d;
+                memcpy(&d, CMSG_DATA(c), sizeof d);
+                if (d > s->drops) s->drops = d;
+            }
+        }
     }
     return r;
+}
+
+int gk_socketcan_recv_batch(gk_socketcan *s, gk_can_frame *f, int max, int timeout_ms)
+{
+    return gk_socketcan_recv_batch_ts(s, f, NULL, max, timeout_ms);
 }
 
 int gk_socketcan_recv(gk_socketcan *s, gk_can_frame *f, int timeout_ms)
@@ -207,7 +269,12 @@ void gk_socketcan_close(gk_socketcan *s)
 int gk_socketcan_open(gk_socketcan *s, const char *ifname)
 {
     (void)ifname;
-    if (s) s->fd = -1;
+    if (s) {
+        s->fd = -1;
+        s->have_ovfl = 0;
+        s->have_ts = 0;
+        s->drops = 0;
+    }
     return -ENOSYS;
 }
 int gk_socketcan_send(gk_socketcan *s, const gk_can_frame *f, int timeout_ms)
@@ -234,6 +301,17 @@ int gk_socketcan_recv_batch(gk_socketcan *s, gk_can_frame *f, int max, int timeo
 {
     (void)s; (void)f; (void)max; (void)timeout_ms;
     return -ENOSYS;
+}
+int gk_socketcan_recv_batch_ts(gk_socketcan *s, gk_can_frame *f, double *t_s, int max,
+                               int timeout_ms)
+{
+    (void)s; (void)f; (void)t_s; (void)max; (void)timeout_ms;
+    return -ENOSYS;
+}
+uint32_t gk_socketcan_drops(gk_socketcan *s)
+{
+    (void)s;
+    return 0;
 }
 void gk_socketcan_close(gk_socketcan *s) { (void)s; }
 

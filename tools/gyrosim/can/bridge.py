@@ -15,8 +15,9 @@ class UsageError(Exception):
     """A user error: one-line message, exit code 2."""
 
 
-def open_bus(interface: str | None, channel: str | None, **kw):
-    """python-can bus; interface/channel None -> python-can's own config file / environment."""
+def open_bus(interface: str | None, channel: str | None, rcvbuf: int = 8 << 20, **kw):
+    """python-can bus; interface/channel None -> python-can's own config file / environment.
+    A socketcan bus gets a receive buffer of ``rcvbuf`` bytes (see enlarge_rcvbuf)."""
     import can
 
     args = {}
@@ -31,8 +32,33 @@ def open_bus(interface: str | None, channel: str | None, **kw):
         where = args if args else "from python-can's configuration (none found?)"
         raise UsageError(f"cannot open CAN bus {where}: {e}; give --interface/--channel, "
                          "a python-can config file or CAN_INTERFACE/CAN_CHANNEL") from None
-    enlarge_rcvbuf(bus)
+    enlarge_rcvbuf(bus, rcvbuf)
     return bus
+
+
+SO_MEMINFO = 55          # asm-generic/socket.h (Linux >= 4.12)
+SK_MEMINFO_DROPS = 8     # linux/sock_diag.h: index of the socket's drop counter
+
+
+def kernel_drops(bus) -> int | None:
+    """Frames the kernel dropped from a socketcan bus's receive queue (queue full), read from
+    python-can's own socket with getsockopt(SO_MEMINFO) (the counter SO_RXQ_OVFL reports;
+    python-can's receive path accepts no second ancillary message, so SO_RXQ_OVFL cannot be
+    enabled on its socket). None when the bus has no socket (virtual, ...) or the kernel does
+    not answer."""
+    import socket
+    import struct
+
+    sock = getattr(bus, "socket", None)
+    if not isinstance(sock, socket.socket):
+        return None
+    try:
+        raw = sock.getsockopt(socket.SOL_SOCKET, SO_MEMINFO, 4 * (SK_MEMINFO_DROPS + 1))
+    except OSError:
+        return None
+    if len(raw) < 4 * (SK_MEMINFO_DROPS + 1):
+        return None
+    return int(struct.unpack_from(f"{SK_MEMINFO_DROPS + 1}I", raw)[SK_MEMINFO_DROPS])
 
 
 def enlarge_rcvbuf(bus, size: int = 8 << 20) -> bool:
@@ -304,6 +330,8 @@ class Listener:
         self.err = 0
         self.t_first = None
         self.t_last = None
+        self.kernel_drops: int | None = None  # set by the bus reader (socketcan), else None
+        self.kernel_drops_note = "not applicable (log file)"
 
     def on_frame(self, can_id: int, data: bytes, extended: bool = False,
                  ts: float | None = None) -> str:
@@ -414,10 +442,12 @@ class Listener:
                 "dlc_errors": self.dlc_errors, "unknown_id": self.unknown_id,
                 "saturated_frames": self.sat, "warn_frames": self.warn, "err_frames": self.err,
                 "j1939_frames": self.j1939_frames, "j1939_not_available": self.j1939_na,
+                "kernel_drops": self.kernel_drops,
                 "per_id": dict(sorted(self.per_id.items())), "span_s": dur,
                 "ranges": {k: tuple(v) for k, v in sorted(self.ranges.items())}}
 
-    def summary(self, out: TextIO = sys.stdout) -> None:
+    def summary(self, out: TextIO | None = None) -> None:
+        out = out if out is not None else sys.stdout
         s = self.summary_dict()
         rate = s["received"] / s["span_s"] if s["span_s"] > 0 else float("nan")
         print("== summary", file=out)
@@ -433,6 +463,8 @@ class Listener:
                            ("warn_frames", "warning frames"), ("err_frames", "error frames"),
                            ("j1939_frames", "J1939 ARI frames")):
             print(f"{label:<18}{s[key]}", file=out)
+        kd = s["kernel_drops"]
+        print(f"{'kernel drops':<18}{kd if kd is not None else self.kernel_drops_note}", file=out)
         if s["ranges"]:
             print("decoded value ranges:", file=out)
             for k, (lo, hi) in s["ranges"].items():
@@ -446,7 +478,8 @@ class Listener:
     def ok(self) -> bool:
         c = self.counters
         return (self.received > 0 and c.lost == 0 and c.repeated == 0 and c.reordered == 0
-                and c.deadlines_missed == 0 and self.crc_errors == 0 and self.dlc_errors == 0)
+                and c.deadlines_missed == 0 and self.crc_errors == 0 and self.dlc_errors == 0
+                and not self.kernel_drops)
 
 
 def read_log(path: str):

@@ -143,6 +143,9 @@ def listen_parser() -> argparse.ArgumentParser:
                     help="expected period of a frame ID (e.g. 0x110=1): deadline monitoring, "
                          "a missed deadline (1.5 periods without a new frame) is reported and "
                          "counts the lost frames by time (repeatable)")
+    ap.add_argument("--rcvbuf", type=int, default=8 << 20, metavar="BYTES",
+                    help="socketcan receive buffer (default 8 MiB); frames the kernel drops "
+                         "from a full queue are reported as kernel drops")
     ap.add_argument("--ready-file", default=None, metavar="FILE",
                     help="create FILE once the bus is open (lets a script start the sender)")
     return ap
@@ -191,10 +194,12 @@ def listen_main(argv: list[str]) -> int:
             return 2
         return _listen_finish(lst, a)
     try:
-        bus = bridge.open_bus(a.interface, a.channel)
+        bus = bridge.open_bus(a.interface, a.channel, rcvbuf=max(1, a.rcvbuf))
     except bridge.UsageError as e:
         print(f"gyrosim listen: {e}", file=sys.stderr)
         return 2
+    lst.kernel_drops_note = (f"unknown: the {type(bus).__name__} interface exposes no "
+                             "receive-queue drop counter")
     if a.ready_file:
         with open(a.ready_file, "w", encoding="ascii") as f:
             f.write("ready\n")
@@ -221,7 +226,11 @@ def listen_main(argv: list[str]) -> int:
     except KeyboardInterrupt:
         pass
     finally:
+        lst.kernel_drops = bridge.kernel_drops(bus)
         bus.shutdown()
+    if lst.kernel_drops:
+        print(f"gyrosim listen: the kernel dropped {lst.kernel_drops} frames (receive queue "
+              "full: this listener was slower than the bus)", file=sys.stderr)
     return _listen_finish(lst, a)
 
 
