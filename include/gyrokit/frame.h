@@ -3,7 +3,8 @@
  * @brief Classic-CAN sensor frames protected by AUTOSAR E2E profile 2 (CRC-8H2F, 4-bit
  *        counter, data ID list), with deadline monitoring on the receiver.
  *
- * The frames are what a gyro's firmware puts on its bus. Every native frame is a classic
+ * The frames are what a gyro's firmware puts on its bus (the SAE J1939 profile, PGN 61482
+ * Angular Rate Information with 29-bit identifiers, is in j1939.h). Every native frame is a classic
  * CAN data frame with an 11-bit identifier and DLC 8, laid out little-endian (Intel,
  * DBC "@1"). Bytes 0 and 1 are the E2E profile 2 header (offset 0):
  *
@@ -161,8 +162,8 @@ typedef enum gk_frame_source {
 
 /** A classic CAN frame as the codec sees it. */
 typedef struct gk_can_frame {
-    uint32_t id;      /**< 11-bit identifier */
-    uint8_t extended; /**< 1 for a 29-bit identifier (always rejected by unpack) */
+    uint32_t id;      /**< 11-bit identifier (29-bit when extended) */
+    uint8_t extended; /**< 1 for a 29-bit identifier (rejected by gk_frame_unpack*; J1939) */
     uint8_t dlc;      /**< data length code, 0..8 */
     uint8_t data[8];  /**< payload; bytes beyond dlc are ignored */
 } gk_can_frame;
