@@ -30,7 +30,7 @@ EXERCISE = {
         assert abs(cap.gain() - g) <= 1e-6 * g, cap.gain()
     """,
     "gyrosim.can.c": """
-        assert mod.crc8_j1850(b"123456789", real=REAL) == 0x4B   # CRC-8/SAE-J1850 check value
+        assert mod.crc8_h2f(b"123456789", real=REAL) == 0xDF   # CRC-8H2F check value
     """,
 }
 try:

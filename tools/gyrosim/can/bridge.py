@@ -92,8 +92,8 @@ def _log_ext(path: str) -> str:
 
     ext = os.path.splitext(str(path))[1].lower()
     if ext not in LOG_FORMATS:
-        raise UsageError(f"{path}: unknown log format {ext or '(no extension)'!r}; one of "
-                         + ", ".join(LOG_FORMATS))
+        raise UsageError(f"cannot read or write {path}: unknown log format "
+                         f"{ext or '(no extension)'!r}; one of " + ", ".join(LOG_FORMATS))
     return ext
 
 
