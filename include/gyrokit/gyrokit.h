@@ -5,6 +5,7 @@
 #include "gyrokit/fm.h"
 #include "gyrokit/fm_track.h"
 #include "gyrokit/frame.h"
+#include "gyrokit/j1939.h"
 #include "gyrokit/tfg.h"
 #include "gyrokit/cvg.h"
 #endif

@@ -1,5 +1,5 @@
-"""Bus side of the bridge: open a python-can bus, send ticks (paced or fast), write
-candump -L logs, and the listener that decodes with the DBC and checks CRC + counters."""
+"""Bus side of the bridge: open a python-can bus, send ticks (paced or fast), write and read
+logs with python-can's writers/readers (format by extension), and the listener that decodes with the DBC and checks CRC + counters."""
 
 from __future__ import annotations
 
@@ -8,15 +8,16 @@ import sys
 import time
 from typing import Iterable, TextIO
 
-from . import e2e, load_dbc
+from . import e2e, load_dbc, load_j1939_dbc
 
 
 class UsageError(Exception):
     """A user error: one-line message, exit code 2."""
 
 
-def open_bus(interface: str | None, channel: str | None, **kw):
-    """python-can bus; interface/channel None -> python-can's own config file / environment."""
+def open_bus(interface: str | None, channel: str | None, rcvbuf: int = 8 << 20, **kw):
+    """python-can bus; interface/channel None -> python-can's own config file / environment.
+    A socketcan bus gets a receive buffer of ``rcvbuf`` bytes (see enlarge_rcvbuf)."""
     import can
 
     args = {}
@@ -31,8 +32,33 @@ def open_bus(interface: str | None, channel: str | None, **kw):
         where = args if args else "from python-can's configuration (none found?)"
         raise UsageError(f"cannot open CAN bus {where}: {e}; give --interface/--channel, "
                          "a python-can config file or CAN_INTERFACE/CAN_CHANNEL") from None
-    enlarge_rcvbuf(bus)
+    enlarge_rcvbuf(bus, rcvbuf)
     return bus
+
+
+SO_MEMINFO = 55          # asm-generic/socket.h (Linux >= 4.12)
+SK_MEMINFO_DROPS = 8     # linux/sock_diag.h: index of the socket's drop counter
+
+
+def kernel_drops(bus) -> int | None:
+    """Frames the kernel dropped from a socketcan bus's receive queue (queue full), read from
+    python-can's own socket with getsockopt(SO_MEMINFO) (the counter SO_RXQ_OVFL reports;
+    python-can's receive path accepts no second ancillary message, so SO_RXQ_OVFL cannot be
+    enabled on its socket). None when the bus has no socket (virtual, ...) or the kernel does
+    not answer."""
+    import socket
+    import struct
+
+    sock = getattr(bus, "socket", None)
+    if not isinstance(sock, socket.socket):
+        return None
+    try:
+        raw = sock.getsockopt(socket.SOL_SOCKET, SO_MEMINFO, 4 * (SK_MEMINFO_DROPS + 1))
+    except OSError:
+        return None
+    if len(raw) < 4 * (SK_MEMINFO_DROPS + 1):
+        return None
+    return int(struct.unpack_from(f"{SK_MEMINFO_DROPS + 1}I", raw)[SK_MEMINFO_DROPS])
 
 
 def enlarge_rcvbuf(bus, size: int = 8 << 20) -> bool:
@@ -52,23 +78,56 @@ def enlarge_rcvbuf(bus, size: int = 8 << 20) -> bool:
     return False
 
 
-class CandumpLog:
-    """candump -L format: '(sec.usec) channel ID#HEXDATA' (3 hex digits for 11-bit IDs,
-    8 for 29-bit), one frame per line; read by canplayer and python-can's log reader."""
+# Log formats by file extension (python-can's writers and readers); .mf4 needs asammdf.
+LOG_FORMATS = {".log": "candump -L (python-can CanutilsLogWriter/Reader)",
+               ".asc": "Vector ASCII (ASCWriter/ASCReader)",
+               ".blf": "Vector binary logging format (BLFWriter/BLFReader)",
+               ".csv": "python-can CSV (CSVWriter/CSVReader)",
+               ".trc": "PEAK trace (TRCWriter/TRCReader)",
+               ".mf4": "ASAM MDF 4 (MF4Writer/MF4Reader; needs the asammdf package)"}
 
-    def __init__(self, path: str, channel: str = "vcan0"):
-        self.f = open(path, "w", encoding="ascii")
+
+def _log_ext(path: str) -> str:
+    import os
+
+    ext = os.path.splitext(str(path))[1].lower()
+    if ext not in LOG_FORMATS:
+        raise UsageError(f"cannot read or write {path}: unknown log format "
+                         f"{ext or '(no extension)'!r}; one of " + ", ".join(LOG_FORMATS))
+    return ext
+
+
+class LogWriter:
+    """A CAN log written by python-can's writer for the file's extension (``can.Logger``):
+    .log (candump -L lines, '(sec.usec) channel ID#HEX T'), .asc, .blf, .csv, .trc, and .mf4
+    when asammdf is installed. Frames are logged as transmitted (direction T)."""
+
+    def __init__(self, path: str, channel: str = "can0"):
+        import can
+
+        _log_ext(path)
         self.channel = channel
+        try:
+            self._w = can.Logger(str(path))
+        except (NotImplementedError, ImportError) as e:
+            raise UsageError(f"cannot write {path}: {e}") from None
+        except (OSError, ValueError) as e:
+            raise UsageError(f"cannot write {path}: {e}") from None
+
+    def log(self, msg) -> None:
+        self._w.on_message_received(msg)
 
     def write(self, ts: float, can_id: int, data: bytes, extended: bool = False) -> None:
-        ident = f"{can_id:08X}" if extended else f"{can_id:03X}"
-        self.f.write(f"({ts:.6f}) {self.channel} {ident}#{bytes(data).hex().upper()}\n")
+        import can
+
+        self.log(can.Message(timestamp=ts, arbitration_id=can_id, data=bytes(data),
+                             is_extended_id=extended, is_rx=False, channel=self.channel))
 
     def close(self) -> None:
-        self.f.close()
+        self._w.stop()
 
 
-def send_ticks(bus, ticks: Iterable, fast: bool = False, log: CandumpLog | None = None,
+def send_ticks(bus, ticks: Iterable, fast: bool = False, log: LogWriter | None = None,
                on_tick=None, max_frames: int | None = None) -> dict:
     """Send every frame of every tick. Paced: tick k goes out at start + tick.t (wall clock),
     sleeping when ahead; fast: back to back. Returns send statistics."""
@@ -87,8 +146,10 @@ def send_ticks(bus, ticks: Iterable, fast: bool = False, log: CandumpLog | None 
                 time.sleep(due - now)
             else:
                 late_max = max(late_max, now - due)
-        for can_id, data in tk.frames:
-            msg = can.Message(arbitration_id=can_id, data=data, is_extended_id=False,
+        for fr in tk.frames:
+            can_id, data = fr[0], fr[1]
+            ext = bool(fr[2]) if len(fr) > 2 else False
+            msg = can.Message(arbitration_id=can_id, data=data, is_extended_id=ext,
                               timestamp=time.time())
             for attempt in range(50):
                 try:
@@ -102,13 +163,100 @@ def send_ticks(bus, ticks: Iterable, fast: bool = False, log: CandumpLog | None 
                 continue
             sent += 1
             if log is not None:
-                log.write(msg.timestamp if msg.timestamp else wall0 + tk.t, can_id, data)
+                log.write(msg.timestamp if msg.timestamp else wall0 + tk.t, can_id, data, ext)
+
         if on_tick is not None:
             on_tick(tk)
         if max_frames is not None and sent >= max_frames:
             break
     elapsed = time.monotonic() - t_start
     return {"sent": sent, "elapsed_s": elapsed, "send_errors": errors, "late_max_s": late_max}
+
+
+def j1939_ticks(ticks: Iterable, codec, sat: "SaturationWatch | None" = None) -> Iterable:
+    """The J1939 profile of a stream: each tick's rate (``tick.info["rate"]``, deg/s, the
+    value the native rate frame carries) packed by the C J1939 codec into one PGN 61482
+    frame (input 0; the codec's configuration says which field it feeds). The figure of
+    merit follows the native frame's flags: ERR -> error, WARN or a saturated signal ->
+    degraded, else functional. Ticks without a rate (none in the shipped sources) are
+    skipped."""
+    from . import c as cf
+    from .firmware import Tick
+
+    status_id = cf.IDS["status"]
+    for tk in ticks:
+        rate = tk.values.get("rate") if isinstance(tk.values, dict) else None
+        if rate is None:
+            continue
+        flags = 0
+        for fr in tk.frames:
+            if fr[0] != status_id and len(fr[1]) == 8:
+                flags |= fr[1][1] >> 4
+        fom = 2 if flags & 8 else (1 if flags & 7 else 0)
+        st, fr = codec.pack([float(rate)], [fom])
+        if fr is None:
+            continue
+        if sat is not None and st == codec.lib.GK_W_SATURATED:
+            sat.note(codec.field_signal, "J1939 PGN 61482, range -250 .. 251.992 deg/s",
+                     tk.t)
+        yield Tick(tk.t, [(fr.id, fr.data, True)], tk.values)
+
+
+class SaturationWatch:
+    """Warns (once per signal, on ``out``) when a stream saturates a frame signal, and counts
+    the saturated frames per signal. Native frames: the codec's SAT_A / SAT_B flag bits
+    (signal names from the DBC's ``...Sat`` flag signals); J1939 frames: reported by
+    :func:`j1939_ticks` (the C codec returned GK_W_SATURATED)."""
+
+    def __init__(self, out: TextIO | None = None):
+        from . import c as cf
+
+        self.out = out if out is not None else sys.stderr
+        self.counts: dict[str, int] = {}
+        self._sig: dict[tuple[int, int], tuple[str, str]] = {}
+        db = load_dbc()
+        for t, cid in cf.IDS.items():
+            if t == "status":
+                continue
+            m = db.get_message_by_frame_id(cid)
+            flag = {sg.start: sg.name for sg in m.signals}
+            for bit, idx in ((12, 0), (13, 1)):
+                # the DBC names the flag after the signal, e.g. TFG_RateSat -> TFG_Rate
+                name = flag.get(bit, f"0x{cid:03X}/{'AB'[idx]}").removesuffix("Sat")
+                sig = next((sg for sg in m.signals if sg.name == name), None)
+                lo, hi, _ = cf.signal_range(t, idx)
+                unit = (sig.unit or "") if sig is not None else ""
+                self._sig[(cid, idx)] = (name, f"{lo:.10g} .. {hi:.10g} {unit}".strip())
+
+    def note(self, name: str, where: str, t: float) -> None:
+        n = self.counts.get(name, 0)
+        if n == 0:
+            print(f"warning: the stream saturates {name} ({where}) at t = {t:.4f} s; the "
+                  "frame carries the clamped value with its saturation flag", file=self.out)
+        self.counts[name] = n + 1
+
+    def frames(self, t: float, frames) -> None:
+        for fr in frames:
+            if len(fr) > 2 and fr[2]:
+                continue  # J1939: noted by j1939_ticks
+            cid, data = fr[0], fr[1]
+            if len(data) != 8:
+                continue
+            fl = data[1] >> 4
+            for idx in (0, 1):
+                if fl & (1 << idx) and (cid, idx) in self._sig:
+                    name, rng = self._sig[(cid, idx)]
+                    self.note(name, f"frame 0x{cid:03X}, range {rng}", t)
+
+    def watch(self, ticks: Iterable) -> Iterable:
+        for tk in ticks:
+            self.frames(tk.t, tk.frames)
+            yield tk
+
+    def summary(self) -> None:
+        if self.counts:
+            parts = ", ".join(f"{k} in {v} frames" for k, v in sorted(self.counts.items()))
+            print(f"warning: saturated signals: {parts}", file=self.out)
 
 
 # Signals that are not physical values (kept out of the value-range table).
@@ -118,6 +266,8 @@ _ST_VALUES = ("ST_Source", "ST_LastStatus", "ST_ErrCount", "ST_WarnCount")
 def _is_meta(name: str) -> bool:
     if name.startswith("ST_"):
         return name not in _ST_VALUES
+    if name.startswith("ARI_"):
+        return not name.endswith("Rate")
     tail = name.split("_", 1)[1]
     return tail in ("Crc", "Counter", "Warn", "Err") or tail.startswith("Reserved") or \
         tail.endswith("Sat")
@@ -159,6 +309,12 @@ class Listener:
         self.db = load_dbc()
         self.ids = {m.frame_id: m for m in self.db.messages}
         self.status_id = self.db.get_message_by_name("GK_STATUS").frame_id
+        # J1939 profile: PGN -> message of gyrokit_j1939.dbc (any priority / source address)
+        self.j1939 = {}
+        for m in load_j1939_dbc().messages:
+            self.j1939[(m.frame_id >> 8) & 0x3FFFF] = m
+        self.j1939_frames = 0
+        self.j1939_na = 0
         self.decode = decode
         # E2E profile 2 checks and deadline monitoring (periods: CAN ID -> expected period, s)
         self.counters = e2e.ReceiverModel(max_delta=max_delta, periods=dict(periods or {}))
@@ -174,6 +330,8 @@ class Listener:
         self.err = 0
         self.t_first = None
         self.t_last = None
+        self.kernel_drops: int | None = None  # set by the bus reader (socketcan), else None
+        self.kernel_drops_note = "not applicable (log file)"
 
     def on_frame(self, can_id: int, data: bytes, extended: bool = False,
                  ts: float | None = None) -> str:
@@ -182,8 +340,10 @@ class Listener:
         if self.t_first is None:
             self.t_first = now
         self.t_last = now
+        if extended:
+            return self._on_j1939(can_id, data)
         m = self.ids.get(can_id)
-        if m is None or extended:
+        if m is None:
             self.unknown_id += 1
             return "id"
         if len(data) != 8:
@@ -218,6 +378,41 @@ class Listener:
                         r[1] = v
         return verdict
 
+    def _on_j1939(self, can_id: int, data: bytes) -> str:
+        """A 29-bit frame: PGN 61482 decoded with the J1939 DBC (no counter or CRC in this
+        group); fields sent as not available (raw above 0xFAFF) are counted, not decoded."""
+        m = self.j1939.get((can_id >> 8) & 0x3FFFF)
+        if m is None or can_id >> 29:
+            self.unknown_id += 1
+            return "id"
+        if len(data) != 8:
+            self.dlc_errors += 1
+            return "dlc"
+        self.j1939_frames += 1
+        self.per_id[can_id] = self.per_id.get(can_id, 0) + 1
+        fom = data[6]
+        self.warn += any(((fom >> (2 * i)) & 3) == 1 for i in range(3))
+        self.err += any(((fom >> (2 * i)) & 3) == 2 for i in range(3))
+        if self.decode:
+            dec = m.decode(bytes(data), decode_choices=False)
+            for i, name in enumerate(("ARI_PitchRate", "ARI_RollRate", "ARI_YawRate")):
+                if data[2 * i] | (data[2 * i + 1] << 8) > 0xFAFF:
+                    self.j1939_na += 1
+                    continue
+                self._note_value(name, dec[name])
+        return "ok"
+
+    def _note_value(self, k: str, v: float) -> None:
+        self.latest[k] = v
+        r = self.ranges.get(k)
+        if r is None:
+            self.ranges[k] = [v, v]
+        else:
+            if v < r[0]:
+                r[0] = v
+            if v > r[1]:
+                r[1] = v
+
     def on_message_received(self, msg) -> None:  # python-can Listener protocol
         if msg.is_error_frame or msg.is_remote_frame:
             return
@@ -246,10 +441,13 @@ class Listener:
                 "crc_errors": self.crc_errors,
                 "dlc_errors": self.dlc_errors, "unknown_id": self.unknown_id,
                 "saturated_frames": self.sat, "warn_frames": self.warn, "err_frames": self.err,
+                "j1939_frames": self.j1939_frames, "j1939_not_available": self.j1939_na,
+                "kernel_drops": self.kernel_drops,
                 "per_id": dict(sorted(self.per_id.items())), "span_s": dur,
                 "ranges": {k: tuple(v) for k, v in sorted(self.ranges.items())}}
 
-    def summary(self, out: TextIO = sys.stdout) -> None:
+    def summary(self, out: TextIO | None = None) -> None:
+        out = out if out is not None else sys.stdout
         s = self.summary_dict()
         rate = s["received"] / s["span_s"] if s["span_s"] > 0 else float("nan")
         print("== summary", file=out)
@@ -262,8 +460,11 @@ class Listener:
                            ("deadlines_missed", "deadlines missed"), ("crc_errors", "CRC errors"),
                            ("dlc_errors", "DLC errors"), ("unknown_id", "unknown IDs"),
                            ("saturated_frames", "saturated frames"),
-                           ("warn_frames", "warning frames"), ("err_frames", "error frames")):
+                           ("warn_frames", "warning frames"), ("err_frames", "error frames"),
+                           ("j1939_frames", "J1939 ARI frames")):
             print(f"{label:<18}{s[key]}", file=out)
+        kd = s["kernel_drops"]
+        print(f"{'kernel drops':<18}{kd if kd is not None else self.kernel_drops_note}", file=out)
         if s["ranges"]:
             print("decoded value ranges:", file=out)
             for k, (lo, hi) in s["ranges"].items():
@@ -277,21 +478,35 @@ class Listener:
     def ok(self) -> bool:
         c = self.counters
         return (self.received > 0 and c.lost == 0 and c.repeated == 0 and c.reordered == 0
-                and c.deadlines_missed == 0 and self.crc_errors == 0 and self.dlc_errors == 0)
+                and c.deadlines_missed == 0 and self.crc_errors == 0 and self.dlc_errors == 0
+                and not self.kernel_drops)
 
 
 def read_log(path: str):
-    """Frames of a candump -L log via python-can's reader: (ts, id, data, extended)."""
+    """Frames of a log via python-can's reader for the file's extension (see LOG_FORMATS):
+    (ts, id, data, extended). An unreadable or malformed file raises UsageError."""
     import can
 
+    _log_ext(path)
     try:
-        reader = can.LogReader(path)
-    except (OSError, ValueError) as e:
+        reader = can.LogReader(str(path))
+    except (NotImplementedError, ImportError) as e:
         raise UsageError(f"cannot read {path}: {e}") from None
-    for msg in reader:
-        if msg.is_error_frame or msg.is_remote_frame:
-            continue
-        yield msg.timestamp, msg.arbitration_id, bytes(msg.data), msg.is_extended_id
+    except Exception as e:  # noqa: BLE001 - python-can's readers raise many kinds
+        raise UsageError(f"cannot read {path}: {e}") from None
+    try:
+        for msg in reader:
+            if msg.is_error_frame or msg.is_remote_frame:
+                continue
+            yield msg.timestamp, msg.arbitration_id, bytes(msg.data), msg.is_extended_id
+    except UsageError:
+        raise
+    except Exception as e:  # noqa: BLE001 - e.g. a truncated .blf, a bad line in .log
+        raise UsageError(f"{path}: unreadable log ({type(e).__name__}: {e})") from None
+    finally:
+        stop = getattr(reader, "stop", None)
+        if stop is not None:
+            stop()
 
 
 def finite(x: float) -> bool:

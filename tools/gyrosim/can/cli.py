@@ -31,14 +31,36 @@ def stream_parser() -> argparse.ArgumentParser:
     ap.add_argument("--rate-hz", type=float, default=1000.0, help="output (frame) rate, Hz")
     ap.add_argument("--duration", type=float, default=5.0, help="simulated seconds")
     ap.add_argument("--fast", action="store_true", help="do not pace in real time")
-    ap.add_argument("--log", default=None, metavar="FILE.log", help="also write candump -L log")
+    ap.add_argument("--log", default=None, metavar="FILE",
+                    help="also write a log, format by extension (python-can): .log candump -L, "
+                         ".asc, .blf, .csv, .trc, .mf4 (with asammdf)")
     ap.add_argument("--status-hz", type=float, default=10.0, help="status frame rate, Hz")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--stand-in", action="store_true",
                     help="use the Python stand-ins instead of the C modules")
     ap.add_argument("--quiet", action="store_true", help="no messages and no progress bar")
     progress.add_flag(ap)
+    ap.add_argument("--profile", choices=("native", "j1939"), default="native",
+                    help="native: gyrokit's 11-bit E2E frames; j1939: one SAE J1939 PGN 61482 "
+                         "Angular Rate Information frame per output (29-bit ID, no address "
+                         "claiming)")
+    ap.add_argument("--j1939-priority", type=int, default=3, metavar="P",
+                    help="J1939 priority 0..7 (default 3)")
+    ap.add_argument("--j1939-sa", type=lambda v: int(v, 0), default=0x80, metavar="SA",
+                    help="J1939 source address 0..253 (default 0x80)")
+    ap.add_argument("--j1939-field", choices=("pitch", "roll", "yaw"), default="yaw",
+                    help="ARI field the gyro's rate feeds (default yaw; the others are sent as "
+                         "not available)")
     return ap
+
+
+def make_j1939(a):
+    """The C J1939 codec of a stream's --j1939-* options (UsageError when rejected)."""
+    if not (0 <= a.j1939_priority <= 7 and 0 <= a.j1939_sa <= 253):
+        raise bridge.UsageError("--j1939-priority must be in 0..7 and --j1939-sa in 0..253")
+    lat = min(250, max(0, int(round(2000.0 / a.rate_hz))))  # one output period, 0.5 ms/bit
+    return cf.J1939Codec("double", priority=a.j1939_priority, source_address=a.j1939_sa,
+                         latency=lat, fields=(a.j1939_field,))
 
 
 def check_stream_args(a) -> None:
@@ -61,8 +83,10 @@ def stream_main(argv: list[str]) -> int:
         codec = cf.FrameCodec("double")
         status = firmware.StatusAgg(a.model, codec)
         every = max(1, int(round(src.rate_hz / a.status_hz)))
+        jcodec = make_j1939(a) if a.profile == "j1939" else None
+        sat = bridge.SaturationWatch()
         bus = bridge.open_bus(a.interface, a.channel)
-        log = bridge.CandumpLog(a.log, a.channel or "can0") if a.log else None
+        log = bridge.LogWriter(a.log, a.channel or "can0") if a.log else None
     except bridge.UsageError as e:
         print(f"gyrosim stream: {e}", file=sys.stderr)
         return 2
@@ -73,13 +97,20 @@ def stream_main(argv: list[str]) -> int:
         print(f"streaming {a.model} at {src.rate_hz:g} Hz for {a.duration:g} s on "
               f"{a.interface or 'default'}:{a.channel or ''}"
               f"{' (fast)' if a.fast else ''}", file=sys.stderr)
+        if jcodec is not None:
+            print(f"profile j1939: PGN 61482 ID 0x{jcodec.can_id:08X} (priority "
+                  f"{a.j1939_priority}, source address 0x{a.j1939_sa:02X}), rate -> "
+                  f"{a.j1939_field}; address claiming is not implemented", file=sys.stderr)
         if src.stand_in:
             print(f"note: {src.stand_in}", file=sys.stderr)
     try:
+        ticks = sat.watch(src.ticks(codec, status, every))  # native flags
+        if jcodec is not None:
+            ticks = bridge.j1939_ticks(ticks, jcodec, sat)
         progress.configure(a)
-        ticks = progress.bar(src.ticks(codec, status, every), desc="stream", unit="tick",
-                             total=int(round(a.duration * src.rate_hz))) \
-            if not a.quiet else src.ticks(codec, status, every)
+        if not a.quiet:
+            ticks = progress.bar(ticks, desc="stream", unit="tick",
+                                 total=int(round(a.duration * src.rate_hz)))
         stats = bridge.send_ticks(bus, ticks, fast=a.fast, log=log)
     except KeyboardInterrupt:
         stats = None
@@ -87,6 +118,7 @@ def stream_main(argv: list[str]) -> int:
         if log is not None:
             log.close()
         bus.shutdown()
+        sat.summary()
     if stats is not None and not a.quiet:
         print(f"sent {stats['sent']} frames in {stats['elapsed_s']:.2f} s, send errors "
               f"{stats['send_errors']}, library errors {status.err}, warnings {status.warn}",
@@ -103,7 +135,8 @@ def listen_parser() -> argparse.ArgumentParser:
     ap.add_argument("--interface", default=None, help="python-can interface (default: config)")
     ap.add_argument("--channel", default=None)
     ap.add_argument("--file", default=None, metavar="LOG",
-                    help="decode a recorded log (candump -L .log, or any python-can format) "
+                    help="decode a recorded log, format by extension (python-can): .log "
+                         "candump -L, .asc, .blf, .csv, .trc, .mf4 (with asammdf) "
                          "instead of a bus")
     ap.add_argument("--duration", type=float, default=None, help="stop after S seconds")
     ap.add_argument("--idle-timeout", type=float, default=None,
@@ -118,6 +151,9 @@ def listen_parser() -> argparse.ArgumentParser:
                     help="expected period of a frame ID (e.g. 0x110=1): deadline monitoring, "
                          "a missed deadline (1.5 periods without a new frame) is reported and "
                          "counts the lost frames by time (repeatable)")
+    ap.add_argument("--rcvbuf", type=int, default=8 << 20, metavar="BYTES",
+                    help="socketcan receive buffer (default 8 MiB); frames the kernel drops "
+                         "from a full queue are reported as kernel drops")
     ap.add_argument("--ready-file", default=None, metavar="FILE",
                     help="create FILE once the bus is open (lets a script start the sender)")
     return ap
@@ -178,10 +214,12 @@ def listen_main(argv: list[str]) -> int:
             return 2
         return _listen_finish(lst, a)
     try:
-        bus = bridge.open_bus(a.interface, a.channel)
+        bus = bridge.open_bus(a.interface, a.channel, rcvbuf=max(1, a.rcvbuf))
     except bridge.UsageError as e:
         print(f"gyrosim listen: {e}", file=sys.stderr)
         return 2
+    lst.kernel_drops_note = (f"unknown: the {type(bus).__name__} interface exposes no "
+                             "receive-queue drop counter")
     if a.ready_file:
         with open(a.ready_file, "w", encoding="ascii") as f:
             f.write("ready\n")
@@ -208,7 +246,11 @@ def listen_main(argv: list[str]) -> int:
     except KeyboardInterrupt:
         pass
     finally:
+        lst.kernel_drops = bridge.kernel_drops(bus)
         bus.shutdown()
+    if lst.kernel_drops:
+        print(f"gyrosim listen: the kernel dropped {lst.kernel_drops} frames (receive queue "
+              "full: this listener was slower than the bus)", file=sys.stderr)
     return _listen_finish(lst, a)
 
 
@@ -376,7 +418,7 @@ def demo_main(argv: list[str]) -> int:
         src = firmware.TfgSource(rate_hz=1000.0, duration=a.duration, burst=burst)
         codec = cf.FrameCodec("double")
         status = firmware.StatusAgg("tfg", codec)
-        log = bridge.CandumpLog(a.log, chan) if a.log else None  # OSError: named, exit 2
+        log = bridge.LogWriter(a.log, chan) if a.log else None  # UsageError: named, exit 2
         try:
             tx = bridge.open_bus(iface, chan)
             rx = bridge.open_bus(iface, chan)
