@@ -288,7 +288,7 @@ install: $(LIB_A)
 	install -d $(DESTDIR)$(PREFIX)/include/gyrokit $(DESTDIR)$(PREFIX)/lib/pkgconfig
 	install -m 644 $(HEADERS) $(DESTDIR)$(PREFIX)/include/gyrokit/
 	install -m 644 $(LIB_A) $(DESTDIR)$(PREFIX)/lib/
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|'`sed -n 's/^#define GK_VERSION_STRING "\(.*\)"/\1/p' include/gyrokit/gk_common.h`'|' \
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|'`sed -n 's/^#define GK_VERSION_STRING "\([^"]*\)".*/\1/p' include/gyrokit/gk_common.h`'|' \
 	  -e 's|@CFLAGS@|$(filter -DGK_REAL_FLOAT,$(REAL_FLAGS))|' port/gyrokit.pc.in \
 	  > $(DESTDIR)$(PREFIX)/lib/pkgconfig/gyrokit.pc
 
