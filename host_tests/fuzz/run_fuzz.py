@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """Run libFuzzer binaries one after another and print their figures.
 
-For each binary: copies the seed corpus host_tests/fuzz/corpus/<name>/ to build/fuzz/corpus/<name>/,
-runs ``-runs=N -max_total_time=S``, and prints executions, seconds, edge coverage and corpus
-size from libFuzzer's own report. Exit status 1 if any target crashed, leaked or hung.
-Closing line: ``N passed, M failed`` (one per target).
+For each binary fuzz_<name> (double) or fuzz_<name>_float (the same source built with
+-DGK_REAL_FLOAT): copies the seed corpus host_tests/fuzz/corpus/<name>/ (shared by both real
+types) to build/fuzz/corpus/<binary name>/, runs ``-runs=N -max_total_time=S``, and prints
+executions, seconds, edge coverage and corpus size from libFuzzer's own report. A binary that
+stopped on the time cap before its run count is marked "ok (time cap)": it passed, but did not
+replay the whole fixed run. Exit status 1 if any target crashed, leaked or hung.
+Closing line: ``N passed, M failed`` (one per binary).
 """
 
 from __future__ import annotations
@@ -35,11 +38,13 @@ def main() -> int:
     for item in filter(None, a.runs_map.split(",")):
         k, _, v = item.partition("=")
         runs_for[k.strip()] = int(float(v))
-    print(f"{'target':<24} {'execs':>10} {'seconds':>8} {'execs/s':>9} {'cov':>6} {'ft':>6} {'corpus':>7}  result")
+    print(f"{'target':<20} {'real':<6} {'execs':>10} {'seconds':>8} {'execs/s':>9} {'cov':>6} {'ft':>6} {'corpus':>7}  result")
     for b in a.bins:
         exe = Path(b)
         name = exe.name.removeprefix("fuzz_")
-        seeds = ROOT / "host_tests/fuzz/corpus" / name
+        base, real = (name.removesuffix("_float"), "float") if name.endswith("_float") \
+            else (name, "double")
+        seeds = ROOT / "host_tests/fuzz/corpus" / base
         work = ROOT / "build/fuzz/corpus" / name
         work.mkdir(parents=True, exist_ok=True)
         if seeds.is_dir():
@@ -64,8 +69,9 @@ def main() -> int:
         c, ft, corp = cov[-1] if cov else ("?", "?", "?")
         ok = proc.returncode == 0
         rate = n_exec / max(n_sec, 1)
-        print(f"{name:<24} {n_exec:>10} {n_sec:>8} {rate:>9.0f} {c:>6} {ft:>6} {corp:>7}  "
-              f"{'ok' if ok else 'FAILED'}", flush=True)
+        verdict = "FAILED" if not ok else ("ok" if n_exec >= runs else "ok (time cap)")
+        print(f"{base:<20} {real:<6} {n_exec:>10} {n_sec:>8} {rate:>9.0f} {c:>6} {ft:>6} "
+              f"{corp:>7}  {verdict}", flush=True)
         if ok:
             passed += 1
         else:

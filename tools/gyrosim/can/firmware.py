@@ -307,18 +307,45 @@ class CvgSource:
     (gk_cvg_step, constant rate) and Lynch's parameters are taken from the pick-off
     velocities: theta (on the ring, (-45, 45] deg), amplitude, quadrature. The firmware rate
     estimate is 2*dtheta/(K dt) (theta unwrapped over its 90 deg period).
+
+    Frame-rate limit: the pattern precesses by |K|/2 * W per second and theta is known only
+    modulo 90 deg, so a frame period in which it turns by 45 deg or more aliases (at 0.5 Hz a
+    +100 deg/s input decodes as -12.5 deg/s). The source refuses (ValueError) a frame rate
+    below ``min_rate_hz(full_scale_dps)``: the rate at which a full-scale input turns the
+    pattern by 0.9 * 45 deg per frame (10 % guard for the pick-off frame's deviation from the
+    pure precession). ``full_scale_dps`` (default: the 100 deg/s input) is the largest
+    |rate| the stream must decode; it is at least the input rate.
     """
 
     name = "cvg"
     F_MODE = 5000.0
+    INPUT_DPS = 100.0
+    ALIAS_GUARD = 0.9
 
-    def __init__(self, rate_hz=1000.0, duration=5.0, seed=1):
+    @classmethod
+    def min_rate_hz(cls, full_scale_dps: float, K: float = -0.8) -> float:
+        """Lowest frame rate (Hz) that decodes every |rate| <= full_scale_dps unambiguously."""
+        turn_dps = 0.5 * abs(K) * abs(full_scale_dps)     # pattern precession, deg/s
+        return turn_dps / (cls.ALIAS_GUARD * 45.0)
+
+    def __init__(self, rate_hz=1000.0, duration=5.0, seed=1, full_scale_dps=None):
         from ..cvg import c as cvg_c
 
+        fs = self.INPUT_DPS if full_scale_dps is None else float(full_scale_dps)
+        if not (math.isfinite(fs) and fs >= self.INPUT_DPS):
+            raise ValueError(f"cvg: full_scale_dps must be finite and >= the "
+                             f"{self.INPUT_DPS:g} deg/s input (got {fs!r})")
+        self.prop = cvg_c.Cvg(real="double").set_state(0.0, (1.0, 0.0, 0.0, 0.0), 0.0)
+        K = self.prop.config[0]
+        lo = self.min_rate_hz(fs, K)
+        if not rate_hz >= lo:
+            raise ValueError(f"cvg: frame rate {rate_hz:g} Hz is below {lo:.4g} Hz, the lowest "
+                             f"that decodes +-{fs:g} deg/s without aliasing (the pattern angle "
+                             f"repeats every 90 deg)")
         self.rate_hz = rate_hz
         self.duration = duration
+        self.full_scale_dps = fs
         self.seed = seed  # the propagation is deterministic (no noise drawn)
-        self.prop = cvg_c.Cvg(real="double").set_state(0.0, (1.0, 0.0, 0.0, 0.0), 0.0)
         self.stand_in = None
 
     def _step(self, h, w):
