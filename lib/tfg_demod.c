@@ -398,6 +398,15 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
         d->er = GK_R(1.0);
         d->ei = GK_R(0.0);
     }
+    {
+        /* sections beyond the designed ones are unused, but *d is fully rewritten */
+        int k;
+        for (k = 0; k < (GK_TFG_MAX_ORDER + 1) / 2; k++) {
+            d->sec[k].k = d->sec[k].h = GK_R(0.0);
+            d->sec[k].s1[0] = d->sec[k].s1[1] = GK_R(0.0);
+            d->sec[k].s2[0] = d->sec[k].s2[1] = GK_R(0.0);
+        }
+    }
     design(d, cfg->order, g);
     clear_state(d);
     return GK_OK;
@@ -640,7 +649,10 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
     }
     /* the Horner sum is anchored at the last sample it consumed: flush it before mixing
      * externally referenced samples in between */
-    if (ri && (d->tr != GK_R(0.0) || d->ti != GK_R(0.0))) flush_partial(d);
+    /* (restored below when the call then consumes nothing: a failed call changes nothing) */
+    const gk_real f_ai = d->acc_i, f_aq = d->acc_q, f_tr = d->tr, f_ti = d->ti;
+    const int flushed = ri && (d->tr != GK_R(0.0) || d->ti != GK_R(0.0));
+    if (flushed) flush_partial(d);
     while (i < n) {
         if (!ri && fast && d->blk_left == D && n - i >= D) {
             const size_t nb = (n - i) / D;
@@ -737,6 +749,12 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
             advance_anchor(d); /* segment end inside a block (D > 64) */
         }
     }
+    if (flushed && i == 0u) {
+        d->acc_i = f_ai;
+        d->acc_q = f_aq;
+        d->tr = f_tr;
+        d->ti = f_ti;
+    }
     if (n_out) *n_out = nout;
     if (n_used) *n_used = i;
     return st;
@@ -805,8 +823,12 @@ gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real
     if (!valid(d)) return GK_E_NOT_INIT;
     *ready = 0;
     if (!gk_finite(x)) return GK_E_INVALID;
-    if (d->blk_left > 1u && d->seg_off + 1u < d->seg_len) {
-        /* not a flush point: one Horner step (the same operation run() does), no output */
+    if (d->blk_left > 1u && d->seg_off + 1u < d->seg_len && d->blk_left <= d->decim &&
+        d->seg_len <= GK_TFG_NCO_RESEED) {
+        /* not a flush point: one Horner step (the same operation run() does), no output.
+         * The two counters it moves are checked against their bounds here (a corrupted
+         * decim or counter is GK_E_NOT_INIT, never a state change); the full check of
+         * intact() runs at every flush point, at most D samples later. */
         const gk_real cr = d->cr, sr = d->sr;
         gk_real tr = d->tr, ti = d->ti;
         TFG_HORNER_STEP(x);

@@ -24,6 +24,23 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 #define NMAX 512
 
+/* Real-type dependent bounds. FZ_TINY: below it a value (or v/d1) is treated as a denormal
+ * (no relative accuracy). FZ_HUGE: a finite sample far above any physical one (the saturated
+ * stretch). Round trip forward(invert(dc)) ~ dc: relative error bound; in float it follows
+ * the condition number of the forward model, 2 v^2/(d1^2 - v^2) (<= 1000 for |v| < 0.999 d1),
+ * times the few-eps accuracy of the inverse (32 eps allowed). */
+#if GK_REAL_IS_FLOAT
+#define FZ_TINY 1e-30
+#define FZ_HUGE 1e37
+#define FZ_RT_TOL(v, d1)                                                                      \
+    (32.0 * (double)GK_REAL_EPSILON *                                                         \
+     (1.0 + 2.0 * (v) * (v) / (((d1) - (v)) * ((d1) + (v)))))
+#else
+#define FZ_TINY 1e-290
+#define FZ_HUGE 1e307
+#define FZ_RT_TOL(v, d1) 1e-9
+#endif
+
 static void fuzz_cap(fz_in *in)
 {
     gk_tfg_cap_config c;
@@ -47,10 +64,11 @@ static void fuzz_cap(fz_in *in)
     FZ_CHECK(s == GK_OK || s == GK_E_INVALID);
     if (s == GK_OK) {
         FZ_CHECK(isfinite(v) && fabs((double)v) < (double)c.d1_m);
-        if (gk_tfg_cap_forward(&cap, v, &back) == GK_OK && fabs((double)v) > 1e-290 * (double)c.d1_m &&
-            fabs((double)dc) > 1e-290 && /* no denormals */
+        if (gk_tfg_cap_forward(&cap, v, &back) == GK_OK && fabs((double)v) > FZ_TINY * (double)c.d1_m &&
+            fabs((double)dc) > FZ_TINY && /* no denormals */
             fabs((double)v) < 0.999 * (double)c.d1_m)
-            FZ_CHECK(fabs((double)(back - dc)) <= 1e-9 * fabs((double)dc));
+            FZ_CHECK(fabs((double)(back - dc)) <=
+                     FZ_RT_TOL(fabs((double)v), (double)c.d1_m) * fabs((double)dc));
     }
     s = gk_tfg_cap_linearize(&cap, dc, (gk_real)fz_real(in), &lin);
     FZ_CHECK(s == GK_OK || s == GK_E_INVALID || s == GK_E_OVERFLOW);
@@ -155,7 +173,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         } else {
             gk_real x = (gk_real)fz_real(&in), r = 0, q = 0;
             int ready = 0;
-            if (op & 8u) x = (gk_real)((op & 16u) ? 1e307 : -1e307); /* saturated stretch */
+            if (op & 8u) x = (gk_real)((op & 16u) ? FZ_HUGE : -FZ_HUGE); /* saturated stretch */
             if (op & 32u) {
                 /* through the block API (n_used says whether it was consumed) */
                 gk_tfg_demod_out o;

@@ -60,7 +60,10 @@
  *
  * Corruption: the process calls re-check what they divide by and index with (decim, the
  * block and segment counters, the section counts) and return GK_E_NOT_INIT when a field no
- * longer passes init's checks.
+ * longer passes init's checks. gk_tfg_demod_sample() between two flush points (a sample that
+ * completes neither an output nor an NCO segment) checks the magic and the block and segment
+ * counters against their bounds (blk_left <= decim, seg_off < seg_len <= GK_TFG_NCO_RESEED);
+ * the other fields are checked at the next flush point.
  *
  * Capacitance linearisation (gk_tfg_cap_*)
  * ----------------------------------------
@@ -226,8 +229,10 @@ gk_status gk_tfg_demod_reset(gk_tfg_demod *d);
  * 0 .. settled_from-1 of this call); GK_E_NULL (d or out NULL, x NULL with n > 0);
  * GK_E_NOT_INIT (never initialised or corrupted); GK_E_ALIAS (out, rate[] or quad[] overlap
  * *d); GK_E_BUFFER (nothing consumed: the block would produce more than cap outputs);
- * GK_E_INVALID (a non-finite sample: see the file comment); GK_E_OVERFLOW (the mixing sum or
- * the filter input overflows; the samples before the block in question are consumed).
+ * GK_E_INVALID (a non-finite sample: see the file comment); GK_E_OVERFLOW (either the mixing
+ * sum overflows: the samples before the chunk that overflows are consumed and it is not; or a
+ * completed output's filter input would overflow: that output's block is consumed and
+ * dropped, no output for it, the filter state kept; out->n_used says how far it got).
  */
 gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n,
                                gk_tfg_demod_out *out);
@@ -240,7 +245,9 @@ gk_status gk_tfg_demod_process_ext(gk_tfg_demod *d, const gk_real *x, const gk_r
 
 /** One sample. *ready = 1 and *rate and *quad written when an output completed, else 0.
  *  Returns GK_OK; GK_W_NOT_SETTLED (an output completed and is not settled); GK_E_NULL;
- *  GK_E_NOT_INIT; GK_E_INVALID (x non-finite, not consumed); GK_E_OVERFLOW (not consumed). */
+ *  GK_E_NOT_INIT; GK_E_INVALID (x non-finite, not consumed); GK_E_OVERFLOW (the mixing sum
+ *  would overflow: x not consumed; or x completes an output whose filter input would
+ *  overflow: x consumed and that output's block dropped, *ready = 0, as in the block calls). */
 gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
                               int *ready);
 
