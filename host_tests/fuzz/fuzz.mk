@@ -107,3 +107,9 @@ fuzz-replay: fuzz-replay-build
 -include $(wildcard build/fuzz/*.d build/fuzz/obj/*/*/*.d build/fuzz/obj/*/*/*/*.d)
 -include $(wildcard $(REPLAY_DIR)/obj/*/*.d $(REPLAY_DIR)/obj/*/*/*.d $(REPLAY_DIR)/*.d)
 -include $(wildcard $(REPLAY_DIR_FLT)/obj/*/*.d $(REPLAY_DIR_FLT)/obj/*/*/*.d $(REPLAY_DIR_FLT)/*.d)
+
+# Only the float binaries (the same seed, run counts and corpora as in `make fuzz`).
+.PHONY: fuzz-float
+fuzz-float: $(FUZZ_BINS_FLT)
+	@$(PYTHON) host_tests/fuzz/run_fuzz.py --runs $(FUZZ_RUNS) --seconds $(FUZZ_SECONDS) \
+	  --seed $(FUZZ_SEED) --runs-map "$(FUZZ_RUNS_MAP)" $(FUZZ_BINS_FLT)
