@@ -1,6 +1,6 @@
 /* fuzz_fm.c - libFuzzer target: FM estimator configuration and per-estimate entry points.
  * Input: 12 config reals (fuzz_input.h encoding), then records of (op, reals).
- * Built in both real types (build/fuzz/fuzz_fm, build/fuzz/float/fuzz_fm).
+ * Built in both real types (build/fuzz/fuzz_fm, build/fuzz/fuzz_fm_float).
  * Properties: init either fails with GK_E_CONFIG and leaves the instance untouched, or
  * succeeds; every call returns a documented status; OK/warning -> finite outputs (|rate| >= 0
  * for the freqs inversion); the instance is never modified (read-only after init); an estimate
