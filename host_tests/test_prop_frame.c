@@ -9,13 +9,16 @@
  *  - Transmitter twin: receives exactly the pack calls that succeeded (a failed pack writes
  *    nothing and does not advance the counter); frames compared member by member; the alive
  *    counter of every frame checked against an independent count of successful packs.
- *  - Receiver twin: receives, through gk_frame_rx_check(), exactly the (type, counter) of the
- *    frames that passed the ID, DLC and CRC checks (the documented check order: a frame
- *    rejected before the counter check changes nothing); a counter error changes the state by
- *    design (the reference resynchronises on a loss, stays on a repeat or an older frame): an
- *    independent model of that rule predicts every verdict, rx->seq, rx->lost and the state.
+ *  - Receiver twin: sees the same clock (gk_frame_rx_tick) and receives, through
+ *    gk_frame_rx_check(), exactly the (type, counter) of the frames that passed the ID, DLC
+ *    and CRC checks (the documented check order: a frame rejected before the counter check
+ *    changes nothing); a counter error changes the state by design (the reference
+ *    resynchronises on a loss, stays on a repeat or an older frame). In the sequences without
+ *    deadline monitoring an independent model of that rule predicts every verdict, rx->e2e,
+ *    rx->status, rx->lost and the counter state; in those with deadline monitoring (random
+ *    periods, a clock that advances with jitter and gaps) the twin alone is the reference.
  *    The expected status of every received frame is computed from the frame alone (an
- *    independent CRC-8/SAE-J1850 here) and the model.
+ *    independent CRC-8H2F and default data ID list here) and the model.
  * Count: prop_common.h (2e4 calls here, 1e6 in make test-long). */
 #include <math.h>
 #include <stddef.h>
@@ -37,39 +40,62 @@ static void same_frame(const gk_can_frame *a, const gk_can_frame *b)
 
 static void same_tx(const gk_frame_tx *a, const gk_frame_tx *b)
 {
-    int k;
+    int k, j;
     EQ_I(a, b, magic);
     EQ_I(a, b, profile);
     EQ_I(a, b, counter_start);
-    for (k = 0; k < GK_FRAME_TYPE_COUNT; k++) EQ_I(a, b, counter[k]);
+    for (k = 0; k < GK_FRAME_TYPE_COUNT; k++) {
+        EQ_I(a, b, counter[k]);
+        for (j = 0; j < (int)GK_FRAME_DATA_IDS; j++) EQ_I(a, b, data_id_list[k][j]);
+    }
 }
 
 static void same_rx(const gk_frame_rx *a, const gk_frame_rx *b)
 {
-    int k;
+    int k, j;
     EQ_I(a, b, magic);
     EQ_I(a, b, profile);
     EQ_I(a, b, max_delta);
+    EQ_I(a, b, late_pct);
+    EQ_I(a, b, clock_set);
+    EQ_I(a, b, now_us);
     for (k = 0; k < GK_FRAME_TYPE_COUNT; k++) {
+        EQ_I(a, b, period_us[k]);
+        EQ_I(a, b, last_us[k]);
+        EQ_I(a, b, missed[k]);
         EQ_I(a, b, seen[k]);
         EQ_I(a, b, last[k]);
+        EQ_I(a, b, status[k]);
+        for (j = 0; j < (int)GK_FRAME_DATA_IDS; j++) EQ_I(a, b, data_id_list[k][j]);
     }
+    EQ_I(a, b, e2e);
     EQ_I(a, b, lost);
-    EQ_I(a, b, seq);
 }
 
 /* ---- independent references ---- */
-static uint8_t ref_crc(uint32_t id, const uint8_t *d)
+/* default data ID list entry: (0x20 (type + 1)) XOR F(c), F the XOR of 0x06, 0x03, 0x0A, 0x11
+ * over the set bits 0..3 of c (frame.h) */
+static uint8_t ref_data_id(int type, int c)
 {
-    uint8_t buf[9], crc = 0xFFu;
+    static const uint8_t f[4] = {0x06, 0x03, 0x0A, 0x11};
+    uint8_t id = (uint8_t)(0x20 * (type + 1));
+    int b;
+    for (b = 0; b < 4; b++)
+        if (c & (1 << b)) id ^= f[b];
+    return id;
+}
+
+/* CRC-8H2F (poly 0x2F, init 0xFF, xorout 0xFF) over data[1..7] and the data ID */
+static uint8_t ref_crc(int type, const uint8_t *d)
+{
+    uint8_t buf[8], crc = 0xFFu;
     int i, b;
-    buf[0] = (uint8_t)(id & 0xFFu);
-    buf[1] = (uint8_t)((id >> 8) & 0xFFu);
-    for (i = 1; i < 8; i++) buf[i + 1] = d[i];
-    for (i = 0; i < 9; i++) {
+    for (i = 1; i < 8; i++) buf[i - 1] = d[i];
+    buf[7] = ref_data_id(type, d[1] & 0x0F);
+    for (i = 0; i < 8; i++) {
         crc ^= buf[i];
         for (b = 0; b < 8; b++)
-            crc = (uint8_t)((crc & 0x80u) ? ((unsigned)crc << 1) ^ 0x1Du : (unsigned)crc << 1);
+            crc = (uint8_t)((crc & 0x80u) ? ((unsigned)crc << 1) ^ 0x2Fu : (unsigned)crc << 1);
     }
     return (uint8_t)(crc ^ 0xFFu);
 }
@@ -88,55 +114,59 @@ static int ref_type(uint32_t id)
 typedef struct rx_model {
     int max_delta;
     int seen[GK_FRAME_TYPE_COUNT], last[GK_FRAME_TYPE_COUNT];
-    int lost, seq;
+    int lost, e2e, status[GK_FRAME_TYPE_COUNT];
 } rx_model;
 
 static void model_reset(rx_model *m)
 {
     int k;
-    for (k = 0; k < GK_FRAME_TYPE_COUNT; k++) m->seen[k] = m->last[k] = 0;
+    for (k = 0; k < GK_FRAME_TYPE_COUNT; k++) m->seen[k] = m->last[k] = m->status[k] = 0;
     m->lost = 0;
-    m->seq = GK_SEQ_FIRST;
+    m->e2e = -1; /* not compared before the first check */
 }
 
 static gk_status model_check(rx_model *m, int type, int ctr)
 {
     int delta;
+    gk_status st = GK_E_COUNTER;
     m->lost = 0;
     if (!m->seen[type]) {
         m->seen[type] = 1;
         m->last[type] = ctr;
-        m->seq = GK_SEQ_FIRST;
-        return GK_OK;
-    }
-    delta = (ctr - m->last[type] + 16) % 16;
-    if (delta == 1) {
-        m->last[type] = ctr;
-        m->seq = GK_SEQ_OK;
-        return GK_OK;
-    }
-    if (delta == 0) {
-        m->seq = GK_SEQ_REPEATED;
-    } else if (delta <= m->max_delta) {
-        m->last[type] = ctr; /* resynchronise */
-        m->lost = delta - 1;
-        m->seq = GK_SEQ_LOST;
+        m->e2e = GK_E2E_INITIAL;
+        st = GK_OK;
     } else {
-        m->seq = GK_SEQ_REORDERED; /* an older frame: the reference stays */
+        delta = (ctr - m->last[type] + 16) % 16;
+        if (delta == 1) {
+            m->last[type] = ctr;
+            m->e2e = GK_E2E_OK;
+            st = GK_OK;
+        } else if (delta == 0) {
+            m->e2e = GK_E2E_REPEATED;
+        } else if (delta <= m->max_delta) {
+            m->last[type] = ctr; /* resynchronise */
+            m->lost = delta - 1;
+            m->e2e = GK_E2E_OKSOMELOST;
+        } else {
+            m->e2e = GK_E2E_WRONGSEQUENCE; /* an older frame: the reference stays */
+        }
     }
-    return GK_E_COUNTER;
+    m->status[type] = m->e2e;
+    return st;
 }
+
+static int use_model; /* no deadline monitoring in this sequence: the counter model applies */
 
 static void same_model(const gk_frame_rx *a, const rx_model *m)
 {
     int k;
+    if (!use_model) return;
     PROP_CHECK(a->max_delta == m->max_delta);
     for (k = 0; k < GK_FRAME_TYPE_COUNT; k++) {
         PROP_CHECK((a->seen[k] != 0) == (m->seen[k] != 0));
-        if (m->seen[k]) PROP_CHECK(a->last[k] == m->last[k]);
+        if (m->seen[k]) PROP_CHECK(a->last[k] == m->last[k] && a->status[k] == m->status[k]);
     }
-    PROP_CHECK(a->lost == m->lost);
-    PROP_CHECK((int)a->seq == m->seq);
+    if (m->e2e >= 0) PROP_CHECK(a->lost == (uint32_t)m->lost && (int)a->e2e == m->e2e);
 }
 
 #define CH 32 /* channel history */
@@ -170,10 +200,12 @@ static gk_status receive(prop_rng *r, gk_frame_rx *a, gk_frame_rx *twin, rx_mode
         want = GK_E_ID;
     else if (f->dlc != 8u)
         want = GK_E_DLC;
-    else if (ref_crc(f->id, f->data) != f->data[0])
+    else if (ref_crc(t, f->data) != f->data[0])
         want = GK_E_CRC;
-    else
+    else if (use_model)
         want = model_check(m, t, f->data[1] & 0x0F);
+    else
+        want = got == GK_OK ? GK_OK : GK_E_COUNTER; /* the twin decides below */
     PROP_STATUS(got, want);
     if (want == GK_OK || want == GK_E_COUNTER) {
         /* consumed: the twin sees the same (type, counter) through the counter check */
@@ -190,7 +222,8 @@ static gk_status receive(prop_rng *r, gk_frame_rx *a, gk_frame_rx *twin, rx_mode
                        sa_.err_count == sb_.err_count && sa_.warn_count == sb_.warn_count);
         } else {
             PROP_STATUS(gk_frame_unpack(NULL, f, &db), GK_OK);
-            PROP_CHECK(da.type == db.type && da.counter == db.counter && da.flags == db.flags);
+            PROP_CHECK(da.type == db.type && da.counter == db.counter && da.flags == db.flags &&
+                       da.ext == db.ext && da.raw_a == db.raw_a && da.raw_b == db.raw_b);
             PROP_CHECK(prop_same_real(da.a, db.a) && prop_same_real(da.b, db.b));
             PROP_CHECK(prop_finite(da.a) && prop_finite(da.b));
         }
@@ -203,6 +236,34 @@ static gk_status receive(prop_rng *r, gk_frame_rx *a, gk_frame_rx *twin, rx_mode
     same_rx(a, twin);
     same_model(a, m);
     return got;
+}
+
+static uint32_t now_us;
+
+/* both receivers see the same clock; the late masks and statuses must agree */
+static void tick_both(prop_rng *r, gk_frame_rx *a, gk_frame_rx *b)
+{
+    uint32_t la = 0xDEADu, lb = 0xBEEFu, dt;
+    gk_status sa, sb;
+    uint32_t how = prop_below(r, 50);
+    dt = how == 0 ? 100000u + prop_below(r, 400000u) /* a long gap */
+                  : prop_below(r, 4000u);
+    now_us += dt; /* wraps at 2^32 like the caller's clock */
+    prop_op = "rx_tick";
+    sa = gk_frame_rx_tick(a, now_us, &la);
+    sb = gk_frame_rx_tick(b, now_us, &lb);
+    PROP_STATUS(sa, sb);
+    PROP_CHECK(sa == GK_OK || sa == GK_E_COUNTER);
+    PROP_CHECK(la == lb && (sa == GK_OK) == (la == 0u));
+    if (use_model) PROP_STATUS(sa, GK_OK); /* nothing monitored */
+}
+
+static void random_periods(prop_rng *r, gk_frame_rx_config *c)
+{
+    int k;
+    for (k = 0; k < GK_FRAME_TYPE_COUNT; k++)
+        c->period_us[k] = use_model || prop_below(r, 4) == 0 ? 0u : 1000u + prop_below(r, 20000u);
+    c->late_pct = (uint8_t)(1u + prop_below(r, 100));
 }
 
 static void run_sequence(uint64_t seed, long n, prop_tally *t)
@@ -223,6 +284,9 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
     memset(&rxb, 0x5A, sizeof rxb);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_config_default(&tc));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_config_default(&rc));
+    use_model = (seed & 1u) == 0u;
+    now_us = (uint32_t)prop_u64(&r); /* anywhere on the wrapping clock */
+    random_periods(&r, &rc);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&txb.tx, &tc));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&txt, &tc));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_init(&rxb.rx, &rc));
@@ -271,6 +335,33 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
                 }
                 }
             }
+            if (type == GK_FRAME_FM_FREQ && prop_below(&r, 2)) {
+                /* the integer FM frequency packer */
+                uint32_t f1 = prop_below(&r, 140000000u);
+                int32_t sp = (int32_t)prop_below(&r, 2200000u) - 1100000;
+                gk_status s2;
+                prop_op = "pack_fm_freq";
+                sa = gk_frame_pack_fm_freq(tx, f1, sp, flags, &fa);
+                if (flags & 0x3u)
+                    PROP_STATUS(sa, GK_E_RANGE);
+                else
+                    PROP_STATUS(sa, (f1 > 134217727u || sp < -1048576 || sp > 1048575)
+                                        ? GK_W_SATURATED
+                                        : GK_OK);
+                if (sa >= 0) {
+                    s2 = gk_frame_pack_fm_freq(&txt, f1, sp, flags, &fb);
+                    PROP_STATUS(s2, sa);
+                    same_frame(&fa, &fb);
+                    PROP_CHECK((fa.data[1] & 0x0F) == (tx->counter_start + npk[type]) % 16);
+                    PROP_CHECK(ref_crc(type, fa.data) == fa.data[0]);
+                    npk[type]++;
+                    ch[n_ch % CH] = fa;
+                    n_ch++;
+                }
+                prop_count(t, sa);
+                same_tx(tx, &txt);
+                continue;
+            }
             sa = gk_frame_pack(tx, (gk_frame_type)type, a, b, flags, &fa);
             if (type > GK_FRAME_CVG_AMP || (flags & 0x3u))
                 PROP_STATUS(sa, GK_E_RANGE);
@@ -283,7 +374,7 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
                 same_frame(&fa, &fb);
                 PROP_CHECK((fa.data[1] & 0x0F) == (tx->counter_start + npk[type]) % 16);
                 PROP_CHECK(fa.id == ref_ids[type] && fa.dlc == 8u && fa.extended == 0u);
-                PROP_CHECK(ref_crc(fa.id, fa.data) == fa.data[0]);
+                PROP_CHECK(ref_crc(type, fa.data) == fa.data[0]);
                 npk[type]++;
                 ch[n_ch % CH] = fa;
                 n_ch++;
@@ -336,6 +427,7 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
                 idx = n_ch - 1 - (int)prop_below(&r, (uint32_t)avail);
             }
             f = ch[idx % CH];
+            if (prop_below(&r, 4) != 0) tick_both(&r, rx, &rxt);
             if (hostile) {
                 switch (prop_below(&r, 5)) {
                 case 0: f.data[prop_below(&r, 8)] ^= (uint8_t)(1u << prop_below(&r, 8)); break;
@@ -351,7 +443,7 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
             gk_frame_data d;
             gk_frame_rx saved = *rx;
             if (n_ch == 0) continue;
-            switch (prop_below(&r, 5)) {
+            switch (prop_below(&r, 6)) {
             case 0:
                 prop_op = "unpack(NULL)";
                 sa = prop_below(&r, 2) ? gk_frame_unpack(rx, NULL, &d)
@@ -386,14 +478,25 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
                 default: rx->profile = (uint8_t)(1u + prop_below(&r, 200)); break;
                 }
                 corrupt = *rx;
-                sa = prop_below(&r, 2) ? gk_frame_unpack(rx, &f, &d)
-                                       : gk_frame_rx_check(rx, GK_FRAME_TFG_RATE, 1);
+                {
+                    uint32_t late = 0;
+                    switch (prop_below(&r, 3)) {
+                    case 0: sa = gk_frame_unpack(rx, &f, &d); break;
+                    case 1: sa = gk_frame_rx_check(rx, GK_FRAME_TFG_RATE, 1); break;
+                    default: sa = gk_frame_rx_tick(rx, now_us + 12345u, &late); break;
+                    }
+                }
                 PROP_STATUS(sa, GK_E_NOT_INIT);
                 if (prop_below(&r, 2)) PROP_STATUS(gk_frame_rx_reset(rx), GK_E_NOT_INIT);
                 same_rx(rx, &corrupt);
                 *rx = saved;
                 break;
             }
+            case 4:
+                prop_op = "rx_tick(NULL late)";
+                sa = gk_frame_rx_tick(rx, now_us + 777u, NULL);
+                PROP_STATUS(sa, GK_E_NULL);
+                break;
             default:
                 prop_op = "rx_check(out of range)";
                 sa = prop_below(&r, 2)
@@ -409,6 +512,7 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
             prop_op = "reset";
             if (prop_below(&r, 2)) {
                 int k;
+                (void)k;
                 sa = gk_frame_tx_reset(tx);
                 PROP_STATUS(gk_frame_tx_reset(&txt), sa);
                 for (k = 0; k < GK_FRAME_TYPE_COUNT; k++) npk[k] = 0;
@@ -427,6 +531,7 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
             (void)gk_frame_rx_config_default(&c2);
             c1.counter_start = (uint8_t)prop_below(&r, 16);
             c2.max_delta = (uint8_t)(2u + prop_below(&r, 14));
+            random_periods(&r, &c2);
             prop_op = "init";
             if (!hostile) {
                 if (prop_below(&r, 2)) {
@@ -447,8 +552,19 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
                 if (how == 0) {
                     prop_op = "init(invalid cfg)";
                     c1.counter_start = (uint8_t)(16u + prop_below(&r, 240));
-                    c2.max_delta = prop_below(&r, 2) ? (uint8_t)prop_below(&r, 2)
-                                                     : (uint8_t)(16u + prop_below(&r, 240));
+                    switch (prop_below(&r, 3)) {
+                    case 0:
+                        c2.max_delta = prop_below(&r, 2) ? (uint8_t)prop_below(&r, 2)
+                                                         : (uint8_t)(16u + prop_below(&r, 240));
+                        break;
+                    case 1:
+                        c2.late_pct = prop_below(&r, 2) ? 0u : (uint8_t)(101u + prop_below(&r, 155));
+                        break;
+                    default:
+                        c2.period_us[prop_below(&r, GK_FRAME_TYPE_COUNT)] =
+                            GK_FRAME_PERIOD_MAX_US + 1u + prop_below(&r, 1000u);
+                        break;
+                    }
                     PROP_STATUS(gk_frame_tx_init(tx, &c1), GK_E_CONFIG);
                     sa = gk_frame_rx_init(rx, &c2);
                     PROP_STATUS(sa, GK_E_CONFIG);
