@@ -75,17 +75,26 @@ static inline gk_real prop_hostile_real(prop_rng *r)
 {
     volatile gk_real z = GK_R(0.0);
     switch (prop_below(r, 8)) {
-    case 0: return z / z;
-    case 1: return GK_R(1.0) / z;
-    case 2: return GK_R(-1.0) / z;
-    case 3: return GK_REAL_MAX;
-    case 4: return -GK_REAL_MAX;
-    case 5: return GK_R(0.0);
-    case 6: return GK_R(-1.0);
+    case 0:
+        return z / z;
+    case 1:
+        return GK_R(1.0) / z;
+    case 2:
+        return GK_R(-1.0) / z;
+    case 3:
+        return GK_REAL_MAX;
+    case 4:
+        return -GK_REAL_MAX;
+    case 5:
+        return GK_R(0.0);
+    case 6:
+        return GK_R(-1.0);
 #if GK_REAL_IS_FLOAT
-    default: return GK_R(1.0e-45);
+    default:
+        return GK_R(1.0e-45);
 #else
-    default: return 4.9406564584124654e-324;
+    default:
+        return 4.9406564584124654e-324;
 #endif
     }
 }
@@ -97,42 +106,42 @@ static long prop_step;
 static const char *prop_op = "";
 static char prop_msg[256];
 
-#define PROP_FAIL(...)                                                                        \
-    do {                                                                                      \
-        int n_ = snprintf(prop_msg, sizeof prop_msg, "call %ld (%s): ", prop_step, prop_op);  \
-        if (n_ > 0 && (size_t)n_ < sizeof prop_msg)                                           \
-            snprintf(prop_msg + n_, sizeof prop_msg - (size_t)n_, __VA_ARGS__);               \
-        TEST_FAIL_MESSAGE(prop_msg);                                                          \
+#define PROP_FAIL(...)                                                                             \
+    do {                                                                                           \
+        int n_ = snprintf(prop_msg, sizeof prop_msg, "call %ld (%s): ", prop_step, prop_op);       \
+        if (n_ > 0 && (size_t)n_ < sizeof prop_msg)                                                \
+            snprintf(prop_msg + n_, sizeof prop_msg - (size_t)n_, __VA_ARGS__);                    \
+        TEST_FAIL_MESSAGE(prop_msg);                                                               \
     } while (0)
 
-#define PROP_CHECK(cond)                                                                      \
-    do {                                                                                      \
-        if (!(cond)) PROP_FAIL("%s (line %d)", #cond, __LINE__);                              \
+#define PROP_CHECK(cond)                                                                           \
+    do {                                                                                           \
+        if (!(cond)) PROP_FAIL("%s (line %d)", #cond, __LINE__);                                   \
     } while (0)
 
-#define PROP_STATUS(got, want)                                                                \
-    do {                                                                                      \
-        gk_status g_ = (got), w_ = (want);                                                    \
-        if (g_ != w_)                                                                         \
-            PROP_FAIL("status %d (%s), documented %d (%s) (line %d)", (int)g_,                \
-                      gk_status_str(g_), (int)w_, gk_status_str(w_), __LINE__);               \
+#define PROP_STATUS(got, want)                                                                     \
+    do {                                                                                           \
+        gk_status g_ = (got), w_ = (want);                                                         \
+        if (g_ != w_)                                                                              \
+            PROP_FAIL("status %d (%s), documented %d (%s) (line %d)", (int)g_, gk_status_str(g_),  \
+                      (int)w_, gk_status_str(w_), __LINE__);                                       \
     } while (0)
 
 /* Bit-for-bit equality of two reals (NaN payloads and signed zeros included). */
 static inline int prop_same_real(gk_real a, gk_real b) { return memcmp(&a, &b, sizeof a) == 0; }
 
 /* Member comparison: the first differing member is named. */
-#define EQ_R(a, b, m)                                                                         \
-    do {                                                                                      \
-        if (!prop_same_real((a)->m, (b)->m))                                                  \
-            PROP_FAIL("member %s differs: %.9g vs %.9g (line %d)", #m, (double)(a)->m,        \
-                      (double)(b)->m, __LINE__);                                              \
+#define EQ_R(a, b, m)                                                                              \
+    do {                                                                                           \
+        if (!prop_same_real((a)->m, (b)->m))                                                       \
+            PROP_FAIL("member %s differs: %.9g vs %.9g (line %d)", #m, (double)(a)->m,             \
+                      (double)(b)->m, __LINE__);                                                   \
     } while (0)
-#define EQ_I(a, b, m)                                                                         \
-    do {                                                                                      \
-        if ((a)->m != (b)->m)                                                                 \
-            PROP_FAIL("member %s differs: %lld vs %lld (line %d)", #m, (long long)(a)->m,     \
-                      (long long)(b)->m, __LINE__);                                           \
+#define EQ_I(a, b, m)                                                                              \
+    do {                                                                                           \
+        if ((a)->m != (b)->m)                                                                      \
+            PROP_FAIL("member %s differs: %lld vs %lld (line %d)", #m, (long long)(a)->m,          \
+                      (long long)(b)->m, __LINE__);                                                \
     } while (0)
 
 static inline void prop_same_reals(const gk_real *a, const gk_real *b, size_t n, const char *what)

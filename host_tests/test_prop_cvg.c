@@ -115,8 +115,8 @@ static void readout(prop_rng *r, gk_cvg *a, gk_cvg *b, prop_tally *t)
         break;
     }
     case 2: {
-        gk_real tau = prop_below(r, 4) == 0 ? prop_hostile_real(r)
-                                            : a->s_h * prop_uni(r, -0.1, 1.1);
+        gk_real tau =
+            prop_below(r, 4) == 0 ? prop_hostile_real(r) : a->s_h * prop_uni(r, -0.1, 1.1);
         prop_op = "eval";
         sa = gk_cvg_eval(a, tau, xa);
         sb = gk_cvg_eval(b, tau, xb);
@@ -142,7 +142,7 @@ static void readout(prop_rng *r, gk_cvg *a, gk_cvg *b, prop_tally *t)
     case 5: {
         gk_cvg_wave wa, wb;
         int fr = (int)prop_below(r, 3); /* 2: not a gk_cvg_wave_frame value */
-        gk_real nu = prop_below(r, 3) == 0 ? GK_R(0.0)
+        gk_real nu = prop_below(r, 3) == 0   ? GK_R(0.0)
                      : prop_below(r, 4) == 0 ? prop_hostile_real(r)
                                              : prop_uni(r, 0.1, 5.0);
         prop_op = "wave_params";
@@ -187,12 +187,24 @@ static void readout(prop_rng *r, gk_cvg *a, gk_cvg *b, prop_tally *t)
         gk_cvg_info *inf = (gk_cvg_info *)(void *)&a->info;
         prop_op = "read-out into the instance";
         switch (prop_below(r, 6)) {
-        case 0: sa = gk_cvg_get(a, in); break;
-        case 1: sa = gk_cvg_get_after(a, GK_R(0.5), in); break;
-        case 2: sa = gk_cvg_eval(a, GK_R(0.0), in); break;
-        case 3: sa = gk_cvg_wave_params(a, GK_CVG_WAVE_PICKOFF, GK_R(1.0), wv); break;
-        case 4: sa = gk_cvg_last_info(a, inf); break;
-        default: sa = gk_cvg_get_rotating(a, in, &xa[0]); break;
+        case 0:
+            sa = gk_cvg_get(a, in);
+            break;
+        case 1:
+            sa = gk_cvg_get_after(a, GK_R(0.5), in);
+            break;
+        case 2:
+            sa = gk_cvg_eval(a, GK_R(0.0), in);
+            break;
+        case 3:
+            sa = gk_cvg_wave_params(a, GK_CVG_WAVE_PICKOFF, GK_R(1.0), wv);
+            break;
+        case 4:
+            sa = gk_cvg_last_info(a, inf);
+            break;
+        default:
+            sa = gk_cvg_get_rotating(a, in, &xa[0]);
+            break;
         }
         PROP_STATUS(sa, GK_E_ALIAS);
         sb = GK_E_ALIAS;
@@ -262,10 +274,17 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
             for (k = 0; k < 4; k++) x[k] = prop_uni(&r, -2.0, 2.0);
             if (hostile) {
                 switch (prop_below(&r, 4)) {
-                case 0: x[prop_below(&r, 4)] = prop_hostile_real(&r); break;
-                case 1: tt = prop_hostile_real(&r); break;
-                case 2: w = prop_hostile_real(&r); break;
-                default: break;
+                case 0:
+                    x[prop_below(&r, 4)] = prop_hostile_real(&r);
+                    break;
+                case 1:
+                    tt = prop_hostile_real(&r);
+                    break;
+                case 2:
+                    w = prop_hostile_real(&r);
+                    break;
+                default:
+                    break;
                 }
                 if (prop_below(&r, 5) == 0) {
                     PROP_STATUS(gk_cvg_set_state(a, tt, NULL, w), GK_E_NULL);
@@ -276,8 +295,8 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
             }
             if (!hostile && prop_below(&r, 3) == 0) {
                 /* x0 = the instance's own y[0], y[1], yd[0], yd[1] (allowed) */
-                const gk_real *in = (const gk_real *)(const void *)((const unsigned char *)a +
-                                                                    offsetof(gk_cvg, y));
+                const gk_real *in =
+                    (const gk_real *)(const void *)((const unsigned char *)a + offsetof(gk_cvg, y));
                 memcpy(x, in, sizeof x);
                 prop_op = "set_state(x0 inside the instance)";
                 sa = gk_cvg_set_state(a, tt, in, w);
@@ -330,9 +349,9 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
                      * instance byte-identical */
                     gk_cvg saved = *a;
                     unsigned char snap[sizeof(cvg_box)];
-                    size_t off = how == 2 ? (size_t)prop_below(&r, (uint32_t)(sizeof(gk_cvg) -
-                                                                             sizeof c + 1))
-                                          : sizeof(gk_cvg) - 1 - prop_below(&r, sizeof c - 1);
+                    size_t off =
+                        how == 2 ? (size_t)prop_below(&r, (uint32_t)(sizeof(gk_cvg) - sizeof c + 1))
+                                 : sizeof(gk_cvg) - 1 - prop_below(&r, sizeof c - 1);
                     unsigned char *at = (unsigned char *)&box + off;
                     prop_op = "init(cfg inside the instance)";
                     memcpy(at, &c, sizeof c);
@@ -357,11 +376,21 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
             {
                 gk_cvg corrupt = *a;
                 switch (prop_below(&r, 5)) {
-                case 0: sa = gk_cvg_step(a, GK_R(0.1), GK_R(0.2)); break;
-                case 1: sa = gk_cvg_step_linear(a, GK_R(0.1), GK_R(0.2), GK_R(0.3)); break;
-                case 2: sa = gk_cvg_set_state(a, 0, x0, 0); break;
-                case 3: sa = gk_cvg_phi(a, GK_R(0.1), 0, 0, x, NULL); break;
-                default: sa = gk_cvg_eval(a, GK_R(0.0), x); break;
+                case 0:
+                    sa = gk_cvg_step(a, GK_R(0.1), GK_R(0.2));
+                    break;
+                case 1:
+                    sa = gk_cvg_step_linear(a, GK_R(0.1), GK_R(0.2), GK_R(0.3));
+                    break;
+                case 2:
+                    sa = gk_cvg_set_state(a, 0, x0, 0);
+                    break;
+                case 3:
+                    sa = gk_cvg_phi(a, GK_R(0.1), 0, 0, x, NULL);
+                    break;
+                default:
+                    sa = gk_cvg_eval(a, GK_R(0.0), x);
+                    break;
                 }
                 PROP_STATUS(sa, GK_E_NOT_INIT);
                 if (which == 0) PROP_STATUS(gk_cvg_reset(a), GK_E_NOT_INIT);

@@ -100,8 +100,8 @@ static void check_consistent(const gk_fm *fm, gk_real wa, gk_real wb, gk_real to
         allow = 1e-2 * hi;
     err = hypot((double)a - lo, (double)b - hi);
     if (!(err <= allow))
-        PROP_FAIL("pair (%.9g, %.9g) accepted at rate %.9g, which gives (%.9g, %.9g)",
-                  (double)wa, (double)wb, (double)rate, (double)a, (double)b);
+        PROP_FAIL("pair (%.9g, %.9g) accepted at rate %.9g, which gives (%.9g, %.9g)", (double)wa,
+                  (double)wb, (double)rate, (double)a, (double)b);
 }
 
 static void run_sequence(uint64_t seed, long n, prop_tally *t)
@@ -153,10 +153,19 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
             if (gk_fm_forward(a, r0, &wa, &wb) != GK_OK) wa = wb = w;
             switch (kind) {
             case 0:
-            case 1: model_pair = 1; break;                               /* exact model pair */
-            case 2: wb *= GK_R(1.0) + prop_uni(&r, -1e-3, 1e-3); break;  /* perturbed */
-            case 3: wb = wa; break;                                      /* two trackers, one peak */
-            case 4: wa = w * prop_uni(&r, 0.5, 1.5); wb = w * prop_uni(&r, 0.5, 1.5); break;
+            case 1:
+                model_pair = 1;
+                break; /* exact model pair */
+            case 2:
+                wb *= GK_R(1.0) + prop_uni(&r, -1e-3, 1e-3);
+                break; /* perturbed */
+            case 3:
+                wb = wa;
+                break; /* two trackers, one peak */
+            case 4:
+                wa = w * prop_uni(&r, 0.5, 1.5);
+                wb = w * prop_uni(&r, 0.5, 1.5);
+                break;
             default: {
                 gk_real tmp = wa; /* swapped order */
                 wa = wb;
@@ -237,21 +246,33 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
                 } else if (how == 1) {
                     prop_op = "init(invalid cfg)";
                     switch (prop_below(&r, 6)) {
-                    case 0: c.omega1 = prop_hostile_real(&r); break;
-                    case 1: c.c1 = -c.c1; break;
-                    case 2: c.c3 = GK_R(0.0); break;
-                    case 3: c.c2 = GK_FM_COEF_MAX * GK_R(2.0); break;
-                    case 4: c.omega2 = c.omega1 * GK_FM_RATIO_MAX * GK_R(2.0); break;
-                    default: c.freq_tol = GK_R(-1.0); break;
+                    case 0:
+                        c.omega1 = prop_hostile_real(&r);
+                        break;
+                    case 1:
+                        c.c1 = -c.c1;
+                        break;
+                    case 2:
+                        c.c3 = GK_R(0.0);
+                        break;
+                    case 3:
+                        c.c2 = GK_FM_COEF_MAX * GK_R(2.0);
+                        break;
+                    case 4:
+                        c.omega2 = c.omega1 * GK_FM_RATIO_MAX * GK_R(2.0);
+                        break;
+                    default:
+                        c.freq_tol = GK_R(-1.0);
+                        break;
                     }
                     sa = gk_fm_init(a, &c);
                     PROP_STATUS(sa, GK_E_CONFIG);
                 } else {
                     gk_fm saved = *a;
                     unsigned char snap[sizeof(fm_box)];
-                    size_t off = how == 2
-                                     ? (size_t)prop_below(&r, (uint32_t)(sizeof(gk_fm) - sizeof c + 1))
-                                     : sizeof(gk_fm) - 1 - prop_below(&r, sizeof c - 1);
+                    size_t off =
+                        how == 2 ? (size_t)prop_below(&r, (uint32_t)(sizeof(gk_fm) - sizeof c + 1))
+                                 : sizeof(gk_fm) - 1 - prop_below(&r, sizeof c - 1);
                     unsigned char *at = (unsigned char *)&box + off;
                     prop_op = "init(cfg inside the instance)";
                     memcpy(at, &c, sizeof c);
@@ -267,21 +288,45 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
             gk_fm saved = *a, corrupt;
             prop_op = "corrupted instance";
             switch (prop_below(&r, 6)) {
-            case 0: a->magic ^= 1u << prop_below(&r, 32); break;
-            case 1: a->inv_scale *= GK_R(3.0); break;
-            case 2: a->w1 = prop_below(&r, 2) ? GK_R(0.0) : GK_R(2.0); break;
-            case 3: a->w2 = prop_hostile_real(&r) * GK_R(0.0); break; /* NaN or 0 */
-            case 4: a->g = GK_FM_G_MAX * GK_R(4.0); break;
-            default: a->tol = GK_R(-1.0); break;
+            case 0:
+                a->magic ^= 1u << prop_below(&r, 32);
+                break;
+            case 1:
+                a->inv_scale *= GK_R(3.0);
+                break;
+            case 2:
+                a->w1 = prop_below(&r, 2) ? GK_R(0.0) : GK_R(2.0);
+                break;
+            case 3:
+                a->w2 = prop_hostile_real(&r) * GK_R(0.0);
+                break; /* NaN or 0 */
+            case 4:
+                a->g = GK_FM_G_MAX * GK_R(4.0);
+                break;
+            default:
+                a->tol = GK_R(-1.0);
+                break;
             }
             corrupt = *a;
             switch (prop_below(&r, 6)) {
-            case 0: sa = gk_fm_forward(a, GK_R(1.0), &o1, &o2); break;
-            case 1: sa = gk_fm_split(a, GK_R(1.0), &o1, &o2); break;
-            case 2: sa = gk_fm_rate_from_freqs(a, w, w * GK_R(1.001), &o1, &o2); break;
-            case 3: sa = gk_fm_rate_from_split(a, GK_R(1.0), &o1, NULL); break;
-            case 4: sa = gk_fm_critical_rate(a, &o1); break;
-            default: sa = gk_fm_reset(a); break;
+            case 0:
+                sa = gk_fm_forward(a, GK_R(1.0), &o1, &o2);
+                break;
+            case 1:
+                sa = gk_fm_split(a, GK_R(1.0), &o1, &o2);
+                break;
+            case 2:
+                sa = gk_fm_rate_from_freqs(a, w, w * GK_R(1.001), &o1, &o2);
+                break;
+            case 3:
+                sa = gk_fm_rate_from_split(a, GK_R(1.0), &o1, NULL);
+                break;
+            case 4:
+                sa = gk_fm_critical_rate(a, &o1);
+                break;
+            default:
+                sa = gk_fm_reset(a);
+                break;
             }
             PROP_STATUS(sa, GK_E_NOT_INIT);
             PROP_CHECK(prop_same_real(o1, GK_R(7.0)) && prop_same_real(o2, GK_R(7.0)));

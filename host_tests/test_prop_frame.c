@@ -188,8 +188,8 @@ static gk_status receive(prop_rng *r, gk_frame_rx *a, gk_frame_rx *twin, rx_mode
 {
     gk_frame_data da, db;
     gk_frame_status sa_, sb_;
-    int t = ref_type(f->id), want_status = prop_below(r, 8) == 0 ? (t != GK_FRAME_STATUS)
-                                                                 : (t == GK_FRAME_STATUS);
+    int t = ref_type(f->id),
+        want_status = prop_below(r, 8) == 0 ? (t != GK_FRAME_STATUS) : (t == GK_FRAME_STATUS);
     gk_status want, got;
     memset(&da, 0x77, sizeof da);
     memset(&sa_, 0x77, sizeof sa_);
@@ -209,8 +209,7 @@ static gk_status receive(prop_rng *r, gk_frame_rx *a, gk_frame_rx *twin, rx_mode
     PROP_STATUS(got, want);
     if (want == GK_OK || want == GK_E_COUNTER) {
         /* consumed: the twin sees the same (type, counter) through the counter check */
-        PROP_STATUS(gk_frame_rx_check(twin, (gk_frame_type)t, (uint8_t)(f->data[1] & 0x0F)),
-                    want);
+        PROP_STATUS(gk_frame_rx_check(twin, (gk_frame_type)t, (uint8_t)(f->data[1] & 0x0F)), want);
         n_delivered++;
         if (want == GK_E_COUNTER) n_counter_err++;
         n_lost_frames += a->lost;
@@ -310,10 +309,18 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
             prop_op = "pack";
             if (hostile) {
                 switch (prop_below(&r, 6)) {
-                case 0: type = GK_FRAME_STATUS + (int)prop_below(&r, 3); break;
-                case 1: flags = (uint8_t)(flags | (1u + prop_below(&r, 3))); break;
-                case 2: a = prop_hostile_real(&r); break;
-                case 3: b = prop_hostile_real(&r); break;
+                case 0:
+                    type = GK_FRAME_STATUS + (int)prop_below(&r, 3);
+                    break;
+                case 1:
+                    flags = (uint8_t)(flags | (1u + prop_below(&r, 3)));
+                    break;
+                case 2:
+                    a = prop_hostile_real(&r);
+                    break;
+                case 3:
+                    b = prop_hostile_real(&r);
+                    break;
                 case 4:
                     prop_op = "pack(NULL out)";
                     PROP_STATUS(gk_frame_pack(tx, (gk_frame_type)type, a, b, flags, NULL),
@@ -324,9 +331,9 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
                 default: {
                     gk_frame_tx saved = *tx;
                     prop_op = "pack(out inside the transmitter)";
-                    sa = gk_frame_pack(tx, (gk_frame_type)type, a, b, flags,
-                                       (gk_can_frame *)(void *)((unsigned char *)&txb +
-                                                                4u * prop_below(&r, 2)));
+                    sa = gk_frame_pack(
+                        tx, (gk_frame_type)type, a, b, flags,
+                        (gk_can_frame *)(void *)((unsigned char *)&txb + 4u * prop_below(&r, 2)));
                     PROP_STATUS(sa, GK_E_ALIAS);
                     *tx = saved; /* (the test's pointer may have been written by nobody) */
                     prop_count(t, sa);
@@ -404,8 +411,7 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
             if (sa >= 0) {
                 PROP_STATUS(gk_frame_pack_status(&txt, &st, &fb), sa);
                 same_frame(&fa, &fb);
-                PROP_CHECK((fa.data[1] & 0x0F) ==
-                           (tx->counter_start + npk[GK_FRAME_STATUS]) % 16);
+                PROP_CHECK((fa.data[1] & 0x0F) == (tx->counter_start + npk[GK_FRAME_STATUS]) % 16);
                 npk[GK_FRAME_STATUS]++;
                 ch[n_ch % CH] = fa;
                 n_ch++;
@@ -430,11 +436,21 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
             if (prop_below(&r, 4) != 0) tick_both(&r, rx, &rxt);
             if (hostile) {
                 switch (prop_below(&r, 5)) {
-                case 0: f.data[prop_below(&r, 8)] ^= (uint8_t)(1u << prop_below(&r, 8)); break;
-                case 1: f.dlc = (uint8_t)prop_below(&r, 8); break;
-                case 2: f.id ^= 1u << prop_below(&r, 11); break;
-                case 3: f.extended = 1u; break;
-                default: f.data[0] ^= 0xFFu; break;
+                case 0:
+                    f.data[prop_below(&r, 8)] ^= (uint8_t)(1u << prop_below(&r, 8));
+                    break;
+                case 1:
+                    f.dlc = (uint8_t)prop_below(&r, 8);
+                    break;
+                case 2:
+                    f.id ^= 1u << prop_below(&r, 11);
+                    break;
+                case 3:
+                    f.extended = 1u;
+                    break;
+                default:
+                    f.data[0] ^= 0xFFu;
+                    break;
                 }
             }
             sa = receive(&r, rx, &rxt, &m, &f);
@@ -452,8 +468,7 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
                 break;
             case 1:
                 prop_op = "unpack(out inside the receiver)";
-                sa = gk_frame_unpack(rx, &f,
-                                     (gk_frame_data *)(void *)&rxb);
+                sa = gk_frame_unpack(rx, &f, (gk_frame_data *)(void *)&rxb);
                 PROP_STATUS(sa, GK_E_ALIAS);
                 *rx = saved;
                 break;
@@ -473,17 +488,29 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
                 gk_frame_rx corrupt;
                 prop_op = "unpack(corrupted receiver)";
                 switch (prop_below(&r, 3)) {
-                case 0: rx->magic ^= 1u << prop_below(&r, 32); break;
-                case 1: rx->max_delta = prop_below(&r, 2) ? 1u : (uint8_t)(16u + prop_below(&r, 200)); break;
-                default: rx->profile = (uint8_t)(1u + prop_below(&r, 200)); break;
+                case 0:
+                    rx->magic ^= 1u << prop_below(&r, 32);
+                    break;
+                case 1:
+                    rx->max_delta = prop_below(&r, 2) ? 1u : (uint8_t)(16u + prop_below(&r, 200));
+                    break;
+                default:
+                    rx->profile = (uint8_t)(1u + prop_below(&r, 200));
+                    break;
                 }
                 corrupt = *rx;
                 {
                     uint32_t late = 0;
                     switch (prop_below(&r, 3)) {
-                    case 0: sa = gk_frame_unpack(rx, &f, &d); break;
-                    case 1: sa = gk_frame_rx_check(rx, GK_FRAME_TFG_RATE, 1); break;
-                    default: sa = gk_frame_rx_tick(rx, now_us + 12345u, &late); break;
+                    case 0:
+                        sa = gk_frame_unpack(rx, &f, &d);
+                        break;
+                    case 1:
+                        sa = gk_frame_rx_check(rx, GK_FRAME_TFG_RATE, 1);
+                        break;
+                    default:
+                        sa = gk_frame_rx_tick(rx, now_us + 12345u, &late);
+                        break;
                     }
                 }
                 PROP_STATUS(sa, GK_E_NOT_INIT);
@@ -558,7 +585,8 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
                                                          : (uint8_t)(16u + prop_below(&r, 240));
                         break;
                     case 1:
-                        c2.late_pct = prop_below(&r, 2) ? 0u : (uint8_t)(101u + prop_below(&r, 155));
+                        c2.late_pct =
+                            prop_below(&r, 2) ? 0u : (uint8_t)(101u + prop_below(&r, 155));
                         break;
                     default:
                         c2.period_us[prop_below(&r, GK_FRAME_TYPE_COUNT)] =
@@ -580,20 +608,24 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
                     unsigned char s1[sizeof txb], s2[sizeof rxb];
                     gk_frame_tx savedt = *tx;
                     gk_frame_rx savedr = *rx;
-                    size_t o1 = how == 2 ? prop_below(&r, (uint32_t)(sizeof(gk_frame_tx) - sizeof c1 + 1))
-                                         : sizeof(gk_frame_tx) - 1 - prop_below(&r, sizeof c1 - 1);
-                    size_t o2 = how == 2 ? prop_below(&r, (uint32_t)(sizeof(gk_frame_rx) - sizeof c2 + 1))
-                                         : sizeof(gk_frame_rx) - 1 - prop_below(&r, sizeof c2 - 1);
+                    size_t o1 =
+                        how == 2 ? prop_below(&r, (uint32_t)(sizeof(gk_frame_tx) - sizeof c1 + 1))
+                                 : sizeof(gk_frame_tx) - 1 - prop_below(&r, sizeof c1 - 1);
+                    size_t o2 =
+                        how == 2 ? prop_below(&r, (uint32_t)(sizeof(gk_frame_rx) - sizeof c2 + 1))
+                                 : sizeof(gk_frame_rx) - 1 - prop_below(&r, sizeof c2 - 1);
                     prop_op = "init(cfg inside the instance)";
                     memcpy((unsigned char *)&txb + o1, &c1, sizeof c1);
                     memcpy((unsigned char *)&rxb + o2, &c2, sizeof c2);
                     memcpy(s1, &txb, sizeof txb);
                     memcpy(s2, &rxb, sizeof rxb);
-                    PROP_STATUS(gk_frame_tx_init(tx, (const gk_frame_tx_config *)(const void *)(
-                                                         (unsigned char *)&txb + o1)),
-                                GK_E_ALIAS);
-                    sa = gk_frame_rx_init(rx, (const gk_frame_rx_config *)(const void *)(
-                                                  (unsigned char *)&rxb + o2));
+                    PROP_STATUS(
+                        gk_frame_tx_init(
+                            tx,
+                            (const gk_frame_tx_config *)(const void *)((unsigned char *)&txb + o1)),
+                        GK_E_ALIAS);
+                    sa = gk_frame_rx_init(
+                        rx, (const gk_frame_rx_config *)(const void *)((unsigned char *)&rxb + o2));
                     PROP_STATUS(sa, GK_E_ALIAS);
                     PROP_CHECK(memcmp(s1, &txb, sizeof txb) == 0);
                     PROP_CHECK(memcmp(s2, &rxb, sizeof rxb) == 0);

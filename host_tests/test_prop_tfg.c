@@ -117,8 +117,8 @@ static void run_block(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, cons
     o.quad = res->quad;
     o.cap = cap;
     o.n_out = o.n_used = o.settled_from = 12345u;
-    res->st = ri ? gk_tfg_demod_process_ext(d, x, ri, rq, n, &o)
-                 : gk_tfg_demod_process(d, x, n, &o);
+    res->st =
+        ri ? gk_tfg_demod_process_ext(d, x, ri, rq, n, &o) : gk_tfg_demod_process(d, x, n, &o);
     res->n_out = o.n_out;
     res->n_used = o.n_used;
     res->settled_from = o.settled_from;
@@ -242,18 +242,18 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
                     rb.rate[rb.n_out + k2] = rc.rate[k2];
                     rb.quad[rb.n_out + k2] = rc.quad[k2];
                 }
-                rb.settled_from = rb.settled_from < rb.n_out ? rb.settled_from
-                                                             : rb.n_out + rc.settled_from;
+                rb.settled_from =
+                    rb.settled_from < rb.n_out ? rb.settled_from : rb.n_out + rc.settled_from;
                 rb.n_out += rc.n_out;
                 rb.n_used += rc.n_used;
             } else {
-                run_block(&twin, x, ext ? ri : NULL, ext && with_rq ? rq : NULL, ra.n_used,
-                          NOUT, &rb);
+                run_block(&twin, x, ext ? ri : NULL, ext && with_rq ? rq : NULL, ra.n_used, NOUT,
+                          &rb);
             }
             if (rb.n_used != ra.n_used)
                 PROP_FAIL("twin consumed %u of the %u samples the subject consumed (status %d, "
-                          "twin %d)", (unsigned)rb.n_used, (unsigned)ra.n_used, (int)sa,
-                          (int)rb.st);
+                          "twin %d)",
+                          (unsigned)rb.n_used, (unsigned)ra.n_used, (int)sa, (int)rb.st);
             compare_results(&ra, &rb);
             *n_samples += (long)ra.n_used;
             tick += (long)m;
@@ -284,8 +284,8 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
                 } else {
                     PROP_CHECK(rd1 == 0);
                     if (a->seg_off != twin.seg_off || a->blk_left != twin.blk_left)
-                        PROP_FAIL("sample %.9g failed with status %d and was consumed",
-                                  (double)xv, (int)sa);
+                        PROP_FAIL("sample %.9g failed with status %d and was consumed", (double)xv,
+                                  (int)sa);
                 }
             }
             tick++;
@@ -341,12 +341,24 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
                 } else if (how == 1) {
                     prop_op = "init(invalid cfg)";
                     switch (prop_below(&r, 6)) {
-                    case 0: c.fs_hz = prop_hostile_real(&r); break;
-                    case 1: c.f0_hz = c.fs_hz; break;
-                    case 2: c.cutoff_hz = c.f0_hz * GK_R(1.5); break;
-                    case 3: c.decim = prop_below(&r, 2) ? 0u : GK_TFG_DECIM_MAX + 1u; break;
-                    case 4: c.order = prop_below(&r, 2) ? 0 : GK_TFG_MAX_ORDER + 1; break;
-                    default: c.scale = prop_below(&r, 2) ? GK_R(0.0) : prop_hostile_real(&r); break;
+                    case 0:
+                        c.fs_hz = prop_hostile_real(&r);
+                        break;
+                    case 1:
+                        c.f0_hz = c.fs_hz;
+                        break;
+                    case 2:
+                        c.cutoff_hz = c.f0_hz * GK_R(1.5);
+                        break;
+                    case 3:
+                        c.decim = prop_below(&r, 2) ? 0u : GK_TFG_DECIM_MAX + 1u;
+                        break;
+                    case 4:
+                        c.order = prop_below(&r, 2) ? 0 : GK_TFG_MAX_ORDER + 1;
+                        break;
+                    default:
+                        c.scale = prop_below(&r, 2) ? GK_R(0.0) : prop_hostile_real(&r);
+                        break;
                     }
                     sa = gk_tfg_demod_init(a, &c);
                     PROP_CHECK(sa == GK_E_CONFIG || sa == GK_OK);
@@ -354,10 +366,9 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
                 } else {
                     gk_tfg_demod saved = *a;
                     unsigned char snap[sizeof(demod_box)];
-                    size_t off = how == 2
-                                     ? (size_t)prop_below(&r, (uint32_t)(sizeof(gk_tfg_demod) -
-                                                                         sizeof c + 1))
-                                     : sizeof(gk_tfg_demod) - 1 - prop_below(&r, sizeof c - 1);
+                    size_t off = how == 2 ? (size_t)prop_below(
+                                                &r, (uint32_t)(sizeof(gk_tfg_demod) - sizeof c + 1))
+                                          : sizeof(gk_tfg_demod) - 1 - prop_below(&r, sizeof c - 1);
                     unsigned char *at = (unsigned char *)&box + off;
                     prop_op = "init(cfg inside the instance)";
                     memcpy(at, &c, sizeof c);
@@ -375,15 +386,33 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
             uint32_t which = prop_below(&r, 9);
             prop_op = "corrupted instance";
             switch (which) {
-            case 0: a->magic ^= 1u << prop_below(&r, 32); break;
-            case 1: a->decim = prop_below(&r, 2) ? 0u : GK_TFG_DECIM_MAX + 1u; break;
-            case 2: a->blk_left = prop_below(&r, 2) ? 0u : a->decim + 1u; break;
-            case 3: a->seg_off = a->seg_len + prop_below(&r, 5); break;
-            case 4: a->seg_len = a->seg_len + 1u; break;
-            case 5: a->nsec = (uint8_t)((GK_TFG_MAX_ORDER + 1) / 2 + 1); break;
-            case 6: a->nsec2 = (uint8_t)(a->nsec + 1u); break;
-            case 7: a->n_done = a->settle_n + 1u; break;
-            default: a->seg_len = 0u; break;
+            case 0:
+                a->magic ^= 1u << prop_below(&r, 32);
+                break;
+            case 1:
+                a->decim = prop_below(&r, 2) ? 0u : GK_TFG_DECIM_MAX + 1u;
+                break;
+            case 2:
+                a->blk_left = prop_below(&r, 2) ? 0u : a->decim + 1u;
+                break;
+            case 3:
+                a->seg_off = a->seg_len + prop_below(&r, 5);
+                break;
+            case 4:
+                a->seg_len = a->seg_len + 1u;
+                break;
+            case 5:
+                a->nsec = (uint8_t)((GK_TFG_MAX_ORDER + 1) / 2 + 1);
+                break;
+            case 6:
+                a->nsec2 = (uint8_t)(a->nsec + 1u);
+                break;
+            case 7:
+                a->n_done = a->settle_n + 1u;
+                break;
+            default:
+                a->seg_len = 0u;
+                break;
             }
             corrupt = *a;
             switch (prop_below(&r, 4)) {

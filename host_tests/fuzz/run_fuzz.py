@@ -46,6 +46,9 @@ def main() -> int:
             else (name, "double")
         seeds = ROOT / "host_tests/fuzz/corpus" / base
         work = ROOT / "build/fuzz/corpus" / name
+        # a fresh working corpus every run: with the fixed seed and run count, this run is
+        # exactly the one CI makes from a clean clone
+        shutil.rmtree(work, ignore_errors=True)
         work.mkdir(parents=True, exist_ok=True)
         if seeds.is_dir():
             for s in seeds.iterdir():
