@@ -10,8 +10,9 @@
  *
  * Call count per module: PROP_DEFAULT_CALLS, or the first command-line argument, or the
  * environment variable GK_PROP_CALLS (make test-long runs 1e6 through
- * host_tests/py/test_prop_long.py). On the emulated boards (GK_TARGET_WATCHDOG) the default is
- * smaller so that each test case stays inside its instruction budget. */
+ * host_tests/py/test_prop_long.py). On the emulated boards (GK_TARGET_WATCHDOG, no command
+ * line) the default is the same unless the test sets PROP_TARGET_CALLS lower, so that each test
+ * case stays under a quarter of its instruction budget (port/cortex-m/test_budgets.txt). */
 #ifndef GK_PROP_COMMON_H
 #define GK_PROP_COMMON_H
 
@@ -23,8 +24,13 @@
 #include "gyrokit/gk_common.h"
 #include "unity.h"
 
+/* PROP_TARGET_CALLS: a test may lower the count on the emulated boards (defined before this
+ * header) where its sequence costs more instructions than the budget's quarter. */
+#ifndef PROP_TARGET_CALLS
+#define PROP_TARGET_CALLS 20000L
+#endif
 #ifdef GK_TARGET_WATCHDOG
-#define PROP_DEFAULT_CALLS 1500L
+#define PROP_DEFAULT_CALLS PROP_TARGET_CALLS
 #else
 #define PROP_DEFAULT_CALLS 20000L
 #endif

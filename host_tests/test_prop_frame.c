@@ -22,6 +22,7 @@
  * Count: prop_common.h (2e4 calls here, 1e6 in make test-long). */
 #include <math.h>
 #include <stddef.h>
+#include <stdlib.h>
 
 #include "gyrokit/frame.h"
 #include "prop_common.h"
@@ -656,10 +657,63 @@ static void test_frame_twin_sequences(void)
     prop_report("frame tx/rx", &t, extra);
 }
 
+/* Regression (float fuzz run): a value at or just beyond a signal's end packs to the end raw
+ * value (saturated beyond it), never wraps. In float, FM f1 = 134217.727 Hz (raw 2^27 - 1)
+ * reads back as 134217.734 and re-packed to raw 0 (f1 = 0 Hz) with GK_OK. */
+static void test_pack_at_the_signal_ends(void)
+{
+    /* raw limits per data type and signal (frame.h table) */
+    static const long lim[5][2][2] = {{{-8388608L, 8388607L}, {-8388608L, 8388607L}},
+                                      {{0L, 134217727L}, {-1048576L, 1048575L}},
+                                      {{-8388608L, 8388607L}, {-1048576L, 1048575L}},
+                                      {{-8388608L, 8388607L}, {-8388608L, 8388607L}},
+                                      {{-8388608L, 8388607L}, {-8388608L, 8388607L}}};
+    gk_frame_tx tx;
+    gk_frame_tx_config tc;
+    int type, sig, end, k;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_config_default(&tc));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx, &tc));
+    for (type = 0; type < 5; type++)
+        for (sig = 0; sig < 2; sig++)
+            for (end = 0; end < 2; end++)
+                for (k = 0; k < 3; k++) {
+                    gk_real mn, mx, sc, v, a, b;
+                    gk_can_frame f;
+                    gk_frame_data d;
+                    gk_status st;
+                    long want = lim[type][sig][end], got;
+                    char msg[120];
+                    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range((gk_frame_type)type,
+                                                                       (gk_frame_signal)sig, &mn,
+                                                                       &mx, &sc));
+                    v = end ? mx : mn;
+                    /* the end itself, one LSB beyond, far beyond */
+                    if (k == 1) v = end ? v + sc : v - sc;
+                    if (k == 2) v = end ? v * GK_R(2.0) + GK_R(1.0) : v * GK_R(2.0) - GK_R(1.0);
+                    a = sig == 0 ? v : GK_R(0.0);
+                    b = sig == 1 ? v : GK_R(0.0);
+                    st = gk_frame_pack(&tx, (gk_frame_type)type, a, b, 0, &f);
+                    TEST_ASSERT_TRUE(st == GK_OK || st == GK_W_SATURATED);
+                    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
+                    got = sig == 0 ? (long)d.raw_a : (long)d.raw_b;
+                    snprintf(msg, sizeof msg, "type %d signal %d %s%s: raw %ld, expected %ld", type,
+                             sig, end ? "max" : "min",
+                             k == 0 ? "" : (k == 1 ? " + 1 LSB" : " far beyond"), got, want);
+                    /* the end value itself may round one LSB inward in float */
+                    if (k == 0 && GK_REAL_IS_FLOAT)
+                        TEST_ASSERT_TRUE_MESSAGE(labs(got - want) <= 1L + labs(want) / (1L << 21),
+                                                 msg);
+                    else
+                        TEST_ASSERT_EQUAL_INT_MESSAGE((int)want, (int)got, msg);
+                    if (k == 2) TEST_ASSERT_EQUAL_INT_MESSAGE(GK_W_SATURATED, st, msg);
+                }
+}
+
 int main(int argc, char **argv)
 {
     prop_parse_count(argc, argv);
     UNITY_BEGIN();
     RUN_TEST(test_frame_twin_sequences);
+    RUN_TEST(test_pack_at_the_signal_ends);
     return UNITY_END();
 }

@@ -24,6 +24,9 @@
 #include <stddef.h>
 
 #include "gyrokit/tfg.h"
+/* on the boards: 1500 calls cost 2.2e8 instructions on the M4F (its soft double cos() in the
+ * test's signal), under a quarter of the 1e9 budget */
+#define PROP_TARGET_CALLS 1500L
 #include "prop_common.h"
 
 void setUp(void) {}

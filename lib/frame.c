@@ -481,15 +481,16 @@ static uint32_t encode(gk_real v, const sig_def *s, int *sat)
         *sat = 1;
     } else {
         /* rint rounds half to even in the default mode, as Python's round() */
-        gk_real rq = GK_RINT(q);
-        if (rq > (gk_real)rmax) {
+        /* compared as integers: in float (gk_real)rmax can round up (2^27 - 1 -> 2^27), so a
+         * value one LSB above the end passed a real-valued test and wrapped to 0. |rq| is at
+         * most (gk_real)rmax + 1 here, which fits int32_t for every signal width. */
+        r = (int32_t)GK_RINT(q);
+        if (r > rmax) {
             r = rmax;
             *sat = 1;
-        } else if (rq < (gk_real)rmin) {
+        } else if (r < rmin) {
             r = rmin;
             *sat = 1;
-        } else {
-            r = (int32_t)rq;
         }
     }
     return (uint32_t)r & (uint32_t)((1UL << s->width) - 1UL);

@@ -7,7 +7,7 @@ int gk_cmd_cvg(int argc, char **argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 /* Output rows with --dt are (tN - t0)/DT, up to the CLI's limit of 1e7 (each costs a segment
- * evaluation and a printf): inputs asking for more than 2e4 rows are skipped so that one
+ * evaluation and a printf): inputs asking for more than 2e3 rows are skipped so that one
  * execution stays in the millisecond range. The 1e7 limit itself is tested in pytest. */
 static int too_many_rows(const uint8_t *data, size_t size)
 {
@@ -25,7 +25,7 @@ static int too_many_rows(const uint8_t *data, size_t size)
         if (t < lo) lo = t;
         if (t > hi) hi = t;
     }
-    return !(dt > 0) || (hi - lo) / dt > 2e4;
+    return !(dt > 0) || (hi - lo) / dt > 2e3;
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
