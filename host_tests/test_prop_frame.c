@@ -181,7 +181,7 @@ typedef struct rx_box {
     unsigned char tail[sizeof(gk_frame_rx_config)];
 } rx_box;
 
-static long n_delivered, n_counter_err, n_lost_frames;
+static long n_delivered, n_counter_err, n_lost_frames, n_lost_time;
 
 /* receive one frame on the subject, the twin and the model */
 static gk_status receive(prop_rng *r, gk_frame_rx *a, gk_frame_rx *twin, rx_model *m,
@@ -213,7 +213,10 @@ static gk_status receive(prop_rng *r, gk_frame_rx *a, gk_frame_rx *twin, rx_mode
         PROP_STATUS(gk_frame_rx_check(twin, (gk_frame_type)t, (uint8_t)(f->data[1] & 0x0F)), want);
         n_delivered++;
         if (want == GK_E_COUNTER) n_counter_err++;
-        n_lost_frames += a->lost;
+        if (use_model)
+            n_lost_frames += (long)a->lost;
+        else
+            n_lost_time += (long)a->lost;
         /* the payload is written in both cases: the same as without a receiver */
         if (want_status) {
             PROP_STATUS(gk_frame_unpack_status(NULL, f, &sb_), GK_OK);
@@ -645,15 +648,15 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
 static void test_frame_twin_sequences(void)
 {
     prop_tally t = {0, 0, 0, 0};
-    char extra[160];
+    char extra[220];
     long per = prop_calls / 4 > 0 ? prop_calls / 4 : 1;
     int k;
-    n_delivered = n_counter_err = n_lost_frames = 0;
+    n_delivered = n_counter_err = n_lost_frames = n_lost_time = 0;
     for (k = 0; k < 4; k++) run_sequence(0xF4A3E000u + (uint64_t)k, per, &t);
     snprintf(extra, sizeof extra,
-             "in 4 sequences of %ld; %ld frames through the counter check, %ld counter errors, "
-             "%ld frames reported lost",
-             per, n_delivered, n_counter_err, n_lost_frames);
+             "in 4 sequences of %ld; %ld frames through the counter check, %ld counter errors; "
+             "lost frames reported: %ld by counter, %ld with deadlines (long gaps)",
+             per, n_delivered, n_counter_err, n_lost_frames, n_lost_time);
     prop_report("frame tx/rx", &t, extra);
 }
 
