@@ -24,16 +24,16 @@ FUZZ_SECONDS := $(shell expr $(FUZZ_TOTAL_SECONDS) / $(words $(FUZZ_BINS)))
 else
 FUZZ_SECONDS ?= 60
 endif
-# Fixed seed and fixed run counts per binary (about 20 s each on a 2-core machine shared by
+# Fixed seed and fixed run counts per binary (about 12 s each on a 2-core machine shared by
 # six jobs, so the 16 binaries fit the CI cap of 480 s, 30 s each, with room), so that a CI run replays exactly a run that
 # passed here: reproducible, not at the mercy of machine speed. A binary that reaches its time
 # cap first is reported as "ok (time cap)". FUZZ_SEED=0 picks a random seed for exploratory
 # runs. Keys: the binary name without fuzz_ (<name> double, <name>_float float).
 FUZZ_SEED ?= 1
-FUZZ_RUNS_MAP ?= cli_cvg=25000,cli_cvg_float=30000,cli_fm=50000,cli_fm_float=80000,\
-  cli_tfg_demod=150000,cli_tfg_demod_float=200000,cli_util=1000000,cli_util_float=800000,\
-  cvg=50000,cvg_float=15000,fm=50000,fm_float=80000,frame=25000,frame_float=25000,\
-  tfg=15000,tfg_float=18000
+FUZZ_RUNS_MAP ?= cli_cvg=120000,cli_cvg_float=150000,cli_fm=80000,cli_fm_float=70000,\
+  cli_tfg_demod=80000,cli_tfg_demod_float=60000,cli_util=300000,cli_util_float=300000,\
+  cvg=100000,cvg_float=90000,fm=300000,fm_float=200000,frame=50000,frame_float=40000,\
+  tfg=45000,tfg_float=25000
 # The project's sanitizer set (SAN_FLAGS, top Makefile) plus libFuzzer. The library and CLI
 # objects are compiled once per real type with coverage instrumentation (fuzzer-no-link).
 FUZZ_SAN := -fsanitize=fuzzer $(SAN_FLAGS)
