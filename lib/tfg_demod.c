@@ -649,10 +649,7 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
     }
     /* the Horner sum is anchored at the last sample it consumed: flush it before mixing
      * externally referenced samples in between */
-    /* (restored below when the call then consumes nothing: a failed call changes nothing) */
-    const gk_real f_ai = d->acc_i, f_aq = d->acc_q, f_tr = d->tr, f_ti = d->ti;
-    const int flushed = ri && (d->tr != GK_R(0.0) || d->ti != GK_R(0.0));
-    if (flushed) flush_partial(d);
+    if (ri && (d->tr != GK_R(0.0) || d->ti != GK_R(0.0))) flush_partial(d);
     while (i < n) {
         if (!ri && fast && d->blk_left == D && n - i >= D) {
             const size_t nb = (n - i) / D;
@@ -749,12 +746,6 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
             advance_anchor(d); /* segment end inside a block (D > 64) */
         }
     }
-    if (flushed && i == 0u) {
-        d->acc_i = f_ai;
-        d->acc_q = f_aq;
-        d->tr = f_tr;
-        d->ti = f_ti;
-    }
     if (n_out) *n_out = nout;
     if (n_used) *n_used = i;
     return st;
@@ -788,7 +779,21 @@ static gk_status process(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
     out->n_used = 0;
     out->settled_from = 0;
     if (n == 0u) return GK_OK;
-    st = run(d, x, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used);
+    if (ri && (d->tr != GK_R(0.0) || d->ti != GK_R(0.0))) {
+        /* run() folds the pending Horner sum into the accumulators before mixing external
+         * references: undone when the call then consumes nothing (a failed call changes
+         * nothing) */
+        const gk_real ai = d->acc_i, aq = d->acc_q, tr = d->tr, ti = d->ti;
+        st = run(d, x, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used);
+        if (used == 0u) {
+            d->acc_i = ai;
+            d->acc_q = aq;
+            d->tr = tr;
+            d->ti = ti;
+        }
+    } else {
+        st = run(d, x, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used);
+    }
     unsettled = d->settle_n - d->n_done;
     if (unsettled > nout) unsettled = nout;
     d->n_done += (uint32_t)unsettled;
