@@ -398,6 +398,15 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
         d->er = GK_R(1.0);
         d->ei = GK_R(0.0);
     }
+    {
+        /* sections beyond the designed ones are unused, but *d is fully rewritten */
+        int k;
+        for (k = 0; k < (GK_TFG_MAX_ORDER + 1) / 2; k++) {
+            d->sec[k].k = d->sec[k].h = GK_R(0.0);
+            d->sec[k].s1[0] = d->sec[k].s1[1] = GK_R(0.0);
+            d->sec[k].s2[0] = d->sec[k].s2[1] = GK_R(0.0);
+        }
+    }
     design(d, cfg->order, g);
     clear_state(d);
     return GK_OK;
@@ -770,7 +779,21 @@ static gk_status process(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
     out->n_used = 0;
     out->settled_from = 0;
     if (n == 0u) return GK_OK;
-    st = run(d, x, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used);
+    if (ri && (d->tr != GK_R(0.0) || d->ti != GK_R(0.0))) {
+        /* run() folds the pending Horner sum into the accumulators before mixing external
+         * references: undone when the call then consumes nothing (a failed call changes
+         * nothing) */
+        const gk_real ai = d->acc_i, aq = d->acc_q, tr = d->tr, ti = d->ti;
+        st = run(d, x, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used);
+        if (used == 0u) {
+            d->acc_i = ai;
+            d->acc_q = aq;
+            d->tr = tr;
+            d->ti = ti;
+        }
+    } else {
+        st = run(d, x, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used);
+    }
     unsettled = d->settle_n - d->n_done;
     if (unsettled > nout) unsettled = nout;
     d->n_done += (uint32_t)unsettled;
@@ -805,8 +828,12 @@ gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real
     if (!valid(d)) return GK_E_NOT_INIT;
     *ready = 0;
     if (!gk_finite(x)) return GK_E_INVALID;
-    if (d->blk_left > 1u && d->seg_off + 1u < d->seg_len) {
-        /* not a flush point: one Horner step (the same operation run() does), no output */
+    if (d->blk_left > 1u && d->seg_off + 1u < d->seg_len && d->blk_left <= d->decim &&
+        d->seg_len <= GK_TFG_NCO_RESEED) {
+        /* not a flush point: one Horner step (the same operation run() does), no output.
+         * The two counters it moves are checked against their bounds here (a corrupted
+         * decim or counter is GK_E_NOT_INIT, never a state change); the full check of
+         * intact() runs at every flush point, at most D samples later. */
         const gk_real cr = d->cr, sr = d->sr;
         gk_real tr = d->tr, ti = d->ti;
         TFG_HORNER_STEP(x);
