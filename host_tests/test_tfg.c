@@ -207,7 +207,7 @@ static void test_defaults(void)
 
 static void test_bad_configs_rejected(void)
 {
-    gk_tfg_demod d, keep;
+    gk_tfg_demod d, keep, keep2;
     gk_tfg_demod_config good = cfg_make(1e6, 10e3, 0.0, 100.0, 4, 10, 1.0), c;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &good));
     keep = d;
@@ -257,19 +257,57 @@ static void test_bad_configs_rejected(void)
     /* cutoff not below f0 */
     c = cfg_make(1e6, 100.0, 0.0, 100.0, 4, 1, 1.0);
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    /* image band 2 f0 + fc = 20.1 kHz must lie below fs/(2D): D = 24 (20.83 kHz) is fine,
-     * D = 25 (20 kHz) is not, nor the "synchronous" D = 10 at fs = 200 kHz (10 kHz) */
-    c = cfg_make(1e6, 10e3, 0.0, 100.0, 4, 24, 1.0);
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
-    c = cfg_make(1e6, 10e3, 0.0, 100.0, 4, 25, 1.0);
-    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 10, 1.0);
-    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 4, 1.0);
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
-    /* D = 1: image band must lie below fs/2 */
-    c = cfg_make(40e3, 9.96e3, 0.0, 100.0, 4, 1, 1.0);
-    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+    /* alias rule (figures from the independent numpy computation of
+     * host_tests/py/test_tfg_alias.py): whole-period integrate-and-dump is accepted
+     * (200 kHz / 10 kHz / D 20: 42.33 dB; D 10: 48.28 dB), the folding-free D 4 and
+     * 1 MHz / D 25 too (nothing folds into the passband), 50 kHz / 4 kHz / D 50 is refused
+     * (34.17 dB < 40 dB) unless the floor is lowered */
+    {
+        gk_real db = 0;
+        c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 20, 1.0);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_alias_check(&c, &db));
+        TEST_ASSERT_FLOAT_WITHIN(0.02, 42.33, db);
+        c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 10, 1.0);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_alias_check(&c, &db));
+        TEST_ASSERT_FLOAT_WITHIN(0.02, 48.28, db);
+        c = cfg_make(1e6, 10e3, 0.0, 100.0, 4, 25, 1.0);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 4, 1.0);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_alias_check(&c, &db));
+        TEST_ASSERT_TRUE(db == (gk_real)GK_TFG_ALIAS_DB_MAX);
+        c = cfg_make(50e3, 4e3, 0.0, 100.0, 4, 50, 1.0);
+        keep2 = d;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_MEMORY(&keep2, &d, sizeof d);
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_alias_check(&c, &db));
+        TEST_ASSERT_FLOAT_WITHIN(0.02, 34.17, db);
+        c.alias_floor_db = 34;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_alias_check(&c, &db));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        /* f0 product band reaching the passband directly (f0 - B <= cutoff): about 0 dB */
+        c = cfg_make(48e3, 150.0, 0.0, 100.0, 4, 1, 1.0);
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_alias_check(&c, &db));
+        TEST_ASSERT_TRUE(db < 1.0);
+        /* the new fields' ranges; a figure that cannot be computed is NaN */
+        c = good; c.alias_floor_db = -1;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+        c = good; c.alias_floor_db = 301;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+        c = good; c.alias_floor_db = (gk_real)NAN;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_alias_check(&c, &db));
+        TEST_ASSERT_TRUE(db != db);
+        c = good; c.input_bw_hz = -1;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+        c = good; c.input_bw_hz = c.f0_hz;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+        /* passband in the lower half of the output band: cutoff < fs/(4D) */
+        c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 500, 1.0);
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_alias_check(NULL, &db));
+        TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_alias_check(&good, NULL));
+    }
     d = keep;
     c = good; c.fs_hz = -5;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
@@ -330,6 +368,10 @@ static double envelope(double fs, double f0, unsigned D, int order, double fc, d
     gk_tfg_demod_config c = cfg_make(fs, f0, 0.3, fc, order, D, 1.0);
     size_t n = (size_t)((tsettle + tmeas) * fs), no, k, k0, cnt = 0;
     double sr = 0, si = 0;
+    /* the response is measured, not the alias rule: the droop-heavy case (fc = 2400 Hz at
+     * f0 = 3.5 kHz) has its DC-band product f0 - fc inside the passband (a one-tone input
+     * has no DC content) */
+    c.alias_floor_db = 0;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
     make_tone(n, fs, f0 + df, 0.3, 1.0, 0.0);
     no = run_all(&d, n);
@@ -813,6 +855,7 @@ static void test_settling_flags_follow_step_response(void)
         uint32_t K = 0;
         size_t n, no, first, obs;
         c.settle_tol = (gk_real)cf[i][5];
+        c.alias_floor_db = 0; /* a step input: the alias rule is not under test */
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_settling(&d, &K));
         TEST_ASSERT_TRUE(K > 0u);

@@ -112,17 +112,127 @@ static gk_real log_bw(gk_real w, int order)
     return -(gk_real)order * GK_LOG(w) - GK_R(0.5) * GK_LOG1P(GK_POW(GK_R(1.0) / w, n2));
 }
 
-/* log|H| of the designed filter given the folded fraction u = frac(f D/fs) in [0, 0.5] and
- * f/fs. Returns a very negative number on a boxcar null. */
-static gk_real log_response(const gk_tfg_demod *d, gk_real frac_u, gk_real f_over_fs)
+/* log|H| of the designed filter (decimation D, integrator gain g, order n) given the folded
+ * fraction u = frac(f D/fs) in [0, 0.5] and f/fs folded to [0, 0.5]. Returns -GK_REAL_MAX on
+ * a boxcar null. */
+static gk_real log_response(uint32_t D, gk_real g, int n, gk_real frac_u, gk_real f_over_fs)
 {
-    gk_real b = box_mag(frac_u, f_over_fs, d->decim);
+    gk_real b = box_mag(frac_u, f_over_fs, D);
     gk_real om, w;
     if (!(b > GK_R(0.0))) return -GK_REAL_MAX;
     om = GK_TAN(GK_PI * frac_u);
-    w = GK_FABS(om) / d->g;
+    w = GK_FABS(om) / g;
     if (!gk_finite(w)) return -GK_REAL_MAX;
-    return GK_LOG(b) + log_bw(w, (int)d->order);
+    return GK_LOG(b) + log_bw(w, n);
+}
+
+/* log|H| at any baseband frequency f >= 0 given as f/fs (|H| is periodic in fs and even). */
+static gk_real log_response_at(uint32_t D, gk_real g, int n, gk_real r)
+{
+    gk_real u;
+    r -= GK_FLOOR(r);
+    if (r > GK_R(0.5)) r = GK_R(1.0) - r;
+    u = r * (gk_real)D;
+    u -= GK_FLOOR(u);
+    if (u > GK_R(0.5)) u = GK_R(1.0) - u;
+    return log_response(D, g, n, u, r);
+}
+
+/* Alias-rejection search (see gk_tfg_demod_alias_check in tfg.h). */
+#define TFG_ALIAS_GRID 9
+#define TFG_ALIAS_GOLDEN 16
+#define TFG_ALIAS_KMAX 7
+
+/* Largest log|H| over baseband frequencies [a, b] (units of fs) on which |H| rises then falls
+ * (or is monotone): grid, then golden-section refinement around the best grid point. */
+static gk_real seg_max(uint32_t D, gk_real g, int n, gk_real a, gk_real b)
+{
+    const gk_real invphi = GK_R(0.6180339887498949);
+    gk_real best = -GK_REAL_MAX, lo, hi, x1, x2, f1, f2, h = (b - a) / (gk_real)(TFG_ALIAS_GRID - 1);
+    int i, ib = 0;
+    for (i = 0; i < TFG_ALIAS_GRID; i++) {
+        const gk_real x = (i == TFG_ALIAS_GRID - 1) ? b : a + h * (gk_real)i;
+        const gk_real l = log_response_at(D, g, n, x);
+        if (l > best) {
+            best = l;
+            ib = i;
+        }
+    }
+    lo = ib > 0 ? a + h * (gk_real)(ib - 1) : a;
+    hi = ib < TFG_ALIAS_GRID - 1 ? a + h * (gk_real)(ib + 1) : b;
+    x1 = hi - invphi * (hi - lo);
+    x2 = lo + invphi * (hi - lo);
+    f1 = log_response_at(D, g, n, x1);
+    f2 = log_response_at(D, g, n, x2);
+    for (i = 0; i < TFG_ALIAS_GOLDEN; i++) {
+        if (f1 > best) best = f1;
+        if (f2 > best) best = f2;
+        if (f1 >= f2) {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - invphi * (hi - lo);
+            f1 = log_response_at(D, g, n, x1);
+        } else {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + invphi * (hi - lo);
+            f2 = log_response_at(D, g, n, x2);
+        }
+    }
+    if (f1 > best) best = f1;
+    if (f2 > best) best = f2;
+    return best;
+}
+
+/* Alias-rejection figure (dB, capped at GK_TFG_ALIAS_DB_MAX) of the product bands
+ * [c - bw, c + bw], c = f0 and 2 f0; all frequencies in units of fs. */
+static gk_real alias_db(uint32_t D, gk_real g, int n, gk_real f0, gk_real fc, gk_real bw)
+{
+    const gk_real fo = GK_R(1.0) / (gk_real)D; /* output rate / fs */
+    gk_real worst = -GK_REAL_MAX, db;
+    int band;
+    for (band = 1; band <= 2; band++) {
+        const gk_real c = (gk_real)band * f0, lo = c - bw, hi = c + bw;
+        const gk_real klo_r = GK_CEIL((lo - fc) / fo), khi_r = GK_FLOOR((hi + fc) / fo);
+        gk_real ks[TFG_ALIAS_KMAX];
+        int nk = 0, i, j;
+        if (!(khi_r >= klo_r)) continue;
+        /* the boxcar is weakest next to the ends of the k range and next to fs (k = D) */
+        ks[nk++] = klo_r;
+        ks[nk++] = klo_r + GK_R(1.0);
+        ks[nk++] = khi_r - GK_R(1.0);
+        ks[nk++] = khi_r;
+        ks[nk++] = (gk_real)D - GK_R(1.0);
+        ks[nk++] = (gk_real)D;
+        ks[nk++] = (gk_real)D + GK_R(1.0);
+        for (i = 0; i < nk; i++) {
+            const gk_real k = ks[i], kf = k * fo;
+            gk_real a = kf - fc, b = kf + fc;
+            int dup = 0;
+            if (k < klo_r || k > khi_r || k < GK_R(0.0)) continue;
+            for (j = 0; j < i; j++) dup |= (ks[j] == k);
+            if (dup) continue;
+            if (a < lo) a = lo;
+            if (b > hi) b = hi;
+            if (!(b >= a)) continue;
+            /* each side of k fout: boxcar rising from its null, Butterworth falling */
+            if (a < kf) {
+                const gk_real e = b < kf ? b : kf, l = seg_max(D, g, n, a, e);
+                if (l > worst) worst = l;
+            }
+            if (b > kf) {
+                const gk_real s0 = a > kf ? a : kf, l = seg_max(D, g, n, s0, b);
+                if (l > worst) worst = l;
+            }
+        }
+    }
+    if (worst <= -GK_REAL_MAX) return (gk_real)GK_TFG_ALIAS_DB_MAX;
+    db = GK_R(-8.685889638065036) * worst; /* -20 log10 e * ln|H| */
+    if (!(db < (gk_real)GK_TFG_ALIAS_DB_MAX)) db = (gk_real)GK_TFG_ALIAS_DB_MAX;
+    if (db < GK_R(0.0)) db = GK_R(0.0);
+    return db;
 }
 
 /* cos/sin of the phase of in-segment offset e, from the exact accumulator (libm). */
@@ -336,18 +446,28 @@ gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg)
     cfg->decim = 1u;
     cfg->scale = GK_R(1.0);
     cfg->settle_tol = (gk_real)GK_TFG_SETTLE_TOL_DEFAULT;
+    cfg->input_bw_hz = GK_R(0.0);
+    cfg->alias_floor_db = (gk_real)GK_TFG_ALIAS_FLOOR_DEFAULT_DB;
     return GK_OK;
 }
 
-gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
-{
-    gk_real fout, g, gain;
+/* What init derives from a configuration. */
+typedef struct tfg_derived {
+    gk_real g, gain, atten_db;
     uint64_t inc;
-    uint32_t D, nset = 0u;
-    if (!d || !cfg) return GK_E_NULL;
-    if (gki_tfg_overlap(d, sizeof *d, cfg, sizeof *cfg)) return GK_E_ALIAS;
+    uint32_t nset;
+} tfg_derived;
+
+/* Every check of init; on success the derived values. atten_db is set whenever the fields the
+ * alias figure needs are valid (NaN before). Returns GK_OK or GK_E_CONFIG. */
+static gk_status check_config(const gk_tfg_demod_config *cfg, tfg_derived *o)
+{
+    gk_real fout, bw;
+    uint32_t D;
+    o->atten_db = (gk_real)NAN;
     if (!gk_finite(cfg->fs_hz) || !gk_finite(cfg->f0_hz) || !gk_finite(cfg->phase_rad) ||
-        !gk_finite(cfg->cutoff_hz) || !gk_finite(cfg->scale) || !gk_finite(cfg->settle_tol))
+        !gk_finite(cfg->cutoff_hz) || !gk_finite(cfg->scale) || !gk_finite(cfg->settle_tol) ||
+        !gk_finite(cfg->input_bw_hz) || !gk_finite(cfg->alias_floor_db))
         return GK_E_CONFIG;
     if (!(cfg->fs_hz > GK_R(0.0)) || !(cfg->f0_hz > GK_R(0.0)) ||
         !(cfg->f0_hz < GK_R(0.5) * cfg->fs_hz) || !(cfg->cutoff_hz > GK_R(0.0)))
@@ -357,20 +477,57 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     if (cfg->scale == GK_R(0.0)) return GK_E_CONFIG;
     if (!(cfg->settle_tol > GK_R(0.0)) || !(cfg->settle_tol <= (gk_real)GK_TFG_SETTLE_TOL_MAX))
         return GK_E_CONFIG;
+    if (!(cfg->alias_floor_db >= GK_R(0.0)) ||
+        !(cfg->alias_floor_db <= (gk_real)GK_TFG_ALIAS_DB_MAX))
+        return GK_E_CONFIG;
     D = cfg->decim;
     fout = cfg->fs_hz / (gk_real)D;
     if (!(cfg->cutoff_hz < cfg->f0_hz)) return GK_E_CONFIG;
-    inc = phase_increment(cfg->f0_hz, cfg->fs_hz);
-    if (inc == 0u) return GK_E_CONFIG;
-    /* The image band 2 f0 +- cutoff must lie below the output Nyquist frequency, where the
-     * designed response never exceeds the analog Butterworth promise. Above it, the image of
-     * in-band content would fold back into the passband (it then meets only the boxcar). */
-    if (!(GK_R(2.0) * cfg->f0_hz + cfg->cutoff_hz < GK_R(0.5) * fout)) return GK_E_CONFIG;
-    g = corner_gain(cfg->fs_hz, cfg->cutoff_hz, D, cfg->order);
-    gain = GK_R(2.0) * cfg->scale / (gk_real)D;
-    if (!gk_finite(g) || !(g > GK_R(0.0)) || !gk_finite(gain) || !(gain != GK_R(0.0)))
+    /* passband in the lower half of the output band: boxcar droop at the cutoff >= 0.9 */
+    if (!(cfg->cutoff_hz < GK_R(0.25) * fout)) return GK_E_CONFIG;
+    bw = cfg->input_bw_hz == GK_R(0.0) ? cfg->cutoff_hz : cfg->input_bw_hz;
+    if (!(bw > GK_R(0.0)) || !(bw < cfg->f0_hz)) return GK_E_CONFIG;
+    o->inc = phase_increment(cfg->f0_hz, cfg->fs_hz);
+    if (o->inc == 0u) return GK_E_CONFIG;
+    o->g = corner_gain(cfg->fs_hz, cfg->cutoff_hz, D, cfg->order);
+    o->gain = GK_R(2.0) * cfg->scale / (gk_real)D;
+    if (!gk_finite(o->g) || !(o->g > GK_R(0.0)) || !gk_finite(o->gain) ||
+        !(o->gain != GK_R(0.0)))
         return GK_E_CONFIG;
-    if (!settle_count(g, cfg->order, cfg->settle_tol, &nset)) return GK_E_CONFIG;
+    /* the alias rule: every mixing product that folds into the passband is attenuated by at
+     * least alias_floor_db by the designed response */
+    o->atten_db = alias_db(D, o->g, cfg->order, cfg->f0_hz / cfg->fs_hz,
+                           cfg->cutoff_hz / cfg->fs_hz, bw / cfg->fs_hz);
+    if (!(o->atten_db >= cfg->alias_floor_db)) return GK_E_CONFIG;
+    if (!settle_count(o->g, cfg->order, cfg->settle_tol, &o->nset)) return GK_E_CONFIG;
+    return GK_OK;
+}
+
+gk_status gk_tfg_demod_alias_check(const gk_tfg_demod_config *cfg, gk_real *atten_db)
+{
+    tfg_derived o;
+    gk_status st;
+    if (!cfg || !atten_db) return GK_E_NULL;
+    st = check_config(cfg, &o);
+    *atten_db = o.atten_db;
+    return st;
+}
+
+gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
+{
+    tfg_derived o;
+    gk_status st;
+    uint64_t inc;
+    uint32_t D;
+    gk_real g, gain;
+    if (!d || !cfg) return GK_E_NULL;
+    if (gki_tfg_overlap(d, sizeof *d, cfg, sizeof *cfg)) return GK_E_ALIAS;
+    st = check_config(cfg, &o);
+    if (st != GK_OK) return st;
+    D = cfg->decim;
+    inc = o.inc;
+    g = o.g;
+    gain = o.gain;
 
     /* everything validated: build the instance in place */
     d->magic = GK_MAGIC_TFG;
@@ -378,7 +535,7 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     d->decim = D;
     d->order = (uint8_t)cfg->order;
     d->pad_ = 0u;
-    d->settle_n = nset;
+    d->settle_n = o.nset;
     d->inc = inc;
     d->ph0 = phase_offset(cfg->phase_rad);
     d->cr = GK_COS(GK_TWO_PI * turns_signed(inc));
@@ -453,7 +610,7 @@ gk_status gk_tfg_demod_response(const gk_tfg_demod *d, gk_real f_hz, gk_real *ma
     u = f_hz * (gk_real)d->decim / d->fs_hz;
     u -= GK_FLOOR(u);
     if (u > GK_R(0.5)) u = GK_R(1.0) - u;
-    l = log_response(d, u, f_hz / d->fs_hz);
+    l = log_response(d->decim, d->g, (int)d->order, u, f_hz / d->fs_hz);
     *mag = (l <= -GK_REAL_MAX) ? GK_R(0.0) : GK_EXP(l);
     return GK_OK;
 }

@@ -228,7 +228,9 @@ CONFIGS = [
 @pytest.mark.parametrize("cfg", CONFIGS)
 def test_config_validation_is_at_least_as_strict(real, cfg):
     """Every configuration the reference rejects, the C rejects; the C additionally demands
-    cutoff < f0 and 2 f0 + cutoff < fs/(2D) (image band below the output Nyquist frequency)."""
+    cutoff < f0, cutoff < fs/(4D) and the alias rule: every mixing product folding into the
+    passband attenuated by >= 40 dB (figure from the independent numpy computation of
+    test_tfg_alias.py)."""
     fs, f0, fc, order, decim = cfg
     try:
         tfg.demod_check(fs, f0, fc, order, decim)
@@ -239,7 +241,10 @@ def test_config_validation_is_at_least_as_strict(real, cfg):
     c_ok = d.init_status == GK_OK
     if not ref_ok:
         assert not c_ok
-    own = fc < f0 and 2 * f0 + fc < fs / (2 * max(decim, 1))
+    own = 0 < fc < f0 and decim >= 1 and fc < fs / (4 * decim)
+    if own and ref_ok:
+        from test_tfg_alias import ref_alias_db
+        own = ref_alias_db(fs, f0, fc, decim, order) >= 40.0
     assert c_ok == (ref_ok and own)
     if not c_ok:
         assert d.init_status == GK_E_CONFIG  # every rejected configuration
@@ -381,8 +386,11 @@ def test_cli_errors(real):
     assert run_cli(real, ["--fs", "1e6"], ok_in).returncode == 2
     assert run_cli(real, ["--fs", "1e6", "--f0", "1e4", "--order", "9"], ok_in).returncode == 2
     assert run_cli(real, ["--fs", "1e6", "--f0", "1e4", "--bogus", "1"], ok_in).returncode == 2
-    p = run_cli(real, ["--fs", "2e5", "--f0", "1e4", "--decim", "10"], ok_in)
-    assert p.returncode == 2 and "2*f0 + cutoff" in p.stderr
+    # the alias rule's refusal names its figure (34.17 dB, see test_tfg_alias.py)
+    p = run_cli(real, ["--fs", "5e4", "--f0", "4e3", "--decim", "50"], ok_in)
+    assert p.returncode == 2 and "alias rejection 34.17 dB < 40 dB" in p.stderr
+    p = run_cli(real, ["--fs", "2e5", "--f0", "1e4", "--decim", "500"], ok_in)
+    assert p.returncode == 2 and "cutoff < fs/(4*decim)" in p.stderr
     p = run_cli(real, ["--fs", "1e6", "--f0", "1e4"], "time,x\n0,1\n")
     assert p.returncode == 3 and "line 1" in p.stderr
     p = run_cli(real, ["--fs", "1e6", "--f0", "1e4"], "t,sense\n0,1\n1e-6,nan\n")

@@ -59,7 +59,8 @@ def settle_index(y, tol):
 @pytest.mark.parametrize("cfg", CONFIGS)
 def test_settling_count_matches_scipy_step_response(real, cfg):
     fs, f0, fc, order, decim, tol = cfg
-    d = CDemod(fs, f0, 0.0, fc, order, decim, 1.0, real, settle_tol=tol).ok()
+    # a step input: the alias rule is not under test (the 2.4 kHz case folds its DC band)
+    d = CDemod(fs, f0, 0.0, fc, order, decim, 1.0, real, settle_tol=tol, alias_floor_db=0).ok()
     k = d.settling()
     sos, _ = designed_sos(fs, fc, order, decim)
     k_ref = settle_index(scipy.signal.sosfilt(sos, np.ones(3 * k + 100)), tol)

@@ -126,6 +126,12 @@ extern "C" {
 /** Settling counts above this are refused by init (GK_E_CONFIG). */
 #define GK_TFG_SETTLE_MAX 4000000000u
 
+/** Default alias-rejection floor of gk_tfg_demod_config.alias_floor_db (dB). */
+#define GK_TFG_ALIAS_FLOOR_DEFAULT_DB 40
+/** Largest alias-rejection figure reported (dB): no mixing product folds into the passband,
+ *  or every one that does is attenuated by at least this much. Also the largest floor. */
+#define GK_TFG_ALIAS_DB_MAX 300
+
 /** Demodulator configuration. Fill with gk_tfg_demod_config_default() and override. */
 typedef struct gk_tfg_demod_config {
     gk_real fs_hz;      /**< input sample rate (Hz), > 0 */
@@ -137,6 +143,12 @@ typedef struct gk_tfg_demod_config {
     gk_real scale;      /**< output scale factor (output units per input unit), finite, != 0 */
     gk_real settle_tol; /**< settling tolerance (relative, dimensionless) in
                              (0, GK_TFG_SETTLE_TOL_MAX]; default GK_TFG_SETTLE_TOL_DEFAULT */
+    gk_real input_bw_hz;    /**< one-sided bandwidth (Hz) of the sense signal around f0 and of
+                                 the input content around DC, for the alias rule; 0 (default)
+                                 means cutoff_hz; else 0 < input_bw < f0 */
+    gk_real alias_floor_db; /**< least accepted attenuation (dB) of a mixing product that folds
+                                 into the passband (see gk_tfg_demod_alias_check()), in
+                                 [0, GK_TFG_ALIAS_DB_MAX]; default GK_TFG_ALIAS_FLOOR_DEFAULT_DB */
 } gk_tfg_demod_config;
 
 /** One filter section (private layout, do not touch). The integrator gain g is common to
@@ -189,8 +201,9 @@ typedef struct gk_tfg_demod_out {
                               n_out when none of them is settled, 0 when all are */
 } gk_tfg_demod_out;
 
-/** Defaults: cutoff 100 Hz, order 4, decim 1, scale 1, phase 0, settle_tol 1e-3; fs and f0
- *  set to 0 (must be filled in by the caller). Returns GK_OK or GK_E_NULL. */
+/** Defaults: cutoff 100 Hz, order 4, decim 1, scale 1, phase 0, settle_tol 1e-3,
+ *  input_bw 0 (= cutoff), alias_floor 40 dB; fs and f0 set to 0 (must be filled in by the
+ *  caller). Returns GK_OK or GK_E_NULL. */
 gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg);
 
 /**
@@ -199,19 +212,37 @@ gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg);
  * configuration: a non-finite field, fs <= 0, f0 <= 0, f0 >= fs/2, cutoff <= 0,
  * cutoff >= f0, order outside 1..GK_TFG_MAX_ORDER (of this build), decim 0 or
  * > GK_TFG_DECIM_MAX, scale == 0 (or so small or large that 2*scale/D is 0 or not finite),
- * settle_tol outside (0, GK_TFG_SETTLE_TOL_MAX], an f0/fs
- * too small for the 64-bit phase increment, a filter design that under- or overflows, a
- * settling count above GK_TFG_SETTLE_MAX, and when the mixing image band does not lie below
- * the output Nyquist frequency: 2*f0 + cutoff >= fs/(2D) (output-rate aliasing guard;
- * together with cutoff < f0 it implies cutoff < fs/(6D), so the boxcar droop at the cutoff
- * stays above 0.95). Below the output Nyquist frequency the designed response never exceeds
- * the analog Butterworth promise 1/sqrt(1 + (f/cutoff)^(2N)); above it the image of in-band
- * content would fold back into the passband attenuated only by the boxcar.
+ * settle_tol outside (0, GK_TFG_SETTLE_TOL_MAX], cutoff >= fs/(4D) (passband in the lower
+ * half of the output band, boxcar droop at the cutoff above 0.9), input_bw < 0 or
+ * input_bw >= f0, alias_floor_db
+ * outside [0, GK_TFG_ALIAS_DB_MAX], an f0/fs too small for the 64-bit phase increment, a
+ * filter design that under- or overflows, a settling count above GK_TFG_SETTLE_MAX, and an
+ * alias-rejection figure (gk_tfg_demod_alias_check()) below alias_floor_db.
  * All-or-nothing: every check (including the filter design and the settling count, computed
  * into locals) is done before the first byte of *d is written, so on any error *d is left
  * exactly as it was. On GK_OK *d is fully rewritten.
  */
 gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg);
+
+/**
+ * Alias rejection of a configuration, without an instance: the same checks as
+ * gk_tfg_demod_init(), and the figure its alias rule compares with alias_floor_db.
+ * Mixing turns the sense band f0 +- B (B = input_bw_hz, or cutoff_hz when 0) into the wanted
+ * band 0 +- B and the image 2 f0 +- B, and input content around DC (offsets, vibration) into
+ * f0 +- B. A product at baseband frequency f reaches the output at its alias
+ * a(f) = |f - k fs/D| (k the nearest integer); it is in the passband when a(f) <= cutoff, and
+ * there it is attenuated by the designed response |H(f)| = |B(f)| |W(a(f))| (boxcar at its true
+ * frequency, Butterworth at its alias; see the file comment). The figure is
+ *     min over f in [f0 - B, f0 + B] u [2 f0 - B, 2 f0 + B] with a(f) <= cutoff of -20 log10 |H(f)|,
+ * capped at GK_TFG_ALIAS_DB_MAX (also the value when no product folds into the passband).
+ * Bounded: at most 7 alias orders k per band (those next to the band ends and to fs, where the
+ * boxcar is weakest), each side of k fs/D searched with 9 grid points and 16 golden-section
+ * steps (the product of the rising boxcar and the falling Butterworth has one maximum there).
+ * Returns GK_OK (init would accept cfg); GK_E_NULL; GK_E_CONFIG (init would refuse cfg: then
+ * *atten_db is the figure when the fields it needs are valid, NaN otherwise; the figure below
+ * alias_floor_db is the alias rule's refusal).
+ */
+gk_status gk_tfg_demod_alias_check(const gk_tfg_demod_config *cfg, gk_real *atten_db);
 
 /** Back to the state right after init (n = 0, filter at rest, not settled again).
  *  Returns GK_OK, GK_E_NULL or GK_E_NOT_INIT. */

@@ -36,7 +36,8 @@ static void help(FILE *f)
             "  --phase DEG   reference phase (degrees), default 0\n"
             "  --cutoff HZ   low-pass -3 dB corner (Hz), default 100 (HZ < F0)\n"
             "  --order N     Butterworth order 1.." TFG_STR(GK_TFG_MAX_ORDER) " (this build), default 4\n"
-            "  --decim D     decimation factor >= 1, default 1 (2*F0 + HZ < FS/(2*D))\n"
+            "  --decim D     decimation factor >= 1, default 1 (HZ < FS/(4*D); mixing products\n"
+            "                folding into the passband attenuated by >= 40 dB)\n"
             "  --scale S     output scale factor, default 1\n"
             "  --settle-tol TOL  settling tolerance (relative step error), default 0.001\n"
             "\n"
@@ -109,11 +110,22 @@ int gk_cmd_tfg_demod(int argc, char **argv)
     cfg.settle_tol = (gk_real)settle_tol;
     st = gk_tfg_demod_init(&d, &cfg);
     if (st != GK_OK) {
-        fprintf(stderr,
-                "gyrokit %s: invalid configuration (%s): need fs > 0, 0 < f0 < fs/2, "
-                "0 < cutoff < f0, 2*f0 + cutoff < fs/(2*decim), scale != 0, "
-                "0 < settle-tol <= 0.5\n",
-                CMD, gk_status_str(st));
+        gk_real atten = 0;
+        (void)gk_tfg_demod_alias_check(&cfg, &atten);
+        if (atten == atten && atten < cfg.alias_floor_db) {
+            fprintf(stderr,
+                    "gyrokit %s: invalid configuration (%s): alias rejection %.2f dB < %.0f dB: "
+                    "a mixing product (f0 +- cutoff or 2*f0 +- cutoff) folds into the passband "
+                    "at fs/decim with too little attenuation; choose decim so that fs/decim "
+                    "divides f0 (whole carrier periods per output), or lower the cutoff\n",
+                    CMD, gk_status_str(st), (double)atten, (double)cfg.alias_floor_db);
+        } else {
+            fprintf(stderr,
+                    "gyrokit %s: invalid configuration (%s): need fs > 0, 0 < f0 < fs/2, "
+                    "0 < cutoff < f0, cutoff < fs/(4*decim), scale != 0, "
+                    "0 < settle-tol <= 0.5\n",
+                    CMD, gk_status_str(st));
+        }
         return GK_EXIT_USAGE;
     }
 

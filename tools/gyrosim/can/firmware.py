@@ -143,9 +143,9 @@ class TfgSource:
         self.plant = TfgPlantStream(self.p, vibs, fs)
         cal = tfg.calibrate(self.p, fs)
         cutoff = min(100.0, 0.2 * self.rate_hz)
-        # The C demodulator limits its own decimation (the 2 f0 image band must stay below its
-        # output Nyquist frequency): use the largest divisor of the total decimation it
-        # accepts and keep every sub-th of its outputs (the frame rate).
+        # The C demodulator limits its own decimation (its alias rule: mixing products that
+        # fold into the passband attenuated by >= 40 dB): use the largest divisor of the
+        # total decimation it accepts and keep every sub-th of its outputs (the frame rate).
         self.demod = None
         for dc in sorted((d for d in range(1, self.decim + 1) if self.decim % d == 0),
                          reverse=True):

@@ -22,7 +22,7 @@ import numpy as np
 from gyrosim import binding
 from gyrosim.binding import GkError
 
-__all__ = ["CDemod", "CCap", "GkError", "c_demod", "c_cap_invert", "c_cap_forward", "c_cap_gain",
+__all__ = ["CDemod", "CCap", "alias_check", "demod_config", "GkError", "c_demod", "c_cap_invert", "c_cap_forward", "c_cap_gain",
            "c_cap_linearize", "c_cap_status", "status", "load"]
 
 
@@ -63,6 +63,35 @@ def _check(st: int, what: str, real: str) -> int:
     return binding.check(st, what, real)
 
 
+def demod_config(fs: float, f0: float, phase_rad: float = 0.0, cutoff_hz: float = 100.0,
+                 order: int = 4, decim: int = 1, scale: float = 1.0, real: str = "double",
+                 lib_path: str | Path | None = None, settle_tol: float | None = None,
+                 input_bw_hz: float = 0.0, alias_floor_db: float | None = None) -> Any:
+    """A ``gk_tfg_demod_config *`` from the defaults with the given fields overridden."""
+    ffi, lib = load(real, lib_path)
+    cfg = ffi.new("gk_tfg_demod_config *")
+    _check(lib.gk_tfg_demod_config_default(cfg), "gk_tfg_demod_config_default", real)
+    cfg.fs_hz, cfg.f0_hz, cfg.phase_rad = fs, f0, phase_rad
+    cfg.cutoff_hz, cfg.order, cfg.decim, cfg.scale = cutoff_hz, int(order), int(decim), scale
+    if settle_tol is not None:
+        cfg.settle_tol = settle_tol
+    cfg.input_bw_hz = input_bw_hz
+    if alias_floor_db is not None:
+        cfg.alias_floor_db = alias_floor_db
+    return cfg
+
+
+def alias_check(fs: float, f0: float, cutoff_hz: float = 100.0, order: int = 4, decim: int = 1,
+                real: str = "double", **fields: Any) -> tuple[int, float]:
+    """``(status, attenuation_db)`` of :c:func:`gk_tfg_demod_alias_check` for a configuration
+    (status GK_OK when init would accept it; the figure NaN when it cannot be computed)."""
+    ffi, lib = load(real, fields.get("lib_path"))
+    cfg = demod_config(fs, f0, cutoff_hz=cutoff_hz, order=order, decim=decim, real=real, **fields)
+    out = ffi.new("gk_real *")
+    st = int(lib.gk_tfg_demod_alias_check(cfg, out))
+    return st, float(out[0])
+
+
 class CDemod:
     """A C ``gk_tfg_demod`` instance. ``init_status`` holds the init result; the methods raise
     :class:`GkError` on an error status unless documented otherwise (warnings such as
@@ -70,15 +99,12 @@ class CDemod:
 
     def __init__(self, fs: float, f0: float, phase_rad: float = 0.0, cutoff_hz: float = 100.0,
                  order: int = 4, decim: int = 1, scale: float = 1.0, real: str = "double",
-                 lib_path: str | Path | None = None, settle_tol: float | None = None):
+                 lib_path: str | Path | None = None, settle_tol: float | None = None,
+                 input_bw_hz: float = 0.0, alias_floor_db: float | None = None):
         self.real = real
         self.ffi, self.lib = load(real, lib_path)
-        cfg = self.ffi.new("gk_tfg_demod_config *")
-        _check(self.lib.gk_tfg_demod_config_default(cfg), "gk_tfg_demod_config_default", real)
-        cfg.fs_hz, cfg.f0_hz, cfg.phase_rad = fs, f0, phase_rad
-        cfg.cutoff_hz, cfg.order, cfg.decim, cfg.scale = cutoff_hz, int(order), int(decim), scale
-        if settle_tol is not None:
-            cfg.settle_tol = settle_tol
+        cfg = demod_config(fs, f0, phase_rad, cutoff_hz, order, decim, scale, real, lib_path,
+                           settle_tol, input_bw_hz, alias_floor_db)
         self.cfg = cfg
         self.decim = int(decim)
         self.inst = self.ffi.new("gk_tfg_demod *")
