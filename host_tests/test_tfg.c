@@ -1075,6 +1075,241 @@ static void test_cap_instance_shape(void)
     TEST_ASSERT_EQUAL_MEMORY(&moved, &u.cfg, sizeof moved);
 }
 
+/* ---- table path (fixed mixing weights from a caller's work buffer) ---- */
+static gk_real work[GK_TFG_WORK_LEN(400u, 1u)];
+static int16_t x16[RMAX];
+static int32_t x32[RMAX];
+
+static gk_tfg_demod_config tab_cfg(unsigned D, double phase, double scale)
+{
+    gk_tfg_demod_config c = cfg_make(200e3, 10e3, phase, 100.0, 4, D, scale);
+    c.work = work;
+    c.work_len = sizeof work / sizeof work[0];
+    return c;
+}
+
+/* Whole carrier periods (or half periods: the phase pattern repeats every 20 samples): the
+ * table path runs, recovers scale*A and scale*B to the float resolution (<= 1e-6 relative,
+ * noise-free input) and its outputs do not depend on how the samples are split. */
+static void test_table_path_exact_and_split_independent(void)
+{
+    static const unsigned Ds[3] = {1u, 10u, 20u};
+    const double A = 0.75, B = -0.4, sc = 2.5, phase = 0.4, amp = sc * 0.85;
+    const size_t n = 40000; /* 0.2 s: settled after 0.05 s */
+    size_t i, k;
+    for (i = 0; i < 3; i++) {
+        gk_tfg_demod d;
+        gk_tfg_demod_config c = tab_cfg(Ds[i], phase, sc);
+        gk_tfg_demod_path path = GK_TFG_PATH_NCO;
+        size_t need = 0, no = 0, nu = 0, j, no2 = 0;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_work_len(&c, &need));
+        TEST_ASSERT_EQUAL_UINT(GK_TFG_WORK_LEN(20u, Ds[i] > 20u ? 20u : Ds[i]) *
+                                   (Ds[i] > 20u ? 1u : 1u),
+                               (unsigned)need);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&d, &path));
+        TEST_ASSERT_EQUAL_INT(GK_TFG_PATH_TABLE, path);
+        make_tone(n, 200e3, 10e3, phase, A, B);
+        no = run_all(&d, n);
+        TEST_ASSERT_EQUAL_UINT((unsigned)(n / Ds[i]), (unsigned)no);
+        /* steady state: the filter's float floor ~eps/g (g = tan(pi fc D/fs)): measured
+         * 5e-7 / 2.5e-6 / 1.6e-5 at D = 20 / 10 / 1, the same on the NCO path; double: the
+         * 2 f0 image at D = 1 ((100/20000)^4 = 6e-10), else 1e-12 */
+        for (k = (size_t)(0.15 * 200e3) / Ds[i]; k < no; k++) {
+            const double tol = GK_REAL_IS_FLOAT ? (Ds[i] == 20u ? 1e-6 : Ds[i] == 10u ? 5e-6 : 4e-5)
+                                                : (Ds[i] == 1u ? 2e-9 : 1e-11);
+            TEST_ASSERT_DOUBLE_WITHIN(tol * amp, sc * A, (double)orate[k]);
+            TEST_ASSERT_DOUBLE_WITHIN(tol * amp, sc * B, (double)oquad[k]);
+        }
+        /* split into blocks of 7 and 1, and the single-sample call: bit for bit */
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&d));
+        for (j = 0; j < n && no2 + 7u <= NOUT2;) {
+            const size_t m = (j % 3u == 0u) ? 1u : 7u;
+            const size_t mm = m < n - j ? m : n - j;
+            size_t o1 = 0;
+            if (j % 5u == 0u) {
+                gk_real r, q;
+                int ready = 0;
+                TEST_ASSERT_EQUAL_INT(GK_OK, samp(&d, xin[j], &r, &q, &ready));
+                if (ready) {
+                    orate2[no2] = r;
+                    oquad2[no2] = q;
+                    no2++;
+                }
+                j++;
+                continue;
+            }
+            TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&d, xin + j, mm, orate2 + no2, oquad2 + no2,
+                                               NOUT2 - no2, &o1, &nu));
+            TEST_ASSERT_EQUAL_UINT((unsigned)mm, (unsigned)nu);
+            no2 += o1;
+            j += mm;
+        }
+        TEST_ASSERT_TRUE(no2 > 100u);
+        TEST_ASSERT_EQUAL_MEMORY(orate, orate2, no2 * sizeof(gk_real));
+        TEST_ASSERT_EQUAL_MEMORY(oquad, oquad2, no2 * sizeof(gk_real));
+    }
+}
+
+/* The table and the NCO path compute the same demodulator: outputs agree to the arithmetic
+ * floor; an f0 without a short phase period, or a work buffer too short, runs the NCO path. */
+static void test_table_path_matches_nco_path(void)
+{
+    gk_tfg_demod dt, dn;
+    gk_tfg_demod_config c = tab_cfg(10u, 0.3, 1.0), cn;
+    gk_tfg_demod_path path = GK_TFG_PATH_TABLE;
+    const size_t n = 30000;
+    size_t no, no2 = 0, k, need = 1;
+    cn = c;
+    cn.work = NULL;
+    cn.work_len = 0;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&dt, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&dn, &cn));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&dn, &path));
+    TEST_ASSERT_EQUAL_INT(GK_TFG_PATH_NCO, path);
+    make_tone(n, 200e3, 10e3 + 37.0, 0.1, 0.6, 0.2); /* a rate signal at 37 Hz */
+    no = run_all(&dt, n);
+    TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&dn, xin, n, orate2, oquad2, NOUT2, &no2, NULL));
+    TEST_ASSERT_EQUAL_UINT((unsigned)no, (unsigned)no2);
+    for (k = 0; k < no; k++) {
+        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL, (double)orate2[k], (double)orate[k]);
+        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL, (double)oquad2[k], (double)oquad[k]);
+    }
+    c.f0_hz = (gk_real)10007.3; /* no period within GK_TFG_TABLE_MAX samples */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_work_len(&c, &need));
+    TEST_ASSERT_EQUAL_UINT(0u, (unsigned)need);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&dt, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&dt, &path));
+    TEST_ASSERT_EQUAL_INT(GK_TFG_PATH_NCO, path);
+    c = tab_cfg(10u, 0.3, 1.0);
+    c.work_len = GK_TFG_WORK_LEN(20u, 10u) - 1u; /* too short */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&dt, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&dt, &path));
+    TEST_ASSERT_EQUAL_INT(GK_TFG_PATH_NCO, path);
+    c.work_len = GK_TFG_WORK_LEN(20u, 10u);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&dt, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&dt, &path));
+    TEST_ASSERT_EQUAL_INT(GK_TFG_PATH_TABLE, path);
+    /* a work buffer without length, or overlapping the instance */
+    c.work_len = 0;
+    c.work = NULL;
+    c.work_len = 5;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&dt, &c));
+    {
+        union {
+            gk_tfg_demod d;
+            gk_real w[GK_TFG_WORK_LEN(20u, 10u)];
+        } u;
+        gk_tfg_demod_config ca = tab_cfg(10u, 0.3, 1.0);
+        memset(&u, 0x5A, sizeof u);
+        ca.work = u.w;
+        ca.work_len = GK_TFG_WORK_LEN(20u, 10u);
+        TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_tfg_demod_init(&u.d, &ca));
+    }
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_work_len(NULL, &need));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_mode(&dt, NULL));
+}
+
+/* Integer ADC input: the i16/i32 calls equal the real call on scale*(code - offset) to the
+ * arithmetic floor, on both paths; clipped codes are counted exactly; bad ADC descriptors are
+ * refused with nothing consumed. */
+static void test_integer_adc_input(void)
+{
+    const double q = 30000.0, off = 12.0, sc = 1.0 / q;
+    const size_t n = 30000;
+    int table;
+    size_t i, k;
+    make_tone(n, 200e3, 10e3 + 21.0, 0.2, 0.5, -0.3);
+    for (i = 0; i < n; i++) {
+        x16[i] = (int16_t)lrint((double)xin[i] * q + off);
+        x32[i] = (int32_t)lrint((double)xin[i] * q * 64.0 + off);
+    }
+    /* clipped codes at both limits of a 12-bit range inside int16 */
+    for (table = 0; table < 2; table++) {
+        gk_tfg_demod d16, d32, dr;
+        gk_tfg_demod_config c = tab_cfg(20u, 0.0, 1.0);
+        gk_tfg_adc adc, adc32;
+        gk_tfg_demod_out o;
+        size_t no = 0, nr = 0;
+        if (!table) {
+            c.work = NULL;
+            c.work_len = 0;
+        }
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_adc_default(&adc));
+        TEST_ASSERT_EQUAL_INT(-32768, adc.code_min);
+        TEST_ASSERT_EQUAL_INT(32767, adc.code_max);
+        adc.scale = (gk_real)sc;
+        adc.offset = (gk_real)off;
+        adc32 = adc;
+        adc32.scale = (gk_real)(sc / 64.0);
+        adc32.code_min = -2000000;
+        adc32.code_max = 2000000;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d16, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d32, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&dr, &c));
+        for (i = 0; i < n; i++) xin[i] = (gk_real)(((double)x16[i] - off) * sc);
+        TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&dr, xin, n, orate2, oquad2, NOUT2, &nr, NULL));
+        o.rate = orate;
+        o.quad = oquad;
+        o.cap = NMAX;
+        TEST_ASSERT_EQUAL_INT(GK_OK, settled_ok(gk_tfg_demod_process_i16(&d16, x16, n, &adc, &o)));
+        TEST_ASSERT_EQUAL_UINT((unsigned)n, (unsigned)o.n_used);
+        TEST_ASSERT_EQUAL_UINT(0u, (unsigned)o.n_clip);
+        no = o.n_out;
+        TEST_ASSERT_EQUAL_UINT((unsigned)nr, (unsigned)no);
+        for (k = 0; k < no; k++) {
+            TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL, (double)orate2[k], (double)orate[k]);
+            TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL, (double)oquad2[k], (double)oquad[k]);
+        }
+        /* rate/quad of the 0.5/-0.3 tone at 21 Hz: |H(21 Hz)| ~ 1 */
+        TEST_ASSERT_DOUBLE_WITHIN(0.02, 0.583, sqrt((double)orate[no - 1] * orate[no - 1] +
+                                                     (double)oquad[no - 1] * oquad[no - 1]));
+        TEST_ASSERT_EQUAL_INT(GK_OK, settled_ok(gk_tfg_demod_process_i32(&d32, x32, n, &adc32, &o)));
+        TEST_ASSERT_EQUAL_UINT((unsigned)no, (unsigned)o.n_out);
+        /* the int32 codes carry 64x finer quantisation than the int16 reference's */
+        for (k = 0; k < no; k++) {
+            TEST_ASSERT_DOUBLE_WITHIN(5e-5, (double)orate2[k], (double)orate[k]);
+        }
+        /* clipping: codes at/beyond the limits counted, split calls count the same */
+        {
+            static const int16_t clipped[8] = {32767, 32767, -32768, 100, 4095, 4096, 0, -1};
+            gk_tfg_adc a12 = adc;
+            size_t nc = 0;
+            a12.code_min = 0;
+            a12.code_max = 4095;
+            o.rate = NULL;
+            o.quad = NULL;
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&d16));
+            TEST_ASSERT_EQUAL_INT(GK_OK, settled_ok(gk_tfg_demod_process_i16(&d16, clipped, 8, &a12, &o)));
+            TEST_ASSERT_EQUAL_UINT(7u, (unsigned)o.n_clip); /* all but 100 */
+            for (i = 0; i < 8; i++) {
+                TEST_ASSERT_EQUAL_INT(GK_OK, settled_ok(gk_tfg_demod_process_i16(&d16, clipped + i, 1, &adc, &o)));
+                nc += o.n_clip;
+            }
+            TEST_ASSERT_EQUAL_UINT(3u, (unsigned)nc); /* 32767 twice, -32768 */
+            a12.count_clip = 0;
+            TEST_ASSERT_EQUAL_INT(GK_OK, settled_ok(gk_tfg_demod_process_i16(&d16, clipped, 8, &a12, &o)));
+            TEST_ASSERT_EQUAL_UINT(0u, (unsigned)o.n_clip);
+            /* descriptor errors: nothing consumed, state unchanged */
+            {
+                gk_tfg_demod keep = d16;
+                gk_tfg_adc bad = adc;
+                TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_process_i16(&d16, clipped, 8, NULL, &o));
+                bad.scale = (gk_real)NAN;
+                TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_process_i16(&d16, clipped, 8, &bad, &o));
+                bad = adc;
+                bad.scale = 0;
+                TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_process_i32(&d16, x32, 8, &bad, &o));
+                bad = adc;
+                bad.code_min = bad.code_max;
+                TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_process_i16(&d16, clipped, 8, &bad, &o));
+                TEST_ASSERT_EQUAL_MEMORY(&keep, &d16, sizeof keep);
+                TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_adc_default(NULL));
+            }
+        }
+    }
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -1101,5 +1336,8 @@ int main(void)
     RUN_TEST(test_corrupted_fields_not_trusted);
     RUN_TEST(test_response_at_subnormal_frequency);
     RUN_TEST(test_cap_instance_shape);
+    RUN_TEST(test_table_path_exact_and_split_independent);
+    RUN_TEST(test_table_path_matches_nco_path);
+    RUN_TEST(test_integer_adc_input);
     return UNITY_END();
 }

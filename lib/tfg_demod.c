@@ -238,7 +238,7 @@ static gk_real alias_db(uint32_t D, gk_real g, int n, gk_real f0, gk_real fc, gk
 /* cos/sin of the phase of in-segment offset e, from the exact accumulator (libm). */
 static void phasor_at(const gk_tfg_demod *d, uint32_t e, gk_real *c, gk_real *s)
 {
-    gk_real a = GK_TWO_PI * turns_signed(d->ph_seg + d->inc * (uint64_t)e);
+    gk_real a = GK_TWO_PI * turns_signed(d->seg.ph + d->inc * (uint64_t)e);
     *c = GK_COS(a);
     *s = GK_SIN(a);
 }
@@ -420,7 +420,6 @@ static int settle_count(gk_real g, int n, gk_real tol, uint32_t *k_out)
 static void clear_state(gk_tfg_demod *d)
 {
     int k;
-    d->ph_seg = d->ph0;
     d->tr = GK_R(0.0);
     d->ti = GK_R(0.0);
     d->acc_i = GK_R(0.0);
@@ -428,7 +427,10 @@ static void clear_state(gk_tfg_demod *d)
     d->blk_left = d->decim;
     d->seg_off = 0u;
     d->n_done = 0u;
-    phasor_at(d, next_flush(d), &d->pr, &d->pi);
+    if (d->path == (uint8_t)GK_TFG_PATH_NCO) {
+        d->seg.ph = d->ph0;
+        phasor_at(d, next_flush(d), &d->pr, &d->pi);
+    }
     for (k = 0; k < (int)d->nsec; k++) {
         d->sec[k].s1[0] = d->sec[k].s1[1] = GK_R(0.0);
         d->sec[k].s2[0] = d->sec[k].s2[1] = GK_R(0.0);
@@ -448,6 +450,8 @@ gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg)
     cfg->settle_tol = (gk_real)GK_TFG_SETTLE_TOL_DEFAULT;
     cfg->input_bw_hz = GK_R(0.0);
     cfg->alias_floor_db = (gk_real)GK_TFG_ALIAS_FLOOR_DEFAULT_DB;
+    cfg->work = NULL;
+    cfg->work_len = 0u;
     return GK_OK;
 }
 
@@ -456,7 +460,22 @@ typedef struct tfg_derived {
     gk_real g, gain, atten_db;
     uint64_t inc;
     uint32_t nset;
+    uint32_t tab_T; /* table period (samples), 0: none */
 } tfg_derived;
+
+/* Smallest multiple T of D, T <= GK_TFG_TABLE_MAX, with T inc a whole number of turns within
+ * the accumulator's resolution (|T inc mod 2^64| <= T/2 + 1: the exact f0/fs is K/T), or 0. */
+static uint32_t table_period(uint64_t inc, uint32_t D)
+{
+    uint32_t T;
+    if (D > GK_TFG_TABLE_MAX) return 0u;
+    for (T = D; T <= GK_TFG_TABLE_MAX; T += D) {
+        const uint64_t r = inc * (uint64_t)T;
+        const uint64_t dev = (r & ((uint64_t)1 << 63)) ? (~r) + 1u : r;
+        if (dev <= (uint64_t)(T / 2u + 1u)) return T;
+    }
+    return 0u;
+}
 
 /* Every check of init; on success the derived values. atten_db is set whenever the fields the
  * alias figure needs are valid (NaN before). Returns GK_OK or GK_E_CONFIG. */
@@ -500,7 +519,41 @@ static gk_status check_config(const gk_tfg_demod_config *cfg, tfg_derived *o)
                            cfg->cutoff_hz / cfg->fs_hz, bw / cfg->fs_hz);
     if (!(o->atten_db >= cfg->alias_floor_db)) return GK_E_CONFIG;
     if (!settle_count(o->g, cfg->order, cfg->settle_tol, &o->nset)) return GK_E_CONFIG;
+    if (cfg->work_len > 0u && !cfg->work) return GK_E_CONFIG;
+    o->tab_T = table_period(o->inc, D);
     return GK_OK;
+}
+
+gk_status gk_tfg_demod_work_len(const gk_tfg_demod_config *cfg, size_t *len)
+{
+    tfg_derived o;
+    gk_status st;
+    if (!cfg || !len) return GK_E_NULL;
+    st = check_config(cfg, &o);
+    if (st != GK_OK) return st;
+    *len = o.tab_T ? (size_t)GK_TFG_WORK_LEN(o.tab_T, cfg->decim) : 0u;
+    return GK_OK;
+}
+
+/* Fill the mixing table (T (cos, sin) pairs of the phase ph0 + j inc) and the per-block sums
+ * (summed in sample order, as the offset correction of the integer calls uses them). */
+static void fill_table(gk_real *w, uint32_t T, uint32_t D, uint64_t ph0, uint64_t inc)
+{
+    uint32_t j, b;
+    for (j = 0; j < T; j++) {
+        const gk_real a = GK_TWO_PI * turns_signed(ph0 + inc * (uint64_t)j);
+        w[2u * j] = GK_COS(a);
+        w[2u * j + 1u] = GK_SIN(a);
+    }
+    for (b = 0; b < T / D; b++) {
+        gk_real sc = GK_R(0.0), ss = GK_R(0.0);
+        for (j = b * D; j < (b + 1u) * D; j++) {
+            sc += w[2u * j];
+            ss += w[2u * j + 1u];
+        }
+        w[2u * T + 2u * b] = sc;
+        w[2u * T + 2u * b + 1u] = ss;
+    }
 }
 
 gk_status gk_tfg_demod_alias_check(const gk_tfg_demod_config *cfg, gk_real *atten_db)
@@ -520,10 +573,21 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     uint64_t inc;
     uint32_t D;
     gk_real g, gain;
+    size_t wneed = 0u;
     if (!d || !cfg) return GK_E_NULL;
     if (gki_tfg_overlap(d, sizeof *d, cfg, sizeof *cfg)) return GK_E_ALIAS;
     st = check_config(cfg, &o);
     if (st != GK_OK) return st;
+    if (o.tab_T) wneed = (size_t)GK_TFG_WORK_LEN(o.tab_T, cfg->decim);
+    if (cfg->work && wneed > 0u && cfg->work_len >= wneed) {
+        /* the table path: the work buffer must not overlap the instance or the config */
+        const size_t wb = wneed * sizeof(gk_real);
+        if (gki_tfg_overlap(cfg->work, wb, d, sizeof *d) ||
+            gki_tfg_overlap(cfg->work, wb, cfg, sizeof *cfg))
+            return GK_E_ALIAS;
+    } else {
+        wneed = 0u;
+    }
     D = cfg->decim;
     inc = o.inc;
     g = o.g;
@@ -534,7 +598,7 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     d->fs_hz = cfg->fs_hz;
     d->decim = D;
     d->order = (uint8_t)cfg->order;
-    d->pad_ = 0u;
+    d->path = (uint8_t)(wneed ? GK_TFG_PATH_TABLE : GK_TFG_PATH_NCO);
     d->settle_n = o.nset;
     d->inc = inc;
     d->ph0 = phase_offset(cfg->phase_rad);
@@ -555,6 +619,13 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
         d->er = GK_R(1.0);
         d->ei = GK_R(0.0);
     }
+    if (wneed) {
+        /* table path: the segment is the table period, the flush phasors are not used */
+        fill_table(cfg->work, o.tab_T, D, d->ph0, inc);
+        d->seg.tab = cfg->work;
+        d->seg_len = o.tab_T;
+        d->pr = d->pi = d->er = d->ei = GK_R(0.0);
+    }
     design(d, cfg->order, g);
     clear_state(d);
     return GK_OK;
@@ -569,6 +640,10 @@ static int intact(const gk_tfg_demod *d)
     if (!valid(d) || D < 1u || D > GK_TFG_DECIM_MAX) return 0;
     if (d->blk_left < 1u || d->blk_left > D || d->seg_off >= d->seg_len) return 0;
     if (d->nsec > TFG_NSEC_MAX || d->nsec2 > d->nsec || d->n_done > d->settle_n) return 0;
+    if (d->path == (uint8_t)GK_TFG_PATH_TABLE)
+        return d->seg.tab != NULL && d->seg_len <= GK_TFG_TABLE_MAX && d->seg_len % D == 0u &&
+               d->seg_off % D == D - d->blk_left;
+    if (d->path != (uint8_t)GK_TFG_PATH_NCO) return 0;
     if (D <= GK_TFG_NCO_RESEED)
         return d->seg_len == D * (GK_TFG_NCO_RESEED / D) && d->seg_off % D == D - d->blk_left;
     return d->seg_len == GK_TFG_NCO_RESEED;
@@ -579,6 +654,25 @@ gk_status gk_tfg_demod_reset(gk_tfg_demod *d)
     if (!d) return GK_E_NULL;
     if (!intact(d)) return GK_E_NOT_INIT;
     clear_state(d);
+    return GK_OK;
+}
+
+gk_status gk_tfg_demod_mode(const gk_tfg_demod *d, gk_tfg_demod_path *path)
+{
+    if (!d || !path) return GK_E_NULL;
+    if (!valid(d) || d->path > (uint8_t)GK_TFG_PATH_TABLE) return GK_E_NOT_INIT;
+    *path = (gk_tfg_demod_path)d->path;
+    return GK_OK;
+}
+
+gk_status gk_tfg_adc_default(gk_tfg_adc *adc)
+{
+    if (!adc) return GK_E_NULL;
+    adc->scale = GK_R(1.0);
+    adc->offset = GK_R(0.0);
+    adc->code_min = -32768;
+    adc->code_max = 32767;
+    adc->count_clip = 1;
     return GK_OK;
 }
 
@@ -716,7 +810,7 @@ static void mix_ext(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const 
 /* Start of the next NCO segment (D <= 64: at a block boundary). */
 static void next_segment(gk_tfg_demod *d)
 {
-    d->ph_seg += d->inc * (uint64_t)d->seg_len;
+    d->seg.ph += d->inc * (uint64_t)d->seg_len;
     d->seg_off = 0u;
     phasor_at(d, next_flush(d), &d->pr, &d->pi);
 }
@@ -739,6 +833,9 @@ static void advance_anchor(gk_tfg_demod *d)
 
 /* Filter-input limit: keeps the Butterworth states far from overflow. */
 #define TFG_U_MAX (GK_REAL_MAX / GK_R(1048576.0))
+/* The table path's one test of a block's filter input: false for NaN/Inf and for |ui| + |uq|
+ * above the limit. */
+#define TFG_U_OK(ui, uq) (GK_FABS(ui) + GK_FABS(uq) <= TFG_U_MAX)
 
 /* Hot path, internal NCO, D <= 64, called at a block start (blk_left = D, so the Horner sum
  * and the accumulators are 0): up to nblk complete blocks, one mixing run per block straight
@@ -905,6 +1002,421 @@ static size_t outputs_due(const gk_tfg_demod *d, size_t n)
     return (n >= d->blk_left) ? 1u + (n - d->blk_left) / d->decim : 0u;
 }
 
+/* ---- table path (phase periodic over seg_len = T samples, weights from the work buffer) ---- */
+
+/* The input of a block call: real samples, or integer codes with their ADC mapping. */
+typedef enum { TFG_IN_REAL, TFG_IN_I16, TFG_IN_I32 } tfg_in_kind;
+typedef struct tfg_src {
+    tfg_in_kind kind;
+    const gk_real *xr;
+    const int16_t *x16;
+    const int32_t *x32;
+    gk_real off;       /* ADC offset (codes) */
+    gk_real scale;     /* ADC scale (input units per code) */
+    int32_t lo, hi;    /* ADC code limits */
+    int clip;          /* count clipped codes */
+    int bounded;       /* integer input whose filter input provably stays below TFG_U_MAX */
+} tfg_src;
+
+/* Mixing of m samples with the table weights w (cos, sin pairs) into (ai, aq), in sample
+ * order: the one operation sequence of every table-path caller (so results do not depend on
+ * how the caller splits its blocks). LOAD(x, j) gives sample j as gk_real; CLIP(x, j) counts it
+ * when it is an integer code at or beyond the ADC limits. Macros, so that the hot loops get
+ * them inlined at -Os. */
+#define TFG_MIX1(xp, w, j, ai, aq, LOAD, CLIP)                                                    \
+    do {                                                                                           \
+        const gk_real x_ = LOAD(xp, j);                                                            \
+        CLIP(xp, j);                                                                               \
+        ai += x_ * (w)[2 * (j)];                                                                   \
+        aq += x_ * (w)[2 * (j) + 1];                                                               \
+    } while (0)
+#define TFG_MIX(xp, wp, m, ai, aq, LOAD, CLIP)                                                     \
+    do {                                                                                           \
+        const gk_real *w_ = (wp);                                                                  \
+        uint32_t k_;                                                                               \
+        for (k_ = (m) >> 2; k_ != 0u; k_--) {                                                      \
+            TFG_MIX1(xp, w_, 0, ai, aq, LOAD, CLIP);                                               \
+            TFG_MIX1(xp, w_, 1, ai, aq, LOAD, CLIP);                                               \
+            TFG_MIX1(xp, w_, 2, ai, aq, LOAD, CLIP);                                               \
+            TFG_MIX1(xp, w_, 3, ai, aq, LOAD, CLIP);                                               \
+            (xp) += 4;                                                                             \
+            w_ += 8;                                                                               \
+        }                                                                                          \
+        if ((m) & 2u) {                                                                            \
+            TFG_MIX1(xp, w_, 0, ai, aq, LOAD, CLIP);                                               \
+            TFG_MIX1(xp, w_, 1, ai, aq, LOAD, CLIP);                                               \
+            (xp) += 2;                                                                             \
+            w_ += 4;                                                                               \
+        }                                                                                          \
+        if ((m) & 1u) {                                                                            \
+            TFG_MIX1(xp, w_, 0, ai, aq, LOAD, CLIP);                                               \
+            (xp) += 1;                                                                             \
+        }                                                                                          \
+    } while (0)
+#define TFG_LOAD_R(x, j) ((x)[j])
+#define TFG_LOAD_I(x, j) ((gk_real)(x)[j])
+#define TFG_CLIP_NONE(x, j) ((void)0)
+/* clipped iff code <= lo or code >= hi, i.e. (code - lo - 1) mod 2^32 >= span = hi - lo - 1 */
+#define TFG_CLIP_I(x, j) (nc += (uint32_t)((uint32_t)(x)[j] - lo1 >= span))
+
+/* Mixing of m real samples (one call per run of the general path). */
+static void mix_tab_r(const gk_real *x, const gk_real *w, uint32_t m, gk_real *pai,
+                      gk_real *paq)
+{
+    gk_real ai = *pai, aq = *paq;
+    TFG_MIX(x, w, m, ai, aq, TFG_LOAD_R, TFG_CLIP_NONE);
+    *pai = ai;
+    *paq = aq;
+}
+
+/* The same on integer codes (converted exactly in double, to 24 bits in float), counting the
+ * codes at or beyond the limits. */
+#define TFG_MIX_TAB_INT(NAME, TYPE)                                                                \
+    static uint32_t NAME(const TYPE *x, const gk_real *w, uint32_t m, gk_real *pai,                \
+                         gk_real *paq, int32_t lo, int32_t hi)                                     \
+    {                                                                                              \
+        gk_real ai = *pai, aq = *paq;                                                              \
+        uint32_t nc = 0u;                                                                          \
+        const uint32_t lo1 = (uint32_t)lo + 1u, span = (uint32_t)hi - (uint32_t)lo - 1u;           \
+        TFG_MIX(x, w, m, ai, aq, TFG_LOAD_I, TFG_CLIP_I);                                          \
+        *pai = ai;                                                                                 \
+        *paq = aq;                                                                                 \
+        return nc;                                                                                 \
+    }
+TFG_MIX_TAB_INT(mix_tab_i16, int16_t)
+TFG_MIX_TAB_INT(mix_tab_i32, int32_t)
+
+/* Mix m samples of src starting at input index i with the weights at table offset pos;
+ * returns the clipped-code count (0 for real input). */
+static inline uint32_t mix_tab(const tfg_src *sp, size_t i, const gk_real *w, uint32_t m,
+                               gk_real *pai, gk_real *paq)
+{
+    if (sp->kind == TFG_IN_REAL) {
+        mix_tab_r(sp->xr + i, w, m, pai, paq);
+        return 0u;
+    }
+    if (sp->kind == TFG_IN_I16) return mix_tab_i16(sp->x16 + i, w, m, pai, paq, sp->lo, sp->hi);
+    return mix_tab_i32(sp->x32 + i, w, m, pai, paq, sp->lo, sp->hi);
+}
+
+/* Filter input of a completed block from its mixing sums: real input acc * gain; integer
+ * input (acc - offset * block weight sums) * gain * scale (gs). */
+static inline void tab_flush(const tfg_src *sp, const gk_real *sums, gk_real gs, gk_real ai,
+                             gk_real aq, gk_real *ui, gk_real *uq)
+{
+    if (sp->kind == TFG_IN_REAL) {
+        *ui = ai * gs;
+        *uq = aq * gs;
+    } else {
+        *ui = (ai - sp->off * sums[0]) * gs;
+        *uq = (aq - sp->off * sums[1]) * gs;
+    }
+}
+
+/* Order 4 (two second-order sections, the default): the hot loop with both sections' states
+ * and coefficients in registers. The same expressions, in the same order, as lowpass(). */
+#define TFG_TAB_BLOCKS4(NAME, TYPE, XFIELD, LOAD, CLIP, FLUSH, CHECK)                             \
+    static size_t NAME(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk, gk_real gs,    \
+                       gk_real *rate, gk_real *quad, size_t *nclip)                                \
+    {                                                                                              \
+        const uint32_t D = d->decim, L = d->seg_len;                                               \
+        const gk_real *const tab = d->seg.tab;                                                     \
+        const TYPE *x = sp->XFIELD + i0;                                                           \
+        const gk_real g = d->g, k1 = d->sec[0].k, h1 = d->sec[0].h;                                \
+        const gk_real k2 = d->sec[1].k, h2 = d->sec[1].h, off = sp->off;                           \
+        gk_real a1 = d->sec[0].s1[0], a2 = d->sec[0].s2[0], b1 = d->sec[0].s1[1];                  \
+        gk_real b2 = d->sec[0].s2[1], c1 = d->sec[1].s1[0], c2 = d->sec[1].s2[0];                  \
+        gk_real e1 = d->sec[1].s1[1], e2 = d->sec[1].s2[1];                                        \
+        const uint32_t lo1 = (uint32_t)sp->lo + 1u;                                                \
+        const uint32_t span = (uint32_t)sp->hi - (uint32_t)sp->lo - 1u;                            \
+        uint32_t pos = d->seg_off, nc = 0u;                                                        \
+        size_t k;                                                                                  \
+        gk_real sink_[2];                                                                          \
+        gk_real *pr_ = rate ? rate : &sink_[0], *pq_ = quad ? quad : &sink_[1];                    \
+        const gk_real *const sm0 = tab + 2u * L;                                                   \
+        const gk_real *sm = sm0 + 2u * (pos / D);                                                  \
+        const size_t sr_ = rate ? 1u : 0u, sq_ = quad ? 1u : 0u;                                   \
+        (void)off;                                                                                 \
+        (void)sm;                                                                                  \
+        (void)lo1;                                                                                 \
+        (void)span;                                                                                \
+        for (k = 0; k < nblk; k++) {                                                               \
+            gk_real ai = GK_R(0.0), aq = GK_R(0.0), ui, uq;                                        \
+            const TYPE *xb = x;                                                                    \
+            const uint32_t nc0 = nc;                                                               \
+            TFG_MIX(xb, tab + 2u * pos, D, ai, aq, LOAD, CLIP);                                    \
+            FLUSH;                                                                                 \
+            if (CHECK && !TFG_U_OK(ui, uq)) {                                                      \
+                nc = nc0;                                                                          \
+                break;                                                                             \
+            }                                                                                      \
+            x = xb;                                                                                \
+            pos += D;                                                                              \
+            sm += 2;                                                                               \
+            if (pos == L) {                                                                        \
+                pos = 0u;                                                                          \
+                sm = sm0;                                                                          \
+            }                                                                                      \
+            {                                                                                      \
+                const gk_real hp = (ui - k1 * a1 - a2) * h1, hq = (uq - k1 * b1 - b2) * h1;        \
+                const gk_real vp = g * hp, vq = g * hq;                                            \
+                const gk_real bp = vp + a1, bq = vq + b1;                                          \
+                const gk_real wp = g * bp, wq = g * bq;                                            \
+                ui = wp + a2;                                                                      \
+                uq = wq + b2;                                                                      \
+                a1 = bp + vp;                                                                      \
+                b1 = bq + vq;                                                                      \
+                a2 = ui + wp;                                                                      \
+                b2 = uq + wq;                                                                      \
+            }                                                                                      \
+            {                                                                                      \
+                const gk_real hp = (ui - k2 * c1 - c2) * h2, hq = (uq - k2 * e1 - e2) * h2;        \
+                const gk_real vp = g * hp, vq = g * hq;                                            \
+                const gk_real bp = vp + c1, bq = vq + e1;                                          \
+                const gk_real wp = g * bp, wq = g * bq;                                            \
+                ui = wp + c2;                                                                      \
+                uq = wq + e2;                                                                      \
+                c1 = bp + vp;                                                                      \
+                e1 = bq + vq;                                                                      \
+                c2 = ui + wp;                                                                      \
+                e2 = uq + wq;                                                                      \
+            }                                                                                      \
+            *pr_ = ui;                                                                             \
+            *pq_ = uq;                                                                             \
+            pr_ += sr_;                                                                            \
+            pq_ += sq_;                                                                            \
+        }                                                                                          \
+        d->sec[0].s1[0] = a1;                                                                      \
+        d->sec[0].s2[0] = a2;                                                                      \
+        d->sec[0].s1[1] = b1;                                                                      \
+        d->sec[0].s2[1] = b2;                                                                      \
+        d->sec[1].s1[0] = c1;                                                                      \
+        d->sec[1].s2[0] = c2;                                                                      \
+        d->sec[1].s1[1] = e1;                                                                      \
+        d->sec[1].s2[1] = e2;                                                                      \
+        d->seg_off = pos;                                                                          \
+        *nclip += nc;                                                                              \
+        return k;                                                                                  \
+    }
+#define TFG_FLUSH_R                                                                                \
+    do {                                                                                           \
+        ui = ai * gs;                                                                              \
+        uq = aq * gs;                                                                              \
+    } while (0)
+#define TFG_FLUSH_I                                                                                \
+    do {                                                                                           \
+        ui = (ai - off * sm[0]) * gs;                                                              \
+        uq = (aq - off * sm[1]) * gs;                                                              \
+    } while (0)
+/* Real input: checked (NaN/Inf/overflow stop the loop). Integer input: the caller proved the
+ * filter input bounded (tfg_src.bounded), with or without clip counting. */
+TFG_TAB_BLOCKS4(tab_blocks4_r, gk_real, xr, TFG_LOAD_R, TFG_CLIP_NONE, TFG_FLUSH_R, 1)
+TFG_TAB_BLOCKS4(tab_blocks4_i16, int16_t, x16, TFG_LOAD_I, TFG_CLIP_NONE, TFG_FLUSH_I, 0)
+TFG_TAB_BLOCKS4(tab_blocks4_i32, int32_t, x32, TFG_LOAD_I, TFG_CLIP_NONE, TFG_FLUSH_I, 0)
+TFG_TAB_BLOCKS4(tab_blocks4_i16c, int16_t, x16, TFG_LOAD_I, TFG_CLIP_I, TFG_FLUSH_I, 0)
+TFG_TAB_BLOCKS4(tab_blocks4_i32c, int32_t, x32, TFG_LOAD_I, TFG_CLIP_I, TFG_FLUSH_I, 0)
+
+/* Called through this constant table (indexed by tfg_in_kind), so that each hot loop keeps its
+ * own stack frame instead of being inlined into the caller's (stack budget). */
+typedef size_t (*tfg_fast_fn)(gk_tfg_demod *, const tfg_src *, size_t, size_t, gk_real,
+                              gk_real *, gk_real *, size_t *);
+static const tfg_fast_fn tab_fast4[5] = {tab_blocks4_r, tab_blocks4_i16, tab_blocks4_i32,
+                                         tab_blocks4_i16c, tab_blocks4_i32c};
+
+/* Hot path of the table path, called at a block start with the accumulators at 0: up to nblk
+ * complete blocks, each one mixing run and one check on the filter input (NaN/Inf samples
+ * propagate into it). Stops before the first block failing the check (redone by the general
+ * path of run_tab()). Same operations in the same order as the general path. */
+static size_t tab_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk,
+                         gk_real gs, gk_real *rate, gk_real *quad, size_t *nclip)
+{
+    const uint32_t D = d->decim, L = d->seg_len;
+    const gk_real *const tab = d->seg.tab;
+    uint32_t pos = d->seg_off;
+    size_t k, i = i0, nc = 0u;
+    if (d->nsec == 2u && d->nsec2 == 2u && (sp->kind == TFG_IN_REAL || sp->bounded))
+        return tab_fast4[(int)sp->kind + (sp->clip && sp->kind != TFG_IN_REAL ? 2 : 0)](
+            d, sp, i0, nblk, gs, rate, quad, nclip);
+    for (k = 0; k < nblk; k++) {
+        gk_real ai = GK_R(0.0), aq = GK_R(0.0), ui, uq, yi, yq;
+        const uint32_t c = mix_tab(sp, i, tab + 2u * pos, D, &ai, &aq);
+        tab_flush(sp, tab + 2u * L + 2u * (pos / D), gs, ai, aq, &ui, &uq);
+        if (!TFG_U_OK(ui, uq)) break;
+        if (sp->clip) nc += c;
+        i += D;
+        pos += D;
+        if (pos == L) pos = 0u;
+        lowpass(d, ui, uq, &yi, &yq);
+        if (rate) rate[k] = yi;
+        if (quad) quad[k] = yq;
+    }
+    d->seg_off = pos;
+    *nclip += nc;
+    return k;
+}
+
+static int src_finite(const tfg_src *sp, size_t i)
+{
+    return sp->kind != TFG_IN_REAL || gk_finite(sp->xr[i]);
+}
+
+/* Table-path processing (internal weights, or external references with real input). */
+static gk_status run_tab(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri,
+                         const gk_real *rq, size_t n, gk_real *rate, gk_real *quad, size_t cap,
+                         size_t *n_out, size_t *n_used, size_t *n_clip)
+{
+    size_t i = 0, nout = 0, nclip = 0;
+    gk_status st = GK_OK;
+    const uint32_t D = d->decim, L = d->seg_len;
+    const gk_real *const tab = d->seg.tab;
+    const gk_real gs = sp->kind == TFG_IN_REAL ? d->gain : d->gain * sp->scale;
+    const int no_quad = ri && !rq;
+    int fast = 1;
+    if (outputs_due(d, n) > cap) {
+        *n_out = 0;
+        *n_used = 0;
+        *n_clip = 0;
+        return GK_E_BUFFER;
+    }
+    while (i < n) {
+        uint32_t m;
+        int full;
+        gk_real ai, aq;
+        if (!ri && fast && d->blk_left == D && n - i >= D) {
+            const size_t nb = (n - i) / D;
+            const size_t k = tab_blocks(d, sp, i, nb, gs, rate ? rate + nout : NULL,
+                                        quad ? quad + nout : NULL, &nclip);
+            i += k * D;
+            nout += k;
+            if (k < nb) fast = 0; /* that block goes through the checks below */
+            if (i == n) break;
+        }
+        /* up to the block end (never past the table end: T is a multiple of D) */
+        m = d->blk_left;
+        full = (size_t)m <= n - i;
+        if (!full) m = (uint32_t)(n - i);
+        ai = d->acc_i;
+        aq = d->acc_q;
+        if (!ri) {
+            const uint32_t c = mix_tab(sp, i, tab + 2u * d->seg_off, m, &ai, &aq);
+            if ((ai - ai) + (aq - aq) == GK_R(0.0)) {
+                if (sp->clip) nclip += c;
+            } else {
+                /* a non-finite sample (consume the samples before it) or an overflowing sum
+                 * (consume nothing of this run) */
+                uint32_t j = 0;
+                while (j < m && src_finite(sp, i + j)) j++;
+                st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
+                m = (st == GK_E_OVERFLOW) ? 0u : j;
+                ai = d->acc_i;
+                aq = d->acc_q;
+                (void)mix_tab(sp, i, tab + 2u * d->seg_off, m, &ai, &aq); /* real input only */
+                if (!((ai - ai) + (aq - aq) == GK_R(0.0))) {
+                    st = GK_E_OVERFLOW;
+                    m = 0u;
+                    ai = d->acc_i;
+                    aq = d->acc_q;
+                }
+                full = 0;
+            }
+            d->acc_i = ai;
+            d->acc_q = aq;
+        } else {
+            const gk_real si = d->acc_i, sq = d->acc_q;
+            mix_ext(d, sp->xr + i, ri + i, rq ? rq + i : NULL, m);
+            if (!gk_finite(d->acc_i) || !gk_finite(d->acc_q)) {
+                uint32_t j = 0;
+                d->acc_i = si;
+                d->acc_q = sq;
+                while (j < m && sample_ok(sp->xr + i, ri + i, rq ? rq + i : NULL, j)) j++;
+                st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
+                m = (st == GK_E_OVERFLOW) ? 0u : j;
+                if (m > 0u) mix_ext(d, sp->xr + i, ri + i, rq ? rq + i : NULL, m);
+                if (!gk_finite(d->acc_i) || !gk_finite(d->acc_q)) {
+                    d->acc_i = si;
+                    d->acc_q = sq;
+                    st = GK_E_OVERFLOW;
+                    m = 0u;
+                }
+                full = 0;
+            }
+        }
+        i += m;
+        d->blk_left -= m;
+        d->seg_off += m;
+        if (!full) break;
+        {
+            /* block end */
+            const uint32_t b = d->seg_off / D - 1u;
+            gk_real ui, uq;
+            tab_flush(sp, tab + 2u * L + 2u * b, gs, d->acc_i, d->acc_q, &ui, &uq);
+            d->acc_i = GK_R(0.0);
+            d->acc_q = GK_R(0.0);
+            d->blk_left = D;
+            if (d->seg_off == L) d->seg_off = 0u;
+            if (!TFG_U_OK(ui, uq)) {
+                st = GK_E_OVERFLOW; /* the block's sum dropped, filter state kept */
+                break;
+            }
+            {
+                gk_real yi, yq;
+                lowpass(d, ui, uq, &yi, &yq);
+                if (no_quad) yq = (gk_real)NAN;
+                if (rate) rate[nout] = yi;
+                if (quad) quad[nout] = yq;
+                nout++;
+            }
+        }
+    }
+    *n_out = nout;
+    *n_used = i;
+    *n_clip = nclip;
+    return st;
+}
+
+/* NCO path on integer codes: converted in chunks through a small buffer. */
+#define TFG_INT_CHUNK 32u
+static gk_status run_int_nco(gk_tfg_demod *d, const tfg_src *sp, size_t n, gk_real *rate,
+                             gk_real *quad, size_t cap, size_t *n_out, size_t *n_used,
+                             size_t *n_clip)
+{
+    gk_real buf[TFG_INT_CHUNK];
+    size_t i = 0, nout = 0, nclip = 0;
+    gk_status st = GK_OK;
+    if (outputs_due(d, n) > cap) {
+        *n_out = 0;
+        *n_used = 0;
+        *n_clip = 0;
+        return GK_E_BUFFER;
+    }
+    while (i < n && st == GK_OK) {
+        const uint32_t m = (uint32_t)((n - i) < TFG_INT_CHUNK ? (n - i) : TFG_INT_CHUNK);
+        size_t no = 0, used = 0, j;
+        for (j = 0; j < m; j++) {
+            const int32_t c = sp->kind == TFG_IN_I16 ? (int32_t)sp->x16[i + j] : sp->x32[i + j];
+            buf[j] = ((gk_real)c - sp->off) * sp->scale;
+        }
+        st = run(d, buf, NULL, NULL, m, rate ? rate + nout : NULL, quad ? quad + nout : NULL,
+                 cap - nout, &no, &used);
+        for (j = 0; sp->clip && j < used; j++) {
+            const int32_t c = sp->kind == TFG_IN_I16 ? (int32_t)sp->x16[i + j] : sp->x32[i + j];
+            nclip += (size_t)(c <= sp->lo || c >= sp->hi);
+        }
+        nout += no;
+        i += used;
+        if (st == GK_E_INVALID) st = GK_E_OVERFLOW; /* a finite code scaled to Inf */
+    }
+    *n_out = nout;
+    *n_used = i;
+    *n_clip = nclip;
+    return st;
+}
+
+/* Called through a constant pointer: its conversion buffer stays out of process()'s frame. */
+typedef gk_status (*tfg_int_fn)(gk_tfg_demod *, const tfg_src *, size_t, gk_real *, gk_real *,
+                                size_t, size_t *, size_t *, size_t *);
+static const tfg_int_fn int_nco[3] = {run_int_nco, run_int_nco, run_int_nco};
+
 /* Bytes of `cnt` reals, saturated. */
 static size_t real_bytes(size_t cnt)
 {
@@ -912,10 +1424,10 @@ static size_t real_bytes(size_t cnt)
 }
 
 /* Common entry of the block calls: checks, run, settling bookkeeping. */
-static gk_status process(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
+static gk_status process(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri,
                          const gk_real *rq, size_t n, gk_tfg_demod_out *out)
 {
-    size_t due, nout = 0, used = 0, unsettled;
+    size_t due, nout = 0, used = 0, nclip = 0, unsettled;
     gk_status st;
     if (!intact(d)) return GK_E_NOT_INIT;
     due = outputs_due(d, n);
@@ -926,14 +1438,21 @@ static gk_status process(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
     out->n_out = 0;
     out->n_used = 0;
     out->settled_from = 0;
+    out->n_clip = 0;
     if (n == 0u) return GK_OK;
-    st = run(d, x, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used);
+    if (d->path == (uint8_t)GK_TFG_PATH_TABLE)
+        st = run_tab(d, sp, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used, &nclip);
+    else if (sp->kind == TFG_IN_REAL)
+        st = run(d, sp->xr, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used);
+    else
+        st = int_nco[sp->kind](d, sp, n, out->rate, out->quad, out->cap, &nout, &used, &nclip);
     unsettled = d->settle_n - d->n_done;
     if (unsettled > nout) unsettled = nout;
     d->n_done += (uint32_t)unsettled;
     out->n_out = nout;
     out->n_used = used;
     out->settled_from = unsettled;
+    out->n_clip = nclip;
     if (st == GK_OK && unsettled > 0u) st = GK_W_NOT_SETTLED;
     return st;
 }
@@ -941,43 +1460,117 @@ static gk_status process(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
 gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n,
                                gk_tfg_demod_out *out)
 {
+    tfg_src src;
     if (!d || !out || (!x && n > 0u)) return GK_E_NULL;
-    return process(d, x, NULL, NULL, n, out);
+    src.kind = TFG_IN_REAL;
+    src.xr = x;
+    src.x16 = NULL;
+    src.x32 = NULL;
+    src.off = GK_R(0.0);
+    src.scale = GK_R(1.0);
+    src.lo = 0;
+    src.hi = 0;
+    src.clip = 0;
+    src.bounded = 0;
+    return process(d, &src, NULL, NULL, n, out);
 }
 
 gk_status gk_tfg_demod_process_ext(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
                                    const gk_real *rq, size_t n, gk_tfg_demod_out *out)
 {
+    tfg_src src;
     if (!d || !out || ((!x || !ri) && n > 0u)) return GK_E_NULL;
-    return process(d, x, ri, rq, n, out);
+    src.kind = TFG_IN_REAL;
+    src.xr = x;
+    src.x16 = NULL;
+    src.x32 = NULL;
+    src.off = GK_R(0.0);
+    src.scale = GK_R(1.0);
+    src.lo = 0;
+    src.hi = 0;
+    src.clip = 0;
+    src.bounded = 0;
+    return process(d, &src, ri, rq, n, out);
 }
 
-gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
-                              int *ready)
+/* Checks of the ADC mapping; fills the source. maxc: the largest code magnitude of the type.
+ * bounded: every block's filter input |(acc - offset S) gain scale| <= D (maxc + |offset|)
+ * |gain scale| (|weights| <= 1) keeps |ui| + |uq| below TFG_U_MAX, so the integer hot loops
+ * need no per-block test. */
+static gk_status adc_src(const gk_tfg_demod *d, const gk_tfg_adc *adc, gk_real maxc,
+                         tfg_src *sp)
+{
+    gk_real bound;
+    if (!gk_finite(adc->scale) || !gk_finite(adc->offset)) return GK_E_INVALID;
+    if (adc->scale == GK_R(0.0) || adc->code_min >= adc->code_max) return GK_E_RANGE;
+    sp->off = adc->offset;
+    sp->scale = adc->scale;
+    sp->lo = adc->code_min;
+    sp->hi = adc->code_max;
+    sp->clip = adc->count_clip != 0;
+    bound = (gk_real)d->decim * (maxc + GK_FABS(adc->offset)) * GK_FABS(d->gain * adc->scale);
+    sp->bounded = bound <= GK_R(0.25) * TFG_U_MAX;
+    sp->xr = NULL;
+    sp->x16 = NULL;
+    sp->x32 = NULL;
+    return GK_OK;
+}
+
+gk_status gk_tfg_demod_process_i16(gk_tfg_demod *d, const int16_t *x, size_t n,
+                                   const gk_tfg_adc *adc, gk_tfg_demod_out *out)
+{
+    tfg_src src;
+    gk_status st;
+    if (!d || !out || !adc || (!x && n > 0u)) return GK_E_NULL;
+    if (!intact(d)) return GK_E_NOT_INIT;
+    st = adc_src(d, adc, GK_R(32768.0), &src);
+    if (st != GK_OK) return st;
+    src.kind = TFG_IN_I16;
+    src.x16 = x;
+    return process(d, &src, NULL, NULL, n, out);
+}
+
+gk_status gk_tfg_demod_process_i32(gk_tfg_demod *d, const int32_t *x, size_t n,
+                                   const gk_tfg_adc *adc, gk_tfg_demod_out *out)
+{
+    tfg_src src;
+    gk_status st;
+    if (!d || !out || !adc || (!x && n > 0u)) return GK_E_NULL;
+    if (!intact(d)) return GK_E_NOT_INIT;
+    st = adc_src(d, adc, GK_R(2147483648.0), &src);
+    if (st != GK_OK) return st;
+    src.kind = TFG_IN_I32;
+    src.x32 = x;
+    return process(d, &src, NULL, NULL, n, out);
+}
+
+/* The single-sample call at a flush point, on a non-finite sample or an overflow: through
+ * the block code. */
+static gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
+                             int *ready)
 {
     gk_real r = GK_R(0.0), q = GK_R(0.0);
     size_t no = 0;
     gk_status st;
-    if (!d || !rate || !quad || !ready) return GK_E_NULL;
-    if (!valid(d)) return GK_E_NOT_INIT;
-    *ready = 0;
     if (!gk_finite(x)) return GK_E_INVALID;
-    if (d->blk_left > 1u && d->seg_off + 1u < d->seg_len) {
-        /* not a flush point: one Horner step (the same operation run() does), no output */
-        const gk_real cr = d->cr, sr = d->sr;
-        gk_real tr = d->tr, ti = d->ti;
-        TFG_HORNER_STEP(x);
-        if ((tr - tr) + (ti - ti) == GK_R(0.0)) {
-            d->tr = tr;
-            d->ti = ti;
-            d->blk_left--;
-            d->seg_off++;
-            return GK_OK;
-        }
-        /* the sum overflows: run() reports it with the state kept */
-    }
     if (!intact(d)) return GK_E_NOT_INIT;
-    st = run(d, &x, NULL, NULL, 1u, &r, &q, 1u, &no, NULL);
+    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
+        tfg_src src;
+        size_t used = 0, nclip = 0;
+        src.kind = TFG_IN_REAL;
+        src.xr = &x;
+        src.x16 = NULL;
+        src.x32 = NULL;
+        src.off = GK_R(0.0);
+        src.scale = GK_R(1.0);
+        src.lo = 0;
+        src.hi = 0;
+        src.clip = 0;
+        src.bounded = 0;
+        st = run_tab(d, &src, NULL, NULL, 1u, &r, &q, 1u, &no, &used, &nclip);
+    } else {
+        st = run(d, &x, NULL, NULL, 1u, &r, &q, 1u, &no, NULL);
+    }
     if (st == GK_OK && no == 1u) {
         *rate = r;
         *quad = q;
@@ -988,4 +1581,48 @@ gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real
         }
     }
     return st;
+}
+
+/* Through a constant table so that its frame stays out of the fast path's. */
+typedef gk_status (*tfg_sample_fn)(gk_tfg_demod *, gk_real, gk_real *, gk_real *, int *);
+static const tfg_sample_fn sample_slow_fn[2] = {sample_slow, sample_slow};
+
+gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
+                              int *ready)
+{
+    if (!d || !rate || !quad || !ready) return GK_E_NULL;
+    if (!valid(d)) return GK_E_NOT_INIT;
+    *ready = 0;
+    /* not a flush point: one mixing step (the operation the block code does), no output. A
+     * non-finite x makes the sums non-finite (its weights are never both 0), so the one test
+     * below also sends it to the slow path, which reports it. */
+    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
+        const uint32_t p = d->seg_off;
+        if (d->blk_left > 1u && p + 1u < d->seg_len) {
+            const gk_real *const w = d->seg.tab + 2u * p;
+            const gk_real ai = d->acc_i + x * w[0], aq = d->acc_q + x * w[1];
+            const gk_real t = ai + aq; /* NaN or Inf when either is (or their sum overflows) */
+            if (t - t == GK_R(0.0)) {
+                d->acc_i = ai;
+                d->acc_q = aq;
+                d->blk_left--;
+                d->seg_off = p + 1u;
+                return GK_OK;
+            }
+        }
+    } else if (d->blk_left > 1u && d->seg_off + 1u < d->seg_len) {
+        /* one Horner step (the same operation run() does) */
+        const gk_real cr = d->cr, sr = d->sr;
+        gk_real tr = d->tr, ti = d->ti;
+        TFG_HORNER_STEP(x);
+        if ((tr - tr) + (ti - ti) == GK_R(0.0)) {
+            d->tr = tr;
+            d->ti = ti;
+            d->blk_left--;
+            d->seg_off++;
+            return GK_OK;
+        }
+        /* a non-finite x or an overflowing sum: the slow path reports it, state kept */
+    }
+    return sample_slow_fn[d->path & 1u](d, x, rate, quad, ready);
 }

@@ -119,6 +119,13 @@ extern "C" {
  * degenerates and the quartic root near the electrode was lost. */
 #define GK_TFG_GAP_RATIO_MIN 1.0001
 
+/** Longest mixing table (input samples, one phase period T) of the table path. */
+#define GK_TFG_TABLE_MAX 4096u
+/** gk_real elements a work buffer needs for a mixing table of T samples (T a multiple of D):
+ *  T (cos, sin) pairs and T/D per-block (cos, sin) sums. gk_tfg_demod_work_len() gives T's
+ *  requirement for a configuration. */
+#define GK_TFG_WORK_LEN(T, D) (2u * (T) + 2u * ((T) / (D)))
+
 /** Default settling tolerance of gk_tfg_demod_config.settle_tol (relative to the step). */
 #define GK_TFG_SETTLE_TOL_DEFAULT 1e-3
 /** Largest settling tolerance accepted. */
@@ -149,7 +156,27 @@ typedef struct gk_tfg_demod_config {
     gk_real alias_floor_db; /**< least accepted attenuation (dB) of a mixing product that folds
                                  into the passband (see gk_tfg_demod_alias_check()), in
                                  [0, GK_TFG_ALIAS_DB_MAX]; default GK_TFG_ALIAS_FLOOR_DEFAULT_DB */
+    gk_real *work;          /**< optional caller-owned work buffer for the mixing table (table
+                                 path, see the file comment), or NULL (default): NCO path */
+    size_t work_len;        /**< its length in gk_real elements (0 with work NULL) */
 } gk_tfg_demod_config;
+
+/** Mode of a demodulator instance (gk_tfg_demod_mode()). */
+typedef enum gk_tfg_demod_path {
+    GK_TFG_PATH_NCO = 0,  /**< 64-bit phase accumulator, Horner mixing (any f0/fs) */
+    GK_TFG_PATH_TABLE = 1 /**< fixed mixing weights from the work buffer (periodic phase) */
+} gk_tfg_demod_path;
+
+/** Integer ADC input of the block calls gk_tfg_demod_process_i16/_i32: sample value
+ *  x = scale * (code - offset). Codes at or beyond code_min/code_max are counted as clipped. */
+typedef struct gk_tfg_adc {
+    gk_real scale;    /**< input units per code, finite, != 0; default 1 */
+    gk_real offset;   /**< code of a zero input (codes), finite; default 0 */
+    int32_t code_min; /**< lowest code the converter produces; default -32768 */
+    int32_t code_max; /**< highest code, > code_min; default 32767 */
+    int count_clip;   /**< nonzero (default): count clipped codes into out->n_clip; 0: not
+                           counted (n_clip 0), about 3 instructions per sample less on the M4F */
+} gk_tfg_adc;
 
 /** One filter section (private layout, do not touch). The integrator gain g is common to
  *  all sections and held once in gk_tfg_demod. */
@@ -167,16 +194,20 @@ typedef struct gk_tfg_demod {
     uint32_t magic;
     uint32_t decim;     /**< D */
     uint32_t blk_left;  /**< samples missing to the next output, 1..D */
-    uint32_t seg_off;   /**< offset of the next sample in the current NCO segment */
-    uint32_t seg_len;   /**< NCO segment length: D*floor(64/D) for D <= 64, else 64 */
+    uint32_t seg_off;   /**< offset of the next sample in the current NCO segment / table */
+    uint32_t seg_len;   /**< NCO segment length: D*floor(64/D) for D <= 64, else 64;
+                             table path: the table period T (a multiple of D) */
     uint32_t settle_n;  /**< outputs flagged not settled after init/reset */
     uint32_t n_done;    /**< outputs produced since init/reset, saturated at settle_n */
     uint8_t order;      /**< Butterworth order N */
     uint8_t nsec;       /**< number of sections (second-order ones first) */
     uint8_t nsec2;      /**< number of second-order sections */
-    uint8_t pad_;
+    uint8_t path;       /**< gk_tfg_demod_path */
     uint64_t ph0;       /**< phase at n = 0, turns * 2^64 */
-    uint64_t ph_seg;    /**< phase of the first sample of the current NCO segment */
+    union {
+        uint64_t ph;        /**< NCO path: phase of the first sample of the current segment */
+        const gk_real *tab; /**< table path: the mixing table (caller's work buffer) */
+    } seg;
     uint64_t inc;       /**< phase increment per sample, turns * 2^64 */
     gk_real fs_hz;      /**< input sample rate (Hz) */
     gk_real g;          /**< pre-warped Butterworth integrator gain tan(pi fc'/fout) */
@@ -199,6 +230,8 @@ typedef struct gk_tfg_demod_out {
     size_t n_used;       /**< out: input samples consumed */
     size_t settled_from; /**< out: index (in this call's outputs) of the first settled output;
                               n_out when none of them is settled, 0 when all are */
+    size_t n_clip;       /**< out: consumed samples at or beyond the ADC code limits
+                              (gk_tfg_demod_process_i16/_i32; 0 for the other calls) */
 } gk_tfg_demod_out;
 
 /** Defaults: cutoff 100 Hz, order 4, decim 1, scale 1, phase 0, settle_tol 1e-3,
@@ -244,6 +277,17 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg);
  */
 gk_status gk_tfg_demod_alias_check(const gk_tfg_demod_config *cfg, gk_real *atten_db);
 
+/** Work buffer length (gk_real elements) the table path needs for cfg: *len =
+ *  GK_TFG_WORK_LEN(T, D) with T the smallest multiple of D, at most GK_TFG_TABLE_MAX, over
+ *  which the reference phase repeats exactly (T f0/fs a whole number of carrier periods,
+ *  within the 64-bit accumulator's resolution), or 0 when there is none (NCO path only).
+ *  Returns GK_OK; GK_E_NULL; GK_E_CONFIG (cfg refused by the checks of init). */
+gk_status gk_tfg_demod_work_len(const gk_tfg_demod_config *cfg, size_t *len);
+
+/** Path the instance runs (GK_TFG_PATH_TABLE when init found a table period and the work
+ *  buffer holds it). Returns GK_OK, GK_E_NULL, GK_E_NOT_INIT. */
+gk_status gk_tfg_demod_mode(const gk_tfg_demod *d, gk_tfg_demod_path *path);
+
 /** Back to the state right after init (n = 0, filter at rest, not settled again).
  *  Returns GK_OK, GK_E_NULL or GK_E_NOT_INIT. */
 gk_status gk_tfg_demod_reset(gk_tfg_demod *d);
@@ -268,6 +312,29 @@ gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n,
  *  Same statuses as gk_tfg_demod_process(). */
 gk_status gk_tfg_demod_process_ext(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
                                    const gk_real *rq, size_t n, gk_tfg_demod_out *out);
+
+/** ADC defaults: scale 1, offset 0, code range -32768..32767, clipped codes counted.
+ *  Returns GK_OK or GK_E_NULL. */
+gk_status gk_tfg_adc_default(gk_tfg_adc *adc);
+
+/**
+ * As gk_tfg_demod_process() on integer ADC codes: sample n is adc->scale * (x[n] -
+ * adc->offset), converted in the mixing loop (no extra pass over the data). out->n_clip counts
+ * the consumed samples with x[n] <= code_min or x[n] >= code_max. On the table path the
+ * offset is removed once per output with the block's precomputed weight sums and the scale is
+ * folded into the output gain; on the NCO path samples are converted in chunks of 32.
+ * Returns the statuses of gk_tfg_demod_process() (a code cannot be non-finite, so no
+ * GK_E_INVALID from a sample), plus GK_E_NULL (adc NULL), GK_E_INVALID (adc->scale or
+ * adc->offset non-finite), GK_E_RANGE (adc->scale 0 or code_min >= code_max); nothing is
+ * consumed on an adc error.
+ */
+gk_status gk_tfg_demod_process_i16(gk_tfg_demod *d, const int16_t *x, size_t n,
+                                   const gk_tfg_adc *adc, gk_tfg_demod_out *out);
+
+/** As gk_tfg_demod_process_i16() on int32_t codes (codes above 2^24 in magnitude are rounded
+ *  to the float build's 24-bit mantissa when converted). */
+gk_status gk_tfg_demod_process_i32(gk_tfg_demod *d, const int32_t *x, size_t n,
+                                   const gk_tfg_adc *adc, gk_tfg_demod_out *out);
 
 /** One sample. *ready = 1 and *rate and *quad written when an output completed, else 0.
  *  Returns GK_OK; GK_W_NOT_SETTLED (an output completed and is not settled); GK_E_NULL;

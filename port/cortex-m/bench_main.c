@@ -311,13 +311,160 @@ static int tfg_setup(uint32_t decim)
     return (int)gk_tfg_demod_init(&b_dm, &c);
 }
 
+static void bench_tfg_single(void);
+
 static void __attribute__((noinline)) tfg_sample_once(void)
 {
     RECORD_SP();
     sink_i = (int)gk_tfg_demod_sample(&b_dm, b_x[0], &b_r, &b_q, &b_ready);
 }
 
+/* Block API: blocks of TFG_BLK samples, per input sample (slope over block calls / TFG_BLK).
+ * fs = 200 kHz, f0 = 10 kHz (20 samples per carrier period), cutoff 100 Hz, order 4; the
+ * table path with a work buffer (the mixing table of one phase period), the NCO path without. */
+#define TFG_BLK 1024u
+#define TFG_WORK_T 200u
+enum { IN_REAL, IN_I16, IN_I32 };
+static gk_real b_blk[TFG_BLK];
+static int16_t b_blk16[TFG_BLK];
+static int32_t b_blk32[TFG_BLK];
+static gk_real b_rate[TFG_BLK], b_quad[TFG_BLK];
+static gk_real b_work[GK_TFG_WORK_LEN(TFG_WORK_T, 1u)];
+static gk_tfg_adc b_adc;
+static int b_kind;
+
+static int tfg_setup_cfg(uint32_t decim, int table, gk_real fc)
+{
+    gk_tfg_demod_config c;
+    uint32_t i;
+    (void)gk_tfg_demod_config_default(&c);
+    c.fs_hz = GK_R(200000.0);
+    c.f0_hz = GK_R(10000.0);
+    c.cutoff_hz = fc;
+    c.order = 4;
+    c.decim = decim;
+    if (table) {
+        c.work = b_work;
+        c.work_len = sizeof b_work / sizeof b_work[0];
+    }
+    for (i = 0; i < TFG_BLK; ++i) {
+        double v = 0.5 * cos(2.0 * 3.14159265358979323846 * (double)i / 20.0 + 0.3);
+        b_blk[i] = (gk_real)v;
+        b_blk16[i] = (int16_t)(v * 30000.0);
+        b_blk32[i] = (int32_t)(v * 4.0e6);
+    }
+    (void)gk_tfg_adc_default(&b_adc);
+    b_adc.scale = GK_R(1.0) / GK_R(30000.0);
+    b_adc.offset = GK_R(12.0);
+    return (int)gk_tfg_demod_init(&b_dm, &c);
+}
+
+static void __attribute__((noinline)) tfg_block_loop(uint32_t n)
+{
+    uint32_t i;
+    gk_tfg_demod_out o;
+    o.rate = b_rate;
+    o.quad = b_quad;
+    o.cap = TFG_BLK;
+    for (i = 0; i < n; ++i) {
+        if (b_kind == IN_REAL)
+            sink_i = (int)gk_tfg_demod_process(&b_dm, b_blk, TFG_BLK, &o);
+        else if (b_kind == IN_I16)
+            sink_i = (int)gk_tfg_demod_process_i16(&b_dm, b_blk16, TFG_BLK, &b_adc, &o);
+        else
+            sink_i = (int)gk_tfg_demod_process_i32(&b_dm, b_blk32, TFG_BLK, &b_adc, &o);
+    }
+    sink_r = b_rate[0];
+}
+
+static void __attribute__((noinline)) tfg_block_once(void)
+{
+    gk_tfg_demod_out o;
+    o.rate = b_rate;
+    o.quad = b_quad;
+    o.cap = TFG_BLK;
+    RECORD_SP();
+    if (b_kind == IN_REAL)
+        sink_i = (int)gk_tfg_demod_process(&b_dm, b_blk, TFG_BLK, &o);
+    else
+        sink_i = (int)gk_tfg_demod_process_i16(&b_dm, b_blk16, TFG_BLK, &b_adc, &o);
+}
+
+static void report_block(uint32_t decim, int table, int kind, int clip)
+{
+    static const char *const kname[2][3] = {{"", " int16 (no clip count)", " int32 (no clip count)"},
+                                            {"", " int16", " int32"}};
+    char name[72];
+    double g;
+    int st = tfg_setup_cfg(decim, table, GK_R(100.0));
+    gk_tfg_demod_path path = GK_TFG_PATH_NCO;
+    (void)gk_tfg_demod_mode(&b_dm, &path);
+    if (st != 0 || (table && path != GK_TFG_PATH_TABLE)) {
+        printf("  tfg: block set-up failed for decim %u (status %d, path %d)\n", (unsigned)decim,
+               st, (int)path);
+        bench_failed = 1;
+        return;
+    }
+    b_kind = kind;
+    b_adc.count_clip = clip;
+    /* 4 and 24 blocks of 1024 samples: exact to 80/(20*1024) instructions per sample */
+    g = slope_n(tfg_block_loop, 4u, 24u) / (double)TFG_BLK;
+    snprintf(name, sizeof name, "demod block%s per sample (order 4, decim %u%s)", kname[clip][kind],
+             (unsigned)decim, table ? "" : ", NCO path");
+    printf("  %-44s gross %8.2f  net %8.2f  %s\n", name, g, g,
+           table ? "table path, blocks of 1024" : "no work buffer, blocks of 1024");
+    printf("  demod block%s order 4 decim %u%s: %.2f instructions/sample\n", kname[clip][kind],
+           (unsigned)decim, table ? "" : " (NCO path)", g);
+}
+
+/* Single-sample call with no output due: decim 200 (one output per 200 calls), the two
+ * slope runs (10 and 150 calls) stay inside the first block, so no call completes an output. */
+static void __attribute__((noinline)) tfg_sample_nout_loop(uint32_t n)
+{
+    uint32_t i;
+    gk_real r = 0, q = 0;
+    int ready = 0;
+    for (i = 0; i < n; ++i) {
+        sink_i = (int)gk_tfg_demod_sample(&b_dm, b_blk[i & 1023u], &r, &q, &ready);
+    }
+    sink_r = r + q + (gk_real)ready;
+}
+
 static void bench_tfg(void)
+{
+    uint32_t k;
+    double g;
+    static const uint32_t ds[3] = {1u, 10u, 20u};
+    for (k = 0; k < 3u; ++k) {
+        report_block(ds[k], 1, IN_REAL, 1);
+    }
+    for (k = 1; k < 3u; ++k) {
+        report_block(ds[k], 1, IN_I16, 1);
+        report_block(ds[k], 1, IN_I16, 0);
+        report_block(ds[k], 1, IN_I32, 1);
+        report_block(ds[k], 1, IN_I32, 0);
+    }
+    for (k = 1; k < 3u; ++k) {
+        report_block(ds[k], 0, IN_REAL, 1);
+    }
+    (void)tfg_setup_cfg(20u, 1, GK_R(100.0));
+    b_kind = IN_REAL;
+    report_stack("gk_tfg_demod_process", tfg_block_once);
+    (void)tfg_setup_cfg(20u, 1, GK_R(100.0));
+    b_kind = IN_I16;
+    report_stack("gk_tfg_demod_process_i16", tfg_block_once);
+    if (tfg_setup_cfg(200u, 1, GK_R(40.0)) != 0) {
+        printf("  tfg: set-up failed for decim 200\n");
+        bench_failed = 1;
+    } else {
+        g = slope_n(tfg_sample_nout_loop, 10u, 150u);
+        printf("  %-44s gross %8.1f  net %8.1f  %s\n", "demod sample, no output due (table path)", g,
+               g - base_per_iter, "order 4, decim 200; exact to +-0.6");
+    }
+    bench_tfg_single();
+}
+
+static void bench_tfg_single(void)
 {
     int st = tfg_setup(1u);
     if (st != 0) {
