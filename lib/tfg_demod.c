@@ -1053,6 +1053,17 @@ typedef struct tfg_src {
             (xp) += 1;                                                                             \
         }                                                                                          \
     } while (0)
+/* The same sequence without unrolling (general path: partial blocks, other orders). */
+#define TFG_MIX_SIMPLE(xp, wp, m, ai, aq, LOAD, CLIP)                                              \
+    do {                                                                                           \
+        const gk_real *w_ = (wp);                                                                  \
+        uint32_t k_;                                                                               \
+        for (k_ = (m); k_ != 0u; k_--) {                                                           \
+            TFG_MIX1(xp, w_, 0, ai, aq, LOAD, CLIP);                                               \
+            (xp) += 1;                                                                             \
+            w_ += 2;                                                                               \
+        }                                                                                          \
+    } while (0)
 #define TFG_LOAD_R(x, j) ((x)[j])
 #define TFG_LOAD_I(x, j) ((gk_real)(x)[j])
 #define TFG_CLIP_NONE(x, j) ((void)0)
@@ -1064,7 +1075,7 @@ static void mix_tab_r(const gk_real *x, const gk_real *w, uint32_t m, gk_real *p
                       gk_real *paq)
 {
     gk_real ai = *pai, aq = *paq;
-    TFG_MIX(x, w, m, ai, aq, TFG_LOAD_R, TFG_CLIP_NONE);
+    TFG_MIX_SIMPLE(x, w, m, ai, aq, TFG_LOAD_R, TFG_CLIP_NONE);
     *pai = ai;
     *paq = aq;
 }
@@ -1078,7 +1089,7 @@ static void mix_tab_r(const gk_real *x, const gk_real *w, uint32_t m, gk_real *p
         gk_real ai = *pai, aq = *paq;                                                              \
         uint32_t nc = 0u;                                                                          \
         const uint32_t lo1 = (uint32_t)lo + 1u, span = (uint32_t)hi - (uint32_t)lo - 1u;           \
-        TFG_MIX(x, w, m, ai, aq, TFG_LOAD_I, TFG_CLIP_I);                                          \
+        TFG_MIX_SIMPLE(x, w, m, ai, aq, TFG_LOAD_I, TFG_CLIP_I);                                   \
         *pai = ai;                                                                                 \
         *paq = aq;                                                                                 \
         return nc;                                                                                 \
@@ -1212,7 +1223,6 @@ static inline void tab_flush(const tfg_src *sp, const gk_real *sums, gk_real gs,
  * filter input bounded (tfg_src.bounded), with or without clip counting. */
 TFG_TAB_BLOCKS4(tab_blocks4_r, gk_real, xr, TFG_LOAD_R, TFG_CLIP_NONE, TFG_FLUSH_R, 1)
 TFG_TAB_BLOCKS4(tab_blocks4_i16, int16_t, x16, TFG_LOAD_I, TFG_CLIP_NONE, TFG_FLUSH_I, 0)
-TFG_TAB_BLOCKS4(tab_blocks4_i32, int32_t, x32, TFG_LOAD_I, TFG_CLIP_NONE, TFG_FLUSH_I, 0)
 TFG_TAB_BLOCKS4(tab_blocks4_i16c, int16_t, x16, TFG_LOAD_I, TFG_CLIP_I, TFG_FLUSH_I, 0)
 TFG_TAB_BLOCKS4(tab_blocks4_i32c, int32_t, x32, TFG_LOAD_I, TFG_CLIP_I, TFG_FLUSH_I, 0)
 
@@ -1220,8 +1230,8 @@ TFG_TAB_BLOCKS4(tab_blocks4_i32c, int32_t, x32, TFG_LOAD_I, TFG_CLIP_I, TFG_FLUS
  * own stack frame instead of being inlined into the caller's (stack budget). */
 typedef size_t (*tfg_fast_fn)(gk_tfg_demod *, const tfg_src *, size_t, size_t, gk_real,
                               gk_real *, gk_real *, size_t *);
-static const tfg_fast_fn tab_fast4[5] = {tab_blocks4_r, tab_blocks4_i16, tab_blocks4_i32,
-                                         tab_blocks4_i16c, tab_blocks4_i32c};
+static const tfg_fast_fn tab_fast4[4] = {tab_blocks4_r, tab_blocks4_i16, tab_blocks4_i16c,
+                                         tab_blocks4_i32c};
 
 /* Hot path of the table path, called at a block start with the accumulators at 0: up to nblk
  * complete blocks, each one mixing run and one check on the filter input (NaN/Inf samples
@@ -1234,9 +1244,12 @@ static size_t tab_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t n
     const gk_real *const tab = d->seg.tab;
     uint32_t pos = d->seg_off;
     size_t k, i = i0, nc = 0u;
-    if (d->nsec == 2u && d->nsec2 == 2u && (sp->kind == TFG_IN_REAL || sp->bounded))
-        return tab_fast4[(int)sp->kind + (sp->clip && sp->kind != TFG_IN_REAL ? 2 : 0)](
-            d, sp, i0, nblk, gs, rate, quad, nclip);
+    if (d->nsec == 2u && d->nsec2 == 2u && (sp->kind == TFG_IN_REAL || sp->bounded)) {
+        /* int32 has one hot loop (with the clip count, dropped when not wanted) */
+        size_t dummy = 0u;
+        const int v = sp->kind == TFG_IN_REAL ? 0 : sp->kind == TFG_IN_I16 ? 1 + (sp->clip != 0) : 3;
+        return tab_fast4[v](d, sp, i0, nblk, gs, rate, quad, sp->clip || !v ? nclip : &dummy);
+    }
     for (k = 0; k < nblk; k++) {
         gk_real ai = GK_R(0.0), aq = GK_R(0.0), ui, uq, yi, yq;
         const uint32_t c = mix_tab(sp, i, tab + 2u * pos, D, &ai, &aq);
