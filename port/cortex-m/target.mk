@@ -14,6 +14,8 @@
 #   make target-bench   instructions per call of the hot paths (qemu -icount shift=0), checked
 #                       against budgets.txt (hot-path instructions, M4F library flash)
 #   make target-check   no heap/stdio/exit symbols, no .data/.bss, no VLA/alloca, no recursion
+#   make target-app     the reference firmware application (port/cortex-m/app_tfg) on mps2-an386:
+#                       int16 sense record -> DMA halves -> demodulator -> CAN frames -> candump log
 #
 # See tools/docs/firmware.md.
 
@@ -77,7 +79,7 @@ TGT_RUN = $(TGT_PY) $(TGT_DIR)/run_target_tests.py --qemu $(QEMU_ARM) --timeout 
 TGT_SELFTEST_KINDS := PASS FAIL FAULT HANG STUCK
 
 .PHONY: target target-test target-build target-check size stack target-bench target-bench-trace \
-        target-parity target-clean
+        target-parity target-clean target-app
 
 define TGT_RULES
 TGT_$(1)_OBJS = $$(patsubst lib/%.c,$(TGT_OUT_$(1))/lib/%.o,$$(LIB_SRCS))
@@ -250,3 +252,25 @@ target-clean:
 # Keep the test objects (otherwise removed as intermediates of the .elf rules).
 .SECONDARY: $(foreach t,$(TGT_NAMES),$(patsubst %,$(TGT_OUT_$(t))/obj/%.o,$(TEST_NAMES) \
               $(addprefix selftest_,$(TGT_SELFTEST_KINDS))) $(TGT_OUT_$(t))/rt/watchdog.o)
+
+# ---- make target-app: the reference firmware application (port/cortex-m/app_tfg) ----
+# The record (gyrosim's TFG plant model, int16) is generated into the build tree; the image
+# reads it and writes its candump -L log through semihosting (paths relative to the repo root).
+APP_DIR := $(TGT_DIR)/app_tfg
+APP_OUT := $(TGT_OUT_m4f)/app_tfg
+$(APP_OUT)/record.h: $(APP_DIR)/gen_record.py $(VENV)/.stamp
+	@mkdir -p $(@D)
+	$(VPY) $(APP_DIR)/gen_record.py $(APP_OUT)
+
+$(APP_OUT)/app_tfg.elf: $(APP_DIR)/app_main.c $(APP_OUT)/record.h $(TGT_m4f_RT) $(TGT_m4f_LIB) \
+                        $(TGT_DIR)/$(TGT_LD_m4f) $(TGT_DIR)/sections.ld $(HEADERS)
+	$(TGT_m4f_TESTC) -I$(APP_OUT) -DAPP_RECORD='"$(APP_OUT)/record.i16"' \
+	  -DAPP_LOG='"$(APP_OUT)/candump.log"' $(TGT_LINK) -T$(TGT_LD_m4f) -o $@ $< $(TGT_m4f_RT) \
+	  $(TGT_m4f_LIB) -lm
+
+target-app: $(APP_OUT)/app_tfg.elf
+	@echo "== reference firmware application: TFG sense channel on $(TGT_MACHINE_m4f) (qemu -icount shift=0)"
+	@timeout $(TGT_TIMEOUT) $(QEMU_ARM) -M $(TGT_MACHINE_m4f) -icount shift=0 $(QEMU_FLAGS) \
+	  -kernel $< > $(APP_OUT)/app.txt; st=$$?; cat $(APP_OUT)/app.txt; \
+	  [ $$st -eq 0 ] || { echo "target-app: failed (status $$st)"; exit 1; }; \
+	  echo "log: $(APP_OUT)/candump.log ($$(wc -l < $(APP_OUT)/candump.log) frames)"
