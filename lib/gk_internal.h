@@ -72,6 +72,14 @@ static inline int gk_finite(gk_real x)
     return (x == x) && (x - x == GK_R(0.0));
 }
 
+/* Keeps a static function out of its callers (a hot loop's registers or a large frame stay
+ * in that function; the call graph stays direct, for the stack analysis). */
+#if defined(__GNUC__)
+#define GK_NOINLINE __attribute__((noinline))
+#else
+#define GK_NOINLINE
+#endif
+
 /* Magic values stored in an instance's first member to detect use before init. */
 #define GK_MAGIC_CVG 0x47435647u /* "GCVG" */
 #define GK_MAGIC_TFG 0x47544647u /* "GTFG" */

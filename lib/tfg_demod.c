@@ -186,9 +186,18 @@ static gk_real seg_max(uint32_t D, gk_real g, int n, gk_real a, gk_real b)
     return best;
 }
 
+/* Candidate alias order i of 7: the two lowest and highest of the band's range, D - 1..D + 1. */
+static gk_real alias_k(int i, gk_real klo, gk_real khi, uint32_t D)
+{
+    if (i < 2) return klo + (gk_real)i;
+    if (i < 4) return khi - (gk_real)(3 - i);
+    return (gk_real)D + (gk_real)(i - 5);
+}
+
 /* Alias-rejection figure (dB, capped at GK_TFG_ALIAS_DB_MAX) of the product bands
  * [c - bw, c + bw], c = f0 and 2 f0; all frequencies in units of fs. */
-static gk_real alias_db(uint32_t D, gk_real g, int n, gk_real f0, gk_real fc, gk_real bw)
+static GK_NOINLINE gk_real alias_db(uint32_t D, gk_real g, int n, gk_real f0, gk_real fc,
+                                    gk_real bw)
 {
     const gk_real fo = GK_R(1.0) / (gk_real)D; /* output rate / fs */
     gk_real worst = -GK_REAL_MAX, db;
@@ -196,23 +205,15 @@ static gk_real alias_db(uint32_t D, gk_real g, int n, gk_real f0, gk_real fc, gk
     for (band = 1; band <= 2; band++) {
         const gk_real c = (gk_real)band * f0, lo = c - bw, hi = c + bw;
         const gk_real klo_r = GK_CEIL((lo - fc) / fo), khi_r = GK_FLOOR((hi + fc) / fo);
-        gk_real ks[TFG_ALIAS_KMAX];
-        int nk = 0, i, j;
+        int i, j;
         if (!(khi_r >= klo_r)) continue;
         /* the boxcar is weakest next to the ends of the k range and next to fs (k = D) */
-        ks[nk++] = klo_r;
-        ks[nk++] = klo_r + GK_R(1.0);
-        ks[nk++] = khi_r - GK_R(1.0);
-        ks[nk++] = khi_r;
-        ks[nk++] = (gk_real)D - GK_R(1.0);
-        ks[nk++] = (gk_real)D;
-        ks[nk++] = (gk_real)D + GK_R(1.0);
-        for (i = 0; i < nk; i++) {
-            const gk_real k = ks[i], kf = k * fo;
+        for (i = 0; i < TFG_ALIAS_KMAX; i++) {
+            const gk_real k = alias_k(i, klo_r, khi_r, D), kf = k * fo;
             gk_real a = kf - fc, b = kf + fc;
             int dup = 0;
             if (k < klo_r || k > khi_r || k < GK_R(0.0)) continue;
-            for (j = 0; j < i; j++) dup |= (ks[j] == k);
+            for (j = 0; j < i; j++) dup |= (alias_k(j, klo_r, khi_r, D) == k);
             if (dup) continue;
             if (a < lo) a = lo;
             if (b > hi) b = hi;
@@ -304,7 +305,7 @@ static gk_real settle_err(const tfg_settle *t, gk_real k)
 
 /* Number of outputs K after which the designed step response stays within tol of 1 (see
  * tfg.h). Returns 0 when the search bound exceeds GK_TFG_SETTLE_MAX (or is not finite). */
-static int settle_count(gk_real g, int n, gk_real tol, uint32_t *k_out)
+static GK_NOINLINE int settle_count(gk_real g, int n, gk_real tol, uint32_t *k_out)
 {
     gk_real ar[GK_TFG_ORDER_MAX], ai[GK_TFG_ORDER_MAX];
     gk_real wr[TFG_NSEC_MAX], wi[TFG_NSEC_MAX], qr[TFG_NSEC_MAX], qi[TFG_NSEC_MAX];
@@ -479,11 +480,13 @@ static uint32_t table_period(uint64_t inc, uint32_t D)
 
 /* Every check of init; on success the derived values. atten_db is set whenever the fields the
  * alias figure needs are valid (NaN before). Returns GK_OK or GK_E_CONFIG. */
-static gk_status check_config(const gk_tfg_demod_config *cfg, tfg_derived *o)
+/* The field checks and the filter design of check_config() (its own frame, so that the alias
+ * and settling searches below do not stack on it). Sets *bw_out, the input bandwidth. */
+static GK_NOINLINE gk_status check_fields(const gk_tfg_demod_config *cfg, tfg_derived *o,
+                                          gk_real *bw_out)
 {
     gk_real fout, bw;
     uint32_t D;
-    o->atten_db = (gk_real)NAN;
     if (!gk_finite(cfg->fs_hz) || !gk_finite(cfg->f0_hz) || !gk_finite(cfg->phase_rad) ||
         !gk_finite(cfg->cutoff_hz) || !gk_finite(cfg->scale) || !gk_finite(cfg->settle_tol) ||
         !gk_finite(cfg->input_bw_hz) || !gk_finite(cfg->alias_floor_db))
@@ -513,14 +516,25 @@ static gk_status check_config(const gk_tfg_demod_config *cfg, tfg_derived *o)
     if (!gk_finite(o->g) || !(o->g > GK_R(0.0)) || !gk_finite(o->gain) ||
         !(o->gain != GK_R(0.0)))
         return GK_E_CONFIG;
+    *bw_out = bw;
+    return GK_OK;
+}
+
+static gk_status check_config(const gk_tfg_demod_config *cfg, tfg_derived *o)
+{
+    gk_real bw = GK_R(0.0);
+    gk_status st;
+    o->atten_db = (gk_real)NAN;
+    st = check_fields(cfg, o, &bw);
+    if (st != GK_OK) return st;
     /* the alias rule: every mixing product that folds into the passband is attenuated by at
      * least alias_floor_db by the designed response */
-    o->atten_db = alias_db(D, o->g, cfg->order, cfg->f0_hz / cfg->fs_hz,
+    o->atten_db = alias_db(cfg->decim, o->g, cfg->order, cfg->f0_hz / cfg->fs_hz,
                            cfg->cutoff_hz / cfg->fs_hz, bw / cfg->fs_hz);
     if (!(o->atten_db >= cfg->alias_floor_db)) return GK_E_CONFIG;
     if (!settle_count(o->g, cfg->order, cfg->settle_tol, &o->nset)) return GK_E_CONFIG;
     if (cfg->work_len > 0u && !cfg->work) return GK_E_CONFIG;
-    o->tab_T = table_period(o->inc, D);
+    o->tab_T = table_period(o->inc, cfg->decim);
     return GK_OK;
 }
 
@@ -837,6 +851,49 @@ static void advance_anchor(gk_tfg_demod *d)
  * above the limit. */
 #define TFG_U_OK(ui, uq) (GK_FABS(ui) + GK_FABS(uq) <= TFG_U_MAX)
 
+/* The input of a block call: real samples, or integer codes with their ADC mapping. */
+typedef enum { TFG_IN_REAL, TFG_IN_I16, TFG_IN_I32 } tfg_in_kind;
+typedef struct tfg_src {
+    tfg_in_kind kind;
+    const gk_real *xr;
+    const int16_t *x16;
+    const int32_t *x32;
+    gk_real off;       /* ADC offset (codes) */
+    gk_real scale;     /* ADC scale (input units per code) */
+    int32_t lo, hi;    /* ADC code limits */
+    int clip;          /* count clipped codes */
+    int bounded;       /* integer input whose filter input provably stays below TFG_U_MAX */
+} tfg_src;
+
+/* NCO path mixing of m samples of src from input index i (Horner, as horner()); integer codes
+ * are converted (scale (code - offset)) in the loop. Returns the clipped-code count. */
+static uint32_t horner_src(const tfg_src *sp, size_t i, uint32_t m, gk_real cr, gk_real sr,
+                           gk_real *ptr, gk_real *pti)
+{
+    gk_real tr, ti;
+    uint32_t nc = 0u, j;
+    if (sp->kind == TFG_IN_REAL) {
+        horner(sp->xr + i, m, cr, sr, ptr, pti);
+        return 0u;
+    }
+    tr = *ptr;
+    ti = *pti;
+    for (j = 0; j < m; j++) {
+        const int32_t c = sp->kind == TFG_IN_I16 ? (int32_t)sp->x16[i + j] : sp->x32[i + j];
+        const gk_real xv = ((gk_real)c - sp->off) * sp->scale;
+        nc += (uint32_t)(c <= sp->lo || c >= sp->hi);
+        TFG_HORNER_STEP(xv);
+    }
+    *ptr = tr;
+    *pti = ti;
+    return sp->clip ? nc : 0u;
+}
+
+static int src_finite(const tfg_src *sp, size_t i)
+{
+    return sp->kind != TFG_IN_REAL || gk_finite(sp->xr[i]);
+}
+
 /* Hot path, internal NCO, D <= 64, called at a block start (blk_left = D, so the Horner sum
  * and the accumulators are 0): up to nblk complete blocks, one mixing run per block straight
  * to the flush point, no per-sample branch. One test on the filter input catches a non-finite
@@ -844,22 +901,23 @@ static void advance_anchor(gk_tfg_demod *d)
  * at once; at the first block that fails it, it stops before consuming that block (the caller
  * redoes it the careful way). Returns the number of blocks done. Same operations, in the same
  * order, as the general path of run(), so results do not depend on which path ran. */
-static size_t run_blocks(gk_tfg_demod *d, const gk_real *x, size_t nblk, gk_real *rate,
-                         gk_real *quad)
+static size_t run_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk,
+                         gk_real *rate, gk_real *quad, size_t *nclip)
 {
     const uint32_t D = d->decim, L = d->seg_len;
     const gk_real cr = d->cr, sr = d->sr, gain = d->gain;
-    size_t k;
+    size_t k, i = i0;
     for (k = 0; k < nblk; k++) {
         gk_real tr = GK_R(0.0), ti = GK_R(0.0), yi, yq;
         const gk_real c = d->pr, s = d->pi;
         gk_real ui, uq;
-        horner(x, D, cr, sr, &tr, &ti);
+        const uint32_t nc = horner_src(sp, i, D, cr, sr, &tr, &ti);
         /* acc (= 0) + exp(j theta_last) T, times 2 scale/D */
         ui = (GK_R(0.0) + (c * tr - s * ti)) * gain;
         uq = (GK_R(0.0) + (c * ti + s * tr)) * gain;
         if (!(GK_FABS(ui) <= TFG_U_MAX && GK_FABS(uq) <= TFG_U_MAX)) break;
-        x += D;
+        *nclip += nc;
+        i += D;
         d->seg_off += D;
         if (d->seg_off == L) {
             next_segment(d);
@@ -875,11 +933,12 @@ static size_t run_blocks(gk_tfg_demod *d, const gk_real *x, size_t nblk, gk_real
     return k;
 }
 
-static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const gk_real *rq,
+static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, const gk_real *rq,
                      size_t n, gk_real *rate, gk_real *quad, size_t cap, size_t *n_out,
-                     size_t *n_used)
+                     size_t *n_used, size_t *n_clip)
 {
-    size_t i = 0, nout = 0, want;
+    const gk_real *const x = sp->xr; /* real input (the only kind with external references) */
+    size_t i = 0, nout = 0, want, nclip = 0;
     gk_status st = GK_OK;
     const uint32_t D = d->decim, L = d->seg_len;
     const gk_real cr = d->cr, sr = d->sr, gain = d->gain;
@@ -890,6 +949,7 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
     if (want > cap) {
         if (n_out) *n_out = 0;
         if (n_used) *n_used = 0;
+        *n_clip = 0;
         return GK_E_BUFFER;
     }
     /* the Horner sum is anchored at the last sample it consumed: flush it before mixing
@@ -898,8 +958,8 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
     while (i < n) {
         if (!ri && fast && d->blk_left == D && n - i >= D) {
             const size_t nb = (n - i) / D;
-            const size_t k = run_blocks(d, x + i, nb, rate ? rate + nout : NULL,
-                                        quad ? quad + nout : NULL);
+            const size_t k = run_blocks(d, sp, i, nb, rate ? rate + nout : NULL,
+                                        quad ? quad + nout : NULL, &nclip);
             i += k * D;
             nout += k;
             if (k < nb) fast = 0; /* that block goes through the checks below */
@@ -913,16 +973,18 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
         if (!full) m = (uint32_t)(n - i);
         if (!ri) {
             gk_real tr = d->tr, ti = d->ti;
-            horner(x + i, m, cr, sr, &tr, &ti);
+            const uint32_t nc = horner_src(sp, i, m, cr, sr, &tr, &ti);
             /* (a - a) + (b - b) is 0 for finite a, b and NaN otherwise (never overflows) */
-            if (!((tr - tr) + (ti - ti) == GK_R(0.0))) {
+            if ((tr - tr) + (ti - ti) == GK_R(0.0)) {
+                nclip += nc;
+            } else {
                 uint32_t j = 0;
-                while (j < m && gk_finite(x[i + j])) j++;
+                while (j < m && src_finite(sp, i + j)) j++;
                 st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
                 m = (st == GK_E_OVERFLOW) ? 0u : j;
                 tr = d->tr;
                 ti = d->ti;
-                horner(x + i, m, cr, sr, &tr, &ti);
+                nclip += horner_src(sp, i, m, cr, sr, &tr, &ti);
                 if (!((tr - tr) + (ti - ti) == GK_R(0.0))) {
                     /* the finite prefix itself overflows: consume nothing */
                     st = GK_E_OVERFLOW;
@@ -993,6 +1055,7 @@ static gk_status run(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const
     }
     if (n_out) *n_out = nout;
     if (n_used) *n_used = i;
+    *n_clip = nclip;
     return st;
 }
 
@@ -1004,19 +1067,6 @@ static size_t outputs_due(const gk_tfg_demod *d, size_t n)
 
 /* ---- table path (phase periodic over seg_len = T samples, weights from the work buffer) ---- */
 
-/* The input of a block call: real samples, or integer codes with their ADC mapping. */
-typedef enum { TFG_IN_REAL, TFG_IN_I16, TFG_IN_I32 } tfg_in_kind;
-typedef struct tfg_src {
-    tfg_in_kind kind;
-    const gk_real *xr;
-    const int16_t *x16;
-    const int32_t *x32;
-    gk_real off;       /* ADC offset (codes) */
-    gk_real scale;     /* ADC scale (input units per code) */
-    int32_t lo, hi;    /* ADC code limits */
-    int clip;          /* count clipped codes */
-    int bounded;       /* integer input whose filter input provably stays below TFG_U_MAX */
-} tfg_src;
 
 /* Mixing of m samples with the table weights w (cos, sin pairs) into (ai, aq), in sample
  * order: the one operation sequence of every table-path caller (so results do not depend on
@@ -1127,8 +1177,8 @@ static inline void tab_flush(const tfg_src *sp, const gk_real *sums, gk_real gs,
 /* Order 4 (two second-order sections, the default): the hot loop with both sections' states
  * and coefficients in registers. The same expressions, in the same order, as lowpass(). */
 #define TFG_TAB_BLOCKS4(NAME, TYPE, XFIELD, LOAD, CLIP, FLUSH, CHECK)                             \
-    static size_t NAME(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk, gk_real gs,    \
-                       gk_real *rate, gk_real *quad, size_t *nclip)                                \
+    static GK_NOINLINE size_t NAME(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk,    \
+                                   gk_real gs, gk_real *rate, gk_real *quad, size_t *nclip)        \
     {                                                                                              \
         const uint32_t D = d->decim, L = d->seg_len;                                               \
         const gk_real *const tab = d->seg.tab;                                                     \
@@ -1226,12 +1276,6 @@ TFG_TAB_BLOCKS4(tab_blocks4_i16, int16_t, x16, TFG_LOAD_I, TFG_CLIP_NONE, TFG_FL
 TFG_TAB_BLOCKS4(tab_blocks4_i16c, int16_t, x16, TFG_LOAD_I, TFG_CLIP_I, TFG_FLUSH_I, 0)
 TFG_TAB_BLOCKS4(tab_blocks4_i32c, int32_t, x32, TFG_LOAD_I, TFG_CLIP_I, TFG_FLUSH_I, 0)
 
-/* Called through this constant table (indexed by tfg_in_kind), so that each hot loop keeps its
- * own stack frame instead of being inlined into the caller's (stack budget). */
-typedef size_t (*tfg_fast_fn)(gk_tfg_demod *, const tfg_src *, size_t, size_t, gk_real,
-                              gk_real *, gk_real *, size_t *);
-static const tfg_fast_fn tab_fast4[4] = {tab_blocks4_r, tab_blocks4_i16, tab_blocks4_i16c,
-                                         tab_blocks4_i32c};
 
 /* Hot path of the table path, called at a block start with the accumulators at 0: up to nblk
  * complete blocks, each one mixing run and one check on the filter input (NaN/Inf samples
@@ -1247,8 +1291,12 @@ static size_t tab_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t n
     if (d->nsec == 2u && d->nsec2 == 2u && (sp->kind == TFG_IN_REAL || sp->bounded)) {
         /* int32 has one hot loop (with the clip count, dropped when not wanted) */
         size_t dummy = 0u;
-        const int v = sp->kind == TFG_IN_REAL ? 0 : sp->kind == TFG_IN_I16 ? 1 + (sp->clip != 0) : 3;
-        return tab_fast4[v](d, sp, i0, nblk, gs, rate, quad, sp->clip || !v ? nclip : &dummy);
+        if (sp->kind == TFG_IN_REAL) return tab_blocks4_r(d, sp, i0, nblk, gs, rate, quad, nclip);
+        if (sp->kind == TFG_IN_I16) {
+            if (sp->clip) return tab_blocks4_i16c(d, sp, i0, nblk, gs, rate, quad, nclip);
+            return tab_blocks4_i16(d, sp, i0, nblk, gs, rate, quad, nclip);
+        }
+        return tab_blocks4_i32c(d, sp, i0, nblk, gs, rate, quad, sp->clip ? nclip : &dummy);
     }
     for (k = 0; k < nblk; k++) {
         gk_real ai = GK_R(0.0), aq = GK_R(0.0), ui, uq, yi, yq;
@@ -1266,11 +1314,6 @@ static size_t tab_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t n
     d->seg_off = pos;
     *nclip += nc;
     return k;
-}
-
-static int src_finite(const tfg_src *sp, size_t i)
-{
-    return sp->kind != TFG_IN_REAL || gk_finite(sp->xr[i]);
 }
 
 /* Table-path processing (internal weights, or external references with real input). */
@@ -1387,49 +1430,6 @@ static gk_status run_tab(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri,
     return st;
 }
 
-/* NCO path on integer codes: converted in chunks through a small buffer. */
-#define TFG_INT_CHUNK 32u
-static gk_status run_int_nco(gk_tfg_demod *d, const tfg_src *sp, size_t n, gk_real *rate,
-                             gk_real *quad, size_t cap, size_t *n_out, size_t *n_used,
-                             size_t *n_clip)
-{
-    gk_real buf[TFG_INT_CHUNK];
-    size_t i = 0, nout = 0, nclip = 0;
-    gk_status st = GK_OK;
-    if (outputs_due(d, n) > cap) {
-        *n_out = 0;
-        *n_used = 0;
-        *n_clip = 0;
-        return GK_E_BUFFER;
-    }
-    while (i < n && st == GK_OK) {
-        const uint32_t m = (uint32_t)((n - i) < TFG_INT_CHUNK ? (n - i) : TFG_INT_CHUNK);
-        size_t no = 0, used = 0, j;
-        for (j = 0; j < m; j++) {
-            const int32_t c = sp->kind == TFG_IN_I16 ? (int32_t)sp->x16[i + j] : sp->x32[i + j];
-            buf[j] = ((gk_real)c - sp->off) * sp->scale;
-        }
-        st = run(d, buf, NULL, NULL, m, rate ? rate + nout : NULL, quad ? quad + nout : NULL,
-                 cap - nout, &no, &used);
-        for (j = 0; sp->clip && j < used; j++) {
-            const int32_t c = sp->kind == TFG_IN_I16 ? (int32_t)sp->x16[i + j] : sp->x32[i + j];
-            nclip += (size_t)(c <= sp->lo || c >= sp->hi);
-        }
-        nout += no;
-        i += used;
-        if (st == GK_E_INVALID) st = GK_E_OVERFLOW; /* a finite code scaled to Inf */
-    }
-    *n_out = nout;
-    *n_used = i;
-    *n_clip = nclip;
-    return st;
-}
-
-/* Called through a constant pointer: its conversion buffer stays out of process()'s frame. */
-typedef gk_status (*tfg_int_fn)(gk_tfg_demod *, const tfg_src *, size_t, gk_real *, gk_real *,
-                                size_t, size_t *, size_t *, size_t *);
-static const tfg_int_fn int_nco[3] = {run_int_nco, run_int_nco, run_int_nco};
-
 /* Bytes of `cnt` reals, saturated. */
 static size_t real_bytes(size_t cnt)
 {
@@ -1455,10 +1455,8 @@ static gk_status process(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri,
     if (n == 0u) return GK_OK;
     if (d->path == (uint8_t)GK_TFG_PATH_TABLE)
         st = run_tab(d, sp, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used, &nclip);
-    else if (sp->kind == TFG_IN_REAL)
-        st = run(d, sp->xr, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used);
     else
-        st = int_nco[sp->kind](d, sp, n, out->rate, out->quad, out->cap, &nout, &used, &nclip);
+        st = run(d, sp, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used, &nclip);
     unsettled = d->settle_n - d->n_done;
     if (unsettled > nout) unsettled = nout;
     d->n_done += (uint32_t)unsettled;
@@ -1558,8 +1556,8 @@ gk_status gk_tfg_demod_process_i32(gk_tfg_demod *d, const int32_t *x, size_t n,
 }
 
 /* The single-sample call at a flush point, on a non-finite sample or an overflow: through
- * the block code. */
-static gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
+ * the block code (its frame kept out of the fast path's). */
+static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
                              int *ready)
 {
     gk_real r = GK_R(0.0), q = GK_R(0.0);
@@ -1582,7 +1580,19 @@ static gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real 
         src.bounded = 0;
         st = run_tab(d, &src, NULL, NULL, 1u, &r, &q, 1u, &no, &used, &nclip);
     } else {
-        st = run(d, &x, NULL, NULL, 1u, &r, &q, 1u, &no, NULL);
+        tfg_src src;
+        size_t nclip = 0;
+        src.kind = TFG_IN_REAL;
+        src.xr = &x;
+        src.x16 = NULL;
+        src.x32 = NULL;
+        src.off = GK_R(0.0);
+        src.scale = GK_R(1.0);
+        src.lo = 0;
+        src.hi = 0;
+        src.clip = 0;
+        src.bounded = 0;
+        st = run(d, &src, NULL, NULL, 1u, &r, &q, 1u, &no, NULL, &nclip);
     }
     if (st == GK_OK && no == 1u) {
         *rate = r;
@@ -1595,10 +1605,6 @@ static gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real 
     }
     return st;
 }
-
-/* Through a constant table so that its frame stays out of the fast path's. */
-typedef gk_status (*tfg_sample_fn)(gk_tfg_demod *, gk_real, gk_real *, gk_real *, int *);
-static const tfg_sample_fn sample_slow_fn[2] = {sample_slow, sample_slow};
 
 gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
                               int *ready)
@@ -1637,5 +1643,5 @@ gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real
         }
         /* a non-finite x or an overflowing sum: the slow path reports it, state kept */
     }
-    return sample_slow_fn[d->path & 1u](d, x, rate, quad, ready);
+    return sample_slow(d, x, rate, quad, ready);
 }
