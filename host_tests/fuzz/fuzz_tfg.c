@@ -102,6 +102,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     cfg.order = (int)(fz_u8(&in) % 11u) - 1;
     cfg.decim = (mode & 4u) ? fz_u32(&in) : (uint32_t)(1u + fz_u8(&in) % 16u);
+    if (mode & 8u) {
+        /* the table path where the phase has a period (f0/fs = k/600 above): a work buffer */
+        static gk_real work[GK_TFG_WORK_LEN(GK_TFG_TABLE_MAX, 1u)];
+        cfg.work = work;
+        cfg.work_len = sizeof work / sizeof work[0];
+    }
     {
         /* the same configuration inside the instance's storage */
         static union {

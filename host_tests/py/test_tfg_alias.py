@@ -104,3 +104,23 @@ def test_firmware_design_accepted_and_refusals(real):
     # nothing folds into the passband: the cap
     st, db, lib = c_alias(real, 200e3, 10e3, 100.0, 4, 4)
     assert st == lib.GK_OK and db == 300.0
+
+
+@pytest.mark.parametrize("real", REALS)
+def test_table_path_and_codes_through_binding(real):
+    """The binding's table path and integer calls: the same outputs as the NCO path on the
+    scaled codes (to the float floor), clipped codes counted."""
+    from gyrosim.tfg.c import CDemod
+
+    fs, f0, D = 200e3, 10e3, 20
+    t = np.arange(20000) / fs
+    codes = np.rint(12000 * np.cos(2 * np.pi * (f0 + 30) * t + 0.2) + 5).astype(np.int16)
+    codes[100:103] = 32767
+    dt = CDemod(fs, f0, 0.0, 100.0, 4, D, 1.0, real, table=True).ok()
+    dn = CDemod(fs, f0, 0.0, 100.0, 4, D, 1.0, real).ok()
+    assert dt.path() == "table" and dn.path() == "nco"
+    st, r, q, used, nclip = dt.process_codes(codes, 1 / 12000, 5.0)
+    assert used == codes.size and nclip == 3
+    r2, q2 = dn.process((codes.astype(np.float64) - 5.0) / 12000)
+    tol = 2e-4 if real == "float" else 1e-9
+    assert np.max(np.abs(r - r2)) < tol and np.max(np.abs(q - q2)) < tol

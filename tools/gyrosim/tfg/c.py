@@ -100,11 +100,20 @@ class CDemod:
     def __init__(self, fs: float, f0: float, phase_rad: float = 0.0, cutoff_hz: float = 100.0,
                  order: int = 4, decim: int = 1, scale: float = 1.0, real: str = "double",
                  lib_path: str | Path | None = None, settle_tol: float | None = None,
-                 input_bw_hz: float = 0.0, alias_floor_db: float | None = None):
+                 input_bw_hz: float = 0.0, alias_floor_db: float | None = None,
+                 table: bool = False):
+        """``table=True``: give the instance the work buffer the table path needs (when the
+        phase has a period, see ``gk_tfg_demod_work_len``; else the NCO path runs)."""
         self.real = real
         self.ffi, self.lib = load(real, lib_path)
         cfg = demod_config(fs, f0, phase_rad, cutoff_hz, order, decim, scale, real, lib_path,
                            settle_tol, input_bw_hz, alias_floor_db)
+        self.work = None
+        if table:
+            need = self.ffi.new("size_t *")
+            if self.lib.gk_tfg_demod_work_len(cfg, need) == self.lib.GK_OK and need[0] > 0:
+                self.work = self.ffi.new("gk_real[]", int(need[0]))
+                cfg.work, cfg.work_len = self.work, int(need[0])
         self.cfg = cfg
         self.decim = int(decim)
         self.inst = self.ffi.new("gk_tfg_demod *")
@@ -161,6 +170,40 @@ class CDemod:
         self.settled_from = int(out.settled_from)
         return (int(st), rate[:k].astype(np.float64), quad[:k].astype(np.float64),
                 int(out.n_used), int(out.settled_from))
+
+    def path(self) -> str:
+        """"table" or "nco" (gk_tfg_demod_mode)."""
+        p = self.ffi.new("gk_tfg_demod_path *")
+        _check(self.lib.gk_tfg_demod_mode(self.inst, p), "gk_tfg_demod_mode", self.real)
+        return "table" if p[0] == self.lib.GK_TFG_PATH_TABLE else "nco"
+
+    def process_codes(self, codes, adc_scale: float = 1.0, adc_offset: float = 0.0,
+                      code_min: int = -32768, code_max: int = 32767, count_clip: bool = True,
+                      bits: int = 16) -> tuple[int, np.ndarray, np.ndarray, int, int]:
+        """Integer ADC codes through gk_tfg_demod_process_i16 (bits=16) or _i32 (bits=32).
+        Returns (status, rate, quad, n_used, n_clip)."""
+        ffi = self.ffi
+        ctype, dt = ("int16_t", np.int16) if bits == 16 else ("int32_t", np.int32)
+        c = np.ascontiguousarray(codes, dtype=dt)
+        cap = c.size // self.decim + 2
+        dtr = binding.real_dtype(self.real)
+        rate = np.empty(cap, dtype=dtr)
+        quad = np.empty(cap, dtype=dtr)
+        adc = ffi.new("gk_tfg_adc *")
+        _check(self.lib.gk_tfg_adc_default(adc), "gk_tfg_adc_default", self.real)
+        adc.scale, adc.offset = adc_scale, adc_offset
+        adc.code_min, adc.code_max, adc.count_clip = code_min, code_max, int(bool(count_clip))
+        out = ffi.new("gk_tfg_demod_out *")
+        out.rate = ffi.cast("gk_real *", ffi.from_buffer(rate))
+        out.quad = ffi.cast("gk_real *", ffi.from_buffer(quad))
+        out.cap = cap
+        fn = self.lib.gk_tfg_demod_process_i16 if bits == 16 else self.lib.gk_tfg_demod_process_i32
+        st = int(fn(self.inst, ffi.cast(ctype + " *", ffi.from_buffer(c)), c.size, adc, out))
+        k = int(out.n_out)
+        self.last_status = st
+        self.settled_from = int(out.settled_from)
+        return (st, rate[:k].astype(np.float64), quad[:k].astype(np.float64), int(out.n_used),
+                int(out.n_clip))
 
     def process_raw(self, x, ri=None, rq=None) -> tuple[int, np.ndarray, np.ndarray, int]:
         """Returns (status, rate, quad, n_used)."""
