@@ -867,8 +867,8 @@ typedef struct tfg_src {
 
 /* NCO path mixing of m samples of src from input index i (Horner, as horner()); integer codes
  * are converted (scale (code - offset)) in the loop. Returns the clipped-code count. */
-static uint32_t horner_src(const tfg_src *sp, size_t i, uint32_t m, gk_real cr, gk_real sr,
-                           gk_real *ptr, gk_real *pti)
+static GK_NOINLINE uint32_t horner_src(const tfg_src *sp, size_t i, uint32_t m, gk_real cr,
+                                       gk_real sr, gk_real *ptr, gk_real *pti)
 {
     gk_real tr, ti;
     uint32_t nc = 0u, j;
@@ -906,17 +906,22 @@ static size_t run_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t n
 {
     const uint32_t D = d->decim, L = d->seg_len;
     const gk_real cr = d->cr, sr = d->sr, gain = d->gain;
-    size_t k, i = i0;
+    const int real_in = sp->kind == TFG_IN_REAL;
+    size_t k, i = i0, ncl = 0u;
     for (k = 0; k < nblk; k++) {
         gk_real tr = GK_R(0.0), ti = GK_R(0.0), yi, yq;
         const gk_real c = d->pr, s = d->pi;
         gk_real ui, uq;
-        const uint32_t nc = horner_src(sp, i, D, cr, sr, &tr, &ti);
+        uint32_t nc = 0u;
+        if (real_in)
+            horner(sp->xr + i, D, cr, sr, &tr, &ti);
+        else
+            nc = horner_src(sp, i, D, cr, sr, &tr, &ti);
         /* acc (= 0) + exp(j theta_last) T, times 2 scale/D */
         ui = (GK_R(0.0) + (c * tr - s * ti)) * gain;
         uq = (GK_R(0.0) + (c * ti + s * tr)) * gain;
         if (!(GK_FABS(ui) <= TFG_U_MAX && GK_FABS(uq) <= TFG_U_MAX)) break;
-        *nclip += nc;
+        ncl += nc;
         i += D;
         d->seg_off += D;
         if (d->seg_off == L) {
@@ -930,6 +935,7 @@ static size_t run_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t n
         if (rate) rate[k] = yi;
         if (quad) quad[k] = yq;
     }
+    *nclip += ncl;
     return k;
 }
 
