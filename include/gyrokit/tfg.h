@@ -20,6 +20,14 @@
  *     times before the next re-seed; D > 64: libm at every flush point). No rounding error
  *     is carried from one segment to the next, and results do not depend on how the caller
  *     splits its blocks.
+ *     Table path: when the phase repeats exactly every T samples (T a multiple of D, at most
+ *     GK_TFG_TABLE_MAX: T*f0/fs whole carrier periods) and the configuration gives a work
+ *     buffer of GK_TFG_WORK_LEN(T, D) gk_real elements (gk_tfg_demod_work_len()), init fills
+ *     it with the T (cos, sin) weights and the instance mixes with them instead (fixed
+ *     weights, no recursion; gk_tfg_demod_mode() tells the path). The buffer belongs to the
+ *     instance from init on (the caller must not write it while the instance is used).
+ *     Both paths compute the same demodulator; on each, outputs do not depend on how the
+ *     caller splits its blocks.
  *  3. Mixing: p[n] = 2*x[n]*r_i[n], q[n] = 2*x[n]*r_q[n].
  *  4. Low-pass, two stages (see tools/docs/tfg-demod.md for the exact response):
  *     a. integrate-and-dump over D input samples (boxcar mean of samples kD .. kD+D-1);
@@ -45,6 +53,9 @@
  * gk_tfg_demod_init() (validates everything: GK_E_CONFIG), then any sequence of
  * gk_tfg_demod_process(), gk_tfg_demod_process_ext() and gk_tfg_demod_sample();
  * gk_tfg_demod_reset() restarts at n = 0. Instances are independent (no shared state).
+ * Concurrency (tools/docs/tfg-demod.md section 10): the processing calls are bounded and
+ * allocation-free, meant for a DMA interrupt; init and the configuration queries run the
+ * filter design and searches (call them at start-up); one instance, one context at a time.
  *
  * Settling: the first K outputs after init/reset are flagged GK_W_NOT_SETTLED, K from
  * gk_tfg_demod_settling(). K is computed at init from the designed filter: a unit step
