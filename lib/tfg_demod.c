@@ -3,7 +3,8 @@
  *
  * Structure (see include/gyrokit/tfg.h and tools/docs/tfg-demod.md):
  *   exact 64-bit phase accumulator, segment phasors from libm every GK_TFG_NCO_RESEED samples,
- *   Horner mixing sums inside a segment -> mixing by 2cos/2sin -> integrate-and-dump over D samples -> order-N Butterworth at fs/D
+ *   Horner mixing sums inside a segment (or fixed weights of one phase period: table path)
+ *   -> mixing by 2cos/2sin -> integrate-and-dump over D samples -> order-N Butterworth at fs/D
  *   (trapezoidal state-variable sections, corner raised to cancel the boxcar droop at cutoff).
  */
 #include "gyrokit/tfg.h"
@@ -148,7 +149,8 @@ static gk_real log_response_at(uint32_t D, gk_real g, int n, gk_real r)
 static gk_real seg_max(uint32_t D, gk_real g, int n, gk_real a, gk_real b)
 {
     const gk_real invphi = GK_R(0.6180339887498949);
-    gk_real best = -GK_REAL_MAX, lo, hi, x1, x2, f1, f2, h = (b - a) / (gk_real)(TFG_ALIAS_GRID - 1);
+    const gk_real h = (b - a) / (gk_real)(TFG_ALIAS_GRID - 1);
+    gk_real best = -GK_REAL_MAX, lo, hi, x1, x2, f1, f2;
     int i, ib = 0;
     for (i = 0; i < TFG_ALIAS_GRID; i++) {
         const gk_real x = (i == TFG_ALIAS_GRID - 1) ? b : a + h * (gk_real)i;

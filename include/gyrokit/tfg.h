@@ -251,11 +251,13 @@ typedef struct gk_tfg_demod_out {
 gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg);
 
 /**
- * Validate cfg and initialise d (phase n = 0, filter at rest, settling count restarted).
- * Returns GK_OK; GK_E_NULL; GK_E_ALIAS when *cfg overlaps *d; GK_E_CONFIG for every rejected
- * configuration: a non-finite field, fs <= 0, f0 <= 0, f0 >= fs/2, cutoff <= 0,
- * cutoff >= f0, order outside 1..GK_TFG_MAX_ORDER (of this build), decim 0 or
- * > GK_TFG_DECIM_MAX, scale == 0 (or so small or large that 2*scale/D is 0 or not finite),
+ * Validate cfg and initialise d (phase n = 0, filter at rest, settling count restarted; on
+ * the table path the work buffer filled). Returns GK_OK; GK_E_NULL; GK_E_ALIAS when *cfg
+ * overlaps *d, or the work buffer (when used) overlaps *d or *cfg; GK_E_CONFIG for every
+ * rejected configuration (also work_len > 0 with work NULL), among them: a non-finite
+ * field, fs <= 0, f0 <= 0, f0 >= fs/2, cutoff <= 0, cutoff >= f0, order outside
+ * 1..GK_TFG_MAX_ORDER (of this build), decim 0 or > GK_TFG_DECIM_MAX, scale == 0 (or so
+ * small or large that 2*scale/D is 0 or not finite),
  * settle_tol outside (0, GK_TFG_SETTLE_TOL_MAX], cutoff >= fs/(4D) (passband in the lower
  * half of the output band, boxcar droop at the cutoff above 0.9), input_bw < 0 or
  * input_bw >= f0, alias_floor_db
@@ -277,7 +279,7 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg);
  * a(f) = |f - k fs/D| (k the nearest integer); it is in the passband when a(f) <= cutoff, and
  * there it is attenuated by the designed response |H(f)| = |B(f)| |W(a(f))| (boxcar at its true
  * frequency, Butterworth at its alias; see the file comment). The figure is
- *     min over f in [f0 - B, f0 + B] u [2 f0 - B, 2 f0 + B] with a(f) <= cutoff of -20 log10 |H(f)|,
+ *     min over f in [f0 - B, f0 + B] u [2 f0 - B, 2 f0 + B], a(f) <= cutoff, of -20 log10|H(f)|,
  * capped at GK_TFG_ALIAS_DB_MAX (also the value when no product folds into the passband).
  * Bounded: at most 7 alias orders k per band (those next to the band ends and to fs, where the
  * boxcar is weakest), each side of k fs/D searched with 9 grid points and 16 golden-section
