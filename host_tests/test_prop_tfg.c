@@ -54,7 +54,12 @@ static void same_demod(const gk_tfg_demod *a, const gk_tfg_demod *b)
     EQ_I(a, b, nsec);
     EQ_I(a, b, nsec2);
     EQ_I(a, b, ph0);
-    EQ_I(a, b, ph_seg);
+    EQ_I(a, b, path);
+    if (a->path == (uint8_t)GK_TFG_PATH_TABLE) {
+        if (a->seg.tab != b->seg.tab) PROP_FAIL("member seg.tab differs (line %d)", __LINE__);
+    } else {
+        EQ_I(a, b, seg.ph);
+    }
     EQ_I(a, b, inc);
     EQ_R(a, b, fs_hz);
     EQ_R(a, b, g);
@@ -420,13 +425,13 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
             corrupt = *a;
             switch (prop_below(&r, 4)) {
             case 0: {
-                gk_tfg_demod_out o = {ra.rate, ra.quad, NOUT, 0, 0, 0};
+                gk_tfg_demod_out o = {ra.rate, ra.quad, NOUT, 0, 0, 0, 0};
                 prop_op = "process (corrupted)";
                 sa = gk_tfg_demod_process(a, xs, 3, &o);
                 break;
             }
             case 1: {
-                gk_tfg_demod_out o = {ra.rate, ra.quad, NOUT, 0, 0, 0};
+                gk_tfg_demod_out o = {ra.rate, ra.quad, NOUT, 0, 0, 0, 0};
                 prop_op = "process_ext (corrupted)";
                 sa = gk_tfg_demod_process_ext(a, xs, xs, NULL, 3, &o);
                 break;
