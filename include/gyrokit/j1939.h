@@ -84,11 +84,13 @@ typedef struct gk_j1939_tx_config {
 
 /** Transmitter state (configuration only; ARI has no counter). Caller-owned, 12 B. */
 typedef struct gk_j1939_tx {
+    /** @cond GK_PRIVATE */
     uint32_t magic;
     uint8_t priority;
     uint8_t source_address;
     uint8_t latency;
     uint8_t field[GK_J1939_INPUTS];
+    /** @endcond */
 } gk_j1939_tx;
 
 /** One frame's inputs: a rate per gyro input and its figure of merit. */

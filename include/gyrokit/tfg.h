@@ -102,6 +102,7 @@
 extern "C" {
 #endif
 
+/** Smallest Butterworth order. */
 #define GK_TFG_ORDER_MIN 1
 /** Largest order the filter code supports; GK_TFG_MAX_ORDER may be raised up to this. */
 #define GK_TFG_ORDER_MAX 8
@@ -116,10 +117,12 @@ extern "C" {
 #if GK_TFG_MAX_ORDER < GK_TFG_ORDER_MIN || GK_TFG_MAX_ORDER > GK_TFG_ORDER_MAX
 #error "GK_TFG_MAX_ORDER must be in 1..8"
 #endif
+/** Default Butterworth order (gk_tfg_demod_config_default()). */
 #define GK_TFG_ORDER_DEFAULT 4
 #if GK_TFG_MAX_ORDER < GK_TFG_ORDER_DEFAULT
 #error "GK_TFG_MAX_ORDER below the default order 4"
 #endif
+/** Default low-pass -3 dB corner (Hz). */
 #define GK_TFG_CUTOFF_DEFAULT_HZ 100
 /** Largest decimation factor accepted. */
 #define GK_TFG_DECIM_MAX 1000000u
@@ -205,6 +208,7 @@ typedef struct gk_tfg_section {
  *  reset and the query calls need; the configuration itself is not kept (phase is in ph0,
  *  f0 in inc, scale in gain). */
 typedef struct gk_tfg_demod {
+    /** @cond GK_PRIVATE */
     uint32_t magic;
     uint32_t decim;     /**< D */
     uint32_t blk_left;  /**< samples missing to the next output, 1..D */
@@ -232,6 +236,7 @@ typedef struct gk_tfg_demod {
     gk_real tr, ti;     /**< Horner mixing sum since the last flush, anchored at its last sample */
     gk_real acc_i, acc_q; /**< integrate-and-dump accumulators */
     gk_tfg_section sec[(GK_TFG_MAX_ORDER + 1) / 2];
+    /** @endcond */
 } gk_tfg_demod;
 
 /** Output descriptor of the block calls. The caller sets rate, quad and cap; the call sets
@@ -386,6 +391,7 @@ typedef struct gk_tfg_cap_config {
 /** Capacitance model instance (caller-owned; contents private): the validated configuration
  *  and the constants derived from it at init. No run-time state. */
 typedef struct gk_tfg_cap {
+    /** @cond GK_PRIVATE */
     uint32_t magic;
     uint32_t pad_;
     gk_real d1_m;   /**< smaller gap (m) */
@@ -395,6 +401,7 @@ typedef struct gk_tfg_cap {
     gk_real inv_q;  /**< d1^3/(4*eps_as*(d2^2 - d1^2)) (1/F): s = dC*inv_q */
     gk_real rm1;    /**< (d2 - d1)/d1 */
     gk_real gain;   /**< G = 4*eps_as*(1/d1^2 - 1/d2^2) (F/m) */
+    /** @endcond */
 } gk_tfg_cap;
 
 /** Defaults: the sensor of the paper's model (tools/docs/tfg.md): d1 = 1 um, d2 = 2 um,
