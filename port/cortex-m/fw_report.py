@@ -531,6 +531,10 @@ def cmd_size(args):
 
 def cmd_stack(args):
     bad = False
+    over_ungated = False
+    gated = set(args.gate_boards.split(",")) if args.gate_boards else None
+    if gated is None:
+        gated = {name for name, _d, _o in targets(args)}
     for name, d, objs in targets(args):
         frames, frame, succ, ext, notes, mism = build_graph(args.prefix, d, objs)
         print("== stack %s: GCC -fstack-usage, bytes per function (static frame; %d .su "
@@ -586,6 +590,9 @@ def cmd_stack(args):
             if dep is None or dep2 is None:
                 verdict = "FAIL (unbounded: recursion)"
                 bad = True
+            elif dep2 > args.stack_limit and name not in gated:
+                verdict = "OVER"  # reported, not gated: the budget is the gated boards'
+                over_ungated = True
             elif dep2 > args.stack_limit:
                 verdict = "FAIL"
                 bad = True
@@ -608,6 +615,10 @@ def cmd_stack(args):
                   "  arguments there are bounded by |x| <= pi, see firmware.md). ok* = within the\n"
                   "  limit only with that argument range; other call sites keep every path."
                   % (", ".join(sorted(bfiles)) or "(none)", ", ".join(sorted(cut))))
+    if over_ungated:
+        print("  OVER = above the limit on a board the budget does not gate (the stack budget is\n"
+              "  the %s build's); stated in the docs as a known excess, not a pass."
+              % ", ".join(sorted(gated)))
     return 1 if bad else 0
 
 
@@ -683,6 +694,8 @@ def main(argv):
                     help="BOARD:FILE, target-bench output of a board (budgets command)")
     ap.add_argument("--struct-limit", type=int, default=256)
     ap.add_argument("--stack-limit", type=int, default=512)
+    ap.add_argument("--gate-boards", default="",
+                    help="boards whose stack is gated by the limit (default: every board)")
     ap.add_argument("--unreachable", default="",
                     help="comma-separated callees cut for the 'ranged' stack figure")
     ap.add_argument("--bounded-files", default="",
