@@ -146,10 +146,15 @@ static void test_not_initialised_and_null(void)
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_forward(&fm, (gk_real)NAN, &a, &b));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_rate_from_freqs(&fm, (gk_real)INFINITY, 2, &a, &b));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_rate_from_split(&fm, (gk_real)NAN, &a, &b));
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_forward_nl(&fm, 1, (gk_real)NAN, &a, &b));
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_forward_nl(&fm, 1, -1, &a, &b));
+    {
+        gk_fm_amp bad = {(gk_real)NAN, 0}, neg = {0, -1};
+        TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_forward_nl(&fm, 1, &bad, &a, &b));
+        TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_forward_nl(&fm, 1, &neg, &a, &b));
+        TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_rate_from_freqs_nl(&fm, 60000, 70000, &neg, &a, &b));
+        TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_forward_nl(&fm, 1, NULL, &a, &b));
+        TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_rate_from_freqs_nl(&fm, 60000, 70000, NULL, &a, &b));
+    }
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_rate_from_freqs(&fm, -1, 2, &a, &b));
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_rate_from_freqs_nl(&fm, 60000, 70000, -1, &a, &b));
 }
 
 static void test_forward_matches_eq43(void)
@@ -415,45 +420,71 @@ static void test_nonlinear_correction(void)
 {
     gk_fm fm;
     gk_fm_config c;
+    gk_fm_amp amp, zero = {0, 0};
     gk_real a = 0, b = 0, la = 0, lb = 0, est = 0, sens = 0;
-    double k1, lam, gam = 0.3, w = 20000.0;
+    double c21 = 0.3, c31 = -0.05, c22 = -0.2, c32 = 0.04, rho = 0.1, w = 1e-3;
+    double k1, k2, exp_lo, exp_hi;
 
+    /* Nearly uncoupled pair (c1 = c3 = 1e-3, omega 1 and 1.7): each mode is one
+     * coordinate, and the backbone is the textbook single-DOF one,
+     * d w = rho^2 (9 c3 k - 10 c2^2) / (24 k^{3/2}) (quadratic at second order). */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_config_default(&c));
+    c.omega1 = 1;
+    c.omega2 = (gk_real)1.7;
+    c.c1 = c.c3 = (gk_real)1e-3;
+    c.c21 = (gk_real)c21;
+    c.c31 = (gk_real)c31;
+    c.c22 = (gk_real)c22;
+    c.c32 = (gk_real)c32;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
+    /* zero amplitudes: the linear model */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)w, &zero, &a, &b));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)w, &la, &lb));
+    TEST_ASSERT_EQUAL_DOUBLE((double)la, (double)a);
+    TEST_ASSERT_EQUAL_DOUBLE((double)lb, (double)b);
+    k1 = 1.0;
+    k2 = 1.7 * 1.7;
+    exp_lo = rho * rho * (9.0 * c31 * k1 - 10.0 * c21 * c21) / (24.0 * k1 * sqrt(k1));
+    exp_hi = rho * rho * (9.0 * c32 * k2 - 10.0 * c22 * c22) / (24.0 * k2 * sqrt(k2));
+    amp.lo = (gk_real)rho;
+    amp.hi = 0;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)w, &amp, &a, &b));
+    assert_rel(exp_lo, (double)a - (double)la, GK_REAL_IS_FLOAT ? 2e-2 : 1e-5, "p-mode backbone");
+    TEST_ASSERT_TRUE(fabs((double)b - (double)lb) < 1e-6 * fabs(exp_lo) + 4 * GK_REAL_EPSILON * 1.7);
+    amp.lo = 0;
+    amp.hi = (gk_real)rho;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)w, &amp, &a, &b));
+    assert_rel(exp_hi, (double)b - (double)lb, GK_REAL_IS_FLOAT ? 2e-2 : 1e-5, "q-mode backbone");
+    /* round trip on the tapered-beam-like matched pair: without the correction
+     * the shifted pair is rejected (common mode), with it the rate and the
+     * linear sensitivity are recovered */
     cfg_matched(&c);
     c.c21 = (gk_real)-1.2e9; /* softening, (rad/s)^2 per unit p */
     c.c31 = (gk_real)-2.0e9;
+    c.c22 = (gk_real)-1.1e9;
+    c.c32 = (gk_real)-1.9e9;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
-    /* Gamma = 0 is the linear model */
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)w, 0, &a, &b));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)w, &la, &lb));
-    TEST_ASSERT_EQUAL_DOUBLE((double)la, (double)a);
-    /* both frequencies shifted by (1 + lambda Gamma^2),
-     * lambda = (9 c31 k1 - 10 c21^2)/(24 k1^2) */
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)w, (gk_real)gam, &a, &b));
-    k1 = (double)c.omega1 * c.omega1 + (double)c.c2 * w * w;
-    lam = (9.0 * c.c31 * k1 - 10.0 * (double)c.c21 * c.c21) / (24.0 * k1 * k1);
-    assert_rel((double)la * (1.0 + lam * gam * gam), a, REL_FWD * 4, "wn1 shift");
-    assert_rel((double)lb * (1.0 + lam * gam * gam), b, REL_FWD * 4, "wn2 shift");
-    TEST_ASSERT_TRUE(a < la);
-    /* without the correction the shifted pair is rejected (common mode)... */
-    TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION, gk_fm_rate_from_freqs(&fm, a, b, &est, &sens));
-    /* ... with it, the rate and the linear sensitivity are recovered */
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs_nl(&fm, a, b, (gk_real)gam, &est, &sens));
-    assert_rel(w, est, GK_REAL_IS_FLOAT ? 2e-5 : 1e-11, "rate after amplitude correction");
-    assert_rel((double)c.c1, sens, GK_REAL_IS_FLOAT ? 1e-5 : 1e-11, "linear sensitivity recovered");
-    /* higher rates (the fixed-point map contracts more slowly there) */
+    amp.lo = (gk_real)0.2;
+    amp.hi = (gk_real)0.15;
     {
-        double ws[] = {40000.0, 55000.0};
+        double ws[] = {5000.0, 12000.0, 40000.0};
         size_t i;
-        for (i = 0; i < 2; ++i) {
-            TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)ws[i], (gk_real)gam, &a, &b));
-            TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs_nl(&fm, a, b, (gk_real)gam, &est, &sens));
-            assert_rel(ws[i], est, GK_REAL_IS_FLOAT ? 5e-5 : 1e-11, "rate after correction, high rate");
+        for (i = 0; i < 3; ++i) {
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)ws[i], &amp, &a, &b));
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)ws[i], &la, &lb));
+            TEST_ASSERT_TRUE(a < la && b < lb); /* softening */
+            if (i == 0) {
+                TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION, gk_fm_rate_from_freqs(&fm, a, b, &est, &sens));
+            }
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs_nl(&fm, b, a, &amp, &est, &sens));
+            assert_rel(ws[i], est, GK_REAL_IS_FLOAT ? 5e-5 : 1e-11, "rate after amplitude correction");
         }
+        assert_rel((double)c.c1, sens, GK_REAL_IS_FLOAT ? 1e-4 : 1e-10, "linear sensitivity recovered");
     }
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)w, &la, &lb));
-    /* Gamma = 0: identical to the linear inversion */
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs_nl(&fm, la, lb, 0, &est, &sens));
-    assert_rel(w, est, REL_RT, "nl path with Gamma = 0");
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, 20000, &la, &lb));
+    /* zero amplitudes: identical to the linear inversion */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs_nl(&fm, la, lb, &zero, &est, &sens));
+    assert_rel(20000.0, est, REL_RT, "nl path with zero amplitudes");
 }
 
 static void test_scale_invariance(void)
@@ -542,14 +573,17 @@ static void test_nonlinear_bad_inputs(void)
     cfg_matched(&c);
     c.c31 = (gk_real)-2.0e9;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
-    /* a shift factor 1 + lambda G^2 <= 0 is outside the model */
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_forward_nl(&fm, 1000, 100, &a, &b));
-    /* inconsistent pair stays inconsistent after the correction */
-    TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION, gk_fm_rate_from_freqs_nl(&fm, 70000, 70010, (gk_real)0.1, &est, &sens));
-    TEST_ASSERT_EQUAL_DOUBLE(7.0, (double)est);
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_rate_from_freqs_nl(&fm, 6e4, 7e4, (gk_real)INFINITY, &est, &sens));
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_rate_from_freqs_nl(&fm, 6e4, 7e4, 0, NULL, &sens));
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_forward_nl(&fm, 1, 0, &a, NULL));
+    {
+        gk_fm_amp big = {100, 100}, small = {(gk_real)0.1, (gk_real)0.1}, inf = {0, (gk_real)INFINITY};
+        /* a relative shift above GK_FM_NL_SHIFT_MAX is outside the expansion */
+        TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_forward_nl(&fm, 1000, &big, &a, &b));
+        /* inconsistent pair stays inconsistent after the correction */
+        TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION, gk_fm_rate_from_freqs_nl(&fm, 70000, 70010, &small, &est, &sens));
+        TEST_ASSERT_EQUAL_DOUBLE(7.0, (double)est);
+        TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_rate_from_freqs_nl(&fm, 6e4, 7e4, &inf, &est, &sens));
+        TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_rate_from_freqs_nl(&fm, 6e4, 7e4, &small, NULL, &sens));
+        TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_forward_nl(&fm, 1, &small, &a, NULL));
+    }
 }
 
 /* A configuration stored inside the instance it initialises (a union or pool reused as the

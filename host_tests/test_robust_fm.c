@@ -50,6 +50,9 @@ static const gk_status want_init[12][RC_COUNT] = {
     {CFG, CFG, CFG, OK, CFG, OK, OK},    /* freq_tol */
 };
 
+static const gk_fm_amp amp0 = {0, 0};
+static const gk_fm_amp amp1 = {GK_R(0.01), GK_R(0.01)};
+
 static void test_init_matrix(void)
 {
     gk_fm_config c = base_cfg();
@@ -114,10 +117,10 @@ static void test_uninitialised_instances(void)
         }
         expect_status(gk_fm_forward(&fm, 1, &a, &b), GK_E_NOT_INIT, "gk_fm_forward", "uninit");
         expect_status(gk_fm_split(&fm, 1, &a, &b), GK_E_NOT_INIT, "gk_fm_split", "uninit");
-        expect_status(gk_fm_forward_nl(&fm, 1, 0, &a, &b), GK_E_NOT_INIT, "gk_fm_forward_nl", "uninit");
+        expect_status(gk_fm_forward_nl(&fm, 1, &amp0, &a, &b), GK_E_NOT_INIT, "gk_fm_forward_nl", "uninit");
         expect_status(gk_fm_rate_from_freqs(&fm, 1, 2, &a, &b), GK_E_NOT_INIT, "gk_fm_rate_from_freqs", "uninit");
         expect_status(gk_fm_rate_from_split(&fm, 1, &a, &b), GK_E_NOT_INIT, "gk_fm_rate_from_split", "uninit");
-        expect_status(gk_fm_rate_from_freqs_nl(&fm, 1, 2, 0, &a, &b), GK_E_NOT_INIT, "gk_fm_rate_from_freqs_nl", "uninit");
+        expect_status(gk_fm_rate_from_freqs_nl(&fm, 1, 2, &amp0, &a, &b), GK_E_NOT_INIT, "gk_fm_rate_from_freqs_nl", "uninit");
         expect_status(gk_fm_critical_rate(&fm, &a), GK_E_NOT_INIT, "gk_fm_critical_rate", "uninit");
         expect_status(gk_fm_reset(&fm), GK_E_NOT_INIT, "gk_fm_reset", "uninit");
         TEST_ASSERT_TRUE(a == 7 && b == 7); /* outputs untouched */
@@ -135,10 +138,10 @@ static void test_null_outputs(void)
     expect_status(gk_fm_forward(&fm, 1, &a, NULL), GK_E_NULL, "gk_fm_forward", "NULL wn2");
     expect_status(gk_fm_split(&fm, 1, NULL, &a), GK_E_NULL, "gk_fm_split", "NULL split");
     expect_status(gk_fm_split(&fm, 1, &a, NULL), GK_OK, "gk_fm_split", "NULL sens (optional)");
-    expect_status(gk_fm_forward_nl(&fm, 1, 0, NULL, &a), GK_E_NULL, "gk_fm_forward_nl", "NULL wn1");
+    expect_status(gk_fm_forward_nl(&fm, 1, &amp0, NULL, &a), GK_E_NULL, "gk_fm_forward_nl", "NULL wn1");
     expect_status(gk_fm_rate_from_freqs(&fm, 1, 2, NULL, &a), GK_E_NULL, "gk_fm_rate_from_freqs", "NULL rate");
     expect_status(gk_fm_rate_from_split(&fm, 1, NULL, &a), GK_E_NULL, "gk_fm_rate_from_split", "NULL rate");
-    expect_status(gk_fm_rate_from_freqs_nl(&fm, 1, 2, 0, NULL, &a), GK_E_NULL, "gk_fm_rate_from_freqs_nl", "NULL rate");
+    expect_status(gk_fm_rate_from_freqs_nl(&fm, 1, 2, &amp0, NULL, &a), GK_E_NULL, "gk_fm_rate_from_freqs_nl", "NULL rate");
     expect_status(gk_fm_critical_rate(&fm, NULL), GK_E_NULL, "gk_fm_critical_rate", "NULL");
     expect_status(gk_fm_critical_rate(NULL, &a), GK_E_NULL, "gk_fm_critical_rate", "NULL fm");
 }
@@ -147,13 +150,14 @@ static void test_null_outputs(void)
 static void test_argument_matrix(void)
 {
     static const gk_status w_fwd[RC_COUNT] = {INV, INV, INV, OK, OK, OK, CRT};
-    static const gk_status w_nl_gamma[RC_COUNT] = {INV, INV, INV, OK, RNG, OK, OK};
+    static const gk_status w_nl_gamma[RC_COUNT] = {INV, INV, INV, OK, RNG, OK, RNG};
     static const gk_status w_freq[RC_COUNT] = {INV, INV, INV, RNG, RNG, NOS, RNG};
     static const gk_status w_split[RC_COUNT] = {INV, INV, INV, NOS, NOS, NOS, CRT};
     gk_fm_config c = base_cfg();
     GUARDED(gk_fm) fm;
     gk_fm snap;
     gk_real lo, hi, sp;
+    gk_fm_amp ampx;
     int v;
     GUARD_SET(fm);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm.v, &c));
@@ -173,9 +177,9 @@ static void test_argument_matrix(void)
         s = gk_fm_split(&fm.v, x, &a.v, &b.v);
         expect_status(s, w_fwd[v], "gk_fm_split", rc_name[v]);
         if (s == GK_OK) TEST_ASSERT_TRUE(all_finite(&a.v, 1) && all_finite(&b.v, 1));
-        s = gk_fm_forward_nl(&fm.v, x, GK_R(0.01), &a.v, &b.v);
+        s = gk_fm_forward_nl(&fm.v, x, &amp1, &a.v, &b.v);
         expect_status(s, w_fwd[v], "gk_fm_forward_nl(rate)", rc_name[v]);
-        s = gk_fm_forward_nl(&fm.v, 10, x, &a.v, &b.v);
+        s = (ampx.lo = x, ampx.hi = x, gk_fm_forward_nl(&fm.v, 10, &ampx, &a.v, &b.v));
         expect_status(s, w_nl_gamma[v], "gk_fm_forward_nl(gamma)", rc_name[v]);
         if (s == GK_OK) TEST_ASSERT_TRUE(all_finite(&a.v, 1) && all_finite(&b.v, 1));
         s = gk_fm_rate_from_freqs(&fm.v, x, hi, &a.v, &b.v);
@@ -184,9 +188,9 @@ static void test_argument_matrix(void)
         expect_status(s, w_freq[v], "gk_fm_rate_from_freqs(wb)", rc_name[v]);
         s = gk_fm_rate_from_split(&fm.v, x, &a.v, &b.v);
         expect_status(s, w_split[v], "gk_fm_rate_from_split", rc_name[v]);
-        s = gk_fm_rate_from_freqs_nl(&fm.v, x, hi, 0, &a.v, &b.v);
+        s = gk_fm_rate_from_freqs_nl(&fm.v, x, hi, &amp0, &a.v, &b.v);
         expect_status(s, w_freq[v], "gk_fm_rate_from_freqs_nl(wa)", rc_name[v]);
-        s = gk_fm_rate_from_freqs_nl(&fm.v, lo, hi, x, &a.v, &b.v);
+        s = (ampx.lo = x, ampx.hi = x, gk_fm_rate_from_freqs_nl(&fm.v, lo, hi, &ampx, &a.v, &b.v));
         expect_status(s, v < 3 ? INV : (v == RC_NEG ? RNG : (v == RC_HUGE ? RNG : OK)),
                       "gk_fm_rate_from_freqs_nl(gamma)", rc_name[v]);
         if (s == GK_OK) TEST_ASSERT_TRUE(all_finite(&a.v, 1) && all_finite(&b.v, 1));

@@ -149,6 +149,8 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
         t.x_crit = GK_R(-1.0);
         t.s_crit = GK_R(-1.0);
     }
+    t.c1 = cfg->c1;
+    t.c3 = cfg->c3;
     t.c21s = cfg->c21 * t.inv_scale * t.inv_scale;
     t.c31s = cfg->c31 * t.inv_scale * t.inv_scale;
     t.c22s = cfg->c22 * t.inv_scale * t.inv_scale;
@@ -319,60 +321,6 @@ gk_status gk_fm_split(const gk_fm *fm, gk_real rate, gk_real *split, gk_real *se
             return GK_E_OVERFLOW; /* *sens is NaN/Inf: extreme rate */
         }
     }
-    return GK_OK;
-}
-
-/* relative nonlinear shift coefficient lambda (per unit amplitude^2) at x */
-static gk_status fm_lambda(const gk_fm *fm, gk_real x, gk_real *lam)
-{
-    gk_real k1 = fm->w1sq + fm->c2 * x;
-
-    if (!(k1 > GK_R(0.0))) {
-        return GK_E_CRITICAL;
-    }
-    *lam = (GK_R(9.0) * fm->c31s * k1 - GK_R(10.0) * fm->c21s * fm->c21s) /
-           (GK_R(24.0) * k1 * k1);
-    return GK_OK;
-}
-
-gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, gk_real gamma,
-                           gk_real *wn1, gk_real *wn2)
-{
-    gk_real r, x, lo = GK_R(0.0), hi = GK_R(0.0), sp = GK_R(0.0), lam = GK_R(0.0), f;
-    gk_status st = fm_check(fm);
-
-    if (st != GK_OK) {
-        return st;
-    }
-    if (wn1 == NULL || wn2 == NULL) {
-        return GK_E_NULL;
-    }
-    if (!gk_finite(rate) || !gk_finite(gamma)) {
-        return GK_E_INVALID;
-    }
-    if (gamma < GK_R(0.0)) {
-        return GK_E_RANGE;
-    }
-    r = rate * fm->inv_scale;
-    x = r * r;
-    st = fm_eval(fm, x, &lo, &hi, &sp);
-    if (st == GK_OK) {
-        st = fm_lambda(fm, x, &lam);
-    }
-    if (st != GK_OK) {
-        *wn1 = fm_nan();
-        *wn2 = fm_nan();
-        return st;
-    }
-    f = GK_R(1.0) + lam * gamma * gamma;
-    if (!(f > GK_R(0.0)) || !gk_finite(f)) {
-        return GK_E_RANGE;
-    }
-    if (!gk_finite(hi * f * fm->scale)) {
-        return GK_E_OVERFLOW; /* lo <= hi: both shifted frequencies finite otherwise */
-    }
-    *wn1 = lo * f * fm->scale;
-    *wn2 = hi * f * fm->scale;
     return GK_OK;
 }
 
@@ -656,6 +604,215 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
 #else
 #define FM_NOINLINE
 #endif
+
+/* ---- amplitude-dependent frequencies of the coupled pair ----------------- */
+
+/* k_i - w^2 at scaled rate^2 x for both modes, without cancellation. With
+ * d = k1 - k2, P = g x (2 (k1 + k2) + g x), R = sqrt(d^2 + P):
+ * w_hi^2 = (k1 + k2 + g x + R)/2, so k1 - w_hi^2 = (d - g x - R)/2 and
+ * k2 - w_hi^2 = (-d - g x - R)/2, both <= 0 (where R and |d| nearly cancel,
+ * R - |d| = P/(R + |d|)); the lower mode from the products
+ * (k1 - w_lo^2)(k1 - w_hi^2) = -k1 g x (and the same for k2). t[0], t[1]:
+ * lower mode k1 - w^2, k2 - w^2; t[2], t[3] the upper mode. */
+static void fm_detune(gk_real k1, gk_real k2, gk_real d, gk_real gx, gk_real p, gk_real rr,
+                      gk_real t[4])
+{
+    gk_real ad = fm_fabs(d), c = p / (rr + ad);
+
+    t[2] = (d <= GK_R(0.0)) ? GK_R(-0.5) * (ad + gx + rr) : GK_R(-0.5) * (c + gx);
+    t[3] = (d >= GK_R(0.0)) ? GK_R(-0.5) * (ad + gx + rr) : GK_R(-0.5) * (c + gx);
+    t[0] = (t[2] < GK_R(0.0)) ? -k1 * gx / t[2] : GK_R(0.5) * (ad + rr);
+    t[1] = (t[3] < GK_R(0.0)) ? -k2 * gx / t[3] : GK_R(0.5) * (ad + rr);
+}
+
+/* Real parts of the two components of Z = L(om)^-1 F for a real F (the
+ * imaginary parts do not enter the backbone): L = K - om^2 + i om G,
+ * det = (k1 - om^2)(k2 - om^2) - om^2 g x. */
+static void fm_resp(gk_real k1, gk_real k2, gk_real gx, gk_real om, gk_real f0, gk_real f1,
+                    gk_real *z0, gk_real *z1)
+{
+    gk_real o2 = om * om, a1 = k1 - o2, a2 = k2 - o2;
+    gk_real det = a1 * a2 - o2 * gx;
+
+    *z0 = a2 * f0 / det;
+    *z1 = a1 * f1 / det;
+}
+
+/* Linear mode at scaled frequency w: right vector (a, i b), |.| = 1, left
+ * vector (e, -i f) (nu^T L(w) = 0), from the detunings t1 = k1 - w^2,
+ * t2 = k2 - w^2; each from the row of L with the larger entries. c11 = c1 W,
+ * c12 = c3 W (scaled). */
+static void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real c11, gk_real c12,
+                       int up, gk_real v[4])
+{
+    gk_real a0 = w * c11, b0 = t1, a1 = t2, b1 = w * c12, n0, n1, n;
+
+    n0 = a0 * a0 + b0 * b0;
+    n1 = a1 * a1 + b1 * b1;
+    if (n0 >= n1 && n0 > GK_R(0.0)) {
+        n = GK_R(1.0) / GK_SQRT(n0);
+        v[0] = a0 * n;
+        v[1] = b0 * n;
+    } else if (n1 > GK_R(0.0)) {
+        n = GK_R(1.0) / GK_SQRT(n1);
+        v[0] = a1 * n;
+        v[1] = b1 * n;
+    } else { /* matched pair at rest: any basis; take p (lower), q (upper) */
+        v[0] = up ? GK_R(0.0) : GK_R(1.0);
+        v[1] = up ? GK_R(1.0) : GK_R(0.0);
+    }
+    /* left: (w c12, -i t1) or (t2, -i w c11) */
+    a0 = w * c12;
+    a1 = w * c11;
+    if (a0 * a0 + b0 * b0 >= a1 * a1 + t2 * t2 && a0 * a0 + b0 * b0 > GK_R(0.0)) {
+        v[2] = a0;
+        v[3] = b0;
+    } else if (a1 * a1 + t2 * t2 > GK_R(0.0)) {
+        v[2] = t2;
+        v[3] = a1;
+    } else {
+        v[2] = v[0];
+        v[3] = v[1];
+    }
+}
+
+/* Backbone of mode m (0 lower, 1 upper) of the coupled pair at scaled rate^2
+ * x: d w_m = al[0] rho_lo^2 + al[1] rho_hi^2 (scaled rad/s per amplitude^2).
+ * Multiple scales on the linear modes (derivation: tools/docs/fm.md, sec. 5):
+ * the quadratic terms through the responses at 2 w_m, w_m +/- w_o and DC, the
+ * cubic ones directly, projected on the left vector. */
+static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[4])
+{
+    gk_real k1 = fm->w1sq + fm->c2 * x, k2 = fm->w2sq + fm->c4 * x;
+    gk_real gx = fm->g * x, r = GK_SQRT(x);
+    gk_real d = fm->dw * fm->sw + (fm->c2 - fm->c4) * x;
+    gk_real p = gx * (GK_R(2.0) * (k1 + k2) + gx);
+    gk_real rr = GK_SQRT(d * d + p);
+    gk_real c11 = fm->c1 * r, c12 = fm->c3 * r;
+    gk_real w[2], t[4], v[2][4];
+    gk_real c21 = fm->c21s, c22 = fm->c22s, c31 = fm->c31s, c32 = fm->c32s;
+    int m;
+
+    if (!(k1 > GK_R(0.0)) || !(k2 > GK_R(0.0))) {
+        return GK_E_CRITICAL;
+    }
+    fm_detune(k1, k2, d, gx, p, rr, t);
+    w[0] = GK_SQRT(GK_R(0.5) * (k1 + k2 + gx - rr) > GK_R(0.0) ?
+                   GK_R(2.0) * k1 * k2 / (k1 + k2 + gx + rr) : GK_R(0.0));
+    w[1] = GK_SQRT(GK_R(0.5) * (k1 + k2 + gx + rr));
+    for (m = 0; m < 2; ++m) {
+        fm_modevec(w[m], t[2 * m], t[2 * m + 1], c11, c12, m, v[m]);
+    }
+    for (m = 0; m < 2; ++m) {
+        int o = 1 - m;
+        gk_real a = v[m][0], b = v[m][1], ao = v[o][0], bo = v[o][1];
+        gk_real e = v[m][2], f = v[m][3];
+        gk_real zaa0, zaa1, zs0, zs1, zd0, zd1;
+        gk_real z0a0 = GK_R(-2.0) * c21 * a * a / k1, z0a1 = GK_R(-2.0) * c22 * b * b / k2;
+        gk_real z0b0 = GK_R(-2.0) * c21 * ao * ao / k1, z0b1 = GK_R(-2.0) * c22 * bo * bo / k2;
+        gk_real ns0, ns1, nc0, nc1, den;
+
+        fm_resp(k1, k2, gx, GK_R(2.0) * w[m], -c21 * a * a, c22 * b * b, &zaa0, &zaa1);
+        fm_resp(k1, k2, gx, w[m] + w[o], GK_R(-2.0) * c21 * a * ao, GK_R(2.0) * c22 * b * bo,
+                &zs0, &zs1);
+        fm_resp(k1, k2, gx, w[m] - w[o], GK_R(-2.0) * c21 * a * ao, GK_R(-2.0) * c22 * b * bo,
+                &zd0, &zd1);
+        /* Re of the p component and Im of the q component of the resonant forcing */
+        ns0 = GK_R(2.0) * c21 * a * (z0a0 + zaa0) + GK_R(3.0) * c31 * a * a * a;
+        ns1 = GK_R(2.0) * c22 * b * (z0a1 - zaa1) + GK_R(3.0) * c32 * b * b * b;
+        nc0 = GK_R(2.0) * c21 * (a * z0b0 + ao * (zs0 + zd0)) + GK_R(6.0) * c31 * ao * ao * a;
+        nc1 = GK_R(2.0) * c22 * (b * z0b1 - bo * zs1 + bo * zd1) + GK_R(6.0) * c32 * bo * bo * b;
+        /* nu^T (2 i w + G) mu = i den */
+        den = GK_R(4.0) * (e * (GK_R(2.0) * w[m] * a + c11 * b) + f * (GK_R(2.0) * w[m] * b + c12 * a));
+        al[2 * m + m] = (e * ns0 + f * ns1) / den;
+        al[2 * m + o] = (e * nc0 + f * nc1) / den;
+        if (!gk_finite(al[2 * m]) || !gk_finite(al[2 * m + 1])) {
+            return GK_E_RANGE; /* internal resonance (2 w_m = w_o): no backbone */
+        }
+    }
+    return GK_OK;
+}
+
+/* Scaled shifts of the lower and upper frequency at scaled rate^2 x. */
+static gk_status fm_nl_shift(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi,
+                             gk_real *dlo, gk_real *dhi)
+{
+    gk_real al[4];
+    gk_status st = fm_backbone(fm, x, al);
+
+    if (st != GK_OK) {
+        return st;
+    }
+    *dlo = al[0] * r2lo + al[1] * r2hi;
+    *dhi = al[2] * r2lo + al[3] * r2hi;
+    if (!gk_finite(*dlo) || !gk_finite(*dhi)) {
+        return GK_E_RANGE;
+    }
+    return GK_OK;
+}
+
+/* Validates an amplitude pair; squared amplitudes out. */
+static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2lo,
+                              gk_real *r2hi)
+{
+    if (amp == NULL) {
+        return GK_E_NULL;
+    }
+    if (!gk_finite(amp->lo) || !gk_finite(amp->hi)) {
+        return GK_E_INVALID;
+    }
+    if (amp->lo < GK_R(0.0) || amp->hi < GK_R(0.0)) {
+        return GK_E_RANGE;
+    }
+    if (!(fm->c1 > GK_R(0.0)) || !(fm->c3 > GK_R(0.0)) || !gk_finite(fm->c1 * fm->c3)) {
+        return GK_E_NOT_INIT; /* corrupted coupling coefficients */
+    }
+    *r2lo = amp->lo * amp->lo;
+    *r2hi = amp->hi * amp->hi;
+    return GK_OK;
+}
+
+gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp,
+                           gk_real *wn1, gk_real *wn2)
+{
+    gk_real r, x, lo = GK_R(0.0), hi = GK_R(0.0), sp = GK_R(0.0);
+    gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0), dlo = GK_R(0.0), dhi = GK_R(0.0);
+    gk_status st = fm_check(fm);
+
+    if (st != GK_OK) {
+        return st;
+    }
+    if (wn1 == NULL || wn2 == NULL) {
+        return GK_E_NULL;
+    }
+    st = fm_amp_check(fm, amp, &r2lo, &r2hi);
+    if (st != GK_OK) {
+        return st;
+    }
+    if (!gk_finite(rate)) {
+        return GK_E_INVALID;
+    }
+    r = rate * fm->inv_scale;
+    x = r * r;
+    st = fm_eval(fm, x, &lo, &hi, &sp);
+    if (st == GK_OK) {
+        st = fm_nl_shift(fm, x, r2lo, r2hi, &dlo, &dhi);
+    }
+    if (st != GK_OK) {
+        *wn1 = fm_nan();
+        *wn2 = fm_nan();
+        return st;
+    }
+    if (!(fm_fabs(dlo) <= GK_FM_NL_SHIFT_MAX * lo) || !(fm_fabs(dhi) <= GK_FM_NL_SHIFT_MAX * hi)) {
+        return GK_E_RANGE; /* outside the expansion's validity */
+    }
+    if (!gk_finite((hi + dhi) * fm->scale)) {
+        return GK_E_OVERFLOW;
+    }
+    *wn1 = (lo + dlo) * fm->scale;
+    *wn2 = (hi + dhi) * fm->scale;
+    return GK_OK;
+}
 static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk_real base,
                                       gk_real x, gk_real dx, gk_real *xref)
 {
@@ -812,89 +969,35 @@ gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb,
     return fm_finish(fm, x, hi - lo, abs_rate, sens);
 }
 
-/* One fixed-point map of the amplitude correction: the relative shift
- * f' = 1 + lambda(x(s/f)) Gamma^2 implied by assuming the shift f. */
-static gk_status fm_nl_map(const gk_fm *fm, gk_real s, gk_real f, gk_real g2, gk_real *fout)
+/* Residual of the amplitude correction at scaled |rate| r: linear split plus
+ * the nonlinear split shift minus the measured split s; the shifts too. */
+static gk_status fm_nl_resid(const gk_fm *fm, gk_real r, gk_real s, gk_real r2lo, gk_real r2hi,
+                             gk_real *res, gk_real *dlo, gk_real *dhi)
 {
-    gk_real x = GK_R(0.0), lam = GK_R(0.0);
-    gk_status st = fm_solve_split(fm, s / f, &x);
+    gk_real l = GK_R(0.0), h = GK_R(0.0), sp = GK_R(0.0);
+    gk_status st = fm_eval(fm, r * r, &l, &h, &sp);
 
     if (st == GK_OK) {
-        st = fm_lambda(fm, x, &lam);
+        st = fm_nl_shift(fm, r * r, r2lo, r2hi, dlo, dhi);
     }
     if (st != GK_OK) {
         return st;
     }
-    *fout = GK_R(1.0) + lam * g2;
-    if (!(*fout > GK_R(0.0)) || !gk_finite(*fout)) {
-        return GK_E_RANGE;
+    if (!(fm_fabs(*dlo) <= GK_FM_NL_SHIFT_MAX * l) || !(fm_fabs(*dhi) <= GK_FM_NL_SHIFT_MAX * h)) {
+        return GK_E_RANGE; /* outside the expansion's validity */
     }
-    return GK_OK;
-}
-
-/* The common relative shift factor f of the amplitude correction for the
- * scaled split s and squared amplitude g2 (kept out of the caller's frame: the
- * final two-frequency inversion then runs on a small stack). */
-static FM_NOINLINE gk_status fm_nl_factor(const gk_fm *fm, gk_real s, gk_real g2, gk_real *fout)
-{
-    gk_real x = GK_R(0.0), lam = GK_R(0.0);
-    gk_real fa, ga = GK_R(1.0), fb, gb = GK_R(1.0), ra, rb, den, fn;
-    gk_status st;
-    int i;
-
-    /* start: rate from the uncorrected split (split only: the common mode is
-     * shifted by the nonlinearity); fall back to rest if that fails */
-    if (fm_solve_split(fm, s, &x) != GK_OK) {
-        x = GK_R(0.0);
-    }
-    st = fm_lambda(fm, x, &lam);
-    if (st != GK_OK) {
-        return st;
-    }
-    /* Both frequencies carry the same relative shift f = 1 + lambda(x) Gamma^2
-     * (eq. 76), so the linear split is s / f. Solve f = G(f) with a fixed
-     * number of secant steps started from two fixed-point steps. */
-    fa = GK_R(1.0) + lam * g2;
-    if (!(fa > GK_R(0.0))) {
-        return GK_E_RANGE;
-    }
-    st = fm_nl_map(fm, s, fa, g2, &ga);
-    if (st != GK_OK) {
-        return st;
-    }
-    fb = ga;
-    st = fm_nl_map(fm, s, fb, g2, &gb);
-    if (st != GK_OK) {
-        return st;
-    }
-    for (i = 2; i < GK_FM_NL_STEPS; ++i) {
-        ra = ga - fa;
-        rb = gb - fb;
-        if (rb == GK_R(0.0)) {
-            break; /* converged to rounding */
-        }
-        den = rb - ra;
-        fn = (den != GK_R(0.0)) ? fb - rb * (fb - fa) / den : gb;
-        if (!(fn > GK_R(0.0)) || !gk_finite(fn)) {
-            fn = gb;
-        }
-        fa = fb;
-        ga = gb;
-        fb = fn;
-        st = fm_nl_map(fm, s, fb, g2, &gb);
-        if (st != GK_OK) {
-            return st;
-        }
-    }
-    *fout = gb;
+    *res = sp + (*dhi - *dlo) - s;
     return GK_OK;
 }
 
 gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
-                                   gk_real gamma, gk_real *abs_rate, gk_real *sens)
+                                   const gk_fm_amp *amp, gk_real *abs_rate, gk_real *sens)
 {
-    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), f = GK_R(1.0);
+    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), s, rmax;
+    gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0), dlo = GK_R(0.0), dhi = GK_R(0.0);
+    gk_real ra, rb, ga = GK_R(0.0), gb = GK_R(0.0), rn, den;
     gk_status st;
+    int i;
 
     if (abs_rate == NULL) {
         return GK_E_NULL;
@@ -903,19 +1006,59 @@ gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
     if (st != GK_OK) {
         return st;
     }
-    if (!gk_finite(gamma)) {
-        return GK_E_INVALID;
-    }
-    if (gamma < GK_R(0.0)) {
-        return GK_E_RANGE;
-    }
-    st = fm_nl_factor(fm, hi - lo, gamma * gamma, &f);
+    st = fm_amp_check(fm, amp, &r2lo, &r2hi);
     if (st != GK_OK) {
         return st;
     }
-    st = fm_solve_freqs(fm, lo / f, hi / f, &x);
+    /* Solve split(r) + dhi(r) - dlo(r) = hi - lo for the scaled |rate| r by
+     * secant steps (forward evaluations only), started from the rate of the
+     * uncorrected split and one correction step; the common mode, shifted by
+     * the nonlinearity, is tested only at the end on the corrected pair. */
+    s = hi - lo;
+    rmax = (fm->x_crit >= GK_R(0.0)) ? GK_SQRT(fm->x_crit) * (GK_R(1.0) - GK_REAL_EPSILON * GK_R(64.0))
+                                     : GK_REAL_MAX;
+    ra = (fm_solve_split(fm, s, &x) == GK_OK) ? GK_SQRT(x) : GK_R(0.0);
+    st = fm_nl_resid(fm, ra, s, r2lo, r2hi, &ga, &dlo, &dhi);
     if (st != GK_OK) {
         return st;
     }
-    return fm_finish(fm, x, hi / f - lo / f, abs_rate, sens);
+    rb = (fm_solve_split(fm, s - (dhi - dlo), &x) == GK_OK) ? GK_SQRT(x) : ra;
+    gb = ga;
+    if (rb != ra) {
+        st = fm_nl_resid(fm, rb, s, r2lo, r2hi, &gb, &dlo, &dhi);
+        if (st != GK_OK) {
+            return st;
+        }
+    }
+    for (i = 2; i < GK_FM_NL_STEPS && gb != GK_R(0.0) && rb != ra; ++i) {
+        den = gb - ga;
+        if (den == GK_R(0.0)) {
+            break;
+        }
+        rn = rb - gb * (rb - ra) / den;
+        if (!(rn >= GK_R(0.0))) {
+            rn = GK_R(0.5) * rb; /* keep the rate non-negative */
+        }
+        if (rn > rmax) {
+            rn = GK_R(0.5) * (rb + rmax);
+        }
+        ra = rb;
+        ga = gb;
+        rb = rn;
+        st = fm_nl_resid(fm, rb, s, r2lo, r2hi, &gb, &dlo, &dhi);
+        if (st != GK_OK) {
+            return st;
+        }
+    }
+    if (fm_fabs(ga) < fm_fabs(gb)) { /* keep the better of the last two */
+        st = fm_nl_resid(fm, ra, s, r2lo, r2hi, &gb, &dlo, &dhi);
+        if (st != GK_OK) {
+            return st;
+        }
+    }
+    st = fm_solve_freqs(fm, lo - dlo, hi - dhi, &x);
+    if (st != GK_OK) {
+        return st;
+    }
+    return fm_finish(fm, x, (hi - dhi) - (lo - dlo), abs_rate, sens);
 }

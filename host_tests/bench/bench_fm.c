@@ -66,13 +66,14 @@ static void run(const gk_fm *fm, enum which f, long count)
 {
     long k;
     gk_real r = 0, s = 0, acc = 0;
+    const gk_fm_amp amp = {GK_R(0.1), GK_R(0.1)};
     for (k = 0; k < count; ++k) {
         int i = (int)(k & (NIN - 1));
         switch (f) {
         case F_FREQS: gk_fm_rate_from_freqs(fm, in_a[i], in_b[i], &r, &s); break;
         case F_SPLIT: gk_fm_rate_from_split(fm, in_s[i], &r, &s); break;
         case F_FORWARD: gk_fm_forward(fm, in_w[i], &r, &s); break;
-        case F_FREQS_NL: gk_fm_rate_from_freqs_nl(fm, in_a[i], in_b[i], (gk_real)0.1, &r, &s); break;
+        case F_FREQS_NL: gk_fm_rate_from_freqs_nl(fm, in_a[i], in_b[i], &amp, &r, &s); break;
         default: break;
         }
         acc += r;

@@ -148,7 +148,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             break;
         case 2: {
             double y = fz_real(&in);
-            s = gk_fm_forward_nl(&fm, (gk_real)x, (gk_real)y, &a, &b);
+            gk_fm_amp amp;
+            amp.lo = (gk_real)y;
+            amp.hi = (gk_real)fz_real(&in);
+            s = gk_fm_forward_nl(&fm, (gk_real)x, &amp, &a, &b);
             FZ_CHECK(documented(s));
             if (s == GK_OK) FZ_CHECK(isfinite(a) && isfinite(b));
             break;
@@ -183,7 +186,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         default: {
             double y = fz_real(&in), g = fz_real(&in);
             gk_real sens = -7;
-            s = gk_fm_rate_from_freqs_nl(&fm, (gk_real)x, (gk_real)y, (gk_real)g, &a, &sens);
+            gk_fm_amp amp;
+            amp.lo = (gk_real)g;
+            amp.hi = (gk_real)fz_real(&in);
+            s = gk_fm_rate_from_freqs_nl(&fm, (gk_real)x, (gk_real)y, &amp, &a, &sens);
             FZ_CHECK(documented(s));
             if (s == GK_OK || s == GK_W_DEAD_ZONE) FZ_CHECK(isfinite(a) && a >= 0 && isfinite(sens));
             break;

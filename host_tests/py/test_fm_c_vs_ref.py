@@ -10,6 +10,7 @@ import pytest
 from gkpaths import CLI
 from gyrosim import binding
 from gyrosim.fm import FMModel, rate_from_freqs_ref
+from gyrosim.fm.model import freqs_nl_pair
 from gyrosim.fm.c import Fm
 
 REALS = [r for r in ("double", "float") if binding.available(r)]
@@ -32,6 +33,7 @@ def to_real(x, real):
 
 
 def model(cfg, real):
+    cfg = {k: v for k, v in cfg.items() if k != "meta"}
     """Reference model of the coefficients as the C build stores them (float rounding)."""
     return FMModel.from_dict({k: to_real(v, real) for k, v in cfg.items()})
 
@@ -185,23 +187,53 @@ def test_never_ok_for_inconsistent_measurements(real):
 
 @pytest.mark.parametrize("real", REALS)
 def test_amplitude_correction_recovers_linear_sensitivity(real):
-    # reference nonlinear frequencies (eq. 76 corrected) for a softening device
-    cfg = dict(MATCHED, c21=-1.2e9, c31=-2.0e9)
+    # reference amplitude-dependent frequencies of the coupled pair (gyrosim.fm.model,
+    # generic complex multiple scales) for a softening device, both modes excited
+    cfg = dict(MATCHED, c21=-1.2e9, c31=-2.0e9, c22=-1.1e9, c32=-1.9e9)
     m = model(cfg, real)
     c = Fm(cfg, real)
-    gam = 0.3
-    tol = 1e-9 if real == "double" else 3e-5
-    for W in [2000.0, 8000.0, 20000.0, 40000.0]:
-        wl, wh = m.freqs_nl(W, gam, "corrected")
+    rl, rh = 0.2, 0.15
+    tol = 1e-9 if real == "double" else 5e-5
+    for W in [2000.0, 8000.0, 12000.0, 40000.0]:
+        wl, wh = freqs_nl_pair(m, W, rl, rh)
         wl, wh = to_real(wl, real), to_real(wh, real)
-        # uncorrected: the split reads a smaller rate (sensitivity reduced by 1 + lambda G^2)
+        # uncorrected: the split reads a wrong rate
         st0, s0, _ = c.rate_from_split(wh - wl)
-        assert st0 == GK_OK and s0 < W * (1 - 1e-3)
-        st, est, sens = c.rate_from_freqs_nl(wl, wh, gam)
+        assert st0 == GK_OK and abs(s0 / W - 1) > 1e-3
+        st, est, sens = c.rate_from_freqs_nl(wh, wl, rl, rh)
         assert st == GK_OK
         assert est == pytest.approx(W, rel=tol)
         assert sens == pytest.approx(float(m.sensitivity_mp(W)), rel=tol)
-        assert sens == pytest.approx(m.c1, rel=tol)  # matched: c1
+
+
+@pytest.mark.parametrize("real", REALS)
+@pytest.mark.parametrize("which", ["matched", "mismatched", "mismatched_rev", "beam"])
+def test_forward_nl_matches_reference_backbone(real, which):
+    # C (real-arithmetic reduction) vs the reference (complex linear algebra) over the rate
+    # range, every coefficient on, unequal amplitudes
+    from gyrosim.fm import beam
+    cfgs = {"matched": dict(MATCHED, c21=-1.2e9, c31=-2.0e9, c22=-1.1e9, c32=-1.9e9),
+            "mismatched": dict(MISMATCHED, c21=0.8e9, c31=-1.0e9, c22=-0.5e9, c32=0.4e9),
+            "mismatched_rev": dict(MISMATCHED, omega1=MISMATCHED["omega2"],
+                                   omega2=MISMATCHED["omega1"], c21=0.8e9, c31=-1.0e9,
+                                   c22=-0.5e9, c32=0.4e9),
+            "beam": beam.estimator_config(beam.BeamParams(), V_w=1.0, V_v=1.0)}
+    cfg = cfgs[which]
+    m = model(cfg, real)
+    c = Fm(cfg, real)
+    wc = m.critical_rate()
+    tol = 1e-9 if real == "double" else 2e-3
+    for f in (1e-6, 1e-3, 0.05, 0.2, 0.45):
+        W = f * wc
+        wl, wh = (float(v) for v in m.freqs_mp(W))
+        rl, rh = freqs_nl_pair(m, W, 0.15, 0.1)
+        st, a, b = c.forward_nl(W, 0.15, 0.1)
+        assert st == GK_OK, (W, st)
+        # relative to the reference shifts, plus the rounding of the frequency itself
+        # (float: a few ulps of 6e-8)
+        rnd = 2.5e-7 if real == "float" else 4e-16
+        assert abs(a - rl) <= tol * abs(rl - wl) + rnd * wl, (W, a, rl)
+        assert abs(b - rh) <= tol * abs(rh - wh) + rnd * wh, (W, b, rh)
 
 
 @pytest.mark.parametrize("real", REALS)
@@ -220,6 +252,7 @@ def test_runtime_statuses_and_reset(real):
     for wa, wb in ((0.0, 65650.0), (-1.0, 65650.0), (65650.0, 0.0)):
         assert c.rate_from_freqs(wa, wb)[0] == GK_E_RANGE
     assert c.rate_from_freqs_nl(63000.0, 66000.0, -1.0)[0] == GK_E_RANGE
+    assert c.rate_from_freqs_nl(63000.0, 66000.0, 0.1, -1.0)[0] == GK_E_RANGE
     # a corrupted instance: valid magic, a field that failed init's checks
     c.inst.scale = 0.0
     assert c.forward(10.0)[0] == GK_E_NOT_INIT
@@ -353,7 +386,7 @@ def test_cli_errors():
 def test_cli_amplitude_correction():
     cfg = dict(MISMATCHED, c21=-1.2e9, c31=-2.0e9)
     m = model(cfg, "double")
-    wl, wh = m.freqs_nl(8000.0, 0.3, "corrected")
+    wl, wh = freqs_nl_pair(m, 8000.0, 0.3, 0.3)
     p = cli("double", "--c21", "-1.2e9", "--c31", "-2.0e9", "--gamma", "0.3", "--freqs",
             f"{wl!r},{wh!r}")
     assert p.returncode == 0, p.stderr

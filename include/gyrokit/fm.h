@@ -14,12 +14,14 @@
  * wn1 <= wn2 with wn1^2 * wn2^2 = k1*k2 and wn1^2 + wn2^2 = k1 + k2 + c1*c3*W^2,
  * k1 = omega1^2 + c2*W^2, k2 = omega2^2 + c4*W^2.
  *
- * Optional weak nonlinearity of the drive coordinate, c21*p^2 + c31*p^3 (and of
- * the sense coordinate, c22*q^2 + c32*q^3), shifts both frequencies by the same
- * relative amount  lambda*Gamma^2,  lambda = (9*c31*k1 - 10*c21^2) / (24*k1^2),
- * where Gamma is the amplitude of p (second-order multiple-scales result on the
- * mode decoupled with p as master coordinate; see tools/docs/fm.md for the
- * derivation and for why c22, c32 do not enter it).
+ * Optional weak nonlinearity c21*p^2 + c31*p^3 (drive) and c22*q^2 + c32*q^3
+ * (sense) shifts each frequency with the squared vector amplitudes of BOTH modes:
+ *     w_lo = wn1 + a_ll rho_lo^2 + a_lh rho_hi^2,  w_hi = wn2 + a_hl rho_lo^2 + a_hh rho_hi^2
+ * (multiple scales on the linear modes of the gyroscopic pair, quadratic terms at
+ * second order through the second-harmonic, sum, difference and DC responses;
+ * derivation, validity range and the check against the time simulation in
+ * tools/docs/fm.md, section 5). rho is the vector amplitude sqrt(P^2 + Q^2) of a
+ * mode, P and Q its amplitudes in p and q (modal units).
  *
  * Signed split convention: split = w_ccw - w_cw, where the "ccw" mode is the
  * one whose (p, q) trajectory turns from +p towards +q (q lags p by 90 deg).
@@ -32,8 +34,7 @@
  *   c2, c4          1       rate-squared stiffness coefficients (any sign;
  *                           negative values give a critical rate)
  *   c21, c31        rad^2/s^2 per unit of p^(n-1): drive nonlinearity (optional, 0)
- *   c22, c32        same for the sense coordinate (optional, 0; stored, unused
- *                   by the eq.-76 correction)
+ *   c22, c32        same for the sense coordinate (optional, 0)
  *   dead_zone_ratio 1       eta in (0,1): the estimate is flagged GK_W_DEAD_ZONE
  *                           when d(split)/dW < eta * sqrt(c1*c3) (default 0.5)
  *   freq_tol        rad/s   >= 0: measurement tolerance for the consistency test
@@ -52,9 +53,13 @@
 extern "C" {
 #endif
 
-/** Maximum number of correction steps of the amplitude (nonlinear-shift)
- *  correction: two fixed-point steps, then secant steps on the shift factor. */
+/** Maximum number of fixed-point steps of the amplitude (nonlinear-shift)
+ *  correction (each a closed-form split inversion and a backbone evaluation). */
 #define GK_FM_NL_STEPS 8
+
+/** Largest relative nonlinear shift |d w| / w accepted by the _nl calls
+ *  (GK_E_RANGE beyond: far outside the expansion's validity). */
+#define GK_FM_NL_SHIFT_MAX GK_R(0.05)
 
 /** Default dead-zone ratio eta. */
 #define GK_FM_DEFAULT_DEAD_ZONE_RATIO GK_R(0.5)
@@ -107,12 +112,20 @@ typedef struct gk_fm {
     gk_real s_crit;     /* split at the critical rate (scaled), or -1 */
     gk_real c21s, c31s; /* c21/scale^2, c31/scale^2 */
     gk_real c22s, c32s;
+    gk_real c1, c3;     /* c1, c3 (the backbone needs them apart, not only g) */
     gk_real eta;
     gk_real eta_sg;     /* eta * sqrt(g) */
     gk_real w1sq, w2sq; /* w1^2, w2^2 */
     gk_real inv_qa;     /* 1/qa, or 0 */
     gk_real tol;        /* freq_tol / scale */
 } gk_fm;
+
+/** Vector amplitudes sqrt(P^2 + Q^2) (modal units, >= 0) of the two modes, e.g. from the
+ *  tracked pickoff amplitudes: lo of the lower frequency wn1, hi of the upper wn2. */
+typedef struct gk_fm_amp {
+    gk_real lo; /**< amplitude of the mode at the lower frequency */
+    gk_real hi; /**< amplitude of the mode at the upper frequency */
+} gk_fm_amp;
 
 /** Fill @p cfg with zeros and the default dead_zone_ratio; the caller then
  *  sets omega1, omega2, c1..c4 (and optionally c21..c32).
@@ -152,12 +165,15 @@ gk_status gk_fm_forward(const gk_fm *fm, gk_real rate, gk_real *wn1, gk_real *wn
  *  GK_E_NULL, GK_E_NOT_INIT. */
 gk_status gk_fm_split(const gk_fm *fm, gk_real rate, gk_real *split, gk_real *sens);
 
-/** Forward model with the nonlinear shift (eq. 76, corrected): drive
- *  amplitude @p gamma (>= 0, modal units of p).
- *  Returns GK_OK; GK_E_INVALID (rate or gamma NaN/Inf); GK_E_RANGE (gamma < 0,
- *  or the shifted frequency would not be positive); GK_E_CRITICAL (outputs NaN);
- *  GK_E_OVERFLOW; GK_E_NULL, GK_E_NOT_INIT. */
-gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, gk_real gamma,
+/** Forward model with the amplitude-dependent shift of the coupled pair (file
+ *  comment): natural frequencies wn1 <= wn2 (rad/s) at @p rate for the mode
+ *  amplitudes @p amp.
+ *  Returns GK_OK; GK_E_NULL (amp, wn1 or wn2 NULL); GK_E_INVALID (rate or an
+ *  amplitude NaN/Inf); GK_E_RANGE (an amplitude < 0, a relative shift above
+ *  GK_FM_NL_SHIFT_MAX, or an internal resonance 2 w_i = w_j where the
+ *  backbone does not exist); GK_E_CRITICAL (outputs NaN); GK_E_OVERFLOW;
+ *  GK_E_NOT_INIT. */
+gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp,
                            gk_real *wn1, gk_real *wn2);
 
 /** |rate| (rad/s) from two measured natural frequencies in either order (rad/s),
@@ -189,12 +205,15 @@ gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb,
 gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split,
                                 gk_real *rate, gk_real *sens);
 
-/** As gk_fm_rate_from_freqs() after removing the nonlinear frequency shift of
- *  eq. (76) for drive amplitude @p gamma (at most GK_FM_NL_STEPS steps).
- *  Returns the statuses of gk_fm_rate_from_freqs(), and GK_E_INVALID (gamma
- *  NaN/Inf), GK_E_RANGE (gamma < 0, or a shift factor that is not positive). */
+/** As gk_fm_rate_from_freqs() after removing the amplitude-dependent shift of
+ *  the coupled pair for the mode amplitudes @p amp (amp->lo belongs to the lower
+ *  of wa, wb): at most GK_FM_NL_STEPS fixed-point steps on the rate, then the
+ *  two-frequency inversion (with its consistency test) of the corrected pair.
+ *  Returns the statuses of gk_fm_rate_from_freqs(), and GK_E_NULL (amp NULL),
+ *  GK_E_INVALID (an amplitude NaN/Inf), GK_E_RANGE (an amplitude < 0, a relative
+ *  shift above GK_FM_NL_SHIFT_MAX, an internal resonance). */
 gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
-                                   gk_real gamma, gk_real *abs_rate, gk_real *sens);
+                                   const gk_fm_amp *amp, gk_real *abs_rate, gk_real *sens);
 
 /** Critical rate (rad/s) where wn1 reaches 0; GK_REAL_MAX if c2, c4 >= 0.
  *  Returns GK_OK, GK_E_NULL, GK_E_NOT_INIT. */

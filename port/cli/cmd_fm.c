@@ -34,7 +34,7 @@ static void fm_help(void)
            "  --rate OMEGA   print wn1,wn2 (natural frequencies, wn1 <= wn2)\n"
            "  --freqs WA,WB  print omega,sensitivity,status: |Omega| from two measured\n"
            "                 frequencies (either order); with --gamma G the nonlinear\n"
-           "                 shift for drive amplitude G is removed first (eq. 76)\n"
+           "                 shift for vector amplitude G of both modes is removed first\n"
            "  --split S      print omega,sensitivity,status: signed Omega from the\n"
            "                 signed split S = w_ccw - w_cw\n"
            "  --batch        read one input per stdin line instead (mode option without\n"
@@ -93,7 +93,10 @@ static int fm_one(const gk_fm *fm, enum fm_mode mode, const char *in, int have_g
             return GK_EXIT_INPUT;
         }
         if (have_gamma) {
-            st = gk_fm_rate_from_freqs_nl(fm, (gk_real)v[0], (gk_real)v[1], (gk_real)gamma, &a, &b);
+            gk_fm_amp amp; /* --gamma G: vector amplitude G of both modes */
+            amp.lo = (gk_real)gamma;
+            amp.hi = (gk_real)gamma;
+            st = gk_fm_rate_from_freqs_nl(fm, (gk_real)v[0], (gk_real)v[1], &amp, &a, &b);
         } else {
             st = gk_fm_rate_from_freqs(fm, (gk_real)v[0], (gk_real)v[1], &a, &b);
         }

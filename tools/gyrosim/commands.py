@@ -15,6 +15,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "fm-table": ("gyrosim.fm.cli:table_main", "tapered-beam FM paper: Table 1/2 and pull-in voltages as CSV"),
     "fm-config": ("gyrosim.fm.cli:config_main", "tapered-beam ROM coefficients as JSON or gyrokit fm arguments"),
     "fm-beam-plots": ("gyrosim.fm.cli:beam_plots_main", "tapered-beam PNG plots: split vs rate, convergence, pull-in"),
+    "fm-nl-check": ("gyrosim.fm.cli:nl_check_main", "FM amplitude-dependent frequencies: backbone vs time simulation"),
+    "fm-e2e": ("gyrosim.fm.cli:e2e_main", "FM end to end: ROM pickoffs -> C tracker -> C estimator, rate error table + plot"),
     "stream": ("gyrosim.can.cli:stream_main", "stream a simulated gyro through the C library onto a CAN bus"),
     "listen": ("gyrosim.can.cli:listen_main", "decode gyrokit CAN frames (bus or log), check CRC/counters, summary"),
     "demo": ("gyrosim.can.cli:demo_main", "TFG at 100 deg/s with a vibration burst over CAN, decoded live"),

@@ -60,8 +60,19 @@ class Fm:
     def forward(self, rate: float) -> tuple[int, float, float]:
         return self._two(self.lib.gk_fm_forward, rate)
 
-    def forward_nl(self, rate: float, gamma: float) -> tuple[int, float, float]:
-        return self._two(self.lib.gk_fm_forward_nl, rate, gamma)
+    def amp(self, amp_lo: float, amp_hi: float | None = None):
+        """A ``gk_fm_amp *`` (vector amplitudes of the lower/upper mode; one value: both)."""
+        a = self.ffi.new("gk_fm_amp *")
+        a.lo = float(amp_lo)
+        a.hi = float(amp_lo if amp_hi is None else amp_hi)
+        return a
+
+    def forward_nl(self, rate: float, amp_lo: float,
+                   amp_hi: float | None = None) -> tuple[int, float, float]:
+        a = self.ffi.new("gk_real *", NAN)
+        b = self.ffi.new("gk_real *", NAN)
+        st = self.lib.gk_fm_forward_nl(self.inst, float(rate), self.amp(amp_lo, amp_hi), a, b)
+        return int(st), float(a[0]), float(b[0])
 
     def split(self, rate: float) -> tuple[int, float, float]:
         return self._two(self.lib.gk_fm_split, rate)
@@ -69,8 +80,15 @@ class Fm:
     def rate_from_freqs(self, wa: float, wb: float) -> tuple[int, float, float]:
         return self._two(self.lib.gk_fm_rate_from_freqs, wa, wb)
 
-    def rate_from_freqs_nl(self, wa: float, wb: float, gamma: float) -> tuple[int, float, float]:
-        return self._two(self.lib.gk_fm_rate_from_freqs_nl, wa, wb, gamma)
+    def rate_from_freqs_nl(self, wa: float, wb: float, amp_lo: float,
+                           amp_hi: float | None = None) -> tuple[int, float, float]:
+        """|rate| after removing the amplitude-dependent shift; amp_lo belongs to the lower
+        of wa, wb (one amplitude: the same for both modes)."""
+        a = self.ffi.new("gk_real *", NAN)
+        b = self.ffi.new("gk_real *", NAN)
+        st = self.lib.gk_fm_rate_from_freqs_nl(self.inst, float(wa), float(wb),
+                                               self.amp(amp_lo, amp_hi), a, b)
+        return int(st), float(a[0]), float(b[0])
 
     def rate_from_split(self, s: float) -> tuple[int, float, float]:
         return self._two(self.lib.gk_fm_rate_from_split, s)

@@ -8,6 +8,12 @@
                               (``config_main``).
 ``fm-beam-plots``             PNG figures of the beam model: split vs rate, convergence, pull-in
                               (``beam_plots_main``).
+``fm-nl-check``               amplitude-dependent frequencies of the coupled pair: the backbone
+                              (gyrosim.fm.model.freqs_nl_pair) against the time simulation of
+                              eqs. 46-47 (``nl_check_main``).
+``fm-e2e``                    end to end on the simulated tapered-beam gyro: ROM pickoff samples
+                              -> C tracker -> C estimator, rate error with and without the
+                              amplitude correction (``e2e_main``, gyrosim.fm.e2e).
 """
 
 from __future__ import annotations
@@ -235,6 +241,59 @@ def plots_main(argv: list[str]) -> int:
         if args.only and k != args.only:
             continue
         print(f(args.out, args.real))
+    return 0
+
+
+def nl_check_cases(quick: bool = False) -> list[tuple[str, dict, float, float, float]]:
+    """(label, config, W/omega1, rho_lo, rho_hi) of the backbone check."""
+    bcfg = fb.estimator_config(fb.BeamParams(), V_w=1.0, V_v=1.0)
+    matched = dict(omega1=1.0, omega2=1.0, c1=2.0, c2=-0.99, c3=2.0, c4=-0.99,
+                   c21=0.2, c22=-0.15, c31=-0.05, c32=0.03)
+    mism = dict(omega1=1.0, omega2=0.97, c1=1.99, c2=-0.98, c3=1.97, c4=-1.01,
+                c21=0.2, c22=-0.15, c31=-0.05, c32=0.03)
+    cases = [("beam 1 V", bcfg, 1e-3, 0.3, 0.2), ("beam 1 V", bcfg, 0.05, 1.0, 0.7)]
+    if quick:
+        return cases
+    cases += [("beam 1 V", bcfg, 1e-4, 1.0, 0.7), ("beam 1 V", bcfg, 1e-4, 0.3, 0.2),
+              ("beam 1 V", bcfg, 1e-3, 1.0, 0.7), ("beam 1 V", bcfg, 0.05, 0.3, 0.2),
+              ("beam 1 V", bcfg, 0.3, 0.3, 0.2), ("beam 1 V", bcfg, 0.3, 1.0, 0.7),
+              ("beam 1 V", bcfg, 0.3, 1.0, 0.0), ("beam 1 V", bcfg, 0.3, 0.0, 1.0),
+              ("matched, all c", matched, 5000 / 65650, 0.15, 0.1),
+              ("matched, all c", matched, 5000 / 65650, 0.3, 0.2),
+              ("mismatched, all c", mism, 0.01, 0.15, 0.1),
+              ("mismatched, all c", mism, 0.2, 0.15, 0.1)]
+    return cases
+
+
+def nl_check_main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(
+        prog="python -m gyrosim fm-nl-check",
+        description="Amplitude-dependent frequencies of the coupled pair (both modes excited): "
+                    "multiple-scales backbone vs the time simulation of eqs. 46-47, as a "
+                    "markdown table (shifts relative to the linear frequencies).")
+    ap.add_argument("--quick", action="store_true", help="two cases only")
+    ap.add_argument("--periods", type=float, default=600.0, help="simulated periods per case")
+    a = ap.parse_args(argv)
+    if not (50.0 <= a.periods <= 1e5):
+        raise UserError("--periods must be in 50..1e5")
+    from gyrosim.fm.model import backbone_check, scaled_model
+    cases = nl_check_cases(a.quick)
+    print("| case | W/omega1 | rho_lo | rho_hi | sim d w_lo/w_lo | backbone | ratio | "
+          "sim d w_hi/w_hi | backbone | ratio |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for label, cfg, wr, rl, rh in _progress(cases, len(cases), "fm-nl-check", True):
+        m, _ = scaled_model(cfg)
+        r = backbone_check(m, wr, rl, rh, periods=a.periods)
+        cells = []
+        for k in ("lo", "hi"):
+            w = r["w_" + k]
+            if (rl if k == "lo" else rh) == 0.0:
+                cells += ["(not excited)", f"{r['pred_' + k] / w:+.4e}", "-"]
+            else:
+                cells += [f"{r['sim_' + k] / w:+.4e}", f"{r['pred_' + k] / w:+.4e}",
+                          f"{r['ratio_' + k]:.4f}"]
+        print(f"| {label} | {wr:g} | {rl:g} | {rh:g} | " + " | ".join(cells) + " |",
+              flush=True)
     return 0
 
 

@@ -312,3 +312,144 @@ def rate_from_freqs_ref(model: FMModel, wa: float, wb: float, dps: int = 50) -> 
     with mpmath.workdps(dps):
         f = lambda w: model.split_mp(w, dps) - s  # noqa: E731
         return float(mpmath.findroot(f, (mpmath.mpf(0), mpmath.mpf(hi)), solver="anderson"))
+
+
+# ---- amplitude-dependent frequencies of the coupled pair (both modes excited) -------------
+def _lmat(model: "FMModel", W: float, Om: complex) -> np.ndarray:
+    """L(Om) = K - Om^2 I + i Om G of eq. (41) for x = Z exp(i Om t)."""
+    _, G, K = model.matrices(W)
+    return K - (Om * Om) * np.eye(2) + 1j * Om * G
+
+
+def _null_right(L: np.ndarray) -> np.ndarray:
+    """Unit vector mu with L mu = 0 (2x2, rank 1), from whichever row is larger."""
+    c = [np.array([L[0, 1], -L[0, 0]]), np.array([L[1, 1], -L[1, 0]])]
+    v = max(c, key=lambda u: float(np.linalg.norm(u)))
+    n = float(np.linalg.norm(v))
+    return v / n if n > 0 else np.array([1.0, 0.0], dtype=complex)
+
+
+def nl_pair_coefficients(model: FMModel, W: float) -> tuple[np.ndarray, np.ndarray]:
+    """Backbone coefficients of the coupled pair by multiple scales (not from the paper).
+
+    x = eps (A mu_a e^{i w_a t} + B mu_b e^{i w_b t} + cc) + eps^2 x2 + eps^3 x3 with unit
+    right eigenvectors |mu| = 1 of L(w) = K - w^2 + i w G, so rho = 2|A| is the vector
+    amplitude sqrt(P^2 + Q^2) of the mode (P, Q its p and q amplitudes). Second order: the
+    quadratic terms give x2 at 2 w_a, 2 w_b, w_a + w_b, w_a - w_b and DC (solved with L(Om)
+    and K). Third order: the e^{i w_a t} terms of 2 c2 (x1 o x2) and c3 x1^3 projected on the
+    left eigenvector nu_a (nu^T L(w_a) = 0) against nu_a^T (2 i w_a + G) mu_a give
+        dA/dt = i A (beta_aa |A|^2 + beta_ab |B|^2),  dw_a = (beta_aa rho_a^2 + beta_ab rho_b^2)/4.
+    Valid away from internal resonances (2 w_a = w_b, ...) and when the split is large against
+    the nonlinear coupling (the 1:1 terms A^2 conj(B) e^{i(2 w_a - w_b)t} are dropped).
+
+    Returns (alpha, imag_residual): alpha[i, j] = d w_i / d rho_j^2 (i, j = 0 lower, 1 upper
+    mode), imag_residual the imaginary parts of beta/4 (zero for a conservative model: a check).
+    """
+    wl, wh = (float(v) for v in model.freqs_mp(W))
+    w = [wl, wh]
+    c2v = np.array([model.c21, model.c22])
+    c3v = np.array([model.c31, model.c32])
+    _, G, K = model.matrices(W)
+    mu = [_null_right(_lmat(model, W, wi)) for wi in w]
+    nu = [_null_right(_lmat(model, W, wi).T) for wi in w]
+    alpha = np.zeros((2, 2))
+    resid = np.zeros((2, 2))
+    Kinv = np.linalg.inv(K)
+    for a in (0, 1):
+        b = 1 - a
+        ma, mb = mu[a], mu[b]
+        wa, wb = w[a], w[b]
+        # second-order responses (coefficient vectors of the harmonics)
+        Zaa = np.linalg.solve(_lmat(model, W, 2 * wa), -c2v * ma * ma)
+        Zs = np.linalg.solve(_lmat(model, W, wa + wb), -2 * c2v * ma * mb)
+        Zd = np.linalg.solve(_lmat(model, W, wa - wb), -2 * c2v * ma * np.conj(mb))
+        Z0a = Kinv @ (-2 * c2v * np.abs(ma) ** 2)
+        Z0b = Kinv @ (-2 * c2v * np.abs(mb) ** 2)
+        # third-order resonant forcing: N = A (|A|^2 Ns + |B|^2 Nc)
+        Ns = 2 * c2v * (ma * Z0a + np.conj(ma) * Zaa) + 3 * c3v * np.abs(ma) ** 2 * ma
+        Nc = 2 * c2v * (ma * Z0b + np.conj(mb) * Zs + mb * Zd) + 6 * c3v * np.abs(mb) ** 2 * ma
+        D = nu[a] @ ((2j * wa) * ma + G @ ma)
+        for j, Nv in ((a, Ns), (b, Nc)):
+            beta = 1j * (nu[a] @ Nv) / D
+            alpha[a, j] = beta.real / 4.0
+            resid[a, j] = beta.imag / 4.0
+    return alpha, resid
+
+
+def freqs_nl_pair(model: FMModel, W: float, rho_lo: float, rho_hi: float) -> tuple[float, float]:
+    """Amplitude-dependent natural frequencies (w_lo, w_hi) [rad/s] of eqs. (46)-(47) with both
+    modes excited, vector amplitudes rho_lo, rho_hi (see nl_pair_coefficients)."""
+    alpha, _ = nl_pair_coefficients(model, W)
+    wl, wh = (float(v) for v in model.freqs_mp(W))
+    r2 = np.array([rho_lo ** 2, rho_hi ** 2])
+    d = alpha @ r2
+    return wl + float(d[0]), wh + float(d[1])
+
+
+def pair_initial_state(model: FMModel, W: float, rho_lo: float, rho_hi: float,
+                       phase_hi: float = 0.0) -> np.ndarray:
+    """(p, p', q, q') at t = 0 on the two linear modes with vector amplitudes rho_lo, rho_hi
+    (the upper mode started at phase phase_hi)."""
+    wl, wh = (float(v) for v in model.freqs_mp(W))
+    y = np.zeros(4)
+    for wi, rho, ph in ((wl, rho_lo, 0.0), (wh, rho_hi, phase_hi)):
+        mu = _null_right(_lmat(model, W, wi))
+        z = rho * mu * np.exp(1j * ph)
+        y += np.array([z[0].real, (1j * wi * z[0]).real, z[1].real, (1j * wi * z[1]).real])
+    return y
+
+
+def modal_signals(model: FMModel, W: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per-mode signals from a simulated state history y[4, n]: s_lo nulls the linear upper
+    mode and s_hi the lower one (a combination of p, p', q, q' orthogonal, for the linear
+    model, to the other mode's motion)."""
+    wl, wh = (float(v) for v in model.freqs_mp(W))
+    out = []
+    for w_other in (wh, wl):
+        mu = _null_right(_lmat(model, W, w_other))
+        # other mode: (p, p', q, q') = Re(z (mu_p, i w mu_p, mu_q, i w mu_q) e^{iwt});
+        # the real linear functional l . state vanishes for every z iff l . v = 0 for the
+        # complex vector v: two real equations, four unknowns -> pick l in the null space.
+        v = np.array([mu[0], 1j * w_other * mu[0], mu[1], 1j * w_other * mu[1]])
+        Amat = np.vstack([v.real, v.imag])
+        _, _, Vt = np.linalg.svd(Amat)
+        # of the 2-D null space take the direction that keeps the most of this mode's p
+        l1, l2 = Vt[2], Vt[3]
+        l = l1 if abs(l1[0]) + abs(l1[2]) >= abs(l2[0]) + abs(l2[2]) else l2
+        out.append(l @ y)
+    return out[0], out[1]
+
+
+def backbone_check(model: FMModel, W: float, rho_lo: float, rho_hi: float,
+                   periods: float = 400.0, points_per_period: int = 32,
+                   phase_hi: float = 0.3) -> dict[str, float]:
+    """Time simulation of eqs. (46)-(47) started on both linear modes (vector amplitudes
+    rho_lo, rho_hi) against freqs_nl_pair: each mode's frequency from the zero crossings of
+    its modal signal (modal_signals). Returns the linear, simulated and predicted shifts
+    [rad/s] and their ratios."""
+    y0 = pair_initial_state(model, W, rho_lo, rho_hi, phase_hi)
+    t, y = model.simulate(W, y0, periods=periods, points_per_period=points_per_period,
+                          rtol=1e-12)
+    s_lo, s_hi = modal_signals(model, W, y)
+    wl, wh = (float(v) for v in model.freqs_mp(W))
+    pl, ph = freqs_nl_pair(model, W, rho_lo, rho_hi)
+    out = {"W": W, "rho_lo": rho_lo, "rho_hi": rho_hi, "w_lo": wl, "w_hi": wh}
+    out["sim_lo"] = measure_frequency(t, s_lo) - wl
+    out["sim_hi"] = measure_frequency(t, s_hi) - wh
+    out["pred_lo"], out["pred_hi"] = pl - wl, ph - wh
+    out["ratio_lo"] = out["sim_lo"] / out["pred_lo"] if out["pred_lo"] else math.nan
+    out["ratio_hi"] = out["sim_hi"] / out["pred_hi"] if out["pred_hi"] else math.nan
+    return out
+
+
+def scaled_model(cfg: dict[str, Any]) -> tuple[FMModel, float]:
+    """The model in time units of 1/omega1 (frequencies / s, c21..c32 / s^2): the same
+    dynamics, cheaper to simulate. Returns (model, s) with s = omega1 [rad/s]."""
+    s = float(cfg["omega1"])
+    d = {k: float(cfg[k]) for k in FIELDS if k in cfg}
+    for k in ("omega1", "omega2"):
+        d[k] /= s
+    for k in ("c21", "c31", "c22", "c32"):
+        if k in d:
+            d[k] /= s * s
+    return FMModel(**d), s

@@ -138,19 +138,19 @@ def fig11(out: Path, real: str) -> Path:
 def fig14(out: Path, real: str, gamma: float = 1.0) -> Path:
     import matplotlib.pyplot as plt
     from gyrosim.fm.c import Fm
-    from gyrosim.fm.model import FMModel
+    from gyrosim.fm.model import FMModel, freqs_nl_pair
     fig, axs = plt.subplots(2, 3, figsize=(14, 7.5))
     for j, alpha in enumerate((0.3, 0.0, -0.3)):
         cfg = _config(alpha, alpha, 1.0, 1.0, area=AREA_X100)
         m, c = FMModel.from_dict(cfg), Fm(cfg, real)
         W = np.linspace(50.0, 0.9 * m.critical_rate(), 120)
         lo, hi = _ref_freqs(m, W)
-        nl = np.array([m.freqs_nl(w, gamma, "corrected") for w in W])
+        nl = np.array([freqs_nl_pair(m, w, gamma, gamma) for w in W])
         pp = np.array([m.freqs_nl(w, gamma, "paper") for w in W])
         ax = axs[0, j]
         ax.plot(W / 1e3, lo / (2e3 * np.pi), "k--", lw=1, label="linear (eq. 43)")
         ax.plot(W / 1e3, hi / (2e3 * np.pi), "k--", lw=1)
-        ax.plot(W / 1e3, nl[:, 0] / (2e3 * np.pi), "C3-", label=f"eq. 76 corrected, Gamma={gamma}")
+        ax.plot(W / 1e3, nl[:, 0] / (2e3 * np.pi), "C3-", label=f"coupled pair, rho_lo=rho_hi={gamma}")
         ax.plot(W / 1e3, nl[:, 1] / (2e3 * np.pi), "C3-")
         ax.plot(W / 1e3, pp[:, 0] / (2e3 * np.pi), "C0:", label="eq. 76 as printed")
         ax.plot(W / 1e3, pp[:, 1] / (2e3 * np.pi), "C0:")
@@ -162,7 +162,7 @@ def fig14(out: Path, real: str, gamma: float = 1.0) -> Path:
         ax.plot(W / 1e3, (nl[:, 1] - nl[:, 0]) / (2e3 * np.pi), "C3-", label="nonlinear split")
         Wm = np.linspace(0.05, 0.85, 14) * m.critical_rate()
         lo_m, hi_m = _ref_freqs(m, Wm)
-        nl_m = np.array([m.freqs_nl(w, gamma, "corrected") for w in Wm])
+        nl_m = np.array([freqs_nl_pair(m, w, gamma, gamma) for w in Wm])
         est, ok, dz = _c_estimates(c, nl_m[:, 0], nl_m[:, 1], gamma)
         _overlay(ax, est / 1e3, (hi_m - lo_m) / (2e3 * np.pi), ok, dz, "C2")
         ax.plot([], [], "o", color="C2", ms=4, label="C: amplitude-corrected estimate")
