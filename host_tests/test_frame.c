@@ -590,6 +590,54 @@ static void test_fm_freq_integer_path_100khz(void)
     TEST_ASSERT_DOUBLE_WITHIN(1e-5, 0.5, (double)d.b);
 }
 
+/* gk_frame_pack_fm_rate: the lock field lands in bits 61..63 (byte 7, bits 5..7), the
+ * signals and the CRC are those of gk_frame_pack with the same values. */
+static void test_fm_rate_lock_field(void)
+{
+    gk_frame_tx tx, tx2;
+    gk_frame_tx_config c;
+    gk_can_frame f, g;
+    gk_frame_data d;
+    unsigned lk;
+    (void)gk_frame_tx_config_default(&c);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx2, &c));
+    for (lk = 0; lk <= 2u; ++lk) {
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack_fm_rate(&tx, GK_R(123.456), GK_R(-0.25),
+                                                           GK_FRAME_FLAG_WARN,
+                                                           (gk_frame_fm_lock)lk, &f));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx2, GK_FRAME_FM_RATE, GK_R(123.456),
+                                                   GK_R(-0.25), GK_FRAME_FLAG_WARN, &g));
+        TEST_ASSERT_EQUAL_HEX8(lk, (unsigned)(f.data[7] >> 5));
+        TEST_ASSERT_EQUAL_HEX8((unsigned)(g.data[7] & 0x1Fu), (unsigned)(f.data[7] & 0x1Fu));
+        TEST_ASSERT_EQUAL_MEMORY(&g.data[1], &f.data[1], 6);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
+        TEST_ASSERT_EQUAL_UINT(lk, d.ext);
+        TEST_ASSERT_EQUAL_HEX8(GK_FRAME_FLAG_WARN, d.flags);
+        TEST_ASSERT_DOUBLE_WITHIN(1e-3, 123.456, (double)d.a);
+        TEST_ASSERT_DOUBLE_WITHIN(1e-5, -0.25, (double)d.b);
+    }
+    /* saturation as gk_frame_pack */
+    TEST_ASSERT_EQUAL_INT(GK_W_SATURATED, gk_frame_pack_fm_rate(&tx, GK_R(1e5), 0, 0u,
+                                                                GK_FRAME_FM_LOCK_LOCKED, &f));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
+    TEST_ASSERT_EQUAL_UINT(1u, d.ext);
+    TEST_ASSERT_EQUAL_HEX8(GK_FRAME_FLAG_SAT_A, d.flags);
+    /* bad lock value, NULLs, NaN: nothing written, no counter advance */
+    TEST_ASSERT_EQUAL_UINT(4u, tx.counter[GK_FRAME_FM_RATE]);
+    memset(&f, 0x5A, sizeof f);
+    g = f;
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack_fm_rate(&tx, 1, 0, 0u, (gk_frame_fm_lock)3, &f));
+    TEST_ASSERT_EQUAL_MEMORY(&g, &f, sizeof f);
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack_fm_rate(&tx, 1, 0, GK_FRAME_FLAG_SAT_B,
+                                                            GK_FRAME_FM_LOCK_LOCKED, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_frame_pack_fm_rate(&tx, (gk_real)NAN, 0, 0u,
+                                                              GK_FRAME_FM_LOCK_LOCKED, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_pack_fm_rate(NULL, 1, 0, 0u, GK_FRAME_FM_LOCK_LOCKED, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_pack_fm_rate(&tx, 1, 0, 0u, GK_FRAME_FM_LOCK_LOCKED, NULL));
+    TEST_ASSERT_EQUAL_UINT(4u, tx.counter[GK_FRAME_FM_RATE]);
+}
+
 /* Receiver with deadline monitoring of the TFG rate frame (period 1000 us). */
 static void rx_init_timed(gk_frame_rx *rx)
 {
@@ -932,6 +980,7 @@ int main(void)
 {
     UNITY_BEGIN();
     RUN_TEST(test_crc_published_check_value);
+    RUN_TEST(test_fm_rate_lock_field);
     RUN_TEST(test_crc_autosar_vectors);
     RUN_TEST(test_crc_table_exhaustive);
     RUN_TEST(test_frame_crc_covers_payload_and_data_id);

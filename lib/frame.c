@@ -572,8 +572,9 @@ static gk_status pack_checks(const gk_frame_tx *tx, const gk_can_frame *out, uin
     return GK_OK;
 }
 
-gk_status gk_frame_pack(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real b,
-                        uint8_t flags, gk_can_frame *out)
+/* gk_frame_pack() with payload bits beyond the signals (ext, already placed). */
+static gk_status pack_data(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real b,
+                           uint8_t flags, uint64_t ext, gk_can_frame *out)
 {
     int sat_a;
     int sat_b;
@@ -599,8 +600,29 @@ gk_status gk_frame_pack(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real 
     if (sat_b != 0) {
         flags = (uint8_t)(flags | GK_FRAME_FLAG_SAT_B);
     }
-    seal(tx, type, flags, out, place(ua, &fd->sig[0]) | place(ub, &fd->sig[1]));
+    seal(tx, type, flags, out, place(ua, &fd->sig[0]) | place(ub, &fd->sig[1]) | ext);
     return (sat_a != 0 || sat_b != 0) ? GK_W_SATURATED : GK_OK;
+}
+
+gk_status gk_frame_pack(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real b,
+                        uint8_t flags, gk_can_frame *out)
+{
+    return pack_data(tx, type, a, b, flags, 0u, out);
+}
+
+gk_status gk_frame_pack_fm_rate(gk_frame_tx *tx, gk_real rate_dps, gk_real split_hz,
+                                uint8_t flags, gk_frame_fm_lock lock, gk_can_frame *out)
+{
+    unsigned v = (unsigned)lock;
+    gk_status s = pack_checks(tx, out, flags);
+    if (s != GK_OK) {
+        return s;
+    }
+    if (v > (unsigned)GK_FRAME_FM_LOCK_LOST) {
+        return GK_E_RANGE;
+    }
+    /* frame bit 61 is payload bit 45 (the payload starts at frame bit 16) */
+    return pack_data(tx, GK_FRAME_FM_RATE, rate_dps, split_hz, flags, (uint64_t)v << 45, out);
 }
 
 gk_status gk_frame_pack_fm_freq(gk_frame_tx *tx, uint32_t f1_mhz, int32_t split_1e5hz,

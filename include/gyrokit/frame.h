@@ -38,8 +38,12 @@
  * gk_frame_pack() accepts GK_FRAME_FM_FREQ too, limited by the resolution of gk_real.
  * The decoded raw integers are in gk_frame_data.raw_a / raw_b.
  *
- * FM lock field (FM_RATE bits 61..63): reserved for the FM channel's tracker lock state;
- * sent as 0 by this version, delivered unchanged in gk_frame_data.ext by unpack.
+ * FM lock field (FM_RATE bits 61..63, ::gk_frame_fm_lock): the combined lock state of the
+ * FM channel's mode trackers at the rate estimate: 0 ACQUIRING (a mode not locked yet since
+ * start/reset, none lost), 1 LOCKED (every mode locked), 2 LOST (a mode lost lock after
+ * having been locked; priority LOST > ACQUIRING > LOCKED); 3..7 reserved (receivers treat
+ * them as not locked). Written by gk_frame_pack_fm_rate() (gk_frame_pack() sends 0),
+ * delivered unchanged in gk_frame_data.ext by unpack.
  *
  * Flag bits of the data frames (bits 12..15, ::gk_frame_flag): GK_FRAME_FLAG_SAT_A (bit 12,
  * signal A clamped by the codec), GK_FRAME_FLAG_SAT_B (bit 13), GK_FRAME_FLAG_WARN (bit 14,
@@ -158,6 +162,13 @@ typedef enum gk_frame_source {
     GK_FRAME_SRC_FM = 2,
     GK_FRAME_SRC_CVG = 3
 } gk_frame_source;
+
+/** FM lock field of GK_FRAME_FM_RATE (bits 61..63); see the file comment. */
+typedef enum gk_frame_fm_lock {
+    GK_FRAME_FM_LOCK_ACQUIRING = 0, /**< a mode not locked yet since start/reset, none lost */
+    GK_FRAME_FM_LOCK_LOCKED = 1,    /**< every tracked mode locked */
+    GK_FRAME_FM_LOCK_LOST = 2       /**< a mode lost lock after having been locked */
+} gk_frame_fm_lock;
 
 /** A classic CAN frame as the codec sees it. */
 typedef struct gk_can_frame {
@@ -339,6 +350,15 @@ gk_status gk_frame_rx_tick(gk_frame_rx *rx, uint32_t now_us, uint32_t *late);
  */
 gk_status gk_frame_pack(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real b,
                         uint8_t flags, gk_can_frame *out);
+
+/**
+ * Pack a GK_FRAME_FM_RATE frame (rate in deg/s, signed split in Hz, as gk_frame_pack()) with
+ * the FM lock field @p lock (bits 61..63). Returns the statuses of gk_frame_pack(), and
+ * GK_E_RANGE for a lock value not one of ::gk_frame_fm_lock; on error nothing is written
+ * and the counter does not advance.
+ */
+gk_status gk_frame_pack_fm_rate(gk_frame_tx *tx, gk_real rate_dps, gk_real split_hz,
+                                uint8_t flags, gk_frame_fm_lock lock, gk_can_frame *out);
 
 /**
  * Pack a GK_FRAME_FM_FREQ frame from integers (no gk_real on the way, so the float build

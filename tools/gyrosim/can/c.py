@@ -211,6 +211,16 @@ class FrameCodec:
                                                 int(flags), self._f))
         return st, (self._frame() if st >= 0 else None)
 
+    def pack_fm_rate(self, rate_dps: float, split_hz: float, flags: int = 0,
+                     lock: int = 0) -> tuple[int, CanFrame | None]:
+        """gk_frame_pack_fm_rate: FM_RATE with the FM lock field (a gk_frame_fm_lock value:
+        0 acquiring, 1 locked, 2 lost) in bits 61..63."""
+        if not (0 <= int(flags) <= 255 and 0 <= int(lock) <= 255):
+            return int(self.lib.GK_E_RANGE), None
+        st = int(self.lib.gk_frame_pack_fm_rate(self._tx, rate_dps, split_hz, int(flags),
+                                                int(lock), self._f))
+        return st, (self._frame() if st >= 0 else None)
+
     def pack(self, type_: str, a: float, b: float, flags: int = 0) -> tuple[int, CanFrame | None]:
         """gk_frame_pack; flags an int 0..255 (WARN/ERR). (status, frame or None on error).
         For "fm_freq", a and b are the two mode frequencies f1, f2 in Hz (the frame carries

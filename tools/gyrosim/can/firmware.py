@@ -13,11 +13,12 @@ Sources
   low-pass, decimated to the frame rate) with the reference calibration of the ideal twin
   (phase, scale). Frames: GK_TFG_RATE (rate, quadrature); the frames of outputs the
   demodulator flags GK_W_NOT_SETTLED carry the warning flag.
-* ``fm``: FM gyro, reduced-order model of :mod:`gyrosim.fm.beam` (default beam), input
-  rate 100 deg/s + 50 deg/s * sin(2 pi 0.5 Hz t), both tracked frequencies with 1 mHz rms
-  white measurement noise (seeded); rate by the C estimator gk_fm_rate_from_split()
-  (through :mod:`gyrosim.fm.c`).
-  Frames: GK_FM_FREQ (f_ccw, f_cw in Hz), GK_FM_RATE (rate, signed split).
+* ``fm``: FM gyro, tapered-beam ROM of :mod:`gyrosim.fm.beam` tuned to a matched pair,
+  Lissajous FM, input rate 100 deg/s + 50 deg/s * sin(2 pi 0.5 Hz t): pickoff samples
+  (x, y) -> mode-separating combinations -> C tracker (:mod:`gyrosim.fm_track.c`) -> C
+  estimator with the amplitude correction (:mod:`gyrosim.fm.c`), see :class:`FmSource`.
+  Frames: GK_FM_FREQ (f_ccw, f_cw in Hz), GK_FM_RATE (rate, signed split, FM lock field);
+  GK_W_NOT_SETTLED in the status frame while the tracker acquires.
 * ``cvg``: the C propagator gk_cvg_* through :mod:`gyrosim.cvg.c` (see :class:`CvgSource`).
   Frames: GK_CVG_WAVE (theta, rate), GK_CVG_AMP (amplitude, quadrature).
 """
@@ -183,60 +184,160 @@ class TfgSource:
 # ---------------------------------------------------------------------------------------------
 
 class FmSource:
-    name = "fm"
+    """FM gyro from simulated pickoff samples through the C tracker and the C estimator.
 
-    def __init__(self, rate_hz=1000.0, duration=5.0, noise_hz=1e-3, seed=1,
-                 force_stand_in=False):
-        from ..fm import beam as fm_beam
+    Device: the tapered beam of :mod:`gyrosim.fm.beam` at 1 V, sense voltage tuned to a
+    matched pair (:func:`gyrosim.fm.e2e.tuned_beam_config`); Lissajous FM with both circular
+    modes excited (vector amplitudes ``amp_lo``, ``amp_hi``, tip deflection / gap). Input
+    rate 100 deg/s + 50 deg/s sin(2 pi 0.5 Hz t). Pickoffs x = p, y = q: the adiabatic (WKB)
+    solution of the matched ROM, each mode at its instantaneous frequency of eq. (43) plus the
+    amplitude-dependent shift of the coupled-pair backbone (gyrosim.fm.model), with white
+    pickoff noise (``noise`` relative to the amplitude, seeded), sampled at
+    fs = rate_hz * 16 * sub (sub: fs >= 12 f0). Firmware path per sample: the mode-separating
+    combinations of :mod:`gyrosim.fm.e2e` (3-tap difference of y, coefficients from the
+    tracker's current frequencies), the C tracker (gk_fm_track, D = 16, ``bw_hz``), and per
+    frame (every sub-th tracker output) the C estimator gk_fm_rate_from_freqs_nl with the
+    tracked amplitudes. The tracker starts at the model's frequencies for the initial rate
+    with the modes in phase with its reference (the drive loops of a running gyro), so its
+    frequencies are valid while it acquires; acquiring frames carry the WARN flag, the lock
+    field of FM_RATE and GK_W_NOT_SETTLED in the status frame.
+    """
+
+    name = "fm"
+    DECIM = 16
+
+    def __init__(self, rate_hz=1000.0, duration=5.0, noise=1e-5, seed=1, amp_lo=0.02,
+                 amp_hi=0.01, bw_hz=100.0, force_stand_in=False):
+        from ..fm import e2e
         from ..fm.c import Fm
+        from ..fm.model import FMModel, nl_pair_coefficients
+        from ..fm_track.c import CTracker
         if force_stand_in:
             raise ValueError("the FM source has no Python stand-in: it always runs the C "
-                             "estimator (gk_fm_*)")
-        self.rate_hz = rate_hz
+                             "tracker and estimator (gk_fm_track_*, gk_fm_*)")
+        self.rate_hz = float(rate_hz)
         self.duration = duration
-        bp = fm_beam.BeamParams()
-        self.rom = fm_beam.rom_coefficients(bp, n=16)
-        self.tau = bp.tau
-        cfg = self.rom.dimensional()
-        self.noise = noise_hz
+        cfg = e2e.tuned_beam_config()
+        self.w0 = cfg["omega1"]
+        self.c = cfg["c1"]
+        self.c2 = cfg["c2"]
+        f0 = self.w0 / (2 * math.pi)
+        self.sub = max(1, int(math.ceil(12.0 * f0 / (self.rate_hz * self.DECIM))))
+        self.fs = self.rate_hz * self.DECIM * self.sub
+        self.noise = noise
         self.rng = np.random.default_rng(seed)
-        self.est = Fm(cfg, "double", check=True)  # binding.GkError if gk_fm_init refuses cfg
+        self.amp = (float(amp_lo), float(amp_hi))
+        m = FMModel.from_dict({k: v for k, v in cfg.items() if k != "meta"})
+        alpha, _ = nl_pair_coefficients(m, math.radians(100.0))
+        r2 = np.array([amp_lo ** 2, amp_hi ** 2])
+        self.dlo, self.dhi = (float(v) for v in alpha @ r2)  # rad/s, W > 0: lo = cw
+        self.est = Fm(dict(cfg, freq_tol=e2e.FREQ_TOL), "double", check=True)
+        w_cw, w_ccw = self._freqs(np.array([math.radians(self.rate_dps(0.0))]))
+        self.tracker = CTracker("double", fs_hz=self.fs,
+                                f_hz=[float(w_cw[0]) / (2 * math.pi),
+                                      float(w_ccw[0]) / (2 * math.pi)],
+                                bw_hz=bw_hz, decim=self.DECIM, modes=2)
         self.stand_in = None
 
     def rate_dps(self, t):
         return 100.0 + 50.0 * np.sin(2 * np.pi * 0.5 * t)
 
+    def _freqs(self, W):
+        """Instantaneous (w_cw, w_ccw) in rad/s of the matched pair at rates W (rad/s, > 0)."""
+        k = self.w0 ** 2 + self.c2 * W * W
+        r = np.sqrt(k + 0.25 * (self.c * W) ** 2)
+        return r - 0.5 * self.c * W + self.dlo, r + 0.5 * self.c * W + self.dhi
+
+    def _gen(self, j0, n):
+        """Pickoffs x, y for signal samples j0 .. j0+n-1 (consecutive calls), phase 0 at j=1."""
+        j = np.arange(j0, j0 + n)
+        W = np.radians(self.rate_dps((j - 1) / self.fs))
+        w_cw, w_ccw = self._freqs(W)
+        th = []
+        for w, acc in ((w_cw, 0), (w_ccw, 1)):
+            inc = np.cumsum((w - self.w0) / self.fs)
+            base = 2 * np.pi * np.mod(self.w0 / (2 * np.pi) * (j - 1) / self.fs, 1.0)
+            th.append(base + self._acc[acc] + np.concatenate(([0.0], inc[:-1])))
+            self._acc[acc] += inc[-1]
+        a_cw, a_ccw = self.amp[0] / math.sqrt(2.0), self.amp[1] / math.sqrt(2.0)
+        x = a_cw * np.cos(th[0]) + a_ccw * np.cos(th[1])
+        y = -a_cw * np.sin(th[0]) + a_ccw * np.sin(th[1])
+        if self.noise > 0:
+            s = self.noise * max(self.amp)
+            x = x + self.rng.normal(0.0, s, n)
+            y = y + self.rng.normal(0.0, s, n)
+        return x, y
+
+    @staticmethod
+    def lock_field(lock_row) -> int:
+        """Combined FM lock field (gk_frame_fm_lock) from the per-mode tracker states."""
+        if any(int(v) == 2 for v in lock_row):
+            return 2
+        if any(int(v) == 0 for v in lock_row):
+            return 0
+        return 1
+
     def ticks(self, codec, status, status_every):
-        from ..fm import beam as fm_beam
-        n = int(round(self.duration * self.rate_hz))
-        block = 1000
-        for b0 in range(0, n, block):
-            k = np.arange(b0, min(n, b0 + block))
-            t = (k + 1) / self.rate_hz
-            W = np.radians(self.rate_dps(t))
-            lo, hi = fm_beam.rom_frequencies(self.rom, W / self.tau)
-            lo, hi = lo * self.tau, hi * self.tau        # rad/s
-            ccw = np.where(W >= 0, hi, lo)
-            cw = np.where(W >= 0, lo, hi)
-            f1 = ccw / (2 * np.pi) + self.rng.normal(0, self.noise, k.size)
-            f2 = cw / (2 * np.pi) + self.rng.normal(0, self.noise, k.size)
-            for i in range(k.size):
-                split_hz = f1[i] - f2[i]
-                st, rate, _ = self.est.rate_from_split(2 * np.pi * split_hz)
+        n_out = int(round(self.duration * self.rate_hz))
+        per = self.DECIM * self.sub            # samples per frame
+        chunk = 100                             # frames per chunk
+        self._acc = [0.0, 0.0]
+        # signal sample j feeds tracker sample k = j - 1 (the 3-tap difference looks ahead)
+        j = 0
+        cx = cy = None
+        f_cw = float(self.tracker.cfg.f_hz[0])
+        f_ccw = float(self.tracker.cfg.f_hz[1])
+        k = 0
+        while k < n_out:
+            nf = min(chunk, n_out - k)
+            L = nf * per
+            if cx is None:
+                X, Y = self._gen(j, L + 2)
+                j += L + 2
+            else:
+                x, y = self._gen(j, L)
+                j += L
+                X, Y = np.concatenate((cx, x)), np.concatenate((cy, y))
+            cx, cy = X[-2:], Y[-2:]
+            dy = 0.5 * (Y[2:] - Y[:-2])
+            s_cw = math.sin(2 * math.pi * f_cw / self.fs)
+            s_ccw = math.sin(2 * math.pi * f_ccw / self.fs)
+            u = X[1:-1] - dy / s_ccw            # keeps the cw mode
+            v = X[1:-1] + dy / s_cw             # keeps the ccw mode
+            out = self.tracker.process(u, v)
+            status.note(out.status)
+            g = np.array([float(self.tracker.cfg.f_hz[0]), float(self.tracker.cfg.f_hz[1])])
+            for i in range(nf):
+                o = (i + 1) * self.sub - 1      # the last tracker output of frame i
+                fa, fb = g + out.df_hz[o]       # Hz: cw, ccw
+                f_cw, f_ccw = float(fa), float(fb)
+                lock = self.lock_field(out.lock[o])
+                sa = 2 * math.pi * f_cw / self.fs
+                sb = 2 * math.pi * f_ccw / self.fs
+                rho_cw = math.sqrt(2.0) * out.amp[o][0] / (1.0 + math.sin(sa) / math.sin(sb))
+                rho_ccw = math.sqrt(2.0) * out.amp[o][1] / (1.0 + math.sin(sb) / math.sin(sa))
+                split_hz = f_ccw - f_cw
+                lo_hi = (rho_cw, rho_ccw) if split_hz >= 0 else (rho_ccw, rho_cw)
+                st, rate, _ = self.est.rate_from_freqs_nl(2 * math.pi * f_cw, 2 * math.pi * f_ccw,
+                                                          *lo_hi)
                 status.note(st)
-                flags = cf.FLAG_ERR if st < 0 else (cf.FLAG_WARN if st > 0 else 0)
-                rate_dps = math.degrees(rate) if st >= 0 else 0.0
-                s1, fa = codec.pack("fm_freq", float(f1[i]), float(f2[i]), 0)
-                s2, fb = codec.pack("fm_rate", rate_dps, float(split_hz), flags)
+                if lock != 1:
+                    status.note(int(binding.status_codes("double")["GK_W_NOT_SETTLED"]))
+                flags = cf.FLAG_ERR if st < 0 else (cf.FLAG_WARN if (st > 0 or lock != 1) else 0)
+                rate_dps = math.copysign(math.degrees(rate), split_hz) if st >= 0 else 0.0
+                s1, fa_ = codec.pack("fm_freq", f_ccw, f_cw, 0)
+                s2, fb_ = codec.pack_fm_rate(rate_dps, split_hz, flags, lock)
                 for s in (s1, s2):
                     if s != 0:
                         status.note(s)
-                frames = [(fa.id, fa.data), (fb.id, fb.data)]
-                if k[i] % status_every == status_every - 1:
+                frames = [(fa_.id, fa_.data), (fb_.id, fb_.data)]
+                if (k + i) % status_every == status_every - 1:
                     sf = status.frame()
                     frames.append((sf.id, sf.data))
-                yield Tick(float(t[i]), frames, {"rate": rate_dps, "f1": float(f1[i]),
-                                                 "f2": float(f2[i])})
+                t = (k + i + 1) / self.rate_hz
+                yield Tick(float(t), frames, {"rate": rate_dps, "f1": f_ccw, "f2": f_cw,
+                                              "lock": lock})
+            k += nf
 
 
 # ---------------------------------------------------------------------------------------------

@@ -297,5 +297,49 @@ def nl_check_main(argv: list[str]) -> int:
     return 0
 
 
+def e2e_main(argv: list[str]) -> int:
+    from gyrosim.fm import e2e
+    ap = argparse.ArgumentParser(
+        prog="python -m gyrosim fm-e2e",
+        description="End to end on the simulated tapered-beam FM gyroscope: ROM pickoff "
+                    "samples -> C tracker -> C estimator; rate error vs input rate with and "
+                    "without the amplitude correction (markdown table on stdout, PNG plot).")
+    ap.add_argument("--quick", action="store_true", help="3 rates, short run (tests)")
+    ap.add_argument("--real", choices=("double", "float"), default="double")
+    ap.add_argument("--amp-lo", type=_finite("--amp-lo"), default=0.02,
+                    help="vector amplitude of the lower mode (tip deflection / gap)")
+    ap.add_argument("--amp-hi", type=_finite("--amp-hi"), default=0.01)
+    ap.add_argument("--periods", type=_finite("--periods"), default=None,
+                    help="simulated periods of f0 (default 800, --quick 500)")
+    ap.add_argument("--bw", type=_finite("--bw"), default=250.0, help="tracker bandwidth (Hz)")
+    ap.add_argument("--plot", type=Path,
+                    default=Path(__file__).resolve().parents[2] / "docs" / "img" / "fm_e2e.png")
+    ap.add_argument("--no-plot", action="store_true")
+    a = ap.parse_args(argv)
+    periods = a.periods if a.periods is not None else (500.0 if a.quick else 800.0)
+    if not (50.0 <= periods <= 1e5):
+        raise UserError("--periods must be in 50..1e5")
+    if not (0.0 <= a.amp_lo <= 1.0 and 0.0 <= a.amp_hi <= 1.0):
+        raise UserError("--amp-lo/--amp-hi must be in 0..1 (tip deflection / gap)")
+    from gyrosim import binding
+    if not binding.available(a.real):
+        print(f"gyrosim fm-e2e: C library ({a.real}) not built: run make", file=sys.stderr)
+        return 2
+    rows, info = e2e.run(e2e.default_rates(a.quick), a.amp_lo, a.amp_hi, periods, a.bw,
+                         real=a.real, progress=True)
+    print(f"device: tapered beam, V_DC1 = {info['V_DC1']:g} V, V_DC2 = {info['V_DC2']:.9g} V "
+          f"(tuned), f0 = {info['f0_hz']:.6g} Hz, Wc = {info['critical_rate']:.6g} rad/s; "
+          f"fs = {info['fs_hz']:.6g} Hz, D = {info['decim']}, bw = {info['bw_hz']:g} Hz, "
+          f"{info['duration_s'] * 1e3:.1f} ms simulated, {a.real}")
+    print()
+    for line in e2e.table(rows, lambda st: binding.status_str(st, a.real)):
+        print(line)
+    if not a.no_plot:
+        a.plot.parent.mkdir(parents=True, exist_ok=True)
+        e2e.plot(rows, info, a.plot)
+        print(f"\nplot: {a.plot}", file=sys.stderr)
+    return 0
+
+
 table_main = _table_main
 config_main = _config_main
