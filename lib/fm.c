@@ -613,16 +613,18 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
  * k2 - w_hi^2 = (-d - g x - R)/2, both <= 0 (where R and |d| nearly cancel,
  * R - |d| = P/(R + |d|)); the lower mode from the products
  * (k1 - w_lo^2)(k1 - w_hi^2) = -k1 g x (and the same for k2). t[0], t[1]:
- * lower mode k1 - w^2, k2 - w^2; t[2], t[3] the upper mode. */
+ * lower mode k1 - w^2, k2 - w^2 in lo1, lo2; the upper mode in hi1, hi2. */
 static void fm_detune(gk_real k1, gk_real k2, gk_real d, gk_real gx, gk_real p, gk_real rr,
-                      gk_real t[4])
+                      gk_real *lo1, gk_real *lo2, gk_real *hi1, gk_real *hi2)
 {
     gk_real ad = fm_fabs(d), c = p / (rr + ad);
+    gk_real h1 = (d <= GK_R(0.0)) ? GK_R(-0.5) * (ad + gx + rr) : GK_R(-0.5) * (c + gx);
+    gk_real h2 = (d >= GK_R(0.0)) ? GK_R(-0.5) * (ad + gx + rr) : GK_R(-0.5) * (c + gx);
 
-    t[2] = (d <= GK_R(0.0)) ? GK_R(-0.5) * (ad + gx + rr) : GK_R(-0.5) * (c + gx);
-    t[3] = (d >= GK_R(0.0)) ? GK_R(-0.5) * (ad + gx + rr) : GK_R(-0.5) * (c + gx);
-    t[0] = (t[2] < GK_R(0.0)) ? -k1 * gx / t[2] : GK_R(0.5) * (ad + rr);
-    t[1] = (t[3] < GK_R(0.0)) ? -k2 * gx / t[3] : GK_R(0.5) * (ad + rr);
+    *hi1 = h1;
+    *hi2 = h2;
+    *lo1 = (h1 < GK_R(0.0)) ? -k1 * gx / h1 : GK_R(0.5) * (ad + rr);
+    *lo2 = (h2 < GK_R(0.0)) ? -k2 * gx / h2 : GK_R(0.5) * (ad + rr);
 }
 
 /* Real parts of the two components of Z = L(om)^-1 F for a real F (the
@@ -689,20 +691,20 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[
     gk_real p = gx * (GK_R(2.0) * (k1 + k2) + gx);
     gk_real rr = GK_SQRT(d * d + p);
     gk_real c11 = fm->c1 * r, c12 = fm->c3 * r;
-    gk_real w[2], t[4], v[2][4];
+    gk_real w[2], tl1 = GK_R(0.0), tl2 = GK_R(0.0), th1 = GK_R(0.0), th2 = GK_R(0.0);
+    gk_real v[2][4];
     gk_real c21 = fm->c21s, c22 = fm->c22s, c31 = fm->c31s, c32 = fm->c32s;
     int m;
 
     if (!(k1 > GK_R(0.0)) || !(k2 > GK_R(0.0))) {
         return GK_E_CRITICAL;
     }
-    fm_detune(k1, k2, d, gx, p, rr, t);
+    fm_detune(k1, k2, d, gx, p, rr, &tl1, &tl2, &th1, &th2);
     w[0] = GK_SQRT(GK_R(0.5) * (k1 + k2 + gx - rr) > GK_R(0.0) ?
                    GK_R(2.0) * k1 * k2 / (k1 + k2 + gx + rr) : GK_R(0.0));
     w[1] = GK_SQRT(GK_R(0.5) * (k1 + k2 + gx + rr));
-    for (m = 0; m < 2; ++m) {
-        fm_modevec(w[m], t[2 * m], t[2 * m + 1], c11, c12, m, v[m]);
-    }
+    fm_modevec(w[0], tl1, tl2, c11, c12, 0, v[0]);
+    fm_modevec(w[1], th1, th2, c11, c12, 1, v[1]);
     for (m = 0; m < 2; ++m) {
         int o = 1 - m;
         gk_real a = v[m][0], b = v[m][1], ao = v[o][0], bo = v[o][1];

@@ -127,7 +127,7 @@ def test_fm_e2e_cli_usage_and_short_run(tmp_path):
     p = subprocess.run([sys.executable, "-m", "gyrosim", "fm-e2e", "--bogus"],
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and "Traceback" not in p.stderr
-    p = subprocess.run([sys.executable, "-m", "gyrosim", "fm-e2e", "--quick", "--periods", "120",
+    p = subprocess.run([sys.executable, "-m", "gyrosim", "fm-e2e", "--quick", "--periods", "300",
                         "--plot", str(tmp_path / "e2e.png")],
                        capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
