@@ -8,6 +8,12 @@
                               (``config_main``).
 ``fm-beam-plots``             PNG figures of the beam model: split vs rate, convergence, pull-in
                               (``beam_plots_main``).
+``fm-nl-check``               amplitude-dependent frequencies of the coupled pair: the backbone
+                              (gyrosim.fm.model.freqs_nl_pair) against the time simulation of
+                              eqs. 46-47 (``nl_check_main``).
+``fm-e2e``                    end to end on the simulated tapered-beam gyro: ROM pickoff samples
+                              -> C tracker -> C estimator, rate error with and without the
+                              amplitude correction (``e2e_main``, gyrosim.fm.e2e).
 """
 
 from __future__ import annotations
@@ -243,6 +249,103 @@ def plots_main(argv: list[str]) -> int:
             path = f(args.out, args.real)
             bar.update(1)
             print(path)
+    return 0
+
+
+def nl_check_cases(quick: bool = False) -> list[tuple[str, dict, float, float, float]]:
+    """(label, config, W/omega1, rho_lo, rho_hi) of the backbone check."""
+    bcfg = fb.estimator_config(fb.BeamParams(), V_w=1.0, V_v=1.0)
+    matched = dict(omega1=1.0, omega2=1.0, c1=2.0, c2=-0.99, c3=2.0, c4=-0.99,
+                   c21=0.2, c22=-0.15, c31=-0.05, c32=0.03)
+    mism = dict(omega1=1.0, omega2=0.97, c1=1.99, c2=-0.98, c3=1.97, c4=-1.01,
+                c21=0.2, c22=-0.15, c31=-0.05, c32=0.03)
+    cases = [("beam 1 V", bcfg, 1e-3, 0.3, 0.2), ("beam 1 V", bcfg, 0.05, 1.0, 0.7)]
+    if quick:
+        return cases
+    cases += [("beam 1 V", bcfg, 1e-4, 1.0, 0.7), ("beam 1 V", bcfg, 1e-4, 0.3, 0.2),
+              ("beam 1 V", bcfg, 1e-3, 1.0, 0.7), ("beam 1 V", bcfg, 0.05, 0.3, 0.2),
+              ("beam 1 V", bcfg, 0.3, 0.3, 0.2), ("beam 1 V", bcfg, 0.3, 1.0, 0.7),
+              ("beam 1 V", bcfg, 0.3, 1.0, 0.0), ("beam 1 V", bcfg, 0.3, 0.0, 1.0),
+              ("matched, all c", matched, 5000 / 65650, 0.15, 0.1),
+              ("matched, all c", matched, 5000 / 65650, 0.3, 0.2),
+              ("mismatched, all c", mism, 0.01, 0.15, 0.1),
+              ("mismatched, all c", mism, 0.2, 0.15, 0.1)]
+    return cases
+
+
+def nl_check_main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(
+        prog="python -m gyrosim fm-nl-check",
+        description="Amplitude-dependent frequencies of the coupled pair (both modes excited): "
+                    "multiple-scales backbone vs the time simulation of eqs. 46-47, as a "
+                    "markdown table (shifts relative to the linear frequencies).")
+    ap.add_argument("--quick", action="store_true", help="two cases only")
+    ap.add_argument("--periods", type=float, default=600.0, help="simulated periods per case")
+    a = ap.parse_args(argv)
+    if not (50.0 <= a.periods <= 1e5):
+        raise UserError("--periods must be in 50..1e5")
+    from gyrosim.fm.model import backbone_check, scaled_model
+    cases = nl_check_cases(a.quick)
+    print("| case | W/omega1 | rho_lo | rho_hi | sim d w_lo/w_lo | backbone | ratio | "
+          "sim d w_hi/w_hi | backbone | ratio |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for label, cfg, wr, rl, rh in _progress(cases, len(cases), "fm-nl-check", True):
+        m, _ = scaled_model(cfg)
+        r = backbone_check(m, wr, rl, rh, periods=a.periods)
+        cells = []
+        for k in ("lo", "hi"):
+            w = r["w_" + k]
+            if (rl if k == "lo" else rh) == 0.0:
+                cells += ["(not excited)", f"{r['pred_' + k] / w:+.4e}", "-"]
+            else:
+                cells += [f"{r['sim_' + k] / w:+.4e}", f"{r['pred_' + k] / w:+.4e}",
+                          f"{r['ratio_' + k]:.4f}"]
+        print(f"| {label} | {wr:g} | {rl:g} | {rh:g} | " + " | ".join(cells) + " |",
+              flush=True)
+    return 0
+
+
+def e2e_main(argv: list[str]) -> int:
+    from gyrosim.fm import e2e
+    ap = argparse.ArgumentParser(
+        prog="python -m gyrosim fm-e2e",
+        description="End to end on the simulated tapered-beam FM gyroscope: ROM pickoff "
+                    "samples -> C tracker -> C estimator; rate error vs input rate with and "
+                    "without the amplitude correction (markdown table on stdout, PNG plot).")
+    ap.add_argument("--quick", action="store_true", help="3 rates, short run (tests)")
+    ap.add_argument("--real", choices=("double", "float"), default="double")
+    ap.add_argument("--amp-lo", type=_finite("--amp-lo"), default=0.02,
+                    help="vector amplitude of the lower mode (tip deflection / gap)")
+    ap.add_argument("--amp-hi", type=_finite("--amp-hi"), default=0.01)
+    ap.add_argument("--periods", type=_finite("--periods"), default=None,
+                    help="simulated periods of f0 (default 800, --quick 500)")
+    ap.add_argument("--bw", type=_finite("--bw"), default=250.0, help="tracker bandwidth (Hz)")
+    ap.add_argument("--plot", type=Path,
+                    default=Path(__file__).resolve().parents[2] / "docs" / "img" / "fm_e2e.png")
+    ap.add_argument("--no-plot", action="store_true")
+    a = ap.parse_args(argv)
+    periods = a.periods if a.periods is not None else (500.0 if a.quick else 800.0)
+    if not (50.0 <= periods <= 1e5):
+        raise UserError("--periods must be in 50..1e5")
+    if not (0.0 <= a.amp_lo <= 1.0 and 0.0 <= a.amp_hi <= 1.0):
+        raise UserError("--amp-lo/--amp-hi must be in 0..1 (tip deflection / gap)")
+    from gyrosim import binding
+    if not binding.available(a.real):
+        print(f"gyrosim fm-e2e: C library ({a.real}) not built: run make", file=sys.stderr)
+        return 2
+    rows, info = e2e.run(e2e.default_rates(a.quick), a.amp_lo, a.amp_hi, periods, a.bw,
+                         real=a.real, progress=True)
+    print(f"device: tapered beam, V_DC1 = {info['V_DC1']:g} V, V_DC2 = {info['V_DC2']:.9g} V "
+          f"(tuned), f0 = {info['f0_hz']:.6g} Hz, Wc = {info['critical_rate']:.6g} rad/s; "
+          f"fs = {info['fs_hz']:.6g} Hz, D = {info['decim']}, bw = {info['bw_hz']:g} Hz, "
+          f"{info['duration_s'] * 1e3:.1f} ms simulated, {a.real}")
+    print()
+    for line in e2e.table(rows, lambda st: binding.status_str(st, a.real)):
+        print(line)
+    if not a.no_plot:
+        a.plot.parent.mkdir(parents=True, exist_ok=True)
+        e2e.plot(rows, info, a.plot)
+        print(f"\nplot: {a.plot}", file=sys.stderr)
     return 0
 
 
