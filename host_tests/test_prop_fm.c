@@ -141,9 +141,12 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
         } else if (op < 32) {
             gk_real rate = rc * prop_uni(&r, -1.0, 1.0);
             gk_real gam = hostile ? prop_hostile_real(&r) : prop_uni(&r, 0.0, 0.05);
+            gk_fm_amp amp;
+            amp.lo = gam;
+            amp.hi = prop_uni(&r, 0.0, 0.05);
             prop_op = "forward_nl";
-            sa = gk_fm_forward_nl(a, rate, gam, &o1, &o2);
-            sb = gk_fm_forward_nl(&twin, rate, gam, &p1, &p2);
+            sa = gk_fm_forward_nl(a, rate, &amp, &o1, &o2);
+            sb = gk_fm_forward_nl(&twin, rate, &amp, &p1, &p2);
             if (!prop_finite(gam)) PROP_STATUS(sa, GK_E_INVALID);
         } else if (op < 62) { /* two frequencies */
             gk_real r0 = rc * prop_uni(&r, -1.0, 1.0), wa = w, wb = w;
@@ -213,11 +216,14 @@ static void run_sequence(uint64_t seed, long n, prop_tally *t)
             if (!prop_finite(split)) PROP_STATUS(sa, GK_E_INVALID);
         } else if (op < 78) {
             gk_real wa = w, wb = w, gam = hostile ? prop_hostile_real(&r) : prop_uni(&r, 0.0, 0.05);
+            gk_fm_amp amp, amp0;
+            amp0.lo = amp0.hi = prop_uni(&r, 0.0, 0.05);
+            amp.lo = gam;
+            amp.hi = amp0.hi;
             prop_op = "rate_from_freqs_nl";
-            (void)gk_fm_forward_nl(a, rc * prop_uni(&r, -1.0, 1.0), prop_uni(&r, 0.0, 0.05), &wa,
-                                   &wb);
-            sa = gk_fm_rate_from_freqs_nl(a, wa, wb, gam, &o1, &o2);
-            sb = gk_fm_rate_from_freqs_nl(&twin, wa, wb, gam, &p1, &p2);
+            (void)gk_fm_forward_nl(a, rc * prop_uni(&r, -1.0, 1.0), &amp0, &wa, &wb);
+            sa = gk_fm_rate_from_freqs_nl(a, wa, wb, &amp, &o1, &o2);
+            sb = gk_fm_rate_from_freqs_nl(&twin, wa, wb, &amp, &p1, &p2);
             if (!prop_finite(gam)) PROP_STATUS(sa, GK_E_INVALID);
         } else if (op < 82) {
             prop_op = hostile ? "critical_rate(NULL)" : "critical_rate";
