@@ -507,6 +507,10 @@ def cmd_size(args):
                                                limit, verdict, deps,
                                                "" if deps <= limit else " (over)"))
             bad = bad or verdict == "FAIL"
+            if name == "m4f":
+                print("  flash contract (whole library <= 32768 B on the M4F float build): %d B: %s"
+                      % (lib_flash, "met" if lib_flash <= 32768 else
+                         "NOT MET by %d B (the gate above only stops growth)" % (lib_flash - 32768)))
     types, inst = public_structs("include")
     cpus = {"m4f": args.cpu_m4f, "m7": args.cpu_m7}
     res = {n: sizeofs(args.prefix, cpus[n], types) for n in cpus if cpus[n]}
