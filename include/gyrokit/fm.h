@@ -72,9 +72,9 @@ extern "C" {
  *   |c2|, |c4| <= GK_FM_COEF_MAX;  GK_FM_G_MIN <= c1 c3 <= GK_FM_G_MAX;
  *   max(omega1, omega2) <= GK_FM_RATIO_MAX * min(omega1, omega2). */
 #define GK_FM_COEF_MAX GK_R(1e3)
-#define GK_FM_G_MIN GK_R(1e-6)
-#define GK_FM_G_MAX GK_R(1e6)
-#define GK_FM_RATIO_MAX GK_R(1e3)
+#define GK_FM_G_MIN GK_R(1e-6)     /**< smallest c1*c3 accepted by gk_fm_init() */
+#define GK_FM_G_MAX GK_R(1e6)      /**< largest c1*c3 accepted by gk_fm_init() */
+#define GK_FM_RATIO_MAX GK_R(1e3)  /**< largest omega ratio accepted by gk_fm_init() */
 
 /** Reduced-order model coefficients (see the file comment for units). */
 typedef struct gk_fm_config {
@@ -95,6 +95,7 @@ typedef struct gk_fm_config {
 /** Estimator instance (caller-owned; fill with gk_fm_init()). The fields are
  *  private: read them only through the calls below. */
 typedef struct gk_fm {
+    /** @cond GK_PRIVATE */
     uint32_t magic;     /* first member: set by gk_fm_init() */
     gk_real scale;      /* power of two ~ max(omega1, omega2), rad/s */
     gk_real inv_scale;  /* 1/scale (exact) */
@@ -118,6 +119,7 @@ typedef struct gk_fm {
     gk_real w1sq, w2sq; /* w1^2, w2^2 */
     gk_real inv_qa;     /* 1/qa, or 0 */
     gk_real tol;        /* freq_tol / scale */
+    /** @endcond */
 } gk_fm;
 
 /** Vector amplitudes sqrt(P^2 + Q^2) (modal units, >= 0) of the two modes, e.g. from the

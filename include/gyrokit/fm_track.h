@@ -75,13 +75,13 @@ extern "C" {
 #define GK_FM_TRACK_BW_RATIO_MIN 20
 /** Lock (below) and unlock (above) thresholds of the smoothed |phase error| (rad). */
 #define GK_FM_TRACK_LOCK_RAD GK_R(0.5)
-#define GK_FM_TRACK_UNLOCK_RAD GK_R(1.0)
+#define GK_FM_TRACK_UNLOCK_RAD GK_R(1.0) /**< unlock threshold (rad), see GK_FM_TRACK_LOCK_RAD */
 /** Largest accepted boxcar gain at the mixing image 2 f_i (init rejects more). */
 #define GK_FM_TRACK_IMAGE_MAX GK_R(0.5)
 /** Damping range and default (1/sqrt(2): Butterworth frequency response). */
 #define GK_FM_TRACK_DAMPING_MIN GK_R(0.3)
-#define GK_FM_TRACK_DAMPING_MAX GK_R(0.95)
-#define GK_FM_TRACK_DAMPING_DEFAULT GK_R(0.70710678118654752440)
+#define GK_FM_TRACK_DAMPING_MAX GK_R(0.95) /**< largest loop damping accepted */
+#define GK_FM_TRACK_DAMPING_DEFAULT GK_R(0.70710678118654752440) /**< default loop damping */
 
 /** Lock state of one mode. */
 typedef enum gk_fm_track_lock {
@@ -106,6 +106,7 @@ typedef struct gk_fm_track_config {
 
 /** State of one mode (private layout, do not touch). */
 typedef struct gk_fm_track_mode {
+    /** @cond GK_PRIVATE */
     uint64_t acc;     /**< reference phase at the last sample of the current block, turns*2^64 */
     uint64_t dinc;    /**< D * phase increment of the guess, turns * 2^64 */
     uint64_t inc;     /**< phase increment of the guess per sample, turns * 2^64 */
@@ -120,10 +121,12 @@ typedef struct gk_fm_track_mode {
     gk_real amp;      /**< last amplitude output */
     uint8_t lock;     /**< gk_fm_track_lock */
     uint8_t pad_[3];
+    /** @endcond */
 } gk_fm_track_mode;
 
 /** Tracker instance (caller-owned; contents private). */
 typedef struct gk_fm_track {
+    /** @cond GK_PRIVATE */
     uint32_t magic;
     uint32_t decim;    /**< D */
     uint32_t blk_left; /**< samples missing to the next output */
@@ -139,6 +142,7 @@ typedef struct gk_fm_track {
     gk_real droop;     /**< boxcar droop coefficient (1 - 1/D^2)/24 */
     gk_real amp_min;   /**< amplitude criterion */
     gk_fm_track_mode m[GK_FM_TRACK_MODES_MAX];
+    /** @endcond */
 } gk_fm_track;
 
 /** One output (one per D input samples). */
@@ -156,9 +160,9 @@ typedef struct gk_fm_track_out {
  *  n_out (outputs written) and n_used (input samples consumed). */
 typedef struct gk_fm_track_buf {
     gk_fm_track_out *out; /**< cap outputs (may be NULL when cap == 0) */
-    size_t cap;
-    size_t n_out;
-    size_t n_used;
+    size_t cap;    /**< capacity of out (outputs), set by the caller */
+    size_t n_out;  /**< outputs written, set by the call */
+    size_t n_used; /**< input samples consumed, set by the call */
 } gk_fm_track_buf;
 
 /** Loop figures derived at init (gk_fm_track_design()). Frequencies in Hz, times in s. */
@@ -178,7 +182,8 @@ typedef struct gk_fm_track_info {
                               pi/2 with zero phase error, ln(pi/(2*0.5))/(zeta wn) */
     gk_real min_split_hz;/**< split above which the other mode's beat ripple is <= r bw/4 (4 bw) */
     gk_real image_gain;  /**< largest boxcar gain at the mixing image over the modes */
-    gk_real kp, ki;      /**< loop gains */
+    gk_real kp;          /**< loop gain, proportional path */
+    gk_real ki;          /**< loop gain, integral path */
 } gk_fm_track_info;
 
 /** Defaults: fs 0 and guesses 0 (to fill in), bw 10 Hz, damping 1/sqrt(2), amp_min 0,

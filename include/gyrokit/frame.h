@@ -181,7 +181,7 @@ typedef struct gk_can_frame {
 
 /** Decoded data frame (every type except GK_FRAME_STATUS). */
 typedef struct gk_frame_data {
-    gk_frame_type type;
+    gk_frame_type type; /**< frame type of the decoded frame */
     uint8_t counter; /**< alive counter, 0..15 */
     uint8_t flags;   /**< ::gk_frame_flag bits */
     uint8_t ext;     /**< bits beyond the signals: FM_RATE bits 61..63 (FM lock field), else 0 */
@@ -211,7 +211,7 @@ typedef struct gk_frame_tx_config {
 
 /** Transmitter state: one counter and one data ID list per frame type. Caller-owned, 108 B. */
 typedef struct gk_frame_tx {
-    uint32_t magic;
+    uint32_t magic; /**< private: set by gk_frame_tx_init() */
     uint8_t profile;                        /**< gk_frame_profile of the config */
     uint8_t counter_start;                  /**< from the config */
     uint8_t counter[GK_FRAME_TYPE_COUNT];   /**< next counter per type */
@@ -245,7 +245,7 @@ typedef struct gk_frame_rx_config {
 
 /** Receiver state. Caller-owned. */
 typedef struct gk_frame_rx {
-    uint32_t magic;
+    uint32_t magic; /**< private: set by gk_frame_rx_init() */
     uint8_t profile;                     /**< gk_frame_profile of the config */
     uint8_t max_delta;                   /**< from the config, 2..15 */
     uint8_t late_pct;                    /**< from the config, 1..100 */
