@@ -7,10 +7,7 @@
 void setUp(void) {}
 void tearDown(void) {}
 
-static void test_status_ok_string(void)
-{
-    TEST_ASSERT_EQUAL_STRING("ok", gk_status_str(GK_OK));
-}
+static void test_status_ok_string(void) { TEST_ASSERT_EQUAL_STRING("ok", gk_status_str(GK_OK)); }
 
 static void test_every_code_has_a_distinct_string(void)
 {
@@ -53,10 +50,7 @@ static void test_real_type_matches_header(void)
     TEST_ASSERT_EQUAL_INT(GK_REAL_IS_FLOAT ? 4 : 8, gk_real_size());
 }
 
-static void test_version(void)
-{
-    TEST_ASSERT_EQUAL_STRING(GK_VERSION_STRING, gk_version());
-}
+static void test_version(void) { TEST_ASSERT_EQUAL_STRING(GK_VERSION_STRING, gk_version()); }
 
 static void test_literal_macro_has_real_type(void)
 {

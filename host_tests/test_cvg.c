@@ -20,10 +20,10 @@ void setUp(void) {}
 void tearDown(void) {}
 
 #if GK_REAL_IS_FLOAT
-#define TOL_RK 2e-4    /* float: ~1e3 eps over a few segments, + rounding of inputs */
+#define TOL_RK 2e-4 /* float: ~1e3 eps over a few segments, + rounding of inputs */
 #define TOL_CLOSED 2e-5
 #else
-#define TOL_RK 1e-9    /* RK4 reference error < 1e-11; margin for the reference itself */
+#define TOL_RK 1e-9 /* RK4 reference error < 1e-11; margin for the reference itself */
 #define TOL_CLOSED 1e-12
 #endif
 
@@ -221,7 +221,8 @@ static void test_bryan_precession(void)
         d = (double)wv.theta - th;
         d -= (TEST_PI / 2) * floor(d / (TEST_PI / 2) + 0.5); /* pattern period on the ring: pi/2 */
         TEST_ASSERT_DOUBLE_WITHIN(GK_REAL_IS_FLOAT ? 2e-5 : 1e-12, 0.0, d);
-        TEST_ASSERT_DOUBLE_WITHIN(GK_REAL_IS_FLOAT ? 2e-5 : 1e-12, -2.0 * K0 * W / nu, (double)wv.Q);
+        TEST_ASSERT_DOUBLE_WITHIN(GK_REAL_IS_FLOAT ? 2e-5 : 1e-12, -2.0 * K0 * W / nu,
+                                  (double)wv.Q);
         TEST_ASSERT_DOUBLE_WITHIN(GK_REAL_IS_FLOAT ? 2e-5 : 1e-12,
                                   1.0 + (K0 * W / nu) * (K0 * W / nu), (double)wv.E);
     }
@@ -246,16 +247,25 @@ static void test_b0_regimes(void)
             gk_cvg_info info;
             if (i == 2) q = 0.0; /* wc rounded: q is ~1e-16 w^2; the test uses the limit */
             gk_cvg ps = make_cfg(&cfg);
-            TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_phi(&ps, (gk_real)h, (gk_real)W, (gk_real)W, P,
-                                                    &info));
+            TEST_ASSERT_EQUAL_INT(GK_OK,
+                                  gk_cvg_phi(&ps, (gk_real)h, (gk_real)W, (gk_real)W, P, &info));
             if (q > 0) {
                 double nu = sqrt(q);
-                e[0] = cos(nu * h); e[1] = sin(nu * h) / nu; e[2] = -nu * sin(nu * h); e[3] = e[0];
+                e[0] = cos(nu * h);
+                e[1] = sin(nu * h) / nu;
+                e[2] = -nu * sin(nu * h);
+                e[3] = e[0];
             } else if (q < 0) {
                 double la = sqrt(-q);
-                e[0] = cosh(la * h); e[1] = sinh(la * h) / la; e[2] = la * sinh(la * h); e[3] = e[0];
+                e[0] = cosh(la * h);
+                e[1] = sinh(la * h) / la;
+                e[2] = la * sinh(la * h);
+                e[3] = e[0];
             } else {
-                e[0] = 1.0; e[1] = h; e[2] = 0.0; e[3] = 1.0;
+                e[0] = 1.0;
+                e[1] = h;
+                e[2] = 0.0;
+                e[3] = 1.0;
             }
             /* size of the solution: scale velocities by 1/om */
             nrm = fabs(e[0]) + fabs(e[1]) * om + fabs(e[2]) / om + fabs(e[3]);
@@ -282,7 +292,7 @@ static void test_b1_regimes(void)
     const double om = om0();
     const double cases[][3] = {
         /* h*w, W0, W1 */
-        {1.0, 0.5, 0.7},   {10.0, 0.0, 2.0}, {10.0, 4.0, 5.0}, {5.0, 5.0, 6.0},
+        {1.0, 0.5, 0.7},   {10.0, 0.0, 2.0},  {10.0, 4.0, 5.0},  {5.0, 5.0, 6.0},
         {10.0, -3.0, 3.0}, {3.0, 4.47, 4.48}, {20.0, 0.2, 0.25}, {1e-2, 1.0, 30.0},
     };
     unsigned i;
@@ -355,7 +365,8 @@ static void test_eval_inside_segment(void)
     /* same segment, cut at 0.8: rate there 1.0 + 2.0*0.8/2.0 = 1.8 */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step_linear(&s2, (gk_real)0.8, (gk_real)1.0, (gk_real)1.8));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get(&s2, xs));
-    for (i = 0; i < 4; i++) TEST_ASSERT_DOUBLE_WITHIN(TOL_CLOSED * 100, (double)xs[i], (double)xe[i]);
+    for (i = 0; i < 4; i++)
+        TEST_ASSERT_DOUBLE_WITHIN(TOL_CLOSED * 100, (double)xs[i], (double)xe[i]);
     /* ends of the segment */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_eval(&s, (gk_real)2.0, xe));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get(&s, xs));
@@ -383,16 +394,19 @@ static void test_bad_input(void)
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_step(&s, (gk_real)-1, (gk_real)0));
     /* exact solution overflows: rate far above critical over a long segment */
     TEST_ASSERT_EQUAL_INT(GK_E_OVERFLOW, gk_cvg_step(&s, (gk_real)100, (gk_real)50));
-    TEST_ASSERT_EQUAL_INT(GK_E_OVERFLOW, gk_cvg_step_linear(&s, (gk_real)100, (gk_real)30, (gk_real)50));
+    TEST_ASSERT_EQUAL_INT(GK_E_OVERFLOW,
+                          gk_cvg_step_linear(&s, (gk_real)100, (gk_real)30, (gk_real)50));
     /* needs more than GK_CVG_MAX_SUBSTEPS Taylor sub-steps (turning point, very long) */
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_step_linear(&s, (gk_real)1e5, (gk_real)4.3, (gk_real)4.472));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE,
+                          gk_cvg_step_linear(&s, (gk_real)1e5, (gk_real)4.3, (gk_real)4.472));
     TEST_ASSERT_EQUAL_MEMORY(&copy, &s, sizeof s); /* state unchanged by every error */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, (gk_real)0.5, (gk_real)0.3)); /* still usable */
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_get(&s, NULL));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_get_after(&s, nanv, x));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_cvg_eval(&s, nanv, x));
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_wave_params(&s, (gk_cvg_wave_frame)7, 0, &wv));
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_wave_params(&s, GK_CVG_WAVE_PICKOFF, (gk_real)-1, &wv));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE,
+                          gk_cvg_wave_params(&s, GK_CVG_WAVE_PICKOFF, (gk_real)-1, &wv));
     /* uninitialised instance */
     memset(&un, 0xA5, sizeof un);
     TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_cvg_step(&un, (gk_real)1, (gk_real)0));
@@ -551,9 +565,10 @@ static void test_alias(void)
     TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_init(&u.s, &u.c));
     TEST_ASSERT_EQUAL_MEMORY(&before, &u.s, sizeof u.s);
     /* a config at the end of the instance's storage overlaps too */
-    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS,
-                          gk_cvg_init(&u.s, (const gk_cvg_config *)(const void *)((const char *)&u.s +
-                                                                   sizeof u.s - sizeof cfg)));
+    TEST_ASSERT_EQUAL_INT(
+        GK_E_ALIAS,
+        gk_cvg_init(&u.s, (const gk_cvg_config *)(const void *)((const char *)&u.s + sizeof u.s -
+                                                                sizeof cfg)));
     /* the same configuration from separate storage */
     memset(&ref, 0, sizeof ref);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&ref, &cfg));
@@ -582,8 +597,7 @@ static void test_alias(void)
     TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_phi(&u.s, GK_R(1.0), 0, 0, &u.r[1], NULL));
     TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_wave_params(&u.s, GK_CVG_WAVE_PICKOFF, 0,
                                                          (gk_cvg_wave *)(void *)&u.r[0]));
-    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS,
-                          gk_cvg_last_info(&u.s, (gk_cvg_info *)(void *)&u.r[0]));
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_cvg_last_info(&u.s, (gk_cvg_info *)(void *)&u.r[0]));
     assert_same_state(&ref, &u.s);
     /* and not overlapping: fine */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get(&u.s, out));
@@ -710,7 +724,8 @@ static void test_gamma_reduced_after_long_steps(void)
         if ((i & 1023) == 0) /* keep the amplitude near 1 (energy drifts over many segments) */
             TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&s, 0, x0, (gk_real)w1));
     }
-    if (bad) printf("gamma outside [-pi/2, pi/2]: %d of 200000, worst excess %.3g rad\n", bad, worst);
+    if (bad)
+        printf("gamma outside [-pi/2, pi/2]: %d of 200000, worst excess %.3g rad\n", bad, worst);
     TEST_ASSERT_EQUAL_INT(0, bad);
 }
 
@@ -724,7 +739,8 @@ static void test_gamma_long_run(void)
     gk_cvg_wave wv;
     double t, th, d;
     int k;
-    for (k = 0; k < 100000; k++) TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, (gk_real)h, (gk_real)W));
+    for (k = 0; k < 100000; k++)
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, (gk_real)h, (gk_real)W));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_wave_params(&s, GK_CVG_WAVE_COMOVING, 0, &wv));
     t = 100000 * h;
     th = 0.5 * (double)(gk_real)K0 * W * t; /* K as stored (float build: K rounded) */

@@ -150,7 +150,8 @@ static void test_not_initialised_and_null(void)
         gk_fm_amp bad = {(gk_real)NAN, 0}, neg = {0, -1};
         TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_forward_nl(&fm, 1, &bad, &a, &b));
         TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_forward_nl(&fm, 1, &neg, &a, &b));
-        TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_rate_from_freqs_nl(&fm, 60000, 70000, &neg, &a, &b));
+        TEST_ASSERT_EQUAL_INT(GK_E_RANGE,
+                              gk_fm_rate_from_freqs_nl(&fm, 60000, 70000, &neg, &a, &b));
         TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_forward_nl(&fm, 1, NULL, &a, &b));
         TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_rate_from_freqs_nl(&fm, 60000, 70000, NULL, &a, &b));
     }
@@ -295,14 +296,17 @@ static void test_critical_point(void)
     /* measured wn1 = 0, wn2 = sqrt(k2 + g x) at Wc: the critical point itself */
     b = (gk_real)sqrt((double)c.omega2 * c.omega2 + (c.c4 + (double)c.c1 * c.c3) * wcd * wcd);
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_rate_from_freqs(&fm, 0, b, &est, NULL));
-    TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL, gk_fm_rate_from_freqs(&fm, b * (gk_real)1e-7, b, &est, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL,
+                          gk_fm_rate_from_freqs(&fm, b * (gk_real)1e-7, b, &est, NULL));
     /* beyond: matched model wn1,2 = |sqrt(k + g W^2/4) -/+ sqrt(g) W/2| with k < 0 */
     {
         double w = 1.3 * wcd, k = (double)c.omega1 * c.omega1 + c.c2 * w * w;
-        double r = sqrt(k + (double)c.c1 * c.c3 * w * w / 4.0), h = sqrt((double)c.c1 * c.c3) * w / 2.0;
+        double r = sqrt(k + (double)c.c1 * c.c3 * w * w / 4.0),
+               h = sqrt((double)c.c1 * c.c3) * w / 2.0;
+        TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL, gk_fm_rate_from_freqs(&fm, (gk_real)(h - r),
+                                                                   (gk_real)(h + r), &est, NULL));
         TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL,
-                              gk_fm_rate_from_freqs(&fm, (gk_real)(h - r), (gk_real)(h + r), &est, NULL));
-        TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL, gk_fm_rate_from_split(&fm, (gk_real)(2.0 * r), &est, NULL));
+                              gk_fm_rate_from_split(&fm, (gk_real)(2.0 * r), &est, NULL));
     }
     /* no critical point when c2, c4 >= 0 */
     c.c2 = (gk_real)0.1;
@@ -335,7 +339,8 @@ static void test_dead_zone(void)
     TEST_ASSERT_TRUE(sens < 0.5 * sqrt(g));
     /* the estimate is still written and close (tolerance: dead-zone error
      * amplification ~ split/(W sens) ~ 25 on top of the round-trip floor) */
-    TEST_ASSERT_DOUBLE_WITHIN(1e-3 * wdz + 1e-4 * wdz * (GK_REAL_IS_FLOAT ? 1e3 : 1.0), 0.2 * wdz, (double)est);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-3 * wdz + 1e-4 * wdz * (GK_REAL_IS_FLOAT ? 1e3 : 1.0), 0.2 * wdz,
+                              (double)est);
     /* at rest: wn = (w2, w1), split = |dw|, sensitivity 0, dead zone */
     st = gk_fm_rate_from_freqs(&fm, c.omega2, c.omega1, &est, &sens);
     TEST_ASSERT_EQUAL_INT(GK_W_DEAD_ZONE, st);
@@ -378,12 +383,13 @@ static void test_inconsistent_measurements(void)
     TEST_ASSERT_EQUAL_DOUBLE(123.0, (double)est); /* not written */
     /* a plausible split with a common mode 1 % off */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, 5000, &a, &b));
-    TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION,
-                          gk_fm_rate_from_freqs(&fm, a + (gk_real)650.0, b + (gk_real)650.0, &est, &sens));
+    TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION, gk_fm_rate_from_freqs(&fm, a + (gk_real)650.0,
+                                                                  b + (gk_real)650.0, &est, &sens));
     /* ... accepted once freq_tol covers it */
     c.freq_tol = 700;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs(&fm, a + (gk_real)650.0, b + (gk_real)650.0, &est, &sens));
+    TEST_ASSERT_EQUAL_INT(
+        GK_OK, gk_fm_rate_from_freqs(&fm, a + (gk_real)650.0, b + (gk_real)650.0, &est, &sens));
     assert_rel(5000.0, est, GK_REAL_IS_FLOAT ? 1e-3 : 1e-9, "common mode ignored within freq_tol");
     /* matched device, equal frequencies that are not the rest frequency */
     cfg_matched(&c);
@@ -450,7 +456,8 @@ static void test_nonlinear_correction(void)
     amp.hi = 0;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)w, &amp, &a, &b));
     assert_rel(exp_lo, (double)a - (double)la, GK_REAL_IS_FLOAT ? 2e-2 : 1e-5, "p-mode backbone");
-    TEST_ASSERT_TRUE(fabs((double)b - (double)lb) < 1e-6 * fabs(exp_lo) + 4 * GK_REAL_EPSILON * 1.7);
+    TEST_ASSERT_TRUE(fabs((double)b - (double)lb) <
+                     1e-6 * fabs(exp_lo) + 4 * GK_REAL_EPSILON * 1.7);
     amp.lo = 0;
     amp.hi = (gk_real)rho;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)w, &amp, &a, &b));
@@ -474,12 +481,15 @@ static void test_nonlinear_correction(void)
             TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)ws[i], &la, &lb));
             TEST_ASSERT_TRUE(a < la && b < lb); /* softening */
             if (i == 0) {
-                TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION, gk_fm_rate_from_freqs(&fm, a, b, &est, &sens));
+                TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION,
+                                      gk_fm_rate_from_freqs(&fm, a, b, &est, &sens));
             }
             TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs_nl(&fm, b, a, &amp, &est, &sens));
-            assert_rel(ws[i], est, GK_REAL_IS_FLOAT ? 5e-5 : 1e-11, "rate after amplitude correction");
+            assert_rel(ws[i], est, GK_REAL_IS_FLOAT ? 5e-5 : 1e-11,
+                       "rate after amplitude correction");
         }
-        assert_rel((double)c.c1, sens, GK_REAL_IS_FLOAT ? 1e-4 : 1e-10, "linear sensitivity recovered");
+        assert_rel((double)c.c1, sens, GK_REAL_IS_FLOAT ? 1e-4 : 1e-10,
+                   "linear sensitivity recovered");
     }
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, 20000, &la, &lb));
     /* zero amplitudes: identical to the linear inversion */
@@ -533,7 +543,8 @@ static void test_beam_model_exact_coefficients(void)
         assert_rel((gk_real)w, est, REL_RT, "freqs round trip");
     }
     /* beyond Wc the split stays 2 omega1 (Fig. 9b): no admissible rate below Wc */
-    TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL, gk_fm_rate_from_split(&fm, (gk_real)(2.0 * 65228.9 * 1.001), &est, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL,
+                          gk_fm_rate_from_split(&fm, (gk_real)(2.0 * 65228.9 * 1.001), &est, NULL));
 }
 
 static void test_near_critical_general_path(void)
@@ -559,8 +570,9 @@ static void test_near_critical_general_path(void)
         TEST_ASSERT_TRUE(st == GK_OK || st == GK_E_CRITICAL);
         if (st == GK_OK) {
             /* conditioning: roots separated by ~2 (1 - W/Wc) x: error ~eps/(1 - W/Wc) */
-            TEST_ASSERT_DOUBLE_WITHIN(1e3 * (GK_REAL_IS_FLOAT ? 1.2e-7 : 2.2e-16) / pow(10.0, -k) * w + 1e-9 * w,
-                                      (double)(gk_real)w, (double)est);
+            TEST_ASSERT_DOUBLE_WITHIN(
+                1e3 * (GK_REAL_IS_FLOAT ? 1.2e-7 : 2.2e-16) / pow(10.0, -k) * w + 1e-9 * w,
+                (double)(gk_real)w, (double)est);
         }
     }
 }
@@ -574,14 +586,18 @@ static void test_nonlinear_bad_inputs(void)
     c.c31 = (gk_real)-2.0e9;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
     {
-        gk_fm_amp big = {100, 100}, small = {(gk_real)0.1, (gk_real)0.1}, inf = {0, (gk_real)INFINITY};
+        gk_fm_amp big = {100, 100}, small = {(gk_real)0.1, (gk_real)0.1},
+                  inf = {0, (gk_real)INFINITY};
         /* a relative shift above GK_FM_NL_SHIFT_MAX is outside the expansion */
         TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_forward_nl(&fm, 1000, &big, &a, &b));
         /* inconsistent pair stays inconsistent after the correction */
-        TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION, gk_fm_rate_from_freqs_nl(&fm, 70000, 70010, &small, &est, &sens));
+        TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION,
+                              gk_fm_rate_from_freqs_nl(&fm, 70000, 70010, &small, &est, &sens));
         TEST_ASSERT_EQUAL_DOUBLE(7.0, (double)est);
-        TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_rate_from_freqs_nl(&fm, 6e4, 7e4, &inf, &est, &sens));
-        TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_rate_from_freqs_nl(&fm, 6e4, 7e4, &small, NULL, &sens));
+        TEST_ASSERT_EQUAL_INT(GK_E_INVALID,
+                              gk_fm_rate_from_freqs_nl(&fm, 6e4, 7e4, &inf, &est, &sens));
+        TEST_ASSERT_EQUAL_INT(GK_E_NULL,
+                              gk_fm_rate_from_freqs_nl(&fm, 6e4, 7e4, &small, NULL, &sens));
         TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_forward_nl(&fm, 1, &small, &a, NULL));
     }
 }
@@ -608,8 +624,9 @@ static void test_init_alias(void)
     /* also a live instance whose tail holds the configuration */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
     ref = fm;
-    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS,
-                          gk_fm_init(&fm, (const gk_fm_config *)(const void *)((unsigned char *)&fm + 8)));
+    TEST_ASSERT_EQUAL_INT(
+        GK_E_ALIAS,
+        gk_fm_init(&fm, (const gk_fm_config *)(const void *)((unsigned char *)&fm + 8)));
     TEST_ASSERT_EQUAL_MEMORY(&ref, &fm, sizeof fm);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)1000.0, &w1, &w2));
     /* the same configuration copied out of the instance is accepted */
@@ -658,10 +675,12 @@ static void test_corrupted_instance(void)
                 if (bad[j] == 0 && fields[i] == &fm.tol) {
                     continue; /* tol = 0 is valid */
                 }
-                TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT, gk_fm_forward(&fm, 100, &a, &b), names[i]);
-                TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT, gk_fm_rate_from_freqs(&fm, 6e4, 6.1e4, &r, NULL),
-                                              "freqs");
-                TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT, gk_fm_rate_from_split(&fm, 100, &r, NULL), "split");
+                TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT, gk_fm_forward(&fm, 100, &a, &b),
+                                              names[i]);
+                TEST_ASSERT_EQUAL_INT_MESSAGE(
+                    GK_E_NOT_INIT, gk_fm_rate_from_freqs(&fm, 6e4, 6.1e4, &r, NULL), "freqs");
+                TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT,
+                                              gk_fm_rate_from_split(&fm, 100, &r, NULL), "split");
                 TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT, gk_fm_reset(&fm), "reset");
                 (void)off;
             }
@@ -699,7 +718,8 @@ static void test_equal_pair_no_solution(void)
         long double k2 = (long double)c.omega2 * c.omega2 + c.c4 * x;
         long double gx = (long double)c.c1 * c.c3 * x, dk = k1 - k2;
         long double d = dk * dk + gx * (2.0L * (k1 + k2) + gx), sum = k1 + k2 + gx;
-        long double sp = sqrtl(d) / (sqrtl(0.5L * (sum + sqrtl(d))) + sqrtl(2.0L * k1 * k2 / (sum + sqrtl(d))));
+        long double sp =
+            sqrtl(d) / (sqrtl(0.5L * (sum + sqrtl(d))) + sqrtl(2.0L * k1 * k2 / (sum + sqrtl(d))));
         if (sp < smin) {
             smin = sp;
         }

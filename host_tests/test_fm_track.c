@@ -60,7 +60,10 @@ static double grand(void)
     return RSQRT(-2.0 * RLOG(u)) * RCOS(2.0 * M_PI * v);
 }
 /* sigma of white noise giving snr_db for a tone of amplitude a (power a^2/2) */
-static double sigma_for(double a, double snr_db) { return sqrt(a * a / 2.0 / pow(10.0, snr_db / 10.0)); }
+static double sigma_for(double a, double snr_db)
+{
+    return sqrt(a * a / 2.0 / pow(10.0, snr_db / 10.0));
+}
 
 /* phase (rad) of a tone f at sample n, accurate: 2 pi frac(f n / fs) */
 static double tone_phase(double f, long n)
@@ -86,7 +89,8 @@ static gk_fm_track_config make_cfg(unsigned decim, unsigned modes)
 static void gen_pair(long n, double a1, double a2, double leak, double snr_db)
 {
     long k;
-    double s1 = snr_db > 0 ? sigma_for(a1, snr_db) : 0.0, s2 = snr_db > 0 ? sigma_for(a2, snr_db) : 0.0;
+    double s1 = snr_db > 0 ? sigma_for(a1, snr_db) : 0.0,
+           s2 = snr_db > 0 ? sigma_for(a2, snr_db) : 0.0;
     for (k = 0; k < n; k++) {
         double m1 = a1 * RCOS(tone_phase(F1, k) + 0.3), m2 = a2 * RCOS(tone_phase(F2, k) + 1.1);
         xs[k] = (gk_real)(m1 + leak * m2 + s1 * grand());
@@ -148,10 +152,12 @@ static void test_defaults_and_design(void)
     /* gains of the pole-mapped loop: 1 - Kp = exp(-2 zeta wn T) */
     a = exp(-z * wn * T);
     TEST_ASSERT_DOUBLE_WITHIN(1e-5 * (1 - a * a), 1.0 - a * a, (double)in.kp);
-    TEST_ASSERT_DOUBLE_WITHIN(1e-4 * in.ki, 1.0 + a * a - 2.0 * a * cos(wn * sqrt(1 - z * z) * T), (double)in.ki);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-4 * in.ki, 1.0 + a * a - 2.0 * a * cos(wn * sqrt(1 - z * z) * T),
+                              (double)in.ki);
     /* |boxcar| at the image 2 f: |sin(2 pi f D/fs)/(D sin(2 pi f/fs))| */
-    TEST_ASSERT_DOUBLE_WITHIN(1e-4, fabs(sin(2 * M_PI * (F1 + 2.0) * 10 / FS) / (10 * sin(2 * M_PI * (F1 + 2.0) / FS))),
-                              (double)in.image_gain);
+    TEST_ASSERT_DOUBLE_WITHIN(
+        1e-4, fabs(sin(2 * M_PI * (F1 + 2.0) * 10 / FS) / (10 * sin(2 * M_PI * (F1 + 2.0) / FS))),
+        (double)in.image_gain);
 }
 
 static void test_bad_configs_rejected(void)
@@ -160,12 +166,12 @@ static void test_bad_configs_rejected(void)
     gk_fm_track_config c0 = make_cfg(10u, 2u), c;
     memset(&t, 0x5a, sizeof t);
     memcpy(&before, &t, sizeof t);
-#define REJECT(stmt)                                                                       \
-    do {                                                                                   \
-        c = c0;                                                                            \
-        stmt;                                                                              \
-        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_fm_track_init(&t, &c));                      \
-        TEST_ASSERT_EQUAL_MEMORY(&before, &t, sizeof t);                                   \
+#define REJECT(stmt)                                                                               \
+    do {                                                                                           \
+        c = c0;                                                                                    \
+        stmt;                                                                                      \
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_fm_track_init(&t, &c));                              \
+        TEST_ASSERT_EQUAL_MEMORY(&before, &t, sizeof t);                                           \
     } while (0)
     REJECT(c.fs_hz = (gk_real)NAN);
     REJECT(c.fs_hz = 0);
@@ -181,7 +187,7 @@ static void test_bad_configs_rejected(void)
     REJECT(c.decim = GK_FM_TRACK_DECIM_MAX + 1u);
     REJECT(c.modes = 0u);
     REJECT(c.modes = 3u);
-    REJECT(c.decim = 1u); /* no image attenuation at D = 1 */
+    REJECT(c.decim = 1u);                /* no image attenuation at D = 1 */
     REJECT(c.f_hz[0] = (gk_real)5000.0); /* 2f = fout/2: image gain 1/(10 sin(pi/20)) = 0.64 */
 #undef REJECT
     /* f_hz[1] is not used with one mode */
@@ -191,7 +197,8 @@ static void test_bad_configs_rejected(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_track_init(&t, &c));
     /* config inside the instance */
     memcpy(&before, &t, sizeof t);
-    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_fm_track_init(&t, (const gk_fm_track_config *)(const void *)&t));
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS,
+                          gk_fm_track_init(&t, (const gk_fm_track_config *)(const void *)&t));
     TEST_ASSERT_EQUAL_MEMORY(&before, &t, sizeof t);
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_track_init(NULL, &c));
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_track_init(&t, NULL));
@@ -345,8 +352,8 @@ static void test_frequency_step(void)
     gk_fm_track t;
     gk_fm_track_config c = make_cfg(10u, 1u);
     gk_fm_track_info in;
-    const double step = 5.0; /* Hz, < lock-in 14.1 Hz */
-    const long nstep = 60000;  /* 0.3 s */
+    const double step = 5.0;  /* Hz, < lock-in 14.1 Hz */
+    const long nstep = 60000; /* 0.3 s */
     double ph = 0, peak = 0, overshoot, ts;
     size_t nout, k, kst = (size_t)(nstep / 10), kset;
     long n;
@@ -372,7 +379,8 @@ static void test_frequency_step(void)
     kset = kst + (size_t)(ts * 20000.0) + 1;
     TEST_ASSERT_TRUE(kset < nout);
     for (k = kset; k < nout; k++)
-        TEST_ASSERT_DOUBLE_WITHIN(1e-3 * step + 20 * REL_ACC * F1, F1 + step, (double)outs[k].f_hz[0]);
+        TEST_ASSERT_DOUBLE_WITHIN(1e-3 * step + 20 * REL_ACC * F1, F1 + step,
+                                  (double)outs[k].f_hz[0]);
 }
 
 /* Amplitude changes do not disturb the frequency; losing the signal is reported, and the
@@ -494,7 +502,8 @@ static void test_nan_consumption(void)
     xs[bad + 5] = (gk_real)INFINITY; /* a second bad sample, in x */
     bf.out = outs2 + nb;
     bf.cap = OMAX - nb;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_track_process(&b, xs + bad, ys + bad, 30000 - bad, &bf));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID,
+                          gk_fm_track_process(&b, xs + bad, ys + bad, 30000 - bad, &bf));
     TEST_ASSERT_EQUAL_UINT(5u, (unsigned)bf.n_used);
     nb += bf.n_out;
     xs[bad + 5] = (gk_real)RCOS(tone_phase(F1, (long)bad + 5) + 0.3); /* stand-in value */
@@ -508,7 +517,8 @@ static void test_nan_consumption(void)
     }
     bf.out = outs2 + nb;
     bf.cap = OMAX - nb;
-    TEST_ASSERT_TRUE(gk_fm_track_process(&b, xs + bad + 5, ys + bad + 5, 30000 - bad - 5, &bf) >= 0);
+    TEST_ASSERT_TRUE(gk_fm_track_process(&b, xs + bad + 5, ys + bad + 5, 30000 - bad - 5, &bf) >=
+                     0);
     nb += bf.n_out;
     TEST_ASSERT_EQUAL_UINT((unsigned)na, (unsigned)nb);
     assert_same_outputs(outs, outs2, na);
@@ -588,7 +598,8 @@ static void test_single_mode_drive_phase(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_track_init(&t, &c));
     bf.out = outs;
     bf.cap = OMAX;
-    TEST_ASSERT_EQUAL_INT(GK_W_NOT_SETTLED, gk_fm_track_process(&t, xs, NULL, (size_t)total - 7, &bf));
+    TEST_ASSERT_EQUAL_INT(GK_W_NOT_SETTLED,
+                          gk_fm_track_process(&t, xs, NULL, (size_t)total - 7, &bf));
     TEST_ASSERT_EQUAL_INT(1, outs[bf.n_out - 1].locked);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_track_phase(&t, 0, &turns, &f));
     TEST_ASSERT_DOUBLE_WITHIN(REL_ACC * fd * 20, fd, (double)f);

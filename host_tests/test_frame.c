@@ -153,8 +153,8 @@ static void test_layout_known_bits(void)
     gk_can_frame f;
     const uint8_t expect[7] = {0x00, 0x10, 0x27, 0x00, 0xFF, 0xFF, 0xFF};
     TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(1.0), GK_R(-0.0001),
-                                               0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_OK,
+                          gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(1.0), GK_R(-0.0001), 0u, &f));
     TEST_ASSERT_EQUAL_HEX32(0x110u, f.id);
     TEST_ASSERT_EQUAL_UINT(8u, f.dlc);
     TEST_ASSERT_EQUAL_UINT(0u, f.extended);
@@ -182,8 +182,8 @@ static void test_status_layout_and_roundtrip(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, rx_init(&rx, 7u));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack_status(&tx, &st, &f));
     TEST_ASSERT_EQUAL_HEX32(0x1F0u, f.id);
-    TEST_ASSERT_EQUAL_HEX8(0x20, f.data[1]);        /* source 2, counter 0 */
-    TEST_ASSERT_EQUAL_HEX8(0xF7, f.data[2]);        /* -9 as int8 */
+    TEST_ASSERT_EQUAL_HEX8(0x20, f.data[1]); /* source 2, counter 0 */
+    TEST_ASSERT_EQUAL_HEX8(0xF7, f.data[2]); /* -9 as int8 */
     TEST_ASSERT_EQUAL_HEX8(0x06, f.data[3]);
     TEST_ASSERT_EQUAL_HEX8(0x34, f.data[4]);
     TEST_ASSERT_EQUAL_HEX8(0x12, f.data[5]);
@@ -264,7 +264,8 @@ static void test_ranges_documented(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range(GK_FRAME_FM_RATE, 0, &mn, &mx, &sc));
     TEST_ASSERT_DOUBLE_WITHIN(1e-3, 8388.607, (double)mx);
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_signal_range(GK_FRAME_STATUS, 0, &mn, &mx, &sc));
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_signal_range(GK_FRAME_TFG_RATE, (gk_frame_signal)2, &mn, &mx, &sc));
+    TEST_ASSERT_EQUAL_INT(
+        GK_E_RANGE, gk_frame_signal_range(GK_FRAME_TFG_RATE, (gk_frame_signal)2, &mn, &mx, &sc));
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_signal_range(GK_FRAME_TFG_RATE, 0, NULL, &mx, &sc));
 }
 
@@ -301,8 +302,8 @@ static void test_saturation_clamps_and_flags(void)
     TEST_ASSERT_EQUAL_INT(1048575, d.raw_b);
 #if !GK_REAL_IS_FLOAT
     /* exact limits in double: in range, not saturated (838.8607/1e-4 rounds to 8388607) */
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 838.8607, -838.8608, 0u,
-                                               &f));
+    TEST_ASSERT_EQUAL_INT(GK_OK,
+                          gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 838.8607, -838.8608, 0u, &f));
     /* half an LSB beyond the top rounds to 8388608 -> clamped */
     TEST_ASSERT_EQUAL_INT(GK_W_SATURATED,
                           gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 838.86076, 0.0, 0u, &f));
@@ -329,8 +330,7 @@ static void test_pack_rejects_bad_input(void)
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack(&tx, GK_FRAME_TYPE_COUNT, 0, 0, 0u, &f));
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack(&tx, (gk_frame_type)-1, 0, 0, 0u, &f));
     /* range is checked before the values: a bad type with a NaN value is GK_E_RANGE */
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE,
-                          gk_frame_pack(&tx, GK_FRAME_STATUS, (gk_real)NAN, 0, 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack(&tx, GK_FRAME_STATUS, (gk_real)NAN, 0, 0u, &f));
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE,
                           gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 0, 0, GK_FRAME_FLAG_SAT_A, &f));
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, 0, 0, 0x10u, &f));
@@ -392,8 +392,8 @@ static void run_sequence(const int *order, int n, int *ok, int *lost, int *rep, 
     TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
     TEST_ASSERT_EQUAL_INT(GK_OK, rx_init(&rx, 7u));
     for (i = 0; i < 40; ++i) {
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_FM_RATE, (gk_real)i, 0, 0u,
-                                                   &frames[i]));
+        TEST_ASSERT_EQUAL_INT(GK_OK,
+                              gk_frame_pack(&tx, GK_FRAME_FM_RATE, (gk_real)i, 0, 0u, &frames[i]));
     }
     *ok = *lost = *rep = *reord = 0;
     for (i = 0; i < n; ++i) {
@@ -401,11 +401,24 @@ static void run_sequence(const int *order, int n, int *ok, int *lost, int *rep, 
         TEST_ASSERT_TRUE(s == GK_OK || s == GK_E_COUNTER);
         switch (rx.e2e) {
         case GK_E2E_INITIAL:
-        case GK_E2E_OK: (*ok)++; TEST_ASSERT_EQUAL_INT(GK_OK, s); break;
-        case GK_E2E_OKSOMELOST: *lost += rx.lost; TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s); break;
-        case GK_E2E_REPEATED: (*rep)++; TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s); break;
-        case GK_E2E_WRONGSEQUENCE: (*reord)++; TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s); break;
-        default: TEST_FAIL();
+        case GK_E2E_OK:
+            (*ok)++;
+            TEST_ASSERT_EQUAL_INT(GK_OK, s);
+            break;
+        case GK_E2E_OKSOMELOST:
+            *lost += rx.lost;
+            TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s);
+            break;
+        case GK_E2E_REPEATED:
+            (*rep)++;
+            TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s);
+            break;
+        case GK_E2E_WRONGSEQUENCE:
+            (*reord)++;
+            TEST_ASSERT_EQUAL_INT(GK_E_COUNTER, s);
+            break;
+        default:
+            TEST_FAIL();
         }
     }
 }
@@ -570,8 +583,8 @@ static void test_fm_freq_integer_path_100khz(void)
     TEST_ASSERT_EQUAL_INT(1000000, d.raw_a);
     TEST_ASSERT_EQUAL_INT(1048575, d.raw_b);
     /* beyond the ranges: clamped with the SAT flags */
-    TEST_ASSERT_EQUAL_INT(GK_W_SATURATED, gk_frame_pack_fm_freq(&tx, 0xFFFFFFFFu, -2000000,
-                                                                GK_FRAME_FLAG_WARN, &f));
+    TEST_ASSERT_EQUAL_INT(
+        GK_W_SATURATED, gk_frame_pack_fm_freq(&tx, 0xFFFFFFFFu, -2000000, GK_FRAME_FLAG_WARN, &f));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
     TEST_ASSERT_EQUAL_INT(134217727, d.raw_a);
     TEST_ASSERT_EQUAL_INT(-1048576, d.raw_b);
@@ -582,7 +595,8 @@ static void test_fm_freq_integer_path_100khz(void)
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack_fm_freq(&tx, 1u, 0, GK_FRAME_FLAG_SAT_A, &f));
     TEST_ASSERT_EQUAL_UINT(3u, tx.counter[GK_FRAME_FM_FREQ]);
     /* FM_RATE bits 61..63 (FM lock field) are delivered in ext */
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_FM_RATE, GK_R(1.0), GK_R(0.5), 0u, &f));
+    TEST_ASSERT_EQUAL_INT(GK_OK,
+                          gk_frame_pack(&tx, GK_FRAME_FM_RATE, GK_R(1.0), GK_R(0.5), 0u, &f));
     f.data[7] = (uint8_t)(f.data[7] | 0xA0u); /* ext = 5 */
     f.data[0] = gk_frame_crc(f.data, gk_frame_default_data_id(GK_FRAME_FM_RATE, 0u));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
@@ -603,9 +617,9 @@ static void test_fm_rate_lock_field(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx, &c));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_init(&tx2, &c));
     for (lk = 0; lk <= 2u; ++lk) {
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack_fm_rate(&tx, GK_R(123.456), GK_R(-0.25),
-                                                           GK_FRAME_FLAG_WARN,
-                                                           (gk_frame_fm_lock)lk, &f));
+        TEST_ASSERT_EQUAL_INT(GK_OK,
+                              gk_frame_pack_fm_rate(&tx, GK_R(123.456), GK_R(-0.25),
+                                                    GK_FRAME_FLAG_WARN, (gk_frame_fm_lock)lk, &f));
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx2, GK_FRAME_FM_RATE, GK_R(123.456),
                                                    GK_R(-0.25), GK_FRAME_FLAG_WARN, &g));
         TEST_ASSERT_EQUAL_HEX8(lk, (unsigned)(f.data[7] >> 5));
@@ -618,8 +632,8 @@ static void test_fm_rate_lock_field(void)
         TEST_ASSERT_DOUBLE_WITHIN(1e-5, -0.25, (double)d.b);
     }
     /* saturation as gk_frame_pack */
-    TEST_ASSERT_EQUAL_INT(GK_W_SATURATED, gk_frame_pack_fm_rate(&tx, GK_R(1e5), 0, 0u,
-                                                                GK_FRAME_FM_LOCK_LOCKED, &f));
+    TEST_ASSERT_EQUAL_INT(
+        GK_W_SATURATED, gk_frame_pack_fm_rate(&tx, GK_R(1e5), 0, 0u, GK_FRAME_FM_LOCK_LOCKED, &f));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_unpack(NULL, &f, &d));
     TEST_ASSERT_EQUAL_UINT(1u, d.ext);
     TEST_ASSERT_EQUAL_HEX8(GK_FRAME_FLAG_SAT_A, d.flags);
@@ -627,14 +641,17 @@ static void test_fm_rate_lock_field(void)
     TEST_ASSERT_EQUAL_UINT(4u, tx.counter[GK_FRAME_FM_RATE]);
     memset(&f, 0x5A, sizeof f);
     g = f;
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack_fm_rate(&tx, 1, 0, 0u, (gk_frame_fm_lock)3, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE,
+                          gk_frame_pack_fm_rate(&tx, 1, 0, 0u, (gk_frame_fm_lock)3, &f));
     TEST_ASSERT_EQUAL_MEMORY(&g, &f, sizeof f);
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_frame_pack_fm_rate(&tx, 1, 0, GK_FRAME_FLAG_SAT_B,
                                                             GK_FRAME_FM_LOCK_LOCKED, &f));
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_frame_pack_fm_rate(&tx, (gk_real)NAN, 0, 0u,
-                                                              GK_FRAME_FM_LOCK_LOCKED, &f));
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_pack_fm_rate(NULL, 1, 0, 0u, GK_FRAME_FM_LOCK_LOCKED, &f));
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_frame_pack_fm_rate(&tx, 1, 0, 0u, GK_FRAME_FM_LOCK_LOCKED, NULL));
+    TEST_ASSERT_EQUAL_INT(
+        GK_E_INVALID, gk_frame_pack_fm_rate(&tx, (gk_real)NAN, 0, 0u, GK_FRAME_FM_LOCK_LOCKED, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL,
+                          gk_frame_pack_fm_rate(NULL, 1, 0, 0u, GK_FRAME_FM_LOCK_LOCKED, &f));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL,
+                          gk_frame_pack_fm_rate(&tx, 1, 0, 0u, GK_FRAME_FM_LOCK_LOCKED, NULL));
     TEST_ASSERT_EQUAL_UINT(4u, tx.counter[GK_FRAME_FM_RATE]);
 }
 
@@ -667,8 +684,8 @@ static void test_deadline_sees_16_lost_frames(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx));
     rx_init_timed(&rx);
     for (k = 0; k < 40; ++k) {
-        TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(1.0), GK_R(0.0),
-                                                   0u, &f[k]));
+        TEST_ASSERT_EQUAL_INT(
+            GK_OK, gk_frame_pack(&tx, GK_FRAME_TFG_RATE, GK_R(1.0), GK_R(0.0), 0u, &f[k]));
     }
     TEST_ASSERT_EQUAL_INT(GK_OK, rx_at(&rx, t0, &f[0], &late));
     TEST_ASSERT_EQUAL_INT(GK_E2E_INITIAL, rx.e2e);

@@ -52,8 +52,8 @@ static void test_mapping_scaling_fom(void)
     c.field[1] = GK_J1939_FIELD_PITCH;
     c.field[2] = GK_J1939_FIELD_YAW;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_j1939_tx_init(&tx, &c));
-    in.rate_dps[0] = 100.0;   /* roll: (350 * 128) = 44800 = 0xAF00 */
-    in.rate_dps[1] = -250.0;  /* pitch: 0 */
+    in.rate_dps[0] = 100.0;             /* roll: (350 * 128) = 44800 = 0xAF00 */
+    in.rate_dps[1] = -250.0;            /* pitch: 0 */
     in.rate_dps[2] = 1.0 / 128.0 * 3.0; /* yaw: 32003 = 0x7D03 */
     in.fom[0] = GK_J1939_FOM_DEGRADED;
     in.fom[1] = GK_J1939_FOM_OK;

@@ -75,9 +75,11 @@ static void test_init_matrix(void)
         TEST_ASSERT_EQUAL_MEMORY(&before, &s.v, sizeof before);
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_init(&s.v, &c));
         before = s.v;
-        expect_status(gk_cvg_set_state(&s.v, rc_value(v), x0_unit, 0), w_any[v], "gk_cvg_set_state(t0)", rc_name[v]);
+        expect_status(gk_cvg_set_state(&s.v, rc_value(v), x0_unit, 0), w_any[v],
+                      "gk_cvg_set_state(t0)", rc_name[v]);
         if (w_any[v] != OK) TEST_ASSERT_EQUAL_MEMORY(&before, &s.v, sizeof before);
-        expect_status(start(&s.v, &c, 0, x0_unit, rc_value(v)), w_any[v], "gk_cvg_set_state(w0)", rc_name[v]);
+        expect_status(start(&s.v, &c, 0, x0_unit, rc_value(v)), w_any[v], "gk_cvg_set_state(w0)",
+                      rc_name[v]);
         for (i = 0; i < 4; i++) {
             gk_real y[4] = {GK_R(1.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
             y[i] = rc_value(v);
@@ -97,7 +99,8 @@ static void test_init_matrix(void)
         gk_cvg before;
         TEST_ASSERT_EQUAL_INT(GK_OK, start(&s.v, &c, 0, x0_unit, 0));
         before = s.v;
-        expect_status(gk_cvg_set_state(&s.v, 0, y, rc_value(RC_HUGE)), OVF, "gk_cvg_set_state", "K w0 x1 overflows");
+        expect_status(gk_cvg_set_state(&s.v, 0, y, rc_value(RC_HUGE)), OVF, "gk_cvg_set_state",
+                      "K w0 x1 overflows");
         TEST_ASSERT_EQUAL_MEMORY(&before, &s.v, sizeof before);
     }
 }
@@ -120,15 +123,19 @@ static void test_uninitialised_and_null(void)
             memset(&s, fill ? 0xA5 : 0x00, sizeof s);
         }
         expect_status(gk_cvg_step(&s, 1, 0), GK_E_NOT_INIT, "gk_cvg_step", "uninit");
-        expect_status(gk_cvg_step_linear(&s, 1, 0, 1), GK_E_NOT_INIT, "gk_cvg_step_linear", "uninit");
+        expect_status(gk_cvg_step_linear(&s, 1, 0, 1), GK_E_NOT_INIT, "gk_cvg_step_linear",
+                      "uninit");
         expect_status(gk_cvg_get(&s, x), GK_E_NOT_INIT, "gk_cvg_get", "uninit");
         expect_status(gk_cvg_get_after(&s, 0, x), GK_E_NOT_INIT, "gk_cvg_get_after", "uninit");
         expect_status(gk_cvg_eval(&s, 0, x), GK_E_NOT_INIT, "gk_cvg_eval", "uninit");
-        expect_status(gk_cvg_get_rotating(&s, x, &g), GK_E_NOT_INIT, "gk_cvg_get_rotating", "uninit");
+        expect_status(gk_cvg_get_rotating(&s, x, &g), GK_E_NOT_INIT, "gk_cvg_get_rotating",
+                      "uninit");
         expect_status(gk_cvg_time(&s, &g), GK_E_NOT_INIT, "gk_cvg_time", "uninit");
-        expect_status(gk_cvg_wave_params(&s, GK_CVG_WAVE_PICKOFF, 0, &w), GK_E_NOT_INIT, "gk_cvg_wave_params", "uninit");
+        expect_status(gk_cvg_wave_params(&s, GK_CVG_WAVE_PICKOFF, 0, &w), GK_E_NOT_INIT,
+                      "gk_cvg_wave_params", "uninit");
         expect_status(gk_cvg_last_info(&s, &info), GK_E_NOT_INIT, "gk_cvg_last_info", "uninit");
-        expect_status(gk_cvg_set_state(&s, 0, x0_unit, 0), GK_E_NOT_INIT, "gk_cvg_set_state", "uninit");
+        expect_status(gk_cvg_set_state(&s, 0, x0_unit, 0), GK_E_NOT_INIT, "gk_cvg_set_state",
+                      "uninit");
         expect_status(gk_cvg_reset(&s), GK_E_NOT_INIT, "gk_cvg_reset", "uninit");
         expect_status(gk_cvg_phi(&s, 1, 0, 0, x, NULL), GK_E_NOT_INIT, "gk_cvg_phi", "uninit");
         TEST_ASSERT_TRUE(x[0] == 7 && g == 7);
@@ -144,12 +151,17 @@ static void test_uninitialised_and_null(void)
         expect_status(gk_cvg_step(NULL, 1, 0), GK_E_NULL, "gk_cvg_step", "NULL");
         expect_status(gk_cvg_get(&s, NULL), GK_E_NULL, "gk_cvg_get", "NULL x");
         expect_status(gk_cvg_get_after(&s, 0, NULL), GK_E_NULL, "gk_cvg_get_after", "NULL x");
-        expect_status(gk_cvg_get_rotating(&s, NULL, &g), GK_E_NULL, "gk_cvg_get_rotating", "NULL yy");
-        expect_status(gk_cvg_get_rotating(&s, x, NULL), GK_E_NULL, "gk_cvg_get_rotating", "NULL gamma");
+        expect_status(gk_cvg_get_rotating(&s, NULL, &g), GK_E_NULL, "gk_cvg_get_rotating",
+                      "NULL yy");
+        expect_status(gk_cvg_get_rotating(&s, x, NULL), GK_E_NULL, "gk_cvg_get_rotating",
+                      "NULL gamma");
         expect_status(gk_cvg_time(&s, NULL), GK_E_NULL, "gk_cvg_time", "NULL");
-        expect_status(gk_cvg_wave_params(&s, GK_CVG_WAVE_PICKOFF, 0, NULL), GK_E_NULL, "gk_cvg_wave_params", "NULL");
-        expect_status(gk_cvg_wave_params(&s, (gk_cvg_wave_frame)2, 0, &w), RNG, "gk_cvg_wave_params", "frame 2");
-        expect_status(gk_cvg_wave_params(&s, (gk_cvg_wave_frame)-1, 0, &w), RNG, "gk_cvg_wave_params", "frame -1");
+        expect_status(gk_cvg_wave_params(&s, GK_CVG_WAVE_PICKOFF, 0, NULL), GK_E_NULL,
+                      "gk_cvg_wave_params", "NULL");
+        expect_status(gk_cvg_wave_params(&s, (gk_cvg_wave_frame)2, 0, &w), RNG,
+                      "gk_cvg_wave_params", "frame 2");
+        expect_status(gk_cvg_wave_params(&s, (gk_cvg_wave_frame)-1, 0, &w), RNG,
+                      "gk_cvg_wave_params", "frame -1");
         expect_status(gk_cvg_wave_of(NULL, 1, &w), GK_E_NULL, "gk_cvg_wave_of", "NULL x");
         expect_status(gk_cvg_wave_of(x0_unit, 1, NULL), GK_E_NULL, "gk_cvg_wave_of", "NULL out");
         expect_status(gk_cvg_phi(NULL, 1, 0, 0, phi, NULL), GK_E_NULL, "gk_cvg_phi", "NULL s");
@@ -192,12 +204,14 @@ static void test_argument_matrix(void)
         TEST_ASSERT_EQUAL_INT(GK_OK, start(&s.v, &c, 0, x0_unit, 0));
         ref = s.v;
         snap = s.v;
-#define STEP_CASE(call, want, name)                                                          \
-    do {                                                                                     \
-        st = (call);                                                                         \
-        expect_status(st, (want), name, rc_name[v]);                                         \
-        if (st < 0) TEST_ASSERT_EQUAL_MEMORY(&snap, &s.v, sizeof snap);                     \
-        else TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&s.v, 0, x0_unit, 0));            \
+#define STEP_CASE(call, want, name)                                                                \
+    do {                                                                                           \
+        st = (call);                                                                               \
+        expect_status(st, (want), name, rc_name[v]);                                               \
+        if (st < 0)                                                                                \
+            TEST_ASSERT_EQUAL_MEMORY(&snap, &s.v, sizeof snap);                                    \
+        else                                                                                       \
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_set_state(&s.v, 0, x0_unit, 0));                   \
     } while (0)
         STEP_CASE(gk_cvg_step(&s.v, x, 1), wh, "gk_cvg_step(h)");
         STEP_CASE(gk_cvg_step(&s.v, GK_R(0.1), x), w_w[v], "gk_cvg_step(w)");
@@ -210,17 +224,21 @@ static void test_argument_matrix(void)
         TEST_ASSERT_EQUAL_MEMORY(&ref, &s.v, sizeof ref);
         snap = s.v;
         expect_status(gk_cvg_eval(&s.v, x, xo.v.a), w_tau[v], "gk_cvg_eval(tau)", rc_name[v]);
-        expect_status(gk_cvg_get_after(&s.v, x, xo.v.a), w_after[v], "gk_cvg_get_after", rc_name[v]);
-        expect_status(gk_cvg_wave_params(&s.v, GK_CVG_WAVE_COMOVING, x, &w.v), w_nu[v], "gk_cvg_wave_params(nu)", rc_name[v]);
+        expect_status(gk_cvg_get_after(&s.v, x, xo.v.a), w_after[v], "gk_cvg_get_after",
+                      rc_name[v]);
+        expect_status(gk_cvg_wave_params(&s.v, GK_CVG_WAVE_COMOVING, x, &w.v), w_nu[v],
+                      "gk_cvg_wave_params(nu)", rc_name[v]);
         if (w_nu[v] == OK) TEST_ASSERT_TRUE(all_finite(&w.v.E, 7));
-        expect_status(gk_cvg_wave_of(x0_unit, x, &w.v), w_nu_of[v], "gk_cvg_wave_of(nu)", rc_name[v]);
+        expect_status(gk_cvg_wave_of(x0_unit, x, &w.v), w_nu_of[v], "gk_cvg_wave_of(nu)",
+                      rc_name[v]);
         {
             gk_real y[4] = {GK_R(1.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
             y[3] = x;
             expect_status(gk_cvg_wave_of(y, 1, &w.v), w_v_of[v], "gk_cvg_wave_of(v2)", rc_name[v]);
         }
         TEST_ASSERT_EQUAL_MEMORY(&snap, &s.v, sizeof snap); /* read-outs do not change the state */
-        expect_status(gk_cvg_phi(&s.v, x, 1, 2, phi, NULL), w_phi_h[v], "gk_cvg_phi(h)", rc_name[v]);
+        expect_status(gk_cvg_phi(&s.v, x, 1, 2, phi, NULL), w_phi_h[v], "gk_cvg_phi(h)",
+                      rc_name[v]);
         TEST_ASSERT_EQUAL_MEMORY(&snap, &s.v, sizeof snap);
         GUARD_CHECK(s);
         GUARD_CHECK(w);
@@ -280,7 +298,7 @@ static void run_random_segments(long n)
         gk_status st, sp;
         double L;
         /* rates: below (|W| < 0.9 Wc), near, across and above (up to 4 Wc) the critical rate */
-        w0 = wc * (regime < 0.25 ? 0.9 * (2 * urand() - 1)
+        w0 = wc * (regime < 0.25  ? 0.9 * (2 * urand() - 1)
                    : regime < 0.5 ? (0.95 + 0.1 * urand()) * (urand() < 0.5 ? -1 : 1)
                                   : 4.0 * (2 * urand() - 1));
         cc = urand() < 0.1 ? 0.0 : (urand() < 0.5 ? -1 : 1) * pow(10.0, -12.0 + 14.0 * urand());
@@ -296,7 +314,10 @@ static void run_random_segments(long n)
             gk_real yy[4], g;
             TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_get_rotating(&s, yy, &g));
             if (!all_finite(yy, 4)) {
-                snprintf(msg, sizeof msg, "segment %ld: OK with non-finite state (K %.17g w %.17g h %.17g W %.17g..%.17g)", i, K, om, h, w0, w1);
+                snprintf(msg, sizeof msg,
+                         "segment %ld: OK with non-finite state (K %.17g w %.17g h %.17g W "
+                         "%.17g..%.17g)",
+                         i, K, om, h, w0, w1);
                 TEST_FAIL_MESSAGE(msg);
             }
             if (gk_cvg_get(&s, x) == GK_OK) TEST_ASSERT_TRUE(all_finite(x, 4));
@@ -306,13 +327,19 @@ static void run_random_segments(long n)
             n_fin++;
             /* exact solution finite: OK, or the documented cost bound (GK_E_RANGE) */
             if (!(st == GK_OK || st == GK_E_RANGE)) {
-                snprintf(msg, sizeof msg, "segment %ld (L = %.3g, finite): status %d (K %.17g w %.17g h %.17g W %.17g..%.17g)", i, L, (int)st, K, om, h, w0, w1);
+                snprintf(msg, sizeof msg,
+                         "segment %ld (L = %.3g, finite): status %d (K %.17g w %.17g h %.17g W "
+                         "%.17g..%.17g)",
+                         i, L, (int)st, K, om, h, w0, w1);
                 TEST_FAIL_MESSAGE(msg);
             }
         } else if (L > l_ovf) {
             n_big++;
             if (!(st == GK_E_OVERFLOW || st == GK_E_RANGE)) {
-                snprintf(msg, sizeof msg, "segment %ld (L = %.3g, overflows): status %d (K %.17g w %.17g h %.17g W %.17g..%.17g)", i, L, (int)st, K, om, h, w0, w1);
+                snprintf(msg, sizeof msg,
+                         "segment %ld (L = %.3g, overflows): status %d (K %.17g w %.17g h %.17g W "
+                         "%.17g..%.17g)",
+                         i, L, (int)st, K, om, h, w0, w1);
                 TEST_FAIL_MESSAGE(msg);
             }
         } else {
@@ -322,7 +349,8 @@ static void run_random_segments(long n)
         if (st == GK_E_OVERFLOW) n_ovf++;
         if (st == GK_E_RANGE) n_range++;
     }
-    snprintf(msg, sizeof msg, "%ld random segments: %ld finite-solution, %ld overflowing, %ld in between; "
+    snprintf(msg, sizeof msg,
+             "%ld random segments: %ld finite-solution, %ld overflowing, %ld in between; "
              "status OK %ld, GK_E_OVERFLOW %ld, GK_E_RANGE (sub-step bound) %ld",
              n, n_fin, n_big, n_mid, n_ok, n_ovf, n_range);
     TEST_MESSAGE(msg);

@@ -117,10 +117,14 @@ static void test_uninitialised_instances(void)
         }
         expect_status(gk_fm_forward(&fm, 1, &a, &b), GK_E_NOT_INIT, "gk_fm_forward", "uninit");
         expect_status(gk_fm_split(&fm, 1, &a, &b), GK_E_NOT_INIT, "gk_fm_split", "uninit");
-        expect_status(gk_fm_forward_nl(&fm, 1, &amp0, &a, &b), GK_E_NOT_INIT, "gk_fm_forward_nl", "uninit");
-        expect_status(gk_fm_rate_from_freqs(&fm, 1, 2, &a, &b), GK_E_NOT_INIT, "gk_fm_rate_from_freqs", "uninit");
-        expect_status(gk_fm_rate_from_split(&fm, 1, &a, &b), GK_E_NOT_INIT, "gk_fm_rate_from_split", "uninit");
-        expect_status(gk_fm_rate_from_freqs_nl(&fm, 1, 2, &amp0, &a, &b), GK_E_NOT_INIT, "gk_fm_rate_from_freqs_nl", "uninit");
+        expect_status(gk_fm_forward_nl(&fm, 1, &amp0, &a, &b), GK_E_NOT_INIT, "gk_fm_forward_nl",
+                      "uninit");
+        expect_status(gk_fm_rate_from_freqs(&fm, 1, 2, &a, &b), GK_E_NOT_INIT,
+                      "gk_fm_rate_from_freqs", "uninit");
+        expect_status(gk_fm_rate_from_split(&fm, 1, &a, &b), GK_E_NOT_INIT, "gk_fm_rate_from_split",
+                      "uninit");
+        expect_status(gk_fm_rate_from_freqs_nl(&fm, 1, 2, &amp0, &a, &b), GK_E_NOT_INIT,
+                      "gk_fm_rate_from_freqs_nl", "uninit");
         expect_status(gk_fm_critical_rate(&fm, &a), GK_E_NOT_INIT, "gk_fm_critical_rate", "uninit");
         expect_status(gk_fm_reset(&fm), GK_E_NOT_INIT, "gk_fm_reset", "uninit");
         TEST_ASSERT_TRUE(a == 7 && b == 7); /* outputs untouched */
@@ -138,10 +142,14 @@ static void test_null_outputs(void)
     expect_status(gk_fm_forward(&fm, 1, &a, NULL), GK_E_NULL, "gk_fm_forward", "NULL wn2");
     expect_status(gk_fm_split(&fm, 1, NULL, &a), GK_E_NULL, "gk_fm_split", "NULL split");
     expect_status(gk_fm_split(&fm, 1, &a, NULL), GK_OK, "gk_fm_split", "NULL sens (optional)");
-    expect_status(gk_fm_forward_nl(&fm, 1, &amp0, NULL, &a), GK_E_NULL, "gk_fm_forward_nl", "NULL wn1");
-    expect_status(gk_fm_rate_from_freqs(&fm, 1, 2, NULL, &a), GK_E_NULL, "gk_fm_rate_from_freqs", "NULL rate");
-    expect_status(gk_fm_rate_from_split(&fm, 1, NULL, &a), GK_E_NULL, "gk_fm_rate_from_split", "NULL rate");
-    expect_status(gk_fm_rate_from_freqs_nl(&fm, 1, 2, &amp0, NULL, &a), GK_E_NULL, "gk_fm_rate_from_freqs_nl", "NULL rate");
+    expect_status(gk_fm_forward_nl(&fm, 1, &amp0, NULL, &a), GK_E_NULL, "gk_fm_forward_nl",
+                  "NULL wn1");
+    expect_status(gk_fm_rate_from_freqs(&fm, 1, 2, NULL, &a), GK_E_NULL, "gk_fm_rate_from_freqs",
+                  "NULL rate");
+    expect_status(gk_fm_rate_from_split(&fm, 1, NULL, &a), GK_E_NULL, "gk_fm_rate_from_split",
+                  "NULL rate");
+    expect_status(gk_fm_rate_from_freqs_nl(&fm, 1, 2, &amp0, NULL, &a), GK_E_NULL,
+                  "gk_fm_rate_from_freqs_nl", "NULL rate");
     expect_status(gk_fm_critical_rate(&fm, NULL), GK_E_NULL, "gk_fm_critical_rate", "NULL");
     expect_status(gk_fm_critical_rate(NULL, &a), GK_E_NULL, "gk_fm_critical_rate", "NULL fm");
 }
@@ -217,8 +225,10 @@ static void test_inconsistent_measurements(void)
     int k, sgn;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, 20, &lo, &hi));
-    expect_status(gk_fm_rate_from_freqs(&fm, lo, hi, &r, &sens), GK_OK, "gk_fm_rate_from_freqs", "consistent");
-    expect_status(gk_fm_rate_from_freqs(&fm, hi, lo, &r, &sens), GK_OK, "gk_fm_rate_from_freqs", "swapped");
+    expect_status(gk_fm_rate_from_freqs(&fm, lo, hi, &r, &sens), GK_OK, "gk_fm_rate_from_freqs",
+                  "consistent");
+    expect_status(gk_fm_rate_from_freqs(&fm, hi, lo, &r, &sens), GK_OK, "gk_fm_rate_from_freqs",
+                  "swapped");
     for (k = 0; k < 3; k++) {
         for (sgn = -1; sgn <= 1; sgn += 2) {
             gk_real f = GK_R(1.0) + (gk_real)sgn * rel[k];
@@ -227,10 +237,13 @@ static void test_inconsistent_measurements(void)
         }
     }
     /* split smaller than at rest (10 rad/s mismatch): no rate gives it */
-    expect_status(gk_fm_rate_from_freqs(&fm, 10002, 10007, &r, &sens), NOS, "gk_fm_rate_from_freqs", "split below rest");
-    expect_status(gk_fm_rate_from_split(&fm, 5, &r, &sens), NOS, "gk_fm_rate_from_split", "split below rest");
+    expect_status(gk_fm_rate_from_freqs(&fm, 10002, 10007, &r, &sens), NOS, "gk_fm_rate_from_freqs",
+                  "split below rest");
+    expect_status(gk_fm_rate_from_split(&fm, 5, &r, &sens), NOS, "gk_fm_rate_from_split",
+                  "split below rest");
     /* equal frequencies on a mismatched pair */
-    expect_status(gk_fm_rate_from_freqs(&fm, 10005, 10005, &r, &sens), NOS, "gk_fm_rate_from_freqs", "equal");
+    expect_status(gk_fm_rate_from_freqs(&fm, 10005, 10005, &r, &sens), NOS, "gk_fm_rate_from_freqs",
+                  "equal");
 }
 
 int main(void)

@@ -46,10 +46,10 @@ static void test_crc_and_lookup_null_and_range(void)
                   "gk_frame_signal_range", "status type");
     expect_status(gk_frame_signal_range((gk_frame_type)99, 0, &mn, &mx, &sc), GK_E_RANGE,
                   "gk_frame_signal_range", "type 99");
-    expect_status(gk_frame_signal_range(GK_FRAME_TFG_RATE, (gk_frame_signal)2, &mn, &mx, &sc), GK_E_RANGE,
-                  "gk_frame_signal_range", "sig 2");
-    expect_status(gk_frame_signal_range(GK_FRAME_TFG_RATE, (gk_frame_signal)-1, &mn, &mx, &sc), GK_E_RANGE,
-                  "gk_frame_signal_range", "sig -1");
+    expect_status(gk_frame_signal_range(GK_FRAME_TFG_RATE, (gk_frame_signal)2, &mn, &mx, &sc),
+                  GK_E_RANGE, "gk_frame_signal_range", "sig 2");
+    expect_status(gk_frame_signal_range(GK_FRAME_TFG_RATE, (gk_frame_signal)-1, &mn, &mx, &sc),
+                  GK_E_RANGE, "gk_frame_signal_range", "sig -1");
 }
 
 static void test_init_null_and_config(void)
@@ -61,8 +61,10 @@ static void test_init_null_and_config(void)
     int d;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_tx_config_default(&tc));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_rx_config_default(&rc));
-    expect_status(gk_frame_tx_config_default(NULL), GK_E_NULL, "gk_frame_tx_config_default", "NULL");
-    expect_status(gk_frame_rx_config_default(NULL), GK_E_NULL, "gk_frame_rx_config_default", "NULL");
+    expect_status(gk_frame_tx_config_default(NULL), GK_E_NULL, "gk_frame_tx_config_default",
+                  "NULL");
+    expect_status(gk_frame_rx_config_default(NULL), GK_E_NULL, "gk_frame_rx_config_default",
+                  "NULL");
     expect_status(gk_frame_tx_init(NULL, &tc), GK_E_NULL, "gk_frame_tx_init", "NULL tx");
     expect_status(gk_frame_tx_init(&tx.v, NULL), GK_E_NULL, "gk_frame_tx_init", "NULL cfg");
     expect_status(gk_frame_rx_init(NULL, &rc), GK_E_NULL, "gk_frame_rx_init", "NULL rx");
@@ -83,7 +85,8 @@ static void test_init_null_and_config(void)
         tbefore = tx.v;
         tc.counter_start = (uint8_t)d;
         want = d <= 15 ? GK_OK : GK_E_CONFIG;
-        expect_status(gk_frame_tx_init(&tx.v, &tc), want, "gk_frame_tx_init", "counter_start 0..255");
+        expect_status(gk_frame_tx_init(&tx.v, &tc), want, "gk_frame_tx_init",
+                      "counter_start 0..255");
         if (want != GK_OK) TEST_ASSERT_EQUAL_MEMORY(&tbefore, &tx.v, sizeof tbefore);
     }
     for (d = -2; d < 8; d++) {
@@ -120,8 +123,10 @@ static void test_uninitialised_states(void)
                       "gk_frame_pack", fill ? "garbage tx" : "zero tx");
         expect_status(gk_frame_pack_status(&tx.v, &st, &f.v), GK_E_NOT_INIT, "gk_frame_pack_status",
                       "uninitialised tx");
-        expect_status(gk_frame_rx_reset(&rx.v), GK_E_NOT_INIT, "gk_frame_rx_reset", "uninitialised");
-        expect_status(gk_frame_tx_reset(&tx.v), GK_E_NOT_INIT, "gk_frame_tx_reset", "uninitialised");
+        expect_status(gk_frame_rx_reset(&rx.v), GK_E_NOT_INIT, "gk_frame_rx_reset",
+                      "uninitialised");
+        expect_status(gk_frame_tx_reset(&tx.v), GK_E_NOT_INIT, "gk_frame_tx_reset",
+                      "uninitialised");
         expect_status(gk_frame_rx_check(&rx.v, GK_FRAME_TFG_RATE, 1), GK_E_NOT_INIT,
                       "gk_frame_rx_check", "uninitialised");
         expect_status(gk_frame_unpack(&rx.v, &f.v, &d), GK_E_NOT_INIT, "gk_frame_unpack",
@@ -143,8 +148,8 @@ static void test_uninitialised_states(void)
  * the counter not advanced on error, round trip through unpack otherwise. */
 static void test_pack_value_classes(void)
 {
-    static const gk_status want[RC_COUNT] = {GK_E_INVALID, GK_E_INVALID, GK_E_INVALID, GK_OK,
-                                             GK_OK, GK_OK, GK_W_SATURATED};
+    static const gk_status want[RC_COUNT] = {GK_E_INVALID, GK_E_INVALID, GK_E_INVALID,  GK_OK,
+                                             GK_OK,        GK_OK,        GK_W_SATURATED};
     int type, c, sig;
     for (type = 0; type < GK_FRAME_STATUS; type++) {
         for (sig = 0; sig < 2; sig++) {
@@ -161,7 +166,9 @@ static void test_pack_value_classes(void)
                 TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx.v));
                 memset(&f.v, 0x5A, sizeof f.v);
                 before = f.v;
-                TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_signal_range((gk_frame_type)type, (gk_frame_signal)sig, &mn, &mx, &sc));
+                TEST_ASSERT_EQUAL_INT(GK_OK,
+                                      gk_frame_signal_range((gk_frame_type)type,
+                                                            (gk_frame_signal)sig, &mn, &mx, &sc));
                 /* unsigned signals (FM frequencies): a negative value is clamped to 0 */
                 if (c == RC_NEG && mn == GK_R(0.0)) w = GK_W_SATURATED;
                 s = sig ? gk_frame_pack(&tx.v, (gk_frame_type)type, 0, v, 0, &f.v)
@@ -190,22 +197,31 @@ static void test_pack_bad_arguments(void)
     GUARD_SET(tx);
     GUARD_SET(f);
     TEST_ASSERT_EQUAL_INT(GK_OK, tx_init(&tx.v));
-    expect_status(gk_frame_pack(NULL, GK_FRAME_TFG_RATE, 1, 1, 0, &f.v), GK_E_NULL, "gk_frame_pack", "NULL tx");
-    expect_status(gk_frame_pack(&tx.v, GK_FRAME_TFG_RATE, 1, 1, 0, NULL), GK_E_NULL, "gk_frame_pack", "NULL out");
-    expect_status(gk_frame_pack(&tx.v, GK_FRAME_STATUS, 1, 1, 0, &f.v), GK_E_RANGE, "gk_frame_pack", "status type");
-    expect_status(gk_frame_pack(&tx.v, (gk_frame_type)77, 1, 1, 0, &f.v), GK_E_RANGE, "gk_frame_pack", "type 77");
-    expect_status(gk_frame_pack(&tx.v, (gk_frame_type)-3, 1, 1, 0, &f.v), GK_E_RANGE, "gk_frame_pack", "type -3");
+    expect_status(gk_frame_pack(NULL, GK_FRAME_TFG_RATE, 1, 1, 0, &f.v), GK_E_NULL, "gk_frame_pack",
+                  "NULL tx");
+    expect_status(gk_frame_pack(&tx.v, GK_FRAME_TFG_RATE, 1, 1, 0, NULL), GK_E_NULL,
+                  "gk_frame_pack", "NULL out");
+    expect_status(gk_frame_pack(&tx.v, GK_FRAME_STATUS, 1, 1, 0, &f.v), GK_E_RANGE, "gk_frame_pack",
+                  "status type");
+    expect_status(gk_frame_pack(&tx.v, (gk_frame_type)77, 1, 1, 0, &f.v), GK_E_RANGE,
+                  "gk_frame_pack", "type 77");
+    expect_status(gk_frame_pack(&tx.v, (gk_frame_type)-3, 1, 1, 0, &f.v), GK_E_RANGE,
+                  "gk_frame_pack", "type -3");
     for (fl = 0; fl < 256; fl++) {
         const int ok = (fl & ~(int)(GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)) == 0;
         expect_status(gk_frame_pack(&tx.v, GK_FRAME_TFG_RATE, 1, 1, (uint8_t)fl, &f.v),
                       ok ? GK_OK : GK_E_RANGE, "gk_frame_pack", "flags 0..255");
     }
     memset(&st, 0, sizeof st);
-    expect_status(gk_frame_pack_status(NULL, &st, &f.v), GK_E_NULL, "gk_frame_pack_status", "NULL tx");
-    expect_status(gk_frame_pack_status(&tx.v, NULL, &f.v), GK_E_NULL, "gk_frame_pack_status", "NULL st");
-    expect_status(gk_frame_pack_status(&tx.v, &st, NULL), GK_E_NULL, "gk_frame_pack_status", "NULL out");
+    expect_status(gk_frame_pack_status(NULL, &st, &f.v), GK_E_NULL, "gk_frame_pack_status",
+                  "NULL tx");
+    expect_status(gk_frame_pack_status(&tx.v, NULL, &f.v), GK_E_NULL, "gk_frame_pack_status",
+                  "NULL st");
+    expect_status(gk_frame_pack_status(&tx.v, &st, NULL), GK_E_NULL, "gk_frame_pack_status",
+                  "NULL out");
     st.source = 16;
-    expect_status(gk_frame_pack_status(&tx.v, &st, &f.v), GK_E_RANGE, "gk_frame_pack_status", "source 16");
+    expect_status(gk_frame_pack_status(&tx.v, &st, &f.v), GK_E_RANGE, "gk_frame_pack_status",
+                  "source 16");
     st.source = 15;
     for (fl = 0; fl < 256; fl++) {
         st.cond = (uint8_t)fl;
@@ -217,7 +233,8 @@ static void test_pack_bad_arguments(void)
     st.last_status = -128;
     st.err_count = 65535;
     st.warn_count = 65535;
-    expect_status(gk_frame_pack_status(&tx.v, &st, &f.v), GK_OK, "gk_frame_pack_status", "extremes");
+    expect_status(gk_frame_pack_status(&tx.v, &st, &f.v), GK_OK, "gk_frame_pack_status",
+                  "extremes");
     GUARD_CHECK(tx);
     GUARD_CHECK(f);
 }
@@ -242,8 +259,10 @@ static void test_unpack_bad_frames(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_frame_pack(&tx.v, GK_FRAME_TFG_RATE, 12.5, -3, 0, &good));
     expect_status(gk_frame_unpack(&rx.v, NULL, &d.v), GK_E_NULL, "gk_frame_unpack", "NULL in");
     expect_status(gk_frame_unpack(&rx.v, &good, NULL), GK_E_NULL, "gk_frame_unpack", "NULL out");
-    expect_status(gk_frame_unpack_status(&rx.v, NULL, &st.v), GK_E_NULL, "gk_frame_unpack_status", "NULL in");
-    expect_status(gk_frame_unpack_status(&rx.v, &good, NULL), GK_E_NULL, "gk_frame_unpack_status", "NULL out");
+    expect_status(gk_frame_unpack_status(&rx.v, NULL, &st.v), GK_E_NULL, "gk_frame_unpack_status",
+                  "NULL in");
+    expect_status(gk_frame_unpack_status(&rx.v, &good, NULL), GK_E_NULL, "gk_frame_unpack_status",
+                  "NULL out");
     snap = rx.v;
     for (k = 0; k < 256; k++) {
         f = good;
@@ -258,12 +277,15 @@ static void test_unpack_bad_frames(void)
         gk_frame_type t;
         f = good;
         f.id = (uint32_t)k;
-        f.data[0] = gk_frame_crc(f.data, gk_frame_default_data_id(GK_FRAME_TFG_RATE, f.data[1] & 15u));
+        f.data[0] =
+            gk_frame_crc(f.data, gk_frame_default_data_id(GK_FRAME_TFG_RATE, f.data[1] & 15u));
         if (gk_frame_type_of(f.id, &t) == GK_OK) continue;
         expect_status(gk_frame_unpack(&rx.v, &f, &d.v), GK_E_ID, "gk_frame_unpack", "unknown id");
-        expect_status(gk_frame_unpack_status(&rx.v, &f, &st.v), GK_E_ID, "gk_frame_unpack_status", "unknown id");
+        expect_status(gk_frame_unpack_status(&rx.v, &f, &st.v), GK_E_ID, "gk_frame_unpack_status",
+                      "unknown id");
     }
-    expect_status(gk_frame_unpack_status(&rx.v, &good, &st.v), GK_E_ID, "gk_frame_unpack_status", "data id");
+    expect_status(gk_frame_unpack_status(&rx.v, &good, &st.v), GK_E_ID, "gk_frame_unpack_status",
+                  "data id");
     for (bit = 0; bit < 64; bit++) {
         f = good;
         f.data[bit / 8] = (uint8_t)(f.data[bit / 8] ^ (1u << (bit % 8)));
@@ -271,15 +293,19 @@ static void test_unpack_bad_frames(void)
     }
     TEST_ASSERT_EQUAL_MEMORY(&snap, &rx.v, sizeof snap);
     /* still usable: the good frame is accepted, its repeat is a counter error with out written */
-    expect_status(gk_frame_unpack(&rx.v, &good, &d.v), GK_OK, "gk_frame_unpack", "valid after errors");
+    expect_status(gk_frame_unpack(&rx.v, &good, &d.v), GK_OK, "gk_frame_unpack",
+                  "valid after errors");
     TEST_ASSERT_EQUAL_DOUBLE(12.5, (double)d.v.a);
     memset(&d.v, 0, sizeof d.v);
     expect_status(gk_frame_unpack(&rx.v, &good, &d.v), GK_E_COUNTER, "gk_frame_unpack", "repeat");
     TEST_ASSERT_EQUAL_INT(GK_E2E_REPEATED, rx.v.e2e);
     TEST_ASSERT_EQUAL_DOUBLE(12.5, (double)d.v.a);
-    expect_status(gk_frame_rx_check(NULL, GK_FRAME_TFG_RATE, 1), GK_E_NULL, "gk_frame_rx_check", "NULL");
-    expect_status(gk_frame_rx_check(&rx.v, GK_FRAME_TYPE_COUNT, 1), GK_E_RANGE, "gk_frame_rx_check", "type 6");
-    expect_status(gk_frame_rx_check(&rx.v, GK_FRAME_TFG_RATE, 16), GK_E_RANGE, "gk_frame_rx_check", "counter 16");
+    expect_status(gk_frame_rx_check(NULL, GK_FRAME_TFG_RATE, 1), GK_E_NULL, "gk_frame_rx_check",
+                  "NULL");
+    expect_status(gk_frame_rx_check(&rx.v, GK_FRAME_TYPE_COUNT, 1), GK_E_RANGE, "gk_frame_rx_check",
+                  "type 6");
+    expect_status(gk_frame_rx_check(&rx.v, GK_FRAME_TFG_RATE, 16), GK_E_RANGE, "gk_frame_rx_check",
+                  "counter 16");
     /* rx may be NULL: no counter check */
     expect_status(gk_frame_unpack(NULL, &good, &d.v), GK_OK, "gk_frame_unpack", "NULL rx");
     GUARD_CHECK(tx);

@@ -39,9 +39,8 @@ static gk_status proc8(gk_tfg_demod *d, const gk_real *x, size_t n, gk_real *r, 
     return settled_ok(st);
 }
 
-static gk_status proc10(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
-                        const gk_real *rq, size_t n, gk_real *r, gk_real *q, size_t cap,
-                        size_t *no, size_t *nu)
+static gk_status proc10(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const gk_real *rq,
+                        size_t n, gk_real *r, gk_real *q, size_t cap, size_t *no, size_t *nu)
 {
     gk_tfg_demod_out o;
     gk_status st;
@@ -124,7 +123,8 @@ static void test_init_matrix(void)
     int f, v;
     GUARD_SET(d);
     GUARD_SET(cg);
-    expect_status(gk_tfg_demod_config_default(NULL), GK_E_NULL, "gk_tfg_demod_config_default", "NULL");
+    expect_status(gk_tfg_demod_config_default(NULL), GK_E_NULL, "gk_tfg_demod_config_default",
+                  "NULL");
     expect_status(gk_tfg_demod_init(NULL, &c), GK_E_NULL, "gk_tfg_demod_init", "NULL d");
     expect_status(gk_tfg_demod_init(&d.v, NULL), GK_E_NULL, "gk_tfg_demod_init", "NULL cfg");
     for (f = 0; f < 5; f++) {
@@ -134,8 +134,11 @@ static void test_init_matrix(void)
             char what[64];
             gk_real *p;
             cg.v = c;
-            p = f == 0 ? &cg.v.fs_hz : f == 1 ? &cg.v.f0_hz : f == 2 ? &cg.v.phase_rad
-                : f == 3 ? &cg.v.cutoff_hz : &cg.v.scale;
+            p = f == 0   ? &cg.v.fs_hz
+                : f == 1 ? &cg.v.f0_hz
+                : f == 2 ? &cg.v.phase_rad
+                : f == 3 ? &cg.v.cutoff_hz
+                         : &cg.v.scale;
             *p = rc_value(v);
             /* float: 2*scale overflows for scale = 3e38 -> gain not finite */
             if (GK_REAL_IS_FLOAT && f == 4 && v == RC_HUGE) w = CFG;
@@ -186,10 +189,14 @@ static void test_uninitialised_and_null(void)
         }
         expect_status(gk_tfg_demod_reset(&d), GK_E_NOT_INIT, "gk_tfg_demod_reset", "uninit");
         expect_status(samp(&d, 1, &a, &b, &ready), GK_E_NOT_INIT, "gk_tfg_demod_sample", "uninit");
-        expect_status(proc8(&d, x, 4, r, q, 4, &no, &nu), GK_E_NOT_INIT, "gk_tfg_demod_process", "uninit");
-        expect_status(proc10(&d, x, x, x, 4, r, q, 4, &no, &nu), GK_E_NOT_INIT, "gk_tfg_demod_process_ext", "uninit");
-        expect_status(gk_tfg_demod_response(&d, 1, &a), GK_E_NOT_INIT, "gk_tfg_demod_response", "uninit");
-        expect_status(gk_tfg_demod_output_rate(&d, &a), GK_E_NOT_INIT, "gk_tfg_demod_output_rate", "uninit");
+        expect_status(proc8(&d, x, 4, r, q, 4, &no, &nu), GK_E_NOT_INIT, "gk_tfg_demod_process",
+                      "uninit");
+        expect_status(proc10(&d, x, x, x, 4, r, q, 4, &no, &nu), GK_E_NOT_INIT,
+                      "gk_tfg_demod_process_ext", "uninit");
+        expect_status(gk_tfg_demod_response(&d, 1, &a), GK_E_NOT_INIT, "gk_tfg_demod_response",
+                      "uninit");
+        expect_status(gk_tfg_demod_output_rate(&d, &a), GK_E_NOT_INIT, "gk_tfg_demod_output_rate",
+                      "uninit");
         TEST_ASSERT_TRUE(a == 7 && b == 7 && ready == 5);
     }
     {
@@ -203,18 +210,26 @@ static void test_uninitialised_and_null(void)
         expect_status(samp(&d, 1, NULL, &a, &ready), GK_E_NULL, "gk_tfg_demod_sample", "NULL rate");
         expect_status(samp(&d, 1, &a, NULL, &ready), GK_E_NULL, "gk_tfg_demod_sample", "NULL quad");
         expect_status(samp(&d, 1, &a, &a, NULL), GK_E_NULL, "gk_tfg_demod_sample", "NULL ready");
-        expect_status(proc8(&d, NULL, 4, r, q, 4, &no, &nu), GK_E_NULL, "gk_tfg_demod_process", "NULL x");
-        expect_status(proc8(&d, x, 4, r, q, 4, NULL, &nu), GK_E_NULL, "gk_tfg_demod_process", "NULL n_out");
-        expect_status(proc8(&d, NULL, 0, NULL, NULL, 0, &no, NULL), GK_OK, "gk_tfg_demod_process", "n = 0");
-        expect_status(proc10(&d, x, NULL, NULL, 4, r, q, 4, &no, &nu), GK_E_NULL, "gk_tfg_demod_process_ext", "NULL ri");
-        expect_status(proc8(&d, x, 4, r, q, 0, &no, &nu), GK_OK, "gk_tfg_demod_process", "cap 0, no output due");
+        expect_status(proc8(&d, NULL, 4, r, q, 4, &no, &nu), GK_E_NULL, "gk_tfg_demod_process",
+                      "NULL x");
+        expect_status(proc8(&d, x, 4, r, q, 4, NULL, &nu), GK_E_NULL, "gk_tfg_demod_process",
+                      "NULL n_out");
+        expect_status(proc8(&d, NULL, 0, NULL, NULL, 0, &no, NULL), GK_OK, "gk_tfg_demod_process",
+                      "n = 0");
+        expect_status(proc10(&d, x, NULL, NULL, 4, r, q, 4, &no, &nu), GK_E_NULL,
+                      "gk_tfg_demod_process_ext", "NULL ri");
+        expect_status(proc8(&d, x, 4, r, q, 0, &no, &nu), GK_OK, "gk_tfg_demod_process",
+                      "cap 0, no output due");
         {
             gk_real big[16] = {0};
-            expect_status(proc8(&d, big, 16, r, q, 1, &no, &nu), GK_E_BUFFER, "gk_tfg_demod_process", "cap too small");
+            expect_status(proc8(&d, big, 16, r, q, 1, &no, &nu), GK_E_BUFFER,
+                          "gk_tfg_demod_process", "cap too small");
             TEST_ASSERT_TRUE(no == 0 && nu == 0);
         }
-        expect_status(gk_tfg_demod_response(&d, 1, NULL), GK_E_NULL, "gk_tfg_demod_response", "NULL mag");
-        expect_status(gk_tfg_demod_output_rate(NULL, &a), GK_E_NULL, "gk_tfg_demod_output_rate", "NULL");
+        expect_status(gk_tfg_demod_response(&d, 1, NULL), GK_E_NULL, "gk_tfg_demod_response",
+                      "NULL mag");
+        expect_status(gk_tfg_demod_output_rate(NULL, &a), GK_E_NULL, "gk_tfg_demod_output_rate",
+                      "NULL");
     }
 }
 
@@ -251,7 +266,8 @@ static void test_sample_and_response_classes(void)
 
 /* Run n samples of A cos(2 pi f0 t + phi) (phi = reference phase 0) through d; bad stretch
  * [n0, n1) handled per mode; returns the last rate output. */
-static gk_real run_with_stretch(gk_tfg_demod *d, long n, long n0, long n1, int mode, int *n_overflow)
+static gk_real run_with_stretch(gk_tfg_demod *d, long n, long n0, long n1, int mode,
+                                int *n_overflow)
 {
     const double A = 0.25, w = 2.0 * 3.14159265358979323846 * 1000.0 / 48000.0;
     gk_real rate = 0, quad = 0, last = 0;
@@ -301,8 +317,10 @@ static void test_recovery_after_bad_stretch(void)
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
         r = run_with_stretch(&d, 48000L * 3 / 10, 4800, 7200, mode, &nov);
         TEST_ASSERT_DOUBLE_WITHIN(1e-6 * 0.25, 0.25, (double)r);
-        if (mode == 2) TEST_ASSERT_TRUE_MESSAGE(nov > 0, "huge samples must report GK_E_OVERFLOW");
-        else TEST_ASSERT_EQUAL_INT(0, nov);
+        if (mode == 2)
+            TEST_ASSERT_TRUE_MESSAGE(nov > 0, "huge samples must report GK_E_OVERFLOW");
+        else
+            TEST_ASSERT_EQUAL_INT(0, nov);
     }
 }
 
@@ -331,8 +349,8 @@ static void test_cap_matrix(void)
             cg.v = c;
             ((gk_real *)&cg.v)[f] = rc_value(v);
             expect_status(cap_init_status(&cg.v), w_chk[f][v], "gk_tfg_cap_check", rc_name[v]);
-            expect_status(capx_invert(&cg.v, GK_R(1e-12), &out), w_chk[f][v],
-                          "capx_invert(cfg)", rc_name[v]);
+            expect_status(capx_invert(&cg.v, GK_R(1e-12), &out), w_chk[f][v], "capx_invert(cfg)",
+                          rc_name[v]);
             GUARD_CHECK(cg);
         }
     }

@@ -64,9 +64,8 @@ static gk_status proc8(gk_tfg_demod *d, const gk_real *x, size_t n, gk_real *r, 
     return settled_ok(st);
 }
 
-static gk_status proc10(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
-                        const gk_real *rq, size_t n, gk_real *r, gk_real *q, size_t cap,
-                        size_t *no, size_t *nu)
+static gk_status proc10(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const gk_real *rq,
+                        size_t n, gk_real *r, gk_real *q, size_t cap, size_t *no, size_t *nu)
 {
     gk_tfg_demod_out o;
     gk_status st;
@@ -213,46 +212,64 @@ static void test_bad_configs_rejected(void)
     keep = d;
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_init(NULL, &good));
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_init(&d, NULL));
-    c = good; c.fs_hz = (gk_real)NAN;
+    c = good;
+    c.fs_hz = (gk_real)NAN;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.f0_hz = (gk_real)INFINITY;
+    c = good;
+    c.f0_hz = (gk_real)INFINITY;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.phase_rad = (gk_real)NAN;
+    c = good;
+    c.phase_rad = (gk_real)NAN;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.scale = (gk_real)-INFINITY;
+    c = good;
+    c.scale = (gk_real)-INFINITY;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.cutoff_hz = (gk_real)NAN;
+    c = good;
+    c.cutoff_hz = (gk_real)NAN;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.fs_hz = 0;
+    c = good;
+    c.fs_hz = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.fs_hz = -1;
+    c = good;
+    c.fs_hz = -1;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.f0_hz = 0;
+    c = good;
+    c.f0_hz = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.f0_hz = 500e3; /* exactly Nyquist */
+    c = good;
+    c.f0_hz = 500e3; /* exactly Nyquist */
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.f0_hz = 600e3;
+    c = good;
+    c.f0_hz = 600e3;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.cutoff_hz = 0;
+    c = good;
+    c.cutoff_hz = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.order = 0;
+    c = good;
+    c.order = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.order = 9;
+    c = good;
+    c.order = 9;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     /* orders above the compile-time maximum of this build are a configuration error */
-    c = good; c.order = GK_TFG_MAX_ORDER;
+    c = good;
+    c.order = GK_TFG_MAX_ORDER;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
     if (GK_TFG_MAX_ORDER < GK_TFG_ORDER_MAX) {
-        c = good; c.order = GK_TFG_MAX_ORDER + 1;
+        c = good;
+        c.order = GK_TFG_MAX_ORDER + 1;
         TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     }
     /* the default configuration fits the 256 B per-instance RAM budget in both real types */
     if (GK_TFG_MAX_ORDER == GK_TFG_ORDER_DEFAULT) TEST_ASSERT_TRUE(sizeof(gk_tfg_demod) <= 256);
-    c = good; c.decim = 0;
+    c = good;
+    c.decim = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.decim = GK_TFG_DECIM_MAX + 1u;
+    c = good;
+    c.decim = GK_TFG_DECIM_MAX + 1u;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.scale = 0;
+    c = good;
+    c.scale = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     /* cutoff not below f0 */
     c = cfg_make(1e6, 100.0, 0.0, 100.0, 4, 1, 1.0);
@@ -291,16 +308,21 @@ static void test_bad_configs_rejected(void)
         TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_alias_check(&c, &db));
         TEST_ASSERT_TRUE(db < 1.0);
         /* the new fields' ranges; a figure that cannot be computed is NaN */
-        c = good; c.alias_floor_db = -1;
+        c = good;
+        c.alias_floor_db = -1;
         TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-        c = good; c.alias_floor_db = 301;
+        c = good;
+        c.alias_floor_db = 301;
         TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-        c = good; c.alias_floor_db = (gk_real)NAN;
+        c = good;
+        c.alias_floor_db = (gk_real)NAN;
         TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_alias_check(&c, &db));
         TEST_ASSERT_TRUE(db != db);
-        c = good; c.input_bw_hz = -1;
+        c = good;
+        c.input_bw_hz = -1;
         TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-        c = good; c.input_bw_hz = c.f0_hz;
+        c = good;
+        c.input_bw_hz = c.f0_hz;
         TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
         /* passband in the lower half of the output band: cutoff < fs/(4D) */
         c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 500, 1.0);
@@ -309,7 +331,8 @@ static void test_bad_configs_rejected(void)
         TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_alias_check(&good, NULL));
     }
     d = keep;
-    c = good; c.fs_hz = -5;
+    c = good;
+    c.fs_hz = -5;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     TEST_ASSERT_EQUAL_MEMORY(&keep, &d, sizeof d); /* failed init leaves d untouched */
 }
@@ -544,8 +567,8 @@ static void test_block_split_equals_single_block(void)
 {
     gk_tfg_demod a, b;
     /* an odd order (second- and first-order sections): 5 when compiled in, else 3 */
-    gk_tfg_demod_config c = cfg_make(1e6, 12345.678, 0.5, 100.0, GK_TFG_MAX_ORDER >= 5 ? 5 : 3,
-                                     13, 2.0);
+    gk_tfg_demod_config c =
+        cfg_make(1e6, 12345.678, 0.5, 100.0, GK_TFG_MAX_ORDER >= 5 ? 5 : 3, 13, 2.0);
     size_t n = 50000, no = 0, used, i = 0, tot = 0, step = 1;
     make_tone(n, 1e6, 12345.678, 0.1, 1.0, 0.4);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&a, &c));
@@ -553,8 +576,8 @@ static void test_block_split_equals_single_block(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&a, xin, n, orate, oquad, NMAX, &no, &used));
     while (i < n) {
         size_t m = step < n - i ? step : n - i, k;
-        TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&b, xin + i, m, orate2 + tot,
-                                                          oquad2 + tot, NOUT2 - tot, &k, &used));
+        TEST_ASSERT_EQUAL_INT(
+            GK_OK, proc8(&b, xin + i, m, orate2 + tot, oquad2 + tot, NOUT2 - tot, &k, &used));
         tot += k;
         i += m;
         step = (step * 7 + 3) % 200 + 1;
@@ -615,13 +638,13 @@ static void test_nan_rejected_and_state_kept(void)
         keep = xin[bad];
         TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&a, xin, bad, orate, oquad, NMAX, &noa1, &used));
         TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&a, xin + bad + 1, n - bad - 1, orate + noa1,
-                                                          oquad + noa1, NMAX - noa1, &noa2, &used));
+                                           oquad + noa1, NMAX - noa1, &noa2, &used));
         xin[bad] = kind == 0 ? (gk_real)NAN : kind == 1 ? (gk_real)INFINITY : (gk_real)-INFINITY;
         TEST_ASSERT_EQUAL_INT(GK_E_INVALID, proc8(&b, xin, n, orate2, oquad2, NOUT2, &nob1, &used));
         TEST_ASSERT_EQUAL_UINT((unsigned)bad, (unsigned)used);
         TEST_ASSERT_EQUAL_UINT((unsigned)noa1, (unsigned)nob1);
         TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&b, xin + bad + 1, n - bad - 1, orate2 + nob1,
-                                                          oquad2 + nob1, NOUT2 - nob1, &nob2, &used));
+                                           oquad2 + nob1, NOUT2 - nob1, &nob2, &used));
         TEST_ASSERT_EQUAL_UINT((unsigned)(noa1 + noa2), (unsigned)(nob1 + nob2));
         TEST_ASSERT_EQUAL_MEMORY(orate, orate2, (noa1 + noa2) * sizeof(gk_real));
         TEST_ASSERT_EQUAL_MEMORY(oquad, oquad2, (noa1 + noa2) * sizeof(gk_real));
@@ -656,8 +679,10 @@ static void test_external_reference(void)
     TEST_ASSERT_EQUAL_UINT((unsigned)noa, (unsigned)nob);
     for (i = 0; i < noa; i++) {
         /* same mixing up to the NCO floor: |ext - 2*int| <= 4 floor * amplitude (1.5*2) */
-        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL * 3.0 + 1e-12, 2.0 * (double)orate[i], (double)orate2[i]);
-        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL * 3.0 + 1e-12, 2.0 * (double)oquad[i], (double)oquad2[i]);
+        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL * 3.0 + 1e-12, 2.0 * (double)orate[i],
+                                  (double)orate2[i]);
+        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL * 3.0 + 1e-12, 2.0 * (double)oquad[i],
+                                  (double)oquad2[i]);
     }
     TEST_ASSERT_DOUBLE_WITHIN(8 * FLOOR_REL * 3.0, 2 * 1.5 * 0.8, (double)orate2[noa - 1]);
     /* without rq: quad is NaN, rate unchanged */
@@ -666,10 +691,12 @@ static void test_external_reference(void)
     TEST_ASSERT_TRUE(isnan((double)oquad2[nob - 1]));
     TEST_ASSERT_DOUBLE_WITHIN(8 * FLOOR_REL * 3.0, 2 * 1.5 * 0.8, (double)orate2[nob - 1]);
     /* NULL ri rejected; non-finite reference stops like a non-finite sample */
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, proc10(&b, xin, NULL, qin, n, orate2, oquad2, NOUT2, &nob, &used));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL,
+                          proc10(&b, xin, NULL, qin, n, orate2, oquad2, NOUT2, &nob, &used));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&b));
     qin[777] = (gk_real)NAN;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, proc10(&b, xin, rin, qin, n, orate2, oquad2, NOUT2, &nob, &used));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID,
+                          proc10(&b, xin, rin, qin, n, orate2, oquad2, NOUT2, &nob, &used));
     TEST_ASSERT_EQUAL_UINT(777u, (unsigned)used);
     TEST_ASSERT_EQUAL_UINT(77u, (unsigned)nob);
 }
@@ -727,7 +754,8 @@ static void test_cap_roundtrip(void)
             gk_real vr = (gk_real)v, out;
             double dc = dc_exact((double)vr, (double)c.eps_as, (double)c.d1_m, (double)c.d2_m);
             TEST_ASSERT_EQUAL_INT(GK_OK, capx_invert(&c, (gk_real)dc, &out));
-            TEST_ASSERT_DOUBLE_WITHIN(16 * GK_REAL_EPSILON * fabs((double)vr) + 1e-30, (double)vr, (double)out);
+            TEST_ASSERT_DOUBLE_WITHIN(16 * GK_REAL_EPSILON * fabs((double)vr) + 1e-30, (double)vr,
+                                      (double)out);
         }
     }
     {
@@ -735,13 +763,15 @@ static void test_cap_roundtrip(void)
         gk_real v, dc;
         /* tiny and huge readouts */
         TEST_ASSERT_EQUAL_INT(GK_OK, capx_invert(&c, (gk_real)1e-30, &v));
-        TEST_ASSERT_DOUBLE_WITHIN(1e-6 * 1e-30 / 2.6562e-8, 1e-30 / (4 * 8.8541878128e-21 * 0.75e12), (double)v);
+        TEST_ASSERT_DOUBLE_WITHIN(1e-6 * 1e-30 / 2.6562e-8,
+                                  1e-30 / (4 * 8.8541878128e-21 * 0.75e12), (double)v);
         TEST_ASSERT_EQUAL_INT(GK_OK, capx_invert(&c, (gk_real)1e20, &v));
         TEST_ASSERT_TRUE((double)v < 1e-6 && (double)v > 0.999999 * 1e-6);
         TEST_ASSERT_EQUAL_INT(GK_OK, capx_invert(&c, 0, &v));
         TEST_ASSERT_TRUE(v == 0);
         TEST_ASSERT_EQUAL_INT(GK_OK, capx_forward(&c, (gk_real)0.3e-6, &dc));
-        TEST_ASSERT_DOUBLE_WITHIN(1e-6 * fabs((double)dc), dc_exact(0.3e-6, (double)c.eps_as, 1e-6, 2e-6), (double)dc);
+        TEST_ASSERT_DOUBLE_WITHIN(1e-6 * fabs((double)dc),
+                                  dc_exact(0.3e-6, (double)c.eps_as, 1e-6, 2e-6), (double)dc);
     }
 }
 
@@ -759,7 +789,8 @@ static void test_cap_linearize_removes_cubic(void)
     TEST_ASSERT_DOUBLE_WITHIN(1e-6 * (double)g, 4 * e * (1e12 - 0.25e12), (double)g);
     TEST_ASSERT_EQUAL_INT(GK_OK, capx_linearize(&c, (gk_real)dcl, (gk_real)dcr, &out));
     /* cancellation in v_L - v_R: relative error ~ eps * |V|/|V0| = 100 eps -> 400 eps */
-    TEST_ASSERT_DOUBLE_WITHIN(400 * GK_REAL_EPSILON * 2 * V0 * (double)g, 2 * V0 * (double)g, (double)out);
+    TEST_ASSERT_DOUBLE_WITHIN(400 * GK_REAL_EPSILON * 2 * V0 * (double)g, 2 * V0 * (double)g,
+                              (double)out);
     /* raw differential is off by far more than that (about 3/2 V^2 (1/d1^2+1/d2^2) = 7.5 %
      * at the instantaneous level) */
     TEST_ASSERT_TRUE(fabs((dcl - dcr) - 2 * V0 * (double)g) > 0.05 * 2 * V0 * (double)g);
@@ -773,17 +804,23 @@ static void test_cap_bad_inputs(void)
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, capx_invert(&c, 0, NULL));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, capx_invert(&c, (gk_real)NAN, &v));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, capx_invert(&c, (gk_real)INFINITY, &v));
-    b = c; b.d2_m = b.d1_m;
+    b = c;
+    b.d2_m = b.d1_m;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
-    b = c; b.d2_m = (gk_real)0.5e-6;
+    b = c;
+    b.d2_m = (gk_real)0.5e-6;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
-    b = c; b.d2_m = (gk_real)101e-6;
+    b = c;
+    b.d2_m = (gk_real)101e-6;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
-    b = c; b.eps_as = 0;
+    b = c;
+    b.eps_as = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
-    b = c; b.d1_m = -1e-6f;
+    b = c;
+    b.d1_m = -1e-6f;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
-    b = c; b.d1_m = (gk_real)NAN;
+    b = c;
+    b.d1_m = (gk_real)NAN;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, capx_forward(&c, (gk_real)1e-6, &v));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, capx_linearize(&c, 0, (gk_real)NAN, &v));
@@ -850,8 +887,8 @@ static void test_settling_flags_follow_step_response(void)
     size_t i;
     for (i = 0; i < sizeof cf / sizeof cf[0]; i++) {
         gk_tfg_demod d;
-        gk_tfg_demod_config c = cfg_make(cf[i][0], cf[i][1], 0.0, cf[i][2], (int)cf[i][3],
-                                         (unsigned)cf[i][4], 1.0);
+        gk_tfg_demod_config c =
+            cfg_make(cf[i][0], cf[i][1], 0.0, cf[i][2], (int)cf[i][3], (unsigned)cf[i][4], 1.0);
         uint32_t K = 0;
         size_t n, no, first, obs;
         c.settle_tol = (gk_real)cf[i][5];
@@ -994,7 +1031,8 @@ static void test_corrupted_fields_not_trusted(void)
         {
             /* the single-sample call reaches a flush point within D samples and refuses */
             gk_status st = GK_OK;
-            for (i = 0; i < 16 && st == GK_OK; i++) st = gk_tfg_demod_sample(&d, GK_R(0.5), &r, &q, &ready);
+            for (i = 0; i < 16 && st == GK_OK; i++)
+                st = gk_tfg_demod_sample(&d, GK_R(0.5), &r, &q, &ready);
             TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, st);
         }
     }
@@ -1116,7 +1154,9 @@ static void test_table_path_exact_and_split_independent(void)
          * 5e-7 / 2.5e-6 / 1.6e-5 at D = 20 / 10 / 1, the same on the NCO path; double: the
          * 2 f0 image at D = 1 ((100/20000)^4 = 6e-10), else 1e-12 */
         for (k = (size_t)(0.15 * 200e3) / Ds[i]; k < no; k++) {
-            const double tol = GK_REAL_IS_FLOAT ? (Ds[i] == 20u ? 1e-6 : Ds[i] == 10u ? 5e-6 : 4e-5)
+            const double tol = GK_REAL_IS_FLOAT ? (Ds[i] == 20u   ? 1e-6
+                                                   : Ds[i] == 10u ? 5e-6
+                                                                  : 4e-5)
                                                 : (Ds[i] == 1u ? 2e-9 : 1e-11);
             TEST_ASSERT_DOUBLE_WITHIN(tol * amp, sc * A, (double)orate[k]);
             TEST_ASSERT_DOUBLE_WITHIN(tol * amp, sc * B, (double)oquad[k]);
@@ -1139,8 +1179,8 @@ static void test_table_path_exact_and_split_independent(void)
                 j++;
                 continue;
             }
-            TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&d, xin + j, mm, orate2 + no2, oquad2 + no2,
-                                               NOUT2 - no2, &o1, &nu));
+            TEST_ASSERT_EQUAL_INT(
+                GK_OK, proc8(&d, xin + j, mm, orate2 + no2, oquad2 + no2, NOUT2 - no2, &o1, &nu));
             TEST_ASSERT_EQUAL_UINT((unsigned)mm, (unsigned)nu);
             no2 += o1;
             j += mm;
@@ -1262,9 +1302,11 @@ static void test_integer_adc_input(void)
             TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL, (double)oquad2[k], (double)oquad[k]);
         }
         /* rate/quad of the 0.5/-0.3 tone at 21 Hz: |H(21 Hz)| ~ 1 */
-        TEST_ASSERT_DOUBLE_WITHIN(0.02, 0.583, sqrt((double)orate[no - 1] * orate[no - 1] +
-                                                     (double)oquad[no - 1] * oquad[no - 1]));
-        TEST_ASSERT_EQUAL_INT(GK_OK, settled_ok(gk_tfg_demod_process_i32(&d32, x32, n, &adc32, &o)));
+        TEST_ASSERT_DOUBLE_WITHIN(
+            0.02, 0.583,
+            sqrt((double)orate[no - 1] * orate[no - 1] + (double)oquad[no - 1] * oquad[no - 1]));
+        TEST_ASSERT_EQUAL_INT(GK_OK,
+                              settled_ok(gk_tfg_demod_process_i32(&d32, x32, n, &adc32, &o)));
         TEST_ASSERT_EQUAL_UINT((unsigned)no, (unsigned)o.n_out);
         /* the int32 codes carry 64x finer quantisation than the int16 reference's */
         for (k = 0; k < no; k++) {
@@ -1280,29 +1322,35 @@ static void test_integer_adc_input(void)
             o.rate = NULL;
             o.quad = NULL;
             TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&d16));
-            TEST_ASSERT_EQUAL_INT(GK_OK, settled_ok(gk_tfg_demod_process_i16(&d16, clipped, 8, &a12, &o)));
+            TEST_ASSERT_EQUAL_INT(GK_OK,
+                                  settled_ok(gk_tfg_demod_process_i16(&d16, clipped, 8, &a12, &o)));
             TEST_ASSERT_EQUAL_UINT(7u, (unsigned)o.n_clip); /* all but 100 */
             for (i = 0; i < 8; i++) {
-                TEST_ASSERT_EQUAL_INT(GK_OK, settled_ok(gk_tfg_demod_process_i16(&d16, clipped + i, 1, &adc, &o)));
+                TEST_ASSERT_EQUAL_INT(
+                    GK_OK, settled_ok(gk_tfg_demod_process_i16(&d16, clipped + i, 1, &adc, &o)));
                 nc += o.n_clip;
             }
             TEST_ASSERT_EQUAL_UINT(3u, (unsigned)nc); /* 32767 twice, -32768 */
             a12.count_clip = 0;
-            TEST_ASSERT_EQUAL_INT(GK_OK, settled_ok(gk_tfg_demod_process_i16(&d16, clipped, 8, &a12, &o)));
+            TEST_ASSERT_EQUAL_INT(GK_OK,
+                                  settled_ok(gk_tfg_demod_process_i16(&d16, clipped, 8, &a12, &o)));
             TEST_ASSERT_EQUAL_UINT(0u, (unsigned)o.n_clip);
             /* descriptor errors: nothing consumed, state unchanged */
             {
                 gk_tfg_demod keep = d16;
                 gk_tfg_adc bad = adc;
-                TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_process_i16(&d16, clipped, 8, NULL, &o));
+                TEST_ASSERT_EQUAL_INT(GK_E_NULL,
+                                      gk_tfg_demod_process_i16(&d16, clipped, 8, NULL, &o));
                 bad.scale = (gk_real)NAN;
-                TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_process_i16(&d16, clipped, 8, &bad, &o));
+                TEST_ASSERT_EQUAL_INT(GK_E_INVALID,
+                                      gk_tfg_demod_process_i16(&d16, clipped, 8, &bad, &o));
                 bad = adc;
                 bad.scale = 0;
                 TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_process_i32(&d16, x32, 8, &bad, &o));
                 bad = adc;
                 bad.code_min = bad.code_max;
-                TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_process_i16(&d16, clipped, 8, &bad, &o));
+                TEST_ASSERT_EQUAL_INT(GK_E_RANGE,
+                                      gk_tfg_demod_process_i16(&d16, clipped, 8, &bad, &o));
                 TEST_ASSERT_EQUAL_MEMORY(&keep, &d16, sizeof keep);
                 TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_adc_default(NULL));
             }

@@ -33,8 +33,8 @@ static gk_status check_proc(const gk_cvg *s)
 {
     gk_status st = check(s);
     if (st != GK_OK) return st;
-    if (!(s->par.o2h >= GK_R(1e-30) && s->par.o2h <= GK_R(1e30) &&
-          s->par.kappa >= GK_R(0.0) && s->par.kappa <= GK_R(1.0)))
+    if (!(s->par.o2h >= GK_R(1e-30) && s->par.o2h <= GK_R(1e30) && s->par.kappa >= GK_R(0.0) &&
+          s->par.kappa <= GK_R(1.0)))
         return GK_E_NOT_INIT;
     return GK_OK;
 }
@@ -134,8 +134,8 @@ gk_status gk_cvg_set_state(gk_cvg *s, gk_real t0, const gk_real x0[4], gk_real w
     x2 = x0[1];
     v1 = x0[2];
     v2 = x0[3];
-    if (!gk_finite(t0) || !gk_finite(w0) || !gk_finite(x1) || !gk_finite(x2) ||
-        !gk_finite(v1) || !gk_finite(v2))
+    if (!gk_finite(t0) || !gk_finite(w0) || !gk_finite(x1) || !gk_finite(x2) || !gk_finite(v1) ||
+        !gk_finite(v2))
         return GK_E_INVALID;
     K = s->par.K;
     yd0 = v1 + K * w0 * x2;
@@ -180,8 +180,7 @@ static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
     nyd0 = phi[2] * s->y[0] + phi[3] * s->yd[0];
     ny1 = phi[0] * s->y[1] + phi[1] * s->yd[1];
     nyd1 = phi[2] * s->y[1] + phi[3] * s->yd[1];
-    if (!CVG_FIN(ny0) || !CVG_FIN(nyd0) || !CVG_FIN(ny1) || !CVG_FIN(nyd1))
-        return GK_E_OVERFLOW;
+    if (!CVG_FIN(ny0) || !CVG_FIN(nyd0) || !CVG_FIN(ny1) || !CVG_FIN(nyd1)) return GK_E_OVERFLOW;
     dg = GK_R(0.25) * s->par.K * h * (w0 + w1);
     if (!CVG_FIN(dg) || !CVG_FIN(s->t_hi + h)) return GK_E_OVERFLOW; /* rotation or time */
     /* commit */
@@ -240,8 +239,9 @@ gk_status gk_cvg_get(const gk_cvg *s, gk_real x[4])
     if (CVG_OVL(s, x, 4u * sizeof(gk_real))) return GK_E_ALIAS;
     readout(s->par.K, s->g_hi, s->g_lo, s->y, s->yd, s->w, x);
     /* y, y' are finite; the velocity y' + K W J y can still overflow */
-    return (gk_finite(x[0]) && gk_finite(x[1]) && gk_finite(x[2]) && gk_finite(x[3])) ? GK_OK
-                                                                                   : GK_E_OVERFLOW;
+    return (gk_finite(x[0]) && gk_finite(x[1]) && gk_finite(x[2]) && gk_finite(x[3]))
+               ? GK_OK
+               : GK_E_OVERFLOW;
 }
 
 gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
@@ -253,8 +253,9 @@ gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
     if (!gk_finite(w_next)) return GK_E_INVALID;
     readout(s->par.K, s->g_hi, s->g_lo, s->y, s->yd, w_next, x);
     /* y, y' are finite; the velocity y' + K W J y can still overflow */
-    return (gk_finite(x[0]) && gk_finite(x[1]) && gk_finite(x[2]) && gk_finite(x[3])) ? GK_OK
-                                                                                   : GK_E_OVERFLOW;
+    return (gk_finite(x[0]) && gk_finite(x[1]) && gk_finite(x[2]) && gk_finite(x[3]))
+               ? GK_OK
+               : GK_E_OVERFLOW;
 }
 
 gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
@@ -371,8 +372,7 @@ gk_status gk_cvg_wave_of(const gk_real x[4], gk_real nu, gk_cvg_wave *out)
     return GK_OK;
 }
 
-gk_status gk_cvg_wave_params(const gk_cvg *s, gk_cvg_wave_frame frame, gk_real nu,
-                             gk_cvg_wave *out)
+gk_status gk_cvg_wave_params(const gk_cvg *s, gk_cvg_wave_frame frame, gk_real nu, gk_cvg_wave *out)
 {
     gk_real x[4];
     gk_status st = check(s);
@@ -391,8 +391,7 @@ gk_status gk_cvg_wave_params(const gk_cvg *s, gk_cvg_wave_frame frame, gk_real n
     /* comoving: v = A y' = x' - K W J x, i.e. readout with W = 0 for the velocity */
     readout(s->par.K, s->g_hi, s->g_lo, s->y, s->yd,
             frame == GK_CVG_WAVE_COMOVING ? GK_R(0.0) : s->w, x);
-    if (!CVG_FIN(x[0]) || !CVG_FIN(x[1]) || !CVG_FIN(x[2]) || !CVG_FIN(x[3]))
-        return GK_E_OVERFLOW;
+    if (!CVG_FIN(x[0]) || !CVG_FIN(x[1]) || !CVG_FIN(x[2]) || !CVG_FIN(x[3])) return GK_E_OVERFLOW;
     return gk_cvg_wave_of(x, nu, out);
 }
 
@@ -402,8 +401,7 @@ gk_status gk_cvg_phi(const gk_cvg *s, gk_real h, gk_real w0, gk_real w1, gk_real
     gk_status st = check_proc(s);
     if (st != GK_OK) return st;
     if (phi == NULL) return GK_E_NULL;
-    if (CVG_OVL(s, phi, 4u * sizeof(gk_real)) ||
-        (info != NULL && CVG_OVL(s, info, sizeof(*info))))
+    if (CVG_OVL(s, phi, 4u * sizeof(gk_real)) || (info != NULL && CVG_OVL(s, info, sizeof(*info))))
         return GK_E_ALIAS;
     if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
     if (!(h > GK_R(0.0))) return GK_E_RANGE;

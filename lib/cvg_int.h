@@ -26,7 +26,7 @@ void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4]);
 /* Taylor fallback for a linear rate: rate wa at 0 with slope c over [0, len] (cvg_taylor.c).
  * GK_E_RANGE beyond GK_CVG_MAX_SUBSTEPS sub-steps, GK_E_OVERFLOW; *nsub = sub-steps used. */
 gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
-                            unsigned *nsub);
+                             unsigned *nsub);
 
 /* Veltkamp split / Dekker product: a*b = p + e exactly (no fma needed). */
 #ifdef GK_REAL_FLOAT
@@ -71,7 +71,7 @@ gk_status gki_cvg_par_make(cvg_par *par, gk_real K, gk_real omega);
 /* Transition matrix of y'' + q y = 0 on [0, h], rate linear w0 -> w1 (inputs validated:
  * finite, h > 0). phi = {P11, P12, P21, P22}. */
 gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
-                         gk_cvg_info *info);
+                          gk_cvg_info *info);
 
 /* x finite (not NaN, not +-Inf): one compare (both false for NaN), cheaper than gk_finite()
  * on the hot paths. */
@@ -83,7 +83,7 @@ void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs);
 
 /* WKB amplitude, its derivative and the phase correction at one end (cvg_wkb.c, internal). */
 void gki_cvg_wkb_end(gk_real kappa, gk_real V, gk_real p, gk_real sp, gk_real C, unsigned N,
-                    gk_real o[3]);
+                     gk_real o[3]);
 
 /* WKB: zeta >= z = kappa C^2 (C = c/w^2); above this z even order N = 6 cannot meet the
  * tolerance (z^7 CB_7 > TOL), so gki_cvg_wkb_phi rejects the segment. */

@@ -113,16 +113,16 @@ void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
              r2 * (GK_R(-1.0) / GK_R(720.0) +
                    r2 * (GK_R(1.0) / GK_R(40320.0) + r2 * (GK_R(-1.0) / GK_R(3628800.0)))));
 #else
-    s = r + r * r2 *
-                (GK_R(-1.0) / GK_R(6.0) +
-                 r2 * (GK_R(1.0) / GK_R(120.0) +
-                       r2 * (GK_R(-1.0) / GK_R(5040.0) +
-                             r2 * (GK_R(1.0) / GK_R(362880.0) +
-                                   r2 * (GK_R(-1.0) / GK_R(39916800.0) +
-                                         r2 * (GK_R(1.0) / GK_R(6227020800.0) +
-                                               r2 * (GK_R(-1.0) / GK_R(1307674368000.0) +
-                                                     r2 * (GK_R(1.0) /
-                                                           GK_R(355687428096000.0)))))))));
+    s = r +
+        r * r2 *
+            (GK_R(-1.0) / GK_R(6.0) +
+             r2 * (GK_R(1.0) / GK_R(120.0) +
+                   r2 * (GK_R(-1.0) / GK_R(5040.0) +
+                         r2 * (GK_R(1.0) / GK_R(362880.0) +
+                               r2 * (GK_R(-1.0) / GK_R(39916800.0) +
+                                     r2 * (GK_R(1.0) / GK_R(6227020800.0) +
+                                           r2 * (GK_R(-1.0) / GK_R(1307674368000.0) +
+                                                 r2 * (GK_R(1.0) / GK_R(355687428096000.0)))))))));
     c = GK_R(1.0) - GK_R(0.5) * r2 +
         r2 * r2 *
             (GK_R(1.0) / GK_R(24.0) +
@@ -134,10 +134,22 @@ void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
                                            r2 * (GK_R(1.0) / GK_R(20922789888000.0))))))));
 #endif
     switch (q) {
-    case 0: *sn = s; *cs = c; break;
-    case 1: *sn = c; *cs = -s; break;
-    case 2: *sn = -s; *cs = -c; break;
-    default: *sn = -c; *cs = s; break;
+    case 0:
+        *sn = s;
+        *cs = c;
+        break;
+    case 1:
+        *sn = c;
+        *cs = -s;
+        break;
+    case 2:
+        *sn = -s;
+        *cs = -c;
+        break;
+    default:
+        *sn = -c;
+        *cs = s;
+        break;
     }
 }
 
@@ -154,30 +166,30 @@ static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *in
     gk_real a = q * h * h;
     if (GK_FABS(a) < GK_R(0.0625)) {
         /* C = sum (-a)^n/(2n)!, S = sum (-a)^n/(2n+1)!, n <= 7: truncation < 1e-19 */
-        gk_real C = GK_R(1.0) -
-                    a * (GK_R(1.0) / GK_R(2.0)) *
-                        (GK_R(1.0) -
-                         a / GK_R(12.0) *
-                             (GK_R(1.0) -
-                              a / GK_R(30.0) *
-                                  (GK_R(1.0) -
-                                   a / GK_R(56.0) *
-                                       (GK_R(1.0) -
-                                        a / GK_R(90.0) *
-                                            (GK_R(1.0) - a / GK_R(132.0) *
-                                                             (GK_R(1.0) - a / GK_R(182.0)))))));
-        gk_real S = GK_R(1.0) -
-                    a / GK_R(6.0) *
-                        (GK_R(1.0) -
-                         a / GK_R(20.0) *
-                             (GK_R(1.0) -
-                              a / GK_R(42.0) *
-                                  (GK_R(1.0) -
-                                   a / GK_R(72.0) *
-                                       (GK_R(1.0) -
-                                        a / GK_R(110.0) *
-                                            (GK_R(1.0) - a / GK_R(156.0) *
-                                                             (GK_R(1.0) - a / GK_R(210.0)))))));
+        gk_real C =
+            GK_R(1.0) -
+            a * (GK_R(1.0) / GK_R(2.0)) *
+                (GK_R(1.0) -
+                 a / GK_R(12.0) *
+                     (GK_R(1.0) -
+                      a / GK_R(30.0) *
+                          (GK_R(1.0) -
+                           a / GK_R(56.0) *
+                               (GK_R(1.0) - a / GK_R(90.0) *
+                                                (GK_R(1.0) - a / GK_R(132.0) *
+                                                                 (GK_R(1.0) - a / GK_R(182.0)))))));
+        gk_real S =
+            GK_R(1.0) -
+            a / GK_R(6.0) *
+                (GK_R(1.0) -
+                 a / GK_R(20.0) *
+                     (GK_R(1.0) -
+                      a / GK_R(42.0) *
+                          (GK_R(1.0) -
+                           a / GK_R(72.0) *
+                               (GK_R(1.0) - a / GK_R(110.0) *
+                                                (GK_R(1.0) - a / GK_R(156.0) *
+                                                                 (GK_R(1.0) - a / GK_R(210.0)))))));
         phi[0] = C;
         phi[1] = h * S;
         phi[2] = -q * h * S;
@@ -214,7 +226,7 @@ static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *in
 
 
 gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
-                         gk_cvg_info *info)
+                          gk_cvg_info *info)
 {
     gk_cvg_info dummy;
     gk_real c;

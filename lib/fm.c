@@ -35,15 +35,9 @@
 #define FM_SQRT_ROUND GK_R(8.43e-8)
 #endif
 
-static gk_real fm_nan(void)
-{
-    return (gk_real)NAN;
-}
+static gk_real fm_nan(void) { return (gk_real)NAN; }
 
-static gk_real fm_fabs(gk_real x)
-{
-    return GK_FABS(x);
-}
+static gk_real fm_fabs(gk_real x) { return GK_FABS(x); }
 
 /* 1 when the byte ranges [a, a + na) and [b, b + nb) overlap */
 static int fm_overlap(const void *a, size_t na, const void *b, size_t nb)
@@ -86,19 +80,19 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
         return GK_E_ALIAS; /* the configuration lives inside the instance */
     }
     if (!gk_finite(cfg->omega1) || !gk_finite(cfg->omega2) || !gk_finite(cfg->c1) ||
-        !gk_finite(cfg->c2) || !gk_finite(cfg->c3) || !gk_finite(cfg->c4) ||
-        !gk_finite(cfg->c21) || !gk_finite(cfg->c31) || !gk_finite(cfg->c22) ||
-        !gk_finite(cfg->c32) || !gk_finite(cfg->dead_zone_ratio) ||
-        !gk_finite(cfg->freq_tol)) {
+        !gk_finite(cfg->c2) || !gk_finite(cfg->c3) || !gk_finite(cfg->c4) || !gk_finite(cfg->c21) ||
+        !gk_finite(cfg->c31) || !gk_finite(cfg->c22) || !gk_finite(cfg->c32) ||
+        !gk_finite(cfg->dead_zone_ratio) || !gk_finite(cfg->freq_tol)) {
         return GK_E_CONFIG;
     }
-    if (!(cfg->omega1 > GK_R(0.0)) || !(cfg->omega2 > GK_R(0.0)) ||
-        !(cfg->c1 > GK_R(0.0)) || !(cfg->c3 > GK_R(0.0)) || cfg->freq_tol < GK_R(0.0)) {
+    if (!(cfg->omega1 > GK_R(0.0)) || !(cfg->omega2 > GK_R(0.0)) || !(cfg->c1 > GK_R(0.0)) ||
+        !(cfg->c3 > GK_R(0.0)) || cfg->freq_tol < GK_R(0.0)) {
         return GK_E_CONFIG;
     }
     if (!(GK_FABS(cfg->c2) <= GK_FM_COEF_MAX) || !(GK_FABS(cfg->c4) <= GK_FM_COEF_MAX) ||
         !(cfg->c1 * cfg->c3 >= GK_FM_G_MIN) || !(cfg->c1 * cfg->c3 <= GK_FM_G_MAX) ||
-        cfg->omega1 > GK_FM_RATIO_MAX * cfg->omega2 || cfg->omega2 > GK_FM_RATIO_MAX * cfg->omega1) {
+        cfg->omega1 > GK_FM_RATIO_MAX * cfg->omega2 ||
+        cfg->omega2 > GK_FM_RATIO_MAX * cfg->omega1) {
         return GK_E_CONFIG; /* outside the valid model range (fm.h) */
     }
     eta = cfg->dead_zone_ratio;
@@ -162,9 +156,8 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     t.inv_qa = (t.qa != GK_R(0.0)) ? GK_R(1.0) / t.qa : GK_R(0.0);
     t.tol = cfg->freq_tol * t.inv_scale;
     if (!gk_finite(t.g) || !gk_finite(t.qa) || !gk_finite(t.qb0) || !gk_finite(t.sigma) ||
-        !gk_finite(t.x_crit) || !gk_finite(t.s_crit) || !gk_finite(t.c21s) ||
-        !gk_finite(t.c31s) || !gk_finite(t.c22s) || !gk_finite(t.c32s) || !gk_finite(t.tol) ||
-        !gk_finite(t.inv_qa) ||
+        !gk_finite(t.x_crit) || !gk_finite(t.s_crit) || !gk_finite(t.c21s) || !gk_finite(t.c31s) ||
+        !gk_finite(t.c22s) || !gk_finite(t.c32s) || !gk_finite(t.tol) || !gk_finite(t.inv_qa) ||
         !(t.g >= GK_REAL_EPSILON * GK_REAL_EPSILON)) { /* sqrt(c1 c3) >= eps: resolvable split */
         return GK_E_CONFIG;
     }
@@ -410,9 +403,9 @@ static int fm_roots(const gk_fm *fm, gk_real s, gk_real xr[2], gk_real dx[2])
 }
 
 /* Candidate classification for a root x of the squared equation. */
-#define FM_CAND_BAD 0   /* negative x or spurious root of the squaring */
-#define FM_CAND_OK 1    /* below the critical point */
-#define FM_CAND_CRIT 2  /* at or beyond the critical point (k1, k2 <= 0) */
+#define FM_CAND_BAD 0  /* negative x or spurious root of the squaring */
+#define FM_CAND_OK 1   /* below the critical point */
+#define FM_CAND_CRIT 2 /* at or beyond the critical point (k1, k2 <= 0) */
 
 static int fm_classify(const gk_fm *fm, gk_real s, gk_real x, gk_real dx)
 {
@@ -446,8 +439,7 @@ static int fm_classify(const gk_fm *fm, gk_real s, gk_real x, gk_real dx)
     return (fm_fabs(a) <= tola) ? FM_CAND_CRIT : FM_CAND_BAD;
 }
 
-static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, gk_real *rate_abs,
-                           gk_real *sens)
+static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, gk_real *rate_abs, gk_real *sens)
 {
     gk_real r = GK_SQRT(x);
     gk_real sv = fm_sens(fm, x, r, s, fm->sum0 - s * s + fm->sigma * x);
@@ -644,8 +636,8 @@ static void fm_resp(gk_real k1, gk_real k2, gk_real gx, gk_real om, gk_real f0, 
  * vector (e, -i f) (nu^T L(w) = 0), from the detunings t1 = k1 - w^2,
  * t2 = k2 - w^2; each from the row of L with the larger entries. c11 = c1 W,
  * c12 = c3 W (scaled). */
-static void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real c11, gk_real c12,
-                       int up, gk_real v[4])
+static void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real c11, gk_real c12, int up,
+                       gk_real v[4])
 {
     gk_real a0 = w * c11, b0 = t1, a1 = t2, b1 = w * c12, n0, n1, n;
 
@@ -700,8 +692,9 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[
         return GK_E_CRITICAL;
     }
     fm_detune(k1, k2, d, gx, p, rr, &tl1, &tl2, &th1, &th2);
-    w[0] = GK_SQRT(GK_R(0.5) * (k1 + k2 + gx - rr) > GK_R(0.0) ?
-                   GK_R(2.0) * k1 * k2 / (k1 + k2 + gx + rr) : GK_R(0.0));
+    w[0] = GK_SQRT(GK_R(0.5) * (k1 + k2 + gx - rr) > GK_R(0.0)
+                       ? GK_R(2.0) * k1 * k2 / (k1 + k2 + gx + rr)
+                       : GK_R(0.0));
     w[1] = GK_SQRT(GK_R(0.5) * (k1 + k2 + gx + rr));
     fm_modevec(w[0], tl1, tl2, c11, c12, 0, v[0]);
     fm_modevec(w[1], th1, th2, c11, c12, 1, v[1]);
@@ -715,17 +708,18 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[
         gk_real ns0, ns1, nc0, nc1, den;
 
         fm_resp(k1, k2, gx, GK_R(2.0) * w[m], -c21 * a * a, c22 * b * b, &zaa0, &zaa1);
-        fm_resp(k1, k2, gx, w[m] + w[o], GK_R(-2.0) * c21 * a * ao, GK_R(2.0) * c22 * b * bo,
-                &zs0, &zs1);
-        fm_resp(k1, k2, gx, w[m] - w[o], GK_R(-2.0) * c21 * a * ao, GK_R(-2.0) * c22 * b * bo,
-                &zd0, &zd1);
+        fm_resp(k1, k2, gx, w[m] + w[o], GK_R(-2.0) * c21 * a * ao, GK_R(2.0) * c22 * b * bo, &zs0,
+                &zs1);
+        fm_resp(k1, k2, gx, w[m] - w[o], GK_R(-2.0) * c21 * a * ao, GK_R(-2.0) * c22 * b * bo, &zd0,
+                &zd1);
         /* Re of the p component and Im of the q component of the resonant forcing */
         ns0 = GK_R(2.0) * c21 * a * (z0a0 + zaa0) + GK_R(3.0) * c31 * a * a * a;
         ns1 = GK_R(2.0) * c22 * b * (z0a1 - zaa1) + GK_R(3.0) * c32 * b * b * b;
         nc0 = GK_R(2.0) * c21 * (a * z0b0 + ao * (zs0 + zd0)) + GK_R(6.0) * c31 * ao * ao * a;
         nc1 = GK_R(2.0) * c22 * (b * z0b1 - bo * zs1 + bo * zd1) + GK_R(6.0) * c32 * bo * bo * b;
         /* nu^T (2 i w + G) mu = i den */
-        den = GK_R(4.0) * (e * (GK_R(2.0) * w[m] * a + c11 * b) + f * (GK_R(2.0) * w[m] * b + c12 * a));
+        den = GK_R(4.0) *
+              (e * (GK_R(2.0) * w[m] * a + c11 * b) + f * (GK_R(2.0) * w[m] * b + c12 * a));
         al[2 * m + m] = (e * ns0 + f * ns1) / den;
         al[2 * m + o] = (e * nc0 + f * nc1) / den;
         if (!gk_finite(al[2 * m]) || !gk_finite(al[2 * m + 1])) {
@@ -736,8 +730,8 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[
 }
 
 /* Scaled shifts of the lower and upper frequency at scaled rate^2 x. */
-static gk_status fm_nl_shift(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi,
-                             gk_real *dlo, gk_real *dhi)
+static gk_status fm_nl_shift(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi, gk_real *dlo,
+                             gk_real *dhi)
 {
     gk_real al[4];
     gk_status st = fm_backbone(fm, x, al);
@@ -754,8 +748,7 @@ static gk_status fm_nl_shift(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r
 }
 
 /* Validates an amplitude pair; squared amplitudes out. */
-static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2lo,
-                              gk_real *r2hi)
+static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2lo, gk_real *r2hi)
 {
     if (amp == NULL) {
         return GK_E_NULL;
@@ -774,8 +767,8 @@ static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2
     return GK_OK;
 }
 
-gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp,
-                           gk_real *wn1, gk_real *wn2)
+gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, gk_real *wn1,
+                           gk_real *wn2)
 {
     gk_real r, x, lo = GK_R(0.0), hi = GK_R(0.0), sp = GK_R(0.0);
     gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0), dlo = GK_R(0.0), dhi = GK_R(0.0);
@@ -826,7 +819,8 @@ static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk
 
     if (fm->sigma != GK_R(0.0)) {
         xcm = (cm - fm->sum0) / fm->sigma;
-        ecm = (base + FM_ROUND_ULPS * GK_REAL_EPSILON * fm_fabs(fm->sigma * x)) / fm_fabs(fm->sigma);
+        ecm =
+            (base + FM_ROUND_ULPS * GK_REAL_EPSILON * fm_fabs(fm->sigma * x)) / fm_fabs(fm->sigma);
         if (!gk_finite(xcm) || !gk_finite(ecm)) {
             return 1; /* common mode uninformative: the split root stands */
         }
@@ -874,8 +868,8 @@ static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real
     gk_real dx[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
     int n, i, best = -1, bcls = FM_CAND_BAD, c;
     gk_real res, allowed, bres = GK_R(0.0), x, xr = GK_R(0.0);
-    gk_real base = GK_R(2.0) * (lo + hi) * fm->tol +
-                   FM_ROUND_ULPS * GK_REAL_EPSILON * (cm + fm->sum0);
+    gk_real base =
+        GK_R(2.0) * (lo + hi) * fm->tol + FM_ROUND_ULPS * GK_REAL_EPSILON * (cm + fm->sum0);
 
     if (fm_fast(fm, s, cm, base, xout)) {
         return GK_OK;
@@ -951,8 +945,8 @@ static gk_status fm_freqs_prep(const gk_fm *fm, gk_real wa, gk_real wb, gk_real 
     return GK_OK;
 }
 
-gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb,
-                                gk_real *abs_rate, gk_real *sens)
+gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *abs_rate,
+                                gk_real *sens)
 {
     gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0);
     gk_status st;
@@ -992,8 +986,8 @@ static gk_status fm_nl_resid(const gk_fm *fm, gk_real r, gk_real s, gk_real r2lo
     return GK_OK;
 }
 
-gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
-                                   const gk_fm_amp *amp, gk_real *abs_rate, gk_real *sens)
+gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
+                                   gk_real *abs_rate, gk_real *sens)
 {
     gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), s, rmax;
     gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0), dlo = GK_R(0.0), dhi = GK_R(0.0);
@@ -1017,8 +1011,9 @@ gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
      * uncorrected split and one correction step; the common mode, shifted by
      * the nonlinearity, is tested only at the end on the corrected pair. */
     s = hi - lo;
-    rmax = (fm->x_crit >= GK_R(0.0)) ? GK_SQRT(fm->x_crit) * (GK_R(1.0) - GK_REAL_EPSILON * GK_R(64.0))
-                                     : GK_REAL_MAX;
+    rmax = (fm->x_crit >= GK_R(0.0))
+               ? GK_SQRT(fm->x_crit) * (GK_R(1.0) - GK_REAL_EPSILON * GK_R(64.0))
+               : GK_REAL_MAX;
     ra = (fm_solve_split(fm, s, &x) == GK_OK) ? GK_SQRT(x) : GK_R(0.0);
     st = fm_nl_resid(fm, ra, s, r2lo, r2hi, &ga, &dlo, &dhi);
     if (st != GK_OK) {

@@ -74,30 +74,41 @@ FT_HOT void sincos_u32(uint32_t ph, gk_real *c, gk_real *s)
               x2 * (GK_R(-1.6666666666666666e-1) +
                     x2 * (GK_R(8.3333333333333333e-3) +
                           x2 * (GK_R(-1.9841269841269841e-4) + x2 * GK_R(2.7557319223985891e-6)))));
-    cs = GK_R(1.0) +
-         x2 * (GK_R(-0.5) +
-               x2 * (GK_R(4.1666666666666667e-2) +
-                     x2 * (GK_R(-1.3888888888888889e-3) + x2 * GK_R(2.4801587301587302e-5))));
+    cs = GK_R(1.0) + x2 * (GK_R(-0.5) + x2 * (GK_R(4.1666666666666667e-2) +
+                                              x2 * (GK_R(-1.3888888888888889e-3) +
+                                                    x2 * GK_R(2.4801587301587302e-5))));
 #else
-    sn = x * (1.0 +
-              x2 * (-1.6666666666666666e-1 +
-                    x2 * (8.3333333333333333e-3 +
-                          x2 * (-1.9841269841269841e-4 +
-                                x2 * (2.7557319223985891e-6 +
-                                      x2 * (-2.5052108385441719e-8 +
-                                            x2 * 1.6059043836821615e-10))))));
-    cs = 1.0 + x2 * (-0.5 +
-                     x2 * (4.1666666666666667e-2 +
-                           x2 * (-1.3888888888888889e-3 +
-                                 x2 * (2.4801587301587302e-5 +
-                                       x2 * (-2.7557319223985891e-7 +
-                                             x2 * 2.0876756987868099e-9)))));
+    sn = x *
+         (1.0 +
+          x2 * (-1.6666666666666666e-1 +
+                x2 * (8.3333333333333333e-3 +
+                      x2 * (-1.9841269841269841e-4 +
+                            x2 * (2.7557319223985891e-6 +
+                                  x2 * (-2.5052108385441719e-8 + x2 * 1.6059043836821615e-10))))));
+    cs = 1.0 +
+         x2 * (-0.5 +
+               x2 * (4.1666666666666667e-2 +
+                     x2 * (-1.3888888888888889e-3 +
+                           x2 * (2.4801587301587302e-5 +
+                                 x2 * (-2.7557319223985891e-7 + x2 * 2.0876756987868099e-9)))));
 #endif
     switch (qd & 3u) {
-    case 0u: *c = cs; *s = sn; break;
-    case 1u: *c = -sn; *s = cs; break;
-    case 2u: *c = -cs; *s = -sn; break;
-    default: *c = sn; *s = -cs; break;
+    case 0u:
+        *c = cs;
+        *s = sn;
+        break;
+    case 1u:
+        *c = -sn;
+        *s = cs;
+        break;
+    case 2u:
+        *c = -cs;
+        *s = -sn;
+        break;
+    default:
+        *c = sn;
+        *s = -cs;
+        break;
     }
 }
 
@@ -108,8 +119,8 @@ static void image_coef(uint64_t inc, uint32_t D, gk_real *cr, gk_real *ci)
 {
     const gk_real w = GK_TWO_PI * turns_signed(inc);
     const gk_real den = (gk_real)D * GK_SIN(w);
-    const gk_real g = (den != GK_R(0.0)) ? GK_SIN(GK_TWO_PI * turns_signed(inc * (uint64_t)D)) / den
-                                         : GK_R(0.0);
+    const gk_real g =
+        (den != GK_R(0.0)) ? GK_SIN(GK_TWO_PI * turns_signed(inc * (uint64_t)D)) / den : GK_R(0.0);
     const gk_real ang = GK_TWO_PI * turns_signed(inc * (uint64_t)(D - 1u));
     *cr = g * GK_COS(ang);
     *ci = g * GK_SIN(ang);
@@ -215,8 +226,7 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
     for (i = 0; i < M; i++) {
         const gk_real f = cfg->f_hz[i];
         gk_real g;
-        if (!gk_finite(f) || !(f > GK_R(0.0)) || !(f < GK_R(0.5) * cfg->fs_hz))
-            return GK_E_CONFIG;
+        if (!gk_finite(f) || !(f > GK_R(0.0)) || !(f < GK_R(0.5) * cfg->fs_hz)) return GK_E_CONFIG;
         inc[i] = phase_increment(f, cfg->fs_hz);
         if (inc[i] == 0u) return GK_E_CONFIG;
         {
@@ -277,9 +287,8 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
 /* Cheap re-check of what processing relies on. */
 static int valid(const gk_fm_track *t)
 {
-    return t->magic == GK_MAGIC_FM_TRACK && (t->modes == 1u || t->modes == 2u) &&
-           t->decim >= 1u && t->decim <= GK_FM_TRACK_DECIM_MAX && t->blk_left >= 1u &&
-           t->blk_left <= t->decim;
+    return t->magic == GK_MAGIC_FM_TRACK && (t->modes == 1u || t->modes == 2u) && t->decim >= 1u &&
+           t->decim <= GK_FM_TRACK_DECIM_MAX && t->blk_left >= 1u && t->blk_left <= t->decim;
 }
 
 gk_status gk_fm_track_reset(gk_fm_track *t)
@@ -308,8 +317,8 @@ static void goertzel_n(const gk_real *x, uint32_t m, gk_real kc, gk_real *pp, gk
 
 /* Both modes over one whole block from rest (x -> mode 0, y -> mode 1), unrolled: the hot
  * path. st = {p0, q0, p1, q1}. */
-FT_HOT void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_real k0,
-                      gk_real k1, gk_real *st)
+FT_HOT void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_real k0, gk_real k1,
+                      gk_real *st)
 {
     gk_real p0 = GK_R(0.0), q0 = GK_R(0.0), p1 = GK_R(0.0), q1 = GK_R(0.0);
     const gk_real *const xe = x + (m & ~3u);
@@ -562,8 +571,7 @@ gk_status gk_fm_track_process(gk_fm_track *t, const gk_real *x, const gk_real *y
             return GK_E_ALIAS;
         if (n > 0u) {
             const size_t xb = (n <= SIZE_MAX / sizeof(gk_real)) ? n * sizeof(gk_real) : SIZE_MAX;
-            if (overlaps(buf->out, ob, x, xb) ||
-                (t->modes == 2u && overlaps(buf->out, ob, y, xb)))
+            if (overlaps(buf->out, ob, x, xb) || (t->modes == 2u && overlaps(buf->out, ob, y, xb)))
                 return GK_E_ALIAS;
         }
     }
@@ -607,8 +615,7 @@ gk_status gk_fm_track_process(gk_fm_track *t, const gk_real *x, const gk_real *y
     return all ? GK_OK : GK_W_NOT_SETTLED;
 }
 
-gk_status gk_fm_track_sample(gk_fm_track *t, gk_real x, gk_real y, gk_fm_track_out *out,
-                             int *ready)
+gk_status gk_fm_track_sample(gk_fm_track *t, gk_real x, gk_real y, gk_fm_track_out *out, int *ready)
 {
     gk_fm_track_out o;
     gk_fm_track_buf b;
@@ -651,8 +658,7 @@ gk_status gk_fm_track_design(const gk_fm_track *t, gk_fm_track_info *info)
         const gk_real h = hold_range(t->fs_hz, t->decim, t->m[i].f0);
         if (h < info->hold_hz) info->hold_hz = h;
     }
-    info->settle_s =
-        GK_LOG(GK_R(1000.0) / GK_SQRT(GK_R(1.0) - z * z)) / (z * wn);
+    info->settle_s = GK_LOG(GK_R(1000.0) / GK_SQRT(GK_R(1.0) - z * z)) / (z * wn);
     info->lock_s = GK_LOG(GK_R(1.5707963267948966192) / GK_FM_TRACK_LOCK_RAD) / (z * wn);
     info->min_split_hz = GK_R(4.0) * t->bw_hz;
     g = GK_R(0.0);

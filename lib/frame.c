@@ -18,16 +18,18 @@ typedef struct sig_def {
     uint8_t is_signed; /* two's complement */
     int32_t rmin;      /* raw range (from width and signedness, see SIG) */
     int32_t rmax;
-    uint32_t mask;     /* (1 << width) - 1 */
-    uint32_t half;     /* 1 << (width - 1) for a signed signal, else 0 */
-    gk_real scale;     /* physical units per LSB */
+    uint32_t mask; /* (1 << width) - 1 */
+    uint32_t half; /* 1 << (width - 1) for a signed signal, else 0 */
+    gk_real scale; /* physical units per LSB */
 } sig_def;
 
 /* A signal of w bits at bit pos; sg 1 for two's complement. */
-#define SIG(pos, w, sg, scale)                                                                \
-    {(pos), (w), (sg), (sg) ? -(int32_t)(1L << ((w)-1)) : 0,                                 \
-     (sg) ? (int32_t)((1L << ((w)-1)) - 1L) : (int32_t)((1L << (w)) - 1L),                   \
-     (uint32_t)((1UL << (w)) - 1UL), (sg) ? (uint32_t)(1UL << ((w)-1)) : 0u, (scale)}
+#define SIG(pos, w, sg, scale)                                                                     \
+    {                                                                                              \
+        (pos), (w), (sg), (sg) ? -(int32_t)(1L << ((w)-1)) : 0,                                    \
+            (sg) ? (int32_t)((1L << ((w)-1)) - 1L) : (int32_t)((1L << (w)) - 1L),                  \
+            (uint32_t)((1UL << (w)) - 1UL), (sg) ? (uint32_t)(1UL << ((w)-1)) : 0u, (scale)        \
+    }
 
 typedef struct frame_def {
     uint32_t id;
@@ -40,8 +42,7 @@ static const frame_def k_frames[GK_FRAME_TYPE_COUNT] = {
     {GK_FRAME_ID_FM_FREQ, {SIG(16u, 27u, 0u, GK_R(0.001)), SIG(43u, 21u, 1u, GK_R(0.00001))}},
     {GK_FRAME_ID_FM_RATE, {SIG(16u, 24u, 1u, GK_R(0.001)), SIG(40u, 21u, 1u, GK_R(0.00001))}},
     {GK_FRAME_ID_CVG_WAVE, {SIG(16u, 24u, 1u, GK_R(0.0001)), SIG(40u, 24u, 1u, GK_R(0.0001))}},
-    {GK_FRAME_ID_CVG_AMP,
-     {SIG(16u, 24u, 1u, GK_R(0.000001)), SIG(40u, 24u, 1u, GK_R(0.000001))}},
+    {GK_FRAME_ID_CVG_AMP, {SIG(16u, 24u, 1u, GK_R(0.000001)), SIG(40u, 24u, 1u, GK_R(0.000001))}},
     {GK_FRAME_ID_STATUS, {SIG(16u, 8u, 0u, GK_R(1.0)), SIG(24u, 8u, 0u, GK_R(1.0))}},
 };
 
@@ -49,29 +50,26 @@ static const frame_def k_frames[GK_FRAME_TYPE_COUNT] = {
  * through it from a zero register. Generated from the bitwise definition; host_tests/
  * test_frame.c checks every entry against a bitwise form for every register state. */
 static const uint8_t k_crc8h2f[256] = {
-    0x00u, 0x2Fu, 0x5Eu, 0x71u, 0xBCu, 0x93u, 0xE2u, 0xCDu, 0x57u, 0x78u, 0x09u, 0x26u,
-    0xEBu, 0xC4u, 0xB5u, 0x9Au, 0xAEu, 0x81u, 0xF0u, 0xDFu, 0x12u, 0x3Du, 0x4Cu, 0x63u,
-    0xF9u, 0xD6u, 0xA7u, 0x88u, 0x45u, 0x6Au, 0x1Bu, 0x34u, 0x73u, 0x5Cu, 0x2Du, 0x02u,
-    0xCFu, 0xE0u, 0x91u, 0xBEu, 0x24u, 0x0Bu, 0x7Au, 0x55u, 0x98u, 0xB7u, 0xC6u, 0xE9u,
-    0xDDu, 0xF2u, 0x83u, 0xACu, 0x61u, 0x4Eu, 0x3Fu, 0x10u, 0x8Au, 0xA5u, 0xD4u, 0xFBu,
-    0x36u, 0x19u, 0x68u, 0x47u, 0xE6u, 0xC9u, 0xB8u, 0x97u, 0x5Au, 0x75u, 0x04u, 0x2Bu,
-    0xB1u, 0x9Eu, 0xEFu, 0xC0u, 0x0Du, 0x22u, 0x53u, 0x7Cu, 0x48u, 0x67u, 0x16u, 0x39u,
-    0xF4u, 0xDBu, 0xAAu, 0x85u, 0x1Fu, 0x30u, 0x41u, 0x6Eu, 0xA3u, 0x8Cu, 0xFDu, 0xD2u,
-    0x95u, 0xBAu, 0xCBu, 0xE4u, 0x29u, 0x06u, 0x77u, 0x58u, 0xC2u, 0xEDu, 0x9Cu, 0xB3u,
-    0x7Eu, 0x51u, 0x20u, 0x0Fu, 0x3Bu, 0x14u, 0x65u, 0x4Au, 0x87u, 0xA8u, 0xD9u, 0xF6u,
-    0x6Cu, 0x43u, 0x32u, 0x1Du, 0xD0u, 0xFFu, 0x8Eu, 0xA1u, 0xE3u, 0xCCu, 0xBDu, 0x92u,
-    0x5Fu, 0x70u, 0x01u, 0x2Eu, 0xB4u, 0x9Bu, 0xEAu, 0xC5u, 0x08u, 0x27u, 0x56u, 0x79u,
-    0x4Du, 0x62u, 0x13u, 0x3Cu, 0xF1u, 0xDEu, 0xAFu, 0x80u, 0x1Au, 0x35u, 0x44u, 0x6Bu,
-    0xA6u, 0x89u, 0xF8u, 0xD7u, 0x90u, 0xBFu, 0xCEu, 0xE1u, 0x2Cu, 0x03u, 0x72u, 0x5Du,
-    0xC7u, 0xE8u, 0x99u, 0xB6u, 0x7Bu, 0x54u, 0x25u, 0x0Au, 0x3Eu, 0x11u, 0x60u, 0x4Fu,
-    0x82u, 0xADu, 0xDCu, 0xF3u, 0x69u, 0x46u, 0x37u, 0x18u, 0xD5u, 0xFAu, 0x8Bu, 0xA4u,
-    0x05u, 0x2Au, 0x5Bu, 0x74u, 0xB9u, 0x96u, 0xE7u, 0xC8u, 0x52u, 0x7Du, 0x0Cu, 0x23u,
-    0xEEu, 0xC1u, 0xB0u, 0x9Fu, 0xABu, 0x84u, 0xF5u, 0xDAu, 0x17u, 0x38u, 0x49u, 0x66u,
-    0xFCu, 0xD3u, 0xA2u, 0x8Du, 0x40u, 0x6Fu, 0x1Eu, 0x31u, 0x76u, 0x59u, 0x28u, 0x07u,
-    0xCAu, 0xE5u, 0x94u, 0xBBu, 0x21u, 0x0Eu, 0x7Fu, 0x50u, 0x9Du, 0xB2u, 0xC3u, 0xECu,
-    0xD8u, 0xF7u, 0x86u, 0xA9u, 0x64u, 0x4Bu, 0x3Au, 0x15u, 0x8Fu, 0xA0u, 0xD1u, 0xFEu,
-    0x33u, 0x1Cu, 0x6Du, 0x42u
-};
+    0x00u, 0x2Fu, 0x5Eu, 0x71u, 0xBCu, 0x93u, 0xE2u, 0xCDu, 0x57u, 0x78u, 0x09u, 0x26u, 0xEBu,
+    0xC4u, 0xB5u, 0x9Au, 0xAEu, 0x81u, 0xF0u, 0xDFu, 0x12u, 0x3Du, 0x4Cu, 0x63u, 0xF9u, 0xD6u,
+    0xA7u, 0x88u, 0x45u, 0x6Au, 0x1Bu, 0x34u, 0x73u, 0x5Cu, 0x2Du, 0x02u, 0xCFu, 0xE0u, 0x91u,
+    0xBEu, 0x24u, 0x0Bu, 0x7Au, 0x55u, 0x98u, 0xB7u, 0xC6u, 0xE9u, 0xDDu, 0xF2u, 0x83u, 0xACu,
+    0x61u, 0x4Eu, 0x3Fu, 0x10u, 0x8Au, 0xA5u, 0xD4u, 0xFBu, 0x36u, 0x19u, 0x68u, 0x47u, 0xE6u,
+    0xC9u, 0xB8u, 0x97u, 0x5Au, 0x75u, 0x04u, 0x2Bu, 0xB1u, 0x9Eu, 0xEFu, 0xC0u, 0x0Du, 0x22u,
+    0x53u, 0x7Cu, 0x48u, 0x67u, 0x16u, 0x39u, 0xF4u, 0xDBu, 0xAAu, 0x85u, 0x1Fu, 0x30u, 0x41u,
+    0x6Eu, 0xA3u, 0x8Cu, 0xFDu, 0xD2u, 0x95u, 0xBAu, 0xCBu, 0xE4u, 0x29u, 0x06u, 0x77u, 0x58u,
+    0xC2u, 0xEDu, 0x9Cu, 0xB3u, 0x7Eu, 0x51u, 0x20u, 0x0Fu, 0x3Bu, 0x14u, 0x65u, 0x4Au, 0x87u,
+    0xA8u, 0xD9u, 0xF6u, 0x6Cu, 0x43u, 0x32u, 0x1Du, 0xD0u, 0xFFu, 0x8Eu, 0xA1u, 0xE3u, 0xCCu,
+    0xBDu, 0x92u, 0x5Fu, 0x70u, 0x01u, 0x2Eu, 0xB4u, 0x9Bu, 0xEAu, 0xC5u, 0x08u, 0x27u, 0x56u,
+    0x79u, 0x4Du, 0x62u, 0x13u, 0x3Cu, 0xF1u, 0xDEu, 0xAFu, 0x80u, 0x1Au, 0x35u, 0x44u, 0x6Bu,
+    0xA6u, 0x89u, 0xF8u, 0xD7u, 0x90u, 0xBFu, 0xCEu, 0xE1u, 0x2Cu, 0x03u, 0x72u, 0x5Du, 0xC7u,
+    0xE8u, 0x99u, 0xB6u, 0x7Bu, 0x54u, 0x25u, 0x0Au, 0x3Eu, 0x11u, 0x60u, 0x4Fu, 0x82u, 0xADu,
+    0xDCu, 0xF3u, 0x69u, 0x46u, 0x37u, 0x18u, 0xD5u, 0xFAu, 0x8Bu, 0xA4u, 0x05u, 0x2Au, 0x5Bu,
+    0x74u, 0xB9u, 0x96u, 0xE7u, 0xC8u, 0x52u, 0x7Du, 0x0Cu, 0x23u, 0xEEu, 0xC1u, 0xB0u, 0x9Fu,
+    0xABu, 0x84u, 0xF5u, 0xDAu, 0x17u, 0x38u, 0x49u, 0x66u, 0xFCu, 0xD3u, 0xA2u, 0x8Du, 0x40u,
+    0x6Fu, 0x1Eu, 0x31u, 0x76u, 0x59u, 0x28u, 0x07u, 0xCAu, 0xE5u, 0x94u, 0xBBu, 0x21u, 0x0Eu,
+    0x7Fu, 0x50u, 0x9Du, 0xB2u, 0xC3u, 0xECu, 0xD8u, 0xF7u, 0x86u, 0xA9u, 0x64u, 0x4Bu, 0x3Au,
+    0x15u, 0x8Fu, 0xA0u, 0xD1u, 0xFEu, 0x33u, 0x1Cu, 0x6Du, 0x42u};
 
 /* Counter part of the default data IDs: linear in the counter bits (c -> XOR of 0x06, 0x03,
  * 0x0A, 0x11 for bits 0..3), each an even-weight pattern. A corrupted counter then changes
@@ -195,10 +193,7 @@ gk_status gk_frame_type_of(uint32_t id, gk_frame_type *type)
     return GK_OK;
 }
 
-static int is_data_type(gk_frame_type type)
-{
-    return (unsigned)type < (unsigned)GK_FRAME_STATUS;
-}
+static int is_data_type(gk_frame_type type) { return (unsigned)type < (unsigned)GK_FRAME_STATUS; }
 
 /* Nonzero when the n_a bytes at a and the n_b bytes at b share storage (compared as
  * addresses: relational operators on pointers to different objects are undefined). */
@@ -215,8 +210,8 @@ static void raw_limits(const sig_def *s, int32_t *rmin, int32_t *rmax)
     *rmax = s->rmax;
 }
 
-gk_status gk_frame_signal_range(gk_frame_type type, gk_frame_signal sig, gk_real *min,
-                                gk_real *max, gk_real *scale)
+gk_status gk_frame_signal_range(gk_frame_type type, gk_frame_signal sig, gk_real *min, gk_real *max,
+                                gk_real *scale)
 {
     int32_t rmin;
     int32_t rmax;
@@ -224,8 +219,8 @@ gk_status gk_frame_signal_range(gk_frame_type type, gk_frame_signal sig, gk_real
     if (min == NULL || max == NULL || scale == NULL) {
         return GK_E_NULL;
     }
-    if (!is_data_type(type) || ((unsigned)sig != (unsigned)GK_FRAME_SIG_A &&
-                                (unsigned)sig != (unsigned)GK_FRAME_SIG_B)) {
+    if (!is_data_type(type) ||
+        ((unsigned)sig != (unsigned)GK_FRAME_SIG_A && (unsigned)sig != (unsigned)GK_FRAME_SIG_B)) {
         return GK_E_RANGE;
     }
     s = &k_frames[type].sig[(unsigned)sig];
@@ -236,10 +231,7 @@ gk_status gk_frame_signal_range(gk_frame_type type, gk_frame_signal sig, gk_real
     return GK_OK;
 }
 
-static int profile_ok(unsigned profile)
-{
-    return profile == (unsigned)GK_FRAME_PROFILE_NATIVE;
-}
+static int profile_ok(unsigned profile) { return profile == (unsigned)GK_FRAME_PROFILE_NATIVE; }
 
 /* The instance checks processing relies on (cheap; catch corruption). */
 static int tx_ok(const gk_frame_tx *tx)
@@ -618,15 +610,15 @@ static gk_status pack_checks(const gk_frame_tx *tx, const gk_can_frame *out, uin
     if (overlaps(out, sizeof *out, tx, sizeof *tx)) {
         return GK_E_ALIAS;
     }
-    if ((flags & (uint8_t)~(unsigned)(GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)) != 0u) {
+    if ((flags & (uint8_t) ~(unsigned)(GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)) != 0u) {
         return GK_E_RANGE;
     }
     return GK_OK;
 }
 
 /* gk_frame_pack() with payload bits beyond the signals (ext, already placed). */
-static gk_status pack_data(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real b,
-                           uint8_t flags, uint64_t ext, gk_can_frame *out)
+static gk_status pack_data(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real b, uint8_t flags,
+                           uint64_t ext, gk_can_frame *out)
 {
     int sat_a;
     int sat_b;
@@ -663,14 +655,14 @@ static gk_status pack_data(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_re
     return (sat_a != 0 || sat_b != 0) ? GK_W_SATURATED : GK_OK;
 }
 
-gk_status gk_frame_pack(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real b,
-                        uint8_t flags, gk_can_frame *out)
+gk_status gk_frame_pack(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real b, uint8_t flags,
+                        gk_can_frame *out)
 {
     return pack_data(tx, type, a, b, flags, 0u, out);
 }
 
-gk_status gk_frame_pack_fm_rate(gk_frame_tx *tx, gk_real rate_dps, gk_real split_hz,
-                                uint8_t flags, gk_frame_fm_lock lock, gk_can_frame *out)
+gk_status gk_frame_pack_fm_rate(gk_frame_tx *tx, gk_real rate_dps, gk_real split_hz, uint8_t flags,
+                                gk_frame_fm_lock lock, gk_can_frame *out)
 {
     unsigned v = (unsigned)lock;
     gk_status s = pack_checks(tx, out, flags);
@@ -739,8 +731,8 @@ gk_status gk_frame_pack_status(gk_frame_tx *tx, const gk_frame_status *st, gk_ca
  * counter and time. Returns an error before any output is due; otherwise GK_OK or the
  * counter verdict (GK_E_COUNTER), with *type set and *deliver = 1: the payload is decoded in
  * both cases. */
-static gk_status receive(gk_frame_rx *rx, const gk_can_frame *in, const void *out,
-                         size_t out_size, int want_status, unsigned *type, int *deliver)
+static gk_status receive(gk_frame_rx *rx, const gk_can_frame *in, const void *out, size_t out_size,
+                         int want_status, unsigned *type, int *deliver)
 {
     unsigned t;
     uint8_t c;

@@ -186,8 +186,8 @@ gk_status gk_j1939_pack_ari(const gk_j1939_tx *tx, const gk_j1939_input *in, gk_
         out->data[2u * i] = (uint8_t)(raw[i] & 0xFFu);
         out->data[2u * i + 1u] = (uint8_t)(raw[i] >> 8);
     }
-    out->data[6] = (uint8_t)(0xC0u | (unsigned)fom[0] | ((unsigned)fom[1] << 2) |
-                             ((unsigned)fom[2] << 4));
+    out->data[6] =
+        (uint8_t)(0xC0u | (unsigned)fom[0] | ((unsigned)fom[1] << 2) | ((unsigned)fom[2] << 4));
     out->data[7] = tx->latency;
     return any_sat != 0 ? GK_W_SATURATED : GK_OK;
 }
@@ -202,7 +202,8 @@ gk_status gk_j1939_unpack_ari(const gk_can_frame *in, gk_j1939_ari *out)
         return GK_E_ALIAS;
     }
     /* EDP (bit 25) and DP (bit 24) zero, PF 0xF0, PS 0x2A; bits 29..31 must be clear */
-    if (in->extended == 0u || (in->id & 0xE3FFFF00u) != ((J1939_PF_ARI << 16) | (J1939_PS_ARI << 8))) {
+    if (in->extended == 0u ||
+        (in->id & 0xE3FFFF00u) != ((J1939_PF_ARI << 16) | (J1939_PS_ARI << 8))) {
         return GK_E_ID;
     }
     if (in->dlc != GK_FRAME_DLC) {
@@ -211,13 +212,14 @@ gk_status gk_j1939_unpack_ari(const gk_can_frame *in, gk_j1939_ari *out)
     out->priority = (uint8_t)((in->id >> 26) & 7u);
     out->source_address = (uint8_t)(in->id & 0xFFu);
     for (i = 0; i < 3u; ++i) {
-        uint16_t r = (uint16_t)((unsigned)in->data[2u * i] | ((unsigned)in->data[2u * i + 1u] << 8));
+        uint16_t r =
+            (uint16_t)((unsigned)in->data[2u * i] | ((unsigned)in->data[2u * i + 1u] << 8));
         out->raw[i] = r;
         out->fom[i] = (uint8_t)((in->data[6] >> (2u * i)) & 3u);
         out->valid[i] = (uint8_t)(r <= GK_J1939_RAW_MAX ? 1u : 0u);
         /* same operation order as cantools: raw * scale + offset */
-        out->rate_dps[i] = out->valid[i] != 0u ? (gk_real)r * GK_R(0.0078125) + GK_R(-250.0)
-                                               : GK_R(0.0);
+        out->rate_dps[i] =
+            out->valid[i] != 0u ? (gk_real)r * GK_R(0.0078125) + GK_R(-250.0) : GK_R(0.0);
     }
     out->latency = in->data[7];
     return GK_OK;

@@ -4,26 +4,46 @@
 const char *gk_status_str(gk_status status)
 {
     switch (status) {
-    case GK_OK: return "ok";
-    case GK_W_DEAD_ZONE: return "warning: inside the sensitivity dead zone";
-    case GK_W_SATURATED: return "warning: output saturated";
-    case GK_W_NOT_SETTLED: return "warning: filter not settled";
-    case GK_E_NULL: return "error: NULL pointer argument";
-    case GK_E_INVALID: return "error: invalid argument (NaN, Inf or malformed)";
-    case GK_E_RANGE: return "error: argument out of range";
-    case GK_E_CONFIG: return "error: impossible or inconsistent configuration";
-    case GK_E_NOT_INIT: return "error: instance not initialised";
-    case GK_E_NUMERIC: return "error: numerical failure";
-    case GK_E_OVERFLOW: return "error: result overflows the real type";
-    case GK_E_NO_SOLUTION: return "error: no admissible input explains the measurements";
-    case GK_E_CRITICAL: return "error: beyond the critical point";
-    case GK_E_DLC: return "error: wrong frame data length";
-    case GK_E_CRC: return "error: frame CRC mismatch";
-    case GK_E_COUNTER: return "error: alive counter out of sequence";
-    case GK_E_ID: return "error: unexpected frame identifier";
-    case GK_E_BUFFER: return "error: output buffer too small";
-    case GK_E_ALIAS: return "error: argument overlaps storage it must not";
-    default: return "error: unknown status code";
+    case GK_OK:
+        return "ok";
+    case GK_W_DEAD_ZONE:
+        return "warning: inside the sensitivity dead zone";
+    case GK_W_SATURATED:
+        return "warning: output saturated";
+    case GK_W_NOT_SETTLED:
+        return "warning: filter not settled";
+    case GK_E_NULL:
+        return "error: NULL pointer argument";
+    case GK_E_INVALID:
+        return "error: invalid argument (NaN, Inf or malformed)";
+    case GK_E_RANGE:
+        return "error: argument out of range";
+    case GK_E_CONFIG:
+        return "error: impossible or inconsistent configuration";
+    case GK_E_NOT_INIT:
+        return "error: instance not initialised";
+    case GK_E_NUMERIC:
+        return "error: numerical failure";
+    case GK_E_OVERFLOW:
+        return "error: result overflows the real type";
+    case GK_E_NO_SOLUTION:
+        return "error: no admissible input explains the measurements";
+    case GK_E_CRITICAL:
+        return "error: beyond the critical point";
+    case GK_E_DLC:
+        return "error: wrong frame data length";
+    case GK_E_CRC:
+        return "error: frame CRC mismatch";
+    case GK_E_COUNTER:
+        return "error: alive counter out of sequence";
+    case GK_E_ID:
+        return "error: unexpected frame identifier";
+    case GK_E_BUFFER:
+        return "error: output buffer too small";
+    case GK_E_ALIAS:
+        return "error: argument overlaps storage it must not";
+    default:
+        return "error: unknown status code";
     }
 }
 

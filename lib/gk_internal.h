@@ -69,10 +69,7 @@
 #define GK_TWO_PI GK_R(6.28318530717958647692)
 
 /* Finite test that works under -ffast-math as well as without it. */
-static inline int gk_finite(gk_real x)
-{
-    return (x == x) && (x - x == GK_R(0.0));
-}
+static inline int gk_finite(gk_real x) { return (x == x) && (x - x == GK_R(0.0)); }
 
 /* Keeps a static function out of its callers (a hot loop's registers or a large frame stay
  * in that function; the call graph stays direct, for the stack analysis). */
@@ -83,9 +80,9 @@ static inline int gk_finite(gk_real x)
 #endif
 
 /* Magic values stored in an instance's first member to detect use before init. */
-#define GK_MAGIC_CVG 0x47435647u /* "GCVG" */
-#define GK_MAGIC_TFG 0x47544647u /* "GTFG" */
-#define GK_MAGIC_FM 0x47464d30u  /* "GFM0" */
+#define GK_MAGIC_CVG 0x47435647u      /* "GCVG" */
+#define GK_MAGIC_TFG 0x47544647u      /* "GTFG" */
+#define GK_MAGIC_FM 0x47464d30u       /* "GFM0" */
 #define GK_MAGIC_FM_TRACK 0x47465452u /* "GFTR" */
 
 #endif /* GYROKIT_GK_INTERNAL_H */

@@ -184,8 +184,7 @@ gk_status gk_tfg_cap_gain(const gk_tfg_cap *c, gk_real *g_f_per_m)
     return GK_OK;
 }
 
-gk_status gk_tfg_cap_linearize(const gk_tfg_cap *c, gk_real dcl_f, gk_real dcr_f,
-                               gk_real *c_lin_f)
+gk_status gk_tfg_cap_linearize(const gk_tfg_cap *c, gk_real dcl_f, gk_real dcr_f, gk_real *c_lin_f)
 {
     gk_real out;
     if (!c || !c_lin_f) return GK_E_NULL;

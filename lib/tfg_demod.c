@@ -352,10 +352,9 @@ static GK_NOINLINE int settle_count(gk_real g, int n, gk_real tol, uint32_t *k_o
         x1 = GK_R(2.0) * g * ar[i] + g * g * (ar[i] * ar[i] + ai[i] * ai[i]);
         x2 = GK_R(-2.0) * g * ar[i] + g * g * (ar[i] * ar[i] + ai[i] * ai[i]);
         t.lr[t.np] = x1 > GK_R(-1.0) ? GK_R(0.5) * (GK_LOG1P(x1) - GK_LOG1P(x2)) : GK_R(-80.0);
-        t.li[t.np] = GK_ATAN2(g * ai[i], GK_R(1.0) + g * ar[i]) +
-                     GK_ATAN2(g * ai[i], GK_R(1.0) - g * ar[i]);
-        if (!gk_finite(t.rr[t.np]) || !gk_finite(t.ri[t.np]) || !(t.lr[t.np] < GK_R(0.0)))
-            return 0;
+        t.li[t.np] =
+            GK_ATAN2(g * ai[i], GK_R(1.0) + g * ar[i]) + GK_ATAN2(g * ai[i], GK_R(1.0) - g * ar[i]);
+        if (!gk_finite(t.rr[t.np]) || !gk_finite(t.ri[t.np]) || !(t.lr[t.np] < GK_R(0.0))) return 0;
         env += GK_HYPOT(t.rr[t.np], t.ri[t.np]);
         if (t.lr[t.np] > lam) lam = t.lr[t.np];
         t.np++;
@@ -515,8 +514,7 @@ static GK_NOINLINE gk_status check_fields(const gk_tfg_demod_config *cfg, tfg_de
     if (o->inc == 0u) return GK_E_CONFIG;
     o->g = corner_gain(cfg->fs_hz, cfg->cutoff_hz, D, cfg->order);
     o->gain = GK_R(2.0) * cfg->scale / (gk_real)D;
-    if (!gk_finite(o->g) || !(o->g > GK_R(0.0)) || !gk_finite(o->gain) ||
-        !(o->gain != GK_R(0.0)))
+    if (!gk_finite(o->g) || !(o->g > GK_R(0.0)) || !gk_finite(o->gain) || !(o->gain != GK_R(0.0)))
         return GK_E_CONFIG;
     *bw_out = bw;
     return GK_OK;
@@ -721,8 +719,8 @@ gk_status gk_tfg_demod_response(const gk_tfg_demod *d, gk_real f_hz, gk_real *ma
 {
     gk_real u, l;
     if (!d || !mag) return GK_E_NULL;
-    if (!valid(d) || d->decim < 1u || d->order < GK_TFG_ORDER_MIN ||
-        d->order > GK_TFG_MAX_ORDER || !(d->fs_hz > GK_R(0.0)))
+    if (!valid(d) || d->decim < 1u || d->order < GK_TFG_ORDER_MIN || d->order > GK_TFG_MAX_ORDER ||
+        !(d->fs_hz > GK_R(0.0)))
         return GK_E_NOT_INIT;
     if (!gk_finite(f_hz)) return GK_E_INVALID;
     if (f_hz < GK_R(0.0) || f_hz > GK_R(0.5) * d->fs_hz) return GK_E_RANGE;
@@ -778,7 +776,7 @@ static inline void lowpass(gk_tfg_demod *d, gk_real ui, gk_real uq, gk_real *yi,
 
 /* Horner mixing of m samples into (*ptr, *pti). */
 static inline void horner(const gk_real *xp, uint32_t m, gk_real cr, gk_real sr, gk_real *ptr,
-                   gk_real *pti)
+                          gk_real *pti)
 {
     gk_real tr = *ptr, ti = *pti;
     const gk_real *const xe = xp + (m & ~3u);
@@ -869,11 +867,11 @@ typedef struct tfg_src {
     const gk_real *xr;
     const int16_t *x16;
     const int32_t *x32;
-    gk_real off;       /* ADC offset (codes) */
-    gk_real scale;     /* ADC scale (input units per code) */
-    int32_t lo, hi;    /* ADC code limits */
-    int clip;          /* count clipped codes */
-    int bounded;       /* integer input whose filter input provably stays below TFG_U_MAX */
+    gk_real off;    /* ADC offset (codes) */
+    gk_real scale;  /* ADC scale (input units per code) */
+    int32_t lo, hi; /* ADC code limits */
+    int clip;       /* count clipped codes */
+    int bounded;    /* integer input whose filter input provably stays below TFG_U_MAX */
 } tfg_src;
 
 /* NCO path mixing of m samples of src from input index i (Horner, as horner()); integer codes
@@ -912,8 +910,8 @@ static int src_finite(const tfg_src *sp, size_t i)
  * at once; at the first block that fails it, it stops before consuming that block (the caller
  * redoes it the careful way). Returns the number of blocks done. Same operations, in the same
  * order, as the general path of run(), so results do not depend on which path ran. */
-static size_t run_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk,
-                         gk_real *rate, gk_real *quad, size_t *nclip)
+static size_t run_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk, gk_real *rate,
+                         gk_real *quad, size_t *nclip)
 {
     const uint32_t D = d->decim, L = d->seg_len;
     const gk_real cr = d->cr, sr = d->sr, gain = d->gain;
@@ -1090,7 +1088,7 @@ static size_t outputs_due(const gk_tfg_demod *d, size_t n)
  * how the caller splits its blocks). LOAD(x, j) gives sample j as gk_real; CLIP(x, j) counts it
  * when it is an integer code at or beyond the ADC limits. Macros, so that the hot loops get
  * them inlined at -Os. */
-#define TFG_MIX1(xp, w, j, ai, aq, LOAD, CLIP)                                                    \
+#define TFG_MIX1(xp, w, j, ai, aq, LOAD, CLIP)                                                     \
     do {                                                                                           \
         const gk_real x_ = LOAD(xp, j);                                                            \
         CLIP(xp, j);                                                                               \
@@ -1109,13 +1107,13 @@ static size_t outputs_due(const gk_tfg_demod *d, size_t n)
             (xp) += 4;                                                                             \
             w_ += 8;                                                                               \
         }                                                                                          \
-        if ((m) & 2u) {                                                                            \
+        if ((m)&2u) {                                                                              \
             TFG_MIX1(xp, w_, 0, ai, aq, LOAD, CLIP);                                               \
             TFG_MIX1(xp, w_, 1, ai, aq, LOAD, CLIP);                                               \
             (xp) += 2;                                                                             \
             w_ += 4;                                                                               \
         }                                                                                          \
-        if ((m) & 1u) {                                                                            \
+        if ((m)&1u) {                                                                              \
             TFG_MIX1(xp, w_, 0, ai, aq, LOAD, CLIP);                                               \
             (xp) += 1;                                                                             \
         }                                                                                          \
@@ -1138,8 +1136,7 @@ static size_t outputs_due(const gk_tfg_demod *d, size_t n)
 #define TFG_CLIP_I(x, j) (nc += (uint32_t)((uint32_t)(x)[j] - lo1 >= span))
 
 /* Mixing of m real samples (one call per run of the general path). */
-static void mix_tab_r(const gk_real *x, const gk_real *w, uint32_t m, gk_real *pai,
-                      gk_real *paq)
+static void mix_tab_r(const gk_real *x, const gk_real *w, uint32_t m, gk_real *pai, gk_real *paq)
 {
     gk_real ai = *pai, aq = *paq;
     TFG_MIX_SIMPLE(x, w, m, ai, aq, TFG_LOAD_R, TFG_CLIP_NONE);
@@ -1150,8 +1147,8 @@ static void mix_tab_r(const gk_real *x, const gk_real *w, uint32_t m, gk_real *p
 /* The same on integer codes (converted exactly in double, to 24 bits in float), counting the
  * codes at or beyond the limits. */
 #define TFG_MIX_TAB_INT(NAME, TYPE)                                                                \
-    static uint32_t NAME(const TYPE *x, const gk_real *w, uint32_t m, gk_real *pai,                \
-                         gk_real *paq, int32_t lo, int32_t hi)                                     \
+    static uint32_t NAME(const TYPE *x, const gk_real *w, uint32_t m, gk_real *pai, gk_real *paq,  \
+                         int32_t lo, int32_t hi)                                                   \
     {                                                                                              \
         gk_real ai = *pai, aq = *paq;                                                              \
         uint32_t nc = 0u;                                                                          \
@@ -1193,8 +1190,8 @@ static inline void tab_flush(const tfg_src *sp, const gk_real *sums, gk_real gs,
 
 /* Order 4 (two second-order sections, the default): the hot loop with both sections' states
  * and coefficients in registers. The same expressions, in the same order, as lowpass(). */
-#define TFG_TAB_BLOCKS4(NAME, TYPE, XFIELD, LOAD, CLIP, FLUSH, CHECK)                             \
-    static GK_NOINLINE size_t NAME(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk,    \
+#define TFG_TAB_BLOCKS4(NAME, TYPE, XFIELD, LOAD, CLIP, FLUSH, CHECK)                              \
+    static GK_NOINLINE size_t NAME(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk,     \
                                    gk_real gs, gk_real *rate, gk_real *quad, size_t *nclip)        \
     {                                                                                              \
         const uint32_t D = d->decim, L = d->seg_len;                                               \
@@ -1298,8 +1295,8 @@ TFG_TAB_BLOCKS4(tab_blocks4_i32c, int32_t, x32, TFG_LOAD_I, TFG_CLIP_I, TFG_FLUS
  * complete blocks, each one mixing run and one check on the filter input (NaN/Inf samples
  * propagate into it). Stops before the first block failing the check (redone by the general
  * path of run_tab()). Same operations in the same order as the general path. */
-static size_t tab_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk,
-                         gk_real gs, gk_real *rate, gk_real *quad, size_t *nclip)
+static size_t tab_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk, gk_real gs,
+                         gk_real *rate, gk_real *quad, size_t *nclip)
 {
     const uint32_t D = d->decim, L = d->seg_len;
     const gk_real *const tab = d->seg.tab;
@@ -1334,9 +1331,9 @@ static size_t tab_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t n
 }
 
 /* Table-path processing (internal weights, or external references with real input). */
-static gk_status run_tab(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri,
-                         const gk_real *rq, size_t n, gk_real *rate, gk_real *quad, size_t cap,
-                         size_t *n_out, size_t *n_used, size_t *n_clip)
+static gk_status run_tab(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, const gk_real *rq,
+                         size_t n, gk_real *rate, gk_real *quad, size_t cap, size_t *n_out,
+                         size_t *n_used, size_t *n_clip)
 {
     size_t i = 0, nout = 0, nclip = 0;
     gk_status st = GK_OK;
@@ -1454,8 +1451,8 @@ static size_t real_bytes(size_t cnt)
 }
 
 /* Common entry of the block calls: checks, run, settling bookkeeping. */
-static gk_status process(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri,
-                         const gk_real *rq, size_t n, gk_tfg_demod_out *out)
+static gk_status process(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, const gk_real *rq,
+                         size_t n, gk_tfg_demod_out *out)
 {
     size_t due, nout = 0, used = 0, nclip = 0, unsettled;
     gk_status st;
@@ -1498,8 +1495,7 @@ static gk_status process(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri,
     return st;
 }
 
-gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n,
-                               gk_tfg_demod_out *out)
+gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n, gk_tfg_demod_out *out)
 {
     tfg_src src;
     if (!d || !out || (!x && n > 0u)) return GK_E_NULL;
@@ -1538,8 +1534,7 @@ gk_status gk_tfg_demod_process_ext(gk_tfg_demod *d, const gk_real *x, const gk_r
  * bounded: every block's filter input |(acc - offset S) gain scale| <= D (maxc + |offset|)
  * |gain scale| (|weights| <= 1) keeps |ui| + |uq| below TFG_U_MAX, so the integer hot loops
  * need no per-block test. */
-static gk_status adc_src(const gk_tfg_demod *d, const gk_tfg_adc *adc, gk_real maxc,
-                         tfg_src *sp)
+static gk_status adc_src(const gk_tfg_demod *d, const gk_tfg_adc *adc, gk_real maxc, tfg_src *sp)
 {
     gk_real bound;
     if (!gk_finite(adc->scale) || !gk_finite(adc->offset)) return GK_E_INVALID;
@@ -1588,7 +1583,7 @@ gk_status gk_tfg_demod_process_i32(gk_tfg_demod *d, const int32_t *x, size_t n,
 /* The single-sample call at a flush point, on a non-finite sample or an overflow: through
  * the block code (its frame kept out of the fast path's). */
 static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
-                             int *ready)
+                                         int *ready)
 {
     gk_real r = GK_R(0.0), q = GK_R(0.0);
     size_t no = 0;
@@ -1636,8 +1631,7 @@ static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *ra
     return st;
 }
 
-gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
-                              int *ready)
+gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad, int *ready)
 {
     if (!d || !rate || !quad || !ready) return GK_E_NULL;
     if (!valid(d)) return GK_E_NOT_INIT;

@@ -91,7 +91,8 @@ int main(int argc, char **argv)
         if (init(&s, rate(0))) return 1;
         for (j = 0; j < nseg; j++) {
             double hj = (0.5 + 0.5 * (1.0 + sin(1.234 * (double)j))) / OM;
-            if (gk_cvg_step_linear(&s, (gk_real)hj, (gk_real)rate(j), (gk_real)rate(j + 1)) != GK_OK)
+            if (gk_cvg_step_linear(&s, (gk_real)hj, (gk_real)rate(j), (gk_real)rate(j + 1)) !=
+                GK_OK)
                 return 2;
         }
         gk_cvg_get(&s, x);
@@ -139,8 +140,7 @@ int main(int argc, char **argv)
             rk4_segment(h, wa, wb, nstep, st4);
             if (cmp) {
                 int i;
-                if (gk_cvg_step_linear(&s, (gk_real)h, (gk_real)wa, (gk_real)wb) != GK_OK)
-                    return 3;
+                if (gk_cvg_step_linear(&s, (gk_real)h, (gk_real)wa, (gk_real)wb) != GK_OK) return 3;
                 gk_cvg_get(&s, x);
                 for (i = 0; i < 4; i++) {
                     double sc = i < 2 ? 1.0 : 1.0 / OM; /* velocities scaled by 1/omega */

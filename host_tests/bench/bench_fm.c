@@ -59,8 +59,8 @@ static void setup(gk_fm *fm)
 }
 
 enum which { F_FREQS, F_SPLIT, F_FORWARD, F_FREQS_NL, F_N };
-static const char *names[F_N] = {"gk_fm_rate_from_freqs", "gk_fm_rate_from_split",
-                                 "gk_fm_forward", "gk_fm_rate_from_freqs_nl"};
+static const char *names[F_N] = {"gk_fm_rate_from_freqs", "gk_fm_rate_from_split", "gk_fm_forward",
+                                 "gk_fm_rate_from_freqs_nl"};
 
 static void run(const gk_fm *fm, enum which f, long count)
 {
@@ -70,11 +70,20 @@ static void run(const gk_fm *fm, enum which f, long count)
     for (k = 0; k < count; ++k) {
         int i = (int)(k & (NIN - 1));
         switch (f) {
-        case F_FREQS: gk_fm_rate_from_freqs(fm, in_a[i], in_b[i], &r, &s); break;
-        case F_SPLIT: gk_fm_rate_from_split(fm, in_s[i], &r, &s); break;
-        case F_FORWARD: gk_fm_forward(fm, in_w[i], &r, &s); break;
-        case F_FREQS_NL: gk_fm_rate_from_freqs_nl(fm, in_a[i], in_b[i], &amp, &r, &s); break;
-        default: break;
+        case F_FREQS:
+            gk_fm_rate_from_freqs(fm, in_a[i], in_b[i], &r, &s);
+            break;
+        case F_SPLIT:
+            gk_fm_rate_from_split(fm, in_s[i], &r, &s);
+            break;
+        case F_FORWARD:
+            gk_fm_forward(fm, in_w[i], &r, &s);
+            break;
+        case F_FREQS_NL:
+            gk_fm_rate_from_freqs_nl(fm, in_a[i], in_b[i], &amp, &r, &s);
+            break;
+        default:
+            break;
         }
         acc += r;
     }

@@ -47,8 +47,8 @@ int main(void)
     }
     t_crc = (now() - t0) / N;
     printf("frame codec (%s build, host): pack %.1f ns, unpack+checks %.1f ns, frame CRC %.1f ns "
-           "per frame (%u)\n", GK_REAL_NAME, 1e9 * t_pack, 1e9 * t_unpack, 1e9 * t_crc,
-           sink & 1u);
+           "per frame (%u)\n",
+           GK_REAL_NAME, 1e9 * t_pack, 1e9 * t_unpack, 1e9 * t_crc, sink & 1u);
     printf("at 8000 frames/s the codec costs %.4f %% of one host core\n",
            100.0 * 8000.0 * (t_pack + t_unpack));
     return 0;

@@ -20,8 +20,7 @@
 static FILE *fz_devnull;
 static int fz_memfd = -1;
 
-static int fz_run_cli(int (*cmd)(int, char **), const char *name, const uint8_t *data,
-                      size_t size)
+static int fz_run_cli(int (*cmd)(int, char **), const char *name, const uint8_t *data, size_t size)
 {
     char argbuf[1024], path[64];
     char *argv[26];

@@ -18,8 +18,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static int documented(gk_status s)
 {
-    return s == GK_OK || s == GK_E_NULL || s == GK_E_INVALID ||
-           s == GK_E_RANGE || s == GK_E_OVERFLOW || s == GK_E_NOT_INIT || s == GK_E_CONFIG;
+    return s == GK_OK || s == GK_E_NULL || s == GK_E_INVALID || s == GK_E_RANGE ||
+           s == GK_E_OVERFLOW || s == GK_E_NOT_INIT || s == GK_E_CONFIG;
 }
 
 static void check_readouts(const gk_cvg *s)
@@ -37,8 +37,7 @@ static void check_readouts(const gk_cvg *s)
     if (!(isfinite(g) && fabs((double)g) <= 1.5708)) fprintf(stderr, "gamma %.17g\n", (double)g);
     FZ_CHECK(isfinite(g) && fabs((double)g) <= 1.5708);
     FZ_CHECK(gk_cvg_time(s, &t) == GK_OK && isfinite(t));
-    if (gk_cvg_wave_params(s, GK_CVG_WAVE_PICKOFF, 0, &w) == GK_OK)
-        FZ_CHECK(isfinite(w.theta));
+    if (gk_cvg_wave_params(s, GK_CVG_WAVE_PICKOFF, 0, &w) == GK_OK) FZ_CHECK(isfinite(w.theta));
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

@@ -19,8 +19,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 static int documented(gk_status s)
 {
     return s == GK_OK || s == GK_W_DEAD_ZONE || s == GK_E_NULL || s == GK_E_INVALID ||
-           s == GK_E_RANGE || s == GK_E_CRITICAL || s == GK_E_NO_SOLUTION ||
-           s == GK_E_OVERFLOW || s == GK_E_NOT_INIT;
+           s == GK_E_RANGE || s == GK_E_CRITICAL || s == GK_E_NO_SOLUTION || s == GK_E_OVERFLOW ||
+           s == GK_E_NOT_INIT;
 }
 
 /* Backward error of an accepted estimate (the FM consistency property, both real types): the
@@ -136,7 +136,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                             fprintf(stderr, "rate %.17g: %.17g %.17g -> %d %.17g %.17g\n", x,
                                     (double)a, (double)b, (int)t, (double)r, (double)sens);
                         FZ_CHECK(isfinite(r) && r >= 0 && isfinite(sens));
-                        check_consistent(&fm, (double)a, (double)b, (double)cfg.freq_tol, (double)r);
+                        check_consistent(&fm, (double)a, (double)b, (double)cfg.freq_tol,
+                                         (double)r);
                     }
                 }
             }
@@ -166,8 +167,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 FZ_CHECK((op & 8u) || isfinite(sens));
                 {
                     double xr = (double)(gk_real)x, yr = (double)(gk_real)y; /* as measured */
-                    check_consistent(&fm, xr < yr ? xr : yr, xr < yr ? yr : xr, (double)cfg.freq_tol,
-                                     (double)a);
+                    check_consistent(&fm, xr < yr ? xr : yr, xr < yr ? yr : xr,
+                                     (double)cfg.freq_tol, (double)a);
                 }
             }
             break;
@@ -191,7 +192,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             amp.hi = (gk_real)fz_real(&in);
             s = gk_fm_rate_from_freqs_nl(&fm, (gk_real)x, (gk_real)y, &amp, &a, &sens);
             FZ_CHECK(documented(s));
-            if (s == GK_OK || s == GK_W_DEAD_ZONE) FZ_CHECK(isfinite(a) && a >= 0 && isfinite(sens));
+            if (s == GK_OK || s == GK_W_DEAD_ZONE)
+                FZ_CHECK(isfinite(a) && a >= 0 && isfinite(sens));
             break;
         }
         }

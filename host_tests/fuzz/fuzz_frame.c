@@ -55,7 +55,8 @@ static uint8_t ref_crc(const uint8_t *d, uint8_t data_id)
     m[7] = data_id;
     for (i = 0; i < 8; i++) {
         crc = (uint8_t)(crc ^ m[i]);
-        for (b = 0; b < 8; b++) crc = (crc & 0x80u) ? (uint8_t)((crc << 1) ^ 0x2Fu) : (uint8_t)(crc << 1);
+        for (b = 0; b < 8; b++)
+            crc = (crc & 0x80u) ? (uint8_t)((crc << 1) ^ 0x2Fu) : (uint8_t)(crc << 1);
     }
     return (uint8_t)(crc ^ 0xFFu);
 }
@@ -159,7 +160,8 @@ static void one_rx(fz_in *in, gk_frame_rx *rx, uint8_t op)
         FZ_CHECK(ps == GK_OK || ps == GK_W_SATURATED);
         {
             gk_frame_data dg;
-            long ta = 1L + labs((long)d.raw_a) / (1L << 21), tb = 1L + labs((long)d.raw_b) / (1L << 21);
+            long ta = 1L + labs((long)d.raw_a) / (1L << 21),
+                 tb = 1L + labs((long)d.raw_b) / (1L << 21);
             FZ_CHECK(gk_frame_unpack(NULL, &g, &dg) == GK_OK);
             FZ_CHECK(labs((long)dg.raw_a - (long)d.raw_a) <= ta);
             FZ_CHECK(labs((long)dg.raw_b - (long)d.raw_b) <= tb);
@@ -213,7 +215,8 @@ static void one_pack(fz_in *in)
         ca = (gk_real)a < mn ? mn : ((gk_real)a > mx ? mx : (gk_real)a);
         FZ_CHECK(fabs((double)(d.a - ca)) <= tol((double)sc, (double)ca));
         /* a value more than one step beyond the range is flagged */
-        if ((gk_real)a > mx + sc || (gk_real)a < mn - sc) FZ_CHECK((d.flags & GK_FRAME_FLAG_SAT_A) != 0u);
+        if ((gk_real)a > mx + sc || (gk_real)a < mn - sc)
+            FZ_CHECK((d.flags & GK_FRAME_FLAG_SAT_A) != 0u);
         if ((gk_real)a <= mx && (gk_real)a >= mn) FZ_CHECK((d.flags & GK_FRAME_FLAG_SAT_A) == 0u);
         FZ_CHECK(gk_frame_signal_range(type, GK_FRAME_SIG_B, &mn, &mx, &sc) == GK_OK);
         ca = (gk_real)b < mn ? mn : ((gk_real)b > mx ? mx : (gk_real)b);
@@ -222,7 +225,8 @@ static void one_pack(fz_in *in)
     } else {
         uint8_t z[sizeof f];
         memset(z, 0x5A, sizeof z);
-        int bad_arg = type >= GK_FRAME_STATUS || (flags & ~(GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)) != 0;
+        int bad_arg =
+            type >= GK_FRAME_STATUS || (flags & ~(GK_FRAME_FLAG_WARN | GK_FRAME_FLAG_ERR)) != 0;
         FZ_CHECK(s == (bad_arg ? GK_E_RANGE : GK_E_INVALID));
         if (!bad_arg) FZ_CHECK(!isfinite((gk_real)a) || !isfinite((gk_real)b));
         FZ_CHECK(memcmp(&f, z, sizeof f) == 0);
@@ -273,9 +277,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         uint8_t op = fz_u8(&in);
         switch (op & 3u) {
         case 0:
-        case 1: one_rx(&in, &rx, op); break;
-        case 2: one_pack(&in); break;
-        default: one_status(&in); break;
+        case 1:
+            one_rx(&in, &rx, op);
+            break;
+        case 2:
+            one_pack(&in);
+            break;
+        default:
+            one_status(&in);
+            break;
         }
     }
     return 0;

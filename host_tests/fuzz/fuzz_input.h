@@ -40,14 +40,54 @@ static uint32_t fz_u32(fz_in *in)
 
 static double fz_interesting(unsigned k)
 {
-    static const double t[48] = {
-        0.0, -0.0, 1.0, -1.0, 0.5, -0.5, 2.0, -2.0,
-        NAN, -NAN, INFINITY, -INFINITY, DBL_MAX, -DBL_MAX, DBL_MIN, -DBL_MIN,
-        4.9406564584124654e-324, -4.9406564584124654e-324, FLT_MAX, -FLT_MAX, FLT_MIN, 1.4e-45,
-        1e-300, 1e300, 1e-12, -1e-12, 1e12, -1e12, 1e-6, 1e6, 1e-3, 1e3,
-        10.0, 100.0, 1e4, 1e5, 0.1, 0.8, -0.8, 2.6832815729997476,
-        3.14159265358979323846, 6.28318530717958647692, 1.0000000000000002, 0.9999999999999999,
-        16777216.0, 8388607.0, -8388608.0, 1e30};
+    static const double t[48] = {0.0,
+                                 -0.0,
+                                 1.0,
+                                 -1.0,
+                                 0.5,
+                                 -0.5,
+                                 2.0,
+                                 -2.0,
+                                 NAN,
+                                 -NAN,
+                                 INFINITY,
+                                 -INFINITY,
+                                 DBL_MAX,
+                                 -DBL_MAX,
+                                 DBL_MIN,
+                                 -DBL_MIN,
+                                 4.9406564584124654e-324,
+                                 -4.9406564584124654e-324,
+                                 FLT_MAX,
+                                 -FLT_MAX,
+                                 FLT_MIN,
+                                 1.4e-45,
+                                 1e-300,
+                                 1e300,
+                                 1e-12,
+                                 -1e-12,
+                                 1e12,
+                                 -1e12,
+                                 1e-6,
+                                 1e6,
+                                 1e-3,
+                                 1e3,
+                                 10.0,
+                                 100.0,
+                                 1e4,
+                                 1e5,
+                                 0.1,
+                                 0.8,
+                                 -0.8,
+                                 2.6832815729997476,
+                                 3.14159265358979323846,
+                                 6.28318530717958647692,
+                                 1.0000000000000002,
+                                 0.9999999999999999,
+                                 16777216.0,
+                                 8388607.0,
+                                 -8388608.0,
+                                 1e30};
     return t[k % 48u];
 }
 
@@ -75,11 +115,11 @@ static double fz_pos(fz_in *in)
 }
 
 /* Abort with the property that failed (the replay harness and libFuzzer both report it). */
-#define FZ_CHECK(cond)                                                                        \
-    do {                                                                                      \
-        if (!(cond)) {                                                                        \
-            fz_fail(#cond, __FILE__, __LINE__);                                               \
-        }                                                                                     \
+#define FZ_CHECK(cond)                                                                             \
+    do {                                                                                           \
+        if (!(cond)) {                                                                             \
+            fz_fail(#cond, __FILE__, __LINE__);                                                    \
+        }                                                                                          \
     } while (0)
 
 #include <stdio.h>

@@ -32,9 +32,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 #if GK_REAL_IS_FLOAT
 #define FZ_TINY 1e-30
 #define FZ_HUGE 1e37
-#define FZ_RT_TOL(v, d1)                                                                      \
-    (32.0 * (double)GK_REAL_EPSILON *                                                         \
-     (1.0 + 2.0 * (v) * (v) / (((d1) - (v)) * ((d1) + (v)))))
+#define FZ_RT_TOL(v, d1)                                                                           \
+    (32.0 * (double)GK_REAL_EPSILON * (1.0 + 2.0 * (v) * (v) / (((d1) - (v)) * ((d1) + (v)))))
 #else
 #define FZ_TINY 1e-290
 #define FZ_HUGE 1e307
@@ -64,7 +63,8 @@ static void fuzz_cap(fz_in *in)
     FZ_CHECK(s == GK_OK || s == GK_E_INVALID);
     if (s == GK_OK) {
         FZ_CHECK(isfinite(v) && fabs((double)v) < (double)c.d1_m);
-        if (gk_tfg_cap_forward(&cap, v, &back) == GK_OK && fabs((double)v) > FZ_TINY * (double)c.d1_m &&
+        if (gk_tfg_cap_forward(&cap, v, &back) == GK_OK &&
+            fabs((double)v) > FZ_TINY * (double)c.d1_m &&
             fabs((double)dc) > FZ_TINY && /* no denormals */
             fabs((double)v) < 0.999 * (double)c.d1_m)
             FZ_CHECK(fabs((double)(back - dc)) <=
@@ -165,7 +165,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             s = gk_tfg_demod_process(&d, x, m, &o);
             no = o.n_out;
             nu = o.n_used;
-            FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID || s == GK_E_OVERFLOW);
+            FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID ||
+                     s == GK_E_OVERFLOW);
             FZ_CHECK(nu <= m && no <= m);
             FZ_CHECK(o.settled_from == settled_from(K, ntot, no));
             if (s >= 0) FZ_CHECK((s == GK_W_NOT_SETTLED) == (o.settled_from > 0u));
@@ -190,7 +191,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 s = gk_tfg_demod_process(&d, &x, 1, &o);
                 no = o.n_out;
                 nu = o.n_used;
-                FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID || s == GK_E_OVERFLOW);
+                FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID ||
+                         s == GK_E_OVERFLOW);
                 FZ_CHECK(nu <= 1 && no <= nu);
                 FZ_CHECK(o.settled_from == settled_from(K, ntot, no));
                 ntot += no;
@@ -203,7 +205,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 continue;
             }
             s = gk_tfg_demod_sample(&d, x, &r, &q, &ready);
-            FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID || s == GK_E_OVERFLOW);
+            FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID ||
+                     s == GK_E_OVERFLOW);
             if (s == GK_E_OVERFLOW) ambiguous = 1;
             if (s >= 0) {
                 FZ_CHECK((s == GK_W_NOT_SETTLED) == (ready && ntot < (size_t)K));
@@ -235,12 +238,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_OVERFLOW);
             got += no;
             pos += nu;
-            if (s == GK_E_OVERFLOW && nu == 0) { fprintf(stderr, "replay stopped at %zu of %zu\n", pos, nacc); break; } /* a sum that overflowed: not consumed */
+            if (s == GK_E_OVERFLOW && nu == 0) {
+                fprintf(stderr, "replay stopped at %zu of %zu\n", pos, nacc);
+                break;
+            } /* a sum that overflowed: not consumed */
         }
         no = got;
         FZ_CHECK(pos == nacc);
         {
-            if (!(no >= nout || nout == NMAX)) fprintf(stderr, "nacc %zu nout %zu replay %zu\n", nacc, nout, no);
+            if (!(no >= nout || nout == NMAX))
+                fprintf(stderr, "nacc %zu nout %zu replay %zu\n", nacc, nout, no);
             FZ_CHECK(no >= nout || nout == NMAX);
             for (k = 0; k < nout && k < no; k++) {
                 FZ_CHECK(memcmp(&ref_r[k], &out_r[k], sizeof(gk_real)) == 0);
@@ -258,7 +265,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             gk_real x = (gk_real)cos(0.3 * (double)k);
             gk_status s1 = gk_tfg_demod_sample(&d, x, &r1, &q1, &ready);
             gk_status s2 = gk_tfg_demod_sample(&snap, x, &r2, &q2, &ready2);
-            FZ_CHECK(s1 == s2 && (s1 == GK_OK || s1 == GK_W_NOT_SETTLED || s1 == GK_E_OVERFLOW)); /* huge scale */
+            FZ_CHECK(s1 == s2 && (s1 == GK_OK || s1 == GK_W_NOT_SETTLED ||
+                                  s1 == GK_E_OVERFLOW)); /* huge scale */
             FZ_CHECK(ready == ready2);
             if (ready) FZ_CHECK(r1 == r2 && q1 == q2 && isfinite(r1));
         }

@@ -82,13 +82,13 @@ typedef struct gk_cvg_info {
  *           (x1, x2) mode plane is 2*theta. For x = a*(cos 2th, sin 2th)*cos(nu t) it is th.
  *   a = sqrt((E + sqrt(R^2+S^2))/2) principal amplitude, quad = Q/(2a) quadrature amplitude. */
 typedef struct gk_cvg_wave {
-    gk_real E;          /**< energy-like parameter (units of x squared) */
-    gk_real Q;          /**< quadrature parameter (units of x squared) */
-    gk_real R;          /**< R (units of x squared) */
-    gk_real S;          /**< S (units of x squared) */
-    gk_real theta;      /**< rad, pattern angle on the ring */
-    gk_real amp;        /**< principal amplitude a (units of x) */
-    gk_real quad;       /**< quadrature amplitude (signed, units of x) */
+    gk_real E;     /**< energy-like parameter (units of x squared) */
+    gk_real Q;     /**< quadrature parameter (units of x squared) */
+    gk_real R;     /**< R (units of x squared) */
+    gk_real S;     /**< S (units of x squared) */
+    gk_real theta; /**< rad, pattern angle on the ring */
+    gk_real amp;   /**< principal amplitude a (units of x) */
+    gk_real quad;  /**< quadrature amplitude (signed, units of x) */
 } gk_cvg_wave;
 
 /** Private: derived model constants, set by gk_cvg_init() and read by the library only.

@@ -72,9 +72,9 @@ extern "C" {
  *   |c2|, |c4| <= GK_FM_COEF_MAX;  GK_FM_G_MIN <= c1 c3 <= GK_FM_G_MAX;
  *   max(omega1, omega2) <= GK_FM_RATIO_MAX * min(omega1, omega2). */
 #define GK_FM_COEF_MAX GK_R(1e3)
-#define GK_FM_G_MIN GK_R(1e-6)     /**< smallest c1*c3 accepted by gk_fm_init() */
-#define GK_FM_G_MAX GK_R(1e6)      /**< largest c1*c3 accepted by gk_fm_init() */
-#define GK_FM_RATIO_MAX GK_R(1e3)  /**< largest omega ratio accepted by gk_fm_init() */
+#define GK_FM_G_MIN GK_R(1e-6)    /**< smallest c1*c3 accepted by gk_fm_init() */
+#define GK_FM_G_MAX GK_R(1e6)     /**< largest c1*c3 accepted by gk_fm_init() */
+#define GK_FM_RATIO_MAX GK_R(1e3) /**< largest omega ratio accepted by gk_fm_init() */
 
 /** Reduced-order model coefficients (see the file comment for units). */
 typedef struct gk_fm_config {
@@ -96,15 +96,15 @@ typedef struct gk_fm_config {
  *  private: read them only through the calls below. */
 typedef struct gk_fm {
     /** @cond GK_PRIVATE */
-    uint32_t magic;     /* first member: set by gk_fm_init() */
-    gk_real scale;      /* power of two ~ max(omega1, omega2), rad/s */
-    gk_real inv_scale;  /* 1/scale (exact) */
+    uint32_t magic;    /* first member: set by gk_fm_init() */
+    gk_real scale;     /* power of two ~ max(omega1, omega2), rad/s */
+    gk_real inv_scale; /* 1/scale (exact) */
     /* scaled (by 1/scale) quantities */
-    gk_real w1, w2;     /* omega1, omega2 */
-    gk_real dw;         /* w1 - w2 */
-    gk_real sw;         /* w1 + w2 */
-    gk_real sum0;       /* w1^2 + w2^2 */
-    gk_real c2, c4, g;  /* g = c1*c3 */
+    gk_real w1, w2;    /* omega1, omega2 */
+    gk_real dw;        /* w1 - w2 */
+    gk_real sw;        /* w1 + w2 */
+    gk_real sum0;      /* w1^2 + w2^2 */
+    gk_real c2, c4, g; /* g = c1*c3 */
     gk_real sqrt_g;
     gk_real sigma;      /* c2 + c4 + g */
     gk_real qa;         /* quadratic coefficient of the split inversion */
@@ -113,7 +113,7 @@ typedef struct gk_fm {
     gk_real s_crit;     /* split at the critical rate (scaled), or -1 */
     gk_real c21s, c31s; /* c21/scale^2, c31/scale^2 */
     gk_real c22s, c32s;
-    gk_real c1, c3;     /* c1, c3 (the backbone needs them apart, not only g) */
+    gk_real c1, c3; /* c1, c3 (the backbone needs them apart, not only g) */
     gk_real eta;
     gk_real eta_sg;     /* eta * sqrt(g) */
     gk_real w1sq, w2sq; /* w1^2, w2^2 */
@@ -175,8 +175,8 @@ gk_status gk_fm_split(const gk_fm *fm, gk_real rate, gk_real *split, gk_real *se
  *  GK_FM_NL_SHIFT_MAX, or an internal resonance 2 w_i = w_j where the
  *  backbone does not exist); GK_E_CRITICAL (outputs NaN); GK_E_OVERFLOW;
  *  GK_E_NOT_INIT. */
-gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp,
-                           gk_real *wn1, gk_real *wn2);
+gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, gk_real *wn1,
+                           gk_real *wn2);
 
 /** |rate| (rad/s) from two measured natural frequencies in either order (rad/s),
  *  and the sensitivity d split / d rate at the estimate (sens may be NULL).
@@ -196,16 +196,15 @@ gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp,
  *  GK_E_CRITICAL (at or beyond the critical point); GK_E_NO_SOLUTION (no rate
  *  explains both frequencies, see above); GK_E_OVERFLOW (the rate or the
  *  sensitivity overflows); GK_E_NULL, GK_E_NOT_INIT. */
-gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb,
-                                gk_real *abs_rate, gk_real *sens);
+gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *abs_rate,
+                                gk_real *sens);
 
 /** Signed rate (rad/s) from a signed split (rad/s), sens as above (may be NULL).
  *  A split alone cannot be tested for common-mode consistency; it is
  *  GK_E_NO_SOLUTION when smaller than the smallest possible split.
  *  Returns GK_OK, GK_W_DEAD_ZONE; GK_E_INVALID (split NaN/Inf); GK_E_CRITICAL;
  *  GK_E_NO_SOLUTION; GK_E_OVERFLOW; GK_E_NULL, GK_E_NOT_INIT. */
-gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split,
-                                gk_real *rate, gk_real *sens);
+gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, gk_real *sens);
 
 /** As gk_fm_rate_from_freqs() after removing the amplitude-dependent shift of
  *  the coupled pair for the mode amplitudes @p amp (amp->lo belongs to the lower
@@ -214,8 +213,8 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split,
  *  Returns the statuses of gk_fm_rate_from_freqs(), and GK_E_NULL (amp NULL),
  *  GK_E_INVALID (an amplitude NaN/Inf), GK_E_RANGE (an amplitude < 0, a relative
  *  shift above GK_FM_NL_SHIFT_MAX, an internal resonance). */
-gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb,
-                                   const gk_fm_amp *amp, gk_real *abs_rate, gk_real *sens);
+gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
+                                   gk_real *abs_rate, gk_real *sens);
 
 /** Critical rate (rad/s) where wn1 reaches 0; GK_REAL_MAX if c2, c4 >= 0.
  *  Returns GK_OK, GK_E_NULL, GK_E_NOT_INIT. */

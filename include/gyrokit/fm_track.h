@@ -92,34 +92,34 @@ typedef enum gk_fm_track_lock {
 
 /** Configuration. Fill with gk_fm_track_config_default() and override. */
 typedef struct gk_fm_track_config {
-    gk_real fs_hz;                        /**< input sample rate (Hz), > 0 */
-    gk_real f_hz[GK_FM_TRACK_MODES_MAX];  /**< initial guesses (Hz), 0 < f < fs/2 (f_hz[1]
+    gk_real fs_hz;                       /**< input sample rate (Hz), > 0 */
+    gk_real f_hz[GK_FM_TRACK_MODES_MAX]; /**< initial guesses (Hz), 0 < f < fs/2 (f_hz[1]
                                                used with two modes only) */
-    gk_real bw_hz;                        /**< loop bandwidth (Hz): -3 dB corner of the
+    gk_real bw_hz;                       /**< loop bandwidth (Hz): -3 dB corner of the
                                                frequency response; 0 < bw <= fout/20 */
-    gk_real damping;                      /**< loop damping zeta, 0.3..0.95; default 1/sqrt(2) */
-    gk_real amp_min;                      /**< smallest amplitude (input units, peak) counted as
+    gk_real damping;                     /**< loop damping zeta, 0.3..0.95; default 1/sqrt(2) */
+    gk_real amp_min;                     /**< smallest amplitude (input units, peak) counted as
                                                signal; >= 0; default 0 (criterion off) */
-    uint32_t decim;                       /**< decimation D, 1..GK_FM_TRACK_DECIM_MAX; default 10 */
-    uint32_t modes;                       /**< 1 (e.g. a TFG drive pickoff x) or 2; default 2 */
+    uint32_t decim;                      /**< decimation D, 1..GK_FM_TRACK_DECIM_MAX; default 10 */
+    uint32_t modes;                      /**< 1 (e.g. a TFG drive pickoff x) or 2; default 2 */
 } gk_fm_track_config;
 
 /** State of one mode (private layout, do not touch). */
 typedef struct gk_fm_track_mode {
     /** @cond GK_PRIVATE */
-    uint64_t acc;     /**< reference phase at the last sample of the current block, turns*2^64 */
-    uint64_t dinc;    /**< D * phase increment of the guess, turns * 2^64 */
-    uint64_t inc;     /**< phase increment of the guess per sample, turns * 2^64 */
-    gk_real f0;       /**< guess frequency (Hz) */
-    gk_real kc;       /**< Goertzel coefficient 2 cos(w), w = 2 pi f0/fs */
+    uint64_t acc;  /**< reference phase at the last sample of the current block, turns*2^64 */
+    uint64_t dinc; /**< D * phase increment of the guess, turns * 2^64 */
+    uint64_t inc;  /**< phase increment of the guess per sample, turns * 2^64 */
+    gk_real f0;    /**< guess frequency (Hz) */
+    gk_real kc;    /**< Goertzel coefficient 2 cos(w), w = 2 pi f0/fs */
     gk_real ka, kb, kg, kd; /**< Goertzel states -> image-free block sum (linear map) */
-    gk_real p, q;     /**< Goertzel states s[n-1], s[n-2] of the current block */
-    gk_real nu;       /**< loop frequency (rad per output interval) */
-    gk_real numax;    /**< tracking range (rad per output interval) */
-    gk_real res;      /**< phase-step rounding residual (turns * 2^32) */
-    gk_real lm;       /**< smoothed |phase error| (rad) */
-    gk_real amp;      /**< last amplitude output */
-    uint8_t lock;     /**< gk_fm_track_lock */
+    gk_real p, q;           /**< Goertzel states s[n-1], s[n-2] of the current block */
+    gk_real nu;             /**< loop frequency (rad per output interval) */
+    gk_real numax;          /**< tracking range (rad per output interval) */
+    gk_real res;            /**< phase-step rounding residual (turns * 2^32) */
+    gk_real lm;             /**< smoothed |phase error| (rad) */
+    gk_real amp;            /**< last amplitude output */
+    uint8_t lock;           /**< gk_fm_track_lock */
     uint8_t pad_[3];
     /** @endcond */
 } gk_fm_track_mode;
@@ -133,36 +133,36 @@ typedef struct gk_fm_track {
     uint8_t modes;     /**< 1 or 2 */
     uint8_t settled;   /**< status of the last output: 1 all locked */
     uint8_t pad_[2];
-    gk_real fs_hz;     /**< input sample rate */
-    gk_real bw_hz;     /**< configured loop bandwidth */
-    gk_real zeta;      /**< damping */
-    gk_real kp, ki;    /**< loop gains */
-    gk_real alpha;     /**< lock-indicator smoothing */
-    gk_real hzpr;      /**< fout/(2 pi): Hz per (rad per output interval) */
-    gk_real droop;     /**< boxcar droop coefficient (1 - 1/D^2)/24 */
-    gk_real amp_min;   /**< amplitude criterion */
+    gk_real fs_hz;   /**< input sample rate */
+    gk_real bw_hz;   /**< configured loop bandwidth */
+    gk_real zeta;    /**< damping */
+    gk_real kp, ki;  /**< loop gains */
+    gk_real alpha;   /**< lock-indicator smoothing */
+    gk_real hzpr;    /**< fout/(2 pi): Hz per (rad per output interval) */
+    gk_real droop;   /**< boxcar droop coefficient (1 - 1/D^2)/24 */
+    gk_real amp_min; /**< amplitude criterion */
     gk_fm_track_mode m[GK_FM_TRACK_MODES_MAX];
     /** @endcond */
 } gk_fm_track;
 
 /** One output (one per D input samples). */
 typedef struct gk_fm_track_out {
-    gk_real f_hz[GK_FM_TRACK_MODES_MAX];        /**< tracked frequency of mode i (Hz) */
-    gk_real df_hz[GK_FM_TRACK_MODES_MAX];       /**< f_hz minus the configured guess f_i (Hz),
+    gk_real f_hz[GK_FM_TRACK_MODES_MAX];          /**< tracked frequency of mode i (Hz) */
+    gk_real df_hz[GK_FM_TRACK_MODES_MAX];         /**< f_hz minus the configured guess f_i (Hz),
                                                      not rounded to the resolution of f_hz:
                                                      use it for splits in the float build */
-    gk_real amp[GK_FM_TRACK_MODES_MAX];         /**< amplitude of mode i in its pickoff (peak) */
+    gk_real amp[GK_FM_TRACK_MODES_MAX];           /**< amplitude of mode i in its pickoff (peak) */
     gk_fm_track_lock lock[GK_FM_TRACK_MODES_MAX]; /**< lock state of mode i */
-    int locked;                                 /**< 1 when every configured mode is LOCKED */
+    int locked;                                   /**< 1 when every configured mode is LOCKED */
 } gk_fm_track_out;
 
 /** Output descriptor of gk_fm_track_process(): the caller sets out and cap, the call sets
  *  n_out (outputs written) and n_used (input samples consumed). */
 typedef struct gk_fm_track_buf {
     gk_fm_track_out *out; /**< cap outputs (may be NULL when cap == 0) */
-    size_t cap;    /**< capacity of out (outputs), set by the caller */
-    size_t n_out;  /**< outputs written, set by the call */
-    size_t n_used; /**< input samples consumed, set by the call */
+    size_t cap;           /**< capacity of out (outputs), set by the caller */
+    size_t n_out;         /**< outputs written, set by the call */
+    size_t n_used;        /**< input samples consumed, set by the call */
 } gk_fm_track_buf;
 
 /** Loop figures derived at init (gk_fm_track_design()). Frequencies in Hz, times in s. */
@@ -180,10 +180,10 @@ typedef struct gk_fm_track_info {
     gk_real settle_s;    /**< step settling to 1e-3 of the step, ln(1e3/sqrt(1-zeta^2))/(zeta wn) */
     gk_real lock_s;      /**< time for the lock indicator to cross the lock threshold from
                               pi/2 with zero phase error, ln(pi/(2*0.5))/(zeta wn) */
-    gk_real min_split_hz;/**< split above which the other mode's beat ripple is <= r bw/4 (4 bw) */
-    gk_real image_gain;  /**< largest boxcar gain at the mixing image over the modes */
-    gk_real kp;          /**< loop gain, proportional path */
-    gk_real ki;          /**< loop gain, integral path */
+    gk_real min_split_hz; /**< split above which the other mode's beat ripple is <= r bw/4 (4 bw) */
+    gk_real image_gain;   /**< largest boxcar gain at the mixing image over the modes */
+    gk_real kp;           /**< loop gain, proportional path */
+    gk_real ki;           /**< loop gain, integral path */
 } gk_fm_track_info;
 
 /** Defaults: fs 0 and guesses 0 (to fill in), bw 10 Hz, damping 1/sqrt(2), amp_min 0,
@@ -238,8 +238,7 @@ gk_status gk_fm_track_get(const gk_fm_track *t, uint32_t mode, gk_real *f_hz, gk
  * its NCO to f_hz at that phase (the next sample) keeps the reference continuous (see
  * tools/docs/fm-track.md). GK_OK, GK_E_NULL, GK_E_NOT_INIT, GK_E_RANGE (mode).
  */
-gk_status gk_fm_track_phase(const gk_fm_track *t, uint32_t mode, gk_real *turns,
-                            gk_real *f_hz);
+gk_status gk_fm_track_phase(const gk_fm_track *t, uint32_t mode, gk_real *turns, gk_real *f_hz);
 
 #ifdef __cplusplus
 }

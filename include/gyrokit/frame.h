@@ -182,13 +182,13 @@ typedef struct gk_can_frame {
 /** Decoded data frame (every type except GK_FRAME_STATUS). */
 typedef struct gk_frame_data {
     gk_frame_type type; /**< frame type of the decoded frame */
-    uint8_t counter; /**< alive counter, 0..15 */
-    uint8_t flags;   /**< ::gk_frame_flag bits */
-    uint8_t ext;     /**< bits beyond the signals: FM_RATE bits 61..63 (FM lock field), else 0 */
-    gk_real a;       /**< signal A in physical units (see table) */
-    gk_real b;       /**< signal B in physical units */
-    int32_t raw_a;   /**< signal A as the raw integer on the wire (e.g. FM f1 in mHz) */
-    int32_t raw_b;   /**< signal B raw (e.g. FM split in units of 1e-5 Hz) */
+    uint8_t counter;    /**< alive counter, 0..15 */
+    uint8_t flags;      /**< ::gk_frame_flag bits */
+    uint8_t ext;        /**< bits beyond the signals: FM_RATE bits 61..63 (FM lock field), else 0 */
+    gk_real a;          /**< signal A in physical units (see table) */
+    gk_real b;          /**< signal B in physical units */
+    int32_t raw_a;      /**< signal A as the raw integer on the wire (e.g. FM f1 in mHz) */
+    int32_t raw_b;      /**< signal B raw (e.g. FM split in units of 1e-5 Hz) */
 } gk_frame_data;
 
 /** Status / diagnostic frame contents (0x1F0). */
@@ -211,24 +211,24 @@ typedef struct gk_frame_tx_config {
 
 /** Transmitter state: one counter and one data ID list per frame type. Caller-owned, 108 B. */
 typedef struct gk_frame_tx {
-    uint32_t magic; /**< private: set by gk_frame_tx_init() */
-    uint8_t profile;                        /**< gk_frame_profile of the config */
-    uint8_t counter_start;                  /**< from the config */
-    uint8_t counter[GK_FRAME_TYPE_COUNT];   /**< next counter per type */
+    uint32_t magic;                       /**< private: set by gk_frame_tx_init() */
+    uint8_t profile;                      /**< gk_frame_profile of the config */
+    uint8_t counter_start;                /**< from the config */
+    uint8_t counter[GK_FRAME_TYPE_COUNT]; /**< next counter per type */
     uint8_t data_id_list[GK_FRAME_TYPE_COUNT][GK_FRAME_DATA_IDS]; /**< from the config */
 } gk_frame_tx;
 
 /** Check status of a received frame or of a deadline: the E2E profile 2 check statuses
  *  (names of AUTOSAR's E2E_P02CheckStatusType; SYNC is never produced here). */
 typedef enum gk_frame_e2e {
-    GK_E2E_OK = 0,            /**< counter advanced by exactly one, in time */
-    GK_E2E_NONEWDATA = 1,     /**< a deadline passed without a new frame (gk_frame_rx_tick) */
-    GK_E2E_WRONGCRC = 2,      /**< CRC mismatch: unpack returns GK_E_CRC, rx unchanged */
-    GK_E2E_SYNC = 3,          /**< not produced by this receiver */
-    GK_E2E_INITIAL = 4,       /**< first frame of this type since init/reset */
-    GK_E2E_REPEATED = 5,      /**< same counter as the previous frame, in time */
-    GK_E2E_OKSOMELOST = 6,    /**< frames lost (counter jump, or a missed deadline) */
-    GK_E2E_WRONGSEQUENCE = 7  /**< counter jumped back or too far: an older frame */
+    GK_E2E_OK = 0,           /**< counter advanced by exactly one, in time */
+    GK_E2E_NONEWDATA = 1,    /**< a deadline passed without a new frame (gk_frame_rx_tick) */
+    GK_E2E_WRONGCRC = 2,     /**< CRC mismatch: unpack returns GK_E_CRC, rx unchanged */
+    GK_E2E_SYNC = 3,         /**< not produced by this receiver */
+    GK_E2E_INITIAL = 4,      /**< first frame of this type since init/reset */
+    GK_E2E_REPEATED = 5,     /**< same counter as the previous frame, in time */
+    GK_E2E_OKSOMELOST = 6,   /**< frames lost (counter jump, or a missed deadline) */
+    GK_E2E_WRONGSEQUENCE = 7 /**< counter jumped back or too far: an older frame */
 } gk_frame_e2e;
 
 /** Receiver configuration (see gk_frame_rx_config_default()). */
@@ -245,20 +245,20 @@ typedef struct gk_frame_rx_config {
 
 /** Receiver state. Caller-owned. */
 typedef struct gk_frame_rx {
-    uint32_t magic; /**< private: set by gk_frame_rx_init() */
-    uint8_t profile;                     /**< gk_frame_profile of the config */
-    uint8_t max_delta;                   /**< from the config, 2..15 */
-    uint8_t late_pct;                    /**< from the config, 1..100 */
-    uint8_t clock_set;                   /**< nonzero once gk_frame_rx_tick() gave a time */
-    uint32_t now_us;                     /**< time of the last gk_frame_rx_tick() */
-    uint32_t period_us[GK_FRAME_TYPE_COUNT];  /**< from the config */
-    uint32_t last_us[GK_FRAME_TYPE_COUNT];    /**< arrival of the last new frame per type */
-    uint16_t missed[GK_FRAME_TYPE_COUNT];     /**< deadlines missed since it (saturating) */
-    uint8_t seen[GK_FRAME_TYPE_COUNT];   /**< nonzero once a frame of that type was accepted */
-    uint8_t last[GK_FRAME_TYPE_COUNT];   /**< last reference counter */
-    uint8_t status[GK_FRAME_TYPE_COUNT]; /**< last ::gk_frame_e2e per type */
-    gk_frame_e2e e2e;                    /**< outcome of the last frame check */
-    uint32_t lost;                       /**< frames lost in the last check (OKSOMELOST), else 0 */
+    uint32_t magic;                          /**< private: set by gk_frame_rx_init() */
+    uint8_t profile;                         /**< gk_frame_profile of the config */
+    uint8_t max_delta;                       /**< from the config, 2..15 */
+    uint8_t late_pct;                        /**< from the config, 1..100 */
+    uint8_t clock_set;                       /**< nonzero once gk_frame_rx_tick() gave a time */
+    uint32_t now_us;                         /**< time of the last gk_frame_rx_tick() */
+    uint32_t period_us[GK_FRAME_TYPE_COUNT]; /**< from the config */
+    uint32_t last_us[GK_FRAME_TYPE_COUNT];   /**< arrival of the last new frame per type */
+    uint16_t missed[GK_FRAME_TYPE_COUNT];    /**< deadlines missed since it (saturating) */
+    uint8_t seen[GK_FRAME_TYPE_COUNT];       /**< nonzero once a frame of that type was accepted */
+    uint8_t last[GK_FRAME_TYPE_COUNT];       /**< last reference counter */
+    uint8_t status[GK_FRAME_TYPE_COUNT];     /**< last ::gk_frame_e2e per type */
+    gk_frame_e2e e2e;                        /**< outcome of the last frame check */
+    uint32_t lost; /**< frames lost in the last check (OKSOMELOST), else 0 */
     uint8_t data_id_list[GK_FRAME_TYPE_COUNT][GK_FRAME_DATA_IDS]; /**< from the config */
 } gk_frame_rx;
 
@@ -288,8 +288,8 @@ gk_status gk_frame_type_of(uint32_t id, gk_frame_type *type);
  * of the table above. Returns GK_OK, GK_E_NULL, GK_E_RANGE (type is GK_FRAME_STATUS or
  * not a type, or sig not a ::gk_frame_signal).
  */
-gk_status gk_frame_signal_range(gk_frame_type type, gk_frame_signal sig, gk_real *min,
-                                gk_real *max, gk_real *scale);
+gk_status gk_frame_signal_range(gk_frame_type type, gk_frame_signal sig, gk_real *min, gk_real *max,
+                                gk_real *scale);
 
 /** Defaults: native profile, counters start at 0, the default data ID lists
  *  (gk_frame_default_data_id()). Returns GK_OK, GK_E_NULL. */
@@ -349,8 +349,8 @@ gk_status gk_frame_rx_tick(gk_frame_rx *rx, uint32_t now_us, uint32_t *late);
  * or b NaN/Inf). Otherwise returns GK_OK, or GK_W_SATURATED (clamped, SAT flag set).
  * On error nothing is written and the counter does not advance.
  */
-gk_status gk_frame_pack(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real b,
-                        uint8_t flags, gk_can_frame *out);
+gk_status gk_frame_pack(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real b, uint8_t flags,
+                        gk_can_frame *out);
 
 /**
  * Pack a GK_FRAME_FM_RATE frame (rate in deg/s, signed split in Hz, as gk_frame_pack()) with
@@ -358,8 +358,8 @@ gk_status gk_frame_pack(gk_frame_tx *tx, gk_frame_type type, gk_real a, gk_real 
  * GK_E_RANGE for a lock value not one of ::gk_frame_fm_lock; on error nothing is written
  * and the counter does not advance.
  */
-gk_status gk_frame_pack_fm_rate(gk_frame_tx *tx, gk_real rate_dps, gk_real split_hz,
-                                uint8_t flags, gk_frame_fm_lock lock, gk_can_frame *out);
+gk_status gk_frame_pack_fm_rate(gk_frame_tx *tx, gk_real rate_dps, gk_real split_hz, uint8_t flags,
+                                gk_frame_fm_lock lock, gk_can_frame *out);
 
 /**
  * Pack a GK_FRAME_FM_FREQ frame from integers (no gk_real on the way, so the float build

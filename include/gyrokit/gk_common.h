@@ -28,10 +28,10 @@ extern "C" {
 typedef float gk_real;
 /** Literal of type gk_real: GK_R(1.5) is 1.5f in the float build. */
 #define GK_R(x) (x##f)
-#define GK_REAL_IS_FLOAT 1                /**< 1 in the float build, 0 in the double build */
-#define GK_REAL_EPSILON 1.19209290e-7f    /**< machine epsilon of gk_real */
-#define GK_REAL_MAX 3.40282347e+38f       /**< largest finite gk_real */
-#define GK_REAL_NAME "float"              /**< name of gk_real (gk_real_name()) */
+#define GK_REAL_IS_FLOAT 1             /**< 1 in the float build, 0 in the double build */
+#define GK_REAL_EPSILON 1.19209290e-7f /**< machine epsilon of gk_real */
+#define GK_REAL_MAX 3.40282347e+38f    /**< largest finite gk_real */
+#define GK_REAL_NAME "float"           /**< name of gk_real (gk_real_name()) */
 #else
 /** The library's real type: float (built with GK_REAL_FLOAT) or double. */
 typedef double gk_real;
@@ -60,25 +60,25 @@ typedef double gk_real;
 typedef enum gk_status {
     GK_OK = 0,
     /* warnings: outputs written, but the caller should look at them */
-    GK_W_DEAD_ZONE = 1,     /**< estimate inside a sensitivity dead zone */
-    GK_W_SATURATED = 2,     /**< an output was clamped to its range */
-    GK_W_NOT_SETTLED = 3,   /**< a filter has not yet settled after init/reset */
+    GK_W_DEAD_ZONE = 1,   /**< estimate inside a sensitivity dead zone */
+    GK_W_SATURATED = 2,   /**< an output was clamped to its range */
+    GK_W_NOT_SETTLED = 3, /**< a filter has not yet settled after init/reset */
     /* errors: outputs not written (or set to NaN where documented) */
-    GK_E_NULL = -1,         /**< a required pointer argument is NULL */
-    GK_E_INVALID = -2,      /**< a run-time argument is NaN or Inf */
-    GK_E_RANGE = -3,        /**< a run-time argument is outside its valid range or set */
-    GK_E_CONFIG = -4,       /**< init: the configuration is impossible or inconsistent */
-    GK_E_NOT_INIT = -5,     /**< the instance was not initialised (or was corrupted) */
-    GK_E_NUMERIC = -6,      /**< numerical failure (no convergence, loss of accuracy) */
-    GK_E_OVERFLOW = -7,     /**< the exact result overflows the real type */
-    GK_E_NO_SOLUTION = -8,  /**< the measurements are explained by no admissible input */
-    GK_E_CRITICAL = -9,     /**< beyond a critical point of the model */
-    GK_E_DLC = -10,         /**< a frame has the wrong data length */
-    GK_E_CRC = -11,         /**< a frame's CRC does not match */
-    GK_E_COUNTER = -12,     /**< a frame's alive counter is out of sequence */
-    GK_E_ID = -13,          /**< a frame has an unexpected identifier */
-    GK_E_BUFFER = -14,      /**< an output buffer is too small */
-    GK_E_ALIAS = -15        /**< an argument overlaps storage it must not overlap */
+    GK_E_NULL = -1,        /**< a required pointer argument is NULL */
+    GK_E_INVALID = -2,     /**< a run-time argument is NaN or Inf */
+    GK_E_RANGE = -3,       /**< a run-time argument is outside its valid range or set */
+    GK_E_CONFIG = -4,      /**< init: the configuration is impossible or inconsistent */
+    GK_E_NOT_INIT = -5,    /**< the instance was not initialised (or was corrupted) */
+    GK_E_NUMERIC = -6,     /**< numerical failure (no convergence, loss of accuracy) */
+    GK_E_OVERFLOW = -7,    /**< the exact result overflows the real type */
+    GK_E_NO_SOLUTION = -8, /**< the measurements are explained by no admissible input */
+    GK_E_CRITICAL = -9,    /**< beyond a critical point of the model */
+    GK_E_DLC = -10,        /**< a frame has the wrong data length */
+    GK_E_CRC = -11,        /**< a frame's CRC does not match */
+    GK_E_COUNTER = -12,    /**< a frame's alive counter is out of sequence */
+    GK_E_ID = -13,         /**< a frame has an unexpected identifier */
+    GK_E_BUFFER = -14,     /**< an output buffer is too small */
+    GK_E_ALIAS = -15       /**< an argument overlaps storage it must not overlap */
 } gk_status;
 
 /** Human-readable, static, never-NULL description of a status code. */

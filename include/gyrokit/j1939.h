@@ -76,10 +76,10 @@ typedef enum gk_j1939_fom {
 
 /** Transmitter configuration (see gk_j1939_tx_config_default()). */
 typedef struct gk_j1939_tx_config {
-    uint8_t priority;                 /**< 0..7 (0 highest); default 3 */
-    uint8_t source_address;           /**< 0..253; default 0x80 */
-    uint8_t latency;                  /**< byte 8: 0..250 (0.5 ms/bit) or 0xFF; default 0xFF */
-    uint8_t field[GK_J1939_INPUTS];   /**< ::gk_j1939_field per input; default {YAW, NONE, NONE} */
+    uint8_t priority;               /**< 0..7 (0 highest); default 3 */
+    uint8_t source_address;         /**< 0..253; default 0x80 */
+    uint8_t latency;                /**< byte 8: 0..250 (0.5 ms/bit) or 0xFF; default 0xFF */
+    uint8_t field[GK_J1939_INPUTS]; /**< ::gk_j1939_field per input; default {YAW, NONE, NONE} */
 } gk_j1939_tx_config;
 
 /** Transmitter state (configuration only; ARI has no counter). Caller-owned, 12 B. */
@@ -103,11 +103,11 @@ typedef struct gk_j1939_input {
 typedef struct gk_j1939_ari {
     uint8_t priority;       /**< identifier bits 26..28 */
     uint8_t source_address; /**< identifier bits 0..7 */
-    uint8_t valid[3];       /**< per field (::gk_j1939_field order): 1 when raw <= GK_J1939_RAW_MAX */
-    uint8_t fom[3];         /**< per field, byte 7 */
-    uint8_t latency;        /**< byte 8 raw (0.5 ms/bit; 0xFF not available) */
-    uint16_t raw[3];        /**< per field, as on the wire */
-    gk_real rate_dps[3];    /**< per field: raw / 128 - 250 when valid, else 0 */
+    uint8_t valid[3];    /**< per field (::gk_j1939_field order): 1 when raw <= GK_J1939_RAW_MAX */
+    uint8_t fom[3];      /**< per field, byte 7 */
+    uint8_t latency;     /**< byte 8 raw (0.5 ms/bit; 0xFF not available) */
+    uint16_t raw[3];     /**< per field, as on the wire */
+    gk_real rate_dps[3]; /**< per field: raw / 128 - 250 when valid, else 0 */
 } gk_j1939_ari;
 
 /** Defaults: priority 3, source address 0x80, latency 0xFF, input 0 -> yaw, others none.

@@ -158,14 +158,14 @@ extern "C" {
 
 /** Demodulator configuration. Fill with gk_tfg_demod_config_default() and override. */
 typedef struct gk_tfg_demod_config {
-    gk_real fs_hz;      /**< input sample rate (Hz), > 0 */
-    gk_real f0_hz;      /**< operating (reference) frequency (Hz), 0 < f0 < fs/2 */
-    gk_real phase_rad;  /**< reference phase phi (rad), finite */
-    gk_real cutoff_hz;  /**< low-pass -3 dB corner (Hz), 0 < cutoff < f0; default 100 */
-    int order;          /**< Butterworth order 1..GK_TFG_MAX_ORDER; default 4 */
-    uint32_t decim;     /**< decimation factor D, 1..GK_TFG_DECIM_MAX; default 1 */
-    gk_real scale;      /**< output scale factor (output units per input unit), finite, != 0 */
-    gk_real settle_tol; /**< settling tolerance (relative, dimensionless) in
+    gk_real fs_hz;          /**< input sample rate (Hz), > 0 */
+    gk_real f0_hz;          /**< operating (reference) frequency (Hz), 0 < f0 < fs/2 */
+    gk_real phase_rad;      /**< reference phase phi (rad), finite */
+    gk_real cutoff_hz;      /**< low-pass -3 dB corner (Hz), 0 < cutoff < f0; default 100 */
+    int order;              /**< Butterworth order 1..GK_TFG_MAX_ORDER; default 4 */
+    uint32_t decim;         /**< decimation factor D, 1..GK_TFG_DECIM_MAX; default 1 */
+    gk_real scale;          /**< output scale factor (output units per input unit), finite, != 0 */
+    gk_real settle_tol;     /**< settling tolerance (relative, dimensionless) in
                              (0, GK_TFG_SETTLE_TOL_MAX]; default GK_TFG_SETTLE_TOL_DEFAULT */
     gk_real input_bw_hz;    /**< one-sided bandwidth (Hz) of the sense signal around f0 and of
                                  the input content around DC, for the alias rule; 0 (default)
@@ -210,30 +210,30 @@ typedef struct gk_tfg_section {
 typedef struct gk_tfg_demod {
     /** @cond GK_PRIVATE */
     uint32_t magic;
-    uint32_t decim;     /**< D */
-    uint32_t blk_left;  /**< samples missing to the next output, 1..D */
-    uint32_t seg_off;   /**< offset of the next sample in the current NCO segment / table */
-    uint32_t seg_len;   /**< NCO segment length: D*floor(64/D) for D <= 64, else 64;
+    uint32_t decim;    /**< D */
+    uint32_t blk_left; /**< samples missing to the next output, 1..D */
+    uint32_t seg_off;  /**< offset of the next sample in the current NCO segment / table */
+    uint32_t seg_len;  /**< NCO segment length: D*floor(64/D) for D <= 64, else 64;
                              table path: the table period T (a multiple of D) */
-    uint32_t settle_n;  /**< outputs flagged not settled after init/reset */
-    uint32_t n_done;    /**< outputs produced since init/reset, saturated at settle_n */
-    uint8_t order;      /**< Butterworth order N */
-    uint8_t nsec;       /**< number of sections (second-order ones first) */
-    uint8_t nsec2;      /**< number of second-order sections */
-    uint8_t path;       /**< gk_tfg_demod_path */
-    uint64_t ph0;       /**< phase at n = 0, turns * 2^64 */
+    uint32_t settle_n; /**< outputs flagged not settled after init/reset */
+    uint32_t n_done;   /**< outputs produced since init/reset, saturated at settle_n */
+    uint8_t order;     /**< Butterworth order N */
+    uint8_t nsec;      /**< number of sections (second-order ones first) */
+    uint8_t nsec2;     /**< number of second-order sections */
+    uint8_t path;      /**< gk_tfg_demod_path */
+    uint64_t ph0;      /**< phase at n = 0, turns * 2^64 */
     union {
         uint64_t ph;        /**< NCO path: phase of the first sample of the current segment */
         const gk_real *tab; /**< table path: the mixing table (caller's work buffer) */
     } seg;
-    uint64_t inc;       /**< phase increment per sample, turns * 2^64 */
-    gk_real fs_hz;      /**< input sample rate (Hz) */
-    gk_real g;          /**< pre-warped Butterworth integrator gain tan(pi fc'/fout) */
-    gk_real gain;       /**< 2*scale/D */
-    gk_real cr, sr;     /**< cos/sin(2*pi*f0/fs): Horner step */
-    gk_real pr, pi;     /**< cos/sin of the phase of the next flush point (block or segment end) */
-    gk_real er, ei;     /**< cos/sin(2*pi*f0*D/fs): advance of pr/pi by one block (D <= 64) */
-    gk_real tr, ti;     /**< Horner mixing sum since the last flush, anchored at its last sample */
+    uint64_t inc;   /**< phase increment per sample, turns * 2^64 */
+    gk_real fs_hz;  /**< input sample rate (Hz) */
+    gk_real g;      /**< pre-warped Butterworth integrator gain tan(pi fc'/fout) */
+    gk_real gain;   /**< 2*scale/D */
+    gk_real cr, sr; /**< cos/sin(2*pi*f0/fs): Horner step */
+    gk_real pr, pi; /**< cos/sin of the phase of the next flush point (block or segment end) */
+    gk_real er, ei; /**< cos/sin(2*pi*f0*D/fs): advance of pr/pi by one block (D <= 64) */
+    gk_real tr, ti; /**< Horner mixing sum since the last flush, anchored at its last sample */
     gk_real acc_i, acc_q; /**< integrate-and-dump accumulators */
     gk_tfg_section sec[(GK_TFG_MAX_ORDER + 1) / 2];
     /** @endcond */
@@ -327,8 +327,7 @@ gk_status gk_tfg_demod_reset(gk_tfg_demod *d);
  * completed output's filter input would overflow: that output's block is consumed and
  * dropped, no output for it, the filter state kept; out->n_used says how far it got).
  */
-gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n,
-                               gk_tfg_demod_out *out);
+gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n, gk_tfg_demod_out *out);
 
 /** As gk_tfg_demod_process() with supplied references ri[] (required when n > 0) and rq[]
  *  (NULL: quad is NaN). Non-finite x, ri or rq samples are treated like non-finite x.
@@ -364,8 +363,7 @@ gk_status gk_tfg_demod_process_i32(gk_tfg_demod *d, const int32_t *x, size_t n,
  *  GK_E_NOT_INIT; GK_E_INVALID (x non-finite, not consumed); GK_E_OVERFLOW (the mixing sum
  *  would overflow: x not consumed; or x completes an output whose filter input would
  *  overflow: x consumed and that output's block dropped, *ready = 0, as in the block calls). */
-gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
-                              int *ready);
+gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad, int *ready);
 
 /** Number of outputs after init/reset that are flagged GK_W_NOT_SETTLED: the smallest K such
  *  that the designed step response (unit step at input sample 0, see the file comment) stays
@@ -394,13 +392,13 @@ typedef struct gk_tfg_cap {
     /** @cond GK_PRIVATE */
     uint32_t magic;
     uint32_t pad_;
-    gk_real d1_m;   /**< smaller gap (m) */
-    gk_real d2_m;   /**< larger gap (m) */
-    gk_real e4;     /**< 4*eps_as (F*m) */
-    gk_real dd;     /**< (d2 - d1)*(d2 + d1) (m^2): dC = e4 v (dd/((d1^2-v^2)(d2^2-v^2))) */
-    gk_real inv_q;  /**< d1^3/(4*eps_as*(d2^2 - d1^2)) (1/F): s = dC*inv_q */
-    gk_real rm1;    /**< (d2 - d1)/d1 */
-    gk_real gain;   /**< G = 4*eps_as*(1/d1^2 - 1/d2^2) (F/m) */
+    gk_real d1_m;  /**< smaller gap (m) */
+    gk_real d2_m;  /**< larger gap (m) */
+    gk_real e4;    /**< 4*eps_as (F*m) */
+    gk_real dd;    /**< (d2 - d1)*(d2 + d1) (m^2): dC = e4 v (dd/((d1^2-v^2)(d2^2-v^2))) */
+    gk_real inv_q; /**< d1^3/(4*eps_as*(d2^2 - d1^2)) (1/F): s = dC*inv_q */
+    gk_real rm1;   /**< (d2 - d1)/d1 */
+    gk_real gain;  /**< G = 4*eps_as*(1/d1^2 - 1/d2^2) (F/m) */
     /** @endcond */
 } gk_tfg_cap;
 
@@ -435,8 +433,7 @@ gk_status gk_tfg_cap_gain(const gk_tfg_cap *c, gk_real *g_f_per_m);
 /** Linearised TFG output G*(v_L - v_R) (F) from the two per-gyro readouts dC_L, dC_R (F).
  *  Returns GK_OK; GK_E_NULL; GK_E_NOT_INIT; GK_E_INVALID (a readout non-finite);
  *  GK_E_OVERFLOW. */
-gk_status gk_tfg_cap_linearize(const gk_tfg_cap *c, gk_real dcl_f, gk_real dcr_f,
-                               gk_real *c_lin_f);
+gk_status gk_tfg_cap_linearize(const gk_tfg_cap *c, gk_real dcl_f, gk_real dcr_f, gk_real *c_lin_f);
 
 #ifdef __cplusplus
 }

@@ -43,9 +43,9 @@ int gk_cli_getopt(const char *cmd, int argc, char **argv, const char *shortopts,
             word = shortname;
         }
         gk_cli_usage_error(cmd,
-                           c == ':'                                   ? "option needs a value"
+                           c == ':'                                     ? "option needs a value"
                            : (optopt != 0 && strchr(word, '=') != NULL) ? "option takes no value"
-                                                                      : "unknown option",
+                                                                        : "unknown option",
                            word);
         return GK_CLI_OPT_ERROR;
     }

@@ -41,10 +41,11 @@
 /* GK_CLI_OPT_ERROR: gk_cli_getopt() printed a usage error, return GK_EXIT_USAGE */
 #define GK_CLI_OPT_ERROR (-2)
 /* last entries of every long-option table */
-#define GK_CLI_STD_OPTIONS                                                                      \
-    {"help", no_argument, NULL, GK_CLI_OPT_HELP}, {"version", no_argument, NULL, GK_CLI_OPT_VERSION}, \
-    {                                                                                           \
-        NULL, 0, NULL, 0                                                                        \
+#define GK_CLI_STD_OPTIONS                                                                         \
+    {"help", no_argument, NULL, GK_CLI_OPT_HELP},                                                  \
+        {"version", no_argument, NULL, GK_CLI_OPT_VERSION},                                        \
+    {                                                                                              \
+        NULL, 0, NULL, 0                                                                           \
     }
 
 /* Start parsing a new argv (resets getopt's state; call once before the gk_cli_getopt loop). */

@@ -39,29 +39,29 @@
 static void help(void)
 {
     gk_cli_printf(
-            "usage: gyrokit can-stream --channel IF [--model tfg|load] [--rate-hz R]\n"
-            "                          [--duration S] [--fast] [--rate-dps X]\n"
-            "       gyrokit can-stream --channel IF --receive [--count N] [--timeout S]\n"
-            "                          [--period ID=MS]...\n"
-            "\n"
-            "Sends gyrokit frames (C frame codec) on a SocketCAN interface, or receives and\n"
-            "checks them (ID, DLC, E2E profile 2 CRC and counter, deadlines) with the C receiver.\n"
-            "  --model tfg   synthetic sense signal through the C TFG demodulator (default)\n"
-            "  --model load  R frames/s of every frame type\n"
-            "  --rate-hz R   frame rate (tfg: must divide 50000; default 1000; load: 1..20000)\n"
-            "  --duration S  seconds (default 1)      --fast  do not pace in real time\n"
-            "  --rate-dps X  tfg input rate amplitude (default 100)\n"
-            "  --count N     receive: stop after N frames   --timeout S  idle timeout (2 s)\n"
-            "  --period ID=MS  receive: expected period of frame ID (e.g. 0x110=1); a missed\n"
-            "                deadline (1.5 periods without a new frame) is reported and fails\n"
-            "  --rcvbuf B    receive: socket receive buffer, bytes (default 8 MiB)\n"
-            "  --slow-us US  receive: sleep US microseconds after each read (a slow receiver)\n"
-            "  -h, --help    this text                      --version  version and real type\n"
-            "Receive reports the frames the kernel dropped from a full receive queue\n"
-            "(SO_RXQ_OVFL, 'kernel-drops'). Options also take the form --opt=value.\n"
-            "Exit: 0 ok, 2 usage, 3 socket error, (receive) a lost/repeated/wrong-sequence/\n"
-            "corrupt frame, a missed deadline, a kernel drop or fewer than N frames, or output\n"
-            "that could not be written.\n");
+        "usage: gyrokit can-stream --channel IF [--model tfg|load] [--rate-hz R]\n"
+        "                          [--duration S] [--fast] [--rate-dps X]\n"
+        "       gyrokit can-stream --channel IF --receive [--count N] [--timeout S]\n"
+        "                          [--period ID=MS]...\n"
+        "\n"
+        "Sends gyrokit frames (C frame codec) on a SocketCAN interface, or receives and\n"
+        "checks them (ID, DLC, E2E profile 2 CRC and counter, deadlines) with the C receiver.\n"
+        "  --model tfg   synthetic sense signal through the C TFG demodulator (default)\n"
+        "  --model load  R frames/s of every frame type\n"
+        "  --rate-hz R   frame rate (tfg: must divide 50000; default 1000; load: 1..20000)\n"
+        "  --duration S  seconds (default 1)      --fast  do not pace in real time\n"
+        "  --rate-dps X  tfg input rate amplitude (default 100)\n"
+        "  --count N     receive: stop after N frames   --timeout S  idle timeout (2 s)\n"
+        "  --period ID=MS  receive: expected period of frame ID (e.g. 0x110=1); a missed\n"
+        "                deadline (1.5 periods without a new frame) is reported and fails\n"
+        "  --rcvbuf B    receive: socket receive buffer, bytes (default 8 MiB)\n"
+        "  --slow-us US  receive: sleep US microseconds after each read (a slow receiver)\n"
+        "  -h, --help    this text                      --version  version and real type\n"
+        "Receive reports the frames the kernel dropped from a full receive queue\n"
+        "(SO_RXQ_OVFL, 'kernel-drops'). Options also take the form --opt=value.\n"
+        "Exit: 0 ok, 2 usage, 3 socket error, (receive) a lost/repeated/wrong-sequence/\n"
+        "corrupt frame, a missed deadline, a kernel drop or fewer than N frames, or output\n"
+        "that could not be written.\n");
 }
 
 static void sleep_until(double t)
@@ -157,8 +157,7 @@ static int run_tfg(gk_socketcan *s, long rate_hz, double duration, int fast, dou
     return 0;
 }
 
-static int run_load(gk_socketcan *s, long rate_hz, double duration, int fast,
-                    unsigned long *sent)
+static int run_load(gk_socketcan *s, long rate_hz, double duration, int fast, unsigned long *sent)
 {
     gk_frame_tx tx;
     gk_frame_tx_config tc;
@@ -240,8 +239,9 @@ static int run_receive(gk_socketcan *s, long count, double timeout,
         gk_can_frame fr[GK_SOCKETCAN_BATCH];
         double ts[GK_SOCKETCAN_BATCH];
         uint32_t lm = 0u;
-        int got = gk_socketcan_recv_batch_ts(s, fr, ts, GK_SOCKETCAN_BATCH,
-                                             (int)(timeout * 1000.0)), j;
+        int got =
+                gk_socketcan_recv_batch_ts(s, fr, ts, GK_SOCKETCAN_BATCH, (int)(timeout * 1000.0)),
+            j;
         if (got < 0) {
             fprintf(stderr, "gyrokit %s: receive failed: %s\n", CMD, strerror(-got));
             return GK_EXIT_INPUT;
@@ -265,13 +265,16 @@ static int run_receive(gk_socketcan *s, long count, double timeout,
                 for (t = 0; t < (int)GK_FRAME_TYPE_COUNT; ++t) late += (lm >> t) & 1u;
             }
             r = (f->id == GK_FRAME_ID_STATUS) ? gk_frame_unpack_status(&rx, f, &ss)
-                                               : gk_frame_unpack(&rx, f, &dd);
+                                              : gk_frame_unpack(&rx, f, &dd);
             if (r == GK_OK) {
                 ok++;
             } else if (r == GK_E_COUNTER) {
-                if (rx.e2e == GK_E2E_OKSOMELOST) lost += rx.lost;
-                else if (rx.e2e == GK_E2E_REPEATED) rep++;
-                else reord++;
+                if (rx.e2e == GK_E2E_OKSOMELOST)
+                    lost += rx.lost;
+                else if (rx.e2e == GK_E2E_REPEATED)
+                    rep++;
+                else
+                    reord++;
             } else if (r == GK_E_CRC) {
                 crc++;
             } else if (r == GK_E_DLC) {
@@ -288,13 +291,16 @@ static int run_receive(gk_socketcan *s, long count, double timeout,
         }
     }
     drops = (unsigned long)gk_socketcan_drops(s);
-    gk_cli_printf("received %lu ok %lu lost %lu repeated %lu wrongsequence %lu crc %lu dlc %lu id %lu "
-                  "deadlines-missed %lu kernel-drops %lu%s\n",
-                  n, ok, lost, rep, reord, crc, dlc, idn, late, drops,
-                  s->have_ovfl ? "" : " (SO_RXQ_OVFL not available: drops read from SO_MEMINFO)");
+    gk_cli_printf(
+        "received %lu ok %lu lost %lu repeated %lu wrongsequence %lu crc %lu dlc %lu id %lu "
+        "deadlines-missed %lu kernel-drops %lu%s\n",
+        n, ok, lost, rep, reord, crc, dlc, idn, late, drops,
+        s->have_ovfl ? "" : " (SO_RXQ_OVFL not available: drops read from SO_MEMINFO)");
     if (drops > 0)
-        fprintf(stderr, "gyrokit %s: the kernel dropped %lu frames (receive queue full: the "
-                "receiver was slower than the bus)\n", CMD, drops);
+        fprintf(stderr,
+                "gyrokit %s: the kernel dropped %lu frames (receive queue full: the "
+                "receiver was slower than the bus)\n",
+                CMD, drops);
     if (!started || (count > 0 && (long)n < count) || lost || rep || reord || crc || dlc || idn ||
         late || drops)
         return GK_EXIT_INPUT;
@@ -361,32 +367,57 @@ int gk_cmd_can_stream(int argc, char **argv)
     while ((c = gk_cli_getopt(CMD, argc, argv, "", long_opts)) != -1) {
         long lv;
         switch (c) {
-        case GK_CLI_OPT_ERROR: return GK_EXIT_USAGE;
-        case GK_CLI_OPT_HELP: help(); return gk_cli_finish(CMD, GK_EXIT_OK);
-        case GK_CLI_OPT_VERSION: return gk_cli_version(CMD);
-        case OPT_FAST: fast = 1; break;
-        case OPT_RECEIVE: receive = 1; break;
-        case OPT_CHANNEL: chan = optarg; break;
-        case OPT_MODEL: model = optarg; break;
+        case GK_CLI_OPT_ERROR:
+            return GK_EXIT_USAGE;
+        case GK_CLI_OPT_HELP:
+            help();
+            return gk_cli_finish(CMD, GK_EXIT_OK);
+        case GK_CLI_OPT_VERSION:
+            return gk_cli_version(CMD);
+        case OPT_FAST:
+            fast = 1;
+            break;
+        case OPT_RECEIVE:
+            receive = 1;
+            break;
+        case OPT_CHANNEL:
+            chan = optarg;
+            break;
+        case OPT_MODEL:
+            model = optarg;
+            break;
         case OPT_PERIOD:
             if (parse_period(optarg, period_us))
-                return gk_cli_usage_error(CMD, "--period wants ID=MS with a gyrokit frame ID", optarg);
+                return gk_cli_usage_error(CMD, "--period wants ID=MS with a gyrokit frame ID",
+                                          optarg);
             break;
         case OPT_RCVBUF:
         case OPT_SLOW_US:
             if (gk_cli_parse_long(optarg, c == OPT_RCVBUF ? 1 : 0, 1000000000L, &lv))
                 return gk_cli_usage_error(CMD, "expected a non-negative integer", optarg);
-            if (c == OPT_RCVBUF) rcvbuf = lv; else slow_us = lv;
+            if (c == OPT_RCVBUF)
+                rcvbuf = lv;
+            else
+                slow_us = lv;
             break;
         case OPT_RATE_HZ:
         case OPT_COUNT:
             if (gk_cli_parse_long(optarg, 1, 1000000000L, &lv))
                 return gk_cli_usage_error(CMD, "expected a positive integer", optarg);
-            if (c == OPT_RATE_HZ) rate_hz = lv; else count = lv;
+            if (c == OPT_RATE_HZ)
+                rate_hz = lv;
+            else
+                count = lv;
             break;
         default:
-            if (gk_cli_parse_real(optarg, &v)) return gk_cli_usage_error(CMD, "not a number", optarg);
-            if (c == OPT_DURATION) duration = v; else if (c == OPT_RATE_DPS) x_amp = v; else timeout = v;
+            if (gk_cli_parse_real(optarg, &v))
+                return gk_cli_usage_error(CMD, "not a number", optarg);
+            if (c == OPT_DURATION)
+                duration = v;
+            else if (c == OPT_RATE_DPS)
+                x_amp = v;
+            else
+                timeout = v;
             break;
         }
     }
@@ -411,8 +442,7 @@ int gk_cmd_can_stream(int argc, char **argv)
     if (receive) {
         if (gk_socketcan_set_rcvbuf(&s, (int)rcvbuf) != 0)
             fprintf(stderr, "gyrokit %s: note: could not set the receive buffer\n", CMD);
-        if (!s.have_ovfl)
-            fprintf(stderr, "gyrokit %s: note: SO_RXQ_OVFL not available\n", CMD);
+        if (!s.have_ovfl) fprintf(stderr, "gyrokit %s: note: SO_RXQ_OVFL not available\n", CMD);
         r = run_receive(&s, count, timeout, period_us, slow_us);
         gk_socketcan_close(&s);
         return gk_cli_finish(CMD, r);
@@ -422,7 +452,7 @@ int gk_cmd_can_stream(int argc, char **argv)
                                   : run_load(&s, rate_hz, duration, fast, &sent);
     t0 = gk_socketcan_now() - t0;
     gk_cli_printf("sent %lu frames in %.3f s (%.0f frames/s), queue-full retries %lu\n", sent, t0,
-           t0 > 0 ? (double)sent / t0 : 0.0, s.retries);
+                  t0 > 0 ? (double)sent / t0 : 0.0, s.retries);
     gk_socketcan_close(&s);
     return gk_cli_finish(CMD, r);
 }

@@ -127,19 +127,16 @@ static int read_rates(const char *file, knots *k)
 
 static int print_row(double t, const gk_real x[4])
 {
-    return gk_cli_printf("%.17g,%.17g,%.17g,%.17g,%.17g\n", t, (double)x[0], (double)x[1], (double)x[2],
-           (double)x[3]);
+    return gk_cli_printf("%.17g,%.17g,%.17g,%.17g,%.17g\n", t, (double)x[0], (double)x[1],
+                         (double)x[2], (double)x[3]);
 }
 
 enum { OPT_METHOD = GK_CLI_OPT_FIRST, OPT_K, OPT_OMEGA, OPT_X0, OPT_DT };
 
 static const struct option long_opts[] = {
-    {"method", required_argument, NULL, OPT_METHOD},
-    {"K", required_argument, NULL, OPT_K},
-    {"omega", required_argument, NULL, OPT_OMEGA},
-    {"x0", required_argument, NULL, OPT_X0},
-    {"dt", required_argument, NULL, OPT_DT},
-    GK_CLI_STD_OPTIONS,
+    {"method", required_argument, NULL, OPT_METHOD}, {"K", required_argument, NULL, OPT_K},
+    {"omega", required_argument, NULL, OPT_OMEGA},   {"x0", required_argument, NULL, OPT_X0},
+    {"dt", required_argument, NULL, OPT_DT},         GK_CLI_STD_OPTIONS,
 };
 
 int gk_cmd_cvg(int argc, char **argv)
@@ -159,9 +156,13 @@ int gk_cmd_cvg(int argc, char **argv)
         const char *v = optarg;
         double val;
         switch (c) {
-        case GK_CLI_OPT_ERROR: return GK_EXIT_USAGE;
-        case GK_CLI_OPT_HELP: help(); return gk_cli_finish(CMD, GK_EXIT_OK);
-        case GK_CLI_OPT_VERSION: return gk_cli_version(CMD);
+        case GK_CLI_OPT_ERROR:
+            return GK_EXIT_USAGE;
+        case GK_CLI_OPT_HELP:
+            help();
+            return gk_cli_finish(CMD, GK_EXIT_OK);
+        case GK_CLI_OPT_VERSION:
+            return gk_cli_version(CMD);
         case OPT_METHOD:
             if (strcmp(v, "step") && strcmp(v, "step-mid") && strcmp(v, "linear"))
                 return gk_cli_usage_error(CMD, "--method must be step, step-mid or linear", v);
@@ -172,7 +173,8 @@ int gk_cmd_cvg(int argc, char **argv)
                 return gk_cli_usage_error(CMD, "--x0 needs four numbers X1,X2,V1,V2", v);
             break;
         default:
-            if (gk_cli_parse_real(v, &val)) return gk_cli_usage_error(CMD, "not a finite number", v);
+            if (gk_cli_parse_real(v, &val))
+                return gk_cli_usage_error(CMD, "not a finite number", v);
             if (c == OPT_K) {
                 if (!(val >= -1.0 && val <= 1.0))
                     return gk_cli_usage_error(CMD, "--K must be in [-1, 1]", v);
@@ -240,8 +242,9 @@ int gk_cmd_cvg(int argc, char **argv)
         st = gk_cvg_step_linear(&s, (gk_real)h, (gk_real)wa, (gk_real)wb);
         if (st != GK_OK) {
             /* data line of knot j+1 is file line j+3 (header is line 1) */
-            fprintf(stderr, "gyrokit cvg: %s:%lu: segment [%.17g, %.17g]: %s\n", gk_cli_input_name(file),
-                    (unsigned long)(j + 3), k.t[j], k.t[j + 1], gk_status_str(st));
+            fprintf(stderr, "gyrokit cvg: %s:%lu: segment [%.17g, %.17g]: %s\n",
+                    gk_cli_input_name(file), (unsigned long)(j + 3), k.t[j], k.t[j + 1],
+                    gk_status_str(st));
             rc = GK_EXIT_INPUT;
             goto done;
         }
@@ -272,8 +275,8 @@ int gk_cmd_cvg(int argc, char **argv)
                 if (tau > h) tau = h;
                 st = gk_cvg_eval(&s, (gk_real)tau, x);
                 if (st != GK_OK) {
-                    fprintf(stderr, "gyrokit cvg: %s:%lu: output at t = %.17g: %s\n", gk_cli_input_name(file),
-                            (unsigned long)(j + 3), to, gk_status_str(st));
+                    fprintf(stderr, "gyrokit cvg: %s:%lu: output at t = %.17g: %s\n",
+                            gk_cli_input_name(file), (unsigned long)(j + 3), to, gk_status_str(st));
                     rc = GK_EXIT_INPUT;
                     goto done;
                 }

@@ -57,14 +57,22 @@ static void fm_help(void)
 static const char *status_word(gk_status st)
 {
     switch (st) {
-    case GK_OK: return "ok";
-    case GK_W_DEAD_ZONE: return "dead_zone";
-    case GK_E_CRITICAL: return "critical";
-    case GK_E_NO_SOLUTION: return "no_solution";
-    case GK_E_RANGE: return "range";
-    case GK_E_INVALID: return "invalid";
-    case GK_E_OVERFLOW: return "overflow";
-    default: return "error";
+    case GK_OK:
+        return "ok";
+    case GK_W_DEAD_ZONE:
+        return "dead_zone";
+    case GK_E_CRITICAL:
+        return "critical";
+    case GK_E_NO_SOLUTION:
+        return "no_solution";
+    case GK_E_RANGE:
+        return "range";
+    case GK_E_INVALID:
+        return "invalid";
+    case GK_E_OVERFLOW:
+        return "overflow";
+    default:
+        return "error";
     }
 }
 
@@ -124,7 +132,7 @@ static int fm_one(const gk_fm *fm, enum fm_mode mode, const char *in, int have_g
         return GK_EXIT_INPUT;
     }
     return gk_cli_printf("%.17g,%.17g,%s\n", (double)a, (double)b, status_word(st)) ? GK_EXIT_INPUT
-                                                                                      : GK_EXIT_OK;
+                                                                                    : GK_EXIT_OK;
 }
 
 struct fm_real_opt {
@@ -168,10 +176,16 @@ static int parse_args(int argc, char **argv, struct fm_real_opt *opts, enum fm_m
     while ((c = gk_cli_getopt(CMD, argc, argv, "", long_opts)) != -1) {
         double d;
         switch (c) {
-        case GK_CLI_OPT_ERROR: return GK_EXIT_USAGE;
-        case GK_CLI_OPT_HELP: fm_help(); return gk_cli_finish(CMD, GK_EXIT_OK);
-        case GK_CLI_OPT_VERSION: return gk_cli_version(CMD);
-        case OPT_BATCH: *batch = 1; break;
+        case GK_CLI_OPT_ERROR:
+            return GK_EXIT_USAGE;
+        case GK_CLI_OPT_HELP:
+            fm_help();
+            return gk_cli_finish(CMD, GK_EXIT_OK);
+        case GK_CLI_OPT_VERSION:
+            return gk_cli_version(CMD);
+        case OPT_BATCH:
+            *batch = 1;
+            break;
         case OPT_RATE:
         case OPT_FREQS:
         case OPT_SPLIT:
@@ -216,11 +230,16 @@ int gk_cmd_fm(int argc, char **argv)
     (void)gk_fm_config_default(&cfg);
     {
         struct fm_real_opt init[FM_NREAL] = {
-            {"--omega1", &cfg.omega1, 1, 0}, {"--omega2", &cfg.omega2, 1, 0},
-            {"--c1", &cfg.c1, 1, 0},         {"--c2", &cfg.c2, 1, 0},
-            {"--c3", &cfg.c3, 1, 0},         {"--c4", &cfg.c4, 1, 0},
-            {"--c21", &cfg.c21, 0, 0},       {"--c31", &cfg.c31, 0, 0},
-            {"--c22", &cfg.c22, 0, 0},       {"--c32", &cfg.c32, 0, 0},
+            {"--omega1", &cfg.omega1, 1, 0},
+            {"--omega2", &cfg.omega2, 1, 0},
+            {"--c1", &cfg.c1, 1, 0},
+            {"--c2", &cfg.c2, 1, 0},
+            {"--c3", &cfg.c3, 1, 0},
+            {"--c4", &cfg.c4, 1, 0},
+            {"--c21", &cfg.c21, 0, 0},
+            {"--c31", &cfg.c31, 0, 0},
+            {"--c22", &cfg.c22, 0, 0},
+            {"--c32", &cfg.c32, 0, 0},
             {"--freq-tol", &cfg.freq_tol, 0, 0},
             {"--dead-zone-ratio", &cfg.dead_zone_ratio, 0, 0},
         };
@@ -239,8 +258,8 @@ int gk_cmd_fm(int argc, char **argv)
     for (i = 0; i < argc; ++i) {
         const char *a = argv[i];
         args[nargs++] = argv[i];
-        if (i > 0 && batch && (strcmp(a, "--rate") == 0 || strcmp(a, "--freqs") == 0 ||
-                      strcmp(a, "--split") == 0) &&
+        if (i > 0 && batch &&
+            (strcmp(a, "--rate") == 0 || strcmp(a, "--freqs") == 0 || strcmp(a, "--split") == 0) &&
             (i + 1 == argc || strncmp(argv[i + 1], "--", 2) == 0))
             args[nargs++] = dash;
     }

@@ -43,12 +43,9 @@ static void help(void)
 enum { OPT_FS = GK_CLI_OPT_FIRST, OPT_F1, OPT_F2, OPT_BW, OPT_DECIM };
 
 static const struct option long_opts[] = {
-    {"fs", required_argument, NULL, OPT_FS},
-    {"f1", required_argument, NULL, OPT_F1},
-    {"f2", required_argument, NULL, OPT_F2},
-    {"bw", required_argument, NULL, OPT_BW},
-    {"decim", required_argument, NULL, OPT_DECIM},
-    GK_CLI_STD_OPTIONS,
+    {"fs", required_argument, NULL, OPT_FS},       {"f1", required_argument, NULL, OPT_F1},
+    {"f2", required_argument, NULL, OPT_F2},       {"bw", required_argument, NULL, OPT_BW},
+    {"decim", required_argument, NULL, OPT_DECIM}, GK_CLI_STD_OPTIONS,
 };
 
 /* Splits "a,b,c" into three finite reals. 0 on success. */
@@ -91,7 +88,8 @@ int gk_cmd_fm_track(int argc, char **argv)
                 return gk_cli_usage_error(CMD, "--decim must be an integer in 1..1024", optarg);
             continue;
         }
-        if (gk_cli_parse_real(optarg, &x)) return gk_cli_usage_error(CMD, "not a finite number", optarg);
+        if (gk_cli_parse_real(optarg, &x))
+            return gk_cli_usage_error(CMD, "not a finite number", optarg);
         if (c == OPT_FS) {
             fs = x;
             have_fs = 1;
@@ -106,7 +104,8 @@ int gk_cmd_fm_track(int argc, char **argv)
         }
     }
     if (optind < argc) path = argv[optind];
-    if (optind + 1 < argc) return gk_cli_usage_error(CMD, "more than one input file", argv[optind + 1]);
+    if (optind + 1 < argc)
+        return gk_cli_usage_error(CMD, "more than one input file", argv[optind + 1]);
     if (!have_fs || !have_f1 || !have_f2)
         return gk_cli_usage_error(CMD, "--fs, --f1 and --f2 are required", NULL);
 

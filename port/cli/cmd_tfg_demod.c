@@ -38,21 +38,29 @@ static void help(void)
         "  --f0 F0       reference frequency (Hz), required, 0 < F0 < FS/2\n"
         "  --phase DEG   reference phase (degrees), default 0\n"
         "  --cutoff HZ   low-pass -3 dB corner (Hz), default 100 (HZ < F0)\n"
-        "  --order N     Butterworth order 1.." TFG_STR(GK_TFG_MAX_ORDER) " (this build), default 4\n"
-        "  --decim D     decimation factor >= 1, default 1 (HZ < FS/(4*D); mixing products\n"
-        "                folding into the passband attenuated by >= 40 dB)\n"
-        "  --scale S     output scale factor, default 1\n"
-        "  --settle-tol TOL  settling tolerance (relative step error), default 0.001\n"
-        "  --t-tol REL   the t column must be t0 + n/FS within REL/FS (REL relative to the\n"
-        "                sample period), default 0.01\n"
-        "  -h, --help    this text             --version  version and real type\n"
-        "Options also take the form --opt=value.\n"
-        "\n"
-        "IN.csv (stdin when absent or '-'): CSV with header 't,sense'; stdout: CSV with\n"
-        "header 't,rate,quad,settled' (one row per output sample, %%.17g; settled 0 until the\n"
-        "filter's start-up step response is within TOL of its final value).\n"
-        "Exit: 0 ok, 2 usage, 3 unreadable or bad input (the line is named), a t column that\n"
-        "disagrees with --fs, or output that could not be written.\n");
+        "  --order N     Butterworth order 1.." TFG_STR(
+            GK_TFG_MAX_ORDER) " (this build), default 4\n"
+                              "  --decim D     decimation factor >= 1, default 1 (HZ < FS/(4*D); "
+                              "mixing products\n"
+                              "                folding into the passband attenuated by >= 40 dB)\n"
+                              "  --scale S     output scale factor, default 1\n"
+                              "  --settle-tol TOL  settling tolerance (relative step error), "
+                              "default 0.001\n"
+                              "  --t-tol REL   the t column must be t0 + n/FS within REL/FS (REL "
+                              "relative to the\n"
+                              "                sample period), default 0.01\n"
+                              "  -h, --help    this text             --version  version and real "
+                              "type\n"
+                              "Options also take the form --opt=value.\n"
+                              "\n"
+                              "IN.csv (stdin when absent or '-'): CSV with header 't,sense'; "
+                              "stdout: CSV with\n"
+                              "header 't,rate,quad,settled' (one row per output sample, %%.17g; "
+                              "settled 0 until the\n"
+                              "filter's start-up step response is within TOL of its final value).\n"
+                              "Exit: 0 ok, 2 usage, 3 unreadable or bad input (the line is named), "
+                              "a t column that\n"
+                              "disagrees with --fs, or output that could not be written.\n");
 }
 
 enum {
@@ -114,7 +122,8 @@ int gk_cmd_tfg_demod(int argc, char **argv)
                 return gk_cli_usage_error(CMD, "--decim must be an integer in 1..1000000", optarg);
             continue;
         }
-        if (gk_cli_parse_real(optarg, &x)) return gk_cli_usage_error(CMD, "not a finite number", optarg);
+        if (gk_cli_parse_real(optarg, &x))
+            return gk_cli_usage_error(CMD, "not a finite number", optarg);
         switch (c) {
         case OPT_FS:
             fs = x;
@@ -124,19 +133,28 @@ int gk_cmd_tfg_demod(int argc, char **argv)
             f0 = x;
             have_f0 = 1;
             break;
-        case OPT_PHASE: phase_deg = x; break;
-        case OPT_CUTOFF: cutoff = x; break;
-        case OPT_SETTLE_TOL: settle_tol = x; break;
+        case OPT_PHASE:
+            phase_deg = x;
+            break;
+        case OPT_CUTOFF:
+            cutoff = x;
+            break;
+        case OPT_SETTLE_TOL:
+            settle_tol = x;
+            break;
         case OPT_T_TOL:
             if (!(x >= 0.0 && x <= 0.5))
                 return gk_cli_usage_error(CMD, "--t-tol must be in [0, 0.5]", optarg);
             t_tol = x;
             break;
-        default: scale = x; break;
+        default:
+            scale = x;
+            break;
         }
     }
     if (optind < argc) path = argv[optind];
-    if (optind + 1 < argc) return gk_cli_usage_error(CMD, "only one input file is accepted", argv[optind + 1]);
+    if (optind + 1 < argc)
+        return gk_cli_usage_error(CMD, "only one input file is accepted", argv[optind + 1]);
     if (!have_fs || !have_f0) return gk_cli_usage_error(CMD, "--fs and --f0 are required", NULL);
 
     gk_tfg_demod_config_default(&cfg);
@@ -206,8 +224,8 @@ static int demod_stream(gk_tfg_demod *d, FILE *in, const char *path, double fs, 
         if (line[0] == '\0') continue; /* tolerate blank lines */
         comma = strchr(line, ',');
         if (!comma) {
-            fprintf(stderr, "gyrokit %s: %s:%lu: expected 't,sense', got '%s'\n", CMD, name,
-                    lineno, line);
+            fprintf(stderr, "gyrokit %s: %s:%lu: expected 't,sense', got '%s'\n", CMD, name, lineno,
+                    line);
             return GK_EXIT_INPUT;
         }
         *comma = '\0';

@@ -34,13 +34,12 @@ static const command commands[] = {
 static void usage(FILE *f)
 {
     size_t i;
-    fprintf(f,
-            "usage: gyrokit [--help] [--version] <command> [options]\n"
-            "\n"
-            "Host front end of the gyrokit gyroscope firmware library.\n"
-            "Exit status: 0 ok, 2 usage error, 3 input, numerical or output error.\n"
-            "Every command: -h/--help, --version, --opt value or --opt=value, '-' for stdin.\n"
-            "\ncommands:\n");
+    fprintf(f, "usage: gyrokit [--help] [--version] <command> [options]\n"
+               "\n"
+               "Host front end of the gyrokit gyroscope firmware library.\n"
+               "Exit status: 0 ok, 2 usage error, 3 input, numerical or output error.\n"
+               "Every command: -h/--help, --version, --opt value or --opt=value, '-' for stdin.\n"
+               "\ncommands:\n");
     for (i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(f, "  %-14s %s\n", commands[i].name, commands[i].help);
     fprintf(f, "\n'gyrokit <command> --help' describes a command.\n");

@@ -120,11 +120,11 @@ static void report(const char *what, bench_fn fn, const char *note)
 #define PAINT_WORDS 1024u
 #define PAINT 0xA5C3E1F7u
 static volatile uint32_t g_call_sp;
-#define RECORD_SP()                                     \
-    do {                                                \
-        uint32_t sp_;                                   \
-        __asm__ volatile("mov %0, sp" : "=r"(sp_));     \
-        g_call_sp = sp_;                                \
+#define RECORD_SP()                                                                                \
+    do {                                                                                           \
+        uint32_t sp_;                                                                              \
+        __asm__ volatile("mov %0, sp" : "=r"(sp_));                                                \
+        g_call_sp = sp_;                                                                           \
     } while (0)
 static uint32_t __attribute__((noinline)) stack_used(void (*fn)(void))
 {
@@ -180,7 +180,8 @@ static void __attribute__((noinline)) frame_unpack_loop(uint32_t n)
 static void __attribute__((noinline)) frame_pack_once(void)
 {
     RECORD_SP();
-    sink_i = (int)gk_frame_pack(&b_tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u, &b_frames[0]);
+    sink_i =
+        (int)gk_frame_pack(&b_tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u, &b_frames[0]);
 }
 static void __attribute__((noinline)) frame_unpack_once(void)
 {
@@ -200,8 +201,8 @@ static void bench_frame(void)
     st |= (int)gk_frame_tx_init(&b_tx, &tc);
     st |= (int)gk_frame_rx_init(&b_rx, &rc);
     for (i = 0; i < 16u; ++i) {
-        st |= (int)gk_frame_pack(&b_tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u,
-                                 &b_frames[i]);
+        st |=
+            (int)gk_frame_pack(&b_tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u, &b_frames[i]);
     }
     report("frame pack (TFG rate frame, CRC-8)", frame_pack_loop, "");
     report_stack("frame pack", frame_pack_once);
@@ -396,8 +397,8 @@ static void __attribute__((noinline)) tfg_block_once(void)
 
 static void report_block(uint32_t decim, int table, int kind, int clip)
 {
-    static const char *const kname[2][3] = {{"", " int16 (no clip count)", " int32 (no clip count)"},
-                                            {"", " int16", " int32"}};
+    static const char *const kname[2][3] = {
+        {"", " int16 (no clip count)", " int32 (no clip count)"}, {"", " int16", " int32"}};
     char name[72];
     double g;
     int st = tfg_setup_cfg(decim, table, GK_R(100.0));
@@ -462,8 +463,8 @@ static void bench_tfg(void)
         bench_failed = 1;
     } else {
         g = slope_n(tfg_sample_nout_loop, 10u, 150u);
-        printf("  %-44s gross %8.1f  net %8.1f  %s\n", "demod sample, no output due (table path)", g,
-               g - base_per_iter, "order 4, decim 200; exact to +-0.6");
+        printf("  %-44s gross %8.1f  net %8.1f  %s\n", "demod sample, no output due (table path)",
+               g, g - base_per_iter, "order 4, decim 200; exact to +-0.6");
     }
     bench_tfg_single();
 }
@@ -506,8 +507,8 @@ static void __attribute__((noinline)) ft_block_loop(uint32_t n)
     for (i = 0; i < n; ++i) {
         b_ftb.out = b_fto;
         b_ftb.cap = BT_BLK;
-        sink_i = (int)gk_fm_track_process(&b_ft, b_ftx + ((i * BT_BLK) & 63u), b_fty + ((i * BT_BLK) & 63u), BT_BLK,
-                                          &b_ftb);
+        sink_i = (int)gk_fm_track_process(&b_ft, b_ftx + ((i * BT_BLK) & 63u),
+                                          b_fty + ((i * BT_BLK) & 63u), BT_BLK, &b_ftb);
     }
 }
 
@@ -553,8 +554,8 @@ static int ft_setup(uint32_t decim)
     for (i = 0; i < 625u && st >= 0; ++i) {
         b_ftb.out = b_fto;
         b_ftb.cap = BT_BLK;
-        st = (int)gk_fm_track_process(&b_ft, b_ftx + ((i * BT_BLK) & 63u), b_fty + ((i * BT_BLK) & 63u), BT_BLK,
-                                      &b_ftb);
+        st = (int)gk_fm_track_process(&b_ft, b_ftx + ((i * BT_BLK) & 63u),
+                                      b_fty + ((i * BT_BLK) & 63u), BT_BLK, &b_ftb);
     }
     return st;
 }
@@ -569,8 +570,8 @@ static void bench_fm_track(void)
         double g;
         int st = ft_setup(D);
         if (st != 0) {
-            printf("  fm_track: set-up failed for decim %u (status %d, 0 = locked)\n",
-                   (unsigned)D, st);
+            printf("  fm_track: set-up failed for decim %u (status %d, 0 = locked)\n", (unsigned)D,
+                   st);
             bench_failed = 1;
             return;
         }
@@ -580,8 +581,7 @@ static void bench_fm_track(void)
         printf("  %-44s gross %8.1f  per input sample %6.2f  (target <= 30)\n", line, g,
                g / (double)BT_BLK);
         if (k == 0u) {
-            report("FM tracker, 2 modes, decim 10, sample call", ft_sample_loop,
-                   "mean per sample");
+            report("FM tracker, 2 modes, decim 10, sample call", ft_sample_loop, "mean per sample");
             report_stack("gk_fm_track_process", ft_block_once);
         }
     }
@@ -703,8 +703,8 @@ int main(void)
     base_per_iter = slope(base_loop);
     printf("  baseline: loop + call/return of an empty function = %.2f instructions\n",
            base_per_iter);
-    printf("  per call (slope over %u calls; exact to +-%.2f instructions):\n",
-           (unsigned)(N2 - N1), 80.0 / (double)(N2 - N1));
+    printf("  per call (slope over %u calls; exact to +-%.2f instructions):\n", (unsigned)(N2 - N1),
+           80.0 / (double)(N2 - N1));
 #ifdef BENCH_HAVE_CVG
     bench_cvg();
 #else

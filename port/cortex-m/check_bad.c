@@ -7,8 +7,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-int bad_counter;          /* .bss: mutable global state */
-int bad_seeded = 42;      /* .data: mutable global state */
+int bad_counter;     /* .bss: mutable global state */
+int bad_seeded = 42; /* .data: mutable global state */
 
 int bad_heap(int n);
 int bad_vla(int n);

@@ -39,11 +39,15 @@ static void out(const char *name, int i, gk_real v)
 #else
     uint64_t b;
     memcpy(&b, &v, sizeof b);
-    printf("%s %d %08lx%08lx\n", name, i, (unsigned long)(b >> 32), (unsigned long)(b & 0xFFFFFFFFu));
+    printf("%s %d %08lx%08lx\n", name, i, (unsigned long)(b >> 32),
+           (unsigned long)(b & 0xFFFFFFFFu));
 #endif
 }
 
-static void out_status(const char *name, int i, int st) { printf("%s.status %d %d\n", name, i, st); }
+static void out_status(const char *name, int i, int st)
+{
+    printf("%s.status %d %d\n", name, i, st);
+}
 
 int main(void)
 {

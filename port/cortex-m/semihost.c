@@ -13,10 +13,7 @@
 
 void _exit(int status) __attribute__((noreturn));
 
-void gk_sh_write0(const char *s)
-{
-    (void)gk_semihost(GK_SH_SYS_WRITE0, (uintptr_t)s);
-}
+void gk_sh_write0(const char *s) { (void)gk_semihost(GK_SH_SYS_WRITE0, (uintptr_t)s); }
 
 void gk_sh_exit(int status)
 {
@@ -31,7 +28,4 @@ void gk_sh_exit(int status)
 }
 
 /* Replaces rdimon's _exit (called by exit() after stdio has been flushed). */
-void _exit(int status)
-{
-    gk_sh_exit(status);
-}
+void _exit(int status) { gk_sh_exit(status); }

@@ -279,33 +279,48 @@ int gk_socketcan_open(gk_socketcan *s, const char *ifname)
 }
 int gk_socketcan_send(gk_socketcan *s, const gk_can_frame *f, int timeout_ms)
 {
-    (void)s; (void)f; (void)timeout_ms;
+    (void)s;
+    (void)f;
+    (void)timeout_ms;
     return -ENOSYS;
 }
 int gk_socketcan_recv(gk_socketcan *s, gk_can_frame *f, int timeout_ms)
 {
-    (void)s; (void)f; (void)timeout_ms;
+    (void)s;
+    (void)f;
+    (void)timeout_ms;
     return -ENOSYS;
 }
 int gk_socketcan_set_rcvbuf(gk_socketcan *s, int bytes)
 {
-    (void)s; (void)bytes;
+    (void)s;
+    (void)bytes;
     return -ENOSYS;
 }
 int gk_socketcan_send_batch(gk_socketcan *s, const gk_can_frame *f, unsigned n, int timeout_ms)
 {
-    (void)s; (void)f; (void)n; (void)timeout_ms;
+    (void)s;
+    (void)f;
+    (void)n;
+    (void)timeout_ms;
     return -ENOSYS;
 }
 int gk_socketcan_recv_batch(gk_socketcan *s, gk_can_frame *f, int max, int timeout_ms)
 {
-    (void)s; (void)f; (void)max; (void)timeout_ms;
+    (void)s;
+    (void)f;
+    (void)max;
+    (void)timeout_ms;
     return -ENOSYS;
 }
 int gk_socketcan_recv_batch_ts(gk_socketcan *s, gk_can_frame *f, double *t_s, int max,
                                int timeout_ms)
 {
-    (void)s; (void)f; (void)t_s; (void)max; (void)timeout_ms;
+    (void)s;
+    (void)f;
+    (void)t_s;
+    (void)max;
+    (void)timeout_ms;
     return -ENOSYS;
 }
 uint32_t gk_socketcan_drops(gk_socketcan *s)

@@ -8,11 +8,11 @@
 #include <stdint.h>
 
 typedef struct gk_socketcan {
-    int fd;                  /* -1 when closed */
-    unsigned long retries;   /* ENOBUFS/EAGAIN retries of gk_socketcan_send */
-    int have_ovfl;           /* SO_RXQ_OVFL enabled: drops reported with received frames */
-    int have_ts;             /* SO_TIMESTAMP enabled: per-frame kernel receive times */
-    uint32_t drops;          /* frames the kernel dropped on this socket's receive queue
+    int fd;                /* -1 when closed */
+    unsigned long retries; /* ENOBUFS/EAGAIN retries of gk_socketcan_send */
+    int have_ovfl;         /* SO_RXQ_OVFL enabled: drops reported with received frames */
+    int have_ts;           /* SO_TIMESTAMP enabled: per-frame kernel receive times */
+    uint32_t drops;        /* frames the kernel dropped on this socket's receive queue
                                 (full queue), the largest SO_RXQ_OVFL count seen so far */
 } gk_socketcan;
 
