@@ -12,7 +12,6 @@
 
 #include "gk_internal.h"
 
-#define FT_TWO64 GK_R(18446744073709551616.0)
 #define FT_TWO32 GK_R(4294967296.0)
 /* rad -> turns * 2^32, and back */
 #define FT_K32 GK_R(683565275.57643158978229477) /* 2^32/(2 pi) */
@@ -28,37 +27,6 @@
 /* Limit of |p| + |q| summed over the modes: beyond it GK_E_OVERFLOW (keeps every later
  * product finite) */
 #define FT_S_MAX (GK_REAL_MAX / GK_R(1048576.0))
-
-/* round(f/fs * 2^64) for 0 < f < fs/2, exactly from the binary mantissas (f/fs < 1/2). */
-static uint64_t phase_increment(gk_real f, gk_real fs)
-{
-    int ef = 0, es = 0, k, nbits;
-    const int mant = GK_REAL_IS_FLOAT ? 24 : 53;
-    gk_real mf = GK_FREXP(f, &ef), ms = GK_FREXP(fs, &es);
-    uint64_t M0 = (uint64_t)GK_LDEXP(mf, mant);
-    uint64_t Ms = (uint64_t)GK_LDEXP(ms, mant);
-    uint64_t q, rem;
-    nbits = 64 + ef - es + 1;
-    if (nbits < 0) return 0u;
-    q = M0 / Ms;
-    rem = M0 % Ms;
-    for (k = 0; k < nbits && k < 66; k++) {
-        rem <<= 1;
-        q <<= 1;
-        if (rem >= Ms) {
-            rem -= Ms;
-            q |= 1u;
-        }
-    }
-    return (q >> 1) + (q & 1u);
-}
-
-/* Signed value of a 64-bit turn count in [-0.5, 0.5) turns. */
-static gk_real turns_signed(uint64_t u)
-{
-    if (u & ((uint64_t)1 << 63)) return -((gk_real)((~u) + 1u) / FT_TWO64);
-    return (gk_real)u / FT_TWO64;
-}
 
 /* cos and sin of 2 pi ph/2^32: nearest quadrant, Taylor polynomials on [-pi/4, pi/4]
  * (truncation <= 2e-9 in float's terms; double adds two terms: <= 1e-13). */
@@ -117,11 +85,12 @@ FT_HOT void sincos_u32(uint32_t ph, gk_real *c, gk_real *s)
  * Every trigonometric argument is reduced to [-pi, pi) through the exact integer phase. */
 static void image_coef(uint64_t inc, uint32_t D, gk_real *cr, gk_real *ci)
 {
-    const gk_real w = GK_TWO_PI * turns_signed(inc);
+    const gk_real w = GK_TWO_PI * gki_turns_signed(inc);
     const gk_real den = (gk_real)D * GK_SIN(w);
-    const gk_real g =
-        (den != GK_R(0.0)) ? GK_SIN(GK_TWO_PI * turns_signed(inc * (uint64_t)D)) / den : GK_R(0.0);
-    const gk_real ang = GK_TWO_PI * turns_signed(inc * (uint64_t)(D - 1u));
+    const gk_real g = (den != GK_R(0.0))
+                          ? GK_SIN(GK_TWO_PI * gki_turns_signed(inc * (uint64_t)D)) / den
+                          : GK_R(0.0);
+    const gk_real ang = GK_TWO_PI * gki_turns_signed(inc * (uint64_t)(D - 1u));
     *cr = g * GK_COS(ang);
     *ci = g * GK_SIN(ang);
 }
@@ -227,7 +196,7 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
         const gk_real f = cfg->f_hz[i];
         gk_real g;
         if (!gk_finite(f) || !(f > GK_R(0.0)) || !(f < GK_R(0.5) * cfg->fs_hz)) return GK_E_CONFIG;
-        inc[i] = phase_increment(f, cfg->fs_hz);
+        inc[i] = gki_phase_increment(f, cfg->fs_hz);
         if (inc[i] == 0u) return GK_E_CONFIG;
         {
             gk_real cr, ci;
@@ -259,7 +228,7 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
     t->amp_min = cfg->amp_min;
     for (i = 0; i < GK_FM_TRACK_MODES_MAX; i++) {
         gk_fm_track_mode *m = &t->m[i];
-        const gk_real w = (i < M) ? GK_TWO_PI * turns_signed(inc[i]) : GK_R(0.0);
+        const gk_real w = (i < M) ? GK_TWO_PI * gki_turns_signed(inc[i]) : GK_R(0.0);
         m->inc = inc[i];
         m->dinc = inc[i] * (uint64_t)D;
         m->f0 = (i < M) ? cfg->f_hz[i] : GK_R(0.0);

@@ -7,6 +7,7 @@
 #define GYROKIT_GK_INTERNAL_H
 
 #include <math.h>
+#include <stdint.h>
 #include "gyrokit/gk_common.h"
 
 #ifdef GK_REAL_FLOAT
@@ -84,5 +85,41 @@ static inline int gk_finite(gk_real x) { return (x == x) && (x - x == GK_R(0.0))
 #define GK_MAGIC_TFG 0x47544647u      /* "GTFG" */
 #define GK_MAGIC_FM 0x47464d30u       /* "GFM0" */
 #define GK_MAGIC_FM_TRACK 0x47465452u /* "GFTR" */
+
+/* Exact phase accumulators (the TFG demodulator's NCO and the FM tracker's): a frequency as a
+ * 64-bit count of turns per sample, and a turn count back as a signed fraction of a turn. */
+#define GKI_TWO64 GK_R(18446744073709551616.0)
+
+/* round(f/fs * 2^64) for 0 < f < fs/2, computed exactly from the binary mantissas. */
+static inline uint64_t gki_phase_increment(gk_real f, gk_real fs)
+{
+    int ef = 0, es = 0, k, nbits;
+    const int mant = GK_REAL_IS_FLOAT ? 24 : 53;
+    gk_real mf = GK_FREXP(f, &ef), ms = GK_FREXP(fs, &es);
+    uint64_t M0 = (uint64_t)GK_LDEXP(mf, mant);
+    uint64_t Ms = (uint64_t)GK_LDEXP(ms, mant);
+    uint64_t q, rem;
+    /* f/fs = (M0/Ms) * 2^(ef-es); want floor(M0/Ms * 2^(64+ef-es+1)) then round. */
+    nbits = 64 + ef - es + 1;
+    if (nbits < 0) return 0u;
+    q = M0 / Ms;
+    rem = M0 % Ms;
+    for (k = 0; k < nbits && k < 66; k++) {
+        rem <<= 1;
+        q <<= 1;
+        if (rem >= Ms) {
+            rem -= Ms;
+            q |= 1u;
+        }
+    }
+    return (q >> 1) + (q & 1u);
+}
+
+/* Signed value of a 64-bit turn count in [-0.5, 0.5) turns, as gk_real. */
+static inline gk_real gki_turns_signed(uint64_t u)
+{
+    if (u & ((uint64_t)1 << 63)) return -((gk_real)((~u) + 1u) / GKI_TWO64);
+    return (gk_real)u / GKI_TWO64;
+}
 
 #endif /* GYROKIT_GK_INTERNAL_H */

@@ -12,55 +12,13 @@
 #include "gk_internal.h"
 #include "tfg_int.h"
 
-#ifdef GK_REAL_FLOAT
-#define TFG_MANT_BITS 24
-#else
-#define TFG_MANT_BITS 53
-#endif
-
 #define TFG_NSEC_MAX ((GK_TFG_MAX_ORDER + 1) / 2)
 /* outputs evaluated one by one (or grid points) by the settling search */
 #define TFG_SETTLE_SCAN 4096u
 /* grid points between two closed-form re-seeds of the settling recursion */
 #define TFG_SETTLE_RESEED 64u
 
-#define TFG_TWO64 GK_R(18446744073709551616.0)
 #define TFG_TWO32 GK_R(4294967296.0)
-
-/* Signed value of a 64-bit turn count in [-0.5, 0.5) turns, as gk_real. */
-static gk_real turns_signed(uint64_t u)
-{
-    if (u & ((uint64_t)1 << 63)) {
-        uint64_t neg = (~u) + 1u;
-        return -((gk_real)neg / TFG_TWO64);
-    }
-    return (gk_real)u / TFG_TWO64;
-}
-
-/* round(f0/fs * 2^64) for 0 < f0 < fs/2, computed exactly from the binary mantissas. */
-static uint64_t phase_increment(gk_real f0, gk_real fs)
-{
-    int e0 = 0, es = 0, k, nbits;
-    gk_real m0 = GK_FREXP(f0, &e0);
-    gk_real ms = GK_FREXP(fs, &es);
-    uint64_t M0 = (uint64_t)GK_LDEXP(m0, TFG_MANT_BITS);
-    uint64_t Ms = (uint64_t)GK_LDEXP(ms, TFG_MANT_BITS);
-    uint64_t q, rem;
-    /* f0/fs = (M0/Ms) * 2^(e0-es); want floor(M0/Ms * 2^(64+e0-es+1)) then round. */
-    nbits = 64 + e0 - es + 1;
-    if (nbits < 0) return 0u;
-    q = M0 / Ms;
-    rem = M0 % Ms;
-    for (k = 0; k < nbits && k < 66; k++) {
-        rem <<= 1;
-        q <<= 1;
-        if (rem >= Ms) {
-            rem -= Ms;
-            q |= 1u;
-        }
-    }
-    return (q >> 1) + (q & 1u);
-}
 
 /* Phase offset phi (rad) as turns * 2^64. */
 static uint64_t phase_offset(gk_real phi)
@@ -241,7 +199,7 @@ static GK_NOINLINE gk_real alias_db(uint32_t D, gk_real g, int n, gk_real f0, gk
 /* cos/sin of the phase of in-segment offset e, from the exact accumulator (libm). */
 static void phasor_at(const gk_tfg_demod *d, uint32_t e, gk_real *c, gk_real *s)
 {
-    gk_real a = GK_TWO_PI * turns_signed(d->seg.ph + d->inc * (uint64_t)e);
+    gk_real a = GK_TWO_PI * gki_turns_signed(d->seg.ph + d->inc * (uint64_t)e);
     *c = GK_COS(a);
     *s = GK_SIN(a);
 }
@@ -510,7 +468,7 @@ static GK_NOINLINE gk_status check_fields(const gk_tfg_demod_config *cfg, tfg_de
     if (!(cfg->cutoff_hz < GK_R(0.25) * fout)) return GK_E_CONFIG;
     bw = cfg->input_bw_hz == GK_R(0.0) ? cfg->cutoff_hz : cfg->input_bw_hz;
     if (!(bw > GK_R(0.0)) || !(bw < cfg->f0_hz)) return GK_E_CONFIG;
-    o->inc = phase_increment(cfg->f0_hz, cfg->fs_hz);
+    o->inc = gki_phase_increment(cfg->f0_hz, cfg->fs_hz);
     if (o->inc == 0u) return GK_E_CONFIG;
     o->g = corner_gain(cfg->fs_hz, cfg->cutoff_hz, D, cfg->order);
     o->gain = GK_R(2.0) * cfg->scale / (gk_real)D;
@@ -555,7 +513,7 @@ static void fill_table(gk_real *w, uint32_t T, uint32_t D, uint64_t ph0, uint64_
 {
     uint32_t j, b;
     for (j = 0; j < T; j++) {
-        const gk_real a = GK_TWO_PI * turns_signed(ph0 + inc * (uint64_t)j);
+        const gk_real a = GK_TWO_PI * gki_turns_signed(ph0 + inc * (uint64_t)j);
         w[2u * j] = GK_COS(a);
         w[2u * j + 1u] = GK_SIN(a);
     }
@@ -616,15 +574,15 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     d->settle_n = o.nset;
     d->inc = inc;
     d->ph0 = phase_offset(cfg->phase_rad);
-    d->cr = GK_COS(GK_TWO_PI * turns_signed(inc));
-    d->sr = GK_SIN(GK_TWO_PI * turns_signed(inc));
+    d->cr = GK_COS(GK_TWO_PI * gki_turns_signed(inc));
+    d->sr = GK_SIN(GK_TWO_PI * gki_turns_signed(inc));
     d->g = g;
     d->gain = gain;
     /* NCO segment: a whole number of output blocks when D <= 64, so that segment ends never
      * split a block (one mixing chunk per output); flush points are then the block ends and
      * the phasor advances by e^{j w D} from one to the next (at most 63 times per segment) */
     if (D <= GK_TFG_NCO_RESEED) {
-        gk_real a = GK_TWO_PI * turns_signed(inc * (uint64_t)D);
+        gk_real a = GK_TWO_PI * gki_turns_signed(inc * (uint64_t)D);
         d->seg_len = D * (GK_TFG_NCO_RESEED / D);
         d->er = GK_COS(a);
         d->ei = GK_SIN(a);
