@@ -275,7 +275,7 @@ def nl_check_cases(quick: bool = False) -> list[tuple[str, dict, float, float, f
 
 def nl_check_main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(
-        prog="python -m gyrosim fm-nl-check",
+        prog="gyrosim fm-nl-check",
         description="Amplitude-dependent frequencies of the coupled pair (both modes excited): "
                     "multiple-scales backbone vs the time simulation of eqs. 46-47, as a "
                     "markdown table (shifts relative to the linear frequencies).")
@@ -308,7 +308,7 @@ def nl_check_main(argv: list[str]) -> int:
 def e2e_main(argv: list[str]) -> int:
     from gyrosim.fm import e2e
     ap = argparse.ArgumentParser(
-        prog="python -m gyrosim fm-e2e",
+        prog="gyrosim fm-e2e",
         description="End to end on the simulated tapered-beam FM gyroscope: ROM pickoff "
                     "samples -> C tracker -> C estimator; rate error vs input rate with and "
                     "without the amplitude correction (markdown table on stdout, PNG plot).")
