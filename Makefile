@@ -303,7 +303,7 @@ demo: $(VENV)/.stamp all-dbl
 
 # Validation report (build/report/index.html) from live runs; QUICK=1 for the reduced one.
 .PHONY: report report-check
-report: $(VENV)/.stamp all-dbl all-flt $(dbl_TESTS) $(flt_TESTS)
+report: $(VENV)/.stamp all-dbl all-flt $(dbl_TESTS) $(flt_TESTS) $(dbl_BENCHES) $(flt_BENCHES)
 	$(VPY) -m gyrosim report $(if $(QUICK),--quick)
 
 # The report opened in headless Chromium: every section, table and image rendered.
