@@ -126,6 +126,52 @@ int gk_cli_read_line(FILE *f, char *buf, size_t size)
     return 1;
 }
 
+int gk_cli_csv_begin(gk_cli_csv *c, const char *cmd, FILE *in, const char *path, const char *header)
+{
+    int r;
+    c->cmd = cmd;
+    c->name = gk_cli_input_name(path);
+    c->header = header;
+    c->in = in;
+    c->lineno = 1;
+    r = gk_cli_read_line(in, c->line, sizeof c->line);
+    if (r == 1 && strcmp(c->line, header) == 0) return 1;
+    if (r == 0 && ferror(in)) return 0;
+    fprintf(stderr, "gyrokit %s: %s:1: expected the header '%s'\n", cmd, c->name, header);
+    return -1;
+}
+
+int gk_cli_csv_row(gk_cli_csv *c, double *v, size_t n)
+{
+    for (;;) {
+        int r = gk_cli_read_line(c->in, c->line, sizeof c->line);
+        c->lineno++;
+        if (r == 0) return 0;
+        if (r < 0) {
+            gk_cli_csv_error(c, "line too long");
+            return -1;
+        }
+        if (c->line[0] == '\0') continue; /* tolerate blank lines */
+        if (gk_cli_parse_list(c->line, v, n) != 0) {
+            gk_cli_csv_error(c, "expected %lu finite numbers '%s', got '%s'", (unsigned long)n,
+                             c->header, c->line);
+            return -1;
+        }
+        return 1;
+    }
+}
+
+int gk_cli_csv_error(const gk_cli_csv *c, const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, "gyrokit %s: %s:%lu: ", c->cmd, c->name, c->lineno);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+    return GK_EXIT_INPUT;
+}
+
 const char *gk_cli_input_name(const char *path)
 {
     return (path == NULL || strcmp(path, "-") == 0) ? "<stdin>" : path;

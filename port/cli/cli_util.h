@@ -74,6 +74,33 @@ int gk_cli_parse_list(const char *s, double *out, size_t n);
  * (or a read error: check gk_cli_input_error()), -1 when the line does not fit in the buffer. */
 int gk_cli_read_line(FILE *f, char *buf, size_t size);
 
+/* A CSV input: a fixed header line, then rows of n finite reals (blank lines skipped). */
+typedef struct gk_cli_csv {
+    const char *cmd;    /* command name for messages */
+    const char *name;   /* input display name */
+    const char *header; /* the expected header, e.g. "t,x,y" */
+    FILE *in;
+    unsigned long lineno; /* line of the row last read (1 = header) */
+    char line[512];
+} gk_cli_csv;
+
+/* Read the header line and check it equals `header`. Returns 1 when it does; 0 on a read
+ * error (nothing printed: gk_cli_input_error() reports it); -1 after printing
+ * "gyrokit <cmd>: <name>:1: expected the header '<header>'". */
+int gk_cli_csv_begin(gk_cli_csv *c, const char *cmd, FILE *in, const char *path,
+                     const char *header);
+/* Next data row as n finite reals in v[0..n-1]. Returns 1 on a row, 0 at the end of the input
+ * (or a read error), -1 after printing "<name>:<line>: line too long" or
+ * "<name>:<line>: expected n finite numbers '<header>', got '<row>'". */
+int gk_cli_csv_row(gk_cli_csv *c, double *v, size_t n);
+/* Print "gyrokit <cmd>: <name>:<line>: " and the message for the row last read; returns
+ * GK_EXIT_INPUT. */
+int gk_cli_csv_error(const gk_cli_csv *c, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
 /* Open an input file operand: NULL or "-" is stdin (name "<stdin>"). On failure prints
  * "gyrokit <cmd>: cannot open '<path>': <strerror(errno)>" and returns GK_EXIT_INPUT. */
 int gk_cli_open_input(const char *cmd, const char *path, FILE **f);

@@ -49,18 +49,6 @@ static const struct option long_opts[] = {
 };
 
 /* Splits "a,b,c" into three finite reals. 0 on success. */
-static int parse3(char *line, double *a, double *b, double *c)
-{
-    char *c1 = strchr(line, ','), *c2;
-    if (!c1) return 1;
-    c2 = strchr(c1 + 1, ',');
-    if (!c2) return 1;
-    *c1 = '\0';
-    *c2 = '\0';
-    return gk_cli_parse_real(line, a) || gk_cli_parse_real(c1 + 1, b) ||
-           gk_cli_parse_real(c2 + 1, c);
-}
-
 static int track_stream(gk_fm_track *tr, FILE *in, const char *path);
 
 int gk_cmd_fm_track(int argc, char **argv)
@@ -135,44 +123,19 @@ int gk_cmd_fm_track(int argc, char **argv)
 
 static int track_stream(gk_fm_track *tr, FILE *in, const char *path)
 {
-    const char *name = gk_cli_input_name(path);
-    char line[512];
-    unsigned long lineno = 1;
-    gk_status st;
-    int r;
-    r = gk_cli_read_line(in, line, sizeof line);
-    if (r != 1 || strcmp(line, "t,x,y") != 0) {
-        if (ferror(in)) return GK_EXIT_OK; /* reported by the caller */
-        fprintf(stderr, "gyrokit %s: %s:1: expected the header 't,x,y'\n", CMD, name);
-        return GK_EXIT_INPUT;
-    }
+    gk_cli_csv csv;
+    double v[3]; /* t, x, y */
+    int r = gk_cli_csv_begin(&csv, CMD, in, path, "t,x,y");
+    if (r <= 0) return r < 0 ? GK_EXIT_INPUT : GK_EXIT_OK; /* a read error: the caller reports */
     if (gk_cli_printf("t,f1_hz,f2_hz,locked\n")) return GK_EXIT_INPUT;
-    for (;;) {
-        double t, x, y;
+    while ((r = gk_cli_csv_row(&csv, v, 3)) == 1) {
         gk_fm_track_out o;
         int ready;
-        r = gk_cli_read_line(in, line, sizeof line);
-        lineno++;
-        if (r == 0) break;
-        if (r < 0) {
-            fprintf(stderr, "gyrokit %s: %s:%lu: line too long\n", CMD, name, lineno);
-            return GK_EXIT_INPUT;
-        }
-        if (line[0] == '\0') continue; /* tolerate blank lines */
-        if (parse3(line, &t, &x, &y)) {
-            fprintf(stderr, "gyrokit %s: %s:%lu: expected three finite numbers 't,x,y'\n", CMD,
-                    name, lineno);
-            return GK_EXIT_INPUT;
-        }
-        st = gk_fm_track_sample(tr, (gk_real)x, (gk_real)y, &o, &ready);
-        if (st < 0) {
-            fprintf(stderr, "gyrokit %s: %s:%lu: sample rejected: %s\n", CMD, name, lineno,
-                    gk_status_str(st));
-            return GK_EXIT_INPUT;
-        }
-        if (ready && gk_cli_printf("%.17g,%.17g,%.17g,%d\n", t, (double)o.f_hz[0],
+        gk_status st = gk_fm_track_sample(tr, (gk_real)v[1], (gk_real)v[2], &o, &ready);
+        if (st < 0) return gk_cli_csv_error(&csv, "sample rejected: %s", gk_status_str(st));
+        if (ready && gk_cli_printf("%.17g,%.17g,%.17g,%d\n", v[0], (double)o.f_hz[0],
                                    (double)o.f_hz[1], o.locked))
             return GK_EXIT_INPUT;
     }
-    return GK_EXIT_OK;
+    return r < 0 ? GK_EXIT_INPUT : GK_EXIT_OK;
 }

@@ -197,43 +197,18 @@ int gk_cmd_tfg_demod(int argc, char **argv)
 
 static int demod_stream(gk_tfg_demod *d, FILE *in, const char *path, double fs, double t_tol)
 {
-    const char *name = gk_cli_input_name(path);
-    char line[512];
-    unsigned long lineno = 1, n = 0;
+    gk_cli_csv csv;
+    double v[2]; /* t, sense */
+    unsigned long n = 0;
     double t0 = 0.0;
-    int r = gk_cli_read_line(in, line, sizeof line);
-    if (r != 1 || strcmp(line, "t,sense") != 0) {
-        if (ferror(in)) return GK_EXIT_OK; /* reported by the caller */
-        fprintf(stderr, "gyrokit %s: %s:1: expected the header 't,sense'\n", CMD, name);
-        return GK_EXIT_INPUT;
-    }
+    int r = gk_cli_csv_begin(&csv, CMD, in, path, "t,sense");
+    if (r <= 0) return r < 0 ? GK_EXIT_INPUT : GK_EXIT_OK; /* a read error: the caller reports */
     if (gk_cli_printf("t,rate,quad,settled\n")) return GK_EXIT_INPUT;
-    for (;;) {
-        char *comma;
-        double t, x;
+    while ((r = gk_cli_csv_row(&csv, v, 2)) == 1) {
+        double t = v[0];
         gk_real rate, quad;
         gk_status st;
         int ready;
-        r = gk_cli_read_line(in, line, sizeof line);
-        lineno++;
-        if (r == 0) break;
-        if (r < 0) {
-            fprintf(stderr, "gyrokit %s: %s:%lu: line too long\n", CMD, name, lineno);
-            return GK_EXIT_INPUT;
-        }
-        if (line[0] == '\0') continue; /* tolerate blank lines */
-        comma = strchr(line, ',');
-        if (!comma) {
-            fprintf(stderr, "gyrokit %s: %s:%lu: expected 't,sense', got '%s'\n", CMD, name, lineno,
-                    line);
-            return GK_EXIT_INPUT;
-        }
-        *comma = '\0';
-        if (gk_cli_parse_real(line, &t) || gk_cli_parse_real(comma + 1, &x)) {
-            fprintf(stderr, "gyrokit %s: %s:%lu: not two finite numbers: '%s,%s'\n", CMD, name,
-                    lineno, line, comma + 1);
-            return GK_EXIT_INPUT;
-        }
         /* the t column against --fs: row n at t0 + n/fs within t_tol sample periods */
         if (n == 0) {
             t0 = t;
@@ -241,24 +216,21 @@ static int demod_stream(gk_tfg_demod *d, FILE *in, const char *path, double fs, 
             double expect = t0 + (double)n / fs, err = (t - expect) * fs;
             if (!(err <= t_tol && err >= -t_tol)) {
                 double implied = (t != t0) ? (double)n / (t - t0) : 0.0;
-                fprintf(stderr,
-                        "gyrokit %s: %s:%lu: t = %.17g, but --fs %.17g puts sample %lu at "
-                        "%.17g (off by %.3g sample periods, tolerance --t-tol %g); the t column "
-                        "implies a sample rate of %.6g Hz\n",
-                        CMD, name, lineno, t, fs, n, expect, err, t_tol, implied);
-                return GK_EXIT_INPUT;
+                return gk_cli_csv_error(&csv,
+                                        "t = %.17g, but --fs %.17g puts sample %lu at %.17g (off "
+                                        "by %.3g sample periods, tolerance --t-tol %g); the t "
+                                        "column implies a sample rate of %.6g Hz",
+                                        t, fs, n, expect, err, t_tol, implied);
             }
         }
         n++;
-        st = gk_tfg_demod_sample(d, (gk_real)x, &rate, &quad, &ready);
+        st = gk_tfg_demod_sample(d, (gk_real)v[1], &rate, &quad, &ready);
         if (st < 0) {
-            fprintf(stderr, "gyrokit %s: %s:%lu: sample %s rejected: %s\n", CMD, name, lineno,
-                    comma + 1, gk_status_str(st));
-            return GK_EXIT_INPUT;
+            return gk_cli_csv_error(&csv, "sample %.17g rejected: %s", v[1], gk_status_str(st));
         }
         if (ready && gk_cli_printf("%.17g,%.17g,%.17g,%d\n", t, (double)rate, (double)quad,
                                    st == GK_W_NOT_SETTLED ? 0 : 1))
             return GK_EXIT_INPUT;
     }
-    return GK_EXIT_OK;
+    return r < 0 ? GK_EXIT_INPUT : GK_EXIT_OK;
 }
