@@ -384,8 +384,9 @@ static void test_bad_input(void)
     /* exact solution overflows: rate far above critical over a long segment */
     TEST_ASSERT_EQUAL_INT(GK_E_OVERFLOW, gk_cvg_step(&s, (gk_real)100, (gk_real)50));
     TEST_ASSERT_EQUAL_INT(GK_E_OVERFLOW, gk_cvg_step_linear(&s, (gk_real)100, (gk_real)30, (gk_real)50));
-    /* needs more than GK_CVG_MAX_SUBSTEPS Taylor sub-steps (turning point, very long) */
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_cvg_step_linear(&s, (gk_real)1e5, (gk_real)4.3, (gk_real)4.472));
+    /* rate slope (w1 - w0)/h not representable */
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE,
+                          gk_cvg_step_linear(&s, (gk_real)1e-30, (gk_real)0, GK_REAL_MAX / (gk_real)4));
     TEST_ASSERT_EQUAL_MEMORY(&copy, &s, sizeof s); /* state unchanged by every error */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_cvg_step(&s, (gk_real)0.5, (gk_real)0.3)); /* still usable */
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_cvg_get(&s, NULL));

@@ -81,17 +81,27 @@ gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1,
  * reduction to |r| <= pi/4 and polynomials (cvg_phi.c). */
 void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs);
 
-/* WKB amplitude, its derivative and the phase correction at one end (cvg_wkb.c, internal). */
-void gki_cvg_wkb_end(gk_real kappa, gk_real V, gk_real p, gk_real sp, gk_real C, unsigned N,
-                    gk_real o[3]);
+/* WKB amplitude, its tau derivative and the phase correction at one end (cvg_wkb.c). */
+void gki_cvg_wkb_end(gk_real p, gk_real sp, gk_real r, gk_real g, unsigned N, int far, gk_real o[4]);
 
-/* WKB: zeta >= z = kappa C^2 (C = c/w^2); above this z even order N = 6 cannot meet the
- * tolerance (z^7 CB_7 > TOL), so gki_cvg_wkb_phi rejects the segment. */
-#ifdef GK_REAL_FLOAT
-#define CVG_WKB_ZMAX GK_R(2e-3)
-#else
-#define CVG_WKB_ZMAX GK_R(6e-5)
-#endif
+/* 1 when an end at p (signed, q/w^2) is admissible for the WKB expansion at z = g^2
+ * (g = sqrt(kappa) c/w^2), for a turning-point connection or for a piece within one region of
+ * phase <= 1023 (the piece's own test decides) */
+int gki_cvg_wkb_adm(gk_real p, gk_real z);
+
+/* |p| of the edge of the turning-point zone (smallest |p| admissible at the largest order) on the
+ * oscillatory (side 0) or exponential (side 1) side, for a piece that crosses a turning point
+ * (within = 0) or stays in one region (within = 1); negative when there is none */
+gk_real gki_cvg_wkb_edge(gk_real z, int side, int within);
+
+/* WKB transition over a piece of length h from the rate wa + wal to wb + wbl (unevaluated
+ * sums), slope c != 0: within one region or across one or two turning points. GK_OK (phi
+ * written), GK_E_RANGE (not admissible, phi untouched), GK_E_OVERFLOW. */
+gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real wal, gk_real wb,
+                            gk_real wbl, gk_real c, gk_real phi[4]);
+
+/* Sub-step count of gki_cvg_phi_taylor (0: beyond GK_CVG_MAX_SUBSTEPS). */
+unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len, gk_real wa, gk_real c);
 
 /* Liouville-Green transition matrix for a linear rate (w0 != w1). Returns GK_OK when the
  * expansion's error estimate is below the threshold and phi was written, else a negative

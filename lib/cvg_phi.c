@@ -213,26 +213,191 @@ static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *in
 }
 
 
+/* Taylor piece between a segment end (rate w at that end) and an anchor t away from it
+ * (t > 0: later). Start end (at_end = 0): Phi from the earlier to the later instant of
+ * (0, t) in time order, i.e. Phi(0 -> t) for t > 0 and Phi(t -> 0) for t < 0; end (at_end = 1):
+ * Phi(h + t -> h). With M = Taylor(w, sign(t) c, |t|): Phi(0 -> t) = M, Phi(t -> 0) for t < 0 is
+ * S adj(M) S (time reversal, S = diag(1, -1)), Phi(t -> 0) for t > 0 is adj(M). */
+static gk_status taylor_piece(const cvg_par *par, gk_real w, gk_real c, gk_real t, int at_end,
+                              gk_real out[4], unsigned *n)
+{
+    gk_real M[4], t0;
+    gk_status st = gki_cvg_phi_taylor(par, GK_FABS(t), w, t > GK_R(0.0) ? c : -c, M, n);
+    if (st != GK_OK) return st;
+    if (!at_end && t > GK_R(0.0)) {
+        out[0] = M[0];
+        out[1] = M[1];
+        out[2] = M[2];
+        out[3] = M[3];
+    } else {
+        gk_real sg = t < GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0); /* S adj S or adj */
+        t0 = M[0];
+        out[0] = M[3];
+        out[1] = sg * M[1];
+        out[2] = sg * M[2];
+        out[3] = t0;
+    }
+    return GK_OK;
+}
+
+static void mat_mul(const gk_real A[4], gk_real B[4]) /* B = A B */
+{
+    gk_real b0 = A[0] * B[0] + A[1] * B[2], b1 = A[0] * B[1] + A[1] * B[3];
+    gk_real b2 = A[2] * B[0] + A[3] * B[2], b3 = A[2] * B[1] + A[3] * B[3];
+    B[0] = b0;
+    B[1] = b1;
+    B[2] = b2;
+    B[3] = b3;
+}
+
+/* Anchors for the start r0 of a segment r0 -> r1 (reflected frame: r0 < r1) when r0 lies in a
+ * turning-point zone: points at a zone edge (|p| = e[0] oscillatory, e[1] exponential for a WKB
+ * piece across a turning point, e[2], e[3] for one within a region; negative: none). For each
+ * kind the nearest edge point in (r0, r1] (a forward Taylor piece), and the oscillatory edge
+ * behind an oscillatory start (no growth on the detour; an exponential detour is not allowed:
+ * its growth would amplify the rounding of the Taylor piece). Returns the count (<= 4). */
+static unsigned anchors(gk_real r0, gk_real p0, gk_real r1, const gk_real e[4], gk_real a[4])
+{
+    unsigned k = 0u, kind, i;
+    for (kind = 0u; kind < 2u; kind++) {
+        gk_real eo = e[2u * kind], ee = e[2u * kind + 1u];
+        gk_real ro = eo > GK_R(0.0) && eo < GK_R(1.0) ? GK_SQRT(GK_R(1.0) - eo) : GK_R(-1.0);
+        gk_real re = ee > GK_R(0.0) ? GK_SQRT(GK_R(1.0) + ee) : GK_R(-1.0);
+        gk_real pts[4], best = GK_R(0.0);
+        unsigned np = 0u, found = 0u;
+        if (re >= GK_R(0.0)) pts[np++] = -re;
+        if (ro >= GK_R(0.0)) {
+            pts[np++] = -ro;
+            pts[np++] = ro;
+            if (p0 > GK_R(0.0) && r0 > ro) a[k++] = ro; /* behind, oscillatory */
+        }
+        if (re >= GK_R(0.0)) pts[np++] = re;
+        for (i = 0u; i < np; i++) {
+            if (pts[i] > r0 && pts[i] <= r1 && (!found || pts[i] < best)) {
+                best = pts[i];
+                found = 1u;
+            }
+        }
+        if (found) a[k++] = best;
+    }
+    return k;
+}
+
+/* Assign dst = (hi, lo) of the rate w + c t as an unevaluated sum. */
+static void rate_at(gk_real w, gk_real c, gk_real t, gk_real *hi, gk_real *lo)
+{
+    gk_real d, de, l;
+    cvg_two_prod(c, t, &d, &de);
+    cvg_two_sum(w, d, hi, &l);
+    *lo = l + de;
+}
+
+/* Segment with an end in a turning-point zone: Taylor pieces from the ends to zone-edge anchors
+ * and one WKB piece between the anchors, if that needs fewer sub-steps than nd (direct Taylor,
+ * 0 = beyond the cap). GK_E_RANGE: no such path (the caller runs the direct Taylor). */
+#define CVG_WKB_SUBSTEPS 2u /* cost of a WKB piece in Taylor sub-steps (for the choice only) */
+static gk_status phi_hybrid(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real c,
+                            unsigned nd, gk_real phi[4], unsigned *nsub)
+{
+    gk_real om = par->omega, sk = par->skappa, sg = c > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);
+    gk_real g = sk * (GK_FABS(c) / om) / om, z = g * g, ts = om / (sk * GK_FABS(c));
+    gk_real p0 = cvg_q(par, w0) / par->o2h, p1 = cvg_q(par, w1) / par->o2h;
+    gk_real r0 = sg * sk * (w0 / om), r1 = sg * sk * (w1 / om);
+    gk_real e[4], a0[5], a1[5], t0s[25], t1s[25];
+    gk_real M[4], Wm[4], ah, al, bh, bl;
+    unsigned cost[25], k0, k1, i, j, np = 0u, n0 = 0u, n1 = 0u, tries;
+    gk_status st;
+    e[0] = gki_cvg_wkb_edge(z, 0, 0);
+    e[1] = gki_cvg_wkb_edge(z, 1, 0);
+    e[2] = gki_cvg_wkb_edge(z, 0, 1);
+    e[3] = gki_cvg_wkb_edge(z, 1, 1);
+    /* candidates: the end itself when admissible (for some piece), and zone-edge anchors */
+    k0 = anchors(r0, p0, r1, e, a0);
+    if (gki_cvg_wkb_adm(p0, z)) a0[k0++] = r0;
+    k1 = anchors(-r1, p1, -r0, e, a1); /* the end is the start of the mirrored segment */
+    for (j = 0u; j < k1; j++) a1[j] = -a1[j];
+    if (gki_cvg_wkb_adm(p1, z)) a1[k1++] = r1;
+    for (i = 0u; i < k0; i++) {
+        for (j = 0u; j < k1; j++) {
+            gk_real t0 = (a0[i] - r0) * ts, t1 = (a1[j] - r1) * ts; /* anchor times - 0, - h */
+            unsigned c0 = 0u, c1 = 0u;
+            if (!(a1[j] > a0[i])) continue;
+            if (t0 != GK_R(0.0)) c0 = gki_cvg_taylor_count(par, GK_FABS(t0), w0, t0 > 0 ? c : -c);
+            if (t1 != GK_R(0.0)) c1 = gki_cvg_taylor_count(par, GK_FABS(t1), w1, t1 > 0 ? c : -c);
+            if ((t0 != GK_R(0.0) && c0 == 0u) || (t1 != GK_R(0.0) && c1 == 0u)) continue;
+            if (nd != 0u && c0 + c1 + CVG_WKB_SUBSTEPS >= nd) continue;
+            t0s[np] = t0;
+            t1s[np] = t1;
+            cost[np++] = c0 + c1;
+        }
+    }
+    /* cheapest first; a WKB piece that turns out not admissible (its own test at the rounded
+     * anchor rates decides) gives way to the next candidate */
+    for (tries = 0u; tries < np; tries++) {
+        unsigned b = np;
+        for (i = 0u; i < np; i++)
+            if (cost[i] != ~0u && (b == np || cost[i] < cost[b])) b = i;
+        if (b == np) break;
+        cost[b] = ~0u;
+        rate_at(w0, c, t0s[b], &ah, &al);
+        rate_at(w1, c, t1s[b], &bh, &bl);
+        st = gki_cvg_wkb_piece(par, (h - t0s[b]) + t1s[b], ah, al, bh, bl, c, Wm);
+        if (st == GK_E_OVERFLOW) return st;
+        if (st != GK_OK) continue;
+        if (t0s[b] != GK_R(0.0)) {
+            st = taylor_piece(par, w0, c, t0s[b], 0, M, &n0);
+            if (st != GK_OK) return st;
+            mat_mul(Wm, M); /* M = Wm M */
+        } else {
+            M[0] = Wm[0];
+            M[1] = Wm[1];
+            M[2] = Wm[2];
+            M[3] = Wm[3];
+        }
+        if (t1s[b] != GK_R(0.0)) {
+            st = taylor_piece(par, w1, c, t1s[b], 1, Wm, &n1);
+            if (st != GK_OK) return st;
+            mat_mul(Wm, M);
+        }
+        if (!phi_ok(M)) return GK_E_OVERFLOW;
+        phi[0] = M[0];
+        phi[1] = M[1];
+        phi[2] = M[2];
+        phi[3] = M[3];
+        *nsub = n0 + n1;
+        return GK_OK;
+    }
+    return GK_E_RANGE;
+}
+
 gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
                          gk_cvg_info *info)
 {
     gk_cvg_info dummy;
     gk_real c;
     gk_status st;
-    unsigned n = 0u;
+    unsigned n = 0u, nd;
     if (info == NULL) info = &dummy;
     if (w0 == w1 || par->kappa == GK_R(0.0)) return phi_const(h, cvg_q(par, w0), phi, info);
     c = (w1 - w0) / h;
     if (!gk_finite(c)) return GK_E_RANGE;
-    /* cheap pre-test of the WKB admission z = kappa (c/w^2)^2 <= CVG_WKB_ZMAX (the usual
-     * rejection at small h w): with a factor 2 margin for the few ulp by which this z and
-     * gki_cvg_wkb_phi's own differ, so that the WKB function alone decides (c is finite,
-     * w^2 > 0: an overflow of C gives z = Inf, rejected there too) */
-    if (par->kappa * ((c / par->o2h) * (c / par->o2h)) <= GK_R(2.0) * CVG_WKB_ZMAX &&
-        gki_cvg_wkb_phi(par, h, w0, w1, phi) == GK_OK) {
-        info->method = GK_CVG_M_WKB;
-        info->substeps = 0u;
-        return GK_OK;
+    /* one Taylor sub-step (short segments, the usual case at h w <= 1): nothing is cheaper */
+    nd = gki_cvg_taylor_count(par, h, w0, c);
+    if (nd != 1u) {
+        st = gki_cvg_wkb_piece(par, h, w0, GK_R(0.0), w1, GK_R(0.0), c, phi);
+        if (st == GK_OK) {
+            info->method = GK_CVG_M_WKB;
+            info->substeps = 0u;
+            return GK_OK;
+        }
+        if (st == GK_E_OVERFLOW) return st;
+        st = phi_hybrid(par, h, w0, w1, c, nd, phi, &n);
+        if (st == GK_OK) {
+            info->method = GK_CVG_M_HYBRID;
+            info->substeps = n;
+            return GK_OK;
+        }
+        if (st == GK_E_OVERFLOW) return st;
     }
     st = gki_cvg_phi_taylor(par, h, w0, c, phi, &n);
     if (st != GK_OK) return st;

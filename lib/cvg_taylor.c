@@ -21,9 +21,10 @@
 #define CVG_TAYLOR_TOL GK_R(5e-17)
 #endif
 
-/* Majorant bound of one Taylor sub-step: M <= RHO2 (RHO = 1.25). */
-#define CVG_RHO2 GK_R(1.5625)
-#define CVG_RHO GK_R(1.25)
+/* Majorant bound of one Taylor sub-step: M <= RHO2 (RHO = 4): the sums at s = +-1 lose at most
+ * cosh(4) = 27 to cancellation (about 3e-15 in double), the series stops by m ~ 34. */
+#define CVG_RHO2 GK_R(16.0)
+#define CVG_RHO GK_R(4.0)
 /* Largest series index (the stop test ends far earlier: M <= 1.5625 needs m <= 26 for 1e-17). */
 #define CVG_MMAX 48
 /* |entries| above this count as overflow of the transition matrix. */
@@ -146,32 +147,25 @@ static gk_real growth_exponent(const cvg_par *par, gk_real wa, gk_real wb, gk_re
     return g * (len / dw);
 }
 
-/* Taylor transition over [0, len], rate wa at 0 with slope c. */
-gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
-                            unsigned *nsub)
+/* Sub-step count of gki_cvg_phi_taylor over [0, len] (rate wa at 0, slope c): the smallest n
+ * with M = x^2 (max|q| + x (G1 + x G2)) <= RHO^2, x = len/(2n), first from the q term alone;
+ * 0 when it exceeds GK_CVG_MAX_SUBSTEPS. */
+unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len, gk_real wa, gk_real c)
 {
     gk_real wb = wa + c * len;
-    gk_real qas = cvg_q(par, wa), qbs = cvg_q(par, wb);
-    gk_real qa = GK_FABS(qas), qb = GK_FABS(qbs);
+    gk_real qa = GK_FABS(cvg_q(par, wa)), qb = GK_FABS(cvg_q(par, wb));
     gk_real maxq = qa > qb ? qa : qb;
     gk_real wmax = GK_FABS(wa) > GK_FABS(wb) ? GK_FABS(wa) : GK_FABS(wb);
     gk_real G1 = GK_R(2.0) * par->kappa * wmax * GK_FABS(c);
     gk_real G2 = par->kappa * c * c;
-    gk_real nr, x, M, q2;
-    unsigned n, j;
+    gk_real nr, x, M;
+    unsigned n;
     if ((wa < GK_R(0.0) && wb > GK_R(0.0)) || (wa > GK_R(0.0) && wb < GK_R(0.0))) {
         gk_real o2 = par->omega * par->omega;
         if (o2 > maxq) maxq = o2;
     }
-    /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow */
-    if ((qas < GK_R(0.0) || qbs < GK_R(0.0)) &&
-        growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0) &&
-        /* upper bound len*sqrt(-min q), free of the cancellation of G(wb) - G(wa) at wa ~ wb */
-        len * GK_SQRT(-(qas < qbs ? qas : qbs)) > GK_LOG(CVG_BIG) + GK_R(2.0))
-        return GK_E_OVERFLOW;
-    /* sub-step count: first from the q term alone, then check the majorant */
     nr = GK_R(0.5) * len * GK_SQRT(GK_R(3.0) * maxq) / CVG_RHO;
-    if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return GK_E_RANGE;
+    if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return 0u;
     n = (unsigned)nr + 1u;
     x = n == 1u ? GK_R(0.5) * len : GK_R(0.5) * len / (gk_real)n;
     M = x * x * (maxq + x * (G1 + x * G2));
@@ -180,10 +174,29 @@ gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_rea
         gk_real n3 = GK_R(0.5) * len * GK_SQRT(GK_SQRT(GK_R(3.0) * G2) / CVG_RHO);
         if (n2 > nr) nr = n2;
         if (n3 > nr) nr = n3;
-        if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return GK_E_RANGE;
+        if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return 0u;
         n = (unsigned)nr + 1u;
-        x = GK_R(0.5) * len / (gk_real)n;
     }
+    return n;
+}
+
+/* Taylor transition over [0, len], rate wa at 0 with slope c. */
+gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
+                            unsigned *nsub)
+{
+    gk_real wb = wa + c * len;
+    gk_real qas = cvg_q(par, wa), qbs = cvg_q(par, wb);
+    gk_real x, q2;
+    unsigned n, j;
+    /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow */
+    if ((qas < GK_R(0.0) || qbs < GK_R(0.0)) &&
+        growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0) &&
+        /* upper bound len*sqrt(-min q), free of the cancellation of G(wb) - G(wa) at wa ~ wb */
+        len * GK_SQRT(-(qas < qbs ? qas : qbs)) > GK_LOG(CVG_BIG) + GK_R(2.0))
+        return GK_E_OVERFLOW;
+    n = gki_cvg_taylor_count(par, len, wa, c);
+    if (n == 0u) return GK_E_RANGE;
+    x = n == 1u ? GK_R(0.5) * len : GK_R(0.5) * len / (gk_real)n;
     q2 = -par->kappa * c * c;
     *nsub = n;
     for (j = 0u; j < n; j++) {

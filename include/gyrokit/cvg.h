@@ -50,7 +50,10 @@ typedef enum gk_cvg_method {
     GK_CVG_M_HYP = 2,    /**< constant q < 0: cosh/sinh */
     GK_CVG_M_SERIES = 3, /**< constant q with |q| h^2 < 1/16: even power series */
     GK_CVG_M_TAYLOR = 4, /**< linear rate: centred Taylor series on sub-steps */
-    GK_CVG_M_WKB = 5     /**< linear rate: Liouville-Green phase-amplitude expansion */
+    GK_CVG_M_WKB = 5,    /**< linear rate: Liouville-Green (WKB) expansion, turning points by
+                              the Airy connection */
+    GK_CVG_M_HYBRID = 6  /**< linear rate: Taylor pieces from the ends in a turning-point zone
+                              to its edges, WKB between (substeps = Taylor sub-steps) */
 } gk_cvg_method;
 
 /** Velocity used by gk_cvg_wave_params(). */
