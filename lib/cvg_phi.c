@@ -213,25 +213,25 @@ static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *in
 }
 
 
-/* Taylor piece between a segment end (rate w at that end) and an anchor t away from it
- * (t > 0: later). Start end (at_end = 0): Phi from the earlier to the later instant of
- * (0, t) in time order, i.e. Phi(0 -> t) for t > 0 and Phi(t -> 0) for t < 0; end (at_end = 1):
- * Phi(h + t -> h). With M = Taylor(w, sign(t) c, |t|): Phi(0 -> t) = M, Phi(t -> 0) for t < 0 is
- * S adj(M) S (time reversal, S = diag(1, -1)), Phi(t -> 0) for t > 0 is adj(M). */
+/* Taylor piece between a segment end (rate w there) and an anchor t away from it (t > 0:
+ * later). Start (at_end = 0): Phi(0 -> t); end (at_end = 1): Phi(h + t -> h). With
+ * M = Taylor(w, sign(t) c, |t|) (for t < 0 the time-reversed problem, rate w - c s, whose
+ * matrix is S Phi S with S = diag(1, -1)): Phi(0 -> t) = M (t > 0) or S M S (t < 0);
+ * Phi(h + t -> h) = S adj(M) S (t < 0) or adj(M) (t > 0). */
 static gk_status taylor_piece(const cvg_par *par, gk_real w, gk_real c, gk_real t, int at_end,
                               gk_real out[4], unsigned *n)
 {
-    gk_real M[4], t0;
+    gk_real M[4];
     gk_status st = gki_cvg_phi_taylor(par, GK_FABS(t), w, t > GK_R(0.0) ? c : -c, M, n);
     if (st != GK_OK) return st;
-    if (!at_end && t > GK_R(0.0)) {
+    if (!at_end) { /* M or S M S */
+        gk_real sg = t > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);
         out[0] = M[0];
-        out[1] = M[1];
-        out[2] = M[2];
+        out[1] = sg * M[1];
+        out[2] = sg * M[2];
         out[3] = M[3];
-    } else {
-        gk_real sg = t < GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0); /* S adj S or adj */
-        t0 = M[0];
+    } else { /* S adj(M) S or adj(M) */
+        gk_real sg = t < GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0), t0 = M[0];
         out[0] = M[3];
         out[1] = sg * M[1];
         out[2] = sg * M[2];

@@ -560,9 +560,14 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
         if (Na > WKB_NMAX || Nb > WKB_NMAX) return GK_E_RANGE;
         gki_cvg_wkb_end(pa, sa, ra, g, Na, 0, oa);
         gki_cvg_wkb_end(pb, sb, rb, g, Nb, 0, ob);
-        /* start before its turning point, end after its turning point */
-        Xa = s * lead_tp(oa_, GK_FABS(ra), sa) - oa[2];
-        Xb = s * lead_tp(ob_, GK_FABS(rb), sb) + ob[2];
+        /* start before its turning point, end after its turning point; an oscillatory end
+         * beyond r = 0 from its turning point: int = pi/2 - (the integral to the other one) */
+        Xa = lead_tp(oa_, GK_FABS(ra), sa);
+        Xb = lead_tp(ob_, GK_FABS(rb), sb);
+        if (oa_ && ra < GK_R(0.0)) Xa = WKB_PIO2 - Xa;
+        if (ob_ && rb > GK_R(0.0)) Xb = WKB_PIO2 - Xb;
+        Xa = s * Xa - oa[2];
+        Xb = s * Xb + ob[2];
         if ((oa_ && !(Xa <= WKB_HTMAX)) || (ob_ && !(Xb <= WKB_HTMAX))) return GK_E_RANGE;
         if ((oa_ ? GK_R(0.0) : Xa) + (ob_ ? GK_R(0.0) : Xb) > big) return GK_E_OVERFLOW;
         wkb_basis(oa_, oa[0], oa[1], Xa, GK_R(-1.0), Ya);
