@@ -91,8 +91,8 @@ int gki_cvg_wkb_adm(gk_real p, gk_real z);
 
 /* |p| of the edge of the turning-point zone (smallest |p| admissible at the largest order) on the
  * oscillatory (side 0) or exponential (side 1) side, for a piece that crosses a turning point
- * (within = 0) or stays in one region (within = 1); negative when there is none */
-gk_real gki_cvg_wkb_edge(gk_real z, int side, int within);
+ * (within = 0) or stays in one region (within = 1); cz = cbrt(z); negative when there is none */
+gk_real gki_cvg_wkb_edge(gk_real z, gk_real cz, int side, int within);
 
 /* WKB transition over a piece of length h from the rate wa + wal to wb + wbl (unevaluated
  * sums), slope c != 0: within one region or across one or two turning points. GK_OK (phi

@@ -303,32 +303,43 @@ static gk_status phi_hybrid(const cvg_par *par, gk_real h, gk_real w0, gk_real w
     gk_real g = sk * (GK_FABS(c) / om) / om, z = g * g, ts = om / (sk * GK_FABS(c));
     gk_real p0 = cvg_q(par, w0) / par->o2h, p1 = cvg_q(par, w1) / par->o2h;
     gk_real r0 = sg * sk * (w0 / om), r1 = sg * sk * (w1 / om);
-    gk_real e[4], a0[5], a1[5], t0s[25], t1s[25];
+    gk_real e[4], a0[5], a1[5], tc0[5], tc1[5], t0s[25], t1s[25];
     gk_real M[4], Wm[4], ah, al, bh, bl;
-    unsigned cost[25], k0, k1, i, j, np = 0u, n0 = 0u, n1 = 0u, tries;
+    unsigned cost[25], n0s[5], n1s[5], k0, k1, i, j, np = 0u, n0 = 0u, n1 = 0u, tries;
     gk_status st;
-    e[0] = gki_cvg_wkb_edge(z, 0, 0);
-    e[1] = gki_cvg_wkb_edge(z, 1, 0);
-    e[2] = gki_cvg_wkb_edge(z, 0, 1);
-    e[3] = gki_cvg_wkb_edge(z, 1, 1);
+    {
+        gk_real cz = GK_CBRT(z);
+        e[0] = gki_cvg_wkb_edge(z, cz, 0, 0);
+        e[1] = gki_cvg_wkb_edge(z, cz, 1, 0);
+        e[2] = gki_cvg_wkb_edge(z, cz, 0, 1);
+        e[3] = gki_cvg_wkb_edge(z, cz, 1, 1);
+    }
     /* candidates: the end itself when admissible (for some piece), and zone-edge anchors */
     k0 = anchors(r0, p0, r1, e, a0);
     if (gki_cvg_wkb_adm(p0, z)) a0[k0++] = r0;
     k1 = anchors(-r1, p1, -r0, e, a1); /* the end is the start of the mirrored segment */
     for (j = 0u; j < k1; j++) a1[j] = -a1[j];
     if (gki_cvg_wkb_adm(p1, z)) a1[k1++] = r1;
+    /* Taylor sub-steps from each end to each of its anchors (0: the end itself) */
+    for (i = 0u; i < k0; i++) {
+        gk_real t = (a0[i] - r0) * ts;
+        tc0[i] = t;
+        n0s[i] = t != GK_R(0.0) ? gki_cvg_taylor_count(par, GK_FABS(t), w0, t > 0 ? c : -c) : 0u;
+        if (t != GK_R(0.0) && n0s[i] == 0u) n0s[i] = ~0u;
+    }
+    for (j = 0u; j < k1; j++) {
+        gk_real t = (a1[j] - r1) * ts;
+        tc1[j] = t;
+        n1s[j] = t != GK_R(0.0) ? gki_cvg_taylor_count(par, GK_FABS(t), w1, t > 0 ? c : -c) : 0u;
+        if (t != GK_R(0.0) && n1s[j] == 0u) n1s[j] = ~0u;
+    }
     for (i = 0u; i < k0; i++) {
         for (j = 0u; j < k1; j++) {
-            gk_real t0 = (a0[i] - r0) * ts, t1 = (a1[j] - r1) * ts; /* anchor times - 0, - h */
-            unsigned c0 = 0u, c1 = 0u;
-            if (!(a1[j] > a0[i])) continue;
-            if (t0 != GK_R(0.0)) c0 = gki_cvg_taylor_count(par, GK_FABS(t0), w0, t0 > 0 ? c : -c);
-            if (t1 != GK_R(0.0)) c1 = gki_cvg_taylor_count(par, GK_FABS(t1), w1, t1 > 0 ? c : -c);
-            if ((t0 != GK_R(0.0) && c0 == 0u) || (t1 != GK_R(0.0) && c1 == 0u)) continue;
-            if (nd != 0u && c0 + c1 + CVG_WKB_SUBSTEPS >= nd) continue;
-            t0s[np] = t0;
-            t1s[np] = t1;
-            cost[np++] = c0 + c1;
+            if (!(a1[j] > a0[i]) || n0s[i] == ~0u || n1s[j] == ~0u) continue;
+            if (nd != 0u && n0s[i] + n1s[j] + CVG_WKB_SUBSTEPS >= nd) continue;
+            t0s[np] = tc0[i];
+            t1s[np] = tc1[j];
+            cost[np++] = n0s[i] + n1s[j];
         }
     }
     /* cheapest first; a WKB piece that turns out not admissible (its own test at the rounded

@@ -36,20 +36,24 @@
 #define WKB_TOL_E GK_R(2e-8)
 #define WKB_TOL_P GK_R(1e-7)
 #define WKB_NMAX 6u
-#define WKB_ZA wkb_ZA_float
 #define WKB_ZP wkb_ZP_float
-#define WKB_ZS wkb_ZS_float
+#define WKB_FS wkb_FS_float
+#define WKB_FC wkb_FC_float
+#define WKB_ES wkb_ES_float
+#define WKB_EC wkb_EC_float
 /* float: the phase carries a relative rounding of a few eps; above ~25 rad the Taylor product
  * (errors add like a random walk) is the more accurate choice for an oscillatory phase */
 #define WKB_HTMAX GK_R(25.0)
 #define WKB_EPS GK_R(1.2e-7)
 #else
-#define WKB_TOL_E GK_R(1e-16)
-#define WKB_TOL_P GK_R(1e-15)
+#define WKB_TOL_E GK_R(1e-14)
+#define WKB_TOL_P GK_R(1e-13)
 #define WKB_NMAX 9u
-#define WKB_ZA wkb_ZA_double
 #define WKB_ZP wkb_ZP_double
-#define WKB_ZS wkb_ZS_double
+#define WKB_FS wkb_FS_double
+#define WKB_FC wkb_FC_double
+#define WKB_ES wkb_ES_double
+#define WKB_EC wkb_EC_double
 #define WKB_HTMAX GK_R(1e300)
 #define WKB_EPS GK_R(2.3e-16)
 #endif
@@ -62,9 +66,11 @@
 /* Tables (generated from the exact rationals, rounded once): P_n, D_n (lowest power first),
  * T_n (degree 3n - 2), n = 1..10; BA, BT: bounds of the first omitted terms on the intervals
  * of p (0,1/8], (1/8,1/2], (1/2,1], [-1/8,0), [-1/2,-1/8), [-2,-1/2), [-8,-2), (-inf,-8),
- * index [interval][n-1]; ZA, ZP: (TOL_E/BA_n)^(1/n), (TOL_P/(2 BT_n))^(1/(n-1/2)) at
- * n = NMAX + 1 (zone edges for a connection); ZS: (TOL_P/(1024 BA_n))^(1/n), the edge for a
- * piece within one region of phase <= 1023. */
+ * index [interval][n-1]. Zone edges (n = NMAX + 1): with ZA = (TOL_E/BA_n)^(1/n),
+ * ZP = (TOL_P/(2 BT_n))^(1/(n-1/2)) (turning-point connection) and ZS = (TOL_P/(1024 BA_n))^(1/n)
+ * (a piece within one region, phase <= 1023): EC = min(ZA, ZP)^(-1/3), ES = ZS^(-1/3) (edge
+ * |p| = z^(1/3) E on |p| <= 1), FC = ZA^(-1/2), FS = ZS^(-1/2) (|p| = z^(1/2) F on |p| > 1,
+ * where a connection also needs z <= ZP). */
 static const gk_real wkb_P[65] = {
     GK_R(0.625), GK_R(-0.375), GK_R(-8.6328125),
     GK_R(10.359375), GK_R(-2.3203125), GK_R(404.4189453125),
@@ -216,31 +222,47 @@ static const gk_real wkb_BT[80] = {
 };
 #ifdef GK_REAL_FLOAT
 /* float: TOL_E = 2e-08, TOL_P = 1e-07, NMAX = 6 */
-static const gk_real wkb_ZA_float[8] = {
-    GK_R(0.0010699268342160729), GK_R(0.001153237645322249), GK_R(0.0015340169718991309), GK_R(0.0009992635738231448),
-    GK_R(0.0008385096944270986), GK_R(0.0006953844662263681), GK_R(0.00104803855610557), GK_R(0.0017635241180707674),
+static const gk_real wkb_EC_float[8] = {
+    GK_R(9.777218181120272), GK_R(9.535871638475315), GK_R(8.670748946661611), GK_R(10.002455959776926),
+    GK_R(10.604673551618857), GK_R(11.287341676268392), GK_R(9.844815464784126), GK_R(8.276998290578137),
+};
+static const gk_real wkb_ES_float[8] = {
+    GK_R(12.597333812911959), GK_R(12.286373895073412), GK_R(11.171717442080821), GK_R(12.88753859636413),
+    GK_R(13.66345827943819), GK_R(14.543033439809562), GK_R(12.68442868298492), GK_R(10.66439436082702),
+};
+static const gk_real wkb_FC_float[8] = {
+    GK_R(30.57193728653344), GK_R(29.44696869539608), GK_R(25.532004819052382), GK_R(31.63442695703598),
+    GK_R(34.533926151830165), GK_R(37.92167461761102), GK_R(30.889534950256643), GK_R(23.81273605871688),
+};
+static const gk_real wkb_FS_float[8] = {
+    GK_R(44.71136787326106), GK_R(43.06610463551516), GK_R(37.340481543816765), GK_R(46.26525587434317),
+    GK_R(50.50576487223949), GK_R(55.460336985087714), GK_R(45.17585351724645), GK_R(34.826056066101714),
 };
 static const gk_real wkb_ZP_float[8] = {
     GK_R(0.0020429696668911937), GK_R(0.0022106530663466356), GK_R(0.002994657799237606), GK_R(0.0019017568274740774),
     GK_R(0.001583871067680967), GK_R(0.0013046629732962872), GK_R(0.0077998247717117565), GK_R(0.045203179212370236),
 };
-static const gk_real wkb_ZS_float[8] = {
-    GK_R(0.0005002234955813948), GK_R(0.0005391738460338974), GK_R(0.0007171998191136142), GK_R(0.00046718626163929294),
-    GK_R(0.0003920289098389915), GK_R(0.0003251134912637475), GK_R(0.0004899900565848715), GK_R(0.0008245014244640426),
-};
 #else
-/* double: TOL_E = 1e-16, TOL_P = 1e-15, NMAX = 9 */
-static const gk_real wkb_ZA_double[8] = {
-    GK_R(0.0001737269763987045), GK_R(0.0001874744073416202), GK_R(0.0002507644727541793), GK_R(0.00016209324451972457),
-    GK_R(0.00013571659207120004), GK_R(0.00011233489530994039), GK_R(0.00016893102538219294), GK_R(0.0002834673277713208),
+/* double: TOL_E = 1e-14, TOL_P = 1e-13, NMAX = 9 */
+static const gk_real wkb_EC_double[8] = {
+    GK_R(15.371311121964128), GK_R(14.986009499243), GK_R(13.601224137141848), GK_R(15.730590594209794),
+    GK_R(16.68997494688522), GK_R(17.775770657007612), GK_R(15.515419675481757), GK_R(13.056667066055452),
+};
+static const gk_real wkb_ES_double[8] = {
+    GK_R(17.935806566708237), GK_R(17.486222577409478), GK_R(15.870404499564106), GK_R(18.35502696153711),
+    GK_R(19.474471622840294), GK_R(20.741417667533224), GK_R(18.103957684071737), GK_R(15.23499544343079),
+};
+static const gk_real wkb_FC_double[8] = {
+    GK_R(60.26516770433988), GK_R(58.01349168327676), GK_R(50.16109359212958), GK_R(62.39036729154837),
+    GK_R(68.18416511872525), GK_R(74.94499889742796), GK_R(61.11464465172799), GK_R(47.17897433768101),
+};
+static const gk_real wkb_FS_double[8] = {
+    GK_R(75.95937230746256), GK_R(73.12131669897543), GK_R(63.22400366007212), GK_R(78.63801459490135),
+    GK_R(85.94062840969711), GK_R(94.46211287025335), GK_R(77.03006933148518), GK_R(59.46528340187563),
 };
 static const gk_real wkb_ZP_double[8] = {
-    GK_R(0.00028566478596105414), GK_R(0.0003091132136794622), GK_R(0.0004187844888800769), GK_R(0.00026592038913229556),
-    GK_R(0.0002214823659096196), GK_R(0.00018246221912397639), GK_R(0.0010912207342628076), GK_R(0.006333271973486971),
-};
-static const gk_real wkb_ZS_double[8] = {
-    GK_R(0.00010935465265124732), GK_R(0.00011800814773170832), GK_R(0.0001578468835627012), GK_R(0.00010203165230302344),
-    GK_R(8.542853328026826e-05), GK_R(7.071062716846068e-05), GK_R(0.00010633578034704408), GK_R(0.0001784321111723511),
+    GK_R(0.0004638558346488846), GK_R(0.0005019308461485837), GK_R(0.0006800125117765067), GK_R(0.00043179534234903487),
+    GK_R(0.00035963791390452546), GK_R(0.0002962779071942684), GK_R(0.0017718988456163843), GK_R(0.010283819713503995),
 };
 #endif
 
@@ -306,7 +328,7 @@ int gki_cvg_wkb_adm(gk_real p, gk_real z)
            wkb_order(p, z, WKB_TOL_P / GK_R(1024.0), GK_REAL_MAX, &ea) <= WKB_NMAX;
 }
 
-gk_real gki_cvg_wkb_edge(gk_real z, int side, int within)
+gk_real gki_cvg_wkb_edge(gk_real z, gk_real cz, int side, int within)
 {
     /* intervals of |p|: oscillatory 0..2, exponential 3..7 (the order of wkb_iv) */
     static const gk_real lo[8] = {GK_R(0.0), GK_R(0.125), GK_R(0.5), GK_R(0.0),
@@ -314,17 +336,16 @@ gk_real gki_cvg_wkb_edge(gk_real z, int side, int within)
     static const gk_real hi[8] = {GK_R(0.125), GK_R(0.5), GK_R(1.0), GK_R(0.125),
                                   GK_R(0.5), GK_R(2.0), GK_R(8.0), GK_REAL_MAX};
     unsigned iv = side ? 3u : 0u, i1 = side ? 8u : 3u;
+    gk_real g = GK_SQRT(z), cand;
     for (; iv < i1; iv++) {
-        gk_real za = within ? WKB_ZS[iv] : WKB_ZA[iv], cand;
-        gk_real zt = within || za < WKB_ZP[iv] ? za : WKB_ZP[iv];
-        if (lo[iv] < GK_R(1.0)) { /* m = 1 on |p| <= 1: |zeta| <= zt */
+        if (lo[iv] < GK_R(1.0)) { /* m = 1 on |p| <= 1: |zeta| <= ZA, ZP */
             gk_real top = hi[iv] < GK_R(1.0) ? hi[iv] : GK_R(1.0);
-            cand = GK_R(1.01) * GK_CBRT(z / zt);
+            cand = GK_R(1.01) * cz * (within ? WKB_ES[iv] : WKB_EC[iv]);
             if (cand < lo[iv]) cand = lo[iv];
             if (cand <= top) return cand;
         }
-        if (hi[iv] > GK_R(1.0) && (within || z <= WKB_ZP[iv])) { /* m = |p| > 1: z/p^2 <= za */
-            cand = GK_R(1.01) * GK_SQRT(z / za);
+        if (hi[iv] > GK_R(1.0) && (within || z <= WKB_ZP[iv])) { /* m = |p| > 1: z/p^2 <= ZA */
+            cand = GK_R(1.01) * g * (within ? WKB_FS[iv] : WKB_FC[iv]);
             if (cand < lo[iv]) cand = lo[iv];
             if (cand < GK_R(1.0)) cand = GK_R(1.0);
             if (cand <= hi[iv]) return cand;
@@ -504,11 +525,15 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
     if (rgb < rga) return GK_E_RANGE;
     if (rga == rgb) {
         int osc = rga == 1;
+        Na = wkb_order(pa, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P, &ea);
+        Nb = wkb_order(pb, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P, &eb);
+        /* cheap rejection before the closed-form phase: not even the loosest amplitude test */
+        if ((Na > WKB_NMAX && wkb_order(pa, z, WKB_TOL_E, GK_REAL_MAX, &ea) > WKB_NMAX) ||
+            (Nb > WKB_NMAX && wkb_order(pb, z, WKB_TOL_E, GK_REAL_MAX, &eb) > WKB_NMAX))
+            return GK_E_RANGE;
         ph = lead_same(osc, ra, rb, pa, pb, sa, sb, dr, H);
         if (osc && !(ph <= WKB_HTMAX)) return GK_E_RANGE;
         if (!osc && !(ph <= big)) return GK_E_OVERFLOW; /* exact solution ~ e^ph */
-        Na = wkb_order(pa, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P, &ea);
-        Nb = wkb_order(pb, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P, &eb);
         if (Na > WKB_NMAX || Nb > WKB_NMAX) {
             /* phase tail bounded by (1 + phase) times the amplitude terms instead */
             gk_real ta = WKB_TOL_P / (GK_R(1.0) + ph);
