@@ -381,6 +381,79 @@ static gk_status phi_hybrid(const cvg_par *par, gk_real h, gk_real w0, gk_real w
     return GK_E_RANGE;
 }
 
+/* Nearest zone-edge point (|p| = eo oscillatory or ee exponential) in (r0, r1]; 0 if none. */
+static int edge_ahead(gk_real r0, gk_real r1, gk_real eo, gk_real ee, gk_real *a)
+{
+    gk_real pts[4], ro = eo > GK_R(0.0) && eo < GK_R(1.0) ? GK_SQRT(GK_R(1.0) - eo) : GK_R(-1.0);
+    gk_real re = ee > GK_R(0.0) ? GK_SQRT(GK_R(1.0) + ee) : GK_R(-1.0);
+    unsigned np = 0u, i;
+    int found = 0;
+    if (re >= GK_R(0.0)) pts[np++] = -re;
+    if (ro >= GK_R(0.0)) {
+        pts[np++] = -ro;
+        pts[np++] = ro;
+    }
+    if (re >= GK_R(0.0)) pts[np++] = re;
+    for (i = 0u; i < np; i++) {
+        if (pts[i] > r0 && pts[i] <= r1 && (!found || pts[i] < *a)) {
+            *a = pts[i];
+            found = 1;
+        }
+    }
+    return found;
+}
+
+/* WKB - Taylor - WKB: both ends admissible, but no turning-point connection between them
+ * (steep ramps: the zones of both turning points merge): WKB within the end regions up to the
+ * nearest zone edges, one Taylor piece between those. GK_E_RANGE if not cheaper than nd. */
+static gk_status phi_wtw(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real c,
+                         unsigned nd, gk_real phi[4], unsigned *nsub)
+{
+    gk_real om = par->omega, sk = par->skappa, sg = c > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);
+    gk_real g = sk * (GK_FABS(c) / om) / om, z = g * g, ts = om / (sk * GK_FABS(c));
+    gk_real p0 = cvg_q(par, w0) / par->o2h, p1 = cvg_q(par, w1) / par->o2h;
+    gk_real r0 = sg * sk * (w0 / om), r1 = sg * sk * (w1 / om), cz = GK_CBRT(z);
+    gk_real eo = gki_cvg_wkb_edge(z, cz, 0, 1), ee = gki_cvg_wkb_edge(z, cz, 1, 1);
+    gk_real m0, m1, t0, t1, ah, al, bh, bl, A[4], B[4];
+    unsigned n, nt = 0u;
+    gk_status st;
+    if (!gki_cvg_wkb_adm(p0, z) || !gki_cvg_wkb_adm(p1, z)) return GK_E_RANGE;
+    /* the edge on the end's own side of r = 0, or the end itself when it is beyond it */
+    if (!edge_ahead(r0, r1, eo, ee, &m0) || (m0 > GK_R(0.0)) != (r0 > GK_R(0.0))) m0 = r0;
+    if (!edge_ahead(-r1, -r0, eo, ee, &m1) || (m1 > GK_R(0.0)) != (-r1 > GK_R(0.0))) m1 = -r1;
+    m1 = -m1;
+    if (!(m1 > m0) || (m0 == r0 && m1 == r1)) return GK_E_RANGE;
+    t0 = m0 == r0 ? GK_R(0.0) : (m0 - r0) * ts; /* time of the first edge */
+    t1 = m1 == r1 ? h : h + (m1 - r1) * ts;     /* time of the second */
+    rate_at(w0, c, t0, &ah, &al);
+    rate_at(w1, c, t1 - h, &bh, &bl);
+    n = gki_cvg_taylor_count(par, t1 - t0, ah, c);
+    if (n == 0u || (nd != 0u && n + 2u * CVG_WKB_SUBSTEPS >= nd)) return GK_E_RANGE;
+    A[0] = GK_R(1.0);
+    A[1] = GK_R(0.0);
+    A[2] = GK_R(0.0);
+    A[3] = GK_R(1.0);
+    if (t0 != GK_R(0.0)) {
+        st = gki_cvg_wkb_piece(par, t0, w0, GK_R(0.0), ah, al, c, A);
+        if (st != GK_OK) return st == GK_E_OVERFLOW ? st : GK_E_RANGE;
+    }
+    st = gki_cvg_phi_taylor(par, t1 - t0, ah, c, phi, &nt);
+    if (st != GK_OK) return st;
+    mat_mul(phi, A); /* A = T A */
+    if (t1 != h) {
+        st = gki_cvg_wkb_piece(par, h - t1, bh, bl, w1, GK_R(0.0), c, B);
+        if (st != GK_OK) return st == GK_E_OVERFLOW ? st : GK_E_RANGE;
+        mat_mul(B, A); /* A = B T A */
+    }
+    if (!phi_ok(A)) return GK_E_OVERFLOW;
+    phi[0] = A[0];
+    phi[1] = A[1];
+    phi[2] = A[2];
+    phi[3] = A[3];
+    *nsub = nt;
+    return GK_OK;
+}
+
 gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
                          gk_cvg_info *info)
 {
@@ -403,6 +476,7 @@ gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1,
         }
         if (st == GK_E_OVERFLOW) return st;
         st = phi_hybrid(par, h, w0, w1, c, nd, phi, &n);
+        if (st == GK_E_RANGE) st = phi_wtw(par, h, w0, w1, c, nd, phi, &n);
         if (st == GK_OK) {
             info->method = GK_CVG_M_HYBRID;
             info->substeps = n;

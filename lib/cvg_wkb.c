@@ -341,13 +341,13 @@ gk_real gki_cvg_wkb_edge(gk_real z, gk_real cz, int side, int within)
         if (lo[iv] < GK_R(1.0)) { /* m = 1 on |p| <= 1: |zeta| <= ZA, ZP */
             gk_real top = hi[iv] < GK_R(1.0) ? hi[iv] : GK_R(1.0);
             cand = GK_R(1.01) * cz * (within ? WKB_ES[iv] : WKB_EC[iv]);
-            if (cand < lo[iv]) cand = lo[iv];
+            if (cand <= lo[iv]) cand = GK_R(1.01) * lo[iv]; /* inside the interval (wkb_iv) */
             if (cand <= top) return cand;
         }
         if (hi[iv] > GK_R(1.0) && (within || z <= WKB_ZP[iv])) { /* m = |p| > 1: z/p^2 <= ZA */
             cand = GK_R(1.01) * g * (within ? WKB_FS[iv] : WKB_FC[iv]);
-            if (cand < lo[iv]) cand = lo[iv];
-            if (cand < GK_R(1.0)) cand = GK_R(1.0);
+            if (cand <= lo[iv]) cand = GK_R(1.01) * lo[iv];
+            if (cand <= GK_R(1.0)) cand = GK_R(1.01);
             if (cand <= hi[iv]) return cand;
         }
     }
