@@ -783,6 +783,60 @@ static void test_sincos_reduction(void)
     }
 }
 
+/* Regime map of the B1 WCET contract (tools/docs/cvg-c.md): mid rate below / near / at the
+ * critical rate / above it, or a segment starting or ending at it, |c|/w^2 from 1e-9 to 10,
+ * h*w from 1e-3 to 1000 (float: 100), solutions up to e^650 (float e^80). Every call returns
+ * GK_OK within GK_CVG_WCET_SUBSTEPS Taylor sub-steps; where the solution stays O(1) the
+ * Wronskian det Phi = 1 holds to 1e-9 (float 1e-3): a cheap consistency check of every path
+ * (the accuracy against the mpmath oracle is host_tests/py/test_cvg_regime_wcet.py). */
+static void test_b1_regime_wcet(void)
+{
+    static const double mids[4] = {0.5, 0.99, 1.0, 2.0};
+    static const double acs[8] = {1e-9, 1e-6, 1e-4, 1e-3, 1e-2, 3e-2, 0.1, 1.0};
+    static const double hws[7] = {1e-3, 1e-2, 0.1, 1.0, 10.0, 100.0, 1000.0};
+    const double om = om0(), wc = om / sqrt(1.0 - K0 * K0), kap = 1.0 - K0 * K0;
+    const double gmax = GK_REAL_IS_FLOAT ? 80.0 : 650.0;
+    gk_cvg_config cfg;
+    unsigned ir, ic, ih, sg, ncell = 0u, maxsub = 0u;
+    gk_cvg_config_default(&cfg);
+    for (ir = 0; ir < 6; ir++)
+        for (ih = 0; ih < (GK_REAL_IS_FLOAT ? 6u : 7u); ih++)
+            for (ic = 0; ic < 8; ic++)
+                for (sg = 0; sg < 2; sg++) {
+                    double h = hws[ih] / om, c = (sg ? -1.0 : 1.0) * acs[ic] * om * om, w0, w1;
+                    double grow = 0.0, t;
+                    gk_real P[4];
+                    gk_cvg_info info;
+                    gk_status st;
+                    int k;
+                    gk_cvg ps = make_cfg(&cfg);
+                    if (ir < 4) {
+                        w0 = mids[ir] * wc - 0.5 * c * h;
+                    } else {
+                        w0 = ir == 4 ? wc : wc - c * h;
+                    }
+                    w1 = w0 + c * h;
+                    for (k = 0; k < 400; k++) { /* growth exponent, midpoint rule */
+                        double w = w0 + c * h * (k + 0.5) / 400.0, q = om * om - kap * w * w;
+                        if (q < 0.0) grow += sqrt(-q) * h / 400.0;
+                    }
+                    if (grow > gmax || (gk_real)w0 == (gk_real)w1) continue;
+                    st = gk_cvg_phi(&ps, (gk_real)h, (gk_real)w0, (gk_real)w1, P, &info);
+                    TEST_ASSERT_EQUAL_INT(GK_OK, st);
+                    TEST_ASSERT_TRUE(info.substeps <= GK_CVG_WCET_SUBSTEPS);
+                    if (info.substeps > maxsub) maxsub = info.substeps;
+                    t = fabs((double)P[0]) + fabs((double)P[3]) + om * fabs((double)P[1]) +
+                        fabs((double)P[2]) / om;
+                    if (t < 10.0)
+                        TEST_ASSERT_DOUBLE_WITHIN(GK_REAL_IS_FLOAT ? 1e-3 : 1e-9, 1.0,
+                                                  (double)P[0] * (double)P[3] -
+                                                      (double)P[1] * (double)P[2]);
+                    ncell++;
+                }
+    TEST_ASSERT_TRUE(ncell > (GK_REAL_IS_FLOAT ? 300u : 500u));
+    TEST_ASSERT_TRUE(maxsub > 0u); /* the map does reach the Taylor paths */
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -791,6 +845,7 @@ int main(void)
     RUN_TEST(test_bryan_precession);
     RUN_TEST(test_b0_regimes);
     RUN_TEST(test_b1_regimes);
+    RUN_TEST(test_b1_regime_wcet);
     RUN_TEST(test_rate_step_impulse);
     RUN_TEST(test_eval_inside_segment);
     RUN_TEST(test_bad_input);

@@ -16,9 +16,12 @@
  * Per segment of length h the 2x2 transition matrix Phi of y'' + q y = 0
  * (columns: the solutions with u(0)=1,u'(0)=0 and v(0)=0,v'(0)=1; det Phi = 1) is computed
  *  - constant rate (B0): closed form cos/sin (q > 0), cosh/sinh (q < 0), even series (|q| h^2 small);
- *  - linear rate (B1): Liouville-Green (WKB) phase-amplitude expansion with 6 correction orders
- *    where its a-priori error estimate is below the threshold, otherwise a centred Taylor series
- *    on at most GK_CVG_MAX_SUBSTEPS sub-steps (beyond that GK_E_RANGE, state unchanged).
+ *  - linear rate (B1): Liouville-Green (WKB) phase-amplitude expansion (up to 9 correction
+ *    orders in double, 6 in float) on both sides of the turning points q = 0, joined across them
+ *    by the Airy connection; an end inside a turning-point zone is joined to the zone edge by a
+ *    centred Taylor series, short segments use the Taylor series alone. Sub-steps per segment:
+ *    at most GK_CVG_WCET_SUBSTEPS on the regime map of the WCET contract (tools/docs/cvg-c.md),
+ *    GK_CVG_MAX_SUBSTEPS in any case (beyond that GK_E_RANGE, state unchanged).
  * No heap, bounded loops, float and double builds. See tools/docs/cvg-c.md.
  *
  * Call order: gk_cvg_config_default() -> gk_cvg_init() -> gk_cvg_set_state() ->
@@ -42,6 +45,9 @@ extern "C" {
 #define GK_CVG_OMEGA_DEFAULT GK_R(2.6832815729997476)
 /** Maximum number of Taylor sub-steps per segment (bounds the cost of one call). */
 #define GK_CVG_MAX_SUBSTEPS 2048u
+/** Taylor sub-steps of one B1 segment on the regime map of the WCET contract (largest measured:
+ *  57 on the grid, 44 on 18000 random segments; tools/docs/cvg-c.md). */
+#define GK_CVG_WCET_SUBSTEPS 64u
 
 /** Method used for a segment (gk_cvg_info.method). */
 typedef enum gk_cvg_method {
