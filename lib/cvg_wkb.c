@@ -42,8 +42,9 @@
 #define WKB_ES wkb_ES_float
 #define WKB_EC wkb_EC_float
 /* float: the phase carries a relative rounding of a few eps; above ~25 rad the Taylor product
- * (errors add like a random walk) is the more accurate choice for an oscillatory phase */
-#define WKB_HTMAX GK_R(25.0)
+ * (errors add like a random walk) is the more accurate choice for an oscillatory phase; 16: a
+ * phase from a turning point of ~20 rad already costs ~1e-5 */
+#define WKB_HTMAX GK_R(16.0)
 #define WKB_EPS GK_R(1.2e-7)
 #else
 #define WKB_TOL_E GK_R(1e-14)
@@ -593,7 +594,7 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
         if (ob_ && rb > GK_R(0.0)) Xb = WKB_PIO2 - Xb;
         Xa = s * Xa - oa[2];
         Xb = s * Xb + ob[2];
-        if ((oa_ && !(Xa <= WKB_HTMAX)) || (ob_ && !(Xb <= WKB_HTMAX))) return GK_E_RANGE;
+        if (!(Xa + Xb <= WKB_HTMAX)) return GK_E_RANGE; /* float: phase + growth rounding */
         if ((oa_ ? GK_R(0.0) : Xa) + (ob_ ? GK_R(0.0) : Xb) > big) return GK_E_OVERFLOW;
         wkb_basis(oa_, oa[0], oa[1], Xa, GK_R(-1.0), Ya);
         wkb_basis(ob_, ob[0], ob[1], Xb, GK_R(1.0), Yb);
