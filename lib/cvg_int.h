@@ -96,9 +96,20 @@ gk_real gki_cvg_wkb_edge(gk_real z, gk_real cz, int side, int within);
 
 /* WKB transition over a piece of length h from the rate wa + wal to wb + wbl (unevaluated
  * sums), slope c != 0: within one region or across one or two turning points. GK_OK (phi
- * written), GK_E_RANGE (not admissible, phi untouched), GK_E_OVERFLOW. */
+ * written), GK_E_RANGE (not admissible; phi may be overwritten), GK_E_OVERFLOW. */
 gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real wal, gk_real wb,
                             gk_real wbl, gk_real c, gk_real phi[4]);
+
+/* Segments with an end in a turning-point zone (cvg_hyb.c): Taylor pieces to zone-edge anchors
+ * and a WKB piece between (gki_cvg_hybrid), or WKB - Taylor - WKB for steep ramps through both
+ * turning points (gki_cvg_wtw); used only if fewer sub-steps than nd (direct Taylor, 0 = beyond
+ * the cap). GK_OK, GK_E_RANGE (no such path: phi untouched), GK_E_OVERFLOW. */
+gk_status gki_cvg_hybrid(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real c,
+                         unsigned nd, gk_real phi[4], unsigned *nsub);
+gk_status gki_cvg_wtw(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real c,
+                      unsigned nd, gk_real phi[4], unsigned *nsub);
+int gki_cvg_hyb_pick(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real c,
+                     unsigned nd, unsigned k, gk_real t[2]);
 
 /* Sub-step count of gki_cvg_phi_taylor (0: beyond GK_CVG_MAX_SUBSTEPS). */
 unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len, gk_real wa, gk_real c);

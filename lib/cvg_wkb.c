@@ -505,7 +505,7 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
 {
     gk_real om = par->omega, sk = par->skappa, sg = c > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);
     gk_real H, g, z, pa, pb, ra, rb, sa, sb, dr, ea, eb, ph, big = GK_LOG(CVG_BIG);
-    gk_real oa[4], ob[4], P[4];
+    gk_real oa[4], ob[4];
     unsigned Na, Nb;
     int rga, rgb;
     if (!(par->kappa > GK_R(0.0)) || !(h > GK_R(0.0)) || c == GK_R(0.0)) return GK_E_RANGE;
@@ -572,14 +572,14 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
                 cs = GK_R(0.5) * (e + GK_R(1.0) / e);
                 sn = GK_R(0.5) * (em + em / e);
             }
-            P[0] = A1 / A0 * cs - A1 * A0d * sn;
-            P[1] = A1 * A0 * sn;
-            P[2] = -A1d * A0d * sn + (A1d / A0 - A0d / A1) * cs + (osc ? -sn : sn) / (A1 * A0);
-            P[3] = A1d * A0 * sn + A0 / A1 * cs;
+            phi[0] = A1 / A0 * cs - A1 * A0d * sn;
+            phi[1] = A1 * A0 * sn;
+            phi[2] = -A1d * A0d * sn + (A1d / A0 - A0d / A1) * cs + (osc ? -sn : sn) / (A1 * A0);
+            phi[3] = A1d * A0 * sn + A0 / A1 * cs;
         }
     } else {
         /* across one or both turning points: phases from the turning points */
-        gk_real Ya[4], Yb[4], Xa, Xb, Wa, s = H / dr; /* 1/g = H/dr */
+        gk_real Xa, Xb, Wa, s = H / dr; /* 1/g = H/dr */
         int oa_ = rga == 1, ob_ = rgb == 1;
         Na = wkb_order(pa, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P, &ea);
         Nb = wkb_order(pb, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P, &eb);
@@ -596,37 +596,33 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
         Xb = s * Xb + ob[2];
         if (!(Xa + Xb <= WKB_HTMAX)) return GK_E_RANGE; /* float: phase + growth rounding */
         if ((oa_ ? GK_R(0.0) : Xa) + (ob_ ? GK_R(0.0) : Xb) > big) return GK_E_OVERFLOW;
-        wkb_basis(oa_, oa[0], oa[1], Xa, GK_R(-1.0), Ya);
-        wkb_basis(ob_, ob[0], ob[1], Xb, GK_R(1.0), Yb);
+        wkb_basis(oa_, oa[0], oa[1], Xa, GK_R(-1.0), oa); /* in place: Ya = oa, Yb = ob */
+        wkb_basis(ob_, ob[0], ob[1], Xb, GK_R(1.0), ob);
         if (rgb - rga == 2) {
             /* the two tp-normalised oscillatory bases: [y+] = [y-] C, C = [[cb, -sb], [-sb, -cb]] */
             gk_real cb, sbt, t0, t1;
             gki_cvg_sincos(s * WKB_PIO2 - WKB_PIO2, &sbt, &cb);
-            t0 = Yb[0] * cb - Yb[1] * sbt;
-            t1 = -Yb[0] * sbt - Yb[1] * cb;
-            Yb[0] = t0;
-            Yb[1] = t1;
-            t0 = Yb[2] * cb - Yb[3] * sbt;
-            t1 = -Yb[2] * sbt - Yb[3] * cb;
-            Yb[2] = t0;
-            Yb[3] = t1;
+            t0 = ob[0] * cb - ob[1] * sbt;
+            t1 = -ob[0] * sbt - ob[1] * cb;
+            ob[0] = t0;
+            ob[1] = t1;
+            t0 = ob[2] * cb - ob[3] * sbt;
+            t1 = -ob[2] * sbt - ob[3] * cb;
+            ob[2] = t0;
+            ob[3] = t1;
         }
         /* Phi = Yb adj(Ya) / W(Ya), W = 1 (oscillatory start before the tp), -1 (exponential) */
         Wa = oa_ ? GK_R(1.0) : GK_R(-1.0);
-        P[0] = Wa * (Yb[0] * Ya[3] - Yb[1] * Ya[2]);
-        P[1] = Wa * (Yb[1] * Ya[0] - Yb[0] * Ya[1]);
-        P[2] = Wa * (Yb[2] * Ya[3] - Yb[3] * Ya[2]);
-        P[3] = Wa * (Yb[3] * Ya[0] - Yb[2] * Ya[1]);
+        phi[0] = Wa * (ob[0] * oa[3] - ob[1] * oa[2]);
+        phi[1] = Wa * (ob[1] * oa[0] - ob[0] * oa[1]);
+        phi[2] = Wa * (ob[2] * oa[3] - ob[3] * oa[2]);
+        phi[3] = Wa * (ob[3] * oa[0] - ob[2] * oa[1]);
     }
-    P[1] /= om;
-    P[2] *= om;
-    if (!(GK_FABS(P[0]) < CVG_BIG) || !(GK_FABS(P[1]) < CVG_BIG) || !(GK_FABS(P[2]) < CVG_BIG) ||
-        !(GK_FABS(P[3]) < CVG_BIG))
-        return GK_E_RANGE; /* caller falls back */
-    phi[0] = P[0];
-    phi[1] = P[1];
-    phi[2] = P[2];
-    phi[3] = P[3];
+    phi[1] /= om;
+    phi[2] *= om;
+    if (!(GK_FABS(phi[0]) < CVG_BIG) || !(GK_FABS(phi[1]) < CVG_BIG) ||
+        !(GK_FABS(phi[2]) < CVG_BIG) || !(GK_FABS(phi[3]) < CVG_BIG))
+        return GK_E_RANGE; /* caller falls back (phi overwritten) */
     return GK_OK;
 }
 
