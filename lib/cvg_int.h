@@ -111,6 +111,12 @@ gk_status gki_cvg_wtw(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_
 int gki_cvg_hyb_pick(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real c,
                      unsigned nd, unsigned k, gk_real t[2]);
 
+/* WKB helpers kept out of gki_cvg_wkb_piece's frame (cvg_wkb.c): the phase correction by
+ * quadrature (far exponential ends, steep ramps) and the leading phase within one region. */
+gk_real gki_cvg_wkb_quad(gk_real ra, gk_real rb, gk_real g, unsigned N);
+gk_real gki_cvg_wkb_lead(int osc, gk_real r0, gk_real r1, gk_real p0, gk_real p1, gk_real s0,
+                         gk_real s1, gk_real dr, gk_real H);
+
 /* Sub-step count of gki_cvg_phi_taylor (0: beyond GK_CVG_MAX_SUBSTEPS). */
 unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len, gk_real wa, gk_real c);
 

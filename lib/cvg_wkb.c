@@ -428,7 +428,7 @@ static gk_real lead_tp(int osc, gk_real ar, gk_real s)
 }
 
 /* tau-phase of one region between r0 < r1 (g > 0), leading term: H * int sqrt|p| dr / dr */
-static gk_real lead_same(int osc, gk_real r0, gk_real r1, gk_real p0, gk_real p1, gk_real s0,
+gk_real gki_cvg_wkb_lead(int osc, gk_real r0, gk_real r1, gk_real p0, gk_real p1, gk_real s0,
                          gk_real s1, gk_real dr, gk_real H)
 {
     gk_real B;
@@ -462,7 +462,7 @@ static gk_real lead_same(int osc, gk_real r0, gk_real r1, gk_real p0, gk_real p1
 /* (1/g) int_ra^rb |p|^(1/2) (f - 1) dr for |ra|, |rb| >= 3 on one side, order N: 8-point
  * Gauss-Legendre in v = 1/r (the integrand is smooth in v; its nearest singularities, v = +-1,
  * are far from [1/|r|] <= 1/3, so the rule's error is below 1e-16 of the integral) */
-static gk_real phase_quad(gk_real ra, gk_real rb, gk_real g, unsigned N)
+gk_real gki_cvg_wkb_quad(gk_real ra, gk_real rb, gk_real g, unsigned N)
 {
     gk_real va = GK_R(1.0) / ra, vb = GK_R(1.0) / rb, mid = GK_R(0.5) * (va + vb);
     gk_real half = GK_R(0.5) * (vb - va), sum = GK_R(0.0), z = g * g;
@@ -532,7 +532,7 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
         if ((Na > WKB_NMAX && wkb_order(pa, z, WKB_TOL_E, GK_REAL_MAX, &ea) > WKB_NMAX) ||
             (Nb > WKB_NMAX && wkb_order(pb, z, WKB_TOL_E, GK_REAL_MAX, &eb) > WKB_NMAX))
             return GK_E_RANGE;
-        ph = lead_same(osc, ra, rb, pa, pb, sa, sb, dr, H);
+        ph = gki_cvg_wkb_lead(osc, ra, rb, pa, pb, sa, sb, dr, H);
         if (osc && !(ph <= WKB_HTMAX)) return GK_E_RANGE;
         if (!osc && !(ph <= big)) return GK_E_OVERFLOW; /* exact solution ~ e^ph */
         if (Na > WKB_NMAX || Nb > WKB_NMAX) {
@@ -560,7 +560,7 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
             }
             gki_cvg_wkb_end(pa, sa, ra, g, Na, !osc, oa);
             gki_cvg_wkb_end(pb, sb, rb, g, Nb, !osc, ob);
-            ph += quad ? phase_quad(ra, rb, g, Nm) : ob[2] - oa[2];
+            ph += quad ? gki_cvg_wkb_quad(ra, rb, g, Nm) : ob[2] - oa[2];
         }
         if (!osc && !(ph <= big)) return GK_E_OVERFLOW;
         {
