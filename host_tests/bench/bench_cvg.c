@@ -8,6 +8,9 @@
  *                                 piecewise-linear solution (gk_cvg), relative to max |x|
  *   bench_cvg long NSEG           NSEG segments (h*omega in [0.5, 1.5], rate profile below)
  *                                 with the library and prints the final x (for the long test)
+ *   bench_cvg cells b0|b1         one gk_cvg_step (b0: rate w0) or gk_cvg_step_linear (b1) per
+ *                                 stdin line "h w0 w1" from a fresh state (the regime map: the
+ *                                 Python side counts each call's instructions with callgrind)
  *
  * Rate profile: knots h apart, W_j = 1 + 0.5 sin(0.3 j) (so the change per segment does not
  * depend on h), piecewise linear between knots; x(0) = (1, 0, 0, 0). */
@@ -98,8 +101,24 @@ int main(int argc, char **argv)
         printf("%.17g %.17g %.17g %.17g\n", (double)x[0], (double)x[1], (double)x[2], (double)x[3]);
         return 0;
     }
+    if (argc >= 3 && strcmp(argv[1], "cells") == 0) {
+        int b0 = strcmp(argv[2], "b0") == 0;
+        double hc, w0c, w1c;
+        if (init(&s, 0.0)) return 1;
+        while (scanf("%lf %lf %lf", &hc, &w0c, &w1c) == 3) {
+            gk_cvg_info info;
+            gk_status st;
+            gk_real xs[4] = {1, 0, 0, 0};
+            if (gk_cvg_set_state(&s, 0, xs, (gk_real)w0c) != GK_OK) return 1;
+            st = b0 ? gk_cvg_step(&s, (gk_real)hc, (gk_real)w0c)
+                    : gk_cvg_step_linear(&s, (gk_real)hc, (gk_real)w0c, (gk_real)w1c);
+            (void)gk_cvg_last_info(&s, &info);
+            printf("%d %d %u\n", (int)st, (int)info.method, info.substeps);
+        }
+        return 0;
+    }
     if (argc < 4) {
-        fprintf(stderr, "usage: bench_cvg b0|b1|rk4|err HW NSEG [NSTEP] | long NSEG\n");
+        fprintf(stderr, "usage: bench_cvg b0|b1|rk4|err HW NSEG [NSTEP] | long NSEG | cells b0|b1\n");
         return 2;
     }
     hw = atof(argv[2]);

@@ -1,6 +1,8 @@
-"""CVG benchmark: callgrind instruction counts per B0 / B1 segment of the C propagator, and the
-instructions a plain C RK4 on eq. (1) needs to reach 1e-8 (relative to the exact piecewise-
-linear solution, rate samples h apart) for h*omega = 0.1, 1, 10, 100, printed as ratios.
+"""CVG benchmark: callgrind instruction counts per B0 / B1 segment of the C propagator, the B1
+cost over the regime map of the WCET contract (worst case and median per call, against B0 =
+the median constant-rate segment over the same h grid), and the instructions a plain C RK4 on
+eq. (1) needs to reach 1e-8 (relative to the exact piecewise-linear solution, rate samples h
+apart) for h*omega = 0.1, 1, 10, 100, printed as ratios.
 
 Figures, not a timed test. Per-segment counts are differences of two runs with different
 segment counts (start-up cost cancels). Workloads: host_tests/bench/bench_cvg.c.
@@ -8,8 +10,11 @@ segment counts (start-up cost cancels). Workloads: host_tests/bench/bench_cvg.c.
 
 from __future__ import annotations
 
+import math
+import os
 import re
 import shutil
+import tempfile
 import statistics
 import subprocess
 import sys
@@ -29,6 +34,78 @@ def instructions(args: list[str]) -> int:
     if not m:
         raise RuntimeError("no callgrind summary")
     return int(m.group(1))
+
+
+K = -0.8
+OM = 6.0 / math.sqrt(5.0)
+WC = OM / math.sqrt(1.0 - K * K)
+
+
+def regime_cells(hws=(1e-3, 1e-2, 0.1, 1.0, 10.0, 100.0, 1000.0),
+                 acs=(1e-9, 1e-6, 1e-4, 1e-3, 1e-2, 3e-2, 0.1, 1.0, 10.0)):
+    """The regime map of the WCET contract (tools/docs/cvg-c.md): mid rate 0.5, 0.99, 1, 2 Wc or a
+    segment starting / ending at Wc; |c|/w^2 in acs (both signs); h*w in hws; growth <= e^650."""
+    kap = 1.0 - K * K
+    out = []
+    for reg in ("below", "near", "across", "above", "start", "end"):
+        for hw in hws:
+            for ac in acs:
+                for sg in (1.0, -1.0):
+                    h, c = hw / OM, sg * ac * OM * OM
+                    if reg in ("start", "end"):
+                        w0 = WC if reg == "start" else WC - c * h
+                    else:
+                        w0 = {"below": 0.5, "near": 0.99, "across": 1.0, "above": 2.0}[reg] * WC \
+                            - 0.5 * c * h
+                    w1 = w0 + c * h
+                    n = 400
+                    grow = sum(math.sqrt(max(0.0, kap * (w0 + c * h * (k + 0.5) / n) ** 2 - OM * OM))
+                               for k in range(n)) * h / n
+                    if w0 != w1 and grow <= 650.0:
+                        out.append((f"{reg} c/w^2={sg * ac:+.0e} h*w={hw:g}", hw, h, w0, w1))
+    return out
+
+
+def per_call(kind: str, cells: list[tuple[float, float, float]]) -> list[int]:
+    """Instructions of each gk_cvg_step (b0) / gk_cvg_step_linear (b1) call, one per cell
+    (callgrind collecting inside that function only, one dump per call)."""
+    fn = "gk_cvg_step" if kind == "b0" else "gk_cvg_step_linear"
+    lines = [f"{h!r} {w0!r} {w1!r}" for h, w0, w1 in [cells[0]] + list(cells)]  # warm-up first
+    with tempfile.TemporaryDirectory() as d:
+        env = dict(os.environ, LD_BIND_NOW="1")
+        p = subprocess.run(["valgrind", "--tool=callgrind", "--collect-atstart=no",
+                            f"--toggle-collect={fn}", f"--dump-after={fn}",
+                            f"--callgrind-out-file={d}/cg", str(EXE), "cells", kind],
+                           input="\n".join(lines) + "\n", capture_output=True, text=True,
+                           timeout=900, env=env)
+        if p.returncode != 0:
+            raise RuntimeError(f"bench_cvg cells {kind} failed: {p.stderr[-500:]}")
+        counts = []
+        for k in range(1, len(lines) + 1):
+            m = re.search(r"^totals:\s*(\d+)", Path(f"{d}/cg.{k}").read_text(), re.M)
+            counts.append(int(m.group(1)))
+    return counts[1:]
+
+
+def regime_map_costs() -> None:
+    cells = regime_cells()
+    b1 = per_call("b1", [(h, w0, w1) for _, _, h, w0, w1 in cells])
+    hgrid = (0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0)
+    b0 = per_call("b0", [(hw / OM, f * WC, f * WC) for hw in hgrid
+                         for f in (0.1, 0.5, 0.9, 0.99, 1.01, 1.5)])
+    B0 = statistics.median(b0)
+    k = max(range(len(b1)), key=lambda i: b1[i])
+    med = statistics.median(n for n, c in zip(b1, cells) if 0.1 <= c[1] <= 100.0)
+    print(f"B1 over the regime map ({len(cells)} cells: mid rate 0.5/0.99/1/2 Wc or starting/"
+          "ending at Wc, |c|/w^2 1e-9..10, h*w 1e-3..1000), one call each; B0 = median "
+          f"gk_cvg_step over h*w {hgrid[0]}..{hgrid[-1]}")
+    print(f"cvg B1 worst case: {b1[k]} instructions (B0 {B0:.0f}), ratio {b1[k] / B0:.1f}, "
+          f"at {cells[k][0]} (w {cells[k][3]:.4g} -> {cells[k][4]:.4g})")
+    print(f"cvg B1 median over h*w 0.1..100: {med:.0f} instructions (B0 {B0:.0f}), ratio "
+          f"{med / B0:.2f} (targets: worst <= 6, median <= 3)")
+    order = sorted(range(len(b1)), key=lambda i: -b1[i])[:5]
+    for i in order:
+        print(f"  {b1[i]:8d} {b1[i] / B0:6.1f}x  {cells[i][0]}")
 
 
 def per_unit(mode: str, hw: float, extra: list[str] | None = None, n1: int = 20,
@@ -78,6 +155,8 @@ def main() -> int:
         print(f"{hw:8g} {b0[hw]:10.0f} {b1[hw]:10.0f} {b1[hw] / b0[hw]:7.2f}")
     print(f"median over h*omega in {typical}: B0 {med0:.0f}, B1 {med1:.0f}, "
           f"B1/B0 = {med1 / med0:.2f} (target <= 3)")
+    print()
+    regime_map_costs()
     print()
     print(f"RK4 on eq. (1) to 1e-8 relative (max over the {NSEG_RK} knots of a piecewise-linear "
           "rate W_j = 1 + 0.5 sin(0.3 j), x0 = (1,0,0,0)) vs one B1 segment")
