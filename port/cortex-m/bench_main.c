@@ -408,6 +408,7 @@ static void cvg_case(const char *what, bench_fn fn, void (*once)(void), gk_real 
            : info.method == GK_CVG_M_SERIES ? "even series"
            : info.method == GK_CVG_M_TAYLOR ? "Taylor"
            : info.method == GK_CVG_M_WKB    ? "WKB"
+           : info.method == GK_CVG_M_HYBRID ? "Taylor + WKB"
                                             : "?",
            info.substeps, st);
     if (st < 0) {
@@ -416,8 +417,123 @@ static void cvg_case(const char *what, bench_fn fn, void (*once)(void), gk_real 
     report_stack(line, once);
 }
 
+/* B1 over the regime map of the WCET contract (tools/docs/cvg-c.md), one call per cell: mid rate
+ * 0.5/0.99/1/2 Wc or a segment starting/ending at Wc, |c|/w^2 1e-9..10 (both signs), h*w
+ * 1e-3..1000 (float: ..100), solutions up to e^650 (float e^80). Per call: the slope of
+ * (set_state + step) minus that of set_state alone. B0 = the median gk_cvg_step over h*w
+ * 0.1..100. Instruction counts (QEMU -icount), not cycles. */
+static gk_real m_h, m_w0, m_w1;
+static const gk_real m_x0[4] = {GK_R(1.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+static float m_b1[760];
+static float m_b0[48];
+
+static void __attribute__((noinline)) cvg_cell1_loop(uint32_t n)
+{
+    uint32_t i;
+    for (i = 0; i < n; ++i) {
+        sink_i = (int)gk_cvg_set_state(&b_cvg, GK_R(0.0), m_x0, m_w0);
+        sink_i = (int)gk_cvg_step_linear(&b_cvg, m_h, m_w0, m_w1);
+    }
+}
+
+static void __attribute__((noinline)) cvg_cell0_loop(uint32_t n)
+{
+    uint32_t i;
+    for (i = 0; i < n; ++i) {
+        sink_i = (int)gk_cvg_set_state(&b_cvg, GK_R(0.0), m_x0, m_w0);
+        sink_i = (int)gk_cvg_step(&b_cvg, m_h, m_w0);
+    }
+}
+
+static void __attribute__((noinline)) cvg_set_loop(uint32_t n)
+{
+    uint32_t i;
+    for (i = 0; i < n; ++i) sink_i = (int)gk_cvg_set_state(&b_cvg, GK_R(0.0), m_x0, m_w0);
+}
+
+static float median_f(float *v, unsigned n)
+{
+    unsigned i, j;
+    for (i = 1; i < n; i++) { /* insertion sort */
+        float x = v[i];
+        for (j = i; j > 0 && v[j - 1] > x; j--) v[j] = v[j - 1];
+        v[j] = x;
+    }
+    return n ? (n & 1u ? v[n / 2] : 0.5f * (v[n / 2 - 1] + v[n / 2])) : 0.0f;
+}
+
+static void cvg_regime_map(void)
+{
+    static const double mids[4] = {0.5, 0.99, 1.0, 2.0};
+    static const double acs[9] = {1e-9, 1e-6, 1e-4, 1e-3, 1e-2, 3e-2, 0.1, 1.0, 10.0};
+    static const double hws[7] = {1e-3, 1e-2, 0.1, 1.0, 10.0, 100.0, 1000.0};
+    static const double h0s[7] = {0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0};
+    static const double f0s[6] = {0.1, 0.5, 0.9, 0.99, 1.01, 1.5};
+    static const char *rn[6] = {"below", "near", "across", "above", "start", "end"};
+    const double om = 6.0 / sqrt(5.0), wc = om / 0.6, kap = 0.36;
+    const double gmax = sizeof(gk_real) == sizeof(float) ? 80.0 : 650.0;
+    const unsigned nh = sizeof(gk_real) == sizeof(float) ? 6u : 7u;
+    unsigned ir, ic, ih, sg, n1 = 0u, n1m = 0u, n0 = 0u, wi = 0u;
+    double base, worst = 0.0, B0, med, wcell[3] = {0.0, 0.0, 0.0};
+    if (cvg_setup() != 0) {
+        printf("  cvg: set-up failed\n");
+        bench_failed = 1;
+        return;
+    }
+    m_w0 = GK_R(0.0);
+    base = slope_n(cvg_set_loop, 1u, 3u);
+    for (ih = 0; ih < 7; ih++)
+        for (ic = 0; ic < 6; ic++) {
+            m_h = (gk_real)(h0s[ih] / om);
+            m_w0 = (gk_real)(f0s[ic] * wc);
+            m_b0[n0++] = (float)(slope_n(cvg_cell0_loop, 1u, 3u) - base);
+        }
+    for (ir = 0; ir < 6; ir++)
+        for (ih = 0; ih < nh; ih++)
+            for (ic = 0; ic < 9; ic++)
+                for (sg = 0; sg < 2; sg++) {
+                    double h = hws[ih] / om, c = (sg ? -1.0 : 1.0) * acs[ic] * om * om, w0;
+                    double grow = 0.0, ins;
+                    int k;
+                    w0 = ir < 4 ? mids[ir] * wc - 0.5 * c * h : (ir == 4 ? wc : wc - c * h);
+                    for (k = 0; k < 200; k++) {
+                        double w = w0 + c * h * (k + 0.5) / 200.0, q = om * om - kap * w * w;
+                        if (q < 0.0) grow += sqrt(-q) * h / 200.0;
+                    }
+                    m_h = (gk_real)h;
+                    m_w0 = (gk_real)w0;
+                    m_w1 = (gk_real)(w0 + c * h);
+                    if (grow > gmax || m_w0 == m_w1 || n1 >= 760u) continue;
+                    cvg_cell1_loop(1u);
+                    if (sink_i != (int)GK_OK) {
+                        printf("  cvg regime map: status %d at %s c/w^2=%g h*w=%g\n", sink_i, rn[ir],
+                               (sg ? -1.0 : 1.0) * acs[ic], hws[ih]);
+                        bench_failed = 1;
+                        continue;
+                    }
+                    ins = slope_n(cvg_cell1_loop, 1u, 3u) - base;
+                    if (ins > worst) {
+                        worst = ins;
+                        wi = ir;
+                        wcell[0] = (sg ? -1.0 : 1.0) * acs[ic];
+                        wcell[1] = hws[ih];
+                    }
+                    if (hws[ih] >= 0.1 && hws[ih] <= 100.0) m_b1[n1m++] = (float)ins;
+                    n1++;
+                }
+    B0 = median_f(m_b0, n0);
+    med = median_f(m_b1, n1m);
+    printf("  cvg B1 regime map: %u cells (%s build)\n", n1,
+           sizeof(gk_real) == sizeof(float) ? "float" : "double");
+    printf("  cvg B1 worst case: %.0f instructions (B0 %.0f), ratio %.1f, at %s c/w^2=%g h*w=%g\n",
+           worst, B0, worst / B0, rn[wi], wcell[0], wcell[1]);
+    printf("  cvg B1 median over h*w 0.1..100: %.0f instructions (B0 %.0f), ratio %.2f\n", med, B0,
+           med / B0);
+}
+
 static void bench_cvg(void)
 {
+    cvg_regime_map();
     cvg_case("CVG B0 segment (constant rate)", cvg_b0_loop, cvg_b0_once, GK_R(0.1));
     cvg_case("CVG B0 segment (constant rate)", cvg_b0_loop, cvg_b0_once, GK_R(0.05));
     cvg_case("CVG B1 segment (linear rate)", cvg_b1_loop, cvg_b1_once, GK_R(0.1));
