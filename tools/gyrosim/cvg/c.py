@@ -21,8 +21,8 @@ omega default to ``gk_cvg_config_default()``: K = -0.8, omega = 6/sqrt(5)):
 ``phi(h, w0, w1, K=None, omega=None, real=...) -> (P, method, substeps)``
     2x2 transition matrix P (numpy) of y'' + q(t) y = 0, q = omega^2 - (1-K^2) W^2, on [0, h]
     with W linear from w0 to w1 (w0 == w1: constant rate), acting on (y, y'). ``method`` is
-    one of "trig", "hyp", "series", "taylor", "wkb" (the gk_cvg_method names), ``substeps`` the
-    Taylor count.
+    one of "trig", "hyp", "series", "taylor", "wkb", "hybrid" (the gk_cvg_method names),
+    ``substeps`` the Taylor count.
 
 ``wave_of(x, nu, real=...) -> dict``
     Lynch's parameters of x = (x1, x2, v1, v2) with the normalising frequency nu.
