@@ -108,6 +108,69 @@ def regime_map_costs() -> None:
         print(f"  {b1[i]:8d} {b1[i] / B0:6.1f}x  {cells[i][0]}")
 
 
+PEER = ROOT / "build/bench/cvg_gsl_peer"
+
+
+def build_gsl_peer() -> str | None:
+    """Compiles host_tests/bench/cvg_gsl_peer.c against GSL; returns a skip note on failure."""
+    if shutil.which("gcc") is None:
+        return "gcc not found"
+    lib = ROOT / "build/lib/libgyrokit.a"
+    p = subprocess.run(["gcc", "-O2", "-std=c99", f"-I{ROOT / 'include'}",
+                        str(ROOT / "host_tests/bench/cvg_gsl_peer.c"), str(lib), "-lgsl",
+                        "-lgslcblas", "-lm", "-o", str(PEER)], capture_output=True, text=True)
+    return None if p.returncode == 0 else "GSL (libgsl-dev) not available: " + p.stderr[-200:]
+
+
+def callgrind_second_call(args: list[str], fn: str) -> int:
+    """Instructions of the second call of fn (the first is a warm-up) in PEER args."""
+    with tempfile.TemporaryDirectory() as d:
+        env = dict(os.environ, LD_BIND_NOW="1")
+        p = subprocess.run(["valgrind", "--tool=callgrind", "--collect-atstart=no",
+                            f"--toggle-collect={fn}", f"--dump-after={fn}",
+                            f"--callgrind-out-file={d}/cg", str(PEER), *args],
+                           capture_output=True, text=True, timeout=900, env=env)
+        if p.returncode != 0:
+            raise RuntimeError(f"cvg_gsl_peer failed: {p.stderr[-300:]}")
+        m = re.search(r"^totals:\s*(\d+)", Path(f"{d}/cg.2").read_text(), re.M)
+        return int(m.group(1))
+
+
+def gsl_peer() -> None:
+    """GNU Scientific Library odeiv2 (rk8pd, rkf45) on the same segments of eq. (1), at the
+    loosest tolerance (eps_abs = eps_rel, steps of 10^(1/4)) whose error against the exact
+    propagator (itself within 2e-13 of the 40-digit oracle) is <= 1e-8, driver reset included."""
+    note = build_gsl_peer()
+    if note:
+        print(f"GSL peer: skipped ({note.strip()})")
+        return
+    print("GSL odeiv2 peer on eq. (1) (K = -0.8, w = 1, x0 = (1,0,0,0)), one segment, error "
+          "<= 1e-8 relative; instructions per segment (callgrind), driver reset included")
+    print(f"{'ramp W/w':>12} {'h*w':>6} {'stepper':>8} {'tol':>9} {'GSL instr':>11} "
+          f"{'B1 instr':>9} {'ratio':>8} {'target':>7}")
+    targets = {1.0: 5, 10.0: 30, 100.0: 300}
+    for w0, w1 in ((0.1, 0.3), (0.1, 0.12)):
+        for hw in (1.0, 10.0, 100.0):
+            for stepper in ("rk8pd", "rkf45"):
+                tol = None
+                for k in range(0, 57):
+                    t = 10.0 ** (-k / 4.0)
+                    p = subprocess.run([str(PEER), "err", stepper, repr(hw), repr(w0), repr(w1),
+                                        repr(t)], capture_output=True, text=True, timeout=600)
+                    if p.returncode == 0 and float(p.stdout) <= 1e-8:
+                        tol = t
+                        break
+                if tol is None:
+                    print(f"{w0:5g}->{w1:<5g} {hw:6g} {stepper:>8}  does not reach 1e-8")
+                    continue
+                args = ["run", stepper, repr(hw), repr(w0), repr(w1), repr(tol)]
+                ng = callgrind_second_call(args, "gsl_segment")
+                nb = callgrind_second_call(args, "gk_cvg_step_linear")
+                tg = f">= {targets[hw]}" if stepper == "rk8pd" else ""
+                print(f"{w0:5g}->{w1:<5g} {hw:6g} {stepper:>8} {tol:9.2e} {ng:11d} {nb:9d} "
+                      f"{ng / nb:8.1f} {tg:>7}")
+
+
 def per_unit(mode: str, hw: float, extra: list[str] | None = None, n1: int = 20,
              n2: int = 220) -> float:
     extra = extra or []
@@ -157,6 +220,8 @@ def main() -> int:
           f"B1/B0 = {med1 / med0:.2f} (target <= 3)")
     print()
     regime_map_costs()
+    print()
+    gsl_peer()
     print()
     print(f"RK4 on eq. (1) to 1e-8 relative (max over the {NSEG_RK} knots of a piecewise-linear "
           "rate W_j = 1 + 0.5 sin(0.3 j), x0 = (1,0,0,0)) vs one B1 segment")
