@@ -86,7 +86,7 @@ int main(int argc, char **argv)
     sys.dimension = 4;
     sys.params = &g;
     gsl_set_error_handler_off();
-    d = gsl_odeiv2_driver_alloc_y_new(&sys, T, h / 100.0, tol, tol);
+    d = gsl_odeiv2_driver_alloc_y_new(&sys, T, h, tol, tol); /* first step: the controller shrinks it */
     if (d == NULL) return 1;
     gsl_odeiv2_driver_set_nmax(d, 50000000);
     if (strcmp(argv[1], "err") == 0) {
