@@ -165,17 +165,13 @@ gk_status gk_cvg_reset(gk_cvg *s)
     return GK_OK;
 }
 
-static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
+/* Second half of a step: apply phi, check and commit. Not inlined into do_step: its
+ * floating-point work would otherwise put callee-saved FP registers into do_step's frame, which
+ * lies under the whole transition-matrix call tree (worst-case stack). */
+CVG_NOINLINE static gk_status commit_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1, const gk_real phi[4],
+                             const gk_cvg_info *info)
 {
-    gk_real phi[4], ny0, ny1, nyd0, nyd1, dg;
-    gk_cvg_info info;
-    gk_status st = check_proc(s);
-    if (st != GK_OK) return st;
-    if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
-    if (!(h > GK_R(0.0))) return GK_E_RANGE;
-    st = gki_cvg_phi_par(&s->par, h, w0, w1, phi, &info);
-    if (st != GK_OK) return st;
-    /* scalars, not arrays: the frame of this function adds to the worst-case stack */
+    gk_real ny0, ny1, nyd0, nyd1, dg;
     ny0 = phi[0] * s->y[0] + phi[1] * s->yd[0];
     nyd0 = phi[2] * s->y[0] + phi[3] * s->yd[0];
     ny1 = phi[0] * s->y[1] + phi[1] * s->yd[1];
@@ -202,8 +198,21 @@ static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
     gamma_add(&s->g_hi, &s->g_lo, dg);
     comp_add(&s->t_hi, &s->t_lo, h);
     s->w = w1;
-    s->info = info;
+    s->info = *info;
     return GK_OK;
+}
+
+static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
+{
+    gk_real phi[4];
+    gk_cvg_info info;
+    gk_status st = check_proc(s);
+    if (st != GK_OK) return st;
+    if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
+    if (!(h > GK_R(0.0))) return GK_E_RANGE;
+    st = gki_cvg_phi_par(&s->par, h, w0, w1, phi, &info);
+    if (st != GK_OK) return st;
+    return commit_step(s, h, w0, w1, phi, &info);
 }
 
 gk_status gk_cvg_step(gk_cvg *s, gk_real h, gk_real w) { return do_step(s, h, w, w); }

@@ -21,7 +21,7 @@ static int phi_ok(const gk_real p[4])
  * M = Taylor(w, sign(t) c, |t|) (for t < 0 the time-reversed problem, rate w - c s, whose
  * matrix is S Phi S with S = diag(1, -1)): Phi(0 -> t) = M (t > 0) or S M S (t < 0);
  * Phi(h + t -> h) = S adj(M) S (t < 0) or adj(M) (t > 0). */
-static gk_status taylor_piece(const cvg_par *par, gk_real w, gk_real c, gk_real t, int at_end,
+CVG_NOINLINE static gk_status taylor_piece(const cvg_par *par, gk_real w, gk_real c, gk_real t, int at_end,
                               gk_real out[4], unsigned *n)
 {
     gk_real M[4];
@@ -228,17 +228,19 @@ static int edge_ahead(gk_real r0, gk_real r1, gk_real eo, gk_real ee, gk_real *a
 /* WKB - Taylor - WKB: both ends admissible, but no turning-point connection between them
  * (steep ramps: the zones of both turning points merge): WKB within the end regions up to the
  * nearest zone edges, one Taylor piece between those. GK_E_RANGE if not cheaper than nd. */
-gk_status gki_cvg_wtw(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real c,
-                   unsigned nd, gk_real phi[4], unsigned *nsub)
+/* The plan of gki_cvg_wtw (its own frame: the edge search is not on the stack while the pieces
+ * are computed): T = {t0, t1, ah, al, bh, bl} (edge times, rates there). GK_E_RANGE: no such
+ * path, or not cheaper than nd. */
+CVG_NOINLINE static gk_status wtw_plan(const cvg_par *par, gk_real h, gk_real w0, gk_real w1,
+                                       gk_real c, unsigned nd, gk_real T[6])
 {
     gk_real om = par->omega, sk = par->skappa, sg = c > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);
     gk_real g = sk * (GK_FABS(c) / om) / om, z = g * g, ts = om / (sk * GK_FABS(c));
     gk_real p0 = cvg_q(par, w0) / par->o2h, p1 = cvg_q(par, w1) / par->o2h;
     gk_real r0 = sg * sk * (w0 / om), r1 = sg * sk * (w1 / om), cz = GK_CBRT(z);
     gk_real eo = gki_cvg_wkb_edge(z, cz, 0, 1), ee = gki_cvg_wkb_edge(z, cz, 1, 1);
-    gk_real m0, m1, t0, t1, ah, al, bh, bl, A[4];
-    unsigned n, nt = 0u;
-    gk_status st;
+    gk_real m0, m1, t0, t1;
+    unsigned n;
     if (!gki_cvg_wkb_adm(p0, z) || !gki_cvg_wkb_adm(p1, z)) return GK_E_RANGE;
     /* the edge on the end's own side of r = 0, or the end itself when it is beyond it */
     if (!edge_ahead(r0, r1, eo, ee, &m0) || (m0 > GK_R(0.0)) != (r0 > GK_R(0.0))) m0 = r0;
@@ -247,23 +249,38 @@ gk_status gki_cvg_wtw(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_
     if (!(m1 > m0) || (m0 == r0 && m1 == r1)) return GK_E_RANGE;
     t0 = m0 == r0 ? GK_R(0.0) : (m0 - r0) * ts; /* time of the first edge */
     t1 = m1 == r1 ? h : h + (m1 - r1) * ts;     /* time of the second */
-    rate_at(w0, c, t0, &ah, &al);
-    rate_at(w1, c, t1 - h, &bh, &bl);
-    n = gki_cvg_taylor_count(par, t1 - t0, ah, c);
+    rate_at(w0, c, t0, &T[2], &T[3]);
+    rate_at(w1, c, t1 - h, &T[4], &T[5]);
+    n = gki_cvg_taylor_count(par, t1 - t0, T[2], c);
     if (n == 0u || (nd != 0u && n + 2u * CVG_WKB_SUBSTEPS >= nd)) return GK_E_RANGE;
+    T[0] = t0;
+    T[1] = t1;
+    return GK_OK;
+}
+
+/* WKB - Taylor - WKB: both ends admissible, but no turning-point connection between them
+ * (steep ramps: the zones of both turning points merge): WKB within the end regions up to the
+ * nearest zone edges, one Taylor piece between those. GK_E_RANGE if not cheaper than nd. */
+gk_status gki_cvg_wtw(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real c,
+                   unsigned nd, gk_real phi[4], unsigned *nsub)
+{
+    gk_real T[6], A[4];
+    unsigned nt = 0u;
+    gk_status st = wtw_plan(par, h, w0, w1, c, nd, T);
+    if (st != GK_OK) return st;
     A[0] = GK_R(1.0);
     A[1] = GK_R(0.0);
     A[2] = GK_R(0.0);
     A[3] = GK_R(1.0);
-    if (t0 != GK_R(0.0)) {
-        st = gki_cvg_wkb_piece(par, t0, w0, GK_R(0.0), ah, al, c, A);
+    if (T[0] != GK_R(0.0)) {
+        st = gki_cvg_wkb_piece(par, T[0], w0, GK_R(0.0), T[2], T[3], c, A);
         if (st != GK_OK) return st == GK_E_OVERFLOW ? st : GK_E_RANGE;
     }
-    st = gki_cvg_phi_taylor(par, t1 - t0, ah, c, phi, &nt);
+    st = gki_cvg_phi_taylor(par, T[1] - T[0], T[2], c, phi, &nt);
     if (st != GK_OK) return st;
     mat_mul(phi, A); /* A = T A */
-    if (t1 != h) {
-        st = gki_cvg_wkb_piece(par, h - t1, bh, bl, w1, GK_R(0.0), c, phi); /* phi: scratch */
+    if (T[1] != h) {
+        st = gki_cvg_wkb_piece(par, h - T[1], T[4], T[5], w1, GK_R(0.0), c, phi); /* phi: scratch */
         if (st != GK_OK) return st == GK_E_OVERFLOW ? st : GK_E_RANGE;
         mat_mul(phi, A); /* A = B T A */
     }
@@ -275,4 +292,3 @@ gk_status gki_cvg_wtw(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_
     *nsub = nt;
     return GK_OK;
 }
-

@@ -12,6 +12,14 @@
 /* Derived model constants (validated by init); the struct is in cvg.h (gk_cvg.par). */
 typedef gk_cvg_private_par cvg_par;
 
+/* Keeps a helper out of its callers' frames (worst-case stack: GCC would otherwise merge the
+ * frames of a static function called once, or place its FP registers in the caller's). */
+#if defined(__GNUC__)
+#define CVG_NOINLINE __attribute__((noinline))
+#else
+#define CVG_NOINLINE
+#endif
+
 /* Non-zero when the byte ranges [a, a+na) and [b, b+nb) overlap (addresses compared as
  * integers: the objects need not be parts of one array). */
 static inline int cvg_overlaps(const void *a, size_t na, const void *b, size_t nb)
@@ -115,7 +123,9 @@ int gki_cvg_hyb_pick(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_r
  * quadrature (far exponential ends, steep ramps) and the leading phase within one region. */
 gk_real gki_cvg_wkb_quad(gk_real ra, gk_real rb, gk_real g, unsigned N);
 gk_real gki_cvg_wkb_lead(int osc, gk_real r0, gk_real r1, gk_real p0, gk_real p1, gk_real s0,
-                         gk_real s1, gk_real dr, gk_real H);
+                         gk_real s1, gk_real dr, gk_real H, gk_real x);
+void gki_cvg_wkb_lead_x(gk_real r0, gk_real r1, gk_real s0, gk_real s1, gk_real dr, gk_real *nn,
+                        gk_real *dd);
 
 /* Sub-step count of gki_cvg_phi_taylor (0: beyond GK_CVG_MAX_SUBSTEPS). */
 unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len, gk_real wa, gk_real c);

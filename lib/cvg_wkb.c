@@ -300,8 +300,8 @@ static unsigned wkb_iv(gk_real p)
 
 /* Smallest order N <= WKB_NMAX whose first omitted terms are at most tol_a (amplitude) and
  * tol_p (phase from the turning point); WKB_NMAX + 1 when there is none (also for p = 0 and
- * NaN). *ea: the amplitude term of the chosen order. */
-static unsigned wkb_order(gk_real p, gk_real z, gk_real tol_a, gk_real tol_p, gk_real *ea)
+ * NaN). */
+static unsigned wkb_order(gk_real p, gk_real z, gk_real tol_a, gk_real tol_p)
 {
     unsigned iv = wkb_iv(p), N;
     gk_real ap = GK_FABS(p), m = ap > GK_R(1.0) ? ap : GK_R(1.0);
@@ -312,10 +312,7 @@ static unsigned wkb_order(gk_real p, gk_real z, gk_real tol_a, gk_real tol_p, gk
     pp = GK_SQRT(zp);
     for (N = 0u; N <= WKB_NMAX; N++) {
         gk_real a = pa * BA[N];
-        if (a <= tol_a && pp * BT[N] <= tol_p) {
-            *ea = a;
-            return N;
-        }
+        if (a <= tol_a && pp * BT[N] <= tol_p) return N;
         pa *= za;
         pp *= zp;
     }
@@ -324,9 +321,8 @@ static unsigned wkb_order(gk_real p, gk_real z, gk_real tol_a, gk_real tol_p, gk
 
 int gki_cvg_wkb_adm(gk_real p, gk_real z)
 {
-    gk_real ea;
-    return wkb_order(p, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P, &ea) <= WKB_NMAX ||
-           wkb_order(p, z, WKB_TOL_P / GK_R(1024.0), GK_REAL_MAX, &ea) <= WKB_NMAX;
+    return wkb_order(p, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P) <= WKB_NMAX ||
+           wkb_order(p, z, WKB_TOL_P / GK_R(1024.0), GK_REAL_MAX) <= WKB_NMAX;
 }
 
 gk_real gki_cvg_wkb_edge(gk_real z, gk_real cz, int side, int within)
@@ -357,7 +353,7 @@ gk_real gki_cvg_wkb_edge(gk_real z, gk_real cz, int side, int within)
 
 /* o[0] = 1 + sum zeta^n P_n(p), o[1] = sum zeta^n D_n(p), o[2] = sum zeta^(n-1) T_n(p);
  * far != 0: T_n without its leading coefficient t_n (of p^(3n-2)), and o[3] = sum z^n t_n */
-static void wkb_sums(gk_real p, gk_real z, unsigned N, int far, gk_real o[4])
+CVG_NOINLINE static void wkb_sums(gk_real p, gk_real z, unsigned N, int far, gk_real o[4])
 {
     gk_real zeta = z / (p * p * p), f = GK_R(0.0), g = GK_R(0.0), T = GK_R(0.0), L = GK_R(0.0);
     unsigned n, far1 = far ? 1u : 0u;
@@ -427,16 +423,25 @@ static gk_real lead_tp(int osc, gk_real ar, gk_real s)
            sh_minus_x(GK_R(2.0) * GK_LOG1P(s + s * s / (GK_R(1.0) + ar)), GK_R(2.0) * s * ar);
 }
 
-/* tau-phase of one region between r0 < r1 (g > 0), leading term: H * int sqrt|p| dr / dr */
+/* Oscillatory region: x = asin r1 - asin r0 = atan2(*nn, *dd) from sums of positive terms
+ * (the caller calls atan2: no libm frame under gki_cvg_wkb_lead's) */
+void gki_cvg_wkb_lead_x(gk_real r0, gk_real r1, gk_real s0, gk_real s1, gk_real dr, gk_real *nn,
+                        gk_real *dd)
+{
+    *nn = GK_R(0.5) * dr * ((s0 + s1) + (r0 + r1) * (r0 + r1) / (s0 + s1));
+    *dd = s0 * s1 + r0 * r1;
+}
+
+/* tau-phase of one region between r0 < r1 (g > 0), leading term: H * int sqrt|p| dr / dr;
+ * oscillatory: x from gki_cvg_wkb_lead_x and atan2 (unused when dr = 0 or exponential) */
 gk_real gki_cvg_wkb_lead(int osc, gk_real r0, gk_real r1, gk_real p0, gk_real p1, gk_real s0,
-                         gk_real s1, gk_real dr, gk_real H)
+                         gk_real s1, gk_real dr, gk_real H, gk_real x)
 {
     gk_real B;
     if (dr == GK_R(0.0)) return H * GK_R(0.5) * (s0 + s1);
     if (osc) {
-        /* x = asin r1 - asin r0 from atan2 of sums of positive terms; B = 2 int sqrt(p) dr */
+        /* B = 2 int sqrt(p) dr */
         gk_real Nn = GK_R(0.5) * dr * ((s0 + s1) + (r0 + r1) * (r0 + r1) / (s0 + s1));
-        gk_real Dd = s0 * s1 + r0 * r1, x = GK_ATAN2(Nn, Dd);
         B = x_minus_sin(x, Nn) + (GK_R(0.5) * (p0 + p1 + dr * dr) + s0 * s1) * Nn;
     } else {
         /* a = min|r| <= b = max|r| (same side): 2 int_a^b sqrt(u^2-1) du =
@@ -504,7 +509,7 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
                             gk_real wbl, gk_real c, gk_real phi[4])
 {
     gk_real om = par->omega, sk = par->skappa, sg = c > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);
-    gk_real H, g, z, pa, pb, ra, rb, sa, sb, dr, ea, eb, ph, big = GK_LOG(CVG_BIG);
+    gk_real H, g, z, pa, pb, ra, rb, sa, sb, dr, ph, big = GK_LOG(CVG_BIG);
     gk_real oa[4], ob[4];
     unsigned Na, Nb;
     int rga, rgb;
@@ -526,21 +531,29 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
     if (rgb < rga) return GK_E_RANGE;
     if (rga == rgb) {
         int osc = rga == 1;
-        Na = wkb_order(pa, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P, &ea);
-        Nb = wkb_order(pb, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P, &eb);
+        Na = wkb_order(pa, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P);
+        Nb = wkb_order(pb, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P);
         /* cheap rejection before the closed-form phase: not even the loosest amplitude test */
-        if ((Na > WKB_NMAX && wkb_order(pa, z, WKB_TOL_E, GK_REAL_MAX, &ea) > WKB_NMAX) ||
-            (Nb > WKB_NMAX && wkb_order(pb, z, WKB_TOL_E, GK_REAL_MAX, &eb) > WKB_NMAX))
+        if ((Na > WKB_NMAX && wkb_order(pa, z, WKB_TOL_E, GK_REAL_MAX) > WKB_NMAX) ||
+            (Nb > WKB_NMAX && wkb_order(pb, z, WKB_TOL_E, GK_REAL_MAX) > WKB_NMAX))
             return GK_E_RANGE;
-        ph = gki_cvg_wkb_lead(osc, ra, rb, pa, pb, sa, sb, dr, H);
+        {
+            gk_real x = GK_R(0.0);
+            if (osc && dr != GK_R(0.0)) {
+                gk_real nn, dd;
+                gki_cvg_wkb_lead_x(ra, rb, sa, sb, dr, &nn, &dd);
+                x = GK_ATAN2(nn, dd);
+            }
+            ph = gki_cvg_wkb_lead(osc, ra, rb, pa, pb, sa, sb, dr, H, x);
+        }
         if (osc && !(ph <= WKB_HTMAX)) return GK_E_RANGE;
         if (!osc && !(ph <= big)) return GK_E_OVERFLOW; /* exact solution ~ e^ph */
         if (Na > WKB_NMAX || Nb > WKB_NMAX) {
             /* phase tail bounded by (1 + phase) times the amplitude terms instead */
             gk_real ta = WKB_TOL_P / (GK_R(1.0) + ph);
             if (ta > WKB_TOL_E) ta = WKB_TOL_E;
-            Na = wkb_order(pa, z, ta, GK_REAL_MAX, &ea);
-            Nb = wkb_order(pb, z, ta, GK_REAL_MAX, &eb);
+            Na = wkb_order(pa, z, ta, GK_REAL_MAX);
+            Nb = wkb_order(pb, z, ta, GK_REAL_MAX);
             if (Na > WKB_NMAX || Nb > WKB_NMAX) return GK_E_RANGE;
         }
         {
@@ -581,8 +594,8 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
         /* across one or both turning points: phases from the turning points */
         gk_real Xa, Xb, Wa, s = H / dr; /* 1/g = H/dr */
         int oa_ = rga == 1, ob_ = rgb == 1;
-        Na = wkb_order(pa, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P, &ea);
-        Nb = wkb_order(pb, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P, &eb);
+        Na = wkb_order(pa, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P);
+        Nb = wkb_order(pb, z, WKB_TOL_E, GK_R(0.5) * WKB_TOL_P);
         if (Na > WKB_NMAX || Nb > WKB_NMAX) return GK_E_RANGE;
         gki_cvg_wkb_end(pa, sa, ra, g, Na, 0, oa);
         gki_cvg_wkb_end(pb, sb, rb, g, Nb, 0, ob);
