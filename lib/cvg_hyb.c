@@ -105,16 +105,14 @@ static void rate_at(gk_real w, gk_real c, gk_real t, gk_real *hi, gk_real *lo)
  * anchors, if that needs fewer sub-steps than nd (direct Taylor; 0 = beyond the cap). Writes the
  * anchor times t[0] (from 0) and t[1] (from h); returns 0 when there is no such pair. Its own
  * function so that its candidate tables are not on the stack while the pieces are computed. */
-int gki_cvg_hyb_pick(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real c,
-                     unsigned nd, unsigned k, gk_real t[2])
+int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sq, unsigned k, gk_real t[2])
 {
-    gk_real om = par->omega, sk = par->skappa, sg = c > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);
+    gk_real om = par->omega, sk = par->skappa, c = sq->c, sg = c > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);
     gk_real g = sk * (GK_FABS(c) / om) / om, z = g * g, ts = om / (sk * GK_FABS(c));
-    gk_real p0 = cvg_q(par, w0) / par->o2h, p1 = cvg_q(par, w1) / par->o2h;
-    gk_real r0 = sg * sk * (w0 / om), r1 = sg * sk * (w1 / om), cz = GK_CBRT(z);
+    gk_real p0 = cvg_q(par, sq->w0) / par->o2h, p1 = cvg_q(par, sq->w1) / par->o2h;
+    gk_real r0 = sg * sk * (sq->w0 / om), r1 = sg * sk * (sq->w1 / om), cz = GK_CBRT(z);
     gk_real e[4], a0[4], a1[4];
-    unsigned n0s[4], n1s[4], k0, k1, i, j, pass, last = 0u, lasti = 0u;
-    (void)h;
+    unsigned n0s[4], n1s[4], k0, k1, i, j, pass, last = 0u, lasti = 0u, nd = sq->nd;
     e[0] = gki_cvg_wkb_edge(z, cz, 0, 0);
     e[1] = gki_cvg_wkb_edge(z, cz, 1, 0);
     e[2] = gki_cvg_wkb_edge(z, cz, 0, 1);
@@ -127,12 +125,12 @@ int gki_cvg_hyb_pick(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_r
     if (gki_cvg_wkb_adm(p1, z)) a1[k1++] = r1;
     for (i = 0u; i < k0; i++) {
         gk_real tt = (a0[i] - r0) * ts;
-        n0s[i] = tt != GK_R(0.0) ? gki_cvg_taylor_count(par, GK_FABS(tt), w0, tt > 0 ? c : -c) : 0u;
+        n0s[i] = tt != GK_R(0.0) ? gki_cvg_taylor_count(par, GK_FABS(tt), sq->w0, tt > 0 ? c : -c) : 0u;
         if (tt != GK_R(0.0) && n0s[i] == 0u) n0s[i] = ~0u;
     }
     for (j = 0u; j < k1; j++) {
         gk_real tt = (a1[j] - r1) * ts;
-        n1s[j] = tt != GK_R(0.0) ? gki_cvg_taylor_count(par, GK_FABS(tt), w1, tt > 0 ? c : -c) : 0u;
+        n1s[j] = tt != GK_R(0.0) ? gki_cvg_taylor_count(par, GK_FABS(tt), sq->w1, tt > 0 ? c : -c) : 0u;
         if (tt != GK_R(0.0) && n1s[j] == 0u) n1s[j] = ~0u;
     }
     /* k-th in the order (cost, index): k + 1 passes of a minimum search above the last one */
@@ -161,8 +159,7 @@ int gki_cvg_hyb_pick(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_r
     return 1;
 }
 
-gk_status gki_cvg_hybrid(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real c,
-                         unsigned nd, gk_real phi[4], unsigned *nsub)
+gk_status gki_cvg_hybrid(const cvg_par *par, const cvg_seg *sq, gk_real phi[4], unsigned *nsub)
 {
     gk_real t[2], M[4], ah, al, bh, bl;
     unsigned k, n0 = 0u, n1 = 0u;
@@ -171,14 +168,14 @@ gk_status gki_cvg_hybrid(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, 
      * anchor rates decides) gives way to the next candidate (at most 16 pairs). phi holds the
      * pieces on the way (scratch: it is overwritten on every path of the caller) */
     for (k = 0u; k < 16u; k++) {
-        if (!gki_cvg_hyb_pick(par, h, w0, w1, c, nd, k, t)) break;
-        rate_at(w0, c, t[0], &ah, &al);
-        rate_at(w1, c, t[1], &bh, &bl);
-        st = gki_cvg_wkb_piece(par, (h - t[0]) + t[1], ah, al, bh, bl, c, phi);
+        if (!gki_cvg_hyb_pick(par, sq, k, t)) break;
+        rate_at(sq->w0, sq->c, t[0], &ah, &al);
+        rate_at(sq->w1, sq->c, t[1], &bh, &bl);
+        st = gki_cvg_wkb_piece(par, (sq->h - t[0]) + t[1], ah, al, bh, bl, sq->c, phi);
         if (st == GK_E_OVERFLOW) return st;
         if (st != GK_OK) continue;
         if (t[0] != GK_R(0.0)) {
-            st = taylor_piece(par, w0, c, t[0], 0, M, &n0);
+            st = taylor_piece(par, sq->w0, sq->c, t[0], 0, M, &n0);
             if (st != GK_OK) return st;
             mat_mul(phi, M); /* M = W T0 */
         } else {
@@ -188,7 +185,7 @@ gk_status gki_cvg_hybrid(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, 
             M[3] = phi[3];
         }
         if (t[1] != GK_R(0.0)) {
-            st = taylor_piece(par, w1, c, t[1], 1, phi, &n1);
+            st = taylor_piece(par, sq->w1, sq->c, t[1], 1, phi, &n1);
             if (st != GK_OK) return st;
             mat_mul(phi, M); /* M = T1 W T0 */
         }
@@ -261,26 +258,26 @@ CVG_NOINLINE static gk_status wtw_plan(const cvg_par *par, gk_real h, gk_real w0
 /* WKB - Taylor - WKB: both ends admissible, but no turning-point connection between them
  * (steep ramps: the zones of both turning points merge): WKB within the end regions up to the
  * nearest zone edges, one Taylor piece between those. GK_E_RANGE if not cheaper than nd. */
-gk_status gki_cvg_wtw(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real c,
-                   unsigned nd, gk_real phi[4], unsigned *nsub)
+gk_status gki_cvg_wtw(const cvg_par *par, const cvg_seg *sq, gk_real phi[4], unsigned *nsub)
 {
     gk_real T[6], A[4];
     unsigned nt = 0u;
-    gk_status st = wtw_plan(par, h, w0, w1, c, nd, T);
+    gk_status st = wtw_plan(par, sq->h, sq->w0, sq->w1, sq->c, sq->nd, T);
     if (st != GK_OK) return st;
     A[0] = GK_R(1.0);
     A[1] = GK_R(0.0);
     A[2] = GK_R(0.0);
     A[3] = GK_R(1.0);
     if (T[0] != GK_R(0.0)) {
-        st = gki_cvg_wkb_piece(par, T[0], w0, GK_R(0.0), T[2], T[3], c, A);
+        st = gki_cvg_wkb_piece(par, T[0], sq->w0, GK_R(0.0), T[2], T[3], sq->c, A);
         if (st != GK_OK) return st == GK_E_OVERFLOW ? st : GK_E_RANGE;
     }
-    st = gki_cvg_phi_taylor(par, T[1] - T[0], T[2], c, phi, &nt);
+    st = gki_cvg_phi_taylor(par, T[1] - T[0], T[2], sq->c, phi, &nt);
     if (st != GK_OK) return st;
     mat_mul(phi, A); /* A = T A */
-    if (T[1] != h) {
-        st = gki_cvg_wkb_piece(par, h - T[1], T[4], T[5], w1, GK_R(0.0), c, phi); /* phi: scratch */
+    if (T[1] != sq->h) {
+        st = gki_cvg_wkb_piece(par, sq->h - T[1], T[4], T[5], sq->w1, GK_R(0.0), sq->c,
+                               phi); /* phi: scratch */
         if (st != GK_OK) return st == GK_E_OVERFLOW ? st : GK_E_RANGE;
         mat_mul(phi, A); /* A = B T A */
     }

@@ -112,12 +112,15 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
  * and a WKB piece between (gki_cvg_hybrid), or WKB - Taylor - WKB for steep ramps through both
  * turning points (gki_cvg_wtw); used only if fewer sub-steps than nd (direct Taylor, 0 = beyond
  * the cap). GK_OK, GK_E_RANGE (no such path: phi untouched), GK_E_OVERFLOW. */
-gk_status gki_cvg_hybrid(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real c,
-                         unsigned nd, gk_real phi[4], unsigned *nsub);
-gk_status gki_cvg_wtw(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real c,
-                      unsigned nd, gk_real phi[4], unsigned *nsub);
-int gki_cvg_hyb_pick(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real c,
-                     unsigned nd, unsigned k, gk_real t[2]);
+typedef struct cvg_seg {
+    gk_real h, w0, w1, c; /* length, end rates, slope (w1 - w0) / h */
+    unsigned nd;          /* sub-steps of the direct Taylor path (0: beyond the cap) */
+} cvg_seg;
+/* The segment is passed by pointer (read after every call, not kept in callee-saved registers:
+ * worst-case stack). */
+gk_status gki_cvg_hybrid(const cvg_par *par, const cvg_seg *sg, gk_real phi[4], unsigned *nsub);
+gk_status gki_cvg_wtw(const cvg_par *par, const cvg_seg *sg, gk_real phi[4], unsigned *nsub);
+int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sg, unsigned k, gk_real t[2]);
 
 /* WKB helpers kept out of gki_cvg_wkb_piece's frame (cvg_wkb.c): the phase correction by
  * quadrature (far exponential ends, steep ramps) and the leading phase within one region. */

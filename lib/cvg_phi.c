@@ -217,25 +217,28 @@ gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1,
                          gk_cvg_info *info)
 {
     gk_cvg_info dummy;
-    gk_real c;
+    cvg_seg sq;
     gk_status st;
-    unsigned n = 0u, nd;
+    unsigned n = 0u;
     if (info == NULL) info = &dummy;
     if (w0 == w1 || par->kappa == GK_R(0.0)) return phi_const(h, cvg_q(par, w0), phi, info);
-    c = (w1 - w0) / h;
-    if (!gk_finite(c)) return GK_E_RANGE;
+    sq.c = (w1 - w0) / h;
+    if (!gk_finite(sq.c)) return GK_E_RANGE;
+    sq.h = h;
+    sq.w0 = w0;
+    sq.w1 = w1;
     /* one Taylor sub-step (short segments, the usual case at h w <= 1): nothing is cheaper */
-    nd = gki_cvg_taylor_count(par, h, w0, c);
-    if (nd != 1u) {
-        st = gki_cvg_wkb_piece(par, h, w0, GK_R(0.0), w1, GK_R(0.0), c, phi);
+    sq.nd = gki_cvg_taylor_count(par, sq.h, sq.w0, sq.c);
+    if (sq.nd != 1u) {
+        st = gki_cvg_wkb_piece(par, sq.h, sq.w0, GK_R(0.0), sq.w1, GK_R(0.0), sq.c, phi);
         if (st == GK_OK) {
             info->method = GK_CVG_M_WKB;
             info->substeps = 0u;
             return GK_OK;
         }
         if (st == GK_E_OVERFLOW) return st;
-        st = gki_cvg_hybrid(par, h, w0, w1, c, nd, phi, &n);
-        if (st == GK_E_RANGE) st = gki_cvg_wtw(par, h, w0, w1, c, nd, phi, &n);
+        st = gki_cvg_hybrid(par, &sq, phi, &n);
+        if (st == GK_E_RANGE) st = gki_cvg_wtw(par, &sq, phi, &n);
         if (st == GK_OK) {
             info->method = GK_CVG_M_HYBRID;
             info->substeps = n;
@@ -243,7 +246,7 @@ gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1,
         }
         if (st == GK_E_OVERFLOW) return st;
     }
-    st = gki_cvg_phi_taylor(par, h, w0, c, phi, &n);
+    st = gki_cvg_phi_taylor(par, sq.h, sq.w0, sq.c, phi, &n);
     if (st != GK_OK) return st;
     info->method = GK_CVG_M_TAYLOR;
     info->substeps = n;
