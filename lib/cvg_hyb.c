@@ -200,31 +200,6 @@ gk_status gki_cvg_hybrid(const cvg_par *par, const cvg_seg *sq, gk_real phi[4], 
     return GK_E_RANGE;
 }
 
-/* Nearest zone-edge point (|p| = eo oscillatory or ee exponential) in (r0, r1]; 0 if none. */
-static int edge_ahead(gk_real r0, gk_real r1, gk_real eo, gk_real ee, gk_real *a)
-{
-    gk_real pts[4], ro = eo > GK_R(0.0) && eo < GK_R(1.0) ? GK_SQRT(GK_R(1.0) - eo) : GK_R(-1.0);
-    gk_real re = ee > GK_R(0.0) ? GK_SQRT(GK_R(1.0) + ee) : GK_R(-1.0);
-    unsigned np = 0u, i;
-    int found = 0;
-    if (re >= GK_R(0.0)) pts[np++] = -re;
-    if (ro >= GK_R(0.0)) {
-        pts[np++] = -ro;
-        pts[np++] = ro;
-    }
-    if (re >= GK_R(0.0)) pts[np++] = re;
-    for (i = 0u; i < np; i++) {
-        if (pts[i] > r0 && pts[i] <= r1 && (!found || pts[i] < *a)) {
-            *a = pts[i];
-            found = 1;
-        }
-    }
-    return found;
-}
-
-/* WKB - Taylor - WKB: both ends admissible, but no turning-point connection between them
- * (steep ramps: the zones of both turning points merge): WKB within the end regions up to the
- * nearest zone edges, one Taylor piece between those. GK_E_RANGE if not cheaper than nd. */
 /* The plan of gki_cvg_wtw (its own frame: the edge search is not on the stack while the pieces
  * are computed): T = {t0, t1, ah, al, bh, bl} (edge times, rates there). GK_E_RANGE: no such
  * path, or not cheaper than nd. */
@@ -235,13 +210,20 @@ CVG_NOINLINE static gk_status wtw_plan(const cvg_par *par, gk_real h, gk_real w0
     gk_real g = sk * (GK_FABS(c) / om) / om, z = g * g, ts = om / (sk * GK_FABS(c));
     gk_real p0 = cvg_q(par, w0) / par->o2h, p1 = cvg_q(par, w1) / par->o2h;
     gk_real r0 = sg * sk * (w0 / om), r1 = sg * sk * (w1 / om), cz = GK_CBRT(z);
-    gk_real eo = gki_cvg_wkb_edge(z, cz, 0, 1), ee = gki_cvg_wkb_edge(z, cz, 1, 1);
-    gk_real m0, m1, t0, t1;
+    gk_real e[4], a[4], m0, m1, t0, t1;
     unsigned n;
     if (!gki_cvg_wkb_adm(p0, z) || !gki_cvg_wkb_adm(p1, z)) return GK_E_RANGE;
+    /* zone edges of a piece within one region only; p = 0: no anchor behind the end, so
+     * anchors() gives the nearest edge point ahead (count 1) or none */
+    e[0] = GK_R(-1.0);
+    e[1] = GK_R(-1.0);
+    e[2] = gki_cvg_wkb_edge(z, cz, 0, 1);
+    e[3] = gki_cvg_wkb_edge(z, cz, 1, 1);
     /* the edge on the end's own side of r = 0, or the end itself when it is beyond it */
-    if (!edge_ahead(r0, r1, eo, ee, &m0) || (m0 > GK_R(0.0)) != (r0 > GK_R(0.0))) m0 = r0;
-    if (!edge_ahead(-r1, -r0, eo, ee, &m1) || (m1 > GK_R(0.0)) != (-r1 > GK_R(0.0))) m1 = -r1;
+    m0 = anchors(r0, GK_R(0.0), r1, e, a) == 1u ? a[0] : r0;
+    if ((m0 > GK_R(0.0)) != (r0 > GK_R(0.0))) m0 = r0;
+    m1 = anchors(-r1, GK_R(0.0), -r0, e, a) == 1u ? a[0] : -r1;
+    if ((m1 > GK_R(0.0)) != (-r1 > GK_R(0.0))) m1 = -r1;
     m1 = -m1;
     if (!(m1 > m0) || (m0 == r0 && m1 == r1)) return GK_E_RANGE;
     t0 = m0 == r0 ? GK_R(0.0) : (m0 - r0) * ts; /* time of the first edge */

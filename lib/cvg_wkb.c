@@ -392,26 +392,19 @@ void gki_cvg_wkb_end(gk_real p, gk_real sp, gk_real r, gk_real g, unsigned N, in
     o[2] = F;
 }
 
-/* x - sin x (sinx given) and sinh x - x (shx given) without cancellation */
-static gk_real x_minus_sin(gk_real x, gk_real sinx)
+/* x - sin x (sg = -1, f = sin x given) and sinh x - x (sg = +1, f = sinh x given) without
+ * cancellation: x^3/6 (1 + sg x^2/20 (1 + sg x^2/42 (...))) below |x| = 1.5 */
+static gk_real x_minus_f(gk_real x, gk_real f, gk_real sg)
 {
-    gk_real x2 = x * x, r;
+    gk_real x2 = x * x, sx2 = sg * x2, r;
     int k;
-    if (GK_FABS(x) >= GK_R(1.5)) return x - sinx;
+    if (GK_FABS(x) >= GK_R(1.5)) return sg * (f - x);
     r = GK_R(1.0);
-    for (k = 23; k >= 5; k -= 2) r = GK_R(1.0) - x2 / ((gk_real)(k - 1) * (gk_real)k) * r;
+    for (k = 23; k >= 5; k -= 2) r = GK_R(1.0) + sx2 / ((gk_real)(k - 1) * (gk_real)k) * r;
     return x * x2 / GK_R(6.0) * r;
 }
-
-static gk_real sh_minus_x(gk_real x, gk_real shx)
-{
-    gk_real x2 = x * x, r;
-    int k;
-    if (GK_FABS(x) >= GK_R(1.5)) return shx - x;
-    r = GK_R(1.0);
-    for (k = 23; k >= 5; k -= 2) r = GK_R(1.0) + x2 / ((gk_real)(k - 1) * (gk_real)k) * r;
-    return x * x2 / GK_R(6.0) * r;
-}
+#define x_minus_sin(x, sinx) x_minus_f((x), (sinx), GK_R(-1.0))
+#define sh_minus_x(x, shx) x_minus_f((x), (shx), GK_R(1.0))
 
 /* integral of sqrt|p| dr from the turning point (|r| = 1) to |r| = ar, s = sqrt|p|:
  * oscillatory side (2x - sin 2x)/4, x = atan2(s, ar); exponential (sinh 2y - 2y)/4, y = asinh s
