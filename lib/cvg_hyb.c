@@ -107,22 +107,27 @@ static void rate_at(gk_real w, gk_real c, gk_real t, gk_real *hi, gk_real *lo)
  * function so that its candidate tables are not on the stack while the pieces are computed. */
 int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sq, unsigned k, gk_real t[2])
 {
-    gk_real om = par->omega, sk = par->skappa, c = sq->c, sg = c > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);
-    gk_real g = sk * (GK_FABS(c) / om) / om, z = g * g, ts = om / (sk * GK_FABS(c));
-    gk_real p0 = cvg_q(par, sq->w0) / par->o2h, p1 = cvg_q(par, sq->w1) / par->o2h;
-    gk_real r0 = sg * sk * (sq->w0 / om), r1 = sg * sk * (sq->w1 / om), cz = GK_CBRT(z);
-    gk_real e[4], a0[4], a1[4];
+    gk_real c = sq->c, ts, r0, r1, a0[4], a1[4];
     unsigned n0s[4], n1s[4], k0, k1, i, j, pass, last = 0u, lasti = 0u, nd = sq->nd;
-    e[0] = gki_cvg_wkb_edge(z, cz, 0, 0);
-    e[1] = gki_cvg_wkb_edge(z, cz, 1, 0);
-    e[2] = gki_cvg_wkb_edge(z, cz, 0, 1);
-    e[3] = gki_cvg_wkb_edge(z, cz, 1, 1);
-    /* candidates: zone-edge anchors, and the end itself when admissible (for some piece) */
-    k0 = anchors(r0, p0, r1, e, a0);
-    if (gki_cvg_wkb_adm(p0, z)) a0[k0++] = r0;
-    k1 = anchors(-r1, p1, -r0, e, a1); /* the end is the start of the mirrored segment */
-    for (j = 0u; j < k1; j++) a1[j] = -a1[j];
-    if (gki_cvg_wkb_adm(p1, z)) a1[k1++] = r1;
+    { /* block scope: the zone edges are not live (nor on the stack) while the costs are counted */
+        gk_real om = par->omega, sk = par->skappa, sg = c > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);
+        gk_real g = sk * (GK_FABS(c) / om) / om, z = g * g;
+        gk_real p0 = cvg_q(par, sq->w0) / par->o2h, p1 = cvg_q(par, sq->w1) / par->o2h;
+        gk_real cz = GK_CBRT(z), e[4];
+        ts = om / (sk * GK_FABS(c));
+        r0 = sg * sk * (sq->w0 / om);
+        r1 = sg * sk * (sq->w1 / om);
+        e[0] = gki_cvg_wkb_edge(z, cz, 0, 0);
+        e[1] = gki_cvg_wkb_edge(z, cz, 1, 0);
+        e[2] = gki_cvg_wkb_edge(z, cz, 0, 1);
+        e[3] = gki_cvg_wkb_edge(z, cz, 1, 1);
+        /* candidates: zone-edge anchors, and the end itself when admissible (for some piece) */
+        k0 = anchors(r0, p0, r1, e, a0);
+        if (gki_cvg_wkb_adm(p0, z)) a0[k0++] = r0;
+        k1 = anchors(-r1, p1, -r0, e, a1); /* the end is the start of the mirrored segment */
+        for (j = 0u; j < k1; j++) a1[j] = -a1[j];
+        if (gki_cvg_wkb_adm(p1, z)) a1[k1++] = r1;
+    }
     for (i = 0u; i < k0; i++) {
         gk_real tt = (a0[i] - r0) * ts;
         n0s[i] = tt != GK_R(0.0) ? gki_cvg_taylor_count(par, GK_FABS(tt), sq->w0, tt > 0 ? c : -c) : 0u;
