@@ -8,13 +8,7 @@
  */
 #include "cvg_int.h"
 
-#define CVG_BIG (GK_REAL_MAX / GK_R(16.0))
 
-static int phi_ok(const gk_real p[4])
-{
-    return GK_FABS(p[0]) < CVG_BIG && GK_FABS(p[1]) < CVG_BIG && GK_FABS(p[2]) < CVG_BIG &&
-           GK_FABS(p[3]) < CVG_BIG;
-}
 
 /* Taylor piece between a segment end (rate w there) and an anchor t away from it (t > 0:
  * later). Start (at_end = 0): Phi(0 -> t); end (at_end = 1): Phi(h + t -> h). With
@@ -194,7 +188,7 @@ gk_status gki_cvg_hybrid(const cvg_par *par, const cvg_seg *sq, gk_real phi[4], 
             if (st != GK_OK) return st;
             mat_mul(phi, M); /* M = T1 W T0 */
         }
-        if (!phi_ok(M)) return GK_E_OVERFLOW;
+        if (!gki_cvg_phi_ok(M)) return GK_E_OVERFLOW;
         phi[0] = M[0];
         phi[1] = M[1];
         phi[2] = M[2];
@@ -268,7 +262,7 @@ gk_status gki_cvg_wtw(const cvg_par *par, const cvg_seg *sq, gk_real phi[4], uns
         if (st != GK_OK) return st == GK_E_OVERFLOW ? st : GK_E_RANGE;
         mat_mul(phi, A); /* A = B T A */
     }
-    if (!phi_ok(A)) return GK_E_OVERFLOW;
+    if (!gki_cvg_phi_ok(A)) return GK_E_OVERFLOW;
     phi[0] = A[0];
     phi[1] = A[1];
     phi[2] = A[2];

@@ -9,6 +9,12 @@
 
 #include <stdint.h>
 
+/* |entries| above this count as overflow of a transition matrix. */
+#define CVG_BIG (GK_REAL_MAX / GK_R(16.0))
+
+/* All four entries below CVG_BIG (false for NaN and Inf too). */
+int gki_cvg_phi_ok(const gk_real p[4]);
+
 /* Derived model constants (validated by init); the struct is in cvg.h (gk_cvg.par). */
 typedef gk_cvg_private_par cvg_par;
 

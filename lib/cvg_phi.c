@@ -17,10 +17,6 @@
  */
 #include "cvg_int.h"
 
-/* |entries| above this count as overflow of the transition matrix. */
-#define CVG_BIG (GK_REAL_MAX / GK_R(16.0))
-
-
 /* q(W) = w^2 - kappa W^2 for the rate W = w + wlo given as an unevaluated sum (|wlo| <~
  * ulp(w)). Where |q| < w^2/2 the fast value has lost bits to cancellation and q is recomputed
  * from the double-length omega^2 and kappa: near the critical rate the segment solution is
@@ -141,7 +137,7 @@ void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
     }
 }
 
-static int phi_ok(const gk_real p[4])
+int gki_cvg_phi_ok(const gk_real p[4])
 {
     /* false for NaN and Inf too */
     return GK_FABS(p[0]) < CVG_BIG && GK_FABS(p[1]) < CVG_BIG && GK_FABS(p[2]) < CVG_BIG &&
@@ -209,7 +205,7 @@ static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *in
         info->method = GK_CVG_M_HYP;
     }
     info->substeps = 0u;
-    return phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
+    return gki_cvg_phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
 }
 
 

@@ -28,7 +28,6 @@
 /* Largest series index (the stop test ends far earlier: M <= 1.5625 needs m <= 26 for 1e-17). */
 #define CVG_MMAX 48
 /* |entries| above this count as overflow of the transition matrix. */
-#define CVG_BIG (GK_REAL_MAX / GK_R(16.0))
 
 /* -1/(m(m-1)) for m = 2..49 (negated: the recurrence needs no separate negation) */
 static const gk_real ninv_mm1[48] = {
@@ -50,12 +49,6 @@ static const gk_real ninv_mm1[48] = {
     GK_R(-0.00046253469010175765), GK_R(-0.00044326241134751772), GK_R(-0.00042517006802721087),
 };
 
-static int phi_ok(const gk_real p[4])
-{
-    /* false for NaN and Inf too */
-    return GK_FABS(p[0]) < CVG_BIG && GK_FABS(p[1]) < CVG_BIG && GK_FABS(p[2]) < CVG_BIG &&
-           GK_FABS(p[3]) < CVG_BIG;
-}
 
 /* One centred Taylor sub-step in the scaled variable s: P = Phi_s(-1 -> +1). External
  * linkage so that it is not inlined: its 20 live reals then do not share a frame with the
@@ -218,7 +211,7 @@ gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_rea
         gki_cvg_taylor_sub(x2 * qm, x2 * x * q1, x2 * x2 * q2, o);
         o[1] *= x;
         o[2] /= x;
-        if (n == 1u) return phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
+        if (n == 1u) return gki_cvg_phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
         if (j == 0u) { /* o = P here; P times the identity, exactly */
             t0 = o[0];
             t1 = o[1];
@@ -234,7 +227,7 @@ gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_rea
         phi[1] = t1;
         phi[2] = t2;
         phi[3] = t3;
-        if (!phi_ok(phi)) return GK_E_OVERFLOW;
+        if (!gki_cvg_phi_ok(phi)) return GK_E_OVERFLOW;
     }
     return GK_OK;
 }

@@ -59,7 +59,6 @@
 #define WKB_EPS GK_R(2.3e-16)
 #endif
 #define WKB_NIV 8u
-#define CVG_BIG (GK_REAL_MAX / GK_R(16.0))
 /* pi/4 and pi/2 */
 #define WKB_PIO4 GK_R(0.78539816339744830962)
 #define WKB_PIO2 GK_R(1.57079632679489661923)
@@ -626,9 +625,7 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
     }
     phi[1] /= om;
     phi[2] *= om;
-    if (!(GK_FABS(phi[0]) < CVG_BIG) || !(GK_FABS(phi[1]) < CVG_BIG) ||
-        !(GK_FABS(phi[2]) < CVG_BIG) || !(GK_FABS(phi[3]) < CVG_BIG))
-        return GK_E_RANGE; /* caller falls back (phi overwritten) */
+    if (!gki_cvg_phi_ok(phi)) return GK_E_RANGE; /* caller falls back (phi overwritten) */
     return GK_OK;
 }
 
