@@ -8,6 +8,7 @@
 #   make target-test | target-bench | size | stack   (port/cortex-m/target.mk)
 #   make format-check | docs     clang-format check, Doxygen API reference (build/docs/)
 #   make install PREFIX=...  headers, static library, gyrokit.pc
+#   make report [QUICK=1]    validation report build/report/index.html (+ report-check: browser)
 #   make bench | demo | venv | clean
 #
 # Variables honoured: CC, CFLAGS, LDFLAGS, CROSS_COMPILE, PREFIX, DESTDIR, GK_REAL, UNITY_DIR.
@@ -184,11 +185,11 @@ test-asan: tests-asan
 	@fail=0; for t in $(asan_TESTS); do echo "== $$t"; $$t || fail=1; done; exit $$fail
 
 # ---- the full host test (the README's test command) ----
-$(VENV)/.stamp: tools/requirements.txt tools/pyproject.toml
+$(VENV)/.stamp: tools/requirements.txt tools/constraints.txt tools/pyproject.toml
 	@echo "== first run: creating the Python environment $(VENV) from tools/requirements.txt" \
 	  "(pinned; downloads about 150 MB, takes a few minutes; needs python3-venv on Debian)"
 	$(PYTHON) -m venv $(VENV) || { echo "python3 -m venv failed: on Debian install python3-venv"; exit 1; }
-	$(VPY) -m pip install --disable-pip-version-check --progress-bar off -r tools/requirements.txt
+	$(VPY) -m pip install --disable-pip-version-check --progress-bar off -r tools/requirements.txt -c tools/constraints.txt
 	$(VPY) -m pip install --disable-pip-version-check -q --no-deps --no-build-isolation -e tools
 	@echo "== Python environment ready"
 	touch $@
@@ -287,7 +288,7 @@ install: $(LIB_A)
 	install -d $(DESTDIR)$(PREFIX)/include/gyrokit $(DESTDIR)$(PREFIX)/lib/pkgconfig
 	install -m 644 $(HEADERS) $(DESTDIR)$(PREFIX)/include/gyrokit/
 	install -m 644 $(LIB_A) $(DESTDIR)$(PREFIX)/lib/
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|'`sed -n 's/^#define GK_VERSION_STRING "\(.*\)"/\1/p' include/gyrokit/gk_common.h`'|' \
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|'`sed -n 's/^#define GK_VERSION_STRING "\([^"]*\)".*/\1/p' include/gyrokit/gk_common.h`'|' \
 	  -e 's|@CFLAGS@|$(filter -DGK_REAL_FLOAT,$(REAL_FLAGS))|' port/gyrokit.pc.in \
 	  > $(DESTDIR)$(PREFIX)/lib/pkgconfig/gyrokit.pc
 
@@ -300,11 +301,20 @@ bench-host: $(VENV)/.stamp all-dbl all-flt $(dbl_BENCHES) $(flt_BENCHES)
 demo: $(VENV)/.stamp all-dbl
 	$(VPY) -m gyrosim demo
 
+# Validation report (build/report/index.html) from live runs; QUICK=1 for the reduced one.
+.PHONY: report report-check
+report: $(VENV)/.stamp all-dbl all-flt $(dbl_TESTS) $(flt_TESTS) $(dbl_BENCHES) $(flt_BENCHES)
+	$(VPY) -m gyrosim report $(if $(QUICK),--quick)
+
+# The report opened in headless Chromium: every section, table and image rendered.
+report-check: report
+	GK_REPORT_BROWSER=1 $(VPY) -m pytest -q -p no:cacheprovider host_tests/py/test_report_browser.py
+
 clean:
 	rm -rf build
 
 help:
-	@sed -n '2,14p' Makefile
+	@sed -n '2,15p' Makefile
 
 include port/cortex-m/target.mk
 include host_tests/fuzz/fuzz.mk

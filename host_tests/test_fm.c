@@ -96,10 +96,10 @@ static void test_init_validation(void)
 
     /* each bad field is rejected and the initialised instance stays usable */
     c.omega1 = (gk_real)NAN;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_init(&fm, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_fm_init(&fm, &c));
     cfg_matched(&c);
     c.c31 = (gk_real)INFINITY;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_init(&fm, &c));
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_fm_init(&fm, &c));
     cfg_matched(&c);
     c.omega2 = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_fm_init(&fm, &c));
@@ -146,10 +146,16 @@ static void test_not_initialised_and_null(void)
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_forward(&fm, (gk_real)NAN, &a, &b));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_rate_from_freqs(&fm, (gk_real)INFINITY, 2, &a, &b));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_rate_from_split(&fm, (gk_real)NAN, &a, &b));
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_forward_nl(&fm, 1, (gk_real)NAN, &a, &b));
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_forward_nl(&fm, 1, -1, &a, &b));
+    {
+        gk_fm_amp bad = {(gk_real)NAN, 0}, neg = {0, -1};
+        TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_forward_nl(&fm, 1, &bad, &a, &b));
+        TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_forward_nl(&fm, 1, &neg, &a, &b));
+        TEST_ASSERT_EQUAL_INT(GK_E_RANGE,
+                              gk_fm_rate_from_freqs_nl(&fm, 60000, 70000, &neg, &a, &b));
+        TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_forward_nl(&fm, 1, NULL, &a, &b));
+        TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_rate_from_freqs_nl(&fm, 60000, 70000, NULL, &a, &b));
+    }
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_rate_from_freqs(&fm, -1, 2, &a, &b));
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_rate_from_freqs_nl(&fm, 60000, 70000, -1, &a, &b));
 }
 
 static void test_forward_matches_eq43(void)
@@ -289,14 +295,18 @@ static void test_critical_point(void)
     TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL, gk_fm_split(&fm, (gk_real)(-1.5 * wcd), &sp, NULL));
     /* measured wn1 = 0, wn2 = sqrt(k2 + g x) at Wc: the critical point itself */
     b = (gk_real)sqrt((double)c.omega2 * c.omega2 + (c.c4 + (double)c.c1 * c.c3) * wcd * wcd);
-    TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL, gk_fm_rate_from_freqs(&fm, 0, b, &est, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_rate_from_freqs(&fm, 0, b, &est, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL,
+                          gk_fm_rate_from_freqs(&fm, b * (gk_real)1e-7, b, &est, NULL));
     /* beyond: matched model wn1,2 = |sqrt(k + g W^2/4) -/+ sqrt(g) W/2| with k < 0 */
     {
         double w = 1.3 * wcd, k = (double)c.omega1 * c.omega1 + c.c2 * w * w;
-        double r = sqrt(k + (double)c.c1 * c.c3 * w * w / 4.0), h = sqrt((double)c.c1 * c.c3) * w / 2.0;
+        double r = sqrt(k + (double)c.c1 * c.c3 * w * w / 4.0),
+               h = sqrt((double)c.c1 * c.c3) * w / 2.0;
+        TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL, gk_fm_rate_from_freqs(&fm, (gk_real)(h - r),
+                                                                   (gk_real)(h + r), &est, NULL));
         TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL,
-                              gk_fm_rate_from_freqs(&fm, (gk_real)(h - r), (gk_real)(h + r), &est, NULL));
-        TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL, gk_fm_rate_from_split(&fm, (gk_real)(2.0 * r), &est, NULL));
+                              gk_fm_rate_from_split(&fm, (gk_real)(2.0 * r), &est, NULL));
     }
     /* no critical point when c2, c4 >= 0 */
     c.c2 = (gk_real)0.1;
@@ -329,7 +339,8 @@ static void test_dead_zone(void)
     TEST_ASSERT_TRUE(sens < 0.5 * sqrt(g));
     /* the estimate is still written and close (tolerance: dead-zone error
      * amplification ~ split/(W sens) ~ 25 on top of the round-trip floor) */
-    TEST_ASSERT_DOUBLE_WITHIN(1e-3 * wdz + 1e-4 * wdz * (GK_REAL_IS_FLOAT ? 1e3 : 1.0), 0.2 * wdz, (double)est);
+    TEST_ASSERT_DOUBLE_WITHIN(1e-3 * wdz + 1e-4 * wdz * (GK_REAL_IS_FLOAT ? 1e3 : 1.0), 0.2 * wdz,
+                              (double)est);
     /* at rest: wn = (w2, w1), split = |dw|, sensitivity 0, dead zone */
     st = gk_fm_rate_from_freqs(&fm, c.omega2, c.omega1, &est, &sens);
     TEST_ASSERT_EQUAL_INT(GK_W_DEAD_ZONE, st);
@@ -372,12 +383,13 @@ static void test_inconsistent_measurements(void)
     TEST_ASSERT_EQUAL_DOUBLE(123.0, (double)est); /* not written */
     /* a plausible split with a common mode 1 % off */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, 5000, &a, &b));
-    TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION,
-                          gk_fm_rate_from_freqs(&fm, a + (gk_real)650.0, b + (gk_real)650.0, &est, &sens));
+    TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION, gk_fm_rate_from_freqs(&fm, a + (gk_real)650.0,
+                                                                  b + (gk_real)650.0, &est, &sens));
     /* ... accepted once freq_tol covers it */
     c.freq_tol = 700;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs(&fm, a + (gk_real)650.0, b + (gk_real)650.0, &est, &sens));
+    TEST_ASSERT_EQUAL_INT(
+        GK_OK, gk_fm_rate_from_freqs(&fm, a + (gk_real)650.0, b + (gk_real)650.0, &est, &sens));
     assert_rel(5000.0, est, GK_REAL_IS_FLOAT ? 1e-3 : 1e-9, "common mode ignored within freq_tol");
     /* matched device, equal frequencies that are not the rest frequency */
     cfg_matched(&c);
@@ -414,45 +426,75 @@ static void test_nonlinear_correction(void)
 {
     gk_fm fm;
     gk_fm_config c;
+    gk_fm_amp amp, zero = {0, 0};
     gk_real a = 0, b = 0, la = 0, lb = 0, est = 0, sens = 0;
-    double k1, lam, gam = 0.3, w = 20000.0;
+    double c21 = 0.3, c31 = -0.05, c22 = -0.2, c32 = 0.04, rho = 0.1, w = 1e-3;
+    double k1, k2, exp_lo, exp_hi;
 
+    /* Nearly uncoupled pair (c1 = c3 = 1e-3, omega 1 and 1.7): each mode is one
+     * coordinate, and the backbone is the textbook single-DOF one,
+     * d w = rho^2 (9 c3 k - 10 c2^2) / (24 k^{3/2}) (quadratic at second order). */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_config_default(&c));
+    c.omega1 = 1;
+    c.omega2 = (gk_real)1.7;
+    c.c1 = c.c3 = (gk_real)1e-3;
+    c.c21 = (gk_real)c21;
+    c.c31 = (gk_real)c31;
+    c.c22 = (gk_real)c22;
+    c.c32 = (gk_real)c32;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
+    /* zero amplitudes: the linear model */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)w, &zero, &a, &b));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)w, &la, &lb));
+    TEST_ASSERT_EQUAL_DOUBLE((double)la, (double)a);
+    TEST_ASSERT_EQUAL_DOUBLE((double)lb, (double)b);
+    k1 = 1.0;
+    k2 = 1.7 * 1.7;
+    exp_lo = rho * rho * (9.0 * c31 * k1 - 10.0 * c21 * c21) / (24.0 * k1 * sqrt(k1));
+    exp_hi = rho * rho * (9.0 * c32 * k2 - 10.0 * c22 * c22) / (24.0 * k2 * sqrt(k2));
+    amp.lo = (gk_real)rho;
+    amp.hi = 0;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)w, &amp, &a, &b));
+    assert_rel(exp_lo, (double)a - (double)la, GK_REAL_IS_FLOAT ? 2e-2 : 1e-5, "p-mode backbone");
+    TEST_ASSERT_TRUE(fabs((double)b - (double)lb) <
+                     1e-6 * fabs(exp_lo) + 4 * GK_REAL_EPSILON * 1.7);
+    amp.lo = 0;
+    amp.hi = (gk_real)rho;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)w, &amp, &a, &b));
+    assert_rel(exp_hi, (double)b - (double)lb, GK_REAL_IS_FLOAT ? 2e-2 : 1e-5, "q-mode backbone");
+    /* round trip on the tapered-beam-like matched pair: without the correction
+     * the shifted pair is rejected (common mode), with it the rate and the
+     * linear sensitivity are recovered */
     cfg_matched(&c);
     c.c21 = (gk_real)-1.2e9; /* softening, (rad/s)^2 per unit p */
     c.c31 = (gk_real)-2.0e9;
+    c.c22 = (gk_real)-1.1e9;
+    c.c32 = (gk_real)-1.9e9;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
-    /* Gamma = 0 is the linear model */
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)w, 0, &a, &b));
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)w, &la, &lb));
-    TEST_ASSERT_EQUAL_DOUBLE((double)la, (double)a);
-    /* both frequencies shifted by (1 + lambda Gamma^2),
-     * lambda = (9 c31 k1 - 10 c21^2)/(24 k1^2) */
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)w, (gk_real)gam, &a, &b));
-    k1 = (double)c.omega1 * c.omega1 + (double)c.c2 * w * w;
-    lam = (9.0 * c.c31 * k1 - 10.0 * (double)c.c21 * c.c21) / (24.0 * k1 * k1);
-    assert_rel((double)la * (1.0 + lam * gam * gam), a, REL_FWD * 4, "wn1 shift");
-    assert_rel((double)lb * (1.0 + lam * gam * gam), b, REL_FWD * 4, "wn2 shift");
-    TEST_ASSERT_TRUE(a < la);
-    /* without the correction the shifted pair is rejected (common mode)... */
-    TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION, gk_fm_rate_from_freqs(&fm, a, b, &est, &sens));
-    /* ... with it, the rate and the linear sensitivity are recovered */
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs_nl(&fm, a, b, (gk_real)gam, &est, &sens));
-    assert_rel(w, est, GK_REAL_IS_FLOAT ? 2e-5 : 1e-11, "rate after amplitude correction");
-    assert_rel((double)c.c1, sens, GK_REAL_IS_FLOAT ? 1e-5 : 1e-11, "linear sensitivity recovered");
-    /* higher rates (the fixed-point map contracts more slowly there) */
+    amp.lo = (gk_real)0.2;
+    amp.hi = (gk_real)0.15;
     {
-        double ws[] = {40000.0, 55000.0};
+        double ws[] = {5000.0, 12000.0, 40000.0};
         size_t i;
-        for (i = 0; i < 2; ++i) {
-            TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)ws[i], (gk_real)gam, &a, &b));
-            TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs_nl(&fm, a, b, (gk_real)gam, &est, &sens));
-            assert_rel(ws[i], est, GK_REAL_IS_FLOAT ? 5e-5 : 1e-11, "rate after correction, high rate");
+        for (i = 0; i < 3; ++i) {
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward_nl(&fm, (gk_real)ws[i], &amp, &a, &b));
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)ws[i], &la, &lb));
+            TEST_ASSERT_TRUE(a < la && b < lb); /* softening */
+            if (i == 0) {
+                TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION,
+                                      gk_fm_rate_from_freqs(&fm, a, b, &est, &sens));
+            }
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs_nl(&fm, b, a, &amp, &est, &sens));
+            assert_rel(ws[i], est, GK_REAL_IS_FLOAT ? 5e-5 : 1e-11,
+                       "rate after amplitude correction");
         }
+        assert_rel((double)c.c1, sens, GK_REAL_IS_FLOAT ? 1e-4 : 1e-10,
+                   "linear sensitivity recovered");
     }
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)w, &la, &lb));
-    /* Gamma = 0: identical to the linear inversion */
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs_nl(&fm, la, lb, 0, &est, &sens));
-    assert_rel(w, est, REL_RT, "nl path with Gamma = 0");
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, 20000, &la, &lb));
+    /* zero amplitudes: identical to the linear inversion */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_rate_from_freqs_nl(&fm, la, lb, &zero, &est, &sens));
+    assert_rel(20000.0, est, REL_RT, "nl path with zero amplitudes");
 }
 
 static void test_scale_invariance(void)
@@ -501,7 +543,8 @@ static void test_beam_model_exact_coefficients(void)
         assert_rel((gk_real)w, est, REL_RT, "freqs round trip");
     }
     /* beyond Wc the split stays 2 omega1 (Fig. 9b): no admissible rate below Wc */
-    TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL, gk_fm_rate_from_split(&fm, (gk_real)(2.0 * 65228.9 * 1.001), &est, NULL));
+    TEST_ASSERT_EQUAL_INT(GK_E_CRITICAL,
+                          gk_fm_rate_from_split(&fm, (gk_real)(2.0 * 65228.9 * 1.001), &est, NULL));
 }
 
 static void test_near_critical_general_path(void)
@@ -527,8 +570,9 @@ static void test_near_critical_general_path(void)
         TEST_ASSERT_TRUE(st == GK_OK || st == GK_E_CRITICAL);
         if (st == GK_OK) {
             /* conditioning: roots separated by ~2 (1 - W/Wc) x: error ~eps/(1 - W/Wc) */
-            TEST_ASSERT_DOUBLE_WITHIN(1e3 * (GK_REAL_IS_FLOAT ? 1.2e-7 : 2.2e-16) / pow(10.0, -k) * w + 1e-9 * w,
-                                      (double)(gk_real)w, (double)est);
+            TEST_ASSERT_DOUBLE_WITHIN(
+                1e3 * (GK_REAL_IS_FLOAT ? 1.2e-7 : 2.2e-16) / pow(10.0, -k) * w + 1e-9 * w,
+                (double)(gk_real)w, (double)est);
         }
     }
 }
@@ -541,14 +585,156 @@ static void test_nonlinear_bad_inputs(void)
     cfg_matched(&c);
     c.c31 = (gk_real)-2.0e9;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
-    /* a shift factor 1 + lambda G^2 <= 0 is outside the model */
-    TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_forward_nl(&fm, 1000, 100, &a, &b));
-    /* inconsistent pair stays inconsistent after the correction */
-    TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION, gk_fm_rate_from_freqs_nl(&fm, 70000, 70010, (gk_real)0.1, &est, &sens));
-    TEST_ASSERT_EQUAL_DOUBLE(7.0, (double)est);
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_fm_rate_from_freqs_nl(&fm, 6e4, 7e4, (gk_real)INFINITY, &est, &sens));
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_rate_from_freqs_nl(&fm, 6e4, 7e4, 0, NULL, &sens));
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_forward_nl(&fm, 1, 0, &a, NULL));
+    {
+        gk_fm_amp big = {100, 100}, small = {(gk_real)0.1, (gk_real)0.1},
+                  inf = {0, (gk_real)INFINITY};
+        /* a relative shift above GK_FM_NL_SHIFT_MAX is outside the expansion */
+        TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_fm_forward_nl(&fm, 1000, &big, &a, &b));
+        /* inconsistent pair stays inconsistent after the correction */
+        TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION,
+                              gk_fm_rate_from_freqs_nl(&fm, 70000, 70010, &small, &est, &sens));
+        TEST_ASSERT_EQUAL_DOUBLE(7.0, (double)est);
+        TEST_ASSERT_EQUAL_INT(GK_E_INVALID,
+                              gk_fm_rate_from_freqs_nl(&fm, 6e4, 7e4, &inf, &est, &sens));
+        TEST_ASSERT_EQUAL_INT(GK_E_NULL,
+                              gk_fm_rate_from_freqs_nl(&fm, 6e4, 7e4, &small, NULL, &sens));
+        TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_forward_nl(&fm, 1, &small, &a, NULL));
+    }
+}
+
+/* A configuration stored inside the instance it initialises (a union or pool reused as the
+ * instance) is refused before any byte of the instance is written. */
+static void test_init_alias(void)
+{
+    union {
+        gk_fm fm;
+        gk_fm_config cfg;
+    } u;
+    gk_fm fm, ref;
+    gk_fm_config c;
+    unsigned char before[sizeof(gk_fm)];
+    gk_real w1 = 0, w2 = 0;
+
+    cfg_matched(&c);
+    memset(&u, 0, sizeof u);
+    u.cfg = c;
+    memcpy(before, &u.fm, sizeof before);
+    TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_fm_init(&u.fm, &u.cfg));
+    TEST_ASSERT_EQUAL_MEMORY(before, &u.fm, sizeof before);
+    /* also a live instance whose tail holds the configuration */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
+    ref = fm;
+    TEST_ASSERT_EQUAL_INT(
+        GK_E_ALIAS,
+        gk_fm_init(&fm, (const gk_fm_config *)(const void *)((unsigned char *)&fm + 8)));
+    TEST_ASSERT_EQUAL_MEMORY(&ref, &fm, sizeof fm);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)1000.0, &w1, &w2));
+    /* the same configuration copied out of the instance is accepted */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&ref, &c));
+    TEST_ASSERT_EQUAL_MEMORY(&ref, &fm, sizeof fm);
+}
+
+/* reset: back to the state right after init (the estimator has no run-time state) */
+static void test_reset(void)
+{
+    gk_fm fm, ref;
+    gk_fm_config c;
+
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_fm_reset(NULL));
+    memset(&fm, 0, sizeof fm);
+    TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_fm_reset(&fm));
+    cfg_mismatched(&c);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
+    ref = fm;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_reset(&fm));
+    TEST_ASSERT_EQUAL_MEMORY(&ref, &fm, sizeof fm);
+}
+
+/* A valid magic with a corrupted field: every call says GK_E_NOT_INIT, none crashes or
+ * returns a value computed from the corrupted field. */
+static void test_corrupted_instance(void)
+{
+    gk_fm fm, good;
+    gk_fm_config c;
+    gk_real a = 0, b = 0, r = 0;
+    size_t off;
+
+    cfg_mismatched(&c);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&good, &c));
+    {
+        /* the fields fm_check re-checks (scale pair, rest frequencies, coupling, tolerance) */
+        gk_real *fields[] = {&fm.scale, &fm.inv_scale, &fm.w1, &fm.w2, &fm.g, &fm.tol};
+        const char *names[] = {"scale", "inv_scale", "w1", "w2", "g", "tol"};
+        gk_real bad[] = {0, (gk_real)NAN, -1};
+        size_t i, j;
+        for (i = 0; i < sizeof fields / sizeof fields[0]; ++i) {
+            for (j = 0; j < sizeof bad / sizeof bad[0]; ++j) {
+                fm = good;
+                off = (size_t)((unsigned char *)fields[i] - (unsigned char *)&fm);
+                *fields[i] = bad[j];
+                if (bad[j] == 0 && fields[i] == &fm.tol) {
+                    continue; /* tol = 0 is valid */
+                }
+                TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT, gk_fm_forward(&fm, 100, &a, &b),
+                                              names[i]);
+                TEST_ASSERT_EQUAL_INT_MESSAGE(
+                    GK_E_NOT_INIT, gk_fm_rate_from_freqs(&fm, 6e4, 6.1e4, &r, NULL), "freqs");
+                TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT,
+                                              gk_fm_rate_from_split(&fm, 100, &r, NULL), "split");
+                TEST_ASSERT_EQUAL_INT_MESSAGE(GK_E_NOT_INIT, gk_fm_reset(&fm), "reset");
+                (void)off;
+            }
+        }
+    }
+}
+
+/* Two equal frequencies (two trackers locked on one peak) that no rate explains: the float
+ * build accepted this pair with a rate whose model pair is 11-18 % away, because the
+ * squared split equation has a near-double root there whose rounding (sqrt(eps) in the
+ * rate) widened the common-mode test. The expected answer follows from the model alone:
+ * the smallest split of this model below its critical rate is far above 0 (checked here in
+ * long double on a fine grid), so no rate gives wn1 = wn2. */
+static void test_equal_pair_no_solution(void)
+{
+    gk_fm fm;
+    gk_fm_config c;
+    gk_real r = 0, sens = 0;
+    gk_status st;
+    long double smin = 1e30L, wc;
+    int i;
+
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_config_default(&c));
+    c.omega1 = (gk_real)53247.6367;
+    c.omega2 = (gk_real)3320.7373;
+    c.c1 = (gk_real)0.0100637656;
+    c.c2 = (gk_real)-53.4887657;
+    c.c3 = (gk_real)0.140315667;
+    c.c4 = (gk_real)0.215829596;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_init(&fm, &c));
+    wc = (long double)c.omega1 / sqrtl(-(long double)c.c2);
+    for (i = 0; i < 20000; ++i) {
+        long double w = wc * (long double)i / 20000.0L, x = w * w;
+        long double k1 = (long double)c.omega1 * c.omega1 + c.c2 * x;
+        long double k2 = (long double)c.omega2 * c.omega2 + c.c4 * x;
+        long double gx = (long double)c.c1 * c.c3 * x, dk = k1 - k2;
+        long double d = dk * dk + gx * (2.0L * (k1 + k2) + gx), sum = k1 + k2 + gx;
+        long double sp =
+            sqrtl(d) / (sqrtl(0.5L * (sum + sqrtl(d))) + sqrtl(2.0L * k1 * k2 / (sum + sqrtl(d))));
+        if (sp < smin) {
+            smin = sp;
+        }
+    }
+    TEST_ASSERT_TRUE(smin > 100.0L); /* rad/s: no rate gives an equal pair */
+    st = gk_fm_rate_from_freqs(&fm, (gk_real)4129.97314, (gk_real)4129.97314, &r, &sens);
+    TEST_ASSERT_EQUAL_INT(GK_E_NO_SOLUTION, st);
+    /* the consistent pair at 7000 rad/s is still accepted */
+    {
+        gk_real a = 0, b = 0;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_forward(&fm, (gk_real)7000.0, &a, &b));
+        st = gk_fm_rate_from_freqs(&fm, a, b, &r, &sens);
+        TEST_ASSERT_TRUE(st == GK_OK || st == GK_W_DEAD_ZONE);
+        assert_rel(7000.0, (double)r, 1e-3, "rate of a consistent pair near the veering");
+    }
 }
 
 int main(void)
@@ -570,5 +756,9 @@ int main(void)
     RUN_TEST(test_beam_model_exact_coefficients);
     RUN_TEST(test_near_critical_general_path);
     RUN_TEST(test_nonlinear_bad_inputs);
+    RUN_TEST(test_init_alias);
+    RUN_TEST(test_reset);
+    RUN_TEST(test_corrupted_instance);
+    RUN_TEST(test_equal_pair_no_solution);
     return UNITY_END();
 }

@@ -44,81 +44,7 @@ static gk_real orate2[NOUT2], oquad2[NOUT2];
 #define FLOOR_REL 1e-10
 #endif
 
-/* The block calls with the outputs passed separately (as most tests here need them).
- * GK_W_NOT_SETTLED is reported as GK_OK: these tests are about the steady state, settling
- * has its own tests (test_settling_*). no == NULL passes a NULL descriptor. */
-static gk_status settled_ok(gk_status st) { return st == GK_W_NOT_SETTLED ? GK_OK : st; }
-
-static gk_status proc8(gk_tfg_demod *d, const gk_real *x, size_t n, gk_real *r, gk_real *q,
-                       size_t cap, size_t *no, size_t *nu)
-{
-    gk_tfg_demod_out o;
-    gk_status st;
-    if (!no) return gk_tfg_demod_process(d, x, n, NULL);
-    o.rate = r;
-    o.quad = q;
-    o.cap = cap;
-    st = gk_tfg_demod_process(d, x, n, &o);
-    *no = o.n_out;
-    if (nu) *nu = o.n_used;
-    return settled_ok(st);
-}
-
-static gk_status proc10(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
-                        const gk_real *rq, size_t n, gk_real *r, gk_real *q, size_t cap,
-                        size_t *no, size_t *nu)
-{
-    gk_tfg_demod_out o;
-    gk_status st;
-    if (!no) return gk_tfg_demod_process_ext(d, x, ri, rq, n, NULL);
-    o.rate = r;
-    o.quad = q;
-    o.cap = cap;
-    st = gk_tfg_demod_process_ext(d, x, ri, rq, n, &o);
-    *no = o.n_out;
-    if (nu) *nu = o.n_used;
-    return settled_ok(st);
-}
-
-static gk_status samp(gk_tfg_demod *d, gk_real x, gk_real *r, gk_real *q, int *ready)
-{
-    return settled_ok(gk_tfg_demod_sample(d, x, r, q, ready));
-}
-
-/* The capacitance calls on a configuration (an instance initialised for each call). */
-static gk_status cap_init_status(const gk_tfg_cap_config *cfg)
-{
-    gk_tfg_cap c;
-    return gk_tfg_cap_init(&c, cfg);
-}
-
-static gk_status capx_invert(const gk_tfg_cap_config *cfg, gk_real dc, gk_real *v)
-{
-    gk_tfg_cap c;
-    gk_status st = gk_tfg_cap_init(&c, cfg);
-    return st != GK_OK ? st : gk_tfg_cap_invert(&c, dc, v);
-}
-
-static gk_status capx_forward(const gk_tfg_cap_config *cfg, gk_real v, gk_real *dc)
-{
-    gk_tfg_cap c;
-    gk_status st = gk_tfg_cap_init(&c, cfg);
-    return st != GK_OK ? st : gk_tfg_cap_forward(&c, v, dc);
-}
-
-static gk_status capx_gain(const gk_tfg_cap_config *cfg, gk_real *g)
-{
-    gk_tfg_cap c;
-    gk_status st = gk_tfg_cap_init(&c, cfg);
-    return st != GK_OK ? st : gk_tfg_cap_gain(&c, g);
-}
-
-static gk_status capx_linearize(const gk_tfg_cap_config *cfg, gk_real a, gk_real b, gk_real *o)
-{
-    gk_tfg_cap c;
-    gk_status st = gk_tfg_cap_init(&c, cfg);
-    return st != GK_OK ? st : gk_tfg_cap_linearize(&c, a, b, o);
-}
+#include "tfg_calls.h"
 
 static gk_tfg_demod_config cfg_make(double fs, double f0, double phase, double fc, int order,
                                     unsigned decim, double scale)
@@ -207,71 +133,133 @@ static void test_defaults(void)
 
 static void test_bad_configs_rejected(void)
 {
-    gk_tfg_demod d, keep;
+    gk_tfg_demod d, keep, keep2;
     gk_tfg_demod_config good = cfg_make(1e6, 10e3, 0.0, 100.0, 4, 10, 1.0), c;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &good));
     keep = d;
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_init(NULL, &good));
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_init(&d, NULL));
-    c = good; c.fs_hz = (gk_real)NAN;
+    c = good;
+    c.fs_hz = (gk_real)NAN;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.f0_hz = (gk_real)INFINITY;
+    c = good;
+    c.f0_hz = (gk_real)INFINITY;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.phase_rad = (gk_real)NAN;
+    c = good;
+    c.phase_rad = (gk_real)NAN;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.scale = (gk_real)-INFINITY;
+    c = good;
+    c.scale = (gk_real)-INFINITY;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.cutoff_hz = (gk_real)NAN;
+    c = good;
+    c.cutoff_hz = (gk_real)NAN;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.fs_hz = 0;
+    c = good;
+    c.fs_hz = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.fs_hz = -1;
+    c = good;
+    c.fs_hz = -1;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.f0_hz = 0;
+    c = good;
+    c.f0_hz = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.f0_hz = 500e3; /* exactly Nyquist */
+    c = good;
+    c.f0_hz = 500e3; /* exactly Nyquist */
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.f0_hz = 600e3;
+    c = good;
+    c.f0_hz = 600e3;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.cutoff_hz = 0;
+    c = good;
+    c.cutoff_hz = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.order = 0;
+    c = good;
+    c.order = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.order = 9;
+    c = good;
+    c.order = 9;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     /* orders above the compile-time maximum of this build are a configuration error */
-    c = good; c.order = GK_TFG_MAX_ORDER;
+    c = good;
+    c.order = GK_TFG_MAX_ORDER;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
     if (GK_TFG_MAX_ORDER < GK_TFG_ORDER_MAX) {
-        c = good; c.order = GK_TFG_MAX_ORDER + 1;
+        c = good;
+        c.order = GK_TFG_MAX_ORDER + 1;
         TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     }
     /* the default configuration fits the 256 B per-instance RAM budget in both real types */
     if (GK_TFG_MAX_ORDER == GK_TFG_ORDER_DEFAULT) TEST_ASSERT_TRUE(sizeof(gk_tfg_demod) <= 256);
-    c = good; c.decim = 0;
+    c = good;
+    c.decim = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.decim = GK_TFG_DECIM_MAX + 1u;
+    c = good;
+    c.decim = GK_TFG_DECIM_MAX + 1u;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = good; c.scale = 0;
+    c = good;
+    c.scale = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     /* cutoff not below f0 */
     c = cfg_make(1e6, 100.0, 0.0, 100.0, 4, 1, 1.0);
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    /* image band 2 f0 + fc = 20.1 kHz must lie below fs/(2D): D = 24 (20.83 kHz) is fine,
-     * D = 25 (20 kHz) is not, nor the "synchronous" D = 10 at fs = 200 kHz (10 kHz) */
-    c = cfg_make(1e6, 10e3, 0.0, 100.0, 4, 24, 1.0);
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
-    c = cfg_make(1e6, 10e3, 0.0, 100.0, 4, 25, 1.0);
-    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 10, 1.0);
-    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
-    c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 4, 1.0);
-    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
-    /* D = 1: image band must lie below fs/2 */
-    c = cfg_make(40e3, 9.96e3, 0.0, 100.0, 4, 1, 1.0);
-    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+    /* alias rule (figures from the independent numpy computation of
+     * host_tests/py/test_tfg_alias.py): whole-period integrate-and-dump is accepted
+     * (200 kHz / 10 kHz / D 20: 42.33 dB; D 10: 48.28 dB), the folding-free D 4 and
+     * 1 MHz / D 25 too (nothing folds into the passband), 50 kHz / 4 kHz / D 50 is refused
+     * (34.17 dB < 40 dB) unless the floor is lowered */
+    {
+        gk_real db = 0;
+        c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 20, 1.0);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_alias_check(&c, &db));
+        TEST_ASSERT_FLOAT_WITHIN(0.02, 42.33, db);
+        c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 10, 1.0);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_alias_check(&c, &db));
+        TEST_ASSERT_FLOAT_WITHIN(0.02, 48.28, db);
+        c = cfg_make(1e6, 10e3, 0.0, 100.0, 4, 25, 1.0);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 4, 1.0);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_alias_check(&c, &db));
+        TEST_ASSERT_TRUE(db == (gk_real)GK_TFG_ALIAS_DB_MAX);
+        c = cfg_make(50e3, 4e3, 0.0, 100.0, 4, 50, 1.0);
+        keep2 = d;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_MEMORY(&keep2, &d, sizeof d);
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_alias_check(&c, &db));
+        TEST_ASSERT_FLOAT_WITHIN(0.02, 34.17, db);
+        c.alias_floor_db = 34;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_alias_check(&c, &db));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        /* f0 product band reaching the passband directly (f0 - B <= cutoff): about 0 dB */
+        c = cfg_make(48e3, 150.0, 0.0, 100.0, 4, 1, 1.0);
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_alias_check(&c, &db));
+        TEST_ASSERT_TRUE(db < 1.0);
+        /* the new fields' ranges; a figure that cannot be computed is NaN */
+        c = good;
+        c.alias_floor_db = -1;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+        c = good;
+        c.alias_floor_db = 301;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+        c = good;
+        c.alias_floor_db = (gk_real)NAN;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_alias_check(&c, &db));
+        TEST_ASSERT_TRUE(db != db);
+        c = good;
+        c.input_bw_hz = -1;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+        c = good;
+        c.input_bw_hz = c.f0_hz;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+        /* passband in the lower half of the output band: cutoff < fs/(4D) */
+        c = cfg_make(200e3, 10e3, 0.0, 100.0, 4, 500, 1.0);
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_alias_check(NULL, &db));
+        TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_alias_check(&good, NULL));
+    }
     d = keep;
-    c = good; c.fs_hz = -5;
+    c = good;
+    c.fs_hz = -5;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&d, &c));
     TEST_ASSERT_EQUAL_MEMORY(&keep, &d, sizeof d); /* failed init leaves d untouched */
 }
@@ -330,6 +318,10 @@ static double envelope(double fs, double f0, unsigned D, int order, double fc, d
     gk_tfg_demod_config c = cfg_make(fs, f0, 0.3, fc, order, D, 1.0);
     size_t n = (size_t)((tsettle + tmeas) * fs), no, k, k0, cnt = 0;
     double sr = 0, si = 0;
+    /* the response is measured, not the alias rule: the droop-heavy case (fc = 2400 Hz at
+     * f0 = 3.5 kHz) has its DC-band product f0 - fc inside the passband (a one-tone input
+     * has no DC content) */
+    c.alias_floor_db = 0;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
     make_tone(n, fs, f0 + df, 0.3, 1.0, 0.0);
     no = run_all(&d, n);
@@ -502,8 +494,8 @@ static void test_block_split_equals_single_block(void)
 {
     gk_tfg_demod a, b;
     /* an odd order (second- and first-order sections): 5 when compiled in, else 3 */
-    gk_tfg_demod_config c = cfg_make(1e6, 12345.678, 0.5, 100.0, GK_TFG_MAX_ORDER >= 5 ? 5 : 3,
-                                     13, 2.0);
+    gk_tfg_demod_config c =
+        cfg_make(1e6, 12345.678, 0.5, 100.0, GK_TFG_MAX_ORDER >= 5 ? 5 : 3, 13, 2.0);
     size_t n = 50000, no = 0, used, i = 0, tot = 0, step = 1;
     make_tone(n, 1e6, 12345.678, 0.1, 1.0, 0.4);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&a, &c));
@@ -511,8 +503,8 @@ static void test_block_split_equals_single_block(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&a, xin, n, orate, oquad, NMAX, &no, &used));
     while (i < n) {
         size_t m = step < n - i ? step : n - i, k;
-        TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&b, xin + i, m, orate2 + tot,
-                                                          oquad2 + tot, NOUT2 - tot, &k, &used));
+        TEST_ASSERT_EQUAL_INT(
+            GK_OK, proc8(&b, xin + i, m, orate2 + tot, oquad2 + tot, NOUT2 - tot, &k, &used));
         tot += k;
         i += m;
         step = (step * 7 + 3) % 200 + 1;
@@ -573,13 +565,13 @@ static void test_nan_rejected_and_state_kept(void)
         keep = xin[bad];
         TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&a, xin, bad, orate, oquad, NMAX, &noa1, &used));
         TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&a, xin + bad + 1, n - bad - 1, orate + noa1,
-                                                          oquad + noa1, NMAX - noa1, &noa2, &used));
+                                           oquad + noa1, NMAX - noa1, &noa2, &used));
         xin[bad] = kind == 0 ? (gk_real)NAN : kind == 1 ? (gk_real)INFINITY : (gk_real)-INFINITY;
         TEST_ASSERT_EQUAL_INT(GK_E_INVALID, proc8(&b, xin, n, orate2, oquad2, NOUT2, &nob1, &used));
         TEST_ASSERT_EQUAL_UINT((unsigned)bad, (unsigned)used);
         TEST_ASSERT_EQUAL_UINT((unsigned)noa1, (unsigned)nob1);
         TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&b, xin + bad + 1, n - bad - 1, orate2 + nob1,
-                                                          oquad2 + nob1, NOUT2 - nob1, &nob2, &used));
+                                           oquad2 + nob1, NOUT2 - nob1, &nob2, &used));
         TEST_ASSERT_EQUAL_UINT((unsigned)(noa1 + noa2), (unsigned)(nob1 + nob2));
         TEST_ASSERT_EQUAL_MEMORY(orate, orate2, (noa1 + noa2) * sizeof(gk_real));
         TEST_ASSERT_EQUAL_MEMORY(oquad, oquad2, (noa1 + noa2) * sizeof(gk_real));
@@ -614,8 +606,10 @@ static void test_external_reference(void)
     TEST_ASSERT_EQUAL_UINT((unsigned)noa, (unsigned)nob);
     for (i = 0; i < noa; i++) {
         /* same mixing up to the NCO floor: |ext - 2*int| <= 4 floor * amplitude (1.5*2) */
-        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL * 3.0 + 1e-12, 2.0 * (double)orate[i], (double)orate2[i]);
-        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL * 3.0 + 1e-12, 2.0 * (double)oquad[i], (double)oquad2[i]);
+        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL * 3.0 + 1e-12, 2.0 * (double)orate[i],
+                                  (double)orate2[i]);
+        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL * 3.0 + 1e-12, 2.0 * (double)oquad[i],
+                                  (double)oquad2[i]);
     }
     TEST_ASSERT_DOUBLE_WITHIN(8 * FLOOR_REL * 3.0, 2 * 1.5 * 0.8, (double)orate2[noa - 1]);
     /* without rq: quad is NaN, rate unchanged */
@@ -624,10 +618,12 @@ static void test_external_reference(void)
     TEST_ASSERT_TRUE(isnan((double)oquad2[nob - 1]));
     TEST_ASSERT_DOUBLE_WITHIN(8 * FLOOR_REL * 3.0, 2 * 1.5 * 0.8, (double)orate2[nob - 1]);
     /* NULL ri rejected; non-finite reference stops like a non-finite sample */
-    TEST_ASSERT_EQUAL_INT(GK_E_NULL, proc10(&b, xin, NULL, qin, n, orate2, oquad2, NOUT2, &nob, &used));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL,
+                          proc10(&b, xin, NULL, qin, n, orate2, oquad2, NOUT2, &nob, &used));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&b));
     qin[777] = (gk_real)NAN;
-    TEST_ASSERT_EQUAL_INT(GK_E_INVALID, proc10(&b, xin, rin, qin, n, orate2, oquad2, NOUT2, &nob, &used));
+    TEST_ASSERT_EQUAL_INT(GK_E_INVALID,
+                          proc10(&b, xin, rin, qin, n, orate2, oquad2, NOUT2, &nob, &used));
     TEST_ASSERT_EQUAL_UINT(777u, (unsigned)used);
     TEST_ASSERT_EQUAL_UINT(77u, (unsigned)nob);
 }
@@ -685,7 +681,8 @@ static void test_cap_roundtrip(void)
             gk_real vr = (gk_real)v, out;
             double dc = dc_exact((double)vr, (double)c.eps_as, (double)c.d1_m, (double)c.d2_m);
             TEST_ASSERT_EQUAL_INT(GK_OK, capx_invert(&c, (gk_real)dc, &out));
-            TEST_ASSERT_DOUBLE_WITHIN(16 * GK_REAL_EPSILON * fabs((double)vr) + 1e-30, (double)vr, (double)out);
+            TEST_ASSERT_DOUBLE_WITHIN(16 * GK_REAL_EPSILON * fabs((double)vr) + 1e-30, (double)vr,
+                                      (double)out);
         }
     }
     {
@@ -693,13 +690,15 @@ static void test_cap_roundtrip(void)
         gk_real v, dc;
         /* tiny and huge readouts */
         TEST_ASSERT_EQUAL_INT(GK_OK, capx_invert(&c, (gk_real)1e-30, &v));
-        TEST_ASSERT_DOUBLE_WITHIN(1e-6 * 1e-30 / 2.6562e-8, 1e-30 / (4 * 8.8541878128e-21 * 0.75e12), (double)v);
+        TEST_ASSERT_DOUBLE_WITHIN(1e-6 * 1e-30 / 2.6562e-8,
+                                  1e-30 / (4 * 8.8541878128e-21 * 0.75e12), (double)v);
         TEST_ASSERT_EQUAL_INT(GK_OK, capx_invert(&c, (gk_real)1e20, &v));
         TEST_ASSERT_TRUE((double)v < 1e-6 && (double)v > 0.999999 * 1e-6);
         TEST_ASSERT_EQUAL_INT(GK_OK, capx_invert(&c, 0, &v));
         TEST_ASSERT_TRUE(v == 0);
         TEST_ASSERT_EQUAL_INT(GK_OK, capx_forward(&c, (gk_real)0.3e-6, &dc));
-        TEST_ASSERT_DOUBLE_WITHIN(1e-6 * fabs((double)dc), dc_exact(0.3e-6, (double)c.eps_as, 1e-6, 2e-6), (double)dc);
+        TEST_ASSERT_DOUBLE_WITHIN(1e-6 * fabs((double)dc),
+                                  dc_exact(0.3e-6, (double)c.eps_as, 1e-6, 2e-6), (double)dc);
     }
 }
 
@@ -717,7 +716,8 @@ static void test_cap_linearize_removes_cubic(void)
     TEST_ASSERT_DOUBLE_WITHIN(1e-6 * (double)g, 4 * e * (1e12 - 0.25e12), (double)g);
     TEST_ASSERT_EQUAL_INT(GK_OK, capx_linearize(&c, (gk_real)dcl, (gk_real)dcr, &out));
     /* cancellation in v_L - v_R: relative error ~ eps * |V|/|V0| = 100 eps -> 400 eps */
-    TEST_ASSERT_DOUBLE_WITHIN(400 * GK_REAL_EPSILON * 2 * V0 * (double)g, 2 * V0 * (double)g, (double)out);
+    TEST_ASSERT_DOUBLE_WITHIN(400 * GK_REAL_EPSILON * 2 * V0 * (double)g, 2 * V0 * (double)g,
+                              (double)out);
     /* raw differential is off by far more than that (about 3/2 V^2 (1/d1^2+1/d2^2) = 7.5 %
      * at the instantaneous level) */
     TEST_ASSERT_TRUE(fabs((dcl - dcr) - 2 * V0 * (double)g) > 0.05 * 2 * V0 * (double)g);
@@ -731,17 +731,23 @@ static void test_cap_bad_inputs(void)
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, capx_invert(&c, 0, NULL));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, capx_invert(&c, (gk_real)NAN, &v));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, capx_invert(&c, (gk_real)INFINITY, &v));
-    b = c; b.d2_m = b.d1_m;
+    b = c;
+    b.d2_m = b.d1_m;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
-    b = c; b.d2_m = (gk_real)0.5e-6;
+    b = c;
+    b.d2_m = (gk_real)0.5e-6;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
-    b = c; b.d2_m = (gk_real)101e-6;
+    b = c;
+    b.d2_m = (gk_real)101e-6;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
-    b = c; b.eps_as = 0;
+    b = c;
+    b.eps_as = 0;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
-    b = c; b.d1_m = -1e-6f;
+    b = c;
+    b.d1_m = -1e-6f;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
-    b = c; b.d1_m = (gk_real)NAN;
+    b = c;
+    b.d1_m = (gk_real)NAN;
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, capx_forward(&c, (gk_real)1e-6, &v));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, capx_linearize(&c, 0, (gk_real)NAN, &v));
@@ -808,11 +814,12 @@ static void test_settling_flags_follow_step_response(void)
     size_t i;
     for (i = 0; i < sizeof cf / sizeof cf[0]; i++) {
         gk_tfg_demod d;
-        gk_tfg_demod_config c = cfg_make(cf[i][0], cf[i][1], 0.0, cf[i][2], (int)cf[i][3],
-                                         (unsigned)cf[i][4], 1.0);
+        gk_tfg_demod_config c =
+            cfg_make(cf[i][0], cf[i][1], 0.0, cf[i][2], (int)cf[i][3], (unsigned)cf[i][4], 1.0);
         uint32_t K = 0;
         size_t n, no, first, obs;
         c.settle_tol = (gk_real)cf[i][5];
+        c.alias_floor_db = 0; /* a step input: the alias rule is not under test */
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_settling(&d, &K));
         TEST_ASSERT_TRUE(K > 0u);
@@ -951,7 +958,8 @@ static void test_corrupted_fields_not_trusted(void)
         {
             /* the single-sample call reaches a flush point within D samples and refuses */
             gk_status st = GK_OK;
-            for (i = 0; i < 16 && st == GK_OK; i++) st = gk_tfg_demod_sample(&d, GK_R(0.5), &r, &q, &ready);
+            for (i = 0; i < 16 && st == GK_OK; i++)
+                st = gk_tfg_demod_sample(&d, GK_R(0.5), &r, &q, &ready);
             TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, st);
         }
     }
@@ -1032,6 +1040,251 @@ static void test_cap_instance_shape(void)
     TEST_ASSERT_EQUAL_MEMORY(&moved, &u.cfg, sizeof moved);
 }
 
+/* ---- table path (fixed mixing weights from a caller's work buffer) ---- */
+static gk_real work[GK_TFG_WORK_LEN(400u, 1u)];
+static int16_t x16[RMAX];
+static int32_t x32[RMAX];
+
+static gk_tfg_demod_config tab_cfg(unsigned D, double phase, double scale)
+{
+    gk_tfg_demod_config c = cfg_make(200e3, 10e3, phase, 100.0, 4, D, scale);
+    c.work = work;
+    c.work_len = sizeof work / sizeof work[0];
+    return c;
+}
+
+/* Whole carrier periods (or half periods: the phase pattern repeats every 20 samples): the
+ * table path runs, recovers scale*A and scale*B to the float resolution (<= 1e-6 relative,
+ * noise-free input) and its outputs do not depend on how the samples are split. */
+static void test_table_path_exact_and_split_independent(void)
+{
+    static const unsigned Ds[3] = {1u, 10u, 20u};
+    const double A = 0.75, B = -0.4, sc = 2.5, phase = 0.4, amp = sc * 0.85;
+    const size_t n = 40000; /* 0.2 s: settled after 0.05 s */
+    size_t i, k;
+    for (i = 0; i < 3; i++) {
+        gk_tfg_demod d;
+        gk_tfg_demod_config c = tab_cfg(Ds[i], phase, sc);
+        gk_tfg_demod_path path = GK_TFG_PATH_NCO;
+        size_t need = 0, no = 0, nu = 0, j, no2 = 0;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_work_len(&c, &need));
+        TEST_ASSERT_EQUAL_UINT(GK_TFG_WORK_LEN(20u, Ds[i] > 20u ? 20u : Ds[i]) *
+                                   (Ds[i] > 20u ? 1u : 1u),
+                               (unsigned)need);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&d, &path));
+        TEST_ASSERT_EQUAL_INT(GK_TFG_PATH_TABLE, path);
+        make_tone(n, 200e3, 10e3, phase, A, B);
+        no = run_all(&d, n);
+        TEST_ASSERT_EQUAL_UINT((unsigned)(n / Ds[i]), (unsigned)no);
+        /* steady state: the filter's float floor ~eps/g (g = tan(pi fc D/fs)): measured
+         * 5e-7 / 2.5e-6 / 1.6e-5 at D = 20 / 10 / 1, the same on the NCO path; double: the
+         * 2 f0 image at D = 1 ((100/20000)^4 = 6e-10), else 1e-12 */
+        for (k = (size_t)(0.15 * 200e3) / Ds[i]; k < no; k++) {
+            const double tol = GK_REAL_IS_FLOAT ? (Ds[i] == 20u   ? 1e-6
+                                                   : Ds[i] == 10u ? 5e-6
+                                                                  : 4e-5)
+                                                : (Ds[i] == 1u ? 2e-9 : 1e-11);
+            TEST_ASSERT_DOUBLE_WITHIN(tol * amp, sc * A, (double)orate[k]);
+            TEST_ASSERT_DOUBLE_WITHIN(tol * amp, sc * B, (double)oquad[k]);
+        }
+        /* split into blocks of 7 and 1, and the single-sample call: bit for bit */
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&d));
+        for (j = 0; j < n && no2 + 7u <= NOUT2;) {
+            const size_t m = (j % 3u == 0u) ? 1u : 7u;
+            const size_t mm = m < n - j ? m : n - j;
+            size_t o1 = 0;
+            if (j % 5u == 0u) {
+                gk_real r, q;
+                int ready = 0;
+                TEST_ASSERT_EQUAL_INT(GK_OK, samp(&d, xin[j], &r, &q, &ready));
+                if (ready) {
+                    orate2[no2] = r;
+                    oquad2[no2] = q;
+                    no2++;
+                }
+                j++;
+                continue;
+            }
+            TEST_ASSERT_EQUAL_INT(
+                GK_OK, proc8(&d, xin + j, mm, orate2 + no2, oquad2 + no2, NOUT2 - no2, &o1, &nu));
+            TEST_ASSERT_EQUAL_UINT((unsigned)mm, (unsigned)nu);
+            no2 += o1;
+            j += mm;
+        }
+        TEST_ASSERT_TRUE(no2 > 100u);
+        TEST_ASSERT_EQUAL_MEMORY(orate, orate2, no2 * sizeof(gk_real));
+        TEST_ASSERT_EQUAL_MEMORY(oquad, oquad2, no2 * sizeof(gk_real));
+    }
+}
+
+/* The table and the NCO path compute the same demodulator: outputs agree to the arithmetic
+ * floor; an f0 without a short phase period, or a work buffer too short, runs the NCO path. */
+static void test_table_path_matches_nco_path(void)
+{
+    gk_tfg_demod dt, dn;
+    gk_tfg_demod_config c = tab_cfg(10u, 0.3, 1.0), cn;
+    gk_tfg_demod_path path = GK_TFG_PATH_TABLE;
+    const size_t n = 30000;
+    size_t no, no2 = 0, k, need = 1;
+    cn = c;
+    cn.work = NULL;
+    cn.work_len = 0;
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&dt, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&dn, &cn));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&dn, &path));
+    TEST_ASSERT_EQUAL_INT(GK_TFG_PATH_NCO, path);
+    make_tone(n, 200e3, 10e3 + 37.0, 0.1, 0.6, 0.2); /* a rate signal at 37 Hz */
+    no = run_all(&dt, n);
+    TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&dn, xin, n, orate2, oquad2, NOUT2, &no2, NULL));
+    TEST_ASSERT_EQUAL_UINT((unsigned)no, (unsigned)no2);
+    for (k = 0; k < no; k++) {
+        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL, (double)orate2[k], (double)orate[k]);
+        TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL, (double)oquad2[k], (double)oquad[k]);
+    }
+    c.f0_hz = (gk_real)10007.3; /* no period within GK_TFG_TABLE_MAX samples */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_work_len(&c, &need));
+    TEST_ASSERT_EQUAL_UINT(0u, (unsigned)need);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&dt, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&dt, &path));
+    TEST_ASSERT_EQUAL_INT(GK_TFG_PATH_NCO, path);
+    c = tab_cfg(10u, 0.3, 1.0);
+    c.work_len = GK_TFG_WORK_LEN(20u, 10u) - 1u; /* too short */
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&dt, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&dt, &path));
+    TEST_ASSERT_EQUAL_INT(GK_TFG_PATH_NCO, path);
+    c.work_len = GK_TFG_WORK_LEN(20u, 10u);
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&dt, &c));
+    TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&dt, &path));
+    TEST_ASSERT_EQUAL_INT(GK_TFG_PATH_TABLE, path);
+    /* a work buffer without length, or overlapping the instance */
+    c.work_len = 0;
+    c.work = NULL;
+    c.work_len = 5;
+    TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, gk_tfg_demod_init(&dt, &c));
+    {
+        union {
+            gk_tfg_demod d;
+            gk_real w[GK_TFG_WORK_LEN(20u, 10u)];
+        } u;
+        gk_tfg_demod_config ca = tab_cfg(10u, 0.3, 1.0);
+        memset(&u, 0x5A, sizeof u);
+        ca.work = u.w;
+        ca.work_len = GK_TFG_WORK_LEN(20u, 10u);
+        TEST_ASSERT_EQUAL_INT(GK_E_ALIAS, gk_tfg_demod_init(&u.d, &ca));
+    }
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_work_len(NULL, &need));
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_mode(&dt, NULL));
+}
+
+/* Integer ADC input: the i16/i32 calls equal the real call on scale*(code - offset) to the
+ * arithmetic floor, on both paths; clipped codes are counted exactly; bad ADC descriptors are
+ * refused with nothing consumed. */
+static void test_integer_adc_input(void)
+{
+    const double q = 30000.0, off = 12.0, sc = 1.0 / q;
+    const size_t n = 30000;
+    int table;
+    size_t i, k;
+    make_tone(n, 200e3, 10e3 + 21.0, 0.2, 0.5, -0.3);
+    for (i = 0; i < n; i++) {
+        x16[i] = (int16_t)lrint((double)xin[i] * q + off);
+        x32[i] = (int32_t)lrint((double)xin[i] * q * 64.0 + off);
+    }
+    /* clipped codes at both limits of a 12-bit range inside int16 */
+    for (table = 0; table < 2; table++) {
+        gk_tfg_demod d16, d32, dr;
+        gk_tfg_demod_config c = tab_cfg(20u, 0.0, 1.0);
+        gk_tfg_adc adc, adc32;
+        gk_tfg_demod_out o;
+        size_t no = 0, nr = 0;
+        if (!table) {
+            c.work = NULL;
+            c.work_len = 0;
+        }
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_adc_default(&adc));
+        TEST_ASSERT_EQUAL_INT(-32768, adc.code_min);
+        TEST_ASSERT_EQUAL_INT(32767, adc.code_max);
+        adc.scale = (gk_real)sc;
+        adc.offset = (gk_real)off;
+        adc32 = adc;
+        adc32.scale = (gk_real)(sc / 64.0);
+        adc32.code_min = -2000000;
+        adc32.code_max = 2000000;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d16, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d32, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&dr, &c));
+        for (i = 0; i < n; i++) xin[i] = (gk_real)(((double)x16[i] - off) * sc);
+        TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&dr, xin, n, orate2, oquad2, NOUT2, &nr, NULL));
+        o.rate = orate;
+        o.quad = oquad;
+        o.cap = NMAX;
+        TEST_ASSERT_EQUAL_INT(GK_OK, settled_ok(gk_tfg_demod_process_i16(&d16, x16, n, &adc, &o)));
+        TEST_ASSERT_EQUAL_UINT((unsigned)n, (unsigned)o.n_used);
+        TEST_ASSERT_EQUAL_UINT(0u, (unsigned)o.n_clip);
+        no = o.n_out;
+        TEST_ASSERT_EQUAL_UINT((unsigned)nr, (unsigned)no);
+        for (k = 0; k < no; k++) {
+            TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL, (double)orate2[k], (double)orate[k]);
+            TEST_ASSERT_DOUBLE_WITHIN(4 * FLOOR_REL, (double)oquad2[k], (double)oquad[k]);
+        }
+        /* rate/quad of the 0.5/-0.3 tone at 21 Hz: |H(21 Hz)| ~ 1 */
+        TEST_ASSERT_DOUBLE_WITHIN(
+            0.02, 0.583,
+            sqrt((double)orate[no - 1] * orate[no - 1] + (double)oquad[no - 1] * oquad[no - 1]));
+        TEST_ASSERT_EQUAL_INT(GK_OK,
+                              settled_ok(gk_tfg_demod_process_i32(&d32, x32, n, &adc32, &o)));
+        TEST_ASSERT_EQUAL_UINT((unsigned)no, (unsigned)o.n_out);
+        /* the int32 codes carry 64x finer quantisation than the int16 reference's */
+        for (k = 0; k < no; k++) {
+            TEST_ASSERT_DOUBLE_WITHIN(5e-5, (double)orate2[k], (double)orate[k]);
+        }
+        /* clipping: codes at/beyond the limits counted, split calls count the same */
+        {
+            static const int16_t clipped[8] = {32767, 32767, -32768, 100, 4095, 4096, 0, -1};
+            gk_tfg_adc a12 = adc;
+            size_t nc = 0;
+            a12.code_min = 0;
+            a12.code_max = 4095;
+            o.rate = NULL;
+            o.quad = NULL;
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&d16));
+            TEST_ASSERT_EQUAL_INT(GK_OK,
+                                  settled_ok(gk_tfg_demod_process_i16(&d16, clipped, 8, &a12, &o)));
+            TEST_ASSERT_EQUAL_UINT(7u, (unsigned)o.n_clip); /* all but 100 */
+            for (i = 0; i < 8; i++) {
+                TEST_ASSERT_EQUAL_INT(
+                    GK_OK, settled_ok(gk_tfg_demod_process_i16(&d16, clipped + i, 1, &adc, &o)));
+                nc += o.n_clip;
+            }
+            TEST_ASSERT_EQUAL_UINT(3u, (unsigned)nc); /* 32767 twice, -32768 */
+            a12.count_clip = 0;
+            TEST_ASSERT_EQUAL_INT(GK_OK,
+                                  settled_ok(gk_tfg_demod_process_i16(&d16, clipped, 8, &a12, &o)));
+            TEST_ASSERT_EQUAL_UINT(0u, (unsigned)o.n_clip);
+            /* descriptor errors: nothing consumed, state unchanged */
+            {
+                gk_tfg_demod keep = d16;
+                gk_tfg_adc bad = adc;
+                TEST_ASSERT_EQUAL_INT(GK_E_NULL,
+                                      gk_tfg_demod_process_i16(&d16, clipped, 8, NULL, &o));
+                bad.scale = (gk_real)NAN;
+                TEST_ASSERT_EQUAL_INT(GK_E_INVALID,
+                                      gk_tfg_demod_process_i16(&d16, clipped, 8, &bad, &o));
+                bad = adc;
+                bad.scale = 0;
+                TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_process_i32(&d16, x32, 8, &bad, &o));
+                bad = adc;
+                bad.code_min = bad.code_max;
+                TEST_ASSERT_EQUAL_INT(GK_E_RANGE,
+                                      gk_tfg_demod_process_i16(&d16, clipped, 8, &bad, &o));
+                TEST_ASSERT_EQUAL_MEMORY(&keep, &d16, sizeof keep);
+                TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_adc_default(NULL));
+            }
+        }
+    }
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -1058,5 +1311,8 @@ int main(void)
     RUN_TEST(test_corrupted_fields_not_trusted);
     RUN_TEST(test_response_at_subnormal_frequency);
     RUN_TEST(test_cap_instance_shape);
+    RUN_TEST(test_table_path_exact_and_split_independent);
+    RUN_TEST(test_table_path_matches_nco_path);
+    RUN_TEST(test_integer_adc_input);
     return UNITY_END();
 }

@@ -9,14 +9,13 @@
 #include "cvg_int.h"
 
 
-
 /* Taylor piece between a segment end (rate w there) and an anchor t away from it (t > 0:
  * later). Start (at_end = 0): Phi(0 -> t); end (at_end = 1): Phi(h + t -> h). With
  * M = Taylor(w, sign(t) c, |t|) (for t < 0 the time-reversed problem, rate w - c s, whose
  * matrix is S Phi S with S = diag(1, -1)): Phi(0 -> t) = M (t > 0) or S M S (t < 0);
  * Phi(h + t -> h) = S adj(M) S (t < 0) or adj(M) (t > 0). */
-CVG_NOINLINE static gk_status taylor_piece(const cvg_par *par, gk_real w, gk_real c, gk_real t, int at_end,
-                              gk_real out[4], unsigned *n)
+CVG_NOINLINE static gk_status taylor_piece(const cvg_par *par, gk_real w, gk_real c, gk_real t,
+                                           int at_end, gk_real out[4], unsigned *n)
 {
     gk_real M[4];
     gk_status st = gki_cvg_phi_taylor(par, GK_FABS(t), w, t > GK_R(0.0) ? c : -c, M, n);
@@ -124,12 +123,14 @@ int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sq, unsigned k, gk_real 
     }
     for (i = 0u; i < k0; i++) {
         gk_real tt = (a0[i] - r0) * ts;
-        n0s[i] = tt != GK_R(0.0) ? gki_cvg_taylor_count(par, GK_FABS(tt), sq->w0, tt > 0 ? c : -c) : 0u;
+        n0s[i] =
+            tt != GK_R(0.0) ? gki_cvg_taylor_count(par, GK_FABS(tt), sq->w0, tt > 0 ? c : -c) : 0u;
         if (tt != GK_R(0.0) && n0s[i] == 0u) n0s[i] = ~0u;
     }
     for (j = 0u; j < k1; j++) {
         gk_real tt = (a1[j] - r1) * ts;
-        n1s[j] = tt != GK_R(0.0) ? gki_cvg_taylor_count(par, GK_FABS(tt), sq->w1, tt > 0 ? c : -c) : 0u;
+        n1s[j] =
+            tt != GK_R(0.0) ? gki_cvg_taylor_count(par, GK_FABS(tt), sq->w1, tt > 0 ? c : -c) : 0u;
         if (tt != GK_R(0.0) && n1s[j] == 0u) n1s[j] = ~0u;
     }
     /* k-th in the order (cost, index): k + 1 passes of a minimum search above the last one */

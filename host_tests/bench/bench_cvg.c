@@ -94,7 +94,8 @@ int main(int argc, char **argv)
         if (init(&s, rate(0))) return 1;
         for (j = 0; j < nseg; j++) {
             double hj = (0.5 + 0.5 * (1.0 + sin(1.234 * (double)j))) / OM;
-            if (gk_cvg_step_linear(&s, (gk_real)hj, (gk_real)rate(j), (gk_real)rate(j + 1)) != GK_OK)
+            if (gk_cvg_step_linear(&s, (gk_real)hj, (gk_real)rate(j), (gk_real)rate(j + 1)) !=
+                GK_OK)
                 return 2;
         }
         gk_cvg_get(&s, x);
@@ -118,7 +119,8 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc < 4) {
-        fprintf(stderr, "usage: bench_cvg b0|b1|rk4|err HW NSEG [NSTEP] | long NSEG | cells b0|b1\n");
+        fprintf(stderr,
+                "usage: bench_cvg b0|b1|rk4|err HW NSEG [NSTEP] | long NSEG | cells b0|b1\n");
         return 2;
     }
     hw = atof(argv[2]);
@@ -158,8 +160,7 @@ int main(int argc, char **argv)
             rk4_segment(h, wa, wb, nstep, st4);
             if (cmp) {
                 int i;
-                if (gk_cvg_step_linear(&s, (gk_real)h, (gk_real)wa, (gk_real)wb) != GK_OK)
-                    return 3;
+                if (gk_cvg_step_linear(&s, (gk_real)h, (gk_real)wa, (gk_real)wb) != GK_OK) return 3;
                 gk_cvg_get(&s, x);
                 for (i = 0; i < 4; i++) {
                     double sc = i < 2 ? 1.0 : 1.0 / OM; /* velocities scaled by 1/omega */

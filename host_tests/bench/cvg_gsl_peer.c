@@ -86,7 +86,8 @@ int main(int argc, char **argv)
     sys.dimension = 4;
     sys.params = &g;
     gsl_set_error_handler_off();
-    d = gsl_odeiv2_driver_alloc_y_new(&sys, T, h, tol, tol); /* first step: the controller shrinks it */
+    d = gsl_odeiv2_driver_alloc_y_new(&sys, T, h, tol,
+                                      tol); /* first step: the controller shrinks it */
     if (d == NULL) return 1;
     gsl_odeiv2_driver_set_nmax(d, 50000000);
     if (strcmp(argv[1], "err") == 0) {
@@ -100,10 +101,10 @@ int main(int argc, char **argv)
         }
         printf("%.3e\n", e / m);
     } else {
-        int st = gsl_segment(d, h, y);     /* warm-up */
-        st |= gsl_segment(d, h, y);        /* counted */
-        st |= ref(h, w0, w1, x);           /* warm-up of the library */
-        st |= ref(h, w0, w1, x);           /* counted (gk_cvg_step_linear) */
+        int st = gsl_segment(d, h, y); /* warm-up */
+        st |= gsl_segment(d, h, y);    /* counted */
+        st |= ref(h, w0, w1, x);       /* warm-up of the library */
+        st |= ref(h, w0, w1, x);       /* counted (gk_cvg_step_linear) */
         printf("%d\n", st);
     }
     gsl_odeiv2_driver_free(d);

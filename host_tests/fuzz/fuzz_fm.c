@@ -1,6 +1,7 @@
 /* fuzz_fm.c - libFuzzer target: FM estimator configuration and per-estimate entry points.
  * Input: 12 config reals (fuzz_input.h encoding), then records of (op, reals).
- * Properties: init either fails with a documented code and leaves the instance untouched, or
+ * Built in both real types (build/fuzz/fuzz_fm, build/fuzz/fuzz_fm_float).
+ * Properties: init either fails with GK_E_CONFIG and leaves the instance untouched, or
  * succeeds; every call returns a documented status; OK/warning -> finite outputs (|rate| >= 0
  * for the freqs inversion); the instance is never modified (read-only after init); an estimate
  * with status OK / dead zone is consistent with the measurements: the forward model at the
@@ -18,25 +19,31 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 static int documented(gk_status s)
 {
     return s == GK_OK || s == GK_W_DEAD_ZONE || s == GK_E_NULL || s == GK_E_INVALID ||
-           s == GK_E_RANGE || s == GK_E_CRITICAL || s == GK_E_NO_SOLUTION ||
-           s == GK_E_OVERFLOW || s == GK_E_NOT_INIT;
+           s == GK_E_RANGE || s == GK_E_CRITICAL || s == GK_E_NO_SOLUTION || s == GK_E_OVERFLOW ||
+           s == GK_E_NOT_INIT;
 }
 
-/* Backward error of an accepted estimate: the forward model at the estimated rate must
- * reproduce the two measured frequencies. The estimator tests the common mode
- * wn1^2 + wn2^2 with freq_tol plus 32 ulps of the squared frequencies, which resolves the
- * measured pair (lo, hi) to about sqrt(64 eps) * hi in the Euclidean norm (the lower frequency
- * enters squared: when wn1 << wn2 an error of dlo moves the common mode by only 2 lo dlo; see
- * tools/docs/robustness.md); for a matched pair the squared split equation has a double root,
- * whose error bound (sqrt(32 eps) relative) widens the test to the same order. Allowed here:
- * 2 freq_tol + 1e-4 hi (double). Measured worst accepted pair: 7e-6 hi (see robustness.md).
+/* Backward error of an accepted estimate (the FM consistency property, both real types): the
+ * forward model at the estimated rate must reproduce the two measured frequencies. The
+ * estimator accepts a pair only when its cancellation-free forward split meets the measured
+ * split within 2 freq_tol + 32 eps (omega1 + omega2 + split) on the rates the common mode
+ * allows (fm.h); the lower frequency enters the common mode squared and the split equation
+ * has near-double roots at veering points, so the pair is resolved to about sqrt(eps) hi.
+ * Allowed here: 2 freq_tol + FZ_BACK_REL hi, FZ_BACK_REL = 1e-4 (double), 1e-3 (float).
+ * Measured worst accepted pair over 2e6 random perturbed pairs of random valid models:
+ * 3.8e-4 hi (float; before the bracket check 0.25 hi, 633 pairs above 1e-3), 7e-6 hi (double).
  * A rate that does not explain the frequencies to that level was returned for measurements
  * no rate explains. */
+#if GK_REAL_IS_FLOAT
+#define FZ_BACK_REL 1e-3
+#else
+#define FZ_BACK_REL 1e-4
+#endif
 static void check_consistent(const gk_fm *fm, double lo, double hi, double tol, double rate)
 {
     gk_real a = 0, b = 0;
     gk_status s = gk_fm_forward(fm, (gk_real)rate, &a, &b);
-    double allow = 2.0 * tol + 1e-4 * hi + 1e-300;
+    double allow = 2.0 * tol + FZ_BACK_REL * hi + 1e-300;
     double err;
     if (s != GK_OK) return; /* an estimate at the critical point rounded across it */
     /* with freq_tol > 0 the estimator accepts a split off by 2 freq_tol, so the returned rate
@@ -96,7 +103,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     snap = fm;
     s = gk_fm_init(&fm, &cfg);
     if (s != GK_OK) {
-        FZ_CHECK(s == GK_E_INVALID || s == GK_E_CONFIG);
+        FZ_CHECK(s == GK_E_CONFIG); /* every rejected configuration */
         FZ_CHECK(memcmp(&fm, &snap, sizeof fm) == 0);
         /* uninitialised instance: every call says so */
         {
@@ -129,7 +136,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                             fprintf(stderr, "rate %.17g: %.17g %.17g -> %d %.17g %.17g\n", x,
                                     (double)a, (double)b, (int)t, (double)r, (double)sens);
                         FZ_CHECK(isfinite(r) && r >= 0 && isfinite(sens));
-                        check_consistent(&fm, (double)a, (double)b, (double)cfg.freq_tol, (double)r);
+                        check_consistent(&fm, (double)a, (double)b, (double)cfg.freq_tol,
+                                         (double)r);
                     }
                 }
             }
@@ -141,7 +149,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             break;
         case 2: {
             double y = fz_real(&in);
-            s = gk_fm_forward_nl(&fm, (gk_real)x, (gk_real)y, &a, &b);
+            gk_fm_amp amp;
+            amp.lo = (gk_real)y;
+            amp.hi = (gk_real)fz_real(&in);
+            s = gk_fm_forward_nl(&fm, (gk_real)x, &amp, &a, &b);
             FZ_CHECK(documented(s));
             if (s == GK_OK) FZ_CHECK(isfinite(a) && isfinite(b));
             break;
@@ -154,7 +165,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             if (s == GK_OK || s == GK_W_DEAD_ZONE) {
                 FZ_CHECK(isfinite(a) && a >= 0);
                 FZ_CHECK((op & 8u) || isfinite(sens));
-                check_consistent(&fm, x < y ? x : y, x < y ? y : x, (double)cfg.freq_tol, (double)a);
+                {
+                    double xr = (double)(gk_real)x, yr = (double)(gk_real)y; /* as measured */
+                    check_consistent(&fm, xr < yr ? xr : yr, xr < yr ? yr : xr,
+                                     (double)cfg.freq_tol, (double)a);
+                }
             }
             break;
         }
@@ -163,15 +178,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             FZ_CHECK(documented(s));
             if (s == GK_OK || s == GK_W_DEAD_ZONE) {
                 FZ_CHECK(isfinite(a) && ((op & 8u) || isfinite(b)));
-                FZ_CHECK(!(x > 0 && a < 0) && !(x < 0 && a > 0));
+                /* the sign of the split as the estimator received it (float: a tiny
+                 * double rounds to +-0, whose rate is >= 0) */
+                double xr = (double)(gk_real)x;
+                FZ_CHECK(!(xr > 0 && a < 0) && !(xr < 0 && a > 0));
             }
             break;
         default: {
             double y = fz_real(&in), g = fz_real(&in);
             gk_real sens = -7;
-            s = gk_fm_rate_from_freqs_nl(&fm, (gk_real)x, (gk_real)y, (gk_real)g, &a, &sens);
+            gk_fm_amp amp;
+            amp.lo = (gk_real)g;
+            amp.hi = (gk_real)fz_real(&in);
+            s = gk_fm_rate_from_freqs_nl(&fm, (gk_real)x, (gk_real)y, &amp, &a, &sens);
             FZ_CHECK(documented(s));
-            if (s == GK_OK || s == GK_W_DEAD_ZONE) FZ_CHECK(isfinite(a) && a >= 0 && isfinite(sens));
+            if (s == GK_OK || s == GK_W_DEAD_ZONE)
+                FZ_CHECK(isfinite(a) && a >= 0 && isfinite(sens));
             break;
         }
         }

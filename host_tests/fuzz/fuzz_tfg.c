@@ -24,6 +24,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 #define NMAX 512
 
+/* Real-type dependent bounds. FZ_TINY: below it a value (or v/d1) is treated as a denormal
+ * (no relative accuracy). FZ_HUGE: a finite sample far above any physical one (the saturated
+ * stretch). Round trip forward(invert(dc)) ~ dc: relative error bound; in float it follows
+ * the condition number of the forward model, 2 v^2/(d1^2 - v^2) (<= 1000 for |v| < 0.999 d1),
+ * times the few-eps accuracy of the inverse (32 eps allowed). */
+#if GK_REAL_IS_FLOAT
+#define FZ_TINY 1e-30
+#define FZ_HUGE 1e37
+#define FZ_RT_TOL(v, d1)                                                                           \
+    (32.0 * (double)GK_REAL_EPSILON * (1.0 + 2.0 * (v) * (v) / (((d1) - (v)) * ((d1) + (v)))))
+#else
+#define FZ_TINY 1e-290
+#define FZ_HUGE 1e307
+#define FZ_RT_TOL(v, d1) 1e-9
+#endif
+
 static void fuzz_cap(fz_in *in)
 {
     gk_tfg_cap_config c;
@@ -47,10 +63,12 @@ static void fuzz_cap(fz_in *in)
     FZ_CHECK(s == GK_OK || s == GK_E_INVALID);
     if (s == GK_OK) {
         FZ_CHECK(isfinite(v) && fabs((double)v) < (double)c.d1_m);
-        if (gk_tfg_cap_forward(&cap, v, &back) == GK_OK && fabs((double)v) > 1e-290 * (double)c.d1_m &&
-            fabs((double)dc) > 1e-290 && /* no denormals */
+        if (gk_tfg_cap_forward(&cap, v, &back) == GK_OK &&
+            fabs((double)v) > FZ_TINY * (double)c.d1_m &&
+            fabs((double)dc) > FZ_TINY && /* no denormals */
             fabs((double)v) < 0.999 * (double)c.d1_m)
-            FZ_CHECK(fabs((double)(back - dc)) <= 1e-9 * fabs((double)dc));
+            FZ_CHECK(fabs((double)(back - dc)) <=
+                     FZ_RT_TOL(fabs((double)v), (double)c.d1_m) * fabs((double)dc));
     }
     s = gk_tfg_cap_linearize(&cap, dc, (gk_real)fz_real(in), &lin);
     FZ_CHECK(s == GK_OK || s == GK_E_INVALID || s == GK_E_OVERFLOW);
@@ -102,6 +120,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     cfg.order = (int)(fz_u8(&in) % 11u) - 1;
     cfg.decim = (mode & 4u) ? fz_u32(&in) : (uint32_t)(1u + fz_u8(&in) % 16u);
+    if (mode & 8u) {
+        /* the table path where the phase has a period (f0/fs = k/600 above): a work buffer */
+        static gk_real work[GK_TFG_WORK_LEN(GK_TFG_TABLE_MAX, 1u)];
+        cfg.work = work;
+        cfg.work_len = sizeof work / sizeof work[0];
+    }
     {
         /* the same configuration inside the instance's storage */
         static union {
@@ -141,7 +165,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             s = gk_tfg_demod_process(&d, x, m, &o);
             no = o.n_out;
             nu = o.n_used;
-            FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID || s == GK_E_OVERFLOW);
+            FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID ||
+                     s == GK_E_OVERFLOW);
             FZ_CHECK(nu <= m && no <= m);
             FZ_CHECK(o.settled_from == settled_from(K, ntot, no));
             if (s >= 0) FZ_CHECK((s == GK_W_NOT_SETTLED) == (o.settled_from > 0u));
@@ -155,7 +180,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         } else {
             gk_real x = (gk_real)fz_real(&in), r = 0, q = 0;
             int ready = 0;
-            if (op & 8u) x = (gk_real)((op & 16u) ? 1e307 : -1e307); /* saturated stretch */
+            if (op & 8u) x = (gk_real)((op & 16u) ? FZ_HUGE : -FZ_HUGE); /* saturated stretch */
             if (op & 32u) {
                 /* through the block API (n_used says whether it was consumed) */
                 gk_tfg_demod_out o;
@@ -166,7 +191,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 s = gk_tfg_demod_process(&d, &x, 1, &o);
                 no = o.n_out;
                 nu = o.n_used;
-                FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID || s == GK_E_OVERFLOW);
+                FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID ||
+                         s == GK_E_OVERFLOW);
                 FZ_CHECK(nu <= 1 && no <= nu);
                 FZ_CHECK(o.settled_from == settled_from(K, ntot, no));
                 ntot += no;
@@ -179,7 +205,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 continue;
             }
             s = gk_tfg_demod_sample(&d, x, &r, &q, &ready);
-            FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID || s == GK_E_OVERFLOW);
+            FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_INVALID ||
+                     s == GK_E_OVERFLOW);
             if (s == GK_E_OVERFLOW) ambiguous = 1;
             if (s >= 0) {
                 FZ_CHECK((s == GK_W_NOT_SETTLED) == (ready && ntot < (size_t)K));
@@ -211,12 +238,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             FZ_CHECK(s == GK_OK || s == GK_W_NOT_SETTLED || s == GK_E_OVERFLOW);
             got += no;
             pos += nu;
-            if (s == GK_E_OVERFLOW && nu == 0) { fprintf(stderr, "replay stopped at %zu of %zu\n", pos, nacc); break; } /* a sum that overflowed: not consumed */
+            if (s == GK_E_OVERFLOW && nu == 0) {
+                fprintf(stderr, "replay stopped at %zu of %zu\n", pos, nacc);
+                break;
+            } /* a sum that overflowed: not consumed */
         }
         no = got;
         FZ_CHECK(pos == nacc);
         {
-            if (!(no >= nout || nout == NMAX)) fprintf(stderr, "nacc %zu nout %zu replay %zu\n", nacc, nout, no);
+            if (!(no >= nout || nout == NMAX))
+                fprintf(stderr, "nacc %zu nout %zu replay %zu\n", nacc, nout, no);
             FZ_CHECK(no >= nout || nout == NMAX);
             for (k = 0; k < nout && k < no; k++) {
                 FZ_CHECK(memcmp(&ref_r[k], &out_r[k], sizeof(gk_real)) == 0);
@@ -234,7 +265,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             gk_real x = (gk_real)cos(0.3 * (double)k);
             gk_status s1 = gk_tfg_demod_sample(&d, x, &r1, &q1, &ready);
             gk_status s2 = gk_tfg_demod_sample(&snap, x, &r2, &q2, &ready2);
-            FZ_CHECK(s1 == s2 && (s1 == GK_OK || s1 == GK_W_NOT_SETTLED || s1 == GK_E_OVERFLOW)); /* huge scale */
+            FZ_CHECK(s1 == s2 && (s1 == GK_OK || s1 == GK_W_NOT_SETTLED ||
+                                  s1 == GK_E_OVERFLOW)); /* huge scale */
             FZ_CHECK(ready == ready2);
             if (ready) FZ_CHECK(r1 == r2 && q1 == q2 && isfinite(r1));
         }

@@ -9,12 +9,17 @@
  *      (100 Hz 4th order, scale 1, so rate = X deg/s, quad = Q deg/s once settled); every
  *      fs/R samples the latest output is packed as GK_TFG_RATE, a status frame at 10 Hz.
  * load: R frames/s of every frame type (values from a fixed LCG), sent in 1 ms batches.
- * --receive: counts frames with the C receiver (gk_frame_unpack*: ID, DLC, CRC, counter).
+ * --receive: counts frames with the C receiver (gk_frame_unpack*: ID, DLC, CRC, counter;
+ *      with --period ID=MS also the deadlines, gk_frame_rx_tick, at each frame's kernel
+ *      receive time, SO_TIMESTAMP) and reports the kernel's receive-queue drops (SO_RXQ_OVFL;
+ *      any drop fails). --rcvbuf BYTES and --slow-us US (sleep after each read) make a slow
+ *      receiver for tests.
  * Exit: 0 ok, 2 usage, 3 socket error or (receive) a lost/repeated/reordered/corrupt frame
  * or fewer than N frames.
  */
 #define _GNU_SOURCE 1 /* SO_RCVBUFFORCE, sendmmsg/recvmmsg in the SocketCAN port */
 #include <errno.h>
+#include <stdlib.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -31,21 +36,32 @@
 #define FS_HZ 50000L
 #define F0_HZ 10000.0
 
-static void help(FILE *f)
+static void help(void)
 {
-    fprintf(f,
-            "usage: gyrokit can-stream --channel IF [--model tfg|load] [--rate-hz R]\n"
-            "                          [--duration S] [--fast] [--rate-dps X]\n"
-            "       gyrokit can-stream --channel IF --receive [--count N] [--timeout S]\n"
-            "\n"
-            "Sends gyrokit frames (C frame codec) on a SocketCAN interface, or receives and\n"
-            "checks them (ID, DLC, CRC-8, alive counter) with the C receiver.\n"
-            "  --model tfg   synthetic sense signal through the C TFG demodulator (default)\n"
-            "  --model load  R frames/s of every frame type\n"
-            "  --rate-hz R   frame rate (tfg: must divide 50000; default 1000; load: 1..20000)\n"
-            "  --duration S  seconds (default 1)      --fast  do not pace in real time\n"
-            "  --rate-dps X  tfg input rate amplitude (default 100)\n"
-            "  --count N     receive: stop after N frames   --timeout S  idle timeout (2 s)\n");
+    gk_cli_printf(
+        "usage: gyrokit can-stream --channel IF [--model tfg|load] [--rate-hz R]\n"
+        "                          [--duration S] [--fast] [--rate-dps X]\n"
+        "       gyrokit can-stream --channel IF --receive [--count N] [--timeout S]\n"
+        "                          [--period ID=MS]...\n"
+        "\n"
+        "Sends gyrokit frames (C frame codec) on a SocketCAN interface, or receives and\n"
+        "checks them (ID, DLC, E2E profile 2 CRC and counter, deadlines) with the C receiver.\n"
+        "  --model tfg   synthetic sense signal through the C TFG demodulator (default)\n"
+        "  --model load  R frames/s of every frame type\n"
+        "  --rate-hz R   frame rate (tfg: must divide 50000; default 1000; load: 1..20000)\n"
+        "  --duration S  seconds (default 1)      --fast  do not pace in real time\n"
+        "  --rate-dps X  tfg input rate amplitude (default 100)\n"
+        "  --count N     receive: stop after N frames   --timeout S  idle timeout (2 s)\n"
+        "  --period ID=MS  receive: expected period of frame ID (e.g. 0x110=1); a missed\n"
+        "                deadline (1.5 periods without a new frame) is reported and fails\n"
+        "  --rcvbuf B    receive: socket receive buffer, bytes (default 8 MiB)\n"
+        "  --slow-us US  receive: sleep US microseconds after each read (a slow receiver)\n"
+        "  -h, --help    this text                      --version  version and real type\n"
+        "Receive reports the frames the kernel dropped from a full receive queue\n"
+        "(SO_RXQ_OVFL, 'kernel-drops'). Options also take the form --opt=value.\n"
+        "Exit: 0 ok, 2 usage, 3 socket error, (receive) a lost/repeated/wrong-sequence/\n"
+        "corrupt frame, a missed deadline, a kernel drop or fewer than N frames, or output\n"
+        "that could not be written.\n");
 }
 
 static void sleep_until(double t)
@@ -141,8 +157,7 @@ static int run_tfg(gk_socketcan *s, long rate_hz, double duration, int fast, dou
     return 0;
 }
 
-static int run_load(gk_socketcan *s, long rate_hz, double duration, int fast,
-                    unsigned long *sent)
+static int run_load(gk_socketcan *s, long rate_hz, double duration, int fast, unsigned long *sent)
 {
     gk_frame_tx tx;
     gk_frame_tx_config tc;
@@ -186,22 +201,58 @@ static int run_load(gk_socketcan *s, long rate_hz, double duration, int fast,
     return 0;
 }
 
-static int run_receive(gk_socketcan *s, long count, double timeout)
+/* Receive clock of the port: the kernel's frame timestamps are CLOCK_REALTIME
+ * (SO_TIMESTAMP); without them the read time on the monotonic clock. */
+static double rx_clock(const gk_socketcan *s)
+{
+    if (s->have_ts) {
+        struct timespec ts;
+        clock_gettime(CLOCK_REALTIME, &ts);
+        return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    }
+    return gk_socketcan_now();
+}
+
+static uint32_t rx_us(double t, double t0)
+{
+    /* us since start (wraps after 71 min; the receiver takes differences modulo 2^32) */
+    double d = t > t0 ? (t - t0) * 1e6 : 0.0;
+    return (uint32_t)(unsigned long long)d;
+}
+
+static int run_receive(gk_socketcan *s, long count, double timeout,
+                       const uint32_t period_us[GK_FRAME_TYPE_COUNT], long slow_us)
 {
     gk_frame_rx rx;
     gk_frame_rx_config rc;
     unsigned long n = 0, ok = 0, lost = 0, rep = 0, reord = 0, crc = 0, dlc = 0, idn = 0;
-    int started = 0;
-    gk_frame_rx_config_default(&rc); /* max_delta 7 */
-    if (gk_frame_rx_init(&rx, &rc) != GK_OK) return GK_EXIT_INPUT;
+    unsigned long late = 0, drops;
+    int started = 0, t;
+    double t0 = rx_clock(s);
+    gk_frame_rx_config_default(&rc); /* max_delta 7, late_pct 50 */
+    for (t = 0; t < (int)GK_FRAME_TYPE_COUNT; ++t) rc.period_us[t] = period_us[t];
+    if (gk_frame_rx_init(&rx, &rc) != GK_OK) {
+        fprintf(stderr, "gyrokit %s: receiver configuration rejected\n", CMD);
+        return GK_EXIT_USAGE;
+    }
     while (count <= 0 || (long)n < count) {
         gk_can_frame fr[GK_SOCKETCAN_BATCH];
-        int got = gk_socketcan_recv_batch(s, fr, GK_SOCKETCAN_BATCH, (int)(timeout * 1000.0)), j;
+        double ts[GK_SOCKETCAN_BATCH];
+        uint32_t lm = 0u;
+        int got =
+                gk_socketcan_recv_batch_ts(s, fr, ts, GK_SOCKETCAN_BATCH, (int)(timeout * 1000.0)),
+            j;
         if (got < 0) {
             fprintf(stderr, "gyrokit %s: receive failed: %s\n", CMD, strerror(-got));
             return GK_EXIT_INPUT;
         }
-        if (got == 0) break; /* idle timeout */
+        if (got == 0) {
+            /* idle timeout: the deadlines that passed meanwhile, then stop */
+            if (gk_frame_rx_tick(&rx, rx_us(rx_clock(s), t0), &lm) == GK_E_COUNTER) {
+                for (t = 0; t < (int)GK_FRAME_TYPE_COUNT; ++t) late += (lm >> t) & 1u;
+            }
+            break;
+        }
         started = 1;
         for (j = 0; j < got; ++j) {
             gk_frame_data dd;
@@ -209,14 +260,21 @@ static int run_receive(gk_socketcan *s, long count, double timeout)
             const gk_can_frame *f = &fr[j];
             gk_status r;
             n++;
+            /* deadline monitoring at this frame's own receive time */
+            if (gk_frame_rx_tick(&rx, rx_us(ts[j], t0), &lm) == GK_E_COUNTER) {
+                for (t = 0; t < (int)GK_FRAME_TYPE_COUNT; ++t) late += (lm >> t) & 1u;
+            }
             r = (f->id == GK_FRAME_ID_STATUS) ? gk_frame_unpack_status(&rx, f, &ss)
-                                               : gk_frame_unpack(&rx, f, &dd);
+                                              : gk_frame_unpack(&rx, f, &dd);
             if (r == GK_OK) {
                 ok++;
             } else if (r == GK_E_COUNTER) {
-                if (rx.seq == GK_SEQ_LOST) lost += rx.lost;
-                else if (rx.seq == GK_SEQ_REPEATED) rep++;
-                else reord++;
+                if (rx.e2e == GK_E2E_OKSOMELOST)
+                    lost += rx.lost;
+                else if (rx.e2e == GK_E2E_REPEATED)
+                    rep++;
+                else
+                    reord++;
             } else if (r == GK_E_CRC) {
                 crc++;
             } else if (r == GK_E_DLC) {
@@ -225,50 +283,145 @@ static int run_receive(gk_socketcan *s, long count, double timeout)
                 idn++;
             }
         }
+        if (slow_us > 0) {
+            struct timespec sl;
+            sl.tv_sec = (time_t)(slow_us / 1000000L);
+            sl.tv_nsec = (slow_us % 1000000L) * 1000L;
+            nanosleep(&sl, NULL);
+        }
     }
-    printf("received %lu ok %lu lost %lu repeated %lu reordered %lu crc %lu dlc %lu id %lu\n", n,
-           ok, lost, rep, reord, crc, dlc, idn);
-    if (!started || (count > 0 && (long)n < count) || lost || rep || reord || crc || dlc || idn)
+    drops = (unsigned long)gk_socketcan_drops(s);
+    gk_cli_printf(
+        "received %lu ok %lu lost %lu repeated %lu wrongsequence %lu crc %lu dlc %lu id %lu "
+        "deadlines-missed %lu kernel-drops %lu%s\n",
+        n, ok, lost, rep, reord, crc, dlc, idn, late, drops,
+        s->have_ovfl ? "" : " (SO_RXQ_OVFL not available: drops read from SO_MEMINFO)");
+    if (drops > 0)
+        fprintf(stderr,
+                "gyrokit %s: the kernel dropped %lu frames (receive queue full: the "
+                "receiver was slower than the bus)\n",
+                CMD, drops);
+    if (!started || (count > 0 && (long)n < count) || lost || rep || reord || crc || dlc || idn ||
+        late || drops)
         return GK_EXIT_INPUT;
     return GK_EXIT_OK;
 }
 
+/* --period ID=MS: expected period of a frame ID for the receiver's deadline monitoring. */
+static int parse_period(const char *val, uint32_t period_us[GK_FRAME_TYPE_COUNT])
+{
+    char *end = NULL;
+    unsigned long id = strtoul(val, &end, 0);
+    double ms;
+    gk_frame_type t;
+    if (end == val || *end != '=') return -1;
+    if (gk_frame_type_of((uint32_t)id, &t) != GK_OK) return -1;
+    if (gk_cli_parse_real(end + 1, &ms) || !(ms > 0.0 && ms * 1000.0 <= 1e9)) return -1;
+    period_us[t] = (uint32_t)(ms * 1000.0 + 0.5);
+    if (period_us[t] == 0u) period_us[t] = 1u;
+    return 0;
+}
+
+enum {
+    OPT_FAST = GK_CLI_OPT_FIRST,
+    OPT_RECEIVE,
+    OPT_CHANNEL,
+    OPT_MODEL,
+    OPT_RATE_HZ,
+    OPT_COUNT,
+    OPT_DURATION,
+    OPT_RATE_DPS,
+    OPT_TIMEOUT,
+    OPT_PERIOD,
+    OPT_RCVBUF,
+    OPT_SLOW_US
+};
+
+static const struct option long_opts[] = {
+    {"fast", no_argument, NULL, OPT_FAST},
+    {"receive", no_argument, NULL, OPT_RECEIVE},
+    {"channel", required_argument, NULL, OPT_CHANNEL},
+    {"model", required_argument, NULL, OPT_MODEL},
+    {"rate-hz", required_argument, NULL, OPT_RATE_HZ},
+    {"count", required_argument, NULL, OPT_COUNT},
+    {"duration", required_argument, NULL, OPT_DURATION},
+    {"rate-dps", required_argument, NULL, OPT_RATE_DPS},
+    {"timeout", required_argument, NULL, OPT_TIMEOUT},
+    {"period", required_argument, NULL, OPT_PERIOD},
+    {"rcvbuf", required_argument, NULL, OPT_RCVBUF},
+    {"slow-us", required_argument, NULL, OPT_SLOW_US},
+    GK_CLI_STD_OPTIONS,
+};
+
 int gk_cmd_can_stream(int argc, char **argv)
 {
     const char *chan = NULL, *model = "tfg";
-    long rate_hz = 1000, count = 0;
+    long rate_hz = 1000, count = 0, rcvbuf = 8L << 20, slow_us = 0;
     double duration = 1.0, x_amp = 100.0, timeout = 2.0, v;
-    int fast = 0, receive = 0, i, r;
+    int fast = 0, receive = 0, c, r;
     unsigned long sent = 0;
+    uint32_t period_us[GK_FRAME_TYPE_COUNT] = {0u, 0u, 0u, 0u, 0u, 0u};
     gk_socketcan s;
     double t0;
-    for (i = 1; i < argc; ++i) {
-        const char *a = argv[i], *val;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            help(stdout);
-            return GK_EXIT_OK;
-        } else if (strcmp(a, "--fast") == 0) {
+    gk_cli_getopt_begin();
+    while ((c = gk_cli_getopt(CMD, argc, argv, "", long_opts)) != -1) {
+        long lv;
+        switch (c) {
+        case GK_CLI_OPT_ERROR:
+            return GK_EXIT_USAGE;
+        case GK_CLI_OPT_HELP:
+            help();
+            return gk_cli_finish(CMD, GK_EXIT_OK);
+        case GK_CLI_OPT_VERSION:
+            return gk_cli_version(CMD);
+        case OPT_FAST:
             fast = 1;
-        } else if (strcmp(a, "--receive") == 0) {
+            break;
+        case OPT_RECEIVE:
             receive = 1;
-        } else if (strcmp(a, "--channel") == 0 || strcmp(a, "--model") == 0) {
-            if (!(val = gk_cli_option_value(CMD, argc, argv, &i))) return GK_EXIT_USAGE;
-            if (a[2] == 'c') chan = val; else model = val;
-        } else if (strcmp(a, "--rate-hz") == 0 || strcmp(a, "--count") == 0) {
-            long lv;
-            if (!(val = gk_cli_option_value(CMD, argc, argv, &i))) return GK_EXIT_USAGE;
-            if (gk_cli_parse_long(val, 1, 1000000000L, &lv))
-                return gk_cli_usage_error(CMD, "expected a positive integer", val);
-            if (a[2] == 'r') rate_hz = lv; else count = lv;
-        } else if (strcmp(a, "--duration") == 0 || strcmp(a, "--rate-dps") == 0 ||
-                   strcmp(a, "--timeout") == 0) {
-            if (!(val = gk_cli_option_value(CMD, argc, argv, &i))) return GK_EXIT_USAGE;
-            if (gk_cli_parse_real(val, &v)) return gk_cli_usage_error(CMD, "not a number", val);
-            if (a[2] == 'd') duration = v; else if (a[2] == 'r') x_amp = v; else timeout = v;
-        } else {
-            return gk_cli_usage_error(CMD, "unknown option", a);
+            break;
+        case OPT_CHANNEL:
+            chan = optarg;
+            break;
+        case OPT_MODEL:
+            model = optarg;
+            break;
+        case OPT_PERIOD:
+            if (parse_period(optarg, period_us))
+                return gk_cli_usage_error(CMD, "--period wants ID=MS with a gyrokit frame ID",
+                                          optarg);
+            break;
+        case OPT_RCVBUF:
+        case OPT_SLOW_US:
+            if (gk_cli_parse_long(optarg, c == OPT_RCVBUF ? 1 : 0, 1000000000L, &lv))
+                return gk_cli_usage_error(CMD, "expected a non-negative integer", optarg);
+            if (c == OPT_RCVBUF)
+                rcvbuf = lv;
+            else
+                slow_us = lv;
+            break;
+        case OPT_RATE_HZ:
+        case OPT_COUNT:
+            if (gk_cli_parse_long(optarg, 1, 1000000000L, &lv))
+                return gk_cli_usage_error(CMD, "expected a positive integer", optarg);
+            if (c == OPT_RATE_HZ)
+                rate_hz = lv;
+            else
+                count = lv;
+            break;
+        default:
+            if (gk_cli_parse_real(optarg, &v))
+                return gk_cli_usage_error(CMD, "not a number", optarg);
+            if (c == OPT_DURATION)
+                duration = v;
+            else if (c == OPT_RATE_DPS)
+                x_amp = v;
+            else
+                timeout = v;
+            break;
         }
     }
+    if (optind < argc) return gk_cli_usage_error(CMD, "unexpected argument", argv[optind]);
     if (!chan) return gk_cli_usage_error(CMD, "--channel is required", NULL);
     if (!(duration > 0.0 && duration <= 3600.0))
         return gk_cli_usage_error(CMD, "--duration must be in (0, 3600]", NULL);
@@ -287,18 +440,19 @@ int gk_cmd_can_stream(int argc, char **argv)
         return GK_EXIT_INPUT;
     }
     if (receive) {
-        if (gk_socketcan_set_rcvbuf(&s, 8 << 20) != 0)
-            fprintf(stderr, "gyrokit %s: note: could not enlarge the receive buffer\n", CMD);
-        r = run_receive(&s, count, timeout);
+        if (gk_socketcan_set_rcvbuf(&s, (int)rcvbuf) != 0)
+            fprintf(stderr, "gyrokit %s: note: could not set the receive buffer\n", CMD);
+        if (!s.have_ovfl) fprintf(stderr, "gyrokit %s: note: SO_RXQ_OVFL not available\n", CMD);
+        r = run_receive(&s, count, timeout, period_us, slow_us);
         gk_socketcan_close(&s);
-        return r;
+        return gk_cli_finish(CMD, r);
     }
     t0 = gk_socketcan_now();
     r = strcmp(model, "tfg") == 0 ? run_tfg(&s, rate_hz, duration, fast, x_amp, &sent)
                                   : run_load(&s, rate_hz, duration, fast, &sent);
     t0 = gk_socketcan_now() - t0;
-    printf("sent %lu frames in %.3f s (%.0f frames/s), queue-full retries %lu\n", sent, t0,
-           t0 > 0 ? (double)sent / t0 : 0.0, s.retries);
+    gk_cli_printf("sent %lu frames in %.3f s (%.0f frames/s), queue-full retries %lu\n", sent, t0,
+                  t0 > 0 ? (double)sent / t0 : 0.0, s.retries);
     gk_socketcan_close(&s);
-    return r;
+    return gk_cli_finish(CMD, r);
 }

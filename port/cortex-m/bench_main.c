@@ -41,6 +41,10 @@
 #include "gyrokit/tfg.h"
 #define BENCH_HAVE_TFG 1
 #endif
+#if __has_include("gyrokit/fm_track.h")
+#include "gyrokit/fm_track.h"
+#define BENCH_HAVE_FM_TRACK 1
+#endif
 #if __has_include("gyrokit/cvg.h")
 #include "gyrokit/cvg.h"
 #define BENCH_HAVE_CVG 1
@@ -116,11 +120,11 @@ static void report(const char *what, bench_fn fn, const char *note)
 #define PAINT_WORDS 1024u
 #define PAINT 0xA5C3E1F7u
 static volatile uint32_t g_call_sp;
-#define RECORD_SP()                                     \
-    do {                                                \
-        uint32_t sp_;                                   \
-        __asm__ volatile("mov %0, sp" : "=r"(sp_));     \
-        g_call_sp = sp_;                                \
+#define RECORD_SP()                                                                                \
+    do {                                                                                           \
+        uint32_t sp_;                                                                              \
+        __asm__ volatile("mov %0, sp" : "=r"(sp_));                                                \
+        g_call_sp = sp_;                                                                           \
     } while (0)
 static uint32_t __attribute__((noinline)) stack_used(void (*fn)(void))
 {
@@ -168,7 +172,7 @@ static void __attribute__((noinline)) frame_unpack_loop(uint32_t n)
     uint32_t i;
     for (i = 0; i < n; ++i) {
         /* The 16 stored frames carry consecutive alive counters 0..15: every unpack is an
-         * in-sequence frame (GK_SEQ_OK), the normal receive path. */
+         * in-sequence frame (GK_E2E_OK), the normal receive path. */
         sink_i = (int)gk_frame_unpack(&b_rx, &b_frames[i & 15u], &b_data);
     }
 }
@@ -176,7 +180,8 @@ static void __attribute__((noinline)) frame_unpack_loop(uint32_t n)
 static void __attribute__((noinline)) frame_pack_once(void)
 {
     RECORD_SP();
-    sink_i = (int)gk_frame_pack(&b_tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u, &b_frames[0]);
+    sink_i =
+        (int)gk_frame_pack(&b_tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u, &b_frames[0]);
 }
 static void __attribute__((noinline)) frame_unpack_once(void)
 {
@@ -196,8 +201,8 @@ static void bench_frame(void)
     st |= (int)gk_frame_tx_init(&b_tx, &tc);
     st |= (int)gk_frame_rx_init(&b_rx, &rc);
     for (i = 0; i < 16u; ++i) {
-        st |= (int)gk_frame_pack(&b_tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u,
-                                 &b_frames[i]);
+        st |=
+            (int)gk_frame_pack(&b_tx, GK_FRAME_TFG_RATE, GK_R(12.5), GK_R(-3.25), 0u, &b_frames[i]);
     }
     report("frame pack (TFG rate frame, CRC-8)", frame_pack_loop, "");
     report_stack("frame pack", frame_pack_once);
@@ -205,9 +210,9 @@ static void bench_frame(void)
     st |= (int)gk_frame_unpack(&b_rx, &b_frames[15], &b_data); /* prime: next expected is 0 */
     report("frame unpack (checks ID, DLC, CRC, counter)", frame_unpack_loop, "");
     report_stack("frame unpack", frame_unpack_once);
-    sink_i = (int)b_rx.seq;
-    if (st != 0 || b_rx.seq != GK_SEQ_OK) {
-        printf("  frame: unexpected status %d / seq %d\n", st, (int)b_rx.seq);
+    sink_i = (int)b_rx.e2e;
+    if (st != 0 || b_rx.e2e != GK_E2E_OK) {
+        printf("  frame: unexpected status %d / seq %d\n", st, (int)b_rx.e2e);
         bench_failed = 1;
     }
 }
@@ -311,13 +316,160 @@ static int tfg_setup(uint32_t decim)
     return (int)gk_tfg_demod_init(&b_dm, &c);
 }
 
+static void bench_tfg_single(void);
+
 static void __attribute__((noinline)) tfg_sample_once(void)
 {
     RECORD_SP();
     sink_i = (int)gk_tfg_demod_sample(&b_dm, b_x[0], &b_r, &b_q, &b_ready);
 }
 
+/* Block API: blocks of TFG_BLK samples, per input sample (slope over block calls / TFG_BLK).
+ * fs = 200 kHz, f0 = 10 kHz (20 samples per carrier period), cutoff 100 Hz, order 4; the
+ * table path with a work buffer (the mixing table of one phase period), the NCO path without. */
+#define TFG_BLK 1024u
+#define TFG_WORK_T 200u
+enum { IN_REAL, IN_I16, IN_I32 };
+static gk_real b_blk[TFG_BLK];
+static int16_t b_blk16[TFG_BLK];
+static int32_t b_blk32[TFG_BLK];
+static gk_real b_rate[TFG_BLK], b_quad[TFG_BLK];
+static gk_real b_work[GK_TFG_WORK_LEN(TFG_WORK_T, 1u)];
+static gk_tfg_adc b_adc;
+static int b_kind;
+
+static int tfg_setup_cfg(uint32_t decim, int table, gk_real fc)
+{
+    gk_tfg_demod_config c;
+    uint32_t i;
+    (void)gk_tfg_demod_config_default(&c);
+    c.fs_hz = GK_R(200000.0);
+    c.f0_hz = GK_R(10000.0);
+    c.cutoff_hz = fc;
+    c.order = 4;
+    c.decim = decim;
+    if (table) {
+        c.work = b_work;
+        c.work_len = sizeof b_work / sizeof b_work[0];
+    }
+    for (i = 0; i < TFG_BLK; ++i) {
+        double v = 0.5 * cos(2.0 * 3.14159265358979323846 * (double)i / 20.0 + 0.3);
+        b_blk[i] = (gk_real)v;
+        b_blk16[i] = (int16_t)(v * 30000.0);
+        b_blk32[i] = (int32_t)(v * 4.0e6);
+    }
+    (void)gk_tfg_adc_default(&b_adc);
+    b_adc.scale = GK_R(1.0) / GK_R(30000.0);
+    b_adc.offset = GK_R(12.0);
+    return (int)gk_tfg_demod_init(&b_dm, &c);
+}
+
+static void __attribute__((noinline)) tfg_block_loop(uint32_t n)
+{
+    uint32_t i;
+    gk_tfg_demod_out o;
+    o.rate = b_rate;
+    o.quad = b_quad;
+    o.cap = TFG_BLK;
+    for (i = 0; i < n; ++i) {
+        if (b_kind == IN_REAL)
+            sink_i = (int)gk_tfg_demod_process(&b_dm, b_blk, TFG_BLK, &o);
+        else if (b_kind == IN_I16)
+            sink_i = (int)gk_tfg_demod_process_i16(&b_dm, b_blk16, TFG_BLK, &b_adc, &o);
+        else
+            sink_i = (int)gk_tfg_demod_process_i32(&b_dm, b_blk32, TFG_BLK, &b_adc, &o);
+    }
+    sink_r = b_rate[0];
+}
+
+static void __attribute__((noinline)) tfg_block_once(void)
+{
+    gk_tfg_demod_out o;
+    o.rate = b_rate;
+    o.quad = b_quad;
+    o.cap = TFG_BLK;
+    RECORD_SP();
+    if (b_kind == IN_REAL)
+        sink_i = (int)gk_tfg_demod_process(&b_dm, b_blk, TFG_BLK, &o);
+    else
+        sink_i = (int)gk_tfg_demod_process_i16(&b_dm, b_blk16, TFG_BLK, &b_adc, &o);
+}
+
+static void report_block(uint32_t decim, int table, int kind, int clip)
+{
+    static const char *const kname[2][3] = {
+        {"", " int16 (no clip count)", " int32 (no clip count)"}, {"", " int16", " int32"}};
+    char name[72];
+    double g;
+    int st = tfg_setup_cfg(decim, table, GK_R(100.0));
+    gk_tfg_demod_path path = GK_TFG_PATH_NCO;
+    (void)gk_tfg_demod_mode(&b_dm, &path);
+    if (st != 0 || (table && path != GK_TFG_PATH_TABLE)) {
+        printf("  tfg: block set-up failed for decim %u (status %d, path %d)\n", (unsigned)decim,
+               st, (int)path);
+        bench_failed = 1;
+        return;
+    }
+    b_kind = kind;
+    b_adc.count_clip = clip;
+    /* 4 and 24 blocks of 1024 samples: exact to 80/(20*1024) instructions per sample */
+    g = slope_n(tfg_block_loop, 4u, 24u) / (double)TFG_BLK;
+    snprintf(name, sizeof name, "demod block%s per sample (order 4, decim %u%s)", kname[clip][kind],
+             (unsigned)decim, table ? "" : ", NCO path");
+    printf("  %-44s gross %8.2f  net %8.2f  %s\n", name, g, g,
+           table ? "table path, blocks of 1024" : "no work buffer, blocks of 1024");
+    printf("  demod block%s order 4 decim %u%s: %.2f instructions/sample\n", kname[clip][kind],
+           (unsigned)decim, table ? "" : " (NCO path)", g);
+}
+
+/* Single-sample call with no output due: decim 200 (one output per 200 calls), the two
+ * slope runs (10 and 150 calls) stay inside the first block, so no call completes an output. */
+static void __attribute__((noinline)) tfg_sample_nout_loop(uint32_t n)
+{
+    uint32_t i;
+    gk_real r = 0, q = 0;
+    int ready = 0;
+    for (i = 0; i < n; ++i) {
+        sink_i = (int)gk_tfg_demod_sample(&b_dm, b_blk[i & 1023u], &r, &q, &ready);
+    }
+    sink_r = r + q + (gk_real)ready;
+}
+
 static void bench_tfg(void)
+{
+    uint32_t k;
+    double g;
+    static const uint32_t ds[3] = {1u, 10u, 20u};
+    for (k = 0; k < 3u; ++k) {
+        report_block(ds[k], 1, IN_REAL, 1);
+    }
+    for (k = 1; k < 3u; ++k) {
+        report_block(ds[k], 1, IN_I16, 1);
+        report_block(ds[k], 1, IN_I16, 0);
+        report_block(ds[k], 1, IN_I32, 1);
+        report_block(ds[k], 1, IN_I32, 0);
+    }
+    for (k = 1; k < 3u; ++k) {
+        report_block(ds[k], 0, IN_REAL, 1);
+    }
+    (void)tfg_setup_cfg(20u, 1, GK_R(100.0));
+    b_kind = IN_REAL;
+    report_stack("gk_tfg_demod_process", tfg_block_once);
+    (void)tfg_setup_cfg(20u, 1, GK_R(100.0));
+    b_kind = IN_I16;
+    report_stack("gk_tfg_demod_process_i16", tfg_block_once);
+    if (tfg_setup_cfg(200u, 1, GK_R(40.0)) != 0) {
+        printf("  tfg: set-up failed for decim 200\n");
+        bench_failed = 1;
+    } else {
+        g = slope_n(tfg_sample_nout_loop, 10u, 150u);
+        printf("  %-44s gross %8.1f  net %8.1f  %s\n", "demod sample, no output due (table path)",
+               g, g - base_per_iter, "order 4, decim 200; exact to +-0.6");
+    }
+    bench_tfg_single();
+}
+
+static void bench_tfg_single(void)
 {
     int st = tfg_setup(1u);
     if (st != 0) {
@@ -334,6 +486,106 @@ static void bench_tfg(void)
         return;
     }
     report("demod input sample (order 4, decim 10)", tfg_sample_loop, "mean; output 1 in 10");
+}
+#endif
+
+/* ---- FM mode-frequency tracker ---- */
+#ifdef BENCH_HAVE_FM_TRACK
+/* Both pickoffs carry a 6250 Hz tone at 200 kHz (two whole periods in 64 samples), so the
+ * loops run locked at their guesses; each loop iteration processes one block of BT_BLK input
+ * sample pairs (a multiple of D = 10 and 20): the per-sample figure is the gross per-call slope
+ * divided by BT_BLK (call and status handling included). */
+#define BT_BLK 160u
+static gk_fm_track b_ft;
+static gk_real b_ftx[BT_BLK + 64u], b_fty[BT_BLK + 64u];
+static gk_fm_track_out b_fto[BT_BLK];
+static gk_fm_track_buf b_ftb;
+
+static void __attribute__((noinline)) ft_block_loop(uint32_t n)
+{
+    uint32_t i;
+    for (i = 0; i < n; ++i) {
+        b_ftb.out = b_fto;
+        b_ftb.cap = BT_BLK;
+        sink_i = (int)gk_fm_track_process(&b_ft, b_ftx + ((i * BT_BLK) & 63u),
+                                          b_fty + ((i * BT_BLK) & 63u), BT_BLK, &b_ftb);
+    }
+}
+
+static void __attribute__((noinline)) ft_sample_loop(uint32_t n)
+{
+    uint32_t i;
+    gk_fm_track_out o;
+    int ready = 0;
+    for (i = 0; i < n; ++i) {
+        sink_i = (int)gk_fm_track_sample(&b_ft, b_ftx[i & 63u], b_fty[i & 63u], &o, &ready);
+    }
+    sink_r = o.f_hz[0] + (gk_real)ready;
+}
+
+static void __attribute__((noinline)) ft_block_once(void)
+{
+    RECORD_SP();
+    b_ftb.out = b_fto;
+    b_ftb.cap = BT_BLK;
+    sink_i = (int)gk_fm_track_process(&b_ft, b_ftx, b_fty, BT_BLK, &b_ftb);
+}
+
+static int ft_setup(uint32_t decim)
+{
+    gk_fm_track_config c;
+    uint32_t i;
+    int st;
+    (void)gk_fm_track_config_default(&c);
+    c.fs_hz = GK_R(200000.0);
+    c.f_hz[0] = GK_R(6250.0);
+    c.f_hz[1] = GK_R(6250.0);
+    c.bw_hz = GK_R(20.0);
+    c.decim = decim;
+    c.modes = 2u;
+    for (i = 0; i < BT_BLK + 64u; ++i) {
+        b_ftx[i] = (gk_real)(0.5 * sin(2.0 * 3.14159265358979323846 * (double)i / 32.0));
+        b_fty[i] = (gk_real)(0.3 * cos(2.0 * 3.14159265358979323846 * (double)i / 32.0));
+    }
+    st = (int)gk_fm_track_init(&b_ft, &c);
+    b_ftb.out = b_fto;
+    b_ftb.cap = BT_BLK;
+    /* settle: 0.5 s of input (lock is reached in ~0.02 s at 20 Hz) */
+    for (i = 0; i < 625u && st >= 0; ++i) {
+        b_ftb.out = b_fto;
+        b_ftb.cap = BT_BLK;
+        st = (int)gk_fm_track_process(&b_ft, b_ftx + ((i * BT_BLK) & 63u),
+                                      b_fty + ((i * BT_BLK) & 63u), BT_BLK, &b_ftb);
+    }
+    return st;
+}
+
+static void bench_fm_track(void)
+{
+    static const uint32_t decims[2] = {10u, 20u};
+    char line[96];
+    uint32_t k;
+    for (k = 0; k < 2u; ++k) {
+        const uint32_t D = decims[k];
+        double g;
+        int st = ft_setup(D);
+        if (st != 0) {
+            printf("  fm_track: set-up failed for decim %u (status %d, 0 = locked)\n", (unsigned)D,
+                   st);
+            bench_failed = 1;
+            return;
+        }
+        g = slope(ft_block_loop);
+        snprintf(line, sizeof line, "FM tracker, 2 modes, decim %u, %u-sample block", (unsigned)D,
+                 (unsigned)BT_BLK);
+        printf("  %-44s gross %8.1f  per input sample %6.2f  (target <= 30)\n", line, g,
+               g / (double)BT_BLK);
+        if (k == 0u) {
+            report("FM tracker, 2 modes, decim 10, sample call", ft_sample_loop, "mean per sample");
+            report_stack("gk_fm_track_process", ft_block_once);
+        }
+    }
+    printf("  FM tracker: sizeof(gk_fm_track) = %u bytes\n", (unsigned)sizeof(gk_fm_track));
 }
 #endif
 
@@ -506,8 +758,8 @@ static void cvg_regime_map(void)
                     if (grow > gmax || m_w0 == m_w1 || n1 >= 760u) continue;
                     cvg_cell1_loop(1u);
                     if (sink_i != (int)GK_OK) {
-                        printf("  cvg regime map: status %d at %s c/w^2=%g h*w=%g\n", sink_i, rn[ir],
-                               (sg ? -1.0 : 1.0) * acs[ic], hws[ih]);
+                        printf("  cvg regime map: status %d at %s c/w^2=%g h*w=%g\n", sink_i,
+                               rn[ir], (sg ? -1.0 : 1.0) * acs[ic], hws[ih]);
                         bench_failed = 1;
                         continue;
                     }
@@ -567,8 +819,8 @@ int main(void)
     base_per_iter = slope(base_loop);
     printf("  baseline: loop + call/return of an empty function = %.2f instructions\n",
            base_per_iter);
-    printf("  per call (slope over %u calls; exact to +-%.2f instructions):\n",
-           (unsigned)(N2 - N1), 80.0 / (double)(N2 - N1));
+    printf("  per call (slope over %u calls; exact to +-%.2f instructions):\n", (unsigned)(N2 - N1),
+           80.0 / (double)(N2 - N1));
 #ifdef BENCH_HAVE_CVG
     bench_cvg();
 #else
@@ -583,6 +835,11 @@ int main(void)
     bench_fm();
 #else
     printf("  FM estimate: not measured (include/gyrokit/fm.h absent)\n");
+#endif
+#ifdef BENCH_HAVE_FM_TRACK
+    bench_fm_track();
+#else
+    printf("  FM tracker: not measured (include/gyrokit/fm_track.h absent)\n");
 #endif
 #ifdef BENCH_HAVE_FRAME
     bench_frame();

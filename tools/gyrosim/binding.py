@@ -83,10 +83,11 @@ def _split_cdef(text: str) -> tuple[str, dict[str, float]]:
 
 
 @lru_cache(maxsize=None)
-def _open(real: str):
+def _open(real: str, lib_path: str | None = None):
     import cffi  # imported here: the reference models never need it
 
-    path, cdef = library_path(real), cdef_path(real)
+    path = Path(lib_path) if lib_path else library_path(real)
+    cdef = path.with_name("gyrokit.cdef")
     if not path.exists() or not cdef.exists():
         what = "" if real == "double" else " GK_REAL=float"
         raise LibraryNotBuilt(f"{path} or {cdef.name} not found: run 'make{what}'")
@@ -101,10 +102,12 @@ def _open(real: str):
     return ffi, lib, reals
 
 
-def load(real: str = "double") -> tuple[Any, Any]:
-    """``(ffi, lib)`` of the library of the given real type (opened once)."""
+def load(real: str = "double", lib_path: str | Path | None = None) -> tuple[Any, Any]:
+    """``(ffi, lib)`` of the library of the given real type (opened once). ``lib_path`` opens
+    another build (e.g. one made with -DGK_TFG_MAX_ORDER=8); its headers must be preprocessed
+    into ``gyrokit.cdef`` beside it, as ``make`` does for the default builds."""
     _check_real(real)
-    ffi, lib, _ = _open(real)
+    ffi, lib, _ = _open(real, str(lib_path) if lib_path else None)
     return ffi, lib
 
 
@@ -157,28 +160,3 @@ def as_real_array(ffi: Any, real: str, values) -> tuple[Any, Any]:
     arr = np.ascontiguousarray(values, dtype=real_dtype(real))
     return arr, ffi.cast("gk_real *", ffi.from_buffer(arr))
 
-
-# ---- TRANSITIONAL (deleted once every module is ported to cffi; nothing new may use it) ----
-@lru_cache(maxsize=None)
-def load_ctypes(real: str = "double"):  # pragma: no cover - transitional
-    import ctypes
-
-    lib = ctypes.CDLL(str(library_path(real)))
-    lib.gk_status_str.restype = ctypes.c_char_p
-    lib.gk_status_str.argtypes = [ctypes.c_int]
-    return lib
-
-
-def real_ctype(real: str = "double"):  # pragma: no cover - transitional
-    import ctypes
-
-    _check_real(real)
-    return ctypes.c_double if real == "double" else ctypes.c_float
-
-
-def __getattr__(name: str):  # pragma: no cover - transitional: GK_* status names
-    if name.startswith(("GK_OK", "GK_E_", "GK_W_")):
-        return status_codes("double")[name]
-    if name == "STATUS_NAMES":
-        return {v: k for k, v in status_codes("double").items()}
-    raise AttributeError(name)

@@ -13,7 +13,6 @@ the reference model :mod:`gyrosim.tfg.model` never calls it.
 
 from __future__ import annotations
 
-from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -22,36 +21,13 @@ import numpy as np
 from gyrosim import binding
 from gyrosim.binding import GkError
 
-__all__ = ["CDemod", "CCap", "GkError", "c_demod", "c_cap_invert", "c_cap_forward", "c_cap_gain",
+__all__ = ["CDemod", "CCap", "alias_check", "demod_config", "GkError", "c_demod", "c_cap_invert", "c_cap_forward", "c_cap_gain",
            "c_cap_linearize", "c_cap_status", "status", "load"]
-
-
-@lru_cache(maxsize=None)
-def _open_path(real: str, lib_path: str) -> tuple[Any, Any]:
-    """``(ffi, lib)`` of another build of the library (e.g. -DGK_TFG_MAX_ORDER=8): its headers
-    must be preprocessed into ``gyrokit.cdef`` beside it, like ``make`` does for the default
-    build."""
-    import cffi
-
-    path = Path(lib_path)
-    cdef = path.with_name("gyrokit.cdef")
-    if not path.exists() or not cdef.exists():
-        raise binding.LibraryNotBuilt(f"{path} or {cdef} not found")
-    decls, _ = binding._split_cdef(cdef.read_text())
-    ffi = cffi.FFI()
-    ffi.cdef(decls)
-    lib = ffi.dlopen(str(path))
-    want = 8 if real == "double" else 4
-    if ffi.sizeof("gk_real") != want:
-        raise RuntimeError(f"{cdef} describes gk_real of {ffi.sizeof('gk_real')} bytes, {real} requested")
-    return ffi, lib
 
 
 def load(real: str = "double", lib_path: str | Path | None = None) -> tuple[Any, Any]:
     """``(ffi, lib)`` of the default build of ``real``, or of the build at ``lib_path``."""
-    if lib_path is None:
-        return binding.load(real)
-    return _open_path(real, str(lib_path))
+    return binding.load(real, lib_path)
 
 
 def status(name: str, real: str = "double") -> int:
@@ -63,6 +39,35 @@ def _check(st: int, what: str, real: str) -> int:
     return binding.check(st, what, real)
 
 
+def demod_config(fs: float, f0: float, phase_rad: float = 0.0, cutoff_hz: float = 100.0,
+                 order: int = 4, decim: int = 1, scale: float = 1.0, real: str = "double",
+                 lib_path: str | Path | None = None, settle_tol: float | None = None,
+                 input_bw_hz: float = 0.0, alias_floor_db: float | None = None) -> Any:
+    """A ``gk_tfg_demod_config *`` from the defaults with the given fields overridden."""
+    ffi, lib = load(real, lib_path)
+    cfg = ffi.new("gk_tfg_demod_config *")
+    _check(lib.gk_tfg_demod_config_default(cfg), "gk_tfg_demod_config_default", real)
+    cfg.fs_hz, cfg.f0_hz, cfg.phase_rad = fs, f0, phase_rad
+    cfg.cutoff_hz, cfg.order, cfg.decim, cfg.scale = cutoff_hz, int(order), int(decim), scale
+    if settle_tol is not None:
+        cfg.settle_tol = settle_tol
+    cfg.input_bw_hz = input_bw_hz
+    if alias_floor_db is not None:
+        cfg.alias_floor_db = alias_floor_db
+    return cfg
+
+
+def alias_check(fs: float, f0: float, cutoff_hz: float = 100.0, order: int = 4, decim: int = 1,
+                real: str = "double", **fields: Any) -> tuple[int, float]:
+    """``(status, attenuation_db)`` of :c:func:`gk_tfg_demod_alias_check` for a configuration
+    (status GK_OK when init would accept it; the figure NaN when it cannot be computed)."""
+    ffi, lib = load(real, fields.get("lib_path"))
+    cfg = demod_config(fs, f0, cutoff_hz=cutoff_hz, order=order, decim=decim, real=real, **fields)
+    out = ffi.new("gk_real *")
+    st = int(lib.gk_tfg_demod_alias_check(cfg, out))
+    return st, float(out[0])
+
+
 class CDemod:
     """A C ``gk_tfg_demod`` instance. ``init_status`` holds the init result; the methods raise
     :class:`GkError` on an error status unless documented otherwise (warnings such as
@@ -70,15 +75,21 @@ class CDemod:
 
     def __init__(self, fs: float, f0: float, phase_rad: float = 0.0, cutoff_hz: float = 100.0,
                  order: int = 4, decim: int = 1, scale: float = 1.0, real: str = "double",
-                 lib_path: str | Path | None = None, settle_tol: float | None = None):
+                 lib_path: str | Path | None = None, settle_tol: float | None = None,
+                 input_bw_hz: float = 0.0, alias_floor_db: float | None = None,
+                 table: bool = False):
+        """``table=True``: give the instance the work buffer the table path needs (when the
+        phase has a period, see ``gk_tfg_demod_work_len``; else the NCO path runs)."""
         self.real = real
         self.ffi, self.lib = load(real, lib_path)
-        cfg = self.ffi.new("gk_tfg_demod_config *")
-        _check(self.lib.gk_tfg_demod_config_default(cfg), "gk_tfg_demod_config_default", real)
-        cfg.fs_hz, cfg.f0_hz, cfg.phase_rad = fs, f0, phase_rad
-        cfg.cutoff_hz, cfg.order, cfg.decim, cfg.scale = cutoff_hz, int(order), int(decim), scale
-        if settle_tol is not None:
-            cfg.settle_tol = settle_tol
+        cfg = demod_config(fs, f0, phase_rad, cutoff_hz, order, decim, scale, real, lib_path,
+                           settle_tol, input_bw_hz, alias_floor_db)
+        self.work = None
+        if table:
+            need = self.ffi.new("size_t *")
+            if self.lib.gk_tfg_demod_work_len(cfg, need) == self.lib.GK_OK and need[0] > 0:
+                self.work = self.ffi.new("gk_real[]", int(need[0]))
+                cfg.work, cfg.work_len = self.work, int(need[0])
         self.cfg = cfg
         self.decim = int(decim)
         self.inst = self.ffi.new("gk_tfg_demod *")
@@ -135,6 +146,40 @@ class CDemod:
         self.settled_from = int(out.settled_from)
         return (int(st), rate[:k].astype(np.float64), quad[:k].astype(np.float64),
                 int(out.n_used), int(out.settled_from))
+
+    def path(self) -> str:
+        """"table" or "nco" (gk_tfg_demod_mode)."""
+        p = self.ffi.new("gk_tfg_demod_path *")
+        _check(self.lib.gk_tfg_demod_mode(self.inst, p), "gk_tfg_demod_mode", self.real)
+        return "table" if p[0] == self.lib.GK_TFG_PATH_TABLE else "nco"
+
+    def process_codes(self, codes, adc_scale: float = 1.0, adc_offset: float = 0.0,
+                      code_min: int = -32768, code_max: int = 32767, count_clip: bool = True,
+                      bits: int = 16) -> tuple[int, np.ndarray, np.ndarray, int, int]:
+        """Integer ADC codes through gk_tfg_demod_process_i16 (bits=16) or _i32 (bits=32).
+        Returns (status, rate, quad, n_used, n_clip)."""
+        ffi = self.ffi
+        ctype, dt = ("int16_t", np.int16) if bits == 16 else ("int32_t", np.int32)
+        c = np.ascontiguousarray(codes, dtype=dt)
+        cap = c.size // self.decim + 2
+        dtr = binding.real_dtype(self.real)
+        rate = np.empty(cap, dtype=dtr)
+        quad = np.empty(cap, dtype=dtr)
+        adc = ffi.new("gk_tfg_adc *")
+        _check(self.lib.gk_tfg_adc_default(adc), "gk_tfg_adc_default", self.real)
+        adc.scale, adc.offset = adc_scale, adc_offset
+        adc.code_min, adc.code_max, adc.count_clip = code_min, code_max, int(bool(count_clip))
+        out = ffi.new("gk_tfg_demod_out *")
+        out.rate = ffi.cast("gk_real *", ffi.from_buffer(rate))
+        out.quad = ffi.cast("gk_real *", ffi.from_buffer(quad))
+        out.cap = cap
+        fn = self.lib.gk_tfg_demod_process_i16 if bits == 16 else self.lib.gk_tfg_demod_process_i32
+        st = int(fn(self.inst, ffi.cast(ctype + " *", ffi.from_buffer(c)), c.size, adc, out))
+        k = int(out.n_out)
+        self.last_status = st
+        self.settled_from = int(out.settled_from)
+        return (st, rate[:k].astype(np.float64), quad[:k].astype(np.float64), int(out.n_used),
+                int(out.n_clip))
 
     def process_raw(self, x, ri=None, rq=None) -> tuple[int, np.ndarray, np.ndarray, int]:
         """Returns (status, rate, quad, n_used)."""
