@@ -8,6 +8,10 @@
  */
 #include "cvg_int.h"
 
+/* Double build only: the float build propagates linear-rate segments by the Taylor series
+ * alone (gki_cvg_phi_par; tools/docs/cvg-c.md, "B1 in the float build"). */
+#ifndef GK_REAL_FLOAT
+
 
 /* Taylor piece between a segment end (rate w there) and an anchor t away from it (t > 0:
  * later). Start (at_end = 0): Phi(0 -> t); end (at_end = 1): Phi(h + t -> h). With
@@ -271,3 +275,7 @@ gk_status gki_cvg_wtw(const cvg_par *par, const cvg_seg *sq, gk_real phi[4], uns
     *nsub = nt;
     return GK_OK;
 }
+
+#else
+typedef int cvg_hyb_double_only; /* ISO C: no empty translation unit */
+#endif

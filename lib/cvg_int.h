@@ -140,9 +140,5 @@ void gki_cvg_wkb_lead_x(gk_real r0, gk_real r1, gk_real s0, gk_real s1, gk_real 
 /* Sub-step count of gki_cvg_phi_taylor (0: beyond GK_CVG_MAX_SUBSTEPS). */
 unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len, gk_real wa, gk_real c);
 
-/* Liouville-Green transition matrix for a linear rate (w0 != w1). Returns GK_OK when the
- * expansion's error estimate is below the threshold and phi was written, else a negative
- * status and phi is untouched (the caller falls back to Taylor). */
-gk_status gki_cvg_wkb_phi(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4]);
 
 #endif

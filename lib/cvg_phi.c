@@ -235,6 +235,7 @@ gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1,
     sq.h = h;
     sq.w0 = w0;
     sq.w1 = w1;
+#ifndef GK_REAL_FLOAT
     /* one Taylor sub-step (short segments, the usual case at h w <= 1): nothing is cheaper */
     sq.nd = gki_cvg_taylor_count(par, sq.h, sq.w0, sq.c);
     if (sq.nd != 1u) {
@@ -254,6 +255,9 @@ gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1,
         }
         if (st == GK_E_OVERFLOW) return st;
     }
+#endif
+    /* float: the Taylor series alone (its phase rounding is smaller than the float WKB phase's,
+     * and the float regime map needs at most 28 sub-steps) */
     st = gki_cvg_phi_taylor(par, sq.h, sq.w0, sq.c, phi, &n);
     if (st != GK_OK) return st;
     info->method = GK_CVG_M_TAYLOR;

@@ -84,5 +84,9 @@ def test_b1_regime_map_accuracy_and_substeps(real):
             worst = (e, (reg, c, hw, meth))
     print(f"\n{real}: worst error {worst[0]:.2e} at {worst[1]}, largest sub-step count {maxsub}"
           f" (contract {bound}), methods {sorted(methods)}")
-    # the map exercises every B1 path
-    assert {"taylor", "wkb", "hybrid"} <= methods
+    # the map exercises every B1 path of the build: WKB and the zone paths in double, the
+    # Taylor series alone in float (tools/docs/cvg-c.md)
+    if real == "double":
+        assert {"taylor", "wkb", "hybrid"} <= methods
+    else:
+        assert methods == {"taylor"}
