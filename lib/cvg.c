@@ -168,10 +168,10 @@ gk_status gk_cvg_reset(gk_cvg *s)
 /* Second half of a step: apply phi, check and commit. Not inlined into do_step: its
  * floating-point work would otherwise put callee-saved FP registers into do_step's frame, which
  * lies under the whole transition-matrix call tree (worst-case stack). */
-CVG_NOINLINE static gk_status commit_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1,
-                                          const gk_real phi[4], const gk_cvg_info *info)
+CVG_NOINLINE static gk_status commit_step(gk_cvg *s, const cvg_seg *sg, const gk_real phi[4],
+                                          const gk_cvg_info *info)
 {
-    gk_real ny0, ny1, nyd0, nyd1, dg;
+    gk_real ny0, ny1, nyd0, nyd1, dg, h = sg->h, w0 = sg->w0, w1 = sg->w1;
     ny0 = phi[0] * s->y[0] + phi[1] * s->yd[0];
     nyd0 = phi[2] * s->y[0] + phi[3] * s->yd[0];
     ny1 = phi[0] * s->y[1] + phi[1] * s->yd[1];
@@ -205,13 +205,17 @@ static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
 {
     gk_real phi[4];
     gk_cvg_info info;
+    cvg_seg sg;
     gk_status st = check_proc(s);
     if (st != GK_OK) return st;
     if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
     if (!(h > GK_R(0.0))) return GK_E_RANGE;
-    st = gki_cvg_phi_par(&s->par, h, w0, w1, phi, &info);
+    sg.h = h;
+    sg.w0 = w0;
+    sg.w1 = w1;
+    st = gki_cvg_phi_par(&s->par, &sg, phi, &info);
     if (st != GK_OK) return st;
-    return commit_step(s, h, w0, w1, phi, &info);
+    return commit_step(s, &sg, phi, &info);
 }
 
 gk_status gk_cvg_step(gk_cvg *s, gk_real h, gk_real w) { return do_step(s, h, w, w); }
@@ -287,7 +291,12 @@ gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
         x[2] = GK_R(0.0);
         x[3] = GK_R(1.0);
     } else {
-        st = gki_cvg_phi_par(&s->par, tau, s->s_w0, wt, x, NULL);
+        cvg_seg sg;
+        gk_cvg_info info;
+        sg.h = tau;
+        sg.w0 = s->s_w0;
+        sg.w1 = wt;
+        st = gki_cvg_phi_par(&s->par, &sg, x, &info);
         if (st != GK_OK) return st;
     }
     a0 = x[0] * s->s_y[0] + x[1] * s->s_yd[0];
@@ -414,7 +423,14 @@ gk_status gk_cvg_phi(const gk_cvg *s, gk_real h, gk_real w0, gk_real w1, gk_real
         return GK_E_ALIAS;
     if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
     if (!(h > GK_R(0.0))) return GK_E_RANGE;
-    return gki_cvg_phi_par(&s->par, h, w0, w1, phi, info);
+    {
+        cvg_seg sg;
+        gk_cvg_info dummy;
+        sg.h = h;
+        sg.w0 = w0;
+        sg.w1 = w1;
+        return gki_cvg_phi_par(&s->par, &sg, phi, info != NULL ? info : &dummy);
+    }
 }
 
 gk_status gk_cvg_last_info(const gk_cvg *s, gk_cvg_info *info)

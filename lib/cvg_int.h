@@ -82,10 +82,19 @@ static inline gk_real cvg_q(const cvg_par *par, gk_real w)
 /* Fills par from (K, omega); GK_E_CONFIG on bad values (NaN/Inf included), par untouched. */
 gk_status gki_cvg_par_make(cvg_par *par, gk_real K, gk_real omega);
 
-/* Transition matrix of y'' + q y = 0 on [0, h], rate linear w0 -> w1 (inputs validated:
- * finite, h > 0). phi = {P11, P12, P21, P22}. */
-gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
-                          gk_cvg_info *info);
+/* A segment: length, end rates, slope (w1 - w0) / h, and the sub-step count of the direct
+ * Taylor path (0: beyond the cap). */
+typedef struct cvg_seg {
+    gk_real h, w0, w1, c; /* length, end rates, slope (w1 - w0) / h */
+    unsigned nd;          /* sub-steps of the direct Taylor path (0: beyond the cap) */
+} cvg_seg;
+
+/* Transition matrix of y'' + q y = 0 on [0, sg->h], rate linear sg->w0 -> sg->w1 (inputs
+ * validated: finite, h > 0; the caller fills h, w0, w1, the call sets c and nd). phi = {P11, P12,
+ * P21, P22}; info must not be NULL. The segment lives in the caller's frame and is read back
+ * from memory after every call (no callee-saved FP registers down the call tree: worst-case
+ * stack). */
+gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cvg_info *info);
 
 /* x finite (not NaN, not +-Inf): one compare (both false for NaN), cheaper than gk_finite()
  * on the hot paths. */
@@ -118,13 +127,9 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
 /* Segments with an end in a turning-point zone (cvg_hyb.c): Taylor pieces to zone-edge anchors
  * and a WKB piece between (gki_cvg_hybrid), or WKB - Taylor - WKB for steep ramps through both
  * turning points (gki_cvg_wtw); used only if fewer sub-steps than nd (direct Taylor, 0 = beyond
- * the cap). GK_OK, GK_E_RANGE (no such path: phi untouched), GK_E_OVERFLOW. */
-typedef struct cvg_seg {
-    gk_real h, w0, w1, c; /* length, end rates, slope (w1 - w0) / h */
-    unsigned nd;          /* sub-steps of the direct Taylor path (0: beyond the cap) */
-} cvg_seg;
-/* The segment is passed by pointer (read after every call, not kept in callee-saved registers:
- * worst-case stack). */
+ * the cap). GK_OK, GK_E_RANGE (no such path: phi untouched), GK_E_OVERFLOW. The segment is
+ * passed by pointer (read after every call, not kept in callee-saved registers: worst-case
+ * stack). */
 gk_status gki_cvg_hybrid(const cvg_par *par, const cvg_seg *sg, gk_real phi[4], unsigned *nsub);
 gk_status gki_cvg_wtw(const cvg_par *par, const cvg_seg *sg, gk_real phi[4], unsigned *nsub);
 int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sg, unsigned k, gk_real t[2]);

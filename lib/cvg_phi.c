@@ -157,7 +157,7 @@ int gki_cvg_phi_ok(const gk_real p[4])
 }
 
 /* Constant q over length h. */
-static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *info)
+CVG_NOINLINE static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *info)
 {
     gk_real a = q * h * h;
     if (GK_FABS(a) < GK_R(0.0625)) {
@@ -221,33 +221,27 @@ static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *in
 }
 
 
-gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
-                          gk_cvg_info *info)
+gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cvg_info *info)
 {
-    gk_cvg_info dummy;
-    cvg_seg sq;
     gk_status st;
     unsigned n = 0u;
-    if (info == NULL) info = &dummy;
-    if (w0 == w1 || par->kappa == GK_R(0.0)) return phi_const(h, cvg_q(par, w0), phi, info);
-    sq.c = (w1 - w0) / h;
-    if (!gk_finite(sq.c)) return GK_E_RANGE;
-    sq.h = h;
-    sq.w0 = w0;
-    sq.w1 = w1;
+    if (sg->w0 == sg->w1 || par->kappa == GK_R(0.0))
+        return phi_const(sg->h, cvg_q(par, sg->w0), phi, info);
+    sg->c = (sg->w1 - sg->w0) / sg->h;
+    if (!gk_finite(sg->c)) return GK_E_RANGE;
 #ifndef GK_REAL_FLOAT
     /* one Taylor sub-step (short segments, the usual case at h w <= 1): nothing is cheaper */
-    sq.nd = gki_cvg_taylor_count(par, sq.h, sq.w0, sq.c);
-    if (sq.nd != 1u) {
-        st = gki_cvg_wkb_piece(par, sq.h, sq.w0, GK_R(0.0), sq.w1, GK_R(0.0), sq.c, phi);
+    sg->nd = gki_cvg_taylor_count(par, sg->h, sg->w0, sg->c);
+    if (sg->nd != 1u) {
+        st = gki_cvg_wkb_piece(par, sg->h, sg->w0, GK_R(0.0), sg->w1, GK_R(0.0), sg->c, phi);
         if (st == GK_OK) {
             info->method = GK_CVG_M_WKB;
             info->substeps = 0u;
             return GK_OK;
         }
         if (st == GK_E_OVERFLOW) return st;
-        st = gki_cvg_hybrid(par, &sq, phi, &n);
-        if (st == GK_E_RANGE) st = gki_cvg_wtw(par, &sq, phi, &n);
+        st = gki_cvg_hybrid(par, sg, phi, &n);
+        if (st == GK_E_RANGE) st = gki_cvg_wtw(par, sg, phi, &n);
         if (st == GK_OK) {
             info->method = GK_CVG_M_HYBRID;
             info->substeps = n;
@@ -258,7 +252,7 @@ gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1,
 #endif
     /* float: the Taylor series alone (its phase rounding is smaller than the float WKB phase's,
      * and the float regime map needs at most 28 sub-steps) */
-    st = gki_cvg_phi_taylor(par, sq.h, sq.w0, sq.c, phi, &n);
+    st = gki_cvg_phi_taylor(par, sg->h, sg->w0, sg->c, phi, &n);
     if (st != GK_OK) return st;
     info->method = GK_CVG_M_TAYLOR;
     info->substeps = n;
