@@ -213,7 +213,8 @@ static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
     sg.h = h;
     sg.w0 = w0;
     sg.w1 = w1;
-    st = gki_cvg_phi_par(&s->par, &sg, phi, &info);
+    st = w0 == w1 ? gki_cvg_phi_const(&s->par, h, w0, phi, &info)
+                  : gki_cvg_phi_par(&s->par, &sg, phi, &info);
     if (st != GK_OK) return st;
     return commit_step(s, &sg, phi, &info);
 }

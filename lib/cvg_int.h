@@ -96,6 +96,11 @@ typedef struct cvg_seg {
  * stack). */
 gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cvg_info *info);
 
+/* The constant-rate (B0) closed forms for the rate w over h (external linkage: its FP
+ * registers stay out of the callers' frames; gk_cvg_step calls it directly). */
+gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real phi[4],
+                            gk_cvg_info *info);
+
 /* x finite (not NaN, not +-Inf): one compare (both false for NaN), cheaper than gk_finite()
  * on the hot paths. */
 #define CVG_FIN(x) (GK_FABS(x) <= GK_REAL_MAX)

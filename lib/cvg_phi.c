@@ -157,9 +157,10 @@ int gki_cvg_phi_ok(const gk_real p[4])
 }
 
 /* Constant q over length h. */
-CVG_NOINLINE static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *info)
+gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real phi[4],
+                            gk_cvg_info *info)
 {
-    gk_real a = q * h * h;
+    gk_real q = cvg_q(par, w), a = q * h * h;
     if (GK_FABS(a) < GK_R(0.0625)) {
         /* C = sum (-a)^n/(2n)!, S = sum (-a)^n/(2n+1)!, n <= 7: truncation < 1e-19 */
         gk_real C =
@@ -226,7 +227,7 @@ gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cv
     gk_status st;
     unsigned n = 0u;
     if (sg->w0 == sg->w1 || par->kappa == GK_R(0.0))
-        return phi_const(sg->h, cvg_q(par, sg->w0), phi, info);
+        return gki_cvg_phi_const(par, sg->h, sg->w0, phi, info);
     sg->c = (sg->w1 - sg->w0) / sg->h;
     if (!gk_finite(sg->c)) return GK_E_RANGE;
 #ifndef GK_REAL_FLOAT
