@@ -16,10 +16,11 @@
  * Per segment of length h the 2x2 transition matrix Phi of y'' + q y = 0
  * (columns: the solutions with u(0)=1,u'(0)=0 and v(0)=0,v'(0)=1; det Phi = 1) is computed
  *  - constant rate (B0): closed form cos/sin (q > 0), cosh/sinh (q < 0), even series (|q| h^2 small);
- *  - linear rate (B1): Liouville-Green (WKB) phase-amplitude expansion (up to 9 correction
- *    orders in double, 6 in float) on both sides of the turning points q = 0, joined across them
- *    by the Airy connection; an end inside a turning-point zone is joined to the zone edge by a
- *    centred Taylor series, short segments use the Taylor series alone. Sub-steps per segment:
+ *  - linear rate (B1), double build: Liouville-Green (WKB) phase-amplitude expansion (up to 9
+ *    correction orders) on both sides of the turning points q = 0, joined across them by the
+ *    Airy connection; an end inside a turning-point zone is joined to the zone edge by a centred
+ *    Taylor series, short segments use the Taylor series alone. Float build: the centred Taylor
+ *    series alone (more accurate there than the float WKB phase). Sub-steps per segment:
  *    at most GK_CVG_WCET_SUBSTEPS on the regime map of the WCET contract (tools/docs/cvg-c.md),
  *    GK_CVG_MAX_SUBSTEPS in any case (beyond that GK_E_RANGE, state unchanged).
  * No heap, bounded loops, float and double builds. See tools/docs/cvg-c.md.
@@ -57,9 +58,10 @@ typedef enum gk_cvg_method {
     GK_CVG_M_SERIES = 3, /**< constant q with |q| h^2 < 1/16: even power series */
     GK_CVG_M_TAYLOR = 4, /**< linear rate: centred Taylor series on sub-steps */
     GK_CVG_M_WKB = 5,    /**< linear rate: Liouville-Green (WKB) expansion, turning points by
-                              the Airy connection */
+                              the Airy connection (double build) */
     GK_CVG_M_HYBRID = 6  /**< linear rate: Taylor pieces from the ends in a turning-point zone
-                              to its edges, WKB between (substeps = Taylor sub-steps) */
+                              to its edges, WKB between (substeps = Taylor sub-steps; double
+                              build) */
 } gk_cvg_method;
 
 /** Velocity used by gk_cvg_wave_params(). */
