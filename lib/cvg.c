@@ -297,6 +297,8 @@ gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
         sg.h = tau;
         sg.w0 = s->s_w0;
         sg.w1 = wt;
+        sg.c = GK_R(0.0); /* set by gki_cvg_phi_par */
+        sg.nd = 0u;
         st = gki_cvg_phi_par(&s->par, &sg, x, &info);
         if (st != GK_OK) return st;
     }
@@ -430,6 +432,8 @@ gk_status gk_cvg_phi(const gk_cvg *s, gk_real h, gk_real w0, gk_real w1, gk_real
         sg.h = h;
         sg.w0 = w0;
         sg.w1 = w1;
+        sg.c = GK_R(0.0); /* set by gki_cvg_phi_par */
+        sg.nd = 0u;
         return gki_cvg_phi_par(&s->par, &sg, phi, info != NULL ? info : &dummy);
     }
 }

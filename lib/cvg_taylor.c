@@ -15,6 +15,13 @@
  */
 #include "cvg_int.h"
 
+/* sub_at is inlined at both of its calls (one call per sub-step otherwise, under -Os) */
+#if defined(__GNUC__)
+#define CVG_INLINE static inline __attribute__((always_inline))
+#else
+#define CVG_INLINE static inline
+#endif
+
 #ifdef GK_REAL_FLOAT
 #define CVG_TAYLOR_TOL GK_R(3e-8)
 #else
@@ -207,14 +214,59 @@ unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len, gk_real wa, gk_re
     return n;
 }
 
-/* Taylor transition over [0, len], rate wa at 0 with slope c. */
+/* Sub-step plan of gki_cvg_phi_taylor for a segment whose uniform count n
+ * (gki_cvg_taylor_count, which the path choice uses) is at least CVG_SPLIT_MIN: CVG_PIECES
+ * pieces of equal length with their own uniform counts if that needs fewer sub-steps in total
+ * (|q| varies along the segment; the uniform count is sized by its largest |q|). Every sub-step
+ * still has M <= RHO^2. Returns the total; *npc = pieces (1 or CVG_PIECES). */
+#define CVG_PIECES 8u
+#define CVG_SPLIT_MIN 12u
+static unsigned taylor_split(const cvg_par *par, gk_real len, gk_real wa, gk_real c, unsigned n,
+                             unsigned *npc)
+{
+    unsigned tot = 0u, i;
+    gk_real L = len / (gk_real)CVG_PIECES;
+    for (i = 0u; i < CVG_PIECES; i++) {
+        unsigned k = gki_cvg_taylor_count(par, L, wa + c * (L * (gk_real)i), c);
+        if (k == 0u) return n;
+        tot += k;
+    }
+    if (tot >= n) return n;
+    *npc = CVG_PIECES;
+    return tot;
+}
+
+/* One sub-step of half length x centred at time tm from the start (rate wa there, slope c):
+ * o = its transition matrix in t. q at the centre from q(wa) and the rate increment d: rounding
+ * of wm itself (eps*|W|) would perturb q by 2 kappa W eps |W|, too much near the critical rate. */
+CVG_INLINE void sub_at(const cvg_par *par, gk_real wa, gk_real c, gk_real tm, gk_real x, gk_real q2,
+                       gk_real o[4])
+{
+    gk_real d = c * tm, wm = wa + d;
+    gk_real qm = par->o2h - par->kh * (wm * wm);
+    gk_real x2 = x * x, q1;
+    if (GK_FABS(qm) < GK_R(0.5) * par->o2h) {
+        /* near the critical rate: rate at the centre as an unevaluated sum, q from it */
+        gk_real de, wl;
+        cvg_two_prod(c, tm, &d, &de);
+        cvg_two_sum(wa, d, &wm, &wl);
+        qm = gki_cvg_q2(par, wm, wl + de);
+    }
+    q1 = GK_R(-2.0) * par->kappa * wm * c;
+    gki_cvg_taylor_sub(x2 * qm, x2 * x * q1, x2 * x2 * q2, o);
+    o[1] *= x;
+    o[2] /= x;
+}
+
+/* Taylor transition over [0, len], rate wa at 0 with slope c: uniform sub-steps per piece
+ * (taylor_split). */
 gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
                              unsigned *nsub)
 {
     gk_real wb = wa + c * len;
     gk_real qas = cvg_q(par, wa), qbs = cvg_q(par, wb);
-    gk_real x, q2;
-    unsigned n, j;
+    gk_real q2, L;
+    unsigned n, npc, ip, j, first = 1u;
     /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow */
     if ((qas < GK_R(0.0) || qbs < GK_R(0.0)) &&
         growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0) &&
@@ -223,45 +275,40 @@ gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_rea
         return GK_E_OVERFLOW;
     n = gki_cvg_taylor_count(par, len, wa, c);
     if (n == 0u) return GK_E_RANGE;
-    x = n == 1u ? GK_R(0.5) * len : GK_R(0.5) * len / (gk_real)n;
     q2 = -par->kappa * c * c;
     *nsub = n;
-    for (j = 0u; j < n; j++) {
-        /* q at the sub-step centre from q(wa) and the rate increment d: rounding of wm itself
-         * (eps*|W|) would perturb q by 2 kappa W eps |W|, too much near the critical rate */
-        gk_real tm = n == 1u ? x : x * (gk_real)(2u * j + 1u), d = c * tm, wm = wa + d;
-        gk_real qm = par->o2h - par->kh * (wm * wm);
-        gk_real x2 = x * x, q1, P[4], t0, t1, t2, t3;
-        /* a single sub-step (the usual case at h w <= 1) is Phi itself: written in place */
-        gk_real *o = n == 1u ? phi : P;
-        if (GK_FABS(qm) < GK_R(0.5) * par->o2h) {
-            /* near the critical rate: rate at the centre as an unevaluated sum, q from it */
-            gk_real de, wl;
-            cvg_two_prod(c, tm, &d, &de);
-            cvg_two_sum(wa, d, &wm, &wl);
-            qm = gki_cvg_q2(par, wm, wl + de);
+    if (n == 1u) { /* a single sub-step (the usual case at h w <= 1) is Phi itself */
+        sub_at(par, wa, c, GK_R(0.5) * len, GK_R(0.5) * len, q2, phi);
+        return gki_cvg_phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
+    }
+    npc = 1u;
+    if (n >= CVG_SPLIT_MIN) *nsub = n = taylor_split(par, len, wa, c, n, &npc);
+    L = npc == 1u ? len : len / (gk_real)npc;
+    for (ip = 0u; ip < npc; ip++) {
+        gk_real t0 = L * (gk_real)ip, x;
+        unsigned m = npc == 1u ? n : gki_cvg_taylor_count(par, L, wa + c * t0, c);
+        x = GK_R(0.5) * L / (gk_real)m;
+        for (j = 0u; j < m; j++) {
+            gk_real P[4], t1, t2, t3, t4;
+            sub_at(par, wa, c, t0 + x * (gk_real)(2u * j + 1u), x, q2, P);
+            if (first) { /* P times the identity, exactly */
+                t1 = P[0];
+                t2 = P[1];
+                t3 = P[2];
+                t4 = P[3];
+                first = 0u;
+            } else {
+                t1 = P[0] * phi[0] + P[1] * phi[2];
+                t2 = P[0] * phi[1] + P[1] * phi[3];
+                t3 = P[2] * phi[0] + P[3] * phi[2];
+                t4 = P[2] * phi[1] + P[3] * phi[3];
+            }
+            phi[0] = t1;
+            phi[1] = t2;
+            phi[2] = t3;
+            phi[3] = t4;
+            if (!gki_cvg_phi_ok(phi)) return GK_E_OVERFLOW;
         }
-        q1 = GK_R(-2.0) * par->kappa * wm * c;
-        gki_cvg_taylor_sub(x2 * qm, x2 * x * q1, x2 * x2 * q2, o);
-        o[1] *= x;
-        o[2] /= x;
-        if (n == 1u) return gki_cvg_phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
-        if (j == 0u) { /* o = P here; P times the identity, exactly */
-            t0 = o[0];
-            t1 = o[1];
-            t2 = o[2];
-            t3 = o[3];
-        } else {
-            t0 = o[0] * phi[0] + o[1] * phi[2];
-            t1 = o[0] * phi[1] + o[1] * phi[3];
-            t2 = o[2] * phi[0] + o[3] * phi[2];
-            t3 = o[2] * phi[1] + o[3] * phi[3];
-        }
-        phi[0] = t0;
-        phi[1] = t1;
-        phi[2] = t2;
-        phi[3] = t3;
-        if (!gki_cvg_phi_ok(phi)) return GK_E_OVERFLOW;
     }
     return GK_OK;
 }
