@@ -165,17 +165,13 @@ gk_status gk_cvg_reset(gk_cvg *s)
     return GK_OK;
 }
 
-static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
+/* Second half of a step: apply phi, check and commit. Not inlined into do_step: its
+ * floating-point work would otherwise put callee-saved FP registers into do_step's frame, which
+ * lies under the whole transition-matrix call tree (worst-case stack). */
+CVG_NOINLINE static gk_status commit_step(gk_cvg *s, const cvg_seg *sg, const gk_real phi[4],
+                                          const gk_cvg_info *info)
 {
-    gk_real phi[4], ny0, ny1, nyd0, nyd1, dg;
-    gk_cvg_info info;
-    gk_status st = check_proc(s);
-    if (st != GK_OK) return st;
-    if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
-    if (!(h > GK_R(0.0))) return GK_E_RANGE;
-    st = gki_cvg_phi_par(&s->par, h, w0, w1, phi, &info);
-    if (st != GK_OK) return st;
-    /* scalars, not arrays: the frame of this function adds to the worst-case stack */
+    gk_real ny0, ny1, nyd0, nyd1, dg, h = sg->h, w0 = sg->w0, w1 = sg->w1;
     ny0 = phi[0] * s->y[0] + phi[1] * s->yd[0];
     nyd0 = phi[2] * s->y[0] + phi[3] * s->yd[0];
     ny1 = phi[0] * s->y[1] + phi[1] * s->yd[1];
@@ -201,8 +197,26 @@ static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
     gamma_add(&s->g_hi, &s->g_lo, dg);
     comp_add(&s->t_hi, &s->t_lo, h);
     s->w = w1;
-    s->info = info;
+    s->info = *info;
     return GK_OK;
+}
+
+static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
+{
+    gk_real phi[4];
+    gk_cvg_info info;
+    cvg_seg sg;
+    gk_status st = check_proc(s);
+    if (st != GK_OK) return st;
+    if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
+    if (!(h > GK_R(0.0))) return GK_E_RANGE;
+    sg.h = h;
+    sg.w0 = w0;
+    sg.w1 = w1;
+    st = w0 == w1 ? gki_cvg_phi_const(&s->par, h, w0, phi, &info)
+                  : gki_cvg_phi_par(&s->par, &sg, phi, &info);
+    if (st != GK_OK) return st;
+    return commit_step(s, &sg, phi, &info);
 }
 
 gk_status gk_cvg_step(gk_cvg *s, gk_real h, gk_real w) { return do_step(s, h, w, w); }
@@ -278,7 +292,14 @@ gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
         x[2] = GK_R(0.0);
         x[3] = GK_R(1.0);
     } else {
-        st = gki_cvg_phi_par(&s->par, tau, s->s_w0, wt, x, NULL);
+        cvg_seg sg;
+        gk_cvg_info info;
+        sg.h = tau;
+        sg.w0 = s->s_w0;
+        sg.w1 = wt;
+        sg.c = GK_R(0.0); /* set by gki_cvg_phi_par */
+        sg.nd = 0u;
+        st = gki_cvg_phi_par(&s->par, &sg, x, &info);
         if (st != GK_OK) return st;
     }
     a0 = x[0] * s->s_y[0] + x[1] * s->s_yd[0];
@@ -405,7 +426,16 @@ gk_status gk_cvg_phi(const gk_cvg *s, gk_real h, gk_real w0, gk_real w1, gk_real
         return GK_E_ALIAS;
     if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
     if (!(h > GK_R(0.0))) return GK_E_RANGE;
-    return gki_cvg_phi_par(&s->par, h, w0, w1, phi, info);
+    {
+        cvg_seg sg;
+        gk_cvg_info dummy;
+        sg.h = h;
+        sg.w0 = w0;
+        sg.w1 = w1;
+        sg.c = GK_R(0.0); /* set by gki_cvg_phi_par */
+        sg.nd = 0u;
+        return gki_cvg_phi_par(&s->par, &sg, phi, info != NULL ? info : &dummy);
+    }
 }
 
 gk_status gk_cvg_last_info(const gk_cvg *s, gk_cvg_info *info)

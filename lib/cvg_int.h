@@ -9,8 +9,22 @@
 
 #include <stdint.h>
 
+/* |entries| above this count as overflow of a transition matrix. */
+#define CVG_BIG (GK_REAL_MAX / GK_R(16.0))
+
+/* All four entries below CVG_BIG (false for NaN and Inf too). */
+int gki_cvg_phi_ok(const gk_real p[4]);
+
 /* Derived model constants (validated by init); the struct is in cvg.h (gk_cvg.par). */
 typedef gk_cvg_private_par cvg_par;
+
+/* Keeps a helper out of its callers' frames (worst-case stack: GCC would otherwise merge the
+ * frames of a static function called once, or place its FP registers in the caller's). */
+#if defined(__GNUC__)
+#define CVG_NOINLINE __attribute__((noinline))
+#else
+#define CVG_NOINLINE
+#endif
 
 /* Non-zero when the byte ranges [a, a+na) and [b, b+nb) overlap (addresses compared as
  * integers: the objects need not be parts of one array). */
@@ -68,10 +82,24 @@ static inline gk_real cvg_q(const cvg_par *par, gk_real w)
 /* Fills par from (K, omega); GK_E_CONFIG on bad values (NaN/Inf included), par untouched. */
 gk_status gki_cvg_par_make(cvg_par *par, gk_real K, gk_real omega);
 
-/* Transition matrix of y'' + q y = 0 on [0, h], rate linear w0 -> w1 (inputs validated:
- * finite, h > 0). phi = {P11, P12, P21, P22}. */
-gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
-                          gk_cvg_info *info);
+/* A segment: length, end rates, slope (w1 - w0) / h, and the sub-step count of the direct
+ * Taylor path (0: beyond the cap). */
+typedef struct cvg_seg {
+    gk_real h, w0, w1, c; /* length, end rates, slope (w1 - w0) / h */
+    unsigned nd;          /* sub-steps of the direct Taylor path (0: beyond the cap) */
+} cvg_seg;
+
+/* Transition matrix of y'' + q y = 0 on [0, sg->h], rate linear sg->w0 -> sg->w1 (inputs
+ * validated: finite, h > 0; the caller fills h, w0, w1, the call sets c and nd). phi = {P11, P12,
+ * P21, P22}; info must not be NULL. The segment lives in the caller's frame and is read back
+ * from memory after every call (no callee-saved FP registers down the call tree: worst-case
+ * stack). */
+gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cvg_info *info);
+
+/* The constant-rate (B0) closed forms for the rate w over h (external linkage: its FP
+ * registers stay out of the callers' frames; gk_cvg_step calls it directly). */
+gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real phi[4],
+                            gk_cvg_info *info);
 
 /* x finite (not NaN, not +-Inf): one compare (both false for NaN), cheaper than gk_finite()
  * on the hot paths. */
@@ -81,21 +109,46 @@ gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1,
  * reduction to |r| <= pi/4 and polynomials (cvg_phi.c). */
 void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs);
 
-/* WKB amplitude, its derivative and the phase correction at one end (cvg_wkb.c, internal). */
-void gki_cvg_wkb_end(gk_real kappa, gk_real V, gk_real p, gk_real sp, gk_real C, unsigned N,
-                     gk_real o[3]);
+/* WKB amplitude, its tau derivative and the phase correction at one end (cvg_wkb.c). */
+void gki_cvg_wkb_end(gk_real p, gk_real sp, gk_real r, gk_real g, unsigned N, int far,
+                     gk_real o[4]);
 
-/* WKB: zeta >= z = kappa C^2 (C = c/w^2); above this z even order N = 6 cannot meet the
- * tolerance (z^7 CB_7 > TOL), so gki_cvg_wkb_phi rejects the segment. */
-#ifdef GK_REAL_FLOAT
-#define CVG_WKB_ZMAX GK_R(2e-3)
-#else
-#define CVG_WKB_ZMAX GK_R(6e-5)
-#endif
+/* 1 when an end at p (signed, q/w^2) is admissible for the WKB expansion at z = g^2
+ * (g = sqrt(kappa) c/w^2), for a turning-point connection or for a piece within one region of
+ * phase <= 1023 (the piece's own test decides) */
+int gki_cvg_wkb_adm(gk_real p, gk_real z);
 
-/* Liouville-Green transition matrix for a linear rate (w0 != w1). Returns GK_OK when the
- * expansion's error estimate is below the threshold and phi was written, else a negative
- * status and phi is untouched (the caller falls back to Taylor). */
-gk_status gki_cvg_wkb_phi(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4]);
+/* |p| of the edge of the turning-point zone (smallest |p| admissible at the largest order) on the
+ * oscillatory (side 0) or exponential (side 1) side, for a piece that crosses a turning point
+ * (within = 0) or stays in one region (within = 1); cz = cbrt(z); negative when there is none */
+gk_real gki_cvg_wkb_edge(gk_real z, gk_real cz, int side, int within);
+
+/* WKB transition over a piece of length h from the rate wa + wal to wb + wbl (unevaluated
+ * sums), slope c != 0: within one region or across one or two turning points. GK_OK (phi
+ * written), GK_E_RANGE (not admissible; phi may be overwritten), GK_E_OVERFLOW. */
+gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real wal, gk_real wb,
+                            gk_real wbl, gk_real c, gk_real phi[4]);
+
+/* Segments with an end in a turning-point zone (cvg_hyb.c): Taylor pieces to zone-edge anchors
+ * and a WKB piece between (gki_cvg_hybrid), or WKB - Taylor - WKB for steep ramps through both
+ * turning points (gki_cvg_wtw); used only if fewer sub-steps than nd (direct Taylor, 0 = beyond
+ * the cap). GK_OK, GK_E_RANGE (no such path: phi untouched), GK_E_OVERFLOW. The segment is
+ * passed by pointer (read after every call, not kept in callee-saved registers: worst-case
+ * stack). */
+gk_status gki_cvg_hybrid(const cvg_par *par, const cvg_seg *sg, gk_real phi[4], unsigned *nsub);
+gk_status gki_cvg_wtw(const cvg_par *par, const cvg_seg *sg, gk_real phi[4], unsigned *nsub);
+int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sg, unsigned k, gk_real t[2]);
+
+/* WKB helpers kept out of gki_cvg_wkb_piece's frame (cvg_wkb.c): the phase correction by
+ * quadrature (far exponential ends, steep ramps) and the leading phase within one region. */
+gk_real gki_cvg_wkb_quad(gk_real ra, gk_real rb, gk_real g, unsigned N);
+gk_real gki_cvg_wkb_lead(int osc, gk_real r0, gk_real r1, gk_real p0, gk_real p1, gk_real s0,
+                         gk_real s1, gk_real dr, gk_real H, gk_real x);
+void gki_cvg_wkb_lead_x(gk_real r0, gk_real r1, gk_real s0, gk_real s1, gk_real dr, gk_real *nn,
+                        gk_real *dd);
+
+/* Sub-step count of gki_cvg_phi_taylor (0: beyond GK_CVG_MAX_SUBSTEPS). */
+unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len, gk_real wa, gk_real c);
+
 
 #endif

@@ -17,10 +17,6 @@
  */
 #include "cvg_int.h"
 
-/* |entries| above this count as overflow of the transition matrix. */
-#define CVG_BIG (GK_REAL_MAX / GK_R(16.0))
-
-
 /* q(W) = w^2 - kappa W^2 for the rate W = w + wlo given as an unevaluated sum (|wlo| <~
  * ulp(w)). Where |q| < w^2/2 the fast value has lost bits to cancellation and q is recomputed
  * from the double-length omega^2 and kappa: near the critical rate the segment solution is
@@ -153,7 +149,7 @@ void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
     }
 }
 
-static int phi_ok(const gk_real p[4])
+int gki_cvg_phi_ok(const gk_real p[4])
 {
     /* false for NaN and Inf too */
     return GK_FABS(p[0]) < CVG_BIG && GK_FABS(p[1]) < CVG_BIG && GK_FABS(p[2]) < CVG_BIG &&
@@ -161,9 +157,10 @@ static int phi_ok(const gk_real p[4])
 }
 
 /* Constant q over length h. */
-static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *info)
+gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real phi[4],
+                            gk_cvg_info *info)
 {
-    gk_real a = q * h * h;
+    gk_real q = cvg_q(par, w), a = q * h * h;
     if (GK_FABS(a) < GK_R(0.0625)) {
         /* C = sum (-a)^n/(2n)!, S = sum (-a)^n/(2n+1)!, n <= 7: truncation < 1e-19 */
         gk_real C =
@@ -221,32 +218,42 @@ static gk_status phi_const(gk_real h, gk_real q, gk_real phi[4], gk_cvg_info *in
         info->method = GK_CVG_M_HYP;
     }
     info->substeps = 0u;
-    return phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
+    return gki_cvg_phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
 }
 
 
-gk_status gki_cvg_phi_par(const cvg_par *par, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
-                          gk_cvg_info *info)
+gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cvg_info *info)
 {
-    gk_cvg_info dummy;
-    gk_real c;
     gk_status st;
     unsigned n = 0u;
-    if (info == NULL) info = &dummy;
-    if (w0 == w1 || par->kappa == GK_R(0.0)) return phi_const(h, cvg_q(par, w0), phi, info);
-    c = (w1 - w0) / h;
-    if (!gk_finite(c)) return GK_E_RANGE;
-    /* cheap pre-test of the WKB admission z = kappa (c/w^2)^2 <= CVG_WKB_ZMAX (the usual
-     * rejection at small h w): with a factor 2 margin for the few ulp by which this z and
-     * gki_cvg_wkb_phi's own differ, so that the WKB function alone decides (c is finite,
-     * w^2 > 0: an overflow of C gives z = Inf, rejected there too) */
-    if (par->kappa * ((c / par->o2h) * (c / par->o2h)) <= GK_R(2.0) * CVG_WKB_ZMAX &&
-        gki_cvg_wkb_phi(par, h, w0, w1, phi) == GK_OK) {
-        info->method = GK_CVG_M_WKB;
-        info->substeps = 0u;
-        return GK_OK;
+    if (sg->w0 == sg->w1 || par->kappa == GK_R(0.0))
+        return gki_cvg_phi_const(par, sg->h, sg->w0, phi, info);
+    sg->c = (sg->w1 - sg->w0) / sg->h;
+    if (!gk_finite(sg->c)) return GK_E_RANGE;
+#ifndef GK_REAL_FLOAT
+    /* one Taylor sub-step (short segments, the usual case at h w <= 1): nothing is cheaper */
+    sg->nd = gki_cvg_taylor_count(par, sg->h, sg->w0, sg->c);
+    if (sg->nd != 1u) {
+        st = gki_cvg_wkb_piece(par, sg->h, sg->w0, GK_R(0.0), sg->w1, GK_R(0.0), sg->c, phi);
+        if (st == GK_OK) {
+            info->method = GK_CVG_M_WKB;
+            info->substeps = 0u;
+            return GK_OK;
+        }
+        if (st == GK_E_OVERFLOW) return st;
+        st = gki_cvg_hybrid(par, sg, phi, &n);
+        if (st == GK_E_RANGE) st = gki_cvg_wtw(par, sg, phi, &n);
+        if (st == GK_OK) {
+            info->method = GK_CVG_M_HYBRID;
+            info->substeps = n;
+            return GK_OK;
+        }
+        if (st == GK_E_OVERFLOW) return st;
     }
-    st = gki_cvg_phi_taylor(par, h, w0, c, phi, &n);
+#endif
+    /* float: the Taylor series alone (its phase rounding is smaller than the float WKB phase's,
+     * and the float regime map needs at most 28 sub-steps) */
+    st = gki_cvg_phi_taylor(par, sg->h, sg->w0, sg->c, phi, &n);
     if (st != GK_OK) return st;
     info->method = GK_CVG_M_TAYLOR;
     info->substeps = n;

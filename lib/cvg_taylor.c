@@ -15,19 +15,26 @@
  */
 #include "cvg_int.h"
 
+/* sub_at is inlined at both of its calls (one call per sub-step otherwise, under -Os) */
+#if defined(__GNUC__)
+#define CVG_INLINE static inline __attribute__((always_inline))
+#else
+#define CVG_INLINE static inline
+#endif
+
 #ifdef GK_REAL_FLOAT
 #define CVG_TAYLOR_TOL GK_R(3e-8)
 #else
 #define CVG_TAYLOR_TOL GK_R(5e-17)
 #endif
 
-/* Majorant bound of one Taylor sub-step: M <= RHO2 (RHO = 1.25). */
-#define CVG_RHO2 GK_R(1.5625)
-#define CVG_RHO GK_R(1.25)
+/* Majorant bound of one Taylor sub-step: M <= RHO2 (RHO = 4): the sums at s = +-1 lose at most
+ * cosh(4) = 27 to cancellation (about 3e-15 in double), the series stops by m ~ 34. */
+#define CVG_RHO2 GK_R(16.0)
+#define CVG_RHO GK_R(4.0)
 /* Largest series index (the stop test ends far earlier: M <= 1.5625 needs m <= 26 for 1e-17). */
 #define CVG_MMAX 48
 /* |entries| above this count as overflow of the transition matrix. */
-#define CVG_BIG (GK_REAL_MAX / GK_R(16.0))
 
 /* -1/(m(m-1)) for m = 2..49 (negated: the recurrence needs no separate negation) */
 static const gk_real ninv_mm1[48] = {
@@ -81,12 +88,6 @@ static const gk_real ninv_mm1[48] = {
     GK_R(-0.00042517006802721087),
 };
 
-static int phi_ok(const gk_real p[4])
-{
-    /* false for NaN and Inf too */
-    return GK_FABS(p[0]) < CVG_BIG && GK_FABS(p[1]) < CVG_BIG && GK_FABS(p[2]) < CVG_BIG &&
-           GK_FABS(p[3]) < CVG_BIG;
-}
 
 /* One centred Taylor sub-step in the scaled variable s: P = Phi_s(-1 -> +1). External
  * linkage so that it is not inlined: its 20 live reals then do not share a frame with the
@@ -180,32 +181,25 @@ static gk_real growth_exponent(const cvg_par *par, gk_real wa, gk_real wb, gk_re
     return g * (len / dw);
 }
 
-/* Taylor transition over [0, len], rate wa at 0 with slope c. */
-gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
-                             unsigned *nsub)
+/* Sub-step count of gki_cvg_phi_taylor over [0, len] (rate wa at 0, slope c): the smallest n
+ * with M = x^2 (max|q| + x (G1 + x G2)) <= RHO^2, x = len/(2n), first from the q term alone;
+ * 0 when it exceeds GK_CVG_MAX_SUBSTEPS. */
+unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len, gk_real wa, gk_real c)
 {
     gk_real wb = wa + c * len;
-    gk_real qas = cvg_q(par, wa), qbs = cvg_q(par, wb);
-    gk_real qa = GK_FABS(qas), qb = GK_FABS(qbs);
+    gk_real qa = GK_FABS(cvg_q(par, wa)), qb = GK_FABS(cvg_q(par, wb));
     gk_real maxq = qa > qb ? qa : qb;
     gk_real wmax = GK_FABS(wa) > GK_FABS(wb) ? GK_FABS(wa) : GK_FABS(wb);
     gk_real G1 = GK_R(2.0) * par->kappa * wmax * GK_FABS(c);
     gk_real G2 = par->kappa * c * c;
-    gk_real nr, x, M, q2;
-    unsigned n, j;
+    gk_real nr, x, M;
+    unsigned n;
     if ((wa < GK_R(0.0) && wb > GK_R(0.0)) || (wa > GK_R(0.0) && wb < GK_R(0.0))) {
         gk_real o2 = par->omega * par->omega;
         if (o2 > maxq) maxq = o2;
     }
-    /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow */
-    if ((qas < GK_R(0.0) || qbs < GK_R(0.0)) &&
-        growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0) &&
-        /* upper bound len*sqrt(-min q), free of the cancellation of G(wb) - G(wa) at wa ~ wb */
-        len * GK_SQRT(-(qas < qbs ? qas : qbs)) > GK_LOG(CVG_BIG) + GK_R(2.0))
-        return GK_E_OVERFLOW;
-    /* sub-step count: first from the q term alone, then check the majorant */
     nr = GK_R(0.5) * len * GK_SQRT(GK_R(3.0) * maxq) / CVG_RHO;
-    if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return GK_E_RANGE;
+    if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return 0u;
     n = (unsigned)nr + 1u;
     x = n == 1u ? GK_R(0.5) * len : GK_R(0.5) * len / (gk_real)n;
     M = x * x * (maxq + x * (G1 + x * G2));
@@ -214,48 +208,107 @@ gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_rea
         gk_real n3 = GK_R(0.5) * len * GK_SQRT(GK_SQRT(GK_R(3.0) * G2) / CVG_RHO);
         if (n2 > nr) nr = n2;
         if (n3 > nr) nr = n3;
-        if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return GK_E_RANGE;
+        if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return 0u;
         n = (unsigned)nr + 1u;
-        x = GK_R(0.5) * len / (gk_real)n;
     }
+    return n;
+}
+
+/* Sub-step plan of gki_cvg_phi_taylor for a segment whose uniform count n
+ * (gki_cvg_taylor_count, which the path choice uses) is at least CVG_SPLIT_MIN: CVG_PIECES
+ * pieces of equal length with their own uniform counts if that needs fewer sub-steps in total
+ * (|q| varies along the segment; the uniform count is sized by its largest |q|). Every sub-step
+ * still has M <= RHO^2. Returns the total; *npc = pieces (1 or CVG_PIECES). */
+#define CVG_PIECES 8u
+#define CVG_SPLIT_MIN 12u
+static unsigned taylor_split(const cvg_par *par, gk_real len, gk_real wa, gk_real c, unsigned n,
+                             unsigned *npc)
+{
+    unsigned tot = 0u, i;
+    gk_real L = len / (gk_real)CVG_PIECES;
+    for (i = 0u; i < CVG_PIECES; i++) {
+        unsigned k = gki_cvg_taylor_count(par, L, wa + c * (L * (gk_real)i), c);
+        if (k == 0u) return n;
+        tot += k;
+    }
+    if (tot >= n) return n;
+    *npc = CVG_PIECES;
+    return tot;
+}
+
+/* One sub-step of half length x centred at time tm from the start (rate wa there, slope c):
+ * o = its transition matrix in t. q at the centre from q(wa) and the rate increment d: rounding
+ * of wm itself (eps*|W|) would perturb q by 2 kappa W eps |W|, too much near the critical rate. */
+CVG_INLINE void sub_at(const cvg_par *par, gk_real wa, gk_real c, gk_real tm, gk_real x, gk_real q2,
+                       gk_real o[4])
+{
+    gk_real d = c * tm, wm = wa + d;
+    gk_real qm = par->o2h - par->kh * (wm * wm);
+    gk_real x2 = x * x, q1;
+    if (GK_FABS(qm) < GK_R(0.5) * par->o2h) {
+        /* near the critical rate: rate at the centre as an unevaluated sum, q from it */
+        gk_real de, wl;
+        cvg_two_prod(c, tm, &d, &de);
+        cvg_two_sum(wa, d, &wm, &wl);
+        qm = gki_cvg_q2(par, wm, wl + de);
+    }
+    q1 = GK_R(-2.0) * par->kappa * wm * c;
+    gki_cvg_taylor_sub(x2 * qm, x2 * x * q1, x2 * x2 * q2, o);
+    o[1] *= x;
+    o[2] /= x;
+}
+
+/* Taylor transition over [0, len], rate wa at 0 with slope c: uniform sub-steps per piece
+ * (taylor_split). */
+gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
+                             unsigned *nsub)
+{
+    gk_real wb = wa + c * len;
+    gk_real qas = cvg_q(par, wa), qbs = cvg_q(par, wb);
+    gk_real q2, L;
+    unsigned n, npc, ip, j, first = 1u;
+    /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow */
+    if ((qas < GK_R(0.0) || qbs < GK_R(0.0)) &&
+        growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0) &&
+        /* upper bound len*sqrt(-min q), free of the cancellation of G(wb) - G(wa) at wa ~ wb */
+        len * GK_SQRT(-(qas < qbs ? qas : qbs)) > GK_LOG(CVG_BIG) + GK_R(2.0))
+        return GK_E_OVERFLOW;
+    n = gki_cvg_taylor_count(par, len, wa, c);
+    if (n == 0u) return GK_E_RANGE;
     q2 = -par->kappa * c * c;
     *nsub = n;
-    for (j = 0u; j < n; j++) {
-        /* q at the sub-step centre from q(wa) and the rate increment d: rounding of wm itself
-         * (eps*|W|) would perturb q by 2 kappa W eps |W|, too much near the critical rate */
-        gk_real tm = n == 1u ? x : x * (gk_real)(2u * j + 1u), d = c * tm, wm = wa + d;
-        gk_real qm = par->o2h - par->kh * (wm * wm);
-        gk_real x2 = x * x, q1, P[4], t0, t1, t2, t3;
-        /* a single sub-step (the usual case at h w <= 1) is Phi itself: written in place */
-        gk_real *o = n == 1u ? phi : P;
-        if (GK_FABS(qm) < GK_R(0.5) * par->o2h) {
-            /* near the critical rate: rate at the centre as an unevaluated sum, q from it */
-            gk_real de, wl;
-            cvg_two_prod(c, tm, &d, &de);
-            cvg_two_sum(wa, d, &wm, &wl);
-            qm = gki_cvg_q2(par, wm, wl + de);
+    if (n == 1u) { /* a single sub-step (the usual case at h w <= 1) is Phi itself */
+        sub_at(par, wa, c, GK_R(0.5) * len, GK_R(0.5) * len, q2, phi);
+        return gki_cvg_phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
+    }
+    npc = 1u;
+    if (n >= CVG_SPLIT_MIN) *nsub = n = taylor_split(par, len, wa, c, n, &npc);
+    L = npc == 1u ? len : len / (gk_real)npc;
+    for (ip = 0u; ip < npc; ip++) {
+        gk_real t0 = L * (gk_real)ip, x;
+        unsigned m = npc == 1u ? n : gki_cvg_taylor_count(par, L, wa + c * t0, c);
+        x = GK_R(0.5) * L / (gk_real)m;
+        for (j = 0u; j < m; j++) {
+            gk_real P[4], t1, t2, t3, t4;
+            sub_at(par, wa, c, t0 + x * (gk_real)(2u * j + 1u), x, q2, P);
+            if (first) { /* P times the identity, exactly */
+                t1 = P[0];
+                t2 = P[1];
+                t3 = P[2];
+                t4 = P[3];
+                first = 0u;
+            } else {
+                t1 = P[0] * phi[0] + P[1] * phi[2];
+                t2 = P[0] * phi[1] + P[1] * phi[3];
+                t3 = P[2] * phi[0] + P[3] * phi[2];
+                t4 = P[2] * phi[1] + P[3] * phi[3];
+            }
+            phi[0] = t1;
+            phi[1] = t2;
+            phi[2] = t3;
+            phi[3] = t4;
+            if (!gki_cvg_phi_ok(phi)) return GK_E_OVERFLOW;
         }
-        q1 = GK_R(-2.0) * par->kappa * wm * c;
-        gki_cvg_taylor_sub(x2 * qm, x2 * x * q1, x2 * x2 * q2, o);
-        o[1] *= x;
-        o[2] /= x;
-        if (n == 1u) return phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
-        if (j == 0u) { /* o = P here; P times the identity, exactly */
-            t0 = o[0];
-            t1 = o[1];
-            t2 = o[2];
-            t3 = o[3];
-        } else {
-            t0 = o[0] * phi[0] + o[1] * phi[2];
-            t1 = o[0] * phi[1] + o[1] * phi[3];
-            t2 = o[2] * phi[0] + o[3] * phi[2];
-            t3 = o[2] * phi[1] + o[3] * phi[3];
-        }
-        phi[0] = t0;
-        phi[1] = t1;
-        phi[2] = t2;
-        phi[3] = t3;
-        if (!phi_ok(phi)) return GK_E_OVERFLOW;
     }
     return GK_OK;
 }
