@@ -18,66 +18,45 @@
 #define FT_R32 GK_R(1.4629180792671596811e-9)    /* 2 pi/2^32 */
 /* tracking range: |nu| <= pi/2 rad per output interval = fout/4 */
 #define FT_NU_MAX GK_R(1.5707963267948966192)
-/* Hot helpers are inlined even at -Os (one block's work stays in registers). */
-#if defined(__GNUC__)
-#define FT_HOT static inline __attribute__((always_inline))
-#else
-#define FT_HOT static inline
-#endif
 /* Limit of |p| + |q| summed over the modes: beyond it GK_E_OVERFLOW (keeps every later
  * product finite) */
 #define FT_S_MAX (GK_REAL_MAX / GK_R(1048576.0))
 
-/* cos and sin of 2 pi ph/2^32: nearest quadrant, Taylor polynomials on [-pi/4, pi/4]
- * (truncation <= 2e-9 in float's terms; double adds two terms: <= 1e-13). */
-FT_HOT void sincos_u32(uint32_t ph, gk_real *c, gk_real *s)
+/* cos and sin of 2 pi ph/2^32: nearest quadrant, polynomials on [-pi/4, pi/4] fitted to
+ * minimise the largest error there (|error| <= 4e-8 float, <= 6e-11 double), exact at 0. */
+static inline void sincos_u32(uint32_t ph, gk_real *c, gk_real *s)
 {
     const uint32_t qd = (ph + 0x20000000u) >> 30;
-    const int32_t r = (int32_t)(ph - (qd << 30));
-    const gk_real x = (gk_real)r * FT_R32;
+    const gk_real x = (gk_real)(int32_t)(ph - (qd << 30)) * FT_R32;
     const gk_real x2 = x * x;
     gk_real sn, cs;
 #ifdef GK_REAL_FLOAT
-    sn = x * (GK_R(1.0) +
-              x2 * (GK_R(-1.6666666666666666e-1) +
-                    x2 * (GK_R(8.3333333333333333e-3) +
-                          x2 * (GK_R(-1.9841269841269841e-4) + x2 * GK_R(2.7557319223985891e-6)))));
-    cs = GK_R(1.0) + x2 * (GK_R(-0.5) + x2 * (GK_R(4.1666666666666667e-2) +
-                                              x2 * (GK_R(-1.3888888888888889e-3) +
-                                                    x2 * GK_R(2.4801587301587302e-5))));
+    sn = x + x * x2 *
+                 (GK_R(-0.16666650669237115) +
+                  x2 * (GK_R(0.0083319786603510519) + x2 * GK_R(-0.00019495635913733579)));
+    cs = GK_R(1.0) +
+         x2 * (GK_R(-0.49999894781019738) +
+               x2 * (GK_R(0.041656294558646591) + x2 * GK_R(-0.0013597822859489905)));
 #else
-    sn = x *
-         (1.0 +
-          x2 * (-1.6666666666666666e-1 +
-                x2 * (8.3333333333333333e-3 +
-                      x2 * (-1.9841269841269841e-4 +
-                            x2 * (2.7557319223985891e-6 +
-                                  x2 * (-2.5052108385441719e-8 + x2 * 1.6059043836821615e-10))))));
-    cs = 1.0 +
-         x2 * (-0.5 +
-               x2 * (4.1666666666666667e-2 +
-                     x2 * (-1.3888888888888889e-3 +
-                           x2 * (2.4801587301587302e-5 +
-                                 x2 * (-2.7557319223985891e-7 + x2 * 2.0876756987868099e-9)))));
+    sn = x + x * x2 *
+                 (-0.16666666627998888 +
+                  x2 * (0.0083333282387010946 +
+                        x2 * (-0.00019839043766693275 + x2 * 2.7160139860651737e-06)));
+    cs = 1.0 + x2 * (-0.49999999725107203 +
+                     x2 * (0.04166662332424155 +
+                           x2 * (-0.001388676379133473 + x2 * 2.4390450430207891e-05)));
 #endif
-    switch (qd & 3u) {
-    case 0u:
-        *c = cs;
-        *s = sn;
-        break;
-    case 1u:
-        *c = -sn;
-        *s = cs;
-        break;
-    case 2u:
-        *c = -cs;
-        *s = -sn;
-        break;
-    default:
-        *c = sn;
-        *s = -cs;
-        break;
+    if (qd & 1u) {
+        const gk_real u = cs;
+        cs = -sn;
+        sn = u;
     }
+    if (qd & 2u) {
+        cs = -cs;
+        sn = -sn;
+    }
+    *c = cs;
+    *s = sn;
 }
 
 /* Boxcar gain at the mixing image 2 f of a guess with phase increment inc (turns * 2^64):
@@ -268,28 +247,12 @@ gk_status gk_fm_track_reset(gk_fm_track *t)
     return GK_OK;
 }
 
-/* Goertzel steps over m samples of one mode: s_n = x_n + kc s_{n-1} - s_{n-2};
- * (p, q) = (s_{n-1}, s_{n-2}). The compact loop of the general path (partial blocks, error
- * re-runs); the same operations in the same order as goertzel2(). */
-static void goertzel_n(const gk_real *x, uint32_t m, gk_real kc, gk_real *pp, gk_real *pq)
+/* Goertzel steps of both modes over m samples (x -> mode 0, y -> mode 1) from the states
+ * st = {p0, q0, p1, q1}: s_n = x_n + kc s_{n-1} - s_{n-2}; (p, q) = (s_{n-1}, s_{n-2}). */
+static inline void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_real k0,
+                             gk_real k1, gk_real *st)
 {
-    gk_real p = *pp, q = *pq;
-    uint32_t j;
-    for (j = 0; j < m; j++) {
-        const gk_real nv = (x[j] + kc * p) - q;
-        q = p;
-        p = nv;
-    }
-    *pp = p;
-    *pq = q;
-}
-
-/* Both modes over one whole block from rest (x -> mode 0, y -> mode 1), unrolled: the hot
- * path. st = {p0, q0, p1, q1}. */
-FT_HOT void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_real k0, gk_real k1,
-                      gk_real *st)
-{
-    gk_real p0 = GK_R(0.0), q0 = GK_R(0.0), p1 = GK_R(0.0), q1 = GK_R(0.0);
+    gk_real p0 = st[0], q0 = st[1], p1 = st[2], q1 = st[3];
     const gk_real *const xe = x + (m & ~3u);
     while (x < xe) {
         q0 = (x[0] + k0 * p0) - q0;
@@ -325,15 +288,13 @@ FT_HOT void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_real k0
     st[3] = q1;
 }
 
-/* sqrt(1 + u) for u in [0, 1] without libm: a quadratic first guess (|error| <= 4e-3) and
+/* sqrt(1 + u) for u in [1e-4, 1] without libm: a quadratic first guess (|error| <= 4e-3) and
  * Newton steps s <- (s + (1 + u)/s)/2 (error squared each step: 2 steps reach float rounding,
- * 3 double rounding). */
-FT_HOT gk_real sqrt1p(gk_real u)
+ * 3 double rounding). Off the locked path. */
+static gk_real sqrt1p_newton(gk_real u)
 {
     const gk_real v = GK_R(1.0) + u;
-    gk_real s;
-    if (u < GK_R(1e-4)) return GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u); /* err u^3/16 */
-    s = GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.0857864376269) * u);
+    gk_real s = GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.0857864376269) * u);
     s = GK_R(0.5) * (s + v / s);
     s = GK_R(0.5) * (s + v / s);
 #ifndef GK_REAL_FLOAT
@@ -342,17 +303,18 @@ FT_HOT gk_real sqrt1p(gk_real u)
     return s;
 }
 
-/* atan2(q, i) with slope exactly 1 at 0 (|error| <= 0.005 rad); also returns |(i, q)|. */
-FT_HOT gk_real phase_det(gk_real i, gk_real q, gk_real *mag)
+/* sqrt(1 + u), u in [0, 1]: series below 1e-4 (error u^3/16), else Newton. */
+static gk_real sqrt1p(gk_real u)
+{
+    if (u < GK_R(1e-4)) return GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u);
+    return sqrt1p_newton(u);
+}
+
+/* atan2(q, i) and |(i, q)| outside the locked sector i > |q| (acquisition, slips). */
+static gk_real phase_det_wide(gk_real i, gk_real q, gk_real *mag)
 {
     const gk_real ax = GK_FABS(i), ay = GK_FABS(q);
     gk_real r, a;
-    if (i > ay) {
-        /* the locked case: |arg| < pi/4, r signed */
-        r = q / i;
-        *mag = i * sqrt1p(r * r);
-        return r / (GK_R(1.0) + GK_R(0.28125) * r * r);
-    }
     if (ax >= ay) {
         if (ax == GK_R(0.0)) {
             *mag = GK_R(0.0);
@@ -370,160 +332,162 @@ FT_HOT gk_real phase_det(gk_real i, gk_real q, gk_real *mag)
     return (q < GK_R(0.0)) ? -a : a;
 }
 
-/* End of a block for one mode, Goertzel states (p, q): image-free mixing sum, detector, loop,
- * lock. Writes f, df and amp. */
-FT_HOT void block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_real q,
-                      gk_real *f_hz, gk_real *df_hz, gk_real *amp)
+/* atan2(q, i) with slope exactly 1 at 0 (|error| <= 0.005 rad); also returns |(i, q)|. */
+static inline gk_real phase_det(gk_real i, gk_real q, gk_real *mag)
+{
+    gk_real r, u;
+    if (!(i > GK_FABS(q))) return phase_det_wide(i, q, mag);
+    /* the locked sector: |arg| < pi/4, r signed */
+    r = q / i;
+    u = r * r;
+    *mag = i * ((u < GK_R(1e-4)) ? GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u)
+                                 : sqrt1p_newton(u));
+    return r / (GK_R(1.0) + GK_R(0.28125) * u);
+}
+
+/* End of a block for mode k, Goertzel states (p, q): image-free mixing sum, detector, loop,
+ * lock; writes the mode's fields of *o. Returns 1 when the mode is LOCKED. */
+static int block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_real q,
+                            gk_fm_track_out *o, uint32_t k)
 {
     /* T' = (T - C conj(T)) (2/D)/(1 - |C|^2), T = sum x_n exp(j w (N-1-n)) = p - exp(-j w) q */
     const gk_real tr = m->ka * p + m->kb * q, ti = m->kg * p + m->kd * q;
-    gk_real c, s, zi, zq, e, mag, nu, dphi, a;
+    gk_real c, s, e, mag, nu, lm, a, df;
+    uint8_t lock = m->lock;
     sincos_u32((uint32_t)(m->acc >> 32), &c, &s);
     /* a = exp(-j theta_last) T' */
-    zi = c * tr + s * ti;
-    zq = c * ti - s * tr;
-    e = phase_det(zi, zq, &mag);
+    e = phase_det(c * tr + s * ti, c * ti - s * tr, &mag);
     nu = m->nu + t->ki * e;
-    m->lm += t->alpha * (GK_FABS(e) - m->lm);
+    lm = m->lm + t->alpha * (GK_FABS(e) - m->lm);
     if (GK_FABS(nu) > m->numax) {
         /* edge of the tracking range: clamp, indicator back to its no-signal value */
         nu = GK_COPYSIGN(m->numax, nu);
-        m->lm = GK_R(1.5707963267948966192);
+        lm = GK_R(1.5707963267948966192);
     }
-    dphi = nu + t->kp * e;
     m->nu = nu;
+    m->lm = lm;
     {
         /* phase step in turns * 2^32, the truncation residual carried to the next block, so
          * the applied phase equals the sum of the loop's steps to within 2^-32 turn */
-        const gk_real v = dphi * FT_K32 + m->res;
+        const gk_real v = (nu + t->kp * e) * FT_K32 + m->res;
         const int32_t iv = (int32_t)v;
         m->res = v - (gk_real)iv;
         m->acc += m->dinc + ((uint64_t)(uint32_t)iv << 32);
     }
     a = mag * (GK_R(1.0) + t->droop * nu * nu);
     m->amp = a;
-    if (m->lock == (uint8_t)GK_FM_TRACK_LOCKED) {
-        if (m->lm > GK_FM_TRACK_UNLOCK_RAD || a < t->amp_min) m->lock = (uint8_t)GK_FM_TRACK_LOST;
-    } else if (m->lm < GK_FM_TRACK_LOCK_RAD && a >= t->amp_min) {
-        m->lock = (uint8_t)GK_FM_TRACK_LOCKED;
+    if (lock == (uint8_t)GK_FM_TRACK_LOCKED) {
+        if (lm > GK_FM_TRACK_UNLOCK_RAD || a < t->amp_min) lock = (uint8_t)GK_FM_TRACK_LOST;
+    } else if (lm < GK_FM_TRACK_LOCK_RAD && a >= t->amp_min) {
+        lock = (uint8_t)GK_FM_TRACK_LOCKED;
     }
-    {
-        const gk_real df = nu * t->hzpr;
-        *df_hz = df;
-        *f_hz = m->f0 + df;
-    }
-    *amp = a;
-}
-
-/* Completes the current block from the Goertzel states st = {p0, q0, p1, q1}: every mode,
- * one output; the instance's (p, q) back to rest. Returns 1 when all modes are locked. */
-static int emit(gk_fm_track *t, const gk_real *st, gk_fm_track_out *o)
-{
-    uint32_t i;
-    int all = 1;
-    for (i = 0; i < (uint32_t)t->modes; i++) {
-        gk_fm_track_mode *m = &t->m[i];
-        block_end(t, m, st[2u * i], st[2u * i + 1u], &o->f_hz[i], &o->df_hz[i], &o->amp[i]);
-        m->p = GK_R(0.0);
-        m->q = GK_R(0.0);
-        o->lock[i] = (gk_fm_track_lock)m->lock;
-        if (m->lock != (uint8_t)GK_FM_TRACK_LOCKED) all = 0;
-    }
-    if (i == 1u) {
-        o->f_hz[1] = GK_R(0.0);
-        o->df_hz[1] = GK_R(0.0);
-        o->amp[1] = GK_R(0.0);
-        o->lock[1] = GK_FM_TRACK_ACQUIRING;
-    }
-    o->locked = all;
-    t->blk_left = t->decim;
-    t->settled = (uint8_t)all;
-    return all;
+    m->lock = lock;
+    df = nu * t->hzpr;
+    o->df_hz[k] = df;
+    o->f_hz[k] = m->f0 + df;
+    o->amp[k] = a;
+    o->lock[k] = (gk_fm_track_lock)lock;
+    return lock == (uint8_t)GK_FM_TRACK_LOCKED;
 }
 
 /* |p| + |q| summed over the states within the limit (false for NaN/Inf) */
-static int states_ok(const gk_real *st, uint32_t modes)
+static inline int states_ok(const gk_real *st, uint32_t modes)
 {
     gk_real a = GK_FABS(st[0]) + GK_FABS(st[1]);
     if (modes == 2u) a += GK_FABS(st[2]) + GK_FABS(st[3]);
     return a <= FT_S_MAX;
 }
 
-/* Hot path: nb whole blocks of both modes from a block start. Same operations in the same
- * order as feed() + emit(), so results do not depend on the path. Stops before a block whose
- * states fail the check (the general path redoes it). Returns the blocks done. */
-static size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t nb,
-                          gk_fm_track_out *o, int *all)
+/* A segment whose states failed the check: the first non-finite sample j, the prefix before
+ * it redone from the instance states into st (*status GK_E_INVALID); a finite segment (or a
+ * prefix) that overflows is not consumed (*status GK_E_OVERFLOW). Returns the samples used. */
+static uint32_t redo(const gk_fm_track *t, const gk_real *x, const gk_real *y, uint32_t m,
+                     gk_real *st, gk_status *status)
 {
-    const uint32_t D = t->decim;
-    const gk_real k0 = t->m[0].kc, k1 = t->m[1].kc;
-    size_t b;
-    for (b = 0; b < nb; b++) {
-        gk_real st[4];
-        int lk;
-        goertzel2(x, y, D, k0, k1, st);
-        if (!states_ok(st, 2u)) break;
-        x += D;
-        y += D;
-        /* as emit() for two modes, both block ends inlined (the instance's p, q stay 0) */
-        block_end(t, &t->m[0], st[0], st[1], &o->f_hz[0], &o->df_hz[0], &o->amp[0]);
-        block_end(t, &t->m[1], st[2], st[3], &o->f_hz[1], &o->df_hz[1], &o->amp[1]);
-        o->lock[0] = (gk_fm_track_lock)t->m[0].lock;
-        o->lock[1] = (gk_fm_track_lock)t->m[1].lock;
-        lk = (t->m[0].lock == (uint8_t)GK_FM_TRACK_LOCKED) &&
-             (t->m[1].lock == (uint8_t)GK_FM_TRACK_LOCKED);
-        o->locked = lk;
-        t->settled = (uint8_t)lk;
-        if (!lk) *all = 0;
-        o++;
+    uint32_t i, j = 0;
+    while (j < m && gk_finite(x[j]) && gk_finite(y[j])) j++;
+    *status = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
+    if (j == m) j = 0;
+    for (i = 0; i < 2u; i++) {
+        const gk_real *v = i ? y : x;
+        const gk_real kc = (i < (uint32_t)t->modes) ? t->m[i].kc : GK_R(0.0);
+        gk_real p = t->m[i].p, q = t->m[i].q;
+        uint32_t n;
+        for (n = 0; n < j; n++) {
+            const gk_real nv = (v[n] + kc * p) - q;
+            q = p;
+            p = nv;
+        }
+        st[2u * i] = p;
+        st[2u * i + 1u] = q;
     }
-    return b;
+    if (!states_ok(st, t->modes)) {
+        *status = GK_E_OVERFLOW;
+        return 0u;
+    }
+    return j;
 }
 
-/* Run m samples (not beyond the block end) into the Goertzel states with the error checks.
- * Returns the status; *used = samples consumed. */
-static gk_status feed(gk_fm_track *t, const gk_real *x, const gk_real *y, uint32_t m,
-                      uint32_t *used)
+/* The processing loop: segments of at most one block (the rest of the current block), each
+ * run through the Goertzel states, checked, and at a block end turned into one output. With
+ * one mode, mode 1 runs on x with coefficient 0 and is ignored. */
+static gk_status run(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t n,
+                     gk_fm_track_buf *buf, int *all)
 {
-    const uint32_t M = t->modes;
-    gk_real st[4] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
-    uint32_t i, j = m;
+    const uint32_t M = t->modes, D = t->decim;
+    const gk_real k0 = t->m[0].kc, k1 = (M == 2u) ? t->m[1].kc : GK_R(0.0);
+    gk_fm_track_out *o = buf->out;
+    size_t i = 0;
     gk_status status = GK_OK;
-    for (i = 0; i < M; i++) {
-        st[2u * i] = t->m[i].p;
-        st[2u * i + 1u] = t->m[i].q;
-        goertzel_n(i ? y : x, m, t->m[i].kc, &st[2u * i], &st[2u * i + 1u]);
-    }
-    if (!states_ok(st, M)) {
-        /* first non-finite sample; redo the prefix before it */
-        j = 0;
-        while (j < m && gk_finite(x[j]) && (M == 1u || gk_finite(y[j]))) j++;
-        status = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
-        if (j == m) j = 0;
-        for (i = 0; i < M; i++) {
-            st[2u * i] = t->m[i].p;
-            st[2u * i + 1u] = t->m[i].q;
-            goertzel_n(i ? y : x, j, t->m[i].kc, &st[2u * i], &st[2u * i + 1u]);
-        }
+    if (M == 1u) y = x;
+    while (i < n) {
+        uint32_t m = t->blk_left;
+        gk_real st[4];
+        if ((size_t)m > n - i) m = (uint32_t)(n - i);
+        st[0] = t->m[0].p;
+        st[1] = t->m[0].q;
+        st[2] = t->m[1].p;
+        st[3] = t->m[1].q;
+        goertzel2(x + i, y + i, m, k0, k1, st);
         if (!states_ok(st, M)) {
-            /* the finite prefix itself overflows: consume nothing */
-            *used = 0u;
-            return GK_E_OVERFLOW;
+            m = redo(t, x + i, y + i, m, st, &status);
+            if (status == GK_E_OVERFLOW && m == 0u) return status;
         }
+        i += m;
+        buf->n_used = i;
+        t->blk_left -= m;
+        if (t->blk_left == 0u) {
+            int lk = block_end(t, &t->m[0], st[0], st[1], o, 0u);
+            if (M == 2u) {
+                lk &= block_end(t, &t->m[1], st[2], st[3], o, 1u);
+            } else {
+                o->f_hz[1] = GK_R(0.0);
+                o->df_hz[1] = GK_R(0.0);
+                o->amp[1] = GK_R(0.0);
+                o->lock[1] = GK_FM_TRACK_ACQUIRING;
+            }
+            st[0] = st[1] = st[2] = st[3] = GK_R(0.0);
+            o->locked = lk;
+            o++;
+            buf->n_out++;
+            t->blk_left = D;
+            t->settled = (uint8_t)lk;
+            if (!lk) *all = 0;
+        }
+        t->m[0].p = st[0];
+        t->m[0].q = st[1];
+        t->m[1].p = st[2];
+        t->m[1].q = st[3];
+        if (status != GK_OK) break;
     }
-    for (i = 0; i < M; i++) {
-        t->m[i].p = st[2u * i];
-        t->m[i].q = st[2u * i + 1u];
-    }
-    *used = j;
     return status;
 }
 
 gk_status gk_fm_track_process(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t n,
                               gk_fm_track_buf *buf)
 {
-    size_t i = 0, nout = 0, want;
-    gk_status st = GK_OK;
+    size_t want;
+    gk_status st;
     int all = 1;
     if (!t || !buf) return GK_E_NULL;
     buf->n_out = 0u;
@@ -551,36 +515,9 @@ gk_status gk_fm_track_process(gk_fm_track *t, const gk_real *x, const gk_real *y
     }
     want = (n >= t->blk_left) ? 1u + (n - t->blk_left) / t->decim : 0u;
     if (want > buf->cap) return GK_E_BUFFER;
-    while (i < n) {
-        uint32_t m = t->blk_left, used = 0u;
-        if (t->modes == 2u && m == t->decim && n - i >= (size_t)m) {
-            /* whole blocks, both modes: the hot path (stops before a block that fails the
-             * state check; the general path below redoes that block with the scan) */
-            const size_t nb = (n - i) / m;
-            const size_t k = run_blocks2(t, x + i, y + i, nb, buf->out + nout, &all);
-            i += k * m;
-            nout += k;
-            if (k == nb) continue;
-        }
-        if ((size_t)m > n - i) m = (uint32_t)(n - i);
-        st = feed(t, x + i, t->modes == 2u ? y + i : NULL, m, &used);
-        i += used;
-        t->blk_left -= used;
-        if (st != GK_OK) break;
-        if (t->blk_left == 0u) {
-            gk_real st4[4];
-            st4[0] = t->m[0].p;
-            st4[1] = t->m[0].q;
-            st4[2] = t->m[1].p;
-            st4[3] = t->m[1].q;
-            if (!emit(t, st4, &buf->out[nout])) all = 0;
-            nout++;
-        }
-    }
-    buf->n_out = nout;
-    buf->n_used = i;
+    st = run(t, x, y, n, buf, &all);
     if (st != GK_OK) return st;
-    if (nout == 0u) return t->settled ? GK_OK : GK_W_NOT_SETTLED;
+    if (buf->n_out == 0u) return t->settled ? GK_OK : GK_W_NOT_SETTLED;
     return all ? GK_OK : GK_W_NOT_SETTLED;
 }
 
