@@ -22,41 +22,35 @@
  * product finite) */
 #define FT_S_MAX (GK_REAL_MAX / GK_R(1048576.0))
 
-/* cos and sin of 2 pi ph/2^32: nearest quadrant, polynomials on [-pi/4, pi/4] fitted to
- * minimise the largest error there (|error| <= 4e-8 float, <= 6e-11 double), exact at 0. */
+/* cos(2 pi k/32), k = 0..31 (sin(2 pi k/32) is entry (k + 24) mod 32) */
+static const gk_real ft_cos32[32] = {
+    GK_R(1.0), GK_R(0.980785280403230449126), GK_R(0.923879532511286756128), GK_R(0.831469612302545237079),
+    GK_R(0.707106781186547524401), GK_R(0.555570233019602224743), GK_R(0.382683432365089771728), GK_R(0.195090322016128267848),
+    GK_R(0.0), GK_R(-0.195090322016128267848), GK_R(-0.382683432365089771728), GK_R(-0.555570233019602224743),
+    GK_R(-0.707106781186547524401), GK_R(-0.831469612302545237079), GK_R(-0.923879532511286756128), GK_R(-0.980785280403230449126),
+    GK_R(-1.0), GK_R(-0.980785280403230449126), GK_R(-0.923879532511286756128), GK_R(-0.831469612302545237079),
+    GK_R(-0.707106781186547524401), GK_R(-0.555570233019602224743), GK_R(-0.382683432365089771728), GK_R(-0.195090322016128267848),
+    GK_R(0.0), GK_R(0.195090322016128267848), GK_R(0.382683432365089771728), GK_R(0.555570233019602224743),
+    GK_R(0.707106781186547524401), GK_R(0.831469612302545237079), GK_R(0.923879532511286756128), GK_R(0.980785280403230449126)};
+
+/* cos and sin of 2 pi ph/2^32: the nearest 1/32 turn from the table, the rest x (|x| <= pi/32)
+ * by short series (|error| <= 8e-8 float, <= 2e-11 double) and the angle sum. */
 static inline void sincos_u32(uint32_t ph, gk_real *c, gk_real *s)
 {
-    const uint32_t qd = (ph + 0x20000000u) >> 30;
-    const gk_real x = (gk_real)(int32_t)(ph - (qd << 30)) * FT_R32;
+    const uint32_t k = (ph + 0x04000000u) >> 27;
+    const gk_real x = (gk_real)(int32_t)(ph - (k << 27)) * FT_R32;
     const gk_real x2 = x * x;
-    gk_real sn, cs;
+    const gk_real ct = ft_cos32[k & 31u], st = ft_cos32[(k + 24u) & 31u];
 #ifdef GK_REAL_FLOAT
-    sn = x + x * x2 *
-                 (GK_R(-0.16666650669237115) +
-                  x2 * (GK_R(0.0083319786603510519) + x2 * GK_R(-0.00019495635913733579)));
-    cs = GK_R(1.0) +
-         x2 * (GK_R(-0.49999894781019738) +
-               x2 * (GK_R(0.041656294558646591) + x2 * GK_R(-0.0013597822859489905)));
+    const gk_real sx = x - x * x2 * GK_R(0.16666666666666666667);
+    const gk_real cx = GK_R(1.0) + x2 * (GK_R(-0.5) + x2 * GK_R(0.041666666666666666667));
 #else
-    sn = x + x * x2 *
-                 (-0.16666666627998888 +
-                  x2 * (0.0083333282387010946 +
-                        x2 * (-0.00019839043766693275 + x2 * 2.7160139860651737e-06)));
-    cs = 1.0 + x2 * (-0.49999999725107203 +
-                     x2 * (0.04166662332424155 +
-                           x2 * (-0.001388676379133473 + x2 * 2.4390450430207891e-05)));
+    const gk_real sx = x - x * x2 * (0.16666666666666666667 - x2 * 0.0083333333333333333333);
+    const gk_real cx = 1.0 + x2 * (-0.5 + x2 * (0.041666666666666666667 -
+                                                 x2 * 0.0013888888888888888889));
 #endif
-    if (qd & 1u) {
-        const gk_real u = cs;
-        cs = -sn;
-        sn = u;
-    }
-    if (qd & 2u) {
-        cs = -cs;
-        sn = -sn;
-    }
-    *c = cs;
-    *s = sn;
+    *c = ct * cx - st * sx;
+    *s = st * cx + ct * sx;
 }
 
 /* Boxcar gain at the mixing image 2 f of a guess with phase increment inc (turns * 2^64):
@@ -150,42 +144,64 @@ static int overlaps(const void *a, size_t na, const void *b, size_t nb)
     return pa < pb + nb && pb < pa + na;
 }
 
+/* Mixing-sum map and Goertzel coefficient of a guess with phase increment inc (turns * 2^64)
+ * into m; returns the image gain |C|. The block sum T = p - exp(-j w) q (Goertzel) and the
+ * image-free (T - C conj(T)) (2/D)/(1 - |C|^2) are linear in (p, q): m holds that map. */
+static gk_real mode_coef(gk_fm_track_mode *m, uint64_t inc, uint32_t D)
+{
+    const gk_real w = GK_TWO_PI * gki_turns_signed(inc);
+    const gk_real cw = GK_COS(w), sw = GK_SIN(w);
+    gk_real cr, ci, G, c2;
+    image_coef(inc, D, &cr, &ci);
+    c2 = cr * cr + ci * ci;
+    G = GK_R(2.0) / ((gk_real)D * (GK_R(1.0) - c2));
+    m->kc = GK_R(2.0) * cw;
+    m->ka = (GK_R(1.0) - cr) * G;
+    m->kb = -((GK_R(1.0) - cr) * cw + ci * sw) * G;
+    m->kg = -ci * G;
+    m->kd = ((GK_R(1.0) + cr) * sw + ci * cw) * G;
+    return GK_SQRT(c2);
+}
+
 gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
 {
-    uint64_t inc[GK_FM_TRACK_MODES_MAX] = {0u, 0u};
-    gk_real fout, img = GK_R(0.0);
+    gk_fm_track_mode mm[GK_FM_TRACK_MODES_MAX];
+    gk_real fs, fout, hzpr;
     ft_design d;
     uint32_t i, D, M;
     if (!t || !cfg) return GK_E_NULL;
     if (overlaps(t, sizeof *t, cfg, sizeof *cfg)) return GK_E_ALIAS;
     M = cfg->modes;
     D = cfg->decim;
-    if (M < 1u || M > GK_FM_TRACK_MODES_MAX) return GK_E_CONFIG;
-    if (D < 1u || D > GK_FM_TRACK_DECIM_MAX) return GK_E_CONFIG;
-    if (!gk_finite(cfg->fs_hz) || !gk_finite(cfg->bw_hz) || !gk_finite(cfg->damping) ||
-        !gk_finite(cfg->amp_min))
+    fs = cfg->fs_hz;
+    if (M < 1u || M > GK_FM_TRACK_MODES_MAX || D < 1u || D > GK_FM_TRACK_DECIM_MAX)
         return GK_E_CONFIG;
-    if (!(cfg->fs_hz > GK_R(0.0)) || !(cfg->bw_hz > GK_R(0.0)) || !(cfg->amp_min >= GK_R(0.0)))
+    if (!gk_finite(fs) || !gk_finite(cfg->bw_hz) || !gk_finite(cfg->damping) ||
+        !gk_finite(cfg->amp_min) || !(fs > GK_R(0.0)) || !(cfg->bw_hz > GK_R(0.0)) ||
+        !(cfg->amp_min >= GK_R(0.0)) || !(cfg->damping >= GK_FM_TRACK_DAMPING_MIN) ||
+        !(cfg->damping <= GK_FM_TRACK_DAMPING_MAX))
         return GK_E_CONFIG;
-    if (!(cfg->damping >= GK_FM_TRACK_DAMPING_MIN && cfg->damping <= GK_FM_TRACK_DAMPING_MAX))
-        return GK_E_CONFIG;
-    fout = cfg->fs_hz / (gk_real)D;
+    fout = fs / (gk_real)D;
+    hzpr = fout / GK_TWO_PI;
     if (!(cfg->bw_hz * (gk_real)GK_FM_TRACK_BW_RATIO_MIN <= fout)) return GK_E_CONFIG;
-    for (i = 0; i < M; i++) {
-        const gk_real f = cfg->f_hz[i];
-        gk_real g;
-        if (!gk_finite(f) || !(f > GK_R(0.0)) || !(f < GK_R(0.5) * cfg->fs_hz)) return GK_E_CONFIG;
-        inc[i] = gki_phase_increment(f, cfg->fs_hz);
-        if (inc[i] == 0u) return GK_E_CONFIG;
-        {
-            gk_real cr, ci;
-            image_coef(inc[i], D, &cr, &ci);
-            g = GK_SQRT(cr * cr + ci * ci);
+    for (i = 0; i < GK_FM_TRACK_MODES_MAX; i++) {
+        gk_fm_track_mode *m = &mm[i];
+        const gk_real f = (i < M) ? cfg->f_hz[i] : GK_R(0.0);
+        /* an unused mode: increment 0 (w = 0, no image, range 0) */
+        m->inc = 0u;
+        m->f0 = f;
+        m->numax = GK_R(0.0);
+        if (i < M) {
+            if (!gk_finite(f) || !(f > GK_R(0.0)) || !(f < GK_R(0.5) * fs)) return GK_E_CONFIG;
+            m->inc = gki_phase_increment(f, fs);
+            if (m->inc == 0u) return GK_E_CONFIG;
+            m->numax = hold_range(fs, D, f) / hzpr;
         }
-        if (!(g <= GK_FM_TRACK_IMAGE_MAX)) return GK_E_CONFIG;
-        if (g > img) img = g;
+        if (!(mode_coef(m, m->inc, D) <= GK_FM_TRACK_IMAGE_MAX)) return GK_E_CONFIG;
+        m->dinc = m->inc * (uint64_t)D;
+        m->pad_[0] = m->pad_[1] = m->pad_[2] = 0u;
     }
-    loop_design(cfg->fs_hz, D, cfg->bw_hz, cfg->damping, &d);
+    loop_design(fs, D, cfg->bw_hz, cfg->damping, &d);
     /* |nu + Kp e| < pi keeps the per-block phase step inside an int32 of turns*2^32 */
     if (!gk_finite(d.kp) || !gk_finite(d.ki) || !(d.kp > GK_R(0.0)) || !(d.ki > GK_R(0.0)) ||
         !(FT_NU_MAX + d.kp * GK_PI < GK_R(0.99) * GK_PI) || !(d.alpha > GK_R(0.0)))
@@ -196,37 +212,18 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
     t->decim = D;
     t->modes = (uint8_t)M;
     t->pad_[0] = t->pad_[1] = 0u;
-    t->fs_hz = cfg->fs_hz;
+    t->fs_hz = fs;
     t->bw_hz = cfg->bw_hz;
     t->zeta = cfg->damping;
     t->kp = d.kp;
     t->ki = d.ki;
     t->alpha = d.alpha;
-    t->hzpr = fout / GK_TWO_PI;
+    t->hzpr = hzpr;
     t->droop = (GK_R(1.0) - GK_R(1.0) / ((gk_real)D * (gk_real)D)) / GK_R(24.0);
     t->amp_min = cfg->amp_min;
     for (i = 0; i < GK_FM_TRACK_MODES_MAX; i++) {
-        gk_fm_track_mode *m = &t->m[i];
-        const gk_real w = (i < M) ? GK_TWO_PI * gki_turns_signed(inc[i]) : GK_R(0.0);
-        m->inc = inc[i];
-        m->dinc = inc[i] * (uint64_t)D;
-        m->f0 = (i < M) ? cfg->f_hz[i] : GK_R(0.0);
-        m->kc = GK_R(2.0) * GK_COS(w);
-        m->numax = (i < M) ? hold_range(cfg->fs_hz, D, cfg->f_hz[i]) / t->hzpr : GK_R(0.0);
-        {
-            /* The block sum T = p - exp(-j w) q (Goertzel) and the image-free
-             * (T - C conj(T)) (2/D)/(1 - |C|^2) are linear in (p, q): store that map. */
-            gk_real cr = GK_R(0.0), ci = GK_R(0.0), G;
-            const gk_real cw = GK_COS(w), sw = GK_SIN(w);
-            if (i < M) image_coef(inc[i], D, &cr, &ci);
-            G = GK_R(2.0) / ((gk_real)D * (GK_R(1.0) - (cr * cr + ci * ci)));
-            m->ka = (GK_R(1.0) - cr) * G;
-            m->kb = -((GK_R(1.0) - cr) * cw + ci * sw) * G;
-            m->kg = -ci * G;
-            m->kd = ((GK_R(1.0) + cr) * sw + ci * cw) * G;
-        }
-        m->pad_[0] = m->pad_[1] = m->pad_[2] = 0u;
-        clear_mode(m, D);
+        t->m[i] = mm[i];
+        clear_mode(&t->m[i], D);
     }
     clear_state(t);
     return GK_OK;
@@ -436,27 +433,29 @@ static gk_status run(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t 
 {
     const uint32_t M = t->modes, D = t->decim;
     const gk_real k0 = t->m[0].kc, k1 = (M == 2u) ? t->m[1].kc : GK_R(0.0);
+    const gk_real *const x0 = x, *const xe = x + n;
     gk_fm_track_out *o = buf->out;
-    size_t i = 0;
+    uint32_t left = t->blk_left;
     gk_status status = GK_OK;
+    int lk_all = 1;
     if (M == 1u) y = x;
-    while (i < n) {
-        uint32_t m = t->blk_left;
+    while (x < xe) {
+        uint32_t m = left;
         gk_real st[4];
-        if ((size_t)m > n - i) m = (uint32_t)(n - i);
+        if ((size_t)(xe - x) < (size_t)m) m = (uint32_t)(xe - x);
         st[0] = t->m[0].p;
         st[1] = t->m[0].q;
         st[2] = t->m[1].p;
         st[3] = t->m[1].q;
-        goertzel2(x + i, y + i, m, k0, k1, st);
+        goertzel2(x, y, m, k0, k1, st);
         if (!states_ok(st, M)) {
-            m = redo(t, x + i, y + i, m, st, &status);
-            if (status == GK_E_OVERFLOW && m == 0u) return status;
+            m = redo(t, x, y, m, st, &status);
+            if (m == 0u) break;
         }
-        i += m;
-        buf->n_used = i;
-        t->blk_left -= m;
-        if (t->blk_left == 0u) {
+        x += m;
+        y += m;
+        left -= m;
+        if (left == 0u) {
             int lk = block_end(t, &t->m[0], st[0], st[1], o, 0u);
             if (M == 2u) {
                 lk &= block_end(t, &t->m[1], st[2], st[3], o, 1u);
@@ -469,10 +468,9 @@ static gk_status run(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t 
             st[0] = st[1] = st[2] = st[3] = GK_R(0.0);
             o->locked = lk;
             o++;
-            buf->n_out++;
-            t->blk_left = D;
+            left = D;
             t->settled = (uint8_t)lk;
-            if (!lk) *all = 0;
+            lk_all &= lk;
         }
         t->m[0].p = st[0];
         t->m[0].q = st[1];
@@ -480,6 +478,10 @@ static gk_status run(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t 
         t->m[1].q = st[3];
         if (status != GK_OK) break;
     }
+    t->blk_left = left;
+    buf->n_out = (size_t)(o - buf->out);
+    buf->n_used = (size_t)(x - x0);
+    *all = lk_all;
     return status;
 }
 
