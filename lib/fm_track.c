@@ -250,8 +250,8 @@ static inline void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_
                              gk_real k1, gk_real *st)
 {
     gk_real p0 = st[0], q0 = st[1], p1 = st[2], q1 = st[3];
-    const gk_real *const xe = x + (m & ~3u);
-    while (x < xe) {
+    uint32_t j;
+    for (j = m >> 2; j > 0u; j--) {
         q0 = (x[0] + k0 * p0) - q0;
         q1 = (y[0] + k1 * p1) - q1;
         p0 = (x[1] + k0 * q0) - p0;
