@@ -244,45 +244,19 @@ gk_status gk_fm_track_reset(gk_fm_track *t)
     return GK_OK;
 }
 
-/* Goertzel steps of both modes over m samples (x -> mode 0, y -> mode 1) from the states
- * st = {p0, q0, p1, q1}: s_n = x_n + kc s_{n-1} - s_{n-2}; (p, q) = (s_{n-1}, s_{n-2}). */
-static inline void goertzel2(const gk_real *x, const gk_real *y, uint32_t m, gk_real k0,
-                             gk_real k1, gk_real *st)
+/* Goertzel steps of one mode over m samples from the states (*pp, *pq) = (s[n-1], s[n-2]):
+ * s_n = x_n + kc s_{n-1} - s_{n-2}. The general path (partial blocks, one mode, re-runs). */
+static void goertzel_n(const gk_real *x, uint32_t m, gk_real kc, gk_real *pp, gk_real *pq)
 {
-    gk_real p0 = st[0], q0 = st[1], p1 = st[2], q1 = st[3];
+    gk_real p = *pp, q = *pq;
     uint32_t j;
-    for (j = m >> 2; j > 0u; j--) {
-        q0 = (x[0] + k0 * p0) - q0;
-        q1 = (y[0] + k1 * p1) - q1;
-        p0 = (x[1] + k0 * q0) - p0;
-        p1 = (y[1] + k1 * q1) - p1;
-        q0 = (x[2] + k0 * p0) - q0;
-        q1 = (y[2] + k1 * p1) - q1;
-        p0 = (x[3] + k0 * q0) - p0;
-        p1 = (y[3] + k1 * q1) - p1;
-        x += 4;
-        y += 4;
+    for (j = 0; j < m; j++) {
+        const gk_real nv = (x[j] + kc * p) - q;
+        q = p;
+        p = nv;
     }
-    if (m & 2u) {
-        q0 = (x[0] + k0 * p0) - q0;
-        q1 = (y[0] + k1 * p1) - q1;
-        p0 = (x[1] + k0 * q0) - p0;
-        p1 = (y[1] + k1 * q1) - p1;
-        x += 2;
-        y += 2;
-    }
-    if (m & 1u) {
-        const gk_real n0 = (x[0] + k0 * p0) - q0;
-        const gk_real n1 = (y[0] + k1 * p1) - q1;
-        q0 = p0;
-        p0 = n0;
-        q1 = p1;
-        p1 = n1;
-    }
-    st[0] = p0;
-    st[1] = q0;
-    st[2] = p1;
-    st[3] = q1;
+    *pp = p;
+    *pq = q;
 }
 
 /* sqrt(1 + u) for u in [1e-4, 1] without libm: a quadratic first guess (|error| <= 4e-3) and
@@ -387,98 +361,133 @@ static int block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_re
     return lock == (uint8_t)GK_FM_TRACK_LOCKED;
 }
 
-/* |p| + |q| summed over the states within the limit (false for NaN/Inf) */
-static inline int states_ok(const gk_real *st, uint32_t modes)
+/* Both modes over whole blocks from a block start (x -> mode 0, y -> mode 1): the hot path.
+ * The same operations in the same order as the general path of run(), so results do not depend
+ * on how the input is split. Stops before a block whose states fail the check (the general
+ * path redoes it). Returns the blocks done; *lk_all cleared when an output is not locked. */
+static size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t nb,
+                          gk_fm_track_out *o, int *lk_all)
 {
-    gk_real a = GK_FABS(st[0]) + GK_FABS(st[1]);
-    if (modes == 2u) a += GK_FABS(st[2]) + GK_FABS(st[3]);
-    return a <= FT_S_MAX;
-}
-
-/* A segment whose states failed the check: the first non-finite sample j, the prefix before
- * it redone from the instance states into st (*status GK_E_INVALID); a finite segment (or a
- * prefix) that overflows is not consumed (*status GK_E_OVERFLOW). Returns the samples used. */
-static uint32_t redo(const gk_fm_track *t, const gk_real *x, const gk_real *y, uint32_t m,
-                     gk_real *st, gk_status *status)
-{
-    uint32_t i, j = 0;
-    while (j < m && gk_finite(x[j]) && gk_finite(y[j])) j++;
-    *status = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
-    if (j == m) j = 0;
-    for (i = 0; i < 2u; i++) {
-        const gk_real *v = i ? y : x;
-        const gk_real kc = (i < (uint32_t)t->modes) ? t->m[i].kc : GK_R(0.0);
-        gk_real p = t->m[i].p, q = t->m[i].q;
-        uint32_t n;
-        for (n = 0; n < j; n++) {
-            const gk_real nv = (v[n] + kc * p) - q;
-            q = p;
-            p = nv;
+    const uint32_t D = t->decim;
+    const gk_real k0 = t->m[0].kc, k1 = t->m[1].kc;
+    size_t b;
+    for (b = 0; b < nb; b++) {
+        gk_real p0 = GK_R(0.0), q0 = GK_R(0.0), p1 = GK_R(0.0), q1 = GK_R(0.0);
+        uint32_t j;
+        int lk;
+        for (j = D >> 2; j > 0u; j--) {
+            q0 = (x[0] + k0 * p0) - q0;
+            q1 = (y[0] + k1 * p1) - q1;
+            p0 = (x[1] + k0 * q0) - p0;
+            p1 = (y[1] + k1 * q1) - p1;
+            q0 = (x[2] + k0 * p0) - q0;
+            q1 = (y[2] + k1 * p1) - q1;
+            p0 = (x[3] + k0 * q0) - p0;
+            p1 = (y[3] + k1 * q1) - p1;
+            x += 4;
+            y += 4;
         }
-        st[2u * i] = p;
-        st[2u * i + 1u] = q;
+        if (D & 2u) {
+            q0 = (x[0] + k0 * p0) - q0;
+            q1 = (y[0] + k1 * p1) - q1;
+            p0 = (x[1] + k0 * q0) - p0;
+            p1 = (y[1] + k1 * q1) - p1;
+            x += 2;
+            y += 2;
+        }
+        if (D & 1u) {
+            const gk_real n0 = (x[0] + k0 * p0) - q0;
+            const gk_real n1 = (y[0] + k1 * p1) - q1;
+            q0 = p0;
+            p0 = n0;
+            q1 = p1;
+            p1 = n1;
+            x++;
+            y++;
+        }
+        if (!((GK_FABS(p0) + GK_FABS(q0)) + (GK_FABS(p1) + GK_FABS(q1)) <= FT_S_MAX)) break;
+        lk = block_end(t, &t->m[0], p0, q0, o, 0u);
+        lk &= block_end(t, &t->m[1], p1, q1, o, 1u);
+        o->locked = lk;
+        t->settled = (uint8_t)lk;
+        *lk_all &= lk;
+        o++;
     }
-    if (!states_ok(st, t->modes)) {
-        *status = GK_E_OVERFLOW;
-        return 0u;
-    }
-    return j;
+    return b;
 }
 
-/* The processing loop: segments of at most one block (the rest of the current block), each
- * run through the Goertzel states, checked, and at a block end turned into one output. With
- * one mode, mode 1 runs on x with coefficient 0 and is ignored. */
+/* The processing loop: whole blocks of both modes through run_blocks2(); otherwise segments of
+ * at most the rest of the current block through goertzel_n(), each checked (a failing segment
+ * is cut before its first non-finite sample, GK_E_INVALID; a finite one that overflows, or such
+ * a prefix, is not consumed, GK_E_OVERFLOW), and at a block end turned into one output. */
 static gk_status run(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t n,
                      gk_fm_track_buf *buf, int *all)
 {
     const uint32_t M = t->modes, D = t->decim;
-    const gk_real k0 = t->m[0].kc, k1 = (M == 2u) ? t->m[1].kc : GK_R(0.0);
     const gk_real *const x0 = x, *const xe = x + n;
     gk_fm_track_out *o = buf->out;
-    uint32_t left = t->blk_left;
     gk_status status = GK_OK;
     int lk_all = 1;
-    if (M == 1u) y = x;
-    while (x < xe) {
-        uint32_t m = left;
-        gk_real st[4];
-        if ((size_t)(xe - x) < (size_t)m) m = (uint32_t)(xe - x);
-        st[0] = t->m[0].p;
-        st[1] = t->m[0].q;
-        st[2] = t->m[1].p;
-        st[3] = t->m[1].q;
-        goertzel2(x, y, m, k0, k1, st);
-        if (!states_ok(st, M)) {
-            m = redo(t, x, y, m, st, &status);
-            if (m == 0u) break;
+    while (x < xe && status == GK_OK) {
+        uint32_t m = t->blk_left, i, j;
+        gk_real st[4] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+        if (M == 2u && m == D && (size_t)(xe - x) >= (size_t)D) {
+            const size_t nb = (size_t)(xe - x) / D;
+            const size_t k = run_blocks2(t, x, y, nb, o, &lk_all);
+            x += k * D;
+            y += k * D;
+            o += k;
+            if (k == nb) continue;
         }
+        if ((size_t)(xe - x) < (size_t)m) m = (uint32_t)(xe - x);
+        for (j = 0; j < 2u; j++) {
+            /* pass 0: the segment; pass 1: the prefix before the first non-finite sample */
+            gk_real a = GK_R(0.0);
+            for (i = 0; i < M; i++) {
+                st[2u * i] = t->m[i].p;
+                st[2u * i + 1u] = t->m[i].q;
+                goertzel_n(i ? y : x, m, t->m[i].kc, &st[2u * i], &st[2u * i + 1u]);
+                a += GK_FABS(st[2u * i]) + GK_FABS(st[2u * i + 1u]);
+            }
+            if (a <= FT_S_MAX) break;
+            if (j == 1u) {
+                m = 0u; /* the finite prefix itself overflows */
+                status = GK_E_OVERFLOW;
+                break;
+            }
+            i = 0;
+            while (i < m && gk_finite(x[i]) && (M == 1u || gk_finite(y[i]))) i++;
+            status = (i < m) ? GK_E_INVALID : GK_E_OVERFLOW;
+            m = (i < m) ? i : 0u;
+        }
+        if (status == GK_E_OVERFLOW || (status != GK_OK && m == 0u)) break;
         x += m;
-        y += m;
-        left -= m;
-        if (left == 0u) {
-            int lk = block_end(t, &t->m[0], st[0], st[1], o, 0u);
-            if (M == 2u) {
-                lk &= block_end(t, &t->m[1], st[2], st[3], o, 1u);
-            } else {
+        if (M == 2u) y += m;
+        t->blk_left -= m;
+        for (i = 0; i < M; i++) {
+            t->m[i].p = st[2u * i];
+            t->m[i].q = st[2u * i + 1u];
+        }
+        if (t->blk_left == 0u) {
+            int lk = 1;
+            for (i = 0; i < M; i++) {
+                if (!block_end(t, &t->m[i], st[2u * i], st[2u * i + 1u], o, i)) lk = 0;
+                t->m[i].p = GK_R(0.0);
+                t->m[i].q = GK_R(0.0);
+            }
+            if (M == 1u) {
                 o->f_hz[1] = GK_R(0.0);
                 o->df_hz[1] = GK_R(0.0);
                 o->amp[1] = GK_R(0.0);
                 o->lock[1] = GK_FM_TRACK_ACQUIRING;
             }
-            st[0] = st[1] = st[2] = st[3] = GK_R(0.0);
             o->locked = lk;
-            o++;
-            left = D;
+            t->blk_left = D;
             t->settled = (uint8_t)lk;
             lk_all &= lk;
+            o++;
         }
-        t->m[0].p = st[0];
-        t->m[0].q = st[1];
-        t->m[1].p = st[2];
-        t->m[1].q = st[3];
-        if (status != GK_OK) break;
     }
-    t->blk_left = left;
     buf->n_out = (size_t)(o - buf->out);
     buf->n_used = (size_t)(x - x0);
     *all = lk_all;
