@@ -98,10 +98,10 @@ static void loop_design(gk_real fs, uint32_t D, gk_real bw, gk_real zeta, ft_des
     const gk_real a = GK_R(1.0) - oma;
     const gk_real sh = GK_SIN(GK_R(0.5) * wn * GK_SQRT(GK_R(1.0) - zeta * zeta) * T);
     d->wn = wn;
-    d->kp = -GK_EXPM1(GK_R(-2.0) * zeta * wn * T);
+    d->kp = oma * (GK_R(1.0) + a); /* 1 - a^2 */
     /* Ki = 1 + a^2 - 2 a cos(wd T), written without cancellation */
     d->ki = oma * oma + GK_R(4.0) * a * sh * sh;
-    d->alpha = -GK_EXPM1(-zeta * wn * T);
+    d->alpha = oma;
 }
 
 static void clear_mode(gk_fm_track_mode *m, uint32_t D)
@@ -166,7 +166,7 @@ static gk_real mode_coef(gk_fm_track_mode *m, uint64_t inc, uint32_t D)
 gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
 {
     gk_fm_track_mode mm[GK_FM_TRACK_MODES_MAX];
-    gk_real fs, fout, hzpr;
+    gk_real fs, fout, hzpr, g, img = GK_R(0.0);
     ft_design d;
     uint32_t i, D, M;
     if (!t || !cfg) return GK_E_NULL;
@@ -197,7 +197,9 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
             if (m->inc == 0u) return GK_E_CONFIG;
             m->numax = hold_range(fs, D, f) / hzpr;
         }
-        if (!(mode_coef(m, m->inc, D) <= GK_FM_TRACK_IMAGE_MAX)) return GK_E_CONFIG;
+        g = mode_coef(m, m->inc, D);
+        if (!(g <= GK_FM_TRACK_IMAGE_MAX)) return GK_E_CONFIG;
+        if (g > img) img = g;
         m->dinc = m->inc * (uint64_t)D;
         m->pad_[0] = m->pad_[1] = m->pad_[2] = 0u;
     }
@@ -221,6 +223,8 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
     t->hzpr = hzpr;
     t->droop = (GK_R(1.0) - GK_R(1.0) / ((gk_real)D * (gk_real)D)) / GK_R(24.0);
     t->amp_min = cfg->amp_min;
+    t->wn = d.wn;
+    t->img = img;
     for (i = 0; i < GK_FM_TRACK_MODES_MAX; i++) {
         t->m[i] = mm[i];
         clear_mode(&t->m[i], D);
@@ -285,20 +289,16 @@ static gk_real sqrt1p(gk_real u)
 static gk_real phase_det_wide(gk_real i, gk_real q, gk_real *mag)
 {
     const gk_real ax = GK_FABS(i), ay = GK_FABS(q);
+    const gk_real big = (ax >= ay) ? ax : ay;
     gk_real r, a;
-    if (ax >= ay) {
-        if (ax == GK_R(0.0)) {
-            *mag = GK_R(0.0);
-            return GK_R(0.0);
-        }
-        r = ay / ax;
-        a = r / (GK_R(1.0) + GK_R(0.28125) * r * r);
-        *mag = ax * sqrt1p(r * r);
-    } else {
-        r = ax / ay;
-        a = GK_R(1.5707963267948966192) - r / (GK_R(1.0) + GK_R(0.28125) * r * r);
-        *mag = ay * sqrt1p(r * r);
+    if (big == GK_R(0.0)) {
+        *mag = GK_R(0.0);
+        return GK_R(0.0);
     }
+    r = ((ax >= ay) ? ay : ax) / big;
+    a = r / (GK_R(1.0) + GK_R(0.28125) * r * r);
+    *mag = big * sqrt1p(r * r);
+    if (ax < ay) a = GK_R(1.5707963267948966192) - a;
     if (i < GK_R(0.0)) a = GK_PI - a;
     return (q < GK_R(0.0)) ? -a : a;
 }
@@ -550,15 +550,13 @@ gk_status gk_fm_track_sample(gk_fm_track *t, gk_real x, gk_real y, gk_fm_track_o
 
 gk_status gk_fm_track_design(const gk_fm_track *t, gk_fm_track_info *info)
 {
-    ft_design d;
-    gk_real fout, fn, z, wn, g, b;
+    gk_real fout, fn, z, wn, b;
     uint32_t i;
     if (!t || !info) return GK_E_NULL;
     if (!valid(t)) return GK_E_NOT_INIT;
     fout = t->fs_hz / (gk_real)t->decim;
     z = t->zeta;
-    loop_design(t->fs_hz, t->decim, t->bw_hz, z, &d);
-    wn = d.wn;
+    wn = t->wn;
     fn = wn / GK_TWO_PI;
     info->fout_hz = fout;
     info->bw_hz = t->bw_hz;
@@ -578,14 +576,7 @@ gk_status gk_fm_track_design(const gk_fm_track *t, gk_fm_track_info *info)
     info->settle_s = GK_LOG(GK_R(1000.0) / GK_SQRT(GK_R(1.0) - z * z)) / (z * wn);
     info->lock_s = GK_LOG(GK_R(1.5707963267948966192) / GK_FM_TRACK_LOCK_RAD) / (z * wn);
     info->min_split_hz = GK_R(4.0) * t->bw_hz;
-    g = GK_R(0.0);
-    for (i = 0; i < (uint32_t)t->modes; i++) {
-        gk_real cr, ci, gi;
-        image_coef(t->m[i].inc, t->decim, &cr, &ci);
-        gi = GK_SQRT(cr * cr + ci * ci);
-        if (gi > g) g = gi;
-    }
-    info->image_gain = g;
+    info->image_gain = t->img;
     info->kp = t->kp;
     info->ki = t->ki;
     return GK_OK;
@@ -599,7 +590,7 @@ gk_status gk_fm_track_get(const gk_fm_track *t, uint32_t mode, gk_real *f_hz, gk
     if (!valid(t)) return GK_E_NOT_INIT;
     if (mode >= (uint32_t)t->modes) return GK_E_RANGE;
     m = &t->m[mode];
-    if (f_hz) *f_hz = m->f0 + m->nu * t->fs_hz / ((gk_real)t->decim * GK_TWO_PI);
+    if (f_hz) *f_hz = m->f0 + m->nu * t->hzpr;
     if (amp) *amp = m->amp;
     if (lock) *lock = (gk_fm_track_lock)m->lock;
     return GK_OK;
@@ -619,6 +610,6 @@ gk_status gk_fm_track_phase(const gk_fm_track *t, uint32_t mode, gk_real *turns,
         if (v >= GK_R(1.0)) v = GK_R(0.0);
         *turns = v;
     }
-    if (f_hz) *f_hz = m->f0 + m->nu * t->fs_hz / ((gk_real)t->decim * GK_TWO_PI);
+    if (f_hz) *f_hz = m->f0 + m->nu * t->hzpr;
     return GK_OK;
 }

@@ -141,6 +141,8 @@ typedef struct gk_fm_track {
     gk_real hzpr;    /**< fout/(2 pi): Hz per (rad per output interval) */
     gk_real droop;   /**< boxcar droop coefficient (1 - 1/D^2)/24 */
     gk_real amp_min; /**< amplitude criterion */
+    gk_real wn;      /**< loop natural frequency (rad/s) */
+    gk_real img;     /**< largest image gain over the modes */
     gk_fm_track_mode m[GK_FM_TRACK_MODES_MAX];
     /** @endcond */
 } gk_fm_track;
