@@ -20,6 +20,7 @@
  * solved with the cancellation-free pair of root formulas.
  */
 #include <stddef.h>
+#include <string.h>
 
 #include "gyrokit/fm.h"
 #include "gk_internal.h"
@@ -38,6 +39,19 @@
 static gk_real fm_nan(void) { return (gk_real)NAN; }
 
 static gk_real fm_fabs(gk_real x) { return GK_FABS(x); }
+
+/* 1 when every v[0..n) is finite */
+static int fm_all_finite(const gk_real *v, size_t n)
+{
+    size_t i;
+
+    for (i = 0; i < n; ++i) {
+        if (!gk_finite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
 
 /* 1 when the byte ranges [a, a + na) and [b, b + nb) overlap */
 static int fm_overlap(const void *a, size_t na, const void *b, size_t nb)
@@ -79,11 +93,13 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     if (fm_overlap(fm, sizeof *fm, cfg, sizeof *cfg)) {
         return GK_E_ALIAS; /* the configuration lives inside the instance */
     }
-    if (!gk_finite(cfg->omega1) || !gk_finite(cfg->omega2) || !gk_finite(cfg->c1) ||
-        !gk_finite(cfg->c2) || !gk_finite(cfg->c3) || !gk_finite(cfg->c4) || !gk_finite(cfg->c21) ||
-        !gk_finite(cfg->c31) || !gk_finite(cfg->c22) || !gk_finite(cfg->c32) ||
-        !gk_finite(cfg->dead_zone_ratio) || !gk_finite(cfg->freq_tol)) {
-        return GK_E_CONFIG;
+    {
+        const gk_real v[12] = {cfg->omega1, cfg->omega2, cfg->c1,  cfg->c2,
+                               cfg->c3,     cfg->c4,     cfg->c21, cfg->c31,
+                               cfg->c22,    cfg->c32,    cfg->dead_zone_ratio, cfg->freq_tol};
+        if (!fm_all_finite(v, 12u)) {
+            return GK_E_CONFIG;
+        }
     }
     if (!(cfg->omega1 > GK_R(0.0)) || !(cfg->omega2 > GK_R(0.0)) || !(cfg->c1 > GK_R(0.0)) ||
         !(cfg->c3 > GK_R(0.0)) || cfg->freq_tol < GK_R(0.0)) {
@@ -155,14 +171,16 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     t.w2sq = w2sq;
     t.inv_qa = (t.qa != GK_R(0.0)) ? GK_R(1.0) / t.qa : GK_R(0.0);
     t.tol = cfg->freq_tol * t.inv_scale;
-    if (!gk_finite(t.g) || !gk_finite(t.qa) || !gk_finite(t.qb0) || !gk_finite(t.sigma) ||
-        !gk_finite(t.x_crit) || !gk_finite(t.s_crit) || !gk_finite(t.c21s) || !gk_finite(t.c31s) ||
-        !gk_finite(t.c22s) || !gk_finite(t.c32s) || !gk_finite(t.tol) || !gk_finite(t.inv_qa) ||
-        !(t.g >= GK_REAL_EPSILON * GK_REAL_EPSILON)) { /* sqrt(c1 c3) >= eps: resolvable split */
-        return GK_E_CONFIG;
+    {
+        const gk_real v[12] = {t.g,    t.qa,   t.qb0,  t.sigma, t.x_crit, t.s_crit,
+                               t.c21s, t.c31s, t.c22s, t.c32s,  t.tol,    t.inv_qa};
+        if (!fm_all_finite(v, 12u) ||
+            !(t.g >= GK_REAL_EPSILON * GK_REAL_EPSILON)) { /* sqrt(c1 c3) >= eps: resolvable split */
+            return GK_E_CONFIG;
+        }
     }
     t.magic = GK_MAGIC_FM;
-    *fm = t;
+    memcpy(fm, &t, sizeof t);
     return GK_OK;
 }
 
