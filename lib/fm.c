@@ -20,7 +20,6 @@
  * solved with the cancellation-free pair of root formulas.
  */
 #include <stddef.h>
-#include <string.h>
 
 #include "gyrokit/fm.h"
 #include "gk_internal.h"
@@ -94,9 +93,18 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
         return GK_E_ALIAS; /* the configuration lives inside the instance */
     }
     {
-        const gk_real v[12] = {cfg->omega1, cfg->omega2, cfg->c1,  cfg->c2,
-                               cfg->c3,     cfg->c4,     cfg->c21, cfg->c31,
-                               cfg->c22,    cfg->c32,    cfg->dead_zone_ratio, cfg->freq_tol};
+        const gk_real v[12] = {cfg->omega1,
+                               cfg->omega2,
+                               cfg->c1,
+                               cfg->c2,
+                               cfg->c3,
+                               cfg->c4,
+                               cfg->c21,
+                               cfg->c31,
+                               cfg->c22,
+                               cfg->c32,
+                               cfg->dead_zone_ratio,
+                               cfg->freq_tol};
         if (!fm_all_finite(v, 12u)) {
             return GK_E_CONFIG;
         }
@@ -175,12 +183,13 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
         const gk_real v[12] = {t.g,    t.qa,   t.qb0,  t.sigma, t.x_crit, t.s_crit,
                                t.c21s, t.c31s, t.c22s, t.c32s,  t.tol,    t.inv_qa};
         if (!fm_all_finite(v, 12u) ||
-            !(t.g >= GK_REAL_EPSILON * GK_REAL_EPSILON)) { /* sqrt(c1 c3) >= eps: resolvable split */
+            !(t.g >=
+              GK_REAL_EPSILON * GK_REAL_EPSILON)) { /* sqrt(c1 c3) >= eps: resolvable split */
             return GK_E_CONFIG;
         }
     }
     t.magic = GK_MAGIC_FM;
-    memcpy(fm, &t, sizeof t);
+    *fm = t;
     return GK_OK;
 }
 

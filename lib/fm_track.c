@@ -23,15 +23,38 @@
 #define FT_S_MAX (GK_REAL_MAX / GK_R(1048576.0))
 
 /* cos(2 pi k/32), k = 0..31 (sin(2 pi k/32) is entry (k + 24) mod 32) */
-static const gk_real ft_cos32[32] = {
-    GK_R(1.0), GK_R(0.980785280403230449126), GK_R(0.923879532511286756128), GK_R(0.831469612302545237079),
-    GK_R(0.707106781186547524401), GK_R(0.555570233019602224743), GK_R(0.382683432365089771728), GK_R(0.195090322016128267848),
-    GK_R(0.0), GK_R(-0.195090322016128267848), GK_R(-0.382683432365089771728), GK_R(-0.555570233019602224743),
-    GK_R(-0.707106781186547524401), GK_R(-0.831469612302545237079), GK_R(-0.923879532511286756128), GK_R(-0.980785280403230449126),
-    GK_R(-1.0), GK_R(-0.980785280403230449126), GK_R(-0.923879532511286756128), GK_R(-0.831469612302545237079),
-    GK_R(-0.707106781186547524401), GK_R(-0.555570233019602224743), GK_R(-0.382683432365089771728), GK_R(-0.195090322016128267848),
-    GK_R(0.0), GK_R(0.195090322016128267848), GK_R(0.382683432365089771728), GK_R(0.555570233019602224743),
-    GK_R(0.707106781186547524401), GK_R(0.831469612302545237079), GK_R(0.923879532511286756128), GK_R(0.980785280403230449126)};
+static const gk_real ft_cos32[32] = {GK_R(1.0),
+                                     GK_R(0.980785280403230449126),
+                                     GK_R(0.923879532511286756128),
+                                     GK_R(0.831469612302545237079),
+                                     GK_R(0.707106781186547524401),
+                                     GK_R(0.555570233019602224743),
+                                     GK_R(0.382683432365089771728),
+                                     GK_R(0.195090322016128267848),
+                                     GK_R(0.0),
+                                     GK_R(-0.195090322016128267848),
+                                     GK_R(-0.382683432365089771728),
+                                     GK_R(-0.555570233019602224743),
+                                     GK_R(-0.707106781186547524401),
+                                     GK_R(-0.831469612302545237079),
+                                     GK_R(-0.923879532511286756128),
+                                     GK_R(-0.980785280403230449126),
+                                     GK_R(-1.0),
+                                     GK_R(-0.980785280403230449126),
+                                     GK_R(-0.923879532511286756128),
+                                     GK_R(-0.831469612302545237079),
+                                     GK_R(-0.707106781186547524401),
+                                     GK_R(-0.555570233019602224743),
+                                     GK_R(-0.382683432365089771728),
+                                     GK_R(-0.195090322016128267848),
+                                     GK_R(0.0),
+                                     GK_R(0.195090322016128267848),
+                                     GK_R(0.382683432365089771728),
+                                     GK_R(0.555570233019602224743),
+                                     GK_R(0.707106781186547524401),
+                                     GK_R(0.831469612302545237079),
+                                     GK_R(0.923879532511286756128),
+                                     GK_R(0.980785280403230449126)};
 
 /* cos and sin of 2 pi ph/2^32: the nearest 1/32 turn from the table, the rest x (|x| <= pi/32)
  * by short series (|error| <= 8e-8 float, <= 2e-11 double) and the angle sum. */
@@ -46,8 +69,8 @@ static inline void sincos_u32(uint32_t ph, gk_real *c, gk_real *s)
     const gk_real cx = GK_R(1.0) + x2 * (GK_R(-0.5) + x2 * GK_R(0.041666666666666666667));
 #else
     const gk_real sx = x - x * x2 * (0.16666666666666666667 - x2 * 0.0083333333333333333333);
-    const gk_real cx = 1.0 + x2 * (-0.5 + x2 * (0.041666666666666666667 -
-                                                 x2 * 0.0013888888888888888889));
+    const gk_real cx =
+        1.0 + x2 * (-0.5 + x2 * (0.041666666666666666667 - x2 * 0.0013888888888888888889));
 #endif
     *c = ct * cx - st * sx;
     *s = st * cx + ct * sx;
@@ -144,28 +167,34 @@ static int overlaps(const void *a, size_t na, const void *b, size_t nb)
     return pa < pb + nb && pb < pa + na;
 }
 
-/* Mixing-sum map and Goertzel coefficient of a guess with phase increment inc (turns * 2^64)
- * into m; returns the image gain |C|. The block sum T = p - exp(-j w) q (Goertzel) and the
- * image-free (T - C conj(T)) (2/D)/(1 - |C|^2) are linear in (p, q): m holds that map. */
-static gk_real mode_coef(gk_fm_track_mode *m, uint64_t inc, uint32_t D)
+/* Image gain |C| of a guess with phase increment inc (turns * 2^64) and decimation D. */
+static gk_real image_gain(uint64_t inc, uint32_t D)
+{
+    gk_real cr, ci;
+    image_coef(inc, D, &cr, &ci);
+    return GK_SQRT(cr * cr + ci * ci);
+}
+
+/* Mixing-sum map and Goertzel coefficient of a guess with phase increment inc into m. The
+ * block sum T = p - exp(-j w) q (Goertzel) and the image-free (T - C conj(T)) (2/D)/(1 - |C|^2)
+ * are linear in (p, q): m holds that map. */
+static void mode_coef(gk_fm_track_mode *m, uint64_t inc, uint32_t D)
 {
     const gk_real w = GK_TWO_PI * gki_turns_signed(inc);
     const gk_real cw = GK_COS(w), sw = GK_SIN(w);
-    gk_real cr, ci, G, c2;
+    gk_real cr, ci, G;
     image_coef(inc, D, &cr, &ci);
-    c2 = cr * cr + ci * ci;
-    G = GK_R(2.0) / ((gk_real)D * (GK_R(1.0) - c2));
+    G = GK_R(2.0) / ((gk_real)D * (GK_R(1.0) - (cr * cr + ci * ci)));
     m->kc = GK_R(2.0) * cw;
     m->ka = (GK_R(1.0) - cr) * G;
     m->kb = -((GK_R(1.0) - cr) * cw + ci * sw) * G;
     m->kg = -ci * G;
     m->kd = ((GK_R(1.0) + cr) * sw + ci * cw) * G;
-    return GK_SQRT(c2);
 }
 
 gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
 {
-    gk_fm_track_mode mm[GK_FM_TRACK_MODES_MAX];
+    uint64_t inc[GK_FM_TRACK_MODES_MAX] = {0u, 0u};
     gk_real fs, fout, hzpr, g, img = GK_R(0.0);
     ft_design d;
     uint32_t i, D, M;
@@ -184,24 +213,14 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
     fout = fs / (gk_real)D;
     hzpr = fout / GK_TWO_PI;
     if (!(cfg->bw_hz * (gk_real)GK_FM_TRACK_BW_RATIO_MIN <= fout)) return GK_E_CONFIG;
-    for (i = 0; i < GK_FM_TRACK_MODES_MAX; i++) {
-        gk_fm_track_mode *m = &mm[i];
-        const gk_real f = (i < M) ? cfg->f_hz[i] : GK_R(0.0);
-        /* an unused mode: increment 0 (w = 0, no image, range 0) */
-        m->inc = 0u;
-        m->f0 = f;
-        m->numax = GK_R(0.0);
-        if (i < M) {
-            if (!gk_finite(f) || !(f > GK_R(0.0)) || !(f < GK_R(0.5) * fs)) return GK_E_CONFIG;
-            m->inc = gki_phase_increment(f, fs);
-            if (m->inc == 0u) return GK_E_CONFIG;
-            m->numax = hold_range(fs, D, f) / hzpr;
-        }
-        g = mode_coef(m, m->inc, D);
+    for (i = 0; i < M; i++) {
+        const gk_real f = cfg->f_hz[i];
+        if (!gk_finite(f) || !(f > GK_R(0.0)) || !(f < GK_R(0.5) * fs)) return GK_E_CONFIG;
+        inc[i] = gki_phase_increment(f, fs);
+        if (inc[i] == 0u) return GK_E_CONFIG;
+        g = image_gain(inc[i], D);
         if (!(g <= GK_FM_TRACK_IMAGE_MAX)) return GK_E_CONFIG;
         if (g > img) img = g;
-        m->dinc = m->inc * (uint64_t)D;
-        m->pad_[0] = m->pad_[1] = m->pad_[2] = 0u;
     }
     loop_design(fs, D, cfg->bw_hz, cfg->damping, &d);
     /* |nu + Kp e| < pi keeps the per-block phase step inside an int32 of turns*2^32 */
@@ -209,7 +228,7 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
         !(FT_NU_MAX + d.kp * GK_PI < GK_R(0.99) * GK_PI) || !(d.alpha > GK_R(0.0)))
         return GK_E_CONFIG;
 
-    /* everything validated: build the instance */
+    /* everything validated: build the instance (an unused mode: increment 0, range 0) */
     t->magic = GK_MAGIC_FM_TRACK;
     t->decim = D;
     t->modes = (uint8_t)M;
@@ -226,8 +245,14 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
     t->wn = d.wn;
     t->img = img;
     for (i = 0; i < GK_FM_TRACK_MODES_MAX; i++) {
-        t->m[i] = mm[i];
-        clear_mode(&t->m[i], D);
+        gk_fm_track_mode *m = &t->m[i];
+        m->inc = inc[i];
+        m->dinc = inc[i] * (uint64_t)D;
+        m->f0 = (i < M) ? cfg->f_hz[i] : GK_R(0.0);
+        m->numax = (i < M) ? hold_range(fs, D, cfg->f_hz[i]) / hzpr : GK_R(0.0);
+        mode_coef(m, inc[i], D);
+        m->pad_[0] = m->pad_[1] = m->pad_[2] = 0u;
+        clear_mode(m, D);
     }
     clear_state(t);
     return GK_OK;
@@ -311,15 +336,15 @@ static inline gk_real phase_det(gk_real i, gk_real q, gk_real *mag)
     /* the locked sector: |arg| < pi/4, r signed */
     r = q / i;
     u = r * r;
-    *mag = i * ((u < GK_R(1e-4)) ? GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u)
-                                 : sqrt1p_newton(u));
+    *mag =
+        i * ((u < GK_R(1e-4)) ? GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u) : sqrt1p_newton(u));
     return r / (GK_R(1.0) + GK_R(0.28125) * u);
 }
 
 /* End of a block for mode k, Goertzel states (p, q): image-free mixing sum, detector, loop,
  * lock; writes the mode's fields of *o. Returns 1 when the mode is LOCKED. */
 static int block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_real q,
-                            gk_fm_track_out *o, uint32_t k)
+                     gk_fm_track_out *o, uint32_t k)
 {
     /* T' = (T - C conj(T)) (2/D)/(1 - |C|^2), T = sum x_n exp(j w (N-1-n)) = p - exp(-j w) q */
     const gk_real tr = m->ka * p + m->kb * q, ti = m->kg * p + m->kd * q;
