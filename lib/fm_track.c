@@ -3,8 +3,8 @@
  *
  * Per sample and mode: one Goertzel step at the fixed guess frequency (s = x + 2cos(w) s1 - s2).
  * Per block of D samples and mode: the block's mixing sum from the two Goertzel states, one
- * complex product with the reference phasor (polynomial cos/sin of the upper 32 bits of the
- * exact 64-bit phase accumulator), an atan2 approximation as phase detector, the loop update,
+ * complex product with the reference phasor (table-and-series cos/sin of the upper 32 bits
+ * of the exact 64-bit phase accumulator), an atan2 approximation as phase detector, the loop update,
  * the lock indicator. No libm call on the sample or block path. See include/gyrokit/fm_track.h
  * and tools/docs/fm-track-design.md.
  */

@@ -13,7 +13,7 @@
  *  2. Mixing and integrate-and-dump. z_k = (2/D) * sum over block k of x[n] exp(-j theta_n),
  *     computed by a Goertzel recursion at the fixed guess frequency (3 operations per sample)
  *     and one complex product per block with the reference phasor of the block's last sample
- *     (a polynomial cos/sin of the 32-bit phase, no libm). A tone A cos(2 pi f n/fs + psi)
+ *     (cos/sin of the 32-bit phase from a 1/32-turn table and short series, no libm). A tone A cos(2 pi f n/fs + psi)
  *     gives |z_k| = A * B(f - f_i) (boxcar droop B, see below) and arg a_k advancing by
  *     2 pi (f - f_i) D/fs - (phi_{k+1} - phi_k) per block.
  *     Image removal: for a real input the block sum also holds the mixing image,

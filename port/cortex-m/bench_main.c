@@ -493,7 +493,7 @@ static void bench_tfg_single(void)
 #ifdef BENCH_HAVE_FM_TRACK
 /* Both pickoffs carry a 6250 Hz tone at 200 kHz (two whole periods in 64 samples), so the
  * loops run locked at their guesses; each loop iteration processes one block of BT_BLK input
- * sample pairs (a multiple of D = 10 and 20): the per-sample figure is the gross per-call slope
+ * sample pairs (a multiple of D = 10, 20 and 40): the per-sample figure is the gross per-call slope
  * divided by BT_BLK (call and status handling included). */
 #define BT_BLK 160u
 static gk_fm_track b_ft;
@@ -562,10 +562,10 @@ static int ft_setup(uint32_t decim)
 
 static void bench_fm_track(void)
 {
-    static const uint32_t decims[2] = {10u, 20u};
+    static const uint32_t decims[3] = {10u, 20u, 40u};
     char line[96];
     uint32_t k;
-    for (k = 0; k < 2u; ++k) {
+    for (k = 0; k < 3u; ++k) {
         const uint32_t D = decims[k];
         double g;
         int st = ft_setup(D);
