@@ -623,18 +623,16 @@ gk_status gk_fm_track_get(const gk_fm_track *t, uint32_t mode, gk_real *f_hz, gk
 
 gk_status gk_fm_track_phase(const gk_fm_track *t, uint32_t mode, gk_real *turns, gk_real *f_hz)
 {
-    const gk_fm_track_mode *m;
-    if (!t) return GK_E_NULL;
-    if (!valid(t)) return GK_E_NOT_INIT;
-    if (mode >= (uint32_t)t->modes) return GK_E_RANGE;
-    m = &t->m[mode];
-    if (turns) {
+    const gk_status st = gk_fm_track_get(t, mode, f_hz, NULL, NULL);
+    if (st == GK_OK && turns) {
         /* acc is the phase of the block's last sample; the next sample is D - blk_left in */
+        const gk_fm_track_mode *m = &t->m[mode];
         const uint64_t ph = m->acc - m->inc * (uint64_t)(t->blk_left - 1u);
-        gk_real v = (gk_real)(ph >> 11) / GK_R(9007199254740992.0); /* 2^53 */
+        gk_real v = ((gk_real)(uint32_t)(ph >> 32) +
+                     (gk_real)(uint32_t)ph * GK_R(2.3283064365386962890625e-10)) *
+                    GK_R(2.3283064365386962890625e-10); /* 2^-32 */
         if (v >= GK_R(1.0)) v = GK_R(0.0);
         *turns = v;
     }
-    if (f_hz) *f_hz = m->f0 + m->nu * t->hzpr;
-    return GK_OK;
+    return st;
 }
