@@ -22,8 +22,16 @@
  * product finite) */
 #define FT_S_MAX (GK_REAL_MAX / GK_R(1048576.0))
 
-/* cos(2 pi k/32), k = 0..31 (sin(2 pi k/32) is entry (k + 24) mod 32) */
-static const gk_real ft_cos32[32] = {GK_R(1.0),
+/* cos(2 pi (k - 8)/32), k = 0..40: sin(2 pi k/32) is entry k, cos(2 pi k/32) entry k + 8 */
+static const gk_real ft_cos41[41] = {GK_R(0.0),
+                                     GK_R(0.195090322016128267848),
+                                     GK_R(0.382683432365089771728),
+                                     GK_R(0.555570233019602224743),
+                                     GK_R(0.707106781186547524401),
+                                     GK_R(0.831469612302545237079),
+                                     GK_R(0.923879532511286756128),
+                                     GK_R(0.980785280403230449126),
+                                     GK_R(1.0),
                                      GK_R(0.980785280403230449126),
                                      GK_R(0.923879532511286756128),
                                      GK_R(0.831469612302545237079),
@@ -54,7 +62,8 @@ static const gk_real ft_cos32[32] = {GK_R(1.0),
                                      GK_R(0.707106781186547524401),
                                      GK_R(0.831469612302545237079),
                                      GK_R(0.923879532511286756128),
-                                     GK_R(0.980785280403230449126)};
+                                     GK_R(0.980785280403230449126),
+                                     GK_R(1.0)};
 
 /* cos and sin of 2 pi ph/2^32: the nearest 1/32 turn from the table, the rest x (|x| <= pi/32)
  * by short series (|error| <= 8e-8 float, <= 2e-11 double) and the angle sum. */
@@ -63,7 +72,8 @@ static inline void sincos_u32(uint32_t ph, gk_real *c, gk_real *s)
     const uint32_t k = (ph + 0x04000000u) >> 27;
     const gk_real x = (gk_real)(int32_t)(ph - (k << 27)) * FT_R32;
     const gk_real x2 = x * x;
-    const gk_real ct = ft_cos32[k & 31u], st = ft_cos32[(k + 24u) & 31u];
+    const gk_real *const e = &ft_cos41[k]; /* k <= 32 */
+    const gk_real ct = e[8], st = e[0];
 #ifdef GK_REAL_FLOAT
     const gk_real sx = x - x * x2 * GK_R(0.16666666666666666667);
     const gk_real cx = GK_R(1.0) + x2 * (GK_R(-0.5) + x2 * GK_R(0.041666666666666666667));
@@ -342,7 +352,7 @@ static inline gk_real phase_det(gk_real i, gk_real q, gk_real *mag)
 }
 
 /* End of a block for mode k, Goertzel states (p, q): image-free mixing sum, detector, loop,
- * lock; writes the mode's fields of *o. Returns 1 when the mode is LOCKED. */
+ * lock; writes the mode's fields of *o. Returns the mode's lock state (gk_fm_track_lock). */
 static int block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_real q,
                      gk_fm_track_out *o, uint32_t k)
 {
@@ -383,7 +393,7 @@ static int block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_re
     o->f_hz[k] = m->f0 + df;
     o->amp[k] = a;
     o->lock[k] = (gk_fm_track_lock)lock;
-    return lock == (uint8_t)GK_FM_TRACK_LOCKED;
+    return (int)lock;
 }
 
 /* Both modes over whole blocks from a block start (x -> mode 0, y -> mode 1): the hot path.
@@ -431,8 +441,10 @@ static size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, si
             y++;
         }
         if (!((GK_FABS(p0) + GK_FABS(q0)) + (GK_FABS(p1) + GK_FABS(q1)) <= FT_S_MAX)) break;
+        /* only LOCKED (1) has bit 0 set among the lock states: the AND is LOCKED iff both are */
         lk = block_end(t, &t->m[0], p0, q0, o, 0u);
         lk &= block_end(t, &t->m[1], p1, q1, o, 1u);
+        lk = (lk == (int)GK_FM_TRACK_LOCKED);
         o->locked = lk;
         t->settled = (uint8_t)lk;
         *lk_all &= lk;
@@ -496,7 +508,9 @@ static gk_status run(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t 
         if (t->blk_left == 0u) {
             int lk = 1;
             for (i = 0; i < M; i++) {
-                if (!block_end(t, &t->m[i], st[2u * i], st[2u * i + 1u], o, i)) lk = 0;
+                if (block_end(t, &t->m[i], st[2u * i], st[2u * i + 1u], o, i) !=
+                    (int)GK_FM_TRACK_LOCKED)
+                    lk = 0;
                 t->m[i].p = GK_R(0.0);
                 t->m[i].q = GK_R(0.0);
             }
