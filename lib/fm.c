@@ -623,6 +623,14 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
 #else
 #define FM_NOINLINE
 #endif
+/* The amplitude-correction chain (rate -> residual -> shift -> backbone -> mode vectors) is
+ * five frames deep; with 64-bit reals the shift and the mode vectors are merged into their
+ * callers (two frames fewer on the stack), with float they stay calls (less flash). */
+#if defined(__GNUC__) && !defined(GK_REAL_FLOAT)
+#define FM_DEEP_INLINE static inline __attribute__((always_inline))
+#else
+#define FM_DEEP_INLINE static
+#endif
 
 /* ---- amplitude-dependent frequencies of the coupled pair ----------------- */
 
@@ -663,8 +671,8 @@ static void fm_resp(gk_real k1, gk_real k2, gk_real gx, gk_real om, gk_real f0, 
  * vector (e, -i f) (nu^T L(w) = 0), from the detunings t1 = k1 - w^2,
  * t2 = k2 - w^2; each from the row of L with the larger entries. c11 = c1 W,
  * c12 = c3 W (scaled). */
-static void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real c11, gk_real c12, int up,
-                       gk_real v[4])
+FM_DEEP_INLINE void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real c11, gk_real c12, int up,
+                               gk_real v[4])
 {
     gk_real a0 = w * c11, b0 = t1, a1 = t2, b1 = w * c12, n0, n1, n;
 
@@ -757,8 +765,8 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[
 }
 
 /* Scaled shifts of the lower and upper frequency at scaled rate^2 x. */
-static gk_status fm_nl_shift(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi, gk_real *dlo,
-                             gk_real *dhi)
+FM_DEEP_INLINE gk_status fm_nl_shift(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi,
+                                     gk_real *dlo, gk_real *dhi)
 {
     gk_real al[4];
     gk_status st = fm_backbone(fm, x, al);
