@@ -39,6 +39,19 @@ static gk_real fm_nan(void) { return (gk_real)NAN; }
 
 static gk_real fm_fabs(gk_real x) { return GK_FABS(x); }
 
+/* 1 when every v[0..n) is finite */
+static int fm_all_finite(const gk_real *v, size_t n)
+{
+    size_t i;
+
+    for (i = 0; i < n; ++i) {
+        if (!gk_finite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* 1 when the byte ranges [a, a + na) and [b, b + nb) overlap */
 static int fm_overlap(const void *a, size_t na, const void *b, size_t nb)
 {
@@ -79,11 +92,22 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     if (fm_overlap(fm, sizeof *fm, cfg, sizeof *cfg)) {
         return GK_E_ALIAS; /* the configuration lives inside the instance */
     }
-    if (!gk_finite(cfg->omega1) || !gk_finite(cfg->omega2) || !gk_finite(cfg->c1) ||
-        !gk_finite(cfg->c2) || !gk_finite(cfg->c3) || !gk_finite(cfg->c4) || !gk_finite(cfg->c21) ||
-        !gk_finite(cfg->c31) || !gk_finite(cfg->c22) || !gk_finite(cfg->c32) ||
-        !gk_finite(cfg->dead_zone_ratio) || !gk_finite(cfg->freq_tol)) {
-        return GK_E_CONFIG;
+    {
+        const gk_real v[12] = {cfg->omega1,
+                               cfg->omega2,
+                               cfg->c1,
+                               cfg->c2,
+                               cfg->c3,
+                               cfg->c4,
+                               cfg->c21,
+                               cfg->c31,
+                               cfg->c22,
+                               cfg->c32,
+                               cfg->dead_zone_ratio,
+                               cfg->freq_tol};
+        if (!fm_all_finite(v, 12u)) {
+            return GK_E_CONFIG;
+        }
     }
     if (!(cfg->omega1 > GK_R(0.0)) || !(cfg->omega2 > GK_R(0.0)) || !(cfg->c1 > GK_R(0.0)) ||
         !(cfg->c3 > GK_R(0.0)) || cfg->freq_tol < GK_R(0.0)) {
@@ -155,11 +179,14 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     t.w2sq = w2sq;
     t.inv_qa = (t.qa != GK_R(0.0)) ? GK_R(1.0) / t.qa : GK_R(0.0);
     t.tol = cfg->freq_tol * t.inv_scale;
-    if (!gk_finite(t.g) || !gk_finite(t.qa) || !gk_finite(t.qb0) || !gk_finite(t.sigma) ||
-        !gk_finite(t.x_crit) || !gk_finite(t.s_crit) || !gk_finite(t.c21s) || !gk_finite(t.c31s) ||
-        !gk_finite(t.c22s) || !gk_finite(t.c32s) || !gk_finite(t.tol) || !gk_finite(t.inv_qa) ||
-        !(t.g >= GK_REAL_EPSILON * GK_REAL_EPSILON)) { /* sqrt(c1 c3) >= eps: resolvable split */
-        return GK_E_CONFIG;
+    {
+        const gk_real v[12] = {t.g,    t.qa,   t.qb0,  t.sigma, t.x_crit, t.s_crit,
+                               t.c21s, t.c31s, t.c22s, t.c32s,  t.tol,    t.inv_qa};
+        if (!fm_all_finite(v, 12u) ||
+            !(t.g >=
+              GK_REAL_EPSILON * GK_REAL_EPSILON)) { /* sqrt(c1 c3) >= eps: resolvable split */
+            return GK_E_CONFIG;
+        }
     }
     t.magic = GK_MAGIC_FM;
     *fm = t;
@@ -596,6 +623,14 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
 #else
 #define FM_NOINLINE
 #endif
+/* The amplitude-correction chain (rate -> residual -> shift -> backbone -> mode vectors) is
+ * five frames deep; with 64-bit reals the shift and the mode vectors are merged into their
+ * callers (two frames fewer on the stack), with float they stay calls (less flash). */
+#if defined(__GNUC__) && !defined(GK_REAL_FLOAT)
+#define FM_DEEP_INLINE static inline __attribute__((always_inline))
+#else
+#define FM_DEEP_INLINE static
+#endif
 
 /* ---- amplitude-dependent frequencies of the coupled pair ----------------- */
 
@@ -636,8 +671,8 @@ static void fm_resp(gk_real k1, gk_real k2, gk_real gx, gk_real om, gk_real f0, 
  * vector (e, -i f) (nu^T L(w) = 0), from the detunings t1 = k1 - w^2,
  * t2 = k2 - w^2; each from the row of L with the larger entries. c11 = c1 W,
  * c12 = c3 W (scaled). */
-static void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real c11, gk_real c12, int up,
-                       gk_real v[4])
+FM_DEEP_INLINE void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real c11, gk_real c12, int up,
+                               gk_real v[4])
 {
     gk_real a0 = w * c11, b0 = t1, a1 = t2, b1 = w * c12, n0, n1, n;
 
@@ -730,8 +765,8 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[
 }
 
 /* Scaled shifts of the lower and upper frequency at scaled rate^2 x. */
-static gk_status fm_nl_shift(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi, gk_real *dlo,
-                             gk_real *dhi)
+FM_DEEP_INLINE gk_status fm_nl_shift(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi,
+                                     gk_real *dlo, gk_real *dhi)
 {
     gk_real al[4];
     gk_status st = fm_backbone(fm, x, al);
