@@ -366,67 +366,64 @@ static gk_real fm_split_tol(const gk_fm *fm, gk_real s)
     return GK_R(2.0) * fm->tol + FM_ROUND_ULPS * GK_REAL_EPSILON * (fm->sw + s);
 }
 
-/* Roots of P(x) = qa x^2 + b x + c0 = 0 for the scaled split s >= 0. Returns
- * the number of real roots written to xr[0..1], and in dx[] an error bound of
- * each root: the split tolerance and the rounding of P propagated through
- * dP/dx (which vanishes where the two roots merge, at the critical point). */
-static int fm_roots(const gk_fm *fm, gk_real s, gk_real xr[2], gk_real dx[2])
+/* Roots of P(x) = qa x^2 + b x + c0 = 0 for the scaled split s >= 0 (q[] gets b, c0 and
+ * sqrt(disc)). Returns the number of real roots written to xr[0..1], the small root c0/q
+ * first; *sep = 1 when the two roots are well separated (|P'| at them >= 2^-4 |b|), the
+ * condition of the fast path. */
+#define FM_FAST_MARGIN GK_R(0.00390625) /* 2^-8 */
+static int fm_roots(const gk_fm *fm, gk_real s, gk_real xr[2], gk_real q[3], int *sep)
 {
     gk_real s2 = s * s;
     gk_real adw = fm_fabs(fm->dw);
     gk_real b = fm->qb0 - GK_R(2.0) * fm->sigma * s2;
     gk_real c0 = ((adw - s) * (adw + s)) * ((fm->sw - s) * (fm->sw + s));
-    gk_real disc, rq, q, tiny, dpdx, ds = fm_split_tol(fm, s);
-    gk_real dcds = fm_fabs(GK_R(2.0) * s * (fm->sw * fm->sw + adw * adw - GK_R(2.0) * s2));
-    int n, i;
+    gk_real disc = b * b - GK_R(4.0) * fm->qa * c0, rq, h;
 
-    if (fm->qa == GK_R(0.0)) {
-        if (b == GK_R(0.0)) {
+    q[0] = b;
+    q[1] = c0;
+    *sep = 0;
+    if (disc < GK_R(0.0)) {
+        if (disc < -FM_ROUND_ULPS * GK_REAL_EPSILON * (b * b + fm_fabs(GK_R(4.0) * fm->qa * c0))) {
             return 0;
         }
-        xr[0] = -c0 / b;
-        dpdx = fm_fabs(b);
-        n = 1;
-    } else {
-        disc = b * b - GK_R(4.0) * fm->qa * c0;
-        tiny = FM_ROUND_ULPS * GK_REAL_EPSILON * (b * b + fm_fabs(GK_R(4.0) * fm->qa * c0));
-        if (disc < GK_R(0.0)) {
-            if (disc < -tiny) {
-                return 0;
-            }
-            disc = GK_R(0.0);
-        }
-        rq = GK_SQRT(disc);
-        q = GK_R(-0.5) * (b + GK_COPYSIGN(rq, b));
-        if (q == GK_R(0.0)) {
-            xr[0] = GK_R(0.0); /* b = 0 and disc = 0: c0 = 0, double root 0 */
-            n = 1;
-        } else {
-            xr[0] = c0 / q;
-            xr[1] = q * fm->inv_qa;
-            n = 2;
-        }
-        /* |P'(root)| = sqrt(disc) for both roots; floor ~ sqrt of the rounding
-         * of disc, sqrt(32 eps) (|b| + 2 sqrt|qa c0|) <= that, bounded below by
-         * sqrt(32 eps) |b| (no extra square root) */
-        tiny = FM_SQRT_ROUND * fm_fabs(b);
-        dpdx = rq > tiny ? rq : tiny;
+        disc = GK_R(0.0);
     }
-    if (!(dpdx > GK_R(0.0))) {
-        for (i = 0; i < n; ++i) {
-            dx[i] = GK_REAL_MAX; /* degenerate: unresolved */
-        }
-        return n;
+    rq = GK_SQRT(disc); /* = |b| when qa = 0 (linear case: single root -c0/b) */
+    q[2] = rq;
+    *sep = disc > GK_R(0.0) && !(rq < GK_R(16.0) * FM_FAST_MARGIN * fm_fabs(b));
+    h = GK_R(-0.5) * (b + GK_COPYSIGN(rq, b));
+    if (h == GK_R(0.0)) {
+        xr[0] = GK_R(0.0); /* b = 0 and disc = 0: c0 = 0, double root 0 (or none if qa = 0) */
+        return fm->qa != GK_R(0.0);
     }
-    dpdx = GK_R(1.0) / dpdx;
+    xr[0] = c0 / h;
+    xr[1] = h * fm->inv_qa;
+    return (fm->qa != GK_R(0.0)) ? 2 : 1;
+}
+
+/* Error bound dx[] of the roots xr[0..n) (q[] from fm_roots): the split tolerance and the
+ * rounding of P propagated through dP/dx (which vanishes where the two roots merge, at the
+ * critical point). */
+static void fm_root_err(const gk_fm *fm, gk_real s, const gk_real q[3], const gk_real xr[2],
+                        int n, gk_real dx[3])
+{
+    gk_real s2 = s * s, adw = fm_fabs(fm->dw), b = q[0], c0 = q[1];
+    gk_real ds = fm_split_tol(fm, s);
+    gk_real dcds = fm_fabs(GK_R(2.0) * s * (fm->sw * fm->sw + adw * adw - GK_R(2.0) * s2));
+    /* |P'(root)| = sqrt(disc) for both roots (|b| for qa = 0); floor ~ sqrt of the rounding
+     * of disc, sqrt(32 eps) (|b| + 2 sqrt|qa c0|) <= that, bounded below by sqrt(32 eps) |b|
+     * (no extra square root) */
+    gk_real tiny = FM_SQRT_ROUND * fm_fabs(b);
+    gk_real dpdx = (fm->qa == GK_R(0.0)) ? fm_fabs(b) : (q[2] > tiny ? q[2] : tiny);
+    int i;
+
     for (i = 0; i < n; ++i) {
         gk_real x = fm_fabs(xr[i]);
         gk_real dpds = fm_fabs(GK_R(4.0) * fm->sigma * s * x) + dcds;
         gk_real perr = FM_ROUND_ULPS * GK_REAL_EPSILON *
                        (fm_fabs(fm->qa) * x * x + fm_fabs(b) * x + fm_fabs(c0));
-        dx[i] = (dpds * ds + perr) * dpdx;
+        dx[i] = (dpdx > GK_R(0.0)) ? (dpds * ds + perr) / dpdx : GK_REAL_MAX;
     }
-    return n;
 }
 
 /* Candidate classification for a root x of the squared equation. */
@@ -481,105 +478,7 @@ static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, gk_real *rate_
     return (sv < fm->eta_sg) ? GK_W_DEAD_ZONE : GK_OK;
 }
 
-/* Fast path of the inversion for the well-conditioned common case: returns 1
- * and the root when the small root c0/q is unambiguous (roots well separated,
- * A clearly positive, clearly below the critical point and, with cm >= 0,
- * the common mode matching within the rounding allowance alone and better
- * than the other root); 0 hands over to the general path, which would select
- * the same root in the accepted cases. */
-#define FM_FAST_MARGIN GK_R(0.00390625) /* 2^-8 */
-static int fm_fast(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real *xout)
-{
-    gk_real s2 = s * s;
-    gk_real adw = fm_fabs(fm->dw);
-    gk_real b = fm->qb0 - GK_R(2.0) * fm->sigma * s2;
-    gk_real c0 = ((adw - s) * (adw + s)) * ((fm->sw - s) * (fm->sw + s));
-    gk_real disc, rq, q, x, x2, a, res;
-
-    disc = b * b - GK_R(4.0) * fm->qa * c0;
-    if (!(disc > GK_R(0.0))) {
-        return 0;
-    }
-    rq = GK_SQRT(disc);
-    if (rq < GK_R(16.0) * FM_FAST_MARGIN * fm_fabs(b)) {
-        return 0; /* nearly double root: let the error bounds decide */
-    }
-    q = GK_R(-0.5) * (b + GK_COPYSIGN(rq, b));
-    x = c0 / q;
-    if (!(x >= GK_R(0.0))) {
-        return 0;
-    }
-    if (fm->x_crit >= GK_R(0.0) && !(x < fm->x_crit * (GK_R(1.0) - FM_FAST_MARGIN))) {
-        return 0;
-    }
-    if (!(fm->w1sq + fm->c2 * x > GK_R(0.0)) || !(fm->w2sq + fm->c4 * x > GK_R(0.0))) {
-        return 0;
-    }
-    a = fm->sum0 - s2 + fm->sigma * x;
-    if (!(a > FM_FAST_MARGIN * fm->sum0)) {
-        return 0;
-    }
-    x2 = q * fm->inv_qa; /* 0 when qa = 0 (linear case: single root) */
-    if (cm >= GK_R(0.0)) {
-        res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
-        if (!(res <= base)) {
-            return 0;
-        }
-        if (fm->qa != GK_R(0.0) && fm_fabs(cm - (fm->sum0 + fm->sigma * x2)) <= res) {
-            return 0;
-        }
-    } else if (fm->qa != GK_R(0.0) && x2 >= GK_R(0.0) && x2 <= x) {
-        return 0; /* split only: the smaller root would be preferred */
-    }
-    *xout = x;
-    return 1;
-}
-
-/* Smallest below-critical x explaining scaled split s (split only). */
-static gk_status fm_solve_split(const gk_fm *fm, gk_real s, gk_real *xout)
-{
-    gk_real xr[2] = {GK_R(0.0), GK_R(0.0)}, dx[2] = {GK_R(0.0), GK_R(0.0)};
-    int n, i, crit = 0, found = 0, c;
-    gk_real best = GK_R(0.0), t;
-
-    if (fm_fast(fm, s, GK_R(-1.0), GK_R(0.0), xout)) {
-        return GK_OK;
-    }
-    n = fm_roots(fm, s, xr, dx);
-    /* ascending order: the first below-critical root is the answer */
-    if (n == 2 && xr[1] < xr[0]) {
-        t = xr[0];
-        xr[0] = xr[1];
-        xr[1] = t;
-        t = dx[0];
-        dx[0] = dx[1];
-        dx[1] = t;
-    }
-    for (i = 0; i < n && !found; ++i) {
-        c = fm_classify(fm, s, xr[i], dx[i]);
-        if (xr[i] < GK_R(0.0)) {
-            xr[i] = GK_R(0.0);
-        }
-        if (c == FM_CAND_OK && (!found || xr[i] < best)) {
-            best = xr[i];
-            found = 1;
-        } else if (c == FM_CAND_CRIT) {
-            crit = 1;
-        }
-    }
-    if (!found && fm_fabs(s - fm_fabs(fm->dw)) <= fm_split_tol(fm, s)) {
-        best = GK_R(0.0); /* at rest inside the mismatch dead zone */
-        found = 1;
-    }
-    if (found) {
-        *xout = best;
-        return GK_OK;
-    }
-    if (crit || (fm->s_crit >= GK_R(0.0) && s >= fm->s_crit)) {
-        return GK_E_CRITICAL;
-    }
-    return GK_E_NO_SOLUTION;
-}
+static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout);
 
 gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, gk_real *sens)
 {
@@ -596,7 +495,7 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
         return GK_E_INVALID;
     }
     s = fm_fabs(split) * fm->inv_scale;
-    st = fm_solve_split(fm, s, &x);
+    st = fm_solve(fm, GK_R(-1.0), s, &x);
     if (st != GK_OK) {
         return st;
     }
@@ -619,7 +518,7 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
  * on that interval (at an end point or the middle, or s lies between their
  * values). */
 #if defined(__GNUC__)
-#define FM_NOINLINE __attribute__((noinline)) /* keeps its frame off fm_solve_freqs' */
+#define FM_NOINLINE __attribute__((noinline)) /* keeps its frame off fm_solve's */
 #else
 #define FM_NOINLINE
 #endif
@@ -764,19 +663,24 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[
     return GK_OK;
 }
 
-/* Scaled shifts of the lower and upper frequency at scaled rate^2 x. */
-FM_DEEP_INLINE gk_status fm_nl_shift(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi,
-                                     gk_real *dlo, gk_real *dhi)
+/* Linear scaled frequencies and their amplitude shifts at scaled rate^2 x:
+ * v = {lo, hi, split, dlo, dhi}; GK_E_RANGE when a shift is outside the expansion's validity
+ * (relative shift above GK_FM_NL_SHIFT_MAX, or not finite). */
+static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi, gk_real v[5])
 {
     gk_real al[4];
-    gk_status st = fm_backbone(fm, x, al);
+    gk_status st = fm_eval(fm, x, &v[0], &v[1], &v[2]);
 
+    if (st == GK_OK) {
+        st = fm_backbone(fm, x, al);
+    }
     if (st != GK_OK) {
         return st;
     }
-    *dlo = al[0] * r2lo + al[1] * r2hi;
-    *dhi = al[2] * r2lo + al[3] * r2hi;
-    if (!gk_finite(*dlo) || !gk_finite(*dhi)) {
+    v[3] = al[0] * r2lo + al[1] * r2hi;
+    v[4] = al[2] * r2lo + al[3] * r2hi;
+    if (!(fm_fabs(v[3]) <= GK_FM_NL_SHIFT_MAX * v[0]) ||
+        !(fm_fabs(v[4]) <= GK_FM_NL_SHIFT_MAX * v[1])) {
         return GK_E_RANGE;
     }
     return GK_OK;
@@ -805,8 +709,8 @@ static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2
 gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, gk_real *wn1,
                            gk_real *wn2)
 {
-    gk_real r, x, lo = GK_R(0.0), hi = GK_R(0.0), sp = GK_R(0.0);
-    gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0), dlo = GK_R(0.0), dhi = GK_R(0.0);
+    gk_real r, v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0);
     gk_status st = fm_check(fm);
 
     if (st != GK_OK) {
@@ -823,26 +727,15 @@ gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, 
         return GK_E_INVALID;
     }
     r = rate * fm->inv_scale;
-    x = r * r;
-    st = fm_eval(fm, x, &lo, &hi, &sp);
-    if (st == GK_OK) {
-        st = fm_nl_shift(fm, x, r2lo, r2hi, &dlo, &dhi);
+    st = fm_nl_eval(fm, r * r, r2lo, r2hi, v);
+    if (st == GK_OK && !gk_finite((v[1] + v[4]) * fm->scale)) {
+        st = GK_E_OVERFLOW;
     }
-    if (st != GK_OK) {
-        *wn1 = fm_nan();
-        *wn2 = fm_nan();
-        return st;
-    }
-    if (!(fm_fabs(dlo) <= GK_FM_NL_SHIFT_MAX * lo) || !(fm_fabs(dhi) <= GK_FM_NL_SHIFT_MAX * hi)) {
-        return GK_E_RANGE; /* outside the expansion's validity */
-    }
-    if (!gk_finite((hi + dhi) * fm->scale)) {
-        return GK_E_OVERFLOW;
-    }
-    *wn1 = (lo + dlo) * fm->scale;
-    *wn2 = (hi + dhi) * fm->scale;
-    return GK_OK;
+    *wn1 = (st == GK_OK) ? (v[0] + v[3]) * fm->scale : fm_nan();
+    *wn2 = (st == GK_OK) ? (v[1] + v[4]) * fm->scale : fm_nan();
+    return st;
 }
+
 static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk_real base,
                                       gk_real x, gk_real dx, gk_real *xref)
 {
@@ -894,23 +787,49 @@ static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk
     return n == 0 || ebest <= tol || (smin <= s && s <= smax);
 }
 
-/* Freqs inversion on scaled, ordered lo <= hi. */
-static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout)
+/* Fast acceptance of the small root x = xr[0] in the well-conditioned common case (roots well
+ * separated, fm_roots' *sep): A clearly positive, clearly below the critical point and, with
+ * cm >= 0, the common mode matching within the rounding allowance alone and better than the
+ * other root x2 (split only, cm < 0: x2 not the smaller valid root). 0 hands over to the
+ * general path, which would select the same root in the accepted cases. */
+static int fm_fast(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real x, gk_real x2)
 {
-    gk_real s = hi - lo;
-    gk_real cm = lo * lo + hi * hi; /* measured wn1^2 + wn2^2 */
-    gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    gk_real a = fm->sum0 - s * s + fm->sigma * x, res;
+
+    if (!(x >= GK_R(0.0)) || !(a > FM_FAST_MARGIN * fm->sum0) ||
+        (fm->x_crit >= GK_R(0.0) && !(x < fm->x_crit * (GK_R(1.0) - FM_FAST_MARGIN))) ||
+        !(fm->w1sq + fm->c2 * x > GK_R(0.0)) || !(fm->w2sq + fm->c4 * x > GK_R(0.0))) {
+        return 0;
+    }
+    if (cm < GK_R(0.0)) {
+        return fm->qa == GK_R(0.0) || !(x2 >= GK_R(0.0) && x2 <= x);
+    }
+    res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
+    return res <= base &&
+           (fm->qa == GK_R(0.0) || !(fm_fabs(cm - (fm->sum0 + fm->sigma * x2)) <= res));
+}
+
+/* Inversion on scaled frequencies lo <= hi: the rate^2 x explaining the split hi - lo and the
+ * common mode lo^2 + hi^2 (the candidate of smallest common-mode residual that passes the
+ * classification and the backward check). lo < 0: split s = hi only, the smallest
+ * below-critical x (the rest in the mismatch dead zone when no root is). */
+static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout)
+{
+    gk_real s = (lo >= GK_R(0.0)) ? hi - lo : hi;
+    gk_real cm = (lo >= GK_R(0.0)) ? lo * lo + hi * hi : GK_R(-1.0);
+    gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)}, q[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
     gk_real dx[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
-    int n, i, best = -1, bcls = FM_CAND_BAD, c;
+    int n, nr, i, best = -1, bcls = FM_CAND_BAD, c, crit = 0, sep = 0;
     gk_real res, allowed, bres = GK_R(0.0), x, xr = GK_R(0.0);
     gk_real base =
         GK_R(2.0) * (lo + hi) * fm->tol + FM_ROUND_ULPS * GK_REAL_EPSILON * (cm + fm->sum0);
 
-    if (fm_fast(fm, s, cm, base, xout)) {
+    n = nr = fm_roots(fm, s, cand, q, &sep);
+    if (sep && fm_fast(fm, s, cm, base, cand[0], cand[1])) {
+        *xout = cand[0];
         return GK_OK;
     }
-    n = fm_roots(fm, s, cand, dx);
-
+    fm_root_err(fm, s, q, cand, n, dx);
     /* at rest in the mismatch dead zone (split within tolerance of |dw|) */
     if (fm_fabs(s - fm_fabs(fm->dw)) <= fm_split_tol(fm, s)) {
         cand[n] = GK_R(0.0);
@@ -919,18 +838,32 @@ static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real
     }
     for (i = 0; i < n; ++i) {
         x = cand[i] < GK_R(0.0) ? GK_R(0.0) : cand[i];
-        /* common-mode test first (cheap): wn1^2 + wn2^2 = sum0 + sigma x */
-        res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
-        allowed = base + fm_fabs(fm->sigma) * (FM_ROUND_ULPS * GK_REAL_EPSILON * x + dx[i]);
-        if (!(res <= allowed) || !gk_finite(allowed) || (best >= 0 && res >= bres)) {
+        if (cm >= GK_R(0.0)) {
+            /* common-mode test first (cheap): wn1^2 + wn2^2 = sum0 + sigma x */
+            res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
+            allowed = base + fm_fabs(fm->sigma) * (FM_ROUND_ULPS * GK_REAL_EPSILON * x + dx[i]);
+            if (!(res <= allowed) || !gk_finite(allowed)) {
+                continue;
+            }
+        } else {
+            res = (i < nr) ? x : GK_REAL_MAX; /* the rest only when no root is valid */
+        }
+        if (best >= 0 && res >= bres) {
             continue;
         }
-        c = fm_classify(fm, s, cand[i], dx[i]);
-        if (c == FM_CAND_BAD ||
-            (c == FM_CAND_OK && !fm_backward_ok(fm, s, cm, base, x, dx[i], &xr))) {
+        /* split only: the rest is taken as it is */
+        c = (cm < GK_R(0.0) && i >= nr) ? FM_CAND_OK : fm_classify(fm, s, cand[i], dx[i]);
+        if (c == FM_CAND_BAD) {
             continue;
         }
-        if (c == FM_CAND_OK) {
+        if (cm < GK_R(0.0) && c == FM_CAND_CRIT) {
+            crit = 1; /* split only: a critical root counts only when no root is valid */
+            continue;
+        }
+        if (c == FM_CAND_OK && cm >= GK_R(0.0)) {
+            if (!fm_backward_ok(fm, s, cm, base, x, dx[i], &xr)) {
+                continue;
+            }
             cand[i] = xr; /* refined inside the bracket */
         }
         best = i;
@@ -938,10 +871,12 @@ static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real
         bcls = c;
     }
     if (best < 0) {
-        /* wn1 measured at 0: the critical point itself, where the two roots
-         * of the quadratic merge and are only resolved to sqrt(eps) */
-        if (fm->x_crit >= GK_R(0.0) && lo <= fm_split_tol(fm, s) &&
-            fm_fabs(hi - fm->s_crit) <= fm_split_tol(fm, s) + GK_SQRT(GK_REAL_EPSILON) * hi) {
+        /* split only: at or beyond the critical split. Two frequencies: wn1 measured at 0,
+         * the critical point itself, where the two roots of the quadratic merge and are only
+         * resolved to sqrt(eps) */
+        if ((cm < GK_R(0.0) && (crit || (fm->s_crit >= GK_R(0.0) && s >= fm->s_crit))) ||
+            (cm >= GK_R(0.0) && fm->x_crit >= GK_R(0.0) && lo <= fm_split_tol(fm, s) &&
+             fm_fabs(hi - fm->s_crit) <= fm_split_tol(fm, s) + GK_SQRT(GK_REAL_EPSILON) * hi)) {
             return GK_E_CRITICAL;
         }
         return GK_E_NO_SOLUTION;
@@ -993,32 +928,11 @@ gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real
     if (st != GK_OK) {
         return st;
     }
-    st = fm_solve_freqs(fm, lo, hi, &x);
+    st = fm_solve(fm, lo, hi, &x);
     if (st != GK_OK) {
         return st;
     }
     return fm_finish(fm, x, hi - lo, abs_rate, sens);
-}
-
-/* Residual of the amplitude correction at scaled |rate| r: linear split plus
- * the nonlinear split shift minus the measured split s; the shifts too. */
-static gk_status fm_nl_resid(const gk_fm *fm, gk_real r, gk_real s, gk_real r2lo, gk_real r2hi,
-                             gk_real *res, gk_real *dlo, gk_real *dhi)
-{
-    gk_real l = GK_R(0.0), h = GK_R(0.0), sp = GK_R(0.0);
-    gk_status st = fm_eval(fm, r * r, &l, &h, &sp);
-
-    if (st == GK_OK) {
-        st = fm_nl_shift(fm, r * r, r2lo, r2hi, dlo, dhi);
-    }
-    if (st != GK_OK) {
-        return st;
-    }
-    if (!(fm_fabs(*dlo) <= GK_FM_NL_SHIFT_MAX * l) || !(fm_fabs(*dhi) <= GK_FM_NL_SHIFT_MAX * h)) {
-        return GK_E_RANGE; /* outside the expansion's validity */
-    }
-    *res = sp + (*dhi - *dlo) - s;
-    return GK_OK;
 }
 
 gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
@@ -1026,7 +940,9 @@ gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, cons
 {
     gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), s, rmax;
     gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0), dlo = GK_R(0.0), dhi = GK_R(0.0);
-    gk_real ra, rb, ga = GK_R(0.0), gb = GK_R(0.0), rn, den;
+    gk_real v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    gk_real ra = GK_R(0.0), rb = GK_R(0.0), ga = GK_R(0.0), gb = GK_R(0.0), gbest = GK_REAL_MAX;
+    gk_real rn, den;
     gk_status st;
     int i;
 
@@ -1041,54 +957,49 @@ gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, cons
     if (st != GK_OK) {
         return st;
     }
-    /* Solve split(r) + dhi(r) - dlo(r) = hi - lo for the scaled |rate| r by
-     * secant steps (forward evaluations only), started from the rate of the
-     * uncorrected split and one correction step; the common mode, shifted by
-     * the nonlinearity, is tested only at the end on the corrected pair. */
+    /* Solve split(r) + dhi(r) - dlo(r) = hi - lo for the scaled |rate| r by secant steps
+     * (forward evaluations only), started from the rate of the uncorrected split and one
+     * correction step; the shifts of the best step are removed and the common mode, shifted
+     * by the nonlinearity, is tested only at the end on the corrected pair. */
     s = hi - lo;
     rmax = (fm->x_crit >= GK_R(0.0))
                ? GK_SQRT(fm->x_crit) * (GK_R(1.0) - GK_REAL_EPSILON * GK_R(64.0))
                : GK_REAL_MAX;
-    ra = (fm_solve_split(fm, s, &x) == GK_OK) ? GK_SQRT(x) : GK_R(0.0);
-    st = fm_nl_resid(fm, ra, s, r2lo, r2hi, &ga, &dlo, &dhi);
-    if (st != GK_OK) {
-        return st;
-    }
-    rb = (fm_solve_split(fm, s - (dhi - dlo), &x) == GK_OK) ? GK_SQRT(x) : ra;
-    gb = ga;
-    if (rb != ra) {
-        st = fm_nl_resid(fm, rb, s, r2lo, r2hi, &gb, &dlo, &dhi);
+    for (i = 0; i < GK_FM_NL_STEPS; ++i) {
+        if (i < 2) {
+            /* the split minus the shifts of the step before (none before the first) */
+            rn = (fm_solve(fm, GK_R(-1.0), s - (v[4] - v[3]), &x) == GK_OK) ? GK_SQRT(x) : rb;
+            if (i == 1 && rn == rb) {
+                break;
+            }
+        } else {
+            den = gb - ga;
+            if (gb == GK_R(0.0) || rb == ra || den == GK_R(0.0)) {
+                break;
+            }
+            rn = rb - gb * (rb - ra) / den;
+            if (!(rn >= GK_R(0.0))) {
+                rn = GK_R(0.5) * rb; /* keep the rate non-negative */
+            }
+            if (rn > rmax) {
+                rn = GK_R(0.5) * (rb + rmax);
+            }
+        }
+        st = fm_nl_eval(fm, rn * rn, r2lo, r2hi, v);
         if (st != GK_OK) {
             return st;
-        }
-    }
-    for (i = 2; i < GK_FM_NL_STEPS && gb != GK_R(0.0) && rb != ra; ++i) {
-        den = gb - ga;
-        if (den == GK_R(0.0)) {
-            break;
-        }
-        rn = rb - gb * (rb - ra) / den;
-        if (!(rn >= GK_R(0.0))) {
-            rn = GK_R(0.5) * rb; /* keep the rate non-negative */
-        }
-        if (rn > rmax) {
-            rn = GK_R(0.5) * (rb + rmax);
         }
         ra = rb;
         ga = gb;
         rb = rn;
-        st = fm_nl_resid(fm, rb, s, r2lo, r2hi, &gb, &dlo, &dhi);
-        if (st != GK_OK) {
-            return st;
+        gb = v[2] + (v[4] - v[3]) - s;
+        if (fm_fabs(gb) <= gbest) { /* keep the best step */
+            gbest = fm_fabs(gb);
+            dlo = v[3];
+            dhi = v[4];
         }
     }
-    if (fm_fabs(ga) < fm_fabs(gb)) { /* keep the better of the last two */
-        st = fm_nl_resid(fm, ra, s, r2lo, r2hi, &gb, &dlo, &dhi);
-        if (st != GK_OK) {
-            return st;
-        }
-    }
-    st = fm_solve_freqs(fm, lo - dlo, hi - dhi, &x);
+    st = fm_solve(fm, lo - dlo, hi - dhi, &x);
     if (st != GK_OK) {
         return st;
     }
