@@ -553,19 +553,6 @@ static void fm_detune(gk_real k1, gk_real k2, gk_real d, gk_real gx, gk_real p, 
     *lo2 = (h2 < GK_R(0.0)) ? -k2 * gx / h2 : GK_R(0.5) * (ad + rr);
 }
 
-/* Real parts of the two components of Z = L(om)^-1 F for a real F (the
- * imaginary parts do not enter the backbone): L = K - om^2 + i om G,
- * det = (k1 - om^2)(k2 - om^2) - om^2 g x. */
-static void fm_resp(gk_real k1, gk_real k2, gk_real gx, gk_real om, gk_real f0, gk_real f1,
-                    gk_real *z0, gk_real *z1)
-{
-    gk_real o2 = om * om, a1 = k1 - o2, a2 = k2 - o2;
-    gk_real det = a1 * a2 - o2 * gx;
-
-    *z0 = a2 * f0 / det;
-    *z1 = a1 * f1 / det;
-}
-
 /* Linear mode at scaled frequency w: right vector (a, i b), |.| = 1, left
  * vector (e, -i f) (nu^T L(w) = 0), from the detunings t1 = k1 - w^2,
  * t2 = k2 - w^2; each from the row of L with the larger entries. c11 = c1 W,
@@ -607,8 +594,14 @@ FM_DEEP_INLINE void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real c11, g
 /* Backbone of mode m (0 lower, 1 upper) of the coupled pair at scaled rate^2
  * x: d w_m = al[0] rho_lo^2 + al[1] rho_hi^2 (scaled rad/s per amplitude^2).
  * Multiple scales on the linear modes (derivation: tools/docs/fm.md, sec. 5):
- * the quadratic terms through the responses at 2 w_m, w_m +/- w_o and DC, the
- * cubic ones directly, projected on the left vector. */
+ * the quadratic terms through the responses at DC, 2 w_m and w_m +/- w_o, the
+ * cubic ones directly, projected on the left vector. With the mode vectors
+ * (a_0, i a_1) of mode m and (o_0, i o_1) of the other, the resonant forcing of
+ * coordinate j (0 = p: c21, c31; 1 = q: c22, c32) is
+ *   own:   a_j^3     (3 c3j - 2 c2j^2 (2 R_j(0) + R_j(2 w_m)))
+ *   cross: a_j o_j^2 (6 c3j - 4 c2j^2 (R_j(0) + R_j(w_m + w_o) + R_j(w_m - w_o)))
+ * with R_j(om) the real response (L(om)^-1)_jj, R_0 = (k2 - om^2)/det,
+ * R_1 = (k1 - om^2)/det, det = (k1 - om^2)(k2 - om^2) - om^2 g x. */
 static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[4])
 {
     gk_real k1 = fm->w1sq + fm->c2 * x, k2 = fm->w2sq + fm->c4 * x;
@@ -619,8 +612,8 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[
     gk_real c11 = fm->c1 * r, c12 = fm->c3 * r;
     gk_real w[2], tl1 = GK_R(0.0), tl2 = GK_R(0.0), th1 = GK_R(0.0), th2 = GK_R(0.0);
     gk_real v[2][4];
-    gk_real c21 = fm->c21s, c22 = fm->c22s, c31 = fm->c31s, c32 = fm->c32s;
-    int m;
+    const gk_real cq[2] = {fm->c21s, fm->c22s}, cc[2] = {fm->c31s, fm->c32s};
+    int m, i, j;
 
     if (!(k1 > GK_R(0.0)) || !(k2 > GK_R(0.0))) {
         return GK_E_CRITICAL;
@@ -633,29 +626,29 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[
     fm_modevec(w[0], tl1, tl2, c11, c12, 0, v[0]);
     fm_modevec(w[1], th1, th2, c11, c12, 1, v[1]);
     for (m = 0; m < 2; ++m) {
-        int o = 1 - m;
-        gk_real a = v[m][0], b = v[m][1], ao = v[o][0], bo = v[o][1];
-        gk_real e = v[m][2], f = v[m][3];
-        gk_real zaa0, zaa1, zs0, zs1, zd0, zd1;
-        gk_real z0a0 = GK_R(-2.0) * c21 * a * a / k1, z0a1 = GK_R(-2.0) * c22 * b * b / k2;
-        gk_real z0b0 = GK_R(-2.0) * c21 * ao * ao / k1, z0b1 = GK_R(-2.0) * c22 * bo * bo / k2;
-        gk_real ns0, ns1, nc0, nc1, den;
+        const int o = 1 - m;
+        const gk_real om[4] = {GK_R(0.0), GK_R(2.0) * w[m], w[m] + w[o], w[m] - w[o]};
+        gk_real rj[2][4], ns = GK_R(0.0), nc = GK_R(0.0), den;
 
-        fm_resp(k1, k2, gx, GK_R(2.0) * w[m], -c21 * a * a, c22 * b * b, &zaa0, &zaa1);
-        fm_resp(k1, k2, gx, w[m] + w[o], GK_R(-2.0) * c21 * a * ao, GK_R(2.0) * c22 * b * bo, &zs0,
-                &zs1);
-        fm_resp(k1, k2, gx, w[m] - w[o], GK_R(-2.0) * c21 * a * ao, GK_R(-2.0) * c22 * b * bo, &zd0,
-                &zd1);
-        /* Re of the p component and Im of the q component of the resonant forcing */
-        ns0 = GK_R(2.0) * c21 * a * (z0a0 + zaa0) + GK_R(3.0) * c31 * a * a * a;
-        ns1 = GK_R(2.0) * c22 * b * (z0a1 - zaa1) + GK_R(3.0) * c32 * b * b * b;
-        nc0 = GK_R(2.0) * c21 * (a * z0b0 + ao * (zs0 + zd0)) + GK_R(6.0) * c31 * ao * ao * a;
-        nc1 = GK_R(2.0) * c22 * (b * z0b1 - bo * zs1 + bo * zd1) + GK_R(6.0) * c32 * bo * bo * b;
+        for (i = 0; i < 4; ++i) {
+            const gk_real o2 = om[i] * om[i], a1 = k1 - o2, a2 = k2 - o2;
+            const gk_real det = a1 * a2 - o2 * gx;
+            rj[0][i] = a2 / det;
+            rj[1][i] = a1 / det;
+        }
+        for (j = 0; j < 2; ++j) { /* projected on the left vector (e, -i f) = v[m][2..3] */
+            const gk_real aj = v[m][j], oj = v[o][j], q2 = cq[j] * cq[j];
+            const gk_real *rr4 = rj[j];
+            ns += v[m][2 + j] * aj * aj * aj *
+                  (GK_R(3.0) * cc[j] - GK_R(2.0) * q2 * (GK_R(2.0) * rr4[0] + rr4[1]));
+            nc += v[m][2 + j] * aj * oj * oj *
+                  (GK_R(6.0) * cc[j] - GK_R(4.0) * q2 * (rr4[0] + rr4[2] + rr4[3]));
+        }
         /* nu^T (2 i w + G) mu = i den */
-        den = GK_R(4.0) *
-              (e * (GK_R(2.0) * w[m] * a + c11 * b) + f * (GK_R(2.0) * w[m] * b + c12 * a));
-        al[2 * m + m] = (e * ns0 + f * ns1) / den;
-        al[2 * m + o] = (e * nc0 + f * nc1) / den;
+        den = GK_R(4.0) * (v[m][2] * (GK_R(2.0) * w[m] * v[m][0] + c11 * v[m][1]) +
+                           v[m][3] * (GK_R(2.0) * w[m] * v[m][1] + c12 * v[m][0]));
+        al[2 * m + m] = ns / den;
+        al[2 * m + o] = nc / den;
         if (!gk_finite(al[2 * m]) || !gk_finite(al[2 * m + 1])) {
             return GK_E_RANGE; /* internal resonance (2 w_m = w_o): no backbone */
         }
