@@ -280,68 +280,74 @@ static gk_real fm_sens(const gk_fm *fm, gk_real x, gk_real r, gk_real s, gk_real
     return r * (fm->g * u2 * a + dk * (dc * u2 - (fm->c2 + fm->c4) * dk)) / (u2 * a * s);
 }
 
-gk_status gk_fm_forward(const gk_fm *fm, gk_real rate, gk_real *wn1, gk_real *wn2)
+static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi, gk_real v[5]);
+static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2lo, gk_real *r2hi);
+
+/* The forward calls: mode 0 gk_fm_forward, 1 gk_fm_forward_nl (amp), 2 gk_fm_split (o1 the
+ * split, o2 the optional sensitivity); else o1, o2 = wn1, wn2. */
+static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int mode, gk_real *o1,
+                        gk_real *o2)
 {
-    gk_real r, lo = GK_R(0.0), hi = GK_R(0.0), sp = GK_R(0.0);
+    gk_real r, v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0);
     gk_status st = fm_check(fm);
 
     if (st != GK_OK) {
         return st;
     }
-    if (wn1 == NULL || wn2 == NULL) {
+    if (o1 == NULL || (mode != 2 && o2 == NULL)) {
         return GK_E_NULL;
+    }
+    if (mode == 1) {
+        st = fm_amp_check(fm, amp, &r2lo, &r2hi);
+        if (st != GK_OK) {
+            return st;
+        }
     }
     if (!gk_finite(rate)) {
         return GK_E_INVALID;
     }
     r = rate * fm->inv_scale;
-    st = fm_eval(fm, r * r, &lo, &hi, &sp);
-    if (st != GK_OK) {
-        *wn1 = fm_nan();
-        *wn2 = fm_nan();
-        return st;
+    st = (mode == 1) ? fm_nl_eval(fm, r * r, r2lo, r2hi, v)
+                     : fm_eval(fm, r * r, &v[0], &v[1], &v[2]);
+    if (mode == 2) {
+        if (st != GK_OK) {
+            return st;
+        }
+        if (!gk_finite(v[2] * fm->scale)) {
+            return GK_E_OVERFLOW; /* finite in scaled units, not in rad/s */
+        }
+        *o1 = (rate < GK_R(0.0) ? -v[2] : v[2]) * fm->scale;
+        if (o2 != NULL) {
+            *o2 = fm_sens(fm, r * r, fm_fabs(r), v[2], GK_R(2.0) * v[0] * v[1]);
+            if (!gk_finite(*o2)) {
+                return GK_E_OVERFLOW; /* *sens is NaN/Inf: extreme rate */
+            }
+        }
+        return GK_OK;
     }
-    if (!gk_finite(hi * fm->scale)) {
-        *wn1 = fm_nan(); /* finite in scaled units, not in rad/s */
-        *wn2 = fm_nan();
-        return GK_E_OVERFLOW;
+    if (st == GK_OK && !gk_finite((v[1] + v[4]) * fm->scale)) {
+        st = GK_E_OVERFLOW; /* finite in scaled units, not in rad/s */
     }
-    *wn1 = lo * fm->scale;
-    *wn2 = hi * fm->scale;
-    return GK_OK;
+    *o1 = (st == GK_OK) ? (v[0] + v[3]) * fm->scale : fm_nan();
+    *o2 = (st == GK_OK) ? (v[1] + v[4]) * fm->scale : fm_nan();
+    return st;
+}
+
+gk_status gk_fm_forward(const gk_fm *fm, gk_real rate, gk_real *wn1, gk_real *wn2)
+{
+    return fm_fwd(fm, rate, NULL, 0, wn1, wn2);
 }
 
 gk_status gk_fm_split(const gk_fm *fm, gk_real rate, gk_real *split, gk_real *sens)
 {
-    gk_real r, x, lo = GK_R(0.0), hi = GK_R(0.0), sp = GK_R(0.0);
-    gk_status st = fm_check(fm);
+    return fm_fwd(fm, rate, NULL, 2, split, sens);
+}
 
-    if (st != GK_OK) {
-        return st;
-    }
-    if (split == NULL) {
-        return GK_E_NULL;
-    }
-    if (!gk_finite(rate)) {
-        return GK_E_INVALID;
-    }
-    r = rate * fm->inv_scale;
-    x = r * r;
-    st = fm_eval(fm, x, &lo, &hi, &sp);
-    if (st != GK_OK) {
-        return st;
-    }
-    if (!gk_finite(sp * fm->scale)) {
-        return GK_E_OVERFLOW; /* finite in scaled units, not in rad/s */
-    }
-    *split = (rate < GK_R(0.0) ? -sp : sp) * fm->scale;
-    if (sens != NULL) {
-        *sens = fm_sens(fm, x, fm_fabs(r), sp, GK_R(2.0) * lo * hi);
-        if (!gk_finite(*sens)) {
-            return GK_E_OVERFLOW; /* *sens is NaN/Inf: extreme rate */
-        }
-    }
-    return GK_OK;
+gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, gk_real *wn1,
+                           gk_real *wn2)
+{
+    return fm_fwd(fm, rate, amp, 1, wn1, wn2);
 }
 
 gk_status gk_fm_critical_rate(const gk_fm *fm, gk_real *rate_crit)
@@ -522,14 +528,6 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
 #else
 #define FM_NOINLINE
 #endif
-/* The amplitude-correction chain (rate -> residual -> shift -> backbone -> mode vectors) is
- * five frames deep; with 64-bit reals the shift and the mode vectors are merged into their
- * callers (two frames fewer on the stack), with float they stay calls (less flash). */
-#if defined(__GNUC__) && !defined(GK_REAL_FLOAT)
-#define FM_DEEP_INLINE static inline __attribute__((always_inline))
-#else
-#define FM_DEEP_INLINE static
-#endif
 
 /* ---- amplitude-dependent frequencies of the coupled pair ----------------- */
 
@@ -553,46 +551,30 @@ static void fm_detune(gk_real k1, gk_real k2, gk_real d, gk_real gx, gk_real p, 
     *lo2 = (h2 < GK_R(0.0)) ? -k2 * gx / h2 : GK_R(0.5) * (ad + rr);
 }
 
-/* Linear mode at scaled frequency w: right vector (a, i b), |.| = 1, left
- * vector (e, -i f) (nu^T L(w) = 0), from the detunings t1 = k1 - w^2,
- * t2 = k2 - w^2; each from the row of L with the larger entries. c11 = c1 W,
- * c12 = c3 W (scaled). */
-FM_DEEP_INLINE void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real c11, gk_real c12, int up,
-                               gk_real v[4])
+/* Linear mode at scaled frequency w from the detunings t1 = k1 - w^2, t2 = k2 - w^2: of the
+ * rows (w ca, t1) and (t2, w cb) of L(w) the one of larger norm, normalised with unit (the
+ * right vector (a, i b), |.| = 1: ca = c11, cb = c12), else as it is (the left vector
+ * (e, -i f), nu^T L(w) = 0: ca = c12, cb = c11). c11 = c1 W, c12 = c3 W (scaled). A matched
+ * pair at rest (both rows 0): any basis; p for the lower mode, q for the upper (up). */
+static void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real ca, gk_real cb, int unit,
+                       int up, gk_real v[2])
 {
-    gk_real a0 = w * c11, b0 = t1, a1 = t2, b1 = w * c12, n0, n1, n;
+    gk_real a0 = w * ca, b1 = w * cb, n0 = a0 * a0 + t1 * t1, n1 = t2 * t2 + b1 * b1;
+    int r1 = !(n0 >= n1 && n0 > GK_R(0.0));
+    gk_real n = r1 ? n1 : n0, sc;
 
-    n0 = a0 * a0 + b0 * b0;
-    n1 = a1 * a1 + b1 * b1;
-    if (n0 >= n1 && n0 > GK_R(0.0)) {
-        n = GK_R(1.0) / GK_SQRT(n0);
-        v[0] = a0 * n;
-        v[1] = b0 * n;
-    } else if (n1 > GK_R(0.0)) {
-        n = GK_R(1.0) / GK_SQRT(n1);
-        v[0] = a1 * n;
-        v[1] = b1 * n;
-    } else { /* matched pair at rest: any basis; take p (lower), q (upper) */
+    if (!(n > GK_R(0.0))) {
         v[0] = up ? GK_R(0.0) : GK_R(1.0);
         v[1] = up ? GK_R(1.0) : GK_R(0.0);
+        return;
     }
-    /* left: (w c12, -i t1) or (t2, -i w c11) */
-    a0 = w * c12;
-    a1 = w * c11;
-    if (a0 * a0 + b0 * b0 >= a1 * a1 + t2 * t2 && a0 * a0 + b0 * b0 > GK_R(0.0)) {
-        v[2] = a0;
-        v[3] = b0;
-    } else if (a1 * a1 + t2 * t2 > GK_R(0.0)) {
-        v[2] = t2;
-        v[3] = a1;
-    } else {
-        v[2] = v[0];
-        v[3] = v[1];
-    }
+    sc = unit ? GK_R(1.0) / GK_SQRT(n) : GK_R(1.0);
+    v[0] = (r1 ? t2 : a0) * sc;
+    v[1] = (r1 ? b1 : t1) * sc;
 }
 
 /* Backbone of mode m (0 lower, 1 upper) of the coupled pair at scaled rate^2
- * x: d w_m = al[0] rho_lo^2 + al[1] rho_hi^2 (scaled rad/s per amplitude^2).
+ * x, linear frequencies w[] (fm_eval): d w_m = al[0] rho_lo^2 + al[1] rho_hi^2 (scaled rad/s per amplitude^2).
  * Multiple scales on the linear modes (derivation: tools/docs/fm.md, sec. 5):
  * the quadratic terms through the responses at DC, 2 w_m and w_m +/- w_o, the
  * cubic ones directly, projected on the left vector. With the mode vectors
@@ -602,7 +584,8 @@ FM_DEEP_INLINE void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real c11, g
  *   cross: a_j o_j^2 (6 c3j - 4 c2j^2 (R_j(0) + R_j(w_m + w_o) + R_j(w_m - w_o)))
  * with R_j(om) the real response (L(om)^-1)_jj, R_0 = (k2 - om^2)/det,
  * R_1 = (k1 - om^2)/det, det = (k1 - om^2)(k2 - om^2) - om^2 g x. */
-static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[4])
+static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, const gk_real w[2],
+                                         gk_real al[4])
 {
     gk_real k1 = fm->w1sq + fm->c2 * x, k2 = fm->w2sq + fm->c4 * x;
     gk_real gx = fm->g * x, r = GK_SQRT(x);
@@ -610,7 +593,7 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[
     gk_real p = gx * (GK_R(2.0) * (k1 + k2) + gx);
     gk_real rr = GK_SQRT(d * d + p);
     gk_real c11 = fm->c1 * r, c12 = fm->c3 * r;
-    gk_real w[2], tl1 = GK_R(0.0), tl2 = GK_R(0.0), th1 = GK_R(0.0), th2 = GK_R(0.0);
+    gk_real tl1 = GK_R(0.0), tl2 = GK_R(0.0), th1 = GK_R(0.0), th2 = GK_R(0.0);
     gk_real v[2][4];
     const gk_real cq[2] = {fm->c21s, fm->c22s}, cc[2] = {fm->c31s, fm->c32s};
     int m, i, j;
@@ -619,12 +602,10 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[
         return GK_E_CRITICAL;
     }
     fm_detune(k1, k2, d, gx, p, rr, &tl1, &tl2, &th1, &th2);
-    w[0] = GK_SQRT(GK_R(0.5) * (k1 + k2 + gx - rr) > GK_R(0.0)
-                       ? GK_R(2.0) * k1 * k2 / (k1 + k2 + gx + rr)
-                       : GK_R(0.0));
-    w[1] = GK_SQRT(GK_R(0.5) * (k1 + k2 + gx + rr));
-    fm_modevec(w[0], tl1, tl2, c11, c12, 0, v[0]);
-    fm_modevec(w[1], th1, th2, c11, c12, 1, v[1]);
+    fm_modevec(w[0], tl1, tl2, c11, c12, 1, 0, v[0]);
+    fm_modevec(w[0], tl1, tl2, c12, c11, 0, 0, v[0] + 2);
+    fm_modevec(w[1], th1, th2, c11, c12, 1, 1, v[1]);
+    fm_modevec(w[1], th1, th2, c12, c11, 0, 1, v[1] + 2);
     for (m = 0; m < 2; ++m) {
         const int o = 1 - m;
         const gk_real om[4] = {GK_R(0.0), GK_R(2.0) * w[m], w[m] + w[o], w[m] - w[o]};
@@ -665,7 +646,7 @@ static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2
     gk_status st = fm_eval(fm, x, &v[0], &v[1], &v[2]);
 
     if (st == GK_OK) {
-        st = fm_backbone(fm, x, al);
+        st = fm_backbone(fm, x, v, al);
     }
     if (st != GK_OK) {
         return st;
@@ -697,36 +678,6 @@ static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2
     *r2lo = amp->lo * amp->lo;
     *r2hi = amp->hi * amp->hi;
     return GK_OK;
-}
-
-gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, gk_real *wn1,
-                           gk_real *wn2)
-{
-    gk_real r, v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
-    gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0);
-    gk_status st = fm_check(fm);
-
-    if (st != GK_OK) {
-        return st;
-    }
-    if (wn1 == NULL || wn2 == NULL) {
-        return GK_E_NULL;
-    }
-    st = fm_amp_check(fm, amp, &r2lo, &r2hi);
-    if (st != GK_OK) {
-        return st;
-    }
-    if (!gk_finite(rate)) {
-        return GK_E_INVALID;
-    }
-    r = rate * fm->inv_scale;
-    st = fm_nl_eval(fm, r * r, r2lo, r2hi, v);
-    if (st == GK_OK && !gk_finite((v[1] + v[4]) * fm->scale)) {
-        st = GK_E_OVERFLOW;
-    }
-    *wn1 = (st == GK_OK) ? (v[0] + v[3]) * fm->scale : fm_nan();
-    *wn2 = (st == GK_OK) ? (v[1] + v[4]) * fm->scale : fm_nan();
-    return st;
 }
 
 static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk_real base,
