@@ -134,12 +134,9 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     if (!gk_finite(t.scale) || !gk_finite(t.inv_scale) || !(t.inv_scale > GK_R(0.0))) {
         return GK_E_CONFIG;
     }
+    /* scaled rest frequencies in [0.5/GK_FM_RATIO_MAX, 1): no underflow */
     t.w1 = cfg->omega1 * t.inv_scale;
     t.w2 = cfg->omega2 * t.inv_scale;
-    /* the smaller frequency must not underflow to a loss of precision */
-    if (t.w1 < GK_R(1e-15) || t.w2 < GK_R(1e-15)) {
-        return GK_E_CONFIG;
-    }
     t.dw = t.w1 - t.w2;
     t.sw = t.w1 + t.w2;
     w1sq = t.w1 * t.w1;
@@ -147,26 +144,20 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     t.sum0 = w1sq + w2sq;
     t.c2 = cfg->c2;
     t.c4 = cfg->c4;
-    t.g = cfg->c1 * cfg->c3;
+    t.g = cfg->c1 * cfg->c3; /* in [GK_FM_G_MIN, GK_FM_G_MAX]: sqrt(g) >> eps, resolvable split */
     t.sqrt_g = GK_SQRT(t.g);
     t.sigma = t.c2 + t.c4 + t.g;
     dc = t.c2 - t.c4;
+    /* finite inside the valid model range (|c2|, |c4|, g bounded, w <= 1) */
     t.qa = dc * dc + t.g * (GK_R(2.0) * (t.c2 + t.c4) + t.g);
     t.qb0 = GK_R(2.0) * (t.dw * t.sw * dc + t.g * t.sum0);
 
-    /* critical rate^2: the smallest x with k1 = 0 or k2 = 0 */
+    /* critical rate^2: the smallest x with k1 = 0 or k2 = 0, where wn1 = 0 and the split is
+     * wn2 = sqrt(S) = sqrt(sum0 + sigma x); -1 when neither k reaches 0 */
     xc1 = (t.c2 < GK_R(0.0)) ? w1sq / (-t.c2) : GK_R(-1.0);
     xc2 = (t.c4 < GK_R(0.0)) ? w2sq / (-t.c4) : GK_R(-1.0);
-    if (xc1 >= GK_R(0.0) && (xc2 < GK_R(0.0) || xc1 <= xc2)) {
-        t.x_crit = xc1; /* k1 = 0 there, wn1 = 0, wn2^2 = S = k2 + g x */
-        t.s_crit = GK_SQRT(w2sq + t.c4 * xc1 + t.g * xc1);
-    } else if (xc2 >= GK_R(0.0)) {
-        t.x_crit = xc2;
-        t.s_crit = GK_SQRT(w1sq + t.c2 * xc2 + t.g * xc2);
-    } else {
-        t.x_crit = GK_R(-1.0);
-        t.s_crit = GK_R(-1.0);
-    }
+    t.x_crit = (xc1 >= GK_R(0.0) && (xc2 < GK_R(0.0) || xc1 <= xc2)) ? xc1 : xc2;
+    t.s_crit = (t.x_crit >= GK_R(0.0)) ? GK_SQRT(t.sum0 + t.sigma * t.x_crit) : GK_R(-1.0);
     t.c1 = cfg->c1;
     t.c3 = cfg->c3;
     t.c21s = cfg->c21 * t.inv_scale * t.inv_scale;
@@ -180,11 +171,9 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     t.inv_qa = (t.qa != GK_R(0.0)) ? GK_R(1.0) / t.qa : GK_R(0.0);
     t.tol = cfg->freq_tol * t.inv_scale;
     {
-        const gk_real v[12] = {t.g,    t.qa,   t.qb0,  t.sigma, t.x_crit, t.s_crit,
-                               t.c21s, t.c31s, t.c22s, t.c32s,  t.tol,    t.inv_qa};
-        if (!fm_all_finite(v, 12u) ||
-            !(t.g >=
-              GK_REAL_EPSILON * GK_REAL_EPSILON)) { /* sqrt(c1 c3) >= eps: resolvable split */
+        /* these can overflow: a subnormal c2 or c4, a large c21..c32 or freq_tol, a tiny qa */
+        const gk_real v[8] = {t.x_crit, t.s_crit, t.c21s, t.c31s, t.c22s, t.c32s, t.tol, t.inv_qa};
+        if (!fm_all_finite(v, 8u)) {
             return GK_E_CONFIG;
         }
     }
@@ -410,8 +399,8 @@ static int fm_roots(const gk_fm *fm, gk_real s, gk_real xr[2], gk_real q[3], int
 /* Error bound dx[] of the roots xr[0..n) (q[] from fm_roots): the split tolerance and the
  * rounding of P propagated through dP/dx (which vanishes where the two roots merge, at the
  * critical point). */
-static void fm_root_err(const gk_fm *fm, gk_real s, const gk_real q[3], const gk_real xr[2],
-                        int n, gk_real dx[3])
+static void fm_root_err(const gk_fm *fm, gk_real s, const gk_real q[3], const gk_real xr[2], int n,
+                        gk_real dx[3])
 {
     gk_real s2 = s * s, adw = fm_fabs(fm->dw), b = q[0], c0 = q[1];
     gk_real ds = fm_split_tol(fm, s);
@@ -556,8 +545,8 @@ static void fm_detune(gk_real k1, gk_real k2, gk_real d, gk_real gx, gk_real p, 
  * right vector (a, i b), |.| = 1: ca = c11, cb = c12), else as it is (the left vector
  * (e, -i f), nu^T L(w) = 0: ca = c12, cb = c11). c11 = c1 W, c12 = c3 W (scaled). A matched
  * pair at rest (both rows 0): any basis; p for the lower mode, q for the upper (up). */
-static void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real ca, gk_real cb, int unit,
-                       int up, gk_real v[2])
+static void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real ca, gk_real cb, int unit, int up,
+                       gk_real v[2])
 {
     gk_real a0 = w * ca, b1 = w * cb, n0 = a0 * a0 + t1 * t1, n1 = t2 * t2 + b1 * b1;
     int r1 = !(n0 >= n1 && n0 > GK_R(0.0));
@@ -859,28 +848,9 @@ static gk_status fm_freqs_prep(const gk_fm *fm, gk_real wa, gk_real wb, gk_real 
     return GK_OK;
 }
 
-gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *abs_rate,
-                                gk_real *sens)
-{
-    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0);
-    gk_status st;
-
-    if (abs_rate == NULL) {
-        return GK_E_NULL;
-    }
-    st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
-    if (st != GK_OK) {
-        return st;
-    }
-    st = fm_solve(fm, lo, hi, &x);
-    if (st != GK_OK) {
-        return st;
-    }
-    return fm_finish(fm, x, hi - lo, abs_rate, sens);
-}
-
-gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
-                                   gk_real *abs_rate, gk_real *sens)
+/* gk_fm_rate_from_freqs (nl = 0) and gk_fm_rate_from_freqs_nl (nl = 1, amp). */
+static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp, int nl,
+                              gk_real *abs_rate, gk_real *sens)
 {
     gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), s, rmax;
     gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0), dlo = GK_R(0.0), dhi = GK_R(0.0);
@@ -896,6 +866,10 @@ gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, cons
     st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
     if (st != GK_OK) {
         return st;
+    }
+    if (!nl) {
+        st = fm_solve(fm, lo, hi, &x);
+        return (st != GK_OK) ? st : fm_finish(fm, x, hi - lo, abs_rate, sens);
     }
     st = fm_amp_check(fm, amp, &r2lo, &r2hi);
     if (st != GK_OK) {
@@ -944,8 +918,17 @@ gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, cons
         }
     }
     st = fm_solve(fm, lo - dlo, hi - dhi, &x);
-    if (st != GK_OK) {
-        return st;
-    }
-    return fm_finish(fm, x, (hi - dhi) - (lo - dlo), abs_rate, sens);
+    return (st != GK_OK) ? st : fm_finish(fm, x, (hi - dhi) - (lo - dlo), abs_rate, sens);
+}
+
+gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *abs_rate,
+                                gk_real *sens)
+{
+    return fm_rate_pair(fm, wa, wb, NULL, 0, abs_rate, sens);
+}
+
+gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
+                                   gk_real *abs_rate, gk_real *sens)
+{
+    return fm_rate_pair(fm, wa, wb, amp, 1, abs_rate, sens);
 }
