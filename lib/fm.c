@@ -376,6 +376,7 @@ static int fm_roots(const gk_fm *fm, gk_real s, gk_real xr[2], gk_real q[3], int
 
     q[0] = b;
     q[1] = c0;
+    q[2] = GK_R(0.0);
     *sep = 0;
     if (disc < GK_R(0.0)) {
         if (disc < -FM_ROUND_ULPS * GK_REAL_EPSILON * (b * b + fm_fabs(GK_R(4.0) * fm->qa * c0))) {
@@ -750,8 +751,7 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout
 {
     gk_real s = (lo >= GK_R(0.0)) ? hi - lo : hi;
     gk_real cm = (lo >= GK_R(0.0)) ? lo * lo + hi * hi : GK_R(-1.0);
-    gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)}, q[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
-    gk_real dx[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)}, q[3], dx[3]; /* filled in [0, n) */
     int n, nr, i, best = -1, bcls = FM_CAND_BAD, c, crit = 0, sep = 0;
     gk_real res, allowed, bres = GK_R(0.0), x, xr = GK_R(0.0);
     gk_real base =
@@ -848,8 +848,8 @@ static gk_status fm_freqs_prep(const gk_fm *fm, gk_real wa, gk_real wb, gk_real 
     return GK_OK;
 }
 
-/* gk_fm_rate_from_freqs (nl = 0) and gk_fm_rate_from_freqs_nl (nl = 1, amp). */
-static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp, int nl,
+/* gk_fm_rate_from_freqs_nl. */
+static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
                               gk_real *abs_rate, gk_real *sens)
 {
     gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), s, rmax;
@@ -866,10 +866,6 @@ static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_
     st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
     if (st != GK_OK) {
         return st;
-    }
-    if (!nl) {
-        st = fm_solve(fm, lo, hi, &x);
-        return (st != GK_OK) ? st : fm_finish(fm, x, hi - lo, abs_rate, sens);
     }
     st = fm_amp_check(fm, amp, &r2lo, &r2hi);
     if (st != GK_OK) {
@@ -924,11 +920,21 @@ static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_
 gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *abs_rate,
                                 gk_real *sens)
 {
-    return fm_rate_pair(fm, wa, wb, NULL, 0, abs_rate, sens);
+    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0);
+    gk_status st;
+
+    if (abs_rate == NULL) {
+        return GK_E_NULL;
+    }
+    st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
+    if (st == GK_OK) {
+        st = fm_solve(fm, lo, hi, &x);
+    }
+    return (st != GK_OK) ? st : fm_finish(fm, x, hi - lo, abs_rate, sens);
 }
 
 gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
                                    gk_real *abs_rate, gk_real *sens)
 {
-    return fm_rate_pair(fm, wa, wb, amp, 1, abs_rate, sens);
+    return fm_rate_pair(fm, wa, wb, amp, abs_rate, sens);
 }
