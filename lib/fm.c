@@ -563,6 +563,16 @@ static void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real ca, gk_real cb
     v[1] = (r1 ? b1 : t1) * sc;
 }
 
+/* acc[j] += wgt R_j(om), the real diagonal response of coordinate j at om (fm_backbone). */
+static void fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real om, gk_real wgt, gk_real acc[2])
+{
+    gk_real o2 = om * om, a1 = k1 - o2, a2 = k2 - o2;
+    gk_real det = a1 * a2 - o2 * gx;
+
+    acc[0] += wgt * (a2 / det);
+    acc[1] += wgt * (a1 / det);
+}
+
 /* Backbone of mode m (0 lower, 1 upper) of the coupled pair at scaled rate^2
  * x, linear frequencies w[] (fm_eval): d w_m = al[0] rho_lo^2 + al[1] rho_hi^2 (scaled rad/s per amplitude^2).
  * Multiple scales on the linear modes (derivation: tools/docs/fm.md, sec. 5):
@@ -585,8 +595,7 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, const gk_re
     gk_real c11 = fm->c1 * r, c12 = fm->c3 * r;
     gk_real tl1 = GK_R(0.0), tl2 = GK_R(0.0), th1 = GK_R(0.0), th2 = GK_R(0.0);
     gk_real v[2][4];
-    const gk_real cq[2] = {fm->c21s, fm->c22s}, cc[2] = {fm->c31s, fm->c32s};
-    int m, i, j;
+    int m, j;
 
     if (!(k1 > GK_R(0.0)) || !(k2 > GK_R(0.0))) {
         return GK_E_CRITICAL;
@@ -598,22 +607,19 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, const gk_re
     fm_modevec(w[1], th1, th2, c12, c11, 0, 1, v[1] + 2);
     for (m = 0; m < 2; ++m) {
         const int o = 1 - m;
-        const gk_real om[4] = {GK_R(0.0), GK_R(2.0) * w[m], w[m] + w[o], w[m] - w[o]};
-        gk_real rj[2][4], ns = GK_R(0.0), nc = GK_R(0.0), den;
+        gk_real own[2] = {GK_R(0.0), GK_R(0.0)}, crs[2] = {GK_R(0.0), GK_R(0.0)};
+        gk_real ns = GK_R(0.0), nc = GK_R(0.0), den;
 
-        for (i = 0; i < 4; ++i) {
-            const gk_real o2 = om[i] * om[i], a1 = k1 - o2, a2 = k2 - o2;
-            const gk_real det = a1 * a2 - o2 * gx;
-            rj[0][i] = a2 / det;
-            rj[1][i] = a1 / det;
-        }
+        fm_rdiag(k1, k2, gx, GK_R(0.0), GK_R(2.0), own);
+        fm_rdiag(k1, k2, gx, GK_R(2.0) * w[m], GK_R(1.0), own);
+        fm_rdiag(k1, k2, gx, GK_R(0.0), GK_R(1.0), crs);
+        fm_rdiag(k1, k2, gx, w[m] + w[o], GK_R(1.0), crs);
+        fm_rdiag(k1, k2, gx, w[m] - w[o], GK_R(1.0), crs);
         for (j = 0; j < 2; ++j) { /* projected on the left vector (e, -i f) = v[m][2..3] */
-            const gk_real aj = v[m][j], oj = v[o][j], q2 = cq[j] * cq[j];
-            const gk_real *rr4 = rj[j];
-            ns += v[m][2 + j] * aj * aj * aj *
-                  (GK_R(3.0) * cc[j] - GK_R(2.0) * q2 * (GK_R(2.0) * rr4[0] + rr4[1]));
-            nc += v[m][2 + j] * aj * oj * oj *
-                  (GK_R(6.0) * cc[j] - GK_R(4.0) * q2 * (rr4[0] + rr4[2] + rr4[3]));
+            const gk_real aj = v[m][j], oj = v[o][j];
+            const gk_real cq = j ? fm->c22s : fm->c21s, cc = j ? fm->c32s : fm->c31s;
+            ns += v[m][2 + j] * aj * aj * aj * (GK_R(3.0) * cc - GK_R(2.0) * (cq * cq) * own[j]);
+            nc += v[m][2 + j] * aj * oj * oj * (GK_R(6.0) * cc - GK_R(4.0) * (cq * cq) * crs[j]);
         }
         /* nu^T (2 i w + G) mu = i den */
         den = GK_R(4.0) * (v[m][2] * (GK_R(2.0) * w[m] * v[m][0] + c11 * v[m][1]) +
