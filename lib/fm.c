@@ -134,12 +134,9 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     if (!gk_finite(t.scale) || !gk_finite(t.inv_scale) || !(t.inv_scale > GK_R(0.0))) {
         return GK_E_CONFIG;
     }
+    /* scaled rest frequencies in [0.5/GK_FM_RATIO_MAX, 1): no underflow */
     t.w1 = cfg->omega1 * t.inv_scale;
     t.w2 = cfg->omega2 * t.inv_scale;
-    /* the smaller frequency must not underflow to a loss of precision */
-    if (t.w1 < GK_R(1e-15) || t.w2 < GK_R(1e-15)) {
-        return GK_E_CONFIG;
-    }
     t.dw = t.w1 - t.w2;
     t.sw = t.w1 + t.w2;
     w1sq = t.w1 * t.w1;
@@ -147,26 +144,20 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     t.sum0 = w1sq + w2sq;
     t.c2 = cfg->c2;
     t.c4 = cfg->c4;
-    t.g = cfg->c1 * cfg->c3;
+    t.g = cfg->c1 * cfg->c3; /* in [GK_FM_G_MIN, GK_FM_G_MAX]: sqrt(g) >> eps, resolvable split */
     t.sqrt_g = GK_SQRT(t.g);
     t.sigma = t.c2 + t.c4 + t.g;
     dc = t.c2 - t.c4;
+    /* finite inside the valid model range (|c2|, |c4|, g bounded, w <= 1) */
     t.qa = dc * dc + t.g * (GK_R(2.0) * (t.c2 + t.c4) + t.g);
     t.qb0 = GK_R(2.0) * (t.dw * t.sw * dc + t.g * t.sum0);
 
-    /* critical rate^2: the smallest x with k1 = 0 or k2 = 0 */
+    /* critical rate^2: the smallest x with k1 = 0 or k2 = 0, where wn1 = 0 and the split is
+     * wn2 = sqrt(S) = sqrt(sum0 + sigma x); -1 when neither k reaches 0 */
     xc1 = (t.c2 < GK_R(0.0)) ? w1sq / (-t.c2) : GK_R(-1.0);
     xc2 = (t.c4 < GK_R(0.0)) ? w2sq / (-t.c4) : GK_R(-1.0);
-    if (xc1 >= GK_R(0.0) && (xc2 < GK_R(0.0) || xc1 <= xc2)) {
-        t.x_crit = xc1; /* k1 = 0 there, wn1 = 0, wn2^2 = S = k2 + g x */
-        t.s_crit = GK_SQRT(w2sq + t.c4 * xc1 + t.g * xc1);
-    } else if (xc2 >= GK_R(0.0)) {
-        t.x_crit = xc2;
-        t.s_crit = GK_SQRT(w1sq + t.c2 * xc2 + t.g * xc2);
-    } else {
-        t.x_crit = GK_R(-1.0);
-        t.s_crit = GK_R(-1.0);
-    }
+    t.x_crit = (xc1 >= GK_R(0.0) && (xc2 < GK_R(0.0) || xc1 <= xc2)) ? xc1 : xc2;
+    t.s_crit = (t.x_crit >= GK_R(0.0)) ? GK_SQRT(t.sum0 + t.sigma * t.x_crit) : GK_R(-1.0);
     t.c1 = cfg->c1;
     t.c3 = cfg->c3;
     t.c21s = cfg->c21 * t.inv_scale * t.inv_scale;
@@ -180,11 +171,9 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     t.inv_qa = (t.qa != GK_R(0.0)) ? GK_R(1.0) / t.qa : GK_R(0.0);
     t.tol = cfg->freq_tol * t.inv_scale;
     {
-        const gk_real v[12] = {t.g,    t.qa,   t.qb0,  t.sigma, t.x_crit, t.s_crit,
-                               t.c21s, t.c31s, t.c22s, t.c32s,  t.tol,    t.inv_qa};
-        if (!fm_all_finite(v, 12u) ||
-            !(t.g >=
-              GK_REAL_EPSILON * GK_REAL_EPSILON)) { /* sqrt(c1 c3) >= eps: resolvable split */
+        /* these can overflow: a subnormal c2 or c4, a large c21..c32 or freq_tol, a tiny qa */
+        const gk_real v[8] = {t.x_crit, t.s_crit, t.c21s, t.c31s, t.c22s, t.c32s, t.tol, t.inv_qa};
+        if (!fm_all_finite(v, 8u)) {
             return GK_E_CONFIG;
         }
     }
@@ -280,68 +269,74 @@ static gk_real fm_sens(const gk_fm *fm, gk_real x, gk_real r, gk_real s, gk_real
     return r * (fm->g * u2 * a + dk * (dc * u2 - (fm->c2 + fm->c4) * dk)) / (u2 * a * s);
 }
 
-gk_status gk_fm_forward(const gk_fm *fm, gk_real rate, gk_real *wn1, gk_real *wn2)
+static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi, gk_real v[5]);
+static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2lo, gk_real *r2hi);
+
+/* The forward calls: mode 0 gk_fm_forward, 1 gk_fm_forward_nl (amp), 2 gk_fm_split (o1 the
+ * split, o2 the optional sensitivity); else o1, o2 = wn1, wn2. */
+static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int mode, gk_real *o1,
+                        gk_real *o2)
 {
-    gk_real r, lo = GK_R(0.0), hi = GK_R(0.0), sp = GK_R(0.0);
+    gk_real r, v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0);
     gk_status st = fm_check(fm);
 
     if (st != GK_OK) {
         return st;
     }
-    if (wn1 == NULL || wn2 == NULL) {
+    if (o1 == NULL || (mode != 2 && o2 == NULL)) {
         return GK_E_NULL;
+    }
+    if (mode == 1) {
+        st = fm_amp_check(fm, amp, &r2lo, &r2hi);
+        if (st != GK_OK) {
+            return st;
+        }
     }
     if (!gk_finite(rate)) {
         return GK_E_INVALID;
     }
     r = rate * fm->inv_scale;
-    st = fm_eval(fm, r * r, &lo, &hi, &sp);
-    if (st != GK_OK) {
-        *wn1 = fm_nan();
-        *wn2 = fm_nan();
-        return st;
+    st = (mode == 1) ? fm_nl_eval(fm, r * r, r2lo, r2hi, v)
+                     : fm_eval(fm, r * r, &v[0], &v[1], &v[2]);
+    if (mode == 2) {
+        if (st != GK_OK) {
+            return st;
+        }
+        if (!gk_finite(v[2] * fm->scale)) {
+            return GK_E_OVERFLOW; /* finite in scaled units, not in rad/s */
+        }
+        *o1 = (rate < GK_R(0.0) ? -v[2] : v[2]) * fm->scale;
+        if (o2 != NULL) {
+            *o2 = fm_sens(fm, r * r, fm_fabs(r), v[2], GK_R(2.0) * v[0] * v[1]);
+            if (!gk_finite(*o2)) {
+                return GK_E_OVERFLOW; /* *sens is NaN/Inf: extreme rate */
+            }
+        }
+        return GK_OK;
     }
-    if (!gk_finite(hi * fm->scale)) {
-        *wn1 = fm_nan(); /* finite in scaled units, not in rad/s */
-        *wn2 = fm_nan();
-        return GK_E_OVERFLOW;
+    if (st == GK_OK && !gk_finite((v[1] + v[4]) * fm->scale)) {
+        st = GK_E_OVERFLOW; /* finite in scaled units, not in rad/s */
     }
-    *wn1 = lo * fm->scale;
-    *wn2 = hi * fm->scale;
-    return GK_OK;
+    *o1 = (st == GK_OK) ? (v[0] + v[3]) * fm->scale : fm_nan();
+    *o2 = (st == GK_OK) ? (v[1] + v[4]) * fm->scale : fm_nan();
+    return st;
+}
+
+gk_status gk_fm_forward(const gk_fm *fm, gk_real rate, gk_real *wn1, gk_real *wn2)
+{
+    return fm_fwd(fm, rate, NULL, 0, wn1, wn2);
 }
 
 gk_status gk_fm_split(const gk_fm *fm, gk_real rate, gk_real *split, gk_real *sens)
 {
-    gk_real r, x, lo = GK_R(0.0), hi = GK_R(0.0), sp = GK_R(0.0);
-    gk_status st = fm_check(fm);
+    return fm_fwd(fm, rate, NULL, 2, split, sens);
+}
 
-    if (st != GK_OK) {
-        return st;
-    }
-    if (split == NULL) {
-        return GK_E_NULL;
-    }
-    if (!gk_finite(rate)) {
-        return GK_E_INVALID;
-    }
-    r = rate * fm->inv_scale;
-    x = r * r;
-    st = fm_eval(fm, x, &lo, &hi, &sp);
-    if (st != GK_OK) {
-        return st;
-    }
-    if (!gk_finite(sp * fm->scale)) {
-        return GK_E_OVERFLOW; /* finite in scaled units, not in rad/s */
-    }
-    *split = (rate < GK_R(0.0) ? -sp : sp) * fm->scale;
-    if (sens != NULL) {
-        *sens = fm_sens(fm, x, fm_fabs(r), sp, GK_R(2.0) * lo * hi);
-        if (!gk_finite(*sens)) {
-            return GK_E_OVERFLOW; /* *sens is NaN/Inf: extreme rate */
-        }
-    }
-    return GK_OK;
+gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, gk_real *wn1,
+                           gk_real *wn2)
+{
+    return fm_fwd(fm, rate, amp, 1, wn1, wn2);
 }
 
 gk_status gk_fm_critical_rate(const gk_fm *fm, gk_real *rate_crit)
@@ -366,67 +361,65 @@ static gk_real fm_split_tol(const gk_fm *fm, gk_real s)
     return GK_R(2.0) * fm->tol + FM_ROUND_ULPS * GK_REAL_EPSILON * (fm->sw + s);
 }
 
-/* Roots of P(x) = qa x^2 + b x + c0 = 0 for the scaled split s >= 0. Returns
- * the number of real roots written to xr[0..1], and in dx[] an error bound of
- * each root: the split tolerance and the rounding of P propagated through
- * dP/dx (which vanishes where the two roots merge, at the critical point). */
-static int fm_roots(const gk_fm *fm, gk_real s, gk_real xr[2], gk_real dx[2])
+/* Roots of P(x) = qa x^2 + b x + c0 = 0 for the scaled split s >= 0 (q[] gets b, c0 and
+ * sqrt(disc)). Returns the number of real roots written to xr[0..1], the small root c0/q
+ * first; *sep = 1 when the two roots are well separated (|P'| at them >= 2^-4 |b|), the
+ * condition of the fast path. */
+#define FM_FAST_MARGIN GK_R(0.00390625) /* 2^-8 */
+static int fm_roots(const gk_fm *fm, gk_real s, gk_real xr[2], gk_real q[3], int *sep)
 {
     gk_real s2 = s * s;
     gk_real adw = fm_fabs(fm->dw);
     gk_real b = fm->qb0 - GK_R(2.0) * fm->sigma * s2;
     gk_real c0 = ((adw - s) * (adw + s)) * ((fm->sw - s) * (fm->sw + s));
-    gk_real disc, rq, q, tiny, dpdx, ds = fm_split_tol(fm, s);
-    gk_real dcds = fm_fabs(GK_R(2.0) * s * (fm->sw * fm->sw + adw * adw - GK_R(2.0) * s2));
-    int n, i;
+    gk_real disc = b * b - GK_R(4.0) * fm->qa * c0, rq, h;
 
-    if (fm->qa == GK_R(0.0)) {
-        if (b == GK_R(0.0)) {
+    q[0] = b;
+    q[1] = c0;
+    q[2] = GK_R(0.0);
+    *sep = 0;
+    if (disc < GK_R(0.0)) {
+        if (disc < -FM_ROUND_ULPS * GK_REAL_EPSILON * (b * b + fm_fabs(GK_R(4.0) * fm->qa * c0))) {
             return 0;
         }
-        xr[0] = -c0 / b;
-        dpdx = fm_fabs(b);
-        n = 1;
-    } else {
-        disc = b * b - GK_R(4.0) * fm->qa * c0;
-        tiny = FM_ROUND_ULPS * GK_REAL_EPSILON * (b * b + fm_fabs(GK_R(4.0) * fm->qa * c0));
-        if (disc < GK_R(0.0)) {
-            if (disc < -tiny) {
-                return 0;
-            }
-            disc = GK_R(0.0);
-        }
-        rq = GK_SQRT(disc);
-        q = GK_R(-0.5) * (b + GK_COPYSIGN(rq, b));
-        if (q == GK_R(0.0)) {
-            xr[0] = GK_R(0.0); /* b = 0 and disc = 0: c0 = 0, double root 0 */
-            n = 1;
-        } else {
-            xr[0] = c0 / q;
-            xr[1] = q * fm->inv_qa;
-            n = 2;
-        }
-        /* |P'(root)| = sqrt(disc) for both roots; floor ~ sqrt of the rounding
-         * of disc, sqrt(32 eps) (|b| + 2 sqrt|qa c0|) <= that, bounded below by
-         * sqrt(32 eps) |b| (no extra square root) */
-        tiny = FM_SQRT_ROUND * fm_fabs(b);
-        dpdx = rq > tiny ? rq : tiny;
+        disc = GK_R(0.0);
     }
-    if (!(dpdx > GK_R(0.0))) {
-        for (i = 0; i < n; ++i) {
-            dx[i] = GK_REAL_MAX; /* degenerate: unresolved */
-        }
-        return n;
+    rq = GK_SQRT(disc); /* = |b| when qa = 0 (linear case: single root -c0/b) */
+    q[2] = rq;
+    *sep = disc > GK_R(0.0) && !(rq < GK_R(16.0) * FM_FAST_MARGIN * fm_fabs(b));
+    h = GK_R(-0.5) * (b + GK_COPYSIGN(rq, b));
+    if (h == GK_R(0.0)) {
+        xr[0] = GK_R(0.0); /* b = 0 and disc = 0: c0 = 0, double root 0 (or none if qa = 0) */
+        return fm->qa != GK_R(0.0);
     }
-    dpdx = GK_R(1.0) / dpdx;
+    xr[0] = c0 / h;
+    xr[1] = h * fm->inv_qa;
+    return (fm->qa != GK_R(0.0)) ? 2 : 1;
+}
+
+/* Error bound dx[] of the roots xr[0..n) (q[] from fm_roots): the split tolerance and the
+ * rounding of P propagated through dP/dx (which vanishes where the two roots merge, at the
+ * critical point). */
+static void fm_root_err(const gk_fm *fm, gk_real s, const gk_real q[3], const gk_real xr[2], int n,
+                        gk_real dx[3])
+{
+    gk_real s2 = s * s, adw = fm_fabs(fm->dw), b = q[0], c0 = q[1];
+    gk_real ds = fm_split_tol(fm, s);
+    gk_real dcds = fm_fabs(GK_R(2.0) * s * (fm->sw * fm->sw + adw * adw - GK_R(2.0) * s2));
+    /* |P'(root)| = sqrt(disc) for both roots (|b| for qa = 0); floor ~ sqrt of the rounding
+     * of disc, sqrt(32 eps) (|b| + 2 sqrt|qa c0|) <= that, bounded below by sqrt(32 eps) |b|
+     * (no extra square root) */
+    gk_real tiny = FM_SQRT_ROUND * fm_fabs(b);
+    gk_real dpdx = (fm->qa == GK_R(0.0)) ? fm_fabs(b) : (q[2] > tiny ? q[2] : tiny);
+    int i;
+
     for (i = 0; i < n; ++i) {
         gk_real x = fm_fabs(xr[i]);
         gk_real dpds = fm_fabs(GK_R(4.0) * fm->sigma * s * x) + dcds;
         gk_real perr = FM_ROUND_ULPS * GK_REAL_EPSILON *
                        (fm_fabs(fm->qa) * x * x + fm_fabs(b) * x + fm_fabs(c0));
-        dx[i] = (dpds * ds + perr) * dpdx;
+        dx[i] = (dpdx > GK_R(0.0)) ? (dpds * ds + perr) / dpdx : GK_REAL_MAX;
     }
-    return n;
 }
 
 /* Candidate classification for a root x of the squared equation. */
@@ -481,105 +474,7 @@ static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, gk_real *rate_
     return (sv < fm->eta_sg) ? GK_W_DEAD_ZONE : GK_OK;
 }
 
-/* Fast path of the inversion for the well-conditioned common case: returns 1
- * and the root when the small root c0/q is unambiguous (roots well separated,
- * A clearly positive, clearly below the critical point and, with cm >= 0,
- * the common mode matching within the rounding allowance alone and better
- * than the other root); 0 hands over to the general path, which would select
- * the same root in the accepted cases. */
-#define FM_FAST_MARGIN GK_R(0.00390625) /* 2^-8 */
-static int fm_fast(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real *xout)
-{
-    gk_real s2 = s * s;
-    gk_real adw = fm_fabs(fm->dw);
-    gk_real b = fm->qb0 - GK_R(2.0) * fm->sigma * s2;
-    gk_real c0 = ((adw - s) * (adw + s)) * ((fm->sw - s) * (fm->sw + s));
-    gk_real disc, rq, q, x, x2, a, res;
-
-    disc = b * b - GK_R(4.0) * fm->qa * c0;
-    if (!(disc > GK_R(0.0))) {
-        return 0;
-    }
-    rq = GK_SQRT(disc);
-    if (rq < GK_R(16.0) * FM_FAST_MARGIN * fm_fabs(b)) {
-        return 0; /* nearly double root: let the error bounds decide */
-    }
-    q = GK_R(-0.5) * (b + GK_COPYSIGN(rq, b));
-    x = c0 / q;
-    if (!(x >= GK_R(0.0))) {
-        return 0;
-    }
-    if (fm->x_crit >= GK_R(0.0) && !(x < fm->x_crit * (GK_R(1.0) - FM_FAST_MARGIN))) {
-        return 0;
-    }
-    if (!(fm->w1sq + fm->c2 * x > GK_R(0.0)) || !(fm->w2sq + fm->c4 * x > GK_R(0.0))) {
-        return 0;
-    }
-    a = fm->sum0 - s2 + fm->sigma * x;
-    if (!(a > FM_FAST_MARGIN * fm->sum0)) {
-        return 0;
-    }
-    x2 = q * fm->inv_qa; /* 0 when qa = 0 (linear case: single root) */
-    if (cm >= GK_R(0.0)) {
-        res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
-        if (!(res <= base)) {
-            return 0;
-        }
-        if (fm->qa != GK_R(0.0) && fm_fabs(cm - (fm->sum0 + fm->sigma * x2)) <= res) {
-            return 0;
-        }
-    } else if (fm->qa != GK_R(0.0) && x2 >= GK_R(0.0) && x2 <= x) {
-        return 0; /* split only: the smaller root would be preferred */
-    }
-    *xout = x;
-    return 1;
-}
-
-/* Smallest below-critical x explaining scaled split s (split only). */
-static gk_status fm_solve_split(const gk_fm *fm, gk_real s, gk_real *xout)
-{
-    gk_real xr[2] = {GK_R(0.0), GK_R(0.0)}, dx[2] = {GK_R(0.0), GK_R(0.0)};
-    int n, i, crit = 0, found = 0, c;
-    gk_real best = GK_R(0.0), t;
-
-    if (fm_fast(fm, s, GK_R(-1.0), GK_R(0.0), xout)) {
-        return GK_OK;
-    }
-    n = fm_roots(fm, s, xr, dx);
-    /* ascending order: the first below-critical root is the answer */
-    if (n == 2 && xr[1] < xr[0]) {
-        t = xr[0];
-        xr[0] = xr[1];
-        xr[1] = t;
-        t = dx[0];
-        dx[0] = dx[1];
-        dx[1] = t;
-    }
-    for (i = 0; i < n && !found; ++i) {
-        c = fm_classify(fm, s, xr[i], dx[i]);
-        if (xr[i] < GK_R(0.0)) {
-            xr[i] = GK_R(0.0);
-        }
-        if (c == FM_CAND_OK && (!found || xr[i] < best)) {
-            best = xr[i];
-            found = 1;
-        } else if (c == FM_CAND_CRIT) {
-            crit = 1;
-        }
-    }
-    if (!found && fm_fabs(s - fm_fabs(fm->dw)) <= fm_split_tol(fm, s)) {
-        best = GK_R(0.0); /* at rest inside the mismatch dead zone */
-        found = 1;
-    }
-    if (found) {
-        *xout = best;
-        return GK_OK;
-    }
-    if (crit || (fm->s_crit >= GK_R(0.0) && s >= fm->s_crit)) {
-        return GK_E_CRITICAL;
-    }
-    return GK_E_NO_SOLUTION;
-}
+static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout);
 
 gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, gk_real *sens)
 {
@@ -596,7 +491,7 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
         return GK_E_INVALID;
     }
     s = fm_fabs(split) * fm->inv_scale;
-    st = fm_solve_split(fm, s, &x);
+    st = fm_solve(fm, GK_R(-1.0), s, &x);
     if (st != GK_OK) {
         return st;
     }
@@ -619,17 +514,9 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
  * on that interval (at an end point or the middle, or s lies between their
  * values). */
 #if defined(__GNUC__)
-#define FM_NOINLINE __attribute__((noinline)) /* keeps its frame off fm_solve_freqs' */
+#define FM_NOINLINE __attribute__((noinline)) /* keeps its frame off fm_solve's */
 #else
 #define FM_NOINLINE
-#endif
-/* The amplitude-correction chain (rate -> residual -> shift -> backbone -> mode vectors) is
- * five frames deep; with 64-bit reals the shift and the mode vectors are merged into their
- * callers (two frames fewer on the stack), with float they stay calls (less flash). */
-#if defined(__GNUC__) && !defined(GK_REAL_FLOAT)
-#define FM_DEEP_INLINE static inline __attribute__((always_inline))
-#else
-#define FM_DEEP_INLINE static
 #endif
 
 /* ---- amplitude-dependent frequencies of the coupled pair ----------------- */
@@ -654,63 +541,51 @@ static void fm_detune(gk_real k1, gk_real k2, gk_real d, gk_real gx, gk_real p, 
     *lo2 = (h2 < GK_R(0.0)) ? -k2 * gx / h2 : GK_R(0.5) * (ad + rr);
 }
 
-/* Real parts of the two components of Z = L(om)^-1 F for a real F (the
- * imaginary parts do not enter the backbone): L = K - om^2 + i om G,
- * det = (k1 - om^2)(k2 - om^2) - om^2 g x. */
-static void fm_resp(gk_real k1, gk_real k2, gk_real gx, gk_real om, gk_real f0, gk_real f1,
-                    gk_real *z0, gk_real *z1)
+/* Linear mode at scaled frequency w from the detunings t1 = k1 - w^2, t2 = k2 - w^2: of the
+ * rows (w ca, t1) and (t2, w cb) of L(w) the one of larger norm, normalised with unit (the
+ * right vector (a, i b), |.| = 1: ca = c11, cb = c12), else as it is (the left vector
+ * (e, -i f), nu^T L(w) = 0: ca = c12, cb = c11). c11 = c1 W, c12 = c3 W (scaled). A matched
+ * pair at rest (both rows 0): any basis; p for the lower mode, q for the upper (up). */
+static void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real ca, gk_real cb, int unit, int up,
+                       gk_real v[2])
+{
+    gk_real a0 = w * ca, b1 = w * cb, n0 = a0 * a0 + t1 * t1, n1 = t2 * t2 + b1 * b1;
+    int r1 = !(n0 >= n1 && n0 > GK_R(0.0));
+    gk_real n = r1 ? n1 : n0, sc;
+
+    if (!(n > GK_R(0.0))) {
+        v[0] = up ? GK_R(0.0) : GK_R(1.0);
+        v[1] = up ? GK_R(1.0) : GK_R(0.0);
+        return;
+    }
+    sc = unit ? GK_R(1.0) / GK_SQRT(n) : GK_R(1.0);
+    v[0] = (r1 ? t2 : a0) * sc;
+    v[1] = (r1 ? b1 : t1) * sc;
+}
+
+/* acc[j] += wgt R_j(om), the real diagonal response of coordinate j at om (fm_backbone). */
+static void fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real om, gk_real wgt, gk_real acc[2])
 {
     gk_real o2 = om * om, a1 = k1 - o2, a2 = k2 - o2;
     gk_real det = a1 * a2 - o2 * gx;
 
-    *z0 = a2 * f0 / det;
-    *z1 = a1 * f1 / det;
-}
-
-/* Linear mode at scaled frequency w: right vector (a, i b), |.| = 1, left
- * vector (e, -i f) (nu^T L(w) = 0), from the detunings t1 = k1 - w^2,
- * t2 = k2 - w^2; each from the row of L with the larger entries. c11 = c1 W,
- * c12 = c3 W (scaled). */
-FM_DEEP_INLINE void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real c11, gk_real c12, int up,
-                               gk_real v[4])
-{
-    gk_real a0 = w * c11, b0 = t1, a1 = t2, b1 = w * c12, n0, n1, n;
-
-    n0 = a0 * a0 + b0 * b0;
-    n1 = a1 * a1 + b1 * b1;
-    if (n0 >= n1 && n0 > GK_R(0.0)) {
-        n = GK_R(1.0) / GK_SQRT(n0);
-        v[0] = a0 * n;
-        v[1] = b0 * n;
-    } else if (n1 > GK_R(0.0)) {
-        n = GK_R(1.0) / GK_SQRT(n1);
-        v[0] = a1 * n;
-        v[1] = b1 * n;
-    } else { /* matched pair at rest: any basis; take p (lower), q (upper) */
-        v[0] = up ? GK_R(0.0) : GK_R(1.0);
-        v[1] = up ? GK_R(1.0) : GK_R(0.0);
-    }
-    /* left: (w c12, -i t1) or (t2, -i w c11) */
-    a0 = w * c12;
-    a1 = w * c11;
-    if (a0 * a0 + b0 * b0 >= a1 * a1 + t2 * t2 && a0 * a0 + b0 * b0 > GK_R(0.0)) {
-        v[2] = a0;
-        v[3] = b0;
-    } else if (a1 * a1 + t2 * t2 > GK_R(0.0)) {
-        v[2] = t2;
-        v[3] = a1;
-    } else {
-        v[2] = v[0];
-        v[3] = v[1];
-    }
+    acc[0] += wgt * (a2 / det);
+    acc[1] += wgt * (a1 / det);
 }
 
 /* Backbone of mode m (0 lower, 1 upper) of the coupled pair at scaled rate^2
- * x: d w_m = al[0] rho_lo^2 + al[1] rho_hi^2 (scaled rad/s per amplitude^2).
+ * x, linear frequencies w[] (fm_eval): d w_m = al[0] rho_lo^2 + al[1] rho_hi^2 (scaled rad/s per amplitude^2).
  * Multiple scales on the linear modes (derivation: tools/docs/fm.md, sec. 5):
- * the quadratic terms through the responses at 2 w_m, w_m +/- w_o and DC, the
- * cubic ones directly, projected on the left vector. */
-static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[4])
+ * the quadratic terms through the responses at DC, 2 w_m and w_m +/- w_o, the
+ * cubic ones directly, projected on the left vector. With the mode vectors
+ * (a_0, i a_1) of mode m and (o_0, i o_1) of the other, the resonant forcing of
+ * coordinate j (0 = p: c21, c31; 1 = q: c22, c32) is
+ *   own:   a_j^3     (3 c3j - 2 c2j^2 (2 R_j(0) + R_j(2 w_m)))
+ *   cross: a_j o_j^2 (6 c3j - 4 c2j^2 (R_j(0) + R_j(w_m + w_o) + R_j(w_m - w_o)))
+ * with R_j(om) the real response (L(om)^-1)_jj, R_0 = (k2 - om^2)/det,
+ * R_1 = (k1 - om^2)/det, det = (k1 - om^2)(k2 - om^2) - om^2 g x. */
+static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, const gk_real w[2],
+                                         gk_real al[4])
 {
     gk_real k1 = fm->w1sq + fm->c2 * x, k2 = fm->w2sq + fm->c4 * x;
     gk_real gx = fm->g * x, r = GK_SQRT(x);
@@ -718,45 +593,39 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[
     gk_real p = gx * (GK_R(2.0) * (k1 + k2) + gx);
     gk_real rr = GK_SQRT(d * d + p);
     gk_real c11 = fm->c1 * r, c12 = fm->c3 * r;
-    gk_real w[2], tl1 = GK_R(0.0), tl2 = GK_R(0.0), th1 = GK_R(0.0), th2 = GK_R(0.0);
+    gk_real tl1 = GK_R(0.0), tl2 = GK_R(0.0), th1 = GK_R(0.0), th2 = GK_R(0.0);
     gk_real v[2][4];
-    gk_real c21 = fm->c21s, c22 = fm->c22s, c31 = fm->c31s, c32 = fm->c32s;
-    int m;
+    int m, j;
 
     if (!(k1 > GK_R(0.0)) || !(k2 > GK_R(0.0))) {
         return GK_E_CRITICAL;
     }
     fm_detune(k1, k2, d, gx, p, rr, &tl1, &tl2, &th1, &th2);
-    w[0] = GK_SQRT(GK_R(0.5) * (k1 + k2 + gx - rr) > GK_R(0.0)
-                       ? GK_R(2.0) * k1 * k2 / (k1 + k2 + gx + rr)
-                       : GK_R(0.0));
-    w[1] = GK_SQRT(GK_R(0.5) * (k1 + k2 + gx + rr));
-    fm_modevec(w[0], tl1, tl2, c11, c12, 0, v[0]);
-    fm_modevec(w[1], th1, th2, c11, c12, 1, v[1]);
+    fm_modevec(w[0], tl1, tl2, c11, c12, 1, 0, v[0]);
+    fm_modevec(w[0], tl1, tl2, c12, c11, 0, 0, v[0] + 2);
+    fm_modevec(w[1], th1, th2, c11, c12, 1, 1, v[1]);
+    fm_modevec(w[1], th1, th2, c12, c11, 0, 1, v[1] + 2);
     for (m = 0; m < 2; ++m) {
-        int o = 1 - m;
-        gk_real a = v[m][0], b = v[m][1], ao = v[o][0], bo = v[o][1];
-        gk_real e = v[m][2], f = v[m][3];
-        gk_real zaa0, zaa1, zs0, zs1, zd0, zd1;
-        gk_real z0a0 = GK_R(-2.0) * c21 * a * a / k1, z0a1 = GK_R(-2.0) * c22 * b * b / k2;
-        gk_real z0b0 = GK_R(-2.0) * c21 * ao * ao / k1, z0b1 = GK_R(-2.0) * c22 * bo * bo / k2;
-        gk_real ns0, ns1, nc0, nc1, den;
+        const int o = 1 - m;
+        gk_real own[2] = {GK_R(0.0), GK_R(0.0)}, crs[2] = {GK_R(0.0), GK_R(0.0)};
+        gk_real ns = GK_R(0.0), nc = GK_R(0.0), den;
 
-        fm_resp(k1, k2, gx, GK_R(2.0) * w[m], -c21 * a * a, c22 * b * b, &zaa0, &zaa1);
-        fm_resp(k1, k2, gx, w[m] + w[o], GK_R(-2.0) * c21 * a * ao, GK_R(2.0) * c22 * b * bo, &zs0,
-                &zs1);
-        fm_resp(k1, k2, gx, w[m] - w[o], GK_R(-2.0) * c21 * a * ao, GK_R(-2.0) * c22 * b * bo, &zd0,
-                &zd1);
-        /* Re of the p component and Im of the q component of the resonant forcing */
-        ns0 = GK_R(2.0) * c21 * a * (z0a0 + zaa0) + GK_R(3.0) * c31 * a * a * a;
-        ns1 = GK_R(2.0) * c22 * b * (z0a1 - zaa1) + GK_R(3.0) * c32 * b * b * b;
-        nc0 = GK_R(2.0) * c21 * (a * z0b0 + ao * (zs0 + zd0)) + GK_R(6.0) * c31 * ao * ao * a;
-        nc1 = GK_R(2.0) * c22 * (b * z0b1 - bo * zs1 + bo * zd1) + GK_R(6.0) * c32 * bo * bo * b;
+        fm_rdiag(k1, k2, gx, GK_R(0.0), GK_R(2.0), own);
+        fm_rdiag(k1, k2, gx, GK_R(2.0) * w[m], GK_R(1.0), own);
+        fm_rdiag(k1, k2, gx, GK_R(0.0), GK_R(1.0), crs);
+        fm_rdiag(k1, k2, gx, w[m] + w[o], GK_R(1.0), crs);
+        fm_rdiag(k1, k2, gx, w[m] - w[o], GK_R(1.0), crs);
+        for (j = 0; j < 2; ++j) { /* projected on the left vector (e, -i f) = v[m][2..3] */
+            const gk_real aj = v[m][j], oj = v[o][j];
+            const gk_real cq = j ? fm->c22s : fm->c21s, cc = j ? fm->c32s : fm->c31s;
+            ns += v[m][2 + j] * aj * aj * aj * (GK_R(3.0) * cc - GK_R(2.0) * (cq * cq) * own[j]);
+            nc += v[m][2 + j] * aj * oj * oj * (GK_R(6.0) * cc - GK_R(4.0) * (cq * cq) * crs[j]);
+        }
         /* nu^T (2 i w + G) mu = i den */
-        den = GK_R(4.0) *
-              (e * (GK_R(2.0) * w[m] * a + c11 * b) + f * (GK_R(2.0) * w[m] * b + c12 * a));
-        al[2 * m + m] = (e * ns0 + f * ns1) / den;
-        al[2 * m + o] = (e * nc0 + f * nc1) / den;
+        den = GK_R(4.0) * (v[m][2] * (GK_R(2.0) * w[m] * v[m][0] + c11 * v[m][1]) +
+                           v[m][3] * (GK_R(2.0) * w[m] * v[m][1] + c12 * v[m][0]));
+        al[2 * m + m] = ns / den;
+        al[2 * m + o] = nc / den;
         if (!gk_finite(al[2 * m]) || !gk_finite(al[2 * m + 1])) {
             return GK_E_RANGE; /* internal resonance (2 w_m = w_o): no backbone */
         }
@@ -764,19 +633,24 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, gk_real al[
     return GK_OK;
 }
 
-/* Scaled shifts of the lower and upper frequency at scaled rate^2 x. */
-FM_DEEP_INLINE gk_status fm_nl_shift(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi,
-                                     gk_real *dlo, gk_real *dhi)
+/* Linear scaled frequencies and their amplitude shifts at scaled rate^2 x:
+ * v = {lo, hi, split, dlo, dhi}; GK_E_RANGE when a shift is outside the expansion's validity
+ * (relative shift above GK_FM_NL_SHIFT_MAX, or not finite). */
+static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi, gk_real v[5])
 {
     gk_real al[4];
-    gk_status st = fm_backbone(fm, x, al);
+    gk_status st = fm_eval(fm, x, &v[0], &v[1], &v[2]);
 
+    if (st == GK_OK) {
+        st = fm_backbone(fm, x, v, al);
+    }
     if (st != GK_OK) {
         return st;
     }
-    *dlo = al[0] * r2lo + al[1] * r2hi;
-    *dhi = al[2] * r2lo + al[3] * r2hi;
-    if (!gk_finite(*dlo) || !gk_finite(*dhi)) {
+    v[3] = al[0] * r2lo + al[1] * r2hi;
+    v[4] = al[2] * r2lo + al[3] * r2hi;
+    if (!(fm_fabs(v[3]) <= GK_FM_NL_SHIFT_MAX * v[0]) ||
+        !(fm_fabs(v[4]) <= GK_FM_NL_SHIFT_MAX * v[1])) {
         return GK_E_RANGE;
     }
     return GK_OK;
@@ -802,47 +676,6 @@ static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2
     return GK_OK;
 }
 
-gk_status gk_fm_forward_nl(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, gk_real *wn1,
-                           gk_real *wn2)
-{
-    gk_real r, x, lo = GK_R(0.0), hi = GK_R(0.0), sp = GK_R(0.0);
-    gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0), dlo = GK_R(0.0), dhi = GK_R(0.0);
-    gk_status st = fm_check(fm);
-
-    if (st != GK_OK) {
-        return st;
-    }
-    if (wn1 == NULL || wn2 == NULL) {
-        return GK_E_NULL;
-    }
-    st = fm_amp_check(fm, amp, &r2lo, &r2hi);
-    if (st != GK_OK) {
-        return st;
-    }
-    if (!gk_finite(rate)) {
-        return GK_E_INVALID;
-    }
-    r = rate * fm->inv_scale;
-    x = r * r;
-    st = fm_eval(fm, x, &lo, &hi, &sp);
-    if (st == GK_OK) {
-        st = fm_nl_shift(fm, x, r2lo, r2hi, &dlo, &dhi);
-    }
-    if (st != GK_OK) {
-        *wn1 = fm_nan();
-        *wn2 = fm_nan();
-        return st;
-    }
-    if (!(fm_fabs(dlo) <= GK_FM_NL_SHIFT_MAX * lo) || !(fm_fabs(dhi) <= GK_FM_NL_SHIFT_MAX * hi)) {
-        return GK_E_RANGE; /* outside the expansion's validity */
-    }
-    if (!gk_finite((hi + dhi) * fm->scale)) {
-        return GK_E_OVERFLOW;
-    }
-    *wn1 = (lo + dlo) * fm->scale;
-    *wn2 = (hi + dhi) * fm->scale;
-    return GK_OK;
-}
 static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk_real base,
                                       gk_real x, gk_real dx, gk_real *xref)
 {
@@ -894,23 +727,48 @@ static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk
     return n == 0 || ebest <= tol || (smin <= s && s <= smax);
 }
 
-/* Freqs inversion on scaled, ordered lo <= hi. */
-static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout)
+/* Fast acceptance of the small root x = xr[0] in the well-conditioned common case (roots well
+ * separated, fm_roots' *sep): A clearly positive, clearly below the critical point and, with
+ * cm >= 0, the common mode matching within the rounding allowance alone and better than the
+ * other root x2 (split only, cm < 0: x2 not the smaller valid root). 0 hands over to the
+ * general path, which would select the same root in the accepted cases. */
+static int fm_fast(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real x, gk_real x2)
 {
-    gk_real s = hi - lo;
-    gk_real cm = lo * lo + hi * hi; /* measured wn1^2 + wn2^2 */
-    gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
-    gk_real dx[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)};
-    int n, i, best = -1, bcls = FM_CAND_BAD, c;
+    gk_real a = fm->sum0 - s * s + fm->sigma * x, res;
+
+    if (!(x >= GK_R(0.0)) || !(a > FM_FAST_MARGIN * fm->sum0) ||
+        (fm->x_crit >= GK_R(0.0) && !(x < fm->x_crit * (GK_R(1.0) - FM_FAST_MARGIN))) ||
+        !(fm->w1sq + fm->c2 * x > GK_R(0.0)) || !(fm->w2sq + fm->c4 * x > GK_R(0.0))) {
+        return 0;
+    }
+    if (cm < GK_R(0.0)) {
+        return fm->qa == GK_R(0.0) || !(x2 >= GK_R(0.0) && x2 <= x);
+    }
+    res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
+    return res <= base &&
+           (fm->qa == GK_R(0.0) || !(fm_fabs(cm - (fm->sum0 + fm->sigma * x2)) <= res));
+}
+
+/* Inversion on scaled frequencies lo <= hi: the rate^2 x explaining the split hi - lo and the
+ * common mode lo^2 + hi^2 (the candidate of smallest common-mode residual that passes the
+ * classification and the backward check). lo < 0: split s = hi only, the smallest
+ * below-critical x (the rest in the mismatch dead zone when no root is). */
+static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout)
+{
+    gk_real s = (lo >= GK_R(0.0)) ? hi - lo : hi;
+    gk_real cm = (lo >= GK_R(0.0)) ? lo * lo + hi * hi : GK_R(-1.0);
+    gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)}, q[3], dx[3]; /* filled in [0, n) */
+    int n, nr, i, best = -1, bcls = FM_CAND_BAD, c, crit = 0, sep = 0;
     gk_real res, allowed, bres = GK_R(0.0), x, xr = GK_R(0.0);
     gk_real base =
         GK_R(2.0) * (lo + hi) * fm->tol + FM_ROUND_ULPS * GK_REAL_EPSILON * (cm + fm->sum0);
 
-    if (fm_fast(fm, s, cm, base, xout)) {
+    n = nr = fm_roots(fm, s, cand, q, &sep);
+    if (sep && fm_fast(fm, s, cm, base, cand[0], cand[1])) {
+        *xout = cand[0];
         return GK_OK;
     }
-    n = fm_roots(fm, s, cand, dx);
-
+    fm_root_err(fm, s, q, cand, n, dx);
     /* at rest in the mismatch dead zone (split within tolerance of |dw|) */
     if (fm_fabs(s - fm_fabs(fm->dw)) <= fm_split_tol(fm, s)) {
         cand[n] = GK_R(0.0);
@@ -919,18 +777,32 @@ static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real
     }
     for (i = 0; i < n; ++i) {
         x = cand[i] < GK_R(0.0) ? GK_R(0.0) : cand[i];
-        /* common-mode test first (cheap): wn1^2 + wn2^2 = sum0 + sigma x */
-        res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
-        allowed = base + fm_fabs(fm->sigma) * (FM_ROUND_ULPS * GK_REAL_EPSILON * x + dx[i]);
-        if (!(res <= allowed) || !gk_finite(allowed) || (best >= 0 && res >= bres)) {
+        if (cm >= GK_R(0.0)) {
+            /* common-mode test first (cheap): wn1^2 + wn2^2 = sum0 + sigma x */
+            res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
+            allowed = base + fm_fabs(fm->sigma) * (FM_ROUND_ULPS * GK_REAL_EPSILON * x + dx[i]);
+            if (!(res <= allowed) || !gk_finite(allowed)) {
+                continue;
+            }
+        } else {
+            res = (i < nr) ? x : GK_REAL_MAX; /* the rest only when no root is valid */
+        }
+        if (best >= 0 && res >= bres) {
             continue;
         }
-        c = fm_classify(fm, s, cand[i], dx[i]);
-        if (c == FM_CAND_BAD ||
-            (c == FM_CAND_OK && !fm_backward_ok(fm, s, cm, base, x, dx[i], &xr))) {
+        /* split only: the rest is taken as it is */
+        c = (cm < GK_R(0.0) && i >= nr) ? FM_CAND_OK : fm_classify(fm, s, cand[i], dx[i]);
+        if (c == FM_CAND_BAD) {
             continue;
         }
-        if (c == FM_CAND_OK) {
+        if (cm < GK_R(0.0) && c == FM_CAND_CRIT) {
+            crit = 1; /* split only: a critical root counts only when no root is valid */
+            continue;
+        }
+        if (c == FM_CAND_OK && cm >= GK_R(0.0)) {
+            if (!fm_backward_ok(fm, s, cm, base, x, dx[i], &xr)) {
+                continue;
+            }
             cand[i] = xr; /* refined inside the bracket */
         }
         best = i;
@@ -938,10 +810,12 @@ static gk_status fm_solve_freqs(const gk_fm *fm, gk_real lo, gk_real hi, gk_real
         bcls = c;
     }
     if (best < 0) {
-        /* wn1 measured at 0: the critical point itself, where the two roots
-         * of the quadratic merge and are only resolved to sqrt(eps) */
-        if (fm->x_crit >= GK_R(0.0) && lo <= fm_split_tol(fm, s) &&
-            fm_fabs(hi - fm->s_crit) <= fm_split_tol(fm, s) + GK_SQRT(GK_REAL_EPSILON) * hi) {
+        /* split only: at or beyond the critical split. Two frequencies: wn1 measured at 0,
+         * the critical point itself, where the two roots of the quadratic merge and are only
+         * resolved to sqrt(eps) */
+        if ((cm < GK_R(0.0) && (crit || (fm->s_crit >= GK_R(0.0) && s >= fm->s_crit))) ||
+            (cm >= GK_R(0.0) && fm->x_crit >= GK_R(0.0) && lo <= fm_split_tol(fm, s) &&
+             fm_fabs(hi - fm->s_crit) <= fm_split_tol(fm, s) + GK_SQRT(GK_REAL_EPSILON) * hi)) {
             return GK_E_CRITICAL;
         }
         return GK_E_NO_SOLUTION;
@@ -980,53 +854,15 @@ static gk_status fm_freqs_prep(const gk_fm *fm, gk_real wa, gk_real wb, gk_real 
     return GK_OK;
 }
 
-gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *abs_rate,
-                                gk_real *sens)
-{
-    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0);
-    gk_status st;
-
-    if (abs_rate == NULL) {
-        return GK_E_NULL;
-    }
-    st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
-    if (st != GK_OK) {
-        return st;
-    }
-    st = fm_solve_freqs(fm, lo, hi, &x);
-    if (st != GK_OK) {
-        return st;
-    }
-    return fm_finish(fm, x, hi - lo, abs_rate, sens);
-}
-
-/* Residual of the amplitude correction at scaled |rate| r: linear split plus
- * the nonlinear split shift minus the measured split s; the shifts too. */
-static gk_status fm_nl_resid(const gk_fm *fm, gk_real r, gk_real s, gk_real r2lo, gk_real r2hi,
-                             gk_real *res, gk_real *dlo, gk_real *dhi)
-{
-    gk_real l = GK_R(0.0), h = GK_R(0.0), sp = GK_R(0.0);
-    gk_status st = fm_eval(fm, r * r, &l, &h, &sp);
-
-    if (st == GK_OK) {
-        st = fm_nl_shift(fm, r * r, r2lo, r2hi, dlo, dhi);
-    }
-    if (st != GK_OK) {
-        return st;
-    }
-    if (!(fm_fabs(*dlo) <= GK_FM_NL_SHIFT_MAX * l) || !(fm_fabs(*dhi) <= GK_FM_NL_SHIFT_MAX * h)) {
-        return GK_E_RANGE; /* outside the expansion's validity */
-    }
-    *res = sp + (*dhi - *dlo) - s;
-    return GK_OK;
-}
-
-gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
-                                   gk_real *abs_rate, gk_real *sens)
+/* gk_fm_rate_from_freqs_nl. */
+static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
+                              gk_real *abs_rate, gk_real *sens)
 {
     gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), s, rmax;
     gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0), dlo = GK_R(0.0), dhi = GK_R(0.0);
-    gk_real ra, rb, ga = GK_R(0.0), gb = GK_R(0.0), rn, den;
+    gk_real v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    gk_real ra = GK_R(0.0), rb = GK_R(0.0), ga = GK_R(0.0), gb = GK_R(0.0), gbest = GK_REAL_MAX;
+    gk_real rn, den;
     gk_status st;
     int i;
 
@@ -1041,56 +877,70 @@ gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, cons
     if (st != GK_OK) {
         return st;
     }
-    /* Solve split(r) + dhi(r) - dlo(r) = hi - lo for the scaled |rate| r by
-     * secant steps (forward evaluations only), started from the rate of the
-     * uncorrected split and one correction step; the common mode, shifted by
-     * the nonlinearity, is tested only at the end on the corrected pair. */
+    /* Solve split(r) + dhi(r) - dlo(r) = hi - lo for the scaled |rate| r by secant steps
+     * (forward evaluations only), started from the rate of the uncorrected split and one
+     * correction step; the shifts of the best step are removed and the common mode, shifted
+     * by the nonlinearity, is tested only at the end on the corrected pair. */
     s = hi - lo;
     rmax = (fm->x_crit >= GK_R(0.0))
                ? GK_SQRT(fm->x_crit) * (GK_R(1.0) - GK_REAL_EPSILON * GK_R(64.0))
                : GK_REAL_MAX;
-    ra = (fm_solve_split(fm, s, &x) == GK_OK) ? GK_SQRT(x) : GK_R(0.0);
-    st = fm_nl_resid(fm, ra, s, r2lo, r2hi, &ga, &dlo, &dhi);
-    if (st != GK_OK) {
-        return st;
-    }
-    rb = (fm_solve_split(fm, s - (dhi - dlo), &x) == GK_OK) ? GK_SQRT(x) : ra;
-    gb = ga;
-    if (rb != ra) {
-        st = fm_nl_resid(fm, rb, s, r2lo, r2hi, &gb, &dlo, &dhi);
+    for (i = 0; i < GK_FM_NL_STEPS; ++i) {
+        if (i < 2) {
+            /* the split minus the shifts of the step before (none before the first) */
+            rn = (fm_solve(fm, GK_R(-1.0), s - (v[4] - v[3]), &x) == GK_OK) ? GK_SQRT(x) : rb;
+            if (i == 1 && rn == rb) {
+                break;
+            }
+        } else {
+            den = gb - ga;
+            if (gb == GK_R(0.0) || rb == ra || den == GK_R(0.0)) {
+                break;
+            }
+            rn = rb - gb * (rb - ra) / den;
+            if (!(rn >= GK_R(0.0))) {
+                rn = GK_R(0.5) * rb; /* keep the rate non-negative */
+            }
+            if (rn > rmax) {
+                rn = GK_R(0.5) * (rb + rmax);
+            }
+        }
+        st = fm_nl_eval(fm, rn * rn, r2lo, r2hi, v);
         if (st != GK_OK) {
             return st;
-        }
-    }
-    for (i = 2; i < GK_FM_NL_STEPS && gb != GK_R(0.0) && rb != ra; ++i) {
-        den = gb - ga;
-        if (den == GK_R(0.0)) {
-            break;
-        }
-        rn = rb - gb * (rb - ra) / den;
-        if (!(rn >= GK_R(0.0))) {
-            rn = GK_R(0.5) * rb; /* keep the rate non-negative */
-        }
-        if (rn > rmax) {
-            rn = GK_R(0.5) * (rb + rmax);
         }
         ra = rb;
         ga = gb;
         rb = rn;
-        st = fm_nl_resid(fm, rb, s, r2lo, r2hi, &gb, &dlo, &dhi);
-        if (st != GK_OK) {
-            return st;
+        gb = v[2] + (v[4] - v[3]) - s;
+        if (fm_fabs(gb) <= gbest) { /* keep the best step */
+            gbest = fm_fabs(gb);
+            dlo = v[3];
+            dhi = v[4];
         }
     }
-    if (fm_fabs(ga) < fm_fabs(gb)) { /* keep the better of the last two */
-        st = fm_nl_resid(fm, ra, s, r2lo, r2hi, &gb, &dlo, &dhi);
-        if (st != GK_OK) {
-            return st;
-        }
+    st = fm_solve(fm, lo - dlo, hi - dhi, &x);
+    return (st != GK_OK) ? st : fm_finish(fm, x, (hi - dhi) - (lo - dlo), abs_rate, sens);
+}
+
+gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *abs_rate,
+                                gk_real *sens)
+{
+    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0);
+    gk_status st;
+
+    if (abs_rate == NULL) {
+        return GK_E_NULL;
     }
-    st = fm_solve_freqs(fm, lo - dlo, hi - dhi, &x);
-    if (st != GK_OK) {
-        return st;
+    st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
+    if (st == GK_OK) {
+        st = fm_solve(fm, lo, hi, &x);
     }
-    return fm_finish(fm, x, (hi - dhi) - (lo - dlo), abs_rate, sens);
+    return (st != GK_OK) ? st : fm_finish(fm, x, hi - lo, abs_rate, sens);
+}
+
+gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
+                                   gk_real *abs_rate, gk_real *sens)
+{
+    return fm_rate_pair(fm, wa, wb, amp, abs_rate, sens);
 }
