@@ -68,10 +68,6 @@ static void same_demod(const gk_tfg_demod *a, const gk_tfg_demod *b)
     EQ_R(a, b, sr);
     EQ_R(a, b, pr);
     EQ_R(a, b, pi);
-    EQ_R(a, b, er);
-    EQ_R(a, b, ei);
-    EQ_R(a, b, tr);
-    EQ_R(a, b, ti);
     EQ_R(a, b, acc_i);
     EQ_R(a, b, acc_q);
     for (i = 0; i < (GK_TFG_MAX_ORDER + 1) / 2; i++) {
@@ -197,7 +193,7 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
                     } else {
                         if (w == 2) {
                             prop_op = "process(rate[] inside the instance)";
-                            o.rate = (gk_real *)(void *)&a->tr;
+                            o.rate = (gk_real *)(void *)&a->acc_i;
                         } else {
                             prop_op = "process(descriptor inside the instance)";
                             po = (gk_tfg_demod_out *)(void *)((unsigned char *)a +

@@ -196,19 +196,13 @@ static GK_NOINLINE gk_real alias_db(uint32_t D, gk_real g, int n, gk_real f0, gk
     return db;
 }
 
-/* cos/sin of the phase of in-segment offset e, from the exact accumulator (libm). */
-static void phasor_at(const gk_tfg_demod *d, uint32_t e, gk_real *c, gk_real *s)
+/* NCO path: the weight (cos, sin) of the first sample of the current segment, from the exact
+ * accumulator (libm). */
+static void nco_seed(gk_tfg_demod *d)
 {
-    gk_real a = GK_TWO_PI * gki_turns_signed(d->seg.ph + d->inc * (uint64_t)e);
-    *c = GK_COS(a);
-    *s = GK_SIN(a);
-}
-
-/* In-segment offset of the next flush point: the next block end or the segment end. */
-static uint32_t next_flush(const gk_tfg_demod *d)
-{
-    uint32_t e = d->seg_off + d->blk_left;
-    return (e < d->seg_len ? e : d->seg_len) - 1u;
+    const gk_real a = GK_TWO_PI * gki_turns_signed(d->seg.ph);
+    d->pr = GK_COS(a);
+    d->pi = GK_SIN(a);
 }
 
 /* Pre-warped integrator gain of the droop-compensated Butterworth (all sections share it):
@@ -380,8 +374,6 @@ static GK_NOINLINE int settle_count(gk_real g, int n, gk_real tol, uint32_t *k_o
 static void clear_state(gk_tfg_demod *d)
 {
     int k;
-    d->tr = GK_R(0.0);
-    d->ti = GK_R(0.0);
     d->acc_i = GK_R(0.0);
     d->acc_q = GK_R(0.0);
     d->blk_left = d->decim;
@@ -389,7 +381,7 @@ static void clear_state(gk_tfg_demod *d)
     d->n_done = 0u;
     if (d->path == (uint8_t)GK_TFG_PATH_NCO) {
         d->seg.ph = d->ph0;
-        phasor_at(d, next_flush(d), &d->pr, &d->pi);
+        nco_seed(d);
     }
     for (k = 0; k < (int)d->nsec; k++) {
         d->sec[k].s1[0] = d->sec[k].s1[1] = GK_R(0.0);
@@ -578,25 +570,13 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     d->sr = GK_SIN(GK_TWO_PI * gki_turns_signed(inc));
     d->g = g;
     d->gain = gain;
-    /* NCO segment: a whole number of output blocks when D <= 64, so that segment ends never
-     * split a block (one mixing chunk per output); flush points are then the block ends and
-     * the phasor advances by e^{j w D} from one to the next (at most 63 times per segment) */
-    if (D <= GK_TFG_NCO_RESEED) {
-        gk_real a = GK_TWO_PI * gki_turns_signed(inc * (uint64_t)D);
-        d->seg_len = D * (GK_TFG_NCO_RESEED / D);
-        d->er = GK_COS(a);
-        d->ei = GK_SIN(a);
-    } else {
-        d->seg_len = GK_TFG_NCO_RESEED;
-        d->er = GK_R(1.0);
-        d->ei = GK_R(0.0);
-    }
+    d->seg_len = GK_TFG_NCO_RESEED;
+    d->pr = d->pi = GK_R(0.0);
     if (wneed) {
-        /* table path: the segment is the table period, the flush phasors are not used */
+        /* table path: the segment is the table period */
         fill_table(cfg->work, o.tab_T, D, d->ph0, inc);
         d->seg.tab = cfg->work;
         d->seg_len = o.tab_T;
-        d->pr = d->pi = d->er = d->ei = GK_R(0.0);
     }
     {
         /* sections beyond the designed ones are unused, but *d is fully rewritten */
@@ -624,10 +604,7 @@ static int intact(const gk_tfg_demod *d)
     if (d->path == (uint8_t)GK_TFG_PATH_TABLE)
         return d->seg.tab != NULL && d->seg_len <= GK_TFG_TABLE_MAX && d->seg_len % D == 0u &&
                d->seg_off % D == D - d->blk_left;
-    if (d->path != (uint8_t)GK_TFG_PATH_NCO) return 0;
-    if (D <= GK_TFG_NCO_RESEED)
-        return d->seg_len == D * (GK_TFG_NCO_RESEED / D) && d->seg_off % D == D - d->blk_left;
-    return d->seg_len == GK_TFG_NCO_RESEED;
+    return d->path == (uint8_t)GK_TFG_PATH_NCO && d->seg_len == GK_TFG_NCO_RESEED;
 }
 
 gk_status gk_tfg_demod_reset(gk_tfg_demod *d)
@@ -724,49 +701,6 @@ static inline void lowpass(gk_tfg_demod *d, gk_real ui, gk_real uq, gk_real *yi,
     *yq = uq;
 }
 
-/* One Horner step of the mixing sum: T <- T exp(-j w) + x (w = 2 pi f0/fs). */
-#define TFG_HORNER_STEP(xv)                                                                        \
-    do {                                                                                           \
-        const gk_real nr_ = tr * cr + ti * sr + (xv);                                              \
-        ti = ti * cr - tr * sr;                                                                    \
-        tr = nr_;                                                                                  \
-    } while (0)
-
-/* Horner mixing of m samples into (*ptr, *pti). */
-static inline void horner(const gk_real *xp, uint32_t m, gk_real cr, gk_real sr, gk_real *ptr,
-                          gk_real *pti)
-{
-    gk_real tr = *ptr, ti = *pti;
-    const gk_real *const xe = xp + (m & ~3u);
-    while (xp < xe) {
-        TFG_HORNER_STEP(xp[0]);
-        TFG_HORNER_STEP(xp[1]);
-        TFG_HORNER_STEP(xp[2]);
-        TFG_HORNER_STEP(xp[3]);
-        xp += 4;
-    }
-    if (m & 2u) {
-        TFG_HORNER_STEP(xp[0]);
-        TFG_HORNER_STEP(xp[1]);
-        xp += 2;
-    }
-    if (m & 1u) TFG_HORNER_STEP(xp[0]);
-    *ptr = tr;
-    *pti = ti;
-}
-
-/* Add a pending Horner sum anchored at in-segment offset seg_off - 1 to the accumulators
- * (before externally referenced samples are mixed; phasor from libm). */
-static void flush_partial(gk_tfg_demod *d)
-{
-    gk_real c, s;
-    phasor_at(d, d->seg_off - 1u, &c, &s);
-    d->acc_i += c * d->tr - s * d->ti;
-    d->acc_q += c * d->ti + s * d->tr;
-    d->tr = GK_R(0.0);
-    d->ti = GK_R(0.0);
-}
-
 static int sample_ok(const gk_real *x, const gk_real *ri, const gk_real *rq, uint32_t j)
 {
     if (!gk_finite(x[j])) return 0;
@@ -775,240 +709,206 @@ static int sample_ok(const gk_real *x, const gk_real *ri, const gk_real *rq, uin
     return 1;
 }
 
-/* External-reference mixing of m samples straight into the accumulators. */
-static void mix_ext(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const gk_real *rq,
-                    uint32_t m)
+/* External-reference mixing of m samples into (*pai, *paq). */
+static void mix_ext(const gk_real *x, const gk_real *ri, const gk_real *rq, uint32_t m,
+                    gk_real *pai, gk_real *paq)
 {
-    gk_real ai = d->acc_i, aq = d->acc_q;
+    gk_real ai = *pai, aq = *paq;
     uint32_t j;
     for (j = 0; j < m; j++) ai += x[j] * ri[j];
     if (rq)
         for (j = 0; j < m; j++) aq += x[j] * rq[j];
-    d->acc_i = ai;
-    d->acc_q = aq;
-}
-
-/* Start of the next NCO segment (D <= 64: at a block boundary). */
-static void next_segment(gk_tfg_demod *d)
-{
-    d->seg.ph += d->inc * (uint64_t)d->seg_len;
-    d->seg_off = 0u;
-    phasor_at(d, next_flush(d), &d->pr, &d->pi);
-}
-
-/* Move the flush phasor to the next flush point after one was reached (seg_off/blk_left
- * already advanced, blk_left reloaded when an output was due). Depends only on positions. */
-static void advance_anchor(gk_tfg_demod *d)
-{
-    if (d->seg_off == d->seg_len) {
-        next_segment(d);
-    } else if (d->decim <= GK_TFG_NCO_RESEED) {
-        /* next block end, D samples on: rotate by e^{j w D} */
-        const gk_real c = d->pr, s = d->pi;
-        d->pr = c * d->er - s * d->ei;
-        d->pi = s * d->er + c * d->ei;
-    } else {
-        phasor_at(d, next_flush(d), &d->pr, &d->pi);
-    }
+    *pai = ai;
+    *paq = aq;
 }
 
 /* Filter-input limit: keeps the Butterworth states far from overflow. */
 #define TFG_U_MAX (GK_REAL_MAX / GK_R(1048576.0))
-/* The table path's one test of a block's filter input: false for NaN/Inf and for |ui| + |uq|
- * above the limit. */
+/* The one test of a block's filter input: false for NaN/Inf and for |ui| + |uq| above the
+ * limit. */
 #define TFG_U_OK(ui, uq) (GK_FABS(ui) + GK_FABS(uq) <= TFG_U_MAX)
+/* (a - a) + (b - b) is 0 for finite a, b and NaN otherwise (never overflows) */
+#define TFG_FINITE2(a, b) (((a) - (a)) + ((b) - (b)) == GK_R(0.0))
+
+/* NCO path: mixing weights generated per chunk of at most TFG_CHUNK samples. */
+#define TFG_CHUNK 16u
 
 /* The input of a block call: real samples, or integer codes with their ADC mapping. */
 typedef enum { TFG_IN_REAL, TFG_IN_I16, TFG_IN_I32 } tfg_in_kind;
 typedef struct tfg_src {
+    const void *x;    /* gk_real, int16_t or int32_t samples */
     tfg_in_kind kind;
-    const gk_real *xr;
-    const int16_t *x16;
-    const int32_t *x32;
-    gk_real off;    /* ADC offset (codes) */
-    gk_real scale;  /* ADC scale (input units per code) */
-    int32_t lo, hi; /* ADC code limits */
-    int clip;       /* count clipped codes */
-    int bounded;    /* integer input whose filter input provably stays below TFG_U_MAX */
+    gk_real off;      /* ADC offset (codes) */
+    gk_real scale;    /* ADC scale (input units per code) */
+    uint32_t lo1;     /* code_min + 1 */
+    uint32_t span;    /* code_max - code_min - 1: clipped iff (code - lo1) mod 2^32 >= span */
+    int clip;         /* count clipped codes */
 } tfg_src;
 
-/* NCO path mixing of m samples of src from input index i (Horner, as horner()); integer codes
- * are converted (scale (code - offset)) in the loop. Returns the clipped-code count. */
-static GK_NOINLINE uint32_t horner_src(const tfg_src *sp, size_t i, uint32_t m, gk_real cr,
-                                       gk_real sr, gk_real *ptr, gk_real *pti)
+/* Mixing of m samples of src from input index i with the weights w ((cos, sin) pairs) into
+ * (*pai, *paq), in sample order: the one operation sequence of both paths and every caller
+ * (so results do not depend on how the caller splits its blocks). A code is converted to
+ * (code - offset) in the loop (exact in double, to 24 bits in float). Returns the count of
+ * codes at or beyond the ADC limits (0 for real input). */
+static uint32_t mix(const tfg_src *sp, size_t i, const gk_real *w, uint32_t m, gk_real *pai,
+                    gk_real *paq)
 {
-    gk_real tr, ti;
+    gk_real ai = *pai, aq = *paq;
     uint32_t nc = 0u, j;
     if (sp->kind == TFG_IN_REAL) {
-        horner(sp->xr + i, m, cr, sr, ptr, pti);
-        return 0u;
-    }
-    tr = *ptr;
-    ti = *pti;
-    for (j = 0; j < m; j++) {
-        const int32_t c = sp->kind == TFG_IN_I16 ? (int32_t)sp->x16[i + j] : sp->x32[i + j];
-        const gk_real xv = ((gk_real)c - sp->off) * sp->scale;
-        nc += (uint32_t)(c <= sp->lo || c >= sp->hi);
-        TFG_HORNER_STEP(xv);
-    }
-    *ptr = tr;
-    *pti = ti;
-    return sp->clip ? nc : 0u;
-}
-
-static int src_finite(const tfg_src *sp, size_t i)
-{
-    return sp->kind != TFG_IN_REAL || gk_finite(sp->xr[i]);
-}
-
-/* Hot path, internal NCO, D <= 64, called at a block start (blk_left = D, so the Horner sum
- * and the accumulators are 0): up to nblk complete blocks, one mixing run per block straight
- * to the flush point, no per-sample branch. One test on the filter input catches a non-finite
- * sample (NaN/Inf propagate through the sums), a Horner overflow and a filter-input overflow
- * at once; at the first block that fails it, it stops before consuming that block (the caller
- * redoes it the careful way). Returns the number of blocks done. Same operations, in the same
- * order, as the general path of run(), so results do not depend on which path ran. */
-static size_t run_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk, gk_real *rate,
-                         gk_real *quad, size_t *nclip)
-{
-    const uint32_t D = d->decim, L = d->seg_len;
-    const gk_real cr = d->cr, sr = d->sr, gain = d->gain;
-    const int real_in = sp->kind == TFG_IN_REAL;
-    size_t k, i = i0, ncl = 0u;
-    for (k = 0; k < nblk; k++) {
-        gk_real tr = GK_R(0.0), ti = GK_R(0.0), yi, yq;
-        const gk_real c = d->pr, s = d->pi;
-        gk_real ui, uq;
-        uint32_t nc = 0u;
-        if (real_in)
-            horner(sp->xr + i, D, cr, sr, &tr, &ti);
-        else
-            nc = horner_src(sp, i, D, cr, sr, &tr, &ti);
-        /* acc (= 0) + exp(j theta_last) T, times 2 scale/D */
-        ui = (GK_R(0.0) + (c * tr - s * ti)) * gain;
-        uq = (GK_R(0.0) + (c * ti + s * tr)) * gain;
-        if (!(GK_FABS(ui) <= TFG_U_MAX && GK_FABS(uq) <= TFG_U_MAX)) break;
-        ncl += nc;
-        i += D;
-        d->seg_off += D;
-        if (d->seg_off == L) {
-            next_segment(d);
-        } else {
-            /* next block end, D samples on: rotate by e^{j w D} */
-            d->pr = c * d->er - s * d->ei;
-            d->pi = s * d->er + c * d->ei;
+        const gk_real *x = (const gk_real *)sp->x + i;
+        for (j = m >> 1; j != 0u; j--) {
+            const gk_real x0 = x[0], x1 = x[1];
+            ai += x0 * w[0];
+            aq += x0 * w[1];
+            ai += x1 * w[2];
+            aq += x1 * w[3];
+            x += 2;
+            w += 4;
         }
-        lowpass(d, ui, uq, &yi, &yq);
-        if (rate) rate[k] = yi;
-        if (quad) quad[k] = yq;
+        if (m & 1u) {
+            ai += x[0] * w[0];
+            aq += x[0] * w[1];
+        }
+    } else {
+        const gk_real off = sp->off;
+        const uint32_t lo1 = sp->lo1, span = sp->span;
+        const int16_t *x16 = (const int16_t *)sp->x + i;
+        const int32_t *x32 = (const int32_t *)sp->x + i;
+        if (sp->kind == TFG_IN_I16) {
+            for (j = 0; j < m; j++) {
+                const int32_t c = x16[j];
+                const gk_real xv = (gk_real)c - off;
+                nc += (uint32_t)((uint32_t)c - lo1 >= span);
+                ai += xv * w[2u * j];
+                aq += xv * w[2u * j + 1u];
+            }
+        } else {
+            for (j = 0; j < m; j++) {
+                const int32_t c = x32[j];
+                const gk_real xv = (gk_real)c - off;
+                nc += (uint32_t)((uint32_t)c - lo1 >= span);
+                ai += xv * w[2u * j];
+                aq += xv * w[2u * j + 1u];
+            }
+        }
     }
-    *nclip += ncl;
-    return k;
+    *pai = ai;
+    *paq = aq;
+    return nc;
 }
 
+/* NCO path: the m + 1 weights of the next m samples and the one after, rotated from the
+ * weight of the next sample (pr, pi) by the step (cr, sr). */
+static void nco_weights(const gk_tfg_demod *d, uint32_t m, gk_real *w)
+{
+    gk_real c = d->pr, s = d->pi;
+    const gk_real cr = d->cr, sr = d->sr;
+    uint32_t j;
+    for (j = 0; j <= m; j++) {
+        const gk_real nc = c * cr - s * sr;
+        w[2u * j] = c;
+        w[2u * j + 1u] = s;
+        s = s * cr + c * sr;
+        c = nc;
+    }
+}
+
+/* Block processing, both paths, every input kind: runs of samples up to the next block end
+ * (NCO path: also up to the segment end, at most TFG_CHUNK samples), mixed straight into the
+ * accumulators; at a block end the filter input, one test on it, the low-pass, one output.
+ * A non-finite sample (consumed up to it: GK_E_INVALID) or an overflowing sum (the run not
+ * consumed: GK_E_OVERFLOW) stops the call; so does a block whose filter input would overflow
+ * (consumed and dropped, the filter state kept: GK_E_OVERFLOW). */
 static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, const gk_real *rq,
-                     size_t n, gk_real *rate, gk_real *quad, size_t cap, size_t *n_out,
-                     size_t *n_used, size_t *n_clip)
+                     size_t n, gk_real *rate, gk_real *quad, size_t *n_out, size_t *n_used,
+                     size_t *n_clip)
 {
-    const gk_real *const x = sp->xr; /* real input (the only kind with external references) */
-    size_t i = 0, nout = 0, want, nclip = 0;
+    gk_real wbuf[2u * (TFG_CHUNK + 1u)];
+    size_t i = 0, nout = 0, nclip = 0;
     gk_status st = GK_OK;
-    const uint32_t D = d->decim, L = d->seg_len;
-    const gk_real cr = d->cr, sr = d->sr, gain = d->gain;
-    const int no_quad = ri && !rq;
-    int fast = D <= GK_TFG_NCO_RESEED;
-    /* outputs this block completes */
-    want = (n >= d->blk_left) ? 1u + (n - d->blk_left) / D : 0u;
-    if (want > cap) {
-        if (n_out) *n_out = 0;
-        if (n_used) *n_used = 0;
-        *n_clip = 0;
-        return GK_E_BUFFER;
-    }
-    /* the Horner sum is anchored at the last sample it consumed: flush it before mixing
-     * externally referenced samples in between */
-    if (ri && (d->tr != GK_R(0.0) || d->ti != GK_R(0.0))) flush_partial(d);
+    const uint32_t D = d->decim;
+    const int tab = d->path == (uint8_t)GK_TFG_PATH_TABLE;
+    const gk_real gs = d->gain * sp->scale;
     while (i < n) {
-        if (!ri && fast && d->blk_left == D && n - i >= D) {
-            const size_t nb = (n - i) / D;
-            const size_t k = run_blocks(d, sp, i, nb, rate ? rate + nout : NULL,
-                                        quad ? quad + nout : NULL, &nclip);
-            i += k * D;
-            nout += k;
-            if (k < nb) fast = 0; /* that block goes through the checks below */
-            if (i == n) break;
+        uint32_t m = d->blk_left, left = d->seg_len - d->seg_off;
+        gk_real ai = d->acc_i, aq = d->acc_q;
+        const gk_real *w;
+        if (m > left) m = left;
+        if ((size_t)m > n - i) m = (uint32_t)(n - i);
+        if (tab) {
+            w = d->seg.tab + 2u * d->seg_off;
+        } else {
+            if (m > TFG_CHUNK) m = TFG_CHUNK;
+            nco_weights(d, m, wbuf);
+            w = wbuf;
         }
-        /* run up to the next flush point (block end or segment end), or the end of the data */
-        uint32_t m = L - d->seg_off;
-        int full;
-        if (d->blk_left < m) m = d->blk_left;
-        full = (size_t)m <= n - i;
-        if (!full) m = (uint32_t)(n - i);
-        if (!ri) {
-            gk_real tr = d->tr, ti = d->ti;
-            const uint32_t nc = horner_src(sp, i, m, cr, sr, &tr, &ti);
-            /* (a - a) + (b - b) is 0 for finite a, b and NaN otherwise (never overflows) */
-            if ((tr - tr) + (ti - ti) == GK_R(0.0)) {
-                nclip += nc;
-            } else {
+        if (ri) {
+            const gk_real *const xr = (const gk_real *)sp->x + i;
+            const gk_real *const rqi = rq ? rq + i : NULL;
+            mix_ext(xr, ri + i, rqi, m, &ai, &aq);
+            if (!TFG_FINITE2(ai, aq)) {
                 uint32_t j = 0;
-                while (j < m && src_finite(sp, i + j)) j++;
+                while (j < m && sample_ok(xr, ri + i, rqi, j)) j++;
                 st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
                 m = (st == GK_E_OVERFLOW) ? 0u : j;
-                tr = d->tr;
-                ti = d->ti;
-                nclip += horner_src(sp, i, m, cr, sr, &tr, &ti);
-                if (!((tr - tr) + (ti - ti) == GK_R(0.0))) {
-                    /* the finite prefix itself overflows: consume nothing */
-                    st = GK_E_OVERFLOW;
+                ai = d->acc_i;
+                aq = d->acc_q;
+                mix_ext(xr, ri + i, rqi, m, &ai, &aq);
+                if (!TFG_FINITE2(ai, aq)) {
+                    st = GK_E_OVERFLOW; /* the finite prefix itself overflows */
                     m = 0u;
-                    tr = d->tr;
-                    ti = d->ti;
+                    ai = d->acc_i;
+                    aq = d->acc_q;
                 }
-                full = 0; /* m < distance to the flush point */
-            }
-            if (full) {
-                /* sum x exp(j theta) = exp(j theta_last) T */
-                const gk_real c = d->pr, s = d->pi;
-                d->acc_i += c * tr - s * ti;
-                d->acc_q += c * ti + s * tr;
-                d->tr = GK_R(0.0);
-                d->ti = GK_R(0.0);
-            } else {
-                d->tr = tr;
-                d->ti = ti;
             }
         } else {
-            const gk_real si = d->acc_i, sq = d->acc_q;
-            mix_ext(d, x + i, ri + i, rq ? rq + i : NULL, m);
-            if (!gk_finite(d->acc_i) || !gk_finite(d->acc_q)) {
+            uint32_t nc = mix(sp, i, w, m, &ai, &aq);
+            if (!TFG_FINITE2(ai, aq)) {
+                /* a non-finite sample (consume the samples before it) or an overflowing sum
+                 * (consume nothing of this run) */
                 uint32_t j = 0;
-                d->acc_i = si;
-                d->acc_q = sq;
-                while (j < m && sample_ok(x + i, ri + i, rq ? rq + i : NULL, j)) j++;
+                if (sp->kind == TFG_IN_REAL)
+                    while (j < m && gk_finite(((const gk_real *)sp->x)[i + j])) j++;
+                else
+                    j = m;
                 st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
                 m = (st == GK_E_OVERFLOW) ? 0u : j;
-                if (m > 0u) mix_ext(d, x + i, ri + i, rq ? rq + i : NULL, m);
-                if (!gk_finite(d->acc_i) || !gk_finite(d->acc_q)) {
-                    d->acc_i = si; /* the finite prefix itself overflows: consume nothing */
-                    d->acc_q = sq;
+                ai = d->acc_i;
+                aq = d->acc_q;
+                nc = mix(sp, i, w, m, &ai, &aq); /* real input only */
+                if (!TFG_FINITE2(ai, aq)) {
                     st = GK_E_OVERFLOW;
                     m = 0u;
+                    nc = 0u;
+                    ai = d->acc_i;
+                    aq = d->acc_q;
                 }
-                full = 0;
             }
+            nclip += nc;
         }
         i += m;
         d->blk_left -= m;
         d->seg_off += m;
-        if (!full) break; /* end of the data, or an error stopped it */
+        d->acc_i = ai;
+        d->acc_q = aq;
+        if (d->seg_off == d->seg_len) {
+            d->seg_off = 0u;
+            if (!tab) {
+                d->seg.ph += d->inc * (uint64_t)d->seg_len;
+                nco_seed(d);
+            }
+        } else if (!tab) {
+            d->pr = wbuf[2u * m];
+            d->pi = wbuf[2u * m + 1u];
+        }
+        if (st != GK_OK) break;
         if (d->blk_left == 0u) {
-            const gk_real ui = d->acc_i * gain, uq = d->acc_q * gain;
+            const gk_real ui = ai * gs, uq = aq * gs;
             d->acc_i = GK_R(0.0);
             d->acc_q = GK_R(0.0);
             d->blk_left = D;
-            advance_anchor(d);
-            if (!(GK_FABS(ui) <= TFG_U_MAX && GK_FABS(uq) <= TFG_U_MAX)) {
+            if (!TFG_U_OK(ui, uq)) {
                 /* the filter input would overflow (saturated input or huge scale): drop
                  * this block's sum, keep the filter state, report GK_E_OVERFLOW */
                 st = GK_E_OVERFLOW;
@@ -1017,379 +917,7 @@ static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, cons
             {
                 gk_real yi, yq;
                 lowpass(d, ui, uq, &yi, &yq);
-                if (no_quad) yq = (gk_real)NAN;
-                if (rate) rate[nout] = yi;
-                if (quad) quad[nout] = yq;
-                nout++;
-            }
-        } else {
-            advance_anchor(d); /* segment end inside a block (D > 64) */
-        }
-    }
-    if (n_out) *n_out = nout;
-    if (n_used) *n_used = i;
-    *n_clip = nclip;
-    return st;
-}
-
-/* Outputs this call would complete, for the buffer and alias checks. */
-static size_t outputs_due(const gk_tfg_demod *d, size_t n)
-{
-    return (n >= d->blk_left) ? 1u + (n - d->blk_left) / d->decim : 0u;
-}
-
-/* ---- table path (phase periodic over seg_len = T samples, weights from the work buffer) ---- */
-
-
-/* Mixing of m samples with the table weights w (cos, sin pairs) into (ai, aq), in sample
- * order: the one operation sequence of every table-path caller (so results do not depend on
- * how the caller splits its blocks). LOAD(x, j) gives sample j as gk_real; CLIP(x, j) counts it
- * when it is an integer code at or beyond the ADC limits. Macros, so that the hot loops get
- * them inlined at -Os. */
-#define TFG_MIX1(xp, w, j, ai, aq, LOAD, CLIP)                                                     \
-    do {                                                                                           \
-        const gk_real x_ = LOAD(xp, j);                                                            \
-        CLIP(xp, j);                                                                               \
-        ai += x_ * (w)[2 * (j)];                                                                   \
-        aq += x_ * (w)[2 * (j) + 1];                                                               \
-    } while (0)
-#define TFG_MIX(xp, wp, m, ai, aq, LOAD, CLIP)                                                     \
-    do {                                                                                           \
-        const gk_real *w_ = (wp);                                                                  \
-        uint32_t k_;                                                                               \
-        for (k_ = (m) >> 2; k_ != 0u; k_--) {                                                      \
-            TFG_MIX1(xp, w_, 0, ai, aq, LOAD, CLIP);                                               \
-            TFG_MIX1(xp, w_, 1, ai, aq, LOAD, CLIP);                                               \
-            TFG_MIX1(xp, w_, 2, ai, aq, LOAD, CLIP);                                               \
-            TFG_MIX1(xp, w_, 3, ai, aq, LOAD, CLIP);                                               \
-            (xp) += 4;                                                                             \
-            w_ += 8;                                                                               \
-        }                                                                                          \
-        if ((m)&2u) {                                                                              \
-            TFG_MIX1(xp, w_, 0, ai, aq, LOAD, CLIP);                                               \
-            TFG_MIX1(xp, w_, 1, ai, aq, LOAD, CLIP);                                               \
-            (xp) += 2;                                                                             \
-            w_ += 4;                                                                               \
-        }                                                                                          \
-        if ((m)&1u) {                                                                              \
-            TFG_MIX1(xp, w_, 0, ai, aq, LOAD, CLIP);                                               \
-            (xp) += 1;                                                                             \
-        }                                                                                          \
-    } while (0)
-/* The same sequence without unrolling (general path: partial blocks, other orders). */
-#define TFG_MIX_SIMPLE(xp, wp, m, ai, aq, LOAD, CLIP)                                              \
-    do {                                                                                           \
-        const gk_real *w_ = (wp);                                                                  \
-        uint32_t k_;                                                                               \
-        for (k_ = (m); k_ != 0u; k_--) {                                                           \
-            TFG_MIX1(xp, w_, 0, ai, aq, LOAD, CLIP);                                               \
-            (xp) += 1;                                                                             \
-            w_ += 2;                                                                               \
-        }                                                                                          \
-    } while (0)
-#define TFG_LOAD_R(x, j) ((x)[j])
-#define TFG_LOAD_I(x, j) ((gk_real)(x)[j])
-#define TFG_CLIP_NONE(x, j) ((void)0)
-/* clipped iff code <= lo or code >= hi, i.e. (code - lo - 1) mod 2^32 >= span = hi - lo - 1 */
-#define TFG_CLIP_I(x, j) (nc += (uint32_t)((uint32_t)(x)[j] - lo1 >= span))
-
-/* Mixing of m real samples (one call per run of the general path). */
-static void mix_tab_r(const gk_real *x, const gk_real *w, uint32_t m, gk_real *pai, gk_real *paq)
-{
-    gk_real ai = *pai, aq = *paq;
-    TFG_MIX_SIMPLE(x, w, m, ai, aq, TFG_LOAD_R, TFG_CLIP_NONE);
-    *pai = ai;
-    *paq = aq;
-}
-
-/* The same on integer codes (converted exactly in double, to 24 bits in float), counting the
- * codes at or beyond the limits. */
-#define TFG_MIX_TAB_INT(NAME, TYPE)                                                                \
-    static uint32_t NAME(const TYPE *x, const gk_real *w, uint32_t m, gk_real *pai, gk_real *paq,  \
-                         int32_t lo, int32_t hi)                                                   \
-    {                                                                                              \
-        gk_real ai = *pai, aq = *paq;                                                              \
-        uint32_t nc = 0u;                                                                          \
-        const uint32_t lo1 = (uint32_t)lo + 1u, span = (uint32_t)hi - (uint32_t)lo - 1u;           \
-        TFG_MIX_SIMPLE(x, w, m, ai, aq, TFG_LOAD_I, TFG_CLIP_I);                                   \
-        *pai = ai;                                                                                 \
-        *paq = aq;                                                                                 \
-        return nc;                                                                                 \
-    }
-TFG_MIX_TAB_INT(mix_tab_i16, int16_t)
-TFG_MIX_TAB_INT(mix_tab_i32, int32_t)
-
-/* Mix m samples of src starting at input index i with the weights at table offset pos;
- * returns the clipped-code count (0 for real input). */
-static inline uint32_t mix_tab(const tfg_src *sp, size_t i, const gk_real *w, uint32_t m,
-                               gk_real *pai, gk_real *paq)
-{
-    if (sp->kind == TFG_IN_REAL) {
-        mix_tab_r(sp->xr + i, w, m, pai, paq);
-        return 0u;
-    }
-    if (sp->kind == TFG_IN_I16) return mix_tab_i16(sp->x16 + i, w, m, pai, paq, sp->lo, sp->hi);
-    return mix_tab_i32(sp->x32 + i, w, m, pai, paq, sp->lo, sp->hi);
-}
-
-/* Filter input of a completed block from its mixing sums: real input acc * gain; integer
- * input (acc - offset * block weight sums) * gain * scale (gs). */
-static inline void tab_flush(const tfg_src *sp, const gk_real *sums, gk_real gs, gk_real ai,
-                             gk_real aq, gk_real *ui, gk_real *uq)
-{
-    if (sp->kind == TFG_IN_REAL) {
-        *ui = ai * gs;
-        *uq = aq * gs;
-    } else {
-        *ui = (ai - sp->off * sums[0]) * gs;
-        *uq = (aq - sp->off * sums[1]) * gs;
-    }
-}
-
-/* Order 4 (two second-order sections, the default): the hot loop with both sections' states
- * and coefficients in registers. The same expressions, in the same order, as lowpass(). */
-#define TFG_TAB_BLOCKS4(NAME, TYPE, XFIELD, LOAD, CLIP, FLUSH, CHECK)                              \
-    static GK_NOINLINE size_t NAME(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk,     \
-                                   gk_real gs, gk_real *rate, gk_real *quad, size_t *nclip)        \
-    {                                                                                              \
-        const uint32_t D = d->decim, L = d->seg_len;                                               \
-        const gk_real *const tab = d->seg.tab;                                                     \
-        const TYPE *x = sp->XFIELD + i0;                                                           \
-        const gk_real g = d->g, k1 = d->sec[0].k, h1 = d->sec[0].h;                                \
-        const gk_real k2 = d->sec[1].k, h2 = d->sec[1].h, off = sp->off;                           \
-        gk_real a1 = d->sec[0].s1[0], a2 = d->sec[0].s2[0], b1 = d->sec[0].s1[1];                  \
-        gk_real b2 = d->sec[0].s2[1], c1 = d->sec[1].s1[0], c2 = d->sec[1].s2[0];                  \
-        gk_real e1 = d->sec[1].s1[1], e2 = d->sec[1].s2[1];                                        \
-        const uint32_t lo1 = (uint32_t)sp->lo + 1u;                                                \
-        const uint32_t span = (uint32_t)sp->hi - (uint32_t)sp->lo - 1u;                            \
-        uint32_t pos = d->seg_off, nc = 0u;                                                        \
-        size_t k;                                                                                  \
-        gk_real sink_[2];                                                                          \
-        gk_real *pr_ = rate ? rate : &sink_[0], *pq_ = quad ? quad : &sink_[1];                    \
-        const gk_real *const sm0 = tab + 2u * L;                                                   \
-        const gk_real *sm = sm0 + 2u * (pos / D);                                                  \
-        const size_t sr_ = rate ? 1u : 0u, sq_ = quad ? 1u : 0u;                                   \
-        (void)off;                                                                                 \
-        (void)sm;                                                                                  \
-        (void)lo1;                                                                                 \
-        (void)span;                                                                                \
-        for (k = 0; k < nblk; k++) {                                                               \
-            gk_real ai = GK_R(0.0), aq = GK_R(0.0), ui, uq;                                        \
-            const TYPE *xb = x;                                                                    \
-            const uint32_t nc0 = nc;                                                               \
-            TFG_MIX(xb, tab + 2u * pos, D, ai, aq, LOAD, CLIP);                                    \
-            FLUSH;                                                                                 \
-            if (CHECK && !TFG_U_OK(ui, uq)) {                                                      \
-                nc = nc0;                                                                          \
-                break;                                                                             \
-            }                                                                                      \
-            x = xb;                                                                                \
-            pos += D;                                                                              \
-            sm += 2;                                                                               \
-            if (pos == L) {                                                                        \
-                pos = 0u;                                                                          \
-                sm = sm0;                                                                          \
-            }                                                                                      \
-            {                                                                                      \
-                const gk_real hp = (ui - k1 * a1 - a2) * h1, hq = (uq - k1 * b1 - b2) * h1;        \
-                const gk_real vp = g * hp, vq = g * hq;                                            \
-                const gk_real bp = vp + a1, bq = vq + b1;                                          \
-                const gk_real wp = g * bp, wq = g * bq;                                            \
-                ui = wp + a2;                                                                      \
-                uq = wq + b2;                                                                      \
-                a1 = bp + vp;                                                                      \
-                b1 = bq + vq;                                                                      \
-                a2 = ui + wp;                                                                      \
-                b2 = uq + wq;                                                                      \
-            }                                                                                      \
-            {                                                                                      \
-                const gk_real hp = (ui - k2 * c1 - c2) * h2, hq = (uq - k2 * e1 - e2) * h2;        \
-                const gk_real vp = g * hp, vq = g * hq;                                            \
-                const gk_real bp = vp + c1, bq = vq + e1;                                          \
-                const gk_real wp = g * bp, wq = g * bq;                                            \
-                ui = wp + c2;                                                                      \
-                uq = wq + e2;                                                                      \
-                c1 = bp + vp;                                                                      \
-                e1 = bq + vq;                                                                      \
-                c2 = ui + wp;                                                                      \
-                e2 = uq + wq;                                                                      \
-            }                                                                                      \
-            *pr_ = ui;                                                                             \
-            *pq_ = uq;                                                                             \
-            pr_ += sr_;                                                                            \
-            pq_ += sq_;                                                                            \
-        }                                                                                          \
-        d->sec[0].s1[0] = a1;                                                                      \
-        d->sec[0].s2[0] = a2;                                                                      \
-        d->sec[0].s1[1] = b1;                                                                      \
-        d->sec[0].s2[1] = b2;                                                                      \
-        d->sec[1].s1[0] = c1;                                                                      \
-        d->sec[1].s2[0] = c2;                                                                      \
-        d->sec[1].s1[1] = e1;                                                                      \
-        d->sec[1].s2[1] = e2;                                                                      \
-        d->seg_off = pos;                                                                          \
-        *nclip += nc;                                                                              \
-        return k;                                                                                  \
-    }
-#define TFG_FLUSH_R                                                                                \
-    do {                                                                                           \
-        ui = ai * gs;                                                                              \
-        uq = aq * gs;                                                                              \
-    } while (0)
-#define TFG_FLUSH_I                                                                                \
-    do {                                                                                           \
-        ui = (ai - off * sm[0]) * gs;                                                              \
-        uq = (aq - off * sm[1]) * gs;                                                              \
-    } while (0)
-/* Real input: checked (NaN/Inf/overflow stop the loop). Integer input: the caller proved the
- * filter input bounded (tfg_src.bounded), with or without clip counting. */
-TFG_TAB_BLOCKS4(tab_blocks4_r, gk_real, xr, TFG_LOAD_R, TFG_CLIP_NONE, TFG_FLUSH_R, 1)
-TFG_TAB_BLOCKS4(tab_blocks4_i16, int16_t, x16, TFG_LOAD_I, TFG_CLIP_NONE, TFG_FLUSH_I, 0)
-TFG_TAB_BLOCKS4(tab_blocks4_i16c, int16_t, x16, TFG_LOAD_I, TFG_CLIP_I, TFG_FLUSH_I, 0)
-TFG_TAB_BLOCKS4(tab_blocks4_i32c, int32_t, x32, TFG_LOAD_I, TFG_CLIP_I, TFG_FLUSH_I, 0)
-
-
-/* Hot path of the table path, called at a block start with the accumulators at 0: up to nblk
- * complete blocks, each one mixing run and one check on the filter input (NaN/Inf samples
- * propagate into it). Stops before the first block failing the check (redone by the general
- * path of run_tab()). Same operations in the same order as the general path. */
-static size_t tab_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk, gk_real gs,
-                         gk_real *rate, gk_real *quad, size_t *nclip)
-{
-    const uint32_t D = d->decim, L = d->seg_len;
-    const gk_real *const tab = d->seg.tab;
-    uint32_t pos = d->seg_off;
-    size_t k, i = i0, nc = 0u;
-    if (d->nsec == 2u && d->nsec2 == 2u && (sp->kind == TFG_IN_REAL || sp->bounded)) {
-        /* int32 has one hot loop (with the clip count, dropped when not wanted) */
-        size_t dummy = 0u;
-        if (sp->kind == TFG_IN_REAL) return tab_blocks4_r(d, sp, i0, nblk, gs, rate, quad, nclip);
-        if (sp->kind == TFG_IN_I16) {
-            if (sp->clip) return tab_blocks4_i16c(d, sp, i0, nblk, gs, rate, quad, nclip);
-            return tab_blocks4_i16(d, sp, i0, nblk, gs, rate, quad, nclip);
-        }
-        return tab_blocks4_i32c(d, sp, i0, nblk, gs, rate, quad, sp->clip ? nclip : &dummy);
-    }
-    for (k = 0; k < nblk; k++) {
-        gk_real ai = GK_R(0.0), aq = GK_R(0.0), ui, uq, yi, yq;
-        const uint32_t c = mix_tab(sp, i, tab + 2u * pos, D, &ai, &aq);
-        tab_flush(sp, tab + 2u * L + 2u * (pos / D), gs, ai, aq, &ui, &uq);
-        if (!TFG_U_OK(ui, uq)) break;
-        if (sp->clip) nc += c;
-        i += D;
-        pos += D;
-        if (pos == L) pos = 0u;
-        lowpass(d, ui, uq, &yi, &yq);
-        if (rate) rate[k] = yi;
-        if (quad) quad[k] = yq;
-    }
-    d->seg_off = pos;
-    *nclip += nc;
-    return k;
-}
-
-/* Table-path processing (internal weights, or external references with real input). */
-static gk_status run_tab(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, const gk_real *rq,
-                         size_t n, gk_real *rate, gk_real *quad, size_t cap, size_t *n_out,
-                         size_t *n_used, size_t *n_clip)
-{
-    size_t i = 0, nout = 0, nclip = 0;
-    gk_status st = GK_OK;
-    const uint32_t D = d->decim, L = d->seg_len;
-    const gk_real *const tab = d->seg.tab;
-    const gk_real gs = sp->kind == TFG_IN_REAL ? d->gain : d->gain * sp->scale;
-    const int no_quad = ri && !rq;
-    int fast = 1;
-    if (outputs_due(d, n) > cap) {
-        *n_out = 0;
-        *n_used = 0;
-        *n_clip = 0;
-        return GK_E_BUFFER;
-    }
-    while (i < n) {
-        uint32_t m;
-        int full;
-        gk_real ai, aq;
-        if (!ri && fast && d->blk_left == D && n - i >= D) {
-            const size_t nb = (n - i) / D;
-            const size_t k = tab_blocks(d, sp, i, nb, gs, rate ? rate + nout : NULL,
-                                        quad ? quad + nout : NULL, &nclip);
-            i += k * D;
-            nout += k;
-            if (k < nb) fast = 0; /* that block goes through the checks below */
-            if (i == n) break;
-        }
-        /* up to the block end (never past the table end: T is a multiple of D) */
-        m = d->blk_left;
-        full = (size_t)m <= n - i;
-        if (!full) m = (uint32_t)(n - i);
-        ai = d->acc_i;
-        aq = d->acc_q;
-        if (!ri) {
-            const uint32_t c = mix_tab(sp, i, tab + 2u * d->seg_off, m, &ai, &aq);
-            if ((ai - ai) + (aq - aq) == GK_R(0.0)) {
-                if (sp->clip) nclip += c;
-            } else {
-                /* a non-finite sample (consume the samples before it) or an overflowing sum
-                 * (consume nothing of this run) */
-                uint32_t j = 0;
-                while (j < m && src_finite(sp, i + j)) j++;
-                st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
-                m = (st == GK_E_OVERFLOW) ? 0u : j;
-                ai = d->acc_i;
-                aq = d->acc_q;
-                (void)mix_tab(sp, i, tab + 2u * d->seg_off, m, &ai, &aq); /* real input only */
-                if (!((ai - ai) + (aq - aq) == GK_R(0.0))) {
-                    st = GK_E_OVERFLOW;
-                    m = 0u;
-                    ai = d->acc_i;
-                    aq = d->acc_q;
-                }
-                full = 0;
-            }
-            d->acc_i = ai;
-            d->acc_q = aq;
-        } else {
-            const gk_real si = d->acc_i, sq = d->acc_q;
-            mix_ext(d, sp->xr + i, ri + i, rq ? rq + i : NULL, m);
-            if (!gk_finite(d->acc_i) || !gk_finite(d->acc_q)) {
-                uint32_t j = 0;
-                d->acc_i = si;
-                d->acc_q = sq;
-                while (j < m && sample_ok(sp->xr + i, ri + i, rq ? rq + i : NULL, j)) j++;
-                st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
-                m = (st == GK_E_OVERFLOW) ? 0u : j;
-                if (m > 0u) mix_ext(d, sp->xr + i, ri + i, rq ? rq + i : NULL, m);
-                if (!gk_finite(d->acc_i) || !gk_finite(d->acc_q)) {
-                    d->acc_i = si;
-                    d->acc_q = sq;
-                    st = GK_E_OVERFLOW;
-                    m = 0u;
-                }
-                full = 0;
-            }
-        }
-        i += m;
-        d->blk_left -= m;
-        d->seg_off += m;
-        if (!full) break;
-        {
-            /* block end */
-            const uint32_t b = d->seg_off / D - 1u;
-            gk_real ui, uq;
-            tab_flush(sp, tab + 2u * L + 2u * b, gs, d->acc_i, d->acc_q, &ui, &uq);
-            d->acc_i = GK_R(0.0);
-            d->acc_q = GK_R(0.0);
-            d->blk_left = D;
-            if (d->seg_off == L) d->seg_off = 0u;
-            if (!TFG_U_OK(ui, uq)) {
-                st = GK_E_OVERFLOW; /* the block's sum dropped, filter state kept */
-                break;
-            }
-            {
-                gk_real yi, yq;
-                lowpass(d, ui, uq, &yi, &yq);
-                if (no_quad) yq = (gk_real)NAN;
+                if (ri && !rq) yq = (gk_real)NAN;
                 if (rate) rate[nout] = yi;
                 if (quad) quad[nout] = yq;
                 nout++;
@@ -1398,8 +926,14 @@ static gk_status run_tab(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, 
     }
     *n_out = nout;
     *n_used = i;
-    *n_clip = nclip;
+    *n_clip = sp->clip ? nclip : 0u;
     return st;
+}
+
+/* Outputs this call would complete, for the buffer and alias checks. */
+static size_t outputs_due(const gk_tfg_demod *d, size_t n)
+{
+    return (n >= d->blk_left) ? 1u + (n - d->blk_left) / d->decim : 0u;
 }
 
 /* Bytes of `cnt` reals, saturated. */
@@ -1425,23 +959,8 @@ static gk_status process(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, 
     out->settled_from = 0;
     out->n_clip = 0;
     if (n == 0u) return GK_OK;
-    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
-        st = run_tab(d, sp, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used, &nclip);
-    } else if (ri && (d->tr != GK_R(0.0) || d->ti != GK_R(0.0))) {
-        /* run() folds the pending Horner sum into the accumulators before mixing external
-         * references: undone when the call then consumes nothing (a failed call changes
-         * nothing) */
-        const gk_real ai = d->acc_i, aq = d->acc_q, tr = d->tr, ti = d->ti;
-        st = run(d, sp, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used, &nclip);
-        if (used == 0u) {
-            d->acc_i = ai;
-            d->acc_q = aq;
-            d->tr = tr;
-            d->ti = ti;
-        }
-    } else {
-        st = run(d, sp, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used, &nclip);
-    }
+    if (due > out->cap) return GK_E_BUFFER;
+    st = run(d, sp, ri, rq, n, out->rate, out->quad, &nout, &used, &nclip);
     unsettled = d->settle_n - d->n_done;
     if (unsettled > nout) unsettled = nout;
     d->n_done += (uint32_t)unsettled;
@@ -1453,20 +972,23 @@ static gk_status process(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, 
     return st;
 }
 
+/* A real-valued source (block calls on gk_real samples, the single-sample call). */
+static void real_src(tfg_src *sp, const gk_real *x)
+{
+    sp->x = x;
+    sp->kind = TFG_IN_REAL;
+    sp->off = GK_R(0.0);
+    sp->scale = GK_R(1.0);
+    sp->lo1 = 0u;
+    sp->span = 0u;
+    sp->clip = 0;
+}
+
 gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n, gk_tfg_demod_out *out)
 {
     tfg_src src;
     if (!d || !out || (!x && n > 0u)) return GK_E_NULL;
-    src.kind = TFG_IN_REAL;
-    src.xr = x;
-    src.x16 = NULL;
-    src.x32 = NULL;
-    src.off = GK_R(0.0);
-    src.scale = GK_R(1.0);
-    src.lo = 0;
-    src.hi = 0;
-    src.clip = 0;
-    src.bounded = 0;
+    real_src(&src, x);
     return process(d, &src, NULL, NULL, n, out);
 }
 
@@ -1475,108 +997,55 @@ gk_status gk_tfg_demod_process_ext(gk_tfg_demod *d, const gk_real *x, const gk_r
 {
     tfg_src src;
     if (!d || !out || ((!x || !ri) && n > 0u)) return GK_E_NULL;
-    src.kind = TFG_IN_REAL;
-    src.xr = x;
-    src.x16 = NULL;
-    src.x32 = NULL;
-    src.off = GK_R(0.0);
-    src.scale = GK_R(1.0);
-    src.lo = 0;
-    src.hi = 0;
-    src.clip = 0;
-    src.bounded = 0;
+    real_src(&src, x);
     return process(d, &src, ri, rq, n, out);
 }
 
-/* Checks of the ADC mapping; fills the source. maxc: the largest code magnitude of the type.
- * bounded: every block's filter input |(acc - offset S) gain scale| <= D (maxc + |offset|)
- * |gain scale| (|weights| <= 1) keeps |ui| + |uq| below TFG_U_MAX, so the integer hot loops
- * need no per-block test. */
-static gk_status adc_src(const gk_tfg_demod *d, const gk_tfg_adc *adc, gk_real maxc, tfg_src *sp)
+/* Checks of the ADC mapping; fills the source (nothing consumed on an error). */
+static gk_status process_int(gk_tfg_demod *d, const void *x, tfg_in_kind kind, size_t n,
+                             const gk_tfg_adc *adc, gk_tfg_demod_out *out)
 {
-    gk_real bound;
+    tfg_src src;
+    if (!d || !out || !adc || (!x && n > 0u)) return GK_E_NULL;
+    if (!intact(d)) return GK_E_NOT_INIT;
     if (!gk_finite(adc->scale) || !gk_finite(adc->offset)) return GK_E_INVALID;
     if (adc->scale == GK_R(0.0) || adc->code_min >= adc->code_max) return GK_E_RANGE;
-    sp->off = adc->offset;
-    sp->scale = adc->scale;
-    sp->lo = adc->code_min;
-    sp->hi = adc->code_max;
-    sp->clip = adc->count_clip != 0;
-    bound = (gk_real)d->decim * (maxc + GK_FABS(adc->offset)) * GK_FABS(d->gain * adc->scale);
-    sp->bounded = bound <= GK_R(0.25) * TFG_U_MAX;
-    sp->xr = NULL;
-    sp->x16 = NULL;
-    sp->x32 = NULL;
-    return GK_OK;
+    src.x = x;
+    src.kind = kind;
+    src.off = adc->offset;
+    src.scale = adc->scale;
+    src.lo1 = (uint32_t)adc->code_min + 1u;
+    src.span = (uint32_t)adc->code_max - (uint32_t)adc->code_min - 1u;
+    src.clip = adc->count_clip != 0;
+    return process(d, &src, NULL, NULL, n, out);
 }
 
 gk_status gk_tfg_demod_process_i16(gk_tfg_demod *d, const int16_t *x, size_t n,
                                    const gk_tfg_adc *adc, gk_tfg_demod_out *out)
 {
-    tfg_src src;
-    gk_status st;
-    if (!d || !out || !adc || (!x && n > 0u)) return GK_E_NULL;
-    if (!intact(d)) return GK_E_NOT_INIT;
-    st = adc_src(d, adc, GK_R(32768.0), &src);
-    if (st != GK_OK) return st;
-    src.kind = TFG_IN_I16;
-    src.x16 = x;
-    return process(d, &src, NULL, NULL, n, out);
+    return process_int(d, x, TFG_IN_I16, n, adc, out);
 }
 
 gk_status gk_tfg_demod_process_i32(gk_tfg_demod *d, const int32_t *x, size_t n,
                                    const gk_tfg_adc *adc, gk_tfg_demod_out *out)
 {
-    tfg_src src;
-    gk_status st;
-    if (!d || !out || !adc || (!x && n > 0u)) return GK_E_NULL;
-    if (!intact(d)) return GK_E_NOT_INIT;
-    st = adc_src(d, adc, GK_R(2147483648.0), &src);
-    if (st != GK_OK) return st;
-    src.kind = TFG_IN_I32;
-    src.x32 = x;
-    return process(d, &src, NULL, NULL, n, out);
+    return process_int(d, x, TFG_IN_I32, n, adc, out);
 }
 
-/* The single-sample call at a flush point, on a non-finite sample or an overflow: through
- * the block code (its frame kept out of the fast path's). */
+/* The single-sample call at a flush point (block or segment end), on a non-finite sample, an
+ * overflow or a counter out of its bounds: through the block code (its frame kept out of the
+ * fast path's). */
 static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
                                          int *ready)
 {
     gk_real r = GK_R(0.0), q = GK_R(0.0);
-    size_t no = 0;
+    size_t no = 0, used = 0, nclip = 0;
+    tfg_src src;
     gk_status st;
     if (!gk_finite(x)) return GK_E_INVALID;
     if (!intact(d)) return GK_E_NOT_INIT;
-    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
-        tfg_src src;
-        size_t used = 0, nclip = 0;
-        src.kind = TFG_IN_REAL;
-        src.xr = &x;
-        src.x16 = NULL;
-        src.x32 = NULL;
-        src.off = GK_R(0.0);
-        src.scale = GK_R(1.0);
-        src.lo = 0;
-        src.hi = 0;
-        src.clip = 0;
-        src.bounded = 0;
-        st = run_tab(d, &src, NULL, NULL, 1u, &r, &q, 1u, &no, &used, &nclip);
-    } else {
-        tfg_src src;
-        size_t nclip = 0;
-        src.kind = TFG_IN_REAL;
-        src.xr = &x;
-        src.x16 = NULL;
-        src.x32 = NULL;
-        src.off = GK_R(0.0);
-        src.scale = GK_R(1.0);
-        src.lo = 0;
-        src.hi = 0;
-        src.clip = 0;
-        src.bounded = 0;
-        st = run(d, &src, NULL, NULL, 1u, &r, &q, 1u, &no, NULL, &nclip);
-    }
+    real_src(&src, &x);
+    st = run(d, &src, NULL, NULL, 1u, &r, &q, &no, &used, &nclip);
     if (st == GK_OK && no == 1u) {
         *rate = r;
         *quad = q;
@@ -1591,43 +1060,44 @@ static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *ra
 
 gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad, int *ready)
 {
+    uint32_t bl, p;
     if (!d || !rate || !quad || !ready) return GK_E_NULL;
-    if (!valid(d)) return GK_E_NOT_INIT;
+    if (d->magic != GK_MAGIC_TFG) return GK_E_NOT_INIT;
     *ready = 0;
-    /* not a flush point: one mixing step (the operation the block code does), no output. A
-     * non-finite x makes the sums non-finite (its weights are never both 0), so the one test
-     * below also sends it to the slow path, which reports it. */
-    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
-        const uint32_t p = d->seg_off;
-        /* the counters it moves are checked against their bounds (a corrupted decim or
-         * counter is GK_E_NOT_INIT, never a state change); intact() runs at every flush */
-        if (d->blk_left > 1u && p + 1u < d->seg_len && d->blk_left <= d->decim &&
-            d->seg_len <= GK_TFG_TABLE_MAX && d->seg.tab != NULL) {
-            const gk_real *const w = d->seg.tab + 2u * p;
-            const gk_real ai = d->acc_i + x * w[0], aq = d->acc_q + x * w[1];
-            const gk_real t = ai + aq; /* NaN or Inf when either is (or their sum overflows) */
-            if (t - t == GK_R(0.0)) {
-                d->acc_i = ai;
-                d->acc_q = aq;
-                d->blk_left--;
-                d->seg_off = p + 1u;
-                return GK_OK;
-            }
+    bl = d->blk_left;
+    p = d->seg_off;
+    /* not a flush point: one mixing step (the operation the block code does), no output. The
+     * counters it moves and the index it reads with are checked against their bounds (a
+     * corrupted decim or counter is GK_E_NOT_INIT from the slow path, never a state change);
+     * intact() runs at every flush point. A non-finite x makes the sums non-finite (its
+     * weights are never both 0), so the one test below also sends it to the slow path. */
+    if (bl > 1u && bl <= d->decim && p + 1u < d->seg_len) {
+        gk_real c, s, ai, aq;
+        if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
+            const gk_real *w = d->seg.tab;
+            if (d->seg_len > GK_TFG_TABLE_MAX || !w) return sample_slow(d, x, rate, quad, ready);
+            c = w[2u * p];
+            s = w[2u * p + 1u];
+        } else {
+            if (d->seg_len > GK_TFG_NCO_RESEED) return sample_slow(d, x, rate, quad, ready);
+            c = d->pr;
+            s = d->pi;
         }
-    } else if (d->blk_left > 1u && d->seg_off + 1u < d->seg_len && d->blk_left <= d->decim &&
-               d->seg_len <= GK_TFG_NCO_RESEED) {
-        /* one Horner step (the same operation run() does) */
-        const gk_real cr = d->cr, sr = d->sr;
-        gk_real tr = d->tr, ti = d->ti;
-        TFG_HORNER_STEP(x);
-        if ((tr - tr) + (ti - ti) == GK_R(0.0)) {
-            d->tr = tr;
-            d->ti = ti;
-            d->blk_left--;
-            d->seg_off++;
+        ai = d->acc_i + x * c;
+        aq = d->acc_q + x * s;
+        if (TFG_FINITE2(ai, aq)) {
+            d->acc_i = ai;
+            d->acc_q = aq;
+            d->blk_left = bl - 1u;
+            d->seg_off = p + 1u;
+            if (d->path != (uint8_t)GK_TFG_PATH_TABLE) {
+                /* the next sample's weight (as nco_weights() rotates it) */
+                const gk_real cr = d->cr, sr = d->sr;
+                d->pr = c * cr - s * sr;
+                d->pi = s * cr + c * sr;
+            }
             return GK_OK;
         }
-        /* a non-finite x or an overflowing sum: the slow path reports it, state kept */
     }
     return sample_slow(d, x, rate, quad, ready);
 }

@@ -230,10 +230,8 @@ typedef struct gk_tfg_demod {
     gk_real fs_hz;  /**< input sample rate (Hz) */
     gk_real g;      /**< pre-warped Butterworth integrator gain tan(pi fc'/fout) */
     gk_real gain;   /**< 2*scale/D */
-    gk_real cr, sr; /**< cos/sin(2*pi*f0/fs): Horner step */
-    gk_real pr, pi; /**< cos/sin of the phase of the next flush point (block or segment end) */
-    gk_real er, ei; /**< cos/sin(2*pi*f0*D/fs): advance of pr/pi by one block (D <= 64) */
-    gk_real tr, ti; /**< Horner mixing sum since the last flush, anchored at its last sample */
+    gk_real cr, sr; /**< cos/sin(2*pi*f0/fs): rotation of the NCO weight by one sample */
+    gk_real pr, pi; /**< NCO path: mixing weight cos/sin(theta) of the next sample */
     gk_real acc_i, acc_q; /**< integrate-and-dump accumulators */
     gk_tfg_section sec[(GK_TFG_MAX_ORDER + 1) / 2];
     /** @endcond */
