@@ -667,14 +667,20 @@ gk_status gk_tfg_demod_response(const gk_tfg_demod *d, gk_real f_hz, gk_real *ma
     return GK_OK;
 }
 
+/* A (rate, quad) pair: passed and returned in FPU registers by the hard-float ABIs. */
+typedef struct tfg_pair {
+    gk_real i, q;
+} tfg_pair;
+
 /* Butterworth cascade on one decimated (rate, quad) pair, both channels per section in
  * registers: second-order TPT state-variable sections, then the first-order one when the
  * order is odd. */
-static inline void lowpass(gk_tfg_demod *d, gk_real ui, gk_real uq, gk_real *yi, gk_real *yq)
+static GK_NOINLINE tfg_pair lowpass(gk_tfg_demod *d, tfg_pair u)
 {
     gk_tfg_section *s = d->sec;
     gk_tfg_section *const end2 = d->sec + d->nsec2;
     const gk_real g = d->g;
+    gk_real ui = u.i, uq = u.q;
     for (; s < end2; s++) {
         const gk_real kk = s->k, h = s->h;
         const gk_real a1 = s->s1[0], a2 = s->s2[0], b1 = s->s1[1], b2 = s->s2[1];
@@ -697,8 +703,9 @@ static inline void lowpass(gk_tfg_demod *d, gk_real ui, gk_real uq, gk_real *yi,
         s->s1[0] = ui + vp;
         s->s1[1] = uq + vq;
     }
-    *yi = ui;
-    *yq = uq;
+    u.i = ui;
+    u.q = uq;
+    return u;
 }
 
 static int sample_ok(const gk_real *x, const gk_real *ri, const gk_real *rq, uint32_t j)
@@ -748,12 +755,12 @@ typedef struct tfg_src {
 /* Mixing of m samples of src from input index i with the weights w ((cos, sin) pairs) into
  * (*pai, *paq), in sample order: the one operation sequence of both paths and every caller
  * (so results do not depend on how the caller splits its blocks). A code is converted to
- * (code - offset) in the loop (exact in double, to 24 bits in float). Returns the count of
- * codes at or beyond the ADC limits (0 for real input). */
-static uint32_t mix(const tfg_src *sp, size_t i, const gk_real *w, uint32_t m, gk_real *pai,
-                    gk_real *paq)
+ * (code - offset) in the loop (exact in double, to 24 bits in float). Adds the count of codes
+ * at or beyond the ADC limits to *pnc (nothing for real input). */
+static GK_NOINLINE tfg_pair mix(const tfg_src *sp, size_t i, const gk_real *w, uint32_t m,
+                                 tfg_pair a, uint32_t *pnc)
 {
-    gk_real ai = *pai, aq = *paq;
+    gk_real ai = a.i, aq = a.q;
     uint32_t nc = 0u, j;
     if (sp->kind == TFG_IN_REAL) {
         const gk_real *x = (const gk_real *)sp->x + i;
@@ -793,9 +800,10 @@ static uint32_t mix(const tfg_src *sp, size_t i, const gk_real *w, uint32_t m, g
             }
         }
     }
-    *pai = ai;
-    *paq = aq;
-    return nc;
+    a.i = ai;
+    a.q = aq;
+    *pnc += nc;
+    return a;
 }
 
 /* NCO path: the m + 1 weights of the next m samples and the one after, rotated from the
@@ -814,6 +822,37 @@ static void nco_weights(const gk_tfg_demod *d, uint32_t m, gk_real *w)
     }
 }
 
+/* Table path, called at a block start (accumulators 0) without external references: up to
+ * nblk complete blocks, each one mixing run, one test on the filter input (a non-finite sample
+ * propagates into it) and one output. Stops before the first block failing the test (the
+ * caller redoes it the careful way). The same operations in the same order as run(). */
+static GK_NOINLINE size_t tab_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i, size_t nblk,
+                                     gk_real gs, gk_real *rate, gk_real *quad, uint32_t *pnc)
+{
+    const uint32_t D = d->decim, L = d->seg_len;
+    const gk_real *const tab = d->seg.tab;
+    uint32_t pos = d->seg_off, nc = 0u;
+    size_t k;
+    for (k = 0; k < nblk; k++) {
+        tfg_pair a = {GK_R(0.0), GK_R(0.0)};
+        uint32_t c = 0u;
+        a = mix(sp, i, tab + 2u * pos, D, a, &c);
+        a.i *= gs;
+        a.q *= gs;
+        if (!TFG_U_OK(a.i, a.q)) break;
+        nc += c;
+        i += D;
+        pos += D;
+        if (pos == L) pos = 0u;
+        a = lowpass(d, a);
+        if (rate) rate[k] = a.i;
+        if (quad) quad[k] = a.q;
+    }
+    d->seg_off = pos;
+    *pnc += nc;
+    return k;
+}
+
 /* Block processing, both paths, every input kind: runs of samples up to the next block end
  * (NCO path: also up to the segment end, at most TFG_CHUNK samples), mixed straight into the
  * accumulators; at a block end the filter input, one test on it, the low-pass, one output.
@@ -825,15 +864,28 @@ static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, cons
                      size_t *n_clip)
 {
     gk_real wbuf[2u * (TFG_CHUNK + 1u)];
-    size_t i = 0, nout = 0, nclip = 0;
+    size_t i = 0, nout = 0;
+    uint32_t nclip = 0u;
     gk_status st = GK_OK;
     const uint32_t D = d->decim;
     const int tab = d->path == (uint8_t)GK_TFG_PATH_TABLE;
     const gk_real gs = d->gain * sp->scale;
+    int fast = tab && !ri;
     while (i < n) {
         uint32_t m = d->blk_left, left = d->seg_len - d->seg_off;
-        gk_real ai = d->acc_i, aq = d->acc_q;
+        tfg_pair a;
         const gk_real *w;
+        if (fast && m == D && n - i >= D) {
+            const size_t nb = (n - i) / D;
+            const size_t k = tab_blocks(d, sp, i, nb, gs, rate ? rate + nout : NULL,
+                                        quad ? quad + nout : NULL, &nclip);
+            i += k * D;
+            nout += k;
+            if (k < nb) fast = 0; /* that block goes through the checks below */
+            if (i == n) break;
+        }
+        a.i = d->acc_i;
+        a.q = d->acc_q;
         if (m > left) m = left;
         if ((size_t)m > n - i) m = (uint32_t)(n - i);
         if (tab) {
@@ -846,25 +898,20 @@ static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, cons
         if (ri) {
             const gk_real *const xr = (const gk_real *)sp->x + i;
             const gk_real *const rqi = rq ? rq + i : NULL;
-            mix_ext(xr, ri + i, rqi, m, &ai, &aq);
-            if (!TFG_FINITE2(ai, aq)) {
+            mix_ext(xr, ri + i, rqi, m, &a.i, &a.q);
+            if (!TFG_FINITE2(a.i, a.q)) {
                 uint32_t j = 0;
                 while (j < m && sample_ok(xr, ri + i, rqi, j)) j++;
                 st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
                 m = (st == GK_E_OVERFLOW) ? 0u : j;
-                ai = d->acc_i;
-                aq = d->acc_q;
-                mix_ext(xr, ri + i, rqi, m, &ai, &aq);
-                if (!TFG_FINITE2(ai, aq)) {
-                    st = GK_E_OVERFLOW; /* the finite prefix itself overflows */
-                    m = 0u;
-                    ai = d->acc_i;
-                    aq = d->acc_q;
-                }
+                a.i = d->acc_i;
+                a.q = d->acc_q;
+                mix_ext(xr, ri + i, rqi, m, &a.i, &a.q);
             }
         } else {
-            uint32_t nc = mix(sp, i, w, m, &ai, &aq);
-            if (!TFG_FINITE2(ai, aq)) {
+            uint32_t nc = 0u;
+            a = mix(sp, i, w, m, a, &nc);
+            if (!TFG_FINITE2(a.i, a.q)) {
                 /* a non-finite sample (consume the samples before it) or an overflowing sum
                  * (consume nothing of this run) */
                 uint32_t j = 0;
@@ -874,24 +921,24 @@ static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, cons
                     j = m;
                 st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
                 m = (st == GK_E_OVERFLOW) ? 0u : j;
-                ai = d->acc_i;
-                aq = d->acc_q;
-                nc = mix(sp, i, w, m, &ai, &aq); /* real input only */
-                if (!TFG_FINITE2(ai, aq)) {
-                    st = GK_E_OVERFLOW;
-                    m = 0u;
-                    nc = 0u;
-                    ai = d->acc_i;
-                    aq = d->acc_q;
-                }
+                a.i = d->acc_i;
+                a.q = d->acc_q;
+                nc = 0u;
+                a = mix(sp, i, w, m, a, &nc); /* real input only */
             }
             nclip += nc;
+        }
+        if (!TFG_FINITE2(a.i, a.q)) {
+            st = GK_E_OVERFLOW; /* the finite prefix itself overflows: consume nothing */
+            m = 0u;
+            a.i = d->acc_i;
+            a.q = d->acc_q;
         }
         i += m;
         d->blk_left -= m;
         d->seg_off += m;
-        d->acc_i = ai;
-        d->acc_q = aq;
+        d->acc_i = a.i;
+        d->acc_q = a.q;
         if (d->seg_off == d->seg_len) {
             d->seg_off = 0u;
             if (!tab) {
@@ -904,24 +951,22 @@ static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, cons
         }
         if (st != GK_OK) break;
         if (d->blk_left == 0u) {
-            const gk_real ui = ai * gs, uq = aq * gs;
+            a.i *= gs;
+            a.q *= gs;
             d->acc_i = GK_R(0.0);
             d->acc_q = GK_R(0.0);
             d->blk_left = D;
-            if (!TFG_U_OK(ui, uq)) {
+            if (!TFG_U_OK(a.i, a.q)) {
                 /* the filter input would overflow (saturated input or huge scale): drop
                  * this block's sum, keep the filter state, report GK_E_OVERFLOW */
                 st = GK_E_OVERFLOW;
                 break;
             }
-            {
-                gk_real yi, yq;
-                lowpass(d, ui, uq, &yi, &yq);
-                if (ri && !rq) yq = (gk_real)NAN;
-                if (rate) rate[nout] = yi;
-                if (quad) quad[nout] = yq;
-                nout++;
-            }
+            a = lowpass(d, a);
+            if (ri && !rq) a.q = (gk_real)NAN;
+            if (rate) rate[nout] = a.i;
+            if (quad) quad[nout] = a.q;
+            nout++;
         }
     }
     *n_out = nout;
