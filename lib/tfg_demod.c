@@ -752,6 +752,39 @@ typedef struct tfg_src {
     int clip;         /* count clipped codes */
 } tfg_src;
 
+/* Mixing of m real samples x[] with the weights w[] into (ai, aq) in sample order (x and w are
+ * advanced): the loop of mix(), also inlined in the order-4 block loop. */
+#define TFG_MIX_R(x, w, m, ai, aq)                                                                 \
+    do {                                                                                           \
+        uint32_t j_;                                                                               \
+        for (j_ = (m) >> 2; j_ != 0u; j_--) {                                                      \
+            const gk_real x0_ = (x)[0], x1_ = (x)[1], x2_ = (x)[2], x3_ = (x)[3];                  \
+            ai += x0_ * (w)[0];                                                                    \
+            aq += x0_ * (w)[1];                                                                    \
+            ai += x1_ * (w)[2];                                                                    \
+            aq += x1_ * (w)[3];                                                                    \
+            ai += x2_ * (w)[4];                                                                    \
+            aq += x2_ * (w)[5];                                                                    \
+            ai += x3_ * (w)[6];                                                                    \
+            aq += x3_ * (w)[7];                                                                    \
+            (x) += 4;                                                                              \
+            (w) += 8;                                                                              \
+        }                                                                                          \
+        if ((m)&2u) {                                                                              \
+            const gk_real x0_ = (x)[0], x1_ = (x)[1];                                              \
+            ai += x0_ * (w)[0];                                                                    \
+            aq += x0_ * (w)[1];                                                                    \
+            ai += x1_ * (w)[2];                                                                    \
+            aq += x1_ * (w)[3];                                                                    \
+            (x) += 2;                                                                              \
+            (w) += 4;                                                                              \
+        }                                                                                          \
+        if ((m)&1u) {                                                                              \
+            ai += (x)[0] * (w)[0];                                                                 \
+            aq += (x)[0] * (w)[1];                                                                 \
+        }                                                                                          \
+    } while (0)
+
 /* Mixing of m samples of src from input index i with the weights w ((cos, sin) pairs) into
  * (*pai, *paq), in sample order: the one operation sequence of both paths and every caller
  * (so results do not depend on how the caller splits its blocks). A code is converted to
@@ -764,19 +797,7 @@ static GK_NOINLINE tfg_pair mix(const tfg_src *sp, size_t i, const gk_real *w, u
     uint32_t nc = 0u, j;
     if (sp->kind == TFG_IN_REAL) {
         const gk_real *x = (const gk_real *)sp->x + i;
-        for (j = m >> 1; j != 0u; j--) {
-            const gk_real x0 = x[0], x1 = x[1];
-            ai += x0 * w[0];
-            aq += x0 * w[1];
-            ai += x1 * w[2];
-            aq += x1 * w[3];
-            x += 2;
-            w += 4;
-        }
-        if (m & 1u) {
-            ai += x[0] * w[0];
-            aq += x[0] * w[1];
-        }
+        TFG_MIX_R(x, w, m, ai, aq);
     } else {
         const gk_real off = sp->off;
         const uint32_t lo1 = sp->lo1, span = sp->span;
@@ -833,6 +854,69 @@ static GK_NOINLINE size_t tab_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t 
     const gk_real *const tab = d->seg.tab;
     uint32_t pos = d->seg_off, nc = 0u;
     size_t k;
+    if (d->nsec == 2u && d->nsec2 == 2u) {
+        /* order 4 (the default): both sections' states and coefficients in registers, the
+         * expressions of lowpass() in its order */
+        gk_tfg_section *const s0 = &d->sec[0], *const s1 = &d->sec[1];
+        const gk_real g = d->g, k1 = s0->k, h1 = s0->h, k2 = s1->k, h2 = s1->h;
+        gk_real a1 = s0->s1[0], a2 = s0->s2[0], b1 = s0->s1[1], b2 = s0->s2[1];
+        gk_real c1 = s1->s1[0], c2 = s1->s2[0], e1 = s1->s1[1], e2 = s1->s2[1];
+        const gk_real *const xr = sp->kind == TFG_IN_REAL ? (const gk_real *)sp->x : NULL;
+        for (k = 0; k < nblk; k++) {
+            tfg_pair a = {GK_R(0.0), GK_R(0.0)};
+            uint32_t c = 0u;
+            if (xr) {
+                const gk_real *xp = xr + i, *wp = tab + 2u * pos;
+                TFG_MIX_R(xp, wp, D, a.i, a.q);
+            } else {
+                a = mix(sp, i, tab + 2u * pos, D, a, &c);
+            }
+            a.i *= gs;
+            a.q *= gs;
+            if (!TFG_U_OK(a.i, a.q)) break;
+            nc += c;
+            i += D;
+            pos += D;
+            if (pos == L) pos = 0u;
+            {
+                const gk_real hp = (a.i - k1 * a1 - a2) * h1, hq = (a.q - k1 * b1 - b2) * h1;
+                const gk_real vp = g * hp, vq = g * hq;
+                const gk_real bp = vp + a1, bq = vq + b1;
+                const gk_real wp = g * bp, wq = g * bq;
+                a.i = wp + a2;
+                a.q = wq + b2;
+                a1 = bp + vp;
+                b1 = bq + vq;
+                a2 = a.i + wp;
+                b2 = a.q + wq;
+            }
+            {
+                const gk_real hp = (a.i - k2 * c1 - c2) * h2, hq = (a.q - k2 * e1 - e2) * h2;
+                const gk_real vp = g * hp, vq = g * hq;
+                const gk_real bp = vp + c1, bq = vq + e1;
+                const gk_real wp = g * bp, wq = g * bq;
+                a.i = wp + c2;
+                a.q = wq + e2;
+                c1 = bp + vp;
+                e1 = bq + vq;
+                c2 = a.i + wp;
+                e2 = a.q + wq;
+            }
+            if (rate) rate[k] = a.i;
+            if (quad) quad[k] = a.q;
+        }
+        s0->s1[0] = a1;
+        s0->s2[0] = a2;
+        s0->s1[1] = b1;
+        s0->s2[1] = b2;
+        s1->s1[0] = c1;
+        s1->s2[0] = c2;
+        s1->s1[1] = e1;
+        s1->s2[1] = e2;
+        d->seg_off = pos;
+        *pnc += nc;
+        return k;
+    }
     for (k = 0; k < nblk; k++) {
         tfg_pair a = {GK_R(0.0), GK_R(0.0)};
         uint32_t c = 0u;
