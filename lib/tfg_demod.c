@@ -743,13 +743,13 @@ static void mix_ext(const gk_real *x, const gk_real *ri, const gk_real *rq, uint
 /* The input of a block call: real samples, or integer codes with their ADC mapping. */
 typedef enum { TFG_IN_REAL, TFG_IN_I16, TFG_IN_I32 } tfg_in_kind;
 typedef struct tfg_src {
-    const void *x;    /* gk_real, int16_t or int32_t samples */
+    const void *x; /* gk_real, int16_t or int32_t samples */
     tfg_in_kind kind;
-    gk_real off;      /* ADC offset (codes) */
-    gk_real scale;    /* ADC scale (input units per code) */
-    uint32_t lo1;     /* code_min + 1 */
-    uint32_t span;    /* code_max - code_min - 1: clipped iff (code - lo1) mod 2^32 >= span */
-    int clip;         /* count clipped codes */
+    gk_real off;   /* ADC offset (codes) */
+    gk_real scale; /* ADC scale (input units per code) */
+    uint32_t lo1;  /* code_min + 1 */
+    uint32_t span; /* code_max - code_min - 1: clipped iff (code - lo1) mod 2^32 >= span */
+    int clip;      /* count clipped codes */
 } tfg_src;
 
 /* Mixing of m real samples x[] with the weights w[] into (ai, aq) in sample order (x and w are
@@ -791,7 +791,7 @@ typedef struct tfg_src {
  * (code - offset) in the loop (exact in double, to 24 bits in float). Adds the count of codes
  * at or beyond the ADC limits to *pnc (nothing for real input). */
 static GK_NOINLINE tfg_pair mix(const tfg_src *sp, size_t i, const gk_real *w, uint32_t m,
-                                 tfg_pair a, uint32_t *pnc)
+                                tfg_pair a, uint32_t *pnc)
 {
     gk_real ai = a.i, aq = a.q;
     uint32_t nc = 0u, j;

@@ -226,12 +226,12 @@ typedef struct gk_tfg_demod {
         uint64_t ph;        /**< NCO path: phase of the first sample of the current segment */
         const gk_real *tab; /**< table path: the mixing table (caller's work buffer) */
     } seg;
-    uint64_t inc;   /**< phase increment per sample, turns * 2^64 */
-    gk_real fs_hz;  /**< input sample rate (Hz) */
-    gk_real g;      /**< pre-warped Butterworth integrator gain tan(pi fc'/fout) */
-    gk_real gain;   /**< 2*scale/D */
-    gk_real cr, sr; /**< cos/sin(2*pi*f0/fs): rotation of the NCO weight by one sample */
-    gk_real pr, pi; /**< NCO path: mixing weight cos/sin(theta) of the next sample */
+    uint64_t inc;         /**< phase increment per sample, turns * 2^64 */
+    gk_real fs_hz;        /**< input sample rate (Hz) */
+    gk_real g;            /**< pre-warped Butterworth integrator gain tan(pi fc'/fout) */
+    gk_real gain;         /**< 2*scale/D */
+    gk_real cr, sr;       /**< cos/sin(2*pi*f0/fs): rotation of the NCO weight by one sample */
+    gk_real pr, pi;       /**< NCO path: mixing weight cos/sin(theta) of the next sample */
     gk_real acc_i, acc_q; /**< integrate-and-dump accumulators */
     gk_tfg_section sec[(GK_TFG_MAX_ORDER + 1) / 2];
     /** @endcond */
