@@ -12,14 +12,11 @@
  *  2. Reference (internal NCO): theta[n] = 2*pi*f0*n/fs + phase, r_i = cos(theta),
  *     r_q = sin(theta). The phase is an exact 64-bit fixed-point accumulator (turns), so it
  *     never drifts (frequency error below 2^-64 turns per sample: 3e-11 turns over 1e9
- *     samples). Samples are mixed in segments of at most GK_TFG_NCO_RESEED samples (a whole
- *     number of output blocks when D <= 64). Inside a segment the mixing sum is a complex
- *     Horner recursion T <- T e^{-jw} + x[n], rotated at each output/segment end by the
- *     phasor of that sample: libm cos/sin of the accumulator at the segment's first flush
- *     point, then (D <= 64) advanced from block end to block end by e^{jwD} (at most 63
- *     times before the next re-seed; D > 64: libm at every flush point). No rounding error
- *     is carried from one segment to the next, and results do not depend on how the caller
- *     splits its blocks.
+ *     samples). Samples are mixed in segments of GK_TFG_NCO_RESEED samples: the weight
+ *     (r_i, r_q) of a segment's first sample comes from libm cos/sin of the accumulator, the
+ *     following ones by rotating it by e^{jw} (w = 2*pi*f0/fs) once per sample. No rounding
+ *     error is carried from one segment to the next, and results do not depend on how the
+ *     caller splits its blocks.
  *     Table path: when the phase repeats exactly every T samples (T a multiple of D, at most
  *     GK_TFG_TABLE_MAX: T*f0/fs whole carrier periods) and the configuration gives a work
  *     buffer of GK_TFG_WORK_LEN(T, D) gk_real elements (gk_tfg_demod_work_len()), init fills
@@ -108,7 +105,7 @@ extern "C" {
 #define GK_TFG_ORDER_MAX 8
 /** Compile-time maximum Butterworth order of this build (default 4). The instance holds
  *  (GK_TFG_MAX_ORDER + 1)/2 filter sections, so this sets sizeof(gk_tfg_demod): with the
- *  default 4, 160 B (float) / 256 B (double); with 8, 208 B / 352 B. Override for the whole
+ *  default 4, 144 B (float) / 224 B (double); with 8, 192 B / 320 B. Override for the whole
  *  build (library and every user of this header) with -DGK_TFG_MAX_ORDER=N, 1 <= N <= 8.
  *  Orders above it are rejected by gk_tfg_demod_init() with GK_E_CONFIG. */
 #ifndef GK_TFG_MAX_ORDER
@@ -180,7 +177,7 @@ typedef struct gk_tfg_demod_config {
 
 /** Mode of a demodulator instance (gk_tfg_demod_mode()). */
 typedef enum gk_tfg_demod_path {
-    GK_TFG_PATH_NCO = 0,  /**< 64-bit phase accumulator, Horner mixing (any f0/fs) */
+    GK_TFG_PATH_NCO = 0,  /**< 64-bit phase accumulator, rotated weights (any f0/fs) */
     GK_TFG_PATH_TABLE = 1 /**< fixed mixing weights from the work buffer (periodic phase) */
 } gk_tfg_demod_path;
 
@@ -213,7 +210,7 @@ typedef struct gk_tfg_demod {
     uint32_t decim;    /**< D */
     uint32_t blk_left; /**< samples missing to the next output, 1..D */
     uint32_t seg_off;  /**< offset of the next sample in the current NCO segment / table */
-    uint32_t seg_len;  /**< NCO segment length: D*floor(64/D) for D <= 64, else 64;
+    uint32_t seg_len;  /**< NCO segment length GK_TFG_NCO_RESEED;
                              table path: the table period T (a multiple of D) */
     uint32_t settle_n; /**< outputs flagged not settled after init/reset */
     uint32_t n_done;   /**< outputs produced since init/reset, saturated at settle_n */
@@ -340,9 +337,8 @@ gk_status gk_tfg_adc_default(gk_tfg_adc *adc);
 /**
  * As gk_tfg_demod_process() on integer ADC codes: sample n is adc->scale * (x[n] -
  * adc->offset), converted in the mixing loop (no extra pass over the data). out->n_clip counts
- * the consumed samples with x[n] <= code_min or x[n] >= code_max. On the table path the
- * offset is removed once per output with the block's precomputed weight sums and the scale is
- * folded into the output gain; on the NCO path samples are converted in chunks of 32.
+ * the consumed samples with x[n] <= code_min or x[n] >= code_max. Each code is converted to
+ * (x[n] - offset) in the mixing loop and the scale is folded into the output gain.
  * Returns the statuses of gk_tfg_demod_process() (a code cannot be non-finite, so no
  * GK_E_INVALID from a sample), plus GK_E_NULL (adc NULL), GK_E_INVALID (adc->scale or
  * adc->offset non-finite), GK_E_RANGE (adc->scale 0 or code_min >= code_max); nothing is
