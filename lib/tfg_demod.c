@@ -843,6 +843,20 @@ static void nco_weights(const gk_tfg_demod *d, uint32_t m, gk_real *w)
     }
 }
 
+/* NCO path: the weights of the next m <= TFG_CHUNK samples (in a frame of their own, off the
+ * table path's stack), the m samples of src from index i mixed with them into a (when src is
+ * not NULL); the weight of the sample after them into next[]. */
+static GK_NOINLINE tfg_pair nco_mix(const gk_tfg_demod *d, const tfg_src *sp, size_t i, uint32_t m,
+                                    tfg_pair a, uint32_t *pnc, gk_real *next)
+{
+    gk_real wbuf[2u * (TFG_CHUNK + 1u)];
+    nco_weights(d, m, wbuf);
+    if (sp) a = mix(sp, i, wbuf, m, a, pnc);
+    next[0] = wbuf[2u * m];
+    next[1] = wbuf[2u * m + 1u];
+    return a;
+}
+
 /* Table path, called at a block start (accumulators 0) without external references: up to
  * nblk complete blocks, each one mixing run, one test on the filter input (a non-finite sample
  * propagates into it) and one output. Stops before the first block failing the test (the
@@ -947,7 +961,7 @@ static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, cons
                      size_t n, gk_real *rate, gk_real *quad, size_t *n_out, size_t *n_used,
                      size_t *n_clip)
 {
-    gk_real wbuf[2u * (TFG_CHUNK + 1u)];
+    gk_real next[2] = {GK_R(0.0), GK_R(0.0)};
     size_t i = 0, nout = 0;
     uint32_t nclip = 0u;
     gk_status st = GK_OK;
@@ -972,13 +986,8 @@ static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, cons
         a.q = d->acc_q;
         if (m > left) m = left;
         if ((size_t)m > n - i) m = (uint32_t)(n - i);
-        if (tab) {
-            w = d->seg.tab + 2u * d->seg_off;
-        } else {
-            if (m > TFG_CHUNK) m = TFG_CHUNK;
-            nco_weights(d, m, wbuf);
-            w = wbuf;
-        }
+        w = tab ? d->seg.tab + 2u * d->seg_off : NULL;
+        if (!tab && m > TFG_CHUNK) m = TFG_CHUNK;
         if (ri) {
             const gk_real *const xr = (const gk_real *)sp->x + i;
             const gk_real *const rqi = rq ? rq + i : NULL;
@@ -992,9 +1001,10 @@ static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, cons
                 a.q = d->acc_q;
                 mix_ext(xr, ri + i, rqi, m, &a.i, &a.q);
             }
+            if (!tab) (void)nco_mix(d, NULL, i, m, a, &nclip, next); /* the NCO runs on */
         } else {
             uint32_t nc = 0u;
-            a = mix(sp, i, w, m, a, &nc);
+            a = tab ? mix(sp, i, w, m, a, &nc) : nco_mix(d, sp, i, m, a, &nc, next);
             if (!TFG_FINITE2(a.i, a.q)) {
                 /* a non-finite sample (consume the samples before it) or an overflowing sum
                  * (consume nothing of this run) */
@@ -1008,7 +1018,7 @@ static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, cons
                 a.i = d->acc_i;
                 a.q = d->acc_q;
                 nc = 0u;
-                a = mix(sp, i, w, m, a, &nc); /* real input only */
+                a = tab ? mix(sp, i, w, m, a, &nc) : nco_mix(d, sp, i, m, a, &nc, next);
             }
             nclip += nc;
         }
@@ -1029,9 +1039,9 @@ static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, cons
                 d->seg.ph += d->inc * (uint64_t)d->seg_len;
                 nco_seed(d);
             }
-        } else if (!tab) {
-            d->pr = wbuf[2u * m];
-            d->pi = wbuf[2u * m + 1u];
+        } else if (!tab && m > 0u) {
+            d->pr = next[0];
+            d->pi = next[1];
         }
         if (st != GK_OK) break;
         if (d->blk_left == 0u) {
