@@ -440,12 +440,12 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
                 prop_op = "sample (corrupted)";
                 /* between flush points only the magic and the counters the fast path moves
                  * are checked (tfg.h); decim above its maximum, the section counts, the
-                 * settling counter and a segment length below 64 are checked at the next
-                 * flush point */
+                 * settling counter and a segment length up to GK_TFG_TABLE_MAX are checked
+                 * at the next flush point */
                 if (((which >= 4 && which <= 7) || (which == 1 && corrupt.decim > 0u)) &&
                     corrupt.blk_left > 1u && corrupt.blk_left <= corrupt.decim &&
                     corrupt.seg_off + 1u < corrupt.seg_len &&
-                    corrupt.seg_len <= GK_TFG_NCO_RESEED) {
+                    corrupt.seg_len <= GK_TFG_TABLE_MAX) {
                     sa = gk_tfg_demod_reset(a);
                     break;
                 }

@@ -196,13 +196,13 @@ static GK_NOINLINE gk_real alias_db(uint32_t D, gk_real g, int n, gk_real f0, gk
     return db;
 }
 
-/* NCO path: the weight (cos, sin) of the first sample of the current segment, from the exact
- * accumulator (libm). */
-static void nco_seed(gk_tfg_demod *d)
+/* NCO path: the weight of the first sample of the current segment, from the exact accumulator
+ * (libm). */
+static void nco_seed(const gk_tfg_demod *d, gk_real *c, gk_real *s)
 {
     const gk_real a = GK_TWO_PI * gki_turns_signed(d->seg.ph);
-    d->pr = GK_COS(a);
-    d->pi = GK_SIN(a);
+    *c = GK_COS(a);
+    *s = GK_SIN(a);
 }
 
 /* Pre-warped integrator gain of the droop-compensated Butterworth (all sections share it):
@@ -381,7 +381,7 @@ static void clear_state(gk_tfg_demod *d)
     d->n_done = 0u;
     if (d->path == (uint8_t)GK_TFG_PATH_NCO) {
         d->seg.ph = d->ph0;
-        nco_seed(d);
+        nco_seed(d, &d->pr, &d->pi);
     }
     for (k = 0; k < (int)d->nsec; k++) {
         d->sec[k].s1[0] = d->sec[k].s1[1] = GK_R(0.0);
@@ -708,27 +708,6 @@ static GK_NOINLINE tfg_pair lowpass(gk_tfg_demod *d, tfg_pair u)
     return u;
 }
 
-static int sample_ok(const gk_real *x, const gk_real *ri, const gk_real *rq, uint32_t j)
-{
-    if (!gk_finite(x[j])) return 0;
-    if (ri && !gk_finite(ri[j])) return 0;
-    if (rq && !gk_finite(rq[j])) return 0;
-    return 1;
-}
-
-/* External-reference mixing of m samples into (*pai, *paq). */
-static void mix_ext(const gk_real *x, const gk_real *ri, const gk_real *rq, uint32_t m,
-                    gk_real *pai, gk_real *paq)
-{
-    gk_real ai = *pai, aq = *paq;
-    uint32_t j;
-    for (j = 0; j < m; j++) ai += x[j] * ri[j];
-    if (rq)
-        for (j = 0; j < m; j++) aq += x[j] * rq[j];
-    *pai = ai;
-    *paq = aq;
-}
-
 /* Filter-input limit: keeps the Butterworth states far from overflow. */
 #define TFG_U_MAX (GK_REAL_MAX / GK_R(1048576.0))
 /* The one test of a block's filter input: false for NaN/Inf and for |ui| + |uq| above the
@@ -737,161 +716,217 @@ static void mix_ext(const gk_real *x, const gk_real *ri, const gk_real *rq, uint
 /* (a - a) + (b - b) is 0 for finite a, b and NaN otherwise (never overflows) */
 #define TFG_FINITE2(a, b) (((a) - (a)) + ((b) - (b)) == GK_R(0.0))
 
-/* NCO path: mixing weights generated per chunk of at most TFG_CHUNK samples. */
-#define TFG_CHUNK 16u
+/* The samples of a block call and how they are mixed: one small mixing loop per path and input
+ * kind (fn), shared block, filter and bookkeeping code. */
+typedef struct tfg_mix tfg_mix;
+typedef tfg_pair (*tfg_mix_fn)(tfg_mix *mx, size_t i, uint32_t m, tfg_pair a);
+struct tfg_mix {
+    tfg_mix_fn fn;
+    const void *x;    /* gk_real, int16_t or int32_t samples */
+    const gk_real *w; /* table path: weights ((cos, sin) pairs) of the run's first sample */
+    gk_real c, s;     /* NCO path: weight of the run's first sample; after it, of the next one */
+    gk_real cr, sr;   /* NCO path: rotation by one sample */
+    gk_real off;      /* NCO path, integer input: offset (codes), subtracted per sample */
+    gk_real offb;     /* table path, integer input: offset, applied at the block end with the
+                         block's weight sums; else 0 */
+    gk_real gs;       /* filter-input gain 2 scale/D (times the ADC scale) */
+    gk_real zero[2];  /* block weight sums of the NCO path (offb is 0 there) */
+    uint32_t lo1;     /* code_min + 1 */
+    uint32_t span;    /* code_max - code_min - 1: clipped iff (code - lo1) mod 2^32 >= span */
+    uint32_t nc;      /* clipped codes mixed so far */
+};
 
-/* The input of a block call: real samples, or integer codes with their ADC mapping. */
-typedef enum { TFG_IN_REAL, TFG_IN_I16, TFG_IN_I32 } tfg_in_kind;
-typedef struct tfg_src {
-    const void *x; /* gk_real, int16_t or int32_t samples */
-    tfg_in_kind kind;
-    gk_real off;   /* ADC offset (codes) */
-    gk_real scale; /* ADC scale (input units per code) */
-    uint32_t lo1;  /* code_min + 1 */
-    uint32_t span; /* code_max - code_min - 1: clipped iff (code - lo1) mod 2^32 >= span */
-    int clip;      /* count clipped codes */
-} tfg_src;
-
-/* Mixing of m real samples x[] with the weights w[] into (ai, aq) in sample order (x and w are
- * advanced): the loop of mix(), also inlined in the order-4 block loop. */
-#define TFG_MIX_R(x, w, m, ai, aq)                                                                 \
-    do {                                                                                           \
-        uint32_t j_;                                                                               \
-        for (j_ = (m) >> 2; j_ != 0u; j_--) {                                                      \
-            const gk_real x0_ = (x)[0], x1_ = (x)[1], x2_ = (x)[2], x3_ = (x)[3];                  \
-            ai += x0_ * (w)[0];                                                                    \
-            aq += x0_ * (w)[1];                                                                    \
-            ai += x1_ * (w)[2];                                                                    \
-            aq += x1_ * (w)[3];                                                                    \
-            ai += x2_ * (w)[4];                                                                    \
-            aq += x2_ * (w)[5];                                                                    \
-            ai += x3_ * (w)[6];                                                                    \
-            aq += x3_ * (w)[7];                                                                    \
-            (x) += 4;                                                                              \
-            (w) += 8;                                                                              \
-        }                                                                                          \
-        if ((m)&2u) {                                                                              \
-            const gk_real x0_ = (x)[0], x1_ = (x)[1];                                              \
-            ai += x0_ * (w)[0];                                                                    \
-            aq += x0_ * (w)[1];                                                                    \
-            ai += x1_ * (w)[2];                                                                    \
-            aq += x1_ * (w)[3];                                                                    \
-            (x) += 2;                                                                              \
-            (w) += 4;                                                                              \
-        }                                                                                          \
-        if ((m)&1u) {                                                                              \
-            ai += (x)[0] * (w)[0];                                                                 \
-            aq += (x)[0] * (w)[1];                                                                 \
-        }                                                                                          \
-    } while (0)
-
-/* Mixing of m samples of src from input index i with the weights w ((cos, sin) pairs) into
- * (*pai, *paq), in sample order: the one operation sequence of both paths and every caller
- * (so results do not depend on how the caller splits its blocks). A code is converted to
- * (code - offset) in the loop (exact in double, to 24 bits in float). Adds the count of codes
- * at or beyond the ADC limits to *pnc (nothing for real input). */
-static GK_NOINLINE tfg_pair mix(const tfg_src *sp, size_t i, const gk_real *w, uint32_t m,
-                                tfg_pair a, uint32_t *pnc)
+/* Table path, real samples: 4 per iteration, in sample order. */
+static tfg_pair mix_tab_r(tfg_mix *mx, size_t i, uint32_t m, tfg_pair a)
 {
+    const gk_real *x = (const gk_real *)mx->x + i, *w = mx->w;
     gk_real ai = a.i, aq = a.q;
-    uint32_t nc = 0u, j;
-    if (sp->kind == TFG_IN_REAL) {
-        const gk_real *x = (const gk_real *)sp->x + i;
-        TFG_MIX_R(x, w, m, ai, aq);
-    } else {
-        const gk_real off = sp->off;
-        const uint32_t lo1 = sp->lo1, span = sp->span;
-        const int16_t *x16 = (const int16_t *)sp->x + i;
-        const int32_t *x32 = (const int32_t *)sp->x + i;
-        if (sp->kind == TFG_IN_I16) {
-            for (j = 0; j < m; j++) {
-                const int32_t c = x16[j];
-                const gk_real xv = (gk_real)c - off;
-                nc += (uint32_t)((uint32_t)c - lo1 >= span);
-                ai += xv * w[2u * j];
-                aq += xv * w[2u * j + 1u];
-            }
-        } else {
-            for (j = 0; j < m; j++) {
-                const int32_t c = x32[j];
-                const gk_real xv = (gk_real)c - off;
-                nc += (uint32_t)((uint32_t)c - lo1 >= span);
-                ai += xv * w[2u * j];
-                aq += xv * w[2u * j + 1u];
-            }
-        }
+    uint32_t j;
+    for (j = m >> 2; j != 0u; j--) {
+        const gk_real x0 = x[0], x1 = x[1], x2 = x[2], x3 = x[3];
+        ai += x0 * w[0];
+        aq += x0 * w[1];
+        ai += x1 * w[2];
+        aq += x1 * w[3];
+        ai += x2 * w[4];
+        aq += x2 * w[5];
+        ai += x3 * w[6];
+        aq += x3 * w[7];
+        x += 4;
+        w += 8;
+    }
+    for (j = m & 3u; j != 0u; j--) {
+        const gk_real x0 = *x++;
+        ai += x0 * w[0];
+        aq += x0 * w[1];
+        w += 2;
     }
     a.i = ai;
     a.q = aq;
-    *pnc += nc;
     return a;
 }
 
-/* NCO path: the m + 1 weights of the next m samples and the one after, rotated from the
- * weight of the next sample (pr, pi) by the step (cr, sr). */
-static void nco_weights(const gk_tfg_demod *d, uint32_t m, gk_real *w)
-{
-    gk_real c = d->pr, s = d->pi;
-    const gk_real cr = d->cr, sr = d->sr;
-    uint32_t j;
-    for (j = 0; j <= m; j++) {
-        const gk_real nc = c * cr - s * sr;
-        w[2u * j] = c;
-        w[2u * j + 1u] = s;
-        s = s * cr + c * sr;
-        c = nc;
+/* Table path, integer codes (the offset is applied at the block end): 2 per iteration. CLIP
+ * adds the codes at or beyond the limits to mx->nc. */
+#define TFG_MIX_TAB_INT(NAME, TYPE, CLIP)                                                          \
+    static tfg_pair NAME(tfg_mix *mx, size_t i, uint32_t m, tfg_pair a)                            \
+    {                                                                                              \
+        const TYPE *x = (const TYPE *)mx->x + i;                                                   \
+        const gk_real *w = mx->w;                                                                  \
+        const uint32_t lo1 = mx->lo1, span = mx->span;                                             \
+        gk_real ai = a.i, aq = a.q;                                                                \
+        uint32_t j, nc = 0u;                                                                       \
+        (void)lo1;                                                                                 \
+        (void)span;                                                                                \
+        for (j = m >> 1; j != 0u; j--) {                                                           \
+            const int32_t c0 = x[0], c1 = x[1];                                                    \
+            const gk_real x0 = (gk_real)c0, x1 = (gk_real)c1;                                      \
+            if (CLIP) nc += (uint32_t)((uint32_t)c0 - lo1 >= span);                                \
+            if (CLIP) nc += (uint32_t)((uint32_t)c1 - lo1 >= span);                                \
+            ai += x0 * w[0];                                                                       \
+            aq += x0 * w[1];                                                                       \
+            ai += x1 * w[2];                                                                       \
+            aq += x1 * w[3];                                                                       \
+            x += 2;                                                                                \
+            w += 4;                                                                                \
+        }                                                                                          \
+        if (m & 1u) {                                                                              \
+            const int32_t c0 = x[0];                                                               \
+            const gk_real x0 = (gk_real)c0;                                                        \
+            if (CLIP) nc += (uint32_t)((uint32_t)c0 - lo1 >= span);                                \
+            ai += x0 * w[0];                                                                       \
+            aq += x0 * w[1];                                                                       \
+        }                                                                                          \
+        mx->nc += nc;                                                                              \
+        a.i = ai;                                                                                  \
+        a.q = aq;                                                                                  \
+        return a;                                                                                  \
     }
-}
+TFG_MIX_TAB_INT(mix_tab_i16, int16_t, 0)
+TFG_MIX_TAB_INT(mix_tab_i16c, int16_t, 1)
+TFG_MIX_TAB_INT(mix_tab_i32c, int32_t, 1)
 
-/* NCO path: the weights of the next m <= TFG_CHUNK samples (in a frame of their own, off the
- * table path's stack), the m samples of src from index i mixed with them into a (when src is
- * not NULL); the weight of the sample after them into next[]. */
-static GK_NOINLINE tfg_pair nco_mix(const gk_tfg_demod *d, const tfg_src *sp, size_t i, uint32_t m,
-                                    tfg_pair a, uint32_t *pnc, gk_real *next)
+/* NCO path: the weight rotated by e^{jw} once per sample; LOAD gives sample j as a gk_real
+ * (integer codes minus the offset). Two per iteration. */
+#define TFG_NCO_STEP(v, c, s, c2, s2)                                                              \
+    do {                                                                                           \
+        ai += (v) * (c);                                                                           \
+        aq += (v) * (s);                                                                           \
+        c2 = (c) * cr - (s) * sr;                                                                  \
+        s2 = (s) * cr + (c) * sr;                                                                  \
+    } while (0)
+#define TFG_MIX_NCO(NAME, TYPE, LOAD, CLIP)                                                        \
+    static tfg_pair NAME(tfg_mix *mx, size_t i, uint32_t m, tfg_pair a)                            \
+    {                                                                                              \
+        const TYPE *x = (const TYPE *)mx->x + i;                                                   \
+        const gk_real cr = mx->cr, sr = mx->sr, off = mx->off;                                     \
+        const uint32_t lo1 = mx->lo1, span = mx->span;                                             \
+        gk_real c = mx->c, s = mx->s, c2, s2, ai = a.i, aq = a.q;                                  \
+        uint32_t j, nc = 0u;                                                                       \
+        (void)off;                                                                                 \
+        (void)lo1;                                                                                 \
+        (void)span;                                                                                \
+        for (j = m >> 1; j != 0u; j--) {                                                           \
+            if (CLIP) nc += (uint32_t)((uint32_t)x[0] - lo1 >= span);                              \
+            if (CLIP) nc += (uint32_t)((uint32_t)x[1] - lo1 >= span);                              \
+            TFG_NCO_STEP(LOAD(x[0]), c, s, c2, s2);                                                \
+            TFG_NCO_STEP(LOAD(x[1]), c2, s2, c, s);                                                \
+            x += 2;                                                                                \
+        }                                                                                          \
+        if (m & 1u) {                                                                              \
+            if (CLIP) nc += (uint32_t)((uint32_t)x[0] - lo1 >= span);                              \
+            TFG_NCO_STEP(LOAD(x[0]), c, s, c2, s2);                                                \
+            c = c2;                                                                                \
+            s = s2;                                                                                \
+        }                                                                                          \
+        mx->c = c;                                                                                 \
+        mx->s = s;                                                                                 \
+        mx->nc += nc;                                                                              \
+        a.i = ai;                                                                                  \
+        a.q = aq;                                                                                  \
+        return a;                                                                                  \
+    }
+#define TFG_LOAD_R(v) (v)
+#define TFG_LOAD_I(v) ((gk_real)(v)-off)
+TFG_MIX_NCO(mix_nco_r, gk_real, TFG_LOAD_R, 0)
+TFG_MIX_NCO(mix_nco_i16, int16_t, TFG_LOAD_I, 1)
+TFG_MIX_NCO(mix_nco_i32, int32_t, TFG_LOAD_I, 1)
+
+/* NCO path: the next segment starts (seg_off reached seg_len). */
+static void nco_next(gk_tfg_demod *d, tfg_mix *mx)
 {
-    gk_real wbuf[2u * (TFG_CHUNK + 1u)];
-    nco_weights(d, m, wbuf);
-    if (sp) a = mix(sp, i, wbuf, m, a, pnc);
-    next[0] = wbuf[2u * m];
-    next[1] = wbuf[2u * m + 1u];
-    return a;
+    d->seg.ph += d->inc * (uint64_t)d->seg_len;
+    d->seg_off = 0u;
+    nco_seed(d, &mx->c, &mx->s);
 }
 
-/* Table path, called at a block start (accumulators 0) without external references: up to
- * nblk complete blocks, each one mixing run, one test on the filter input (a non-finite sample
- * propagates into it) and one output. Stops before the first block failing the test (the
- * caller redoes it the careful way). The same operations in the same order as run(). */
-static GK_NOINLINE size_t tab_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i, size_t nblk,
-                                     gk_real gs, gk_real *rate, gk_real *quad, uint32_t *pnc)
+/* Fast path, called at a block start (accumulators 0) without external references: up to nblk
+ * complete blocks, each mixed straight to its end (NCO path: in two runs when a segment ends
+ * inside it), one test on the filter input (a non-finite sample propagates into it), the
+ * low-pass, one output. Stops before the first block failing the test (the caller redoes it
+ * the careful way). The same operations in the same order as run(), so results do not depend
+ * on which code ran. Order 4 (the default) keeps both sections in registers. */
+static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t nblk,
+                                 gk_real *rate, gk_real *quad)
 {
     const uint32_t D = d->decim, L = d->seg_len;
-    const gk_real *const tab = d->seg.tab;
-    uint32_t pos = d->seg_off, nc = 0u;
+    const int tab = d->path == (uint8_t)GK_TFG_PATH_TABLE;
+    const gk_real *const sums = tab ? d->seg.tab + 2u * L : NULL;
+    const gk_real gs = mx->gs, offb = mx->offb;
+    const tfg_mix_fn fn = mx->fn;
+    uint32_t pos = d->seg_off;
     size_t k;
-    if (d->nsec == 2u && d->nsec2 == 2u) {
-        /* order 4 (the default): both sections' states and coefficients in registers, the
-         * expressions of lowpass() in its order */
-        gk_tfg_section *const s0 = &d->sec[0], *const s1 = &d->sec[1];
-        const gk_real g = d->g, k1 = s0->k, h1 = s0->h, k2 = s1->k, h2 = s1->h;
-        gk_real a1 = s0->s1[0], a2 = s0->s2[0], b1 = s0->s1[1], b2 = s0->s2[1];
-        gk_real c1 = s1->s1[0], c2 = s1->s2[0], e1 = s1->s1[1], e2 = s1->s2[1];
-        const gk_real *const xr = sp->kind == TFG_IN_REAL ? (const gk_real *)sp->x : NULL;
-        for (k = 0; k < nblk; k++) {
-            tfg_pair a = {GK_R(0.0), GK_R(0.0)};
-            uint32_t c = 0u;
-            if (xr) {
-                const gk_real *xp = xr + i, *wp = tab + 2u * pos;
-                TFG_MIX_R(xp, wp, D, a.i, a.q);
-            } else {
-                a = mix(sp, i, tab + 2u * pos, D, a, &c);
-            }
-            a.i *= gs;
-            a.q *= gs;
-            if (!TFG_U_OK(a.i, a.q)) break;
-            nc += c;
-            i += D;
+#if TFG_NSEC_MAX >= 2
+    gk_tfg_section *const s0 = &d->sec[0], *const s1 = &d->sec[1];
+    const int o4 = d->nsec == 2u && d->nsec2 == 2u;
+    const gk_real g = d->g, k1 = s0->k, h1 = s0->h, k2 = s1->k, h2 = s1->h;
+    gk_real a1 = s0->s1[0], a2 = s0->s2[0], b1 = s0->s1[1], b2 = s0->s2[1];
+    gk_real c1 = s1->s1[0], c2 = s1->s2[0], e1 = s1->s1[1], e2 = s1->s2[1];
+#endif
+    for (k = 0; k < nblk; k++) {
+        tfg_pair a = {GK_R(0.0), GK_R(0.0)};
+        const gk_real *sm = mx->zero;
+        const gk_real cs = mx->c, ss = mx->s;
+        const uint32_t ncs = mx->nc, pos0 = pos;
+        uint32_t wraps = 0u;
+        if (tab) {
+            mx->w = d->seg.tab + 2u * pos;
+            a = fn(mx, i, D, a);
+            sm = sums + 2u * (pos / D);
             pos += D;
             if (pos == L) pos = 0u;
+        } else if (L - pos > D) {
+            a = fn(mx, i, D, a);
+            pos += D;
+        } else {
+            /* the block reaches one or more segment ends */
+            uint32_t at = 0u;
+            while (at < D) {
+                const uint32_t m = L - pos < D - at ? L - pos : D - at;
+                a = fn(mx, i + at, m, a);
+                at += m;
+                pos += m;
+                if (pos == L) {
+                    nco_next(d, mx);
+                    pos = 0u;
+                    wraps++;
+                }
+            }
+        }
+        a.i = (a.i - offb * sm[0]) * gs;
+        a.q = (a.q - offb * sm[1]) * gs;
+        if (!TFG_U_OK(a.i, a.q)) {
+            /* undone: the caller runs this block the careful way */
+            mx->c = cs;
+            mx->s = ss;
+            mx->nc = ncs;
+            d->seg.ph -= d->inc * (uint64_t)L * (uint64_t)wraps;
+            pos = pos0;
+            break;
+        }
+        i += D;
+#if TFG_NSEC_MAX >= 2
+        if (o4) {
             {
                 const gk_real hp = (a.i - k1 * a1 - a2) * h1, hq = (a.q - k1 * b1 - b2) * h1;
                 const gk_real vp = g * hp, vq = g * hq;
@@ -916,9 +951,16 @@ static GK_NOINLINE size_t tab_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t 
                 c2 = a.i + wp;
                 e2 = a.q + wq;
             }
-            if (rate) rate[k] = a.i;
-            if (quad) quad[k] = a.q;
+        } else
+#endif
+        {
+            a = lowpass(d, a);
         }
+        if (rate) rate[k] = a.i;
+        if (quad) quad[k] = a.q;
+    }
+#if TFG_NSEC_MAX >= 2
+    if (o4) {
         s0->s1[0] = a1;
         s0->s2[0] = a2;
         s0->s1[1] = b1;
@@ -927,56 +969,107 @@ static GK_NOINLINE size_t tab_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t 
         s1->s2[0] = c2;
         s1->s1[1] = e1;
         s1->s2[1] = e2;
-        d->seg_off = pos;
-        *pnc += nc;
-        return k;
     }
-    for (k = 0; k < nblk; k++) {
-        tfg_pair a = {GK_R(0.0), GK_R(0.0)};
-        uint32_t c = 0u;
-        a = mix(sp, i, tab + 2u * pos, D, a, &c);
-        a.i *= gs;
-        a.q *= gs;
-        if (!TFG_U_OK(a.i, a.q)) break;
-        nc += c;
-        i += D;
-        pos += D;
-        if (pos == L) pos = 0u;
-        a = lowpass(d, a);
-        if (rate) rate[k] = a.i;
-        if (quad) quad[k] = a.q;
-    }
+#endif
     d->seg_off = pos;
-    *pnc += nc;
     return k;
 }
 
-/* Block processing, both paths, every input kind: runs of samples up to the next block end
- * (NCO path: also up to the segment end, at most TFG_CHUNK samples), mixed straight into the
- * accumulators; at a block end the filter input, one test on it, the low-pass, one output.
- * A non-finite sample (consumed up to it: GK_E_INVALID) or an overflowing sum (the run not
+static int sample_ok(const gk_real *x, const gk_real *ri, const gk_real *rq, uint32_t j)
+{
+    if (!gk_finite(x[j])) return 0;
+    if (ri && !gk_finite(ri[j])) return 0;
+    if (rq && !gk_finite(rq[j])) return 0;
+    return 1;
+}
+
+/* External-reference mixing of m samples into a. */
+static tfg_pair mix_ext(const gk_real *x, const gk_real *ri, const gk_real *rq, uint32_t m,
+                        tfg_pair a)
+{
+    uint32_t j;
+    for (j = 0; j < m; j++) a.i += x[j] * ri[j];
+    if (rq)
+        for (j = 0; j < m; j++) a.q += x[j] * rq[j];
+    return a;
+}
+
+/* One run of m samples from index i (up to the next block end, NCO path also the segment end):
+ * the mixing, and on a non-finite result the prefix before a non-finite sample (GK_E_INVALID)
+ * or nothing (GK_E_OVERFLOW). Sets *pm to the samples consumed. */
+static gk_status mix_run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_real *rq,
+                         size_t i, uint32_t *pm, tfg_pair *pa)
+{
+    const tfg_pair a0 = *pa;
+    const gk_real c0 = mx->c, s0 = mx->s;
+    const uint32_t nc0 = mx->nc;
+    uint32_t m = *pm, j = 0;
+    gk_status st = GK_OK;
+    tfg_pair a;
+    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) mx->w = d->seg.tab + 2u * d->seg_off;
+    a = ri ? mix_ext((const gk_real *)mx->x + i, ri + i, rq ? rq + i : NULL, m, a0)
+           : mx->fn(mx, i, m, a0);
+    if (!TFG_FINITE2(a.i, a.q)) {
+        if (mx->fn == mix_tab_r || mx->fn == mix_nco_r) {
+            const gk_real *const x = (const gk_real *)mx->x + i;
+            while (j < m && sample_ok(x, ri ? ri + i : NULL, rq ? rq + i : NULL, j)) j++;
+        } else {
+            j = m; /* codes are finite */
+        }
+        st = j < m ? GK_E_INVALID : GK_E_OVERFLOW;
+        m = st == GK_E_OVERFLOW ? 0u : j;
+        mx->c = c0;
+        mx->s = s0;
+        mx->nc = nc0;
+        a = ri ? mix_ext((const gk_real *)mx->x + i, ri + i, rq ? rq + i : NULL, m, a0)
+               : mx->fn(mx, i, m, a0);
+        if (!TFG_FINITE2(a.i, a.q)) {
+            st = GK_E_OVERFLOW; /* the finite prefix itself overflows: consume nothing */
+            m = 0u;
+            a = a0;
+            mx->c = c0;
+            mx->s = s0;
+            mx->nc = nc0;
+        }
+    }
+    if (ri && d->path == (uint8_t)GK_TFG_PATH_NCO) {
+        /* the NCO runs on under external references */
+        for (j = 0; j < m; j++) {
+            const gk_real c = mx->c, s = mx->s;
+            mx->c = c * mx->cr - s * mx->sr;
+            mx->s = s * mx->cr + c * mx->sr;
+        }
+    }
+    *pm = m;
+    *pa = a;
+    return st;
+}
+
+/* Block processing, both paths, every input kind: whole blocks through blocks(), the rest
+ * (block starts and ends inside the call, external references, errors) run by run. A
+ * non-finite sample (consumed up to it: GK_E_INVALID) or an overflowing sum (the run not
  * consumed: GK_E_OVERFLOW) stops the call; so does a block whose filter input would overflow
  * (consumed and dropped, the filter state kept: GK_E_OVERFLOW). */
-static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, const gk_real *rq,
-                     size_t n, gk_real *rate, gk_real *quad, size_t *n_out, size_t *n_used,
-                     size_t *n_clip)
+static gk_status run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_real *rq,
+                     size_t n, gk_real *rate, gk_real *quad, size_t *n_out, size_t *n_used)
 {
-    gk_real next[2] = {GK_R(0.0), GK_R(0.0)};
     size_t i = 0, nout = 0;
-    uint32_t nclip = 0u;
     gk_status st = GK_OK;
     const uint32_t D = d->decim;
     const int tab = d->path == (uint8_t)GK_TFG_PATH_TABLE;
-    const gk_real gs = d->gain * sp->scale;
-    int fast = tab && !ri;
+    int fast = !ri;
+    mx->c = d->pr;
+    mx->s = d->pi;
+    mx->cr = d->cr;
+    mx->sr = d->sr;
+    mx->zero[0] = mx->zero[1] = GK_R(0.0);
     while (i < n) {
-        uint32_t m = d->blk_left, left = d->seg_len - d->seg_off;
+        uint32_t m = d->blk_left;
         tfg_pair a;
-        const gk_real *w;
         if (fast && m == D && n - i >= D) {
             const size_t nb = (n - i) / D;
-            const size_t k = tab_blocks(d, sp, i, nb, gs, rate ? rate + nout : NULL,
-                                        quad ? quad + nout : NULL, &nclip);
+            const size_t k =
+                blocks(d, mx, i, nb, rate ? rate + nout : NULL, quad ? quad + nout : NULL);
             i += k * D;
             nout += k;
             if (k < nb) fast = 0; /* that block goes through the checks below */
@@ -984,69 +1077,27 @@ static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, cons
         }
         a.i = d->acc_i;
         a.q = d->acc_q;
-        if (m > left) m = left;
+        if (!tab && m > d->seg_len - d->seg_off) m = d->seg_len - d->seg_off;
         if ((size_t)m > n - i) m = (uint32_t)(n - i);
-        w = tab ? d->seg.tab + 2u * d->seg_off : NULL;
-        if (!tab && m > TFG_CHUNK) m = TFG_CHUNK;
-        if (ri) {
-            const gk_real *const xr = (const gk_real *)sp->x + i;
-            const gk_real *const rqi = rq ? rq + i : NULL;
-            mix_ext(xr, ri + i, rqi, m, &a.i, &a.q);
-            if (!TFG_FINITE2(a.i, a.q)) {
-                uint32_t j = 0;
-                while (j < m && sample_ok(xr, ri + i, rqi, j)) j++;
-                st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
-                m = (st == GK_E_OVERFLOW) ? 0u : j;
-                a.i = d->acc_i;
-                a.q = d->acc_q;
-                mix_ext(xr, ri + i, rqi, m, &a.i, &a.q);
-            }
-            if (!tab) (void)nco_mix(d, NULL, i, m, a, &nclip, next); /* the NCO runs on */
-        } else {
-            uint32_t nc = 0u;
-            a = tab ? mix(sp, i, w, m, a, &nc) : nco_mix(d, sp, i, m, a, &nc, next);
-            if (!TFG_FINITE2(a.i, a.q)) {
-                /* a non-finite sample (consume the samples before it) or an overflowing sum
-                 * (consume nothing of this run) */
-                uint32_t j = 0;
-                if (sp->kind == TFG_IN_REAL)
-                    while (j < m && gk_finite(((const gk_real *)sp->x)[i + j])) j++;
-                else
-                    j = m;
-                st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
-                m = (st == GK_E_OVERFLOW) ? 0u : j;
-                a.i = d->acc_i;
-                a.q = d->acc_q;
-                nc = 0u;
-                a = tab ? mix(sp, i, w, m, a, &nc) : nco_mix(d, sp, i, m, a, &nc, next);
-            }
-            nclip += nc;
-        }
-        if (!TFG_FINITE2(a.i, a.q)) {
-            st = GK_E_OVERFLOW; /* the finite prefix itself overflows: consume nothing */
-            m = 0u;
-            a.i = d->acc_i;
-            a.q = d->acc_q;
-        }
+        st = mix_run(d, mx, ri, rq, i, &m, &a);
         i += m;
         d->blk_left -= m;
         d->seg_off += m;
         d->acc_i = a.i;
         d->acc_q = a.q;
         if (d->seg_off == d->seg_len) {
-            d->seg_off = 0u;
-            if (!tab) {
-                d->seg.ph += d->inc * (uint64_t)d->seg_len;
-                nco_seed(d);
-            }
-        } else if (!tab && m > 0u) {
-            d->pr = next[0];
-            d->pi = next[1];
+            if (tab)
+                d->seg_off = 0u;
+            else
+                nco_next(d, mx);
         }
         if (st != GK_OK) break;
         if (d->blk_left == 0u) {
-            a.i *= gs;
-            a.q *= gs;
+            const gk_real *sm = tab ? d->seg.tab + 2u * d->seg_len +
+                                          2u * ((d->seg_off ? d->seg_off : d->seg_len) / D - 1u)
+                                    : mx->zero;
+            a.i = (a.i - mx->offb * sm[0]) * mx->gs;
+            a.q = (a.q - mx->offb * sm[1]) * mx->gs;
             d->acc_i = GK_R(0.0);
             d->acc_q = GK_R(0.0);
             d->blk_left = D;
@@ -1063,9 +1114,10 @@ static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, cons
             nout++;
         }
     }
+    d->pr = mx->c;
+    d->pi = mx->s;
     *n_out = nout;
     *n_used = i;
-    *n_clip = sp->clip ? nclip : 0u;
     return st;
 }
 
@@ -1082,10 +1134,10 @@ static size_t real_bytes(size_t cnt)
 }
 
 /* Common entry of the block calls: checks, run, settling bookkeeping. */
-static gk_status process(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, const gk_real *rq,
+static gk_status process(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_real *rq,
                          size_t n, gk_tfg_demod_out *out)
 {
-    size_t due, nout = 0, used = 0, nclip = 0, unsettled;
+    size_t due, nout = 0, used = 0, unsettled;
     gk_status st;
     if (!intact(d)) return GK_E_NOT_INIT;
     due = outputs_due(d, n);
@@ -1099,76 +1151,85 @@ static gk_status process(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, 
     out->n_clip = 0;
     if (n == 0u) return GK_OK;
     if (due > out->cap) return GK_E_BUFFER;
-    st = run(d, sp, ri, rq, n, out->rate, out->quad, &nout, &used, &nclip);
+    mx->nc = 0u;
+    st = run(d, mx, ri, rq, n, out->rate, out->quad, &nout, &used);
     unsettled = d->settle_n - d->n_done;
     if (unsettled > nout) unsettled = nout;
     d->n_done += (uint32_t)unsettled;
     out->n_out = nout;
     out->n_used = used;
     out->settled_from = unsettled;
-    out->n_clip = nclip;
+    out->n_clip = mx->nc;
     if (st == GK_OK && unsettled > 0u) st = GK_W_NOT_SETTLED;
     return st;
 }
 
 /* A real-valued source (block calls on gk_real samples, the single-sample call). */
-static void real_src(tfg_src *sp, const gk_real *x)
+static void real_src(const gk_tfg_demod *d, tfg_mix *mx, const gk_real *x)
 {
-    sp->x = x;
-    sp->kind = TFG_IN_REAL;
-    sp->off = GK_R(0.0);
-    sp->scale = GK_R(1.0);
-    sp->lo1 = 0u;
-    sp->span = 0u;
-    sp->clip = 0;
+    mx->fn = d->path == (uint8_t)GK_TFG_PATH_TABLE ? mix_tab_r : mix_nco_r;
+    mx->x = x;
+    mx->off = GK_R(0.0);
+    mx->offb = GK_R(0.0);
+    mx->gs = d->gain;
+    mx->lo1 = 0u;
+    mx->span = 0u;
 }
 
 gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n, gk_tfg_demod_out *out)
 {
-    tfg_src src;
+    tfg_mix mx;
     if (!d || !out || (!x && n > 0u)) return GK_E_NULL;
-    real_src(&src, x);
-    return process(d, &src, NULL, NULL, n, out);
+    real_src(d, &mx, x);
+    return process(d, &mx, NULL, NULL, n, out);
 }
 
 gk_status gk_tfg_demod_process_ext(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
                                    const gk_real *rq, size_t n, gk_tfg_demod_out *out)
 {
-    tfg_src src;
+    tfg_mix mx;
     if (!d || !out || ((!x || !ri) && n > 0u)) return GK_E_NULL;
-    real_src(&src, x);
-    return process(d, &src, ri, rq, n, out);
+    real_src(d, &mx, x);
+    return process(d, &mx, ri, rq, n, out);
 }
 
-/* Checks of the ADC mapping; fills the source (nothing consumed on an error). */
-static gk_status process_int(gk_tfg_demod *d, const void *x, tfg_in_kind kind, size_t n,
+/* Checks of the ADC mapping; sets up the mixing (nothing consumed on an error). */
+static gk_status process_int(gk_tfg_demod *d, const void *x, int wide, size_t n,
                              const gk_tfg_adc *adc, gk_tfg_demod_out *out)
 {
-    tfg_src src;
+    tfg_mix mx;
+    gk_status st;
     if (!d || !out || !adc || (!x && n > 0u)) return GK_E_NULL;
     if (!intact(d)) return GK_E_NOT_INIT;
     if (!gk_finite(adc->scale) || !gk_finite(adc->offset)) return GK_E_INVALID;
     if (adc->scale == GK_R(0.0) || adc->code_min >= adc->code_max) return GK_E_RANGE;
-    src.x = x;
-    src.kind = kind;
-    src.off = adc->offset;
-    src.scale = adc->scale;
-    src.lo1 = (uint32_t)adc->code_min + 1u;
-    src.span = (uint32_t)adc->code_max - (uint32_t)adc->code_min - 1u;
-    src.clip = adc->count_clip != 0;
-    return process(d, &src, NULL, NULL, n, out);
+    mx.x = x;
+    mx.off = adc->offset;
+    mx.offb = GK_R(0.0);
+    mx.gs = d->gain * adc->scale;
+    mx.lo1 = (uint32_t)adc->code_min + 1u;
+    mx.span = (uint32_t)adc->code_max - (uint32_t)adc->code_min - 1u;
+    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
+        mx.offb = adc->offset;
+        mx.fn = wide ? mix_tab_i32c : adc->count_clip ? mix_tab_i16c : mix_tab_i16;
+    } else {
+        mx.fn = wide ? mix_nco_i32 : mix_nco_i16;
+    }
+    st = process(d, &mx, NULL, NULL, n, out);
+    if (!adc->count_clip) out->n_clip = 0u;
+    return st;
 }
 
 gk_status gk_tfg_demod_process_i16(gk_tfg_demod *d, const int16_t *x, size_t n,
                                    const gk_tfg_adc *adc, gk_tfg_demod_out *out)
 {
-    return process_int(d, x, TFG_IN_I16, n, adc, out);
+    return process_int(d, x, 0, n, adc, out);
 }
 
 gk_status gk_tfg_demod_process_i32(gk_tfg_demod *d, const int32_t *x, size_t n,
                                    const gk_tfg_adc *adc, gk_tfg_demod_out *out)
 {
-    return process_int(d, x, TFG_IN_I32, n, adc, out);
+    return process_int(d, x, 1, n, adc, out);
 }
 
 /* The single-sample call at a flush point (block or segment end), on a non-finite sample, an
@@ -1178,13 +1239,14 @@ static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *ra
                                          int *ready)
 {
     gk_real r = GK_R(0.0), q = GK_R(0.0);
-    size_t no = 0, used = 0, nclip = 0;
-    tfg_src src;
+    size_t no = 0, used = 0;
+    tfg_mix mx;
     gk_status st;
     if (!gk_finite(x)) return GK_E_INVALID;
     if (!intact(d)) return GK_E_NOT_INIT;
-    real_src(&src, &x);
-    st = run(d, &src, NULL, NULL, 1u, &r, &q, &no, &used, &nclip);
+    real_src(d, &mx, &x);
+    mx.nc = 0u;
+    st = run(d, &mx, NULL, NULL, 1u, &r, &q, &no, &used);
     if (st == GK_OK && no == 1u) {
         *rate = r;
         *quad = q;
@@ -1200,43 +1262,39 @@ static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *ra
 gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad, int *ready)
 {
     uint32_t bl, p;
+    gk_real c, s, ai, aq;
     if (!d || !rate || !quad || !ready) return GK_E_NULL;
     if (d->magic != GK_MAGIC_TFG) return GK_E_NOT_INIT;
     *ready = 0;
     bl = d->blk_left;
-    p = d->seg_off;
+    p = d->seg_off + 1u;
     /* not a flush point: one mixing step (the operation the block code does), no output. The
      * counters it moves and the index it reads with are checked against their bounds (a
-     * corrupted decim or counter is GK_E_NOT_INIT from the slow path, never a state change);
-     * intact() runs at every flush point. A non-finite x makes the sums non-finite (its
-     * weights are never both 0), so the one test below also sends it to the slow path. */
-    if (bl > 1u && bl <= d->decim && p + 1u < d->seg_len) {
-        gk_real c, s, ai, aq;
-        if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
-            const gk_real *w = d->seg.tab;
-            if (d->seg_len > GK_TFG_TABLE_MAX || !w) return sample_slow(d, x, rate, quad, ready);
-            c = w[2u * p];
-            s = w[2u * p + 1u];
-        } else {
-            if (d->seg_len > GK_TFG_NCO_RESEED) return sample_slow(d, x, rate, quad, ready);
-            c = d->pr;
-            s = d->pi;
-        }
-        ai = d->acc_i + x * c;
-        aq = d->acc_q + x * s;
-        if (TFG_FINITE2(ai, aq)) {
-            d->acc_i = ai;
-            d->acc_q = aq;
-            d->blk_left = bl - 1u;
-            d->seg_off = p + 1u;
-            if (d->path != (uint8_t)GK_TFG_PATH_TABLE) {
-                /* the next sample's weight (as nco_weights() rotates it) */
-                const gk_real cr = d->cr, sr = d->sr;
-                d->pr = c * cr - s * sr;
-                d->pi = s * cr + c * sr;
-            }
-            return GK_OK;
-        }
+     * corrupted counter is GK_E_NOT_INIT from the slow path, never a state change); intact()
+     * runs at every flush point. A non-finite x makes the sums non-finite (its weights are
+     * never both 0), so the one test below also sends it to the slow path. */
+    if (bl < 2u || bl > d->decim || p >= d->seg_len || d->seg_len > GK_TFG_TABLE_MAX)
+        return sample_slow(d, x, rate, quad, ready);
+    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
+        const gk_real *w = d->seg.tab + 2u * p;
+        c = w[-2];
+        s = w[-1];
+    } else {
+        c = d->pr;
+        s = d->pi;
     }
-    return sample_slow(d, x, rate, quad, ready);
+    ai = d->acc_i + x * c;
+    aq = d->acc_q + x * s;
+    if (!TFG_FINITE2(ai, aq)) return sample_slow(d, x, rate, quad, ready);
+    d->acc_i = ai;
+    d->acc_q = aq;
+    d->blk_left = bl - 1u;
+    d->seg_off = p;
+    if (d->path != (uint8_t)GK_TFG_PATH_TABLE) {
+        /* the next sample's weight (as the NCO mixing loops rotate it) */
+        const gk_real cr = d->cr, sr = d->sr;
+        d->pr = c * cr - s * sr;
+        d->pi = s * cr + c * sr;
+    }
+    return GK_OK;
 }
