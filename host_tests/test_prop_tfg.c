@@ -444,8 +444,7 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
                  * at the next flush point */
                 if (((which >= 4 && which <= 7) || (which == 1 && corrupt.decim > 0u)) &&
                     corrupt.blk_left > 1u && corrupt.blk_left <= corrupt.decim &&
-                    corrupt.seg_off + 1u < corrupt.seg_len &&
-                    corrupt.seg_len <= GK_TFG_TABLE_MAX) {
+                    corrupt.seg_off + 1u < corrupt.seg_len && corrupt.seg_len <= GK_TFG_TABLE_MAX) {
                     sa = gk_tfg_demod_reset(a);
                     break;
                 }

@@ -713,35 +713,43 @@ static GK_NOINLINE tfg_pair lowpass(gk_tfg_demod *d, tfg_pair u)
 /* The one test of a block's filter input: false for NaN/Inf and for |ui| + |uq| above the
  * limit. */
 #define TFG_U_OK(ui, uq) (GK_FABS(ui) + GK_FABS(uq) <= TFG_U_MAX)
+/* Filter input of a block from its mixing sum a: times the gain gs, less offb times the block's
+ * weight sum sm (integer input on the table path; offb 0 otherwise, and then not formed). */
+#define TFG_FLUSH(a, offb, sm, gs) ((offb) == GK_R(0.0) ? (a) * (gs) : ((a) - (offb) * (sm)) * (gs))
 /* (a - a) + (b - b) is 0 for finite a, b and NaN otherwise (never overflows) */
 #define TFG_FINITE2(a, b) (((a) - (a)) + ((b) - (b)) == GK_R(0.0))
 
 /* The samples of a block call and how they are mixed: one small mixing loop per path and input
- * kind (fn), shared block, filter and bookkeeping code. */
+ * kind (fn), shared block, filter and bookkeeping code. A mixing loop adds m samples x[] times
+ * the weights (table path: w[], (cos, sin) pairs; NCO path: the weight mx->c, mx->s rotated by
+ * one sample after each) to (ai, aq), in sample order. */
 typedef struct tfg_mix tfg_mix;
-typedef tfg_pair (*tfg_mix_fn)(tfg_mix *mx, size_t i, uint32_t m, tfg_pair a);
+typedef tfg_pair (*tfg_mix_fn)(tfg_mix *mx, const void *x, const gk_real *w, uint32_t m, gk_real ai,
+                               gk_real aq);
 struct tfg_mix {
     tfg_mix_fn fn;
-    const void *x;    /* gk_real, int16_t or int32_t samples */
-    const gk_real *w; /* table path: weights ((cos, sin) pairs) of the run's first sample */
-    gk_real c, s;     /* NCO path: weight of the run's first sample; after it, of the next one */
-    gk_real cr, sr;   /* NCO path: rotation by one sample */
-    gk_real off;      /* NCO path, integer input: offset (codes), subtracted per sample */
-    gk_real offb;     /* table path, integer input: offset, applied at the block end with the
-                         block's weight sums; else 0 */
-    gk_real gs;       /* filter-input gain 2 scale/D (times the ADC scale) */
-    gk_real zero[2];  /* block weight sums of the NCO path (offb is 0 there) */
-    uint32_t lo1;     /* code_min + 1 */
-    uint32_t span;    /* code_max - code_min - 1: clipped iff (code - lo1) mod 2^32 >= span */
-    uint32_t nc;      /* clipped codes mixed so far */
+    const void *x;   /* gk_real, int16_t or int32_t samples */
+    size_t esz;      /* bytes per sample */
+    gk_real c, s;    /* NCO path: weight of the next sample */
+    gk_real cr, sr;  /* NCO path: rotation by one sample */
+    gk_real off;     /* NCO path, integer input: offset (codes), subtracted per sample */
+    gk_real offb;    /* table path, integer input: offset, applied at the block end with the
+                        block's weight sums; else 0 */
+    gk_real gs;      /* filter-input gain 2 scale/D (times the ADC scale) */
+    gk_real zero[2]; /* block weight sums of the NCO path (offb is 0 there) */
+    uint32_t lo1;    /* code_min + 1 */
+    uint32_t span;   /* code_max - code_min - 1: clipped iff (code - lo1) mod 2^32 >= span */
+    uint32_t nc;     /* clipped codes mixed so far */
 };
 
-/* Table path, real samples: 4 per iteration, in sample order. */
-static tfg_pair mix_tab_r(tfg_mix *mx, size_t i, uint32_t m, tfg_pair a)
+/* Table path, real samples: 4, 2, 1 per step. */
+static tfg_pair mix_tab_r(tfg_mix *mx, const void *xv, const gk_real *w, uint32_t m, gk_real ai,
+                          gk_real aq)
 {
-    const gk_real *x = (const gk_real *)mx->x + i, *w = mx->w;
-    gk_real ai = a.i, aq = a.q;
+    const gk_real *x = (const gk_real *)xv;
+    tfg_pair a;
     uint32_t j;
+    (void)mx;
     for (j = m >> 2; j != 0u; j--) {
         const gk_real x0 = x[0], x1 = x[1], x2 = x[2], x3 = x[3];
         ai += x0 * w[0];
@@ -755,26 +763,33 @@ static tfg_pair mix_tab_r(tfg_mix *mx, size_t i, uint32_t m, tfg_pair a)
         x += 4;
         w += 8;
     }
-    for (j = m & 3u; j != 0u; j--) {
-        const gk_real x0 = *x++;
+    if (m & 2u) {
+        const gk_real x0 = x[0], x1 = x[1];
         ai += x0 * w[0];
         aq += x0 * w[1];
-        w += 2;
+        ai += x1 * w[2];
+        aq += x1 * w[3];
+        x += 2;
+        w += 4;
+    }
+    if (m & 1u) {
+        ai += x[0] * w[0];
+        aq += x[0] * w[1];
     }
     a.i = ai;
     a.q = aq;
     return a;
 }
 
-/* Table path, integer codes (the offset is applied at the block end): 2 per iteration. CLIP
- * adds the codes at or beyond the limits to mx->nc. */
+/* Table path, integer codes (the offset is applied at the block end): 2, 1 per step. CLIP adds
+ * the codes at or beyond the limits to mx->nc. */
 #define TFG_MIX_TAB_INT(NAME, TYPE, CLIP)                                                          \
-    static tfg_pair NAME(tfg_mix *mx, size_t i, uint32_t m, tfg_pair a)                            \
+    static tfg_pair NAME(tfg_mix *mx, const void *xv, const gk_real *w, uint32_t m, gk_real ai,    \
+                         gk_real aq)                                                               \
     {                                                                                              \
-        const TYPE *x = (const TYPE *)mx->x + i;                                                   \
-        const gk_real *w = mx->w;                                                                  \
+        const TYPE *x = (const TYPE *)xv;                                                          \
         const uint32_t lo1 = mx->lo1, span = mx->span;                                             \
-        gk_real ai = a.i, aq = a.q;                                                                \
+        tfg_pair a;                                                                                \
         uint32_t j, nc = 0u;                                                                       \
         (void)lo1;                                                                                 \
         (void)span;                                                                                \
@@ -797,7 +812,7 @@ static tfg_pair mix_tab_r(tfg_mix *mx, size_t i, uint32_t m, tfg_pair a)
             ai += x0 * w[0];                                                                       \
             aq += x0 * w[1];                                                                       \
         }                                                                                          \
-        mx->nc += nc;                                                                              \
+        if (CLIP) mx->nc += nc;                                                                    \
         a.i = ai;                                                                                  \
         a.q = aq;                                                                                  \
         return a;                                                                                  \
@@ -807,22 +822,25 @@ TFG_MIX_TAB_INT(mix_tab_i16c, int16_t, 1)
 TFG_MIX_TAB_INT(mix_tab_i32c, int32_t, 1)
 
 /* NCO path: the weight rotated by e^{jw} once per sample; LOAD gives sample j as a gk_real
- * (integer codes minus the offset). Two per iteration. */
+ * (integer codes minus the offset). Two per step. */
 #define TFG_NCO_STEP(v, c, s, c2, s2)                                                              \
     do {                                                                                           \
         ai += (v) * (c);                                                                           \
         aq += (v) * (s);                                                                           \
-        c2 = (c) * cr - (s) * sr;                                                                  \
-        s2 = (s) * cr + (c) * sr;                                                                  \
+        c2 = (c)*cr - (s)*sr;                                                                      \
+        s2 = (s)*cr + (c)*sr;                                                                      \
     } while (0)
 #define TFG_MIX_NCO(NAME, TYPE, LOAD, CLIP)                                                        \
-    static tfg_pair NAME(tfg_mix *mx, size_t i, uint32_t m, tfg_pair a)                            \
+    static tfg_pair NAME(tfg_mix *mx, const void *xv, const gk_real *w, uint32_t m, gk_real ai,    \
+                         gk_real aq)                                                               \
     {                                                                                              \
-        const TYPE *x = (const TYPE *)mx->x + i;                                                   \
+        const TYPE *x = (const TYPE *)xv;                                                          \
         const gk_real cr = mx->cr, sr = mx->sr, off = mx->off;                                     \
         const uint32_t lo1 = mx->lo1, span = mx->span;                                             \
-        gk_real c = mx->c, s = mx->s, c2, s2, ai = a.i, aq = a.q;                                  \
+        gk_real c = mx->c, s = mx->s, c2, s2;                                                      \
+        tfg_pair a;                                                                                \
         uint32_t j, nc = 0u;                                                                       \
+        (void)w;                                                                                   \
         (void)off;                                                                                 \
         (void)lo1;                                                                                 \
         (void)span;                                                                                \
@@ -841,7 +859,7 @@ TFG_MIX_TAB_INT(mix_tab_i32c, int32_t, 1)
         }                                                                                          \
         mx->c = c;                                                                                 \
         mx->s = s;                                                                                 \
-        mx->nc += nc;                                                                              \
+        if (CLIP) mx->nc += nc;                                                                    \
         a.i = ai;                                                                                  \
         a.q = aq;                                                                                  \
         return a;                                                                                  \
@@ -860,120 +878,224 @@ static void nco_next(gk_tfg_demod *d, tfg_mix *mx)
     nco_seed(d, &mx->c, &mx->s);
 }
 
-/* Fast path, called at a block start (accumulators 0) without external references: up to nblk
- * complete blocks, each mixed straight to its end (NCO path: in two runs when a segment ends
- * inside it), one test on the filter input (a non-finite sample propagates into it), the
- * low-pass, one output. Stops before the first block failing the test (the caller redoes it
- * the careful way). The same operations in the same order as run(), so results do not depend
- * on which code ran. Order 4 (the default) keeps both sections in registers. */
-static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t nblk,
-                                 gk_real *rate, gk_real *quad)
+#if TFG_NSEC_MAX >= 2
+/* Order 4 (the default): both sections' states and coefficients in registers of blocks(), the
+ * expressions of lowpass() in its order. */
+#define TFG_LP4(ui, uq)                                                                            \
+    do {                                                                                           \
+        {                                                                                          \
+            const gk_real hp = (ui - k1 * a1 - a2) * h1, hq = (uq - k1 * b1 - b2) * h1;            \
+            const gk_real vp = g * hp, vq = g * hq;                                                \
+            const gk_real bp = vp + a1, bq = vq + b1;                                              \
+            const gk_real wp = g * bp, wq = g * bq;                                                \
+            ui = wp + a2;                                                                          \
+            uq = wq + b2;                                                                          \
+            a1 = bp + vp;                                                                          \
+            b1 = bq + vq;                                                                          \
+            a2 = ui + wp;                                                                          \
+            b2 = uq + wq;                                                                          \
+        }                                                                                          \
+        {                                                                                          \
+            const gk_real hp = (ui - k2 * c1 - c2) * h2, hq = (uq - k2 * e1 - e2) * h2;            \
+            const gk_real vp = g * hp, vq = g * hq;                                                \
+            const gk_real bp = vp + c1, bq = vq + e1;                                              \
+            const gk_real wp = g * bp, wq = g * bq;                                                \
+            ui = wp + c2;                                                                          \
+            uq = wq + e2;                                                                          \
+            c1 = bp + vp;                                                                          \
+            e1 = bq + vq;                                                                          \
+            c2 = ui + wp;                                                                          \
+            e2 = uq + wq;                                                                          \
+        }                                                                                          \
+    } while (0)
+
+/* Fast path of order 4 (the default), called at a block start (accumulators 0) without
+ * external references: up to nblk complete blocks, each mixed straight to its end (NCO path:
+ * in several runs when segments end inside it), one test on the filter input (a non-finite
+ * sample propagates into it), the low-pass with both sections in registers, one output. Stops
+ * before the first block failing the test (the caller redoes it the careful way). The same
+ * operations in the same order as run(), so results do not depend on which code ran. The
+ * outputs go to out[0] (rate) and out[1] (quad), each advanced by its stride st[] per block. */
+static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t nblk, gk_real **out,
+                                 const size_t *st)
 {
     const uint32_t D = d->decim, L = d->seg_len;
-    const int tab = d->path == (uint8_t)GK_TFG_PATH_TABLE;
-    const gk_real *const sums = tab ? d->seg.tab + 2u * L : NULL;
-    const gk_real gs = mx->gs, offb = mx->offb;
-    const tfg_mix_fn fn = mx->fn;
+    const gk_real gs = mx->gs;
+    const size_t step = mx->esz * D;
+    const unsigned char *x = (const unsigned char *)mx->x + mx->esz * i;
+    gk_real *pr = out[0], *pq = out[1];
     uint32_t pos = d->seg_off;
     size_t k;
-#if TFG_NSEC_MAX >= 2
     gk_tfg_section *const s0 = &d->sec[0], *const s1 = &d->sec[1];
-    const int o4 = d->nsec == 2u && d->nsec2 == 2u;
     const gk_real g = d->g, k1 = s0->k, h1 = s0->h, k2 = s1->k, h2 = s1->h;
     gk_real a1 = s0->s1[0], a2 = s0->s2[0], b1 = s0->s1[1], b2 = s0->s2[1];
     gk_real c1 = s1->s1[0], c2 = s1->s2[0], e1 = s1->s1[1], e2 = s1->s2[1];
-#endif
-    for (k = 0; k < nblk; k++) {
-        tfg_pair a = {GK_R(0.0), GK_R(0.0)};
-        const gk_real *sm = mx->zero;
-        const gk_real cs = mx->c, ss = mx->s;
-        const uint32_t ncs = mx->nc, pos0 = pos;
-        uint32_t wraps = 0u;
-        if (tab) {
-            mx->w = d->seg.tab + 2u * pos;
-            a = fn(mx, i, D, a);
-            sm = sums + 2u * (pos / D);
-            pos += D;
-            if (pos == L) pos = 0u;
-        } else if (L - pos > D) {
-            a = fn(mx, i, D, a);
-            pos += D;
-        } else {
-            /* the block reaches one or more segment ends */
-            uint32_t at = 0u;
-            while (at < D) {
-                const uint32_t m = L - pos < D - at ? L - pos : D - at;
-                a = fn(mx, i + at, m, a);
-                at += m;
-                pos += m;
-                if (pos == L) {
-                    nco_next(d, mx);
-                    pos = 0u;
-                    wraps++;
+    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
+        const gk_real offb = mx->offb;
+        const gk_real *const t0 = d->seg.tab, *const sm0 = t0 + 2u * L;
+        const gk_real *w = t0 + 2u * pos, *sm = sm0 + 2u * (pos / D);
+        for (k = 0; k < nblk; k++) {
+            const uint32_t ncs = mx->nc;
+            tfg_pair a = mx->fn(mx, x, w, D, GK_R(0.0), GK_R(0.0));
+            gk_real ui = TFG_FLUSH(a.i, offb, sm[0], gs), uq = TFG_FLUSH(a.q, offb, sm[1], gs);
+            if (!TFG_U_OK(ui, uq)) {
+                mx->nc = ncs; /* undone: the caller runs this block the careful way */
+                break;
+            }
+            x += step;
+            w += 2u * D;
+            sm += 2;
+            if (w == sm0) {
+                w = t0;
+                sm = sm0;
+            }
+            TFG_LP4(ui, uq);
+            *pr = ui;
+            *pq = uq;
+            pr += st[0];
+            pq += st[1];
+        }
+        pos = (uint32_t)(w - t0) / 2u;
+    } else {
+        for (k = 0; k < nblk; k++) {
+            const gk_real cs = mx->c, ss = mx->s;
+            const uint32_t ncs = mx->nc, pos0 = pos;
+            uint32_t wraps = 0u, at = 0u;
+            tfg_pair a = {GK_R(0.0), GK_R(0.0)};
+            gk_real ui, uq;
+            if (L - pos > D) {
+                a = mx->fn(mx, x, NULL, D, a.i, a.q);
+                pos += D;
+            } else {
+                /* the block reaches one or more segment ends */
+                while (at < D) {
+                    const uint32_t m = L - pos < D - at ? L - pos : D - at;
+                    a = mx->fn(mx, x + mx->esz * at, NULL, m, a.i, a.q);
+                    at += m;
+                    pos += m;
+                    if (pos == L) {
+                        nco_next(d, mx);
+                        pos = 0u;
+                        wraps++;
+                    }
                 }
             }
-        }
-        a.i = (a.i - offb * sm[0]) * gs;
-        a.q = (a.q - offb * sm[1]) * gs;
-        if (!TFG_U_OK(a.i, a.q)) {
-            /* undone: the caller runs this block the careful way */
-            mx->c = cs;
-            mx->s = ss;
-            mx->nc = ncs;
-            d->seg.ph -= d->inc * (uint64_t)L * (uint64_t)wraps;
-            pos = pos0;
-            break;
-        }
-        i += D;
-#if TFG_NSEC_MAX >= 2
-        if (o4) {
-            {
-                const gk_real hp = (a.i - k1 * a1 - a2) * h1, hq = (a.q - k1 * b1 - b2) * h1;
-                const gk_real vp = g * hp, vq = g * hq;
-                const gk_real bp = vp + a1, bq = vq + b1;
-                const gk_real wp = g * bp, wq = g * bq;
-                a.i = wp + a2;
-                a.q = wq + b2;
-                a1 = bp + vp;
-                b1 = bq + vq;
-                a2 = a.i + wp;
-                b2 = a.q + wq;
+            ui = a.i * gs;
+            uq = a.q * gs;
+            if (!TFG_U_OK(ui, uq)) {
+                /* undone: the caller runs this block the careful way */
+                mx->c = cs;
+                mx->s = ss;
+                mx->nc = ncs;
+                d->seg.ph -= d->inc * (uint64_t)L * (uint64_t)wraps;
+                pos = pos0;
+                break;
             }
-            {
-                const gk_real hp = (a.i - k2 * c1 - c2) * h2, hq = (a.q - k2 * e1 - e2) * h2;
-                const gk_real vp = g * hp, vq = g * hq;
-                const gk_real bp = vp + c1, bq = vq + e1;
-                const gk_real wp = g * bp, wq = g * bq;
-                a.i = wp + c2;
-                a.q = wq + e2;
-                c1 = bp + vp;
-                e1 = bq + vq;
-                c2 = a.i + wp;
-                e2 = a.q + wq;
-            }
-        } else
-#endif
-        {
-            a = lowpass(d, a);
+            x += step;
+            TFG_LP4(ui, uq);
+            *pr = ui;
+            *pq = uq;
+            pr += st[0];
+            pq += st[1];
         }
-        if (rate) rate[k] = a.i;
-        if (quad) quad[k] = a.q;
     }
-#if TFG_NSEC_MAX >= 2
-    if (o4) {
-        s0->s1[0] = a1;
-        s0->s2[0] = a2;
-        s0->s1[1] = b1;
-        s0->s2[1] = b2;
-        s1->s1[0] = c1;
-        s1->s2[0] = c2;
-        s1->s1[1] = e1;
-        s1->s2[1] = e2;
-    }
-#endif
+    s0->s1[0] = a1;
+    s0->s2[0] = a2;
+    s0->s1[1] = b1;
+    s0->s2[1] = b2;
+    s1->s1[0] = c1;
+    s1->s2[0] = c2;
+    s1->s1[1] = e1;
+    s1->s2[1] = e2;
     d->seg_off = pos;
     return k;
 }
+
+/* Table path, the mixing inlined (real samples and int16 codes without the clip count, the
+ * firmware's hot loops): as blocks(), the same operations in the same order. */
+#define TFG_BLOCKS_TAB(NAME, TYPE, MIXSTEP, OFFB)                                                  \
+    static GK_NOINLINE size_t NAME(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t nblk,            \
+                                   gk_real **out, const size_t *st)                                \
+    {                                                                                              \
+        const uint32_t D = d->decim, L = d->seg_len;                                               \
+        const gk_real gs = mx->gs, offb = OFFB ? mx->offb : GK_R(0.0);                             \
+        const TYPE *x = (const TYPE *)mx->x + i;                                                   \
+        const gk_real *const t0 = d->seg.tab, *const sm0 = t0 + 2u * L;                            \
+        const gk_real *w = t0 + 2u * d->seg_off, *sm = sm0 + 2u * (d->seg_off / D);                \
+        gk_real *pr = out[0], *pq = out[1];                                                        \
+        const size_t sr_ = st[0], sq_ = st[1];                                                     \
+        size_t k;                                                                                  \
+        gk_tfg_section *const s0 = &d->sec[0], *const s1 = &d->sec[1];                             \
+        const gk_real g = d->g, k1 = s0->k, h1 = s0->h, k2 = s1->k, h2 = s1->h;                    \
+        gk_real a1 = s0->s1[0], a2 = s0->s2[0], b1 = s0->s1[1], b2 = s0->s2[1];                    \
+        gk_real c1 = s1->s1[0], c2 = s1->s2[0], e1 = s1->s1[1], e2 = s1->s2[1];                    \
+        (void)offb;                                                                                \
+        for (k = 0; k < nblk; k++) {                                                               \
+            gk_real ai = GK_R(0.0), aq = GK_R(0.0), ui, uq;                                        \
+            const TYPE *xb = x;                                                                    \
+            const gk_real *wb = w;                                                                 \
+            uint32_t j;                                                                            \
+            for (j = D >> 2; j != 0u; j--) {                                                       \
+                MIXSTEP(0);                                                                        \
+                MIXSTEP(1);                                                                        \
+                MIXSTEP(2);                                                                        \
+                MIXSTEP(3);                                                                        \
+                xb += 4;                                                                           \
+                wb += 8;                                                                           \
+            }                                                                                      \
+            if (D & 2u) {                                                                          \
+                MIXSTEP(0);                                                                        \
+                MIXSTEP(1);                                                                        \
+                xb += 2;                                                                           \
+                wb += 4;                                                                           \
+            }                                                                                      \
+            if (D & 1u) {                                                                          \
+                MIXSTEP(0);                                                                        \
+                xb += 1;                                                                           \
+                wb += 2;                                                                           \
+            }                                                                                      \
+            ui = TFG_FLUSH(ai, offb, sm[0], gs);                                                   \
+            uq = TFG_FLUSH(aq, offb, sm[1], gs);                                                   \
+            if (!TFG_U_OK(ui, uq)) break; /* the caller runs this block the careful way */         \
+            x = xb;                                                                                \
+            w = wb;                                                                                \
+            sm += 2;                                                                               \
+            if (w == sm0) {                                                                        \
+                w = t0;                                                                            \
+                sm = sm0;                                                                          \
+            }                                                                                      \
+            TFG_LP4(ui, uq);                                                                       \
+            *pr = ui;                                                                              \
+            *pq = uq;                                                                              \
+            pr += sr_;                                                                             \
+            pq += sq_;                                                                             \
+        }                                                                                          \
+        s0->s1[0] = a1;                                                                            \
+        s0->s2[0] = a2;                                                                            \
+        s0->s1[1] = b1;                                                                            \
+        s0->s2[1] = b2;                                                                            \
+        s1->s1[0] = c1;                                                                            \
+        s1->s2[0] = c2;                                                                            \
+        s1->s1[1] = e1;                                                                            \
+        s1->s2[1] = e2;                                                                            \
+        d->seg_off = (uint32_t)(w - t0) / 2u;                                                      \
+        return k;                                                                                  \
+    }
+#define TFG_STEP_R(j)                                                                              \
+    do {                                                                                           \
+        const gk_real xj_ = xb[j];                                                                 \
+        ai += xj_ * wb[2 * (j)];                                                                   \
+        aq += xj_ * wb[2 * (j) + 1];                                                               \
+    } while (0)
+#define TFG_STEP_I(j)                                                                              \
+    do {                                                                                           \
+        const gk_real xj_ = (gk_real)(int32_t)xb[j];                                               \
+        ai += xj_ * wb[2 * (j)];                                                                   \
+        aq += xj_ * wb[2 * (j) + 1];                                                               \
+    } while (0)
+TFG_BLOCKS_TAB(blocks_tab_r, gk_real, TFG_STEP_R, 0)
+TFG_BLOCKS_TAB(blocks_tab_i16, int16_t, TFG_STEP_I, 1)
+#endif
 
 static int sample_ok(const gk_real *x, const gk_real *ri, const gk_real *rq, uint32_t j)
 {
@@ -1003,16 +1125,17 @@ static gk_status mix_run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const 
     const tfg_pair a0 = *pa;
     const gk_real c0 = mx->c, s0 = mx->s;
     const uint32_t nc0 = mx->nc;
+    const gk_real *const w =
+        d->path == (uint8_t)GK_TFG_PATH_TABLE ? d->seg.tab + 2u * d->seg_off : NULL;
+    const void *const x = (const unsigned char *)mx->x + mx->esz * i;
+    const gk_real *const rqi = rq ? rq + i : NULL;
     uint32_t m = *pm, j = 0;
     gk_status st = GK_OK;
-    tfg_pair a;
-    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) mx->w = d->seg.tab + 2u * d->seg_off;
-    a = ri ? mix_ext((const gk_real *)mx->x + i, ri + i, rq ? rq + i : NULL, m, a0)
-           : mx->fn(mx, i, m, a0);
+    tfg_pair a =
+        ri ? mix_ext((const gk_real *)x, ri + i, rqi, m, a0) : mx->fn(mx, x, w, m, a0.i, a0.q);
     if (!TFG_FINITE2(a.i, a.q)) {
         if (mx->fn == mix_tab_r || mx->fn == mix_nco_r) {
-            const gk_real *const x = (const gk_real *)mx->x + i;
-            while (j < m && sample_ok(x, ri ? ri + i : NULL, rq ? rq + i : NULL, j)) j++;
+            while (j < m && sample_ok((const gk_real *)x, ri ? ri + i : NULL, rqi, j)) j++;
         } else {
             j = m; /* codes are finite */
         }
@@ -1021,8 +1144,7 @@ static gk_status mix_run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const 
         mx->c = c0;
         mx->s = s0;
         mx->nc = nc0;
-        a = ri ? mix_ext((const gk_real *)mx->x + i, ri + i, rq ? rq + i : NULL, m, a0)
-               : mx->fn(mx, i, m, a0);
+        a = ri ? mix_ext((const gk_real *)x, ri + i, rqi, m, a0) : mx->fn(mx, x, w, m, a0.i, a0.q);
         if (!TFG_FINITE2(a.i, a.q)) {
             st = GK_E_OVERFLOW; /* the finite prefix itself overflows: consume nothing */
             m = 0u;
@@ -1032,7 +1154,7 @@ static gk_status mix_run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const 
             mx->nc = nc0;
         }
     }
-    if (ri && d->path == (uint8_t)GK_TFG_PATH_NCO) {
+    if (ri && !w) {
         /* the NCO runs on under external references */
         for (j = 0; j < m; j++) {
             const gk_real c = mx->c, s = mx->s;
@@ -1050,14 +1172,14 @@ static gk_status mix_run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const 
  * non-finite sample (consumed up to it: GK_E_INVALID) or an overflowing sum (the run not
  * consumed: GK_E_OVERFLOW) stops the call; so does a block whose filter input would overflow
  * (consumed and dropped, the filter state kept: GK_E_OVERFLOW). */
-static gk_status run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_real *rq,
-                     size_t n, gk_real *rate, gk_real *quad, size_t *n_out, size_t *n_used)
+static gk_status run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_real *rq, size_t n,
+                     gk_real *rate, gk_real *quad, size_t *n_out, size_t *n_used)
 {
     size_t i = 0, nout = 0;
     gk_status st = GK_OK;
     const uint32_t D = d->decim;
     const int tab = d->path == (uint8_t)GK_TFG_PATH_TABLE;
-    int fast = !ri;
+    int fast = !ri && d->nsec == 2u && d->nsec2 == 2u;
     mx->c = d->pr;
     mx->s = d->pi;
     mx->cr = d->cr;
@@ -1066,15 +1188,29 @@ static gk_status run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_r
     while (i < n) {
         uint32_t m = d->blk_left;
         tfg_pair a;
+#if TFG_NSEC_MAX >= 2
         if (fast && m == D && n - i >= D) {
             const size_t nb = (n - i) / D;
-            const size_t k =
-                blocks(d, mx, i, nb, rate ? rate + nout : NULL, quad ? quad + nout : NULL);
+            size_t k;
+            gk_real sink[2];
+            gk_real *o[2];
+            size_t st2[2];
+            o[0] = rate ? rate + nout : &sink[0];
+            o[1] = quad ? quad + nout : &sink[1];
+            st2[0] = rate ? 1u : 0u;
+            st2[1] = quad ? 1u : 0u;
+            if (mx->fn == mix_tab_r)
+                k = blocks_tab_r(d, mx, i, nb, o, st2);
+            else if (mx->fn == mix_tab_i16)
+                k = blocks_tab_i16(d, mx, i, nb, o, st2);
+            else
+                k = blocks(d, mx, i, nb, o, st2);
             i += k * D;
             nout += k;
             if (k < nb) fast = 0; /* that block goes through the checks below */
             if (i == n) break;
         }
+#endif
         a.i = d->acc_i;
         a.q = d->acc_q;
         if (!tab && m > d->seg_len - d->seg_off) m = d->seg_len - d->seg_off;
@@ -1096,8 +1232,8 @@ static gk_status run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_r
             const gk_real *sm = tab ? d->seg.tab + 2u * d->seg_len +
                                           2u * ((d->seg_off ? d->seg_off : d->seg_len) / D - 1u)
                                     : mx->zero;
-            a.i = (a.i - mx->offb * sm[0]) * mx->gs;
-            a.q = (a.q - mx->offb * sm[1]) * mx->gs;
+            a.i = TFG_FLUSH(a.i, mx->offb, sm[0], mx->gs);
+            a.q = TFG_FLUSH(a.q, mx->offb, sm[1], mx->gs);
             d->acc_i = GK_R(0.0);
             d->acc_q = GK_R(0.0);
             d->blk_left = D;
@@ -1169,6 +1305,7 @@ static void real_src(const gk_tfg_demod *d, tfg_mix *mx, const gk_real *x)
 {
     mx->fn = d->path == (uint8_t)GK_TFG_PATH_TABLE ? mix_tab_r : mix_nco_r;
     mx->x = x;
+    mx->esz = sizeof *x;
     mx->off = GK_R(0.0);
     mx->offb = GK_R(0.0);
     mx->gs = d->gain;
@@ -1204,6 +1341,7 @@ static gk_status process_int(gk_tfg_demod *d, const void *x, int wide, size_t n,
     if (!gk_finite(adc->scale) || !gk_finite(adc->offset)) return GK_E_INVALID;
     if (adc->scale == GK_R(0.0) || adc->code_min >= adc->code_max) return GK_E_RANGE;
     mx.x = x;
+    mx.esz = wide ? sizeof(int32_t) : sizeof(int16_t);
     mx.off = adc->offset;
     mx.offb = GK_R(0.0);
     mx.gs = d->gain * adc->scale;
