@@ -196,13 +196,83 @@ static GK_NOINLINE gk_real alias_db(uint32_t D, gk_real g, int n, gk_real f0, gk
     return db;
 }
 
-/* NCO path: the weight of the first sample of the current segment, from the exact accumulator
- * (libm). */
+/* Sine and cosine terms of the series on [0, pi/4]: the first left out is below 2^-30 (float)
+ * and 2^-62 (double) relative. */
+#ifdef GK_REAL_FLOAT
+#define TFG_SC_TERMS 5
+#define TFG_MANT_DIG 24
+#else
+#define TFG_SC_TERMS 9
+#define TFG_MANT_DIG 53
+#endif
+
+/* cos and sin of the phase u (turns * 2^64). The reduction is exact (the octant is the top three
+ * bits, the angle within it measured from its nearer end), then the series of cos and sin on
+ * [0, pi/4] in nested form, x (1 - x^2/(2 3) (1 - x^2/(4 5) (...))) and 1 - x^2/(1 2) (1 - ...);
+ * a few ulps. Bounded, no libm. */
+static void sincos_turns(uint64_t u, gk_real *pc, gk_real *ps)
+{
+    const uint64_t eighth = (uint64_t)1 << 61;
+    const uint32_t oct = (uint32_t)(u >> 61);
+    uint64_t f = u & (eighth - 1u);
+    gk_real x, x2, tc = GK_R(1.0), ts = GK_R(1.0), c, s;
+    int k;
+    if (oct & 1u) f = eighth - f;
+    /* x = f pi/4 / 2^61 */
+    x = ((gk_real)(uint32_t)(f >> 32) * GK_R(4294967296.0) + (gk_real)(uint32_t)f) *
+        GK_R(3.4061215800865545e-19);
+    x2 = x * x;
+    for (k = TFG_SC_TERMS; k >= 1; k--) {
+        ts = GK_R(1.0) - x2 * ts / (gk_real)((2 * k) * (2 * k + 1));
+        tc = GK_R(1.0) - x2 * tc / (gk_real)((2 * k - 1) * (2 * k));
+    }
+    s = x * ts;
+    c = tc;
+    if ((oct + 1u) & 2u) {
+        /* octants 1, 2, 5, 6: cos and sin swap */
+        const gk_real t = c;
+        c = s;
+        s = t;
+    }
+    *pc = (oct - 2u) < 4u ? -c : c; /* octants 2..5 */
+    *ps = oct >= 4u ? -s : s;       /* octants 4..7 */
+}
+
+/* c^2 + s^2 - 1 to the rounding of the result, for |c|, |s| <= 1 near the unit circle: exact
+ * squares by Veltkamp splitting and Dekker's product, sums exact by Sterbenz's lemma. */
+static gk_real norm_err(gk_real c, gk_real s)
+{
+#ifdef GK_REAL_FLOAT
+    const gk_real split = GK_R(4097.0);
+#else
+    const gk_real split = GK_R(134217729.0);
+#endif
+    gk_real v[2], p[2], e[2];
+    int k;
+    v[0] = c;
+    v[1] = s;
+    for (k = 0; k < 2; k++) {
+        const gk_real t = split * v[k], hi = t - (t - v[k]), lo = v[k] - hi;
+        p[k] = v[k] * v[k];
+        e[k] = ((hi * hi - p[k]) + GK_R(2.0) * hi * lo) + lo * lo;
+    }
+    k = p[0] >= p[1] ? 0 : 1;
+    return ((p[k] - GK_R(1.0)) + p[1 - k]) + (e[0] + e[1]);
+}
+
+/* NCO path: the factor the gain is divided by so that the mean magnitude of the weights over a
+ * segment is 1. The rotation (cr, sr) is rounded, of magnitude m = 1 + O(ulp); the weight
+ * j samples after a re-seed has magnitude m^j, whose mean over j = 0 .. L-1 is
+ * 1 + (L - 1)/2 (m - 1) to O((m - 1)^2) (for float, up to ~1e-6). */
+static gk_real nco_mean_gain(gk_real cr, gk_real sr)
+{
+    return GK_R(1.0) + GK_R(0.25) * (gk_real)(GK_TFG_NCO_RESEED - 1u) * norm_err(cr, sr);
+}
+
+/* NCO path: the weight of the first sample of the current segment, from the exact accumulator. */
 static void nco_seed(const gk_tfg_demod *d, gk_real *c, gk_real *s)
 {
-    const gk_real a = GK_TWO_PI * gki_turns_signed(d->seg.ph);
-    *c = GK_COS(a);
-    *s = GK_SIN(a);
+    sincos_turns(d->seg.ph, c, s);
 }
 
 /* Pre-warped integrator gain of the droop-compensated Butterworth (all sections share it):
@@ -505,9 +575,7 @@ static void fill_table(gk_real *w, uint32_t T, uint32_t D, uint64_t ph0, uint64_
 {
     uint32_t j, b;
     for (j = 0; j < T; j++) {
-        const gk_real a = GK_TWO_PI * gki_turns_signed(ph0 + inc * (uint64_t)j);
-        w[2u * j] = GK_COS(a);
-        w[2u * j + 1u] = GK_SIN(a);
+        sincos_turns(ph0 + inc * (uint64_t)j, &w[2u * j], &w[2u * j + 1u]);
     }
     for (b = 0; b < T / D; b++) {
         gk_real sc = GK_R(0.0), ss = GK_R(0.0);
@@ -566,10 +634,13 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     d->settle_n = o.nset;
     d->inc = inc;
     d->ph0 = phase_offset(cfg->phase_rad);
-    d->cr = GK_COS(GK_TWO_PI * gki_turns_signed(inc));
-    d->sr = GK_SIN(GK_TWO_PI * gki_turns_signed(inc));
+    sincos_turns(inc, &d->cr, &d->sr);
     d->g = g;
     d->gain = gain;
+    if (!wneed) {
+        const gk_real gc = gain / nco_mean_gain(d->cr, d->sr);
+        if (gk_finite(gc) && gc != GK_R(0.0)) d->gain = gc;
+    }
     d->seg_len = GK_TFG_NCO_RESEED;
     d->pr = d->pi = GK_R(0.0);
     if (wneed) {
@@ -740,6 +811,9 @@ struct tfg_mix {
     uint32_t lo1;    /* code_min + 1 */
     uint32_t span;   /* code_max - code_min - 1: clipped iff (code - lo1) mod 2^32 >= span */
     uint32_t nc;     /* clipped codes mixed so far */
+    gk_real *po[2];  /* blocks(): where the next rate and quad outputs go */
+    size_t ps[2];    /* blocks(): their strides (0: into sink[]) */
+    gk_real sink[2]; /* the outputs the caller discards */
 };
 
 /* Table path, real samples: 4, 2, 1 per step. */
@@ -915,15 +989,15 @@ static void nco_next(gk_tfg_demod *d, tfg_mix *mx)
  * sample propagates into it), the low-pass with both sections in registers, one output. Stops
  * before the first block failing the test (the caller redoes it the careful way). The same
  * operations in the same order as run(), so results do not depend on which code ran. The
- * outputs go to out[0] (rate) and out[1] (quad), each advanced by its stride st[] per block. */
-static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t nblk, gk_real **out,
-                                 const size_t *st)
+ * outputs go to mx->po[0] (rate) and mx->po[1] (quad), advanced by their strides mx->ps[]. */
+static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t nblk)
 {
     const uint32_t D = d->decim, L = d->seg_len;
     const gk_real gs = mx->gs;
     const size_t step = mx->esz * D;
     const unsigned char *x = (const unsigned char *)mx->x + mx->esz * i;
-    gk_real *pr = out[0], *pq = out[1];
+    gk_real *pr = mx->po[0], *pq = mx->po[1];
+    const size_t sr_ = mx->ps[0], sq_ = mx->ps[1];
     uint32_t pos = d->seg_off;
     size_t k;
     gk_tfg_section *const s0 = &d->sec[0], *const s1 = &d->sec[1];
@@ -952,8 +1026,8 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
             TFG_LP4(ui, uq);
             *pr = ui;
             *pq = uq;
-            pr += st[0];
-            pq += st[1];
+            pr += sr_;
+            pq += sq_;
         }
         pos = (uint32_t)(w - t0) / 2u;
     } else {
@@ -995,8 +1069,8 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
             TFG_LP4(ui, uq);
             *pr = ui;
             *pq = uq;
-            pr += st[0];
-            pq += st[1];
+            pr += sr_;
+            pq += sq_;
         }
     }
     s0->s1[0] = a1;
@@ -1014,16 +1088,15 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
 /* Table path, the mixing inlined (real samples and int16 codes without the clip count, the
  * firmware's hot loops): as blocks(), the same operations in the same order. */
 #define TFG_BLOCKS_TAB(NAME, TYPE, MIXSTEP, OFFB)                                                  \
-    static GK_NOINLINE size_t NAME(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t nblk,            \
-                                   gk_real **out, const size_t *st)                                \
+    static GK_NOINLINE size_t NAME(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t nblk)            \
     {                                                                                              \
         const uint32_t D = d->decim, L = d->seg_len;                                               \
         const gk_real gs = mx->gs, offb = OFFB ? mx->offb : GK_R(0.0);                             \
         const TYPE *x = (const TYPE *)mx->x + i;                                                   \
         const gk_real *const t0 = d->seg.tab, *const sm0 = t0 + 2u * L;                            \
         const gk_real *w = t0 + 2u * d->seg_off, *sm = sm0 + 2u * (d->seg_off / D);                \
-        gk_real *pr = out[0], *pq = out[1];                                                        \
-        const size_t sr_ = st[0], sq_ = st[1];                                                     \
+        gk_real *pr = mx->po[0], *pq = mx->po[1];                                                  \
+        const size_t sr_ = mx->ps[0], sq_ = mx->ps[1];                                             \
         size_t k;                                                                                  \
         gk_tfg_section *const s0 = &d->sec[0], *const s1 = &d->sec[1];                             \
         const gk_real g = d->g, k1 = s0->k, h1 = s0->h, k2 = s1->k, h2 = s1->h;                    \
@@ -1119,8 +1192,8 @@ static tfg_pair mix_ext(const gk_real *x, const gk_real *ri, const gk_real *rq, 
 /* One run of m samples from index i (up to the next block end, NCO path also the segment end):
  * the mixing, and on a non-finite result the prefix before a non-finite sample (GK_E_INVALID)
  * or nothing (GK_E_OVERFLOW). Sets *pm to the samples consumed. */
-static gk_status mix_run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_real *rq,
-                         size_t i, uint32_t *pm, tfg_pair *pa)
+static GK_NOINLINE gk_status mix_run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri,
+                                     const gk_real *rq, size_t i, uint32_t *pm, tfg_pair *pa)
 {
     const tfg_pair a0 = *pa;
     const gk_real c0 = mx->c, s0 = mx->s;
@@ -1192,19 +1265,16 @@ static gk_status run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_r
         if (fast && m == D && n - i >= D) {
             const size_t nb = (n - i) / D;
             size_t k;
-            gk_real sink[2];
-            gk_real *o[2];
-            size_t st2[2];
-            o[0] = rate ? rate + nout : &sink[0];
-            o[1] = quad ? quad + nout : &sink[1];
-            st2[0] = rate ? 1u : 0u;
-            st2[1] = quad ? 1u : 0u;
+            mx->po[0] = rate ? rate + nout : &mx->sink[0];
+            mx->po[1] = quad ? quad + nout : &mx->sink[1];
+            mx->ps[0] = rate ? 1u : 0u;
+            mx->ps[1] = quad ? 1u : 0u;
             if (mx->fn == mix_tab_r)
-                k = blocks_tab_r(d, mx, i, nb, o, st2);
+                k = blocks_tab_r(d, mx, i, nb);
             else if (mx->fn == mix_tab_i16)
-                k = blocks_tab_i16(d, mx, i, nb, o, st2);
+                k = blocks_tab_i16(d, mx, i, nb);
             else
-                k = blocks(d, mx, i, nb, o, st2);
+                k = blocks(d, mx, i, nb);
             i += k * D;
             nout += k;
             if (k < nb) fast = 0; /* that block goes through the checks below */
@@ -1269,13 +1339,50 @@ static size_t real_bytes(size_t cnt)
     return cnt > (size_t)-1 / sizeof(gk_real) ? (size_t)-1 : cnt * sizeof(gk_real);
 }
 
-/* Common entry of the block calls: checks, run, settling bookkeeping. */
-static gk_status process(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_real *rq,
-                         size_t n, gk_tfg_demod_out *out)
+/* Input kinds of the block calls. */
+enum { TFG_IN_REAL, TFG_IN_I16, TFG_IN_I32 };
+
+/* The mixing of real samples x (block calls and the single-sample call). */
+static void real_src(const gk_tfg_demod *d, tfg_mix *mx, const gk_real *x)
+{
+    mx->fn = d->path == (uint8_t)GK_TFG_PATH_TABLE ? mix_tab_r : mix_nco_r;
+    mx->x = x;
+    mx->esz = sizeof *x;
+    mx->off = GK_R(0.0);
+    mx->offb = GK_R(0.0);
+    mx->gs = d->gain;
+    mx->lo1 = 0u;
+    mx->span = 0u;
+    mx->nc = 0u;
+}
+
+/* Common entry of the block calls: checks (the ADC mapping of integer input: nothing consumed
+ * on an error), run, settling bookkeeping. */
+static gk_status process(gk_tfg_demod *d, int kind, const void *x, const gk_tfg_adc *adc,
+                         const gk_real *ri, const gk_real *rq, size_t n, gk_tfg_demod_out *out)
 {
     size_t due, nout = 0, used = 0, unsettled;
     gk_status st;
+    tfg_mix mx;
+    if (!d || !out || (!x && n > 0u) || (kind != TFG_IN_REAL && !adc)) return GK_E_NULL;
     if (!intact(d)) return GK_E_NOT_INIT;
+    real_src(d, &mx, (const gk_real *)x);
+    if (kind != TFG_IN_REAL) {
+        const int tab = d->path == (uint8_t)GK_TFG_PATH_TABLE, wide = kind == TFG_IN_I32;
+        if (!gk_finite(adc->scale) || !gk_finite(adc->offset)) return GK_E_INVALID;
+        if (adc->scale == GK_R(0.0) || adc->code_min >= adc->code_max) return GK_E_RANGE;
+        mx.esz = wide ? sizeof(int32_t) : sizeof(int16_t);
+        mx.off = adc->offset;
+        mx.gs = d->gain * adc->scale;
+        mx.lo1 = (uint32_t)adc->code_min + 1u;
+        mx.span = (uint32_t)adc->code_max - (uint32_t)adc->code_min - 1u;
+        if (tab) {
+            mx.offb = adc->offset;
+            mx.fn = wide ? mix_tab_i32c : adc->count_clip ? mix_tab_i16c : mix_tab_i16;
+        } else {
+            mx.fn = wide ? mix_nco_i32 : mix_nco_i16;
+        }
+    }
     due = outputs_due(d, n);
     if (gki_tfg_overlap(d, sizeof *d, out, sizeof *out) ||
         (out->rate && gki_tfg_overlap(d, sizeof *d, out->rate, real_bytes(due))) ||
@@ -1287,87 +1394,40 @@ static gk_status process(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const 
     out->n_clip = 0;
     if (n == 0u) return GK_OK;
     if (due > out->cap) return GK_E_BUFFER;
-    mx->nc = 0u;
-    st = run(d, mx, ri, rq, n, out->rate, out->quad, &nout, &used);
+    st = run(d, &mx, ri, rq, n, out->rate, out->quad, &nout, &used);
     unsettled = d->settle_n - d->n_done;
     if (unsettled > nout) unsettled = nout;
     d->n_done += (uint32_t)unsettled;
     out->n_out = nout;
     out->n_used = used;
     out->settled_from = unsettled;
-    out->n_clip = mx->nc;
+    out->n_clip = kind != TFG_IN_REAL && adc->count_clip ? mx.nc : 0u;
     if (st == GK_OK && unsettled > 0u) st = GK_W_NOT_SETTLED;
     return st;
 }
 
-/* A real-valued source (block calls on gk_real samples, the single-sample call). */
-static void real_src(const gk_tfg_demod *d, tfg_mix *mx, const gk_real *x)
-{
-    mx->fn = d->path == (uint8_t)GK_TFG_PATH_TABLE ? mix_tab_r : mix_nco_r;
-    mx->x = x;
-    mx->esz = sizeof *x;
-    mx->off = GK_R(0.0);
-    mx->offb = GK_R(0.0);
-    mx->gs = d->gain;
-    mx->lo1 = 0u;
-    mx->span = 0u;
-}
-
 gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n, gk_tfg_demod_out *out)
 {
-    tfg_mix mx;
-    if (!d || !out || (!x && n > 0u)) return GK_E_NULL;
-    real_src(d, &mx, x);
-    return process(d, &mx, NULL, NULL, n, out);
+    return process(d, TFG_IN_REAL, x, NULL, NULL, NULL, n, out);
 }
 
 gk_status gk_tfg_demod_process_ext(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
                                    const gk_real *rq, size_t n, gk_tfg_demod_out *out)
 {
-    tfg_mix mx;
-    if (!d || !out || ((!x || !ri) && n > 0u)) return GK_E_NULL;
-    real_src(d, &mx, x);
-    return process(d, &mx, ri, rq, n, out);
-}
-
-/* Checks of the ADC mapping; sets up the mixing (nothing consumed on an error). */
-static gk_status process_int(gk_tfg_demod *d, const void *x, int wide, size_t n,
-                             const gk_tfg_adc *adc, gk_tfg_demod_out *out)
-{
-    tfg_mix mx;
-    gk_status st;
-    if (!d || !out || !adc || (!x && n > 0u)) return GK_E_NULL;
-    if (!intact(d)) return GK_E_NOT_INIT;
-    if (!gk_finite(adc->scale) || !gk_finite(adc->offset)) return GK_E_INVALID;
-    if (adc->scale == GK_R(0.0) || adc->code_min >= adc->code_max) return GK_E_RANGE;
-    mx.x = x;
-    mx.esz = wide ? sizeof(int32_t) : sizeof(int16_t);
-    mx.off = adc->offset;
-    mx.offb = GK_R(0.0);
-    mx.gs = d->gain * adc->scale;
-    mx.lo1 = (uint32_t)adc->code_min + 1u;
-    mx.span = (uint32_t)adc->code_max - (uint32_t)adc->code_min - 1u;
-    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
-        mx.offb = adc->offset;
-        mx.fn = wide ? mix_tab_i32c : adc->count_clip ? mix_tab_i16c : mix_tab_i16;
-    } else {
-        mx.fn = wide ? mix_nco_i32 : mix_nco_i16;
-    }
-    st = process(d, &mx, NULL, NULL, n, out);
-    if (!adc->count_clip) out->n_clip = 0u;
-    return st;
+    if (!d || !out || (!ri && n > 0u)) return GK_E_NULL;
+    return process(d, TFG_IN_REAL, x, NULL, ri, rq, n, out);
 }
 
 gk_status gk_tfg_demod_process_i16(gk_tfg_demod *d, const int16_t *x, size_t n,
                                    const gk_tfg_adc *adc, gk_tfg_demod_out *out)
 {
-    return process_int(d, x, 0, n, adc, out);
+    return process(d, TFG_IN_I16, x, adc, NULL, NULL, n, out);
 }
 
 gk_status gk_tfg_demod_process_i32(gk_tfg_demod *d, const int32_t *x, size_t n,
                                    const gk_tfg_adc *adc, gk_tfg_demod_out *out)
 {
-    return process_int(d, x, 1, n, adc, out);
+    return process(d, TFG_IN_I32, x, adc, NULL, NULL, n, out);
 }
 
 /* The single-sample call at a flush point (block or segment end), on a non-finite sample, an
@@ -1383,7 +1443,6 @@ static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *ra
     if (!gk_finite(x)) return GK_E_INVALID;
     if (!intact(d)) return GK_E_NOT_INIT;
     real_src(d, &mx, &x);
-    mx.nc = 0u;
     st = run(d, &mx, NULL, NULL, 1u, &r, &q, &no, &used);
     if (st == GK_OK && no == 1u) {
         *rate = r;
