@@ -1285,10 +1285,82 @@ static void test_integer_adc_input(void)
     }
 }
 
+/* Run-time retune (gk_tfg_demod_retune): a drive whose frequency steps from f1 to f2 at sample
+ * ns, phase-continuous (the phase at ns is where f1 left it), demodulated with the reference
+ * retuned to f2 at ns, keeps rate = A and quad = B through the step: no phase jump (a jump of
+ * dphi would rotate (A, B) by dphi: the naive restart at phase 2 pi f2 ns/fs is 2 pi 20 Hz
+ * 0.2 s = 25 rad off here). The tolerance: the 2 f0 image at 2 f2 folds to 40 Hz at the
+ * output rate 10 kHz, next to the boxcar's null at 20 kHz (|B(2 f2)| = 0.002, computed below
+ * from the boxcar's definition) and inside the passband (|W| <= 1): that fraction of the
+ * amplitude (5 % margin), plus the arithmetic floor. Without the retune the
+ * outputs rotate at f2 - f1 (the test can fail). Both paths; the table path moves to the NCO. */
+static void test_retune_follows_frequency_step(void)
+{
+    const double fs = 200e3, f1 = 10e3, f2 = 10e3 + 20.0, A = 0.5, B = -0.3, amp = 0.583;
+    const size_t n = 60000, ns = 40010; /* the step inside an output block */
+    const double img = fabs(sin(M_PI * 2.0 * f2 * 20.0 / fs) / (20.0 * sin(M_PI * 2.0 * f2 / fs)));
+    static gk_real work[GK_TFG_WORK_LEN(20u, 20u)];
+    int table;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        const double cyc = i < ns ? cycles((double)i, f1 / fs)
+                                  : cycles((double)ns, f1 / fs) + cycles((double)(i - ns), f2 / fs);
+        double c, sn;
+        cis(cyc - floor(cyc), 0.0, &c, &sn);
+        xin[i] = (gk_real)(A * c + B * sn);
+    }
+    for (table = 0; table < 2; table++) {
+        gk_tfg_demod d, plain, keep;
+        gk_tfg_demod_config c = cfg_make(fs, f1, 0.0, 100.0, 4, 20u, 1.0);
+        gk_tfg_demod_path path = GK_TFG_PATH_NCO;
+        size_t n1 = 0, n2 = 0, np = 0, k;
+        uint32_t settle = 0;
+        double worst = 0.0;
+        c.retune_hz = (gk_real)50.0;
+        if (table) {
+            c.work = work;
+            c.work_len = GK_TFG_WORK_LEN(20u, 20u);
+        }
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&plain, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&d, &path));
+        TEST_ASSERT_EQUAL_INT(table ? GK_TFG_PATH_TABLE : GK_TFG_PATH_NCO, path);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_settling(&d, &settle));
+        TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&d, xin, ns, orate, oquad, NMAX, &n1, NULL));
+        /* bad requests change nothing */
+        keep = d;
+        TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_retune(NULL, (gk_real)f2));
+        TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_retune(&d, (gk_real)NAN));
+        TEST_ASSERT_EQUAL_INT(GK_E_INVALID, gk_tfg_demod_retune(&d, (gk_real)INFINITY));
+        TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_retune(&d, (gk_real)(f1 + 60.0)));
+        TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_retune(&d, (gk_real)(f1 - 60.0)));
+        TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_retune(&d, (gk_real)-1.0));
+        TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_retune(&d, (gk_real)(fs)));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_retune(&d, (gk_real)f1)); /* no change */
+        TEST_ASSERT_EQUAL_MEMORY(&keep, &d, sizeof d);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_retune(&d, (gk_real)f2));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&d, &path));
+        TEST_ASSERT_EQUAL_INT(GK_TFG_PATH_NCO, path);
+        TEST_ASSERT_EQUAL_INT(
+            GK_OK, proc8(&d, xin + ns, n - ns, orate + n1, oquad + n1, NMAX - n1, &n2, NULL));
+        TEST_ASSERT_EQUAL_INT(GK_OK, proc8(&plain, xin, n, orate2, oquad2, NOUT2, &np, NULL));
+        TEST_ASSERT_EQUAL_UINT((unsigned)np, (unsigned)(n1 + n2));
+        for (k = settle + 50u; k < n1 + n2; k++) {
+            const double e = fmax(fabs((double)orate[k] - A), fabs((double)oquad[k] - B));
+            if (e > worst) worst = e;
+        }
+        TEST_ASSERT_TRUE_MESSAGE(worst <= 1.05 * img * amp + 4 * FLOOR_REL * amp,
+                                 "rate/quad continuous through the retune");
+        /* without the retune the outputs rotate by 2 pi 20 Hz t: 0.12 rad after 1 ms */
+        TEST_ASSERT_TRUE(fabs((double)orate2[np - 1] - A) > 0.05);
+    }
+}
+
 int main(void)
 {
     UNITY_BEGIN();
     RUN_TEST(test_defaults);
+    RUN_TEST(test_retune_follows_frequency_step);
     RUN_TEST(test_bad_configs_rejected);
     RUN_TEST(test_not_init_and_nulls);
     RUN_TEST(test_ab_recovery_with_phase);

@@ -155,15 +155,17 @@ static gk_real alias_k(int i, gk_real klo, gk_real khi, uint32_t D)
 }
 
 /* Alias-rejection figure (dB, capped at GK_TFG_ALIAS_DB_MAX) of the product bands
- * [c - bw, c + bw], c = f0 and 2 f0; all frequencies in units of fs. */
+ * [c - bw - band rt, c + bw + band rt], c = band f0 (band 1, 2; rt the retune range); all
+ * frequencies in units of fs. */
 static GK_NOINLINE gk_real alias_db(uint32_t D, gk_real g, int n, gk_real f0, gk_real fc,
-                                    gk_real bw)
+                                    gk_real bw, gk_real rt)
 {
     const gk_real fo = GK_R(1.0) / (gk_real)D; /* output rate / fs */
     gk_real worst = -GK_REAL_MAX, db;
     int band;
     for (band = 1; band <= 2; band++) {
-        const gk_real c = (gk_real)band * f0, lo = c - bw, hi = c + bw;
+        const gk_real c = (gk_real)band * f0, hw = bw + (gk_real)band * rt;
+        const gk_real lo = c - hw, hi = c + hw;
         const gk_real klo_r = GK_CEIL((lo - fc) / fo), khi_r = GK_FLOOR((hi + fc) / fo);
         int i, j;
         if (!(khi_r >= klo_r)) continue;
@@ -471,6 +473,7 @@ gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg)
     cfg->scale = GK_R(1.0);
     cfg->settle_tol = (gk_real)GK_TFG_SETTLE_TOL_DEFAULT;
     cfg->input_bw_hz = GK_R(0.0);
+    cfg->retune_hz = GK_R(0.0);
     cfg->alias_floor_db = (gk_real)GK_TFG_ALIAS_FLOOR_DEFAULT_DB;
     cfg->work = NULL;
     cfg->work_len = 0u;
@@ -480,7 +483,7 @@ gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg)
 /* What init derives from a configuration. */
 typedef struct tfg_derived {
     gk_real g, gain, atten_db;
-    uint64_t inc;
+    uint64_t inc, inc_lo, inc_hi;
     uint32_t nset;
     uint32_t tab_T; /* table period (samples), 0: none */
 } tfg_derived;
@@ -510,7 +513,8 @@ static GK_NOINLINE gk_status check_fields(const gk_tfg_demod_config *cfg, tfg_de
     uint32_t D;
     if (!gk_finite(cfg->fs_hz) || !gk_finite(cfg->f0_hz) || !gk_finite(cfg->phase_rad) ||
         !gk_finite(cfg->cutoff_hz) || !gk_finite(cfg->scale) || !gk_finite(cfg->settle_tol) ||
-        !gk_finite(cfg->input_bw_hz) || !gk_finite(cfg->alias_floor_db))
+        !gk_finite(cfg->input_bw_hz) || !gk_finite(cfg->alias_floor_db) ||
+        !gk_finite(cfg->retune_hz))
         return GK_E_CONFIG;
     if (!(cfg->fs_hz > GK_R(0.0)) || !(cfg->f0_hz > GK_R(0.0)) ||
         !(cfg->f0_hz < GK_R(0.5) * cfg->fs_hz) || !(cfg->cutoff_hz > GK_R(0.0)))
@@ -530,8 +534,14 @@ static GK_NOINLINE gk_status check_fields(const gk_tfg_demod_config *cfg, tfg_de
     if (!(cfg->cutoff_hz < GK_R(0.25) * fout)) return GK_E_CONFIG;
     bw = cfg->input_bw_hz == GK_R(0.0) ? cfg->cutoff_hz : cfg->input_bw_hz;
     if (!(bw > GK_R(0.0)) || !(bw < cfg->f0_hz)) return GK_E_CONFIG;
+    /* the retune range keeps the reference above the input band and below fs/2 */
+    if (!(cfg->retune_hz >= GK_R(0.0)) || !(cfg->f0_hz - cfg->retune_hz > bw) ||
+        !(cfg->f0_hz + cfg->retune_hz < GK_R(0.5) * cfg->fs_hz))
+        return GK_E_CONFIG;
     o->inc = gki_phase_increment(cfg->f0_hz, cfg->fs_hz);
-    if (o->inc == 0u) return GK_E_CONFIG;
+    o->inc_lo = gki_phase_increment(cfg->f0_hz - cfg->retune_hz, cfg->fs_hz);
+    o->inc_hi = gki_phase_increment(cfg->f0_hz + cfg->retune_hz, cfg->fs_hz);
+    if (o->inc == 0u || o->inc_lo == 0u) return GK_E_CONFIG;
     o->g = corner_gain(cfg->fs_hz, cfg->cutoff_hz, D, cfg->order);
     o->gain = GK_R(2.0) * cfg->scale / (gk_real)D;
     if (!gk_finite(o->g) || !(o->g > GK_R(0.0)) || !gk_finite(o->gain) || !(o->gain != GK_R(0.0)))
@@ -549,8 +559,9 @@ static gk_status check_config(const gk_tfg_demod_config *cfg, tfg_derived *o)
     if (st != GK_OK) return st;
     /* the alias rule: every mixing product that folds into the passband is attenuated by at
      * least alias_floor_db by the designed response */
-    o->atten_db = alias_db(cfg->decim, o->g, cfg->order, cfg->f0_hz / cfg->fs_hz,
-                           cfg->cutoff_hz / cfg->fs_hz, bw / cfg->fs_hz);
+    o->atten_db =
+        alias_db(cfg->decim, o->g, cfg->order, cfg->f0_hz / cfg->fs_hz, cfg->cutoff_hz / cfg->fs_hz,
+                 bw / cfg->fs_hz, cfg->retune_hz / cfg->fs_hz);
     if (!(o->atten_db >= cfg->alias_floor_db)) return GK_E_CONFIG;
     if (!settle_count(o->g, cfg->order, cfg->settle_tol, &o->nset)) return GK_E_CONFIG;
     if (cfg->work_len > 0u && !cfg->work) return GK_E_CONFIG;
@@ -633,9 +644,12 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     d->path = (uint8_t)(wneed ? GK_TFG_PATH_TABLE : GK_TFG_PATH_NCO);
     d->settle_n = o.nset;
     d->inc = inc;
+    d->inc_lo = o.inc_lo;
+    d->inc_hi = o.inc_hi;
     d->ph0 = phase_offset(cfg->phase_rad);
     sincos_turns(inc, &d->cr, &d->sr);
     d->g = g;
+    d->gain0 = gain;
     d->gain = gain;
     if (!wneed) {
         const gk_real gc = gain / nco_mean_gain(d->cr, d->sr);
@@ -691,6 +705,35 @@ gk_status gk_tfg_demod_mode(const gk_tfg_demod *d, gk_tfg_demod_path *path)
     if (!d || !path) return GK_E_NULL;
     if (!valid(d) || d->path > (uint8_t)GK_TFG_PATH_TABLE) return GK_E_NOT_INIT;
     *path = (gk_tfg_demod_path)d->path;
+    return GK_OK;
+}
+
+gk_status gk_tfg_demod_retune(gk_tfg_demod *d, gk_real f0_hz)
+{
+    uint64_t inc, ph;
+    gk_real cr, sr, gc;
+    if (!d) return GK_E_NULL;
+    if (!intact(d)) return GK_E_NOT_INIT;
+    if (!gk_finite(f0_hz)) return GK_E_INVALID;
+    if (!(f0_hz > GK_R(0.0)) || !(f0_hz < GK_R(0.5) * d->fs_hz)) return GK_E_RANGE;
+    inc = gki_phase_increment(f0_hz, d->fs_hz);
+    if (inc < d->inc_lo || inc > d->inc_hi) return GK_E_RANGE;
+    if (inc == d->inc) return GK_OK;
+    sincos_turns(inc, &cr, &sr);
+    gc = d->gain0 / nco_mean_gain(cr, sr);
+    if (!gk_finite(gc) || gc == GK_R(0.0)) return GK_E_RANGE;
+    /* the phase of the next sample (table path: the table's phase at its offset) */
+    ph = (d->path == (uint8_t)GK_TFG_PATH_TABLE ? d->ph0 : d->seg.ph) +
+         d->inc * (uint64_t)d->seg_off;
+    d->inc = inc;
+    d->cr = cr;
+    d->sr = sr;
+    d->gain = gc;
+    d->path = (uint8_t)GK_TFG_PATH_NCO;
+    d->seg_len = GK_TFG_NCO_RESEED;
+    d->seg_off = 0u;
+    d->seg.ph = ph;
+    nco_seed(d, &d->pr, &d->pi);
     return GK_OK;
 }
 

@@ -170,6 +170,10 @@ typedef struct gk_tfg_demod_config {
     gk_real alias_floor_db; /**< least accepted attenuation (dB) of a mixing product that folds
                                  into the passband (see gk_tfg_demod_alias_check()), in
                                  [0, GK_TFG_ALIAS_DB_MAX]; default GK_TFG_ALIAS_FLOOR_DEFAULT_DB */
+    gk_real retune_hz;      /**< largest |f0' - f0_hz| gk_tfg_demod_retune() accepts (Hz), >= 0,
+                                 f0 - retune > input band, f0 + retune < fs/2; the alias rule
+                                 covers the bands it opens (see gk_tfg_demod_alias_check());
+                                 default 0 (no retune) */
     gk_real *work;          /**< optional caller-owned work buffer for the mixing table (table
                                  path, see the file comment), or NULL (default): NCO path */
     size_t work_len;        /**< its length in gk_real elements (0 with work NULL) */
@@ -224,9 +228,12 @@ typedef struct gk_tfg_demod {
         const gk_real *tab; /**< table path: the mixing table (caller's work buffer) */
     } seg;
     uint64_t inc;         /**< phase increment per sample, turns * 2^64 */
+    uint64_t inc_lo;      /**< smallest increment gk_tfg_demod_retune() accepts */
+    uint64_t inc_hi;      /**< largest increment gk_tfg_demod_retune() accepts */
     gk_real fs_hz;        /**< input sample rate (Hz) */
     gk_real g;            /**< pre-warped Butterworth integrator gain tan(pi fc'/fout) */
-    gk_real gain;         /**< 2*scale/D */
+    gk_real gain0;        /**< 2*scale/D */
+    gk_real gain;         /**< gain0, on the NCO path divided by the rotation's mean magnitude */
     gk_real cr, sr;       /**< cos/sin(2*pi*f0/fs): rotation of the NCO weight by one sample */
     gk_real pr, pi;       /**< NCO path: mixing weight cos/sin(theta) of the next sample */
     gk_real acc_i, acc_q; /**< integrate-and-dump accumulators */
@@ -303,6 +310,22 @@ gk_status gk_tfg_demod_work_len(const gk_tfg_demod_config *cfg, size_t *len);
 /** Path the instance runs (GK_TFG_PATH_TABLE when init found a table period and the work
  *  buffer holds it). Returns GK_OK, GK_E_NULL, GK_E_NOT_INIT. */
 gk_status gk_tfg_demod_mode(const gk_tfg_demod *d, gk_tfg_demod_path *path);
+
+/**
+ * Run-time retune of the internal reference to f0_hz (a drive frequency tracked at run time,
+ * e.g. by gk_fm_track_phase()): from the next sample on, the phase advances by
+ * 2*pi*f0_hz/fs per sample; the phase accumulator is kept, so the reference is continuous in
+ * phase (no jump) and the mixing sums, the block position and the filter state carry on. A
+ * table-path instance switches to the NCO path (its table holds one frequency); the NCO path
+ * stays on it (gk_tfg_demod_mode() tells). gk_tfg_demod_reset() keeps the retuned frequency
+ * (it restarts the phase at n = 0 with it). Accepted: |f0_hz - f0| <= retune_hz of the
+ * configuration (f0 the frequency of init; within the 64-bit increment's resolution), the range
+ * whose mixing products the alias rule of init checked.
+ * Returns GK_OK (also when the increment does not change: then nothing changes); GK_E_NULL;
+ * GK_E_NOT_INIT; GK_E_INVALID (f0_hz non-finite); GK_E_RANGE (f0_hz outside (0, fs/2) or the
+ * retune range). On an error nothing changes. Bounded and allocation-free (no libm).
+ */
+gk_status gk_tfg_demod_retune(gk_tfg_demod *d, gk_real f0_hz);
 
 /** Back to the state right after init (n = 0, filter at rest, not settled again).
  *  Returns GK_OK, GK_E_NULL or GK_E_NOT_INIT. */
