@@ -15,8 +15,6 @@
 #define TFG_NSEC_MAX ((GK_TFG_MAX_ORDER + 1) / 2)
 /* outputs evaluated one by one (or grid points) by the settling search */
 #define TFG_SETTLE_SCAN 4096u
-/* grid points between two closed-form re-seeds of the settling recursion */
-#define TFG_SETTLE_RESEED 64u
 
 #define TFG_TWO32 GK_R(4294967296.0)
 
@@ -329,117 +327,87 @@ static gk_real settle_err(const tfg_settle *t, gk_real k)
     return e;
 }
 
+/* Pole j (0 .. n-1) of the normalised analog Butterworth of order n: the pairs
+ * -sin(th) +- i cos(th), th = (2q + 1) pi/(2n), q = j/2 (+ for even j), then -1 for odd n. */
+static void bw_pole(int n, int j, gk_real *re, gk_real *im)
+{
+    const gk_real th = (gk_real)(2 * (j / 2) + 1) * GK_PI / (gk_real)(2 * n);
+    if (j >= 2 * (n / 2)) {
+        *re = GK_R(-1.0);
+        *im = GK_R(0.0);
+        return;
+    }
+    *re = -GK_SIN(th);
+    *im = (j & 1) ? -GK_COS(th) : GK_COS(th);
+}
+
 /* Number of outputs K after which the designed step response stays within tol of 1 (see
  * tfg.h). Returns 0 when the search bound exceeds GK_TFG_SETTLE_MAX (or is not finite). */
 static GK_NOINLINE int settle_count(gk_real g, int n, gk_real tol, uint32_t *k_out)
 {
-    gk_real ar[GK_TFG_ORDER_MAX], ai[GK_TFG_ORDER_MAX];
-    gk_real wr[TFG_NSEC_MAX], wi[TFG_NSEC_MAX], qr[TFG_NSEC_MAX], qi[TFG_NSEC_MAX];
     gk_real env = GK_R(0.0), lam = -GK_REAL_MAX, kup_r;
     tfg_settle t;
-    uint32_t kup, stride, npts, m, last = 0u;
-    int i, j, found = 0, na = 0;
-    /* normalised analog Butterworth poles: -sin(th) +- j cos(th), th = (2k-1) pi/(2n) */
-    for (i = 1; i <= n / 2; i++) {
-        const gk_real th = (gk_real)(2 * i - 1) * GK_PI / (gk_real)(2 * n);
-        ar[na] = -GK_SIN(th);
-        ai[na++] = GK_COS(th);
-        ar[na] = -GK_SIN(th);
-        ai[na++] = -GK_COS(th);
-    }
-    if (n % 2) {
-        ar[na] = GK_R(-1.0);
-        ai[na++] = GK_R(0.0);
-    }
+    uint32_t kup, stride, npts, m, last = 0u, lo, hi;
+    int i, j, found = 0;
     t.np = 0;
-    for (i = 0; i < na; i++) {
-        gk_real pr, pim, nr, den, mult, x1, x2;
-        if (ai[i] < GK_R(0.0)) continue; /* the conjugate of the previous pole */
+    for (i = 0; i < n; i++) {
+        gk_real sr, si, pr, pim, den, mult, x1, x2;
+        bw_pole(n, i, &sr, &si);
+        if (si < GK_R(0.0)) continue; /* the conjugate of the previous pole */
         /* P = s (1 - g s) prod_{j != i} (s - s_j) */
-        pr = ar[i] * (GK_R(1.0) - g * ar[i]) + g * ai[i] * ai[i];
-        pim = ai[i] * (GK_R(1.0) - g * ar[i]) - g * ar[i] * ai[i];
-        for (j = 0; j < na; j++) {
-            gk_real dr, di;
+        pr = sr * (GK_R(1.0) - g * sr) + g * si * si;
+        pim = si * (GK_R(1.0) - g * sr) - g * sr * si;
+        for (j = 0; j < n; j++) {
+            gk_real qr, qi, nr;
             if (j == i) continue;
-            dr = ar[i] - ar[j];
-            di = ai[i] - ai[j];
-            nr = pr * dr - pim * di;
-            pim = pr * di + pim * dr;
+            bw_pole(n, j, &qr, &qi);
+            qr = sr - qr;
+            qi = si - qi;
+            nr = pr * qr - pim * qi;
+            pim = pr * qi + pim * qr;
             pr = nr;
         }
         den = pr * pr + pim * pim;
         if (!(den > GK_R(0.0)) || !gk_finite(den)) return 0;
-        mult = ai[i] > GK_R(0.0) ? GK_R(2.0) : GK_R(1.0);
+        mult = si > GK_R(0.0) ? GK_R(2.0) : GK_R(1.0);
         t.rr[t.np] = mult * pr / den;
         t.ri[t.np] = -mult * pim / den;
         /* log p = log(1 + g s) - log(1 - g s) */
-        x1 = GK_R(2.0) * g * ar[i] + g * g * (ar[i] * ar[i] + ai[i] * ai[i]);
-        x2 = GK_R(-2.0) * g * ar[i] + g * g * (ar[i] * ar[i] + ai[i] * ai[i]);
+        x1 = GK_R(2.0) * g * sr + g * g * (sr * sr + si * si);
+        x2 = GK_R(-2.0) * g * sr + g * g * (sr * sr + si * si);
         t.lr[t.np] = x1 > GK_R(-1.0) ? GK_R(0.5) * (GK_LOG1P(x1) - GK_LOG1P(x2)) : GK_R(-80.0);
-        t.li[t.np] =
-            GK_ATAN2(g * ai[i], GK_R(1.0) + g * ar[i]) + GK_ATAN2(g * ai[i], GK_R(1.0) - g * ar[i]);
+        t.li[t.np] = GK_ATAN2(g * si, GK_R(1.0) + g * sr) + GK_ATAN2(g * si, GK_R(1.0) - g * sr);
         if (!gk_finite(t.rr[t.np]) || !gk_finite(t.ri[t.np]) || !(t.lr[t.np] < GK_R(0.0))) return 0;
         env += GK_HYPOT(t.rr[t.np], t.ri[t.np]);
         if (t.lr[t.np] > lam) lam = t.lr[t.np];
         t.np++;
     }
+    *k_out = 0u;
     /* |y[k] - 1| <= env exp(k lam) <= tol for k >= kup */
-    if (env <= tol) {
-        *k_out = 0u;
-        return 1;
-    }
+    if (env <= tol) return 1;
     kup_r = GK_CEIL(GK_LOG(env / tol) / -lam);
     if (!(kup_r <= (gk_real)GK_TFG_SETTLE_MAX)) return 0;
-    kup = (uint32_t)kup_r;
-    if (kup < 1u) kup = 1u;
+    kup = kup_r < GK_R(1.0) ? 1u : (uint32_t)kup_r;
     stride = kup <= TFG_SETTLE_SCAN ? 1u : (kup + TFG_SETTLE_SCAN - 1u) / TFG_SETTLE_SCAN;
     npts = (kup + stride - 1u) / stride; /* grid points 0, stride, .. below kup */
-    for (i = 0; i < t.np; i++) {
-        const gk_real ms = GK_EXP((gk_real)stride * t.lr[i]), as = (gk_real)stride * t.li[i];
-        qr[i] = ms * GK_COS(as);
-        qi[i] = ms * GK_SIN(as);
-    }
     for (m = 0u; m < npts; m++) {
-        gk_real e = GK_R(0.0);
-        if (m % TFG_SETTLE_RESEED == 0u) {
-            const gk_real k = (gk_real)m * (gk_real)stride;
-            for (i = 0; i < t.np; i++) {
-                const gk_real mg = GK_EXP(k * t.lr[i]), a = k * t.li[i];
-                wr[i] = mg * GK_COS(a);
-                wi[i] = mg * GK_SIN(a);
-            }
-        }
-        for (i = 0; i < t.np; i++) {
-            const gk_real nr = wr[i] * qr[i] - wi[i] * qi[i];
-            e += t.rr[i] * wr[i] - t.ri[i] * wi[i];
-            wi[i] = wr[i] * qi[i] + wi[i] * qr[i];
-            wr[i] = nr;
-        }
-        if (GK_FABS(e) > tol) {
+        if (GK_FABS(settle_err(&t, (gk_real)m * (gk_real)stride)) > tol) {
             last = m;
             found = 1;
         }
     }
-    if (!found) {
-        *k_out = 0u;
-        return 1;
+    if (!found) return 1;
+    /* |e| > tol at lo, <= tol at hi (hi = kup is within the envelope bound) */
+    lo = last * stride;
+    hi = lo + stride < kup ? lo + stride : kup;
+    while (hi - lo > 1u) {
+        const uint32_t mid = lo + (hi - lo) / 2u;
+        if (GK_FABS(settle_err(&t, (gk_real)mid)) > tol)
+            lo = mid;
+        else
+            hi = mid;
     }
-    if (stride == 1u) {
-        *k_out = last + 1u;
-        return 1;
-    }
-    {
-        /* |e| > tol at lo, <= tol at hi (hi = kup is within the envelope bound) */
-        uint32_t lo = last * stride, hi = lo + stride < kup ? lo + stride : kup;
-        while (hi - lo > 1u) {
-            const uint32_t mid = lo + (hi - lo) / 2u;
-            if (GK_FABS(settle_err(&t, (gk_real)mid)) > tol)
-                lo = mid;
-            else
-                hi = mid;
-        }
-        *k_out = hi;
-    }
+    *k_out = hi;
     return 1;
 }
 
