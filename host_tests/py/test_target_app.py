@@ -5,9 +5,12 @@ The app runs on the emulated mps2-an386 board (Cortex-M4F, float library): int16
 -> DMA halves -> gk_tfg_demod_process_i16 -> CAN frames -> candump -L log. Here the log is
 decoded with the DBC (cantools) and compared with the same pipeline on the host: the float
 library through cffi, the same configuration, the same half buffers, frames packed by the host
-C codec. Expected: identical frames; allowed: decoded signals within 1 LSB (1e-4 deg/s), because
-the mixing table comes from the C library's cosf/sinf, which are newlib's on the target and
-glibc's on the host (they may round differently by one ulp).
+C codec. Expected: identical frames (the mixing table is computed without libm, by the same
+float operations on both; the table hashes must agree).
+The linearised channel (the record's per-gyro readouts -> gk_tfg_cap_linearize ->
+gk_tfg_demod_process) is compared with the same pipeline on the host within 1e-4 deg/s (the
+frame LSB): the capacitance inverse calls libm (newlib on the target, glibc on the host, which
+may round differently by an ulp).
 Skipped (with the reason) when the arm toolchain or qemu is missing."""
 
 from __future__ import annotations
@@ -133,12 +136,68 @@ def test_app_log_matches_host_pipeline(app_run):
             worst = max(worst, abs(sig[name] - ref[name]))
     # identical frames, or (libm rounding of the table, see the module docstring) within 1 LSB;
     # a difference must come with different mixing tables (the stated reason)
-    assert worst <= LSB * (1 + 1e-9), worst
-    assert identical >= 0.9 * len(log), (identical, len(log))
-    if identical < len(log):
-        assert target_hash != host_hash, "frames differ although the mixing tables are equal"
+    assert target_hash == host_hash
+    assert identical == len(log), (identical, len(log), worst)
     # the plant's rate (100 deg/s) after settling, outside and inside the vibration burst
     rates = np.array([db.decode_message(c, d)["TFG_Rate"] for _, c, d in log])
     assert abs(np.mean(rates[60:100]) - 100.0) < 0.5
     print(f"app log vs host: {identical}/{len(log)} frames identical, worst |diff| {worst:g} deg/s,"
           f" table hash target {target_hash:08x} host {host_hash:08x}")
+
+
+def _host_linearised(rec: dict[str, float], codes_lr: np.ndarray):
+    """The linearised channel of app_main.c on the host (float library through cffi)."""
+    ffi, lib = binding.load("float")
+    cc = ffi.new("gk_tfg_cap_config *")
+    assert lib.gk_tfg_cap_config_default(cc) == lib.GK_OK
+    cc.eps_as, cc.d1_m, cc.d2_m = rec["REC_EPS_AS"], rec["REC_D1_M"], rec["REC_D2_M"]
+    cap = ffi.new("gk_tfg_cap *")
+    assert lib.gk_tfg_cap_init(cap, cc) == lib.GK_OK
+    cfg = ffi.new("gk_tfg_demod_config *")
+    assert lib.gk_tfg_demod_config_default(cfg) == lib.GK_OK
+    cfg.fs_hz, cfg.f0_hz = rec["REC_FS_HZ"], rec["REC_F0_HZ"]
+    cfg.phase_rad, cfg.scale = rec["REC_LIN_PHASE_RAD"], rec["REC_LIN_SCALE"]
+    cfg.cutoff_hz, cfg.order, cfg.decim = 100.0, 4, DECIM
+    work = ffi.new("gk_real[]", 2 * 200 + 2)
+    cfg.work, cfg.work_len = work, 2 * 200 + 2
+    d = ffi.new("gk_tfg_demod *")
+    assert lib.gk_tfg_demod_init(d, cfg) == lib.GK_OK
+    # the app's conversion in float: LSB * (code - offset), both rounded to float first
+    f32 = np.float32
+    lsb, off = f32(rec["REC_LR_LSB"]), f32(rec["REC_LR_OFFSET"])
+    lr = (lsb * (codes_lr.astype(np.float32) - off)).astype(np.float32)
+    x = ffi.new("gk_real[]", HALF)
+    v = ffi.new("gk_real *")
+    nper = HALF // DECIM
+    rate = ffi.new("gk_real[]", nper)
+    quad = ffi.new("gk_real[]", nper)
+    out = ffi.new("gk_tfg_demod_out *")
+    res = []
+    for h in range(lr.shape[0] // HALF):
+        for j in range(HALF):
+            li, ri = lr[h * HALF + j]
+            assert lib.gk_tfg_cap_linearize(cap, float(li), float(ri), v) == lib.GK_OK
+            x[j] = v[0]
+        out.rate, out.quad, out.cap = rate, quad, nper
+        st = lib.gk_tfg_demod_process(d, x, HALF, out)
+        assert st in (lib.GK_OK, lib.GK_W_NOT_SETTLED)
+        res.extend((float(rate[k]), float(quad[k])) for k in range(out.n_out))
+    return res
+
+
+def test_app_linearised_channel_matches_host(app_run):
+    assert re.search(r"linearised channel: 300 outputs, 0 errors, [0-9.]+ instructions per input "
+                     r"sample", app_run), app_run
+    rec = _record_constants()
+    codes_lr = np.fromfile(OUT / "record_lr.i16", dtype="<i2").reshape(-1, 2)
+    assert codes_lr.shape[0] == int(rec["REC_N"])
+    rows = [line.split() for line in (OUT / "lin.txt").read_text().splitlines()]
+    got = np.array([[float(r[1]), float(r[2])] for r in rows])
+    assert [int(r[0]) for r in rows] == list(range(len(rows)))
+    host = np.array(_host_linearised(rec, codes_lr))
+    assert got.shape == host.shape == (int(rec["REC_N"]) // DECIM, 2)
+    worst = float(np.max(np.abs(got - host)))
+    assert worst <= LSB, worst
+    # the plant's rate (100 deg/s) after settling, outside and inside the vibration burst
+    assert abs(np.mean(got[60:100, 0]) - 100.0) < 0.5
+    print(f"linearised channel vs host: worst |diff| {worst:g} deg/s")

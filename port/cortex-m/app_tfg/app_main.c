@@ -10,6 +10,12 @@
  *       -> TX ring (single producer: the interrupt; single consumer: the main loop)
  *   main loop: drains the TX ring into a candump -L log on the host (semihosting).
  *
+ * Linearised channel (the record's per-gyro readouts dC_L, dC_R, a second 2-channel converter
+ * on the same DMA events): each sample pair -> gk_tfg_cap_linearize() (exact inverse of the
+ * parallel-plate model of both gyros, eqs. A1-A2) -> gk_tfg_demod_process() (a second
+ * instance, table path) -> one text line per output (REC_LIN_LOG), compared on the host with
+ * the same pipeline. Its cost is counted and printed apart from the main channel's.
+ *
  * The ADC is the record written by gen_record.py (gyrosim's TFG plant model with a sense-axis
  * vibration burst, quantised to int16); the "DMA" copies it from the host file (semihosting)
  * into the half that the "interrupt" is not using, then raises the half-complete event, which
@@ -49,6 +55,18 @@ static gk_can_frame tx_ring[RING];
 static volatile uint32_t tx_head;        /* written by the ISR only */
 static volatile uint32_t tx_tail;        /* written by the main loop only */
 static volatile uint32_t tx_dropped;
+
+/* ---- the linearised channel ---- */
+static int16_t dma_lr[2][2u * HALF];     /* interleaved L, R codes */
+static gk_real lin_x[HALF];              /* linearised samples of one half */
+static gk_tfg_demod demod_lin;
+static gk_real demod_lin_work[GK_TFG_WORK_LEN(TAB_T, DECIM)];
+static gk_tfg_cap cap;
+#define LIN_RING (4u * OUT_PER_HALF) /* outputs of the linearised channel, whole halves */
+static gk_real lin_rate[LIN_RING], lin_quad[LIN_RING];
+static volatile uint32_t lin_head;       /* written by the ISR only */
+static uint32_t lin_errors;
+static uint64_t lin_insns;
 
 /* ---- state of the ISR only ---- */
 static gk_tfg_demod demod;
@@ -102,6 +120,31 @@ static void dma_half_isr(unsigned half)
     isr_insns += (uint64_t)(uint32_t)(t0 - ticks()) * INSN_PER_TICK;
 }
 
+/* The same DMA event for the per-gyro channels: linearise each sample pair, demodulate. */
+static void dma_half_isr_lin(unsigned half)
+{
+    const uint32_t t0 = ticks();
+    const int16_t *c = dma_lr[half];
+    gk_tfg_demod_out out;
+    gk_status st;
+    size_t j;
+    for (j = 0; j < HALF; j++) {
+        const gk_real l = (gk_real)REC_LR_LSB * ((gk_real)c[2u * j] - (gk_real)REC_LR_OFFSET);
+        const gk_real r = (gk_real)REC_LR_LSB * ((gk_real)c[2u * j + 1u] - (gk_real)REC_LR_OFFSET);
+        if (gk_tfg_cap_linearize(&cap, l, r, &lin_x[j]) != GK_OK) {
+            lin_x[j] = (gk_real)0.0;
+            lin_errors++;
+        }
+    }
+    out.rate = &lin_rate[lin_head % LIN_RING];
+    out.quad = &lin_quad[lin_head % LIN_RING];
+    out.cap = OUT_PER_HALF; /* whole halves: never wraps inside one */
+    st = gk_tfg_demod_process(&demod_lin, lin_x, HALF, &out);
+    if (st != GK_OK && st != GK_W_NOT_SETTLED) lin_errors++;
+    lin_head += (uint32_t)out.n_out;
+    lin_insns += (uint64_t)(uint32_t)(t0 - ticks()) * INSN_PER_TICK;
+}
+
 /* Main loop side: one frame as a candump -L line; the time stamp is the output's time. */
 static void log_frame(FILE *f, const gk_can_frame *fr, uint32_t k)
 {
@@ -151,21 +194,40 @@ static int setup(void)
     adc.offset = (gk_real)REC_ADC_OFFSET;
     (void)gk_frame_tx_config_default(&fc);
     st = gk_frame_tx_init(&ftx, &fc);
+    if (st != GK_OK) return (int)st;
+    {
+        /* the linearised channel: capacitance model of the record's sensor, its calibration */
+        gk_tfg_cap_config cc;
+        (void)gk_tfg_cap_config_default(&cc);
+        cc.eps_as = (gk_real)REC_EPS_AS;
+        cc.d1_m = (gk_real)REC_D1_M;
+        cc.d2_m = (gk_real)REC_D2_M;
+        st = gk_tfg_cap_init(&cap, &cc);
+        if (st != GK_OK) return (int)st;
+        c.phase_rad = (gk_real)REC_LIN_PHASE_RAD;
+        c.scale = (gk_real)REC_LIN_SCALE;
+        c.work = demod_lin_work;
+        c.work_len = sizeof demod_lin_work / sizeof demod_lin_work[0];
+        st = gk_tfg_demod_init(&demod_lin, &c);
+    }
     return (int)st;
 }
 
 int main(int argc, char **argv)
 {
-    FILE *in, *log;
-    uint32_t n_done = 0, n_logged = 0;
+    FILE *in, *log, *in_lr, *lin_log;
+    uint32_t n_done = 0, n_logged = 0, n_lin = 0;
     unsigned half = 0;
     int st;
     (void)argc;
     (void)argv;
     in = fopen(APP_RECORD, "rb");
     log = fopen(APP_LOG, "w");
-    if (!in || !log) {
-        printf("app_tfg: cannot open %s or %s\n", APP_RECORD, APP_LOG);
+    in_lr = fopen(REC_LR_PATH, "rb");
+    lin_log = fopen(REC_LIN_LOG, "w");
+    if (!in || !log || !in_lr || !lin_log) {
+        printf("app_tfg: cannot open %s, %s, %s or %s\n", APP_RECORD, APP_LOG, REC_LR_PATH,
+               REC_LIN_LOG);
         return 2;
     }
     T0_RELOAD = 0xFFFFFFFFu;
@@ -179,18 +241,27 @@ int main(int argc, char **argv)
     while (n_done < REC_N) {
         /* DMA: fill the next half (the ISR owns the other one), then its interrupt */
         const size_t got = fread(dma_buf[half], sizeof(int16_t), HALF, in);
-        if (got != HALF) break;
+        const size_t got_lr = fread(dma_lr[half], sizeof(int16_t), 2u * HALF, in_lr);
+        if (got != HALF || got_lr != 2u * HALF) break;
         n_done += HALF;
         dma_half_isr(half);
+        dma_half_isr_lin(half);
         half ^= 1u;
         /* main loop: drain the TX ring */
         while (tx_tail != tx_head) {
             log_frame(log, &tx_ring[tx_tail & (RING - 1u)], n_logged++);
             tx_tail = tx_tail + 1u;
         }
+        while (n_lin != lin_head) {
+            fprintf(lin_log, "%u %.9e %.9e\n", (unsigned)n_lin,
+                    (double)lin_rate[n_lin % LIN_RING], (double)lin_quad[n_lin % LIN_RING]);
+            n_lin++;
+        }
     }
     fclose(in);
     fclose(log);
+    fclose(in_lr);
+    fclose(lin_log);
     {
         const double secs = (double)n_done / REC_FS_HZ;
         const double ips = (double)isr_insns / secs;
@@ -203,6 +274,12 @@ int main(int argc, char **argv)
                "of signal\n", (double)isr_insns, (double)isr_insns / (double)n_done, ips);
         printf("app_tfg: load on a 168 MHz Cortex-M4 at one instruction per cycle (assumed): "
                "%.2f %%\n", 100.0 * ips / 168e6);
+        printf("app_tfg: linearised channel: %u outputs, %u errors, %.1f instructions per input "
+               "sample (capacitance inverse of both gyros + demodulation) = %.3e instructions "
+               "per second of signal, load %.1f %% on the same 168 MHz Cortex-M4\n",
+               (unsigned)n_lin, (unsigned)lin_errors, (double)lin_insns / (double)n_done,
+               (double)lin_insns / secs, 100.0 * (double)lin_insns / secs / 168e6);
     }
-    return (n_errors || tx_dropped || n_done != REC_N) ? 1 : 0;
+    return (n_errors || lin_errors || tx_dropped || n_done != REC_N || n_lin != n_out_total) ? 1
+                                                                                               : 0;
 }
