@@ -1285,6 +1285,37 @@ static void test_integer_adc_input(void)
     }
 }
 
+/* The table path's weights (cos, sin of the exact phase ph0 + j f0/fs turns, computed by the
+ * library without libm) against the C library's long double functions: within 3 ulps of 1
+ * in float (3.6e-7) and 1e-15 in double (a few ulps, with the rounding of the phase offset
+ * phase_rad/(2 pi) to the accumulator). */
+static void test_table_weights_accurate(void)
+{
+    static gk_real work[GK_TFG_WORK_LEN(200u, 10u)];
+    static const double ph[3] = {0.0, 1.234, -2.9};
+    const double tol = GK_REAL_IS_FLOAT ? 3.6e-7 : 1e-15;
+    int p;
+    for (p = 0; p < 3; p++) {
+        gk_tfg_demod d;
+        gk_tfg_demod_config c = cfg_make(200e3, 11e3, ph[p], 100.0, 4, 10u, 1.0);
+        gk_tfg_demod_path path = GK_TFG_PATH_NCO;
+        unsigned j;
+        c.work = work;
+        c.work_len = GK_TFG_WORK_LEN(200u, 10u);
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&d, &path));
+        TEST_ASSERT_EQUAL_INT(GK_TFG_PATH_TABLE, path);
+        for (j = 0; j < 200u; j++) {
+            const long double a =
+                2.0L * 3.14159265358979323846264338327950288L *
+                    (long double)cycles((double)j, (double)(gk_real)(11e3) / 200e3) +
+                (long double)ph[p];
+            TEST_ASSERT_DOUBLE_WITHIN(tol, (double)cosl(a), (double)work[2u * j]);
+            TEST_ASSERT_DOUBLE_WITHIN(tol, (double)sinl(a), (double)work[2u * j + 1u]);
+        }
+    }
+}
+
 /* Run-time retune (gk_tfg_demod_retune): a drive whose frequency steps from f1 to f2 at sample
  * ns, phase-continuous (the phase at ns is where f1 left it), demodulated with the reference
  * retuned to f2 at ns, keeps rate = A and quad = B through the step: no phase jump (a jump of
@@ -1361,6 +1392,7 @@ int main(void)
     UNITY_BEGIN();
     RUN_TEST(test_defaults);
     RUN_TEST(test_retune_follows_frequency_step);
+    RUN_TEST(test_table_weights_accurate);
     RUN_TEST(test_bad_configs_rejected);
     RUN_TEST(test_not_init_and_nulls);
     RUN_TEST(test_ab_recovery_with_phase);
