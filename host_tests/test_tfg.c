@@ -1287,13 +1287,13 @@ static void test_integer_adc_input(void)
 
 /* The table path's weights (cos, sin of the exact phase ph0 + j f0/fs turns, computed by the
  * library without libm) against the C library's long double functions: within 3 ulps of 1
- * in float (3.6e-7) and 2e-15 in double (a few ulps, with the rounding of the phase offset
+ * in float (3.6e-7) and 1e-15 in double (a few ulps, with the rounding of the phase offset
  * phase_rad/(2 pi) to the accumulator). */
 static void test_table_weights_accurate(void)
 {
     static gk_real work[GK_TFG_WORK_LEN(200u, 10u)];
     static const double ph[3] = {0.0, 1.234, -2.9};
-    const double tol = GK_REAL_IS_FLOAT ? 3.6e-7 : 2e-15;
+    const double tol = GK_REAL_IS_FLOAT ? 3.6e-7 : 1e-15;
     int p;
     for (p = 0; p < 3; p++) {
         gk_tfg_demod d;
@@ -1306,9 +1306,9 @@ static void test_table_weights_accurate(void)
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&d, &path));
         TEST_ASSERT_EQUAL_INT(GK_TFG_PATH_TABLE, path);
         for (j = 0; j < 200u; j++) {
+            const long double cyc = (long double)j * 11000.0L / 200000.0L;
             const long double a =
-                2.0L * 3.14159265358979323846264338327950288L *
-                    (long double)cycles((double)j, (double)(gk_real)(11e3) / 200e3) +
+                2.0L * 3.14159265358979323846264338327950288L * (cyc - floorl(cyc)) +
                 (long double)ph[p];
             TEST_ASSERT_DOUBLE_WITHIN(tol, (double)cosl(a), (double)work[2u * j]);
             TEST_ASSERT_DOUBLE_WITHIN(tol, (double)sinl(a), (double)work[2u * j + 1u]);
