@@ -13,8 +13,10 @@
  *     r_q = sin(theta). The phase is an exact 64-bit fixed-point accumulator (turns), so it
  *     never drifts (frequency error below 2^-64 turns per sample: 3e-11 turns over 1e9
  *     samples). Samples are mixed in segments of GK_TFG_NCO_RESEED samples: the weight
- *     (r_i, r_q) of a segment's first sample comes from libm cos/sin of the accumulator, the
- *     following ones by rotating it by e^{jw} (w = 2*pi*f0/fs) once per sample. No rounding
+ *     (r_i, r_q) of a segment's first sample is cos/sin of the accumulator (exact reduction of
+ *     the turns, a series on [0, pi/4]; no libm), the following ones by rotating it by e^{jw}
+ *     (w = 2*pi*f0/fs) once per sample; the NCO gain is corrected for the rotation's rounded
+ *     magnitude (tools/docs/tfg-demod.md section 4). No rounding
  *     error is carried from one segment to the next, and results do not depend on how the
  *     caller splits its blocks.
  *     Table path: when the phase repeats exactly every T samples (T a multiple of D, at most
@@ -69,9 +71,9 @@
  * Corruption: the process calls re-check what they divide by and index with (decim, the
  * block and segment counters, the section counts) and return GK_E_NOT_INIT when a field no
  * longer passes init's checks. gk_tfg_demod_sample() between two flush points (a sample that
- * completes neither an output nor an NCO segment) checks the magic and the block and segment
- * counters against their bounds (blk_left <= decim, seg_off < seg_len <= GK_TFG_NCO_RESEED);
- * the other fields are checked at the next flush point.
+ * completes neither an output nor a segment or table period) checks the magic and the block
+ * and segment counters against their bounds (1 < blk_left <= decim, seg_off + 1 < seg_len <=
+ * GK_TFG_TABLE_MAX); the other fields are checked at the next flush point.
  *
  * Capacitance linearisation (gk_tfg_cap_*)
  * ----------------------------------------
@@ -105,7 +107,7 @@ extern "C" {
 #define GK_TFG_ORDER_MAX 8
 /** Compile-time maximum Butterworth order of this build (default 4). The instance holds
  *  (GK_TFG_MAX_ORDER + 1)/2 filter sections, so this sets sizeof(gk_tfg_demod): with the
- *  default 4, 144 B (float) / 224 B (double); with 8, 192 B / 320 B. Override for the whole
+ *  default 4, 160 B (float) / 248 B (double); with 8, 208 B / 344 B. Override for the whole
  *  build (library and every user of this header) with -DGK_TFG_MAX_ORDER=N, 1 <= N <= 8.
  *  Orders above it are rejected by gk_tfg_demod_init() with GK_E_CONFIG. */
 #ifndef GK_TFG_MAX_ORDER
@@ -193,7 +195,7 @@ typedef struct gk_tfg_adc {
     int32_t code_min; /**< lowest code the converter produces; default -32768 */
     int32_t code_max; /**< highest code, > code_min; default 32767 */
     int count_clip;   /**< nonzero (default): count clipped codes into out->n_clip; 0: not
-                           counted (n_clip 0), about 3 instructions per sample less on the M4F */
+                           counted (n_clip 0): the fastest int16 loop (table path) */
 } gk_tfg_adc;
 
 /** One filter section (private layout, do not touch). The integrator gain g is common to

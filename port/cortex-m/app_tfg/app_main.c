@@ -180,7 +180,7 @@ static int setup(void)
     if (st != GK_OK) return (int)st;
     (void)gk_tfg_demod_mode(&demod, &path);
     {
-        /* FNV-1a of the mixing table (libm cosf/sinf at init), for the host comparison */
+        /* FNV-1a of the mixing table (computed at init without libm), for the host comparison */
         const uint8_t *b = (const uint8_t *)demod_work;
         uint32_t h = 2166136261u;
         size_t i;
