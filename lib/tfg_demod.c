@@ -818,7 +818,6 @@ struct tfg_mix {
     gk_real offb;    /* table path, integer input: offset, applied at the block end with the
                         block's weight sums; else 0 */
     gk_real gs;      /* filter-input gain 2 scale/D (times the ADC scale) */
-    gk_real zero[2]; /* block weight sums of the NCO path (offb is 0 there) */
     uint32_t lo1;    /* code_min + 1 */
     uint32_t span;   /* code_max - code_min - 1: clipped iff (code - lo1) mod 2^32 >= span */
     uint32_t nc;     /* clipped codes mixed so far */
@@ -826,6 +825,9 @@ struct tfg_mix {
     size_t ps[2];    /* blocks(): their strides (0: into sink[]) */
     gk_real sink[2]; /* the outputs the caller discards */
 };
+
+/* The block weight sums of the NCO path (its offb is 0). */
+static const gk_real tfg_zero2[2] = {GK_R(0.0), GK_R(0.0)};
 
 /* Table path, real samples: 4, 2, 1 per step. */
 static tfg_pair mix_tab_r(tfg_mix *mx, const void *xv, const gk_real *w, uint32_t m, gk_real ai,
@@ -1304,46 +1306,21 @@ static GK_NOINLINE gk_status mix_run(gk_tfg_demod *d, tfg_mix *mx, const gk_real
  * non-finite sample (consumed up to it: GK_E_INVALID) or an overflowing sum (the run not
  * consumed: GK_E_OVERFLOW) stops the call; so does a block whose filter input would overflow
  * (consumed and dropped, the filter state kept: GK_E_OVERFLOW). */
-static gk_status run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_real *rq, size_t n,
-                     gk_real *rate, gk_real *quad, size_t *n_out, size_t *n_used)
+static gk_status run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_real *rq, size_t i,
+                     size_t n, gk_real *rate, gk_real *quad, size_t *n_out, size_t *n_used)
 {
-    size_t i = 0, nout = 0;
+    size_t nout = 0;
+    const size_t i0 = i, end = i + n;
     gk_status st = GK_OK;
     const uint32_t D = d->decim;
     const int tab = d->path == (uint8_t)GK_TFG_PATH_TABLE;
-    int fast = !ri && d->nsec == 2u && d->nsec2 == 2u;
-    mx->c = d->pr;
-    mx->s = d->pi;
-    mx->cr = d->cr;
-    mx->sr = d->sr;
-    mx->zero[0] = mx->zero[1] = GK_R(0.0);
-    while (i < n) {
+    while (i < end) {
         uint32_t m = d->blk_left;
         tfg_pair a;
-#if TFG_NSEC_MAX >= 2
-        if (fast && m == D && n - i >= D) {
-            const size_t nb = (n - i) / D;
-            size_t k;
-            mx->po[0] = rate ? rate + nout : &mx->sink[0];
-            mx->po[1] = quad ? quad + nout : &mx->sink[1];
-            mx->ps[0] = rate ? 1u : 0u;
-            mx->ps[1] = quad ? 1u : 0u;
-            if (mx->fn == mix_tab_r)
-                k = blocks_tab_r(d, mx, i, nb);
-            else if (mx->fn == mix_tab_i16)
-                k = blocks_tab_i16(d, mx, i, nb);
-            else
-                k = blocks(d, mx, i, nb);
-            i += k * D;
-            nout += k;
-            if (k < nb) fast = 0; /* that block goes through the checks below */
-            if (i == n) break;
-        }
-#endif
         a.i = d->acc_i;
         a.q = d->acc_q;
         if (!tab && m > d->seg_len - d->seg_off) m = d->seg_len - d->seg_off;
-        if ((size_t)m > n - i) m = (uint32_t)(n - i);
+        if ((size_t)m > end - i) m = (uint32_t)(end - i);
         st = mix_run(d, mx, ri, rq, i, &m, &a);
         i += m;
         d->blk_left -= m;
@@ -1360,7 +1337,7 @@ static gk_status run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_r
         if (d->blk_left == 0u) {
             const gk_real *sm = tab ? d->seg.tab + 2u * d->seg_len +
                                           2u * ((d->seg_off ? d->seg_off : d->seg_len) / D - 1u)
-                                    : mx->zero;
+                                    : tfg_zero2;
             a.i = TFG_FLUSH(a.i, mx->offb, sm[0], mx->gs);
             a.q = TFG_FLUSH(a.q, mx->offb, sm[1], mx->gs);
             d->acc_i = GK_R(0.0);
@@ -1379,10 +1356,68 @@ static gk_status run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_r
             nout++;
         }
     }
+    *n_out = nout;
+    *n_used = i - i0;
+    return st;
+}
+
+/* The NCO state of a call's mixing, from the instance (and back to it: mix_end()). */
+static void mix_begin(const gk_tfg_demod *d, tfg_mix *mx)
+{
+    mx->c = d->pr;
+    mx->s = d->pi;
+    mx->cr = d->cr;
+    mx->sr = d->sr;
+}
+
+static void mix_end(gk_tfg_demod *d, const tfg_mix *mx)
+{
     d->pr = mx->c;
     d->pi = mx->s;
+}
+
+/* The processing of a block call: run by run up to the first block start, the complete blocks
+ * through a fast loop (order 4, internal reference), the rest run by run (also from a block the
+ * fast loop refused). Called from process(), so that the fast loops do not stack on run(). */
+static gk_status run_call(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_real *rq,
+                          size_t n, gk_real *rate, gk_real *quad, size_t *n_out, size_t *n_used)
+{
+    size_t used = 0, nout = 0, head = n;
+    gk_status st = GK_OK;
+    mix_begin(d, mx);
+#if TFG_NSEC_MAX >= 2
+    if (!ri && d->nsec == 2u && d->nsec2 == 2u) head = d->blk_left == d->decim ? 0u : d->blk_left;
+    if (head > n) head = n;
+#endif
+    if (head > 0u) st = run(d, mx, ri, rq, 0u, head, rate, quad, &nout, &used);
+#if TFG_NSEC_MAX >= 2
+    if (st == GK_OK && used == head && n - used >= d->decim && d->blk_left == d->decim) {
+        const size_t nb = (n - used) / d->decim;
+        size_t k;
+        mx->po[0] = rate ? rate + nout : &mx->sink[0];
+        mx->po[1] = quad ? quad + nout : &mx->sink[1];
+        mx->ps[0] = rate ? 1u : 0u;
+        mx->ps[1] = quad ? 1u : 0u;
+        if (mx->fn == mix_tab_r)
+            k = blocks_tab_r(d, mx, used, nb);
+        else if (mx->fn == mix_tab_i16)
+            k = blocks_tab_i16(d, mx, used, nb);
+        else
+            k = blocks(d, mx, used, nb);
+        used += k * d->decim;
+        nout += k;
+    }
+#endif
+    if (st == GK_OK && used < n) {
+        size_t no = 0, nu = 0;
+        st = run(d, mx, ri, rq, used, n - used, rate ? rate + nout : NULL,
+                 quad ? quad + nout : NULL, &no, &nu);
+        used += nu;
+        nout += no;
+    }
+    mix_end(d, mx);
     *n_out = nout;
-    *n_used = i;
+    *n_used = used;
     return st;
 }
 
@@ -1399,7 +1434,7 @@ static size_t real_bytes(size_t cnt)
 }
 
 /* Input kinds of the block calls. */
-enum { TFG_IN_REAL, TFG_IN_I16, TFG_IN_I32 };
+enum { TFG_IN_REAL, TFG_IN_EXT, TFG_IN_I16, TFG_IN_I32 };
 
 /* The mixing of real samples x (block calls and the single-sample call). */
 static void real_src(const gk_tfg_demod *d, tfg_mix *mx, const gk_real *x)
@@ -1423,10 +1458,12 @@ static gk_status process(gk_tfg_demod *d, int kind, const void *x, const gk_tfg_
     size_t due, nout = 0, used = 0, unsettled;
     gk_status st;
     tfg_mix mx;
-    if (!d || !out || (!x && n > 0u) || (kind != TFG_IN_REAL && !adc)) return GK_E_NULL;
+    const int codes = kind == TFG_IN_I16 || kind == TFG_IN_I32;
+    if (!d || !out || (!x && n > 0u) || (codes && !adc) || (kind == TFG_IN_EXT && !ri && n > 0u))
+        return GK_E_NULL;
     if (!intact(d)) return GK_E_NOT_INIT;
     real_src(d, &mx, (const gk_real *)x);
-    if (kind != TFG_IN_REAL) {
+    if (codes) {
         const int tab = d->path == (uint8_t)GK_TFG_PATH_TABLE, wide = kind == TFG_IN_I32;
         if (!gk_finite(adc->scale) || !gk_finite(adc->offset)) return GK_E_INVALID;
         if (adc->scale == GK_R(0.0) || adc->code_min >= adc->code_max) return GK_E_RANGE;
@@ -1453,14 +1490,14 @@ static gk_status process(gk_tfg_demod *d, int kind, const void *x, const gk_tfg_
     out->n_clip = 0;
     if (n == 0u) return GK_OK;
     if (due > out->cap) return GK_E_BUFFER;
-    st = run(d, &mx, ri, rq, n, out->rate, out->quad, &nout, &used);
+    st = run_call(d, &mx, ri, rq, n, out->rate, out->quad, &nout, &used);
     unsettled = d->settle_n - d->n_done;
     if (unsettled > nout) unsettled = nout;
     d->n_done += (uint32_t)unsettled;
     out->n_out = nout;
     out->n_used = used;
     out->settled_from = unsettled;
-    out->n_clip = kind != TFG_IN_REAL && adc->count_clip ? mx.nc : 0u;
+    out->n_clip = codes && adc->count_clip ? mx.nc : 0u;
     if (st == GK_OK && unsettled > 0u) st = GK_W_NOT_SETTLED;
     return st;
 }
@@ -1473,8 +1510,7 @@ gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n, gk_t
 gk_status gk_tfg_demod_process_ext(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
                                    const gk_real *rq, size_t n, gk_tfg_demod_out *out)
 {
-    if (!d || !out || (!ri && n > 0u)) return GK_E_NULL;
-    return process(d, TFG_IN_REAL, x, NULL, ri, rq, n, out);
+    return process(d, TFG_IN_EXT, x, NULL, ri, rq, n, out);
 }
 
 gk_status gk_tfg_demod_process_i16(gk_tfg_demod *d, const int16_t *x, size_t n,
@@ -1502,7 +1538,9 @@ static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *ra
     if (!gk_finite(x)) return GK_E_INVALID;
     if (!intact(d)) return GK_E_NOT_INIT;
     real_src(d, &mx, &x);
-    st = run(d, &mx, NULL, NULL, 1u, &r, &q, &no, &used);
+    mix_begin(d, &mx);
+    st = run(d, &mx, NULL, NULL, 0u, 1u, &r, &q, &no, &used);
+    mix_end(d, &mx);
     if (st == GK_OK && no == 1u) {
         *rate = r;
         *quad = q;
