@@ -2,10 +2,13 @@
  * tfg_demod.c - synchronous sense demodulator of a tuning-fork gyroscope.
  *
  * Structure (see include/gyrokit/tfg.h and tools/docs/tfg-demod.md):
- *   exact 64-bit phase accumulator, segment phasors from libm every GK_TFG_NCO_RESEED samples,
- *   Horner mixing sums inside a segment (or fixed weights of one phase period: table path)
- *   -> mixing by 2cos/2sin -> integrate-and-dump over D samples -> order-N Butterworth at fs/D
- *   (trapezoidal state-variable sections, corner raised to cancel the boxcar droop at cutoff).
+ *   exact 64-bit phase accumulator; NCO path: the weight re-seeded from it (cos/sin without
+ *   libm) every GK_TFG_NCO_RESEED samples and rotated by e^{jw} per sample; table path: fixed
+ *   weights of one phase period -> mixing by 2cos/2sin -> integrate-and-dump over D samples ->
+ *   order-N Butterworth at fs/D (trapezoidal state-variable sections, corner raised to cancel
+ *   the boxcar droop at cutoff). Hot loops: one block loop per table-path input kind with the
+ *   mixing inline, one shared block loop calling a small mixing loop per path and input kind,
+ *   and the run-by-run code for partial blocks, external references and errors.
  */
 #include "gyrokit/tfg.h"
 
