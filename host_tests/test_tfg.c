@@ -3,6 +3,7 @@
  * Expected values come from the definition (A cos + B sin -> scale*A, scale*B), from the
  * analog Butterworth promise 1/sqrt(1 + (f/fc)^(2N)) and from textbook step-response facts,
  * never from the code under test. */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -1287,14 +1288,14 @@ static void test_integer_adc_input(void)
 
 /* The table path's weights (cos, sin of the exact phase ph0 + j f0/fs turns, computed by the
  * library without libm) against the C library's long double functions: within 3 ulps of 1
- * in float (3.6e-7) and 3e-15 in double (a few ulps: the rounding of the phase offset
- * phase_rad/(2 pi) to the accumulator, and the reference's own where long double is double,
- * as on the Cortex-M targets). */
+ * in float (3.6e-7) and 1e-15 in double (a few ulps with the rounding of the phase offset
+ * phase_rad/(2 pi) to the accumulator); where long double is double (the Cortex-M targets) the
+ * reference's own rounding of its angle (up to 9 x 2^-53 rad) and of cos/sin adds to it: 8e-15. */
 static void test_table_weights_accurate(void)
 {
     static gk_real work[GK_TFG_WORK_LEN(200u, 10u)];
     static const double ph[3] = {0.0, 1.234, -2.9};
-    const double tol = GK_REAL_IS_FLOAT ? 3.6e-7 : 3e-15;
+    const double tol = GK_REAL_IS_FLOAT ? 3.6e-7 : (LDBL_MANT_DIG > 53 ? 1e-15 : 8e-15);
     int p;
     for (p = 0; p < 3; p++) {
         gk_tfg_demod d;
