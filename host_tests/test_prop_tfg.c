@@ -68,10 +68,6 @@ static void same_demod(const gk_tfg_demod *a, const gk_tfg_demod *b)
     EQ_R(a, b, sr);
     EQ_R(a, b, pr);
     EQ_R(a, b, pi);
-    EQ_R(a, b, er);
-    EQ_R(a, b, ei);
-    EQ_R(a, b, tr);
-    EQ_R(a, b, ti);
     EQ_R(a, b, acc_i);
     EQ_R(a, b, acc_q);
     for (i = 0; i < (GK_TFG_MAX_ORDER + 1) / 2; i++) {
@@ -197,7 +193,7 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
                     } else {
                         if (w == 2) {
                             prop_op = "process(rate[] inside the instance)";
-                            o.rate = (gk_real *)(void *)&a->tr;
+                            o.rate = (gk_real *)(void *)&a->acc_i;
                         } else {
                             prop_op = "process(descriptor inside the instance)";
                             po = (gk_tfg_demod_out *)(void *)((unsigned char *)a +
@@ -444,12 +440,11 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
                 prop_op = "sample (corrupted)";
                 /* between flush points only the magic and the counters the fast path moves
                  * are checked (tfg.h); decim above its maximum, the section counts, the
-                 * settling counter and a segment length below 64 are checked at the next
-                 * flush point */
+                 * settling counter and a segment length up to GK_TFG_TABLE_MAX are checked
+                 * at the next flush point */
                 if (((which >= 4 && which <= 7) || (which == 1 && corrupt.decim > 0u)) &&
                     corrupt.blk_left > 1u && corrupt.blk_left <= corrupt.decim &&
-                    corrupt.seg_off + 1u < corrupt.seg_len &&
-                    corrupt.seg_len <= GK_TFG_NCO_RESEED) {
+                    corrupt.seg_off + 1u < corrupt.seg_len && corrupt.seg_len <= GK_TFG_TABLE_MAX) {
                     sa = gk_tfg_demod_reset(a);
                     break;
                 }

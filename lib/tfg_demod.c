@@ -2,10 +2,13 @@
  * tfg_demod.c - synchronous sense demodulator of a tuning-fork gyroscope.
  *
  * Structure (see include/gyrokit/tfg.h and tools/docs/tfg-demod.md):
- *   exact 64-bit phase accumulator, segment phasors from libm every GK_TFG_NCO_RESEED samples,
- *   Horner mixing sums inside a segment (or fixed weights of one phase period: table path)
- *   -> mixing by 2cos/2sin -> integrate-and-dump over D samples -> order-N Butterworth at fs/D
- *   (trapezoidal state-variable sections, corner raised to cancel the boxcar droop at cutoff).
+ *   exact 64-bit phase accumulator; NCO path: the weight re-seeded from it (cos/sin without
+ *   libm) every GK_TFG_NCO_RESEED samples and rotated by e^{jw} per sample; table path: fixed
+ *   weights of one phase period -> mixing by 2cos/2sin -> integrate-and-dump over D samples ->
+ *   order-N Butterworth at fs/D (trapezoidal state-variable sections, corner raised to cancel
+ *   the boxcar droop at cutoff). Hot loops: one block loop per table-path input kind with the
+ *   mixing inline, one shared block loop calling a small mixing loop per path and input kind,
+ *   and the run-by-run code for partial blocks, external references and errors.
  */
 #include "gyrokit/tfg.h"
 
@@ -15,8 +18,6 @@
 #define TFG_NSEC_MAX ((GK_TFG_MAX_ORDER + 1) / 2)
 /* outputs evaluated one by one (or grid points) by the settling search */
 #define TFG_SETTLE_SCAN 4096u
-/* grid points between two closed-form re-seeds of the settling recursion */
-#define TFG_SETTLE_RESEED 64u
 
 #define TFG_TWO32 GK_R(4294967296.0)
 
@@ -155,15 +156,17 @@ static gk_real alias_k(int i, gk_real klo, gk_real khi, uint32_t D)
 }
 
 /* Alias-rejection figure (dB, capped at GK_TFG_ALIAS_DB_MAX) of the product bands
- * [c - bw, c + bw], c = f0 and 2 f0; all frequencies in units of fs. */
+ * [c - bw - band rt, c + bw + band rt], c = band f0 (band 1, 2; rt the retune range); all
+ * frequencies in units of fs. */
 static GK_NOINLINE gk_real alias_db(uint32_t D, gk_real g, int n, gk_real f0, gk_real fc,
-                                    gk_real bw)
+                                    gk_real bw, gk_real rt)
 {
     const gk_real fo = GK_R(1.0) / (gk_real)D; /* output rate / fs */
     gk_real worst = -GK_REAL_MAX, db;
     int band;
     for (band = 1; band <= 2; band++) {
-        const gk_real c = (gk_real)band * f0, lo = c - bw, hi = c + bw;
+        const gk_real c = (gk_real)band * f0, hw = bw + (gk_real)band * rt;
+        const gk_real lo = c - hw, hi = c + hw;
         const gk_real klo_r = GK_CEIL((lo - fc) / fo), khi_r = GK_FLOOR((hi + fc) / fo);
         int i, j;
         if (!(khi_r >= klo_r)) continue;
@@ -196,19 +199,83 @@ static GK_NOINLINE gk_real alias_db(uint32_t D, gk_real g, int n, gk_real f0, gk
     return db;
 }
 
-/* cos/sin of the phase of in-segment offset e, from the exact accumulator (libm). */
-static void phasor_at(const gk_tfg_demod *d, uint32_t e, gk_real *c, gk_real *s)
+/* Sine and cosine terms of the series on [0, pi/4]: the first left out is below 2^-30 (float)
+ * and 2^-62 (double) relative. */
+#ifdef GK_REAL_FLOAT
+#define TFG_SC_TERMS 5
+#define TFG_MANT_DIG 24
+#else
+#define TFG_SC_TERMS 9
+#define TFG_MANT_DIG 53
+#endif
+
+/* cos and sin of the phase u (turns * 2^64). The reduction is exact (the octant is the top three
+ * bits, the angle within it measured from its nearer end), then the series of cos and sin on
+ * [0, pi/4] in nested form, x (1 - x^2/(2 3) (1 - x^2/(4 5) (...))) and 1 - x^2/(1 2) (1 - ...);
+ * a few ulps. Bounded, no libm. */
+static void sincos_turns(uint64_t u, gk_real *pc, gk_real *ps)
 {
-    gk_real a = GK_TWO_PI * gki_turns_signed(d->seg.ph + d->inc * (uint64_t)e);
-    *c = GK_COS(a);
-    *s = GK_SIN(a);
+    const uint64_t eighth = (uint64_t)1 << 61;
+    const uint32_t oct = (uint32_t)(u >> 61);
+    uint64_t f = u & (eighth - 1u);
+    gk_real x, x2, tc = GK_R(1.0), ts = GK_R(1.0), c, s;
+    int k;
+    if (oct & 1u) f = eighth - f;
+    /* x = f pi/4 / 2^61 */
+    x = ((gk_real)(uint32_t)(f >> 32) * GK_R(4294967296.0) + (gk_real)(uint32_t)f) *
+        GK_R(3.4061215800865545e-19);
+    x2 = x * x;
+    for (k = TFG_SC_TERMS; k >= 1; k--) {
+        ts = GK_R(1.0) - x2 * ts / (gk_real)((2 * k) * (2 * k + 1));
+        tc = GK_R(1.0) - x2 * tc / (gk_real)((2 * k - 1) * (2 * k));
+    }
+    s = x * ts;
+    c = tc;
+    if ((oct + 1u) & 2u) {
+        /* octants 1, 2, 5, 6: cos and sin swap */
+        const gk_real t = c;
+        c = s;
+        s = t;
+    }
+    *pc = (oct - 2u) < 4u ? -c : c; /* octants 2..5 */
+    *ps = oct >= 4u ? -s : s;       /* octants 4..7 */
 }
 
-/* In-segment offset of the next flush point: the next block end or the segment end. */
-static uint32_t next_flush(const gk_tfg_demod *d)
+/* c^2 + s^2 - 1 to the rounding of the result, for |c|, |s| <= 1 near the unit circle: exact
+ * squares by Veltkamp splitting and Dekker's product, sums exact by Sterbenz's lemma. */
+static gk_real norm_err(gk_real c, gk_real s)
 {
-    uint32_t e = d->seg_off + d->blk_left;
-    return (e < d->seg_len ? e : d->seg_len) - 1u;
+#ifdef GK_REAL_FLOAT
+    const gk_real split = GK_R(4097.0);
+#else
+    const gk_real split = GK_R(134217729.0);
+#endif
+    gk_real v[2], p[2], e[2];
+    int k;
+    v[0] = c;
+    v[1] = s;
+    for (k = 0; k < 2; k++) {
+        const gk_real t = split * v[k], hi = t - (t - v[k]), lo = v[k] - hi;
+        p[k] = v[k] * v[k];
+        e[k] = ((hi * hi - p[k]) + GK_R(2.0) * hi * lo) + lo * lo;
+    }
+    k = p[0] >= p[1] ? 0 : 1;
+    return ((p[k] - GK_R(1.0)) + p[1 - k]) + (e[0] + e[1]);
+}
+
+/* NCO path: the factor the gain is divided by so that the mean magnitude of the weights over a
+ * segment is 1. The rotation (cr, sr) is rounded, of magnitude m = 1 + O(ulp); the weight
+ * j samples after a re-seed has magnitude m^j, whose mean over j = 0 .. L-1 is
+ * 1 + (L - 1)/2 (m - 1) to O((m - 1)^2) (for float, up to ~1e-6). */
+static gk_real nco_mean_gain(gk_real cr, gk_real sr)
+{
+    return GK_R(1.0) + GK_R(0.25) * (gk_real)(GK_TFG_NCO_RESEED - 1u) * norm_err(cr, sr);
+}
+
+/* NCO path: the weight of the first sample of the current segment, from the exact accumulator. */
+static void nco_seed(const gk_tfg_demod *d, gk_real *c, gk_real *s)
+{
+    sincos_turns(d->seg.ph, c, s);
 }
 
 /* Pre-warped integrator gain of the droop-compensated Butterworth (all sections share it):
@@ -263,125 +330,93 @@ static gk_real settle_err(const tfg_settle *t, gk_real k)
     return e;
 }
 
+/* Pole j (0 .. n-1) of the normalised analog Butterworth of order n: the pairs
+ * -sin(th) +- i cos(th), th = (2q + 1) pi/(2n), q = j/2 (+ for even j), then -1 for odd n. */
+static void bw_pole(int n, int j, gk_real *re, gk_real *im)
+{
+    const gk_real th = (gk_real)(2 * (j / 2) + 1) * GK_PI / (gk_real)(2 * n);
+    if (j >= 2 * (n / 2)) {
+        *re = GK_R(-1.0);
+        *im = GK_R(0.0);
+        return;
+    }
+    *re = -GK_SIN(th);
+    *im = (j & 1) ? -GK_COS(th) : GK_COS(th);
+}
+
 /* Number of outputs K after which the designed step response stays within tol of 1 (see
  * tfg.h). Returns 0 when the search bound exceeds GK_TFG_SETTLE_MAX (or is not finite). */
 static GK_NOINLINE int settle_count(gk_real g, int n, gk_real tol, uint32_t *k_out)
 {
-    gk_real ar[GK_TFG_ORDER_MAX], ai[GK_TFG_ORDER_MAX];
-    gk_real wr[TFG_NSEC_MAX], wi[TFG_NSEC_MAX], qr[TFG_NSEC_MAX], qi[TFG_NSEC_MAX];
     gk_real env = GK_R(0.0), lam = -GK_REAL_MAX, kup_r;
     tfg_settle t;
-    uint32_t kup, stride, npts, m, last = 0u;
-    int i, j, found = 0, na = 0;
-    /* normalised analog Butterworth poles: -sin(th) +- j cos(th), th = (2k-1) pi/(2n) */
-    for (i = 1; i <= n / 2; i++) {
-        const gk_real th = (gk_real)(2 * i - 1) * GK_PI / (gk_real)(2 * n);
-        ar[na] = -GK_SIN(th);
-        ai[na++] = GK_COS(th);
-        ar[na] = -GK_SIN(th);
-        ai[na++] = -GK_COS(th);
-    }
-    if (n % 2) {
-        ar[na] = GK_R(-1.0);
-        ai[na++] = GK_R(0.0);
-    }
+    uint32_t kup, stride, npts, m, last = 0u, lo, hi;
+    int i, j, found = 0;
     t.np = 0;
-    for (i = 0; i < na; i++) {
-        gk_real pr, pim, nr, den, mult, x1, x2;
-        if (ai[i] < GK_R(0.0)) continue; /* the conjugate of the previous pole */
+    for (i = 0; i < n; i++) {
+        gk_real sr, si, pr, pim, den, mult, x1, x2;
+        bw_pole(n, i, &sr, &si);
+        if (si < GK_R(0.0)) continue; /* the conjugate of the previous pole */
         /* P = s (1 - g s) prod_{j != i} (s - s_j) */
-        pr = ar[i] * (GK_R(1.0) - g * ar[i]) + g * ai[i] * ai[i];
-        pim = ai[i] * (GK_R(1.0) - g * ar[i]) - g * ar[i] * ai[i];
-        for (j = 0; j < na; j++) {
-            gk_real dr, di;
+        pr = sr * (GK_R(1.0) - g * sr) + g * si * si;
+        pim = si * (GK_R(1.0) - g * sr) - g * sr * si;
+        for (j = 0; j < n; j++) {
+            gk_real qr, qi, nr;
             if (j == i) continue;
-            dr = ar[i] - ar[j];
-            di = ai[i] - ai[j];
-            nr = pr * dr - pim * di;
-            pim = pr * di + pim * dr;
+            bw_pole(n, j, &qr, &qi);
+            qr = sr - qr;
+            qi = si - qi;
+            nr = pr * qr - pim * qi;
+            pim = pr * qi + pim * qr;
             pr = nr;
         }
         den = pr * pr + pim * pim;
         if (!(den > GK_R(0.0)) || !gk_finite(den)) return 0;
-        mult = ai[i] > GK_R(0.0) ? GK_R(2.0) : GK_R(1.0);
+        mult = si > GK_R(0.0) ? GK_R(2.0) : GK_R(1.0);
         t.rr[t.np] = mult * pr / den;
         t.ri[t.np] = -mult * pim / den;
         /* log p = log(1 + g s) - log(1 - g s) */
-        x1 = GK_R(2.0) * g * ar[i] + g * g * (ar[i] * ar[i] + ai[i] * ai[i]);
-        x2 = GK_R(-2.0) * g * ar[i] + g * g * (ar[i] * ar[i] + ai[i] * ai[i]);
+        x1 = GK_R(2.0) * g * sr + g * g * (sr * sr + si * si);
+        x2 = GK_R(-2.0) * g * sr + g * g * (sr * sr + si * si);
         t.lr[t.np] = x1 > GK_R(-1.0) ? GK_R(0.5) * (GK_LOG1P(x1) - GK_LOG1P(x2)) : GK_R(-80.0);
-        t.li[t.np] =
-            GK_ATAN2(g * ai[i], GK_R(1.0) + g * ar[i]) + GK_ATAN2(g * ai[i], GK_R(1.0) - g * ar[i]);
+        t.li[t.np] = GK_ATAN2(g * si, GK_R(1.0) + g * sr) + GK_ATAN2(g * si, GK_R(1.0) - g * sr);
         if (!gk_finite(t.rr[t.np]) || !gk_finite(t.ri[t.np]) || !(t.lr[t.np] < GK_R(0.0))) return 0;
         env += GK_HYPOT(t.rr[t.np], t.ri[t.np]);
         if (t.lr[t.np] > lam) lam = t.lr[t.np];
         t.np++;
     }
+    *k_out = 0u;
     /* |y[k] - 1| <= env exp(k lam) <= tol for k >= kup */
-    if (env <= tol) {
-        *k_out = 0u;
-        return 1;
-    }
+    if (env <= tol) return 1;
     kup_r = GK_CEIL(GK_LOG(env / tol) / -lam);
     if (!(kup_r <= (gk_real)GK_TFG_SETTLE_MAX)) return 0;
-    kup = (uint32_t)kup_r;
-    if (kup < 1u) kup = 1u;
+    kup = kup_r < GK_R(1.0) ? 1u : (uint32_t)kup_r;
     stride = kup <= TFG_SETTLE_SCAN ? 1u : (kup + TFG_SETTLE_SCAN - 1u) / TFG_SETTLE_SCAN;
     npts = (kup + stride - 1u) / stride; /* grid points 0, stride, .. below kup */
-    for (i = 0; i < t.np; i++) {
-        const gk_real ms = GK_EXP((gk_real)stride * t.lr[i]), as = (gk_real)stride * t.li[i];
-        qr[i] = ms * GK_COS(as);
-        qi[i] = ms * GK_SIN(as);
-    }
     for (m = 0u; m < npts; m++) {
-        gk_real e = GK_R(0.0);
-        if (m % TFG_SETTLE_RESEED == 0u) {
-            const gk_real k = (gk_real)m * (gk_real)stride;
-            for (i = 0; i < t.np; i++) {
-                const gk_real mg = GK_EXP(k * t.lr[i]), a = k * t.li[i];
-                wr[i] = mg * GK_COS(a);
-                wi[i] = mg * GK_SIN(a);
-            }
-        }
-        for (i = 0; i < t.np; i++) {
-            const gk_real nr = wr[i] * qr[i] - wi[i] * qi[i];
-            e += t.rr[i] * wr[i] - t.ri[i] * wi[i];
-            wi[i] = wr[i] * qi[i] + wi[i] * qr[i];
-            wr[i] = nr;
-        }
-        if (GK_FABS(e) > tol) {
+        if (GK_FABS(settle_err(&t, (gk_real)m * (gk_real)stride)) > tol) {
             last = m;
             found = 1;
         }
     }
-    if (!found) {
-        *k_out = 0u;
-        return 1;
+    if (!found) return 1;
+    /* |e| > tol at lo, <= tol at hi (hi = kup is within the envelope bound) */
+    lo = last * stride;
+    hi = lo + stride < kup ? lo + stride : kup;
+    while (hi - lo > 1u) {
+        const uint32_t mid = lo + (hi - lo) / 2u;
+        if (GK_FABS(settle_err(&t, (gk_real)mid)) > tol)
+            lo = mid;
+        else
+            hi = mid;
     }
-    if (stride == 1u) {
-        *k_out = last + 1u;
-        return 1;
-    }
-    {
-        /* |e| > tol at lo, <= tol at hi (hi = kup is within the envelope bound) */
-        uint32_t lo = last * stride, hi = lo + stride < kup ? lo + stride : kup;
-        while (hi - lo > 1u) {
-            const uint32_t mid = lo + (hi - lo) / 2u;
-            if (GK_FABS(settle_err(&t, (gk_real)mid)) > tol)
-                lo = mid;
-            else
-                hi = mid;
-        }
-        *k_out = hi;
-    }
+    *k_out = hi;
     return 1;
 }
 
 static void clear_state(gk_tfg_demod *d)
 {
     int k;
-    d->tr = GK_R(0.0);
-    d->ti = GK_R(0.0);
     d->acc_i = GK_R(0.0);
     d->acc_q = GK_R(0.0);
     d->blk_left = d->decim;
@@ -389,7 +424,7 @@ static void clear_state(gk_tfg_demod *d)
     d->n_done = 0u;
     if (d->path == (uint8_t)GK_TFG_PATH_NCO) {
         d->seg.ph = d->ph0;
-        phasor_at(d, next_flush(d), &d->pr, &d->pi);
+        nco_seed(d, &d->pr, &d->pi);
     }
     for (k = 0; k < (int)d->nsec; k++) {
         d->sec[k].s1[0] = d->sec[k].s1[1] = GK_R(0.0);
@@ -409,6 +444,7 @@ gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg)
     cfg->scale = GK_R(1.0);
     cfg->settle_tol = (gk_real)GK_TFG_SETTLE_TOL_DEFAULT;
     cfg->input_bw_hz = GK_R(0.0);
+    cfg->retune_hz = GK_R(0.0);
     cfg->alias_floor_db = (gk_real)GK_TFG_ALIAS_FLOOR_DEFAULT_DB;
     cfg->work = NULL;
     cfg->work_len = 0u;
@@ -418,7 +454,7 @@ gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg)
 /* What init derives from a configuration. */
 typedef struct tfg_derived {
     gk_real g, gain, atten_db;
-    uint64_t inc;
+    uint64_t inc, inc_lo, inc_hi;
     uint32_t nset;
     uint32_t tab_T; /* table period (samples), 0: none */
 } tfg_derived;
@@ -448,7 +484,8 @@ static GK_NOINLINE gk_status check_fields(const gk_tfg_demod_config *cfg, tfg_de
     uint32_t D;
     if (!gk_finite(cfg->fs_hz) || !gk_finite(cfg->f0_hz) || !gk_finite(cfg->phase_rad) ||
         !gk_finite(cfg->cutoff_hz) || !gk_finite(cfg->scale) || !gk_finite(cfg->settle_tol) ||
-        !gk_finite(cfg->input_bw_hz) || !gk_finite(cfg->alias_floor_db))
+        !gk_finite(cfg->input_bw_hz) || !gk_finite(cfg->alias_floor_db) ||
+        !gk_finite(cfg->retune_hz))
         return GK_E_CONFIG;
     if (!(cfg->fs_hz > GK_R(0.0)) || !(cfg->f0_hz > GK_R(0.0)) ||
         !(cfg->f0_hz < GK_R(0.5) * cfg->fs_hz) || !(cfg->cutoff_hz > GK_R(0.0)))
@@ -468,8 +505,14 @@ static GK_NOINLINE gk_status check_fields(const gk_tfg_demod_config *cfg, tfg_de
     if (!(cfg->cutoff_hz < GK_R(0.25) * fout)) return GK_E_CONFIG;
     bw = cfg->input_bw_hz == GK_R(0.0) ? cfg->cutoff_hz : cfg->input_bw_hz;
     if (!(bw > GK_R(0.0)) || !(bw < cfg->f0_hz)) return GK_E_CONFIG;
+    /* the retune range keeps the reference above the input band and below fs/2 */
+    if (!(cfg->retune_hz >= GK_R(0.0)) || !(cfg->f0_hz - cfg->retune_hz > bw) ||
+        !(cfg->f0_hz + cfg->retune_hz < GK_R(0.5) * cfg->fs_hz))
+        return GK_E_CONFIG;
     o->inc = gki_phase_increment(cfg->f0_hz, cfg->fs_hz);
-    if (o->inc == 0u) return GK_E_CONFIG;
+    o->inc_lo = gki_phase_increment(cfg->f0_hz - cfg->retune_hz, cfg->fs_hz);
+    o->inc_hi = gki_phase_increment(cfg->f0_hz + cfg->retune_hz, cfg->fs_hz);
+    if (o->inc == 0u || o->inc_lo == 0u) return GK_E_CONFIG;
     o->g = corner_gain(cfg->fs_hz, cfg->cutoff_hz, D, cfg->order);
     o->gain = GK_R(2.0) * cfg->scale / (gk_real)D;
     if (!gk_finite(o->g) || !(o->g > GK_R(0.0)) || !gk_finite(o->gain) || !(o->gain != GK_R(0.0)))
@@ -487,8 +530,9 @@ static gk_status check_config(const gk_tfg_demod_config *cfg, tfg_derived *o)
     if (st != GK_OK) return st;
     /* the alias rule: every mixing product that folds into the passband is attenuated by at
      * least alias_floor_db by the designed response */
-    o->atten_db = alias_db(cfg->decim, o->g, cfg->order, cfg->f0_hz / cfg->fs_hz,
-                           cfg->cutoff_hz / cfg->fs_hz, bw / cfg->fs_hz);
+    o->atten_db =
+        alias_db(cfg->decim, o->g, cfg->order, cfg->f0_hz / cfg->fs_hz, cfg->cutoff_hz / cfg->fs_hz,
+                 bw / cfg->fs_hz, cfg->retune_hz / cfg->fs_hz);
     if (!(o->atten_db >= cfg->alias_floor_db)) return GK_E_CONFIG;
     if (!settle_count(o->g, cfg->order, cfg->settle_tol, &o->nset)) return GK_E_CONFIG;
     if (cfg->work_len > 0u && !cfg->work) return GK_E_CONFIG;
@@ -513,9 +557,7 @@ static void fill_table(gk_real *w, uint32_t T, uint32_t D, uint64_t ph0, uint64_
 {
     uint32_t j, b;
     for (j = 0; j < T; j++) {
-        const gk_real a = GK_TWO_PI * gki_turns_signed(ph0 + inc * (uint64_t)j);
-        w[2u * j] = GK_COS(a);
-        w[2u * j + 1u] = GK_SIN(a);
+        sincos_turns(ph0 + inc * (uint64_t)j, &w[2u * j], &w[2u * j + 1u]);
     }
     for (b = 0; b < T / D; b++) {
         gk_real sc = GK_R(0.0), ss = GK_R(0.0);
@@ -573,30 +615,24 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     d->path = (uint8_t)(wneed ? GK_TFG_PATH_TABLE : GK_TFG_PATH_NCO);
     d->settle_n = o.nset;
     d->inc = inc;
+    d->inc_lo = o.inc_lo;
+    d->inc_hi = o.inc_hi;
     d->ph0 = phase_offset(cfg->phase_rad);
-    d->cr = GK_COS(GK_TWO_PI * gki_turns_signed(inc));
-    d->sr = GK_SIN(GK_TWO_PI * gki_turns_signed(inc));
+    sincos_turns(inc, &d->cr, &d->sr);
     d->g = g;
+    d->gain0 = gain;
     d->gain = gain;
-    /* NCO segment: a whole number of output blocks when D <= 64, so that segment ends never
-     * split a block (one mixing chunk per output); flush points are then the block ends and
-     * the phasor advances by e^{j w D} from one to the next (at most 63 times per segment) */
-    if (D <= GK_TFG_NCO_RESEED) {
-        gk_real a = GK_TWO_PI * gki_turns_signed(inc * (uint64_t)D);
-        d->seg_len = D * (GK_TFG_NCO_RESEED / D);
-        d->er = GK_COS(a);
-        d->ei = GK_SIN(a);
-    } else {
-        d->seg_len = GK_TFG_NCO_RESEED;
-        d->er = GK_R(1.0);
-        d->ei = GK_R(0.0);
+    if (!wneed) {
+        const gk_real gc = gain / nco_mean_gain(d->cr, d->sr);
+        if (gk_finite(gc) && gc != GK_R(0.0)) d->gain = gc;
     }
+    d->seg_len = GK_TFG_NCO_RESEED;
+    d->pr = d->pi = GK_R(0.0);
     if (wneed) {
-        /* table path: the segment is the table period, the flush phasors are not used */
+        /* table path: the segment is the table period */
         fill_table(cfg->work, o.tab_T, D, d->ph0, inc);
         d->seg.tab = cfg->work;
         d->seg_len = o.tab_T;
-        d->pr = d->pi = d->er = d->ei = GK_R(0.0);
     }
     {
         /* sections beyond the designed ones are unused, but *d is fully rewritten */
@@ -624,10 +660,7 @@ static int intact(const gk_tfg_demod *d)
     if (d->path == (uint8_t)GK_TFG_PATH_TABLE)
         return d->seg.tab != NULL && d->seg_len <= GK_TFG_TABLE_MAX && d->seg_len % D == 0u &&
                d->seg_off % D == D - d->blk_left;
-    if (d->path != (uint8_t)GK_TFG_PATH_NCO) return 0;
-    if (D <= GK_TFG_NCO_RESEED)
-        return d->seg_len == D * (GK_TFG_NCO_RESEED / D) && d->seg_off % D == D - d->blk_left;
-    return d->seg_len == GK_TFG_NCO_RESEED;
+    return d->path == (uint8_t)GK_TFG_PATH_NCO && d->seg_len == GK_TFG_NCO_RESEED;
 }
 
 gk_status gk_tfg_demod_reset(gk_tfg_demod *d)
@@ -643,6 +676,35 @@ gk_status gk_tfg_demod_mode(const gk_tfg_demod *d, gk_tfg_demod_path *path)
     if (!d || !path) return GK_E_NULL;
     if (!valid(d) || d->path > (uint8_t)GK_TFG_PATH_TABLE) return GK_E_NOT_INIT;
     *path = (gk_tfg_demod_path)d->path;
+    return GK_OK;
+}
+
+gk_status gk_tfg_demod_retune(gk_tfg_demod *d, gk_real f0_hz)
+{
+    uint64_t inc, ph;
+    gk_real cr, sr, gc;
+    if (!d) return GK_E_NULL;
+    if (!intact(d)) return GK_E_NOT_INIT;
+    if (!gk_finite(f0_hz)) return GK_E_INVALID;
+    if (!(f0_hz > GK_R(0.0)) || !(f0_hz < GK_R(0.5) * d->fs_hz)) return GK_E_RANGE;
+    inc = gki_phase_increment(f0_hz, d->fs_hz);
+    if (inc < d->inc_lo || inc > d->inc_hi) return GK_E_RANGE;
+    if (inc == d->inc) return GK_OK;
+    sincos_turns(inc, &cr, &sr);
+    gc = d->gain0 / nco_mean_gain(cr, sr);
+    if (!gk_finite(gc) || gc == GK_R(0.0)) return GK_E_RANGE;
+    /* the phase of the next sample (table path: the table's phase at its offset) */
+    ph = (d->path == (uint8_t)GK_TFG_PATH_TABLE ? d->ph0 : d->seg.ph) +
+         d->inc * (uint64_t)d->seg_off;
+    d->inc = inc;
+    d->cr = cr;
+    d->sr = sr;
+    d->gain = gc;
+    d->path = (uint8_t)GK_TFG_PATH_NCO;
+    d->seg_len = GK_TFG_NCO_RESEED;
+    d->seg_off = 0u;
+    d->seg.ph = ph;
+    nco_seed(d, &d->pr, &d->pi);
     return GK_OK;
 }
 
@@ -690,14 +752,20 @@ gk_status gk_tfg_demod_response(const gk_tfg_demod *d, gk_real f_hz, gk_real *ma
     return GK_OK;
 }
 
+/* A (rate, quad) pair: passed and returned in FPU registers by the hard-float ABIs. */
+typedef struct tfg_pair {
+    gk_real i, q;
+} tfg_pair;
+
 /* Butterworth cascade on one decimated (rate, quad) pair, both channels per section in
  * registers: second-order TPT state-variable sections, then the first-order one when the
  * order is odd. */
-static inline void lowpass(gk_tfg_demod *d, gk_real ui, gk_real uq, gk_real *yi, gk_real *yq)
+static GK_NOINLINE tfg_pair lowpass(gk_tfg_demod *d, tfg_pair u)
 {
     gk_tfg_section *s = d->sec;
     gk_tfg_section *const end2 = d->sec + d->nsec2;
     const gk_real g = d->g;
+    gk_real ui = u.i, uq = u.q;
     for (; s < end2; s++) {
         const gk_real kk = s->k, h = s->h;
         const gk_real a1 = s->s1[0], a2 = s->s2[0], b1 = s->s1[1], b2 = s->s2[1];
@@ -720,52 +788,451 @@ static inline void lowpass(gk_tfg_demod *d, gk_real ui, gk_real uq, gk_real *yi,
         s->s1[0] = ui + vp;
         s->s1[1] = uq + vq;
     }
-    *yi = ui;
-    *yq = uq;
+    u.i = ui;
+    u.q = uq;
+    return u;
 }
 
-/* One Horner step of the mixing sum: T <- T exp(-j w) + x (w = 2 pi f0/fs). */
-#define TFG_HORNER_STEP(xv)                                                                        \
-    do {                                                                                           \
-        const gk_real nr_ = tr * cr + ti * sr + (xv);                                              \
-        ti = ti * cr - tr * sr;                                                                    \
-        tr = nr_;                                                                                  \
-    } while (0)
+/* Filter-input limit: keeps the Butterworth states far from overflow. */
+#define TFG_U_MAX (GK_REAL_MAX / GK_R(1048576.0))
+/* The one test of a block's filter input: false for NaN/Inf and for |ui| + |uq| above the
+ * limit. */
+#define TFG_U_OK(ui, uq) (GK_FABS(ui) + GK_FABS(uq) <= TFG_U_MAX)
+/* Filter input of a block from its mixing sum a: times the gain gs, less offb times the block's
+ * weight sum sm (integer input on the table path; offb 0 otherwise, and then not formed). */
+#define TFG_FLUSH(a, offb, sm, gs) ((offb) == GK_R(0.0) ? (a) * (gs) : ((a) - (offb) * (sm)) * (gs))
+/* (a - a) + (b - b) is 0 for finite a, b and NaN otherwise (never overflows) */
+#define TFG_FINITE2(a, b) (((a) - (a)) + ((b) - (b)) == GK_R(0.0))
 
-/* Horner mixing of m samples into (*ptr, *pti). */
-static inline void horner(const gk_real *xp, uint32_t m, gk_real cr, gk_real sr, gk_real *ptr,
-                          gk_real *pti)
+/* The samples of a block call and how they are mixed: one small mixing loop per path and input
+ * kind (fn), shared block, filter and bookkeeping code. A mixing loop adds m samples x[] times
+ * the weights (table path: w[], (cos, sin) pairs; NCO path: the weight mx->c, mx->s rotated by
+ * one sample after each) to (ai, aq), in sample order. */
+typedef struct tfg_mix tfg_mix;
+typedef tfg_pair (*tfg_mix_fn)(tfg_mix *mx, const void *x, const gk_real *w, uint32_t m, gk_real ai,
+                               gk_real aq);
+struct tfg_mix {
+    tfg_mix_fn fn;
+    const void *x;   /* gk_real, int16_t or int32_t samples */
+    size_t esz;      /* bytes per sample */
+    gk_real c, s;    /* NCO path: weight of the next sample */
+    gk_real cr, sr;  /* NCO path: rotation by one sample */
+    gk_real off;     /* NCO path, integer input: offset (codes), subtracted per sample */
+    gk_real offb;    /* table path, integer input: offset, applied at the block end with the
+                        block's weight sums; else 0 */
+    gk_real gs;      /* filter-input gain 2 scale/D (times the ADC scale) */
+    uint32_t lo1;    /* code_min + 1 */
+    uint32_t span;   /* code_max - code_min - 1: clipped iff (code - lo1) mod 2^32 >= span */
+    uint32_t nc;     /* clipped codes mixed so far */
+    gk_real *po[2];  /* blocks(): where the next rate and quad outputs go */
+    size_t ps[2];    /* blocks(): their strides (0: into sink[]) */
+    gk_real sink[2]; /* the outputs the caller discards */
+};
+
+/* The block weight sums of the NCO path (its offb is 0). */
+static const gk_real tfg_zero2[2] = {GK_R(0.0), GK_R(0.0)};
+
+/* Table path, real samples: 4, 2, 1 per step. */
+static tfg_pair mix_tab_r(tfg_mix *mx, const void *xv, const gk_real *w, uint32_t m, gk_real ai,
+                          gk_real aq)
 {
-    gk_real tr = *ptr, ti = *pti;
-    const gk_real *const xe = xp + (m & ~3u);
-    while (xp < xe) {
-        TFG_HORNER_STEP(xp[0]);
-        TFG_HORNER_STEP(xp[1]);
-        TFG_HORNER_STEP(xp[2]);
-        TFG_HORNER_STEP(xp[3]);
-        xp += 4;
+    const gk_real *x = (const gk_real *)xv;
+    tfg_pair a;
+    uint32_t j;
+    (void)mx;
+    for (j = m >> 2; j != 0u; j--) {
+        const gk_real x0 = x[0], x1 = x[1], x2 = x[2], x3 = x[3];
+        ai += x0 * w[0];
+        aq += x0 * w[1];
+        ai += x1 * w[2];
+        aq += x1 * w[3];
+        ai += x2 * w[4];
+        aq += x2 * w[5];
+        ai += x3 * w[6];
+        aq += x3 * w[7];
+        x += 4;
+        w += 8;
     }
     if (m & 2u) {
-        TFG_HORNER_STEP(xp[0]);
-        TFG_HORNER_STEP(xp[1]);
-        xp += 2;
+        const gk_real x0 = x[0], x1 = x[1];
+        ai += x0 * w[0];
+        aq += x0 * w[1];
+        ai += x1 * w[2];
+        aq += x1 * w[3];
+        x += 2;
+        w += 4;
     }
-    if (m & 1u) TFG_HORNER_STEP(xp[0]);
-    *ptr = tr;
-    *pti = ti;
+    if (m & 1u) {
+        ai += x[0] * w[0];
+        aq += x[0] * w[1];
+    }
+    a.i = ai;
+    a.q = aq;
+    return a;
 }
 
-/* Add a pending Horner sum anchored at in-segment offset seg_off - 1 to the accumulators
- * (before externally referenced samples are mixed; phasor from libm). */
-static void flush_partial(gk_tfg_demod *d)
+/* Table path, integer codes (the offset is applied at the block end): 2, 1 per step. CLIP adds
+ * the codes at or beyond the limits to mx->nc. */
+#define TFG_MIX_TAB_INT(NAME, TYPE, CLIP)                                                          \
+    static tfg_pair NAME(tfg_mix *mx, const void *xv, const gk_real *w, uint32_t m, gk_real ai,    \
+                         gk_real aq)                                                               \
+    {                                                                                              \
+        const TYPE *x = (const TYPE *)xv;                                                          \
+        const uint32_t lo1 = mx->lo1, span = mx->span;                                             \
+        tfg_pair a;                                                                                \
+        uint32_t j, nc = 0u;                                                                       \
+        (void)lo1;                                                                                 \
+        (void)span;                                                                                \
+        for (j = m >> 1; j != 0u; j--) {                                                           \
+            const int32_t c0 = x[0], c1 = x[1];                                                    \
+            const gk_real x0 = (gk_real)c0, x1 = (gk_real)c1;                                      \
+            if (CLIP) nc += (uint32_t)((uint32_t)c0 - lo1 >= span);                                \
+            if (CLIP) nc += (uint32_t)((uint32_t)c1 - lo1 >= span);                                \
+            ai += x0 * w[0];                                                                       \
+            aq += x0 * w[1];                                                                       \
+            ai += x1 * w[2];                                                                       \
+            aq += x1 * w[3];                                                                       \
+            x += 2;                                                                                \
+            w += 4;                                                                                \
+        }                                                                                          \
+        if (m & 1u) {                                                                              \
+            const int32_t c0 = x[0];                                                               \
+            const gk_real x0 = (gk_real)c0;                                                        \
+            if (CLIP) nc += (uint32_t)((uint32_t)c0 - lo1 >= span);                                \
+            ai += x0 * w[0];                                                                       \
+            aq += x0 * w[1];                                                                       \
+        }                                                                                          \
+        if (CLIP) mx->nc += nc;                                                                    \
+        a.i = ai;                                                                                  \
+        a.q = aq;                                                                                  \
+        return a;                                                                                  \
+    }
+TFG_MIX_TAB_INT(mix_tab_i16, int16_t, 0)
+
+/* Code j of int16 (esz 2) or int32 samples. */
+static int32_t code_at(const void *x, size_t esz, uint32_t j)
 {
-    gk_real c, s;
-    phasor_at(d, d->seg_off - 1u, &c, &s);
-    d->acc_i += c * d->tr - s * d->ti;
-    d->acc_q += c * d->ti + s * d->tr;
-    d->tr = GK_R(0.0);
-    d->ti = GK_R(0.0);
+    return esz == sizeof(int16_t) ? (int32_t)((const int16_t *)x)[j] : ((const int32_t *)x)[j];
 }
+
+/* Table path, int16 or int32 codes with the clip count (the offset is applied at the block
+ * end). */
+static tfg_pair mix_tab_ic(tfg_mix *mx, const void *x, const gk_real *w, uint32_t m, gk_real ai,
+                           gk_real aq)
+{
+    const uint32_t lo1 = mx->lo1, span = mx->span;
+    tfg_pair a;
+    uint32_t j, nc = 0u;
+    for (j = 0; j < m; j++) {
+        const int32_t c = code_at(x, mx->esz, j);
+        const gk_real v = (gk_real)c;
+        nc += (uint32_t)((uint32_t)c - lo1 >= span);
+        ai += v * w[2u * j];
+        aq += v * w[2u * j + 1u];
+    }
+    mx->nc += nc;
+    a.i = ai;
+    a.q = aq;
+    return a;
+}
+
+/* NCO path: the weight rotated by e^{jw} once per sample; LOAD gives sample j as a gk_real
+ * (integer codes minus the offset). Two per step. */
+#define TFG_NCO_STEP(v, c, s, c2, s2)                                                              \
+    do {                                                                                           \
+        ai += (v) * (c);                                                                           \
+        aq += (v) * (s);                                                                           \
+        c2 = (c)*cr - (s)*sr;                                                                      \
+        s2 = (s)*cr + (c)*sr;                                                                      \
+    } while (0)
+#define TFG_MIX_NCO(NAME, TYPE, LOAD, CLIP)                                                        \
+    static tfg_pair NAME(tfg_mix *mx, const void *xv, const gk_real *w, uint32_t m, gk_real ai,    \
+                         gk_real aq)                                                               \
+    {                                                                                              \
+        const TYPE *x = (const TYPE *)xv;                                                          \
+        const gk_real cr = mx->cr, sr = mx->sr, off = mx->off;                                     \
+        const uint32_t lo1 = mx->lo1, span = mx->span;                                             \
+        gk_real c = mx->c, s = mx->s, c2, s2;                                                      \
+        tfg_pair a;                                                                                \
+        uint32_t j, nc = 0u;                                                                       \
+        (void)w;                                                                                   \
+        (void)off;                                                                                 \
+        (void)lo1;                                                                                 \
+        (void)span;                                                                                \
+        for (j = m >> 1; j != 0u; j--) {                                                           \
+            if (CLIP) nc += (uint32_t)((uint32_t)x[0] - lo1 >= span);                              \
+            if (CLIP) nc += (uint32_t)((uint32_t)x[1] - lo1 >= span);                              \
+            TFG_NCO_STEP(LOAD(x[0]), c, s, c2, s2);                                                \
+            TFG_NCO_STEP(LOAD(x[1]), c2, s2, c, s);                                                \
+            x += 2;                                                                                \
+        }                                                                                          \
+        if (m & 1u) {                                                                              \
+            if (CLIP) nc += (uint32_t)((uint32_t)x[0] - lo1 >= span);                              \
+            TFG_NCO_STEP(LOAD(x[0]), c, s, c2, s2);                                                \
+            c = c2;                                                                                \
+            s = s2;                                                                                \
+        }                                                                                          \
+        mx->c = c;                                                                                 \
+        mx->s = s;                                                                                 \
+        if (CLIP) mx->nc += nc;                                                                    \
+        a.i = ai;                                                                                  \
+        a.q = aq;                                                                                  \
+        return a;                                                                                  \
+    }
+#define TFG_LOAD_R(v) (v)
+#define TFG_LOAD_I(v) ((gk_real)(v)-off)
+TFG_MIX_NCO(mix_nco_r, gk_real, TFG_LOAD_R, 0)
+
+/* NCO path, int16 or int32 codes minus the offset, with the clip count. */
+static tfg_pair mix_nco_i(tfg_mix *mx, const void *x, const gk_real *w, uint32_t m, gk_real ai,
+                          gk_real aq)
+{
+    const gk_real cr = mx->cr, sr = mx->sr, off = mx->off;
+    const uint32_t lo1 = mx->lo1, span = mx->span;
+    gk_real c = mx->c, s = mx->s, c2, s2;
+    tfg_pair a;
+    uint32_t j, nc = 0u;
+    (void)w;
+    for (j = 0; j < m; j++) {
+        const int32_t k = code_at(x, mx->esz, j);
+        nc += (uint32_t)((uint32_t)k - lo1 >= span);
+        TFG_NCO_STEP((gk_real)k - off, c, s, c2, s2);
+        c = c2;
+        s = s2;
+    }
+    mx->c = c;
+    mx->s = s;
+    mx->nc += nc;
+    a.i = ai;
+    a.q = aq;
+    return a;
+}
+
+/* NCO path: the next segment starts (seg_off reached seg_len). */
+static void nco_next(gk_tfg_demod *d, tfg_mix *mx)
+{
+    d->seg.ph += d->inc * (uint64_t)d->seg_len;
+    d->seg_off = 0u;
+    nco_seed(d, &mx->c, &mx->s);
+}
+
+#if TFG_NSEC_MAX >= 2
+/* Order 4 (the default): both sections' states and coefficients in registers of blocks(), the
+ * expressions of lowpass() in its order. */
+#define TFG_LP4(ui, uq)                                                                            \
+    do {                                                                                           \
+        {                                                                                          \
+            const gk_real hp = (ui - k1 * a1 - a2) * h1, hq = (uq - k1 * b1 - b2) * h1;            \
+            const gk_real vp = g * hp, vq = g * hq;                                                \
+            const gk_real bp = vp + a1, bq = vq + b1;                                              \
+            const gk_real wp = g * bp, wq = g * bq;                                                \
+            ui = wp + a2;                                                                          \
+            uq = wq + b2;                                                                          \
+            a1 = bp + vp;                                                                          \
+            b1 = bq + vq;                                                                          \
+            a2 = ui + wp;                                                                          \
+            b2 = uq + wq;                                                                          \
+        }                                                                                          \
+        {                                                                                          \
+            const gk_real hp = (ui - k2 * c1 - c2) * h2, hq = (uq - k2 * e1 - e2) * h2;            \
+            const gk_real vp = g * hp, vq = g * hq;                                                \
+            const gk_real bp = vp + c1, bq = vq + e1;                                              \
+            const gk_real wp = g * bp, wq = g * bq;                                                \
+            ui = wp + c2;                                                                          \
+            uq = wq + e2;                                                                          \
+            c1 = bp + vp;                                                                          \
+            e1 = bq + vq;                                                                          \
+            c2 = ui + wp;                                                                          \
+            e2 = uq + wq;                                                                          \
+        }                                                                                          \
+    } while (0)
+
+/* Fast path of order 4 (the default), called at a block start (accumulators 0) without
+ * external references: up to nblk complete blocks, each mixed straight to its end (NCO path:
+ * in several runs when segments end inside it), one test on the filter input (a non-finite
+ * sample propagates into it), the low-pass with both sections in registers, one output. Stops
+ * before the first block failing the test (the caller redoes it the careful way). The same
+ * operations in the same order as run(), so results do not depend on which code ran. The
+ * outputs go to mx->po[0] (rate) and mx->po[1] (quad), advanced by their strides mx->ps[]. */
+static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t nblk)
+{
+    const uint32_t D = d->decim, L = d->seg_len;
+    const gk_real gs = mx->gs;
+    const size_t step = mx->esz * D;
+    const unsigned char *x = (const unsigned char *)mx->x + mx->esz * i;
+    gk_real *pr = mx->po[0], *pq = mx->po[1];
+    const size_t sr_ = mx->ps[0], sq_ = mx->ps[1];
+    uint32_t pos = d->seg_off;
+    size_t k;
+    gk_tfg_section *const s0 = &d->sec[0], *const s1 = &d->sec[1];
+    const gk_real g = d->g, k1 = s0->k, h1 = s0->h, k2 = s1->k, h2 = s1->h;
+    gk_real a1 = s0->s1[0], a2 = s0->s2[0], b1 = s0->s1[1], b2 = s0->s2[1];
+    gk_real c1 = s1->s1[0], c2 = s1->s2[0], e1 = s1->s1[1], e2 = s1->s2[1];
+    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
+        const gk_real offb = mx->offb;
+        const gk_real *const t0 = d->seg.tab, *const sm0 = t0 + 2u * L;
+        const gk_real *w = t0 + 2u * pos, *sm = sm0 + 2u * (pos / D);
+        for (k = 0; k < nblk; k++) {
+            const uint32_t ncs = mx->nc;
+            tfg_pair a = mx->fn(mx, x, w, D, GK_R(0.0), GK_R(0.0));
+            gk_real ui = TFG_FLUSH(a.i, offb, sm[0], gs), uq = TFG_FLUSH(a.q, offb, sm[1], gs);
+            if (!TFG_U_OK(ui, uq)) {
+                mx->nc = ncs; /* undone: the caller runs this block the careful way */
+                break;
+            }
+            x += step;
+            w += 2u * D;
+            sm += 2;
+            if (w == sm0) {
+                w = t0;
+                sm = sm0;
+            }
+            TFG_LP4(ui, uq);
+            *pr = ui;
+            *pq = uq;
+            pr += sr_;
+            pq += sq_;
+        }
+        pos = (uint32_t)(w - t0) / 2u;
+    } else {
+        for (k = 0; k < nblk; k++) {
+            const gk_real cs = mx->c, ss = mx->s;
+            const uint32_t ncs = mx->nc, pos0 = pos;
+            uint32_t wraps = 0u, at = 0u;
+            tfg_pair a = {GK_R(0.0), GK_R(0.0)};
+            gk_real ui, uq;
+            if (L - pos > D) {
+                a = mx->fn(mx, x, NULL, D, a.i, a.q);
+                pos += D;
+            } else {
+                /* the block reaches one or more segment ends */
+                while (at < D) {
+                    const uint32_t m = L - pos < D - at ? L - pos : D - at;
+                    a = mx->fn(mx, x + mx->esz * at, NULL, m, a.i, a.q);
+                    at += m;
+                    pos += m;
+                    if (pos == L) {
+                        nco_next(d, mx);
+                        pos = 0u;
+                        wraps++;
+                    }
+                }
+            }
+            ui = a.i * gs;
+            uq = a.q * gs;
+            if (!TFG_U_OK(ui, uq)) {
+                /* undone: the caller runs this block the careful way */
+                mx->c = cs;
+                mx->s = ss;
+                mx->nc = ncs;
+                d->seg.ph -= d->inc * (uint64_t)L * (uint64_t)wraps;
+                pos = pos0;
+                break;
+            }
+            x += step;
+            TFG_LP4(ui, uq);
+            *pr = ui;
+            *pq = uq;
+            pr += sr_;
+            pq += sq_;
+        }
+    }
+    s0->s1[0] = a1;
+    s0->s2[0] = a2;
+    s0->s1[1] = b1;
+    s0->s2[1] = b2;
+    s1->s1[0] = c1;
+    s1->s2[0] = c2;
+    s1->s1[1] = e1;
+    s1->s2[1] = e2;
+    d->seg_off = pos;
+    return k;
+}
+
+/* Table path, the mixing inlined (real samples and int16 codes without the clip count, the
+ * firmware's hot loops): as blocks(), the same operations in the same order. */
+#define TFG_BLOCKS_TAB(NAME, TYPE, MIXSTEP, OFFB)                                                  \
+    static GK_NOINLINE size_t NAME(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t nblk)            \
+    {                                                                                              \
+        const uint32_t D = d->decim, L = d->seg_len;                                               \
+        const gk_real gs = mx->gs, offb = OFFB ? mx->offb : GK_R(0.0);                             \
+        const TYPE *x = (const TYPE *)mx->x + i;                                                   \
+        const gk_real *const t0 = d->seg.tab, *const sm0 = t0 + 2u * L;                            \
+        const gk_real *w = t0 + 2u * d->seg_off, *sm = sm0 + 2u * (d->seg_off / D);                \
+        gk_real *pr = mx->po[0], *pq = mx->po[1];                                                  \
+        const size_t sr_ = mx->ps[0], sq_ = mx->ps[1];                                             \
+        size_t k;                                                                                  \
+        gk_tfg_section *const s0 = &d->sec[0], *const s1 = &d->sec[1];                             \
+        const gk_real g = d->g, k1 = s0->k, h1 = s0->h, k2 = s1->k, h2 = s1->h;                    \
+        gk_real a1 = s0->s1[0], a2 = s0->s2[0], b1 = s0->s1[1], b2 = s0->s2[1];                    \
+        gk_real c1 = s1->s1[0], c2 = s1->s2[0], e1 = s1->s1[1], e2 = s1->s2[1];                    \
+        (void)offb;                                                                                \
+        for (k = 0; k < nblk; k++) {                                                               \
+            gk_real ai = GK_R(0.0), aq = GK_R(0.0), ui, uq;                                        \
+            const TYPE *xb = x;                                                                    \
+            const gk_real *wb = w;                                                                 \
+            uint32_t j;                                                                            \
+            for (j = D >> 2; j != 0u; j--) {                                                       \
+                MIXSTEP(0);                                                                        \
+                MIXSTEP(1);                                                                        \
+                MIXSTEP(2);                                                                        \
+                MIXSTEP(3);                                                                        \
+                xb += 4;                                                                           \
+                wb += 8;                                                                           \
+            }                                                                                      \
+            if (D & 2u) {                                                                          \
+                MIXSTEP(0);                                                                        \
+                MIXSTEP(1);                                                                        \
+                xb += 2;                                                                           \
+                wb += 4;                                                                           \
+            }                                                                                      \
+            if (D & 1u) {                                                                          \
+                MIXSTEP(0);                                                                        \
+                xb += 1;                                                                           \
+                wb += 2;                                                                           \
+            }                                                                                      \
+            ui = TFG_FLUSH(ai, offb, sm[0], gs);                                                   \
+            uq = TFG_FLUSH(aq, offb, sm[1], gs);                                                   \
+            if (!TFG_U_OK(ui, uq)) break; /* the caller runs this block the careful way */         \
+            x = xb;                                                                                \
+            w = wb;                                                                                \
+            sm += 2;                                                                               \
+            if (w == sm0) {                                                                        \
+                w = t0;                                                                            \
+                sm = sm0;                                                                          \
+            }                                                                                      \
+            TFG_LP4(ui, uq);                                                                       \
+            *pr = ui;                                                                              \
+            *pq = uq;                                                                              \
+            pr += sr_;                                                                             \
+            pq += sq_;                                                                             \
+        }                                                                                          \
+        s0->s1[0] = a1;                                                                            \
+        s0->s2[0] = a2;                                                                            \
+        s0->s1[1] = b1;                                                                            \
+        s0->s2[1] = b2;                                                                            \
+        s1->s1[0] = c1;                                                                            \
+        s1->s2[0] = c2;                                                                            \
+        s1->s1[1] = e1;                                                                            \
+        s1->s2[1] = e2;                                                                            \
+        d->seg_off = (uint32_t)(w - t0) / 2u;                                                      \
+        return k;                                                                                  \
+    }
+#define TFG_STEP_R(j)                                                                              \
+    do {                                                                                           \
+        const gk_real xj_ = xb[j];                                                                 \
+        ai += xj_ * wb[2 * (j)];                                                                   \
+        aq += xj_ * wb[2 * (j) + 1];                                                               \
+    } while (0)
+#define TFG_STEP_I(j)                                                                              \
+    do {                                                                                           \
+        const gk_real xj_ = (gk_real)(int32_t)xb[j];                                               \
+        ai += xj_ * wb[2 * (j)];                                                                   \
+        aq += xj_ * wb[2 * (j) + 1];                                                               \
+    } while (0)
+TFG_BLOCKS_TAB(blocks_tab_r, gk_real, TFG_STEP_R, 0)
+TFG_BLOCKS_TAB(blocks_tab_i16, int16_t, TFG_STEP_I, 1)
+#endif
 
 static int sample_ok(const gk_real *x, const gk_real *ri, const gk_real *rq, uint32_t j)
 {
@@ -775,260 +1242,185 @@ static int sample_ok(const gk_real *x, const gk_real *ri, const gk_real *rq, uin
     return 1;
 }
 
-/* External-reference mixing of m samples straight into the accumulators. */
-static void mix_ext(gk_tfg_demod *d, const gk_real *x, const gk_real *ri, const gk_real *rq,
-                    uint32_t m)
+/* External-reference mixing of m samples into a. */
+static tfg_pair mix_ext(const gk_real *x, const gk_real *ri, const gk_real *rq, uint32_t m,
+                        tfg_pair a)
 {
-    gk_real ai = d->acc_i, aq = d->acc_q;
     uint32_t j;
-    for (j = 0; j < m; j++) ai += x[j] * ri[j];
+    for (j = 0; j < m; j++) a.i += x[j] * ri[j];
     if (rq)
-        for (j = 0; j < m; j++) aq += x[j] * rq[j];
-    d->acc_i = ai;
-    d->acc_q = aq;
+        for (j = 0; j < m; j++) a.q += x[j] * rq[j];
+    return a;
 }
 
-/* Start of the next NCO segment (D <= 64: at a block boundary). */
-static void next_segment(gk_tfg_demod *d)
+/* One run of m samples from index i (up to the next block end, NCO path also the segment end):
+ * the mixing, and on a non-finite result the prefix before a non-finite sample (GK_E_INVALID)
+ * or nothing (GK_E_OVERFLOW). Sets *pm to the samples consumed. */
+static GK_NOINLINE gk_status mix_run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri,
+                                     const gk_real *rq, size_t i, uint32_t *pm, tfg_pair *pa)
 {
-    d->seg.ph += d->inc * (uint64_t)d->seg_len;
-    d->seg_off = 0u;
-    phasor_at(d, next_flush(d), &d->pr, &d->pi);
-}
-
-/* Move the flush phasor to the next flush point after one was reached (seg_off/blk_left
- * already advanced, blk_left reloaded when an output was due). Depends only on positions. */
-static void advance_anchor(gk_tfg_demod *d)
-{
-    if (d->seg_off == d->seg_len) {
-        next_segment(d);
-    } else if (d->decim <= GK_TFG_NCO_RESEED) {
-        /* next block end, D samples on: rotate by e^{j w D} */
-        const gk_real c = d->pr, s = d->pi;
-        d->pr = c * d->er - s * d->ei;
-        d->pi = s * d->er + c * d->ei;
-    } else {
-        phasor_at(d, next_flush(d), &d->pr, &d->pi);
-    }
-}
-
-/* Filter-input limit: keeps the Butterworth states far from overflow. */
-#define TFG_U_MAX (GK_REAL_MAX / GK_R(1048576.0))
-/* The table path's one test of a block's filter input: false for NaN/Inf and for |ui| + |uq|
- * above the limit. */
-#define TFG_U_OK(ui, uq) (GK_FABS(ui) + GK_FABS(uq) <= TFG_U_MAX)
-
-/* The input of a block call: real samples, or integer codes with their ADC mapping. */
-typedef enum { TFG_IN_REAL, TFG_IN_I16, TFG_IN_I32 } tfg_in_kind;
-typedef struct tfg_src {
-    tfg_in_kind kind;
-    const gk_real *xr;
-    const int16_t *x16;
-    const int32_t *x32;
-    gk_real off;    /* ADC offset (codes) */
-    gk_real scale;  /* ADC scale (input units per code) */
-    int32_t lo, hi; /* ADC code limits */
-    int clip;       /* count clipped codes */
-    int bounded;    /* integer input whose filter input provably stays below TFG_U_MAX */
-} tfg_src;
-
-/* NCO path mixing of m samples of src from input index i (Horner, as horner()); integer codes
- * are converted (scale (code - offset)) in the loop. Returns the clipped-code count. */
-static GK_NOINLINE uint32_t horner_src(const tfg_src *sp, size_t i, uint32_t m, gk_real cr,
-                                       gk_real sr, gk_real *ptr, gk_real *pti)
-{
-    gk_real tr, ti;
-    uint32_t nc = 0u, j;
-    if (sp->kind == TFG_IN_REAL) {
-        horner(sp->xr + i, m, cr, sr, ptr, pti);
-        return 0u;
-    }
-    tr = *ptr;
-    ti = *pti;
-    for (j = 0; j < m; j++) {
-        const int32_t c = sp->kind == TFG_IN_I16 ? (int32_t)sp->x16[i + j] : sp->x32[i + j];
-        const gk_real xv = ((gk_real)c - sp->off) * sp->scale;
-        nc += (uint32_t)(c <= sp->lo || c >= sp->hi);
-        TFG_HORNER_STEP(xv);
-    }
-    *ptr = tr;
-    *pti = ti;
-    return sp->clip ? nc : 0u;
-}
-
-static int src_finite(const tfg_src *sp, size_t i)
-{
-    return sp->kind != TFG_IN_REAL || gk_finite(sp->xr[i]);
-}
-
-/* Hot path, internal NCO, D <= 64, called at a block start (blk_left = D, so the Horner sum
- * and the accumulators are 0): up to nblk complete blocks, one mixing run per block straight
- * to the flush point, no per-sample branch. One test on the filter input catches a non-finite
- * sample (NaN/Inf propagate through the sums), a Horner overflow and a filter-input overflow
- * at once; at the first block that fails it, it stops before consuming that block (the caller
- * redoes it the careful way). Returns the number of blocks done. Same operations, in the same
- * order, as the general path of run(), so results do not depend on which path ran. */
-static size_t run_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk, gk_real *rate,
-                         gk_real *quad, size_t *nclip)
-{
-    const uint32_t D = d->decim, L = d->seg_len;
-    const gk_real cr = d->cr, sr = d->sr, gain = d->gain;
-    const int real_in = sp->kind == TFG_IN_REAL;
-    size_t k, i = i0, ncl = 0u;
-    for (k = 0; k < nblk; k++) {
-        gk_real tr = GK_R(0.0), ti = GK_R(0.0), yi, yq;
-        const gk_real c = d->pr, s = d->pi;
-        gk_real ui, uq;
-        uint32_t nc = 0u;
-        if (real_in)
-            horner(sp->xr + i, D, cr, sr, &tr, &ti);
-        else
-            nc = horner_src(sp, i, D, cr, sr, &tr, &ti);
-        /* acc (= 0) + exp(j theta_last) T, times 2 scale/D */
-        ui = (GK_R(0.0) + (c * tr - s * ti)) * gain;
-        uq = (GK_R(0.0) + (c * ti + s * tr)) * gain;
-        if (!(GK_FABS(ui) <= TFG_U_MAX && GK_FABS(uq) <= TFG_U_MAX)) break;
-        ncl += nc;
-        i += D;
-        d->seg_off += D;
-        if (d->seg_off == L) {
-            next_segment(d);
-        } else {
-            /* next block end, D samples on: rotate by e^{j w D} */
-            d->pr = c * d->er - s * d->ei;
-            d->pi = s * d->er + c * d->ei;
-        }
-        lowpass(d, ui, uq, &yi, &yq);
-        if (rate) rate[k] = yi;
-        if (quad) quad[k] = yq;
-    }
-    *nclip += ncl;
-    return k;
-}
-
-static gk_status run(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, const gk_real *rq,
-                     size_t n, gk_real *rate, gk_real *quad, size_t cap, size_t *n_out,
-                     size_t *n_used, size_t *n_clip)
-{
-    const gk_real *const x = sp->xr; /* real input (the only kind with external references) */
-    size_t i = 0, nout = 0, want, nclip = 0;
+    const tfg_pair a0 = *pa;
+    const gk_real c0 = mx->c, s0 = mx->s;
+    const uint32_t nc0 = mx->nc;
+    const gk_real *const w =
+        d->path == (uint8_t)GK_TFG_PATH_TABLE ? d->seg.tab + 2u * d->seg_off : NULL;
+    const void *const x = (const unsigned char *)mx->x + mx->esz * i;
+    const gk_real *const rqi = rq ? rq + i : NULL;
+    uint32_t m = *pm, j = 0;
     gk_status st = GK_OK;
-    const uint32_t D = d->decim, L = d->seg_len;
-    const gk_real cr = d->cr, sr = d->sr, gain = d->gain;
-    const int no_quad = ri && !rq;
-    int fast = D <= GK_TFG_NCO_RESEED;
-    /* outputs this block completes */
-    want = (n >= d->blk_left) ? 1u + (n - d->blk_left) / D : 0u;
-    if (want > cap) {
-        if (n_out) *n_out = 0;
-        if (n_used) *n_used = 0;
-        *n_clip = 0;
-        return GK_E_BUFFER;
-    }
-    /* the Horner sum is anchored at the last sample it consumed: flush it before mixing
-     * externally referenced samples in between */
-    if (ri && (d->tr != GK_R(0.0) || d->ti != GK_R(0.0))) flush_partial(d);
-    while (i < n) {
-        if (!ri && fast && d->blk_left == D && n - i >= D) {
-            const size_t nb = (n - i) / D;
-            const size_t k = run_blocks(d, sp, i, nb, rate ? rate + nout : NULL,
-                                        quad ? quad + nout : NULL, &nclip);
-            i += k * D;
-            nout += k;
-            if (k < nb) fast = 0; /* that block goes through the checks below */
-            if (i == n) break;
-        }
-        /* run up to the next flush point (block end or segment end), or the end of the data */
-        uint32_t m = L - d->seg_off;
-        int full;
-        if (d->blk_left < m) m = d->blk_left;
-        full = (size_t)m <= n - i;
-        if (!full) m = (uint32_t)(n - i);
-        if (!ri) {
-            gk_real tr = d->tr, ti = d->ti;
-            const uint32_t nc = horner_src(sp, i, m, cr, sr, &tr, &ti);
-            /* (a - a) + (b - b) is 0 for finite a, b and NaN otherwise (never overflows) */
-            if ((tr - tr) + (ti - ti) == GK_R(0.0)) {
-                nclip += nc;
-            } else {
-                uint32_t j = 0;
-                while (j < m && src_finite(sp, i + j)) j++;
-                st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
-                m = (st == GK_E_OVERFLOW) ? 0u : j;
-                tr = d->tr;
-                ti = d->ti;
-                nclip += horner_src(sp, i, m, cr, sr, &tr, &ti);
-                if (!((tr - tr) + (ti - ti) == GK_R(0.0))) {
-                    /* the finite prefix itself overflows: consume nothing */
-                    st = GK_E_OVERFLOW;
-                    m = 0u;
-                    tr = d->tr;
-                    ti = d->ti;
-                }
-                full = 0; /* m < distance to the flush point */
-            }
-            if (full) {
-                /* sum x exp(j theta) = exp(j theta_last) T */
-                const gk_real c = d->pr, s = d->pi;
-                d->acc_i += c * tr - s * ti;
-                d->acc_q += c * ti + s * tr;
-                d->tr = GK_R(0.0);
-                d->ti = GK_R(0.0);
-            } else {
-                d->tr = tr;
-                d->ti = ti;
-            }
+    tfg_pair a =
+        ri ? mix_ext((const gk_real *)x, ri + i, rqi, m, a0) : mx->fn(mx, x, w, m, a0.i, a0.q);
+    if (!TFG_FINITE2(a.i, a.q)) {
+        if (mx->fn == mix_tab_r || mx->fn == mix_nco_r) {
+            while (j < m && sample_ok((const gk_real *)x, ri ? ri + i : NULL, rqi, j)) j++;
         } else {
-            const gk_real si = d->acc_i, sq = d->acc_q;
-            mix_ext(d, x + i, ri + i, rq ? rq + i : NULL, m);
-            if (!gk_finite(d->acc_i) || !gk_finite(d->acc_q)) {
-                uint32_t j = 0;
-                d->acc_i = si;
-                d->acc_q = sq;
-                while (j < m && sample_ok(x + i, ri + i, rq ? rq + i : NULL, j)) j++;
-                st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
-                m = (st == GK_E_OVERFLOW) ? 0u : j;
-                if (m > 0u) mix_ext(d, x + i, ri + i, rq ? rq + i : NULL, m);
-                if (!gk_finite(d->acc_i) || !gk_finite(d->acc_q)) {
-                    d->acc_i = si; /* the finite prefix itself overflows: consume nothing */
-                    d->acc_q = sq;
-                    st = GK_E_OVERFLOW;
-                    m = 0u;
-                }
-                full = 0;
-            }
+            j = m; /* codes are finite */
         }
+        st = j < m ? GK_E_INVALID : GK_E_OVERFLOW;
+        m = st == GK_E_OVERFLOW ? 0u : j;
+        mx->c = c0;
+        mx->s = s0;
+        mx->nc = nc0;
+        a = ri ? mix_ext((const gk_real *)x, ri + i, rqi, m, a0) : mx->fn(mx, x, w, m, a0.i, a0.q);
+        if (!TFG_FINITE2(a.i, a.q)) {
+            st = GK_E_OVERFLOW; /* the finite prefix itself overflows: consume nothing */
+            m = 0u;
+            a = a0;
+            mx->c = c0;
+            mx->s = s0;
+            mx->nc = nc0;
+        }
+    }
+    if (ri && !w) {
+        /* the NCO runs on under external references */
+        for (j = 0; j < m; j++) {
+            const gk_real c = mx->c, s = mx->s;
+            mx->c = c * mx->cr - s * mx->sr;
+            mx->s = s * mx->cr + c * mx->sr;
+        }
+    }
+    *pm = m;
+    *pa = a;
+    return st;
+}
+
+/* Block processing, both paths, every input kind: whole blocks through blocks(), the rest
+ * (block starts and ends inside the call, external references, errors) run by run. A
+ * non-finite sample (consumed up to it: GK_E_INVALID) or an overflowing sum (the run not
+ * consumed: GK_E_OVERFLOW) stops the call; so does a block whose filter input would overflow
+ * (consumed and dropped, the filter state kept: GK_E_OVERFLOW). */
+static gk_status run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_real *rq, size_t i,
+                     size_t n, gk_real *rate, gk_real *quad, size_t *n_out, size_t *n_used)
+{
+    size_t nout = 0;
+    const size_t i0 = i, end = i + n;
+    gk_status st = GK_OK;
+    const uint32_t D = d->decim;
+    const int tab = d->path == (uint8_t)GK_TFG_PATH_TABLE;
+    while (i < end) {
+        uint32_t m = d->blk_left;
+        tfg_pair a;
+        a.i = d->acc_i;
+        a.q = d->acc_q;
+        if (!tab && m > d->seg_len - d->seg_off) m = d->seg_len - d->seg_off;
+        if ((size_t)m > end - i) m = (uint32_t)(end - i);
+        st = mix_run(d, mx, ri, rq, i, &m, &a);
         i += m;
         d->blk_left -= m;
         d->seg_off += m;
-        if (!full) break; /* end of the data, or an error stopped it */
+        d->acc_i = a.i;
+        d->acc_q = a.q;
+        if (d->seg_off == d->seg_len) {
+            if (tab)
+                d->seg_off = 0u;
+            else
+                nco_next(d, mx);
+        }
+        if (st != GK_OK) break;
         if (d->blk_left == 0u) {
-            const gk_real ui = d->acc_i * gain, uq = d->acc_q * gain;
+            const gk_real *sm = tab ? d->seg.tab + 2u * d->seg_len +
+                                          2u * ((d->seg_off ? d->seg_off : d->seg_len) / D - 1u)
+                                    : tfg_zero2;
+            a.i = TFG_FLUSH(a.i, mx->offb, sm[0], mx->gs);
+            a.q = TFG_FLUSH(a.q, mx->offb, sm[1], mx->gs);
             d->acc_i = GK_R(0.0);
             d->acc_q = GK_R(0.0);
             d->blk_left = D;
-            advance_anchor(d);
-            if (!(GK_FABS(ui) <= TFG_U_MAX && GK_FABS(uq) <= TFG_U_MAX)) {
+            if (!TFG_U_OK(a.i, a.q)) {
                 /* the filter input would overflow (saturated input or huge scale): drop
                  * this block's sum, keep the filter state, report GK_E_OVERFLOW */
                 st = GK_E_OVERFLOW;
                 break;
             }
-            {
-                gk_real yi, yq;
-                lowpass(d, ui, uq, &yi, &yq);
-                if (no_quad) yq = (gk_real)NAN;
-                if (rate) rate[nout] = yi;
-                if (quad) quad[nout] = yq;
-                nout++;
-            }
-        } else {
-            advance_anchor(d); /* segment end inside a block (D > 64) */
+            a = lowpass(d, a);
+            if (ri && !rq) a.q = (gk_real)NAN;
+            if (rate) rate[nout] = a.i;
+            if (quad) quad[nout] = a.q;
+            nout++;
         }
     }
-    if (n_out) *n_out = nout;
-    if (n_used) *n_used = i;
-    *n_clip = nclip;
+    *n_out = nout;
+    *n_used = i - i0;
+    return st;
+}
+
+/* The NCO state of a call's mixing, from the instance (and back to it: mix_end()). */
+static void mix_begin(const gk_tfg_demod *d, tfg_mix *mx)
+{
+    mx->c = d->pr;
+    mx->s = d->pi;
+    mx->cr = d->cr;
+    mx->sr = d->sr;
+}
+
+static void mix_end(gk_tfg_demod *d, const tfg_mix *mx)
+{
+    d->pr = mx->c;
+    d->pi = mx->s;
+}
+
+/* The processing of a block call: run by run up to the first block start, the complete blocks
+ * through a fast loop (order 4, internal reference), the rest run by run (also from a block the
+ * fast loop refused). Called from process(), so that the fast loops do not stack on run(). */
+static gk_status run_call(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_real *rq,
+                          size_t n, gk_real *rate, gk_real *quad, size_t *n_out, size_t *n_used)
+{
+    size_t used = 0, nout = 0, head = n;
+    gk_status st = GK_OK;
+    mix_begin(d, mx);
+#if TFG_NSEC_MAX >= 2
+    if (!ri && d->nsec == 2u && d->nsec2 == 2u) head = d->blk_left == d->decim ? 0u : d->blk_left;
+    if (head > n) head = n;
+#endif
+    if (head > 0u) st = run(d, mx, ri, rq, 0u, head, rate, quad, &nout, &used);
+#if TFG_NSEC_MAX >= 2
+    if (st == GK_OK && used == head && n - used >= d->decim && d->blk_left == d->decim) {
+        const size_t nb = (n - used) / d->decim;
+        size_t k;
+        mx->po[0] = rate ? rate + nout : &mx->sink[0];
+        mx->po[1] = quad ? quad + nout : &mx->sink[1];
+        mx->ps[0] = rate ? 1u : 0u;
+        mx->ps[1] = quad ? 1u : 0u;
+        if (mx->fn == mix_tab_r)
+            k = blocks_tab_r(d, mx, used, nb);
+        else if (mx->fn == mix_tab_i16)
+            k = blocks_tab_i16(d, mx, used, nb);
+        else
+            k = blocks(d, mx, used, nb);
+        used += k * d->decim;
+        nout += k;
+    }
+#endif
+    if (st == GK_OK && used < n) {
+        size_t no = 0, nu = 0;
+        st = run(d, mx, ri, rq, used, n - used, rate ? rate + nout : NULL,
+                 quad ? quad + nout : NULL, &no, &nu);
+        used += nu;
+        nout += no;
+    }
+    mix_end(d, mx);
+    *n_out = nout;
+    *n_used = used;
     return st;
 }
 
@@ -1038,383 +1430,58 @@ static size_t outputs_due(const gk_tfg_demod *d, size_t n)
     return (n >= d->blk_left) ? 1u + (n - d->blk_left) / d->decim : 0u;
 }
 
-/* ---- table path (phase periodic over seg_len = T samples, weights from the work buffer) ---- */
-
-
-/* Mixing of m samples with the table weights w (cos, sin pairs) into (ai, aq), in sample
- * order: the one operation sequence of every table-path caller (so results do not depend on
- * how the caller splits its blocks). LOAD(x, j) gives sample j as gk_real; CLIP(x, j) counts it
- * when it is an integer code at or beyond the ADC limits. Macros, so that the hot loops get
- * them inlined at -Os. */
-#define TFG_MIX1(xp, w, j, ai, aq, LOAD, CLIP)                                                     \
-    do {                                                                                           \
-        const gk_real x_ = LOAD(xp, j);                                                            \
-        CLIP(xp, j);                                                                               \
-        ai += x_ * (w)[2 * (j)];                                                                   \
-        aq += x_ * (w)[2 * (j) + 1];                                                               \
-    } while (0)
-#define TFG_MIX(xp, wp, m, ai, aq, LOAD, CLIP)                                                     \
-    do {                                                                                           \
-        const gk_real *w_ = (wp);                                                                  \
-        uint32_t k_;                                                                               \
-        for (k_ = (m) >> 2; k_ != 0u; k_--) {                                                      \
-            TFG_MIX1(xp, w_, 0, ai, aq, LOAD, CLIP);                                               \
-            TFG_MIX1(xp, w_, 1, ai, aq, LOAD, CLIP);                                               \
-            TFG_MIX1(xp, w_, 2, ai, aq, LOAD, CLIP);                                               \
-            TFG_MIX1(xp, w_, 3, ai, aq, LOAD, CLIP);                                               \
-            (xp) += 4;                                                                             \
-            w_ += 8;                                                                               \
-        }                                                                                          \
-        if ((m)&2u) {                                                                              \
-            TFG_MIX1(xp, w_, 0, ai, aq, LOAD, CLIP);                                               \
-            TFG_MIX1(xp, w_, 1, ai, aq, LOAD, CLIP);                                               \
-            (xp) += 2;                                                                             \
-            w_ += 4;                                                                               \
-        }                                                                                          \
-        if ((m)&1u) {                                                                              \
-            TFG_MIX1(xp, w_, 0, ai, aq, LOAD, CLIP);                                               \
-            (xp) += 1;                                                                             \
-        }                                                                                          \
-    } while (0)
-/* The same sequence without unrolling (general path: partial blocks, other orders). */
-#define TFG_MIX_SIMPLE(xp, wp, m, ai, aq, LOAD, CLIP)                                              \
-    do {                                                                                           \
-        const gk_real *w_ = (wp);                                                                  \
-        uint32_t k_;                                                                               \
-        for (k_ = (m); k_ != 0u; k_--) {                                                           \
-            TFG_MIX1(xp, w_, 0, ai, aq, LOAD, CLIP);                                               \
-            (xp) += 1;                                                                             \
-            w_ += 2;                                                                               \
-        }                                                                                          \
-    } while (0)
-#define TFG_LOAD_R(x, j) ((x)[j])
-#define TFG_LOAD_I(x, j) ((gk_real)(x)[j])
-#define TFG_CLIP_NONE(x, j) ((void)0)
-/* clipped iff code <= lo or code >= hi, i.e. (code - lo - 1) mod 2^32 >= span = hi - lo - 1 */
-#define TFG_CLIP_I(x, j) (nc += (uint32_t)((uint32_t)(x)[j] - lo1 >= span))
-
-/* Mixing of m real samples (one call per run of the general path). */
-static void mix_tab_r(const gk_real *x, const gk_real *w, uint32_t m, gk_real *pai, gk_real *paq)
-{
-    gk_real ai = *pai, aq = *paq;
-    TFG_MIX_SIMPLE(x, w, m, ai, aq, TFG_LOAD_R, TFG_CLIP_NONE);
-    *pai = ai;
-    *paq = aq;
-}
-
-/* The same on integer codes (converted exactly in double, to 24 bits in float), counting the
- * codes at or beyond the limits. */
-#define TFG_MIX_TAB_INT(NAME, TYPE)                                                                \
-    static uint32_t NAME(const TYPE *x, const gk_real *w, uint32_t m, gk_real *pai, gk_real *paq,  \
-                         int32_t lo, int32_t hi)                                                   \
-    {                                                                                              \
-        gk_real ai = *pai, aq = *paq;                                                              \
-        uint32_t nc = 0u;                                                                          \
-        const uint32_t lo1 = (uint32_t)lo + 1u, span = (uint32_t)hi - (uint32_t)lo - 1u;           \
-        TFG_MIX_SIMPLE(x, w, m, ai, aq, TFG_LOAD_I, TFG_CLIP_I);                                   \
-        *pai = ai;                                                                                 \
-        *paq = aq;                                                                                 \
-        return nc;                                                                                 \
-    }
-TFG_MIX_TAB_INT(mix_tab_i16, int16_t)
-TFG_MIX_TAB_INT(mix_tab_i32, int32_t)
-
-/* Mix m samples of src starting at input index i with the weights at table offset pos;
- * returns the clipped-code count (0 for real input). */
-static inline uint32_t mix_tab(const tfg_src *sp, size_t i, const gk_real *w, uint32_t m,
-                               gk_real *pai, gk_real *paq)
-{
-    if (sp->kind == TFG_IN_REAL) {
-        mix_tab_r(sp->xr + i, w, m, pai, paq);
-        return 0u;
-    }
-    if (sp->kind == TFG_IN_I16) return mix_tab_i16(sp->x16 + i, w, m, pai, paq, sp->lo, sp->hi);
-    return mix_tab_i32(sp->x32 + i, w, m, pai, paq, sp->lo, sp->hi);
-}
-
-/* Filter input of a completed block from its mixing sums: real input acc * gain; integer
- * input (acc - offset * block weight sums) * gain * scale (gs). */
-static inline void tab_flush(const tfg_src *sp, const gk_real *sums, gk_real gs, gk_real ai,
-                             gk_real aq, gk_real *ui, gk_real *uq)
-{
-    if (sp->kind == TFG_IN_REAL) {
-        *ui = ai * gs;
-        *uq = aq * gs;
-    } else {
-        *ui = (ai - sp->off * sums[0]) * gs;
-        *uq = (aq - sp->off * sums[1]) * gs;
-    }
-}
-
-/* Order 4 (two second-order sections, the default): the hot loop with both sections' states
- * and coefficients in registers. The same expressions, in the same order, as lowpass(). */
-#define TFG_TAB_BLOCKS4(NAME, TYPE, XFIELD, LOAD, CLIP, FLUSH, CHECK)                              \
-    static GK_NOINLINE size_t NAME(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk,     \
-                                   gk_real gs, gk_real *rate, gk_real *quad, size_t *nclip)        \
-    {                                                                                              \
-        const uint32_t D = d->decim, L = d->seg_len;                                               \
-        const gk_real *const tab = d->seg.tab;                                                     \
-        const TYPE *x = sp->XFIELD + i0;                                                           \
-        const gk_real g = d->g, k1 = d->sec[0].k, h1 = d->sec[0].h;                                \
-        const gk_real k2 = d->sec[1].k, h2 = d->sec[1].h, off = sp->off;                           \
-        gk_real a1 = d->sec[0].s1[0], a2 = d->sec[0].s2[0], b1 = d->sec[0].s1[1];                  \
-        gk_real b2 = d->sec[0].s2[1], c1 = d->sec[1].s1[0], c2 = d->sec[1].s2[0];                  \
-        gk_real e1 = d->sec[1].s1[1], e2 = d->sec[1].s2[1];                                        \
-        const uint32_t lo1 = (uint32_t)sp->lo + 1u;                                                \
-        const uint32_t span = (uint32_t)sp->hi - (uint32_t)sp->lo - 1u;                            \
-        uint32_t pos = d->seg_off, nc = 0u;                                                        \
-        size_t k;                                                                                  \
-        gk_real sink_[2];                                                                          \
-        gk_real *pr_ = rate ? rate : &sink_[0], *pq_ = quad ? quad : &sink_[1];                    \
-        const gk_real *const sm0 = tab + 2u * L;                                                   \
-        const gk_real *sm = sm0 + 2u * (pos / D);                                                  \
-        const size_t sr_ = rate ? 1u : 0u, sq_ = quad ? 1u : 0u;                                   \
-        (void)off;                                                                                 \
-        (void)sm;                                                                                  \
-        (void)lo1;                                                                                 \
-        (void)span;                                                                                \
-        for (k = 0; k < nblk; k++) {                                                               \
-            gk_real ai = GK_R(0.0), aq = GK_R(0.0), ui, uq;                                        \
-            const TYPE *xb = x;                                                                    \
-            const uint32_t nc0 = nc;                                                               \
-            TFG_MIX(xb, tab + 2u * pos, D, ai, aq, LOAD, CLIP);                                    \
-            FLUSH;                                                                                 \
-            if (CHECK && !TFG_U_OK(ui, uq)) {                                                      \
-                nc = nc0;                                                                          \
-                break;                                                                             \
-            }                                                                                      \
-            x = xb;                                                                                \
-            pos += D;                                                                              \
-            sm += 2;                                                                               \
-            if (pos == L) {                                                                        \
-                pos = 0u;                                                                          \
-                sm = sm0;                                                                          \
-            }                                                                                      \
-            {                                                                                      \
-                const gk_real hp = (ui - k1 * a1 - a2) * h1, hq = (uq - k1 * b1 - b2) * h1;        \
-                const gk_real vp = g * hp, vq = g * hq;                                            \
-                const gk_real bp = vp + a1, bq = vq + b1;                                          \
-                const gk_real wp = g * bp, wq = g * bq;                                            \
-                ui = wp + a2;                                                                      \
-                uq = wq + b2;                                                                      \
-                a1 = bp + vp;                                                                      \
-                b1 = bq + vq;                                                                      \
-                a2 = ui + wp;                                                                      \
-                b2 = uq + wq;                                                                      \
-            }                                                                                      \
-            {                                                                                      \
-                const gk_real hp = (ui - k2 * c1 - c2) * h2, hq = (uq - k2 * e1 - e2) * h2;        \
-                const gk_real vp = g * hp, vq = g * hq;                                            \
-                const gk_real bp = vp + c1, bq = vq + e1;                                          \
-                const gk_real wp = g * bp, wq = g * bq;                                            \
-                ui = wp + c2;                                                                      \
-                uq = wq + e2;                                                                      \
-                c1 = bp + vp;                                                                      \
-                e1 = bq + vq;                                                                      \
-                c2 = ui + wp;                                                                      \
-                e2 = uq + wq;                                                                      \
-            }                                                                                      \
-            *pr_ = ui;                                                                             \
-            *pq_ = uq;                                                                             \
-            pr_ += sr_;                                                                            \
-            pq_ += sq_;                                                                            \
-        }                                                                                          \
-        d->sec[0].s1[0] = a1;                                                                      \
-        d->sec[0].s2[0] = a2;                                                                      \
-        d->sec[0].s1[1] = b1;                                                                      \
-        d->sec[0].s2[1] = b2;                                                                      \
-        d->sec[1].s1[0] = c1;                                                                      \
-        d->sec[1].s2[0] = c2;                                                                      \
-        d->sec[1].s1[1] = e1;                                                                      \
-        d->sec[1].s2[1] = e2;                                                                      \
-        d->seg_off = pos;                                                                          \
-        *nclip += nc;                                                                              \
-        return k;                                                                                  \
-    }
-#define TFG_FLUSH_R                                                                                \
-    do {                                                                                           \
-        ui = ai * gs;                                                                              \
-        uq = aq * gs;                                                                              \
-    } while (0)
-#define TFG_FLUSH_I                                                                                \
-    do {                                                                                           \
-        ui = (ai - off * sm[0]) * gs;                                                              \
-        uq = (aq - off * sm[1]) * gs;                                                              \
-    } while (0)
-/* Real input: checked (NaN/Inf/overflow stop the loop). Integer input: the caller proved the
- * filter input bounded (tfg_src.bounded), with or without clip counting. */
-TFG_TAB_BLOCKS4(tab_blocks4_r, gk_real, xr, TFG_LOAD_R, TFG_CLIP_NONE, TFG_FLUSH_R, 1)
-TFG_TAB_BLOCKS4(tab_blocks4_i16, int16_t, x16, TFG_LOAD_I, TFG_CLIP_NONE, TFG_FLUSH_I, 0)
-TFG_TAB_BLOCKS4(tab_blocks4_i16c, int16_t, x16, TFG_LOAD_I, TFG_CLIP_I, TFG_FLUSH_I, 0)
-TFG_TAB_BLOCKS4(tab_blocks4_i32c, int32_t, x32, TFG_LOAD_I, TFG_CLIP_I, TFG_FLUSH_I, 0)
-
-
-/* Hot path of the table path, called at a block start with the accumulators at 0: up to nblk
- * complete blocks, each one mixing run and one check on the filter input (NaN/Inf samples
- * propagate into it). Stops before the first block failing the check (redone by the general
- * path of run_tab()). Same operations in the same order as the general path. */
-static size_t tab_blocks(gk_tfg_demod *d, const tfg_src *sp, size_t i0, size_t nblk, gk_real gs,
-                         gk_real *rate, gk_real *quad, size_t *nclip)
-{
-    const uint32_t D = d->decim, L = d->seg_len;
-    const gk_real *const tab = d->seg.tab;
-    uint32_t pos = d->seg_off;
-    size_t k, i = i0, nc = 0u;
-    if (d->nsec == 2u && d->nsec2 == 2u && (sp->kind == TFG_IN_REAL || sp->bounded)) {
-        /* int32 has one hot loop (with the clip count, dropped when not wanted) */
-        size_t dummy = 0u;
-        if (sp->kind == TFG_IN_REAL) return tab_blocks4_r(d, sp, i0, nblk, gs, rate, quad, nclip);
-        if (sp->kind == TFG_IN_I16) {
-            if (sp->clip) return tab_blocks4_i16c(d, sp, i0, nblk, gs, rate, quad, nclip);
-            return tab_blocks4_i16(d, sp, i0, nblk, gs, rate, quad, nclip);
-        }
-        return tab_blocks4_i32c(d, sp, i0, nblk, gs, rate, quad, sp->clip ? nclip : &dummy);
-    }
-    for (k = 0; k < nblk; k++) {
-        gk_real ai = GK_R(0.0), aq = GK_R(0.0), ui, uq, yi, yq;
-        const uint32_t c = mix_tab(sp, i, tab + 2u * pos, D, &ai, &aq);
-        tab_flush(sp, tab + 2u * L + 2u * (pos / D), gs, ai, aq, &ui, &uq);
-        if (!TFG_U_OK(ui, uq)) break;
-        if (sp->clip) nc += c;
-        i += D;
-        pos += D;
-        if (pos == L) pos = 0u;
-        lowpass(d, ui, uq, &yi, &yq);
-        if (rate) rate[k] = yi;
-        if (quad) quad[k] = yq;
-    }
-    d->seg_off = pos;
-    *nclip += nc;
-    return k;
-}
-
-/* Table-path processing (internal weights, or external references with real input). */
-static gk_status run_tab(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, const gk_real *rq,
-                         size_t n, gk_real *rate, gk_real *quad, size_t cap, size_t *n_out,
-                         size_t *n_used, size_t *n_clip)
-{
-    size_t i = 0, nout = 0, nclip = 0;
-    gk_status st = GK_OK;
-    const uint32_t D = d->decim, L = d->seg_len;
-    const gk_real *const tab = d->seg.tab;
-    const gk_real gs = sp->kind == TFG_IN_REAL ? d->gain : d->gain * sp->scale;
-    const int no_quad = ri && !rq;
-    int fast = 1;
-    if (outputs_due(d, n) > cap) {
-        *n_out = 0;
-        *n_used = 0;
-        *n_clip = 0;
-        return GK_E_BUFFER;
-    }
-    while (i < n) {
-        uint32_t m;
-        int full;
-        gk_real ai, aq;
-        if (!ri && fast && d->blk_left == D && n - i >= D) {
-            const size_t nb = (n - i) / D;
-            const size_t k = tab_blocks(d, sp, i, nb, gs, rate ? rate + nout : NULL,
-                                        quad ? quad + nout : NULL, &nclip);
-            i += k * D;
-            nout += k;
-            if (k < nb) fast = 0; /* that block goes through the checks below */
-            if (i == n) break;
-        }
-        /* up to the block end (never past the table end: T is a multiple of D) */
-        m = d->blk_left;
-        full = (size_t)m <= n - i;
-        if (!full) m = (uint32_t)(n - i);
-        ai = d->acc_i;
-        aq = d->acc_q;
-        if (!ri) {
-            const uint32_t c = mix_tab(sp, i, tab + 2u * d->seg_off, m, &ai, &aq);
-            if ((ai - ai) + (aq - aq) == GK_R(0.0)) {
-                if (sp->clip) nclip += c;
-            } else {
-                /* a non-finite sample (consume the samples before it) or an overflowing sum
-                 * (consume nothing of this run) */
-                uint32_t j = 0;
-                while (j < m && src_finite(sp, i + j)) j++;
-                st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
-                m = (st == GK_E_OVERFLOW) ? 0u : j;
-                ai = d->acc_i;
-                aq = d->acc_q;
-                (void)mix_tab(sp, i, tab + 2u * d->seg_off, m, &ai, &aq); /* real input only */
-                if (!((ai - ai) + (aq - aq) == GK_R(0.0))) {
-                    st = GK_E_OVERFLOW;
-                    m = 0u;
-                    ai = d->acc_i;
-                    aq = d->acc_q;
-                }
-                full = 0;
-            }
-            d->acc_i = ai;
-            d->acc_q = aq;
-        } else {
-            const gk_real si = d->acc_i, sq = d->acc_q;
-            mix_ext(d, sp->xr + i, ri + i, rq ? rq + i : NULL, m);
-            if (!gk_finite(d->acc_i) || !gk_finite(d->acc_q)) {
-                uint32_t j = 0;
-                d->acc_i = si;
-                d->acc_q = sq;
-                while (j < m && sample_ok(sp->xr + i, ri + i, rq ? rq + i : NULL, j)) j++;
-                st = (j < m) ? GK_E_INVALID : GK_E_OVERFLOW;
-                m = (st == GK_E_OVERFLOW) ? 0u : j;
-                if (m > 0u) mix_ext(d, sp->xr + i, ri + i, rq ? rq + i : NULL, m);
-                if (!gk_finite(d->acc_i) || !gk_finite(d->acc_q)) {
-                    d->acc_i = si;
-                    d->acc_q = sq;
-                    st = GK_E_OVERFLOW;
-                    m = 0u;
-                }
-                full = 0;
-            }
-        }
-        i += m;
-        d->blk_left -= m;
-        d->seg_off += m;
-        if (!full) break;
-        {
-            /* block end */
-            const uint32_t b = d->seg_off / D - 1u;
-            gk_real ui, uq;
-            tab_flush(sp, tab + 2u * L + 2u * b, gs, d->acc_i, d->acc_q, &ui, &uq);
-            d->acc_i = GK_R(0.0);
-            d->acc_q = GK_R(0.0);
-            d->blk_left = D;
-            if (d->seg_off == L) d->seg_off = 0u;
-            if (!TFG_U_OK(ui, uq)) {
-                st = GK_E_OVERFLOW; /* the block's sum dropped, filter state kept */
-                break;
-            }
-            {
-                gk_real yi, yq;
-                lowpass(d, ui, uq, &yi, &yq);
-                if (no_quad) yq = (gk_real)NAN;
-                if (rate) rate[nout] = yi;
-                if (quad) quad[nout] = yq;
-                nout++;
-            }
-        }
-    }
-    *n_out = nout;
-    *n_used = i;
-    *n_clip = nclip;
-    return st;
-}
-
 /* Bytes of `cnt` reals, saturated. */
 static size_t real_bytes(size_t cnt)
 {
     return cnt > (size_t)-1 / sizeof(gk_real) ? (size_t)-1 : cnt * sizeof(gk_real);
 }
 
-/* Common entry of the block calls: checks, run, settling bookkeeping. */
-static gk_status process(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, const gk_real *rq,
-                         size_t n, gk_tfg_demod_out *out)
+/* Input kinds of the block calls. */
+enum { TFG_IN_REAL, TFG_IN_EXT, TFG_IN_I16, TFG_IN_I32 };
+
+/* The mixing of real samples x (block calls and the single-sample call). */
+static void real_src(const gk_tfg_demod *d, tfg_mix *mx, const gk_real *x)
 {
-    size_t due, nout = 0, used = 0, nclip = 0, unsettled;
+    mx->fn = d->path == (uint8_t)GK_TFG_PATH_TABLE ? mix_tab_r : mix_nco_r;
+    mx->x = x;
+    mx->esz = sizeof *x;
+    mx->off = GK_R(0.0);
+    mx->offb = GK_R(0.0);
+    mx->gs = d->gain;
+    mx->lo1 = 0u;
+    mx->span = 0u;
+    mx->nc = 0u;
+}
+
+/* Common entry of the block calls: checks (the ADC mapping of integer input: nothing consumed
+ * on an error), run, settling bookkeeping. */
+static gk_status process(gk_tfg_demod *d, int kind, const void *x, const gk_tfg_adc *adc,
+                         const gk_real *ri, const gk_real *rq, size_t n, gk_tfg_demod_out *out)
+{
+    size_t due, nout = 0, used = 0, unsettled;
     gk_status st;
+    tfg_mix mx;
+    const int codes = kind == TFG_IN_I16 || kind == TFG_IN_I32;
+    if (!d || !out || (!x && n > 0u) || (codes && !adc) || (kind == TFG_IN_EXT && !ri && n > 0u))
+        return GK_E_NULL;
     if (!intact(d)) return GK_E_NOT_INIT;
+    real_src(d, &mx, (const gk_real *)x);
+    if (codes) {
+        const int tab = d->path == (uint8_t)GK_TFG_PATH_TABLE, wide = kind == TFG_IN_I32;
+        if (!gk_finite(adc->scale) || !gk_finite(adc->offset)) return GK_E_INVALID;
+        if (adc->scale == GK_R(0.0) || adc->code_min >= adc->code_max) return GK_E_RANGE;
+        mx.esz = wide ? sizeof(int32_t) : sizeof(int16_t);
+        mx.off = adc->offset;
+        mx.gs = d->gain * adc->scale;
+        mx.lo1 = (uint32_t)adc->code_min + 1u;
+        mx.span = (uint32_t)adc->code_max - (uint32_t)adc->code_min - 1u;
+        if (tab) {
+            mx.offb = adc->offset;
+            mx.fn = adc->count_clip || wide ? mix_tab_ic : mix_tab_i16;
+        } else {
+            mx.fn = mix_nco_i;
+        }
+    }
     due = outputs_due(d, n);
     if (gki_tfg_overlap(d, sizeof *d, out, sizeof *out) ||
         (out->rate && gki_tfg_overlap(d, sizeof *d, out->rate, real_bytes(due))) ||
@@ -1425,158 +1492,58 @@ static gk_status process(gk_tfg_demod *d, const tfg_src *sp, const gk_real *ri, 
     out->settled_from = 0;
     out->n_clip = 0;
     if (n == 0u) return GK_OK;
-    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
-        st = run_tab(d, sp, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used, &nclip);
-    } else if (ri && (d->tr != GK_R(0.0) || d->ti != GK_R(0.0))) {
-        /* run() folds the pending Horner sum into the accumulators before mixing external
-         * references: undone when the call then consumes nothing (a failed call changes
-         * nothing) */
-        const gk_real ai = d->acc_i, aq = d->acc_q, tr = d->tr, ti = d->ti;
-        st = run(d, sp, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used, &nclip);
-        if (used == 0u) {
-            d->acc_i = ai;
-            d->acc_q = aq;
-            d->tr = tr;
-            d->ti = ti;
-        }
-    } else {
-        st = run(d, sp, ri, rq, n, out->rate, out->quad, out->cap, &nout, &used, &nclip);
-    }
+    if (due > out->cap) return GK_E_BUFFER;
+    st = run_call(d, &mx, ri, rq, n, out->rate, out->quad, &nout, &used);
     unsettled = d->settle_n - d->n_done;
     if (unsettled > nout) unsettled = nout;
     d->n_done += (uint32_t)unsettled;
     out->n_out = nout;
     out->n_used = used;
     out->settled_from = unsettled;
-    out->n_clip = nclip;
+    out->n_clip = codes && adc->count_clip ? mx.nc : 0u;
     if (st == GK_OK && unsettled > 0u) st = GK_W_NOT_SETTLED;
     return st;
 }
 
 gk_status gk_tfg_demod_process(gk_tfg_demod *d, const gk_real *x, size_t n, gk_tfg_demod_out *out)
 {
-    tfg_src src;
-    if (!d || !out || (!x && n > 0u)) return GK_E_NULL;
-    src.kind = TFG_IN_REAL;
-    src.xr = x;
-    src.x16 = NULL;
-    src.x32 = NULL;
-    src.off = GK_R(0.0);
-    src.scale = GK_R(1.0);
-    src.lo = 0;
-    src.hi = 0;
-    src.clip = 0;
-    src.bounded = 0;
-    return process(d, &src, NULL, NULL, n, out);
+    return process(d, TFG_IN_REAL, x, NULL, NULL, NULL, n, out);
 }
 
 gk_status gk_tfg_demod_process_ext(gk_tfg_demod *d, const gk_real *x, const gk_real *ri,
                                    const gk_real *rq, size_t n, gk_tfg_demod_out *out)
 {
-    tfg_src src;
-    if (!d || !out || ((!x || !ri) && n > 0u)) return GK_E_NULL;
-    src.kind = TFG_IN_REAL;
-    src.xr = x;
-    src.x16 = NULL;
-    src.x32 = NULL;
-    src.off = GK_R(0.0);
-    src.scale = GK_R(1.0);
-    src.lo = 0;
-    src.hi = 0;
-    src.clip = 0;
-    src.bounded = 0;
-    return process(d, &src, ri, rq, n, out);
-}
-
-/* Checks of the ADC mapping; fills the source. maxc: the largest code magnitude of the type.
- * bounded: every block's filter input |(acc - offset S) gain scale| <= D (maxc + |offset|)
- * |gain scale| (|weights| <= 1) keeps |ui| + |uq| below TFG_U_MAX, so the integer hot loops
- * need no per-block test. */
-static gk_status adc_src(const gk_tfg_demod *d, const gk_tfg_adc *adc, gk_real maxc, tfg_src *sp)
-{
-    gk_real bound;
-    if (!gk_finite(adc->scale) || !gk_finite(adc->offset)) return GK_E_INVALID;
-    if (adc->scale == GK_R(0.0) || adc->code_min >= adc->code_max) return GK_E_RANGE;
-    sp->off = adc->offset;
-    sp->scale = adc->scale;
-    sp->lo = adc->code_min;
-    sp->hi = adc->code_max;
-    sp->clip = adc->count_clip != 0;
-    bound = (gk_real)d->decim * (maxc + GK_FABS(adc->offset)) * GK_FABS(d->gain * adc->scale);
-    sp->bounded = bound <= GK_R(0.25) * TFG_U_MAX;
-    sp->xr = NULL;
-    sp->x16 = NULL;
-    sp->x32 = NULL;
-    return GK_OK;
+    return process(d, TFG_IN_EXT, x, NULL, ri, rq, n, out);
 }
 
 gk_status gk_tfg_demod_process_i16(gk_tfg_demod *d, const int16_t *x, size_t n,
                                    const gk_tfg_adc *adc, gk_tfg_demod_out *out)
 {
-    tfg_src src;
-    gk_status st;
-    if (!d || !out || !adc || (!x && n > 0u)) return GK_E_NULL;
-    if (!intact(d)) return GK_E_NOT_INIT;
-    st = adc_src(d, adc, GK_R(32768.0), &src);
-    if (st != GK_OK) return st;
-    src.kind = TFG_IN_I16;
-    src.x16 = x;
-    return process(d, &src, NULL, NULL, n, out);
+    return process(d, TFG_IN_I16, x, adc, NULL, NULL, n, out);
 }
 
 gk_status gk_tfg_demod_process_i32(gk_tfg_demod *d, const int32_t *x, size_t n,
                                    const gk_tfg_adc *adc, gk_tfg_demod_out *out)
 {
-    tfg_src src;
-    gk_status st;
-    if (!d || !out || !adc || (!x && n > 0u)) return GK_E_NULL;
-    if (!intact(d)) return GK_E_NOT_INIT;
-    st = adc_src(d, adc, GK_R(2147483648.0), &src);
-    if (st != GK_OK) return st;
-    src.kind = TFG_IN_I32;
-    src.x32 = x;
-    return process(d, &src, NULL, NULL, n, out);
+    return process(d, TFG_IN_I32, x, adc, NULL, NULL, n, out);
 }
 
-/* The single-sample call at a flush point, on a non-finite sample or an overflow: through
- * the block code (its frame kept out of the fast path's). */
+/* The single-sample call at a flush point (block or segment end), on a non-finite sample, an
+ * overflow or a counter out of its bounds: through the block code (its frame kept out of the
+ * fast path's). */
 static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
                                          int *ready)
 {
     gk_real r = GK_R(0.0), q = GK_R(0.0);
-    size_t no = 0;
+    size_t no = 0, used = 0;
+    tfg_mix mx;
     gk_status st;
     if (!gk_finite(x)) return GK_E_INVALID;
     if (!intact(d)) return GK_E_NOT_INIT;
-    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
-        tfg_src src;
-        size_t used = 0, nclip = 0;
-        src.kind = TFG_IN_REAL;
-        src.xr = &x;
-        src.x16 = NULL;
-        src.x32 = NULL;
-        src.off = GK_R(0.0);
-        src.scale = GK_R(1.0);
-        src.lo = 0;
-        src.hi = 0;
-        src.clip = 0;
-        src.bounded = 0;
-        st = run_tab(d, &src, NULL, NULL, 1u, &r, &q, 1u, &no, &used, &nclip);
-    } else {
-        tfg_src src;
-        size_t nclip = 0;
-        src.kind = TFG_IN_REAL;
-        src.xr = &x;
-        src.x16 = NULL;
-        src.x32 = NULL;
-        src.off = GK_R(0.0);
-        src.scale = GK_R(1.0);
-        src.lo = 0;
-        src.hi = 0;
-        src.clip = 0;
-        src.bounded = 0;
-        st = run(d, &src, NULL, NULL, 1u, &r, &q, 1u, &no, NULL, &nclip);
-    }
+    real_src(d, &mx, &x);
+    mix_begin(d, &mx);
+    st = run(d, &mx, NULL, NULL, 0u, 1u, &r, &q, &no, &used);
+    mix_end(d, &mx);
     if (st == GK_OK && no == 1u) {
         *rate = r;
         *quad = q;
@@ -1591,43 +1558,40 @@ static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *ra
 
 gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad, int *ready)
 {
+    uint32_t bl, p;
+    gk_real c, s, ai, aq;
     if (!d || !rate || !quad || !ready) return GK_E_NULL;
-    if (!valid(d)) return GK_E_NOT_INIT;
+    if (d->magic != GK_MAGIC_TFG) return GK_E_NOT_INIT;
     *ready = 0;
-    /* not a flush point: one mixing step (the operation the block code does), no output. A
-     * non-finite x makes the sums non-finite (its weights are never both 0), so the one test
-     * below also sends it to the slow path, which reports it. */
+    bl = d->blk_left;
+    p = d->seg_off + 1u;
+    /* not a flush point: one mixing step (the operation the block code does), no output. The
+     * counters it moves and the index it reads with are checked against their bounds (a
+     * corrupted counter is GK_E_NOT_INIT from the slow path, never a state change); intact()
+     * runs at every flush point. A non-finite x makes the sums non-finite (its weights are
+     * never both 0), so the one test below also sends it to the slow path. */
+    if (bl < 2u || bl > d->decim || p >= d->seg_len || d->seg_len > GK_TFG_TABLE_MAX)
+        return sample_slow(d, x, rate, quad, ready);
     if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
-        const uint32_t p = d->seg_off;
-        /* the counters it moves are checked against their bounds (a corrupted decim or
-         * counter is GK_E_NOT_INIT, never a state change); intact() runs at every flush */
-        if (d->blk_left > 1u && p + 1u < d->seg_len && d->blk_left <= d->decim &&
-            d->seg_len <= GK_TFG_TABLE_MAX && d->seg.tab != NULL) {
-            const gk_real *const w = d->seg.tab + 2u * p;
-            const gk_real ai = d->acc_i + x * w[0], aq = d->acc_q + x * w[1];
-            const gk_real t = ai + aq; /* NaN or Inf when either is (or their sum overflows) */
-            if (t - t == GK_R(0.0)) {
-                d->acc_i = ai;
-                d->acc_q = aq;
-                d->blk_left--;
-                d->seg_off = p + 1u;
-                return GK_OK;
-            }
-        }
-    } else if (d->blk_left > 1u && d->seg_off + 1u < d->seg_len && d->blk_left <= d->decim &&
-               d->seg_len <= GK_TFG_NCO_RESEED) {
-        /* one Horner step (the same operation run() does) */
-        const gk_real cr = d->cr, sr = d->sr;
-        gk_real tr = d->tr, ti = d->ti;
-        TFG_HORNER_STEP(x);
-        if ((tr - tr) + (ti - ti) == GK_R(0.0)) {
-            d->tr = tr;
-            d->ti = ti;
-            d->blk_left--;
-            d->seg_off++;
-            return GK_OK;
-        }
-        /* a non-finite x or an overflowing sum: the slow path reports it, state kept */
+        const gk_real *w = d->seg.tab + 2u * p;
+        c = w[-2];
+        s = w[-1];
+    } else {
+        c = d->pr;
+        s = d->pi;
     }
-    return sample_slow(d, x, rate, quad, ready);
+    ai = d->acc_i + x * c;
+    aq = d->acc_q + x * s;
+    if (!TFG_FINITE2(ai, aq)) return sample_slow(d, x, rate, quad, ready);
+    d->acc_i = ai;
+    d->acc_q = aq;
+    d->blk_left = bl - 1u;
+    d->seg_off = p;
+    if (d->path != (uint8_t)GK_TFG_PATH_TABLE) {
+        /* the next sample's weight (as the NCO mixing loops rotate it) */
+        const gk_real cr = d->cr, sr = d->sr;
+        d->pr = c * cr - s * sr;
+        d->pi = s * cr + c * sr;
+    }
+    return GK_OK;
 }

@@ -12,14 +12,13 @@
  *  2. Reference (internal NCO): theta[n] = 2*pi*f0*n/fs + phase, r_i = cos(theta),
  *     r_q = sin(theta). The phase is an exact 64-bit fixed-point accumulator (turns), so it
  *     never drifts (frequency error below 2^-64 turns per sample: 3e-11 turns over 1e9
- *     samples). Samples are mixed in segments of at most GK_TFG_NCO_RESEED samples (a whole
- *     number of output blocks when D <= 64). Inside a segment the mixing sum is a complex
- *     Horner recursion T <- T e^{-jw} + x[n], rotated at each output/segment end by the
- *     phasor of that sample: libm cos/sin of the accumulator at the segment's first flush
- *     point, then (D <= 64) advanced from block end to block end by e^{jwD} (at most 63
- *     times before the next re-seed; D > 64: libm at every flush point). No rounding error
- *     is carried from one segment to the next, and results do not depend on how the caller
- *     splits its blocks.
+ *     samples). Samples are mixed in segments of GK_TFG_NCO_RESEED samples: the weight
+ *     (r_i, r_q) of a segment's first sample is cos/sin of the accumulator (exact reduction of
+ *     the turns, a series on [0, pi/4]; no libm), the following ones by rotating it by e^{jw}
+ *     (w = 2*pi*f0/fs) once per sample; the NCO gain is corrected for the rotation's rounded
+ *     magnitude (tools/docs/tfg-demod.md section 4). No rounding
+ *     error is carried from one segment to the next, and results do not depend on how the
+ *     caller splits its blocks.
  *     Table path: when the phase repeats exactly every T samples (T a multiple of D, at most
  *     GK_TFG_TABLE_MAX: T*f0/fs whole carrier periods) and the configuration gives a work
  *     buffer of GK_TFG_WORK_LEN(T, D) gk_real elements (gk_tfg_demod_work_len()), init fills
@@ -72,9 +71,9 @@
  * Corruption: the process calls re-check what they divide by and index with (decim, the
  * block and segment counters, the section counts) and return GK_E_NOT_INIT when a field no
  * longer passes init's checks. gk_tfg_demod_sample() between two flush points (a sample that
- * completes neither an output nor an NCO segment) checks the magic and the block and segment
- * counters against their bounds (blk_left <= decim, seg_off < seg_len <= GK_TFG_NCO_RESEED);
- * the other fields are checked at the next flush point.
+ * completes neither an output nor a segment or table period) checks the magic and the block
+ * and segment counters against their bounds (1 < blk_left <= decim, seg_off + 1 < seg_len <=
+ * GK_TFG_TABLE_MAX); the other fields are checked at the next flush point.
  *
  * Capacitance linearisation (gk_tfg_cap_*)
  * ----------------------------------------
@@ -108,7 +107,7 @@ extern "C" {
 #define GK_TFG_ORDER_MAX 8
 /** Compile-time maximum Butterworth order of this build (default 4). The instance holds
  *  (GK_TFG_MAX_ORDER + 1)/2 filter sections, so this sets sizeof(gk_tfg_demod): with the
- *  default 4, 160 B (float) / 256 B (double); with 8, 208 B / 352 B. Override for the whole
+ *  default 4, 160 B (float) / 248 B (double); with 8, 208 B / 344 B. Override for the whole
  *  build (library and every user of this header) with -DGK_TFG_MAX_ORDER=N, 1 <= N <= 8.
  *  Orders above it are rejected by gk_tfg_demod_init() with GK_E_CONFIG. */
 #ifndef GK_TFG_MAX_ORDER
@@ -173,6 +172,10 @@ typedef struct gk_tfg_demod_config {
     gk_real alias_floor_db; /**< least accepted attenuation (dB) of a mixing product that folds
                                  into the passband (see gk_tfg_demod_alias_check()), in
                                  [0, GK_TFG_ALIAS_DB_MAX]; default GK_TFG_ALIAS_FLOOR_DEFAULT_DB */
+    gk_real retune_hz;      /**< largest |f0' - f0_hz| gk_tfg_demod_retune() accepts (Hz), >= 0,
+                                 f0 - retune > input band, f0 + retune < fs/2; the alias rule
+                                 covers the bands it opens (see gk_tfg_demod_alias_check());
+                                 default 0 (no retune) */
     gk_real *work;          /**< optional caller-owned work buffer for the mixing table (table
                                  path, see the file comment), or NULL (default): NCO path */
     size_t work_len;        /**< its length in gk_real elements (0 with work NULL) */
@@ -180,7 +183,7 @@ typedef struct gk_tfg_demod_config {
 
 /** Mode of a demodulator instance (gk_tfg_demod_mode()). */
 typedef enum gk_tfg_demod_path {
-    GK_TFG_PATH_NCO = 0,  /**< 64-bit phase accumulator, Horner mixing (any f0/fs) */
+    GK_TFG_PATH_NCO = 0,  /**< 64-bit phase accumulator, rotated weights (any f0/fs) */
     GK_TFG_PATH_TABLE = 1 /**< fixed mixing weights from the work buffer (periodic phase) */
 } gk_tfg_demod_path;
 
@@ -192,7 +195,7 @@ typedef struct gk_tfg_adc {
     int32_t code_min; /**< lowest code the converter produces; default -32768 */
     int32_t code_max; /**< highest code, > code_min; default 32767 */
     int count_clip;   /**< nonzero (default): count clipped codes into out->n_clip; 0: not
-                           counted (n_clip 0), about 3 instructions per sample less on the M4F */
+                           counted (n_clip 0): the fastest int16 loop (table path) */
 } gk_tfg_adc;
 
 /** One filter section (private layout, do not touch). The integrator gain g is common to
@@ -213,7 +216,7 @@ typedef struct gk_tfg_demod {
     uint32_t decim;    /**< D */
     uint32_t blk_left; /**< samples missing to the next output, 1..D */
     uint32_t seg_off;  /**< offset of the next sample in the current NCO segment / table */
-    uint32_t seg_len;  /**< NCO segment length: D*floor(64/D) for D <= 64, else 64;
+    uint32_t seg_len;  /**< NCO segment length GK_TFG_NCO_RESEED;
                              table path: the table period T (a multiple of D) */
     uint32_t settle_n; /**< outputs flagged not settled after init/reset */
     uint32_t n_done;   /**< outputs produced since init/reset, saturated at settle_n */
@@ -226,14 +229,15 @@ typedef struct gk_tfg_demod {
         uint64_t ph;        /**< NCO path: phase of the first sample of the current segment */
         const gk_real *tab; /**< table path: the mixing table (caller's work buffer) */
     } seg;
-    uint64_t inc;   /**< phase increment per sample, turns * 2^64 */
-    gk_real fs_hz;  /**< input sample rate (Hz) */
-    gk_real g;      /**< pre-warped Butterworth integrator gain tan(pi fc'/fout) */
-    gk_real gain;   /**< 2*scale/D */
-    gk_real cr, sr; /**< cos/sin(2*pi*f0/fs): Horner step */
-    gk_real pr, pi; /**< cos/sin of the phase of the next flush point (block or segment end) */
-    gk_real er, ei; /**< cos/sin(2*pi*f0*D/fs): advance of pr/pi by one block (D <= 64) */
-    gk_real tr, ti; /**< Horner mixing sum since the last flush, anchored at its last sample */
+    uint64_t inc;         /**< phase increment per sample, turns * 2^64 */
+    uint64_t inc_lo;      /**< smallest increment gk_tfg_demod_retune() accepts */
+    uint64_t inc_hi;      /**< largest increment gk_tfg_demod_retune() accepts */
+    gk_real fs_hz;        /**< input sample rate (Hz) */
+    gk_real g;            /**< pre-warped Butterworth integrator gain tan(pi fc'/fout) */
+    gk_real gain0;        /**< 2*scale/D */
+    gk_real gain;         /**< gain0, on the NCO path divided by the rotation's mean magnitude */
+    gk_real cr, sr;       /**< cos/sin(2*pi*f0/fs): rotation of the NCO weight by one sample */
+    gk_real pr, pi;       /**< NCO path: mixing weight cos/sin(theta) of the next sample */
     gk_real acc_i, acc_q; /**< integrate-and-dump accumulators */
     gk_tfg_section sec[(GK_TFG_MAX_ORDER + 1) / 2];
     /** @endcond */
@@ -309,6 +313,22 @@ gk_status gk_tfg_demod_work_len(const gk_tfg_demod_config *cfg, size_t *len);
  *  buffer holds it). Returns GK_OK, GK_E_NULL, GK_E_NOT_INIT. */
 gk_status gk_tfg_demod_mode(const gk_tfg_demod *d, gk_tfg_demod_path *path);
 
+/**
+ * Run-time retune of the internal reference to f0_hz (a drive frequency tracked at run time,
+ * e.g. by gk_fm_track_phase()): from the next sample on, the phase advances by
+ * 2*pi*f0_hz/fs per sample; the phase accumulator is kept, so the reference is continuous in
+ * phase (no jump) and the mixing sums, the block position and the filter state carry on. A
+ * table-path instance switches to the NCO path (its table holds one frequency); the NCO path
+ * stays on it (gk_tfg_demod_mode() tells). gk_tfg_demod_reset() keeps the retuned frequency
+ * (it restarts the phase at n = 0 with it). Accepted: |f0_hz - f0| <= retune_hz of the
+ * configuration (f0 the frequency of init; within the 64-bit increment's resolution), the range
+ * whose mixing products the alias rule of init checked.
+ * Returns GK_OK (also when the increment does not change: then nothing changes); GK_E_NULL;
+ * GK_E_NOT_INIT; GK_E_INVALID (f0_hz non-finite); GK_E_RANGE (f0_hz outside (0, fs/2) or the
+ * retune range). On an error nothing changes. Bounded and allocation-free (no libm).
+ */
+gk_status gk_tfg_demod_retune(gk_tfg_demod *d, gk_real f0_hz);
+
 /** Back to the state right after init (n = 0, filter at rest, not settled again).
  *  Returns GK_OK, GK_E_NULL or GK_E_NOT_INIT. */
 gk_status gk_tfg_demod_reset(gk_tfg_demod *d);
@@ -342,9 +362,8 @@ gk_status gk_tfg_adc_default(gk_tfg_adc *adc);
 /**
  * As gk_tfg_demod_process() on integer ADC codes: sample n is adc->scale * (x[n] -
  * adc->offset), converted in the mixing loop (no extra pass over the data). out->n_clip counts
- * the consumed samples with x[n] <= code_min or x[n] >= code_max. On the table path the
- * offset is removed once per output with the block's precomputed weight sums and the scale is
- * folded into the output gain; on the NCO path samples are converted in chunks of 32.
+ * the consumed samples with x[n] <= code_min or x[n] >= code_max. Each code is converted to
+ * (x[n] - offset) in the mixing loop and the scale is folded into the output gain.
  * Returns the statuses of gk_tfg_demod_process() (a code cannot be non-finite, so no
  * GK_E_INVALID from a sample), plus GK_E_NULL (adc NULL), GK_E_INVALID (adc->scale or
  * adc->offset non-finite), GK_E_RANGE (adc->scale 0 or code_min >= code_max); nothing is
