@@ -42,6 +42,14 @@ void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4]);
 gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
                              unsigned *nsub);
 
+/* Forces inlining (GCC and clang; plain inline elsewhere): small helpers whose pointer outputs
+ * would otherwise keep their callers' values in memory and frames. */
+#if defined(__GNUC__)
+#define CVG_ALWAYS_INLINE static inline __attribute__((always_inline))
+#else
+#define CVG_ALWAYS_INLINE static inline
+#endif
+
 /* Veltkamp split / Dekker product: a*b = p + e exactly (no fma needed). */
 #ifdef GK_REAL_FLOAT
 #define CVG_SPLIT GK_R(4097.0)
@@ -50,7 +58,7 @@ gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_rea
 #define CVG_SPLIT GK_R(134217729.0)
 #define CVG_SPLIT_MAX GK_R(1e140)
 #endif
-static inline void cvg_two_prod(gk_real a, gk_real b, gk_real *p, gk_real *e)
+CVG_ALWAYS_INLINE void cvg_two_prod(gk_real a, gk_real b, gk_real *p, gk_real *e)
 {
     gk_real t = CVG_SPLIT * a, ah = t - (t - a), al = a - ah;
     gk_real u = CVG_SPLIT * b, bh = u - (u - b), bl = b - bh;
@@ -58,7 +66,7 @@ static inline void cvg_two_prod(gk_real a, gk_real b, gk_real *p, gk_real *e)
     *e = ((ah * bh - *p) + ah * bl + al * bh) + al * bl;
 }
 
-static inline void cvg_two_sum(gk_real a, gk_real b, gk_real *s, gk_real *e)
+CVG_ALWAYS_INLINE void cvg_two_sum(gk_real a, gk_real b, gk_real *s, gk_real *e)
 {
     gk_real z, bp;
     z = a + b;
@@ -129,15 +137,25 @@ gk_real gki_cvg_wkb_edge(gk_real z, gk_real cz, int side, int within);
 gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real wal, gk_real wb,
                             gk_real wbl, gk_real c, gk_real phi[4]);
 
-/* Segments with an end in a turning-point zone (cvg_hyb.c): Taylor pieces to zone-edge anchors
- * and a WKB piece between (gki_cvg_hybrid), or WKB - Taylor - WKB for steep ramps through both
- * turning points (gki_cvg_wtw); used only if fewer sub-steps than nd (direct Taylor, 0 = beyond
- * the cap). GK_OK, GK_E_RANGE (no such path: phi untouched), GK_E_OVERFLOW. The segment is
- * passed by pointer (read after every call, not kept in callee-saved registers: worst-case
- * stack). */
-gk_status gki_cvg_hybrid(const cvg_par *par, const cvg_seg *sg, gk_real phi[4], unsigned *nsub);
-gk_status gki_cvg_wtw(const cvg_par *par, const cvg_seg *sg, gk_real phi[4], unsigned *nsub);
+/* Segments with an end in a turning-point zone (cvg_hyb.c), composed by gki_cvg_phi_par from
+ * these plans (two times; the pieces are computed by gki_cvg_phi_par itself, so that no plan
+ * frame lies under a piece: worst-case stack). gki_cvg_hyb_pick: the k-th cheapest pair of
+ * zone-edge anchors (Taylor pieces from the ends to the anchors t[0] from 0 and t[1] from h,
+ * one WKB piece between them), 0 when there is none (or none cheaper than sg->nd, the direct
+ * Taylor count; 0 = beyond the cap). gki_cvg_wtw_plan: WKB - Taylor - WKB for steep ramps
+ * through both turning points, edge times t[0], t[1] from 0; GK_E_RANGE when there is no such
+ * path. */
 int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sg, unsigned k, gk_real t[2]);
+gk_status gki_cvg_wtw_plan(const cvg_par *par, const cvg_seg *sg, gk_real t[2]);
+
+/* (hi, lo) of the rate w + c t as an unevaluated sum */
+CVG_ALWAYS_INLINE void cvg_rate_at(gk_real w, gk_real c, gk_real t, gk_real *hi, gk_real *lo)
+{
+    gk_real d, de, l;
+    cvg_two_prod(c, t, &d, &de);
+    cvg_two_sum(w, d, hi, &l);
+    *lo = l + de;
+}
 
 /* WKB helpers kept out of gki_cvg_wkb_piece's frame (cvg_wkb.c): the phase correction by
  * quadrature (far exponential ends, steep ramps) and the leading phase within one region. */

@@ -222,6 +222,148 @@ gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real ph
 }
 
 
+#ifndef GK_REAL_FLOAT
+/* B = A B */
+static void mat_mul(const gk_real A[4], gk_real B[4])
+{
+    gk_real b0 = A[0] * B[0] + A[1] * B[2], b1 = A[0] * B[1] + A[1] * B[3];
+    gk_real b2 = A[2] * B[0] + A[3] * B[2], b3 = A[2] * B[1] + A[3] * B[3];
+    B[0] = b0;
+    B[1] = b1;
+    B[2] = b2;
+    B[3] = b3;
+}
+
+/* Taylor piece between a segment end (rate w there) and an anchor t away from it (t > 0:
+ * later), in o: start (at_end = 0) Phi(0 -> t), end (at_end = 1) Phi(h + t -> h). With
+ * M = Taylor(w, sign(t) c, |t|) (for t < 0 the time-reversed problem, rate w - c s, whose
+ * matrix is S Phi S with S = diag(1, -1)): Phi(0 -> t) = M (t > 0) or S M S (t < 0);
+ * Phi(h + t -> h) = S adj(M) S (t < 0) or adj(M) (t > 0). o is written in place after the
+ * Taylor call (no matrix of this level lives across it). */
+CVG_NOINLINE static gk_status taylor_piece(const cvg_par *par, gk_real w, gk_real c, const gk_real *t,
+                              int at_end, gk_real o[4], unsigned *n)
+{
+    gk_status st = gki_cvg_phi_taylor(par, GK_FABS(*t), w, *t > GK_R(0.0) ? c : -c, o, n);
+    if (st != GK_OK) return st;
+    if (!at_end) { /* M or S M S */
+        gk_real sg = *t > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);
+        o[1] = sg * o[1];
+        o[2] = sg * o[2];
+    } else { /* S adj(M) S or adj(M) */
+        gk_real sg = *t < GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0), t0 = o[0];
+        o[0] = o[3];
+        o[1] = sg * o[1];
+        o[2] = sg * o[2];
+        o[3] = t0;
+    }
+    return GK_OK;
+}
+
+/* The end rates of a piece as two unevaluated sums o = {hi0, lo0, hi1, lo1}, written into the
+ * matrix the piece then overwrites; its own frame, and the plan times read from T, so that the
+ * double-length arithmetic puts no callee-saved registers into the composing frame. which:
+ * CVG_R_SEG the segment (w0, w1 exactly), CVG_R_TWT between the anchors (w0 + c T0, w1 + c T1),
+ * CVG_R_W0 the first WKB piece of WKB-Taylor-WKB (w0, w0 + c T0; also the Taylor piece's start),
+ * CVG_R_W1 its last (w1 + c (T1 - h), w1). */
+#define CVG_R_SEG 0
+#define CVG_R_TWT 1
+#define CVG_R_W0 2
+#define CVG_R_W1 3
+CVG_NOINLINE static void rates_at(const cvg_seg *sg, const gk_real T[2], int which, gk_real o[4])
+{
+    gk_real w0 = sg->w0, w1 = sg->w1, c = sg->c;
+    if (which == CVG_R_SEG) {
+        o[0] = w0;
+        o[1] = GK_R(0.0);
+        o[2] = w1;
+        o[3] = GK_R(0.0);
+    } else if (which == CVG_R_TWT) {
+        cvg_rate_at(w0, c, T[0], &o[0], &o[1]);
+        cvg_rate_at(w1, c, T[1], &o[2], &o[3]);
+    } else if (which == CVG_R_W0) {
+        cvg_rate_at(w0, c, GK_R(0.0), &o[0], &o[1]);
+        cvg_rate_at(w0, c, T[0], &o[2], &o[3]);
+    } else {
+        cvg_rate_at(w1, c, T[1] - sg->h, &o[0], &o[1]);
+        cvg_rate_at(w1, c, GK_R(0.0), &o[2], &o[3]);
+    }
+}
+
+/* WKB piece of length l between the rates o[0] + o[1] and o[2] + o[3]; o is overwritten */
+#define WKB_OVER(l, o) gki_cvg_wkb_piece(par, (l), (o)[0], (o)[1], (o)[2], (o)[3], sg->c, (o))
+
+static void copy4(const gk_real a[4], gk_real b[4])
+{
+    b[0] = a[0];
+    b[1] = a[1];
+    b[2] = a[2];
+    b[3] = a[3];
+}
+
+/* Segment with an end in a turning-point zone, composed from a plan (times T, cvg_hyb.c) with
+ * the matrices in phi and S: Taylor - WKB - Taylor through the anchors of gki_cvg_hyb_pick
+ * (cheapest first; a WKB piece that turns out not admissible at the rounded anchor rates gives
+ * way to the next pair, at most 16), else WKB - Taylor - WKB (gki_cvg_wtw_plan). GK_E_RANGE: no
+ * such path (the caller runs the direct Taylor). */
+CVG_ALWAYS_INLINE gk_status zone_paths(const cvg_par *par, const cvg_seg *sg, gk_real phi[4],
+                                         unsigned *nsub)
+{
+    gk_real T[2], S[4];
+    unsigned k, n0 = 0u, n1 = 0u;
+    gk_status st = GK_E_RANGE;
+    for (k = 0u; k < 16u; k++) {
+        if (!gki_cvg_hyb_pick(par, sg, k, T)) break;
+        rates_at(sg, T, CVG_R_TWT, phi);
+        st = WKB_OVER((sg->h - T[0]) + T[1], phi);
+        if (st == GK_E_OVERFLOW) return st;
+        if (st != GK_OK) continue;
+        if (T[0] != GK_R(0.0)) {
+            st = taylor_piece(par, sg->w0, sg->c, &T[0], 0, S, &n0);
+            if (st != GK_OK) break;
+            mat_mul(phi, S); /* S = W T0 */
+        } else {
+            copy4(phi, S);
+        }
+        if (T[1] != GK_R(0.0)) {
+            st = taylor_piece(par, sg->w1, sg->c, &T[1], 1, phi, &n1);
+            if (st != GK_OK) break;
+            mat_mul(phi, S); /* S = T1 W T0 */
+        }
+        if (!gki_cvg_phi_ok(S)) return GK_E_OVERFLOW;
+        copy4(S, phi);
+        *nsub = n0 + n1;
+        return GK_OK;
+    }
+    if (k < 16u && st != GK_OK && st != GK_E_RANGE) return st; /* a Taylor piece overflowed */
+    /* WKB - Taylor - WKB */
+    st = gki_cvg_wtw_plan(par, sg, T);
+    if (st != GK_OK) return st;
+    S[0] = GK_R(1.0);
+    S[1] = GK_R(0.0);
+    S[2] = GK_R(0.0);
+    S[3] = GK_R(1.0);
+    if (T[0] != GK_R(0.0)) {
+        rates_at(sg, T, CVG_R_W0, S);
+        st = WKB_OVER(T[0], S);
+        if (st != GK_OK) return st == GK_E_OVERFLOW ? st : GK_E_RANGE;
+    }
+    rates_at(sg, T, CVG_R_W0, phi);
+    st = gki_cvg_phi_taylor(par, T[1] - T[0], phi[2], sg->c, phi, &n0);
+    if (st != GK_OK) return st;
+    mat_mul(phi, S); /* S = T S */
+    if (T[1] != sg->h) {
+        rates_at(sg, T, CVG_R_W1, phi);
+        st = WKB_OVER(sg->h - T[1], phi);
+        if (st != GK_OK) return st == GK_E_OVERFLOW ? st : GK_E_RANGE;
+        mat_mul(phi, S); /* S = B T S */
+    }
+    if (!gki_cvg_phi_ok(S)) return GK_E_OVERFLOW;
+    copy4(S, phi);
+    *nsub = n0;
+    return GK_OK;
+}
+#endif
+
 gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cvg_info *info)
 {
     gk_status st;
@@ -234,15 +376,15 @@ gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cv
     /* one Taylor sub-step (short segments, the usual case at h w <= 1): nothing is cheaper */
     sg->nd = gki_cvg_taylor_count(par, sg->h, sg->w0, sg->c);
     if (sg->nd != 1u) {
-        st = gki_cvg_wkb_piece(par, sg->h, sg->w0, GK_R(0.0), sg->w1, GK_R(0.0), sg->c, phi);
+        rates_at(sg, NULL, CVG_R_SEG, phi);
+        st = WKB_OVER(sg->h, phi);
         if (st == GK_OK) {
             info->method = GK_CVG_M_WKB;
             info->substeps = 0u;
             return GK_OK;
         }
         if (st == GK_E_OVERFLOW) return st;
-        st = gki_cvg_hybrid(par, sg, phi, &n);
-        if (st == GK_E_RANGE) st = gki_cvg_wtw(par, sg, phi, &n);
+        st = zone_paths(par, sg, phi, &n);
         if (st == GK_OK) {
             info->method = GK_CVG_M_HYBRID;
             info->substeps = n;
