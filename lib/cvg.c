@@ -272,36 +272,13 @@ gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
                : GK_E_OVERFLOW;
 }
 
-gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
+/* Second half of gk_cvg_eval: x holds Phi(0 -> tau); (y, y') at tau and the read-out. Not
+ * inlined: its floating-point registers stay out of the frame that lies under the transition
+ * matrix's call tree (worst-case stack). */
+CVG_NOINLINE static gk_status eval_finish(const gk_cvg *s, gk_real tau, gk_real wt, gk_real x[4])
 {
-    gk_real ghi, glo, wt, a0, a1, b0, b1;
-    gk_status st = check_proc(s);
+    gk_real ghi, glo, a0, a1, b0, b1;
     int i;
-    if (st != GK_OK) return st;
-    if (x == NULL) return GK_E_NULL;
-    if (CVG_OVL(s, x, 4u * sizeof(gk_real))) return GK_E_ALIAS;
-    if (!gk_finite(tau)) return GK_E_INVALID;
-    if (!s->has_seg) return GK_E_NOT_INIT;
-    if (!(tau >= GK_R(0.0)) || !(tau <= s->s_h)) return GK_E_RANGE;
-    if (tau == s->s_h) return gk_cvg_get(s, x);
-    wt = s->s_w0 + (s->s_w1 - s->s_w0) * (tau / s->s_h);
-    /* the output x[] holds Phi, then (y, y'): no local arrays (worst-case stack) */
-    if (tau == GK_R(0.0)) {
-        x[0] = GK_R(1.0);
-        x[1] = GK_R(0.0);
-        x[2] = GK_R(0.0);
-        x[3] = GK_R(1.0);
-    } else {
-        cvg_seg sg;
-        gk_cvg_info info;
-        sg.h = tau;
-        sg.w0 = s->s_w0;
-        sg.w1 = wt;
-        sg.c = GK_R(0.0); /* set by gki_cvg_phi_par */
-        sg.nd = 0u;
-        st = gki_cvg_phi_par(&s->par, &sg, x, &info);
-        if (st != GK_OK) return st;
-    }
     a0 = x[0] * s->s_y[0] + x[1] * s->s_yd[0];
     a1 = x[0] * s->s_y[1] + x[1] * s->s_yd[1];
     b0 = x[2] * s->s_y[0] + x[3] * s->s_yd[0];
@@ -317,6 +294,37 @@ gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
     for (i = 0; i < 4; i++)
         if (!gk_finite(x[i])) return GK_E_OVERFLOW;
     return GK_OK;
+}
+
+gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
+{
+    cvg_seg sg;
+    gk_cvg_info info;
+    gk_status st = check_proc(s);
+    if (st != GK_OK) return st;
+    if (x == NULL) return GK_E_NULL;
+    if (CVG_OVL(s, x, 4u * sizeof(gk_real))) return GK_E_ALIAS;
+    if (!gk_finite(tau)) return GK_E_INVALID;
+    if (!s->has_seg) return GK_E_NOT_INIT;
+    if (!(tau >= GK_R(0.0)) || !(tau <= s->s_h)) return GK_E_RANGE;
+    if (tau == s->s_h) return gk_cvg_get(s, x);
+    /* the output x[] holds Phi, then (y, y'): no local arrays; tau and the rate at tau are read
+     * back from the segment after the call (worst-case stack) */
+    sg.h = tau;
+    sg.w0 = s->s_w0;
+    sg.w1 = s->s_w0 + (s->s_w1 - s->s_w0) * (tau / s->s_h);
+    if (tau == GK_R(0.0)) {
+        x[0] = GK_R(1.0);
+        x[1] = GK_R(0.0);
+        x[2] = GK_R(0.0);
+        x[3] = GK_R(1.0);
+    } else {
+        sg.c = GK_R(0.0); /* set by gki_cvg_phi_par */
+        sg.nd = 0u;
+        st = gki_cvg_phi_par(&s->par, &sg, x, &info);
+        if (st != GK_OK) return st;
+    }
+    return eval_finish(s, sg.h, sg.w1, x);
 }
 
 gk_status gk_cvg_get_rotating(const gk_cvg *s, gk_real yy[4], gk_real *gamma)

@@ -162,6 +162,7 @@ CVG_ALWAYS_INLINE void cvg_rate_at(gk_real w, gk_real c, gk_real t, gk_real *hi,
 gk_real gki_cvg_wkb_quad(gk_real ra, gk_real rb, gk_real g, unsigned N);
 gk_real gki_cvg_wkb_lead(int osc, gk_real r0, gk_real r1, gk_real p0, gk_real p1, gk_real s0,
                          gk_real s1, gk_real dr, gk_real H, gk_real x);
+gk_real gki_cvg_wkb_lead_d(gk_real r0, gk_real r1, gk_real s0, gk_real s1, gk_real dr);
 void gki_cvg_wkb_lead_x(gk_real r0, gk_real r1, gk_real s0, gk_real s1, gk_real dr, gk_real *nn,
                         gk_real *dd);
 

@@ -235,7 +235,7 @@ static void mat_mul(const gk_real A[4], gk_real B[4])
 }
 
 /* Taylor piece between a segment end (rate w there) and an anchor t away from it (t > 0:
- * later), in o: start (at_end = 0) Phi(0 -> t), end (at_end = 1) Phi(h + t -> h). With
+ * later), in o, its sub-steps added to *n: start (at_end = 0) Phi(0 -> t), end (at_end = 1) Phi(h + t -> h). With
  * M = Taylor(w, sign(t) c, |t|) (for t < 0 the time-reversed problem, rate w - c s, whose
  * matrix is S Phi S with S = diag(1, -1)): Phi(0 -> t) = M (t > 0) or S M S (t < 0);
  * Phi(h + t -> h) = S adj(M) S (t < 0) or adj(M) (t > 0). o is written in place after the
@@ -243,8 +243,10 @@ static void mat_mul(const gk_real A[4], gk_real B[4])
 CVG_NOINLINE static gk_status taylor_piece(const cvg_par *par, gk_real w, gk_real c, const gk_real *t,
                               int at_end, gk_real o[4], unsigned *n)
 {
-    gk_status st = gki_cvg_phi_taylor(par, GK_FABS(*t), w, *t > GK_R(0.0) ? c : -c, o, n);
+    unsigned k = 0u;
+    gk_status st = gki_cvg_phi_taylor(par, GK_FABS(*t), w, *t > GK_R(0.0) ? c : -c, o, &k);
     if (st != GK_OK) return st;
+    *n += k;
     if (!at_end) { /* M or S M S */
         gk_real sg = *t > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);
         o[1] = sg * o[1];
@@ -309,29 +311,29 @@ CVG_ALWAYS_INLINE gk_status zone_paths(const cvg_par *par, const cvg_seg *sg, gk
                                          unsigned *nsub)
 {
     gk_real T[2], S[4];
-    unsigned k, n0 = 0u, n1 = 0u;
+    unsigned k;
     gk_status st = GK_E_RANGE;
     for (k = 0u; k < 16u; k++) {
         if (!gki_cvg_hyb_pick(par, sg, k, T)) break;
+        *nsub = 0u;
         rates_at(sg, T, CVG_R_TWT, phi);
         st = WKB_OVER((sg->h - T[0]) + T[1], phi);
         if (st == GK_E_OVERFLOW) return st;
         if (st != GK_OK) continue;
         if (T[0] != GK_R(0.0)) {
-            st = taylor_piece(par, sg->w0, sg->c, &T[0], 0, S, &n0);
+            st = taylor_piece(par, sg->w0, sg->c, &T[0], 0, S, nsub);
             if (st != GK_OK) break;
             mat_mul(phi, S); /* S = W T0 */
         } else {
             copy4(phi, S);
         }
         if (T[1] != GK_R(0.0)) {
-            st = taylor_piece(par, sg->w1, sg->c, &T[1], 1, phi, &n1);
+            st = taylor_piece(par, sg->w1, sg->c, &T[1], 1, phi, nsub);
             if (st != GK_OK) break;
             mat_mul(phi, S); /* S = T1 W T0 */
         }
         if (!gki_cvg_phi_ok(S)) return GK_E_OVERFLOW;
         copy4(S, phi);
-        *nsub = n0 + n1;
         return GK_OK;
     }
     if (k < 16u && st != GK_OK && st != GK_E_RANGE) return st; /* a Taylor piece overflowed */
@@ -348,7 +350,7 @@ CVG_ALWAYS_INLINE gk_status zone_paths(const cvg_par *par, const cvg_seg *sg, gk
         if (st != GK_OK) return st == GK_E_OVERFLOW ? st : GK_E_RANGE;
     }
     rates_at(sg, T, CVG_R_W0, phi);
-    st = gki_cvg_phi_taylor(par, T[1] - T[0], phi[2], sg->c, phi, &n0);
+    st = gki_cvg_phi_taylor(par, T[1] - T[0], phi[2], sg->c, phi, nsub);
     if (st != GK_OK) return st;
     mat_mul(phi, S); /* S = T S */
     if (T[1] != sg->h) {
@@ -359,7 +361,6 @@ CVG_ALWAYS_INLINE gk_status zone_paths(const cvg_par *par, const cvg_seg *sg, gk
     }
     if (!gki_cvg_phi_ok(S)) return GK_E_OVERFLOW;
     copy4(S, phi);
-    *nsub = n0;
     return GK_OK;
 }
 #endif
@@ -367,11 +368,11 @@ CVG_ALWAYS_INLINE gk_status zone_paths(const cvg_par *par, const cvg_seg *sg, gk
 gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cvg_info *info)
 {
     gk_status st;
-    unsigned n = 0u;
     if (sg->w0 == sg->w1 || par->kappa == GK_R(0.0))
         return gki_cvg_phi_const(par, sg->h, sg->w0, phi, info);
     sg->c = (sg->w1 - sg->w0) / sg->h;
     if (!gk_finite(sg->c)) return GK_E_RANGE;
+    info->substeps = 0u;
 #ifndef GK_REAL_FLOAT
     /* one Taylor sub-step (short segments, the usual case at h w <= 1): nothing is cheaper */
     sg->nd = gki_cvg_taylor_count(par, sg->h, sg->w0, sg->c);
@@ -380,14 +381,12 @@ gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cv
         st = WKB_OVER(sg->h, phi);
         if (st == GK_OK) {
             info->method = GK_CVG_M_WKB;
-            info->substeps = 0u;
             return GK_OK;
         }
         if (st == GK_E_OVERFLOW) return st;
-        st = zone_paths(par, sg, phi, &n);
+        st = zone_paths(par, sg, phi, &info->substeps);
         if (st == GK_OK) {
             info->method = GK_CVG_M_HYBRID;
-            info->substeps = n;
             return GK_OK;
         }
         if (st == GK_E_OVERFLOW) return st;
@@ -395,9 +394,8 @@ gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cv
 #endif
     /* float: the Taylor series alone (its phase rounding is smaller than the float WKB phase's,
      * and the float regime map needs at most 28 sub-steps) */
-    st = gki_cvg_phi_taylor(par, sg->h, sg->w0, sg->c, phi, &n);
+    st = gki_cvg_phi_taylor(par, sg->h, sg->w0, sg->c, phi, &info->substeps);
     if (st != GK_OK) return st;
     info->method = GK_CVG_M_TAYLOR;
-    info->substeps = n;
     return GK_OK;
 }

@@ -527,8 +527,25 @@ void gki_cvg_wkb_lead_x(gk_real r0, gk_real r1, gk_real s0, gk_real s1, gk_real 
     *dd = s0 * s1 + r0 * r1;
 }
 
+/* Exponential region: the log1p argument of d = asinh(sinh d) for gki_cvg_wkb_lead (the caller
+ * calls log1p: no libm frame under gki_cvg_wkb_lead's) */
+gk_real gki_cvg_wkb_lead_d(gk_real r0, gk_real r1, gk_real s0, gk_real s1, gk_real dr)
+{
+    gk_real a = GK_FABS(r0), b = GK_FABS(r1), sa = s0, sb = s1, den, shd;
+    if (a > b) {
+        a = GK_FABS(r1);
+        b = GK_FABS(r0);
+        sa = s1;
+        sb = s0;
+    }
+    den = sb * a + b * sa;
+    shd = den > GK_R(0.0) ? dr * (a + b) / den : GK_R(0.0);
+    return shd + shd * shd / (GK_R(1.0) + GK_SQRT(GK_R(1.0) + shd * shd));
+}
+
 /* tau-phase of one region between r0 < r1 (g > 0), leading term: H * int sqrt|p| dr / dr;
- * oscillatory: x from gki_cvg_wkb_lead_x and atan2 (unused when dr = 0 or exponential) */
+ * x: oscillatory atan2 of gki_cvg_wkb_lead_x, exponential log1p of gki_cvg_wkb_lead_d (unused
+ * when dr = 0) */
 gk_real gki_cvg_wkb_lead(int osc, gk_real r0, gk_real r1, gk_real p0, gk_real p1, gk_real s0,
                          gk_real s1, gk_real dr, gk_real H, gk_real x)
 {
@@ -552,7 +569,7 @@ gk_real gki_cvg_wkb_lead(int osc, gk_real r0, gk_real r1, gk_real p0, gk_real p1
         }
         den = sb * a + b * sa;
         shd = den > GK_R(0.0) ? dr * (a + b) / den : GK_R(0.0);
-        d = GK_LOG1P(shd + shd * shd / (GK_R(1.0) + GK_SQRT(GK_R(1.0) + shd * shd)));
+        d = x; /* asinh(shd), from the caller (gki_cvg_wkb_lead_d) */
         B = (b * (-pa / (GK_R(1.0) + a)) + (-pb / (GK_R(1.0) + b)) + sa * sb) * shd +
             sh_minus_x(d, shd);
     }
@@ -638,6 +655,8 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
                 gk_real nn, dd;
                 gki_cvg_wkb_lead_x(ra, rb, sa, sb, dr, &nn, &dd);
                 x = GK_ATAN2(nn, dd);
+            } else if (dr != GK_R(0.0)) {
+                x = GK_LOG1P(gki_cvg_wkb_lead_d(ra, rb, sa, sb, dr));
             }
             ph = gki_cvg_wkb_lead(osc, ra, rb, pa, pb, sa, sb, dr, H, x);
         }
