@@ -240,8 +240,8 @@ static void mat_mul(const gk_real A[4], gk_real B[4])
  * matrix is S Phi S with S = diag(1, -1)): Phi(0 -> t) = M (t > 0) or S M S (t < 0);
  * Phi(h + t -> h) = S adj(M) S (t < 0) or adj(M) (t > 0). o is written in place after the
  * Taylor call (no matrix of this level lives across it). */
-CVG_NOINLINE static gk_status taylor_piece(const cvg_par *par, gk_real w, gk_real c, const gk_real *t,
-                              int at_end, gk_real o[4], unsigned *n)
+CVG_NOINLINE static gk_status taylor_piece(const cvg_par *par, gk_real w, gk_real c,
+                                           const gk_real *t, int at_end, gk_real o[4], unsigned *n)
 {
     unsigned k = 0u;
     gk_status st = gki_cvg_phi_taylor(par, GK_FABS(*t), w, *t > GK_R(0.0) ? c : -c, o, &k);
@@ -308,7 +308,7 @@ static void copy4(const gk_real a[4], gk_real b[4])
  * way to the next pair, at most 16), else WKB - Taylor - WKB (gki_cvg_wtw_plan). GK_E_RANGE: no
  * such path (the caller runs the direct Taylor). */
 CVG_ALWAYS_INLINE gk_status zone_paths(const cvg_par *par, const cvg_seg *sg, gk_real phi[4],
-                                         unsigned *nsub)
+                                       unsigned *nsub)
 {
     gk_real T[2], S[4];
     unsigned k;

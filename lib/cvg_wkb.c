@@ -510,13 +510,17 @@ static gk_real x_minus_f(gk_real x, gk_real f, gk_real sg)
 
 /* integral of sqrt|p| dr from the turning point (|r| = 1) to |r| = ar, s = sqrt|p|:
  * oscillatory side (2x - sin 2x)/4, x = atan2(s, ar); exponential (sinh 2y - 2y)/4, y = asinh s
- * (sin 2x = 2 s ar, sinh 2y = 2 s ar exactly) */
-static gk_real lead_tp(int osc, gk_real ar, gk_real s)
+ * (sin 2x = 2 s ar, sinh 2y = 2 s ar exactly); y = x or y from LEAD_TP_Y */
+static gk_real lead_tp(int osc, gk_real ar, gk_real s, gk_real y)
 {
-    if (osc) return GK_R(0.25) * x_minus_sin(GK_R(2.0) * GK_ATAN2(s, ar), GK_R(2.0) * s * ar);
-    return GK_R(0.25) *
-           sh_minus_x(GK_R(2.0) * GK_LOG1P(s + s * s / (GK_R(1.0) + ar)), GK_R(2.0) * s * ar);
+    if (osc) return GK_R(0.25) * x_minus_sin(GK_R(2.0) * y, GK_R(2.0) * s * ar);
+    return GK_R(0.25) * sh_minus_x(GK_R(2.0) * y, GK_R(2.0) * s * ar);
 }
+
+/* the libm part of lead_tp (called from the piece: no libm frame under a helper's):
+ * x = atan2(s, ar) (oscillatory), y = asinh s = log1p(s + s^2/(1 + ar)) (exponential) */
+#define LEAD_TP_Y(osc, ar, s)                                                                      \
+    ((osc) ? GK_ATAN2((s), (ar)) : GK_LOG1P((s) + (s) * (s) / (GK_R(1.0) + (ar))))
 
 /* Oscillatory region: x = asin r1 - asin r0 = atan2(*nn, *dd) from sums of positive terms
  * (the caller calls atan2: no libm frame under gki_cvg_wkb_lead's) */
@@ -587,11 +591,12 @@ gk_real gki_cvg_wkb_quad(gk_real ra, gk_real rb, gk_real g, unsigned N)
     for (k = 0u; k < 4u; k++) {
         for (side = 0u; side < 2u; side++) {
             gk_real v = side ? mid - half * wkb_gl_x[k] : mid + half * wkb_gl_x[k];
-            gk_real p = GK_R(1.0) - GK_R(1.0) / (v * v), zeta = z / (p * p * p), f = GK_R(0.0);
+            gk_real p = GK_R(1.0) - GK_R(1.0) / (v * v), sq = GK_SQRT(-p), zeta, f = GK_R(0.0);
+            zeta = z / (p * p * p);
             for (n = N; n >= 1u; n--)
                 f = zeta * (f + poly(wkb_P + wkb_P_off[n - 1],
                                      (unsigned)(wkb_P_off[n] - wkb_P_off[n - 1]), p));
-            sum += wkb_gl_w[k] * GK_SQRT(-p) * f / (v * v);
+            sum += wkb_gl_w[k] * sq * f / (v * v);
         }
     }
     return -sum * half / g; /* dr = -dv/v^2 */
@@ -599,22 +604,31 @@ gk_real gki_cvg_wkb_quad(gk_real ra, gk_real rb, gk_real g, unsigned N)
 
 /* tp-normalised basis {y_A, y_B, y_A', y_B'} (tau units) at one end: osc with Theta = ph, or exp
  * with Xi = ph; sg = +1 after the turning point, -1 before (d ph/dtau = sg wt). */
-static void wkb_basis(int osc, gk_real A, gk_real Ad, gk_real ph, gk_real sg, gk_real Y[4])
+CVG_NOINLINE static void wkb_basis(int osc, gk_real A, gk_real Ad, gk_real sn, gk_real cs,
+                                   gk_real sg, gk_real Y[4])
 {
     if (osc) {
-        gk_real sn, cs;
-        gki_cvg_sincos(ph - WKB_PIO4, &sn, &cs);
         Y[0] = A * cs;
         Y[1] = -A * sn;
         Y[2] = Ad * cs - sg * sn / A;
         Y[3] = -Ad * sn - sg * cs / A;
     } else {
-        gk_real e = GK_EXP(ph), ei = GK_R(1.0) / e;
+        gk_real e = sn, ei = GK_R(1.0) / e;
         Y[0] = GK_R(0.5) * A * ei;
         Y[1] = A * e;
         Y[2] = GK_R(0.5) * (Ad - sg / A) * ei;
         Y[3] = (Ad + sg / A) * e;
     }
+}
+
+/* the transcendental part of wkb_basis (called from the piece: no libm frame under the basis'):
+ * oscillatory sin and cos of ph - pi/4, exponential e^ph (in *sn) */
+static void basis_fn(int osc, gk_real ph, gk_real *sn, gk_real *cs)
+{
+    if (osc)
+        gki_cvg_sincos(ph - WKB_PIO4, sn, cs);
+    else
+        *sn = GK_EXP(ph);
 }
 
 gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real wal, gk_real wb,
@@ -716,16 +730,21 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
         gki_cvg_wkb_end(pb, sb, rb, g, Nb, 0, ob);
         /* start before its turning point, end after its turning point; an oscillatory end
          * beyond r = 0 from its turning point: int = pi/2 - (the integral to the other one) */
-        Xa = lead_tp(oa_, GK_FABS(ra), sa);
-        Xb = lead_tp(ob_, GK_FABS(rb), sb);
+        Xa = lead_tp(oa_, GK_FABS(ra), sa, LEAD_TP_Y(oa_, GK_FABS(ra), sa));
+        Xb = lead_tp(ob_, GK_FABS(rb), sb, LEAD_TP_Y(ob_, GK_FABS(rb), sb));
         if (oa_ && ra < GK_R(0.0)) Xa = WKB_PIO2 - Xa;
         if (ob_ && rb > GK_R(0.0)) Xb = WKB_PIO2 - Xb;
         Xa = s * Xa - oa[2];
         Xb = s * Xb + ob[2];
         if (!(Xa + Xb <= WKB_HTMAX)) return GK_E_RANGE; /* NaN */
         if ((oa_ ? GK_R(0.0) : Xa) + (ob_ ? GK_R(0.0) : Xb) > big) return GK_E_OVERFLOW;
-        wkb_basis(oa_, oa[0], oa[1], Xa, GK_R(-1.0), oa); /* in place: Ya = oa, Yb = ob */
-        wkb_basis(ob_, ob[0], ob[1], Xb, GK_R(1.0), ob);
+        {
+            gk_real sn = GK_R(0.0), cs = GK_R(0.0);
+            basis_fn(oa_, Xa, &sn, &cs);
+            wkb_basis(oa_, oa[0], oa[1], sn, cs, GK_R(-1.0), oa); /* in place: Ya = oa, Yb = ob */
+            basis_fn(ob_, Xb, &sn, &cs);
+            wkb_basis(ob_, ob[0], ob[1], sn, cs, GK_R(1.0), ob);
+        }
         if (rgb - rga == 2) {
             /* the two tp-normalised oscillatory bases: [y+] = [y-] C, C = [[cb, -sb], [-sb, -cb]] */
             gk_real cb, sbt, t0, t1;
