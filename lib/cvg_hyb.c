@@ -1,10 +1,11 @@
 /*
- * cvg_hyb.c - linear-rate segments with an end inside a turning-point zone (where the WKB
- * expansion is not admissible): centred Taylor pieces from the ends to closed-form zone-edge
- * anchors and a WKB piece between them (Taylor-WKB-Taylor), or, for steep ramps through both
- * turning points (no connection possible), WKB within the end regions and one Taylor piece
- * across the merged zones (WKB-Taylor-WKB). Own translation unit: its frames are not merged
- * into gki_cvg_phi_par's (worst-case stack per public call).
+ * cvg_hyb.c - plans of the linear-rate segments with an end inside a turning-point zone (where
+ * the WKB expansion is not admissible): the anchor pairs of Taylor-WKB-Taylor (centred Taylor
+ * pieces from the ends to closed-form zone-edge anchors, a WKB piece between them) and, for
+ * steep ramps through both turning points (no connection possible), the zone edges of
+ * WKB-Taylor-WKB (WKB within the end regions, one Taylor piece across the merged zones).
+ * gki_cvg_phi_par runs the pieces of a plan; a plan call returns before any piece runs, so its
+ * frame never lies under one (worst-case stack per public call).
  */
 #include "cvg_int.h"
 
