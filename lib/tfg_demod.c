@@ -679,23 +679,22 @@ gk_status gk_tfg_demod_mode(const gk_tfg_demod *d, gk_tfg_demod_path *path)
     return GK_OK;
 }
 
-gk_status gk_tfg_demod_retune(gk_tfg_demod *d, gk_real f0_hz)
+/* Retune to f0_hz; the phase of the next sample is *ph_next, or (NULL) the current one. */
+static gk_status retune(gk_tfg_demod *d, gk_real f0_hz, const uint64_t *ph_next)
 {
     uint64_t inc, ph;
     gk_real cr, sr, gc;
-    if (!d) return GK_E_NULL;
-    if (!intact(d)) return GK_E_NOT_INIT;
-    if (!gk_finite(f0_hz)) return GK_E_INVALID;
     if (!(f0_hz > GK_R(0.0)) || !(f0_hz < GK_R(0.5) * d->fs_hz)) return GK_E_RANGE;
     inc = gki_phase_increment(f0_hz, d->fs_hz);
     if (inc < d->inc_lo || inc > d->inc_hi) return GK_E_RANGE;
-    if (inc == d->inc) return GK_OK;
-    sincos_turns(inc, &cr, &sr);
-    gc = d->gain0 / nco_mean_gain(cr, sr);
-    if (!gk_finite(gc) || gc == GK_R(0.0)) return GK_E_RANGE;
     /* the phase of the next sample (table path: the table's phase at its offset) */
     ph = (d->path == (uint8_t)GK_TFG_PATH_TABLE ? d->ph0 : d->seg.ph) +
          d->inc * (uint64_t)d->seg_off;
+    if (ph_next == NULL && inc == d->inc) return GK_OK;
+    if (ph_next != NULL) ph = *ph_next;
+    sincos_turns(inc, &cr, &sr);
+    gc = d->gain0 / nco_mean_gain(cr, sr);
+    if (!gk_finite(gc) || gc == GK_R(0.0)) return GK_E_RANGE;
     d->inc = inc;
     d->cr = cr;
     d->sr = sr;
@@ -706,6 +705,26 @@ gk_status gk_tfg_demod_retune(gk_tfg_demod *d, gk_real f0_hz)
     d->seg.ph = ph;
     nco_seed(d, &d->pr, &d->pi);
     return GK_OK;
+}
+
+gk_status gk_tfg_demod_retune(gk_tfg_demod *d, gk_real f0_hz)
+{
+    if (!d) return GK_E_NULL;
+    if (!intact(d)) return GK_E_NOT_INIT;
+    if (!gk_finite(f0_hz)) return GK_E_INVALID;
+    return retune(d, f0_hz, NULL);
+}
+
+gk_status gk_tfg_demod_retune_phase(gk_tfg_demod *d, gk_real f0_hz, gk_real turns)
+{
+    uint64_t ph;
+    gk_real fr;
+    if (!d) return GK_E_NULL;
+    if (!intact(d)) return GK_E_NOT_INIT;
+    if (!gk_finite(f0_hz) || !gk_finite(turns)) return GK_E_INVALID;
+    fr = turns - GK_FLOOR(turns); /* [0, 1]; 1 only by rounding of a tiny negative turns */
+    ph = (fr < GK_R(1.0)) ? (uint64_t)(fr * GKI_TWO64) : 0u;
+    return retune(d, f0_hz, &ph);
 }
 
 gk_status gk_tfg_adc_default(gk_tfg_adc *adc)

@@ -235,10 +235,11 @@ gk_status gk_fm_track_get(const gk_fm_track *t, uint32_t mode, gk_real *f_hz, gk
 
 /**
  * Reference phase of mode i at the next input sample: the phase (turns, in [0, 1)) at which the
- * tracker will mix that sample, and the loop's current frequency (Hz). With the tracker on a
- * TFG drive pickoff this is the phase-continuous reference for the sense demodulator: retuning
- * its NCO to f_hz at that phase (the next sample) keeps the reference continuous (see
- * tools/docs/fm-track.md). GK_OK, GK_E_NULL, GK_E_NOT_INIT, GK_E_RANGE (mode).
+ * tracker will mix that sample, and the loop's current frequency (Hz). Inside a block the
+ * reference advances at the guess f_g and the loop zeroes the block-average phase error, so the
+ * tracked signal's own phase at that sample is turns - (f_hz - f_g)(D - 1)/(2 fs): the phase to
+ * give gk_tfg_demod_retune_phase() with a TFG drive pickoff (see tools/docs/fm-track.md).
+ * GK_OK, GK_E_NULL, GK_E_NOT_INIT, GK_E_RANGE (mode).
  */
 gk_status gk_fm_track_phase(const gk_fm_track *t, uint32_t mode, gk_real *turns, gk_real *f_hz);
 

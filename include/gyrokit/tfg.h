@@ -329,6 +329,19 @@ gk_status gk_tfg_demod_mode(const gk_tfg_demod *d, gk_tfg_demod_path *path);
  */
 gk_status gk_tfg_demod_retune(gk_tfg_demod *d, gk_real f0_hz);
 
+/**
+ * gk_tfg_demod_retune() that also sets the reference phase of the next sample to `turns`
+ * (turns, any finite value, taken modulo 1; the reference is cos/sin of 2*pi*turns there): the
+ * demodulator then follows a tracked drive phase, e.g. `turns` from gk_fm_track_phase() plus the
+ * sense channel's phase calibration (phase_rad / 2 pi). The reference jumps by the difference
+ * between `turns` and the phase it would have had (with a tracker: the loop's correction over
+ * one output interval). Called with the frequency unchanged it only sets the phase.
+ * Returns GK_OK; GK_E_NULL; GK_E_NOT_INIT; GK_E_INVALID (f0_hz or turns non-finite); GK_E_RANGE
+ * (f0_hz as for gk_tfg_demod_retune()). On an error nothing changes. Bounded, no libm beyond
+ * floor.
+ */
+gk_status gk_tfg_demod_retune_phase(gk_tfg_demod *d, gk_real f0_hz, gk_real turns);
+
 /** Back to the state right after init (n = 0, filter at rest, not settled again).
  *  Returns GK_OK, GK_E_NULL or GK_E_NOT_INIT. */
 gk_status gk_tfg_demod_reset(gk_tfg_demod *d);
