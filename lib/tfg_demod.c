@@ -928,31 +928,14 @@ static tfg_pair mix_tab_r(tfg_mix *mx, const void *xv, const gk_real *w, uint32_
     }
 TFG_MIX_TAB_INT(mix_tab_i16, int16_t, 0)
 
+TFG_MIX_TAB_INT(mix_tab_i16c, int16_t, 1)
+TFG_MIX_TAB_INT(mix_tab_i32, int32_t, 0)
+TFG_MIX_TAB_INT(mix_tab_i32c, int32_t, 1)
+
 /* Code j of int16 (esz 2) or int32 samples. */
 static int32_t code_at(const void *x, size_t esz, uint32_t j)
 {
     return esz == sizeof(int16_t) ? (int32_t)((const int16_t *)x)[j] : ((const int32_t *)x)[j];
-}
-
-/* Table path, int16 or int32 codes with the clip count (the offset is applied at the block
- * end). */
-static tfg_pair mix_tab_ic(tfg_mix *mx, const void *x, const gk_real *w, uint32_t m, gk_real ai,
-                           gk_real aq)
-{
-    const uint32_t lo1 = mx->lo1, span = mx->span;
-    tfg_pair a;
-    uint32_t j, nc = 0u;
-    for (j = 0; j < m; j++) {
-        const int32_t c = code_at(x, mx->esz, j);
-        const gk_real v = (gk_real)c;
-        nc += (uint32_t)((uint32_t)c - lo1 >= span);
-        ai += v * w[2u * j];
-        aq += v * w[2u * j + 1u];
-    }
-    mx->nc += nc;
-    a.i = ai;
-    a.q = aq;
-    return a;
 }
 
 /* NCO path: the weight rotated by e^{jw} once per sample; LOAD gives sample j as a gk_real
@@ -1496,7 +1479,8 @@ static gk_status process(gk_tfg_demod *d, int kind, const void *x, const gk_tfg_
         mx.span = (uint32_t)adc->code_max - (uint32_t)adc->code_min - 1u;
         if (tab) {
             mx.offb = adc->offset;
-            mx.fn = adc->count_clip || wide ? mix_tab_ic : mix_tab_i16;
+            mx.fn = wide ? (adc->count_clip ? mix_tab_i32c : mix_tab_i32)
+                         : (adc->count_clip ? mix_tab_i16c : mix_tab_i16);
         } else {
             mx.fn = mix_nco_i;
         }
