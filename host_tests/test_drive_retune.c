@@ -13,7 +13,8 @@
  * The test measures the drive-phase estimate against the generator's exact phase (phi_max,
  * rad) and requires, after the loop has settled, |rate - A|, |quad - B| <= amp (1.05 img +
  * phi_max) + the arithmetic floor, and phi_max itself below 1e-3 rad. Without the retune the
- * outputs rotate at DF (checked: the test can fail). */
+ * outputs rotate at DF, and with a frequency-only retune (gk_tfg_demod_retune) they keep the
+ * phase lag the loop built up in the step: both checked to be far outside the tolerance. */
 #include <math.h>
 #include <string.h>
 
@@ -49,7 +50,7 @@ static double drive_turns(size_t i)
     return c - floor(c);
 }
 
-/* runs the loop; *worst: largest |rate - A|, |quad - B| after settling; *phi_max: largest
+/* runs the loop (retune: 0 none, 1 frequency and drive phase, 2 frequency only); *worst: largest |rate - A|, |quad - B| after settling; *phi_max: largest
  * |drive-phase estimate - exact drive phase| (rad) after settling (retune runs only) */
 static void run(int retune, double *worst, double *phi_max)
 {
@@ -98,6 +99,10 @@ static void run(int retune, double *worst, double *phi_max)
              * zeroes the block-average phase error, so the drive phase at the next sample is
              * turns - (f - F1) (D - 1) / (2 fs) */
             const double drive = (double)turns - ((double)f_hz - F1) * (DEC - 1u) / (2.0 * FS);
+            if (retune == 2) {
+                TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_retune(&d, f_hz));
+                continue;
+            }
             TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_retune_phase(&d, f_hz, (gk_real)drive));
             if (i > NS + 20000u) {
                 double pe = drive - drive_turns(i + 1u);
@@ -118,14 +123,17 @@ static void test_tracker_retunes_demodulator_through_a_step(void)
 #else
     const double floor_rel = 1e-9;
 #endif
-    double worst, phi_max, worst_fixed, unused, tol;
+    double worst, phi_max, worst_fixed, worst_freq_only, unused, tol;
     run(1, &worst, &phi_max);
     run(0, &worst_fixed, &unused);
+    run(2, &worst_freq_only, &unused);
     tol = amp * (1.05 * img + phi_max + floor_rel);
     TEST_ASSERT_TRUE_MESSAGE(phi_max <= 1e-3, "tracked drive phase within 1 mrad");
     TEST_ASSERT_TRUE_MESSAGE(worst <= tol, "rate/quad follow the drive through the step");
     /* without the retune the reference slips by DF turns per second: far outside tol */
     TEST_ASSERT_TRUE(worst_fixed > 10.0 * tol);
+    /* frequency-only retune: continuous, but the loop's phase lag of the step stays */
+    TEST_ASSERT_TRUE(worst_freq_only > 10.0 * tol);
 }
 
 /* Bad arguments of both retune calls: a clear status and the instance unchanged. */

@@ -325,7 +325,8 @@ gk_status gk_tfg_demod_mode(const gk_tfg_demod *d, gk_tfg_demod_path *path);
  * whose mixing products the alias rule of init checked.
  * Returns GK_OK (also when the increment does not change: then nothing changes); GK_E_NULL;
  * GK_E_NOT_INIT; GK_E_INVALID (f0_hz non-finite); GK_E_RANGE (f0_hz outside (0, fs/2) or the
- * retune range). On an error nothing changes. Bounded and allocation-free (no libm).
+ * retune range). On an error nothing changes. Bounded and allocation-free (frexp/ldexp and
+ * 64-bit integer arithmetic, no trigonometric libm call; ~1,750 instructions on the M4F).
  */
 gk_status gk_tfg_demod_retune(gk_tfg_demod *d, gk_real f0_hz);
 
@@ -335,10 +336,11 @@ gk_status gk_tfg_demod_retune(gk_tfg_demod *d, gk_real f0_hz);
  * demodulator then follows a tracked drive phase, e.g. `turns` from gk_fm_track_phase() plus the
  * sense channel's phase calibration (phase_rad / 2 pi). The reference jumps by the difference
  * between `turns` and the phase it would have had (with a tracker: the loop's correction over
- * one output interval). Called with the frequency unchanged it only sets the phase.
+ * one output interval).
  * Returns GK_OK; GK_E_NULL; GK_E_NOT_INIT; GK_E_INVALID (f0_hz or turns non-finite); GK_E_RANGE
- * (f0_hz as for gk_tfg_demod_retune()). On an error nothing changes. Bounded, no libm beyond
- * floor.
+ * (f0_hz as for gk_tfg_demod_retune()). On an error nothing changes. Bounded (libm: frexp, ldexp,
+ * floor; ~1,960 instructions on the M4F). Moves
+ * a table-path instance to the NCO path in every case, also with the frequency unchanged.
  */
 gk_status gk_tfg_demod_retune_phase(gk_tfg_demod *d, gk_real f0_hz, gk_real turns);
 

@@ -317,6 +317,7 @@ static int tfg_setup(uint32_t decim)
 }
 
 static void bench_tfg_single(void);
+static void bench_tfg_retune(void);
 
 static void __attribute__((noinline)) tfg_sample_once(void)
 {
@@ -467,6 +468,51 @@ static void bench_tfg(void)
                g, g - base_per_iter, "order 4, decim 200; exact to +-0.6");
     }
     bench_tfg_single();
+    bench_tfg_retune();
+}
+
+/* Run-time retune (NCO path): alternately f0 - 1 Hz and f0 + 1 Hz, with and without a phase. */
+static void __attribute__((noinline)) tfg_retune_loop(uint32_t n)
+{
+    uint32_t i;
+    for (i = 0; i < n; ++i) {
+        sink_i = (int)gk_tfg_demod_retune(&b_dm, (i & 1u) ? GK_R(10001.0) : GK_R(9999.0));
+    }
+}
+
+static void __attribute__((noinline)) tfg_retune_phase_loop(uint32_t n)
+{
+    uint32_t i;
+    for (i = 0; i < n; ++i) {
+        sink_i = (int)gk_tfg_demod_retune_phase(&b_dm, (i & 1u) ? GK_R(10001.0) : GK_R(9999.0),
+                                                (gk_real)(i & 63u) * GK_R(0.015625));
+    }
+}
+
+static void __attribute__((noinline)) tfg_retune_phase_once(void)
+{
+    RECORD_SP();
+    sink_i = (int)gk_tfg_demod_retune_phase(&b_dm, GK_R(10001.0), GK_R(0.25));
+}
+
+static void bench_tfg_retune(void)
+{
+    gk_tfg_demod_config c;
+    (void)gk_tfg_demod_config_default(&c);
+    c.fs_hz = GK_R(200000.0);
+    c.f0_hz = GK_R(10000.0);
+    c.order = 4;
+    c.decim = 20u;
+    c.retune_hz = GK_R(5.0);
+    if (gk_tfg_demod_init(&b_dm, &c) != GK_OK) {
+        printf("  tfg: set-up failed for the retune bench\n");
+        bench_failed = 1;
+        return;
+    }
+    report("demod retune (frequency)", tfg_retune_loop, "NCO path, f0 +- 1 Hz");
+    report("demod retune_phase (frequency and phase)", tfg_retune_phase_loop,
+           "NCO path, f0 +- 1 Hz");
+    report_stack("gk_tfg_demod_retune_phase", tfg_retune_phase_once);
 }
 
 static void bench_tfg_single(void)
