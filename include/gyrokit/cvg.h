@@ -46,8 +46,9 @@ extern "C" {
 #define GK_CVG_OMEGA_DEFAULT GK_R(2.6832815729997476)
 /** Maximum number of Taylor sub-steps per segment (bounds the cost of one call). */
 #define GK_CVG_MAX_SUBSTEPS 2048u
-/** Taylor sub-steps of one B1 segment on the regime map of the WCET contract (largest measured:
- *  57 on the grid, 44 on 18000 random segments; tools/docs/cvg-c.md). */
+/** Taylor sub-steps of one B1 segment on the regime map of the WCET contract (the largest
+ *  counts measured per build and the commands that print them: tools/docs/cvg-c.md, "WCET
+ *  contract"). Outside the map a segment can take up to GK_CVG_MAX_SUBSTEPS. */
 #define GK_CVG_WCET_SUBSTEPS 64u
 
 /** Method used for a segment (gk_cvg_info.method). */

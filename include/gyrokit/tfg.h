@@ -103,13 +103,16 @@ extern "C" {
 
 /** Smallest Butterworth order. */
 #define GK_TFG_ORDER_MIN 1
-/** Largest order the filter code supports; GK_TFG_MAX_ORDER may be raised up to this. */
+/** Largest order the filter code supports: the upper limit of GK_TFG_MAX_ORDER. */
 #define GK_TFG_ORDER_MAX 8
 /** Compile-time maximum Butterworth order of this build (default 4). The instance holds
  *  (GK_TFG_MAX_ORDER + 1)/2 filter sections, so this sets sizeof(gk_tfg_demod): with the
  *  default 4, 160 B (float) / 248 B (double); with 8, 208 B / 344 B. Override for the whole
- *  build (library and every user of this header) with -DGK_TFG_MAX_ORDER=N, 1 <= N <= 8.
- *  Orders above it are rejected by gk_tfg_demod_init() with GK_E_CONFIG. */
+ *  build (library and every user of this header) with -DGK_TFG_MAX_ORDER=N,
+ *  GK_TFG_ORDER_DEFAULT <= N <= GK_TFG_ORDER_MAX, i.e. 4 <= N <= 8 (smaller N is a build
+ *  error). The configured order (gk_tfg_demod_config.order) is in GK_TFG_ORDER_MIN ..
+ *  GK_TFG_MAX_ORDER, i.e. 1..4 by default and at most 1..8; orders outside are rejected by
+ *  gk_tfg_demod_init() with GK_E_CONFIG. */
 #ifndef GK_TFG_MAX_ORDER
 #define GK_TFG_MAX_ORDER 4
 #endif
@@ -131,8 +134,8 @@ extern "C" {
 #define GK_TFG_GAP_RATIO_MAX 100
 /** Smallest accepted gap ratio d2/d1 of the capacitance model (GK_E_CONFIG below it): the
  * inverse's accuracy (a few eps) is established for d2/d1 in [1.0001, 100]; with nearly equal
- * gaps (found by fuzzing: d2/d1 = 1 + 1e-12) the differential signal of an offset-free sensor
- * degenerates and the quartic root near the electrode was lost. */
+ * gaps (such as d2/d1 = 1 + 1e-12) the differential signal of an offset-free sensor
+ * degenerates and the quartic root near the electrode is not resolved. */
 #define GK_TFG_GAP_RATIO_MIN 1.0001
 
 /** Longest mixing table (input samples, one phase period T) of the table path. */
@@ -188,7 +191,11 @@ typedef enum gk_tfg_demod_path {
 } gk_tfg_demod_path;
 
 /** Integer ADC input of the block calls gk_tfg_demod_process_i16/_i32: sample value
- *  x = scale * (code - offset). Codes at or beyond code_min/code_max are counted as clipped. */
+ *  x = scale * (code - offset). Codes at or beyond code_min/code_max are counted as clipped.
+ *  The default code range is -32768..32767 for the int32 call too: for a converter of another
+ *  width set code_min/code_max to its range, or the clip count means nothing. In the float
+ *  build an int32 code of magnitude above 2^24 is rounded when it is converted to float
+ *  (24-bit significand). */
 typedef struct gk_tfg_adc {
     gk_real scale;    /**< input units per code, finite, != 0; default 1 */
     gk_real offset;   /**< code of a zero input (codes), finite; default 0 */
