@@ -280,7 +280,9 @@ gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg);
  * settle_tol outside (0, GK_TFG_SETTLE_TOL_MAX], cutoff >= fs/(4D) (passband in the lower
  * half of the output band, boxcar droop at the cutoff above 0.9), input_bw < 0 or
  * input_bw >= f0, alias_floor_db
- * outside [0, GK_TFG_ALIAS_DB_MAX], an f0/fs too small for the 64-bit phase increment, a
+ * outside [0, GK_TFG_ALIAS_DB_MAX], retune_hz < 0, f0 - retune_hz <= the input band (input_bw,
+ * or the cutoff when input_bw is 0), f0 + retune_hz >= fs/2, an f0/fs (or (f0 - retune_hz)/fs)
+ * too small for the 64-bit phase increment, a
  * filter design that under- or overflows, a settling count above GK_TFG_SETTLE_MAX, and an
  * alias-rejection figure (gk_tfg_demod_alias_check()) below alias_floor_db.
  * All-or-nothing: every check (including the filter design and the settling count, computed
