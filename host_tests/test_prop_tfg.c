@@ -483,6 +483,9 @@ static void same_cap(const gk_tfg_cap *a, const gk_tfg_cap *b)
     EQ_R(a, b, inv_q);
     EQ_R(a, b, rm1);
     EQ_R(a, b, gain);
+    EQ_R(a, b, kt);
+    EQ_R(a, b, ferr);
+    EQ_I(a, b, nfast);
 }
 
 typedef struct cap_box {

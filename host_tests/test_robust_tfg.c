@@ -261,7 +261,7 @@ static void test_cap_matrix(void)
     };
     static const gk_status w_fwd[RC_COUNT] = {INV, INV, INV, OK, RNG, OK, RNG};
     static const gk_status w_inv[RC_COUNT] = {INV, INV, INV, OK, OK, OK, OK};
-    gk_tfg_cap_config c = {GK_R(1e-17), GK_R(2e-6), GK_R(4e-6)};
+    gk_tfg_cap_config c = {GK_R(1e-17), GK_R(2e-6), GK_R(4e-6), GK_R(0.5)};
     GUARDED(gk_tfg_cap_config) cg;
     int f, v;
     gk_real out;

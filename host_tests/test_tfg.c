@@ -656,6 +656,7 @@ static void test_no_phase_drift_long_run(void)
 static gk_tfg_cap_config cap_paper(void)
 {
     gk_tfg_cap_config c;
+    (void)gk_tfg_cap_config_default(&c);
     c.eps_as = (gk_real)(8.8541878128e-12 * 1e-9); /* eps0 * 1e-9 m^2 */
     c.d1_m = (gk_real)1e-6;
     c.d2_m = (gk_real)2e-6;
@@ -716,9 +717,11 @@ static void test_cap_linearize_removes_cubic(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, capx_gain(&c, &g));
     TEST_ASSERT_DOUBLE_WITHIN(1e-6 * (double)g, 4 * e * (1e12 - 0.25e12), (double)g);
     TEST_ASSERT_EQUAL_INT(GK_OK, capx_linearize(&c, (gk_real)dcl, (gk_real)dcr, &out));
-    /* cancellation in v_L - v_R: relative error ~ eps * |V|/|V0| = 100 eps -> 400 eps */
-    TEST_ASSERT_DOUBLE_WITHIN(400 * GK_REAL_EPSILON * 2 * V0 * (double)g, 2 * V0 * (double)g,
-                              (double)out);
+    /* cancellation in v_L - v_R: relative error ~ eps * |V|/|V0| = 100 eps -> 400 eps, plus
+     * the fast path's fit error (at most GK_TFG_CAP_FAST_TOL d1 per gyro, d2/d1 = 2) */
+    TEST_ASSERT_DOUBLE_WITHIN(400 * GK_REAL_EPSILON * 2 * V0 * (double)g +
+                                  2 * GK_TFG_CAP_FAST_TOL * 1e-6 * (double)g,
+                              2 * V0 * (double)g, (double)out);
     /* raw differential is off by far more than that (about 3/2 V^2 (1/d1^2+1/d2^2) = 7.5 %
      * at the instantaneous level) */
     TEST_ASSERT_TRUE(fabs((dcl - dcr) - 2 * V0 * (double)g) > 0.05 * 2 * V0 * (double)g);
@@ -752,6 +755,88 @@ static void test_cap_bad_inputs(void)
     TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, capx_forward(&c, (gk_real)1e-6, &v));
     TEST_ASSERT_EQUAL_INT(GK_E_INVALID, capx_linearize(&c, 0, (gk_real)NAN, &v));
+    {
+        static const double bad[] = {0.0, 1.0, -0.25, 1.5};
+        size_t i;
+        for (i = 0; i < 4; i++) {
+            b = c;
+            b.fast_range = (gk_real)bad[i];
+            TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
+        }
+        b = c;
+        b.fast_range = (gk_real)NAN;
+        TEST_ASSERT_EQUAL_INT(GK_E_CONFIG, cap_init_status(&b));
+    }
+}
+
+/* v with dc_exact(v) = dc, by bisection in double on the forward model of this file (an
+ * independent reference for the inverse: 200 halvings of (-d1, d1)). */
+static double v_bisect(double dc, double e, double d1, double d2)
+{
+    double lo = -d1, hi = d1;
+    int i;
+    for (i = 0; i < 200; i++) {
+        double m = 0.5 * (lo + hi);
+        if (m <= lo || m >= hi) break;
+        if (dc_exact(m, e, d1, d2) < dc)
+            lo = m;
+        else
+            hi = m;
+    }
+    return 0.5 * (lo + hi);
+}
+
+static void test_cap_fast_path(void)
+{
+    /* linearize(dc, 0)/G is the fast path's v(dc) (v(0) = 0 exactly). Over |v| <= fast_range
+     * d1 it stays within the reported bound (plus rounding: G v, the division by G and the
+     * conversion of dC, 16 eps d1) of the bisected inverse; for d2/d1 >= 2 the bound meets the
+     * target GK_TFG_CAP_FAST_TOL d1 (float: every tested ratio). Beyond the range the call
+     * inverts exactly (16 eps |v|, as test_cap_roundtrip). */
+    static const double ratios[] = {1.05, 2.0, 10.0, 100.0};
+    static const double ranges[] = {0.5, 0.2, 0.5, 0.5};
+    size_t i, j;
+    for (i = 0; i < 4; i++) {
+        gk_tfg_cap_config c = cap_paper();
+        gk_tfg_cap cap;
+        gk_real g, err, out;
+        uint32_t nt;
+        double d1, d2, e, xm = ranges[i];
+        c.d2_m = (gk_real)(1e-6 * ratios[i]);
+        c.fast_range = (gk_real)xm;
+        d1 = (double)c.d1_m;
+        d2 = (double)c.d2_m;
+        e = (double)c.eps_as;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_init(&cap, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_gain(&cap, &g));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_fast_info(&cap, &nt, &err));
+        TEST_ASSERT_TRUE(nt >= 1u && nt <= GK_TFG_CAP_FAST_NMAX);
+        TEST_ASSERT_TRUE((double)err > 0.0);
+        if (GK_REAL_IS_FLOAT || ratios[i] >= 2.0)
+            TEST_ASSERT_TRUE((double)err <= GK_TFG_CAP_FAST_TOL * d1);
+        for (j = 0; j <= 400; j++) {
+            double v = d1 * xm * (-1.0 + 2.0 * (double)j / 400.0) * (1.0 - 1e-6);
+            gk_real dcr = (gk_real)dc_exact(v, e, d1, d2);
+            double vref = v_bisect((double)dcr, e, d1, d2);
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_linearize(&cap, dcr, 0, &out));
+            TEST_ASSERT_DOUBLE_WITHIN((double)err + 16 * GK_REAL_EPSILON * d1, vref,
+                                      (double)out / (double)g);
+        }
+        for (j = 0; j <= 40; j++) {
+            double v = d1 * (xm + (0.999 - xm) * (double)j / 40.0) * (j % 2 ? -1.0 : 1.0);
+            gk_real dcr = (gk_real)dc_exact(v * 1.001, e, d1, d2);
+            double vref = v_bisect((double)dcr, e, d1, d2);
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_cap_linearize(&cap, dcr, 0, &out));
+            TEST_ASSERT_DOUBLE_WITHIN(16 * GK_REAL_EPSILON * fabs(vref), vref,
+                                      (double)out / (double)g);
+        }
+        /* a corrupted term count is refused */
+        cap.nfast = GK_TFG_CAP_FAST_NMAX + 1u;
+        TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_cap_linearize(&cap, 0, 0, &out));
+        cap.nfast = 0u;
+        TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT, gk_tfg_cap_linearize(&cap, 0, 0, &out));
+    }
+    TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_cap_fast_info(NULL, NULL, NULL));
 }
 
 /* ---------------- settling (GK_W_NOT_SETTLED) ---------------- */
@@ -1417,6 +1502,7 @@ int main(void)
     RUN_TEST(test_corrupted_fields_not_trusted);
     RUN_TEST(test_response_at_subnormal_frequency);
     RUN_TEST(test_cap_instance_shape);
+    RUN_TEST(test_cap_fast_path);
     RUN_TEST(test_table_path_exact_and_split_independent);
     RUN_TEST(test_table_path_matches_nco_path);
     RUN_TEST(test_integer_adc_input);

@@ -30,12 +30,57 @@ gk_status gk_tfg_cap_config_default(gk_tfg_cap_config *cfg)
     cfg->eps_as = GK_R(8.8541878128e-20);
     cfg->d1_m = GK_R(1e-6);
     cfg->d2_m = GK_R(2e-6);
+    cfg->fast_range = GK_R(GK_TFG_CAP_FAST_RANGE_DEFAULT);
     return GK_OK;
+}
+
+/* Nodes of the fast path's fit (more than the terms kept: the extra coefficients estimate the
+ * truncation error). */
+#define FAST_NODES (GK_TFG_CAP_FAST_NMAX + 8u)
+
+static gk_real solve_unit(gk_real s, gk_real rm1);
+
+/* Fit of the fast path: x(t)/t = sum_k a_k T_k(u), u = 2 t^2 - 1, t = s/s_max in (0, 1] (x the
+ * exact root of s, s_max the s of x = xm), from the exact root at FAST_NODES Chebyshev nodes of
+ * u (t > 0 at every node). a[0..GK_TFG_CAP_FAST_NMAX-1] out; returns the number of terms n, the
+ * fewest whose estimated error bound (sum of |a_k|, k >= n, over all computed coefficients,
+ * doubled for the aliasing of the uncomputed ones; |T_k| <= 1 and |t| <= 1) is below
+ * GK_TFG_CAP_FAST_TOL, else GK_TFG_CAP_FAST_NMAX; *err the bound of that n. */
+static uint32_t fast_fit(gk_real smax, gk_real rm1, gk_real *a, gk_real *err)
+{
+    gk_real g[FAST_NODES], tail = GK_R(0.0);
+    const gk_real pi = GK_R(3.14159265358979323846), w = pi / (gk_real)FAST_NODES;
+    uint32_t j, k, n = GK_TFG_CAP_FAST_NMAX;
+    for (j = 0; j < FAST_NODES; j++) {
+        const gk_real u = GK_COS(w * ((gk_real)j + GK_R(0.5)));
+        const gk_real t = GK_SQRT(GK_R(0.5) * (GK_R(1.0) + u));
+        g[j] = solve_unit(t * smax, rm1) / t;
+    }
+    *err = GK_R(0.0);
+    /* coefficients from the highest down; tail = sum of |a_i|, i > k */
+    for (k = FAST_NODES; k-- > 0u;) {
+        gk_real sum = GK_R(0.0);
+        for (j = 0; j < FAST_NODES; j++)
+            sum += g[j] * GK_COS(w * (gk_real)k * ((gk_real)j + GK_R(0.5)));
+        sum *= (k == 0u ? GK_R(1.0) : GK_R(2.0)) / (gk_real)FAST_NODES;
+        if (k < GK_TFG_CAP_FAST_NMAX) {
+            a[k] = sum;
+            /* k + 1 terms: the error is at most the tail (doubled for aliasing) */
+            if (k + 1u == GK_TFG_CAP_FAST_NMAX || GK_R(2.0) * tail <= GK_R(GK_TFG_CAP_FAST_TOL)) {
+                n = k + 1u;
+                *err = GK_R(2.0) * tail;
+            }
+        }
+        tail += GK_FABS(sum);
+    }
+    return n;
 }
 
 gk_status gk_tfg_cap_init(gk_tfg_cap *c, const gk_tfg_cap_config *cfg)
 {
-    gk_real e, d1, d2, e4, dd, inv_q, rm1, gain, r;
+    gk_real e, d1, d2, e4, dd, inv_q, rm1, gain, r, xm, smax, kt, ferr;
+    gk_real a[GK_TFG_CAP_FAST_NMAX];
+    uint32_t n, k;
     if (!c || !cfg) return GK_E_NULL;
     if (gki_tfg_overlap(c, sizeof *c, cfg, sizeof *cfg)) return GK_E_ALIAS;
     e = cfg->eps_as;
@@ -66,6 +111,18 @@ gk_status gk_tfg_cap_init(gk_tfg_cap *c, const gk_tfg_cap_config *cfg)
     if (!gk_finite(e4) || !gk_finite(inv_q) || !gk_finite(gain) || !(inv_q > GK_R(0.0)) ||
         !(gain > GK_R(0.0)))
         return GK_E_CONFIG;
+    xm = cfg->fast_range;
+    if (!gk_finite(xm) || !(xm > GK_R(0.0)) || !(xm < GK_R(1.0))) return GK_E_CONFIG;
+    /* s of x = xm, formed like solve_unit's Newton residual (no cancellation for d2 ~ d1) */
+    smax = xm / (((GK_R(1.0) - xm) * (GK_R(1.0) + xm)) *
+                 ((rm1 + (GK_R(1.0) - xm)) * (GK_R(2.0) + rm1 - (GK_R(1.0) - xm))));
+    kt = inv_q / smax;
+    if (!gk_finite(smax) || !gk_finite(kt) || !(kt > GK_R(0.0))) return GK_E_CONFIG;
+    n = fast_fit(smax, rm1, a, &ferr);
+    for (k = 0; k < GK_TFG_CAP_FAST_NMAX; k++) {
+        a[k] = k < n ? a[k] * d1 : GK_R(0.0);
+        if (!gk_finite(a[k])) return GK_E_CONFIG;
+    }
     c->magic = GK_MAGIC_TFG_CAP;
     c->pad_ = 0u;
     c->d1_m = d1;
@@ -75,6 +132,11 @@ gk_status gk_tfg_cap_init(gk_tfg_cap *c, const gk_tfg_cap_config *cfg)
     c->inv_q = inv_q;
     c->rm1 = rm1;
     c->gain = gain;
+    c->kt = kt;
+    c->ferr = ferr * d1;
+    c->nfast = n;
+    c->pad2_ = 0u;
+    for (k = 0; k < GK_TFG_CAP_FAST_NMAX; k++) c->cf[k] = a[k];
     return GK_OK;
 }
 
@@ -184,13 +246,43 @@ gk_status gk_tfg_cap_gain(const gk_tfg_cap *c, gk_real *g_f_per_m)
     return GK_OK;
 }
 
+gk_status gk_tfg_cap_fast_info(const gk_tfg_cap *c, uint32_t *n_terms, gk_real *err_m)
+{
+    if (!c || !n_terms || !err_m) return GK_E_NULL;
+    if (!cap_valid(c)) return GK_E_NOT_INIT;
+    *n_terms = c->nfast;
+    *err_m = c->ferr;
+    return GK_OK;
+}
+
+/* The fast path: inside the fitted range (|t| <= 1) the fit v = t sum_k cf[k] T_k(2t^2 - 1),
+ * summed by Clenshaw's recurrence (n terms, validated by the caller); outside it the exact
+ * inverse. */
+static gk_real fast_invert(const gk_tfg_cap *c, uint32_t n, gk_real dc_f)
+{
+    const gk_real t = dc_f * c->kt;
+    gk_real u2, b1 = GK_R(0.0), b2 = GK_R(0.0);
+    uint32_t k;
+    if (!(GK_FABS(t) <= GK_R(1.0))) return invert(c, dc_f);
+    u2 = GK_R(4.0) * t * t - GK_R(2.0);
+    for (k = n - 1u; k > 0u; k--) {
+        const gk_real b0 = c->cf[k] + u2 * b1 - b2;
+        b2 = b1;
+        b1 = b0;
+    }
+    return t * (c->cf[0] + GK_R(0.5) * u2 * b1 - b2);
+}
+
 gk_status gk_tfg_cap_linearize(const gk_tfg_cap *c, gk_real dcl_f, gk_real dcr_f, gk_real *c_lin_f)
 {
     gk_real out;
+    uint32_t n;
     if (!c || !c_lin_f) return GK_E_NULL;
     if (!cap_valid(c)) return GK_E_NOT_INIT;
+    n = c->nfast;
+    if (n == 0u || n > GK_TFG_CAP_FAST_NMAX) return GK_E_NOT_INIT;
     if (!gk_finite(dcl_f) || !gk_finite(dcr_f)) return GK_E_INVALID;
-    out = c->gain * (invert(c, dcl_f) - invert(c, dcr_f));
+    out = c->gain * (fast_invert(c, n, dcl_f) - fast_invert(c, n, dcr_f));
     if (!gk_finite(out)) return GK_E_OVERFLOW;
     *c_lin_f = out;
     return GK_OK;

@@ -80,14 +80,16 @@
  * Eqs. (A1)-(A2) of Fang et al. (2018): dC = 4*eps_as*v*(1/(d1^2 - v^2) - 1/(d2^2 - v^2))
  * with 0 < d1 < d2 the two initial gaps and eps_as = permittivity x overlap area of one
  * capacitor group (F*m). Call order: gk_tfg_cap_config_default(), override, gk_tfg_cap_init()
- * (validates once: GK_E_CONFIG; derives the constants), then forward/invert/gain/linearize on
+ * (validates once: GK_E_CONFIG; derives the constants and fits the fast path of
+ * gk_tfg_cap_linearize()), then forward/invert/gain/linearize on
  * the const instance (they check only the instance's magic, never the configuration again).
  * gk_tfg_cap_invert() returns the unique v in (-d1, d1): closed form (quartic solved by a
  * resolvent cubic), then Newton steps that remove its rounding: at least two, at most eight,
  * stopping after the second once a step is below one ulp (more than two only for d2 close to
  * d1 with |v| near d1, where the closed form cancels); gk_tfg_cap_linearize() inverts both
  * gyros and returns G*(v_L - v_R), G = 4*eps_as*(1/d1^2 - 1/d2^2): the differential capacitance
- * a perfectly linear sensor of the same small-signal gain would give (no cubic term, eq. 10).
+ * a perfectly linear sensor of the same small-signal gain would give (no cubic term, eq. 10);
+ * it inverts by a polynomial fit made at init over |v| <= fast_range*d1 (exact beyond it).
  */
 #ifndef GYROKIT_TFG_H
 #define GYROKIT_TFG_H
@@ -397,12 +399,27 @@ gk_status gk_tfg_demod_response(const gk_tfg_demod *d, gk_real f_hz, gk_real *ma
 /** Output rate fs/D (Hz). Returns GK_OK, GK_E_NULL, GK_E_NOT_INIT. */
 gk_status gk_tfg_demod_output_rate(const gk_tfg_demod *d, gk_real *fout_hz);
 
+/** Default operating range of the fast linearisation path (largest |v|/d1). */
+#define GK_TFG_CAP_FAST_RANGE_DEFAULT 0.5
+/** Most Chebyshev terms of the fast linearisation path (its worst-case per-sample cost). */
+#define GK_TFG_CAP_FAST_NMAX 20u
+/** Error target of the fast path's fit, relative to d1: init uses the fewest terms (at most
+ *  GK_TFG_CAP_FAST_NMAX) whose error estimate is below it. */
+#if GK_REAL_IS_FLOAT
+#define GK_TFG_CAP_FAST_TOL 1e-6
+#else
+#define GK_TFG_CAP_FAST_TOL 1e-11
+#endif
+
 /** Parallel-plate differential capacitance model of one gyro (eqs. A1-A2). */
 typedef struct gk_tfg_cap_config {
-    gk_real eps_as; /**< permittivity x overlap area of one capacitor group (F*m), > 0 */
-    gk_real d1_m;   /**< smaller initial gap (m), > 0 */
-    gk_real d2_m;   /**< larger initial gap (m), GK_TFG_GAP_RATIO_MIN*d1 <= d2 <=
-                         GK_TFG_GAP_RATIO_MAX*d1 */
+    gk_real eps_as;     /**< permittivity x overlap area of one capacitor group (F*m), > 0 */
+    gk_real d1_m;       /**< smaller initial gap (m), > 0 */
+    gk_real d2_m;       /**< larger initial gap (m), GK_TFG_GAP_RATIO_MIN*d1 <= d2 <=
+                             GK_TFG_GAP_RATIO_MAX*d1 */
+    gk_real fast_range; /**< operating range of the fast path of gk_tfg_cap_linearize(): the
+                             largest |v|/d1 it covers, in (0, 1); default
+                             GK_TFG_CAP_FAST_RANGE_DEFAULT */
 } gk_tfg_cap_config;
 
 /** Capacitance model instance (caller-owned; contents private): the validated configuration
@@ -411,13 +428,18 @@ typedef struct gk_tfg_cap {
     /** @cond GK_PRIVATE */
     uint32_t magic;
     uint32_t pad_;
-    gk_real d1_m;  /**< smaller gap (m) */
-    gk_real d2_m;  /**< larger gap (m) */
-    gk_real e4;    /**< 4*eps_as (F*m) */
-    gk_real dd;    /**< (d2 - d1)*(d2 + d1) (m^2): dC = e4 v (dd/((d1^2-v^2)(d2^2-v^2))) */
-    gk_real inv_q; /**< d1^3/(4*eps_as*(d2^2 - d1^2)) (1/F): s = dC*inv_q */
-    gk_real rm1;   /**< (d2 - d1)/d1 */
-    gk_real gain;  /**< G = 4*eps_as*(1/d1^2 - 1/d2^2) (F/m) */
+    gk_real d1_m;   /**< smaller gap (m) */
+    gk_real d2_m;   /**< larger gap (m) */
+    gk_real e4;     /**< 4*eps_as (F*m) */
+    gk_real dd;     /**< (d2 - d1)*(d2 + d1) (m^2): dC = e4 v (dd/((d1^2-v^2)(d2^2-v^2))) */
+    gk_real inv_q;  /**< d1^3/(4*eps_as*(d2^2 - d1^2)) (1/F): s = dC*inv_q */
+    gk_real rm1;    /**< (d2 - d1)/d1 */
+    gk_real gain;   /**< G = 4*eps_as*(1/d1^2 - 1/d2^2) (F/m) */
+    gk_real kt;     /**< fast path: t = dC*kt, |t| <= 1 over the fitted range (1/F) */
+    gk_real ferr;   /**< fast path: error bound estimate of the fit (m) */
+    uint32_t nfast; /**< fast path: Chebyshev terms used */
+    uint32_t pad2_;
+    gk_real cf[GK_TFG_CAP_FAST_NMAX]; /**< fast path: v = t sum_k cf[k] T_k(2t^2 - 1) (m) */
     /** @endcond */
 } gk_tfg_cap;
 
@@ -429,8 +451,9 @@ gk_status gk_tfg_cap_config_default(gk_tfg_cap_config *cfg);
 /** Validate cfg and initialise c (all-or-nothing, like gk_tfg_demod_init()).
  *  Returns GK_OK; GK_E_NULL; GK_E_ALIAS (*cfg overlaps *c); GK_E_CONFIG for a non-finite
  *  field, eps_as <= 0, d1 <= 0, d2/d1 outside [GK_TFG_GAP_RATIO_MIN, GK_TFG_GAP_RATIO_MAX]
- *  (a few ulps of slack so that the limits as typed are accepted), or derived constants that
- *  overflow. */
+ *  (a few ulps of slack so that the limits as typed are accepted), fast_range outside (0, 1),
+ *  or derived constants that overflow. Fits the fast path of gk_tfg_cap_linearize()
+ *  (GK_TFG_CAP_FAST_NMAX + 8 exact inverses and their cosine sums: bounded, no heap). */
 gk_status gk_tfg_cap_init(gk_tfg_cap *c, const gk_tfg_cap_config *cfg);
 
 /** Back to the state right after init (the model has no run-time state: checks only).
@@ -450,9 +473,23 @@ gk_status gk_tfg_cap_invert(const gk_tfg_cap *c, gk_real dc_f, gk_real *v_m);
 gk_status gk_tfg_cap_gain(const gk_tfg_cap *c, gk_real *g_f_per_m);
 
 /** Linearised TFG output G*(v_L - v_R) (F) from the two per-gyro readouts dC_L, dC_R (F).
- *  Returns GK_OK; GK_E_NULL; GK_E_NOT_INIT; GK_E_INVALID (a readout non-finite);
- *  GK_E_OVERFLOW. */
+ *  Fast path: each v is the fit of the inverse made at init (gk_tfg_cap_init(): Chebyshev
+ *  series in u = 2t^2 - 1 times t, t = dC/dC(fast_range*d1), at most GK_TFG_CAP_FAST_NMAX
+ *  terms, summed by Clenshaw's recurrence: a fixed cost per readout, no libm) for readouts
+ *  with |v| <= fast_range*d1; a readout beyond the range is inverted exactly
+ *  (gk_tfg_cap_invert(): its cost). Error of v against the exact inverse: below the bound
+ *  gk_tfg_cap_fast_info() reports (plus rounding, a few ulps of d1).
+ *  Returns GK_OK; GK_E_NULL; GK_E_NOT_INIT (also a corrupted term count); GK_E_INVALID (a
+ *  readout non-finite); GK_E_OVERFLOW. */
 gk_status gk_tfg_cap_linearize(const gk_tfg_cap *c, gk_real dcl_f, gk_real dcr_f, gk_real *c_lin_f);
+
+/** The fast path of gk_tfg_cap_linearize(): *n_terms Chebyshev terms (the fewest, at most
+ *  GK_TFG_CAP_FAST_NMAX, whose estimated bound is below GK_TFG_CAP_FAST_TOL*d1) and *err_m,
+ *  the estimated bound (m) of |v_fit - v| over |v| <= fast_range*d1 (twice the sum of the
+ *  magnitudes of the dropped coefficients of a fit through GK_TFG_CAP_FAST_NMAX + 8 nodes;
+ *  above GK_TFG_CAP_FAST_TOL*d1 when the range needs more terms than the build holds).
+ *  Returns GK_OK, GK_E_NULL, GK_E_NOT_INIT. */
+gk_status gk_tfg_cap_fast_info(const gk_tfg_cap *c, uint32_t *n_terms, gk_real *err_m);
 
 #ifdef __cplusplus
 }
