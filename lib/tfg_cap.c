@@ -30,7 +30,7 @@ gk_status gk_tfg_cap_config_default(gk_tfg_cap_config *cfg)
     cfg->eps_as = GK_R(8.8541878128e-20);
     cfg->d1_m = GK_R(1e-6);
     cfg->d2_m = GK_R(2e-6);
-    cfg->fast_range = GK_R(GK_TFG_CAP_FAST_RANGE_DEFAULT);
+    cfg->fast_range = (gk_real)GK_TFG_CAP_FAST_RANGE_DEFAULT;
     return GK_OK;
 }
 
@@ -46,13 +46,23 @@ static gk_real solve_unit(gk_real s, gk_real rm1);
  * fewest whose estimated error bound (sum of |a_k|, k >= n, over all computed coefficients,
  * doubled for the aliasing of the uncomputed ones; |T_k| <= 1 and |t| <= 1) is below
  * GK_TFG_CAP_FAST_TOL, else GK_TFG_CAP_FAST_NMAX; *err the bound of that n. */
+/* cos(pi m/q) for integers m >= 0, q > 0, from the argument reduced exactly to [0, pi/2] */
+static gk_real cos_pi_ratio(uint32_t m, uint32_t q)
+{
+    const gk_real pi = GK_R(3.14159265358979323846);
+    m %= 2u * q;
+    if (m > q) m = 2u * q - m;
+    if (2u * m > q) return -GK_COS(pi * (gk_real)(q - m) / (gk_real)q);
+    return GK_COS(pi * (gk_real)m / (gk_real)q);
+}
+
 static uint32_t fast_fit(gk_real smax, gk_real rm1, gk_real *a, gk_real *err)
 {
     gk_real g[FAST_NODES], tail = GK_R(0.0);
-    const gk_real pi = GK_R(3.14159265358979323846), w = pi / (gk_real)FAST_NODES;
     uint32_t j, k, n = GK_TFG_CAP_FAST_NMAX;
+    /* node j: u_j = cos(pi (2j + 1)/(2 FAST_NODES)) */
     for (j = 0; j < FAST_NODES; j++) {
-        const gk_real u = GK_COS(w * ((gk_real)j + GK_R(0.5)));
+        const gk_real u = cos_pi_ratio(2u * j + 1u, 2u * FAST_NODES);
         const gk_real t = GK_SQRT(GK_R(0.5) * (GK_R(1.0) + u));
         g[j] = solve_unit(t * smax, rm1) / t;
     }
@@ -61,12 +71,13 @@ static uint32_t fast_fit(gk_real smax, gk_real rm1, gk_real *a, gk_real *err)
     for (k = FAST_NODES; k-- > 0u;) {
         gk_real sum = GK_R(0.0);
         for (j = 0; j < FAST_NODES; j++)
-            sum += g[j] * GK_COS(w * (gk_real)k * ((gk_real)j + GK_R(0.5)));
+            sum += g[j] * cos_pi_ratio(k * (2u * j + 1u), 2u * FAST_NODES);
         sum *= (k == 0u ? GK_R(1.0) : GK_R(2.0)) / (gk_real)FAST_NODES;
         if (k < GK_TFG_CAP_FAST_NMAX) {
             a[k] = sum;
             /* k + 1 terms: the error is at most the tail (doubled for aliasing) */
-            if (k + 1u == GK_TFG_CAP_FAST_NMAX || GK_R(2.0) * tail <= GK_R(GK_TFG_CAP_FAST_TOL)) {
+            if (k + 1u == GK_TFG_CAP_FAST_NMAX ||
+                GK_R(2.0) * tail <= (gk_real)GK_TFG_CAP_FAST_TOL) {
                 n = k + 1u;
                 *err = GK_R(2.0) * tail;
             }
@@ -116,7 +127,7 @@ gk_status gk_tfg_cap_init(gk_tfg_cap *c, const gk_tfg_cap_config *cfg)
     /* s of x = xm, formed like solve_unit's Newton residual (no cancellation for d2 ~ d1) */
     smax = xm / (((GK_R(1.0) - xm) * (GK_R(1.0) + xm)) *
                  ((rm1 + (GK_R(1.0) - xm)) * (GK_R(2.0) + rm1 - (GK_R(1.0) - xm))));
-    kt = inv_q / smax;
+    kt = GK_R(1.0) / smax;
     if (!gk_finite(smax) || !gk_finite(kt) || !(kt > GK_R(0.0))) return GK_E_CONFIG;
     n = fast_fit(smax, rm1, a, &ferr);
     for (k = 0; k < GK_TFG_CAP_FAST_NMAX; k++) {
@@ -260,7 +271,8 @@ gk_status gk_tfg_cap_fast_info(const gk_tfg_cap *c, uint32_t *n_terms, gk_real *
  * inverse. */
 static gk_real fast_invert(const gk_tfg_cap *c, uint32_t n, gk_real dc_f)
 {
-    const gk_real t = dc_f * c->kt;
+    /* t = s/s_max (inv_q/s_max alone can overflow in float for a denormal eps_as) */
+    const gk_real t = (dc_f * c->inv_q) * c->kt;
     gk_real u2, b1 = GK_R(0.0), b2 = GK_R(0.0);
     uint32_t k;
     if (!(GK_FABS(t) <= GK_R(1.0))) return invert(c, dc_f);

@@ -435,7 +435,7 @@ typedef struct gk_tfg_cap {
     gk_real inv_q;  /**< d1^3/(4*eps_as*(d2^2 - d1^2)) (1/F): s = dC*inv_q */
     gk_real rm1;    /**< (d2 - d1)/d1 */
     gk_real gain;   /**< G = 4*eps_as*(1/d1^2 - 1/d2^2) (F/m) */
-    gk_real kt;     /**< fast path: t = dC*kt, |t| <= 1 over the fitted range (1/F) */
+    gk_real kt;     /**< fast path: 1/s_max, t = dC*inv_q*kt, |t| <= 1 over the fitted range */
     gk_real ferr;   /**< fast path: error bound estimate of the fit (m) */
     uint32_t nfast; /**< fast path: Chebyshev terms used */
     uint32_t pad2_;
