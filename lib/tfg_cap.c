@@ -267,22 +267,34 @@ gk_status gk_tfg_cap_fast_info(const gk_tfg_cap *c, uint32_t *n_terms, gk_real *
 }
 
 /* The fast path: inside the fitted range (|t| <= 1) the fit v = t sum_k cf[k] T_k(2t^2 - 1),
- * summed by Clenshaw's recurrence (n terms, validated by the caller); outside it the exact
- * inverse. */
-static gk_real fast_invert(const gk_tfg_cap *c, uint32_t n, gk_real dc_f)
+ * summed by Clenshaw's recurrence (n terms, validated by the caller) for both readouts in one
+ * pass; a readout outside the range is inverted exactly. Returns v_L - v_R. */
+static gk_real fast_diff(const gk_tfg_cap *c, uint32_t n, gk_real dcl_f, gk_real dcr_f)
 {
     /* t = s/s_max (inv_q/s_max alone can overflow in float for a denormal eps_as) */
-    const gk_real t = (dc_f * c->inv_q) * c->kt;
-    gk_real u2, b1 = GK_R(0.0), b2 = GK_R(0.0);
+    const gk_real tl = (dcl_f * c->inv_q) * c->kt, tr = (dcr_f * c->inv_q) * c->kt;
+    const gk_real *cf = c->cf;
+    gk_real ul, ur, l1 = GK_R(0.0), l2 = GK_R(0.0), r1 = GK_R(0.0), r2 = GK_R(0.0);
     uint32_t k;
-    if (!(GK_FABS(t) <= GK_R(1.0))) return invert(c, dc_f);
-    u2 = GK_R(4.0) * t * t - GK_R(2.0);
-    for (k = n - 1u; k > 0u; k--) {
-        const gk_real b0 = c->cf[k] + u2 * b1 - b2;
-        b2 = b1;
-        b1 = b0;
+    if (!(GK_FABS(tl) <= GK_R(1.0)) || !(GK_FABS(tr) <= GK_R(1.0)))
+        return invert(c, dcl_f) - invert(c, dcr_f);
+    ul = GK_R(4.0) * tl * tl - GK_R(2.0);
+    ur = GK_R(4.0) * tr * tr - GK_R(2.0);
+    /* b_k = cf[k] + 2u b_{k+1} - b_{k+2}, k = n-1 .. 1, two steps per pass (b1 the latest,
+     * b2 the one before; no register moves) */
+    k = n - 1u;
+    if (k & 1u) {
+        l1 = cf[k];
+        r1 = cf[k];
+        k--;
     }
-    return t * (c->cf[0] + GK_R(0.5) * u2 * b1 - b2);
+    for (; k > 0u; k -= 2u) {
+        l2 = cf[k] + ul * l1 - l2;
+        r2 = cf[k] + ur * r1 - r2;
+        l1 = cf[k - 1u] + ul * l2 - l1;
+        r1 = cf[k - 1u] + ur * r2 - r1;
+    }
+    return tl * (cf[0] + GK_R(0.5) * ul * l1 - l2) - tr * (cf[0] + GK_R(0.5) * ur * r1 - r2);
 }
 
 gk_status gk_tfg_cap_linearize(const gk_tfg_cap *c, gk_real dcl_f, gk_real dcr_f, gk_real *c_lin_f)
@@ -293,9 +305,14 @@ gk_status gk_tfg_cap_linearize(const gk_tfg_cap *c, gk_real dcl_f, gk_real dcr_f
     if (!cap_valid(c)) return GK_E_NOT_INIT;
     n = c->nfast;
     if (n == 0u || n > GK_TFG_CAP_FAST_NMAX) return GK_E_NOT_INIT;
-    if (!gk_finite(dcl_f) || !gk_finite(dcr_f)) return GK_E_INVALID;
-    out = c->gain * (fast_invert(c, n, dcl_f) - fast_invert(c, n, dcr_f));
-    if (!gk_finite(out)) return GK_E_OVERFLOW;
+    /* both readouts finite exactly when h = dcl/2 - dcr/2 is (it cannot overflow); a real x
+     * is finite exactly when x - x == 0 (one test each, no call) */
+    {
+        const gk_real h = GK_R(0.5) * dcl_f - GK_R(0.5) * dcr_f;
+        if (!(h - h == GK_R(0.0))) return GK_E_INVALID;
+    }
+    out = c->gain * fast_diff(c, n, dcl_f, dcr_f);
+    if (!(out - out == GK_R(0.0))) return GK_E_OVERFLOW;
     *c_lin_f = out;
     return GK_OK;
 }

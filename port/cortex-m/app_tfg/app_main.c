@@ -11,8 +11,9 @@
  *   main loop: drains the TX ring into a candump -L log on the host (semihosting).
  *
  * Linearised channel (the record's per-gyro readouts dC_L, dC_R, a second 2-channel converter
- * on the same DMA events): each sample pair -> gk_tfg_cap_linearize() (exact inverse of the
- * parallel-plate model of both gyros, eqs. A1-A2) -> gk_tfg_demod_process() (a second
+ * on the same DMA events): each sample pair -> gk_tfg_cap_linearize() (inverse of the
+ * parallel-plate model of both gyros, eqs. A1-A2, by its fast path fitted at init over the
+ * converter's whole range) -> gk_tfg_demod_process() (a second
  * instance, table path) -> one text line per output (REC_LIN_LOG), compared on the host with
  * the same pipeline. Its cost is counted and printed apart from the main channel's.
  *
@@ -204,6 +205,24 @@ static int setup(void)
         cc.d2_m = (gk_real)REC_D2_M;
         st = gk_tfg_cap_init(&cap, &cc);
         if (st != GK_OK) return (int)st;
+        {
+            /* fast path over the converter's whole range: the largest |v|/d1 of a code,
+             * exact inverse of the end codes, 1 % margin (a readout is never outside it,
+             * so every sample costs the fast path's fixed count) */
+            gk_real v_lo, v_hi, xm;
+            st = gk_tfg_cap_invert(
+                &cap, (gk_real)REC_LR_LSB * ((gk_real)INT16_MIN - (gk_real)REC_LR_OFFSET), &v_lo);
+            if (st != GK_OK) return (int)st;
+            st = gk_tfg_cap_invert(
+                &cap, (gk_real)REC_LR_LSB * ((gk_real)INT16_MAX - (gk_real)REC_LR_OFFSET), &v_hi);
+            if (st != GK_OK) return (int)st;
+            xm = (-v_lo > v_hi ? -v_lo : v_hi) / cc.d1_m * (gk_real)1.01;
+            cc.fast_range = xm < (gk_real)GK_TFG_CAP_FAST_RANGE_DEFAULT
+                                ? xm
+                                : (gk_real)GK_TFG_CAP_FAST_RANGE_DEFAULT;
+            st = gk_tfg_cap_init(&cap, &cc);
+            if (st != GK_OK) return (int)st;
+        }
         c.phase_rad = (gk_real)REC_LIN_PHASE_RAD;
         c.scale = (gk_real)REC_LIN_SCALE;
         c.work = demod_lin_work;
