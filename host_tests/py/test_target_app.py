@@ -153,6 +153,17 @@ def _host_linearised(rec: dict[str, float], codes_lr: np.ndarray):
     cc.eps_as, cc.d1_m, cc.d2_m = rec["REC_EPS_AS"], rec["REC_D1_M"], rec["REC_D2_M"]
     cap = ffi.new("gk_tfg_cap *")
     assert lib.gk_tfg_cap_init(cap, cc) == lib.GK_OK
+    # the app's fast-path range: the end codes' |v|/d1 (exact inverse, float), 1 % margin
+    f32 = np.float32
+    lsb, off = f32(rec["REC_LR_LSB"]), f32(rec["REC_LR_OFFSET"])
+    v_end = ffi.new("gk_real *")
+    ends = []
+    for code in (-32768, 32767):
+        assert lib.gk_tfg_cap_invert(cap, float(lsb * (f32(code) - off)), v_end) == lib.GK_OK
+        ends.append(abs(f32(v_end[0])))
+    xm = f32(max(ends) / f32(cc.d1_m) * f32(1.01))
+    cc.fast_range = float(min(xm, f32(0.5)))
+    assert lib.gk_tfg_cap_init(cap, cc) == lib.GK_OK
     cfg = ffi.new("gk_tfg_demod_config *")
     assert lib.gk_tfg_demod_config_default(cfg) == lib.GK_OK
     cfg.fs_hz, cfg.f0_hz = rec["REC_FS_HZ"], rec["REC_F0_HZ"]
@@ -163,8 +174,6 @@ def _host_linearised(rec: dict[str, float], codes_lr: np.ndarray):
     d = ffi.new("gk_tfg_demod *")
     assert lib.gk_tfg_demod_init(d, cfg) == lib.GK_OK
     # the app's conversion in float: LSB * (code - offset), both rounded to float first
-    f32 = np.float32
-    lsb, off = f32(rec["REC_LR_LSB"]), f32(rec["REC_LR_OFFSET"])
     lr = (lsb * (codes_lr.astype(np.float32) - off)).astype(np.float32)
     x = ffi.new("gk_real[]", HALF)
     v = ffi.new("gk_real *")
@@ -186,8 +195,12 @@ def _host_linearised(rec: dict[str, float], codes_lr: np.ndarray):
 
 
 def test_app_linearised_channel_matches_host(app_run):
-    assert re.search(r"linearised channel: 300 outputs, 0 errors, [0-9.]+ instructions per input "
-                     r"sample", app_run), app_run
+    m = re.search(r"linearised channel: 300 outputs, 0 errors, ([0-9.]+) instructions per input "
+                  r"sample", app_run)
+    assert m, app_run
+    # fast path of gk_tfg_cap_linearize over the converter's range (3 terms) plus the
+    # demodulator: 121.2 measured, guard with the budget rule's 10 % (budgets.txt)
+    assert float(m.group(1)) <= 140.0, m.group(1)
     rec = _record_constants()
     codes_lr = np.fromfile(OUT / "record_lr.i16", dtype="<i2").reshape(-1, 2)
     assert codes_lr.shape[0] == int(rec["REC_N"])

@@ -25,7 +25,7 @@ import scipy.signal
 from gkpaths import CLI, ROOT
 from gyrosim import binding
 from gyrosim import tfg
-from gyrosim.tfg.c import (CDemod, GkError, c_cap_forward, c_cap_gain, c_cap_invert,
+from gyrosim.tfg.c import (CCap, CDemod, GkError, c_cap_forward, c_cap_gain, c_cap_invert,
                            c_cap_linearize, c_cap_status, c_demod)
 
 _ST = binding.status_codes("double")  # the header's values (the same in both real types)
@@ -297,6 +297,62 @@ def test_cap_invert_vs_reference(real, d2):
     f_r = tfg.diff_capacitance(v_in, e, a, b)
     cond = 1 + np.abs(v_in) / (a - np.abs(v_in))
     assert np.all(np.abs(f_c - f_r) <= 16 * eps * cond * np.abs(f_r))
+
+
+def _fit_error_ref(n, xm, d1, d2):
+    """Independent error figure of an n-term fit of the fast path's form (v/d1 = t p(2t^2 - 1),
+    t = s/s(xm d1), p a degree n-1 Chebyshev series): numpy's Chebyshev interpolant of the
+    reference inverse (gyrosim) at n nodes, its largest error (units of d1) on 4001 points."""
+    s_max = tfg.diff_capacitance(xm * d1, EPS_AS, d1, d2)
+
+    def g(u):
+        t = np.sqrt(0.5 * (1.0 + np.asarray(u)))
+        return tfg.linearize_capacitance(t * s_max, EPS_AS, d1, d2) / d1 / t
+
+    p = np.polynomial.chebyshev.Chebyshev(np.polynomial.chebyshev.chebinterpolate(g, n - 1))
+    t = np.linspace(1e-6, 1.0, 4001)
+    x_ref = tfg.linearize_capacitance(t * s_max, EPS_AS, d1, d2) / d1
+    return float(np.max(np.abs(t * p(2 * t * t - 1) - x_ref)))
+
+
+@pytest.mark.parametrize("real", REALS)
+@pytest.mark.parametrize("d2,xm", [(1.05e-6, 0.5), (2e-6, 0.5), (2e-6, 0.1), (10e-6, 0.3),
+                                   (100e-6, 0.5)])
+def test_cap_fast_path_vs_reference(real, d2, xm):
+    """gk_tfg_cap_linearize(dC, 0)/G is the fast path's v(dC) (v(0) = 0). Over |v| <= xm d1 it
+    agrees with the reference inverse to 4x the error of numpy's n-term Chebyshev interpolant
+    of the same form (n the C fit's term count; a truncated series and the interpolant of one
+    degree are within a factor 2 of each other), plus rounding: 8 eps xm d1 (Clenshaw sum of
+    coefficients of size <= xm, G v and the division by G). The C fit's reported bound covers
+    the observed error, and is below GK_TFG_CAP_FAST_TOL d1 where the build's terms reach it
+    (float: these cases; double: d2/d1 >= 2). Beyond the range the exact inverse answers."""
+    d1 = 1e-6
+    c = CCap(EPS_AS, d1, d2, real, fast_range=xm).ok()
+    n, err_c = c.fast_info()
+    eps = binding.real_epsilon(real)
+    e_ref = _fit_error_ref(n, xm, d1, d2)
+    v = d1 * xm * np.linspace(-1.0, 1.0, 801) * (1 - 1e-6)
+    dC = to_real(tfg.diff_capacitance(v, EPS_AS, d1, d2), real)
+    v_ref = tfg.linearize_capacitance(dC, EPS_AS, d1, d2)
+    G = c.gain()
+    v_c = np.array([c.linearize(float(x), 0.0) for x in dC]) / G
+    dev = np.max(np.abs(v_c - v_ref))
+    assert dev <= 4 * e_ref * d1 + 8 * eps * xm * d1
+    assert dev <= err_c + 8 * eps * xm * d1
+    tol = 1e-6 if real == "float" else 1e-11
+    if real == "float" or d2 >= 2 * d1:
+        assert err_c <= tol * d1
+    vo = d1 * np.linspace(xm * 1.01, 0.999, 40)
+    dCo = to_real(tfg.diff_capacitance(vo, EPS_AS, d1, d2), real)
+    vo_ref = tfg.linearize_capacitance(dCo, EPS_AS, d1, d2)
+    vo_c = np.array([c.linearize(float(x), 0.0) for x in dCo]) / G
+    assert np.all(np.abs(vo_c - vo_ref) <= 16 * eps * np.abs(vo_ref))
+
+
+@pytest.mark.parametrize("real", REALS)
+def test_cap_fast_range_refused(real):
+    for xm in (0.0, 1.0, -0.5, 2.0, float("nan")):
+        assert CCap(EPS_AS, 1e-6, 2e-6, real, fast_range=xm).init_status == GK_E_CONFIG
 
 
 @pytest.mark.parametrize("real", REALS)

@@ -225,12 +225,15 @@ def c_demod(samples, fs: float, f0: float, phase_rad: float = 0.0, cutoff_hz: fl
 class CCap:
     """A C ``gk_tfg_cap`` instance (validated once at init; ``init_status``)."""
 
-    def __init__(self, eps_as: float, d1: float, d2: float, real: str = "double"):
+    def __init__(self, eps_as: float, d1: float, d2: float, real: str = "double",
+                 fast_range: float | None = None):
         self.real = real
         self.ffi, self.lib = binding.load(real)
         cfg = self.ffi.new("gk_tfg_cap_config *")
         _check(self.lib.gk_tfg_cap_config_default(cfg), "gk_tfg_cap_config_default", real)
         cfg.eps_as, cfg.d1_m, cfg.d2_m = eps_as, d1, d2
+        if fast_range is not None:
+            cfg.fast_range = fast_range
         self.inst = self.ffi.new("gk_tfg_cap *")
         self.init_status = int(self.lib.gk_tfg_cap_init(self.inst, cfg))
 
@@ -254,6 +257,13 @@ class CCap:
 
     def linearize(self, dcl: float, dcr: float) -> float:
         return self._scalar(self.lib.gk_tfg_cap_linearize, "gk_tfg_cap_linearize", dcl, dcr)
+
+    def fast_info(self) -> tuple[int, float]:
+        """(terms, error bound in m) of the fast path of gk_tfg_cap_linearize."""
+        n = self.ffi.new("uint32_t *")
+        err = self.ffi.new("gk_real *")
+        _check(self.lib.gk_tfg_cap_fast_info(self.inst, n, err), "gk_tfg_cap_fast_info", self.real)
+        return int(n[0]), float(err[0])
 
 
 def _vec(fn, *arrays):
