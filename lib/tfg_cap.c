@@ -36,7 +36,7 @@ gk_status gk_tfg_cap_config_default(gk_tfg_cap_config *cfg)
 
 /* Nodes of the fast path's fit (more than the terms kept: the extra coefficients estimate the
  * truncation error). */
-#define FAST_NODES (GK_TFG_CAP_FAST_NMAX + 8u)
+#define FAST_NODES (GK_TFG_CAP_FAST_NMAX + 6u)
 
 static gk_real solve_unit(gk_real s, gk_real rm1);
 
@@ -90,7 +90,6 @@ static uint32_t fast_fit(gk_real smax, gk_real rm1, gk_real *a, gk_real *err)
 gk_status gk_tfg_cap_init(gk_tfg_cap *c, const gk_tfg_cap_config *cfg)
 {
     gk_real e, d1, d2, e4, dd, inv_q, rm1, gain, r, xm, smax, kt, ferr;
-    gk_real a[GK_TFG_CAP_FAST_NMAX];
     uint32_t n, k;
     if (!c || !cfg) return GK_E_NULL;
     if (gki_tfg_overlap(c, sizeof *c, cfg, sizeof *cfg)) return GK_E_ALIAS;
@@ -129,11 +128,10 @@ gk_status gk_tfg_cap_init(gk_tfg_cap *c, const gk_tfg_cap_config *cfg)
                  ((rm1 + (GK_R(1.0) - xm)) * (GK_R(2.0) + rm1 - (GK_R(1.0) - xm))));
     kt = GK_R(1.0) / smax;
     if (!gk_finite(smax) || !gk_finite(kt) || !(kt > GK_R(0.0))) return GK_E_CONFIG;
-    n = fast_fit(smax, rm1, a, &ferr);
-    for (k = 0; k < GK_TFG_CAP_FAST_NMAX; k++) {
-        a[k] = k < n ? a[k] * d1 : GK_R(0.0);
-        if (!gk_finite(a[k])) return GK_E_CONFIG;
-    }
+    /* the fit cannot fail: its node values x/t are below 1/t_min = 1/sin(pi/(4 FAST_NODES)) <
+     * 64 (x < 1), so |a_k| < 128 and d1 a_k is finite when 256 d1 is; it is written straight
+     * into the instance (no copy on the stack) once nothing can be refused any more */
+    if (!gk_finite(GK_R(256.0) * d1)) return GK_E_CONFIG;
     c->magic = GK_MAGIC_TFG_CAP;
     c->pad_ = 0u;
     c->d1_m = d1;
@@ -144,10 +142,11 @@ gk_status gk_tfg_cap_init(gk_tfg_cap *c, const gk_tfg_cap_config *cfg)
     c->rm1 = rm1;
     c->gain = gain;
     c->kt = kt;
+    n = fast_fit(smax, rm1, c->cf, &ferr);
+    for (k = 0; k < GK_TFG_CAP_FAST_NMAX; k++) c->cf[k] = k < n ? c->cf[k] * d1 : GK_R(0.0);
     c->ferr = ferr * d1;
     c->nfast = n;
     c->pad2_ = 0u;
-    for (k = 0; k < GK_TFG_CAP_FAST_NMAX; k++) c->cf[k] = a[k];
     return GK_OK;
 }
 

@@ -453,7 +453,7 @@ gk_status gk_tfg_cap_config_default(gk_tfg_cap_config *cfg);
  *  field, eps_as <= 0, d1 <= 0, d2/d1 outside [GK_TFG_GAP_RATIO_MIN, GK_TFG_GAP_RATIO_MAX]
  *  (a few ulps of slack so that the limits as typed are accepted), fast_range outside (0, 1),
  *  or derived constants that overflow. Fits the fast path of gk_tfg_cap_linearize()
- *  (GK_TFG_CAP_FAST_NMAX + 8 exact inverses and their cosine sums: bounded, no heap). */
+ *  (GK_TFG_CAP_FAST_NMAX + 6 exact inverses and their cosine sums: bounded, no heap). */
 gk_status gk_tfg_cap_init(gk_tfg_cap *c, const gk_tfg_cap_config *cfg);
 
 /** Back to the state right after init (the model has no run-time state: checks only).
@@ -486,7 +486,7 @@ gk_status gk_tfg_cap_linearize(const gk_tfg_cap *c, gk_real dcl_f, gk_real dcr_f
 /** The fast path of gk_tfg_cap_linearize(): *n_terms Chebyshev terms (the fewest, at most
  *  GK_TFG_CAP_FAST_NMAX, whose estimated bound is below GK_TFG_CAP_FAST_TOL*d1) and *err_m,
  *  the estimated bound (m) of |v_fit - v| over |v| <= fast_range*d1 (twice the sum of the
- *  magnitudes of the dropped coefficients of a fit through GK_TFG_CAP_FAST_NMAX + 8 nodes;
+ *  magnitudes of the dropped coefficients of a fit through GK_TFG_CAP_FAST_NMAX + 6 nodes;
  *  above GK_TFG_CAP_FAST_TOL*d1 when the range needs more terms than the build holds).
  *  Returns GK_OK, GK_E_NULL, GK_E_NOT_INIT. */
 gk_status gk_tfg_cap_fast_info(const gk_tfg_cap *c, uint32_t *n_terms, gk_real *err_m);
