@@ -77,14 +77,31 @@ static void run(int retune, double *worst, double *phi_max)
     dc.decim = DEC;
     dc.retune_hz = (gk_real)20.0;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &dc));
+    double pc = 1.0, ps = 0.0, rc = 1.0, rs = 0.0;
     for (i = 0; i < NTOT; i++) {
-        const double ph = 2.0 * M_PI * drive_turns(i);
-        const gk_real drive = (gk_real)cos(ph);
-        const gk_real sense = (gk_real)(A * cos(ph) + B * sin(ph));
+        gk_real drive, sense;
         gk_fm_track_out o;
         gk_real rate, quad;
         int ready = 0;
-        gk_status st = gk_fm_track_sample(&tr, drive, (gk_real)0.0, &o, &ready);
+        gk_status st;
+        /* the drive phasor: exact cos/sin every 64 samples and at the step, rotated by one
+         * sample's angle in between (double: the rotation's rounding, < 1e-13, is far below
+         * every tolerance here; software double on an M4F makes cos/sin per sample too slow) */
+        if (i % 64u == 0u || i == NS) {
+            const double ph = 2.0 * M_PI * drive_turns(i);
+            const double w = 2.0 * M_PI * (i < NS ? F1 : F1 + DF) / FS;
+            pc = cos(ph);
+            ps = sin(ph);
+            rc = cos(w);
+            rs = sin(w);
+        } else {
+            const double c2 = pc * rc - ps * rs;
+            ps = ps * rc + pc * rs;
+            pc = c2;
+        }
+        drive = (gk_real)pc;
+        sense = (gk_real)(A * pc + B * ps);
+        st = gk_fm_track_sample(&tr, drive, (gk_real)0.0, &o, &ready);
         TEST_ASSERT_TRUE(st >= 0);
         st = gk_tfg_demod_sample(&d, sense, &rate, &quad, &ready);
         TEST_ASSERT_TRUE(st >= 0);
