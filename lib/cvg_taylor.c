@@ -184,9 +184,11 @@ static gk_real growth_exponent(const cvg_par *par, gk_real wa, gk_real wb, gk_re
 /* Sub-step count of gki_cvg_phi_taylor over [0, len] (rate wa at 0, slope c): the smallest n
  * with M = x^2 (max|q| + x (G1 + x G2)) <= RHO^2, x = len/(2n), first from the q term alone;
  * 0 when it exceeds GK_CVG_MAX_SUBSTEPS. */
-unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len, gk_real wa, gk_real c)
+unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len_s, gk_real wa, gk_real c)
 {
-    gk_real wb = wa + c * len;
+    /* a piece may run backward (len_s < 0): the count depends on its length */
+    const gk_real len = GK_FABS(len_s);
+    gk_real wb = wa + c * len_s;
     gk_real qa = GK_FABS(cvg_q(par, wa)), qb = GK_FABS(cvg_q(par, wb));
     gk_real maxq = qa > qb ? qa : qb;
     gk_real wmax = GK_FABS(wa) > GK_FABS(wb) ? GK_FABS(wa) : GK_FABS(wb);
@@ -199,7 +201,7 @@ unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len, gk_real wa, gk_re
         if (o2 > maxq) maxq = o2;
     }
     nr = GK_R(0.5) * len * GK_SQRT(GK_R(3.0) * maxq) / CVG_RHO;
-    if (!(nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return 0u;
+    if (!(nr >= GK_R(0.0) && nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return 0u;
     n = (unsigned)nr + 1u;
     x = n == 1u ? GK_R(0.5) * len : GK_R(0.5) * len / (gk_real)n;
     M = x * x * (maxq + x * (G1 + x * G2));
