@@ -157,7 +157,7 @@ static void test_tracker_retunes_demodulator_through_a_step(void)
 static void test_retune_bad_arguments_change_nothing(void)
 {
     gk_tfg_demod_config dc;
-    gk_tfg_demod d, keep, zero;
+    gk_tfg_demod d, keep, zero, zero_copy;
     const gk_real bad[3] = {(gk_real)NAN, (gk_real)INFINITY, (gk_real)-INFINITY};
     int k;
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_config_default(&dc));
@@ -168,6 +168,7 @@ static void test_retune_bad_arguments_change_nothing(void)
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &dc));
     keep = d;
     memset(&zero, 0, sizeof zero);
+    memset(&zero_copy, 0, sizeof zero_copy);
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_retune_phase(NULL, (gk_real)F1, (gk_real)0.0));
     TEST_ASSERT_EQUAL_INT(GK_E_NOT_INIT,
                           gk_tfg_demod_retune_phase(&zero, (gk_real)F1, (gk_real)0.0));
@@ -185,7 +186,7 @@ static void test_retune_bad_arguments_change_nothing(void)
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_retune_phase(&d, (gk_real)-1.0, (gk_real)0.0));
     TEST_ASSERT_EQUAL_INT(GK_E_RANGE, gk_tfg_demod_retune_phase(&d, (gk_real)FS, (gk_real)0.0));
     TEST_ASSERT_EQUAL_MEMORY(&keep, &d, sizeof d);
-    TEST_ASSERT_EQUAL_MEMORY(&zero, &zero, sizeof zero);
+    TEST_ASSERT_EQUAL_MEMORY(&zero_copy, &zero, sizeof zero); /* NOT_INIT wrote nothing */
     /* accepted: any finite phase (reduced modulo 1 turn) */
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_retune_phase(&d, (gk_real)F1, (gk_real)-1e6));
     TEST_ASSERT_EQUAL_INT(GK_OK,

@@ -186,7 +186,7 @@ static gk_real image_gain(uint64_t inc, uint32_t D)
 }
 
 /* Mixing-sum map and Goertzel coefficient of a guess with phase increment inc into m. The
- * block sum T = p - exp(-j w) q (Goertzel) and the image-free (T - C conj(T)) (2/D)/(1 - |C|^2)
+ * block sum T = p - exp(-j w) q (Goertzel) and, with the image removed, (T - C conj(T)) (2/D)/(1 - |C|^2)
  * are linear in (p, q): m holds that map. */
 static void mode_coef(gk_fm_track_mode *m, uint64_t inc, uint32_t D)
 {

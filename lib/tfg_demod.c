@@ -932,12 +932,6 @@ TFG_MIX_TAB_INT(mix_tab_i16c, int16_t, 1)
 TFG_MIX_TAB_INT(mix_tab_i32, int32_t, 0)
 TFG_MIX_TAB_INT(mix_tab_i32c, int32_t, 1)
 
-/* Code j of int16 (esz 2) or int32 samples. */
-static int32_t code_at(const void *x, size_t esz, uint32_t j)
-{
-    return esz == sizeof(int16_t) ? (int32_t)((const int16_t *)x)[j] : ((const int32_t *)x)[j];
-}
-
 /* NCO path: the weight rotated by e^{jw} once per sample; LOAD gives sample j as a gk_real
  * (integer codes minus the offset). Two per step. */
 #define TFG_NCO_STEP(v, c, s, c2, s2)                                                              \
@@ -986,29 +980,8 @@ static int32_t code_at(const void *x, size_t esz, uint32_t j)
 TFG_MIX_NCO(mix_nco_r, gk_real, TFG_LOAD_R, 0)
 
 /* NCO path, int16 or int32 codes minus the offset, with the clip count. */
-static tfg_pair mix_nco_i(tfg_mix *mx, const void *x, const gk_real *w, uint32_t m, gk_real ai,
-                          gk_real aq)
-{
-    const gk_real cr = mx->cr, sr = mx->sr, off = mx->off;
-    const uint32_t lo1 = mx->lo1, span = mx->span;
-    gk_real c = mx->c, s = mx->s, c2, s2;
-    tfg_pair a;
-    uint32_t j, nc = 0u;
-    (void)w;
-    for (j = 0; j < m; j++) {
-        const int32_t k = code_at(x, mx->esz, j);
-        nc += (uint32_t)((uint32_t)k - lo1 >= span);
-        TFG_NCO_STEP((gk_real)k - off, c, s, c2, s2);
-        c = c2;
-        s = s2;
-    }
-    mx->c = c;
-    mx->s = s;
-    mx->nc += nc;
-    a.i = ai;
-    a.q = aq;
-    return a;
-}
+TFG_MIX_NCO(mix_nco_i16, int16_t, TFG_LOAD_I, 1)
+TFG_MIX_NCO(mix_nco_i32, int32_t, TFG_LOAD_I, 1)
 
 /* NCO path: the next segment starts (seg_off reached seg_len). */
 static void nco_next(gk_tfg_demod *d, tfg_mix *mx)
@@ -1482,7 +1455,7 @@ static gk_status process(gk_tfg_demod *d, int kind, const void *x, const gk_tfg_
             mx.fn = wide ? (adc->count_clip ? mix_tab_i32c : mix_tab_i32)
                          : (adc->count_clip ? mix_tab_i16c : mix_tab_i16);
         } else {
-            mx.fn = mix_nco_i;
+            mx.fn = wide ? mix_nco_i32 : mix_nco_i16;
         }
     }
     due = outputs_due(d, n);
