@@ -52,16 +52,16 @@ static const frame_def k_frames[GK_FRAME_TYPE_COUNT] = {
  * zero register. 32 B instead of a 256-entry byte table (224 B of flash) for about three
  * instructions more per byte. Generated from the bitwise definition; host_tests/test_frame.c
  * checks the byte update against a bitwise form for every register state and byte. */
-static const uint8_t k_crc8h2f_nib[32] = {
-    0x00u, 0x2Fu, 0x5Eu, 0x71u, 0xBCu, 0x93u, 0xE2u, 0xCDu, 0x57u, 0x78u, 0x09u,
-    0x26u, 0xEBu, 0xC4u, 0xB5u, 0x9Au, 0x00u, 0xAEu, 0x73u, 0xDDu, 0xE6u, 0x48u,
-    0x95u, 0x3Bu, 0xE3u, 0x4Du, 0x90u, 0x3Eu, 0x05u, 0xABu, 0x76u, 0xD8u};
+static const uint8_t k_crc8h2f_nib[32] = {0x00u, 0x2Fu, 0x5Eu, 0x71u, 0xBCu, 0x93u, 0xE2u, 0xCDu,
+                                          0x57u, 0x78u, 0x09u, 0x26u, 0xEBu, 0xC4u, 0xB5u, 0x9Au,
+                                          0x00u, 0xAEu, 0x73u, 0xDDu, 0xE6u, 0x48u, 0x95u, 0x3Bu,
+                                          0xE3u, 0x4Du, 0x90u, 0x3Eu, 0x05u, 0xABu, 0x76u, 0xD8u};
 
 /* One byte through the register. */
 #define CRC8_BYTE(c, byte)                                                                         \
     do {                                                                                           \
         unsigned x_ = ((unsigned)(c) ^ (unsigned)(byte)) & 0xFFu;                                  \
-        (c) = (uint8_t)(k_crc8h2f_nib[x_ & 0x0Fu] ^ k_crc8h2f_nib[16u + (x_ >> 4)]);              \
+        (c) = (uint8_t)(k_crc8h2f_nib[x_ & 0x0Fu] ^ k_crc8h2f_nib[16u + (x_ >> 4)]);               \
     } while (0)
 
 /* Counter part of the default data IDs: linear in the counter bits (c -> XOR of 0x06, 0x03,
