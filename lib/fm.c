@@ -93,19 +93,15 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
         return GK_E_ALIAS; /* the configuration lives inside the instance */
     }
     {
-        const gk_real v[12] = {cfg->omega1,
-                               cfg->omega2,
-                               cfg->c1,
-                               cfg->c2,
-                               cfg->c3,
-                               cfg->c4,
-                               cfg->c21,
-                               cfg->c31,
-                               cfg->c22,
-                               cfg->c32,
-                               cfg->dead_zone_ratio,
-                               cfg->freq_tol};
-        if (!fm_all_finite(v, 12u)) {
+        /* the configuration is twelve reals in a row (checked at compile time) */
+        typedef char fm_cfg_flat[(sizeof(gk_fm_config) == 12u * sizeof(gk_real)) ? 1 : -1];
+        union {
+            gk_fm_config c;
+            gk_real v[12];
+        } u;
+        (void)sizeof(fm_cfg_flat);
+        u.c = *cfg;
+        if (!fm_all_finite(u.v, 12u)) {
             return GK_E_CONFIG;
         }
     }
@@ -269,8 +265,8 @@ static gk_real fm_sens(const gk_fm *fm, gk_real x, gk_real r, gk_real s, gk_real
     return r * (fm->g * u2 * a + dk * (dc * u2 - (fm->c2 + fm->c4) * dk)) / (u2 * a * s);
 }
 
-static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi, gk_real v[5]);
-static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2lo, gk_real *r2hi);
+static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_real r2[2], gk_real v[5]);
+static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real r2[2]);
 
 /* The forward calls: mode 0 gk_fm_forward, 1 gk_fm_forward_nl (amp), 2 gk_fm_split (o1 the
  * split, o2 the optional sensitivity); else o1, o2 = wn1, wn2. */
@@ -278,7 +274,7 @@ static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int
                         gk_real *o2)
 {
     gk_real r, v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
-    gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0);
+    gk_real r2[2] = {GK_R(0.0), GK_R(0.0)};
     gk_status st = fm_check(fm);
 
     if (st != GK_OK) {
@@ -288,7 +284,7 @@ static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int
         return GK_E_NULL;
     }
     if (mode == 1) {
-        st = fm_amp_check(fm, amp, &r2lo, &r2hi);
+        st = fm_amp_check(fm, amp, r2);
         if (st != GK_OK) {
             return st;
         }
@@ -297,8 +293,7 @@ static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int
         return GK_E_INVALID;
     }
     r = rate * fm->inv_scale;
-    st = (mode == 1) ? fm_nl_eval(fm, r * r, r2lo, r2hi, v)
-                     : fm_eval(fm, r * r, &v[0], &v[1], &v[2]);
+    st = (mode == 1) ? fm_nl_eval(fm, r * r, r2, v) : fm_eval(fm, r * r, &v[0], &v[1], &v[2]);
     if (mode == 2) {
         if (st != GK_OK) {
             return st;
@@ -397,20 +392,19 @@ static int fm_roots(const gk_fm *fm, gk_real s, gk_real xr[2], gk_real q[3], int
     return (fm->qa != GK_R(0.0)) ? 2 : 1;
 }
 
-/* Error bound dx[] of the roots xr[0..n) (q[] from fm_roots): the split tolerance and the
+/* Error bound dx[] of the roots xr[0..n), in place of fm_roots' q[]: the split tolerance and the
  * rounding of P propagated through dP/dx (which vanishes where the two roots merge, at the
  * critical point). */
-static void fm_root_err(const gk_fm *fm, gk_real s, const gk_real q[3], const gk_real xr[2], int n,
-                        gk_real dx[3])
+static void fm_root_err(const gk_fm *fm, gk_real s, const gk_real xr[2], int n, gk_real dx[3])
 {
-    gk_real s2 = s * s, adw = fm_fabs(fm->dw), b = q[0], c0 = q[1];
+    gk_real s2 = s * s, adw = fm_fabs(fm->dw), b = dx[0], c0 = dx[1];
     gk_real ds = fm_split_tol(fm, s);
     gk_real dcds = fm_fabs(GK_R(2.0) * s * (fm->sw * fm->sw + adw * adw - GK_R(2.0) * s2));
     /* |P'(root)| = sqrt(disc) for both roots (|b| for qa = 0); floor ~ sqrt of the rounding
      * of disc, sqrt(32 eps) (|b| + 2 sqrt|qa c0|) <= that, bounded below by sqrt(32 eps) |b|
      * (no extra square root) */
     gk_real tiny = FM_SQRT_ROUND * fm_fabs(b);
-    gk_real dpdx = (fm->qa == GK_R(0.0)) ? fm_fabs(b) : (q[2] > tiny ? q[2] : tiny);
+    gk_real dpdx = (fm->qa == GK_R(0.0)) ? fm_fabs(b) : (dx[2] > tiny ? dx[2] : tiny);
     int i;
 
     for (i = 0; i < n; ++i) {
@@ -573,19 +567,22 @@ static void fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real om, gk_real wgt
     acc[1] += wgt * (a1 / det);
 }
 
-/* Backbone of mode m (0 lower, 1 upper) of the coupled pair at scaled rate^2
- * x, linear frequencies w[] (fm_eval): d w_m = al[0] rho_lo^2 + al[1] rho_hi^2 (scaled rad/s per amplitude^2).
- * Multiple scales on the linear modes (derivation: tools/docs/fm.md, sec. 5):
- * the quadratic terms through the responses at DC, 2 w_m and w_m +/- w_o, the
- * cubic ones directly, projected on the left vector. With the mode vectors
- * (a_0, i a_1) of mode m and (o_0, i o_1) of the other, the resonant forcing of
- * coordinate j (0 = p: c21, c31; 1 = q: c22, c32) is
+/* Linear scaled frequencies and their amplitude shifts at scaled rate^2 x for the squared
+ * amplitudes r2[] = {rho_lo^2, rho_hi^2}: v = {lo, hi, split, dlo, dhi}. The shift of mode m
+ * (0 lower, 1 upper) is the backbone of the coupled pair, d w_m = a_mm r2[m] + a_mo r2[o]
+ * (scaled rad/s per amplitude^2). Multiple scales on the linear modes (derivation:
+ * tools/docs/fm.md, sec. 5): the quadratic terms through the responses at DC, 2 w_m and
+ * w_m +/- w_o, the cubic ones directly, projected on the left vector. With the mode vectors
+ * (a_0, i a_1) of mode m and (o_0, i o_1) of the other, the resonant forcing of coordinate j
+ * (0 = p: c21, c31; 1 = q: c22, c32) is
  *   own:   a_j^3     (3 c3j - 2 c2j^2 (2 R_j(0) + R_j(2 w_m)))
  *   cross: a_j o_j^2 (6 c3j - 4 c2j^2 (R_j(0) + R_j(w_m + w_o) + R_j(w_m - w_o)))
  * with R_j(om) the real response (L(om)^-1)_jj, R_0 = (k2 - om^2)/det,
- * R_1 = (k1 - om^2)/det, det = (k1 - om^2)(k2 - om^2) - om^2 g x. */
-static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, const gk_real w[2],
-                                         gk_real al[4])
+ * R_1 = (k1 - om^2)/det, det = (k1 - om^2)(k2 - om^2) - om^2 g x.
+ * GK_E_RANGE at an internal resonance (2 w_m = w_o: no backbone) and when a shift is outside
+ * the expansion's validity (relative shift above GK_FM_NL_SHIFT_MAX, or not finite). */
+static FM_NOINLINE gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_real r2[2],
+                                        gk_real v[5])
 {
     gk_real k1 = fm->w1sq + fm->c2 * x, k2 = fm->w2sq + fm->c4 * x;
     gk_real gx = fm->g * x, r = GK_SQRT(x);
@@ -594,70 +591,52 @@ static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, const gk_re
     gk_real rr = GK_SQRT(d * d + p);
     gk_real c11 = fm->c1 * r, c12 = fm->c3 * r;
     gk_real tl1 = GK_R(0.0), tl2 = GK_R(0.0), th1 = GK_R(0.0), th2 = GK_R(0.0);
-    gk_real v[2][4];
+    gk_real mv[2][4];
+    gk_status st = fm_eval(fm, x, &v[0], &v[1], &v[2]);
     int m, j;
 
-    if (!(k1 > GK_R(0.0)) || !(k2 > GK_R(0.0))) {
-        return GK_E_CRITICAL;
+    if (st != GK_OK) {
+        return st;
     }
     fm_detune(k1, k2, d, gx, p, rr, &tl1, &tl2, &th1, &th2);
-    fm_modevec(w[0], tl1, tl2, c11, c12, 1, 0, v[0]);
-    fm_modevec(w[0], tl1, tl2, c12, c11, 0, 0, v[0] + 2);
-    fm_modevec(w[1], th1, th2, c11, c12, 1, 1, v[1]);
-    fm_modevec(w[1], th1, th2, c12, c11, 0, 1, v[1] + 2);
+    fm_modevec(v[0], tl1, tl2, c11, c12, 1, 0, mv[0]);
+    fm_modevec(v[0], tl1, tl2, c12, c11, 0, 0, mv[0] + 2);
+    fm_modevec(v[1], th1, th2, c11, c12, 1, 1, mv[1]);
+    fm_modevec(v[1], th1, th2, c12, c11, 0, 1, mv[1] + 2);
     for (m = 0; m < 2; ++m) {
         const int o = 1 - m;
         gk_real own[2] = {GK_R(0.0), GK_R(0.0)}, crs[2] = {GK_R(0.0), GK_R(0.0)};
         gk_real ns = GK_R(0.0), nc = GK_R(0.0), den;
 
         fm_rdiag(k1, k2, gx, GK_R(0.0), GK_R(2.0), own);
-        fm_rdiag(k1, k2, gx, GK_R(2.0) * w[m], GK_R(1.0), own);
+        fm_rdiag(k1, k2, gx, GK_R(2.0) * v[m], GK_R(1.0), own);
         fm_rdiag(k1, k2, gx, GK_R(0.0), GK_R(1.0), crs);
-        fm_rdiag(k1, k2, gx, w[m] + w[o], GK_R(1.0), crs);
-        fm_rdiag(k1, k2, gx, w[m] - w[o], GK_R(1.0), crs);
-        for (j = 0; j < 2; ++j) { /* projected on the left vector (e, -i f) = v[m][2..3] */
-            const gk_real aj = v[m][j], oj = v[o][j];
+        fm_rdiag(k1, k2, gx, v[m] + v[o], GK_R(1.0), crs);
+        fm_rdiag(k1, k2, gx, v[m] - v[o], GK_R(1.0), crs);
+        for (j = 0; j < 2; ++j) { /* projected on the left vector (e, -i f) = mv[m][2..3] */
+            const gk_real aj = mv[m][j], oj = mv[o][j];
             const gk_real cq = j ? fm->c22s : fm->c21s, cc = j ? fm->c32s : fm->c31s;
-            ns += v[m][2 + j] * aj * aj * aj * (GK_R(3.0) * cc - GK_R(2.0) * (cq * cq) * own[j]);
-            nc += v[m][2 + j] * aj * oj * oj * (GK_R(6.0) * cc - GK_R(4.0) * (cq * cq) * crs[j]);
+            ns += mv[m][2 + j] * aj * aj * aj * (GK_R(3.0) * cc - GK_R(2.0) * (cq * cq) * own[j]);
+            nc += mv[m][2 + j] * aj * oj * oj * (GK_R(6.0) * cc - GK_R(4.0) * (cq * cq) * crs[j]);
         }
         /* nu^T (2 i w + G) mu = i den */
-        den = GK_R(4.0) * (v[m][2] * (GK_R(2.0) * w[m] * v[m][0] + c11 * v[m][1]) +
-                           v[m][3] * (GK_R(2.0) * w[m] * v[m][1] + c12 * v[m][0]));
-        al[2 * m + m] = ns / den;
-        al[2 * m + o] = nc / den;
-        if (!gk_finite(al[2 * m]) || !gk_finite(al[2 * m + 1])) {
+        den = GK_R(4.0) * (mv[m][2] * (GK_R(2.0) * v[m] * mv[m][0] + c11 * mv[m][1]) +
+                           mv[m][3] * (GK_R(2.0) * v[m] * mv[m][1] + c12 * mv[m][0]));
+        ns = ns / den;
+        nc = nc / den;
+        if (!gk_finite(ns) || !gk_finite(nc)) {
             return GK_E_RANGE; /* internal resonance (2 w_m = w_o): no backbone */
         }
-    }
-    return GK_OK;
-}
-
-/* Linear scaled frequencies and their amplitude shifts at scaled rate^2 x:
- * v = {lo, hi, split, dlo, dhi}; GK_E_RANGE when a shift is outside the expansion's validity
- * (relative shift above GK_FM_NL_SHIFT_MAX, or not finite). */
-static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi, gk_real v[5])
-{
-    gk_real al[4];
-    gk_status st = fm_eval(fm, x, &v[0], &v[1], &v[2]);
-
-    if (st == GK_OK) {
-        st = fm_backbone(fm, x, v, al);
-    }
-    if (st != GK_OK) {
-        return st;
-    }
-    v[3] = al[0] * r2lo + al[1] * r2hi;
-    v[4] = al[2] * r2lo + al[3] * r2hi;
-    if (!(fm_fabs(v[3]) <= GK_FM_NL_SHIFT_MAX * v[0]) ||
-        !(fm_fabs(v[4]) <= GK_FM_NL_SHIFT_MAX * v[1])) {
-        return GK_E_RANGE;
+        v[3 + m] = ns * r2[m] + nc * r2[o];
+        if (!(fm_fabs(v[3 + m]) <= GK_FM_NL_SHIFT_MAX * v[m])) {
+            return GK_E_RANGE;
+        }
     }
     return GK_OK;
 }
 
 /* Validates an amplitude pair; squared amplitudes out. */
-static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2lo, gk_real *r2hi)
+static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real r2[2])
 {
     if (amp == NULL) {
         return GK_E_NULL;
@@ -671,17 +650,17 @@ static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2
     if (!(fm->c1 > GK_R(0.0)) || !(fm->c3 > GK_R(0.0)) || !gk_finite(fm->c1 * fm->c3)) {
         return GK_E_NOT_INIT; /* corrupted coupling coefficients */
     }
-    *r2lo = amp->lo * amp->lo;
-    *r2hi = amp->hi * amp->hi;
+    r2[0] = amp->lo * amp->lo;
+    r2[1] = amp->hi * amp->hi;
     return GK_OK;
 }
 
 static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk_real base,
                                       gk_real x, gk_real dx, gk_real *xref)
 {
-    gk_real xl = x - dx, xh = x + dx, xcm, ecm, xi, smin = GK_REAL_MAX, smax = -GK_REAL_MAX;
+    gk_real xl = x - dx, xh = x + dx, xcm, ecm, xi;
     gk_real tol = fm_split_tol(fm, s), w = GK_R(0.0), sm = GK_R(0.0), ebest = GK_REAL_MAX;
-    int i, n = 0;
+    int i, n = 0, below = 0, above = 0;
 
     *xref = x;
 
@@ -721,10 +700,10 @@ static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk
             ebest = fm_fabs(sm - s);
             *xref = xi; /* the rate of the interval closest to the split */
         }
-        smin = sm < smin ? sm : smin;
-        smax = sm > smax ? sm : smax;
+        below |= sm <= s;
+        above |= sm >= s;
     }
-    return n == 0 || ebest <= tol || (smin <= s && s <= smax);
+    return n == 0 || ebest <= tol || (below && above);
 }
 
 /* Fast acceptance of the small root x = xr[0] in the well-conditioned common case (roots well
@@ -757,18 +736,18 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout
 {
     gk_real s = (lo >= GK_R(0.0)) ? hi - lo : hi;
     gk_real cm = (lo >= GK_R(0.0)) ? lo * lo + hi * hi : GK_R(-1.0);
-    gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)}, q[3], dx[3]; /* filled in [0, n) */
+    gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)}, dx[3]; /* filled in [0, n) */
     int n, nr, i, best = -1, bcls = FM_CAND_BAD, c, crit = 0, sep = 0;
     gk_real res, allowed, bres = GK_R(0.0), x, xr = GK_R(0.0);
     gk_real base =
         GK_R(2.0) * (lo + hi) * fm->tol + FM_ROUND_ULPS * GK_REAL_EPSILON * (cm + fm->sum0);
 
-    n = nr = fm_roots(fm, s, cand, q, &sep);
+    n = nr = fm_roots(fm, s, cand, dx, &sep);
     if (sep && fm_fast(fm, s, cm, base, cand[0], cand[1])) {
         *xout = cand[0];
         return GK_OK;
     }
-    fm_root_err(fm, s, q, cand, n, dx);
+    fm_root_err(fm, s, cand, n, dx);
     /* at rest in the mismatch dead zone (split within tolerance of |dw|) */
     if (fm_fabs(s - fm_fabs(fm->dw)) <= fm_split_tol(fm, s)) {
         cand[n] = GK_R(0.0);
@@ -854,45 +833,24 @@ static gk_status fm_freqs_prep(const gk_fm *fm, gk_real wa, gk_real wb, gk_real 
     return GK_OK;
 }
 
-/* gk_fm_rate_from_freqs_nl. */
-static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
-                              gk_real *abs_rate, gk_real *sens)
+/* Steps i.. (< GK_FM_NL_STEPS) of gk_fm_rate_from_freqs_nl on g(r) = split(r) + dhi(r) -
+ * dlo(r) - s for the scaled |rate| r (forward evaluations only): the evaluation at rb, then
+ * secant steps from (ra, ga) and (rb, g(rb)); d[0..2] = {dlo, dhi, |g|} of the best step so
+ * far (updated), d[3] = g of the last step. Kept apart from fm_rate_pair so that its state is
+ * not on the stack below the split inversions. */
+static FM_NOINLINE gk_status fm_nl_secant(const gk_fm *fm, gk_real s, const gk_fm_amp *amp,
+                                          gk_real ra, gk_real ga, gk_real rb, gk_real d[4], int i)
 {
-    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), s, rmax;
-    gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0), dlo = GK_R(0.0), dhi = GK_R(0.0);
-    gk_real v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
-    gk_real ra = GK_R(0.0), rb = GK_R(0.0), ga = GK_R(0.0), gb = GK_R(0.0), gbest = GK_REAL_MAX;
-    gk_real rn, den;
+    gk_real v[5], gb, rn, den;
+    const gk_real r2[2] = {amp->lo * amp->lo, amp->hi * amp->hi};
+    gk_real rmax = (fm->x_crit >= GK_R(0.0))
+                       ? GK_SQRT(fm->x_crit) * (GK_R(1.0) - GK_REAL_EPSILON * GK_R(64.0))
+                       : GK_REAL_MAX;
     gk_status st;
-    int i;
+    const int i0 = i;
 
-    if (abs_rate == NULL) {
-        return GK_E_NULL;
-    }
-    st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
-    if (st != GK_OK) {
-        return st;
-    }
-    st = fm_amp_check(fm, amp, &r2lo, &r2hi);
-    if (st != GK_OK) {
-        return st;
-    }
-    /* Solve split(r) + dhi(r) - dlo(r) = hi - lo for the scaled |rate| r by secant steps
-     * (forward evaluations only), started from the rate of the uncorrected split and one
-     * correction step; the shifts of the best step are removed and the common mode, shifted
-     * by the nonlinearity, is tested only at the end on the corrected pair. */
-    s = hi - lo;
-    rmax = (fm->x_crit >= GK_R(0.0))
-               ? GK_SQRT(fm->x_crit) * (GK_R(1.0) - GK_REAL_EPSILON * GK_R(64.0))
-               : GK_REAL_MAX;
-    for (i = 0; i < GK_FM_NL_STEPS; ++i) {
-        if (i < 2) {
-            /* the split minus the shifts of the step before (none before the first) */
-            rn = (fm_solve(fm, GK_R(-1.0), s - (v[4] - v[3]), &x) == GK_OK) ? GK_SQRT(x) : rb;
-            if (i == 1 && rn == rb) {
-                break;
-            }
-        } else {
+    for (rn = rb, gb = ga; i < GK_FM_NL_STEPS; ++i) {
+        if (i > i0) {
             den = gb - ga;
             if (gb == GK_R(0.0) || rb == ra || den == GK_R(0.0)) {
                 break;
@@ -904,23 +862,65 @@ static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_
             if (rn > rmax) {
                 rn = GK_R(0.5) * (rb + rmax);
             }
+            ra = rb;
+            ga = gb;
+            rb = rn;
         }
-        st = fm_nl_eval(fm, rn * rn, r2lo, r2hi, v);
+        st = fm_nl_eval(fm, rn * rn, r2, v);
         if (st != GK_OK) {
             return st;
         }
-        ra = rb;
-        ga = gb;
-        rb = rn;
         gb = v[2] + (v[4] - v[3]) - s;
-        if (fm_fabs(gb) <= gbest) { /* keep the best step */
-            gbest = fm_fabs(gb);
-            dlo = v[3];
-            dhi = v[4];
+        if (fm_fabs(gb) <= d[2]) { /* keep the best step */
+            d[2] = fm_fabs(gb);
+            d[0] = v[3];
+            d[1] = v[4];
+        }
+        d[3] = gb;
+    }
+    return GK_OK;
+}
+
+/* gk_fm_rate_from_freqs_nl. Solves split(r) + dhi(r) - dlo(r) = hi - lo for the scaled |rate|
+ * r: step 0 the rate of the uncorrected split, step 1 the rate of the split corrected by the
+ * shifts of step 0, then secant steps (fm_nl_secant); the shifts of the best step are removed
+ * and the common mode, shifted by the nonlinearity, is tested only at the end on the
+ * corrected pair. */
+static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
+                              gk_real *abs_rate, gk_real *sens)
+{
+    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), s, r0, r1;
+    gk_real d[4] = {GK_R(0.0), GK_R(0.0), GK_REAL_MAX, GK_R(0.0)};
+    gk_status st;
+
+    if (abs_rate == NULL) {
+        return GK_E_NULL;
+    }
+    st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
+    if (st != GK_OK) {
+        return st;
+    }
+    st = fm_amp_check(fm, amp, d); /* d[0..1] scratch */
+    if (st != GK_OK) {
+        return st;
+    }
+    d[0] = GK_R(0.0);
+    d[1] = GK_R(0.0);
+    s = hi - lo;
+    r0 = (fm_solve(fm, GK_R(-1.0), s, &x) == GK_OK) ? GK_SQRT(x) : GK_R(0.0);
+    st = fm_nl_secant(fm, s, amp, GK_R(0.0), GK_R(0.0), r0, d, GK_FM_NL_STEPS - 1);
+    if (st != GK_OK) {
+        return st;
+    }
+    r1 = (fm_solve(fm, GK_R(-1.0), s - (d[1] - d[0]), &x) == GK_OK) ? GK_SQRT(x) : r0;
+    if (r1 != r0) {
+        st = fm_nl_secant(fm, s, amp, r0, d[3], r1, d, 1);
+        if (st != GK_OK) {
+            return st;
         }
     }
-    st = fm_solve(fm, lo - dlo, hi - dhi, &x);
-    return (st != GK_OK) ? st : fm_finish(fm, x, (hi - dhi) - (lo - dlo), abs_rate, sens);
+    st = fm_solve(fm, lo - d[0], hi - d[1], &x);
+    return (st != GK_OK) ? st : fm_finish(fm, x, (hi - d[1]) - (lo - d[0]), abs_rate, sens);
 }
 
 gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *abs_rate,
