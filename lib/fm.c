@@ -265,8 +265,8 @@ static gk_real fm_sens(const gk_fm *fm, gk_real x, gk_real r, gk_real s, gk_real
     return r * (fm->g * u2 * a + dk * (dc * u2 - (fm->c2 + fm->c4) * dk)) / (u2 * a * s);
 }
 
-static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_real r2[2], gk_real v[5]);
-static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real r2[2]);
+static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_fm_amp *amp, gk_real v[5]);
+static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp);
 
 /* The forward calls: mode 0 gk_fm_forward, 1 gk_fm_forward_nl (amp), 2 gk_fm_split (o1 the
  * split, o2 the optional sensitivity); else o1, o2 = wn1, wn2. */
@@ -274,7 +274,6 @@ static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int
                         gk_real *o2)
 {
     gk_real r, v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
-    gk_real r2[2] = {GK_R(0.0), GK_R(0.0)};
     gk_status st = fm_check(fm);
 
     if (st != GK_OK) {
@@ -284,7 +283,7 @@ static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int
         return GK_E_NULL;
     }
     if (mode == 1) {
-        st = fm_amp_check(fm, amp, r2);
+        st = fm_amp_check(fm, amp);
         if (st != GK_OK) {
             return st;
         }
@@ -293,7 +292,7 @@ static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int
         return GK_E_INVALID;
     }
     r = rate * fm->inv_scale;
-    st = (mode == 1) ? fm_nl_eval(fm, r * r, r2, v) : fm_eval(fm, r * r, &v[0], &v[1], &v[2]);
+    st = (mode == 1) ? fm_nl_eval(fm, r * r, amp, v) : fm_eval(fm, r * r, &v[0], &v[1], &v[2]);
     if (mode == 2) {
         if (st != GK_OK) {
             return st;
@@ -540,8 +539,8 @@ static void fm_detune(gk_real k1, gk_real k2, gk_real d, gk_real gx, gk_real p, 
  * right vector (a, i b), |.| = 1: ca = c11, cb = c12), else as it is (the left vector
  * (e, -i f), nu^T L(w) = 0: ca = c12, cb = c11). c11 = c1 W, c12 = c3 W (scaled). A matched
  * pair at rest (both rows 0): any basis; p for the lower mode, q for the upper (up). */
-static void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real ca, gk_real cb, int unit, int up,
-                       gk_real v[2])
+static GK_NOINLINE void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real ca, gk_real cb,
+                                   int unit, int up, gk_real v[2])
 {
     gk_real a0 = w * ca, b1 = w * cb, n0 = a0 * a0 + t1 * t1, n1 = t2 * t2 + b1 * b1;
     int r1 = !(n0 >= n1 && n0 > GK_R(0.0));
@@ -557,19 +556,18 @@ static void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real ca, gk_real cb
     v[1] = (r1 ? b1 : t1) * sc;
 }
 
-/* acc[j] += wgt R_j(om), the real diagonal response of coordinate j at om (fm_backbone). */
-static void fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real om, gk_real wgt, gk_real acc[2])
+/* R_j(om), the real diagonal response of coordinate j at om (fm_nl_eval). */
+static gk_real fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real om, int j)
 {
     gk_real o2 = om * om, a1 = k1 - o2, a2 = k2 - o2;
     gk_real det = a1 * a2 - o2 * gx;
 
-    acc[0] += wgt * (a2 / det);
-    acc[1] += wgt * (a1 / det);
+    return (j ? a1 : a2) / det;
 }
 
 /* Linear scaled frequencies and their amplitude shifts at scaled rate^2 x for the squared
- * amplitudes r2[] = {rho_lo^2, rho_hi^2}: v = {lo, hi, split, dlo, dhi}. The shift of mode m
- * (0 lower, 1 upper) is the backbone of the coupled pair, d w_m = a_mm r2[m] + a_mo r2[o]
+ * amplitudes r2[] = {amp->lo^2, amp->hi^2}: v = {lo, hi, split, dlo, dhi}. The shift of mode
+ * m (0 lower, 1 upper) is the backbone of the coupled pair, d w_m = a_mm r2[m] + a_mo r2[o]
  * (scaled rad/s per amplitude^2). Multiple scales on the linear modes (derivation:
  * tools/docs/fm.md, sec. 5): the quadratic terms through the responses at DC, 2 w_m and
  * w_m +/- w_o, the cubic ones directly, projected on the left vector. With the mode vectors
@@ -581,43 +579,44 @@ static void fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real om, gk_real wgt
  * R_1 = (k1 - om^2)/det, det = (k1 - om^2)(k2 - om^2) - om^2 g x.
  * GK_E_RANGE at an internal resonance (2 w_m = w_o: no backbone) and when a shift is outside
  * the expansion's validity (relative shift above GK_FM_NL_SHIFT_MAX, or not finite). */
-static FM_NOINLINE gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_real r2[2],
+static FM_NOINLINE gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_fm_amp *amp,
                                         gk_real v[5])
 {
-    gk_real k1 = fm->w1sq + fm->c2 * x, k2 = fm->w2sq + fm->c4 * x;
-    gk_real gx = fm->g * x, r = GK_SQRT(x);
-    gk_real d = fm->dw * fm->sw + (fm->c2 - fm->c4) * x;
-    gk_real p = gx * (GK_R(2.0) * (k1 + k2) + gx);
-    gk_real rr = GK_SQRT(d * d + p);
-    gk_real c11 = fm->c1 * r, c12 = fm->c3 * r;
-    gk_real tl1 = GK_R(0.0), tl2 = GK_R(0.0), th1 = GK_R(0.0), th2 = GK_R(0.0);
-    gk_real mv[2][4];
+    gk_real k1, k2, gx, d, p, rr, c11, c12;
+    gk_real t[4] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)}, mv[2][4];
     gk_status st = fm_eval(fm, x, &v[0], &v[1], &v[2]);
     int m, j;
 
     if (st != GK_OK) {
         return st;
     }
-    fm_detune(k1, k2, d, gx, p, rr, &tl1, &tl2, &th1, &th2);
-    fm_modevec(v[0], tl1, tl2, c11, c12, 1, 0, mv[0]);
-    fm_modevec(v[0], tl1, tl2, c12, c11, 0, 0, mv[0] + 2);
-    fm_modevec(v[1], th1, th2, c11, c12, 1, 1, mv[1]);
-    fm_modevec(v[1], th1, th2, c12, c11, 0, 1, mv[1] + 2);
+    c12 = GK_SQRT(x);
+    c11 = fm->c1 * c12;
+    c12 = fm->c3 * c12;
+    k1 = fm->w1sq + fm->c2 * x;
+    k2 = fm->w2sq + fm->c4 * x;
+    gx = fm->g * x;
+    d = fm->dw * fm->sw + (fm->c2 - fm->c4) * x;
+    p = gx * (GK_R(2.0) * (k1 + k2) + gx);
+    rr = GK_SQRT(d * d + p);
+    fm_detune(k1, k2, d, gx, p, rr, &t[0], &t[1], &t[2], &t[3]);
+    fm_modevec(v[0], t[0], t[1], c11, c12, 1, 0, mv[0]);
+    fm_modevec(v[0], t[0], t[1], c12, c11, 0, 0, mv[0] + 2);
+    fm_modevec(v[1], t[2], t[3], c11, c12, 1, 1, mv[1]);
+    fm_modevec(v[1], t[2], t[3], c12, c11, 0, 1, mv[1] + 2);
     for (m = 0; m < 2; ++m) {
         const int o = 1 - m;
-        gk_real own[2] = {GK_R(0.0), GK_R(0.0)}, crs[2] = {GK_R(0.0), GK_R(0.0)};
         gk_real ns = GK_R(0.0), nc = GK_R(0.0), den;
 
-        fm_rdiag(k1, k2, gx, GK_R(0.0), GK_R(2.0), own);
-        fm_rdiag(k1, k2, gx, GK_R(2.0) * v[m], GK_R(1.0), own);
-        fm_rdiag(k1, k2, gx, GK_R(0.0), GK_R(1.0), crs);
-        fm_rdiag(k1, k2, gx, v[m] + v[o], GK_R(1.0), crs);
-        fm_rdiag(k1, k2, gx, v[m] - v[o], GK_R(1.0), crs);
         for (j = 0; j < 2; ++j) { /* projected on the left vector (e, -i f) = mv[m][2..3] */
             const gk_real aj = mv[m][j], oj = mv[o][j];
             const gk_real cq = j ? fm->c22s : fm->c21s, cc = j ? fm->c32s : fm->c31s;
-            ns += mv[m][2 + j] * aj * aj * aj * (GK_R(3.0) * cc - GK_R(2.0) * (cq * cq) * own[j]);
-            nc += mv[m][2 + j] * aj * oj * oj * (GK_R(6.0) * cc - GK_R(4.0) * (cq * cq) * crs[j]);
+            const gk_real r0 = fm_rdiag(k1, k2, gx, GK_R(0.0), j);
+            const gk_real own = GK_R(2.0) * r0 + fm_rdiag(k1, k2, gx, GK_R(2.0) * v[m], j);
+            const gk_real crs =
+                (r0 + fm_rdiag(k1, k2, gx, v[m] + v[o], j)) + fm_rdiag(k1, k2, gx, v[m] - v[o], j);
+            ns += mv[m][2 + j] * aj * aj * aj * (GK_R(3.0) * cc - GK_R(2.0) * (cq * cq) * own);
+            nc += mv[m][2 + j] * aj * oj * oj * (GK_R(6.0) * cc - GK_R(4.0) * (cq * cq) * crs);
         }
         /* nu^T (2 i w + G) mu = i den */
         den = GK_R(4.0) * (mv[m][2] * (GK_R(2.0) * v[m] * mv[m][0] + c11 * mv[m][1]) +
@@ -627,7 +626,8 @@ static FM_NOINLINE gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_rea
         if (!gk_finite(ns) || !gk_finite(nc)) {
             return GK_E_RANGE; /* internal resonance (2 w_m = w_o): no backbone */
         }
-        v[3 + m] = ns * r2[m] + nc * r2[o];
+        v[3 + m] = ns * (m ? amp->hi * amp->hi : amp->lo * amp->lo) +
+                   nc * (m ? amp->lo * amp->lo : amp->hi * amp->hi);
         if (!(fm_fabs(v[3 + m]) <= GK_FM_NL_SHIFT_MAX * v[m])) {
             return GK_E_RANGE;
         }
@@ -635,8 +635,8 @@ static FM_NOINLINE gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_rea
     return GK_OK;
 }
 
-/* Validates an amplitude pair; squared amplitudes out. */
-static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real r2[2])
+/* Validates an amplitude pair. */
+static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp)
 {
     if (amp == NULL) {
         return GK_E_NULL;
@@ -650,8 +650,6 @@ static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real r2[
     if (!(fm->c1 > GK_R(0.0)) || !(fm->c3 > GK_R(0.0)) || !gk_finite(fm->c1 * fm->c3)) {
         return GK_E_NOT_INIT; /* corrupted coupling coefficients */
     }
-    r2[0] = amp->lo * amp->lo;
-    r2[1] = amp->hi * amp->hi;
     return GK_OK;
 }
 
@@ -842,7 +840,6 @@ static FM_NOINLINE gk_status fm_nl_secant(const gk_fm *fm, gk_real s, const gk_f
                                           gk_real ra, gk_real ga, gk_real rb, gk_real d[4], int i)
 {
     gk_real v[5], gb, rn, den;
-    const gk_real r2[2] = {amp->lo * amp->lo, amp->hi * amp->hi};
     gk_real rmax = (fm->x_crit >= GK_R(0.0))
                        ? GK_SQRT(fm->x_crit) * (GK_R(1.0) - GK_REAL_EPSILON * GK_R(64.0))
                        : GK_REAL_MAX;
@@ -866,7 +863,7 @@ static FM_NOINLINE gk_status fm_nl_secant(const gk_fm *fm, gk_real s, const gk_f
             ga = gb;
             rb = rn;
         }
-        st = fm_nl_eval(fm, rn * rn, r2, v);
+        st = fm_nl_eval(fm, rn * rn, amp, v);
         if (st != GK_OK) {
             return st;
         }
@@ -889,38 +886,39 @@ static FM_NOINLINE gk_status fm_nl_secant(const gk_fm *fm, gk_real s, const gk_f
 static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
                               gk_real *abs_rate, gk_real *sens)
 {
-    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), s, r0, r1;
-    gk_real d[4] = {GK_R(0.0), GK_R(0.0), GK_REAL_MAX, GK_R(0.0)};
+    /* d[0..3] as in fm_nl_secant, d[4], d[5] the scaled pair lo <= hi, d[6] a rate^2 */
+    gk_real d[7] = {GK_R(0.0), GK_R(0.0), GK_REAL_MAX, GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    gk_real r0, r1;
     gk_status st;
 
     if (abs_rate == NULL) {
         return GK_E_NULL;
     }
-    st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
+    st = fm_freqs_prep(fm, wa, wb, &d[4], &d[5]);
     if (st != GK_OK) {
         return st;
     }
-    st = fm_amp_check(fm, amp, d); /* d[0..1] scratch */
+    st = fm_amp_check(fm, amp);
     if (st != GK_OK) {
         return st;
     }
-    d[0] = GK_R(0.0);
-    d[1] = GK_R(0.0);
-    s = hi - lo;
-    r0 = (fm_solve(fm, GK_R(-1.0), s, &x) == GK_OK) ? GK_SQRT(x) : GK_R(0.0);
-    st = fm_nl_secant(fm, s, amp, GK_R(0.0), GK_R(0.0), r0, d, GK_FM_NL_STEPS - 1);
+    r0 = (fm_solve(fm, GK_R(-1.0), d[5] - d[4], &d[6]) == GK_OK) ? GK_SQRT(d[6]) : GK_R(0.0);
+    st = fm_nl_secant(fm, d[5] - d[4], amp, GK_R(0.0), GK_R(0.0), r0, d, GK_FM_NL_STEPS - 1);
     if (st != GK_OK) {
         return st;
     }
-    r1 = (fm_solve(fm, GK_R(-1.0), s - (d[1] - d[0]), &x) == GK_OK) ? GK_SQRT(x) : r0;
+    r1 = (fm_solve(fm, GK_R(-1.0), (d[5] - d[4]) - (d[1] - d[0]), &d[6]) == GK_OK) ? GK_SQRT(d[6])
+                                                                                   : r0;
     if (r1 != r0) {
-        st = fm_nl_secant(fm, s, amp, r0, d[3], r1, d, 1);
+        st = fm_nl_secant(fm, d[5] - d[4], amp, r0, d[3], r1, d, 1);
         if (st != GK_OK) {
             return st;
         }
     }
-    st = fm_solve(fm, lo - d[0], hi - d[1], &x);
-    return (st != GK_OK) ? st : fm_finish(fm, x, (hi - d[1]) - (lo - d[0]), abs_rate, sens);
+    d[4] -= d[0];
+    d[5] -= d[1];
+    st = fm_solve(fm, d[4], d[5], &d[6]);
+    return (st != GK_OK) ? st : fm_finish(fm, d[6], d[5] - d[4], abs_rate, sens);
 }
 
 gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *abs_rate,
