@@ -39,13 +39,13 @@ static gk_real fm_nan(void) { return (gk_real)NAN; }
 
 static gk_real fm_fabs(gk_real x) { return GK_FABS(x); }
 
-/* 1 when every v[0..n) is finite */
-static int fm_all_finite(const gk_real *v, size_t n)
+/* 1 when the n reals at the byte offsets off[0..n) of the object at base are finite */
+static GK_NOINLINE int fm_all_finite(const void *base, const unsigned char *off, unsigned n)
 {
-    size_t i;
+    unsigned i;
 
     for (i = 0; i < n; ++i) {
-        if (!gk_finite(v[i])) {
+        if (!gk_finite(*(const gk_real *)(const void *)((const unsigned char *)base + off[i]))) {
             return 0;
         }
     }
@@ -93,15 +93,19 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
         return GK_E_ALIAS; /* the configuration lives inside the instance */
     }
     {
-        /* the configuration is twelve reals in a row (checked at compile time) */
-        typedef char fm_cfg_flat[(sizeof(gk_fm_config) == 12u * sizeof(gk_real)) ? 1 : -1];
-        union {
-            gk_fm_config c;
-            gk_real v[12];
-        } u;
-        (void)sizeof(fm_cfg_flat);
-        u.c = *cfg;
-        if (!fm_all_finite(u.v, 12u)) {
+        static const unsigned char off[12] = {offsetof(gk_fm_config, omega1),
+                                              offsetof(gk_fm_config, omega2),
+                                              offsetof(gk_fm_config, c1),
+                                              offsetof(gk_fm_config, c2),
+                                              offsetof(gk_fm_config, c3),
+                                              offsetof(gk_fm_config, c4),
+                                              offsetof(gk_fm_config, c21),
+                                              offsetof(gk_fm_config, c31),
+                                              offsetof(gk_fm_config, c22),
+                                              offsetof(gk_fm_config, c32),
+                                              offsetof(gk_fm_config, dead_zone_ratio),
+                                              offsetof(gk_fm_config, freq_tol)};
+        if (!fm_all_finite(cfg, off, 12u)) {
             return GK_E_CONFIG;
         }
     }
@@ -168,11 +172,15 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     t.tol = cfg->freq_tol * t.inv_scale;
     {
         /* these can overflow: a subnormal c2 or c4, a large c21..c32 or freq_tol, a tiny qa */
-        const gk_real v[8] = {t.x_crit, t.s_crit, t.c21s, t.c31s, t.c22s, t.c32s, t.tol, t.inv_qa};
-        if (!fm_all_finite(v, 8u)) {
+        static const unsigned char off[8] = {offsetof(gk_fm, x_crit), offsetof(gk_fm, s_crit),
+                                             offsetof(gk_fm, c21s),   offsetof(gk_fm, c31s),
+                                             offsetof(gk_fm, c22s),   offsetof(gk_fm, c32s),
+                                             offsetof(gk_fm, tol),    offsetof(gk_fm, inv_qa)};
+        if (!fm_all_finite(&t, off, 8u)) {
             return GK_E_CONFIG;
         }
     }
+    t.spare = 0u;
     t.magic = GK_MAGIC_FM;
     *fm = t;
     return GK_OK;
@@ -209,7 +217,7 @@ gk_status gk_fm_reset(gk_fm *fm)
  * the split, plus sqrt(k1), sqrt(k2) on request (for the sensitivity). */
 static gk_status fm_eval(const gk_fm *fm, gk_real x, gk_real *lo, gk_real *hi, gk_real *split)
 {
-    gk_real k1, k2, gx, dk, d, s, rd, hi2, lo2, l, h;
+    gk_real k1, k2, gx, dk, d, s, rd, hi2, lo2, p2, l, h;
 
     if (fm->x_crit >= GK_R(0.0) && x >= fm->x_crit) {
         return GK_E_CRITICAL;
@@ -223,9 +231,10 @@ static gk_status fm_eval(const gk_fm *fm, gk_real x, gk_real *lo, gk_real *hi, g
     dk = fm->dw * fm->sw + (fm->c2 - fm->c4) * x;
     d = dk * dk + gx * (GK_R(2.0) * (k1 + k2) + gx);
     s = k1 + k2 + gx;
+    p2 = (GK_R(2.0) * k1) * k2; /* (few values live across the square roots: stack) */
     rd = GK_SQRT(d);
     hi2 = GK_R(0.5) * (s + rd);
-    lo2 = (GK_R(2.0) * k1) * k2 / (s + rd);
+    lo2 = p2 / (s + rd);
     l = GK_SQRT(lo2);
     h = GK_SQRT(hi2);
     if (l > h) {

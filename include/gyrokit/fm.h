@@ -97,6 +97,7 @@ typedef struct gk_fm_config {
 typedef struct gk_fm {
     /** @cond GK_PRIVATE */
     uint32_t magic;    /* first member: set by gk_fm_init() */
+    uint32_t spare;    /* 0: no padding bytes in the instance (init copies it whole) */
     gk_real scale;     /* power of two ~ max(omega1, omega2), rad/s */
     gk_real inv_scale; /* 1/scale (exact) */
     /* scaled (by 1/scale) quantities */
