@@ -476,7 +476,22 @@ static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, gk_real *rate_
     return (sv < fm->eta_sg) ? GK_W_DEAD_ZONE : GK_OK;
 }
 
-static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout);
+static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip, gk_real o[2],
+                          int *pick);
+static gk_status fm_solve_pair(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout);
+
+/* Split-only inversion (fm_solve with no common mode): scaled rate^2 of the scaled split s. */
+static GK_NOINLINE gk_status fm_solve_split(const gk_fm *fm, gk_real s, gk_real *xout)
+{
+    gk_real o[2];
+    int pick;
+    gk_status st = fm_solve(fm, GK_R(-1.0), s, 0u, o, &pick);
+
+    if (st == GK_OK) {
+        *xout = o[0];
+    }
+    return st;
+}
 
 gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, gk_real *sens)
 {
@@ -493,7 +508,7 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
         return GK_E_INVALID;
     }
     s = fm_fabs(split) * fm->inv_scale;
-    st = fm_solve(fm, GK_R(-1.0), s, &x);
+    st = fm_solve_split(fm, s, &x);
     if (st != GK_OK) {
         return st;
     }
@@ -574,8 +589,8 @@ static gk_real fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real om, int j)
     return (j ? a1 : a2) / det;
 }
 
-/* Linear scaled frequencies and their amplitude shifts at scaled rate^2 x for the squared
- * amplitudes r2[] = {amp->lo^2, amp->hi^2}: v = {lo, hi, split, dlo, dhi}. The shift of mode
+/* Amplitude shifts at scaled rate^2 x for the squared amplitudes r2[] = {amp->lo^2,
+ * amp->hi^2}: v = {lo, hi, split, dlo, dhi}, v[0..2] from fm_eval (fm_nl_eval). The shift of mode
  * m (0 lower, 1 upper) is the backbone of the coupled pair, d w_m = a_mm r2[m] + a_mo r2[o]
  * (scaled rad/s per amplitude^2). Multiple scales on the linear modes (derivation:
  * tools/docs/fm.md, sec. 5): the quadratic terms through the responses at DC, 2 w_m and
@@ -588,17 +603,13 @@ static gk_real fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real om, int j)
  * R_1 = (k1 - om^2)/det, det = (k1 - om^2)(k2 - om^2) - om^2 g x.
  * GK_E_RANGE at an internal resonance (2 w_m = w_o: no backbone) and when a shift is outside
  * the expansion's validity (relative shift above GK_FM_NL_SHIFT_MAX, or not finite). */
-static FM_NOINLINE gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_fm_amp *amp,
-                                        gk_real v[5])
+static FM_NOINLINE gk_status fm_nl_shift(const gk_fm *fm, gk_real x, const gk_fm_amp *amp,
+                                         gk_real v[5])
 {
     gk_real k1, k2, gx, d, p, rr, c11, c12;
     gk_real t[4] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)}, mv[2][4];
-    gk_status st = fm_eval(fm, x, &v[0], &v[1], &v[2]);
     int m, j;
 
-    if (st != GK_OK) {
-        return st;
-    }
     c12 = GK_SQRT(x);
     c11 = fm->c1 * c12;
     c12 = fm->c3 * c12;
@@ -644,6 +655,15 @@ static FM_NOINLINE gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_fm_
     return GK_OK;
 }
 
+/* Linear scaled frequencies and their amplitude shifts at scaled rate^2 x: v = {lo, hi, split,
+ * dlo, dhi} (the two calls one after the other: their frames are not stacked). */
+static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_fm_amp *amp, gk_real v[5])
+{
+    gk_status st = fm_eval(fm, x, &v[0], &v[1], &v[2]);
+
+    return (st != GK_OK) ? st : fm_nl_shift(fm, x, amp, v);
+}
+
 /* Validates an amplitude pair. */
 static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp)
 {
@@ -662,9 +682,13 @@ static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp)
     return GK_OK;
 }
 
-static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk_real base,
-                                      gk_real x, gk_real dx, gk_real *xref)
+static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real lo, gk_real hi, gk_real x,
+                                      gk_real dx, gk_real *xref)
 {
+    /* split, common mode and its allowance as in fm_solve */
+    gk_real s = hi - lo, cm = lo * lo + hi * hi;
+    gk_real base =
+        GK_R(2.0) * (lo + hi) * fm->tol + FM_ROUND_ULPS * GK_REAL_EPSILON * (cm + fm->sum0);
     gk_real xl = x - dx, xh = x + dx, xcm, ecm, xi;
     gk_real tol = fm_split_tol(fm, s), w = GK_R(0.0), sm = GK_R(0.0), ebest = GK_REAL_MAX;
     int i, n = 0, below = 0, above = 0;
@@ -739,19 +763,21 @@ static int fm_fast(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real
  * common mode lo^2 + hi^2 (the candidate of smallest common-mode residual that passes the
  * classification and the backward check). lo < 0: split s = hi only, the smallest
  * below-critical x (the rest in the mismatch dead zone when no root is). */
-static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout)
+static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip, gk_real o[2],
+                          int *pick)
 {
     gk_real s = (lo >= GK_R(0.0)) ? hi - lo : hi;
     gk_real cm = (lo >= GK_R(0.0)) ? lo * lo + hi * hi : GK_R(-1.0);
     gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)}, dx[3]; /* filled in [0, n) */
     int n, nr, i, best = -1, bcls = FM_CAND_BAD, c, crit = 0, sep = 0;
-    gk_real res, allowed, bres = GK_R(0.0), x, xr = GK_R(0.0);
+    gk_real res, allowed, bres = GK_R(0.0), x;
     gk_real base =
         GK_R(2.0) * (lo + hi) * fm->tol + FM_ROUND_ULPS * GK_REAL_EPSILON * (cm + fm->sum0);
 
+    *pick = -1;
     n = nr = fm_roots(fm, s, cand, dx, &sep);
     if (sep && fm_fast(fm, s, cm, base, cand[0], cand[1])) {
-        *xout = cand[0];
+        o[0] = cand[0];
         return GK_OK;
     }
     fm_root_err(fm, s, cand, n, dx);
@@ -762,6 +788,9 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout
         ++n;
     }
     for (i = 0; i < n; ++i) {
+        if ((skip >> i) & 1u) {
+            continue; /* failed the backward check (fm_solve_pair) */
+        }
         x = cand[i] < GK_R(0.0) ? GK_R(0.0) : cand[i];
         if (cm >= GK_R(0.0)) {
             /* common-mode test first (cheap): wn1^2 + wn2^2 = sum0 + sigma x */
@@ -785,12 +814,6 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout
             crit = 1; /* split only: a critical root counts only when no root is valid */
             continue;
         }
-        if (c == FM_CAND_OK && cm >= GK_R(0.0)) {
-            if (!fm_backward_ok(fm, s, cm, base, x, dx[i], &xr)) {
-                continue;
-            }
-            cand[i] = xr; /* refined inside the bracket */
-        }
         best = i;
         bres = res;
         bcls = c;
@@ -809,8 +832,38 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout
     if (bcls == FM_CAND_CRIT) {
         return GK_E_CRITICAL;
     }
-    *xout = cand[best] < GK_R(0.0) ? GK_R(0.0) : cand[best];
+    o[0] = cand[best] < GK_R(0.0) ? GK_R(0.0) : cand[best];
+    if (cm >= GK_R(0.0)) {
+        /* two frequencies: the root is only a bracket, checked by the caller */
+        *pick = best;
+        o[1] = dx[best];
+    }
     return GK_OK;
+}
+
+/* Two-frequency inversion of the scaled pair lo <= hi: fm_solve's candidate of smallest
+ * common-mode residual that also passes the backward check (refined inside its bracket);
+ * one that fails is excluded and the selection repeated (at most once per candidate). The
+ * same selection as checking each candidate in turn, with the check's frame off fm_solve's. */
+static gk_status fm_solve_pair(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout)
+{
+    gk_real o[2] = {GK_R(0.0), GK_R(0.0)};
+    unsigned skip = 0u, k;
+    int pick = -1;
+    gk_status st = GK_E_NO_SOLUTION;
+
+    for (k = 0u; k < 4u; ++k) { /* at most three candidates */
+        st = fm_solve(fm, lo, hi, skip, o, &pick);
+        if (st != GK_OK || pick < 0) {
+            break;
+        }
+        if (fm_backward_ok(fm, lo, hi, o[0], o[1], xout)) {
+            return GK_OK; /* *xout refined inside the bracket */
+        }
+        skip |= 1u << (unsigned)pick;
+    }
+    *xout = o[0];
+    return st;
 }
 
 static gk_status fm_freqs_prep(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *lo, gk_real *hi)
@@ -840,23 +893,44 @@ static gk_status fm_freqs_prep(const gk_fm *fm, gk_real wa, gk_real wb, gk_real 
     return GK_OK;
 }
 
-/* Steps i.. (< GK_FM_NL_STEPS) of gk_fm_rate_from_freqs_nl on g(r) = split(r) + dhi(r) -
- * dlo(r) - s for the scaled |rate| r (forward evaluations only): the evaluation at rb, then
- * secant steps from (ra, ga) and (rb, g(rb)); d[0..2] = {dlo, dhi, |g|} of the best step so
- * far (updated), d[3] = g of the last step. Kept apart from fm_rate_pair so that its state is
- * not on the stack below the split inversions. */
-static FM_NOINLINE gk_status fm_nl_secant(const gk_fm *fm, gk_real s, const gk_fm_amp *amp,
-                                          gk_real ra, gk_real ga, gk_real rb, gk_real d[4], int i)
+/* gk_fm_rate_from_freqs_nl. Solves g(r) = split(r) + dhi(r) - dlo(r) - (hi - lo) = 0 for the
+ * scaled |rate| r by forward evaluations: step 0 the rate of the uncorrected split, step 1 the
+ * rate of the split corrected by the shifts of step 0, then secant steps; the shifts of the
+ * step of smallest |g| are removed and the common mode, shifted by the nonlinearity, is tested
+ * only at the end on the corrected pair. */
+static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
+                              gk_real *abs_rate, gk_real *sens)
 {
-    gk_real v[5], gb, rn, den;
-    gk_real rmax = (fm->x_crit >= GK_R(0.0))
-                       ? GK_SQRT(fm->x_crit) * (GK_R(1.0) - GK_REAL_EPSILON * GK_R(64.0))
-                       : GK_REAL_MAX;
+    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), s, rmax;
+    gk_real dlo = GK_R(0.0), dhi = GK_R(0.0);
+    gk_real v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    gk_real ra = GK_R(0.0), rb = GK_R(0.0), ga = GK_R(0.0), gb = GK_R(0.0), gbest = GK_REAL_MAX;
+    gk_real rn, den;
     gk_status st;
-    const int i0 = i;
+    int i;
 
-    for (rn = rb, gb = ga; i < GK_FM_NL_STEPS; ++i) {
-        if (i > i0) {
+    if (abs_rate == NULL) {
+        return GK_E_NULL;
+    }
+    st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
+    if (st == GK_OK) {
+        st = fm_amp_check(fm, amp);
+    }
+    if (st != GK_OK) {
+        return st;
+    }
+    s = hi - lo;
+    rmax = (fm->x_crit >= GK_R(0.0))
+               ? GK_SQRT(fm->x_crit) * (GK_R(1.0) - GK_REAL_EPSILON * GK_R(64.0))
+               : GK_REAL_MAX;
+    for (i = 0; i < GK_FM_NL_STEPS; ++i) {
+        if (i < 2) {
+            /* the split minus the shifts of the step before (none before the first) */
+            rn = (fm_solve_split(fm, s - (v[4] - v[3]), &x) == GK_OK) ? GK_SQRT(x) : rb;
+            if (i == 1 && rn == rb) {
+                break;
+            }
+        } else {
             den = gb - ga;
             if (gb == GK_R(0.0) || rb == ra || den == GK_R(0.0)) {
                 break;
@@ -868,66 +942,26 @@ static FM_NOINLINE gk_status fm_nl_secant(const gk_fm *fm, gk_real s, const gk_f
             if (rn > rmax) {
                 rn = GK_R(0.5) * (rb + rmax);
             }
-            ra = rb;
-            ga = gb;
-            rb = rn;
         }
-        st = fm_nl_eval(fm, rn * rn, amp, v);
+        st = fm_eval(fm, rn * rn, &v[0], &v[1], &v[2]);
+        if (st == GK_OK) {
+            st = fm_nl_shift(fm, rn * rn, amp, v);
+        }
         if (st != GK_OK) {
             return st;
         }
+        ra = rb;
+        ga = gb;
+        rb = rn;
         gb = v[2] + (v[4] - v[3]) - s;
-        if (fm_fabs(gb) <= d[2]) { /* keep the best step */
-            d[2] = fm_fabs(gb);
-            d[0] = v[3];
-            d[1] = v[4];
-        }
-        d[3] = gb;
-    }
-    return GK_OK;
-}
-
-/* gk_fm_rate_from_freqs_nl. Solves split(r) + dhi(r) - dlo(r) = hi - lo for the scaled |rate|
- * r: step 0 the rate of the uncorrected split, step 1 the rate of the split corrected by the
- * shifts of step 0, then secant steps (fm_nl_secant); the shifts of the best step are removed
- * and the common mode, shifted by the nonlinearity, is tested only at the end on the
- * corrected pair. */
-static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
-                              gk_real *abs_rate, gk_real *sens)
-{
-    /* d[0..3] as in fm_nl_secant, d[4], d[5] the scaled pair lo <= hi, d[6] a rate^2 */
-    gk_real d[7] = {GK_R(0.0), GK_R(0.0), GK_REAL_MAX, GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
-    gk_real r0, r1;
-    gk_status st;
-
-    if (abs_rate == NULL) {
-        return GK_E_NULL;
-    }
-    st = fm_freqs_prep(fm, wa, wb, &d[4], &d[5]);
-    if (st != GK_OK) {
-        return st;
-    }
-    st = fm_amp_check(fm, amp);
-    if (st != GK_OK) {
-        return st;
-    }
-    r0 = (fm_solve(fm, GK_R(-1.0), d[5] - d[4], &d[6]) == GK_OK) ? GK_SQRT(d[6]) : GK_R(0.0);
-    st = fm_nl_secant(fm, d[5] - d[4], amp, GK_R(0.0), GK_R(0.0), r0, d, GK_FM_NL_STEPS - 1);
-    if (st != GK_OK) {
-        return st;
-    }
-    r1 = (fm_solve(fm, GK_R(-1.0), (d[5] - d[4]) - (d[1] - d[0]), &d[6]) == GK_OK) ? GK_SQRT(d[6])
-                                                                                   : r0;
-    if (r1 != r0) {
-        st = fm_nl_secant(fm, d[5] - d[4], amp, r0, d[3], r1, d, 1);
-        if (st != GK_OK) {
-            return st;
+        if (fm_fabs(gb) <= gbest) { /* keep the best step */
+            gbest = fm_fabs(gb);
+            dlo = v[3];
+            dhi = v[4];
         }
     }
-    d[4] -= d[0];
-    d[5] -= d[1];
-    st = fm_solve(fm, d[4], d[5], &d[6]);
-    return (st != GK_OK) ? st : fm_finish(fm, d[6], d[5] - d[4], abs_rate, sens);
+    st = fm_solve_pair(fm, lo - dlo, hi - dhi, &x);
+    return (st != GK_OK) ? st : fm_finish(fm, x, (hi - dhi) - (lo - dlo), abs_rate, sens);
 }
 
 gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *abs_rate,
@@ -941,7 +975,7 @@ gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real
     }
     st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
     if (st == GK_OK) {
-        st = fm_solve(fm, lo, hi, &x);
+        st = fm_solve_pair(fm, lo, hi, &x);
     }
     return (st != GK_OK) ? st : fm_finish(fm, x, hi - lo, abs_rate, sens);
 }
