@@ -583,7 +583,7 @@ static GK_NOINLINE void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real ca
 }
 
 /* R_j(om), the real diagonal response of coordinate j at om (fm_nl_eval). */
-static gk_real fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real om, int j)
+static GK_NOINLINE gk_real fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real om, int j)
 {
     gk_real o2 = om * om, a1 = k1 - o2, a2 = k2 - o2;
     gk_real det = a1 * a2 - o2 * gx;
@@ -791,7 +791,7 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip
     }
     for (i = 0; i < n; ++i) {
         if ((skip >> i) & 1u) {
-            continue; /* failed the backward check (fm_solve_pair) */
+            continue; /* failed the backward check (fm_solve_rest) */
         }
         x = cand[i] < GK_R(0.0) ? GK_R(0.0) : cand[i];
         if (cm >= GK_R(0.0)) {
