@@ -582,7 +582,7 @@ static GK_NOINLINE void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real ca
     v[1] = (r1 ? b1 : t1) * sc;
 }
 
-/* R_j(om), the real diagonal response of coordinate j at om (fm_nl_eval). */
+/* R_j(om), the real diagonal response of coordinate j at om (fm_nl_shift). */
 static GK_NOINLINE gk_real fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real om, int j)
 {
     gk_real o2 = om * om, a1 = k1 - o2, a2 = k2 - o2;
