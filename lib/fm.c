@@ -39,13 +39,13 @@ static gk_real fm_nan(void) { return (gk_real)NAN; }
 
 static gk_real fm_fabs(gk_real x) { return GK_FABS(x); }
 
-/* 1 when every v[0..n) is finite */
-static int fm_all_finite(const gk_real *v, size_t n)
+/* 1 when the n reals at the byte offsets off[0..n) of the object at base are finite */
+static GK_NOINLINE int fm_all_finite(const void *base, const unsigned char *off, unsigned n)
 {
-    size_t i;
+    unsigned i;
 
     for (i = 0; i < n; ++i) {
-        if (!gk_finite(v[i])) {
+        if (!gk_finite(*(const gk_real *)(const void *)((const unsigned char *)base + off[i]))) {
             return 0;
         }
     }
@@ -93,19 +93,19 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
         return GK_E_ALIAS; /* the configuration lives inside the instance */
     }
     {
-        const gk_real v[12] = {cfg->omega1,
-                               cfg->omega2,
-                               cfg->c1,
-                               cfg->c2,
-                               cfg->c3,
-                               cfg->c4,
-                               cfg->c21,
-                               cfg->c31,
-                               cfg->c22,
-                               cfg->c32,
-                               cfg->dead_zone_ratio,
-                               cfg->freq_tol};
-        if (!fm_all_finite(v, 12u)) {
+        static const unsigned char off[12] = {offsetof(gk_fm_config, omega1),
+                                              offsetof(gk_fm_config, omega2),
+                                              offsetof(gk_fm_config, c1),
+                                              offsetof(gk_fm_config, c2),
+                                              offsetof(gk_fm_config, c3),
+                                              offsetof(gk_fm_config, c4),
+                                              offsetof(gk_fm_config, c21),
+                                              offsetof(gk_fm_config, c31),
+                                              offsetof(gk_fm_config, c22),
+                                              offsetof(gk_fm_config, c32),
+                                              offsetof(gk_fm_config, dead_zone_ratio),
+                                              offsetof(gk_fm_config, freq_tol)};
+        if (!fm_all_finite(cfg, off, 12u)) {
             return GK_E_CONFIG;
         }
     }
@@ -172,11 +172,15 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     t.tol = cfg->freq_tol * t.inv_scale;
     {
         /* these can overflow: a subnormal c2 or c4, a large c21..c32 or freq_tol, a tiny qa */
-        const gk_real v[8] = {t.x_crit, t.s_crit, t.c21s, t.c31s, t.c22s, t.c32s, t.tol, t.inv_qa};
-        if (!fm_all_finite(v, 8u)) {
+        static const unsigned char off[8] = {offsetof(gk_fm, x_crit), offsetof(gk_fm, s_crit),
+                                             offsetof(gk_fm, c21s),   offsetof(gk_fm, c31s),
+                                             offsetof(gk_fm, c22s),   offsetof(gk_fm, c32s),
+                                             offsetof(gk_fm, tol),    offsetof(gk_fm, inv_qa)};
+        if (!fm_all_finite(&t, off, 8u)) {
             return GK_E_CONFIG;
         }
     }
+    t.spare = 0u;
     t.magic = GK_MAGIC_FM;
     *fm = t;
     return GK_OK;
@@ -213,7 +217,7 @@ gk_status gk_fm_reset(gk_fm *fm)
  * the split, plus sqrt(k1), sqrt(k2) on request (for the sensitivity). */
 static gk_status fm_eval(const gk_fm *fm, gk_real x, gk_real *lo, gk_real *hi, gk_real *split)
 {
-    gk_real k1, k2, gx, dk, d, s, rd, hi2, lo2, l, h;
+    gk_real k1, k2, gx, dk, d, s, rd, hi2, lo2, p2, l, h;
 
     if (fm->x_crit >= GK_R(0.0) && x >= fm->x_crit) {
         return GK_E_CRITICAL;
@@ -227,9 +231,10 @@ static gk_status fm_eval(const gk_fm *fm, gk_real x, gk_real *lo, gk_real *hi, g
     dk = fm->dw * fm->sw + (fm->c2 - fm->c4) * x;
     d = dk * dk + gx * (GK_R(2.0) * (k1 + k2) + gx);
     s = k1 + k2 + gx;
+    p2 = (GK_R(2.0) * k1) * k2; /* (few values live across the square roots: stack) */
     rd = GK_SQRT(d);
     hi2 = GK_R(0.5) * (s + rd);
-    lo2 = (GK_R(2.0) * k1) * k2 / (s + rd);
+    lo2 = p2 / (s + rd);
     l = GK_SQRT(lo2);
     h = GK_SQRT(hi2);
     if (l > h) {
@@ -269,8 +274,8 @@ static gk_real fm_sens(const gk_fm *fm, gk_real x, gk_real r, gk_real s, gk_real
     return r * (fm->g * u2 * a + dk * (dc * u2 - (fm->c2 + fm->c4) * dk)) / (u2 * a * s);
 }
 
-static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi, gk_real v[5]);
-static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2lo, gk_real *r2hi);
+static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_fm_amp *amp, gk_real v[5]);
+static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp);
 
 /* The forward calls: mode 0 gk_fm_forward, 1 gk_fm_forward_nl (amp), 2 gk_fm_split (o1 the
  * split, o2 the optional sensitivity); else o1, o2 = wn1, wn2. */
@@ -278,7 +283,6 @@ static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int
                         gk_real *o2)
 {
     gk_real r, v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
-    gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0);
     gk_status st = fm_check(fm);
 
     if (st != GK_OK) {
@@ -288,7 +292,7 @@ static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int
         return GK_E_NULL;
     }
     if (mode == 1) {
-        st = fm_amp_check(fm, amp, &r2lo, &r2hi);
+        st = fm_amp_check(fm, amp);
         if (st != GK_OK) {
             return st;
         }
@@ -297,8 +301,7 @@ static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int
         return GK_E_INVALID;
     }
     r = rate * fm->inv_scale;
-    st = (mode == 1) ? fm_nl_eval(fm, r * r, r2lo, r2hi, v)
-                     : fm_eval(fm, r * r, &v[0], &v[1], &v[2]);
+    st = (mode == 1) ? fm_nl_eval(fm, r * r, amp, v) : fm_eval(fm, r * r, &v[0], &v[1], &v[2]);
     if (mode == 2) {
         if (st != GK_OK) {
             return st;
@@ -397,20 +400,19 @@ static int fm_roots(const gk_fm *fm, gk_real s, gk_real xr[2], gk_real q[3], int
     return (fm->qa != GK_R(0.0)) ? 2 : 1;
 }
 
-/* Error bound dx[] of the roots xr[0..n) (q[] from fm_roots): the split tolerance and the
+/* Error bound dx[] of the roots xr[0..n), in place of fm_roots' q[]: the split tolerance and the
  * rounding of P propagated through dP/dx (which vanishes where the two roots merge, at the
  * critical point). */
-static void fm_root_err(const gk_fm *fm, gk_real s, const gk_real q[3], const gk_real xr[2], int n,
-                        gk_real dx[3])
+static void fm_root_err(const gk_fm *fm, gk_real s, const gk_real xr[2], int n, gk_real dx[3])
 {
-    gk_real s2 = s * s, adw = fm_fabs(fm->dw), b = q[0], c0 = q[1];
+    gk_real s2 = s * s, adw = fm_fabs(fm->dw), b = dx[0], c0 = dx[1];
     gk_real ds = fm_split_tol(fm, s);
     gk_real dcds = fm_fabs(GK_R(2.0) * s * (fm->sw * fm->sw + adw * adw - GK_R(2.0) * s2));
     /* |P'(root)| = sqrt(disc) for both roots (|b| for qa = 0); floor ~ sqrt of the rounding
      * of disc, sqrt(32 eps) (|b| + 2 sqrt|qa c0|) <= that, bounded below by sqrt(32 eps) |b|
      * (no extra square root) */
     gk_real tiny = FM_SQRT_ROUND * fm_fabs(b);
-    gk_real dpdx = (fm->qa == GK_R(0.0)) ? fm_fabs(b) : (q[2] > tiny ? q[2] : tiny);
+    gk_real dpdx = (fm->qa == GK_R(0.0)) ? fm_fabs(b) : (dx[2] > tiny ? dx[2] : tiny);
     int i;
 
     for (i = 0; i < n; ++i) {
@@ -474,11 +476,28 @@ static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, gk_real *rate_
     return (sv < fm->eta_sg) ? GK_W_DEAD_ZONE : GK_OK;
 }
 
-static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout);
+static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip, gk_real o[2],
+                          int *pick);
+static gk_status fm_solve_rest(const gk_fm *fm, gk_real lo, gk_real hi, const gk_real *oin,
+                               int pick, gk_real *xout);
+
+/* Split-only inversion (fm_solve with no common mode): scaled rate^2 of the scaled split s. */
+static GK_NOINLINE gk_status fm_solve_split(const gk_fm *fm, gk_real s, gk_real *xout)
+{
+    gk_real o[2];
+    int pick;
+    gk_status st = fm_solve(fm, GK_R(-1.0), s, 0u, o, &pick);
+
+    if (st == GK_OK) {
+        *xout = o[0];
+    }
+    return st;
+}
 
 gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, gk_real *sens)
 {
-    gk_real x = GK_R(0.0), ra = GK_R(0.0), sv = GK_R(0.0), s;
+    gk_real o[2] = {GK_R(0.0), GK_R(0.0)}, ra = GK_R(0.0), sv = GK_R(0.0), s;
+    int pick = -1;
     gk_status st = fm_check(fm);
 
     if (st != GK_OK) {
@@ -491,11 +510,11 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
         return GK_E_INVALID;
     }
     s = fm_fabs(split) * fm->inv_scale;
-    st = fm_solve(fm, GK_R(-1.0), s, &x);
+    st = fm_solve(fm, GK_R(-1.0), s, 0u, o, &pick); /* split only: pick stays -1 */
     if (st != GK_OK) {
         return st;
     }
-    st = fm_finish(fm, x, s, &ra, &sv);
+    st = fm_finish(fm, o[0], s, &ra, &sv);
     *rate = (split < GK_R(0.0)) ? -ra : ra;
     if (sens != NULL) {
         *sens = sv;
@@ -546,8 +565,8 @@ static void fm_detune(gk_real k1, gk_real k2, gk_real d, gk_real gx, gk_real p, 
  * right vector (a, i b), |.| = 1: ca = c11, cb = c12), else as it is (the left vector
  * (e, -i f), nu^T L(w) = 0: ca = c12, cb = c11). c11 = c1 W, c12 = c3 W (scaled). A matched
  * pair at rest (both rows 0): any basis; p for the lower mode, q for the upper (up). */
-static void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real ca, gk_real cb, int unit, int up,
-                       gk_real v[2])
+static GK_NOINLINE void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real ca, gk_real cb,
+                                   int unit, int up, gk_real v[2])
 {
     gk_real a0 = w * ca, b1 = w * cb, n0 = a0 * a0 + t1 * t1, n1 = t2 * t2 + b1 * b1;
     int r1 = !(n0 >= n1 && n0 > GK_R(0.0));
@@ -563,101 +582,92 @@ static void fm_modevec(gk_real w, gk_real t1, gk_real t2, gk_real ca, gk_real cb
     v[1] = (r1 ? b1 : t1) * sc;
 }
 
-/* acc[j] += wgt R_j(om), the real diagonal response of coordinate j at om (fm_backbone). */
-static void fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real om, gk_real wgt, gk_real acc[2])
+/* R_j(om), the real diagonal response of coordinate j at om (fm_nl_shift). */
+static GK_NOINLINE gk_real fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real om, int j)
 {
     gk_real o2 = om * om, a1 = k1 - o2, a2 = k2 - o2;
     gk_real det = a1 * a2 - o2 * gx;
 
-    acc[0] += wgt * (a2 / det);
-    acc[1] += wgt * (a1 / det);
+    return (j ? a1 : a2) / det;
 }
 
-/* Backbone of mode m (0 lower, 1 upper) of the coupled pair at scaled rate^2
- * x, linear frequencies w[] (fm_eval): d w_m = al[0] rho_lo^2 + al[1] rho_hi^2 (scaled rad/s per amplitude^2).
- * Multiple scales on the linear modes (derivation: tools/docs/fm.md, sec. 5):
- * the quadratic terms through the responses at DC, 2 w_m and w_m +/- w_o, the
- * cubic ones directly, projected on the left vector. With the mode vectors
- * (a_0, i a_1) of mode m and (o_0, i o_1) of the other, the resonant forcing of
- * coordinate j (0 = p: c21, c31; 1 = q: c22, c32) is
+/* Amplitude shifts at scaled rate^2 x for the squared amplitudes r2[] = {amp->lo^2,
+ * amp->hi^2}: v = {lo, hi, split, dlo, dhi}, v[0..2] from fm_eval (fm_nl_eval). The shift of mode
+ * m (0 lower, 1 upper) is the backbone of the coupled pair, d w_m = a_mm r2[m] + a_mo r2[o]
+ * (scaled rad/s per amplitude^2). Multiple scales on the linear modes (derivation:
+ * tools/docs/fm.md, sec. 5): the quadratic terms through the responses at DC, 2 w_m and
+ * w_m +/- w_o, the cubic ones directly, projected on the left vector. With the mode vectors
+ * (a_0, i a_1) of mode m and (o_0, i o_1) of the other, the resonant forcing of coordinate j
+ * (0 = p: c21, c31; 1 = q: c22, c32) is
  *   own:   a_j^3     (3 c3j - 2 c2j^2 (2 R_j(0) + R_j(2 w_m)))
  *   cross: a_j o_j^2 (6 c3j - 4 c2j^2 (R_j(0) + R_j(w_m + w_o) + R_j(w_m - w_o)))
  * with R_j(om) the real response (L(om)^-1)_jj, R_0 = (k2 - om^2)/det,
- * R_1 = (k1 - om^2)/det, det = (k1 - om^2)(k2 - om^2) - om^2 g x. */
-static FM_NOINLINE gk_status fm_backbone(const gk_fm *fm, gk_real x, const gk_real w[2],
-                                         gk_real al[4])
+ * R_1 = (k1 - om^2)/det, det = (k1 - om^2)(k2 - om^2) - om^2 g x.
+ * GK_E_RANGE at an internal resonance (2 w_m = w_o: no backbone) and when a shift is outside
+ * the expansion's validity (relative shift above GK_FM_NL_SHIFT_MAX, or not finite). */
+static FM_NOINLINE gk_status fm_nl_shift(const gk_fm *fm, gk_real x, const gk_fm_amp *amp,
+                                         gk_real v[5])
 {
-    gk_real k1 = fm->w1sq + fm->c2 * x, k2 = fm->w2sq + fm->c4 * x;
-    gk_real gx = fm->g * x, r = GK_SQRT(x);
-    gk_real d = fm->dw * fm->sw + (fm->c2 - fm->c4) * x;
-    gk_real p = gx * (GK_R(2.0) * (k1 + k2) + gx);
-    gk_real rr = GK_SQRT(d * d + p);
-    gk_real c11 = fm->c1 * r, c12 = fm->c3 * r;
-    gk_real tl1 = GK_R(0.0), tl2 = GK_R(0.0), th1 = GK_R(0.0), th2 = GK_R(0.0);
-    gk_real v[2][4];
+    gk_real k1, k2, gx, d, p, rr, c11, c12;
+    gk_real t[4] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)}, mv[2][4];
     int m, j;
 
-    if (!(k1 > GK_R(0.0)) || !(k2 > GK_R(0.0))) {
-        return GK_E_CRITICAL;
-    }
-    fm_detune(k1, k2, d, gx, p, rr, &tl1, &tl2, &th1, &th2);
-    fm_modevec(w[0], tl1, tl2, c11, c12, 1, 0, v[0]);
-    fm_modevec(w[0], tl1, tl2, c12, c11, 0, 0, v[0] + 2);
-    fm_modevec(w[1], th1, th2, c11, c12, 1, 1, v[1]);
-    fm_modevec(w[1], th1, th2, c12, c11, 0, 1, v[1] + 2);
+    c12 = GK_SQRT(x);
+    c11 = fm->c1 * c12;
+    c12 = fm->c3 * c12;
+    k1 = fm->w1sq + fm->c2 * x;
+    k2 = fm->w2sq + fm->c4 * x;
+    gx = fm->g * x;
+    d = fm->dw * fm->sw + (fm->c2 - fm->c4) * x;
+    p = gx * (GK_R(2.0) * (k1 + k2) + gx);
+    rr = GK_SQRT(d * d + p);
+    fm_detune(k1, k2, d, gx, p, rr, &t[0], &t[1], &t[2], &t[3]);
+    fm_modevec(v[0], t[0], t[1], c11, c12, 1, 0, mv[0]);
+    fm_modevec(v[0], t[0], t[1], c12, c11, 0, 0, mv[0] + 2);
+    fm_modevec(v[1], t[2], t[3], c11, c12, 1, 1, mv[1]);
+    fm_modevec(v[1], t[2], t[3], c12, c11, 0, 1, mv[1] + 2);
     for (m = 0; m < 2; ++m) {
         const int o = 1 - m;
-        gk_real own[2] = {GK_R(0.0), GK_R(0.0)}, crs[2] = {GK_R(0.0), GK_R(0.0)};
         gk_real ns = GK_R(0.0), nc = GK_R(0.0), den;
 
-        fm_rdiag(k1, k2, gx, GK_R(0.0), GK_R(2.0), own);
-        fm_rdiag(k1, k2, gx, GK_R(2.0) * w[m], GK_R(1.0), own);
-        fm_rdiag(k1, k2, gx, GK_R(0.0), GK_R(1.0), crs);
-        fm_rdiag(k1, k2, gx, w[m] + w[o], GK_R(1.0), crs);
-        fm_rdiag(k1, k2, gx, w[m] - w[o], GK_R(1.0), crs);
-        for (j = 0; j < 2; ++j) { /* projected on the left vector (e, -i f) = v[m][2..3] */
-            const gk_real aj = v[m][j], oj = v[o][j];
+        for (j = 0; j < 2; ++j) { /* projected on the left vector (e, -i f) = mv[m][2..3] */
+            const gk_real aj = mv[m][j], oj = mv[o][j];
             const gk_real cq = j ? fm->c22s : fm->c21s, cc = j ? fm->c32s : fm->c31s;
-            ns += v[m][2 + j] * aj * aj * aj * (GK_R(3.0) * cc - GK_R(2.0) * (cq * cq) * own[j]);
-            nc += v[m][2 + j] * aj * oj * oj * (GK_R(6.0) * cc - GK_R(4.0) * (cq * cq) * crs[j]);
+            const gk_real r0 = fm_rdiag(k1, k2, gx, GK_R(0.0), j);
+            const gk_real own = GK_R(2.0) * r0 + fm_rdiag(k1, k2, gx, GK_R(2.0) * v[m], j);
+            const gk_real crs =
+                (r0 + fm_rdiag(k1, k2, gx, v[m] + v[o], j)) + fm_rdiag(k1, k2, gx, v[m] - v[o], j);
+            ns += mv[m][2 + j] * aj * aj * aj * (GK_R(3.0) * cc - GK_R(2.0) * (cq * cq) * own);
+            nc += mv[m][2 + j] * aj * oj * oj * (GK_R(6.0) * cc - GK_R(4.0) * (cq * cq) * crs);
         }
         /* nu^T (2 i w + G) mu = i den */
-        den = GK_R(4.0) * (v[m][2] * (GK_R(2.0) * w[m] * v[m][0] + c11 * v[m][1]) +
-                           v[m][3] * (GK_R(2.0) * w[m] * v[m][1] + c12 * v[m][0]));
-        al[2 * m + m] = ns / den;
-        al[2 * m + o] = nc / den;
-        if (!gk_finite(al[2 * m]) || !gk_finite(al[2 * m + 1])) {
+        den = GK_R(4.0) * (mv[m][2] * (GK_R(2.0) * v[m] * mv[m][0] + c11 * mv[m][1]) +
+                           mv[m][3] * (GK_R(2.0) * v[m] * mv[m][1] + c12 * mv[m][0]));
+        ns = ns / den;
+        nc = nc / den;
+        if (!gk_finite(ns) || !gk_finite(nc)) {
             return GK_E_RANGE; /* internal resonance (2 w_m = w_o): no backbone */
+        }
+        v[3 + m] = ns * (m ? amp->hi * amp->hi : amp->lo * amp->lo) +
+                   nc * (m ? amp->lo * amp->lo : amp->hi * amp->hi);
+        if (!(fm_fabs(v[3 + m]) <= GK_FM_NL_SHIFT_MAX * v[m])) {
+            return GK_E_RANGE;
         }
     }
     return GK_OK;
 }
 
-/* Linear scaled frequencies and their amplitude shifts at scaled rate^2 x:
- * v = {lo, hi, split, dlo, dhi}; GK_E_RANGE when a shift is outside the expansion's validity
- * (relative shift above GK_FM_NL_SHIFT_MAX, or not finite). */
-static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, gk_real r2lo, gk_real r2hi, gk_real v[5])
+/* Linear scaled frequencies and their amplitude shifts at scaled rate^2 x: v = {lo, hi, split,
+ * dlo, dhi} (the two calls one after the other: their frames are not stacked). */
+static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_fm_amp *amp, gk_real v[5])
 {
-    gk_real al[4];
     gk_status st = fm_eval(fm, x, &v[0], &v[1], &v[2]);
 
-    if (st == GK_OK) {
-        st = fm_backbone(fm, x, v, al);
-    }
-    if (st != GK_OK) {
-        return st;
-    }
-    v[3] = al[0] * r2lo + al[1] * r2hi;
-    v[4] = al[2] * r2lo + al[3] * r2hi;
-    if (!(fm_fabs(v[3]) <= GK_FM_NL_SHIFT_MAX * v[0]) ||
-        !(fm_fabs(v[4]) <= GK_FM_NL_SHIFT_MAX * v[1])) {
-        return GK_E_RANGE;
-    }
-    return GK_OK;
+    return (st != GK_OK) ? st : fm_nl_shift(fm, x, amp, v);
 }
 
-/* Validates an amplitude pair; squared amplitudes out. */
-static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2lo, gk_real *r2hi)
+/* Validates an amplitude pair. */
+static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp)
 {
     if (amp == NULL) {
         return GK_E_NULL;
@@ -671,17 +681,19 @@ static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp, gk_real *r2
     if (!(fm->c1 > GK_R(0.0)) || !(fm->c3 > GK_R(0.0)) || !gk_finite(fm->c1 * fm->c3)) {
         return GK_E_NOT_INIT; /* corrupted coupling coefficients */
     }
-    *r2lo = amp->lo * amp->lo;
-    *r2hi = amp->hi * amp->hi;
     return GK_OK;
 }
 
-static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk_real base,
-                                      gk_real x, gk_real dx, gk_real *xref)
+static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real lo, gk_real hi, gk_real x,
+                                      gk_real dx, gk_real *xref)
 {
-    gk_real xl = x - dx, xh = x + dx, xcm, ecm, xi, smin = GK_REAL_MAX, smax = -GK_REAL_MAX;
+    /* split, common mode and its allowance as in fm_solve */
+    gk_real s = hi - lo, cm = lo * lo + hi * hi;
+    gk_real base =
+        GK_R(2.0) * (lo + hi) * fm->tol + FM_ROUND_ULPS * GK_REAL_EPSILON * (cm + fm->sum0);
+    gk_real xl = x - dx, xh = x + dx, xcm, ecm, xi;
     gk_real tol = fm_split_tol(fm, s), w = GK_R(0.0), sm = GK_R(0.0), ebest = GK_REAL_MAX;
-    int i, n = 0;
+    int i, n = 0, below = 0, above = 0;
 
     *xref = x;
 
@@ -721,10 +733,10 @@ static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real s, gk_real cm, gk
             ebest = fm_fabs(sm - s);
             *xref = xi; /* the rate of the interval closest to the split */
         }
-        smin = sm < smin ? sm : smin;
-        smax = sm > smax ? sm : smax;
+        below |= sm <= s;
+        above |= sm >= s;
     }
-    return n == 0 || ebest <= tol || (smin <= s && s <= smax);
+    return n == 0 || ebest <= tol || (below && above);
 }
 
 /* Fast acceptance of the small root x = xr[0] in the well-conditioned common case (roots well
@@ -753,22 +765,24 @@ static int fm_fast(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real
  * common mode lo^2 + hi^2 (the candidate of smallest common-mode residual that passes the
  * classification and the backward check). lo < 0: split s = hi only, the smallest
  * below-critical x (the rest in the mismatch dead zone when no root is). */
-static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout)
+static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip, gk_real o[2],
+                          int *pick)
 {
     gk_real s = (lo >= GK_R(0.0)) ? hi - lo : hi;
     gk_real cm = (lo >= GK_R(0.0)) ? lo * lo + hi * hi : GK_R(-1.0);
-    gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)}, q[3], dx[3]; /* filled in [0, n) */
+    gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)}, dx[3]; /* filled in [0, n) */
     int n, nr, i, best = -1, bcls = FM_CAND_BAD, c, crit = 0, sep = 0;
-    gk_real res, allowed, bres = GK_R(0.0), x, xr = GK_R(0.0);
+    gk_real res, allowed, bres = GK_R(0.0), x;
     gk_real base =
         GK_R(2.0) * (lo + hi) * fm->tol + FM_ROUND_ULPS * GK_REAL_EPSILON * (cm + fm->sum0);
 
-    n = nr = fm_roots(fm, s, cand, q, &sep);
+    *pick = -1;
+    n = nr = fm_roots(fm, s, cand, dx, &sep);
     if (sep && fm_fast(fm, s, cm, base, cand[0], cand[1])) {
-        *xout = cand[0];
+        o[0] = cand[0];
         return GK_OK;
     }
-    fm_root_err(fm, s, q, cand, n, dx);
+    fm_root_err(fm, s, cand, n, dx);
     /* at rest in the mismatch dead zone (split within tolerance of |dw|) */
     if (fm_fabs(s - fm_fabs(fm->dw)) <= fm_split_tol(fm, s)) {
         cand[n] = GK_R(0.0);
@@ -776,6 +790,9 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout
         ++n;
     }
     for (i = 0; i < n; ++i) {
+        if ((skip >> i) & 1u) {
+            continue; /* failed the backward check (fm_solve_rest) */
+        }
         x = cand[i] < GK_R(0.0) ? GK_R(0.0) : cand[i];
         if (cm >= GK_R(0.0)) {
             /* common-mode test first (cheap): wn1^2 + wn2^2 = sum0 + sigma x */
@@ -799,12 +816,6 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout
             crit = 1; /* split only: a critical root counts only when no root is valid */
             continue;
         }
-        if (c == FM_CAND_OK && cm >= GK_R(0.0)) {
-            if (!fm_backward_ok(fm, s, cm, base, x, dx[i], &xr)) {
-                continue;
-            }
-            cand[i] = xr; /* refined inside the bracket */
-        }
         best = i;
         bres = res;
         bcls = c;
@@ -823,8 +834,47 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout
     if (bcls == FM_CAND_CRIT) {
         return GK_E_CRITICAL;
     }
-    *xout = cand[best] < GK_R(0.0) ? GK_R(0.0) : cand[best];
+    o[0] = cand[best] < GK_R(0.0) ? GK_R(0.0) : cand[best];
+    if (cm >= GK_R(0.0)) {
+        /* two frequencies: the root is only a bracket, checked by the caller */
+        *pick = best;
+        o[1] = dx[best];
+    }
     return GK_OK;
+}
+
+/* Two-frequency inversion of the scaled pair lo <= hi, after fm_solve: its candidate of
+ * smallest common-mode residual that also passes the backward check, refined inside its
+ * bracket (*xout); one that fails is excluded and the selection repeated (at most once per
+ * candidate): the same selection as checking each candidate in turn, with the check's frame
+ * off fm_solve's. Entered with fm_solve's pick >= 0 and its o[] (oin), or pick < 0 and oin
+ * NULL (fm_solve first). */
+static GK_NOINLINE gk_status fm_solve_rest(const gk_fm *fm, gk_real lo, gk_real hi,
+                                           const gk_real *oin, int pick, gk_real *xout)
+{
+    gk_real o[2] = {GK_R(0.0), GK_R(0.0)};
+    unsigned skip = 0u, k;
+    gk_status st;
+
+    if (oin != NULL) {
+        o[0] = oin[0];
+        o[1] = oin[1];
+    }
+    for (k = 0u; k < 4u; ++k) { /* at most three candidates */
+        if (pick < 0) {
+            st = fm_solve(fm, lo, hi, skip, o, &pick);
+            if (st != GK_OK || pick < 0) {
+                *xout = o[0];
+                return st;
+            }
+        }
+        if (fm_backward_ok(fm, lo, hi, o[0], o[1], xout)) {
+            return GK_OK;
+        }
+        skip |= 1u << (unsigned)pick;
+        pick = -1;
+    }
+    return GK_E_NO_SOLUTION; /* not reached: every candidate excluded stops above */
 }
 
 static gk_status fm_freqs_prep(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *lo, gk_real *hi)
@@ -854,12 +904,16 @@ static gk_status fm_freqs_prep(const gk_fm *fm, gk_real wa, gk_real wb, gk_real 
     return GK_OK;
 }
 
-/* gk_fm_rate_from_freqs_nl. */
+/* gk_fm_rate_from_freqs_nl. Solves g(r) = split(r) + dhi(r) - dlo(r) - (hi - lo) = 0 for the
+ * scaled |rate| r by forward evaluations: step 0 the rate of the uncorrected split, step 1 the
+ * rate of the split corrected by the shifts of step 0, then secant steps; the shifts of the
+ * step of smallest |g| are removed and the common mode, shifted by the nonlinearity, is tested
+ * only at the end on the corrected pair. */
 static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
                               gk_real *abs_rate, gk_real *sens)
 {
     gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0), s, rmax;
-    gk_real r2lo = GK_R(0.0), r2hi = GK_R(0.0), dlo = GK_R(0.0), dhi = GK_R(0.0);
+    gk_real dlo = GK_R(0.0), dhi = GK_R(0.0);
     gk_real v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
     gk_real ra = GK_R(0.0), rb = GK_R(0.0), ga = GK_R(0.0), gb = GK_R(0.0), gbest = GK_REAL_MAX;
     gk_real rn, den;
@@ -870,17 +924,12 @@ static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_
         return GK_E_NULL;
     }
     st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
+    if (st == GK_OK) {
+        st = fm_amp_check(fm, amp);
+    }
     if (st != GK_OK) {
         return st;
     }
-    st = fm_amp_check(fm, amp, &r2lo, &r2hi);
-    if (st != GK_OK) {
-        return st;
-    }
-    /* Solve split(r) + dhi(r) - dlo(r) = hi - lo for the scaled |rate| r by secant steps
-     * (forward evaluations only), started from the rate of the uncorrected split and one
-     * correction step; the shifts of the best step are removed and the common mode, shifted
-     * by the nonlinearity, is tested only at the end on the corrected pair. */
     s = hi - lo;
     rmax = (fm->x_crit >= GK_R(0.0))
                ? GK_SQRT(fm->x_crit) * (GK_R(1.0) - GK_REAL_EPSILON * GK_R(64.0))
@@ -888,7 +937,7 @@ static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_
     for (i = 0; i < GK_FM_NL_STEPS; ++i) {
         if (i < 2) {
             /* the split minus the shifts of the step before (none before the first) */
-            rn = (fm_solve(fm, GK_R(-1.0), s - (v[4] - v[3]), &x) == GK_OK) ? GK_SQRT(x) : rb;
+            rn = (fm_solve_split(fm, s - (v[4] - v[3]), &x) == GK_OK) ? GK_SQRT(x) : rb;
             if (i == 1 && rn == rb) {
                 break;
             }
@@ -905,7 +954,10 @@ static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_
                 rn = GK_R(0.5) * (rb + rmax);
             }
         }
-        st = fm_nl_eval(fm, rn * rn, r2lo, r2hi, v);
+        st = fm_eval(fm, rn * rn, &v[0], &v[1], &v[2]);
+        if (st == GK_OK) {
+            st = fm_nl_shift(fm, rn * rn, amp, v);
+        }
         if (st != GK_OK) {
             return st;
         }
@@ -919,14 +971,15 @@ static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_
             dhi = v[4];
         }
     }
-    st = fm_solve(fm, lo - dlo, hi - dhi, &x);
+    st = fm_solve_rest(fm, lo - dlo, hi - dhi, NULL, -1, &x);
     return (st != GK_OK) ? st : fm_finish(fm, x, (hi - dhi) - (lo - dlo), abs_rate, sens);
 }
 
 gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *abs_rate,
                                 gk_real *sens)
 {
-    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0);
+    gk_real lo = GK_R(0.0), hi = GK_R(0.0), o[2] = {GK_R(0.0), GK_R(0.0)};
+    int pick = -1;
     gk_status st;
 
     if (abs_rate == NULL) {
@@ -934,9 +987,12 @@ gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real
     }
     st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
     if (st == GK_OK) {
-        st = fm_solve(fm, lo, hi, &x);
+        st = fm_solve(fm, lo, hi, 0u, o, &pick);
     }
-    return (st != GK_OK) ? st : fm_finish(fm, x, hi - lo, abs_rate, sens);
+    if (st == GK_OK && pick >= 0) {
+        st = fm_solve_rest(fm, lo, hi, o, pick, &o[0]);
+    }
+    return (st != GK_OK) ? st : fm_finish(fm, o[0], hi - lo, abs_rate, sens);
 }
 
 gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
