@@ -53,10 +53,13 @@ static unsigned anchors(gk_real r0, gk_real p0, gk_real r1, const gk_real e[4], 
  * turning-point zone: Taylor pieces from the ends to zone-edge anchors, one WKB piece between the
  * anchors, if that needs fewer sub-steps than nd (direct Taylor; 0 = beyond the cap). Writes the
  * anchor times t[0] (from 0) and t[1] (from h); returns 0 when there is no such pair. Its own
- * function so that its candidate tables are not on the stack while the pieces are computed. */
-int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sq, unsigned k, gk_real t[2])
+ * function so that it is not on the stack while the pieces are computed; the candidate anchors
+ * go to the caller's scratch a0, a1 (4 reals each, overwritten; not in this frame while the
+ * counts run: worst-case stack). */
+int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sq, unsigned k, gk_real t[2],
+                     gk_real a0[4], gk_real a1[4])
 {
-    gk_real c = sq->c, ts, r0, r1, a0[4], a1[4];
+    gk_real c = sq->c, ts, r0, r1;
     unsigned n0s[4], n1s[4], k0, k1, i, j, pass, last = 0u, lasti = 0u, nd = sq->nd;
     { /* block scope: the zone edges are not live (nor on the stack) while the costs are counted */
         gk_real om = par->omega, sk = par->skappa, sg = c > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);

@@ -142,10 +142,12 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
  * frame lies under a piece: worst-case stack). gki_cvg_hyb_pick: the k-th cheapest pair of
  * zone-edge anchors (Taylor pieces from the ends to the anchors t[0] from 0 and t[1] from h,
  * one WKB piece between them), 0 when there is none (or none cheaper than sg->nd, the direct
- * Taylor count; 0 = beyond the cap). gki_cvg_wtw_plan: WKB - Taylor - WKB for steep ramps
+ * Taylor count; 0 = beyond the cap); a0, a1: scratch of 4 reals each (overwritten).
+ * gki_cvg_wtw_plan: WKB - Taylor - WKB for steep ramps
  * through both turning points, edge times t[0], t[1] from 0; GK_E_RANGE when there is no such
  * path. */
-int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sg, unsigned k, gk_real t[2]);
+int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sg, unsigned k, gk_real t[2],
+                     gk_real a0[4], gk_real a1[4]);
 gk_status gki_cvg_wtw_plan(const cvg_par *par, const cvg_seg *sg, gk_real t[2]);
 
 /* (hi, lo) of the rate w + c t as an unevaluated sum */

@@ -314,7 +314,7 @@ CVG_ALWAYS_INLINE gk_status zone_paths(const cvg_par *par, const cvg_seg *sg, gk
     unsigned k;
     gk_status st = GK_E_RANGE;
     for (k = 0u; k < 16u; k++) {
-        if (!gki_cvg_hyb_pick(par, sg, k, T)) break;
+        if (!gki_cvg_hyb_pick(par, sg, k, T, phi, S)) break; /* phi, S: its scratch */
         *nsub = 0u;
         rates_at(sg, T, CVG_R_TWT, phi);
         st = WKB_OVER((sg->h - T[0]) + T[1], phi);

@@ -636,7 +636,7 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
 {
     gk_real om = par->omega, sk = par->skappa, sg = c > GK_R(0.0) ? GK_R(1.0) : GK_R(-1.0);
     gk_real H, g, z, pa, pb, ra, rb, sa, sb, dr, ph, big = GK_LOG(CVG_BIG);
-    gk_real oa[4], ob[4];
+    gk_real *oa = phi, ob[4]; /* the start's end data in phi (read out before phi is written) */
     unsigned Na, Nb;
     int rga, rgb;
     if (!(par->kappa > GK_R(0.0)) || !(h > GK_R(0.0)) || c == GK_R(0.0)) return GK_E_RANGE;
@@ -760,10 +760,13 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
         }
         /* Phi = Yb adj(Ya) / W(Ya), W = 1 (oscillatory start before the tp), -1 (exponential) */
         Wa = oa_ ? GK_R(1.0) : GK_R(-1.0);
-        phi[0] = Wa * (ob[0] * oa[3] - ob[1] * oa[2]);
-        phi[1] = Wa * (ob[1] * oa[0] - ob[0] * oa[1]);
-        phi[2] = Wa * (ob[2] * oa[3] - ob[3] * oa[2]);
-        phi[3] = Wa * (ob[3] * oa[0] - ob[2] * oa[1]);
+        {
+            gk_real y0 = oa[0], y1 = oa[1], y2 = oa[2], y3 = oa[3]; /* oa is phi */
+            phi[0] = Wa * (ob[0] * y3 - ob[1] * y2);
+            phi[1] = Wa * (ob[1] * y0 - ob[0] * y1);
+            phi[2] = Wa * (ob[2] * y3 - ob[3] * y2);
+            phi[3] = Wa * (ob[3] * y0 - ob[2] * y1);
+        }
     }
     phi[1] /= om;
     phi[2] *= om;
