@@ -165,29 +165,45 @@ gk_status gk_cvg_reset(gk_cvg *s)
     return GK_OK;
 }
 
+/* 1 when all four entries are finite */
+static int fin4(const gk_real v[4])
+{
+    int i;
+    for (i = 0; i < 4; i++)
+        if (!CVG_FIN(v[i])) return 0;
+    return 1;
+}
+
+/* o = {y1, y2, y1', y2'} = Phi applied to (y1, y1') and (y2, y2'); o may be phi (read first) */
+static void phi_apply(const gk_real phi[4], const gk_real y[2], const gk_real yd[2], gk_real o[4])
+{
+    gk_real p0 = phi[0], p1 = phi[1], p2 = phi[2], p3 = phi[3];
+    gk_real y0 = y[0], y1 = y[1], d0 = yd[0], d1 = yd[1];
+    o[0] = p0 * y0 + p1 * d0;
+    o[1] = p0 * y1 + p1 * d1;
+    o[2] = p2 * y0 + p3 * d0;
+    o[3] = p2 * y1 + p3 * d1;
+}
+
 /* Second half of a step: apply phi, check and commit. Not inlined into do_step: its
  * floating-point work would otherwise put callee-saved FP registers into do_step's frame, which
  * lies under the whole transition-matrix call tree (worst-case stack). */
 CVG_NOINLINE static gk_status commit_step(gk_cvg *s, const cvg_seg *sg, const gk_real phi[4],
                                           const gk_cvg_info *info)
 {
-    gk_real ny0, ny1, nyd0, nyd1, dg, h = sg->h, w0 = sg->w0, w1 = sg->w1;
-    ny0 = phi[0] * s->y[0] + phi[1] * s->yd[0];
-    nyd0 = phi[2] * s->y[0] + phi[3] * s->yd[0];
-    ny1 = phi[0] * s->y[1] + phi[1] * s->yd[1];
-    nyd1 = phi[2] * s->y[1] + phi[3] * s->yd[1];
-    if (!CVG_FIN(ny0) || !CVG_FIN(nyd0) || !CVG_FIN(ny1) || !CVG_FIN(nyd1)) return GK_E_OVERFLOW;
+    gk_real n[4], dg, h = sg->h, w0 = sg->w0, w1 = sg->w1;
+    int i;
+    phi_apply(phi, s->y, s->yd, n);
+    if (!fin4(n)) return GK_E_OVERFLOW;
     dg = GK_R(0.25) * s->par.K * h * (w0 + w1);
     if (!CVG_FIN(dg) || !CVG_FIN(s->t_hi + h)) return GK_E_OVERFLOW; /* rotation or time */
     /* commit */
-    s->s_y[0] = s->y[0];
-    s->s_y[1] = s->y[1];
-    s->s_yd[0] = s->yd[0];
-    s->s_yd[1] = s->yd[1];
-    s->y[0] = ny0;
-    s->y[1] = ny1;
-    s->yd[0] = nyd0;
-    s->yd[1] = nyd1;
+    for (i = 0; i < 2; i++) {
+        s->s_y[i] = s->y[i];
+        s->s_yd[i] = s->yd[i];
+        s->y[i] = n[i];
+        s->yd[i] = n[2 + i];
+    }
     s->s_ghi = s->g_hi;
     s->s_glo = s->g_lo;
     s->s_w0 = w0;
@@ -249,13 +265,7 @@ gk_status gk_cvg_get(const gk_cvg *s, gk_real x[4])
 {
     gk_status st = check(s);
     if (st != GK_OK) return st;
-    if (x == NULL) return GK_E_NULL;
-    if (CVG_OVL(s, x, 4u * sizeof(gk_real))) return GK_E_ALIAS;
-    readout(s->par.K, s->g_hi, s->g_lo, s->y, s->yd, s->w, x);
-    /* y, y' are finite; the velocity y' + K W J y can still overflow */
-    return (gk_finite(x[0]) && gk_finite(x[1]) && gk_finite(x[2]) && gk_finite(x[3]))
-               ? GK_OK
-               : GK_E_OVERFLOW;
+    return gk_cvg_get_after(s, s->w, x); /* the rate of the state is finite */
 }
 
 gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
@@ -267,9 +277,7 @@ gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
     if (!gk_finite(w_next)) return GK_E_INVALID;
     readout(s->par.K, s->g_hi, s->g_lo, s->y, s->yd, w_next, x);
     /* y, y' are finite; the velocity y' + K W J y can still overflow */
-    return (gk_finite(x[0]) && gk_finite(x[1]) && gk_finite(x[2]) && gk_finite(x[3]))
-               ? GK_OK
-               : GK_E_OVERFLOW;
+    return fin4(x) ? GK_OK : GK_E_OVERFLOW;
 }
 
 /* Second half of gk_cvg_eval: x holds Phi(0 -> tau); (y, y') at tau and the read-out. Not
@@ -277,23 +285,13 @@ gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
  * matrix's call tree (worst-case stack). */
 CVG_NOINLINE static gk_status eval_finish(const gk_cvg *s, gk_real tau, gk_real wt, gk_real x[4])
 {
-    gk_real ghi, glo, a0, a1, b0, b1;
-    int i;
-    a0 = x[0] * s->s_y[0] + x[1] * s->s_yd[0];
-    a1 = x[0] * s->s_y[1] + x[1] * s->s_yd[1];
-    b0 = x[2] * s->s_y[0] + x[3] * s->s_yd[0];
-    b1 = x[2] * s->s_y[1] + x[3] * s->s_yd[1];
-    x[0] = a0;
-    x[1] = a1;
-    x[2] = b0;
-    x[3] = b1;
+    gk_real ghi, glo;
+    phi_apply(x, s->s_y, s->s_yd, x);
     ghi = s->s_ghi;
     glo = s->s_glo;
     gamma_add(&ghi, &glo, GK_R(0.25) * s->par.K * tau * (s->s_w0 + wt));
     readout(s->par.K, ghi, glo, x, x + 2, wt, x); /* readout loads y, y' before writing x */
-    for (i = 0; i < 4; i++)
-        if (!gk_finite(x[i])) return GK_E_OVERFLOW;
-    return GK_OK;
+    return fin4(x) ? GK_OK : GK_E_OVERFLOW;
 }
 
 gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
@@ -354,23 +352,19 @@ gk_status gk_cvg_time(const gk_cvg *s, gk_real *t)
 
 gk_status gk_cvg_wave_of(const gk_real x[4], gk_real nu, gk_cvg_wave *out)
 {
-    gk_real a1, a2, b1, b2, m, E, Q, R, S, rs, amp;
+    gk_real v[4], o[4], m = GK_R(0.0), rs, amp; /* v = {x1, x2, v1/nu, v2/nu}, o = {E, Q, R, S} */
     int i, e;
     if (x == NULL || out == NULL) return GK_E_NULL;
     for (i = 0; i < 4; i++)
         if (!gk_finite(x[i])) return GK_E_INVALID;
     if (!gk_finite(nu)) return GK_E_INVALID;
     if (!(nu > GK_R(0.0))) return GK_E_RANGE;
-    a1 = x[0];
-    a2 = x[1];
-    b1 = x[2] / nu;
-    b2 = x[3] / nu;
-    /* v/nu itself overflowing: E >= (v/nu)^2 overflows as well */
-    if (!CVG_FIN(b1) || !CVG_FIN(b2)) return GK_E_OVERFLOW;
-    m = GK_FABS(a1);
-    if (GK_FABS(a2) > m) m = GK_FABS(a2);
-    if (GK_FABS(b1) > m) m = GK_FABS(b1);
-    if (GK_FABS(b2) > m) m = GK_FABS(b2);
+    for (i = 0; i < 4; i++) {
+        v[i] = i < 2 ? x[i] : x[i] / nu;
+        /* v/nu itself overflowing: E >= (v/nu)^2 overflows as well */
+        if (!CVG_FIN(v[i])) return GK_E_OVERFLOW;
+        if (GK_FABS(v[i]) > m) m = GK_FABS(v[i]);
+    }
     if (m == GK_R(0.0)) {
         out->E = out->Q = out->R = out->S = GK_R(0.0);
         out->theta = out->amp = out->quad = GK_R(0.0);
@@ -379,25 +373,23 @@ gk_status gk_cvg_wave_of(const gk_real x[4], gk_real nu, gk_cvg_wave *out)
     /* scale by 2^-e (exact) so that the largest component is in [0.5, 1): the quadratic
      * sums below then neither overflow nor underflow; scale back at the end */
     (void)GK_FREXP(m, &e);
-    a1 = GK_LDEXP(a1, -e);
-    a2 = GK_LDEXP(a2, -e);
-    b1 = GK_LDEXP(b1, -e);
-    b2 = GK_LDEXP(b2, -e);
-    E = a1 * a1 + a2 * a2 + b1 * b1 + b2 * b2; /* in [0.25, 4) */
-    Q = GK_R(2.0) * (a1 * b2 - a2 * b1);
-    R = a1 * a1 - a2 * a2 + b1 * b1 - b2 * b2;
-    S = GK_R(2.0) * (a1 * a2 + b1 * b2);
-    rs = GK_HYPOT(R, S);
-    amp = GK_SQRT(GK_R(0.5) * (E + rs)); /* >= sqrt(E/2) > 0.35 */
+    for (i = 0; i < 4; i++) v[i] = GK_LDEXP(v[i], -e);
+    o[0] = v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]; /* in [0.25, 4) */
+    o[1] = GK_R(2.0) * (v[0] * v[3] - v[1] * v[2]);
+    o[2] = v[0] * v[0] - v[1] * v[1] + v[2] * v[2] - v[3] * v[3];
+    o[3] = GK_R(2.0) * (v[0] * v[1] + v[2] * v[3]);
+    rs = GK_HYPOT(o[2], o[3]);
+    amp = GK_SQRT(GK_R(0.5) * (o[0] + rs)); /* >= sqrt(E/2) > 0.35 */
     /* |R|, |S|, |Q| <= E: only E decides whether the true result overflows */
-    if (!CVG_FIN(GK_LDEXP(E, 2 * e))) return GK_E_OVERFLOW;
-    out->E = GK_LDEXP(E, 2 * e);
-    out->Q = GK_LDEXP(Q, 2 * e);
-    out->R = GK_LDEXP(R, 2 * e);
-    out->S = GK_LDEXP(S, 2 * e);
-    out->theta = GK_R(0.25) * GK_ATAN2(S, R);
+    if (!CVG_FIN(GK_LDEXP(o[0], 2 * e))) return GK_E_OVERFLOW;
+    out->theta = GK_R(0.25) * GK_ATAN2(o[3], o[2]);
     out->amp = GK_LDEXP(amp, e);
-    out->quad = GK_LDEXP(Q / (GK_R(2.0) * amp), e);
+    out->quad = GK_LDEXP(o[1] / (GK_R(2.0) * amp), e);
+    for (i = 0; i < 4; i++) o[i] = GK_LDEXP(o[i], 2 * e);
+    out->E = o[0];
+    out->Q = o[1];
+    out->R = o[2];
+    out->S = o[3];
     return GK_OK;
 }
 
@@ -420,7 +412,7 @@ gk_status gk_cvg_wave_params(const gk_cvg *s, gk_cvg_wave_frame frame, gk_real n
     /* comoving: v = A y' = x' - K W J x, i.e. readout with W = 0 for the velocity */
     readout(s->par.K, s->g_hi, s->g_lo, s->y, s->yd,
             frame == GK_CVG_WAVE_COMOVING ? GK_R(0.0) : s->w, x);
-    if (!CVG_FIN(x[0]) || !CVG_FIN(x[1]) || !CVG_FIN(x[2]) || !CVG_FIN(x[3])) return GK_E_OVERFLOW;
+    if (!fin4(x)) return GK_E_OVERFLOW;
     return gk_cvg_wave_of(x, nu, out);
 }
 

@@ -37,10 +37,11 @@ static inline int cvg_overlaps(const void *a, size_t na, const void *b, size_t n
 /* One Taylor sub-step of d^2y/ds^2 = -(Q0 + Q1 s + Q2 s^2) y from s = -1 to +1 (internal). */
 void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4]);
 
-/* Taylor fallback for a linear rate: rate wa at 0 with slope c over [0, len] (cvg_taylor.c).
+/* Taylor fallback for a linear rate: rate wa at 0 with slope c over [0, len] (cvg_taylor.c);
+ * n = gki_cvg_taylor_count(par, len, wa, c) when the caller has it, else 0 (counted here).
  * GK_E_RANGE beyond GK_CVG_MAX_SUBSTEPS sub-steps, GK_E_OVERFLOW; *nsub = sub-steps used. */
-gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
-                             unsigned *nsub);
+gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, unsigned n,
+                             gk_real phi[4], unsigned *nsub);
 
 /* Forces inlining (GCC and clang; plain inline elsewhere): small helpers whose pointer outputs
  * would otherwise keep their callers' values in memory and frames. */

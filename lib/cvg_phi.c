@@ -151,9 +151,10 @@ void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
 
 int gki_cvg_phi_ok(const gk_real p[4])
 {
-    /* false for NaN and Inf too */
-    return GK_FABS(p[0]) < CVG_BIG && GK_FABS(p[1]) < CVG_BIG && GK_FABS(p[2]) < CVG_BIG &&
-           GK_FABS(p[3]) < CVG_BIG;
+    int i;
+    for (i = 0; i < 4; i++)
+        if (!(GK_FABS(p[i]) < CVG_BIG)) return 0; /* NaN and Inf too */
+    return 1;
 }
 
 /* Constant q over length h. */
@@ -162,31 +163,16 @@ gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real ph
 {
     gk_real q = cvg_q(par, w), a = q * h * h;
     if (GK_FABS(a) < GK_R(0.0625)) {
-        /* C = sum (-a)^n/(2n)!, S = sum (-a)^n/(2n+1)!, n <= 7: truncation < 1e-19 */
-        gk_real C =
-            GK_R(1.0) -
-            a * (GK_R(1.0) / GK_R(2.0)) *
-                (GK_R(1.0) -
-                 a / GK_R(12.0) *
-                     (GK_R(1.0) -
-                      a / GK_R(30.0) *
-                          (GK_R(1.0) -
-                           a / GK_R(56.0) *
-                               (GK_R(1.0) - a / GK_R(90.0) *
-                                                (GK_R(1.0) - a / GK_R(132.0) *
-                                                                 (GK_R(1.0) - a / GK_R(182.0)))))));
-        gk_real S =
-            GK_R(1.0) -
-            a / GK_R(6.0) *
-                (GK_R(1.0) -
-                 a / GK_R(20.0) *
-                     (GK_R(1.0) -
-                      a / GK_R(42.0) *
-                          (GK_R(1.0) -
-                           a / GK_R(72.0) *
-                               (GK_R(1.0) - a / GK_R(110.0) *
-                                                (GK_R(1.0) - a / GK_R(156.0) *
-                                                                 (GK_R(1.0) - a / GK_R(210.0)))))));
+        /* C = sum (-a)^n/(2n)!, S = sum (-a)^n/(2n+1)!, n <= 7: truncation < 1e-19. Horner
+         * from the inside, C = 1 - (a/2)(1 - (a/12)(1 - ...)), factors (2k)(2k-1) and
+         * (2k)(2k+1) exact in gk_real */
+        gk_real C = GK_R(1.0), S = GK_R(1.0);
+        int k;
+        for (k = 7; k >= 1; k--) {
+            gk_real d = (gk_real)(2 * k);
+            C = GK_R(1.0) - a / (d * (d - GK_R(1.0))) * C;
+            S = GK_R(1.0) - a / (d * (d + GK_R(1.0))) * S;
+        }
         phi[0] = C;
         phi[1] = h * S;
         phi[2] = -q * h * S;
@@ -244,7 +230,7 @@ CVG_NOINLINE static gk_status taylor_piece(const cvg_par *par, gk_real w, gk_rea
                                            const gk_real *t, int at_end, gk_real o[4], unsigned *n)
 {
     unsigned k = 0u;
-    gk_status st = gki_cvg_phi_taylor(par, GK_FABS(*t), w, *t > GK_R(0.0) ? c : -c, o, &k);
+    gk_status st = gki_cvg_phi_taylor(par, GK_FABS(*t), w, *t > GK_R(0.0) ? c : -c, 0u, o, &k);
     if (st != GK_OK) return st;
     *n += k;
     if (!at_end) { /* M or S M S */
@@ -350,7 +336,7 @@ CVG_ALWAYS_INLINE gk_status zone_paths(const cvg_par *par, const cvg_seg *sg, gk
         if (st != GK_OK) return st == GK_E_OVERFLOW ? st : GK_E_RANGE;
     }
     rates_at(sg, T, CVG_R_W0, phi);
-    st = gki_cvg_phi_taylor(par, T[1] - T[0], phi[2], sg->c, phi, nsub);
+    st = gki_cvg_phi_taylor(par, T[1] - T[0], phi[2], sg->c, 0u, phi, nsub);
     if (st != GK_OK) return st;
     mat_mul(phi, S); /* S = T S */
     if (T[1] != sg->h) {
@@ -373,7 +359,9 @@ gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cv
     sg->c = (sg->w1 - sg->w0) / sg->h;
     if (!gk_finite(sg->c)) return GK_E_RANGE;
     info->substeps = 0u;
-#ifndef GK_REAL_FLOAT
+#ifdef GK_REAL_FLOAT
+    sg->nd = 0u; /* counted by gki_cvg_phi_taylor */
+#else
     /* one Taylor sub-step (short segments, the usual case at h w <= 1): nothing is cheaper */
     sg->nd = gki_cvg_taylor_count(par, sg->h, sg->w0, sg->c);
     if (sg->nd != 1u) {
@@ -393,8 +381,9 @@ gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cv
     }
 #endif
     /* float: the Taylor series alone (its phase rounding is smaller than the float WKB phase's,
-     * and the float regime map needs at most 28 sub-steps) */
-    st = gki_cvg_phi_taylor(par, sg->h, sg->w0, sg->c, phi, &info->substeps);
+     * and the float regime map needs at most 28 sub-steps); double: the count of the direct
+     * path is known (sg->nd), not computed again */
+    st = gki_cvg_phi_taylor(par, sg->h, sg->w0, sg->c, sg->nd, phi, &info->substeps);
     if (st != GK_OK) return st;
     info->method = GK_CVG_M_TAYLOR;
     return GK_OK;

@@ -172,12 +172,14 @@ static gk_real grow_G(const cvg_par *par, gk_real u)
 /* integral over the segment of sqrt(max(0, -q(t))) for W linear wa -> wb over len */
 static gk_real growth_exponent(const cvg_par *par, gk_real wa, gk_real wb, gk_real len)
 {
-    gk_real aa = GK_FABS(wa), ab = GK_FABS(wb), dw = GK_FABS(wb - wa), g;
+    gk_real dw = GK_FABS(wb - wa), ga, gb, g;
     if (par->kappa <= GK_R(0.0) || dw == GK_R(0.0)) return GK_R(0.0);
+    ga = grow_G(par, GK_FABS(wa));
+    gb = grow_G(par, GK_FABS(wb));
     if ((wa < GK_R(0.0) && wb > GK_R(0.0)) || (wa > GK_R(0.0) && wb < GK_R(0.0)))
-        g = grow_G(par, aa) + grow_G(par, ab); /* |W| runs down to 0 and up again */
+        g = ga + gb; /* |W| runs down to 0 and up again */
     else
-        g = GK_FABS(grow_G(par, ab) - grow_G(par, aa));
+        g = GK_FABS(gb - ga);
     return g * (len / dw);
 }
 
@@ -261,30 +263,28 @@ CVG_INLINE void sub_at(const cvg_par *par, gk_real wa, gk_real c, gk_real tm, gk
 }
 
 /* Taylor transition over [0, len], rate wa at 0 with slope c: uniform sub-steps per piece
- * (taylor_split). */
-gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
-                             unsigned *nsub)
+ * (taylor_split); n = the uniform count when the caller has it (gki_cvg_taylor_count of the same
+ * arguments), 0 to count here. */
+gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, unsigned n,
+                             gk_real phi[4], unsigned *nsub)
 {
-    gk_real wb = wa + c * len;
-    gk_real qas = cvg_q(par, wa), qbs = cvg_q(par, wb);
     gk_real q2, L;
-    unsigned n, npc, ip, j, first = 1u;
-    /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow */
-    if ((qas < GK_R(0.0) || qbs < GK_R(0.0)) &&
-        growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0) &&
-        /* upper bound len*sqrt(-min q), free of the cancellation of G(wb) - G(wa) at wa ~ wb */
-        len * GK_SQRT(-(qas < qbs ? qas : qbs)) > GK_LOG(CVG_BIG) + GK_R(2.0))
-        return GK_E_OVERFLOW;
-    n = gki_cvg_taylor_count(par, len, wa, c);
-    if (n == 0u) return GK_E_RANGE;
+    unsigned npc = 1u, ip, j, first = 1u;
+    if (n == 0u) n = gki_cvg_taylor_count(par, len, wa, c);
+    if (n != 1u) {
+        /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow. The
+         * upper bound len*sqrt(-min q) first (free of the cancellation of G(wb) - G(wa) at
+         * wa ~ wb). One sub-step has len*sqrt|q| <= 8 at both ends (M <= RHO^2): no test. */
+        gk_real qas = cvg_q(par, wa), qbs = cvg_q(par, wa + c * len);
+        gk_real qmin = qas < qbs ? qas : qbs;
+        if (qmin < GK_R(0.0) && len * GK_SQRT(-qmin) > GK_LOG(CVG_BIG) + GK_R(2.0) &&
+            growth_exponent(par, wa, wa + c * len, len) > GK_LOG(CVG_BIG) + GK_R(2.0))
+            return GK_E_OVERFLOW;
+        if (n == 0u) return GK_E_RANGE;
+        if (n >= CVG_SPLIT_MIN) n = taylor_split(par, len, wa, c, n, &npc);
+    }
     q2 = -par->kappa * c * c;
     *nsub = n;
-    if (n == 1u) { /* a single sub-step (the usual case at h w <= 1) is Phi itself */
-        sub_at(par, wa, c, GK_R(0.5) * len, GK_R(0.5) * len, q2, phi);
-        return gki_cvg_phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
-    }
-    npc = 1u;
-    if (n >= CVG_SPLIT_MIN) *nsub = n = taylor_split(par, len, wa, c, n, &npc);
     L = npc == 1u ? len : len / (gk_real)npc;
     for (ip = 0u; ip < npc; ip++) {
         gk_real t0 = L * (gk_real)ip, x;
