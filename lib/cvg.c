@@ -123,6 +123,15 @@ gk_status gk_cvg_init(gk_cvg *s, const gk_cvg_config *cfg)
     return GK_OK;
 }
 
+/* 1 when all four entries are finite */
+static int fin4(const gk_real v[4])
+{
+    int i;
+    for (i = 0; i < 4; i++)
+        if (!CVG_FIN(v[i])) return 0;
+    return 1;
+}
+
 gk_status gk_cvg_set_state(gk_cvg *s, gk_real t0, const gk_real x0[4], gk_real w0)
 {
     gk_real x1, x2, v1, v2, yd0, yd1, K;
@@ -134,9 +143,7 @@ gk_status gk_cvg_set_state(gk_cvg *s, gk_real t0, const gk_real x0[4], gk_real w
     x2 = x0[1];
     v1 = x0[2];
     v2 = x0[3];
-    if (!gk_finite(t0) || !gk_finite(w0) || !gk_finite(x1) || !gk_finite(x2) || !gk_finite(v1) ||
-        !gk_finite(v2))
-        return GK_E_INVALID;
+    if (!gk_finite(t0) || !gk_finite(w0) || !fin4(x0)) return GK_E_INVALID;
     K = s->par.K;
     yd0 = v1 + K * w0 * x2;
     yd1 = v2 - K * w0 * x1;
@@ -163,15 +170,6 @@ gk_status gk_cvg_reset(gk_cvg *s)
     if (st != GK_OK) return st;
     clear_state(s);
     return GK_OK;
-}
-
-/* 1 when all four entries are finite */
-static int fin4(const gk_real v[4])
-{
-    int i;
-    for (i = 0; i < 4; i++)
-        if (!CVG_FIN(v[i])) return 0;
-    return 1;
 }
 
 /* o = {y1, y2, y1', y2'} = Phi applied to (y1, y1') and (y2, y2'); o may be phi (read first) */
@@ -217,15 +215,21 @@ CVG_NOINLINE static gk_status commit_step(gk_cvg *s, const cvg_seg *sg, const gk
     return GK_OK;
 }
 
+/* The segment arguments of a step or of gk_cvg_phi: finite, h > 0 */
+static gk_status seg_check(gk_real h, gk_real w0, gk_real w1)
+{
+    if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
+    return h > GK_R(0.0) ? GK_OK : GK_E_RANGE;
+}
+
 static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
 {
     gk_real phi[4];
     gk_cvg_info info;
     cvg_seg sg;
     gk_status st = check_proc(s);
+    if (st == GK_OK) st = seg_check(h, w0, w1);
     if (st != GK_OK) return st;
-    if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
-    if (!(h > GK_R(0.0))) return GK_E_RANGE;
     sg.h = h;
     sg.w0 = w0;
     sg.w1 = w1;
@@ -317,9 +321,7 @@ gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
         x[2] = GK_R(0.0);
         x[3] = GK_R(1.0);
     } else {
-        sg.c = GK_R(0.0); /* set by gki_cvg_phi_par */
-        sg.nd = 0u;
-        st = gki_cvg_phi_par(&s->par, &sg, x, &info);
+        st = gki_cvg_phi_par(&s->par, &sg, x, &info); /* sets sg.c and sg.nd */
         if (st != GK_OK) return st;
     }
     return eval_finish(s, sg.h, sg.w1, x);
@@ -365,13 +367,9 @@ gk_status gk_cvg_wave_of(const gk_real x[4], gk_real nu, gk_cvg_wave *out)
         if (!CVG_FIN(v[i])) return GK_E_OVERFLOW;
         if (GK_FABS(v[i]) > m) m = GK_FABS(v[i]);
     }
-    if (m == GK_R(0.0)) {
-        out->E = out->Q = out->R = out->S = GK_R(0.0);
-        out->theta = out->amp = out->quad = GK_R(0.0);
-        return GK_OK;
-    }
     /* scale by 2^-e (exact) so that the largest component is in [0.5, 1): the quadratic
-     * sums below then neither overflow nor underflow; scale back at the end */
+     * sums below then neither overflow nor underflow; scale back at the end (m = 0: e = 0,
+     * all parameters 0) */
     (void)GK_FREXP(m, &e);
     for (i = 0; i < 4; i++) v[i] = GK_LDEXP(v[i], -e);
     o[0] = v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]; /* in [0.25, 4) */
@@ -379,12 +377,12 @@ gk_status gk_cvg_wave_of(const gk_real x[4], gk_real nu, gk_cvg_wave *out)
     o[2] = v[0] * v[0] - v[1] * v[1] + v[2] * v[2] - v[3] * v[3];
     o[3] = GK_R(2.0) * (v[0] * v[1] + v[2] * v[3]);
     rs = GK_HYPOT(o[2], o[3]);
-    amp = GK_SQRT(GK_R(0.5) * (o[0] + rs)); /* >= sqrt(E/2) > 0.35 */
+    amp = GK_SQRT(GK_R(0.5) * (o[0] + rs)); /* >= sqrt(E/2) > 0.35, or 0 when m = 0 */
     /* |R|, |S|, |Q| <= E: only E decides whether the true result overflows */
     if (!CVG_FIN(GK_LDEXP(o[0], 2 * e))) return GK_E_OVERFLOW;
     out->theta = GK_R(0.25) * GK_ATAN2(o[3], o[2]);
     out->amp = GK_LDEXP(amp, e);
-    out->quad = GK_LDEXP(o[1] / (GK_R(2.0) * amp), e);
+    out->quad = amp > GK_R(0.0) ? GK_LDEXP(o[1] / (GK_R(2.0) * amp), e) : GK_R(0.0);
     for (i = 0; i < 4; i++) o[i] = GK_LDEXP(o[i], 2 * e);
     out->E = o[0];
     out->Q = o[1];
@@ -424,16 +422,14 @@ gk_status gk_cvg_phi(const gk_cvg *s, gk_real h, gk_real w0, gk_real w1, gk_real
     if (phi == NULL) return GK_E_NULL;
     if (CVG_OVL(s, phi, 4u * sizeof(gk_real)) || (info != NULL && CVG_OVL(s, info, sizeof(*info))))
         return GK_E_ALIAS;
-    if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
-    if (!(h > GK_R(0.0))) return GK_E_RANGE;
+    st = seg_check(h, w0, w1);
+    if (st != GK_OK) return st;
     {
         cvg_seg sg;
         gk_cvg_info dummy;
         sg.h = h;
         sg.w0 = w0;
-        sg.w1 = w1;
-        sg.c = GK_R(0.0); /* set by gki_cvg_phi_par */
-        sg.nd = 0u;
+        sg.w1 = w1; /* sg.c and sg.nd: set by gki_cvg_phi_par */
         return gki_cvg_phi_par(&s->par, &sg, phi, info != NULL ? info : &dummy);
     }
 }

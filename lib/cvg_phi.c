@@ -86,7 +86,7 @@ gk_status gki_cvg_par_make(cvg_par *par, gk_real K, gk_real omega)
 void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
 {
     gk_real k, r, r2, s, c;
-    long q;
+    unsigned long q;
     if (!CVG_FIN(x)) { /* NaN out (the caller's finiteness check reports it); no (long)NaN */
         *sn = x - x;
         *cs = x - x;
@@ -95,8 +95,7 @@ void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
     if (!(GK_FABS(x) <= CVG_RED_MAX)) x = GK_FMOD(x, CVG_2PI);
     k = GK_FLOOR(x * CVG_2OPI + GK_R(0.5));
     r = ((x - k * CVG_PIO2_1) - k * CVG_PIO2_2) - k * CVG_PIO2_3;
-    q = (long)k % 4L;
-    if (q < 0L) q += 4L;
+    q = (unsigned long)(long)k & 3ul; /* k mod 4, also for k < 0 (modular conversion) */
     r2 = r * r;
 #ifdef GK_REAL_FLOAT
     s = r + r * r2 *
@@ -129,24 +128,18 @@ void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
                                      r2 * (GK_R(-1.0) / GK_R(87178291200.0) +
                                            r2 * (GK_R(1.0) / GK_R(20922789888000.0))))))));
 #endif
-    switch (q) {
-    case 0:
-        *sn = s;
-        *cs = c;
-        break;
-    case 1:
-        *sn = c;
-        *cs = -s;
-        break;
-    case 2:
-        *sn = -s;
-        *cs = -c;
-        break;
-    default:
-        *sn = -c;
-        *cs = s;
-        break;
+    /* quadrant q: (sin, cos) rotated by q pi/2 (odd q: (c, -s); q >= 2: negated) */
+    if (q & 1ul) {
+        r = s;
+        s = c;
+        c = -r;
     }
+    if (q & 2ul) {
+        s = -s;
+        c = -c;
+    }
+    *sn = s;
+    *cs = c;
 }
 
 int gki_cvg_phi_ok(const gk_real p[4])
@@ -157,52 +150,51 @@ int gki_cvg_phi_ok(const gk_real p[4])
     return 1;
 }
 
-/* Constant q over length h. */
+/* Constant q over length h: Phi = [[C, P12], [P21, C]]. */
 gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real phi[4],
                             gk_cvg_info *info)
 {
-    gk_real q = cvg_q(par, w), a = q * h * h;
+    gk_real q = cvg_q(par, w), a = q * h * h, C, p12, p21;
     if (GK_FABS(a) < GK_R(0.0625)) {
         /* C = sum (-a)^n/(2n)!, S = sum (-a)^n/(2n+1)!, n <= 7: truncation < 1e-19. Horner
          * from the inside, C = 1 - (a/2)(1 - (a/12)(1 - ...)), factors (2k)(2k-1) and
          * (2k)(2k+1) exact in gk_real */
-        gk_real C = GK_R(1.0), S = GK_R(1.0);
+        gk_real S = GK_R(1.0);
         int k;
+        C = GK_R(1.0);
         for (k = 7; k >= 1; k--) {
             gk_real d = (gk_real)(2 * k);
             C = GK_R(1.0) - a / (d * (d - GK_R(1.0))) * C;
             S = GK_R(1.0) - a / (d * (d + GK_R(1.0))) * S;
         }
-        phi[0] = C;
-        phi[1] = h * S;
-        phi[2] = -q * h * S;
-        phi[3] = C;
+        p12 = h * S;
+        p21 = -q * h * S;
         info->method = GK_CVG_M_SERIES;
     } else if (q > GK_R(0.0)) {
         gk_real nu = GK_SQRT(q);
         gk_real th = nu * h;
-        gk_real sn, cs;
-        gki_cvg_sincos(th, &sn, &cs);
-        phi[0] = cs;
-        phi[1] = sn / nu;
-        phi[2] = -nu * sn;
-        phi[3] = cs;
+        gk_real sn;
+        gki_cvg_sincos(th, &sn, &C);
+        p12 = sn / nu;
+        p21 = -nu * sn;
         info->method = GK_CVG_M_TRIG;
     } else {
         gk_real la = GK_SQRT(-q);
         gk_real th = la * h;
-        gk_real em, e, ch, sh;
+        gk_real em, e, sh;
         if (th > GK_LOG(CVG_BIG)) return GK_E_OVERFLOW;
         em = GK_EXPM1(th);
         e = em + GK_R(1.0);
-        ch = GK_R(0.5) * (e + GK_R(1.0) / e);
+        C = GK_R(0.5) * (e + GK_R(1.0) / e);
         sh = GK_R(0.5) * (em + em / e);
-        phi[0] = ch;
-        phi[1] = sh / la;
-        phi[2] = la * sh;
-        phi[3] = ch;
+        p12 = sh / la;
+        p21 = la * sh;
         info->method = GK_CVG_M_HYP;
     }
+    phi[0] = C;
+    phi[1] = p12;
+    phi[2] = p21;
+    phi[3] = C;
     info->substeps = 0u;
     return gki_cvg_phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
 }

@@ -32,12 +32,18 @@
  * cosh(4) = 27 to cancellation (about 3e-15 in double), the series stops by m ~ 34. */
 #define CVG_RHO2 GK_R(16.0)
 #define CVG_RHO GK_R(4.0)
-/* Largest series index (the stop test ends far earlier: M <= 1.5625 needs m <= 26 for 1e-17). */
+/* Largest series index + 2 (hard cap). Float: the stop test ends by m = 34 for any M <= 16
+ * (slowest: Q2 = +-16), the coefficients at m = 40 are below 2e-13. Double: Q2-dominated
+ * sub-steps reach the cap, where the coefficients are about 1e-17. */
+#ifdef GK_REAL_FLOAT
+#define CVG_MMAX 40
+#else
 #define CVG_MMAX 48
+#endif
 /* |entries| above this count as overflow of the transition matrix. */
 
-/* -1/(m(m-1)) for m = 2..49 (negated: the recurrence needs no separate negation) */
-static const gk_real ninv_mm1[48] = {
+/* -1/(m(m-1)) for m = 2..CVG_MMAX - 1 (negated: the recurrence needs no separate negation) */
+static const gk_real ninv_mm1[CVG_MMAX - 2] = {
     GK_R(-0.5),
     GK_R(-0.16666666666666666),
     GK_R(-0.083333333333333329),
@@ -76,6 +82,7 @@ static const gk_real ninv_mm1[48] = {
     GK_R(-0.00075075075075075074),
     GK_R(-0.00071123755334281653),
     GK_R(-0.00067476383265856947),
+#ifndef GK_REAL_FLOAT
     GK_R(-0.00064102564102564103),
     GK_R(-0.00060975609756097561),
     GK_R(-0.00058072009291521487),
@@ -84,8 +91,7 @@ static const gk_real ninv_mm1[48] = {
     GK_R(-0.00050505050505050505),
     GK_R(-0.00048309178743961351),
     GK_R(-0.00046253469010175765),
-    GK_R(-0.00044326241134751772),
-    GK_R(-0.00042517006802721087),
+#endif
 };
 
 
