@@ -126,10 +126,9 @@ gk_status gk_cvg_init(gk_cvg *s, const gk_cvg_config *cfg)
 /* 1 when all four entries are finite */
 static int fin4(const gk_real v[4])
 {
-    int i;
-    for (i = 0; i < 4; i++)
-        if (!CVG_FIN(v[i])) return 0;
-    return 1;
+    /* x - x is 0 for a finite x, NaN for Inf and NaN (no branch per entry) */
+    gk_real a = v[0], b = v[1], c = v[2], d = v[3];
+    return ((a - a) + (b - b)) + ((c - c) + (d - d)) == GK_R(0.0);
 }
 
 gk_status gk_cvg_set_state(gk_cvg *s, gk_real t0, const gk_real x0[4], gk_real w0)
@@ -143,11 +142,11 @@ gk_status gk_cvg_set_state(gk_cvg *s, gk_real t0, const gk_real x0[4], gk_real w
     x2 = x0[1];
     v1 = x0[2];
     v2 = x0[3];
-    if (!gk_finite(t0) || !gk_finite(w0) || !fin4(x0)) return GK_E_INVALID;
+    if (!CVG_FINITE(t0) || !CVG_FINITE(w0) || !fin4(x0)) return GK_E_INVALID;
     K = s->par.K;
     yd0 = v1 + K * w0 * x2;
     yd1 = v2 - K * w0 * x1;
-    if (!gk_finite(yd0) || !gk_finite(yd1)) return GK_E_OVERFLOW;
+    if (!CVG_FINITE(yd0) || !CVG_FINITE(yd1)) return GK_E_OVERFLOW;
     clear_state(s);
     s->t_hi = t0;
     s->y[0] = x1;
@@ -190,18 +189,19 @@ CVG_NOINLINE static gk_status commit_step(gk_cvg *s, const cvg_seg *sg, const gk
                                           const gk_cvg_info *info)
 {
     gk_real n[4], dg, h = sg->h, w0 = sg->w0, w1 = sg->w1;
-    int i;
     phi_apply(phi, s->y, s->yd, n);
     if (!fin4(n)) return GK_E_OVERFLOW;
     dg = GK_R(0.25) * s->par.K * h * (w0 + w1);
     if (!CVG_FIN(dg) || !CVG_FIN(s->t_hi + h)) return GK_E_OVERFLOW; /* rotation or time */
     /* commit */
-    for (i = 0; i < 2; i++) {
-        s->s_y[i] = s->y[i];
-        s->s_yd[i] = s->yd[i];
-        s->y[i] = n[i];
-        s->yd[i] = n[2 + i];
-    }
+    s->s_y[0] = s->y[0];
+    s->s_y[1] = s->y[1];
+    s->s_yd[0] = s->yd[0];
+    s->s_yd[1] = s->yd[1];
+    s->y[0] = n[0];
+    s->y[1] = n[1];
+    s->yd[0] = n[2];
+    s->yd[1] = n[3];
     s->s_ghi = s->g_hi;
     s->s_glo = s->g_lo;
     s->s_w0 = w0;
@@ -215,10 +215,11 @@ CVG_NOINLINE static gk_status commit_step(gk_cvg *s, const cvg_seg *sg, const gk
     return GK_OK;
 }
 
-/* The segment arguments of a step or of gk_cvg_phi: finite, h > 0 */
-static gk_status seg_check(gk_real h, gk_real w0, gk_real w1)
+/* The segment arguments of a step or of gk_cvg_phi: finite (x - x is 0 for a finite x, NaN
+ * for Inf and NaN), h > 0 */
+CVG_ALWAYS_INLINE gk_status seg_check(gk_real h, gk_real w0, gk_real w1)
 {
-    if (!gk_finite(h) || !gk_finite(w0) || !gk_finite(w1)) return GK_E_INVALID;
+    if (!(((h - h) + (w0 - w0)) + (w1 - w1) == GK_R(0.0))) return GK_E_INVALID;
     return h > GK_R(0.0) ? GK_OK : GK_E_RANGE;
 }
 
@@ -228,7 +229,8 @@ static gk_status do_step(gk_cvg *s, gk_real h, gk_real w0, gk_real w1)
     gk_cvg_info info;
     cvg_seg sg;
     gk_status st = check_proc(s);
-    if (st == GK_OK) st = seg_check(h, w0, w1);
+    if (st != GK_OK) return st;
+    st = seg_check(h, w0, w1);
     if (st != GK_OK) return st;
     sg.h = h;
     sg.w0 = w0;
@@ -278,7 +280,7 @@ gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
     if (st != GK_OK) return st;
     if (x == NULL) return GK_E_NULL;
     if (CVG_OVL(s, x, 4u * sizeof(gk_real))) return GK_E_ALIAS;
-    if (!gk_finite(w_next)) return GK_E_INVALID;
+    if (!CVG_FINITE(w_next)) return GK_E_INVALID;
     readout(s->par.K, s->g_hi, s->g_lo, s->y, s->yd, w_next, x);
     /* y, y' are finite; the velocity y' + K W J y can still overflow */
     return fin4(x) ? GK_OK : GK_E_OVERFLOW;
@@ -306,7 +308,7 @@ gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
     if (st != GK_OK) return st;
     if (x == NULL) return GK_E_NULL;
     if (CVG_OVL(s, x, 4u * sizeof(gk_real))) return GK_E_ALIAS;
-    if (!gk_finite(tau)) return GK_E_INVALID;
+    if (!CVG_FINITE(tau)) return GK_E_INVALID;
     if (!s->has_seg) return GK_E_NOT_INIT;
     if (!(tau >= GK_R(0.0)) || !(tau <= s->s_h)) return GK_E_RANGE;
     if (tau == s->s_h) return gk_cvg_get(s, x);
@@ -321,7 +323,9 @@ gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
         x[2] = GK_R(0.0);
         x[3] = GK_R(1.0);
     } else {
-        st = gki_cvg_phi_par(&s->par, &sg, x, &info); /* sets sg.c and sg.nd */
+        sg.c = GK_R(0.0); /* set by gki_cvg_phi_par */
+        sg.nd = 0u;
+        st = gki_cvg_phi_par(&s->par, &sg, x, &info);
         if (st != GK_OK) return st;
     }
     return eval_finish(s, sg.h, sg.w1, x);
@@ -357,9 +361,7 @@ gk_status gk_cvg_wave_of(const gk_real x[4], gk_real nu, gk_cvg_wave *out)
     gk_real v[4], o[4], m = GK_R(0.0), rs, amp; /* v = {x1, x2, v1/nu, v2/nu}, o = {E, Q, R, S} */
     int i, e;
     if (x == NULL || out == NULL) return GK_E_NULL;
-    for (i = 0; i < 4; i++)
-        if (!gk_finite(x[i])) return GK_E_INVALID;
-    if (!gk_finite(nu)) return GK_E_INVALID;
+    if (!fin4(x) || !CVG_FINITE(nu)) return GK_E_INVALID;
     if (!(nu > GK_R(0.0))) return GK_E_RANGE;
     for (i = 0; i < 4; i++) {
         v[i] = i < 2 ? x[i] : x[i] / nu;
@@ -399,7 +401,7 @@ gk_status gk_cvg_wave_params(const gk_cvg *s, gk_cvg_wave_frame frame, gk_real n
     if (out == NULL) return GK_E_NULL;
     if (CVG_OVL(s, out, sizeof(*out))) return GK_E_ALIAS;
     if (frame != GK_CVG_WAVE_PICKOFF && frame != GK_CVG_WAVE_COMOVING) return GK_E_RANGE;
-    if (!gk_finite(nu)) return GK_E_INVALID;
+    if (!CVG_FINITE(nu)) return GK_E_INVALID;
     if (nu < GK_R(0.0)) return GK_E_RANGE;
     if (nu == GK_R(0.0)) {
         gk_real a = s->par.skappa * s->w;
@@ -429,7 +431,9 @@ gk_status gk_cvg_phi(const gk_cvg *s, gk_real h, gk_real w0, gk_real w1, gk_real
         gk_cvg_info dummy;
         sg.h = h;
         sg.w0 = w0;
-        sg.w1 = w1; /* sg.c and sg.nd: set by gki_cvg_phi_par */
+        sg.w1 = w1;
+        sg.c = GK_R(0.0); /* set by gki_cvg_phi_par */
+        sg.nd = 0u;
         return gki_cvg_phi_par(&s->par, &sg, phi, info != NULL ? info : &dummy);
     }
 }

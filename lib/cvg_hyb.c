@@ -56,8 +56,8 @@ static unsigned anchors(gk_real r0, gk_real p0, gk_real r1, const gk_real e[4], 
  * function so that it is not on the stack while the pieces are computed; the candidate anchors
  * go to the caller's scratch a0, a1 (4 reals each, overwritten; not in this frame while the
  * counts run: worst-case stack). */
-int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sq, unsigned k, gk_real t[2],
-                     gk_real a0[4], gk_real a1[4])
+int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sq, unsigned k, gk_real t[2], gk_real a0[4],
+                     gk_real a1[4])
 {
     gk_real c = sq->c, ts, r0, r1;
     unsigned n0s[4], n1s[4], k0, k1, i, j, pass, last = 0u, lasti = 0u, nd = sq->nd;

@@ -12,7 +12,7 @@
 /* |entries| above this count as overflow of a transition matrix. */
 #define CVG_BIG (GK_REAL_MAX / GK_R(16.0))
 
-/* All four entries below CVG_BIG (false for NaN and Inf too). */
+/* All four |entries| at most CVG_BIG (false for NaN and Inf too). */
 int gki_cvg_phi_ok(const gk_real p[4]);
 
 /* Derived model constants (validated by init); the struct is in cvg.h (gk_cvg.par). */
@@ -114,6 +114,10 @@ gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real ph
  * on the hot paths. */
 #define CVG_FIN(x) (GK_FABS(x) <= GK_REAL_MAX)
 
+/* The same test without a constant: x - x is 0 for a finite x, NaN for Inf and NaN (x must be
+ * an expression without side effects; it is evaluated twice). */
+#define CVG_FINITE(x) ((x) - (x) == GK_R(0.0))
+
 /* sin and cos of x (any finite x) without libm's large-argument path: own Cody-Waite
  * reduction to |r| <= pi/4 and polynomials (cvg_phi.c). */
 void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs);
@@ -147,8 +151,8 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
  * gki_cvg_wtw_plan: WKB - Taylor - WKB for steep ramps
  * through both turning points, edge times t[0], t[1] from 0; GK_E_RANGE when there is no such
  * path. */
-int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sg, unsigned k, gk_real t[2],
-                     gk_real a0[4], gk_real a1[4]);
+int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sg, unsigned k, gk_real t[2], gk_real a0[4],
+                     gk_real a1[4]);
 gk_status gki_cvg_wtw_plan(const cvg_par *par, const cvg_seg *sg, gk_real t[2]);
 
 /* (hi, lo) of the rate w + c t as an unevaluated sum */

@@ -144,10 +144,11 @@ void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
 
 int gki_cvg_phi_ok(const gk_real p[4])
 {
-    int i;
-    for (i = 0; i < 4; i++)
-        if (!(GK_FABS(p[i]) < CVG_BIG)) return 0; /* NaN and Inf too */
-    return 1;
+    /* |p_i| <= CVG_BIG = max/16 exactly when 16 p_i is finite (the product is exact below);
+     * x - x is 0 for a finite x, NaN for Inf and NaN (no branch per entry) */
+    gk_real a = GK_R(16.0) * p[0], b = GK_R(16.0) * p[1];
+    gk_real c = GK_R(16.0) * p[2], d = GK_R(16.0) * p[3];
+    return ((a - a) + (b - b)) + ((c - c) + (d - d)) == GK_R(0.0);
 }
 
 /* Constant q over length h: Phi = [[C, P12], [P21, C]]. */
@@ -156,25 +157,52 @@ gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real ph
 {
     gk_real q = cvg_q(par, w), a = q * h * h, C, p12, p21;
     if (GK_FABS(a) < GK_R(0.0625)) {
-        /* C = sum (-a)^n/(2n)!, S = sum (-a)^n/(2n+1)!, n <= 7: truncation < 1e-19. Horner
-         * from the inside, C = 1 - (a/2)(1 - (a/12)(1 - ...)), factors (2k)(2k-1) and
-         * (2k)(2k+1) exact in gk_real */
-        gk_real S = GK_R(1.0);
-        int k;
-        C = GK_R(1.0);
-        for (k = 7; k >= 1; k--) {
-            gk_real d = (gk_real)(2 * k);
-            C = GK_R(1.0) - a / (d * (d - GK_R(1.0))) * C;
-            S = GK_R(1.0) - a / (d * (d + GK_R(1.0))) * S;
-        }
+        /* C = sum (-a)^n/(2n)!, S = sum (-a)^n/(2n+1)!, n <= 7 (float: n <= 4): truncation
+         * below 1e-19 (float 3e-13) */
+#ifdef GK_REAL_FLOAT
+        gk_real S;
+        C = GK_R(1.0) -
+            a * (GK_R(1.0) / GK_R(2.0)) *
+                (GK_R(1.0) -
+                 a / GK_R(12.0) * (GK_R(1.0) - a / GK_R(30.0) * (GK_R(1.0) - a / GK_R(56.0))));
+        S = GK_R(1.0) -
+            a / GK_R(6.0) *
+                (GK_R(1.0) -
+                 a / GK_R(20.0) * (GK_R(1.0) - a / GK_R(42.0) * (GK_R(1.0) - a / GK_R(72.0))));
+#else
+        gk_real S;
+        C = GK_R(1.0) -
+            a * (GK_R(1.0) / GK_R(2.0)) *
+                (GK_R(1.0) -
+                 a / GK_R(12.0) *
+                     (GK_R(1.0) -
+                      a / GK_R(30.0) *
+                          (GK_R(1.0) -
+                           a / GK_R(56.0) *
+                               (GK_R(1.0) - a / GK_R(90.0) *
+                                                (GK_R(1.0) - a / GK_R(132.0) *
+                                                                 (GK_R(1.0) - a / GK_R(182.0)))))));
+        S = GK_R(1.0) -
+            a / GK_R(6.0) *
+                (GK_R(1.0) -
+                 a / GK_R(20.0) *
+                     (GK_R(1.0) -
+                      a / GK_R(42.0) *
+                          (GK_R(1.0) -
+                           a / GK_R(72.0) *
+                               (GK_R(1.0) - a / GK_R(110.0) *
+                                                (GK_R(1.0) - a / GK_R(156.0) *
+                                                                 (GK_R(1.0) - a / GK_R(210.0)))))));
+#endif
         p12 = h * S;
         p21 = -q * h * S;
         info->method = GK_CVG_M_SERIES;
     } else if (q > GK_R(0.0)) {
         gk_real nu = GK_SQRT(q);
         gk_real th = nu * h;
-        gk_real sn;
-        gki_cvg_sincos(th, &sn, &C);
+        gk_real sn, cs;
+        gki_cvg_sincos(th, &sn, &cs);
+        C = cs;
         p12 = sn / nu;
         p21 = -nu * sn;
         info->method = GK_CVG_M_TRIG;
@@ -349,7 +377,7 @@ gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cv
     if (sg->w0 == sg->w1 || par->kappa == GK_R(0.0))
         return gki_cvg_phi_const(par, sg->h, sg->w0, phi, info);
     sg->c = (sg->w1 - sg->w0) / sg->h;
-    if (!gk_finite(sg->c)) return GK_E_RANGE;
+    if (!CVG_FINITE(sg->c)) return GK_E_RANGE;
     info->substeps = 0u;
 #ifdef GK_REAL_FLOAT
     sg->nd = 0u; /* counted by gki_cvg_phi_taylor */

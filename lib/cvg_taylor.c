@@ -100,9 +100,26 @@ static const gk_real ninv_mm1[CVG_MMAX - 2] = {
  * set-up code that calls log/cbrt (worst-case stack). */
 void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
 {
-    /* m = 2..5 written out: u starts (a_0, a_1) = (1, 0) and v (0, 1), so the products with
-     * those zeros and ones drop out. Same values and the same order of the sums as the loop
-     * would give (the result is unchanged; only the multiplications by 0 and 1 are saved). */
+#ifdef GK_REAL_FLOAT
+    /* m = 2, 3 written out: u starts (a_0, a_1) = (1, 0) and v (0, 1), so the products with
+     * those zeros and ones drop out; the loop from m = 4 on (its products with the remaining
+     * zeros and ones of the history are exact). Same values and the same order of the sums as
+     * the loop from m = 2 would give. */
+    gk_real u2 = Q0 * ninv_mm1[0], u3 = Q1 * ninv_mm1[1], v3 = Q0 * ninv_mm1[1]; /* v_2 = 0 */
+    /* even/odd sums of a_m and of m*a_m */
+    gk_real ue = GK_R(1.0) + u2, uo = u3, ude = GK_R(2.0) * u2, udo = GK_R(3.0) * u3;
+    gk_real ve = GK_R(0.0), vo = GK_R(1.0) + v3, vde = GK_R(0.0);
+    gk_real vdo = GK_R(1.0) + GK_R(3.0) * v3;
+    /* history a_{m-1..m-4} of u (a) and v (b) before m = 4 */
+    gk_real a1 = u3, a2 = u2, a3 = GK_R(0.0), a4 = GK_R(1.0);
+    gk_real b1 = v3, b2 = GK_R(0.0), b3 = GK_R(1.0), b4 = GK_R(0.0);
+    gk_real me = GK_R(4.0);
+    int m = 4;
+#else
+    /* m = 2..5 written out (double build; the float build, for flash, only m = 2, 3): u starts
+     * (a_0, a_1) = (1, 0) and v (0, 1), so the products with those zeros and ones drop out.
+     * Same values and the same order of the sums as the loop would give (the result is
+     * unchanged; only the multiplications by 0 and 1 are saved). */
     gk_real u2 = Q0 * ninv_mm1[0], u3 = Q1 * ninv_mm1[1];
     gk_real u4 = (Q0 * u2 + Q2) * ninv_mm1[2], u5 = (Q0 * u3 + Q1 * u2) * ninv_mm1[3];
     gk_real v3 = Q0 * ninv_mm1[1], v4 = Q1 * ninv_mm1[2]; /* v_2 = 0 */
@@ -123,6 +140,7 @@ void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
         m = CVG_MMAX; /* the test of the loop at m = 4: done */
     else
         m = 6;
+#endif
     for (; m < CVG_MMAX; m += 2) {
         gk_real ae, be, ao, bo, mo = me + GK_R(1.0);
         /* even index m */
