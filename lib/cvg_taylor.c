@@ -215,7 +215,10 @@ unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len_s, gk_real wa, gk_
     /* a piece may run backward (len_s < 0): the count depends on its length */
     const gk_real len = GK_FABS(len_s);
     gk_real wb = wa + c * len_s;
-    gk_real qa = GK_FABS(cvg_q(par, wa)), qb = GK_FABS(cvg_q(par, wb));
+    /* |q| only sizes the sub-steps: the fast q (absolute error ~ eps omega^2) is enough, the
+     * precise recomputation of gki_cvg_q2 near the critical rate is left to the sub-steps */
+    gk_real qa = GK_FABS(par->o2h - par->kh * (wa * wa));
+    gk_real qb = GK_FABS(par->o2h - par->kh * (wb * wb));
     gk_real maxq = qa > qb ? qa : qb;
     gk_real wmax = GK_FABS(wa) > GK_FABS(wb) ? GK_FABS(wa) : GK_FABS(wb);
     gk_real G1 = GK_R(2.0) * par->kappa * wmax * GK_FABS(c);
@@ -299,10 +302,11 @@ gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_rea
         /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow. The
          * upper bound len*sqrt(-min q) first (free of the cancellation of G(wb) - G(wa) at
          * wa ~ wb). One sub-step has len*sqrt|q| <= 8 at both ends (M <= RHO^2): no test. */
-        gk_real qas = cvg_q(par, wa), qbs = cvg_q(par, wa + c * len);
+        gk_real wb = wa + c * len; /* the fast q suffices for this pre-test */
+        gk_real qas = par->o2h - par->kh * (wa * wa), qbs = par->o2h - par->kh * (wb * wb);
         gk_real qmin = qas < qbs ? qas : qbs;
         if (qmin < GK_R(0.0) && len * GK_SQRT(-qmin) > GK_LOG(CVG_BIG) + GK_R(2.0) &&
-            growth_exponent(par, wa, wa + c * len, len) > GK_LOG(CVG_BIG) + GK_R(2.0))
+            growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0))
             return GK_E_OVERFLOW;
         if (n == 0u) return GK_E_RANGE;
         if (n >= CVG_SPLIT_MIN) n = taylor_split(par, len, wa, c, n, &npc);
