@@ -12,7 +12,7 @@
 /* |entries| above this count as overflow of a transition matrix. */
 #define CVG_BIG (GK_REAL_MAX / GK_R(16.0))
 
-/* All four entries below CVG_BIG (false for NaN and Inf too). */
+/* All four |entries| at most CVG_BIG (false for NaN and Inf too). */
 int gki_cvg_phi_ok(const gk_real p[4]);
 
 /* Derived model constants (validated by init); the struct is in cvg.h (gk_cvg.par). */
@@ -37,10 +37,11 @@ static inline int cvg_overlaps(const void *a, size_t na, const void *b, size_t n
 /* One Taylor sub-step of d^2y/ds^2 = -(Q0 + Q1 s + Q2 s^2) y from s = -1 to +1 (internal). */
 void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4]);
 
-/* Taylor fallback for a linear rate: rate wa at 0 with slope c over [0, len] (cvg_taylor.c).
+/* Taylor fallback for a linear rate: rate wa at 0 with slope c over [0, len] (cvg_taylor.c);
+ * n = gki_cvg_taylor_count(par, len, wa, c) when the caller has it, else 0 (counted here).
  * GK_E_RANGE beyond GK_CVG_MAX_SUBSTEPS sub-steps, GK_E_OVERFLOW; *nsub = sub-steps used. */
-gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
-                             unsigned *nsub);
+gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, unsigned n,
+                             gk_real phi[4], unsigned *nsub);
 
 /* Forces inlining (GCC and clang; plain inline elsewhere): small helpers whose pointer outputs
  * would otherwise keep their callers' values in memory and frames. */
@@ -113,6 +114,10 @@ gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real ph
  * on the hot paths. */
 #define CVG_FIN(x) (GK_FABS(x) <= GK_REAL_MAX)
 
+/* The same test without a constant: x - x is 0 for a finite x, NaN for Inf and NaN (x must be
+ * an expression without side effects; it is evaluated twice). */
+#define CVG_FINITE(x) ((x) - (x) == GK_R(0.0))
+
 /* sin and cos of x (any finite x) without libm's large-argument path: own Cody-Waite
  * reduction to |r| <= pi/4 and polynomials (cvg_phi.c). */
 void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs);
@@ -142,10 +147,12 @@ gk_status gki_cvg_wkb_piece(const cvg_par *par, gk_real h, gk_real wa, gk_real w
  * frame lies under a piece: worst-case stack). gki_cvg_hyb_pick: the k-th cheapest pair of
  * zone-edge anchors (Taylor pieces from the ends to the anchors t[0] from 0 and t[1] from h,
  * one WKB piece between them), 0 when there is none (or none cheaper than sg->nd, the direct
- * Taylor count; 0 = beyond the cap). gki_cvg_wtw_plan: WKB - Taylor - WKB for steep ramps
+ * Taylor count; 0 = beyond the cap); a0, a1: scratch of 4 reals each (overwritten).
+ * gki_cvg_wtw_plan: WKB - Taylor - WKB for steep ramps
  * through both turning points, edge times t[0], t[1] from 0; GK_E_RANGE when there is no such
  * path. */
-int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sg, unsigned k, gk_real t[2]);
+int gki_cvg_hyb_pick(const cvg_par *par, const cvg_seg *sg, unsigned k, gk_real t[2], gk_real a0[4],
+                     gk_real a1[4]);
 gk_status gki_cvg_wtw_plan(const cvg_par *par, const cvg_seg *sg, gk_real t[2]);
 
 /* (hi, lo) of the rate w + c t as an unevaluated sum */

@@ -86,7 +86,7 @@ gk_status gki_cvg_par_make(cvg_par *par, gk_real K, gk_real omega)
 void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
 {
     gk_real k, r, r2, s, c;
-    long q;
+    unsigned long q;
     if (!CVG_FIN(x)) { /* NaN out (the caller's finiteness check reports it); no (long)NaN */
         *sn = x - x;
         *cs = x - x;
@@ -95,8 +95,7 @@ void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
     if (!(GK_FABS(x) <= CVG_RED_MAX)) x = GK_FMOD(x, CVG_2PI);
     k = GK_FLOOR(x * CVG_2OPI + GK_R(0.5));
     r = ((x - k * CVG_PIO2_1) - k * CVG_PIO2_2) - k * CVG_PIO2_3;
-    q = (long)k % 4L;
-    if (q < 0L) q += 4L;
+    q = (unsigned long)(long)k & 3ul; /* k mod 4, also for k < 0 (modular conversion) */
     r2 = r * r;
 #ifdef GK_REAL_FLOAT
     s = r + r * r2 *
@@ -129,42 +128,50 @@ void gki_cvg_sincos(gk_real x, gk_real *sn, gk_real *cs)
                                      r2 * (GK_R(-1.0) / GK_R(87178291200.0) +
                                            r2 * (GK_R(1.0) / GK_R(20922789888000.0))))))));
 #endif
-    switch (q) {
-    case 0:
-        *sn = s;
-        *cs = c;
-        break;
-    case 1:
-        *sn = c;
-        *cs = -s;
-        break;
-    case 2:
-        *sn = -s;
-        *cs = -c;
-        break;
-    default:
-        *sn = -c;
-        *cs = s;
-        break;
+    /* quadrant q: (sin, cos) rotated by q pi/2 (odd q: (c, -s); q >= 2: negated) */
+    if (q & 1ul) {
+        r = s;
+        s = c;
+        c = -r;
     }
+    if (q & 2ul) {
+        s = -s;
+        c = -c;
+    }
+    *sn = s;
+    *cs = c;
 }
 
 int gki_cvg_phi_ok(const gk_real p[4])
 {
-    /* false for NaN and Inf too */
-    return GK_FABS(p[0]) < CVG_BIG && GK_FABS(p[1]) < CVG_BIG && GK_FABS(p[2]) < CVG_BIG &&
-           GK_FABS(p[3]) < CVG_BIG;
+    /* |p_i| <= CVG_BIG = max/16 exactly when 16 p_i is finite (the product is exact below);
+     * x - x is 0 for a finite x, NaN for Inf and NaN (no branch per entry) */
+    gk_real a = GK_R(16.0) * p[0], b = GK_R(16.0) * p[1];
+    gk_real c = GK_R(16.0) * p[2], d = GK_R(16.0) * p[3];
+    return ((a - a) + (b - b)) + ((c - c) + (d - d)) == GK_R(0.0);
 }
 
-/* Constant q over length h. */
+/* Constant q over length h: Phi = [[C, P12], [P21, C]]. */
 gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real phi[4],
                             gk_cvg_info *info)
 {
-    gk_real q = cvg_q(par, w), a = q * h * h;
+    gk_real q = cvg_q(par, w), a = q * h * h, C, p12, p21;
     if (GK_FABS(a) < GK_R(0.0625)) {
-        /* C = sum (-a)^n/(2n)!, S = sum (-a)^n/(2n+1)!, n <= 7: truncation < 1e-19 */
-        gk_real C =
-            GK_R(1.0) -
+        /* C = sum (-a)^n/(2n)!, S = sum (-a)^n/(2n+1)!, n <= 7 (float: n <= 4): truncation
+         * below 1e-19 (float 3e-13) */
+#ifdef GK_REAL_FLOAT
+        gk_real S;
+        C = GK_R(1.0) -
+            a * (GK_R(1.0) / GK_R(2.0)) *
+                (GK_R(1.0) -
+                 a / GK_R(12.0) * (GK_R(1.0) - a / GK_R(30.0) * (GK_R(1.0) - a / GK_R(56.0))));
+        S = GK_R(1.0) -
+            a / GK_R(6.0) *
+                (GK_R(1.0) -
+                 a / GK_R(20.0) * (GK_R(1.0) - a / GK_R(42.0) * (GK_R(1.0) - a / GK_R(72.0))));
+#else
+        gk_real S;
+        C = GK_R(1.0) -
             a * (GK_R(1.0) / GK_R(2.0)) *
                 (GK_R(1.0) -
                  a / GK_R(12.0) *
@@ -175,8 +182,7 @@ gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real ph
                                (GK_R(1.0) - a / GK_R(90.0) *
                                                 (GK_R(1.0) - a / GK_R(132.0) *
                                                                  (GK_R(1.0) - a / GK_R(182.0)))))));
-        gk_real S =
-            GK_R(1.0) -
+        S = GK_R(1.0) -
             a / GK_R(6.0) *
                 (GK_R(1.0) -
                  a / GK_R(20.0) *
@@ -187,36 +193,36 @@ gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real ph
                                (GK_R(1.0) - a / GK_R(110.0) *
                                                 (GK_R(1.0) - a / GK_R(156.0) *
                                                                  (GK_R(1.0) - a / GK_R(210.0)))))));
-        phi[0] = C;
-        phi[1] = h * S;
-        phi[2] = -q * h * S;
-        phi[3] = C;
+#endif
+        p12 = h * S;
+        p21 = -q * h * S;
         info->method = GK_CVG_M_SERIES;
     } else if (q > GK_R(0.0)) {
         gk_real nu = GK_SQRT(q);
         gk_real th = nu * h;
         gk_real sn, cs;
         gki_cvg_sincos(th, &sn, &cs);
-        phi[0] = cs;
-        phi[1] = sn / nu;
-        phi[2] = -nu * sn;
-        phi[3] = cs;
+        C = cs;
+        p12 = sn / nu;
+        p21 = -nu * sn;
         info->method = GK_CVG_M_TRIG;
     } else {
         gk_real la = GK_SQRT(-q);
         gk_real th = la * h;
-        gk_real em, e, ch, sh;
+        gk_real em, e, sh;
         if (th > GK_LOG(CVG_BIG)) return GK_E_OVERFLOW;
         em = GK_EXPM1(th);
         e = em + GK_R(1.0);
-        ch = GK_R(0.5) * (e + GK_R(1.0) / e);
+        C = GK_R(0.5) * (e + GK_R(1.0) / e);
         sh = GK_R(0.5) * (em + em / e);
-        phi[0] = ch;
-        phi[1] = sh / la;
-        phi[2] = la * sh;
-        phi[3] = ch;
+        p12 = sh / la;
+        p21 = la * sh;
         info->method = GK_CVG_M_HYP;
     }
+    phi[0] = C;
+    phi[1] = p12;
+    phi[2] = p21;
+    phi[3] = C;
     info->substeps = 0u;
     return gki_cvg_phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
 }
@@ -244,7 +250,7 @@ CVG_NOINLINE static gk_status taylor_piece(const cvg_par *par, gk_real w, gk_rea
                                            const gk_real *t, int at_end, gk_real o[4], unsigned *n)
 {
     unsigned k = 0u;
-    gk_status st = gki_cvg_phi_taylor(par, GK_FABS(*t), w, *t > GK_R(0.0) ? c : -c, o, &k);
+    gk_status st = gki_cvg_phi_taylor(par, GK_FABS(*t), w, *t > GK_R(0.0) ? c : -c, 0u, o, &k);
     if (st != GK_OK) return st;
     *n += k;
     if (!at_end) { /* M or S M S */
@@ -314,7 +320,7 @@ CVG_ALWAYS_INLINE gk_status zone_paths(const cvg_par *par, const cvg_seg *sg, gk
     unsigned k;
     gk_status st = GK_E_RANGE;
     for (k = 0u; k < 16u; k++) {
-        if (!gki_cvg_hyb_pick(par, sg, k, T)) break;
+        if (!gki_cvg_hyb_pick(par, sg, k, T, phi, S)) break; /* phi, S: its scratch */
         *nsub = 0u;
         rates_at(sg, T, CVG_R_TWT, phi);
         st = WKB_OVER((sg->h - T[0]) + T[1], phi);
@@ -350,7 +356,7 @@ CVG_ALWAYS_INLINE gk_status zone_paths(const cvg_par *par, const cvg_seg *sg, gk
         if (st != GK_OK) return st == GK_E_OVERFLOW ? st : GK_E_RANGE;
     }
     rates_at(sg, T, CVG_R_W0, phi);
-    st = gki_cvg_phi_taylor(par, T[1] - T[0], phi[2], sg->c, phi, nsub);
+    st = gki_cvg_phi_taylor(par, T[1] - T[0], phi[2], sg->c, 0u, phi, nsub);
     if (st != GK_OK) return st;
     mat_mul(phi, S); /* S = T S */
     if (T[1] != sg->h) {
@@ -371,9 +377,11 @@ gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cv
     if (sg->w0 == sg->w1 || par->kappa == GK_R(0.0))
         return gki_cvg_phi_const(par, sg->h, sg->w0, phi, info);
     sg->c = (sg->w1 - sg->w0) / sg->h;
-    if (!gk_finite(sg->c)) return GK_E_RANGE;
+    if (!CVG_FINITE(sg->c)) return GK_E_RANGE;
     info->substeps = 0u;
-#ifndef GK_REAL_FLOAT
+#ifdef GK_REAL_FLOAT
+    sg->nd = 0u; /* counted by gki_cvg_phi_taylor */
+#else
     /* one Taylor sub-step (short segments, the usual case at h w <= 1): nothing is cheaper */
     sg->nd = gki_cvg_taylor_count(par, sg->h, sg->w0, sg->c);
     if (sg->nd != 1u) {
@@ -393,8 +401,9 @@ gk_status gki_cvg_phi_par(const cvg_par *par, cvg_seg *sg, gk_real phi[4], gk_cv
     }
 #endif
     /* float: the Taylor series alone (its phase rounding is smaller than the float WKB phase's,
-     * and the float regime map needs at most 28 sub-steps) */
-    st = gki_cvg_phi_taylor(par, sg->h, sg->w0, sg->c, phi, &info->substeps);
+     * and the float regime map needs at most 28 sub-steps); double: the count of the direct
+     * path is known (sg->nd), not computed again */
+    st = gki_cvg_phi_taylor(par, sg->h, sg->w0, sg->c, sg->nd, phi, &info->substeps);
     if (st != GK_OK) return st;
     info->method = GK_CVG_M_TAYLOR;
     return GK_OK;

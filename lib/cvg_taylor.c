@@ -32,12 +32,18 @@
  * cosh(4) = 27 to cancellation (about 3e-15 in double), the series stops by m ~ 34. */
 #define CVG_RHO2 GK_R(16.0)
 #define CVG_RHO GK_R(4.0)
-/* Largest series index (the stop test ends far earlier: M <= 1.5625 needs m <= 26 for 1e-17). */
+/* Largest series index + 2 (hard cap). Float: the stop test ends by m = 34 for any M <= 16
+ * (slowest: Q2 = +-16), the coefficients at m = 40 are below 2e-13. Double: Q2-dominated
+ * sub-steps reach the cap, where the coefficients are about 1e-17. */
+#ifdef GK_REAL_FLOAT
+#define CVG_MMAX 40
+#else
 #define CVG_MMAX 48
+#endif
 /* |entries| above this count as overflow of the transition matrix. */
 
-/* -1/(m(m-1)) for m = 2..49 (negated: the recurrence needs no separate negation) */
-static const gk_real ninv_mm1[48] = {
+/* -1/(m(m-1)) for m = 2..CVG_MMAX - 1 (negated: the recurrence needs no separate negation) */
+static const gk_real ninv_mm1[CVG_MMAX - 2] = {
     GK_R(-0.5),
     GK_R(-0.16666666666666666),
     GK_R(-0.083333333333333329),
@@ -76,6 +82,7 @@ static const gk_real ninv_mm1[48] = {
     GK_R(-0.00075075075075075074),
     GK_R(-0.00071123755334281653),
     GK_R(-0.00067476383265856947),
+#ifndef GK_REAL_FLOAT
     GK_R(-0.00064102564102564103),
     GK_R(-0.00060975609756097561),
     GK_R(-0.00058072009291521487),
@@ -84,8 +91,7 @@ static const gk_real ninv_mm1[48] = {
     GK_R(-0.00050505050505050505),
     GK_R(-0.00048309178743961351),
     GK_R(-0.00046253469010175765),
-    GK_R(-0.00044326241134751772),
-    GK_R(-0.00042517006802721087),
+#endif
 };
 
 
@@ -94,9 +100,26 @@ static const gk_real ninv_mm1[48] = {
  * set-up code that calls log/cbrt (worst-case stack). */
 void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
 {
-    /* m = 2..5 written out: u starts (a_0, a_1) = (1, 0) and v (0, 1), so the products with
-     * those zeros and ones drop out. Same values and the same order of the sums as the loop
-     * would give (the result is unchanged; only the multiplications by 0 and 1 are saved). */
+#ifdef GK_REAL_FLOAT
+    /* m = 2, 3 written out: u starts (a_0, a_1) = (1, 0) and v (0, 1), so the products with
+     * those zeros and ones drop out; the loop from m = 4 on (its products with the remaining
+     * zeros and ones of the history are exact). Same values and the same order of the sums as
+     * the loop from m = 2 would give. */
+    gk_real u2 = Q0 * ninv_mm1[0], u3 = Q1 * ninv_mm1[1], v3 = Q0 * ninv_mm1[1]; /* v_2 = 0 */
+    /* even/odd sums of a_m and of m*a_m */
+    gk_real ue = GK_R(1.0) + u2, uo = u3, ude = GK_R(2.0) * u2, udo = GK_R(3.0) * u3;
+    gk_real ve = GK_R(0.0), vo = GK_R(1.0) + v3, vde = GK_R(0.0);
+    gk_real vdo = GK_R(1.0) + GK_R(3.0) * v3;
+    /* history a_{m-1..m-4} of u (a) and v (b) before m = 4 */
+    gk_real a1 = u3, a2 = u2, a3 = GK_R(0.0), a4 = GK_R(1.0);
+    gk_real b1 = v3, b2 = GK_R(0.0), b3 = GK_R(1.0), b4 = GK_R(0.0);
+    gk_real me = GK_R(4.0);
+    int m = 4;
+#else
+    /* m = 2..5 written out (double build; the float build, for flash, only m = 2, 3): u starts
+     * (a_0, a_1) = (1, 0) and v (0, 1), so the products with those zeros and ones drop out.
+     * Same values and the same order of the sums as the loop would give (the result is
+     * unchanged; only the multiplications by 0 and 1 are saved). */
     gk_real u2 = Q0 * ninv_mm1[0], u3 = Q1 * ninv_mm1[1];
     gk_real u4 = (Q0 * u2 + Q2) * ninv_mm1[2], u5 = (Q0 * u3 + Q1 * u2) * ninv_mm1[3];
     gk_real v3 = Q0 * ninv_mm1[1], v4 = Q1 * ninv_mm1[2]; /* v_2 = 0 */
@@ -117,6 +140,7 @@ void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
         m = CVG_MMAX; /* the test of the loop at m = 4: done */
     else
         m = 6;
+#endif
     for (; m < CVG_MMAX; m += 2) {
         gk_real ae, be, ao, bo, mo = me + GK_R(1.0);
         /* even index m */
@@ -172,12 +196,14 @@ static gk_real grow_G(const cvg_par *par, gk_real u)
 /* integral over the segment of sqrt(max(0, -q(t))) for W linear wa -> wb over len */
 static gk_real growth_exponent(const cvg_par *par, gk_real wa, gk_real wb, gk_real len)
 {
-    gk_real aa = GK_FABS(wa), ab = GK_FABS(wb), dw = GK_FABS(wb - wa), g;
+    gk_real dw = GK_FABS(wb - wa), ga, gb, g;
     if (par->kappa <= GK_R(0.0) || dw == GK_R(0.0)) return GK_R(0.0);
+    ga = grow_G(par, GK_FABS(wa));
+    gb = grow_G(par, GK_FABS(wb));
     if ((wa < GK_R(0.0) && wb > GK_R(0.0)) || (wa > GK_R(0.0) && wb < GK_R(0.0)))
-        g = grow_G(par, aa) + grow_G(par, ab); /* |W| runs down to 0 and up again */
+        g = ga + gb; /* |W| runs down to 0 and up again */
     else
-        g = GK_FABS(grow_G(par, ab) - grow_G(par, aa));
+        g = GK_FABS(gb - ga);
     return g * (len / dw);
 }
 
@@ -189,7 +215,10 @@ unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len_s, gk_real wa, gk_
     /* a piece may run backward (len_s < 0): the count depends on its length */
     const gk_real len = GK_FABS(len_s);
     gk_real wb = wa + c * len_s;
-    gk_real qa = GK_FABS(cvg_q(par, wa)), qb = GK_FABS(cvg_q(par, wb));
+    /* |q| only sizes the sub-steps: the fast q (absolute error ~ eps omega^2) is enough, the
+     * precise recomputation of gki_cvg_q2 near the critical rate is left to the sub-steps */
+    gk_real qa = GK_FABS(par->o2h - par->kh * (wa * wa));
+    gk_real qb = GK_FABS(par->o2h - par->kh * (wb * wb));
     gk_real maxq = qa > qb ? qa : qb;
     gk_real wmax = GK_FABS(wa) > GK_FABS(wb) ? GK_FABS(wa) : GK_FABS(wb);
     gk_real G1 = GK_R(2.0) * par->kappa * wmax * GK_FABS(c);
@@ -261,30 +290,29 @@ CVG_INLINE void sub_at(const cvg_par *par, gk_real wa, gk_real c, gk_real tm, gk
 }
 
 /* Taylor transition over [0, len], rate wa at 0 with slope c: uniform sub-steps per piece
- * (taylor_split). */
-gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, gk_real phi[4],
-                             unsigned *nsub)
+ * (taylor_split); n = the uniform count when the caller has it (gki_cvg_taylor_count of the same
+ * arguments), 0 to count here. */
+gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_real c, unsigned n,
+                             gk_real phi[4], unsigned *nsub)
 {
-    gk_real wb = wa + c * len;
-    gk_real qas = cvg_q(par, wa), qbs = cvg_q(par, wb);
     gk_real q2, L;
-    unsigned n, npc, ip, j, first = 1u;
-    /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow */
-    if ((qas < GK_R(0.0) || qbs < GK_R(0.0)) &&
-        growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0) &&
-        /* upper bound len*sqrt(-min q), free of the cancellation of G(wb) - G(wa) at wa ~ wb */
-        len * GK_SQRT(-(qas < qbs ? qas : qbs)) > GK_LOG(CVG_BIG) + GK_R(2.0))
-        return GK_E_OVERFLOW;
-    n = gki_cvg_taylor_count(par, len, wa, c);
-    if (n == 0u) return GK_E_RANGE;
+    unsigned npc = 1u, ip, j, first = 1u;
+    if (n == 0u) n = gki_cvg_taylor_count(par, len, wa, c);
+    if (n != 1u) {
+        /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow. The
+         * upper bound len*sqrt(-min q) first (free of the cancellation of G(wb) - G(wa) at
+         * wa ~ wb). One sub-step has len*sqrt|q| <= 8 at both ends (M <= RHO^2): no test. */
+        gk_real wb = wa + c * len; /* the fast q suffices for this pre-test */
+        gk_real qas = par->o2h - par->kh * (wa * wa), qbs = par->o2h - par->kh * (wb * wb);
+        gk_real qmin = qas < qbs ? qas : qbs;
+        if (qmin < GK_R(0.0) && len * GK_SQRT(-qmin) > GK_LOG(CVG_BIG) + GK_R(2.0) &&
+            growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0))
+            return GK_E_OVERFLOW;
+        if (n == 0u) return GK_E_RANGE;
+        if (n >= CVG_SPLIT_MIN) n = taylor_split(par, len, wa, c, n, &npc);
+    }
     q2 = -par->kappa * c * c;
     *nsub = n;
-    if (n == 1u) { /* a single sub-step (the usual case at h w <= 1) is Phi itself */
-        sub_at(par, wa, c, GK_R(0.5) * len, GK_R(0.5) * len, q2, phi);
-        return gki_cvg_phi_ok(phi) ? GK_OK : GK_E_OVERFLOW;
-    }
-    npc = 1u;
-    if (n >= CVG_SPLIT_MIN) *nsub = n = taylor_split(par, len, wa, c, n, &npc);
     L = npc == 1u ? len : len / (gk_real)npc;
     for (ip = 0u; ip < npc; ip++) {
         gk_real t0 = L * (gk_real)ip, x;
