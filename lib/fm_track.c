@@ -12,10 +12,17 @@
 
 #include "gk_internal.h"
 
+/* Loop quantities are held in phase units: the detector output e and the lock indicator in
+ * turns * 2^37 ("u37", the fine reference angle (int32_t)(ph << 5) needs no scaling), the loop
+ * frequency nu and the phase steps in turns * 2^32 per output interval ("u32"). */
 #define FT_TWO32 GK_R(4294967296.0)
-/* rad -> turns * 2^32, and back */
-#define FT_K32 GK_R(683565275.57643158978229477) /* 2^32/(2 pi) */
-#define FT_R32 GK_R(1.4629180792671596811e-9)    /* 2 pi/2^32 */
+#define FT_K32 GK_R(683565275.57643158978229477)   /* u32 per rad, 2^32/(2 pi) */
+#define FT_K37 GK_R(21874088818.445810873033433)   /* u37 per rad, 2^37/(2 pi) */
+#define FT_U37_PI2 GK_R(34359738368.0)             /* pi/2 in u37 (2^35) */
+#define FT_U37_PI GK_R(68719476736.0)              /* pi in u37 (2^36) */
+#define FT_U37_2PI GK_R(137438953472.0)            /* 2 pi in u37 (2^37) */
+#define FT_LOCK_U (GK_FM_TRACK_LOCK_RAD * FT_K37)     /* lock threshold in u37 */
+#define FT_UNLOCK_U (GK_FM_TRACK_UNLOCK_RAD * FT_K37) /* unlock threshold in u37 */
 /* tracking range: |nu| <= pi/2 rad per output interval = fout/4 */
 #define FT_NU_MAX GK_R(1.5707963267948966192)
 /* Limit of |p| + |q| summed over the modes: beyond it GK_E_OVERFLOW (keeps every later
@@ -64,27 +71,6 @@ static const gk_real ft_cos41[41] = {GK_R(0.0),
                                      GK_R(0.923879532511286756128),
                                      GK_R(0.980785280403230449126),
                                      GK_R(1.0)};
-
-/* cos and sin of 2 pi ph/2^32: the nearest 1/32 turn from the table, the rest x (|x| <= pi/32)
- * by short series (|error| <= 8e-8 float, <= 2e-11 double) and the angle sum. */
-static inline void sincos_u32(uint32_t ph, gk_real *c, gk_real *s)
-{
-    const uint32_t k = (ph + 0x04000000u) >> 27;
-    const gk_real x = (gk_real)(int32_t)(ph - (k << 27)) * FT_R32;
-    const gk_real x2 = x * x;
-    const gk_real *const e = &ft_cos41[k]; /* k <= 32 */
-    const gk_real ct = e[8], st = e[0];
-#ifdef GK_REAL_FLOAT
-    const gk_real sx = x - x * x2 * GK_R(0.16666666666666666667);
-    const gk_real cx = GK_R(1.0) + x2 * (GK_R(-0.5) + x2 * GK_R(0.041666666666666666667));
-#else
-    const gk_real sx = x - x * x2 * (0.16666666666666666667 - x2 * 0.0083333333333333333333);
-    const gk_real cx =
-        1.0 + x2 * (-0.5 + x2 * (0.041666666666666666667 - x2 * 0.0013888888888888888889));
-#endif
-    *c = ct * cx - st * sx;
-    *s = st * cx + ct * sx;
-}
 
 /* Boxcar gain at the mixing image 2 f of a guess with phase increment inc (turns * 2^64):
  * C = (1/D) sum_{m<D} exp(j 2 w m) = exp(j w (D-1)) sin(D w)/(D sin w), w = 2 pi inc/2^64.
@@ -144,7 +130,7 @@ static void clear_mode(gk_fm_track_mode *m, uint32_t D)
     m->q = GK_R(0.0);
     m->nu = GK_R(0.0);
     m->res = GK_R(0.0);
-    m->lm = GK_R(1.5707963267948966192);
+    m->lm = FT_U37_PI2;
     m->amp = GK_R(0.0);
     m->lock = (uint8_t)GK_FM_TRACK_ACQUIRING;
 }
@@ -205,7 +191,7 @@ static void mode_coef(gk_fm_track_mode *m, uint64_t inc, uint32_t D)
 gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
 {
     uint64_t inc[GK_FM_TRACK_MODES_MAX] = {0u, 0u};
-    gk_real fs, fout, hzpr, g, img = GK_R(0.0);
+    gk_real fs, fout, g, img = GK_R(0.0);
     ft_design d;
     uint32_t i, D, M;
     if (!t || !cfg) return GK_E_NULL;
@@ -221,7 +207,6 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
         !(cfg->damping <= GK_FM_TRACK_DAMPING_MAX))
         return GK_E_CONFIG;
     fout = fs / (gk_real)D;
-    hzpr = fout / GK_TWO_PI;
     if (!(cfg->bw_hz * (gk_real)GK_FM_TRACK_BW_RATIO_MIN <= fout)) return GK_E_CONFIG;
     for (i = 0; i < M; i++) {
         const gk_real f = cfg->f_hz[i];
@@ -246,11 +231,11 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
     t->fs_hz = fs;
     t->bw_hz = cfg->bw_hz;
     t->zeta = cfg->damping;
-    t->kp = d.kp;
-    t->ki = d.ki;
+    t->kp = d.kp * GK_R(0.03125); /* u32 step per u37 error */
+    t->ki = d.ki * GK_R(0.03125);
     t->alpha = d.alpha;
-    t->hzpr = hzpr;
-    t->droop = (GK_R(1.0) - GK_R(1.0) / ((gk_real)D * (gk_real)D)) / GK_R(24.0);
+    t->hzpr = fout / FT_TWO32; /* Hz per u32 per output interval */
+    t->droop = (GK_R(1.0) - GK_R(1.0) / ((gk_real)D * (gk_real)D)) / (GK_R(24.0) * FT_K32 * FT_K32);
     t->amp_min = cfg->amp_min;
     t->wn = d.wn;
     t->img = img;
@@ -259,7 +244,7 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
         m->inc = inc[i];
         m->dinc = inc[i] * (uint64_t)D;
         m->f0 = (i < M) ? cfg->f_hz[i] : GK_R(0.0);
-        m->numax = (i < M) ? hold_range(fs, D, cfg->f_hz[i]) / hzpr : GK_R(0.0);
+        m->numax = (i < M) ? hold_range(fs, D, cfg->f_hz[i]) / t->hzpr : GK_R(0.0);
         mode_coef(m, inc[i], D);
         m->pad_[0] = m->pad_[1] = m->pad_[2] = 0u;
         clear_mode(m, D);
@@ -320,7 +305,7 @@ static gk_real sqrt1p(gk_real u)
     return sqrt1p_newton(u);
 }
 
-/* atan2(q, i) and |(i, q)| outside the locked sector i > |q| (acquisition, slips). */
+/* atan2(q, i) (rad, |error| <= 0.005) and |(i, q)| for any (i, q) (acquisition, slips). */
 static gk_real phase_det_wide(gk_real i, gk_real q, gk_real *mag)
 {
     const gk_real ax = GK_FABS(i), ay = GK_FABS(q);
@@ -338,17 +323,35 @@ static gk_real phase_det_wide(gk_real i, gk_real q, gk_real *mag)
     return (q < GK_R(0.0)) ? -a : a;
 }
 
-/* atan2(q, i) with slope exactly 1 at 0 (|error| <= 0.005 rad); also returns |(i, q)|. */
-static inline gk_real phase_det(gk_real i, gk_real q, gk_real *mag)
+/* Phase error (u37) and amplitude of the block sum T' against the reference phase ph
+ * (turns * 2^32): T' is rotated by the nearest 1/32 turn of ph (table), giving z, and the rest
+ * of ph, x = (int32_t)(ph << 5) u37 (|x| <= pi/32), is subtracted from arg z. In the sector
+ * |arg z| < atan(1/8) (every locked block: |e| is small) arg z is the [3/2] Pade form
+ * r (15 + 4 r^2)/(15 + 9 r^2), r = Im z/Re z (|error| <= 1.1e-8 rad), and |z| = Re z sqrt(1 + r^2)
+ * by its series to r^6 (relative error <= 2.3e-9); elsewhere phase_det_wide(), the result
+ * wrapped into [-pi, pi]. */
+static gk_real phase_det(uint32_t ph, gk_real tr, gk_real ti, gk_real *mag)
 {
-    gk_real r, u;
-    if (!(i > GK_FABS(q))) return phase_det_wide(i, q, mag);
-    /* the locked sector: |arg| < pi/4, r signed */
-    r = q / i;
-    u = r * r;
-    *mag =
-        i * ((u < GK_R(1e-4)) ? GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u) : sqrt1p_newton(u));
-    return r / (GK_R(1.0) + GK_R(0.28125) * u);
+    const uint32_t k = (ph + 0x04000000u) >> 27; /* 0..32 */
+    const gk_real *const e = &ft_cos41[k];
+    const gk_real ct = e[8], st = e[0];
+    const gk_real x = (gk_real)(int32_t)(ph << 5);
+    const gk_real zi = ct * tr + st * ti, zq = ct * ti - st * tr;
+    gk_real r, u, a;
+    if (GK_R(0.125) * zi > GK_FABS(zq)) {
+        r = zq / zi;
+        u = r * r;
+        *mag = zi * (GK_R(1.0) + u * (GK_R(0.5) + u * (GK_R(-0.125) + GK_R(0.0625) * u)));
+        return r * (FT_K37 + (FT_K37 * GK_R(0.26666666666666666667)) * u) /
+                   (GK_R(1.0) + GK_R(0.6) * u) -
+               x;
+    }
+    a = phase_det_wide(zi, zq, mag);
+    if (*mag == GK_R(0.0)) return GK_R(0.0); /* no signal: no error */
+    a = a * FT_K37 - x;
+    if (a > FT_U37_PI) a -= FT_U37_2PI;
+    if (a < -FT_U37_PI) a += FT_U37_2PI;
+    return a;
 }
 
 /* End of a block for mode k, Goertzel states (p, q): image-free mixing sum, detector, loop,
@@ -357,25 +360,24 @@ static int block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_re
                      gk_fm_track_out *o, uint32_t k)
 {
     /* T' = (T - C conj(T)) (2/D)/(1 - |C|^2), T = sum x_n exp(j w (N-1-n)) = p - exp(-j w) q */
-    const gk_real tr = m->ka * p + m->kb * q, ti = m->kg * p + m->kd * q;
-    gk_real c, s, e, mag, nu, lm, a, df;
+    gk_real mag, nu, lm, a, df;
     uint8_t lock = m->lock;
-    sincos_u32((uint32_t)(m->acc >> 32), &c, &s);
-    /* a = exp(-j theta_last) T' */
-    e = phase_det(c * tr + s * ti, c * ti - s * tr, &mag);
+    /* e: arg of exp(-j theta_last) T' (u37) */
+    const gk_real e = phase_det((uint32_t)(m->acc >> 32), m->ka * p + m->kb * q,
+                                m->kg * p + m->kd * q, &mag);
     nu = m->nu + t->ki * e;
     lm = m->lm + t->alpha * (GK_FABS(e) - m->lm);
     if (GK_FABS(nu) > m->numax) {
         /* edge of the tracking range: clamp, indicator back to its no-signal value */
         nu = GK_COPYSIGN(m->numax, nu);
-        lm = GK_R(1.5707963267948966192);
+        lm = FT_U37_PI2;
     }
     m->nu = nu;
     m->lm = lm;
     {
         /* phase step in turns * 2^32, the truncation residual carried to the next block, so
          * the applied phase equals the sum of the loop's steps to within 2^-32 turn */
-        const gk_real v = (nu + t->kp * e) * FT_K32 + m->res;
+        const gk_real v = (nu + t->kp * e) + m->res;
         const int32_t iv = (int32_t)v;
         m->res = v - (gk_real)iv;
         m->acc += m->dinc + ((uint64_t)(uint32_t)iv << 32);
@@ -383,8 +385,8 @@ static int block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_re
     a = mag * (GK_R(1.0) + t->droop * nu * nu);
     m->amp = a;
     if (lock == (uint8_t)GK_FM_TRACK_LOCKED) {
-        if (lm > GK_FM_TRACK_UNLOCK_RAD || a < t->amp_min) lock = (uint8_t)GK_FM_TRACK_LOST;
-    } else if (lm < GK_FM_TRACK_LOCK_RAD && a >= t->amp_min) {
+        if (lm > FT_UNLOCK_U || a < t->amp_min) lock = (uint8_t)GK_FM_TRACK_LOST;
+    } else if (lm < FT_LOCK_U && a >= t->amp_min) {
         lock = (uint8_t)GK_FM_TRACK_LOCKED;
     }
     m->lock = lock;
@@ -616,8 +618,8 @@ gk_status gk_fm_track_design(const gk_fm_track *t, gk_fm_track_info *info)
     info->lock_s = GK_LOG(GK_R(1.5707963267948966192) / GK_FM_TRACK_LOCK_RAD) / (z * wn);
     info->min_split_hz = GK_R(4.0) * t->bw_hz;
     info->image_gain = t->img;
-    info->kp = t->kp;
-    info->ki = t->ki;
+    info->kp = t->kp * GK_R(32.0);
+    info->ki = t->ki * GK_R(32.0);
     return GK_OK;
 }
 
