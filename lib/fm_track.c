@@ -406,12 +406,40 @@ static size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, si
                           gk_fm_track_out *o, int *lk_all)
 {
     const uint32_t D = t->decim;
-    const gk_real k0 = t->m[0].kc, k1 = t->m[1].kc;
+    const gk_real k0 = t->m[0].kc, k1 = t->m[1].kc, zero = GK_R(0.0);
     size_t b;
     for (b = 0; b < nb; b++) {
-        gk_real p0 = GK_R(0.0), q0 = GK_R(0.0), p1 = GK_R(0.0), q1 = GK_R(0.0);
+        gk_real p0, q0, p1, q1;
         uint32_t j;
         int lk;
+        /* the first D mod 4 samples from the zero states, with the roundings of the steps of
+         * goertzel_n ((x + k 0) - 0: x + k 0 turns -0 into +0 when k 0 is +0) */
+        switch (D & 3u) {
+        case 1u:
+            p0 = x[0] + k0 * zero;
+            p1 = y[0] + k1 * zero;
+            q0 = q1 = zero;
+            break;
+        case 2u:
+            q0 = x[0] + k0 * zero;
+            q1 = y[0] + k1 * zero;
+            p0 = x[1] + k0 * q0;
+            p1 = y[1] + k1 * q1;
+            break;
+        case 3u:
+            p0 = x[0] + k0 * zero;
+            p1 = y[0] + k1 * zero;
+            q0 = x[1] + k0 * p0;
+            q1 = y[1] + k1 * p1;
+            p0 = (x[2] + k0 * q0) - p0;
+            p1 = (y[2] + k1 * q1) - p1;
+            break;
+        default:
+            p0 = q0 = p1 = q1 = zero;
+            break;
+        }
+        x += D & 3u;
+        y += D & 3u;
         for (j = D >> 2; j > 0u; j--) {
             q0 = (x[0] + k0 * p0) - q0;
             q1 = (y[0] + k1 * p1) - q1;
@@ -423,24 +451,6 @@ static size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, si
             p1 = (y[3] + k1 * q1) - p1;
             x += 4;
             y += 4;
-        }
-        if (D & 2u) {
-            q0 = (x[0] + k0 * p0) - q0;
-            q1 = (y[0] + k1 * p1) - q1;
-            p0 = (x[1] + k0 * q0) - p0;
-            p1 = (y[1] + k1 * q1) - p1;
-            x += 2;
-            y += 2;
-        }
-        if (D & 1u) {
-            const gk_real n0 = (x[0] + k0 * p0) - q0;
-            const gk_real n1 = (y[0] + k1 * p1) - q1;
-            q0 = p0;
-            p0 = n0;
-            q1 = p1;
-            p1 = n1;
-            x++;
-            y++;
         }
         if (!((GK_FABS(p0) + GK_FABS(q0)) + (GK_FABS(p1) + GK_FABS(q1)) <= FT_S_MAX)) break;
         /* only LOCKED (1) has bit 0 set among the lock states: the AND is LOCKED iff both are */
@@ -469,7 +479,7 @@ static gk_status run(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t 
     int lk_all = 1;
     while (x < xe && status == GK_OK) {
         uint32_t m = t->blk_left, i, j;
-        gk_real st[4] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+        gk_real st[4]; /* Goertzel states of the segment, [2i] = s[n-1], [2i+1] = s[n-2] */
         if (M == 2u && m == D && (size_t)(xe - x) >= (size_t)D) {
             const size_t nb = (size_t)(xe - x) / D;
             const size_t k = run_blocks2(t, x, y, nb, o, &lk_all);
