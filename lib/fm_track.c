@@ -341,10 +341,15 @@ static gk_real phase_det(uint32_t ph, gk_real tr, gk_real ti, gk_real *mag)
     if (GK_R(0.125) * zi > GK_FABS(zq)) {
         r = zq / zi;
         u = r * r;
-        *mag = zi * (GK_R(1.0) + u * (GK_R(0.5) + u * (GK_R(-0.125) + GK_R(0.0625) * u)));
-        return r * (FT_K37 + (FT_K37 * GK_R(0.26666666666666666667)) * u) /
-                   (GK_R(1.0) + GK_R(0.6) * u) -
+#ifdef GK_REAL_FLOAT
+        *mag = zi * (GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u));
+        return r * (FT_K37 + u * (FT_K37 * GK_R(-0.33333333333333333333) +
+                                  u * (FT_K37 * GK_R(0.2)))) -
                x;
+#else
+        *mag = zi * (1.0 + u * (0.5 + u * (-0.125 + 0.0625 * u)));
+        return r * (FT_K37 + (FT_K37 * 0.26666666666666666667) * u) / (1.0 + 0.6 * u) - x;
+#endif
     }
     a = phase_det_wide(zi, zq, mag);
     if (*mag == GK_R(0.0)) return GK_R(0.0); /* no signal: no error */
@@ -402,12 +407,13 @@ static int block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_re
  * The same operations in the same order as the general path of run(), so results do not depend
  * on how the input is split. Stops before a block whose states fail the check (the general
  * path redoes it). Returns the blocks done; *lk_all cleared when an output is not locked. */
-static size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t nb,
+static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t nb,
                           gk_fm_track_out *o, int *lk_all)
 {
     const uint32_t D = t->decim;
     const gk_real k0 = t->m[0].kc, k1 = t->m[1].kc, zero = GK_R(0.0);
     size_t b;
+    int all = 1;
     for (b = 0; b < nb; b++) {
         gk_real p0, q0, p1, q1;
         uint32_t j;
@@ -440,17 +446,20 @@ static size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, si
         }
         x += D & 3u;
         y += D & 3u;
-        for (j = D >> 2; j > 0u; j--) {
-            q0 = (x[0] + k0 * p0) - q0;
-            q1 = (y[0] + k1 * p1) - q1;
-            p0 = (x[1] + k0 * q0) - p0;
-            p1 = (y[1] + k1 * q1) - p1;
-            q0 = (x[2] + k0 * p0) - q0;
-            q1 = (y[2] + k1 * p1) - q1;
-            p0 = (x[3] + k0 * q0) - p0;
-            p1 = (y[3] + k1 * q1) - p1;
-            x += 4;
-            y += 4;
+        j = D >> 2;
+        if (j > 0u) {
+            do {
+                q0 = (x[0] + k0 * p0) - q0;
+                q1 = (y[0] + k1 * p1) - q1;
+                p0 = (x[1] + k0 * q0) - p0;
+                p1 = (y[1] + k1 * q1) - p1;
+                q0 = (x[2] + k0 * p0) - q0;
+                q1 = (y[2] + k1 * p1) - q1;
+                p0 = (x[3] + k0 * q0) - p0;
+                p1 = (y[3] + k1 * q1) - p1;
+                x += 4;
+                y += 4;
+            } while (--j > 0u);
         }
         if (!((GK_FABS(p0) + GK_FABS(q0)) + (GK_FABS(p1) + GK_FABS(q1)) <= FT_S_MAX)) break;
         /* only LOCKED (1) has bit 0 set among the lock states: the AND is LOCKED iff both are */
@@ -459,9 +468,10 @@ static size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, si
         lk = (lk == (int)GK_FM_TRACK_LOCKED);
         o->locked = lk;
         t->settled = (uint8_t)lk;
-        *lk_all &= lk;
+        all &= lk;
         o++;
     }
+    *lk_all &= all;
     return b;
 }
 
