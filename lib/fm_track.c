@@ -418,34 +418,26 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
         gk_real p0, q0, p1, q1;
         uint32_t j;
         int lk;
-        /* the first D mod 4 samples from the zero states, with the roundings of the steps of
-         * goertzel_n ((x + k 0) - 0: x + k 0 turns -0 into +0 when k 0 is +0) */
-        switch (D & 3u) {
-        case 1u:
-            p0 = x[0] + k0 * zero;
-            p1 = y[0] + k1 * zero;
-            q0 = q1 = zero;
-            break;
-        case 2u:
+        /* the first D mod 4 samples from the zero states, with the roundings of goertzel_n's
+         * steps ((x + k s1) - s2 with s2 = +0 is x + k s1 exactly) */
+        p0 = q0 = p1 = q1 = zero;
+        if (D & 2u) {
             q0 = x[0] + k0 * zero;
             q1 = y[0] + k1 * zero;
             p0 = x[1] + k0 * q0;
             p1 = y[1] + k1 * q1;
-            break;
-        case 3u:
-            p0 = x[0] + k0 * zero;
-            p1 = y[0] + k1 * zero;
-            q0 = x[1] + k0 * p0;
-            q1 = y[1] + k1 * p1;
-            p0 = (x[2] + k0 * q0) - p0;
-            p1 = (y[2] + k1 * q1) - p1;
-            break;
-        default:
-            p0 = q0 = p1 = q1 = zero;
-            break;
+            x += 2;
+            y += 2;
         }
-        x += D & 3u;
-        y += D & 3u;
+        if (D & 1u) {
+            const gk_real n0 = (x[0] + k0 * p0) - q0, n1 = (y[0] + k1 * p1) - q1;
+            q0 = p0;
+            q1 = p1;
+            p0 = n0;
+            p1 = n1;
+            x++;
+            y++;
+        }
         j = D >> 2;
         if (j > 0u) {
             do {
