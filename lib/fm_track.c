@@ -3,9 +3,10 @@
  *
  * Per sample and mode: one Goertzel step at the fixed guess frequency (s = x + 2cos(w) s1 - s2).
  * Per block of D samples and mode: the block's mixing sum from the two Goertzel states, one
- * complex product with the reference phasor (table-and-series cos/sin of the upper 32 bits
- * of the exact 64-bit phase accumulator), an atan2 approximation as phase detector, the loop update,
- * the lock indicator. No libm call on the sample or block path. See include/gyrokit/fm_track.h
+ * complex product with the nearest 1/32 turn of the reference phase (upper 32 bits of the
+ * exact 64-bit phase accumulator, by table), a short atan form as phase detector with the rest
+ * of the reference phase subtracted, the loop update, the lock indicator. No libm call on the
+ * sample or block path. See include/gyrokit/fm_track.h
  * and tools/docs/fm-track-design.md.
  */
 #include "gyrokit/fm_track.h"
@@ -16,11 +17,11 @@
  * turns * 2^37 ("u37", the fine reference angle (int32_t)(ph << 5) needs no scaling), the loop
  * frequency nu and the phase steps in turns * 2^32 per output interval ("u32"). */
 #define FT_TWO32 GK_R(4294967296.0)
-#define FT_K32 GK_R(683565275.57643158978229477)   /* u32 per rad, 2^32/(2 pi) */
-#define FT_K37 GK_R(21874088818.445810873033433)   /* u37 per rad, 2^37/(2 pi) */
-#define FT_U37_PI2 GK_R(34359738368.0)             /* pi/2 in u37 (2^35) */
-#define FT_U37_PI GK_R(68719476736.0)              /* pi in u37 (2^36) */
-#define FT_U37_2PI GK_R(137438953472.0)            /* 2 pi in u37 (2^37) */
+#define FT_K32 GK_R(683565275.57643158978229477)      /* u32 per rad, 2^32/(2 pi) */
+#define FT_K37 GK_R(21874088818.445810873033433)      /* u37 per rad, 2^37/(2 pi) */
+#define FT_U37_PI2 GK_R(34359738368.0)                /* pi/2 in u37 (2^35) */
+#define FT_U37_PI GK_R(68719476736.0)                 /* pi in u37 (2^36) */
+#define FT_U37_2PI GK_R(137438953472.0)               /* 2 pi in u37 (2^37) */
 #define FT_LOCK_U (GK_FM_TRACK_LOCK_RAD * FT_K37)     /* lock threshold in u37 */
 #define FT_UNLOCK_U (GK_FM_TRACK_UNLOCK_RAD * FT_K37) /* unlock threshold in u37 */
 /* tracking range: |nu| <= pi/2 rad per output interval = fout/4 */
@@ -326,10 +327,11 @@ static gk_real phase_det_wide(gk_real i, gk_real q, gk_real *mag)
 /* Phase error (u37) and amplitude of the block sum T' against the reference phase ph
  * (turns * 2^32): T' is rotated by the nearest 1/32 turn of ph (table), giving z, and the rest
  * of ph, x = (int32_t)(ph << 5) u37 (|x| <= pi/32), is subtracted from arg z. In the sector
- * |arg z| < atan(1/8) (every locked block: |e| is small) arg z is the [3/2] Pade form
- * r (15 + 4 r^2)/(15 + 9 r^2), r = Im z/Re z (|error| <= 1.1e-8 rad), and |z| = Re z sqrt(1 + r^2)
- * by its series to r^6 (relative error <= 2.3e-9); elsewhere phase_det_wide(), the result
- * wrapped into [-pi, pi]. */
+ * |arg z| < atan(1/8) (every locked block: |e| is small), r = Im z/Re z: arg z by the [3/2]
+ * Pade form r (15 + 4 r^2)/(15 + 9 r^2) in double (|error| <= 1.1e-8 rad), by the series
+ * r - r^3/3 + r^5/5 in float (|error| <= r^7/7 <= 6.8e-8 rad), and |z| = Re z sqrt(1 + r^2) by
+ * its series to r^6 in double (relative error <= 2.3e-9), to r^4 in float (<= 2.4e-7);
+ * elsewhere phase_det_wide(), the result wrapped into [-pi, pi]. */
 static gk_real phase_det(uint32_t ph, gk_real tr, gk_real ti, gk_real *mag)
 {
     const uint32_t k = (ph + 0x04000000u) >> 27; /* 0..32 */
@@ -343,8 +345,8 @@ static gk_real phase_det(uint32_t ph, gk_real tr, gk_real ti, gk_real *mag)
         u = r * r;
 #ifdef GK_REAL_FLOAT
         *mag = zi * (GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u));
-        return r * (FT_K37 + u * (FT_K37 * GK_R(-0.33333333333333333333) +
-                                  u * (FT_K37 * GK_R(0.2)))) -
+        return r * (FT_K37 +
+                    u * (FT_K37 * GK_R(-0.33333333333333333333) + u * (FT_K37 * GK_R(0.2)))) -
                x;
 #else
         *mag = zi * (1.0 + u * (0.5 + u * (-0.125 + 0.0625 * u)));
@@ -368,8 +370,8 @@ static int block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_re
     gk_real mag, nu, lm, a, df;
     uint8_t lock = m->lock;
     /* e: arg of exp(-j theta_last) T' (u37) */
-    const gk_real e = phase_det((uint32_t)(m->acc >> 32), m->ka * p + m->kb * q,
-                                m->kg * p + m->kd * q, &mag);
+    const gk_real e =
+        phase_det((uint32_t)(m->acc >> 32), m->ka * p + m->kb * q, m->kg * p + m->kd * q, &mag);
     nu = m->nu + t->ki * e;
     lm = m->lm + t->alpha * (GK_FABS(e) - m->lm);
     if (GK_FABS(nu) > m->numax) {
@@ -408,7 +410,7 @@ static int block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_re
  * on how the input is split. Stops before a block whose states fail the check (the general
  * path redoes it). Returns the blocks done; *lk_all cleared when an output is not locked. */
 static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t nb,
-                          gk_fm_track_out *o, int *lk_all)
+                                      gk_fm_track_out *o, int *lk_all)
 {
     const uint32_t D = t->decim;
     const gk_real k0 = t->m[0].kc, k1 = t->m[1].kc, zero = GK_R(0.0);

@@ -12,8 +12,9 @@
  *     phi_k, constant over the block and held in the upper 32 bits of the same accumulator.
  *  2. Mixing and integrate-and-dump. z_k = (2/D) * sum over block k of x[n] exp(-j theta_n),
  *     computed by a Goertzel recursion at the fixed guess frequency (3 operations per sample)
- *     and one complex product per block with the reference phasor of the block's last sample
- *     (cos/sin of the 32-bit phase from a 1/32-turn table and short series, no libm). A tone A cos(2 pi f n/fs + psi)
+ *     and, per block, the reference rotation at the block's last sample: the nearest 1/32 turn
+ *     of the 32-bit phase by a table (one complex product), the rest x of the phase
+ *     (|x| <= pi/32) subtracted from the detector's angle (no libm). A tone A cos(2 pi f n/fs + psi)
  *     gives |z_k| = A * B(f - f_i) (boxcar droop B, see below) and arg a_k advancing by
  *     2 pi (f - f_i) D/fs - (phi_{k+1} - phi_k) per block.
  *     Image removal: for a real input the block sum also holds the mixing image,
@@ -21,8 +22,10 @@
  *     exp(j 2 w m), w = 2 pi f_i/fs, |C| = B(2 f_i) <= GK_FM_TRACK_IMAGE_MAX; the wanted
  *     component is recovered exactly as a_k = (z_k - g_k conj(z_k))/(1 - |C|^2) (exact for a
  *     tone whose phase relative to the reference is constant over the block).
- *  3. Phase detector e_k = arg a_k (an atan2 approximation, exact slope 1 at 0, |error| <=
- *     0.005 rad), independent of the amplitude.
+ *  3. Phase detector e_k = arg a_k, independent of the amplitude: in the locked sector (block
+ *     sum within atan(1/8) of the table phase) a short atan form exact to the r^5 term
+ *     (|error| <= 1.1e-8 rad double, <= 6.8e-8 rad float), elsewhere an octant atan2
+ *     approximation (exact slope 1 at 0, |error| <= 0.005 rad).
  *  4. Type-2 loop filter at fout = fs/D (nu = loop frequency, rad per output interval):
  *     nu_{k+1} = nu_k + Ki e_k,   phi_{k+1} = phi_k + nu_{k+1} + Kp e_k.
  *     Kp = 1 - a^2, Ki = 1 + a^2 - 2 a cos(wn sqrt(1 - zeta^2) T), a = exp(-zeta wn T),
@@ -114,10 +117,10 @@ typedef struct gk_fm_track_mode {
     gk_real kc;    /**< Goertzel coefficient 2 cos(w), w = 2 pi f0/fs */
     gk_real ka, kb, kg, kd; /**< Goertzel states -> image-free block sum (linear map) */
     gk_real p, q;           /**< Goertzel states s[n-1], s[n-2] of the current block */
-    gk_real nu;             /**< loop frequency (rad per output interval) */
-    gk_real numax;          /**< tracking range (rad per output interval) */
+    gk_real nu;             /**< loop frequency (turns * 2^32 per output interval) */
+    gk_real numax;          /**< tracking range (turns * 2^32 per output interval) */
     gk_real res;            /**< phase-step rounding residual (turns * 2^32) */
-    gk_real lm;             /**< smoothed |phase error| (rad) */
+    gk_real lm;             /**< smoothed |phase error| (turns * 2^37) */
     gk_real amp;            /**< last amplitude output */
     uint8_t lock;           /**< gk_fm_track_lock */
     uint8_t pad_[3];
@@ -136,10 +139,10 @@ typedef struct gk_fm_track {
     gk_real fs_hz;   /**< input sample rate */
     gk_real bw_hz;   /**< configured loop bandwidth */
     gk_real zeta;    /**< damping */
-    gk_real kp, ki;  /**< loop gains */
+    gk_real kp, ki;  /**< loop gains / 32 (phase error in turns * 2^37, steps in turns * 2^32) */
     gk_real alpha;   /**< lock-indicator smoothing */
-    gk_real hzpr;    /**< fout/(2 pi): Hz per (rad per output interval) */
-    gk_real droop;   /**< boxcar droop coefficient (1 - 1/D^2)/24 */
+    gk_real hzpr;    /**< fout/2^32: Hz per (turns * 2^32 per output interval) */
+    gk_real droop;   /**< boxcar droop coefficient (1 - 1/D^2)/24 per (turns * 2^32 * 2 pi)^2 */
     gk_real amp_min; /**< amplitude criterion */
     gk_real wn;      /**< loop natural frequency (rad/s) */
     gk_real img;     /**< largest image gain over the modes */
