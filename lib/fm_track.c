@@ -418,7 +418,6 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
     int all = 1;
     for (b = 0; b < nb; b++) {
         gk_real p0, q0, p1, q1;
-        uint32_t j;
         int lk;
         /* the first D mod 4 samples from the zero states, with the roundings of goertzel_n's
          * steps ((x + k s1) - s2 with s2 = +0 is x + k s1 exactly) */
@@ -440,8 +439,8 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
             x++;
             y++;
         }
-        j = D >> 2;
-        if (j > 0u) {
+        if (D >= 4u) {
+            const gk_real *const xe = x + (D & ~3u);
             do {
                 q0 = (x[0] + k0 * p0) - q0;
                 q1 = (y[0] + k1 * p1) - q1;
@@ -453,13 +452,12 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
                 p1 = (y[3] + k1 * q1) - p1;
                 x += 4;
                 y += 4;
-            } while (--j > 0u);
+            } while (x != xe);
         }
         if (!((GK_FABS(p0) + GK_FABS(q0)) + (GK_FABS(p1) + GK_FABS(q1)) <= FT_S_MAX)) break;
-        /* only LOCKED (1) has bit 0 set among the lock states: the AND is LOCKED iff both are */
+        /* LOCKED is 1, ACQUIRING 0, LOST 2: bit 0 of the AND is set iff both are LOCKED */
         lk = block_end(t, &t->m[0], p0, q0, o, 0u);
-        lk &= block_end(t, &t->m[1], p1, q1, o, 1u);
-        lk = (lk == (int)GK_FM_TRACK_LOCKED);
+        lk &= block_end(t, &t->m[1], p1, q1, o, 1u) & 1;
         o->locked = lk;
         t->settled = (uint8_t)lk;
         all &= lk;
