@@ -90,30 +90,9 @@ static inline int gk_finite(gk_real x) { return (x == x) && (x - x == GK_R(0.0))
  * 64-bit count of turns per sample, and a turn count back as a signed fraction of a turn. */
 #define GKI_TWO64 GK_R(18446744073709551616.0)
 
-/* round(f/fs * 2^64) for 0 < f < fs/2, computed exactly from the binary mantissas. */
-static inline uint64_t gki_phase_increment(gk_real f, gk_real fs)
-{
-    int ef = 0, es = 0, k, nbits;
-    const int mant = GK_REAL_IS_FLOAT ? 24 : 53;
-    gk_real mf = GK_FREXP(f, &ef), ms = GK_FREXP(fs, &es);
-    uint64_t M0 = (uint64_t)GK_LDEXP(mf, mant);
-    uint64_t Ms = (uint64_t)GK_LDEXP(ms, mant);
-    uint64_t q, rem;
-    /* f/fs = (M0/Ms) * 2^(ef-es); want floor(M0/Ms * 2^(64+ef-es+1)) then round. */
-    nbits = 64 + ef - es + 1;
-    if (nbits < 0) return 0u;
-    q = M0 / Ms;
-    rem = M0 % Ms;
-    for (k = 0; k < nbits && k < 66; k++) {
-        rem <<= 1;
-        q <<= 1;
-        if (rem >= Ms) {
-            rem -= Ms;
-            q |= 1u;
-        }
-    }
-    return (q >> 1) + (q & 1u);
-}
+/* round(f/fs * 2^64) for 0 < f < fs/2, computed exactly from the binary mantissas (at most 66
+ * shift-subtract steps; lib/gk_common.c: one copy for every module). */
+uint64_t gki_phase_increment(gk_real f, gk_real fs);
 
 /* Signed value of a 64-bit turn count in [-0.5, 0.5) turns, as gk_real. */
 static inline gk_real gki_turns_signed(uint64_t u)
