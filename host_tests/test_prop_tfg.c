@@ -267,8 +267,20 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
             int rd1 = 5, rd2 = 5;
             prop_op = "sample";
             if (hostile && prop_below(&r, 4) == 0) {
+                /* rate NULL: GK_E_NULL with nothing consumed when the call completes an output
+                 * (it is not used otherwise: then the call is the twin's with rate given) */
+                const uint32_t bl0 = a->blk_left, so0 = a->seg_off;
                 sa = gk_tfg_demod_sample(a, xv, NULL, &q1, &rd1);
-                PROP_STATUS(sa, GK_E_NULL);
+                if (bl0 == 1u) PROP_STATUS(sa, GK_E_NULL);
+                if (sa == GK_E_NULL) {
+                    if (a->blk_left != bl0 || a->seg_off != so0)
+                        PROP_FAIL("sample with rate NULL returned GK_E_NULL and was consumed");
+                } else {
+                    PROP_CHECK(rd1 == 0);
+                    PROP_STATUS(gk_tfg_demod_sample(&twin, xv, &r2, &q2, &rd2), sa);
+                    PROP_CHECK(rd2 == 0);
+                    if (sa >= 0) (*n_samples)++;
+                }
             } else {
                 sa = gk_tfg_demod_sample(a, xv, &r1, &q1, &rd1);
                 PROP_CHECK(sa == GK_OK || sa == GK_W_NOT_SETTLED || sa == GK_E_INVALID ||
@@ -438,13 +450,15 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
                 break;
             default:
                 prop_op = "sample (corrupted)";
-                /* between flush points only the magic and the counters the fast path moves
-                 * are checked (tfg.h); decim above its maximum, the section counts, the
-                 * settling counter and a segment length up to GK_TFG_TABLE_MAX are checked
-                 * at the next flush point */
-                if (((which >= 4 && which <= 7) || (which == 1 && corrupt.decim > 0u)) &&
-                    corrupt.blk_left > 1u && corrupt.blk_left <= corrupt.decim &&
-                    corrupt.seg_off + 1u < corrupt.seg_len && corrupt.seg_len <= GK_TFG_TABLE_MAX) {
+                /* between flush points only the magic, the block counter (1 < blk_left <=
+                 * decim) and, on the NCO path, the segment offset are checked (tfg.h); decim
+                 * above its maximum, the section counts, the settling counter, the segment
+                 * length and the table path's offset are checked at the next flush point
+                 * (within D samples) */
+                if ((which >= 3u || (which == 1u && corrupt.decim > 0u)) && corrupt.blk_left > 1u &&
+                    corrupt.blk_left <= corrupt.decim &&
+                    (corrupt.path == (uint8_t)GK_TFG_PATH_TABLE ||
+                     (corrupt.seg_off + 1u < GK_TFG_NCO_RESEED && which != 3))) {
                     sa = gk_tfg_demod_reset(a);
                     break;
                 }

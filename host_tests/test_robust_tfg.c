@@ -134,9 +134,28 @@ static void test_uninitialised_and_null(void)
         TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&d, &c));
         expect_status(gk_tfg_demod_reset(NULL), GK_E_NULL, "gk_tfg_demod_reset", "NULL");
         expect_status(samp(NULL, 1, &a, &a, &ready), GK_E_NULL, "gk_tfg_demod_sample", "NULL d");
-        expect_status(samp(&d, 1, NULL, &a, &ready), GK_E_NULL, "gk_tfg_demod_sample", "NULL rate");
-        expect_status(samp(&d, 1, &a, NULL, &ready), GK_E_NULL, "gk_tfg_demod_sample", "NULL quad");
         expect_status(samp(&d, 1, &a, &a, NULL), GK_E_NULL, "gk_tfg_demod_sample", "NULL ready");
+        {
+            /* rate and quad are used (and checked) on the call that completes an output only:
+             * the D - 1 = 7 calls before it consume their sample with either NULL, the 8th
+             * is GK_E_NULL with nothing consumed, then completes with both given */
+            int k;
+            for (k = 0; k < 7; k++) {
+                ready = 5;
+                expect_status(samp(&d, 1, k & 1 ? NULL : &a, k & 1 ? &a : NULL, &ready), GK_OK,
+                              "gk_tfg_demod_sample", "NULL rate/quad, no output due");
+                TEST_ASSERT_EQUAL_INT(0, ready);
+            }
+            TEST_ASSERT_EQUAL_UINT(1u, (unsigned)d.blk_left);
+            expect_status(samp(&d, 1, NULL, &a, &ready), GK_E_NULL, "gk_tfg_demod_sample",
+                          "NULL rate");
+            expect_status(samp(&d, 1, &a, NULL, &ready), GK_E_NULL, "gk_tfg_demod_sample",
+                          "NULL quad");
+            TEST_ASSERT_EQUAL_UINT(1u, (unsigned)d.blk_left);
+            expect_status(samp(&d, 1, &a, &a, &ready), GK_OK, "gk_tfg_demod_sample", "output");
+            TEST_ASSERT_EQUAL_INT(1, ready);
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_reset(&d));
+        }
         expect_status(proc8(&d, NULL, 4, r, q, 4, &no, &nu), GK_E_NULL, "gk_tfg_demod_process",
                       "NULL x");
         expect_status(proc8(&d, x, 4, r, q, 4, NULL, &nu), GK_E_NULL, "gk_tfg_demod_process",

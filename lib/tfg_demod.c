@@ -21,6 +21,13 @@
 
 #define TFG_TWO32 GK_R(4294967296.0)
 
+/* Magic of a table-path instance (GK_MAGIC_TFG: NCO path; every bit differs, so that no
+ * flipped bit turns one path into the other). */
+#define TFG_MAGIC_TAB (~GK_MAGIC_TFG)
+#if (GK_TFG_TABLE_MAX & (GK_TFG_TABLE_MAX - 1u)) != 0u
+#error "GK_TFG_TABLE_MAX must be a power of two (the single-sample call masks its index)"
+#endif
+
 /* Phase offset phi (rad) as turns * 2^64. */
 static uint64_t phase_offset(gk_real phi)
 {
@@ -414,6 +421,13 @@ static GK_NOINLINE int settle_count(gk_real g, int n, gk_real tol, uint32_t *k_o
     return 1;
 }
 
+/* The magic tells the path too (the single-sample call's one test): GK_MAGIC_TFG on the NCO
+ * path, TFG_MAGIC_TAB on the table path. */
+static uint32_t path_magic(uint8_t path)
+{
+    return path == (uint8_t)GK_TFG_PATH_TABLE ? TFG_MAGIC_TAB : GK_MAGIC_TFG;
+}
+
 static void clear_state(gk_tfg_demod *d)
 {
     int k;
@@ -608,7 +622,6 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     gain = o.gain;
 
     /* everything validated: build the instance in place */
-    d->magic = GK_MAGIC_TFG;
     d->fs_hz = cfg->fs_hz;
     d->decim = D;
     d->order = (uint8_t)cfg->order;
@@ -644,17 +657,21 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
         }
     }
     design(d, cfg->order, g);
+    d->magic = path_magic(d->path);
     clear_state(d);
     return GK_OK;
 }
 
-static int valid(const gk_tfg_demod *d) { return d->magic == GK_MAGIC_TFG; }
+static int valid(const gk_tfg_demod *d)
+{
+    return d->magic == GK_MAGIC_TFG || d->magic == TFG_MAGIC_TAB;
+}
 
 /* valid() plus what processing divides by and indexes with, as init left it. */
 static int intact(const gk_tfg_demod *d)
 {
     const uint32_t D = d->decim;
-    if (!valid(d) || D < 1u || D > GK_TFG_DECIM_MAX) return 0;
+    if (!valid(d) || d->magic != path_magic(d->path) || D < 1u || D > GK_TFG_DECIM_MAX) return 0;
     if (d->blk_left < 1u || d->blk_left > D || d->seg_off >= d->seg_len) return 0;
     if (d->nsec > TFG_NSEC_MAX || d->nsec2 > d->nsec || d->n_done > d->settle_n) return 0;
     if (d->path == (uint8_t)GK_TFG_PATH_TABLE)
@@ -700,6 +717,7 @@ static gk_status retune(gk_tfg_demod *d, gk_real f0_hz, const uint64_t *ph_next)
     d->sr = sr;
     d->gain = gc;
     d->path = (uint8_t)GK_TFG_PATH_NCO;
+    d->magic = GK_MAGIC_TFG;
     d->seg_len = GK_TFG_NCO_RESEED;
     d->seg_off = 0u;
     d->seg.ph = ph;
@@ -1514,8 +1532,10 @@ static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *ra
     size_t no = 0, used = 0;
     tfg_mix mx;
     gk_status st;
-    if (!gk_finite(x)) return GK_E_INVALID;
+    if (!rate || !quad) return GK_E_NULL;
     if (!intact(d)) return GK_E_NOT_INIT;
+    *ready = 0;
+    if (!gk_finite(x)) return GK_E_INVALID;
     real_src(d, &mx, &x);
     mix_begin(d, &mx);
     st = run(d, &mx, NULL, NULL, 0u, 1u, &r, &q, &no, &used);
@@ -1532,42 +1552,61 @@ static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *ra
     return st;
 }
 
+/* The single-sample call on the NCO path (and every call the table path's fast path does not
+ * take): the mixing step of gk_tfg_demod_sample() with the rotated weight, or the slow path
+ * (which checks the magic with everything else). */
+static GK_NOINLINE gk_status sample_nco(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
+                                        int *ready)
+{
+    const uint32_t bl = d->blk_left, p = d->seg_off + 1u;
+    if (d->magic == GK_MAGIC_TFG && bl >= 2u && bl <= d->decim && p < GK_TFG_NCO_RESEED) {
+        const gk_real c = d->pr, s = d->pi;
+        const gk_real ai = d->acc_i + x * c, aq = d->acc_q + x * s, t = ai + aq;
+        if (t - t == GK_R(0.0)) {
+            /* the next sample's weight (as the NCO mixing loops rotate it) */
+            const gk_real cr = d->cr, sr = d->sr;
+            d->blk_left = bl - 1u;
+            d->seg_off = p;
+            d->acc_i = ai;
+            d->acc_q = aq;
+            d->pr = c * cr - s * sr;
+            d->pi = s * cr + c * sr;
+            *ready = 0;
+            return GK_OK;
+        }
+    }
+    return sample_slow(d, x, rate, quad, ready);
+}
+
 gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad, int *ready)
 {
-    uint32_t bl, p;
-    gk_real c, s, ai, aq;
-    if (!d || !rate || !quad || !ready) return GK_E_NULL;
-    if (d->magic != GK_MAGIC_TFG) return GK_E_NOT_INIT;
-    *ready = 0;
+    uint32_t bl, off, p;
+    if (!d || !ready) return GK_E_NULL;
     bl = d->blk_left;
-    p = d->seg_off + 1u;
-    /* not a flush point: one mixing step (the operation the block code does), no output. The
-     * counters it moves and the index it reads with are checked against their bounds (a
-     * corrupted counter is GK_E_NOT_INIT from the slow path, never a state change); intact()
-     * runs at every flush point. A non-finite x makes the sums non-finite (its weights are
-     * never both 0), so the one test below also sends it to the slow path. */
-    if (bl < 2u || bl > d->decim || p >= d->seg_len || d->seg_len > GK_TFG_TABLE_MAX)
-        return sample_slow(d, x, rate, quad, ready);
-    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
-        const gk_real *w = d->seg.tab + 2u * p;
-        c = w[-2];
-        s = w[-1];
-    } else {
-        c = d->pr;
-        s = d->pi;
+    off = d->seg_off;
+    p = off + 1u;
+    /* not a flush point (block or segment end): one mixing step (the operation the block code
+     * does), no output. It checks what it uses: the magic (which also tells the path), the
+     * block counter it decrements (1 < blk_left <= decim: no output due, and a flush point
+     * within D samples) and the offset it indexes the table with (masked to GK_TFG_TABLE_MAX;
+     * on the table path a block end always comes first, the period being a multiple of D;
+     * NCO path: below the segment length); intact() and rate/quad are checked at the flush
+     * point, so a corrupted field is GK_E_NOT_INIT there. A non-finite x makes the sums non-finite (its weights are never
+     * both 0), as does an overflowing sum: the one test on ai + aq sends both to the slow path
+     * (so does an ai + aq that overflows with both finite: the slow path mixes it the careful
+     * way). */
+    if (d->magic == TFG_MAGIC_TAB && bl >= 2u && bl <= d->decim) {
+        const gk_real *w = d->seg.tab + 2u * (off & (GK_TFG_TABLE_MAX - 1u));
+        const gk_real ai = d->acc_i + x * w[0], aq = d->acc_q + x * w[1], t = ai + aq;
+        bl--;
+        if (t - t == GK_R(0.0)) {
+            d->blk_left = bl;
+            d->seg_off = p;
+            d->acc_i = ai;
+            d->acc_q = aq;
+            *ready = 0;
+            return GK_OK;
+        }
     }
-    ai = d->acc_i + x * c;
-    aq = d->acc_q + x * s;
-    if (!TFG_FINITE2(ai, aq)) return sample_slow(d, x, rate, quad, ready);
-    d->acc_i = ai;
-    d->acc_q = aq;
-    d->blk_left = bl - 1u;
-    d->seg_off = p;
-    if (d->path != (uint8_t)GK_TFG_PATH_TABLE) {
-        /* the next sample's weight (as the NCO mixing loops rotate it) */
-        const gk_real cr = d->cr, sr = d->sr;
-        d->pr = c * cr - s * sr;
-        d->pi = s * cr + c * sr;
-    }
-    return GK_OK;
+    return sample_nco(d, x, rate, quad, ready);
 }
