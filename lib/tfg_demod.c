@@ -496,10 +496,14 @@ static GK_NOINLINE gk_status check_fields(const gk_tfg_demod_config *cfg, tfg_de
 {
     gk_real fout, bw;
     uint32_t D;
-    if (!gk_finite(cfg->fs_hz) || !gk_finite(cfg->f0_hz) || !gk_finite(cfg->phase_rad) ||
-        !gk_finite(cfg->cutoff_hz) || !gk_finite(cfg->scale) || !gk_finite(cfg->settle_tol) ||
-        !gk_finite(cfg->input_bw_hz) || !gk_finite(cfg->alias_floor_db) ||
-        !gk_finite(cfg->retune_hz))
+    /* every field finite: v - v is 0 for a finite v and NaN otherwise, and a sum with a NaN
+     * is NaN (no term overflows) */
+    if (!((cfg->fs_hz - cfg->fs_hz) + (cfg->f0_hz - cfg->f0_hz) +
+              (cfg->phase_rad - cfg->phase_rad) + (cfg->cutoff_hz - cfg->cutoff_hz) +
+              (cfg->scale - cfg->scale) + (cfg->settle_tol - cfg->settle_tol) +
+              (cfg->input_bw_hz - cfg->input_bw_hz) + (cfg->alias_floor_db - cfg->alias_floor_db) +
+              (cfg->retune_hz - cfg->retune_hz) ==
+          GK_R(0.0)))
         return GK_E_CONFIG;
     if (!(cfg->fs_hz > GK_R(0.0)) || !(cfg->f0_hz > GK_R(0.0)) ||
         !(cfg->f0_hz < GK_R(0.5) * cfg->fs_hz) || !(cfg->cutoff_hz > GK_R(0.0)))
@@ -861,6 +865,8 @@ struct tfg_mix {
     uint32_t lo1;    /* code_min + 1 */
     uint32_t span;   /* code_max - code_min - 1: clipped iff (code - lo1) mod 2^32 >= span */
     uint32_t nc;     /* clipped codes mixed so far */
+    int clip;        /* the clip count is wanted (int16 on the table path without it: the
+                        inline loop, and partial blocks count into nc, unreported) */
     gk_real *po[2];  /* blocks(): where the next rate and quad outputs go */
     size_t ps[2];    /* blocks(): their strides (0: into sink[]) */
     gk_real sink[2]; /* the outputs the caller discards */
@@ -944,7 +950,6 @@ static tfg_pair mix_tab_r(tfg_mix *mx, const void *xv, const gk_real *w, uint32_
         a.q = aq;                                                                                  \
         return a;                                                                                  \
     }
-TFG_MIX_TAB_INT(mix_tab_i16, int16_t, 0)
 
 TFG_MIX_TAB_INT(mix_tab_i16c, int16_t, 1)
 TFG_MIX_TAB_INT(mix_tab_i32, int32_t, 0)
@@ -997,9 +1002,34 @@ TFG_MIX_TAB_INT(mix_tab_i32c, int32_t, 1)
 #define TFG_LOAD_I(v) ((gk_real)(v)-off)
 TFG_MIX_NCO(mix_nco_r, gk_real, TFG_LOAD_R, 0)
 
-/* NCO path, int16 or int32 codes minus the offset, with the clip count. */
-TFG_MIX_NCO(mix_nco_i16, int16_t, TFG_LOAD_I, 1)
-TFG_MIX_NCO(mix_nco_i32, int32_t, TFG_LOAD_I, 1)
+/* NCO path, int16 or int32 codes (mx->esz) minus the offset, with the clip count: one loop for
+ * both widths (the code read per sample by its width; not a firmware hot loop). */
+static tfg_pair mix_nco_int(tfg_mix *mx, const void *xv, const gk_real *w, uint32_t m, gk_real ai,
+                            gk_real aq)
+{
+    const int16_t *x16 = (const int16_t *)xv;
+    const int32_t *x32 = (const int32_t *)xv;
+    const int wide = mx->esz == sizeof(int32_t);
+    const gk_real cr = mx->cr, sr = mx->sr, off = mx->off;
+    const uint32_t lo1 = mx->lo1, span = mx->span;
+    gk_real c = mx->c, s = mx->s, c2, s2;
+    tfg_pair a;
+    uint32_t j, nc = 0u;
+    (void)w;
+    for (j = 0; j < m; j++) {
+        const int32_t code = wide ? x32[j] : (int32_t)x16[j];
+        nc += (uint32_t)((uint32_t)code - lo1 >= span);
+        TFG_NCO_STEP(TFG_LOAD_I(code), c, s, c2, s2);
+        c = c2;
+        s = s2;
+    }
+    mx->c = c;
+    mx->s = s;
+    mx->nc += nc;
+    a.i = ai;
+    a.q = aq;
+    return a;
+}
 
 /* NCO path: the next segment starts (seg_off reached seg_len). */
 static void nco_next(gk_tfg_demod *d, tfg_mix *mx)
@@ -1150,8 +1180,12 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
         const uint32_t D = d->decim, L = d->seg_len;                                               \
         const gk_real gs = mx->gs, offb = OFFB ? mx->offb : GK_R(0.0);                             \
         const TYPE *x = (const TYPE *)mx->x + i;                                                   \
-        const gk_real *const t0 = d->seg.tab, *const sm0 = t0 + 2u * L;                            \
-        const gk_real *w = t0 + 2u * d->seg_off, *sm = sm0 + 2u * (d->seg_off / D);                \
+        const gk_real *const t0 = d->seg.tab, *const tend = t0 + 2u * L;                           \
+        /* offset 0: a zero pair, not advanced (a - 0 * 0 is a, as run() forms it) */              \
+        const int offs = OFFB && offb != GK_R(0.0);                                                \
+        const gk_real *const sm0 = offs ? tend : tfg_zero2;                                        \
+        const size_t smstep = offs ? 2u : 0u;                                                      \
+        const gk_real *w = t0 + 2u * d->seg_off, *sm = sm0 + smstep * (d->seg_off / D);            \
         gk_real *pr = mx->po[0], *pq = mx->po[1];                                                  \
         const size_t sr_ = mx->ps[0], sq_ = mx->ps[1];                                             \
         size_t k;                                                                                  \
@@ -1184,13 +1218,13 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
                 xb += 1;                                                                           \
                 wb += 2;                                                                           \
             }                                                                                      \
-            ui = TFG_FLUSH(ai, offb, sm[0], gs);                                                   \
-            uq = TFG_FLUSH(aq, offb, sm[1], gs);                                                   \
+            ui = OFFB ? (ai - offb * sm[0]) * gs : ai * gs;                                        \
+            uq = OFFB ? (aq - offb * sm[1]) * gs : aq * gs;                                        \
             if (!TFG_U_OK(ui, uq)) break; /* the caller runs this block the careful way */         \
             x = xb;                                                                                \
             w = wb;                                                                                \
-            sm += 2;                                                                               \
-            if (w == sm0) {                                                                        \
+            sm += smstep;                                                                          \
+            if (w == tend) {                                                                       \
                 w = t0;                                                                            \
                 sm = sm0;                                                                          \
             }                                                                                      \
@@ -1396,7 +1430,7 @@ static gk_status run_call(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const
         mx->ps[1] = quad ? 1u : 0u;
         if (mx->fn == mix_tab_r)
             k = blocks_tab_r(d, mx, used, nb);
-        else if (mx->fn == mix_tab_i16)
+        else if (mx->fn == mix_tab_i16c && !mx->clip)
             k = blocks_tab_i16(d, mx, used, nb);
         else
             k = blocks(d, mx, used, nb);
@@ -1444,6 +1478,7 @@ static void real_src(const gk_tfg_demod *d, tfg_mix *mx, const gk_real *x)
     mx->lo1 = 0u;
     mx->span = 0u;
     mx->nc = 0u;
+    mx->clip = 0;
 }
 
 /* Common entry of the block calls: checks (the ADC mapping of integer input: nothing consumed
@@ -1466,14 +1501,14 @@ static gk_status process(gk_tfg_demod *d, int kind, const void *x, const gk_tfg_
         mx.esz = wide ? sizeof(int32_t) : sizeof(int16_t);
         mx.off = adc->offset;
         mx.gs = d->gain * adc->scale;
+        mx.clip = adc->count_clip != 0;
         mx.lo1 = (uint32_t)adc->code_min + 1u;
         mx.span = (uint32_t)adc->code_max - (uint32_t)adc->code_min - 1u;
         if (tab) {
             mx.offb = adc->offset;
-            mx.fn = wide ? (adc->count_clip ? mix_tab_i32c : mix_tab_i32)
-                         : (adc->count_clip ? mix_tab_i16c : mix_tab_i16);
+            mx.fn = wide ? (adc->count_clip ? mix_tab_i32c : mix_tab_i32) : mix_tab_i16c;
         } else {
-            mx.fn = wide ? mix_nco_i32 : mix_nco_i16;
+            mx.fn = mix_nco_int;
         }
     }
     due = outputs_due(d, n);
