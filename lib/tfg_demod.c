@@ -71,12 +71,22 @@ static gk_real box_mag(gk_real frac_u, gk_real r, uint32_t D)
     return GK_FABS(GK_SIN(GK_PI * frac_u)) / GK_FABS(den);
 }
 
+/* v^(2N) for 0 <= v <= 1 by N multiplications (no libm pow: a shallower stack for the alias
+ * search; N <= GK_TFG_ORDER_MAX, a few ulps). */
+static gk_real pow2n(gk_real v, int order)
+{
+    const gk_real v2 = v * v;
+    gk_real r = v2;
+    int k;
+    for (k = 1; k < order && k < GK_TFG_ORDER_MAX; k++) r *= v2;
+    return r;
+}
+
 /* log of the Butterworth magnitude 1/sqrt(1 + w^(2N)), overflow-free. */
 static gk_real log_bw(gk_real w, int order)
 {
-    gk_real n2 = (gk_real)(2 * order);
-    if (w <= GK_R(1.0)) return GK_R(-0.5) * GK_LOG1P(GK_POW(w, n2));
-    return -(gk_real)order * GK_LOG(w) - GK_R(0.5) * GK_LOG1P(GK_POW(GK_R(1.0) / w, n2));
+    if (w <= GK_R(1.0)) return GK_R(-0.5) * GK_LOG1P(pow2n(w, order));
+    return -(gk_real)order * GK_LOG(w) - GK_R(0.5) * GK_LOG1P(pow2n(GK_R(1.0) / w, order));
 }
 
 /* log|H| of the designed filter (decimation D, integrator gain g, order n) given the folded
@@ -598,28 +608,16 @@ gk_status gk_tfg_demod_alias_check(const gk_tfg_demod_config *cfg, gk_real *atte
     return st;
 }
 
-gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
+/* Build the instance in place from a validated configuration (its own frame: init's stays
+ * small while the searches of check_config() run below it). wneed: the work buffer's length
+ * (table path) or 0. */
+static GK_NOINLINE void build(gk_tfg_demod *d, const gk_tfg_demod_config *cfg,
+                              const tfg_derived *po, size_t wneed)
 {
-    tfg_derived o;
-    gk_status st;
+    const tfg_derived o = *po;
     uint64_t inc;
     uint32_t D;
     gk_real g, gain;
-    size_t wneed = 0u;
-    if (!d || !cfg) return GK_E_NULL;
-    if (gki_tfg_overlap(d, sizeof *d, cfg, sizeof *cfg)) return GK_E_ALIAS;
-    st = check_config(cfg, &o);
-    if (st != GK_OK) return st;
-    if (o.tab_T) wneed = (size_t)GK_TFG_WORK_LEN(o.tab_T, cfg->decim);
-    if (cfg->work && wneed > 0u && cfg->work_len >= wneed) {
-        /* the table path: the work buffer must not overlap the instance or the config */
-        const size_t wb = wneed * sizeof(gk_real);
-        if (gki_tfg_overlap(cfg->work, wb, d, sizeof *d) ||
-            gki_tfg_overlap(cfg->work, wb, cfg, sizeof *cfg))
-            return GK_E_ALIAS;
-    } else {
-        wneed = 0u;
-    }
     D = cfg->decim;
     inc = o.inc;
     g = o.g;
@@ -663,6 +661,29 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     design(d, cfg->order, g);
     d->magic = path_magic(d->path);
     clear_state(d);
+}
+
+gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
+{
+    tfg_derived o;
+    gk_status st;
+    size_t wneed = 0u;
+    if (!d || !cfg) return GK_E_NULL;
+    if (gki_tfg_overlap(d, sizeof *d, cfg, sizeof *cfg)) return GK_E_ALIAS;
+    st = check_config(cfg, &o);
+    if (st != GK_OK) return st;
+    if (o.tab_T) wneed = (size_t)GK_TFG_WORK_LEN(o.tab_T, cfg->decim);
+    if (cfg->work && wneed > 0u && cfg->work_len >= wneed) {
+        /* the table path: the work buffer must not overlap the instance or the config */
+        const size_t wb = wneed * sizeof(gk_real);
+        if (gki_tfg_overlap(cfg->work, wb, d, sizeof *d) ||
+            gki_tfg_overlap(cfg->work, wb, cfg, sizeof *cfg))
+            return GK_E_ALIAS;
+    } else {
+        wneed = 0u;
+    }
+    /* everything validated */
+    build(d, cfg, &o, wneed);
     return GK_OK;
 }
 
