@@ -21,9 +21,10 @@
 
 #define TFG_TWO32 GK_R(4294967296.0)
 
-/* Magic of a table-path instance (GK_MAGIC_TFG: NCO path; every bit differs, so that no
- * flipped bit turns one path into the other). */
-#define TFG_MAGIC_TAB (~GK_MAGIC_TFG)
+/* Magic of a table-path instance (GK_MAGIC_TFG: NCO path). 28 of its 32 bits differ from
+ * GK_MAGIC_TFG (no flipped bit turns one path into the other), none of the usual fill patterns,
+ * and it is an immediate operand on Thumb-2 (the single-sample call compares it without a load). */
+#define TFG_MAGIC_TAB 0xB8B8B8B8u
 #if (GK_TFG_TABLE_MAX & (GK_TFG_TABLE_MAX - 1u)) != 0u
 #error "GK_TFG_TABLE_MAX must be a power of two (the single-sample call masks its index)"
 #endif
