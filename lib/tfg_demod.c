@@ -47,15 +47,31 @@ static uint64_t phase_offset(gk_real phi)
     return ((uint64_t)h << 32) | (uint64_t)l;
 }
 
-/* sin(x)/x, by its series where x is so small that sin(x) and x round alike (and where x is
- * subnormal, so that the ratio of two tiny quotients does not carry their rounding). */
-static gk_real sinc(gk_real x)
+static void sincos_turns(uint64_t u, gk_real *pc, gk_real *ps);
+
+/* sin(pi h) for h in [0, 0.5] (the callers' range; clamped to it) by the exact-reduction series
+ * of sincos_turns() (h/2 turns; a few ulps): no libm sin, a shallower stack for the alias
+ * search and the response. */
+static gk_real sin_pi(gk_real h)
 {
+    gk_real c, s;
+    if (!(h > GK_R(0.0))) return GK_R(0.0);
+    if (h > GK_R(0.5)) h = GK_R(0.5);
+    sincos_turns((uint64_t)(h * GK_R(9223372036854775808.0)), &c, &s); /* h 2^63 = (h/2) 2^64 */
+    return s;
+}
+
+/* sin(pi h)/(pi h), by its series where pi h is so small that sin and its argument round alike
+ * (and where it is subnormal, so that the ratio of two tiny quotients does not carry their
+ * rounding); h in [0, 0.5]. */
+static gk_real sinc_pi(gk_real h)
+{
+    const gk_real x = GK_PI * h;
     if (GK_FABS(x) < GK_R(1e-3)) {
         const gk_real x2 = x * x;
         return GK_R(1.0) - x2 / GK_R(6.0) * (GK_R(1.0) - x2 / GK_R(20.0));
     }
-    return GK_SIN(x) / x;
+    return sin_pi(h) / x;
 }
 
 /* Boxcar (integrate-and-dump) magnitude |sin(pi f D/fs) / (D sin(pi f/fs))| at frac_u =
@@ -66,10 +82,10 @@ static gk_real box_mag(gk_real frac_u, gk_real r, uint32_t D)
 {
     gk_real den;
     if (D == 1u) return GK_R(1.0);
-    if (r * (gk_real)D <= GK_R(0.5)) return sinc(GK_PI * r * (gk_real)D) / sinc(GK_PI * r);
-    den = (gk_real)D * GK_SIN(GK_PI * r);
+    if (r * (gk_real)D <= GK_R(0.5)) return sinc_pi(r * (gk_real)D) / sinc_pi(r);
+    den = (gk_real)D * sin_pi(r);
     if (den == GK_R(0.0)) return GK_R(1.0);
-    return GK_FABS(GK_SIN(GK_PI * frac_u)) / GK_FABS(den);
+    return sin_pi(frac_u) / den;
 }
 
 /* v^(2N) for 0 <= v <= 1 by N multiplications (no libm pow: a shallower stack for the alias
