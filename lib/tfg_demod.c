@@ -21,6 +21,14 @@
 
 #define TFG_TWO32 GK_R(4294967296.0)
 
+/* Magic of a table-path instance (GK_MAGIC_TFG: NCO path). 28 of its 32 bits differ from
+ * GK_MAGIC_TFG (no flipped bit turns one path into the other), none of the usual fill patterns,
+ * and it is an immediate operand on Thumb-2 (the single-sample call compares it without a load). */
+#define TFG_MAGIC_TAB 0xB8B8B8B8u
+#if (GK_TFG_TABLE_MAX & (GK_TFG_TABLE_MAX - 1u)) != 0u
+#error "GK_TFG_TABLE_MAX must be a power of two (the single-sample call masks its index)"
+#endif
+
 /* Phase offset phi (rad) as turns * 2^64. */
 static uint64_t phase_offset(gk_real phi)
 {
@@ -39,15 +47,31 @@ static uint64_t phase_offset(gk_real phi)
     return ((uint64_t)h << 32) | (uint64_t)l;
 }
 
-/* sin(x)/x, by its series where x is so small that sin(x) and x round alike (and where x is
- * subnormal, so that the ratio of two tiny quotients does not carry their rounding). */
-static gk_real sinc(gk_real x)
+static void sincos_turns(uint64_t u, gk_real *pc, gk_real *ps);
+
+/* sin(pi h) for h in [0, 0.5] (the callers' range; clamped to it) by the exact-reduction series
+ * of sincos_turns() (h/2 turns; a few ulps): no libm sin, a shallower stack for the alias
+ * search and the response. */
+static gk_real sin_pi(gk_real h)
 {
+    gk_real c, s;
+    if (!(h > GK_R(0.0))) return GK_R(0.0);
+    if (h > GK_R(0.5)) h = GK_R(0.5);
+    sincos_turns((uint64_t)(h * GK_R(9223372036854775808.0)), &c, &s); /* h 2^63 = (h/2) 2^64 */
+    return s;
+}
+
+/* sin(pi h)/(pi h), by its series where pi h is so small that sin and its argument round alike
+ * (and where it is subnormal, so that the ratio of two tiny quotients does not carry their
+ * rounding); h in [0, 0.5]. */
+static gk_real sinc_pi(gk_real h)
+{
+    const gk_real x = GK_PI * h;
     if (GK_FABS(x) < GK_R(1e-3)) {
         const gk_real x2 = x * x;
         return GK_R(1.0) - x2 / GK_R(6.0) * (GK_R(1.0) - x2 / GK_R(20.0));
     }
-    return GK_SIN(x) / x;
+    return sin_pi(h) / x;
 }
 
 /* Boxcar (integrate-and-dump) magnitude |sin(pi f D/fs) / (D sin(pi f/fs))| at frac_u =
@@ -58,18 +82,28 @@ static gk_real box_mag(gk_real frac_u, gk_real r, uint32_t D)
 {
     gk_real den;
     if (D == 1u) return GK_R(1.0);
-    if (r * (gk_real)D <= GK_R(0.5)) return sinc(GK_PI * r * (gk_real)D) / sinc(GK_PI * r);
-    den = (gk_real)D * GK_SIN(GK_PI * r);
+    if (r * (gk_real)D <= GK_R(0.5)) return sinc_pi(r * (gk_real)D) / sinc_pi(r);
+    den = (gk_real)D * sin_pi(r);
     if (den == GK_R(0.0)) return GK_R(1.0);
-    return GK_FABS(GK_SIN(GK_PI * frac_u)) / GK_FABS(den);
+    return sin_pi(frac_u) / den;
+}
+
+/* v^(2N) for 0 <= v <= 1 by N multiplications (no libm pow: a shallower stack for the alias
+ * search; N <= GK_TFG_ORDER_MAX, a few ulps). */
+static gk_real pow2n(gk_real v, int order)
+{
+    const gk_real v2 = v * v;
+    gk_real r = v2;
+    int k;
+    for (k = 1; k < order && k < GK_TFG_ORDER_MAX; k++) r *= v2;
+    return r;
 }
 
 /* log of the Butterworth magnitude 1/sqrt(1 + w^(2N)), overflow-free. */
 static gk_real log_bw(gk_real w, int order)
 {
-    gk_real n2 = (gk_real)(2 * order);
-    if (w <= GK_R(1.0)) return GK_R(-0.5) * GK_LOG1P(GK_POW(w, n2));
-    return -(gk_real)order * GK_LOG(w) - GK_R(0.5) * GK_LOG1P(GK_POW(GK_R(1.0) / w, n2));
+    if (w <= GK_R(1.0)) return GK_R(-0.5) * GK_LOG1P(pow2n(w, order));
+    return -(gk_real)order * GK_LOG(w) - GK_R(0.5) * GK_LOG1P(pow2n(GK_R(1.0) / w, order));
 }
 
 /* log|H| of the designed filter (decimation D, integrator gain g, order n) given the folded
@@ -414,6 +448,13 @@ static GK_NOINLINE int settle_count(gk_real g, int n, gk_real tol, uint32_t *k_o
     return 1;
 }
 
+/* The magic tells the path too (the single-sample call's one test): GK_MAGIC_TFG on the NCO
+ * path, TFG_MAGIC_TAB on the table path. */
+static uint32_t path_magic(uint8_t path)
+{
+    return path == (uint8_t)GK_TFG_PATH_TABLE ? TFG_MAGIC_TAB : GK_MAGIC_TFG;
+}
+
 static void clear_state(gk_tfg_demod *d)
 {
     int k;
@@ -482,10 +523,14 @@ static GK_NOINLINE gk_status check_fields(const gk_tfg_demod_config *cfg, tfg_de
 {
     gk_real fout, bw;
     uint32_t D;
-    if (!gk_finite(cfg->fs_hz) || !gk_finite(cfg->f0_hz) || !gk_finite(cfg->phase_rad) ||
-        !gk_finite(cfg->cutoff_hz) || !gk_finite(cfg->scale) || !gk_finite(cfg->settle_tol) ||
-        !gk_finite(cfg->input_bw_hz) || !gk_finite(cfg->alias_floor_db) ||
-        !gk_finite(cfg->retune_hz))
+    /* every field finite: v - v is 0 for a finite v and NaN otherwise, and a sum with a NaN
+     * is NaN (no term overflows) */
+    if (!((cfg->fs_hz - cfg->fs_hz) + (cfg->f0_hz - cfg->f0_hz) +
+              (cfg->phase_rad - cfg->phase_rad) + (cfg->cutoff_hz - cfg->cutoff_hz) +
+              (cfg->scale - cfg->scale) + (cfg->settle_tol - cfg->settle_tol) +
+              (cfg->input_bw_hz - cfg->input_bw_hz) + (cfg->alias_floor_db - cfg->alias_floor_db) +
+              (cfg->retune_hz - cfg->retune_hz) ==
+          GK_R(0.0)))
         return GK_E_CONFIG;
     if (!(cfg->fs_hz > GK_R(0.0)) || !(cfg->f0_hz > GK_R(0.0)) ||
         !(cfg->f0_hz < GK_R(0.5) * cfg->fs_hz) || !(cfg->cutoff_hz > GK_R(0.0)))
@@ -580,35 +625,22 @@ gk_status gk_tfg_demod_alias_check(const gk_tfg_demod_config *cfg, gk_real *atte
     return st;
 }
 
-gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
+/* Build the instance in place from a validated configuration (its own frame: init's stays
+ * small while the searches of check_config() run below it). wneed: the work buffer's length
+ * (table path) or 0. */
+static GK_NOINLINE void build(gk_tfg_demod *d, const gk_tfg_demod_config *cfg,
+                              const tfg_derived *po, size_t wneed)
 {
-    tfg_derived o;
-    gk_status st;
+    const tfg_derived o = *po;
     uint64_t inc;
     uint32_t D;
     gk_real g, gain;
-    size_t wneed = 0u;
-    if (!d || !cfg) return GK_E_NULL;
-    if (gki_tfg_overlap(d, sizeof *d, cfg, sizeof *cfg)) return GK_E_ALIAS;
-    st = check_config(cfg, &o);
-    if (st != GK_OK) return st;
-    if (o.tab_T) wneed = (size_t)GK_TFG_WORK_LEN(o.tab_T, cfg->decim);
-    if (cfg->work && wneed > 0u && cfg->work_len >= wneed) {
-        /* the table path: the work buffer must not overlap the instance or the config */
-        const size_t wb = wneed * sizeof(gk_real);
-        if (gki_tfg_overlap(cfg->work, wb, d, sizeof *d) ||
-            gki_tfg_overlap(cfg->work, wb, cfg, sizeof *cfg))
-            return GK_E_ALIAS;
-    } else {
-        wneed = 0u;
-    }
     D = cfg->decim;
     inc = o.inc;
     g = o.g;
     gain = o.gain;
 
     /* everything validated: build the instance in place */
-    d->magic = GK_MAGIC_TFG;
     d->fs_hz = cfg->fs_hz;
     d->decim = D;
     d->order = (uint8_t)cfg->order;
@@ -644,17 +676,44 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
         }
     }
     design(d, cfg->order, g);
+    d->magic = path_magic(d->path);
     clear_state(d);
+}
+
+gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
+{
+    tfg_derived o;
+    gk_status st;
+    size_t wneed = 0u;
+    if (!d || !cfg) return GK_E_NULL;
+    if (gki_tfg_overlap(d, sizeof *d, cfg, sizeof *cfg)) return GK_E_ALIAS;
+    st = check_config(cfg, &o);
+    if (st != GK_OK) return st;
+    if (o.tab_T) wneed = (size_t)GK_TFG_WORK_LEN(o.tab_T, cfg->decim);
+    if (cfg->work && wneed > 0u && cfg->work_len >= wneed) {
+        /* the table path: the work buffer must not overlap the instance or the config */
+        const size_t wb = wneed * sizeof(gk_real);
+        if (gki_tfg_overlap(cfg->work, wb, d, sizeof *d) ||
+            gki_tfg_overlap(cfg->work, wb, cfg, sizeof *cfg))
+            return GK_E_ALIAS;
+    } else {
+        wneed = 0u;
+    }
+    /* everything validated */
+    build(d, cfg, &o, wneed);
     return GK_OK;
 }
 
-static int valid(const gk_tfg_demod *d) { return d->magic == GK_MAGIC_TFG; }
+static int valid(const gk_tfg_demod *d)
+{
+    return d->magic == GK_MAGIC_TFG || d->magic == TFG_MAGIC_TAB;
+}
 
 /* valid() plus what processing divides by and indexes with, as init left it. */
 static int intact(const gk_tfg_demod *d)
 {
     const uint32_t D = d->decim;
-    if (!valid(d) || D < 1u || D > GK_TFG_DECIM_MAX) return 0;
+    if (!valid(d) || d->magic != path_magic(d->path) || D < 1u || D > GK_TFG_DECIM_MAX) return 0;
     if (d->blk_left < 1u || d->blk_left > D || d->seg_off >= d->seg_len) return 0;
     if (d->nsec > TFG_NSEC_MAX || d->nsec2 > d->nsec || d->n_done > d->settle_n) return 0;
     if (d->path == (uint8_t)GK_TFG_PATH_TABLE)
@@ -700,6 +759,7 @@ static gk_status retune(gk_tfg_demod *d, gk_real f0_hz, const uint64_t *ph_next)
     d->sr = sr;
     d->gain = gc;
     d->path = (uint8_t)GK_TFG_PATH_NCO;
+    d->magic = GK_MAGIC_TFG;
     d->seg_len = GK_TFG_NCO_RESEED;
     d->seg_off = 0u;
     d->seg.ph = ph;
@@ -843,6 +903,8 @@ struct tfg_mix {
     uint32_t lo1;    /* code_min + 1 */
     uint32_t span;   /* code_max - code_min - 1: clipped iff (code - lo1) mod 2^32 >= span */
     uint32_t nc;     /* clipped codes mixed so far */
+    int clip;        /* the clip count is wanted (int16 on the table path without it: the
+                        inline loop, and partial blocks count into nc, unreported) */
     gk_real *po[2];  /* blocks(): where the next rate and quad outputs go */
     size_t ps[2];    /* blocks(): their strides (0: into sink[]) */
     gk_real sink[2]; /* the outputs the caller discards */
@@ -926,7 +988,6 @@ static tfg_pair mix_tab_r(tfg_mix *mx, const void *xv, const gk_real *w, uint32_
         a.q = aq;                                                                                  \
         return a;                                                                                  \
     }
-TFG_MIX_TAB_INT(mix_tab_i16, int16_t, 0)
 
 TFG_MIX_TAB_INT(mix_tab_i16c, int16_t, 1)
 TFG_MIX_TAB_INT(mix_tab_i32, int32_t, 0)
@@ -979,9 +1040,34 @@ TFG_MIX_TAB_INT(mix_tab_i32c, int32_t, 1)
 #define TFG_LOAD_I(v) ((gk_real)(v)-off)
 TFG_MIX_NCO(mix_nco_r, gk_real, TFG_LOAD_R, 0)
 
-/* NCO path, int16 or int32 codes minus the offset, with the clip count. */
-TFG_MIX_NCO(mix_nco_i16, int16_t, TFG_LOAD_I, 1)
-TFG_MIX_NCO(mix_nco_i32, int32_t, TFG_LOAD_I, 1)
+/* NCO path, int16 or int32 codes (mx->esz) minus the offset, with the clip count: one loop for
+ * both widths (the code read per sample by its width; not a firmware hot loop). */
+static tfg_pair mix_nco_int(tfg_mix *mx, const void *xv, const gk_real *w, uint32_t m, gk_real ai,
+                            gk_real aq)
+{
+    const int16_t *x16 = (const int16_t *)xv;
+    const int32_t *x32 = (const int32_t *)xv;
+    const int wide = mx->esz == sizeof(int32_t);
+    const gk_real cr = mx->cr, sr = mx->sr, off = mx->off;
+    const uint32_t lo1 = mx->lo1, span = mx->span;
+    gk_real c = mx->c, s = mx->s, c2, s2;
+    tfg_pair a;
+    uint32_t j, nc = 0u;
+    (void)w;
+    for (j = 0; j < m; j++) {
+        const int32_t code = wide ? x32[j] : (int32_t)x16[j];
+        nc += (uint32_t)((uint32_t)code - lo1 >= span);
+        TFG_NCO_STEP(TFG_LOAD_I(code), c, s, c2, s2);
+        c = c2;
+        s = s2;
+    }
+    mx->c = c;
+    mx->s = s;
+    mx->nc += nc;
+    a.i = ai;
+    a.q = aq;
+    return a;
+}
 
 /* NCO path: the next segment starts (seg_off reached seg_len). */
 static void nco_next(gk_tfg_demod *d, tfg_mix *mx)
@@ -1132,8 +1218,12 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
         const uint32_t D = d->decim, L = d->seg_len;                                               \
         const gk_real gs = mx->gs, offb = OFFB ? mx->offb : GK_R(0.0);                             \
         const TYPE *x = (const TYPE *)mx->x + i;                                                   \
-        const gk_real *const t0 = d->seg.tab, *const sm0 = t0 + 2u * L;                            \
-        const gk_real *w = t0 + 2u * d->seg_off, *sm = sm0 + 2u * (d->seg_off / D);                \
+        const gk_real *const t0 = d->seg.tab, *const tend = t0 + 2u * L;                           \
+        /* offset 0: a zero pair, not advanced (a - 0 * 0 is a, as run() forms it) */              \
+        const int offs = OFFB && offb != GK_R(0.0);                                                \
+        const gk_real *const sm0 = offs ? tend : tfg_zero2;                                        \
+        const size_t smstep = offs ? 2u : 0u;                                                      \
+        const gk_real *w = t0 + 2u * d->seg_off, *sm = sm0 + smstep * (d->seg_off / D);            \
         gk_real *pr = mx->po[0], *pq = mx->po[1];                                                  \
         const size_t sr_ = mx->ps[0], sq_ = mx->ps[1];                                             \
         size_t k;                                                                                  \
@@ -1166,13 +1256,13 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
                 xb += 1;                                                                           \
                 wb += 2;                                                                           \
             }                                                                                      \
-            ui = TFG_FLUSH(ai, offb, sm[0], gs);                                                   \
-            uq = TFG_FLUSH(aq, offb, sm[1], gs);                                                   \
+            ui = OFFB ? (ai - offb * sm[0]) * gs : ai * gs;                                        \
+            uq = OFFB ? (aq - offb * sm[1]) * gs : aq * gs;                                        \
             if (!TFG_U_OK(ui, uq)) break; /* the caller runs this block the careful way */         \
             x = xb;                                                                                \
             w = wb;                                                                                \
-            sm += 2;                                                                               \
-            if (w == sm0) {                                                                        \
+            sm += smstep;                                                                          \
+            if (w == tend) {                                                                       \
                 w = t0;                                                                            \
                 sm = sm0;                                                                          \
             }                                                                                      \
@@ -1378,7 +1468,7 @@ static gk_status run_call(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const
         mx->ps[1] = quad ? 1u : 0u;
         if (mx->fn == mix_tab_r)
             k = blocks_tab_r(d, mx, used, nb);
-        else if (mx->fn == mix_tab_i16)
+        else if (mx->fn == mix_tab_i16c && !mx->clip)
             k = blocks_tab_i16(d, mx, used, nb);
         else
             k = blocks(d, mx, used, nb);
@@ -1426,6 +1516,7 @@ static void real_src(const gk_tfg_demod *d, tfg_mix *mx, const gk_real *x)
     mx->lo1 = 0u;
     mx->span = 0u;
     mx->nc = 0u;
+    mx->clip = 0;
 }
 
 /* Common entry of the block calls: checks (the ADC mapping of integer input: nothing consumed
@@ -1448,14 +1539,14 @@ static gk_status process(gk_tfg_demod *d, int kind, const void *x, const gk_tfg_
         mx.esz = wide ? sizeof(int32_t) : sizeof(int16_t);
         mx.off = adc->offset;
         mx.gs = d->gain * adc->scale;
+        mx.clip = adc->count_clip != 0;
         mx.lo1 = (uint32_t)adc->code_min + 1u;
         mx.span = (uint32_t)adc->code_max - (uint32_t)adc->code_min - 1u;
         if (tab) {
             mx.offb = adc->offset;
-            mx.fn = wide ? (adc->count_clip ? mix_tab_i32c : mix_tab_i32)
-                         : (adc->count_clip ? mix_tab_i16c : mix_tab_i16);
+            mx.fn = wide ? (adc->count_clip ? mix_tab_i32c : mix_tab_i32) : mix_tab_i16c;
         } else {
-            mx.fn = wide ? mix_nco_i32 : mix_nco_i16;
+            mx.fn = mix_nco_int;
         }
     }
     due = outputs_due(d, n);
@@ -1514,8 +1605,10 @@ static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *ra
     size_t no = 0, used = 0;
     tfg_mix mx;
     gk_status st;
-    if (!gk_finite(x)) return GK_E_INVALID;
+    if (!rate || !quad) return GK_E_NULL;
     if (!intact(d)) return GK_E_NOT_INIT;
+    *ready = 0;
+    if (!gk_finite(x)) return GK_E_INVALID;
     real_src(d, &mx, &x);
     mix_begin(d, &mx);
     st = run(d, &mx, NULL, NULL, 0u, 1u, &r, &q, &no, &used);
@@ -1532,42 +1625,61 @@ static GK_NOINLINE gk_status sample_slow(gk_tfg_demod *d, gk_real x, gk_real *ra
     return st;
 }
 
+/* The single-sample call on the NCO path (and every call the table path's fast path does not
+ * take): the mixing step of gk_tfg_demod_sample() with the rotated weight, or the slow path
+ * (which checks the magic with everything else). */
+static GK_NOINLINE gk_status sample_nco(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad,
+                                        int *ready)
+{
+    const uint32_t bl = d->blk_left, p = d->seg_off + 1u;
+    if (d->magic == GK_MAGIC_TFG && bl >= 2u && bl <= d->decim && p < GK_TFG_NCO_RESEED) {
+        const gk_real c = d->pr, s = d->pi;
+        const gk_real ai = d->acc_i + x * c, aq = d->acc_q + x * s, t = ai + aq;
+        if (t - t == GK_R(0.0)) {
+            /* the next sample's weight (as the NCO mixing loops rotate it) */
+            const gk_real cr = d->cr, sr = d->sr;
+            d->blk_left = bl - 1u;
+            d->seg_off = p;
+            d->acc_i = ai;
+            d->acc_q = aq;
+            d->pr = c * cr - s * sr;
+            d->pi = s * cr + c * sr;
+            *ready = 0;
+            return GK_OK;
+        }
+    }
+    return sample_slow(d, x, rate, quad, ready);
+}
+
 gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad, int *ready)
 {
-    uint32_t bl, p;
-    gk_real c, s, ai, aq;
-    if (!d || !rate || !quad || !ready) return GK_E_NULL;
-    if (d->magic != GK_MAGIC_TFG) return GK_E_NOT_INIT;
-    *ready = 0;
+    uint32_t bl, off, p;
+    if (!d || !ready) return GK_E_NULL;
     bl = d->blk_left;
-    p = d->seg_off + 1u;
-    /* not a flush point: one mixing step (the operation the block code does), no output. The
-     * counters it moves and the index it reads with are checked against their bounds (a
-     * corrupted counter is GK_E_NOT_INIT from the slow path, never a state change); intact()
-     * runs at every flush point. A non-finite x makes the sums non-finite (its weights are
-     * never both 0), so the one test below also sends it to the slow path. */
-    if (bl < 2u || bl > d->decim || p >= d->seg_len || d->seg_len > GK_TFG_TABLE_MAX)
-        return sample_slow(d, x, rate, quad, ready);
-    if (d->path == (uint8_t)GK_TFG_PATH_TABLE) {
-        const gk_real *w = d->seg.tab + 2u * p;
-        c = w[-2];
-        s = w[-1];
-    } else {
-        c = d->pr;
-        s = d->pi;
+    off = d->seg_off;
+    p = off + 1u;
+    /* not a flush point (block or segment end): one mixing step (the operation the block code
+     * does), no output. It checks what it uses: the magic (which also tells the path), the
+     * block counter it decrements (1 < blk_left <= decim: no output due, and a flush point
+     * within D samples) and the offset it indexes the table with (masked to GK_TFG_TABLE_MAX;
+     * on the table path a block end always comes first, the period being a multiple of D;
+     * NCO path: below the segment length); intact() and rate/quad are checked at the flush
+     * point, so a corrupted field is GK_E_NOT_INIT there. A non-finite x makes the sums non-finite (its weights are never
+     * both 0), as does an overflowing sum: the one test on ai + aq sends both to the slow path
+     * (so does an ai + aq that overflows with both finite: the slow path mixes it the careful
+     * way). */
+    if (d->magic == TFG_MAGIC_TAB && bl >= 2u && bl <= d->decim) {
+        const gk_real *w = d->seg.tab + 2u * (off & (GK_TFG_TABLE_MAX - 1u));
+        const gk_real ai = d->acc_i + x * w[0], aq = d->acc_q + x * w[1], t = ai + aq;
+        bl--;
+        if (t - t == GK_R(0.0)) {
+            d->blk_left = bl;
+            d->seg_off = p;
+            d->acc_i = ai;
+            d->acc_q = aq;
+            *ready = 0;
+            return GK_OK;
+        }
     }
-    ai = d->acc_i + x * c;
-    aq = d->acc_q + x * s;
-    if (!TFG_FINITE2(ai, aq)) return sample_slow(d, x, rate, quad, ready);
-    d->acc_i = ai;
-    d->acc_q = aq;
-    d->blk_left = bl - 1u;
-    d->seg_off = p;
-    if (d->path != (uint8_t)GK_TFG_PATH_TABLE) {
-        /* the next sample's weight (as the NCO mixing loops rotate it) */
-        const gk_real cr = d->cr, sr = d->sr;
-        d->pr = c * cr - s * sr;
-        d->pi = s * cr + c * sr;
-    }
-    return GK_OK;
+    return sample_nco(d, x, rate, quad, ready);
 }
