@@ -306,23 +306,35 @@ static gk_real sqrt1p(gk_real u)
     return sqrt1p_newton(u);
 }
 
-/* atan2(q, i) (rad, |error| <= 0.005) and |(i, q)| for any (i, q) (acquisition, slips). */
-static gk_real phase_det_wide(gk_real i, gk_real q, gk_real *mag)
+/* atan2(q, i) (rad, |error| <= 0.005) and |(i, q)| for any (i, q) (acquisition, slips), minus
+ * the rest x (u37) of the reference phase, wrapped into [-pi, pi] (u37). Out of line: one copy
+ * for both modes, off the locked path. */
+static GK_NOINLINE gk_real phase_det_wide(gk_real i, gk_real q, gk_real x, gk_real *mag)
 {
     const gk_real ax = GK_FABS(i), ay = GK_FABS(q);
     const gk_real big = (ax >= ay) ? ax : ay;
     gk_real r, a;
     if (big == GK_R(0.0)) {
         *mag = GK_R(0.0);
-        return GK_R(0.0);
+        return GK_R(0.0); /* no signal: no error */
     }
     r = ((ax >= ay) ? ay : ax) / big;
     a = r / (GK_R(1.0) + GK_R(0.28125) * r * r);
     *mag = big * sqrt1p(r * r);
     if (ax < ay) a = GK_R(1.5707963267948966192) - a;
     if (i < GK_R(0.0)) a = GK_PI - a;
-    return (q < GK_R(0.0)) ? -a : a;
+    a = ((q < GK_R(0.0)) ? -a : a) * FT_K37 - x;
+    if (a > FT_U37_PI) a -= FT_U37_2PI;
+    if (a < -FT_U37_PI) a += FT_U37_2PI;
+    return a;
 }
+
+/* Expanded into each of block_end()'s two modes (offsets constant there). */
+#if defined(__GNUC__)
+#define FT_INLINE __attribute__((always_inline)) inline
+#else
+#define FT_INLINE inline
+#endif
 
 /* Phase error (u37) and amplitude of the block sum T' against the reference phase ph
  * (turns * 2^32): T' is rotated by the nearest 1/32 turn of ph (table), giving z, and the rest
@@ -332,7 +344,7 @@ static gk_real phase_det_wide(gk_real i, gk_real q, gk_real *mag)
  * r - r^3/3 + r^5/5 in float (|error| <= r^7/7 <= 6.8e-8 rad), and |z| = Re z sqrt(1 + r^2) by
  * its series to r^6 in double (relative error <= 2.3e-9), to r^4 in float (<= 2.4e-7);
  * elsewhere phase_det_wide(), the result wrapped into [-pi, pi]. */
-static gk_real phase_det(uint32_t ph, gk_real tr, gk_real ti, gk_real *mag)
+static FT_INLINE gk_real phase_det(uint32_t ph, gk_real tr, gk_real ti, gk_real *mag)
 {
     const uint32_t k = (ph + 0x04000000u) >> 27; /* 0..32 */
     const gk_real *const e = &ft_cos41[k];
@@ -353,18 +365,18 @@ static gk_real phase_det(uint32_t ph, gk_real tr, gk_real ti, gk_real *mag)
         return r * (FT_K37 + (FT_K37 * 0.26666666666666666667) * u) / (1.0 + 0.6 * u) - x;
 #endif
     }
-    a = phase_det_wide(zi, zq, mag);
-    if (*mag == GK_R(0.0)) return GK_R(0.0); /* no signal: no error */
-    a = a * FT_K37 - x;
-    if (a > FT_U37_PI) a -= FT_U37_2PI;
-    if (a < -FT_U37_PI) a += FT_U37_2PI;
-    return a;
+    {
+        gk_real mw;
+        a = phase_det_wide(zi, zq, x, &mw);
+        *mag = mw;
+        return a;
+    }
 }
 
 /* End of a block for mode k, Goertzel states (p, q): image-free mixing sum, detector, loop,
  * lock; writes the mode's fields of *o. Returns the mode's lock state (gk_fm_track_lock). */
-static int block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_real q,
-                     gk_fm_track_out *o, uint32_t k)
+static FT_INLINE int mode_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_real q,
+                              gk_fm_track_out *o, uint32_t k)
 {
     /* T' = (T - C conj(T)) (2/D)/(1 - |C|^2), T = sum x_n exp(j w (N-1-n)) = p - exp(-j w) q */
     gk_real mag, nu, lm, a, df;
@@ -405,6 +417,27 @@ static int block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_re
     return (int)lock;
 }
 
+/* End of a block of M modes (states p0, q0 of mode 0, p1, q1 of mode 1): one output, its
+ * both-locked flag (LOCKED is 1, ACQUIRING 0, LOST 2: bit 0 of the AND of the states is set iff
+ * all are LOCKED) also in t->settled and returned. One function for both paths. */
+static GK_NOINLINE int block_end(gk_fm_track *t, gk_real p0, gk_real q0, gk_real p1, gk_real q1,
+                                 gk_fm_track_out *o, uint32_t M)
+{
+    int lk = mode_end(t, &t->m[0], p0, q0, o, 0u);
+    if (M == 2u) {
+        lk &= mode_end(t, &t->m[1], p1, q1, o, 1u);
+    } else {
+        o->f_hz[1] = GK_R(0.0);
+        o->df_hz[1] = GK_R(0.0);
+        o->amp[1] = GK_R(0.0);
+        o->lock[1] = GK_FM_TRACK_ACQUIRING;
+    }
+    lk &= 1;
+    o->locked = lk;
+    t->settled = (uint8_t)lk;
+    return lk;
+}
+
 /* Both modes over whole blocks from a block start (x -> mode 0, y -> mode 1): the hot path.
  * The same operations in the same order as the general path of run(), so results do not depend
  * on how the input is split. Stops before a block whose states fail the check (the general
@@ -418,7 +451,6 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
     int all = 1;
     for (b = 0; b < nb; b++) {
         gk_real p0, q0, p1, q1;
-        int lk;
         /* the first D mod 4 samples from the zero states, with the roundings of goertzel_n's
          * steps ((x + k s1) - s2 with s2 = +0 is x + k s1 exactly) */
         p0 = q0 = p1 = q1 = zero;
@@ -455,12 +487,7 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
             } while (x != xe);
         }
         if (!((GK_FABS(p0) + GK_FABS(q0)) + (GK_FABS(p1) + GK_FABS(q1)) <= FT_S_MAX)) break;
-        /* LOCKED is 1, ACQUIRING 0, LOST 2: bit 0 of the AND is set iff both are LOCKED */
-        lk = block_end(t, &t->m[0], p0, q0, o, 0u);
-        lk &= block_end(t, &t->m[1], p1, q1, o, 1u) & 1;
-        o->locked = lk;
-        t->settled = (uint8_t)lk;
-        all &= lk;
+        all &= block_end(t, p0, q0, p1, q1, o, 2u);
         o++;
     }
     *lk_all &= all;
@@ -520,24 +547,14 @@ static gk_status run(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t 
             t->m[i].q = st[2u * i + 1u];
         }
         if (t->blk_left == 0u) {
-            int lk = 1;
+            const gk_real z = GK_R(0.0);
+            lk_all &= block_end(t, st[0], st[1], (M == 2u) ? st[2] : z, (M == 2u) ? st[3] : z,
+                                o, M);
             for (i = 0; i < M; i++) {
-                if (block_end(t, &t->m[i], st[2u * i], st[2u * i + 1u], o, i) !=
-                    (int)GK_FM_TRACK_LOCKED)
-                    lk = 0;
                 t->m[i].p = GK_R(0.0);
                 t->m[i].q = GK_R(0.0);
             }
-            if (M == 1u) {
-                o->f_hz[1] = GK_R(0.0);
-                o->df_hz[1] = GK_R(0.0);
-                o->amp[1] = GK_R(0.0);
-                o->lock[1] = GK_FM_TRACK_ACQUIRING;
-            }
-            o->locked = lk;
             t->blk_left = D;
-            t->settled = (uint8_t)lk;
-            lk_all &= lk;
             o++;
         }
     }
