@@ -29,6 +29,10 @@
 /* Limit of |p| + |q| summed over the modes: beyond it GK_E_OVERFLOW (keeps every later
  * product finite) */
 #define FT_S_MAX (GK_REAL_MAX / GK_R(1048576.0))
+/* The whole-block path's stricter test: p0^2 + q0^2 + p1^2 + q1^2 <= 2^100 implies
+ * |p0| + |q0| + |p1| + |q1| <= 2 * 2^50 <= FT_S_MAX (Cauchy-Schwarz) and fails for non-finite
+ * states; a block that fails it is redone by the general path, which applies FT_S_MAX. */
+#define FT_S2_HOT GK_R(1.2676506002282294014967e30)
 
 /* cos(2 pi (k - 8)/32), k = 0..40: sin(2 pi k/32) is entry k, cos(2 pi k/32) entry k + 8 */
 static const gk_real ft_cos41[41] = {GK_R(0.0),
@@ -451,12 +455,13 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
     int all = 1;
     for (b = 0; b < nb; b++) {
         gk_real p0, q0, p1, q1;
-        /* the first D mod 4 samples from the zero states, with the roundings of goertzel_n's
-         * steps ((x + k s1) - s2 with s2 = +0 is x + k s1 exactly) */
+        /* the first D mod 4 samples from the zero states, with the values of goertzel_n's
+         * steps ((x + k s1) - s2 with s2 = +0 is x + k s1 exactly; with s1 = +0 it is x, up to
+         * the sign of a zero) */
         p0 = q0 = p1 = q1 = zero;
         if (D & 2u) {
-            q0 = x[0] + k0 * zero;
-            q1 = y[0] + k1 * zero;
+            q0 = x[0];
+            q1 = y[0];
             p0 = x[1] + k0 * q0;
             p1 = y[1] + k1 * q1;
             x += 2;
@@ -486,7 +491,7 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
                 y += 4;
             } while (x != xe);
         }
-        if (!((GK_FABS(p0) + GK_FABS(q0)) + (GK_FABS(p1) + GK_FABS(q1)) <= FT_S_MAX)) break;
+        if (!((p0 * p0 + q0 * q0) + (p1 * p1 + q1 * q1) <= FT_S2_HOT)) break;
         all &= block_end(t, p0, q0, p1, q1, o, 2u);
         o++;
     }
