@@ -102,7 +102,7 @@ static gk_real corner_ratio(gk_real zeta)
 
 /* Tracking range about a guess f (Hz): fout/4, or less so that f +- range stays inside
  * [f/2, (f + fs/2)/2] (half-way to either band edge). */
-static gk_real hold_range(gk_real fs, uint32_t D, gk_real f)
+static GK_NOINLINE gk_real hold_range(gk_real fs, uint32_t D, gk_real f)
 {
     gk_real h = GK_R(0.25) * fs / (gk_real)D;
     if (GK_R(0.5) * f < h) h = GK_R(0.5) * f;
@@ -168,35 +168,29 @@ static int overlaps(const void *a, size_t na, const void *b, size_t nb)
     return pa < pb + nb && pb < pa + na;
 }
 
-/* Image gain |C| of a guess with phase increment inc (turns * 2^64) and decimation D. */
-static gk_real image_gain(uint64_t inc, uint32_t D)
-{
-    gk_real cr, ci;
-    image_coef(inc, D, &cr, &ci);
-    return GK_SQRT(cr * cr + ci * ci);
-}
-
-/* Mixing-sum map and Goertzel coefficient of a guess with phase increment inc into m. The
- * block sum T = p - exp(-j w) q (Goertzel) and, with the image removed, (T - C conj(T)) (2/D)/(1 - |C|^2)
- * are linear in (p, q): m holds that map. */
-static void mode_coef(gk_fm_track_mode *m, uint64_t inc, uint32_t D)
+/* Mixing-sum map and Goertzel coefficient of a guess with phase increment inc into m; returns
+ * the image gain |C|. The block sum T = p - exp(-j w) q (Goertzel) and, with the image removed,
+ * (T - C conj(T)) (2/D)/(1 - |C|^2) are linear in (p, q): m holds that map. */
+static gk_real mode_coef(gk_fm_track_mode *m, uint64_t inc, uint32_t D)
 {
     const gk_real w = GK_TWO_PI * gki_turns_signed(inc);
     const gk_real cw = GK_COS(w), sw = GK_SIN(w);
-    gk_real cr, ci, G;
+    gk_real cr, ci, G, c2;
     image_coef(inc, D, &cr, &ci);
-    G = GK_R(2.0) / ((gk_real)D * (GK_R(1.0) - (cr * cr + ci * ci)));
+    c2 = cr * cr + ci * ci;
+    G = GK_R(2.0) / ((gk_real)D * (GK_R(1.0) - c2));
     m->kc = GK_R(2.0) * cw;
     m->ka = (GK_R(1.0) - cr) * G;
     m->kb = -((GK_R(1.0) - cr) * cw + ci * sw) * G;
     m->kg = -ci * G;
     m->kd = ((GK_R(1.0) + cr) * sw + ci * cw) * G;
+    return GK_SQRT(c2);
 }
 
 gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
 {
-    uint64_t inc[GK_FM_TRACK_MODES_MAX] = {0u, 0u};
-    gk_real fs, fout, g, img = GK_R(0.0);
+    gk_fm_track_mode mc[GK_FM_TRACK_MODES_MAX]; /* the modes, built before anything is written */
+    gk_real fs, fout, img = GK_R(0.0);
     ft_design d;
     uint32_t i, D, M;
     if (!t || !cfg) return GK_E_NULL;
@@ -213,12 +207,21 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
         return GK_E_CONFIG;
     fout = fs / (gk_real)D;
     if (!(cfg->bw_hz * (gk_real)GK_FM_TRACK_BW_RATIO_MIN <= fout)) return GK_E_CONFIG;
-    for (i = 0; i < M; i++) {
-        const gk_real f = cfg->f_hz[i];
-        if (!gk_finite(f) || !(f > GK_R(0.0)) || !(f < GK_R(0.5) * fs)) return GK_E_CONFIG;
-        inc[i] = gki_phase_increment(f, fs);
-        if (inc[i] == 0u) return GK_E_CONFIG;
-        g = image_gain(inc[i], D);
+    for (i = 0; i < GK_FM_TRACK_MODES_MAX; i++) {
+        /* an unused mode: guess 0, increment 0, range 0 */
+        gk_fm_track_mode *const m = &mc[i];
+        const gk_real f = (i < M) ? cfg->f_hz[i] : GK_R(0.0);
+        gk_real g;
+        m->inc = 0u;
+        m->f0 = f;
+        m->numax = GK_R(0.0);
+        if (i < M) {
+            if (!gk_finite(f) || !(f > GK_R(0.0)) || !(f < GK_R(0.5) * fs)) return GK_E_CONFIG;
+            m->inc = gki_phase_increment(f, fs);
+            if (m->inc == 0u) return GK_E_CONFIG;
+            m->numax = hold_range(fs, D, f) / (fout / FT_TWO32);
+        }
+        g = mode_coef(m, m->inc, D);
         if (!(g <= GK_FM_TRACK_IMAGE_MAX)) return GK_E_CONFIG;
         if (g > img) img = g;
     }
@@ -228,7 +231,7 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
         !(FT_NU_MAX + d.kp * GK_PI < GK_R(0.99) * GK_PI) || !(d.alpha > GK_R(0.0)))
         return GK_E_CONFIG;
 
-    /* everything validated: build the instance (an unused mode: increment 0, range 0) */
+    /* everything validated: build the instance */
     t->magic = GK_MAGIC_FM_TRACK;
     t->decim = D;
     t->modes = (uint8_t)M;
@@ -245,12 +248,9 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
     t->wn = d.wn;
     t->img = img;
     for (i = 0; i < GK_FM_TRACK_MODES_MAX; i++) {
-        gk_fm_track_mode *m = &t->m[i];
-        m->inc = inc[i];
-        m->dinc = inc[i] * (uint64_t)D;
-        m->f0 = (i < M) ? cfg->f_hz[i] : GK_R(0.0);
-        m->numax = (i < M) ? hold_range(fs, D, cfg->f_hz[i]) / t->hzpr : GK_R(0.0);
-        mode_coef(m, inc[i], D);
+        gk_fm_track_mode *const m = &t->m[i];
+        *m = mc[i];
+        m->dinc = m->inc * (uint64_t)D;
         m->pad_[0] = m->pad_[1] = m->pad_[2] = 0u;
         clear_mode(m, D);
     }
@@ -313,24 +313,29 @@ static gk_real sqrt1p(gk_real u)
 /* atan2(q, i) (rad, |error| <= 0.005) and |(i, q)| for any (i, q) (acquisition, slips), minus
  * the rest x (u37) of the reference phase, wrapped into [-pi, pi] (u37). Out of line: one copy
  * for both modes, off the locked path. */
-static GK_NOINLINE gk_real phase_det_wide(gk_real i, gk_real q, gk_real x, gk_real *mag)
+typedef struct ft_det {
+    gk_real e, mag; /* phase error (u37), amplitude (returned in registers) */
+} ft_det;
+
+static GK_NOINLINE ft_det phase_det_wide(gk_real i, gk_real q, gk_real x)
 {
     const gk_real ax = GK_FABS(i), ay = GK_FABS(q);
     const gk_real big = (ax >= ay) ? ax : ay;
     gk_real r, a;
-    if (big == GK_R(0.0)) {
-        *mag = GK_R(0.0);
-        return GK_R(0.0); /* no signal: no error */
-    }
+    ft_det d;
+    d.e = GK_R(0.0); /* no signal: no error */
+    d.mag = GK_R(0.0);
+    if (big == GK_R(0.0)) return d;
     r = ((ax >= ay) ? ay : ax) / big;
     a = r / (GK_R(1.0) + GK_R(0.28125) * r * r);
-    *mag = big * sqrt1p(r * r);
+    d.mag = big * sqrt1p(r * r);
     if (ax < ay) a = GK_R(1.5707963267948966192) - a;
     if (i < GK_R(0.0)) a = GK_PI - a;
     a = ((q < GK_R(0.0)) ? -a : a) * FT_K37 - x;
     if (a > FT_U37_PI) a -= FT_U37_2PI;
     if (a < -FT_U37_PI) a += FT_U37_2PI;
-    return a;
+    d.e = a;
+    return d;
 }
 
 /* Expanded into each of block_end()'s two modes (offsets constant there). */
@@ -348,46 +353,42 @@ static GK_NOINLINE gk_real phase_det_wide(gk_real i, gk_real q, gk_real x, gk_re
  * r - r^3/3 + r^5/5 in float (|error| <= r^7/7 <= 6.8e-8 rad), and |z| = Re z sqrt(1 + r^2) by
  * its series to r^6 in double (relative error <= 2.3e-9), to r^4 in float (<= 2.4e-7);
  * elsewhere phase_det_wide(), the result wrapped into [-pi, pi]. */
-static FT_INLINE gk_real phase_det(uint32_t ph, gk_real tr, gk_real ti, gk_real *mag)
+static FT_INLINE ft_det phase_det(uint32_t ph, gk_real tr, gk_real ti)
 {
     const uint32_t k = (ph + 0x04000000u) >> 27; /* 0..32 */
     const gk_real *const e = &ft_cos41[k];
     const gk_real ct = e[8], st = e[0];
     const gk_real x = (gk_real)(int32_t)(ph << 5);
     const gk_real zi = ct * tr + st * ti, zq = ct * ti - st * tr;
-    gk_real r, u, a;
     if (GK_R(0.125) * zi > GK_FABS(zq)) {
-        r = zq / zi;
-        u = r * r;
+        const gk_real r = zq / zi, u = r * r;
+        ft_det d;
 #ifdef GK_REAL_FLOAT
-        *mag = zi * (GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u));
-        return r * (FT_K37 +
-                    u * (FT_K37 * GK_R(-0.33333333333333333333) + u * (FT_K37 * GK_R(0.2)))) -
-               x;
+        d.mag = zi * (GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u));
+        d.e = r * (FT_K37 +
+                   u * (FT_K37 * GK_R(-0.33333333333333333333) + u * (FT_K37 * GK_R(0.2)))) -
+              x;
 #else
-        *mag = zi * (1.0 + u * (0.5 + u * (-0.125 + 0.0625 * u)));
-        return r * (FT_K37 + (FT_K37 * 0.26666666666666666667) * u) / (1.0 + 0.6 * u) - x;
+        d.mag = zi * (1.0 + u * (0.5 + u * (-0.125 + 0.0625 * u)));
+        d.e = r * (FT_K37 + (FT_K37 * 0.26666666666666666667) * u) / (1.0 + 0.6 * u) - x;
 #endif
+        return d;
     }
-    {
-        gk_real mw;
-        a = phase_det_wide(zi, zq, x, &mw);
-        *mag = mw;
-        return a;
-    }
+    return phase_det_wide(zi, zq, x);
 }
 
 /* End of a block for mode k, Goertzel states (p, q): image-free mixing sum, detector, loop,
  * lock; writes the mode's fields of *o. Returns the mode's lock state (gk_fm_track_lock). */
-static FT_INLINE int mode_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_real q,
+static FT_INLINE unsigned mode_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_real q,
                               gk_fm_track_out *o, uint32_t k)
 {
     /* T' = (T - C conj(T)) (2/D)/(1 - |C|^2), T = sum x_n exp(j w (N-1-n)) = p - exp(-j w) q */
-    gk_real mag, nu, lm, a, df;
+    gk_real nu, lm, a, df;
     uint8_t lock = m->lock;
     /* e: arg of exp(-j theta_last) T' (u37) */
-    const gk_real e =
-        phase_det((uint32_t)(m->acc >> 32), m->ka * p + m->kb * q, m->kg * p + m->kd * q, &mag);
+    const ft_det d =
+        phase_det((uint32_t)(m->acc >> 32), m->ka * p + m->kb * q, m->kg * p + m->kd * q);
+    const gk_real e = d.e;
     nu = m->nu + t->ki * e;
     lm = m->lm + t->alpha * (GK_FABS(e) - m->lm);
     if (GK_FABS(nu) > m->numax) {
@@ -405,20 +406,20 @@ static FT_INLINE int mode_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real
         m->res = v - (gk_real)iv;
         m->acc += m->dinc + ((uint64_t)(uint32_t)iv << 32);
     }
-    a = mag * (GK_R(1.0) + t->droop * nu * nu);
+    a = d.mag * (GK_R(1.0) + t->droop * nu * nu);
     m->amp = a;
     if (lock == (uint8_t)GK_FM_TRACK_LOCKED) {
         if (lm > FT_UNLOCK_U || a < t->amp_min) lock = (uint8_t)GK_FM_TRACK_LOST;
     } else if (lm < FT_LOCK_U && a >= t->amp_min) {
         lock = (uint8_t)GK_FM_TRACK_LOCKED;
     }
-    m->lock = lock;
+    m->lock = (uint8_t)lock;
     df = nu * t->hzpr;
     o->df_hz[k] = df;
     o->f_hz[k] = m->f0 + df;
     o->amp[k] = a;
     o->lock[k] = (gk_fm_track_lock)lock;
-    return (int)lock;
+    return lock;
 }
 
 /* End of a block of M modes (states p0, q0 of mode 0, p1, q1 of mode 1): one output, its
@@ -427,7 +428,7 @@ static FT_INLINE int mode_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real
 static GK_NOINLINE int block_end(gk_fm_track *t, gk_real p0, gk_real q0, gk_real p1, gk_real q1,
                                  gk_fm_track_out *o, uint32_t M)
 {
-    int lk = mode_end(t, &t->m[0], p0, q0, o, 0u);
+    unsigned lk = mode_end(t, &t->m[0], p0, q0, o, 0u);
     if (M == 2u) {
         lk &= mode_end(t, &t->m[1], p1, q1, o, 1u);
     } else {
@@ -436,10 +437,10 @@ static GK_NOINLINE int block_end(gk_fm_track *t, gk_real p0, gk_real q0, gk_real
         o->amp[1] = GK_R(0.0);
         o->lock[1] = GK_FM_TRACK_ACQUIRING;
     }
-    lk &= 1;
-    o->locked = lk;
+    lk &= 1u;
+    o->locked = (int)lk;
     t->settled = (uint8_t)lk;
-    return lk;
+    return (int)lk;
 }
 
 /* Both modes over whole blocks from a block start (x -> mode 0, y -> mode 1): the hot path.
@@ -451,9 +452,9 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
 {
     const uint32_t D = t->decim;
     const gk_real k0 = t->m[0].kc, k1 = t->m[1].kc, zero = GK_R(0.0);
-    size_t b;
+    gk_fm_track_out *const o0 = o, *const oe = o + nb;
     int all = 1;
-    for (b = 0; b < nb; b++) {
+    for (; o != oe; o++) {
         gk_real p0, q0, p1, q1;
         /* the first D mod 4 samples from the zero states, with the values of goertzel_n's
          * steps ((x + k s1) - s2 with s2 = +0 is x + k s1 exactly; with s1 = +0 it is x, up to
@@ -493,10 +494,9 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
         }
         if (!((p0 * p0 + q0 * q0) + (p1 * p1 + q1 * q1) <= FT_S2_HOT)) break;
         all &= block_end(t, p0, q0, p1, q1, o, 2u);
-        o++;
     }
     *lk_all &= all;
-    return b;
+    return (size_t)(o - o0);
 }
 
 /* The processing loop: whole blocks of both modes through run_blocks2(); otherwise segments of
