@@ -364,12 +364,12 @@ static FT_INLINE ft_det phase_det(uint32_t ph, gk_real tr, gk_real ti)
         const gk_real r = zq / zi, u = r * r;
         ft_det d;
 #ifdef GK_REAL_FLOAT
-        d.mag = zi * (GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u));
+        d.mag = zi + (zi * u) * (GK_R(0.5) - GK_R(0.125) * u);
         d.e = r * (FT_K37 +
                    u * (FT_K37 * GK_R(-0.33333333333333333333) + u * (FT_K37 * GK_R(0.2)))) -
               x;
 #else
-        d.mag = zi * (1.0 + u * (0.5 + u * (-0.125 + 0.0625 * u)));
+        d.mag = zi + (zi * u) * (0.5 + u * (-0.125 + 0.0625 * u));
         d.e = r * (FT_K37 + (FT_K37 * 0.26666666666666666667) * u) / (1.0 + 0.6 * u) - x;
 #endif
         return d;
@@ -401,12 +401,12 @@ static FT_INLINE unsigned mode_end(const gk_fm_track *t, gk_fm_track_mode *m, gk
     {
         /* phase step in turns * 2^32, the truncation residual carried to the next block, so
          * the applied phase equals the sum of the loop's steps to within 2^-32 turn */
-        const gk_real v = (nu + t->kp * e) + m->res;
+        const gk_real v = (m->res + t->kp * e) + nu;
         const int32_t iv = (int32_t)v;
         m->res = v - (gk_real)iv;
         m->acc += m->dinc + ((uint64_t)(uint32_t)iv << 32);
     }
-    a = d.mag * (GK_R(1.0) + t->droop * nu * nu);
+    a = d.mag + (d.mag * (t->droop * nu)) * nu;
     m->amp = a;
     if (lock == (uint8_t)GK_FM_TRACK_LOCKED) {
         if (lm > FT_UNLOCK_U || a < t->amp_min) lock = (uint8_t)GK_FM_TRACK_LOST;
