@@ -165,7 +165,7 @@ gk_status gk_fm_track_config_default(gk_fm_track_config *cfg)
 static int overlaps(const void *a, size_t na, const void *b, size_t nb)
 {
     const uintptr_t pa = (uintptr_t)a, pb = (uintptr_t)b;
-    return pa < pb + nb && pb < pa + na;
+    return (pa < pb + nb) & (pb < pa + na);
 }
 
 /* Mixing-sum map and Goertzel coefficient of a guess with phase increment inc into m; returns
