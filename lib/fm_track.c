@@ -378,7 +378,7 @@ static FT_INLINE ft_det phase_det(uint32_t ph, gk_real tr, gk_real ti)
 }
 
 /* End of a block for mode k, Goertzel states (p, q): image-free mixing sum, detector, loop,
- * lock; writes the mode's fields of *o. Returns the mode's lock state (gk_fm_track_lock). */
+ * lock; writes the mode's fields of *o. Returns bit 0 of the mode's lock state (1: LOCKED). */
 static FT_INLINE unsigned mode_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_real q,
                               gk_fm_track_out *o, uint32_t k)
 {
@@ -406,8 +406,7 @@ static FT_INLINE unsigned mode_end(const gk_fm_track *t, gk_fm_track_mode *m, gk
         m->res = v - (gk_real)iv;
         m->acc += m->dinc + ((uint64_t)(uint32_t)iv << 32);
     }
-    a = d.mag + (d.mag * (t->droop * nu)) * nu;
-    m->amp = a;
+    a = d.mag + (d.mag * (t->droop * nu)) * nu; /* m->amp: set by the caller from *o */
     if (lock == (uint8_t)GK_FM_TRACK_LOCKED) {
         if (lm > FT_UNLOCK_U || a < t->amp_min) lock = (uint8_t)GK_FM_TRACK_LOST;
     } else if (lm < FT_LOCK_U && a >= t->amp_min) {
@@ -419,12 +418,13 @@ static FT_INLINE unsigned mode_end(const gk_fm_track *t, gk_fm_track_mode *m, gk
     o->f_hz[k] = m->f0 + df;
     o->amp[k] = a;
     o->lock[k] = (gk_fm_track_lock)lock;
-    return lock;
+    return lock & 1u;
 }
 
-/* End of a block of M modes (states p0, q0 of mode 0, p1, q1 of mode 1): one output, its
- * both-locked flag (LOCKED is 1, ACQUIRING 0, LOST 2: bit 0 of the AND of the states is set iff
- * all are LOCKED) also in t->settled and returned. One function for both paths. */
+/* End of a block of M modes (states p0, q0 of mode 0, p1, q1 of mode 1): one output and its
+ * all-locked flag (LOCKED is 1, ACQUIRING 0, LOST 2: the AND of bit 0 of the states is set iff
+ * all are LOCKED), also returned. One function for both paths; each caller copies the last
+ * output's flag and amplitudes to t->settled and the modes' amp (see ft_keep_last()). */
 static GK_NOINLINE int block_end(gk_fm_track *t, gk_real p0, gk_real q0, gk_real p1, gk_real q1,
                                  gk_fm_track_out *o, uint32_t M)
 {
@@ -437,10 +437,17 @@ static GK_NOINLINE int block_end(gk_fm_track *t, gk_real p0, gk_real q0, gk_real
         o->amp[1] = GK_R(0.0);
         o->lock[1] = GK_FM_TRACK_ACQUIRING;
     }
-    lk &= 1u;
     o->locked = (int)lk;
-    t->settled = (uint8_t)lk;
     return (int)lk;
+}
+
+/* The state that only gk_fm_track_get() and the status of a call without output read: from the
+ * last output o. */
+static void ft_keep_last(gk_fm_track *t, const gk_fm_track_out *o)
+{
+    t->settled = (uint8_t)o->locked;
+    t->m[0].amp = o->amp[0];
+    t->m[1].amp = o->amp[1];
 }
 
 /* Both modes over whole blocks from a block start (x -> mode 0, y -> mode 1): the hot path.
@@ -495,6 +502,7 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
         if (!((p0 * p0 + q0 * q0) + (p1 * p1 + q1 * q1) <= FT_S2_HOT)) break;
         all &= block_end(t, p0, q0, p1, q1, o, 2u);
     }
+    if (o != o0) ft_keep_last(t, o - 1);
     *lk_all &= all;
     return (size_t)(o - o0);
 }
@@ -555,6 +563,7 @@ static gk_status run(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t 
             const gk_real z = GK_R(0.0);
             lk_all &= block_end(t, st[0], st[1], (M == 2u) ? st[2] : z, (M == 2u) ? st[3] : z,
                                 o, M);
+            ft_keep_last(t, o);
             for (i = 0; i < M; i++) {
                 t->m[i].p = GK_R(0.0);
                 t->m[i].q = GK_R(0.0);
