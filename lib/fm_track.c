@@ -484,9 +484,32 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
             x++;
             y++;
         }
-        if (D >= 4u) {
-            const gk_real *const xe = x + (D & ~3u);
+        if (D & 4u) {
+            q0 = (x[0] + k0 * p0) - q0;
+            q1 = (y[0] + k1 * p1) - q1;
+            p0 = (x[1] + k0 * q0) - p0;
+            p1 = (y[1] + k1 * q1) - p1;
+            q0 = (x[2] + k0 * p0) - q0;
+            q1 = (y[2] + k1 * p1) - q1;
+            p0 = (x[3] + k0 * q0) - p0;
+            p1 = (y[3] + k1 * q1) - p1;
+            x += 4;
+            y += 4;
+        }
+        if (D >= 8u) {
+            /* the rest, a multiple of 8 */
+            const gk_real *const xe = x + (D & ~7u);
             do {
+                q0 = (x[0] + k0 * p0) - q0;
+                q1 = (y[0] + k1 * p1) - q1;
+                p0 = (x[1] + k0 * q0) - p0;
+                p1 = (y[1] + k1 * q1) - p1;
+                q0 = (x[2] + k0 * p0) - q0;
+                q1 = (y[2] + k1 * p1) - q1;
+                p0 = (x[3] + k0 * q0) - p0;
+                p1 = (y[3] + k1 * q1) - p1;
+                x += 4;
+                y += 4;
                 q0 = (x[0] + k0 * p0) - q0;
                 q1 = (y[0] + k1 * p1) - q1;
                 p0 = (x[1] + k0 * q0) - p0;
