@@ -530,6 +530,23 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
     return (size_t)(o - o0);
 }
 
+/* Goertzel states st (as in run()) of the M modes after m more samples; returns the sum of
+ * their magnitudes (run()'s limit test). Out of line: run() calls it for a segment and for its
+ * finite prefix. */
+static GK_NOINLINE gk_real segment(const gk_fm_track *t, const gk_real *x, const gk_real *y,
+                                   uint32_t m, gk_real *st)
+{
+    gk_real a = GK_R(0.0);
+    uint32_t i;
+    for (i = 0; i < (uint32_t)t->modes; i++) {
+        st[2u * i] = t->m[i].p;
+        st[2u * i + 1u] = t->m[i].q;
+        goertzel_n(i ? y : x, m, t->m[i].kc, &st[2u * i], &st[2u * i + 1u]);
+        a += GK_FABS(st[2u * i]) + GK_FABS(st[2u * i + 1u]);
+    }
+    return a;
+}
+
 /* The processing loop: whole blocks of both modes through run_blocks2(); otherwise segments of
  * at most the rest of the current block through goertzel_n(), each checked (a failing segment
  * is cut before its first non-finite sample, GK_E_INVALID; a finite one that overflows, or such
@@ -556,14 +573,7 @@ static gk_status run(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t 
         if ((size_t)(xe - x) < (size_t)m) m = (uint32_t)(xe - x);
         for (j = 0; j < 2u; j++) {
             /* pass 0: the segment; pass 1: the prefix before the first non-finite sample */
-            gk_real a = GK_R(0.0);
-            for (i = 0; i < M; i++) {
-                st[2u * i] = t->m[i].p;
-                st[2u * i + 1u] = t->m[i].q;
-                goertzel_n(i ? y : x, m, t->m[i].kc, &st[2u * i], &st[2u * i + 1u]);
-                a += GK_FABS(st[2u * i]) + GK_FABS(st[2u * i + 1u]);
-            }
-            if (a <= FT_S_MAX) break;
+            if (segment(t, x, y, m, st) <= FT_S_MAX) break;
             if (j == 1u) {
                 m = 0u; /* the finite prefix itself overflows */
                 status = GK_E_OVERFLOW;
