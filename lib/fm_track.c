@@ -92,13 +92,13 @@ static void image_coef(uint64_t inc, uint32_t D, gk_real *cr, gk_real *ci)
     *ci = g * GK_SIN(ang);
 }
 
+/* -3 dB corner x = w/wn of a second-order transfer with x^2 = b + sqrt(b^2 + 1) (the frequency
+ * response: b = 1 - 2 zeta^2; the phase transfer: b = 1 + 2 zeta^2). */
+static GK_NOINLINE gk_real corner_x(gk_real b) { return GK_SQRT(b + GK_SQRT(b * b + GK_R(1.0))); }
+
 /* wn / (2 pi bw): the analog frequency response wn^2/(s^2 + 2 zeta wn s + wn^2) is -3.01 dB at
  * x = w/wn with x^2 = 1 - 2 zeta^2 + sqrt((1 - 2 zeta^2)^2 + 1). */
-static gk_real corner_ratio(gk_real zeta)
-{
-    gk_real b = GK_R(1.0) - GK_R(2.0) * zeta * zeta;
-    return GK_SQRT(b + GK_SQRT(b * b + GK_R(1.0)));
-}
+static gk_real corner_ratio(gk_real zeta) { return corner_x(GK_R(1.0) - GK_R(2.0) * zeta * zeta); }
 
 /* Tracking range about a guess f (Hz): fout/4, or less so that f +- range stays inside
  * [f/2, (f + fs/2)/2] (half-way to either band edge). */
@@ -288,10 +288,10 @@ static void goertzel_n(const gk_real *x, uint32_t m, gk_real kc, gk_real *pp, gk
     *pq = q;
 }
 
-/* sqrt(1 + u) for u in [1e-4, 1] without libm: a quadratic first guess (|error| <= 4e-3) and
- * Newton steps s <- (s + (1 + u)/s)/2 (error squared each step: 2 steps reach float rounding,
- * 3 double rounding). Off the locked path. */
-static gk_real sqrt1p_newton(gk_real u)
+/* sqrt(1 + u) for u in [0, 1] without libm: a quadratic first guess (|error| <= 4e-3, and
+ * <= 0.05 u^2) and Newton steps s <- (s + (1 + u)/s)/2 (error squared each step: 2 steps reach
+ * float rounding, 3 double rounding). Off the locked path. */
+static gk_real sqrt1p(gk_real u)
 {
     const gk_real v = GK_R(1.0) + u;
     gk_real s = GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.0857864376269) * u);
@@ -303,12 +303,6 @@ static gk_real sqrt1p_newton(gk_real u)
     return s;
 }
 
-/* sqrt(1 + u), u in [0, 1]: series below 1e-4 (error u^3/16), else Newton. */
-static gk_real sqrt1p(gk_real u)
-{
-    if (u < GK_R(1e-4)) return GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u);
-    return sqrt1p_newton(u);
-}
 
 /* atan2(q, i) (rad, |error| <= 0.005) and |(i, q)| for any (i, q) (acquisition, slips), minus
  * the rest x (u37) of the reference phase, wrapped into [-pi, pi] (u37). Out of line: one copy
@@ -682,7 +676,7 @@ gk_status gk_fm_track_design(const gk_fm_track *t, gk_fm_track_info *info)
     /* phase transfer (2 z wn s + wn^2)/(s^2 + 2 z wn s + wn^2): -3 dB at
      * x^2 = 1 + 2 z^2 + sqrt((1 + 2 z^2)^2 + 1) */
     b = GK_R(1.0) + GK_R(2.0) * z * z;
-    info->phase_bw_hz = fn * GK_SQRT(b + GK_SQRT(b * b + GK_R(1.0)));
+    info->phase_bw_hz = fn * corner_x(b);
     info->noise_bw_hz = GK_R(0.5) * wn * (z + GK_R(1.0) / (GK_R(4.0) * z));
     info->lock_in_hz = GK_R(2.0) * z * fn;
     info->hold_hz = GK_R(0.25) * fout;
