@@ -359,9 +359,9 @@ static FT_INLINE ft_det phase_det(uint32_t ph, gk_real tr, gk_real ti)
         ft_det d;
 #ifdef GK_REAL_FLOAT
         d.mag = zi + (zi * u) * (GK_R(0.5) - GK_R(0.125) * u);
-        d.e = r * (FT_K37 +
-                   u * (FT_K37 * GK_R(-0.33333333333333333333) + u * (FT_K37 * GK_R(0.2)))) -
-              x;
+        d.e =
+            r * (FT_K37 + u * (FT_K37 * GK_R(-0.33333333333333333333) + u * (FT_K37 * GK_R(0.2)))) -
+            x;
 #else
         d.mag = zi + (zi * u) * (0.5 + u * (-0.125 + 0.0625 * u));
         d.e = r * (FT_K37 + (FT_K37 * 0.26666666666666666667) * u) / (1.0 + 0.6 * u) - x;
@@ -374,7 +374,7 @@ static FT_INLINE ft_det phase_det(uint32_t ph, gk_real tr, gk_real ti)
 /* End of a block for mode k, Goertzel states (p, q): image-free mixing sum, detector, loop,
  * lock; writes the mode's fields of *o. Returns bit 0 of the mode's lock state (1: LOCKED). */
 static FT_INLINE unsigned mode_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_real q,
-                              gk_fm_track_out *o, uint32_t k)
+                                   gk_fm_track_out *o, uint32_t k)
 {
     /* T' = (T - C conj(T)) (2/D)/(1 - |C|^2), T = sum x_n exp(j w (N-1-n)) = p - exp(-j w) q */
     gk_real nu, lm, a, df;
@@ -588,8 +588,8 @@ static gk_status run(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t 
         }
         if (t->blk_left == 0u) {
             const gk_real z = GK_R(0.0);
-            lk_all &= block_end(t, st[0], st[1], (M == 2u) ? st[2] : z, (M == 2u) ? st[3] : z,
-                                o, M);
+            lk_all &=
+                block_end(t, st[0], st[1], (M == 2u) ? st[2] : z, (M == 2u) ? st[3] : z, o, M);
             ft_keep_last(t, o);
             for (i = 0; i < M; i++) {
                 t->m[i].p = GK_R(0.0);
