@@ -171,7 +171,12 @@ static int overlaps(const void *a, size_t na, const void *b, size_t nb)
 /* Mixing-sum map and Goertzel coefficient of a guess with phase increment inc into m; returns
  * the image gain |C|. The block sum T = p - exp(-j w) q (Goertzel) and, with the image removed,
  * (T - C conj(T)) (2/D)/(1 - |C|^2) are linear in (p, q): m holds that map. */
-static gk_real mode_coef(gk_fm_track_mode *m, uint64_t inc, uint32_t D)
+typedef struct ft_mc {
+    uint64_t inc;
+    gk_real f0, numax, kc, ka, kb, kg, kd;
+} ft_mc; /* a mode's set-up, built by init before anything is written */
+
+static gk_real mode_coef(ft_mc *m, uint64_t inc, uint32_t D)
 {
     const gk_real w = GK_TWO_PI * gki_turns_signed(inc);
     const gk_real cw = GK_COS(w), sw = GK_SIN(w);
@@ -189,7 +194,7 @@ static gk_real mode_coef(gk_fm_track_mode *m, uint64_t inc, uint32_t D)
 
 gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
 {
-    gk_fm_track_mode mc[GK_FM_TRACK_MODES_MAX]; /* the modes, built before anything is written */
+    ft_mc mc[GK_FM_TRACK_MODES_MAX];
     gk_real fs, fout, img = GK_R(0.0);
     ft_design d;
     uint32_t i, D, M;
@@ -209,7 +214,7 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
     if (!(cfg->bw_hz * (gk_real)GK_FM_TRACK_BW_RATIO_MIN <= fout)) return GK_E_CONFIG;
     for (i = 0; i < GK_FM_TRACK_MODES_MAX; i++) {
         /* an unused mode: guess 0, increment 0, range 0 */
-        gk_fm_track_mode *const m = &mc[i];
+        ft_mc *const m = &mc[i];
         const gk_real f = (i < M) ? cfg->f_hz[i] : GK_R(0.0);
         gk_real g;
         m->inc = 0u;
@@ -249,8 +254,16 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
     t->img = img;
     for (i = 0; i < GK_FM_TRACK_MODES_MAX; i++) {
         gk_fm_track_mode *const m = &t->m[i];
-        *m = mc[i];
-        m->dinc = m->inc * (uint64_t)D;
+        const ft_mc *const c = &mc[i];
+        m->inc = c->inc;
+        m->dinc = c->inc * (uint64_t)D;
+        m->f0 = c->f0;
+        m->numax = c->numax;
+        m->kc = c->kc;
+        m->ka = c->ka;
+        m->kb = c->kb;
+        m->kg = c->kg;
+        m->kd = c->kd;
         m->pad_[0] = m->pad_[1] = m->pad_[2] = 0u;
         clear_mode(m, D);
     }
