@@ -29,6 +29,10 @@
 /* Limit of |p| + |q| summed over the modes: beyond it GK_E_OVERFLOW (keeps every later
  * product finite) */
 #define FT_S_MAX (GK_REAL_MAX / GK_R(1048576.0))
+/* The whole-block path's stricter test: p0^2 + q0^2 + p1^2 + q1^2 <= 2^100 implies
+ * |p0| + |q0| + |p1| + |q1| <= 2 * 2^50 <= FT_S_MAX (Cauchy-Schwarz) and fails for non-finite
+ * states; a block that fails it is redone by the general path, which applies FT_S_MAX. */
+#define FT_S2_HOT GK_R(1.2676506002282294014967e30)
 
 /* cos(2 pi (k - 8)/32), k = 0..40: sin(2 pi k/32) is entry k, cos(2 pi k/32) entry k + 8 */
 static const gk_real ft_cos41[41] = {GK_R(0.0),
@@ -88,17 +92,17 @@ static void image_coef(uint64_t inc, uint32_t D, gk_real *cr, gk_real *ci)
     *ci = g * GK_SIN(ang);
 }
 
+/* -3 dB corner x = w/wn of a second-order transfer with x^2 = b + sqrt(b^2 + 1) (the frequency
+ * response: b = 1 - 2 zeta^2; the phase transfer: b = 1 + 2 zeta^2). */
+static GK_NOINLINE gk_real corner_x(gk_real b) { return GK_SQRT(b + GK_SQRT(b * b + GK_R(1.0))); }
+
 /* wn / (2 pi bw): the analog frequency response wn^2/(s^2 + 2 zeta wn s + wn^2) is -3.01 dB at
  * x = w/wn with x^2 = 1 - 2 zeta^2 + sqrt((1 - 2 zeta^2)^2 + 1). */
-static gk_real corner_ratio(gk_real zeta)
-{
-    gk_real b = GK_R(1.0) - GK_R(2.0) * zeta * zeta;
-    return GK_SQRT(b + GK_SQRT(b * b + GK_R(1.0)));
-}
+static gk_real corner_ratio(gk_real zeta) { return corner_x(GK_R(1.0) - GK_R(2.0) * zeta * zeta); }
 
 /* Tracking range about a guess f (Hz): fout/4, or less so that f +- range stays inside
  * [f/2, (f + fs/2)/2] (half-way to either band edge). */
-static gk_real hold_range(gk_real fs, uint32_t D, gk_real f)
+static GK_NOINLINE gk_real hold_range(gk_real fs, uint32_t D, gk_real f)
 {
     gk_real h = GK_R(0.25) * fs / (gk_real)D;
     if (GK_R(0.5) * f < h) h = GK_R(0.5) * f;
@@ -161,38 +165,37 @@ gk_status gk_fm_track_config_default(gk_fm_track_config *cfg)
 static int overlaps(const void *a, size_t na, const void *b, size_t nb)
 {
     const uintptr_t pa = (uintptr_t)a, pb = (uintptr_t)b;
-    return pa < pb + nb && pb < pa + na;
+    return (pa < pb + nb) & (pb < pa + na);
 }
 
-/* Image gain |C| of a guess with phase increment inc (turns * 2^64) and decimation D. */
-static gk_real image_gain(uint64_t inc, uint32_t D)
-{
-    gk_real cr, ci;
-    image_coef(inc, D, &cr, &ci);
-    return GK_SQRT(cr * cr + ci * ci);
-}
+/* Mixing-sum map and Goertzel coefficient of a guess with phase increment inc into m; returns
+ * the image gain |C|. The block sum T = p - exp(-j w) q (Goertzel) and, with the image removed,
+ * (T - C conj(T)) (2/D)/(1 - |C|^2) are linear in (p, q): m holds that map. */
+typedef struct ft_mc {
+    uint64_t inc;
+    gk_real f0, numax, kc, ka, kb, kg, kd;
+} ft_mc; /* a mode's set-up, built by init before anything is written */
 
-/* Mixing-sum map and Goertzel coefficient of a guess with phase increment inc into m. The
- * block sum T = p - exp(-j w) q (Goertzel) and, with the image removed, (T - C conj(T)) (2/D)/(1 - |C|^2)
- * are linear in (p, q): m holds that map. */
-static void mode_coef(gk_fm_track_mode *m, uint64_t inc, uint32_t D)
+static gk_real mode_coef(ft_mc *m, uint64_t inc, uint32_t D)
 {
     const gk_real w = GK_TWO_PI * gki_turns_signed(inc);
     const gk_real cw = GK_COS(w), sw = GK_SIN(w);
-    gk_real cr, ci, G;
+    gk_real cr, ci, G, c2;
     image_coef(inc, D, &cr, &ci);
-    G = GK_R(2.0) / ((gk_real)D * (GK_R(1.0) - (cr * cr + ci * ci)));
+    c2 = cr * cr + ci * ci;
+    G = GK_R(2.0) / ((gk_real)D * (GK_R(1.0) - c2));
     m->kc = GK_R(2.0) * cw;
     m->ka = (GK_R(1.0) - cr) * G;
     m->kb = -((GK_R(1.0) - cr) * cw + ci * sw) * G;
     m->kg = -ci * G;
     m->kd = ((GK_R(1.0) + cr) * sw + ci * cw) * G;
+    return GK_SQRT(c2);
 }
 
 gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
 {
-    uint64_t inc[GK_FM_TRACK_MODES_MAX] = {0u, 0u};
-    gk_real fs, fout, g, img = GK_R(0.0);
+    ft_mc mc[GK_FM_TRACK_MODES_MAX];
+    gk_real fs, fout, img = GK_R(0.0);
     ft_design d;
     uint32_t i, D, M;
     if (!t || !cfg) return GK_E_NULL;
@@ -209,12 +212,21 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
         return GK_E_CONFIG;
     fout = fs / (gk_real)D;
     if (!(cfg->bw_hz * (gk_real)GK_FM_TRACK_BW_RATIO_MIN <= fout)) return GK_E_CONFIG;
-    for (i = 0; i < M; i++) {
-        const gk_real f = cfg->f_hz[i];
-        if (!gk_finite(f) || !(f > GK_R(0.0)) || !(f < GK_R(0.5) * fs)) return GK_E_CONFIG;
-        inc[i] = gki_phase_increment(f, fs);
-        if (inc[i] == 0u) return GK_E_CONFIG;
-        g = image_gain(inc[i], D);
+    for (i = 0; i < GK_FM_TRACK_MODES_MAX; i++) {
+        /* an unused mode: guess 0, increment 0, range 0 */
+        ft_mc *const m = &mc[i];
+        const gk_real f = (i < M) ? cfg->f_hz[i] : GK_R(0.0);
+        gk_real g;
+        m->inc = 0u;
+        m->f0 = f;
+        m->numax = GK_R(0.0);
+        if (i < M) {
+            if (!gk_finite(f) || !(f > GK_R(0.0)) || !(f < GK_R(0.5) * fs)) return GK_E_CONFIG;
+            m->inc = gki_phase_increment(f, fs);
+            if (m->inc == 0u) return GK_E_CONFIG;
+            m->numax = hold_range(fs, D, f) / (fout / FT_TWO32);
+        }
+        g = mode_coef(m, m->inc, D);
         if (!(g <= GK_FM_TRACK_IMAGE_MAX)) return GK_E_CONFIG;
         if (g > img) img = g;
     }
@@ -224,7 +236,7 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
         !(FT_NU_MAX + d.kp * GK_PI < GK_R(0.99) * GK_PI) || !(d.alpha > GK_R(0.0)))
         return GK_E_CONFIG;
 
-    /* everything validated: build the instance (an unused mode: increment 0, range 0) */
+    /* everything validated: build the instance */
     t->magic = GK_MAGIC_FM_TRACK;
     t->decim = D;
     t->modes = (uint8_t)M;
@@ -241,12 +253,17 @@ gk_status gk_fm_track_init(gk_fm_track *t, const gk_fm_track_config *cfg)
     t->wn = d.wn;
     t->img = img;
     for (i = 0; i < GK_FM_TRACK_MODES_MAX; i++) {
-        gk_fm_track_mode *m = &t->m[i];
-        m->inc = inc[i];
-        m->dinc = inc[i] * (uint64_t)D;
-        m->f0 = (i < M) ? cfg->f_hz[i] : GK_R(0.0);
-        m->numax = (i < M) ? hold_range(fs, D, cfg->f_hz[i]) / t->hzpr : GK_R(0.0);
-        mode_coef(m, inc[i], D);
+        gk_fm_track_mode *const m = &t->m[i];
+        const ft_mc *const c = &mc[i];
+        m->inc = c->inc;
+        m->dinc = c->inc * (uint64_t)D;
+        m->f0 = c->f0;
+        m->numax = c->numax;
+        m->kc = c->kc;
+        m->ka = c->ka;
+        m->kb = c->kb;
+        m->kg = c->kg;
+        m->kd = c->kd;
         m->pad_[0] = m->pad_[1] = m->pad_[2] = 0u;
         clear_mode(m, D);
     }
@@ -284,10 +301,10 @@ static void goertzel_n(const gk_real *x, uint32_t m, gk_real kc, gk_real *pp, gk
     *pq = q;
 }
 
-/* sqrt(1 + u) for u in [1e-4, 1] without libm: a quadratic first guess (|error| <= 4e-3) and
- * Newton steps s <- (s + (1 + u)/s)/2 (error squared each step: 2 steps reach float rounding,
- * 3 double rounding). Off the locked path. */
-static gk_real sqrt1p_newton(gk_real u)
+/* sqrt(1 + u) for u in [0, 1] without libm: a quadratic first guess (|error| <= 4e-3, and
+ * <= 0.05 u^2) and Newton steps s <- (s + (1 + u)/s)/2 (error squared each step: 2 steps reach
+ * float rounding, 3 double rounding). Off the locked path. */
+static gk_real sqrt1p(gk_real u)
 {
     const gk_real v = GK_R(1.0) + u;
     gk_real s = GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.0857864376269) * u);
@@ -299,30 +316,41 @@ static gk_real sqrt1p_newton(gk_real u)
     return s;
 }
 
-/* sqrt(1 + u), u in [0, 1]: series below 1e-4 (error u^3/16), else Newton. */
-static gk_real sqrt1p(gk_real u)
-{
-    if (u < GK_R(1e-4)) return GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u);
-    return sqrt1p_newton(u);
-}
 
-/* atan2(q, i) (rad, |error| <= 0.005) and |(i, q)| for any (i, q) (acquisition, slips). */
-static gk_real phase_det_wide(gk_real i, gk_real q, gk_real *mag)
+/* atan2(q, i) (rad, |error| <= 0.005) and |(i, q)| for any (i, q) (acquisition, slips), minus
+ * the rest x (u37) of the reference phase, wrapped into [-pi, pi] (u37). Out of line: one copy
+ * for both modes, off the locked path. */
+typedef struct ft_det {
+    gk_real e, mag; /* phase error (u37), amplitude (returned in registers) */
+} ft_det;
+
+static GK_NOINLINE ft_det phase_det_wide(gk_real i, gk_real q, gk_real x)
 {
     const gk_real ax = GK_FABS(i), ay = GK_FABS(q);
     const gk_real big = (ax >= ay) ? ax : ay;
     gk_real r, a;
-    if (big == GK_R(0.0)) {
-        *mag = GK_R(0.0);
-        return GK_R(0.0);
-    }
+    ft_det d;
+    d.e = GK_R(0.0); /* no signal: no error */
+    d.mag = GK_R(0.0);
+    if (big == GK_R(0.0)) return d;
     r = ((ax >= ay) ? ay : ax) / big;
     a = r / (GK_R(1.0) + GK_R(0.28125) * r * r);
-    *mag = big * sqrt1p(r * r);
+    d.mag = big * sqrt1p(r * r);
     if (ax < ay) a = GK_R(1.5707963267948966192) - a;
     if (i < GK_R(0.0)) a = GK_PI - a;
-    return (q < GK_R(0.0)) ? -a : a;
+    a = ((q < GK_R(0.0)) ? -a : a) * FT_K37 - x;
+    if (a > FT_U37_PI) a -= FT_U37_2PI;
+    if (a < -FT_U37_PI) a += FT_U37_2PI;
+    d.e = a;
+    return d;
 }
+
+/* Expanded into each of block_end()'s two modes (offsets constant there). */
+#if defined(__GNUC__)
+#define FT_INLINE __attribute__((always_inline)) inline
+#else
+#define FT_INLINE inline
+#endif
 
 /* Phase error (u37) and amplitude of the block sum T' against the reference phase ph
  * (turns * 2^32): T' is rotated by the nearest 1/32 turn of ph (table), giving z, and the rest
@@ -332,46 +360,42 @@ static gk_real phase_det_wide(gk_real i, gk_real q, gk_real *mag)
  * r - r^3/3 + r^5/5 in float (|error| <= r^7/7 <= 6.8e-8 rad), and |z| = Re z sqrt(1 + r^2) by
  * its series to r^6 in double (relative error <= 2.3e-9), to r^4 in float (<= 2.4e-7);
  * elsewhere phase_det_wide(), the result wrapped into [-pi, pi]. */
-static gk_real phase_det(uint32_t ph, gk_real tr, gk_real ti, gk_real *mag)
+static FT_INLINE ft_det phase_det(uint32_t ph, gk_real tr, gk_real ti)
 {
     const uint32_t k = (ph + 0x04000000u) >> 27; /* 0..32 */
     const gk_real *const e = &ft_cos41[k];
     const gk_real ct = e[8], st = e[0];
     const gk_real x = (gk_real)(int32_t)(ph << 5);
     const gk_real zi = ct * tr + st * ti, zq = ct * ti - st * tr;
-    gk_real r, u, a;
     if (GK_R(0.125) * zi > GK_FABS(zq)) {
-        r = zq / zi;
-        u = r * r;
+        const gk_real r = zq / zi, u = r * r;
+        ft_det d;
 #ifdef GK_REAL_FLOAT
-        *mag = zi * (GK_R(1.0) + u * (GK_R(0.5) - GK_R(0.125) * u));
-        return r * (FT_K37 +
-                    u * (FT_K37 * GK_R(-0.33333333333333333333) + u * (FT_K37 * GK_R(0.2)))) -
-               x;
+        d.mag = zi + (zi * u) * (GK_R(0.5) - GK_R(0.125) * u);
+        d.e =
+            r * (FT_K37 + u * (FT_K37 * GK_R(-0.33333333333333333333) + u * (FT_K37 * GK_R(0.2)))) -
+            x;
 #else
-        *mag = zi * (1.0 + u * (0.5 + u * (-0.125 + 0.0625 * u)));
-        return r * (FT_K37 + (FT_K37 * 0.26666666666666666667) * u) / (1.0 + 0.6 * u) - x;
+        d.mag = zi + (zi * u) * (0.5 + u * (-0.125 + 0.0625 * u));
+        d.e = r * (FT_K37 + (FT_K37 * 0.26666666666666666667) * u) / (1.0 + 0.6 * u) - x;
 #endif
+        return d;
     }
-    a = phase_det_wide(zi, zq, mag);
-    if (*mag == GK_R(0.0)) return GK_R(0.0); /* no signal: no error */
-    a = a * FT_K37 - x;
-    if (a > FT_U37_PI) a -= FT_U37_2PI;
-    if (a < -FT_U37_PI) a += FT_U37_2PI;
-    return a;
+    return phase_det_wide(zi, zq, x);
 }
 
 /* End of a block for mode k, Goertzel states (p, q): image-free mixing sum, detector, loop,
- * lock; writes the mode's fields of *o. Returns the mode's lock state (gk_fm_track_lock). */
-static int block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_real q,
-                     gk_fm_track_out *o, uint32_t k)
+ * lock; writes the mode's fields of *o. Returns bit 0 of the mode's lock state (1: LOCKED). */
+static FT_INLINE unsigned mode_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_real q,
+                                   gk_fm_track_out *o, uint32_t k)
 {
     /* T' = (T - C conj(T)) (2/D)/(1 - |C|^2), T = sum x_n exp(j w (N-1-n)) = p - exp(-j w) q */
-    gk_real mag, nu, lm, a, df;
+    gk_real nu, lm, a, df;
     uint8_t lock = m->lock;
     /* e: arg of exp(-j theta_last) T' (u37) */
-    const gk_real e =
-        phase_det((uint32_t)(m->acc >> 32), m->ka * p + m->kb * q, m->kg * p + m->kd * q, &mag);
+    const ft_det d =
+        phase_det((uint32_t)(m->acc >> 32), m->ka * p + m->kb * q, m->kg * p + m->kd * q);
+    const gk_real e = d.e;
     nu = m->nu + t->ki * e;
     lm = m->lm + t->alpha * (GK_FABS(e) - m->lm);
     if (GK_FABS(nu) > m->numax) {
@@ -384,25 +408,53 @@ static int block_end(const gk_fm_track *t, gk_fm_track_mode *m, gk_real p, gk_re
     {
         /* phase step in turns * 2^32, the truncation residual carried to the next block, so
          * the applied phase equals the sum of the loop's steps to within 2^-32 turn */
-        const gk_real v = (nu + t->kp * e) + m->res;
+        const gk_real v = (m->res + t->kp * e) + nu;
         const int32_t iv = (int32_t)v;
         m->res = v - (gk_real)iv;
         m->acc += m->dinc + ((uint64_t)(uint32_t)iv << 32);
     }
-    a = mag * (GK_R(1.0) + t->droop * nu * nu);
-    m->amp = a;
+    a = d.mag + (d.mag * (t->droop * nu)) * nu; /* m->amp: set by the caller from *o */
     if (lock == (uint8_t)GK_FM_TRACK_LOCKED) {
         if (lm > FT_UNLOCK_U || a < t->amp_min) lock = (uint8_t)GK_FM_TRACK_LOST;
     } else if (lm < FT_LOCK_U && a >= t->amp_min) {
         lock = (uint8_t)GK_FM_TRACK_LOCKED;
     }
-    m->lock = lock;
+    m->lock = (uint8_t)lock;
     df = nu * t->hzpr;
     o->df_hz[k] = df;
     o->f_hz[k] = m->f0 + df;
     o->amp[k] = a;
     o->lock[k] = (gk_fm_track_lock)lock;
-    return (int)lock;
+    return lock & 1u;
+}
+
+/* End of a block of M modes (states p0, q0 of mode 0, p1, q1 of mode 1): one output and its
+ * all-locked flag (LOCKED is 1, ACQUIRING 0, LOST 2: the AND of bit 0 of the states is set iff
+ * all are LOCKED), also returned. One function for both paths; each caller copies the last
+ * output's flag and amplitudes to t->settled and the modes' amp (see ft_keep_last()). */
+static GK_NOINLINE int block_end(gk_fm_track *t, gk_real p0, gk_real q0, gk_real p1, gk_real q1,
+                                 gk_fm_track_out *o, uint32_t M)
+{
+    unsigned lk = mode_end(t, &t->m[0], p0, q0, o, 0u);
+    if (M == 2u) {
+        lk &= mode_end(t, &t->m[1], p1, q1, o, 1u);
+    } else {
+        o->f_hz[1] = GK_R(0.0);
+        o->df_hz[1] = GK_R(0.0);
+        o->amp[1] = GK_R(0.0);
+        o->lock[1] = GK_FM_TRACK_ACQUIRING;
+    }
+    o->locked = (int)lk;
+    return (int)lk;
+}
+
+/* The state that only gk_fm_track_get() and the status of a call without output read: from the
+ * last output o. */
+static void ft_keep_last(gk_fm_track *t, const gk_fm_track_out *o)
+{
+    t->settled = (uint8_t)o->locked;
+    t->m[0].amp = o->amp[0];
+    t->m[1].amp = o->amp[1];
 }
 
 /* Both modes over whole blocks from a block start (x -> mode 0, y -> mode 1): the hot path.
@@ -414,17 +466,17 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
 {
     const uint32_t D = t->decim;
     const gk_real k0 = t->m[0].kc, k1 = t->m[1].kc, zero = GK_R(0.0);
-    size_t b;
+    gk_fm_track_out *const o0 = o, *const oe = o + nb;
     int all = 1;
-    for (b = 0; b < nb; b++) {
+    for (; o != oe; o++) {
         gk_real p0, q0, p1, q1;
-        int lk;
-        /* the first D mod 4 samples from the zero states, with the roundings of goertzel_n's
-         * steps ((x + k s1) - s2 with s2 = +0 is x + k s1 exactly) */
+        /* the first D mod 4 samples from the zero states, with the values of goertzel_n's
+         * steps ((x + k s1) - s2 with s2 = +0 is x + k s1 exactly; with s1 = +0 it is x, up to
+         * the sign of a zero) */
         p0 = q0 = p1 = q1 = zero;
         if (D & 2u) {
-            q0 = x[0] + k0 * zero;
-            q1 = y[0] + k1 * zero;
+            q0 = x[0];
+            q1 = y[0];
             p0 = x[1] + k0 * q0;
             p1 = y[1] + k1 * q1;
             x += 2;
@@ -439,9 +491,32 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
             x++;
             y++;
         }
-        if (D >= 4u) {
-            const gk_real *const xe = x + (D & ~3u);
+        if (D & 4u) {
+            q0 = (x[0] + k0 * p0) - q0;
+            q1 = (y[0] + k1 * p1) - q1;
+            p0 = (x[1] + k0 * q0) - p0;
+            p1 = (y[1] + k1 * q1) - p1;
+            q0 = (x[2] + k0 * p0) - q0;
+            q1 = (y[2] + k1 * p1) - q1;
+            p0 = (x[3] + k0 * q0) - p0;
+            p1 = (y[3] + k1 * q1) - p1;
+            x += 4;
+            y += 4;
+        }
+        if (D >= 8u) {
+            /* the rest, a multiple of 8 */
+            const gk_real *const xe = x + (D & ~7u);
             do {
+                q0 = (x[0] + k0 * p0) - q0;
+                q1 = (y[0] + k1 * p1) - q1;
+                p0 = (x[1] + k0 * q0) - p0;
+                p1 = (y[1] + k1 * q1) - p1;
+                q0 = (x[2] + k0 * p0) - q0;
+                q1 = (y[2] + k1 * p1) - q1;
+                p0 = (x[3] + k0 * q0) - p0;
+                p1 = (y[3] + k1 * q1) - p1;
+                x += 4;
+                y += 4;
                 q0 = (x[0] + k0 * p0) - q0;
                 q1 = (y[0] + k1 * p1) - q1;
                 p0 = (x[1] + k0 * q0) - p0;
@@ -454,17 +529,29 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
                 y += 4;
             } while (x != xe);
         }
-        if (!((GK_FABS(p0) + GK_FABS(q0)) + (GK_FABS(p1) + GK_FABS(q1)) <= FT_S_MAX)) break;
-        /* LOCKED is 1, ACQUIRING 0, LOST 2: bit 0 of the AND is set iff both are LOCKED */
-        lk = block_end(t, &t->m[0], p0, q0, o, 0u);
-        lk &= block_end(t, &t->m[1], p1, q1, o, 1u) & 1;
-        o->locked = lk;
-        t->settled = (uint8_t)lk;
-        all &= lk;
-        o++;
+        if (!((p0 * p0 + q0 * q0) + (p1 * p1 + q1 * q1) <= FT_S2_HOT)) break;
+        all &= block_end(t, p0, q0, p1, q1, o, 2u);
     }
+    if (o != o0) ft_keep_last(t, o - 1);
     *lk_all &= all;
-    return b;
+    return (size_t)(o - o0);
+}
+
+/* Goertzel states st (as in run()) of the M modes after m more samples; returns the sum of
+ * their magnitudes (run()'s limit test). Out of line: run() calls it for a segment and for its
+ * finite prefix. */
+static GK_NOINLINE gk_real segment(const gk_fm_track *t, const gk_real *x, const gk_real *y,
+                                   uint32_t m, gk_real *st)
+{
+    gk_real a = GK_R(0.0);
+    uint32_t i;
+    for (i = 0; i < (uint32_t)t->modes; i++) {
+        st[2u * i] = t->m[i].p;
+        st[2u * i + 1u] = t->m[i].q;
+        goertzel_n(i ? y : x, m, t->m[i].kc, &st[2u * i], &st[2u * i + 1u]);
+        a += GK_FABS(st[2u * i]) + GK_FABS(st[2u * i + 1u]);
+    }
+    return a;
 }
 
 /* The processing loop: whole blocks of both modes through run_blocks2(); otherwise segments of
@@ -493,14 +580,7 @@ static gk_status run(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t 
         if ((size_t)(xe - x) < (size_t)m) m = (uint32_t)(xe - x);
         for (j = 0; j < 2u; j++) {
             /* pass 0: the segment; pass 1: the prefix before the first non-finite sample */
-            gk_real a = GK_R(0.0);
-            for (i = 0; i < M; i++) {
-                st[2u * i] = t->m[i].p;
-                st[2u * i + 1u] = t->m[i].q;
-                goertzel_n(i ? y : x, m, t->m[i].kc, &st[2u * i], &st[2u * i + 1u]);
-                a += GK_FABS(st[2u * i]) + GK_FABS(st[2u * i + 1u]);
-            }
-            if (a <= FT_S_MAX) break;
+            if (segment(t, x, y, m, st) <= FT_S_MAX) break;
             if (j == 1u) {
                 m = 0u; /* the finite prefix itself overflows */
                 status = GK_E_OVERFLOW;
@@ -520,24 +600,15 @@ static gk_status run(gk_fm_track *t, const gk_real *x, const gk_real *y, size_t 
             t->m[i].q = st[2u * i + 1u];
         }
         if (t->blk_left == 0u) {
-            int lk = 1;
+            const gk_real z = GK_R(0.0);
+            lk_all &=
+                block_end(t, st[0], st[1], (M == 2u) ? st[2] : z, (M == 2u) ? st[3] : z, o, M);
+            ft_keep_last(t, o);
             for (i = 0; i < M; i++) {
-                if (block_end(t, &t->m[i], st[2u * i], st[2u * i + 1u], o, i) !=
-                    (int)GK_FM_TRACK_LOCKED)
-                    lk = 0;
                 t->m[i].p = GK_R(0.0);
                 t->m[i].q = GK_R(0.0);
             }
-            if (M == 1u) {
-                o->f_hz[1] = GK_R(0.0);
-                o->df_hz[1] = GK_R(0.0);
-                o->amp[1] = GK_R(0.0);
-                o->lock[1] = GK_FM_TRACK_ACQUIRING;
-            }
-            o->locked = lk;
             t->blk_left = D;
-            t->settled = (uint8_t)lk;
-            lk_all &= lk;
             o++;
         }
     }
@@ -618,7 +689,7 @@ gk_status gk_fm_track_design(const gk_fm_track *t, gk_fm_track_info *info)
     /* phase transfer (2 z wn s + wn^2)/(s^2 + 2 z wn s + wn^2): -3 dB at
      * x^2 = 1 + 2 z^2 + sqrt((1 + 2 z^2)^2 + 1) */
     b = GK_R(1.0) + GK_R(2.0) * z * z;
-    info->phase_bw_hz = fn * GK_SQRT(b + GK_SQRT(b * b + GK_R(1.0)));
+    info->phase_bw_hz = fn * corner_x(b);
     info->noise_bw_hz = GK_R(0.5) * wn * (z + GK_R(1.0) / (GK_R(4.0) * z));
     info->lock_in_hz = GK_R(2.0) * z * fn;
     info->hold_hz = GK_R(0.25) * fout;
