@@ -67,6 +67,9 @@ CVG_ALWAYS_INLINE void cvg_two_prod(gk_real a, gk_real b, gk_real *p, gk_real *e
     *e = ((ah * bh - *p) + ah * bl + al * bh) + al * bl;
 }
 
+/* the same, out of line (cold paths) */
+void gki_cvg_two_prod(gk_real a, gk_real b, gk_real *p, gk_real *e);
+
 CVG_ALWAYS_INLINE void cvg_two_sum(gk_real a, gk_real b, gk_real *s, gk_real *e)
 {
     gk_real z, bp;

@@ -21,14 +21,17 @@
  * ulp(w)). Where |q| < w^2/2 the fast value has lost bits to cancellation and q is recomputed
  * from the double-length omega^2 and kappa: near the critical rate the segment solution is
  * sensitive to the ABSOLUTE error of q times h^2. */
+/* cvg_two_prod out of line (flash: the cold callers share one copy) */
+void gki_cvg_two_prod(gk_real a, gk_real b, gk_real *p, gk_real *e) { cvg_two_prod(a, b, p, e); }
+
 gk_real gki_cvg_q2(const cvg_par *par, gk_real w, gk_real wlo)
 {
     gk_real q = par->o2h - par->kh * (w * w);
     if (GK_FABS(q) < GK_R(0.5) * par->o2h && GK_FABS(w) < CVG_SPLIT_MAX) {
         gk_real w2, w2e, p, e;
-        cvg_two_prod(w, w, &w2, &w2e);
+        gki_cvg_two_prod(w, w, &w2, &w2e);
         w2e += GK_R(2.0) * w * wlo;
-        cvg_two_prod(par->kh, w2, &p, &e);
+        gki_cvg_two_prod(par->kh, w2, &p, &e);
         e += par->kh * w2e + par->kl * w2;
         q = (par->o2h - p) + (par->o2l - e);
     }
@@ -46,10 +49,10 @@ gk_status gki_cvg_par_make(cvg_par *par, gk_real K, gk_real omega)
     par->kappa = (GK_R(1.0) - K) * (GK_R(1.0) + K);
     if (par->kappa < GK_R(0.0)) par->kappa = GK_R(0.0);
     par->skappa = GK_SQRT(par->kappa);
-    cvg_two_prod(omega, omega, &par->o2h, &par->o2l);
+    gki_cvg_two_prod(omega, omega, &par->o2h, &par->o2l);
     {
         gk_real k2, k2e, s1, s1e;
-        cvg_two_prod(K, K, &k2, &k2e);
+        gki_cvg_two_prod(K, K, &k2, &k2e);
         cvg_two_sum(GK_R(1.0), -k2, &s1, &s1e);
         s1e -= k2e;
         cvg_two_sum(s1, s1e, &par->kh, &par->kl);
@@ -160,15 +163,14 @@ gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real ph
         /* C = sum (-a)^n/(2n)!, S = sum (-a)^n/(2n+1)!, n <= 7 (float: n <= 4): truncation
          * below 1e-19 (float 3e-13) */
 #ifdef GK_REAL_FLOAT
-        gk_real S;
-        C = GK_R(1.0) -
-            a * (GK_R(1.0) / GK_R(2.0)) *
-                (GK_R(1.0) -
-                 a / GK_R(12.0) * (GK_R(1.0) - a / GK_R(30.0) * (GK_R(1.0) - a / GK_R(56.0))));
-        S = GK_R(1.0) -
-            a / GK_R(6.0) *
-                (GK_R(1.0) -
-                 a / GK_R(20.0) * (GK_R(1.0) - a / GK_R(42.0) * (GK_R(1.0) - a / GK_R(72.0))));
+        /* Horner from n = 4 down (flash): C = 1 - a/(2n(2n-1)) C, S = 1 - a/((2n+1)2n) S,
+         * denominators exact; the same operations as the written-out double form */
+        gk_real S = GK_R(1.0), k;
+        C = GK_R(1.0);
+        for (k = GK_R(8.0); k > GK_R(0.0); k -= GK_R(2.0)) {
+            C = GK_R(1.0) - a / (k * (k - GK_R(1.0))) * C;
+            S = GK_R(1.0) - a / (k * (k + GK_R(1.0))) * S;
+        }
 #else
         gk_real S;
         C = GK_R(1.0) -

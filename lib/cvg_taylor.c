@@ -42,7 +42,10 @@
 #endif
 /* |entries| above this count as overflow of the transition matrix. */
 
-/* -1/(m(m-1)) for m = 2..CVG_MMAX - 1 (negated: the recurrence needs no separate negation) */
+#ifndef GK_REAL_FLOAT
+/* -1/(m(m-1)) for m = 2..CVG_MMAX - 1 (negated: the recurrence needs no separate negation).
+ * Double build only: the float build divides by -m(m-1), formed exactly from m in the loop
+ * (flash; the quotient is correctly rounded) */
 static const gk_real ninv_mm1[CVG_MMAX - 2] = {
     GK_R(-0.5),
     GK_R(-0.16666666666666666),
@@ -82,7 +85,6 @@ static const gk_real ninv_mm1[CVG_MMAX - 2] = {
     GK_R(-0.00075075075075075074),
     GK_R(-0.00071123755334281653),
     GK_R(-0.00067476383265856947),
-#ifndef GK_REAL_FLOAT
     GK_R(-0.00064102564102564103),
     GK_R(-0.00060975609756097561),
     GK_R(-0.00058072009291521487),
@@ -91,8 +93,15 @@ static const gk_real ninv_mm1[CVG_MMAX - 2] = {
     GK_R(-0.00050505050505050505),
     GK_R(-0.00048309178743961351),
     GK_R(-0.00046253469010175765),
-#endif
 };
+/* a_m from the recurrence sum x: even index m, odd index m + 1 (me = m) */
+#define CVG_COEF_E(x) ((x) * ninv_mm1[m - 2])
+#define CVG_COEF_O(x) ((x) * ninv_mm1[m - 1])
+#else
+/* -m(m-1) and -(m+1)m are exact in float for m < 4096 */
+#define CVG_COEF_E(x) ((x) / (me - me * me))
+#define CVG_COEF_O(x) ((x) / (-me - me * me))
+#endif
 
 
 /* One centred Taylor sub-step in the scaled variable s: P = Phi_s(-1 -> +1). External
@@ -101,20 +110,15 @@ static const gk_real ninv_mm1[CVG_MMAX - 2] = {
 void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
 {
 #ifdef GK_REAL_FLOAT
-    /* m = 2, 3 written out: u starts (a_0, a_1) = (1, 0) and v (0, 1), so the products with
-     * those zeros and ones drop out; the loop from m = 4 on (its products with the remaining
-     * zeros and ones of the history are exact). Same values and the same order of the sums as
-     * the loop from m = 2 would give. */
-    gk_real u2 = Q0 * ninv_mm1[0], u3 = Q1 * ninv_mm1[1], v3 = Q0 * ninv_mm1[1]; /* v_2 = 0 */
-    /* even/odd sums of a_m and of m*a_m */
-    gk_real ue = GK_R(1.0) + u2, uo = u3, ude = GK_R(2.0) * u2, udo = GK_R(3.0) * u3;
-    gk_real ve = GK_R(0.0), vo = GK_R(1.0) + v3, vde = GK_R(0.0);
-    gk_real vdo = GK_R(1.0) + GK_R(3.0) * v3;
-    /* history a_{m-1..m-4} of u (a) and v (b) before m = 4 */
-    gk_real a1 = u3, a2 = u2, a3 = GK_R(0.0), a4 = GK_R(1.0);
-    gk_real b1 = v3, b2 = GK_R(0.0), b3 = GK_R(1.0), b4 = GK_R(0.0);
-    gk_real me = GK_R(4.0);
-    int m = 4;
+    /* the loop from m = 2 (flash): u starts (a_0, a_1) = (1, 0) and v (0, 1), with zero
+     * coefficients below index 0; the stop test cannot end the loop at m = 2 (b_1 = 1) */
+    gk_real ue = GK_R(1.0), uo = GK_R(0.0), ude = GK_R(0.0), udo = GK_R(0.0);
+    gk_real ve = GK_R(0.0), vo = GK_R(1.0), vde = GK_R(0.0), vdo = GK_R(1.0);
+    /* history a_{m-1..m-4} of u (a) and v (b) before m = 2 */
+    gk_real a1 = GK_R(0.0), a2 = GK_R(1.0), a3 = GK_R(0.0), a4 = GK_R(0.0);
+    gk_real b1 = GK_R(1.0), b2 = GK_R(0.0), b3 = GK_R(0.0), b4 = GK_R(0.0);
+    gk_real me = GK_R(2.0);
+    int m = 2;
 #else
     /* m = 2..5 written out (double build; the float build, for flash, only m = 2, 3): u starts
      * (a_0, a_1) = (1, 0) and v (0, 1), so the products with those zeros and ones drop out.
@@ -144,15 +148,15 @@ void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
     for (; m < CVG_MMAX; m += 2) {
         gk_real ae, be, ao, bo, mo = me + GK_R(1.0);
         /* even index m */
-        ae = (Q0 * a2 + Q1 * a3 + Q2 * a4) * ninv_mm1[m - 2];
-        be = (Q0 * b2 + Q1 * b3 + Q2 * b4) * ninv_mm1[m - 2];
+        ae = CVG_COEF_E(Q0 * a2 + Q1 * a3 + Q2 * a4);
+        be = CVG_COEF_E(Q0 * b2 + Q1 * b3 + Q2 * b4);
         ue += ae;
         ude += me * ae;
         ve += be;
         vde += me * be;
         /* odd index m+1: history shifted by one (a_{m-1}, a_{m-2}, a_{m-3}) */
-        ao = (Q0 * a1 + Q1 * a2 + Q2 * a3) * ninv_mm1[m - 1];
-        bo = (Q0 * b1 + Q1 * b2 + Q2 * b3) * ninv_mm1[m - 1];
+        ao = CVG_COEF_O(Q0 * a1 + Q1 * a2 + Q2 * a3);
+        bo = CVG_COEF_O(Q0 * b1 + Q1 * b2 + Q2 * b3);
         uo += ao;
         udo += mo * ao;
         vo += bo;
@@ -200,8 +204,9 @@ static gk_real growth_exponent(const cvg_par *par, gk_real wa, gk_real wb, gk_re
     if (par->kappa <= GK_R(0.0) || dw == GK_R(0.0)) return GK_R(0.0);
     ga = grow_G(par, GK_FABS(wa));
     gb = grow_G(par, GK_FABS(wb));
-    if ((wa < GK_R(0.0) && wb > GK_R(0.0)) || (wa > GK_R(0.0) && wb < GK_R(0.0)))
-        g = ga + gb; /* |W| runs down to 0 and up again */
+    /* |W| runs down to 0 and up again (an end at 0 has G = 0: either form) */
+    if ((wa < GK_R(0.0)) != (wb < GK_R(0.0)))
+        g = ga + gb;
     else
         g = GK_FABS(gb - ga);
     return g * (len / dw);
@@ -225,7 +230,8 @@ unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len_s, gk_real wa, gk_
     gk_real G2 = par->kappa * c * c;
     gk_real nr, x, M;
     unsigned n;
-    if ((wa < GK_R(0.0) && wb > GK_R(0.0)) || (wa > GK_R(0.0) && wb < GK_R(0.0))) {
+    /* the rate crosses 0 (an end at 0 has q = omega^2 already: either form) */
+    if ((wa < GK_R(0.0)) != (wb < GK_R(0.0))) {
         gk_real o2 = par->omega * par->omega;
         if (o2 > maxq) maxq = o2;
     }
@@ -279,7 +285,7 @@ CVG_INLINE void sub_at(const cvg_par *par, gk_real wa, gk_real c, gk_real tm, gk
     if (GK_FABS(qm) < GK_R(0.5) * par->o2h) {
         /* near the critical rate: rate at the centre as an unevaluated sum, q from it */
         gk_real de, wl;
-        cvg_two_prod(c, tm, &d, &de);
+        gki_cvg_two_prod(c, tm, &d, &de);
         cvg_two_sum(wa, d, &wm, &wl);
         qm = gki_cvg_q2(par, wm, wl + de);
     }
