@@ -39,7 +39,22 @@ static gk_status check_proc(const gk_cvg *s)
     return GK_OK;
 }
 
-#define CVG_OVL(s, p, n) cvg_overlaps((s), sizeof(gk_cvg), (p), (n))
+/* p[0, n) overlaps *s (one out-of-line copy of the test: flash) */
+CVG_NOINLINE static int cvg_ovl(const gk_cvg *s, const void *p, size_t n)
+{
+    return cvg_overlaps(s, sizeof(gk_cvg), p, n);
+}
+#define CVG_OVL(s, p, n) cvg_ovl((s), (p), (n))
+
+/* The checks of a call with one output p of n bytes, in the contract's order: the instance
+ * (check, or check_proc when proc), p not NULL, p outside *s */
+static gk_status check_out(const gk_cvg *s, int proc, const void *p, size_t n)
+{
+    gk_status st = proc ? check_proc(s) : check(s);
+    if (st != GK_OK) return st;
+    if (p == NULL) return GK_E_NULL;
+    return CVG_OVL(s, p, n) ? GK_E_ALIAS : GK_OK;
+}
 
 /* (hi, lo) += d with renormalisation (hi = fl(hi + lo)). */
 static void comp_add(gk_real *hi, gk_real *lo, gk_real d)
@@ -171,8 +186,9 @@ gk_status gk_cvg_reset(gk_cvg *s)
     return GK_OK;
 }
 
-/* o = {y1, y2, y1', y2'} = Phi applied to (y1, y1') and (y2, y2'); o may be phi (read first) */
-static void phi_apply(const gk_real phi[4], const gk_real y[2], const gk_real yd[2], gk_real o[4])
+/* o = {y1, y2, y1', y2'} = Phi applied to (y1, y1') and (y2, y2'); o may be phi (read first);
+ * one copy for the step and gk_cvg_eval (flash) */
+CVG_NOINLINE static void phi_apply(const gk_real phi[4], const gk_real y[2], const gk_real yd[2], gk_real o[4])
 {
     gk_real p0 = phi[0], p1 = phi[1], p2 = phi[2], p3 = phi[3];
     gk_real y0 = y[0], y1 = y[1], d0 = yd[0], d1 = yd[1];
@@ -276,10 +292,8 @@ gk_status gk_cvg_get(const gk_cvg *s, gk_real x[4])
 
 gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])
 {
-    gk_status st = check(s);
+    gk_status st = check_out(s, 0, x, 4u * sizeof(gk_real));
     if (st != GK_OK) return st;
-    if (x == NULL) return GK_E_NULL;
-    if (CVG_OVL(s, x, 4u * sizeof(gk_real))) return GK_E_ALIAS;
     if (!CVG_FINITE(w_next)) return GK_E_INVALID;
     readout(s->par.K, s->g_hi, s->g_lo, s->y, s->yd, w_next, x);
     /* y, y' are finite; the velocity y' + K W J y can still overflow */
@@ -304,10 +318,8 @@ gk_status gk_cvg_eval(const gk_cvg *s, gk_real tau, gk_real x[4])
 {
     cvg_seg sg;
     gk_cvg_info info;
-    gk_status st = check_proc(s);
+    gk_status st = check_out(s, 1, x, 4u * sizeof(gk_real));
     if (st != GK_OK) return st;
-    if (x == NULL) return GK_E_NULL;
-    if (CVG_OVL(s, x, 4u * sizeof(gk_real))) return GK_E_ALIAS;
     if (!CVG_FINITE(tau)) return GK_E_INVALID;
     if (!s->has_seg) return GK_E_NOT_INIT;
     if (!(tau >= GK_R(0.0)) || !(tau <= s->s_h)) return GK_E_RANGE;
@@ -348,10 +360,8 @@ gk_status gk_cvg_get_rotating(const gk_cvg *s, gk_real yy[4], gk_real *gamma)
 
 gk_status gk_cvg_time(const gk_cvg *s, gk_real *t)
 {
-    gk_status st = check(s);
+    gk_status st = check_out(s, 0, t, sizeof(gk_real));
     if (st != GK_OK) return st;
-    if (t == NULL) return GK_E_NULL;
-    if (CVG_OVL(s, t, sizeof(gk_real))) return GK_E_ALIAS;
     *t = s->t_hi + s->t_lo;
     return GK_OK;
 }
@@ -381,25 +391,23 @@ gk_status gk_cvg_wave_of(const gk_real x[4], gk_real nu, gk_cvg_wave *out)
     rs = GK_HYPOT(o[2], o[3]);
     amp = GK_SQRT(GK_R(0.5) * (o[0] + rs)); /* >= sqrt(E/2) > 0.35, or 0 when m = 0 */
     /* |R|, |S|, |Q| <= E: only E decides whether the true result overflows */
-    if (!CVG_FIN(GK_LDEXP(o[0], 2 * e))) return GK_E_OVERFLOW;
+    rs = GK_LDEXP(o[0], 2 * e);
+    if (!CVG_FIN(rs)) return GK_E_OVERFLOW;
+    out->E = rs;
+    out->Q = GK_LDEXP(o[1], 2 * e);
+    out->R = GK_LDEXP(o[2], 2 * e);
+    out->S = GK_LDEXP(o[3], 2 * e);
     out->theta = GK_R(0.25) * GK_ATAN2(o[3], o[2]);
     out->amp = GK_LDEXP(amp, e);
     out->quad = amp > GK_R(0.0) ? GK_LDEXP(o[1] / (GK_R(2.0) * amp), e) : GK_R(0.0);
-    for (i = 0; i < 4; i++) o[i] = GK_LDEXP(o[i], 2 * e);
-    out->E = o[0];
-    out->Q = o[1];
-    out->R = o[2];
-    out->S = o[3];
     return GK_OK;
 }
 
 gk_status gk_cvg_wave_params(const gk_cvg *s, gk_cvg_wave_frame frame, gk_real nu, gk_cvg_wave *out)
 {
     gk_real x[4];
-    gk_status st = check(s);
+    gk_status st = check_out(s, 0, out, sizeof(*out));
     if (st != GK_OK) return st;
-    if (out == NULL) return GK_E_NULL;
-    if (CVG_OVL(s, out, sizeof(*out))) return GK_E_ALIAS;
     if (frame != GK_CVG_WAVE_PICKOFF && frame != GK_CVG_WAVE_COMOVING) return GK_E_RANGE;
     if (!CVG_FINITE(nu)) return GK_E_INVALID;
     if (nu < GK_R(0.0)) return GK_E_RANGE;
@@ -419,11 +427,9 @@ gk_status gk_cvg_wave_params(const gk_cvg *s, gk_cvg_wave_frame frame, gk_real n
 gk_status gk_cvg_phi(const gk_cvg *s, gk_real h, gk_real w0, gk_real w1, gk_real phi[4],
                      gk_cvg_info *info)
 {
-    gk_status st = check_proc(s);
+    gk_status st = check_out(s, 1, phi, 4u * sizeof(gk_real));
     if (st != GK_OK) return st;
-    if (phi == NULL) return GK_E_NULL;
-    if (CVG_OVL(s, phi, 4u * sizeof(gk_real)) || (info != NULL && CVG_OVL(s, info, sizeof(*info))))
-        return GK_E_ALIAS;
+    if (info != NULL && CVG_OVL(s, info, sizeof(*info))) return GK_E_ALIAS;
     st = seg_check(h, w0, w1);
     if (st != GK_OK) return st;
     {
@@ -440,10 +446,8 @@ gk_status gk_cvg_phi(const gk_cvg *s, gk_real h, gk_real w0, gk_real w1, gk_real
 
 gk_status gk_cvg_last_info(const gk_cvg *s, gk_cvg_info *info)
 {
-    gk_status st = check(s);
+    gk_status st = check_out(s, 0, info, sizeof(*info));
     if (st != GK_OK) return st;
-    if (info == NULL) return GK_E_NULL;
-    if (CVG_OVL(s, info, sizeof(*info))) return GK_E_ALIAS;
     *info = s->info;
     return GK_OK;
 }
