@@ -163,14 +163,15 @@ gk_status gki_cvg_phi_const(const cvg_par *par, gk_real h, gk_real w, gk_real ph
         /* C = sum (-a)^n/(2n)!, S = sum (-a)^n/(2n+1)!, n <= 7 (float: n <= 4): truncation
          * below 1e-19 (float 3e-13) */
 #ifdef GK_REAL_FLOAT
-        /* Horner from n = 4 down (flash): C = 1 - a/(2n(2n-1)) C, S = 1 - a/((2n+1)2n) S,
-         * denominators exact; the same operations as the written-out double form */
-        gk_real S = GK_R(1.0), k;
-        C = GK_R(1.0);
-        for (k = GK_R(8.0); k > GK_R(0.0); k -= GK_R(2.0)) {
-            C = GK_R(1.0) - a / (k * (k - GK_R(1.0))) * C;
-            S = GK_R(1.0) - a / (k * (k + GK_R(1.0))) * S;
-        }
+        gk_real S;
+        C = GK_R(1.0) -
+            a * (GK_R(1.0) / GK_R(2.0)) *
+                (GK_R(1.0) -
+                 a / GK_R(12.0) * (GK_R(1.0) - a / GK_R(30.0) * (GK_R(1.0) - a / GK_R(56.0))));
+        S = GK_R(1.0) -
+            a / GK_R(6.0) *
+                (GK_R(1.0) -
+                 a / GK_R(20.0) * (GK_R(1.0) - a / GK_R(42.0) * (GK_R(1.0) - a / GK_R(72.0))));
 #else
         gk_real S;
         C = GK_R(1.0) -

@@ -107,80 +107,125 @@ static const gk_real ninv_mm1[CVG_MMAX - 2] = {
 /* One centred Taylor sub-step in the scaled variable s: P = Phi_s(-1 -> +1). External
  * linkage so that it is not inlined: its 20 live reals then do not share a frame with the
  * set-up code that calls log/cbrt (worst-case stack). */
+/* One lane i of the loop body: even index m, then odd m + 1 (history shifted by one), then
+ * the shift by two. Size-optimised builds (the firmware, -Os) write the two lanes out: with
+ * constant indices the arrays become registers. Otherwise a loop over the lanes, which a
+ * vectorising compiler runs in one pass of two-element vectors (GCC -O2 on x86-64: the
+ * series in about 0.6 of the scalar instructions). The values are the same either way. */
+#define CVG_EVEN(i)                                                                              \
+    do {                                                                                         \
+        ae[i] = CVG_COEF_E(Q0 * h2[i] + Q1 * h3[i] + Q2 * h4[i]);                               \
+        e[i] += ae[i];                                                                           \
+        de[i] += me * ae[i];                                                                     \
+    } while (0)
+#define CVG_ODD(i)                                                                               \
+    do {                                                                                         \
+        ao[i] = CVG_COEF_O(Q0 * h1[i] + Q1 * h2[i] + Q2 * h3[i]);                               \
+        o[i] += ao[i];                                                                           \
+        dd[i] += mo * ao[i];                                                                     \
+    } while (0)
+#define CVG_SHIFT(i)                                                                             \
+    do {                                                                                         \
+        h4[i] = h2[i];                                                                           \
+        h3[i] = h1[i];                                                                           \
+        h2[i] = ae[i];                                                                           \
+        h1[i] = ao[i];                                                                           \
+    } while (0)
+
 void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
 {
-#ifdef GK_REAL_FLOAT
-    /* the loop from m = 2 (flash): u starts (a_0, a_1) = (1, 0) and v (0, 1), with zero
-     * coefficients below index 0; the stop test cannot end the loop at m = 2 (b_1 = 1) */
-    gk_real ue = GK_R(1.0), uo = GK_R(0.0), ude = GK_R(0.0), udo = GK_R(0.0);
-    gk_real ve = GK_R(0.0), vo = GK_R(1.0), vde = GK_R(0.0), vdo = GK_R(1.0);
-    /* history a_{m-1..m-4} of u (a) and v (b) before m = 2 */
-    gk_real a1 = GK_R(0.0), a2 = GK_R(1.0), a3 = GK_R(0.0), a4 = GK_R(0.0);
-    gk_real b1 = GK_R(1.0), b2 = GK_R(0.0), b3 = GK_R(0.0), b4 = GK_R(0.0);
-    gk_real me = GK_R(2.0);
-    int m = 2;
-#else
-    /* m = 2..5 written out (double build; the float build, for flash, only m = 2, 3): u starts
-     * (a_0, a_1) = (1, 0) and v (0, 1), so the products with those zeros and ones drop out.
-     * Same values and the same order of the sums as the loop would give (the result is
-     * unchanged; only the multiplications by 0 and 1 are saved). */
-    gk_real u2 = Q0 * ninv_mm1[0], u3 = Q1 * ninv_mm1[1];
-    gk_real u4 = (Q0 * u2 + Q2) * ninv_mm1[2], u5 = (Q0 * u3 + Q1 * u2) * ninv_mm1[3];
-    gk_real v3 = Q0 * ninv_mm1[1], v4 = Q1 * ninv_mm1[2]; /* v_2 = 0 */
-    gk_real v5 = (Q0 * v3 + Q2) * ninv_mm1[3];
-    /* even/odd sums of a_m and of m*a_m */
-    gk_real ue = (GK_R(1.0) + u2) + u4, uo = u3 + u5;
-    gk_real ude = GK_R(2.0) * u2 + GK_R(4.0) * u4, udo = GK_R(3.0) * u3 + GK_R(5.0) * u5;
-    gk_real ve = v4, vo = (GK_R(1.0) + v3) + v5;
-    gk_real vde = GK_R(4.0) * v4, vdo = (GK_R(1.0) + GK_R(3.0) * v3) + GK_R(5.0) * v5;
-    /* history a_{m-1..m-4} of u (a) and v (b) before m = 6 */
-    gk_real a1 = u5, a2 = u4, a3 = u3, a4 = u2;
-    gk_real b1 = v5, b2 = v4, b3 = v3, b4 = GK_R(0.0);
-    gk_real me = GK_R(6.0);
+    /* The two solutions u (lane 0: a_0, a_1 = 1, 0) and v (lane 1: 0, 1) run in lanes of
+     * two-element arrays with the same operations per lane (a compiler may pair the lanes in
+     * vector registers; the values are those of two scalar recurrences). e, o: even/odd sums of
+     * a_m; de, dd: even/odd sums of m*a_m; h1..h4: the history a_{m-1..m-4}. */
+    gk_real e[2], o[2], de[2], dd[2], h1[2], h2[2], h3[2], h4[2], me;
     int m;
-    if (GK_R(5.0) *
-            (GK_FABS(a1) + GK_FABS(a2) + GK_FABS(a3) + GK_FABS(b1) + GK_FABS(b2) + GK_FABS(b3)) <
-        CVG_TAYLOR_TOL)
-        m = CVG_MMAX; /* the test of the loop at m = 4: done */
-    else
-        m = 6;
+#ifndef __OPTIMIZE_SIZE__
+    int i;
+#endif
+#ifdef GK_REAL_FLOAT
+    /* m = 2, 3 written out: the products with the zeros and ones of the start drop out */
+    {
+        gk_real u2 = Q0 * GK_R(-0.5), u3 = Q1 / GK_R(-6.0), v3 = Q0 / GK_R(-6.0); /* v_2 = 0 */
+        e[0] = GK_R(1.0) + u2;
+        o[0] = u3;
+        de[0] = GK_R(2.0) * u2;
+        dd[0] = GK_R(3.0) * u3;
+        e[1] = GK_R(0.0);
+        o[1] = GK_R(1.0) + v3;
+        de[1] = GK_R(0.0);
+        dd[1] = GK_R(1.0) + GK_R(3.0) * v3;
+        h1[0] = u3;
+        h2[0] = u2;
+        h3[0] = GK_R(0.0);
+        h4[0] = GK_R(1.0);
+        h1[1] = v3;
+        h2[1] = GK_R(0.0);
+        h3[1] = GK_R(1.0);
+        h4[1] = GK_R(0.0);
+        me = GK_R(4.0);
+        m = 4;
+    }
+#else
+    /* m = 2..5 written out: the products with the zeros and ones of the start drop out (the
+     * values and the order of the sums are those of the loop) */
+    {
+        gk_real u2 = Q0 * ninv_mm1[0], u3 = Q1 * ninv_mm1[1];
+        gk_real u4 = (Q0 * u2 + Q2) * ninv_mm1[2], u5 = (Q0 * u3 + Q1 * u2) * ninv_mm1[3];
+        gk_real v3 = Q0 * ninv_mm1[1], v4 = Q1 * ninv_mm1[2]; /* v_2 = 0 */
+        gk_real v5 = (Q0 * v3 + Q2) * ninv_mm1[3];
+        e[0] = (GK_R(1.0) + u2) + u4;
+        o[0] = u3 + u5;
+        de[0] = GK_R(2.0) * u2 + GK_R(4.0) * u4;
+        dd[0] = GK_R(3.0) * u3 + GK_R(5.0) * u5;
+        e[1] = v4;
+        o[1] = (GK_R(1.0) + v3) + v5;
+        de[1] = GK_R(4.0) * v4;
+        dd[1] = (GK_R(1.0) + GK_R(3.0) * v3) + GK_R(5.0) * v5;
+        h1[0] = u5;
+        h2[0] = u4;
+        h3[0] = u3;
+        h4[0] = u2;
+        h1[1] = v5;
+        h2[1] = v4;
+        h3[1] = v3;
+        h4[1] = GK_R(0.0);
+        me = GK_R(6.0);
+        if (GK_R(5.0) * (GK_FABS(u5) + GK_FABS(u4) + GK_FABS(u3) + GK_FABS(v5) + GK_FABS(v4) +
+                         GK_FABS(v3)) <
+            CVG_TAYLOR_TOL)
+            m = CVG_MMAX; /* the test of the loop at m = 4: done */
+        else
+            m = 6;
+    }
 #endif
     for (; m < CVG_MMAX; m += 2) {
-        gk_real ae, be, ao, bo, mo = me + GK_R(1.0);
-        /* even index m */
-        ae = CVG_COEF_E(Q0 * a2 + Q1 * a3 + Q2 * a4);
-        be = CVG_COEF_E(Q0 * b2 + Q1 * b3 + Q2 * b4);
-        ue += ae;
-        ude += me * ae;
-        ve += be;
-        vde += me * be;
-        /* odd index m+1: history shifted by one (a_{m-1}, a_{m-2}, a_{m-3}) */
-        ao = CVG_COEF_O(Q0 * a1 + Q1 * a2 + Q2 * a3);
-        bo = CVG_COEF_O(Q0 * b1 + Q1 * b2 + Q2 * b3);
-        uo += ao;
-        udo += mo * ao;
-        vo += bo;
-        vdo += mo * bo;
-        /* shift by two */
-        a4 = a2;
-        a3 = a1;
-        a2 = ae;
-        a1 = ao;
-        b4 = b2;
-        b3 = b1;
-        b2 = be;
-        b1 = bo;
+        gk_real mo = me + GK_R(1.0), ae[2], ao[2];
+#ifdef __OPTIMIZE_SIZE__
+        CVG_EVEN(0);
+        CVG_EVEN(1);
+        CVG_ODD(0);
+        CVG_ODD(1);
+        CVG_SHIFT(0);
+        CVG_SHIFT(1);
+#else
+        for (i = 0; i < 2; i++) {
+            CVG_EVEN(i);
+            CVG_ODD(i);
+            CVG_SHIFT(i);
+        }
+#endif
         me += GK_R(2.0);
         /* the next three coefficients depend on a_{m+1}, a_m, a_{m-1}; all small => done
          * (M <= RHO^2 makes the remaining terms decrease at least by a factor M/((m+2)(m+1))) */
-        if (mo * (GK_FABS(a1) + GK_FABS(a2) + GK_FABS(a3) + GK_FABS(b1) + GK_FABS(b2) +
-                  GK_FABS(b3)) <
+        if (mo * (GK_FABS(h1[0]) + GK_FABS(h2[0]) + GK_FABS(h3[0]) + GK_FABS(h1[1]) +
+                  GK_FABS(h2[1]) + GK_FABS(h3[1])) <
             CVG_TAYLOR_TOL)
             break;
     }
     {
-        gk_real up = ue + uo, um = ue - uo, usp = udo + ude, usm = udo - ude;
-        gk_real vp = ve + vo, vm = ve - vo, vsp = vdo + vde, vsm = vdo - vde;
+        gk_real up = e[0] + o[0], um = e[0] - o[0], usp = dd[0] + de[0], usm = dd[0] - de[0];
+        gk_real vp = e[1] + o[1], vm = e[1] - o[1], vsp = dd[1] + de[1], vsm = dd[1] - de[1];
         P[0] = up * vsm - vp * usm;
         P[1] = vp * um - up * vm;
         P[2] = usp * vsm - vsp * usm;
