@@ -283,7 +283,7 @@ unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len_s, gk_real wa, gk_
     nr = GK_R(0.5) * len * GK_SQRT(GK_R(3.0) * maxq) / CVG_RHO;
     if (!(nr >= GK_R(0.0) && nr < (gk_real)GK_CVG_MAX_SUBSTEPS)) return 0u;
     n = (unsigned)nr + 1u;
-    x = n == 1u ? GK_R(0.5) * len : GK_R(0.5) * len / (gk_real)n;
+    x = GK_R(0.5) * len / (gk_real)n;
     M = x * x * (maxq + x * (G1 + x * G2));
     if (M > CVG_RHO2) {
         gk_real n2 = GK_R(0.5) * len * GK_CBRT(GK_R(3.0) * G1 / CVG_RHO2);
@@ -300,21 +300,20 @@ unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len_s, gk_real wa, gk_
  * (gki_cvg_taylor_count, which the path choice uses) is at least CVG_SPLIT_MIN: CVG_PIECES
  * pieces of equal length with their own uniform counts if that needs fewer sub-steps in total
  * (|q| varies along the segment; the uniform count is sized by its largest |q|). Every sub-step
- * still has M <= RHO^2. Returns the total; *npc = pieces (1 or CVG_PIECES). */
+ * still has M <= RHO^2. Returns the total of the piece counts k (0 when a piece is beyond the
+ * cap); the caller uses them when the total is below n. */
 #define CVG_PIECES 8u
 #define CVG_SPLIT_MIN 12u
-static unsigned taylor_split(const cvg_par *par, gk_real len, gk_real wa, gk_real c, unsigned n,
-                             unsigned *npc)
+static unsigned taylor_split(const cvg_par *par, gk_real len, gk_real wa, gk_real c,
+                             unsigned k[CVG_PIECES])
 {
     unsigned tot = 0u, i;
     gk_real L = len / (gk_real)CVG_PIECES;
     for (i = 0u; i < CVG_PIECES; i++) {
-        unsigned k = gki_cvg_taylor_count(par, L, wa + c * (L * (gk_real)i), c);
-        if (k == 0u) return n;
-        tot += k;
+        k[i] = gki_cvg_taylor_count(par, L, wa + c * (L * (gk_real)i), c);
+        if (k[i] == 0u) return 0u;
+        tot += k[i];
     }
-    if (tot >= n) return n;
-    *npc = CVG_PIECES;
     return tot;
 }
 
@@ -347,7 +346,7 @@ gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_rea
                              gk_real phi[4], unsigned *nsub)
 {
     gk_real q2, L;
-    unsigned npc = 1u, ip, j, first = 1u;
+    unsigned npc = 1u, ip, j, first = 1u, cnt[CVG_PIECES];
     if (n == 0u) n = gki_cvg_taylor_count(par, len, wa, c);
     if (n != 1u) {
         /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow. The
@@ -360,14 +359,21 @@ gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_rea
             growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0))
             return GK_E_OVERFLOW;
         if (n == 0u) return GK_E_RANGE;
-        if (n >= CVG_SPLIT_MIN) n = taylor_split(par, len, wa, c, n, &npc);
+        if (n >= CVG_SPLIT_MIN) {
+            unsigned tot = taylor_split(par, len, wa, c, cnt);
+            if (tot != 0u && tot < n) {
+                n = tot;
+                npc = CVG_PIECES;
+            }
+        }
     }
+    if (npc == 1u) cnt[0] = n;
     q2 = -par->kappa * c * c;
     *nsub = n;
     L = npc == 1u ? len : len / (gk_real)npc;
     for (ip = 0u; ip < npc; ip++) {
         gk_real t0 = L * (gk_real)ip, x;
-        unsigned m = npc == 1u ? n : gki_cvg_taylor_count(par, L, wa + c * t0, c);
+        unsigned m = cnt[ip];
         x = GK_R(0.5) * L / (gk_real)m;
         for (j = 0u; j < m; j++) {
             gk_real P[4], t1, t2, t3, t4;
