@@ -188,7 +188,8 @@ gk_status gk_cvg_reset(gk_cvg *s)
 
 /* o = {y1, y2, y1', y2'} = Phi applied to (y1, y1') and (y2, y2'); o may be phi (read first);
  * one copy for the step and gk_cvg_eval (flash) */
-CVG_NOINLINE static void phi_apply(const gk_real phi[4], const gk_real y[2], const gk_real yd[2], gk_real o[4])
+CVG_NOINLINE static void phi_apply(const gk_real phi[4], const gk_real y[2], const gk_real yd[2],
+                                   gk_real o[4])
 {
     gk_real p0 = phi[0], p1 = phi[1], p2 = phi[2], p3 = phi[3];
     gk_real y0 = y[0], y1 = y[1], d0 = yd[0], d1 = yd[1];

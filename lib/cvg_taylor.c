@@ -95,8 +95,8 @@ static const gk_real ninv_mm1[CVG_MMAX - 2] = {
     GK_R(-0.00046253469010175765),
 };
 /* a_m from the recurrence sum x: even index m, odd index m + 1 (me = m) */
-#define CVG_COEF_E(x) ((x) * ninv_mm1[m - 2])
-#define CVG_COEF_O(x) ((x) * ninv_mm1[m - 1])
+#define CVG_COEF_E(x) ((x)*ninv_mm1[m - 2])
+#define CVG_COEF_O(x) ((x)*ninv_mm1[m - 1])
 #else
 /* -m(m-1) and -(m+1)m are exact in float for m < 4096 */
 #define CVG_COEF_E(x) ((x) / (me - me * me))
@@ -112,24 +112,24 @@ static const gk_real ninv_mm1[CVG_MMAX - 2] = {
  * constant indices the arrays become registers. Otherwise a loop over the lanes, which a
  * vectorising compiler runs in one pass of two-element vectors (GCC -O2 on x86-64: the
  * series in about 0.6 of the scalar instructions). The values are the same either way. */
-#define CVG_EVEN(i)                                                                              \
-    do {                                                                                         \
-        ae[i] = CVG_COEF_E(Q0 * h2[i] + Q1 * h3[i] + Q2 * h4[i]);                               \
-        e[i] += ae[i];                                                                           \
-        de[i] += me * ae[i];                                                                     \
+#define CVG_EVEN(i)                                                                                \
+    do {                                                                                           \
+        ae[i] = CVG_COEF_E(Q0 * h2[i] + Q1 * h3[i] + Q2 * h4[i]);                                  \
+        e[i] += ae[i];                                                                             \
+        de[i] += me * ae[i];                                                                       \
     } while (0)
-#define CVG_ODD(i)                                                                               \
-    do {                                                                                         \
-        ao[i] = CVG_COEF_O(Q0 * h1[i] + Q1 * h2[i] + Q2 * h3[i]);                               \
-        o[i] += ao[i];                                                                           \
-        dd[i] += mo * ao[i];                                                                     \
+#define CVG_ODD(i)                                                                                 \
+    do {                                                                                           \
+        ao[i] = CVG_COEF_O(Q0 * h1[i] + Q1 * h2[i] + Q2 * h3[i]);                                  \
+        o[i] += ao[i];                                                                             \
+        dd[i] += mo * ao[i];                                                                       \
     } while (0)
-#define CVG_SHIFT(i)                                                                             \
-    do {                                                                                         \
-        h4[i] = h2[i];                                                                           \
-        h3[i] = h1[i];                                                                           \
-        h2[i] = ae[i];                                                                           \
-        h1[i] = ao[i];                                                                           \
+#define CVG_SHIFT(i)                                                                               \
+    do {                                                                                           \
+        h4[i] = h2[i];                                                                             \
+        h3[i] = h1[i];                                                                             \
+        h2[i] = ae[i];                                                                             \
+        h1[i] = ao[i];                                                                             \
     } while (0)
 
 void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
@@ -146,7 +146,8 @@ void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
 #ifdef GK_REAL_FLOAT
     /* m = 2, 3 written out: the products with the zeros and ones of the start drop out */
     {
-        gk_real u2 = Q0 * GK_R(-0.5), u3 = Q1 / GK_R(-6.0), v3 = Q0 / GK_R(-6.0); /* v_2 = 0 */
+        gk_real u2 = Q0 * GK_R(-0.5), u3 = Q1 * GK_R(-0.16666666666666666),
+                v3 = Q0 * GK_R(-0.16666666666666666); /* v_2 = 0 */
         e[0] = GK_R(1.0) + u2;
         o[0] = u3;
         de[0] = GK_R(2.0) * u2;
@@ -300,20 +301,21 @@ unsigned gki_cvg_taylor_count(const cvg_par *par, gk_real len_s, gk_real wa, gk_
  * (gki_cvg_taylor_count, which the path choice uses) is at least CVG_SPLIT_MIN: CVG_PIECES
  * pieces of equal length with their own uniform counts if that needs fewer sub-steps in total
  * (|q| varies along the segment; the uniform count is sized by its largest |q|). Every sub-step
- * still has M <= RHO^2. Returns the total of the piece counts k (0 when a piece is beyond the
- * cap); the caller uses them when the total is below n. */
+ * still has M <= RHO^2. Returns the total; *npc = pieces (1 or CVG_PIECES). */
 #define CVG_PIECES 8u
 #define CVG_SPLIT_MIN 12u
-static unsigned taylor_split(const cvg_par *par, gk_real len, gk_real wa, gk_real c,
-                             unsigned k[CVG_PIECES])
+static unsigned taylor_split(const cvg_par *par, gk_real len, gk_real wa, gk_real c, unsigned n,
+                             unsigned *npc)
 {
     unsigned tot = 0u, i;
     gk_real L = len / (gk_real)CVG_PIECES;
     for (i = 0u; i < CVG_PIECES; i++) {
-        k[i] = gki_cvg_taylor_count(par, L, wa + c * (L * (gk_real)i), c);
-        if (k[i] == 0u) return 0u;
-        tot += k[i];
+        unsigned k = gki_cvg_taylor_count(par, L, wa + c * (L * (gk_real)i), c);
+        if (k == 0u) return n;
+        tot += k;
     }
+    if (tot >= n) return n;
+    *npc = CVG_PIECES;
     return tot;
 }
 
@@ -346,7 +348,7 @@ gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_rea
                              gk_real phi[4], unsigned *nsub)
 {
     gk_real q2, L;
-    unsigned npc = 1u, ip, j, first = 1u, cnt[CVG_PIECES];
+    unsigned npc = 1u, ip, j, first = 1u;
     if (n == 0u) n = gki_cvg_taylor_count(par, len, wa, c);
     if (n != 1u) {
         /* the exact solution grows like exp(integral of sqrt(-q) where q < 0): overflow. The
@@ -359,21 +361,14 @@ gk_status gki_cvg_phi_taylor(const cvg_par *par, gk_real len, gk_real wa, gk_rea
             growth_exponent(par, wa, wb, len) > GK_LOG(CVG_BIG) + GK_R(2.0))
             return GK_E_OVERFLOW;
         if (n == 0u) return GK_E_RANGE;
-        if (n >= CVG_SPLIT_MIN) {
-            unsigned tot = taylor_split(par, len, wa, c, cnt);
-            if (tot != 0u && tot < n) {
-                n = tot;
-                npc = CVG_PIECES;
-            }
-        }
+        if (n >= CVG_SPLIT_MIN) n = taylor_split(par, len, wa, c, n, &npc);
     }
-    if (npc == 1u) cnt[0] = n;
     q2 = -par->kappa * c * c;
     *nsub = n;
     L = npc == 1u ? len : len / (gk_real)npc;
     for (ip = 0u; ip < npc; ip++) {
         gk_real t0 = L * (gk_real)ip, x;
-        unsigned m = cnt[ip];
+        unsigned m = npc == 1u ? n : gki_cvg_taylor_count(par, L, wa + c * t0, c);
         x = GK_R(0.5) * L / (gk_real)m;
         for (j = 0u; j < m; j++) {
             gk_real P[4], t1, t2, t3, t4;
