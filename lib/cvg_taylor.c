@@ -104,14 +104,12 @@ static const gk_real ninv_mm1[CVG_MMAX - 2] = {
 #endif
 
 
-/* One centred Taylor sub-step in the scaled variable s: P = Phi_s(-1 -> +1). External
- * linkage so that it is not inlined: its 20 live reals then do not share a frame with the
- * set-up code that calls log/cbrt (worst-case stack). */
-/* One lane i of the loop body: even index m, then odd m + 1 (history shifted by one), then
- * the shift by two. Size-optimised builds (the firmware, -Os) write the two lanes out: with
+/* The loop body per lane i: the even index m, the odd m + 1 (history shifted by one), the
+ * shift by two. Size-optimised builds (the firmware, -Os) write the two lanes out: with
  * constant indices the arrays become registers. Otherwise a loop over the lanes, which a
  * vectorising compiler runs in one pass of two-element vectors (GCC -O2 on x86-64: the
- * series in about 0.6 of the scalar instructions). The values are the same either way. */
+ * sub-step in about 3/4 of the scalar form's instructions). The values are the same either
+ * way. */
 #define CVG_EVEN(i)                                                                                \
     do {                                                                                           \
         ae[i] = CVG_COEF_E(Q0 * h2[i] + Q1 * h3[i] + Q2 * h4[i]);                                  \
@@ -132,6 +130,9 @@ static const gk_real ninv_mm1[CVG_MMAX - 2] = {
         h1[i] = ao[i];                                                                             \
     } while (0)
 
+/* One centred Taylor sub-step in the scaled variable s: P = Phi_s(-1 -> +1). External
+ * linkage so that it is not inlined: its 20 live reals then do not share a frame with the
+ * set-up code that calls log/cbrt (worst-case stack). */
 void gki_cvg_taylor_sub(gk_real Q0, gk_real Q1, gk_real Q2, gk_real P[4])
 {
     /* The two solutions u (lane 0: a_0, a_1 = 1, 0) and v (lane 1: 0, 1) run in lanes of
