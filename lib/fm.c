@@ -274,7 +274,7 @@ static gk_real fm_sens(const gk_fm *fm, gk_real x, gk_real r, gk_real s, gk_real
     return r * (fm->g * u2 * a + dk * (dc * u2 - (fm->c2 + fm->c4) * dk)) / (u2 * a * s);
 }
 
-static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_fm_amp *amp, gk_real v[5]);
+static gk_status fm_nl_shift(const gk_fm *fm, gk_real x, const gk_fm_amp *amp, gk_real v[5]);
 static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp);
 
 /* The forward calls: mode 0 gk_fm_forward, 1 gk_fm_forward_nl (amp), 2 gk_fm_split (o1 the
@@ -282,7 +282,7 @@ static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp);
 static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int mode, gk_real *o1,
                         gk_real *o2)
 {
-    gk_real r, v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    gk_real r, x, v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
     gk_status st = fm_check(fm);
 
     if (st != GK_OK) {
@@ -301,28 +301,34 @@ static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int
         return GK_E_INVALID;
     }
     r = rate * fm->inv_scale;
-    st = (mode == 1) ? fm_nl_eval(fm, r * r, amp, v) : fm_eval(fm, r * r, &v[0], &v[1], &v[2]);
+    x = r * r;
+    st = fm_eval(fm, x, &v[0], &v[1], &v[2]);
+    if (st == GK_OK && mode == 1) {
+        st = fm_nl_shift(fm, x, amp, v);
+    }
     if (mode == 2) {
+        if (st == GK_OK && !gk_finite(v[2] * fm->scale)) {
+            st = GK_E_OVERFLOW; /* finite in scaled units, not in rad/s */
+        }
         if (st != GK_OK) {
             return st;
         }
-        if (!gk_finite(v[2] * fm->scale)) {
-            return GK_E_OVERFLOW; /* finite in scaled units, not in rad/s */
-        }
         *o1 = (rate < GK_R(0.0) ? -v[2] : v[2]) * fm->scale;
         if (o2 != NULL) {
-            *o2 = fm_sens(fm, r * r, fm_fabs(r), v[2], GK_R(2.0) * v[0] * v[1]);
+            *o2 = fm_sens(fm, x, fm_fabs(r), v[2], GK_R(2.0) * v[0] * v[1]);
             if (!gk_finite(*o2)) {
                 return GK_E_OVERFLOW; /* *sens is NaN/Inf: extreme rate */
             }
         }
         return GK_OK;
     }
-    if (st == GK_OK && !gk_finite((v[1] + v[4]) * fm->scale)) {
+    v[0] = (v[0] + v[3]) * fm->scale;
+    v[1] = (v[1] + v[4]) * fm->scale;
+    if (st == GK_OK && !gk_finite(v[1])) {
         st = GK_E_OVERFLOW; /* finite in scaled units, not in rad/s */
     }
-    *o1 = (st == GK_OK) ? (v[0] + v[3]) * fm->scale : fm_nan();
-    *o2 = (st == GK_OK) ? (v[1] + v[4]) * fm->scale : fm_nan();
+    *o1 = (st == GK_OK) ? v[0] : fm_nan();
+    *o2 = (st == GK_OK) ? v[1] : fm_nan();
     return st;
 }
 
@@ -461,7 +467,10 @@ static int fm_classify(const gk_fm *fm, gk_real s, gk_real x, gk_real dx)
     return (fm_fabs(a) <= tola) ? FM_CAND_CRIT : FM_CAND_BAD;
 }
 
-static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, gk_real *rate_abs, gk_real *sens)
+/* Rate and sensitivity outputs of the inversion at scaled rate^2 x and scaled split s (the rate
+ * negated when neg); nothing written on an error. */
+static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, int neg, gk_real *rate,
+                           gk_real *sens)
 {
     gk_real r = GK_SQRT(x);
     gk_real sv = fm_sens(fm, x, r, s, fm->sum0 - s * s + fm->sigma * x);
@@ -469,7 +478,7 @@ static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, gk_real *rate_
     if (!gk_finite(sv) || !gk_finite(r * fm->scale)) {
         return GK_E_OVERFLOW; /* the sensitivity overflows at extreme rates */
     }
-    *rate_abs = r * fm->scale;
+    *rate = (neg ? -r : r) * fm->scale;
     if (sens != NULL) {
         *sens = sv;
     }
@@ -496,8 +505,7 @@ static GK_NOINLINE gk_status fm_solve_split(const gk_fm *fm, gk_real s, gk_real 
 
 gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, gk_real *sens)
 {
-    gk_real o[2] = {GK_R(0.0), GK_R(0.0)}, ra = GK_R(0.0), sv = GK_R(0.0), s;
-    int pick = -1;
+    gk_real x = GK_R(0.0), s;
     gk_status st = fm_check(fm);
 
     if (st != GK_OK) {
@@ -510,16 +518,8 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
         return GK_E_INVALID;
     }
     s = fm_fabs(split) * fm->inv_scale;
-    st = fm_solve(fm, GK_R(-1.0), s, 0u, o, &pick); /* split only: pick stays -1 */
-    if (st != GK_OK) {
-        return st;
-    }
-    st = fm_finish(fm, o[0], s, &ra, &sv);
-    *rate = (split < GK_R(0.0)) ? -ra : ra;
-    if (sens != NULL) {
-        *sens = sv;
-    }
-    return st;
+    st = fm_solve_split(fm, s, &x);
+    return (st != GK_OK) ? st : fm_finish(fm, x, s, split < GK_R(0.0), rate, sens);
 }
 
 /* Backward check of a root x (error bound dx) of the squared split equation
@@ -592,8 +592,8 @@ static GK_NOINLINE gk_real fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real 
 }
 
 /* Amplitude shifts at scaled rate^2 x for the squared amplitudes r2[] = {amp->lo^2,
- * amp->hi^2}: v = {lo, hi, split, dlo, dhi}, v[0..2] from fm_eval (fm_nl_eval). The shift of mode
- * m (0 lower, 1 upper) is the backbone of the coupled pair, d w_m = a_mm r2[m] + a_mo r2[o]
+ * amp->hi^2}: v = {lo, hi, split, dlo, dhi}, v[0..2] from fm_eval (its callers evaluate it
+ * first: the two frames are not stacked). The shift of mode m (0 lower, 1 upper) is the backbone of the coupled pair, d w_m = a_mm r2[m] + a_mo r2[o]
  * (scaled rad/s per amplitude^2). Multiple scales on the linear modes (derivation:
  * tools/docs/fm.md, sec. 5): the quadratic terms through the responses at DC, 2 w_m and
  * w_m +/- w_o, the cubic ones directly, projected on the left vector. With the mode vectors
@@ -655,15 +655,6 @@ static FM_NOINLINE gk_status fm_nl_shift(const gk_fm *fm, gk_real x, const gk_fm
         }
     }
     return GK_OK;
-}
-
-/* Linear scaled frequencies and their amplitude shifts at scaled rate^2 x: v = {lo, hi, split,
- * dlo, dhi} (the two calls one after the other: their frames are not stacked). */
-static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_fm_amp *amp, gk_real v[5])
-{
-    gk_status st = fm_eval(fm, x, &v[0], &v[1], &v[2]);
-
-    return (st != GK_OK) ? st : fm_nl_shift(fm, x, amp, v);
 }
 
 /* Validates an amplitude pair. */
@@ -972,7 +963,7 @@ static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_
         }
     }
     st = fm_solve_rest(fm, lo - dlo, hi - dhi, NULL, -1, &x);
-    return (st != GK_OK) ? st : fm_finish(fm, x, (hi - dhi) - (lo - dlo), abs_rate, sens);
+    return (st != GK_OK) ? st : fm_finish(fm, x, (hi - dhi) - (lo - dlo), 0, abs_rate, sens);
 }
 
 gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *abs_rate,
@@ -992,7 +983,7 @@ gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real
     if (st == GK_OK && pick >= 0) {
         st = fm_solve_rest(fm, lo, hi, o, pick, &o[0]);
     }
-    return (st != GK_OK) ? st : fm_finish(fm, o[0], hi - lo, abs_rate, sens);
+    return (st != GK_OK) ? st : fm_finish(fm, o[0], hi - lo, 0, abs_rate, sens);
 }
 
 gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
