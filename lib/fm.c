@@ -596,9 +596,9 @@ static GK_NOINLINE gk_real fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real 
  * first: the two frames are not stacked). The shift of mode m (0 lower, 1 upper) is the
  * backbone of the coupled pair, d w_m = a_mm r2[m] + a_mo r2[o] (scaled rad/s per amplitude^2).
  * Multiple scales on the linear modes (derivation: tools/docs/fm.md, sec. 5): the quadratic
- * terms through the responses at DC, 2 w_m and w_m +/- w_o, the cubic ones directly, projected on the left vector. With the mode vectors
- * (a_0, i a_1) of mode m and (o_0, i o_1) of the other, the resonant forcing of coordinate j
- * (0 = p: c21, c31; 1 = q: c22, c32) is
+ * terms through the responses at DC, 2 w_m and w_m +/- w_o, the cubic ones directly,
+ * projected on the left vector. With the mode vectors (a_0, i a_1) of mode m and (o_0, i o_1)
+ * of the other, the resonant forcing of coordinate j (0 = p: c21, c31; 1 = q: c22, c32) is
  *   own:   a_j^3     (3 c3j - 2 c2j^2 (2 R_j(0) + R_j(2 w_m)))
  *   cross: a_j o_j^2 (6 c3j - 4 c2j^2 (R_j(0) + R_j(w_m + w_o) + R_j(w_m - w_o)))
  * with R_j(om) the real response (L(om)^-1)_jj, R_0 = (k2 - om^2)/det,
