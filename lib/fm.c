@@ -540,26 +540,6 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
 
 /* ---- amplitude-dependent frequencies of the coupled pair ----------------- */
 
-/* k_i - w^2 at scaled rate^2 x for both modes, without cancellation. With
- * d = k1 - k2, P = g x (2 (k1 + k2) + g x), R = sqrt(d^2 + P):
- * w_hi^2 = (k1 + k2 + g x + R)/2, so k1 - w_hi^2 = (d - g x - R)/2 and
- * k2 - w_hi^2 = (-d - g x - R)/2, both <= 0 (where R and |d| nearly cancel,
- * R - |d| = P/(R + |d|)); the lower mode from the products
- * (k1 - w_lo^2)(k1 - w_hi^2) = -k1 g x (and the same for k2). t[0], t[1]:
- * lower mode k1 - w^2, k2 - w^2 in lo1, lo2; the upper mode in hi1, hi2. */
-static void fm_detune(gk_real k1, gk_real k2, gk_real d, gk_real gx, gk_real p, gk_real rr,
-                      gk_real *lo1, gk_real *lo2, gk_real *hi1, gk_real *hi2)
-{
-    gk_real ad = fm_fabs(d), c = p / (rr + ad);
-    gk_real h1 = (d <= GK_R(0.0)) ? GK_R(-0.5) * (ad + gx + rr) : GK_R(-0.5) * (c + gx);
-    gk_real h2 = (d >= GK_R(0.0)) ? GK_R(-0.5) * (ad + gx + rr) : GK_R(-0.5) * (c + gx);
-
-    *hi1 = h1;
-    *hi2 = h2;
-    *lo1 = (h1 < GK_R(0.0)) ? -k1 * gx / h1 : GK_R(0.5) * (ad + rr);
-    *lo2 = (h2 < GK_R(0.0)) ? -k2 * gx / h2 : GK_R(0.5) * (ad + rr);
-}
-
 /* Linear mode at scaled frequency w from the detunings t1 = k1 - w^2, t2 = k2 - w^2: of the
  * rows (w ca, t1) and (t2, w cb) of L(w) the one of larger norm, normalised with unit (the
  * right vector (a, i b), |.| = 1: ca = c11, cb = c12), else as it is (the left vector
@@ -608,7 +588,7 @@ static GK_NOINLINE gk_real fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real 
 static FM_NOINLINE gk_status fm_nl_shift(const gk_fm *fm, gk_real x, const gk_fm_amp *amp,
                                          gk_real v[5])
 {
-    gk_real k1, k2, gx, d, p, rr, c11, c12;
+    gk_real k1, k2, gx, d, p, rr, c11, c12, ad, c, h;
     gk_real t[4] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)}, mv[2][4];
     int m, j;
 
@@ -621,11 +601,23 @@ static FM_NOINLINE gk_status fm_nl_shift(const gk_fm *fm, gk_real x, const gk_fm
     d = fm->dw * fm->sw + (fm->c2 - fm->c4) * x;
     p = gx * (GK_R(2.0) * (k1 + k2) + gx);
     rr = GK_SQRT(d * d + p);
-    fm_detune(k1, k2, d, gx, p, rr, &t[0], &t[1], &t[2], &t[3]);
-    fm_modevec(v[0], t[0], t[1], c11, c12, 1, 0, mv[0]);
-    fm_modevec(v[0], t[0], t[1], c12, c11, 0, 0, mv[0] + 2);
-    fm_modevec(v[1], t[2], t[3], c11, c12, 1, 1, mv[1]);
-    fm_modevec(v[1], t[2], t[3], c12, c11, 0, 1, mv[1] + 2);
+    /* detunings t = {lower mode k1 - w^2, k2 - w^2, upper mode k1 - w^2, k2 - w^2} without
+     * cancellation, d = k1 - k2, R = sqrt(d^2 + p): w_hi^2 = (k1 + k2 + g x + R)/2, so
+     * k1 - w_hi^2 = (d - g x - R)/2 and k2 - w_hi^2 = (-d - g x - R)/2, both <= 0 (where R and
+     * |d| nearly cancel, R - |d| = p/(R + |d|)); the lower mode from the products
+     * (k_j - w_lo^2)(k_j - w_hi^2) = -k_j g x */
+    ad = fm_fabs(d);
+    c = p / (rr + ad);
+    for (j = 0; j < 2; ++j) {
+        h = ((j ? -d : d) <= GK_R(0.0)) ? GK_R(-0.5) * (ad + gx + rr) : GK_R(-0.5) * (c + gx);
+        t[2 + j] = h;
+        t[j] = (h < GK_R(0.0)) ? -(j ? k2 : k1) * gx / h : GK_R(0.5) * (ad + rr);
+    }
+    for (j = 0; j < 4; ++j) { /* mode j/2: right vector (j even), left vector (j odd) */
+        m = j >> 1;
+        fm_modevec(v[m], t[2 * m], t[2 * m + 1], (j & 1) ? c12 : c11, (j & 1) ? c11 : c12, !(j & 1),
+                   m, mv[m] + 2 * (j & 1));
+    }
     for (m = 0; m < 2; ++m) {
         const int o = 1 - m;
         gk_real ns = GK_R(0.0), nc = GK_R(0.0), den;
