@@ -154,9 +154,14 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
 
     /* critical rate^2: the smallest x with k1 = 0 or k2 = 0, where wn1 = 0 and the split is
      * wn2 = sqrt(S) = sqrt(sum0 + sigma x); -1 when neither k reaches 0 */
-    xc1 = (t.c2 < GK_R(0.0)) ? w1sq / (-t.c2) : GK_R(-1.0);
-    xc2 = (t.c4 < GK_R(0.0)) ? w2sq / (-t.c4) : GK_R(-1.0);
-    t.x_crit = (xc1 >= GK_R(0.0) && (xc2 < GK_R(0.0) || xc1 <= xc2)) ? xc1 : xc2;
+    xc1 = (t.c2 < GK_R(0.0)) ? w1sq / (-t.c2) : GK_R(-1.0); /* > 0 when c2 < 0 */
+    if (t.c4 < GK_R(0.0)) {
+        xc2 = w2sq / (-t.c4);
+        if (xc1 < GK_R(0.0) || xc2 < xc1) {
+            xc1 = xc2;
+        }
+    }
+    t.x_crit = xc1;
     t.s_crit = (t.x_crit >= GK_R(0.0)) ? GK_SQRT(t.sum0 + t.sigma * t.x_crit) : GK_R(-1.0);
     t.c1 = cfg->c1;
     t.c3 = cfg->c3;
