@@ -39,6 +39,10 @@ static gk_real fm_nan(void) { return (gk_real)NAN; }
 
 static gk_real fm_fabs(gk_real x) { return GK_FABS(x); }
 
+/* 1 when a and b are both finite, by one test: a * 0 is +-0 for a finite a and NaN otherwise,
+ * and +-0 + b is b exactly */
+static GK_NOINLINE int fm_finite2(gk_real a, gk_real b) { return gk_finite(a * GK_R(0.0) + b); }
+
 /* 1 when the n reals at the byte offsets off[0..n) of the object at base are finite */
 static GK_NOINLINE int fm_all_finite(const void *base, const unsigned char *off, unsigned n)
 {
@@ -131,7 +135,7 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     (void)GK_FREXP(wmax, &e); /* wmax = m * 2^e, m in [0.5, 1) */
     t.scale = GK_LDEXP(GK_R(1.0), e);
     t.inv_scale = GK_LDEXP(GK_R(1.0), -e);
-    if (!gk_finite(t.scale) || !gk_finite(t.inv_scale) || !(t.inv_scale > GK_R(0.0))) {
+    if (!fm_finite2(t.scale, t.inv_scale) || !(t.inv_scale > GK_R(0.0))) {
         return GK_E_CONFIG;
     }
     /* scaled rest frequencies in [0.5/GK_FM_RATIO_MAX, 1): no underflow */
@@ -245,7 +249,8 @@ static gk_status fm_eval(const gk_fm *fm, gk_real x, gk_real *lo, gk_real *hi, g
     if (l > h) {
         l = h; /* lo2 <= hi2 exactly; equal modes can round the other way */
     }
-    if (!gk_finite(h) || !gk_finite(l) || !gk_finite(rd) || !(h > GK_R(0.0))) {
+    /* 0 <= l <= h <= sqrt(GK_REAL_MAX) or NaN: h + l overflows only from an infinite h */
+    if (!fm_finite2(h + l, rd) || !(h > GK_R(0.0))) {
         return GK_E_OVERFLOW;
     }
     *lo = l;
@@ -480,7 +485,7 @@ static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, int neg, gk_re
     gk_real r = GK_SQRT(x);
     gk_real sv = fm_sens(fm, x, r, s, fm->sum0 - s * s + fm->sigma * x);
 
-    if (!gk_finite(sv) || !gk_finite(r * fm->scale)) {
+    if (!fm_finite2(sv, r * fm->scale)) {
         return GK_E_OVERFLOW; /* the sensitivity overflows at extreme rates */
     }
     *rate = (neg ? -r : r) * fm->scale;
@@ -642,7 +647,7 @@ static FM_NOINLINE gk_status fm_nl_shift(const gk_fm *fm, gk_real x, const gk_fm
                            mv[m][3] * (GK_R(2.0) * v[m] * mv[m][1] + c12 * mv[m][0]));
         ns = ns / den;
         nc = nc / den;
-        if (!gk_finite(ns) || !gk_finite(nc)) {
+        if (!fm_finite2(ns, nc)) {
             return GK_E_RANGE; /* internal resonance (2 w_m = w_o): no backbone */
         }
         v[3 + m] = ns * (m ? amp->hi * amp->hi : amp->lo * amp->lo) +
@@ -660,7 +665,7 @@ static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp)
     if (amp == NULL) {
         return GK_E_NULL;
     }
-    if (!gk_finite(amp->lo) || !gk_finite(amp->hi)) {
+    if (!fm_finite2(amp->lo, amp->hi)) {
         return GK_E_INVALID;
     }
     if (amp->lo < GK_R(0.0) || amp->hi < GK_R(0.0)) {
@@ -689,7 +694,7 @@ static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real lo, gk_real hi, g
         xcm = (cm - fm->sum0) / fm->sigma;
         ecm =
             (base + FM_ROUND_ULPS * GK_REAL_EPSILON * fm_fabs(fm->sigma * x)) / fm_fabs(fm->sigma);
-        if (!gk_finite(xcm) || !gk_finite(ecm)) {
+        if (!fm_finite2(xcm, ecm)) {
             return 1; /* common mode uninformative: the split root stands */
         }
         if (xcm - ecm > xl) {
@@ -872,7 +877,7 @@ static gk_status fm_freqs_prep(const gk_fm *fm, gk_real wa, gk_real wb, gk_real 
     if (st != GK_OK) {
         return st;
     }
-    if (!gk_finite(wa) || !gk_finite(wb)) {
+    if (!fm_finite2(wa, wb)) {
         return GK_E_INVALID;
     }
     if (!(wa > GK_R(0.0)) || !(wb > GK_R(0.0))) {
