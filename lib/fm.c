@@ -497,8 +497,6 @@ static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, int neg, gk_re
 
 static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip, gk_real o[2],
                           int *pick);
-static gk_status fm_solve_rest(const gk_fm *fm, gk_real lo, gk_real hi, const gk_real *oin,
-                               int pick, gk_real *xout);
 
 /* Split-only inversion (fm_solve with no common mode): scaled rate^2 of the scaled split s. */
 static GK_NOINLINE gk_status fm_solve_split(const gk_fm *fm, gk_real s, gk_real *xout)
@@ -784,7 +782,7 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip
     }
     for (i = 0; i < n; ++i) {
         if ((skip >> i) & 1u) {
-            continue; /* failed the backward check (fm_solve_rest) */
+            continue; /* failed the backward check (fm_solve_pair) */
         }
         x = cand[i] < GK_R(0.0) ? GK_R(0.0) : cand[i];
         if (cm >= GK_R(0.0)) {
@@ -836,36 +834,28 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip
     return GK_OK;
 }
 
-/* Two-frequency inversion of the scaled pair lo <= hi, after fm_solve: its candidate of
- * smallest common-mode residual that also passes the backward check, refined inside its
- * bracket (*xout); one that fails is excluded and the selection repeated (at most once per
- * candidate): the same selection as checking each candidate in turn, with the check's frame
- * off fm_solve's. Entered with fm_solve's pick >= 0 and its o[] (oin), or pick < 0 and oin
- * NULL (fm_solve first). */
-static GK_NOINLINE gk_status fm_solve_rest(const gk_fm *fm, gk_real lo, gk_real hi,
-                                           const gk_real *oin, int pick, gk_real *xout)
+/* Two-frequency inversion of the scaled pair lo <= hi (*xout): fm_solve's candidate of smallest
+ * common-mode residual that also passes the backward check, refined inside its bracket (or
+ * fm_solve's fast acceptance as it is); one that fails is excluded and the selection repeated
+ * (at most once per candidate): the same selection as checking each candidate in turn, with
+ * the check's frame off fm_solve's. */
+static GK_NOINLINE gk_status fm_solve_pair(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout)
 {
     gk_real o[2] = {GK_R(0.0), GK_R(0.0)};
     unsigned skip = 0u, k;
+    int pick = -1;
     gk_status st;
 
-    if (oin != NULL) {
-        o[0] = oin[0];
-        o[1] = oin[1];
-    }
     for (k = 0u; k < 4u; ++k) { /* at most three candidates */
-        if (pick < 0) {
-            st = fm_solve(fm, lo, hi, skip, o, &pick);
-            if (st != GK_OK || pick < 0) {
-                *xout = o[0];
-                return st;
-            }
+        st = fm_solve(fm, lo, hi, skip, o, &pick);
+        if (st != GK_OK || pick < 0) {
+            *xout = o[0];
+            return st;
         }
         if (fm_backward_ok(fm, lo, hi, o[0], o[1], xout)) {
             return GK_OK;
         }
         skip |= 1u << (unsigned)pick;
-        pick = -1;
     }
     return GK_E_NO_SOLUTION; /* not reached: every candidate excluded stops above */
 }
@@ -964,15 +954,14 @@ static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_
             dhi = v[4];
         }
     }
-    st = fm_solve_rest(fm, lo - dlo, hi - dhi, NULL, -1, &x);
+    st = fm_solve_pair(fm, lo - dlo, hi - dhi, &x);
     return (st != GK_OK) ? st : fm_finish(fm, x, (hi - dhi) - (lo - dlo), 0, abs_rate, sens);
 }
 
 gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *abs_rate,
                                 gk_real *sens)
 {
-    gk_real lo = GK_R(0.0), hi = GK_R(0.0), o[2] = {GK_R(0.0), GK_R(0.0)};
-    int pick = -1;
+    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0);
     gk_status st;
 
     if (abs_rate == NULL) {
@@ -980,12 +969,9 @@ gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real
     }
     st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
     if (st == GK_OK) {
-        st = fm_solve(fm, lo, hi, 0u, o, &pick);
+        st = fm_solve_pair(fm, lo, hi, &x);
     }
-    if (st == GK_OK && pick >= 0) {
-        st = fm_solve_rest(fm, lo, hi, o, pick, &o[0]);
-    }
-    return (st != GK_OK) ? st : fm_finish(fm, o[0], hi - lo, 0, abs_rate, sens);
+    return (st != GK_OK) ? st : fm_finish(fm, x, hi - lo, 0, abs_rate, sens);
 }
 
 gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
