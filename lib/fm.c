@@ -735,7 +735,8 @@ static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real lo, gk_real hi, g
  * cm >= 0, the common mode matching within the rounding allowance alone and better than the
  * other root x2 (split only, cm < 0: x2 not the smaller valid root). 0 hands over to the
  * general path, which would select the same root in the accepted cases. */
-static int fm_fast(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real x, gk_real x2)
+static int fm_fast(const gk_fm *fm, int two, gk_real s, gk_real cm, gk_real base, gk_real x,
+                   gk_real x2)
 {
     gk_real a = fm->sum0 - s * s + fm->sigma * x, res;
 
@@ -744,7 +745,7 @@ static int fm_fast(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real
         !(fm->w1sq + fm->c2 * x > GK_R(0.0)) || !(fm->w2sq + fm->c4 * x > GK_R(0.0))) {
         return 0;
     }
-    if (cm < GK_R(0.0)) {
+    if (!two) {
         return fm->qa == GK_R(0.0) || !(x2 >= GK_R(0.0) && x2 <= x);
     }
     res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
@@ -759,8 +760,9 @@ static int fm_fast(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real
 static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip, gk_real o[2],
                           int *pick)
 {
-    gk_real s = (lo >= GK_R(0.0)) ? hi - lo : hi;
-    gk_real cm = (lo >= GK_R(0.0)) ? lo * lo + hi * hi : GK_R(-1.0);
+    const int two = lo >= GK_R(0.0); /* two frequencies (else the split hi only) */
+    gk_real s = two ? hi - lo : hi;
+    gk_real cm = two ? lo * lo + hi * hi : GK_R(-1.0);
     gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)}, dx[3]; /* filled in [0, n) */
     int n, nr, i, best = -1, bcls = FM_CAND_BAD, c, crit = 0, sep = 0;
     gk_real res, allowed, bres = GK_R(0.0), x;
@@ -769,7 +771,7 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip
 
     *pick = -1;
     n = nr = fm_roots(fm, s, cand, dx, &sep);
-    if (sep && fm_fast(fm, s, cm, base, cand[0], cand[1])) {
+    if (sep && fm_fast(fm, two, s, cm, base, cand[0], cand[1])) {
         o[0] = cand[0];
         return GK_OK;
     }
@@ -785,7 +787,7 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip
             continue; /* failed the backward check (fm_solve_pair) */
         }
         x = cand[i] < GK_R(0.0) ? GK_R(0.0) : cand[i];
-        if (cm >= GK_R(0.0)) {
+        if (two) {
             /* common-mode test first (cheap): wn1^2 + wn2^2 = sum0 + sigma x */
             res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
             allowed = base + fm_fabs(fm->sigma) * (FM_ROUND_ULPS * GK_REAL_EPSILON * x + dx[i]);
@@ -799,11 +801,11 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip
             continue;
         }
         /* split only: the rest is taken as it is */
-        c = (cm < GK_R(0.0) && i >= nr) ? FM_CAND_OK : fm_classify(fm, s, cand[i], dx[i]);
+        c = (!two && i >= nr) ? FM_CAND_OK : fm_classify(fm, s, cand[i], dx[i]);
         if (c == FM_CAND_BAD) {
             continue;
         }
-        if (cm < GK_R(0.0) && c == FM_CAND_CRIT) {
+        if (!two && c == FM_CAND_CRIT) {
             crit = 1; /* split only: a critical root counts only when no root is valid */
             continue;
         }
@@ -815,8 +817,8 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip
         /* split only: at or beyond the critical split. Two frequencies: wn1 measured at 0,
          * the critical point itself, where the two roots of the quadratic merge and are only
          * resolved to sqrt(eps) */
-        if ((cm < GK_R(0.0) && (crit || (fm->s_crit >= GK_R(0.0) && s >= fm->s_crit))) ||
-            (cm >= GK_R(0.0) && fm->x_crit >= GK_R(0.0) && lo <= fm_split_tol(fm, s) &&
+        if ((!two && (crit || (fm->s_crit >= GK_R(0.0) && s >= fm->s_crit))) ||
+            (two && fm->x_crit >= GK_R(0.0) && lo <= fm_split_tol(fm, s) &&
              fm_fabs(hi - fm->s_crit) <= fm_split_tol(fm, s) + GK_SQRT(GK_REAL_EPSILON) * hi)) {
             return GK_E_CRITICAL;
         }
@@ -826,7 +828,7 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip
         return GK_E_CRITICAL;
     }
     o[0] = cand[best] < GK_R(0.0) ? GK_R(0.0) : cand[best];
-    if (cm >= GK_R(0.0)) {
+    if (two) {
         /* two frequencies: the root is only a bracket, checked by the caller */
         *pick = best;
         o[1] = dx[best];
