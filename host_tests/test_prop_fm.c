@@ -58,7 +58,6 @@ static void same_fm(const gk_fm *a, const gk_fm *b)
     EQ_R(a, b, c31s);
     EQ_R(a, b, c22s);
     EQ_R(a, b, c32s);
-    EQ_R(a, b, eta);
     EQ_R(a, b, eta_sg);
     EQ_R(a, b, w1sq);
     EQ_R(a, b, w2sq);

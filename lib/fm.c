@@ -173,7 +173,6 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     t.c31s = cfg->c31 * t.inv_scale * t.inv_scale;
     t.c22s = cfg->c22 * t.inv_scale * t.inv_scale;
     t.c32s = cfg->c32 * t.inv_scale * t.inv_scale;
-    t.eta = eta;
     t.eta_sg = eta * t.sqrt_g;
     t.w1sq = w1sq;
     t.w2sq = w2sq;

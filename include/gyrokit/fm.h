@@ -114,9 +114,8 @@ typedef struct gk_fm {
     gk_real s_crit;     /* split at the critical rate (scaled), or -1 */
     gk_real c21s, c31s; /* c21/scale^2, c31/scale^2 */
     gk_real c22s, c32s;
-    gk_real c1, c3; /* c1, c3 (the backbone needs them apart, not only g) */
-    gk_real eta;
-    gk_real eta_sg;     /* eta * sqrt(g) */
+    gk_real c1, c3;     /* c1, c3 (the backbone needs them apart, not only g) */
+    gk_real eta_sg;     /* eta * sqrt(g), eta the dead-zone ratio */
     gk_real w1sq, w2sq; /* w1^2, w2^2 */
     gk_real inv_qa;     /* 1/qa, or 0 */
     gk_real tol;        /* freq_tol / scale */
