@@ -39,6 +39,10 @@ static gk_real fm_nan(void) { return (gk_real)NAN; }
 
 static gk_real fm_fabs(gk_real x) { return GK_FABS(x); }
 
+/* 1 when a and b are both finite, by one test: a * 0 is +-0 for a finite a and NaN otherwise,
+ * and +-0 + b is b exactly */
+static GK_NOINLINE int fm_finite2(gk_real a, gk_real b) { return gk_finite(a * GK_R(0.0) + b); }
+
 /* 1 when the n reals at the byte offsets off[0..n) of the object at base are finite */
 static GK_NOINLINE int fm_all_finite(const void *base, const unsigned char *off, unsigned n)
 {
@@ -131,7 +135,7 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     (void)GK_FREXP(wmax, &e); /* wmax = m * 2^e, m in [0.5, 1) */
     t.scale = GK_LDEXP(GK_R(1.0), e);
     t.inv_scale = GK_LDEXP(GK_R(1.0), -e);
-    if (!gk_finite(t.scale) || !gk_finite(t.inv_scale) || !(t.inv_scale > GK_R(0.0))) {
+    if (!fm_finite2(t.scale, t.inv_scale) || !(t.inv_scale > GK_R(0.0))) {
         return GK_E_CONFIG;
     }
     /* scaled rest frequencies in [0.5/GK_FM_RATIO_MAX, 1): no underflow */
@@ -154,9 +158,14 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
 
     /* critical rate^2: the smallest x with k1 = 0 or k2 = 0, where wn1 = 0 and the split is
      * wn2 = sqrt(S) = sqrt(sum0 + sigma x); -1 when neither k reaches 0 */
-    xc1 = (t.c2 < GK_R(0.0)) ? w1sq / (-t.c2) : GK_R(-1.0);
-    xc2 = (t.c4 < GK_R(0.0)) ? w2sq / (-t.c4) : GK_R(-1.0);
-    t.x_crit = (xc1 >= GK_R(0.0) && (xc2 < GK_R(0.0) || xc1 <= xc2)) ? xc1 : xc2;
+    xc1 = (t.c2 < GK_R(0.0)) ? w1sq / (-t.c2) : GK_R(-1.0); /* > 0 when c2 < 0 */
+    if (t.c4 < GK_R(0.0)) {
+        xc2 = w2sq / (-t.c4);
+        if (xc1 < GK_R(0.0) || xc2 < xc1) {
+            xc1 = xc2;
+        }
+    }
+    t.x_crit = xc1;
     t.s_crit = (t.x_crit >= GK_R(0.0)) ? GK_SQRT(t.sum0 + t.sigma * t.x_crit) : GK_R(-1.0);
     t.c1 = cfg->c1;
     t.c3 = cfg->c3;
@@ -164,7 +173,6 @@ gk_status gk_fm_init(gk_fm *fm, const gk_fm_config *cfg)
     t.c31s = cfg->c31 * t.inv_scale * t.inv_scale;
     t.c22s = cfg->c22 * t.inv_scale * t.inv_scale;
     t.c32s = cfg->c32 * t.inv_scale * t.inv_scale;
-    t.eta = eta;
     t.eta_sg = eta * t.sqrt_g;
     t.w1sq = w1sq;
     t.w2sq = w2sq;
@@ -240,7 +248,8 @@ static gk_status fm_eval(const gk_fm *fm, gk_real x, gk_real *lo, gk_real *hi, g
     if (l > h) {
         l = h; /* lo2 <= hi2 exactly; equal modes can round the other way */
     }
-    if (!gk_finite(h) || !gk_finite(l) || !gk_finite(rd) || !(h > GK_R(0.0))) {
+    /* 0 <= l <= h <= sqrt(GK_REAL_MAX) or NaN: h + l overflows only from an infinite h */
+    if (!fm_finite2(h + l, rd) || !(h > GK_R(0.0))) {
         return GK_E_OVERFLOW;
     }
     *lo = l;
@@ -274,7 +283,7 @@ static gk_real fm_sens(const gk_fm *fm, gk_real x, gk_real r, gk_real s, gk_real
     return r * (fm->g * u2 * a + dk * (dc * u2 - (fm->c2 + fm->c4) * dk)) / (u2 * a * s);
 }
 
-static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_fm_amp *amp, gk_real v[5]);
+static gk_status fm_nl_shift(const gk_fm *fm, gk_real x, const gk_fm_amp *amp, gk_real v[5]);
 static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp);
 
 /* The forward calls: mode 0 gk_fm_forward, 1 gk_fm_forward_nl (amp), 2 gk_fm_split (o1 the
@@ -282,7 +291,7 @@ static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp);
 static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int mode, gk_real *o1,
                         gk_real *o2)
 {
-    gk_real r, v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
+    gk_real r, x, v[5] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)};
     gk_status st = fm_check(fm);
 
     if (st != GK_OK) {
@@ -301,28 +310,34 @@ static gk_status fm_fwd(const gk_fm *fm, gk_real rate, const gk_fm_amp *amp, int
         return GK_E_INVALID;
     }
     r = rate * fm->inv_scale;
-    st = (mode == 1) ? fm_nl_eval(fm, r * r, amp, v) : fm_eval(fm, r * r, &v[0], &v[1], &v[2]);
+    x = r * r;
+    st = fm_eval(fm, x, &v[0], &v[1], &v[2]);
+    if (st == GK_OK && mode == 1) {
+        st = fm_nl_shift(fm, x, amp, v);
+    }
     if (mode == 2) {
+        if (st == GK_OK && !gk_finite(v[2] * fm->scale)) {
+            st = GK_E_OVERFLOW; /* finite in scaled units, not in rad/s */
+        }
         if (st != GK_OK) {
             return st;
         }
-        if (!gk_finite(v[2] * fm->scale)) {
-            return GK_E_OVERFLOW; /* finite in scaled units, not in rad/s */
-        }
         *o1 = (rate < GK_R(0.0) ? -v[2] : v[2]) * fm->scale;
         if (o2 != NULL) {
-            *o2 = fm_sens(fm, r * r, fm_fabs(r), v[2], GK_R(2.0) * v[0] * v[1]);
+            *o2 = fm_sens(fm, x, fm_fabs(r), v[2], GK_R(2.0) * v[0] * v[1]);
             if (!gk_finite(*o2)) {
                 return GK_E_OVERFLOW; /* *sens is NaN/Inf: extreme rate */
             }
         }
         return GK_OK;
     }
-    if (st == GK_OK && !gk_finite((v[1] + v[4]) * fm->scale)) {
+    v[0] = (v[0] + v[3]) * fm->scale;
+    v[1] = (v[1] + v[4]) * fm->scale;
+    if (st == GK_OK && !gk_finite(v[1])) {
         st = GK_E_OVERFLOW; /* finite in scaled units, not in rad/s */
     }
-    *o1 = (st == GK_OK) ? (v[0] + v[3]) * fm->scale : fm_nan();
-    *o2 = (st == GK_OK) ? (v[1] + v[4]) * fm->scale : fm_nan();
+    *o1 = (st == GK_OK) ? v[0] : fm_nan();
+    *o2 = (st == GK_OK) ? v[1] : fm_nan();
     return st;
 }
 
@@ -461,15 +476,18 @@ static int fm_classify(const gk_fm *fm, gk_real s, gk_real x, gk_real dx)
     return (fm_fabs(a) <= tola) ? FM_CAND_CRIT : FM_CAND_BAD;
 }
 
-static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, gk_real *rate_abs, gk_real *sens)
+/* Rate and sensitivity outputs of the inversion at scaled rate^2 x and scaled split s (the rate
+ * negated when neg); nothing written on an error. */
+static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, int neg, gk_real *rate,
+                           gk_real *sens)
 {
     gk_real r = GK_SQRT(x);
     gk_real sv = fm_sens(fm, x, r, s, fm->sum0 - s * s + fm->sigma * x);
 
-    if (!gk_finite(sv) || !gk_finite(r * fm->scale)) {
+    if (!fm_finite2(sv, r * fm->scale)) {
         return GK_E_OVERFLOW; /* the sensitivity overflows at extreme rates */
     }
-    *rate_abs = r * fm->scale;
+    *rate = (neg ? -r : r) * fm->scale;
     if (sens != NULL) {
         *sens = sv;
     }
@@ -478,8 +496,6 @@ static gk_status fm_finish(const gk_fm *fm, gk_real x, gk_real s, gk_real *rate_
 
 static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip, gk_real o[2],
                           int *pick);
-static gk_status fm_solve_rest(const gk_fm *fm, gk_real lo, gk_real hi, const gk_real *oin,
-                               int pick, gk_real *xout);
 
 /* Split-only inversion (fm_solve with no common mode): scaled rate^2 of the scaled split s. */
 static GK_NOINLINE gk_status fm_solve_split(const gk_fm *fm, gk_real s, gk_real *xout)
@@ -496,8 +512,7 @@ static GK_NOINLINE gk_status fm_solve_split(const gk_fm *fm, gk_real s, gk_real 
 
 gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, gk_real *sens)
 {
-    gk_real o[2] = {GK_R(0.0), GK_R(0.0)}, ra = GK_R(0.0), sv = GK_R(0.0), s;
-    int pick = -1;
+    gk_real x = GK_R(0.0), s;
     gk_status st = fm_check(fm);
 
     if (st != GK_OK) {
@@ -510,16 +525,8 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
         return GK_E_INVALID;
     }
     s = fm_fabs(split) * fm->inv_scale;
-    st = fm_solve(fm, GK_R(-1.0), s, 0u, o, &pick); /* split only: pick stays -1 */
-    if (st != GK_OK) {
-        return st;
-    }
-    st = fm_finish(fm, o[0], s, &ra, &sv);
-    *rate = (split < GK_R(0.0)) ? -ra : ra;
-    if (sens != NULL) {
-        *sens = sv;
-    }
-    return st;
+    st = fm_solve_split(fm, s, &x);
+    return (st != GK_OK) ? st : fm_finish(fm, x, s, split < GK_R(0.0), rate, sens);
 }
 
 /* Backward check of a root x (error bound dx) of the squared split equation
@@ -539,26 +546,6 @@ gk_status gk_fm_rate_from_split(const gk_fm *fm, gk_real split, gk_real *rate, g
 #endif
 
 /* ---- amplitude-dependent frequencies of the coupled pair ----------------- */
-
-/* k_i - w^2 at scaled rate^2 x for both modes, without cancellation. With
- * d = k1 - k2, P = g x (2 (k1 + k2) + g x), R = sqrt(d^2 + P):
- * w_hi^2 = (k1 + k2 + g x + R)/2, so k1 - w_hi^2 = (d - g x - R)/2 and
- * k2 - w_hi^2 = (-d - g x - R)/2, both <= 0 (where R and |d| nearly cancel,
- * R - |d| = P/(R + |d|)); the lower mode from the products
- * (k1 - w_lo^2)(k1 - w_hi^2) = -k1 g x (and the same for k2). t[0], t[1]:
- * lower mode k1 - w^2, k2 - w^2 in lo1, lo2; the upper mode in hi1, hi2. */
-static void fm_detune(gk_real k1, gk_real k2, gk_real d, gk_real gx, gk_real p, gk_real rr,
-                      gk_real *lo1, gk_real *lo2, gk_real *hi1, gk_real *hi2)
-{
-    gk_real ad = fm_fabs(d), c = p / (rr + ad);
-    gk_real h1 = (d <= GK_R(0.0)) ? GK_R(-0.5) * (ad + gx + rr) : GK_R(-0.5) * (c + gx);
-    gk_real h2 = (d >= GK_R(0.0)) ? GK_R(-0.5) * (ad + gx + rr) : GK_R(-0.5) * (c + gx);
-
-    *hi1 = h1;
-    *hi2 = h2;
-    *lo1 = (h1 < GK_R(0.0)) ? -k1 * gx / h1 : GK_R(0.5) * (ad + rr);
-    *lo2 = (h2 < GK_R(0.0)) ? -k2 * gx / h2 : GK_R(0.5) * (ad + rr);
-}
 
 /* Linear mode at scaled frequency w from the detunings t1 = k1 - w^2, t2 = k2 - w^2: of the
  * rows (w ca, t1) and (t2, w cb) of L(w) the one of larger norm, normalised with unit (the
@@ -592,13 +579,13 @@ static GK_NOINLINE gk_real fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real 
 }
 
 /* Amplitude shifts at scaled rate^2 x for the squared amplitudes r2[] = {amp->lo^2,
- * amp->hi^2}: v = {lo, hi, split, dlo, dhi}, v[0..2] from fm_eval (fm_nl_eval). The shift of mode
- * m (0 lower, 1 upper) is the backbone of the coupled pair, d w_m = a_mm r2[m] + a_mo r2[o]
- * (scaled rad/s per amplitude^2). Multiple scales on the linear modes (derivation:
- * tools/docs/fm.md, sec. 5): the quadratic terms through the responses at DC, 2 w_m and
- * w_m +/- w_o, the cubic ones directly, projected on the left vector. With the mode vectors
- * (a_0, i a_1) of mode m and (o_0, i o_1) of the other, the resonant forcing of coordinate j
- * (0 = p: c21, c31; 1 = q: c22, c32) is
+ * amp->hi^2}: v = {lo, hi, split, dlo, dhi}, v[0..2] from fm_eval (its callers evaluate it
+ * first: the two frames are not stacked). The shift of mode m (0 lower, 1 upper) is the
+ * backbone of the coupled pair, d w_m = a_mm r2[m] + a_mo r2[o] (scaled rad/s per amplitude^2).
+ * Multiple scales on the linear modes (derivation: tools/docs/fm.md, sec. 5): the quadratic
+ * terms through the responses at DC, 2 w_m and w_m +/- w_o, the cubic ones directly,
+ * projected on the left vector. With the mode vectors (a_0, i a_1) of mode m and (o_0, i o_1)
+ * of the other, the resonant forcing of coordinate j (0 = p: c21, c31; 1 = q: c22, c32) is
  *   own:   a_j^3     (3 c3j - 2 c2j^2 (2 R_j(0) + R_j(2 w_m)))
  *   cross: a_j o_j^2 (6 c3j - 4 c2j^2 (R_j(0) + R_j(w_m + w_o) + R_j(w_m - w_o)))
  * with R_j(om) the real response (L(om)^-1)_jj, R_0 = (k2 - om^2)/det,
@@ -608,7 +595,7 @@ static GK_NOINLINE gk_real fm_rdiag(gk_real k1, gk_real k2, gk_real gx, gk_real 
 static FM_NOINLINE gk_status fm_nl_shift(const gk_fm *fm, gk_real x, const gk_fm_amp *amp,
                                          gk_real v[5])
 {
-    gk_real k1, k2, gx, d, p, rr, c11, c12;
+    gk_real k1, k2, gx, d, p, rr, c11, c12, ad, c, h;
     gk_real t[4] = {GK_R(0.0), GK_R(0.0), GK_R(0.0), GK_R(0.0)}, mv[2][4];
     int m, j;
 
@@ -621,11 +608,23 @@ static FM_NOINLINE gk_status fm_nl_shift(const gk_fm *fm, gk_real x, const gk_fm
     d = fm->dw * fm->sw + (fm->c2 - fm->c4) * x;
     p = gx * (GK_R(2.0) * (k1 + k2) + gx);
     rr = GK_SQRT(d * d + p);
-    fm_detune(k1, k2, d, gx, p, rr, &t[0], &t[1], &t[2], &t[3]);
-    fm_modevec(v[0], t[0], t[1], c11, c12, 1, 0, mv[0]);
-    fm_modevec(v[0], t[0], t[1], c12, c11, 0, 0, mv[0] + 2);
-    fm_modevec(v[1], t[2], t[3], c11, c12, 1, 1, mv[1]);
-    fm_modevec(v[1], t[2], t[3], c12, c11, 0, 1, mv[1] + 2);
+    /* detunings t = {lower mode k1 - w^2, k2 - w^2, upper mode k1 - w^2, k2 - w^2} without
+     * cancellation, d = k1 - k2, R = sqrt(d^2 + p): w_hi^2 = (k1 + k2 + g x + R)/2, so
+     * k1 - w_hi^2 = (d - g x - R)/2 and k2 - w_hi^2 = (-d - g x - R)/2, both <= 0 (where R and
+     * |d| nearly cancel, R - |d| = p/(R + |d|)); the lower mode from the products
+     * (k_j - w_lo^2)(k_j - w_hi^2) = -k_j g x */
+    ad = fm_fabs(d);
+    c = p / (rr + ad);
+    for (j = 0; j < 2; ++j) {
+        h = ((j ? -d : d) <= GK_R(0.0)) ? GK_R(-0.5) * (ad + gx + rr) : GK_R(-0.5) * (c + gx);
+        t[2 + j] = h;
+        t[j] = (h < GK_R(0.0)) ? -(j ? k2 : k1) * gx / h : GK_R(0.5) * (ad + rr);
+    }
+    for (j = 0; j < 4; ++j) { /* mode j/2: right vector (j even), left vector (j odd) */
+        m = j >> 1;
+        fm_modevec(v[m], t[2 * m], t[2 * m + 1], (j & 1) ? c12 : c11, (j & 1) ? c11 : c12, !(j & 1),
+                   m, mv[m] + 2 * (j & 1));
+    }
     for (m = 0; m < 2; ++m) {
         const int o = 1 - m;
         gk_real ns = GK_R(0.0), nc = GK_R(0.0), den;
@@ -645,7 +644,7 @@ static FM_NOINLINE gk_status fm_nl_shift(const gk_fm *fm, gk_real x, const gk_fm
                            mv[m][3] * (GK_R(2.0) * v[m] * mv[m][1] + c12 * mv[m][0]));
         ns = ns / den;
         nc = nc / den;
-        if (!gk_finite(ns) || !gk_finite(nc)) {
+        if (!fm_finite2(ns, nc)) {
             return GK_E_RANGE; /* internal resonance (2 w_m = w_o): no backbone */
         }
         v[3 + m] = ns * (m ? amp->hi * amp->hi : amp->lo * amp->lo) +
@@ -657,22 +656,13 @@ static FM_NOINLINE gk_status fm_nl_shift(const gk_fm *fm, gk_real x, const gk_fm
     return GK_OK;
 }
 
-/* Linear scaled frequencies and their amplitude shifts at scaled rate^2 x: v = {lo, hi, split,
- * dlo, dhi} (the two calls one after the other: their frames are not stacked). */
-static gk_status fm_nl_eval(const gk_fm *fm, gk_real x, const gk_fm_amp *amp, gk_real v[5])
-{
-    gk_status st = fm_eval(fm, x, &v[0], &v[1], &v[2]);
-
-    return (st != GK_OK) ? st : fm_nl_shift(fm, x, amp, v);
-}
-
 /* Validates an amplitude pair. */
 static gk_status fm_amp_check(const gk_fm *fm, const gk_fm_amp *amp)
 {
     if (amp == NULL) {
         return GK_E_NULL;
     }
-    if (!gk_finite(amp->lo) || !gk_finite(amp->hi)) {
+    if (!fm_finite2(amp->lo, amp->hi)) {
         return GK_E_INVALID;
     }
     if (amp->lo < GK_R(0.0) || amp->hi < GK_R(0.0)) {
@@ -701,7 +691,7 @@ static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real lo, gk_real hi, g
         xcm = (cm - fm->sum0) / fm->sigma;
         ecm =
             (base + FM_ROUND_ULPS * GK_REAL_EPSILON * fm_fabs(fm->sigma * x)) / fm_fabs(fm->sigma);
-        if (!gk_finite(xcm) || !gk_finite(ecm)) {
+        if (!fm_finite2(xcm, ecm)) {
             return 1; /* common mode uninformative: the split root stands */
         }
         if (xcm - ecm > xl) {
@@ -744,7 +734,8 @@ static FM_NOINLINE int fm_backward_ok(const gk_fm *fm, gk_real lo, gk_real hi, g
  * cm >= 0, the common mode matching within the rounding allowance alone and better than the
  * other root x2 (split only, cm < 0: x2 not the smaller valid root). 0 hands over to the
  * general path, which would select the same root in the accepted cases. */
-static int fm_fast(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real x, gk_real x2)
+static int fm_fast(const gk_fm *fm, int two, gk_real s, gk_real cm, gk_real base, gk_real x,
+                   gk_real x2)
 {
     gk_real a = fm->sum0 - s * s + fm->sigma * x, res;
 
@@ -753,7 +744,7 @@ static int fm_fast(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real
         !(fm->w1sq + fm->c2 * x > GK_R(0.0)) || !(fm->w2sq + fm->c4 * x > GK_R(0.0))) {
         return 0;
     }
-    if (cm < GK_R(0.0)) {
+    if (!two) {
         return fm->qa == GK_R(0.0) || !(x2 >= GK_R(0.0) && x2 <= x);
     }
     res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
@@ -768,8 +759,9 @@ static int fm_fast(const gk_fm *fm, gk_real s, gk_real cm, gk_real base, gk_real
 static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip, gk_real o[2],
                           int *pick)
 {
-    gk_real s = (lo >= GK_R(0.0)) ? hi - lo : hi;
-    gk_real cm = (lo >= GK_R(0.0)) ? lo * lo + hi * hi : GK_R(-1.0);
+    const int two = lo >= GK_R(0.0); /* two frequencies (else the split hi only) */
+    gk_real s = two ? hi - lo : hi;
+    gk_real cm = two ? lo * lo + hi * hi : GK_R(-1.0);
     gk_real cand[3] = {GK_R(0.0), GK_R(0.0), GK_R(0.0)}, dx[3]; /* filled in [0, n) */
     int n, nr, i, best = -1, bcls = FM_CAND_BAD, c, crit = 0, sep = 0;
     gk_real res, allowed, bres = GK_R(0.0), x;
@@ -778,7 +770,7 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip
 
     *pick = -1;
     n = nr = fm_roots(fm, s, cand, dx, &sep);
-    if (sep && fm_fast(fm, s, cm, base, cand[0], cand[1])) {
+    if (sep && fm_fast(fm, two, s, cm, base, cand[0], cand[1])) {
         o[0] = cand[0];
         return GK_OK;
     }
@@ -791,10 +783,10 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip
     }
     for (i = 0; i < n; ++i) {
         if ((skip >> i) & 1u) {
-            continue; /* failed the backward check (fm_solve_rest) */
+            continue; /* failed the backward check (fm_solve_pair) */
         }
         x = cand[i] < GK_R(0.0) ? GK_R(0.0) : cand[i];
-        if (cm >= GK_R(0.0)) {
+        if (two) {
             /* common-mode test first (cheap): wn1^2 + wn2^2 = sum0 + sigma x */
             res = fm_fabs(cm - (fm->sum0 + fm->sigma * x));
             allowed = base + fm_fabs(fm->sigma) * (FM_ROUND_ULPS * GK_REAL_EPSILON * x + dx[i]);
@@ -808,11 +800,11 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip
             continue;
         }
         /* split only: the rest is taken as it is */
-        c = (cm < GK_R(0.0) && i >= nr) ? FM_CAND_OK : fm_classify(fm, s, cand[i], dx[i]);
+        c = (!two && i >= nr) ? FM_CAND_OK : fm_classify(fm, s, cand[i], dx[i]);
         if (c == FM_CAND_BAD) {
             continue;
         }
-        if (cm < GK_R(0.0) && c == FM_CAND_CRIT) {
+        if (!two && c == FM_CAND_CRIT) {
             crit = 1; /* split only: a critical root counts only when no root is valid */
             continue;
         }
@@ -824,8 +816,8 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip
         /* split only: at or beyond the critical split. Two frequencies: wn1 measured at 0,
          * the critical point itself, where the two roots of the quadratic merge and are only
          * resolved to sqrt(eps) */
-        if ((cm < GK_R(0.0) && (crit || (fm->s_crit >= GK_R(0.0) && s >= fm->s_crit))) ||
-            (cm >= GK_R(0.0) && fm->x_crit >= GK_R(0.0) && lo <= fm_split_tol(fm, s) &&
+        if ((!two && (crit || (fm->s_crit >= GK_R(0.0) && s >= fm->s_crit))) ||
+            (two && fm->x_crit >= GK_R(0.0) && lo <= fm_split_tol(fm, s) &&
              fm_fabs(hi - fm->s_crit) <= fm_split_tol(fm, s) + GK_SQRT(GK_REAL_EPSILON) * hi)) {
             return GK_E_CRITICAL;
         }
@@ -835,7 +827,7 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip
         return GK_E_CRITICAL;
     }
     o[0] = cand[best] < GK_R(0.0) ? GK_R(0.0) : cand[best];
-    if (cm >= GK_R(0.0)) {
+    if (two) {
         /* two frequencies: the root is only a bracket, checked by the caller */
         *pick = best;
         o[1] = dx[best];
@@ -843,36 +835,28 @@ static gk_status fm_solve(const gk_fm *fm, gk_real lo, gk_real hi, unsigned skip
     return GK_OK;
 }
 
-/* Two-frequency inversion of the scaled pair lo <= hi, after fm_solve: its candidate of
- * smallest common-mode residual that also passes the backward check, refined inside its
- * bracket (*xout); one that fails is excluded and the selection repeated (at most once per
- * candidate): the same selection as checking each candidate in turn, with the check's frame
- * off fm_solve's. Entered with fm_solve's pick >= 0 and its o[] (oin), or pick < 0 and oin
- * NULL (fm_solve first). */
-static GK_NOINLINE gk_status fm_solve_rest(const gk_fm *fm, gk_real lo, gk_real hi,
-                                           const gk_real *oin, int pick, gk_real *xout)
+/* Two-frequency inversion of the scaled pair lo <= hi (*xout): fm_solve's candidate of smallest
+ * common-mode residual that also passes the backward check, refined inside its bracket (or
+ * fm_solve's fast acceptance as it is); one that fails is excluded and the selection repeated
+ * (at most once per candidate): the same selection as checking each candidate in turn, with
+ * the check's frame off fm_solve's. */
+static GK_NOINLINE gk_status fm_solve_pair(const gk_fm *fm, gk_real lo, gk_real hi, gk_real *xout)
 {
     gk_real o[2] = {GK_R(0.0), GK_R(0.0)};
     unsigned skip = 0u, k;
+    int pick = -1;
     gk_status st;
 
-    if (oin != NULL) {
-        o[0] = oin[0];
-        o[1] = oin[1];
-    }
     for (k = 0u; k < 4u; ++k) { /* at most three candidates */
-        if (pick < 0) {
-            st = fm_solve(fm, lo, hi, skip, o, &pick);
-            if (st != GK_OK || pick < 0) {
-                *xout = o[0];
-                return st;
-            }
+        st = fm_solve(fm, lo, hi, skip, o, &pick);
+        if (st != GK_OK || pick < 0) {
+            *xout = o[0];
+            return st;
         }
         if (fm_backward_ok(fm, lo, hi, o[0], o[1], xout)) {
             return GK_OK;
         }
         skip |= 1u << (unsigned)pick;
-        pick = -1;
     }
     return GK_E_NO_SOLUTION; /* not reached: every candidate excluded stops above */
 }
@@ -884,7 +868,7 @@ static gk_status fm_freqs_prep(const gk_fm *fm, gk_real wa, gk_real wb, gk_real 
     if (st != GK_OK) {
         return st;
     }
-    if (!gk_finite(wa) || !gk_finite(wb)) {
+    if (!fm_finite2(wa, wb)) {
         return GK_E_INVALID;
     }
     if (!(wa > GK_R(0.0)) || !(wb > GK_R(0.0))) {
@@ -971,15 +955,14 @@ static gk_status fm_rate_pair(const gk_fm *fm, gk_real wa, gk_real wb, const gk_
             dhi = v[4];
         }
     }
-    st = fm_solve_rest(fm, lo - dlo, hi - dhi, NULL, -1, &x);
-    return (st != GK_OK) ? st : fm_finish(fm, x, (hi - dhi) - (lo - dlo), abs_rate, sens);
+    st = fm_solve_pair(fm, lo - dlo, hi - dhi, &x);
+    return (st != GK_OK) ? st : fm_finish(fm, x, (hi - dhi) - (lo - dlo), 0, abs_rate, sens);
 }
 
 gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real *abs_rate,
                                 gk_real *sens)
 {
-    gk_real lo = GK_R(0.0), hi = GK_R(0.0), o[2] = {GK_R(0.0), GK_R(0.0)};
-    int pick = -1;
+    gk_real lo = GK_R(0.0), hi = GK_R(0.0), x = GK_R(0.0);
     gk_status st;
 
     if (abs_rate == NULL) {
@@ -987,12 +970,9 @@ gk_status gk_fm_rate_from_freqs(const gk_fm *fm, gk_real wa, gk_real wb, gk_real
     }
     st = fm_freqs_prep(fm, wa, wb, &lo, &hi);
     if (st == GK_OK) {
-        st = fm_solve(fm, lo, hi, 0u, o, &pick);
+        st = fm_solve_pair(fm, lo, hi, &x);
     }
-    if (st == GK_OK && pick >= 0) {
-        st = fm_solve_rest(fm, lo, hi, o, pick, &o[0]);
-    }
-    return (st != GK_OK) ? st : fm_finish(fm, o[0], hi - lo, abs_rate, sens);
+    return (st != GK_OK) ? st : fm_finish(fm, x, hi - lo, 0, abs_rate, sens);
 }
 
 gk_status gk_fm_rate_from_freqs_nl(const gk_fm *fm, gk_real wa, gk_real wb, const gk_fm_amp *amp,
