@@ -51,7 +51,11 @@ TGT_OUT_m4f := build/cortex-m4f
 TGT_OUT_m7 := build/cortex-m7
 TGT_CPU_m4f := -mthumb -mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard
 TGT_CPU_m7 := -mthumb -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard
-TGT_REAL_m4f := $(FLOAT_FLAGS)
+# -fno-math-errno (M4F float build): sqrtf becomes the FPU's VSQRT instead of a call that may set
+# errno (the library never reads errno; sqrt is correctly rounded either way, so results are
+# unchanged): -500 B of library flash. Not on the M7 double build: there it moves the CVG Taylor
+# path's frames 8 B over the 512 B stack limit (gk_cvg_step 512 -> 520 B).
+TGT_REAL_m4f := $(FLOAT_FLAGS) -fno-math-errno
 TGT_REAL_m7 :=
 TGT_MACHINE_m4f := mps2-an386
 TGT_MACHINE_m7 := mps2-an500
