@@ -460,7 +460,6 @@ static void clear_state(gk_tfg_demod *d)
     int k;
     d->acc_i = GK_R(0.0);
     d->acc_q = GK_R(0.0);
-    d->qacc[0] = d->qacc[1] = 0;
     d->blk_left = d->decim;
     d->seg_off = 0u;
     d->n_done = 0u;
@@ -490,7 +489,6 @@ gk_status gk_tfg_demod_config_default(gk_tfg_demod_config *cfg)
     cfg->alias_floor_db = (gk_real)GK_TFG_ALIAS_FLOOR_DEFAULT_DB;
     cfg->work = NULL;
     cfg->work_len = 0u;
-    cfg->int16_weights = 0;
     return GK_OK;
 }
 
@@ -594,10 +592,7 @@ gk_status gk_tfg_demod_work_len(const gk_tfg_demod_config *cfg, size_t *len)
     if (!cfg || !len) return GK_E_NULL;
     st = check_config(cfg, &o);
     if (st != GK_OK) return st;
-    *len = 0u;
-    if (o.tab_T)
-        *len = cfg->int16_weights ? (size_t)GK_TFG_WORK_LEN_I16(o.tab_T, cfg->decim)
-                                  : (size_t)GK_TFG_WORK_LEN(o.tab_T, cfg->decim);
+    *len = o.tab_T ? (size_t)GK_TFG_WORK_LEN(o.tab_T, cfg->decim) : 0u;
     return GK_OK;
 }
 
@@ -617,25 +612,6 @@ static void fill_table(gk_real *w, uint32_t T, uint32_t D, uint64_t ph0, uint64_
         }
         w[2u * T + 2u * b] = sc;
         w[2u * T + 2u * b + 1u] = ss;
-    }
-}
-
-/* The Q31 weights: each table weight w times 2^31 rounded to the nearest integer (exact for a
- * float w of magnitude >= 2^-8, whose last bit is at least 2^-31), 1 as 2^31 - 1. */
-#ifdef GK_REAL_FLOAT
-#define TFG_RND_LIM GK_R(8388608.0) /* 2^23: from here on a float is a whole number */
-#else
-#define TFG_RND_LIM GK_R(4503599627370496.0) /* 2^52 */
-#endif
-static void fill_q31(int32_t *q, const gk_real *w, uint32_t n)
-{
-    uint32_t j;
-    for (j = 0; j < n; j++) {
-        const gk_real v = w[j] * GK_R(2147483648.0);
-        const gk_real r = GK_FABS(v) < TFG_RND_LIM ? GK_FLOOR(v + GK_R(0.5)) : v;
-        q[j] = r >= GK_R(2147483647.0)    ? INT32_MAX
-               : r <= -GK_R(2147483647.0) ? -INT32_MAX
-                                          : (int32_t)r;
     }
 }
 
@@ -684,17 +660,11 @@ static GK_NOINLINE void build(gk_tfg_demod *d, const gk_tfg_demod_config *cfg,
     }
     d->seg_len = GK_TFG_NCO_RESEED;
     d->pr = d->pi = GK_R(0.0);
-    d->qtab = NULL;
     if (wneed) {
         /* table path: the segment is the table period */
         fill_table(cfg->work, o.tab_T, D, d->ph0, inc);
         d->seg.tab = cfg->work;
         d->seg_len = o.tab_T;
-        if (wneed > GK_TFG_WORK_LEN(o.tab_T, D)) {
-            int32_t *q = (int32_t *)(void *)(cfg->work + GK_TFG_WORK_LEN(o.tab_T, D));
-            fill_q31(q, cfg->work, 2u * o.tab_T);
-            d->qtab = q;
-        }
     }
     {
         /* sections beyond the designed ones are unused, but *d is fully rewritten */
@@ -719,9 +689,7 @@ gk_status gk_tfg_demod_init(gk_tfg_demod *d, const gk_tfg_demod_config *cfg)
     if (gki_tfg_overlap(d, sizeof *d, cfg, sizeof *cfg)) return GK_E_ALIAS;
     st = check_config(cfg, &o);
     if (st != GK_OK) return st;
-    if (o.tab_T)
-        wneed = cfg->int16_weights ? (size_t)GK_TFG_WORK_LEN_I16(o.tab_T, cfg->decim)
-                                   : (size_t)GK_TFG_WORK_LEN(o.tab_T, cfg->decim);
+    if (o.tab_T) wneed = (size_t)GK_TFG_WORK_LEN(o.tab_T, cfg->decim);
     if (cfg->work && wneed > 0u && cfg->work_len >= wneed) {
         /* the table path: the work buffer must not overlap the instance or the config */
         const size_t wb = wneed * sizeof(gk_real);
@@ -750,11 +718,8 @@ static int intact(const gk_tfg_demod *d)
     if (d->nsec > TFG_NSEC_MAX || d->nsec2 > d->nsec || d->n_done > d->settle_n) return 0;
     if (d->path == (uint8_t)GK_TFG_PATH_TABLE)
         return d->seg.tab != NULL && d->seg_len <= GK_TFG_TABLE_MAX && d->seg_len % D == 0u &&
-               d->seg_off % D == D - d->blk_left &&
-               (d->qtab == NULL || (const void *)d->qtab ==
-                                       (const void *)(d->seg.tab + GK_TFG_WORK_LEN(d->seg_len, D)));
-    return d->path == (uint8_t)GK_TFG_PATH_NCO && d->seg_len == GK_TFG_NCO_RESEED &&
-           d->qtab == NULL;
+               d->seg_off % D == D - d->blk_left;
+    return d->path == (uint8_t)GK_TFG_PATH_NCO && d->seg_len == GK_TFG_NCO_RESEED;
 }
 
 gk_status gk_tfg_demod_reset(gk_tfg_demod *d)
@@ -772,12 +737,6 @@ gk_status gk_tfg_demod_mode(const gk_tfg_demod *d, gk_tfg_demod_path *path)
     *path = (gk_tfg_demod_path)d->path;
     return GK_OK;
 }
-
-/* An integer mixing sum (codes x Q31 weights) as a real in codes: its 32-bit halves converted
- * (no 64-bit conversion call), (hi 2^32 + lo) 2^-31 with the scalings exact. */
-#define TFG_QREAL(a)                                                                               \
-    ((gk_real)(int32_t)((a) >> 32) * GK_R(2.0) +                                                   \
-     (gk_real)(uint32_t)(a)*GK_R(4.656612873077392578125e-10))
 
 /* Retune to f0_hz; the phase of the next sample is *ph_next, or (NULL) the current one. */
 static gk_status retune(gk_tfg_demod *d, gk_real f0_hz, const uint64_t *ph_next)
@@ -799,13 +758,6 @@ static gk_status retune(gk_tfg_demod *d, gk_real f0_hz, const uint64_t *ph_next)
     d->cr = cr;
     d->sr = sr;
     d->gain = gc;
-    /* the integer sums of the current block join the real ones (the NCO path mixes in reals) */
-    if (d->qtab) {
-        d->acc_i += TFG_QREAL(d->qacc[0]);
-        d->acc_q += TFG_QREAL(d->qacc[1]);
-        d->qacc[0] = d->qacc[1] = 0;
-        d->qtab = NULL;
-    }
     d->path = (uint8_t)GK_TFG_PATH_NCO;
     d->magic = GK_MAGIC_TFG;
     d->seg_len = GK_TFG_NCO_RESEED;
@@ -940,25 +892,22 @@ typedef tfg_pair (*tfg_mix_fn)(tfg_mix *mx, const void *x, const gk_real *w, uin
                                gk_real aq);
 struct tfg_mix {
     tfg_mix_fn fn;
-    const void *x;     /* gk_real, int16_t or int32_t samples */
-    size_t esz;        /* bytes per sample */
-    gk_real c, s;      /* NCO path: weight of the next sample */
-    gk_real cr, sr;    /* NCO path: rotation by one sample */
-    gk_real off;       /* NCO path, integer input: offset (codes), subtracted per sample */
-    gk_real offb;      /* table path, integer input: offset, applied at the block end with the
+    const void *x;   /* gk_real, int16_t or int32_t samples */
+    size_t esz;      /* bytes per sample */
+    gk_real c, s;    /* NCO path: weight of the next sample */
+    gk_real cr, sr;  /* NCO path: rotation by one sample */
+    gk_real off;     /* NCO path, integer input: offset (codes), subtracted per sample */
+    gk_real offb;    /* table path, integer input: offset, applied at the block end with the
                         block's weight sums; else 0 */
-    gk_real gs;        /* filter-input gain 2 scale/D (times the ADC scale) */
-    uint32_t lo1;      /* code_min + 1 */
-    uint32_t span;     /* code_max - code_min - 1: clipped iff (code - lo1) mod 2^32 >= span */
-    uint32_t nc;       /* clipped codes mixed so far */
-    int clip;          /* the clip count is wanted (int16 on the table path without it: the
+    gk_real gs;      /* filter-input gain 2 scale/D (times the ADC scale) */
+    uint32_t lo1;    /* code_min + 1 */
+    uint32_t span;   /* code_max - code_min - 1: clipped iff (code - lo1) mod 2^32 >= span */
+    uint32_t nc;     /* clipped codes mixed so far */
+    int clip;        /* the clip count is wanted (int16 on the table path without it: the
                         inline loop, and partial blocks count into nc, unreported) */
-    const int32_t *qt; /* int16 codes, Q31 weights (d->qtab): the weights; else NULL */
-    const gk_real *t0; /* with qt: the real table (a weight's index is its offset from t0) */
-    int64_t qa[2];     /* the instance's integer sums d->qacc[] during the call */
-    gk_real *po[2];    /* blocks(): where the next rate and quad outputs go */
-    size_t ps[2];      /* blocks(): their strides (0: into sink[]) */
-    gk_real sink[2];   /* the outputs the caller discards */
+    gk_real *po[2];  /* blocks(): where the next rate and quad outputs go */
+    size_t ps[2];    /* blocks(): their strides (0: into sink[]) */
+    gk_real sink[2]; /* the outputs the caller discards */
 };
 
 /* The block weight sums of the NCO path (its offb is 0). */
@@ -1041,32 +990,6 @@ static tfg_pair mix_tab_r(tfg_mix *mx, const void *xv, const gk_real *w, uint32_
     }
 
 TFG_MIX_TAB_INT(mix_tab_i16c, int16_t, 1)
-
-/* Table path, int16 codes times the Q31 weights into the 64-bit sums mx->qa[] (exact: |code| <=
- * 2^15, |weight| < 2^31, at most GK_TFG_TABLE_MAX samples a block), with the clip count; the
- * real sums pass through. */
-static tfg_pair mix_tab_q16(tfg_mix *mx, const void *xv, const gk_real *w, uint32_t m, gk_real ai,
-                            gk_real aq)
-{
-    const int16_t *x = (const int16_t *)xv;
-    const int32_t *q = mx->qt + (w - mx->t0);
-    const uint32_t lo1 = mx->lo1, span = mx->span;
-    int64_t si = mx->qa[0], sq = mx->qa[1];
-    tfg_pair a;
-    uint32_t j, nc = 0u;
-    for (j = 0; j < m; j++) {
-        const int32_t c = x[j];
-        nc += (uint32_t)((uint32_t)c - lo1 >= span);
-        si += (int64_t)c * q[2u * j];
-        sq += (int64_t)c * q[2u * j + 1u];
-    }
-    mx->qa[0] = si;
-    mx->qa[1] = sq;
-    mx->nc += nc;
-    a.i = ai;
-    a.q = aq;
-    return a;
-}
 TFG_MIX_TAB_INT(mix_tab_i32, int32_t, 0)
 TFG_MIX_TAB_INT(mix_tab_i32c, int32_t, 1)
 
@@ -1287,25 +1210,20 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
     return k;
 }
 
-/* Table path, the mixing inlined (real samples; int16 codes without the clip count; int16 codes
- * with Q31 weights, with and without the clip count: the firmware's hot loops): as blocks(), the
- * same operations in the same order. Sums of type ATYPE over the weights TAB (of type WTYPE),
- * CONV(sum) the block's real sum; CLIP counts clipped codes (per block, kept when it passes). */
-#define TFG_BLOCKS_TAB(NAME, TYPE, WTYPE, ATYPE, TAB, CONV, MIXSTEP, OFFB, CLIP)                   \
+/* Table path, the mixing inlined (real samples and int16 codes without the clip count, the
+ * firmware's hot loops): as blocks(), the same operations in the same order. */
+#define TFG_BLOCKS_TAB(NAME, TYPE, MIXSTEP, OFFB)                                                  \
     static GK_NOINLINE size_t NAME(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t nblk)            \
     {                                                                                              \
         const uint32_t D = d->decim, L = d->seg_len;                                               \
         const gk_real gs = mx->gs, offb = OFFB ? mx->offb : GK_R(0.0);                             \
         const TYPE *x = (const TYPE *)mx->x + i;                                                   \
-        const WTYPE *const t0 = TAB, *const tend = t0 + 2u * L;                                    \
-        const uint32_t lo1 = mx->lo1, span = mx->span;                                             \
-        uint32_t nc = mx->nc;                                                                      \
+        const gk_real *const t0 = d->seg.tab, *const tend = t0 + 2u * L;                           \
         /* offset 0: a zero pair, not advanced (a - 0 * 0 is a, as run() forms it) */              \
         const int offs = OFFB && offb != GK_R(0.0);                                                \
-        const gk_real *const sm0 = offs ? d->seg.tab + 2u * L : tfg_zero2;                         \
+        const gk_real *const sm0 = offs ? tend : tfg_zero2;                                        \
         const size_t smstep = offs ? 2u : 0u;                                                      \
-        const WTYPE *w = t0 + 2u * d->seg_off;                                                     \
-        const gk_real *sm = sm0 + smstep * (d->seg_off / D);                                       \
+        const gk_real *w = t0 + 2u * d->seg_off, *sm = sm0 + smstep * (d->seg_off / D);            \
         gk_real *pr = mx->po[0], *pq = mx->po[1];                                                  \
         const size_t sr_ = mx->ps[0], sq_ = mx->ps[1];                                             \
         size_t k;                                                                                  \
@@ -1314,15 +1232,11 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
         gk_real a1 = s0->s1[0], a2 = s0->s2[0], b1 = s0->s1[1], b2 = s0->s2[1];                    \
         gk_real c1 = s1->s1[0], c2 = s1->s2[0], e1 = s1->s1[1], e2 = s1->s2[1];                    \
         (void)offb;                                                                                \
-        (void)lo1;                                                                                 \
-        (void)span;                                                                                \
         for (k = 0; k < nblk; k++) {                                                               \
-            ATYPE ai = 0, aq = 0;                                                                  \
-            gk_real ui, uq;                                                                        \
+            gk_real ai = GK_R(0.0), aq = GK_R(0.0), ui, uq;                                        \
             const TYPE *xb = x;                                                                    \
-            const WTYPE *wb = w;                                                                   \
-            const TYPE *xe;                                                                        \
-            uint32_t nb = 0u;                                                                      \
+            const gk_real *wb = w;                                                                 \
+            const TYPE *xe; /* the end of the 4-sample steps (no counter to keep) */               \
             for (xe = xb + (D & ~3u); xb != xe;) {                                                 \
                 MIXSTEP(0);                                                                        \
                 MIXSTEP(1);                                                                        \
@@ -1342,10 +1256,9 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
                 xb += 1;                                                                           \
                 wb += 2;                                                                           \
             }                                                                                      \
-            ui = OFFB ? (CONV(ai) - offb * sm[0]) * gs : CONV(ai) * gs;                            \
-            uq = OFFB ? (CONV(aq) - offb * sm[1]) * gs : CONV(aq) * gs;                            \
+            ui = OFFB ? (ai - offb * sm[0]) * gs : ai * gs;                                        \
+            uq = OFFB ? (aq - offb * sm[1]) * gs : aq * gs;                                        \
             if (!TFG_U_OK(ui, uq)) break; /* the caller runs this block the careful way */         \
-            if (CLIP) nc += nb;                                                                    \
             x = xb;                                                                                \
             w = wb;                                                                                \
             sm += smstep;                                                                          \
@@ -1367,7 +1280,6 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
         s1->s2[0] = c2;                                                                            \
         s1->s1[1] = e1;                                                                            \
         s1->s2[1] = e2;                                                                            \
-        if (CLIP) mx->nc = nc;                                                                     \
         d->seg_off = (uint32_t)(w - t0) / 2u;                                                      \
         return k;                                                                                  \
     }
@@ -1383,24 +1295,8 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
         ai += xj_ * wb[2 * (j)];                                                                   \
         aq += xj_ * wb[2 * (j) + 1];                                                               \
     } while (0)
-#define TFG_STEP_Q(j)                                                                              \
-    do {                                                                                           \
-        const int32_t xj_ = xb[j];                                                                 \
-        ai += (int64_t)xj_ * wb[2 * (j)];                                                          \
-        aq += (int64_t)xj_ * wb[2 * (j) + 1];                                                      \
-    } while (0)
-#define TFG_STEP_QC(j)                                                                             \
-    do {                                                                                           \
-        const int32_t xj_ = xb[j];                                                                 \
-        nb += (uint32_t)((uint32_t)xj_ - lo1 >= span);                                             \
-        ai += (int64_t)xj_ * wb[2 * (j)];                                                          \
-        aq += (int64_t)xj_ * wb[2 * (j) + 1];                                                      \
-    } while (0)
-#define TFG_CONV_R(a) (a)
-TFG_BLOCKS_TAB(blocks_tab_r, gk_real, gk_real, gk_real, d->seg.tab, TFG_CONV_R, TFG_STEP_R, 0, 0)
-TFG_BLOCKS_TAB(blocks_tab_i16, int16_t, gk_real, gk_real, d->seg.tab, TFG_CONV_R, TFG_STEP_I, 1, 0)
-TFG_BLOCKS_TAB(blocks_tab_q, int16_t, int32_t, int64_t, d->qtab, TFG_QREAL, TFG_STEP_Q, 1, 0)
-TFG_BLOCKS_TAB(blocks_tab_qc, int16_t, int32_t, int64_t, d->qtab, TFG_QREAL, TFG_STEP_QC, 1, 1)
+TFG_BLOCKS_TAB(blocks_tab_r, gk_real, TFG_STEP_R, 0)
+TFG_BLOCKS_TAB(blocks_tab_i16, int16_t, TFG_STEP_I, 1)
 #endif
 
 static int sample_ok(const gk_real *x, const gk_real *ri, const gk_real *rq, uint32_t j)
@@ -1507,15 +1403,6 @@ static gk_status run(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const gk_r
         }
         if (st != GK_OK) break;
         if (d->blk_left == 0u) {
-            if (mx->qa[0] != 0 || mx->qa[1] != 0) {
-                /* the block's integer sums (int16 codes, Q31 weights): a.i, a.q are 0 unless
-                 * real samples share the block */
-                a.i += TFG_QREAL(mx->qa[0]);
-                a.q += TFG_QREAL(mx->qa[1]);
-                mx->qa[0] = mx->qa[1] = 0;
-            }
-        }
-        if (d->blk_left == 0u) {
             const gk_real *sm = tab ? d->seg.tab + 2u * d->seg_len +
                                           2u * ((d->seg_off ? d->seg_off : d->seg_len) / D - 1u)
                                     : tfg_zero2;
@@ -1549,16 +1436,12 @@ static void mix_begin(const gk_tfg_demod *d, tfg_mix *mx)
     mx->s = d->pi;
     mx->cr = d->cr;
     mx->sr = d->sr;
-    mx->qa[0] = d->qacc[0];
-    mx->qa[1] = d->qacc[1];
 }
 
 static void mix_end(gk_tfg_demod *d, const tfg_mix *mx)
 {
     d->pr = mx->c;
     d->pi = mx->s;
-    d->qacc[0] = mx->qa[0];
-    d->qacc[1] = mx->qa[1];
 }
 
 /* The processing of a block call: run by run up to the first block start, the complete blocks
@@ -1585,8 +1468,6 @@ static gk_status run_call(gk_tfg_demod *d, tfg_mix *mx, const gk_real *ri, const
         mx->ps[1] = quad ? 1u : 0u;
         if (mx->fn == mix_tab_r)
             k = blocks_tab_r(d, mx, used, nb);
-        else if (mx->fn == mix_tab_q16)
-            k = mx->clip ? blocks_tab_qc(d, mx, used, nb) : blocks_tab_q(d, mx, used, nb);
         else if (mx->fn == mix_tab_i16c && !mx->clip)
             k = blocks_tab_i16(d, mx, used, nb);
         else
@@ -1636,8 +1517,6 @@ static void real_src(const gk_tfg_demod *d, tfg_mix *mx, const gk_real *x)
     mx->span = 0u;
     mx->nc = 0u;
     mx->clip = 0;
-    mx->qt = NULL;
-    mx->t0 = d->seg.tab;
 }
 
 /* Common entry of the block calls: checks (the ADC mapping of integer input: nothing consumed
@@ -1666,10 +1545,6 @@ static gk_status process(gk_tfg_demod *d, int kind, const void *x, const gk_tfg_
         if (tab) {
             mx.offb = adc->offset;
             mx.fn = wide ? (adc->count_clip ? mix_tab_i32c : mix_tab_i32) : mix_tab_i16c;
-            if (!wide && d->qtab) {
-                mx.fn = mix_tab_q16;
-                mx.qt = d->qtab;
-            }
         } else {
             mx.fn = mix_nco_int;
         }

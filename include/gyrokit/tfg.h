@@ -147,10 +147,6 @@ extern "C" {
  *  T (cos, sin) pairs and T/D per-block (cos, sin) sums. gk_tfg_demod_work_len() gives T's
  *  requirement for a configuration. */
 #define GK_TFG_WORK_LEN(T, D) (2u * (T) + 2u * ((T) / (D)))
-/** gk_real elements a work buffer needs with gk_tfg_demod_config.int16_weights set: the table
- *  of GK_TFG_WORK_LEN(T, D) and after it T (cos, sin) pairs of Q31 integer weights (int32_t). */
-#define GK_TFG_WORK_LEN_I16(T, D)                                                                  \
-    (GK_TFG_WORK_LEN(T, D) + (8u * (T) + sizeof(gk_real) - 1u) / sizeof(gk_real))
 
 /** Default settling tolerance of gk_tfg_demod_config.settle_tol (relative to the step). */
 #define GK_TFG_SETTLE_TOL_DEFAULT 1e-3
@@ -189,10 +185,6 @@ typedef struct gk_tfg_demod_config {
     gk_real *work;          /**< optional caller-owned work buffer for the mixing table (table
                                  path, see the file comment), or NULL (default): NCO path */
     size_t work_len;        /**< its length in gk_real elements (0 with work NULL) */
-    int int16_weights;      /**< nonzero: the table path also keeps the weights as Q31 integers
-                                 in the work buffer (GK_TFG_WORK_LEN_I16; gk_tfg_demod_work_len()
-                                 counts them), and gk_tfg_demod_process_i16 mixes in integer
-                                 arithmetic (exact 64-bit sums); default 0 */
 } gk_tfg_demod_config;
 
 /** Mode of a demodulator instance (gk_tfg_demod_mode()). */
@@ -231,19 +223,18 @@ typedef struct gk_tfg_section {
 typedef struct gk_tfg_demod {
     /** @cond GK_PRIVATE */
     uint32_t magic;
-    uint32_t decim;      /**< D */
-    uint32_t blk_left;   /**< samples missing to the next output, 1..D */
-    uint32_t seg_off;    /**< offset of the next sample in the current NCO segment / table */
-    uint32_t seg_len;    /**< NCO segment length GK_TFG_NCO_RESEED;
+    uint32_t decim;    /**< D */
+    uint32_t blk_left; /**< samples missing to the next output, 1..D */
+    uint32_t seg_off;  /**< offset of the next sample in the current NCO segment / table */
+    uint32_t seg_len;  /**< NCO segment length GK_TFG_NCO_RESEED;
                              table path: the table period T (a multiple of D) */
-    uint32_t settle_n;   /**< outputs flagged not settled after init/reset */
-    uint32_t n_done;     /**< outputs produced since init/reset, saturated at settle_n */
-    uint8_t order;       /**< Butterworth order N */
-    uint8_t nsec;        /**< number of sections (second-order ones first) */
-    uint8_t nsec2;       /**< number of second-order sections */
-    uint8_t path;        /**< gk_tfg_demod_path */
-    const int32_t *qtab; /**< table path with int16_weights: the Q31 weights, else NULL */
-    uint64_t ph0;        /**< phase at n = 0, turns * 2^64 */
+    uint32_t settle_n; /**< outputs flagged not settled after init/reset */
+    uint32_t n_done;   /**< outputs produced since init/reset, saturated at settle_n */
+    uint8_t order;     /**< Butterworth order N */
+    uint8_t nsec;      /**< number of sections (second-order ones first) */
+    uint8_t nsec2;     /**< number of second-order sections */
+    uint8_t path;      /**< gk_tfg_demod_path */
+    uint64_t ph0;      /**< phase at n = 0, turns * 2^64 */
     union {
         uint64_t ph;        /**< NCO path: phase of the first sample of the current segment */
         const gk_real *tab; /**< table path: the mixing table (caller's work buffer) */
@@ -258,7 +249,6 @@ typedef struct gk_tfg_demod {
     gk_real cr, sr;       /**< cos/sin(2*pi*f0/fs): rotation of the NCO weight by one sample */
     gk_real pr, pi;       /**< NCO path: mixing weight cos/sin(theta) of the next sample */
     gk_real acc_i, acc_q; /**< integrate-and-dump accumulators */
-    int64_t qacc[2];      /**< integer mixing sums (codes x Q31 weights) of the current block */
     gk_tfg_section sec[(GK_TFG_MAX_ORDER + 1) / 2];
     /** @endcond */
 } gk_tfg_demod;

@@ -330,13 +330,12 @@ static void __attribute__((noinline)) tfg_sample_once(void)
  * table path with a work buffer (the mixing table of one phase period), the NCO path without. */
 #define TFG_BLK 1024u
 #define TFG_WORK_T 200u
-enum { IN_REAL, IN_I16, IN_I32, IN_Q16 }; /* IN_Q16: int16 codes, Q31 weights */
+enum { IN_REAL, IN_I16, IN_I32 };
 static gk_real b_blk[TFG_BLK];
 static int16_t b_blk16[TFG_BLK];
 static int32_t b_blk32[TFG_BLK];
 static gk_real b_rate[TFG_BLK], b_quad[TFG_BLK];
-static gk_real b_work[GK_TFG_WORK_LEN_I16(TFG_WORK_T, 1u)];
-static int b_q31;
+static gk_real b_work[GK_TFG_WORK_LEN(TFG_WORK_T, 1u)];
 static gk_tfg_adc b_adc;
 static int b_kind;
 
@@ -353,7 +352,6 @@ static int tfg_setup_cfg(uint32_t decim, int table, gk_real fc)
     if (table) {
         c.work = b_work;
         c.work_len = sizeof b_work / sizeof b_work[0];
-        c.int16_weights = b_q31;
     }
     for (i = 0; i < TFG_BLK; ++i) {
         double v = 0.5 * cos(2.0 * 3.14159265358979323846 * (double)i / 20.0 + 0.3);
@@ -377,7 +375,7 @@ static void __attribute__((noinline)) tfg_block_loop(uint32_t n)
     for (i = 0; i < n; ++i) {
         if (b_kind == IN_REAL)
             sink_i = (int)gk_tfg_demod_process(&b_dm, b_blk, TFG_BLK, &o);
-        else if (b_kind == IN_I16 || b_kind == IN_Q16)
+        else if (b_kind == IN_I16)
             sink_i = (int)gk_tfg_demod_process_i16(&b_dm, b_blk16, TFG_BLK, &b_adc, &o);
         else
             sink_i = (int)gk_tfg_demod_process_i32(&b_dm, b_blk32, TFG_BLK, &b_adc, &o);
@@ -400,15 +398,11 @@ static void __attribute__((noinline)) tfg_block_once(void)
 
 static void report_block(uint32_t decim, int table, int kind, int clip)
 {
-    static const char *const kname[2][4] = {
-        {"", " int16 (no clip count)", " int32 (no clip count)", " int16 Q31 (no clip count)"},
-        {"", " int16", " int32", " int16 Q31"}};
-    char name[80];
+    static const char *const kname[2][3] = {
+        {"", " int16 (no clip count)", " int32 (no clip count)"}, {"", " int16", " int32"}};
+    char name[72];
     double g;
-    int st;
-    b_q31 = kind == IN_Q16;
-    st = tfg_setup_cfg(decim, table, GK_R(100.0));
-    b_q31 = 0;
+    int st = tfg_setup_cfg(decim, table, GK_R(100.0));
     gk_tfg_demod_path path = GK_TFG_PATH_NCO;
     (void)gk_tfg_demod_mode(&b_dm, &path);
     if (st != 0 || (table && path != GK_TFG_PATH_TABLE)) {
@@ -455,8 +449,6 @@ static void bench_tfg(void)
         report_block(ds[k], 1, IN_I16, 0);
         report_block(ds[k], 1, IN_I32, 1);
         report_block(ds[k], 1, IN_I32, 0);
-        report_block(ds[k], 1, IN_Q16, 1);
-        report_block(ds[k], 1, IN_Q16, 0);
     }
     for (k = 1; k < 3u; ++k) {
         report_block(ds[k], 0, IN_REAL, 1);
