@@ -29,6 +29,13 @@
 #error "GK_TFG_TABLE_MAX must be a power of two (the single-sample call masks its index)"
 #endif
 
+int gki_tfg_overlap(const void *a, size_t na, const void *b, size_t nb)
+{
+    const uintptr_t ua = (uintptr_t)a, ub = (uintptr_t)b;
+    if (na == 0u || nb == 0u) return 0;
+    return ua <= ub ? (ub - ua < na) : (ua - ub < nb);
+}
+
 /* Phase offset phi (rad) as turns * 2^64. */
 static uint64_t phase_offset(gk_real phi)
 {
@@ -990,7 +997,6 @@ static tfg_pair mix_tab_r(tfg_mix *mx, const void *xv, const gk_real *w, uint32_
     }
 
 TFG_MIX_TAB_INT(mix_tab_i16c, int16_t, 1)
-TFG_MIX_TAB_INT(mix_tab_i32, int32_t, 0)
 TFG_MIX_TAB_INT(mix_tab_i32c, int32_t, 1)
 
 /* NCO path: the weight rotated by e^{jw} once per sample; LOAD gives sample j as a gk_real
@@ -1544,7 +1550,7 @@ static gk_status process(gk_tfg_demod *d, int kind, const void *x, const gk_tfg_
         mx.span = (uint32_t)adc->code_max - (uint32_t)adc->code_min - 1u;
         if (tab) {
             mx.offb = adc->offset;
-            mx.fn = wide ? (adc->count_clip ? mix_tab_i32c : mix_tab_i32) : mix_tab_i16c;
+            mx.fn = wide ? mix_tab_i32c : mix_tab_i16c;
         } else {
             mx.fn = mix_nco_int;
         }

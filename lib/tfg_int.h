@@ -8,12 +8,7 @@
 #include <stdint.h>
 
 /* Nonzero when the byte ranges [a, a+na) and [b, b+nb) overlap (no pointer arithmetic
- * beyond the objects: compared as integers, no overflow). */
-static inline int gki_tfg_overlap(const void *a, size_t na, const void *b, size_t nb)
-{
-    const uintptr_t ua = (uintptr_t)a, ub = (uintptr_t)b;
-    if (na == 0u || nb == 0u) return 0;
-    return ua <= ub ? (ub - ua < na) : (ua - ub < nb);
-}
+ * beyond the objects: compared as integers, no overflow). One copy, in tfg_demod.c. */
+int gki_tfg_overlap(const void *a, size_t na, const void *b, size_t nb);
 
 #endif /* GYROKIT_TFG_INT_H */
