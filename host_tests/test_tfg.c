@@ -1325,6 +1325,25 @@ static void test_integer_adc_input(void)
         for (k = 0; k < no; k++) {
             TEST_ASSERT_DOUBLE_WITHIN(5e-5, (double)orate2[k], (double)orate[k]);
         }
+        /* the clip count does not change the outputs (int32 codes without it run the counting
+         * loop, int16 codes their own loop): bit for bit the counted call's, n_clip 0 */
+        {
+            gk_tfg_demod dn;
+            gk_tfg_adc an = adc32;
+            gk_tfg_demod_out on;
+            an.count_clip = 0;
+            on.rate = orate2;
+            on.quad = oquad2;
+            on.cap = NOUT2;
+            TEST_ASSERT_TRUE(no <= NOUT2);
+            TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&dn, &c));
+            TEST_ASSERT_EQUAL_INT(GK_OK,
+                                  settled_ok(gk_tfg_demod_process_i32(&dn, x32, n, &an, &on)));
+            TEST_ASSERT_EQUAL_UINT((unsigned)no, (unsigned)on.n_out);
+            TEST_ASSERT_EQUAL_UINT(0u, (unsigned)on.n_clip);
+            TEST_ASSERT_EQUAL_MEMORY(orate, orate2, no * sizeof orate[0]);
+            TEST_ASSERT_EQUAL_MEMORY(oquad, oquad2, no * sizeof oquad[0]);
+        }
         /* clipping: codes at/beyond the limits counted, split calls count the same */
         {
             static const int16_t clipped[8] = {32767, 32767, -32768, 100, 4095, 4096, 0, -1};
