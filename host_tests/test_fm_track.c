@@ -438,14 +438,17 @@ static void test_noise_only_not_locked(void)
     TEST_ASSERT_EQUAL_INT(0, locked);
 }
 
-/* Results do not depend on how the caller splits its blocks (hot path vs general path). */
-static void test_block_split_equals_single_call(void)
+/* Results do not depend on how the caller splits its blocks (hot path vs general path).
+ * Outputs of one call over the record == outputs of calls of 1..37 samples == the sample call;
+ * amp scales both pickoffs (1e16: the squared Goertzel states pass the whole-block path's limit
+ * test, so blocks are redone on the general path). */
+static void split_equals_single_call(double amp)
 {
     gk_fm_track a, b;
     gk_fm_track_config c = make_cfg(10u, 2u);
     gk_fm_track_buf bf;
     size_t na, nb = 0, i = 0, step = 1;
-    gen_pair(40000, 1.0, 0.8, 0.1, 80.0);
+    gen_pair(40000, amp, 0.8 * amp, 0.1, 80.0);
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_track_init(&a, &c));
     TEST_ASSERT_EQUAL_INT(GK_OK, gk_fm_track_init(&b, &c));
     (void)run(&a, 40000, outs, &na);
@@ -478,6 +481,10 @@ static void test_block_split_equals_single_call(void)
         TEST_ASSERT_EQUAL_UINT((unsigned)na, (unsigned)k);
     }
 }
+
+static void test_block_split_equals_single_call(void) { split_equals_single_call(1.0); }
+
+static void test_block_split_equals_single_call_large(void) { split_equals_single_call(1e16); }
 
 /* A NaN stops processing at its index; replacing it and continuing gives the clean run. */
 static void test_nan_consumption(void)
@@ -637,6 +644,7 @@ int main(void)
     RUN_TEST(test_amplitude_and_signal_loss);
     RUN_TEST(test_noise_only_not_locked);
     RUN_TEST(test_block_split_equals_single_call);
+    RUN_TEST(test_block_split_equals_single_call_large);
     RUN_TEST(test_nan_consumption);
     RUN_TEST(test_overflow);
     RUN_TEST(test_leakage_separation);

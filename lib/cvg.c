@@ -288,7 +288,8 @@ gk_status gk_cvg_get(const gk_cvg *s, gk_real x[4])
 {
     gk_status st = check(s);
     if (st != GK_OK) return st;
-    return gk_cvg_get_after(s, s->w, x); /* the rate of the state is finite */
+    if (!CVG_FINITE(s->w)) return GK_E_NOT_INIT; /* a corrupted state, not the caller's input */
+    return gk_cvg_get_after(s, s->w, x);
 }
 
 gk_status gk_cvg_get_after(const gk_cvg *s, gk_real w_next, gk_real x[4])

@@ -49,8 +49,8 @@ static const frame_def k_frames[GK_FRAME_TYPE_COUNT] = {
 /* CRC-8H2F (poly 0x2F, MSB first), one byte as two nibble lookups: the register update of
  * a byte is linear in x = crc ^ byte, so it is the XOR of the updates of its low nibble
  * (entries 0..15: x = n) and of its high nibble (entries 16..31: x = n << 4), each through a
- * zero register. 32 B instead of a 256-entry byte table (224 B of flash) for about three
- * instructions more per byte. Generated from the bitwise definition; host_tests/test_frame.c
+ * zero register. 32 B of table; a 256-entry byte table would be 224 B larger and save about
+ * three instructions per byte. Generated from the bitwise definition; host_tests/test_frame.c
  * checks the byte update against a bitwise form for every register state and byte. */
 static const uint8_t k_crc8h2f_nib[32] = {0x00u, 0x2Fu, 0x5Eu, 0x71u, 0xBCu, 0x93u, 0xE2u, 0xCDu,
                                           0x57u, 0x78u, 0x09u, 0x26u, 0xEBu, 0xC4u, 0xB5u, 0x9Au,
@@ -91,7 +91,7 @@ uint8_t gk_crc8_h2f(const uint8_t *data, uint32_t n)
 }
 
 /* The frame CRC (the hot path of pack and unpack): data[1..7], then the data ID. A loop:
- * unrolled, the eight bytes cost 33 instructions less per frame and 106 B more flash. */
+ * unrolled, the eight bytes are faster and about 100 B larger. */
 static uint8_t frame_crc(const uint8_t *d, uint8_t data_id)
 {
     uint8_t c = crc_run(0xFFu, &d[1], 7u);

@@ -136,13 +136,14 @@ typedef struct gk_fm_track {
     uint8_t modes;     /**< 1 or 2 */
     uint8_t settled;   /**< status of the last output: 1 all locked */
     uint8_t pad_[2];
-    gk_real fs_hz;   /**< input sample rate */
-    gk_real bw_hz;   /**< configured loop bandwidth */
-    gk_real zeta;    /**< damping */
-    gk_real kp, ki;  /**< loop gains / 32 (phase error in turns * 2^37, steps in turns * 2^32) */
-    gk_real alpha;   /**< lock-indicator smoothing */
-    gk_real hzpr;    /**< fout/2^32: Hz per (turns * 2^32 per output interval) */
-    gk_real droop;   /**< boxcar droop coefficient (1 - 1/D^2)/24 per (turns * 2^32 * 2 pi)^2 */
+    gk_real fs_hz;  /**< input sample rate */
+    gk_real bw_hz;  /**< configured loop bandwidth */
+    gk_real zeta;   /**< damping */
+    gk_real kp, ki; /**< loop gains / 32 (phase error in turns * 2^37, steps in turns * 2^32) */
+    gk_real alpha;  /**< lock-indicator smoothing */
+    gk_real hzpr;   /**< fout/2^32: Hz per (turns * 2^32 per output interval) */
+    gk_real
+        droop; /**< boxcar droop (1 - 1/D^2)/24 * (2 pi / 2^32)^2, times nu^2, nu in turns * 2^32 */
     gk_real amp_min; /**< amplitude criterion */
     gk_real wn;      /**< loop natural frequency (rad/s) */
     gk_real img;     /**< largest image gain over the modes */

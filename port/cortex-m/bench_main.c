@@ -626,6 +626,10 @@ static void bench_fm_track(void)
                  (unsigned)BT_BLK);
         printf("  %-44s gross %8.1f  per input sample %6.2f  (target <= 30)\n", line, g,
                g / (double)BT_BLK);
+        /* the same figure per input sample, in the budget checker's form */
+        snprintf(line, sizeof line, "FM tracker per input sample (2 modes, decim %u)", (unsigned)D);
+        printf("  %-44s gross %8.2f  net %8.2f  %u-sample blocks\n", line, g / (double)BT_BLK,
+               g / (double)BT_BLK, (unsigned)BT_BLK);
         if (k == 0u) {
             report("FM tracker, 2 modes, decim 10, sample call", ft_sample_loop, "mean per sample");
             report_stack("gk_fm_track_process", ft_block_once);

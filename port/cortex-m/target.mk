@@ -206,7 +206,7 @@ size: $(FW_PROBES)
 	  --cpu-m4f "$(TGT_CPU_m4f) -DGK_REAL_FLOAT" --cpu-m7 "$(TGT_CPU_m7)" --struct-limit 256
 
 stack: $(FW_PROBES)
-	@$(FW_REPORT) stack $(FW_TARGETS) --stack-limit 512 --gate-boards m4f \
+	@$(FW_REPORT) stack $(FW_TARGETS) --stack-limit 512 --gate-boards m4f,m7 \
 	  --unreachable __kernel_rem_pio2f,__kernel_rem_pio2 \
 	  --bounded-files lib/tfg_demod.c,lib/tfg_cap.c,lib/fm_track.c
 
