@@ -1225,11 +1225,9 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
         const gk_real gs = mx->gs, offb = OFFB ? mx->offb : GK_R(0.0);                             \
         const TYPE *x = (const TYPE *)mx->x + i;                                                   \
         const gk_real *const t0 = d->seg.tab, *const tend = t0 + 2u * L;                           \
-        /* offset 0: a zero pair, not advanced (a - 0 * 0 is a, as run() forms it) */              \
-        const int offs = OFFB && offb != GK_R(0.0);                                                \
-        const gk_real *const sm0 = offs ? tend : tfg_zero2;                                        \
-        const size_t smstep = offs ? 2u : 0u;                                                      \
-        const gk_real *w = t0 + 2u * d->seg_off, *sm = sm0 + smstep * (d->seg_off / D);            \
+        /* the block's weight sums sm[], read with offset 0 too: 0 * sm is +-0, a - (+-0) is a  */ \
+        /* as run() forms it (a is summed from +0 in round-to-nearest, so it is never -0) */       \
+        const gk_real *w = t0 + 2u * d->seg_off, *sm = tend + 2u * (d->seg_off / D);               \
         gk_real *pr = mx->po[0], *pq = mx->po[1];                                                  \
         const size_t sr_ = mx->ps[0], sq_ = mx->ps[1];                                             \
         size_t k;                                                                                  \
@@ -1267,10 +1265,10 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
             if (!TFG_U_OK(ui, uq)) break; /* the caller runs this block the careful way */         \
             x = xb;                                                                                \
             w = wb;                                                                                \
-            sm += smstep;                                                                          \
+            sm += 2;                                                                               \
             if (w == tend) {                                                                       \
                 w = t0;                                                                            \
-                sm = sm0;                                                                          \
+                sm = tend;                                                                         \
             }                                                                                      \
             TFG_LP4(ui, uq);                                                                       \
             *pr = ui;                                                                              \
@@ -1674,10 +1672,10 @@ gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real
      * both 0), as does an overflowing sum: the one test on ai + aq sends both to the slow path
      * (so does an ai + aq that overflows with both finite: the slow path mixes it the careful
      * way). */
-    if (d->magic == TFG_MAGIC_TAB && bl >= 2u && bl <= d->decim) {
+    bl--; /* 1 < blk_left <= decim as 0 < blk_left - 1 < decim (0 wraps to above decim) */
+    if (d->magic == TFG_MAGIC_TAB && bl != 0u && bl < d->decim) {
         const gk_real *w = d->seg.tab + 2u * (off & (GK_TFG_TABLE_MAX - 1u));
         const gk_real ai = d->acc_i + x * w[0], aq = d->acc_q + x * w[1], t = ai + aq;
-        bl--;
         if (t - t == GK_R(0.0)) {
             d->blk_left = bl;
             d->seg_off = p;
