@@ -1263,6 +1263,47 @@ static void test_table_path_matches_nco_path(void)
     TEST_ASSERT_EQUAL_INT(GK_E_NULL, gk_tfg_demod_mode(&dt, NULL));
 }
 
+/* int16 codes with offset 0 on the table path: the inlined loop (no clip count) forms the offset
+ * term anyway and must give the counting loop's outputs (which skips the term) bit for bit, also
+ * for blocks of zero codes (sums of +-0 products) and weights of either sign. */
+static void test_integer_adc_offset_zero_same_bits(void)
+{
+    static const uint32_t ds[2] = {10u, 20u};
+    const size_t n = 12000;
+    size_t i, j;
+    make_tone(n, 200e3, 10e3 + 21.0, 0.2, 0.5, -0.3);
+    for (i = 0; i < n; i++) x16[i] = (int16_t)lrint((double)xin[i] * 30000.0);
+    for (i = 0; i < 400; i++) x16[i] = 0; /* whole blocks of zero codes first */
+    for (j = 0; j < 2; j++) {
+        gk_tfg_demod dc, dn;
+        const gk_tfg_demod_config c = tab_cfg(ds[j], 0.0, 1.0);
+        gk_tfg_adc adc;
+        gk_tfg_demod_out oc, on;
+        gk_tfg_demod_path path = GK_TFG_PATH_NCO;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_adc_default(&adc));
+        adc.scale = (gk_real)(1.0 / 30000.0);
+        adc.offset = 0;
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_init(&dc, &c));
+        TEST_ASSERT_EQUAL_INT(GK_OK, gk_tfg_demod_mode(&dc, &path));
+        TEST_ASSERT_EQUAL_INT(GK_TFG_PATH_TABLE, path);
+        dn = dc;
+        oc.rate = orate;
+        oc.quad = oquad;
+        oc.cap = NMAX;
+        on.rate = orate2;
+        on.quad = oquad2;
+        on.cap = NOUT2;
+        adc.count_clip = 1;
+        TEST_ASSERT_EQUAL_INT(GK_OK, settled_ok(gk_tfg_demod_process_i16(&dc, x16, n, &adc, &oc)));
+        adc.count_clip = 0;
+        TEST_ASSERT_EQUAL_INT(GK_OK, settled_ok(gk_tfg_demod_process_i16(&dn, x16, n, &adc, &on)));
+        TEST_ASSERT_EQUAL_UINT((unsigned)(n / ds[j]), (unsigned)oc.n_out);
+        TEST_ASSERT_EQUAL_UINT((unsigned)oc.n_out, (unsigned)on.n_out);
+        TEST_ASSERT_EQUAL_MEMORY(orate, orate2, oc.n_out * sizeof orate[0]);
+        TEST_ASSERT_EQUAL_MEMORY(oquad, oquad2, oc.n_out * sizeof oquad[0]);
+    }
+}
+
 /* Integer ADC input: the i16/i32 calls equal the real call on scale*(code - offset) to the
  * arithmetic floor, on both paths; clipped codes are counted exactly; bad ADC descriptors are
  * refused with nothing consumed. */
@@ -1525,5 +1566,6 @@ int main(void)
     RUN_TEST(test_table_path_exact_and_split_independent);
     RUN_TEST(test_table_path_matches_nco_path);
     RUN_TEST(test_integer_adc_input);
+    RUN_TEST(test_integer_adc_offset_zero_same_bits);
     return UNITY_END();
 }
