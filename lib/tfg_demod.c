@@ -1240,14 +1240,17 @@ static GK_NOINLINE size_t blocks(gk_tfg_demod *d, tfg_mix *mx, size_t i, size_t 
             gk_real ai = GK_R(0.0), aq = GK_R(0.0), ui, uq;                                        \
             const TYPE *xb = x;                                                                    \
             const gk_real *wb = w;                                                                 \
-            const TYPE *xe; /* the end of the 4-sample steps (no counter to keep) */               \
-            for (xe = xb + (D & ~3u); xb != xe;) {                                                 \
-                MIXSTEP(0);                                                                        \
-                MIXSTEP(1);                                                                        \
-                MIXSTEP(2);                                                                        \
-                MIXSTEP(3);                                                                        \
-                xb += 4;                                                                           \
-                wb += 8;                                                                           \
+            /* the end of the 4-sample steps (no counter to keep); tested at the step's end */     \
+            const TYPE *const xe = xb + (D & ~3u);                                                 \
+            if (xb != xe) {                                                                        \
+                do {                                                                               \
+                    MIXSTEP(0);                                                                    \
+                    MIXSTEP(1);                                                                    \
+                    MIXSTEP(2);                                                                    \
+                    MIXSTEP(3);                                                                    \
+                    xb += 4;                                                                       \
+                    wb += 8;                                                                       \
+                } while (xb != xe);                                                                \
             }                                                                                      \
             if (D & 2u) {                                                                          \
                 MIXSTEP(0);                                                                        \
