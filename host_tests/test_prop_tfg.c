@@ -267,20 +267,13 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
             int rd1 = 5, rd2 = 5;
             prop_op = "sample";
             if (hostile && prop_below(&r, 4) == 0) {
-                /* rate NULL: GK_E_NULL with nothing consumed when the call completes an output
-                 * (it is not used otherwise: then the call is the twin's with rate given) */
+                /* rate NULL: GK_E_NULL on every call, nothing written or consumed */
                 const uint32_t bl0 = a->blk_left, so0 = a->seg_off;
                 sa = gk_tfg_demod_sample(a, xv, NULL, &q1, &rd1);
-                if (bl0 == 1u) PROP_STATUS(sa, GK_E_NULL);
-                if (sa == GK_E_NULL) {
-                    if (a->blk_left != bl0 || a->seg_off != so0)
-                        PROP_FAIL("sample with rate NULL returned GK_E_NULL and was consumed");
-                } else {
-                    PROP_CHECK(rd1 == 0);
-                    PROP_STATUS(gk_tfg_demod_sample(&twin, xv, &r2, &q2, &rd2), sa);
-                    PROP_CHECK(rd2 == 0);
-                    if (sa >= 0) (*n_samples)++;
-                }
+                PROP_STATUS(sa, GK_E_NULL);
+                PROP_CHECK(rd1 == 5);
+                if (a->blk_left != bl0 || a->seg_off != so0)
+                    PROP_FAIL("sample with rate NULL returned GK_E_NULL and was consumed");
             } else {
                 sa = gk_tfg_demod_sample(a, xv, &r1, &q1, &rd1);
                 PROP_CHECK(sa == GK_OK || sa == GK_W_NOT_SETTLED || sa == GK_E_INVALID ||
@@ -451,14 +444,14 @@ static void demod_sequence(uint64_t seed, long n, prop_tally *t, long *n_samples
             default:
                 prop_op = "sample (corrupted)";
                 /* between flush points only the magic, the block counter (1 < blk_left <=
-                 * decim) and, on the NCO path, the segment offset are checked (tfg.h); decim
-                 * above its maximum, the section counts, the settling counter, the segment
-                 * length and the table path's offset are checked at the next flush point
-                 * (within D samples) */
-                if ((which >= 3u || (which == 1u && corrupt.decim > 0u)) && corrupt.blk_left > 1u &&
-                    corrupt.blk_left <= corrupt.decim &&
-                    (corrupt.path == (uint8_t)GK_TFG_PATH_TABLE ||
-                     (corrupt.seg_off + 1u < GK_TFG_NCO_RESEED && which != 3))) {
+                 * decim) and the segment offset (table path: below the table's length seg_len;
+                 * NCO path: below GK_TFG_NCO_RESEED) are checked (tfg.h); decim above its
+                 * maximum, the section counts, the settling counter and the segment length
+                 * are checked at the next flush point (within seg_len samples) */
+                if (which != 0u && corrupt.blk_left > 1u && corrupt.blk_left <= corrupt.decim &&
+                    (corrupt.path == (uint8_t)GK_TFG_PATH_TABLE
+                         ? corrupt.seg_off + 1u < corrupt.seg_len
+                         : corrupt.seg_off + 1u < GK_TFG_NCO_RESEED)) {
                     sa = gk_tfg_demod_reset(a);
                     break;
                 }

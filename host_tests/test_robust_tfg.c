@@ -136,21 +136,22 @@ static void test_uninitialised_and_null(void)
         expect_status(samp(NULL, 1, &a, &a, &ready), GK_E_NULL, "gk_tfg_demod_sample", "NULL d");
         expect_status(samp(&d, 1, &a, &a, NULL), GK_E_NULL, "gk_tfg_demod_sample", "NULL ready");
         {
-            /* rate and quad are used (and checked) on the call that completes an output only:
-             * the D - 1 = 7 calls before it consume their sample with either NULL, the 8th
-             * is GK_E_NULL with nothing consumed, then completes with both given */
+            /* NULL rate or quad is GK_E_NULL on every call (with no output due too): nothing
+             * written, nothing consumed; after D - 1 = 7 good calls the 8th completes an output */
             int k;
-            for (k = 0; k < 7; k++) {
+            for (k = 0; k < 8; k++) {
+                const uint32_t bl0 = d.blk_left;
                 ready = 5;
-                expect_status(samp(&d, 1, k & 1 ? NULL : &a, k & 1 ? &a : NULL, &ready), GK_OK,
-                              "gk_tfg_demod_sample", "NULL rate/quad, no output due");
-                TEST_ASSERT_EQUAL_INT(0, ready);
+                expect_status(samp(&d, 1, k & 1 ? NULL : &a, k & 1 ? &a : NULL, &ready), GK_E_NULL,
+                              "gk_tfg_demod_sample", "NULL rate/quad");
+                TEST_ASSERT_EQUAL_INT(5, ready);
+                TEST_ASSERT_EQUAL_UINT((unsigned)bl0, (unsigned)d.blk_left);
+                if (k < 7) {
+                    expect_status(samp(&d, 1, &a, &a, &ready), GK_OK, "gk_tfg_demod_sample",
+                                  "no output due");
+                    TEST_ASSERT_EQUAL_INT(0, ready);
+                }
             }
-            TEST_ASSERT_EQUAL_UINT(1u, (unsigned)d.blk_left);
-            expect_status(samp(&d, 1, NULL, &a, &ready), GK_E_NULL, "gk_tfg_demod_sample",
-                          "NULL rate");
-            expect_status(samp(&d, 1, &a, NULL, &ready), GK_E_NULL, "gk_tfg_demod_sample",
-                          "NULL quad");
             TEST_ASSERT_EQUAL_UINT(1u, (unsigned)d.blk_left);
             expect_status(samp(&d, 1, &a, &a, &ready), GK_OK, "gk_tfg_demod_sample", "output");
             TEST_ASSERT_EQUAL_INT(1, ready);

@@ -1661,22 +1661,23 @@ static GK_NOINLINE gk_status sample_nco(gk_tfg_demod *d, gk_real x, gk_real *rat
 gk_status gk_tfg_demod_sample(gk_tfg_demod *d, gk_real x, gk_real *rate, gk_real *quad, int *ready)
 {
     uint32_t bl, off, p;
-    if (!d || !ready) return GK_E_NULL;
+    if (!d || !rate || !quad || !ready) return GK_E_NULL;
     bl = d->blk_left;
     off = d->seg_off;
     p = off + 1u;
     /* not a flush point (block or segment end): one mixing step (the operation the block code
-     * does), no output. It checks what it uses: the magic (which also tells the path), the
-     * block counter it decrements (1 < blk_left <= decim: no output due, and a flush point
-     * within D samples) and the offset it indexes the table with (masked to GK_TFG_TABLE_MAX;
-     * on the table path a block end always comes first, the period being a multiple of D;
-     * NCO path: below the segment length); intact() and rate/quad are checked at the flush
-     * point, so a corrupted field is GK_E_NOT_INIT there. A non-finite x makes the sums non-finite (its weights are never
+     * does), no output. It checks its arguments and what it uses: the magic (which also tells
+     * the path), the block counter it decrements (1 < blk_left <= decim: no output due) and
+     * the offset it indexes the table with (off + 1 < seg_len, the table's length, and masked
+     * to GK_TFG_TABLE_MAX; a block end always comes before the segment end, the period being
+     * a multiple of D; NCO path: off + 1 < GK_TFG_NCO_RESEED), so a flush point comes within
+     * seg_len samples; intact() is checked there, so a corrupted field is GK_E_NOT_INIT then.
+     * A non-finite x makes the sums non-finite (its weights are never
      * both 0), as does an overflowing sum: the one test on ai + aq sends both to the slow path
      * (so does an ai + aq that overflows with both finite: the slow path mixes it the careful
      * way). */
     bl--; /* 1 < blk_left <= decim as 0 < blk_left - 1 < decim (0 wraps to above decim) */
-    if (d->magic == TFG_MAGIC_TAB && bl != 0u && bl < d->decim) {
+    if (d->magic == TFG_MAGIC_TAB && bl != 0u && bl < d->decim && p < d->seg_len) {
         const gk_real *w = d->seg.tab + 2u * (off & (GK_TFG_TABLE_MAX - 1u));
         const gk_real ai = d->acc_i + x * w[0], aq = d->acc_q + x * w[1], t = ai + aq;
         if (t - t == GK_R(0.0)) {

@@ -71,10 +71,11 @@
  * Corruption: the process calls re-check what they divide by and index with (decim, the
  * block and segment counters, the section counts) and return GK_E_NOT_INIT when a field no
  * longer passes init's checks. gk_tfg_demod_sample() between two flush points (a sample that
- * completes neither an output nor a segment or table period) checks only what it uses: the
- * magic, the block counter (1 < blk_left <= decim, so the next flush point is at most D
- * samples away) and the table index (the offset within GK_TFG_TABLE_MAX; NCO path: seg_off + 1
- * < GK_TFG_NCO_RESEED); the other fields are checked at the next flush point.
+ * completes neither an output nor a segment or table period) checks its arguments and what it
+ * uses: the magic, the block counter (1 < blk_left <= decim) and the table index (seg_off + 1
+ * below the table's length seg_len, and within GK_TFG_TABLE_MAX; NCO path: seg_off + 1 <
+ * GK_TFG_NCO_RESEED), so the next flush point is at most seg_len samples away; the other
+ * fields are checked there.
  *
  * Capacitance linearisation (gk_tfg_cap_*)
  * ----------------------------------------
@@ -405,11 +406,8 @@ gk_status gk_tfg_demod_process_i32(gk_tfg_demod *d, const int32_t *x, size_t n,
                                    const gk_tfg_adc *adc, gk_tfg_demod_out *out);
 
 /** One sample. *ready = 1 and *rate and *quad written when an output completed, else 0.
- *  rate and quad are used, and checked, only on a call that reaches a flush point (completes
- *  an output, or a segment; also on a non-finite x or an overflow): a NULL there is GK_E_NULL
- *  with x not consumed; on the other calls they are not touched.
- *  Returns GK_OK; GK_W_NOT_SETTLED (an output completed and is not settled); GK_E_NULL (d or
- *  ready NULL; rate or quad NULL as above); GK_E_NOT_INIT; GK_E_INVALID (x non-finite, not
+ *  Returns GK_OK; GK_W_NOT_SETTLED (an output completed and is not settled); GK_E_NULL (d,
+ *  rate, quad or ready NULL: nothing written, x not consumed); GK_E_NOT_INIT; GK_E_INVALID (x non-finite, not
  *  consumed); GK_E_OVERFLOW (the mixing sum
  *  would overflow: x not consumed; or x completes an output whose filter input would
  *  overflow: x consumed and that output's block dropped, *ready = 0, as in the block calls). */
