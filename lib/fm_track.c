@@ -457,6 +457,22 @@ static void ft_keep_last(gk_fm_track *t, const gk_fm_track_out *o)
     t->m[1].amp = o->amp[1];
 }
 
+/* Four Goertzel steps of both modes (s_new = (x + k s1) - s2, states alternating p/q), the
+ * pointers advanced: the unrolled step of the whole-block path. */
+#define FT_GOERTZEL4()                                                                             \
+    do {                                                                                           \
+        q0 = (x[0] + k0 * p0) - q0;                                                                \
+        q1 = (y[0] + k1 * p1) - q1;                                                                \
+        p0 = (x[1] + k0 * q0) - p0;                                                                \
+        p1 = (y[1] + k1 * q1) - p1;                                                                \
+        q0 = (x[2] + k0 * p0) - q0;                                                                \
+        q1 = (y[2] + k1 * p1) - q1;                                                                \
+        p0 = (x[3] + k0 * q0) - p0;                                                                \
+        p1 = (y[3] + k1 * q1) - p1;                                                                \
+        x += 4;                                                                                    \
+        y += 4;                                                                                    \
+    } while (0)
+
 /* Both modes over whole blocks from a block start (x -> mode 0, y -> mode 1): the hot path.
  * The same operations in the same order as the general path of run(), so results do not depend
  * on how the input is split. Stops before a block whose states fail the check (the general
@@ -491,42 +507,13 @@ static GK_NOINLINE size_t run_blocks2(gk_fm_track *t, const gk_real *x, const gk
             x++;
             y++;
         }
-        if (D & 4u) {
-            q0 = (x[0] + k0 * p0) - q0;
-            q1 = (y[0] + k1 * p1) - q1;
-            p0 = (x[1] + k0 * q0) - p0;
-            p1 = (y[1] + k1 * q1) - p1;
-            q0 = (x[2] + k0 * p0) - q0;
-            q1 = (y[2] + k1 * p1) - q1;
-            p0 = (x[3] + k0 * q0) - p0;
-            p1 = (y[3] + k1 * q1) - p1;
-            x += 4;
-            y += 4;
-        }
+        if (D & 4u) FT_GOERTZEL4();
         if (D >= 8u) {
             /* the rest, a multiple of 8 */
             const gk_real *const xe = x + (D & ~7u);
             do {
-                q0 = (x[0] + k0 * p0) - q0;
-                q1 = (y[0] + k1 * p1) - q1;
-                p0 = (x[1] + k0 * q0) - p0;
-                p1 = (y[1] + k1 * q1) - p1;
-                q0 = (x[2] + k0 * p0) - q0;
-                q1 = (y[2] + k1 * p1) - q1;
-                p0 = (x[3] + k0 * q0) - p0;
-                p1 = (y[3] + k1 * q1) - p1;
-                x += 4;
-                y += 4;
-                q0 = (x[0] + k0 * p0) - q0;
-                q1 = (y[0] + k1 * p1) - q1;
-                p0 = (x[1] + k0 * q0) - p0;
-                p1 = (y[1] + k1 * q1) - p1;
-                q0 = (x[2] + k0 * p0) - q0;
-                q1 = (y[2] + k1 * p1) - q1;
-                p0 = (x[3] + k0 * q0) - p0;
-                p1 = (y[3] + k1 * q1) - p1;
-                x += 4;
-                y += 4;
+                FT_GOERTZEL4();
+                FT_GOERTZEL4();
             } while (x != xe);
         }
         if (!((p0 * p0 + q0 * q0) + (p1 * p1 + q1 * q1) <= FT_S2_HOT)) break;

@@ -1085,33 +1085,25 @@ static void nco_next(gk_tfg_demod *d, tfg_mix *mx)
 
 #if TFG_NSEC_MAX >= 2
 /* Order 4 (the default): both sections' states and coefficients in registers of blocks(), the
- * expressions of lowpass() in its order. */
+ * expressions of lowpass() in its order. One section: coefficient k, gain h, states p1, p2
+ * (in-phase) and q1, q2 (quadrature), applied in place to ui, uq. */
+#define TFG_LP_SEC(ui, uq, k, h, p1, p2, q1, q2)                                                   \
+    do {                                                                                           \
+        const gk_real hp = (ui - k * p1 - p2) * h, hq = (uq - k * q1 - q2) * h;                    \
+        const gk_real vp = g * hp, vq = g * hq;                                                    \
+        const gk_real bp = vp + p1, bq = vq + q1;                                                  \
+        const gk_real wp = g * bp, wq = g * bq;                                                    \
+        ui = wp + p2;                                                                              \
+        uq = wq + q2;                                                                              \
+        p1 = bp + vp;                                                                              \
+        q1 = bq + vq;                                                                              \
+        p2 = ui + wp;                                                                              \
+        q2 = uq + wq;                                                                              \
+    } while (0)
 #define TFG_LP4(ui, uq)                                                                            \
     do {                                                                                           \
-        {                                                                                          \
-            const gk_real hp = (ui - k1 * a1 - a2) * h1, hq = (uq - k1 * b1 - b2) * h1;            \
-            const gk_real vp = g * hp, vq = g * hq;                                                \
-            const gk_real bp = vp + a1, bq = vq + b1;                                              \
-            const gk_real wp = g * bp, wq = g * bq;                                                \
-            ui = wp + a2;                                                                          \
-            uq = wq + b2;                                                                          \
-            a1 = bp + vp;                                                                          \
-            b1 = bq + vq;                                                                          \
-            a2 = ui + wp;                                                                          \
-            b2 = uq + wq;                                                                          \
-        }                                                                                          \
-        {                                                                                          \
-            const gk_real hp = (ui - k2 * c1 - c2) * h2, hq = (uq - k2 * e1 - e2) * h2;            \
-            const gk_real vp = g * hp, vq = g * hq;                                                \
-            const gk_real bp = vp + c1, bq = vq + e1;                                              \
-            const gk_real wp = g * bp, wq = g * bq;                                                \
-            ui = wp + c2;                                                                          \
-            uq = wq + e2;                                                                          \
-            c1 = bp + vp;                                                                          \
-            e1 = bq + vq;                                                                          \
-            c2 = ui + wp;                                                                          \
-            e2 = uq + wq;                                                                          \
-        }                                                                                          \
+        TFG_LP_SEC(ui, uq, k1, h1, a1, a2, b1, b2);                                                \
+        TFG_LP_SEC(ui, uq, k2, h2, c1, c2, e1, e2);                                                \
     } while (0)
 
 /* Fast path of order 4 (the default), called at a block start (accumulators 0) without
